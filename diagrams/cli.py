@@ -1,0 +1,236 @@
+"""The ``smclab`` command line (DESIGN section 8).
+
+Bad arguments exit with status 2 and one line on stderr; results are written atomically.
+"""
+
+import argparse
+import math
+import sys
+from pathlib import Path
+
+from smclab.diagrams.io import write_json, write_text
+from smclab.diagrams.setups import available_setups, get_setup
+
+__all__ = ["main"]
+
+
+class UsageError(Exception):
+    """A bad command-line argument: reported in one line, exit status 2."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """An ``ArgumentParser`` whose errors are one line and exit status 2."""
+
+    def error(self, message):
+        raise UsageError(message)
+
+
+def _positive_float(name):
+    def parse(text):
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}") from None
+        if not math.isfinite(value) or value <= 0:
+            raise argparse.ArgumentTypeError(f"{name} must be finite and > 0, got {text!r}")
+        return value
+    return parse
+
+
+def _positive_int(name):
+    def parse(text):
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be an integer, got {text!r}") from None
+        if value < 1:
+            raise argparse.ArgumentTypeError(f"{name} must be >= 1, got {text!r}")
+        return value
+    return parse
+
+
+def _non_negative_int(text):
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--seed must be an integer, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"--seed must be >= 0, got {text!r}")
+    return value
+
+
+def _percent(text):
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"--disturbance must be a percentage, got {text!r}") from None
+    if not math.isfinite(value) or value < 0:
+        raise argparse.ArgumentTypeError(f"--disturbance must be finite and >= 0, got {text!r}")
+    return value
+
+
+def parse_gain_overrides(items):
+    """``["ks=20", "beta1=3"]`` -> ``{"ks": 20.0, "beta1": 3.0}``; bad syntax is a UsageError."""
+    gains = {}
+    for item in items or ():
+        name, sep, text = item.partition("=")
+        if not sep or not name:
+            raise UsageError(f"--gain expects NAME=VALUE, got {item!r}")
+        try:
+            value = float(text)
+        except ValueError:
+            raise UsageError(f"--gain {name}: {text!r} is not a number") from None
+        gains[name] = value
+    return gains
+
+
+def build_parser():
+    """The argument parser of the ``smclab`` command."""
+    parser = _Parser(prog="smclab", description="Sliding-mode-family robust control on Drake.")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    sub.add_parser("list", help="list setups, their controllers and scenarios")
+
+    run = sub.add_parser("run", help="simulate one setup with one controller")
+    run.add_argument("setup")
+    run.add_argument("--controller")
+    run.add_argument("--scenario")
+    run.add_argument("--duration", type=_positive_float("--duration"))
+    run.add_argument("--gain", action="append", metavar="NAME=VALUE", default=[])
+    run.add_argument("--disturbance", type=_percent, metavar="PERCENT")
+    run.add_argument("--seed", type=_non_negative_int, default=0)
+    run.add_argument("--out", type=Path)
+    run.add_argument("--quiet", action="store_true")
+
+    tune = sub.add_parser("tune", help="tune a controller's gains with PSO or Harmony Search")
+    tune.add_argument("setup")
+    tune.add_argument("--controller", required=True)
+    tune.add_argument("--optimizer", required=True)
+    tune.add_argument("--population", type=_positive_int("--population"))
+    tune.add_argument("--iterations", type=_positive_int("--iterations"))
+    tune.add_argument("--seed", type=_non_negative_int, default=0)
+    tune.add_argument("--duration", type=_positive_float("--duration"))
+    tune.add_argument("--gains", metavar="NAME,NAME", help="gains to tune (default: the paper's)")
+    workers = tune.add_mutually_exclusive_group()
+    workers.add_argument("--workers", type=_positive_int("--workers"))
+    workers.add_argument("--dask", metavar="ADDRESS|local")
+    tune.add_argument("--checkpoint", type=Path)
+    tune.add_argument("--out", type=Path)
+    tune.add_argument("--quiet", action="store_true")
+
+    reproduce = sub.add_parser("reproduce", help="every paper's comparison and report.md")
+    reproduce.add_argument("--quick", action="store_true", help="short horizons, for a smoke run")
+    reproduce.add_argument("--out", type=Path, default=Path("results"))
+    reproduce.add_argument("--quiet", action="store_true")
+    return parser
+
+
+def _resolve_choice(kind, value, valid, default):
+    if value is None:
+        return default
+    if value not in valid:
+        raise UsageError(f"unknown {kind} {value!r}; valid: {', '.join(valid)}")
+    return value
+
+
+def cmd_list(args):
+    for name in available_setups():
+        setup = get_setup(name)
+        line = f"{name:4s} {setup.description}\n     controllers: {', '.join(setup.controllers)}"
+        if setup.scenarios:
+            line += f"\n     scenarios: {', '.join(setup.scenarios)}"
+        print(line)
+    return 0
+
+
+def _format_metrics(metrics):
+    parts = []
+    for key, value in metrics.items():
+        if isinstance(value, dict):
+            inner = ", ".join(f"{k}={v:.3g}" for k, v in value.items())
+            parts.append(f"{key}: {inner}")
+        elif isinstance(value, float):
+            parts.append(f"{key}: {value:.6g}")
+        else:
+            parts.append(f"{key}: {value}")
+    return "\n".join(parts)
+
+
+def cmd_run(args):
+    setup = get_setup(args.setup)
+    controller = _resolve_choice("controller", args.controller, list(setup.controllers),
+                                 setup.default_controller)
+    scenario = _resolve_choice("scenario", args.scenario, list(setup.scenarios),
+                               setup.default_scenario)
+    gains = parse_gain_overrides(args.gain)
+    gains_class = setup.controllers[controller]
+    if gains and gains_class is None:
+        raise UsageError(f"controller {controller!r} has no gains to override")
+    if gains_class is not None:
+        gains_class().replace(**gains)  # validate before simulating: ValueError names the gain
+    duration = setup.default_duration if args.duration is None else args.duration
+    out = args.out or Path("results") / "-".join(x for x in (setup.name, controller, scenario)
+                                                 if x)
+    result = setup.run(controller, scenario=scenario, duration=duration, gains=gains,
+                       disturbance=args.disturbance, seed=args.seed,
+                       progress=None if not args.quiet else False)
+    metrics = setup.metrics(result)
+    out.mkdir(parents=True, exist_ok=True)
+    result.save(out / "run.npz")
+    write_json(out / "metrics.json", metrics)
+    figures = setup.plots(result, out)
+    if not args.quiet:
+        print(_format_metrics(metrics))
+        print(f"wrote {out / 'run.npz'}, {out / 'metrics.json'} and "
+              f"{', '.join(Path(f).name for f in figures)}")
+    return 0
+
+
+def cmd_tune(args):
+    from smclab.diagrams.tune import run_tune
+
+    return run_tune(args)
+
+
+def cmd_reproduce(args):
+    out = args.out
+    out.mkdir(parents=True, exist_ok=True)
+    sections = []
+    for name in available_setups():
+        setup = get_setup(name)
+        if not args.quiet:
+            print(f"reproducing {name} ...", flush=True)
+        sections.append(setup.reproduce(out / name, quick=args.quick,
+                                        progress=None if not args.quiet else False))
+    from smclab.diagrams.versions import versions
+
+    v = versions()
+    header = (f"# smclab reproduction report\n\nsmclab {v['smclab_version']}, drake "
+              f"{v['drake_version']}{' (quick mode: short horizons)' if args.quick else ''}.\n"
+              f"Figures are relative to this file.\n")
+    write_text(out / "report.md", header + "\n" + "\n\n".join(sections) + "\n")
+    if not args.quiet:
+        print(f"wrote {out / 'report.md'}")
+    return 0
+
+
+COMMANDS = {"list": cmd_list, "run": cmd_run, "tune": cmd_tune, "reproduce": cmd_reproduce}
+
+
+def main(argv=None):
+    """Entry point of the ``smclab`` console script; returns the exit status."""
+    try:
+        args = build_parser().parse_args(argv)
+        return COMMANDS[args.command](args)
+    except (UsageError, ValueError) as error:
+        print(f"smclab: error: {error}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("smclab: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())
+

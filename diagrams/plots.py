@@ -1,0 +1,69 @@
+"""Figures of a run, one PNG per quantity with one panel per joint (arm paper figs. 4-6, 8-10)."""
+
+import matplotlib
+
+matplotlib.use("Agg")  # files only; never needs a screen
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from smclab.diagrams.io import atomic_path  # noqa: E402
+
+__all__ = ["joint_figure", "plot_run", "save_figure"]
+
+
+def save_figure(fig, path):
+    """Save ``fig`` to ``path`` atomically and close it."""
+    with atomic_path(path, suffix=".png") as tmp:
+        fig.savefig(tmp, dpi=110, format="png")
+    plt.close(fig)
+    return path
+
+
+def joint_figure(result, series, ylabel, title):
+    """One panel per joint; ``series`` is a list of ``(label, N x n array, style)``."""
+    n = len(result.joint_names)
+    fig, axes = plt.subplots(n, 1, figsize=(8, 1.9 * n + 0.8), sharex=True, squeeze=False)
+    for j, ax in enumerate(axes[:, 0]):
+        for label, data, style in series:
+            ax.plot(result.time, data[:, j], style, label=label, lw=1.0)
+        ax.set_ylabel(f"{result.joint_names[j]}\n{ylabel}")
+        ax.grid(True, alpha=0.3)
+    axes[0, 0].set_title(title)
+    if len(series) > 1:
+        axes[0, 0].legend(loc="upper right", fontsize="small")
+    axes[-1, 0].set_xlabel("time (s)")
+    fig.tight_layout()
+    return fig
+
+
+def plot_run(result, out_dir, prefix=""):
+    """Write ``tracking.png``, ``control.png`` and ``error.png`` for ``result`` into ``out_dir``.
+
+    Returns the list of written paths.
+    """
+    name = f"{result.metadata.get('setup', '')}/{result.metadata.get('controller', '')}"
+    figures = {
+        "tracking": joint_figure(result, [("desired", result.q_desired, "k--"),
+                                          ("actual", result.q, "C0-")],
+                                 "q (rad)", f"{name}: joint tracking"),
+        "control": joint_figure(result, [("control", result.control, "C1-")],
+                                "u (N m)", f"{name}: control input"),
+        "error": joint_figure(result, [("error", result.error, "C3-")],
+                              "q_d - q (rad)", f"{name}: tracking error"),
+    }
+    return [save_figure(fig, out_dir / f"{prefix}{key}.png") for key, fig in figures.items()]
+
+
+def overlay_errors(results, path, title="tracking error"):
+    """Overlay the tracking-error norm of several runs (``{label: RunResult}``) on log axes."""
+    fig, ax = plt.subplots(figsize=(8, 3.2))
+    for label, result in results.items():
+        ax.semilogy(result.time, np.maximum(np.linalg.norm(result.error, axis=1), 1e-9),
+                    lw=1.0, label=label)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("||q_d - q|| (rad)")
+    ax.set_title(title)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    return save_figure(fig, path)

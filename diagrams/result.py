@@ -1,0 +1,101 @@
+"""``RunResult``: everything one simulation produced, sampled at the controller period."""
+
+import dataclasses
+import json
+
+import numpy as np
+
+from smclab.diagrams.io import atomic_path
+
+__all__ = ["RunResult"]
+
+_ARRAYS = ("time", "q", "v", "q_desired", "v_desired", "control", "disturbance")
+_OPTIONAL = ("zmp", "cop", "base_position")
+
+
+@dataclasses.dataclass
+class RunResult:
+    """Samples of one run (DESIGN section 8), savable to ``.npz`` without loss.
+
+    Attributes
+    ----------
+    time : ndarray, shape (N,)
+        Sample times (s), at the controller period.
+    q, v, q_desired, v_desired, control, disturbance : ndarray, shape (N, n)
+        Joint positions, velocities, their references, the commanded joint torque and the
+        disturbance torque ``tau_d``.
+    joint_names : tuple of str
+        The ``n`` joint names, in the columns' order.
+    fell : bool
+        Whether a walker fell (always ``False`` for a fixed-base arm).
+    fall_time : float
+        Time of the fall, NaN when it did not fall.
+    zmp, cop : ndarray, shape (N, 2) or None
+        Walkers: zero-moment point and centre of pressure, world x-y.
+    base_position : ndarray, shape (N, 3) or None
+        Walkers: floating-base position in world.
+    metadata : dict
+        JSON-serialisable description: setup, controller, scenario, gains, periods, seed,
+        versions.
+    """
+
+    time: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    q_desired: np.ndarray
+    v_desired: np.ndarray
+    control: np.ndarray
+    disturbance: np.ndarray
+    joint_names: tuple
+    fell: bool = False
+    fall_time: float = float("nan")
+    zmp: np.ndarray | None = None
+    cop: np.ndarray | None = None
+    base_position: np.ndarray | None = None
+    metadata: dict = dataclasses.field(default_factory=dict)
+
+    def __post_init__(self):
+        self.time = np.asarray(self.time, dtype=float)
+        self.joint_names = tuple(str(j) for j in self.joint_names)
+        n, count = len(self.joint_names), self.time.shape[0]
+        for name in _ARRAYS[1:]:
+            array = np.asarray(getattr(self, name), dtype=float)
+            if array.shape != (count, n):
+                raise ValueError(f"RunResult.{name} must have shape ({count}, {n}), got "
+                                 f"{array.shape}")
+            setattr(self, name, array)
+        for name, width in zip(_OPTIONAL, (2, 2, 3)):
+            value = getattr(self, name)
+            if value is not None:
+                array = np.asarray(value, dtype=float)
+                if array.shape != (count, width):
+                    raise ValueError(f"RunResult.{name} must have shape ({count}, {width}), "
+                                     f"got {array.shape}")
+                setattr(self, name, array)
+        self.fell = bool(self.fell)
+        self.fall_time = float(self.fall_time)
+
+    @property
+    def error(self):
+        """Tracking error ``q_desired - q``, shape (N, n)."""
+        return self.q_desired - self.q
+
+    def save(self, path):
+        """Write to ``path`` (``.npz``) atomically."""
+        arrays = {name: getattr(self, name) for name in _ARRAYS}
+        arrays.update({name: getattr(self, name) for name in _OPTIONAL
+                       if getattr(self, name) is not None})
+        with atomic_path(path, suffix=".npz") as tmp:
+            np.savez(tmp, joint_names=np.array(self.joint_names), fell=np.array(self.fell),
+                     fall_time=np.array(self.fall_time),
+                     metadata=np.array(json.dumps(self.metadata, sort_keys=True)), **arrays)
+
+    @classmethod
+    def load(cls, path):
+        """Read a result written by :meth:`save`."""
+        with np.load(path, allow_pickle=False) as data:
+            kwargs = {name: data[name] for name in _ARRAYS}
+            kwargs.update({name: data[name] for name in _OPTIONAL if name in data.files})
+            return cls(joint_names=tuple(data["joint_names"].tolist()), fell=bool(data["fell"]),
+                       fall_time=float(data["fall_time"]),
+                       metadata=json.loads(str(data["metadata"])), **kwargs)

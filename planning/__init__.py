@@ -1,0 +1,1 @@
+"""Offline trajectory generation: gaits, LIPM preview control, footsteps, leg IK."""

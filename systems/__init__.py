@@ -1,0 +1,1 @@
+"""Drake LeafSystems of smclab: controllers, actuators, references, disturbances, ZMP."""

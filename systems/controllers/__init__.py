@@ -1,0 +1,15 @@
+"""Control laws, one per module, all sharing the port contract of :mod:`.base`."""
+
+from smclab.systems.controllers.base import JointController
+from smclab.systems.controllers.gains import Gains
+from smclab.systems.controllers.rise import RiseController, RiseGains
+from smclab.systems.controllers.twisting import TwistingController, TwistingGains
+
+__all__ = [
+    "Gains",
+    "JointController",
+    "RiseController",
+    "RiseGains",
+    "TwistingController",
+    "TwistingGains",
+]

@@ -1,0 +1,99 @@
+"""The port and timing contract every smclab control law shares (DESIGN section 2).
+
+A controller for ``n`` joints reads ``state`` (q then v, 2n), ``desired_state`` (2n) and
+``desired_acceleration`` (n), and writes ``control`` (n). It runs at a fixed ``period`` through a
+periodic discrete update, and ``control`` is a discrete state group (a zero-order hold), so no
+controller has direct feedthrough and no algebraic loop can form.
+"""
+
+import numpy as np
+from pydrake.systems.framework import LeafSystem
+
+__all__ = ["JointController", "check_period"]
+
+
+def check_period(period):
+    """Validate a controller period (seconds) and return it as a float."""
+    try:
+        value = float(period)
+    except (TypeError, ValueError):
+        raise ValueError(f"period must be a number of seconds, got {period!r}") from None
+    if not np.isfinite(value) or value <= 0:
+        raise ValueError(f"period must be a finite number of seconds > 0, got {period!r}")
+    return value
+
+
+class JointController(LeafSystem):
+    """Base of the control laws: ports, discrete state groups and the periodic update.
+
+    Subclasses call ``__init__`` with the size of their internal discrete state and implement
+    ``_update(context, x, x_desired, internal, control_out, internal_out)``, writing the new
+    control and internal state into the given mutable numpy views.
+
+    Parameters
+    ----------
+    num_joints : int
+        Number of controlled joints ``n``.
+    period : float
+        Update period in seconds.
+    internal_size : int
+        Size of the law's own discrete state (integrators, latches, delayed signals).
+    """
+
+    def __init__(self, num_joints, period, internal_size=0):
+        super().__init__()
+        if int(num_joints) != num_joints or num_joints < 1:
+            raise ValueError(f"num_joints must be a positive integer, got {num_joints!r}")
+        n = int(num_joints)
+        self._n = n
+        self._period = check_period(period)
+        self._state_port = self.DeclareVectorInputPort("state", 2 * n)
+        self._desired_state_port = self.DeclareVectorInputPort("desired_state", 2 * n)
+        self._desired_acceleration_port = self.DeclareVectorInputPort("desired_acceleration", n)
+        self._control_index = self.DeclareDiscreteState(n)
+        self._internal_index = (
+            self.DeclareDiscreteState(internal_size) if internal_size > 0 else None
+        )
+        self.DeclareStateOutputPort("control", self._control_index)
+        self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._discrete_update)
+
+    @property
+    def num_joints(self):
+        """Number of controlled joints."""
+        return self._n
+
+    @property
+    def period(self):
+        """Update period in seconds."""
+        return self._period
+
+    def control_state(self, context):
+        """The held control (a copy), from this system's context."""
+        return context.get_discrete_state(self._control_index).CopyToVector()
+
+    def internal_state(self, context):
+        """The law's internal discrete state (a copy), from this system's context."""
+        if self._internal_index is None:
+            return np.zeros(0)
+        return context.get_discrete_state(self._internal_index).CopyToVector()
+
+    def set_internal_state(self, context, value):
+        """Overwrite the internal discrete state (tests and warm starts)."""
+        context.SetDiscreteState(self._internal_index, np.asarray(value, dtype=float))
+
+    def _discrete_update(self, context, discrete_state):
+        x = self._state_port.Eval(context)
+        x_desired = self._desired_state_port.Eval(context)
+        control_out = discrete_state.get_mutable_vector(self._control_index).get_mutable_value()
+        if self._internal_index is None:
+            internal = internal_out = None
+        else:
+            internal = context.get_discrete_state(self._internal_index).get_value()
+            internal_out = discrete_state.get_mutable_vector(
+                self._internal_index).get_mutable_value()
+        self._update(context, x, x_desired, internal, control_out, internal_out)
+
+    def _update(self, context, x, x_desired, internal, control_out, internal_out):
+        raise NotImplementedError  # abstract: every concrete law overrides it
+
+

@@ -1,0 +1,84 @@
+"""Robust integral of the sign of the error, RISE (arm paper, seed 002, eqs. 5-8)."""
+
+import dataclasses
+
+import numpy as np
+
+from smclab.systems.controllers.base import JointController
+from smclab.systems.controllers.gains import Gains
+
+__all__ = ["RiseController", "RiseGains"]
+
+
+@dataclasses.dataclass(frozen=True)
+class RiseGains(Gains):
+    """Gains of the RISE law.
+
+    ``ks``, ``beta1`` and ``alpha2`` default to the arm paper's PSO result (seed 002, Table 4).
+    The paper never states ``alpha1`` (eq. 6); we default to ``alpha1 = 2`` rad/s. Linearised
+    about a joint of inertia ``m``, RISE closes the loop ``m s^3 + k s^2 + k (alpha1 + alpha2) s
+    + k alpha1 alpha2 = 0`` with ``k = ks + 1``, which Routh's test keeps stable only while
+    ``k (alpha1 + alpha2) > m alpha1 alpha2``. At the arm's largest inertia (``M11 = 4.22``
+    kg m^2, arm stretched out) and the paper's ``ks, alpha2`` that bound is ``alpha1 < 7.9``;
+    ``alpha1 = 2`` keeps a factor-3 margin on it (``alpha1 = 10`` goes unstable). It is tunable
+    with the others.
+    """
+
+    ks: float | np.ndarray = 25.32  # arm paper Table 4
+    beta1: float | np.ndarray = 16.7  # arm paper Table 4
+    alpha1: float | np.ndarray = 2.0  # not in the paper; see the class docstring
+    alpha2: float | np.ndarray = 29.3  # arm paper Table 4
+
+    BOUNDS = {  # arm paper Table 2 for the paper's three; alpha1 searched over the same box
+        "ks": (0.0, 35.0), "beta1": (0.0, 35.0), "alpha1": (0.0, 35.0), "alpha2": (0.0, 35.0)}
+    POSITIVE = ("alpha1", "alpha2")
+    TUNABLE = ("ks", "beta1", "alpha2")
+
+
+class RiseController(JointController):
+    """RISE feedback, discretised at a fixed period.
+
+    With ``e1 = q_d - q`` and ``e2 = de1/dt + alpha1 e1`` (eqs. 5-6), the law of eq. 8 is
+    ``u(t) = (ks+1) e2(t) - (ks+1) e2(0) + I(t)`` with
+    ``dI/dt = (ks+1) alpha2 e2 + beta1 sgn(e2)``, ``I(0) = 0``. At tick ``k`` the control uses
+    ``I_k``, then ``I`` advances by forward Euler: ``I_{k+1} = I_k + T (...)``. ``e2(0)`` is
+    latched at the first update.
+
+    The internal discrete state is ``[I (n), e2(0) (n), latched (1)]``.
+
+    Parameters
+    ----------
+    num_joints : int
+        Number of joints.
+    gains : RiseGains
+        Scalar or per-joint gains.
+    period : float
+        Update period in seconds (default 1 ms).
+    """
+
+    def __init__(self, num_joints, gains=None, period=1e-3):
+        super().__init__(num_joints, period, internal_size=2 * num_joints + 1)
+        gains = RiseGains() if gains is None else gains
+        if not isinstance(gains, RiseGains):
+            raise ValueError(f"gains must be RiseGains, got {type(gains).__name__}")
+        self.gains = gains
+        n = self._n
+        self._k = gains.per_joint("ks", n) + 1.0
+        self._beta1 = gains.per_joint("beta1", n)
+        self._alpha1 = gains.per_joint("alpha1", n)
+        self._k_alpha2_T = self._k * gains.per_joint("alpha2", n) * self._period
+        self._beta1_T = self._beta1 * self._period
+
+    def _update(self, context, x, x_desired, internal, control_out, internal_out):
+        n = self._n
+        e1 = x_desired[:n] - x[:n]
+        e2 = x_desired[n:] - x[n:] + self._alpha1 * e1
+        integral = internal[:n]
+        if internal[2 * n] == 0.0:
+            internal_out[n:2 * n] = e2  # latch e2(0) at the first update
+            internal_out[2 * n] = 1.0
+            e2_0 = e2
+        else:
+            e2_0 = internal[n:2 * n]
+        control_out[:] = self._k * (e2 - e2_0) + integral
+        internal_out[:n] = integral + self._k_alpha2_T * e2 + self._beta1_T * np.sign(e2)

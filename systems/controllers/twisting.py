@@ -1,0 +1,64 @@
+"""Twisting second-order sliding mode (arm paper, seed 002, eq. 10)."""
+
+import dataclasses
+
+import numpy as np
+
+from smclab.systems.controllers.base import JointController
+from smclab.systems.controllers.gains import Gains
+
+__all__ = ["TwistingController", "TwistingGains"]
+
+
+@dataclasses.dataclass(frozen=True)
+class TwistingGains(Gains):
+    """Gains of ``u = c1 sgn(e) + c2 sgn(de/dt)``, ``e = q_d - q``.
+
+    Defaults are the arm paper's PSO result (seed 002, Table 3).
+    """
+
+    c1: float | np.ndarray = 32.0  # arm paper Table 3
+    c2: float | np.ndarray = 18.2  # arm paper Table 3
+
+    BOUNDS = {"c1": (0.0, 35.0), "c2": (0.0, 35.0)}  # arm paper Table 2
+    POSITIVE = ("c1", "c2")
+    TUNABLE = ("c1", "c2")
+
+    def check(self):
+        # The twisting condition c1 > c2 > 0 (seed 002, after eq. 10).
+        if np.any(np.asarray(self.c1) <= np.asarray(self.c2)):
+            raise ValueError(f"gain 'c1' must exceed 'c2' (twisting condition c1 > c2 > 0), "
+                             f"got c1={self.c1!r}, c2={self.c2!r}")
+
+
+class TwistingController(JointController):
+    """Twisting controller: ``u = c1 sgn(q_d - q) + c2 sgn(v_d - v)`` per joint.
+
+    Memoryless apart from the zero-order hold of ``control``; ports per
+    :class:`~smclab.systems.controllers.base.JointController` (``desired_acceleration`` is
+    declared for the common contract and not read).
+
+    Parameters
+    ----------
+    num_joints : int
+        Number of joints.
+    gains : TwistingGains
+        Scalar or per-joint gains.
+    period : float
+        Update period in seconds (default 1 ms).
+    """
+
+    def __init__(self, num_joints, gains=None, period=1e-3):
+        super().__init__(num_joints, period)
+        gains = TwistingGains() if gains is None else gains
+        if not isinstance(gains, TwistingGains):
+            raise ValueError(f"gains must be TwistingGains, got {type(gains).__name__}")
+        self.gains = gains
+        self._c1 = gains.per_joint("c1", self._n)
+        self._c2 = gains.per_joint("c2", self._n)
+
+    def _update(self, context, x, x_desired, internal, control_out, internal_out):
+        n = self._n
+        error = x_desired[:n] - x[:n]
+        error_rate = x_desired[n:] - x[n:]
+        control_out[:] = self._c1 * np.sign(error) + self._c2 * np.sign(error_rate)

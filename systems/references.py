@@ -1,0 +1,100 @@
+"""Joint reference sources giving ``desired_state`` (q_d then v_d) and ``desired_acceleration``.
+
+Both sources are small diagrams of Drake's C++ primitives, so the reference costs no Python in
+the simulation loop.
+"""
+
+import numpy as np
+from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.primitives import (
+    Adder,
+    ConstantVectorSource,
+    Multiplexer,
+    Sine,
+    TrajectorySource,
+)
+from pydrake.trajectories import PiecewisePolynomial
+
+__all__ = ["SinusoidReference", "TrajectoryReference", "arm_paper_reference"]
+
+
+def _vector(name, value, n=None):
+    array = np.atleast_1d(np.asarray(value, dtype=float))
+    if array.ndim != 1 or (n is not None and array.size != n):
+        raise ValueError(f"{name} must be a 1-D array of {n} values, got shape {array.shape}")
+    if not np.all(np.isfinite(array)):
+        raise ValueError(f"{name} must be finite, got {value!r}")
+    return array
+
+
+class SinusoidReference(Diagram):
+    """``q_d = offset + amplitude sin(frequency t + phase)`` per joint, with exact derivatives.
+
+    Parameters
+    ----------
+    amplitudes, frequencies, phases : array_like
+        Per-joint amplitude (rad), angular frequency (rad/s) and phase (rad).
+    offsets : array_like, optional
+        Per-joint constant offset (rad); default zero.
+    """
+
+    def __init__(self, amplitudes, frequencies, phases, offsets=None):
+        super().__init__()
+        amplitudes = _vector("amplitudes", amplitudes)
+        n = amplitudes.size
+        frequencies = _vector("frequencies", frequencies, n)
+        phases = _vector("phases", phases, n)
+        offsets = np.zeros(n) if offsets is None else _vector("offsets", offsets, n)
+        self.num_joints = n
+        builder = DiagramBuilder()
+        sine = builder.AddNamedSystem("sine", Sine(amplitudes, frequencies, phases))
+        mux = builder.AddNamedSystem("mux", Multiplexer([n, n]))
+        if np.any(offsets != 0):
+            offset = builder.AddNamedSystem("offset", ConstantVectorSource(offsets))
+            adder = builder.AddNamedSystem("add_offset", Adder(2, n))
+            builder.Connect(sine.get_output_port(0), adder.get_input_port(0))
+            builder.Connect(offset.get_output_port(), adder.get_input_port(1))
+            builder.Connect(adder.get_output_port(), mux.get_input_port(0))
+        else:
+            builder.Connect(sine.get_output_port(0), mux.get_input_port(0))
+        builder.Connect(sine.get_output_port(1), mux.get_input_port(1))
+        builder.ExportOutput(mux.get_output_port(), "desired_state")
+        builder.ExportOutput(sine.get_output_port(2), "desired_acceleration")
+        builder.BuildInto(self)
+
+
+class TrajectoryReference(Diagram):
+    """Reference from a Drake ``PiecewisePolynomial`` of joint positions.
+
+    The trajectory must be at least twice differentiable where it is sampled (a cubic spline
+    is); beyond its end, Drake holds the last polynomial's value.
+
+    Parameters
+    ----------
+    trajectory : pydrake.trajectories.PiecewisePolynomial
+        Joint positions, ``n x 1``.
+    """
+
+    def __init__(self, trajectory):
+        super().__init__()
+        if not isinstance(trajectory, PiecewisePolynomial):
+            raise ValueError(f"trajectory must be a PiecewisePolynomial, got "
+                             f"{type(trajectory).__name__}")
+        if trajectory.cols() != 1:
+            raise ValueError(f"trajectory must be a column (n x 1), got {trajectory.rows()} x "
+                             f"{trajectory.cols()}")
+        self.num_joints = trajectory.rows()
+        builder = DiagramBuilder()
+        state = builder.AddNamedSystem(
+            "position_velocity", TrajectorySource(trajectory, output_derivative_order=1))
+        accel = builder.AddNamedSystem(
+            "acceleration", TrajectorySource(trajectory.derivative(2)))
+        builder.ExportOutput(state.get_output_port(), "desired_state")
+        builder.ExportOutput(accel.get_output_port(), "desired_acceleration")
+        builder.BuildInto(self)
+
+
+def arm_paper_reference():
+    """The arm paper's ``q_d = [sin t, cos t, sin(t + pi/3)]`` (seed 002, section 5)."""
+    return SinusoidReference(amplitudes=[1.0, 1.0, 1.0], frequencies=[1.0, 1.0, 1.0],
+                             phases=[0.0, np.pi / 2, np.pi / 3])  # arm paper, section 5

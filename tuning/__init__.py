@@ -1,0 +1,1 @@
+"""Gain tuning (PSO, Harmony Search) over any Executor; knows nothing of Drake."""
