@@ -4,9 +4,10 @@
 controller and loggers; ``run_arm`` simulates it and returns a :class:`RunResult`.
 
 Sampling: the controller and the loggers run at ``period`` (1 ms); the plant is a discrete
-``MultibodyPlant`` at ``plant_time_step`` (0.1 ms), ten plant steps per control tick, so the
-zero-order-held control is integrated accurately while the Python control law runs only at the
-controller rate.
+``MultibodyPlant`` stepped at ``plant_time_step`` (default 1 ms, one plant step per control tick,
+each integrating the zero-order-held torque). With the paper's gains this changes the MRSE by
+under 1 % against a 0.1 ms step or a continuous plant (``plant_time_step=0``, error-controlled
+RK3), at a fifth of the cost; the report states the comparison.
 """
 
 import dataclasses
@@ -36,7 +37,7 @@ ARM_CONTROLLERS = {
 PAPER_MRSE = {"twisting": 0.001629, "rise": 0.001139}  # arm paper Tables 3 and 4
 DEFAULT_DURATION = 10.0
 DEFAULT_PERIOD = 1e-3
-DEFAULT_PLANT_TIME_STEP = 1e-4
+DEFAULT_PLANT_TIME_STEP = 1e-3
 
 
 @dataclasses.dataclass

@@ -100,7 +100,7 @@ def reproduce_arm(out_dir, *, quick=False, progress=None):
         f"and our `alpha1 = {rise_gains['alpha1']}` (the paper gives none; see `RiseGains`). "
         f"Horizon {duration:g} s from `q(0) = v(0) = 0`, paper disturbance `tau_d`, controller "
         f"and sampling period {DEFAULT_PERIOD * 1e3:g} ms (MRSE over every sample, eq. 12), "
-        "plant step 0.1 ms.",
+        "plant step 1 ms.",
         "",
         "| controller | MRSE (all) | MRSE (t >= 1 s) | paper MRSE | RMS j1 (t >= 1 s) | "
         "RMS j2 | RMS j3 | chattering (N m/s) |",

@@ -1,0 +1,82 @@
+"""Cost of the closed-loop arm per simulated step, as a ratio to Drake's C++ PidController.
+
+Both diagrams share the plant (``arm3.urdf``, discrete), the paper's reference and disturbance;
+only the controller differs: smclab's Python ``RiseController`` / ``TwistingController`` (one
+Python callback per control tick) against ``pydrake.systems.controllers.PidController`` (all
+C++). The ratio is measured inside one run, alternating the diagrams, so machine noise cancels.
+
+Usage::
+
+    python benchmarks/bench_arm.py [--duration 10] [--repeats 5] [--plant-step 1e-3] [--quick]
+"""
+
+import argparse
+import statistics
+import time
+
+import numpy as np
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.controllers import PidController
+from pydrake.systems.framework import DiagramBuilder
+
+from smclab.diagrams.arm import DEFAULT_PLANT_TIME_STEP, make_arm_diagram, make_arm_plant
+from smclab.systems.disturbances import arm_paper_disturbance
+from smclab.systems.references import arm_paper_reference
+
+
+def make_pid_diagram(plant_time_step):
+    """Same plant, reference and disturbance, closed by Drake's C++ PID."""
+    builder = DiagramBuilder()
+    plant = builder.AddSystem(make_arm_plant(plant_time_step))
+    reference = builder.AddSystem(arm_paper_reference())
+    pid = builder.AddSystem(PidController(kp=np.full(3, 100.0), ki=np.full(3, 20.0),
+                                          kd=np.full(3, 10.0)))
+    disturbance = builder.AddSystem(arm_paper_disturbance())
+    builder.Connect(plant.get_state_output_port(), pid.get_input_port_estimated_state())
+    builder.Connect(reference.GetOutputPort("desired_state"),
+                    pid.get_input_port_desired_state())
+    builder.Connect(pid.get_output_port_control(), plant.get_actuation_input_port())
+    builder.Connect(disturbance.GetOutputPort("generalized_force"),
+                    plant.get_applied_generalized_force_input_port())
+    return builder.Build()
+
+
+def time_run(diagram, duration):
+    """Wall seconds to simulate ``duration`` (diagram building excluded)."""
+    context = diagram.CreateDefaultContext()
+    simulator = Simulator(diagram, context)
+    simulator.Initialize()
+    start = time.perf_counter()
+    simulator.AdvanceTo(duration)
+    return time.perf_counter() - start
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--duration", type=float, default=10.0)
+    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--plant-step", type=float, default=DEFAULT_PLANT_TIME_STEP)
+    parser.add_argument("--quick", action="store_true", help="1 s, 2 repeats (a CI smoke run)")
+    args = parser.parse_args(argv)
+    if args.quick:
+        args.duration, args.repeats = 1.0, 2
+    steps = round(args.duration / args.plant_step)
+    diagrams = {"pid (C++)": make_pid_diagram(args.plant_step)}
+    for name in ("rise", "twisting"):
+        diagrams[f"{name} (smclab)"] = make_arm_diagram(
+            name, plant_time_step=args.plant_step).diagram
+    times = {name: [] for name in diagrams}
+    for _ in range(args.repeats):
+        for name, diagram in diagrams.items():
+            times[name].append(time_run(diagram, args.duration))
+    base = statistics.median(times["pid (C++)"])
+    print(f"{args.duration:g} s simulated, plant step {args.plant_step:g} s ({steps} steps), "
+          f"median of {args.repeats}")
+    print(f"{'diagram':18s} {'wall (s)':>9s} {'us/step':>8s} {'ratio':>6s}")
+    for name, values in times.items():
+        wall = statistics.median(values)
+        print(f"{name:18s} {wall:9.3f} {1e6 * wall / steps:8.1f} {wall / base:6.2f}")
+
+
+if __name__ == "__main__":
+    main()
