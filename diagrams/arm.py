@@ -5,9 +5,9 @@ controller and loggers; ``run_arm`` simulates it and returns a :class:`RunResult
 
 Sampling: the controller and the loggers run at ``period`` (1 ms); the plant is a discrete
 ``MultibodyPlant`` stepped at ``plant_time_step`` (default 1 ms, one plant step per control tick,
-each integrating the zero-order-held torque). With the paper's gains this changes the MRSE by
-under 1 % against a 0.1 ms step or a continuous plant (``plant_time_step=0``, error-controlled
-RK3), at a fifth of the cost; the report states the comparison.
+each integrating the zero-order-held torque). With the paper's gains this moves RISE's MRSE by
+0.2 % and twisting's by 2 % against a continuous plant (``plant_time_step=0``, error-controlled
+RK3), at half to a third of its cost; ``smclab reproduce`` reports the comparison.
 """
 
 import dataclasses
