@@ -30,7 +30,8 @@ def _run(controller, *, scenario=None, duration=DEFAULT_DURATION, gains=None, di
 
 def _metrics(result):
     metrics = compute_metrics(result)
-    metrics["mrse_after_1s"] = mrse(result, TRANSIENT)
+    if result.time[-1] > TRANSIENT:
+        metrics["mrse_after_1s"] = mrse(result, TRANSIENT)
     return metrics
 
 

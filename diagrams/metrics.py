@@ -6,7 +6,11 @@ __all__ = ["chattering_index", "compute_metrics", "mrse", "rms"]
 
 
 def _window(result, t_start):
-    return result.time >= t_start
+    keep = result.time >= t_start
+    if not np.any(keep):
+        raise ValueError(f"t_start = {t_start} s leaves no samples (the run ends at "
+                         f"{result.time[-1]:g} s)")
+    return keep
 
 
 def mrse(result, t_start=0.0):

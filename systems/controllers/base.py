@@ -56,6 +56,8 @@ class JointController(LeafSystem):
         )
         self.DeclareStateOutputPort("control", self._control_index)
         self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._discrete_update)
+        # The same update on demand (CalcForcedDiscreteVariableUpdate), for tests and stepping.
+        self.DeclareForcedDiscreteUpdateEvent(self._discrete_update)
 
     @property
     def num_joints(self):

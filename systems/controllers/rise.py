@@ -15,18 +15,19 @@ class RiseGains(Gains):
     """Gains of the RISE law.
 
     ``ks``, ``beta1`` and ``alpha2`` default to the arm paper's PSO result (seed 002, Table 4).
-    The paper never states ``alpha1`` (eq. 6); we default to ``alpha1 = 2`` rad/s. Linearised
+    The paper never states ``alpha1`` (eq. 6); we default to ``alpha1 = 4`` rad/s. Linearised
     about a joint of inertia ``m``, RISE closes the loop ``m s^3 + k s^2 + k (alpha1 + alpha2) s
     + k alpha1 alpha2 = 0`` with ``k = ks + 1``, which Routh's test keeps stable only while
     ``k (alpha1 + alpha2) > m alpha1 alpha2``. At the arm's largest inertia (``M11 = 4.22``
     kg m^2, arm stretched out) and the paper's ``ks, alpha2`` that bound is ``alpha1 < 7.9``;
-    ``alpha1 = 2`` keeps a factor-3 margin on it (``alpha1 = 10`` goes unstable). It is tunable
+    the default is half of it, a gain margin of two (``alpha1 = 10`` goes unstable). Once
+    ``e2`` is held near zero the position error decays as ``exp(-alpha1 t)``. It is tunable
     with the others.
     """
 
     ks: float | np.ndarray = 25.32  # arm paper Table 4
     beta1: float | np.ndarray = 16.7  # arm paper Table 4
-    alpha1: float | np.ndarray = 2.0  # not in the paper; see the class docstring
+    alpha1: float | np.ndarray = 4.0  # not in the paper; see the class docstring
     alpha2: float | np.ndarray = 29.3  # arm paper Table 4
 
     BOUNDS = {  # arm paper Table 2 for the paper's three; alpha1 searched over the same box

@@ -25,8 +25,11 @@ class TwistingGains(Gains):
     TUNABLE = ("c1", "c2")
 
     def check(self):
+        c1, c2 = np.asarray(self.c1), np.asarray(self.c2)
+        if c1.ndim and c2.ndim and c1.shape != c2.shape:
+            raise ValueError(f"gain 'c2' has {c2.size} entries but 'c1' has {c1.size}")
         # The twisting condition c1 > c2 > 0 (seed 002, after eq. 10).
-        if np.any(np.asarray(self.c1) <= np.asarray(self.c2)):
+        if np.any(c1 <= c2):
             raise ValueError(f"gain 'c1' must exceed 'c2' (twisting condition c1 > c2 > 0), "
                              f"got c1={self.c1!r}, c2={self.c2!r}")
 

@@ -1,0 +1,86 @@
+"""The arm setup closed loop: RISE tracks, twisting chatters, paper gains (seed 002)."""
+
+import numpy as np
+import pytest
+
+from smclab.diagrams.arm import make_arm_diagram, run_arm
+from smclab.diagrams.arm_setup import gravity_along_reference
+from smclab.diagrams.metrics import chattering_index, mrse
+from smclab.systems.controllers import RiseGains, TwistingGains
+
+
+@pytest.fixture(scope="module")
+def runs():
+    return {name: run_arm(name, duration=10.0, progress=False) for name in ("rise", "twisting")}
+
+
+def test_result_sampled_at_controller_period(runs):
+    result = runs["rise"]
+    assert result.time[0] == 0.0
+    np.testing.assert_allclose(np.diff(result.time), 1e-3, atol=1e-12)
+    assert result.time[-1] == pytest.approx(10.0)
+    assert result.joint_names == ("joint1", "joint2", "joint3")
+    np.testing.assert_allclose(result.q[0], 0.0)
+    np.testing.assert_allclose(result.q_desired[:, 1], np.cos(result.time), atol=1e-12)
+    np.testing.assert_allclose(result.disturbance[:, 0], 0.2 * np.sin(2 * result.time),
+                               atol=1e-12)
+
+
+def test_rise_tracks_under_the_paper_disturbance(runs):
+    result = runs["rise"]
+    late = result.time >= 3.0
+    assert np.max(np.abs(result.error[late])) < 0.02  # rad, every joint
+    assert mrse(result, t_start=1.0) < 0.015
+    assert mrse(result, t_start=5.0) < 0.003
+
+
+def test_rise_is_continuous_and_twisting_chatters(runs):
+    rise, twisting = runs["rise"], runs["twisting"]
+    assert chattering_index(twisting) > 50 * chattering_index(rise)
+    # Twisting only ever outputs c1 +/- c2 (or c1, c2 on an exact zero) per joint.
+    gains = TwistingGains()
+    magnitudes = np.unique(np.round(np.abs(twisting.control[1:]), 9))
+    assert set(magnitudes) <= {round(gains.c1 + gains.c2, 9), round(gains.c1 - gains.c2, 9),
+                               gains.c1, gains.c2, 0.0}
+    # The RISE control never jumps by more than a few N m between 1 ms samples.
+    assert np.max(np.abs(np.diff(rise.control[1:], axis=0))) < 5.0
+
+
+def test_twisting_cannot_hold_joint1_against_gravity(runs):
+    twisting = runs["twisting"]
+    gains = TwistingGains()
+    g1 = gravity_along_reference(twisting.time)
+    weak = np.abs(g1) > gains.c1 - gains.c2
+    assert np.mean(weak) > 0.5  # gravity on joint 1 exceeds c1 - c2 over most of the reference
+    late = twisting.time >= 1.0
+    rms = np.sqrt(np.mean(twisting.error[late] ** 2, axis=0))
+    assert rms[0] > 0.1  # rad: joint 1 lags ...
+    assert max(rms[1], rms[2]) < 0.01  # ... while joints 2 and 3 track
+
+
+def test_disturbance_enters_with_the_paper_sign():
+    """M qdd + C v + G + tau_d = tau: tau_d changes qdd by exactly -M^-1 tau_d."""
+    t = np.pi / 4
+    accelerations = []
+    for scale in (1.0, 0.0):
+        setup = make_arm_diagram("rise", plant_time_step=0.0, disturbance=scale)
+        context = setup.diagram.CreateDefaultContext()
+        context.SetTime(t)
+        plant_context = setup.plant.GetMyContextFromRoot(context)
+        setup.plant.SetPositions(plant_context, [0.3, -0.5, 0.8])
+        accelerations.append(setup.plant.EvalTimeDerivatives(plant_context).CopyToVector()[3:])
+        mass = setup.plant.CalcMassMatrix(plant_context)
+    tau_d = np.array([0.2 * np.sin(2 * t), 0.1 * np.cos(2 * t), 0.1 * np.sin(t)])
+    np.testing.assert_allclose(accelerations[0] - accelerations[1],
+                               -np.linalg.solve(mass, tau_d), atol=1e-12)
+
+
+def test_large_alpha1_breaks_the_routh_bound():
+    """The RiseGains docstring's stability bound: alpha1 = 4 stable, 10 unstable at M11 max."""
+    gains = RiseGains()
+    k, alpha2, inertia = gains.ks + 1.0, gains.alpha2, 4.22
+    for alpha1, stable in ((gains.alpha1, True), (10.0, False)):
+        roots = np.roots([inertia, k, k * (alpha1 + alpha2), k * alpha1 * alpha2])
+        assert bool(np.max(roots.real) < 0) is stable
+    bound = k * alpha2 / (inertia * alpha2 - k)
+    assert 7.5 < bound < 8.3 and abs(gains.alpha1 - bound / 2) < 0.1
