@@ -1,0 +1,120 @@
+"""Checking a search box and evaluating one batch of candidates through any Executor.
+
+A batch is submitted as a whole to a :class:`concurrent.futures.Executor` (or evaluated in this
+process when there is none) and the costs are gathered in submission order, so the search sees
+the same numbers whatever the executor and however many workers it has. A candidate whose cost
+raises an ``Exception`` or returns a non-finite value costs ``inf`` and is counted as failed.
+"""
+
+import concurrent.futures
+import dataclasses
+import math
+
+import numpy as np
+
+__all__ = ["BatchResult", "SafeCost", "check_bounds", "evaluate_batch"]
+
+
+def check_bounds(bounds):
+    """``(lower, upper)`` float arrays from ``bounds = (lower, upper)``, validated.
+
+    Raises
+    ------
+    ValueError
+        If the two are not equally long 1-D non-empty arrays of finite numbers with every lower
+        bound strictly below its upper bound.
+    """
+    try:
+        lower, upper = bounds
+        lower = np.array(lower, dtype=float, ndmin=1)
+        upper = np.array(upper, dtype=float, ndmin=1)
+    except (TypeError, ValueError):
+        raise ValueError("bounds must be a pair (lower, upper) of equally long sequences of "
+                         f"numbers, got {bounds!r}") from None
+    if lower.ndim != 1 or lower.shape != upper.shape or lower.size == 0:
+        raise ValueError(f"bounds must be two equally long, non-empty 1-D sequences; got "
+                         f"shapes {lower.shape} and {upper.shape}")
+    if not (np.all(np.isfinite(lower)) and np.all(np.isfinite(upper))):
+        raise ValueError(f"bounds must be finite, got lower {lower.tolist()}, upper "
+                         f"{upper.tolist()}")
+    bad = np.flatnonzero(lower >= upper)
+    if bad.size:
+        i = int(bad[0])
+        raise ValueError(f"lower bound {lower[i]:g} is not below upper bound {upper[i]:g} "
+                         f"(dimension {i})")
+    return lower, upper
+
+
+@dataclasses.dataclass(frozen=True)
+class SafeCost:
+    """Picklable wrapper: ``SafeCost(cost)(x) -> (value, failure)``.
+
+    ``failure`` is ``None`` for a finite cost; otherwise ``value`` is ``inf`` and ``failure`` is
+    the exception's type name, or ``"non-finite"`` when the cost returned NaN or infinity.
+    A ``BaseException`` that is not an ``Exception`` (``KeyboardInterrupt``) still propagates.
+    """
+
+    cost: object
+
+    def __call__(self, x):
+        try:
+            value = float(self.cost(x))
+        except Exception as error:  # noqa: BLE001 - any failure of a candidate is its cost
+            return math.inf, type(error).__name__
+        if not math.isfinite(value):
+            return math.inf, "non-finite"
+        return value, None
+
+
+@dataclasses.dataclass
+class BatchResult:
+    """Costs of one batch, in candidate order, and the failures among them."""
+
+    costs: np.ndarray
+    failures: list
+
+    @property
+    def failed(self):
+        """Number of failed candidates in the batch."""
+        return sum(f is not None for f in self.failures)
+
+
+def evaluate_batch(cost, candidates, executor=None, on_result=None):
+    """Evaluate ``cost`` at each row of ``candidates``.
+
+    Parameters
+    ----------
+    cost : callable
+        ``cost(x) -> float``; must be picklable when ``executor`` runs in other processes.
+    candidates : (m, d) array
+    executor : concurrent.futures.Executor, optional
+        Where to run the evaluations; ``None`` evaluates them here, one after the other.
+    on_result : callable, optional
+        ``on_result(value)`` after each evaluation finishes, in completion order (for a progress
+        bar); the returned costs are in submission order regardless.
+
+    Returns
+    -------
+    BatchResult
+    """
+    safe = SafeCost(cost)
+    rows = [np.array(x, dtype=float) for x in np.asarray(candidates, dtype=float)]
+    outcomes = [None] * len(rows)
+    if executor is None:
+        for i, x in enumerate(rows):
+            outcomes[i] = safe(x)
+            if on_result is not None:
+                on_result(outcomes[i][0])
+    else:
+        futures = {executor.submit(safe, x): i for i, x in enumerate(rows)}
+        try:
+            for future in concurrent.futures.as_completed(futures):
+                outcomes[futures[future]] = future.result()
+                if on_result is not None:
+                    on_result(outcomes[futures[future]][0])
+        except BaseException:
+            for future in futures:
+                future.cancel()
+            raise
+    costs = np.array([value for value, _ in outcomes], dtype=float)
+    return BatchResult(costs=costs, failures=[failure for _, failure in outcomes])

@@ -1,0 +1,150 @@
+"""Harmony search (Geem, Kim & Loganathan 2001), improvising a batch of harmonies at a time.
+
+The harmony memory holds ``memory_size`` points and their costs, filled at random in the box by
+the first iteration. Each later iteration improvises ``batch`` new harmonies from the current
+memory, dimension by dimension: with probability ``hmcr`` (harmony memory considering rate) the
+value is taken from a random member of the memory and, with probability ``par`` (pitch adjusting
+rate), moved by ``bandwidth * (upper - lower) * U(-1, 1)``; otherwise it is drawn uniformly in
+the box; the result is clipped to the box. The whole batch is evaluated at once, then each new
+harmony, in order, replaces the worst member if it is strictly better. With ``batch = 1`` this is
+Geem's sequential algorithm; a larger batch trades a little memory freshness for a batch that
+parallel workers evaluate together.
+
+Defaults: ``memory_size = 20``, ``hmcr = 0.9``, ``par = 0.3``, ``bandwidth = 0.05`` (of the
+range), inside the usual ranges of Geem's papers (HMCR 0.7-0.95, PAR 0.1-0.5), and
+``improvisations = 980`` in batches of 20, so the default search costs 1000 evaluations like the
+arm paper's PSO (Table 2: 20 x 50).
+"""
+
+import math
+
+import numpy as np
+
+from smclab.tuning.evaluate import check_bounds
+from smclab.tuning.search import check_count, run_search
+
+__all__ = ["HarmonySearch", "improvise", "minimize"]
+
+
+def improvise(memory, draws, *, hmcr, par, bandwidth, lower, upper):
+    """New harmonies from ``memory`` ((hms, d)) and uniform ``draws``; returns ``(m, d)``.
+
+    ``draws`` holds five ``(m, d)`` arrays of ``U[0, 1)`` numbers: memory-or-random choice,
+    member choice, pitch-adjust choice, pitch step and random value.
+    """
+    consider, member, adjust, step, fresh = draws
+    hms, d = memory.shape
+    span = upper - lower
+    picks = np.minimum((member * hms).astype(int), hms - 1)
+    from_memory = memory[picks, np.arange(d)]
+    value = np.where(consider < hmcr, from_memory, lower + fresh * span)
+    shift = bandwidth * span * (2.0 * step - 1.0)
+    value = np.where((consider < hmcr) & (adjust < par), value + shift, value)
+    return np.clip(value, lower, upper)
+
+
+def _rate(name, value):
+    value = float(value)
+    if not 0.0 <= value <= 1.0:
+        raise ValueError(f"{name} must be in [0, 1], got {value!r}")
+    return value
+
+
+class HarmonySearch:
+    """The harmony-search strategy driven by :func:`smclab.tuning.search.run_search`.
+
+    Parameters are those of :func:`minimize`.
+    """
+
+    name = "hs"
+
+    def __init__(self, bounds, *, memory_size=20, improvisations=980, batch=20, hmcr=0.9,
+                 par=0.3, bandwidth=0.05):
+        self.lower, self.upper = check_bounds(bounds)
+        self.memory_size = check_count("memory_size (population)", memory_size, 2)
+        self.improvisations = check_count("improvisations", improvisations, 1)
+        self.batch = check_count("batch", batch, 1)
+        self.hmcr = _rate("hmcr", hmcr)
+        self.par = _rate("par", par)
+        self.bandwidth = float(bandwidth)
+        if not (math.isfinite(self.bandwidth) and self.bandwidth > 0):
+            raise ValueError(f"bandwidth must be finite and > 0, got {bandwidth!r}")
+        self.iterations = 1 + math.ceil(self.improvisations / self.batch)
+        self.memory = self.memory_cost = None
+
+    def settings(self):
+        """The parameters, JSON-friendly."""
+        return {"memory_size": self.memory_size, "improvisations": self.improvisations,
+                "batch": self.batch, "hmcr": self.hmcr, "par": self.par,
+                "bandwidth": self.bandwidth, "iterations": self.iterations}
+
+    def batch_size(self, iteration):
+        """Candidates of ``iteration``: the memory, then batches (the last may be short)."""
+        if iteration == 0:
+            return self.memory_size
+        return min(self.batch, self.improvisations - (iteration - 1) * self.batch)
+
+    def ask(self, rng, iteration):
+        """The initial memory, or a batch improvised from the current memory."""
+        d = self.lower.size
+        if iteration == 0:
+            return self.lower + rng.random((self.memory_size, d)) * (self.upper - self.lower)
+        draws = rng.random((5, self.batch_size(iteration), d))
+        return improvise(self.memory, draws, hmcr=self.hmcr, par=self.par,
+                         bandwidth=self.bandwidth, lower=self.lower, upper=self.upper)
+
+    def tell(self, candidates, costs):
+        """Fill the memory, or let each new harmony replace the worst member if better."""
+        costs = np.asarray(costs, dtype=float)
+        if self.memory is None:
+            self.memory, self.memory_cost = np.array(candidates, dtype=float), costs.copy()
+            return
+        for x, c in zip(candidates, costs):
+            worst = int(np.argmax(self.memory_cost))
+            if c < self.memory_cost[worst]:
+                self.memory[worst] = x
+                self.memory_cost[worst] = c
+
+    def best(self):
+        """``(best harmony, its cost)``; the first member wins a tie."""
+        i = int(np.argmin(self.memory_cost))
+        return self.memory[i].copy(), float(self.memory_cost[i])
+
+    def get_state(self):
+        """The memory and its costs."""
+        return {"memory": self.memory, "memory_cost": self.memory_cost}
+
+    def set_state(self, state):
+        """Restore :meth:`get_state`'s arrays."""
+        self.memory = np.array(state["memory"], dtype=float)
+        self.memory_cost = np.array(state["memory_cost"], dtype=float)
+
+
+def minimize(cost, bounds, *, seed, executor=None, checkpoint=None, progress=True, problem=None,
+             memory_size=20, improvisations=980, batch=20, hmcr=0.9, par=0.3, bandwidth=0.05):
+    """Minimise ``cost`` over the box ``bounds`` with harmony search.
+
+    Parameters
+    ----------
+    cost, bounds, seed, executor, checkpoint, progress, problem
+        As for :func:`smclab.tuning.pso.minimize`.
+    memory_size : int
+        Harmony memory size (HMS), at least 2; the first iteration evaluates it.
+    improvisations : int
+        New harmonies after the memory (at least 1); evaluations = memory_size + improvisations.
+    batch : int
+        Harmonies improvised from one memory state and evaluated together.
+    hmcr, par : float
+        Harmony memory considering rate and pitch adjusting rate, in [0, 1].
+    bandwidth : float
+        Pitch-adjustment half-width as a fraction of each dimension's range.
+
+    Returns
+    -------
+    OptimizationResult
+        ``history`` holds the best cost after each batch (the memory's first).
+    """
+    strategy = HarmonySearch(bounds, memory_size=memory_size, improvisations=improvisations,
+                             batch=batch, hmcr=hmcr, par=par, bandwidth=bandwidth)
+    return run_search(strategy, cost, bounds, seed=seed, executor=executor,
+                      checkpoint=checkpoint, progress=progress, problem=problem)
