@@ -1,9 +1,10 @@
 """Cost of the closed-loop arm per simulated step, as a ratio to Drake's C++ PidController.
 
-Both diagrams share the plant (``arm3.urdf``, discrete), the paper's reference and disturbance;
-only the controller differs: smclab's Python ``RiseController`` / ``TwistingController`` (one
-Python callback per control tick) against ``pydrake.systems.controllers.PidController`` (all
-C++). The ratio is measured inside one run, alternating the diagrams, so machine noise cancels.
+Both diagrams share the plant (``arm3.urdf``, discrete), the paper's reference and disturbance,
+and the same logging (one sink at the 1 ms control period); only the controller differs:
+smclab's Python ``RiseController`` / ``TwistingController`` (one Python callback per control
+tick) against ``pydrake.systems.controllers.PidController`` (all C++). The ratio is measured
+inside one run, alternating the diagrams, so machine noise cancels.
 
 Usage::
 
@@ -19,7 +20,12 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.controllers import PidController
 from pydrake.systems.framework import DiagramBuilder
 
-from smclab.diagrams.arm import DEFAULT_PLANT_TIME_STEP, make_arm_diagram, make_arm_plant
+from smclab.diagrams.arm import (
+    DEFAULT_PLANT_TIME_STEP,
+    add_logger,
+    make_arm_diagram,
+    make_arm_plant,
+)
 from smclab.systems.disturbances import arm_paper_disturbance
 from smclab.systems.references import arm_paper_reference
 
@@ -38,6 +44,11 @@ def make_pid_diagram(plant_time_step):
     builder.Connect(pid.get_output_port_control(), plant.get_actuation_input_port())
     builder.Connect(disturbance.GetOutputPort("generalized_force"),
                     plant.get_applied_generalized_force_input_port())
+    # The same instrumentation as the smclab diagram: one sink at the 1 ms control period.
+    add_logger(builder, 1e-3, [plant.get_state_output_port(),
+                               reference.GetOutputPort("desired_state"),
+                               pid.get_output_port_control(),
+                               disturbance.GetOutputPort("disturbance")])
     return builder.Build()
 
 

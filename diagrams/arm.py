@@ -17,7 +17,7 @@ import numpy as np
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import LogVectorOutput
+from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, Multiplexer
 
 from smclab.diagrams.result import RunResult
 from smclab.diagrams.simulation import simulate
@@ -49,9 +49,24 @@ class ArmDiagram:
     controller: object
     reference: object
     disturbance: object
-    loggers: dict
+    logger: object
     joint_names: tuple
     metadata: dict
+
+
+def add_logger(builder, period, ports):
+    """One ``VectorLogSink`` at ``period`` over the concatenation of ``ports``.
+
+    A single sink behind a C++ ``Multiplexer`` costs one publish event per sample instead of
+    one per signal. A ``None`` entry logs zeros of width 3 (an absent disturbance).
+    """
+    sizes = [3 if port is None else port.size() for port in ports]
+    mux = builder.AddNamedSystem("log_mux", Multiplexer(sizes))
+    for k, port in enumerate(ports):
+        if port is None:
+            port = builder.AddSystem(ConstantVectorSource(np.zeros(3))).get_output_port()
+        builder.Connect(port, mux.get_input_port(k))
+    return LogVectorOutput(mux.get_output_port(), builder, period)
 
 
 def make_arm_plant(time_step=DEFAULT_PLANT_TIME_STEP, builder=None):
@@ -124,20 +139,16 @@ def make_arm_diagram(controller="rise", gains=None, *, period=DEFAULT_PERIOD,
     builder.Connect(reference.GetOutputPort("desired_acceleration"),
                     law.GetInputPort("desired_acceleration"))
     builder.Connect(law.GetOutputPort("control"), plant.get_actuation_input_port())
-    loggers = {
-        "state": LogVectorOutput(plant.get_state_output_port(), builder, period),
-        "desired_state": LogVectorOutput(reference.GetOutputPort("desired_state"), builder,
-                                         period),
-        "control": LogVectorOutput(law.GetOutputPort("control"), builder, period),
-    }
     source = None
     scale = float(disturbance)
     if scale:
         source = builder.AddNamedSystem("disturbance", arm_paper_disturbance(scale))
         builder.Connect(source.GetOutputPort("generalized_force"),
                         plant.get_applied_generalized_force_input_port())
-        loggers["disturbance"] = LogVectorOutput(source.GetOutputPort("disturbance"), builder,
-                                                 period)
+    logger = add_logger(builder, period, [
+        plant.get_state_output_port(), reference.GetOutputPort("desired_state"),
+        law.GetOutputPort("control"),
+        source.GetOutputPort("disturbance") if source is not None else None])
     diagram = builder.Build()
     diagram.set_name(f"arm_{controller}")
     joint_names = tuple(plant.get_joint(plant.get_joint_actuator(a).joint().index()).name()
@@ -151,7 +162,7 @@ def make_arm_diagram(controller="rise", gains=None, *, period=DEFAULT_PERIOD,
         "plant_time_step": plant_time_step,
         "disturbance_scale": scale,
     }
-    return ArmDiagram(diagram, plant, law, reference, source, loggers, joint_names, metadata)
+    return ArmDiagram(diagram, plant, law, reference, source, logger, joint_names, metadata)
 
 
 def run_arm(controller="rise", gains=None, *, duration=DEFAULT_DURATION, period=DEFAULT_PERIOD,
@@ -185,22 +196,19 @@ def run_arm(controller="rise", gains=None, *, duration=DEFAULT_DURATION, period=
 
 
 def collect_result(setup, context):
-    """Assemble a :class:`RunResult` from an arm diagram's loggers after a run."""
-    logs = {name: logger.FindLog(context) for name, logger in setup.loggers.items()}
+    """Assemble a :class:`RunResult` from an arm diagram's logger after a run."""
+    log = setup.logger.FindLog(context)
     n = len(setup.joint_names)
-    state = logs["state"].data().T
-    desired = logs["desired_state"].data().T
+    data = log.data().T  # columns: q, v, q_d, v_d, control, disturbance
     # The control logged at t_k is the value held *before* the update at t_k; shift by one
     # sample so row k is the torque applied over [t_k, t_k + period).
-    control = logs["control"].data().T
+    control = data[:, 4 * n:5 * n]
     control = np.vstack([control[1:], control[-1:]])
-    count = state.shape[0]
-    disturbance = (logs["disturbance"].data().T if "disturbance" in logs
-                   else np.zeros((count, n)))
     from smclab.diagrams.versions import versions
 
     metadata = dict(setup.metadata, **versions())
     json.dumps(metadata)  # fail here, not at save time, if something is not serialisable
-    return RunResult(time=logs["state"].sample_times(), q=state[:, :n], v=state[:, n:],
-                     q_desired=desired[:, :n], v_desired=desired[:, n:], control=control,
-                     disturbance=disturbance, joint_names=setup.joint_names, metadata=metadata)
+    return RunResult(time=log.sample_times(), q=data[:, :n], v=data[:, n:2 * n],
+                     q_desired=data[:, 2 * n:3 * n], v_desired=data[:, 3 * n:4 * n],
+                     control=control, disturbance=data[:, 5 * n:6 * n],
+                     joint_names=setup.joint_names, metadata=metadata)

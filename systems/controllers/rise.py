@@ -72,8 +72,8 @@ class RiseController(JointController):
 
     def _update(self, context, x, x_desired, internal, control_out, internal_out):
         n = self._n
-        e1 = x_desired[:n] - x[:n]
-        e2 = x_desired[n:] - x[n:] + self._alpha1 * e1
+        error = x_desired - x  # (e1, de1/dt)
+        e2 = error[n:] + self._alpha1 * error[:n]
         integral = internal[:n]
         if internal[2 * n] == 0.0:
             internal_out[n:2 * n] = e2  # latch e2(0) at the first update

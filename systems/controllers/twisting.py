@@ -61,7 +61,5 @@ class TwistingController(JointController):
         self._c2 = gains.per_joint("c2", self._n)
 
     def _update(self, context, x, x_desired, internal, control_out, internal_out):
-        n = self._n
-        error = x_desired[:n] - x[:n]
-        error_rate = x_desired[n:] - x[n:]
-        control_out[:] = self._c1 * np.sign(error) + self._c2 * np.sign(error_rate)
+        signs = np.sign(x_desired - x)  # (sgn e, sgn de/dt)
+        control_out[:] = self._c1 * signs[:self._n] + self._c2 * signs[self._n:]
