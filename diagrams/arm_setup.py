@@ -14,6 +14,7 @@ from smclab.diagrams.metrics import compute_metrics, mrse
 from smclab.diagrams.plots import overlay_errors, plot_run
 from smclab.diagrams.setups import Setup
 from smclab.systems.controllers import TwistingGains
+from smclab.systems.disturbances import arm_paper_disturbance
 
 __all__ = ["SETUP", "gravity_along_reference", "reproduce_arm"]
 
@@ -39,40 +40,73 @@ def _plots(result, out_dir):
     return plot_run(result, out_dir)
 
 
+def _reference(t):
+    """The paper's q_d, v_d, a_d at time ``t``."""
+    phase = np.array([0.0, np.pi / 2, np.pi / 3])
+    return np.sin(t + phase), np.cos(t + phase), -np.sin(t + phase)
+
+
 def gravity_along_reference(times):
-    """Joint-1 gravity torque ``G1(q_d(t))`` of ``arm3.urdf`` (N m) at ``times``."""
+    """Gravity torques ``G(q_d(t))`` of ``arm3.urdf`` (N m), shape ``(len(times), 3)``."""
     plant = make_arm_plant(0.0)
     context = plant.CreateDefaultContext()
-    g1 = np.empty(len(times))
+    gravity = np.empty((len(times), 3))
     for k, t in enumerate(times):
-        plant.SetPositions(context, [np.sin(t), np.cos(t), np.sin(t + np.pi / 3)])
-        g1[k] = -plant.CalcGravityGeneralizedForces(context)[0]
-    return g1
+        plant.SetPositions(context, _reference(t)[0])
+        gravity[k] = -plant.CalcGravityGeneralizedForces(context)
+    return gravity
+
+
+def required_torque_along_reference(times):
+    """Torque that follows the reference exactly: ``M a_d + C v_d + G + tau_d`` (N m)."""
+    from pydrake.multibody.tree import MultibodyForces
+
+    plant = make_arm_plant(0.0)
+    context = plant.CreateDefaultContext()
+    forces = MultibodyForces(plant)
+    disturbance = arm_paper_disturbance()
+    torque = np.empty((len(times), 3))
+    for k, t in enumerate(times):
+        q, v, a = _reference(t)
+        plant.SetPositions(context, q)
+        plant.SetVelocities(context, v)
+        forces.SetZero()
+        plant.CalcForceElementsContribution(context, forces)  # gravity
+        torque[k] = plant.CalcInverseDynamics(context, a, forces) + disturbance.value(t)
+    return torque
 
 
 def twisting_analysis(result, gains=None):
-    """Numbers behind the twisting loop's joint-1 behaviour, as a dict."""
+    """Numbers behind the twisting loop's behaviour under gravity, as a dict of arrays."""
     gains = TwistingGains() if gains is None else gains
-    low, high = float(gains.c1 - gains.c2), float(gains.c1 + gains.c2)
-    g1 = gravity_along_reference(result.time)
-    u1 = result.control[:, 0]
-    e1 = result.error[:, 0]
+    low = float(np.min(np.asarray(gains.c1) - np.asarray(gains.c2)))
+    gravity = np.abs(gravity_along_reference(result.time))
+    required = np.abs(required_torque_along_reference(result.time))
+    late = result.time >= TRANSIENT
+    error = result.error
+    seconds = np.floor(result.time).astype(int)
     return {
         "c1_minus_c2": low,
-        "c1_plus_c2": high,
-        "gravity_peak": float(np.max(np.abs(g1))),
-        "fraction_gravity_above_low": float(np.mean(np.abs(g1) > low)),
-        "fraction_low_branch": float(np.mean(np.isclose(np.abs(u1), low))),
-        "joint1_rms": float(np.sqrt(np.mean(e1**2))),
-        "joint1_max": float(np.max(np.abs(e1))),
-        "joint1_mean_error_when_gravity_high": float(np.mean(e1[np.abs(g1) > low])),
+        "c1_plus_c2": float(np.max(np.asarray(gains.c1) + np.asarray(gains.c2))),
+        "gravity_peak": gravity.max(axis=0),
+        "gravity_above_low": (gravity > low).mean(axis=0),
+        "required_peak": required.max(axis=0),
+        "required_above_low": (required > low).mean(axis=0),
+        "rms_after_1s": np.sqrt(np.mean(error[late] ** 2, axis=0)),
+        "joint1_mean_per_second": np.array(
+            [error[seconds == s, 0].mean() for s in range(int(result.time[-1]))]),
     }
+
+
+def _fmt(values, spec=".3f"):
+    return ", ".join(format(float(v), spec) for v in values)
 
 
 def reproduce_arm(out_dir, *, quick=False, progress=None):
     """Run both controllers with the paper's gains; return the report's Markdown section."""
     out_dir.mkdir(parents=True, exist_ok=True)
     duration = 3.0 if quick else DEFAULT_DURATION
+    windows = (0.0, TRANSIENT) if quick else (0.0, TRANSIENT, 5.0)
     results, rows = {}, []
     for controller in ("rise", "twisting"):
         result = run_arm(controller, duration=duration, progress=progress)
@@ -81,56 +115,77 @@ def reproduce_arm(out_dir, *, quick=False, progress=None):
         folder.mkdir(parents=True, exist_ok=True)
         result.save(folder / "run.npz")
         plot_run(result, folder)
-        m = _metrics(result)
+        late = compute_metrics(result, TRANSIENT)
         rows.append(
-            f"| {controller} | {m['mrse']:.6f} | {m['mrse_after_1s']:.6f} | "
-            f"{PAPER_MRSE[controller]:.6f} | "
-            + " | ".join(f"{v:.2e}" for v in compute_metrics(result, TRANSIENT)["rms"].values())
-            + f" | {m['chattering']:.1f} |")
-    overlay_errors({k: r for k, r in results.items()}, out_dir / "error_norm.png",
-                   "arm: ||q_d - q||, paper gains")
+            f"| {controller} | " + " | ".join(f"{mrse(result, t0):.6f}" for t0 in windows)
+            + f" | {PAPER_MRSE[controller]:.6f} | "
+            + " | ".join(f"{v:.2e}" for v in late["rms"].values())
+            + f" | {compute_metrics(result)['chattering']:.1f} |")
+    overlay_errors(results, out_dir / "error_norm.png", "arm: ||q_d - q||, paper gains")
     ratio = (compute_metrics(results["twisting"])["chattering"]
              / compute_metrics(results["rise"])["chattering"])
     tw = twisting_analysis(results["twisting"])
     rise_gains = results["rise"].metadata["gains"]
-    return "\n".join([
+    lines = [
         "## arm: RISE vs twisting on the 3-DOF manipulator (seed 002)",
         "",
         f"Paper gains (Tables 3-4): twisting `c1 = 32, c2 = 18.2`; RISE `ks = "
         f"{rise_gains['ks']}, beta1 = {rise_gains['beta1']}, alpha2 = {rise_gains['alpha2']}` "
-        f"and our `alpha1 = {rise_gains['alpha1']}` (the paper gives none; see `RiseGains`). "
-        f"Horizon {duration:g} s from `q(0) = v(0) = 0`, paper disturbance `tau_d`, controller "
-        f"and sampling period {DEFAULT_PERIOD * 1e3:g} ms (MRSE over every sample, eq. 12), "
-        "plant step 1 ms.",
+        f"and our `alpha1 = {rise_gains['alpha1']}` (the paper gives none; half the Routh "
+        f"stability bound, see `RiseGains`). Horizon {duration:g} s from `q(0) = v(0) = 0`, "
+        f"the paper's `tau_d`; controller and sampling period {DEFAULT_PERIOD * 1e3:g} ms, "
+        "the MRSE (eq. 12) is the mean over every 1 ms sample in the window; discrete plant "
+        "step 1 ms.",
         "",
-        "| controller | MRSE (all) | MRSE (t >= 1 s) | paper MRSE | RMS j1 (t >= 1 s) | "
-        "RMS j2 | RMS j3 | chattering (N m/s) |",
-        "|---|---|---|---|---|---|---|---|",
+        "| controller | " + " | ".join(f"MRSE t >= {t0:g} s" for t0 in windows)
+        + " | paper MRSE | RMS j1 (t >= 1 s) | RMS j2 | RMS j3 | chattering (N m/s) |",
+        "|---|" + "---|" * (len(windows) + 5),
         *rows,
         "",
-        f"Chattering index twisting / RISE: **{ratio:.0f}x**.",
+        f"Chattering index (total variation of the control per second), twisting / RISE: "
+        f"**{ratio:.0f}x**: RISE's control is continuous, twisting's switches between "
+        f"`+-(c1 + c2)` and `+-(c1 - c2)` at the 1 kHz sampling rate.",
         "",
-        "**Twisting vs gravity.** `c1 - c2 = "
-        f"{tw['c1_minus_c2']:.1f}` N m, while the gravity torque on joint 1 along the reference "
-        f"peaks at {tw['gravity_peak']:.1f} N m and exceeds `c1 - c2` for "
-        f"{100 * tw['fraction_gravity_above_low']:.0f} % of the horizon. The twisting control "
-        "only takes two magnitudes, `c1 + c2` when `e` and `de/dt` agree in sign and `c1 - c2` "
-        "when they disagree; whenever gravity exceeds the smaller one, the joint cannot be "
-        "held on the surface: it sags until `e` and `de/dt` agree, is pushed back with "
-        "`c1 + c2`, and repeats. Joint 1 therefore lags the reference with a sustained error "
-        f"(RMS {tw['joint1_rms']:.3f} rad, max {tw['joint1_max']:.3f} rad; mean error "
-        f"{tw['joint1_mean_error_when_gravity_high']:+.3f} rad while gravity is above `c1 - c2`"
-        f"), and {100 * tw['fraction_low_branch']:.0f} % of its control samples sit on the "
-        "weak branch. Joints 2 and 3, whose gravity torques stay below `c1 - c2`, track to "
-        "a few milliradians.",
+        f"**Twisting vs gravity.** `c1 - c2 = {tw['c1_minus_c2']:.1f}` N m and "
+        f"`c1 + c2 = {tw['c1_plus_c2']:.1f}` N m. Along the reference the gravity torques "
+        f"peak at ({_fmt(tw['gravity_peak'], '.1f')}) N m on joints 1-3 and exceed `c1 - c2` "
+        f"for ({_fmt(100 * tw['gravity_above_low'], '.0f')}) % of the horizon; the whole "
+        "torque that following the reference needs (inverse dynamics `M a_d + C v_d + G + "
+        f"tau_d`) peaks at ({_fmt(tw['required_peak'], '.1f')}) N m and exceeds `c1 - c2` for "
+        f"({_fmt(100 * tw['required_above_low'], '.0f')}) %. The twisting control has only two "
+        "magnitudes per joint: `c1 + c2` while `e` and `de/dt` have the same sign, `c1 - c2` "
+        "while they differ. The error shrinks only in the second case, and there the joint "
+        "gets `c1 - c2`: when it needs more than that, it decelerates relative to the "
+        "reference, `de/dt` turns back, and the error cannot be worked off. Joint 1 needs "
+        "more for most of the reference, so it falls behind while the arm first sags from "
+        "rest and stays behind until the reference itself swings back towards it: its mean "
+        "error over each second of the run is "
+        f"({_fmt(tw['joint1_mean_per_second'], '+.3f')}) rad (RMS after 1 s "
+        f"{tw['rms_after_1s'][0]:.3f} rad). Joints 2 and 3 need more than `c1 - c2` over "
+        "less of the reference (joint 3 never), work their errors off in between, and track "
+        f"(RMS after 1 s {_fmt(tw['rms_after_1s'][1:], '.4f')} rad). The "
+        "paper's gains satisfy its condition `c1 > c2 > 0` but not the twisting algorithm's "
+        "convergence condition (`c1 - c2` above the bound on the drift torque) on joint 1 of "
+        "its own Table 1 arm.",
+    ]
+    if not quick:
+        lines += ["", "**Plant step.** The same runs on a continuous plant (error-controlled "
+                  "RK3 instead of the 1 ms discrete step), MRSE over the whole horizon:"]
+        for controller, result in results.items():
+            continuous = run_arm(controller, duration=duration, plant_time_step=0.0,
+                                 progress=progress)
+            lines.append(f"{controller} {mrse(continuous):.6f} (discrete: "
+                         f"{mrse(result):.6f}).")
+    lines += [
         "",
         "**Why our MRSE differs from the paper's.** The paper does not state its horizon, "
-        "sampling, solver or `alpha1`; its MRSE values are far below what a start from "
-        "`q(0) = 0` allows here, where joint 2 starts 1 rad and joint 3 0.87 rad off the "
-        "reference: under RISE the error then decays at the rate `alpha1` set by `e2`, so the "
-        "first seconds dominate the mean. For twisting, the paper's gains cannot hold joint 1 "
-        "against gravity in our model of its own Table 1 (above), so its 0.001629 does not "
-        "reproduce. We report our numbers as measured and do not tune the metric.",
+        "sampling, solver or `alpha1`. Starting from `q(0) = 0`, joint 2 starts 1 rad and "
+        "joint 3 0.87 rad off the reference; under RISE the error then decays at the rate "
+        "`alpha1` once `e2` is small, so the first seconds dominate a mean over the whole "
+        "horizon; the steady-state window (t >= 5 s) comes closest to the paper's value. For "
+        "twisting, the paper's gains cannot hold joint 1 against gravity in a model of its "
+        "own Table 1 (above), so its 0.001629 does not reproduce with these gains. We report "
+        "our numbers as measured and do not tune the metric.",
         "",
         f"![error norm]({out_dir.name}/error_norm.png)",
         "",
@@ -140,7 +195,8 @@ def reproduce_arm(out_dir, *, quick=False, progress=None):
         f"Twisting: ![tracking]({out_dir.name}/twisting/tracking.png) "
         f"![control]({out_dir.name}/twisting/control.png) "
         f"![error]({out_dir.name}/twisting/error.png)",
-    ])
+    ]
+    return "\n".join(lines)
 
 
 SETUP = Setup(

@@ -49,7 +49,7 @@ def test_rise_is_continuous_and_twisting_chatters(runs):
 def test_twisting_cannot_hold_joint1_against_gravity(runs):
     twisting = runs["twisting"]
     gains = TwistingGains()
-    g1 = gravity_along_reference(twisting.time)
+    g1 = gravity_along_reference(twisting.time)[:, 0]
     weak = np.abs(g1) > gains.c1 - gains.c2
     assert np.mean(weak) > 0.5  # gravity on joint 1 exceeds c1 - c2 over most of the reference
     late = twisting.time >= 1.0
@@ -84,3 +84,20 @@ def test_large_alpha1_breaks_the_routh_bound():
         assert bool(np.max(roots.real) < 0) is stable
     bound = k * alpha2 / (inertia * alpha2 - k)
     assert 7.5 < bound < 8.3 and abs(gains.alpha1 - bound / 2) < 0.1
+
+
+def test_required_torque_is_inverse_dynamics_of_the_reference():
+    """Two independent computations: Drake's inverse dynamics vs the paper's closed forms."""
+    from test_models_arm3 import paper_coriolis_matrix, paper_gravity, paper_mass_matrix
+
+    from smclab.diagrams.arm_setup import required_torque_along_reference
+
+    times = np.array([0.0, 0.7, 2.9])
+    torque = required_torque_along_reference(times)
+    for t, tau in zip(times, torque):
+        phase = np.array([0.0, np.pi / 2, np.pi / 3])
+        q, v, a = np.sin(t + phase), np.cos(t + phase), -np.sin(t + phase)
+        tau_d = np.array([0.2 * np.sin(2 * t), 0.1 * np.cos(2 * t), 0.1 * np.sin(t)])
+        expected = (paper_mass_matrix(q) @ a + paper_coriolis_matrix(q, v) @ v
+                    + paper_gravity(q) + tau_d)
+        np.testing.assert_allclose(tau, expected, atol=1e-10)
