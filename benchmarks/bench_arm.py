@@ -25,6 +25,7 @@ from smclab.diagrams.arm import (
     add_logger,
     make_arm_diagram,
     make_arm_plant,
+    run_arm,
 )
 from smclab.systems.disturbances import arm_paper_disturbance
 from smclab.systems.references import arm_paper_reference
@@ -87,6 +88,11 @@ def main(argv=None):
     for name, values in times.items():
         wall = statistics.median(values)
         print(f"{name:18s} {wall:9.3f} {1e6 * wall / steps:8.1f} {wall / base:6.2f}")
+    for name in ("rise", "twisting"):
+        start = time.perf_counter()
+        run_arm(name, duration=args.duration, plant_time_step=args.plant_step, progress=False)
+        print(f"run_arm({name!r}, duration={args.duration:g}) end to end (build, simulate, "
+              f"RunResult): {time.perf_counter() - start:.3f} s")
 
 
 if __name__ == "__main__":
