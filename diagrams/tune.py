@@ -1,0 +1,217 @@
+"""``smclab tune``: tune a setup's gains with PSO or harmony search (DESIGN sections 7-8).
+
+Writes ``DIR/result.json`` (the best gains and cost, the best cost after each iteration, the
+evaluation and failure counts, the seed and the search's settings) and ``DIR/convergence.png``
+(the arm paper's figures 3 and 7). Nothing in ``result.json`` depends on the executor, the
+worker count, the output folder or an interruption, so the same command with the same seed
+writes the same file. :func:`tuned_table_markdown` turns result files into the report's
+Tables 3/4-style table.
+"""
+
+import json
+import math
+import time
+from pathlib import Path
+
+from smclab.diagrams.arm import ARM_CONTROLLERS, DEFAULT_DURATION, PAPER_MRSE
+from smclab.diagrams.costs import arm_cost
+from smclab.diagrams.io import write_json
+from smclab.diagrams.setups import get_setup
+from smclab.tuning import OPTIMIZERS, open_executor
+from smclab.tuning.harmony import HarmonySearch
+from smclab.tuning.pso import PAPER, ParticleSwarm
+from smclab.tuning.result import json_float
+
+__all__ = ["TUNABLE_SETUPS", "optimizer_settings", "plot_convergence", "run_tune", "tune",
+           "tuned_table_markdown"]
+
+#: Setups ``smclab tune`` can tune, with their paper's best costs per controller.
+TUNABLE_SETUPS = {"arm": PAPER_MRSE}
+OPTIMIZER_NAMES = {"pso": "PSO", "hs": "harmony search"}
+
+
+class _UsageError(ValueError):
+    """A bad ``tune`` argument (the CLI prints it and exits with status 2)."""
+
+
+def optimizer_settings(optimizer, population=None, iterations=None):
+    """Keyword arguments of the optimiser's ``minimize`` for a population and iteration count.
+
+    ``pso``: ``population`` particles for ``iterations`` swarm evaluations (default Table 2's
+    20 x 50). ``hs``: a memory of ``population`` harmonies, then ``iterations - 1`` batches of
+    ``population`` improvisations, so both spend ``population * iterations`` evaluations.
+
+    Raises
+    ------
+    ValueError
+        For an unknown optimiser, a population under 2 or too few iterations.
+    """
+    if optimizer not in OPTIMIZERS:
+        raise _UsageError(f"unknown optimizer {optimizer!r}; valid: {', '.join(OPTIMIZERS)}")
+    population = PAPER["population"] if population is None else population
+    iterations = PAPER["iterations"] if iterations is None else iterations
+    if population < 2:
+        raise _UsageError(f"--population must be >= 2, got {population}")
+    if iterations < 1:
+        raise _UsageError(f"--iterations must be >= 1, got {iterations}")
+    if optimizer == "pso":
+        return {"population": population, "iterations": iterations}
+    if iterations < 2:
+        raise _UsageError("hs needs --iterations >= 2 (the first one fills the harmony memory)")
+    return {"memory_size": population, "batch": population,
+            "improvisations": (iterations - 1) * population}
+
+
+def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, population=None,
+         iterations=None, seed=0, duration=None, workers=None, dask=None, checkpoint=None,
+         progress=True):
+    """Run one tuning search and return the ``result.json`` dictionary.
+
+    Parameters mirror ``smclab tune``; ``gains`` is a sequence of gain names (default: the
+    paper's tuned set). Everything is validated before any worker starts or file is written.
+
+    Raises
+    ------
+    ValueError
+        For any bad argument or an unreachable Dask scheduler.
+    """
+    if setup not in TUNABLE_SETUPS:
+        get_setup(setup)  # an unknown setup: ValueError listing the valid ones
+        raise _UsageError(f"tuning is available for: {', '.join(TUNABLE_SETUPS)}")
+    duration = DEFAULT_DURATION if duration is None else duration
+    cost = arm_cost(controller, gains, duration=duration)
+    bounds = cost.bounds()
+    settings = optimizer_settings(optimizer, population, iterations)
+    strategy_class = ParticleSwarm if optimizer == "pso" else HarmonySearch
+    strategy_class(bounds, **settings)  # validate now, before a worker starts
+    if checkpoint is not None and Path(checkpoint).is_dir():
+        raise _UsageError(f"--checkpoint {checkpoint} is a directory")
+    with open_executor(workers=workers, dask=dask) as executor:
+        result = OPTIMIZERS[optimizer](cost, bounds, seed=seed, executor=executor,
+                                       checkpoint=checkpoint, progress=progress,
+                                       problem=cost.describe(), **settings)
+    gains_class = ARM_CONTROLLERS[controller][1]
+    tuned = cost.gains(result.x) if math.isfinite(result.cost) else None
+    paper_names = gains_class.TUNABLE
+    default = gains_class()
+    reference_x = default.to_vector(cost.names)
+    reference_cost = cost.safe(reference_x)
+    return {
+        "x": dict(zip(cost.names, (float(v) for v in result.x))),
+        "cost": json_float(result.cost),
+        "history": [json_float(h) for h in result.history],
+        "evaluations": result.evaluations,
+        "failed": result.failed,
+        "seed": result.seed,
+        "setup": setup,
+        "controller": controller,
+        "optimizer": optimizer,
+        "parameters": result.parameters,
+        "bounds": {n: [float(lo), float(hi)] for n, lo, hi in zip(cost.names, *bounds)},
+        "duration": cost.duration,
+        "t_start": cost.t_start,
+        "gains": tuned.as_dict() if tuned is not None else None,
+        "failure_kinds": result.failure_kinds,
+        "reference": {
+            "x": dict(zip(cost.names, (float(v) for v in reference_x))),
+            "cost": json_float(reference_cost),
+            "paper_x": {n: default.as_dict()[n] for n in paper_names},
+            "paper_cost": TUNABLE_SETUPS[setup][controller],
+        },
+    }
+
+
+def plot_convergence(result, path):
+    """Best cost after each iteration (the arm paper's figures 3 and 7) into ``path``."""
+    from smclab.diagrams.plots import plt, save_figure
+
+    history = [math.nan if h is None else h for h in result["history"]]
+    fig, ax = plt.subplots(figsize=(6.4, 3.6))
+    ax.plot(range(1, len(history) + 1), history, "C0.-", lw=1.2,
+            label=f"{OPTIMIZER_NAMES[result['optimizer']]}, best so far")
+    paper = result["reference"]["paper_cost"]
+    ax.axhline(paper, color="k", ls="--", lw=0.8, label=f"paper's best cost {paper:g}")
+    finite = [h for h in history if math.isfinite(h)]
+    if finite and min(finite + [paper]) > 0:
+        ax.set_yscale("log")
+    ax.set_xlabel("iteration")
+    ax.set_ylabel(f"MRSE over {result['duration']:g} s (rad)")
+    ax.set_title(f"{result['setup']}/{result['controller']}: fitness per iteration")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize="small")
+    fig.tight_layout()
+    return save_figure(fig, path)
+
+
+def run_tune(args):
+    """The ``smclab tune`` command; returns the exit status."""
+    names = None
+    if args.gains is not None:
+        names = [n.strip() for n in args.gains.split(",")]
+        if not all(names):
+            raise _UsageError(f"--gains expects NAME,NAME, got {args.gains!r}")
+    out = args.out or Path("results") / f"tune-{args.setup}-{args.controller}-{args.optimizer}"
+    if out.exists() and not out.is_dir():
+        raise _UsageError(f"--out {out} exists and is not a directory")
+    start = time.perf_counter()
+    result = tune(args.setup, args.controller, args.optimizer, gains=names,
+                  population=args.population, iterations=args.iterations, seed=args.seed,
+                  duration=args.duration, workers=args.workers, dask=args.dask,
+                  checkpoint=args.checkpoint, progress=not args.quiet)
+    wall = time.perf_counter() - start
+    out.mkdir(parents=True, exist_ok=True)
+    write_json(out / "result.json", result)
+    plot_convergence(result, out / "convergence.png")
+    if not args.quiet:
+        gains = ", ".join(f"{k} = {v:.4g}" for k, v in result["x"].items())
+        cost = "inf (every candidate failed)" if result["cost"] is None else f"{result['cost']:.6g}"
+        print(f"best cost {cost} at {gains}; {result['evaluations']} evaluations, "
+              f"{result['failed']} failed, {wall:.1f} s wall\n"
+              f"paper: {result['reference']['paper_cost']:g}; our model at the default "
+              f"(paper) gains: {result['reference']['cost']:.6g}\n"
+              f"wrote {out / 'result.json'} and {out / 'convergence.png'}")
+    return 0
+
+
+def _gain_text(values):
+    return ", ".join(f"{k} = {v:.4g}" for k, v in values.items())
+
+
+def tuned_table_markdown(result_json_paths):
+    """A Tables 3/4-style Markdown table from ``smclab tune`` result files.
+
+    Parameters
+    ----------
+    result_json_paths : iterable of path-like
+        ``result.json`` files; paths that do not exist are skipped.
+
+    Returns
+    -------
+    str
+        The table (one row per result, with the paper's gains and cost beside ours, and our
+        model's cost at the paper's gains), or one sentence saying no result was found.
+    """
+    rows = []
+    for path in result_json_paths:
+        path = Path(path)
+        if not path.exists():
+            continue
+        r = json.loads(path.read_text())
+        ref = r["reference"]
+        cost = "inf" if r["cost"] is None else f"{r['cost']:.6f}"
+        at_paper = "inf" if ref["cost"] is None else f"{ref['cost']:.6f}"
+        iters = len(r["history"])
+        rows.append(
+            f"| {r['controller']} | {OPTIMIZER_NAMES[r['optimizer']]} ({r['evaluations']} evals, "
+            f"{iters} iterations, {r['failed']} failed, seed {r['seed']}) | {_gain_text(r['x'])}"
+            f" | {cost} | {_gain_text(ref['paper_x'])} | {ref['paper_cost']:.6f} | {at_paper} "
+            f"| {r['duration']:g} s |")
+    if not rows:
+        return ("No tuning results found; run `smclab tune arm --controller twisting "
+                "--optimizer pso` (and `--controller rise`).")
+    return "\n".join([
+        "| controller | search | tuned gains (ours) | MRSE (ours) | paper gains | paper MRSE | "
+        "our MRSE at paper gains | horizon |",
+        "|---|---|---|---|---|---|---|---|",
+        *rows,
+    ])

@@ -1,0 +1,55 @@
+"""The arm's tuning cost: MRSE of a run with the candidate gains, picklable, named bounds."""
+
+import math
+import pickle
+
+import numpy as np
+import pytest
+
+from smclab.diagrams.arm import run_arm
+from smclab.diagrams.costs import ArmCost, arm_cost
+from smclab.diagrams.metrics import mrse
+from smclab.systems.controllers import RiseGains, TwistingGains
+
+
+def test_cost_is_the_mrse_of_the_run_with_those_gains():
+    cost = arm_cost("rise", ("ks", "alpha2"), duration=0.3)
+    expected = mrse(run_arm("rise", RiseGains().replace(ks=12.0, alpha2=7.5), duration=0.3,
+                            progress=False))
+    assert cost([12.0, 7.5]) == expected
+    assert pickle.loads(pickle.dumps(cost)) == cost
+    lower, upper = cost.bounds()
+    np.testing.assert_array_equal(lower, [RiseGains.BOUNDS["ks"][0], RiseGains.BOUNDS["alpha2"][0]])
+    np.testing.assert_array_equal(upper, [35.0, 35.0])
+
+
+def test_default_names_are_the_papers():
+    assert arm_cost("rise").names == RiseGains.TUNABLE == ("ks", "beta1", "alpha2")
+    assert arm_cost("twisting").names == TwistingGains.TUNABLE == ("c1", "c2")
+    assert arm_cost("twisting").duration == 10.0
+
+
+def test_invalid_candidate_raises_and_safe_gives_inf():
+    cost = arm_cost("twisting", duration=0.2)
+    with pytest.raises(ValueError, match="c1"):
+        cost([10.0, 20.0])  # twisting needs c1 > c2
+    assert cost.safe([10.0, 20.0]) == math.inf
+    assert math.isfinite(cost.safe([20.0, 10.0]))
+
+
+@pytest.mark.parametrize("args, kwargs, message", [
+    (("pid",), {}, "unknown arm controller"),
+    (("rise", ("ks", "gamma")), {}, "unknown gain\\(s\\) gamma"),
+    (("rise", ("ks", "ks")), {}, "repeat"),
+    (("rise", ()), {}, "no gains"),
+    (("rise",), {"duration": 0.0}, "duration"),
+    (("rise",), {"duration": 1.0, "t_start": 1.0}, "t_start"),
+])
+def test_bad_arguments(args, kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        arm_cost(*args, **kwargs)
+
+
+def test_describe_is_json_friendly():
+    assert ArmCost("rise", ("ks",), 2.0).describe() == {
+        "setup": "arm", "controller": "rise", "gains": ["ks"], "duration": 2.0, "t_start": 0.0}

@@ -1,0 +1,79 @@
+"""Harmony search: improvisation by hand, memory replacement, convergence, validation."""
+
+import numpy as np
+import pytest
+
+from smclab.tuning import harmony
+
+
+def sphere(x):
+    return float(np.sum((np.asarray(x) - 0.7) ** 2))
+
+
+def test_improvise_against_hand_computation():
+    memory = np.array([[1.0, 2.0], [2.0, 20.0], [3.0, 30.0]])
+    lower, upper = np.array([0.0, 0.0]), np.array([4.0, 40.0])
+    # Row 0: both from memory (member 2 and 0), dim 0 pitch-adjusted by +0.5 * 0.1 * 4.
+    # Row 1: dim 0 random (0.25 of the range), dim 1 from member 1, adjusted by -1 * 0.1 * 40,
+    # inside the box; row 2 dim 1 (member 0) pushed to 2 - 4 < 0 and clipped to 0.
+    consider = np.array([[0.1, 0.2], [0.95, 0.5], [0.0, 0.0]])
+    member = np.array([[0.9, 0.1], [0.0, 0.5], [0.0, 0.0]])
+    adjust = np.array([[0.1, 0.9], [0.0, 0.2], [0.9, 0.0]])
+    step = np.array([[0.75, 0.0], [0.0, 0.0], [0.0, 0.0]])
+    fresh = np.array([[0.0, 0.0], [0.25, 0.0], [0.0, 0.0]])
+    out = harmony.improvise(memory, (consider, member, adjust, step, fresh), hmcr=0.9, par=0.3,
+                            bandwidth=0.1, lower=lower, upper=upper)
+    np.testing.assert_allclose(out, [[3.0 + 0.2, 2.0], [1.0, 20.0 - 4.0], [1.0, 0.0]])
+
+
+class Recorder:
+    def __init__(self, fn=sphere):
+        self.calls, self.fn = [], fn
+
+    def __call__(self, x):
+        self.calls.append(np.array(x))
+        return self.fn(x)
+
+
+def test_batch_replaces_worst_when_strictly_better():
+    search = harmony.HarmonySearch(([0.0], [10.0]), memory_size=3, improvisations=3, batch=3)
+    search.tell(np.array([[1.0], [2.0], [3.0]]), np.array([1.0, 5.0, 3.0]))
+    search.tell(np.array([[4.0], [5.0], [6.0]]), np.array([4.0, 5.0, 0.5]))
+    # 4.0 replaces the 5.0 member; 5.0 is not better than the worst (now 4.0); 0.5 replaces 4.0.
+    np.testing.assert_array_equal(search.memory[:, 0], [1.0, 6.0, 3.0])
+    np.testing.assert_array_equal(search.memory_cost, [1.0, 0.5, 3.0])
+    assert search.best() == (pytest.approx([6.0]), 0.5)
+
+
+def test_iterations_and_evaluations_count():
+    cost = Recorder()
+    result = harmony.minimize(cost, ([-1.0], [1.0]), seed=0, memory_size=4, improvisations=10,
+                              batch=4, progress=False)
+    assert result.evaluations == 14 == len(cost.calls)
+    assert len(result.history) == 4  # memory, then batches of 4, 4 and 2
+    assert result.parameters["iterations"] == 4
+    assert all(a >= b for a, b in zip(result.history, result.history[1:]))
+    assert result.cost == min(sphere(x) for x in cost.calls)
+
+
+def test_finds_quadratic_minimum():
+    result = harmony.minimize(sphere, ([-5.0] * 3, [5.0] * 3), seed=3, bandwidth=0.01,
+                              improvisations=3000, progress=False)
+    np.testing.assert_allclose(result.x, 0.7, atol=0.05)
+    assert result.cost < 2e-3
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"bounds": ([2.0, 0.0], [1.0, 1.0])}, "not below upper"),
+    ({"bounds": ([np.nan], [1.0])}, "finite"),
+    ({"memory_size": 1}, "memory_size \\(population\\) must be an integer >= 2"),
+    ({"improvisations": 0}, "improvisations must be an integer >= 1"),
+    ({"hmcr": 1.5}, "hmcr must be in \\[0, 1\\]"),
+    ({"bandwidth": -0.1}, "bandwidth must be finite and > 0"),
+])
+def test_bad_input_raises_before_evaluating(kwargs, message):
+    cost = Recorder()
+    args = {"bounds": ([0.0], [1.0]), "seed": 0, "progress": False} | kwargs
+    with pytest.raises(ValueError, match=message):
+        harmony.minimize(cost, **args)
+    assert cost.calls == []
