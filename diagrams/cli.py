@@ -10,6 +10,7 @@ from pathlib import Path
 
 from smclab.diagrams.io import write_json, write_text
 from smclab.diagrams.setups import available_setups, get_setup
+from smclab.diagrams.simulation import SimulationDiverged
 
 __all__ = ["main"]
 
@@ -172,11 +173,11 @@ def cmd_run(args):
     duration = setup.default_duration if args.duration is None else args.duration
     out = args.out or Path("results") / "-".join(x for x in (setup.name, controller, scenario)
                                                  if x)
+    out.mkdir(parents=True, exist_ok=True)  # fail on a bad --out before simulating
     result = setup.run(controller, scenario=scenario, duration=duration, gains=gains,
                        disturbance=args.disturbance, seed=args.seed,
                        progress=None if not args.quiet else False)
     metrics = setup.metrics(result)
-    out.mkdir(parents=True, exist_ok=True)
     result.save(out / "run.npz")
     write_json(out / "metrics.json", metrics)
     figures = setup.plots(result, out)
@@ -226,6 +227,13 @@ def main(argv=None):
     except (UsageError, ValueError) as error:
         print(f"smclab: error: {error}", file=sys.stderr)
         return 2
+    except OSError as error:  # e.g. --out names a file or an unwritable folder
+        print(f"smclab: error: {error.strerror or error}: {error.filename or ''}",
+              file=sys.stderr)
+        return 2
+    except SimulationDiverged as error:
+        print(f"smclab: simulation failed: {error}", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print("smclab: interrupted", file=sys.stderr)
         return 130

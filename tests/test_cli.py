@@ -61,7 +61,7 @@ def test_bad_input_exits_2_with_one_line(args, culprit, tmp_path):
     lines = stderr.strip().splitlines()
     assert len(lines) == 1, stderr
     assert culprit in lines[0]
-    assert not (tmp_path / "x").exists()  # nothing written
+    assert not (tmp_path / "x").exists()  # nothing written, not even the folder
 
 
 def test_unknown_setup_lists_the_valid_names():
@@ -72,3 +72,11 @@ def test_unknown_setup_lists_the_valid_names():
 def test_unknown_controller_lists_the_valid_names():
     code, _, stderr = run_cli("run", "arm", "--controller", "pid")
     assert code == 2 and "rise, twisting" in stderr
+
+
+def test_out_that_is_a_file_exits_2(tmp_path):
+    target = tmp_path / "taken"
+    target.write_text("keep me")
+    code, _, stderr = run_cli("run", "arm", "--duration", "0.1", "--out", str(target))
+    assert code == 2 and len(stderr.strip().splitlines()) == 1
+    assert target.read_text() == "keep me"
