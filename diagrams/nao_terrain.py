@@ -1,0 +1,99 @@
+"""The slightly uneven carpet of the NAO scenarios: a seeded grid of tiles a few mm high.
+
+The NAO paper walks on "a non perfectly flat carpet ... to create small obstacles" (section 5).
+Ours is a grid of square box tiles registered on the world body, each tile's top at a seeded
+random height in ``[0, max_height]``; the feet touch it through point contact. Around the tiles
+a flat floor (a half space at z = 0) catches whatever leaves the carpet.
+"""
+
+import dataclasses
+
+import numpy as np
+from pydrake.geometry import AddContactMaterial, Box, HalfSpace, ProximityProperties
+from pydrake.math import RigidTransform
+from pydrake.multibody.plant import CoulombFriction
+
+__all__ = ["Carpet", "add_carpet"]
+
+#: Tile thickness below z = 0 (m): deep enough that no foot reaches the bottom.
+TILE_DEPTH = 0.02
+
+
+@dataclasses.dataclass(frozen=True)
+class Carpet:
+    """Seeded tile heights over a rectangle of the ground.
+
+    Attributes
+    ----------
+    seed : int
+    max_height : float
+        Tallest tile top (m); 0 gives a flat floor of tiles.
+    tile : float
+        Tile edge (m).
+    x_range, y_range : tuple of float
+        Covered area (m).
+    stiffness, dissipation, friction : float
+        Point-contact stiffness (N/m), Hunt-Crossley dissipation (s/m), Coulomb friction.
+    """
+
+    seed: int = 0
+    max_height: float = 0.003
+    tile: float = 0.06
+    x_range: tuple = (-0.3, 1.2)
+    y_range: tuple = (-0.72, 0.3)
+    stiffness: float = 1e5
+    dissipation: float = 5.0
+    friction: float = 0.8
+
+    def __post_init__(self):
+        if not np.isfinite(self.max_height) or not 0 <= self.max_height <= 0.02:
+            raise ValueError(f"max_height must lie in [0, 0.02] m, got {self.max_height!r}")
+        if not np.isfinite(self.tile) or self.tile <= 0:
+            raise ValueError(f"tile must be > 0 m, got {self.tile!r}")
+
+    @property
+    def shape(self):
+        """Number of tiles along x and y."""
+        nx = int(np.ceil((self.x_range[1] - self.x_range[0]) / self.tile))
+        ny = int(np.ceil((self.y_range[1] - self.y_range[0]) / self.tile))
+        return nx, ny
+
+    def heights(self):
+        """Tile top heights (nx, ny), m."""
+        rng = np.random.default_rng(self.seed)
+        return rng.uniform(0.0, self.max_height, size=self.shape)
+
+    def height_at(self, x, y):
+        """Carpet height under the points ``(x, y)`` (m); 0 outside the tiles."""
+        x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+        nx, ny = self.shape
+        i = np.floor((x - self.x_range[0]) / self.tile).astype(int)
+        j = np.floor((y - self.y_range[0]) / self.tile).astype(int)
+        inside = (i >= 0) & (i < nx) & (j >= 0) & (j < ny)
+        heights = self.heights()
+        return np.where(inside, heights[np.clip(i, 0, nx - 1), np.clip(j, 0, ny - 1)], 0.0)
+
+
+def add_carpet(plant, carpet):
+    """Register ``carpet``'s tiles (collision and visual) on ``plant``'s world body.
+
+    Call before ``plant.Finalize()``; returns the tile heights (nx, ny).
+    """
+    heights = carpet.heights()
+    properties = ProximityProperties()
+    AddContactMaterial(dissipation=carpet.dissipation, point_stiffness=carpet.stiffness,
+                       friction=CoulombFriction(carpet.friction, carpet.friction),
+                       properties=properties)
+    world = plant.world_body()
+    x0, y0, size = carpet.x_range[0], carpet.y_range[0], carpet.tile
+    for (i, j), top in np.ndenumerate(heights):
+        thickness = TILE_DEPTH + top
+        pose = RigidTransform([x0 + (i + 0.5) * size, y0 + (j + 0.5) * size,
+                               top - thickness / 2])
+        shape = Box(size, size, thickness)
+        plant.RegisterCollisionGeometry(world, pose, shape, f"tile_{i}_{j}", properties)
+        shade = 0.55 + 0.35 * (top / carpet.max_height if carpet.max_height else 0.0)
+        plant.RegisterVisualGeometry(world, pose, shape, f"tile_{i}_{j}_visual",
+                                     np.array([0.25, 0.3, shade, 1.0]))
+    plant.RegisterCollisionGeometry(world, RigidTransform(), HalfSpace(), "floor", properties)
+    return heights

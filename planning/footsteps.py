@@ -1,0 +1,163 @@
+"""Footstep plans for the NAO walk: ``straight`` and ``right`` (side-stepping), with timing.
+
+A plan is a list of :class:`Step` (which foot swings, from where to where, lift-off and
+touch-down times) between two double-support phases. The feet keep their orientation (no turning),
+so the hip yaw-pitch joints stay at zero. Positions are the ankle frames' x-y in world.
+"""
+
+import dataclasses
+
+import numpy as np
+
+__all__ = ["FootstepPlan", "GaitTiming", "Step", "plan_right", "plan_straight", "plan_footsteps"]
+
+#: Lateral distance between the ankles when standing: the hip offsets (nao_v5.md, HipOffsetY).
+STANCE_WIDTH = 0.100
+#: Longest forward offset between the feet and widest side step accepted (m). These are the
+#: reach limits of the NAO leg at the walk's hip height, checked again by the IK on the plan.
+MAX_STEP_LENGTH = 0.08
+MAX_SIDE_STEP = 0.06
+
+
+@dataclasses.dataclass(frozen=True)
+class Step:
+    """One swing: ``foot`` ('left' or 'right') moves from ``start`` to ``target`` (x, y)."""
+
+    foot: str
+    start: tuple
+    target: tuple
+    lift_time: float
+    land_time: float
+
+
+@dataclasses.dataclass(frozen=True)
+class GaitTiming:
+    """Durations (s) of the walk's phases.
+
+    Attributes
+    ----------
+    initial : float
+        Standing, then shifting the ZMP onto the first stance foot, before the first lift-off.
+    single_support, double_support : float
+        Per step; a step period is their sum. NAO-like: 0.5 s with about 25 % double support.
+    final : float
+        Double support after the last touch-down, the ZMP returning between the feet.
+    """
+
+    initial: float = 1.0
+    single_support: float = 0.36
+    double_support: float = 0.14
+    final: float = 1.0
+
+    def __post_init__(self):
+        for name in ("initial", "single_support", "double_support", "final"):
+            value = getattr(self, name)
+            if not np.isfinite(value) or value <= 0:
+                raise ValueError(f"{name} must be a finite duration > 0 s, got {value!r}")
+        if self.initial < self.double_support:
+            raise ValueError(f"initial ({self.initial} s) must be at least double_support "
+                             f"({self.double_support} s)")
+
+    @property
+    def period(self):
+        """Step period (s)."""
+        return self.single_support + self.double_support
+
+
+@dataclasses.dataclass(frozen=True)
+class FootstepPlan:
+    """Initial feet, the steps and the timing of one walk."""
+
+    left_start: tuple
+    right_start: tuple
+    steps: tuple
+    timing: GaitTiming
+    name: str = ""
+
+    @property
+    def duration(self):
+        """Time at which the final double support ends (s)."""
+        last = self.steps[-1].land_time if self.steps else self.timing.initial
+        return last + self.timing.final
+
+    def feet_at_end(self):
+        """``(left, right)`` positions after the last step."""
+        feet = {"left": self.left_start, "right": self.right_start}
+        for step in self.steps:
+            feet[step.foot] = step.target
+        return feet["left"], feet["right"]
+
+
+def _check(name, value, low, high):
+    value = float(value)
+    if not np.isfinite(value) or not low <= value <= high:
+        raise ValueError(f"{name}={value!r} is outside what the NAO legs reach: it must lie in "
+                         f"[{low}, {high}]")
+    return value
+
+
+def _schedule(moves, timing, name):
+    """Steps from ``[(foot, target)]`` starting at the standing feet, one per step period."""
+    feet = {"left": (0.0, STANCE_WIDTH / 2), "right": (0.0, -STANCE_WIDTH / 2)}
+    start = dict(feet)
+    steps = []
+    for k, (foot, target) in enumerate(moves):
+        lift = timing.initial + k * timing.period
+        steps.append(Step(foot, tuple(feet[foot]), tuple(target), lift,
+                          lift + timing.single_support))
+        feet[foot] = tuple(target)
+    return FootstepPlan(start["left"], start["right"], tuple(steps), timing, name)
+
+
+def plan_straight(num_steps=24, step_length=0.035, timing=None):
+    """Forward walk: ``num_steps`` alternating steps, right foot first.
+
+    Each step puts the swing foot ``step_length`` ahead of the stance foot (a stride is twice
+    that); the first step is a half step and the last one closes the feet side by side.
+
+    Raises
+    ------
+    ValueError
+        If ``step_length`` or ``num_steps`` is outside what the legs reach, naming it.
+    """
+    step_length = _check("step_length", step_length, 0.0, MAX_STEP_LENGTH)
+    num_steps = int(_check("num_steps", num_steps, 1, 1000))
+    timing = GaitTiming() if timing is None else timing
+    moves, x = [], 0.0
+    for k in range(num_steps):
+        foot = "right" if k % 2 == 0 else "left"
+        y = -STANCE_WIDTH / 2 if foot == "right" else STANCE_WIDTH / 2
+        # The first step goes step_length ahead of the stance foot at 0, the last closes.
+        x = x + step_length if k < num_steps - 1 else x
+        moves.append((foot, (x, y)))
+    return _schedule(moves, timing, "straight")
+
+
+def plan_right(num_steps=24, side_step=0.035, timing=None):
+    """Side-stepping to the right: the right foot steps out ``side_step``, the left closes.
+
+    Raises
+    ------
+    ValueError
+        If ``side_step`` or ``num_steps`` is outside what the legs reach, naming it.
+    """
+    side_step = _check("side_step", side_step, 0.0, MAX_SIDE_STEP)
+    num_steps = int(_check("num_steps", num_steps, 1, 1000))
+    timing = GaitTiming() if timing is None else timing
+    moves, y = [], 0.0
+    for k in range(num_steps):
+        if k % 2 == 0:
+            y -= side_step
+            moves.append(("right", (0.0, y - STANCE_WIDTH / 2)))
+        else:
+            moves.append(("left", (0.0, y + STANCE_WIDTH / 2)))
+    return _schedule(moves, timing, "right")
+
+
+def plan_footsteps(scenario, **kwargs):
+    """The plan of a NAO scenario: ``straight`` and ``kicks`` walk forward, ``right`` sideways."""
+    if scenario in ("straight", "kicks"):
+        return plan_straight(**kwargs)
+    if scenario == "right":
+        return plan_right(**kwargs)
+    raise ValueError(f"unknown scenario {scenario!r}; valid: straight, right, kicks")

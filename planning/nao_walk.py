@@ -1,0 +1,232 @@
+"""The NAO walking engine: footsteps -> ZMP reference -> preview-control CoM -> feet -> leg IK.
+
+:func:`plan_walk` computes the whole walk before any simulation: 11 actuated leg-joint
+trajectories (a cubic spline with continuous second derivatives, so ``q``, ``v`` and ``a`` are
+all available), the stance schedule, the planned CoM and ZMP. The torso is kept level at a
+constant height; its horizontal position is the CoM plan minus the CoM's offset from the torso,
+which depends on the legs' posture and is refined by re-evaluating the model's true CoM on the
+IK solution (``com_iterations`` fixed-point passes).
+"""
+
+import dataclasses
+
+import numpy as np
+from pydrake.multibody.parsing import Parser
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.trajectories import PiecewisePolynomial
+
+from smclab.models import configure_parser, model_url
+from smclab.planning.footsteps import GaitTiming, plan_footsteps
+from smclab.planning.nao_ik import FOOT_HEIGHT, HIP_OFFSET, LEG_JOINTS, nao_legs_ik
+from smclab.planning.preview import PreviewController
+from smclab.planning.swing import feet_trajectories
+from smclab.planning.zmp_reference import zmp_reference
+
+__all__ = ["ACTUATED_LEG_JOINTS", "WalkParameters", "WalkPlan", "plan_walk"]
+
+#: The 11 actuated leg joints (RHipYawPitch follows LHipYawPitch through the coupler), in the
+#: plant's actuator order.
+ACTUATED_LEG_JOINTS = tuple(j for j in LEG_JOINTS if j != "RHipYawPitch")
+
+
+def _bounded(name, value, low, high):
+    value = float(value)
+    if not np.isfinite(value) or not low <= value <= high:
+        raise ValueError(f"{name}={value!r} is outside what the NAO legs reach: it must lie in "
+                         f"[{low}, {high}]")
+    return value
+
+
+@dataclasses.dataclass(frozen=True)
+class WalkParameters:
+    """Parameters of the walk (SI units).
+
+    Attributes
+    ----------
+    step_length : float
+        Forward offset of the swing foot ahead of the stance foot (``straight``, ``kicks``).
+    side_step : float
+        Lateral step of the right foot (``right``; the left foot then closes).
+    num_steps : int
+        Steps in the plan.
+    clearance : float
+        Peak sole height during a swing.
+    zmp_forward, zmp_inward : float
+        Where the ZMP reference sits on a stance sole: ahead of the ankle and towards the
+        other foot (m). 25 mm inward (13 mm from the sole's inner edge) shrinks the lateral
+        sway and the hip-roll demands; at the sole's centre the stock-PD walk rocked
+        sideways and fell within five steps.
+    hip_height : float
+        Vertical distance from the hip joints to the ankle joints; below the stretched leg's
+        0.2029 m so the knees stay bent (NAO walks with bent knees).
+    timing : GaitTiming
+    dt : float
+        Planning sample time: the preview controller's step and the spline's knot spacing.
+    com_iterations : int
+        Passes refining the torso position with the model's true CoM.
+    """
+
+    step_length: float = 0.035
+    side_step: float = 0.035
+    num_steps: int = 24
+    clearance: float = 0.015
+    hip_height: float = 0.185
+    zmp_forward: float = 0.02
+    zmp_inward: float = 0.025
+    timing: GaitTiming = dataclasses.field(default_factory=GaitTiming)
+    dt: float = 0.01
+    com_iterations: int = 2
+
+    def __post_init__(self):
+        # Bounds from the leg geometry: THIGH + TIBIA = 0.2029 m stretched; the knee folds to
+        # at most 2.11 rad; the step bounds are those of planning.footsteps.
+        _bounded("hip_height", self.hip_height, 0.15, 0.200)
+        _bounded("clearance", self.clearance, 0.0, 0.04)
+        _bounded("dt", self.dt, 1e-3, 0.05)
+
+
+@dataclasses.dataclass
+class WalkPlan:
+    """A planned walk, sampled every ``dt``.
+
+    Attributes
+    ----------
+    times : (K,) ndarray
+    q : (K, 11) ndarray
+        Actuated leg joint angles, :data:`ACTUATED_LEG_JOINTS` order.
+    trajectory : PiecewisePolynomial
+        Cubic spline through ``q`` (11 x 1), zero velocity at both ends.
+    com, com_velocity : (K, 3) ndarray
+        Planned CoM (x, y from the preview controller; z the LIPM height).
+    zmp_reference, zmp_planned : (K, 2) ndarray
+        The reference and the cart-table ZMP of the CoM plan.
+    torso : (K, 3) ndarray
+        Torso origin in world.
+    left_sole, right_sole : (K, 3) ndarray
+    swing : (K,) ndarray of int
+        0 double support, 1 left foot swinging, 2 right foot swinging.
+    footsteps : FootstepPlan
+    com_height : float
+        LIPM height above the ground.
+    """
+
+    times: np.ndarray
+    q: np.ndarray
+    trajectory: PiecewisePolynomial
+    com: np.ndarray
+    com_velocity: np.ndarray
+    zmp_reference: np.ndarray
+    zmp_planned: np.ndarray
+    torso: np.ndarray
+    left_sole: np.ndarray
+    right_sole: np.ndarray
+    swing: np.ndarray
+    footsteps: object
+    com_height: float
+    joint_names: tuple = ACTUATED_LEG_JOINTS
+
+    @property
+    def duration(self):
+        """Planned duration (s)."""
+        return float(self.times[-1])
+
+    def initial_positions(self):
+        """The 12 leg angles at ``t = 0``, :data:`LEG_JOINTS` order."""
+        return _with_coupled(self.q[:1])[0]
+
+
+def _with_coupled(q11):
+    """Insert RHipYawPitch (= LHipYawPitch) to get the 12 leg angles."""
+    return np.insert(q11, 6, q11[:, 0], axis=1)
+
+
+class _ComModel:
+    """The NAO plant and a context, to evaluate the true CoM of leg postures."""
+
+    def __init__(self):
+        self.plant = MultibodyPlant(0.0)
+        configure_parser(Parser(self.plant)).AddModels(url=model_url("nao_v5.urdf"))
+        self.plant.Finalize()
+        self.context = self.plant.CreateDefaultContext()
+        self.joints = [self.plant.GetJointByName(name) for name in LEG_JOINTS]
+        self.torso = self.plant.GetBodyByName("torso")
+
+    def offsets(self, q12):
+        """CoM minus torso origin (K, 3) for level-torso postures ``q12`` (K, 12)."""
+        out = np.empty((q12.shape[0], 3))
+        for k, q in enumerate(q12):
+            for joint, angle in zip(self.joints, q):
+                joint.set_angle(self.context, angle)
+            out[k] = self.plant.CalcCenterOfMassPositionInWorld(self.context)
+        # The default floating-base pose is the identity, so the world CoM is the offset.
+        return out
+
+
+def plan_walk(scenario="straight", params=None, ground_height=0.0):
+    """Plan a NAO walk for ``scenario`` (``straight``, ``right`` or ``kicks``).
+
+    Parameters
+    ----------
+    scenario : str
+    params : WalkParameters, optional
+    ground_height : float
+        Height of the nominal ground (sole plane at rest), m.
+
+    Returns
+    -------
+    WalkPlan
+
+    Raises
+    ------
+    ValueError
+        If a step length, side step, clearance or hip height is outside what the legs reach
+        (the message names the parameter), before anything is simulated.
+    """
+    params = WalkParameters() if params is None else params
+    if scenario == "right":
+        footsteps = plan_footsteps("right", num_steps=params.num_steps,
+                                   side_step=params.side_step, timing=params.timing)
+    else:
+        footsteps = plan_footsteps(scenario, num_steps=params.num_steps,
+                                   step_length=params.step_length, timing=params.timing)
+    dt = params.dt
+    times = np.arange(0.0, footsteps.duration + dt / 2, dt)
+    feet = feet_trajectories(footsteps, times, params.clearance, ground_height)
+    zmp_ref = zmp_reference(footsteps, times, params.zmp_forward, params.zmp_inward)
+    torso_z = ground_height + FOOT_HEIGHT + params.hip_height - HIP_OFFSET["left"][2]
+    model = _ComModel()
+
+    def solve(torso, rows=slice(None)):
+        try:
+            return nao_legs_ik(torso, feet["left"][rows], feet["right"][rows])
+        except ValueError as error:
+            raise ValueError(
+                f"the plan is out of the legs' reach (step_length={params.step_length}, "
+                f"side_step={params.side_step}, clearance={params.clearance}, hip_height="
+                f"{params.hip_height}): {error}") from None
+
+    # Nominal posture: standing on the initial feet, torso above their midpoint.
+    mid = (feet["left"][0] + feet["right"][0]) / 2
+    stand = np.array([[mid[0], mid[1], torso_z]])
+    offset0 = model.offsets(solve(stand, slice(0, 1)))[0]
+    com_height = torso_z + offset0[2] - ground_height
+    preview = PreviewController(dt=dt, com_height=com_height)
+    start = np.array([zmp_ref[0], [0.0, 0.0], [0.0, 0.0]])
+    com_xy, com_v, _, zmp_planned = preview.plan(zmp_ref, start)
+    torso = np.column_stack([com_xy - offset0[:2], np.full(times.size, torso_z)])
+    q12 = solve(torso)
+    for _ in range(int(params.com_iterations)):
+        offsets = model.offsets(q12)
+        torso[:, :2] = com_xy - offsets[:, :2]
+        q12 = solve(torso)
+    q11 = np.delete(q12, 6, axis=1)
+    zero = np.zeros((11, 1))
+    trajectory = PiecewisePolynomial.CubicWithContinuousSecondDerivatives(times, q11.T, zero,
+                                                                          zero)
+    com = np.column_stack([com_xy, np.full(times.size, ground_height + com_height)])
+    com_velocity = np.column_stack([com_v, np.zeros(times.size)])
+    return WalkPlan(times=times, q=q11, trajectory=trajectory, com=com,
+                    com_velocity=com_velocity, zmp_reference=zmp_ref, zmp_planned=zmp_planned,
+                    torso=torso, left_sole=feet["left"], right_sole=feet["right"],
+                    swing=feet["swing"], footsteps=footsteps, com_height=float(com_height))
+

@@ -1,0 +1,63 @@
+"""Feet trajectories of a footstep plan: stance feet fixed, swing feet on a smooth arc.
+
+The swing foot's horizontal motion follows the quintic smooth step ``s = 10 t^3 - 15 t^4 + 6 t^5``
+and its height the bump ``h 64 t^3 (1 - t)^3`` (``t`` the normalised swing time): both start and
+end with zero velocity and acceleration, so the foot lifts off and touches down flat and gently.
+"""
+
+import numpy as np
+
+__all__ = ["feet_trajectories", "smooth_step", "swing_bump"]
+
+
+def smooth_step(t):
+    """Quintic ``0 -> 1`` with zero first and second derivatives at both ends."""
+    t = np.clip(t, 0.0, 1.0)
+    return t**3 * (10 - 15 * t + 6 * t**2)
+
+
+def swing_bump(t):
+    """``64 t^3 (1 - t)^3``: 0 at both ends, 1 at mid-swing, flat to second order at the ends."""
+    t = np.clip(t, 0.0, 1.0)
+    return 64 * t**3 * (1 - t) ** 3
+
+
+def feet_trajectories(plan, times, clearance, ground_height=0.0):
+    """Ankle-frame positions of both feet at ``times``.
+
+    Parameters
+    ----------
+    plan : FootstepPlan
+    times : array_like, shape (K,)
+    clearance : float
+        Peak height of the sole above the ground during a swing (m).
+    ground_height : float
+        Height of the sole plane at rest (m).
+
+    Returns
+    -------
+    dict
+        ``{"left": (K, 3), "right": (K, 3)}`` sole positions (x, y, z) in world, and
+        ``"swing"``: (K,) array of 0 (double support), 1 (left swings) or 2 (right swings).
+    """
+    times = np.asarray(times, dtype=float)
+    feet = {}
+    for foot, start in (("left", plan.left_start), ("right", plan.right_start)):
+        xyz = np.empty((times.size, 3))
+        xyz[:, :2] = start
+        xyz[:, 2] = ground_height
+        feet[foot] = xyz
+    swing = np.zeros(times.size, dtype=int)
+    for step in plan.steps:
+        xyz = feet[step.foot]
+        tau = (times - step.lift_time) / (step.land_time - step.lift_time)
+        during = (tau > 0) & (tau < 1)
+        after = tau >= 1
+        start, target = np.asarray(step.start), np.asarray(step.target)
+        s = smooth_step(tau[during])[:, np.newaxis]
+        xyz[during, :2] = start + s * (target - start)
+        xyz[during, 2] = ground_height + clearance * swing_bump(tau[during])
+        xyz[after, :2] = target
+        swing[during] = 1 if step.foot == "left" else 2
+    feet["swing"] = swing
+    return feet

@@ -1,0 +1,94 @@
+"""The NAO joint position servo (DESIGN section 3; NAO paper eq. 16, signs corrected).
+
+``tau = sat(Kp (q_cmd - q) - Kd v, tau_max)`` per joint, evaluated at the plant rate.
+
+It is a diagram of Drake's C++ primitives (``Multiplexer`` -> ``MatrixGain`` -> ``Saturation``),
+so it costs no Python per plant step, and it has direct feedthrough: a discrete plant reads it
+at every step with that step's state, exactly the formula above. Drake's plant-internal PD
+(``JointActuator.set_controller_gains``) was not used: SAP evaluates it implicitly at the next
+step's state, so its torque is not this formula for a given sample, and the torque-to-position
+transformer of the TDE controller must invert the servo exactly.
+"""
+
+import dataclasses
+
+import numpy as np
+from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.primitives import MatrixGain, Multiplexer, Saturation
+
+from smclab.systems.controllers.gains import Gains, as_joint_vector
+
+__all__ = ["PdServo", "PdServoGains"]
+
+
+@dataclasses.dataclass(frozen=True)
+class PdServoGains(Gains):
+    """Gains of the stock NAO servo.
+
+    Aldebaran publishes none (the servo loop is a black box, nao_v5.md "Motors"); ours give a
+    stiff, well-damped position loop on the leg joints with their gear-reflected rotor inertia
+    (1.7e-3 to 4.1e-3 kg m^2 plus the links): ``Kp = 300 N m/rad`` (the 3 N m effort limits are
+    reached at 10 mrad of error: the stance hip roll carries about 2.6 N m in single support)
+    and ``Kd = 1.5 N m s/rad`` (``Kd/Kp = 5 ms`` of velocity lag; damping ratio 0.3-1 over the
+    joints' inertias; ``Kd h / J < 1`` keeps the explicit 1 ms plant step stable). With
+    ``Kp = 120`` the hip-roll sag of ~25 mrad made the walk fall within four steps.
+
+    Attributes
+    ----------
+    kp : float or array
+        Proportional gain (N m/rad), scalar or per joint.
+    kd : float or array
+        Derivative gain on the joint velocity (N m s/rad).
+    """
+
+    kp: float = 300.0
+    kd: float = 1.5
+
+    BOUNDS = {"kp": (1.0, 1000.0), "kd": (0.0, 4.0)}
+    POSITIVE = ("kp",)
+    TUNABLE = ("kp", "kd")
+
+
+class PdServo(Diagram):
+    """``tau = sat(Kp (q_cmd - q) - Kd v, tau_max)`` from C++ primitives.
+
+    Input ports ``command`` (n) and ``state`` (2n: q then v of the servoed joints); output port
+    ``control`` (n).
+
+    Parameters
+    ----------
+    kp, kd : float or array_like
+        Gains, scalar or per joint (N m/rad, N m s/rad).
+    effort_limits : array_like, shape (n,)
+        ``tau_max`` per joint (N m), > 0.
+    """
+
+    def __init__(self, kp, kd, effort_limits):
+        super().__init__()
+        limits = np.asarray(effort_limits, dtype=float)
+        if limits.ndim != 1 or limits.size == 0:
+            raise ValueError(f"effort_limits must be a 1-D array, got shape {limits.shape}")
+        if not np.all(np.isfinite(limits)) or np.any(limits <= 0):
+            raise ValueError(f"effort_limits must be finite and > 0, got {effort_limits!r}")
+        n = limits.size
+        gains = PdServoGains(kp=kp, kd=kd)
+        self.kp = as_joint_vector(gains.kp, n, "kp")
+        self.kd = as_joint_vector(gains.kd, n, "kd")
+        self.effort_limits = limits
+        self.num_joints = n
+        builder = DiagramBuilder()
+        mux = builder.AddNamedSystem("command_and_state", Multiplexer([n, 2 * n]))
+        gain = builder.AddNamedSystem("pd", MatrixGain(np.hstack(
+            [np.diag(self.kp), -np.diag(self.kp), -np.diag(self.kd)])))
+        saturation = builder.AddNamedSystem("effort_limit", Saturation(-limits, limits))
+        builder.Connect(mux.get_output_port(0), gain.get_input_port())
+        builder.Connect(gain.get_output_port(), saturation.get_input_port())
+        builder.ExportInput(mux.get_input_port(0), "command")
+        builder.ExportInput(mux.get_input_port(1), "state")
+        builder.ExportOutput(saturation.get_output_port(), "control")
+        builder.BuildInto(self)
+
+    def torque(self, command, q, v):
+        """The servo law in numpy, for checks: ``sat(Kp (command - q) - Kd v, tau_max)``."""
+        raw = self.kp * (np.asarray(command) - q) - self.kd * np.asarray(v)
+        return np.clip(raw, -self.effort_limits, self.effort_limits)
