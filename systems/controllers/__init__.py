@@ -2,12 +2,15 @@
 
 from smclab.systems.controllers.base import JointController
 from smclab.systems.controllers.gains import Gains
+from smclab.systems.controllers.pd import PdController, PdGains
 from smclab.systems.controllers.rise import RiseController, RiseGains
 from smclab.systems.controllers.twisting import TwistingController, TwistingGains
 
 __all__ = [
     "Gains",
     "JointController",
+    "PdController",
+    "PdGains",
     "RiseController",
     "RiseGains",
     "TwistingController",

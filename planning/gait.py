@@ -1,0 +1,453 @@
+"""Huang-style walking pattern for the planar exo walker (exo paper, seed 000, section 2, Fig. 1).
+
+After Huang et al., "Planning walking patterns for a biped robot" (IEEE T-RA 17(3), 2001), as the
+exo paper does: each step is a single-support phase (SS, one foot swings) followed by a
+double-support phase (DS, weight moves to the front foot). The parameters are the step length
+``D``, the hip's position ahead of the stance ankle at the start and at the end of SS (``D1``,
+``D2``), the foot angles at lift-off (``q_b``, about the toe) and at strike (``q_f``, about the
+heel), the swing clearance and the step period. In a periodic gait the hip's position at the end
+of DS, measured from the rear ankle, is ``D3 = D + D1`` (it is the next step's ``D1`` seen from the
+foot that is about to swing), so two of the paper's three hip numbers are free.
+
+Every task-space curve (hip, trunk pitch, both feet) is continuous in position and velocity at
+every phase switch: the feet start and stop each phase at rest (minimum-jerk profiles) and the
+hip follows one clamped C2 cubic spline through its knots. The joint references come from the
+planar leg IK (:mod:`smclab.planning.leg_ik`) sampled on a fine grid, with velocities from the
+IK's derivative, as a cubic Hermite ``PiecewisePolynomial``.
+
+The walk starts and ends at rest in a staggered stance (right foot behind): ``start_hold``
+seconds standing, an ``initial_shift`` DS that moves the hip over the left foot, ``steps`` steps,
+a ``final_shift`` DS that brings the hip between the feet, then standing until ``duration``.
+"""
+
+import dataclasses
+import math
+
+import numpy as np
+from pydrake.trajectories import PiecewisePolynomial
+
+from smclab.planning.leg_ik import EXO7_LEG, leg_ik
+from smclab.planning.torso import TorsoTrajectory
+
+__all__ = ["GaitParameters", "GaitPlan", "minimum_jerk", "plan_gait"]
+
+JOINT_NAMES = ("left_hip", "left_knee", "left_ankle", "right_hip", "right_knee", "right_ankle")
+FOOT_Y = {"left": 0.09, "right": -0.09}  # exo7.urdf: hips 0.09 m either side of the trunk
+REACH_MARGIN = 0.005  # m: the knee never straightens completely (a singular IK)
+
+
+def minimum_jerk(tau):
+    """``s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5`` and its first two derivatives, ``tau`` in [0, 1].
+
+    Rest-to-rest: ``s, s', s''`` are ``0, 0, 0`` at ``tau = 0`` and ``1, 0, 0`` at ``tau = 1``.
+    """
+    tau = np.clip(np.asarray(tau, dtype=float), 0.0, 1.0)
+    return (tau**3 * (10 - 15 * tau + 6 * tau**2), 30 * tau**2 * (1 - tau) ** 2,
+            60 * tau * (1 - tau) * (1 - 2 * tau))
+
+
+@dataclasses.dataclass(frozen=True)
+class GaitParameters:
+    """Parameters of the Huang-style gait (SI units); validated at construction.
+
+    Attributes
+    ----------
+    step_length : float
+        ``D``, the distance between consecutive footholds of opposite feet.
+    step_period : float
+        ``Tc``, SS plus DS duration of one step.
+    double_support : float
+        ``Td``, DS duration, in ``(0, step_period)``.
+    hip_start, hip_end : float
+        ``D1``, ``D2``: hip ahead of the stance ankle at the start and at the end of SS.
+    hip_height : float
+        Hip height above the ground (constant).
+    clearance : float
+        Rise of the swing ankle above its standing height at mid-swing (>= 0).
+    lift_off_angle, strike_angle : float
+        ``q_b``, ``q_f`` (rad, >= 0): foot pitch about the toe at lift-off, about the heel at
+        strike.
+    steps : int
+        Number of steps.
+    stand_hip : float
+        Hip ahead of the rear ankle while standing, before and after the walk.
+    start_hold, initial_shift, final_shift : float
+        Standing time before walking, and the durations of the first and the last DS.
+    """
+
+    step_length: float = 0.30
+    step_period: float = 0.9
+    double_support: float = 0.25
+    hip_start: float = -0.05
+    hip_end: float = 0.12
+    hip_height: float = 0.88
+    clearance: float = 0.04
+    lift_off_angle: float = 0.0
+    strike_angle: float = 0.0
+    steps: int = 8
+    stand_hip: float = 0.15
+    start_hold: float = 0.3
+    initial_shift: float = 0.6
+    final_shift: float = 0.6
+
+    def __post_init__(self):
+        for field in dataclasses.fields(self):
+            value = getattr(self, field.name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) \
+                    or not math.isfinite(value):
+                raise ValueError(f"gait parameter {field.name!r} must be a finite number, got "
+                                 f"{value!r}")
+        positive = ("step_length", "step_period", "double_support", "hip_height",
+                    "initial_shift", "final_shift")
+        for name in positive:
+            if getattr(self, name) <= 0:
+                raise ValueError(f"gait parameter {name!r} must be > 0, got "
+                                 f"{getattr(self, name)!r}")
+        for name in ("clearance", "lift_off_angle", "strike_angle", "start_hold"):
+            if getattr(self, name) < 0:
+                raise ValueError(f"gait parameter {name!r} must be >= 0, got "
+                                 f"{getattr(self, name)!r}")
+        if int(self.steps) != self.steps or self.steps < 1:
+            raise ValueError(f"gait parameter 'steps' must be an integer >= 1, got "
+                             f"{self.steps!r}")
+        if self.double_support >= self.step_period:
+            raise ValueError(f"gait parameter 'double_support' ({self.double_support!r} s) must "
+                             f"be shorter than 'step_period' ({self.step_period!r} s)")
+        if self.hip_end <= self.hip_start:
+            raise ValueError(f"gait parameter 'hip_end' (D2 = {self.hip_end!r}) must exceed "
+                             f"'hip_start' (D1 = {self.hip_start!r}): the hip moves forward in SS")
+        if self.hip_end - self.hip_start >= self.step_length:
+            raise ValueError(f"gait parameter 'step_length' ({self.step_length!r} m) must exceed "
+                             f"'hip_end' - 'hip_start' ({self.hip_end - self.hip_start:g} m): "
+                             "the hip moves forward in DS too")
+        for name in ("lift_off_angle", "strike_angle"):
+            if getattr(self, name) > 0.6:
+                raise ValueError(f"gait parameter {name!r} must be <= 0.6 rad, got "
+                                 f"{getattr(self, name)!r}")
+
+    @property
+    def hip_end_double_support(self):
+        """``D3 = D + D1``: the hip ahead of the rear ankle at the end of DS."""
+        return self.step_length + self.hip_start
+
+    @property
+    def single_support(self):
+        """SS duration ``Tc - Td``."""
+        return self.step_period - self.double_support
+
+    @property
+    def walking_time(self):
+        """Time at which the walker is standing still again."""
+        return (self.start_hold + self.initial_shift + self.steps * self.step_period
+                - self.double_support + self.final_shift)
+
+    def replace(self, **changes):
+        """A validated copy with ``changes``."""
+        return dataclasses.replace(self, **changes)
+
+
+class _Foot:
+    """Piecewise pose of one foot: a list of ``(t0, t1, kind, data)`` segments."""
+
+    def __init__(self, x0, geometry):
+        self.geometry = geometry
+        self.segments = []
+        self.x = x0  # current foothold (ankle x when flat)
+        self.t = 0.0
+
+    def hold_until(self, t1):
+        if t1 > self.t:
+            self.segments.append((self.t, t1, "flat", (self.x,)))
+            self.t = t1
+
+    def toe_off(self, t1, angle):
+        self.segments.append((self.t, t1, "toe", (self.x, angle)))
+        self.t = t1
+
+    def swing(self, t1, x1, lift_angle, strike_angle, clearance):
+        self.segments.append((self.t, t1, "swing", (self.x, x1, lift_angle, strike_angle,
+                                                    clearance)))
+        self.x, self.t = x1, t1
+
+    def heel_down(self, t1, angle):
+        self.segments.append((self.t, t1, "heel", (self.x, angle)))
+        self.t = t1
+
+    def pose(self, t):
+        """Ankle ``(x, z)``, foot pitch, and heel/toe-on-ground flags at times ``t``."""
+        g = self.geometry
+        t = np.asarray(t, dtype=float)
+        ankle = np.empty(t.shape + (2,))
+        psi = np.empty(t.shape)
+        heel_on = np.zeros(t.shape, dtype=bool)
+        toe_on = np.zeros(t.shape, dtype=bool)
+        for i, (t0, t1, kind, data) in enumerate(self.segments):
+            first, last = i == 0, i == len(self.segments) - 1
+            mask = ((t >= t0) | first) & ((t < t1) | last)
+            if not np.any(mask):
+                continue
+            s = minimum_jerk((t[mask] - t0) / (t1 - t0))[0]
+            if kind == "flat":
+                ankle[mask] = (data[0], g.ankle_height)
+                psi[mask] = 0.0
+                heel_on[mask] = toe_on[mask] = True
+            elif kind == "toe":  # rotate about the toe, toes down: psi from 0 to -q_b
+                x, angle = data
+                p = -angle * s
+                ankle[mask, 0] = x + g.toe - g.toe * np.cos(p) - g.ankle_height * np.sin(p)
+                ankle[mask, 1] = -g.toe * np.sin(p) + g.ankle_height * np.cos(p)
+                psi[mask] = p
+                toe_on[mask] = True
+                heel_on[mask] = p == 0.0
+            elif kind == "heel":  # rotate about the heel, toes up: psi from q_f to 0
+                x, angle = data
+                p = angle * (1 - s)
+                ankle[mask, 0] = x - g.heel + g.heel * np.cos(p) - g.ankle_height * np.sin(p)
+                ankle[mask, 1] = g.heel * np.sin(p) + g.ankle_height * np.cos(p)
+                psi[mask] = p
+                heel_on[mask] = True
+                toe_on[mask] = p == 0.0
+            else:  # swing from the lift-off pose to the strike pose, rest to rest
+                x0, x1, q_b, q_f, clearance = data
+                start = _rotated_about(x0 + g.toe, -q_b, g.toe, g)
+                end = _rotated_about(x1 - g.heel, q_f, -g.heel, g)
+                tau = (t[mask] - t0) / (t1 - t0)
+                mid = g.ankle_height + clearance - 0.5 * (start[1] + end[1])
+                ankle[mask, 0] = start[0] + (end[0] - start[0]) * s
+                ankle[mask, 1] = (start[1] + (end[1] - start[1]) * s
+                                  + max(mid, 0.0) * 64 * tau**3 * (1 - tau) ** 3)
+                psi[mask] = -q_b + (q_f + q_b) * s
+        return ankle, psi, heel_on, toe_on
+
+
+def _rotated_about(x_pivot, pitch, lever, g):
+    """Ankle ``(x, z)`` of a foot pitched ``pitch`` about the ground point ``x_pivot``.
+
+    ``lever`` is the pivot's distance ahead of the ankle along the sole (toe > 0, heel < 0).
+    """
+    return (x_pivot - lever * np.cos(pitch) - g.ankle_height * np.sin(pitch),
+            -lever * np.sin(pitch) + g.ankle_height * np.cos(pitch))
+
+
+@dataclasses.dataclass
+class GaitPlan:
+    """A planned walk: task-space curves, joint references, stance schedule and ``zmp_des``.
+
+    Attributes
+    ----------
+    parameters : GaitParameters
+    torso : TorsoTrajectory
+    trajectory : PiecewisePolynomial
+        Joint positions (6 x 1), ``JOINT_NAMES`` order; ``derivative(1)``, ``derivative(2)`` give
+        ``v_d`` and ``a_d``.
+    joint_names : tuple of str
+    switch_times : ndarray
+        Times of every phase switch (SS/DS boundaries).
+    duration : float
+        End of the plan (standing still from ``parameters.walking_time`` on).
+    footholds : dict
+        ``{"left": [x, ...], "right": [x, ...]}``, the planned ankle x of every foothold.
+    """
+
+    parameters: GaitParameters
+    torso: TorsoTrajectory
+    trajectory: PiecewisePolynomial
+    joint_names: tuple
+    switch_times: np.ndarray
+    duration: float
+    footholds: dict
+    hip_x: PiecewisePolynomial
+    feet: dict
+    geometry: object
+
+    def hip(self, t):
+        """Hip ``(x, z)`` at ``t`` (shape ``t.shape + (2,)``) and its velocity."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        tc = np.clip(t, self.hip_x.start_time(), self.hip_x.end_time())
+        x = np.array([self.hip_x.value(s)[0, 0] for s in tc])
+        dx = self.hip_x.derivative(1)
+        xd = np.array([dx.value(s)[0, 0] for s in tc])
+        xd[(t < self.hip_x.start_time()) | (t > self.hip_x.end_time())] = 0.0
+        z = np.full_like(x, self.parameters.hip_height)
+        return np.stack([x, z], axis=-1), np.stack([xd, np.zeros_like(xd)], axis=-1)
+
+    def task(self, t):
+        """Task-space curves at ``t``: hip, trunk pitch, each foot's ankle and pitch."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        hip, _ = self.hip(t)
+        out = {"hip": hip, "theta": self.torso(t)[0]}
+        for side, foot in self.feet.items():
+            ankle, psi, heel_on, toe_on = foot.pose(t)
+            out[f"{side}_ankle"], out[f"{side}_psi"] = ankle, psi
+            out[f"{side}_heel_on"], out[f"{side}_toe_on"] = heel_on, toe_on
+        return out
+
+    def joint_positions(self, t):
+        """Joint angles from the IK of the task curves at ``t`` (N x 6), no interpolation."""
+        task = self.task(t)
+        legs = [leg_ik(task["hip"], task[f"{side}_ankle"], task["theta"], task[f"{side}_psi"],
+                       self.geometry) for side in ("left", "right")]
+        return np.concatenate(legs, axis=-1)
+
+    def stance(self, t):
+        """Feet flat on the ground per the plan, ``(N, 2)`` booleans ``[left, right]``."""
+        task = self.task(t)
+        return np.stack([task[f"{s}_heel_on"] & task[f"{s}_toe_on"] for s in ("left", "right")],
+                        axis=-1)
+
+    def support_points(self, t):
+        """Planned ground contact points ``(x, y)`` at one time ``t`` (list of pairs)."""
+        task = self.task([t])
+        g, points = self.geometry, []
+        for side in ("left", "right"):
+            x = task[f"{side}_ankle"][0, 0]
+            psi = task[f"{side}_psi"][0]
+            if task[f"{side}_heel_on"][0]:
+                points.append((x - g.heel * np.cos(psi) - g.ankle_height * np.sin(psi)
+                               if psi else x - g.heel, FOOT_Y[side]))
+            if task[f"{side}_toe_on"][0]:
+                points.append((x + g.toe * np.cos(psi) - g.ankle_height * np.sin(psi)
+                               if psi else x + g.toe, FOOT_Y[side]))
+        return points
+
+    def zmp_desired(self, t):
+        """``zmp_des``: middle of the planned support polygon, ``(N, 2)`` world x-y."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        out = np.empty((t.size, 2))
+        for k, s in enumerate(t):
+            points = np.array(self.support_points(s))
+            out[k] = 0.5 * (points.min(axis=0) + points.max(axis=0))
+        return out
+
+    def stance_trajectory(self, sample_period=1e-3):
+        """The stance flags as a zero-order-hold ``PiecewisePolynomial`` (2 x 1, 1.0 = flat)."""
+        t = np.arange(0.0, self.duration + sample_period, sample_period)
+        return PiecewisePolynomial.ZeroOrderHold(t, self.stance(t).T.astype(float))
+
+    def plant_motion(self, t):
+        """Planned plant positions, velocities and accelerations at ``t`` (each N x 9).
+
+        Columns: base ``(x, z, pitch)`` then the six joints, the order of ``exo7.urdf``.
+        """
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        hip, hip_v = self.hip(t)
+        inside = (t >= self.hip_x.start_time()) & (t <= self.hip_x.end_time())
+        dd = self.hip_x.derivative(2)
+        hip_a = np.array([dd.value(s)[0, 0] for s in np.clip(t, self.hip_x.start_time(),
+                                                              self.hip_x.end_time())]) * inside
+        theta = self.torso(t)
+        d1, d2 = self.trajectory.derivative(1), self.trajectory.derivative(2)
+        q = np.array([self.trajectory.value(s).ravel() for s in t])
+        v = np.array([d1.value(s).ravel() for s in t])
+        a = np.array([d2.value(s).ravel() for s in t])
+        zeros = np.zeros_like(t)
+        return (np.column_stack([hip[:, 0], hip[:, 1], theta[0], q]),
+                np.column_stack([hip_v[:, 0], zeros, theta[1], v]),
+                np.column_stack([hip_a, zeros, theta[2], a]))
+
+    def initial_positions(self):
+        """Plant positions at ``t = 0``: base ``(x, z, pitch)`` then the six joints."""
+        hip, _ = self.hip([0.0])
+        theta = self.torso(0.0)[0]
+        return np.concatenate([[hip[0, 0], hip[0, 1], float(theta)],
+                               self.trajectory.value(0.0).ravel()])
+
+
+def plan_gait(parameters=None, torso=None, *, duration=None, sample_period=5e-3,
+              geometry=EXO7_LEG):
+    """Plan a walk; all checks run before anything is simulated.
+
+    Parameters
+    ----------
+    parameters : GaitParameters, optional
+    torso : TorsoTrajectory, optional
+        Trunk pitch; default a 0.05 rad lean at the step period.
+    duration : float, optional
+        Length of the plan (default: the walking time plus 0.5 s of standing).
+    sample_period : float
+        Grid of the IK samples behind the joint splines (s).
+    geometry : LegGeometry
+
+    Returns
+    -------
+    GaitPlan
+
+    Raises
+    ------
+    ValueError
+        Naming the parameter: a step longer than the legs reach, a hip too high, bad durations.
+    """
+    p = GaitParameters() if parameters is None else parameters
+    if not isinstance(p, GaitParameters):
+        raise ValueError(f"parameters must be GaitParameters, got {type(p).__name__}")
+    torso = TorsoTrajectory(period=p.step_period) if torso is None else torso
+    if p.hip_height > geometry.reach + geometry.ankle_height - REACH_MARGIN:
+        raise ValueError(f"gait parameter 'hip_height' ({p.hip_height!r} m) is above what the "
+                         f"straight leg reaches ({geometry.reach + geometry.ankle_height:.4f} m)")
+    _check_reach(p, geometry)
+    end = p.walking_time + 0.5 if duration is None else float(duration)
+    if not math.isfinite(end) or end <= 0:
+        raise ValueError(f"duration must be > 0, got {duration!r}")
+
+    D, Tss, Td = p.step_length, p.single_support, p.double_support
+    feet = {"left": _Foot(D, geometry), "right": _Foot(0.0, geometry)}
+    stance, swing = "left", "right"
+    t = p.start_hold + p.initial_shift
+    knots_t, knots_x = [p.start_hold], [p.stand_hip]
+    switches = [p.start_hold, t]
+    feet[swing].hold_until(t - min(Td, p.initial_shift))
+    feet[swing].toe_off(t, p.lift_off_angle)
+    for k in range(p.steps):
+        x_stance = feet[stance].x
+        knots_t.append(t)
+        knots_x.append(x_stance + p.hip_start)
+        feet[swing].swing(t + Tss, x_stance + D, p.lift_off_angle, p.strike_angle, p.clearance)
+        t += Tss
+        knots_t.append(t)
+        knots_x.append(x_stance + p.hip_end)
+        switches.append(t)
+        last = k == p.steps - 1
+        shift = p.final_shift if last else Td
+        feet[swing].heel_down(t + min(Td, shift), p.strike_angle)
+        feet[stance].hold_until(t)
+        if not last:
+            feet[stance].toe_off(t + Td, p.lift_off_angle)
+        t += shift
+        switches.append(t)
+        stance, swing = swing, stance
+    knots_t.append(t)
+    knots_x.append(min(feet["left"].x, feet["right"].x) + p.stand_hip)
+    for foot in feet.values():
+        foot.hold_until(max(end, t) + 1.0)
+    hip_x = PiecewisePolynomial.CubicWithContinuousSecondDerivatives(
+        np.array(knots_t), np.array(knots_x)[np.newaxis, :], np.zeros(1), np.zeros(1))
+
+    plan = GaitPlan(parameters=p, torso=torso, trajectory=None, joint_names=JOINT_NAMES,
+                    switch_times=np.array(switches), duration=end,
+                    footholds={s: [seg[3][0] for seg in f.segments if seg[2] == "flat"]
+                               for s, f in feet.items()},
+                    hip_x=hip_x, feet=feet, geometry=geometry)
+    grid = np.arange(0.0, end + 0.5 * sample_period, sample_period)
+    grid[-1] = end
+    q = plan.joint_positions(grid)
+    h = 1e-6  # central difference of the (smooth) IK for exact-to-round-off velocities
+    v = (plan.joint_positions(grid + h) - plan.joint_positions(grid - h)) / (2 * h)
+    plan.trajectory = PiecewisePolynomial.CubicHermite(grid, q.T, v.T)
+    return plan
+
+
+def _check_reach(p, g):
+    """Raise ``ValueError`` if a planned stance is beyond the legs' reach."""
+    limit = g.reach - REACH_MARGIN
+    # Rear leg at the end of DS (about to lift off, pitched about its toe) and front leg at the
+    # start of DS (just struck, pitched about its heel), seen from the hip.
+    rear_x, rear_z = _rotated_about(g.toe, -p.lift_off_angle, g.toe, g)
+    front_x, front_z = _rotated_about(-g.heel, p.strike_angle, -g.heel, g)
+    worst = max(math.hypot(p.hip_end_double_support - rear_x, p.hip_height - rear_z),
+                math.hypot(p.step_length - p.hip_end - front_x, p.hip_height - front_z),
+                math.hypot(p.hip_start, p.hip_height - g.ankle_height),
+                math.hypot(p.hip_end, p.hip_height - g.ankle_height))
+    if worst > limit:
+        raise ValueError(f"gait parameter 'step_length' ({p.step_length!r} m) is longer than the "
+                         f"legs reach at hip height {p.hip_height!r} m: a hip-ankle distance of "
+                         f"{worst:.4f} m exceeds {limit:.4f} m")
