@@ -1,0 +1,39 @@
+"""A short closed-loop walk: it walks, it does not fall, and ZMP and CoP agree."""
+
+import numpy as np
+import pytest
+
+from smclab.diagrams.exo import run_exo, walk_plan
+from smclab.diagrams.exo_setup import walk_metrics
+
+
+@pytest.fixture(scope="module")
+def walk():
+    # The first 3.2 s of the 10 s walk: start, two steps.
+    return run_exo("pd", duration=3.2, plan=walk_plan(10.0), progress=False)
+
+
+def test_walks_without_falling(walk):
+    m = walk_metrics(walk)
+    assert not walk.fell
+    assert m["steps"] >= 2
+    assert m["distance"] > 0.5
+    # The hip stays near its planned height (0.88 m) and the trunk upright.
+    assert np.all(np.abs(walk.base_position[:, 2] - 0.88) < 0.03)
+    assert np.max(np.sqrt(np.mean(walk.error**2, axis=0))) < 0.05
+
+
+def test_zmp_and_cop_agree_while_a_foot_is_flat(walk):
+    m = walk_metrics(walk)
+    assert m["flat_samples"] > 0.8 * walk.time.size
+    assert m["zmp_cop_gap_mean"] < 1e-3
+    assert m["zmp_cop_gap_p95"] < 2e-3
+
+
+def test_result_round_trip(walk, tmp_path):
+    walk.save(tmp_path / "run.npz")
+    from smclab.diagrams.result import RunResult
+
+    loaded = RunResult.load(tmp_path / "run.npz")
+    np.testing.assert_array_equal(loaded.zmp, walk.zmp)
+    assert loaded.metadata["walk"]["steps"] == walk.metadata["walk"]["steps"]

@@ -1,0 +1,104 @@
+"""The Huang-style gait: continuity at phase switches, consistency with the IK, bad input."""
+
+import numpy as np
+import pytest
+
+from smclab.planning.gait import GaitParameters, plan_gait
+from smclab.planning.leg_ik import EXO7_LEG, leg_fk
+from smclab.planning.torso import TorsoTrajectory
+
+EPS = 1e-7
+
+
+@pytest.fixture(scope="module")
+def plan():
+    # Non-zero foot angles exercise the toe-off and heel-strike rotations.
+    params = GaitParameters(steps=3, lift_off_angle=0.15, strike_angle=0.1, hip_height=0.86,
+                            step_length=0.28)
+    return plan_gait(params, TorsoTrajectory(offset=0.05, amplitude=0.03, period=0.9))
+
+
+def test_joint_references_continuous_at_switches(plan):
+    traj, vel = plan.trajectory, plan.trajectory.derivative(1)
+    for t in plan.switch_times:
+        q_before, q_after = traj.value(t - EPS).ravel(), traj.value(t + EPS).ravel()
+        v_before, v_after = vel.value(t - EPS).ravel(), vel.value(t + EPS).ravel()
+        np.testing.assert_allclose(q_before, q_after, atol=1e-5)
+        np.testing.assert_allclose(v_before, v_after, atol=1e-3)
+
+
+def test_task_space_continuous_at_switches(plan):
+    h = 1e-6
+    for t in plan.switch_times:
+        left = plan.task([t - 2 * h, t - h])
+        right = plan.task([t + h, t + 2 * h])
+        for key in ("hip", "left_ankle", "right_ankle", "left_psi", "right_psi"):
+            a, b = np.asarray(left[key]), np.asarray(right[key])
+            np.testing.assert_allclose(a[1], b[0], atol=1e-5, err_msg=f"{key} at {t}")
+            slope_left, slope_right = (a[1] - a[0]) / h, (b[1] - b[0]) / h
+            np.testing.assert_allclose(slope_left, slope_right, atol=2e-3,
+                                       err_msg=f"{key} velocity at {t}")
+
+
+def test_references_reproduce_the_task(plan):
+    t = np.linspace(0.0, plan.duration, 97)
+    task = plan.task(t)
+    q = np.array([plan.trajectory.value(s).ravel() for s in t])
+    for side, cols in (("left", slice(0, 3)), ("right", slice(3, 6))):
+        _, ankle, psi = leg_fk(task["hip"], q[:, cols], task["theta"])
+        np.testing.assert_allclose(ankle, task[f"{side}_ankle"], atol=2e-5)
+        np.testing.assert_allclose(psi, task[f"{side}_psi"], atol=2e-4)
+
+
+def test_feet_flat_on_the_ground_in_stance(plan):
+    t = np.linspace(0.0, plan.duration, 400)
+    task, stance = plan.task(t), plan.stance(t)
+    for k, side in enumerate(("left", "right")):
+        flat = stance[:, k]
+        np.testing.assert_allclose(task[f"{side}_ankle"][flat, 1], EXO7_LEG.ankle_height)
+        np.testing.assert_allclose(task[f"{side}_psi"][flat], 0.0)
+    touching = np.column_stack([task[f"{s}_heel_on"] | task[f"{s}_toe_on"]
+                                for s in ("left", "right")])
+    assert np.all(touching.any(axis=1))  # never both feet in the air
+    assert np.all(touching | ~stance)
+    assert not np.all(stance.all(axis=1))  # single support happens
+
+
+def test_zmp_desired_is_middle_of_the_stance_foot(plan):
+    p = plan.parameters
+    t = p.start_hold + p.initial_shift + 0.5 * p.single_support  # mid-SS of the first step
+    left_x = plan.task([t])["left_ankle"][0, 0]
+    assert plan.stance([t])[0].tolist() == [True, False]
+    assert plan.zmp_desired([t])[0, 0] == pytest.approx(left_x + EXO7_LEG.sole_middle)
+
+
+def test_clearance_reached_at_mid_swing(plan):
+    p = plan.parameters
+    t = p.start_hold + p.initial_shift + 0.5 * p.single_support
+    z = plan.task([t])["right_ankle"][0, 1]
+    assert z == pytest.approx(EXO7_LEG.ankle_height + p.clearance, abs=1e-9)
+
+
+@pytest.mark.parametrize("changes, name", [
+    ({"step_length": 0.9}, "step_length"),
+    ({"step_length": -0.3}, "step_length"),
+    ({"step_period": -1.0}, "step_period"),
+    ({"double_support": -0.1}, "double_support"),
+    ({"double_support": 1.2}, "double_support"),
+    ({"clearance": -0.01}, "clearance"),
+    ({"initial_shift": 0.0}, "initial_shift"),
+    ({"hip_height": 1.2}, "hip_height"),
+    ({"steps": 0}, "steps"),
+    ({"lift_off_angle": -0.1}, "lift_off_angle"),
+    ({"hip_start": 0.2}, "hip_end"),
+])
+def test_bad_parameters_raise_naming_the_parameter(changes, name):
+    with pytest.raises(ValueError, match=name):
+        plan_gait(GaitParameters().replace(**changes))
+
+
+def test_bad_torso_parameters():
+    with pytest.raises(ValueError, match="amplitude"):
+        TorsoTrajectory(amplitude=-0.1)
+    with pytest.raises(ValueError, match="period"):
+        TorsoTrajectory(period=0.0)
