@@ -1,0 +1,85 @@
+"""Real-time factor of the exo walk (simulated seconds per wall second).
+
+Times the closed-loop walker (``smclab.diagrams.exo``: discrete SAP plant at 1 ms, Python PD +
+stance-constrained nominal model, Python ZMP and CoP systems, loggers at 1 ms) and, inside the
+same run, the same plant and references with the Python controller, ZMP and CoP systems left out
+(the plant held by a constant torque), so the ratio shows what the Python per-tick work costs.
+
+Usage::
+
+    python benchmarks/bench_exo.py [--duration 10] [--repeats 1] [--quick]
+"""
+
+import argparse
+import statistics
+import time
+
+import numpy as np
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource
+
+from smclab.diagrams.exo import make_exo_diagram, make_exo_plant, settle_offset, walk_plan
+
+
+def time_walk(duration, plan):
+    """Wall seconds of the closed-loop walk (building excluded) and whether it stayed up."""
+    setup = make_exo_diagram("pd", plan=plan, duration=duration)
+    context = setup.diagram.CreateDefaultContext()
+    plant_context = setup.plant.GetMyContextFromRoot(context)
+    q0 = plan.initial_positions()
+    q0[1] += settle_offset(setup.plant, q0)
+    setup.plant.SetPositions(plant_context, q0)
+    simulator = Simulator(setup.diagram, context)
+    simulator.Initialize()
+    start = time.perf_counter()
+    simulator.AdvanceTo(duration)
+    wall = time.perf_counter() - start
+    return wall, setup.plant.GetPositions(plant_context)[1] > 0.6
+
+
+def time_plant_only(duration, plan):
+    """Wall seconds of the bare plant (contact, SAP) under a constant standing torque."""
+    builder = DiagramBuilder()
+    plant = make_exo_plant(1e-3, builder)
+    source = builder.AddSystem(ConstantVectorSource(np.zeros(6)))
+    builder.Connect(source.get_output_port(), plant.get_actuation_input_port())
+    diagram = builder.Build()
+    context = diagram.CreateDefaultContext()
+    plant_context = plant.GetMyContextFromRoot(context)
+    q0 = plan.initial_positions()
+    q0[1] += settle_offset(plant, q0)
+    plant.SetPositions(plant_context, q0)
+    simulator = Simulator(diagram, context)
+    simulator.Initialize()
+    start = time.perf_counter()
+    simulator.AdvanceTo(duration)
+    return time.perf_counter() - start
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--duration", type=float, default=10.0)
+    parser.add_argument("--repeats", type=int, default=1)
+    parser.add_argument("--quick", action="store_true", help="2 s, 1 repeat (a CI smoke run)")
+    args = parser.parse_args(argv)
+    if args.quick:
+        args.duration, args.repeats = 2.0, 1
+    plan = walk_plan(max(args.duration, 10.0))
+    walks, bare, upright = [], [], True
+    for _ in range(args.repeats):
+        wall, up = time_walk(args.duration, plan)
+        walks.append(wall)
+        upright &= bool(up)
+        bare.append(time_plant_only(args.duration, plan))
+    wall, base = statistics.median(walks), statistics.median(bare)
+    print(f"{args.duration:g} s simulated, plant step 1 ms, controller 1 ms, median of "
+          f"{args.repeats}; walker upright at the end: {upright}")
+    print(f"{'diagram':28s} {'wall (s)':>9s} {'real-time factor':>17s} {'ratio':>6s}")
+    print(f"{'plant only (C++)':28s} {base:9.3f} {args.duration / base:17.3f} {1.0:6.2f}")
+    print(f"{'closed-loop walk (smclab)':28s} {wall:9.3f} {args.duration / wall:17.3f} "
+          f"{wall / base:6.2f}")
+
+
+if __name__ == "__main__":
+    main()
