@@ -3,13 +3,14 @@
 The NAO paper walks on "a non perfectly flat carpet ... to create small obstacles" (section 5).
 Ours is a grid of square box tiles registered on the world body, each tile's top at a seeded
 random height in ``[0, max_height]``; the feet touch it through point contact. Around the tiles
-a flat floor (a half space at z = 0) catches whatever leaves the carpet.
+a flat floor (a 10 m box with its top at z = 0; a half space would make Drake warn about
+deformable contact) catches whatever leaves the carpet.
 """
 
 import dataclasses
 
 import numpy as np
-from pydrake.geometry import AddContactMaterial, Box, HalfSpace, ProximityProperties
+from pydrake.geometry import AddContactMaterial, Box, ProximityProperties
 from pydrake.math import RigidTransform
 from pydrake.multibody.plant import CoulombFriction
 
@@ -95,5 +96,6 @@ def add_carpet(plant, carpet):
         shade = 0.55 + 0.35 * (top / carpet.max_height if carpet.max_height else 0.0)
         plant.RegisterVisualGeometry(world, pose, shape, f"tile_{i}_{j}_visual",
                                      np.array([0.25, 0.3, shade, 1.0]))
-    plant.RegisterCollisionGeometry(world, RigidTransform(), HalfSpace(), "floor", properties)
+    plant.RegisterCollisionGeometry(world, RigidTransform([0.0, 0.0, -TILE_DEPTH / 2]),
+                                    Box(10.0, 10.0, TILE_DEPTH), "floor", properties)
     return heights

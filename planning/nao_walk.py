@@ -13,6 +13,7 @@ import dataclasses
 import numpy as np
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
+from pydrake.planning import ZmpPlanner
 from pydrake.trajectories import PiecewisePolynomial
 
 from smclab.models import configure_parser, model_url
@@ -20,9 +21,10 @@ from smclab.planning.footsteps import GaitTiming, plan_footsteps
 from smclab.planning.nao_ik import FOOT_HEIGHT, HIP_OFFSET, LEG_JOINTS, nao_legs_ik
 from smclab.planning.preview import PreviewController
 from smclab.planning.swing import feet_trajectories
-from smclab.planning.zmp_reference import zmp_reference
+from smclab.planning.zmp_reference import polygon_margin, support_polygon, zmp_reference
 
-__all__ = ["ACTUATED_LEG_JOINTS", "WalkParameters", "WalkPlan", "plan_walk"]
+__all__ = ["ACTUATED_LEG_JOINTS", "WalkParameters", "WalkPlan", "plan_walk", "zmp_margins",
+           "zmp_planner_com"]
 
 #: The 11 actuated leg joints (RHipYawPitch follows LHipYawPitch through the coupler), in the
 #: plant's actuator order.
@@ -50,7 +52,8 @@ class WalkParameters:
     num_steps : int
         Steps in the plan.
     clearance : float
-        Peak sole height during a swing.
+        Peak sole height during a swing (NAO-like 15-20 mm; 20 mm clears the servo's sag
+        and the carpet's 3 mm bumps).
     zmp_forward, zmp_inward : float
         Where the ZMP reference sits on a stance sole: ahead of the ankle and towards the
         other foot (m). 25 mm inward (13 mm from the sole's inner edge) shrinks the lateral
@@ -69,7 +72,7 @@ class WalkParameters:
     step_length: float = 0.035
     side_step: float = 0.035
     num_steps: int = 24
-    clearance: float = 0.015
+    clearance: float = 0.02
     hip_height: float = 0.185
     zmp_forward: float = 0.02
     zmp_inward: float = 0.025
@@ -230,3 +233,30 @@ def plan_walk(scenario="straight", params=None, ground_height=0.0):
                     torso=torso, left_sole=feet["left"], right_sole=feet["right"],
                     swing=feet["swing"], footsteps=footsteps, com_height=float(com_height))
 
+
+
+def zmp_margins(plan, zmp=None):
+    """Signed distance (m, > 0 inside) of the planned ZMP to the support polygon, per sample.
+
+    ``zmp`` defaults to the cart-table ZMP of the CoM plan (``plan.zmp_planned``).
+    """
+    zmp = plan.zmp_planned if zmp is None else zmp
+    margins = np.empty(plan.times.size)
+    for k in range(plan.times.size):
+        feet = {"left": plan.left_sole[k, :2], "right": plan.right_sole[k, :2]}
+        margins[k] = polygon_margin(zmp[k], support_polygon(feet, plan.swing[k]))
+    return margins
+
+
+def zmp_planner_com(plan, r=1e-5):
+    """CoM (K, 2) that Drake's ``pydrake.planning.ZmpPlanner`` plans for ``plan``'s ZMP reference.
+
+    The reference is handed over as a first-order hold through the same samples, with the same
+    initial CoM (at rest) and height; ``r`` is the weight of the CoM acceleration in Drake's
+    LQR cost (small: close ZMP tracking, as in the preview controller).
+    """
+    planner = ZmpPlanner()
+    reference = PiecewisePolynomial.FirstOrderHold(plan.times, plan.zmp_reference.T)
+    x0 = np.concatenate([plan.com[0, :2], plan.com_velocity[0, :2]])
+    planner.Plan(reference, x0, plan.com_height, 9.81, np.eye(2), r * np.eye(2))
+    return np.array([planner.get_nominal_com(t).ravel() for t in plan.times])

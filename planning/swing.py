@@ -1,13 +1,18 @@
 """Feet trajectories of a footstep plan: stance feet fixed, swing feet on a smooth arc.
 
-The swing foot's horizontal motion follows the quintic smooth step ``s = 10 t^3 - 15 t^4 + 6 t^5``
-and its height the bump ``h 64 t^3 (1 - t)^3`` (``t`` the normalised swing time): both start and
-end with zero velocity and acceleration, so the foot lifts off and touches down flat and gently.
+The swing foot's height follows the bump ``h 64 t^3 (1 - t)^3`` (``t`` the normalised swing time)
+and its horizontal motion the quintic smooth step ``s = 10 u^3 - 15 u^4 + 6 u^5`` over the middle
+part ``u = (t - a) / (b - a)`` of the swing (:data:`HORIZONTAL_WINDOW`): both start and end with
+zero velocity and acceleration, and the foot rises before it moves and lands vertically, so a
+foot that sags a few millimetres under its servo does not drag on the carpet.
 """
 
 import numpy as np
 
-__all__ = ["feet_trajectories", "smooth_step", "swing_bump"]
+__all__ = ["HORIZONTAL_WINDOW", "feet_trajectories", "smooth_step", "swing_bump"]
+
+#: Fractions of the swing time between which the foot moves horizontally.
+HORIZONTAL_WINDOW = (0.15, 0.85)
 
 
 def smooth_step(t):
@@ -54,7 +59,8 @@ def feet_trajectories(plan, times, clearance, ground_height=0.0):
         during = (tau > 0) & (tau < 1)
         after = tau >= 1
         start, target = np.asarray(step.start), np.asarray(step.target)
-        s = smooth_step(tau[during])[:, np.newaxis]
+        a, b = HORIZONTAL_WINDOW
+        s = smooth_step((tau[during] - a) / (b - a))[:, np.newaxis]
         xyz[during, :2] = start + s * (target - start)
         xyz[during, 2] = ground_height + clearance * swing_bump(tau[during])
         xyz[after, :2] = target

@@ -1,0 +1,86 @@
+"""The ball kick delivers the configured impulse ``J = m (1 + e) v`` to the struck body."""
+
+import numpy as np
+import pytest
+from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
+from pydrake.multibody.tree import SpatialInertia, UnitInertia
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+
+from smclab.systems.disturbances import BallKick
+
+MASS, SPEED, RESTITUTION, DURATION = 0.45, 1.5, 0.5, 0.01
+IMPULSE = MASS * (1 + RESTITUTION) * SPEED  # 1.0125 N s
+
+
+def _kick(sample_period=None, times=(0.1, 0.3), body_index=None, direction=(1.0, 1.0, 0.0)):
+    from pydrake.multibody.tree import BodyIndex
+
+    return BallKick(BodyIndex(1) if body_index is None else body_index, [0.0, 0.0, 0.05],
+                    direction, times, ball_mass=MASS, speed=SPEED, restitution=RESTITUTION,
+                    duration=DURATION, sample_period=sample_period)
+
+
+def _force_at(kick, t):
+    context = kick.CreateDefaultContext()
+    context.SetTime(t)
+    return kick.GetOutputPort("force").Eval(context)
+
+
+def test_impulse_formula():
+    assert _kick().impulse == pytest.approx(IMPULSE)
+
+
+def test_integral_of_the_force_over_each_contact_equals_the_impulse():
+    kick = _kick()
+    for start in kick.times:
+        t = np.linspace(start - 0.005, start + DURATION + 0.005, 20001)
+        force = np.array([_force_at(kick, s) for s in t])
+        integral = np.trapezoid(force, t, axis=0)
+        np.testing.assert_allclose(integral, IMPULSE * np.array([1, 1, 0]) / np.sqrt(2),
+                                   rtol=1e-6)
+    assert np.all(_force_at(kick, 0.2) == 0.0)  # nothing between the hits
+    peak = np.linalg.norm(_force_at(kick, 0.1 + DURATION / 2))
+    assert peak == pytest.approx(np.pi * IMPULSE / (2 * DURATION))
+
+
+def test_sampled_pulse_sums_to_the_impulse_at_the_plant_step():
+    kick = _kick(sample_period=1e-3)
+    steps = np.arange(0.0, 0.2, 1e-3)
+    total = sum(np.linalg.norm(_force_at(kick, t)) for t in steps) * 1e-3
+    assert total == pytest.approx(IMPULSE, rel=1e-9)
+
+
+def test_free_body_gains_the_impulse_as_momentum():
+    builder = DiagramBuilder()
+    plant, _ = AddMultibodyPlantSceneGraph(builder, 1e-3)
+    body = plant.AddRigidBody("ball_target", SpatialInertia(
+        2.0, np.zeros(3), UnitInertia.SolidBox(0.1, 0.1, 0.1)))
+    plant.mutable_gravity_field().set_gravity_vector(np.zeros(3))
+    plant.Finalize()
+    kick = builder.AddSystem(_kick(sample_period=1e-3, times=(0.05,), body_index=body.index(),
+                                   direction=(0.0, -1.0, 0.0)))
+    builder.Connect(kick.GetOutputPort("spatial_forces"),
+                    plant.get_applied_spatial_force_input_port())
+    diagram = builder.Build()
+    context = diagram.CreateDefaultContext()
+    Simulator(diagram, context).AdvanceTo(0.1)
+    velocity = plant.EvalBodySpatialVelocityInWorld(plant.GetMyContextFromRoot(context), body)
+    np.testing.assert_allclose(2.0 * velocity.translational(), [0.0, -IMPULSE, 0.0], atol=1e-9)
+
+
+@pytest.mark.parametrize("kwargs,culprit", [
+    ({"restitution": 1.5}, "restitution"),
+    ({"speed": 0.0}, "speed"),
+    ({"direction": (0.0, 0.0, 0.0)}, "direction"),
+    ({"duration": -1.0}, "duration"),
+])
+def test_bad_kick_parameters_raise(kwargs, culprit):
+    from pydrake.multibody.tree import BodyIndex
+
+    args = dict(body_index=BodyIndex(1), point=[0, 0, 0], direction=(1.0, 0.0, 0.0),
+                times=(1.0,))
+    args.update({k: v for k, v in kwargs.items() if k in args})
+    options = {k: v for k, v in kwargs.items() if k not in args}
+    with pytest.raises(ValueError, match=culprit):
+        BallKick(**args, **options)

@@ -1,0 +1,78 @@
+"""The stock-PD NAO walks the issue's scenarios on the uneven carpet (full 14 s runs)."""
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from smclab.diagrams.nao import run_nao
+from smclab.diagrams.result import RunResult
+
+
+@pytest.fixture(scope="module")
+def straight():
+    return run_nao("straight", duration=14.0, progress=False)
+
+
+@pytest.fixture(scope="module")
+def right():
+    return run_nao("right", duration=14.0, progress=False)
+
+
+def test_straight_walks_20_steps_and_half_a_metre_without_falling(straight):
+    result = straight.metadata["result"]
+    assert not straight.fell
+    assert result["steps"] >= 20
+    assert result["distance_forward"] >= 0.5
+    assert straight.base_position[:, 2].min() > 0.25  # the torso never sagged towards a fall
+
+
+def test_right_side_steps_30_cm_without_falling(right):
+    assert not right.fell
+    assert right.metadata["result"]["steps"] >= 20
+    assert right.metadata["result"]["distance_right"] >= 0.3
+
+
+def test_hip_yaw_pitch_angles_stay_equal_during_the_walk(straight):
+    assert straight.metadata["result"]["coupler_max_error"] < 1e-4
+    # The left one is servoed to zero but does move under the walk's loads.
+    assert np.max(np.abs(straight.q[:, 0])) > 1e-3
+
+
+def test_walk_tracks_its_references_and_logs_contacts(straight, tmp_path):
+    rms = np.sqrt(np.mean(straight.error[straight.time > 1.0] ** 2, axis=0))
+    assert np.all(rms < 0.05)  # radians, every joint
+    cop = straight.cop[~np.isnan(straight.cop[:, 0])]
+    assert cop.shape[0] > 0.95 * straight.time.size  # feet on the carpet nearly always
+    straight.save(tmp_path / "run.npz")
+    loaded = RunResult.load(tmp_path / "run.npz")
+    np.testing.assert_array_equal(loaded.base_position, straight.base_position)
+    assert loaded.metadata["walk"]["num_steps"] == 24
+
+
+def test_kicks_reports_the_applied_impulses_and_whether_it_fell():
+    result = run_nao("kicks", duration=4.6, progress=False)
+    kick = result.metadata["kick"]
+    assert kick["times"] == (4.0, 10.0) or list(kick["times"]) == [4.0, 10.0]
+    # One hit inside the horizon, delivered in full at the plant step.
+    assert result.metadata["result"]["applied_impulse"] == pytest.approx(kick["impulse"],
+                                                                         rel=1e-9)
+    assert kick["impulse"] == pytest.approx(0.45 * 1.5 * 1.5)
+    assert isinstance(result.fell, bool)
+    assert result.fell == (not np.isnan(result.fall_time))
+
+
+def test_unknown_scenario_exits_2():
+    process = subprocess.run([sys.executable, "-m", "smclab.diagrams.cli", "run", "nao",
+                              "--scenario", "backwards", "--quiet"], capture_output=True,
+                             text=True, timeout=120)
+    assert process.returncode == 2
+    assert "backwards" in process.stderr and len(process.stderr.strip().splitlines()) == 1
+
+
+def test_unreachable_step_raises_before_simulating():
+    from smclab.planning.nao_walk import WalkParameters
+
+    with pytest.raises(ValueError, match="step_length"):
+        run_nao("straight", params=WalkParameters(step_length=0.3), progress=False)
