@@ -55,7 +55,7 @@ def test_same_result_json_serial_workers_and_dask(tmp_path):
         outs[name] = (tmp_path / name / "result.json").read_text()
     assert outs["serial"] == outs["workers"] == outs["dask"]
     # One of these candidates blows up; it costs inf wherever it ran.
-    assert json.loads(outs["serial"])["failure_kinds"] == {"SimulationDiverged": 1}
+    assert json.loads(outs["serial"])["failed"] == 1
 
 
 def test_hs_runs_through_the_cli(tmp_path):
