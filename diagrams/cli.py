@@ -108,16 +108,24 @@ def build_parser():
     tune.add_argument("setup")
     tune.add_argument("--controller", required=True)
     tune.add_argument("--optimizer", required=True)
-    tune.add_argument("--population", type=_positive_int("--population"))
-    tune.add_argument("--iterations", type=_positive_int("--iterations"))
+    tune.add_argument("--population", type=_positive_int("--population"),
+                      help="PSO particles, or HS memory size and batch (default 20, >= 2)")
+    tune.add_argument("--iterations", type=_positive_int("--iterations"),
+                      help="PSO swarm evaluations, or HS batches counting the initial memory "
+                           "(default 50)")
     tune.add_argument("--seed", type=_non_negative_int, default=0)
-    tune.add_argument("--duration", type=_positive_float("--duration"))
+    tune.add_argument("--duration", type=_positive_float("--duration"),
+                      help="simulated seconds per evaluation (default 10)")
     tune.add_argument("--gains", metavar="NAME,NAME", help="gains to tune (default: the paper's)")
     workers = tune.add_mutually_exclusive_group()
-    workers.add_argument("--workers", type=_positive_int("--workers"))
-    workers.add_argument("--dask", metavar="ADDRESS|local")
-    tune.add_argument("--checkpoint", type=Path)
-    tune.add_argument("--out", type=Path)
+    workers.add_argument("--workers", type=_positive_int("--workers"),
+                         help="evaluate each batch in N local processes")
+    workers.add_argument("--dask", metavar="ADDRESS|local",
+                         help="evaluate on a Dask scheduler, or a LocalCluster started for the run")
+    tune.add_argument("--checkpoint", type=Path,
+                      help="resume from FILE if it exists; rewritten after every iteration")
+    tune.add_argument("--out", type=Path,
+                      help="output folder (default results/tune-SETUP-CONTROLLER-OPTIMIZER)")
     tune.add_argument("--quiet", action="store_true")
 
     reproduce = sub.add_parser("reproduce", help="every paper's comparison and report.md")
