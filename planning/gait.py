@@ -33,6 +33,7 @@ __all__ = ["GaitParameters", "GaitPlan", "minimum_jerk", "plan_gait"]
 
 JOINT_NAMES = ("left_hip", "left_knee", "left_ankle", "right_hip", "right_knee", "right_ankle")
 FOOT_Y = {"left": 0.09, "right": -0.09}  # exo7.urdf: hips 0.09 m either side of the trunk
+SWING_FORWARD = 0.8  # fraction of the swing by which the swing foot has moved forward
 REACH_MARGIN = 0.005  # m: the knee never straightens completely (a singular IK)
 
 
@@ -69,8 +70,12 @@ class GaitParameters:
         strike.
     steps : int
         Number of steps.
-    stand_hip : float
-        Hip ahead of the rear ankle while standing, before and after the walk.
+    stand_hip, stop_hip : float
+        Hip ahead of the rear ankle while standing before and after the walk.
+    start_lead, stop_lead : float
+        Where the hip is halfway through the first (last) DS, as a fraction of the way from
+        its standing (last SS) position to its first SS (standing) position; 0.5 is a straight
+        line. They shape how the walk starts and stops (Huang's margin criterion picks them).
     start_hold, initial_shift, final_shift : float
         Standing time before walking, and the durations of the first and the last DS.
     """
@@ -81,14 +86,19 @@ class GaitParameters:
     hip_start: float = -0.05
     hip_end: float = 0.12
     hip_height: float = 0.88
-    clearance: float = 0.04
+    clearance: float = 0.06
     lift_off_angle: float = 0.0
     strike_angle: float = 0.0
     steps: int = 8
-    stand_hip: float = 0.15
+    # Start and stop shapes: chosen by maximising the planned ZMP's worst sagittal margin
+    # (planning.exo_stability.planned_zmp) over a grid, Huang's criterion.
+    stand_hip: float = 0.10
+    stop_hip: float = 0.25
+    start_lead: float = 0.2
+    stop_lead: float = 0.8
     start_hold: float = 0.3
     initial_shift: float = 0.6
-    final_shift: float = 0.6
+    final_shift: float = 0.5
 
     def __post_init__(self):
         for field in dataclasses.fields(self):
@@ -213,7 +223,10 @@ class _Foot:
                 end = _rotated_about(x1 - g.heel, q_f, -g.heel, g)
                 tau = (t[mask] - t0) / (t1 - t0)
                 mid = g.ankle_height + clearance - 0.5 * (start[1] + end[1])
-                ankle[mask, 0] = start[0] + (end[0] - start[0]) * s
+                # Forward motion ends before the foot comes down, so a foot that is a little
+                # low lands where planned instead of short.
+                ahead = minimum_jerk(np.minimum(tau / SWING_FORWARD, 1.0))[0]
+                ankle[mask, 0] = start[0] + (end[0] - start[0]) * ahead
                 ankle[mask, 1] = (start[1] + (end[1] - start[1]) * s
                                   + max(mid, 0.0) * 64 * tau**3 * (1 - tau) ** 3)
                 psi[mask] = -q_b + (q_f + q_b) * s
@@ -394,6 +407,9 @@ def plan_gait(parameters=None, torso=None, *, duration=None, sample_period=5e-3,
     stance, swing = "left", "right"
     t = p.start_hold + p.initial_shift
     knots_t, knots_x = [p.start_hold], [p.stand_hip]
+    first = feet[stance].x + p.hip_start
+    knots_t.append(p.start_hold + 0.5 * p.initial_shift)
+    knots_x.append(p.stand_hip + p.start_lead * (first - p.stand_hip))
     switches = [p.start_hold, t]
     feet[swing].hold_until(t - min(Td, p.initial_shift))
     feet[swing].toe_off(t, p.lift_off_angle)
@@ -415,8 +431,11 @@ def plan_gait(parameters=None, torso=None, *, duration=None, sample_period=5e-3,
         t += shift
         switches.append(t)
         stance, swing = swing, stance
+    rest = min(feet["left"].x, feet["right"].x) + p.stop_hip
+    knots_t.append(t - 0.5 * p.final_shift)
+    knots_x.append(knots_x[-1] + p.stop_lead * (rest - knots_x[-1]))
     knots_t.append(t)
-    knots_x.append(min(feet["left"].x, feet["right"].x) + p.stand_hip)
+    knots_x.append(rest)
     for foot in feet.values():
         foot.hold_until(max(end, t) + 1.0)
     hip_x = PiecewisePolynomial.CubicWithContinuousSecondDerivatives(

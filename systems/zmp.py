@@ -34,25 +34,29 @@ __all__ = [
 ]
 
 
-def _mass_bodies(plant, bodies):
-    """Bodies with mass (``bodies`` names or Body objects, default all but the world)."""
-    if bodies is None:
-        bodies = [plant.get_body(i) for i in _body_indices(plant)
-                  if i != plant.world_body().index()]
-    else:
-        bodies = [plant.GetBodyByName(b) if isinstance(b, str) else b for b in bodies]
-    context = plant.CreateDefaultContext()
-    kept = []
-    for body in bodies:
-        inertia = body.CalcSpatialInertiaInBodyFrame(context)
-        mass = inertia.get_mass()
-        if mass > 0:
-            p_BoBcm = inertia.get_com()
-            I_Bcm = inertia.Shift(p_BoBcm).CalcRotationalInertia().CopyToFullMatrix3()
-            kept.append((body, mass, np.array(p_BoBcm), I_Bcm))
-    if not kept:
-        raise ValueError("no body with mass to compute a ZMP from")
-    return kept
+class _MassData:
+    """Constant per-body data: the bodies with mass, their masses, CoMs and central inertias."""
+
+    def __init__(self, plant, bodies=None):
+        if bodies is None:
+            bodies = [plant.get_body(i) for i in _body_indices(plant)
+                      if i != plant.world_body().index()]
+        else:
+            bodies = [plant.GetBodyByName(b) if isinstance(b, str) else b for b in bodies]
+        context = plant.CreateDefaultContext()
+        kept, mass, com, inertia = [], [], [], []
+        for body in bodies:
+            spatial = body.CalcSpatialInertiaInBodyFrame(context)
+            if spatial.get_mass() > 0:
+                kept.append(body)
+                mass.append(spatial.get_mass())
+                com.append(np.array(spatial.get_com()))
+                inertia.append(spatial.Shift(spatial.get_com()).CalcRotationalInertia()
+                               .CopyToFullMatrix3())
+        if not kept:
+            raise ValueError("no body with mass to compute a ZMP from")
+        self.bodies, self.mass = kept, np.array(mass)
+        self.p_BoBcm, self.I_Bcm = np.array(com), np.array(inertia)
 
 
 def _body_indices(plant):
@@ -91,32 +95,42 @@ def zmp_from_accelerations(plant, context, vdot, bodies=None, *, planar=False, _
     -------
     ndarray, shape (2,)
     """
-    data = _mass_bodies(plant, bodies) if _cache is None else _cache
+    data = _MassData(plant, bodies) if _cache is None else _cache
     g = _gravity(plant)
     accelerations = plant.CalcSpatialAccelerationsFromVdot(context, np.asarray(vdot, float))
-    num_x = num_y = den = 0.0
-    for body, mass, p_BoBcm, I_Bcm in data:
+    k = len(data.bodies)
+    R, p_o = np.empty((k, 3, 3)), np.empty((k, 3))
+    w, alpha, a_o = np.empty((k, 3)), np.empty((k, 3)), np.empty((k, 3))
+    for i, body in enumerate(data.bodies):
         X_WB = plant.EvalBodyPoseInWorld(context, body)
         V_WB = plant.EvalBodySpatialVelocityInWorld(context, body)
         A_WB = accelerations[int(body.index())]
-        R = X_WB.rotation().matrix()
-        r = R @ p_BoBcm
-        p = X_WB.translation() + r
-        w, alpha = V_WB.rotational(), A_WB.rotational()
-        a = A_WB.translational() + np.cross(alpha, r) + np.cross(w, np.cross(w, r))
-        if planar:
-            hdot_x, hdot_y = 0.0, (R @ I_Bcm @ R.T)[1, 1] * alpha[1]
-        else:
-            I_W = R @ I_Bcm @ R.T
-            hdot = I_W @ alpha + np.cross(w, I_W @ w)
-            hdot_x, hdot_y = hdot[0], hdot[1]
-        weight = mass * (a[2] + g)
-        num_x += weight * p[0] - mass * a[0] * p[2] - hdot_y
-        num_y += weight * p[1] - mass * a[1] * p[2] + hdot_x
-        den += weight
+        R[i], p_o[i] = X_WB.rotation().matrix(), X_WB.translation()
+        w[i], alpha[i], a_o[i] = V_WB.rotational(), A_WB.rotational(), A_WB.translational()
+    r = np.einsum("kij,kj->ki", R, data.p_BoBcm)
+    p = p_o + r
+    a = a_o + _cross(alpha, r) + _cross(w, _cross(w, r))
+    I_W = np.einsum("kij,kjl,kml->kim", R, data.I_Bcm, R)
+    if planar:
+        hdot_x, hdot_y = np.zeros(k), I_W[:, 1, 1] * alpha[:, 1]
+    else:
+        hdot = np.einsum("kij,kj->ki", I_W, alpha) + _cross(w, np.einsum("kij,kj->ki", I_W, w))
+        hdot_x, hdot_y = hdot[:, 0], hdot[:, 1]
+    m = data.mass
+    weight = m * (a[:, 2] + g)
+    den = weight.sum()
     if den <= 0:  # free fall: no ground reaction, no ZMP
         return np.full(2, np.nan)
+    num_x = np.sum(weight * p[:, 0] - m * a[:, 0] * p[:, 2] - hdot_y)
+    num_y = np.sum(weight * p[:, 1] - m * a[:, 1] * p[:, 2] + hdot_x)
     return np.array([num_x / den, num_y / den])
+
+
+def _cross(a, b):
+    """Row-wise cross product of (k, 3) arrays (``np.cross`` is slow for small arrays)."""
+    return np.column_stack([a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1],
+                            a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
+                            a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]])
 
 
 class ZmpCalculator(LeafSystem):
@@ -140,7 +154,7 @@ class ZmpCalculator(LeafSystem):
         super().__init__()
         self._plant = plant
         self._context = plant.CreateDefaultContext()
-        self._data = _mass_bodies(plant, bodies)
+        self._data = _MassData(plant, bodies)
         self._planar = bool(planar)
         _gravity(plant)
         self._state = self.DeclareVectorInputPort(

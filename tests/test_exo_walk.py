@@ -37,3 +37,16 @@ def test_result_round_trip(walk, tmp_path):
     loaded = RunResult.load(tmp_path / "run.npz")
     np.testing.assert_array_equal(loaded.zmp, walk.zmp)
     assert loaded.metadata["walk"]["steps"] == walk.metadata["walk"]["steps"]
+
+
+def test_disturbance_is_a_percentage_of_peak_nominal_torque():
+    from smclab.diagrams.exo import make_nominal_model, peak_nominal_torques
+
+    plan = walk_plan(10.0)
+    result = run_exo("pd", duration=0.5, plan=plan, disturbance=20.0, seed=4, progress=False)
+    peaks = peak_nominal_torques(plan, make_nominal_model())
+    level = np.max(np.abs(result.disturbance), axis=0)
+    assert np.all(level > 0)
+    assert np.all(level <= 0.2 * peaks + 1e-9)
+    again = run_exo("pd", duration=0.2, plan=plan, disturbance=20.0, seed=4, progress=False)
+    np.testing.assert_array_equal(again.disturbance, result.disturbance[:again.time.size])

@@ -102,3 +102,15 @@ def test_bad_torso_parameters():
         TorsoTrajectory(amplitude=-0.1)
     with pytest.raises(ValueError, match="period"):
         TorsoTrajectory(period=0.0)
+
+
+def test_default_walk_keeps_planned_zmp_inside_support():
+    """Huang's criterion: the planned motion's own ZMP stays between the planned contacts."""
+    from smclab.diagrams.exo import make_exo_plant, walk_plan
+    from smclab.planning.exo_stability import planned_zmp
+
+    plan = walk_plan(10.0)
+    t = np.arange(0.0, plan.duration, 0.02)
+    _, margin = planned_zmp(plan, make_exo_plant(0.0, ground=False), t)
+    assert margin.min() > 0.0
+    assert np.percentile(margin, 10) > 0.03
