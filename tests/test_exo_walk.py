@@ -1,4 +1,4 @@
-"""A short closed-loop walk: it walks, it does not fall, and ZMP and CoP agree."""
+"""The closed-loop walk: the issue's 10 s acceptance run, ZMP-CoP agreement, the disturbance."""
 
 import numpy as np
 import pytest
@@ -9,23 +9,26 @@ from smclab.diagrams.exo_setup import walk_metrics
 
 @pytest.fixture(scope="module")
 def walk():
-    # The first 3.2 s of the 10 s walk: start, two steps.
-    return run_exo("pd", duration=3.2, plan=walk_plan(10.0), progress=False)
+    return run_exo("pd", duration=10.0, progress=False)
 
 
-def test_walks_without_falling(walk):
+def test_ten_second_walk(walk):
     m = walk_metrics(walk)
     assert not walk.fell
-    assert m["steps"] >= 2
-    assert m["distance"] > 0.5
-    # The hip stays near its planned height (0.88 m) and the trunk upright.
+    assert m["steps"] >= 8
+    assert m["distance"] > 1.0
+    # The hip stays near its planned height (0.88 m).
     assert np.all(np.abs(walk.base_position[:, 2] - 0.88) < 0.03)
     assert np.max(np.sqrt(np.mean(walk.error**2, axis=0))) < 0.05
+    # Each foothold lands within 3 cm of its plan (footholds at multiples of the step length).
+    step = walk.metadata["gait"]["step_length"]
+    xs = np.array([x for _, _, x in walk.metadata["walk"]["footholds"]])
+    np.testing.assert_allclose(xs, step * np.arange(2, 2 + xs.size), atol=0.03)
 
 
 def test_zmp_and_cop_agree_while_a_foot_is_flat(walk):
     m = walk_metrics(walk)
-    assert m["flat_samples"] > 0.8 * walk.time.size
+    assert m["flat_samples"] > 0.6 * walk.time.size
     assert m["zmp_cop_gap_mean"] < 1e-3
     assert m["zmp_cop_gap_p95"] < 2e-3
 
@@ -36,6 +39,7 @@ def test_result_round_trip(walk, tmp_path):
 
     loaded = RunResult.load(tmp_path / "run.npz")
     np.testing.assert_array_equal(loaded.zmp, walk.zmp)
+    np.testing.assert_array_equal(loaded.cop, walk.cop)
     assert loaded.metadata["walk"]["steps"] == walk.metadata["walk"]["steps"]
 
 

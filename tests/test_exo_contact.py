@@ -1,0 +1,34 @@
+"""Standing on the ground: contact points, support polygon, CoP and ZMP inside it."""
+
+import numpy as np
+from pydrake.systems.analysis import Simulator
+
+from smclab.diagrams.exo import make_exo_diagram, settle_offset, walk_plan
+from smclab.planning.leg_ik import EXO7_LEG
+from smclab.systems.zmp import ground_contact_points, stability_margin, support_polygon
+
+
+def test_standing_contacts_and_margins():
+    plan = walk_plan(10.0)
+    setup = make_exo_diagram("pd", plan=plan)
+    context = setup.diagram.CreateDefaultContext()
+    plant_context = setup.plant.GetMyContextFromRoot(context)
+    q0 = plan.initial_positions()
+    q0[1] += settle_offset(setup.plant, q0)
+    setup.plant.SetPositions(plant_context, q0)
+    Simulator(setup.diagram, context).AdvanceTo(0.25)  # still standing (start_hold 0.3 s)
+    results = setup.plant.get_contact_results_output_port().Eval(plant_context)
+    points = ground_contact_points(setup.plant, results)
+    assert points.shape == (4, 2)  # heel and toe of both feet
+    expected_x = sorted([-EXO7_LEG.heel, EXO7_LEG.toe, 0.3 - EXO7_LEG.heel, 0.3 + EXO7_LEG.toe])
+    np.testing.assert_allclose(np.sort(points[:, 0]), expected_x, atol=2e-3)
+    polygon = support_polygon(points)
+    cop = setup.diagram.GetSubsystemByName("cop").GetOutputPort("cop").Eval(
+        setup.diagram.GetSubsystemByName("cop").GetMyContextFromRoot(context))
+    zmp_system = setup.diagram.GetSubsystemByName("zmp")
+    zmp = zmp_system.GetOutputPort("zmp").Eval(zmp_system.GetMyContextFromRoot(context))
+    assert stability_margin(cop, polygon) > 0.01  # inside the staggered feet's hull
+    assert abs(zmp[0] - cop[0]) < 1e-3
+    # Standing still: the ZMP is the CoM's ground projection.
+    com = setup.plant.CalcCenterOfMassPositionInWorld(plant_context)
+    assert abs(zmp[0] - com[0]) < 2e-3
