@@ -35,10 +35,16 @@ from smclab.systems.inverse_dynamics import NominalModel
 from smclab.systems.references import TrajectoryReference
 from smclab.systems.zmp import CenterOfPressure, ZmpCalculator
 
-__all__ = ["EXO_CONTROLLERS", "ExoDiagram", "FEET", "SOLE_OFFSET", "make_exo_diagram",
-           "make_exo_plant", "run_exo", "walk_plan"]
+__all__ = ["EXO_CONTROLLERS", "EXO_PD_GAINS", "ExoDiagram", "FEET", "SOLE_OFFSET",
+           "make_exo_diagram", "make_exo_plant", "make_nominal_model", "measure_walk",
+           "peak_nominal_torques", "run_exo", "walk_plan"]
 
 EXO_CONTROLLERS = {"pd": (PdController, PdGains)}
+# Joint order left hip, knee, ankle, right hip, knee, ankle. The ankle's gains are lower: a
+# swinging foot has only ~0.034 kg m^2 about the ankle, and with a 1 ms zero-order hold a
+# derivative gain near 2 I / period (68 N m s/rad) makes it ring at every touchdown.
+EXO_PD_GAINS = PdGains(kp=np.array([900.0, 900.0, 700.0] * 2),
+                       kd=np.array([60.0, 60.0, 35.0] * 2))
 FEET = ("left_foot", "right_foot")
 # Middle of the sole's contact points, in the foot frame (exo7.urdf: heel -0.040, toe 0.196,
 # sole 0.06825 below the ankle).
@@ -139,12 +145,13 @@ def resolve_gains(controller, gains=None):
         raise ValueError(f"unknown exo controller {controller!r}; valid: "
                          f"{', '.join(EXO_CONTROLLERS)}")
     gains_class = EXO_CONTROLLERS[controller][1]
+    base = EXO_PD_GAINS if controller == "pd" else gains_class()
     if gains is None:
-        return gains_class()
+        return base
     if isinstance(gains, gains_class):
         return gains
     if isinstance(gains, dict):
-        return gains_class().replace(**gains)
+        return base.replace(**gains)
     raise ValueError(f"gains for {controller!r} must be {gains_class.__name__} or a dict")
 
 
@@ -157,6 +164,7 @@ def make_exo_diagram(controller="pd", gains=None, *, plan=None, duration=DEFAULT
     ----------
     controller : {"pd"}
     gains : PdGains or dict, optional
+        Default ``EXO_PD_GAINS``; a dict overrides fields (a scalar applies to every joint).
     plan : GaitPlan, optional
         Default :func:`walk_plan` for ``duration``.
     period, plant_time_step : float

@@ -19,8 +19,8 @@ __all__ = ["PdController", "PdGains"]
 class PdGains(Gains):
     """Joint PD gains (scalars or per-joint arrays).
 
-    Defaults suit the exo walker (about 90 kg): a closed-loop joint bandwidth of a few Hz with
-    the nominal model carrying the dynamics.
+    The scalar defaults suit the exo walker's hips and knees (about 90 kg walker, the nominal
+    model carrying the dynamics); ``smclab.diagrams.exo.EXO_PD_GAINS`` softens the ankles.
     """
 
     kp: float | np.ndarray = 900.0   # N m / rad
