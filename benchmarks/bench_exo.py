@@ -2,8 +2,9 @@
 
 Times the closed-loop walker (``smclab.diagrams.exo``: discrete SAP plant at 1 ms, Python PD +
 stance-constrained nominal model, Python ZMP and CoP systems, loggers at 1 ms) and, inside the
-same run, the same plant and references with the Python controller, ZMP and CoP systems left out
-(the plant held by a constant torque), so the ratio shows what the Python per-tick work costs.
+same run, the bare plant with the Python controller, ZMP and CoP systems left out (zero torque:
+the walker collapses, and its contacts are still solved every step), as a rough floor for what
+the C++ contact simulation alone costs.
 
 Usage::
 
@@ -39,7 +40,7 @@ def time_walk(duration, plan):
 
 
 def time_plant_only(duration, plan):
-    """Wall seconds of the bare plant (contact, SAP) under a constant standing torque."""
+    """Wall seconds of the bare plant (contact, SAP) under zero torque."""
     builder = DiagramBuilder()
     plant = make_exo_plant(1e-3, builder)
     source = builder.AddSystem(ConstantVectorSource(np.zeros(6)))

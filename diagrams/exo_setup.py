@@ -60,39 +60,50 @@ def plot_walk(result, out_dir):
 
 
 def reproduce_exo(out_dir, *, quick=False, progress=None):
-    """Walk with the PD baseline; return the report's Markdown section."""
+    """Walk with the PD baseline (and, in full mode, under 10-30 % disturbances); return the
+    report's Markdown section."""
     out_dir.mkdir(parents=True, exist_ok=True)
     duration = 4.0 if quick else DEFAULT_DURATION
-    result = run_exo("pd", duration=duration, progress=progress)
-    folder = out_dir / "pd"
-    folder.mkdir(parents=True, exist_ok=True)
-    result.save(folder / "run.npz")
-    plot_walk(result, folder)
-    m = walk_metrics(result)
+    levels = (0.0,) if quick else (0.0, 10.0, 20.0, 30.0)
+    rows, result = [], None
+    for level in levels:
+        run = run_exo("pd", duration=duration, disturbance=level, seed=0, progress=progress)
+        folder = out_dir / ("pd" if level == 0 else f"pd_disturbance{level:g}")
+        folder.mkdir(parents=True, exist_ok=True)
+        run.save(folder / "run.npz")
+        if level == 0:
+            result = run
+            plot_walk(run, folder)
+        m = walk_metrics(run)
+        fell = f"fell at t = {run.fall_time:.2f} s" if run.fell else "no"
+        rows.append(
+            f"| {level:g} % | {duration:g} | {m['distance']:.3f} | {m['steps']} | {fell} | "
+            f"{1e3 * m['zmp_cop_gap_mean']:.3f} | {1e3 * m['zmp_cop_gap_p95']:.3f} | "
+            f"{m['flat_samples']} | {m['mrse']:.4f} | {m['chattering']:.0f} |")
     gait = result.metadata["gait"]
-    fell = (f"fell at t = {result.fall_time:.2f} s" if result.fell else "did not fall")
     return "\n".join([
         "## exo: the 7-link exoskeleton walker, nominal model + PD (seed 000)",
         "",
         f"`exo7.urdf` (Winter's segments for M = 70 kg, H = 1.75 m plus exoskeleton frame "
         f"masses), Huang-style gait: step length {gait['step_length']} m, step period "
         f"{gait['step_period']} s (DS {gait['double_support']} s), D1 = {gait['hip_start']} m, "
-        f"D2 = {gait['hip_end']} m, {gait['steps']} steps planned. Discrete plant (SAP, "
-        f"{DEFAULT_PLANT_TIME_STEP * 1e3:g} ms), controller {DEFAULT_PERIOD * 1e3:g} ms: "
-        "stance-constrained inverse dynamics feed-forward plus joint PD.",
+        f"D2 = {gait['hip_end']} m, clearance {gait['clearance']} m, {gait['steps']} steps "
+        f"planned. Discrete plant (SAP, {DEFAULT_PLANT_TIME_STEP * 1e3:g} ms), controller "
+        f"{DEFAULT_PERIOD * 1e3:g} ms: stance-constrained inverse dynamics feed-forward plus "
+        "joint PD. Disturbances: seeded multi-sines, a percentage of each joint's peak nominal "
+        "torque along the plan.",
         "",
-        "| horizon (s) | distance (m) | steps | fell | ZMP-CoP gap mean (mm) | "
-        "gap 95th pct (mm) | flat-foot samples | MRSE (rad) |",
-        "|---|---|---|---|---|---|---|---|",
-        f"| {duration:g} | {m['distance']:.3f} | {m['steps']} | {fell} | "
-        f"{1e3 * m['zmp_cop_gap_mean']:.3f} | {1e3 * m['zmp_cop_gap_p95']:.3f} | "
-        f"{m['flat_samples']} | {m['mrse']:.4f} |",
+        "| disturbance | horizon (s) | distance (m) | steps | fell | ZMP-CoP gap mean (mm) | "
+        "gap 95th pct (mm) | flat-foot samples | MRSE (rad) | chattering (N m/s) |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+        *rows,
         "",
         "The ZMP is the multibody formula of DESIGN section 5 on the plant's state and "
         "generalized accelerations; the CoP comes from the plant's contact forces. The gap is "
         "the sagittal (x) distance over samples where a foot has heel and toe loaded (the "
         "planar model's lateral moments are taken by its planar joint, not the ground, so y is "
-        "not comparable).",
+        "not comparable). Steps count touchdowns at least half a step ahead of the same foot's "
+        "previous foothold.",
         "",
         f"![zmp]({out_dir.name}/pd/zmp.png) ![tracking]({out_dir.name}/pd/tracking.png) "
         f"![control]({out_dir.name}/pd/control.png)",
