@@ -300,23 +300,20 @@ def measure_walk(plant, time, state, contact_count, zmp, cop, plan):
     context = plant.CreateDefaultContext()
     nq = plant.num_positions()
     bodies = [plant.GetBodyByName(f) for f in FEET]
-    last_x = [None, None]
+
+    def foot_x(k, f):
+        plant.SetPositions(context, state[k, :nq])
+        return plant.EvalBodyPoseInWorld(context, bodies[f]).translation()[0]
+
+    last_x = [foot_x(0, f) for f in range(len(FEET))]
     steps, footholds = 0, []
     on = contact_count > 0
-    for k in range(1, time.size):
-        for f in range(2):
-            if on[k, f] and not on[k - 1, f]:
-                plant.SetPositions(context, state[k, :nq])
-                x = plant.EvalBodyPoseInWorld(context, bodies[f]).translation()[0]
-                if last_x[f] is not None and x > last_x[f] + 0.5 * plan.parameters.step_length:
-                    steps += 1
-                    footholds.append((float(time[k]), FEET[f], float(x)))
-                last_x[f] = x if last_x[f] is None else max(x, last_x[f])
-        if k == 1:
-            for f in range(2):
-                if last_x[f] is None:
-                    plant.SetPositions(context, state[0, :nq])
-                    last_x[f] = plant.EvalBodyPoseInWorld(context, bodies[f]).translation()[0]
+    for k, f in zip(*np.nonzero(on[1:] & ~on[:-1])):  # touchdowns, in time order
+        x = foot_x(k + 1, f)
+        if x > last_x[f] + 0.5 * plan.parameters.step_length:
+            steps += 1
+            footholds.append((float(time[k + 1]), FEET[f], float(x)))
+        last_x[f] = max(x, last_x[f])
     flat = np.any(contact_count >= 2, axis=1) & np.all(np.isfinite(cop), axis=1)
     gap = np.abs(zmp[flat, 0] - cop[flat, 0])
     return {

@@ -8,7 +8,7 @@ velocities and accelerations, and its sagittal margin against the planned contac
 
 import numpy as np
 
-from smclab.systems.zmp import _MassData, planar_margin, zmp_from_accelerations
+from smclab.systems.zmp import BodyMassData, planar_margin, zmp_from_accelerations
 
 __all__ = ["planned_zmp"]
 
@@ -31,11 +31,11 @@ def planned_zmp(plan, plant, times):
     times = np.atleast_1d(np.asarray(times, float))
     q, v, a = plan.plant_motion(times)
     context = plant.CreateDefaultContext()
-    data = _MassData(plant)
+    data = BodyMassData(plant)
     zmp, margin = np.empty(times.size), np.empty(times.size)
     for k, t in enumerate(times):
         plant.SetPositions(context, q[k])
         plant.SetVelocities(context, v[k])
-        zmp[k] = zmp_from_accelerations(plant, context, a[k], planar=True, _cache=data)[0]
+        zmp[k] = zmp_from_accelerations(plant, context, a[k], planar=True, mass_data=data)[0]
         margin[k] = planar_margin(zmp[k], [p[0] for p in plan.support_points(t)])
     return zmp, margin

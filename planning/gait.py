@@ -233,6 +233,15 @@ class _Foot:
         return ankle, psi, heel_on, toe_on
 
 
+def _footholds(foot):
+    """Distinct ankle x of a foot's flat phases, in order."""
+    xs = []
+    for _, _, kind, data in foot.segments:
+        if kind == "flat" and (not xs or data[0] != xs[-1]):
+            xs.append(float(data[0]))
+    return xs
+
+
 def _rotated_about(x_pivot, pitch, lever, g):
     """Ankle ``(x, z)`` of a foot pitched ``pitch`` about the ground point ``x_pivot``.
 
@@ -443,8 +452,7 @@ def plan_gait(parameters=None, torso=None, *, duration=None, sample_period=5e-3,
 
     plan = GaitPlan(parameters=p, torso=torso, trajectory=None, joint_names=JOINT_NAMES,
                     switch_times=np.array(switches), duration=end,
-                    footholds={s: [seg[3][0] for seg in f.segments if seg[2] == "flat"]
-                               for s, f in feet.items()},
+                    footholds={s: _footholds(f) for s, f in feet.items()},
                     hip_x=hip_x, feet=feet, geometry=geometry)
     grid = np.arange(0.0, end + 0.5 * sample_period, sample_period)
     grid[-1] = end

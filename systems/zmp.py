@@ -23,6 +23,7 @@ from pydrake.multibody.plant import ContactResults
 from pydrake.systems.framework import LeafSystem
 
 __all__ = [
+    "BodyMassData",
     "CenterOfPressure",
     "ZmpCalculator",
     "center_of_pressure",
@@ -34,8 +35,11 @@ __all__ = [
 ]
 
 
-class _MassData:
-    """Constant per-body data: the bodies with mass, their masses, CoMs and central inertias."""
+class BodyMassData:
+    """Constant per-body data of ``plant``: the bodies with mass, masses, CoMs, central inertias.
+
+    Built once and passed to :func:`zmp_from_accelerations` to keep per-call work small.
+    """
 
     def __init__(self, plant, bodies=None):
         if bodies is None:
@@ -75,7 +79,7 @@ def _gravity(plant):
     return -g[2]
 
 
-def zmp_from_accelerations(plant, context, vdot, bodies=None, *, planar=False, _cache=None):
+def zmp_from_accelerations(plant, context, vdot, bodies=None, *, planar=False, mass_data=None):
     """The multibody ZMP ``(x, y)`` for the state in ``context`` and accelerations ``vdot``.
 
     Parameters
@@ -90,12 +94,14 @@ def zmp_from_accelerations(plant, context, vdot, bodies=None, *, planar=False, _
     planar : bool
         Motion in the x-z plane only: ``Hdot_iy = I_iyy w_dot_iy`` (the exo paper's literal
         ``I_iy theta_iy''``) and ``Hdot_ix = 0``; exact for planar motion and cheaper.
+    mass_data : BodyMassData, optional
+        Precomputed body data (default: built from ``bodies``).
 
     Returns
     -------
     ndarray, shape (2,)
     """
-    data = _MassData(plant, bodies) if _cache is None else _cache
+    data = BodyMassData(plant, bodies) if mass_data is None else mass_data
     g = _gravity(plant)
     accelerations = plant.CalcSpatialAccelerationsFromVdot(context, np.asarray(vdot, float))
     k = len(data.bodies)
@@ -154,7 +160,7 @@ class ZmpCalculator(LeafSystem):
         super().__init__()
         self._plant = plant
         self._context = plant.CreateDefaultContext()
-        self._data = _MassData(plant, bodies)
+        self._data = BodyMassData(plant, bodies)
         self._planar = bool(planar)
         _gravity(plant)
         self._state = self.DeclareVectorInputPort(
@@ -167,10 +173,10 @@ class ZmpCalculator(LeafSystem):
         self._plant.SetPositionsAndVelocities(self._context, self._state.Eval(context))
         output.SetFromVector(zmp_from_accelerations(
             self._plant, self._context, self._vdot.Eval(context), planar=self._planar,
-            _cache=self._data))
+            mass_data=self._data))
 
 
-def _ground_forces(plant, contact_results, ground):
+def _ground_forces(contact_results, ground):
     """``(points, forces, bodies)`` of point contacts with ``ground``: force on the other body."""
     points, forces, bodies = [], [], []
     for i in range(contact_results.num_point_pair_contacts()):
@@ -236,7 +242,7 @@ class CenterOfPressure(LeafSystem):
             self.DeclareVectorOutputPort("contact_count", len(self._feet), self._calc_count)
 
     def _contacts(self, context):
-        return _ground_forces(self._plant, self._results.Eval(context), self._ground)
+        return _ground_forces(self._results.Eval(context), self._ground)
 
     def _calc_cop(self, context, output):
         points, forces, _ = self._contacts(context)
@@ -255,7 +261,7 @@ def ground_contact_points(plant, contact_results, ground=None):
     """World ``(x, y)`` of every loaded point contact with the ground, shape ``(k, 2)``."""
     ground = {plant.world_body().index()} if ground is None else {
         (plant.GetBodyByName(b) if isinstance(b, str) else b).index() for b in ground}
-    points, forces, _ = _ground_forces(plant, contact_results, ground)
+    points, forces, _ = _ground_forces(contact_results, ground)
     kept = [p[:2] for p, f in zip(points, forces) if f[2] > 0]
     return np.reshape(np.asarray(kept, float), (-1, 2))
 
