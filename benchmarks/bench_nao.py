@@ -5,8 +5,8 @@ point contact, four corner spheres per foot), the reference is a C++ ``Trajector
 DCM hold a C++ ``ZeroOrderHold`` and the stock servo C++ primitives; the loggers and the
 contact (CoP) logger run every 10 ms. Configurations timed, each from the same initial state:
 
-- ``walk``: the ``straight`` scenario as ``smclab run`` builds it (CoP logger included);
-- ``walk, no CoP logger``: the same without the 100 Hz Python contact logger;
+- ``walk``: the ``straight`` scenario as ``smclab run`` builds it (ZMP and CoP loggers included);
+- ``walk, no ZMP/CoP loggers``: the same without the 100 Hz Python ZMP and CoP systems;
 - ``kicks``: the ``kicks`` scenario, whose ball force is one Python call per plant step.
 
 Usage::
@@ -25,9 +25,9 @@ from smclab.diagrams.nao import initial_state, make_nao_diagram
 GOAL = 3.0  # issue 5: at least 3 simulated seconds per wall second
 
 
-def time_run(scenario, duration, log_contacts=True):
+def time_run(scenario, duration, log_balance=True):
     """Wall seconds to simulate ``duration`` of ``scenario`` (building excluded)."""
-    setup = make_nao_diagram(scenario, log_contacts=log_contacts)
+    setup = make_nao_diagram(scenario, log_balance=log_balance)
     context = setup.diagram.CreateDefaultContext()
     initial_state(setup, setup.plant.GetMyContextFromRoot(context))
     simulator = Simulator(setup.diagram, context)
@@ -44,12 +44,12 @@ def main(argv=None):
     parser.add_argument("--quick", action="store_true", help="2 s, 1 repeat (a CI smoke run)")
     args = parser.parse_args(argv)
     duration, repeats = (2.0, 1) if args.quick else (args.duration, args.repeats)
-    configurations = [("walk", "straight", True), ("walk, no CoP logger", "straight", False),
+    configurations = [("walk", "straight", True), ("walk, no ZMP/CoP loggers", "straight", False),
                       ("kicks", "kicks", True)]
     walls = {name: [] for name, _, _ in configurations}
     for _ in range(repeats):  # alternate the configurations so machine load affects all alike
-        for name, scenario, log_contacts in configurations:
-            walls[name].append(time_run(scenario, duration, log_contacts))
+        for name, scenario, log_balance in configurations:
+            walls[name].append(time_run(scenario, duration, log_balance))
     print(f"NAO walk, {duration:g} simulated s, median of {repeats} (plant step 1 ms)")
     for name, _, _ in configurations:
         wall = statistics.median(walls[name])

@@ -14,16 +14,14 @@ import dataclasses
 import json
 
 import numpy as np
-from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import (
     AddMultibodyPlantSceneGraph,
-    ContactResults,
     DiscreteContactApproximation,
     MultibodyPlant,
 )
-from pydrake.systems.framework import DiagramBuilder, LeafSystem
+from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput, MatrixGain, ZeroOrderHold
 
 from smclab.diagrams.nao_terrain import Carpet, add_carpet
@@ -34,6 +32,7 @@ from smclab.planning.nao_walk import ACTUATED_LEG_JOINTS, WalkParameters, plan_w
 from smclab.systems.actuators import PdServo, PdServoGains
 from smclab.systems.disturbances import BallKick
 from smclab.systems.references import TrajectoryReference
+from smclab.systems.zmp import CenterOfPressure, ZmpCalculator
 
 __all__ = ["KICK", "NaoDiagram", "make_nao_diagram", "make_nao_plant", "run_nao"]
 
@@ -95,28 +94,6 @@ def make_nao_plant(builder=None, time_step=PLANT_TIME_STEP, carpet=None):
     return plant
 
 
-class _ContactLogger(LeafSystem):
-    """Samples the centre of pressure of the ground contacts every ``period`` (Python, 100 Hz)."""
-
-    def __init__(self, period):
-        super().__init__()
-        self._port = self.DeclareAbstractInputPort("contact_results",
-                                                   AbstractValue.Make(ContactResults()))
-        self.samples = []
-        self.DeclarePeriodicPublishEvent(period, 0.0, self._record)
-
-    def _record(self, context):
-        results = self._port.Eval(context)
-        moment, total = np.zeros(2), 0.0
-        for k in range(results.num_point_pair_contacts()):
-            info = results.point_pair_contact_info(k)
-            fz = abs(info.contact_force()[2])
-            moment += fz * info.contact_point()[:2]
-            total += fz
-        cop = moment / total if total > 1e-6 else np.full(2, np.nan)
-        self.samples.append((context.get_time(), cop[0], cop[1], total))
-
-
 @dataclasses.dataclass
 class NaoDiagram:
     """A built NAO diagram and handles to its parts."""
@@ -127,7 +104,6 @@ class NaoDiagram:
     plan: object
     kick: object
     loggers: dict
-    contact_logger: object
     carpet: object
     joint_names: tuple
     metadata: dict
@@ -146,7 +122,7 @@ def resolve_gains(gains=None):
 
 def make_nao_diagram(scenario="straight", gains=None, *, seed=0, params=None, carpet=None,
                      kick=None, period=CONTROL_PERIOD, plant_time_step=PLANT_TIME_STEP,
-                     log_contacts=True):
+                     log_balance=True):
     """Plant + carpet + walk reference + stock PD servo (+ ball kicks) + loggers.
 
     Parameters
@@ -160,6 +136,9 @@ def make_nao_diagram(scenario="straight", gains=None, *, seed=0, params=None, ca
         Default: ``Carpet(seed=seed)`` (tiles 0-3 mm high).
     kick : dict, optional
         Overrides of :data:`KICK` (the ``kicks`` scenario only).
+    log_balance : bool
+        Log the multibody ZMP (``ZmpCalculator``) and the contact CoP (``CenterOfPressure``)
+        every ``period``; both are Python systems evaluated only at those samples.
 
     Raises
     ------
@@ -183,7 +162,8 @@ def make_nao_diagram(scenario="straight", gains=None, *, seed=0, params=None, ca
         raise RuntimeError(f"actuator order {joint_names} differs from the plan's")
     limits = np.array([plant.get_joint_actuator(a).effort_limit()
                        for a in plant.GetJointActuatorIndices()])
-    servo = builder.AddNamedSystem("servo", PdServo(gains.kp, gains.kd, limits))
+    servo = builder.AddNamedSystem("servo", PdServo(gains.kp_vector(joint_names), gains.kd,
+                                                    limits))
     selector = builder.AddNamedSystem("joint_state", MatrixGain(
         plant.MakeStateSelectorMatrix([j.index() for j in joints])))
     reference = builder.AddNamedSystem("reference", TrajectoryReference(plan.trajectory))
@@ -216,11 +196,16 @@ def make_nao_diagram(scenario="straight", gains=None, *, seed=0, params=None, ca
         loggers["kick_force"] = LogVectorOutput(kick_system.GetOutputPort("force"), builder,
                                                 plant_time_step)
         kick_settings["impulse"] = kick_system.impulse
-    contact_logger = None
-    if log_contacts:
-        contact_logger = builder.AddNamedSystem("contact_logger", _ContactLogger(period))
+    if log_balance:
+        zmp = builder.AddNamedSystem("zmp", ZmpCalculator(plant))
+        builder.Connect(plant.get_state_output_port(), zmp.GetInputPort("state"))
+        builder.Connect(plant.get_generalized_acceleration_output_port(),
+                        zmp.GetInputPort("generalized_acceleration"))
+        cop = builder.AddNamedSystem("cop", CenterOfPressure(plant))
         builder.Connect(plant.get_contact_results_output_port(),
-                        contact_logger.get_input_port())
+                        cop.GetInputPort("contact_results"))
+        loggers["zmp"] = LogVectorOutput(zmp.GetOutputPort("zmp"), builder, period)
+        loggers["cop"] = LogVectorOutput(cop.GetOutputPort("cop"), builder, period)
     diagram = builder.Build()
     diagram.set_name(f"nao_pd_{scenario}")
     metadata = {
@@ -241,8 +226,8 @@ def make_nao_diagram(scenario="straight", gains=None, *, seed=0, params=None, ca
                  "land_times": [s.land_time for s in plan.footsteps.steps]},
         "kick": kick_settings,
     }
-    return NaoDiagram(diagram, plant, servo, plan, kick_system, loggers, contact_logger, carpet,
-                      joint_names, metadata)
+    return NaoDiagram(diagram, plant, servo, plan, kick_system, loggers, carpet, joint_names,
+                      metadata)
 
 
 def initial_state(setup, plant_context):
@@ -271,7 +256,7 @@ def _fallen(position, rotation):
 
 
 def run_nao(scenario="straight", gains=None, *, duration=DEFAULT_DURATION, seed=0, params=None,
-            carpet=None, kick=None, progress=None, log_contacts=True):
+            carpet=None, kick=None, progress=None, log_balance=True):
     """Simulate the stock-PD NAO walk of ``scenario`` for ``duration`` seconds.
 
     The run stops early when the robot falls (torso below :data:`FALL_HEIGHT` or tilted past
@@ -280,12 +265,14 @@ def run_nao(scenario="straight", gains=None, *, duration=DEFAULT_DURATION, seed=
     Returns
     -------
     RunResult
-        Sampled every 10 ms; ``base_position`` is the torso origin, ``cop`` the measured centre
-        of pressure, ``zmp`` the plan's ZMP reference at the same times; ``metadata`` adds the
-        walked distances, completed steps and the coupler's largest violation.
+        Sampled every 10 ms; ``base_position`` is the torso origin, ``zmp`` the multibody ZMP
+        and ``cop`` the contact forces' centre of pressure (NaN without ``log_balance``);
+        ``metadata`` adds the plan's ZMP reference (``zmp_reference``), and under ``result``
+        the walked distances, completed steps, the coupler's largest violation and the RMS
+        distance of the ZMP from its reference.
     """
     setup = make_nao_diagram(scenario, gains, seed=seed, params=params, carpet=carpet,
-                             kick=kick, log_contacts=log_contacts)
+                             kick=kick, log_balance=log_balance)
     context = setup.diagram.CreateDefaultContext()
     plant_context = setup.plant.GetMyContextFromRoot(context)
     initial_state(setup, plant_context)
@@ -327,14 +314,12 @@ def collect_result(setup, context):
     plan = setup.plan
     end = fall_time if fell else float(times[-1])
     land_times = np.array([s.land_time for s in plan.footsteps.steps])
-    cop = np.full((times.size, 2), np.nan)
-    if setup.contact_logger is not None and setup.contact_logger.samples:
-        samples = np.array(setup.contact_logger.samples)
-        index = np.searchsorted(samples[:, 0], times - 1e-9)
-        valid = index < samples.shape[0]
-        cop[valid] = samples[index[valid], 1:3]
-    zmp = np.column_stack([np.interp(times, plan.times, plan.zmp_reference[:, i])
-                           for i in range(2)])
+    zmp = logs["zmp"].data().T if "zmp" in logs else np.full((times.size, 2), np.nan)
+    cop = logs["cop"].data().T if "cop" in logs else np.full((times.size, 2), np.nan)
+    reference = np.column_stack([np.interp(times, plan.times, plan.zmp_reference[:, i])
+                                 for i in range(2)])
+    walking = times <= end
+    zmp_error = np.linalg.norm(zmp[walking] - reference[walking], axis=1)
     from smclab.diagrams.versions import versions
 
     metadata = dict(setup.metadata, **versions())
@@ -345,7 +330,10 @@ def collect_result(setup, context):
         "planned_steps": int(land_times.size),
         "coupler_max_error": coupler,
         "simulated_time": float(times[-1]),
+        "zmp_rms_from_reference": float(np.sqrt(np.nanmean(zmp_error**2)))
+        if np.any(np.isfinite(zmp_error)) else None,
     }
+    metadata["zmp_reference"] = np.round(reference, 5).tolist()
     if "kick_force" in logs:
         force = logs["kick_force"].data().T
         metadata["result"]["applied_impulse"] = float(

@@ -105,7 +105,8 @@ def reproduce_nao(out_dir, *, quick=False, progress=None):
         "Our own walking engine replaces Aldebaran's: footsteps -> ZMP reference -> Kajita 2003 "
         "preview control on the cart-table model -> CoM; swing-foot arcs; analytic leg IK -> 11 "
         f"joint trajectories. Servo `tau = sat(Kp (q_cmd - q) - Kd v, tau_max)`, Kp = {gains.kp:g}"
-        f" N m/rad, Kd = {gains.kd:g} N m s/rad, at the 1 ms plant step; `q_cmd = q_d` every "
+        f" N m/rad ({gains.kp_ankle_pitch:g} on the ankle pitches), Kd = {gains.kd:g} N m s/rad, "
+        "at the 1 ms plant step; `q_cmd = q_d` every "
         f"10 ms. Carpet: tiles 0-3 mm (seed 0). Horizon {duration:g} s.",
         "",
         "| scenario | forward (m) | right (m) | steps done / planned | fell | mean RMS (mrad) | "

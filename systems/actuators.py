@@ -27,11 +27,18 @@ class PdServoGains(Gains):
 
     Aldebaran publishes none (the servo loop is a black box, nao_v5.md "Motors"); ours give a
     stiff, well-damped position loop on the leg joints with their gear-reflected rotor inertia
-    (1.7e-3 to 4.1e-3 kg m^2 plus the links): ``Kp = 300 N m/rad`` (the 3 N m effort limits are
-    reached at 10 mrad of error: the stance hip roll carries about 2.6 N m in single support)
-    and ``Kd = 1.5 N m s/rad`` (``Kd/Kp = 5 ms`` of velocity lag; damping ratio 0.3-1 over the
-    joints' inertias; ``Kd h / J < 1`` keeps the explicit 1 ms plant step stable). With
-    ``Kp = 120`` the hip-roll sag of ~25 mrad made the walk fall within four steps.
+    (1.7e-3 to 4.1e-3 kg m^2 plus the links):
+
+    - ``kp = 300 N m/rad`` on the hips, knees and ankle rolls: the 3 N m effort limits are
+      reached at 10 mrad of error, and the stance hip roll carries about 2.6 N m in single
+      support (with 120 the hip-roll sag of ~25 mrad made the walk fall within four steps);
+    - ``kp_ankle_pitch = 100 N m/rad``: softer, because in double support both feet are servoed
+      to one kinematic plan and any mismatch (carpet bumps, a small body tilt) is fought hardest
+      by the joints next to the ground; at 300 the ankle-pitch motors sat on their 3.0 N m limit
+      about 20 % of the walking time, at 100 about 13 %, and the walk rocks less;
+    - ``kd = 1.5 N m s/rad`` everywhere: ``kd / kp`` of 5-15 ms of velocity lag, damping ratio
+      0.3-1.8 over the joints' inertias, and ``kd h / J < 1`` keeps the explicit 1 ms plant step
+      stable.
 
     Attributes
     ----------
@@ -39,14 +46,25 @@ class PdServoGains(Gains):
         Proportional gain (N m/rad), scalar or per joint.
     kd : float or array
         Derivative gain on the joint velocity (N m s/rad).
+    kp_ankle_pitch : float
+        Proportional gain of the two ankle-pitch joints (N m/rad).
     """
 
     kp: float = 300.0
     kd: float = 1.5
+    kp_ankle_pitch: float = 100.0
 
-    BOUNDS = {"kp": (1.0, 1000.0), "kd": (0.0, 4.0)}
-    POSITIVE = ("kp",)
-    TUNABLE = ("kp", "kd")
+    BOUNDS = {"kp": (1.0, 1000.0), "kd": (0.0, 4.0), "kp_ankle_pitch": (1.0, 1000.0)}
+    POSITIVE = ("kp", "kp_ankle_pitch")
+    TUNABLE = ("kp", "kd", "kp_ankle_pitch")
+
+    def kp_vector(self, joint_names):
+        """Per-joint ``Kp`` for ``joint_names``: ``kp_ankle_pitch`` on the ``*AnklePitch``."""
+        kp = as_joint_vector(self.kp, len(joint_names), "kp").copy()
+        for k, name in enumerate(joint_names):
+            if name.endswith("AnklePitch"):
+                kp[k] = self.kp_ankle_pitch
+        return kp
 
 
 class PdServo(Diagram):
@@ -71,7 +89,7 @@ class PdServo(Diagram):
         if not np.all(np.isfinite(limits)) or np.any(limits <= 0):
             raise ValueError(f"effort_limits must be finite and > 0, got {effort_limits!r}")
         n = limits.size
-        gains = PdServoGains(kp=kp, kd=kd)
+        gains = PdServoGains(kp=kp, kd=kd)  # validates both, naming the field
         self.kp = as_joint_vector(gains.kp, n, "kp")
         self.kd = as_joint_vector(gains.kd, n, "kd")
         self.effort_limits = limits

@@ -52,7 +52,11 @@ def test_bad_servo_parameters_raise_naming_them(kwargs, culprit):
         PdServo(**kwargs)
 
 
-def test_gains_defaults_and_vector_round_trip():
+def test_gains_defaults_vector_round_trip_and_ankle_pitch_gain():
     gains = PdServoGains()
-    assert gains.kp == 300.0 and gains.kd == 1.5
+    assert (gains.kp, gains.kd, gains.kp_ankle_pitch) == (300.0, 1.5, 100.0)
     assert PdServoGains.from_vector(gains.to_vector()) == gains
+    kp = gains.kp_vector(["LHipRoll", "LAnklePitch", "RAnkleRoll", "RAnklePitch"])
+    np.testing.assert_array_equal(kp, [300.0, 100.0, 300.0, 100.0])
+    with pytest.raises(ValueError, match="kp_ankle_pitch"):
+        PdServoGains(kp_ankle_pitch=0.0)
