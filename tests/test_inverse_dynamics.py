@@ -1,8 +1,10 @@
 """NominalModel: fixed base against Drake's inverse dynamics; stance-constrained against the
-exact dynamics of the plant with the stance foot pinned (Gauss's principle)."""
+exact constrained dynamics of the floating plant (Gauss's principle) and against a fixed-base
+variant of exo7 built with its stance foot welded to the world."""
 
 import numpy as np
 import pytest
+from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import MultibodyForces
 
 from smclab.diagrams.arm import make_arm_plant
@@ -65,3 +67,74 @@ def test_constrained_model_gives_desired_accelerations_with_foot_pinned(foot):
         np.testing.assert_allclose(vdot[3:], a_star, atol=1e-8)
         np.testing.assert_allclose(J @ vdot + bias, 0.0, atol=1e-8)
 
+
+
+def pinned_plant(floating, X_WF):
+    """Fixed-base variant of exo7 standing on its left foot: the same bodies and inertias, the
+    left leg's joints reversed (foot -> shank -> thigh -> torso), the foot welded at ``X_WF``.
+
+    A reversed revolute joint keeps its angle when its axis is flipped. Joint order: left
+    ankle, knee, hip, then right hip, knee, ankle.
+    """
+    from pydrake.math import RigidTransform
+    from pydrake.multibody.tree import FixedOffsetFrame, RevoluteJoint
+
+    plant = MultibodyPlant(0.0)
+    ctx = floating.CreateDefaultContext()
+    names = ["torso"] + [f"{s}_{b}" for s in ("left", "right") for b in ("thigh", "shank", "foot")]
+    bodies = {n: plant.AddRigidBody(n, floating.GetBodyByName(n).CalcSpatialInertiaInBodyFrame(
+        ctx)) for n in names}
+    plant.WeldFrames(plant.world_frame(), bodies["left_foot"].body_frame(), X_WF)
+
+    def joint(name, parent, p_parent, child, p_child, axis):
+        frames = []
+        for body, p in ((parent, p_parent), (child, p_child)):
+            frames.append(plant.AddFrame(FixedOffsetFrame(f"{name}_{body}", bodies[body]
+                                                          .body_frame(), RigidTransform(p))))
+        j = plant.AddJoint(RevoluteJoint(name, frames[0], frames[1], axis))
+        plant.AddJointActuator(name, j)
+
+    joint("left_ankle", "left_foot", [0, 0, 0], "left_shank", [0, 0, -0.4305], [0, 1, 0])
+    joint("left_knee", "left_shank", [0, 0, 0], "left_thigh", [0, 0, -0.42875], [0, -1, 0])
+    joint("left_hip", "left_thigh", [0, 0, 0], "torso", [0, 0.09, 0], [0, 1, 0])
+    joint("right_hip", "torso", [0, -0.09, 0], "right_thigh", [0, 0, 0], [0, -1, 0])
+    joint("right_knee", "right_thigh", [0, 0, -0.42875], "right_shank", [0, 0, 0], [0, 1, 0])
+    joint("right_ankle", "right_shank", [0, 0, -0.4305], "right_foot", [0, 0, 0], [0, -1, 0])
+    plant.Finalize()
+    return plant
+
+
+def test_constrained_model_drives_a_fixed_base_plant_pinned_at_the_foot():
+    """``tau_hat`` of the floating model, fed to the foot-pinned fixed-base plant, produces
+    exactly the desired joint accelerations, and equals that plant's inverse dynamics."""
+    from pydrake.math import RigidTransform
+
+    model = make_nominal_model()
+    floating = model.plant
+    X_WF = RigidTransform([0.3, 0.0, 0.06825])
+    plant = pinned_plant(floating, X_WF)
+    ctx = plant.CreateDefaultContext()
+    order = [2, 1, 0, 3, 4, 5]  # pinned-plant joint k is exo actuator order[k]
+    rng = np.random.default_rng(12)
+    torso = plant.GetBodyByName("torso")
+    for _ in range(10):
+        q_j = np.array([rng.uniform(-0.3, 0.6), rng.uniform(0.1, 1.0), rng.uniform(-0.4, 0.4),
+                        rng.uniform(-0.3, 0.6), rng.uniform(0.1, 1.0), rng.uniform(-0.4, 0.4)])
+        v_j, a_star = rng.normal(0, 1, 6), rng.normal(0, 3, 6)
+        plant.SetPositions(ctx, q_j[order])
+        plant.SetVelocities(ctx, v_j[order])
+        X_WT = plant.EvalBodyPoseInWorld(ctx, torso)
+        V_WT = plant.EvalBodySpatialVelocityInWorld(ctx, torso)
+        R = X_WT.rotation().matrix()
+        base_q = [X_WT.translation()[0], X_WT.translation()[2], np.arctan2(R[0, 2], R[0, 0])]
+        base_v = [V_WT.translational()[0], V_WT.translational()[2], V_WT.rotational()[1]]
+        x = np.concatenate([base_q, q_j, base_v, v_j])
+        tau = model(x, a_star, [True, False])
+        # Forward dynamics of the pinned plant under tau.
+        M = plant.CalcMassMatrix(ctx)
+        rhs = tau[order] + plant.CalcGravityGeneralizedForces(ctx) - plant.CalcBiasTerm(ctx)
+        np.testing.assert_allclose(np.linalg.solve(M, rhs), a_star[order], atol=1e-8)
+        forces = MultibodyForces(plant)
+        plant.CalcForceElementsContribution(ctx, forces)
+        np.testing.assert_allclose(plant.CalcInverseDynamics(ctx, a_star[order], forces),
+                                   tau[order], rtol=1e-9, atol=1e-8)
