@@ -36,26 +36,29 @@ def _metrics(result):
 
 
 def _walk_figure(result, path):
+    """Torso path, ZMP reference, multibody ZMP and contact CoP: top view and against time."""
     import matplotlib.pyplot as plt
 
     fig, (top, middle, bottom) = plt.subplots(3, 1, figsize=(8, 8.5))
     base = result.base_position
+    reference = np.asarray(result.metadata.get("zmp_reference", np.full_like(result.zmp, np.nan)))
     top.plot(base[:, 0], base[:, 1], "C0-", lw=1.2, label="torso (simulated)")
-    top.plot(result.zmp[:, 0], result.zmp[:, 1], "k--", lw=0.8, label="ZMP reference")
-    top.plot(result.cop[:, 0], result.cop[:, 1], "C3.", ms=1.5, label="CoP (contacts)")
+    top.plot(reference[:, 0], reference[:, 1], "k--", lw=0.8, label="ZMP reference (plan)")
+    top.plot(result.zmp[:, 0], result.zmp[:, 1], "C3.", ms=1.5, label="ZMP (multibody)")
     top.set_xlabel("x (m)")
     top.set_ylabel("y (m)")
     top.set_aspect("equal", adjustable="datalim")
     top.legend(fontsize="small")
     top.grid(True, alpha=0.3)
     for axis, ax in ((1, middle), (0, bottom)):
-        ax.plot(result.time, result.zmp[:, axis], "k--", lw=0.8, label="ZMP reference")
-        ax.plot(result.time, result.cop[:, axis], "C3-", lw=0.8, label="CoP")
+        ax.plot(result.time, reference[:, axis], "k--", lw=0.8, label="ZMP reference")
+        ax.plot(result.time, result.zmp[:, axis], "C3-", lw=0.8, label="ZMP")
+        ax.plot(result.time, result.cop[:, axis], "C2:", lw=0.8, label="CoP")
         ax.plot(result.time, base[:, axis], "C0-", lw=1.0, label="torso")
         ax.set_ylabel(f"{'xy'[axis]} (m)")
         ax.grid(True, alpha=0.3)
     bottom.set_xlabel("time (s)")
-    middle.legend(fontsize="small", loc="upper right")
+    middle.legend(fontsize="small", loc="upper right", ncol=4)
     scenario = result.metadata.get("scenario")
     status = f"fell at {result.fall_time:.2f} s" if result.fell else "no fall"
     top.set_title(f"nao/pd/{scenario}: {status}")

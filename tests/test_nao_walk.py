@@ -51,6 +51,24 @@ def test_walk_tracks_its_references_and_logs_contacts(straight, tmp_path):
     assert loaded.metadata["walk"]["num_steps"] == 24
 
 
+def test_multibody_zmp_agrees_with_the_contact_cop(straight):
+    # DESIGN section 5: on (nearly) flat ground the two are the same point; the carpet's 0-3 mm
+    # tiles and the impacts leave a small difference.
+    both = ~np.isnan(straight.cop[:, 0]) & ~np.isnan(straight.zmp[:, 0])
+    distance = np.linalg.norm(straight.zmp[both] - straight.cop[both], axis=1)
+    assert np.median(distance) < 2e-3
+    assert np.percentile(distance, 90) < 1e-2
+
+
+def test_disturbance_percent_only_scales_the_kick():
+    from smclab.diagrams.nao_setup import SETUP
+
+    with pytest.raises(ValueError, match="kicks"):
+        SETUP.run("pd", scenario="straight", duration=0.1, disturbance=50.0)
+    with pytest.raises(ValueError, match="controller"):
+        SETUP.run("tde", scenario="straight", duration=0.1)
+
+
 def test_kicks_reports_the_applied_impulses_and_whether_it_fell():
     result = run_nao("kicks", duration=4.6, progress=False)
     kick = result.metadata["kick"]
