@@ -6,7 +6,8 @@ kicks and loggers; ``run_nao`` simulates one scenario and returns a :class:`RunR
 
 Timing (DESIGN section 6): plant step 1 ms; the joint command ``q_cmd = q_d`` is refreshed every
 10 ms (the NAO's DCM cycle, a C++ ``ZeroOrderHold``); the servo acts at every plant step on the
-held command; loggers sample at 10 ms. The per-step path is C++ only, except for the ball kick's
+held command; loggers (and the Python ZMP and CoP systems they read) sample at 10 ms. The
+per-step path is C++ only, except for the ball kick's
 force (one short Python call per step, only in the ``kicks`` scenario).
 """
 
@@ -28,6 +29,7 @@ from smclab.diagrams.nao_terrain import Carpet, add_carpet
 from smclab.diagrams.result import RunResult
 from smclab.diagrams.simulation import simulate
 from smclab.models import configure_parser, model_url
+from smclab.planning.nao_ik import LEG_JOINTS
 from smclab.planning.nao_walk import ACTUATED_LEG_JOINTS, WalkParameters, plan_walk
 from smclab.systems.actuators import PdServo, PdServoGains
 from smclab.systems.disturbances import BallKick
@@ -233,7 +235,7 @@ def make_nao_diagram(scenario="straight", gains=None, *, seed=0, params=None, ca
 def initial_state(setup, plant_context):
     """Stand the robot on the plan's first posture, soles just touching the carpet."""
     plant, plan = setup.plant, setup.plan
-    for name, angle in zip(_LEG_JOINTS_12, plan.initial_positions()):
+    for name, angle in zip(LEG_JOINTS, plan.initial_positions()):
         plant.GetJointByName(name).set_angle(plant_context, angle)
     feet = np.array([plan.left_sole[0, :2], plan.right_sole[0, :2]])
     # Highest tile under any sole corner, so no sphere starts inside the carpet.
@@ -243,11 +245,6 @@ def initial_state(setup, plant_context):
     torso[2] += top - setup.carpet.max_height / 2 + 5e-4
     plant.SetFreeBodyPose(plant_context, plant.GetBodyByName("torso"), RigidTransform(torso))
     plant.SetVelocities(plant_context, np.zeros(plant.num_velocities()))
-
-
-_LEG_JOINTS_12 = ("LHipYawPitch", "LHipRoll", "LHipPitch", "LKneePitch", "LAnklePitch",
-                  "LAnkleRoll", "RHipYawPitch", "RHipRoll", "RHipPitch", "RKneePitch",
-                  "RAnklePitch", "RAnkleRoll")
 
 
 def _fallen(position, rotation):
@@ -336,6 +333,7 @@ def collect_result(setup, context):
     metadata["zmp_reference"] = np.round(reference, 5).tolist()
     if "kick_force" in logs:
         force = logs["kick_force"].data().T
+        # Total over the run, as the discrete plant received it (force held over each step).
         metadata["result"]["applied_impulse"] = float(
             np.sum(np.linalg.norm(force, axis=1)) * setup.metadata["plant_time_step"])
     json.dumps(metadata)
