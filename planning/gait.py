@@ -269,6 +269,11 @@ class GaitPlan:
         End of the plan (standing still from ``parameters.walking_time`` on).
     footholds : dict
         ``{"left": [x, ...], "right": [x, ...]}``, the planned ankle x of every foothold.
+    hip_x : PiecewisePolynomial
+        The hip's x (clamped C2 cubic spline through the gait's knots).
+    feet : dict
+        Per foot, its piecewise pose (flat, toe-off, swing, heel-down phases).
+    geometry : LegGeometry
     """
 
     parameters: GaitParameters
