@@ -264,7 +264,9 @@ def run_nao(scenario="straight", gains=None, *, duration=DEFAULT_DURATION, seed=
     RunResult
         Sampled every 10 ms; ``base_position`` is the torso origin, ``zmp`` the multibody ZMP
         and ``cop`` the contact forces' centre of pressure (NaN without ``log_balance``);
-        ``metadata`` adds the plan's ZMP reference (``zmp_reference``), and under ``result``
+        ``disturbance`` is zero (the ball kicks are spatial forces, described under
+        ``metadata["kick"]``); ``metadata`` adds the plan's ZMP reference (``zmp_reference``),
+        and under ``result``
         the walked distances, completed steps, the coupler's largest violation and the RMS
         distance of the ZMP from its reference.
     """
