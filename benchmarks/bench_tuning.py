@@ -3,8 +3,9 @@
 The search is the one ``smclab tune arm --optimizer pso`` runs: population 20, 50 iterations,
 so 1000 evaluations of a 10 s arm run, each iteration's swarm one batch through a
 ``ProcessPoolExecutor``. Prints both wall times (pool start-up included), the parallel
-efficiency at two workers, ``t1 / (2 t2)``, whether the two searches found the same result (they
-must), and the load average before and after, since a loaded machine lowers the efficiency.
+efficiency at two workers, ``t1 / (2 t2)``, the CPU seconds spent (this process and its
+workers; a wall time well above the CPU time per worker means the machine was busy), whether
+the two searches found the same result (they must), and the load average before and after.
 
 Usage::
 
@@ -23,12 +24,20 @@ from smclab.tuning import open_executor, pso
 
 
 def timed_search(cost, settings, workers):
-    """``(wall seconds, OptimizationResult)`` of one PSO with ``workers`` processes (or none)."""
+    """``(wall s, CPU s, OptimizationResult)`` of one PSO with ``workers`` processes (or none).
+
+    CPU seconds are this process's plus its reaped workers' (user + system).
+    """
+    before = os.times()
     start = time.perf_counter()
     with open_executor(workers=workers) as executor:
         result = pso.minimize(cost, cost.bounds(), seed=0, executor=executor, progress=False,
                               **settings)
-    return time.perf_counter() - start, result
+    wall = time.perf_counter() - start
+    after = os.times()
+    cpu = sum(getattr(after, k) - getattr(before, k)
+              for k in ("user", "system", "children_user", "children_system"))
+    return wall, cpu, result
 
 
 def main(argv=None):
@@ -50,11 +59,12 @@ def main(argv=None):
     times, results = {}, {}
     runs = (["serial"] if args.serial else []) + [1, 2]
     for workers in runs:
-        wall, result = timed_search(cost, settings, None if workers == "serial" else workers)
+        wall, cpu, result = timed_search(cost, settings,
+                                         None if workers == "serial" else workers)
         times[workers], results[workers] = wall, result
         label = "in-process" if workers == "serial" else f"{workers} worker(s)"
         print(f"  {label:12s} {wall:8.1f} s wall, {wall / evaluations * 1e3:6.1f} ms per "
-              f"evaluation, best cost {result.cost:.6g}, load average now "
+              f"evaluation, {cpu:8.1f} CPU s, best cost {result.cost:.6g}, load average now "
               f"{os.getloadavg()[0]:.2f}", flush=True)
     same = all(r.to_dict() == results[1].to_dict() for r in results.values())
     efficiency = times[1] / (2.0 * times[2])
