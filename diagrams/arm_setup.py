@@ -13,6 +13,7 @@ from smclab.diagrams.arm import (
 from smclab.diagrams.metrics import compute_metrics, mrse
 from smclab.diagrams.plots import overlay_errors, plot_run
 from smclab.diagrams.setups import Setup
+from smclab.diagrams.tune import tuned_table_markdown
 from smclab.systems.controllers import TwistingGains
 from smclab.systems.disturbances import arm_paper_disturbance
 
@@ -176,6 +177,14 @@ def reproduce_arm(out_dir, *, quick=False, progress=None):
                                  progress=progress)
             lines.append(f"{controller} {mrse(continuous):.6f} (discrete: "
                          f"{mrse(result):.6f}).")
+    tuned = [out_dir.parent / f"tune-arm-{c}-pso" / "result.json" for c in ("twisting", "rise")]
+    lines += ["", "**Tuned gains (Tables 3-4).** From `smclab tune arm --controller "
+              "twisting|rise --optimizer pso` (Table 2 settings) when its results sit beside "
+              "this report:", "", tuned_table_markdown(tuned)]
+    figures = [f"![convergence {path.parent.name}]({path.parent.name}/convergence.png)"
+               for path in tuned if (path.parent / "convergence.png").exists()]
+    if figures:
+        lines += ["", " ".join(figures)]
     lines += [
         "",
         "**Why our MRSE differs from the paper's.** The paper does not state its horizon, "

@@ -65,7 +65,15 @@ def simulate(diagram, context, duration, *, plant=None, plant_context=None, chun
     try:
         edges = np.linspace(0.0, duration, int(chunks) + 1)[1:]
         for t in edges:
-            simulator.AdvanceTo(t)
+            try:
+                simulator.AdvanceTo(t)
+            except RuntimeError as error:
+                # Drake refuses a NaN input (e.g. an unstable law's control) with a
+                # RuntimeError; report it as the divergence it is.
+                if "NaN" not in str(error):
+                    raise
+                raise SimulationDiverged(
+                    f"non-finite signal by t = {context.get_time():.3f} s: {error}") from error
             bar.update(t - bar.n)
             if plant is not None:
                 x = plant.GetPositionsAndVelocities(plant_context)
