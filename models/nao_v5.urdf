@@ -25,7 +25,9 @@
     left, mirrored right, in the ankle frame, sole plane 0.04511 m below the ankle). Collision
     is four 5 mm spheres at the box's corners, each touching the sole plane: robust, cheap point
     contact with four contact points per foot. No other link collides (falls are detected from
-    the torso height).
+    the torso height). Contact parameters are our choice (not in the facts table): point
+    stiffness 3e4 N/m per sphere (the carpet's 1e5 N/m in series: ~0.5 mm of sinkage standing),
+    Hunt-Crossley dissipation 5 s/m, friction 0.8 (rubber sole on carpet).
 -->
 <robot name="nao_v5">
   <!-- nao_v5.md links table: torso -->
