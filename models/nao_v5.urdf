@@ -26,7 +26,7 @@
     is four 5 mm spheres at the box's corners, each touching the sole plane: robust, cheap point
     contact with four contact points per foot. No other link collides (falls are detected from
     the torso height). Contact parameters are our choice (not in the facts table): point
-    stiffness 3e4 N/m per sphere (the carpet's 1e5 N/m in series: ~0.5 mm of sinkage standing),
+    stiffness 3e4 N/m per sphere (the carpet's 1e5 N/m in series: 0.3-0.6 mm of sinkage),
     Hunt-Crossley dissipation 5 s/m, friction 0.8 (rubber sole on carpet).
 -->
 <robot name="nao_v5">
