@@ -16,7 +16,7 @@ import statistics
 import time
 
 import numpy as np
-from pydrake.systems.analysis import Simulator
+from _timing import time_advance
 from pydrake.systems.controllers import PidController
 from pydrake.systems.framework import DiagramBuilder
 
@@ -55,12 +55,7 @@ def make_pid_diagram(plant_time_step):
 
 def time_run(diagram, duration):
     """Wall seconds to simulate ``duration`` (diagram building excluded)."""
-    context = diagram.CreateDefaultContext()
-    simulator = Simulator(diagram, context)
-    simulator.Initialize()
-    start = time.perf_counter()
-    simulator.AdvanceTo(duration)
-    return time.perf_counter() - start
+    return time_advance(diagram, diagram.CreateDefaultContext(), duration)
 
 
 def main(argv=None):

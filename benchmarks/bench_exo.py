@@ -13,10 +13,9 @@ Usage::
 
 import argparse
 import statistics
-import time
 
 import numpy as np
-from pydrake.systems.analysis import Simulator
+from _timing import time_advance
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
@@ -31,11 +30,7 @@ def time_walk(duration, plan):
     q0 = plan.initial_positions()
     q0[1] += settle_offset(setup.plant, q0)
     setup.plant.SetPositions(plant_context, q0)
-    simulator = Simulator(setup.diagram, context)
-    simulator.Initialize()
-    start = time.perf_counter()
-    simulator.AdvanceTo(duration)
-    wall = time.perf_counter() - start
+    wall = time_advance(setup.diagram, context, duration)
     return wall, setup.plant.GetPositions(plant_context)[1] > 0.6
 
 
@@ -51,11 +46,7 @@ def time_plant_only(duration, plan):
     q0 = plan.initial_positions()
     q0[1] += settle_offset(plant, q0)
     plant.SetPositions(plant_context, q0)
-    simulator = Simulator(diagram, context)
-    simulator.Initialize()
-    start = time.perf_counter()
-    simulator.AdvanceTo(duration)
-    return time.perf_counter() - start
+    return time_advance(diagram, context, duration)
 
 
 def main(argv=None):

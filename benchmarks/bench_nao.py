@@ -16,9 +16,8 @@ Usage::
 
 import argparse
 import statistics
-import time
 
-from pydrake.systems.analysis import Simulator
+from _timing import time_advance
 
 from smclab.diagrams.nao import initial_state, make_nao_diagram
 
@@ -30,11 +29,7 @@ def time_run(scenario, duration, log_balance=True):
     setup = make_nao_diagram(scenario, log_balance=log_balance)
     context = setup.diagram.CreateDefaultContext()
     initial_state(setup, setup.plant.GetMyContextFromRoot(context))
-    simulator = Simulator(setup.diagram, context)
-    simulator.Initialize()
-    start = time.perf_counter()
-    simulator.AdvanceTo(duration)
-    return time.perf_counter() - start
+    return time_advance(setup.diagram, context, duration)
 
 
 def main(argv=None):

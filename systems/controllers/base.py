@@ -27,8 +27,11 @@ class JointController(LeafSystem):
     """Base of the control laws: ports, discrete state groups and the periodic update.
 
     Subclasses call ``__init__`` with the size of their internal discrete state and implement
-    ``_update(context, x, x_desired, internal, control_out, internal_out)``, writing the new
-    control and internal state into the given mutable numpy views.
+    ``_update(context, x, x_desired, control_out, internal)``: ``x`` and ``x_desired`` are the
+    evaluated ``state`` and ``desired_state`` inputs; ``control_out`` is the mutable control;
+    ``internal`` is the mutable internal state (``None`` if it has none). Drake hands the update
+    a copy of the current discrete state, so on entry ``internal`` holds the current values and
+    the law overwrites it with the next ones.
 
     Parameters
     ----------
@@ -84,18 +87,12 @@ class JointController(LeafSystem):
         context.SetDiscreteState(self._internal_index, np.asarray(value, dtype=float))
 
     def _discrete_update(self, context, discrete_state):
-        x = self._state_port.Eval(context)
-        x_desired = self._desired_state_port.Eval(context)
-        control_out = discrete_state.get_mutable_vector(self._control_index).get_mutable_value()
-        if self._internal_index is None:
-            internal = internal_out = None
-        else:
-            internal = context.get_discrete_state(self._internal_index).get_value()
-            internal_out = discrete_state.get_mutable_vector(
-                self._internal_index).get_mutable_value()
-        self._update(context, x, x_desired, internal, control_out, internal_out)
+        # The hot path: two input evaluations and one or two numpy views, nothing else.
+        internal = (None if self._internal_index is None
+                    else discrete_state.get_mutable_value(self._internal_index))
+        self._update(context, self._state_port.Eval(context),
+                     self._desired_state_port.Eval(context),
+                     discrete_state.get_mutable_value(self._control_index), internal)
 
-    def _update(self, context, x, x_desired, internal, control_out, internal_out):
+    def _update(self, context, x, x_desired, control_out, internal):
         raise NotImplementedError  # abstract: every concrete law overrides it
-
-

@@ -66,7 +66,7 @@ class PdController(JointController):
             self._stance = (self.DeclareVectorInputPort("stance", model.num_contacts)
                             if model.num_contacts else None)
 
-    def _update(self, context, x, x_desired, internal, control_out, internal_out):
+    def _update(self, context, x, x_desired, control_out, internal):
         n = self._n
         u = self._kp * (x_desired[:n] - x[:n]) + self._kd * (x_desired[n:] - x[n:])
         if self._model is not None:

@@ -70,16 +70,13 @@ class RiseController(JointController):
         self._k_alpha2_T = self._k * gains.per_joint("alpha2", n) * self._period
         self._beta1_T = self._beta1 * self._period
 
-    def _update(self, context, x, x_desired, internal, control_out, internal_out):
+    def _update(self, context, x, x_desired, control_out, internal):
         n = self._n
         error = x_desired - x  # (e1, de1/dt)
         e2 = error[n:] + self._alpha1 * error[:n]
-        integral = internal[:n]
         if internal[2 * n] == 0.0:
-            internal_out[n:2 * n] = e2  # latch e2(0) at the first update
-            internal_out[2 * n] = 1.0
-            e2_0 = e2
-        else:
-            e2_0 = internal[n:2 * n]
-        control_out[:] = self._k * (e2 - e2_0) + integral
-        internal_out[:n] = integral + self._k_alpha2_T * e2 + self._beta1_T * np.sign(e2)
+            internal[n:2 * n] = e2  # latch e2(0) at the first update
+            internal[2 * n] = 1.0
+        integral = internal[:n]  # I_k, advanced in place below
+        control_out[:] = self._k * (e2 - internal[n:2 * n]) + integral
+        integral += self._k_alpha2_T * e2 + self._beta1_T * np.sign(e2)

@@ -60,6 +60,6 @@ class TwistingController(JointController):
         self._c1 = gains.per_joint("c1", self._n)
         self._c2 = gains.per_joint("c2", self._n)
 
-    def _update(self, context, x, x_desired, internal, control_out, internal_out):
+    def _update(self, context, x, x_desired, control_out, internal):
         signs = np.sign(x_desired - x)  # (sgn e, sgn de/dt)
         control_out[:] = self._c1 * signs[:self._n] + self._c2 * signs[self._n:]
