@@ -10,6 +10,7 @@ period. ``run_exo`` simulates it, stops early if the walker falls, and measures 
 
 import dataclasses
 import json
+import logging
 
 import numpy as np
 from pydrake.geometry import HalfSpace, ProximityProperties
@@ -55,6 +56,16 @@ DEFAULT_DURATION = 10.0
 FALL_HEIGHT = 0.6     # m: hip below this = fallen (standing hip height 0.88 m)
 FALL_PITCH = 0.8      # rad: trunk pitched beyond this = fallen
 GROUND_FRICTION = 1.0
+
+
+class _NoDeformableHalfSpaceWarning(logging.Filter):
+    """Drops Drake's warning that half spaces get no deformable contact: there are none here."""
+
+    def filter(self, record):
+        return "half spaces are not currently supported for deformable" not in record.getMessage()
+
+
+logging.getLogger("drake").addFilter(_NoDeformableHalfSpaceWarning())
 
 
 def make_exo_plant(time_step=DEFAULT_PLANT_TIME_STEP, builder=None, ground=True):

@@ -1,0 +1,19 @@
+"""``smclab reproduce --quick``: the main job end to end, every setup's section in one report."""
+
+import re
+
+from smclab.diagrams.cli import main
+from smclab.diagrams.setups import available_setups
+
+
+def test_quick_reproduce_writes_one_report_with_every_setup(tmp_path):
+    assert main(["reproduce", "--quick", "--out", str(tmp_path), "--quiet"]) == 0
+    report = (tmp_path / "report.md").read_text()
+    for name in available_setups():
+        assert re.search(rf"^## {name}:", report, re.M), f"no section for {name}"
+    # The arm section puts the paper's MRSE beside ours.
+    assert "0.001139" in report and "0.001629" in report
+    # Every figure the report links to exists.
+    for link in re.findall(r"!\[[^\]]*\]\(([^)]+)\)", report):
+        assert (tmp_path / link).is_file(), f"missing figure {link}"
+    assert not list(tmp_path.rglob(".*.tmp*")) and not list(tmp_path.rglob(".*.png"))
