@@ -165,3 +165,13 @@ def test_rise_periodic_updates_in_a_simulator():
     # control after the third tick = k (e2 - e2(0)) + I_2 (two Euler steps)
     np.testing.assert_allclose(system.control_state(context),
                                [2 * 1e-3 * (2.0 * 3.0 * e2 + 0.5)], rtol=1e-12)
+
+
+def test_a_law_without_update_is_refused():
+    from smclab.systems.controllers import JointController
+
+    class Incomplete(JointController):
+        pass
+
+    with pytest.raises(TypeError, match="_update"):
+        Incomplete(2, 1e-3)

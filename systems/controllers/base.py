@@ -45,6 +45,8 @@ class JointController(LeafSystem):
 
     def __init__(self, num_joints, period, internal_size=0):
         super().__init__()
+        if not callable(getattr(self, "_update", None)):
+            raise TypeError(f"{type(self).__name__} must define the control law's _update")
         if int(num_joints) != num_joints or num_joints < 1:
             raise ValueError(f"num_joints must be a positive integer, got {num_joints!r}")
         n = int(num_joints)
@@ -93,6 +95,3 @@ class JointController(LeafSystem):
         self._update(context, self._state_port.Eval(context),
                      self._desired_state_port.Eval(context),
                      discrete_state.get_mutable_value(self._control_index), internal)
-
-    def _update(self, context, x, x_desired, control_out, internal):
-        raise NotImplementedError  # abstract: every concrete law overrides it
