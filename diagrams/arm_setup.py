@@ -177,10 +177,10 @@ def reproduce_arm(out_dir, *, quick=False, progress=None):
                                  progress=progress)
             lines.append(f"{controller} {mrse(continuous):.6f} (discrete: "
                          f"{mrse(result):.6f}).")
-    tuned = [out_dir.parent / f"tune-arm-{c}-pso" / "result.json" for c in ("twisting", "rise")]
-    lines += ["", "**Tuned gains (Tables 3-4).** From `smclab tune arm --controller "
-              "twisting|rise --optimizer pso` (Table 2 settings) when its results sit beside "
-              "this report:", "", tuned_table_markdown(tuned)]
+    tuned = sorted(out_dir.parent.glob("tune-arm-*/result.json"))
+    lines += ["", "**Tuned gains (Tables 3-4).** From every `smclab tune arm ... --out "
+              "tune-arm-NAME` result beside this report (e.g. `--controller twisting|rise "
+              "--optimizer pso`, Table 2 settings):", "", tuned_table_markdown(tuned)]
     figures = [f"![convergence {path.parent.name}]({path.parent.name}/convergence.png)"
                for path in tuned if (path.parent / "convergence.png").exists()]
     if figures:
