@@ -15,12 +15,13 @@ import json
 
 import numpy as np
 from pydrake.multibody.parsing import Parser
-from pydrake.multibody.plant import MultibodyPlant
+from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, MultibodyPlant
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, Multiplexer
 
 from smclab.diagrams.result import RunResult
 from smclab.diagrams.simulation import simulate
+from smclab.diagrams.versions import versions
 from smclab.models import configure_parser, model_url
 from smclab.systems.controllers import RiseController, RiseGains, TwistingController, TwistingGains
 from smclab.systems.disturbances import arm_paper_disturbance
@@ -77,8 +78,6 @@ def make_arm_plant(time_step=DEFAULT_PLANT_TIME_STEP, builder=None):
     if builder is None:
         plant = MultibodyPlant(time_step=time_step)
     else:
-        from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
-
         plant, _ = AddMultibodyPlantSceneGraph(builder, time_step=time_step)
     configure_parser(Parser(plant)).AddModels(url=model_url("arm3.urdf"))
     plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("base"))
@@ -204,8 +203,6 @@ def collect_result(setup, context):
     # sample so row k is the torque applied over [t_k, t_k + period).
     control = data[:, 4 * n:5 * n]
     control = np.vstack([control[1:], control[-1:]])
-    from smclab.diagrams.versions import versions
-
     metadata = dict(setup.metadata, **versions())
     json.dumps(metadata)  # fail here, not at save time, if something is not serialisable
     return RunResult(time=log.sample_times(), q=data[:, :n], v=data[:, n:2 * n],
