@@ -9,7 +9,8 @@ import dataclasses
 
 import numpy as np
 
-__all__ = ["FootstepPlan", "GaitTiming", "Step", "plan_right", "plan_straight", "plan_footsteps"]
+__all__ = ["FootstepPlan", "GaitTiming", "Step", "check_reach", "plan_footsteps", "plan_right",
+           "plan_straight"]
 
 #: Lateral distance between the ankles when standing: the hip offsets (nao_v5.md, HipOffsetY).
 STANCE_WIDTH = 0.100
@@ -88,7 +89,8 @@ class FootstepPlan:
         return feet["left"], feet["right"]
 
 
-def _check(name, value, low, high):
+def check_reach(name, value, low, high):
+    """``value`` as a float, or ``ValueError`` naming ``name`` if outside ``[low, high]``."""
     value = float(value)
     if not np.isfinite(value) or not low <= value <= high:
         raise ValueError(f"{name}={value!r} is outside what the NAO legs reach: it must lie in "
@@ -120,8 +122,8 @@ def plan_straight(num_steps=24, step_length=0.035, timing=None):
     ValueError
         If ``step_length`` or ``num_steps`` is outside what the legs reach, naming it.
     """
-    step_length = _check("step_length", step_length, 0.0, MAX_STEP_LENGTH)
-    num_steps = int(_check("num_steps", num_steps, 1, 1000))
+    step_length = check_reach("step_length", step_length, 0.0, MAX_STEP_LENGTH)
+    num_steps = int(check_reach("num_steps", num_steps, 1, 1000))
     timing = GaitTiming() if timing is None else timing
     moves, x = [], 0.0
     for k in range(num_steps):
@@ -141,8 +143,8 @@ def plan_right(num_steps=24, side_step=0.035, timing=None):
     ValueError
         If ``side_step`` or ``num_steps`` is outside what the legs reach, naming it.
     """
-    side_step = _check("side_step", side_step, 0.0, MAX_SIDE_STEP)
-    num_steps = int(_check("num_steps", num_steps, 1, 1000))
+    side_step = check_reach("side_step", side_step, 0.0, MAX_SIDE_STEP)
+    num_steps = int(check_reach("num_steps", num_steps, 1, 1000))
     timing = GaitTiming() if timing is None else timing
     moves, y = [], 0.0
     for k in range(num_steps):

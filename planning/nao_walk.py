@@ -17,7 +17,7 @@ from pydrake.planning import ZmpPlanner
 from pydrake.trajectories import PiecewisePolynomial
 
 from smclab.models import configure_parser, model_url
-from smclab.planning.footsteps import GaitTiming, plan_footsteps
+from smclab.planning.footsteps import GaitTiming, check_reach, plan_footsteps
 from smclab.planning.nao_ik import FOOT_HEIGHT, HIP_OFFSET, LEG_JOINTS, nao_legs_ik
 from smclab.planning.preview import PreviewController
 from smclab.planning.swing import feet_trajectories
@@ -29,14 +29,6 @@ __all__ = ["ACTUATED_LEG_JOINTS", "WalkParameters", "WalkPlan", "plan_walk", "zm
 #: The 11 actuated leg joints (RHipYawPitch follows LHipYawPitch through the coupler), in the
 #: plant's actuator order.
 ACTUATED_LEG_JOINTS = tuple(j for j in LEG_JOINTS if j != "RHipYawPitch")
-
-
-def _bounded(name, value, low, high):
-    value = float(value)
-    if not np.isfinite(value) or not low <= value <= high:
-        raise ValueError(f"{name}={value!r} is outside what the NAO legs reach: it must lie in "
-                         f"[{low}, {high}]")
-    return value
 
 
 @dataclasses.dataclass(frozen=True)
@@ -83,9 +75,9 @@ class WalkParameters:
     def __post_init__(self):
         # Bounds from the leg geometry: THIGH + TIBIA = 0.2029 m stretched; the knee folds to
         # at most 2.11 rad; the step bounds are those of planning.footsteps.
-        _bounded("hip_height", self.hip_height, 0.15, 0.200)
-        _bounded("clearance", self.clearance, 0.0, 0.04)
-        _bounded("dt", self.dt, 1e-3, 0.05)
+        check_reach("hip_height", self.hip_height, 0.15, 0.200)
+        check_reach("clearance", self.clearance, 0.0, 0.04)
+        check_reach("dt", self.dt, 1e-3, 0.05)
 
 
 @dataclasses.dataclass

@@ -64,6 +64,14 @@ class JointController(LeafSystem):
         # The same update on demand (CalcForcedDiscreteVariableUpdate), for tests and stepping.
         self.DeclareForcedDiscreteUpdateEvent(self._discrete_update)
 
+    def _set_gains(self, gains, gains_class):
+        """Store ``gains`` (default ``gains_class()``) as ``self.gains``, checking its type."""
+        gains = gains_class() if gains is None else gains
+        if not isinstance(gains, gains_class):
+            raise ValueError(f"gains must be {gains_class.__name__}, got {type(gains).__name__}")
+        self.gains = gains
+        return gains
+
     @property
     def num_joints(self):
         """Number of controlled joints."""

@@ -49,10 +49,7 @@ class PdController(JointController):
 
     def __init__(self, num_joints, gains=None, period=1e-3, model=None):
         super().__init__(num_joints, period)
-        gains = PdGains() if gains is None else gains
-        if not isinstance(gains, PdGains):
-            raise ValueError(f"gains must be PdGains, got {type(gains).__name__}")
-        self.gains = gains
+        gains = self._set_gains(gains, PdGains)
         self._kp = gains.per_joint("kp", self._n)
         self._kd = gains.per_joint("kd", self._n)
         self._model = model

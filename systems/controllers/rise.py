@@ -59,10 +59,7 @@ class RiseController(JointController):
 
     def __init__(self, num_joints, gains=None, period=1e-3):
         super().__init__(num_joints, period, internal_size=2 * num_joints + 1)
-        gains = RiseGains() if gains is None else gains
-        if not isinstance(gains, RiseGains):
-            raise ValueError(f"gains must be RiseGains, got {type(gains).__name__}")
-        self.gains = gains
+        gains = self._set_gains(gains, RiseGains)
         n = self._n
         self._k = gains.per_joint("ks", n) + 1.0
         self._beta1 = gains.per_joint("beta1", n)

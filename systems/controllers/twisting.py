@@ -53,10 +53,7 @@ class TwistingController(JointController):
 
     def __init__(self, num_joints, gains=None, period=1e-3):
         super().__init__(num_joints, period)
-        gains = TwistingGains() if gains is None else gains
-        if not isinstance(gains, TwistingGains):
-            raise ValueError(f"gains must be TwistingGains, got {type(gains).__name__}")
-        self.gains = gains
+        gains = self._set_gains(gains, TwistingGains)
         self._c1 = gains.per_joint("c1", self._n)
         self._c2 = gains.per_joint("c2", self._n)
 
