@@ -90,15 +90,7 @@ def resolve_gains(controller, gains=None):
     if controller not in ARM_CONTROLLERS:
         raise ValueError(f"unknown arm controller {controller!r}; valid: "
                          f"{', '.join(ARM_CONTROLLERS)}")
-    gains_class = ARM_CONTROLLERS[controller][1]
-    if gains is None:
-        return gains_class()
-    if isinstance(gains, gains_class):
-        return gains
-    if isinstance(gains, dict):
-        return gains_class().replace(**gains)
-    raise ValueError(f"gains for {controller!r} must be {gains_class.__name__} or a dict, got "
-                     f"{type(gains).__name__}")
+    return ARM_CONTROLLERS[controller][1].coerce(gains)
 
 
 def make_arm_diagram(controller="rise", gains=None, *, period=DEFAULT_PERIOD,

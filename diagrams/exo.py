@@ -156,14 +156,7 @@ def resolve_gains(controller, gains=None):
         raise ValueError(f"unknown exo controller {controller!r}; valid: "
                          f"{', '.join(EXO_CONTROLLERS)}")
     gains_class = EXO_CONTROLLERS[controller][1]
-    base = EXO_PD_GAINS if controller == "pd" else gains_class()
-    if gains is None:
-        return base
-    if isinstance(gains, gains_class):
-        return gains
-    if isinstance(gains, dict):
-        return base.replace(**gains)
-    raise ValueError(f"gains for {controller!r} must be {gains_class.__name__} or a dict")
+    return gains_class.coerce(gains, base=EXO_PD_GAINS if controller == "pd" else None)
 
 
 def make_exo_diagram(controller="pd", gains=None, *, plan=None, duration=DEFAULT_DURATION,

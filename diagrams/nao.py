@@ -113,13 +113,7 @@ class NaoDiagram:
 
 def resolve_gains(gains=None):
     """``PdServoGains`` from ``None``, an instance or a ``{name: value}`` dict."""
-    if gains is None:
-        return PdServoGains()
-    if isinstance(gains, PdServoGains):
-        return gains
-    if isinstance(gains, dict):
-        return PdServoGains().replace(**gains)
-    raise ValueError(f"gains must be PdServoGains or a dict, got {type(gains).__name__}")
+    return PdServoGains.coerce(gains)
 
 
 def make_nao_diagram(scenario="straight", gains=None, *, seed=0, params=None, carpet=None,

@@ -92,6 +92,25 @@ class Gains:
         base = cls() if base is None else base
         return base.replace(**{n: float(v) for n, v in zip(names, x)})
 
+    @classmethod
+    def coerce(cls, gains=None, base=None):
+        """A gain set from ``None`` (``base``, default the class defaults), an instance of
+        this class, or a ``{name: value}`` dict of overrides applied to ``base``.
+
+        Raises
+        ------
+        ValueError
+            For any other type, an unknown name or a bad value.
+        """
+        base = cls() if base is None else base
+        if gains is None:
+            return base
+        if isinstance(gains, cls):
+            return gains
+        if isinstance(gains, dict):
+            return base.replace(**gains)
+        raise ValueError(f"gains must be {cls.__name__} or a dict, got {type(gains).__name__}")
+
     def replace(self, **changes):
         """A copy with ``changes`` applied (validated); unknown names raise ``ValueError``."""
         unknown = [n for n in changes if n not in self.names()]
