@@ -8,7 +8,8 @@ velocities and accelerations, and its sagittal margin against the planned contac
 
 import numpy as np
 
-from smclab.systems.zmp import BodyMassData, planar_margin, zmp_from_accelerations
+from smclab.systems.support import planar_margin
+from smclab.systems.zmp import BodyMassData, zmp_from_accelerations
 
 __all__ = ["planned_zmp"]
 

@@ -5,7 +5,8 @@ from pydrake.systems.analysis import Simulator
 
 from smclab.diagrams.exo import make_exo_diagram, settle_offset, walk_plan
 from smclab.planning.leg_ik import EXO7_LEG
-from smclab.systems.zmp import ground_contact_points, stability_margin, support_polygon
+from smclab.systems.support import stability_margin, support_polygon
+from smclab.systems.zmp import ground_contact_points
 
 
 def test_standing_contacts_and_margins():

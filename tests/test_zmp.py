@@ -6,14 +6,8 @@ from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import JacobianWrtVariable, RotationalInertia, SpatialInertia
 
 from smclab.diagrams.exo import make_exo_plant
-from smclab.systems.zmp import (
-    ZmpCalculator,
-    center_of_pressure,
-    planar_margin,
-    stability_margin,
-    support_polygon,
-    zmp_from_accelerations,
-)
+from smclab.systems.support import planar_margin, stability_margin, support_polygon
+from smclab.systems.zmp import ZmpCalculator, center_of_pressure, zmp_from_accelerations
 
 
 @pytest.fixture(scope="module")
