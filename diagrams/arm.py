@@ -19,9 +19,9 @@ from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, MultibodyPlant
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, Multiplexer
 
-from smclab.diagrams.result import RunResult
+from smclab.analysis.result import RunResult
+from smclab.analysis.versions import versions
 from smclab.diagrams.simulation import simulate
-from smclab.diagrams.versions import versions
 from smclab.models import configure_parser, model_url
 from smclab.systems.controllers import RiseController, RiseGains, TwistingController, TwistingGains
 from smclab.systems.disturbances import arm_paper_disturbance

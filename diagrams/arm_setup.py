@@ -2,6 +2,8 @@
 
 import numpy as np
 
+from smclab.analysis.metrics import compute_metrics, mrse
+from smclab.analysis.plots import overlay_errors, plot_run
 from smclab.diagrams.arm import (
     ARM_CONTROLLERS,
     DEFAULT_DURATION,
@@ -10,8 +12,6 @@ from smclab.diagrams.arm import (
     make_arm_plant,
     run_arm,
 )
-from smclab.diagrams.metrics import compute_metrics, mrse
-from smclab.diagrams.plots import overlay_errors, plot_run
 from smclab.diagrams.setups import Setup
 from smclab.diagrams.tune import tuned_table_markdown
 from smclab.systems.controllers import TwistingGains

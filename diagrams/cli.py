@@ -8,7 +8,7 @@ import math
 import sys
 from pathlib import Path
 
-from smclab.diagrams.io import write_json, write_text
+from smclab.analysis.io import write_json, write_text
 from smclab.diagrams.setups import available_setups, get_setup
 from smclab.diagrams.simulation import SimulationDiverged
 
@@ -212,7 +212,7 @@ def cmd_reproduce(args):
             print(f"reproducing {name} ...", flush=True)
         sections.append(setup.reproduce(out / name, quick=args.quick,
                                         progress=None if not args.quiet else False))
-    from smclab.diagrams.versions import versions
+    from smclab.analysis.versions import versions
 
     v = versions()
     header = (f"# smclab reproduction report\n\nsmclab {v['smclab_version']}, drake "

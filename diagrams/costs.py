@@ -9,8 +9,8 @@ import dataclasses
 
 import numpy as np
 
+from smclab.analysis.metrics import mrse
 from smclab.diagrams.arm import ARM_CONTROLLERS, DEFAULT_DURATION, run_arm
-from smclab.diagrams.metrics import mrse
 
 __all__ = ["ArmCost", "arm_cost"]
 

@@ -25,11 +25,11 @@ from pydrake.multibody.plant import (
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput, MatrixGain, TrajectorySource
 
-from smclab.diagrams.result import RunResult
+from smclab.analysis.result import RunResult
 from smclab.diagrams.simulation import simulate
 from smclab.models import configure_parser, model_url
-from smclab.planning.gait import GaitParameters, plan_gait
-from smclab.planning.leg_ik import EXO7_LEG
+from smclab.planning.exo.gait import GaitParameters, plan_gait
+from smclab.planning.exo.leg_ik import EXO7_LEG
 from smclab.systems.controllers.pd import PdController, PdGains
 from smclab.systems.disturbances import SineDisturbance
 from smclab.systems.inverse_dynamics import NominalModel
@@ -352,7 +352,7 @@ def collect_result(setup, context):
     fell = bool(np.any(fell_mask))
     fall_time = float(time[np.argmax(fell_mask)]) if fell else float("nan")
     walk = measure_walk(plant, time, state, counts, zmp, cop, setup.plan)
-    from smclab.diagrams.versions import versions
+    from smclab.analysis.versions import versions
 
     metadata = dict(setup.metadata, walk=walk, **versions())
     json.dumps(metadata)

@@ -6,6 +6,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from smclab.analysis.metrics import compute_metrics  # noqa: E402
+from smclab.analysis.plots import plot_run, save_figure  # noqa: E402
 from smclab.diagrams.exo import (  # noqa: E402
     DEFAULT_DURATION,
     DEFAULT_PERIOD,
@@ -13,8 +15,6 @@ from smclab.diagrams.exo import (  # noqa: E402
     EXO_CONTROLLERS,
     run_exo,
 )
-from smclab.diagrams.metrics import compute_metrics  # noqa: E402
-from smclab.diagrams.plots import plot_run, save_figure  # noqa: E402
 from smclab.diagrams.setups import Setup  # noqa: E402
 
 __all__ = ["SETUP", "plot_walk", "reproduce_exo", "walk_metrics"]

@@ -25,12 +25,12 @@ from pydrake.multibody.plant import (
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput, MatrixGain, ZeroOrderHold
 
-from smclab.diagrams.nao_terrain import Carpet, add_carpet
-from smclab.diagrams.result import RunResult
+from smclab.analysis.result import RunResult
 from smclab.diagrams.simulation import simulate
 from smclab.models import configure_parser, model_url
-from smclab.planning.nao_ik import LEG_JOINTS
-from smclab.planning.nao_walk import ACTUATED_LEG_JOINTS, WalkParameters, plan_walk
+from smclab.models.terrain import Carpet, add_carpet
+from smclab.planning.nao.ik import LEG_JOINTS
+from smclab.planning.nao.walk import ACTUATED_LEG_JOINTS, WalkParameters, plan_walk
 from smclab.systems.actuators import PdServo, PdServoGains
 from smclab.systems.disturbances import BallKick
 from smclab.systems.references import TrajectoryReference
@@ -313,7 +313,7 @@ def collect_result(setup, context):
                                  for i in range(2)])
     walking = times <= end
     zmp_error = np.linalg.norm(zmp[walking] - reference[walking], axis=1)
-    from smclab.diagrams.versions import versions
+    from smclab.analysis.versions import versions
 
     metadata = dict(setup.metadata, **versions())
     metadata["result"] = {

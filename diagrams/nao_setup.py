@@ -2,11 +2,11 @@
 
 import numpy as np
 
-from smclab.diagrams.metrics import compute_metrics
+from smclab.analysis.metrics import compute_metrics
+from smclab.analysis.plots import plot_run, save_figure
 from smclab.diagrams.nao import DEFAULT_DURATION, KICK, SCENARIOS, run_nao
-from smclab.diagrams.plots import plot_run, save_figure
 from smclab.diagrams.setups import Setup
-from smclab.planning.nao_walk import plan_walk, zmp_margins, zmp_planner_com
+from smclab.planning.nao.walk import plan_walk, zmp_margins, zmp_planner_com
 from smclab.systems.actuators import PdServoGains
 
 __all__ = ["SETUP", "plan_checks", "reproduce_nao"]

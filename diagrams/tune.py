@@ -13,9 +13,9 @@ import math
 import time
 from pathlib import Path
 
+from smclab.analysis.io import write_json
 from smclab.diagrams.arm import ARM_CONTROLLERS, DEFAULT_DURATION, PAPER_MRSE
 from smclab.diagrams.costs import arm_cost
-from smclab.diagrams.io import write_json
 from smclab.diagrams.setups import get_setup
 from smclab.tuning import OPTIMIZERS, open_executor
 from smclab.tuning.harmony import HarmonySearch
@@ -123,7 +123,7 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
 
 def plot_convergence(result, path):
     """Best cost after each iteration (the arm paper's figures 3 and 7) into ``path``."""
-    from smclab.diagrams.plots import plt, save_figure
+    from smclab.analysis.plots import plt, save_figure
 
     history = [math.nan if h is None else h for h in result["history"]]
     fig, ax = plt.subplots(figsize=(6.4, 3.6))

@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
+from smclab.analysis.metrics import chattering_index, mrse
 from smclab.diagrams.arm import make_arm_diagram, run_arm
 from smclab.diagrams.arm_setup import gravity_along_reference
-from smclab.diagrams.metrics import chattering_index, mrse
 from smclab.systems.controllers import RiseGains, TwistingGains
 
 

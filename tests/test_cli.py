@@ -7,8 +7,8 @@ import sys
 import numpy as np
 import pytest
 
+from smclab.analysis.result import RunResult
 from smclab.diagrams.cli import main
-from smclab.diagrams.result import RunResult
 
 
 def run_cli(*args):

@@ -4,7 +4,7 @@ import numpy as np
 from pydrake.systems.analysis import Simulator
 
 from smclab.diagrams.exo import make_exo_diagram, settle_offset, walk_plan
-from smclab.planning.leg_ik import EXO7_LEG
+from smclab.planning.exo.leg_ik import EXO7_LEG
 from smclab.systems.support import stability_margin, support_polygon
 from smclab.systems.zmp import ground_contact_points
 

@@ -35,7 +35,7 @@ def test_zmp_and_cop_agree_while_a_foot_is_flat(walk):
 
 def test_result_round_trip(walk, tmp_path):
     walk.save(tmp_path / "run.npz")
-    from smclab.diagrams.result import RunResult
+    from smclab.analysis.result import RunResult
 
     loaded = RunResult.load(tmp_path / "run.npz")
     np.testing.assert_array_equal(loaded.zmp, walk.zmp)

@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from smclab.planning.footsteps import GaitTiming, plan_footsteps, plan_right, plan_straight
-from smclab.planning.swing import feet_trajectories
-from smclab.planning.zmp_reference import zmp_reference
+from smclab.planning.nao.footsteps import GaitTiming, plan_footsteps, plan_right, plan_straight
+from smclab.planning.nao.swing import feet_trajectories
+from smclab.planning.nao.zmp_reference import zmp_reference
 
 
 def test_straight_alternates_feet_and_advances():

@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from smclab.planning.gait import GaitParameters, plan_gait
-from smclab.planning.leg_ik import EXO7_LEG, leg_fk
-from smclab.planning.torso import TorsoTrajectory
+from smclab.planning.exo.gait import GaitParameters, plan_gait
+from smclab.planning.exo.leg_ik import EXO7_LEG, planar_leg_fk
+from smclab.planning.exo.torso import TorsoTrajectory
 
 EPS = 1e-7
 
@@ -45,7 +45,7 @@ def test_references_reproduce_the_task(plan):
     task = plan.task(t)
     q = np.array([plan.trajectory.value(s).ravel() for s in t])
     for side, cols in (("left", slice(0, 3)), ("right", slice(3, 6))):
-        _, ankle, psi = leg_fk(task["hip"], q[:, cols], task["theta"])
+        _, ankle, psi = planar_leg_fk(task["hip"], q[:, cols], task["theta"])
         np.testing.assert_allclose(ankle, task[f"{side}_ankle"], atol=2e-5)
         np.testing.assert_allclose(psi, task[f"{side}_psi"], atol=2e-4)
 
@@ -107,7 +107,7 @@ def test_bad_torso_parameters():
 def test_default_walk_keeps_planned_zmp_inside_support():
     """Huang's criterion: the planned motion's own ZMP stays between the planned contacts."""
     from smclab.diagrams.exo import make_exo_plant, walk_plan
-    from smclab.planning.exo_stability import planned_zmp
+    from smclab.planning.exo.stability import planned_zmp
 
     plan = walk_plan(10.0)
     t = np.arange(0.0, plan.duration, 0.02)

@@ -6,7 +6,7 @@ from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
 
 from smclab.models import configure_parser, model_url
-from smclab.planning.leg_ik import EXO7_LEG, leg_fk, leg_ik
+from smclab.planning.exo.leg_ik import EXO7_LEG, planar_leg_fk, planar_leg_ik
 
 
 def random_legs(rng, count):
@@ -18,8 +18,8 @@ def random_legs(rng, count):
 def test_ik_inverts_fk():
     rng = np.random.default_rng(1)
     joints, theta, hip = random_legs(rng, 200)
-    _, ankle, psi = leg_fk(hip, joints, theta)
-    np.testing.assert_allclose(leg_ik(hip, ankle, theta, psi), joints, atol=1e-10)
+    _, ankle, psi = planar_leg_fk(hip, joints, theta)
+    np.testing.assert_allclose(planar_leg_ik(hip, ankle, theta, psi), joints, atol=1e-10)
 
 
 def test_fk_matches_drake_exo7():
@@ -33,7 +33,7 @@ def test_fk_matches_drake_exo7():
         q = np.concatenate([[hip[k, 0], hip[k, 1], theta[k]], joints[k], joints[-k - 1]])
         plant.SetPositions(context, q)
         for side, leg in (("left", joints[k]), ("right", joints[-k - 1])):
-            knee, ankle, psi = leg_fk(hip[k], leg, theta[k])
+            knee, ankle, psi = planar_leg_fk(hip[k], leg, theta[k])
             X = plant.EvalBodyPoseInWorld(context, plant.GetBodyByName(f"{side}_foot"))
             np.testing.assert_allclose(X.translation()[[0, 2]], ankle, atol=1e-12)
             forward = X.rotation().matrix()[:, 0]
@@ -44,4 +44,4 @@ def test_fk_matches_drake_exo7():
 
 def test_out_of_reach_raises():
     with pytest.raises(ValueError, match="reach"):
-        leg_ik([0.0, 1.0], [0.0, 1.0 - 1.01 * EXO7_LEG.reach], 0.0, 0.0)
+        planar_leg_ik([0.0, 1.0], [0.0, 1.0 - 1.01 * EXO7_LEG.reach], 0.0, 0.0)

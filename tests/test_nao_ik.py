@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 from smclab.diagrams.nao import make_nao_plant
-from smclab.planning.footsteps import GaitTiming
-from smclab.planning.nao_ik import LEG_JOINTS, nao_legs_ik
-from smclab.planning.nao_walk import WalkParameters, plan_walk
+from smclab.planning.nao.footsteps import GaitTiming
+from smclab.planning.nao.ik import LEG_JOINTS, nao_legs_ik
+from smclab.planning.nao.walk import WalkParameters, plan_walk
 
 
 @pytest.fixture(scope="module")

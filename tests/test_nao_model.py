@@ -9,7 +9,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
 from smclab.diagrams.nao import make_nao_plant
-from smclab.planning.nao_walk import ACTUATED_LEG_JOINTS
+from smclab.planning.nao.walk import ACTUATED_LEG_JOINTS
 
 TOTAL_MASS = 5.30535  # nao_v5.md: sum of the links table
 EFFORT = {"HipYawPitch": 3.348, "HipRoll": 3.348, "AnkleRoll": 3.348}  # nao_v5.md joints table

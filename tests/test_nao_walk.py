@@ -6,8 +6,8 @@ import sys
 import numpy as np
 import pytest
 
+from smclab.analysis.result import RunResult
 from smclab.diagrams.nao import run_nao
-from smclab.diagrams.result import RunResult
 
 
 @pytest.fixture(scope="module")
@@ -90,7 +90,7 @@ def test_unknown_scenario_exits_2():
 
 
 def test_unreachable_step_raises_before_simulating():
-    from smclab.planning.nao_walk import WalkParameters
+    from smclab.planning.nao.walk import WalkParameters
 
     with pytest.raises(ValueError, match="step_length"):
         run_nao("straight", params=WalkParameters(step_length=0.3), progress=False)

@@ -4,8 +4,8 @@ planned ZMP inside the support polygon."""
 import numpy as np
 import pytest
 
-from smclab.planning.nao_walk import plan_walk, zmp_margins, zmp_planner_com
-from smclab.planning.preview import GRAVITY, PreviewController
+from smclab.planning.nao.preview import GRAVITY, PreviewController
+from smclab.planning.nao.walk import plan_walk, zmp_margins, zmp_planner_com
 
 #: Largest CoM difference accepted between the preview controller and Drake's ZmpPlanner (m).
 #: Both track the same ZMP reference closely (preview: Qe = 1, R = 1e-6 on the jerk; Drake's

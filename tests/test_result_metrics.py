@@ -5,8 +5,8 @@ import json
 import numpy as np
 import pytest
 
-from smclab.diagrams.metrics import chattering_index, compute_metrics, mrse, rms
-from smclab.diagrams.result import RunResult
+from smclab.analysis.metrics import chattering_index, compute_metrics, mrse, rms
+from smclab.analysis.result import RunResult
 
 
 def small_result(**extra):

@@ -6,9 +6,9 @@ import pickle
 import numpy as np
 import pytest
 
+from smclab.analysis.metrics import mrse
 from smclab.diagrams.arm import run_arm
 from smclab.diagrams.costs import ArmCost, arm_cost
-from smclab.diagrams.metrics import mrse
 from smclab.systems.controllers import RiseGains, TwistingGains
 
 

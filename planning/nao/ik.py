@@ -14,7 +14,8 @@ Geometry from nao_v5.md (joints table and "Segment lengths").
 
 import numpy as np
 
-__all__ = ["FOOT_HEIGHT", "HIP_OFFSET", "LEG_JOINTS", "THIGH", "TIBIA", "leg_ik", "nao_legs_ik"]
+__all__ = ["FOOT_HEIGHT", "HIP_OFFSET", "LEG_JOINTS", "THIGH", "TIBIA", "nao_leg_ik",
+           "nao_legs_ik"]
 
 THIGH = 0.100  # nao_v5.md: ThighLength (LKneePitch origin z = -0.1)
 TIBIA = 0.1029  # nao_v5.md: TibiaLength (LAnklePitch origin z = -0.1029)
@@ -34,8 +35,18 @@ LEG_LIMITS = np.array([
     [-1.1863, 0.932006], [-0.768992, 0.397761]])
 
 
-def leg_ik(hip_to_ankle):
-    """Roll, pitch, knee, ankle-pitch, ankle-roll angles for ``hip_to_ankle`` (K, 3).
+def nao_leg_ik(hip_to_ankle):
+    """Roll, pitch, knee, ankle-pitch, ankle-roll angles of one leg for ``hip_to_ankle``.
+
+    Parameters
+    ----------
+    hip_to_ankle : array_like, shape (3,) or (K, 3)
+        Vector from the hip joint to the ankle joint, in the (level) torso frame (m).
+
+    Returns
+    -------
+    ndarray, shape (K, 5)
+        ``(hip roll, hip pitch, knee pitch, ankle pitch, ankle roll)`` (rad).
 
     Raises
     ------
@@ -83,7 +94,7 @@ def nao_legs_ik(torso_position, left_sole, right_sole, check_limits=True):
     q = np.zeros((torso.shape[0], 12))
     for side, sole, col in (("left", left_sole, 0), ("right", right_sole, 6)):
         ankle = np.atleast_2d(np.asarray(sole, dtype=float)) + np.array([0.0, 0.0, FOOT_HEIGHT])
-        q[:, col + 1:col + 6] = leg_ik(ankle - torso - HIP_OFFSET[side])
+        q[:, col + 1:col + 6] = nao_leg_ik(ankle - torso - HIP_OFFSET[side])
     if check_limits:
         low, high = LEG_LIMITS[:, 0], LEG_LIMITS[:, 1]
         bad = (q < low - 1e-9) | (q > high + 1e-9)

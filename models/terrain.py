@@ -1,4 +1,7 @@
-"""The slightly uneven carpet of the NAO scenarios: a seeded grid of tiles a few mm high.
+"""Grounds: the exo's flat floor and the NAO scenarios' slightly uneven carpet.
+
+``add_flat_ground`` registers a half space at z = 0 (the exo walker's floor). The carpet is a
+seeded grid of tiles a few mm high.
 
 The NAO paper walks on "a non perfectly flat carpet ... to create small obstacles" (section 5).
 Ours is a grid of square box tiles registered on the world body, each tile's top at a seeded
@@ -8,16 +11,44 @@ deformable contact) catches whatever leaves the carpet.
 """
 
 import dataclasses
+import logging
 
 import numpy as np
-from pydrake.geometry import AddContactMaterial, Box, ProximityProperties
+from pydrake.geometry import AddContactMaterial, Box, HalfSpace, ProximityProperties
 from pydrake.math import RigidTransform
 from pydrake.multibody.plant import CoulombFriction
 
-__all__ = ["Carpet", "add_carpet"]
+__all__ = ["Carpet", "add_carpet", "add_flat_ground"]
 
 #: Tile thickness below z = 0 (m): deep enough that no foot reaches the bottom.
 TILE_DEPTH = 0.02
+#: The exo floor's point contact: stiffness (N/m), Hunt-Crossley dissipation (s/m), friction.
+FLAT_GROUND = {"stiffness": 1.0e6, "dissipation": 2.0, "friction": 1.0}
+
+
+class _NoDeformableHalfSpaceWarning(logging.Filter):
+    """Drops Drake's warning that half spaces get no deformable contact: there are none here."""
+
+    def filter(self, record):
+        return "half spaces are not currently supported for deformable" not in record.getMessage()
+
+
+def add_flat_ground(plant, ground=FLAT_GROUND):
+    """Register a half space at z = 0 on ``plant``'s world body (call before ``Finalize``).
+
+    Drake warns that half spaces take no deformable contact; there is none here, so that one
+    warning is filtered from Drake's logger (installed on first use, not at import).
+    """
+    logger = logging.getLogger("drake")
+    if not any(isinstance(f, _NoDeformableHalfSpaceWarning) for f in logger.filters):
+        logger.addFilter(_NoDeformableHalfSpaceWarning())
+    properties = ProximityProperties()
+    properties.AddProperty("material", "coulomb_friction",
+                           CoulombFriction(ground["friction"], ground["friction"]))
+    properties.AddProperty("material", "point_contact_stiffness", ground["stiffness"])
+    properties.AddProperty("material", "hunt_crossley_dissipation", ground["dissipation"])
+    plant.RegisterCollisionGeometry(plant.world_body(), RigidTransform(), HalfSpace(), "ground",
+                                    properties)
 
 
 @dataclasses.dataclass(frozen=True)

@@ -2,12 +2,15 @@
 
 In single support the reference sits at a fixed point of the stance sole; in double support it
 moves linearly from the old stance foot to the new one (Kajita 2003, fig. 6). It starts and ends
-midway between the feet.
+midway between the feet. The hull of the soles and the ZMP's margin in it are those of
+:mod:`smclab.systems.support`.
 """
 
 import numpy as np
 
-__all__ = ["SOLE_BOX", "support_polygon", "zmp_reference", "polygon_margin"]
+from smclab.systems.support import support_polygon
+
+__all__ = ["SOLE_BOX", "sole_support_polygon", "zmp_reference"]
 
 #: Sole rectangle of the left foot in its ankle frame, x0 x1 y0 y1 (nao_v5.md "Feet"); the right
 #: one is mirrored in y.
@@ -55,45 +58,24 @@ def zmp_reference(plan, times, forward=ZMP_FORWARD, inward=ZMP_INWARD):
     return np.column_stack([np.interp(times, knots_t, knots_p[:, i]) for i in range(2)])
 
 
-def support_polygon(foot_positions, swing):
-    """Convex support polygon (counter-clockwise corners) for one sample.
+def sole_support_polygon(foot_positions, swing):
+    """Convex support polygon of the soles on the ground, for one sample.
 
-    ``foot_positions`` is ``{"left": (x, y), "right": (x, y)}``; ``swing`` 0, 1 (left in the
-    air) or 2 (right in the air).
+    Parameters
+    ----------
+    foot_positions : dict
+        ``{"left": (x, y), "right": (x, y)}``, the ankles' positions in world (m).
+    swing : int
+        0 (double support), 1 (left foot in the air) or 2 (right foot in the air).
+
+    Returns
+    -------
+    ndarray, shape (k, 2)
+        Counter-clockwise corners (:func:`smclab.systems.support.support_polygon`).
     """
     corners = []
     if swing != 1:
         corners.append(_sole_corners("left", foot_positions["left"]))
     if swing != 2:
         corners.append(_sole_corners("right", foot_positions["right"]))
-    return _convex_hull(np.vstack(corners))
-
-
-def _convex_hull(points):
-    """Andrew's monotone chain, counter-clockwise, no repeated end point."""
-    pts = sorted(map(tuple, points))
-
-    def cross(o, a, b):
-        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
-
-    lower, upper = [], []
-    for p in pts:
-        while len(lower) >= 2 and cross(lower[-2], lower[-1], p) <= 0:
-            lower.pop()
-        lower.append(p)
-    for p in reversed(pts):
-        while len(upper) >= 2 and cross(upper[-2], upper[-1], p) <= 0:
-            upper.pop()
-        upper.append(p)
-    return np.array(lower[:-1] + upper[:-1])
-
-
-def polygon_margin(point, polygon):
-    """Signed distance (m) from ``point`` to the boundary of a CCW convex polygon (> 0 inside)."""
-    point = np.asarray(point, dtype=float)
-    distances = []
-    for a, b in zip(polygon, np.roll(polygon, -1, axis=0)):
-        edge = b - a
-        normal = np.array([-edge[1], edge[0]]) / np.linalg.norm(edge)
-        distances.append(np.dot(point - a, normal))
-    return float(min(distances))
+    return support_polygon(np.vstack(corners))

@@ -1,30 +1,21 @@
 """Feet trajectories of a footstep plan: stance feet fixed, swing feet on a smooth arc.
 
-The swing foot's height follows the bump ``h 64 t^3 (1 - t)^3`` (``t`` the normalised swing time)
-and its horizontal motion the quintic smooth step ``s = 10 u^3 - 15 u^4 + 6 u^5`` over the middle
-part ``u = (t - a) / (b - a)`` of the swing (:data:`HORIZONTAL_WINDOW`): both start and end with
-zero velocity and acceleration, and the foot rises before it moves and lands vertically, so a
-foot that sags a few millimetres under its servo does not drag on the carpet.
-"""
+The swing foot's height follows the bump ``h 64 t^3 (1 - t)^3``
+(:func:`smclab.planning.curves.swing_bump`, ``t`` the normalised swing time) and its horizontal
+motion the minimum-jerk quintic ``s = 10 u^3 - 15 u^4 + 6 u^5``
+(:func:`smclab.planning.curves.minimum_jerk`) over the middle part ``u = (t - a) / (b - a)`` of
+the swing (:data:`HORIZONTAL_WINDOW`): both start and end with zero velocity and acceleration,
+and the foot rises before it moves and lands vertically, so a foot that sags a few millimetres
+under its servo does not drag on the carpet."""
 
 import numpy as np
 
-__all__ = ["HORIZONTAL_WINDOW", "feet_trajectories", "smooth_step", "swing_bump"]
+from smclab.planning.curves import minimum_jerk, swing_bump
+
+__all__ = ["HORIZONTAL_WINDOW", "feet_trajectories"]
 
 #: Fractions of the swing time between which the foot moves horizontally.
 HORIZONTAL_WINDOW = (0.15, 0.85)
-
-
-def smooth_step(t):
-    """Quintic ``0 -> 1`` with zero first and second derivatives at both ends."""
-    t = np.clip(t, 0.0, 1.0)
-    return t**3 * (10 - 15 * t + 6 * t**2)
-
-
-def swing_bump(t):
-    """``64 t^3 (1 - t)^3``: 0 at both ends, 1 at mid-swing, flat to second order at the ends."""
-    t = np.clip(t, 0.0, 1.0)
-    return 64 * t**3 * (1 - t) ** 3
 
 
 def feet_trajectories(plan, times, clearance, ground_height=0.0):
@@ -60,7 +51,7 @@ def feet_trajectories(plan, times, clearance, ground_height=0.0):
         after = tau >= 1
         start, target = np.asarray(step.start), np.asarray(step.target)
         a, b = HORIZONTAL_WINDOW
-        s = smooth_step((tau[during] - a) / (b - a))[:, np.newaxis]
+        s = minimum_jerk((tau[during] - a) / (b - a))[0][:, np.newaxis]
         xyz[during, :2] = start + s * (target - start)
         xyz[during, 2] = ground_height + clearance * swing_bump(tau[during])
         xyz[after, :2] = target

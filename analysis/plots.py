@@ -6,7 +6,7 @@ matplotlib.use("Agg")  # files only; never needs a screen
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from smclab.diagrams.io import atomic_path  # noqa: E402
+from smclab.analysis.io import atomic_path  # noqa: E402
 
 __all__ = ["joint_figure", "plot_run", "save_figure"]
 

@@ -17,11 +17,12 @@ from pydrake.planning import ZmpPlanner
 from pydrake.trajectories import PiecewisePolynomial
 
 from smclab.models import configure_parser, model_url
-from smclab.planning.footsteps import GaitTiming, check_reach, plan_footsteps
-from smclab.planning.nao_ik import FOOT_HEIGHT, HIP_OFFSET, LEG_JOINTS, nao_legs_ik
-from smclab.planning.preview import PreviewController
-from smclab.planning.swing import feet_trajectories
-from smclab.planning.zmp_reference import polygon_margin, support_polygon, zmp_reference
+from smclab.planning.nao.footsteps import GaitTiming, check_reach, plan_footsteps
+from smclab.planning.nao.ik import FOOT_HEIGHT, HIP_OFFSET, LEG_JOINTS, nao_legs_ik
+from smclab.planning.nao.preview import PreviewController
+from smclab.planning.nao.swing import feet_trajectories
+from smclab.planning.nao.zmp_reference import sole_support_polygon, zmp_reference
+from smclab.systems.support import stability_margin
 
 __all__ = ["ACTUATED_LEG_JOINTS", "WalkParameters", "WalkPlan", "plan_walk", "zmp_margins",
            "zmp_planner_com"]
@@ -74,7 +75,7 @@ class WalkParameters:
 
     def __post_init__(self):
         # Bounds from the leg geometry: THIGH + TIBIA = 0.2029 m stretched; the knee folds to
-        # at most 2.11 rad; the step bounds are those of planning.footsteps.
+        # at most 2.11 rad; the step bounds are those of planning.nao.footsteps.
         check_reach("hip_height", self.hip_height, 0.15, 0.200)
         check_reach("clearance", self.clearance, 0.0, 0.04)
         check_reach("dt", self.dt, 1e-3, 0.05)
@@ -226,7 +227,6 @@ def plan_walk(scenario="straight", params=None, ground_height=0.0):
                     swing=feet["swing"], footsteps=footsteps, com_height=float(com_height))
 
 
-
 def zmp_margins(plan, zmp=None):
     """Signed distance (m, > 0 inside) of the planned ZMP to the support polygon, per sample.
 
@@ -236,7 +236,7 @@ def zmp_margins(plan, zmp=None):
     margins = np.empty(plan.times.size)
     for k in range(plan.times.size):
         feet = {"left": plan.left_sole[k, :2], "right": plan.right_sole[k, :2]}
-        margins[k] = polygon_margin(zmp[k], support_polygon(feet, plan.swing[k]))
+        margins[k] = stability_margin(zmp[k], sole_support_polygon(feet, plan.swing[k]))
     return margins
 
 

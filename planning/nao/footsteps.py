@@ -111,6 +111,13 @@ def _schedule(moves, timing, name):
     return FootstepPlan(start["left"], start["right"], tuple(steps), timing, name)
 
 
+def _checked(name, value, high, num_steps, timing):
+    """``value`` checked in ``[0, high]``, ``num_steps`` in ``[1, 1000]``, ``timing`` defaulted."""
+    value = check_reach(name, value, 0.0, high)
+    num_steps = int(check_reach("num_steps", num_steps, 1, 1000))
+    return value, num_steps, GaitTiming() if timing is None else timing
+
+
 def plan_straight(num_steps=24, step_length=0.035, timing=None):
     """Forward walk: ``num_steps`` alternating steps, right foot first.
 
@@ -122,9 +129,8 @@ def plan_straight(num_steps=24, step_length=0.035, timing=None):
     ValueError
         If ``step_length`` or ``num_steps`` is outside what the legs reach, naming it.
     """
-    step_length = check_reach("step_length", step_length, 0.0, MAX_STEP_LENGTH)
-    num_steps = int(check_reach("num_steps", num_steps, 1, 1000))
-    timing = GaitTiming() if timing is None else timing
+    step_length, num_steps, timing = _checked("step_length", step_length, MAX_STEP_LENGTH,
+                                              num_steps, timing)
     moves, x = [], 0.0
     for k in range(num_steps):
         foot = "right" if k % 2 == 0 else "left"
@@ -143,9 +149,8 @@ def plan_right(num_steps=24, side_step=0.035, timing=None):
     ValueError
         If ``side_step`` or ``num_steps`` is outside what the legs reach, naming it.
     """
-    side_step = check_reach("side_step", side_step, 0.0, MAX_SIDE_STEP)
-    num_steps = int(check_reach("num_steps", num_steps, 1, 1000))
-    timing = GaitTiming() if timing is None else timing
+    side_step, num_steps, timing = _checked("side_step", side_step, MAX_SIDE_STEP, num_steps,
+                                            timing)
     moves, y = [], 0.0
     for k in range(num_steps):
         if k % 2 == 0:

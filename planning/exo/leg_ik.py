@@ -12,7 +12,7 @@ import dataclasses
 
 import numpy as np
 
-__all__ = ["EXO7_LEG", "LegGeometry", "leg_fk", "leg_ik"]
+__all__ = ["EXO7_LEG", "LegGeometry", "planar_leg_fk", "planar_leg_ik"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -51,7 +51,7 @@ class LegGeometry:
 EXO7_LEG = LegGeometry(thigh=0.42875, shank=0.4305, ankle_height=0.06825, heel=0.040, toe=0.196)
 
 
-def leg_ik(hip, ankle, theta, psi, geometry=EXO7_LEG):
+def planar_leg_ik(hip, ankle, theta, psi, geometry=EXO7_LEG):
     """Joint angles placing the ankle at ``ankle`` with the foot pitched ``psi``.
 
     Parameters
@@ -88,8 +88,20 @@ def leg_ik(hip, ankle, theta, psi, geometry=EXO7_LEG):
     return np.stack([phi_t + theta, knee, psi - phi_s], axis=-1)
 
 
-def leg_fk(hip, joints, theta, geometry=EXO7_LEG):
-    """Knee and ankle positions and foot pitch from the joint angles (inverse of :func:`leg_ik`).
+def planar_leg_fk(hip, joints, theta, geometry=EXO7_LEG):
+    """Knee and ankle positions and foot pitch from the joint angles.
+
+    The inverse of :func:`planar_leg_ik`.
+
+    Parameters
+    ----------
+    hip : array_like, shape (2,) or (N, 2)
+        Hip position ``(x, z)`` in world (m).
+    joints : array_like, shape (3,) or (N, 3)
+        ``(hip, knee, ankle)`` joint angles (rad).
+    theta : float or array_like, shape (N,)
+        Trunk pitch (rad).
+    geometry : LegGeometry
 
     Returns
     -------

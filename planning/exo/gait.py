@@ -12,8 +12,8 @@ foot that is about to swing), so two of the paper's three hip numbers are free.
 Every task-space curve (hip, trunk pitch, both feet) is continuous in position and velocity at
 every phase switch: the feet start and stop each phase at rest (minimum-jerk profiles) and the
 hip follows one clamped C2 cubic spline through its knots. The joint references come from the
-planar leg IK (:mod:`smclab.planning.leg_ik`) sampled on a fine grid, with velocities from the
-IK's derivative, as a cubic Hermite ``PiecewisePolynomial``.
+planar leg IK (:mod:`smclab.planning.exo.leg_ik`) sampled on a fine grid, with velocities from
+the IK's derivative, as a cubic Hermite ``PiecewisePolynomial``.
 
 The walk starts and ends at rest in a staggered stance (right foot behind): ``start_hold``
 seconds standing, an ``initial_shift`` DS that moves the hip over the left foot, ``steps`` steps,
@@ -26,25 +26,16 @@ import math
 import numpy as np
 from pydrake.trajectories import PiecewisePolynomial
 
-from smclab.planning.leg_ik import EXO7_LEG, leg_ik
-from smclab.planning.torso import TorsoTrajectory
+from smclab.planning.curves import minimum_jerk, swing_bump
+from smclab.planning.exo.leg_ik import EXO7_LEG, planar_leg_ik
+from smclab.planning.exo.torso import TorsoTrajectory
 
-__all__ = ["GaitParameters", "GaitPlan", "minimum_jerk", "plan_gait"]
+__all__ = ["GaitParameters", "GaitPlan", "plan_gait"]
 
 JOINT_NAMES = ("left_hip", "left_knee", "left_ankle", "right_hip", "right_knee", "right_ankle")
 FOOT_Y = {"left": 0.09, "right": -0.09}  # exo7.urdf: hips 0.09 m either side of the trunk
 SWING_FORWARD = 0.8  # fraction of the swing by which the swing foot has moved forward
 REACH_MARGIN = 0.005  # m: the knee never straightens completely (a singular IK)
-
-
-def minimum_jerk(tau):
-    """``s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5`` and its first two derivatives, ``tau`` in [0, 1].
-
-    Rest-to-rest: ``s, s', s''`` are ``0, 0, 0`` at ``tau = 0`` and ``1, 0, 0`` at ``tau = 1``.
-    """
-    tau = np.clip(np.asarray(tau, dtype=float), 0.0, 1.0)
-    return (tau**3 * (10 - 15 * tau + 6 * tau**2), 30 * tau**2 * (1 - tau) ** 2,
-            60 * tau * (1 - tau) * (1 - 2 * tau))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -91,7 +82,7 @@ class GaitParameters:
     strike_angle: float = 0.0
     steps: int = 8
     # Start and stop shapes: chosen by maximising the planned ZMP's worst sagittal margin
-    # (planning.exo_stability.planned_zmp) over a grid, Huang's criterion.
+    # (planning.exo.stability.planned_zmp) over a grid, Huang's criterion.
     stand_hip: float = 0.10
     stop_hip: float = 0.25
     start_lead: float = 0.2
@@ -228,7 +219,7 @@ class _Foot:
                 ahead = minimum_jerk(np.minimum(tau / SWING_FORWARD, 1.0))[0]
                 ankle[mask, 0] = start[0] + (end[0] - start[0]) * ahead
                 ankle[mask, 1] = (start[1] + (end[1] - start[1]) * s
-                                  + max(mid, 0.0) * 64 * tau**3 * (1 - tau) ** 3)
+                                  + max(mid, 0.0) * swing_bump(tau))
                 psi[mask] = -q_b + (q_f + q_b) * s
         return ankle, psi, heel_on, toe_on
 
@@ -312,8 +303,8 @@ class GaitPlan:
     def joint_positions(self, t):
         """Joint angles from the IK of the task curves at ``t`` (N x 6), no interpolation."""
         task = self.task(t)
-        legs = [leg_ik(task["hip"], task[f"{side}_ankle"], task["theta"], task[f"{side}_psi"],
-                       self.geometry) for side in ("left", "right")]
+        legs = [planar_leg_ik(task["hip"], task[f"{side}_ankle"], task["theta"],
+                              task[f"{side}_psi"], self.geometry) for side in ("left", "right")]
         return np.concatenate(legs, axis=-1)
 
     def stance(self, t):

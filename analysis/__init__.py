@@ -1,0 +1,1 @@
+"""Results and their reading: RunResult, metrics, walker measures, figures, the report."""

@@ -1,0 +1,229 @@
+"""``build_closed_loop(robot, law, ...)``: any registered law on any robot, as one Diagram.
+
+The picture (``DESIGN.md`` of the project has it drawn)::
+
+    reference --desired_state, desired_acceleration--> law --control--> [transmission] --> plant
+    plant --state--> joint_state (MatrixGain) --> law            (and plant_state, if declared)
+    stance schedule --stance--> law                              (walkers, if declared)
+    disturbance --generalized_force--> plant                     (robot-sized, optional)
+    plant --body poses, velocities, accelerations--> ZMP;  plant --contact_results--> CoP
+    every signal --> one multiplexed C++ logger at the controller period
+
+The transmission is the robot's: direct joint torque (arm, exo), or the NAO's position servo
+``PdServo`` driven through ``TorqueToPositionTransformer`` with the joint state sampled at the
+law's instants, so the servo returns the law's torque at each sample. A servo-form law (the PD)
+on a servo robot is the servo itself: ``q_cmd = q_d`` held every period (the stock baseline).
+"""
+
+import dataclasses
+
+import numpy as np
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import MatrixGain, TrajectorySource, ZeroOrderHold
+
+from smclab.diagrams.logs import LogLayout
+from smclab.diagrams.robots import get_robot
+from smclab.systems.actuators import PdServo, TorqueToPositionTransformer
+from smclab.systems.controllers.registry import get_law
+from smclab.systems.zmp import CenterOfPressure, ZmpCalculator
+
+__all__ = ["ClosedLoop", "build_closed_loop"]
+
+
+@dataclasses.dataclass
+class ClosedLoop:
+    """A built closed loop and handles to its parts (see :func:`build_closed_loop`)."""
+
+    diagram: object
+    plant: object
+    controller: object
+    robot: object
+    law: object
+    scenario: object
+    plan: object
+    terrain: object
+    logs: LogLayout
+    plant_rate_logs: object
+    joint_names: tuple
+    control_is_held: bool
+    metadata: dict
+
+
+def _check_level(percent):
+    if percent is None:
+        return None
+    level = float(percent)
+    if not np.isfinite(level) or level < 0:
+        raise ValueError(f"disturbance must be a percentage >= 0, got {percent!r}")
+    return level
+
+
+def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
+                      disturbance="default", seed=0, period=None, plant_time_step=None,
+                      log_balance=True):
+    """Wire ``robot``'s plant, plan, transmission and disturbance around the law ``law``.
+
+    Parameters
+    ----------
+    robot : str or Robot
+        ``"arm"``, ``"exo"``, ``"nao"`` or a :class:`~smclab.diagrams.robots.base.Robot`.
+    law : str
+        A registered law (:mod:`smclab.systems.controllers.registry`).
+    gains : Gains or dict, optional
+        Overrides of the robot's default gains for the law.
+    scenario : str, optional
+        One of the robot's scenarios (default its default).
+    duration : float, optional
+        Plan length (s), default the robot's.
+    disturbance : float or None
+        Percent, in the robot's sizing (arm: of the paper's ``tau_d``; exo: of each joint's
+        peak nominal torque; nao: of the ball's speed, kicks only). ``"default"``: the robot's.
+    seed : int
+        Seeds the disturbance and the terrain.
+    period, plant_time_step : float, optional
+        Controller/log period and plant step (s); default the robot's.
+    log_balance : bool
+        Walkers: log the multibody ZMP and the contact CoP (Python systems, evaluated at the
+        log instants only).
+
+    Returns
+    -------
+    ClosedLoop
+
+    Raises
+    ------
+    ValueError
+        For an unknown robot, law or scenario, bad gains, a law that needs what the robot
+        lacks, or a bad disturbance, before anything is simulated.
+    """
+    robot = get_robot(robot) if isinstance(robot, str) else robot
+    spec = get_law(law)
+    scenario = robot.check_scenario(scenario)
+    gains = robot.gains(law, gains)
+    duration = robot.default_duration if duration is None else float(duration)
+    period = robot.period if period is None else float(period)
+    time_step = robot.plant_time_step if plant_time_step is None else float(plant_time_step)
+    level = _check_level(robot.default_disturbance if disturbance == "default" else disturbance)
+    builder = DiagramBuilder()
+    plant, terrain = robot.add_plant(builder, scenario, seed, time_step)
+    plan = robot.plan(scenario, duration, terrain)
+    joints = [plant.get_joint_actuator(a).joint() for a in plant.GetJointActuatorIndices()]
+    names = tuple(j.name() for j in joints)
+    n = len(joints)
+    state = plant.get_state_output_port()
+    selector = builder.AddNamedSystem("joint_state", MatrixGain(
+        plant.MakeStateSelectorMatrix([j.index() for j in joints])))
+    builder.Connect(state, selector.get_input_port())
+    reference = builder.AddNamedSystem("reference", plan.make_reference())
+    stance = None
+    if plan.stance is not None:
+        stance = builder.AddNamedSystem("stance", TrajectorySource(plan.stance))
+    model = None
+    if spec.model != "none":
+        model = robot.nominal_model()
+        if model is None and spec.model == "required":
+            raise ValueError(f"law {law!r} needs a nominal model, which robot {robot.name!r} "
+                             "does not provide")
+    servo_law = robot.servo is not None and spec.servo_form
+    controller = None
+    if servo_law:
+        control = _add_servo(builder, plant, names, gains, selector, period,
+                             reference.GetOutputPort("desired_state"))
+    else:
+        kwargs = {"model": model} if model is not None else {}
+        controller = builder.AddNamedSystem(
+            "controller", spec.controller(n, gains, period, **kwargs))
+        builder.Connect(selector.get_output_port(), controller.GetInputPort("state"))
+        for port in ("desired_state", "desired_acceleration"):
+            builder.Connect(reference.GetOutputPort(port), controller.GetInputPort(port))
+        if controller.HasInputPort("plant_state"):
+            builder.Connect(state, controller.GetInputPort("plant_state"))
+        if controller.HasInputPort("stance"):
+            if stance is None:
+                raise ValueError(f"law {law!r} reads a stance schedule; robot {robot.name!r} "
+                                 "has none")
+            builder.Connect(stance.get_output_port(), controller.GetInputPort("stance"))
+        control = controller.GetOutputPort("control")
+        if robot.servo is not None:
+            control = _add_transformer(builder, plant, names, robot.servo, selector, period,
+                                       control)
+    builder.Connect(control, plant.get_actuation_input_port())
+    logs = LogLayout(builder, period)
+    logs.add("plant_state", state).add("desired_state", reference.GetOutputPort("desired_state"))
+    logs.add("control", control)
+    disturbance_port, disturbance_meta, fast = robot.add_disturbance(
+        builder, plant, plan, scenario=scenario, percent=level, seed=seed, model=model)
+    if disturbance_port is not None:
+        logs.add("disturbance", disturbance_port)
+    if stance is not None:
+        logs.add("stance", stance.get_output_port())
+    if robot.is_walker and log_balance:
+        _add_balance(builder, plant, robot, logs)
+    logs.finish()
+    plant_rate_logs = None
+    if fast:
+        plant_rate_logs = LogLayout(builder, time_step)
+        for key, port in fast.items():
+            plant_rate_logs.add(key, port)
+        plant_rate_logs.finish()
+    diagram = builder.Build()
+    diagram.set_name(f"{robot.name}_{law}" + (f"_{scenario}" if scenario else ""))
+    metadata = {
+        "setup": robot.name, "controller": law, "scenario": scenario, "gains": gains.as_dict(),
+        "controller_period": period, "plant_time_step": time_step, "seed": int(seed),
+        "transmission": ("torque" if robot.servo is None
+                         else "servo" if servo_law else "servo via torque-to-position"),
+        "disturbance_percent": level, **disturbance_meta, **plan.metadata,
+    }
+    return ClosedLoop(diagram, plant, controller, robot, spec, scenario, plan, terrain, logs,
+                      plant_rate_logs, names, not servo_law and robot.servo is None, metadata)
+
+
+def _effort_limits(plant):
+    return np.array([plant.get_joint_actuator(a).effort_limit()
+                     for a in plant.GetJointActuatorIndices()])
+
+
+def _add_servo(builder, plant, names, gains, selector, period, desired_state):
+    """The stock position servo on ``q_cmd = q_d`` (held every ``period``)."""
+    n = len(names)
+    servo = builder.AddNamedSystem("servo", PdServo(gains.kp_vector(names), gains.kd,
+                                                    _effort_limits(plant)))
+    positions = builder.AddNamedSystem("desired_positions", MatrixGain(
+        np.hstack([np.eye(n), np.zeros((n, n))])))
+    hold = builder.AddNamedSystem("command_hold", ZeroOrderHold(period, n))
+    builder.Connect(desired_state, positions.get_input_port())
+    builder.Connect(positions.get_output_port(), hold.get_input_port())
+    builder.Connect(hold.get_output_port(), servo.GetInputPort("command"))
+    builder.Connect(selector.get_output_port(), servo.GetInputPort("state"))
+    return servo.GetOutputPort("control")
+
+
+def _add_transformer(builder, plant, names, servo_gains, selector, period, torque):
+    """Servo driven by a torque law: ``q_cmd = q_k + Kp^-1 (tau + Kd v_k)`` at the law's ticks."""
+    n = len(names)
+    kp = servo_gains.kp_vector(names)
+    servo = builder.AddNamedSystem("servo", PdServo(kp, servo_gains.kd, _effort_limits(plant)))
+    transformer = builder.AddNamedSystem(
+        "torque_to_position", TorqueToPositionTransformer(kp, servo_gains.kd))
+    sample = builder.AddNamedSystem("state_sample", ZeroOrderHold(period, 2 * n))
+    builder.Connect(selector.get_output_port(), sample.get_input_port())
+    builder.Connect(sample.get_output_port(), transformer.GetInputPort("state"))
+    builder.Connect(torque, transformer.GetInputPort("torque"))
+    builder.Connect(transformer.GetOutputPort("position_command"), servo.GetInputPort("command"))
+    builder.Connect(selector.get_output_port(), servo.GetInputPort("state"))
+    return servo.GetOutputPort("control")
+
+
+def _add_balance(builder, plant, robot, logs):
+    """Multibody ZMP and contact CoP (and each foot's contact count), logged."""
+    zmp = builder.AddNamedSystem("zmp", ZmpCalculator(plant, planar=robot.planar))
+    builder.Connect(plant.get_body_poses_output_port(), zmp.GetInputPort("body_poses"))
+    builder.Connect(plant.get_body_spatial_velocities_output_port(),
+                    zmp.GetInputPort("body_spatial_velocities"))
+    builder.Connect(plant.get_body_spatial_accelerations_output_port(),
+                    zmp.GetInputPort("body_spatial_accelerations"))
+    cop = builder.AddNamedSystem("cop", CenterOfPressure(plant, feet=robot.feet))
+    builder.Connect(plant.get_contact_results_output_port(), cop.GetInputPort("contact_results"))
+    logs.add("zmp", zmp.GetOutputPort("zmp")).add("cop", cop.GetOutputPort("cop"))
+    logs.add("foot_contacts", cop.GetOutputPort("contact_count"))

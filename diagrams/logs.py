@@ -1,0 +1,62 @@
+"""A declared log layout: named output ports behind one C++ logger per rate.
+
+``LogLayout.add(name, port)`` records a signal; ``finish()`` multiplexes every signal of one
+rate into a single ``VectorLogSink`` (one publish event per sample instead of one per signal,
+and no Python per sample). After a run, ``read(context)`` returns ``{name: (N, width) array}``
+plus the sample times, which :mod:`smclab.diagrams.collect` turns into a ``RunResult``.
+"""
+
+import numpy as np
+from pydrake.systems.primitives import LogVectorOutput, Multiplexer
+
+__all__ = ["LogLayout"]
+
+
+class LogLayout:
+    """Signals to log at ``period``, by name.
+
+    Parameters
+    ----------
+    builder : DiagramBuilder
+    period : float
+        Sample period (s).
+    """
+
+    def __init__(self, builder, period):
+        self._builder = builder
+        self.period = float(period)
+        self._ports = {}
+        self._slices = {}
+        self._logger = None
+
+    def add(self, name, port):
+        """Log the vector output ``port`` as ``name``; returns ``self`` for chaining."""
+        if self._logger is not None:
+            raise RuntimeError("the log layout is finished")
+        if name in self._ports:
+            raise ValueError(f"signal {name!r} is already logged")
+        self._ports[name] = port
+        return self
+
+    def __contains__(self, name):
+        return name in self._ports
+
+    def finish(self):
+        """Wire the multiplexer and the logger (call once, before ``builder.Build()``)."""
+        names = list(self._ports)
+        sizes = [self._ports[n].size() for n in names]
+        mux = self._builder.AddNamedSystem(f"log_mux_{self.period:g}", Multiplexer(sizes))
+        start = 0
+        for k, (name, size) in enumerate(zip(names, sizes)):
+            self._builder.Connect(self._ports[name], mux.get_input_port(k))
+            self._slices[name] = slice(start, start + size)
+            start += size
+        self._logger = LogVectorOutput(mux.get_output_port(), self._builder, self.period)
+        self._logger.set_name(f"logger_{self.period:g}")
+        return self
+
+    def read(self, context):
+        """``(times, {name: (N, width) array})`` from the root ``context`` after a run."""
+        log = self._logger.FindLog(context)
+        data = log.data().T
+        return np.array(log.sample_times()), {n: data[:, s] for n, s in self._slices.items()}

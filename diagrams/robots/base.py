@@ -1,0 +1,150 @@
+"""What ``build_closed_loop`` needs to know about a robot: the :class:`Robot` description.
+
+A description is data plus a few small factories: the plant (with its ground), the nominal
+model, the plan of each scenario (joint references, stance schedule, planned ZMP), the initial
+state, the fall test, the disturbance sizing, default gains per law and the transmission
+(direct joint torque, or a position servo driven through the torque-to-position transformer).
+A new robot is one subclass; nothing else in ``diagrams`` changes.
+"""
+
+import dataclasses
+
+import numpy as np
+
+from smclab.systems.controllers.registry import get_law
+
+__all__ = ["Plan", "Robot"]
+
+
+@dataclasses.dataclass
+class Plan:
+    """One scenario's plan, in the form the closed loop consumes.
+
+    Attributes
+    ----------
+    make_reference : callable
+        ``make_reference()`` -> a new Drake system with output ports ``desired_state`` (2n)
+        and ``desired_acceleration`` (n), in actuator order.
+    stance : PiecewisePolynomial or None
+        Walkers: one row per foot, 1 while the foot is planned on the ground.
+    zmp_desired : callable or None
+        ``zmp_desired(times)`` -> (N, 2): the planned ZMP, world x-y.
+    source : object
+        The robot's own plan (``GaitPlan``, ``WalkPlan``), for its diagnostics.
+    metadata : dict
+        JSON-friendly description for the run's metadata.
+    """
+
+    make_reference: object
+    stance: object = None
+    zmp_desired: object = None
+    source: object = None
+    metadata: dict = dataclasses.field(default_factory=dict)
+
+
+class Robot:
+    """Base of the robot descriptions (``arm``, ``exo``, ``nao``).
+
+    Class attributes a subclass sets: ``name``, ``description``, ``scenarios`` (empty when it
+    has none) and ``default_scenario``, ``period`` (controller and log period, s),
+    ``plant_time_step`` (s), ``default_duration`` (s), ``feet`` (walkers: foot body names,
+    empty for a fixed base), ``planar`` (sagittal-plane walker: the ZMP's planar form),
+    ``servo`` (``None`` for direct joint torque, else the servo's ``PdServoGains``),
+    ``default_disturbance`` (percent, or ``None`` for none) and ``default_gains``
+    (law name -> gains instance; a law without an entry gets its gains class's defaults).
+    """
+
+    name = ""
+    description = ""
+    scenarios = ()
+    default_scenario = None
+    period = 1e-3
+    plant_time_step = 1e-3
+    default_duration = 10.0
+    feet = ()
+    planar = False
+    servo = None
+    default_disturbance = None
+    default_gains = {}
+    #: Steps count touchdowns this far (m) from the same foot's previous counted foothold.
+    min_step = 0.0
+    #: Per foot, the sole's corners in the foot frame (k, 3), for support polygons.
+    sole_corners = {}
+
+    @property
+    def is_walker(self):
+        """Whether the robot has feet (a floating base on the ground)."""
+        return bool(self.feet)
+
+    # -- factories a subclass implements ---------------------------------------------------------
+    def add_plant(self, builder, scenario, seed, time_step):
+        """Add the plant (and its ground) to ``builder``; return ``(plant, terrain)``."""
+        raise NotImplementedError
+
+    def kinematics_plant(self):
+        """A bare, finalized plant with the same positions, for offline kinematics."""
+        raise NotImplementedError
+
+    def nominal_model(self):
+        """The controllers' ``NominalModel`` (their own plant copy), or ``None``."""
+        return None
+
+    def plan(self, scenario, duration, terrain):
+        """The :class:`Plan` of ``scenario`` for ``duration`` seconds."""
+        raise NotImplementedError
+
+    def set_initial_state(self, plant, plant_context, plan, terrain):
+        """Write the initial state into ``plant_context``."""
+        raise NotImplementedError
+
+    def fallen(self, plant_q):
+        """Boolean array: whether each row of plant positions ``plant_q`` (N, nq) has fallen."""
+        return np.zeros(np.atleast_2d(plant_q).shape[0], bool)
+
+    def add_disturbance(self, builder, plant, plan, *, scenario, percent, seed, model):
+        """Add the disturbance sized by ``percent`` (may be ``None``).
+
+        Returns ``(port, metadata)``: the output port of ``tau_d`` in actuator order (logged as
+        ``disturbance``; ``None`` when there is none) and a JSON-friendly description.
+        """
+        return None, {}
+
+    def base_position(self, plant_q):
+        """Floating-base position in world, (N, 3) from plant positions (walkers)."""
+        raise NotImplementedError
+
+    def base_yaw(self, plant_q):
+        """Heading of the floating base (rad) per row of plant positions (walkers)."""
+        return np.zeros(np.atleast_2d(plant_q).shape[0])
+
+    def diagnostics(self, plant_q, plan):
+        """Robot-specific numbers for ``metadata["result"]`` (e.g. a coupler's error)."""
+        return {}
+
+    # -- shared ----------------------------------------------------------------------------------
+    def gains(self, law_name, gains=None):
+        """The gains of law ``law_name`` on this robot: its default here, with overrides.
+
+        ``gains`` is ``None``, a gains instance or a ``{name: value}`` dict applied to this
+        robot's default (``ValueError`` names a bad field).
+        """
+        gains_class = self.gains_class(law_name)
+        base = self.default_gains.get(law_name)
+        return gains_class.coerce(gains, base=base)
+
+    def gains_class(self, law_name):
+        """The gains dataclass of ``law_name`` on this robot (a servo-form law on a servo robot
+        takes the servo's gains)."""
+        law = get_law(law_name)
+        if self.servo is not None and law.servo_form:
+            return type(self.servo)
+        return law.gains
+
+    def check_scenario(self, scenario):
+        """``scenario`` resolved (``None`` -> the default); ``ValueError`` if unknown."""
+        if scenario is None:
+            return self.default_scenario
+        if scenario not in self.scenarios:
+            valid = ", ".join(self.scenarios) if self.scenarios else "none"
+            raise ValueError(f"unknown {self.name} scenario {scenario!r}; valid: {valid}")
+        return scenario

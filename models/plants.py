@@ -1,0 +1,86 @@
+"""Plant factories: our URDFs parsed into ``MultibodyPlant`` s set up by ``MultibodyPlantConfig``.
+
+Each ``make_*_plant`` returns a finalized plant. Given a ``builder`` it adds the plant and a
+scene graph through Drake's ``AddMultibodyPlant`` (what the simulated diagrams use: contact
+needs the scene graph); without one it returns a bare plant with the same configuration
+applied (``ApplyMultibodyPlantConfig``), for nominal models and offline kinematics. Discrete
+plants use Drake's SAP solver through its lagged contact approximation, which is also what
+supports the NAO's hip yaw-pitch coupler constraint.
+"""
+
+from pydrake.multibody.parsing import Parser
+from pydrake.multibody.plant import (
+    AddMultibodyPlant,
+    ApplyMultibodyPlantConfig,
+    MultibodyPlant,
+    MultibodyPlantConfig,
+)
+
+from smclab.models import configure_parser, model_url
+from smclab.models.terrain import add_carpet, add_flat_ground
+
+__all__ = ["make_arm_plant", "make_exo_plant", "make_nao_plant", "plant_config"]
+
+
+def plant_config(time_step):
+    """The ``MultibodyPlantConfig`` of every smclab plant: ``time_step`` s, SAP (lagged)."""
+    return MultibodyPlantConfig(time_step=float(time_step),
+                                discrete_contact_approximation="lagged")
+
+
+def _new_plant(time_step, builder):
+    config = plant_config(time_step)
+    if builder is not None:
+        return AddMultibodyPlant(config, builder)[0]
+    plant = MultibodyPlant(config.time_step)
+    ApplyMultibodyPlantConfig(config, plant)
+    return plant
+
+
+def make_arm_plant(time_step=1e-3, builder=None):
+    """``arm3.urdf`` with its base welded to the world (the arm paper's 3R arm)."""
+    plant = _new_plant(time_step, builder)
+    configure_parser(Parser(plant)).AddModels(url=model_url("arm3.urdf"))
+    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("base"))
+    plant.Finalize()
+    return plant
+
+
+def make_exo_plant(time_step=1e-3, builder=None, ground=True):
+    """``exo7.urdf`` (planar floating base: x, z, pitch), on flat ground at z = 0 if ``ground``."""
+    plant = _new_plant(time_step, builder)
+    configure_parser(Parser(plant)).AddModels(url=model_url("exo7.urdf"))
+    if ground:
+        add_flat_ground(plant)
+    plant.Finalize()
+    return plant
+
+
+def make_nao_plant(builder=None, time_step=1e-3, carpet=None):
+    """NAO V5 (``nao_v5.urdf``): floating torso, coupled hip yaw-pitch joints, optional carpet.
+
+    Parameters
+    ----------
+    builder : DiagramBuilder, optional
+        Needed for contact (the scene graph holds the carpet's geometry).
+    time_step : float
+        Discrete step (s); the coupler constraint needs a discrete SAP plant.
+    carpet : Carpet, optional
+        Ground tiles to register (requires ``builder``).
+
+    Raises
+    ------
+    ValueError
+        For a carpet without a builder.
+    """
+    if builder is None and carpet is not None:
+        raise ValueError("a carpet needs a builder (the scene graph holds its geometry)")
+    plant = _new_plant(time_step, builder)
+    configure_parser(Parser(plant)).AddModels(url=model_url("nao_v5.urdf"))
+    if carpet is not None:
+        add_carpet(plant, carpet)
+    # One motor drives both hip yaw-pitch joints (nao_v5.md): q_R = 1.0 q_L.
+    plant.AddCouplerConstraint(plant.GetJointByName("RHipYawPitch"),
+                               plant.GetJointByName("LHipYawPitch"), 1.0, 0.0)
+    plant.Finalize()
+    return plant

@@ -1,0 +1,98 @@
+"""The law registry: a law's name -> its LeafSystem class, its gains class and what it needs.
+
+``smclab.diagrams.build_closed_loop`` puts any registered law on any robot. A law is a
+:class:`~smclab.systems.controllers.base.JointController` subclass constructed as
+``controller(num_joints, gains, period, **needs)``; what it reads beyond the common ports
+(``plant_state``, ``stance``) it declares as input ports, and the builder connects those only
+when they exist. Adding a law is its module plus one :func:`register_law` line (below, or in a
+user's own code).
+"""
+
+import dataclasses
+
+from smclab.systems.controllers.pd import PdController, PdGains
+from smclab.systems.controllers.rise import RiseController, RiseGains
+from smclab.systems.controllers.twisting import TwistingController, TwistingGains
+
+__all__ = ["LAWS", "MODEL_NEEDS", "Law", "get_law", "register_law", "unregister_law"]
+
+#: What a law may ask of the robot's nominal model: none, given when the robot has one, or a
+#: must (a robot without a nominal model cannot run it).
+MODEL_NEEDS = ("none", "optional", "required")
+
+
+@dataclasses.dataclass(frozen=True)
+class Law:
+    """One registry entry.
+
+    Attributes
+    ----------
+    name : str
+        The ``--controller`` name.
+    controller : type
+        ``controller(num_joints, gains, period, **kwargs)`` -> a ``JointController``.
+    gains : type
+        Its :class:`~smclab.systems.controllers.gains.Gains` dataclass.
+    model : {"none", "optional", "required"}
+        Whether it takes ``model=NominalModel`` (the robot's nominal-model factory).
+    servo_form : bool
+        On a position-servo transmission the law *is* the servo (a joint PD): the builder
+        sends ``q_cmd = q_d`` to the servo, with the law's gains, instead of driving the servo
+        through the torque-to-position transformer.
+    description : str
+        One line for ``smclab list``.
+    """
+
+    name: str
+    controller: type
+    gains: type
+    model: str = "none"
+    servo_form: bool = False
+    description: str = ""
+
+    def __post_init__(self):
+        if self.model not in MODEL_NEEDS:
+            raise ValueError(f"law {self.name!r}: model must be one of {', '.join(MODEL_NEEDS)}, "
+                             f"got {self.model!r}")
+
+
+#: Name -> :class:`Law`, in registration order.
+LAWS = {}
+
+
+def register_law(name, controller, gains, *, model="none", servo_form=False, description="",
+                 replace=False):
+    """Register a law under ``name`` and return its :class:`Law`.
+
+    Raises
+    ------
+    ValueError
+        For a name already taken (unless ``replace``), or an empty name.
+    """
+    if not isinstance(name, str) or not name:
+        raise ValueError(f"a law needs a non-empty name, got {name!r}")
+    if name in LAWS and not replace:
+        raise ValueError(f"law {name!r} is already registered")
+    law = Law(name, controller, gains, model, servo_form, description)
+    LAWS[name] = law
+    return law
+
+
+def unregister_law(name):
+    """Remove ``name`` from the registry (a no-op when absent)."""
+    LAWS.pop(name, None)
+
+
+def get_law(name):
+    """The :class:`Law` called ``name``; ``ValueError`` listing the valid names otherwise."""
+    if name not in LAWS:
+        raise ValueError(f"unknown controller {name!r}; valid: {', '.join(LAWS)}")
+    return LAWS[name]
+
+
+register_law("pd", PdController, PdGains, model="optional", servo_form=True,
+             description="joint PD plus the nominal model's feed-forward when the robot has one")
+register_law("rise", RiseController, RiseGains,
+             description="RISE, robust integral of the sign of the error (arm paper eqs. 5-8)")
+register_law("twisting", TwistingController, TwistingGains,
+             description="twisting second-order sliding mode (arm paper eq. 10)")
