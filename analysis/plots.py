@@ -1,28 +1,31 @@
 """Figures of a run, one PNG per quantity with one panel per joint (arm paper figs. 4-6, 8-10)."""
 
-import matplotlib
+import numpy as np
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")  # files only; never needs a screen
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+from smclab.analysis.io import atomic_path
 
-from smclab.analysis.io import atomic_path  # noqa: E402
+__all__ = ["joint_figure", "overlay_errors", "plot_run", "save_figure", "subplots"]
 
-__all__ = ["joint_figure", "plot_run", "save_figure"]
+
+def subplots(*args, figsize=None, **kwargs):
+    """``(figure, axes)`` on a bare ``matplotlib.figure.Figure``: no pyplot, so no global
+    backend or figure registry is touched (importing smclab has no side effects)."""
+    fig = Figure(figsize=figsize)
+    return fig, fig.subplots(*args, **kwargs)
 
 
 def save_figure(fig, path):
     """Save ``fig`` to ``path`` atomically and close it."""
     with atomic_path(path, suffix=".png") as tmp:
         fig.savefig(tmp, dpi=110, format="png")
-    plt.close(fig)
     return path
 
 
 def joint_figure(result, series, ylabel, title):
     """One panel per joint; ``series`` is a list of ``(label, N x n array, style)``."""
     n = len(result.joint_names)
-    fig, axes = plt.subplots(n, 1, figsize=(8, 1.9 * n + 0.8), sharex=True, squeeze=False)
+    fig, axes = subplots(n, 1, figsize=(8, 1.9 * n + 0.8), sharex=True, squeeze=False)
     for j, ax in enumerate(axes[:, 0]):
         for label, data, style in series:
             ax.plot(result.time, data[:, j], style, label=label, lw=1.0)
@@ -56,7 +59,7 @@ def plot_run(result, out_dir, prefix=""):
 
 def overlay_errors(results, path, title="tracking error"):
     """Overlay the tracking-error norm of several runs (``{label: RunResult}``) on log axes."""
-    fig, ax = plt.subplots(figsize=(8, 3.2))
+    fig, ax = subplots(figsize=(8, 3.2))
     for label, result in results.items():
         ax.semilogy(result.time, np.maximum(np.linalg.norm(result.error, axis=1), 1e-9),
                     lw=1.0, label=label)

@@ -1,1 +1,13 @@
-"""Paper setups as Drake diagrams, the run API, metrics, plots, report and the CLI."""
+"""Diagram assembly: one closed loop for every robot and law, its logs and its simulation.
+
+``build_closed_loop(robot, law, ...)`` wires a :class:`~smclab.diagrams.robots.base.Robot`
+description around a registered law; ``simulate(loop)`` runs it into a ``RunResult``; ``run``
+does both.
+"""
+
+from smclab.diagrams.closed_loop import ClosedLoop, build_closed_loop
+from smclab.diagrams.robots import ROBOTS, get_robot
+from smclab.diagrams.simulate import SimulationDiverged, run, simulate
+
+__all__ = ["ROBOTS", "ClosedLoop", "SimulationDiverged", "build_closed_loop", "get_robot", "run",
+           "simulate"]

@@ -210,9 +210,11 @@ def make_exo_diagram(controller="pd", gains=None, *, plan=None, duration=DEFAULT
     builder.Connect(reference.GetOutputPort("desired_acceleration"),
                     law.GetInputPort("desired_acceleration"))
     builder.Connect(law.GetOutputPort("control"), plant.get_actuation_input_port())
-    builder.Connect(state, zmp.GetInputPort("state"))
-    builder.Connect(plant.get_generalized_acceleration_output_port(),
-                    zmp.GetInputPort("generalized_acceleration"))
+    builder.Connect(plant.get_body_poses_output_port(), zmp.GetInputPort("body_poses"))
+    builder.Connect(plant.get_body_spatial_velocities_output_port(),
+                    zmp.GetInputPort("body_spatial_velocities"))
+    builder.Connect(plant.get_body_spatial_accelerations_output_port(),
+                    zmp.GetInputPort("body_spatial_accelerations"))
     builder.Connect(plant.get_contact_results_output_port(),
                     cop.GetInputPort("contact_results"))
     loggers = {

@@ -194,9 +194,11 @@ def make_nao_diagram(scenario="straight", gains=None, *, seed=0, params=None, ca
         kick_settings["impulse"] = kick_system.impulse
     if log_balance:
         zmp = builder.AddNamedSystem("zmp", ZmpCalculator(plant))
-        builder.Connect(plant.get_state_output_port(), zmp.GetInputPort("state"))
-        builder.Connect(plant.get_generalized_acceleration_output_port(),
-                        zmp.GetInputPort("generalized_acceleration"))
+        builder.Connect(plant.get_body_poses_output_port(), zmp.GetInputPort("body_poses"))
+        builder.Connect(plant.get_body_spatial_velocities_output_port(),
+                        zmp.GetInputPort("body_spatial_velocities"))
+        builder.Connect(plant.get_body_spatial_accelerations_output_port(),
+                        zmp.GetInputPort("body_spatial_accelerations"))
         cop = builder.AddNamedSystem("cop", CenterOfPressure(plant))
         builder.Connect(plant.get_contact_results_output_port(),
                         cop.GetInputPort("contact_results"))

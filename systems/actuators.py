@@ -18,7 +18,7 @@ from pydrake.systems.primitives import MatrixGain, Multiplexer, Saturation
 
 from smclab.systems.controllers.gains import Gains, as_joint_vector
 
-__all__ = ["PdServo", "PdServoGains"]
+__all__ = ["PdServo", "PdServoGains", "TorqueToPositionTransformer"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -110,3 +110,52 @@ class PdServo(Diagram):
         """The servo law in numpy, for checks: ``sat(Kp (command - q) - Kd v, tau_max)``."""
         raw = self.kp * (np.asarray(command) - q) - self.kd * np.asarray(v)
         return np.clip(raw, -self.effort_limits, self.effort_limits)
+
+
+class TorqueToPositionTransformer(Diagram):
+    """``q_cmd = q + Kp^-1 (tau + Kd v)``: the exact inverse of :class:`PdServo` (NAO paper
+    eq. 17, DESIGN section 3), so a torque law can drive a position-servoed joint.
+
+    Input ports ``torque`` (n, the law's ``tau_M``) and ``state`` (2n: q then v, sampled at the
+    law's instant); output ``position_command`` (n). A ``MatrixGain`` (C++, no Python per
+    step). ``PdServo(transformer(tau, q, v), q, v) == tau`` whenever nothing saturates.
+
+    Between samples it is not exact: the servo runs at the plant step on a command held for the
+    controller period, so its torque is ``tau_M - Kp (q - q_k) - Kd (v - v_k)`` and drifts over
+    the hold. At a joint speed of 2 rad/s, over a 10 ms hold with ``Kp = 300 N m/rad``, the
+    position term alone reaches ``300 * 0.02 = 6 N m``, twice the NAO's 3 N m effort limits;
+    ``tests/test_actuators.py`` measures it in a closed loop.
+
+    Parameters
+    ----------
+    kp, kd : float or array_like
+        The servo's gains, scalar or per joint (N m/rad > 0, N m s/rad >= 0).
+    num_joints : int, optional
+        ``n`` when both gains are scalars (default: the gains' length, or 1).
+    """
+
+    def __init__(self, kp, kd, num_joints=None):
+        super().__init__()
+        gains = PdServoGains(kp=kp, kd=kd)  # validates both, naming the field
+        sizes = {np.size(kp), np.size(kd)} - {1}
+        if len(sizes) > 1:
+            raise ValueError(f"kp and kd must have one length, got {np.size(kp)} and "
+                             f"{np.size(kd)}")
+        n = int(num_joints) if num_joints is not None else (sizes.pop() if sizes else 1)
+        self.kp = as_joint_vector(gains.kp, n, "kp")
+        self.kd = as_joint_vector(gains.kd, n, "kd")
+        self.num_joints = n
+        inverse = 1.0 / self.kp
+        builder = DiagramBuilder()
+        mux = builder.AddNamedSystem("torque_and_state", Multiplexer([n, 2 * n]))
+        gain = builder.AddNamedSystem("inverse_servo", MatrixGain(np.hstack(
+            [np.diag(inverse), np.eye(n), np.diag(inverse * self.kd)])))
+        builder.Connect(mux.get_output_port(0), gain.get_input_port())
+        builder.ExportInput(mux.get_input_port(0), "torque")
+        builder.ExportInput(mux.get_input_port(1), "state")
+        builder.ExportOutput(gain.get_output_port(), "position_command")
+        builder.BuildInto(self)
+
+    def command(self, torque, q, v):
+        """The transformer in numpy, for checks: ``q + Kp^-1 (torque + Kd v)``."""
+        return np.asarray(q) + (np.asarray(torque) + self.kd * np.asarray(v)) / self.kp

@@ -1,7 +1,7 @@
 """Two independent measures of a walker's balance: the ZMP and the centre of pressure.
 
 ``ZmpCalculator`` evaluates the multibody ZMP of DESIGN section 5 (the exo paper's eq. 5 in its
-standard form) from the plant state and generalized accelerations:
+standard form) from the plant's body kinematics:
 
 ``x_zmp = [sum m_i (zdd_i + g) x_i - sum m_i xdd_i z_i - sum Hdot_iy] / sum m_i (zdd_i + g)``,
 ``y_zmp = [sum m_i (zdd_i + g) y_i - sum m_i ydd_i z_i + sum Hdot_ix] / sum m_i (zdd_i + g)``,
@@ -17,10 +17,15 @@ the signed distance from the ZMP to its boundary (> 0 inside). Everything here w
 ``MultibodyPlant`` and any set of bodies.
 """
 
+import operator
+
 import numpy as np
 from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform
+from pydrake.multibody.math import SpatialAcceleration, SpatialVelocity
 from pydrake.multibody.plant import ContactResults
-from pydrake.systems.framework import LeafSystem
+from pydrake.multibody.tree import BodyIndex
+from pydrake.systems.framework import LeafSystem, ValueProducer
 
 __all__ = [
     "BodyMassData",
@@ -31,20 +36,44 @@ __all__ = [
     "zmp_from_accelerations",
 ]
 
+# Levi-Civita symbol: ``einsum("ijk,nj,nk->ni", _EPS, a, b)`` is the row-wise cross product in
+# one numpy call (``np.cross`` costs several times more on a few rows).
+_EPS = np.zeros((3, 3, 3))
+_EPS[0, 1, 2] = _EPS[1, 2, 0] = _EPS[2, 0, 1] = 1.0
+_EPS[0, 2, 1] = _EPS[2, 1, 0] = _EPS[1, 0, 2] = -1.0
+_CROSS = "ijk,nj,nk->ni"
+# Drake's per-body objects to numpy: unbound methods, mapped at C level over the bodies.
+_POSE = RigidTransform.GetAsMatrix34
+_VELOCITY = SpatialVelocity.get_coeffs
+_ACCELERATION = SpatialAcceleration.get_coeffs
+
 
 class BodyMassData:
     """Constant per-body data of ``plant``: the bodies with mass, masses, CoMs, central inertias.
 
     Built once and passed to :func:`zmp_from_accelerations` to keep per-call work small.
+
+    Attributes
+    ----------
+    bodies : list of Body
+        The bodies with mass, in ``BodyIndex`` order of the selection.
+    index : ndarray of int
+        Their ``BodyIndex`` values: positions in the plant's per-body port vectors.
+    mass : ndarray (k,)
+    p_BoBcm : ndarray (k, 3)
+        CoM in the body frame.
+    I_Bcm : ndarray (k, 3, 3)
+        Rotational inertia about the CoM, body frame.
     """
 
     def __init__(self, plant, bodies=None):
         if bodies is None:
-            bodies = [plant.get_body(i) for i in _body_indices(plant)
-                      if i != plant.world_body().index()]
+            world = plant.world_body().index()
+            bodies = [plant.get_body(BodyIndex(i)) for i in range(plant.num_bodies())
+                      if BodyIndex(i) != world]
         else:
             bodies = [plant.GetBodyByName(b) if isinstance(b, str) else b for b in bodies]
-        context = plant.CreateDefaultContext()
+        context = plant.CreateDefaultContext()  # construction only: the default parameters
         kept, mass, com, inertia = [], [], [], []
         for body in bodies:
             spatial = body.CalcSpatialInertiaInBodyFrame(context)
@@ -58,15 +87,68 @@ class BodyMassData:
             raise ValueError("no body with mass to compute a ZMP from")
         self.bodies, self.mass = kept, np.array(mass)
         self.p_BoBcm, self.I_Bcm = np.array(com), np.array(inertia)
+        self.index = np.array([int(body.index()) for body in kept])
+        self._com_column = self.p_BoBcm[:, :, np.newaxis]
+        # itemgetter picks the kept bodies out of a per-body list in C; with one body it would
+        # return the element itself, so wrap that case to keep a sequence.
+        getter = operator.itemgetter(*self.index.tolist())
+        self.pick = getter if len(kept) > 1 else (lambda values: (getter(values),))
+
+    def zmp(self, g, planar, poses, velocities, accelerations):
+        """The ZMP from per-body lists indexed by ``BodyIndex`` (as the plant's ports give them).
+
+        Parameters
+        ----------
+        g : float
+            Gravity magnitude (m/s^2), along -z.
+        planar : bool
+            See :func:`zmp_from_accelerations`.
+        poses, velocities, accelerations : sequence
+            ``X_WB`` (RigidTransform), ``V_WB`` (SpatialVelocity) and ``A_WB``
+            (SpatialAcceleration) of every body of the plant.
+
+        Returns
+        -------
+        ndarray, shape (2,)
+        """
+        pick = self.pick
+        X = np.array(list(map(_POSE, pick(poses))))
+        V = np.array(list(map(_VELOCITY, pick(velocities))))
+        A = np.array(list(map(_ACCELERATION, pick(accelerations))))
+        return _zmp_kernel(self, g, planar, X, V, A)
 
 
-def _body_indices(plant):
-    from pydrake.multibody.tree import ModelInstanceIndex
-
-    out = []
-    for m in range(plant.num_model_instances()):
-        out.extend(plant.GetBodyIndices(ModelInstanceIndex(m)))
-    return out
+def _zmp_kernel(data, g, planar, X, V, A):
+    """The ZMP formula, vectorised over bodies: ``X`` (k, 3, 4), ``V`` and ``A`` (k, 6)."""
+    R = X[:, :, :3]
+    w, alpha, a_o = V[:, :3], A[:, :3], A[:, 3:]
+    r = (R @ data._com_column)[:, :, 0]  # Bo to Bcm, world
+    p = X[:, :, 3] + r
+    wr = np.einsum(_CROSS, _EPS, w, r)
+    k = r.shape[0]
+    if planar:
+        # alpha x r and w x (w x r) in one call; Hdot_y = (R I R^T)_yy alpha_y.
+        both = np.einsum(_CROSS, _EPS, np.concatenate([alpha, w]), np.concatenate([r, wr]))
+        a = a_o + both[:k] + both[k:]
+        row_y = R[:, 1, :]
+        hdot_x = 0.0
+        hdot_y = np.einsum("ki,kij,kj->", row_y, data.I_Bcm, row_y * alpha[:, 1:2])
+    else:
+        # I_W w and I_W alpha as R (I_B (R^T [w alpha])), then every cross product in one call.
+        I_w_alpha = R @ (data.I_Bcm @ (R.transpose(0, 2, 1) @ np.stack([w, alpha], axis=2)))
+        crosses = np.einsum(_CROSS, _EPS, np.concatenate([alpha, w, w]),
+                            np.concatenate([r, wr, I_w_alpha[:, :, 0]]))
+        a = a_o + crosses[:k] + crosses[k:2 * k]
+        hdot = (I_w_alpha[:, :, 1] + crosses[2 * k:]).sum(axis=0)
+        hdot_x, hdot_y = hdot[0], hdot[1]
+    m = data.mass
+    weight = m * (a[:, 2] + g)
+    den = weight.sum()
+    if den <= 0:  # free fall: no ground reaction, no ZMP
+        return np.full(2, np.nan)
+    m_a_pz = (m * p[:, 2]) @ a[:, :2]  # sum m z_i (xdd_i, ydd_i)
+    num = weight @ p[:, :2] - m_a_pz
+    return np.array([(num[0] - hdot_y) / den, (num[1] + hdot_x) / den])
 
 
 def _gravity(plant):
@@ -78,6 +160,10 @@ def _gravity(plant):
 
 def zmp_from_accelerations(plant, context, vdot, bodies=None, *, planar=False, mass_data=None):
     """The multibody ZMP ``(x, y)`` for the state in ``context`` and accelerations ``vdot``.
+
+    The offline form of :class:`ZmpCalculator` (same kernel): the body poses and velocities
+    come from the plant's ``body_poses`` and ``body_spatial_velocities`` outputs for
+    ``context``, the accelerations from ``CalcSpatialAccelerationsFromVdot``.
 
     Parameters
     ----------
@@ -99,49 +185,18 @@ def zmp_from_accelerations(plant, context, vdot, bodies=None, *, planar=False, m
     ndarray, shape (2,)
     """
     data = BodyMassData(plant, bodies) if mass_data is None else mass_data
-    g = _gravity(plant)
-    accelerations = plant.CalcSpatialAccelerationsFromVdot(context, np.asarray(vdot, float))
-    k = len(data.bodies)
-    R, p_o = np.empty((k, 3, 3)), np.empty((k, 3))
-    w, alpha, a_o = np.empty((k, 3)), np.empty((k, 3)), np.empty((k, 3))
-    for i, body in enumerate(data.bodies):
-        X_WB = plant.EvalBodyPoseInWorld(context, body)
-        V_WB = plant.EvalBodySpatialVelocityInWorld(context, body)
-        A_WB = accelerations[int(body.index())]
-        R[i], p_o[i] = X_WB.rotation().matrix(), X_WB.translation()
-        w[i], alpha[i], a_o[i] = V_WB.rotational(), A_WB.rotational(), A_WB.translational()
-    r = np.einsum("kij,kj->ki", R, data.p_BoBcm)
-    p = p_o + r
-    a = a_o + _cross(alpha, r) + _cross(w, _cross(w, r))
-    I_W = np.einsum("kij,kjl,kml->kim", R, data.I_Bcm, R)
-    if planar:
-        hdot_x, hdot_y = np.zeros(k), I_W[:, 1, 1] * alpha[:, 1]
-    else:
-        hdot = np.einsum("kij,kj->ki", I_W, alpha) + _cross(w, np.einsum("kij,kj->ki", I_W, w))
-        hdot_x, hdot_y = hdot[:, 0], hdot[:, 1]
-    m = data.mass
-    weight = m * (a[:, 2] + g)
-    den = weight.sum()
-    if den <= 0:  # free fall: no ground reaction, no ZMP
-        return np.full(2, np.nan)
-    num_x = np.sum(weight * p[:, 0] - m * a[:, 0] * p[:, 2] - hdot_y)
-    num_y = np.sum(weight * p[:, 1] - m * a[:, 1] * p[:, 2] + hdot_x)
-    return np.array([num_x / den, num_y / den])
-
-
-def _cross(a, b):
-    """Row-wise cross product of (k, 3) arrays (``np.cross`` is slow for small arrays)."""
-    return np.column_stack([a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1],
-                            a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
-                            a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]])
+    return data.zmp(_gravity(plant), planar, plant.get_body_poses_output_port().Eval(context),
+                    plant.get_body_spatial_velocities_output_port().Eval(context),
+                    plant.CalcSpatialAccelerationsFromVdot(context, np.asarray(vdot, float)))
 
 
 class ZmpCalculator(LeafSystem):
     """LeafSystem: the multibody ZMP (DESIGN section 5) of ``plant``.
 
-    Input ports ``state`` (the plant's state) and ``generalized_acceleration`` (the plant's
-    output of that name); output ``zmp`` (2: world x, y). The system keeps its own plant context,
-    created once.
+    Input ports ``body_poses``, ``body_spatial_velocities`` and ``body_spatial_accelerations``
+    (abstract: connect the plant's output ports of those names); output ``zmp`` (2: world x,
+    y). The kinematics are the plant's own C++ outputs, cached in its context, so the system
+    keeps no plant context of its own and costs one vectorised numpy pass per evaluation.
 
     Parameters
     ----------
@@ -155,40 +210,44 @@ class ZmpCalculator(LeafSystem):
 
     def __init__(self, plant, bodies=None, planar=False):
         super().__init__()
-        self._plant = plant
-        self._context = plant.CreateDefaultContext()
         self._data = BodyMassData(plant, bodies)
         self._planar = bool(planar)
-        _gravity(plant)
-        self._state = self.DeclareVectorInputPort(
-            "state", plant.num_positions() + plant.num_velocities())
-        self._vdot = self.DeclareVectorInputPort("generalized_acceleration",
-                                                 plant.num_velocities())
+        self._g = _gravity(plant)
+        self._poses = self.DeclareAbstractInputPort(
+            "body_poses", AbstractValue.Make([RigidTransform()]))
+        self._velocities = self.DeclareAbstractInputPort(
+            "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()]))
+        self._accelerations = self.DeclareAbstractInputPort(
+            "body_spatial_accelerations", AbstractValue.Make([SpatialAcceleration()]))
         self.DeclareVectorOutputPort("zmp", 2, self._calc)
 
     def _calc(self, context, output):
-        self._plant.SetPositionsAndVelocities(self._context, self._state.Eval(context))
-        output.SetFromVector(zmp_from_accelerations(
-            self._plant, self._context, self._vdot.Eval(context), planar=self._planar,
-            mass_data=self._data))
+        output.SetFromVector(self._data.zmp(
+            self._g, self._planar, self._poses.Eval(context), self._velocities.Eval(context),
+            self._accelerations.Eval(context)))
 
 
 def _ground_forces(contact_results, ground):
-    """``(points, forces, bodies)`` of point contacts with ``ground``: force on the other body."""
+    """``(points, forces, bodies)`` of point contacts with ``ground``: force on the other body.
+
+    ``ground`` is a set of ``int(BodyIndex)``. ``points`` and ``forces`` are ``(k, 3)`` arrays,
+    ``bodies`` a ``(k,)`` int array.
+    """
     points, forces, bodies = [], [], []
     for i in range(contact_results.num_point_pair_contacts()):
         info = contact_results.point_pair_contact_info(i)
-        a, b = info.bodyA_index(), info.bodyB_index()
+        a, b = int(info.bodyA_index()), int(info.bodyB_index())
         if b in ground and a not in ground:
-            force, body = -np.asarray(info.contact_force()), a
+            force, body = -info.contact_force(), a
         elif a in ground and b not in ground:
-            force, body = np.asarray(info.contact_force()), b
+            force, body = info.contact_force(), b
         else:
             continue
-        points.append(np.asarray(info.contact_point()))
+        points.append(info.contact_point())
         forces.append(force)
         bodies.append(body)
-    return points, forces, bodies
+    return (np.reshape(np.array(points, float), (-1, 3)),
+            np.reshape(np.array(forces, float), (-1, 3)), np.array(bodies, int))
 
 
 def center_of_pressure(points, forces):
@@ -206,6 +265,11 @@ def center_of_pressure(points, forces):
     return np.array([x, y])
 
 
+def _ground_index_set(plant, ground):
+    ground = [plant.world_body()] if ground is None else ground
+    return {int((plant.GetBodyByName(b) if isinstance(b, str) else b).index()) for b in ground}
+
+
 class CenterOfPressure(LeafSystem):
     """LeafSystem: the ground reaction's centre of pressure from ``contact_results``.
 
@@ -213,6 +277,9 @@ class CenterOfPressure(LeafSystem):
     while nothing touches the ground), ``normal_force`` (1, N) and, when ``feet`` is given,
     ``contact_count`` (one entry per foot: the number of point contacts it has with the ground;
     a foot with heel and toe down counts 2). Point contacts only.
+
+    The contact results are parsed once per context change into a cache entry
+    ``[cop_x, cop_y, normal_force, counts...]`` that every output slices.
 
     Parameters
     ----------
@@ -226,38 +293,40 @@ class CenterOfPressure(LeafSystem):
     def __init__(self, plant, ground=None, feet=None):
         super().__init__()
         self._plant = plant
-        ground = [plant.world_body()] if ground is None else ground
-        self._ground = {(plant.GetBodyByName(b) if isinstance(b, str) else b).index()
-                        for b in ground}
-        self._feet = [(plant.GetBodyByName(b) if isinstance(b, str) else b).index()
-                      for b in (feet or ())]
+        self._ground = _ground_index_set(plant, ground)
+        self._feet = np.array([int((plant.GetBodyByName(b) if isinstance(b, str) else b)
+                                   .index()) for b in (feet or ())], int)
         self._results = self.DeclareAbstractInputPort(
             "contact_results", AbstractValue.Make(ContactResults()))
+        size = 3 + self._feet.size
+        self._summary = self.DeclareCacheEntry(
+            "ground contact summary [cop (2), normal force, contacts per foot]",
+            ValueProducer(allocate=lambda: AbstractValue.Make(np.zeros(size)),
+                          calc=self._calc_summary),
+            {self.input_port_ticket(self._results.get_index())})
         self.DeclareVectorOutputPort("cop", 2, self._calc_cop)
         self.DeclareVectorOutputPort("normal_force", 1, self._calc_normal)
-        if self._feet:
-            self.DeclareVectorOutputPort("contact_count", len(self._feet), self._calc_count)
+        if self._feet.size:
+            self.DeclareVectorOutputPort("contact_count", self._feet.size, self._calc_count)
 
-    def _contacts(self, context):
-        return _ground_forces(self._results.Eval(context), self._ground)
+    def _calc_summary(self, context, value):
+        points, forces, bodies = _ground_forces(self._results.Eval(context), self._ground)
+        summary = value.get_mutable_value()  # the cached array, written in place
+        summary[:2] = center_of_pressure(points, forces)
+        summary[2] = forces[:, 2].sum()
+        summary[3:] = (bodies[np.newaxis, :] == self._feet[:, np.newaxis]).sum(axis=1)
 
     def _calc_cop(self, context, output):
-        points, forces, _ = self._contacts(context)
-        output.SetFromVector(center_of_pressure(points, forces))
+        output.SetFromVector(self._summary.Eval(context)[:2])
 
     def _calc_normal(self, context, output):
-        _, forces, _ = self._contacts(context)
-        output.SetAtIndex(0, float(sum(f[2] for f in forces)))
+        output.SetAtIndex(0, self._summary.Eval(context)[2])
 
     def _calc_count(self, context, output):
-        _, _, bodies = self._contacts(context)
-        output.SetFromVector([float(sum(b == foot for b in bodies)) for foot in self._feet])
+        output.SetFromVector(self._summary.Eval(context)[3:])
 
 
 def ground_contact_points(plant, contact_results, ground=None):
     """World ``(x, y)`` of every loaded point contact with the ground, shape ``(k, 2)``."""
-    ground = {plant.world_body().index()} if ground is None else {
-        (plant.GetBodyByName(b) if isinstance(b, str) else b).index() for b in ground}
-    points, forces, _ = _ground_forces(contact_results, ground)
-    kept = [p[:2] for p, f in zip(points, forces) if f[2] > 0]
-    return np.reshape(np.asarray(kept, float), (-1, 2))
+    points, forces, _ = _ground_forces(contact_results, _ground_index_set(plant, ground))
+    return points[forces[:, 2] > 0, :2]

@@ -104,10 +104,12 @@ class Robot:
     def add_disturbance(self, builder, plant, plan, *, scenario, percent, seed, model):
         """Add the disturbance sized by ``percent`` (may be ``None``).
 
-        Returns ``(port, metadata)``: the output port of ``tau_d`` in actuator order (logged as
-        ``disturbance``; ``None`` when there is none) and a JSON-friendly description.
+        Returns ``(port, metadata, plant_rate_logs)``: the output port of ``tau_d`` in actuator
+        order (logged as ``disturbance``; ``None`` when there is none), a JSON-friendly
+        description, and ``{name: port}`` of signals to log at every plant step (e.g. a ball
+        kick's force, which lasts a few plant steps).
         """
-        return None, {}
+        return None, {}, {}
 
     def base_position(self, plant_q):
         """Floating-base position in world, (N, 3) from plant positions (walkers)."""
@@ -117,7 +119,7 @@ class Robot:
         """Heading of the floating base (rad) per row of plant positions (walkers)."""
         return np.zeros(np.atleast_2d(plant_q).shape[0])
 
-    def diagnostics(self, plant_q, plan):
+    def diagnostics(self, plant_q, plan, plant_rate_logs, time_step):
         """Robot-specific numbers for ``metadata["result"]`` (e.g. a coupler's error)."""
         return {}
 

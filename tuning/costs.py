@@ -10,7 +10,10 @@ import dataclasses
 import numpy as np
 
 from smclab.analysis.metrics import mrse
-from smclab.diagrams.arm import ARM_CONTROLLERS, DEFAULT_DURATION, run_arm
+from smclab.diagrams import get_robot, run
+from smclab.systems.controllers.registry import get_law
+
+DEFAULT_DURATION = 10.0
 
 __all__ = ["ArmCost", "arm_cost"]
 
@@ -45,7 +48,7 @@ class ArmCost:
     @property
     def gains_class(self):
         """The controller's gains dataclass."""
-        return ARM_CONTROLLERS[self.controller][1]
+        return get_robot("arm").gains_class(self.controller)
 
     def bounds(self):
         """``(lower, upper)`` of the tuned gains (the gains class's ``BOUNDS``)."""
@@ -56,7 +59,8 @@ class ArmCost:
         return self.gains_class.from_vector(x, self.names)
 
     def __call__(self, x):
-        result = run_arm(self.controller, self.gains(x), duration=self.duration, progress=False)
+        result = run("arm", self.controller, self.gains(x), duration=self.duration,
+                     progress=False)
         return mrse(result, self.t_start)
 
     def safe(self, x):
@@ -91,10 +95,7 @@ def arm_cost(controller, names=None, *, duration=DEFAULT_DURATION, t_start=0.0):
     ValueError
         For an unknown controller or gain name, a repeated name, or a bad horizon.
     """
-    if controller not in ARM_CONTROLLERS:
-        raise ValueError(f"unknown arm controller {controller!r}; valid: "
-                         f"{', '.join(ARM_CONTROLLERS)}")
-    gains_class = ARM_CONTROLLERS[controller][1]
+    gains_class = get_robot("arm").gains_class(get_law(controller).name)
     names = tuple(gains_class.TUNABLE if names is None else names)
     if not names:
         raise ValueError("no gains to tune")

@@ -1,45 +1,29 @@
-"""The ``nao`` entry of the setup registry: run, metrics, plots and the report section."""
+"""The NAO paper (seed 001): the humanoid's metrics, figures and report section."""
 
 import numpy as np
 
-from smclab.analysis.metrics import compute_metrics
-from smclab.analysis.plots import plot_run, save_figure
-from smclab.diagrams.nao import DEFAULT_DURATION, KICK, SCENARIOS, run_nao
-from smclab.diagrams.setups import Setup
+from smclab.analysis.plots import plot_run, save_figure, subplots
+from smclab.diagrams import get_robot, run
+from smclab.diagrams.robots.nao import KICK
+from smclab.experiments.setups import Setup, run_metrics
 from smclab.planning.nao.walk import plan_walk, zmp_margins, zmp_planner_com
 from smclab.systems.actuators import PdServoGains
 
 __all__ = ["SETUP", "plan_checks", "reproduce_nao"]
 
+NAO = get_robot("nao")
+DEFAULT_DURATION, SCENARIOS = NAO.default_duration, NAO.scenarios
 #: Metrics skip the first second (standing, the ZMP shifting onto the first stance foot).
 TRANSIENT = 1.0
 
 
-def _run(controller, *, scenario="straight", duration=DEFAULT_DURATION, gains=None,
-         disturbance=None, seed=0, progress=None):
-    if controller != "pd":
-        raise ValueError(f"unknown nao controller {controller!r}; valid: pd")
-    kick = None
-    if disturbance is not None:
-        if scenario != "kicks":
-            raise ValueError("--disturbance for nao scales the ball's speed (percent) and "
-                             "applies to the kicks scenario only")
-        kick = {"speed": KICK["speed"] * disturbance / 100.0}
-    return run_nao(scenario, gains or None, duration=duration, seed=seed, kick=kick,
-                   progress=progress)
-
-
 def _metrics(result):
-    metrics = compute_metrics(result, min(TRANSIENT, float(result.time[-1]) / 2))
-    metrics.update(result.metadata["result"])
-    return metrics
+    return run_metrics(result, TRANSIENT)
 
 
 def _walk_figure(result, path):
     """Torso path, ZMP reference, multibody ZMP and contact CoP: top view and against time."""
-    import matplotlib.pyplot as plt
-
-    fig, (top, middle, bottom) = plt.subplots(3, 1, figsize=(8, 8.5))
+    fig, (top, middle, bottom) = subplots(3, 1, figsize=(8, 8.5))
     base = result.base_position
     reference = np.asarray(result.metadata.get("zmp_reference", np.full_like(result.zmp, np.nan)))
     top.plot(base[:, 0], base[:, 1], "C0-", lw=1.2, label="torso (simulated)")
@@ -83,7 +67,7 @@ def reproduce_nao(out_dir, *, quick=False, progress=None):
     duration = 3.0 if quick else DEFAULT_DURATION
     rows, figures = [], []
     for scenario in SCENARIOS:
-        result = run_nao(scenario, duration=duration, progress=progress)
+        result = run("nao", "pd", scenario=scenario, duration=duration, progress=progress)
         folder = out_dir / scenario
         folder.mkdir(parents=True, exist_ok=True)
         result.save(folder / "run.npz")
@@ -130,16 +114,5 @@ def reproduce_nao(out_dir, *, quick=False, progress=None):
     ])
 
 
-SETUP = Setup(
-    name="nao",
-    description="NAO V5 walking: ZMP preview-control engine, stock PD servos (seed 001)",
-    controllers={"pd": PdServoGains},
-    scenarios=SCENARIOS,
-    default_controller="pd",
-    default_scenario="straight",
-    default_duration=DEFAULT_DURATION,
-    run=_run,
-    metrics=_metrics,
-    plots=_plots,
-    reproduce=reproduce_nao,
-)
+SETUP = Setup(name="nao", paper_laws=("pd",), metrics=_metrics, plots=_plots,
+              reproduce=reproduce_nao)

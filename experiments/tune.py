@@ -14,10 +14,10 @@ import time
 from pathlib import Path
 
 from smclab.analysis.io import write_json
-from smclab.diagrams.arm import ARM_CONTROLLERS, DEFAULT_DURATION, PAPER_MRSE
-from smclab.diagrams.costs import arm_cost
-from smclab.diagrams.setups import get_setup
+from smclab.diagrams import get_robot
+from smclab.experiments.setups import get_setup
 from smclab.tuning import OPTIMIZERS, open_executor
+from smclab.tuning.costs import DEFAULT_DURATION, arm_cost
 from smclab.tuning.harmony import HarmonySearch
 from smclab.tuning.pso import PAPER, ParticleSwarm
 from smclab.tuning.result import json_float
@@ -26,7 +26,7 @@ __all__ = ["TUNABLE_SETUPS", "optimizer_settings", "plot_convergence", "run_tune
            "tuned_table_markdown"]
 
 #: Setups ``smclab tune`` can tune, with their paper's best costs per controller.
-TUNABLE_SETUPS = {"arm": PAPER_MRSE}
+TUNABLE_SETUPS = {"arm": {"twisting": 0.001629, "rise": 0.001139}}  # arm paper Tables 3-4
 OPTIMIZER_NAMES = {"pso": "PSO", "hs": "harmony search"}
 
 
@@ -90,7 +90,7 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
         result = OPTIMIZERS[optimizer](cost, bounds, seed=seed, executor=executor,
                                        checkpoint=checkpoint, progress=progress,
                                        problem=cost.describe(), **settings)
-    gains_class = ARM_CONTROLLERS[controller][1]
+    gains_class = get_robot(setup).gains_class(controller)
     tuned = cost.gains(result.x) if math.isfinite(result.cost) else None
     paper_names = gains_class.TUNABLE
     default = gains_class()
@@ -123,10 +123,10 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
 
 def plot_convergence(result, path):
     """Best cost after each iteration (the arm paper's figures 3 and 7) into ``path``."""
-    from smclab.analysis.plots import plt, save_figure
+    from smclab.analysis.plots import save_figure, subplots
 
     history = [math.nan if h is None else h for h in result["history"]]
-    fig, ax = plt.subplots(figsize=(6.4, 3.6))
+    fig, ax = subplots(figsize=(6.4, 3.6))
     ax.plot(range(1, len(history) + 1), history, "C0.-", lw=1.2,
             label=f"{OPTIMIZER_NAMES[result['optimizer']]}, best so far")
     paper = result["reference"]["paper_cost"]

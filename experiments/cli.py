@@ -9,8 +9,9 @@ import sys
 from pathlib import Path
 
 from smclab.analysis.io import write_json, write_text
-from smclab.diagrams.setups import available_setups, get_setup
-from smclab.diagrams.simulation import SimulationDiverged
+from smclab.diagrams import SimulationDiverged, get_robot, run
+from smclab.experiments.setups import available_setups, get_setup
+from smclab.systems.controllers.registry import LAWS, get_law
 
 __all__ = ["main"]
 
@@ -144,13 +145,30 @@ def _resolve_choice(kind, value, valid, default):
 
 
 def cmd_list(args):
-    for name in available_setups():
-        setup = get_setup(name)
-        line = f"{name:4s} {setup.description}\n     controllers: {', '.join(setup.controllers)}"
-        if setup.scenarios:
-            line += f"\n     scenarios: {', '.join(setup.scenarios)}"
+    names = available_setups()
+    robots = [get_robot(name) for name in names]
+    for robot in robots:
+        line = f"{robot.name:4s} {robot.description}"
+        if robot.scenarios:
+            line += f"\n     scenarios: {', '.join(robot.scenarios)}"
         print(line)
+    print("\ncontrollers (any law on any robot):")
+    width = max(len(law) for law in LAWS)
+    print(f"  {'':{width}s}  " + "  ".join(f"{r.name:4s}" for r in robots) + "  description")
+    for name, law in LAWS.items():
+        marks = "  ".join(f"{_mark(robot, law):4s}" for robot in robots)
+        print(f"  {name:{width}s}  {marks}  {law.description}")
+    print("\n  paper: the paper's own comparison; yes: runs; needs model: the robot has no "
+          "nominal model")
     return 0
+
+
+def _mark(robot, law):
+    if law.name in get_setup(robot.name).paper_laws:
+        return "paper"
+    if law.model == "required" and robot.nominal_model() is None:
+        return "needs model"
+    return "yes"
 
 
 def _format_metrics(metrics):
@@ -167,24 +185,19 @@ def _format_metrics(metrics):
 
 
 def cmd_run(args):
-    setup = get_setup(args.setup)
-    controller = _resolve_choice("controller", args.controller, list(setup.controllers),
-                                 setup.default_controller)
-    scenario = _resolve_choice("scenario", args.scenario, list(setup.scenarios),
-                               setup.default_scenario)
-    gains = parse_gain_overrides(args.gain)
-    gains_class = setup.controllers[controller]
-    if gains and gains_class is None:
-        raise UsageError(f"controller {controller!r} has no gains to override")
-    if gains_class is not None:
-        gains_class().replace(**gains)  # validate before simulating: ValueError names the gain
-    duration = setup.default_duration if args.duration is None else args.duration
-    out = args.out or Path("results") / "-".join(x for x in (setup.name, controller, scenario)
-                                                 if x)
+    robot = get_robot(_resolve_choice("setup", args.setup, available_setups(), None))
+    law = get_law(args.controller or get_setup(robot.name).paper_laws[0]).name
+    scenario = _resolve_choice("scenario", args.scenario, list(robot.scenarios),
+                               robot.default_scenario)
+    gains = robot.gains(law, parse_gain_overrides(args.gain))  # ValueError names a bad gain
+    duration = robot.default_duration if args.duration is None else args.duration
+    out = args.out or Path("results") / "-".join(x for x in (robot.name, law, scenario) if x)
     out.mkdir(parents=True, exist_ok=True)  # fail on a bad --out before simulating
-    result = setup.run(controller, scenario=scenario, duration=duration, gains=gains,
-                       disturbance=args.disturbance, seed=args.seed,
-                       progress=None if not args.quiet else False)
+    disturbance = "default" if args.disturbance is None else args.disturbance
+    result = run(robot, law, gains, scenario=scenario, duration=duration,
+                 disturbance=disturbance, seed=args.seed,
+                 progress=None if not args.quiet else False)
+    setup = get_setup(robot.name)
     metrics = setup.metrics(result)
     result.save(out / "run.npz")
     write_json(out / "metrics.json", metrics)
@@ -197,7 +210,7 @@ def cmd_run(args):
 
 
 def cmd_tune(args):
-    from smclab.diagrams.tune import run_tune
+    from smclab.experiments.tune import run_tune
 
     return run_tune(args)
 
@@ -213,7 +226,12 @@ def cmd_reproduce(args):
         sections.append(setup.reproduce(out / name, quick=args.quick,
                                         progress=None if not args.quiet else False))
     from smclab.analysis.versions import versions
+    from smclab.experiments.matrix import matrix_section
 
+    if not args.quiet:
+        print("running the law x robot matrix ...", flush=True)
+    sections.append(matrix_section(out, quick=args.quick,
+                                   progress=None if not args.quiet else False))
     v = versions()
     header = (f"# smclab reproduction report\n\nsmclab {v['smclab_version']}, drake "
               f"{v['drake_version']}{' (quick mode: short horizons)' if args.quick else ''}.\n"

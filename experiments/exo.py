@@ -1,47 +1,27 @@
-"""The ``exo`` entry of the setup registry: run, metrics, plots and the report section."""
+"""The exo paper (seed 000): the 7-link walker's metrics, figures and report section."""
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from smclab.analysis.metrics import compute_metrics  # noqa: E402
-from smclab.analysis.plots import plot_run, save_figure  # noqa: E402
-from smclab.diagrams.exo import (  # noqa: E402
-    DEFAULT_DURATION,
-    DEFAULT_PERIOD,
-    DEFAULT_PLANT_TIME_STEP,
-    EXO_CONTROLLERS,
-    run_exo,
-)
-from smclab.diagrams.setups import Setup  # noqa: E402
+from smclab.analysis.plots import plot_run, save_figure, subplots
+from smclab.diagrams import get_robot, run
+from smclab.experiments.setups import Setup, run_metrics
 
 __all__ = ["SETUP", "plot_walk", "reproduce_exo", "walk_metrics"]
 
-
-def _run(controller, *, scenario=None, duration=DEFAULT_DURATION, gains=None, disturbance=None,
-         seed=0, progress=None):
-    return run_exo(controller, gains or None, duration=duration,
-                   disturbance=0.0 if disturbance is None else disturbance, seed=seed,
-                   progress=progress)
+EXO = get_robot("exo")
+DEFAULT_DURATION, DEFAULT_PERIOD, DEFAULT_PLANT_TIME_STEP = (
+    EXO.default_duration, EXO.period, EXO.plant_time_step)
 
 
 def walk_metrics(result):
     """``metrics.json`` of a walk: the common metrics plus the walk's measures."""
-    metrics = compute_metrics(result)
-    walk = result.metadata.get("walk", {})
-    for key in ("distance", "steps", "zmp_cop_gap_mean", "zmp_cop_gap_p95", "zmp_cop_gap_max",
-                "flat_samples"):
-        if key in walk:
-            metrics[key] = walk[key]
-    return metrics
+    return run_metrics(result)
 
 
 def plot_walk(result, out_dir):
     """``zmp.png`` (ZMP, CoP and hip x against time) and the joint figures."""
     paths = plot_run(result, out_dir)
-    fig, axes = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True)
+    fig, axes = subplots(2, 1, figsize=(8, 5.5), sharex=True)
     axes[0].plot(result.time, result.base_position[:, 0], "k-", lw=1.0, label="hip x")
     axes[0].plot(result.time, result.zmp[:, 0], "C0-", lw=1.0, label="ZMP (multibody)")
     axes[0].plot(result.time, result.cop[:, 0], "C1--", lw=1.0, label="CoP (contact)")
@@ -67,15 +47,16 @@ def reproduce_exo(out_dir, *, quick=False, progress=None):
     levels = (0.0,) if quick else (0.0, 10.0, 20.0, 30.0)
     rows, result = [], None
     for level in levels:
-        run = run_exo("pd", duration=duration, disturbance=level, seed=0, progress=progress)
+        walk = run("exo", "pd", duration=duration, disturbance=level, seed=0,
+                   progress=progress)
         folder = out_dir / ("pd" if level == 0 else f"pd_disturbance{level:g}")
         folder.mkdir(parents=True, exist_ok=True)
-        run.save(folder / "run.npz")
+        walk.save(folder / "run.npz")
         if level == 0:
-            result = run
-            plot_walk(run, folder)
-        m = walk_metrics(run)
-        fell = f"fell at t = {run.fall_time:.2f} s" if run.fell else "no"
+            result = walk
+            plot_walk(walk, folder)
+        m = walk_metrics(walk)
+        fell = f"fell at t = {walk.fall_time:.2f} s" if walk.fell else "no"
         rows.append(
             f"| {level:g} % | {duration:g} | {m['distance']:.3f} | {m['steps']} | {fell} | "
             f"{1e3 * m['zmp_cop_gap_mean']:.3f} | {1e3 * m['zmp_cop_gap_p95']:.3f} | "
@@ -110,16 +91,5 @@ def reproduce_exo(out_dir, *, quick=False, progress=None):
     ])
 
 
-SETUP = Setup(
-    name="exo",
-    description="7-link exoskeleton walker, Huang gait, ZMP/CoP (seed 000)",
-    controllers={name: gains for name, (_, gains) in EXO_CONTROLLERS.items()},
-    scenarios=(),
-    default_controller="pd",
-    default_scenario=None,
-    default_duration=DEFAULT_DURATION,
-    run=_run,
-    metrics=walk_metrics,
-    plots=plot_walk,
-    reproduce=reproduce_exo,
-)
+SETUP = Setup(name="exo", paper_laws=("pd",), metrics=walk_metrics, plots=plot_walk,
+              reproduce=reproduce_exo)

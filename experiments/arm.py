@@ -1,33 +1,24 @@
-"""The ``arm`` entry of the setup registry: run, metrics, plots and the report section."""
+"""The arm paper (seed 002): RISE vs twisting, its metrics, figures and report section."""
 
 import numpy as np
 
 from smclab.analysis.metrics import compute_metrics, mrse
 from smclab.analysis.plots import overlay_errors, plot_run
-from smclab.diagrams.arm import (
-    ARM_CONTROLLERS,
-    DEFAULT_DURATION,
-    DEFAULT_PERIOD,
-    PAPER_MRSE,
-    make_arm_plant,
-    run_arm,
-)
-from smclab.diagrams.setups import Setup
-from smclab.diagrams.tune import tuned_table_markdown
+from smclab.diagrams import get_robot, run
+from smclab.experiments.setups import Setup
+from smclab.experiments.tune import TUNABLE_SETUPS, tuned_table_markdown
+from smclab.models.plants import make_arm_plant
 from smclab.systems.controllers import TwistingGains
 from smclab.systems.disturbances import arm_paper_disturbance
 
-__all__ = ["SETUP", "gravity_along_reference", "reproduce_arm"]
+__all__ = ["PAPER_MRSE", "SETUP", "gravity_along_reference", "reproduce_arm"]
+
+PAPER_MRSE = TUNABLE_SETUPS["arm"]  # arm paper Tables 3 and 4
+ARM = get_robot("arm")
+DEFAULT_DURATION, DEFAULT_PERIOD = ARM.default_duration, ARM.period
 
 #: Metrics skip nothing by default; the report adds the MRSE after the first second.
 TRANSIENT = 1.0
-
-
-def _run(controller, *, scenario=None, duration=DEFAULT_DURATION, gains=None, disturbance=None,
-         seed=0, progress=None):
-    scale = 1.0 if disturbance is None else disturbance / 100.0
-    return run_arm(controller, gains or None, duration=duration, disturbance=scale,
-                   progress=progress)
 
 
 def _metrics(result):
@@ -110,7 +101,7 @@ def reproduce_arm(out_dir, *, quick=False, progress=None):
     windows = (0.0, TRANSIENT) if quick else (0.0, TRANSIENT, 5.0)
     results, rows = {}, []
     for controller in ("rise", "twisting"):
-        result = run_arm(controller, duration=duration, progress=progress)
+        result = run("arm", controller, duration=duration, progress=progress)
         results[controller] = result
         folder = out_dir / controller
         folder.mkdir(parents=True, exist_ok=True)
@@ -173,8 +164,8 @@ def reproduce_arm(out_dir, *, quick=False, progress=None):
         lines += ["", "**Plant step.** The same runs on a continuous plant (error-controlled "
                   "RK3 instead of the 1 ms discrete step), MRSE over the whole horizon:"]
         for controller, result in results.items():
-            continuous = run_arm(controller, duration=duration, plant_time_step=0.0,
-                                 progress=progress)
+            continuous = run("arm", controller, duration=duration, plant_time_step=0.0,
+                             progress=progress)
             lines.append(f"{controller} {mrse(continuous):.6f} (discrete: "
                          f"{mrse(result):.6f}).")
     tuned = sorted(out_dir.parent.glob("tune-arm-*/result.json"))
@@ -208,16 +199,5 @@ def reproduce_arm(out_dir, *, quick=False, progress=None):
     return "\n".join(lines)
 
 
-SETUP = Setup(
-    name="arm",
-    description="3-DOF planar arm, RISE vs twisting (seed 002)",
-    controllers={name: gains for name, (_, gains) in ARM_CONTROLLERS.items()},
-    scenarios=(),
-    default_controller="rise",
-    default_scenario=None,
-    default_duration=DEFAULT_DURATION,
-    run=_run,
-    metrics=_metrics,
-    plots=_plots,
-    reproduce=reproduce_arm,
-)
+SETUP = Setup(name="arm", paper_laws=("rise", "twisting"), metrics=_metrics, plots=_plots,
+              reproduce=reproduce_arm)

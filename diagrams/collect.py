@@ -1,0 +1,58 @@
+"""One collect for every closed loop: its declared logs -> a :class:`RunResult`."""
+
+import json
+
+import numpy as np
+
+from smclab.analysis.result import RunResult
+from smclab.analysis.versions import versions
+
+__all__ = ["collect"]
+
+
+def collect(loop, context):
+    """Assemble the :class:`RunResult` of a finished run of ``loop`` (a ``ClosedLoop``).
+
+    Rows are the log samples, at the controller period. A torque law's ``control`` is a
+    zero-order hold, and the logger samples it just before the update at ``t_k``; it is
+    shifted by one sample so row ``k`` is the torque applied over ``[t_k, t_k + period)``. A
+    servo's torque is logged as it acts at ``t_k``.
+    """
+    plant, robot = loop.plant, loop.robot
+    times, logs = loop.logs.read(context)
+    nq = plant.num_positions()
+    state = logs["plant_state"]
+    plant_q, plant_v = state[:, :nq], state[:, nq:]
+    joints = [plant.GetJointByName(name) for name in loop.joint_names]
+    q = plant_q[:, [j.position_start() for j in joints]]
+    v = plant_v[:, [j.velocity_start() for j in joints]]
+    n = len(joints)
+    control = logs["control"]
+    if loop.control_is_held:
+        control = np.vstack([control[1:], control[-1:]])
+    disturbance = logs.get("disturbance", np.zeros((times.size, n)))
+    fell_mask = robot.fallen(plant_q) if robot.is_walker else np.zeros(times.size, bool)
+    fell = bool(np.any(fell_mask))
+    fall_time = float(times[np.argmax(fell_mask)]) if fell else float("nan")
+    metadata = dict(loop.metadata, **versions())
+    walker = {}
+    if robot.is_walker:
+        fast = None
+        if loop.plant_rate_logs is not None:
+            fast = loop.plant_rate_logs.read(context)[1]
+        metadata["result"] = robot.diagnostics(plant_q, loop.plan, fast, plant.time_step())
+        missing = np.full((times.size, 2), np.nan)
+        walker = {
+            "zmp": logs.get("zmp", missing), "cop": logs.get("cop", missing),
+            "base_position": robot.base_position(plant_q),
+            "plant_q": plant_q, "plant_v": plant_v,
+            "plant_position_names": plant.GetPositionNames(add_model_instance_prefix=False),
+            "plant_velocity_names": plant.GetVelocityNames(add_model_instance_prefix=False),
+            "zmp_desired": loop.plan.zmp_desired(times), "stance": logs.get("stance"),
+            "foot_contacts": logs.get("foot_contacts"), "feet": robot.feet,
+        }
+    json.dumps(metadata)  # fail here, not at save time, if something is not serialisable
+    return RunResult(time=times, q=q, v=v, q_desired=logs["desired_state"][:, :n],
+                     v_desired=logs["desired_state"][:, n:], control=control,
+                     disturbance=disturbance, joint_names=loop.joint_names, fell=fell,
+                     fall_time=fall_time, metadata=metadata, **walker)

@@ -1,0 +1,60 @@
+"""The arm paper's 3-DOF planar manipulator (seed 002) as a robot description."""
+
+import numpy as np
+
+from smclab.diagrams.robots.base import Plan, Robot
+from smclab.models.plants import make_arm_plant
+from smclab.systems.controllers import PdGains, RiseGains, TwistingGains
+from smclab.systems.disturbances import arm_paper_disturbance
+from smclab.systems.inverse_dynamics import NominalModel
+from smclab.systems.references import arm_paper_reference
+
+__all__ = ["Arm"]
+
+
+class Arm(Robot):
+    """``arm3.urdf``, base welded, direct joint torque; ``q(0) = v(0) = 0``.
+
+    Sampling: the controller and the log run at 1 ms, and the discrete plant steps at 1 ms
+    (one plant step per control tick, each integrating the held torque). Disturbance sizing:
+    a percentage of the paper's ``tau_d = [0.2 sin 2t, 0.1 cos 2t, 0.1 sin t]`` (100 % by
+    default, as in the paper).
+
+    Default gains: RISE and twisting are the paper's (Tables 3-4; RISE's ``alpha1 = 4``, see
+    ``RiseGains``). The PD (on top of the fixed-base nominal model's feed-forward at the
+    desired acceleration) has ``kp = 100 N m/rad, kd = 20 N m s/rad``: damping ratios 0.5 to
+    3 over the joints' inertias (0.1 to 4.2 kg m^2), and ``kd T / M <= 0.2`` keeps the 1 ms
+    sampled derivative well inside its stability limit of 2.
+    """
+
+    name = "arm"
+    description = "3-DOF planar arm (arm paper, seed 002)"
+    period = 1e-3
+    plant_time_step = 1e-3
+    default_duration = 10.0
+    default_disturbance = 100.0
+    default_gains = {"rise": RiseGains(), "twisting": TwistingGains(),
+                     "pd": PdGains(kp=100.0, kd=20.0)}
+
+    def add_plant(self, builder, scenario, seed, time_step):
+        return make_arm_plant(time_step, builder), None
+
+    def kinematics_plant(self):
+        return make_arm_plant(0.0)
+
+    def nominal_model(self):
+        return NominalModel(make_arm_plant(0.0))
+
+    def plan(self, scenario, duration, terrain):
+        return Plan(make_reference=arm_paper_reference)
+
+    def set_initial_state(self, plant, plant_context, plan, terrain):
+        plant.SetPositionsAndVelocities(plant_context, np.zeros(plant.num_multibody_states()))
+
+    def add_disturbance(self, builder, plant, plan, *, scenario, percent, seed, model):
+        if not percent:
+            return None, {"disturbance_scale": 0.0}, {}
+        source = builder.AddNamedSystem("disturbance", arm_paper_disturbance(percent / 100.0))
+        builder.Connect(source.GetOutputPort("generalized_force"),
+                        plant.get_applied_generalized_force_input_port())
+        return source.GetOutputPort("disturbance"), {"disturbance_scale": percent / 100.0}, {}

@@ -1,0 +1,158 @@
+"""The exo paper's 7-link lower-limb exoskeleton walker (seed 000) as a robot description."""
+
+import dataclasses
+
+import numpy as np
+from pydrake.systems.primitives import MatrixGain
+
+from smclab.diagrams.robots.base import Plan, Robot
+from smclab.models.plants import make_exo_plant
+from smclab.planning.exo.gait import GaitParameters, plan_gait
+from smclab.planning.exo.leg_ik import EXO7_LEG
+from smclab.systems.controllers import PdGains, RiseGains, TwistingGains
+from smclab.systems.disturbances import SineDisturbance
+from smclab.systems.inverse_dynamics import NominalModel
+from smclab.systems.references import TrajectoryReference
+
+__all__ = ["Exo", "exo_disturbance", "peak_nominal_torques", "walk_plan"]
+
+FEET = ("left_foot", "right_foot")
+# Middle of the sole's contact points, in the foot frame (exo7.urdf: heel -0.040, toe 0.196,
+# sole 0.06825 below the ankle).
+SOLE_OFFSET = np.array([0.078, 0.0, -0.06825])
+FALL_HEIGHT = 0.6     # m: hip below this = fallen (standing hip height 0.88 m)
+FALL_PITCH = 0.8      # rad: trunk pitched beyond this = fallen
+
+
+def walk_plan(duration=10.0, gait=None, torso=None):
+    """A gait plan with as many steps as fit in ``duration`` (at least one)."""
+    gait = GaitParameters() if gait is None else gait
+    fixed = (gait.start_hold + gait.initial_shift - gait.double_support + gait.final_shift)
+    steps = max(1, int((duration - fixed - 0.2) // gait.step_period))
+    gait = gait.replace(steps=steps)
+    return plan_gait(gait, torso, duration=max(duration, gait.walking_time + 0.1))
+
+
+def peak_nominal_torques(plan, model, sample_period=0.02):
+    """Per-joint peak ``|tau_hat|`` along the plan (the 100 % disturbance level)."""
+    t = np.arange(0.0, plan.duration, sample_period)
+    q, v, a = plan.plant_motion(t)
+    stance = plan.stance(t)
+    peaks = np.zeros(model.num_actuators)
+    for k in range(t.size):
+        tau = model(np.concatenate([q[k], v[k]]), a[k, 3:], stance[k])
+        peaks = np.maximum(peaks, np.abs(tau))
+    return peaks
+
+
+def exo_disturbance(percent, peaks, seed, terms=3):
+    """Seeded multi-sine ``tau_d``: ``percent`` of each joint's peak nominal torque at most.
+
+    ``terms`` sines per joint with amplitudes summing to the level, frequencies in 0.5-3 Hz and
+    random phases.
+    """
+    rng = np.random.default_rng(seed)
+    n = len(peaks)
+    weights = rng.uniform(0.5, 1.0, (terms, n))
+    weights /= weights.sum(axis=0)
+    amplitudes = weights * (percent / 100.0) * np.asarray(peaks)[np.newaxis, :]
+    frequencies = 2 * np.pi * rng.uniform(0.5, 3.0, (terms, n))
+    phases = rng.uniform(-np.pi, np.pi, (terms, n))
+    return SineDisturbance(amplitudes, frequencies, phases)
+
+
+def settle_offset(plant, q):
+    """Vertical shift putting the lowest sole point of pose ``q`` on the ground (z = 0)."""
+    context = plant.CreateDefaultContext()
+    plant.SetPositions(context, q)
+    lowest = np.inf
+    for foot in FEET:
+        X = plant.EvalBodyPoseInWorld(context, plant.GetBodyByName(foot))
+        for x in (-EXO7_LEG.heel, EXO7_LEG.toe):
+            lowest = min(lowest, (X @ np.array([x, 0.0, -EXO7_LEG.ankle_height]))[2])
+    return -lowest
+
+
+class Exo(Robot):
+    """``exo7.urdf`` on flat ground: planar floating base, six joints driven by direct torque.
+
+    The Huang-style gait (``planning.exo``) gives the joint references and the stance schedule;
+    the nominal model is the stance-constrained inverse dynamics of a continuous plant copy.
+    Disturbance sizing: seeded multi-sines, a percentage of each joint's peak nominal torque
+    along the plan (0 % by default). It has fallen when the hip drops below 0.6 m or the trunk
+    pitches past 0.8 rad.
+
+    Default gains. PD (with the nominal model's feed-forward): ``kp = 900, 900, 700`` and
+    ``kd = 60, 60, 35`` (hip, knee, ankle, both legs); the ankle's are lower because a swinging
+    foot has only ~0.034 kg m^2 about the ankle, and with a 1 ms hold a derivative gain near
+    ``2 I / T`` (68 N m s/rad) makes it ring at every touchdown. RISE and twisting are
+    model-free: their gains are scaled to the walker's torques (peak nominal hip and knee
+    torques near 100 N m): RISE ``ks = 300, beta1 = 20, alpha1 = 10, alpha2 = 5``; twisting
+    ``c1 = 60, c2 = 30`` N m.
+    """
+
+    name = "exo"
+    description = "7-link exoskeleton walker, Huang gait, ZMP/CoP (exo paper, seed 000)"
+    period = 1e-3
+    plant_time_step = 1e-3
+    default_duration = 10.0
+    feet = FEET
+    planar = True
+    default_disturbance = 0.0
+    min_step = 0.15  # half the default step length
+    sole_corners = {foot: np.array([[-EXO7_LEG.heel, 0.0, -EXO7_LEG.ankle_height],
+                                    [EXO7_LEG.toe, 0.0, -EXO7_LEG.ankle_height]])
+                    for foot in FEET}
+    default_gains = {
+        "pd": PdGains(kp=np.array([900.0, 900.0, 700.0] * 2),
+                      kd=np.array([60.0, 60.0, 35.0] * 2)),
+        "rise": RiseGains(ks=300.0, beta1=20.0, alpha1=10.0, alpha2=5.0),
+        "twisting": TwistingGains(c1=60.0, c2=30.0),
+    }
+
+    def add_plant(self, builder, scenario, seed, time_step):
+        return make_exo_plant(time_step, builder), None
+
+    def kinematics_plant(self):
+        return make_exo_plant(0.0, ground=False)
+
+    def nominal_model(self):
+        return NominalModel(make_exo_plant(0.0, ground=False),
+                            contacts=[(foot, SOLE_OFFSET) for foot in FEET])
+
+    def plan(self, scenario, duration, terrain):
+        gait = walk_plan(duration)
+        return Plan(
+            make_reference=lambda: TrajectoryReference(gait.trajectory),
+            stance=gait.stance_trajectory(self.period),
+            zmp_desired=gait.zmp_desired,
+            source=gait,
+            metadata={"gait": dataclasses.asdict(gait.parameters),
+                      "torso": {k: getattr(gait.torso, k)
+                                for k in ("offset", "amplitude", "phase", "period")}})
+
+    def set_initial_state(self, plant, plant_context, plan, terrain):
+        q0 = plan.source.initial_positions()
+        q0[1] += settle_offset(plant, q0)
+        plant.SetPositions(plant_context, q0)
+
+    def fallen(self, plant_q):
+        q = np.atleast_2d(plant_q)
+        return (q[:, 1] < FALL_HEIGHT) | (np.abs(q[:, 2]) > FALL_PITCH)
+
+    def base_position(self, plant_q):
+        q = np.atleast_2d(plant_q)
+        return np.column_stack([q[:, 0], np.zeros(q.shape[0]), q[:, 1]])
+
+    def add_disturbance(self, builder, plant, plan, *, scenario, percent, seed, model):
+        if not percent:
+            return None, {}, {}
+        model = self.nominal_model() if model is None else model
+        source = builder.AddNamedSystem("disturbance", exo_disturbance(
+            percent, peak_nominal_torques(plan.source, model), seed))
+        to_plant = builder.AddNamedSystem("disturbance_to_plant",
+                                          MatrixGain(plant.MakeActuationMatrix()))
+        builder.Connect(source.GetOutputPort("generalized_force"), to_plant.get_input_port())
+        builder.Connect(to_plant.get_output_port(),
+                        plant.get_applied_generalized_force_input_port())
+        return source.GetOutputPort("disturbance"), {}, {}

@@ -1,0 +1,162 @@
+"""The NAO paper's humanoid (NAO V5, seed 001) as a robot description."""
+
+import numpy as np
+from pydrake.math import RigidTransform
+from pydrake.trajectories import PiecewisePolynomial
+
+from smclab.diagrams.robots.base import Plan, Robot
+from smclab.models.plants import make_nao_plant
+from smclab.models.terrain import Carpet
+from smclab.planning.nao.ik import LEG_JOINTS
+from smclab.planning.nao.walk import WalkParameters, plan_walk
+from smclab.planning.nao.zmp_reference import SOLE_BOX
+from smclab.systems.actuators import PdServoGains
+from smclab.systems.controllers import RiseGains, TwistingGains
+from smclab.systems.disturbances import BallKick
+from smclab.systems.references import TrajectoryReference
+
+__all__ = ["KICK", "Nao"]
+
+#: The robot has fallen when the torso origin (0.315 m high when walking) drops below this (m)
+#: or the torso tilts more than FALL_TILT (rad) from upright.
+FALL_HEIGHT = 0.22
+FALL_TILT = 0.8
+SOLE_DEPTH = 0.04511  # nao_v5.md "Sole frames": the sole plane below the ankle frame
+
+#: The kicks scenario: a 450 g ball (NAO paper, section 5) hits the torso from behind at
+#: t = 4 s and 10 s (paper); speed, restitution, contact time and point are our choices.
+KICK = {
+    "times": (4.0, 10.0),  # NAO paper, section 5
+    "ball_mass": 0.45,  # NAO paper, section 5: "an official soccer ball that weighs 450 g"
+    "speed": 1.5,
+    "restitution": 0.5,
+    "duration": 0.01,
+    "body": "torso",
+    "point": (-0.055, 0.0, 0.05),
+    "direction": (1.0, 0.0, 0.0),
+}
+
+
+def _sole(y_sign):
+    x0, x1, y0, y1 = SOLE_BOX
+    if y_sign < 0:
+        y0, y1 = -y1, -y0
+    return np.array([[x, y, -SOLE_DEPTH] for x in (x0, x1) for y in (y0, y1)])
+
+
+class Nao(Robot):
+    """NAO V5 on a seeded, slightly uneven carpet, joints behind position servos.
+
+    Timing (DESIGN section 6): plant step 1 ms; the controller (and the log) at 10 ms, the
+    NAO's DCM cycle; the servo ``tau = sat(Kp (q_cmd - q) - Kd v, tau_max)`` acts at every
+    plant step on the held command. The transmission is that servo (``PdServoGains``): the
+    PD law is the stock servo itself (``q_cmd = q_d``); any other law drives it through the
+    torque-to-position transformer. Disturbance sizing: the ``kicks`` scenario's ball speed,
+    as a percentage of :data:`KICK`'s (kicks only). Scenarios ``straight``, ``right`` (side
+    steps), ``kicks`` (straight, hit by a ball at 4 s and 10 s).
+
+    Default gains: the servo's (``PdServoGains``) for the PD. RISE and twisting see joints
+    with 3 N m effort limits: RISE ``ks = 5, beta1 = 0.5, alpha1 = 10, alpha2 = 5``;
+    twisting ``c1 = 1.0, c2 = 0.5`` N m.
+    """
+
+    name = "nao"
+    description = "NAO V5 walking on a carpet, position servos (NAO paper, seed 001)"
+    scenarios = ("straight", "right", "kicks")
+    default_scenario = "straight"
+    period = 0.01  # NAO DCM cycle, nao_v5.md "Motors"
+    plant_time_step = 1e-3  # DESIGN section 6
+    default_duration = 14.0
+    feet = ("l_ankle", "r_ankle")
+    servo = PdServoGains()
+    min_step = 0.0175  # half the default step length
+    sole_corners = {"l_ankle": _sole(+1), "r_ankle": _sole(-1)}
+    default_gains = {"pd": PdServoGains(),
+                     "rise": RiseGains(ks=5.0, beta1=0.5, alpha1=10.0, alpha2=5.0),
+                     "twisting": TwistingGains(c1=1.0, c2=0.5)}
+
+    def add_plant(self, builder, scenario, seed, time_step):
+        carpet = Carpet(seed=seed)
+        return make_nao_plant(builder, time_step, carpet), carpet
+
+    def kinematics_plant(self):
+        return make_nao_plant(None, self.plant_time_step)
+
+    def plan(self, scenario, duration, terrain):
+        params = WalkParameters()
+        # Plan on the carpet's mean height, so the feet land on average neither high nor low.
+        walk = plan_walk(scenario, params, ground_height=terrain.max_height / 2)
+        stance = np.column_stack([walk.swing != 1, walk.swing != 2]).astype(float)
+        return Plan(
+            make_reference=lambda: TrajectoryReference(walk.trajectory),
+            stance=PiecewisePolynomial.ZeroOrderHold(walk.times, stance.T),
+            zmp_desired=lambda t: np.column_stack(
+                [np.interp(t, walk.times, walk.zmp_reference[:, i]) for i in range(2)]),
+            source=walk,
+            metadata={
+                "carpet": {"max_height": terrain.max_height, "tile": terrain.tile,
+                           "seed": terrain.seed},
+                "walk": {"step_length": params.step_length, "side_step": params.side_step,
+                         "num_steps": params.num_steps, "clearance": params.clearance,
+                         "hip_height": params.hip_height, "step_period": params.timing.period,
+                         "double_support": params.timing.double_support,
+                         "com_height": walk.com_height,
+                         "land_times": [s.land_time for s in walk.footsteps.steps]}})
+
+    def set_initial_state(self, plant, plant_context, plan, terrain):
+        """Stand on the plan's first posture, soles just touching the carpet."""
+        walk = plan.source
+        for name, angle in zip(LEG_JOINTS, walk.initial_positions()):
+            plant.GetJointByName(name).set_angle(plant_context, angle)
+        feet = np.array([walk.left_sole[0, :2], walk.right_sole[0, :2]])
+        # Highest tile under any sole corner, so no sphere starts inside the carpet.
+        corners = np.array([[dx, dy] for dx in (-0.055, 0.105) for dy in (-0.05, 0.05)])
+        top = max(float(np.max(terrain.height_at(*(foot + corners).T))) for foot in feet)
+        torso = walk.torso[0].copy()
+        torso[2] += top - terrain.max_height / 2 + 5e-4
+        plant.SetFreeBodyPose(plant_context, plant.GetBodyByName("torso"),
+                              RigidTransform(torso))
+        plant.SetVelocities(plant_context, np.zeros(plant.num_velocities()))
+
+    def fallen(self, plant_q):
+        q = np.atleast_2d(plant_q)
+        tilt = np.arccos(np.clip(1 - 2 * (q[:, 1] ** 2 + q[:, 2] ** 2), -1, 1))
+        return (q[:, 6] < FALL_HEIGHT) | (tilt > FALL_TILT)
+
+    def base_position(self, plant_q):
+        return np.atleast_2d(plant_q)[:, 4:7]
+
+    def base_yaw(self, plant_q):
+        w, x, y, z = np.atleast_2d(plant_q)[:, :4].T
+        return np.arctan2(2 * (w * z + x * y), 1 - 2 * (y**2 + z**2))
+
+    def add_disturbance(self, builder, plant, plan, *, scenario, percent, seed, model):
+        if scenario != "kicks":
+            if percent is not None:
+                raise ValueError("--disturbance for nao scales the ball's speed (percent) and "
+                                 "applies to the kicks scenario only")
+            return None, {"kick": None}, {}
+        kick = dict(KICK)
+        if percent is not None:
+            kick["speed"] = KICK["speed"] * percent / 100.0
+        system = builder.AddNamedSystem("ball_kick", BallKick(
+            plant.GetBodyByName(kick["body"]).index(), kick["point"], kick["direction"],
+            kick["times"], ball_mass=kick["ball_mass"], speed=kick["speed"],
+            restitution=kick["restitution"], duration=kick["duration"],
+            sample_period=plant.time_step()))
+        builder.Connect(system.GetOutputPort("spatial_forces"),
+                        plant.get_applied_spatial_force_input_port())
+        kick["impulse"] = system.impulse
+        return None, {"kick": kick}, {"kick_force": system.GetOutputPort("force")}
+
+    def diagnostics(self, plant_q, plan, plant_rate_logs, time_step):
+        plant = self.kinematics_plant()
+        left = plant.GetJointByName("LHipYawPitch").position_start()
+        right = plant.GetJointByName("RHipYawPitch").position_start()
+        out = {"coupler_max_error": float(np.max(np.abs(plant_q[:, left] - plant_q[:, right]))),
+               "planned_steps": len(plan.source.footsteps.steps)}
+        if plant_rate_logs and "kick_force" in plant_rate_logs:
+            # Total over the run, as the discrete plant received it (held over each step).
+            force = plant_rate_logs["kick_force"]
+            out["applied_impulse"] = float(np.sum(np.linalg.norm(force, axis=1)) * time_step)
+        return out
