@@ -19,7 +19,7 @@ import argparse
 import os
 import time
 
-from smclab.diagrams.costs import arm_cost
+from smclab.tuning.costs import arm_cost
 from smclab.tuning import open_executor, pso
 
 

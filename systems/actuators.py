@@ -122,9 +122,11 @@ class TorqueToPositionTransformer(Diagram):
 
     Between samples it is not exact: the servo runs at the plant step on a command held for the
     controller period, so its torque is ``tau_M - Kp (q - q_k) - Kd (v - v_k)`` and drifts over
-    the hold. At a joint speed of 2 rad/s, over a 10 ms hold with ``Kp = 300 N m/rad``, the
-    position term alone reaches ``300 * 0.02 = 6 N m``, twice the NAO's 3 N m effort limits;
-    ``tests/test_actuators.py`` measures it in a closed loop.
+    the hold. For a joint that kept 2 rad/s over a 10 ms hold with ``Kp = 300 N m/rad`` the
+    position term would reach ``300 * 0.02 = 6 N m``, twice the NAO's 3 N m effort limits; in
+    closed loop the servo pulls the joint back towards ``q_k`` within the hold, and on a free
+    0.004 kg m^2 rotor started at 2 rad/s (``tests/test_transformer.py``) the largest drift
+    measured is 0.66 N m.
 
     Parameters
     ----------

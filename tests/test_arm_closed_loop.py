@@ -4,14 +4,14 @@ import numpy as np
 import pytest
 
 from smclab.analysis.metrics import chattering_index, mrse
-from smclab.diagrams.arm import make_arm_diagram, run_arm
-from smclab.diagrams.arm_setup import gravity_along_reference
+from smclab.diagrams import build_closed_loop, run
+from smclab.experiments.arm import gravity_along_reference
 from smclab.systems.controllers import RiseGains, TwistingGains
 
 
 @pytest.fixture(scope="module")
 def runs():
-    return {name: run_arm(name, duration=10.0, progress=False) for name in ("rise", "twisting")}
+    return {name: run("arm", name, duration=10.0, progress=False) for name in ("rise", "twisting")}
 
 
 def test_result_sampled_at_controller_period(runs):
@@ -63,13 +63,13 @@ def test_disturbance_enters_with_the_paper_sign():
     t = np.pi / 4
     accelerations = []
     for scale in (1.0, 0.0):
-        setup = make_arm_diagram("rise", plant_time_step=0.0, disturbance=scale)
-        context = setup.diagram.CreateDefaultContext()
+        loop = build_closed_loop("arm", "rise", plant_time_step=0.0, disturbance=100.0 * scale)
+        context = loop.diagram.CreateDefaultContext()
         context.SetTime(t)
-        plant_context = setup.plant.GetMyContextFromRoot(context)
-        setup.plant.SetPositions(plant_context, [0.3, -0.5, 0.8])
-        accelerations.append(setup.plant.EvalTimeDerivatives(plant_context).CopyToVector()[3:])
-        mass = setup.plant.CalcMassMatrix(plant_context)
+        plant_context = loop.plant.GetMyContextFromRoot(context)
+        loop.plant.SetPositions(plant_context, [0.3, -0.5, 0.8])
+        accelerations.append(loop.plant.EvalTimeDerivatives(plant_context).CopyToVector()[3:])
+        mass = loop.plant.CalcMassMatrix(plant_context)
     tau_d = np.array([0.2 * np.sin(2 * t), 0.1 * np.cos(2 * t), 0.1 * np.sin(t)])
     np.testing.assert_allclose(accelerations[0] - accelerations[1],
                                -np.linalg.solve(mass, tau_d), atol=1e-12)
@@ -90,7 +90,7 @@ def test_required_torque_is_inverse_dynamics_of_the_reference():
     """Two independent computations: Drake's inverse dynamics vs the paper's closed forms."""
     from test_models_arm3 import paper_coriolis_matrix, paper_gravity, paper_mass_matrix
 
-    from smclab.diagrams.arm_setup import required_torque_along_reference
+    from smclab.experiments.arm import required_torque_along_reference
 
     times = np.array([0.0, 0.7, 2.9])
     torque = required_torque_along_reference(times)

@@ -8,12 +8,12 @@ import numpy as np
 import pytest
 
 from smclab.analysis.result import RunResult
-from smclab.diagrams.cli import main
+from smclab.experiments.cli import main
 
 
 def run_cli(*args):
     """Run the console entry point in a subprocess; return (code, stdout, stderr)."""
-    process = subprocess.run([sys.executable, "-m", "smclab.diagrams.cli", *args],
+    process = subprocess.run([sys.executable, "-m", "smclab.experiments.cli", *args],
                              capture_output=True, text=True, timeout=300)
     return process.returncode, process.stdout, process.stderr
 

@@ -11,8 +11,8 @@ import time
 
 import pytest
 
-from smclab.diagrams.cli import main
-from smclab.diagrams.tune import tuned_table_markdown
+from smclab.experiments.cli import main
+from smclab.experiments.tune import tuned_table_markdown
 from smclab.systems.controllers import RiseGains
 
 TINY = ["tune", "arm", "--controller", "rise", "--optimizer", "pso", "--population", "3",
@@ -20,7 +20,7 @@ TINY = ["tune", "arm", "--controller", "rise", "--optimizer", "pso", "--populati
 
 
 def cli(*args):
-    return [sys.executable, "-m", "smclab.diagrams.cli", *map(str, args)]
+    return [sys.executable, "-m", "smclab.experiments.cli", *map(str, args)]
 
 
 def test_writes_result_and_convergence(tmp_path, capsys):

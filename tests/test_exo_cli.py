@@ -2,7 +2,7 @@
 
 import json
 
-from smclab.diagrams.cli import main
+from smclab.experiments.cli import main
 
 
 def test_run_exo_writes_results(tmp_path):

@@ -82,7 +82,7 @@ def test_kicks_reports_the_applied_impulses_and_whether_it_fell():
 
 
 def test_unknown_scenario_exits_2():
-    process = subprocess.run([sys.executable, "-m", "smclab.diagrams.cli", "run", "nao",
+    process = subprocess.run([sys.executable, "-m", "smclab.experiments.cli", "run", "nao",
                               "--scenario", "backwards", "--quiet"], capture_output=True,
                              text=True, timeout=120)
     assert process.returncode == 2

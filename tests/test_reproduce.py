@@ -2,8 +2,8 @@
 
 import re
 
-from smclab.diagrams.cli import main
-from smclab.diagrams.setups import available_setups
+from smclab.experiments.cli import main
+from smclab.experiments.setups import available_setups
 
 
 def test_quick_reproduce_writes_one_report_with_every_setup(tmp_path):

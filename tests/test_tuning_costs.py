@@ -7,15 +7,15 @@ import numpy as np
 import pytest
 
 from smclab.analysis.metrics import mrse
-from smclab.diagrams.arm import run_arm
-from smclab.diagrams.costs import ArmCost, arm_cost
+from smclab.diagrams import run
+from smclab.tuning.costs import ArmCost, arm_cost
 from smclab.systems.controllers import RiseGains, TwistingGains
 
 
 def test_cost_is_the_mrse_of_the_run_with_those_gains():
     cost = arm_cost("rise", ("ks", "alpha2"), duration=0.3)
-    expected = mrse(run_arm("rise", RiseGains().replace(ks=12.0, alpha2=7.5), duration=0.3,
-                            progress=False))
+    expected = mrse(run("arm", "rise", RiseGains().replace(ks=12.0, alpha2=7.5), duration=0.3,
+                        progress=False))
     assert cost([12.0, 7.5]) == expected
     assert pickle.loads(pickle.dumps(cost)) == cost
     lower, upper = cost.bounds()
@@ -38,7 +38,7 @@ def test_invalid_candidate_raises_and_safe_gives_inf():
 
 
 @pytest.mark.parametrize("args, kwargs, message", [
-    (("pid",), {}, "unknown arm controller"),
+    (("pid",), {}, "unknown controller 'pid'; valid: pd, rise, twisting"),
     (("rise", ("ks", "gamma")), {}, "unknown gain\\(s\\) gamma"),
     (("rise", ("ks", "ks")), {}, "repeat"),
     (("rise", ()), {}, "no gains"),

@@ -6,7 +6,7 @@ from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 import numpy as np
 import pytest
 
-from smclab.diagrams.costs import arm_cost
+from smclab.tuning.costs import arm_cost
 from smclab.tuning import harmony, open_executor, pso
 
 

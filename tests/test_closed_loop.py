@@ -1,0 +1,114 @@
+"""One closed loop for every robot: a law written here runs on all three robots, unchanged."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from smclab.analysis.result import RunResult
+from smclab.analysis.walk import walk_measures, zmp_cop_gap
+from smclab.diagrams import build_closed_loop, run
+from smclab.systems.controllers import Gains, JointController
+from smclab.systems.controllers.registry import LAWS, get_law, register_law, unregister_law
+
+
+@dataclasses.dataclass(frozen=True)
+class DampingGains(Gains):
+    """Gains of the test's law: a pure joint damper ``u = -kd v``."""
+
+    kd: float = 0.5
+    BOUNDS = {"kd": (0.0, 10.0)}
+    TUNABLE = ("kd",)
+
+
+class Damping(JointController):
+    """A law written inside a test: a few lines, no other file touched."""
+
+    def __init__(self, num_joints, gains=None, period=1e-3):
+        super().__init__(num_joints, period)
+        self._kd = self._set_gains(gains, DampingGains).kd
+
+    def _update(self, context, x, x_desired, control_out, internal):
+        control_out[:] = -self._kd * x[self._n:]
+
+
+@pytest.fixture
+def damping_law():
+    register_law("damping", Damping, DampingGains, description="test damper")
+    yield "damping"
+    unregister_law("damping")
+
+
+@pytest.mark.parametrize("robot", ["arm", "exo", "nao"])
+def test_a_law_registered_in_a_test_runs_on_every_robot(damping_law, robot):
+    result = run(robot, damping_law, {"kd": 0.25}, duration=0.1, progress=False)
+    assert result.metadata["controller"] == "damping"
+    assert result.metadata["gains"] == {"kd": 0.25}
+    assert np.all(np.isfinite(result.q))
+    if robot == "nao":
+        # Through the torque-to-position transformer: the servo's torque at each 10 ms sample
+        # differs from the law's only by the within-hold drift, bounded by the servo's limits.
+        assert result.metadata["transmission"] == "servo via torque-to-position"
+        assert np.all(np.abs(result.control) <= 3.6)
+    else:
+        # Direct torque, by hand: the law's output from the logged velocity sample. collect()
+        # shifts the held control by one row, so row k holds the output computed from the
+        # state logged at row k + 1.
+        np.testing.assert_allclose(result.control[:-1], -0.25 * result.v[1:], atol=1e-15)
+
+
+def test_ports_are_connected_only_when_the_law_declares_them():
+    exo_pd = build_closed_loop("exo", "pd", duration=1.0)
+    assert exo_pd.controller.HasInputPort("plant_state")
+    assert exo_pd.controller.HasInputPort("stance")
+    exo_rise = build_closed_loop("exo", "rise", duration=1.0)
+    assert not exo_rise.controller.HasInputPort("plant_state")
+    nao_pd = build_closed_loop("nao", "pd")
+    assert nao_pd.controller is None  # the stock servo is the PD law on a servo robot
+    assert nao_pd.metadata["transmission"] == "servo"
+
+
+def test_every_registered_law_builds_on_every_robot():
+    for law in LAWS:
+        for robot in ("arm", "exo", "nao"):
+            loop = build_closed_loop(robot, law, duration=1.0)
+            assert loop.metadata["controller"] == law
+
+
+def test_bad_names_and_needs_are_refused_with_the_culprit():
+    with pytest.raises(ValueError, match="unknown controller 'nope'"):
+        build_closed_loop("arm", "nope")
+    with pytest.raises(ValueError, match="unknown setup 'moon'"):
+        build_closed_loop("moon", "pd")
+    with pytest.raises(ValueError, match="unknown nao scenario 'jump'"):
+        build_closed_loop("nao", "pd", scenario="jump")
+    with pytest.raises(ValueError, match="'kp'"):
+        build_closed_loop("exo", "pd", {"kp": -1.0})
+    register_law("needs_model", Damping, DampingGains, model="required")
+    try:
+        assert get_law("needs_model").model == "required"
+        with pytest.raises(ValueError, match="needs a nominal model"):
+            build_closed_loop("nao", "needs_model")
+    finally:
+        unregister_law("needs_model")
+    with pytest.raises(ValueError, match="already registered"):
+        register_law("pd", Damping, DampingGains)
+
+
+def test_a_walk_is_remeasured_from_its_file_alone(tmp_path):
+    result = run("exo", "pd", duration=1.5, progress=False)
+    result.save(tmp_path / "run.npz")
+    loaded = RunResult.load(tmp_path / "run.npz")
+    with np.load(tmp_path / "run.npz") as data:
+        for key in ("plant_q", "plant_v", "plant_position_names", "plant_velocity_names",
+                    "zmp_desired", "stance", "feet"):
+            assert key in data.files, key
+        assert data["plant_q"].shape == (result.time.size, 9)
+        assert tuple(data["feet"]) == ("left_foot", "right_foot")
+        assert set(np.unique(data["stance"])) <= {0.0, 1.0}
+    assert loaded.plant_position_names[:3] == ("base_x", "base_z", "base_pitch") or \
+        len(loaded.plant_position_names) == 9
+    assert walk_measures(loaded) == walk_measures(result)
+    assert zmp_cop_gap(loaded) == zmp_cop_gap(result)
+    # The logged base position is the plant's own first positions.
+    np.testing.assert_array_equal(loaded.base_position[:, 0], loaded.plant_q[:, 0])
