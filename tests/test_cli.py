@@ -1,6 +1,7 @@
 """The ``smclab`` command line: outputs, and one-line exit-2 errors for bad input."""
 
 import json
+import re
 import subprocess
 import sys
 
@@ -9,6 +10,8 @@ import pytest
 
 from smclab.analysis.result import RunResult
 from smclab.experiments.cli import main
+from smclab.experiments.setups import available_setups, get_setup
+from smclab.systems.controllers.registry import LAWS
 
 
 def run_cli(*args):
@@ -22,6 +25,16 @@ def test_list_names_setups_and_controllers(capsys):
     assert main(["list"]) == 0
     out = capsys.readouterr().out
     assert "arm" in out and "rise" in out and "twisting" in out
+    # The law x robot matrix: one row per registered law, one mark per setup, "paper" exactly
+    # where the setup's paper compares that law.
+    setups = available_setups()
+    mark = r"\s+(paper|yes|needs model)"
+    for law in LAWS:
+        rows = [re.match(rf"\s+{law}{mark * len(setups)}\s", line) for line in out.splitlines()]
+        rows = [row for row in rows if row]
+        assert len(rows) == 1, f"no matrix row for {law}"
+        for name, value in zip(setups, rows[0].groups()):
+            assert (value == "paper") == (law in get_setup(name).paper_laws), (law, name, value)
 
 
 def test_run_writes_results(tmp_path, capsys):
@@ -71,7 +84,15 @@ def test_unknown_setup_lists_the_valid_names():
 
 def test_unknown_controller_lists_the_valid_names():
     code, _, stderr = run_cli("run", "arm", "--controller", "pid")
-    assert code == 2 and "rise, twisting" in stderr
+    assert code == 2 and "valid: pd, rise, twisting" in stderr
+
+
+def test_any_registered_law_runs_on_the_arm(tmp_path):
+    out = tmp_path / "pd"
+    assert main(["run", "arm", "--controller", "pd", "--duration", "0.2", "--out", str(out),
+                 "--quiet"]) == 0
+    result = RunResult.load(out / "run.npz")
+    assert result.metadata["controller"] == "pd" and result.time[-1] == pytest.approx(0.2)
 
 
 def test_out_that_is_a_file_exits_2(tmp_path):

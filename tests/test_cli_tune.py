@@ -109,7 +109,7 @@ BASE = ["tune", "arm", "--controller", "rise", "--optimizer", "pso", "--populati
     ({"--dask": "tcp://127.0.0.1:9"}, "cannot reach the Dask scheduler"),
     ({"--gains": "ks,gamma"}, "unknown gain\\(s\\) gamma"),
     ({"--gains": "ks,"}, "--gains expects NAME,NAME"),
-    ({"--controller": "pid"}, "unknown arm controller 'pid'"),
+    ({"--controller": "pid"}, "unknown controller 'pid'; valid: pd, rise, twisting"),
     ({"--optimizer": "hs"}, "hs needs --iterations >= 2"),
     ({"--duration": "-1"}, "--duration must be finite and > 0"),
     ({"setup": "walker"}, "unknown setup 'walker'"),

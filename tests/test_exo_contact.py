@@ -3,20 +3,18 @@
 import numpy as np
 from pydrake.systems.analysis import Simulator
 
-from smclab.diagrams.exo import make_exo_diagram, settle_offset, walk_plan
+from smclab.diagrams import build_closed_loop
 from smclab.planning.exo.leg_ik import EXO7_LEG
 from smclab.systems.support import stability_margin, support_polygon
 from smclab.systems.zmp import ground_contact_points
 
 
 def test_standing_contacts_and_margins():
-    plan = walk_plan(10.0)
-    setup = make_exo_diagram("pd", plan=plan)
+    setup = build_closed_loop("exo", "pd", duration=10.0)
     context = setup.diagram.CreateDefaultContext()
     plant_context = setup.plant.GetMyContextFromRoot(context)
-    q0 = plan.initial_positions()
-    q0[1] += settle_offset(setup.plant, q0)
-    setup.plant.SetPositions(plant_context, q0)
+    # The plan's first pose, lowered onto the ground (soles at z = 0).
+    setup.robot.set_initial_state(setup.plant, plant_context, setup.plan, setup.terrain)
     Simulator(setup.diagram, context).AdvanceTo(0.25)  # still standing (start_hold 0.3 s)
     results = setup.plant.get_contact_results_output_port().Eval(plant_context)
     points = ground_contact_points(setup.plant, results)

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from pydrake.systems.framework import DiagramBuilder
 
-from smclab.diagrams.exo import make_exo_plant
+from smclab.models.plants import make_exo_plant
 
 M, H = 70.0, 1.75  # the body mass and height stated in exo7.urdf
 FRAME = {"torso": 8.0, "thigh": 3.0, "shank": 2.0, "foot": 0.8}  # exo7.urdf frame masses

@@ -106,7 +106,8 @@ def test_bad_torso_parameters():
 
 def test_default_walk_keeps_planned_zmp_inside_support():
     """Huang's criterion: the planned motion's own ZMP stays between the planned contacts."""
-    from smclab.diagrams.exo import make_exo_plant, walk_plan
+    from smclab.diagrams.robots.exo import walk_plan
+    from smclab.models.plants import make_exo_plant
     from smclab.planning.exo.stability import planned_zmp
 
     plan = walk_plan(10.0)

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from smclab.diagrams.nao import make_nao_plant
+from smclab.models.plants import make_nao_plant
 from smclab.planning.nao.footsteps import GaitTiming
 from smclab.planning.nao.ik import LEG_JOINTS, nao_legs_ik
 from smclab.planning.nao.walk import WalkParameters, plan_walk

@@ -8,7 +8,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
-from smclab.diagrams.nao import make_nao_plant
+from smclab.models.plants import make_nao_plant
 from smclab.planning.nao.walk import ACTUATED_LEG_JOINTS
 
 TOTAL_MASS = 5.30535  # nao_v5.md: sum of the links table
