@@ -46,7 +46,6 @@ class ClosedLoop:
     logs: LogLayout
     plant_rate_logs: object
     joint_names: tuple
-    control_is_held: bool
     metadata: dict
 
 
@@ -177,7 +176,7 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
         "disturbance_percent": level, **disturbance_meta, **plan.metadata,
     }
     return ClosedLoop(diagram, plant, controller, robot, spec, scenario, plan, terrain, logs,
-                      plant_rate_logs, names, not servo_law and robot.servo is None, metadata)
+                      plant_rate_logs, names, metadata)
 
 
 def _effort_limits(plant):

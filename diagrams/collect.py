@@ -13,10 +13,11 @@ __all__ = ["collect"]
 def collect(loop, context):
     """Assemble the :class:`RunResult` of a finished run of ``loop`` (a ``ClosedLoop``).
 
-    Rows are the log samples, at the controller period. A torque law's ``control`` is a
-    zero-order hold, and the logger samples it just before the update at ``t_k``; it is
-    shifted by one sample so row ``k`` is the torque applied over ``[t_k, t_k + period)``. A
-    servo's torque is logged as it acts at ``t_k``.
+    Rows are the log samples, at the controller period: row ``k`` holds the state at
+    ``t_k``, the law's output computed from it, which the plant applies over
+    ``[t_k, t_k + period)`` (measured on a free rotor: ``v_{k+1} - v_k = T u_k / I`` exactly),
+    or, behind a servo, the servo's torque as it acts at ``t_k``. Row 0 is logged at
+    initialisation, before the law's first update (its control is the initial zero).
     """
     plant, robot = loop.plant, loop.robot
     times, logs = loop.logs.read(context)
@@ -28,8 +29,6 @@ def collect(loop, context):
     v = plant_v[:, [j.velocity_start() for j in joints]]
     n = len(joints)
     control = logs["control"]
-    if loop.control_is_held:
-        control = np.vstack([control[1:], control[-1:]])
     disturbance = logs.get("disturbance", np.zeros((times.size, n)))
     fell_mask = robot.fallen(plant_q) if robot.is_walker else np.zeros(times.size, bool)
     fell = bool(np.any(fell_mask))

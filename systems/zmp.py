@@ -24,7 +24,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.multibody.math import SpatialAcceleration, SpatialVelocity
 from pydrake.multibody.plant import ContactResults
-from pydrake.multibody.tree import BodyIndex
+from pydrake.multibody.tree import BodyIndex, JointIndex
 from pydrake.systems.framework import LeafSystem, ValueProducer
 
 __all__ = [
@@ -49,21 +49,26 @@ _ACCELERATION = SpatialAcceleration.get_coeffs
 
 
 class BodyMassData:
-    """Constant per-body data of ``plant``: the bodies with mass, masses, CoMs, central inertias.
+    """Constant per-body data of ``plant``: the rigid bodies with mass, masses, CoMs, inertias.
 
-    Built once and passed to :func:`zmp_from_accelerations` to keep per-call work small.
+    Bodies welded to one another move as one rigid body, so each welded group is merged into a
+    composite on the group's inboard body (its rigid root): the ZMP sums are unchanged up to
+    round-off and the per-evaluation work shrinks (the NAO's welded head and arms: 25 massive
+    bodies become 13). Built once and passed to :func:`zmp_from_accelerations` to keep per-call
+    work small.
 
     Attributes
     ----------
     bodies : list of Body
-        The bodies with mass, in ``BodyIndex`` order of the selection.
+        The rigid root of each composite (a body of ``plant``; possibly massless itself).
     index : ndarray of int
         Their ``BodyIndex`` values: positions in the plant's per-body port vectors.
     mass : ndarray (k,)
+        Composite masses (kg).
     p_BoBcm : ndarray (k, 3)
-        CoM in the body frame.
+        Composite CoM in the root body's frame (m).
     I_Bcm : ndarray (k, 3, 3)
-        Rotational inertia about the CoM, body frame.
+        Composite rotational inertia about that CoM, root body frame (kg m^2).
     """
 
     def __init__(self, plant, bodies=None):
@@ -73,26 +78,34 @@ class BodyMassData:
                       if BodyIndex(i) != world]
         else:
             bodies = [plant.GetBodyByName(b) if isinstance(b, str) else b for b in bodies]
-        context = plant.CreateDefaultContext()  # construction only: the default parameters
-        kept, mass, com, inertia = [], [], [], []
+        context = plant.CreateDefaultContext()  # construction only: default parameters, poses
+        roots = _rigid_roots(plant)
+        groups = {}  # root index -> [(mass, com in root frame, central inertia in root frame)]
         for body in bodies:
             spatial = body.CalcSpatialInertiaInBodyFrame(context)
-            if spatial.get_mass() > 0:
-                kept.append(body)
-                mass.append(spatial.get_mass())
-                com.append(np.array(spatial.get_com()))
-                inertia.append(spatial.Shift(spatial.get_com()).CalcRotationalInertia()
-                               .CopyToFullMatrix3())
-        if not kept:
+            if spatial.get_mass() <= 0:
+                continue
+            root = roots[body.index()]
+            # Welded: the body's pose in its root's frame is the same in every configuration.
+            X_RB = plant.CalcRelativeTransform(context, plant.get_body(root).body_frame(),
+                                               body.body_frame())
+            R_RB = X_RB.rotation().matrix()
+            groups.setdefault(root, []).append((
+                spatial.get_mass(), X_RB @ np.asarray(spatial.get_com()),
+                R_RB @ spatial.Shift(spatial.get_com()).CalcRotationalInertia()
+                .CopyToFullMatrix3() @ R_RB.T))
+        if not groups:
             raise ValueError("no body with mass to compute a ZMP from")
-        self.bodies, self.mass = kept, np.array(mass)
-        self.p_BoBcm, self.I_Bcm = np.array(com), np.array(inertia)
-        self.index = np.array([int(body.index()) for body in kept])
+        roots_kept = sorted(groups, key=int)
+        mass, com, inertia = zip(*(_composite(groups[root]) for root in roots_kept))
+        self.bodies = [plant.get_body(root) for root in roots_kept]
+        self.mass, self.p_BoBcm, self.I_Bcm = np.array(mass), np.array(com), np.array(inertia)
+        self.index = np.array([int(root) for root in roots_kept])
         self._com_column = self.p_BoBcm[:, :, np.newaxis]
         # itemgetter picks the kept bodies out of a per-body list in C; with one body it would
         # return the element itself, so wrap that case to keep a sequence.
         getter = operator.itemgetter(*self.index.tolist())
-        self.pick = getter if len(kept) > 1 else (lambda values: (getter(values),))
+        self.pick = getter if len(roots_kept) > 1 else (lambda values: (getter(values),))
 
     def zmp(self, g, planar, poses, velocities, accelerations):
         """The ZMP from per-body lists indexed by ``BodyIndex`` (as the plant's ports give them).
@@ -115,40 +128,86 @@ class BodyMassData:
         X = np.array(list(map(_POSE, pick(poses))))
         V = np.array(list(map(_VELOCITY, pick(velocities))))
         A = np.array(list(map(_ACCELERATION, pick(accelerations))))
-        return _zmp_kernel(self, g, planar, X, V, A)
+        return (_zmp_planar if planar else _zmp_spatial)(self, g, X, V, A)
 
 
-def _zmp_kernel(data, g, planar, X, V, A):
-    """The ZMP formula, vectorised over bodies: ``X`` (k, 3, 4), ``V`` and ``A`` (k, 6)."""
+def _composite(parts):
+    """Mass, CoM and central inertia of rigidly joined ``(mass, com, central inertia)`` parts."""
+    m = np.array([part[0] for part in parts])
+    c = np.array([part[1] for part in parts])
+    total = m.sum()
+    centre = m @ c / total
+    inertia = sum(part[2] for part in parts)
+    for m_i, d in zip(m, c - centre):  # parallel-axis theorem, each part to the composite CoM
+        inertia = inertia + m_i * (d @ d * np.eye(3) - np.outer(d, d))
+    return total, centre, inertia
+
+
+def _rigid_roots(plant):
+    """``{BodyIndex: BodyIndex}``: each body's nearest ancestor not welded to it (or itself)."""
+    parent_weld = {}
+    for i in range(plant.num_joints()):
+        joint = plant.get_joint(JointIndex(i))
+        if joint.num_velocities() == 0:  # a weld
+            parent_weld[joint.child_body().index()] = joint.parent_body().index()
+    roots = {}
+    for i in range(plant.num_bodies()):
+        root = BodyIndex(i)
+        while root in parent_weld:
+            root = parent_weld[root]
+        roots[BodyIndex(i)] = root
+    return roots
+
+
+# The kernels: X (k, 3, 4) = [R_WB | p_WBo], V = (w, v_Bo) and A = (w_dot, a_Bo), (k, 6) each,
+# of the k composites. r is Bo -> Bcm in world, p the CoM, a its acceleration
+# a_Bo + w_dot x r + w x (w x r).
+
+
+def _zmp_planar(data, g, X, V, A):
+    """Planar (x-z) motion: ``w`` and ``w_dot`` along y, so the cross products are scalars."""
     R = X[:, :, :3]
-    w, alpha, a_o = V[:, :3], A[:, :3], A[:, 3:]
-    r = (R @ data._com_column)[:, :, 0]  # Bo to Bcm, world
+    r = (R @ data._com_column)[:, :, 0]
     p = X[:, :, 3] + r
-    wr = np.einsum(_CROSS, _EPS, w, r)
-    k = r.shape[0]
-    if planar:
-        # alpha x r and w x (w x r) in one call; Hdot_y = (R I R^T)_yy alpha_y.
-        both = np.einsum(_CROSS, _EPS, np.concatenate([alpha, w]), np.concatenate([r, wr]))
-        a = a_o + both[:k] + both[k:]
-        row_y = R[:, 1, :]
-        hdot_x = 0.0
-        hdot_y = np.einsum("ki,kij,kj->", row_y, data.I_Bcm, row_y * alpha[:, 1:2])
-    else:
-        # I_W w and I_W alpha as R (I_B (R^T [w alpha])), then every cross product in one call.
-        I_w_alpha = R @ (data.I_Bcm @ (R.transpose(0, 2, 1) @ np.stack([w, alpha], axis=2)))
-        crosses = np.einsum(_CROSS, _EPS, np.concatenate([alpha, w, w]),
-                            np.concatenate([r, wr, I_w_alpha[:, :, 0]]))
-        a = a_o + crosses[:k] + crosses[k:2 * k]
-        hdot = (I_w_alpha[:, :, 1] + crosses[2 * k:]).sum(axis=0)
-        hdot_x, hdot_y = hdot[0], hdot[1]
+    rx, rz = r[:, 0], r[:, 2]
+    wy, ay = V[:, 1], A[:, 1]
+    w2 = wy * wy
+    ax = A[:, 3] + ay * rz - w2 * rx
+    az = A[:, 5] - ay * rx - w2 * rz
+    # Hdot_y = (R I R^T)_yy w_dot_y (w x I w has no y part when w is along y).
+    Ry = R[:, 1, :]
+    hdot_y = np.einsum("ki,kij,kj,k->", Ry, data.I_Bcm, Ry, ay)
     m = data.mass
-    weight = m * (a[:, 2] + g)
+    weight = m * az + m * g
     den = weight.sum()
     if den <= 0:  # free fall: no ground reaction, no ZMP
         return np.full(2, np.nan)
-    m_a_pz = (m * p[:, 2]) @ a[:, :2]  # sum m z_i (xdd_i, ydd_i)
-    num = weight @ p[:, :2] - m_a_pz
-    return np.array([(num[0] - hdot_y) / den, (num[1] + hdot_x) / den])
+    m_pz = m * p[:, 2]
+    return np.array([(weight @ p[:, 0] - m_pz @ ax - hdot_y) / den,
+                     (weight @ p[:, 1] - m_pz @ A[:, 4]) / den])
+
+
+def _zmp_spatial(data, g, X, V, A):
+    """General 3-D motion; ``Hdot = I_W w_dot + w x I_W w`` with ``I_W = R I R^T``."""
+    R = X[:, :, :3]
+    k = R.shape[0]
+    w, alpha = V[:, :3], A[:, :3]
+    r = (R @ data._com_column)[:, :, 0]
+    p = X[:, :, 3] + r
+    I_W = R @ data.I_Bcm @ R.transpose(0, 2, 1)
+    I_w = (I_W @ V[:, :3, np.newaxis])[:, :, 0]
+    w_r = np.einsum(_CROSS, _EPS, w, r)
+    # w_dot x r, w x (w x r) and w x I_W w in one call.
+    c = np.einsum(_CROSS, _EPS, np.concatenate([alpha, w, w]), np.concatenate([r, w_r, I_w]))
+    a = A[:, 3:] + c[:k] + c[k:2 * k]
+    hdot = np.einsum("kij,kj->i", I_W, alpha) + c[2 * k:].sum(axis=0)
+    m = data.mass
+    weight = m * a[:, 2] + m * g
+    den = weight.sum()
+    if den <= 0:
+        return np.full(2, np.nan)
+    num = weight @ p[:, :2] - (m * p[:, 2]) @ a[:, :2]
+    return np.array([(num[0] - hdot[1]) / den, (num[1] + hdot[0]) / den])
 
 
 def _gravity(plant):
@@ -175,8 +234,10 @@ def zmp_from_accelerations(plant, context, vdot, bodies=None, *, planar=False, m
     bodies : list of str or Body, optional
         Bodies to include (default: every body with mass).
     planar : bool
-        Motion in the x-z plane only: ``Hdot_iy = I_iyy w_dot_iy`` (the exo paper's literal
-        ``I_iy theta_iy''``) and ``Hdot_ix = 0``; exact for planar motion and cheaper.
+        Motion in the x-z plane only: every angular velocity and acceleration along y, so
+        ``Hdot_iy = I_iyy w_dot_iy`` (the exo paper's literal ``I_iy theta_iy''``),
+        ``Hdot_ix = 0`` and the CoM accelerations take their planar form; exact for planar
+        motion and cheaper.
     mass_data : BodyMassData, optional
         Precomputed body data (default: built from ``bodies``).
 

@@ -9,7 +9,8 @@ from pathlib import Path
 import pytest
 
 PACKAGES = ("smclab.systems", "smclab.planning", "smclab.tuning", "smclab.diagrams",
-            "smclab.models")
+            "smclab.diagrams.robots", "smclab.models", "smclab.analysis", "smclab.experiments")
+FOLDERS = ("systems", "diagrams", "planning", "tuning", "models", "analysis", "experiments")
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -20,7 +21,7 @@ def all_modules():
         names.append(package_name)
         for info in pkgutil.walk_packages(package.__path__, prefix=f"{package_name}."):
             names.append(info.name)
-    return names
+    return list(dict.fromkeys(names))  # a sub-package listed on its own comes once
 
 
 @pytest.mark.parametrize("module_name", all_modules())
@@ -34,8 +35,7 @@ def test_public_api_is_documented(module_name):
 
 
 def test_nothing_imports_a_bare_top_level_folder():
-    bare = re.compile(r"^\s*(from|import)\s+(systems|diagrams|planning|tuning|models)\b", re.M)
-    offenders = [str(path.relative_to(ROOT)) for folder in
-                 ("systems", "diagrams", "planning", "tuning", "models", "tests", "benchmarks")
+    bare = re.compile(rf"^\s*(from|import)\s+({'|'.join(FOLDERS)})\b", re.M)
+    offenders = [str(path.relative_to(ROOT)) for folder in FOLDERS + ("tests", "benchmarks")
                  for path in (ROOT / folder).rglob("*.py") if bare.search(path.read_text())]
     assert not offenders, f"bare imports (use smclab.<package>): {offenders}"

@@ -51,10 +51,9 @@ def test_a_law_registered_in_a_test_runs_on_every_robot(damping_law, robot):
         assert result.metadata["transmission"] == "servo via torque-to-position"
         assert np.all(np.abs(result.control) <= 3.6)
     else:
-        # Direct torque, by hand: the law's output from the logged velocity sample. collect()
-        # shifts the held control by one row, so row k holds the output computed from the
-        # state logged at row k + 1.
-        np.testing.assert_allclose(result.control[:-1], -0.25 * result.v[1:], atol=1e-15)
+        # Direct torque, by hand: row k holds the law's output from the state of row k (row 0
+        # is logged at initialisation, before the first update).
+        np.testing.assert_allclose(result.control[1:], -0.25 * result.v[1:], atol=1e-15)
 
 
 def test_ports_are_connected_only_when_the_law_declares_them():
@@ -112,3 +111,23 @@ def test_a_walk_is_remeasured_from_its_file_alone(tmp_path):
     assert zmp_cop_gap(loaded) == zmp_cop_gap(result)
     # The logged base position is the plant's own first positions.
     np.testing.assert_array_equal(loaded.base_position[:, 0], loaded.plant_q[:, 0])
+
+
+def test_row_k_control_is_the_torque_the_plant_applies_over_the_next_step(damping_law):
+    """The log's alignment, checked against the arm's own dynamics: with row k's state and
+    control, one explicit step of ``M vdot = u - C v + tau_g`` gives row k + 1's velocity."""
+    result = run("arm", damping_law, {"kd": 2.0}, duration=0.05, disturbance=0.0,
+                 progress=False)
+    from smclab.models.plants import make_arm_plant
+
+    plant = make_arm_plant(0.0)
+    context = plant.CreateDefaultContext()
+    h = result.metadata["plant_time_step"]
+    for k in range(1, result.time.size - 1):
+        plant.SetPositions(context, result.q[k])
+        plant.SetVelocities(context, result.v[k])
+        vdot = np.linalg.solve(plant.CalcMassMatrix(context),
+                               result.control[k] - plant.CalcBiasTerm(context)
+                               + plant.CalcGravityGeneralizedForces(context))
+        # SAP's step is implicit in v but not in q: allow its O(h^2) difference.
+        np.testing.assert_allclose(result.v[k + 1], result.v[k] + h * vdot, atol=2e-5)

@@ -3,17 +3,39 @@
 import numpy as np
 import pytest
 
-from smclab.diagrams.exo import run_exo, walk_plan
-from smclab.diagrams.exo_setup import walk_metrics
+from smclab.analysis.walk import foot_poses, steps, touchdowns
+from smclab.diagrams import build_closed_loop, get_robot, run, simulate
+from smclab.diagrams.robots.exo import peak_nominal_torques
+from smclab.experiments.exo import walk_metrics
 
 
 @pytest.fixture(scope="module")
 def walk():
-    return run_exo("pd", duration=10.0, progress=False)
+    return run("exo", "pd", duration=10.0, progress=False)
 
 
-def test_ten_second_walk(walk):
-    m = walk_metrics(walk)
+@pytest.fixture(scope="module")
+def metrics(walk):
+    return walk_metrics(walk)
+
+
+def footholds(result):
+    """The touchdowns that count as steps (as ``analysis.walk.steps`` counts them):
+    ``[(time, foot, x)]`` of each foot landing more than the robot's ``min_step`` from its
+    previous counted foothold."""
+    min_step = get_robot(result.metadata["setup"]).min_step
+    first = foot_poses(result, [0])
+    anchor = {foot: first[foot][1][0, :2] for foot in result.feet}
+    out = []
+    for t, foot, xy in touchdowns(result):
+        if np.linalg.norm(np.asarray(xy) - anchor[foot]) > min_step:
+            out.append((t, foot, xy[0]))
+            anchor[foot] = np.asarray(xy)
+    return out
+
+
+def test_ten_second_walk(walk, metrics):
+    m = metrics
     assert not walk.fell
     assert m["steps"] >= 8
     assert m["distance"] > 1.0
@@ -22,35 +44,44 @@ def test_ten_second_walk(walk):
     assert np.max(np.sqrt(np.mean(walk.error**2, axis=0))) < 0.05
     # Each foothold lands within 3 cm of its plan (footholds at multiples of the step length).
     step = walk.metadata["gait"]["step_length"]
-    xs = np.array([x for _, _, x in walk.metadata["walk"]["footholds"]])
+    holds = footholds(walk)
+    assert len(holds) == m["steps"]
+    xs = np.array([x for _, _, x in holds])
     np.testing.assert_allclose(xs, step * np.arange(2, 2 + xs.size), atol=0.03)
 
 
-def test_zmp_and_cop_agree_while_a_foot_is_flat(walk):
-    m = walk_metrics(walk)
+def test_zmp_and_cop_agree_while_a_foot_is_flat(walk, metrics):
+    m = metrics
     assert m["flat_samples"] > 0.6 * walk.time.size
     assert m["zmp_cop_gap_mean"] < 1e-3
     assert m["zmp_cop_gap_p95"] < 2e-3
 
 
-def test_result_round_trip(walk, tmp_path):
+def test_result_round_trip(walk, metrics, tmp_path):
     walk.save(tmp_path / "run.npz")
     from smclab.analysis.result import RunResult
 
     loaded = RunResult.load(tmp_path / "run.npz")
     np.testing.assert_array_equal(loaded.zmp, walk.zmp)
     np.testing.assert_array_equal(loaded.cop, walk.cop)
-    assert loaded.metadata["walk"]["steps"] == walk.metadata["walk"]["steps"]
+    np.testing.assert_array_equal(loaded.plant_q, walk.plant_q)
+    np.testing.assert_array_equal(loaded.foot_contacts, walk.foot_contacts)
+    # The walk is re-measured from the file alone, to the same numbers.
+    assert steps(loaded) == steps(walk)
+    assert walk_metrics(loaded) == metrics
 
 
 def test_disturbance_is_a_percentage_of_peak_nominal_torque():
-    from smclab.diagrams.exo import make_nominal_model, peak_nominal_torques
+    def loop():
+        # The plan of a 10 s walk (its peak torques size the disturbance), simulated briefly.
+        return build_closed_loop("exo", "pd", duration=10.0, disturbance=20.0, seed=4)
 
-    plan = walk_plan(10.0)
-    result = run_exo("pd", duration=0.5, plan=plan, disturbance=20.0, seed=4, progress=False)
-    peaks = peak_nominal_torques(plan, make_nominal_model())
+    setup = loop()
+    result = simulate(setup, 0.5, progress=False)
+    assert result.time[-1] == pytest.approx(0.5)
+    peaks = peak_nominal_torques(setup.plan.source, get_robot("exo").nominal_model())
     level = np.max(np.abs(result.disturbance), axis=0)
     assert np.all(level > 0)
     assert np.all(level <= 0.2 * peaks + 1e-9)
-    again = run_exo("pd", duration=0.2, plan=plan, disturbance=20.0, seed=4, progress=False)
+    again = simulate(loop(), 0.2, progress=False)
     np.testing.assert_array_equal(again.disturbance, result.disturbance[:again.time.size])

@@ -7,31 +7,37 @@ import numpy as np
 import pytest
 
 from smclab.analysis.result import RunResult
-from smclab.diagrams.nao import run_nao
+from smclab.diagrams import build_closed_loop, run
+from smclab.experiments.setups import get_setup
+
+
+def walk(scenario, duration=14.0, **options):
+    return run("nao", "pd", scenario=scenario, duration=duration, progress=False, **options)
 
 
 @pytest.fixture(scope="module")
 def straight():
-    return run_nao("straight", duration=14.0, progress=False)
+    return walk("straight")
 
 
 @pytest.fixture(scope="module")
 def right():
-    return run_nao("right", duration=14.0, progress=False)
+    return walk("right")
 
 
 def test_straight_walks_20_steps_and_half_a_metre_without_falling(straight):
-    result = straight.metadata["result"]
+    metrics = get_setup("nao").metrics(straight)
     assert not straight.fell
-    assert result["steps"] >= 20
-    assert result["distance_forward"] >= 0.5
+    assert metrics["steps"] >= 20  # detected touchdowns, each a step from its last foothold
+    assert metrics["distance_forward"] >= 0.5
     assert straight.base_position[:, 2].min() > 0.25  # the torso never sagged towards a fall
 
 
 def test_right_side_steps_30_cm_without_falling(right):
+    metrics = get_setup("nao").metrics(right)
     assert not right.fell
-    assert right.metadata["result"]["steps"] >= 20
-    assert right.metadata["result"]["distance_right"] >= 0.3
+    assert metrics["steps"] >= 20
+    assert metrics["distance_right"] >= 0.3
 
 
 def test_hip_yaw_pitch_angles_stay_equal_during_the_walk(straight):
@@ -61,16 +67,17 @@ def test_multibody_zmp_agrees_with_the_contact_cop(straight):
 
 
 def test_disturbance_percent_only_scales_the_kick():
-    from smclab.diagrams.nao_setup import SETUP
-
     with pytest.raises(ValueError, match="kicks"):
-        SETUP.run("pd", scenario="straight", duration=0.1, disturbance=50.0)
+        walk("straight", duration=0.1, disturbance=50.0)
     with pytest.raises(ValueError, match="controller"):
-        SETUP.run("tde", scenario="straight", duration=0.1)
+        run("nao", "tde", scenario="straight", duration=0.1, progress=False)
+    # In the kicks scenario the percentage scales the ball's speed, so the impulse.
+    half = build_closed_loop("nao", "pd", scenario="kicks", disturbance=50.0)
+    assert half.metadata["kick"]["impulse"] == pytest.approx(0.45 * 1.5 * 0.75)
 
 
 def test_kicks_reports_the_applied_impulses_and_whether_it_fell():
-    result = run_nao("kicks", duration=4.6, progress=False)
+    result = walk("kicks", duration=4.6)
     kick = result.metadata["kick"]
     assert kick["times"] == (4.0, 10.0) or list(kick["times"]) == [4.0, 10.0]
     # One hit inside the horizon, delivered in full at the plant step.
@@ -89,8 +96,11 @@ def test_unknown_scenario_exits_2():
     assert "backwards" in process.stderr and len(process.stderr.strip().splitlines()) == 1
 
 
-def test_unreachable_step_raises_before_simulating():
+def test_unreachable_step_raises_before_simulating(monkeypatch):
+    import smclab.diagrams.robots.nao as nao
     from smclab.planning.nao.walk import WalkParameters
 
+    # The NAO's plan takes its walk parameters from WalkParameters(); make its stride too long.
+    monkeypatch.setattr(nao, "WalkParameters", lambda: WalkParameters(step_length=0.3))
     with pytest.raises(ValueError, match="step_length"):
-        run_nao("straight", params=WalkParameters(step_length=0.3), progress=False)
+        build_closed_loop("nao", "pd", scenario="straight")
