@@ -1,10 +1,11 @@
 """Cost of the closed-loop arm per simulated step, as a ratio to Drake's C++ PidController.
 
-Both diagrams share the plant (``arm3.urdf``, discrete), the paper's reference and disturbance,
-and the same logging (one sink at the 1 ms control period); only the controller differs:
-smclab's Python ``RiseController`` / ``TwistingController`` (one Python callback per control
-tick) against ``pydrake.systems.controllers.PidController`` (all C++). The ratio is measured
-inside one run, alternating the diagrams, so machine noise cancels.
+Every diagram shares the plant (``arm3.urdf``, discrete), the paper's reference and disturbance,
+and the same logging (one multiplexed sink at the 1 ms control period); only the controller
+differs: each registered law as ``smclab.diagrams.build_closed_loop`` wires it (a Python
+``JointController``, one callback per control tick: the PD with the nominal model's
+feed-forward, RISE, twisting) against ``pydrake.systems.controllers.PidController`` (all C++).
+The ratio is measured inside one run, alternating the diagrams, so machine noise cancels.
 
 Usage::
 
@@ -20,21 +21,20 @@ from _timing import time_advance
 from pydrake.systems.controllers import PidController
 from pydrake.systems.framework import DiagramBuilder
 
-from smclab.diagrams.arm import (
-    DEFAULT_PLANT_TIME_STEP,
-    add_logger,
-    make_arm_diagram,
-    make_arm_plant,
-    run_arm,
-)
+from smclab.diagrams import build_closed_loop, get_robot, run
+from smclab.diagrams.logs import LogLayout
+from smclab.models.plants import make_arm_plant
+from smclab.systems.controllers.registry import LAWS
 from smclab.systems.disturbances import arm_paper_disturbance
 from smclab.systems.references import arm_paper_reference
+
+ARM = get_robot("arm")
 
 
 def make_pid_diagram(plant_time_step):
     """Same plant, reference and disturbance, closed by Drake's C++ PID."""
     builder = DiagramBuilder()
-    plant = builder.AddSystem(make_arm_plant(plant_time_step))
+    plant = make_arm_plant(plant_time_step, builder)
     reference = builder.AddSystem(arm_paper_reference())
     pid = builder.AddSystem(PidController(kp=np.full(3, 100.0), ki=np.full(3, 20.0),
                                           kd=np.full(3, 10.0)))
@@ -46,36 +46,44 @@ def make_pid_diagram(plant_time_step):
     builder.Connect(disturbance.GetOutputPort("generalized_force"),
                     plant.get_applied_generalized_force_input_port())
     # The same instrumentation as the smclab diagram: one sink at the 1 ms control period.
-    add_logger(builder, 1e-3, [plant.get_state_output_port(),
-                               reference.GetOutputPort("desired_state"),
-                               pid.get_output_port_control(),
-                               disturbance.GetOutputPort("disturbance")])
-    return builder.Build()
+    logs = LogLayout(builder, ARM.period)
+    logs.add("plant_state", plant.get_state_output_port())
+    logs.add("desired_state", reference.GetOutputPort("desired_state"))
+    logs.add("control", pid.get_output_port_control())
+    logs.add("disturbance", disturbance.GetOutputPort("disturbance")).finish()
+    return builder.Build(), plant
 
 
-def time_run(diagram, duration):
+def initial_context(diagram, plant):
+    """A root context of ``diagram`` with the arm at rest at ``q = 0`` (the runs' start)."""
+    context = diagram.CreateDefaultContext()
+    ARM.set_initial_state(plant, plant.GetMyContextFromRoot(context), None, None)
+    return context
+
+
+def time_run(diagram, plant, duration):
     """Wall seconds to simulate ``duration`` (diagram building excluded)."""
-    return time_advance(diagram, diagram.CreateDefaultContext(), duration)
+    return time_advance(diagram, initial_context(diagram, plant), duration)
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=10.0)
     parser.add_argument("--repeats", type=int, default=5)
-    parser.add_argument("--plant-step", type=float, default=DEFAULT_PLANT_TIME_STEP)
+    parser.add_argument("--plant-step", type=float, default=ARM.plant_time_step)
     parser.add_argument("--quick", action="store_true", help="1 s, 2 repeats (a CI smoke run)")
     args = parser.parse_args(argv)
     if args.quick:
         args.duration, args.repeats = 1.0, 2
     steps = round(args.duration / args.plant_step)
     diagrams = {"pid (C++)": make_pid_diagram(args.plant_step)}
-    for name in ("rise", "twisting"):
-        diagrams[f"{name} (smclab)"] = make_arm_diagram(
-            name, plant_time_step=args.plant_step).diagram
+    for law in LAWS:
+        loop = build_closed_loop("arm", law, plant_time_step=args.plant_step)
+        diagrams[f"{law} (smclab)"] = (loop.diagram, loop.plant)
     times = {name: [] for name in diagrams}
     for _ in range(args.repeats):
-        for name, diagram in diagrams.items():
-            times[name].append(time_run(diagram, args.duration))
+        for name, (diagram, plant) in diagrams.items():
+            times[name].append(time_run(diagram, plant, args.duration))
     base = statistics.median(times["pid (C++)"])
     print(f"{args.duration:g} s simulated, plant step {args.plant_step:g} s ({steps} steps), "
           f"median of {args.repeats}")
@@ -83,10 +91,10 @@ def main(argv=None):
     for name, values in times.items():
         wall = statistics.median(values)
         print(f"{name:18s} {wall:9.3f} {1e6 * wall / steps:8.1f} {wall / base:6.2f}")
-    for name in ("rise", "twisting"):
+    for law in LAWS:
         start = time.perf_counter()
-        run_arm(name, duration=args.duration, plant_time_step=args.plant_step, progress=False)
-        print(f"run_arm({name!r}, duration={args.duration:g}) end to end (build, simulate, "
+        run("arm", law, duration=args.duration, plant_time_step=args.plant_step, progress=False)
+        print(f"run('arm', {law!r}, duration={args.duration:g}) end to end (build, simulate, "
               f"RunResult): {time.perf_counter() - start:.3f} s")
 
 

@@ -1,10 +1,11 @@
 """Real-time factor of the exo walk (simulated seconds per wall second).
 
-Times the closed-loop walker (``smclab.diagrams.exo``: discrete SAP plant at 1 ms, Python PD +
-stance-constrained nominal model, Python ZMP and CoP systems, loggers at 1 ms) and, inside the
-same run, the bare plant with the Python controller, ZMP and CoP systems left out (zero torque:
-the walker collapses, and its contacts are still solved every step), as a rough floor for what
-the C++ contact simulation alone costs.
+Times the closed-loop walker as ``smclab.diagrams.build_closed_loop("exo", "pd")`` wires it
+(discrete SAP plant at 1 ms, Python PD + stance-constrained nominal model, Python ZMP and CoP
+systems, one multiplexed logger at 1 ms) and, inside the same run, the bare plant with the
+Python controller, ZMP and CoP systems left out (zero torque: the walker collapses, and its
+contacts are still solved every step), as a rough floor for what the C++ contact simulation
+alone costs.
 
 Usage::
 
@@ -19,33 +20,33 @@ from _timing import time_advance
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
-from smclab.diagrams.exo import make_exo_diagram, make_exo_plant, settle_offset, walk_plan
+from smclab.diagrams import build_closed_loop, get_robot
+from smclab.models.plants import make_exo_plant
+
+EXO = get_robot("exo")
 
 
-def time_walk(duration, plan):
-    """Wall seconds of the closed-loop walk (building excluded) and whether it stayed up."""
-    setup = make_exo_diagram("pd", plan=plan, duration=duration)
-    context = setup.diagram.CreateDefaultContext()
-    plant_context = setup.plant.GetMyContextFromRoot(context)
-    q0 = plan.initial_positions()
-    q0[1] += settle_offset(setup.plant, q0)
-    setup.plant.SetPositions(plant_context, q0)
-    wall = time_advance(setup.diagram, context, duration)
-    return wall, setup.plant.GetPositions(plant_context)[1] > 0.6
+def time_walk(duration, plan_duration):
+    """Wall seconds of the closed-loop walk with its ZMP and CoP (building excluded), whether
+    it stayed up, and its plan."""
+    loop = build_closed_loop("exo", "pd", duration=plan_duration, log_balance=True)
+    context = loop.diagram.CreateDefaultContext()
+    plant_context = loop.plant.GetMyContextFromRoot(context)
+    loop.robot.set_initial_state(loop.plant, plant_context, loop.plan, loop.terrain)
+    wall = time_advance(loop.diagram, context, duration)
+    fallen = loop.robot.fallen(loop.plant.GetPositions(plant_context))[0]
+    return wall, not fallen, loop.plan
 
 
 def time_plant_only(duration, plan):
-    """Wall seconds of the bare plant (contact, SAP) under zero torque."""
+    """Wall seconds of the bare plant (contact, SAP) under zero torque, from the walk's start."""
     builder = DiagramBuilder()
-    plant = make_exo_plant(1e-3, builder)
-    source = builder.AddSystem(ConstantVectorSource(np.zeros(6)))
+    plant = make_exo_plant(EXO.plant_time_step, builder)
+    source = builder.AddSystem(ConstantVectorSource(np.zeros(plant.num_actuators())))
     builder.Connect(source.get_output_port(), plant.get_actuation_input_port())
     diagram = builder.Build()
     context = diagram.CreateDefaultContext()
-    plant_context = plant.GetMyContextFromRoot(context)
-    q0 = plan.initial_positions()
-    q0[1] += settle_offset(plant, q0)
-    plant.SetPositions(plant_context, q0)
+    EXO.set_initial_state(plant, plant.GetMyContextFromRoot(context), plan, None)
     return time_advance(diagram, context, duration)
 
 
@@ -57,10 +58,10 @@ def main(argv=None):
     args = parser.parse_args(argv)
     if args.quick:
         args.duration, args.repeats = 2.0, 1
-    plan = walk_plan(max(args.duration, 10.0))
     walks, bare, upright = [], [], True
     for _ in range(args.repeats):
-        wall, up = time_walk(args.duration, plan)
+        # The plan of a walk of at least 10 s, so a short run times walking, not stopping.
+        wall, up, plan = time_walk(args.duration, max(args.duration, 10.0))
         walks.append(wall)
         upright &= bool(up)
         bare.append(time_plant_only(args.duration, plan))

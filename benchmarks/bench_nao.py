@@ -1,11 +1,12 @@
 """Real-time factor of the NAO walk (simulated seconds per wall second).
 
-The walk diagram keeps Python out of the per-plant-step path: the plant steps at 1 ms (SAP,
-point contact, four corner spheres per foot), the reference is a C++ ``TrajectorySource``, the
-DCM hold a C++ ``ZeroOrderHold`` and the stock servo C++ primitives; the loggers and the
-contact (CoP) logger run every 10 ms. Configurations timed, each from the same initial state:
+The walk diagram, as ``smclab.diagrams.build_closed_loop("nao", "pd", ...)`` wires it, keeps
+Python out of the per-plant-step path: the plant steps at 1 ms (SAP, point contact, four corner
+spheres per foot), the reference is a C++ ``TrajectorySource``, the DCM hold a C++
+``ZeroOrderHold`` and the stock servo C++ primitives; the logger (with the ZMP and CoP it
+reads) runs every 10 ms. Configurations timed, each from the same initial state:
 
-- ``walk``: the ``straight`` scenario as ``smclab run`` builds it (ZMP and CoP loggers included);
+- ``walk``: the ``straight`` scenario as ``smclab run`` builds it (ZMP and CoP logged);
 - ``walk, no ZMP/CoP loggers``: the same without the 100 Hz Python ZMP and CoP systems;
 - ``kicks``: the ``kicks`` scenario, whose ball force is one Python call per plant step.
 
@@ -19,17 +20,19 @@ import statistics
 
 from _timing import time_advance
 
-from smclab.diagrams.nao import initial_state, make_nao_diagram
+from smclab.diagrams import build_closed_loop
 
 GOAL = 3.0  # issue 5: at least 3 simulated seconds per wall second
 
 
 def time_run(scenario, duration, log_balance=True):
     """Wall seconds to simulate ``duration`` of ``scenario`` (building excluded)."""
-    setup = make_nao_diagram(scenario, log_balance=log_balance)
-    context = setup.diagram.CreateDefaultContext()
-    initial_state(setup, setup.plant.GetMyContextFromRoot(context))
-    return time_advance(setup.diagram, context, duration)
+    loop = build_closed_loop("nao", "pd", scenario=scenario, duration=duration,
+                             log_balance=log_balance)
+    context = loop.diagram.CreateDefaultContext()
+    loop.robot.set_initial_state(loop.plant, loop.plant.GetMyContextFromRoot(context), loop.plan,
+                                 loop.terrain)
+    return time_advance(loop.diagram, context, duration)
 
 
 def main(argv=None):

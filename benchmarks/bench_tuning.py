@@ -19,8 +19,8 @@ import argparse
 import os
 import time
 
-from smclab.tuning.costs import arm_cost
 from smclab.tuning import open_executor, pso
+from smclab.tuning.costs import arm_cost
 
 
 def timed_search(cost, settings, workers):

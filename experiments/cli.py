@@ -154,9 +154,9 @@ def cmd_list(args):
         print(line)
     print("\ncontrollers (any law on any robot):")
     width = max(len(law) for law in LAWS)
-    print(f"  {'':{width}s}  " + "  ".join(f"{r.name:4s}" for r in robots) + "  description")
+    print(f"  {'':{width}s}  " + "  ".join(f"{r.name:11s}" for r in robots) + "  description")
     for name, law in LAWS.items():
-        marks = "  ".join(f"{_mark(robot, law):4s}" for robot in robots)
+        marks = "  ".join(f"{_mark(robot, law):11s}" for robot in robots)
         print(f"  {name:{width}s}  {marks}  {law.description}")
     print("\n  paper: the paper's own comparison; yes: runs; needs model: the robot has no "
           "nominal model")

@@ -25,7 +25,7 @@ def _walk_figure(result, path):
     """Torso path, ZMP reference, multibody ZMP and contact CoP: top view and against time."""
     fig, (top, middle, bottom) = subplots(3, 1, figsize=(8, 8.5))
     base = result.base_position
-    reference = np.asarray(result.metadata.get("zmp_reference", np.full_like(result.zmp, np.nan)))
+    reference = result.zmp_desired
     top.plot(base[:, 0], base[:, 1], "C0-", lw=1.2, label="torso (simulated)")
     top.plot(reference[:, 0], reference[:, 1], "k--", lw=0.8, label="ZMP reference (plan)")
     top.plot(result.zmp[:, 0], result.zmp[:, 1], "C3.", ms=1.5, label="ZMP (multibody)")
@@ -45,7 +45,7 @@ def _walk_figure(result, path):
     middle.legend(fontsize="small", loc="upper right", ncol=4)
     scenario = result.metadata.get("scenario")
     status = f"fell at {result.fall_time:.2f} s" if result.fell else "no fall"
-    top.set_title(f"nao/pd/{scenario}: {status}")
+    top.set_title(f"nao/{result.metadata.get('controller')}/{scenario}: {status}")
     fig.tight_layout()
     return save_figure(fig, path)
 

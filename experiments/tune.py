@@ -78,6 +78,9 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
     if setup not in TUNABLE_SETUPS:
         get_setup(setup)  # an unknown setup: ValueError listing the valid ones
         raise _UsageError(f"tuning is available for: {', '.join(TUNABLE_SETUPS)}")
+    if controller not in TUNABLE_SETUPS[setup]:
+        raise _UsageError(f"{setup} tuning compares the paper's laws: "
+                          f"{', '.join(TUNABLE_SETUPS[setup])}; got {controller!r}")
     duration = DEFAULT_DURATION if duration is None else duration
     cost = arm_cost(controller, gains, duration=duration)
     bounds = cost.bounds()

@@ -1,6 +1,9 @@
-"""The NAO joint position servo (DESIGN section 3; NAO paper eq. 16, signs corrected).
+"""The NAO joint position servo and its inverse (DESIGN section 3; NAO paper eqs. 16-17, signs
+corrected).
 
-``tau = sat(Kp (q_cmd - q) - Kd v, tau_max)`` per joint, evaluated at the plant rate.
+``tau = sat(Kp (q_cmd - q) - Kd v, tau_max)`` per joint, evaluated at the plant rate, and the
+torque-to-position transformer ``q_cmd = q + Kp^-1 (tau_M + Kd v)`` that lets a torque law drive
+the servo.
 
 It is a diagram of Drake's C++ primitives (``Multiplexer`` -> ``MatrixGain`` -> ``Saturation``),
 so it costs no Python per plant step, and it has direct feedthrough: a discrete plant reads it
@@ -160,4 +163,69 @@ class TorqueToPositionTransformer(Diagram):
 
     def command(self, torque, q, v):
         """The transformer in numpy, for checks: ``q + Kp^-1 (torque + Kd v)``."""
+        return np.asarray(q) + (np.asarray(torque) + self.kd * np.asarray(v)) / self.kp
+
+
+class TorqueToPositionTransformer(Diagram):
+    """``q_cmd = q + Kp^-1 (tau + Kd v)``: the exact inverse of :class:`PdServo` (NAO eq. 17).
+
+    Input ports ``torque`` (n, the law's ``tau_M``) and ``state`` (2n: q then v of the servoed
+    joints); output port ``position_command`` (n). A ``Multiplexer`` and one ``MatrixGain``
+    ``[Kp^-1, I, Kp^-1 Kd]`` (C++ primitives, direct feedthrough, no Python per step). With the
+    servo's gains, ``servo(transformer(tau, q, v), q, v) == tau`` whenever the servo does not
+    saturate and both read the same ``(q, v)``.
+
+    Between samples it is not exact. The servo runs at the plant step on a command held for the
+    controller period, so over the hold it outputs
+    ``tau(t) = tau_M - Kp (q(t) - q_k) - Kd (v(t) - v_k)``: ``tau_M`` at the sample instant, then
+    a drift that grows with the joint's motion since the sample. Measured in
+    ``tests/test_actuators.py`` (1-DOF pendulum, 1 ms plant step, 10 ms hold, ``Kp = 300``,
+    ``Kd = 1.5``, a sinusoidal ``tau_M`` of 0.8 N m): from 2 rad/s the torque drifts by about
+    5.3 N m by the hold's last plant step on a 0.3 kg m^2 joint (a stance ankle carrying the
+    body; it barely slows, so the drift is ``Kp v_k 9 ms``), and by about 2.4 N m on a
+    0.01 kg m^2 one (a swinging shank), whose speed the drift itself brakes from 2.0 to
+    0.8 rad/s within the hold; NAO effort limits are near 3 N m.
+
+    Parameters
+    ----------
+    kp, kd : float or array_like
+        The servo's gains, scalar or per joint (``kp > 0`` N m/rad, ``kd >= 0`` N m s/rad).
+    num_joints : int, optional
+        ``n``; needed only when both gains are scalars.
+
+    Raises
+    ------
+    ValueError
+        Naming ``kp``, ``kd`` or ``num_joints`` when one is missing, impossible or of the wrong
+        size.
+    """
+
+    def __init__(self, kp, kd, num_joints=None):
+        super().__init__()
+        gains = PdServoGains(kp=kp, kd=kd)  # validates both, naming the field
+        sizes = {np.size(gains.kp), np.size(gains.kd)} - {1}
+        if num_joints is not None:
+            if int(num_joints) != num_joints or num_joints < 1:
+                raise ValueError(f"num_joints must be a positive integer, got {num_joints!r}")
+            sizes.add(int(num_joints))
+        if not sizes:
+            raise ValueError("num_joints is needed when kp and kd are both scalars")
+        n = max(sizes)  # a mismatch is reported by as_joint_vector, naming the gain
+        self.kp = as_joint_vector(gains.kp, n, "kp")
+        self.kd = as_joint_vector(gains.kd, n, "kd")
+        if num_joints is not None and n != num_joints:
+            raise ValueError(f"num_joints is {num_joints}, the gains have {n} entries")
+        self.num_joints = n
+        builder = DiagramBuilder()
+        mux = builder.AddNamedSystem("torque_and_state", Multiplexer([n, 2 * n]))
+        gain = builder.AddNamedSystem("inverse_pd", MatrixGain(np.hstack(
+            [np.diag(1.0 / self.kp), np.eye(n), np.diag(self.kd / self.kp)])))
+        builder.Connect(mux.get_output_port(0), gain.get_input_port())
+        builder.ExportInput(mux.get_input_port(0), "torque")
+        builder.ExportInput(mux.get_input_port(1), "state")
+        builder.ExportOutput(gain.get_output_port(), "position_command")
+        builder.BuildInto(self)
+
+    def position_command(self, torque, q, v):
+        """The transformer in numpy, for checks: ``q + (torque + Kd v) / Kp``."""
         return np.asarray(q) + (np.asarray(torque) + self.kd * np.asarray(v)) / self.kp

@@ -6,6 +6,8 @@ The papers write the disturbance on the left of the dynamics, ``M qdd + C v + G 
 ``applied_generalized_force`` port).
 """
 
+import math
+
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.multibody.math import SpatialForce
@@ -86,7 +88,10 @@ class BallKick(LeafSystem):
     discrete plant stepping at h (which holds its input over each step) receives exactly ``J``.
 
     Output ports ``spatial_forces`` (list of ``ExternallyAppliedSpatialForce``, for the plant's
-    ``applied_spatial_force`` input) and ``force`` (3, the world force, for logging).
+    ``applied_spatial_force`` input) and ``force`` (3, the world force, for logging). The plant
+    evaluates them every step, so they are cheap: outside the hits (all but a few steps) one
+    time comparison returns a prebuilt zero force; within a hit only the force value of a
+    prebuilt object is set.
 
     Parameters
     ----------
@@ -127,9 +132,27 @@ class BallKick(LeafSystem):
         self.times = tuple(float(t) for t in times)
         self.ball_mass, self.speed = float(ball_mass), float(speed)
         self.restitution, self.duration = float(restitution), float(duration)
-        self.sample_period = sample_period
+        self.sample_period = None if sample_period is None else float(sample_period)
+        # Per hit, the times at which the output is non-zero: the pulse itself, or with
+        # sampling every step [t, t + h) that overlaps it, i.e. start - h < t <= start + T.
+        lead = 0.0 if self.sample_period is None else self.sample_period
+        self._windows = tuple((start - lead, start + self.duration, start)
+                              for start in self.times)
+        self._span = ((min(w[0] for w in self._windows), max(w[1] for w in self._windows))
+                      if self._windows else (np.inf, -np.inf))
+        self._peak = np.pi * self.impulse / (2 * self.duration)
+        # Prebuilt outputs: outside the hits the plant gets the same zero force every step;
+        # during a hit only the force value of one prebuilt object changes.
+        self._zero = np.zeros(3)
+        idle = ExternallyAppliedSpatialForce()
+        idle.body_index, idle.p_BoBq_B = body_index, point
+        idle.F_Bq_W = SpatialForce(self._zero, self._zero)
+        self._idle = [idle]
+        self._hit_force = ExternallyAppliedSpatialForce()
+        self._hit_force.body_index, self._hit_force.p_BoBq_B = body_index, point
+        self._hit = [self._hit_force]
         self.DeclareAbstractOutputPort(
-            "spatial_forces", lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]),
+            "spatial_forces", lambda: AbstractValue.Make(list(self._idle)),
             self._calc_spatial_forces)
         self.DeclareVectorOutputPort("force", 3, self._calc_force)
 
@@ -140,30 +163,36 @@ class BallKick(LeafSystem):
 
     def _cumulative(self, s):
         """``integral_0^s`` of one pulse's magnitude."""
-        s = np.clip(s, 0.0, self.duration)
-        return 0.5 * self.impulse * (1.0 - np.cos(np.pi * s / self.duration))
+        s = min(max(s, 0.0), self.duration)
+        return 0.5 * self.impulse * (1.0 - math.cos(math.pi * s / self.duration))
 
     def magnitude(self, t):
         """Force magnitude (N) at ``t``: the pulse value, or its mean over one sample period."""
+        low, high = self._span
+        if t < low or t > high:
+            return 0.0  # the fast path: every plant step before, between or after the hits
         total = 0.0
-        for start in self.times:
+        for begin, end, start in self._windows:
             s = t - start
             if self.sample_period is None:
-                if 0.0 <= s <= self.duration:
-                    total += (np.pi * self.impulse / (2 * self.duration)
-                              * np.sin(np.pi * s / self.duration))
-            elif -self.sample_period < s <= self.duration:
+                if begin <= t <= end:
+                    total += self._peak * math.sin(math.pi * s / self.duration)
+            elif begin < t <= end:
                 h = self.sample_period
                 total += (self._cumulative(s + h) - self._cumulative(s)) / h
         return total
 
     def _calc_force(self, context, output):
-        output.SetFromVector(self.magnitude(context.get_time()) * self.direction)
+        magnitude = self.magnitude(context.get_time())
+        if magnitude == 0.0:
+            output.SetZero()
+        else:
+            output.SetFromVector(magnitude * self.direction)
 
     def _calc_spatial_forces(self, context, output):
-        force = ExternallyAppliedSpatialForce()
-        force.body_index = self.body_index
-        force.p_BoBq_B = self.point
-        force.F_Bq_W = SpatialForce(np.zeros(3),
-                                    self.magnitude(context.get_time()) * self.direction)
-        output.set_value([force])
+        magnitude = self.magnitude(context.get_time())
+        if magnitude == 0.0:
+            output.set_value(self._idle)
+            return
+        self._hit_force.F_Bq_W = SpatialForce(self._zero, magnitude * self.direction)
+        output.set_value(self._hit)

@@ -355,11 +355,14 @@ class CenterOfPressure(LeafSystem):
         super().__init__()
         self._plant = plant
         self._ground = _ground_index_set(plant, ground)
-        self._feet = np.array([int((plant.GetBodyByName(b) if isinstance(b, str) else b)
-                                   .index()) for b in (feet or ())], int)
+        self._feet = [int((plant.GetBodyByName(b) if isinstance(b, str) else b).index())
+                      for b in (feet or ())]
+        self._slots = {}  # foot body -> its entries of contact_count
+        for k, foot in enumerate(self._feet):
+            self._slots.setdefault(foot, []).append(k)
         self._results = self.DeclareAbstractInputPort(
             "contact_results", AbstractValue.Make(ContactResults()))
-        size = 3 + self._feet.size
+        size = 3 + len(self._feet)
         self._summary = self.DeclareCacheEntry(
             "ground contact summary [cop (2), normal force, contacts per foot]",
             ValueProducer(allocate=lambda: AbstractValue.Make(np.zeros(size)),
@@ -367,15 +370,41 @@ class CenterOfPressure(LeafSystem):
             {self.input_port_ticket(self._results.get_index())})
         self.DeclareVectorOutputPort("cop", 2, self._calc_cop)
         self.DeclareVectorOutputPort("normal_force", 1, self._calc_normal)
-        if self._feet.size:
-            self.DeclareVectorOutputPort("contact_count", self._feet.size, self._calc_count)
+        if self._feet:
+            self.DeclareVectorOutputPort("contact_count", len(self._feet), self._calc_count)
 
     def _calc_summary(self, context, value):
-        points, forces, bodies = _ground_forces(self._results.Eval(context), self._ground)
+        # One pass over the contacts in plain Python floats: with a handful of contacts the
+        # pybind calls per contact dominate, and numpy arrays would only add their overhead.
+        results = self._results.Eval(context)
+        ground, slots = self._ground, self._slots
+        counts = [0.0] * len(self._feet)
+        loaded = False
+        total = moment_x = moment_y = 0.0
+        for i in range(results.num_point_pair_contacts()):
+            info = results.point_pair_contact_info(i)
+            a, b = int(info.bodyA_index()), int(info.bodyB_index())
+            if b in ground and a not in ground:
+                sign, body = -1.0, a  # contact_force() acts on body B
+            elif a in ground and b not in ground:
+                sign, body = 1.0, b
+            else:
+                continue
+            loaded = True
+            fx, fy, fz = info.contact_force().tolist()
+            x, y, z = info.contact_point().tolist()
+            fx, fy, fz = sign * fx, sign * fy, sign * fz
+            total += fz
+            moment_x += x * fz - z * fx  # the sums of center_of_pressure
+            moment_y += y * fz - z * fy
+            for slot in slots.get(body, ()):
+                counts[slot] += 1.0
         summary = value.get_mutable_value()  # the cached array, written in place
-        summary[:2] = center_of_pressure(points, forces)
-        summary[2] = forces[:, 2].sum()
-        summary[3:] = (bodies[np.newaxis, :] == self._feet[:, np.newaxis]).sum(axis=1)
+        if loaded and total > 0:
+            summary[:3] = moment_x / total, moment_y / total, total
+        else:
+            summary[:3] = np.nan, np.nan, total
+        summary[3:] = counts
 
     def _calc_cop(self, context, output):
         output.SetFromVector(self._summary.Eval(context)[:2])

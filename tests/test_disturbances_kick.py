@@ -51,6 +51,38 @@ def test_sampled_pulse_sums_to_the_impulse_at_the_plant_step():
     assert total == pytest.approx(IMPULSE, rel=1e-9)
 
 
+def test_window_edges_and_idle_output():
+    """The fast path outside the hits agrees with the pulse at the window edges, and the plant
+    always receives one force on the struck body (zero between the hits)."""
+    h = 1e-3
+    kick = _kick(sample_period=h)
+
+    def mean_over_step(t, start=0.1):
+        def cumulative(s):
+            s = min(max(s, 0.0), DURATION)
+            return 0.5 * IMPULSE * (1 - np.cos(np.pi * s / DURATION))
+        return (cumulative(t - start + h) - cumulative(t - start)) / h
+
+    for t in (0.1 - h, 0.1 - h / 2, 0.1, 0.1 + DURATION - h / 2, 0.1 + DURATION,
+              0.1 + DURATION + 1e-9, 0.2, 0.0, 1.0):
+        assert kick.magnitude(t) == pytest.approx(mean_over_step(t), rel=1e-12, abs=1e-12), t
+    assert kick.magnitude(0.1 - h) == 0.0 and kick.magnitude(0.1 - h / 2) > 0.0
+    point = _kick()
+    assert point.magnitude(0.1) == 0.0 and point.magnitude(0.1 - 1e-9) == 0.0
+    assert point.magnitude(0.1 + DURATION / 2) == pytest.approx(np.pi * IMPULSE / (2 * DURATION))
+    context = kick.CreateDefaultContext()
+    for t, loaded in ((0.05, False), (0.1 + DURATION / 2, True), (0.2, False)):
+        context.SetTime(t)
+        (force,) = kick.GetOutputPort("spatial_forces").Eval(context)
+        assert int(force.body_index) == 1
+        np.testing.assert_array_equal(force.p_BoBq_B, [0.0, 0.0, 0.05])
+        np.testing.assert_array_equal(force.F_Bq_W.rotational(), np.zeros(3))
+        expected = kick.magnitude(t) * np.array([1.0, 1.0, 0.0]) / np.sqrt(2)
+        np.testing.assert_array_equal(force.F_Bq_W.translational(), expected)
+        np.testing.assert_array_equal(kick.GetOutputPort("force").Eval(context), expected)
+        assert np.any(expected != 0) == loaded
+
+
 def test_free_body_gains_the_impulse_as_momentum():
     builder = DiagramBuilder()
     plant, _ = AddMultibodyPlantSceneGraph(builder, 1e-3)

@@ -8,8 +8,8 @@ import pytest
 
 from smclab.analysis.metrics import mrse
 from smclab.diagrams import run
-from smclab.tuning.costs import ArmCost, arm_cost
 from smclab.systems.controllers import RiseGains, TwistingGains
+from smclab.tuning.costs import ArmCost, arm_cost
 
 
 def test_cost_is_the_mrse_of_the_run_with_those_gains():

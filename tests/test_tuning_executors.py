@@ -6,8 +6,8 @@ from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 import numpy as np
 import pytest
 
-from smclab.tuning.costs import arm_cost
 from smclab.tuning import harmony, open_executor, pso
+from smclab.tuning.costs import arm_cost
 
 
 def slow_bowl(x):

@@ -14,7 +14,8 @@ from smclab.systems.disturbances import SineDisturbance
 from smclab.systems.inverse_dynamics import NominalModel
 from smclab.systems.references import TrajectoryReference
 
-__all__ = ["Exo", "exo_disturbance", "peak_nominal_torques", "walk_plan"]
+__all__ = ["FEET", "SOLE_OFFSET", "Exo", "exo_disturbance", "peak_nominal_torques", "settle_offset",
+           "walk_plan"]
 
 FEET = ("left_foot", "right_foot")
 # Middle of the sole's contact points, in the foot frame (exo7.urdf: heel -0.040, toe 0.196,

@@ -42,10 +42,14 @@ class RiseController(JointController):
     With ``e1 = q_d - q`` and ``e2 = de1/dt + alpha1 e1`` (eqs. 5-6), the law of eq. 8 is
     ``u(t) = (ks+1) e2(t) - (ks+1) e2(0) + I(t)`` with
     ``dI/dt = (ks+1) alpha2 e2 + beta1 sgn(e2)``, ``I(0) = 0``. At tick ``k`` the control uses
-    ``I_k``, then ``I`` advances by forward Euler: ``I_{k+1} = I_k + T (...)``. ``e2(0)`` is
-    latched at the first update.
+    ``I_k``, then ``I`` advances by forward Euler: ``I_{k+1} = I_k + T (...)``.
 
-    The internal discrete state is ``[I (n), e2(0) (n), latched (1)]``.
+    Internal discrete state, two named groups (:attr:`internal_state_names`): ``integral``
+    (``I``, n) and ``e2_initial`` (``e2(0)``, n). ``e2(0)`` is latched from the inputs by an
+    initialization event, so a Simulator sets it in ``Initialize()`` and the periodic update
+    tests nothing. It is NaN until latched: an update forced on a fresh context with
+    ``CalcForcedDiscreteVariableUpdate`` (no Simulator) latches it first from the same inputs,
+    so the first forced update outputs ``u = 0`` just as the first tick of a simulation does.
 
     Parameters
     ----------
@@ -58,7 +62,8 @@ class RiseController(JointController):
     """
 
     def __init__(self, num_joints, gains=None, period=1e-3):
-        super().__init__(num_joints, period, internal_size=2 * num_joints + 1)
+        super().__init__(num_joints, period, internal_groups={
+            "integral": np.zeros(num_joints), "e2_initial": np.full(num_joints, np.nan)})
         gains = self._set_gains(gains, RiseGains)
         n = self._n
         self._k = gains.per_joint("ks", n) + 1.0
@@ -67,13 +72,18 @@ class RiseController(JointController):
         self._k_alpha2_T = self._k * gains.per_joint("alpha2", n) * self._period
         self._beta1_T = self._beta1 * self._period
 
-    def _update(self, context, x, x_desired, control_out, internal):
-        n = self._n
+    def _e2(self, x, x_desired):
         error = x_desired - x  # (e1, de1/dt)
-        e2 = error[n:] + self._alpha1 * error[:n]
-        if internal[2 * n] == 0.0:
-            internal[n:2 * n] = e2  # latch e2(0) at the first update
-            internal[2 * n] = 1.0
-        integral = internal[:n]  # I_k, advanced in place below
-        control_out[:] = self._k * (e2 - internal[n:2 * n]) + integral
+        return error[self._n:] + self._alpha1 * error[:self._n]
+
+    def _initialize(self, context, x, x_desired, internal):
+        internal[1][:] = self._e2(x, x_desired)  # latch e2(0)
+
+    def _is_initialized(self, internal):
+        return not np.isnan(internal[1][0])
+
+    def _update(self, context, x, x_desired, control_out, internal):
+        integral, e2_initial = internal  # I_k, advanced in place below; e2(0)
+        e2 = self._e2(x, x_desired)
+        control_out[:] = self._k * (e2 - e2_initial) + integral
         integral += self._k_alpha2_T * e2 + self._beta1_T * np.sign(e2)
