@@ -87,9 +87,12 @@ class Exo(Robot):
     ``kd = 60, 60, 35`` (hip, knee, ankle, both legs); the ankle's are lower because a swinging
     foot has only ~0.034 kg m^2 about the ankle, and with a 1 ms hold a derivative gain near
     ``2 I / T`` (68 N m s/rad) makes it ring at every touchdown. RISE and twisting are
-    model-free: their gains are scaled to the walker's torques (peak nominal hip and knee
-    torques near 100 N m): RISE ``ks = 300, beta1 = 20, alpha1 = 10, alpha2 = 5``; twisting
-    ``c1 = 60, c2 = 30`` N m.
+    model-free; their gains are scaled to the walker's torques (peak nominal hip and knee
+    torques near 100 N m) and picked from a short sweep (4 s walks, a handful of candidates,
+    kept the one that stayed up with the least chattering; not tuned further): RISE
+    ``ks = 50, beta1 = 5, alpha1 = 20, alpha2 = 5`` (``ks = 100`` or more tracked as well
+    but chattered at ~1.3e6 N m/s, ``ks = 300`` fell at 3.8 s); twisting ``c1 = 60, c2 = 30``
+    N m.
     """
 
     name = "exo"
@@ -107,7 +110,7 @@ class Exo(Robot):
     default_gains = {
         "pd": PdGains(kp=np.array([900.0, 900.0, 700.0] * 2),
                       kd=np.array([60.0, 60.0, 35.0] * 2)),
-        "rise": RiseGains(ks=300.0, beta1=20.0, alpha1=10.0, alpha2=5.0),
+        "rise": RiseGains(ks=50.0, beta1=5.0, alpha1=20.0, alpha2=5.0),
         "twisting": TwistingGains(c1=60.0, c2=30.0),
     }
 

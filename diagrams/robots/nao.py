@@ -56,8 +56,10 @@ class Nao(Robot):
     steps), ``kicks`` (straight, hit by a ball at 4 s and 10 s).
 
     Default gains: the servo's (``PdServoGains``) for the PD. RISE and twisting see joints
-    with 3 N m effort limits: RISE ``ks = 5, beta1 = 0.5, alpha1 = 10, alpha2 = 5``;
-    twisting ``c1 = 1.0, c2 = 0.5`` N m.
+    with 3 N m effort limits; their gains come from a short sweep (4 s straight walks, a
+    handful of candidates, the first that stayed up; not tuned further): RISE
+    ``ks = 2, beta1 = 0.2, alpha1 = 10, alpha2 = 5`` (``ks = 5`` fell at 1.5 s, ``ks = 1`` at
+    3.8 s); twisting ``c1 = 2, c2 = 1`` N m (``c1 = 1`` fell at 2.1 s).
     """
 
     name = "nao"
@@ -72,8 +74,8 @@ class Nao(Robot):
     min_step = 0.0175  # half the default step length
     sole_corners = {"l_ankle": _sole(+1), "r_ankle": _sole(-1)}
     default_gains = {"pd": PdServoGains(),
-                     "rise": RiseGains(ks=5.0, beta1=0.5, alpha1=10.0, alpha2=5.0),
-                     "twisting": TwistingGains(c1=1.0, c2=0.5)}
+                     "rise": RiseGains(ks=2.0, beta1=0.2, alpha1=10.0, alpha2=5.0),
+                     "twisting": TwistingGains(c1=2.0, c2=1.0)}
 
     def add_plant(self, builder, scenario, seed, time_step):
         carpet = Carpet(seed=seed)
