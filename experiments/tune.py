@@ -16,6 +16,7 @@ from pathlib import Path
 from smclab.analysis.io import write_json
 from smclab.diagrams import get_robot
 from smclab.experiments.setups import get_setup
+from smclab.systems.controllers.registry import get_law
 from smclab.tuning import OPTIMIZERS, open_executor
 from smclab.tuning.costs import DEFAULT_DURATION, arm_cost
 from smclab.tuning.harmony import HarmonySearch
@@ -78,6 +79,7 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
     if setup not in TUNABLE_SETUPS:
         get_setup(setup)  # an unknown setup: ValueError listing the valid ones
         raise _UsageError(f"tuning is available for: {', '.join(TUNABLE_SETUPS)}")
+    get_law(controller)  # an unknown law: ValueError listing the registered ones
     if controller not in TUNABLE_SETUPS[setup]:
         raise _UsageError(f"{setup} tuning compares the paper's laws: "
                           f"{', '.join(TUNABLE_SETUPS[setup])}; got {controller!r}")

@@ -116,57 +116,6 @@ class PdServo(Diagram):
 
 
 class TorqueToPositionTransformer(Diagram):
-    """``q_cmd = q + Kp^-1 (tau + Kd v)``: the exact inverse of :class:`PdServo` (NAO paper
-    eq. 17, DESIGN section 3), so a torque law can drive a position-servoed joint.
-
-    Input ports ``torque`` (n, the law's ``tau_M``) and ``state`` (2n: q then v, sampled at the
-    law's instant); output ``position_command`` (n). A ``MatrixGain`` (C++, no Python per
-    step). ``PdServo(transformer(tau, q, v), q, v) == tau`` whenever nothing saturates.
-
-    Between samples it is not exact: the servo runs at the plant step on a command held for the
-    controller period, so its torque is ``tau_M - Kp (q - q_k) - Kd (v - v_k)`` and drifts over
-    the hold. For a joint that kept 2 rad/s over a 10 ms hold with ``Kp = 300 N m/rad`` the
-    position term would reach ``300 * 0.02 = 6 N m``, twice the NAO's 3 N m effort limits; in
-    closed loop the servo pulls the joint back towards ``q_k`` within the hold, and on a free
-    0.004 kg m^2 rotor started at 2 rad/s (``tests/test_transformer.py``) the largest drift
-    measured is 0.66 N m.
-
-    Parameters
-    ----------
-    kp, kd : float or array_like
-        The servo's gains, scalar or per joint (N m/rad > 0, N m s/rad >= 0).
-    num_joints : int, optional
-        ``n`` when both gains are scalars (default: the gains' length, or 1).
-    """
-
-    def __init__(self, kp, kd, num_joints=None):
-        super().__init__()
-        gains = PdServoGains(kp=kp, kd=kd)  # validates both, naming the field
-        sizes = {np.size(kp), np.size(kd)} - {1}
-        if len(sizes) > 1:
-            raise ValueError(f"kp and kd must have one length, got {np.size(kp)} and "
-                             f"{np.size(kd)}")
-        n = int(num_joints) if num_joints is not None else (sizes.pop() if sizes else 1)
-        self.kp = as_joint_vector(gains.kp, n, "kp")
-        self.kd = as_joint_vector(gains.kd, n, "kd")
-        self.num_joints = n
-        inverse = 1.0 / self.kp
-        builder = DiagramBuilder()
-        mux = builder.AddNamedSystem("torque_and_state", Multiplexer([n, 2 * n]))
-        gain = builder.AddNamedSystem("inverse_servo", MatrixGain(np.hstack(
-            [np.diag(inverse), np.eye(n), np.diag(inverse * self.kd)])))
-        builder.Connect(mux.get_output_port(0), gain.get_input_port())
-        builder.ExportInput(mux.get_input_port(0), "torque")
-        builder.ExportInput(mux.get_input_port(1), "state")
-        builder.ExportOutput(gain.get_output_port(), "position_command")
-        builder.BuildInto(self)
-
-    def command(self, torque, q, v):
-        """The transformer in numpy, for checks: ``q + Kp^-1 (torque + Kd v)``."""
-        return np.asarray(q) + (np.asarray(torque) + self.kd * np.asarray(v)) / self.kp
-
-
-class TorqueToPositionTransformer(Diagram):
     """``q_cmd = q + Kp^-1 (tau + Kd v)``: the exact inverse of :class:`PdServo` (NAO eq. 17).
 
     Input ports ``torque`` (n, the law's ``tau_M``) and ``state`` (2n: q then v of the servoed
@@ -180,11 +129,11 @@ class TorqueToPositionTransformer(Diagram):
     ``tau(t) = tau_M - Kp (q(t) - q_k) - Kd (v(t) - v_k)``: ``tau_M`` at the sample instant, then
     a drift that grows with the joint's motion since the sample. Measured in
     ``tests/test_actuators.py`` (1-DOF pendulum, 1 ms plant step, 10 ms hold, ``Kp = 300``,
-    ``Kd = 1.5``, a sinusoidal ``tau_M`` of 0.8 N m): from 2 rad/s the torque drifts by about
+    ``Kd = 1.5``, a 0.8 N m sinusoidal ``tau_M``): from 2 rad/s the torque drifts by about
     5.3 N m by the hold's last plant step on a 0.3 kg m^2 joint (a stance ankle carrying the
-    body; it barely slows, so the drift is ``Kp v_k 9 ms``), and by about 2.4 N m on a
-    0.01 kg m^2 one (a swinging shank), whose speed the drift itself brakes from 2.0 to
-    0.8 rad/s within the hold; NAO effort limits are near 3 N m.
+    body; it barely slows, so the drift is close to ``Kp v_k 9 ms = 5.4 N m``), and by about
+    2.4 N m on a 0.01 kg m^2 one (a swinging shank), whose speed the drift itself brakes from
+    2.0 to 0.8 rad/s within the hold; NAO effort limits are near 3 N m.
 
     Parameters
     ----------

@@ -4,19 +4,53 @@
 parameter errors) and its own context, and returns the actuator torques that produce the
 requested joint accelerations ``a*``:
 
-- fixed base: ``tau_hat = M a* + C v - tau_g`` (``CalcMassMatrix``, ``CalcBiasTerm``,
-  ``CalcGravityGeneralizedForces``);
+- fixed base: ``tau_hat = M a* + C v - tau_g``, one inverse-dynamics pass (Drake's
+  ``CalcInverseDynamics`` with the plant's gravity forces, or without forces minus
+  ``CalcGravityGeneralizedForces`` when the plant has other force elements or joint damping);
 - floating, unactuated base with feet on the ground: every stance foot is a constraint
   ``J_c vdot + Jdot_c v = 0`` on its contact frame. With the joint accelerations fixed to
   ``a*``, the constraint gives the base accelerations (least squares when two feet over-determine
   them), the unactuated rows of ``M vdot + h = B tau + J_c^T lambda`` give the contact wrenches
   (minimum norm when two feet share the load), and the actuated rows give ``tau``.
+
+The stance solve is on the controller's hot path (every tick of a walker's law), so it makes few
+Drake calls and solves the small systems directly: ``M vdot + h`` comes from one
+``CalcInverseDynamics`` (no mass matrix), and the least-squares base accelerations and the
+minimum-norm wrenches share one pseudo-inverse ``P = (J_u^T J_u)^-1 J_u^T`` of the constraint's
+base columns (``J_u^-1`` in single support). For a planar plant only the three constraint rows
+that can be non-zero (rotation about y, translation along x and z) are kept.
 """
 
 import numpy as np
-from pydrake.multibody.tree import JacobianWrtVariable
+from pydrake.multibody.tree import JacobianWrtVariable, JointIndex, MultibodyForces
 
 __all__ = ["NominalModel"]
+
+# Rows of a spatial velocity [w; v] that planar (x-z) motion can make non-zero: w_y, v_x, v_z.
+_PLANAR_ROWS = slice(1, 6, 2)
+
+
+def _index(indices):
+    """``indices`` as a slice when contiguous (a view, cheaper than fancy indexing)."""
+    indices = np.asarray(indices, dtype=int)
+    if indices.size and np.array_equal(indices, np.arange(indices[0], indices[-1] + 1)):
+        return slice(int(indices[0]), int(indices[-1]) + 1)
+    return indices
+
+
+def _inverse3(A):
+    """Inverse of a 3x3 matrix by its adjugate: at this size several times cheaper than
+    LAPACK's call overhead. Raises ``LinAlgError`` when (nearly) singular."""
+    a, b, c, d, e, f, g, h, i = values = A.ravel().tolist()
+    cof_a, cof_b, cof_c = e * i - f * h, f * g - d * i, d * h - e * g
+    det = a * cof_a + b * cof_b + c * cof_c
+    if not abs(det) > 1e-12 * max(map(abs, values)) ** 3:  # also catches NaN
+        raise np.linalg.LinAlgError("singular 3x3 matrix")
+    inverse = np.array([[cof_a, c * h - b * i, b * f - c * e],
+                        [cof_b, a * i - c * g, c * d - a * f],
+                        [cof_c, b * g - a * h, a * e - b * d]])
+    inverse /= det
+    return inverse
 
 
 class NominalModel:
@@ -30,6 +64,10 @@ class NominalModel:
         Walkers: per foot, the body and the contact frame's origin in it (e.g. the middle of
         the sole). ``stance[k]`` then says whether foot ``k`` is held on the ground. Without
         ``contacts`` every velocity must be actuated (a fixed-base robot).
+    planar : bool, optional
+        Keep only the planar constraint rows. Default: detected once, at construction, by
+        checking that the other three rows of every foot's Jacobian and bias acceleration
+        vanish at a few random states (they do identically for a sagittal-plane walker).
 
     Raises
     ------
@@ -37,13 +75,14 @@ class NominalModel:
         For a fixed-base model whose velocities are not all actuated.
     """
 
-    def __init__(self, plant, contacts=None):
+    def __init__(self, plant, contacts=None, *, planar=None):
         self.plant = plant
         self.context = plant.CreateDefaultContext()
         B = plant.MakeActuationMatrix()
         self._B = B
         self._actuated = np.array([int(np.flatnonzero(B[:, k])[0]) for k in range(B.shape[1])])
         self._unactuated = np.setdiff1d(np.arange(plant.num_velocities()), self._actuated)
+        self._j, self._u = _index(self._actuated), _index(self._unactuated)
         self._frames = []
         for body, offset in contacts or ():
             body = plant.GetBodyByName(body) if isinstance(body, str) else body
@@ -52,7 +91,21 @@ class NominalModel:
             raise ValueError(f"a fixed-base NominalModel needs every velocity actuated; "
                              f"{self._unactuated.size} are not (give contacts for a walker)")
         self._world = plant.world_frame()
+        self._kv = JacobianWrtVariable.kV
+        self._no_forces = MultibodyForces(plant)  # stays zero: ID(vdot) = M vdot + C v
+        # With gravity the only force element and no joint damping, the plant's force elements
+        # are exactly -tau_g: one CalcForceElementsContribution + one inverse dynamics give
+        # M vdot + C v - tau_g, a tree pass cheaper than ID minus CalcGravityGeneralizedForces.
+        self._forces = MultibodyForces(plant)
+        self._gravity_only = plant.num_force_elements() == 1 and not any(
+            np.any(plant.get_joint(JointIndex(i)).GetDampingVector(self.context))
+            for i in range(plant.num_joints()))
         self._vdot = np.zeros(plant.num_velocities())
+        self.planar = bool(self._frames) and (self._is_planar() if planar is None
+                                              else bool(planar))
+        self._rows = _PLANAR_ROWS if self.planar else slice(0, 6)
+        self._rows_per_foot = 3 if self.planar else 6
+        self._stances = {}  # stance pattern -> feet on the ground (tuple of indices)
 
     @property
     def num_actuators(self):
@@ -68,33 +121,69 @@ class NominalModel:
         """Load the plant state ``(q, v)`` into the model's context."""
         self.plant.SetPositionsAndVelocities(self.context, plant_state)
 
+    def _is_planar(self):
+        rng = np.random.default_rng(0)
+        nq, nv = self.plant.num_positions(), self.plant.num_velocities()
+        q0 = self.plant.GetPositions(self.context)
+        try:
+            for _ in range(3):
+                q = q0 + rng.normal(0.0, 0.5, nq)
+                self.plant.SetPositions(self.context, q)
+                self.plant.SetPositions(self.context, self.plant.GetPositions(self.context))
+                self.plant.SetVelocities(self.context, rng.normal(0.0, 1.0, nv))
+                J, bias = self.constraint(np.ones(self.num_contacts, bool))
+                off = np.ones(6, bool)
+                off[_PLANAR_ROWS] = False
+                off = np.tile(off, self.num_contacts)
+                scale = max(1.0, np.abs(J).max(), np.abs(bias).max())
+                if np.abs(J[off]).max() > 1e-12 * scale or np.abs(bias[off]).max() > 1e-12 * scale:
+                    return False
+            return True
+        finally:
+            self.plant.SetDefaultContext(self.context)
+
     def fixed_base(self, plant_state, a_star):
         """``M a* + C v - tau_g`` in actuator order (every velocity actuated)."""
         self.set_state(plant_state)
         vdot = self._vdot
-        vdot[self._actuated] = a_star
-        tau = self._dynamics(vdot)
-        return tau[self._actuated]
+        vdot[self._j] = a_star
+        return self._dynamics(vdot)[self._j]
 
     def _dynamics(self, vdot):
+        """``M vdot + h`` with ``h = C v - tau_g``: two Drake calls, no mass matrix."""
         plant, ctx = self.plant, self.context
-        return (plant.CalcMassMatrix(ctx) @ vdot + plant.CalcBiasTerm(ctx)
+        if self._gravity_only:
+            plant.CalcForceElementsContribution(ctx, self._forces)
+            return plant.CalcInverseDynamics(ctx, vdot, self._forces)
+        return (plant.CalcInverseDynamics(ctx, vdot, self._no_forces)
                 - plant.CalcGravityGeneralizedForces(ctx))
 
+    def _foot(self, k):
+        frame, offset = self._frames[k]
+        plant, ctx, world, kv = self.plant, self.context, self._world, self._kv
+        return (plant.CalcJacobianSpatialVelocity(ctx, kv, frame, offset, world, world),
+                plant.CalcBiasSpatialAcceleration(ctx, kv, frame, offset, world, world)
+                .get_coeffs())
+
     def constraint(self, stance):
-        """Stacked ``(J_c, Jdot_c v)`` of the feet with ``stance[k]`` true (current state)."""
-        rows, bias = [], []
-        for (frame, offset), on in zip(self._frames, stance):
-            if on:
-                rows.append(self.plant.CalcJacobianSpatialVelocity(
-                    self.context, JacobianWrtVariable.kV, frame, offset, self._world,
-                    self._world))
-                bias.append(self.plant.CalcBiasSpatialAcceleration(
-                    self.context, JacobianWrtVariable.kV, frame, offset, self._world,
-                    self._world).get_coeffs())
-        if not rows:
+        """Stacked ``(J_c, Jdot_c v)`` of the feet with ``stance[k]`` true (current state).
+
+        All six rows per foot (angular then translational, world frame).
+        """
+        feet = [self._foot(k) for k, on in enumerate(stance) if on]
+        if not feet:
             return np.zeros((0, self.plant.num_velocities())), np.zeros(0)
-        return np.vstack(rows), np.concatenate(bias)
+        return np.vstack([J for J, _ in feet]), np.concatenate([b for _, b in feet])
+
+    def _feet_on(self, stance):
+        if stance is None:
+            return ()
+        key = tuple(s > 0.5 for s in (stance.tolist() if isinstance(stance, np.ndarray)
+                                      else stance))
+        feet = self._stances.get(key)
+        if feet is None:
+            feet = self._stances[key] = tuple(k for k, on in enumerate(key) if on)
+        return feet
 
     def solve(self, plant_state, a_star, stance=None):
         """Torques, generalized accelerations and contact wrenches for joint accelerations ``a*``.
@@ -104,32 +193,64 @@ class NominalModel:
         tau : ndarray (num_actuators,)
         vdot : ndarray (nv,)
         wrenches : ndarray (6 per stance foot: torque then force, world frame, at the contact
-            frame's origin)
+            frame's origin; for a planar model the out-of-plane entries are zero)
         """
-        self.set_state(plant_state)
+        return self._solve(plant_state, a_star, stance, True)
+
+    def _solve(self, plant_state, a_star, stance, with_wrenches):
+        # The hot path (every controller tick): few Drake calls, views, no per-call setup.
         plant, ctx = self.plant, self.context
-        a_star = np.asarray(a_star, float)
-        u, j = self._unactuated, self._actuated
-        M = plant.CalcMassMatrix(ctx)
-        h = plant.CalcBiasTerm(ctx) - plant.CalcGravityGeneralizedForces(ctx)
-        vdot = np.zeros(plant.num_velocities())
+        plant.SetPositionsAndVelocities(ctx, plant_state)
+        u, j = self._u, self._j
+        a_star = np.asarray(a_star, dtype=float)
+        vdot = np.empty(self._vdot.size)
         vdot[j] = a_star
-        stance = np.zeros(self.num_contacts, bool) if stance is None else np.asarray(stance) > 0.5
-        J, bias = self.constraint(stance)
-        if u.size == 0:
-            wrenches = np.zeros(0)
-        elif J.shape[0] == 0:  # flight: the base moves as the free dynamics dictate
-            vdot[u] = -np.linalg.solve(M[np.ix_(u, u)], M[np.ix_(u, j)] @ a_star + h[u])
-            wrenches = np.zeros(0)
+        feet = self._feet_on(stance)
+        if self._unactuated.size == 0:
+            return self._dynamics(vdot)[j], vdot, np.zeros(0)
+        if not feet:  # flight: the base moves as the free dynamics dictate
+            M = plant.CalcMassMatrix(ctx)
+            h = plant.CalcBiasTerm(ctx) - plant.CalcGravityGeneralizedForces(ctx)
+            vdot[u] = -np.linalg.solve(M[u][:, u], M[u][:, j] @ a_star + h[u])
+            return (M @ vdot + h)[j], vdot, np.zeros(0)
+        rows = self._rows
+        if len(feet) == 1:
+            J6, bias6 = self._foot(feet[0])
+            J, bias = J6[rows], bias6[rows]
         else:
-            vdot[u] = np.linalg.lstsq(J[:, u], -bias - J[:, j] @ a_star, rcond=None)[0]
-            wrenches = np.linalg.lstsq(J[:, u].T, M[u] @ vdot + h[u], rcond=None)[0]
-        generalized = M @ vdot + h - (J.T @ wrenches if J.shape[0] else 0.0)
-        return generalized[j], vdot, wrenches
+            parts = [self._foot(k) for k in feet]
+            J = np.concatenate([J6[rows] for J6, _ in parts])
+            bias = np.concatenate([b6[rows] for _, b6 in parts])
+        J_u, J_j = J[:, u], J[:, j]
+        P = self._pseudo_inverse(J_u)
+        # (ndarray.dot: half the call overhead of @ on these few-element arrays)
+        vdot[u] = -P.dot(bias + J_j.dot(a_star))  # least-squares base accelerations
+        generalized = self._dynamics(vdot)  # M vdot + h
+        lam = generalized[u].dot(P)  # minimum-norm J_u^T lam = (M vdot + h)_u
+        tau = generalized[j] - lam.dot(J_j)
+        if not with_wrenches or not self.planar:
+            return tau, vdot, lam
+        wrenches = np.zeros((len(feet), 6))
+        wrenches[:, _PLANAR_ROWS] = lam.reshape(len(feet), 3)
+        return tau, vdot, wrenches.ravel()
+
+    @staticmethod
+    def _pseudo_inverse(J_u):
+        """``J_u^+``. A planar base (three columns): ``J_u^-1`` in single support,
+        ``(J_u^T J_u)^-1 J_u^T`` with two feet, by a closed-form 3x3 inverse; anything else,
+        or a rank-deficient ``J_u``, by ``np.linalg.pinv`` (the SVD, as ``lstsq`` uses)."""
+        rows, columns = J_u.shape
+        if columns == 3 and rows >= 3:
+            try:
+                if rows == 3:
+                    return _inverse3(J_u)
+                return _inverse3(J_u.T.dot(J_u)).dot(J_u.T)
+            except np.linalg.LinAlgError:
+                pass
+        return np.linalg.pinv(J_u)
 
     def __call__(self, plant_state, a_star, stance=None):
         """``tau_hat``: fixed base when the model has no contacts, else stance-constrained."""
         if not self._frames:
             return self.fixed_base(plant_state, a_star)
-        return self.solve(plant_state, a_star, stance)[0]
-
+        return self._solve(plant_state, a_star, stance, False)[0]

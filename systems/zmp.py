@@ -1,7 +1,7 @@
 """Two independent measures of a walker's balance: the ZMP and the centre of pressure.
 
 ``ZmpCalculator`` evaluates the multibody ZMP of DESIGN section 5 (the exo paper's eq. 5 in its
-standard form) from the plant's body kinematics:
+standard form) from the plant's per-body kinematics output ports:
 
 ``x_zmp = [sum m_i (zdd_i + g) x_i - sum m_i xdd_i z_i - sum Hdot_iy] / sum m_i (zdd_i + g)``,
 ``y_zmp = [sum m_i (zdd_i + g) y_i - sum m_i ydd_i z_i + sum Hdot_ix] / sum m_i (zdd_i + g)``,
@@ -183,8 +183,9 @@ def _zmp_planar(data, g, X, V, A):
     if den <= 0:  # free fall: no ground reaction, no ZMP
         return np.full(2, np.nan)
     m_pz = m * p[:, 2]
-    return np.array([(weight @ p[:, 0] - m_pz @ ax - hdot_y) / den,
-                     (weight @ p[:, 1] - m_pz @ A[:, 4]) / den])
+    # (ndarray.dot: half the call overhead of @ on these few-element arrays)
+    return np.array([(weight.dot(p[:, 0]) - m_pz.dot(ax) - hdot_y) / den,
+                     (weight.dot(p[:, 1]) - m_pz.dot(A[:, 4])) / den])
 
 
 def _zmp_spatial(data, g, X, V, A):
@@ -206,7 +207,7 @@ def _zmp_spatial(data, g, X, V, A):
     den = weight.sum()
     if den <= 0:
         return np.full(2, np.nan)
-    num = weight @ p[:, :2] - (m * p[:, 2]) @ a[:, :2]
+    num = weight.dot(p[:, :2]) - (m * p[:, 2]).dot(a[:, :2])
     return np.array([(num[0] - hdot[1]) / den, (num[1] + hdot[0]) / den])
 
 
@@ -258,6 +259,13 @@ class ZmpCalculator(LeafSystem):
     (abstract: connect the plant's output ports of those names); output ``zmp`` (2: world x,
     y). The kinematics are the plant's own C++ outputs, cached in its context, so the system
     keeps no plant context of its own and costs one vectorised numpy pass per evaluation.
+
+    With a discrete plant, ``body_spatial_accelerations`` is sampled like ``contact_results``:
+    the accelerations of the last step, computed at that step's starting state, while the
+    poses and velocities are those of the current state (one step later). On the exo walk this
+    ZMP sits on average 0.27 mm from the contact CoP (0.25 mm when the accelerations were
+    recomputed from ``generalized_acceleration`` at the current state; 95th percentile 0.53
+    against 0.56 mm, worst case 0.66 against 0.99 mm).
 
     Parameters
     ----------

@@ -62,8 +62,9 @@ def test_rise_first_update_latches_e2_and_outputs_zero():
     e2 = np.array([-0.5, 1.0]) + 3.0 * e1  # (0.1, 1.0)
     np.testing.assert_allclose(u, 0.0, atol=1e-15)  # (ks+1)(e2 - e2(0)) + I(0) = 0
     internal = system.internal_state(context)
-    np.testing.assert_allclose(internal[2:4], e2)  # e2(0) latched
-    assert internal[4] == 1.0
+    assert system.internal_state_names == ("integral", "e2_initial")
+    np.testing.assert_allclose(internal[2:4], e2)  # e2(0) latched by the forced update
+    np.testing.assert_array_equal(system.internal_state(context, "e2_initial"), internal[2:4])
     # I advanced by one forward-Euler step of (ks+1) alpha2 e2 + beta1 sgn(e2).
     np.testing.assert_allclose(internal[:2], 0.01 * (5.0 * 5.0 * e2 + 2.0 * np.sign(e2)))
 
@@ -161,10 +162,50 @@ def test_rise_periodic_updates_in_a_simulator():
     e2 = 2.0 * 0.25
     internal = system.internal_state(context)
     np.testing.assert_allclose(internal[0], 3 * 1e-3 * (2.0 * 3.0 * e2 + 0.5), rtol=1e-12)
-    assert internal[1] == e2 and internal[2] == 1.0
+    assert internal[1] == e2
     # control after the third tick = k (e2 - e2(0)) + I_2 (two Euler steps)
     np.testing.assert_allclose(system.control_state(context),
                                [2 * 1e-3 * (2.0 * 3.0 * e2 + 0.5)], rtol=1e-12)
+
+
+def test_rise_initialization_event_latches_e2_from_the_initial_inputs():
+    """A Simulator latches e2(0) in Initialize() (an initialization event), from the inputs
+    at that moment; the periodic ticks then use it as it is."""
+    from pydrake.systems.analysis import Simulator
+
+    gains = RiseGains(ks=1.0, beta1=0.5, alpha1=2.0, alpha2=3.0)
+    system = RiseController(1, gains, period=1e-3)
+    context = fixed_context(system, [0.0, 0.0], [0.25, 0.0])
+    assert np.isnan(system.internal_state(context, "e2_initial")).all()  # not latched yet
+    simulator = Simulator(system, context)
+    simulator.Initialize()
+    e2_initial = 2.0 * 0.25
+    np.testing.assert_array_equal(system.internal_state(context), [0.0, e2_initial])
+    assert system.control_state(context)[0] == 0.0
+    # Inputs that change before the first tick: u_0 = k (e2 - e2(0)) with the latched e2(0).
+    system.GetInputPort("state").FixValue(context, [0.05, -0.1])
+    simulator.AdvanceTo(0.0)
+    e2 = 0.1 + 2.0 * 0.2
+    np.testing.assert_allclose(system.control_state(context), [2.0 * (e2 - e2_initial)],
+                               rtol=1e-14)
+    assert system.internal_state(context, "e2_initial")[0] == e2_initial
+    # Without a Simulator, Drake's ExecuteInitializationEvents does the same.
+    other = fixed_context(system, [0.0, 0.0], [0.25, 0.0])
+    system.ExecuteInitializationEvents(other)
+    np.testing.assert_array_equal(system.internal_state(other), [0.0, e2_initial])
+
+
+def test_internal_state_accessors():
+    system = RiseController(2)
+    context = system.CreateDefaultContext()
+    system.set_internal_state(context, [1.0, 2.0, 3.0, 4.0])
+    np.testing.assert_array_equal(system.internal_state(context, "integral"), [1.0, 2.0])
+    system.set_internal_state(context, [5.0, 6.0], name="e2_initial")
+    np.testing.assert_array_equal(system.internal_state(context), [1.0, 2.0, 5.0, 6.0])
+    assert system.internal_slices == {"integral": slice(0, 2), "e2_initial": slice(2, 4)}
+    with pytest.raises(ValueError, match="nope"):
+        system.internal_state(context, "nope")
+    assert TwistingController(2).internal_state_names == ()
 
 
 def test_a_law_without_update_is_refused():

@@ -7,8 +7,9 @@ import pytest
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import MultibodyForces
 
-from smclab.diagrams.arm import make_arm_plant
-from smclab.diagrams.exo import make_exo_plant, make_nominal_model
+from smclab.diagrams import get_robot
+from smclab.diagrams.robots.exo import FEET, SOLE_OFFSET
+from smclab.models.plants import make_arm_plant, make_exo_plant, make_nao_plant
 from smclab.systems.inverse_dynamics import NominalModel
 
 
@@ -46,7 +47,7 @@ def stance_state(plant, model, rng, foot):
 
 @pytest.mark.parametrize("foot", [0, 1])
 def test_constrained_model_gives_desired_accelerations_with_foot_pinned(foot):
-    model = make_nominal_model()
+    model = get_robot("exo").nominal_model()
     plant, ctx = model.plant, model.context
     rng = np.random.default_rng(8 + foot)
     B = plant.MakeActuationMatrix()
@@ -109,7 +110,7 @@ def test_constrained_model_drives_a_fixed_base_plant_pinned_at_the_foot():
     exactly the desired joint accelerations, and equals that plant's inverse dynamics."""
     from pydrake.math import RigidTransform
 
-    model = make_nominal_model()
+    model = get_robot("exo").nominal_model()
     floating = model.plant
     X_WF = RigidTransform([0.3, 0.0, 0.06825])
     plant = pinned_plant(floating, X_WF)
@@ -138,3 +139,80 @@ def test_constrained_model_drives_a_fixed_base_plant_pinned_at_the_foot():
         plant.CalcForceElementsContribution(ctx, forces)
         np.testing.assert_allclose(plant.CalcInverseDynamics(ctx, a_star[order], forces),
                                    tau[order], rtol=1e-9, atol=1e-8)
+
+
+# --- Speed-up check: the optimised solve against the straightforward one ---------------------
+
+def reference_solve(model, plant_state, a_star, stance):
+    """The stance-constrained solve written plainly (as NominalModel had it before it was
+    optimised): mass matrix, all six rows per stance foot, least squares by ``lstsq``."""
+    plant, ctx = model.plant, model.context
+    plant.SetPositionsAndVelocities(ctx, plant_state)
+    B = plant.MakeActuationMatrix()
+    j = np.array([int(np.flatnonzero(B[:, k])[0]) for k in range(B.shape[1])])
+    u = np.setdiff1d(np.arange(plant.num_velocities()), j)
+    M = plant.CalcMassMatrix(ctx)
+    h = plant.CalcBiasTerm(ctx) - plant.CalcGravityGeneralizedForces(ctx)
+    vdot = np.zeros(plant.num_velocities())
+    vdot[j] = a_star
+    J, bias = model.constraint(np.asarray(stance) > 0.5)
+    if J.shape[0] == 0:
+        vdot[u] = -np.linalg.solve(M[np.ix_(u, u)], M[np.ix_(u, j)] @ a_star + h[u])
+        wrenches = np.zeros(0)
+    else:
+        vdot[u] = np.linalg.lstsq(J[:, u], -bias - J[:, j] @ a_star, rcond=None)[0]
+        wrenches = np.linalg.lstsq(J[:, u].T, M[u] @ vdot + h[u], rcond=None)[0]
+    generalized = M @ vdot + h - (J.T @ wrenches if J.shape[0] else 0.0)
+    return generalized[j], vdot, wrenches
+
+
+def random_walker_state(rng, nq, nv):
+    q = np.concatenate([[rng.uniform(-1, 1), rng.uniform(0.7, 1.0), rng.uniform(-0.3, 0.3)],
+                        rng.uniform(-0.6, 0.8, nq - 3)])
+    return np.concatenate([q, rng.normal(0, 1.5, nv)])
+
+
+@pytest.mark.parametrize("planar", [None, False])
+def test_optimised_solve_equals_the_reference(planar):
+    """Random states, accelerations and stance patterns (flight, either foot, both): tau,
+    vdot and the wrenches agree to 1e-9 with the reference, planar rows or all six."""
+    model = get_robot("exo").nominal_model()
+    if planar is not None:
+        model = NominalModel(model.plant, contacts=[(f, SOLE_OFFSET) for f in FEET],
+                             planar=planar)
+    assert model.planar == (planar is None)  # the exo is detected as planar
+    rng = np.random.default_rng(21)
+    patterns = [[0, 0], [1, 0], [0, 1], [1, 1]]
+    for k in range(80):
+        x = random_walker_state(rng, 9, 9)
+        a_star = rng.normal(0, 5, 6)
+        stance = np.array(patterns[k % 4], float) * rng.uniform(0.6, 1.0)  # > 0.5 = on
+        expected = reference_solve(model, x, a_star, stance)
+        got = model.solve(x, a_star, stance)
+        for name, e, g in zip(("tau", "vdot", "wrenches"), expected, got):
+            np.testing.assert_allclose(g, e, rtol=0, atol=1e-9, err_msg=name)
+        np.testing.assert_allclose(model(x, a_star, stance), expected[0], rtol=0, atol=1e-9)
+        np.testing.assert_allclose(model(x, a_star, list(stance)), expected[0], rtol=0,
+                                   atol=1e-9)
+
+
+def test_optimised_solve_equals_the_reference_in_3d():
+    """A 3-D floating base (the NAO, whose coupled hip adds a seventh unactuated velocity):
+    not planar, so the general pseudo-inverse path; same results as the reference."""
+
+    plant = make_nao_plant()
+    model = NominalModel(plant, contacts=[("l_ankle", [0.02, 0.0, -0.045]),
+                                          ("r_ankle", [0.02, 0.0, -0.045])])
+    assert not model.planar
+    rng = np.random.default_rng(22)
+    nq, nv = plant.num_positions(), plant.num_velocities()
+    for k in range(12):
+        q = plant.GetDefaultPositions() + rng.normal(0, 0.2, nq)
+        q[:4] /= np.linalg.norm(q[:4])
+        x = np.concatenate([q, rng.normal(0, 1, nv)])
+        a_star = rng.normal(0, 3, model.num_actuators)
+        stance = [[0, 0], [1, 0], [0, 1], [1, 1]][k % 4]
+        for name, e, g in zip(("tau", "vdot", "wrenches"),
+                              reference_solve(model, x, a_star, stance),
+                              model.solve(x, a_star, stance)):
+            np.testing.assert_allclose(g, e, rtol=0, atol=1e-9, err_msg=name)

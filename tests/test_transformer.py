@@ -30,16 +30,16 @@ def test_servo_of_transformer_returns_the_torque_at_the_sample_instant():
         tau, q, v = rng.uniform(-2.5, 2.5, n), rng.uniform(-1, 1, n), rng.uniform(-1, 1, n)
         command = _eval(transformer, {"torque": tau, "state": np.concatenate([q, v])},
                         "position_command")
-        np.testing.assert_allclose(command, transformer.command(tau, q, v), atol=1e-15)
+        np.testing.assert_allclose(command, transformer.position_command(tau, q, v), atol=1e-15)
         torque = _eval(servo, {"command": command, "state": np.concatenate([q, v])}, "control")
         np.testing.assert_allclose(torque, tau, atol=1e-12)
 
 
 def test_bad_gains_name_the_field():
     with pytest.raises(ValueError, match="'kp'"):
-        TorqueToPositionTransformer(0.0, 1.0)
+        TorqueToPositionTransformer(0.0, 1.0, num_joints=1)
     with pytest.raises(ValueError, match="'kd'"):
-        TorqueToPositionTransformer(300.0, -1.0)
+        TorqueToPositionTransformer(300.0, -1.0, num_joints=1)
 
 
 def _spinning_joint(torque, hold=0.01, step=1e-3, speed=2.0, duration=0.2):
@@ -55,7 +55,7 @@ def _spinning_joint(torque, hold=0.01, step=1e-3, speed=2.0, duration=0.2):
     plant.mutable_gravity_field().set_gravity_vector(np.zeros(3))
     plant.Finalize()
     servo = builder.AddSystem(PdServo(KP, KD, [1e3]))
-    transformer = builder.AddSystem(TorqueToPositionTransformer(KP, KD))
+    transformer = builder.AddSystem(TorqueToPositionTransformer(KP, KD, num_joints=1))
     sample = builder.AddSystem(ZeroOrderHold(hold, 2))
     law = builder.AddSystem(ConstantVectorSource([torque]))
     builder.Connect(plant.get_state_output_port(), sample.get_input_port())

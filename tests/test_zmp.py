@@ -6,8 +6,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import JacobianWrtVariable, RotationalInertia, SpatialInertia
 
-from smclab.diagrams.arm import make_arm_plant
-from smclab.diagrams.exo import make_exo_plant
+from smclab.models.plants import make_arm_plant, make_exo_plant
 from smclab.systems.support import planar_margin, stability_margin, support_polygon
 from smclab.systems.zmp import (
     BodyMassData,

@@ -26,20 +26,21 @@ def check_period(period):
 class JointController(LeafSystem):
     """Base of the control laws: ports, discrete state groups and the periodic update.
 
-    Subclasses call ``__init__`` with their internal discrete state and implement
+    Subclasses call ``__init__`` with the layout of their internal discrete state and implement
     ``_update(context, x, x_desired, control_out, internal)``: ``x`` and ``x_desired`` are the
     evaluated ``state`` and ``desired_state`` inputs; ``control_out`` is the mutable control;
-    ``internal`` is the mutable internal state: ``None`` without one, the group's array when
-    there is one group, or a tuple of the groups' arrays in their declared order when there are
-    several. Drake hands the update a copy of the current discrete state, so on
-    entry ``internal`` holds the current values and the law overwrites it with the next ones.
+    ``internal`` is the mutable internal state (``None`` if it has none), one vector whose named
+    entries are the slices :attr:`internal_slices` (one group keeps the update at two numpy
+    views). Drake hands the update a copy of the current discrete state, so on entry
+    ``internal`` holds the current values and the law overwrites it with the next ones.
 
     A law whose state starts from the first inputs (RISE's ``e2(0)``) also defines
     ``_initialize(context, x, x_desired, internal)``, run by an initialization event (Drake's
-    ``Simulator.Initialize``), and ``_is_initialized(internal)``. The periodic update then
-    tests nothing. An update forced with ``CalcForcedDiscreteVariableUpdate`` (tests, manual
-    stepping, no Simulator) runs ``_initialize`` first while ``_is_initialized`` is false, so a
-    fresh context stepped by hand behaves as one initialised by a Simulator.
+    ``Simulator.Initialize`` or ``ExecuteInitializationEvents``), and
+    ``_is_initialized(internal)``. The periodic update then tests nothing. An update forced
+    with ``CalcForcedDiscreteVariableUpdate`` (tests, manual stepping, no Simulator) runs
+    ``_initialize`` first while ``_is_initialized`` is false, so a fresh context stepped by
+    hand behaves as one initialised by a Simulator.
 
     Parameters
     ----------
@@ -48,21 +49,21 @@ class JointController(LeafSystem):
     period : float
         Update period in seconds.
     internal_size : int
-        Size of the law's own discrete state (integrators, latches, delayed signals), one
-        unnamed group ``"internal"`` of zeros.
-    internal_groups : dict, optional
-        Instead of ``internal_size``: ``{name: initial value (array) or size (zeros)}``, one
-        named discrete state group each (see :attr:`internal_state_names`).
+        Size of the law's own discrete state (integrators, latches, delayed signals): one
+        entry ``"internal"`` of zeros.
+    internal_layout : dict, optional
+        Instead of ``internal_size``: ``{name: initial value (1-D array) or size (zeros)}``,
+        the named entries of the internal state in order (see :attr:`internal_state_names`).
     """
 
-    def __init__(self, num_joints, period, internal_size=0, *, internal_groups=None):
+    def __init__(self, num_joints, period, internal_size=0, *, internal_layout=None):
         super().__init__()
         if not callable(getattr(self, "_update", None)):
             raise TypeError(f"{type(self).__name__} must define the control law's _update")
         if int(num_joints) != num_joints or num_joints < 1:
             raise ValueError(f"num_joints must be a positive integer, got {num_joints!r}")
-        if internal_groups is not None and internal_size:
-            raise ValueError("give internal_size or internal_groups, not both")
+        if internal_layout is not None and internal_size:
+            raise ValueError("give internal_size or internal_layout, not both")
         n = int(num_joints)
         self._n = n
         self._period = check_period(period)
@@ -70,17 +71,19 @@ class JointController(LeafSystem):
         self._desired_state_port = self.DeclareVectorInputPort("desired_state", 2 * n)
         self._desired_acceleration_port = self.DeclareVectorInputPort("desired_acceleration", n)
         self._control_index = self.DeclareDiscreteState(n)
-        if internal_groups is None:
-            internal_groups = {"internal": internal_size} if internal_size > 0 else {}
-        self._internal_groups = {}  # name -> discrete state group index, declaration order
-        for name, value in internal_groups.items():
-            initial = (np.zeros(int(value)) if np.ndim(value) == 0
-                       else np.asarray(value, dtype=float))
-            if initial.ndim != 1 or initial.size == 0:
-                raise ValueError(f"internal group {name!r} must be a size > 0 or a 1-D array")
-            self._internal_groups[name] = self.DeclareDiscreteState(initial)
-        self._internal_indices = tuple(self._internal_groups.values())
-        self._single_group = len(self._internal_indices) == 1
+        if internal_layout is None:
+            internal_layout = {"internal": internal_size} if internal_size > 0 else {}
+        self._internal_slices, initial, start = {}, [], 0
+        for name, value in internal_layout.items():
+            part = (np.zeros(int(value)) if np.ndim(value) == 0
+                    else np.asarray(value, dtype=float))
+            if part.ndim != 1 or part.size == 0:
+                raise ValueError(f"internal entry {name!r} must be a size > 0 or a 1-D array")
+            self._internal_slices[name] = slice(start, start + part.size)
+            initial.append(part)
+            start += part.size
+        self._internal_index = (self.DeclareDiscreteState(np.concatenate(initial))
+                                if initial else None)
         self.DeclareStateOutputPort("control", self._control_index)
         self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._discrete_update)
         # The same update on demand (CalcForcedDiscreteVariableUpdate), for tests and stepping.
@@ -109,65 +112,65 @@ class JointController(LeafSystem):
 
     @property
     def internal_state_names(self):
-        """Names of the internal discrete state groups, in the order :meth:`internal_state`
-        concatenates them."""
-        return tuple(self._internal_groups)
+        """Names of the entries of the internal state, in order."""
+        return tuple(self._internal_slices)
+
+    @property
+    def internal_slices(self):
+        """``{name: slice}``: where each named entry lies in the internal state vector."""
+        return dict(self._internal_slices)
 
     def control_state(self, context):
         """The held control (a copy), from this system's context."""
         return context.get_discrete_state(self._control_index).CopyToVector()
 
-    def internal_state(self, context, name=None):
-        """The law's internal discrete state (a copy), from this system's context.
+    def _slice(self, name):
+        if name not in self._internal_slices:
+            raise ValueError(f"no internal state {name!r}; valid: "
+                             f"{', '.join(self._internal_slices) or 'none'}")
+        return self._internal_slices[name]
 
-        With ``name``, that group only; otherwise every group concatenated in the order of
-        :attr:`internal_state_names` (an empty array if there are none).
-        """
-        if name is not None:
-            if name not in self._internal_groups:
-                raise ValueError(f"no internal state {name!r}; valid: "
-                                 f"{', '.join(self._internal_groups) or 'none'}")
-            return context.get_discrete_state(self._internal_groups[name]).CopyToVector()
-        if not self._internal_indices:
+    def internal_state(self, context, name=None):
+        """The law's internal discrete state (a copy), from this system's context: all of it
+        (an empty array if there is none), or the entry ``name``."""
+        if self._internal_index is None:
+            if name is not None:
+                self._slice(name)  # raises
             return np.zeros(0)
-        return np.concatenate([context.get_discrete_state(i).CopyToVector()
-                               for i in self._internal_indices])
+        value = context.get_discrete_state(self._internal_index).CopyToVector()
+        return value if name is None else value[self._slice(name)]
 
     def set_internal_state(self, context, value, name=None):
-        """Overwrite the internal discrete state (tests and warm starts): one group by
-        ``name``, or all of them from one concatenated vector."""
+        """Overwrite the internal discrete state (tests and warm starts), or its entry
+        ``name``."""
         value = np.asarray(value, dtype=float)
         if name is not None:
-            self.internal_state(context, name)  # checks the name
-            context.SetDiscreteState(self._internal_groups[name], value)
-            return
-        sizes = [context.get_discrete_state(i).size() for i in self._internal_indices]
-        if value.shape != (sum(sizes),):
-            raise ValueError(f"internal state has {sum(sizes)} entries "
-                             f"({', '.join(self._internal_groups)}), got shape {value.shape}")
-        for index, part in zip(self._internal_indices, np.split(value, np.cumsum(sizes)[:-1])):
-            context.SetDiscreteState(index, part)
+            full = self.internal_state(context)
+            full[self._slice(name)] = value
+            value = full
+        context.SetDiscreteState(self._internal_index, value)
 
-    def _internal_views(self, discrete_state):
-        if not self._internal_indices:
-            return None
-        if self._single_group:
-            return discrete_state.get_mutable_value(self._internal_indices[0])
-        return tuple(discrete_state.get_mutable_value(i) for i in self._internal_indices)
+    def _internal(self, discrete_state):
+        return (None if self._internal_index is None
+                else discrete_state.get_mutable_value(self._internal_index))
 
     def _discrete_update(self, context, discrete_state):
-        # The hot path: two input evaluations and a few numpy views, nothing else.
+        # The hot path: two input evaluations and two numpy views, nothing else.
         self._update(context, self._state_port.Eval(context),
                      self._desired_state_port.Eval(context),
                      discrete_state.get_mutable_value(self._control_index),
-                     self._internal_views(discrete_state))
+                     self._internal(discrete_state))
+
+    def _is_initialized(self, internal):
+        """Whether ``internal`` has been initialised (laws with ``_initialize`` override it;
+        the default never re-initialises in a forced update)."""
+        return True
 
     def _initialization_update(self, context, discrete_state):
         self._initialize(context, self._state_port.Eval(context),
-                         self._desired_state_port.Eval(context),
-                         self._internal_views(discrete_state))
+                         self._desired_state_port.Eval(context), self._internal(discrete_state))
 
     def _forced_update(self, context, discrete_state):
-        if self._initializes and not self._is_initialized(self._internal_views(discrete_state)):
+        if self._initializes and not self._is_initialized(self._internal(discrete_state)):
             self._initialization_update(context, discrete_state)
         self._discrete_update(context, discrete_state)

@@ -20,7 +20,8 @@ class PdGains(Gains):
     """Joint PD gains (scalars or per-joint arrays).
 
     The scalar defaults suit the exo walker's hips and knees (about 90 kg walker, the nominal
-    model carrying the dynamics); the exo's description (``smclab.diagrams.robots.exo.Exo``) softens the ankles.
+    model carrying the dynamics); the exo's description (``smclab.diagrams.robots.exo.Exo``)
+    softens the ankles.
     """
 
     kp: float | np.ndarray = 900.0   # N m / rad

@@ -44,12 +44,17 @@ class RiseController(JointController):
     ``dI/dt = (ks+1) alpha2 e2 + beta1 sgn(e2)``, ``I(0) = 0``. At tick ``k`` the control uses
     ``I_k``, then ``I`` advances by forward Euler: ``I_{k+1} = I_k + T (...)``.
 
-    Internal discrete state, two named groups (:attr:`internal_state_names`): ``integral``
-    (``I``, n) and ``e2_initial`` (``e2(0)``, n). ``e2(0)`` is latched from the inputs by an
-    initialization event, so a Simulator sets it in ``Initialize()`` and the periodic update
-    tests nothing. It is NaN until latched: an update forced on a fresh context with
+    Internal discrete state ``[integral (I, n), e2_initial (e2(0), n)]``, entries named in
+    :attr:`internal_state_names` and read with ``internal_state(context, name)``.
+
+    ``e2(0)`` is latched from the inputs by an initialization event, so a Simulator sets it in
+    ``Initialize()`` and the periodic update tests nothing. With a discrete plant that is the
+    error at the initial state: Drake steps the plant (an unrestricted update) before the
+    controllers' discrete updates at the same instant, so the first tick, at t = 0, already
+    reads the state one plant step later and its ``u = (ks+1) (e2 - e2(0))`` is small but not
+    zero. ``e2(0)`` is NaN until latched: an update forced on a fresh context with
     ``CalcForcedDiscreteVariableUpdate`` (no Simulator) latches it first from the same inputs,
-    so the first forced update outputs ``u = 0`` just as the first tick of a simulation does.
+    so that first forced update outputs ``u = 0``.
 
     Parameters
     ----------
@@ -62,7 +67,7 @@ class RiseController(JointController):
     """
 
     def __init__(self, num_joints, gains=None, period=1e-3):
-        super().__init__(num_joints, period, internal_groups={
+        super().__init__(num_joints, period, internal_layout={
             "integral": np.zeros(num_joints), "e2_initial": np.full(num_joints, np.nan)})
         gains = self._set_gains(gains, RiseGains)
         n = self._n
@@ -77,13 +82,16 @@ class RiseController(JointController):
         return error[self._n:] + self._alpha1 * error[:self._n]
 
     def _initialize(self, context, x, x_desired, internal):
-        internal[1][:] = self._e2(x, x_desired)  # latch e2(0)
+        internal[self._n:] = self._e2(x, x_desired)  # latch e2(0)
 
     def _is_initialized(self, internal):
-        return not np.isnan(internal[1][0])
+        return not np.isnan(internal[self._n])
 
     def _update(self, context, x, x_desired, control_out, internal):
-        integral, e2_initial = internal  # I_k, advanced in place below; e2(0)
-        e2 = self._e2(x, x_desired)
+        n = self._n
+        error = x_desired - x  # (e1, de1/dt); as _e2, inlined on the hot path
+        e2 = error[n:] + self._alpha1 * error[:n]
+        integral = internal[:n]  # I_k, advanced in place below
+        e2_initial = internal[n:]
         control_out[:] = self._k * (e2 - e2_initial) + integral
         integral += self._k_alpha2_T * e2 + self._beta1_T * np.sign(e2)
