@@ -6,7 +6,7 @@ The picture (``DESIGN.md`` of the project has it drawn)::
     plant --state--> joint_state (MatrixGain) --> law            (and plant_state, if declared)
     stance schedule --stance--> law                              (walkers, if declared)
     disturbance --generalized_force--> plant                     (robot-sized, optional)
-    plant --body poses, velocities, accelerations--> ZMP;  plant --contact_results--> CoP
+    plant --state, generalized_acceleration--> ZMP;  plant --contact_results--> CoP
     every signal --> one multiplexed C++ logger at the controller period
 
 The transmission is the robot's: direct joint torque (arm, exo), or the NAO's position servo
@@ -23,10 +23,10 @@ from pydrake.systems.primitives import MatrixGain, TrajectorySource, ZeroOrderHo
 
 from smclab.diagrams.logs import LogLayout
 from smclab.diagrams.robots import get_robot
-from smclab.systems import actuators
-from smclab.systems.actuators import PdServo
+from smclab.systems.actuators import PdServo, TorqueToPositionTransformer
 from smclab.systems.controllers.registry import get_law
-from smclab.systems.zmp import CenterOfPressure, ZmpCalculator
+from smclab.systems.zmp import CenterOfPressure
+from smclab.systems.zmp_dynamics import InverseDynamicsZmp
 
 __all__ = ["ClosedLoop", "build_closed_loop"]
 
@@ -205,7 +205,7 @@ def _add_transformer(builder, plant, names, servo_gains, selector, period, torqu
     kp = servo_gains.kp_vector(names)
     servo = builder.AddNamedSystem("servo", PdServo(kp, servo_gains.kd, _effort_limits(plant)))
     transformer = builder.AddNamedSystem(
-        "torque_to_position", actuators.TorqueToPositionTransformer(kp, servo_gains.kd))
+        "torque_to_position", TorqueToPositionTransformer(kp, servo_gains.kd))
     sample = builder.AddNamedSystem("state_sample", ZeroOrderHold(period, 2 * n))
     builder.Connect(selector.get_output_port(), sample.get_input_port())
     builder.Connect(sample.get_output_port(), transformer.GetInputPort("state"))
@@ -216,23 +216,12 @@ def _add_transformer(builder, plant, names, servo_gains, selector, period, torqu
 
 
 def _add_balance(builder, plant, robot, logs):
-    """Multibody ZMP and contact CoP (and each foot's contact count), logged."""
-    zmp = builder.AddNamedSystem("zmp", ZmpCalculator(plant, planar=robot.planar))
-    if zmp.HasInputPort("state"):  # TEMPORARY until the port-based ZMP lands
-        builder.Connect(plant.get_state_output_port(), zmp.GetInputPort("state"))
-        builder.Connect(plant.get_generalized_acceleration_output_port(),
-                        zmp.GetInputPort("generalized_acceleration"))
-    else:
-        _connect_zmp(builder, plant, zmp)
+    """Multibody ZMP (floating-base inverse dynamics) and contact CoP (and each foot's
+    contact count), logged."""
+    zmp = builder.AddNamedSystem("zmp", InverseDynamicsZmp(plant))
+    builder.Connect(plant.get_state_output_port(), zmp.GetInputPort("state"))
+    builder.Connect(plant.get_generalized_acceleration_output_port(),
+                    zmp.GetInputPort("generalized_acceleration"))
     cop = builder.AddNamedSystem("cop", CenterOfPressure(plant, feet=robot.feet))
     builder.Connect(plant.get_contact_results_output_port(), cop.GetInputPort("contact_results"))
-    logs.add("zmp", zmp.GetOutputPort("zmp")).add("cop", cop.GetOutputPort("cop"))
-    logs.add("foot_contacts", cop.GetOutputPort("contact_count"))
-
-
-def _connect_zmp(builder, plant, zmp):
-    builder.Connect(plant.get_body_poses_output_port(), zmp.GetInputPort("body_poses"))
-    builder.Connect(plant.get_body_spatial_velocities_output_port(),
-                    zmp.GetInputPort("body_spatial_velocities"))
-    builder.Connect(plant.get_body_spatial_accelerations_output_port(),
-                    zmp.GetInputPort("body_spatial_accelerations"))
+    logs.add("zmp", zmp.GetOutputPort("zmp")).add("ground_contact", cop.GetOutputPort("summary"))

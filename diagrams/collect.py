@@ -41,14 +41,17 @@ def collect(loop, context):
             fast = loop.plant_rate_logs.read(context)[1]
         metadata["result"] = robot.diagnostics(plant_q, loop.plan, fast, plant.time_step())
         missing = np.full((times.size, 2), np.nan)
+        contact = logs.get("ground_contact")  # [cop x, cop y, normal force, per-foot counts]
         walker = {
-            "zmp": logs.get("zmp", missing), "cop": logs.get("cop", missing),
+            "zmp": logs.get("zmp", missing),
+            "cop": contact[:, :2] if contact is not None else missing,
             "base_position": robot.base_position(plant_q),
             "plant_q": plant_q, "plant_v": plant_v,
             "plant_position_names": plant.GetPositionNames(add_model_instance_prefix=False),
             "plant_velocity_names": plant.GetVelocityNames(add_model_instance_prefix=False),
             "zmp_desired": loop.plan.zmp_desired(times), "stance": logs.get("stance"),
-            "foot_contacts": logs.get("foot_contacts"), "feet": robot.feet,
+            "foot_contacts": contact[:, 3:] if contact is not None else None,
+            "feet": robot.feet,
         }
     json.dumps(metadata)  # fail here, not at save time, if something is not serialisable
     return RunResult(time=times, q=q, v=v, q_desired=logs["desired_state"][:, :n],

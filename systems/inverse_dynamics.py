@@ -178,11 +178,15 @@ class NominalModel:
     def _feet_on(self, stance):
         if stance is None:
             return ()
-        key = tuple(s > 0.5 for s in (stance.tolist() if isinstance(stance, np.ndarray)
-                                      else stance))
+        # The stance schedule repeats a few patterns: look them up by the raw bytes (cheaper
+        # than any elementwise test on a two-entry array).
+        stance = np.asarray(stance, dtype=float)
+        key = stance.tobytes()
         feet = self._stances.get(key)
         if feet is None:
-            feet = self._stances[key] = tuple(k for k, on in enumerate(key) if on)
+            feet = tuple(int(k) for k in np.flatnonzero(stance > 0.5))
+            if len(self._stances) < 64:  # a schedule of 0/1 flags; never grow without bound
+                self._stances[key] = feet
         return feet
 
     def solve(self, plant_state, a_star, stance=None):

@@ -345,7 +345,8 @@ class CenterOfPressure(LeafSystem):
     Input port ``contact_results`` (the plant's output). Outputs ``cop`` (2: world x, y; NaN
     while nothing touches the ground), ``normal_force`` (1, N) and, when ``feet`` is given,
     ``contact_count`` (one entry per foot: the number of point contacts it has with the ground;
-    a foot with heel and toe down counts 2). Point contacts only.
+    a foot with heel and toe down counts 2), and ``summary`` (all of them in that order, for a
+    logger). Point contacts only.
 
     The contact results are parsed once per context change into a cache entry
     ``[cop_x, cop_y, normal_force, counts...]`` that every output slices.
@@ -380,8 +381,17 @@ class CenterOfPressure(LeafSystem):
         self.DeclareVectorOutputPort("normal_force", 1, self._calc_normal)
         if self._feet:
             self.DeclareVectorOutputPort("contact_count", len(self._feet), self._calc_count)
+        # Everything in one port, computed in one callback without the cache: what a logger
+        # reads every tick (one Python call per sample instead of three).
+        self.DeclareVectorOutputPort("summary", size, self._calc_summary_port)
+
+    def _calc_summary_port(self, context, output):
+        self._summarize(context, output.get_mutable_value())
 
     def _calc_summary(self, context, value):
+        self._summarize(context, value.get_mutable_value())
+
+    def _summarize(self, context, summary):
         # One pass over the contacts in plain Python floats: with a handful of contacts the
         # pybind calls per contact dominate, and numpy arrays would only add their overhead.
         results = self._results.Eval(context)
@@ -407,7 +417,6 @@ class CenterOfPressure(LeafSystem):
             moment_y += y * fz - z * fy
             for slot in slots.get(body, ()):
                 counts[slot] += 1.0
-        summary = value.get_mutable_value()  # the cached array, written in place
         if loaded and total > 0:
             summary[:3] = moment_x / total, moment_y / total, total
         else:

@@ -1,0 +1,55 @@
+"""The inverse-dynamics ZMP equals the multibody formula (ZmpCalculator) to round-off."""
+
+import numpy as np
+import pytest
+
+from smclab.models.plants import make_exo_plant, make_nao_plant
+from smclab.systems.zmp import zmp_from_accelerations
+from smclab.systems.zmp_dynamics import InverseDynamicsZmp
+
+
+def _zmp(system, state, vdot):
+    context = system.CreateDefaultContext()
+    system.GetInputPort("state").FixValue(context, state)
+    system.GetInputPort("generalized_acceleration").FixValue(context, vdot)
+    return system.GetOutputPort("zmp").Eval(context)
+
+
+@pytest.mark.parametrize("name", ["exo", "nao"])
+def test_two_independent_computations_of_the_zmp_agree(name):
+    plant = make_exo_plant(0.0, ground=False) if name == "exo" else make_nao_plant()
+    system = InverseDynamicsZmp(plant)
+    context = plant.CreateDefaultContext()
+    rng = np.random.default_rng(7)
+    nq, nv = plant.num_positions(), plant.num_velocities()
+    for _ in range(10):
+        q = plant.GetPositions(context) + rng.uniform(-0.3, 0.3, nq)
+        plant.SetPositions(context, q)  # the NAO's quaternion: renormalised below
+        if name == "nao":
+            q[:4] /= np.linalg.norm(q[:4])
+            plant.SetPositions(context, q)
+        v = rng.uniform(-1, 1, nv)
+        vdot = rng.uniform(-2, 2, nv)
+        plant.SetVelocities(context, v)
+        state = np.concatenate([plant.GetPositions(context), v])
+        reference = zmp_from_accelerations(plant, context, vdot, planar=name == "exo")
+        ours = _zmp(system, state, vdot)
+        np.testing.assert_allclose(ours[0], reference[0], atol=1e-9)
+        if name == "nao":
+            np.testing.assert_allclose(ours[1], reference[1], atol=1e-9)
+        else:
+            assert ours[1] == 0.0  # the planar base takes no lateral moment
+
+
+def test_flight_has_no_zmp_and_a_fixed_base_is_refused():
+    plant = make_exo_plant(0.0, ground=False)
+    system = InverseDynamicsZmp(plant)
+    nv = plant.num_velocities()
+    state = np.concatenate([plant.GetPositions(plant.CreateDefaultContext()), np.zeros(nv)])
+    vdot = np.zeros(nv)
+    vdot[1] = -9.81  # the whole body in free fall: no external force
+    assert np.all(np.isnan(_zmp(system, state, vdot)))
+    from smclab.models.plants import make_arm_plant
+
+    with pytest.raises(ValueError, match="floating"):
+        InverseDynamicsZmp(make_arm_plant(0.0))
