@@ -111,9 +111,7 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
     names = tuple(j.name() for j in joints)
     n = len(joints)
     state = plant.get_state_output_port()
-    selector = builder.AddNamedSystem("joint_state", MatrixGain(
-        plant.MakeStateSelectorMatrix([j.index() for j in joints])))
-    builder.Connect(state, selector.get_input_port())
+    joint_state = _joint_state(builder, plant, joints)
     reference = builder.AddNamedSystem("reference", plan.make_reference())
     stance = None
     if plan.stance is not None:
@@ -127,13 +125,13 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
     servo_law = robot.servo is not None and spec.servo_form
     controller = None
     if servo_law:
-        control = _add_servo(builder, plant, names, gains, selector, period,
+        control = _add_servo(builder, plant, names, gains, joint_state, period,
                              reference.GetOutputPort("desired_state"))
     else:
         kwargs = {"model": model} if model is not None else {}
         controller = builder.AddNamedSystem(
             "controller", spec.controller(n, gains, period, **kwargs))
-        builder.Connect(selector.get_output_port(), controller.GetInputPort("state"))
+        builder.Connect(joint_state, controller.GetInputPort("state"))
         for port in ("desired_state", "desired_acceleration"):
             builder.Connect(reference.GetOutputPort(port), controller.GetInputPort(port))
         if controller.HasInputPort("plant_state"):
@@ -145,7 +143,7 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
             builder.Connect(stance.get_output_port(), controller.GetInputPort("stance"))
         control = controller.GetOutputPort("control")
         if robot.servo is not None:
-            control = _add_transformer(builder, plant, names, robot.servo, selector, period,
+            control = _add_transformer(builder, plant, names, robot.servo, joint_state, period,
                                        control)
     builder.Connect(control, plant.get_actuation_input_port())
     logs = LogLayout(builder, period)
@@ -179,12 +177,23 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
                       plant_rate_logs, names, metadata)
 
 
+def _joint_state(builder, plant, joints):
+    """The actuated joints' (q, v): the plant's state itself when it is exactly that (a fixed
+    base in actuator order), else a C++ ``MatrixGain`` selecting it."""
+    select = plant.MakeStateSelectorMatrix([j.index() for j in joints])
+    if select.shape[0] == select.shape[1] and np.array_equal(select, np.eye(select.shape[0])):
+        return plant.get_state_output_port()
+    selector = builder.AddNamedSystem("joint_state", MatrixGain(select))
+    builder.Connect(plant.get_state_output_port(), selector.get_input_port())
+    return selector.get_output_port()
+
+
 def _effort_limits(plant):
     return np.array([plant.get_joint_actuator(a).effort_limit()
                      for a in plant.GetJointActuatorIndices()])
 
 
-def _add_servo(builder, plant, names, gains, selector, period, desired_state):
+def _add_servo(builder, plant, names, gains, joint_state, period, desired_state):
     """The stock position servo on ``q_cmd = q_d`` (held every ``period``)."""
     n = len(names)
     servo = builder.AddNamedSystem("servo", PdServo(gains.kp_vector(names), gains.kd,
@@ -195,11 +204,11 @@ def _add_servo(builder, plant, names, gains, selector, period, desired_state):
     builder.Connect(desired_state, positions.get_input_port())
     builder.Connect(positions.get_output_port(), hold.get_input_port())
     builder.Connect(hold.get_output_port(), servo.GetInputPort("command"))
-    builder.Connect(selector.get_output_port(), servo.GetInputPort("state"))
+    builder.Connect(joint_state, servo.GetInputPort("state"))
     return servo.GetOutputPort("control")
 
 
-def _add_transformer(builder, plant, names, servo_gains, selector, period, torque):
+def _add_transformer(builder, plant, names, servo_gains, joint_state, period, torque):
     """Servo driven by a torque law: ``q_cmd = q_k + Kp^-1 (tau + Kd v_k)`` at the law's ticks."""
     n = len(names)
     kp = servo_gains.kp_vector(names)
@@ -207,11 +216,11 @@ def _add_transformer(builder, plant, names, servo_gains, selector, period, torqu
     transformer = builder.AddNamedSystem(
         "torque_to_position", TorqueToPositionTransformer(kp, servo_gains.kd))
     sample = builder.AddNamedSystem("state_sample", ZeroOrderHold(period, 2 * n))
-    builder.Connect(selector.get_output_port(), sample.get_input_port())
+    builder.Connect(joint_state, sample.get_input_port())
     builder.Connect(sample.get_output_port(), transformer.GetInputPort("state"))
     builder.Connect(torque, transformer.GetInputPort("torque"))
     builder.Connect(transformer.GetOutputPort("position_command"), servo.GetInputPort("command"))
-    builder.Connect(selector.get_output_port(), servo.GetInputPort("state"))
+    builder.Connect(joint_state, servo.GetInputPort("state"))
     return servo.GetOutputPort("control")
 
 
