@@ -27,49 +27,22 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(message)
 
 
-def _positive_float(name):
+def _number(name, kind=float, minimum=0.0, strict=True):
+    """An argparse type: a finite ``kind`` above ``minimum`` (or at least, if not ``strict``)."""
+    noun = "an integer" if kind is int else "a number"
+
     def parse(text):
         try:
-            value = float(text)
+            value = kind(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}") from None
-        if not math.isfinite(value) or value <= 0:
-            raise argparse.ArgumentTypeError(f"{name} must be finite and > 0, got {text!r}")
+            raise argparse.ArgumentTypeError(f"{name} must be {noun}, got {text!r}") from None
+        if not math.isfinite(value) or (value <= minimum if strict else value < minimum):
+            bound = f"> {minimum:g}" if strict else f">= {minimum:g}"
+            raise argparse.ArgumentTypeError(f"{name} must be finite and {bound}, got {text!r}"
+                                             if kind is float else
+                                             f"{name} must be {bound}, got {text!r}")
         return value
     return parse
-
-
-def _positive_int(name):
-    def parse(text):
-        try:
-            value = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be an integer, got {text!r}") from None
-        if value < 1:
-            raise argparse.ArgumentTypeError(f"{name} must be >= 1, got {text!r}")
-        return value
-    return parse
-
-
-def _non_negative_int(text):
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"--seed must be an integer, got {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"--seed must be >= 0, got {text!r}")
-    return value
-
-
-def _percent(text):
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"--disturbance must be a percentage, got {text!r}") from None
-    if not math.isfinite(value) or value < 0:
-        raise argparse.ArgumentTypeError(f"--disturbance must be finite and >= 0, got {text!r}")
-    return value
 
 
 def parse_gain_overrides(items):
@@ -98,10 +71,11 @@ def build_parser():
     run.add_argument("setup")
     run.add_argument("--controller")
     run.add_argument("--scenario")
-    run.add_argument("--duration", type=_positive_float("--duration"))
+    run.add_argument("--duration", type=_number("--duration"))
     run.add_argument("--gain", action="append", metavar="NAME=VALUE", default=[])
-    run.add_argument("--disturbance", type=_percent, metavar="PERCENT")
-    run.add_argument("--seed", type=_non_negative_int, default=0)
+    run.add_argument("--disturbance", type=_number("--disturbance", minimum=0.0, strict=False),
+                     metavar="PERCENT")
+    run.add_argument("--seed", type=_number("--seed", int, 0, strict=False), default=0)
     run.add_argument("--out", type=Path)
     run.add_argument("--quiet", action="store_true")
 
@@ -109,17 +83,17 @@ def build_parser():
     tune.add_argument("setup")
     tune.add_argument("--controller", required=True)
     tune.add_argument("--optimizer", required=True)
-    tune.add_argument("--population", type=_positive_int("--population"),
+    tune.add_argument("--population", type=_number("--population", int, 1, strict=False),
                       help="PSO particles, or HS memory size and batch (default 20, >= 2)")
-    tune.add_argument("--iterations", type=_positive_int("--iterations"),
+    tune.add_argument("--iterations", type=_number("--iterations", int, 1, strict=False),
                       help="PSO swarm evaluations, or HS batches counting the initial memory "
                            "(default 50)")
-    tune.add_argument("--seed", type=_non_negative_int, default=0)
-    tune.add_argument("--duration", type=_positive_float("--duration"),
+    tune.add_argument("--seed", type=_number("--seed", int, 0, strict=False), default=0)
+    tune.add_argument("--duration", type=_number("--duration"),
                       help="simulated seconds per evaluation (default 10)")
     tune.add_argument("--gains", metavar="NAME,NAME", help="gains to tune (default: the paper's)")
     workers = tune.add_mutually_exclusive_group()
-    workers.add_argument("--workers", type=_positive_int("--workers"),
+    workers.add_argument("--workers", type=_number("--workers", int, 1, strict=False),
                          help="evaluate each batch in N local processes")
     workers.add_argument("--dask", metavar="ADDRESS|local",
                          help="evaluate on a Dask scheduler, or a LocalCluster started for the run")

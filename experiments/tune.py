@@ -31,9 +31,6 @@ TUNABLE_SETUPS = {"arm": {"twisting": 0.001629, "rise": 0.001139}}  # arm paper 
 OPTIMIZER_NAMES = {"pso": "PSO", "hs": "harmony search"}
 
 
-class _UsageError(ValueError):
-    """A bad ``tune`` argument (the CLI prints it and exits with status 2)."""
-
 
 def optimizer_settings(optimizer, population=None, iterations=None):
     """Keyword arguments of the optimiser's ``minimize`` for a population and iteration count.
@@ -48,17 +45,17 @@ def optimizer_settings(optimizer, population=None, iterations=None):
         For an unknown optimiser, a population under 2 or too few iterations.
     """
     if optimizer not in OPTIMIZERS:
-        raise _UsageError(f"unknown optimizer {optimizer!r}; valid: {', '.join(OPTIMIZERS)}")
+        raise ValueError(f"unknown optimizer {optimizer!r}; valid: {', '.join(OPTIMIZERS)}")
     population = PAPER["population"] if population is None else population
     iterations = PAPER["iterations"] if iterations is None else iterations
     if population < 2:
-        raise _UsageError(f"--population must be >= 2, got {population}")
+        raise ValueError(f"--population must be >= 2, got {population}")
     if iterations < 1:
-        raise _UsageError(f"--iterations must be >= 1, got {iterations}")
+        raise ValueError(f"--iterations must be >= 1, got {iterations}")
     if optimizer == "pso":
         return {"population": population, "iterations": iterations}
     if iterations < 2:
-        raise _UsageError("hs needs --iterations >= 2 (the first one fills the harmony memory)")
+        raise ValueError("hs needs --iterations >= 2 (the first one fills the harmony memory)")
     return {"memory_size": population, "batch": population,
             "improvisations": (iterations - 1) * population}
 
@@ -78,10 +75,10 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
     """
     if setup not in TUNABLE_SETUPS:
         get_setup(setup)  # an unknown setup: ValueError listing the valid ones
-        raise _UsageError(f"tuning is available for: {', '.join(TUNABLE_SETUPS)}")
+        raise ValueError(f"tuning is available for: {', '.join(TUNABLE_SETUPS)}")
     get_law(controller)  # an unknown law: ValueError listing the registered ones
     if controller not in TUNABLE_SETUPS[setup]:
-        raise _UsageError(f"{setup} tuning compares the paper's laws: "
+        raise ValueError(f"{setup} tuning compares the paper's laws: "
                           f"{', '.join(TUNABLE_SETUPS[setup])}; got {controller!r}")
     duration = DEFAULT_DURATION if duration is None else duration
     cost = arm_cost(controller, gains, duration=duration)
@@ -90,7 +87,7 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
     strategy_class = ParticleSwarm if optimizer == "pso" else HarmonySearch
     strategy_class(bounds, **settings)  # validate now, before a worker starts
     if checkpoint is not None and Path(checkpoint).is_dir():
-        raise _UsageError(f"--checkpoint {checkpoint} is a directory")
+        raise ValueError(f"--checkpoint {checkpoint} is a directory")
     with open_executor(workers=workers, dask=dask) as executor:
         result = OPTIMIZERS[optimizer](cost, bounds, seed=seed, executor=executor,
                                        checkpoint=checkpoint, progress=progress,
@@ -154,10 +151,10 @@ def run_tune(args):
     if args.gains is not None:
         names = [n.strip() for n in args.gains.split(",")]
         if not all(names):
-            raise _UsageError(f"--gains expects NAME,NAME, got {args.gains!r}")
+            raise ValueError(f"--gains expects NAME,NAME, got {args.gains!r}")
     out = args.out or Path("results") / f"tune-{args.setup}-{args.controller}-{args.optimizer}"
     if out.exists() and not out.is_dir():
-        raise _UsageError(f"--out {out} exists and is not a directory")
+        raise ValueError(f"--out {out} exists and is not a directory")
     start = time.perf_counter()
     result = tune(args.setup, args.controller, args.optimizer, gains=names,
                   population=args.population, iterations=args.iterations, seed=args.seed,

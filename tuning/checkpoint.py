@@ -8,11 +8,11 @@ is replaced atomically (temporary file, ``fsync``, rename): a search killed at a
 either the previous checkpoint or the new one, never half of one.
 """
 
-import contextlib
 import json
 import os
-import tempfile
 from pathlib import Path
+
+from smclab.analysis.io import atomic_path
 
 __all__ = ["CHECKPOINT_FORMAT", "load_checkpoint", "save_checkpoint"]
 
@@ -21,20 +21,12 @@ CHECKPOINT_FORMAT = "smclab-tuning-checkpoint/1"
 
 def save_checkpoint(path, identity, state):
     """Atomically write ``{"format", "identity", "state"}`` to ``path``."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     text = json.dumps({"format": CHECKPOINT_FORMAT, "identity": identity, "state": state})
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w") as handle:
+    with atomic_path(path, suffix=".tmp") as tmp:
+        with open(tmp, "w") as handle:
             handle.write(text)
             handle.flush()
             os.fsync(handle.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-        raise
 
 
 def load_checkpoint(path, identity):
