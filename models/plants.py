@@ -23,9 +23,11 @@ __all__ = ["make_arm_plant", "make_exo_plant", "make_nao_plant", "plant_config"]
 
 
 def plant_config(time_step):
-    """The ``MultibodyPlantConfig`` of every smclab plant: ``time_step`` s, SAP (lagged)."""
+    """The ``MultibodyPlantConfig`` of every smclab plant: ``time_step`` s, SAP (lagged), point
+    contact (every contact of ours is a sphere on a half space or a box; Drake's default
+    hydroelastic-with-fallback gives the same forces here, about 10 % slower)."""
     return MultibodyPlantConfig(time_step=float(time_step),
-                                discrete_contact_approximation="lagged")
+                                discrete_contact_approximation="lagged", contact_model="point")
 
 
 def _new_plant(time_step, builder):
