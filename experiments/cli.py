@@ -5,6 +5,7 @@ Bad arguments exit with status 2 and one line on stderr; results are written ato
 
 import argparse
 import math
+import os
 import sys
 from pathlib import Path
 
@@ -161,8 +162,7 @@ def _format_metrics(metrics):
 def cmd_run(args):
     robot = get_robot(_resolve_choice("setup", args.setup, available_setups(), None))
     law = get_law(args.controller or get_setup(robot.name).paper_laws[0]).name
-    scenario = _resolve_choice("scenario", args.scenario, list(robot.scenarios),
-                               robot.default_scenario)
+    scenario = robot.check_scenario(args.scenario)  # ValueError names the valid ones
     gains = robot.gains(law, parse_gain_overrides(args.gain))  # ValueError names a bad gain
     duration = robot.default_duration if args.duration is None else args.duration
     out = args.out or Path("results") / "-".join(x for x in (robot.name, law, scenario) if x)
@@ -227,6 +227,9 @@ def main(argv=None):
     except (UsageError, ValueError) as error:
         print(f"smclab: error: {error}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # the reader went away (smclab list | head): stop quietly
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
     except OSError as error:  # e.g. --out names a file or an unwritable folder
         print(f"smclab: error: {error.strerror or error}: {error.filename or ''}",
               file=sys.stderr)

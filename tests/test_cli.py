@@ -65,6 +65,9 @@ def test_run_writes_results(tmp_path, capsys):
     (["run", "arm", "--controller", "twisting", "--gain", "c2=40"], "c1"),
     (["run", "arm", "--duration", "-2"], "--duration"),
     (["run", "arm", "--duration", "inf"], "--duration"),
+    (["run", "exo", "--scenario", "uphill"], "uphill"),
+    (["run", "nao", "--controller", "rise", "--gain", "ks=-3"], "ks"),
+    (["run", "nao", "--disturbance", "50"], "kicks"),
     (["frobnicate"], "frobnicate"),
 ])
 def test_bad_input_exits_2_with_one_line(args, culprit, tmp_path):
