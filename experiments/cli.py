@@ -10,7 +10,7 @@ import sys
 from pathlib import Path
 
 from smclab.analysis.io import write_json, write_text
-from smclab.diagrams import SimulationDiverged, get_robot, run
+from smclab.diagrams import SimulationDiverged, build_closed_loop, get_robot, simulate
 from smclab.experiments.setups import available_setups, get_setup
 from smclab.systems.controllers.registry import LAWS, get_law
 
@@ -166,11 +166,14 @@ def cmd_run(args):
     gains = robot.gains(law, parse_gain_overrides(args.gain))  # ValueError names a bad gain
     duration = robot.default_duration if args.duration is None else args.duration
     out = args.out or Path("results") / "-".join(x for x in (robot.name, law, scenario) if x)
-    out.mkdir(parents=True, exist_ok=True)  # fail on a bad --out before simulating
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"--out {out} is not a folder")
     disturbance = "default" if args.disturbance is None else args.disturbance
-    result = run(robot, law, gains, scenario=scenario, duration=duration,
-                 disturbance=disturbance, seed=args.seed,
-                 progress=None if not args.quiet else False)
+    # Build first: every bad argument is refused before anything is written.
+    loop = build_closed_loop(robot, law, gains, scenario=scenario, duration=duration,
+                             disturbance=disturbance, seed=args.seed)
+    out.mkdir(parents=True, exist_ok=True)  # an unwritable --out fails before simulating
+    result = simulate(loop, duration, progress=None if not args.quiet else False)
     setup = get_setup(robot.name)
     metrics = setup.metrics(result)
     result.save(out / "run.npz")
