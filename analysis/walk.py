@@ -109,11 +109,13 @@ def zmp_margin(result, every=1):
     return margin
 
 
-def cop_in_sole_share(result, every=1):
-    """Share of single-support samples (one foot in contact) whose CoP lies inside that sole.
+def cop_in_sole_share(result, every=1, inside=1e-3):
+    """Share of single-support samples (one foot in contact) whose CoP lies at least
+    ``inside`` (m) within the hull of that sole's contact points.
 
-    NaN when the run has no single support. A walker rocking on its sole edges has its CoP
-    on (not inside) the sole's boundary, so this measures flat-footed walking.
+    NaN when the run has no single support. With point contacts the CoP never leaves that
+    hull; a foot rocking on an edge or a corner puts it on the boundary, so this measures how
+    much of single support the stance foot spends flat.
     """
     robot = _robot(result)
     rows = np.arange(0, result.time.size, max(1, int(every)))
@@ -122,13 +124,13 @@ def cop_in_sole_share(result, every=1):
     if single.size == 0:
         return float("nan")
     soles = _soles(result, robot, rows[single])
-    inside = 0
+    flat = 0
     for i, r in enumerate(single):
         foot = result.feet[int(np.flatnonzero(contact[r])[0])]
         cop = result.cop[rows[r]]
-        if np.all(np.isfinite(cop)) and _margin(robot, cop, soles[foot][i]) > 1e-4:
-            inside += 1
-    return inside / single.size
+        if np.all(np.isfinite(cop)) and _margin(robot, cop, soles[foot][i]) > inside:
+            flat += 1
+    return flat / single.size
 
 
 def walk_measures(result, every=10):

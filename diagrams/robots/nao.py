@@ -9,7 +9,6 @@ from smclab.models.plants import make_nao_plant
 from smclab.models.terrain import Carpet
 from smclab.planning.nao.ik import LEG_JOINTS
 from smclab.planning.nao.walk import WalkParameters, plan_walk
-from smclab.planning.nao.zmp_reference import SOLE_BOX
 from smclab.systems.actuators import PdServoGains
 from smclab.systems.controllers import RiseGains, TwistingGains
 from smclab.systems.disturbances import BallKick
@@ -38,10 +37,11 @@ KICK = {
 
 
 def _sole(y_sign):
-    x0, x1, y0, y1 = SOLE_BOX
-    if y_sign < 0:
-        y0, y1 = -y1, -y0
-    return np.array([[x, y, -SOLE_DEPTH] for x in (x0, x1) for y in (y0, y1)])
+    """The foot's ground contact points in its ankle frame: its four sole spheres' lowest
+    points (nao_v5.urdf: x -0.05 and 0.10, y -0.033 and 0.045 on the left foot, mirrored on
+    the right, on the sole plane)."""
+    ys = (-0.033, 0.045) if y_sign > 0 else (-0.045, 0.033)
+    return np.array([[x, y, -SOLE_DEPTH] for x in (-0.05, 0.10) for y in ys])
 
 
 class Nao(Robot):
