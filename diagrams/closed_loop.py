@@ -225,7 +225,7 @@ def _add_transformer(builder, plant, names, servo_gains, joint_state, period, to
 
 
 def _add_balance(builder, plant, robot, logs):
-    """Multibody ZMP (floating-base inverse dynamics) and contact CoP (and each foot's
+    """Multibody ZMP (floating-base inverse dynamics, C++) and contact CoP (and each foot's
     contact count), logged."""
     zmp = builder.AddNamedSystem("zmp", InverseDynamicsZmp(plant))
     builder.Connect(plant.get_state_output_port(), zmp.GetInputPort("state"))

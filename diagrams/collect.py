@@ -42,8 +42,10 @@ def collect(loop, context):
         metadata["result"] = robot.diagnostics(plant_q, loop.plan, fast, plant.time_step())
         missing = np.full((times.size, 2), np.nan)
         contact = logs.get("ground_contact")  # [cop x, cop y, normal force, per-foot counts]
+        zmp = logs.get("zmp", missing)
+        zmp = np.where(np.isfinite(zmp), zmp, np.nan)  # the C++ ZMP is +inf where undefined
         walker = {
-            "zmp": logs.get("zmp", missing),
+            "zmp": zmp,
             "cop": contact[:, :2] if contact is not None else missing,
             "base_position": robot.base_position(plant_q),
             "plant_q": plant_q, "plant_v": plant_v,

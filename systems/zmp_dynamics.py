@@ -1,4 +1,4 @@
-"""The multibody ZMP through the floating base's inverse dynamics: one C++ call per sample.
+"""The multibody ZMP through the floating base's inverse dynamics, with no Python per sample.
 
 For a walker whose only external forces besides gravity are ground contacts (and pushes), the
 unactuated (floating-base) rows of the inverse dynamics ``M vdot + C v - tau_g`` are the
@@ -10,36 +10,43 @@ about which ``F`` has no horizontal moment is
 ``x_zmp = -tau_O,y / f_z``,  ``y_zmp = tau_O,x / f_z``.
 
 This is the multibody formula of DESIGN section 5 (``ZmpCalculator``) rearranged by Newton and
-Euler: the rate of the robot's momentum equals gravity plus ``F``. Drake computes the sums
-over the bodies in C++ (``CalcInverseDynamics``), so a sample costs a handful of pybind calls
-instead of per-body conversions; ``tests/test_zmp_dynamics.py`` checks it against
-``zmp_from_accelerations`` to round-off. A planar (sagittal) walker's base has no lateral
-rows: its ``y_zmp`` is 0.
+Euler: the rate of the robot's momentum equals gravity plus ``F``. ``InverseDynamicsZmp`` is a
+diagram of Drake's C++ ``InverseDynamics`` and a ``SymbolicVectorSystem`` holding the formula
+above, so a sample costs no Python; ``tests/test_zmp_dynamics.py`` checks it against
+``zmp_from_accelerations`` to round-off. A planar (sagittal) walker's base has no lateral rows:
+its ``y_zmp`` is 0.
 """
 
 import numpy as np
-from pydrake.multibody.tree import JacobianWrtVariable, MultibodyForces
-from pydrake.systems.framework import LeafSystem
+from pydrake.multibody.tree import JacobianWrtVariable
+from pydrake.symbolic import Expression, MakeVectorVariable, if_then_else
+from pydrake.systems.controllers import InverseDynamics
+from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.primitives import Multiplexer, SymbolicVectorSystem
 
 __all__ = ["InverseDynamicsZmp"]
 
 
-class InverseDynamicsZmp(LeafSystem):
-    """LeafSystem: the multibody ZMP of ``plant`` from its floating base's inverse dynamics.
+class InverseDynamicsZmp(Diagram):
+    """The multibody ZMP of ``plant`` from its floating base's inverse dynamics (C++ only).
 
     Input ports ``state`` and ``generalized_acceleration`` (the plant's outputs of those names);
-    output ``zmp`` (2: world x, y; NaN while the external vertical force is not positive). The
-    system keeps its own context of ``plant`` (one ``SetPositionsAndVelocities`` per sample).
+    output ``zmp`` (2: world x, y). In flight (no upward external force) the output is ``+inf``:
+    Drake's symbolic expressions cannot hold a NaN, so readers treat a non-finite ZMP as
+    undefined (``smclab.diagrams.collect`` stores NaN).
 
     Parameters
     ----------
     plant : MultibodyPlant
-        Finalized, gravity along -z, with unactuated base velocities (a walker).
+        Finalized, gravity along -z, with unactuated base velocities (a walker) whose base
+        Jacobian is constant and whose base origin is linear in the positions (the NAO's
+        quaternion joint, the exo's prismatic-prismatic-revolute chain).
 
     Raises
     ------
     ValueError
-        For a plant without unactuated velocities or with gravity not along -z.
+        For a fixed base, gravity not along -z, or a base this closed form does not cover (use
+        ``ZmpCalculator`` there).
     """
 
     def __init__(self, plant):
@@ -47,61 +54,74 @@ class InverseDynamicsZmp(LeafSystem):
         g = np.asarray(plant.gravity_field().gravity_vector())
         if not (g[0] == 0 and g[1] == 0 and g[2] < 0):
             raise ValueError(f"the ZMP needs gravity along -z, got {g.tolist()}")
-        self._plant = plant
-        self._context = plant.CreateDefaultContext()
-        self._base, self._u = _floating_base(plant)
-        self._frame = self._base.body_frame()
-        self._forces = MultibodyForces(plant)
-        self._weight = -g[2] * plant.CalcTotalMass(self._context)
-        self._pinv = self._constant_pinv()
-        nx = plant.num_positions() + plant.num_velocities()
-        self._state = self.DeclareVectorInputPort("state", nx)
-        self._vdot = self.DeclareVectorInputPort("generalized_acceleration",
-                                                 plant.num_velocities())
-        self.DeclareVectorOutputPort("zmp", 2, self._calc)
-
-    def _base_jacobian(self):
-        plant = self._plant
-        J = plant.CalcJacobianSpatialVelocity(self._context, JacobianWrtVariable.kV,
-                                              self._frame, np.zeros(3), plant.world_frame(),
-                                              plant.world_frame())
-        return J[:, self._u]
-
-    def _constant_pinv(self):
-        """``pinv(J_u^T)`` when ``J_u`` does not depend on the configuration (the NAO's
-        quaternion joint and the exo's planar one: both are world-aligned), else ``None``."""
-        rng = np.random.default_rng(0)
-        samples = []
-        for _ in range(3):
-            q = self._plant.GetPositions(self._context)
-            self._plant.SetPositions(self._context, q + rng.uniform(-0.3, 0.3, q.size))
-            samples.append(self._base_jacobian())
-        self._plant.SetDefaultContext(self._context)
-        if all(np.allclose(s, samples[0], atol=1e-12) for s in samples):
-            return np.linalg.pinv(samples[0].T)
-        return None
-
-    def wrench(self, state, vdot):
-        """External wrench on the robot at the world origin, ``(tau_O, f)`` (world frame)."""
-        plant, context = self._plant, self._context
-        plant.SetPositionsAndVelocities(context, state)
-        plant.CalcForceElementsContribution(context, self._forces)  # gravity
-        tau_u = plant.CalcInverseDynamics(context, vdot, self._forces)[self._u]
-        pinv = self._pinv if self._pinv is not None else np.linalg.pinv(self._base_jacobian().T)
-        F = pinv.dot(tau_u)
-        p = plant.EvalBodyPoseInWorld(context, self._base).translation()
-        # tau_O = tau_B + p x f, written out (np.cross costs more than the rest of a sample).
+        base, u = _floating_base(plant)
+        pinv, A, b = _base_maps(plant, base, u)
+        nq, nv = plant.num_positions(), plant.num_velocities()
+        weight = -g[2] * plant.CalcTotalMass(plant.CreateDefaultContext())
+        # The formula, as expressions of [generalized force (nv), state (nq + nv)].
+        w = MakeVectorVariable(nv + nq + nv, "w")
+        F = _linear(pinv, w[u])
+        p = _linear(A, w[nv:nv + nq], b)
         f = F[3:]
-        cross = np.array([p[1] * f[2] - p[2] * f[1], p[2] * f[0] - p[0] * f[2],
-                          p[0] * f[1] - p[1] * f[0]])
-        return F[:3] + cross, f
+        tau_x = F[0] + p[1] * f[2] - p[2] * f[1]
+        tau_y = F[1] + p[2] * f[0] - p[0] * f[2]
+        loaded = f[2] > 1e-9 * weight
+        inf = Expression(np.inf)
+        zmp = [if_then_else(loaded, -tau_y / f[2], inf),
+               if_then_else(loaded, tau_x / f[2], inf)]
+        builder = DiagramBuilder()
+        dynamics = builder.AddNamedSystem("inverse_dynamics", InverseDynamics(
+            plant, InverseDynamics.InverseDynamicsMode.kInverseDynamics))
+        mux = builder.AddNamedSystem("force_and_state", Multiplexer([nv, nq + nv]))
+        formula = builder.AddNamedSystem("zmp_formula", SymbolicVectorSystem(
+            state=[], input=w, output=zmp, time_period=0.0))
+        builder.Connect(dynamics.get_output_port_generalized_force(), mux.get_input_port(0))
+        builder.Connect(mux.get_output_port(), formula.get_input_port())
+        builder.ExportInput(dynamics.get_input_port_estimated_state(), "state")
+        builder.ConnectInput("state", mux.get_input_port(1))
+        builder.ExportInput(dynamics.get_input_port_desired_acceleration(),
+                            "generalized_acceleration")
+        builder.ExportOutput(formula.get_output_port(), "zmp")
+        builder.BuildInto(self)
 
-    def _calc(self, context, output):
-        tau, f = self.wrench(self._state.Eval(context), self._vdot.Eval(context))
-        if f[2] <= 1e-9 * self._weight:  # no ground reaction (flight): no ZMP
-            output.SetFromVector([np.nan, np.nan])
-        else:
-            output.SetFromVector([-tau[1] / f[2], tau[0] / f[2]])
+
+def _linear(M, x, c=None):
+    """``M x + c`` as expressions, from the non-zero entries only (short expression trees)."""
+    c = np.zeros(M.shape[0]) if c is None else c
+    return [sum((float(M[i, k]) * x[k] for k in np.flatnonzero(np.abs(M[i]) > 1e-15)),
+                Expression(float(c[i]))) for i in range(M.shape[0])]
+
+
+def _base_maps(plant, base, u, trials=3):
+    """``(pinv(J_u^T), A, b)``: the wrench from the base's generalized forces and the base
+    origin ``p_B = A q + b``, checked constant (and linear) over random configurations."""
+    context = plant.CreateDefaultContext()
+    q0 = plant.GetPositions(context)
+    rng = np.random.default_rng(0)
+
+    def sample(q):
+        plant.SetPositions(context, q)
+        J = plant.CalcJacobianSpatialVelocity(context, JacobianWrtVariable.kV,
+                                              base.body_frame(), np.zeros(3),
+                                              plant.world_frame(), plant.world_frame())
+        return J[:, u], plant.EvalBodyPoseInWorld(context, base).translation()
+
+    J0, p0 = sample(q0)
+    A = np.empty((3, q0.size))
+    for k in range(q0.size):  # p_B is linear for the bases covered: one-sided steps are exact
+        step = np.zeros(q0.size)
+        step[k] = 1.0
+        A[:, k] = sample(q0 + step)[1] - p0
+    b = p0 - A.dot(q0)
+    for _ in range(trials):
+        q = q0 + rng.uniform(-0.5, 0.5, q0.size)
+        plant.SetPositions(context, q)
+        q = plant.GetPositions(context)  # a quaternion comes back normalised
+        J, p = sample(q)
+        if not (np.allclose(J, J0, atol=1e-12) and np.allclose(p, A.dot(q) + b, atol=1e-9)):
+            raise ValueError(f"base {base.name()!r}: its Jacobian is not constant or its origin "
+                             "not linear in q; use ZmpCalculator")
+    return np.linalg.pinv(J0.T), A, b
 
 
 def _floating_base(plant):

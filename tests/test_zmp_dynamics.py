@@ -48,7 +48,7 @@ def test_flight_has_no_zmp_and_a_fixed_base_is_refused():
     state = np.concatenate([plant.GetPositions(plant.CreateDefaultContext()), np.zeros(nv)])
     vdot = np.zeros(nv)
     vdot[1] = -9.81  # the whole body in free fall: no external force
-    assert np.all(np.isnan(_zmp(system, state, vdot)))
+    assert np.all(np.isposinf(_zmp(system, state, vdot)))  # undefined (no NaN in symbolic)
     from smclab.models.plants import make_arm_plant
 
     with pytest.raises(ValueError, match="floating"):
