@@ -66,9 +66,10 @@ class PdController(JointController):
 
     def _update(self, context, x, x_desired, control_out, internal):
         n = self._n
-        u = self._kp * (x_desired[:n] - x[:n]) + self._kd * (x_desired[n:] - x[n:])
+        error = x_desired - x  # (q_d - q, v_d - v): one subtraction for both
+        u = self._kp * error[:n] + self._kd * error[n:]
         if self._model is not None:
             a_d = self._desired_acceleration_port.Eval(context)
             stance = self._stance.Eval(context) if self._stance is not None else None
-            u = u + self._model(self._plant_state.Eval(context), a_d, stance)
+            u += self._model(self._plant_state.Eval(context), a_d, stance)
         control_out[:] = u

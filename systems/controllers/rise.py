@@ -6,6 +6,7 @@ import numpy as np
 
 from smclab.systems.controllers.base import JointController
 from smclab.systems.controllers.gains import Gains
+from smclab.systems.controllers.symbolic import SymbolicLaw, sgn
 
 __all__ = ["RiseController", "RiseGains"]
 
@@ -36,7 +37,7 @@ class RiseGains(Gains):
     TUNABLE = ("ks", "beta1", "alpha2")
 
 
-class RiseController(JointController):
+class RiseController(SymbolicLaw, JointController):
     """RISE feedback, discretised at a fixed period.
 
     With ``e1 = q_d - q`` and ``e2 = de1/dt + alpha1 e1`` (eqs. 5-6), the law of eq. 8 is
@@ -55,6 +56,10 @@ class RiseController(JointController):
     zero. ``e2(0)`` is NaN until latched: an update forced on a fresh context with
     ``CalcForcedDiscreteVariableUpdate`` (no Simulator) latches it first from the same inputs,
     so that first forced update outputs ``u = 0``.
+
+    The law is :meth:`next_state`, on floats or symbolic expressions: this class runs it in
+    Python, ``RiseController.cpp(num_joints, gains, period)`` in C++
+    (:mod:`~smclab.systems.controllers.symbolic`), with the same trajectory.
 
     Parameters
     ----------
@@ -87,11 +92,13 @@ class RiseController(JointController):
     def _is_initialized(self, internal):
         return not np.isnan(internal[self._n])
 
-    def _update(self, context, x, x_desired, control_out, internal):
+    def next_state(self, x, x_desired, a_desired, internal):
+        """One tick: ``u_k = (ks+1) (e2_k - e2(0)) + I_k`` (eq. 8), and the forward-Euler step
+        ``I_{k+1} = I_k + T ((ks+1) alpha2 e2_k + beta1 sgn(e2_k))``; ``e2(0)`` is kept."""
         n = self._n
-        error = x_desired - x  # (e1, de1/dt); as _e2, inlined on the hot path
-        e2 = error[n:] + self._alpha1 * error[:n]
-        integral = internal[:n]  # I_k, advanced in place below
-        e2_initial = internal[n:]
-        control_out[:] = self._k * (e2 - e2_initial) + integral
-        integral += self._k_alpha2_T * e2 + self._beta1_T * np.sign(e2)
+        error = x_desired - x  # (e1, de1/dt), eq. 5
+        e2 = error[n:] + self._alpha1 * error[:n]  # eq. 6
+        integral, e2_initial = internal[:n], internal[n:]
+        u = self._k * (e2 - e2_initial) + integral
+        integral_next = integral + (self._k_alpha2_T * e2 + self._beta1_T * sgn(e2))
+        return u, np.concatenate((integral_next, e2_initial))

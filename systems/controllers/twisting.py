@@ -6,6 +6,7 @@ import numpy as np
 
 from smclab.systems.controllers.base import JointController
 from smclab.systems.controllers.gains import Gains
+from smclab.systems.controllers.symbolic import SymbolicLaw, sgn
 
 __all__ = ["TwistingController", "TwistingGains"]
 
@@ -34,12 +35,14 @@ class TwistingGains(Gains):
                              f"got c1={self.c1!r}, c2={self.c2!r}")
 
 
-class TwistingController(JointController):
+class TwistingController(SymbolicLaw, JointController):
     """Twisting controller: ``u = c1 sgn(q_d - q) + c2 sgn(v_d - v)`` per joint.
 
     Memoryless apart from the zero-order hold of ``control``; ports per
     :class:`~smclab.systems.controllers.base.JointController` (``desired_acceleration`` is
-    declared for the common contract and not read).
+    declared for the common contract and not read). The law is :meth:`next_state`, on floats
+    or symbolic expressions: this class runs it in Python, ``TwistingController.cpp(num_joints,
+    gains, period)`` in C++ (:mod:`~smclab.systems.controllers.symbolic`).
 
     Parameters
     ----------
@@ -57,6 +60,8 @@ class TwistingController(JointController):
         self._c1 = gains.per_joint("c1", self._n)
         self._c2 = gains.per_joint("c2", self._n)
 
-    def _update(self, context, x, x_desired, control_out, internal):
-        signs = np.sign(x_desired - x)  # (sgn e, sgn de/dt)
-        control_out[:] = self._c1 * signs[:self._n] + self._c2 * signs[self._n:]
+    def next_state(self, x, x_desired, a_desired, internal):
+        """One tick: ``u = c1 sgn(e) + c2 sgn(de/dt)`` (eq. 10), no internal state."""
+        n = self._n
+        signs = sgn(x_desired - x)  # (sgn e, sgn de/dt)
+        return self._c1 * signs[:n] + self._c2 * signs[n:], internal
