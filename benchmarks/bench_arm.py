@@ -2,10 +2,13 @@
 
 Every diagram shares the plant (``arm3.urdf``, discrete), the paper's reference and disturbance,
 and the same logging (one multiplexed sink at the 1 ms control period); only the controller
-differs: each registered law as ``smclab.diagrams.build_closed_loop`` wires it (a Python
-``JointController``, one callback per control tick: the PD with the nominal model's
-feed-forward, RISE, twisting) against ``pydrake.systems.controllers.PidController`` (all C++).
-The ratio is measured inside one run, alternating the diagrams, so machine noise cancels.
+differs: each registered law as ``smclab.diagrams.build_closed_loop`` wires it, on each of its
+back-ends (``python``: a ``JointController``, one Python callback per control tick: the PD with
+the nominal model's feed-forward, RISE, twisting; ``cpp``: the same law as Drake's C++
+``SymbolicVectorSystem``, for the laws with a symbolic form), against
+``pydrake.systems.controllers.PidController`` (all C++). The ratio is measured inside one run,
+alternating the diagrams, so machine noise cancels. For each law with both back-ends, the
+largest joint-angle difference between them over the run is printed (round-off expected).
 
 Usage::
 
@@ -77,9 +80,11 @@ def main(argv=None):
         args.duration, args.repeats = 1.0, 2
     steps = round(args.duration / args.plant_step)
     diagrams = {"pid (C++)": make_pid_diagram(args.plant_step)}
-    for law in LAWS:
-        loop = build_closed_loop("arm", law, plant_time_step=args.plant_step)
-        diagrams[f"{law} (smclab)"] = (loop.diagram, loop.plant)
+    for law, spec in LAWS.items():
+        for backend in ("python", "cpp") if spec.symbolic else ("python",):
+            loop = build_closed_loop("arm", law, plant_time_step=args.plant_step,
+                                     backend=backend)
+            diagrams[f"{law} ({backend})"] = (loop.diagram, loop.plant)
     times = {name: [] for name in diagrams}
     for _ in range(args.repeats):
         for name, (diagram, plant) in diagrams.items():
@@ -91,12 +96,18 @@ def main(argv=None):
     for name, values in times.items():
         wall = statistics.median(values)
         print(f"{name:18s} {wall:9.3f} {1e6 * wall / steps:8.1f} {wall / base:6.2f}")
-    for law in LAWS:
-        start = time.perf_counter()
-        run("arm", law, duration=args.duration, plant_time_step=args.plant_step, progress=False)
-        print(f"run('arm', {law!r}, duration={args.duration:g}) end to end (build, simulate, "
-              f"RunResult): {time.perf_counter() - start:.3f} s")
-
+    for law, spec in LAWS.items():
+        results = {}
+        for backend in ("python", "cpp") if spec.symbolic else ("python",):
+            start = time.perf_counter()
+            results[backend] = run("arm", law, duration=args.duration,
+                                   plant_time_step=args.plant_step, progress=False,
+                                   backend=backend)
+            print(f"run('arm', {law!r}, duration={args.duration:g}, backend={backend!r}) end to "
+                  f"end (build, simulate, RunResult): {time.perf_counter() - start:.3f} s")
+        if len(results) == 2:  # one law, two back-ends: the same trajectory to round-off
+            dq = np.max(np.abs(results["python"].q - results["cpp"].q))
+            print(f"  {law}: max |q_python - q_cpp| over {args.duration:g} s = {dq:.1e} rad")
 
 if __name__ == "__main__":
     main()

@@ -13,22 +13,31 @@ The transmission is the robot's: direct joint torque (arm, exo), or the NAO's po
 ``PdServo`` driven through ``TorqueToPositionTransformer`` with the joint state sampled at the
 law's instants, so the servo returns the law's torque at each sample. A servo-form law (the PD)
 on a servo robot is the servo itself: ``q_cmd = q_d`` held every period (the stock baseline).
+
+The law runs on one of two back-ends with the same ports and trajectory: ``"cpp"``, its
+``next_state`` compiled into Drake's C++ ``SymbolicVectorSystem``
+(:mod:`smclab.systems.controllers.symbolic`), the default wherever the law has that form and
+reads nothing beyond the common ports; or ``"python"``, its ``JointController``.
 """
 
 import dataclasses
 
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import MatrixGain, TrajectorySource, ZeroOrderHold
+from pydrake.systems.primitives import MatrixGain, TrajectorySource
 
 from smclab.diagrams.logs import LogLayout
 from smclab.diagrams.robots import get_robot
-from smclab.systems.actuators import PdServo, TorqueToPositionTransformer
+from smclab.diagrams.transmission import add_servo, add_transformer
 from smclab.systems.controllers.registry import get_law
+from smclab.systems.controllers.symbolic import make_symbolic_controller
 from smclab.systems.zmp import CenterOfPressure
 from smclab.systems.zmp_dynamics import InverseDynamicsZmp
 
-__all__ = ["ClosedLoop", "build_closed_loop"]
+__all__ = ["BACKENDS", "ClosedLoop", "build_closed_loop"]
+
+#: The law back-ends: Drake's C++ ``SymbolicVectorSystem`` or the Python ``JointController``.
+BACKENDS = ("cpp", "python")
 
 
 @dataclasses.dataclass
@@ -60,7 +69,7 @@ def _check_level(percent):
 
 def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
                       disturbance="default", seed=0, period=None, plant_time_step=None,
-                      log_balance=True):
+                      log_balance=True, backend=None):
     """Wire ``robot``'s plant, plan, transmission and disturbance around the law ``law``.
 
     Parameters
@@ -85,6 +94,10 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
     log_balance : bool
         Walkers: log the multibody ZMP and the contact CoP (Python systems, evaluated at the
         log instants only).
+    backend : {"cpp", "python"}, optional
+        How the law runs (recorded in ``metadata["backend"]``). Default ``"cpp"`` when the law
+        has a symbolic form and reads no ``plant_state``, ``stance`` or nominal model, else
+        ``"python"``. A servo-form law on a servo robot is the servo itself (``None``).
 
     Returns
     -------
@@ -96,6 +109,8 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
         For an unknown robot, law or scenario, bad gains, a law that needs what the robot
         lacks, or a bad disturbance, before anything is simulated.
     """
+    if backend is not None and backend not in BACKENDS:
+        raise ValueError(f"backend must be one of {', '.join(BACKENDS)}, got {backend!r}")
     robot = get_robot(robot) if isinstance(robot, str) else robot
     spec = get_law(law)
     scenario = robot.check_scenario(scenario)
@@ -125,12 +140,16 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
     servo_law = robot.servo is not None and spec.servo_form
     controller = None
     if servo_law:
-        control = _add_servo(builder, plant, names, gains, joint_state, period,
+        backend = None  # no law system: the servo (C++ primitives) is the law
+        control = add_servo(builder, plant, names, gains, joint_state, period,
                              reference.GetOutputPort("desired_state"))
     else:
         kwargs = {"model": model} if model is not None else {}
-        controller = builder.AddNamedSystem(
-            "controller", spec.controller(n, gains, period, **kwargs))
+        controller = spec.controller(n, gains, period, **kwargs)
+        backend = _backend(spec, controller, model, backend)
+        if backend == "cpp":
+            controller = make_symbolic_controller(controller)
+        controller = builder.AddNamedSystem("controller", controller)
         builder.Connect(joint_state, controller.GetInputPort("state"))
         for port in ("desired_state", "desired_acceleration"):
             builder.Connect(reference.GetOutputPort(port), controller.GetInputPort(port))
@@ -143,7 +162,7 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
             builder.Connect(stance.get_output_port(), controller.GetInputPort("stance"))
         control = controller.GetOutputPort("control")
         if robot.servo is not None:
-            control = _add_transformer(builder, plant, names, robot.servo, joint_state, period,
+            control = add_transformer(builder, plant, names, robot.servo, joint_state, period,
                                        control)
     builder.Connect(control, plant.get_actuation_input_port())
     logs = LogLayout(builder, period)
@@ -171,10 +190,28 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
         "controller_period": period, "plant_time_step": time_step, "seed": int(seed),
         "transmission": ("torque" if robot.servo is None
                          else "servo" if servo_law else "servo via torque-to-position"),
-        "disturbance_percent": level, **disturbance_meta, **plan.metadata,
+        "disturbance_percent": level, "backend": backend, **disturbance_meta,
+        **plan.metadata,
     }
     return ClosedLoop(diagram, plant, controller, robot, spec, scenario, plan, terrain, logs,
                       plant_rate_logs, names, metadata)
+
+
+def _backend(spec, controller, model, backend):
+    """The back-end the law runs on: ``backend`` checked, or the fastest it allows."""
+    reasons = []
+    if not spec.symbolic:
+        reasons.append("has no symbolic form")
+    if model is not None:
+        reasons.append("takes the nominal model")
+    reasons += [f"reads {port}" for port in ("plant_state", "stance")
+                if controller.HasInputPort(port)]
+    if backend is None:
+        return "python" if reasons else "cpp"
+    if backend == "cpp" and reasons:
+        raise ValueError(f"law {spec.name!r} cannot run on the cpp back-end: it "
+                         f"{', '.join(reasons)}")
+    return backend
 
 
 def _joint_state(builder, plant, joints):
@@ -186,42 +223,6 @@ def _joint_state(builder, plant, joints):
     selector = builder.AddNamedSystem("joint_state", MatrixGain(select))
     builder.Connect(plant.get_state_output_port(), selector.get_input_port())
     return selector.get_output_port()
-
-
-def _effort_limits(plant):
-    return np.array([plant.get_joint_actuator(a).effort_limit()
-                     for a in plant.GetJointActuatorIndices()])
-
-
-def _add_servo(builder, plant, names, gains, joint_state, period, desired_state):
-    """The stock position servo on ``q_cmd = q_d`` (held every ``period``)."""
-    n = len(names)
-    servo = builder.AddNamedSystem("servo", PdServo(gains.kp_vector(names), gains.kd,
-                                                    _effort_limits(plant)))
-    positions = builder.AddNamedSystem("desired_positions", MatrixGain(
-        np.hstack([np.eye(n), np.zeros((n, n))])))
-    hold = builder.AddNamedSystem("command_hold", ZeroOrderHold(period, n))
-    builder.Connect(desired_state, positions.get_input_port())
-    builder.Connect(positions.get_output_port(), hold.get_input_port())
-    builder.Connect(hold.get_output_port(), servo.GetInputPort("command"))
-    builder.Connect(joint_state, servo.GetInputPort("state"))
-    return servo.GetOutputPort("control")
-
-
-def _add_transformer(builder, plant, names, servo_gains, joint_state, period, torque):
-    """Servo driven by a torque law: ``q_cmd = q_k + Kp^-1 (tau + Kd v_k)`` at the law's ticks."""
-    n = len(names)
-    kp = servo_gains.kp_vector(names)
-    servo = builder.AddNamedSystem("servo", PdServo(kp, servo_gains.kd, _effort_limits(plant)))
-    transformer = builder.AddNamedSystem(
-        "torque_to_position", TorqueToPositionTransformer(kp, servo_gains.kd))
-    sample = builder.AddNamedSystem("state_sample", ZeroOrderHold(period, 2 * n))
-    builder.Connect(joint_state, sample.get_input_port())
-    builder.Connect(sample.get_output_port(), transformer.GetInputPort("state"))
-    builder.Connect(torque, transformer.GetInputPort("torque"))
-    builder.Connect(transformer.GetOutputPort("position_command"), servo.GetInputPort("command"))
-    builder.Connect(joint_state, servo.GetInputPort("state"))
-    return servo.GetOutputPort("control")
 
 
 def _add_balance(builder, plant, robot, logs):

@@ -77,6 +77,8 @@ def build_parser():
     run.add_argument("--disturbance", type=_number("--disturbance", minimum=0.0, strict=False),
                      metavar="PERCENT")
     run.add_argument("--seed", type=_number("--seed", int, 0, strict=False), default=0)
+    run.add_argument("--backend", choices=("cpp", "python"),
+                     help="how the law runs (default: cpp where the law allows it)")
     run.add_argument("--out", type=Path)
     run.add_argument("--quiet", action="store_true")
 
@@ -171,7 +173,7 @@ def cmd_run(args):
     disturbance = "default" if args.disturbance is None else args.disturbance
     # Build first: every bad argument is refused before anything is written.
     loop = build_closed_loop(robot, law, gains, scenario=scenario, duration=duration,
-                             disturbance=disturbance, seed=args.seed)
+                             disturbance=disturbance, seed=args.seed, backend=args.backend)
     out.mkdir(parents=True, exist_ok=True)  # an unwritable --out fails before simulating
     result = simulate(loop, duration, progress=None if not args.quiet else False)
     setup = get_setup(robot.name)

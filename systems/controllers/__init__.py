@@ -4,6 +4,11 @@ from smclab.systems.controllers.base import JointController
 from smclab.systems.controllers.gains import Gains
 from smclab.systems.controllers.pd import PdController, PdGains
 from smclab.systems.controllers.rise import RiseController, RiseGains
+from smclab.systems.controllers.symbolic import (
+    SymbolicController,
+    SymbolicLaw,
+    make_symbolic_controller,
+)
 from smclab.systems.controllers.twisting import TwistingController, TwistingGains
 
 __all__ = [
@@ -13,6 +18,9 @@ __all__ = [
     "PdGains",
     "RiseController",
     "RiseGains",
+    "SymbolicController",
+    "SymbolicLaw",
     "TwistingController",
     "TwistingGains",
+    "make_symbolic_controller",
 ]

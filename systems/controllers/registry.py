@@ -5,13 +5,16 @@
 ``controller(num_joints, gains, period, **needs)``; what it reads beyond the common ports
 (``plant_state``, ``stance``) it declares as input ports, and the builder connects those only
 when they exist. Adding a law is its module plus one :func:`register_law` line (below, or in a
-user's own code).
+user's own code). A law written once as ``next_state``
+(:class:`~smclab.systems.controllers.symbolic.SymbolicLaw`) has a symbolic form: the builder can
+run it as a C++ system (``backend="cpp"``).
 """
 
 import dataclasses
 
 from smclab.systems.controllers.pd import PdController, PdGains
 from smclab.systems.controllers.rise import RiseController, RiseGains
+from smclab.systems.controllers.symbolic import SymbolicLaw, make_symbolic_controller
 from smclab.systems.controllers.twisting import TwistingController, TwistingGains
 
 __all__ = ["LAWS", "MODEL_NEEDS", "Law", "get_law", "register_law", "unregister_law"]
@@ -41,6 +44,10 @@ class Law:
         through the torque-to-position transformer.
     description : str
         One line for ``smclab list``.
+    symbolic : bool
+        Whether the law has a symbolic form (its update written once as ``next_state``), so it
+        can run as a C++ system (:meth:`make_cpp`). ``None`` at registration: inferred from
+        the controller class (a :class:`~smclab.systems.controllers.symbolic.SymbolicLaw`).
     """
 
     name: str
@@ -49,11 +56,24 @@ class Law:
     model: str = "none"
     servo_form: bool = False
     description: str = ""
+    symbolic: bool = None
 
     def __post_init__(self):
         if self.model not in MODEL_NEEDS:
             raise ValueError(f"law {self.name!r}: model must be one of {', '.join(MODEL_NEEDS)}, "
                              f"got {self.model!r}")
+        has_form = isinstance(self.controller, type) and issubclass(self.controller, SymbolicLaw)
+        if self.symbolic is None:
+            object.__setattr__(self, "symbolic", has_form)
+        elif self.symbolic and not has_form:
+            raise ValueError(f"law {self.name!r}: symbolic=True needs a SymbolicLaw controller "
+                             "(its update written as next_state)")
+
+    def make_cpp(self, num_joints, gains=None, period=1e-3, **kwargs):
+        """The law as a C++ :class:`~smclab.systems.controllers.symbolic.SymbolicController`."""
+        if not self.symbolic:
+            raise ValueError(f"law {self.name!r} has no symbolic form")
+        return make_symbolic_controller(self.controller, num_joints, gains, period, **kwargs)
 
 
 #: Name -> :class:`Law`, in registration order.
@@ -61,8 +81,9 @@ LAWS = {}
 
 
 def register_law(name, controller, gains, *, model="none", servo_form=False, description="",
-                 replace=False):
-    """Register a law under ``name`` and return its :class:`Law`.
+                 symbolic=None, replace=False):
+    """Register a law under ``name`` and return its :class:`Law` (``symbolic``: see
+    :class:`Law`; default inferred).
 
     Raises
     ------
@@ -73,7 +94,7 @@ def register_law(name, controller, gains, *, model="none", servo_form=False, des
         raise ValueError(f"a law needs a non-empty name, got {name!r}")
     if name in LAWS and not replace:
         raise ValueError(f"law {name!r} is already registered")
-    law = Law(name, controller, gains, model, servo_form, description)
+    law = Law(name, controller, gains, model, servo_form, description, symbolic)
     LAWS[name] = law
     return law
 

@@ -83,7 +83,8 @@ class RiseController(SymbolicLaw, JointController):
         self._beta1_T = self._beta1 * self._period
 
     def _e2(self, x, x_desired):
-        error = x_desired - x  # (e1, de1/dt)
+        # eq. 6, e2 = de1/dt + alpha1 e1, on floats or expressions
+        error = x_desired - x  # (e1, de1/dt), eq. 5
         return error[self._n:] + self._alpha1 * error[:self._n]
 
     def _initialize(self, context, x, x_desired, internal):
@@ -96,9 +97,8 @@ class RiseController(SymbolicLaw, JointController):
         """One tick: ``u_k = (ks+1) (e2_k - e2(0)) + I_k`` (eq. 8), and the forward-Euler step
         ``I_{k+1} = I_k + T ((ks+1) alpha2 e2_k + beta1 sgn(e2_k))``; ``e2(0)`` is kept."""
         n = self._n
-        error = x_desired - x  # (e1, de1/dt), eq. 5
-        e2 = error[n:] + self._alpha1 * error[:n]  # eq. 6
+        e2 = self._e2(x, x_desired)
         integral, e2_initial = internal[:n], internal[n:]
         u = self._k * (e2 - e2_initial) + integral
         integral_next = integral + (self._k_alpha2_T * e2 + self._beta1_T * sgn(e2))
-        return u, np.concatenate((integral_next, e2_initial))
+        return u, (integral_next, e2_initial)

@@ -13,11 +13,13 @@ ports, state layout and gains:
 
 The helpers :func:`sgn`, :func:`sat`, :func:`sqrt_abs`, :func:`exp` and :func:`abs_` take either
 kind of value, so the law never asks which back-end it runs on. The C++ system's discrete state
-is ``[control (n), internal (m), initialized (1, only when needed)]``: the control is held
-between ticks (a zero-order hold, as in ``JointController``), and the ``initialized`` flag makes
-the first tick use the law's initial internal state, latched from the inputs at
-initialisation for a law with ``_initialize`` (RISE's ``e2(0)``) by a small Python system whose
-only event is that initialisation.
+is the control (held between ticks, a zero-order hold as in ``JointController``) and the
+internal entries the law changes. The entries it only holds (RISE's ``e2(0)``) come in as inputs
+from a small system that latches them from the inputs at initialisation (the law's
+``_initialize``, its one Python event), so the per-tick expressions are the law's alone. That
+system runs no Python per tick, but pydrake still charges any Python ``LeafSystem`` about 2 us
+per simulator step (measured on the arm: RISE at about 1.07x of the C++ PID diagram with it,
+0.97x with a C++ constant in its place); a C++ latch would remove it.
 """
 
 import numpy as np
@@ -38,12 +40,17 @@ def is_symbolic(value):
     return isinstance(value, _SYMBOLIC_TYPES)
 
 
+def _expression(value):
+    """``value`` (a number, Variable or Expression) as an Expression."""
+    return value if isinstance(value, sym.Expression) else sym.Expression(value)
+
+
 def _elementwise(function, value):
     """``function`` on each entry of a symbolic scalar or object array, as Expressions."""
     if isinstance(value, np.ndarray):
-        out = [function(sym.Expression(entry)) for entry in value.flat]
+        out = [function(_expression(entry)) for entry in value.flat]
         return np.array(out, dtype=object).reshape(value.shape)
-    return function(sym.Expression(value))
+    return function(_expression(value))
 
 
 def _sgn_expression(e):
@@ -105,18 +112,23 @@ class SymbolicLaw:
         internal state (all numpy arrays, or all object arrays of expressions).
 
         ``x`` and ``x_desired`` are (q, v), ``a_desired`` the desired acceleration, and
-        ``internal`` the internal state vector (empty for a memoryless law).
+        ``internal`` the internal state vector (empty for a memoryless law). ``internal_next``
+        is the tuple of the next values of the named entries, in the layout's order (``()``
+        for a memoryless law).
         """
         raise NotImplementedError(f"{type(self).__name__} must define next_state")
 
     def _update(self, context, x, x_desired, control_out, internal):
-        # The Python back-end: next_state on the evaluated inputs, written into Drake's state.
+        # The Python back-end: next_state on the evaluated inputs, written into Drake's state
+        # entry by entry (no concatenation on the hot path).
         a_desired = (self._desired_acceleration_port.Eval(context)
                      if self.reads_desired_acceleration else None)
         if internal is None:
             control_out[:] = self.next_state(x, x_desired, a_desired, _NO_INTERNAL)[0]
-        else:
-            control_out[:], internal[:] = self.next_state(x, x_desired, a_desired, internal)
+            return
+        control_out[:], parts = self.next_state(x, x_desired, a_desired, internal)
+        for where, part in zip(self._internal_slices.values(), parts):
+            internal[where] = part
 
     @classmethod
     def cpp(cls, num_joints, gains=None, period=1e-3, **kwargs):
@@ -125,8 +137,9 @@ class SymbolicLaw:
 
 
 class _InitialInternal(LeafSystem):
-    """Holds a law's initial internal state, latched from the inputs by its ``_initialize``
-    in an initialization event; its output is that state (C++, no per-tick Python)."""
+    """Holds a law's initial internal state (its default, latched from the inputs by its
+    ``_initialize`` in an initialization event if it has one); its output is that state, a
+    C++ state output port, so it costs no Python per tick."""
 
     def __init__(self, law, default):
         super().__init__()
@@ -135,10 +148,12 @@ class _InitialInternal(LeafSystem):
         self._ports = (self.DeclareVectorInputPort("state", 2 * n),
                        self.DeclareVectorInputPort("desired_state", 2 * n))
         self.DeclareVectorInputPort("desired_acceleration", n)
-        # NaN until latched: a law stepped without initialisation fails loudly, not silently.
-        index = self.DeclareDiscreteState(np.full(default.size, np.nan))
+        # The law's default until latched: RISE's e2(0) is NaN, so a C++ law stepped without
+        # initialisation outputs NaN, not a silently wrong control.
+        index = self.DeclareDiscreteState(default)
         self.DeclareStateOutputPort("initial_internal", index)
-        self.DeclareInitializationDiscreteUpdateEvent(self._latch)
+        if getattr(law, "_initializes", False):
+            self.DeclareInitializationDiscreteUpdateEvent(self._latch)
 
     def _latch(self, context, discrete_state):
         internal = discrete_state.get_mutable_value(0)
@@ -147,15 +162,41 @@ class _InitialInternal(LeafSystem):
                               self._ports[1].Eval(context), internal)
 
 
+_COMMON_PORTS = ("state", "desired_state", "desired_acceleration")
+
+
+def _entries_set_by_initialize(law, default):
+    """Names of the internal entries the law's ``_initialize`` writes (probed on random
+    inputs)."""
+    if not getattr(law, "_initializes", False):
+        return set()
+    context = law.CreateDefaultContext()
+    rng = np.random.default_rng(0)
+    n = law.num_joints
+    values = [rng.uniform(0.1, 1.0, 2 * n), rng.uniform(-1.0, -0.1, 2 * n)]
+    for name, value in zip(_COMMON_PORTS, values + [np.zeros(n)]):
+        law.GetInputPort(name).FixValue(context, value)
+    internal = default.copy()
+    law._initialize(context, values[0], values[1], internal)
+    same = (internal == default) | (np.isnan(internal) & np.isnan(default))
+    return {name for name, where in law.internal_slices.items() if not np.all(same[where])}
+
+
 class SymbolicController(Diagram):
     """A law's :meth:`SymbolicLaw.next_state` run by Drake's C++ ``SymbolicVectorSystem``.
 
     Same ports as the Python law: inputs ``state`` (2n), ``desired_state`` (2n),
     ``desired_acceleration`` (n), output ``control`` (n), held between ticks. Inside: a
-    ``Multiplexer`` of the inputs feeding the ``SymbolicVectorSystem`` (discrete state
-    ``[control, internal, initialized]``, update every ``period`` from t = 0), and for a law
-    with ``_initialize`` the system latching its initial internal state at initialisation.
-    :meth:`internal_state` reads the law's internal state with the Python law's names.
+    ``Multiplexer`` of the inputs feeding the ``SymbolicVectorSystem`` (update every
+    ``period`` from t = 0). Its discrete state is the control and the internal entries the law
+    changes; the entries it only holds (RISE's ``e2(0)``) are inputs, from a system holding
+    the initial internal state (latched at initialisation for a law with ``_initialize``), so
+    they cost the per-tick evaluation nothing. An evolving entry that does not start at zero
+    (a nonzero default, or set by ``_initialize``) takes its initial value on the first tick
+    through an ``initialized`` flag, the last state entry. :meth:`internal_state` reads the
+    law's internal state with the Python law's names. Unlike the Python law, a forced update
+    on a context that was never initialised does not latch first: initialise it (a
+    ``Simulator``, or ``ExecuteInitializationEvents``).
 
     Parameters
     ----------
@@ -168,8 +209,7 @@ class SymbolicController(Diagram):
         if not isinstance(law, SymbolicLaw):
             raise ValueError(f"{type(law).__name__} has no symbolic form (next_state)")
         extra = [law.get_input_port(i).get_name() for i in range(law.num_input_ports())
-                 if law.get_input_port(i).get_name()
-                 not in ("state", "desired_state", "desired_acceleration")]
+                 if law.get_input_port(i).get_name() not in _COMMON_PORTS]
         if extra:
             raise ValueError(f"{type(law).__name__} reads {', '.join(extra)}: the symbolic "
                              "back-end takes only state, desired_state, desired_acceleration")
@@ -177,59 +217,92 @@ class SymbolicController(Diagram):
         self._law, self._n, self._period = law, n, law.period
         self._slices = law.internal_slices
         default = law.internal_state(law.CreateDefaultContext())
-        m = default.size
-        self._initializes = bool(getattr(law, "_initializes", False))
-        self._flagged = self._initializes or bool(np.any(default != 0))
+        self._default = default
         x = sym.MakeVectorVariable(2 * n, "x")
         x_desired = sym.MakeVectorVariable(2 * n, "x_d")
         a_desired = sym.MakeVectorVariable(n, "a_d")
         control = sym.MakeVectorVariable(n, "u")
-        internal = sym.MakeVectorVariable(m, "z") if m else np.zeros(0, dtype=object)
-        inputs, states = [x, x_desired, a_desired], [control, internal]
-        current = internal
-        if self._flagged:
-            # Before the first tick the law starts from its initial internal state: latched
-            # from the inputs at initialisation (an input) or the law's constant default.
-            flag = sym.Variable("initialized")
-            if self._initializes:
-                initial = sym.MakeVectorVariable(m, "z_0")
-                inputs.append(initial)
-            else:
-                initial = default
-            current = np.array([sym.if_then_else(flag > 0.5, sym.Expression(z),
-                                                 sym.Expression(z0))
-                                for z, z0 in zip(internal, initial)], dtype=object)
+        held, flagged = self._classify(law, x, x_desired, a_desired, default)
+        self._held, self._flagged = held, flagged
+        initial = sym.MakeVectorVariable(default.size, "z_0") if default.size else None
+        flag = sym.Variable("initialized")
+        # Where each evolving entry lies in the SymbolicVectorSystem's state.
+        self._where, states, current, start = {}, [control], [], n
+        for name, where in self._slices.items():
+            if name in held:
+                current.append(initial[where])
+                continue
+            size = where.stop - where.start
+            z = sym.MakeVectorVariable(size, name)
+            self._where[name] = slice(start, start + size)
+            start += size
+            states.append(z)
+            if name in flagged:
+                z = np.array([sym.if_then_else(flag > 0.5, _expression(a), _expression(b))
+                              for a, b in zip(z, initial[where])], dtype=object)
+            current.append(z)
+        if flagged:
             states.append(np.array([flag], dtype=object))
-        u, internal_next = law.next_state(x, x_desired, a_desired, current)
-        dynamics = list(np.ravel(u)) + list(np.ravel(internal_next))
-        if self._flagged:
+        current = np.concatenate(current) if current else np.zeros(0, dtype=object)
+        with np.errstate(all="ignore"):
+            # Object-array arithmetic: Drake's symbolic internals may leave a floating-point
+            # flag that numpy would report as a (meaningless) warning on the expressions.
+            u, internal_next = law.next_state(x, x_desired, a_desired, current)
+        dynamics = list(np.ravel(u))
+        for name, part in zip(self._slices, internal_next):
+            if name not in held:
+                dynamics += list(np.ravel(part))
+        if flagged:
             dynamics.append(1.0)
-        dynamics = np.array([sym.Expression(e) for e in dynamics], dtype=object)
-        state = np.concatenate(states)
-        if dynamics.size != state.size:
-            raise ValueError(f"{type(law).__name__}.next_state returned {dynamics.size} "
-                             f"values for a state of {state.size}")
-        svs = SymbolicVectorSystem(state=state, input=np.concatenate(inputs),
-                                   dynamics=dynamics, output=control,
-                                   time_period=self._period)
+        inputs = [x, x_desired, a_desired]
+        self._uses_initial = bool(held or flagged)
+        if self._uses_initial:
+            inputs.append(initial)
+        svs = SymbolicVectorSystem(
+            state=np.concatenate(states), input=np.concatenate(inputs),
+            dynamics=np.array([_expression(e) for e in dynamics], dtype=object),
+            output=control, time_period=self._period)
         builder = DiagramBuilder()
-        sizes = [2 * n, 2 * n, n] + ([m] if self._initializes else [])
+        sizes = [2 * n, 2 * n, n] + ([default.size] if self._uses_initial else [])
         mux = builder.AddNamedSystem("inputs", Multiplexer(sizes))
         self._svs = builder.AddNamedSystem("law", svs)
         builder.Connect(mux.get_output_port(0), svs.get_input_port(0))
-        for i, name in enumerate(("state", "desired_state", "desired_acceleration")):
+        for i, name in enumerate(_COMMON_PORTS):
             builder.ExportInput(mux.get_input_port(i), name)
         self._latch = None
-        if self._initializes:
+        if self._uses_initial:
             self._latch = builder.AddNamedSystem("initial_internal",
                                                  _InitialInternal(law, default))
-            for name in ("state", "desired_state", "desired_acceleration"):
+            for name in _COMMON_PORTS:
                 builder.ConnectInput(name, self._latch.GetInputPort(name))
             builder.Connect(self._latch.get_output_port(0), mux.get_input_port(3))
-        self._default = default
         builder.ExportOutput(svs.get_output_port(0), "control")
         builder.BuildInto(self)
         self.set_name(f"{type(law).__name__}_cpp")
+
+    def _classify(self, law, x, x_desired, a_desired, default):
+        """``(held, flagged)``: the entries ``next_state`` returns unchanged, and the
+        evolving entries that must start from a value other than the state's zero."""
+        internal = (sym.MakeVectorVariable(default.size, "z") if default.size
+                    else np.zeros(0, dtype=object))
+        with np.errstate(all="ignore"):
+            _, parts = law.next_state(x, x_desired, a_desired, internal)
+        if len(parts) != len(self._slices):
+            raise ValueError(f"{type(law).__name__}.next_state returned {len(parts)} "
+                             f"internal entries, its layout has {len(self._slices)}")
+        held, flagged = set(), set()
+        initialized = _entries_set_by_initialize(law, default)
+        for (name, where), part in zip(self._slices.items(), parts):
+            part = np.ravel(part)
+            if part.size != where.stop - where.start:
+                raise ValueError(f"{type(law).__name__}.next_state: entry {name!r} has "
+                                 f"{part.size} values, its layout {where.stop - where.start}")
+            if all(_expression(a).EqualTo(_expression(b))
+                   for a, b in zip(part, internal[where])):
+                held.add(name)
+            elif name in initialized or np.any(default[where] != 0):
+                flagged.add(name)
+        return held, flagged
 
     @property
     def law(self):
@@ -259,6 +332,10 @@ class SymbolicController(Diagram):
     def _state(self, context):
         return self.GetSubsystemContext(self._svs, context).get_discrete_state_vector()
 
+    def _initial(self, context):
+        return (self.GetSubsystemContext(self._latch, context).get_discrete_state_vector()
+                .CopyToVector())
+
     def control_state(self, context):
         """The held control (a copy), from this system's context."""
         return self._state(context).CopyToVector()[:self._n]
@@ -270,13 +347,13 @@ class SymbolicController(Diagram):
         if name is not None and name not in self._slices:
             raise ValueError(f"no internal state {name!r}; valid: "
                              f"{', '.join(self._slices) or 'none'}")
-        value = self._state(context).CopyToVector()
-        m = self._default.size
-        internal = value[self._n:self._n + m]
-        if self._flagged and value[-1] < 0.5:
-            internal = (self._default.copy() if self._latch is None else
-                        self.GetSubsystemContext(self._latch, context)
-                        .get_discrete_state_vector().CopyToVector())
+        state = self._state(context).CopyToVector()
+        internal = self._initial(context) if self._latch is not None else np.zeros(0)
+        internal = internal if internal.size else np.zeros(self._default.size)
+        ticked = not self._flagged or state[-1] > 0.5
+        for entry, where in self._where.items():
+            if entry not in self._flagged or ticked:
+                internal[self._slices[entry]] = state[where]
         return internal if name is None else internal[self._slices[name]]
 
     def set_internal_state(self, context, value, name=None):
@@ -287,10 +364,16 @@ class SymbolicController(Diagram):
             full[self._slices[name]] = value
             value = full
         state = self._state(context).CopyToVector()
-        state[self._n:self._n + self._default.size] = value
+        for entry, where in self._where.items():
+            state[where] = value[self._slices[entry]]
         if self._flagged:
             state[-1] = 1.0
         self.GetMutableSubsystemContext(self._svs, context).SetDiscreteState(state)
+        if self._held:
+            initial = self._initial(context)
+            for entry in self._held:
+                initial[self._slices[entry]] = value[self._slices[entry]]
+            self.GetMutableSubsystemContext(self._latch, context).SetDiscreteState(initial)
 
 
 def make_symbolic_controller(law, num_joints=None, gains=None, period=1e-3, **kwargs):

@@ -64,4 +64,4 @@ class TwistingController(SymbolicLaw, JointController):
         """One tick: ``u = c1 sgn(e) + c2 sgn(de/dt)`` (eq. 10), no internal state."""
         n = self._n
         signs = sgn(x_desired - x)  # (sgn e, sgn de/dt)
-        return self._c1 * signs[:n] + self._c2 * signs[n:], internal
+        return self._c1 * signs[:n] + self._c2 * signs[n:], ()
