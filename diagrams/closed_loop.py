@@ -146,7 +146,7 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
     else:
         kwargs = {"model": model} if model is not None else {}
         controller = spec.controller(n, gains, period, **kwargs)
-        backend = _backend(spec, controller, model, backend)
+        backend = _backend(spec, controller, model, backend, time_step)
         if backend == "cpp":
             controller = make_symbolic_controller(controller)
         controller = builder.AddNamedSystem("controller", controller)
@@ -197,9 +197,13 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
                       plant_rate_logs, names, metadata)
 
 
-def _backend(spec, controller, model, backend):
+def _backend(spec, controller, model, backend, time_step):
     """The back-end the law runs on: ``backend`` checked, or the fastest it allows."""
     reasons = []
+    if time_step == 0:
+        # Drake's SymbolicVectorSystem with a time period asserts when a continuous-time
+        # integrator asks it for derivatives (pydrake 1.51), even with no continuous state.
+        reasons.append("would sit in a continuous-time diagram (plant_time_step = 0)")
     if not spec.symbolic:
         reasons.append("has no symbolic form")
     if model is not None:

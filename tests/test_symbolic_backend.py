@@ -212,3 +212,12 @@ def test_every_kind_of_internal_entry_agrees_in_the_loop():
         assert np.all(np.isfinite(internal))
     finally:
         unregister_law("adaptive_test")
+
+
+def test_a_continuous_plant_falls_back_to_the_python_law():
+    loop = build_closed_loop("arm", "rise", duration=0.05, plant_time_step=0.0)
+    assert loop.metadata["backend"] == "python"
+    result = run("arm", "rise", duration=0.05, plant_time_step=0.0, progress=False)
+    assert np.all(np.isfinite(result.q))
+    with pytest.raises(ValueError, match="continuous-time"):
+        build_closed_loop("arm", "rise", plant_time_step=0.0, backend="cpp")
