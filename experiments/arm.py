@@ -4,6 +4,7 @@ import numpy as np
 
 from smclab.analysis.metrics import compute_metrics, mrse
 from smclab.analysis.plots import overlay_errors, plot_run
+from smclab.analysis.stability import rise_stability_summary
 from smclab.diagrams import get_robot, run
 from smclab.experiments.setups import Setup
 from smclab.experiments.tune import TUNABLE_SETUPS, tuned_table_markdown
@@ -123,8 +124,9 @@ def reproduce_arm(out_dir, *, quick=False, progress=None):
         "",
         f"Paper gains (Tables 3-4): twisting `c1 = 32, c2 = 18.2`; RISE `ks = "
         f"{rise_gains['ks']}, beta1 = {rise_gains['beta1']}, alpha2 = {rise_gains['alpha2']}` "
-        f"and our `alpha1 = {rise_gains['alpha1']}` (the paper gives none; half the Routh "
-        f"stability bound, see `RiseGains`). Horizon {duration:g} s from `q(0) = v(0) = 0`, "
+        f"and our `alpha1 = {rise_gains['alpha1']}` (the paper gives none; about two "
+        f"thirds of the stability bound of the whole arm, see `RiseGains` and below). "
+        f"Horizon {duration:g} s from `q(0) = v(0) = 0`, "
         f"the paper's `tau_d`; controller and sampling period {DEFAULT_PERIOD * 1e3:g} ms, "
         "the MRSE (eq. 12) is the mean over every 1 ms sample in the window; discrete plant "
         "step 1 ms.",
@@ -137,6 +139,8 @@ def reproduce_arm(out_dir, *, quick=False, progress=None):
         f"Chattering index (total variation of the control per second), twisting / RISE: "
         f"**{ratio:.0f}x**: RISE's control is continuous, twisting's switches between "
         f"`+-(c1 + c2)` and `+-(c1 - c2)` at the 1 kHz sampling rate.",
+        "",
+        rise_stability_summary(),
         "",
         f"**Twisting vs gravity.** `c1 - c2 = {tw['c1_minus_c2']:.1f}` N m and "
         f"`c1 + c2 = {tw['c1_plus_c2']:.1f}` N m. Along the reference the gravity torques "
