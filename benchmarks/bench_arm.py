@@ -69,6 +69,15 @@ def time_run(diagram, plant, duration):
     return time_advance(diagram, initial_context(diagram, plant), duration)
 
 
+def backends(law):
+    """The back-ends ``law`` runs on for the arm: ``python``, and ``cpp`` where it has one."""
+    try:
+        build_closed_loop("arm", law, backend="cpp")
+    except ValueError:
+        return ("python",)
+    return ("python", "cpp")
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=10.0)
@@ -80,8 +89,8 @@ def main(argv=None):
         args.duration, args.repeats = 1.0, 2
     steps = round(args.duration / args.plant_step)
     diagrams = {"pid (C++)": make_pid_diagram(args.plant_step)}
-    for law, spec in LAWS.items():
-        for backend in ("python", "cpp") if spec.symbolic else ("python",):
+    for law in LAWS:
+        for backend in backends(law):
             loop = build_closed_loop("arm", law, plant_time_step=args.plant_step,
                                      backend=backend)
             diagrams[f"{law} ({backend})"] = (loop.diagram, loop.plant)
@@ -96,9 +105,9 @@ def main(argv=None):
     for name, values in times.items():
         wall = statistics.median(values)
         print(f"{name:18s} {wall:9.3f} {1e6 * wall / steps:8.1f} {wall / base:6.2f}")
-    for law, spec in LAWS.items():
+    for law in LAWS:
         results = {}
-        for backend in ("python", "cpp") if spec.symbolic else ("python",):
+        for backend in backends(law):
             start = time.perf_counter()
             results[backend] = run("arm", law, duration=args.duration,
                                    plant_time_step=args.plant_step, progress=False,
@@ -108,6 +117,7 @@ def main(argv=None):
         if len(results) == 2:  # one law, two back-ends: the same trajectory to round-off
             dq = np.max(np.abs(results["python"].q - results["cpp"].q))
             print(f"  {law}: max |q_python - q_cpp| over {args.duration:g} s = {dq:.1e} rad")
+
 
 if __name__ == "__main__":
     main()

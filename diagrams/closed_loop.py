@@ -148,7 +148,8 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
         controller = spec.controller(n, gains, period, **kwargs)
         backend = _backend(spec, controller, model, backend, time_step)
         if backend == "cpp":
-            controller = make_symbolic_controller(controller)
+            controller = (controller.cpp_system() if hasattr(controller, "cpp_system")
+                          else make_symbolic_controller(controller))
         controller = builder.AddNamedSystem("controller", controller)
         builder.Connect(joint_state, controller.GetInputPort("state"))
         for port in ("desired_state", "desired_acceleration"):
@@ -198,18 +199,26 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
 
 
 def _backend(spec, controller, model, backend, time_step):
-    """The back-end the law runs on: ``backend`` checked, or the fastest it allows."""
-    reasons = []
-    if time_step == 0:
-        # Drake's SymbolicVectorSystem with a time period asserts when a continuous-time
-        # integrator asks it for derivatives (pydrake 1.51), even with no continuous state.
-        reasons.append("would sit in a continuous-time diagram (plant_time_step = 0)")
-    if not spec.symbolic:
-        reasons.append("has no symbolic form")
-    if model is not None:
-        reasons.append("takes the nominal model")
-    reasons += [f"reads {port}" for port in ("plant_state", "stance")
-                if controller.HasInputPort(port)]
+    """The back-end the law runs on: ``backend`` checked, or the fastest it allows.
+
+    A law with its own C++ form (``cpp_system``, e.g. the PD on a fixed base) says when it
+    cannot build it (``cpp_reasons``); a symbolic law runs as a ``SymbolicVectorSystem``.
+    """
+    own = getattr(controller, "cpp_reasons", None)
+    if own is not None:
+        reasons = list(own())
+    else:
+        reasons = []
+        if time_step == 0:
+            # Drake's SymbolicVectorSystem with a time period asserts when a continuous-time
+            # integrator asks it for derivatives (pydrake 1.51), even with no continuous state.
+            reasons.append("would sit in a continuous-time diagram (plant_time_step = 0)")
+        if not spec.symbolic:
+            reasons.append("has no symbolic form")
+        if model is not None:
+            reasons.append("takes the nominal model")
+        reasons += [f"reads {port}" for port in ("plant_state", "stance")
+                    if controller.HasInputPort(port)]
     if backend is None:
         return "python" if reasons else "cpp"
     if backend == "cpp" and reasons:

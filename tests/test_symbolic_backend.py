@@ -138,10 +138,12 @@ def test_nao_through_the_transformer_agrees(law):
 def test_default_backend_is_cpp_where_the_law_allows():
     assert build_closed_loop("arm", "rise").metadata["backend"] == "cpp"
     assert build_closed_loop("exo", "twisting", duration=1.0).metadata["backend"] == "cpp"
-    assert build_closed_loop("arm", "pd").metadata["backend"] == "python"  # nominal model
+    # The PD's own C++ form: Drake's InverseDynamics for the arm's fixed-base model.
+    assert build_closed_loop("arm", "pd").metadata["backend"] == "cpp"
+    assert build_closed_loop("exo", "pd", duration=1.0).metadata["backend"] == "python"
     assert build_closed_loop("nao", "pd").metadata["backend"] is None  # the servo is the law
     with pytest.raises(ValueError, match="cannot run on the cpp back-end"):
-        build_closed_loop("arm", "pd", backend="cpp")
+        build_closed_loop("exo", "pd", duration=1.0, backend="cpp")
     with pytest.raises(ValueError, match="backend must be one of"):
         build_closed_loop("arm", "rise", backend="fortran")
 
@@ -221,3 +223,15 @@ def test_a_continuous_plant_falls_back_to_the_python_law():
     assert np.all(np.isfinite(result.q))
     with pytest.raises(ValueError, match="continuous-time"):
         build_closed_loop("arm", "rise", plant_time_step=0.0, backend="cpp")
+
+
+def test_the_pd_with_a_fixed_base_model_runs_in_cpp_and_matches_python():
+    cpp = run("arm", "pd", duration=2.0, progress=False)
+    python = run("arm", "pd", duration=2.0, backend="python", progress=False)
+    assert cpp.metadata["backend"] == "cpp" and python.metadata["backend"] == "python"
+    np.testing.assert_allclose(cpp.q, python.q, atol=1e-12)
+    np.testing.assert_allclose(cpp.control, python.control, atol=1e-10)
+    # A walker's stance-constrained model stays in Python, and asking for C++ says why.
+    assert build_closed_loop("exo", "pd", duration=1.0).metadata["backend"] == "python"
+    with pytest.raises(ValueError, match="stance-constrained"):
+        build_closed_loop("exo", "pd", duration=1.0, backend="cpp")

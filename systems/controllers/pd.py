@@ -2,12 +2,16 @@
 
 The feed-forward ``tau_hat`` is a :class:`~smclab.systems.inverse_dynamics.NominalModel`
 evaluated at the desired joint accelerations (stance-constrained for a walker); without a model
-the law is a plain joint PD.
+the law is a plain joint PD. With no model or a fixed-base one, :meth:`PdController.cpp_system`
+builds the same law from Drake's C++ primitives and ``InverseDynamics`` (no Python per tick).
 """
 
 import dataclasses
 
 import numpy as np
+from pydrake.systems.controllers import InverseDynamics
+from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.primitives import Adder, MatrixGain, Multiplexer, ZeroOrderHold
 
 from smclab.systems.controllers.base import JointController
 from smclab.systems.controllers.gains import Gains
@@ -73,3 +77,65 @@ class PdController(JointController):
             stance = self._stance.Eval(context) if self._stance is not None else None
             u += self._model(self._plant_state.Eval(context), a_d, stance)
         control_out[:] = u
+
+    def cpp_reasons(self):
+        """Why :meth:`cpp_system` cannot build this law (empty when it can)."""
+        if self._model is not None and self._model.num_contacts:
+            return ["takes a stance-constrained nominal model"]
+        return []
+
+    def cpp_system(self):
+        """The same law as a Diagram of Drake's C++ systems, with the same ports.
+
+        ``Kp (q_d - q) + Kd (v_d - v)`` is a ``MatrixGain`` on ``[state; desired_state]``; the
+        fixed-base feed-forward ``M a_d + C v - tau_g`` is Drake's ``InverseDynamics`` on the
+        model's plant; a ``ZeroOrderHold`` at the period samples their sum at the law's ticks
+        and holds it, as the Python law's discrete state does.
+
+        Raises
+        ------
+        ValueError
+            For a stance-constrained (walker) model.
+        """
+        if self.cpp_reasons():
+            raise ValueError(f"PdController has no C++ form: it {self.cpp_reasons()[0]}")
+        return _PdDiagram(self)
+
+
+class _PdDiagram(Diagram):
+    """:meth:`PdController.cpp_system`'s diagram."""
+
+    def __init__(self, law):
+        super().__init__()
+        n, model = law.num_joints, law._model
+        self.gains, self._model = law.gains, model  # the model's plant must outlive the diagram
+        builder = DiagramBuilder()
+        states = builder.AddNamedSystem("state_and_desired", Multiplexer([2 * n, 2 * n]))
+        kp, kd = np.diag(law._kp), np.diag(law._kd)
+        pd = builder.AddNamedSystem("pd", MatrixGain(np.hstack([-kp, -kd, kp, kd])))
+        hold = builder.AddNamedSystem("control_hold", ZeroOrderHold(law.period, n))
+        builder.Connect(states.get_output_port(), pd.get_input_port())
+        builder.ExportInput(states.get_input_port(0), "state")
+        builder.ExportInput(states.get_input_port(1), "desired_state")
+        if model is None:
+            builder.Connect(pd.get_output_port(), hold.get_input_port())
+            unused = builder.AddNamedSystem("unused", MatrixGain(np.zeros((1, n))))
+            builder.ExportInput(unused.get_input_port(), "desired_acceleration")
+        else:
+            B = model.plant.MakeActuationMatrix()  # actuator order <-> velocity order
+            to_velocities = builder.AddNamedSystem("a_d_to_vdot", MatrixGain(B))
+            dynamics = builder.AddNamedSystem("inverse_dynamics", InverseDynamics(
+                model.plant, InverseDynamics.InverseDynamicsMode.kInverseDynamics))
+            to_actuators = builder.AddNamedSystem("to_actuators", MatrixGain(B.T))
+            total = builder.AddNamedSystem("pd_plus_model", Adder(2, n))
+            builder.Connect(to_velocities.get_output_port(),
+                            dynamics.get_input_port_desired_acceleration())
+            builder.Connect(dynamics.get_output_port_generalized_force(),
+                            to_actuators.get_input_port())
+            builder.Connect(pd.get_output_port(), total.get_input_port(0))
+            builder.Connect(to_actuators.get_output_port(), total.get_input_port(1))
+            builder.Connect(total.get_output_port(), hold.get_input_port())
+            builder.ExportInput(to_velocities.get_input_port(), "desired_acceleration")
+            builder.ExportInput(dynamics.get_input_port_estimated_state(), "plant_state")
+        builder.ExportOutput(hold.get_output_port(), "control")
+        builder.BuildInto(self)
