@@ -235,3 +235,19 @@ def test_the_pd_with_a_fixed_base_model_runs_in_cpp_and_matches_python():
     assert build_closed_loop("exo", "pd", duration=1.0).metadata["backend"] == "python"
     with pytest.raises(ValueError, match="stance-constrained"):
         build_closed_loop("exo", "pd", duration=1.0, backend="cpp")
+
+
+@pytest.mark.parametrize("law", ["pd", "rise", "twisting"])
+def test_both_back_ends_give_the_arm_the_same_10_s_trajectory(law):
+    cpp = run("arm", law, duration=10.0, progress=False)
+    python = run("arm", law, duration=10.0, backend="python", progress=False)
+    assert cpp.metadata["backend"] == "cpp"
+    np.testing.assert_allclose(cpp.q, python.q, rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("law", ["rise", "twisting"])
+def test_both_back_ends_walk_the_exo_alike(law):
+    cpp = run("exo", law, duration=0.3, progress=False)
+    python = run("exo", law, duration=0.3, backend="python", progress=False)
+    assert cpp.metadata["backend"] == "cpp"
+    np.testing.assert_allclose(cpp.plant_q, python.plant_q, rtol=0, atol=1e-9)
