@@ -14,10 +14,11 @@ The transmission is the robot's: direct joint torque (arm, exo), or the NAO's po
 law's instants, so the servo returns the law's torque at each sample. A servo-form law (the PD)
 on a servo robot is the servo itself: ``q_cmd = q_d`` held every period (the stock baseline).
 
-The law runs on one of two back-ends with the same ports and trajectory: ``"cpp"``, its
-``next_state`` compiled into Drake's C++ ``SymbolicVectorSystem``
-(:mod:`smclab.systems.controllers.symbolic`), the default wherever the law has that form and
-reads nothing beyond the common ports; or ``"python"``, its ``JointController``.
+The law runs on one of two back-ends with the same ports and trajectory: ``"cpp"`` (the
+default wherever the law allows it), its ``next_state`` compiled into Drake's C++
+``SymbolicVectorSystem`` (:mod:`smclab.systems.controllers.symbolic`) or its own C++ diagram
+(the PD on a fixed-base model: ``PdController.cpp_system``); or ``"python"``, its
+``JointController``.
 """
 
 import dataclasses
@@ -36,7 +37,7 @@ from smclab.systems.zmp_dynamics import InverseDynamicsZmp
 
 __all__ = ["BACKENDS", "ClosedLoop", "build_closed_loop"]
 
-#: The law back-ends: Drake's C++ ``SymbolicVectorSystem`` or the Python ``JointController``.
+#: The law back-ends: Drake's C++ systems or the Python ``JointController``.
 BACKENDS = ("cpp", "python")
 
 
