@@ -5,11 +5,12 @@ An interrupted run therefore never leaves a half-written result behind.
 
 import contextlib
 import json
+import math
 import os
 import tempfile
 from pathlib import Path
 
-__all__ = ["atomic_path", "write_json", "write_text"]
+__all__ = ["atomic_path", "json_safe", "write_json", "write_text"]
 
 
 @contextlib.contextmanager
@@ -39,6 +40,19 @@ def write_text(path, text):
         tmp.write_text(text)
 
 
+def json_safe(data):
+    """``data`` with every non-finite float (NaN, inf) replaced by ``None``: strict JSON, where
+    an undefined value is ``null`` (Python's ``json`` would write a bare ``NaN``)."""
+    if isinstance(data, dict):
+        return {k: json_safe(v) for k, v in data.items()}
+    if isinstance(data, (list, tuple)):
+        return [json_safe(v) for v in data]
+    if isinstance(data, float) and not math.isfinite(data):
+        return None
+    return data
+
+
 def write_json(path, data):
-    """Write ``data`` as indented JSON to ``path`` atomically."""
-    write_text(path, json.dumps(data, indent=2, sort_keys=False) + "\n")
+    """Write ``data`` as indented, strict JSON (undefined values as ``null``) atomically."""
+    write_text(path, json.dumps(json_safe(data), indent=2, sort_keys=False,
+                                allow_nan=False) + "\n")

@@ -117,6 +117,10 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
     scenario = robot.check_scenario(scenario)
     gains = robot.gains(law, gains)
     duration = robot.default_duration if duration is None else float(duration)
+    if not (np.isfinite(duration) and 0 < duration <= robot.max_duration):
+        raise ValueError(f"duration must be > 0 and at most {robot.max_duration:g} s for "
+                         f"{robot.name} (plans and logs are allocated up front), got "
+                         f"{duration:g} s")
     period = robot.period if period is None else float(period)
     time_step = robot.plant_time_step if plant_time_step is None else float(plant_time_step)
     level = _check_level(robot.default_disturbance if disturbance == "default" else disturbance)

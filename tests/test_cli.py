@@ -66,6 +66,7 @@ def test_run_writes_results(tmp_path, capsys):
     (["run", "arm", "--duration", "-2"], "--duration"),
     (["run", "arm", "--duration", "inf"], "--duration"),
     (["run", "exo", "--scenario", "uphill"], "uphill"),
+    (["run", "nao", "--duration", "1e9"], "600"),
     (["run", "nao", "--controller", "rise", "--gain", "ks=-3"], "ks"),
     (["run", "nao", "--disturbance", "50"], "kicks"),
     (["frobnicate"], "frobnicate"),

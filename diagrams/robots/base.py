@@ -52,6 +52,11 @@ class Robot:
     ``servo`` (``None`` for direct joint torque, else the servo's ``PdServoGains``),
     ``default_disturbance`` (percent, or ``None`` for none) and ``default_gains``
     (law name -> gains instance; a law without an entry gets its gains class's defaults).
+
+    ``max_duration`` bounds one run (s). Plans and logs are allocated up front, so a run's memory
+    grows with its horizon: at the 600 s default the exo logs 0.6 M samples of 47 values
+    (0.2 GB, twice that while the log grows) and the NAO 60 k samples; beyond it a run is
+    refused before anything is built.
     """
 
     name = ""
@@ -66,6 +71,7 @@ class Robot:
     servo = None
     default_disturbance = None
     default_gains = {}
+    max_duration = 600.0
     #: Steps count touchdowns this far (m) from the same foot's previous counted foothold.
     min_step = 0.0
     #: Per foot, the sole's corners in the foot frame (k, 3), for support polygons.
