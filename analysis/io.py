@@ -10,7 +10,7 @@ import os
 import tempfile
 from pathlib import Path
 
-__all__ = ["atomic_path", "json_safe", "write_json", "write_text"]
+__all__ = ["atomic_path", "json_safe", "prepare_folder", "write_json", "write_text"]
 
 
 @contextlib.contextmanager
@@ -32,6 +32,27 @@ def atomic_path(path, suffix=None):
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
         raise
+
+
+def prepare_folder(folder, label):
+    """Create ``folder`` and check that a file can be written in it, before any work.
+
+    Raises
+    ------
+    ValueError
+        Naming ``label`` (the user's option, e.g. ``--out``) and ``folder`` when it cannot be
+        created or written.
+    """
+    folder = Path(folder)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        fd, probe = tempfile.mkstemp(prefix=".smclab-write-check.", dir=folder)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as error:
+        raise ValueError(f"{label} {folder} cannot be written: "
+                         f"{error.strerror or error}") from None
+    return folder
 
 
 def write_text(path, text):

@@ -13,7 +13,7 @@ import math
 import time
 from pathlib import Path
 
-from smclab.analysis.io import write_json
+from smclab.analysis.io import prepare_folder, write_json
 from smclab.diagrams import get_robot
 from smclab.experiments.setups import get_setup
 from smclab.systems.controllers.registry import get_law
@@ -62,11 +62,12 @@ def optimizer_settings(optimizer, population=None, iterations=None):
 
 def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, population=None,
          iterations=None, seed=0, duration=None, workers=None, dask=None, checkpoint=None,
-         progress=True):
+         progress=True, out=None):
     """Run one tuning search and return the ``result.json`` dictionary.
 
     Parameters mirror ``smclab tune``; ``gains`` is a sequence of gain names (default: the
-    paper's tuned set). Everything is validated before any worker starts or file is written.
+    paper's tuned set); ``out`` the result folder, created and checked writable before the
+    search. Everything is validated before any worker starts or file is written.
 
     Raises
     ------
@@ -89,6 +90,12 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
     if checkpoint is not None and Path(checkpoint).is_dir():
         raise ValueError(f"--checkpoint {checkpoint} is a directory")
     with open_executor(workers=workers, dask=dask) as executor:
+        # Every argument is valid (the scheduler answered): make sure the result can be written
+        # before the search, so it is never lost at the end.
+        if checkpoint is not None:
+            prepare_folder(Path(checkpoint).parent, "--checkpoint")
+        if out is not None:
+            prepare_folder(out, "--out")
         result = OPTIMIZERS[optimizer](cost, bounds, seed=seed, executor=executor,
                                        checkpoint=checkpoint, progress=progress,
                                        problem=cost.describe(), **settings)
@@ -159,9 +166,8 @@ def run_tune(args):
     result = tune(args.setup, args.controller, args.optimizer, gains=names,
                   population=args.population, iterations=args.iterations, seed=args.seed,
                   duration=args.duration, workers=args.workers, dask=args.dask,
-                  checkpoint=args.checkpoint, progress=not args.quiet)
+                  checkpoint=args.checkpoint, progress=not args.quiet, out=out)
     wall = time.perf_counter() - start
-    out.mkdir(parents=True, exist_ok=True)
     write_json(out / "result.json", result)
     plot_convergence(result, out / "convergence.png")
     if not args.quiet:

@@ -87,7 +87,8 @@ def test_sigkilled_search_resumes_to_the_same_result(tmp_path):
         process.wait()
     at_kill = json.loads(checkpoint.read_text())["state"]["iteration"]
     assert 3 <= at_kill < 30, process.stderr.read()
-    assert not killed_out.exists()  # nothing but the checkpoint was written
+    # --out was created and checked writable before the search; nothing was written into it.
+    assert killed_out.is_dir() and list(killed_out.iterdir()) == []
     resumed = subprocess.run(command, capture_output=True, text=True, timeout=300)
     assert resumed.returncode == 0, resumed.stderr
     assert resumed.stderr == ""  # not a terminal: no progress bar
@@ -135,6 +136,18 @@ def test_bad_input_exits_2_quickly_writing_nothing(change, message, tmp_path, ca
     assert re.search(message, err), err
     assert elapsed < 10.0
     assert list(tmp_path.iterdir()) == []
+
+
+def test_an_unwritable_out_is_refused_before_the_search(tmp_path, capsys):
+    blocker = tmp_path / "a_file"
+    blocker.write_text("not a folder\n")
+    start = time.perf_counter()
+    status = main(BASE + ["--out", str(blocker / "sub")])
+    err = capsys.readouterr().err
+    assert status == 2 and err.count("\n") == 1
+    assert "--out" in err and "cannot be written" in err, err
+    assert time.perf_counter() - start < 10.0  # refused before the search, not after it
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a_file"]
 
 
 def test_workers_and_dask_are_exclusive(capsys):
