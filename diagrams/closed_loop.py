@@ -30,16 +30,12 @@ from pydrake.systems.primitives import MatrixGain, TrajectorySource
 from smclab.diagrams.logs import LogLayout
 from smclab.diagrams.robots import get_robot
 from smclab.diagrams.transmission import add_servo, add_transformer
-from smclab.systems.controllers.registry import get_law
+from smclab.systems.controllers.registry import BACKENDS, choose_backend, get_law
 from smclab.systems.controllers.symbolic import make_symbolic_controller
 from smclab.systems.zmp import CenterOfPressure
 from smclab.systems.zmp_dynamics import InverseDynamicsZmp
 
-__all__ = ["BACKENDS", "ClosedLoop", "build_closed_loop"]
-
-#: The law back-ends: Drake's C++ systems or the Python ``JointController``.
-BACKENDS = ("cpp", "python")
-
+__all__ = ["ClosedLoop", "build_closed_loop"]
 
 @dataclasses.dataclass
 class ClosedLoop:
@@ -151,7 +147,7 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
     else:
         kwargs = {"model": model} if model is not None else {}
         controller = spec.controller(n, gains, period, **kwargs)
-        backend = _backend(spec, controller, model, backend, time_step)
+        backend = choose_backend(spec, controller, model, backend, time_step)
         if backend == "cpp":
             controller = (controller.cpp_system() if hasattr(controller, "cpp_system")
                           else make_symbolic_controller(controller))
@@ -201,35 +197,6 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
     }
     return ClosedLoop(diagram, plant, controller, robot, spec, scenario, plan, terrain, logs,
                       plant_rate_logs, names, metadata)
-
-
-def _backend(spec, controller, model, backend, time_step):
-    """The back-end the law runs on: ``backend`` checked, or the fastest it allows.
-
-    A law with its own C++ form (``cpp_system``, e.g. the PD on a fixed base) says when it
-    cannot build it (``cpp_reasons``); a symbolic law runs as a ``SymbolicVectorSystem``.
-    """
-    own = getattr(controller, "cpp_reasons", None)
-    if own is not None:
-        reasons = list(own())
-    else:
-        reasons = []
-        if time_step == 0:
-            # Drake's SymbolicVectorSystem with a time period asserts when a continuous-time
-            # integrator asks it for derivatives (pydrake 1.51), even with no continuous state.
-            reasons.append("would sit in a continuous-time diagram (plant_time_step = 0)")
-        if not spec.symbolic:
-            reasons.append("has no symbolic form")
-        if model is not None:
-            reasons.append("takes the nominal model")
-        reasons += [f"reads {port}" for port in ("plant_state", "stance")
-                    if controller.HasInputPort(port)]
-    if backend is None:
-        return "python" if reasons else "cpp"
-    if backend == "cpp" and reasons:
-        raise ValueError(f"law {spec.name!r} cannot run on the cpp back-end: it "
-                         f"{', '.join(reasons)}")
-    return backend
 
 
 def _joint_state(builder, plant, joints):

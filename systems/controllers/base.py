@@ -9,7 +9,7 @@ controller has direct feedthrough and no algebraic loop can form.
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
-__all__ = ["JointController", "check_period"]
+__all__ = ["JointController", "LawLayout", "check_period"]
 
 
 def check_period(period):
@@ -23,7 +23,35 @@ def check_period(period):
     return value
 
 
-class JointController(LeafSystem):
+class LawLayout:
+    """What every back-end of a law shares: its size, period and named internal entries.
+
+    Mixed into the Python :class:`JointController` and the C++ ``SymbolicController``; both
+    set ``_n``, ``_period`` and ``_internal_slices`` (``{name: slice}``).
+    """
+
+    @property
+    def num_joints(self):
+        """Number of controlled joints."""
+        return self._n
+
+    @property
+    def period(self):
+        """Update period in seconds."""
+        return self._period
+
+    @property
+    def internal_state_names(self):
+        """Names of the entries of the internal state, in order."""
+        return tuple(self._internal_slices)
+
+    @property
+    def internal_slices(self):
+        """``{name: slice}``: where each named entry lies in the internal state vector."""
+        return dict(self._internal_slices)
+
+
+class JointController(LawLayout, LeafSystem):
     """Base of the control laws: ports, discrete state groups and the periodic update.
 
     Subclasses call ``__init__`` with the layout of their internal discrete state and implement
@@ -99,26 +127,6 @@ class JointController(LeafSystem):
             raise ValueError(f"gains must be {gains_class.__name__}, got {type(gains).__name__}")
         self.gains = gains
         return gains
-
-    @property
-    def num_joints(self):
-        """Number of controlled joints."""
-        return self._n
-
-    @property
-    def period(self):
-        """Update period in seconds."""
-        return self._period
-
-    @property
-    def internal_state_names(self):
-        """Names of the entries of the internal state, in order."""
-        return tuple(self._internal_slices)
-
-    @property
-    def internal_slices(self):
-        """``{name: slice}``: where each named entry lies in the internal state vector."""
-        return dict(self._internal_slices)
 
     def control_state(self, context):
         """The held control (a copy), from this system's context."""

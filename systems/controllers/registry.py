@@ -17,7 +17,11 @@ from smclab.systems.controllers.rise import RiseController, RiseGains
 from smclab.systems.controllers.symbolic import SymbolicLaw, make_symbolic_controller
 from smclab.systems.controllers.twisting import TwistingController, TwistingGains
 
-__all__ = ["LAWS", "MODEL_NEEDS", "Law", "get_law", "register_law", "unregister_law"]
+__all__ = ["BACKENDS", "LAWS", "MODEL_NEEDS", "Law", "choose_backend", "get_law", "register_law",
+           "unregister_law"]
+
+#: The law back-ends: Drake's C++ systems or the Python ``JointController``.
+BACKENDS = ("cpp", "python")
 
 #: What a law may ask of the robot's nominal model: none, given when the robot has one, or a
 #: must (a robot without a nominal model cannot run it).
@@ -117,3 +121,35 @@ register_law("rise", RiseController, RiseGains,
              description="RISE, robust integral of the sign of the error (arm paper eqs. 5-8)")
 register_law("twisting", TwistingController, TwistingGains,
              description="twisting second-order sliding mode (arm paper eq. 10)")
+
+
+def choose_backend(spec, controller, model, backend, time_step):
+    """The back-end law ``spec`` runs on: ``backend`` checked, or the fastest it allows.
+
+    ``controller`` is the built Python law, ``model`` its nominal model (or ``None``) and
+    ``time_step`` the plant's (0: continuous).
+
+    A law with its own C++ form (``cpp_system``, e.g. the PD on a fixed base) says when it
+    cannot build it (``cpp_reasons``); a symbolic law runs as a ``SymbolicVectorSystem``.
+    """
+    own = getattr(controller, "cpp_reasons", None)
+    if own is not None:
+        reasons = list(own())
+    else:
+        reasons = []
+        if time_step == 0:
+            # Drake's SymbolicVectorSystem with a time period asserts when a continuous-time
+            # integrator asks it for derivatives (pydrake 1.51), even with no continuous state.
+            reasons.append("would sit in a continuous-time diagram (plant_time_step = 0)")
+        if not spec.symbolic:
+            reasons.append("has no symbolic form")
+        if model is not None:
+            reasons.append("takes the nominal model")
+        reasons += [f"reads {port}" for port in ("plant_state", "stance")
+                    if controller.HasInputPort(port)]
+    if backend is None:
+        return "python" if reasons else "cpp"
+    if backend == "cpp" and reasons:
+        raise ValueError(f"law {spec.name!r} cannot run on the cpp back-end: it "
+                         f"{', '.join(reasons)}")
+    return backend

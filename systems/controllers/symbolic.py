@@ -27,6 +27,8 @@ import pydrake.symbolic as sym
 from pydrake.systems.framework import Diagram, DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import Multiplexer, SymbolicVectorSystem
 
+from smclab.systems.controllers.base import LawLayout
+
 __all__ = ["SymbolicController", "SymbolicLaw", "abs_", "exp", "is_symbolic",
            "make_symbolic_controller", "sat", "sgn", "sqrt_abs"]
 
@@ -182,7 +184,7 @@ def _entries_set_by_initialize(law, default):
     return {name for name, where in law.internal_slices.items() if not np.all(same[where])}
 
 
-class SymbolicController(Diagram):
+class SymbolicController(LawLayout, Diagram):
     """A law's :meth:`SymbolicLaw.next_state` run by Drake's C++ ``SymbolicVectorSystem``.
 
     Same ports as the Python law: inputs ``state`` (2n), ``desired_state`` (2n),
@@ -215,7 +217,7 @@ class SymbolicController(Diagram):
                              "back-end takes only state, desired_state, desired_acceleration")
         n = law.num_joints
         self._law, self._n, self._period = law, n, law.period
-        self._slices = law.internal_slices
+        self._internal_slices = law.internal_slices
         default = law.internal_state(law.CreateDefaultContext())
         self._default = default
         x = sym.MakeVectorVariable(2 * n, "x")
@@ -228,7 +230,7 @@ class SymbolicController(Diagram):
         flag = sym.Variable("initialized")
         # Where each evolving entry lies in the SymbolicVectorSystem's state.
         self._where, states, current, start = {}, [control], [], n
-        for name, where in self._slices.items():
+        for name, where in self._internal_slices.items():
             if name in held:
                 current.append(initial[where])
                 continue
@@ -249,7 +251,7 @@ class SymbolicController(Diagram):
             # flag that numpy would report as a (meaningless) warning on the expressions.
             u, internal_next = law.next_state(x, x_desired, a_desired, current)
         dynamics = list(np.ravel(u))
-        for name, part in zip(self._slices, internal_next):
+        for name, part in zip(self._internal_slices, internal_next):
             if name not in held:
                 dynamics += list(np.ravel(part))
         if flagged:
@@ -287,12 +289,12 @@ class SymbolicController(Diagram):
                     else np.zeros(0, dtype=object))
         with np.errstate(all="ignore"):
             _, parts = law.next_state(x, x_desired, a_desired, internal)
-        if len(parts) != len(self._slices):
+        if len(parts) != len(self._internal_slices):
             raise ValueError(f"{type(law).__name__}.next_state returned {len(parts)} "
-                             f"internal entries, its layout has {len(self._slices)}")
+                             f"internal entries, its layout has {len(self._internal_slices)}")
         held, flagged = set(), set()
         initialized = _entries_set_by_initialize(law, default)
-        for (name, where), part in zip(self._slices.items(), parts):
+        for (name, where), part in zip(self._internal_slices.items(), parts):
             part = np.ravel(part)
             if part.size != where.stop - where.start:
                 raise ValueError(f"{type(law).__name__}.next_state: entry {name!r} has "
@@ -309,26 +311,6 @@ class SymbolicController(Diagram):
         """The Python law this system was built from (not part of the diagram)."""
         return self._law
 
-    @property
-    def num_joints(self):
-        """Number of controlled joints."""
-        return self._n
-
-    @property
-    def period(self):
-        """Update period in seconds."""
-        return self._period
-
-    @property
-    def internal_state_names(self):
-        """Names of the entries of the internal state, in order (as the Python law's)."""
-        return tuple(self._slices)
-
-    @property
-    def internal_slices(self):
-        """``{name: slice}``: where each named entry lies in the internal state vector."""
-        return dict(self._slices)
-
     def _state(self, context):
         return self.GetSubsystemContext(self._svs, context).get_discrete_state_vector()
 
@@ -344,35 +326,35 @@ class SymbolicController(Diagram):
         """The law's internal state (a copy), from this system's context: all of it or the
         entry ``name``. Before the first tick it is the initial one (latched, for a law with
         ``_initialize``, once the context is initialised), as the Python law reports."""
-        if name is not None and name not in self._slices:
+        if name is not None and name not in self._internal_slices:
             raise ValueError(f"no internal state {name!r}; valid: "
-                             f"{', '.join(self._slices) or 'none'}")
+                             f"{', '.join(self._internal_slices) or 'none'}")
         state = self._state(context).CopyToVector()
         internal = self._initial(context) if self._latch is not None else np.zeros(0)
         internal = internal if internal.size else np.zeros(self._default.size)
         ticked = not self._flagged or state[-1] > 0.5
         for entry, where in self._where.items():
             if entry not in self._flagged or ticked:
-                internal[self._slices[entry]] = state[where]
-        return internal if name is None else internal[self._slices[name]]
+                internal[self._internal_slices[entry]] = state[where]
+        return internal if name is None else internal[self._internal_slices[name]]
 
     def set_internal_state(self, context, value, name=None):
         """Overwrite the internal state (or its entry ``name``); it is then used as is."""
         value = np.asarray(value, dtype=float)
         if name is not None:
             full = self.internal_state(context)
-            full[self._slices[name]] = value
+            full[self._internal_slices[name]] = value
             value = full
         state = self._state(context).CopyToVector()
         for entry, where in self._where.items():
-            state[where] = value[self._slices[entry]]
+            state[where] = value[self._internal_slices[entry]]
         if self._flagged:
             state[-1] = 1.0
         self.GetMutableSubsystemContext(self._svs, context).SetDiscreteState(state)
         if self._held:
             initial = self._initial(context)
             for entry in self._held:
-                initial[self._slices[entry]] = value[self._slices[entry]]
+                initial[self._internal_slices[entry]] = value[self._internal_slices[entry]]
             self.GetMutableSubsystemContext(self._latch, context).SetDiscreteState(initial)
 
 
