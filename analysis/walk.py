@@ -5,6 +5,8 @@ Everything here re-measures a saved walk from its ``run.npz``: the plant's full 
 come from forward kinematics of the robot's own plant (``metadata["setup"]`` names it).
 """
 
+import functools
+
 import numpy as np
 
 from smclab.diagrams.robots import get_robot
@@ -12,6 +14,12 @@ from smclab.systems.support import planar_margin, stability_margin, support_poly
 
 __all__ = ["cop_in_sole_share", "distance", "foot_poses", "heading_drift", "steps",
            "touchdowns", "walk_measures", "zmp_cop_gap", "zmp_margin"]
+
+
+@functools.cache
+def _kinematics(robot):
+    """The robot description's kinematics plant, parsed once (every measure reads it)."""
+    return robot.kinematics_plant()
 
 
 def _robot(result):
@@ -22,8 +30,7 @@ def _robot(result):
 
 def foot_poses(result, rows=None):
     """World poses of each foot, ``{foot: (R (N, 3, 3), p (N, 3))}`` at ``rows``."""
-    robot = _robot(result)
-    plant = robot.kinematics_plant()
+    plant = _kinematics(_robot(result))
     context = plant.CreateDefaultContext()
     rows = np.arange(result.time.size) if rows is None else np.asarray(rows, int)
     bodies = [plant.GetBodyByName(f) for f in result.feet]
