@@ -24,12 +24,14 @@ default wherever the law allows it), its ``next_state`` compiled into Drake's C+
 import dataclasses
 
 import numpy as np
+from pydrake.geometry import SceneGraph
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import MatrixGain, TrajectorySource
 
 from smclab.diagrams.logs import LogLayout
 from smclab.diagrams.robots import get_robot
 from smclab.diagrams.transmission import add_servo, add_transformer
+from smclab.systems.contact_cop import FlatGroundCenterOfPressure, foot_spheres
 from smclab.systems.controllers.registry import BACKENDS, choose_backend, get_law
 from smclab.systems.controllers.symbolic import make_symbolic_controller
 from smclab.systems.zmp import CenterOfPressure
@@ -217,6 +219,16 @@ def _add_balance(builder, plant, robot, logs):
     builder.Connect(plant.get_state_output_port(), zmp.GetInputPort("state"))
     builder.Connect(plant.get_generalized_acceleration_output_port(),
                     zmp.GetInputPort("generalized_acceleration"))
-    cop = builder.AddNamedSystem("cop", CenterOfPressure(plant, feet=robot.feet))
-    builder.Connect(plant.get_contact_results_output_port(), cop.GetInputPort("contact_results"))
+    if robot.flat_ground:
+        scene_graph = next(s for s in builder.GetSystems() if isinstance(s, SceneGraph))
+        cop = builder.AddNamedSystem("cop", FlatGroundCenterOfPressure(
+            plant, foot_spheres(plant, scene_graph, robot.feet)))
+        builder.Connect(plant.get_state_output_port(), cop.GetInputPort("state"))
+        instance = plant.GetBodyByName(robot.feet[0]).model_instance()
+        builder.Connect(plant.get_generalized_contact_forces_output_port(instance),
+                        cop.GetInputPort("generalized_contact_forces"))
+    else:
+        cop = builder.AddNamedSystem("cop", CenterOfPressure(plant, feet=robot.feet))
+        builder.Connect(plant.get_contact_results_output_port(),
+                        cop.GetInputPort("contact_results"))
     logs.add("zmp", zmp.GetOutputPort("zmp")).add("ground_contact", cop.GetOutputPort("summary"))

@@ -46,7 +46,9 @@ def collect(loop, context):
         zmp = np.where(np.isfinite(zmp), zmp, np.nan)  # the C++ ZMP is +inf where undefined
         walker = {
             "zmp": zmp,
-            "cop": contact[:, :2] if contact is not None else missing,
+            # (the C++ CoP, like the ZMP, is +inf where undefined)
+            "cop": (np.where(np.isfinite(contact[:, :2]), contact[:, :2], np.nan)
+                    if contact is not None else missing),
             "base_position": robot.base_position(plant_q),
             "plant_q": plant_q, "plant_v": plant_v,
             "plant_position_names": plant.GetPositionNames(add_model_instance_prefix=False),

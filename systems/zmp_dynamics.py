@@ -24,7 +24,7 @@ from pydrake.systems.controllers import InverseDynamics
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import Multiplexer, SymbolicVectorSystem
 
-__all__ = ["InverseDynamicsZmp"]
+__all__ = ["InverseDynamicsZmp", "ground_point"]
 
 
 class InverseDynamicsZmp(Diagram):
@@ -60,15 +60,7 @@ class InverseDynamicsZmp(Diagram):
         weight = -g[2] * plant.CalcTotalMass(plant.CreateDefaultContext())
         # The formula, as expressions of [generalized force (nv), state (nq + nv)].
         w = MakeVectorVariable(nv + nq + nv, "w")
-        F = _linear(pinv, w[u])
-        p = _linear(A, w[nv:nv + nq], b)
-        f = F[3:]
-        tau_x = F[0] + p[1] * f[2] - p[2] * f[1]
-        tau_y = F[1] + p[2] * f[0] - p[0] * f[2]
-        loaded = f[2] > 1e-9 * weight
-        inf = Expression(np.inf)
-        zmp = [if_then_else(loaded, -tau_y / f[2], inf),
-               if_then_else(loaded, tau_x / f[2], inf)]
+        zmp = ground_point(_linear(pinv, w[u]), _linear(A, w[nv:nv + nq], b), weight)
         builder = DiagramBuilder()
         dynamics = builder.AddNamedSystem("inverse_dynamics", InverseDynamics(
             plant, InverseDynamics.InverseDynamicsMode.kInverseDynamics))
@@ -83,6 +75,18 @@ class InverseDynamicsZmp(Diagram):
                             "generalized_acceleration")
         builder.ExportOutput(formula.get_output_port(), "zmp")
         builder.BuildInto(self)
+
+
+def ground_point(F, p, weight):
+    """``[x, y]`` (expressions) of the plane ``z = 0`` about which the wrench ``F = (tau, f)``
+    at the point ``p`` has no horizontal moment; ``+inf`` unless ``f_z`` exceeds ``1e-9``
+    ``weight``."""
+    f = F[3:]
+    tau_x = F[0] + p[1] * f[2] - p[2] * f[1]  # moved to the world origin: tau + p x f
+    tau_y = F[1] + p[2] * f[0] - p[0] * f[2]
+    loaded = f[2] > 1e-9 * weight
+    inf = Expression(np.inf)
+    return [if_then_else(loaded, -tau_y / f[2], inf), if_then_else(loaded, tau_x / f[2], inf)]
 
 
 def _linear(M, x, c=None):

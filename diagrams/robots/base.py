@@ -68,6 +68,9 @@ class Robot:
     default_duration = 10.0
     feet = ()
     planar = False
+    #: The ground is the plane z = 0 and the feet touch it through collision spheres: the
+    #: contact CoP and counts then run in C++ (``FlatGroundCenterOfPressure``).
+    flat_ground = False
     servo = None
     default_disturbance = None
     default_gains = {}

@@ -102,6 +102,7 @@ class Exo(Robot):
     default_duration = 10.0
     feet = FEET
     planar = True
+    flat_ground = True
     default_disturbance = 0.0
     min_step = 0.15  # half the default step length
     sole_corners = {foot: np.array([[-EXO7_LEG.heel, 0.0, -EXO7_LEG.ankle_height],

@@ -1,0 +1,64 @@
+"""The C++ flat-ground CoP against the Python contact-results CoP, sample by sample."""
+
+import numpy as np
+import pytest
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+
+from smclab.diagrams import build_closed_loop, get_robot
+from smclab.diagrams.collect import collect
+from smclab.models.plants import make_exo_plant, make_nao_plant
+from smclab.systems.contact_cop import FlatGroundCenterOfPressure, foot_spheres
+
+
+def _walk(flat_ground, duration=1.5, monkeypatch=None):
+    monkeypatch.setattr(type(get_robot("exo")), "flat_ground", flat_ground)
+    loop = build_closed_loop("exo", "pd", duration=duration, log_balance=True)
+    context = loop.diagram.CreateDefaultContext()
+    loop.robot.set_initial_state(loop.plant, loop.plant.GetMyContextFromRoot(context), loop.plan,
+                                 loop.terrain)
+    simulator = Simulator(loop.diagram, context)
+    simulator.Initialize()
+    simulator.AdvanceTo(duration)
+    logs = loop.logs.read(context)[1]["ground_contact"]
+    return collect(loop, context), logs
+
+
+def test_flat_ground_cop_equals_the_contact_results_cop(monkeypatch):
+    python, python_logs = _walk(False, monkeypatch=monkeypatch)
+    cpp, cpp_logs = _walk(True, monkeypatch=monkeypatch)
+    np.testing.assert_array_equal(cpp.plant_q, python.plant_q)  # the CoP feeds nothing back
+    loaded = np.isfinite(python.cop[:, 0])
+    assert loaded.sum() > 1000  # the walk stands on the ground
+    np.testing.assert_array_equal(np.isfinite(cpp.cop[:, 0]), loaded)
+    np.testing.assert_allclose(cpp.cop[loaded, 0], python.cop[loaded, 0], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(cpp_logs[:, 2], python_logs[:, 2], rtol=1e-9, atol=1e-9)
+    np.testing.assert_array_equal(cpp.foot_contacts, python.foot_contacts)
+    assert {0.0, 1.0, 2.0} <= set(np.unique(cpp.foot_contacts))  # heel- or toe-only samples too
+    np.testing.assert_array_equal(cpp.cop[loaded, 1], 0.0)  # a planar walker's lateral CoP
+
+
+def _exo(time_step):
+    builder = DiagramBuilder()
+    plant = make_exo_plant(time_step, builder)
+    scene_graph = builder.GetSubsystemByName("scene_graph")
+    return plant, foot_spheres(plant, scene_graph, ("left_foot", "right_foot"))
+
+
+def test_foot_spheres_reads_the_urdf():
+    _, spheres = _exo(1e-3)
+    centers = sorted(c[0] for c, _ in spheres["left_foot"])
+    assert centers == pytest.approx([-0.040, 0.196])
+    assert all(r == pytest.approx(0.015) for _, r in spheres["right_foot"])
+
+
+def test_refuses_what_the_closed_form_does_not_cover():
+    plant, spheres = _exo(0.0)
+    with pytest.raises(ValueError, match="discrete plant"):
+        FlatGroundCenterOfPressure(plant, spheres)
+    builder = DiagramBuilder()
+    nao = make_nao_plant(builder, time_step=1e-3)
+    with pytest.raises(ValueError, match="q' = v"):
+        FlatGroundCenterOfPressure(nao, spheres)
+    with pytest.raises(ValueError, match="no collision geometry"):
+        foot_spheres(nao, builder.GetSubsystemByName("scene_graph"), ["torso"])
