@@ -140,10 +140,9 @@ def test_default_backend_is_cpp_where_the_law_allows():
     assert build_closed_loop("exo", "twisting", duration=1.0).metadata["backend"] == "cpp"
     # The PD's own C++ form: Drake's InverseDynamics for the arm's fixed-base model.
     assert build_closed_loop("arm", "pd").metadata["backend"] == "cpp"
-    assert build_closed_loop("exo", "pd", duration=1.0).metadata["backend"] == "python"
+    # ... and for the planar exo's stance-constrained one in single support.
+    assert build_closed_loop("exo", "pd", duration=1.0).metadata["backend"] == "cpp"
     assert build_closed_loop("nao", "pd").metadata["backend"] is None  # the servo is the law
-    with pytest.raises(ValueError, match="cannot run on the cpp back-end"):
-        build_closed_loop("exo", "pd", duration=1.0, backend="cpp")
     with pytest.raises(ValueError, match="backend must be one of"):
         build_closed_loop("arm", "rise", backend="fortran")
 
@@ -231,10 +230,18 @@ def test_the_pd_with_a_fixed_base_model_runs_in_cpp_and_matches_python():
     assert cpp.metadata["backend"] == "cpp" and python.metadata["backend"] == "python"
     np.testing.assert_allclose(cpp.q, python.q, atol=1e-12)
     np.testing.assert_allclose(cpp.control, python.control, atol=1e-10)
-    # A walker's stance-constrained model stays in Python, and asking for C++ says why.
-    assert build_closed_loop("exo", "pd", duration=1.0).metadata["backend"] == "python"
-    with pytest.raises(ValueError, match="stance-constrained"):
-        build_closed_loop("exo", "pd", duration=1.0, backend="cpp")
+
+
+def test_the_exo_pd_runs_in_cpp_and_matches_python():
+    """The exo PD's C++ form (single support re-rooted at the stance foot, double support
+    through NominalModel): the same walk as the Python law, across both support phases."""
+    cpp = run("exo", "pd", duration=1.5, progress=False)
+    python = run("exo", "pd", duration=1.5, backend="python", progress=False)
+    assert cpp.metadata["backend"] == "cpp" and python.metadata["backend"] == "python"
+    single = np.sum(cpp.stance, axis=1) == 1
+    assert 100 < single.sum() < single.size - 100  # both phases are in the window
+    np.testing.assert_allclose(cpp.plant_q, python.plant_q, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(cpp.control, python.control, rtol=0, atol=1e-8)
 
 
 @pytest.mark.parametrize("law", ["pd", "rise", "twisting"])
@@ -245,7 +252,7 @@ def test_both_back_ends_give_the_arm_the_same_10_s_trajectory(law):
     np.testing.assert_allclose(cpp.q, python.q, rtol=0, atol=1e-12)
 
 
-@pytest.mark.parametrize("law", ["rise", "twisting"])
+@pytest.mark.parametrize("law", ["pd", "rise", "twisting"])
 def test_both_back_ends_walk_the_exo_alike(law):
     cpp = run("exo", law, duration=0.3, progress=False)
     python = run("exo", law, duration=0.3, backend="python", progress=False)

@@ -15,6 +15,7 @@ from pydrake.systems.primitives import Adder, MatrixGain, Multiplexer, ZeroOrder
 
 from smclab.systems.controllers.base import JointController
 from smclab.systems.controllers.gains import Gains
+from smclab.systems.stance_dynamics import StanceFeedForward
 
 __all__ = ["PdController", "PdGains"]
 
@@ -80,8 +81,8 @@ class PdController(JointController):
 
     def cpp_reasons(self):
         """Why :meth:`cpp_system` cannot build this law (empty when it can)."""
-        if self._model is not None and self._model.num_contacts:
-            return ["takes a stance-constrained nominal model"]
+        if self._model is not None and self._model.num_contacts and not self._model.planar:
+            return ["takes a stance-constrained nominal model of a non-planar walker"]
         return []
 
     def cpp_system(self):
@@ -121,6 +122,14 @@ class _PdDiagram(Diagram):
             builder.Connect(pd.get_output_port(), hold.get_input_port())
             unused = builder.AddNamedSystem("unused", MatrixGain(np.zeros((1, n))))
             builder.ExportInput(unused.get_input_port(), "desired_acceleration")
+        elif model.num_contacts:  # a planar walker: StanceFeedForward (single support in C++)
+            feed_forward = builder.AddNamedSystem("nominal_model", StanceFeedForward(model))
+            total = builder.AddNamedSystem("pd_plus_model", Adder(2, n))
+            builder.Connect(pd.get_output_port(), total.get_input_port(0))
+            builder.Connect(feed_forward.GetOutputPort("tau"), total.get_input_port(1))
+            builder.Connect(total.get_output_port(), hold.get_input_port())
+            for port in ("desired_acceleration", "plant_state", "stance"):
+                builder.ExportInput(feed_forward.GetInputPort(port), port)
         else:
             B = model.plant.MakeActuationMatrix()  # actuator order <-> velocity order
             to_velocities = builder.AddNamedSystem("a_d_to_vdot", MatrixGain(B))

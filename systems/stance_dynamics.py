@@ -1,0 +1,247 @@
+"""The stance-constrained nominal model in C++ for single support: the walker re-rooted at its
+stance foot.
+
+In single support :class:`~smclab.systems.inverse_dynamics.NominalModel` holds the stance
+foot's contact frame still (``J_c vdot + Jdot_c v = 0``) and returns the joint torques that give
+the desired joint accelerations ``a*``. The same tree re-rooted at that frame (world ->
+prismatic x -> prismatic z -> pitch -> foot -> ankle -> knee -> hip -> trunk -> other leg, each
+leg joint reversed: parent and child swapped, axis flipped, so its angle and its torque keep
+their values) has the contact frame's motion as its root coordinates, so the constraint is
+``vdot_root = 0`` and the torques are that tree's plain inverse dynamics, Drake's C++
+``InverseDynamics``. Its state is a constant linear map of the walker's: the root's pitch and
+pitch rate are sums of the walker's, the joints are the same joints, and the root's position
+and translational velocity can be zero (uniform gravity and a Galilean change of frame leave
+the torques unchanged). ``tests/test_stance_dynamics.py`` checks the torques against
+``NominalModel`` to round-off.
+
+:class:`StanceFeedForward` is the walker's ``tau_hat(x, a*, stance)``: the re-rooted inverse
+dynamics of the foot on the ground in single support (one Python switch per tick reads the
+stance and evaluates only that foot's C++ chain), ``NominalModel`` itself in double support
+and flight.
+"""
+
+import numpy as np
+from pydrake.math import RigidTransform
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.multibody.tree import (
+    BodyIndex,
+    FixedOffsetFrame,
+    PrismaticJoint,
+    RevoluteJoint,
+    SpatialInertia,
+)
+from pydrake.systems.controllers import InverseDynamics
+from pydrake.systems.framework import BasicVector, Diagram, DiagramBuilder, LeafSystem
+from pydrake.systems.primitives import MatrixGain
+
+__all__ = ["SingleSupportInverseDynamics", "StanceFeedForward", "rerooted_plant"]
+
+
+def _path_to_root(plant, body):
+    """Joints from the world to ``body``, root first."""
+    path = []
+    while body.index() != plant.world_body().index():
+        joint = next(plant.get_joint(j) for j in plant.GetJointIndices()
+                     if plant.get_joint(j).child_body().index() == body.index())
+        path.append(joint)
+        body = joint.parent_body()
+    return path[::-1]
+
+
+def rerooted_plant(plant, foot, contact_offset):
+    """A continuous copy of the planar walker ``plant`` rooted at ``foot``'s contact frame.
+
+    Same bodies (inertias at the default context), a root chain world -> prismatic x ->
+    prismatic z -> revolute pitch (about y) -> ``foot`` at ``contact_offset`` (in the foot
+    frame), the joints between the foot and the floating base reversed, the others as they are,
+    every leg joint actuated under its own name.
+
+    Raises
+    ------
+    ValueError
+        For a joint between the feet and the trunk that is not revolute.
+    """
+    context = plant.CreateDefaultContext()
+    tree = MultibodyPlant(0.0)
+    massless = SpatialInertia.Zero()
+    bodies = {}
+    for index in range(plant.num_bodies()):
+        body = plant.get_body(BodyIndex(index))
+        if body.index() == plant.world_body().index():
+            continue
+        inertia = body.CalcSpatialInertiaInBodyFrame(context)
+        if inertia.get_mass() > 0:
+            bodies[body.name()] = tree.AddRigidBody(body.name(), inertia)
+    slider_x = tree.AddRigidBody("root_x", massless)
+    slider_z = tree.AddRigidBody("root_z", massless)
+    tree.AddJoint(PrismaticJoint("root_x", tree.world_frame(), slider_x.body_frame(),
+                                 [1.0, 0.0, 0.0]))
+    tree.AddJoint(PrismaticJoint("root_z", slider_x.body_frame(), slider_z.body_frame(),
+                                 [0.0, 0.0, 1.0]))
+    contact = tree.AddFrame(FixedOffsetFrame("stance_contact", bodies[foot].body_frame(),
+                                             RigidTransform(np.asarray(contact_offset, float))))
+    tree.AddJoint(RevoluteJoint("root_pitch", slider_z.body_frame(), contact, [0.0, 1.0, 0.0]))
+    reversed_ = {int(j.index()) for j in _path_to_root(plant, plant.GetBodyByName(foot))}
+    for index in plant.GetJointIndices():
+        joint = plant.get_joint(index)
+        child, parent = joint.child_body().name(), joint.parent_body().name()
+        if child not in bodies or parent not in bodies:
+            continue  # the floating base's chain, replaced by the root chain
+        if not isinstance(joint, RevoluteJoint):
+            raise ValueError(f"joint {joint.name()!r} is {joint.type_name()}, not revolute")
+        X_PF = joint.frame_on_parent().GetFixedPoseInBodyFrame()
+        X_CM = joint.frame_on_child().GetFixedPoseInBodyFrame()
+        axis = joint.revolute_axis()
+        if int(index) in reversed_:  # X_MF(q) = X_FM(q)^-1 = rotation by q about -axis
+            parent, child, X_PF, X_CM, axis = child, parent, X_CM, X_PF, -axis
+        on_parent = tree.AddFrame(FixedOffsetFrame(f"{joint.name()}_on_{parent}",
+                                                   bodies[parent].body_frame(), X_PF))
+        on_child = tree.AddFrame(FixedOffsetFrame(f"{joint.name()}_on_{child}",
+                                                  bodies[child].body_frame(), X_CM))
+        new = tree.AddJoint(RevoluteJoint(joint.name(), on_parent, on_child, axis))
+        tree.AddJointActuator(joint.name(), new)
+    tree.mutable_gravity_field().set_gravity_vector(plant.gravity_field().gravity_vector())
+    tree.Finalize()
+    return tree
+
+
+def _state_map(plant, tree, foot):
+    """``S`` with ``x_tree = S x`` (root position and translational velocity zero), found by
+    unit steps (the map is linear) and checked at random states."""
+    context, tree_context = plant.CreateDefaultContext(), tree.CreateDefaultContext()
+    nq, nv = plant.num_positions(), plant.num_velocities()
+    frame = plant.GetBodyByName(foot).body_frame()
+    pitch = tree.GetJointByName("root_pitch")
+    S = np.zeros((tree.num_positions() + tree.num_velocities(), nq + nv))
+    for name in (tree.get_joint(j).name() for j in tree.GetJointIndices()):
+        if name.startswith("root_"):
+            continue
+        joint, mine = plant.GetJointByName(name), tree.GetJointByName(name)
+        S[mine.position_start(), joint.position_start()] = 1.0
+        S[tree.num_positions() + mine.velocity_start(), nq + joint.velocity_start()] = 1.0
+
+    def foot_pitch(q):
+        plant.SetPositions(context, q)
+        R = plant.CalcRelativeTransform(context, plant.world_frame(), frame).rotation().matrix()
+        return np.arctan2(R[0, 2], R[0, 0])
+
+    q0 = plant.GetPositions(context)
+    base = foot_pitch(q0)
+    # Unit steps: a pitch-axis joint moves the foot's pitch by +-1 rad, any other by 0.
+    gains = np.round([foot_pitch(q0 + step) - base for step in np.eye(nq)], 9)
+    S[pitch.position_start(), :nq] = gains
+    S[tree.num_positions() + pitch.velocity_start(), nq:] = gains
+    rng = np.random.default_rng(1)
+    for _ in range(3):
+        q = q0 + rng.uniform(-0.4, 0.4, nq)
+        tree.SetPositions(tree_context, S[:tree.num_positions(), :nq] @ q)
+        R = tree.CalcRelativeTransform(tree_context, tree.world_frame(),
+                                       tree.GetBodyByName(foot).body_frame()).rotation().matrix()
+        if not np.isclose(np.arctan2(R[0, 2], R[0, 0]), foot_pitch(q), atol=1e-9):
+            raise ValueError("the stance foot's pitch is not a signed sum of the positions "
+                             "(a joint axis off y?)")
+    return S
+
+
+class SingleSupportInverseDynamics(Diagram):
+    """``tau_hat`` with ``foot`` held on the ground, in C++ (see the module docstring).
+
+    Input ports ``plant_state`` (the walker's, ``nq + nv``) and ``desired_acceleration``
+    (``a*``, actuator order); output ``tau`` (actuator order). Three ``MatrixGain`` maps around
+    Drake's ``InverseDynamics`` of :func:`rerooted_plant`.
+
+    Parameters
+    ----------
+    plant : MultibodyPlant
+        The walker's nominal (continuous, ground-free) plant, a planar floating base.
+    foot : str
+        The stance foot's body.
+    contact_offset : array_like
+        Its contact frame's origin in the foot frame (as ``NominalModel``'s contacts).
+    """
+
+    def __init__(self, plant, foot, contact_offset):
+        super().__init__()
+        tree = rerooted_plant(plant, foot, contact_offset)
+        self.tree = tree  # must outlive the diagram (InverseDynamics keeps a reference)
+        S = _state_map(plant, tree, foot)
+        B_tree = tree.MakeActuationMatrix()
+        # Walker actuator k -> the tree's actuator of the same joint.
+        to_tree = np.zeros((tree.num_actuators(), plant.num_actuators()))
+        for k, a in enumerate(plant.GetJointActuatorIndices()):
+            name = plant.get_joint_actuator(a).joint().name()
+            to_tree[int(tree.GetJointActuatorByName(name).index()), k] = 1.0
+        builder = DiagramBuilder()
+        state = builder.AddNamedSystem("to_tree_state", MatrixGain(S))
+        acceleration = builder.AddNamedSystem("to_tree_acceleration", MatrixGain(B_tree @ to_tree))
+        dynamics = builder.AddNamedSystem("inverse_dynamics", InverseDynamics(
+            tree, InverseDynamics.InverseDynamicsMode.kInverseDynamics))
+        torque = builder.AddNamedSystem("to_actuators", MatrixGain(to_tree.T @ B_tree.T))
+        builder.Connect(state.get_output_port(), dynamics.get_input_port_estimated_state())
+        builder.Connect(acceleration.get_output_port(),
+                        dynamics.get_input_port_desired_acceleration())
+        builder.Connect(dynamics.get_output_port_generalized_force(), torque.get_input_port())
+        builder.ExportInput(state.get_input_port(), "plant_state")
+        builder.ExportInput(acceleration.get_input_port(), "desired_acceleration")
+        builder.ExportOutput(torque.get_output_port(), "tau")
+        builder.BuildInto(self)
+
+
+class _SupportSwitch(LeafSystem):
+    """``tau_hat`` by the stance: the single-support chain of the foot on the ground (only that
+    input is evaluated), else ``NominalModel``."""
+
+    def __init__(self, model):
+        super().__init__()
+        n, nx = model.num_actuators, model.plant.num_positions() + model.plant.num_velocities()
+        self._model = model
+        self._state = self.DeclareVectorInputPort("plant_state", nx)
+        self._acceleration = self.DeclareVectorInputPort("desired_acceleration", n)
+        self._stance = self.DeclareVectorInputPort("stance", model.num_contacts)
+        self._single = [self.DeclareVectorInputPort(f"tau_{k}", n)
+                        for k in range(model.num_contacts)]
+        self.DeclareVectorOutputPort("tau", BasicVector(n), self._calc)
+
+    def _calc(self, context, output):
+        stance = self._stance.Eval(context)
+        on = stance > 0.5
+        if on.sum() == 1:
+            output.SetFromVector(self._single[int(np.argmax(on))].Eval(context))
+            return
+        output.SetFromVector(self._model(self._state.Eval(context),
+                                         self._acceleration.Eval(context), stance))
+
+
+class StanceFeedForward(Diagram):
+    """A walker's ``tau_hat(plant_state, a*, stance)`` with single support in C++.
+
+    Input ports ``plant_state``, ``desired_acceleration`` and ``stance`` (one entry per foot,
+    > 0.5 on the ground); output ``tau``. Equal to ``model(plant_state, a*, stance)`` to
+    round-off.
+
+    Parameters
+    ----------
+    model : NominalModel
+        A walker's model (with contacts), planar, every contact's foot a body of its plant.
+    """
+
+    def __init__(self, model):
+        super().__init__()
+        if not model.num_contacts or not model.planar:
+            raise ValueError("StanceFeedForward needs a planar walker's NominalModel")
+        self.model = model
+        builder = DiagramBuilder()
+        switch = builder.AddNamedSystem("support_switch", _SupportSwitch(model))
+        builder.ExportInput(switch.GetInputPort("plant_state"), "plant_state")
+        builder.ExportInput(switch.GetInputPort("desired_acceleration"), "desired_acceleration")
+        builder.ExportInput(switch.GetInputPort("stance"), "stance")
+        for k, (frame, offset) in enumerate(model._frames):
+            single = builder.AddNamedSystem(f"single_support_{frame.body().name()}",
+                                            SingleSupportInverseDynamics(
+                                                model.plant, frame.body().name(), offset.ravel()))
+            builder.ConnectInput("plant_state", single.GetInputPort("plant_state"))
+            builder.ConnectInput("desired_acceleration",
+                                 single.GetInputPort("desired_acceleration"))
+            builder.Connect(single.GetOutputPort("tau"), switch.GetInputPort(f"tau_{k}"))
+        builder.ExportOutput(switch.GetOutputPort("tau"), "tau")
+        builder.BuildInto(self)

@@ -1,0 +1,90 @@
+"""The walker re-rooted at its stance foot: Drake's C++ inverse dynamics against NominalModel."""
+
+import numpy as np
+import pytest
+from pydrake.systems.framework import DiagramBuilder
+
+from smclab.diagrams import get_robot
+from smclab.models.plants import make_nao_plant
+from smclab.systems.inverse_dynamics import NominalModel
+from smclab.systems.stance_dynamics import (
+    SingleSupportInverseDynamics,
+    StanceFeedForward,
+)
+
+EXO = get_robot("exo")
+
+
+@pytest.fixture(scope="module")
+def model():
+    return EXO.nominal_model()
+
+
+def _eval(system, **inputs):
+    context = system.CreateDefaultContext()
+    for name, value in inputs.items():
+        system.GetInputPort(name).FixValue(context, value)
+    return system.GetOutputPort("tau").Eval(context)
+
+
+def _random_state(rng):
+    q = np.concatenate([[rng.uniform(-1, 1), rng.uniform(0.7, 1.0), rng.uniform(-0.3, 0.3)],
+                        rng.uniform(-0.5, 0.8, 6)])
+    return np.concatenate([q, rng.normal(0, 1, 9)])
+
+
+@pytest.mark.parametrize("stance", [[1, 0], [0, 1], [1, 1], [0, 0]])
+def test_feed_forward_equals_the_nominal_model(model, stance):
+    feed_forward = StanceFeedForward(model)
+    rng = np.random.default_rng(sum(stance) + 2 * stance[0])
+    for _ in range(10):
+        x, a = _random_state(rng), rng.normal(0, 3, 6)
+        tau = _eval(feed_forward, plant_state=x, desired_acceleration=a,
+                    stance=np.asarray(stance, float))
+        expected = model(x, a, np.asarray(stance, float))
+        np.testing.assert_allclose(tau, expected, rtol=1e-12, atol=1e-10)
+
+
+def test_single_support_is_the_rerooted_tree_with_the_foot_still(model):
+    """The re-rooted tree's forward dynamics under ``tau`` (root held: its rows are the contact
+    wrench) give back ``a*``; the foot keeps its pitch and the joints their angles."""
+    single = SingleSupportInverseDynamics(model.plant, "right_foot", [0.078, 0.0, -0.06825])
+    tree = single.tree
+    rng = np.random.default_rng(3)
+    x, a = _random_state(rng), rng.normal(0, 3, 6)
+    tau = _eval(single, plant_state=x, desired_acceleration=a)
+    np.testing.assert_allclose(tau, model(x, a, np.array([0.0, 1.0])), rtol=1e-12, atol=1e-10)
+    context = model.plant.CreateDefaultContext()
+    model.plant.SetPositionsAndVelocities(context, x)
+    foot = model.plant.EvalBodyPoseInWorld(context, model.plant.GetBodyByName("right_foot"))
+    R = foot.rotation().matrix()
+    assert tree.GetJointByName("root_pitch").type_name() == "revolute"
+    assert tree.num_velocities() == 9 and tree.num_actuators() == 6
+    # Reversed leg joints keep their angle: the trunk's pitch relative to the foot agrees.
+    tree_context = tree.CreateDefaultContext()
+    state = single.GetSubsystemByName("to_tree_state").D() @ x
+    tree.SetPositionsAndVelocities(tree_context, state)
+    R_tree = tree.EvalBodyPoseInWorld(tree_context, tree.GetBodyByName("right_foot")).rotation()
+    np.testing.assert_allclose(R_tree.matrix(), R, atol=1e-12)
+    torso = model.plant.EvalBodyPoseInWorld(context, model.plant.GetBodyByName("torso"))
+    torso_tree = tree.EvalBodyPoseInWorld(tree_context, tree.GetBodyByName("torso"))
+    np.testing.assert_allclose(torso_tree.rotation().matrix(), torso.rotation().matrix(),
+                               atol=1e-12)
+    # ... and its position relative to the contact point, the tree's root at the origin.
+    offset = np.array([0.078, 0.0, -0.06825])
+    np.testing.assert_allclose(torso_tree.translation(),
+                               torso.translation() - (foot.translation() + R @ offset),
+                               atol=1e-12)
+
+
+def test_refuses_a_walker_it_does_not_cover(model):
+    flat = NominalModel(model.plant, contacts=[("left_foot", [0.078, 0.0, -0.06825])],
+                        planar=False)
+    with pytest.raises(ValueError, match="planar"):
+        StanceFeedForward(flat)
+    builder = DiagramBuilder()
+    nao = make_nao_plant(builder, time_step=1e-3)
+    foot = next(nao.get_body(i).name() for i in nao.GetBodyIndices(nao.GetModelInstanceByName(
+        "nao_v5")) if "ankle" in nao.get_body(i).name().lower())
+    with pytest.raises(ValueError, match="not revolute"):  # the NAO welds its head
+        SingleSupportInverseDynamics(nao, foot, [0.0, 0.0, 0.0])
