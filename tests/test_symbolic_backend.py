@@ -83,8 +83,9 @@ def test_rise_stepped_by_hand_latch_and_state_agree():
     cpp = backend.make_symbolic_controller(RiseController, 2, gains, period=0.01)
     x0, x_desired = np.array([0.1, -0.2, 0.5, 0.0]), np.array([0.3, -0.2, 0.0, 1.0])
     contexts = [fixed_context(s, x0, x_desired) for s in (python, cpp)]
-    for system, context in zip((python, cpp), contexts):
-        system.ExecuteInitializationEvents(context)  # latch e2(0) from the first inputs
+    python.ExecuteInitializationEvents(contexts[0])  # latch e2(0) from the first inputs
+    assert np.isnan(cpp.internal_state(contexts[1], "e2_initial")).all()  # not latched yet
+    cpp.latch(contexts[1])  # what its hold does at t = 0
     np.testing.assert_array_equal(cpp.internal_state(contexts[1]),
                                   python.internal_state(contexts[0]))
     rng = np.random.default_rng(1)
@@ -197,7 +198,7 @@ class Adaptive(SymbolicLaw, JointController):
 
 def test_every_kind_of_internal_entry_agrees_in_the_loop():
     cpp = Adaptive.cpp(2)
-    assert cpp._held == {"start"} and cpp._flagged == {"gain", "offset"}
+    assert cpp._flagged == {"gain", "offset", "start"}  # none starts at the state's zero
     register_law("adaptive_test", Adaptive, AdaptiveGains, description="test law")
     try:
         assert get_law("adaptive_test").symbolic
@@ -205,11 +206,12 @@ def test_every_kind_of_internal_entry_agrees_in_the_loop():
         assert np.max(np.abs(python.q - cpp.q)) < 1e-10
         loop = build_closed_loop("arm", "adaptive_test")
         context = loop.diagram.CreateDefaultContext()
-        loop.diagram.ExecuteInitializationEvents(context)
-        controller = loop.controller.GetMyContextFromRoot(context)
+        controller = loop.controller.GetMyMutableContextFromRoot(context)
+        assert np.isnan(loop.controller.internal_state(controller, "start")).all()
+        loop.controller.latch(controller)  # what the C++ hold does at t = 0
         # Before the first tick: the default gain and the latched offset and start.
         internal = loop.controller.internal_state(controller)
-        np.testing.assert_array_equal(internal[:3], 2.0)
+        np.testing.assert_array_equal(internal[:2], 2.0)
         assert np.all(np.isfinite(internal))
     finally:
         unregister_law("adaptive_test")

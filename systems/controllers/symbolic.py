@@ -14,18 +14,24 @@ ports, state layout and gains:
 The helpers :func:`sgn`, :func:`sat`, :func:`sqrt_abs`, :func:`exp` and :func:`abs_` take either
 kind of value, so the law never asks which back-end it runs on. The C++ system's discrete state
 is the control (held between ticks, a zero-order hold as in ``JointController``) and the
-internal entries the law changes. The entries it only holds (RISE's ``e2(0)``) come in as inputs
-from a small system that latches them from the inputs at initialisation (the law's
-``_initialize``, its one Python event), so the per-tick expressions are the law's alone. That
-system runs no Python per tick, but pydrake still charges any Python ``LeafSystem`` about 2 us
-per simulator step (measured on the arm: RISE at about 1.07x of the C++ PID diagram with it,
-0.97x with a C++ constant in its place); a C++ latch would remove it.
+law's internal entries. A law's ``_initialize`` (RISE's latch of ``e2(0)``) is evaluated
+symbolically on its inputs at t = 0, held by a C++ ``ZeroOrderHold`` that samples once, so no
+Python ``LeafSystem`` sits in the C++ back-end at all (pydrake charges any Python system about
+14 000 instructions, some 2-3 us, per simulator step even when it has no per-step callback:
+measured with callgrind on the arm's C++ PID diagram, +7.6 %).
 """
 
 import numpy as np
 import pydrake.symbolic as sym
-from pydrake.systems.framework import Diagram, DiagramBuilder, LeafSystem
-from pydrake.systems.primitives import Multiplexer, SymbolicVectorSystem
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import BusValue, Diagram, DiagramBuilder
+from pydrake.systems.primitives import (
+    BusCreator,
+    BusSelector,
+    Multiplexer,
+    SymbolicVectorSystem,
+    ZeroOrderHold,
+)
 
 from smclab.systems.controllers.base import LawLayout
 
@@ -138,67 +144,42 @@ class SymbolicLaw:
         return make_symbolic_controller(cls(num_joints, gains, period, **kwargs))
 
 
-class _InitialInternal(LeafSystem):
-    """Holds a law's initial internal state (its default, latched from the inputs by its
-    ``_initialize`` in an initialization event if it has one); its output is that state, a
-    C++ state output port, so it costs no Python per tick."""
-
-    def __init__(self, law, default):
-        super().__init__()
-        n = law.num_joints
-        self._law, self._default = law, default
-        self._ports = (self.DeclareVectorInputPort("state", 2 * n),
-                       self.DeclareVectorInputPort("desired_state", 2 * n))
-        self.DeclareVectorInputPort("desired_acceleration", n)
-        # The law's default until latched: RISE's e2(0) is NaN, so a C++ law stepped without
-        # initialisation outputs NaN, not a silently wrong control.
-        index = self.DeclareDiscreteState(default)
-        self.DeclareStateOutputPort("initial_internal", index)
-        if getattr(law, "_initializes", False):
-            self.DeclareInitializationDiscreteUpdateEvent(self._latch)
-
-    def _latch(self, context, discrete_state):
-        internal = discrete_state.get_mutable_value(0)
-        internal[:] = self._default
-        self._law._initialize(context, self._ports[0].Eval(context),
-                              self._ports[1].Eval(context), internal)
-
-
 _COMMON_PORTS = ("state", "desired_state", "desired_acceleration")
 
+# The latch samples once, at t = 0 (its next sample would come after 30000 years).
+_LATCH_PERIOD = 1e12
 
-def _entries_set_by_initialize(law, default):
-    """Names of the internal entries the law's ``_initialize`` writes (probed on random
-    inputs)."""
-    if not getattr(law, "_initializes", False):
-        return set()
-    context = law.CreateDefaultContext()
-    rng = np.random.default_rng(0)
-    n = law.num_joints
-    values = [rng.uniform(0.1, 1.0, 2 * n), rng.uniform(-1.0, -0.1, 2 * n)]
-    for name, value in zip(_COMMON_PORTS, values + [np.zeros(n)]):
-        law.GetInputPort(name).FixValue(context, value)
-    internal = default.copy()
-    law._initialize(context, values[0], values[1], internal)
-    same = (internal == default) | (np.isnan(internal) & np.isnan(default))
-    return {name for name, where in law.internal_slices.items() if not np.all(same[where])}
+
+def _latched_initialize(law, default, x0, x_desired0):
+    """The law's initial internal state: its default, then its ``_initialize`` (if it has one)
+    on the inputs ``x0, x_desired0`` (numbers or expressions)."""
+    symbolic = is_symbolic(x0)
+    internal = (np.array([sym.Expression(float(d)) for d in default], dtype=object) if symbolic
+                else default.copy())
+    if getattr(law, "_initializes", False):
+        law._initialize(None, x0, x_desired0, internal)
+    return internal
 
 
 class SymbolicController(LawLayout, Diagram):
     """A law's :meth:`SymbolicLaw.next_state` run by Drake's C++ ``SymbolicVectorSystem``.
 
     Same ports as the Python law: inputs ``state`` (2n), ``desired_state`` (2n),
-    ``desired_acceleration`` (n), output ``control`` (n), held between ticks. Inside: a
-    ``Multiplexer`` of the inputs feeding the ``SymbolicVectorSystem`` (update every
-    ``period`` from t = 0). Its discrete state is the control and the internal entries the law
-    changes; the entries it only holds (RISE's ``e2(0)``) are inputs, from a system holding
-    the initial internal state (latched at initialisation for a law with ``_initialize``), so
-    they cost the per-tick evaluation nothing. An evolving entry that does not start at zero
-    (a nonzero default, or set by ``_initialize``) takes its initial value on the first tick
-    through an ``initialized`` flag, the last state entry. :meth:`internal_state` reads the
-    law's internal state with the Python law's names. Unlike the Python law, a forced update
-    on a context that was never initialised does not latch first: initialise it (a
-    ``Simulator``, or ``ExecuteInitializationEvents``).
+    ``desired_acceleration`` (n), output ``control`` (n), held between ticks. Inside, all of
+    it C++: a ``Multiplexer`` of the inputs feeding the ``SymbolicVectorSystem`` (update every
+    ``period`` from t = 0), whose discrete state is the control and the law's internal
+    entries. An entry that does not start at zero (a nonzero default, or one the law's
+    ``_initialize`` sets, as RISE's ``e2(0)``) takes its initial value on the first tick
+    through an ``initialized`` flag, the last state entry.
+
+    For a law with ``_initialize``, its inputs at the initial instant are latched, as the
+    Python law's initialization event reads them, by an abstract-valued ``ZeroOrderHold``
+    (``BusCreator`` -> hold -> ``BusSelector``) that samples once, at t = 0: its unrestricted
+    update is computed from the same context as the plant's first step, so it sees the initial
+    state, and the law's first tick, a discrete update, comes after both. ``_initialize`` is
+    then evaluated symbolically on the latched inputs, inside the same expressions. A run that
+    starts at t > 0, or a forced update by hand, needs :meth:`latch` first.
+    :meth:`internal_state` reads the law's internal state with the Python law's names.
 
     Parameters
     ----------
@@ -224,87 +205,74 @@ class SymbolicController(LawLayout, Diagram):
         x_desired = sym.MakeVectorVariable(2 * n, "x_d")
         a_desired = sym.MakeVectorVariable(n, "a_d")
         control = sym.MakeVectorVariable(n, "u")
-        held, flagged = self._classify(law, x, x_desired, a_desired, default)
-        self._held, self._flagged = held, flagged
-        initial = sym.MakeVectorVariable(default.size, "z_0") if default.size else None
+        self._latches = bool(getattr(law, "_initializes", False))
+        x0 = sym.MakeVectorVariable(2 * n, "x_0")
+        x_desired0 = sym.MakeVectorVariable(2 * n, "x_d_0")
+        with np.errstate(all="ignore"):
+            initial = _latched_initialize(law, default, x0, x_desired0)
         flag = sym.Variable("initialized")
-        # Where each evolving entry lies in the SymbolicVectorSystem's state.
+        # An entry starts from a value other than the state's zero: flag it.
+        self._flagged = {name for name, where in self._internal_slices.items()
+                         if not all(_expression(e).EqualTo(sym.Expression(0.0))
+                                    for e in initial[where])}
         self._where, states, current, start = {}, [control], [], n
         for name, where in self._internal_slices.items():
-            if name in held:
-                current.append(initial[where])
-                continue
             size = where.stop - where.start
             z = sym.MakeVectorVariable(size, name)
             self._where[name] = slice(start, start + size)
             start += size
             states.append(z)
-            if name in flagged:
+            if name in self._flagged:
                 z = np.array([sym.if_then_else(flag > 0.5, _expression(a), _expression(b))
                               for a, b in zip(z, initial[where])], dtype=object)
             current.append(z)
-        if flagged:
+        if self._flagged:
             states.append(np.array([flag], dtype=object))
         current = np.concatenate(current) if current else np.zeros(0, dtype=object)
         with np.errstate(all="ignore"):
             # Object-array arithmetic: Drake's symbolic internals may leave a floating-point
             # flag that numpy would report as a (meaningless) warning on the expressions.
             u, internal_next = law.next_state(x, x_desired, a_desired, current)
+        if len(internal_next) != len(self._internal_slices):
+            raise ValueError(f"{type(law).__name__}.next_state returned {len(internal_next)} "
+                             f"internal entries, its layout has {len(self._internal_slices)}")
         dynamics = list(np.ravel(u))
-        for name, part in zip(self._internal_slices, internal_next):
-            if name not in held:
-                dynamics += list(np.ravel(part))
-        if flagged:
+        for (name, where), part in zip(self._internal_slices.items(), internal_next):
+            part = np.ravel(part)
+            if part.size != where.stop - where.start:
+                raise ValueError(f"{type(law).__name__}.next_state: entry {name!r} has "
+                                 f"{part.size} values, its layout {where.stop - where.start}")
+            dynamics += list(part)
+        if self._flagged:
             dynamics.append(1.0)
-        inputs = [x, x_desired, a_desired]
-        self._uses_initial = bool(held or flagged)
-        if self._uses_initial:
-            inputs.append(initial)
+        inputs = [x, x_desired, a_desired] + ([x0, x_desired0] if self._latches else [])
         svs = SymbolicVectorSystem(
             state=np.concatenate(states), input=np.concatenate(inputs),
             dynamics=np.array([_expression(e) for e in dynamics], dtype=object),
             output=control, time_period=self._period)
         builder = DiagramBuilder()
-        sizes = [2 * n, 2 * n, n] + ([default.size] if self._uses_initial else [])
+        sizes = [2 * n, 2 * n, n] + ([2 * n, 2 * n] if self._latches else [])
         mux = builder.AddNamedSystem("inputs", Multiplexer(sizes))
         self._svs = builder.AddNamedSystem("law", svs)
         builder.Connect(mux.get_output_port(0), svs.get_input_port(0))
         for i, name in enumerate(_COMMON_PORTS):
             builder.ExportInput(mux.get_input_port(i), name)
-        self._latch = None
-        if self._uses_initial:
-            self._latch = builder.AddNamedSystem("initial_internal",
-                                                 _InitialInternal(law, default))
-            for name in _COMMON_PORTS:
-                builder.ConnectInput(name, self._latch.GetInputPort(name))
-            builder.Connect(self._latch.get_output_port(0), mux.get_input_port(3))
+        self._hold = None
+        if self._latches:
+            bus = builder.AddNamedSystem("initial_inputs", BusCreator())
+            self._hold = builder.AddNamedSystem("latch", ZeroOrderHold(
+                _LATCH_PERIOD, AbstractValue.Make(BusValue()), 0.0))
+            split = builder.AddNamedSystem("latched_inputs", BusSelector())
+            for k, name in enumerate(_COMMON_PORTS[:2]):
+                bus.DeclareVectorInputPort(name, 2 * n)
+                split.DeclareVectorOutputPort(name, 2 * n)
+                builder.ConnectInput(name, bus.get_input_port(k))
+                builder.Connect(split.get_output_port(k), mux.get_input_port(3 + k))
+            builder.Connect(bus.get_output_port(0), self._hold.get_input_port())
+            builder.Connect(self._hold.get_output_port(), split.get_input_port(0))
         builder.ExportOutput(svs.get_output_port(0), "control")
         builder.BuildInto(self)
         self.set_name(f"{type(law).__name__}_cpp")
-
-    def _classify(self, law, x, x_desired, a_desired, default):
-        """``(held, flagged)``: the entries ``next_state`` returns unchanged, and the
-        evolving entries that must start from a value other than the state's zero."""
-        internal = (sym.MakeVectorVariable(default.size, "z") if default.size
-                    else np.zeros(0, dtype=object))
-        with np.errstate(all="ignore"):
-            _, parts = law.next_state(x, x_desired, a_desired, internal)
-        if len(parts) != len(self._internal_slices):
-            raise ValueError(f"{type(law).__name__}.next_state returned {len(parts)} "
-                             f"internal entries, its layout has {len(self._internal_slices)}")
-        held, flagged = set(), set()
-        initialized = _entries_set_by_initialize(law, default)
-        for (name, where), part in zip(self._internal_slices.items(), parts):
-            part = np.ravel(part)
-            if part.size != where.stop - where.start:
-                raise ValueError(f"{type(law).__name__}.next_state: entry {name!r} has "
-                                 f"{part.size} values, its layout {where.stop - where.start}")
-            if all(_expression(a).EqualTo(_expression(b))
-                   for a, b in zip(part, internal[where])):
-                held.add(name)
-            elif name in initialized or np.any(default[where] != 0):
-                flagged.add(name)
-        return held, flagged
 
     @property
     def law(self):
@@ -314,9 +282,25 @@ class SymbolicController(LawLayout, Diagram):
     def _state(self, context):
         return self.GetSubsystemContext(self._svs, context).get_discrete_state_vector()
 
+    def latch(self, context):
+        """Latch the law's initial inputs from ``context``'s current inputs, as the hold does
+        at t = 0 (for stepping by hand, or a run that starts later)."""
+        if self._hold is not None:
+            hold_context = self.GetMutableSubsystemContext(self._hold, context)
+            value = self._hold.get_input_port().Eval(hold_context)
+            hold_context.SetAbstractState(0, value)
+
     def _initial(self, context):
-        return (self.GetSubsystemContext(self._latch, context).get_discrete_state_vector()
-                .CopyToVector())
+        """The initial internal state: latched (or the default before the latch)."""
+        if self._hold is None:
+            return self._default.copy()
+        bus = (self.GetSubsystemContext(self._hold, context).get_abstract_state(0)
+               .get_value())
+        found = [bus.Find(name) for name in _COMMON_PORTS[:2]]
+        if any(f is None for f in found):
+            return self._default.copy()
+        return _latched_initialize(self._law, self._default,
+                                   *(np.array(f.get_value(), float) for f in found))
 
     def control_state(self, context):
         """The held control (a copy), from this system's context."""
@@ -325,13 +309,12 @@ class SymbolicController(LawLayout, Diagram):
     def internal_state(self, context, name=None):
         """The law's internal state (a copy), from this system's context: all of it or the
         entry ``name``. Before the first tick it is the initial one (latched, for a law with
-        ``_initialize``, once the context is initialised), as the Python law reports."""
+        ``_initialize``, once latched), as the Python law reports."""
         if name is not None and name not in self._internal_slices:
             raise ValueError(f"no internal state {name!r}; valid: "
                              f"{', '.join(self._internal_slices) or 'none'}")
         state = self._state(context).CopyToVector()
-        internal = self._initial(context) if self._latch is not None else np.zeros(0)
-        internal = internal if internal.size else np.zeros(self._default.size)
+        internal = self._initial(context)
         ticked = not self._flagged or state[-1] > 0.5
         for entry, where in self._where.items():
             if entry not in self._flagged or ticked:
@@ -351,11 +334,6 @@ class SymbolicController(LawLayout, Diagram):
         if self._flagged:
             state[-1] = 1.0
         self.GetMutableSubsystemContext(self._svs, context).SetDiscreteState(state)
-        if self._held:
-            initial = self._initial(context)
-            for entry in self._held:
-                initial[self._internal_slices[entry]] = value[self._internal_slices[entry]]
-            self.GetMutableSubsystemContext(self._latch, context).SetDiscreteState(initial)
 
 
 def make_symbolic_controller(law, num_joints=None, gains=None, period=1e-3, **kwargs):
