@@ -1,11 +1,11 @@
 """Real-time factor of the exo walk (simulated seconds per wall second).
 
 Times the closed-loop walker as ``smclab.diagrams.build_closed_loop("exo", "pd")`` wires it
-(discrete SAP plant at 1 ms, Python PD + stance-constrained nominal model, Python ZMP and CoP
-systems, one multiplexed logger at 1 ms) and, inside the same run, the bare plant with the
-Python controller, ZMP and CoP systems left out (zero torque: the walker collapses, and its
-contacts are still solved every step), as a rough floor for what the C++ contact simulation
-alone costs.
+(discrete SAP plant at 1 ms, the PD with the stance-constrained nominal model on its default
+``cpp`` back-end and on ``python``, the C++ ZMP and CoP, one multiplexed logger at 1 ms) and,
+inside the same run, the bare plant with the controller, ZMP and CoP left out (zero torque:
+the walker collapses, and its contacts are still solved every step), as a rough floor for
+what the C++ contact simulation alone costs.
 
 Usage::
 
@@ -26,10 +26,11 @@ from smclab.models.plants import make_exo_plant
 EXO = get_robot("exo")
 
 
-def time_walk(duration, plan_duration):
+def time_walk(duration, plan_duration, backend=None):
     """Wall seconds of the closed-loop walk with its ZMP and CoP (building excluded), whether
     it stayed up, and its plan."""
-    loop = build_closed_loop("exo", "pd", duration=plan_duration, log_balance=True)
+    loop = build_closed_loop("exo", "pd", duration=plan_duration, log_balance=True,
+                             backend=backend)
     context = loop.diagram.CreateDefaultContext()
     plant_context = loop.plant.GetMyContextFromRoot(context)
     loop.robot.set_initial_state(loop.plant, plant_context, loop.plan, loop.terrain)
@@ -58,11 +59,14 @@ def main(argv=None):
     args = parser.parse_args(argv)
     if args.quick:
         args.duration, args.repeats = 2.0, 1
-    walks, bare, upright = [], [], True
+    walks, python, bare, upright = [], [], [], True
     for _ in range(args.repeats):
         # The plan of a walk of at least 10 s, so a short run times walking, not stopping.
         wall, up, plan = time_walk(args.duration, max(args.duration, 10.0))
         walks.append(wall)
+        upright &= bool(up)
+        wall, up, _ = time_walk(args.duration, max(args.duration, 10.0), "python")
+        python.append(wall)
         upright &= bool(up)
         bare.append(time_plant_only(args.duration, plan))
     wall, base = statistics.median(walks), statistics.median(bare)
@@ -70,8 +74,9 @@ def main(argv=None):
           f"{args.repeats}; walker upright at the end: {upright}")
     print(f"{'diagram':28s} {'wall (s)':>9s} {'real-time factor':>17s} {'ratio':>6s}")
     print(f"{'plant only (C++)':28s} {base:9.3f} {args.duration / base:17.3f} {1.0:6.2f}")
-    print(f"{'closed-loop walk (smclab)':28s} {wall:9.3f} {args.duration / wall:17.3f} "
-          f"{wall / base:6.2f}")
+    for name, value in (("closed-loop walk (cpp)", wall),
+                        ("closed-loop walk (python)", statistics.median(python))):
+        print(f"{name:28s} {value:9.3f} {args.duration / value:17.3f} {value / base:6.2f}")
 
 
 if __name__ == "__main__":

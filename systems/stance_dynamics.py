@@ -187,6 +187,9 @@ class SingleSupportInverseDynamics(Diagram):
         builder.BuildInto(self)
 
 
+_UNSEEN = object()
+
+
 class _SupportSwitch(LeafSystem):
     """``tau_hat`` by the stance: the single-support chain of the foot on the ground (only that
     input is evaluated), else ``NominalModel``."""
@@ -200,13 +203,21 @@ class _SupportSwitch(LeafSystem):
         self._stance = self.DeclareVectorInputPort("stance", model.num_contacts)
         self._single = [self.DeclareVectorInputPort(f"tau_{k}", n)
                         for k in range(model.num_contacts)]
+        self._choice = {}  # stance bytes -> the single-support input port, or None
         self.DeclareVectorOutputPort("tau", BasicVector(n), self._calc)
 
     def _calc(self, context, output):
         stance = self._stance.Eval(context)
-        on = stance > 0.5
-        if on.sum() == 1:
-            output.SetFromVector(self._single[int(np.argmax(on))].Eval(context))
+        # The schedule repeats a few 0/1 patterns: its bytes give the foot (or None) at once.
+        key = stance.tobytes()
+        single = self._choice.get(key, _UNSEEN)
+        if single is _UNSEEN:
+            on = np.flatnonzero(stance > 0.5)
+            single = self._single[int(on[0])] if on.size == 1 else None
+            if len(self._choice) < 64:
+                self._choice[key] = single
+        if single is not None:
+            output.SetFromVector(single.Eval(context))
             return
         output.SetFromVector(self._model(self._state.Eval(context),
                                          self._acceleration.Eval(context), stance))
