@@ -1,5 +1,13 @@
 """Running a closed loop: initial state, chunked ``AdvanceTo`` with progress, early stop on a
-fall, divergence check, then the logs collected into a ``RunResult``."""
+fall, divergence check, then the logs collected into a ``RunResult``.
+
+A run *diverges* when its plant state or the torque it applies is non-finite, or passes the
+physical bounds of :func:`physical_bounds`: a joint faster than ``SPEED_FACTOR`` times its URDF
+velocity limit, or a torque above ``TORQUE_FACTOR`` times its actuator's effort limit (where
+the URDF gives none: the robot's ``max_joint_speed``, ``max_joint_torque``). The bounds are
+checked after every chunk of ``AdvanceTo`` (no Python per step) and, once, over every logged
+sample at the end, so a spike between two chunks is caught too.
+"""
 
 import sys
 
@@ -10,11 +18,73 @@ from tqdm.auto import tqdm
 from smclab.diagrams.closed_loop import build_closed_loop
 from smclab.diagrams.collect import collect
 
-__all__ = ["SimulationDiverged", "advance", "progress_enabled", "run", "simulate"]
+__all__ = ["SPEED_FACTOR", "TORQUE_FACTOR", "SimulationDiverged", "advance", "physical_bounds",
+           "progress_enabled", "run", "simulate"]
+
+#: A joint speed above this multiple of the URDF velocity limit is divergence.
+SPEED_FACTOR = 10.0
+#: A joint torque above this multiple of the actuator's effort limit is divergence.
+TORQUE_FACTOR = 100.0
 
 
 class SimulationDiverged(RuntimeError):
-    """The plant state became non-finite or left a sane bound."""
+    """The run became non-finite or passed a physical bound.
+
+    Attributes
+    ----------
+    time : float or None
+        Simulated time (s) at which it was detected.
+    joints : tuple of str
+        The joints concerned (empty when unknown, e.g. a NaN refused inside Drake).
+    reason : str
+        ``"non-finite"``, ``"joint speed"``, ``"torque"`` or ``"state bound"``.
+    result : RunResult or None
+        What was logged until then (set by :func:`simulate`).
+    """
+
+    def __init__(self, message, *, time=None, joints=(), reason="non-finite", result=None):
+        super().__init__(message)
+        self.time = None if time is None else float(time)
+        self.joints = tuple(joints)
+        self.reason = reason
+        self.result = result
+
+    def describe(self):
+        """JSON-friendly ``{"time", "joints", "reason", "message"}`` (metrics.json's
+        ``diverged``)."""
+        return {"time": self.time, "joints": list(self.joints), "reason": self.reason,
+                "message": str(self)}
+
+
+def physical_bounds(loop):
+    """``(speed, torque)``: per actuated joint (``loop.joint_names`` order), the largest sane
+    joint speed (rad/s or m/s) and torque (N m or N), see the module docstring."""
+    plant, robot = loop.plant, loop.robot
+    speed, torque = [], []
+    for index, name in zip(plant.GetJointActuatorIndices(), loop.joint_names):
+        limit = float(np.min(np.abs(plant.GetJointByName(name).velocity_upper_limits())))
+        speed.append(SPEED_FACTOR * limit if 0 < limit < np.inf else robot.max_joint_speed)
+        effort = float(plant.get_joint_actuator(index).effort_limit())
+        torque.append(TORQUE_FACTOR * effort if 0 < effort < np.inf else robot.max_joint_torque)
+    return np.array(speed), np.array(torque)
+
+
+def _violation(t, speed, torque, bounds, names):
+    """A :class:`SimulationDiverged` if the joint ``speed`` or ``torque`` row at ``t`` is
+    non-finite or out of ``bounds``, else ``None``."""
+    for values, bound, what, unit in ((torque, bounds[1], "torque", "N m"),
+                                      (speed, bounds[0], "joint speed", "rad/s")):
+        bad = ~np.isfinite(values) | (np.abs(values) > bound)
+        if np.any(bad):
+            joints = [n for n, b in zip(names, bad) if b]
+            worst = int(np.flatnonzero(bad)[0])
+            if not np.all(np.isfinite(values)):
+                return SimulationDiverged(f"non-finite {what} on {', '.join(joints)} at t = "
+                                          f"{t:.3f} s", time=t, joints=joints)
+            return SimulationDiverged(
+                f"{what} {values[worst]:.3g} {unit} beyond the bound {bound[worst]:.3g} on "
+                f"{', '.join(joints)} at t = {t:.3f} s", time=t, joints=joints, reason=what)
+    return None
 
 
 def progress_enabled(progress):
@@ -25,7 +95,7 @@ def progress_enabled(progress):
 
 
 def advance(diagram, context, duration, *, plant=None, plant_context=None, chunks=100,
-            progress=None, description="simulating", state_bound=1e6, stop=None):
+            progress=None, description="simulating", state_bound=1e6, stop=None, check=None):
     """Advance ``diagram`` from ``context`` to ``duration`` seconds, in ``chunks`` pieces.
 
     Chunks let a progress bar be drawn and the plant state be checked (divergence, ``stop``)
@@ -45,6 +115,8 @@ def advance(diagram, context, duration, *, plant=None, plant_context=None, chunk
         A plant state entry above this in magnitude counts as divergence.
     stop : callable, optional
         ``stop(plant_positions) -> bool`` after each chunk; ``True`` ends the run early.
+    check : callable, optional
+        ``check(t)`` after each chunk; raises :class:`SimulationDiverged` to end the run.
 
     Returns
     -------
@@ -73,12 +145,17 @@ def advance(diagram, context, duration, *, plant=None, plant_context=None, chunk
                 if "NaN" not in str(error):
                     raise
                 raise SimulationDiverged(
-                    f"non-finite signal by t = {context.get_time():.3f} s: {error}") from error
+                    f"non-finite signal by t = {context.get_time():.3f} s: "
+                    f"{str(error).splitlines()[0]}", time=context.get_time()) from error
             bar.update(t - bar.n)
+            if check is not None:
+                check(t)
             if plant is not None:
                 x = plant.GetPositionsAndVelocities(plant_context)
                 if not np.all(np.isfinite(x)) or np.max(np.abs(x)) > state_bound:
-                    raise SimulationDiverged(f"plant state diverged by t = {t:.3f} s")
+                    raise SimulationDiverged(
+                        f"plant state diverged by t = {t:.3f} s", time=t,
+                        reason="non-finite" if not np.all(np.isfinite(x)) else "state bound")
                 if stop is not None and stop(x[:plant.num_positions()]):
                     break
     finally:
@@ -91,18 +168,69 @@ def simulate(loop, duration=None, *, progress=None, check_period=0.05):
 
     The robot starts in its initial state; every ``check_period`` simulated seconds the run
     is checked for divergence and stops early once the robot's fall test holds.
+
+    Raises
+    ------
+    SimulationDiverged
+        The run diverged (module docstring); its ``result`` holds what was logged until then.
+    ValueError
+        For a bad ``duration`` or ``check_period``.
     """
     robot = loop.robot
-    duration = robot.default_duration if duration is None else float(duration)
+    duration = robot.default_duration if duration is None else _seconds("duration", duration)
+    check_period = _seconds("check_period", check_period)
     context = loop.diagram.CreateDefaultContext()
-    plant_context = loop.plant.GetMyContextFromRoot(context)
-    robot.set_initial_state(loop.plant, plant_context, loop.plan, loop.terrain)
+    plant, plant_context = loop.plant, loop.plant.GetMyContextFromRoot(context)
+    robot.set_initial_state(plant, plant_context, loop.plan, loop.terrain)
     name = "/".join(x for x in (robot.name, loop.law.name, loop.scenario) if x)
     stop = (lambda q: bool(robot.fallen(q)[0])) if robot.is_walker else None
-    advance(loop.diagram, context, duration, plant=loop.plant, plant_context=plant_context,
-            chunks=max(1, int(round(duration / check_period))) if stop else 100,
-            progress=progress, description=name, stop=stop)
-    return collect(loop, context)
+    bounds = physical_bounds(loop)
+    starts = [plant.GetJointByName(n).velocity_start() for n in loop.joint_names]
+    actuation = plant.get_actuation_input_port()
+
+    def check(t):
+        error = _violation(t, plant.GetVelocities(plant_context)[starts],
+                           actuation.Eval(plant_context), bounds, loop.joint_names)
+        if error is not None:
+            raise error
+
+    try:
+        advance(loop.diagram, context, duration, plant=plant, plant_context=plant_context,
+                chunks=max(1, int(round(duration / check_period))) if stop else 100,
+                progress=progress, description=name, stop=stop, check=check)
+        result = collect(loop, context)
+        # The logged samples between the chunks' checks (NaN fails the comparison).
+        sane = (np.all(np.abs(result.v) <= bounds[0], axis=1)
+                & np.all(np.abs(result.control) <= bounds[1], axis=1))
+        if not np.all(sane):
+            k = int(np.argmin(sane))
+            error = _violation(result.time[k], result.v[k], result.control[k], bounds,
+                               loop.joint_names)
+            error.result = result
+            raise error
+    except SimulationDiverged as error:
+        if error.result is None:
+            error.result = _logged(loop, context)
+        raise
+    return result
+
+
+def _seconds(name, value):
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a number of seconds, got {value!r}") from None
+    if not (np.isfinite(value) and value > 0):
+        raise ValueError(f"{name} must be a finite number of seconds > 0, got {value!r}")
+    return value
+
+
+def _logged(loop, context):
+    """The RunResult of what was logged so far, or ``None`` if it cannot be assembled."""
+    try:
+        return collect(loop, context)
+    except Exception:  # noqa: BLE001 - a diverged run's logs are kept only if they assemble
+        return None
 
 
 def run(robot, law, gains=None, *, duration=None, progress=None, **options):

@@ -7,9 +7,10 @@ import argparse
 import math
 import os
 import sys
+import warnings
 from pathlib import Path
 
-from smclab.analysis.io import write_json, write_text
+from smclab.analysis.io import atomic_folder, prepare_set, write_json, write_text
 from smclab.diagrams import SimulationDiverged, build_closed_loop, get_robot, simulate
 from smclab.experiments.setups import available_setups, get_setup
 from smclab.systems.controllers.registry import LAWS, get_law
@@ -168,24 +169,48 @@ def cmd_run(args):
     gains = robot.gains(law, parse_gain_overrides(args.gain))  # ValueError names a bad gain
     duration = robot.default_duration if args.duration is None else args.duration
     out = args.out or Path("results") / "-".join(x for x in (robot.name, law, scenario) if x)
-    if out.exists() and not out.is_dir():
-        raise UsageError(f"--out {out} is not a folder")
     disturbance = "default" if args.disturbance is None else args.disturbance
     # Build first: every bad argument is refused before anything is written.
     loop = build_closed_loop(robot, law, gains, scenario=scenario, duration=duration,
                              disturbance=disturbance, seed=args.seed, backend=args.backend)
-    out.mkdir(parents=True, exist_ok=True)  # an unwritable --out fails before simulating
-    result = simulate(loop, duration, progress=None if not args.quiet else False)
+    prepare_set(out, "--out")  # an unwritable --out fails before simulating
+    diverged = None
+    try:
+        result = simulate(loop, duration, progress=None if not args.quiet else False)
+    except SimulationDiverged as error:
+        if error.result is None:
+            raise
+        diverged, result = error, error.result
     setup = get_setup(robot.name)
-    metrics = setup.metrics(result)
-    result.save(out / "run.npz")
-    write_json(out / "metrics.json", metrics)
-    figures = setup.plots(result, out)
+    with atomic_folder(out) as stage:  # the whole set, or the old one, never a mix
+        result.save(stage / "run.npz")
+        metrics = _run_metrics(setup, result, diverged)
+        write_json(stage / "metrics.json", metrics)
+        figures = setup.plots(result, stage) if diverged is None else []
+    if diverged is not None:
+        print(f"smclab: simulation diverged: {diverged}; kept what was logged in {out} "
+              "(metrics.json: diverged)", file=sys.stderr)
+        return 1
     if not args.quiet:
-        print(_format_metrics(metrics))
+        print(_format_metrics({k: v for k, v in metrics.items() if k != "diverged"}))
         print(f"wrote {out / 'run.npz'}, {out / 'metrics.json'} and "
               f"{', '.join(Path(f).name for f in figures)}")
     return 0
+
+
+def _run_metrics(setup, result, diverged):
+    """The setup's metrics of ``result``, with ``diverged``: ``null``, or where and why."""
+    try:
+        with warnings.catch_warnings():  # a diverged run's overflows are expected
+            if diverged is not None:
+                warnings.simplefilter("ignore", RuntimeWarning)
+            metrics = setup.metrics(result)
+    except Exception:  # noqa: BLE001 - a diverged run's samples may defeat a metric
+        if diverged is None:
+            raise
+        metrics = {}
+    metrics["diverged"] = None if diverged is None else diverged.describe()
+    return metrics
 
 
 def cmd_tune(args):

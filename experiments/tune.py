@@ -10,10 +10,11 @@ Tables 3/4-style table.
 
 import json
 import math
+import shutil
 import time
 from pathlib import Path
 
-from smclab.analysis.io import prepare_folder, write_json
+from smclab.analysis.io import atomic_folder, prepare_folder, write_json
 from smclab.diagrams import get_robot
 from smclab.experiments.setups import get_setup
 from smclab.systems.controllers.registry import get_law
@@ -168,8 +169,10 @@ def run_tune(args):
                   duration=args.duration, workers=args.workers, dask=args.dask,
                   checkpoint=args.checkpoint, progress=not args.quiet, out=out)
     wall = time.perf_counter() - start
-    write_json(out / "result.json", result)
-    plot_convergence(result, out / "convergence.png")
+    with atomic_folder(out) as stage:  # result.json and its figure as one set
+        write_json(stage / "result.json", result)
+        plot_convergence(result, stage / "convergence.png")
+        _keep_checkpoint(args.checkpoint, out, stage)
     if not args.quiet:
         gains = ", ".join(f"{k} = {v:.4g}" for k, v in result["x"].items())
         cost = "inf (every candidate failed)" if result["cost"] is None else f"{result['cost']:.6g}"
@@ -179,6 +182,18 @@ def run_tune(args):
               f"(paper) gains: {result['reference']['cost']:.6g}\n"
               f"wrote {out / 'result.json'} and {out / 'convergence.png'}")
     return 0
+
+
+def _keep_checkpoint(checkpoint, out, stage):
+    """A checkpoint kept inside ``out`` belongs to the new set too: copy it into ``stage``."""
+    if checkpoint is None or not Path(checkpoint).is_file():
+        return
+    try:
+        inside = Path(checkpoint).resolve().relative_to(Path(out).resolve())
+    except ValueError:
+        return
+    (stage / inside).parent.mkdir(parents=True, exist_ok=True)
+    shutil.copy2(checkpoint, stage / inside)
 
 
 def _gain_text(values):

@@ -57,6 +57,10 @@ class Robot:
     grows with its horizon: at the 600 s default the exo logs 0.6 M samples of 47 values
     (0.2 GB, twice that while the log grows) and the NAO 60 k samples; beyond it a run is
     refused before anything is built.
+
+    ``max_joint_speed`` (rad/s) and ``max_joint_torque`` (N m) are the divergence bounds of a
+    joint whose URDF gives no velocity or effort limit (the arm's); elsewhere the bounds are
+    multiples of the URDF's limits (:func:`smclab.diagrams.simulate.physical_bounds`).
     """
 
     name = ""
@@ -72,6 +76,8 @@ class Robot:
     default_disturbance = None
     default_gains = {}
     max_duration = 600.0
+    max_joint_speed = 100.0
+    max_joint_torque = 1e4
     #: Steps count touchdowns this far (m) from the same foot's previous counted foothold.
     min_step = 0.0
     #: Per foot, the sole's corners in the foot frame (k, 3), for support polygons.
