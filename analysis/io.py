@@ -174,6 +174,7 @@ def atomic_folder(folder):
         if not folder.exists():
             os.rename(stage, folder)
         elif _exchange(stage, folder):
+            _pause()
             shutil.rmtree(stage)  # now the old set
         else:  # portable: two renames; sweep_stale undoes a kill between them
             old = Path(tempfile.mkdtemp(prefix=f".{folder.name}.{_OLD}-{os.getpid()}-",
