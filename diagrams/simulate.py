@@ -94,6 +94,18 @@ def progress_enabled(progress):
     return bool(progress)
 
 
+class _NoBar:
+    """The part of a tqdm bar :func:`advance` uses, doing nothing."""
+
+    n = 0.0
+
+    def update(self, step):
+        self.n += step
+
+    def close(self):
+        pass
+
+
 def advance(diagram, context, duration, *, plant=None, plant_context=None, chunks=100,
             progress=None, description="simulating", state_bound=1e6, stop=None, check=None):
     """Advance ``diagram`` from ``context`` to ``duration`` seconds, in ``chunks`` pieces.
@@ -133,9 +145,11 @@ def advance(diagram, context, duration, *, plant=None, plant_context=None, chunk
         raise ValueError(f"duration must be a finite number of seconds > 0, got {duration!r}")
     simulator = Simulator(diagram, context)
     simulator.Initialize()
-    bar = tqdm(total=duration, desc=description, unit="sim s", leave=False,
-               disable=not progress_enabled(progress),
-               bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} sim s [{elapsed}<{remaining}]")
+    # No tqdm at all without a bar: even disabled, it creates a multiprocessing lock, which a
+    # tuning worker killed mid-run would leak.
+    bar = (tqdm(total=duration, desc=description, unit="sim s", leave=False,
+                bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} sim s [{elapsed}<{remaining}]")
+           if progress_enabled(progress) else _NoBar())
     try:
         for t in np.linspace(0.0, duration, int(chunks) + 1)[1:]:
             try:

@@ -8,9 +8,13 @@ writes the same file. :func:`tuned_table_markdown` turns result files into the r
 Tables 3/4-style table.
 """
 
+import contextlib
 import json
 import math
 import shutil
+import signal
+import sys
+import threading
 import time
 from pathlib import Path
 
@@ -20,6 +24,7 @@ from smclab.experiments.setups import get_setup
 from smclab.systems.controllers.registry import get_law
 from smclab.tuning import OPTIMIZERS, open_executor
 from smclab.tuning.costs import DEFAULT_DURATION, arm_cost
+from smclab.tuning.evaluate import WorkersLost
 from smclab.tuning.harmony import HarmonySearch
 from smclab.tuning.pso import PAPER, ParticleSwarm
 from smclab.tuning.result import json_float
@@ -164,10 +169,21 @@ def run_tune(args):
     if out.exists() and not out.is_dir():
         raise ValueError(f"--out {out} exists and is not a directory")
     start = time.perf_counter()
-    result = tune(args.setup, args.controller, args.optimizer, gains=names,
-                  population=args.population, iterations=args.iterations, seed=args.seed,
-                  duration=args.duration, workers=args.workers, dask=args.dask,
-                  checkpoint=args.checkpoint, progress=not args.quiet, out=out)
+    try:
+        with _sigterm_raises():
+            result = tune(args.setup, args.controller, args.optimizer, gains=names,
+                          population=args.population, iterations=args.iterations,
+                          seed=args.seed, duration=args.duration, workers=args.workers,
+                          dask=args.dask, checkpoint=args.checkpoint, progress=not args.quiet,
+                          out=out)
+    except Terminated:
+        print(f"smclab: terminated; every worker stopped; {_checkpoint_note(args.checkpoint)}",
+              file=sys.stderr)
+        return 128 + signal.SIGTERM
+    except WorkersLost as error:
+        print(f"smclab: tuning failed: {error}; {_checkpoint_note(args.checkpoint)}",
+              file=sys.stderr)
+        return 1
     wall = time.perf_counter() - start
     with atomic_folder(out) as stage:  # result.json and its figure as one set
         write_json(stage / "result.json", result)
@@ -182,6 +198,38 @@ def run_tune(args):
               f"(paper) gains: {result['reference']['cost']:.6g}\n"
               f"wrote {out / 'result.json'} and {out / 'convergence.png'}")
     return 0
+
+
+class Terminated(BaseException):
+    """SIGTERM arrived: unwinds the search like ``KeyboardInterrupt`` (workers killed)."""
+
+
+@contextlib.contextmanager
+def _sigterm_raises():
+    """While the block runs (in the main thread), SIGTERM raises :class:`Terminated`."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def handler(signum, frame):
+        raise Terminated
+
+    previous = signal.signal(signal.SIGTERM, handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _checkpoint_note(checkpoint):
+    """What a stopped search leaves to resume from, in words."""
+    if checkpoint is None:
+        return "no checkpoint (pass --checkpoint FILE to resume a search)"
+    try:
+        iteration = json.loads(Path(checkpoint).read_text())["state"]["iteration"]
+    except (OSError, ValueError, KeyError, TypeError):
+        return f"no iteration finished, nothing in --checkpoint {checkpoint}"
+    return f"checkpoint {checkpoint} kept at iteration {iteration}; rerun to resume"
 
 
 def _keep_checkpoint(checkpoint, out, stage):

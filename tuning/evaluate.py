@@ -7,12 +7,13 @@ raises an ``Exception`` or returns a non-finite value costs ``inf`` and is count
 """
 
 import concurrent.futures
+import contextlib
 import dataclasses
 import math
 
 import numpy as np
 
-__all__ = ["BatchResult", "SafeCost", "check_bounds", "evaluate_batch"]
+__all__ = ["BatchResult", "SafeCost", "WorkersLost", "check_bounds", "evaluate_batch"]
 
 
 def check_bounds(bounds):
@@ -79,7 +80,22 @@ class BatchResult:
         return sum(f is not None for f in self.failures)
 
 
-def evaluate_batch(cost, candidates, executor=None, on_result=None):
+class WorkersLost(RuntimeError):
+    """The executor's workers kept dying: the batch could not be evaluated within the
+    allowed retries."""
+
+
+def _lost_errors():
+    """Executor failures that lose a batch's evaluations (not failures of the cost itself)."""
+    errors = [concurrent.futures.BrokenExecutor]
+    with contextlib.suppress(ImportError):
+        from distributed import KilledWorker
+        from distributed.comm import CommClosedError
+        errors += [KilledWorker, CommClosedError]
+    return tuple(errors)
+
+
+def evaluate_batch(cost, candidates, executor=None, on_result=None, *, retries=3):
     """Evaluate ``cost`` at each row of ``candidates``.
 
     Parameters
@@ -92,10 +108,19 @@ def evaluate_batch(cost, candidates, executor=None, on_result=None):
     on_result : callable, optional
         ``on_result(value)`` after each evaluation finishes, in completion order (for a progress
         bar); the returned costs are in submission order regardless.
+    retries : int
+        When the executor loses workers (a broken process pool, a Dask ``KilledWorker``), the
+        candidates not yet evaluated are submitted again, after ``executor.restart()`` where
+        the executor has one, up to ``retries`` times in a row.
 
     Returns
     -------
     BatchResult
+
+    Raises
+    ------
+    WorkersLost
+        When the workers are lost more than ``retries`` times in a row.
     """
     safe = SafeCost(cost)
     rows = [np.array(x, dtype=float) for x in np.asarray(candidates, dtype=float)]
@@ -106,15 +131,31 @@ def evaluate_batch(cost, candidates, executor=None, on_result=None):
             if on_result is not None:
                 on_result(outcomes[i][0])
     else:
-        futures = {executor.submit(safe, x): i for i, x in enumerate(rows)}
-        try:
-            for future in concurrent.futures.as_completed(futures):
-                outcomes[futures[future]] = future.result()
-                if on_result is not None:
-                    on_result(outcomes[futures[future]][0])
-        except BaseException:
-            for future in futures:
-                future.cancel()
-            raise
+        lost, attempt = _lost_errors(), 0
+        while True:
+            try:
+                _gather(executor, safe, rows, outcomes, on_result)
+                break
+            except lost as error:
+                attempt += 1
+                if attempt > retries:
+                    raise WorkersLost(f"the workers were lost {attempt} times in a row in one "
+                                      f"batch ({type(error).__name__}); giving up") from error
+                if hasattr(executor, "restart"):
+                    executor.restart()
     costs = np.array([value for value, _ in outcomes], dtype=float)
     return BatchResult(costs=costs, failures=[failure for _, failure in outcomes])
+
+
+def _gather(executor, safe, rows, outcomes, on_result):
+    """Submit the rows whose outcome is missing; fill ``outcomes`` as they complete."""
+    futures = {executor.submit(safe, rows[i]): i for i, o in enumerate(outcomes) if o is None}
+    try:
+        for future in concurrent.futures.as_completed(futures):
+            outcomes[futures[future]] = future.result()
+            if on_result is not None:
+                on_result(outcomes[futures[future]][0])
+    except BaseException:
+        for future in futures:
+            future.cancel()
+        raise
