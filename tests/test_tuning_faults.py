@@ -82,7 +82,7 @@ def test_a_dask_worker_killed_mid_search(undisturbed, tmp_path):
 
 
 TUNE = ["tune", "arm", "--controller", "rise", "--optimizer", "pso", "--population", "4",
-        "--iterations", "6", "--duration", "1", "--seed", "5", "--quiet"]
+        "--iterations", "4", "--duration", "1", "--seed", "5", "--quiet"]
 
 
 def workers_of(process):
@@ -129,7 +129,7 @@ def test_sigterm_ends_every_worker_and_keeps_the_checkpoint(tmp_path):
     gone, alive = psutil.wait_procs(workers, timeout=5)
     assert alive == []
     state = json.loads(checkpoint.read_text())["state"]
-    assert 1 <= state["iteration"] < 6
+    assert 1 <= state["iteration"] < 4
     assert not (tmp_path / "out" / "result.json").exists()
 
 

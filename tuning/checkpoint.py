@@ -9,12 +9,15 @@ either the previous checkpoint or the new one, never half of one.
 """
 
 import json
+import numbers
 import os
 from pathlib import Path
 
+import numpy as np
+
 from smclab.analysis.io import atomic_path
 
-__all__ = ["CHECKPOINT_FORMAT", "load_checkpoint", "save_checkpoint"]
+__all__ = ["CHECKPOINT_FORMAT", "check_state", "load_checkpoint", "save_checkpoint"]
 
 CHECKPOINT_FORMAT = "smclab-tuning-checkpoint/1"
 
@@ -55,3 +58,70 @@ def load_checkpoint(path, identity):
         raise ValueError(f"checkpoint {path} belongs to a different search (differs in: "
                          f"{', '.join(differing)}); remove it or pass another --checkpoint")
     return data["state"]
+
+
+_KEYS = ("iteration", "history", "evaluations", "failed", "failure_kinds", "rng", "strategy")
+
+
+def _count(value):
+    return isinstance(value, numbers.Integral) and not isinstance(value, bool) and value >= 0
+
+
+def _problem(state, strategy):
+    """What is wrong with a checkpoint's ``state`` for ``strategy``, or ``None``."""
+    if not isinstance(state, dict):
+        return f"the state is a {type(state).__name__}, not an object"
+    missing = [k for k in _KEYS if k not in state]
+    if missing:
+        return f"missing {', '.join(missing)}"
+    iteration = state["iteration"]
+    if not _count(iteration) or not 1 <= iteration <= strategy.iterations:
+        return f"iteration {iteration!r} is not an integer in [1, {strategy.iterations}]"
+    history = state["history"]
+    if (not isinstance(history, list) or len(history) != iteration
+            or not all(isinstance(h, (int, float)) and not isinstance(h, bool)
+                       for h in history)):
+        return f"history is not a list of {iteration} numbers"
+    evaluations = sum(strategy.batch_size(i) for i in range(iteration))
+    if state["evaluations"] != evaluations or not _count(state["evaluations"]):
+        return f"evaluations {state['evaluations']!r} is not the {evaluations} of {iteration} " \
+               "iterations"
+    kinds = state["failure_kinds"]
+    if (not _count(state["failed"]) or state["failed"] > evaluations
+            or not isinstance(kinds, dict) or not all(map(_count, kinds.values()))):
+        return "failed or failure_kinds are not counts"
+    try:
+        np.random.PCG64().state = state["rng"]
+    except (TypeError, ValueError, KeyError, OverflowError):
+        return "rng is not a PCG64 generator state"
+    arrays, shapes = state["strategy"], strategy.state_shapes()
+    if not isinstance(arrays, dict) or set(arrays) != set(shapes):
+        return f"strategy does not hold exactly {', '.join(shapes)}"
+    for name, shape in shapes.items():
+        try:
+            array = np.array(arrays[name], dtype=float)
+        except (TypeError, ValueError):
+            return f"strategy.{name} is not an array of numbers"
+        if array.shape != shape or np.any(np.isnan(array)):
+            return f"strategy.{name} has shape {array.shape}, not {shape}, or holds NaN"
+    return None
+
+
+def check_state(path, state, strategy):
+    """Refuse a checkpoint whose identity matched but whose ``state`` is malformed.
+
+    Checks every key :func:`~smclab.tuning.search.run_search` reads, their types, the counts
+    against the strategy's batch sizes, the generator state, and the shape of each of the
+    strategy's arrays (``strategy.state_shapes()``). The file is only read, never changed.
+
+    Raises
+    ------
+    ValueError
+        Naming ``path`` and the first thing wrong.
+    """
+    problem = _problem(state, strategy)
+    if problem is not None:
+        raise ValueError(f"checkpoint {path} matches this search but its state is malformed "
+                         f"({problem}); it was left as it is: remove it or pass another "
+                         "--checkpoint")
+    return state

@@ -114,6 +114,11 @@ class HarmonySearch:
         """The memory and its costs."""
         return {"memory": self.memory, "memory_cost": self.memory_cost}
 
+    def state_shapes(self):
+        """The shape of each array of :meth:`get_state` (to check a checkpoint)."""
+        return {"memory": (self.memory_size, self.lower.size),
+                "memory_cost": (self.memory_size,)}
+
     def set_state(self, state):
         """Restore :meth:`get_state`'s arrays."""
         self.memory = np.array(state["memory"], dtype=float)

@@ -129,6 +129,11 @@ class ParticleSwarm:
         """Arrays that, with the generator, determine the rest of the search."""
         return {"x": self.x, "v": self.v, "pbest": self.pbest, "pbest_cost": self.pbest_cost}
 
+    def state_shapes(self):
+        """The shape of each array of :meth:`get_state` (to check a checkpoint)."""
+        swarm = (self.population, self.lower.size)
+        return {"x": swarm, "v": swarm, "pbest": swarm, "pbest_cost": (self.population,)}
+
     def set_state(self, state):
         """Restore :meth:`get_state`'s arrays."""
         for key in ("x", "v", "pbest", "pbest_cost"):

@@ -20,7 +20,7 @@ import numbers
 
 import numpy as np
 
-from smclab.tuning.checkpoint import load_checkpoint, save_checkpoint
+from smclab.tuning.checkpoint import check_state, load_checkpoint, save_checkpoint
 from smclab.tuning.evaluate import check_bounds, evaluate_batch
 from smclab.tuning.progress import SearchProgress
 from smclab.tuning.result import OptimizationResult
@@ -82,6 +82,7 @@ def run_search(strategy, cost, bounds, *, seed, executor=None, checkpoint=None, 
     iteration, history, evaluations, failed, kinds = 0, [], 0, 0, {}
     saved = load_checkpoint(checkpoint, identity) if checkpoint is not None else None
     if saved is not None:
+        check_state(checkpoint, saved, strategy)
         iteration, history = saved["iteration"], saved["history"]
         evaluations, failed, kinds = saved["evaluations"], saved["failed"], saved["failure_kinds"]
         rng.bit_generator.state = saved["rng"]
