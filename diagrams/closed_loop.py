@@ -27,9 +27,10 @@ import numpy as np
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import MatrixGain, TrajectorySource
 
+from smclab.diagrams.checks import check_level, check_robot, check_seed, seconds
 from smclab.diagrams.logs import LogLayout
-from smclab.diagrams.robots import get_robot
 from smclab.diagrams.transmission import add_servo, add_transformer
+from smclab.models.plants import check_time_step
 from smclab.systems.controllers.registry import BACKENDS, choose_backend, get_law
 from smclab.systems.controllers.symbolic import make_symbolic_controller
 from smclab.systems.zmp import CenterOfPressure
@@ -53,15 +54,6 @@ class ClosedLoop:
     plant_rate_logs: object
     joint_names: tuple
     metadata: dict
-
-
-def _check_level(percent):
-    if percent is None:
-        return None
-    level = float(percent)
-    if not np.isfinite(level) or level < 0:
-        raise ValueError(f"disturbance must be a percentage >= 0, got {percent!r}")
-    return level
 
 
 def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
@@ -108,18 +100,23 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
     """
     if backend is not None and backend not in BACKENDS:
         raise ValueError(f"backend must be one of {', '.join(BACKENDS)}, got {backend!r}")
-    robot = get_robot(robot) if isinstance(robot, str) else robot
+    robot = check_robot(robot)
+    seed = check_seed(seed)
     spec = get_law(law)
     scenario = robot.check_scenario(scenario)
     gains = robot.gains(law, gains)
-    duration = robot.default_duration if duration is None else float(duration)
+    duration = robot.default_duration if duration is None else seconds("duration", duration)
     if not (np.isfinite(duration) and 0 < duration <= robot.max_duration):
         raise ValueError(f"duration must be > 0 and at most {robot.max_duration:g} s for "
                          f"{robot.name} (plans and logs are allocated up front), got "
                          f"{duration:g} s")
-    period = robot.period if period is None else float(period)
-    time_step = robot.plant_time_step if plant_time_step is None else float(plant_time_step)
-    level = _check_level(robot.default_disturbance if disturbance == "default" else disturbance)
+    period = robot.period if period is None else seconds("period", period)
+    if not (np.isfinite(period) and 0 < period <= duration):
+        raise ValueError(f"period must be > 0 and at most the duration ({duration:g} s), got "
+                         f"{period!r}")
+    time_step = robot.plant_time_step if plant_time_step is None else check_time_step(
+        plant_time_step, "plant_time_step", discrete=robot.needs_discrete_plant)
+    level = check_level(robot.default_disturbance if disturbance == "default" else disturbance)
     builder = DiagramBuilder()
     plant, terrain = robot.add_plant(builder, scenario, seed, time_step)
     plan = robot.plan(scenario, duration, terrain)

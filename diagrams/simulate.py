@@ -15,7 +15,7 @@ import numpy as np
 from pydrake.systems.analysis import Simulator
 from tqdm.auto import tqdm
 
-from smclab.diagrams.closed_loop import build_closed_loop
+from smclab.diagrams.closed_loop import ClosedLoop, build_closed_loop
 from smclab.diagrams.collect import collect
 
 __all__ = ["SPEED_FACTOR", "TORQUE_FACTOR", "SimulationDiverged", "advance", "physical_bounds",
@@ -190,8 +190,14 @@ def simulate(loop, duration=None, *, progress=None, check_period=0.05):
     ValueError
         For a bad ``duration`` or ``check_period``.
     """
+    if not isinstance(loop, ClosedLoop):
+        raise ValueError(f"loop must be a ClosedLoop (from build_closed_loop), got "
+                         f"{type(loop).__name__}")
     robot = loop.robot
     duration = robot.default_duration if duration is None else _seconds("duration", duration)
+    if duration > robot.max_duration:
+        raise ValueError(f"duration must be at most {robot.max_duration:g} s for {robot.name}, "
+                         f"got {duration:g} s")
     check_period = _seconds("check_period", check_period)
     context = loop.diagram.CreateDefaultContext()
     plant, plant_context = loop.plant, loop.plant.GetMyContextFromRoot(context)

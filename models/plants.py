@@ -8,6 +8,8 @@ plants use Drake's SAP solver through its lagged contact approximation, which is
 supports the NAO's hip yaw-pitch coupler constraint.
 """
 
+import math
+
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import (
     AddMultibodyPlant,
@@ -15,11 +17,13 @@ from pydrake.multibody.plant import (
     MultibodyPlant,
     MultibodyPlantConfig,
 )
+from pydrake.systems.framework import DiagramBuilder
 
 from smclab.models import configure_parser, model_url
 from smclab.models.terrain import add_carpet, add_flat_ground
 
-__all__ = ["make_arm_plant", "make_exo_plant", "make_nao_plant", "plant_config"]
+__all__ = ["check_time_step", "make_arm_plant", "make_exo_plant", "make_nao_plant",
+           "plant_config"]
 
 
 def plant_config(time_step):
@@ -30,8 +34,28 @@ def plant_config(time_step):
                                 discrete_contact_approximation="lagged", contact_model="point")
 
 
+def check_time_step(time_step, name="time_step", *, discrete=False):
+    """``time_step`` as a float: finite and >= 0 (0: a continuous plant), or > 0 if
+    ``discrete``; else ``ValueError`` naming ``name`` (Drake would abort the process)."""
+    try:
+        value = float(time_step)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a number of seconds, got {time_step!r}") from None
+    if not math.isfinite(value) or value < 0 or (discrete and value == 0):
+        raise ValueError(f"{name} must be finite and {'> 0' if discrete else '>= 0'} s, got "
+                         f"{time_step!r}")
+    return value
+
+
+def _check_builder(builder):
+    if builder is not None and not isinstance(builder, DiagramBuilder):
+        raise ValueError(f"builder must be a DiagramBuilder or None, got "
+                         f"{type(builder).__name__}")
+
+
 def _new_plant(time_step, builder):
-    config = plant_config(time_step)
+    _check_builder(builder)
+    config = plant_config(check_time_step(time_step))
     if builder is not None:
         return AddMultibodyPlant(config, builder)[0]
     plant = MultibodyPlant(config.time_step)
@@ -49,7 +73,20 @@ def make_arm_plant(time_step=1e-3, builder=None):
 
 
 def make_exo_plant(time_step=1e-3, builder=None, ground=True):
-    """``exo7.urdf`` (planar floating base: x, z, pitch), on flat ground at z = 0 if ``ground``."""
+    """``exo7.urdf`` (planar floating base: x, z, pitch), on flat ground at z = 0 if ``ground``.
+
+    Raises
+    ------
+    ValueError
+        For a bad ``time_step`` or ``builder``, or ``ground`` without a ``builder`` (the scene
+        graph holds the ground's geometry).
+    """
+    if not isinstance(ground, bool):
+        raise ValueError(f"ground must be True or False, got {ground!r}")
+    _check_builder(builder)
+    if ground and builder is None:
+        raise ValueError("ground needs a builder (the scene graph holds its geometry); pass "
+                         "builder= or ground=False")
     plant = _new_plant(time_step, builder)
     configure_parser(Parser(plant)).AddModels(url=model_url("exo7.urdf"))
     if ground:
@@ -73,8 +110,11 @@ def make_nao_plant(builder=None, time_step=1e-3, carpet=None):
     Raises
     ------
     ValueError
-        For a carpet without a builder.
+        For a carpet without a builder, a bad ``builder``, or a ``time_step`` that is not
+        finite and > 0.
     """
+    _check_builder(builder)
+    check_time_step(time_step, discrete=True)  # the coupler constraint needs a discrete plant
     if builder is None and carpet is not None:
         raise ValueError("a carpet needs a builder (the scene graph holds its geometry)")
     plant = _new_plant(time_step, builder)

@@ -118,7 +118,13 @@ class NominalModel:
         return len(self._frames)
 
     def set_state(self, plant_state):
-        """Load the plant state ``(q, v)`` into the model's context."""
+        """Load the plant state ``(q, v)`` into the model's context (``ValueError`` for a state
+        of the wrong size, which Drake would answer by aborting the process)."""
+        plant_state = np.asarray(plant_state, dtype=float)
+        size = self.plant.num_multibody_states()
+        if plant_state.shape != (size,):
+            raise ValueError(f"plant_state must have {size} entries (q, v), got shape "
+                             f"{plant_state.shape}")
         self.plant.SetPositionsAndVelocities(self.context, plant_state)
 
     def _is_planar(self):

@@ -69,6 +69,8 @@ class Robot:
     default_scenario = None
     period = 1e-3
     plant_time_step = 1e-3
+    #: Whether the plant must be discrete (``plant_time_step > 0``), e.g. for a constraint.
+    needs_discrete_plant = False
     default_duration = 10.0
     feet = ()
     planar = False

@@ -68,6 +68,7 @@ class Nao(Robot):
     default_scenario = "straight"
     period = 0.01  # NAO DCM cycle, nao_v5.md "Motors"
     plant_time_step = 1e-3  # DESIGN section 6
+    needs_discrete_plant = True  # the hip yaw-pitch coupler constraint
     default_duration = 14.0
     feet = ("l_ankle", "r_ankle")
     servo = PdServoGains()

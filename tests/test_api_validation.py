@@ -1,0 +1,69 @@
+"""Every public entry point refuses a bad argument with a ``ValueError`` naming it, before Drake
+sees it (Drake answers a failed condition by aborting the caller's process)."""
+
+import numpy as np
+import pytest
+from pydrake.systems.framework import DiagramBuilder
+
+from smclab.diagrams import build_closed_loop, get_robot, run, simulate
+from smclab.models.plants import make_arm_plant, make_exo_plant, make_nao_plant
+
+CASES = {
+    "arm negative step": (lambda: make_arm_plant(-1e-3), "time_step must be finite and >= 0"),
+    "arm NaN step": (lambda: make_arm_plant(float("nan")), "time_step"),
+    "arm text step": (lambda: make_arm_plant("fast"), "time_step must be a number"),
+    "arm builder": (lambda: make_arm_plant(1e-3, builder=3), "builder must be a DiagramBuilder"),
+    "exo ground without builder": (lambda: make_exo_plant(0.0), "ground needs a builder"),
+    "exo ground not bool": (lambda: make_exo_plant(1e-3, DiagramBuilder(), ground="no"),
+                            "ground must be True or False"),
+    "nao continuous": (lambda: make_nao_plant(time_step=0.0), "time_step must be finite and > 0"),
+    "nao negative step": (lambda: make_nao_plant(DiagramBuilder(), -1.0), "time_step"),
+    "loop negative plant step": (lambda: build_closed_loop("arm", "pd", plant_time_step=-1e-3),
+                                 "plant_time_step must be finite and >= 0"),
+    "loop NaN plant step": (lambda: build_closed_loop("arm", "pd", plant_time_step=np.nan),
+                            "plant_time_step"),
+    "loop nao continuous": (lambda: build_closed_loop("nao", "pd", plant_time_step=0.0,
+                                                      duration=1.0), "plant_time_step .* > 0"),
+    "loop period zero": (lambda: build_closed_loop("arm", "pd", period=0.0), "period must be"),
+    "loop period beyond duration": (lambda: build_closed_loop("arm", "pd", period=2.0,
+                                                              duration=1.0), "period"),
+    "loop period text": (lambda: build_closed_loop("arm", "pd", period="1ms"), "period must be"),
+    "loop duration text": (lambda: build_closed_loop("arm", "pd", duration="x"), "duration"),
+    "loop duration beyond ceiling": (lambda: build_closed_loop("arm", "pd", duration=1e9),
+                                     "at most 600 s"),
+    "loop negative seed": (lambda: build_closed_loop("arm", "pd", seed=-1), "seed must be"),
+    "loop fractional seed": (lambda: build_closed_loop("arm", "pd", seed=1.5), "seed must be"),
+    "loop robot object": (lambda: build_closed_loop(3, "pd"), "robot must be"),
+    "loop disturbance text": (lambda: build_closed_loop("arm", "pd", disturbance="big"),
+                              "disturbance must be a percentage"),
+    "loop gain wrongly sized": (lambda: build_closed_loop("arm", "pd", {"kp": [1.0, 2.0]}),
+                                "gain 'kp' has 2 entries"),
+    "simulate not a loop": (lambda: simulate("loop", 1.0), "loop must be a ClosedLoop"),
+    "simulate negative duration": (lambda: simulate(build_closed_loop("arm", "pd",
+                                                                      duration=0.1), -1.0),
+                                   "duration must be"),
+    "simulate beyond the ceiling": (lambda: simulate(build_closed_loop("arm", "pd",
+                                                                       duration=0.1), 1e9),
+                                    "duration must be at most 600 s"),
+    "simulate check period": (lambda: simulate(build_closed_loop("exo", "pd", duration=0.1),
+                                               0.1, check_period=0.0), "check_period"),
+    "run negative plant step": (lambda: run("arm", "pd", duration=0.1, plant_time_step=-1.0),
+                                "plant_time_step"),
+    "nominal state wrongly sized": (lambda: get_robot("arm").nominal_model().set_state(
+        np.zeros(3)), "plant_state must have 6 entries"),
+}
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_bad_arguments_are_value_errors_naming_them(name):
+    call, message = CASES[name]
+    with pytest.raises(ValueError, match=message):
+        call()
+
+
+def test_good_arguments_still_build_and_run():
+    plant = make_exo_plant(1e-3, DiagramBuilder())
+    assert plant.num_positions() > 0
+    result = run("arm", "pd", duration=0.05, plant_time_step=0.0, seed=np.int64(2),
+                 progress=False)
+    assert result.time[-1] == pytest.approx(0.05)
