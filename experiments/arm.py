@@ -2,6 +2,7 @@
 
 import numpy as np
 
+from smclab.analysis.io import atomic_folder
 from smclab.analysis.metrics import compute_metrics, mrse
 from smclab.analysis.plots import overlay_errors, plot_run
 from smclab.analysis.stability import rise_stability_summary
@@ -104,10 +105,9 @@ def reproduce_arm(out_dir, *, quick=False, progress=None):
     for controller in ("rise", "twisting"):
         result = run("arm", controller, duration=duration, progress=progress)
         results[controller] = result
-        folder = out_dir / controller
-        folder.mkdir(parents=True, exist_ok=True)
-        result.save(folder / "run.npz")
-        plot_run(result, folder)
+        with atomic_folder(out_dir / controller) as folder:  # the run's files as one set
+            result.save(folder / "run.npz")
+            plot_run(result, folder)
         late = compute_metrics(result, TRANSIENT)
         rows.append(
             f"| {controller} | " + " | ".join(f"{mrse(result, t0):.6f}" for t0 in windows)

@@ -2,6 +2,7 @@
 
 import numpy as np
 
+from smclab.analysis.io import atomic_folder
 from smclab.analysis.plots import plot_run, save_figure, subplots
 from smclab.diagrams import get_robot, run
 from smclab.experiments.setups import Setup, run_metrics
@@ -49,12 +50,12 @@ def reproduce_exo(out_dir, *, quick=False, progress=None):
     for level in levels:
         walk = run("exo", "pd", duration=duration, disturbance=level, seed=0,
                    progress=progress)
-        folder = out_dir / ("pd" if level == 0 else f"pd_disturbance{level:g}")
-        folder.mkdir(parents=True, exist_ok=True)
-        walk.save(folder / "run.npz")
-        if level == 0:
-            result = walk
-            plot_walk(walk, folder)
+        name = "pd" if level == 0 else f"pd_disturbance{level:g}"
+        with atomic_folder(out_dir / name) as folder:  # the run's files as one set
+            walk.save(folder / "run.npz")
+            if level == 0:
+                result = walk
+                plot_walk(walk, folder)
         m = walk_metrics(walk)
         fell = f"fell at t = {walk.fall_time:.2f} s" if walk.fell else "no"
         rows.append(

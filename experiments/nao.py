@@ -2,6 +2,7 @@
 
 import numpy as np
 
+from smclab.analysis.io import atomic_folder
 from smclab.analysis.plots import plot_run, save_figure, subplots
 from smclab.diagrams import get_robot, run
 from smclab.diagrams.robots.nao import KICK
@@ -68,10 +69,9 @@ def reproduce_nao(out_dir, *, quick=False, progress=None):
     rows, figures = [], []
     for scenario in SCENARIOS:
         result = run("nao", "pd", scenario=scenario, duration=duration, progress=progress)
-        folder = out_dir / scenario
-        folder.mkdir(parents=True, exist_ok=True)
-        result.save(folder / "run.npz")
-        _plots(result, folder)
+        with atomic_folder(out_dir / scenario) as folder:  # the run's files as one set
+            result.save(folder / "run.npz")
+            _plots(result, folder)
         m = _metrics(result)
         rms = np.array(list(m["rms"].values()))
         fell = f"yes, at {result.fall_time:.2f} s" if result.fell else "no"

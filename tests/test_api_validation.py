@@ -7,6 +7,7 @@ from pydrake.systems.framework import DiagramBuilder
 
 from smclab.diagrams import build_closed_loop, get_robot, run, simulate
 from smclab.models.plants import make_arm_plant, make_exo_plant, make_nao_plant
+from smclab.tuning.costs import arm_cost
 
 CASES = {
     "arm negative step": (lambda: make_arm_plant(-1e-3), "time_step must be finite and >= 0"),
@@ -49,6 +50,8 @@ CASES = {
                                                0.1, check_period=0.0), "check_period"),
     "run negative plant step": (lambda: run("arm", "pd", duration=0.1, plant_time_step=-1.0),
                                 "plant_time_step"),
+    "tuning horizon beyond the ceiling": (lambda: arm_cost("rise", duration=1e9),
+                                          "at most 600 s per run"),
     "nominal state wrongly sized": (lambda: get_robot("arm").nominal_model().set_state(
         np.zeros(3)), "plant_state must have 6 entries"),
 }

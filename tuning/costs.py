@@ -105,6 +105,9 @@ def arm_cost(controller, names=None, *, duration=DEFAULT_DURATION, t_start=0.0):
     duration, t_start = float(duration), float(t_start)
     if not (np.isfinite(duration) and duration > 0):
         raise ValueError(f"duration must be finite and > 0, got {duration!r}")
+    ceiling = get_robot("arm").max_duration
+    if duration > ceiling:  # else every candidate would be refused, one by one
+        raise ValueError(f"--duration must be at most {ceiling:g} s per run, got {duration:g}")
     if not (np.isfinite(t_start) and 0 <= t_start < duration):
         raise ValueError(f"t_start must be in [0, duration), got {t_start!r}")
     return ArmCost(controller, names, duration, t_start)
