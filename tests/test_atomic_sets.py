@@ -72,7 +72,7 @@ def test_a_kill_during_the_write_leaves_one_complete_set(instant, sets, tmp_path
                   "all staged, before the swap": lambda: staged(len(SET)),
                   "after the swap": lambda: (out / "metrics.json").read_bytes()
                   == new["metrics.json"]}
-    process = start_writer(out, 0.4)
+    process = start_writer(out, 0.25)
     kill_when(process, conditions[instant])
     assert process.returncode == -signal.SIGKILL
     expected = new if instant == "after the swap" else old

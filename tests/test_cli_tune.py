@@ -54,8 +54,10 @@ def test_same_result_json_serial_workers_and_dask(tmp_path):
         assert main(TINY + extra + ["--out", str(tmp_path / name)]) == 0
         outs[name] = (tmp_path / name / "result.json").read_text()
     assert outs["serial"] == outs["workers"] == outs["dask"]
-    # One of these candidates blows up; it costs inf wherever it ran.
-    assert json.loads(outs["serial"])["failed"] == 1
+    # Three of these candidates pass the arm's 100 rad/s bound within 0.1 s (one then blows
+    # up to NaN, two spin their last joint at 600-1100 rad/s); each costs inf wherever it ran.
+    result = json.loads(outs["serial"])
+    assert result["failed"] == 3 and result["failure_kinds"] == {"SimulationDiverged": 3}
 
 
 def test_hs_runs_through_the_cli(tmp_path):
