@@ -1,13 +1,14 @@
 """Same seed, same result whatever the executor: in-process, a process pool, a Dask cluster."""
 
 import time
-from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import pytest
 
 from smclab.tuning import harmony, open_executor, pso
 from smclab.tuning.costs import arm_cost
+from smclab.tuning.executors import RestartablePool
 
 
 def slow_bowl(x):
@@ -37,7 +38,7 @@ def test_thread_and_process_pools_match_serial(serial):
     with ThreadPoolExecutor(3) as executor:
         assert search_pair(executor) == serial
     with open_executor(workers=2) as executor:
-        assert isinstance(executor, ProcessPoolExecutor)
+        assert isinstance(executor, RestartablePool)  # a ProcessPoolExecutor it can replace
         assert search_pair(executor) == serial
 
 

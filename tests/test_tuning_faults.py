@@ -4,6 +4,7 @@
 
 import dataclasses
 import http.server
+import importlib
 import json
 import os
 import signal
@@ -17,11 +18,18 @@ import numpy as np
 import psutil
 import pytest
 
-from smclab.experiments.cli import main
 from smclab.tuning import evaluate_batch, open_executor, pso
 from smclab.tuning.evaluate import WorkersLost
 
 BOX = ([-2.0, -2.0], [2.0, 2.0])
+
+
+def main(argv):
+    """The CLI, imported here only: workers unpickling :class:`KillAt` import this module, and
+    should not import Drake for it."""
+    from smclab.experiments.cli import main as cli_main
+
+    return cli_main(argv)
 SEARCH = {"seed": 3, "population": 6, "iterations": 4, "progress": False}
 
 
@@ -91,14 +99,15 @@ def workers_of(process):
             if "spawn_main" in " ".join(child.cmdline())]
 
 
-def start_tune(tmp_path, workers=2):
+def start_tune(tmp_path, workers=2, wait_checkpoint=True):
     checkpoint = tmp_path / "ck.json"
     process = subprocess.Popen(
         [sys.executable, "-m", "smclab.experiments.cli", *TUNE, "--workers", str(workers),
          "--checkpoint", str(checkpoint), "--out", str(tmp_path / "out")],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 90
-    while not (checkpoint.exists() and len(workers_of(process)) == workers):
+    while not ((checkpoint.exists() or not wait_checkpoint)
+               and len(workers_of(process)) == workers):
         assert process.poll() is None, process.stderr.read()
         assert time.monotonic() < deadline, "the search never reached its first checkpoint"
         time.sleep(0.02)
@@ -134,7 +143,7 @@ def test_sigterm_ends_every_worker_and_keeps_the_checkpoint(tmp_path):
 
 
 def test_workers_die_with_a_sigkilled_main_process(tmp_path):
-    process, _ = start_tune(tmp_path)
+    process, _ = start_tune(tmp_path, wait_checkpoint=False)
     workers = workers_of(process)
     process.kill()
     process.communicate()
@@ -170,6 +179,7 @@ class _Http:
 @pytest.mark.parametrize("server", [_Silent, _Http])
 def test_a_dask_address_that_is_not_dask_fails_in_seconds(server, tmp_path, capsys):
     pytest.importorskip("distributed")
+    importlib.import_module("smclab.experiments.cli")  # Drake's import is not the timed part
     listener = server()
     try:
         start = time.perf_counter()
