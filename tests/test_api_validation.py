@@ -6,6 +6,7 @@ import pytest
 from pydrake.systems.framework import DiagramBuilder
 
 from smclab.diagrams import build_closed_loop, get_robot, run, simulate
+from smclab.diagrams.robots import ROBOTS, register_robot
 from smclab.models.plants import make_arm_plant, make_exo_plant, make_nao_plant
 from smclab.tuning.costs import arm_cost
 
@@ -52,6 +53,8 @@ CASES = {
                                 "plant_time_step"),
     "tuning horizon beyond the ceiling": (lambda: arm_cost("rise", duration=1e9),
                                           "at most 600 s per run"),
+    "robot class not a Robot": (lambda: register_robot("toy", dict), "robot_class must be"),
+    "robot without a name": (lambda: register_robot("", dict), "non-empty name"),
     "nominal state wrongly sized": (lambda: get_robot("arm").nominal_model().set_state(
         np.zeros(3)), "plant_state must have 6 entries"),
 }
@@ -62,6 +65,10 @@ def test_bad_arguments_are_value_errors_naming_them(name):
     call, message = CASES[name]
     with pytest.raises(ValueError, match=message):
         call()
+
+
+def test_refused_robots_are_not_registered():
+    assert "toy" not in ROBOTS and "" not in ROBOTS
 
 
 def test_good_arguments_still_build_and_run():

@@ -22,7 +22,14 @@ _INSTANCES = {}
 
 
 def register_robot(name, robot_class):
-    """Make ``robot_class`` (a :class:`Robot` subclass) available as ``name``."""
+    """Make ``robot_class`` (a :class:`Robot` subclass, or its ``"module:Class"``) available as
+    ``name``; ``ValueError`` for anything else."""
+    if not isinstance(name, str) or not name:
+        raise ValueError(f"a robot needs a non-empty name, got {name!r}")
+    lazy = isinstance(robot_class, str) and robot_class.count(":") == 1
+    if not lazy and not (isinstance(robot_class, type) and issubclass(robot_class, Robot)):
+        raise ValueError(f"robot_class must be a Robot subclass or 'module:Class', got "
+                         f"{robot_class!r}")
     ROBOTS[name] = robot_class
     _INSTANCES.pop(name, None)
 
