@@ -115,10 +115,10 @@ def start_tune(tmp_path, workers=2, wait_checkpoint=True):
 
 
 def test_the_cli_search_survives_a_worker_sigkilled_from_outside(tmp_path):
-    process, _ = start_tune(tmp_path)
+    process, checkpoint = start_tune(tmp_path)
     victim = workers_of(process)[0]
     victim.kill()
-    assert process.poll() is None  # mid-search
+    assert json.loads(checkpoint.read_text())["state"]["iteration"] < 4  # mid-search
     out, err = process.communicate(timeout=120)
     assert process.returncode == 0 and err == "", err  # no traceback, no leaked-lock warning
     assert not victim.is_running()
