@@ -24,7 +24,7 @@ measured with callgrind on the arm's C++ PID diagram, +7.6 %).
 import numpy as np
 import pydrake.symbolic as sym
 from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import BusValue, Diagram, DiagramBuilder
+from pydrake.systems.framework import BasicVector, BusValue, Diagram, DiagramBuilder
 from pydrake.systems.primitives import (
     BusCreator,
     BusSelector,
@@ -334,6 +334,17 @@ class SymbolicController(LawLayout, Diagram):
         if self._flagged:
             state[-1] = 1.0
         self.GetMutableSubsystemContext(self._svs, context).SetDiscreteState(state)
+        if self._hold is not None and not self._is_latched(context):
+            # The flag now skips the initial values, but the expressions still read the
+            # latched inputs: give them (unused) finite values.
+            bus = BusValue()
+            for name in _COMMON_PORTS[:2]:
+                bus.Set(name, AbstractValue.Make(BasicVector(np.zeros(2 * self._n))))
+            self.GetMutableSubsystemContext(self._hold, context).SetAbstractState(0, bus)
+
+    def _is_latched(self, context):
+        bus = self.GetSubsystemContext(self._hold, context).get_abstract_state(0).get_value()
+        return bus.Find(_COMMON_PORTS[0]) is not None
 
 
 def make_symbolic_controller(law, num_joints=None, gains=None, period=1e-3, **kwargs):
