@@ -4,6 +4,8 @@ from smclab.systems.controllers.base import JointController
 from smclab.systems.controllers.gains import Gains
 from smclab.systems.controllers.pd import PdController, PdGains
 from smclab.systems.controllers.rise import RiseController, RiseGains
+from smclab.systems.controllers.sliding_mode import SlidingModeController, SlidingModeGains
+from smclab.systems.controllers.super_twisting import SuperTwistingController, SuperTwistingGains
 from smclab.systems.controllers.symbolic import (
     SymbolicController,
     SymbolicLaw,
@@ -18,6 +20,10 @@ __all__ = [
     "PdGains",
     "RiseController",
     "RiseGains",
+    "SlidingModeController",
+    "SlidingModeGains",
+    "SuperTwistingController",
+    "SuperTwistingGains",
     "SymbolicController",
     "SymbolicLaw",
     "TwistingController",

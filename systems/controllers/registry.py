@@ -14,6 +14,8 @@ import dataclasses
 
 from smclab.systems.controllers.pd import PdController, PdGains
 from smclab.systems.controllers.rise import RiseController, RiseGains
+from smclab.systems.controllers.sliding_mode import SlidingModeController, SlidingModeGains
+from smclab.systems.controllers.super_twisting import SuperTwistingController, SuperTwistingGains
 from smclab.systems.controllers.symbolic import SymbolicLaw, make_symbolic_controller
 from smclab.systems.controllers.twisting import TwistingController, TwistingGains
 
@@ -121,6 +123,13 @@ register_law("rise", RiseController, RiseGains,
              description="RISE, robust integral of the sign of the error (arm paper eqs. 5-8)")
 register_law("twisting", TwistingController, TwistingGains,
              description="twisting second-order sliding mode (arm paper eq. 10)")
+# The model-based laws take the nominal model wherever the robot has one (arm: fixed base;
+# exo: stance-constrained); "optional", not "required", so they also run on the NAO, which has
+# none: there tau_hat = 0 and the law is its robust part alone (and runs in C++).
+register_law("smc", SlidingModeController, SlidingModeGains, model="optional",
+             description="boundary-layer sliding mode on the nominal model (exo paper eq. 2)")
+register_law("astsmc", SuperTwistingController, SuperTwistingGains, model="optional",
+             description="adaptive super-twisting on the nominal model (exo paper eqs. 3-4)")
 
 
 def choose_backend(spec, controller, model, backend, time_step):
