@@ -9,7 +9,13 @@ from smclab.diagrams.robots.base import Plan, Robot
 from smclab.models.plants import make_exo_plant
 from smclab.planning.exo.gait import GaitParameters, plan_gait
 from smclab.planning.exo.leg_ik import EXO7_LEG
-from smclab.systems.controllers import PdGains, RiseGains, TwistingGains
+from smclab.systems.controllers import (
+    PdGains,
+    RiseGains,
+    SlidingModeGains,
+    SuperTwistingGains,
+    TwistingGains,
+)
 from smclab.systems.disturbances import SineDisturbance
 from smclab.systems.inverse_dynamics import NominalModel
 from smclab.systems.references import TrajectoryReference
@@ -92,7 +98,12 @@ class Exo(Robot):
     kept the one that stayed up with the least chattering; not tuned further): RISE
     ``ks = 50, beta1 = 5, alpha1 = 20, alpha2 = 5`` (``ks = 100`` or more tracked as well
     but chattered at ~1.3e6 N m/s, ``ks = 300`` fell at 3.8 s); twisting ``c1 = 60, c2 = 30``
-    N m.
+    N m. SMC and ASTSMC take the nominal model at ``a_d`` (``model_damping = 0``; the printed
+    ``M lam de/dt`` term falls, see ``SlidingModeGains``). SMC: ``lam = 15``, ``K = 120, 120,
+    70 N m``, ``phi = 2 rad/s`` (inside the layer the PD's ``kd``, ``kp``). ASTSMC: ``a0 = 60``,
+    ``mu = 0.5 rad/s``, ``w1 = 10`` (class defaults otherwise), from a sweep of four 3-4 s walks:
+    ``mu = 0.05`` or ``w1 = 200`` let the 1 ms sampling chatter of the light ankles push
+    ``|S|`` above ``mu`` so ``A`` climbs and the walk degrades (MRSE 0.11 rad at 3 s).
     """
 
     name = "exo"
@@ -112,6 +123,9 @@ class Exo(Robot):
                       kd=np.array([60.0, 60.0, 35.0] * 2)),
         "rise": RiseGains(ks=50.0, beta1=5.0, alpha1=20.0, alpha2=5.0),
         "twisting": TwistingGains(c1=60.0, c2=30.0),
+        "smc": SlidingModeGains(lam=15.0, k=np.array([120.0, 120.0, 70.0] * 2), phi=2.0,
+                                model_damping=0.0),
+        "astsmc": SuperTwistingGains(a0=60.0, mu=0.5, w1=10.0, model_damping=0.0),
     }
 
     def add_plant(self, builder, scenario, seed, time_step):

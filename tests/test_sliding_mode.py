@@ -1,0 +1,106 @@
+"""Boundary-layer SMC (exo paper eq. 2): outputs by hand, the layer, bad gains, back-ends."""
+
+import numpy as np
+import pytest
+from test_controllers_arm import fixed_context, update
+
+from smclab.diagrams import get_robot, run
+from smclab.experiments.cli import main
+from smclab.systems.controllers import SlidingModeController, SlidingModeGains
+from smclab.systems.controllers.registry import get_law
+
+
+def smc_output(gains, x, x_desired, n=1):
+    system = SlidingModeController(n, gains)
+    return update(system, fixed_context(system, x, x_desired))
+
+
+def test_output_by_hand_without_a_model():
+    gains = SlidingModeGains(lam=[2.0, 3.0, 1.0], k=[10.0, 4.0, 6.0], phi=[0.5, 0.0, 2.0])
+    # e = q - q_d = (0.1, -0.2, 0.3), de = v - v_d = (0.05, 0.4, -0.1)
+    x = np.array([0.1, -0.2, 0.5, 0.05, 0.4, 0.0])
+    x_desired = np.array([0.0, 0.0, 0.2, 0.0, 0.0, 0.1])
+    # S = de + lam e = (0.25, -0.2, 0.2): joint 1 inside its layer, joint 2 the pure sgn,
+    # joint 3 inside its layer.
+    expected = [-10.0 * 0.25 / 0.5, -4.0 * -1.0, -6.0 * 0.2 / 2.0]
+    np.testing.assert_allclose(smc_output(gains, x, x_desired, 3), expected, rtol=1e-12)
+
+
+@pytest.mark.parametrize("s,expected", [
+    (0.5, -8.0), (0.5 * (1 + 1e-9), -8.0), (0.75, -8.0), (-0.5, 8.0), (-3.0, 8.0),
+    (0.25, -4.0), (0.5 * (1 - 1e-6), -8.0 * (1 - 1e-6)),
+])
+def test_boundary_layer_saturates_at_phi(s, expected):
+    gains = SlidingModeGains(lam=1.0, k=8.0, phi=0.5)
+    # S = de/dt + lam e with e = 0: S is the velocity error.
+    u = smc_output(gains, [0.0, s], [0.0, 0.0])
+    np.testing.assert_allclose(u, [expected], rtol=1e-12)
+
+
+def test_phi_zero_is_the_sign_law():
+    gains = SlidingModeGains(lam=1.0, k=8.0, phi=0.0)
+    for s, expected in ((1e-9, -8.0), (-2.0, 8.0), (0.0, 0.0)):
+        assert smc_output(gains, [0.0, s], [0.0, 0.0])[0] == expected
+
+
+def test_output_with_the_arm_model_is_tau_hat_minus_the_switching_term():
+    model = get_robot("arm").nominal_model()
+    gains = SlidingModeGains(lam=4.0, k=5.0, phi=1.0, model_damping=1.0)
+    system = SlidingModeController(3, gains, model=model)
+    q, v = np.array([0.3, -0.4, 0.9]), np.array([0.5, -1.0, 0.2])
+    q_d, v_d, a_d = np.array([0.2, -0.3, 1.0]), np.array([0.4, -0.8, 0.0]), np.array([1.0, 2.0,
+                                                                                      -3.0])
+    context = fixed_context(system, np.concatenate([q, v]), np.concatenate([q_d, v_d]))
+    system.GetInputPort("desired_acceleration").FixValue(context, a_d)
+    system.GetInputPort("plant_state").FixValue(context, np.concatenate([q, v]))
+    u = update(system, context)
+    s = (v - v_d) + 4.0 * (q - q_d)
+    # tau_hat by Drake's M, C v, tau_g (a second computation of the same inverse dynamics).
+    plant = model.plant
+    ctx = plant.CreateDefaultContext()
+    plant.SetPositionsAndVelocities(ctx, np.concatenate([q, v]))
+    a_star = a_d - 4.0 * (v - v_d)
+    tau_hat = (plant.CalcMassMatrix(ctx) @ a_star + plant.CalcBiasTerm(ctx)
+               - plant.CalcGravityGeneralizedForces(ctx))
+    np.testing.assert_allclose(u, tau_hat - 5.0 * np.clip(s / 1.0, -1, 1), rtol=1e-10,
+                               atol=1e-10)
+
+
+@pytest.mark.parametrize("field,value", [("phi", -0.1), ("lam", 0.0), ("k", np.nan),
+                                         ("model_damping", 1.5)])
+def test_bad_gains_name_the_field(field, value):
+    with pytest.raises(ValueError, match=field):
+        SlidingModeGains(**{field: value})
+
+
+def test_cli_bad_phi_exits_2_with_one_line(capsys):
+    assert main(["run", "exo", "--controller", "smc", "--gain", "phi=-1", "--quiet"]) == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert len(lines) == 1 and "phi" in lines[0]
+
+
+def test_backends_agree_on_a_sequence_of_inputs():
+    gains = SlidingModeGains(lam=[2.0, 5.0], k=[3.0, 7.0], phi=[0.3, 0.0])
+    python = SlidingModeController(2, gains)
+    cpp = get_law("smc").make_cpp(2, gains)
+    contexts = [s.CreateDefaultContext() for s in (python, cpp)]
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        x, x_desired = rng.normal(0, 0.5, 4), rng.normal(0, 0.5, 4)
+        outputs = []
+        for system, context in zip((python, cpp), contexts):
+            system.GetInputPort("state").FixValue(context, x)
+            system.GetInputPort("desired_state").FixValue(context, x_desired)
+            system.GetInputPort("desired_acceleration").FixValue(context, np.zeros(2))
+            outputs.append(update(system, context))
+        np.testing.assert_allclose(outputs[0], outputs[1], rtol=1e-14, atol=1e-14)
+
+
+@pytest.mark.parametrize("robot,duration", [("arm", 0.3), ("exo", 0.3), ("nao", 0.3)])
+def test_runs_on_every_robot(robot, duration):
+    result = run(robot, "smc", duration=duration, progress=False)
+    assert not result.fell
+    assert np.all(np.isfinite(result.control))
+    backend = result.metadata["backend"]
+    # The nominal model where the robot has one (arm, exo: Python); the NAO has none (C++).
+    assert backend == ("cpp" if robot == "nao" else "python")
