@@ -66,7 +66,7 @@ def _check_level(percent):
 
 def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
                       disturbance="default", seed=0, period=None, plant_time_step=None,
-                      log_balance=True, backend=None):
+                      log_balance=True, backend=None, model_mass_error=0.0):
     """Wire ``robot``'s plant, plan, transmission and disturbance around the law ``law``.
 
     Parameters
@@ -95,6 +95,10 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
         How the law runs (recorded in ``metadata["backend"]``). Default ``"cpp"`` when the law
         has a symbolic form and reads no ``plant_state``, ``stance`` or nominal model, else
         ``"python"``. A servo-form law on a servo robot is the servo itself (``None``).
+    model_mass_error : float
+        Model uncertainty: the law's nominal model has every body's mass (and inertia) scaled
+        by ``1 + model_mass_error`` (0.2: every segment 20 % heavier than the plant). The
+        disturbance is still sized on the exact model.
 
     Returns
     -------
@@ -120,6 +124,9 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
     period = robot.period if period is None else float(period)
     time_step = robot.plant_time_step if plant_time_step is None else float(plant_time_step)
     level = _check_level(robot.default_disturbance if disturbance == "default" else disturbance)
+    model_mass_error = float(model_mass_error)
+    if not (np.isfinite(model_mass_error) and model_mass_error > -1):
+        raise ValueError(f"model_mass_error must be finite and > -1, got {model_mass_error!r}")
     builder = DiagramBuilder()
     plant, terrain = robot.add_plant(builder, scenario, seed, time_step)
     plan = robot.plan(scenario, duration, terrain)
@@ -132,12 +139,14 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
     stance = None
     if plan.stance is not None:
         stance = builder.AddNamedSystem("stance", TrajectorySource(plan.stance))
-    model = None
+    model = exact_model = None
     if spec.model != "none":
-        model = robot.nominal_model()
+        model = exact_model = robot.nominal_model()
         if model is None and spec.model == "required":
             raise ValueError(f"law {law!r} needs a nominal model, which robot {robot.name!r} "
                              "does not provide")
+        if model is not None and model_mass_error:
+            model = robot.nominal_model().scale_masses(1.0 + model_mass_error)
     servo_law = robot.servo is not None and spec.servo_form
     controller = None
     if servo_law:
@@ -171,7 +180,7 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
     logs.add("plant_state", state).add("desired_state", reference.GetOutputPort("desired_state"))
     logs.add("control", control)
     disturbance_port, disturbance_meta, fast = robot.add_disturbance(
-        builder, plant, plan, scenario=scenario, percent=level, seed=seed, model=model)
+        builder, plant, plan, scenario=scenario, percent=level, seed=seed, model=exact_model)
     if disturbance_port is not None:
         logs.add("disturbance", disturbance_port)
     if stance is not None:
@@ -193,6 +202,7 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
         "transmission": ("torque" if robot.servo is None
                          else "servo" if servo_law else "servo via torque-to-position"),
         "disturbance_percent": level, "backend": backend, **disturbance_meta,
+        "model_mass_error": model_mass_error if model is not None else None,
         **plan.metadata,
     }
     return ClosedLoop(diagram, plant, controller, robot, spec, scenario, plan, terrain, logs,

@@ -22,7 +22,13 @@ that can be non-zero (rotation about y, translation along x and z) are kept.
 """
 
 import numpy as np
-from pydrake.multibody.tree import JacobianWrtVariable, JointIndex, MultibodyForces
+from pydrake.multibody.tree import (
+    BodyIndex,
+    JacobianWrtVariable,
+    JointIndex,
+    MultibodyForces,
+    SpatialInertia,
+)
 
 __all__ = ["NominalModel"]
 
@@ -116,6 +122,24 @@ class NominalModel:
     def num_contacts(self):
         """Number of feet (entries of ``stance``)."""
         return len(self._frames)
+
+    def scale_masses(self, factor):
+        """Scale every body's mass (and so its rotational inertia) by ``factor`` in the
+        model's own context: a deliberate model error, e.g. ``1.2`` for every segment 20 %
+        heavier than the plant the controller drives (same centres of mass and geometry).
+
+        Returns the model, for chaining.
+        """
+        factor = float(factor)
+        if not (np.isfinite(factor) and factor > 0):
+            raise ValueError(f"mass factor must be finite and > 0, got {factor!r}")
+        for i in range(self.plant.num_bodies()):
+            body = self.plant.get_body(BodyIndex(i))
+            M = body.CalcSpatialInertiaInBodyFrame(self.context)
+            if M.get_mass() > 0:
+                body.SetSpatialInertiaInBodyFrame(self.context, SpatialInertia(
+                    M.get_mass() * factor, M.get_com(), M.get_unit_inertia()))
+        return self
 
     def set_state(self, plant_state):
         """Load the plant state ``(q, v)`` into the model's context."""

@@ -104,3 +104,21 @@ def test_runs_on_every_robot(robot, duration):
     backend = result.metadata["backend"]
     # The nominal model where the robot has one (arm, exo: Python); the NAO has none (C++).
     assert backend == ("cpp" if robot == "nao" else "python")
+
+
+def test_model_error_makes_the_controllers_model_heavier_than_the_plant():
+    from smclab.diagrams import build_closed_loop
+
+    loop = build_closed_loop("exo", "smc", duration=1.0, model_mass_error=0.2)
+    model = loop.controller.model
+    plant_mass = loop.plant.CalcTotalMass(loop.plant.CreateDefaultContext())
+    np.testing.assert_allclose(model.plant.CalcTotalMass(model.context), 1.2 * plant_mass,
+                               rtol=1e-12)
+    assert loop.metadata["model_mass_error"] == 0.2
+    # On the arm, M, C and G are linear in the masses: tau_hat scales by exactly 1.2.
+    arm = get_robot("arm")
+    exact, heavy = arm.nominal_model(), arm.nominal_model().scale_masses(1.2)
+    x, a = np.array([0.3, -0.2, 0.5, 0.1, 0.2, 0.3]), np.array([1.0, 2.0, 3.0])
+    np.testing.assert_allclose(heavy(x, a), 1.2 * exact(x, a), rtol=1e-12)
+    with pytest.raises(ValueError, match="model_mass_error"):
+        build_closed_loop("arm", "smc", model_mass_error=-1.0)
