@@ -18,7 +18,7 @@ from smclab.diagrams import get_robot
 from smclab.experiments.setups import get_setup
 from smclab.systems.controllers.registry import get_law
 from smclab.tuning import OPTIMIZERS, open_executor
-from smclab.tuning.costs import DEFAULT_DURATION, arm_cost
+from smclab.tuning.costs import DEFAULT_DURATION, arm_cost, exo_cost
 from smclab.tuning.harmony import HarmonySearch
 from smclab.tuning.pso import PAPER, ParticleSwarm
 from smclab.tuning.result import json_float
@@ -26,8 +26,13 @@ from smclab.tuning.result import json_float
 __all__ = ["TUNABLE_SETUPS", "optimizer_settings", "plot_convergence", "run_tune", "tune",
            "tuned_table_markdown"]
 
-#: Setups ``smclab tune`` can tune, with their paper's best costs per controller.
-TUNABLE_SETUPS = {"arm": {"twisting": 0.001629, "rise": 0.001139}}  # arm paper Tables 3-4
+#: Setups ``smclab tune`` can tune, with their paper's best costs per controller (the exo
+#: paper prints none).
+TUNABLE_SETUPS = {"arm": {"twisting": 0.001629, "rise": 0.001139},  # arm paper Tables 3-4
+                  "exo": {"smc": None, "astsmc": None}}
+#: The exo's default budget (a 10 s walk per evaluation, 8-15 s of wall each): a memory of 10
+#: harmonies, then 10 batches of 10, 110 walks, about 10-15 minutes with 2 workers.
+EXO_BUDGET = {"population": 10, "iterations": 11}
 OPTIMIZER_NAMES = {"pso": "PSO", "hs": "harmony search"}
 
 
@@ -82,7 +87,13 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
         raise ValueError(f"{setup} tuning compares the paper's laws: "
                           f"{', '.join(TUNABLE_SETUPS[setup])}; got {controller!r}")
     duration = DEFAULT_DURATION if duration is None else duration
-    cost = arm_cost(controller, gains, duration=duration)
+    if setup == "exo":
+        cost = exo_cost(controller, gains, duration=duration)
+        population = EXO_BUDGET["population"] if population is None else population
+        iterations = EXO_BUDGET["iterations"] if iterations is None else iterations
+    else:
+        cost = arm_cost(controller, gains, duration=duration)
+    names = getattr(cost, "all_names", cost.names)  # the exo's adds the torso's parameters
     bounds = cost.bounds()
     settings = optimizer_settings(optimizer, population, iterations)
     strategy_class = ParticleSwarm if optimizer == "pso" else HarmonySearch
@@ -103,10 +114,14 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
     tuned = cost.gains(result.x) if math.isfinite(result.cost) else None
     paper_names = gains_class.TUNABLE
     default = gains_class()
-    reference_x = default.to_vector(cost.names)
-    reference_cost = cost.safe(reference_x)
+    if setup == "exo":  # the exo's own defaults, per joint as they are, and the gait's torso
+        reference_x = cost.default_x()
+        reference_cost = cost.safe_default()
+    else:
+        reference_x = default.to_vector(cost.names)
+        reference_cost = cost.safe(reference_x)
     return {
-        "x": dict(zip(cost.names, (float(v) for v in result.x))),
+        "x": dict(zip(names, (float(v) for v in result.x))),
         "cost": json_float(result.cost),
         "history": [json_float(h) for h in result.history],
         "evaluations": result.evaluations,
@@ -116,15 +131,16 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
         "controller": controller,
         "optimizer": optimizer,
         "parameters": result.parameters,
-        "bounds": {n: [float(lo), float(hi)] for n, lo, hi in zip(cost.names, *bounds)},
+        "bounds": {n: [float(lo), float(hi)] for n, lo, hi in zip(names, *bounds)},
         "duration": cost.duration,
         "t_start": cost.t_start,
         "gains": tuned.as_dict() if tuned is not None else None,
         "failure_kinds": result.failure_kinds,
         "reference": {
-            "x": dict(zip(cost.names, (float(v) for v in reference_x))),
+            "x": dict(zip(names, (float(v) for v in reference_x))),
             "cost": json_float(reference_cost),
-            "paper_x": {n: default.as_dict()[n] for n in paper_names},
+            "paper_x": ({n: default.as_dict()[n] for n in paper_names} if setup == "arm"
+                        else None),
             "paper_cost": TUNABLE_SETUPS[setup][controller],
         },
     }
@@ -139,12 +155,14 @@ def plot_convergence(result, path):
     ax.plot(range(1, len(history) + 1), history, "C0.-", lw=1.2,
             label=f"{OPTIMIZER_NAMES[result['optimizer']]}, best so far")
     paper = result["reference"]["paper_cost"]
-    ax.axhline(paper, color="k", ls="--", lw=0.8, label=f"paper's best cost {paper:g}")
+    if paper is not None:
+        ax.axhline(paper, color="k", ls="--", lw=0.8, label=f"paper's best cost {paper:g}")
     finite = [h for h in history if math.isfinite(h)]
-    if finite and min(finite + [paper]) > 0:
+    if finite and min(finite + ([] if paper is None else [paper])) > 0:
         ax.set_yscale("log")
     ax.set_xlabel("iteration")
-    ax.set_ylabel(f"MRSE over {result['duration']:g} s (rad)")
+    ax.set_ylabel(f"eq. 6 cost over {result['duration']:g} s" if result["setup"] == "exo"
+                  else f"MRSE over {result['duration']:g} s (rad)")
     ax.set_title(f"{result['setup']}/{result['controller']}: fitness per iteration")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize="small")
@@ -173,10 +191,12 @@ def run_tune(args):
     if not args.quiet:
         gains = ", ".join(f"{k} = {v:.4g}" for k, v in result["x"].items())
         cost = "inf (every candidate failed)" if result["cost"] is None else f"{result['cost']:.6g}"
+        paper = result["reference"]["paper_cost"]
+        at_default = result["reference"]["cost"]
         print(f"best cost {cost} at {gains}; {result['evaluations']} evaluations, "
               f"{result['failed']} failed, {wall:.1f} s wall\n"
-              f"paper: {result['reference']['paper_cost']:g}; our model at the default "
-              f"(paper) gains: {result['reference']['cost']:.6g}\n"
+              f"paper: {'none printed' if paper is None else f'{paper:g}'}; our model at the "
+              f"default gains: {'inf' if at_default is None else f'{at_default:.6g}'}\n"
               f"wrote {out / 'result.json'} and {out / 'convergence.png'}")
     return 0
 
@@ -208,12 +228,14 @@ def tuned_table_markdown(result_json_paths):
         ref = r["reference"]
         cost = "inf" if r["cost"] is None else f"{r['cost']:.6f}"
         at_paper = "inf" if ref["cost"] is None else f"{ref['cost']:.6f}"
+        paper_cost = ("none printed" if ref["paper_cost"] is None
+                      else f"{ref['paper_cost']:.6f}")
+        paper_x = _gain_text(ref["paper_x"]) if ref["paper_x"] else "none printed"
         iters = len(r["history"])
         rows.append(
             f"| {r['controller']} | {OPTIMIZER_NAMES[r['optimizer']]} ({r['evaluations']} evals, "
             f"{iters} iterations, {r['failed']} failed, seed {r['seed']}) | {_gain_text(r['x'])}"
-            f" | {cost} | {_gain_text(ref['paper_x'])} | {ref['paper_cost']:.6f} | {at_paper} "
-            f"| {r['duration']:g} s |")
+            f" | {cost} | {paper_x} | {paper_cost} | {at_paper} | {r['duration']:g} s |")
     if not rows:
         return ("No tuning results found; run `smclab tune arm --controller twisting "
                 "--optimizer pso` (and `--controller rise`).")

@@ -15,7 +15,7 @@ from smclab.systems.controllers.registry import get_law
 
 DEFAULT_DURATION = 10.0
 
-__all__ = ["ArmCost", "arm_cost"]
+__all__ = ["ArmCost", "ExoCost", "arm_cost", "exo_cost", "eq6_cost"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -108,3 +108,174 @@ def arm_cost(controller, names=None, *, duration=DEFAULT_DURATION, t_start=0.0):
     if not (np.isfinite(t_start) and 0 <= t_start < duration):
         raise ValueError(f"t_start must be in [0, duration), got {t_start!r}")
     return ArmCost(controller, names, duration, t_start)
+
+
+#: Torso (trunk pitch) parameters ``ExoCost`` can tune, with their search box
+#: (``planning.exo.torso.TorsoTrajectory.BOUNDS``).
+TORSO_NAMES = ("offset", "amplitude", "phase")
+
+#: What a fall costs per second of the horizon not walked (see :func:`eq6_cost`).
+FALL_COST_PER_SECOND = 1.0
+
+
+def eq6_cost(result, theta_desired, duration):
+    """The exo paper's eq. 6 on a walk: ``int |zmp - zmp_des|^2 dt + sum_i int e_i^2 dt``.
+
+    The sum runs over the seven tracked angles (six joints plus the trunk pitch, the floating
+    base's, against ``theta_desired(t)``); ``zmp_des`` is the plan's, the middle of the
+    planned support polygon. Only the sagittal (x) ZMP counts: the planar walker's lateral
+    moments are taken by its planar joint, not the ground. Samples with an undefined ZMP
+    (flight) add nothing to the first integral. A walk that fell at ``t_f`` is charged
+    :data:`FALL_COST_PER_SECOND` per second of ``duration - t_f`` on top (a steady error of
+    1 rad on one angle), so a fall always costs more than walking on.
+
+    Parameters
+    ----------
+    result : RunResult
+        An exo run (``zmp``, ``zmp_desired``, ``plant_q``).
+    theta_desired : callable
+        ``theta_desired(t) -> (theta, ...)`` the trunk pitch reference (``TorsoTrajectory``).
+    duration : float
+        The horizon the walk was meant to last (s).
+    """
+    dt = result.metadata.get("controller_period", 1e-3)
+    zmp_gap = result.zmp[:, 0] - result.zmp_desired[:, 0]
+    zmp_term = float(np.sum(np.where(np.isfinite(zmp_gap), zmp_gap, 0.0) ** 2) * dt)
+    pitch = result.plant_q[:, 2]  # base (x, z, pitch) come first
+    errors = np.column_stack([result.error, np.asarray(theta_desired(result.time)[0]) - pitch])
+    cost = zmp_term + float(np.sum(errors ** 2) * dt)
+    if result.fell:
+        cost += FALL_COST_PER_SECOND * max(0.0, duration - float(result.fall_time))
+    return cost
+
+
+@dataclasses.dataclass(frozen=True)
+class ExoCost:
+    """Eq. 6 of the exo paper (:func:`eq6_cost`) for an exo walk with candidate gains and
+    trunk pitch parameters.
+
+    ``x`` holds the gains ``names`` then the torso parameters ``torso_names`` (their other
+    values and the gains not named are the exo's defaults). The walk lasts ``duration`` s
+    under ``disturbance`` percent with the controller's model ``model_mass_error`` off.
+    Picklable (plain fields), like :class:`ArmCost`.
+    """
+
+    controller: str
+    names: tuple
+    torso_names: tuple = TORSO_NAMES
+    duration: float = DEFAULT_DURATION
+    disturbance: float = 0.0
+    model_mass_error: float = 0.2
+    seed: int = 0
+
+    @property
+    def gains_class(self):
+        """The controller's gains dataclass."""
+        return get_robot("exo").gains_class(self.controller)
+
+    @property
+    def all_names(self):
+        """Names of the entries of ``x``, in order."""
+        return tuple(self.names) + tuple(f"torso_{n}" for n in self.torso_names)
+
+    def bounds(self):
+        """``(lower, upper)``: the gains class's ``BOUNDS`` then the torso's."""
+        from smclab.planning.exo.torso import TorsoTrajectory
+
+        lower, upper = self.gains_class.bounds(self.names)
+        box = np.array([TorsoTrajectory.BOUNDS[n] for n in self.torso_names]).reshape(-1, 2)
+        return np.concatenate([lower, box[:, 0]]), np.concatenate([upper, box[:, 1]])
+
+    def split(self, x):
+        """``(gains, torso)`` for vector ``x`` (``ValueError`` for an invalid candidate)."""
+        x = np.asarray(x, dtype=float).ravel()
+        k = len(self.names)
+        if x.size != k + len(self.torso_names):
+            raise ValueError(f"expected {k + len(self.torso_names)} values for "
+                             f"{', '.join(self.all_names)}, got {x.size}")
+        base = get_robot("exo").gains(self.controller)
+        gains = self.gains_class.from_vector(x[:k], self.names, base=base)
+        torso = dataclasses.replace(_default_torso(), **{
+            n: float(v) for n, v in zip(self.torso_names, x[k:])})
+        return gains, torso
+
+    def gains(self, x):
+        """The gain set for vector ``x``."""
+        return self.split(x)[0]
+
+    def default_x(self):
+        """``x`` at the exo's default gains (a per-joint gain as its mean) and the gait's
+        default torso."""
+        torso = _default_torso()
+        base = get_robot("exo").gains(self.controller)
+        return np.concatenate([base.to_vector(self.names),
+                               [getattr(torso, n) for n in self.torso_names]])
+
+    def evaluate(self, gains=None, torso=None):
+        """Eq. 6 of one walk with ``gains`` (default: the exo's, per joint as they are) and
+        ``torso`` (default: the gait's)."""
+        from smclab.diagrams.robots.exo import Exo
+
+        torso = _default_torso() if torso is None else torso
+        result = run(Exo(torso), self.controller, gains, duration=self.duration,
+                     disturbance=self.disturbance, seed=self.seed,
+                     model_mass_error=self.model_mass_error, progress=False)
+        return eq6_cost(result, torso, self.duration)
+
+    def __call__(self, x):
+        return self.evaluate(*self.split(x))
+
+    safe = ArmCost.safe
+
+    def safe_default(self):
+        """:meth:`evaluate` at the defaults, ``inf`` where it raises or diverges."""
+        try:
+            value = float(self.evaluate())
+        except Exception:  # noqa: BLE001 - a diverging walk just costs inf
+            return float("inf")
+        return value if np.isfinite(value) else float("inf")
+
+    def describe(self):
+        """JSON-friendly description (stored in checkpoints and ``result.json``)."""
+        return {"setup": "exo", "controller": self.controller, "gains": list(self.names),
+                "torso": list(self.torso_names), "duration": self.duration,
+                "disturbance": self.disturbance, "model_mass_error": self.model_mass_error,
+                "seed": self.seed, "cost": "exo paper eq. 6"}
+
+
+def _default_torso():
+    """The gait's default trunk pitch reference (``plan_gait``'s, at the step period)."""
+    from smclab.planning.exo.gait import GaitParameters
+    from smclab.planning.exo.torso import TorsoTrajectory
+
+    return TorsoTrajectory(period=GaitParameters().step_period)
+
+
+def exo_cost(controller, names=None, *, duration=DEFAULT_DURATION, torso=TORSO_NAMES,
+             disturbance=0.0, model_mass_error=0.2, seed=0):
+    """A validated :class:`ExoCost` (``names`` default: the gains class's ``TUNABLE``).
+
+    Raises
+    ------
+    ValueError
+        For an unknown controller, gain or torso name, a repeated name, or a bad horizon.
+    """
+    from smclab.planning.exo.torso import TorsoTrajectory
+
+    gains_class = get_robot("exo").gains_class(get_law(controller).name)
+    names = tuple(gains_class.TUNABLE if names is None else names)
+    torso = tuple(torso)
+    if not names and not torso:
+        raise ValueError("nothing to tune")
+    if len(set(names)) != len(names) or len(set(torso)) != len(torso):
+        raise ValueError(f"names repeat: {', '.join(names + torso)}")
+    gains_class.bounds(names)
+    unknown = [n for n in torso if n not in TorsoTrajectory.BOUNDS]
+    if unknown:
+        raise ValueError(f"unknown torso parameter(s) {', '.join(unknown)}; valid: "
+                         f"{', '.join(TorsoTrajectory.BOUNDS)}")
+    duration = float(duration)
+    if not (np.isfinite(duration) and duration > 0):
+        raise ValueError(f"duration must be finite and > 0, got {duration!r}")
+    return ExoCost(controller, names, torso, duration, float(disturbance),
+                   float(model_mass_error), int(seed))

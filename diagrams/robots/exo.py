@@ -99,11 +99,15 @@ class Exo(Robot):
     ``ks = 50, beta1 = 5, alpha1 = 20, alpha2 = 5`` (``ks = 100`` or more tracked as well
     but chattered at ~1.3e6 N m/s, ``ks = 300`` fell at 3.8 s); twisting ``c1 = 60, c2 = 30``
     N m. SMC and ASTSMC take the nominal model at ``a_d`` (``model_damping = 0``; the printed
-    ``M lam de/dt`` term falls, see ``SlidingModeGains``). SMC: ``lam = 15``, ``K = 120, 120,
-    70 N m``, ``phi = 2 rad/s`` (inside the layer the PD's ``kd``, ``kp``). ASTSMC: ``a0 = 60``,
-    ``mu = 0.5 rad/s``, ``w1 = 10`` (class defaults otherwise), from a sweep of four 3-4 s walks:
-    ``mu = 0.05`` or ``w1 = 200`` let the 1 ms sampling chatter of the light ankles push
-    ``|S|`` above ``mu`` so ``A`` climbs and the walk degrades (MRSE 0.11 rad at 3 s).
+    ``M lam de/dt`` term falls, see ``SlidingModeGains``). SMC: ``lam = 15``, ``K = 300, 300,
+    175 N m``, ``phi = 5 rad/s``: inside the layer the PD's ``kd`` and ``kp``; with ``K = 120,
+    120, 70`` and ``phi = 2`` (the same slopes, a narrower layer) it fell at 7.2 s of a 10 s
+    walk. ASTSMC: ``a0 = 60``, ``eps = 1``, ``w1 = 10``, ``mu = 0.5, 0.5, 1.0 rad/s`` (hip,
+    knee, ankle), floor ``a_m = 50`` (class defaults otherwise), from a sweep of a dozen 3-10 s
+    walks: with ``mu = 0.05`` or ``w1 = 200`` the 1 ms sampling chatter of the light ankles
+    keeps ``|S| > mu`` and ``A`` climbs (MRSE 0.11 rad at 3 s); with the class's floor
+    ``a_m = 2`` the hips' ``A`` sinks to ~30 and the walk falls near 6 s; ``eps = 2`` fell at
+    6.4 s.
     """
 
     name = "exo"
@@ -123,10 +127,15 @@ class Exo(Robot):
                       kd=np.array([60.0, 60.0, 35.0] * 2)),
         "rise": RiseGains(ks=50.0, beta1=5.0, alpha1=20.0, alpha2=5.0),
         "twisting": TwistingGains(c1=60.0, c2=30.0),
-        "smc": SlidingModeGains(lam=15.0, k=np.array([120.0, 120.0, 70.0] * 2), phi=2.0,
+        "smc": SlidingModeGains(lam=15.0, k=np.array([300.0, 300.0, 175.0] * 2), phi=5.0,
                                 model_damping=0.0),
-        "astsmc": SuperTwistingGains(a0=60.0, mu=0.5, w1=10.0, model_damping=0.0),
+        "astsmc": SuperTwistingGains(a0=60.0, eps=1.0, w1=10.0, a_m=50.0,
+                                     mu=np.array([0.5, 0.5, 1.0] * 2), model_damping=0.0),
     }
+
+    def __init__(self, torso=None):
+        #: The trunk pitch reference (``TorsoTrajectory``); ``None``: the gait's default.
+        self.torso = torso
 
     def add_plant(self, builder, scenario, seed, time_step):
         return make_exo_plant(time_step, builder), None
@@ -139,7 +148,7 @@ class Exo(Robot):
                             contacts=[(foot, SOLE_OFFSET) for foot in FEET])
 
     def plan(self, scenario, duration, terrain):
-        gait = walk_plan(duration)
+        gait = walk_plan(duration, torso=self.torso)
         return Plan(
             make_reference=lambda: TrajectoryReference(gait.trajectory),
             stance=gait.stance_trajectory(self.period),
