@@ -133,7 +133,8 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
         "parameters": result.parameters,
         "bounds": {n: [float(lo), float(hi)] for n, lo, hi in zip(names, *bounds)},
         "duration": cost.duration,
-        "t_start": cost.t_start,
+        "t_start": getattr(cost, "t_start", 0.0),
+        **({"cost_setup": cost.describe()} if setup == "exo" else {}),
         "gains": tuned.as_dict() if tuned is not None else None,
         "failure_kinds": result.failure_kinds,
         "reference": {
