@@ -116,6 +116,22 @@ def zmp_margin(result, every=1):
     return margin
 
 
+def support_extent(result, every=1):
+    """Sagittal extent of the measured support polygon: ``(rows, low, high)``, the sample
+    indices (every ``every``-th) and the hull's smallest and largest x (m) over the soles in
+    contact there (NaN where no foot touches)."""
+    robot = _robot(result)
+    rows = np.arange(0, result.time.size, max(1, int(every)))
+    soles = _soles(result, robot, rows)
+    low, high = np.full(rows.size, np.nan), np.full(rows.size, np.nan)
+    for i, k in enumerate(rows):
+        xs = [soles[f][i][:, 0] for j, f in enumerate(result.feet)
+              if result.foot_contacts[k, j] > 0]
+        if xs:
+            low[i], high[i] = np.min(np.concatenate(xs)), np.max(np.concatenate(xs))
+    return rows, low, high
+
+
 def cop_in_sole_share(result, every=1, inside=1e-3):
     """Share of single-support samples (one foot in contact) whose CoP lies at least
     ``inside`` (m) within the hull of that sole's contact points.

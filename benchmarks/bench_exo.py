@@ -9,7 +9,8 @@ alone costs.
 
 Usage::
 
-    python benchmarks/bench_exo.py [--duration 10] [--repeats 1] [--quick]
+    python benchmarks/bench_exo.py [--controller pd|smc|astsmc] [--model-mass-error 0.2]
+                                   [--duration 10] [--repeats 1] [--quick]
 """
 
 import argparse
@@ -26,10 +27,11 @@ from smclab.models.plants import make_exo_plant
 EXO = get_robot("exo")
 
 
-def time_walk(duration, plan_duration):
+def time_walk(duration, plan_duration, controller="pd", model_mass_error=0.0):
     """Wall seconds of the closed-loop walk with its ZMP and CoP (building excluded), whether
     it stayed up, and its plan."""
-    loop = build_closed_loop("exo", "pd", duration=plan_duration, log_balance=True)
+    loop = build_closed_loop("exo", controller, duration=plan_duration, log_balance=True,
+                             model_mass_error=model_mass_error)
     context = loop.diagram.CreateDefaultContext()
     plant_context = loop.plant.GetMyContextFromRoot(context)
     loop.robot.set_initial_state(loop.plant, plant_context, loop.plan, loop.terrain)
@@ -52,6 +54,9 @@ def time_plant_only(duration, plan):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--controller", default="pd", help="any registered law (default pd)")
+    parser.add_argument("--model-mass-error", type=float, default=0.0,
+                        help="the law's model this much heavier (0.2: +20 %%)")
     parser.add_argument("--duration", type=float, default=10.0)
     parser.add_argument("--repeats", type=int, default=1)
     parser.add_argument("--quick", action="store_true", help="2 s, 1 repeat (a CI smoke run)")
@@ -61,7 +66,8 @@ def main(argv=None):
     walks, bare, upright = [], [], True
     for _ in range(args.repeats):
         # The plan of a walk of at least 10 s, so a short run times walking, not stopping.
-        wall, up, plan = time_walk(args.duration, max(args.duration, 10.0))
+        wall, up, plan = time_walk(args.duration, max(args.duration, 10.0), args.controller,
+                                   args.model_mass_error)
         walks.append(wall)
         upright &= bool(up)
         bare.append(time_plant_only(args.duration, plan))
@@ -70,7 +76,8 @@ def main(argv=None):
           f"{args.repeats}; walker upright at the end: {upright}")
     print(f"{'diagram':28s} {'wall (s)':>9s} {'real-time factor':>17s} {'ratio':>6s}")
     print(f"{'plant only (C++)':28s} {base:9.3f} {args.duration / base:17.3f} {1.0:6.2f}")
-    print(f"{'closed-loop walk (smclab)':28s} {wall:9.3f} {args.duration / wall:17.3f} "
+    label = f"closed-loop walk ({args.controller})"
+    print(f"{label:28s} {wall:9.3f} {args.duration / wall:17.3f} "
           f"{wall / base:6.2f}")
 
 

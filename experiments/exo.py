@@ -4,7 +4,9 @@ import numpy as np
 
 from smclab.analysis.plots import plot_run, save_figure, subplots
 from smclab.diagrams import get_robot, run
+from smclab.experiments import exo_compare
 from smclab.experiments.setups import Setup, run_metrics
+from smclab.experiments.tune import tuned_table_markdown
 
 __all__ = ["SETUP", "plot_walk", "reproduce_exo", "walk_metrics"]
 
@@ -88,8 +90,37 @@ def reproduce_exo(out_dir, *, quick=False, progress=None):
         "",
         f"![zmp]({out_dir.name}/pd/zmp.png) ![tracking]({out_dir.name}/pd/tracking.png) "
         f"![control]({out_dir.name}/pd/control.png)",
+        "",
+        *sliding_mode_section(out_dir, quick=quick, progress=progress),
     ])
 
 
-SETUP = Setup(name="exo", paper_laws=("pd",), metrics=walk_metrics, plots=plot_walk,
+def sliding_mode_section(out_dir, *, quick=False, progress=None):
+    """The paper's SMC vs ASTSMC comparison (with the PD baseline), its figures and the
+    tuning table, as Markdown lines."""
+    duration = 2.0 if quick else DEFAULT_DURATION
+    levels = (0.0, 30.0) if quick else (0.0, 10.0, 20.0, 30.0)
+    folder = out_dir / "compare"
+    laws = ("smc", "astsmc") if quick else exo_compare.LAWS
+    rows, runs = exo_compare.compare(folder, duration=duration, levels=levels, laws=laws,
+                                     progress=progress)
+    top = max(levels)
+    names = {"fig2": f"controls_d{top:g}.png", "fig3": f"zmp_d{top:g}.png", "fig4": "rms.png"}
+    exo_compare.plot_controls(runs, top, folder / names["fig2"])
+    exo_compare.plot_zmp(runs, top, folder / names["fig3"])
+    exo_compare.plot_rms(rows, folder / names["fig4"])
+    tuned = sorted(out_dir.parent.glob("tune-exo-*/result.json"))
+    link = f"{out_dir.name}/compare"
+    return [*exo_compare.comparison_markdown(rows, folder, duration=duration),
+            f"![Fig. 2 control signals]({link}/{names['fig2']}) "
+            f"![Fig. 3 ZMP]({link}/{names['fig3']}) ![Fig. 4 RMS]({link}/{names['fig4']})",
+            "", "**Tuning (eq. 6, Harmony Search over the law's gains and the torso's offset, "
+            "amplitude and phase; model 20 % heavier).** From every `smclab tune exo "
+            "--controller smc|astsmc --optimizer hs --out tune-exo-NAME` result beside this "
+            "report; the last cost column is eq. 6 at the exo's untuned defaults:", "",
+            tuned_table_markdown(tuned, metric="eq. 6 cost")]
+
+
+SETUP = Setup(name="exo", paper_laws=("pd", "smc", "astsmc"), metrics=walk_metrics,
+              plots=plot_walk,
               reproduce=reproduce_exo)

@@ -206,13 +206,15 @@ def _gain_text(values):
     return ", ".join(f"{k} = {v:.4g}" for k, v in values.items())
 
 
-def tuned_table_markdown(result_json_paths):
+def tuned_table_markdown(result_json_paths, metric="MRSE"):
     """A Tables 3/4-style Markdown table from ``smclab tune`` result files.
 
     Parameters
     ----------
     result_json_paths : iterable of path-like
         ``result.json`` files; paths that do not exist are skipped.
+    metric : str
+        The cost's name in the header (``"eq. 6 cost"`` for the exo).
 
     Returns
     -------
@@ -241,8 +243,8 @@ def tuned_table_markdown(result_json_paths):
         return ("No tuning results found; run `smclab tune arm --controller twisting "
                 "--optimizer pso` (and `--controller rise`).")
     return "\n".join([
-        "| controller | search | tuned gains (ours) | MRSE (ours) | paper gains | paper MRSE | "
-        "our MRSE at paper gains | horizon |",
+        f"| controller | search | tuned gains (ours) | {metric} (ours) | paper gains | paper "
+        f"{metric} | our {metric} at the default (paper) gains | horizon |",
         "|---|---|---|---|---|---|---|---|",
         *rows,
     ])

@@ -1,0 +1,139 @@
+"""The exo paper's comparison (seed 000, section 4): boundary-layer SMC vs adaptive
+super-twisting, under disturbances of 0-30 % with the controllers' model 20 % heavier.
+
+Measures per law and disturbance level: the RMS tracking error over the six joints, the
+chattering index, the minimum margin of the measured ZMP to the measured support polygon, and
+whether (when) it fell. Figures like the paper's: control signals (Fig. 2), the ZMP against
+the support polygon (Fig. 3), the RMS error against the disturbance (Fig. 4).
+"""
+
+import numpy as np
+
+from smclab.analysis.metrics import chattering_index
+from smclab.analysis.plots import save_figure, subplots
+from smclab.analysis.walk import support_extent, zmp_margin
+from smclab.diagrams import run
+
+__all__ = ["LAWS", "MODEL_MASS_ERROR", "compare", "comparison_markdown", "overall_rms"]
+
+#: The laws compared: the paper's two, and the nominal-model PD baseline.
+LAWS = ("smc", "astsmc", "pd")
+#: The controllers' model error in the comparison: every segment 20 % heavier than the plant.
+MODEL_MASS_ERROR = 0.2
+LABELS = {"smc": "SMC (boundary layer)", "astsmc": "ASTSMC", "pd": "PD + model"}
+
+
+def overall_rms(result):
+    """RMS of the tracking error over every sample and the six joints (rad)."""
+    return float(np.sqrt(np.mean(result.error ** 2)))
+
+
+def compare(out_dir, *, duration=10.0, levels=(0.0, 10.0, 20.0, 30.0), laws=LAWS,
+            model_mass_error=MODEL_MASS_ERROR, seed=0, progress=None):
+    """Walk every law at every level; return ``(rows, runs)``.
+
+    ``rows`` is a list of dicts (law, level, rms, rms per joint, chattering, zmp_margin_min,
+    fell, fall_time); ``runs`` maps ``(law, level)`` to the ``RunResult`` of the lowest and
+    highest levels (for the figures). Each run is saved as ``out_dir/LAW_dLEVEL/run.npz``.
+    """
+    rows, runs = [], {}
+    for law in laws:
+        for level in levels:
+            result = run("exo", law, duration=duration, disturbance=level, seed=seed,
+                         model_mass_error=model_mass_error, progress=progress)
+            folder = out_dir / f"{law}_d{level:g}"
+            folder.mkdir(parents=True, exist_ok=True)
+            result.save(folder / "run.npz")
+            margin = zmp_margin(result, every=10)
+            finite = margin[np.isfinite(margin)]
+            rows.append({
+                "law": law, "level": level, "rms": overall_rms(result),
+                "rms_joints": dict(zip(result.joint_names,
+                                       np.sqrt(np.mean(result.error ** 2, axis=0)).tolist())),
+                "chattering": chattering_index(result),
+                "zmp_margin_min": float(finite.min()) if finite.size else float("nan"),
+                "fell": bool(result.fell), "fall_time": float(result.fall_time),
+                "walked": float(result.time[-1])})
+            if level in (min(levels), max(levels)):
+                runs[(law, level)] = result
+    return rows, runs
+
+
+def plot_controls(runs, level, path):
+    """Fig. 2: each joint's torque under both sliding-mode laws at ``level`` %."""
+    fig, axes = subplots(3, 2, figsize=(10, 7), sharex=True)
+    for law in ("smc", "astsmc"):
+        result = runs.get((law, level))
+        if result is None:
+            continue
+        for j, ax in enumerate(axes.T.ravel()):
+            ax.plot(result.time, result.control[:, j], lw=0.6, label=LABELS[law])
+            ax.set_title(result.joint_names[j], fontsize="small")
+    for ax in axes.ravel():
+        ax.grid(True, alpha=0.3)
+        ax.set_ylabel("N m")
+    axes[0, 0].legend(fontsize="small")
+    fig.suptitle(f"exo: control signals at {level:g} % disturbance, model 20 % heavier")
+    fig.tight_layout()
+    return save_figure(fig, path)
+
+
+def plot_zmp(runs, level, path):
+    """Fig. 3: the measured ZMP (x) of both laws against the measured support interval."""
+    fig, axes = subplots(2, 1, figsize=(9, 6), sharex=True)
+    for ax, law in zip(axes, ("smc", "astsmc")):
+        result = runs.get((law, level))
+        if result is None:
+            continue
+        rows, low, high = support_extent(result, every=5)
+        t = result.time[rows]
+        ax.fill_between(t, low, high, color="0.85", label="support polygon (contacts)")
+        ax.plot(t, result.zmp[rows, 0], "C3-", lw=0.8, label="ZMP (multibody)")
+        ax.plot(t, result.zmp_desired[rows, 0], "k--", lw=0.6, label="ZMP desired (plan)")
+        ax.set_title(f"{LABELS[law]}, {level:g} % disturbance", fontsize="small")
+        ax.set_ylabel("x (m)")
+        ax.grid(True, alpha=0.3)
+    axes[0].legend(fontsize="small", loc="upper left")
+    axes[-1].set_xlabel("time (s)")
+    fig.tight_layout()
+    return save_figure(fig, path)
+
+
+def plot_rms(rows, path):
+    """Fig. 4: RMS tracking error against the disturbance level, per law (x: fell)."""
+    fig, ax = subplots(figsize=(6.4, 4))
+    for i, law in enumerate(dict.fromkeys(r["law"] for r in rows)):
+        mine = [r for r in rows if r["law"] == law]
+        levels = [r["level"] for r in mine]
+        ax.plot(levels, [r["rms"] for r in mine], f"C{i}o-", label=LABELS[law])
+        fell = [r for r in mine if r["fell"]]
+        ax.plot([r["level"] for r in fell], [r["rms"] for r in fell], f"C{i}x", ms=12)
+    ax.set_xlabel("disturbance (% of peak nominal torque)")
+    ax.set_ylabel("RMS tracking error (rad)")
+    ax.set_title("exo: RMS error vs disturbance (x: fell), model 20 % heavier")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize="small")
+    fig.tight_layout()
+    return save_figure(fig, path)
+
+
+def comparison_markdown(rows, out_dir, *, duration, model_mass_error=MODEL_MASS_ERROR):
+    """The comparison's table and figures (written into ``out_dir``) as Markdown."""
+    lines = [
+        f"### SMC vs ASTSMC (exo paper section 4), {duration:g} s walks, controller model "
+        f"{100 * model_mass_error:g} % heavier than the plant",
+        "",
+        "| law | disturbance | RMS error (rad) | chattering (N m/s) | min ZMP margin (mm) | "
+        "fell |",
+        "|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        fell = f"at {r['fall_time']:.2f} s" if r["fell"] else "no"
+        lines.append(f"| {r['law']} | {r['level']:g} % | {r['rms']:.4f} | "
+                     f"{r['chattering']:.0f} | {1e3 * r['zmp_margin_min']:.1f} | {fell} |")
+    lines += ["", "RMS over every sample and the six joints; chattering is the control's "
+              "total variation per second summed over joints; the margin is the signed "
+              "distance of the measured ZMP to the hull of the soles in contact (negative: "
+              "outside), subsampled every 10 ms. A fallen run's numbers cover the time it "
+              "walked.", ""]
+    return lines
