@@ -87,10 +87,11 @@ def build_parser():
     tune.add_argument("--controller", required=True)
     tune.add_argument("--optimizer", required=True)
     tune.add_argument("--population", type=_number("--population", int, 1, strict=False),
-                      help="PSO particles, or HS memory size and batch (default 20, >= 2)")
+                      help="PSO particles, or HS memory size and batch (default 20; exo 10; "
+                           ">= 2)")
     tune.add_argument("--iterations", type=_number("--iterations", int, 1, strict=False),
                       help="PSO swarm evaluations, or HS batches counting the initial memory "
-                           "(default 50)")
+                           "(default 50; exo 11)")
     tune.add_argument("--seed", type=_number("--seed", int, 0, strict=False), default=0)
     tune.add_argument("--duration", type=_number("--duration"),
                       help="simulated seconds per evaluation (default 10)")
