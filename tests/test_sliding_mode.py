@@ -43,9 +43,10 @@ def test_phi_zero_is_the_sign_law():
         assert smc_output(gains, [0.0, s], [0.0, 0.0])[0] == expected
 
 
-def test_output_with_the_arm_model_is_tau_hat_minus_the_switching_term():
+@pytest.mark.parametrize("nu", [1.0, 0.0])
+def test_output_with_the_arm_model_is_tau_hat_minus_the_switching_term(nu):
     model = get_robot("arm").nominal_model()
-    gains = SlidingModeGains(lam=4.0, k=5.0, phi=1.0, model_damping=1.0)
+    gains = SlidingModeGains(lam=4.0, k=5.0, phi=1.0, model_damping=nu)
     system = SlidingModeController(3, gains, model=model)
     q, v = np.array([0.3, -0.4, 0.9]), np.array([0.5, -1.0, 0.2])
     q_d, v_d, a_d = np.array([0.2, -0.3, 1.0]), np.array([0.4, -0.8, 0.0]), np.array([1.0, 2.0,
@@ -59,7 +60,7 @@ def test_output_with_the_arm_model_is_tau_hat_minus_the_switching_term():
     plant = model.plant
     ctx = plant.CreateDefaultContext()
     plant.SetPositionsAndVelocities(ctx, np.concatenate([q, v]))
-    a_star = a_d - 4.0 * (v - v_d)
+    a_star = a_d - nu * 4.0 * (v - v_d)  # nu = 1: eq. 2 as printed; 0: the model at a_d
     tau_hat = (plant.CalcMassMatrix(ctx) @ a_star + plant.CalcBiasTerm(ctx)
                - plant.CalcGravityGeneralizedForces(ctx))
     np.testing.assert_allclose(u, tau_hat - 5.0 * np.clip(s / 1.0, -1, 1), rtol=1e-10,
