@@ -29,6 +29,7 @@ from pydrake.systems.primitives import MatrixGain, TrajectorySource
 
 from smclab.diagrams.logs import LogLayout
 from smclab.diagrams.robots import get_robot
+from smclab.diagrams.stance import STANCE_SOURCES, add_contact_gated_stance
 from smclab.diagrams.transmission import add_servo, add_transformer
 from smclab.systems.controllers.registry import BACKENDS, choose_backend, get_law
 from smclab.systems.controllers.symbolic import make_symbolic_controller
@@ -66,7 +67,8 @@ def _check_level(percent):
 
 def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
                       disturbance="default", seed=0, period=None, plant_time_step=None,
-                      log_balance=True, backend=None, model_mass_error=0.0):
+                      log_balance=True, backend=None, model_mass_error=0.0,
+                      stance_source="plan"):
     """Wire ``robot``'s plant, plan, transmission and disturbance around the law ``law``.
 
     Parameters
@@ -99,6 +101,9 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
         Model uncertainty: the law's nominal model has every body's mass (and inertia) scaled
         by ``1 + model_mass_error`` (0.2: every segment 20 % heavier than the plant). The
         disturbance is still sized on the exact model.
+    stance_source : {"plan", "contact"}
+        Walkers: the law's ``stance`` is the plan's, or the plan's gated by the measured
+        contacts (:mod:`smclab.diagrams.stance`).
 
     Returns
     -------
@@ -110,6 +115,9 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
         For an unknown robot, law or scenario, bad gains, a law that needs what the robot
         lacks, or a bad disturbance, before anything is simulated.
     """
+    if stance_source not in STANCE_SOURCES:
+        raise ValueError(f"stance_source must be one of {', '.join(STANCE_SOURCES)}, got "
+                         f"{stance_source!r}")
     if backend is not None and backend not in BACKENDS:
         raise ValueError(f"backend must be one of {', '.join(BACKENDS)}, got {backend!r}")
     robot = get_robot(robot) if isinstance(robot, str) else robot
@@ -170,7 +178,10 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
             if stance is None:
                 raise ValueError(f"law {law!r} reads a stance schedule; robot {robot.name!r} "
                                  "has none")
-            builder.Connect(stance.get_output_port(), controller.GetInputPort("stance"))
+            law_stance = stance.get_output_port()
+            if stance_source == "contact":
+                law_stance = add_contact_gated_stance(builder, plant, robot.feet, law_stance)
+            builder.Connect(law_stance, controller.GetInputPort("stance"))
         control = controller.GetOutputPort("control")
         if robot.servo is not None:
             control = add_transformer(builder, plant, names, robot.servo, joint_state, period,
@@ -203,6 +214,7 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
                          else "servo" if servo_law else "servo via torque-to-position"),
         "disturbance_percent": level, "backend": backend, **disturbance_meta,
         "model_mass_error": model_mass_error if model is not None else None,
+        "stance_source": stance_source,
         **plan.metadata,
     }
     return ClosedLoop(diagram, plant, controller, robot, spec, scenario, plan, terrain, logs,

@@ -123,3 +123,32 @@ def test_model_error_makes_the_controllers_model_heavier_than_the_plant():
     np.testing.assert_allclose(heavy(x, a), 1.2 * exact(x, a), rtol=1e-12)
     with pytest.raises(ValueError, match="model_mass_error"):
         build_closed_loop("arm", "smc", model_mass_error=-1.0)
+
+
+def test_contact_gated_stance_follows_the_feet_on_the_ground():
+    from pydrake.systems.analysis import Simulator
+
+    from smclab.diagrams import build_closed_loop
+
+    loop = build_closed_loop("exo", "smc", duration=1.0, stance_source="contact")
+    assert loop.metadata["stance_source"] == "contact"
+    gate = loop.diagram.GetSubsystemByName("stance_gate")
+
+    def stance_after(height, seconds=0.02):
+        simulator = Simulator(loop.diagram)
+        context = simulator.get_mutable_context()
+        plant_context = loop.plant.GetMyContextFromRoot(context)
+        loop.robot.set_initial_state(loop.plant, plant_context, loop.plan, loop.terrain)
+        q = loop.plant.GetPositions(plant_context)
+        q[1] += height
+        loop.plant.SetPositions(plant_context, q)
+        simulator.AdvanceTo(seconds)  # contact results are the last plant step's
+        return gate.get_output_port().Eval(gate.GetMyContextFromRoot(context))
+
+    # Standing (planned on both feet, heel and toe touching): both count.
+    np.testing.assert_array_equal(stance_after(0.0), [1.0, 1.0])
+    # Released 5 cm above the ground, still falling after 20 ms: no foot counts, whatever the
+    # plan says.
+    np.testing.assert_array_equal(stance_after(0.05), [0.0, 0.0])
+    with pytest.raises(ValueError, match="stance_source"):
+        build_closed_loop("exo", "smc", stance_source="sensed")
