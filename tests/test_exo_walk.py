@@ -85,3 +85,18 @@ def test_disturbance_is_a_percentage_of_peak_nominal_torque():
     assert np.all(level <= 0.2 * peaks + 1e-9)
     again = simulate(loop(), 0.2, progress=False)
     np.testing.assert_array_equal(again.disturbance, result.disturbance[:again.time.size])
+
+
+def test_huang_scenario_plans_heel_strike_and_a_rising_hip():
+    from smclab.diagrams import build_closed_loop
+    from smclab.diagrams.robots.exo import HUANG_GAIT
+
+    loop = build_closed_loop("exo", "pd", scenario="huang", duration=4.0)
+    gait = loop.metadata["gait"]
+    assert gait["strike_angle"] == HUANG_GAIT["strike_angle"] > 0
+    assert gait["hip_rise"] == HUANG_GAIT["hip_rise"] > 0
+    plan = loop.plan.source
+    middle = plan.single_support_starts[0] + 0.5 * plan.parameters.single_support
+    assert plan.hip([middle])[0][0, 1] == pytest.approx(gait["hip_height"] + gait["hip_rise"])
+    # The default stays the flat-footed, crouched gait.
+    assert build_closed_loop("exo", "pd", duration=4.0).metadata["gait"]["hip_rise"] == 0.0

@@ -115,3 +115,26 @@ def test_default_walk_keeps_planned_zmp_inside_support():
     _, margin = planned_zmp(plan, make_exo_plant(0.0, ground=False), t)
     assert margin.min() > 0.0
     assert np.percentile(margin, 10) > 0.03
+
+
+def test_hip_rises_over_single_support_and_is_smooth():
+    rise = 0.02
+    plan = plan_gait(GaitParameters(hip_rise=rise, strike_angle=0.1, steps=2))
+    p = plan.parameters
+    start = plan.single_support_starts[0]
+    z, zd, zdd = plan.hip_height([start + 0.5 * p.single_support, start - 0.01, start])
+    np.testing.assert_allclose(z, [p.hip_height + rise, p.hip_height, p.hip_height],
+                               atol=1e-15)
+    # Rate and acceleration are the derivatives of the height (central differences).
+    t = np.linspace(start + 0.01, start + p.single_support - 0.01, 7)
+    h = 1e-6
+    np.testing.assert_allclose(plan.hip_height(t)[1], (plan.hip_height(t + h)[0]
+                               - plan.hip_height(t - h)[0]) / (2 * h), atol=1e-7)
+    np.testing.assert_allclose(plan.hip_height(t)[2], (plan.hip_height(t + h)[1]
+                               - plan.hip_height(t - h)[1]) / (2 * h), atol=1e-5)
+    # The plant's planned base height follows it.
+    q, v, _ = plan.plant_motion(t)
+    np.testing.assert_allclose(q[:, 1], plan.hip_height(t)[0])
+    np.testing.assert_allclose(v[:, 1], plan.hip_height(t)[1])
+    with pytest.raises(ValueError, match="hip_rise"):
+        GaitParameters(hip_rise=-0.01)

@@ -20,8 +20,8 @@ from smclab.systems.disturbances import SineDisturbance
 from smclab.systems.inverse_dynamics import NominalModel
 from smclab.systems.references import TrajectoryReference
 
-__all__ = ["FEET", "SOLE_OFFSET", "Exo", "exo_disturbance", "peak_nominal_torques", "settle_offset",
-           "walk_plan"]
+__all__ = ["FEET", "HUANG_GAIT", "SOLE_OFFSET", "Exo", "exo_disturbance",
+           "peak_nominal_torques", "settle_offset", "walk_plan"]
 
 FEET = ("left_foot", "right_foot")
 # Middle of the sole's contact points, in the foot frame (exo7.urdf: heel -0.040, toe 0.196,
@@ -29,6 +29,12 @@ FEET = ("left_foot", "right_foot")
 SOLE_OFFSET = np.array([0.078, 0.0, -0.06825])
 FALL_HEIGHT = 0.6     # m: hip below this = fallen (standing hip height 0.88 m)
 FALL_PITCH = 0.8      # rad: trunk pitched beyond this = fallen
+#: The ``huang`` scenario: heel strike and a hip that rises over single support (Huang et al.
+#: 2001's gait shape; the values are ours, not read from Huang's paper). Measured (10 s walks,
+#: nominal-model PD): the flat gait plus ``hip_rise = 0.02 m`` and ``strike_angle = 0.1 rad``
+#: walks 3.08 m; any toe-off (``lift_off_angle`` 0.03, 0.1 or 0.2 rad) falls backwards at the
+#: first toe-off (~2 s), so it stays 0 here.
+HUANG_GAIT = {"strike_angle": 0.1, "hip_rise": 0.02, "lift_off_angle": 0.0}
 
 
 def walk_plan(duration=10.0, gait=None, torso=None):
@@ -111,6 +117,8 @@ class Exo(Robot):
     """
 
     name = "exo"
+    #: Default (None): the flat-footed, crouched gait; "huang": :data:`HUANG_GAIT`.
+    scenarios = ("huang",)
     description = "7-link exoskeleton walker, Huang gait, ZMP/CoP (exo paper, seed 000)"
     period = 1e-3
     plant_time_step = 1e-3
@@ -148,7 +156,8 @@ class Exo(Robot):
                             contacts=[(foot, SOLE_OFFSET) for foot in FEET])
 
     def plan(self, scenario, duration, terrain):
-        gait = walk_plan(duration, torso=self.torso)
+        parameters = GaitParameters(**HUANG_GAIT) if scenario == "huang" else None
+        gait = walk_plan(duration, gait=parameters, torso=self.torso)
         return Plan(
             make_reference=lambda: TrajectoryReference(gait.trajectory),
             stance=gait.stance_trajectory(self.period),

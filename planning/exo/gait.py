@@ -53,7 +53,11 @@ class GaitParameters:
     hip_start, hip_end : float
         ``D1``, ``D2``: hip ahead of the stance ankle at the start and at the end of SS.
     hip_height : float
-        Hip height above the ground (constant).
+        Hip height above the ground in double support (and throughout, with ``hip_rise = 0``).
+    hip_rise : float
+        How far (m, >= 0) the hip rises above ``hip_height`` at mid single support (Huang's
+        hip height, highest in SS and lowest in DS); it follows ``hip_rise sin^4(pi s)`` over
+        each SS, ``s`` the phase's fraction, so height, speed and acceleration are continuous.
     clearance : float
         Rise of the swing ankle above its standing height at mid-swing (>= 0).
     lift_off_angle, strike_angle : float
@@ -77,6 +81,7 @@ class GaitParameters:
     hip_start: float = -0.05
     hip_end: float = 0.12
     hip_height: float = 0.88
+    hip_rise: float = 0.0
     clearance: float = 0.06
     lift_off_angle: float = 0.0
     strike_angle: float = 0.0
@@ -104,7 +109,7 @@ class GaitParameters:
             if getattr(self, name) <= 0:
                 raise ValueError(f"gait parameter {name!r} must be > 0, got "
                                  f"{getattr(self, name)!r}")
-        for name in ("clearance", "lift_off_angle", "strike_angle", "start_hold"):
+        for name in ("clearance", "lift_off_angle", "strike_angle", "start_hold", "hip_rise"):
             if getattr(self, name) < 0:
                 raise ValueError(f"gait parameter {name!r} must be >= 0, got "
                                  f"{getattr(self, name)!r}")
@@ -265,6 +270,8 @@ class GaitPlan:
     feet : dict
         Per foot, its piecewise pose (flat, toe-off, swing, heel-down phases).
     geometry : LegGeometry
+    single_support_starts : tuple of float
+        Start of every single support (each lasts ``parameters.single_support``).
     """
 
     parameters: GaitParameters
@@ -277,6 +284,7 @@ class GaitPlan:
     hip_x: PiecewisePolynomial
     feet: dict
     geometry: object
+    single_support_starts: tuple = ()
 
     def hip(self, t):
         """Hip ``(x, z)`` at ``t`` (shape ``t.shape + (2,)``) and its velocity."""
@@ -286,8 +294,26 @@ class GaitPlan:
         dx = self.hip_x.derivative(1)
         xd = np.array([dx.value(s)[0, 0] for s in tc])
         xd[(t < self.hip_x.start_time()) | (t > self.hip_x.end_time())] = 0.0
-        z = np.full_like(x, self.parameters.hip_height)
-        return np.stack([x, z], axis=-1), np.stack([xd, np.zeros_like(xd)], axis=-1)
+        z, zd, _ = self.hip_height(t)
+        return np.stack([x, z], axis=-1), np.stack([xd, zd], axis=-1)
+
+    def hip_height(self, t):
+        """Hip height, its rate and acceleration at ``t``: ``hip_height`` plus
+        ``hip_rise sin^4(pi s)`` over each single support (``s`` its fraction)."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        p = self.parameters
+        z, zd, zdd = np.full(t.shape, p.hip_height), np.zeros(t.shape), np.zeros(t.shape)
+        if p.hip_rise == 0:
+            return z, zd, zdd
+        for start in self.single_support_starts:
+            T = p.single_support
+            inside = (t > start) & (t < start + T)
+            w = math.pi / T
+            S, C = np.sin(w * (t[inside] - start)), np.cos(w * (t[inside] - start))
+            z[inside] += p.hip_rise * S ** 4
+            zd[inside] = p.hip_rise * 4 * S ** 3 * C * w
+            zdd[inside] = p.hip_rise * (12 * S ** 2 * C ** 2 - 4 * S ** 4) * w * w
+        return z, zd, zdd
 
     def task(self, t):
         """Task-space curves at ``t``: hip, trunk pitch, each foot's ankle and pitch."""
@@ -358,10 +384,10 @@ class GaitPlan:
         q = np.array([self.trajectory.value(s).ravel() for s in t])
         v = np.array([d1.value(s).ravel() for s in t])
         a = np.array([d2.value(s).ravel() for s in t])
-        zeros = np.zeros_like(t)
+        hip_z_a = self.hip_height(t)[2]
         return (np.column_stack([hip[:, 0], hip[:, 1], theta[0], q]),
-                np.column_stack([hip_v[:, 0], zeros, theta[1], v]),
-                np.column_stack([hip_a, zeros, theta[2], a]))
+                np.column_stack([hip_v[:, 0], hip_v[:, 1], theta[1], v]),
+                np.column_stack([hip_a, hip_z_a, theta[2], a]))
 
     def initial_positions(self):
         """Plant positions at ``t = 0``: base ``(x, z, pitch)`` then the six joints."""
@@ -418,8 +444,10 @@ def plan_gait(parameters=None, torso=None, *, duration=None, sample_period=5e-3,
     switches = [p.start_hold, t]
     feet[swing].hold_until(t - min(Td, p.initial_shift))
     feet[swing].toe_off(t, p.lift_off_angle)
+    ss_starts = []
     for k in range(p.steps):
         x_stance = feet[stance].x
+        ss_starts.append(t)
         knots_t.append(t)
         knots_x.append(x_stance + p.hip_start)
         feet[swing].swing(t + Tss, x_stance + D, p.lift_off_angle, p.strike_angle, p.clearance)
@@ -449,7 +477,8 @@ def plan_gait(parameters=None, torso=None, *, duration=None, sample_period=5e-3,
     plan = GaitPlan(parameters=p, torso=torso, trajectory=None, joint_names=JOINT_NAMES,
                     switch_times=np.array(switches), duration=end,
                     footholds={s: _footholds(f) for s, f in feet.items()},
-                    hip_x=hip_x, feet=feet, geometry=geometry)
+                    hip_x=hip_x, feet=feet, geometry=geometry,
+                    single_support_starts=tuple(ss_starts))
     grid = np.arange(0.0, end + 0.5 * sample_period, sample_period)
     grid[-1] = end
     q = plan.joint_positions(grid)
@@ -468,8 +497,10 @@ def _check_reach(p, g):
     front_x, front_z = _rotated_about(-g.heel, p.strike_angle, -g.heel, g)
     worst = max(math.hypot(p.hip_end_double_support - rear_x, p.hip_height - rear_z),
                 math.hypot(p.step_length - p.hip_end - front_x, p.hip_height - front_z),
-                math.hypot(p.hip_start, p.hip_height - g.ankle_height),
-                math.hypot(p.hip_end, p.hip_height - g.ankle_height))
+                # In SS the hip rises by up to hip_rise over the stance ankle (conservative:
+                # the highest hip at either end of the SS's hip travel).
+                math.hypot(p.hip_start, p.hip_height + p.hip_rise - g.ankle_height),
+                math.hypot(p.hip_end, p.hip_height + p.hip_rise - g.ankle_height))
     if worst > limit:
         raise ValueError(f"gait parameter 'step_length' ({p.step_length!r} m) is longer than the "
                          f"legs reach at hip height {p.hip_height!r} m: a hip-ankle distance of "
