@@ -28,8 +28,9 @@ from pydrake.geometry import SceneGraph
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import MatrixGain, TrajectorySource
 
-from smclab.diagrams.checks import check_level, check_robot, check_seed, seconds
+from smclab.diagrams import checks
 from smclab.diagrams.logs import LogLayout
+from smclab.diagrams.stance import STANCE_SOURCES, add_contact_gated_stance
 from smclab.diagrams.transmission import add_servo, add_transformer
 from smclab.models.plants import check_time_step
 from smclab.systems.contact_cop import FlatGroundCenterOfPressure, foot_spheres
@@ -60,7 +61,8 @@ class ClosedLoop:
 
 def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
                       disturbance="default", seed=0, period=None, plant_time_step=None,
-                      log_balance=True, backend=None):
+                      log_balance=True, backend=None, model_mass_error=0.0,
+                      stance_source="plan"):
     """Wire ``robot``'s plant, plan, transmission and disturbance around the law ``law``.
 
     Parameters
@@ -89,6 +91,13 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
         How the law runs (recorded in ``metadata["backend"]``). Default ``"cpp"`` when the law
         has a symbolic form and reads no ``plant_state``, ``stance`` or nominal model, else
         ``"python"``. A servo-form law on a servo robot is the servo itself (``None``).
+    model_mass_error : float
+        Model uncertainty: the law's nominal model has every body's mass (and inertia) scaled
+        by ``1 + model_mass_error`` (0.2: every segment 20 % heavier than the plant). The
+        disturbance is still sized on the exact model.
+    stance_source : {"plan", "contact"}
+        Walkers: the law's ``stance`` is the plan's, or the plan's gated by the measured
+        contacts (:mod:`smclab.diagrams.stance`).
 
     Returns
     -------
@@ -100,25 +109,21 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
         For an unknown robot, law or scenario, bad gains, a law that needs what the robot
         lacks, or a bad disturbance, before anything is simulated.
     """
-    if backend is not None and backend not in BACKENDS:
-        raise ValueError(f"backend must be one of {', '.join(BACKENDS)}, got {backend!r}")
-    robot = check_robot(robot)
-    seed = check_seed(seed)
+    checks.check_choice("stance_source", stance_source, STANCE_SOURCES)
+    if backend is not None:
+        checks.check_choice("backend", backend, BACKENDS)
+    robot = checks.check_robot(robot)
+    seed = checks.check_seed(seed)
     spec = get_law(law)
     scenario = robot.check_scenario(scenario)
     gains = robot.gains(law, gains)
-    duration = robot.default_duration if duration is None else seconds("duration", duration)
-    if not (np.isfinite(duration) and 0 < duration <= robot.max_duration):
-        raise ValueError(f"duration must be > 0 and at most {robot.max_duration:g} s for "
-                         f"{robot.name} (plans and logs are allocated up front), got "
-                         f"{duration:g} s")
-    period = robot.period if period is None else seconds("period", period)
-    if not (np.isfinite(period) and 0 < period <= duration):
-        raise ValueError(f"period must be > 0 and at most the duration ({duration:g} s), got "
-                         f"{period!r}")
+    duration = checks.check_duration(robot, duration)
+    period = robot.period if period is None else checks.check_period(period, duration)
     time_step = robot.plant_time_step if plant_time_step is None else check_time_step(
         plant_time_step, "plant_time_step", discrete=robot.needs_discrete_plant)
-    level = check_level(robot.default_disturbance if disturbance == "default" else disturbance)
+    level = checks.check_level(robot.default_disturbance if disturbance == "default"
+                               else disturbance)
+    model_mass_error = checks.check_mass_error(model_mass_error)
     builder = DiagramBuilder()
     plant, terrain = robot.add_plant(builder, scenario, seed, time_step)
     plan = robot.plan(scenario, duration, terrain)
@@ -131,12 +136,14 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
     stance = None
     if plan.stance is not None:
         stance = builder.AddNamedSystem("stance", TrajectorySource(plan.stance))
-    model = None
+    model = exact_model = None
     if spec.model != "none":
-        model = robot.nominal_model()
+        model = exact_model = robot.nominal_model()
         if model is None and spec.model == "required":
             raise ValueError(f"law {law!r} needs a nominal model, which robot {robot.name!r} "
                              "does not provide")
+        if model is not None and model_mass_error:
+            model = robot.nominal_model().scale_masses(1.0 + model_mass_error)
     servo_law = robot.servo is not None and spec.servo_form
     controller = None
     if servo_law:
@@ -160,7 +167,10 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
             if stance is None:
                 raise ValueError(f"law {law!r} reads a stance schedule; robot {robot.name!r} "
                                  "has none")
-            builder.Connect(stance.get_output_port(), controller.GetInputPort("stance"))
+            law_stance = stance.get_output_port()
+            if stance_source == "contact":
+                law_stance = add_contact_gated_stance(builder, plant, robot.feet, law_stance)
+            builder.Connect(law_stance, controller.GetInputPort("stance"))
         control = controller.GetOutputPort("control")
         if robot.servo is not None:
             control = add_transformer(builder, plant, names, robot.servo, joint_state, period,
@@ -170,7 +180,7 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
     logs.add("plant_state", state).add("desired_state", reference.GetOutputPort("desired_state"))
     logs.add("control", control)
     disturbance_port, disturbance_meta, fast = robot.add_disturbance(
-        builder, plant, plan, scenario=scenario, percent=level, seed=seed, model=model)
+        builder, plant, plan, scenario=scenario, percent=level, seed=seed, model=exact_model)
     if disturbance_port is not None:
         logs.add("disturbance", disturbance_port)
     if stance is not None:
@@ -192,6 +202,8 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
         "transmission": ("torque" if robot.servo is None
                          else "servo" if servo_law else "servo via torque-to-position"),
         "disturbance_percent": level, "backend": backend, **disturbance_meta,
+        "model_mass_error": model_mass_error if model is not None else None,
+        "stance_source": stance_source,
         **plan.metadata,
     }
     return ClosedLoop(diagram, plant, controller, robot, spec, scenario, plan, terrain, logs,
