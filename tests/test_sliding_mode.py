@@ -102,9 +102,20 @@ def test_runs_on_every_robot(robot, duration):
     result = run(robot, "smc", duration=duration, progress=False)
     assert not result.fell
     assert np.all(np.isfinite(result.control))
-    backend = result.metadata["backend"]
-    # The nominal model where the robot has one (arm, exo: Python); the NAO has none (C++).
-    assert backend == ("cpp" if robot == "nao" else "python")
+    # C++ everywhere: the nominal model's C++ feed-forward on the arm and the exo (the NAO
+    # has none).
+    assert result.metadata["backend"] == "cpp"
+
+
+@pytest.mark.parametrize("law", ["smc", "astsmc"])
+def test_both_back_ends_walk_the_exo_alike(law):
+    """The C++ form (the robust part's SymbolicVectorSystem plus the stance feed-forward,
+    held at the ticks) against the Python law, through single and double support."""
+    cpp = run("exo", law, duration=1.5, progress=False)
+    python = run("exo", law, duration=1.5, backend="python", progress=False)
+    assert cpp.metadata["backend"] == "cpp" and python.metadata["backend"] == "python"
+    np.testing.assert_allclose(cpp.plant_q, python.plant_q, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(cpp.control, python.control, rtol=0, atol=1e-8)
 
 
 def test_model_error_makes_the_controllers_model_heavier_than_the_plant():

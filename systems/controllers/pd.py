@@ -2,20 +2,20 @@
 
 The feed-forward ``tau_hat`` is a :class:`~smclab.systems.inverse_dynamics.NominalModel`
 evaluated at the desired joint accelerations (stance-constrained for a walker); without a model
-the law is a plain joint PD. With no model or a fixed-base one, :meth:`PdController.cpp_system`
-builds the same law from Drake's C++ primitives and ``InverseDynamics`` (no Python per tick).
+the law is a plain joint PD. :meth:`PdController.cpp_system` builds the same law from Drake's
+C++ primitives and the model's C++ feed-forward
+(:mod:`~smclab.systems.controllers.feed_forward`).
 """
 
 import dataclasses
 
 import numpy as np
-from pydrake.systems.controllers import InverseDynamics
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import Adder, MatrixGain, Multiplexer, ZeroOrderHold
 
 from smclab.systems.controllers.base import JointController
+from smclab.systems.controllers.feed_forward import add_feed_forward, feed_forward_reasons
 from smclab.systems.controllers.gains import Gains
-from smclab.systems.stance_dynamics import StanceFeedForward
 
 __all__ = ["PdController", "PdGains"]
 
@@ -81,9 +81,7 @@ class PdController(JointController):
 
     def cpp_reasons(self):
         """Why :meth:`cpp_system` cannot build this law (empty when it can)."""
-        if self._model is not None and self._model.num_contacts and not self._model.planar:
-            return ["takes a stance-constrained nominal model of a non-planar walker"]
-        return []
+        return feed_forward_reasons(self._model)
 
     def cpp_system(self):
         """The same law as a Diagram of Drake's C++ systems, with the same ports.
@@ -96,7 +94,7 @@ class PdController(JointController):
         Raises
         ------
         ValueError
-            For a stance-constrained (walker) model.
+            For a model without a C++ feed-forward (a non-planar walker's).
         """
         if self.cpp_reasons():
             raise ValueError(f"PdController has no C++ form: it {self.cpp_reasons()[0]}")
@@ -122,29 +120,13 @@ class _PdDiagram(Diagram):
             builder.Connect(pd.get_output_port(), hold.get_input_port())
             unused = builder.AddNamedSystem("unused", MatrixGain(np.zeros((1, n))))
             builder.ExportInput(unused.get_input_port(), "desired_acceleration")
-        elif model.num_contacts:  # a planar walker: StanceFeedForward (single support in C++)
-            feed_forward = builder.AddNamedSystem("nominal_model", StanceFeedForward(model))
+        else:  # the feed-forward at a* = a_d
+            tau_hat, inputs = add_feed_forward(builder, model)
             total = builder.AddNamedSystem("pd_plus_model", Adder(2, n))
             builder.Connect(pd.get_output_port(), total.get_input_port(0))
-            builder.Connect(feed_forward.GetOutputPort("tau"), total.get_input_port(1))
+            builder.Connect(tau_hat, total.get_input_port(1))
             builder.Connect(total.get_output_port(), hold.get_input_port())
-            for port in ("desired_acceleration", "plant_state", "stance"):
-                builder.ExportInput(feed_forward.GetInputPort(port), port)
-        else:
-            B = model.plant.MakeActuationMatrix()  # actuator order <-> velocity order
-            to_velocities = builder.AddNamedSystem("a_d_to_vdot", MatrixGain(B))
-            dynamics = builder.AddNamedSystem("inverse_dynamics", InverseDynamics(
-                model.plant, InverseDynamics.InverseDynamicsMode.kInverseDynamics))
-            to_actuators = builder.AddNamedSystem("to_actuators", MatrixGain(B.T))
-            total = builder.AddNamedSystem("pd_plus_model", Adder(2, n))
-            builder.Connect(to_velocities.get_output_port(),
-                            dynamics.get_input_port_desired_acceleration())
-            builder.Connect(dynamics.get_output_port_generalized_force(),
-                            to_actuators.get_input_port())
-            builder.Connect(pd.get_output_port(), total.get_input_port(0))
-            builder.Connect(to_actuators.get_output_port(), total.get_input_port(1))
-            builder.Connect(total.get_output_port(), hold.get_input_port())
-            builder.ExportInput(to_velocities.get_input_port(), "desired_acceleration")
-            builder.ExportInput(dynamics.get_input_port_estimated_state(), "plant_state")
+            for name, port in inputs.items():
+                builder.ExportInput(port, name)
         builder.ExportOutput(hold.get_output_port(), "control")
         builder.BuildInto(self)

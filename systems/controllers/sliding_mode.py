@@ -9,12 +9,15 @@ Shared by :mod:`.sliding_mode` and :mod:`.super_twisting`: the sliding variable
 import dataclasses
 
 import numpy as np
+from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.primitives import Adder, MatrixGain, Multiplexer, ZeroOrderHold
 
-from smclab.systems.controllers.base import JointController
+from smclab.systems.controllers.base import JointController, LawLayout
+from smclab.systems.controllers.feed_forward import add_feed_forward, feed_forward_reasons
 from smclab.systems.controllers.gains import Gains
-from smclab.systems.controllers.symbolic import SymbolicLaw, sat, sgn
+from smclab.systems.controllers.symbolic import SymbolicLaw, make_symbolic_controller, sat, sgn
 
-__all__ = ["ModelBasedLaw", "SlidingModeController", "SlidingModeGains",
+__all__ = ["ModelBasedDiagram", "ModelBasedLaw", "SlidingModeController", "SlidingModeGains",
            "check_model_damping"]
 
 
@@ -67,8 +70,9 @@ class ModelBasedLaw(SymbolicLaw, JointController):
     ``next_state`` (floats or expressions) gives ``w`` and the next internal state; the
     Python back-end adds ``tau_hat(plant_state, a_d - lam de/dt, stance)`` when the law has a
     ``model``. Without one (``tau_hat = 0``: the NAO, which has no nominal model, or a test)
-    the law reads only the common ports and also runs as Drake's C++
-    ``SymbolicVectorSystem``. Subclasses set ``self._lam`` (per joint) and call
+    the law reads only the common ports and runs as Drake's C++ ``SymbolicVectorSystem``;
+    with one, :meth:`cpp_system` adds the model's C++ feed-forward to it. Subclasses set
+    ``self._lam`` (per joint) and call
     :meth:`_attach_model` with the gains' ``model_damping``.
     """
 
@@ -111,6 +115,76 @@ class ModelBasedLaw(SymbolicLaw, JointController):
         super()._update(context, x, x_desired, control_out, internal)  # w, internal_next
         if self._model is not None:
             control_out += self.model_term(context, x, x_desired)
+
+    def cpp_reasons(self):
+        """Why :meth:`cpp_system` cannot build this law (empty when it can)."""
+        return feed_forward_reasons(self._model)
+
+    def cpp_system(self):
+        """The same law, all C++: ``w`` by the ``SymbolicVectorSystem`` of ``next_state``,
+        plus the model's C++ feed-forward at ``a* = a_d - nu lam (v - v_d)``, held at the
+        law's ticks (:class:`ModelBasedDiagram`); without a model, the symbolic law alone."""
+        if self._model is None:
+            return make_symbolic_controller(self)
+        if self.cpp_reasons():
+            raise ValueError(f"{type(self).__name__} has no C++ form: it "
+                             f"{self.cpp_reasons()[0]}")
+        return ModelBasedDiagram(self)
+
+
+class ModelBasedDiagram(LawLayout, Diagram):
+    """:meth:`ModelBasedLaw.cpp_system`: ``u = tau_hat + w``, with the ports of the Python law.
+
+    The robust part is the law's model-free twin as a
+    :class:`~smclab.systems.controllers.symbolic.SymbolicController` (its internal state is
+    this system's: :meth:`internal_state`); ``tau_hat`` is sampled by a ``ZeroOrderHold`` at
+    the same ticks, so the sum is the Python law's control to round-off.
+    """
+
+    def __init__(self, law):
+        super().__init__()
+        n, model = law.num_joints, law.model
+        self._n, self._period = n, law.period
+        self._internal_slices = law.internal_slices
+        self.gains, self._model = law.gains, model  # the model's plant must outlive the diagram
+        builder = DiagramBuilder()
+        self._robust = builder.AddNamedSystem("robust", make_symbolic_controller(
+            type(law)(n, law.gains, law.period)))
+        inputs = builder.AddNamedSystem("inputs", Multiplexer([2 * n, 2 * n, n]))
+        damping = np.diag(law._model_lam)
+        zero = np.zeros((n, n))
+        a_star = builder.AddNamedSystem("a_star", MatrixGain(  # a_d - nu lam (v - v_d)
+            np.hstack([zero, -damping, zero, damping, np.eye(n)])))
+        tau_hat, ports = add_feed_forward(builder, model)
+        hold = builder.AddNamedSystem("model_hold", ZeroOrderHold(law.period, n))
+        total = builder.AddNamedSystem("model_plus_robust", Adder(2, n))
+        for k, name in enumerate(("state", "desired_state", "desired_acceleration")):
+            builder.ExportInput(inputs.get_input_port(k), name)
+            builder.ConnectInput(name, self._robust.GetInputPort(name))
+        builder.Connect(inputs.get_output_port(), a_star.get_input_port())
+        builder.Connect(a_star.get_output_port(), ports.pop("desired_acceleration"))
+        for name, port in ports.items():
+            builder.ExportInput(port, name)
+        builder.Connect(tau_hat, hold.get_input_port())
+        builder.Connect(hold.get_output_port(), total.get_input_port(0))
+        builder.Connect(self._robust.GetOutputPort("control"), total.get_input_port(1))
+        builder.ExportOutput(total.get_output_port(), "control")
+        builder.BuildInto(self)
+
+    @property
+    def model(self):
+        """The nominal model of the feed-forward."""
+        return self._model
+
+    def internal_state(self, context, name=None):
+        """The robust part's internal state (see ``SymbolicController.internal_state``)."""
+        return self._robust.internal_state(self.GetSubsystemContext(self._robust, context),
+                                           name)
+
+    def set_internal_state(self, context, value, name=None):
+        """Overwrite the robust part's internal state (or its entry ``name``)."""
+        self._robust.set_internal_state(
+            self.GetMutableSubsystemContext(self._robust, context), value, name)
 
 
 class SlidingModeController(ModelBasedLaw):
