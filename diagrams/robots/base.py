@@ -129,6 +129,43 @@ class Robot:
         """Robot-specific numbers for ``metadata["result"]`` (e.g. a coupler's error)."""
         return {}
 
+    def effort_limits(self, plant):
+        """Per actuator, the torque it can give (N m; ``inf`` where the URDF sets none).
+
+        The URDF's effort limits: what the NAO's servos saturate at, the exo's motors'
+        ratings; the arm's joints have none.
+        """
+        limits = np.array([plant.get_joint_actuator(a).effort_limit()
+                           for a in plant.GetJointActuatorIndices()], dtype=float)
+        return np.where(limits > 0, limits, np.inf)
+
+    def joint_inertia(self, plant, plan, terrain):
+        """Each actuated joint's apparent inertia ``1 / (M^-1)_ii`` (kg m^2) at the initial
+        state.
+
+        From the plant's own ``CalcMassMatrix`` at :meth:`set_initial_state`'s pose, with every
+        other coordinate free (a floating base included): the smallest inertia the joint can
+        see in that pose (reflected rotor inertia included). ``M_ii`` itself (everything else
+        held) is larger where the joints are coupled: on the arm at ``q = 0`` a diagonal
+        ``Abar = 0.5 M_ii`` puts an eigenvalue of ``I - M^-1 Abar`` at -22 (eq. 4 broken),
+        ``0.5 / (M^-1)_ii`` keeps them inside (-1, 1) over 200 random poses (worst 0.99).
+        """
+        context = plant.CreateDefaultContext()
+        self.set_initial_state(plant, context, plan, terrain)
+        mobility = np.linalg.inv(plant.CalcMassMatrix(context))
+        rows = [plant.get_joint_actuator(a).joint().velocity_start()
+                for a in plant.GetJointActuatorIndices()]
+        return 1.0 / np.diag(mobility)[rows]
+
+    def law_data(self, needs, plant, plan, terrain):
+        """``{name: value}`` of the robot data a law ``needs`` (``ROBOT_DATA`` names)."""
+        data = {}
+        if "effort_limits" in needs:
+            data["effort_limits"] = self.effort_limits(plant)
+        if "joint_inertia" in needs:
+            data["joint_inertia"] = self.joint_inertia(plant, plan, terrain)
+        return data
+
     # -- shared ----------------------------------------------------------------------------------
     def gains(self, law_name, gains=None):
         """The gains of law ``law_name`` on this robot: its default here, with overrides.

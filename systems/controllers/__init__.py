@@ -9,6 +9,7 @@ from smclab.systems.controllers.symbolic import (
     SymbolicLaw,
     make_symbolic_controller,
 )
+from smclab.systems.controllers.tde_sliding_mode import TdeSlidingModeController, TdeSmcGains
 from smclab.systems.controllers.twisting import TwistingController, TwistingGains
 
 __all__ = [
@@ -20,6 +21,8 @@ __all__ = [
     "RiseGains",
     "SymbolicController",
     "SymbolicLaw",
+    "TdeSlidingModeController",
+    "TdeSmcGains",
     "TwistingController",
     "TwistingGains",
     "make_symbolic_controller",

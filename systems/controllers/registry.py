@@ -15,10 +15,11 @@ import dataclasses
 from smclab.systems.controllers.pd import PdController, PdGains
 from smclab.systems.controllers.rise import RiseController, RiseGains
 from smclab.systems.controllers.symbolic import SymbolicLaw, make_symbolic_controller
+from smclab.systems.controllers.tde_sliding_mode import TdeSlidingModeController, TdeSmcGains
 from smclab.systems.controllers.twisting import TwistingController, TwistingGains
 
-__all__ = ["BACKENDS", "LAWS", "MODEL_NEEDS", "Law", "choose_backend", "get_law", "register_law",
-           "unregister_law"]
+__all__ = ["BACKENDS", "LAWS", "MODEL_NEEDS", "ROBOT_DATA", "Law", "choose_backend", "get_law",
+           "register_law", "unregister_law"]
 
 #: The law back-ends: Drake's C++ systems or the Python ``JointController``.
 BACKENDS = ("cpp", "python")
@@ -26,6 +27,11 @@ BACKENDS = ("cpp", "python")
 #: What a law may ask of the robot's nominal model: none, given when the robot has one, or a
 #: must (a robot without a nominal model cannot run it).
 MODEL_NEEDS = ("none", "optional", "required")
+
+#: What else a law may take from the robot, as keyword arguments of the same names: the
+#: joints' torque limits (N m, from the plant's actuators) and their apparent inertia
+#: ``1 / (M^-1)_ii`` at the initial pose (kg m^2). See ``Robot.law_data``.
+ROBOT_DATA = ("effort_limits", "joint_inertia")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -48,6 +54,8 @@ class Law:
         through the torque-to-position transformer.
     description : str
         One line for ``smclab list``.
+    needs : tuple of str
+        Robot data (:data:`ROBOT_DATA`) the law takes as keyword arguments.
     symbolic : bool
         Whether the law has a symbolic form (its update written once as ``next_state``), so it
         can run as a C++ system (:meth:`make_cpp`). ``None`` at registration: inferred from
@@ -61,11 +69,17 @@ class Law:
     servo_form: bool = False
     description: str = ""
     symbolic: bool = None
+    needs: tuple = ()
 
     def __post_init__(self):
         if self.model not in MODEL_NEEDS:
             raise ValueError(f"law {self.name!r}: model must be one of {', '.join(MODEL_NEEDS)}, "
                              f"got {self.model!r}")
+        unknown = [need for need in self.needs if need not in ROBOT_DATA]
+        if unknown:
+            raise ValueError(f"law {self.name!r}: unknown needs {', '.join(unknown)}; valid: "
+                             f"{', '.join(ROBOT_DATA)}")
+        object.__setattr__(self, "needs", tuple(self.needs))
         has_form = isinstance(self.controller, type) and issubclass(self.controller, SymbolicLaw)
         if self.symbolic is None:
             object.__setattr__(self, "symbolic", has_form)
@@ -85,9 +99,9 @@ LAWS = {}
 
 
 def register_law(name, controller, gains, *, model="none", servo_form=False, description="",
-                 symbolic=None, replace=False):
-    """Register a law under ``name`` and return its :class:`Law` (``symbolic``: see
-    :class:`Law`; default inferred).
+                 symbolic=None, needs=(), replace=False):
+    """Register a law under ``name`` and return its :class:`Law` (``symbolic``, ``needs``: see
+    :class:`Law`; ``symbolic`` inferred by default).
 
     Raises
     ------
@@ -98,7 +112,7 @@ def register_law(name, controller, gains, *, model="none", servo_form=False, des
         raise ValueError(f"a law needs a non-empty name, got {name!r}")
     if name in LAWS and not replace:
         raise ValueError(f"law {name!r} is already registered")
-    law = Law(name, controller, gains, model, servo_form, description, symbolic)
+    law = Law(name, controller, gains, model, servo_form, description, symbolic, needs)
     LAWS[name] = law
     return law
 
@@ -121,6 +135,10 @@ register_law("rise", RiseController, RiseGains,
              description="RISE, robust integral of the sign of the error (arm paper eqs. 5-8)")
 register_law("twisting", TwistingController, TwistingGains,
              description="twisting second-order sliding mode (arm paper eq. 10)")
+register_law("tde", TdeSlidingModeController, TdeSmcGains,
+             needs=("effort_limits", "joint_inertia"),
+             description="time-delay-estimation sliding mode, exponential reaching law, no model "
+                         "(NAO paper eqs. 6-11)")
 
 
 def choose_backend(spec, controller, model, backend, time_step):

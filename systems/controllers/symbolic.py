@@ -11,15 +11,16 @@ ports, state layout and gains:
   variables and handed to Drake's C++ ``SymbolicVectorSystem`` (discrete state, ``time_period``
   = the law's period), no Python on the per-tick path.
 
-The helpers :func:`sgn`, :func:`sat`, :func:`sqrt_abs`, :func:`exp` and :func:`abs_` take either
-kind of value, so the law never asks which back-end it runs on. The C++ system's discrete state
-is the control (held between ticks, a zero-order hold as in ``JointController``) and the
-internal entries the law changes. The entries it only holds (RISE's ``e2(0)``) come in as inputs
-from a small system that latches them from the inputs at initialisation (the law's
-``_initialize``, its one Python event), so the per-tick expressions are the law's alone. That
-system runs no Python per tick, but pydrake still charges any Python ``LeafSystem`` about 2 us
-per simulator step (measured on the arm: RISE at about 1.07x of the C++ PID diagram with it,
-0.97x with a C++ constant in its place); a C++ latch would remove it.
+The helpers :func:`sgn`, :func:`sat`, :func:`clip`, :func:`sqrt_abs`, :func:`exp` and
+:func:`abs_` take either kind of value, so the law never asks which back-end it runs on. The
+C++ system's discrete state is the control (held between ticks, a zero-order hold as in
+``JointController``) and the internal entries the law changes. The entries it only holds
+(RISE's ``e2(0)``) come in as inputs from a small system that latches them from the inputs
+at initialisation (the law's ``_initialize``, its one Python event), so the per-tick
+expressions are the law's alone. That system runs no Python per tick, but pydrake still
+charges any Python ``LeafSystem`` about 2 us per simulator step (measured on the arm: RISE at
+about 1.07x of the C++ PID diagram with it, 0.97x with a C++ constant in its place); a C++
+latch would remove it.
 """
 
 import numpy as np
@@ -29,7 +30,7 @@ from pydrake.systems.primitives import Multiplexer, SymbolicVectorSystem
 
 from smclab.systems.controllers.base import LawLayout
 
-__all__ = ["SymbolicController", "SymbolicLaw", "abs_", "exp", "is_symbolic",
+__all__ = ["SymbolicController", "SymbolicLaw", "abs_", "clip", "exp", "is_symbolic",
            "make_symbolic_controller", "sat", "sgn", "sqrt_abs"]
 
 _SYMBOLIC_TYPES = (sym.Expression, sym.Variable)
@@ -92,6 +93,18 @@ def abs_(value):
     if is_symbolic(value):
         return _elementwise(sym.abs, value)
     return np.abs(value)
+
+
+def clip(value, limit):
+    """``value`` clamped to ``[-limit, limit]`` per entry (an infinite limit leaves its entry
+    alone); ``limit`` is a scalar or an array the size of ``value``."""
+    if not is_symbolic(value):
+        return np.minimum(np.maximum(value, -limit), limit)
+    limits = np.broadcast_to(np.asarray(limit, dtype=float), np.shape(value))
+    out = [_expression(e) if not np.isfinite(b)
+           else sym.min(sym.max(_expression(e), -float(b)), float(b))
+           for e, b in zip(np.ravel(value), limits.flat)]
+    return np.array(out, dtype=object).reshape(np.shape(value))
 
 
 _NO_INTERNAL = np.zeros(0)

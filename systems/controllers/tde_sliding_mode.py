@@ -1,0 +1,217 @@
+"""Time-delay-estimation sliding mode with an exponential reaching law (NAO paper, seed 001).
+
+The law needs no model of the robot (the paper's point): the lumped dynamics ``H`` of eq. 5,
+``Abar qdd + H = tau``, are estimated from the previous tick's torque and measured velocities
+(eqs. 6-7), and a sliding mode with a variable linear term and an exponential reaching law
+(eqs. 8-11) drives ``sigma = dq~/dt + beta q~`` to zero. Resolved forms: ``DESIGN.md`` section 3
+(shared design brief).
+"""
+
+import dataclasses
+
+import numpy as np
+
+from smclab.systems.controllers.base import JointController
+from smclab.systems.controllers.gains import Gains, as_joint_vector
+from smclab.systems.controllers.symbolic import SymbolicLaw, abs_, clip, exp, sat, sgn
+
+__all__ = ["TdeSlidingModeController", "TdeSmcGains", "model_abar"]
+
+
+@dataclasses.dataclass(frozen=True)
+class TdeSmcGains(Gains):
+    """Gains of the TDE sliding mode (scalars or per-joint arrays).
+
+    Defaults are the NAO paper's (section 5): ``beta = 7, Abar = 0.001, K1 = 20,
+    sigma0 = 1e-4, K2 = 3, d = 0.01, l = 1``. Two options the paper leaves open:
+
+    - ``abar_model``: 0 (default) uses ``abar`` as given. A value ``c > 0`` replaces it by
+      the per-joint ``Abar_i = c / (M^-1)_ii(q0)`` (:func:`model_abar`): ``c`` times the
+      joint's apparent inertia at the robot's initial pose, every other coordinate free
+      (``Robot.joint_inertia``; reflected rotor inertia included). It is the smallest inertia
+      the joint sees there (a stance ankle carrying the body sees far more), so ``Abar`` stays
+      below the joint's own side of eq. 4's ``||I - A0^-1 Abar|| < 1``; ``M_ii`` itself (the
+      others held) breaks eq. 4 on the coupled arm. Why ``c = 0.5``: on one joint
+      ``A0 qdd = tau`` the estimation loop with eq. 7's pairing is
+      ``a_k - a_{k-1} + r a_{k-2} = r u``, ``r = Abar / A0``, stable for ``r < 1`` (with the
+      alternative pairing ``a_k = (1 - r) a_{k-1} + r u``, for ``r < 2``); ``c = 0.5`` sits
+      half way to the tighter bound where ``A0`` is smallest. The paper's 0.001 is in its
+      motor-side units; against our joints' apparent inertias (0.0023 to 0.014 kg m^2 on the
+      NAO, 0.018 to 0.24 on the arm) it gives ``r`` of 0.07 to 0.43 on the NAO at best, 0.004
+      to 0.055 on the arm: a slow estimate.
+    - ``current_acceleration``: 0 (default) pairs ``tau(t - delta)`` with the acceleration
+      over ``[t - 2 delta, t - delta]`` as eq. 7 prints; 1 uses ``(v(t) - v(t - delta)) /
+      delta``, the acceleration that ``tau(t - delta)`` itself produced under the zero-order
+      hold.
+    """
+
+    beta: float | np.ndarray = 7.0  # NAO paper section 5
+    abar: float | np.ndarray = 0.001  # NAO paper section 5 (motor-side units there)
+    k1: float | np.ndarray = 20.0  # NAO paper section 5
+    sigma0: float | np.ndarray = 1e-4  # NAO paper section 5
+    k2: float | np.ndarray = 3.0  # NAO paper section 5
+    d: float | np.ndarray = 0.01  # NAO paper section 5
+    l: float | np.ndarray = 1.0  # noqa: E741  (the paper's name) NAO paper section 5
+    abar_model: float = 0.0  # not in the paper; see the class docstring
+    current_acceleration: float = 0.0  # not in the paper; see the class docstring
+
+    BOUNDS = {"beta": (0.0, 50.0), "abar": (1e-4, 1.0), "k1": (0.0, 100.0),
+              "sigma0": (1e-6, 1.0), "k2": (0.0, 50.0), "d": (1e-3, 0.999), "l": (0.1, 3.0),
+              "abar_model": (0.0, 1.0), "current_acceleration": (0.0, 1.0)}
+    POSITIVE = ("beta", "abar", "sigma0", "d", "l")
+    TUNABLE = ("beta", "abar", "k1", "k2")
+
+    def check(self):
+        if np.any(np.asarray(self.d) >= 1):
+            raise ValueError(f"gain 'd' must lie in (0, 1), got {self.d!r}")
+        if self.current_acceleration not in (0.0, 1.0):
+            raise ValueError("gain 'current_acceleration' must be 0 (eq. 7's pairing) or 1, "
+                             f"got {self.current_acceleration!r}")
+
+
+def model_abar(scale, joint_inertia):
+    """Per-joint ``Abar_i = scale * joint_inertia_i`` (:class:`TdeSmcGains`' ``abar_model``).
+
+    Parameters
+    ----------
+    scale : float
+        ``abar_model`` (> 0).
+    joint_inertia : array_like
+        The joints' apparent inertias ``1 / (M^-1)_ii(q0)`` (kg m^2), > 0.
+    """
+    inertia = np.asarray(joint_inertia, dtype=float)
+    if inertia.ndim != 1 or not np.all(np.isfinite(inertia)) or np.any(inertia <= 0):
+        raise ValueError(f"joint_inertia must be a 1-D array of finite values > 0, got "
+                         f"{joint_inertia!r}")
+    return float(scale) * inertia
+
+
+class TdeSlidingModeController(SymbolicLaw, JointController):
+    """TDE-based sliding mode with the exponential reaching law (NAO paper eqs. 6-11).
+
+    Per joint, with ``q~ = q - q_d`` and ``sigma = dq~/dt + beta q~`` (eq. 8)::
+
+        K1(sigma) = K1 sigma0 / (sigma0 + |sigma|)
+        D(sigma)  = 1 / (d + (1 - d) exp(-|sigma|^l))
+        tau       = Abar [a_d - beta dq~/dt - K1(sigma) sigma - K2 D(sigma) sgn(sigma)] + H_hat
+        H_hat     = tau(t - delta) - Abar qdd(t - delta)                          (eq. 6)
+
+    with ``qdd(t - delta) = (v(t - delta) - v(t - 2 delta)) / delta``, zero for the first two
+    ticks (eq. 7, whose ``t >= delta`` needs ``t >= 2 delta``), or, with
+    ``current_acceleration = 1``, ``(v(t) - v(t - delta)) / delta``, zero on the first tick.
+    ``delta`` is the period. The torque is clamped to the joints' effort limits before it is
+    output and before it enters ``H_hat``: the estimate then holds what the joint can give,
+    and does not wind up while the joint saturates. ``|K1(sigma) sigma| <= K1 sigma0``, 0.002
+    rad/s^2 with the paper's gains, so the linear term is negligible there; it is implemented
+    as printed.
+
+    Internal discrete state (named entries, :attr:`internal_state_names`): ``tau_delayed``
+    (the clamped torque of the last tick), ``v_delayed`` (``v(t - delta)``), ``v_delayed2``
+    (``v(t - 2 delta)``) and ``ticks`` (0, 1, then 2: which delayed entries hold data). The law
+    is :meth:`next_state`, so it also runs in C++ (``TdeSlidingModeController.cpp(...)``).
+
+    Parameters
+    ----------
+    num_joints : int
+        Number of joints.
+    gains : TdeSmcGains, optional
+        Default the paper's.
+    period : float
+        ``delta`` (s), default 10 ms (the NAO's DCM cycle); any period > 0.
+    effort_limits : array_like, optional
+        Per-joint torque limits (N m, > 0, ``inf`` for none); default none.
+    joint_inertia : array_like, optional
+        The joints' apparent inertias ``1 / (M^-1)_ii(q0)`` (kg m^2), needed when
+        ``gains.abar_model > 0``.
+    initial_torque : array_like, optional
+        ``tau(-delta)``, the torque ``H_hat`` starts from (the paper's ``tau_M(0)``);
+        default zero.
+    """
+
+    reads_desired_acceleration = True
+
+    def __init__(self, num_joints, gains=None, period=0.01, effort_limits=None,
+                 joint_inertia=None, initial_torque=None):
+        if np.ndim(num_joints) or int(num_joints) != num_joints or num_joints < 1:
+            raise ValueError(f"num_joints must be a positive integer, got {num_joints!r}")
+        n = int(num_joints)
+        initial = np.zeros(n) if initial_torque is None else as_joint_vector(
+            initial_torque, n, "initial_torque")
+        super().__init__(num_joints, period, internal_layout={
+            "tau_delayed": initial, "v_delayed": n, "v_delayed2": n, "ticks": 1})
+        gains = self._set_gains(gains, TdeSmcGains)
+        self._beta = gains.per_joint("beta", n)
+        if gains.abar_model > 0:
+            if joint_inertia is None:
+                raise ValueError("gain 'abar_model' > 0 needs joint_inertia (the joints' "
+                                 "apparent inertias)")
+            self._abar = as_joint_vector(model_abar(gains.abar_model, joint_inertia), n,
+                                         "joint_inertia")
+        else:
+            self._abar = gains.per_joint("abar", n)
+        self._k1_sigma0 = gains.per_joint("k1", n) * gains.per_joint("sigma0", n)
+        self._sigma0 = gains.per_joint("sigma0", n)
+        self._k2 = gains.per_joint("k2", n)
+        self._d = gains.per_joint("d", n)
+        self._l = gains.per_joint("l", n)
+        self._unit_l = bool(np.all(self._l == 1.0))
+        self._current = gains.current_acceleration == 1.0
+        limits = (np.full(n, np.inf) if effort_limits is None
+                  else as_joint_vector(effort_limits, n, "effort_limits"))
+        if np.any(np.isnan(limits)) or np.any(limits <= 0):
+            raise ValueError(f"effort_limits must be > 0 (inf for none), got {effort_limits!r}")
+        self._limits = limits
+        self._clamps = bool(np.any(np.isfinite(limits)))
+
+    @property
+    def abar(self):
+        """The per-joint ``Abar`` in use (the paper's, or the model-derived one)."""
+        return self._abar.copy()
+
+    @property
+    def effort_limits(self):
+        """The per-joint torque limits the law clamps to (N m)."""
+        return self._limits.copy()
+
+    def sliding_variable(self, x, x_desired):
+        """``sigma = dq~/dt + beta q~`` (eq. 8), with ``q~ = q - q_d``."""
+        error = x - x_desired
+        return error[self._n:] + self._beta * error[:self._n]
+
+    def gain_functions(self, sigma):
+        """``(K1(sigma), D(sigma))`` of eq. 9, per joint, on floats or expressions."""
+        size = abs_(sigma)
+        k1 = self._k1_sigma0 / (self._sigma0 + size)
+        power = size if self._unit_l else size ** self._l
+        return k1, 1.0 / (self._d + (1.0 - self._d) * exp(-power))
+
+    def estimate(self, v, internal):
+        """``H_hat = tau(t - delta) - Abar qdd(t - delta)`` (eqs. 6-7) from the current
+        velocity ``v`` and the internal state, before this tick updates it."""
+        n = self._n
+        tau_delayed, v_delayed = internal[:n], internal[n:2 * n]
+        v_delayed2, ticks = internal[2 * n:3 * n], internal[3 * n]
+        if self._current:
+            valid = 0.5 * (1.0 + sgn(ticks - 0.5))  # 0 on the first tick, then 1
+            acceleration = (v - v_delayed) * (valid / self._period)
+        else:
+            valid = 0.5 * (1.0 + sgn(ticks - 1.5))  # 0 on the first two ticks, then 1
+            acceleration = (v_delayed - v_delayed2) * (valid / self._period)
+        return tau_delayed - self._abar * acceleration
+
+    def next_state(self, x, x_desired, a_desired, internal):
+        """One tick: the clamped torque of eq. 11 and the delayed entries shifted by one."""
+        n = self._n
+        v = x[n:]
+        error_rate = v - x_desired[n:]
+        sigma = error_rate + self._beta * (x[:n] - x_desired[:n])
+        k1, reaching = self.gain_functions(sigma)
+        tau = self._abar * (a_desired - self._beta * error_rate - k1 * sigma
+                            - self._k2 * reaching * sgn(sigma)) + self.estimate(v, internal)
+        if self._clamps:
+            tau = clip(tau, self._limits)
+        ticks = internal[3 * n:]
+        # The counter runs 0, 1, 2 and stays at 2: 1 + min(ticks, 1).
+        # A copy: the Python back-end writes the entries in order, and v_delayed's slot is
+        # overwritten before v_delayed2's.
+        return tau, (tau, v, np.copy(internal[n:2 * n]), 1.0 + sat(ticks))
