@@ -146,7 +146,7 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
                              reference.GetOutputPort("desired_state"))
     else:
         kwargs = {"model": model} if model is not None else {}
-        kwargs.update(robot.law_data(spec.needs, plant, plan, terrain))
+        kwargs.update(robot.law_data(spec.needs, plant, plan, terrain, period))
         controller = spec.controller(n, gains, period, **kwargs)
         backend = choose_backend(spec, controller, model, backend, time_step)
         if backend == "cpp":

@@ -11,6 +11,7 @@ import pytest
 from smclab.diagrams import build_closed_loop, get_robot, run
 from smclab.systems.controllers import TdeSlidingModeController, TdeSmcGains
 from smclab.systems.controllers.registry import get_law
+from smclab.systems.controllers.tde_sliding_mode import servo_hold_inertia
 
 PERIOD = 0.01
 
@@ -195,9 +196,26 @@ def test_registered_without_a_model_and_fed_the_robots_limits():
     np.testing.assert_array_equal(loop.controller.abar, 0.001)
     model = build_closed_loop("nao", "tde", {"abar_model": 0.5}, duration=0.5,
                               backend="python").controller
-    inertia = nao.joint_inertia(loop.plant, loop.plan, loop.terrain)
-    np.testing.assert_allclose(model.abar, 0.5 * inertia, rtol=1e-14)
-    assert 1e-3 < inertia.min() and inertia.max() < 0.1  # kg m^2: the legs, rotors included
+    bare = nao.joint_inertia(loop.plant, loop.plan, loop.terrain)
+    loaded = nao.joint_inertia(loop.plant, loop.plan, loop.terrain, 0.01)
+    np.testing.assert_allclose(model.abar, 0.5 * loaded, rtol=1e-14)
+    assert 1e-3 < bare.min() and bare.max() < 0.03  # kg m^2: the legs, rotors included
+    assert np.all(loaded > 2 * bare)  # the servo's pull over a 10 ms hold
+
+
+def test_servo_hold_inertia_matches_a_simulated_hold():
+    # J x'' + Kd x' + Kp x = 1 from rest, integrated finely: T / v(T) is the inertia seen.
+    J, kp, kd, T = 0.004, 300.0, 1.5, 0.01
+    x = v = 0.0
+    h = T / 20000
+    for _ in range(20000):  # semi-implicit Euler, fine enough for 1e-3
+        v += h * (1.0 - kd * v - kp * x) / J
+        x += h * v
+    assert servo_hold_inertia([J], kp, kd, T)[0] == pytest.approx(T / v, rel=1e-3)
+    assert servo_hold_inertia([J], 0.0, 0.0, T)[0] == pytest.approx(J, rel=1e-12)
+    # A double root (Kd^2 = 4 J Kp) takes the limit form.
+    assert servo_hold_inertia([0.01], 225.0, 3.0, T)[0] == pytest.approx(
+        T / (T * math.exp(-150.0 * T) / 0.01), rel=1e-9)
 
 
 def test_default_period_is_the_nao_cycle_and_any_positive_period_runs():

@@ -12,6 +12,7 @@ import dataclasses
 import numpy as np
 
 from smclab.systems.controllers.registry import get_law
+from smclab.systems.controllers.tde_sliding_mode import servo_hold_inertia
 
 __all__ = ["Plan", "Robot"]
 
@@ -139,9 +140,9 @@ class Robot:
                            for a in plant.GetJointActuatorIndices()], dtype=float)
         return np.where(limits > 0, limits, np.inf)
 
-    def joint_inertia(self, plant, plan, terrain):
+    def joint_inertia(self, plant, plan, terrain, period=None):
         """Each actuated joint's apparent inertia ``1 / (M^-1)_ii`` (kg m^2) at the initial
-        state.
+        state, as a torque law sees it through this robot's transmission.
 
         From the plant's own ``CalcMassMatrix`` at :meth:`set_initial_state`'s pose, with every
         other coordinate free (a floating base included): the smallest inertia the joint can
@@ -149,21 +150,27 @@ class Robot:
         held) is larger where the joints are coupled: on the arm at ``q = 0`` a diagonal
         ``Abar = 0.5 M_ii`` puts an eigenvalue of ``I - M^-1 Abar`` at -22 (eq. 4 broken),
         ``0.5 / (M^-1)_ii`` keeps them inside (-1, 1) over 200 random poses (worst 0.99).
+        With a servo and a ``period``, the servo's pull back to the sampled state over one hold
+        loads it (:func:`~smclab.systems.controllers.tde_sliding_mode.servo_hold_inertia`).
         """
         context = plant.CreateDefaultContext()
         self.set_initial_state(plant, context, plan, terrain)
         mobility = np.linalg.inv(plant.CalcMassMatrix(context))
-        rows = [plant.get_joint_actuator(a).joint().velocity_start()
-                for a in plant.GetJointActuatorIndices()]
-        return 1.0 / np.diag(mobility)[rows]
+        joints = [plant.get_joint_actuator(a).joint() for a in plant.GetJointActuatorIndices()]
+        inertia = 1.0 / np.diag(mobility)[[j.velocity_start() for j in joints]]
+        if self.servo is None or period is None:
+            return inertia
+        kp = self.servo.kp_vector([j.name() for j in joints])
+        return servo_hold_inertia(inertia, kp, self.servo.kd, period)
 
-    def law_data(self, needs, plant, plan, terrain):
-        """``{name: value}`` of the robot data a law ``needs`` (``ROBOT_DATA`` names)."""
+    def law_data(self, needs, plant, plan, terrain, period):
+        """``{name: value}`` of the robot data a law ``needs`` (``ROBOT_DATA`` names), for a
+        law running at ``period``."""
         data = {}
         if "effort_limits" in needs:
             data["effort_limits"] = self.effort_limits(plant)
         if "joint_inertia" in needs:
-            data["joint_inertia"] = self.joint_inertia(plant, plan, terrain)
+            data["joint_inertia"] = self.joint_inertia(plant, plan, terrain, period)
         return data
 
     # -- shared ----------------------------------------------------------------------------------

@@ -15,7 +15,7 @@ from smclab.systems.controllers.base import JointController
 from smclab.systems.controllers.gains import Gains, as_joint_vector
 from smclab.systems.controllers.symbolic import SymbolicLaw, abs_, clip, exp, sat, sgn
 
-__all__ = ["TdeSlidingModeController", "TdeSmcGains", "model_abar"]
+__all__ = ["TdeSlidingModeController", "TdeSmcGains", "model_abar", "servo_hold_inertia"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -26,19 +26,20 @@ class TdeSmcGains(Gains):
     sigma0 = 1e-4, K2 = 3, d = 0.01, l = 1``. Two options the paper leaves open:
 
     - ``abar_model``: 0 (default) uses ``abar`` as given. A value ``c > 0`` replaces it by
-      the per-joint ``Abar_i = c / (M^-1)_ii(q0)`` (:func:`model_abar`): ``c`` times the
-      joint's apparent inertia at the robot's initial pose, every other coordinate free
-      (``Robot.joint_inertia``; reflected rotor inertia included). It is the smallest inertia
-      the joint sees there (a stance ankle carrying the body sees far more), so ``Abar`` stays
-      below the joint's own side of eq. 4's ``||I - A0^-1 Abar|| < 1``; ``M_ii`` itself (the
-      others held) breaks eq. 4 on the coupled arm. Why ``c = 0.5``: on one joint
-      ``A0 qdd = tau`` the estimation loop with eq. 7's pairing is
-      ``a_k - a_{k-1} + r a_{k-2} = r u``, ``r = Abar / A0``, stable for ``r < 1`` (with the
-      alternative pairing ``a_k = (1 - r) a_{k-1} + r u``, for ``r < 2``); ``c = 0.5`` sits
-      half way to the tighter bound where ``A0`` is smallest. The paper's 0.001 is in its
-      motor-side units; against our joints' apparent inertias (0.0023 to 0.014 kg m^2 on the
-      NAO, 0.018 to 0.24 on the arm) it gives ``r`` of 0.07 to 0.43 on the NAO at best, 0.004
-      to 0.055 on the arm: a slow estimate.
+      the per-joint ``Abar_i = c A_i`` (:func:`model_abar`), ``A_i`` the joint's inertia as
+      the law sees it at the robot's initial pose (``Robot.joint_inertia``): the apparent
+      inertia ``1 / (M^-1)_ii``, every other coordinate free (reflected rotor inertia
+      included), and on a servo robot that inertia loaded by the servo over one hold
+      (:func:`servo_hold_inertia`). It is the small end of what the joint sees (a stance
+      ankle carrying the body sees far more), so ``Abar`` stays below the joint's own side of
+      eq. 4's ``||I - A0^-1 Abar|| < 1``; ``M_ii`` itself (the others held) breaks eq. 4 on
+      the coupled arm. Why ``c = 0.5``: on one joint ``A0 qdd = tau`` the estimation loop
+      with eq. 7's pairing is ``a_k - a_{k-1} + r a_{k-2} = r u``, ``r = Abar / A0``, stable
+      for ``r < 1`` (with the alternative pairing ``a_k = (1 - r) a_{k-1} + r u``, for
+      ``r < 2``); ``c = 0.5`` sits half way to the tighter bound where ``A0`` is smallest.
+      The paper's 0.001 is in its motor-side units; against ``A_i`` (0.025 to 0.079 kg m^2
+      on the NAO behind its servos, 0.018 to 0.24 on the arm) it gives ``r`` of 0.013 to
+      0.04 on the NAO, 0.004 to 0.055 on the arm, at best: a slow estimate.
     - ``current_acceleration``: 0 (default) pairs ``tau(t - delta)`` with the acceleration
       over ``[t - 2 delta, t - delta]`` as eq. 7 prints; 1 uses ``(v(t) - v(t - delta)) /
       delta``, the acceleration that ``tau(t - delta)`` itself produced under the zero-order
@@ -77,13 +78,49 @@ def model_abar(scale, joint_inertia):
     scale : float
         ``abar_model`` (> 0).
     joint_inertia : array_like
-        The joints' apparent inertias ``1 / (M^-1)_ii(q0)`` (kg m^2), > 0.
+        The joints' inertias ``A_i`` as the law sees them (kg m^2, > 0).
     """
     inertia = np.asarray(joint_inertia, dtype=float)
     if inertia.ndim != 1 or not np.all(np.isfinite(inertia)) or np.any(inertia <= 0):
         raise ValueError(f"joint_inertia must be a 1-D array of finite values > 0, got "
                          f"{joint_inertia!r}")
     return float(scale) * inertia
+
+
+def servo_hold_inertia(inertia, kp, kd, period):
+    """The inertia a torque law sees through a position servo over one hold, per joint.
+
+    Behind :class:`~smclab.systems.actuators.TorqueToPositionTransformer` the servo returns
+    the law's torque ``tau`` at the sample, then pulls the joint back to the sampled state
+    over the hold: ``J x'' + Kd x' + Kp x = tau`` for ``x = q - q_k``. The law's estimate
+    divides the velocity change over the period by the period, so the inertia it sees is
+    ``T / dv(T)``, ``dv(T)`` the velocity change per unit torque:
+    ``(exp(s1 T) - exp(s2 T)) / (J (s1 - s2))`` with ``s1, s2`` the roots of
+    ``J s^2 + Kd s + Kp`` (``T exp(s T) / J`` at a double root). Without a servo
+    (``kp = kd = 0``) it is ``J``.
+
+    Parameters
+    ----------
+    inertia : array_like
+        The joints' inertias ``J`` (kg m^2, > 0).
+    kp, kd : float or array_like
+        The servo's gains (N m/rad, N m s/rad, >= 0).
+    period : float
+        The hold ``T`` (s, > 0).
+    """
+    inertia = np.asarray(inertia, dtype=float)
+    n = inertia.size
+    kp, kd = (as_joint_vector(g, n, name) for g, name in ((kp, "kp"), (kd, "kd")))
+    T = float(period)
+    out = np.empty(n)
+    for i, (J, p, d) in enumerate(zip(inertia, kp, kd)):
+        s1, s2 = np.roots([J, d, p]).astype(complex) if p > 0 else (0.0, -d / J)
+        if abs(s1 - s2) < 1e-9 * max(1.0, abs(s1)):
+            dv = T * np.exp(s1 * T) / J
+        else:
+            dv = (np.exp(s1 * T) - np.exp(s2 * T)) / (J * (s1 - s2))
+        out[i] = T / float(np.real(dv))
+    return out
 
 
 class TdeSlidingModeController(SymbolicLaw, JointController):
@@ -121,8 +158,8 @@ class TdeSlidingModeController(SymbolicLaw, JointController):
     effort_limits : array_like, optional
         Per-joint torque limits (N m, > 0, ``inf`` for none); default none.
     joint_inertia : array_like, optional
-        The joints' apparent inertias ``1 / (M^-1)_ii(q0)`` (kg m^2), needed when
-        ``gains.abar_model > 0``.
+        The joints' inertias ``A_i`` as the law sees them (kg m^2, ``Robot.joint_inertia``),
+        needed when ``gains.abar_model > 0``.
     initial_torque : array_like, optional
         ``tau(-delta)``, the torque ``H_hat`` starts from (the paper's ``tau_M(0)``);
         default zero.
