@@ -5,7 +5,8 @@ from matplotlib.figure import Figure
 
 from smclab.analysis.io import atomic_path
 
-__all__ = ["joint_figure", "overlay_errors", "plot_run", "save_figure", "subplots"]
+__all__ = ["joint_figure", "overlay_errors", "plot_run", "save_figure", "side_by_side",
+           "subplots"]
 
 
 def subplots(*args, figsize=None, **kwargs):
@@ -70,3 +71,37 @@ def overlay_errors(results, path, title="tracking error"):
     ax.legend()
     fig.tight_layout()
     return save_figure(fig, path)
+
+
+def side_by_side(results, joints, kind, title):
+    """One column per run (``{label: RunResult}``), one row per joint name in ``joints``: the
+    tracking (``kind="tracking"``: ``q_d`` dashed, ``q``) or the error ``q - q_d``
+    (``kind="error"``), as the NAO paper's figs. 4-15 show them. Rows share the y axis, so
+    the columns compare at a glance; a run that fell is marked at its fall time."""
+    if kind not in ("tracking", "error"):
+        raise ValueError(f"kind must be 'tracking' or 'error', got {kind!r}")
+    labels = list(results)
+    fig, axes = subplots(len(joints), len(labels), figsize=(4.2 * len(labels),
+                         1.8 * len(joints) + 0.9), sharex=True, sharey="row", squeeze=False)
+    for c, label in enumerate(labels):
+        result = results[label]
+        names = list(result.joint_names)
+        for r, joint in enumerate(joints):
+            ax, j = axes[r, c], names.index(joint)
+            if kind == "tracking":
+                ax.plot(result.time, result.q_desired[:, j], "k--", lw=0.8, label="desired")
+                ax.plot(result.time, result.q[:, j], "C0-", lw=0.9, label="actual")
+            else:
+                ax.plot(result.time, -result.error[:, j], "C3-", lw=0.9, label="q - q_d")
+            if result.fell:
+                ax.axvline(result.fall_time, color="k", lw=0.6, ls=":")
+            ax.grid(True, alpha=0.3)
+            if c == 0:
+                ax.set_ylabel(f"{joint}\n{'q' if kind == 'tracking' else 'q - q_d'} (rad)")
+        status = f"fell at {result.fall_time:.2f} s" if result.fell else "no fall"
+        axes[0, c].set_title(f"{label} ({status})", fontsize="medium")
+        axes[-1, c].set_xlabel("time (s)")
+    axes[0, 0].legend(loc="upper right", fontsize="x-small")
+    fig.suptitle(title)
+    fig.tight_layout()
+    return fig

@@ -5,6 +5,7 @@ import numpy as np
 from smclab.analysis.plots import plot_run, save_figure, subplots
 from smclab.diagrams import get_robot, run
 from smclab.diagrams.robots.nao import KICK
+from smclab.experiments.nao_tde import comparison_section
 from smclab.experiments.setups import Setup, run_metrics
 from smclab.planning.nao.walk import plan_walk, zmp_margins, zmp_planner_com
 from smclab.systems.actuators import PdServoGains
@@ -62,12 +63,14 @@ def plan_checks(scenario):
 
 
 def reproduce_nao(out_dir, *, quick=False, progress=None):
-    """Run the three scenarios with the stock PD servo; return the report's Markdown section."""
+    """Run the three scenarios with the stock PD servo, then the TDE comparison
+    (:mod:`smclab.experiments.nao_tde`); return the report's Markdown sections."""
     out_dir.mkdir(parents=True, exist_ok=True)
     duration = 3.0 if quick else DEFAULT_DURATION
-    rows, figures = [], []
+    rows, figures, pd_runs = [], [], {}
     for scenario in SCENARIOS:
         result = run("nao", "pd", scenario=scenario, duration=duration, progress=progress)
+        pd_runs[scenario] = {"PD (stock servo)": result}
         folder = out_dir / scenario
         folder.mkdir(parents=True, exist_ok=True)
         result.save(folder / "run.npz")
@@ -111,8 +114,11 @@ def reproduce_nao(out_dir, *, quick=False, progress=None):
         f"torso's back at t = {', '.join(f'{t:g}' for t in KICK['times'])} s.",
         "",
         *figures,
+        "",
+        comparison_section(out_dir / "tde", quick=quick, progress=progress,
+                           link=f"{out_dir.name}/tde", given=pd_runs),
     ])
 
 
-SETUP = Setup(name="nao", paper_laws=("pd",), metrics=_metrics, plots=_plots,
+SETUP = Setup(name="nao", paper_laws=("pd", "tde"), metrics=_metrics, plots=_plots,
               reproduce=reproduce_nao)

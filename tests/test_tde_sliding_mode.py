@@ -134,7 +134,7 @@ def test_one_tick_against_a_hand_computation():
                         d=0.01, l=1.0)
     law = TdeSlidingModeController(2, gains, period=PERIOD, effort_limits=[3.0, 0.6])
     context = law.CreateDefaultContext()
-    law.set_internal_state(context, [0.7, 0.55, 0.45, -1.2, 0.40, -1.0, 2.0])
+    law.set_internal_state(context, [0.7, 0.55, 0.45, -1.2, 0.40, -1.0, 1.0, 1.0])
     x, x_desired, a_desired = [0.1, -0.3, 0.5, -1.3], [0.08, -0.2, 0.3, -1.0], [1.0, 2.0]
     fix(law, context, x, x_desired, a_desired)
     # joint 0: q~ = 0.02, dq~ = 0.2, sigma = 0.2 + 7 (0.02) = 0.34
@@ -151,7 +151,7 @@ def test_one_tick_against_a_hand_computation():
     control = step(law, context)
     np.testing.assert_allclose(control, [tau0, 0.6], rtol=1e-13)
     np.testing.assert_allclose(law.internal_state(context),
-                               [tau0, 0.6, 0.5, -1.3, 0.45, -1.2, 2.0], rtol=1e-13)
+                               [tau0, 0.6, 0.5, -1.3, 0.45, -1.2, 1.0, 1.0], rtol=1e-13)
 
 
 # -- both back-ends, and the registry ---------------------------------------------------------

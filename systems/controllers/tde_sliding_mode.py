@@ -13,7 +13,7 @@ import numpy as np
 
 from smclab.systems.controllers.base import JointController
 from smclab.systems.controllers.gains import Gains, as_joint_vector
-from smclab.systems.controllers.symbolic import SymbolicLaw, abs_, clip, exp, sat, sgn
+from smclab.systems.controllers.symbolic import SymbolicLaw, abs_, clip, exp, sgn
 
 __all__ = ["TdeSlidingModeController", "TdeSmcGains", "model_abar", "servo_hold_inertia"]
 
@@ -144,8 +144,10 @@ class TdeSlidingModeController(SymbolicLaw, JointController):
 
     Internal discrete state (named entries, :attr:`internal_state_names`): ``tau_delayed``
     (the clamped torque of the last tick), ``v_delayed`` (``v(t - delta)``), ``v_delayed2``
-    (``v(t - 2 delta)``) and ``ticks`` (0, 1, then 2: which delayed entries hold data). The law
-    is :meth:`next_state`, so it also runs in C++ (``TdeSlidingModeController.cpp(...)``).
+    (``v(t - 2 delta)``), and two flags saying which of them hold data: ``armed`` (0 on the
+    first tick, then 1) and ``ready`` (``armed`` one tick later). Flags multiply rather than
+    compare, so the per-tick expressions stay short on both back-ends. The law is
+    :meth:`next_state`, so it also runs in C++ (``TdeSlidingModeController.cpp(...)``).
 
     Parameters
     ----------
@@ -175,7 +177,7 @@ class TdeSlidingModeController(SymbolicLaw, JointController):
         initial = np.zeros(n) if initial_torque is None else as_joint_vector(
             initial_torque, n, "initial_torque")
         super().__init__(num_joints, period, internal_layout={
-            "tau_delayed": initial, "v_delayed": n, "v_delayed2": n, "ticks": 1})
+            "tau_delayed": initial, "v_delayed": n, "v_delayed2": n, "armed": 1, "ready": 1})
         gains = self._set_gains(gains, TdeSmcGains)
         self._beta = gains.per_joint("beta", n)
         if gains.abar_model > 0:
@@ -193,6 +195,12 @@ class TdeSlidingModeController(SymbolicLaw, JointController):
         self._l = gains.per_joint("l", n)
         self._unit_l = bool(np.all(self._l == 1.0))
         self._current = gains.current_acceleration == 1.0
+        # eq. 11 with Abar folded into the gains: one product per term on the hot path.
+        self._c_beta = self._abar * self._beta
+        self._c_k1 = self._abar * self._k1_sigma0
+        self._c_k2 = self._abar * self._k2
+        self._one_minus_d = 1.0 - self._d
+        self._abar_rate = self._abar / self._period
         limits = (np.full(n, np.inf) if effort_limits is None
                   else as_joint_vector(effort_limits, n, "effort_limits"))
         if np.any(np.isnan(limits)) or np.any(limits <= 0):
@@ -226,15 +234,11 @@ class TdeSlidingModeController(SymbolicLaw, JointController):
         """``H_hat = tau(t - delta) - Abar qdd(t - delta)`` (eqs. 6-7) from the current
         velocity ``v`` and the internal state, before this tick updates it."""
         n = self._n
-        tau_delayed, v_delayed = internal[:n], internal[n:2 * n]
-        v_delayed2, ticks = internal[2 * n:3 * n], internal[3 * n]
-        if self._current:
-            valid = 0.5 * (1.0 + sgn(ticks - 0.5))  # 0 on the first tick, then 1
-            acceleration = (v - v_delayed) * (valid / self._period)
-        else:
-            valid = 0.5 * (1.0 + sgn(ticks - 1.5))  # 0 on the first two ticks, then 1
-            acceleration = (v_delayed - v_delayed2) * (valid / self._period)
-        return tau_delayed - self._abar * acceleration
+        if self._current:  # (v(t) - v(t - delta)) / delta, from the second tick
+            change = (v - internal[n:2 * n]) * internal[3 * n]
+        else:  # (v(t - delta) - v(t - 2 delta)) / delta, from the third tick
+            change = (internal[n:2 * n] - internal[2 * n:3 * n]) * internal[3 * n + 1]
+        return internal[:n] - self._abar_rate * change
 
     def next_state(self, x, x_desired, a_desired, internal):
         """One tick: the clamped torque of eq. 11 and the delayed entries shifted by one."""
@@ -242,13 +246,18 @@ class TdeSlidingModeController(SymbolicLaw, JointController):
         v = x[n:]
         error_rate = v - x_desired[n:]
         sigma = error_rate + self._beta * (x[:n] - x_desired[:n])
-        k1, reaching = self.gain_functions(sigma)
-        tau = self._abar * (a_desired - self._beta * error_rate - k1 * sigma
-                            - self._k2 * reaching * sgn(sigma)) + self.estimate(v, internal)
+        size = abs_(sigma)
+        power = size if self._unit_l else size ** self._l
+        # Abar [a_d - beta dq~ - K1(sigma) sigma - K2 D(sigma) sgn(sigma)] + H_hat
+        tau = (self._abar * a_desired - self._c_beta * error_rate
+               - self._c_k1 * sigma / (self._sigma0 + size)
+               - self._c_k2 * sgn(sigma) / (self._d + self._one_minus_d * exp(-power))
+               + self.estimate(v, internal))
         if self._clamps:
             tau = clip(tau, self._limits)
-        ticks = internal[3 * n:]
-        # The counter runs 0, 1, 2 and stays at 2: 1 + min(ticks, 1).
-        # A copy: the Python back-end writes the entries in order, and v_delayed's slot is
-        # overwritten before v_delayed2's.
-        return tau, (tau, v, np.copy(internal[n:2 * n]), 1.0 + sat(ticks))
+        # Shifted entries are copies: the Python back-end writes the entries in order, so
+        # v_delayed's and armed's slots are overwritten before v_delayed2 and ready read them.
+        return tau, (tau, v, np.copy(internal[n:2 * n]), self._ONE,
+                     np.copy(internal[3 * n:3 * n + 1]))
+
+    _ONE = np.ones(1)

@@ -1,0 +1,186 @@
+"""The NAO paper's comparison (seed 001, section 5): TDE sliding mode against the stock PD servo.
+
+Per scenario (``straight``, ``right``, ``kicks``) and carpet seed, the stock servo (``pd``:
+``q_cmd = q_d``) and the TDE law through the torque-to-position transformer, three ways: the
+paper's gains (``Abar = 0.001``), the model-derived ``Abar`` (``abar_model = 0.5``, see
+:class:`~smclab.systems.controllers.tde_sliding_mode.TdeSmcGains`) with eq. 7's pairing, and
+the same with the alternative pairing ``(v(t) - v(t - delta)) / delta``. Measured: per-joint
+RMS tracking error after the first second (up to the fall, if any), falls, distance walked,
+and the recovery time after each kick. Figures like the paper's figs. 4-15: tracking and
+tracking error of five joints, the variants side by side.
+
+Usage::
+
+    python -m smclab.experiments.nao_tde [--out DIR] [--quick] [--seed N]
+"""
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+
+from smclab.analysis.metrics import compute_metrics
+from smclab.analysis.plots import save_figure, side_by_side
+from smclab.diagrams import build_closed_loop, get_robot, run
+from smclab.diagrams.robots.nao import KICK
+
+__all__ = ["FIGURE_JOINTS", "VARIANTS", "abar_ratios", "compare", "comparison_section",
+           "kick_recovery"]
+
+#: label -> (law, gains overrides): what is compared.
+VARIANTS = {
+    "PD (stock servo)": ("pd", None),
+    "TDE, paper Abar": ("tde", {}),
+    "TDE, model Abar": ("tde", {"abar_model": 0.5}),
+    "TDE, model Abar, v(t)-v(t-d)": ("tde", {"abar_model": 0.5, "current_acceleration": 1.0}),
+}
+#: The joints of the NAO paper's figs. 4-15.
+FIGURE_JOINTS = ("LHipPitch", "LKneePitch", "RKneePitch", "RAnklePitch", "RHipRoll")
+#: RMS windows start after the first second (standing, the ZMP moving onto a foot).
+TRANSIENT = 1.0
+
+
+def kick_recovery(result, kick_times=KICK["times"], before=1.0, hold=0.5):
+    """Seconds after each kick until the joint error settles back, per kick.
+
+    ``r(t) = ||q(t) - q_d(t)||`` over the joints; the band is the largest ``r`` over the
+    ``before`` seconds preceding the kick. The recovery time is 0 if ``r`` stays inside the
+    band for the second after the kick; otherwise the first instant after ``r``'s peak (in
+    that second) from which ``r`` stays inside the band for ``hold`` seconds. ``None`` where
+    the run ended (or fell) first.
+    """
+    t = result.time
+    r = np.linalg.norm(result.error, axis=1)
+    out = []
+    for kick in kick_times:
+        ahead, response = (t >= kick - before) & (t < kick), (t >= kick) & (t <= kick + 1.0)
+        if not ahead.any() or t[-1] < kick + 1.0:
+            out.append(None)
+            continue
+        band = float(r[ahead].max())
+        if np.all(r[response] <= band):
+            out.append(0.0)
+            continue
+        peak = np.flatnonzero(response)[np.argmax(r[response])]
+        settle = None
+        for k in range(peak, t.size):
+            if t[k] + hold > t[-1]:
+                break
+            if np.all(r[(t >= t[k]) & (t <= t[k] + hold)] <= band):
+                settle = float(t[k] - kick)
+                break
+        out.append(settle)
+    return out
+
+
+def compare(scenarios=None, duration=None, seed=0, progress=False, variants=None, given=None):
+    """``{scenario: {label: RunResult}}`` for the ``variants`` (labels of :data:`VARIANTS`,
+    default all); ``given`` (``{scenario: {label: RunResult}}``) holds runs already made."""
+    nao = get_robot("nao")
+    scenarios = nao.scenarios if scenarios is None else scenarios
+    variants = list(VARIANTS) if variants is None else list(variants)
+    given = given or {}
+    out = {}
+    for s in scenarios:
+        out[s] = {}
+        for label in variants:
+            law, gains = VARIANTS[label]
+            out[s][label] = given.get(s, {}).get(label) or run(
+                "nao", law, gains, scenario=s, duration=duration, seed=seed, progress=progress)
+    return out
+
+
+def abar_ratios(period=None):
+    """``(A_i, 0.001 / A_i)``: the NAO's joint inertias as the TDE law sees them behind the
+    servos (kg m^2), and the paper's ``Abar`` over them (the estimate's gain per tick)."""
+    nao = get_robot("nao")
+    loop = build_closed_loop("nao", "tde", duration=1.0)
+    inertia = nao.joint_inertia(loop.plant, loop.plan, loop.terrain, period or nao.period)
+    return inertia, 0.001 / inertia
+
+
+def _rms(result):
+    return compute_metrics(result, min(TRANSIENT, float(result.time[-1]) / 2))["rms"]
+
+
+def _fmt_time(value):
+    return "-" if value is None else f"{value:.2f}"
+
+
+def comparison_section(out_dir, *, quick=False, seed=0, progress=False, link=None, given=None):
+    """Run :func:`compare`, write the figures into ``out_dir`` and return the Markdown.
+
+    ``link`` is the figures' folder as the Markdown file sees it (default ``out_dir``'s
+    name); ``given`` passes runs already made to :func:`compare`. ``quick``: 3 s horizons
+    and no pairing variant.
+    """
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    link = out_dir.name if link is None else link
+    duration = 3.0 if quick else None
+    labels = list(VARIANTS)[:3] if quick else list(VARIANTS)
+    results = compare(duration=duration, seed=seed, progress=progress, variants=labels,
+                      given=given)
+    inertia, ratio = abar_ratios()
+    lines = [
+        "## nao: TDE sliding mode against the stock PD servo (seed 001, second half)",
+        "",
+        f"Carpet seed {seed}, horizon {duration or get_robot('nao').default_duration:g} s, "
+        f"controller period 10 ms. RMS after {TRANSIENT:g} s (up to the fall). The TDE law "
+        "sees joint inertias (apparent, loaded by the servo over one hold) of "
+        f"{inertia.min():.3f} to {inertia.max():.3f} kg m^2, so the paper's Abar = 0.001 "
+        f"corrects {100 * ratio.min():.1f} to {100 * ratio.max():.1f} % of the estimate's "
+        "acceleration error per tick; model Abar = 0.5 A_i corrects 50 % where A_i is "
+        "smallest, less in stance.",
+        "",
+        "| scenario | variant | fell | mean RMS (mrad) | worst RMS (mrad) | forward (m) | "
+        "kick recovery (s) |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    per_joint = []
+    for scenario, runs in results.items():
+        rms = {label: _rms(r) for label, r in runs.items()}
+        for label, result in runs.items():
+            values = np.array(list(rms[label].values()))
+            worst = max(rms[label], key=rms[label].get)
+            fell = f"at {result.fall_time:.2f} s" if result.fell else "no"
+            base = result.base_position
+            recovery = (", ".join(_fmt_time(x) for x in kick_recovery(result))
+                        if scenario == "kicks" else "-")
+            lines.append(f"| {scenario} | {label} | {fell} | {1e3 * values.mean():.1f} | "
+                         f"{1e3 * values.max():.1f} ({worst}) | "
+                         f"{base[-1, 0] - base[0, 0]:.3f} | {recovery} |")
+        per_joint += [f"**{scenario}**, RMS per joint (mrad):", "",
+                      "| joint | " + " | ".join(labels) + " |",
+                      "|---|" + "---|" * len(labels)]
+        for joint in next(iter(runs.values())).joint_names:
+            per_joint.append(f"| {joint} | " + " | ".join(
+                f"{1e3 * rms[label][joint]:.1f}" for label in labels) + " |")
+        per_joint.append("")
+        for kind in ("tracking", "error"):
+            path = out_dir / f"{scenario}_{kind}.png"
+            save_figure(side_by_side(runs, FIGURE_JOINTS, kind,
+                                     f"nao/{scenario}: joint {kind}"), path)
+            per_joint.append(f"![{scenario} {kind}]({link}/{path.name})")
+        per_joint.append("")
+    lines += ["", "Kick recovery: seconds after each kick until the joint-error norm stays "
+              "for 0.5 s inside its largest value of the second before the kick; - where the "
+              "run ended or fell first.", "", *per_joint]
+    return "\n".join(lines)
+
+
+def main(argv=None):
+    """Run the comparison and write ``DIR/nao_tde.md`` and its figures."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, default=Path("results") / "nao_tde")
+    parser.add_argument("--quick", action="store_true", help="3 s horizons")
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args(argv)
+    text = comparison_section(args.out / "figures", quick=args.quick, seed=args.seed)
+    (args.out / "nao_tde.md").write_text(text + "\n")
+    print(text)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
