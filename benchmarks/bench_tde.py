@@ -44,7 +44,7 @@ def inputs(rng):
 
 def time_next_state(ticks, rng):
     law = TdeSlidingModeController(N, period=PERIOD, effort_limits=LIMITS)
-    internal = np.zeros(3 * N + 1)
+    internal = np.ones(3 * N + 2)  # flags set: the full formula
     x, x_desired, a_desired = inputs(rng)
     start = time.perf_counter()
     for _ in range(ticks):

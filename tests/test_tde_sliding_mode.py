@@ -178,6 +178,21 @@ def test_cpp_stepped_by_hand_agrees_with_python(current):
     assert clamped  # the clamp was exercised on both back-ends
 
 
+def test_cpp_form_holds_the_delayed_torque_once():
+    # tau(t - delta) is the held control: the C++ state is the control, the two delayed
+    # velocities and the two flags (no second copy of the torque to evaluate each tick).
+    cpp = TdeSlidingModeController.cpp(4, period=PERIOD, effort_limits=np.full(4, 2.0))
+    context = cpp.CreateDefaultContext()
+    sizes = [context.get_discrete_state(i).size()
+             for i in range(context.num_discrete_state_groups())]
+    assert sum(sizes) == 4 + 2 * 4 + 2
+    cpp.set_internal_state(context, [0.5, -0.5, 1.0, 9.0], name="tau_delayed")
+    np.testing.assert_array_equal(cpp.internal_state(context, "tau_delayed"),
+                                  [0.5, -0.5, 1.0, 9.0])
+    fix(cpp, context, np.zeros(8), np.zeros(8), np.zeros(4))
+    np.testing.assert_allclose(step(cpp, context), [0.5, -0.5, 1.0, 2.0], rtol=1e-15)
+
+
 def test_nao_trajectories_agree_on_both_backends():
     results = [run("nao", "tde", duration=0.3, backend=b, progress=False)
                for b in ("python", "cpp")]

@@ -237,8 +237,8 @@ class SymbolicController(LawLayout, Diagram):
         x_desired = sym.MakeVectorVariable(2 * n, "x_d")
         a_desired = sym.MakeVectorVariable(n, "a_d")
         control = sym.MakeVectorVariable(n, "u")
-        held, flagged = self._classify(law, x, x_desired, a_desired, default)
-        self._held, self._flagged = held, flagged
+        held, flagged, aliased = self._classify(law, x, x_desired, a_desired, default)
+        self._held, self._flagged, self._aliased = held, flagged, aliased
         initial = sym.MakeVectorVariable(default.size, "z_0") if default.size else None
         flag = sym.Variable("initialized")
         # Where each evolving entry lies in the SymbolicVectorSystem's state.
@@ -246,6 +246,10 @@ class SymbolicController(LawLayout, Diagram):
         for name, where in self._internal_slices.items():
             if name in held:
                 current.append(initial[where])
+                continue
+            if name in aliased:  # the held control itself: no state, no second expression
+                self._where[name] = slice(0, n)
+                current.append(control)
                 continue
             size = where.stop - where.start
             z = sym.MakeVectorVariable(size, name)
@@ -265,7 +269,7 @@ class SymbolicController(LawLayout, Diagram):
             u, internal_next = law.next_state(x, x_desired, a_desired, current)
         dynamics = list(np.ravel(u))
         for name, part in zip(self._internal_slices, internal_next):
-            if name not in held:
+            if name not in held and name not in aliased:
                 dynamics += list(np.ravel(part))
         if flagged:
             dynamics.append(1.0)
@@ -296,16 +300,21 @@ class SymbolicController(LawLayout, Diagram):
         self.set_name(f"{type(law).__name__}_cpp")
 
     def _classify(self, law, x, x_desired, a_desired, default):
-        """``(held, flagged)``: the entries ``next_state`` returns unchanged, and the
-        evolving entries that must start from a value other than the state's zero."""
+        """``(held, flagged, aliased)``: the entries ``next_state`` returns unchanged; the
+        evolving entries that must start from a value other than the state's zero; and the
+        entries, starting at zero, whose next value is the control itself (TDE's delayed
+        torque), which read the held control instead of keeping a copy of it, so the control's
+        expressions are evaluated once per tick (their values are the same on both back-ends;
+        writing such an entry with :meth:`set_internal_state` also sets the held control)."""
         internal = (sym.MakeVectorVariable(default.size, "z") if default.size
                     else np.zeros(0, dtype=object))
         with np.errstate(all="ignore"):
-            _, parts = law.next_state(x, x_desired, a_desired, internal)
+            u, parts = law.next_state(x, x_desired, a_desired, internal)
+        u = np.ravel(u)
         if len(parts) != len(self._internal_slices):
             raise ValueError(f"{type(law).__name__}.next_state returned {len(parts)} "
                              f"internal entries, its layout has {len(self._internal_slices)}")
-        held, flagged = set(), set()
+        held, flagged, aliased = set(), set(), set()
         initialized = _entries_set_by_initialize(law, default)
         for (name, where), part in zip(self._internal_slices.items(), parts):
             part = np.ravel(part)
@@ -317,7 +326,10 @@ class SymbolicController(LawLayout, Diagram):
                 held.add(name)
             elif name in initialized or np.any(default[where] != 0):
                 flagged.add(name)
-        return held, flagged
+            elif part.size == u.size and all(_expression(a).EqualTo(_expression(b))
+                                             for a, b in zip(part, u)):
+                aliased.add(name)
+        return held, flagged, aliased
 
     @property
     def law(self):
