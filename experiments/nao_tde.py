@@ -23,9 +23,10 @@ from smclab.analysis.metrics import compute_metrics
 from smclab.analysis.plots import save_figure, side_by_side
 from smclab.diagrams import build_closed_loop, get_robot, run
 from smclab.diagrams.robots.nao import KICK
+from smclab.systems.controllers import TdeSmcGains
 
 __all__ = ["FIGURE_JOINTS", "VARIANTS", "abar_ratios", "compare", "comparison_section",
-           "kick_recovery"]
+           "kick_recovery", "torque_steps"]
 
 #: label -> (law, gains overrides): what is compared.
 VARIANTS = {
@@ -99,8 +100,35 @@ def abar_ratios(period=None):
     return inertia, 0.001 / inertia
 
 
+def torque_steps(result, t_start=TRANSIENT):
+    """Per joint, the median and 95th percentile of ``|u(t) - u(t - delta)|`` (N m) after
+    ``t_start``: how fast the walk's joint torques change from one tick to the next. Eq. 12
+    asks ``K2 Abar > |Delta H|``, and ``Delta H``, the lumped dynamics' change over one tick,
+    is of that size."""
+    steps = np.abs(np.diff(result.control[result.time > t_start], axis=0))
+    return np.percentile(steps, 50, axis=0), np.percentile(steps, 95, axis=0)
+
+
 def _rms(result):
     return compute_metrics(result, min(TRANSIENT, float(result.time[-1]) / 2))["rms"]
+
+
+def _why(results, inertia):
+    """Lines comparing what the walk asks of the torque per tick with what eq. 11's switching
+    term can give per tick at small sigma (``K2 Abar``, eq. 12)."""
+    pd = next(iter(results.values()))["PD (stock servo)"]
+    median, p95 = torque_steps(pd)
+    paper = TdeSmcGains()
+    k2 = paper.k2
+    model = VARIANTS["TDE, model Abar"][1]["abar_model"] * inertia
+    return [
+        "Eq. 12 asks `K2 Abar > |Delta H|`. Under the stock servo the joint torques of this "
+        f"walk change by {median.min():.2f} to {median.max():.2f} N m per 10 ms (median over "
+        f"joints' ticks; 95th percentile {p95.min():.2f} to {p95.max():.2f}), and `Delta H` "
+        "changes alike. The switching term gives `K2 Abar` per tick at small sigma: "
+        f"{k2 * paper.abar:.3f} N m with the paper's Abar, {k2 * model.min():.3f} to "
+        f"{k2 * model.max():.3f} N m with the model's; it only grows (up to `1/d` = 100 times) "
+        "once |sigma| is of order 1 rad/s, i.e. once the error is already large."]
 
 
 def _fmt_time(value):
@@ -132,6 +160,8 @@ def comparison_section(out_dir, *, quick=False, seed=0, progress=False, link=Non
         f"corrects {100 * ratio.min():.1f} to {100 * ratio.max():.1f} % of the estimate's "
         "acceleration error per tick; model Abar = 0.5 A_i corrects 50 % where A_i is "
         "smallest, less in stance.",
+        "",
+        *_why(results, inertia),
         "",
         "| scenario | variant | fell | mean RMS (mrad) | worst RMS (mrad) | forward (m) | "
         "kick recovery (s) |",

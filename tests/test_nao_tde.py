@@ -1,0 +1,56 @@
+"""The NAO TDE-vs-PD comparison's own measures: kick recovery, torque steps, the figures."""
+
+import numpy as np
+import pytest
+
+from smclab.analysis.plots import side_by_side
+from smclab.analysis.result import RunResult
+from smclab.experiments.nao_tde import FIGURE_JOINTS, kick_recovery, torque_steps
+
+NAMES = ("LHipYawPitch", "LHipRoll", "LHipPitch", "LKneePitch", "LAnklePitch", "LAnkleRoll",
+         "RHipRoll", "RHipPitch", "RKneePitch", "RAnklePitch", "RAnkleRoll")
+
+
+def synthetic(error_norm, dt=0.01, fell=False):
+    """A run whose joint error has the norm ``error_norm(t)`` (on the first joint)."""
+    t = np.arange(0.0, 14.0, dt)
+    q = np.zeros((t.size, len(NAMES)))
+    q[:, 0] = error_norm(t)
+    zeros = np.zeros_like(q)
+    return RunResult(time=t, q=q, v=zeros, q_desired=zeros, v_desired=zeros,
+                     control=np.outer(t, np.arange(len(NAMES))), disturbance=zeros,
+                     joint_names=NAMES, fell=fell, fall_time=t[-1] if fell else float("nan"))
+
+
+def test_kick_recovery_times_the_return_to_the_pre_kick_band():
+    # 0.01 rad of walking error; kick 1 raises it for 0.8 s, kick 2 not at all.
+    def error(t):
+        base = 0.01 * np.abs(np.sin(3 * t))
+        return base + np.where((t >= 4.0) & (t < 4.8), 0.2, 0.0)
+    recovery = kick_recovery(synthetic(error), (4.0, 10.0))
+    assert recovery[0] == pytest.approx(0.8, abs=0.011)
+    assert recovery[1] == 0.0
+
+
+def test_kick_recovery_is_none_when_the_error_never_settles():
+    recovery = kick_recovery(synthetic(lambda t: np.where(t >= 4.0, 1.0 + t, 0.01)), (4.0,))
+    assert recovery == [None]
+    # The run ends (14 s) before a kick at 13.8 s has its second to show.
+    assert kick_recovery(synthetic(lambda t: 0.01 + 0 * t), (13.8,)) == [None]
+
+
+def test_torque_steps_per_joint():
+    median, p95 = torque_steps(synthetic(lambda t: 0 * t))
+    np.testing.assert_allclose(median, 0.01 * np.arange(len(NAMES)), rtol=1e-9)
+    np.testing.assert_allclose(p95, median, rtol=1e-9)
+
+
+def test_side_by_side_has_a_panel_per_joint_and_run():
+    runs = {"PD": synthetic(lambda t: 0 * t), "TDE": synthetic(lambda t: 0.1 * t, fell=True)}
+    for kind in ("tracking", "error"):
+        fig = side_by_side(runs, FIGURE_JOINTS, kind, "title")
+        axes = np.array(fig.axes).reshape(len(FIGURE_JOINTS), 2)
+        assert axes[0, 1].get_title().startswith("TDE (fell at")
+        assert axes[2, 0].get_ylabel().startswith(FIGURE_JOINTS[2])
+    with pytest.raises(ValueError, match="kind"):
+        side_by_side(runs, FIGURE_JOINTS, "control", "title")
