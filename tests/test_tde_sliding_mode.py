@@ -267,7 +267,8 @@ def test_nao_runs_through_the_transformer():
 @pytest.mark.parametrize("change,culprit", [
     ({"d": 0.0}, "'d'"), ({"d": 1.0}, "'d'"), ({"d": 1.5}, "'d'"), ({"abar": 0.0}, "'abar'"),
     ({"abar": -1e-3}, "'abar'"), ({"sigma0": 0.0}, "'sigma0'"), ({"l": 0.0}, "'l'"),
-    ({"l": -1.0}, "'l'"), ({"current_acceleration": 0.5}, "'current_acceleration'")])
+    ({"l": -1.0}, "'l'"), ({"current_acceleration": 0.5}, "'current_acceleration'"),
+    ({"abar_model": [0.5, 0.5]}, "'abar_model'"), ({"abar_model": -0.5}, "'abar_model'")])
 def test_bad_gains_raise_naming_the_field(change, culprit):
     with pytest.raises(ValueError, match=culprit):
         TdeSmcGains(**change)

@@ -65,6 +65,9 @@ class TdeSmcGains(Gains):
     def check(self):
         if np.any(np.asarray(self.d) >= 1):
             raise ValueError(f"gain 'd' must lie in (0, 1), got {self.d!r}")
+        for name in ("abar_model", "current_acceleration"):
+            if np.ndim(getattr(self, name)):
+                raise ValueError(f"gain {name!r} must be a scalar, got {getattr(self, name)!r}")
         if self.current_acceleration not in (0.0, 1.0):
             raise ValueError("gain 'current_acceleration' must be 0 (eq. 7's pairing) or 1, "
                              f"got {self.current_acceleration!r}")
