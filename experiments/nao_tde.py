@@ -109,6 +109,18 @@ def torque_steps(result, t_start=TRANSIENT):
     return np.percentile(steps, 50, axis=0), np.percentile(steps, 95, axis=0)
 
 
+def _limits():
+    loop = build_closed_loop("nao", "pd", duration=1.0)
+    return get_robot("nao").effort_limits(loop.plant)
+
+
+def _saturated(result, limits):
+    """Share of (sample, joint) pairs with ``|u| >= 0.99 limit``, after the first second and
+    up to the end (or the fall)."""
+    late = result.time > TRANSIENT
+    return float(np.mean(np.abs(result.control[late]) >= 0.99 * limits))
+
+
 def _rms(result):
     return compute_metrics(result, min(TRANSIENT, float(result.time[-1]) / 2))["rms"]
 
@@ -118,6 +130,10 @@ def _why(results, inertia):
     term can give per tick at small sigma (``K2 Abar``, eq. 12)."""
     pd = next(iter(results.values()))["PD (stock servo)"]
     median, p95 = torque_steps(pd)
+    nao = get_robot("nao")
+    kp = nao.servo.kp_vector(pd.joint_names)
+    speed = np.percentile(np.abs(pd.v[pd.time > TRANSIENT]), 95, axis=0)
+    pull = kp * speed * nao.period / 2
     paper = TdeSmcGains()
     k2 = paper.k2
     model = VARIANTS["TDE, model Abar"][1]["abar_model"] * inertia
@@ -128,7 +144,17 @@ def _why(results, inertia):
         "changes alike. The switching term gives `K2 Abar` per tick at small sigma: "
         f"{k2 * paper.abar:.3f} N m with the paper's Abar, {k2 * model.min():.3f} to "
         f"{k2 * model.max():.3f} N m with the model's; it only grows (up to `1/d` = 100 times) "
-        "once |sigma| is of order 1 rad/s, i.e. once the error is already large."]
+        "once |sigma| is of order 1 rad/s, i.e. once the error is already large.",
+        "",
+        "Behind the transformer the servo returns the law's torque at each sample, then pulls "
+        "the joint back to the sampled position over the hold: moving at `v` costs about "
+        "`Kp |v| delta / 2` of torque on average over a hold, which the law must add (TDE "
+        "sees it as damping in `H`, one tick late). At the walk's joint speeds (95th "
+        f"percentile {speed.min():.2f} to {speed.max():.2f} rad/s) that is "
+        f"{pull.min():.2f} to {pull.max():.2f} N m against effort limits of 3.0-3.35 N m; "
+        "the stock servo, whose spring pulls towards `q_d` instead, pays nothing of it. "
+        "`saturated` counts the logged samples at which a joint's torque is within 1 % of "
+        "its limit."]
 
 
 def _fmt_time(value):
@@ -150,6 +176,7 @@ def comparison_section(out_dir, *, quick=False, seed=0, progress=False, link=Non
     results = compare(duration=duration, seed=seed, progress=progress, variants=labels,
                       given=given)
     inertia, ratio = abar_ratios()
+    limits = _limits()
     lines = [
         "## nao: TDE sliding mode against the stock PD servo (seed 001, second half)",
         "",
@@ -164,8 +191,8 @@ def comparison_section(out_dir, *, quick=False, seed=0, progress=False, link=Non
         *_why(results, inertia),
         "",
         "| scenario | variant | fell | mean RMS (mrad) | worst RMS (mrad) | forward (m) | "
-        "kick recovery (s) |",
-        "|---|---|---|---|---|---|---|",
+        "left (m) | saturated (%) | kick recovery (s) |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     per_joint = []
     for scenario, runs in results.items():
@@ -179,7 +206,8 @@ def comparison_section(out_dir, *, quick=False, seed=0, progress=False, link=Non
                         if scenario == "kicks" else "-")
             lines.append(f"| {scenario} | {label} | {fell} | {1e3 * values.mean():.1f} | "
                          f"{1e3 * values.max():.1f} ({worst}) | "
-                         f"{base[-1, 0] - base[0, 0]:.3f} | {recovery} |")
+                         f"{base[-1, 0] - base[0, 0]:.3f} | {base[-1, 1] - base[0, 1]:.3f} | "
+                         f"{100 * _saturated(result, limits):.1f} | {recovery} |")
         per_joint += [f"**{scenario}**, RMS per joint (mrad):", "",
                       "| joint | " + " | ".join(labels) + " |",
                       "|---|" + "---|" * len(labels)]
@@ -195,8 +223,30 @@ def comparison_section(out_dir, *, quick=False, seed=0, progress=False, link=Non
         per_joint.append("")
     lines += ["", "Kick recovery: seconds after each kick until the joint-error norm stays "
               "for 0.5 s inside its largest value of the second before the kick; - where the "
-              "run ended or fell first.", "", *per_joint]
-    return "\n".join(lines)
+              "run ended or fell first.", ""]
+    if not quick:
+        lines += [*_period_study(seed, progress), ""]
+    return "\n".join(lines + per_joint)
+
+
+#: The controller periods of the period study (s): the NAO's 10 ms and a 1 ms one.
+STUDY_PERIODS = (0.01, 0.001)
+
+
+def _period_study(seed, progress, scenario="straight"):
+    """The straight walk at :data:`STUDY_PERIODS`: how much of TDE's deficit is the hold."""
+    lines = [f"Period study ({scenario}, the law, its hold and the log at each period; the "
+             "model Abar is re-derived for the period):", "",
+             "| period (ms) | variant | fell | mean RMS (mrad) |", "|---|---|---|---|"]
+    for period in STUDY_PERIODS:
+        for label in ("PD (stock servo)", "TDE, model Abar", "TDE, model Abar, v(t)-v(t-d)"):
+            law, gains = VARIANTS[label]
+            result = run("nao", law, gains, scenario=scenario, seed=seed, period=period,
+                         progress=progress)
+            fell = f"at {result.fall_time:.2f} s" if result.fell else "no"
+            rms = np.array(list(_rms(result).values()))
+            lines.append(f"| {1e3 * period:g} | {label} | {fell} | {1e3 * rms.mean():.1f} |")
+    return lines
 
 
 def main(argv=None):
