@@ -9,8 +9,11 @@ Per tick, for 11 joints (the NAO's legs), each in the same run:
 - beside them, the stance-constrained ``NominalModel`` of the NAO (single and double
   support alternating), which a model-based law would call every tick.
 
-Then the NAO walk (``straight``, carpet seed 0) with the stock PD servo and with TDE on both
-back-ends: wall times and real-time factors, and TDE's wall time as a ratio of the PD's.
+Then the NAO walk (carpet seed 0) with the stock PD servo and with TDE on both back-ends:
+wall times and real-time factors, and TDE's wall time as a ratio of the PD's. The walk is the
+``right`` scenario with the model-derived ``Abar`` and the ``(v(t) - v(t - delta)) / delta``
+pairing, the TDE variant that stays up for 14 s there (a fallen robot's many contacts would
+time the ground, not the law).
 
 Usage::
 
@@ -78,8 +81,12 @@ def time_nominal_model(calls, rng):
     return (time.perf_counter() - start) / calls
 
 
-def time_walk(law, duration, backend=None):
-    loop = build_closed_loop("nao", law, duration=duration, backend=backend)
+WALK_GAINS = {"abar_model": 0.5, "current_acceleration": 1.0}
+
+
+def time_walk(law, duration, backend=None, gains=None, scenario="right"):
+    loop = build_closed_loop("nao", law, gains, scenario=scenario, duration=duration,
+                             backend=backend)
     context = loop.diagram.CreateDefaultContext()
     loop.robot.set_initial_state(loop.plant, loop.plant.GetMyContextFromRoot(context),
                                  loop.plan, loop.terrain)
@@ -107,10 +114,9 @@ def main(argv=None):
     print(f"goal: < {1e6 * TICK_GOAL:g} us per tick in a diagram: "
           f"{'met' if best < TICK_GOAL else 'NOT met'} ({1e6 * best:.1f} us)")
     walls = {"pd (stock servo)": time_walk("pd", duration),
-             "tde, C++ law": time_walk("tde", duration, "cpp"),
-             "tde, Python law": time_walk("tde", duration, "python")}
-    print(f"NAO walk, straight, {duration:g} simulated s (plant step 1 ms; a walk that falls "
-          "goes on simulating the fallen robot):")
+             "tde, C++ law": time_walk("tde", duration, "cpp", WALK_GAINS),
+             "tde, Python law": time_walk("tde", duration, "python", WALK_GAINS)}
+    print(f"NAO walk, right, {duration:g} simulated s (plant step 1 ms):")
     for name, wall in walls.items():
         print(f"  {name:22s} wall {wall:6.2f} s  real-time factor {duration / wall:5.2f}  "
               f"x PD {wall / walls['pd (stock servo)']:5.2f}")

@@ -225,27 +225,33 @@ def comparison_section(out_dir, *, quick=False, seed=0, progress=False, link=Non
               "for 0.5 s inside its largest value of the second before the kick; - where the "
               "run ended or fell first.", ""]
     if not quick:
-        lines += [*_period_study(seed, progress), ""]
+        lines += [*_period_study(results, seed, progress), ""]
     return "\n".join(lines + per_joint)
 
 
-#: The controller periods of the period study (s): the NAO's 10 ms and a 1 ms one.
-STUDY_PERIODS = (0.01, 0.001)
+#: The controller period of the period study (s), beside the NAO's 10 ms.
+STUDY_PERIOD = 0.001
 
 
-def _period_study(seed, progress, scenario="straight"):
-    """The straight walk at :data:`STUDY_PERIODS`: how much of TDE's deficit is the hold."""
-    lines = [f"Period study ({scenario}, the law, its hold and the log at each period; the "
-             "model Abar is re-derived for the period):", "",
-             "| period (ms) | variant | fell | mean RMS (mrad) |", "|---|---|---|---|"]
-    for period in STUDY_PERIODS:
-        for label in ("PD (stock servo)", "TDE, model Abar", "TDE, model Abar, v(t)-v(t-d)"):
-            law, gains = VARIANTS[label]
-            result = run("nao", law, gains, scenario=scenario, seed=seed, period=period,
-                         progress=progress)
-            fell = f"at {result.fall_time:.2f} s" if result.fell else "no"
-            rms = np.array(list(_rms(result).values()))
-            lines.append(f"| {1e3 * period:g} | {label} | {fell} | {1e3 * rms.mean():.1f} |")
+def _period_study(results, seed, progress, scenarios=("straight", "kicks")):
+    """The walk at the NAO's 10 ms (``results``) and at :data:`STUDY_PERIOD`: how much of
+    TDE's deficit is the hold."""
+    lines = [f"Period study: the law, its hold and the log at 10 ms (above) and at "
+             f"{1e3 * STUDY_PERIOD:g} ms (the model Abar re-derived for the period):", "",
+             "| scenario | period (ms) | variant | fell | mean RMS (mrad) | "
+             "kick recovery (s) |", "|---|---|---|---|---|---|"]
+    for scenario in scenarios:
+        for period in (None, STUDY_PERIOD):
+            for label, (law, gains) in VARIANTS.items():
+                result = results[scenario][label] if period is None else run(
+                    "nao", law, gains, scenario=scenario, seed=seed, period=period,
+                    progress=progress)
+                fell = f"at {result.fall_time:.2f} s" if result.fell else "no"
+                rms = np.array(list(_rms(result).values()))
+                recovery = (", ".join(_fmt_time(x) for x in kick_recovery(result))
+                            if scenario == "kicks" else "-")
+                lines.append(f"| {scenario} | {1e3 * (period or 0.01):g} | {label} | {fell} | "
+                             f"{1e3 * rms.mean():.1f} | {recovery} |")
     return lines
 
 
