@@ -6,8 +6,10 @@ paper's gains (``Abar = 0.001``), the model-derived ``Abar`` (``abar_model = 0.5
 :class:`~smclab.systems.controllers.tde_sliding_mode.TdeSmcGains`) with eq. 7's pairing, and
 the same with the alternative pairing ``(v(t) - v(t - delta)) / delta``. Measured: per-joint
 RMS tracking error after the first second (up to the fall, if any), falls, distance walked,
-and the recovery time after each kick. Figures like the paper's figs. 4-15: tracking and
-tracking error of five joints, the variants side by side.
+torque saturation and the recovery time after each kick; what eq. 12 and the servo's pull over
+a hold ask of the law; and a period study (straight and kicks at 1 ms as well as 10 ms).
+Figures like the paper's figs. 4-15: tracking and tracking error of five joints, the variants
+side by side.
 
 Usage::
 
@@ -97,7 +99,7 @@ def abar_ratios(period=None):
     nao = get_robot("nao")
     loop = build_closed_loop("nao", "tde", duration=1.0)
     inertia = nao.joint_inertia(loop.plant, loop.plan, loop.terrain, period or nao.period)
-    return inertia, 0.001 / inertia
+    return inertia, TdeSmcGains().abar / inertia
 
 
 def torque_steps(result, t_start=TRANSIENT):
@@ -125,7 +127,7 @@ def _rms(result):
     return compute_metrics(result, min(TRANSIENT, float(result.time[-1]) / 2))["rms"]
 
 
-def _why(results, inertia):
+def _why(results, inertia, limits):
     """Lines comparing what the walk asks of the torque per tick with what eq. 11's switching
     term can give per tick at small sigma (``K2 Abar``, eq. 12)."""
     pd = next(iter(results.values()))["PD (stock servo)"]
@@ -151,7 +153,8 @@ def _why(results, inertia):
         "`Kp |v| delta / 2` of torque on average over a hold, which the law must add (TDE "
         "sees it as damping in `H`, one tick late). At the walk's joint speeds (95th "
         f"percentile {speed.min():.2f} to {speed.max():.2f} rad/s) that is "
-        f"{pull.min():.2f} to {pull.max():.2f} N m against effort limits of 3.0-3.35 N m; "
+        f"{pull.min():.2f} to {pull.max():.2f} N m against effort limits of "
+        f"{limits.min():.2f}-{limits.max():.2f} N m; "
         "the stock servo, whose spring pulls towards `q_d` instead, pays nothing of it. "
         "`saturated` counts the logged samples at which a joint's torque is within 1 % of "
         "its limit."]
@@ -182,13 +185,15 @@ def comparison_section(out_dir, *, quick=False, seed=0, progress=False, link=Non
         "",
         f"Carpet seed {seed}, horizon {duration or get_robot('nao').default_duration:g} s, "
         f"controller period 10 ms. RMS after {TRANSIENT:g} s (up to the fall). The TDE law "
-        "sees joint inertias (apparent, loaded by the servo over one hold) of "
-        f"{inertia.min():.3f} to {inertia.max():.3f} kg m^2, so the paper's Abar = 0.001 "
-        f"corrects {100 * ratio.min():.1f} to {100 * ratio.max():.1f} % of the estimate's "
-        "acceleration error per tick; model Abar = 0.5 A_i corrects 50 % where A_i is "
-        "smallest, less in stance.",
+        "sees joint inertias A_i (apparent, loaded by the servo over one hold) of "
+        f"{inertia.min():.3f} to {inertia.max():.3f} kg m^2, so the paper's Abar = "
+        f"{TdeSmcGains().abar:g} corrects {100 * ratio.min():.1f} to {100 * ratio.max():.1f} "
+        "% of the estimate's acceleration error per tick; model Abar = "
+        f"{VARIANTS['TDE, model Abar'][1]['abar_model']:g} A_i corrects "
+        f"{100 * VARIANTS['TDE, model Abar'][1]['abar_model']:g} % where A_i is smallest, "
+        "less in stance.",
         "",
-        *_why(results, inertia),
+        *_why(results, inertia, limits),
         "",
         "| scenario | variant | fell | mean RMS (mrad) | worst RMS (mrad) | forward (m) | "
         "left (m) | saturated (%) | kick recovery (s) |",
@@ -225,7 +230,7 @@ def comparison_section(out_dir, *, quick=False, seed=0, progress=False, link=Non
               "for 0.5 s inside its largest value of the second before the kick; - where the "
               "run ended or fell first.", ""]
     if not quick:
-        lines += [*_period_study(results, seed, progress), ""]
+        lines += [*_period_study(results, seed, progress, out_dir, link), ""]
     return "\n".join(lines + per_joint)
 
 
@@ -233,26 +238,35 @@ def comparison_section(out_dir, *, quick=False, seed=0, progress=False, link=Non
 STUDY_PERIOD = 0.001
 
 
-def _period_study(results, seed, progress, scenarios=("straight", "kicks")):
+def _period_study(results, seed, progress, out_dir, link, scenarios=("straight", "kicks")):
     """The walk at the NAO's 10 ms (``results``) and at :data:`STUDY_PERIOD`: how much of
-    TDE's deficit is the hold."""
+    TDE's deficit is the hold. Writes the error figures of the fast runs."""
     lines = [f"Period study: the law, its hold and the log at 10 ms (above) and at "
              f"{1e3 * STUDY_PERIOD:g} ms (the model Abar re-derived for the period):", "",
              "| scenario | period (ms) | variant | fell | mean RMS (mrad) | "
              "kick recovery (s) |", "|---|---|---|---|---|---|"]
+    figures = []
     for scenario in scenarios:
         for period in (None, STUDY_PERIOD):
+            fast = {}
             for label, (law, gains) in VARIANTS.items():
                 result = results[scenario][label] if period is None else run(
                     "nao", law, gains, scenario=scenario, seed=seed, period=period,
                     progress=progress)
+                fast[label] = result
                 fell = f"at {result.fall_time:.2f} s" if result.fell else "no"
                 rms = np.array(list(_rms(result).values()))
                 recovery = (", ".join(_fmt_time(x) for x in kick_recovery(result))
                             if scenario == "kicks" else "-")
                 lines.append(f"| {scenario} | {1e3 * (period or 0.01):g} | {label} | {fell} | "
                              f"{1e3 * rms.mean():.1f} | {recovery} |")
-    return lines
+            if period is not None:
+                name = f"{scenario}_{1e3 * period:g}ms_error.png"
+                save_figure(side_by_side(fast, FIGURE_JOINTS, "error", f"nao/{scenario}: "
+                                         f"joint error, {1e3 * period:g} ms period"),
+                            out_dir / name)
+                figures.append(f"![{scenario} error, {1e3 * period:g} ms]({link}/{name})")
+    return lines + [""] + figures
 
 
 def main(argv=None):
