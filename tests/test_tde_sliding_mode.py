@@ -233,6 +233,20 @@ def test_servo_hold_inertia_matches_a_simulated_hold():
         T / (T * math.exp(-150.0 * T) / 0.01), rel=1e-9)
 
 
+def test_arm_has_no_limits_and_its_apparent_inertia_is_below_the_diagonal():
+    loop = build_closed_loop("arm", "tde", {"abar_model": 0.5})
+    assert loop.metadata["backend"] == "cpp"
+    law = loop.controller.law
+    assert np.all(np.isinf(law.effort_limits))
+    arm = get_robot("arm")
+    context = loop.plant.CreateDefaultContext()
+    M = loop.plant.CalcMassMatrix(context)  # q = 0, the arm's initial pose
+    apparent = arm.joint_inertia(loop.plant, loop.plan, loop.terrain, 1e-3)
+    np.testing.assert_allclose(apparent, 1 / np.diag(np.linalg.inv(M)), rtol=1e-12)
+    assert np.all(apparent < np.diag(M))  # the coupled joints: M_ii overstates it
+    np.testing.assert_allclose(law.abar, 0.5 * apparent, rtol=1e-14)
+
+
 def test_default_period_is_the_nao_cycle_and_any_positive_period_runs():
     assert TdeSlidingModeController(11).period == 0.01
     law = TdeSlidingModeController(1, period=0.0037)
