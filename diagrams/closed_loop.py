@@ -182,7 +182,7 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
     logs.finish()
     plant_rate_logs = None
     if fast:
-        plant_rate_logs = LogLayout(builder, time_step)
+        plant_rate_logs = LogLayout(builder, time_step, name="plant_rate")
         for key, port in fast.items():
             plant_rate_logs.add(key, port)
         plant_rate_logs.finish()

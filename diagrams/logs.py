@@ -20,11 +20,16 @@ class LogLayout:
     builder : DiagramBuilder
     period : float
         Sample period (s).
+    name : str, optional
+        Suffix of the logger's and multiplexer's names (default the period), unique per
+        diagram: two layouts at the same period (a law at the plant step, beside the
+        plant-rate logs) need their own.
     """
 
-    def __init__(self, builder, period):
+    def __init__(self, builder, period, name=None):
         self._builder = builder
         self.period = float(period)
+        self._name = f"{self.period:g}" if name is None else str(name)
         self._ports = {}
         self._slices = {}
         self._logger = None
@@ -45,14 +50,14 @@ class LogLayout:
         """Wire the multiplexer and the logger (call once, before ``builder.Build()``)."""
         names = list(self._ports)
         sizes = [self._ports[n].size() for n in names]
-        mux = self._builder.AddNamedSystem(f"log_mux_{self.period:g}", Multiplexer(sizes))
+        mux = self._builder.AddNamedSystem(f"log_mux_{self._name}", Multiplexer(sizes))
         start = 0
         for k, (name, size) in enumerate(zip(names, sizes)):
             self._builder.Connect(self._ports[name], mux.get_input_port(k))
             self._slices[name] = slice(start, start + size)
             start += size
         self._logger = LogVectorOutput(mux.get_output_port(), self._builder, self.period)
-        self._logger.set_name(f"logger_{self.period:g}")
+        self._logger.set_name(f"logger_{self._name}")
         return self
 
     def read(self, context):

@@ -277,6 +277,14 @@ def test_nao_runs_through_the_transformer():
     assert not result.fell and np.all(np.isfinite(result.q))
 
 
+def test_kicks_at_the_plant_step_period():
+    # The law's log and the kick's plant-rate log then share a period (distinct names).
+    result = run("nao", "tde", {"abar_model": 0.5}, scenario="kicks", period=1e-3,
+                 duration=0.05, progress=False)
+    assert result.time[1] - result.time[0] == pytest.approx(1e-3)
+    assert np.all(np.isfinite(result.q))
+
+
 # -- bad input ---------------------------------------------------------------------------------
 @pytest.mark.parametrize("change,culprit", [
     ({"d": 0.0}, "'d'"), ({"d": 1.0}, "'d'"), ({"d": 1.5}, "'d'"), ({"abar": 0.0}, "'abar'"),
