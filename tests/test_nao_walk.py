@@ -69,8 +69,8 @@ def test_multibody_zmp_agrees_with_the_contact_cop(straight):
 def test_disturbance_percent_only_scales_the_kick():
     with pytest.raises(ValueError, match="kicks"):
         walk("straight", duration=0.1, disturbance=50.0)
-    with pytest.raises(ValueError, match="controller"):
-        run("nao", "tde", scenario="straight", duration=0.1, progress=False)
+    with pytest.raises(ValueError, match="controller"):  # (tde is registered now)
+        run("nao", "no_such_law", scenario="straight", duration=0.1, progress=False)
     # In the kicks scenario the percentage scales the ball's speed, so the impulse.
     half = build_closed_loop("nao", "pd", scenario="kicks", disturbance=50.0)
     assert half.metadata["kick"]["impulse"] == pytest.approx(0.45 * 1.5 * 0.75)
