@@ -17,10 +17,14 @@ time the ground, not the law).
 
 Usage::
 
-    python benchmarks/bench_tde.py [--ticks 5000] [--duration 14] [--quick]
+    python benchmarks/bench_tde.py [--ticks 5000] [--duration 14] [--repeats 3] [--quick]
+
+The walks alternate within each repeat and the medians are reported, so a busy machine
+weighs on all of them alike.
 """
 
 import argparse
+import statistics
 import time
 
 import numpy as np
@@ -97,9 +101,11 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--ticks", type=int, default=5000)
     parser.add_argument("--duration", type=float, default=14.0)
-    parser.add_argument("--quick", action="store_true", help="500 ticks, a 2 s walk")
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--quick", action="store_true", help="500 ticks, one 2 s walk each")
     args = parser.parse_args(argv)
-    ticks, duration = (500, 2.0) if args.quick else (args.ticks, args.duration)
+    ticks, duration, repeats = ((500, 2.0, 1) if args.quick
+                                else (args.ticks, args.duration, args.repeats))
     rng = np.random.default_rng(0)
     python = TdeSlidingModeController(N, period=PERIOD, effort_limits=LIMITS)
     cpp = TdeSlidingModeController.cpp(N, period=PERIOD, effort_limits=LIMITS)
@@ -113,10 +119,14 @@ def main(argv=None):
     best = min(seconds for _, seconds in rows[1:3])
     print(f"goal: < {1e6 * TICK_GOAL:g} us per tick in a diagram: "
           f"{'met' if best < TICK_GOAL else 'NOT met'} ({1e6 * best:.1f} us)")
-    walls = {"pd (stock servo)": time_walk("pd", duration),
-             "tde, C++ law": time_walk("tde", duration, "cpp", WALK_GAINS),
-             "tde, Python law": time_walk("tde", duration, "python", WALK_GAINS)}
-    print(f"NAO walk, right, {duration:g} simulated s (plant step 1 ms):")
+    walks = {"pd (stock servo)": ("pd", None, None), "tde, C++ law": ("tde", "cpp", WALK_GAINS),
+             "tde, Python law": ("tde", "python", WALK_GAINS)}
+    times = {name: [] for name in walks}
+    for _ in range(repeats):
+        for name, (law, backend, gains) in walks.items():
+            times[name].append(time_walk(law, duration, backend, gains))
+    walls = {name: statistics.median(values) for name, values in times.items()}
+    print(f"NAO walk, right, {duration:g} simulated s (plant step 1 ms), median of {repeats}:")
     for name, wall in walls.items():
         print(f"  {name:22s} wall {wall:6.2f} s  real-time factor {duration / wall:5.2f}  "
               f"x PD {wall / walls['pd (stock servo)']:5.2f}")
