@@ -261,7 +261,7 @@ def test_arm_tracks_with_the_model_abar():
                  duration=1.0, progress=False)
     late = result.time > 0.5
     assert np.all(np.isfinite(result.control))
-    assert np.sqrt(np.mean(result.error[late] ** 2)) < 0.3  # rad, from 1 rad initial errors
+    assert np.sqrt(np.mean(result.error[late] ** 2)) < 0.1  # rad (0.037 measured), from 1 rad
 
 
 def test_exo_torques_stay_inside_the_motor_limits():
