@@ -152,6 +152,7 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
                              reference.GetOutputPort("desired_state"))
     else:
         kwargs = {"model": model} if model is not None else {}
+        kwargs.update(robot.law_data(spec.needs, plant, plan, terrain, period))
         controller = spec.controller(n, gains, period, **kwargs)
         backend = choose_backend(spec, controller, model, backend, time_step)
         if backend == "cpp":
@@ -190,7 +191,7 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
     logs.finish()
     plant_rate_logs = None
     if fast:
-        plant_rate_logs = LogLayout(builder, time_step)
+        plant_rate_logs = LogLayout(builder, time_step, name="plant_rate")
         for key, port in fast.items():
             plant_rate_logs.add(key, port)
         plant_rate_logs.finish()

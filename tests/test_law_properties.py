@@ -65,9 +65,14 @@ def formula(name, law):
 
 
 def needs(law):
+    """What ``law`` takes beyond its gains: the arm's nominal model where required, and the
+    robot data it declares (``law.needs``), with plausible values for ``N`` joints."""
+    kwargs = {}
     if law.model == "required":
-        return {"model": get_robot("arm").nominal_model()}
-    return {}
+        kwargs["model"] = get_robot("arm").nominal_model()
+    data = {"effort_limits": np.full(N, 50.0), "joint_inertia": np.full(N, 0.2)}
+    kwargs.update({name: data[name] for name in getattr(law, "needs", ())})
+    return kwargs
 
 
 def build(law, gains, backend):
@@ -97,13 +102,17 @@ def step(system, x, xd, ad, internal):
 
 @st.composite
 def gain_sets(draw, law):
-    """Valid gains of ``law``, each tunable field drawn in its search box."""
+    """Valid gains of ``law``: every field with a search box drawn in it, or, where that set
+    is refused (a flag's box is [0, 1] but only its ends are valid), the tunable fields alone
+    with the others at their defaults."""
     values = {name: draw(st.floats(max(low, 1e-3), high)) for name, (low, high)
               in law.gains.BOUNDS.items()}
-    try:
-        return law.gains(**values)
-    except ValueError:  # a cross-field condition (twisting's c1 > c2)
-        assume(False)
+    for fields in (values, {k: v for k, v in values.items() if k in law.gains.TUNABLE}):
+        try:
+            return law.gains(**fields)
+        except ValueError:  # a cross-field condition (twisting's c1 > c2)
+            continue
+    assume(False)
 
 
 def internal_size(law, gains):

@@ -11,6 +11,7 @@ from smclab.systems.controllers.symbolic import (
     SymbolicLaw,
     make_symbolic_controller,
 )
+from smclab.systems.controllers.tde_sliding_mode import TdeSlidingModeController, TdeSmcGains
 from smclab.systems.controllers.twisting import TwistingController, TwistingGains
 
 __all__ = [
@@ -26,6 +27,8 @@ __all__ = [
     "SuperTwistingGains",
     "SymbolicController",
     "SymbolicLaw",
+    "TdeSlidingModeController",
+    "TdeSmcGains",
     "TwistingController",
     "TwistingGains",
     "make_symbolic_controller",

@@ -11,14 +11,16 @@ ports, state layout and gains:
   variables and handed to Drake's C++ ``SymbolicVectorSystem`` (discrete state, ``time_period``
   = the law's period), no Python on the per-tick path.
 
-The helpers :func:`sgn`, :func:`sat`, :func:`sqrt_abs`, :func:`exp` and :func:`abs_` take either
-kind of value, so the law never asks which back-end it runs on. The C++ system's discrete state
-is the control (held between ticks, a zero-order hold as in ``JointController``) and the
-law's internal entries. A law's ``_initialize`` (RISE's latch of ``e2(0)``) is evaluated
-symbolically on its inputs at t = 0, held by a C++ ``ZeroOrderHold`` that samples once, so no
-Python ``LeafSystem`` sits in the C++ back-end at all (pydrake charges any Python system about
-14 000 instructions, some 2-3 us, per simulator step even when it has no per-step callback:
-measured with callgrind on the arm's C++ PID diagram, +7.6 %).
+The helpers :func:`sgn`, :func:`sat`, :func:`clip`, :func:`sqrt_abs`, :func:`exp` and
+:func:`abs_` take either kind of value, so the law never asks which back-end it runs on. The
+C++ system's discrete state is the control (held between ticks, a zero-order hold as in
+``JointController``) and the law's internal entries; an entry whose next value is the control
+itself (TDE's delayed torque) reads the held control instead of keeping a copy. A law's
+``_initialize`` (RISE's latch of ``e2(0)``) is evaluated symbolically on its inputs at t = 0,
+held by a C++ ``ZeroOrderHold`` that samples once, so no Python ``LeafSystem`` sits in the C++
+back-end at all (pydrake charges any Python system about 14 000 instructions, some 2-3 us, per
+simulator step even when it has no per-step callback: measured with callgrind on the arm's C++
+PID diagram, +7.6 %).
 """
 
 import numpy as np
@@ -35,7 +37,7 @@ from pydrake.systems.primitives import (
 
 from smclab.systems.controllers.base import LawLayout
 
-__all__ = ["SymbolicController", "SymbolicLaw", "abs_", "exp", "is_symbolic",
+__all__ = ["SymbolicController", "SymbolicLaw", "abs_", "clip", "exp", "is_symbolic",
            "make_symbolic_controller", "sat", "sgn", "sqrt_abs"]
 
 _SYMBOLIC_TYPES = (sym.Expression, sym.Variable)
@@ -98,6 +100,18 @@ def abs_(value):
     if is_symbolic(value):
         return _elementwise(sym.abs, value)
     return np.abs(value)
+
+
+def clip(value, limit):
+    """``value`` clamped to ``[-limit, limit]`` per entry (an infinite limit leaves its entry
+    alone); ``limit`` is a scalar or an array the size of ``value``."""
+    if not is_symbolic(value):
+        return np.minimum(np.maximum(value, -limit), limit)
+    limits = np.broadcast_to(np.asarray(limit, dtype=float), np.shape(value))
+    out = [_expression(e) if not np.isfinite(b)
+           else sym.min(sym.max(_expression(e), -float(b)), float(b))
+           for e, b in zip(np.ravel(value), limits.flat)]
+    return np.array(out, dtype=object).reshape(np.shape(value))
 
 
 _NO_INTERNAL = np.zeros(0)
@@ -210,6 +224,8 @@ class SymbolicController(LawLayout, Diagram):
         x_desired0 = sym.MakeVectorVariable(2 * n, "x_d_0")
         with np.errstate(all="ignore"):
             initial = _latched_initialize(law, default, x0, x_desired0)
+        aliased = self._aliased_entries(law, x, x_desired, a_desired, default, initial)
+        self._aliased = aliased
         flag = sym.Variable("initialized")
         # An entry starts from a value other than the state's zero: flag it.
         self._flagged = {name for name, where in self._internal_slices.items()
@@ -217,6 +233,10 @@ class SymbolicController(LawLayout, Diagram):
                                     for e in initial[where])}
         self._where, states, current, start = {}, [control], [], n
         for name, where in self._internal_slices.items():
+            if name in aliased:  # the held control itself: no state, no second expression
+                self._where[name] = slice(0, n)
+                current.append(control)
+                continue
             size = where.stop - where.start
             z = sym.MakeVectorVariable(size, name)
             self._where[name] = slice(start, start + size)
@@ -242,7 +262,8 @@ class SymbolicController(LawLayout, Diagram):
             if part.size != where.stop - where.start:
                 raise ValueError(f"{type(law).__name__}.next_state: entry {name!r} has "
                                  f"{part.size} values, its layout {where.stop - where.start}")
-            dynamics += list(part)
+            if name not in aliased:
+                dynamics += list(part)
         if self._flagged:
             dynamics.append(1.0)
         inputs = [x, x_desired, a_desired] + ([x0, x_desired0] if self._latches else [])
@@ -273,6 +294,26 @@ class SymbolicController(LawLayout, Diagram):
         builder.ExportOutput(svs.get_output_port(0), "control")
         builder.BuildInto(self)
         self.set_name(f"{type(law).__name__}_cpp")
+
+    def _aliased_entries(self, law, x, x_desired, a_desired, default, initial):
+        """The entries, starting at zero, whose next value is the control itself (TDE's
+        delayed torque): they read the held control instead of keeping a copy of it, so the
+        control's expressions are evaluated once per tick (writing such an entry with
+        :meth:`set_internal_state` also sets the held control)."""
+        internal = (sym.MakeVectorVariable(default.size, "z") if default.size
+                    else np.zeros(0, dtype=object))
+        with np.errstate(all="ignore"):
+            u, parts = law.next_state(x, x_desired, a_desired, internal)
+        u = np.ravel(u)
+        aliased = set()
+        for (name, where), part in zip(self._internal_slices.items(), parts):
+            part = np.ravel(part)
+            starts_at_zero = all(_expression(e).EqualTo(sym.Expression(0.0))
+                                 for e in initial[where])
+            if (starts_at_zero and part.size == u.size
+                    and all(_expression(a).EqualTo(_expression(b)) for a, b in zip(part, u))):
+                aliased.add(name)
+        return aliased
 
     @property
     def law(self):

@@ -1,0 +1,286 @@
+"""The NAO paper's comparison (seed 001, section 5): TDE sliding mode against the stock PD servo.
+
+Per scenario (``straight``, ``right``, ``kicks``) and carpet seed, the stock servo (``pd``:
+``q_cmd = q_d``) and the TDE law through the torque-to-position transformer, three ways: the
+paper's gains (``Abar = 0.001``), the model-derived ``Abar`` (``abar_model = 0.5``, see
+:class:`~smclab.systems.controllers.tde_sliding_mode.TdeSmcGains`) with eq. 7's pairing, and
+the same with the alternative pairing ``(v(t) - v(t - delta)) / delta``. Measured: per-joint
+RMS tracking error after the first second (up to the fall, if any), falls, distance walked,
+torque saturation and the recovery time after each kick; what eq. 12 and the servo's pull over
+a hold ask of the law; and a period study (straight and kicks at 1 ms as well as 10 ms).
+Figures like the paper's figs. 4-15: tracking and tracking error of five joints, the variants
+side by side.
+
+Usage::
+
+    python -m smclab.experiments.nao_tde [--out DIR] [--quick] [--seed N]
+"""
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+
+from smclab.analysis.metrics import compute_metrics
+from smclab.analysis.plots import save_figure, side_by_side
+from smclab.diagrams import build_closed_loop, get_robot, run
+from smclab.diagrams.robots.nao import KICK
+from smclab.systems.controllers import TdeSmcGains
+
+__all__ = ["FIGURE_JOINTS", "VARIANTS", "abar_ratios", "compare", "comparison_section",
+           "kick_recovery", "torque_steps"]
+
+#: label -> (law, gains overrides): what is compared.
+VARIANTS = {
+    "PD (stock servo)": ("pd", None),
+    "TDE, paper Abar": ("tde", {}),
+    "TDE, model Abar": ("tde", {"abar_model": 0.5}),
+    "TDE, model Abar, v(t)-v(t-d)": ("tde", {"abar_model": 0.5, "current_acceleration": 1.0}),
+}
+#: The joints of the NAO paper's figs. 4-15.
+FIGURE_JOINTS = ("LHipPitch", "LKneePitch", "RKneePitch", "RAnklePitch", "RHipRoll")
+#: RMS windows start after the first second (standing, the ZMP moving onto a foot).
+TRANSIENT = 1.0
+
+
+def kick_recovery(result, kick_times=KICK["times"], before=1.0, hold=0.5):
+    """Seconds after each kick until the joint error settles back, per kick.
+
+    ``r(t) = ||q(t) - q_d(t)||`` over the joints; the band is the largest ``r`` over the
+    ``before`` seconds preceding the kick. The recovery time is 0 if ``r`` stays inside the
+    band for the second after the kick; otherwise the first instant after ``r``'s peak (in
+    that second) from which ``r`` stays inside the band for ``hold`` seconds. ``None`` where
+    the run ended (or fell) first.
+    """
+    t = result.time
+    r = np.linalg.norm(result.error, axis=1)
+    out = []
+    for kick in kick_times:
+        ahead, response = (t >= kick - before) & (t < kick), (t >= kick) & (t <= kick + 1.0)
+        if not ahead.any() or t[-1] < kick + 1.0:
+            out.append(None)
+            continue
+        band = float(r[ahead].max())
+        if np.all(r[response] <= band):
+            out.append(0.0)
+            continue
+        peak = np.flatnonzero(response)[np.argmax(r[response])]
+        settle = None
+        for k in range(peak, t.size):
+            if t[k] + hold > t[-1]:
+                break
+            if np.all(r[(t >= t[k]) & (t <= t[k] + hold)] <= band):
+                settle = float(t[k] - kick)
+                break
+        out.append(settle)
+    return out
+
+
+def compare(scenarios=None, duration=None, seed=0, progress=False, variants=None, given=None):
+    """``{scenario: {label: RunResult}}`` for the ``variants`` (labels of :data:`VARIANTS`,
+    default all); ``given`` (``{scenario: {label: RunResult}}``) holds runs already made."""
+    nao = get_robot("nao")
+    scenarios = nao.scenarios if scenarios is None else scenarios
+    variants = list(VARIANTS) if variants is None else list(variants)
+    given = given or {}
+    out = {}
+    for s in scenarios:
+        out[s] = {}
+        for label in variants:
+            law, gains = VARIANTS[label]
+            out[s][label] = given.get(s, {}).get(label) or run(
+                "nao", law, gains, scenario=s, duration=duration, seed=seed, progress=progress)
+    return out
+
+
+def abar_ratios(period=None):
+    """``(A_i, 0.001 / A_i)``: the NAO's joint inertias as the TDE law sees them behind the
+    servos (kg m^2), and the paper's ``Abar`` over them (the estimate's gain per tick)."""
+    nao = get_robot("nao")
+    loop = build_closed_loop("nao", "tde", duration=1.0)
+    inertia = nao.joint_inertia(loop.plant, loop.plan, loop.terrain, period or nao.period)
+    return inertia, TdeSmcGains().abar / inertia
+
+
+def torque_steps(result, t_start=TRANSIENT):
+    """Per joint, the median and 95th percentile of ``|u(t) - u(t - delta)|`` (N m) after
+    ``t_start``: how fast the walk's joint torques change from one tick to the next. Eq. 12
+    asks ``K2 Abar > |Delta H|``, and ``Delta H``, the lumped dynamics' change over one tick,
+    is of that size."""
+    steps = np.abs(np.diff(result.control[result.time > t_start], axis=0))
+    return np.percentile(steps, 50, axis=0), np.percentile(steps, 95, axis=0)
+
+
+def _limits():
+    loop = build_closed_loop("nao", "pd", duration=1.0)
+    return get_robot("nao").effort_limits(loop.plant)
+
+
+def _saturated(result, limits):
+    """Share of (sample, joint) pairs with ``|u| >= 0.99 limit``, after the first second and
+    up to the end (or the fall)."""
+    late = result.time > TRANSIENT
+    return float(np.mean(np.abs(result.control[late]) >= 0.99 * limits))
+
+
+def _rms(result):
+    return compute_metrics(result, min(TRANSIENT, float(result.time[-1]) / 2))["rms"]
+
+
+def _why(results, inertia, limits):
+    """Lines comparing what the walk asks of the torque per tick with what eq. 11's switching
+    term can give per tick at small sigma (``K2 Abar``, eq. 12)."""
+    pd = next(iter(results.values()))["PD (stock servo)"]
+    median, p95 = torque_steps(pd)
+    nao = get_robot("nao")
+    kp = nao.servo.kp_vector(pd.joint_names)
+    speed = np.percentile(np.abs(pd.v[pd.time > TRANSIENT]), 95, axis=0)
+    pull = kp * speed * nao.period / 2
+    paper = TdeSmcGains()
+    k2 = paper.k2
+    model = VARIANTS["TDE, model Abar"][1]["abar_model"] * inertia
+    return [
+        "Eq. 12 asks `K2 Abar > |Delta H|`. Under the stock servo the joint torques of this "
+        f"walk change by {median.min():.2f} to {median.max():.2f} N m per 10 ms (median over "
+        f"joints' ticks; 95th percentile {p95.min():.2f} to {p95.max():.2f}), and `Delta H` "
+        "changes alike. The switching term gives `K2 Abar` per tick at small sigma: "
+        f"{k2 * paper.abar:.3f} N m with the paper's Abar, {k2 * model.min():.3f} to "
+        f"{k2 * model.max():.3f} N m with the model's; it only grows (up to `1/d` = 100 times) "
+        "once |sigma| is of order 1 rad/s, i.e. once the error is already large.",
+        "",
+        "Behind the transformer the servo returns the law's torque at each sample, then pulls "
+        "the joint back to the sampled position over the hold: moving at `v` costs about "
+        "`Kp |v| delta / 2` of torque on average over a hold, which the law must add (TDE "
+        "sees it as damping in `H`, one tick late). At the walk's joint speeds (95th "
+        f"percentile {speed.min():.2f} to {speed.max():.2f} rad/s) that is "
+        f"{pull.min():.2f} to {pull.max():.2f} N m against effort limits of "
+        f"{limits.min():.2f}-{limits.max():.2f} N m; "
+        "the stock servo, whose spring pulls towards `q_d` instead, pays nothing of it. "
+        "`saturated` counts the logged samples at which a joint's torque is within 1 % of "
+        "its limit."]
+
+
+def _fmt_time(value):
+    return "-" if value is None else f"{value:.2f}"
+
+
+def comparison_section(out_dir, *, quick=False, seed=0, progress=False, link=None, given=None):
+    """Run :func:`compare`, write the figures into ``out_dir`` and return the Markdown.
+
+    ``link`` is the figures' folder as the Markdown file sees it (default ``out_dir``'s
+    name); ``given`` passes runs already made to :func:`compare`. ``quick``: 3 s horizons
+    and no pairing variant.
+    """
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    link = out_dir.name if link is None else link
+    duration = 3.0 if quick else None
+    labels = list(VARIANTS)[:3] if quick else list(VARIANTS)
+    results = compare(duration=duration, seed=seed, progress=progress, variants=labels,
+                      given=given)
+    inertia, ratio = abar_ratios()
+    limits = _limits()
+    lines = [
+        "## nao: TDE sliding mode against the stock PD servo (seed 001, second half)",
+        "",
+        f"Carpet seed {seed}, horizon {duration or get_robot('nao').default_duration:g} s, "
+        f"controller period 10 ms. RMS after {TRANSIENT:g} s (up to the fall). The TDE law "
+        "sees joint inertias A_i (apparent, loaded by the servo over one hold) of "
+        f"{inertia.min():.3f} to {inertia.max():.3f} kg m^2, so the paper's Abar = "
+        f"{TdeSmcGains().abar:g} corrects {100 * ratio.min():.1f} to {100 * ratio.max():.1f} "
+        "% of the estimate's acceleration error per tick; model Abar = "
+        f"{VARIANTS['TDE, model Abar'][1]['abar_model']:g} A_i corrects "
+        f"{100 * VARIANTS['TDE, model Abar'][1]['abar_model']:g} % where A_i is smallest, "
+        "less in stance.",
+        "",
+        *_why(results, inertia, limits),
+        "",
+        "| scenario | variant | fell | mean RMS (mrad) | worst RMS (mrad) | forward (m) | "
+        "left (m) | saturated (%) | kick recovery (s) |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    per_joint = []
+    for scenario, runs in results.items():
+        rms = {label: _rms(r) for label, r in runs.items()}
+        for label, result in runs.items():
+            values = np.array(list(rms[label].values()))
+            worst = max(rms[label], key=rms[label].get)
+            fell = f"at {result.fall_time:.2f} s" if result.fell else "no"
+            base = result.base_position
+            recovery = (", ".join(_fmt_time(x) for x in kick_recovery(result))
+                        if scenario == "kicks" else "-")
+            lines.append(f"| {scenario} | {label} | {fell} | {1e3 * values.mean():.1f} | "
+                         f"{1e3 * values.max():.1f} ({worst}) | "
+                         f"{base[-1, 0] - base[0, 0]:.3f} | {base[-1, 1] - base[0, 1]:.3f} | "
+                         f"{100 * _saturated(result, limits):.1f} | {recovery} |")
+        per_joint += [f"**{scenario}**, RMS per joint (mrad):", "",
+                      "| joint | " + " | ".join(labels) + " |",
+                      "|---|" + "---|" * len(labels)]
+        for joint in next(iter(runs.values())).joint_names:
+            per_joint.append(f"| {joint} | " + " | ".join(
+                f"{1e3 * rms[label][joint]:.1f}" for label in labels) + " |")
+        per_joint.append("")
+        for kind in ("tracking", "error"):
+            path = out_dir / f"{scenario}_{kind}.png"
+            save_figure(side_by_side(runs, FIGURE_JOINTS, kind,
+                                     f"nao/{scenario}: joint {kind}"), path)
+            per_joint.append(f"![{scenario} {kind}]({link}/{path.name})")
+        per_joint.append("")
+    lines += ["", "Kick recovery: seconds after each kick until the joint-error norm stays "
+              "for 0.5 s inside its largest value of the second before the kick; - where the "
+              "run ended or fell first.", ""]
+    if not quick:
+        lines += [*_period_study(results, seed, progress, out_dir, link), ""]
+    return "\n".join(lines + per_joint)
+
+
+#: The controller period of the period study (s), beside the NAO's 10 ms.
+STUDY_PERIOD = 0.001
+
+
+def _period_study(results, seed, progress, out_dir, link, scenarios=("straight", "kicks")):
+    """The walk at the NAO's 10 ms (``results``) and at :data:`STUDY_PERIOD`: how much of
+    TDE's deficit is the hold. Writes the error figures of the fast runs."""
+    lines = [f"Period study: the law, its hold and the log at 10 ms (above) and at "
+             f"{1e3 * STUDY_PERIOD:g} ms (the model Abar re-derived for the period):", "",
+             "| scenario | period (ms) | variant | fell | mean RMS (mrad) | "
+             "kick recovery (s) |", "|---|---|---|---|---|---|"]
+    figures = []
+    for scenario in scenarios:
+        for period in (None, STUDY_PERIOD):
+            fast = {}
+            for label, (law, gains) in VARIANTS.items():
+                result = results[scenario][label] if period is None else run(
+                    "nao", law, gains, scenario=scenario, seed=seed, period=period,
+                    progress=progress)
+                fast[label] = result
+                fell = f"at {result.fall_time:.2f} s" if result.fell else "no"
+                rms = np.array(list(_rms(result).values()))
+                recovery = (", ".join(_fmt_time(x) for x in kick_recovery(result))
+                            if scenario == "kicks" else "-")
+                lines.append(f"| {scenario} | {1e3 * (period or 0.01):g} | {label} | {fell} | "
+                             f"{1e3 * rms.mean():.1f} | {recovery} |")
+            if period is not None:
+                name = f"{scenario}_{1e3 * period:g}ms_error.png"
+                save_figure(side_by_side(fast, FIGURE_JOINTS, "error", f"nao/{scenario}: "
+                                         f"joint error, {1e3 * period:g} ms period"),
+                            out_dir / name)
+                figures.append(f"![{scenario} error, {1e3 * period:g} ms]({link}/{name})")
+    return lines + [""] + figures
+
+
+def main(argv=None):
+    """Run the comparison and write ``DIR/nao_tde.md`` and its figures."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, default=Path("results") / "nao_tde")
+    parser.add_argument("--quick", action="store_true", help="3 s horizons")
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args(argv)
+    text = comparison_section(args.out / "figures", quick=args.quick, seed=args.seed)
+    (args.out / "nao_tde.md").write_text(text + "\n")
+    print(text)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
