@@ -129,6 +129,8 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
     state = plant.get_state_output_port()
     joint_state = _joint_state(builder, plant, joints)
     reference = builder.AddNamedSystem("reference", plan.make_reference())
+    if reference.HasInputPort("plant_state"):  # a walking engine's online feedback
+        builder.Connect(state, reference.GetInputPort("plant_state"))
     stance = None
     if plan.stance is not None:
         stance = builder.AddNamedSystem("stance", TrajectorySource(plan.stance))

@@ -7,6 +7,7 @@ from pydrake.trajectories import PiecewisePolynomial
 from smclab.diagrams.robots.base import Plan, Robot
 from smclab.models.plants import make_nao_plant
 from smclab.models.terrain import Carpet
+from smclab.planning.nao.balance import BalanceGains, BalancedReference
 from smclab.planning.nao.ik import LEG_JOINTS
 from smclab.planning.nao.walk import WalkParameters, plan_walk
 from smclab.systems.actuators import PdServoGains
@@ -84,13 +85,21 @@ class Nao(Robot):
     def kinematics_plant(self):
         return make_nao_plant(None, self.plant_time_step)
 
+    walk = WalkParameters()
+    balance = BalanceGains()
+
+    def _reference(self, walk):
+        if not self.balance.active:
+            return TrajectoryReference(walk.trajectory)
+        return BalancedReference(walk, self.balance, self.kinematics_plant())
+
     def plan(self, scenario, duration, terrain):
-        params = WalkParameters()
+        params = self.walk
         # Plan on the carpet's mean height, so the feet land on average neither high nor low.
         walk = plan_walk(scenario, params, ground_height=terrain.max_height / 2)
         stance = np.column_stack([walk.swing != 1, walk.swing != 2]).astype(float)
         return Plan(
-            make_reference=lambda: TrajectoryReference(walk.trajectory),
+            make_reference=lambda: self._reference(walk),
             stance=PiecewisePolynomial.ZeroOrderHold(walk.times, stance.T),
             zmp_desired=lambda t: np.column_stack(
                 [np.interp(t, walk.times, walk.zmp_reference[:, i]) for i in range(2)]),

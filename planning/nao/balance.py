@@ -1,0 +1,198 @@
+"""The walking engine's online part: torso-attitude feedback on the stance legs' references.
+
+The plan keeps the torso level. A position-servoed NAO that rocks on its sole edges tilts as
+one rigid body with its stance foot, which the joint servos cannot see (the joint angles stay
+on the plan). Aldebaran's and B-Human's NAO walks close that loop in the engine with the
+torso's inertial unit; so does this one. Every law runs behind it alike: it changes the joint
+*references* (``desired_state``) that any law tracks, never a law's torque.
+
+With the torso's roll ``phi`` and pitch ``theta`` (from the floating base's orientation, the
+inertial unit's angles) and its angular velocity ``w`` (the gyro, world frame; the torso stays
+within a few degrees of level), each leg ``i`` planned on the ground with weight ``s_i``
+(0..1, ramped over :data:`RAMP` at lift-off and touch-down) gets
+
+- ankle pitch ``+= s_i (k_ankle theta + d_ankle w_y)``, ankle roll ``+= s_i (k_ankle phi +
+  d_ankle w_x)``: with the foot on the ground, a positive ankle pitch (roll) turns the body
+  backwards (to its left), against the measured tilt, and moves the CoP towards the side the
+  body leans to (the ankle strategy);
+- hip pitch ``+= s_i (k_hip theta + d_hip w_y)``, hip roll ``+= s_i (k_hip phi + d_hip w_x)``:
+  the same turn of the torso on the stance leg (the hip strategy);
+- the torso's planned position, shifted by ``-(k_com e + d_com e_dot)`` with ``e`` the CoM's
+  horizontal error from the plan relative to the stance feet, re-solved by the leg IK.
+
+The signs follow the NAO's joint axes (nao_v5.md joints table: the pitch axes along +y, the
+roll axes along +x). The feedback reads the plant's state at the law's samples (an inertial
+unit read by the DCM each 10 ms cycle); it has no state of its own.
+"""
+
+import dataclasses
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, Diagram, DiagramBuilder, LeafSystem
+from pydrake.systems.primitives import Adder
+from pydrake.trajectories import PiecewisePolynomial
+
+from smclab.planning.nao.ik import nao_legs_ik
+from smclab.systems.references import TrajectoryReference
+
+__all__ = ["RAMP", "BalanceGains", "BalancedReference", "WalkFeedback", "stance_weights"]
+
+#: Time over which a leg's stance weight ramps at lift-off and touch-down (s).
+RAMP = 0.04
+
+
+@dataclasses.dataclass(frozen=True)
+class BalanceGains:
+    """Gains of the engine's feedback: torso attitude (``k_*`` rad of joint reference per rad,
+    ``d_*`` per rad/s) and CoM (``k_com`` m of torso shift per m, ``d_com`` per m/s).
+
+    All zero turns the feedback off: the references are the plan's.
+    """
+
+    k_ankle: float = 0.0
+    d_ankle: float = 0.0
+    k_hip: float = 0.0
+    d_hip: float = 0.0
+    k_com: float = 0.0
+    d_com: float = 0.0
+
+    def __post_init__(self):
+        for field in dataclasses.fields(self):
+            value = getattr(self, field.name)
+            if not np.isfinite(value) or value < 0:
+                raise ValueError(f"{field.name} must be finite and >= 0, got {value!r}")
+
+    @property
+    def active(self):
+        """Whether any gain is non-zero."""
+        return any(getattr(self, f.name) for f in dataclasses.fields(self))
+
+
+def stance_weights(times, swing, ramp=RAMP):
+    """Per-leg stance weights ``(K, 2)`` (left, right) in [0, 1] as a first-order hold.
+
+    ``swing`` is the plan's 0/1/2 schedule; each 0/1 step of a leg's stance becomes a linear
+    ramp of ``ramp`` seconds, centred on the switch.
+    """
+    times = np.asarray(times, float)
+    stance = np.column_stack([swing != 1, swing != 2]).astype(float)
+    dt = float(times[1] - times[0]) if times.size > 1 else ramp
+    width = max(1, int(round(ramp / dt)))
+    kernel = np.ones(width) / width
+    padded = np.vstack([np.repeat(stance[:1], width, 0), stance, np.repeat(stance[-1:], width, 0)])
+    smooth = np.column_stack([np.convolve(padded[:, j], kernel, "same") for j in range(2)])
+    return PiecewisePolynomial.FirstOrderHold(times, smooth[width:-width].T)
+
+
+def _roll_pitch(quaternion):
+    w, x, y, z = quaternion
+    roll = np.arctan2(2 * (w * x + y * z), 1 - 2 * (x**2 + y**2))
+    pitch = np.arcsin(np.clip(2 * (w * y - z * x), -1.0, 1.0))
+    return roll, pitch
+
+
+class WalkFeedback(LeafSystem):
+    """Joint-reference corrections (2n: positions, then zero velocities) from the torso's
+    attitude and the CoM. Input ``plant_state``; output ``correction`` (direct feedthrough,
+    no state).
+
+    Parameters
+    ----------
+    walk : WalkPlan
+        The plan (its joint names in actuator order, torso, soles, CoM and swing schedule).
+    gains : BalanceGains
+    plant : MultibodyPlant
+        A bare copy of the robot's plant, for the measured CoM (its state is ``q`` then ``v``;
+        the base quaternion is ``q[0:4]``, its angular velocity ``v[0:3]``).
+    """
+
+    def __init__(self, walk, gains, plant):
+        super().__init__()
+        names = walk.joint_names
+        n = len(names)
+        self._walk, self._gains, self._plant = walk, gains, plant
+        self._context = plant.CreateDefaultContext()
+        self._nq = plant.num_positions()
+        self._weights = stance_weights(walk.times, walk.swing)
+        self._ankles = [plant.GetBodyByName(b) for b in ("l_ankle", "r_ankle")]
+        index = {name: k for k, name in enumerate(names)}
+        self._rows = []  # (leg, joint index, axis, gain, rate gain)
+        for leg, side in ((0, "L"), (1, "R")):
+            for joint, axis, k, d, sign in (
+                    ("AnklePitch", 1, gains.k_ankle, gains.d_ankle, 1.0),
+                    ("AnkleRoll", 0, gains.k_ankle, gains.d_ankle, 1.0),
+                    ("HipPitch", 1, gains.k_hip, gains.d_hip, 1.0),
+                    ("HipRoll", 0, gains.k_hip, gains.d_hip, 1.0)):
+                if side + joint in index:
+                    self._rows.append((leg, index[side + joint], axis, sign * k, sign * d))
+        self._n = n
+        self.DeclareVectorInputPort("plant_state", plant.num_positions() + plant.num_velocities())
+        self.DeclareVectorOutputPort("correction", BasicVector(2 * n), self._calc)
+
+    def _planned(self, t, array):
+        times = self._walk.times
+        return np.array([np.interp(t, times, array[:, i]) for i in range(array.shape[1])])
+
+    def _com_shift(self, t, x, weight):
+        """Torso shift (2,) against the CoM's error from the plan, relative to the stance feet."""
+        plant, context, walk = self._plant, self._context, self._walk
+        plant.SetPositionsAndVelocities(context, x)
+        com = plant.CalcCenterOfMassPositionInWorld(context)[:2]
+        vcom = plant.CalcCenterOfMassTranslationalVelocityInWorld(context)[:2]
+        share = weight / max(weight.sum(), 1e-9)
+        feet = sum(w * plant.EvalBodyPoseInWorld(context, b).translation()[:2]
+                   for w, b in zip(share, self._ankles))
+        planned_feet = (share[0] * self._planned(t, walk.left_sole[:, :2])
+                        + share[1] * self._planned(t, walk.right_sole[:, :2]))
+        error = (com - feet) - (self._planned(t, walk.com[:, :2]) - planned_feet)
+        rate = vcom - self._planned(t, walk.com_velocity[:, :2])
+        return -(self._gains.k_com * error + self._gains.d_com * rate)
+
+    def correction(self, t, plant_state):
+        """The position corrections (n,) at time ``t`` for ``plant_state``, in numpy."""
+        x = np.asarray(plant_state)
+        roll, pitch = _roll_pitch(x[:4])
+        angle = (roll, pitch)
+        rate = x[self._nq:self._nq + 2]
+        weight = np.clip(self._weights.value(t).ravel(), 0.0, 1.0)
+        out = np.zeros(self._n)
+        for leg, joint, axis, k, d in self._rows:
+            out[joint] += weight[leg] * (k * angle[axis] + d * rate[axis])
+        if self._gains.k_com or self._gains.d_com:
+            walk = self._walk
+            torso = self._planned(t, walk.torso)
+            left, right = self._planned(t, walk.left_sole), self._planned(t, walk.right_sole)
+            shifted = torso.copy()
+            shifted[:2] += self._com_shift(t, x, weight)
+            q = nao_legs_ik(np.vstack([torso, shifted]), np.vstack([left, left]),
+                            np.vstack([right, right]), check_limits=False)
+            out += np.delete(q[1] - q[0], 6)
+        return out
+
+    def _calc(self, context, output):
+        x = self.get_input_port(0).Eval(context)
+        value = np.zeros(2 * self._n)
+        value[:self._n] = self.correction(context.get_time(), x)
+        output.SetFromVector(value)
+
+
+class BalancedReference(Diagram):
+    """The plan's joint reference plus :class:`WalkFeedback`.
+
+    Input port ``plant_state``; output ports ``desired_state`` (2n) and
+    ``desired_acceleration`` (n, the plan's). Parameters as :class:`WalkFeedback`.
+    """
+
+    def __init__(self, walk, gains, plant):
+        super().__init__()
+        n = walk.trajectory.rows()
+        builder = DiagramBuilder()
+        plan = builder.AddNamedSystem("plan", TrajectoryReference(walk.trajectory))
+        feedback = builder.AddNamedSystem("walk_feedback", WalkFeedback(walk, gains, plant))
+        adder = builder.AddNamedSystem("add_correction", Adder(2, 2 * n))
+        builder.Connect(plan.GetOutputPort("desired_state"), adder.get_input_port(0))
+        builder.Connect(feedback.get_output_port(), adder.get_input_port(1))
+        builder.ExportInput(feedback.get_input_port(), "plant_state")
+        builder.ExportOutput(adder.get_output_port(), "desired_state")
+        builder.ExportOutput(plan.GetOutputPort("desired_acceleration"), "desired_acceleration")
+        builder.BuildInto(self)
