@@ -15,6 +15,8 @@ from ``t_start`` (the standing start is not walking) to the end, or to the fall.
 - ``heading_drift_per_metre``: ``|yaw change| / planar travel`` (rad/m);
 - ``clearance_min``, ``clearance_median``: lowest sole point above the ground under it at
   each planned swing's middle instant, smallest and median over the swings (m);
+- ``scuff_share``: share of planned swing samples in which the swing sole slides (its origin
+  faster than :data:`SLIDE` horizontally) within :data:`SCUFF` of the ground;
 - ``zmp_reference_offset``: median lateral distance of the ZMP reference from the measured
   stance sole's centre line during planned single support (m; the plan's own offset is
   :func:`smclab.planning.nao.walk.reference_offset`);
@@ -27,8 +29,12 @@ from smclab.analysis.walk import _robot, foot_poses, steps
 from smclab.models.terrain import Carpet
 from smclab.systems.support import stability_margin, support_polygon
 
-__all__ = ["TARGETS", "meets_targets", "torso_roll_pitch", "walk_quality"]
+__all__ = ["SCUFF", "SLIDE", "TARGETS", "meets_targets", "torso_roll_pitch", "walk_quality"]
 
+#: A swing sole this close to the ground (m) scuffs the carpet.
+SCUFF = 1.5e-3
+#: Horizontal speed (m/s) above which a swing foot near the ground slides over it.
+SLIDE = 0.05
 #: Issue 10's targets: measure -> (bound, "max" or "min").
 TARGETS = {
     "zmp_rms": (0.02, "max"),
@@ -136,11 +142,18 @@ def walk_quality(result, t_start=1.0, inside=0.01):
     out["heading_drift"] = drift
     out["heading_drift_per_metre"] = drift / travel if travel > 0.01 else float("nan")
     ground = _ground(result)
-    clearance = []
+    clearance, swinging, scuffing = [], 0, 0
     for j, first, end in _swings(stance):
-        middle = (first + end) // 2
-        points = corners[result.feet[j]][middle]
-        clearance.append(float(np.min(points[:, 2] - ground(points[:, 0], points[:, 1]))))
+        points = corners[result.feet[j]][first:end + 1]
+        height = np.min(points[..., 2] - ground(points[..., 0], points[..., 1]), axis=1)
+        clearance.append(float(height[(end - first) // 2]))
+        origin = poses[result.feet[j]][1][first:end + 1, :2]
+        times = result.time[rows[first:end + 1]]
+        speed = (np.linalg.norm(np.gradient(origin, times, axis=0), axis=1) if times.size > 1
+                 else np.zeros(times.size))
+        swinging += height.size
+        scuffing += int(np.sum((height < SCUFF) & (speed > SLIDE)))
+    out["scuff_share"] = scuffing / swinging if swinging else float("nan")
     out["clearance_min"] = float(min(clearance)) if clearance else float("nan")
     out["clearance_median"] = float(np.median(clearance)) if clearance else float("nan")
     out["swings"] = len(clearance)

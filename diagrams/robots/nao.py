@@ -86,7 +86,7 @@ class Nao(Robot):
         return make_nao_plant(None, self.plant_time_step)
 
     walk = WalkParameters()
-    balance = BalanceGains()
+    balance = BalanceGains(k_ankle=1.0, d_ankle=0.05, d_com=0.05)
 
     def _reference(self, walk):
         if not self.balance.active:

@@ -1,24 +1,40 @@
 """Feet trajectories of a footstep plan: stance feet fixed, swing feet on a smooth arc.
 
-The swing foot's height follows the bump ``h 64 t^3 (1 - t)^3``
-(:func:`smclab.planning.curves.swing_bump`, ``t`` the normalised swing time) and its horizontal
-motion the minimum-jerk quintic ``s = 10 u^3 - 15 u^4 + 6 u^5``
-(:func:`smclab.planning.curves.minimum_jerk`) over the middle part ``u = (t - a) / (b - a)`` of
-the swing (:data:`HORIZONTAL_WINDOW`): both start and end with zero velocity and acceleration,
-and the foot rises before it moves and lands vertically, so a foot that sags a few millimetres
-under its servo does not drag on the carpet."""
+The swing foot's height rises over the first ``lift`` of the normalised swing time ``t``, holds
+the clearance ``h``, and comes down over the last ``lift``, each part the minimum-jerk quintic
+(:func:`smclab.planning.curves.minimum_jerk`). Its horizontal motion is the same quintic over
+the middle part ``u = (t - a) / (b - a)`` of the swing (:data:`HORIZONTAL_WINDOW`). Every part
+starts and ends with zero velocity and acceleration; the foot rises before it moves and lands
+vertically. With ``lift = 0.35`` the sole is at 40 % of ``h`` (8 mm at 20 mm) when it starts to
+move forward; the bump ``64 t^3 (1 - t)^3`` used before gave 13 % (2.7 mm), and the foot scuffed
+the carpet for about a third of each swing."""
 
 import numpy as np
 
-from smclab.planning.curves import minimum_jerk, swing_bump
+from smclab.planning.curves import minimum_jerk
 
-__all__ = ["HORIZONTAL_WINDOW", "feet_trajectories"]
+__all__ = ["HORIZONTAL_WINDOW", "LIFT", "feet_trajectories", "lift_profile"]
 
 #: Fractions of the swing time between which the foot moves horizontally.
 HORIZONTAL_WINDOW = (0.15, 0.85)
+#: Default fraction of the swing time over which the foot rises (and, at the end, lands).
+LIFT = 0.35
 
 
-def feet_trajectories(plan, times, clearance, ground_height=0.0):
+def lift_profile(tau, lift=LIFT):
+    """Swing height over the clearance (0..1) at normalised swing times ``tau``.
+
+    Minimum-jerk rise over ``[0, lift]``, 1 in between, minimum-jerk descent over
+    ``[1 - lift, 1]``; ``lift`` in ``(0, 0.5]``.
+    """
+    if not 0 < lift <= 0.5:
+        raise ValueError(f"lift must lie in (0, 0.5], got {lift!r}")
+    tau = np.clip(np.asarray(tau, dtype=float), 0.0, 1.0)
+    rise = minimum_jerk(np.minimum(tau, 1 - tau) / lift)[0]
+    return np.where(np.minimum(tau, 1 - tau) >= lift, 1.0, rise)
+
+
+def feet_trajectories(plan, times, clearance, ground_height=0.0, lift=LIFT):
     """Ankle-frame positions of both feet at ``times``.
 
     Parameters
@@ -29,6 +45,8 @@ def feet_trajectories(plan, times, clearance, ground_height=0.0):
         Peak height of the sole above the ground during a swing (m).
     ground_height : float
         Height of the sole plane at rest (m).
+    lift : float
+        Fraction of the swing time to rise, and to land (:func:`lift_profile`).
 
     Returns
     -------
@@ -53,7 +71,7 @@ def feet_trajectories(plan, times, clearance, ground_height=0.0):
         a, b = HORIZONTAL_WINDOW
         s = minimum_jerk((tau[during] - a) / (b - a))[0][:, np.newaxis]
         xyz[during, :2] = start + s * (target - start)
-        xyz[during, 2] = ground_height + clearance * swing_bump(tau[during])
+        xyz[during, 2] = ground_height + clearance * lift_profile(tau[during], lift)
         xyz[after, :2] = target
         swing[during] = 1 if step.foot == "left" else 2
     feet["swing"] = swing

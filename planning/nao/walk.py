@@ -6,11 +6,19 @@ all available), the stance schedule, the planned CoM and ZMP. The torso is kept 
 constant height; its horizontal position is the CoM plan minus the CoM's offset from the torso,
 which depends on the legs' posture and is refined by re-evaluating the model's true CoM on the
 IK solution (``com_iterations`` fixed-point passes).
+
+The cart-table model leaves out the legs' own motion: the swing leg's angular momentum and the
+difference between the CoM's and the cart's accelerations. With ``zmp_iterations`` passes the
+plan is corrected as in Kajita 2003 (section 4): the multibody ZMP of the planned motion is
+computed on the model, and the preview controller runs again on the reference shifted by the
+multibody ZMP's error from the cart-table one, so that the whole robot's ZMP (not the cart's)
+tracks the reference.
 """
 
 import dataclasses
 
 import numpy as np
+from pydrake.math import RigidTransform
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.planning import ZmpPlanner
@@ -19,13 +27,19 @@ from pydrake.trajectories import PiecewisePolynomial
 from smclab.models import configure_parser, model_url
 from smclab.planning.nao.footsteps import GaitTiming, check_reach, plan_footsteps
 from smclab.planning.nao.ik import FOOT_HEIGHT, HIP_OFFSET, LEG_JOINTS, nao_legs_ik
-from smclab.planning.nao.preview import PreviewController
+from smclab.planning.nao.preview import GRAVITY, PreviewController
 from smclab.planning.nao.swing import feet_trajectories
-from smclab.planning.nao.zmp_reference import sole_support_polygon, zmp_reference
+from smclab.planning.nao.zmp_reference import (
+    SOLE_CENTRE,
+    ZMP_FORWARD,
+    ZMP_INWARD,
+    sole_support_polygon,
+    zmp_reference,
+)
 from smclab.systems.support import stability_margin
 
-__all__ = ["ACTUATED_LEG_JOINTS", "WalkParameters", "WalkPlan", "plan_walk", "zmp_margins",
-           "zmp_planner_com"]
+__all__ = ["ACTUATED_LEG_JOINTS", "WalkParameters", "WalkPlan", "plan_walk", "reference_offset",
+           "zmp_margins", "zmp_planner_com"]
 
 #: The 11 actuated leg joints (RHipYawPitch follows LHipYawPitch through the coupler), in the
 #: plant's actuator order.
@@ -41,17 +55,22 @@ class WalkParameters:
     step_length : float
         Forward offset of the swing foot ahead of the stance foot (``straight``, ``kicks``).
     side_step : float
-        Lateral step of the right foot (``right``; the left foot then closes).
+        Lateral step of the right foot (``right``; the left foot then closes). 25 mm: with
+        the ZMP at the sole's centre, 30 mm already needs RAnkleRoll beyond its 0.398 rad
+        limit in the first swing.
     num_steps : int
         Steps in the plan.
     clearance : float
         Peak sole height during a swing (NAO-like 15-20 mm; 20 mm clears the servo's sag
         and the carpet's 3 mm bumps).
+    swing_lift : float
+        Fraction of a swing spent rising, and landing (:func:`~smclab.planning.nao.swing.
+        lift_profile`).
     zmp_forward, zmp_inward : float
         Where the ZMP reference sits on a stance sole: ahead of the ankle and towards the
-        other foot (m). 25 mm inward (13 mm from the sole's inner edge) shrinks the lateral
-        sway and the hip-roll demands; at the sole's centre the stock-PD walk rocked
-        sideways and fell within five steps.
+        other foot (m). Default: the sole's centre (25 mm ahead, 6 mm outwards), the point
+        farthest from every sole edge. (It used to sit 25 mm inwards, 8 mm from the contact
+        hull's inner edge, which left no room for the CoP to stay 1 cm inside the sole.)
     hip_height : float
         Vertical distance from the hip joints to the ankle joints; below the stretched leg's
         0.2029 m so the knees stay bent (NAO walks with bent knees).
@@ -60,18 +79,22 @@ class WalkParameters:
         Planning sample time: the preview controller's step and the spline's knot spacing.
     com_iterations : int
         Passes refining the torso position with the model's true CoM.
+    zmp_iterations : int
+        Multibody ZMP correction passes (Kajita 2003, section 4).
     """
 
     step_length: float = 0.035
-    side_step: float = 0.035
+    side_step: float = 0.025
     num_steps: int = 24
     clearance: float = 0.02
+    swing_lift: float = 0.35
     hip_height: float = 0.185
-    zmp_forward: float = 0.02
-    zmp_inward: float = 0.025
+    zmp_forward: float = ZMP_FORWARD
+    zmp_inward: float = ZMP_INWARD
     timing: GaitTiming = dataclasses.field(default_factory=GaitTiming)
     dt: float = 0.01
     com_iterations: int = 2
+    zmp_iterations: int = 2
 
     def __post_init__(self):
         # Bounds from the leg geometry: THIGH + TIBIA = 0.2029 m stretched; the knee folds to
@@ -79,6 +102,7 @@ class WalkParameters:
         check_reach("hip_height", self.hip_height, 0.15, 0.200)
         check_reach("clearance", self.clearance, 0.0, 0.04)
         check_reach("dt", self.dt, 1e-3, 0.05)
+        check_reach("swing_lift", self.swing_lift, 0.05, 0.5)
 
 
 @dataclasses.dataclass
@@ -94,8 +118,15 @@ class WalkPlan:
         Cubic spline through ``q`` (11 x 1), zero velocity at both ends.
     com, com_velocity : (K, 3) ndarray
         Planned CoM (x, y from the preview controller; z the LIPM height).
-    zmp_reference, zmp_planned : (K, 2) ndarray
-        The reference and the cart-table ZMP of the CoM plan.
+    zmp_reference : (K, 2) ndarray
+        The ZMP reference.
+    zmp_planned : (K, 2) ndarray
+        The cart-table ZMP of the CoM plan; it tracks ``zmp_reference + zmp_correction``.
+    zmp_correction : (K, 2) ndarray
+        Shift of the reference handed to the preview controller by the multibody passes
+        (zero without them).
+    zmp_multibody : (K, 2) ndarray
+        The ZMP of the planned motion on the full model (it tracks ``zmp_reference``).
     torso : (K, 3) ndarray
         Torso origin in world.
     left_sole, right_sole : (K, 3) ndarray
@@ -113,6 +144,8 @@ class WalkPlan:
     com_velocity: np.ndarray
     zmp_reference: np.ndarray
     zmp_planned: np.ndarray
+    zmp_correction: np.ndarray
+    zmp_multibody: np.ndarray
     torso: np.ndarray
     left_sole: np.ndarray
     right_sole: np.ndarray
@@ -146,6 +179,7 @@ class _ComModel:
         self.context = self.plant.CreateDefaultContext()
         self.joints = [self.plant.GetJointByName(name) for name in LEG_JOINTS]
         self.torso = self.plant.GetBodyByName("torso")
+        self.mass = self.plant.CalcTotalMass(self.context)
 
     def offsets(self, q12):
         """CoM minus torso origin (K, 3) for level-torso postures ``q12`` (K, 12)."""
@@ -156,6 +190,35 @@ class _ComModel:
             out[k] = self.plant.CalcCenterOfMassPositionInWorld(self.context)
         # The default floating-base pose is the identity, so the world CoM is the offset.
         return out
+
+    def zmp(self, torso, q12, dt, ground_height):
+        """Multibody ZMP (K, 2) of the level-torso motion ``torso`` (K, 3), ``q12`` (K, 12).
+
+        ``p = c - (c_z - z_g) c_dd / (g + c_zdd) + (-Ldot_y, Ldot_x) / (m (g + c_zdd))`` with
+        ``c`` the CoM and ``L`` the angular momentum about it, by central differences.
+        """
+        plant = self.plant
+        context = plant.CreateDefaultContext()  # offsets() relies on the identity base pose
+        q = np.empty((torso.shape[0], plant.num_positions()))
+        for k in range(torso.shape[0]):
+            plant.SetFreeBodyPose(context, self.torso, RigidTransform(torso[k]))
+            for joint, angle in zip(self.joints, q12[k]):
+                joint.set_angle(context, angle)
+            q[k] = plant.GetPositions(context)
+        qdot = np.gradient(q, dt, axis=0)
+        com, momentum = np.empty((q.shape[0], 3)), np.empty((q.shape[0], 3))
+        for k in range(q.shape[0]):
+            plant.SetPositions(context, q[k])
+            plant.SetVelocities(context, plant.MapQDotToVelocity(context, qdot[k]))
+            com[k] = plant.CalcCenterOfMassPositionInWorld(context)
+            momentum[k] = plant.CalcSpatialMomentumInWorldAboutPoint(context, com[k]).rotational()
+        accel = np.gradient(np.gradient(com, dt, axis=0), dt, axis=0)
+        rate = np.gradient(momentum, dt, axis=0)
+        weight = self.mass * (GRAVITY + accel[:, 2])
+        height = com[:, 2] - ground_height
+        return np.column_stack([
+            com[:, 0] - height * accel[:, 0] * self.mass / weight - rate[:, 1] / weight,
+            com[:, 1] - height * accel[:, 1] * self.mass / weight + rate[:, 0] / weight])
 
 
 def plan_walk(scenario="straight", params=None, ground_height=0.0):
@@ -187,7 +250,8 @@ def plan_walk(scenario="straight", params=None, ground_height=0.0):
                                    step_length=params.step_length, timing=params.timing)
     dt = params.dt
     times = np.arange(0.0, footsteps.duration + dt / 2, dt)
-    feet = feet_trajectories(footsteps, times, params.clearance, ground_height)
+    feet = feet_trajectories(footsteps, times, params.clearance, ground_height,
+                             params.swing_lift)
     zmp_ref = zmp_reference(footsteps, times, params.zmp_forward, params.zmp_inward)
     torso_z = ground_height + FOOT_HEIGHT + params.hip_height - HIP_OFFSET["left"][2]
     model = _ComModel()
@@ -208,13 +272,19 @@ def plan_walk(scenario="straight", params=None, ground_height=0.0):
     com_height = torso_z + offset0[2] - ground_height
     preview = PreviewController(dt=dt, com_height=com_height)
     start = np.array([zmp_ref[0], [0.0, 0.0], [0.0, 0.0]])
-    com_xy, com_v, _, zmp_planned = preview.plan(zmp_ref, start)
-    torso = np.column_stack([com_xy - offset0[:2], np.full(times.size, torso_z)])
-    q12 = solve(torso)
-    for _ in range(int(params.com_iterations)):
-        offsets = model.offsets(q12)
-        torso[:, :2] = com_xy - offsets[:, :2]
+    correction = np.zeros_like(zmp_ref)
+    for npass in range(int(params.zmp_iterations) + 1):
+        com_xy, com_v, _, zmp_planned = preview.plan(zmp_ref + correction, start)
+        torso = np.column_stack([com_xy - offset0[:2], np.full(times.size, torso_z)])
         q12 = solve(torso)
+        for _ in range(int(params.com_iterations)):
+            offsets = model.offsets(q12)
+            torso[:, :2] = com_xy - offsets[:, :2]
+            q12 = solve(torso)
+        zmp_multibody = model.zmp(torso, q12, dt, ground_height)
+        if npass < params.zmp_iterations:
+            # Kajita 2003, section 4: shift the reference by the multibody ZMP's error.
+            correction -= zmp_multibody - zmp_ref
     q11 = np.delete(q12, 6, axis=1)
     zero = np.zeros((11, 1))
     trajectory = PiecewisePolynomial.CubicWithContinuousSecondDerivatives(times, q11.T, zero,
@@ -223,6 +293,7 @@ def plan_walk(scenario="straight", params=None, ground_height=0.0):
     com_velocity = np.column_stack([com_v, np.zeros(times.size)])
     return WalkPlan(times=times, q=q11, trajectory=trajectory, com=com,
                     com_velocity=com_velocity, zmp_reference=zmp_ref, zmp_planned=zmp_planned,
+                    zmp_correction=correction, zmp_multibody=zmp_multibody,
                     torso=torso, left_sole=feet["left"], right_sole=feet["right"],
                     swing=feet["swing"], footsteps=footsteps, com_height=float(com_height))
 
@@ -230,14 +301,27 @@ def plan_walk(scenario="straight", params=None, ground_height=0.0):
 def zmp_margins(plan, zmp=None):
     """Signed distance (m, > 0 inside) of the planned ZMP to the support polygon, per sample.
 
-    ``zmp`` defaults to the cart-table ZMP of the CoM plan (``plan.zmp_planned``).
+    ``zmp`` defaults to the multibody ZMP of the planned motion (``plan.zmp_multibody``).
     """
-    zmp = plan.zmp_planned if zmp is None else zmp
+    zmp = plan.zmp_multibody if zmp is None else zmp
     margins = np.empty(plan.times.size)
     for k in range(plan.times.size):
         feet = {"left": plan.left_sole[k, :2], "right": plan.right_sole[k, :2]}
         margins[k] = stability_margin(zmp[k], sole_support_polygon(feet, plan.swing[k]))
     return margins
+
+
+def reference_offset(plan):
+    """Largest lateral distance (m) of the ZMP reference from the stance sole's centre line
+    during single support (the feet never turn, so that line runs along x)."""
+    single = plan.swing > 0
+    if not np.any(single):
+        return float("nan")
+    sign = np.where(plan.swing[single] == 2, 1.0, -1.0)  # left stance: centre outwards at +y
+    stance_y = np.where(plan.swing[single] == 2, plan.left_sole[single, 1],
+                        plan.right_sole[single, 1])
+    centre = stance_y + sign * SOLE_CENTRE[1]
+    return float(np.max(np.abs(plan.zmp_reference[single, 1] - centre)))
 
 
 def zmp_planner_com(plan, r=1e-5):

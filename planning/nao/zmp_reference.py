@@ -10,16 +10,19 @@ import numpy as np
 
 from smclab.systems.support import support_polygon
 
-__all__ = ["SOLE_BOX", "sole_support_polygon", "zmp_reference"]
+__all__ = ["SOLE_BOX", "SOLE_CENTRE", "ZMP_FORWARD", "ZMP_INWARD", "sole_support_polygon", "zmp_reference"]
 
 #: Sole rectangle of the left foot in its ankle frame, x0 x1 y0 y1 (nao_v5.md "Feet"); the right
 #: one is mirrored in y.
 SOLE_BOX = (-0.055, 0.105, -0.038, 0.050)
-#: Where the ZMP reference sits on a stance sole by default, relative to the ankle (m): 2 cm
-#: ahead of the ankle, near the sole's centre and its FSR pattern (nao_v5.md "Feet"), and
-#: ``inward`` towards the other foot (a smaller lateral sway).
-ZMP_FORWARD = 0.02
-ZMP_INWARD = 0.0
+#: The sole's centre in the left ankle frame (x, y), m: also the centre of the four contact
+#: spheres' hull (nao_v5.urdf). Its y is 6 mm outwards of the ankle.
+SOLE_CENTRE = ((SOLE_BOX[0] + SOLE_BOX[1]) / 2, (SOLE_BOX[2] + SOLE_BOX[3]) / 2)
+#: Where the ZMP reference sits on a stance sole by default, relative to the ankle (m): at the
+#: sole's centre, ``forward`` ahead of the ankle and ``inward`` towards the other foot
+#: (negative: outwards).
+ZMP_FORWARD = SOLE_CENTRE[0]
+ZMP_INWARD = -SOLE_CENTRE[1]
 
 
 def _sole_corners(foot, xy):
