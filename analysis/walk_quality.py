@@ -5,7 +5,8 @@ schedule and ZMP reference, the measured ZMP and contact CoP, and the foot poses
 kinematics of the robot's own plant (:func:`smclab.analysis.walk.foot_poses`). Samples count
 from ``t_start`` (the standing start is not walking) to the end, or to the fall.
 
-- ``zmp_rms``: RMS distance of the measured ZMP from the plan's ZMP reference (m);
+- ``zmp_rms``: RMS distance of the measured ZMP from the plan's ZMP reference (m), and the
+  same over planned single (``zmp_rms_single``) and double support (``zmp_rms_double``);
 - ``cop_inside_share``: share of planned single support with the CoP at least ``inside`` (m)
   within the stance sole's contact hull; a loaded swing foot or a stance foot rocking on an
   edge puts it outside;
@@ -111,8 +112,11 @@ def walk_quality(result, t_start=1.0, inside=0.01):
     out = {"fell": bool(result.fell),
            "fall_time": float(result.fall_time) if result.fell else None}
     error = np.linalg.norm(result.zmp[rows] - result.zmp_desired[rows], axis=1)
-    error = error[np.isfinite(error)]
-    out["zmp_rms"] = float(np.sqrt(np.mean(error**2))) if error.size else float("nan")
+    support = stance.sum(axis=1)
+    for key, keep in (("zmp_rms", support >= 0), ("zmp_rms_single", support == 1),
+                      ("zmp_rms_double", support == 2)):
+        part = error[keep & np.isfinite(error)]
+        out[key] = float(np.sqrt(np.mean(part**2))) if part.size else float("nan")
     # Planned single support: the CoP against the stance sole, the reference against its line.
     single = np.flatnonzero(stance.sum(axis=1) == 1)
     inside_count, offsets = 0, []

@@ -5,6 +5,7 @@ import numpy as np
 from smclab.analysis.plots import plot_run, save_figure, subplots
 from smclab.diagrams import get_robot, run
 from smclab.diagrams.robots.nao import KICK
+from smclab.experiments.nao_walk import SEEDS, walk_quality_section
 from smclab.experiments.setups import Setup, run_metrics
 from smclab.planning.nao.walk import plan_walk, zmp_margins, zmp_planner_com
 from smclab.systems.actuators import PdServoGains
@@ -65,9 +66,10 @@ def reproduce_nao(out_dir, *, quick=False, progress=None):
     """Run the three scenarios with the stock PD servo; return the report's Markdown section."""
     out_dir.mkdir(parents=True, exist_ok=True)
     duration = 3.0 if quick else DEFAULT_DURATION
-    rows, figures = [], []
+    rows, figures, results = [], [], {}
     for scenario in SCENARIOS:
         result = run("nao", "pd", scenario=scenario, duration=duration, progress=progress)
+        results[(scenario, 0)] = result
         folder = out_dir / scenario
         folder.mkdir(parents=True, exist_ok=True)
         result.save(folder / "run.npz")
@@ -111,6 +113,8 @@ def reproduce_nao(out_dir, *, quick=False, progress=None):
         f"torso's back at t = {', '.join(f'{t:g}' for t in KICK['times'])} s.",
         "",
         *figures,
+        "",
+        *walk_quality_section("pd", (0,) if quick else SEEDS, duration, results, progress),
     ])
 
 

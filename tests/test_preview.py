@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from smclab.planning.nao.preview import GRAVITY, PreviewController
-from smclab.planning.nao.walk import plan_walk, zmp_margins, zmp_planner_com
+from smclab.planning.nao.walk import WalkParameters, plan_walk, zmp_margins, zmp_planner_com
 
 #: Largest CoM difference accepted between the preview controller and Drake's ZmpPlanner (m).
 #: Both track the same ZMP reference closely (preview: Qe = 1, R = 1e-6 on the jerk; Drake's
@@ -18,7 +18,11 @@ def plan(request):
     return plan_walk(request.param)
 
 
-def test_preview_com_agrees_with_drake_zmp_planner(plan):
+@pytest.mark.parametrize("scenario", ["straight", "right"])
+def test_preview_com_agrees_with_drake_zmp_planner(scenario):
+    # The preview controller against Drake's on the sawtooth reference itself; the multibody
+    # passes add sharp corrections that the two planners' different weights smooth apart.
+    plan = plan_walk(scenario, WalkParameters(zmp_iterations=0))
     drake_com = zmp_planner_com(plan)
     deviation = np.max(np.abs(drake_com - plan.com[:, :2]))
     assert deviation < ZMP_PLANNER_TOLERANCE
@@ -32,7 +36,22 @@ def test_planned_zmp_stays_inside_the_support_polygon(plan):
 
 
 def test_planned_zmp_tracks_the_reference(plan):
-    assert np.max(np.abs(plan.zmp_planned - plan.zmp_reference)) < 0.01
+    # The cart-table ZMP tracks the reference handed to the preview controller, and the whole
+    # model's ZMP of the planned motion tracks the ZMP reference itself (Kajita 2003, sec. 4).
+    handed = plan.zmp_planned - plan.zmp_reference - plan.zmp_correction
+    assert np.sqrt(np.mean(np.sum(handed**2, axis=1))) < 0.005
+    assert np.max(np.abs(plan.zmp_multibody - plan.zmp_reference)) < 0.01
+
+
+def test_multibody_passes_correct_the_cart_table_plan():
+    def error(iterations):
+        walk = plan_walk("straight", WalkParameters(zmp_iterations=iterations))
+        rows = walk.times > 1.0
+        return np.sqrt(np.mean(np.sum((walk.zmp_multibody - walk.zmp_reference)[rows] ** 2, 1)))
+
+    uncorrected, corrected = error(0), error(2)
+    assert uncorrected > 0.008  # the legs' own motion: about 12 mm RMS off the reference
+    assert corrected < 0.25 * uncorrected
 
 
 def test_cart_table_output_is_com_minus_height_over_g_times_acceleration():

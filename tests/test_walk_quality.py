@@ -75,6 +75,8 @@ def test_zmp_rms_cop_share_and_reference_offset_by_hand(standing):
     result = _result(plant, [q0] * N, stance, cop, desired, zmp)
     m = walk_quality(result, t_start=0.0)
     assert m["zmp_rms"] == pytest.approx(0.005, abs=1e-12)
+    assert m["zmp_rms_single"] == pytest.approx(0.005, abs=1e-12)
+    assert np.isnan(m["zmp_rms_double"])  # no double support in this run
     assert m["cop_inside_share"] == pytest.approx(30 / 40)
     assert m["zmp_reference_offset"] == pytest.approx(0.002, abs=1e-9)
     assert not m["fell"] and m["stance_tilt_p95"] == pytest.approx(0.0, abs=1e-9)

@@ -1,5 +1,7 @@
 """The NAO paper's humanoid (NAO V5, seed 001) as a robot description."""
 
+import dataclasses
+
 import numpy as np
 from pydrake.math import RigidTransform
 from pydrake.trajectories import PiecewisePolynomial
@@ -7,7 +9,7 @@ from pydrake.trajectories import PiecewisePolynomial
 from smclab.diagrams.robots.base import Plan, Robot
 from smclab.models.plants import make_nao_plant
 from smclab.models.terrain import Carpet
-from smclab.planning.nao.balance import BalanceGains, BalancedReference
+from smclab.planning.nao.balance import BalancedReference, BalanceGains
 from smclab.planning.nao.ik import LEG_JOINTS
 from smclab.planning.nao.walk import WalkParameters, plan_walk
 from smclab.systems.actuators import PdServoGains
@@ -86,6 +88,9 @@ class Nao(Robot):
         return make_nao_plant(None, self.plant_time_step)
 
     walk = WalkParameters()
+    #: The walking engine's feedback (planning/nao/balance.py), measured over carpet seeds
+    #: 0-4 in all three scenarios (experiments/nao_walk.py): without it the stock-PD walk
+    #: rocked on its sole edges (torso +-6-8 deg, ZMP 10 cm RMS from the plan).
     balance = BalanceGains(k_ankle=1.0, d_ankle=0.05, d_com=0.05)
 
     def _reference(self, walk):
@@ -110,9 +115,13 @@ class Nao(Robot):
                 "walk": {"step_length": params.step_length, "side_step": params.side_step,
                          "num_steps": params.num_steps, "clearance": params.clearance,
                          "hip_height": params.hip_height, "step_period": params.timing.period,
+                         "zmp_forward": params.zmp_forward, "zmp_inward": params.zmp_inward,
+                         "swing_lift": params.swing_lift,
+                         "zmp_iterations": params.zmp_iterations,
                          "double_support": params.timing.double_support,
                          "com_height": walk.com_height,
-                         "land_times": [s.land_time for s in walk.footsteps.steps]}})
+                         "land_times": [s.land_time for s in walk.footsteps.steps]},
+                "balance": dataclasses.asdict(self.balance)})
 
     def set_initial_state(self, plant, plant_context, plan, terrain):
         """Stand on the plan's first posture, soles just touching the carpet."""

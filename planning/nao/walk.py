@@ -25,6 +25,7 @@ from pydrake.planning import ZmpPlanner
 from pydrake.trajectories import PiecewisePolynomial
 
 from smclab.models import configure_parser, model_url
+from smclab.planning.curves import minimum_jerk
 from smclab.planning.nao.footsteps import GaitTiming, check_reach, plan_footsteps
 from smclab.planning.nao.ik import FOOT_HEIGHT, HIP_OFFSET, LEG_JOINTS, nao_legs_ik
 from smclab.planning.nao.preview import GRAVITY, PreviewController
@@ -273,6 +274,7 @@ def plan_walk(scenario="straight", params=None, ground_height=0.0):
     preview = PreviewController(dt=dt, com_height=com_height)
     start = np.array([zmp_ref[0], [0.0, 0.0], [0.0, 0.0]])
     correction = np.zeros_like(zmp_ref)
+    fade_in = minimum_jerk(times / (params.timing.initial / 2))[0]
     for npass in range(int(params.zmp_iterations) + 1):
         com_xy, com_v, _, zmp_planned = preview.plan(zmp_ref + correction, start)
         torso = np.column_stack([com_xy - offset0[:2], np.full(times.size, torso_z)])
@@ -283,8 +285,9 @@ def plan_walk(scenario="straight", params=None, ground_height=0.0):
             q12 = solve(torso)
         zmp_multibody = model.zmp(torso, q12, dt, ground_height)
         if npass < params.zmp_iterations:
-            # Kajita 2003, section 4: shift the reference by the multibody ZMP's error.
-            correction -= zmp_multibody - zmp_ref
+            # Kajita 2003, section 4: shift the reference by the multibody ZMP's error; blended
+            # in over the first half of the standing start, which begins at rest.
+            correction -= (zmp_multibody - zmp_ref) * fade_in[:, np.newaxis]
     q11 = np.delete(q12, 6, axis=1)
     zero = np.zeros((11, 1))
     trajectory = PiecewisePolynomial.CubicWithContinuousSecondDerivatives(times, q11.T, zero,
@@ -327,12 +330,14 @@ def reference_offset(plan):
 def zmp_planner_com(plan, r=1e-5):
     """CoM (K, 2) that Drake's ``pydrake.planning.ZmpPlanner`` plans for ``plan``'s ZMP reference.
 
-    The reference is handed over as a first-order hold through the same samples, with the same
-    initial CoM (at rest) and height; ``r`` is the weight of the CoM acceleration in Drake's
-    LQR cost (small: close ZMP tracking, as in the preview controller).
+    The reference the preview controller tracked (``zmp_reference + zmp_correction``) is handed
+    over as a first-order hold through the same samples, with the same initial CoM (at rest)
+    and height; ``r`` is the weight of the CoM acceleration in Drake's LQR cost (small: close
+    ZMP tracking, as in the preview controller).
     """
     planner = ZmpPlanner()
-    reference = PiecewisePolynomial.FirstOrderHold(plan.times, plan.zmp_reference.T)
+    reference = PiecewisePolynomial.FirstOrderHold(
+        plan.times, (plan.zmp_reference + plan.zmp_correction).T)
     x0 = np.concatenate([plan.com[0, :2], plan.com_velocity[0, :2]])
     planner.Plan(reference, x0, plan.com_height, 9.81, np.eye(2), r * np.eye(2))
     return np.array([planner.get_nominal_com(t).ravel() for t in plan.times])

@@ -10,7 +10,8 @@ import numpy as np
 
 from smclab.systems.support import support_polygon
 
-__all__ = ["SOLE_BOX", "SOLE_CENTRE", "ZMP_FORWARD", "ZMP_INWARD", "sole_support_polygon", "zmp_reference"]
+__all__ = ["SOLE_BOX", "SOLE_CENTRE", "ZMP_FORWARD", "ZMP_INWARD", "sole_support_polygon",
+           "zmp_reference"]
 
 #: Sole rectangle of the left foot in its ankle frame, x0 x1 y0 y1 (nao_v5.md "Feet"); the right
 #: one is mirrored in y.
