@@ -1,0 +1,95 @@
+"""The walking engine's online feedback: signs, stance weighting, the CoM shift, the wiring."""
+
+import numpy as np
+import pytest
+from pydrake.math import RigidTransform, RollPitchYaw
+
+from smclab.diagrams import build_closed_loop, get_robot
+from smclab.planning.nao.balance import BalanceGains, WalkFeedback, stance_weights
+from smclab.planning.nao.ik import LEG_JOINTS, nao_legs_ik
+from smclab.planning.nao.walk import plan_walk
+
+
+@pytest.fixture(scope="module")
+def setup():
+    walk = plan_walk("straight")
+    plant = get_robot("nao").kinematics_plant()
+    return walk, plant
+
+
+def _state(plant, walk, k, rpy=(0.0, 0.0, 0.0), rate=(0.0, 0.0, 0.0)):
+    """The plan's posture at sample ``k`` with the torso turned by ``rpy`` and spinning."""
+    context = plant.CreateDefaultContext()
+    q12 = np.insert(walk.q[k], 6, walk.q[k, 0])
+    for name, angle in zip(LEG_JOINTS, q12):
+        plant.GetJointByName(name).set_angle(context, angle)
+    plant.SetFreeBodyPose(context, plant.GetBodyByName("torso"),
+                          RigidTransform(RollPitchYaw(*rpy), walk.torso[k]))
+    x = plant.GetPositionsAndVelocities(context).copy()
+    x[plant.num_positions():plant.num_positions() + 3] = rate
+    return x
+
+
+def test_gains_are_validated_and_zero_means_off():
+    assert not BalanceGains().active
+    assert BalanceGains(d_com=0.05).active
+    with pytest.raises(ValueError, match="k_ankle"):
+        BalanceGains(k_ankle=-1.0)
+    with pytest.raises(ValueError, match="d_com"):
+        BalanceGains(d_com=float("nan"))
+
+
+def test_stance_weights_ramp_between_zero_and_one(setup):
+    walk, _ = setup
+    weights = stance_weights(walk.times, walk.swing)
+    lift = walk.footsteps.steps[0].lift_time  # the right foot lifts first
+    right = [weights.value(t)[1, 0] for t in (lift - 0.05, lift, lift + 0.05)]
+    assert right[0] == pytest.approx(1.0) and right[2] == pytest.approx(0.0)
+    assert 0.0 < right[1] < 1.0
+    assert weights.value(lift + 0.05)[0, 0] == pytest.approx(1.0)  # the left one stands
+
+
+def test_attitude_feedback_turns_the_stance_ankles_and_hips_against_the_tilt(setup):
+    walk, plant = setup
+    gains = BalanceGains(k_ankle=1.0, d_ankle=0.1, k_hip=0.5, d_hip=0.0)
+    feedback = WalkFeedback(walk, gains, plant)
+    step = walk.footsteps.steps[0]
+    t = 0.5 * (step.lift_time + step.land_time)  # right foot in the air, left stance
+    k = int(round(t / (walk.times[1] - walk.times[0])))
+    names = list(walk.joint_names)
+    pitch, roll, spin = 0.02, -0.01, 0.3
+    dq = feedback.correction(t, _state(plant, walk, k, rpy=(roll, pitch, 0.0),
+                                       rate=(0.0, spin, 0.0)))
+    # Leaning forward: the stance ankle pitches the body back (+), by k theta + d w_y.
+    assert dq[names.index("LAnklePitch")] == pytest.approx(pitch + 0.1 * spin, rel=1e-6)
+    assert dq[names.index("LHipPitch")] == pytest.approx(0.5 * pitch, rel=1e-6)
+    assert dq[names.index("LAnkleRoll")] == pytest.approx(roll, rel=1e-6)
+    assert dq[names.index("LHipRoll")] == pytest.approx(0.5 * roll, rel=1e-6)
+    # The swinging leg is left alone.
+    for name in ("RAnklePitch", "RAnkleRoll", "RHipPitch", "RHipRoll"):
+        assert dq[names.index(name)] == 0.0
+    assert feedback.correction(t, _state(plant, walk, k)) == pytest.approx(np.zeros(11))
+
+
+def test_com_velocity_error_shifts_the_torso_through_the_leg_ik(setup):
+    walk, plant = setup
+    feedback = WalkFeedback(walk, BalanceGains(d_com=0.05), plant)
+    k = 300
+    t = walk.times[k]
+    x = _state(plant, walk, k)
+    nq = plant.num_positions()
+    # The plan's own posture, moving with the plan's CoM velocity plus 0.1 m/s forward.
+    x[nq + 3:nq + 5] = walk.com_velocity[k, :2] + [0.1, 0.0]
+    dq = feedback.correction(t, x)
+    shifted = walk.torso[k] + [-0.05 * 0.1, 0.0, 0.0]  # -d_com e_dot, 5 mm back
+    q = nao_legs_ik(np.vstack([walk.torso[k], shifted]), np.vstack([walk.left_sole[k]] * 2),
+                    np.vstack([walk.right_sole[k]] * 2), check_limits=False)
+    np.testing.assert_allclose(dq, np.delete(q[1] - q[0], 6), atol=2e-4)
+    assert np.max(np.abs(dq)) > 5e-3
+
+
+def test_the_closed_loop_feeds_the_plant_state_to_the_engine():
+    loop = build_closed_loop("nao", "pd", duration=1.0)
+    reference = loop.diagram.GetSubsystemByName("reference")
+    assert reference.HasInputPort("plant_state")
+    assert loop.metadata["balance"]["d_com"] > 0
