@@ -1,4 +1,4 @@
-"""The walking engine's online part: torso-attitude feedback on the stance legs' references.
+"""The walking engine's online part: torso-attitude and CoM feedback on the joint references.
 
 The plan keeps the torso level. A position-servoed NAO that rocks on its sole edges tilts as
 one rigid body with its stance foot, which the joint servos cannot see (the joint angles stay
@@ -17,13 +17,9 @@ within a few degrees of level), each leg ``i`` planned on the ground with weight
   body leans to (the ankle strategy);
 - hip pitch ``+= s_i (k_hip theta + d_hip w_y)``, hip roll ``+= s_i (k_hip phi + d_hip w_x)``:
   the same turn of the torso on the stance leg (the hip strategy);
-- footholds: each stance foot's IK target moves (by ``footholds`` of the way) to where that
-  foot actually is, and the torso and the swing foot move by the stance-weighted mean of those
-  offsets. In single support that changes no joint angle; in double support the legs' plan then
-  matches the feet as they landed (a few mm off the plan, on tiles up to 3 mm apart), instead
-  of the stiff servos of the two legs fighting each other over the mismatch;
 - the torso's planned position, shifted by ``-(k_com e + d_com e_dot)`` with ``e`` the CoM's
-  horizontal error from the plan relative to the stance feet, re-solved by the leg IK.
+  horizontal error from the plan relative to the stance feet (at most :data:`MAX_SHIFT`),
+  re-solved by the leg IK.
 
 The signs follow the NAO's joint axes (nao_v5.md joints table: the pitch axes along +y, the
 roll axes along +x). The feedback reads the plant's state at the law's samples (an inertial
@@ -40,19 +36,19 @@ from pydrake.trajectories import PiecewisePolynomial
 from smclab.planning.nao.ik import nao_legs_ik
 from smclab.systems.references import TrajectoryReference
 
-__all__ = ["RAMP", "BalanceGains", "BalancedReference", "WalkFeedback", "stance_weights"]
+__all__ = ["MAX_SHIFT", "RAMP", "BalanceGains", "BalancedReference", "WalkFeedback",
+           "stance_weights"]
 
 #: Time over which a leg's stance weight ramps at lift-off and touch-down (s).
 RAMP = 0.04
-#: The foothold offsets used: horizontal only (a rocking foot lifts its sole frame).
-FOOTHOLD_AXES = np.array([1.0, 1.0, 0.0])
+#: Largest torso shift the CoM feedback asks for (m); beyond it the robot is falling anyway.
+MAX_SHIFT = 0.02
 
 
 @dataclasses.dataclass(frozen=True)
 class BalanceGains:
     """Gains of the engine's feedback: torso attitude (``k_*`` rad of joint reference per rad,
     ``d_*`` per rad/s) and CoM (``k_com`` m of torso shift per m, ``d_com`` per m/s);
-    ``footholds`` (0..1) moves the stance feet's IK targets onto the measured footholds.
 
     All zero turns the feedback off: the references are the plan's.
     """
@@ -63,7 +59,6 @@ class BalanceGains:
     d_hip: float = 0.0
     k_com: float = 0.0
     d_com: float = 0.0
-    footholds: float = 0.0
 
     def __post_init__(self):
         for field in dataclasses.fields(self):
@@ -124,7 +119,6 @@ class WalkFeedback(LeafSystem):
         self._nq = plant.num_positions()
         self._weights = stance_weights(walk.times, walk.swing)
         self._ankles = [plant.GetBodyByName(b) for b in ("l_ankle", "r_ankle")]
-        self._soles = [plant.GetBodyByName(b) for b in ("l_sole", "r_sole")]
         index = {name: k for k, name in enumerate(names)}
         self._rows = []  # (leg, joint index, axis, gain, rate gain)
         for leg, side in ((0, "L"), (1, "R")):
@@ -143,7 +137,7 @@ class WalkFeedback(LeafSystem):
         times = self._walk.times
         return np.array([np.interp(t, times, array[:, i]) for i in range(array.shape[1])])
 
-    def _com_shift(self, t, x, weight):
+    def _com_shift(self, t, weight):
         """Torso shift (2,) against the CoM's error from the plan, relative to the stance feet
         (the plant context already holds ``x``)."""
         plant, context, walk = self._plant, self._context, self._walk
@@ -168,25 +162,18 @@ class WalkFeedback(LeafSystem):
         out = np.zeros(self._n)
         for leg, joint, axis, k, d in self._rows:
             out[joint] += weight[leg] * (k * angle[axis] + d * rate[axis])
-        gains = self._gains
-        if gains.k_com or gains.d_com or gains.footholds:
-            walk, plant, context = self._walk, self._plant, self._context
-            plant.SetPositionsAndVelocities(context, x)
+        if self._gains.k_com or self._gains.d_com:
+            walk, plant = self._walk, self._plant
+            plant.SetPositionsAndVelocities(self._context, x)
             torso = self._planned(t, walk.torso)
-            planned = [self._planned(t, walk.left_sole), self._planned(t, walk.right_sole)]
-            feet, shifted = list(planned), torso.copy()
-            if gains.footholds and weight.sum() > 1e-9:
-                offsets = [gains.footholds * FOOTHOLD_AXES
-                           * (plant.EvalBodyPoseInWorld(context, b).translation() - p)
-                           for b, p in zip(self._soles, planned)]
-                mean = sum(w * d for w, d in zip(weight, offsets)) / weight.sum()
-                feet = [p + w * d + (1.0 - w) * mean
-                        for p, w, d in zip(planned, weight, offsets)]
-                shifted += mean
-            if gains.k_com or gains.d_com:
-                shifted[:2] += self._com_shift(t, x, weight)
-            q = nao_legs_ik(np.vstack([torso, shifted]), np.vstack([planned[0], feet[0]]),
-                            np.vstack([planned[1], feet[1]]), check_limits=False)
+            left, right = self._planned(t, walk.left_sole), self._planned(t, walk.right_sole)
+            shifted = torso.copy()
+            shifted[:2] += np.clip(self._com_shift(t, weight), -MAX_SHIFT, MAX_SHIFT)
+            try:
+                q = nao_legs_ik(np.vstack([torso, shifted]), np.vstack([left, left]),
+                                np.vstack([right, right]), check_limits=False)
+            except ValueError:  # a leg out of reach: no shift this tick
+                return out
             out += np.delete(q[1] - q[0], 6)
         return out
 
