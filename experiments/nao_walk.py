@@ -3,6 +3,24 @@
 ``python -m smclab.experiments.nao_walk [--controller pd] [--seeds 0 1 2 3 4] [--out DIR]``
 runs each scenario on each carpet seed, writes ``walk_quality.json`` and prints the Markdown
 table that the NAO report section carries. Measures: :mod:`smclab.analysis.walk_quality`.
+
+What limits the targets that do not hold (diagnosed on ``straight``, carpet seed 0, stock PD):
+
+- ZMP within 20 mm RMS: about 22 mm RMS in single and 31 mm in double support. The plan is not
+  the limit (its multibody ZMP is 1.4 mm RMS from the reference after the Kajita correction,
+  12.6 mm before). The CoM's tracking error explains most of the lateral part: the cart-table
+  ZMP of the measured CoM's deviation from the plan correlates at r = 0.87 with the lateral ZMP
+  error (17 of 22 mm RMS). In double support both legs are servoed stiffly to one kinematic
+  plan, and the hip rolls sit at their 3.35 N m limit in about 10 % of double-support samples
+  (2 % of single support), pushing against each other while the load moves between the feet.
+- Kicks: the 1.0 N s ball impulse 0.36 m above the soles gives the 5.3 kg body about 1 rad/s
+  of pitch rate (``I ~ m h^2 = 0.36 kg m^2``); with the CoP at the toe the largest restoring
+  moment is about ``52 N x 0.075 m = 3.9 N m``, so even a rigid ankle strategy turns the body
+  ``omega^2 I / (2 M) ~ 2.7 deg`` before it stops. The torso pitches 5-8 deg, the stance foot
+  tips onto its toe, and the next mid-swing clearance falls to about 9.5 mm; a capture step
+  (not in this engine) would be needed.
+- Heading: the engine has no yaw feedback (the hip yaw-pitch joints stay at zero), and the
+  ``right`` walk covers only 0.3 m, so 1-2 deg of yaw is already 3-7 deg/m.
 """
 
 import argparse
