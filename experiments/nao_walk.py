@@ -49,7 +49,7 @@ NOMINAL_TORQUE = {"HipYawPitch": 2.47, "HipRoll": 2.47, "AnkleRoll": 2.47, "HipP
 #: Table columns: (measure, header, scale, format).
 COLUMNS = (
     ("zmp_rms", "ZMP RMS from plan (mm)", 1e3, "{:.1f}"),
-    ("cop_inside_share", "CoP >= 1 cm inside sole (% of SS)", 100.0, "{:.0f}"),
+    ("cop_inside_share", "CoP >= 1 cm inside sole (% of SS)", 100.0, "{:.1f}"),
     ("stance_tilt_p95", "stance tilt p95 (deg)", np.degrees(1.0), "{:.2f}"),
     ("torso_roll_max", "max abs torso roll (deg)", np.degrees(1.0), "{:.2f}"),
     ("torso_pitch_max", "max abs torso pitch (deg)", np.degrees(1.0), "{:.2f}"),

@@ -5,7 +5,12 @@ import pytest
 from pydrake.math import RigidTransform, RollPitchYaw
 
 from smclab.diagrams import build_closed_loop, get_robot
-from smclab.planning.nao.balance import BalanceGains, WalkFeedback, stance_weights
+from smclab.planning.nao.balance import (
+    BalanceGains,
+    WalkFeedback,
+    stance_weights,
+    torso_jacobian,
+)
 from smclab.planning.nao.ik import LEG_JOINTS, nao_legs_ik
 from smclab.planning.nao.walk import plan_walk
 
@@ -71,7 +76,7 @@ def test_attitude_feedback_turns_the_stance_ankles_and_hips_against_the_tilt(set
     assert feedback.correction(t, _state(plant, walk, k)) == pytest.approx(np.zeros(11))
 
 
-def test_com_velocity_error_shifts_the_torso_through_the_leg_ik(setup):
+def test_com_velocity_error_shifts_the_torso_through_the_leg_ik_jacobian(setup):
     walk, plant = setup
     feedback = WalkFeedback(walk, BalanceGains(d_com=0.05), plant)
     k = 300
@@ -81,11 +86,15 @@ def test_com_velocity_error_shifts_the_torso_through_the_leg_ik(setup):
     # The plan's own posture, moving with the plan's CoM velocity plus 0.1 m/s forward.
     x[nq + 3:nq + 5] = walk.com_velocity[k, :2] + [0.1, 0.0]
     dq = feedback.correction(t, x)
-    shifted = walk.torso[k] + [-0.05 * 0.1, 0.0, 0.0]  # -d_com e_dot, 5 mm back
+    jacobian = torso_jacobian(walk)[k]
+    np.testing.assert_allclose(dq, jacobian @ [-0.05 * 0.1, 0.0], atol=1e-9)  # 5 mm back
+    assert np.max(np.abs(dq)) > 5e-3
+    # The Jacobian is the leg IK's: a 0.5 mm torso shift re-solved agrees within 2 %.
+    shifted = walk.torso[k] + [-5e-4, 0.0, 0.0]
     q = nao_legs_ik(np.vstack([walk.torso[k], shifted]), np.vstack([walk.left_sole[k]] * 2),
                     np.vstack([walk.right_sole[k]] * 2), check_limits=False)
-    np.testing.assert_allclose(dq, np.delete(q[1] - q[0], 6), atol=2e-4)
-    assert np.max(np.abs(dq)) > 5e-3
+    exact = np.delete(q[1] - q[0], 6)
+    np.testing.assert_allclose(jacobian @ [-5e-4, 0.0], exact, atol=0.02 * np.max(np.abs(exact)))
 
 
 def test_the_closed_loop_feeds_the_plant_state_to_the_engine():

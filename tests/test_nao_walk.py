@@ -101,7 +101,7 @@ def test_unreachable_step_raises_before_simulating(monkeypatch):
     import smclab.diagrams.robots.nao as nao
     from smclab.planning.nao.walk import WalkParameters
 
-    # The NAO's plan takes its walk parameters from WalkParameters(); make its stride too long.
-    monkeypatch.setattr(nao, "WalkParameters", lambda: WalkParameters(step_length=0.3))
+    # The NAO's plan takes its walk parameters from Nao.walk; make its stride too long.
+    monkeypatch.setattr(nao.Nao, "walk", WalkParameters(step_length=0.3))
     with pytest.raises(ValueError, match="step_length"):
         build_closed_loop("nao", "pd", scenario="straight")

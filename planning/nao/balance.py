@@ -19,7 +19,7 @@ within a few degrees of level), each leg ``i`` planned on the ground with weight
   the same turn of the torso on the stance leg (the hip strategy);
 - the torso's planned position, shifted by ``-(k_com e + d_com e_dot)`` with ``e`` the CoM's
   horizontal error from the plan relative to the stance feet (at most :data:`MAX_SHIFT`),
-  re-solved by the leg IK.
+  through the leg IK's Jacobian along the plan (:func:`torso_jacobian`).
 
 The signs follow the NAO's joint axes (nao_v5.md joints table: the pitch axes along +y, the
 roll axes along +x). The feedback reads the plant's state at the law's samples (an inertial
@@ -37,7 +37,7 @@ from smclab.planning.nao.ik import nao_legs_ik
 from smclab.systems.references import TrajectoryReference
 
 __all__ = ["MAX_SHIFT", "RAMP", "BalanceGains", "BalancedReference", "WalkFeedback",
-           "stance_weights"]
+           "stance_weights", "torso_jacobian"]
 
 #: Time over which a leg's stance weight ramps at lift-off and touch-down (s).
 RAMP = 0.04
@@ -72,12 +72,8 @@ class BalanceGains:
         return any(getattr(self, f.name) for f in dataclasses.fields(self))
 
 
-def stance_weights(times, swing, ramp=RAMP):
-    """Per-leg stance weights ``(K, 2)`` (left, right) in [0, 1] as a first-order hold.
-
-    ``swing`` is the plan's 0/1/2 schedule; each 0/1 step of a leg's stance becomes a linear
-    ramp of ``ramp`` seconds, centred on the switch.
-    """
+def _smoothed_stance(times, swing, ramp=RAMP):
+    """Per-leg stance weights (K, 2) at ``times``: 0/1 steps turned into ``ramp``-long ramps."""
     times = np.asarray(times, float)
     stance = np.column_stack([swing != 1, swing != 2]).astype(float)
     dt = float(times[1] - times[0]) if times.size > 1 else ramp
@@ -85,7 +81,33 @@ def stance_weights(times, swing, ramp=RAMP):
     kernel = np.ones(width) / width
     padded = np.vstack([np.repeat(stance[:1], width, 0), stance, np.repeat(stance[-1:], width, 0)])
     smooth = np.column_stack([np.convolve(padded[:, j], kernel, "same") for j in range(2)])
-    return PiecewisePolynomial.FirstOrderHold(times, smooth[width:-width].T)
+    return np.clip(smooth[width:-width], 0.0, 1.0)
+
+
+def stance_weights(times, swing, ramp=RAMP):
+    """Per-leg stance weights ``(2 x 1)`` (left, right) in [0, 1] as a first-order hold.
+
+    ``swing`` is the plan's 0/1/2 schedule; each 0/1 step of a leg's stance becomes a linear
+    ramp of ``ramp`` seconds, centred on the switch.
+    """
+    return PiecewisePolynomial.FirstOrderHold(np.asarray(times, float),
+                                              _smoothed_stance(times, swing, ramp).T)
+
+
+def torso_jacobian(walk, step=1e-4):
+    """``d q / d (torso x, y)`` of the leg IK along the plan: (K, n, 2), the feet held.
+
+    Central differences of :func:`~smclab.planning.nao.ik.nao_legs_ik` over the whole plan,
+    once, so the engine's torso shift costs one small product per tick instead of an IK.
+    """
+    out = np.empty((walk.times.size, len(walk.joint_names), 2))
+    for axis in range(2):
+        delta = np.zeros(3)
+        delta[axis] = step
+        plus, minus = (nao_legs_ik(walk.torso + sign * delta, walk.left_sole, walk.right_sole,
+                                   check_limits=False) for sign in (1.0, -1.0))
+        out[:, :, axis] = np.delete(plus - minus, 6, axis=1) / (2 * step)
+    return out
 
 
 def _roll_pitch(quaternion):
@@ -98,7 +120,7 @@ def _roll_pitch(quaternion):
 class WalkFeedback(LeafSystem):
     """Joint-reference corrections (2n: positions, then zero velocities) from the torso's
     attitude and the CoM. Input ``plant_state``; output ``correction`` (direct feedthrough,
-    no state).
+    no state; recomputed only when time or the input changes).
 
     Parameters
     ----------
@@ -114,67 +136,69 @@ class WalkFeedback(LeafSystem):
         super().__init__()
         names = walk.joint_names
         n = len(names)
-        self._walk, self._gains, self._plant = walk, gains, plant
+        self._gains, self._plant = gains, plant
         self._context = plant.CreateDefaultContext()
         self._nq = plant.num_positions()
-        self._weights = stance_weights(walk.times, walk.swing)
         self._ankles = [plant.GetBodyByName(b) for b in ("l_ankle", "r_ankle")]
         index = {name: k for k, name in enumerate(names)}
-        self._rows = []  # (leg, joint index, axis, gain, rate gain)
+        # Per leg, joint corrections per rad of (roll, pitch) and per rad/s of (w_x, w_y).
+        self._angle_gain = np.zeros((2, n, 2))
+        self._rate_gain = np.zeros((2, n, 2))
         for leg, side in ((0, "L"), (1, "R")):
-            for joint, axis, k, d, sign in (
-                    ("AnklePitch", 1, gains.k_ankle, gains.d_ankle, 1.0),
-                    ("AnkleRoll", 0, gains.k_ankle, gains.d_ankle, 1.0),
-                    ("HipPitch", 1, gains.k_hip, gains.d_hip, 1.0),
-                    ("HipRoll", 0, gains.k_hip, gains.d_hip, 1.0)):
+            for joint, axis, k, d in (("AnklePitch", 1, gains.k_ankle, gains.d_ankle),
+                                      ("AnkleRoll", 0, gains.k_ankle, gains.d_ankle),
+                                      ("HipPitch", 1, gains.k_hip, gains.d_hip),
+                                      ("HipRoll", 0, gains.k_hip, gains.d_hip)):
                 if side + joint in index:
-                    self._rows.append((leg, index[side + joint], axis, sign * k, sign * d))
+                    self._angle_gain[leg, index[side + joint], axis] = k
+                    self._rate_gain[leg, index[side + joint], axis] = d
+        self._uses_com = bool(gains.k_com or gains.d_com)
+        # The plan, one row per sample: weights, CoM, CoM velocity, ankles (x, y), Jacobian.
+        columns = [_smoothed_stance(walk.times, walk.swing), walk.com[:, :2],
+                   walk.com_velocity[:, :2], walk.left_sole[:, :2], walk.right_sole[:, :2]]
+        if self._uses_com:
+            columns.append(torso_jacobian(walk).reshape(walk.times.size, -1))
+        self._table = np.column_stack(columns)
+        self._t0, self._dt = float(walk.times[0]), float(walk.times[1] - walk.times[0])
         self._n = n
         self.DeclareVectorInputPort("plant_state", plant.num_positions() + plant.num_velocities())
-        self.DeclareVectorOutputPort("correction", BasicVector(2 * n), self._calc)
+        self.DeclareVectorOutputPort(
+            "correction", BasicVector(2 * n), self._calc,
+            prerequisites_of_calc={self.time_ticket(), self.all_input_ports_ticket()})
 
-    def _planned(self, t, array):
-        times = self._walk.times
-        return np.array([np.interp(t, times, array[:, i]) for i in range(array.shape[1])])
+    def _row(self, t):
+        s = (t - self._t0) / self._dt
+        i = int(np.clip(np.floor(s), 0, self._table.shape[0] - 2))
+        f = float(np.clip(s - i, 0.0, 1.0))
+        return self._table[i] + f * (self._table[i + 1] - self._table[i])
 
-    def _com_shift(self, t, weight):
+    def _com_shift(self, row, weight):
         """Torso shift (2,) against the CoM's error from the plan, relative to the stance feet
-        (the plant context already holds ``x``)."""
-        plant, context, walk = self._plant, self._context, self._walk
+        (the plant context already holds the state)."""
+        plant, context = self._plant, self._context
         com = plant.CalcCenterOfMassPositionInWorld(context)[:2]
         vcom = plant.CalcCenterOfMassTranslationalVelocityInWorld(context)[:2]
         share = weight / max(weight.sum(), 1e-9)
         feet = sum(w * plant.EvalBodyPoseInWorld(context, b).translation()[:2]
                    for w, b in zip(share, self._ankles))
-        planned_feet = (share[0] * self._planned(t, walk.left_sole[:, :2])
-                        + share[1] * self._planned(t, walk.right_sole[:, :2]))
-        error = (com - feet) - (self._planned(t, walk.com[:, :2]) - planned_feet)
-        rate = vcom - self._planned(t, walk.com_velocity[:, :2])
+        planned_feet = share[0] * row[6:8] + share[1] * row[8:10]
+        error = (com - feet) - (row[2:4] - planned_feet)
+        rate = vcom - row[4:6]
         return -(self._gains.k_com * error + self._gains.d_com * rate)
 
     def correction(self, t, plant_state):
         """The position corrections (n,) at time ``t`` for ``plant_state``, in numpy."""
         x = np.asarray(plant_state)
-        roll, pitch = _roll_pitch(x[:4])
-        angle = (roll, pitch)
+        angle = np.array(_roll_pitch(x[:4]))
         rate = x[self._nq:self._nq + 2]
-        weight = np.clip(self._weights.value(t).ravel(), 0.0, 1.0)
-        out = np.zeros(self._n)
-        for leg, joint, axis, k, d in self._rows:
-            out[joint] += weight[leg] * (k * angle[axis] + d * rate[axis])
-        if self._gains.k_com or self._gains.d_com:
-            walk, plant = self._walk, self._plant
-            plant.SetPositionsAndVelocities(self._context, x)
-            torso = self._planned(t, walk.torso)
-            left, right = self._planned(t, walk.left_sole), self._planned(t, walk.right_sole)
-            shifted = torso.copy()
-            shifted[:2] += np.clip(self._com_shift(t, weight), -MAX_SHIFT, MAX_SHIFT)
-            try:
-                q = nao_legs_ik(np.vstack([torso, shifted]), np.vstack([left, left]),
-                                np.vstack([right, right]), check_limits=False)
-            except ValueError:  # a leg out of reach: no shift this tick
-                return out
-            out += np.delete(q[1] - q[0], 6)
+        row = self._row(t)
+        weight = row[:2]
+        out = sum(w * (a @ angle + d @ rate)
+                  for w, a, d in zip(weight, self._angle_gain, self._rate_gain))
+        if self._uses_com:
+            self._plant.SetPositionsAndVelocities(self._context, x)
+            shift = np.clip(self._com_shift(row, weight), -MAX_SHIFT, MAX_SHIFT)
+            out = out + row[10:].reshape(self._n, 2) @ shift
         return out
 
     def _calc(self, context, output):
