@@ -27,6 +27,7 @@ unit read by the DCM each 10 ms cycle); it has no state of its own.
 """
 
 import dataclasses
+import math
 
 import numpy as np
 from pydrake.systems.framework import BasicVector, Diagram, DiagramBuilder, LeafSystem
@@ -111,9 +112,10 @@ def torso_jacobian(walk, step=1e-4):
 
 
 def _roll_pitch(quaternion):
-    w, x, y, z = quaternion
-    roll = np.arctan2(2 * (w * x + y * z), 1 - 2 * (x**2 + y**2))
-    pitch = np.arcsin(np.clip(2 * (w * y - z * x), -1.0, 1.0))
+    """Roll and pitch (ZYX Euler angles) of a unit quaternion ``(w, x, y, z)``, as floats."""
+    w, x, y, z = (float(c) for c in quaternion)
+    roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
+    pitch = math.asin(min(1.0, max(-1.0, 2 * (w * y - z * x))))
     return roll, pitch
 
 
@@ -152,6 +154,8 @@ class WalkFeedback(LeafSystem):
                 if side + joint in index:
                     self._angle_gain[leg, index[side + joint], axis] = k
                     self._rate_gain[leg, index[side + joint], axis] = d
+        # (leg, joint, [roll, pitch, w_x, w_y]): the attitude part is weight @ (gain @ signals).
+        self._gain = np.concatenate([self._angle_gain, self._rate_gain], axis=2)
         self._uses_com = bool(gains.k_com or gains.d_com)
         # The plan, one row per sample: weights, CoM, CoM velocity, ankles (x, y), Jacobian.
         columns = [_smoothed_stance(walk.times, walk.swing), walk.com[:, :2],
@@ -168,8 +172,8 @@ class WalkFeedback(LeafSystem):
 
     def _row(self, t):
         s = (t - self._t0) / self._dt
-        i = int(np.clip(np.floor(s), 0, self._table.shape[0] - 2))
-        f = float(np.clip(s - i, 0.0, 1.0))
+        i = min(max(int(math.floor(s)), 0), self._table.shape[0] - 2)
+        f = min(max(s - i, 0.0), 1.0)
         return self._table[i] + f * (self._table[i + 1] - self._table[i])
 
     def _com_shift(self, row, weight):
@@ -178,9 +182,9 @@ class WalkFeedback(LeafSystem):
         plant, context = self._plant, self._context
         com = plant.CalcCenterOfMassPositionInWorld(context)[:2]
         vcom = plant.CalcCenterOfMassTranslationalVelocityInWorld(context)[:2]
-        share = weight / max(weight.sum(), 1e-9)
-        feet = sum(w * plant.EvalBodyPoseInWorld(context, b).translation()[:2]
-                   for w, b in zip(share, self._ankles))
+        share = weight / max(weight[0] + weight[1], 1e-9)
+        feet = (share[0] * plant.EvalBodyPoseInWorld(context, self._ankles[0]).translation()[:2]
+                + share[1] * plant.EvalBodyPoseInWorld(context, self._ankles[1]).translation()[:2])
         planned_feet = share[0] * row[6:8] + share[1] * row[8:10]
         error = (com - feet) - (row[2:4] - planned_feet)
         rate = vcom - row[4:6]
@@ -189,15 +193,13 @@ class WalkFeedback(LeafSystem):
     def correction(self, t, plant_state):
         """The position corrections (n,) at time ``t`` for ``plant_state``, in numpy."""
         x = np.asarray(plant_state)
-        angle = np.array(_roll_pitch(x[:4]))
-        rate = x[self._nq:self._nq + 2]
+        signals = np.concatenate([_roll_pitch(x[:4]), x[self._nq:self._nq + 2]])
         row = self._row(t)
         weight = row[:2]
-        out = sum(w * (a @ angle + d @ rate)
-                  for w, a, d in zip(weight, self._angle_gain, self._rate_gain))
+        out = weight @ (self._gain @ signals)
         if self._uses_com:
             self._plant.SetPositionsAndVelocities(self._context, x)
-            shift = np.clip(self._com_shift(row, weight), -MAX_SHIFT, MAX_SHIFT)
+            shift = np.minimum(np.maximum(self._com_shift(row, weight), -MAX_SHIFT), MAX_SHIFT)
             out = out + row[10:].reshape(self._n, 2) @ shift
         return out
 
