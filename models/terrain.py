@@ -22,6 +22,8 @@ __all__ = ["Carpet", "add_carpet", "add_flat_ground"]
 
 #: Tile thickness below z = 0 (m): deep enough that no foot reaches the bottom.
 TILE_DEPTH = 0.02
+#: Depth of the floor's top below z = 0 (m), deeper than any sole sinks into a tile.
+FLOOR_DROP = 0.005
 #: The exo floor's point contact: stiffness (N/m), Hunt-Crossley dissipation (s/m), friction.
 FLAT_GROUND = {"stiffness": 1.0e6, "dissipation": 2.0, "friction": 1.0}
 
@@ -127,6 +129,8 @@ def add_carpet(plant, carpet):
         shade = 0.55 + 0.35 * (top / carpet.max_height if carpet.max_height else 0.0)
         plant.RegisterVisualGeometry(world, pose, shape, f"tile_{i}_{j}_visual",
                                      np.array([0.25, 0.3, shade, 1.0]))
-    plant.RegisterCollisionGeometry(world, RigidTransform([0.0, 0.0, -TILE_DEPTH / 2]),
+    # The floor's top sits FLOOR_DROP below the lowest tile top, so a sole sinking into a low
+    # tile does not touch the floor under it as well (two contacts for one sphere).
+    plant.RegisterCollisionGeometry(world, RigidTransform([0.0, 0.0, -FLOOR_DROP - TILE_DEPTH / 2]),
                                     Box(10.0, 10.0, TILE_DEPTH), "floor", properties)
     return heights
