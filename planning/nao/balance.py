@@ -1,0 +1,232 @@
+"""The walking engine's online part: torso-attitude and CoM feedback on the joint references.
+
+The plan keeps the torso level. A position-servoed NAO that rocks on its sole edges tilts as
+one rigid body with its stance foot, which the joint servos cannot see (the joint angles stay
+on the plan). Aldebaran's and B-Human's NAO walks close that loop in the engine with the
+torso's inertial unit; so does this one. Every law runs behind it alike: it changes the joint
+*references* (``desired_state``) that any law tracks, never a law's torque.
+
+With the torso's roll ``phi`` and pitch ``theta`` (from the floating base's orientation, the
+inertial unit's angles) and its angular velocity ``w`` (the gyro, world frame; the torso stays
+within a few degrees of level), each leg ``i`` planned on the ground with weight ``s_i``
+(0..1, ramped over :data:`RAMP` at lift-off and touch-down) gets
+
+- ankle pitch ``+= s_i (k_ankle theta + d_ankle w_y)``, ankle roll ``+= s_i (k_ankle phi +
+  d_ankle w_x)``: with the foot on the ground, a positive ankle pitch (roll) turns the body
+  backwards (to its left), against the measured tilt, and moves the CoP towards the side the
+  body leans to (the ankle strategy);
+- hip pitch ``+= s_i (k_hip theta + d_hip w_y)``, hip roll ``+= s_i (k_hip phi + d_hip w_x)``:
+  the same turn of the torso on the stance leg (the hip strategy);
+- the torso's planned position, shifted by ``-(k_com e + d_com e_dot)`` with ``e`` the CoM's
+  horizontal error from the plan relative to the stance feet (at most :data:`MAX_SHIFT`),
+  through the leg IK's Jacobian along the plan (:func:`torso_jacobian`).
+
+The signs follow the NAO's joint axes (nao_v5.md joints table: the pitch axes along +y, the
+roll axes along +x). The feedback reads the plant's state at the law's samples (an inertial
+unit read by the DCM each 10 ms cycle); it has no state of its own.
+"""
+
+import dataclasses
+import math
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, Diagram, DiagramBuilder, LeafSystem
+from pydrake.systems.primitives import Adder
+from pydrake.trajectories import PiecewisePolynomial
+
+from smclab.planning.nao.ik import nao_legs_ik
+from smclab.systems.references import TrajectoryReference
+
+__all__ = ["MAX_SHIFT", "RAMP", "BalanceGains", "BalancedReference", "WalkFeedback",
+           "stance_weights", "torso_jacobian"]
+
+#: Time over which a leg's stance weight ramps at lift-off and touch-down (s).
+RAMP = 0.04
+#: Largest torso shift the CoM feedback asks for (m); beyond it the robot is falling anyway.
+MAX_SHIFT = 0.02
+
+
+@dataclasses.dataclass(frozen=True)
+class BalanceGains:
+    """Gains of the engine's feedback: torso attitude (``k_*`` rad of joint reference per rad,
+    ``d_*`` per rad/s) and CoM (``k_com`` m of torso shift per m, ``d_com`` per m/s);
+
+    All zero turns the feedback off: the references are the plan's.
+    """
+
+    k_ankle: float = 0.0
+    d_ankle: float = 0.0
+    k_hip: float = 0.0
+    d_hip: float = 0.0
+    k_com: float = 0.0
+    d_com: float = 0.0
+
+    def __post_init__(self):
+        for field in dataclasses.fields(self):
+            value = getattr(self, field.name)
+            if not np.isfinite(value) or value < 0:
+                raise ValueError(f"{field.name} must be finite and >= 0, got {value!r}")
+
+    @property
+    def active(self):
+        """Whether any gain is non-zero."""
+        return any(getattr(self, f.name) for f in dataclasses.fields(self))
+
+
+def _smoothed_stance(times, swing, ramp=RAMP):
+    """Per-leg stance weights (K, 2) at ``times``: 0/1 steps turned into ``ramp``-long ramps."""
+    times = np.asarray(times, float)
+    stance = np.column_stack([swing != 1, swing != 2]).astype(float)
+    dt = float(times[1] - times[0]) if times.size > 1 else ramp
+    width = max(1, int(round(ramp / dt)))
+    kernel = np.ones(width) / width
+    padded = np.vstack([np.repeat(stance[:1], width, 0), stance, np.repeat(stance[-1:], width, 0)])
+    smooth = np.column_stack([np.convolve(padded[:, j], kernel, "same") for j in range(2)])
+    return np.clip(smooth[width:-width], 0.0, 1.0)
+
+
+def stance_weights(times, swing, ramp=RAMP):
+    """Per-leg stance weights ``(2 x 1)`` (left, right) in [0, 1] as a first-order hold.
+
+    ``swing`` is the plan's 0/1/2 schedule; each 0/1 step of a leg's stance becomes a linear
+    ramp of ``ramp`` seconds, centred on the switch.
+    """
+    return PiecewisePolynomial.FirstOrderHold(np.asarray(times, float),
+                                              _smoothed_stance(times, swing, ramp).T)
+
+
+def torso_jacobian(walk, step=1e-4):
+    """``d q / d (torso x, y)`` of the leg IK along the plan: (K, n, 2), the feet held.
+
+    Central differences of :func:`~smclab.planning.nao.ik.nao_legs_ik` over the whole plan,
+    once, so the engine's torso shift costs one small product per tick instead of an IK.
+    """
+    out = np.empty((walk.times.size, len(walk.joint_names), 2))
+    for axis in range(2):
+        delta = np.zeros(3)
+        delta[axis] = step
+        plus, minus = (nao_legs_ik(walk.torso + sign * delta, walk.left_sole, walk.right_sole,
+                                   check_limits=False) for sign in (1.0, -1.0))
+        out[:, :, axis] = np.delete(plus - minus, 6, axis=1) / (2 * step)
+    return out
+
+
+def _roll_pitch(quaternion):
+    """Roll and pitch (ZYX Euler angles) of a unit quaternion ``(w, x, y, z)``, as floats."""
+    w, x, y, z = (float(c) for c in quaternion)
+    roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
+    pitch = math.asin(min(1.0, max(-1.0, 2 * (w * y - z * x))))
+    return roll, pitch
+
+
+class WalkFeedback(LeafSystem):
+    """Joint-reference corrections (2n: positions, then zero velocities) from the torso's
+    attitude and the CoM. Input ``plant_state``; output ``correction`` (direct feedthrough,
+    no state; recomputed only when time or the input changes).
+
+    Parameters
+    ----------
+    walk : WalkPlan
+        The plan (its joint names in actuator order, torso, soles, CoM and swing schedule).
+    gains : BalanceGains
+    plant : MultibodyPlant
+        A bare copy of the robot's plant, for the measured CoM (its state is ``q`` then ``v``;
+        the base quaternion is ``q[0:4]``, its angular velocity ``v[0:3]``).
+    """
+
+    def __init__(self, walk, gains, plant):
+        super().__init__()
+        names = walk.joint_names
+        n = len(names)
+        self._gains, self._plant = gains, plant
+        self._context = plant.CreateDefaultContext()
+        self._nq = plant.num_positions()
+        self._ankles = [plant.GetBodyByName(b) for b in ("l_ankle", "r_ankle")]
+        index = {name: k for k, name in enumerate(names)}
+        # Per leg, joint corrections per rad of (roll, pitch) and per rad/s of (w_x, w_y).
+        self._angle_gain = np.zeros((2, n, 2))
+        self._rate_gain = np.zeros((2, n, 2))
+        for leg, side in ((0, "L"), (1, "R")):
+            for joint, axis, k, d in (("AnklePitch", 1, gains.k_ankle, gains.d_ankle),
+                                      ("AnkleRoll", 0, gains.k_ankle, gains.d_ankle),
+                                      ("HipPitch", 1, gains.k_hip, gains.d_hip),
+                                      ("HipRoll", 0, gains.k_hip, gains.d_hip)):
+                if side + joint in index:
+                    self._angle_gain[leg, index[side + joint], axis] = k
+                    self._rate_gain[leg, index[side + joint], axis] = d
+        # (leg, joint, [roll, pitch, w_x, w_y]): the attitude part is weight @ (gain @ signals).
+        self._gain = np.concatenate([self._angle_gain, self._rate_gain], axis=2)
+        self._uses_com = bool(gains.k_com or gains.d_com)
+        # The plan, one row per sample: weights, CoM, CoM velocity, ankles (x, y), Jacobian.
+        columns = [_smoothed_stance(walk.times, walk.swing), walk.com[:, :2],
+                   walk.com_velocity[:, :2], walk.left_sole[:, :2], walk.right_sole[:, :2]]
+        if self._uses_com:
+            columns.append(torso_jacobian(walk).reshape(walk.times.size, -1))
+        self._table = np.column_stack(columns)
+        self._t0, self._dt = float(walk.times[0]), float(walk.times[1] - walk.times[0])
+        self._n = n
+        self.DeclareVectorInputPort("plant_state", plant.num_positions() + plant.num_velocities())
+        self.DeclareVectorOutputPort(
+            "correction", BasicVector(2 * n), self._calc,
+            prerequisites_of_calc={self.time_ticket(), self.all_input_ports_ticket()})
+
+    def _row(self, t):
+        s = (t - self._t0) / self._dt
+        i = min(max(int(math.floor(s)), 0), self._table.shape[0] - 2)
+        f = min(max(s - i, 0.0), 1.0)
+        return self._table[i] + f * (self._table[i + 1] - self._table[i])
+
+    def _com_shift(self, row, weight):
+        """Torso shift (2,) against the CoM's error from the plan, relative to the stance feet
+        (the plant context already holds the state)."""
+        plant, context = self._plant, self._context
+        com = plant.CalcCenterOfMassPositionInWorld(context)[:2]
+        vcom = plant.CalcCenterOfMassTranslationalVelocityInWorld(context)[:2]
+        share = weight / max(weight[0] + weight[1], 1e-9)
+        feet = (share[0] * plant.EvalBodyPoseInWorld(context, self._ankles[0]).translation()[:2]
+                + share[1] * plant.EvalBodyPoseInWorld(context, self._ankles[1]).translation()[:2])
+        planned_feet = share[0] * row[6:8] + share[1] * row[8:10]
+        error = (com - feet) - (row[2:4] - planned_feet)
+        rate = vcom - row[4:6]
+        return -(self._gains.k_com * error + self._gains.d_com * rate)
+
+    def correction(self, t, plant_state):
+        """The position corrections (n,) at time ``t`` for ``plant_state``, in numpy."""
+        x = np.asarray(plant_state)
+        signals = np.concatenate([_roll_pitch(x[:4]), x[self._nq:self._nq + 2]])
+        row = self._row(t)
+        weight = row[:2]
+        out = weight @ (self._gain @ signals)
+        if self._uses_com:
+            self._plant.SetPositionsAndVelocities(self._context, x)
+            shift = np.minimum(np.maximum(self._com_shift(row, weight), -MAX_SHIFT), MAX_SHIFT)
+            out = out + row[10:].reshape(self._n, 2) @ shift
+        return out
+
+    def _calc(self, context, output):
+        x = self.get_input_port(0).Eval(context)
+        value = np.zeros(2 * self._n)
+        value[:self._n] = self.correction(context.get_time(), x)
+        output.SetFromVector(value)
+
+
+class BalancedReference(Diagram):
+    """The plan's joint reference plus :class:`WalkFeedback`.
+
+    Input port ``plant_state``; output ports ``desired_state`` (2n) and
+    ``desired_acceleration`` (n, the plan's). Parameters as :class:`WalkFeedback`.
+    """
+
+    def __init__(self, walk, gains, plant):
+        super().__init__()
+        n = walk.trajectory.rows()
+        builder = DiagramBuilder()
+        plan = builder.AddNamedSystem("plan", TrajectoryReference(walk.trajectory))
+        feedback = builder.AddNamedSystem("walk_feedback", WalkFeedback(walk, gains, plant))
+        adder = builder.AddNamedSystem("add_correction", Adder(2, 2 * n))
+        builder.Connect(plan.GetOutputPort("desired_state"), adder.get_input_port(0))
+        builder.Connect(feedback.get_output_port(), adder.get_input_port(1))
+        builder.ExportInput(feedback.get_input_port(), "plant_state")
+        builder.ExportOutput(adder.get_output_port(), "desired_state")
+        builder.ExportOutput(plan.GetOutputPort("desired_acceleration"), "desired_acceleration")
+        builder.BuildInto(self)
