@@ -9,13 +9,22 @@ The papers write the disturbance on the left of the dynamics, ``M qdd + C v + G 
 import math
 
 import numpy as np
+import pydrake.symbolic as sym
 from pydrake.common.value import AbstractValue
 from pydrake.multibody.math import SpatialForce
 from pydrake.multibody.plant import ExternallyAppliedSpatialForce
 from pydrake.systems.framework import Diagram, DiagramBuilder, LeafSystem
-from pydrake.systems.primitives import Adder, Gain, Sine
+from pydrake.systems.primitives import (
+    Adder,
+    Gain,
+    Multiplexer,
+    Sine,
+    SymbolicVectorSystem,
+    TrajectorySource,
+)
+from pydrake.trajectories import PiecewisePolynomial
 
-__all__ = ["BallKick", "SineDisturbance", "arm_paper_disturbance"]
+__all__ = ["BallKick", "FloatingBaseKick", "SineDisturbance", "arm_paper_disturbance"]
 
 
 class SineDisturbance(Diagram):
@@ -196,3 +205,95 @@ class BallKick(LeafSystem):
             return
         self._hit_force.F_Bq_W = SpatialForce(self._zero, magnitude * self.direction)
         output.set_value(self._hit)
+
+
+class FloatingBaseKick(Diagram):
+    """:class:`BallKick`'s hits on a floating base body, all C++: a ``TrajectorySource`` of the
+    world force (its value at each plant step is the pulse's mean over that step, as
+    ``BallKick`` gives it) and a ``SymbolicVectorSystem`` mapping it to the plant's generalized
+    forces, ``[p_W x f; f]`` on the base's velocities (angular, then translational, world
+    frame) with ``p_W = R_WB(q) p_B`` from the base's quaternion.
+
+    Input port ``state`` (the plant's); output ports ``generalized_force`` (for the plant's
+    ``applied_generalized_force`` input) and ``force`` (3, the world force, for logging).
+
+    Parameters
+    ----------
+    plant : MultibodyPlant
+        Discrete (the pulse is averaged over its step).
+    kick : BallKick
+        The hits (its body must be the plant's floating base body).
+
+    Raises
+    ------
+    ValueError
+        For a continuous plant or a struck body that is not a floating base.
+    """
+
+    def __init__(self, plant, kick):
+        super().__init__()
+        h = plant.time_step()
+        body = plant.get_body(kick.body_index)
+        if not h > 0:
+            raise ValueError("FloatingBaseKick needs a discrete plant (the pulse is averaged "
+                             "over each step)")
+        if not body.is_floating_base_body():
+            raise ValueError(f"FloatingBaseKick: body {body.name()!r} is not a floating base "
+                             "(use BallKick)")
+        if kick.sample_period != h:
+            raise ValueError(f"the kick's sample_period ({kick.sample_period!r} s) must be the "
+                             f"plant's time step ({h} s)")
+        self.kick = kick
+        builder = DiagramBuilder()
+        force = builder.AddNamedSystem("kick_force", TrajectorySource(_pulse_profile(kick, h)))
+        nq, nv = plant.num_positions(), plant.num_velocities()
+        x = sym.MakeVectorVariable(nq + nv, "x")
+        f = sym.MakeVectorVariable(3, "f")
+        start = body.floating_positions_start()
+        w, qx, qy, qz = x[start:start + 4]
+        norm = w * w + qx * qx + qy * qy + qz * qz  # R of the normalised quaternion
+        R = np.array([[w * w + qx * qx - qy * qy - qz * qz, 2 * (qx * qy - w * qz),
+                       2 * (qx * qz + w * qy)],
+                      [2 * (qx * qy + w * qz), w * w - qx * qx + qy * qy - qz * qz,
+                       2 * (qy * qz - w * qx)],
+                      [2 * (qx * qz - w * qy), 2 * (qy * qz + w * qx),
+                       w * w - qx * qx - qy * qy + qz * qz]], dtype=object)
+        with np.errstate(all="ignore"):  # object arrays of expressions: numpy's flags are moot
+            p = (R / norm).dot(kick.point)
+        torque = [p[1] * f[2] - p[2] * f[1], p[2] * f[0] - p[0] * f[2],
+                  p[0] * f[1] - p[1] * f[0]]
+        tau = np.full(nv, sym.Expression(0.0), dtype=object)
+        v0 = body.floating_velocities_start_in_v()
+        tau[v0:v0 + 3], tau[v0 + 3:v0 + 6] = torque, f
+        to_plant = builder.AddNamedSystem("kick_to_generalized_force", SymbolicVectorSystem(
+            state=[], input=np.concatenate([x, f]),
+            output=np.array([e if isinstance(e, sym.Expression) else sym.Expression(e)
+                             for e in tau], dtype=object), time_period=0.0))
+        mux = builder.AddNamedSystem("state_and_force", Multiplexer([nq + nv, 3]))
+        builder.Connect(force.get_output_port(), mux.get_input_port(1))
+        builder.Connect(mux.get_output_port(), to_plant.get_input_port())
+        builder.ExportInput(mux.get_input_port(0), "state")
+        builder.ExportOutput(to_plant.get_output_port(), "generalized_force")
+        builder.ExportOutput(force.get_output_port(), "force")
+        builder.BuildInto(self)
+
+
+def _pulse_profile(kick, h):
+    """The world force as a zero-order-hold trajectory: ``kick.magnitude(t_k)`` along its
+    direction on ``[t_k - h/2, t_k + h/2)`` around each plant step ``t_k = k h`` of a hit, zero
+    elsewhere (the half-step margins make the value at a step independent of how the
+    simulator rounds its time)."""
+    steps = sorted({k for begin, end, _ in kick._windows
+                    for k in range(max(int(np.floor(begin / h)) - 1, 1),
+                                   int(np.ceil(end / h)) + 2)})
+    breaks, values = [0.0], [np.zeros(3)]
+    for k in steps:
+        if not np.isclose(breaks[-1], (k - 0.5) * h, rtol=0, atol=h / 4):
+            breaks.append((k - 0.5) * h)  # after a gap: the zero segment ends here
+            values.append(np.zeros(3))
+        values[-1] = kick.magnitude(k * h) * kick.direction
+        breaks.append((k + 0.5) * h)
+        values.append(np.zeros(3))
+    breaks.append(breaks[-1] + 1.0)
+    values.append(np.zeros(3))
+    return PiecewisePolynomial.ZeroOrderHold(breaks, np.column_stack(values))

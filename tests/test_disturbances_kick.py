@@ -116,3 +116,43 @@ def test_bad_kick_parameters_raise(kwargs, culprit):
     options = {k: v for k, v in kwargs.items() if k not in args}
     with pytest.raises(ValueError, match=culprit):
         BallKick(**args, **options)
+
+
+def test_floating_base_kick_is_the_plants_own_jacobian_transpose():
+    """The C++ kick's generalized force equals J^T F of the struck point (Drake's Jacobian)
+    at a random pose, and its force profile is BallKick's per-step mean at every step."""
+    from pydrake.multibody.tree import JacobianWrtVariable
+    from pydrake.systems.framework import DiagramBuilder
+
+    from smclab.diagrams.robots.nao import KICK
+    from smclab.models.plants import make_nao_plant
+    from smclab.systems.disturbances import FloatingBaseKick
+
+    plant = make_nao_plant(DiagramBuilder(), time_step=1e-3)
+    torso = plant.GetBodyByName("torso")
+    hits = BallKick(torso.index(), KICK["point"], KICK["direction"], KICK["times"],
+                    sample_period=1e-3)
+    kick = FloatingBaseKick(plant, hits)
+    context, plant_context = kick.CreateDefaultContext(), plant.CreateDefaultContext()
+    rng = np.random.default_rng(3)
+    q = plant.GetPositions(plant_context)
+    q[:4], q[4:7] = rng.normal(size=4), rng.normal(size=3)
+    q[:4] /= np.linalg.norm(q[:4])
+    plant.SetPositions(plant_context, q)
+    kick.GetInputPort("state").FixValue(context, plant.GetPositionsAndVelocities(plant_context))
+    J = plant.CalcJacobianSpatialVelocity(plant_context, JacobianWrtVariable.kV,
+                                          torso.body_frame(), np.array(KICK["point"]),
+                                          plant.world_frame(), plant.world_frame())
+    for t in (0.0, 3.9995, 4.0, 4.004, 4.009, 4.0105, 10.002):
+        context.SetTime(t)
+        k = round(t / 1e-3)
+        force = hits.magnitude(k * 1e-3) * hits.direction
+        np.testing.assert_array_equal(kick.GetOutputPort("force").Eval(context), force)
+        np.testing.assert_allclose(kick.GetOutputPort("generalized_force").Eval(context),
+                                   J.T @ np.concatenate([np.zeros(3), force]), rtol=1e-12,
+                                   atol=1e-12)
+    other = next(plant.get_body(i) for i in plant.GetBodyIndices(torso.model_instance())
+                 if not plant.get_body(i).is_floating_base_body())
+    with pytest.raises(ValueError, match="floating base"):
+        FloatingBaseKick(plant, BallKick(other.index(), [0, 0, 0], [1, 0, 0], [1.0],
+                                         sample_period=1e-3))

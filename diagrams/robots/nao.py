@@ -14,7 +14,7 @@ from smclab.planning.nao.ik import LEG_JOINTS
 from smclab.planning.nao.walk import WalkParameters, plan_walk
 from smclab.systems.actuators import PdServoGains
 from smclab.systems.controllers import RiseGains, TwistingGains
-from smclab.systems.disturbances import BallKick
+from smclab.systems.disturbances import BallKick, FloatingBaseKick
 from smclab.systems.references import TrajectoryReference
 
 __all__ = ["KICK", "Nao"]
@@ -160,14 +160,17 @@ class Nao(Robot):
         kick = dict(KICK)
         if percent is not None:
             kick["speed"] = KICK["speed"] * percent / 100.0
-        system = builder.AddNamedSystem("ball_kick", BallKick(
+        hits = BallKick(
             plant.GetBodyByName(kick["body"]).index(), kick["point"], kick["direction"],
             kick["times"], ball_mass=kick["ball_mass"], speed=kick["speed"],
             restitution=kick["restitution"], duration=kick["duration"],
-            sample_period=plant.time_step()))
-        builder.Connect(system.GetOutputPort("spatial_forces"),
-                        plant.get_applied_spatial_force_input_port())
-        kick["impulse"] = system.impulse
+            sample_period=plant.time_step())
+        # The torso is the floating base: its hits as generalized forces, all C++.
+        system = builder.AddNamedSystem("ball_kick", FloatingBaseKick(plant, hits))
+        builder.Connect(plant.get_state_output_port(), system.GetInputPort("state"))
+        builder.Connect(system.GetOutputPort("generalized_force"),
+                        plant.get_applied_generalized_force_input_port())
+        kick["impulse"] = hits.impulse
         return None, {"kick": kick}, {"kick_force": system.GetOutputPort("force")}
 
     def diagnostics(self, plant_q, plan, plant_rate_logs, time_step):
