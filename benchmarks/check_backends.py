@@ -17,21 +17,31 @@ import time
 
 import numpy as np
 
-from smclab.diagrams import ROBOTS, build_closed_loop, run
+from smclab.diagrams import ROBOTS, SimulationDiverged, build_closed_loop, run
 from smclab.systems.controllers.registry import LAWS
 
 
 def gap(robot, law, duration):
-    """``(max |dq|, max |du|, cpp wall s, python wall s)`` of one law on one robot."""
+    """``(max |dq|, max |du|, cpp wall s, python wall s)`` of one law on one robot, over the
+    samples both back-ends logged (a diverged run keeps its logs up to the divergence)."""
     results, walls = {}, {}
     for backend in ("cpp", "python"):
         start = time.perf_counter()
-        results[backend] = run(robot, law, duration=duration, backend=backend, progress=False)
+        try:
+            results[backend] = run(robot, law, duration=duration, backend=backend,
+                                   progress=False)
+        except SimulationDiverged as error:
+            print(f"  ({robot} {law} on {backend}: {error})")
+            results[backend] = error.result
         walls[backend] = time.perf_counter() - start
     cpp, python = results["cpp"], results["python"]
+    if cpp is None or python is None:
+        return float("nan"), float("nan"), walls["cpp"], walls["python"]
+    rows = min(cpp.time.size, python.time.size)
     q = (cpp.plant_q, python.plant_q) if cpp.plant_q is not None else (cpp.q, python.q)
-    return (float(np.max(np.abs(q[0] - q[1]))),
-            float(np.max(np.abs(cpp.control - python.control))), walls["cpp"], walls["python"])
+    return (float(np.max(np.abs(q[0][:rows] - q[1][:rows]))),
+            float(np.max(np.abs(cpp.control[:rows] - python.control[:rows]))), walls["cpp"],
+            walls["python"])
 
 
 def main(argv=None):

@@ -120,6 +120,21 @@ class JointController(LawLayout, LeafSystem):
         if self._initializes:
             self.DeclareInitializationDiscreteUpdateEvent(self._initialization_update)
 
+    def _declare_model_inputs(self, model):
+        """For a law on a nominal ``model``: check its size and declare ``plant_state`` and,
+        for a walker's model, ``stance`` (``self._plant_state``, ``self._stance``)."""
+        self._model = model
+        if model is None:
+            return
+        if model.num_actuators != self._n:
+            raise ValueError(f"model has {model.num_actuators} actuators, the controller "
+                             f"{self._n} joints")
+        plant = model.plant
+        self._plant_state = self.DeclareVectorInputPort(
+            "plant_state", plant.num_positions() + plant.num_velocities())
+        self._stance = (self.DeclareVectorInputPort("stance", model.num_contacts)
+                        if model.num_contacts else None)
+
     def _set_gains(self, gains, gains_class):
         """Store ``gains`` (default ``gains_class()``) as ``self.gains``, checking its type."""
         gains = gains_class() if gains is None else gains

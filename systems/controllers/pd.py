@@ -58,16 +58,7 @@ class PdController(JointController):
         gains = self._set_gains(gains, PdGains)
         self._kp = gains.per_joint("kp", self._n)
         self._kd = gains.per_joint("kd", self._n)
-        self._model = model
-        if model is not None:
-            if model.num_actuators != self._n:
-                raise ValueError(f"model has {model.num_actuators} actuators, the controller "
-                                 f"{self._n} joints")
-            plant = model.plant
-            self._plant_state = self.DeclareVectorInputPort(
-                "plant_state", plant.num_positions() + plant.num_velocities())
-            self._stance = (self.DeclareVectorInputPort("stance", model.num_contacts)
-                            if model.num_contacts else None)
+        self._declare_model_inputs(model)
 
     def _update(self, context, x, x_desired, control_out, internal):
         n = self._n

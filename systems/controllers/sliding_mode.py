@@ -77,18 +77,8 @@ class ModelBasedLaw(SymbolicLaw, JointController):
     """
 
     def _attach_model(self, model, gains):
-        self._model = model
         self._model_lam = gains.per_joint("model_damping", self._n) * self._lam
-        if model is None:
-            return
-        if model.num_actuators != self._n:
-            raise ValueError(f"model has {model.num_actuators} actuators, the controller "
-                             f"{self._n} joints")
-        plant = model.plant
-        self._plant_state = self.DeclareVectorInputPort(
-            "plant_state", plant.num_positions() + plant.num_velocities())
-        self._stance = (self.DeclareVectorInputPort("stance", model.num_contacts)
-                        if model.num_contacts else None)
+        self._declare_model_inputs(model)
 
     @property
     def model(self):
