@@ -66,7 +66,7 @@ def _check_level(percent):
 
 def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
                       disturbance="default", seed=0, period=None, plant_time_step=None,
-                      log_balance=True, backend=None):
+                      log_balance=True, backend=None, meshcat=None):
     """Wire ``robot``'s plant, plan, transmission and disturbance around the law ``law``.
 
     Parameters
@@ -95,6 +95,8 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
         How the law runs (recorded in ``metadata["backend"]``). Default ``"cpp"`` when the law
         has a symbolic form and reads no ``plant_state``, ``stance`` or nominal model, else
         ``"python"``. A servo-form law on a servo robot is the servo itself (``None``).
+    meshcat : Meshcat, optional
+        Draw the plant live in this Meshcat (:mod:`smclab.diagrams.meshcat`); none by default.
 
     Returns
     -------
@@ -122,6 +124,9 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
     level = _check_level(robot.default_disturbance if disturbance == "default" else disturbance)
     builder = DiagramBuilder()
     plant, terrain = robot.add_plant(builder, scenario, seed, time_step)
+    if meshcat is not None:  # imported only here: a run without a view loads no Meshcat code
+        from smclab.diagrams.meshcat import add_live_view
+        add_live_view(builder, meshcat)
     plan = robot.plan(scenario, duration, terrain)
     joints = [plant.get_joint_actuator(a).joint() for a in plant.GetJointActuatorIndices()]
     names = tuple(j.name() for j in joints)

@@ -80,6 +80,8 @@ def build_parser():
     run.add_argument("--backend", choices=("cpp", "python"),
                      help="how the law runs (default: cpp where the law allows it)")
     run.add_argument("--out", type=Path)
+    run.add_argument("--meshcat", action="store_true",
+                     help="draw the run live in Meshcat and write replay.html beside run.npz")
     run.add_argument("--quiet", action="store_true")
 
     tune = sub.add_parser("tune", help="tune a controller's gains with PSO or Harmony Search")
@@ -171,9 +173,16 @@ def cmd_run(args):
     if out.exists() and not out.is_dir():
         raise UsageError(f"--out {out} is not a folder")
     disturbance = "default" if args.disturbance is None else args.disturbance
+    meshcat = None
+    if args.meshcat:  # only asked for: without it nothing of Meshcat is started
+        from smclab.diagrams.meshcat import new_meshcat, write_replay
+
+        meshcat = new_meshcat()
+        print(f"meshcat: {meshcat.web_url()}", flush=True)
     # Build first: every bad argument is refused before anything is written.
     loop = build_closed_loop(robot, law, gains, scenario=scenario, duration=duration,
-                             disturbance=disturbance, seed=args.seed, backend=args.backend)
+                             disturbance=disturbance, seed=args.seed, backend=args.backend,
+                             meshcat=meshcat)
     out.mkdir(parents=True, exist_ok=True)  # an unwritable --out fails before simulating
     result = simulate(loop, duration, progress=None if not args.quiet else False)
     setup = get_setup(robot.name)
@@ -181,6 +190,8 @@ def cmd_run(args):
     result.save(out / "run.npz")
     write_json(out / "metrics.json", metrics)
     figures = setup.plots(result, out)
+    if meshcat is not None:
+        figures.append(write_replay(result, out / "replay.html", meshcat))
     if not args.quiet:
         print(_format_metrics(metrics))
         print(f"wrote {out / 'run.npz'}, {out / 'metrics.json'} and "

@@ -56,7 +56,7 @@
     <visual>
       <origin xyz="0 0 0.252" rpy="0 0 0"/>
       <geometry><box size="0.20 0.30 0.504"/></geometry>
-      <material name="torso_blue"><color rgba="0.2 0.4 0.8 1"/></material>
+      <material name="torso_green"><color rgba="0.2 0.65 0.5 1"/></material>
     </visual>
   </link>
 
@@ -73,7 +73,7 @@
     <visual>
       <origin xyz="0 0 -0.214375" rpy="0 0 0"/>
       <geometry><box size="0.10 0.10 0.42875"/></geometry>
-      <material name="left_thigh_grey"><color rgba="0.6 0.6 0.65 1"/></material>
+      <material name="left_thigh_blue"><color rgba="0.15 0.45 0.85 1"/></material>
     </visual>
   </link>
 
@@ -90,7 +90,7 @@
     <visual>
       <origin xyz="0 0 -0.21525" rpy="0 0 0"/>
       <geometry><box size="0.08 0.08 0.4305"/></geometry>
-      <material name="left_shank_grey"><color rgba="0.5 0.5 0.55 1"/></material>
+      <material name="left_shank_blue"><color rgba="0.1 0.3 0.65 1"/></material>
     </visual>
   </link>
 
@@ -108,7 +108,7 @@
     <visual>
       <origin xyz="0.078 0 -0.034125" rpy="0 0 0"/>
       <geometry><box size="0.266 0.10 0.06825"/></geometry>
-      <material name="left_foot_dark"><color rgba="0.25 0.25 0.3 1"/></material>
+      <material name="left_foot_dark_blue"><color rgba="0.1 0.15 0.35 1"/></material>
     </visual>
     <!-- Heel and toe contact spheres, tangent to the sole plane (z = -0.06825): centres at
          x = -0.040 and x = 0.196, so the contact points lie 0.040 m behind and 0.196 m ahead of
@@ -174,7 +174,7 @@
     <visual>
       <origin xyz="0 0 -0.214375" rpy="0 0 0"/>
       <geometry><box size="0.10 0.10 0.42875"/></geometry>
-      <material name="right_thigh_grey"><color rgba="0.6 0.6 0.65 1"/></material>
+      <material name="right_thigh_orange"><color rgba="0.95 0.5 0.1 1"/></material>
     </visual>
   </link>
 
@@ -191,7 +191,7 @@
     <visual>
       <origin xyz="0 0 -0.21525" rpy="0 0 0"/>
       <geometry><box size="0.08 0.08 0.4305"/></geometry>
-      <material name="right_shank_grey"><color rgba="0.5 0.5 0.55 1"/></material>
+      <material name="right_shank_orange"><color rgba="0.8 0.35 0.05 1"/></material>
     </visual>
   </link>
 
@@ -209,7 +209,7 @@
     <visual>
       <origin xyz="0.078 0 -0.034125" rpy="0 0 0"/>
       <geometry><box size="0.266 0.10 0.06825"/></geometry>
-      <material name="right_foot_dark"><color rgba="0.25 0.25 0.3 1"/></material>
+      <material name="right_foot_dark_orange"><color rgba="0.4 0.2 0.05 1"/></material>
     </visual>
     <!-- Heel and toe contact spheres, tangent to the sole plane (z = -0.06825): centres at
          x = -0.040 and x = 0.196, so the contact points lie 0.040 m behind and 0.196 m ahead of

@@ -21,6 +21,8 @@
     table): 1 g cm^2, the order of magnitude of a Maxon RE-max 24 rotor. Drake adds
     gear_ratio^2 * rotor_inertia to the mass matrix diagonal: 4.05e-3 kg m^2 at 201.3 and
     1.71e-3 kg m^2 at 130.85, comparable to a whole leg's inertia about the hip, as on the robot.
+  - Visuals (display only, our choice): boxes, cylinders and a sphere sized by the joint
+    offsets, torso orange, legs red, head white, arms grey.
   - Soles: the visual is the sole box of the facts ("Feet": x -0.055..0.105, y -0.038..0.050
     left, mirrored right, in the ankle frame, sole plane 0.04511 m below the ankle). Collision
     is four 5 mm spheres at the box's corners, each touching the sole plane: robust, cheap point
@@ -37,6 +39,11 @@
       <mass value="1.04956"/>
       <inertia ixx="0.00308361" ixy="1.43116e-05" ixz="-3.30211e-05" iyy="0.0028835" iyz="-2.70793e-05" izz="0.0015924"/>
     </inertial>
+    <visual>
+      <origin xyz="-0.005 0 0.02" rpy="0 0 0"/>
+      <geometry><box size="0.09 0.14 0.17"/></geometry>
+      <material name="torso_orange"><color rgba="0.95 0.55 0.1 1"/></material>
+    </visual>
   </link>
   <!-- nao_v5.md links table: Neck -->
   <link name="Neck">
@@ -53,6 +60,11 @@
       <mass value="0.60533"/>
       <inertia ixx="0.000957766" ixy="8.78814e-06" ixz="5.33702e-06" iyy="0.000816836" iyz="-2.99579e-05" izz="0.000984976"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 0.055" rpy="0 0 0"/>
+      <geometry><sphere radius="0.055"/></geometry>
+      <material name="head_white"><color rgba="0.92 0.92 0.9 1"/></material>
+    </visual>
   </link>
   <!-- nao_v5.md links table: LPelvis -->
   <link name="LPelvis">
@@ -61,6 +73,11 @@
       <mass value="0.06981"/>
       <inertia ixx="2.3407e-05" ixy="1.07922e-06" ixz="-1.76003e-06" iyy="4.76355e-05" iyz="2.76058e-06" izz="4.97021e-05"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 1.5708 0"/>
+      <geometry><cylinder radius="0.022" length="0.06"/></geometry>
+      <material name="hip_grey"><color rgba="0.7 0.7 0.72 1"/></material>
+    </visual>
   </link>
   <!-- nao_v5.md links table: LHip -->
   <link name="LHip">
@@ -77,6 +94,11 @@
       <mass value="0.38968"/>
       <inertia ixx="0.000509844" ixy="2.11296e-06" ixz="5.64129e-05" iyy="0.000465358" iyz="-7.91029e-06" izz="0.000301098"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 -0.05" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.028" length="0.1"/></geometry>
+      <material name="thigh_red"><color rgba="0.8 0.15 0.15 1"/></material>
+    </visual>
   </link>
   <!-- nao_v5.md links table: LTibia -->
   <link name="LTibia">
@@ -85,6 +107,11 @@
       <mass value="0.30142"/>
       <inertia ixx="0.000446171" ixy="3.70584e-06" ixz="-3.09008e-05" iyy="0.000388084" iyz="6.01953e-06" izz="0.000185516"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 -0.05145" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.025" length="0.1029"/></geometry>
+      <material name="tibia_dark_red"><color rgba="0.6 0.1 0.1 1"/></material>
+    </visual>
   </link>
   <!-- nao_v5.md links table: LAnklePitch -->
   <link name="LAnklePitch">
@@ -155,6 +182,11 @@
       <mass value="0.06981"/>
       <inertia ixx="3.18766e-05" ixy="-1.07152e-06" ixz="-1.77295e-06" iyy="5.18361e-05" iyz="-7.00664e-06" izz="5.39657e-05"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 1.5708 0"/>
+      <geometry><cylinder radius="0.022" length="0.06"/></geometry>
+      <material name="hip_grey"><color rgba="0.7 0.7 0.72 1"/></material>
+    </visual>
   </link>
   <!-- nao_v5.md links table: RHip -->
   <link name="RHip">
@@ -171,6 +203,11 @@
       <mass value="0.38968"/>
       <inertia ixx="0.000510607" ixy="-2.02799e-06" ixz="5.69893e-05" iyy="0.0004665" iyz="7.09563e-06" izz="0.000301333"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 -0.05" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.028" length="0.1"/></geometry>
+      <material name="thigh_red"><color rgba="0.8 0.15 0.15 1"/></material>
+    </visual>
   </link>
   <!-- nao_v5.md links table: RTibia -->
   <link name="RTibia">
@@ -179,6 +216,11 @@
       <mass value="0.30142"/>
       <inertia ixx="0.000446921" ixy="-3.96872e-06" ixz="-3.94009e-05" iyy="0.000387711" iyz="-5.00034e-06" izz="0.000183741"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 -0.05145" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.025" length="0.1029"/></geometry>
+      <material name="tibia_dark_red"><color rgba="0.6 0.1 0.1 1"/></material>
+    </visual>
   </link>
   <!-- nao_v5.md links table: RAnklePitch -->
   <link name="RAnklePitch">
@@ -257,6 +299,11 @@
       <mass value="0.15777"/>
       <inertia ixx="8.7181e-05" ixy="-2.53381e-05" ixz="-1.4213e-05" iyy="0.000274712" iyz="4.71439e-07" izz="0.000241812"/>
     </inertial>
+    <visual>
+      <origin xyz="0.0525 0 0" rpy="0 1.5708 0"/>
+      <geometry><cylinder radius="0.02" length="0.105"/></geometry>
+      <material name="arm_grey"><color rgba="0.7 0.7 0.72 1"/></material>
+    </visual>
   </link>
   <!-- nao_v5.md links table: LElbow -->
   <link name="LElbow">
@@ -273,6 +320,11 @@
       <mass value="0.07761"/>
       <inertia ixx="2.46746e-05" ixy="3.23152e-06" ixz="1.58221e-06" iyy="3.83837e-05" iyz="1.39194e-07" izz="3.59708e-05"/>
     </inertial>
+    <visual>
+      <origin xyz="0.04 0 0" rpy="0 1.5708 0"/>
+      <geometry><cylinder radius="0.018" length="0.08"/></geometry>
+      <material name="arm_grey"><color rgba="0.7 0.7 0.72 1"/></material>
+    </visual>
   </link>
   <!-- nao_v5.md links table: l_wrist -->
   <link name="l_wrist">
@@ -297,6 +349,11 @@
       <mass value="0.15777"/>
       <inertia ixx="0.000103401" ixy="5.48849e-05" ixz="-1.32643e-05" iyy="0.00027077" iyz="9.16707e-06" izz="0.000254529"/>
     </inertial>
+    <visual>
+      <origin xyz="0.0525 0 0" rpy="0 1.5708 0"/>
+      <geometry><cylinder radius="0.02" length="0.105"/></geometry>
+      <material name="arm_grey"><color rgba="0.7 0.7 0.72 1"/></material>
+    </visual>
   </link>
   <!-- nao_v5.md links table: RElbow -->
   <link name="RElbow">
@@ -313,6 +370,11 @@
       <mass value="0.07761"/>
       <inertia ixx="2.47331e-05" ixy="-3.2418e-06" ixz="9.06451e-07" iyy="3.84719e-05" iyz="-1.38804e-07" izz="3.59319e-05"/>
     </inertial>
+    <visual>
+      <origin xyz="0.04 0 0" rpy="0 1.5708 0"/>
+      <geometry><cylinder radius="0.018" length="0.08"/></geometry>
+      <material name="arm_grey"><color rgba="0.7 0.7 0.72 1"/></material>
+    </visual>
   </link>
   <!-- nao_v5.md links table: r_wrist -->
   <link name="r_wrist">
