@@ -4,9 +4,11 @@ Bad arguments exit with status 2 and one line on stderr; results are written ato
 """
 
 import argparse
+import functools
 import math
 import os
 import sys
+import time
 from pathlib import Path
 
 from smclab.analysis.io import write_json, write_text
@@ -206,22 +208,30 @@ def cmd_tune(args):
 
 
 def cmd_reproduce(args):
-    out = args.out
-    out.mkdir(parents=True, exist_ok=True)
-    sections = []
-    for name in available_setups():
-        setup = get_setup(name)
-        if not args.quiet:
-            print(f"reproducing {name} ...", flush=True)
-        sections.append(setup.reproduce(out / name, quick=args.quick,
-                                        progress=None if not args.quiet else False))
     from smclab.analysis.versions import versions
     from smclab.experiments.matrix import matrix_section
+    from smclab.experiments.pictures import diagrams_section
 
-    if not args.quiet:
-        print("running the law x robot matrix ...", flush=True)
-    sections.append(matrix_section(out, quick=args.quick,
-                                   progress=None if not args.quiet else False))
+    out = args.out
+    out.mkdir(parents=True, exist_ok=True)
+    progress = None if not args.quiet else False
+    jobs = [(name, functools.partial(get_setup(name).reproduce, out / name, quick=args.quick,
+                                     progress=progress)) for name in available_setups()]
+    jobs.append(("matrix", functools.partial(matrix_section, out, quick=args.quick,
+                                             progress=progress)))
+    jobs.append(("diagrams", functools.partial(diagrams_section, out)))
+    sections, timings = [], []
+    for i, (name, job) in enumerate(jobs, 1):
+        if not args.quiet:
+            print(f"[{i}/{len(jobs)}] {name} ...", flush=True)
+        start = time.perf_counter()
+        sections.append(job())
+        timings.append((name, time.perf_counter() - start))
+        if not args.quiet:
+            print(f"[{i}/{len(jobs)}] {name} done in {timings[-1][1]:.1f} s", flush=True)
+    sections.append("\n".join(["## How long each section took", "", "| section | wall time (s) |",
+                               "|---|---|", *(f"| {n} | {s:.1f} |" for n, s in timings),
+                               f"| total | {sum(s for _, s in timings):.1f} |"]))
     v = versions()
     header = (f"# smclab reproduction report\n\nsmclab {v['smclab_version']}, drake "
               f"{v['drake_version']}{' (quick mode: short horizons)' if args.quick else ''}.\n"

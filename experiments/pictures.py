@@ -1,0 +1,54 @@
+"""Each setup's closed loop as a picture: Drake's Graphviz export, drawn by ``dot``.
+
+``GetGraphvizString`` writes the built ``Diagram`` (its subsystems and every connection) in
+Graphviz's language; Debian's ``graphviz`` package draws it. The report shows one SVG per
+setup and law drawn, so the picture is always the diagram that ran, not a drawing of it.
+"""
+
+import shutil
+import subprocess
+
+from smclab.analysis.io import write_text
+from smclab.diagrams import build_closed_loop
+from smclab.experiments.setups import available_setups, get_setup
+
+__all__ = ["diagram_svg", "diagrams_section"]
+
+
+def diagram_svg(diagram, path, *, max_depth=1):
+    """Draw ``diagram`` to ``path`` (SVG) with ``dot``; returns ``path``.
+
+    Raises
+    ------
+    FileNotFoundError
+        If Graphviz's ``dot`` is not on the ``PATH``.
+    """
+    dot = shutil.which("dot")
+    if dot is None:
+        raise FileNotFoundError("Graphviz's dot is not installed (Debian: apt-get install "
+                                "graphviz)")
+    svg = subprocess.run([dot, "-Tsvg"], input=diagram.GetGraphvizString(max_depth=max_depth),
+                         capture_output=True, text=True, check=True).stdout
+    write_text(path, svg)
+    return path
+
+
+def diagrams_section(out_dir):
+    """The report's section of diagram pictures (SVG in ``out_dir/diagrams``), one per setup
+    and paper law, and RISE on each (on the NAO: behind the torque-to-position transformer)."""
+    folder = out_dir / "diagrams"
+    folder.mkdir(parents=True, exist_ok=True)
+    lines = ["## The diagrams", "",
+             "Each setup's closed loop as Drake built it (`Diagram.GetGraphvizString(max_depth=1)`"
+             " drawn by Graphviz's `dot`): the reference, the law, the transmission, the plant "
+             "and scene graph, the ZMP and CoP systems of the walkers and the one logger.", ""]
+    if shutil.which("dot") is None:
+        lines.append("Graphviz's `dot` is not installed here, so no diagram was drawn.")
+        return "\n".join(lines)
+    for name in available_setups():
+        for law in dict.fromkeys((*get_setup(name).paper_laws, "rise")):
+            loop = build_closed_loop(name, law, duration=1.0)
+            file = diagram_svg(loop.diagram, folder / f"{name}-{law}.svg")
+            lines += [f"### {name}, {law} ({loop.metadata['transmission']})", "",
+                      f"![{name} {law} diagram](diagrams/{file.name})", ""]
+    return "\n".join(lines).rstrip()
