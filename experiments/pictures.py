@@ -12,11 +12,11 @@ from smclab.analysis.io import write_text
 from smclab.diagrams import build_closed_loop
 from smclab.experiments.setups import available_setups, get_setup
 
-__all__ = ["diagram_svg", "diagrams_section"]
+__all__ = ["diagram_svg", "diagrams_section", "render_svg"]
 
 
-def diagram_svg(diagram, path, *, max_depth=1):
-    """Draw ``diagram`` to ``path`` (SVG) with ``dot``; returns ``path``.
+def render_svg(diagram, *, max_depth=1):
+    """``diagram`` drawn by ``dot`` as SVG text (in a notebook: ``IPython.display.SVG``).
 
     Raises
     ------
@@ -27,9 +27,13 @@ def diagram_svg(diagram, path, *, max_depth=1):
     if dot is None:
         raise FileNotFoundError("Graphviz's dot is not installed (Debian: apt-get install "
                                 "graphviz)")
-    svg = subprocess.run([dot, "-Tsvg"], input=diagram.GetGraphvizString(max_depth=max_depth),
-                         capture_output=True, text=True, check=True).stdout
-    write_text(path, svg)
+    return subprocess.run([dot, "-Tsvg"], input=diagram.GetGraphvizString(max_depth=max_depth),
+                          capture_output=True, text=True, check=True).stdout
+
+
+def diagram_svg(diagram, path, *, max_depth=1):
+    """Draw ``diagram`` to ``path`` (SVG, written atomically); returns ``path``."""
+    write_text(path, render_svg(diagram, max_depth=max_depth))
     return path
 
 

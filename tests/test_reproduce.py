@@ -13,6 +13,11 @@ def test_quick_reproduce_writes_one_report_with_every_setup(tmp_path):
         assert re.search(rf"^## {name}:", report, re.M), f"no section for {name}"
     # The arm section puts the paper's MRSE beside ours.
     assert "0.001139" in report and "0.001629" in report
+    # Each setup's diagram is drawn (Graphviz) and every section's wall time is reported.
+    for name in available_setups():
+        assert re.search(rf"\(diagrams/{name}-\w+\.svg\)", report), f"no diagram of {name}"
+        assert re.search(rf"^\| {name} \| \d+\.\d \|$", report, re.M), f"no time for {name}"
+    assert "<svg" in (tmp_path / "diagrams" / "nao-rise.svg").read_text()
     # Every figure the report links to exists.
     for link in re.findall(r"!\[[^\]]*\]\(([^)]+)\)", report):
         assert (tmp_path / link).is_file(), f"missing figure {link}"
