@@ -60,7 +60,7 @@ def _plant_positions(result, plant):
     return q
 
 
-def height_of(q, robot):
+def _height(q, robot):
     """The walker's typical base height (m) along the run."""
     return float(np.median(robot.base_position(q)[:, 2]))
 
@@ -72,7 +72,7 @@ def _camera(meshcat, robot, q):
         return
     base = robot.base_position(q)
     low, high = base.min(axis=0), base.max(axis=0)
-    height = height_of(q, robot)
+    height = _height(q, robot)
     span = max(float(np.max(high[:2] - low[:2])), 2.0 * height)
     target = np.array([(low[0] + high[0]) / 2, (low[1] + high[1]) / 2, 0.5 * height])
     meshcat.SetCameraPose(target + [0.3 * span, -1.0 * span, 0.6 * span], target)
@@ -142,7 +142,8 @@ def record_replay(result, meshcat, *, frames_per_second=30.0):
     builder = DiagramBuilder()
     plant, terrain = robot.add_plant(builder, meta.get("scenario"), meta.get("seed", 0),
                                      meta.get("plant_time_step", robot.plant_time_step))
-    meshcat.Delete()
+    meshcat.Delete()  # "/drake", where visualizers draw
+    meshcat.Delete("/replay")
     meshcat.DeleteRecording()
     meshcat.SetProperty("/Axes", "visible", False)  # its red/green/blue would read as robot
     visualizer = add_live_view(builder, meshcat)
@@ -157,7 +158,7 @@ def record_replay(result, meshcat, *, frames_per_second=30.0):
     ground = terrain.max_height if terrain is not None else 0.0
     walker = robot.is_walker and result.zmp is not None
     if walker:
-        size = height_of(q, robot)
+        size = _height(q, robot)
         for name in ("zmp", "cop"):  # a ball on the ground and a pin above it, seen past feet
             meshcat.SetObject(f"/replay/{name}/ball", Sphere(0.03 * size), MARKERS[name])
             meshcat.SetObject(f"/replay/{name}/pin", Cylinder(0.008 * size, 0.3 * size),

@@ -108,7 +108,7 @@ class DevTools:
         os.close(self._read)
 
 
-def open_page(path, profile, settle=2.0):
+def open_page(path, profile, settle=1.0):
     """Open ``path`` (a local file), let it draw, and return ``(rgb image, urls, errors)``."""
     browser = DevTools(profile)
     try:
