@@ -189,3 +189,15 @@ def test_replay_draws_the_robot_offline(setup, tmp_path):
     assert all(n >= 30 for n in counts.values()), counts
     # ... and together they make a robot, not a few stray pixels.
     assert robot >= 500, robot
+
+
+def test_a_blank_page_that_fetches_a_url_fails_both_checks(tmp_path):
+    """The two checks discriminate: no robot colours on a page without one, and a request for
+    an address is seen (the proxy points nowhere, so nothing leaves the machine)."""
+    page = tmp_path / "blank.html"
+    page.write_text('<html><body style="background:#bbb">'
+                    '<img src="http://example.invalid/robot.png"></body></html>')
+    image, urls, _ = open_page(page, tmp_path / "profile", settle=0.5)
+    assert "http://example.invalid/robot.png" in urls
+    for _, r, g, b in robot_colours("nao"):
+        assert hue_mask(image, colorsys.rgb_to_hsv(r, g, b)[0]).sum() == 0
