@@ -7,7 +7,8 @@ or per run is counted. The earlier commit's tree is exported with ``git archive`
 temporary folder and imported from there (a ``smclab`` namespace of links to its layer folders,
 first on ``PYTHONPATH``, so it shadows this editable install). Runs alternate between the two
 trees, so machine noise affects both alike; the ratio of medians is printed, and the same run
-with ``--meshcat`` (live view and ``replay.html``) for comparison.
+with ``--meshcat`` for comparison (live view, paced to at most real time so it can be watched,
+and ``replay.html``).
 
 Usage::
 

@@ -25,7 +25,8 @@ def progress_enabled(progress):
 
 
 def advance(diagram, context, duration, *, plant=None, plant_context=None, chunks=100,
-            progress=None, description="simulating", state_bound=1e6, stop=None):
+            progress=None, description="simulating", state_bound=1e6, stop=None,
+            realtime_rate=0.0):
     """Advance ``diagram`` from ``context`` to ``duration`` seconds, in ``chunks`` pieces.
 
     Chunks let a progress bar be drawn and the plant state be checked (divergence, ``stop``)
@@ -45,6 +46,8 @@ def advance(diagram, context, duration, *, plant=None, plant_context=None, chunk
         A plant state entry above this in magnitude counts as divergence.
     stop : callable, optional
         ``stop(plant_positions) -> bool`` after each chunk; ``True`` ends the run early.
+    realtime_rate : float
+        Simulated seconds per wall second at most (1: watchable live); 0: as fast as possible.
 
     Returns
     -------
@@ -60,6 +63,7 @@ def advance(diagram, context, duration, *, plant=None, plant_context=None, chunk
     if not np.isfinite(duration) or duration <= 0:
         raise ValueError(f"duration must be a finite number of seconds > 0, got {duration!r}")
     simulator = Simulator(diagram, context)
+    simulator.set_target_realtime_rate(realtime_rate)
     simulator.Initialize()
     bar = tqdm(total=duration, desc=description, unit="sim s", leave=False,
                disable=not progress_enabled(progress),
@@ -86,11 +90,12 @@ def advance(diagram, context, duration, *, plant=None, plant_context=None, chunk
     return float(context.get_time())
 
 
-def simulate(loop, duration=None, *, progress=None, check_period=0.05):
+def simulate(loop, duration=None, *, progress=None, check_period=0.05, realtime_rate=0.0):
     """Simulate a :class:`~smclab.diagrams.closed_loop.ClosedLoop` and return its RunResult.
 
     The robot starts in its initial state; every ``check_period`` simulated seconds the run
     is checked for divergence and stops early once the robot's fall test holds.
+    ``realtime_rate`` caps simulated seconds per wall second (see :func:`advance`).
     """
     robot = loop.robot
     duration = robot.default_duration if duration is None else float(duration)
@@ -101,7 +106,7 @@ def simulate(loop, duration=None, *, progress=None, check_period=0.05):
     stop = (lambda q: bool(robot.fallen(q)[0])) if robot.is_walker else None
     advance(loop.diagram, context, duration, plant=loop.plant, plant_context=plant_context,
             chunks=max(1, int(round(duration / check_period))) if stop else 100,
-            progress=progress, description=name, stop=stop)
+            progress=progress, description=name, stop=stop, realtime_rate=realtime_rate)
     return collect(loop, context)
 
 

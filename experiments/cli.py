@@ -83,7 +83,8 @@ def build_parser():
                      help="how the law runs (default: cpp where the law allows it)")
     run.add_argument("--out", type=Path)
     run.add_argument("--meshcat", action="store_true",
-                     help="draw the run live in Meshcat and write replay.html beside run.npz")
+                     help="draw the run live in Meshcat (at most real time) and write replay.html "
+                          "beside run.npz")
     run.add_argument("--quiet", action="store_true")
 
     tune = sub.add_parser("tune", help="tune a controller's gains with PSO or Harmony Search")
@@ -186,7 +187,8 @@ def cmd_run(args):
                              disturbance=disturbance, seed=args.seed, backend=args.backend,
                              meshcat=meshcat)
     out.mkdir(parents=True, exist_ok=True)  # an unwritable --out fails before simulating
-    result = simulate(loop, duration, progress=None if not args.quiet else False)
+    result = simulate(loop, duration, progress=None if not args.quiet else False,
+                      realtime_rate=1.0 if meshcat is not None else 0.0)  # watchable live
     setup = get_setup(robot.name)
     metrics = setup.metrics(result)
     result.save(out / "run.npz")
