@@ -22,6 +22,7 @@ import time
 import numpy as np
 import pytest
 from matplotlib.colors import rgb_to_hsv
+from PIL import Image
 
 from smclab.experiments.cli import main
 
@@ -108,8 +109,13 @@ class DevTools:
         os.close(self._read)
 
 
-def open_page(path, profile, settle=1.0):
-    """Open ``path`` (a local file), let it draw, and return ``(rgb image, urls, errors)``."""
+def open_page(path, profile, drawn=None, timeout=30.0):
+    """Open ``path`` (a local file) and return ``(rgb image, urls, errors)``.
+
+    Screenshots are taken every half second after the page has loaded until ``drawn(image)``
+    holds or ``timeout`` s have passed (the software renderer may be slow on a busy machine);
+    without ``drawn``, the first one is returned.
+    """
     browser = DevTools(profile)
     try:
         target = browser.call("Target.createTarget", url="about:blank")["targetId"]
@@ -120,16 +126,18 @@ def open_page(path, profile, settle=1.0):
         browser.call("Emulation.setDeviceMetricsOverride", session, width=WIDTH, height=HEIGHT,
                      deviceScaleFactor=1, mobile=False)
         browser.call("Page.navigate", session, url=path.resolve().as_uri())
-        browser.wait_for("Page.loadEventFired")
-        time.sleep(settle)  # a few animation frames of the software renderer
-        shot = browser.call("Page.captureScreenshot", session, format="png")["data"]
+        browser.wait_for("Page.loadEventFired", timeout=timeout)
+        deadline = time.time() + timeout
+        while True:
+            time.sleep(0.5)  # a few animation frames of the software renderer
+            png = base64.b64decode(
+                browser.call("Page.captureScreenshot", session, format="png")["data"])
+            image = np.asarray(Image.open(io.BytesIO(png)).convert("RGB"))
+            if drawn is None or drawn(image) or time.time() > deadline:
+                break
     finally:
         browser.close()
-    from PIL import Image
-
-    png = base64.b64decode(shot)
     path.with_suffix(".png").write_bytes(png)  # beside the page, to look at when it fails
-    image = np.asarray(Image.open(io.BytesIO(png)).convert("RGB"))
     urls = [e["params"]["request"]["url"] for e in browser.events
             if e.get("method") == "Network.requestWillBeSent"]
     errors = [e["params"] for e in browser.events if e.get("method") == "Runtime.exceptionThrown"]
@@ -174,21 +182,28 @@ def test_replay_draws_the_robot_offline(setup, tmp_path):
                  str(out)]) == 0
     replay = out / "replay.html"
     assert replay.is_file() and (out / "run.npz").is_file()
-    image, urls, errors = open_page(replay, tmp_path / "profile")
+    colours = robot_colours(setup)
+    assert len(colours) >= 3
+
+    def pixels(image):
+        masks = {c: hue_mask(image, c[0]) for c in colours}
+        counts = {f"{r:.2f},{g:.2f},{b:.2f}": int(m.sum()) for (_, r, g, b), m in masks.items()}
+        return counts, int(np.logical_or.reduce(list(masks.values())).sum())
+
+    def drawn(image):
+        # Each link colour is on screen (a blank or an error page has none of them), and
+        # together they make a robot, not a few stray pixels.
+        counts, robot = pixels(image)
+        return all(n >= 30 for n in counts.values()) and robot >= 500
+
+    image, urls, errors = open_page(replay, tmp_path / "profile", drawn)
     assert image.shape[:2] == (HEIGHT, WIDTH)
     assert errors == []
     # The page itself is the one request; anything else (http, a CDN) would be the network.
     assert urls and all(u.startswith(("file:", "data:", "blob:")) for u in urls), urls
-    colours = robot_colours(setup)
-    assert len(colours) >= 3
-    masks = {c: hue_mask(image, c[0]) for c in colours}
-    counts = {f"{r:.2f},{g:.2f},{b:.2f}": int(m.sum()) for (_, r, g, b), m in masks.items()}
-    robot = int(np.logical_or.reduce(list(masks.values())).sum())
+    counts, robot = pixels(image)
     print(f"{setup}: {robot} robot pixels of {image.shape[0] * image.shape[1]}; {counts}")
-    # Each link colour is on screen (a blank or an error page has none of them) ...
-    assert all(n >= 30 for n in counts.values()), counts
-    # ... and together they make a robot, not a few stray pixels.
-    assert robot >= 500, robot
+    assert drawn(image), counts
 
 
 def test_a_blank_page_that_fetches_a_url_fails_both_checks(tmp_path):
@@ -197,7 +212,7 @@ def test_a_blank_page_that_fetches_a_url_fails_both_checks(tmp_path):
     page = tmp_path / "blank.html"
     page.write_text('<html><body style="background:#bbb">'
                     '<img src="http://example.invalid/robot.png"></body></html>')
-    image, urls, _ = open_page(page, tmp_path / "profile", settle=0.5)
+    image, urls, _ = open_page(page, tmp_path / "profile")
     assert "http://example.invalid/robot.png" in urls
     for _, r, g, b in robot_colours("nao"):
         assert hue_mask(image, colorsys.rgb_to_hsv(r, g, b)[0]).sum() == 0
