@@ -9,13 +9,19 @@ from smclab.diagrams.robots.base import Plan, Robot
 from smclab.models.plants import make_exo_plant
 from smclab.planning.exo.gait import GaitParameters, plan_gait
 from smclab.planning.exo.leg_ik import EXO7_LEG
-from smclab.systems.controllers import PdGains, RiseGains, TwistingGains
+from smclab.systems.controllers import (
+    PdGains,
+    RiseGains,
+    SlidingModeGains,
+    SuperTwistingGains,
+    TwistingGains,
+)
 from smclab.systems.disturbances import SineDisturbance
 from smclab.systems.inverse_dynamics import NominalModel
 from smclab.systems.references import TrajectoryReference
 
-__all__ = ["FEET", "SOLE_OFFSET", "Exo", "exo_disturbance", "peak_nominal_torques", "settle_offset",
-           "walk_plan"]
+__all__ = ["FEET", "HUANG_GAIT", "SOLE_OFFSET", "Exo", "exo_disturbance",
+           "peak_nominal_torques", "settle_offset", "walk_plan"]
 
 FEET = ("left_foot", "right_foot")
 # Middle of the sole's contact points, in the foot frame (exo7.urdf: heel -0.040, toe 0.196,
@@ -23,6 +29,12 @@ FEET = ("left_foot", "right_foot")
 SOLE_OFFSET = np.array([0.078, 0.0, -0.06825])
 FALL_HEIGHT = 0.6     # m: hip below this = fallen (standing hip height 0.88 m)
 FALL_PITCH = 0.8      # rad: trunk pitched beyond this = fallen
+#: The ``huang`` scenario: heel strike and a hip that rises over single support (Huang et al.
+#: 2001's gait shape; the values are ours, not read from Huang's paper). Measured (10 s walks,
+#: nominal-model PD): the flat gait plus ``hip_rise = 0.02 m`` and ``strike_angle = 0.1 rad``
+#: walks 3.08 m; any toe-off (``lift_off_angle`` 0.03, 0.1 or 0.2 rad) falls backwards at the
+#: first toe-off (~2 s), so it stays 0 here.
+HUANG_GAIT = {"strike_angle": 0.1, "hip_rise": 0.02, "lift_off_angle": 0.0}
 
 
 def walk_plan(duration=10.0, gait=None, torso=None):
@@ -92,10 +104,21 @@ class Exo(Robot):
     kept the one that stayed up with the least chattering; not tuned further): RISE
     ``ks = 50, beta1 = 5, alpha1 = 20, alpha2 = 5`` (``ks = 100`` or more tracked as well
     but chattered at ~1.3e6 N m/s, ``ks = 300`` fell at 3.8 s); twisting ``c1 = 60, c2 = 30``
-    N m.
+    N m. SMC and ASTSMC take the nominal model at ``a_d`` (``model_damping = 0``; the printed
+    ``M lam de/dt`` term falls, see ``SlidingModeGains``). SMC: ``lam = 15``, ``K = 300, 300,
+    175 N m``, ``phi = 5 rad/s``: inside the layer the PD's ``kd`` and ``kp``; with ``K = 120,
+    120, 70`` and ``phi = 2`` (the same slopes, a narrower layer) it fell at 7.2 s of a 10 s
+    walk. ASTSMC: ``a0 = 60``, ``eps = 1``, ``w1 = 10``, ``mu = 0.5, 0.5, 1.0 rad/s`` (hip,
+    knee, ankle), floor ``a_m = 50`` (class defaults otherwise), from a sweep of a dozen 3-10 s
+    walks: with ``mu = 0.05`` or ``w1 = 200`` the 1 ms sampling chatter of the light ankles
+    keeps ``|S| > mu`` and ``A`` climbs (MRSE 0.11 rad at 3 s); with the class's floor
+    ``a_m = 2`` the hips' ``A`` sinks to ~30 and the walk falls near 6 s; ``eps = 2`` fell at
+    6.4 s.
     """
 
     name = "exo"
+    #: Default (None): the flat-footed, crouched gait; "huang": :data:`HUANG_GAIT`.
+    scenarios = ("huang",)
     description = "7-link exoskeleton walker, Huang gait, ZMP/CoP (exo paper, seed 000)"
     period = 1e-3
     plant_time_step = 1e-3
@@ -113,7 +136,15 @@ class Exo(Robot):
                       kd=np.array([60.0, 60.0, 35.0] * 2)),
         "rise": RiseGains(ks=50.0, beta1=5.0, alpha1=20.0, alpha2=5.0),
         "twisting": TwistingGains(c1=60.0, c2=30.0),
+        "smc": SlidingModeGains(lam=15.0, k=np.array([300.0, 300.0, 175.0] * 2), phi=5.0,
+                                model_damping=0.0),
+        "astsmc": SuperTwistingGains(a0=60.0, eps=1.0, w1=10.0, a_m=50.0,
+                                     mu=np.array([0.5, 0.5, 1.0] * 2), model_damping=0.0),
     }
+
+    def __init__(self, torso=None):
+        #: The trunk pitch reference (``TorsoTrajectory``); ``None``: the gait's default.
+        self.torso = torso
 
     def add_plant(self, builder, scenario, seed, time_step):
         return make_exo_plant(time_step, builder), None
@@ -126,7 +157,8 @@ class Exo(Robot):
                             contacts=[(foot, SOLE_OFFSET) for foot in FEET])
 
     def plan(self, scenario, duration, terrain):
-        gait = walk_plan(duration)
+        parameters = GaitParameters(**HUANG_GAIT) if scenario == "huang" else None
+        gait = walk_plan(duration, gait=parameters, torso=self.torso)
         return Plan(
             make_reference=lambda: TrajectoryReference(gait.trajectory),
             stance=gait.stance_trajectory(self.period),
