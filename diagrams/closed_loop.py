@@ -138,6 +138,8 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
     state = plant.get_state_output_port()
     joint_state = _joint_state(builder, plant, joints)
     reference = builder.AddNamedSystem("reference", plan.make_reference())
+    if reference.HasInputPort("plant_state"):  # a walking engine's online feedback
+        builder.Connect(state, reference.GetInputPort("plant_state"))
     stance = None
     if plan.stance is not None:
         stance = builder.AddNamedSystem("stance", TrajectorySource(plan.stance))
@@ -157,6 +159,7 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
                              reference.GetOutputPort("desired_state"))
     else:
         kwargs = {"model": model} if model is not None else {}
+        kwargs.update(robot.law_data(spec.needs, plant, plan, terrain, period))
         controller = spec.controller(n, gains, period, **kwargs)
         backend = choose_backend(spec, controller, model, backend, time_step)
         if backend == "cpp":
@@ -195,7 +198,7 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
     logs.finish()
     plant_rate_logs = None
     if fast:
-        plant_rate_logs = LogLayout(builder, time_step)
+        plant_rate_logs = LogLayout(builder, time_step, name="plant_rate")
         for key, port in fast.items():
             plant_rate_logs.add(key, port)
         plant_rate_logs.finish()

@@ -6,6 +6,8 @@ from smclab.analysis.io import atomic_folder
 from smclab.analysis.plots import plot_run, save_figure, subplots
 from smclab.diagrams import get_robot, run
 from smclab.diagrams.robots.nao import KICK
+from smclab.experiments.nao_tde import comparison_section
+from smclab.experiments.nao_walk import SEEDS, walk_quality_section
 from smclab.experiments.setups import Setup, run_metrics
 from smclab.planning.nao.walk import plan_walk, zmp_margins, zmp_planner_com
 from smclab.systems.actuators import PdServoGains
@@ -63,12 +65,15 @@ def plan_checks(scenario):
 
 
 def reproduce_nao(out_dir, *, quick=False, progress=None):
-    """Run the three scenarios with the stock PD servo; return the report's Markdown section."""
+    """Run the three scenarios with the stock PD servo, then the TDE comparison
+    (:mod:`smclab.experiments.nao_tde`); return the report's Markdown sections."""
     out_dir.mkdir(parents=True, exist_ok=True)
     duration = 3.0 if quick else DEFAULT_DURATION
-    rows, figures = [], []
+    rows, figures, pd_runs, results = [], [], {}, {}
     for scenario in SCENARIOS:
         result = run("nao", "pd", scenario=scenario, duration=duration, progress=progress)
+        pd_runs[scenario] = {"PD (stock servo)": result}
+        results[(scenario, 0)] = result
         with atomic_folder(out_dir / scenario) as folder:  # the run's files as one set
             result.save(folder / "run.npz")
             _plots(result, folder)
@@ -111,8 +116,13 @@ def reproduce_nao(out_dir, *, quick=False, progress=None):
         f"torso's back at t = {', '.join(f'{t:g}' for t in KICK['times'])} s.",
         "",
         *figures,
+        "",
+        *walk_quality_section("pd", (0,) if quick else SEEDS, duration, results, progress),
+        "",
+        comparison_section(out_dir / "tde", quick=quick, progress=progress,
+                           link=f"{out_dir.name}/tde", given=pd_runs),
     ])
 
 
-SETUP = Setup(name="nao", paper_laws=("pd",), metrics=_metrics, plots=_plots,
+SETUP = Setup(name="nao", paper_laws=("pd", "tde"), metrics=_metrics, plots=_plots,
               reproduce=reproduce_nao)
