@@ -15,7 +15,8 @@ NOTEBOOKS = sorted(TUTORIALS.glob("*.ipynb"))
 
 def test_the_tutorials_are_there():
     names = {path.stem for path in NOTEBOOKS}
-    assert {"01_arm_rise_vs_twisting", "02_exo_super_twisting", "04_your_own_law"} <= names
+    assert {"01_arm_rise_vs_twisting", "02_exo_super_twisting", "03_nao_tde_sliding_mode",
+            "04_your_own_law"} <= names
     assert (TUTORIALS / "README.md").is_file()
 
 
