@@ -62,7 +62,7 @@ class ClosedLoop:
 def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
                       disturbance="default", seed=0, period=None, plant_time_step=None,
                       log_balance=True, backend=None, model_mass_error=0.0,
-                      stance_source="plan"):
+                      stance_source="plan", meshcat=None):
     """Wire ``robot``'s plant, plan, transmission and disturbance around the law ``law``.
 
     Parameters
@@ -98,6 +98,8 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
     stance_source : {"plan", "contact"}
         Walkers: the law's ``stance`` is the plan's, or the plan's gated by the measured
         contacts (:mod:`smclab.diagrams.stance`).
+    meshcat : Meshcat, optional
+        Draw the plant live in this Meshcat (:mod:`smclab.diagrams.meshcat`); none by default.
 
     Returns
     -------
@@ -126,6 +128,9 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
     model_mass_error = checks.check_mass_error(model_mass_error)
     builder = DiagramBuilder()
     plant, terrain = robot.add_plant(builder, scenario, seed, time_step)
+    if meshcat is not None:  # imported only here: a run without a view loads no Meshcat code
+        from smclab.diagrams.meshcat import add_live_view
+        add_live_view(builder, meshcat)
     plan = robot.plan(scenario, duration, terrain)
     joints = [plant.get_joint_actuator(a).joint() for a in plant.GetJointActuatorIndices()]
     names = tuple(j.name() for j in joints)

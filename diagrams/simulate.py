@@ -45,7 +45,8 @@ class _NoBar:
 
 
 def advance(diagram, context, duration, *, plant=None, plant_context=None, chunks=100,
-            progress=None, description="simulating", state_bound=1e6, stop=None, check=None):
+            progress=None, description="simulating", state_bound=1e6, stop=None, check=None,
+            realtime_rate=0.0):
     """Advance ``diagram`` from ``context`` to ``duration`` seconds, in ``chunks`` pieces.
 
     Chunks let a progress bar be drawn and the plant state be checked (divergence, ``stop``)
@@ -67,6 +68,8 @@ def advance(diagram, context, duration, *, plant=None, plant_context=None, chunk
         ``stop(plant_positions) -> bool`` after each chunk; ``True`` ends the run early.
     check : callable, optional
         ``check(t)`` after each chunk; raises :class:`SimulationDiverged` to end the run.
+    realtime_rate : float
+        Simulated seconds per wall second at most (1: watchable live); 0: as fast as possible.
 
     Returns
     -------
@@ -82,6 +85,7 @@ def advance(diagram, context, duration, *, plant=None, plant_context=None, chunk
     if not np.isfinite(duration) or duration <= 0:
         raise ValueError(f"duration must be a finite number of seconds > 0, got {duration!r}")
     simulator = Simulator(diagram, context)
+    simulator.set_target_realtime_rate(realtime_rate)
     simulator.Initialize()
     # No tqdm at all without a bar: even disabled, it creates a multiprocessing lock, which a
     # tuning worker killed mid-run would leak.
@@ -115,11 +119,12 @@ def advance(diagram, context, duration, *, plant=None, plant_context=None, chunk
     return float(context.get_time())
 
 
-def simulate(loop, duration=None, *, progress=None, check_period=0.05):
+def simulate(loop, duration=None, *, progress=None, check_period=0.05, realtime_rate=0.0):
     """Simulate a :class:`~smclab.diagrams.closed_loop.ClosedLoop` and return its RunResult.
 
     The robot starts in its initial state; every ``check_period`` simulated seconds the run
     is checked for divergence and stops early once the robot's fall test holds.
+    ``realtime_rate`` caps simulated seconds per wall second (see :func:`advance`).
 
     Raises
     ------
@@ -155,7 +160,8 @@ def simulate(loop, duration=None, *, progress=None, check_period=0.05):
     try:
         advance(loop.diagram, context, duration, plant=plant, plant_context=plant_context,
                 chunks=max(1, int(round(duration / check_period))) if stop else 100,
-                progress=progress, description=name, stop=stop, check=check)
+                progress=progress, description=name, stop=stop, check=check,
+                realtime_rate=realtime_rate)
         result = collect(loop, context)
         # The logged samples between the chunks' checks (NaN fails the comparison).
         sane = (np.all(np.abs(result.v) <= bounds[0], axis=1)

@@ -4,9 +4,11 @@ Bad arguments exit with status 2 and one line on stderr; results are written ato
 """
 
 import argparse
+import functools
 import math
 import os
 import sys
+import time
 import warnings
 from pathlib import Path
 
@@ -81,6 +83,9 @@ def build_parser():
     run.add_argument("--backend", choices=("cpp", "python"),
                      help="how the law runs (default: cpp where the law allows it)")
     run.add_argument("--out", type=Path)
+    run.add_argument("--meshcat", action="store_true",
+                     help="draw the run live in Meshcat (at most real time) and write replay.html "
+                          "beside run.npz")
     run.add_argument("--quiet", action="store_true")
 
     tune = sub.add_parser("tune", help="tune a controller's gains with PSO or Harmony Search")
@@ -171,13 +176,21 @@ def cmd_run(args):
     duration = robot.default_duration if args.duration is None else args.duration
     out = args.out or Path("results") / "-".join(x for x in (robot.name, law, scenario) if x)
     disturbance = "default" if args.disturbance is None else args.disturbance
+    meshcat = None
+    if args.meshcat:  # only asked for: without it nothing of Meshcat is started
+        from smclab.diagrams.meshcat import new_meshcat, write_replay
+
+        meshcat = new_meshcat()
+        print(f"meshcat: {meshcat.web_url()}", flush=True)
     # Build first: every bad argument is refused before anything is written.
     loop = build_closed_loop(robot, law, gains, scenario=scenario, duration=duration,
-                             disturbance=disturbance, seed=args.seed, backend=args.backend)
+                             disturbance=disturbance, seed=args.seed, backend=args.backend,
+                             meshcat=meshcat)
     prepare_set(out, "--out")  # an unwritable --out fails before simulating
     diverged = None
     try:
-        result = simulate(loop, duration, progress=None if not args.quiet else False)
+        result = simulate(loop, duration, progress=None if not args.quiet else False,
+                          realtime_rate=1.0 if meshcat is not None else 0.0)  # watchable live
     except SimulationDiverged as error:
         if error.result is None:
             raise
@@ -188,6 +201,8 @@ def cmd_run(args):
         metrics = _run_metrics(setup, result, diverged)
         write_json(stage / "metrics.json", metrics)
         figures = setup.plots(result, stage) if diverged is None else []
+        if meshcat is not None:  # a diverged run's replay shows what was logged
+            figures.append(write_replay(result, stage / "replay.html", meshcat))
     if diverged is not None:
         print(f"smclab: simulation diverged: {diverged}; kept what was logged in {out} "
               "(metrics.json: diverged)", file=sys.stderr)
@@ -221,22 +236,30 @@ def cmd_tune(args):
 
 
 def cmd_reproduce(args):
-    out = args.out
-    out.mkdir(parents=True, exist_ok=True)
-    sections = []
-    for name in available_setups():
-        setup = get_setup(name)
-        if not args.quiet:
-            print(f"reproducing {name} ...", flush=True)
-        sections.append(setup.reproduce(out / name, quick=args.quick,
-                                        progress=None if not args.quiet else False))
     from smclab.analysis.versions import versions
     from smclab.experiments.matrix import matrix_section
+    from smclab.experiments.pictures import diagrams_section
 
-    if not args.quiet:
-        print("running the law x robot matrix ...", flush=True)
-    sections.append(matrix_section(out, quick=args.quick,
-                                   progress=None if not args.quiet else False))
+    out = args.out
+    out.mkdir(parents=True, exist_ok=True)
+    progress = None if not args.quiet else False
+    jobs = [(name, functools.partial(get_setup(name).reproduce, out / name, quick=args.quick,
+                                     progress=progress)) for name in available_setups()]
+    jobs.append(("matrix", functools.partial(matrix_section, out, quick=args.quick,
+                                             progress=progress)))
+    jobs.append(("diagrams", functools.partial(diagrams_section, out)))
+    sections, timings = [], []
+    for i, (name, job) in enumerate(jobs, 1):
+        if not args.quiet:
+            print(f"[{i}/{len(jobs)}] {name} ...", flush=True)
+        start = time.perf_counter()
+        sections.append(job())
+        timings.append((name, time.perf_counter() - start))
+        if not args.quiet:
+            print(f"[{i}/{len(jobs)}] {name} done in {timings[-1][1]:.1f} s", flush=True)
+    sections.append("\n".join(["## How long each section took", "", "| section | wall time (s) |",
+                               "|---|---|", *(f"| {n} | {s:.1f} |" for n, s in timings),
+                               f"| total | {sum(s for _, s in timings):.1f} |"]))
     v = versions()
     header = (f"# smclab reproduction report\n\nsmclab {v['smclab_version']}, drake "
               f"{v['drake_version']}{' (quick mode: short horizons)' if args.quick else ''}.\n"
