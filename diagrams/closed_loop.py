@@ -85,12 +85,11 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
     period, plant_time_step : float, optional
         Controller/log period and plant step (s); default the robot's.
     log_balance : bool
-        Walkers: log the multibody ZMP and the contact CoP (Python systems, evaluated at the
-        log instants only).
+        Walkers: log the multibody ZMP and the contact CoP (evaluated at the log instants).
     backend : {"cpp", "python"}, optional
-        How the law runs (recorded in ``metadata["backend"]``). Default ``"cpp"`` when the law
-        has a symbolic form and reads no ``plant_state``, ``stance`` or nominal model, else
-        ``"python"``. A servo-form law on a servo robot is the servo itself (``None``).
+        How the law runs (``metadata["backend"]``). Default ``"cpp"`` wherever the law has a
+        C++ form (:func:`~smclab.systems.controllers.registry.choose_backend`). A servo-form
+        law on a servo robot is the servo itself (``None``).
     model_mass_error : float
         Model uncertainty: the law's nominal model has every body's mass (and inertia) scaled
         by ``1 + model_mass_error`` (0.2: every segment 20 % heavier than the plant). The
