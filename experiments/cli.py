@@ -4,15 +4,13 @@ Bad arguments exit with status 2 and one line on stderr; results are written ato
 """
 
 import argparse
-import functools
 import math
 import os
 import sys
-import time
 import warnings
 from pathlib import Path
 
-from smclab.analysis.io import atomic_folder, prepare_set, write_json, write_text
+from smclab.analysis.io import atomic_folder, prepare_set, write_json
 from smclab.diagrams import SimulationDiverged, build_closed_loop, get_robot, simulate
 from smclab.experiments.setups import available_setups, get_setup
 from smclab.systems.controllers.registry import LAWS, get_law
@@ -117,6 +115,9 @@ def build_parser():
     reproduce.add_argument("--quick", action="store_true", help="short horizons, for a smoke run")
     reproduce.add_argument("--out", type=Path, default=Path("results"))
     reproduce.add_argument("--quiet", action="store_true")
+    reproduce.add_argument("--workers", type=int, default=min(2, os.cpu_count() or 1),
+                           help="sections run side by side in this many processes (default: "
+                                "2, or 1 on a single core)")
     return parser
 
 
@@ -236,37 +237,9 @@ def cmd_tune(args):
 
 
 def cmd_reproduce(args):
-    from smclab.analysis.versions import versions
-    from smclab.experiments.matrix import matrix_section
-    from smclab.experiments.pictures import diagrams_section
+    from smclab.experiments.reproduce import reproduce
 
-    out = args.out
-    out.mkdir(parents=True, exist_ok=True)
-    progress = None if not args.quiet else False
-    jobs = [(name, functools.partial(get_setup(name).reproduce, out / name, quick=args.quick,
-                                     progress=progress)) for name in available_setups()]
-    jobs.append(("matrix", functools.partial(matrix_section, out, quick=args.quick,
-                                             progress=progress)))
-    jobs.append(("diagrams", functools.partial(diagrams_section, out)))
-    sections, timings = [], []
-    for i, (name, job) in enumerate(jobs, 1):
-        if not args.quiet:
-            print(f"[{i}/{len(jobs)}] {name} ...", flush=True)
-        start = time.perf_counter()
-        sections.append(job())
-        timings.append((name, time.perf_counter() - start))
-        if not args.quiet:
-            print(f"[{i}/{len(jobs)}] {name} done in {timings[-1][1]:.1f} s", flush=True)
-    sections.append("\n".join(["## How long each section took", "", "| section | wall time (s) |",
-                               "|---|---|", *(f"| {n} | {s:.1f} |" for n, s in timings),
-                               f"| total | {sum(s for _, s in timings):.1f} |"]))
-    v = versions()
-    header = (f"# smclab reproduction report\n\nsmclab {v['smclab_version']}, drake "
-              f"{v['drake_version']}{' (quick mode: short horizons)' if args.quick else ''}.\n"
-              f"Figures are relative to this file.\n")
-    write_text(out / "report.md", header + "\n" + "\n\n".join(sections) + "\n")
-    if not args.quiet:
-        print(f"wrote {out / 'report.md'}")
+    reproduce(args.out, quick=args.quick, workers=args.workers, quiet=args.quiet)
     return 0
 
 
