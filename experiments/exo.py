@@ -119,7 +119,8 @@ def sliding_mode_section(out_dir, *, quick=False, progress=None):
             "amplitude and phase; model 20 % heavier).** From every `smclab tune exo "
             "--controller smc|astsmc --optimizer hs --out tune-exo-NAME` result beside this "
             "report; the last cost column is eq. 6 at the exo's untuned defaults:", "",
-            tuned_table_markdown(tuned, metric="eq. 6 cost")]
+            tuned_table_markdown(tuned, metric="eq. 6 cost",
+                                 hint="smclab tune exo --controller smc|astsmc --optimizer hs")]
 
 
 SETUP = Setup(name="exo", paper_laws=("pd", "smc", "astsmc"), metrics=walk_metrics,

@@ -269,7 +269,8 @@ def _gain_text(values):
     return ", ".join(f"{k} = {v:.4g}" for k, v in values.items())
 
 
-def tuned_table_markdown(result_json_paths, metric="MRSE"):
+def tuned_table_markdown(result_json_paths, metric="MRSE",
+                         hint="smclab tune arm --controller twisting|rise --optimizer pso"):
     """A Tables 3/4-style Markdown table from ``smclab tune`` result files.
 
     Parameters
@@ -278,6 +279,8 @@ def tuned_table_markdown(result_json_paths, metric="MRSE"):
         ``result.json`` files; paths that do not exist are skipped.
     metric : str
         The cost's name in the header (``"eq. 6 cost"`` for the exo).
+    hint : str
+        The command to suggest when no result is found.
 
     Returns
     -------
@@ -303,8 +306,7 @@ def tuned_table_markdown(result_json_paths, metric="MRSE"):
             f"{iters} iterations, {r['failed']} failed, seed {r['seed']}) | {_gain_text(r['x'])}"
             f" | {cost} | {paper_x} | {paper_cost} | {at_paper} | {r['duration']:g} s |")
     if not rows:
-        return ("No tuning results found; run `smclab tune arm --controller twisting "
-                "--optimizer pso` (and `--controller rise`).")
+        return f"No tuning results found; run `{hint}`."
     return "\n".join([
         f"| controller | search | tuned gains (ours) | {metric} (ours) | paper gains | paper "
         f"{metric} | our {metric} at the default (paper) gains | horizon |",
