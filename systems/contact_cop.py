@@ -17,7 +17,7 @@ A planar (sagittal) walker's base has no lateral rows: its lateral CoP is 0, as 
 import numpy as np
 from pydrake.geometry import Sphere
 from pydrake.symbolic import Expression, MakeVectorVariable, if_then_else
-from pydrake.systems.framework import Context_, Diagram, DiagramBuilder
+from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import Multiplexer, SymbolicVectorSystem
 
 from smclab.systems.zmp_dynamics import _base_maps, _floating_base, _linear, ground_point
@@ -117,7 +117,6 @@ def _sphere_heights(plant, spheres, q):
     """Per foot, ``[(z of the sphere centre as an expression of q, radius), ...]``."""
     symbolic = plant.ToSymbolic()
     context = symbolic.CreateDefaultContext()
-    assert isinstance(context, Context_[Expression])
     symbolic.SetPositions(context, np.array(q, dtype=object))
     heights = []
     for foot, balls in spheres.items():
