@@ -124,9 +124,16 @@ CASES = [(name, backend) for name, law in LAWS.items()
          for backend in (("python", "cpp") if law.symbolic else ("python",))]
 
 
+#: States on a grid of 1/64 within +-100: their sums and differences are exact in any order.
+#: Drake's expressions add their terms in their own order, so with arbitrary floats a sliding
+#: variable within round-off of zero (1 + 1e-37 - 1) could take another sign there than in
+#: numpy, and a switching term flip; on the grid both back-ends see the same sign.
+ON_GRID = st.integers(-6400, 6400).map(lambda k: k / 64.0)
+
+
 def inputs(draw, size):
-    vector = lambda k: draw(arrays(float, k, elements=FINITE))  # noqa: E731
-    return vector(2 * N), vector(2 * N), vector(N), vector(size)
+    vector = lambda k, elements=FINITE: draw(arrays(float, k, elements=elements))  # noqa: E731
+    return vector(2 * N, ON_GRID), vector(2 * N, ON_GRID), vector(N), vector(size)
 
 
 @pytest.mark.parametrize("name, backend", CASES)
