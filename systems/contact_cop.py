@@ -97,15 +97,15 @@ class FlatGroundCenterOfPressure(Diagram):
             plant.CreateDefaultContext())
         w = MakeVectorVariable(nv + nq + nv, "w")  # [contact forces, q, v]
         q0 = [w[nv + k] - h * w[nv + nq + k] for k in range(nq)]
-        cop = ground_point(_linear(pinv, w[u]), _linear(A, q0, b), weight)
+        wrench = _linear(pinv, w[u])  # the contact wrench at the base origin (tau, f)
+        cop = ground_point(wrench, _linear(A, q0, b), weight)
         counts = [sum((if_then_else(z < radius, 1.0, 0.0) for z, radius in heights),
                       Expression(0.0))
                   for heights in _sphere_heights(plant, spheres, q0)]
-        f_z = _linear(pinv, w[u])[5]
         builder = DiagramBuilder()
         mux = builder.AddNamedSystem("forces_and_state", Multiplexer([nv, nq + nv]))
         formula = builder.AddNamedSystem("cop_formula", SymbolicVectorSystem(
-            state=[], input=w, output=[*cop, f_z, *counts], time_period=0.0))
+            state=[], input=w, output=[*cop, wrench[5], *counts], time_period=0.0))
         builder.Connect(mux.get_output_port(), formula.get_input_port())
         builder.ExportInput(mux.get_input_port(0), "generalized_contact_forces")
         builder.ExportInput(mux.get_input_port(1), "state")

@@ -187,9 +187,6 @@ class SingleSupportInverseDynamics(Diagram):
         builder.BuildInto(self)
 
 
-_UNSEEN = object()
-
-
 class _SupportSwitch(LeafSystem):
     """``tau_hat`` by the stance: the single-support chain of the foot on the ground (only that
     input is evaluated), else ``NominalModel``."""
@@ -203,21 +200,13 @@ class _SupportSwitch(LeafSystem):
         self._stance = self.DeclareVectorInputPort("stance", model.num_contacts)
         self._single = [self.DeclareVectorInputPort(f"tau_{k}", n)
                         for k in range(model.num_contacts)]
-        self._choice = {}  # stance bytes -> the single-support input port, or None
         self.DeclareVectorOutputPort("tau", BasicVector(n), self._calc)
 
     def _calc(self, context, output):
         stance = self._stance.Eval(context)
-        # The schedule repeats a few 0/1 patterns: its bytes give the foot (or None) at once.
-        key = stance.tobytes()
-        single = self._choice.get(key, _UNSEEN)
-        if single is _UNSEEN:
-            on = np.flatnonzero(stance > 0.5)
-            single = self._single[int(on[0])] if on.size == 1 else None
-            if len(self._choice) < 64:
-                self._choice[key] = single
-        if single is not None:
-            output.SetFromVector(single.Eval(context))
+        feet = self._model._feet_on(stance)  # the feet on the ground (a cached lookup)
+        if len(feet) == 1:
+            output.SetFromVector(self._single[feet[0]].Eval(context))
             return
         output.SetFromVector(self._model(self._state.Eval(context),
                                          self._acceleration.Eval(context), stance))

@@ -224,13 +224,13 @@ class SymbolicController(LawLayout, Diagram):
         x_desired0 = sym.MakeVectorVariable(2 * n, "x_d_0")
         with np.errstate(all="ignore"):
             initial = _latched_initialize(law, default, x0, x_desired0)
-        aliased = self._aliased_entries(law, x, x_desired, a_desired, default, initial)
-        self._aliased = aliased
-        flag = sym.Variable("initialized")
         # An entry starts from a value other than the state's zero: flag it.
         self._flagged = {name for name, where in self._internal_slices.items()
                          if not all(_expression(e).EqualTo(sym.Expression(0.0))
                                     for e in initial[where])}
+        aliased = self._aliased_entries(law, x, x_desired, a_desired, default)
+        self._aliased = aliased
+        flag = sym.Variable("initialized")
         self._where, states, current, start = {}, [control], [], n
         for name, where in self._internal_slices.items():
             if name in aliased:  # the held control itself: no state, no second expression
@@ -295,7 +295,7 @@ class SymbolicController(LawLayout, Diagram):
         builder.BuildInto(self)
         self.set_name(f"{type(law).__name__}_cpp")
 
-    def _aliased_entries(self, law, x, x_desired, a_desired, default, initial):
+    def _aliased_entries(self, law, x, x_desired, a_desired, default):
         """The entries, starting at zero, whose next value is the control itself (TDE's
         delayed torque): they read the held control instead of keeping a copy of it, so the
         control's expressions are evaluated once per tick (writing such an entry with
@@ -306,11 +306,9 @@ class SymbolicController(LawLayout, Diagram):
             u, parts = law.next_state(x, x_desired, a_desired, internal)
         u = np.ravel(u)
         aliased = set()
-        for (name, where), part in zip(self._internal_slices.items(), parts):
+        for name, part in zip(self._internal_slices, parts):
             part = np.ravel(part)
-            starts_at_zero = all(_expression(e).EqualTo(sym.Expression(0.0))
-                                 for e in initial[where])
-            if (starts_at_zero and part.size == u.size
+            if (name not in self._flagged and part.size == u.size
                     and all(_expression(a).EqualTo(_expression(b)) for a, b in zip(part, u))):
                 aliased.add(name)
         return aliased
