@@ -101,3 +101,26 @@ def test_required_torque_is_inverse_dynamics_of_the_reference():
         expected = (paper_mass_matrix(q) @ a + paper_coriolis_matrix(q, v) @ v
                     + paper_gravity(q) + tau_d)
         np.testing.assert_allclose(tau, expected, atol=1e-10)
+
+
+# -- the exo and NAO papers' laws at the arm's own defaults ---------------------------------------
+def test_arm_defaults_keep_the_sampled_sliding_loops_stable():
+    """The arm's SMC and ASTSMC defaults against the closed forms in ``Arm``'s docstring."""
+    from smclab.diagrams import get_robot
+    from smclab.models.plants import make_arm_plant
+
+    plant = make_arm_plant(0.0)
+    lam_max = 1.0 / np.linalg.eigvalsh(plant.CalcMassMatrix(plant.CreateDefaultContext())).min()
+    gains = get_robot("arm").default_gains
+    smc, astsmc = gains["smc"], gains["astsmc"]
+    assert 1.0 - 1e-3 * lam_max * smc.k / smc.phi > -1.0  # boundary layer: stable pole
+    assert (1e-3 * astsmc.a0 * lam_max / 2.0) ** 2 < astsmc.mu  # 2-cycle inside the band
+
+
+@pytest.mark.parametrize("law", ["smc", "astsmc", "tde"])
+def test_arm_tracks_with_each_new_law_at_its_defaults(law):
+    result = run("arm", law, duration=3.0, progress=False)
+    late = result.time > 1.0
+    assert not result.fell and np.all(np.isfinite(result.q))
+    rms = np.sqrt(np.mean(result.error[late] ** 2, axis=0))
+    assert np.all(rms < 0.03), rms  # rad; at 10 s, 1 s transient: at most 0.0102 (SMC joint 1)
