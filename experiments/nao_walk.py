@@ -84,11 +84,12 @@ def torque_use(result, t_start=T_START):
 
 
 def quality_rows(controller="pd", seeds=SEEDS, scenarios=None, duration=None, progress=None,
-                 results=None):
+                 results=None, gains=None, period=None):
     """Measures of every (scenario, seed) run: a list of dicts (plus ``scenario``, ``seed``,
     ``torque_rms_ratio``, ``torque_rms_joint``, ``saturated_share``).
 
-    ``results`` maps ``(scenario, seed)`` to runs already made (reused, not run again).
+    ``results`` maps ``(scenario, seed)`` to runs already made (reused, not run again);
+    ``gains`` (overrides of the law's NAO defaults) and ``period`` (s) pick a law's variant.
     """
     results = {} if results is None else results
     rows = []
@@ -96,8 +97,8 @@ def quality_rows(controller="pd", seeds=SEEDS, scenarios=None, duration=None, pr
         for seed in seeds:
             result = results.get((scenario, seed))
             if result is None:
-                result = run("nao", controller, scenario=scenario, seed=seed,
-                             duration=duration, progress=progress)
+                result = run("nao", controller, gains, scenario=scenario, seed=seed,
+                             duration=duration, progress=progress, period=period)
             measures = walk_quality(result, T_START)
             ratio, joint, saturated = torque_use(result)
             measures.update(scenario=scenario, seed=int(seed), torque_rms_ratio=ratio,
@@ -145,9 +146,9 @@ def _median(rows, key):
 
 
 def walk_quality_section(controller="pd", seeds=SEEDS, duration=None, results=None,
-                         progress=None):
+                         progress=None, gains=None, period=None):
     """The report's walk-quality lines (Markdown): the table and what limits each target."""
-    rows = quality_rows(controller, seeds, None, duration, progress, results)
+    rows = quality_rows(controller, seeds, None, duration, progress, results, gains, period)
     offsets = {s: reference_offset(plan_walk(s)) for s in NAO.scenarios}
     balance = NAO.balance
     worst = max(rows, key=lambda r: r["torque_rms_ratio"])
@@ -180,19 +181,39 @@ def walk_quality_section(controller="pd", seeds=SEEDS, duration=None, results=No
     ]
 
 
+def _gains(parser, pairs):
+    """``{name: float}`` from ``NAME=VALUE`` strings (exit 2 naming a malformed one)."""
+    out = {}
+    for pair in pairs:
+        name, sep, value = pair.partition("=")
+        try:
+            out[name] = float(value)
+        except ValueError:
+            sep = ""
+        if not sep or not name:
+            parser.error(f"--gain {pair!r} is not NAME=VALUE with a number")
+    return out or None
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--controller", default="pd")
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3, 4])
     parser.add_argument("--scenarios", nargs="+", default=None)
     parser.add_argument("--duration", type=float, default=None)
+    parser.add_argument("--gain", action="append", default=[], metavar="NAME=VALUE",
+                        help="override a gain of the law's NAO default (repeatable)")
+    parser.add_argument("--period", type=float, default=None, help="controller period (s)")
     parser.add_argument("--out", type=Path, default=None)
     args = parser.parse_args(argv)
+    gains = _gains(parser, args.gain)
     if args.scenarios:
-        rows = quality_rows(args.controller, args.seeds, args.scenarios, args.duration)
+        rows = quality_rows(args.controller, args.seeds, args.scenarios, args.duration,
+                            gains=gains, period=args.period)
         lines = quality_table(rows)
     else:
-        lines = walk_quality_section(args.controller, args.seeds, args.duration)
+        lines = walk_quality_section(args.controller, args.seeds, args.duration, gains=gains,
+                                     period=args.period)
         rows = None
     if args.out is not None and rows is not None:
         args.out.mkdir(parents=True, exist_ok=True)

@@ -16,8 +16,9 @@ transformer of the TDE controller must invert the servo exactly.
 import dataclasses
 
 import numpy as np
+from pydrake.symbolic import Variable
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import MatrixGain, Multiplexer, Saturation
+from pydrake.systems.primitives import MatrixGain, Multiplexer, Saturation, SymbolicVectorSystem
 
 from smclab.systems.controllers.gains import Gains, as_joint_vector
 
@@ -135,21 +136,38 @@ class TorqueToPositionTransformer(Diagram):
     2.4 N m on a 0.01 kg m^2 one (a swinging shank), whose speed the drift itself brakes from
     2.0 to 0.8 rad/s within the hold; NAO effort limits are near 3 N m.
 
+    Option ``hold_period`` (default off; not in DESIGN section 3 or the paper): the held
+    command moves on at the sampled speed, ``q_cmd(t) = q_k + v_k s + Kp^-1 (tau_M + Kd v_k)``
+    with ``s`` the time since the sampled state. Over the hold the servo then gives
+    ``Kp (q_cmd - q) - Kd v = tau_M - Kp x - Kd x'`` with ``x = q - q_k - v_k s``, which starts
+    at ``x = x' = 0``: the joint's own motion costs nothing, only its acceleration does
+    (``x = a s^2 / 2`` at constant ``a``), and the pull back to ``q_k`` is gone. The velocity
+    change per unit ``tau_M`` over the hold is unchanged (the same ``J x'' + Kd x' + Kp x``), so
+    :func:`~smclab.systems.controllers.tde_sliding_mode.servo_hold_inertia` holds for both.
+    The identity ``servo(transformer(tau)) == tau`` at the sample is kept. A real NAO could
+    send this as a timed command pair, which its DCM interpolates linearly. ``s`` comes from a
+    discrete state set to ``t + plant_step`` each ``hold_period`` (the state is sampled just
+    after the plant has stepped to it), in one C++ ``SymbolicVectorSystem``.
+
     Parameters
     ----------
     kp, kd : float or array_like
         The servo's gains, scalar or per joint (``kp > 0`` N m/rad, ``kd >= 0`` N m s/rad).
     num_joints : int, optional
         ``n``; needed only when both gains are scalars.
+    hold_period : float, optional
+        The command hold (s, > 0, the state sample's period): turns on the ramped command.
+    plant_step : float
+        The discrete plant's step (s, >= 0), for ``s`` with ``hold_period``.
 
     Raises
     ------
     ValueError
-        Naming ``kp``, ``kd`` or ``num_joints`` when one is missing, impossible or of the wrong
-        size.
+        Naming ``kp``, ``kd``, ``num_joints``, ``hold_period`` or ``plant_step`` when one is
+        missing, impossible or of the wrong size.
     """
 
-    def __init__(self, kp, kd, num_joints=None):
+    def __init__(self, kp, kd, num_joints=None, *, hold_period=None, plant_step=0.0):
         super().__init__()
         gains = PdServoGains(kp=kp, kd=kd)  # validates both, naming the field
         sizes = {np.size(gains.kp), np.size(gains.kd)} - {1}
@@ -165,16 +183,43 @@ class TorqueToPositionTransformer(Diagram):
         if num_joints is not None and n != num_joints:
             raise ValueError(f"num_joints is {num_joints}, the gains have {n} entries")
         self.num_joints = n
+        if hold_period is not None and not (np.ndim(hold_period) == 0
+                                            and 0 < float(hold_period) < np.inf):
+            raise ValueError(f"hold_period must be a time > 0 (s), got {hold_period!r}")
+        if not (np.ndim(plant_step) == 0 and 0 <= float(plant_step) < np.inf):
+            raise ValueError(f"plant_step must be a time >= 0 (s), got {plant_step!r}")
+        self.hold_period = None if hold_period is None else float(hold_period)
+        self.plant_step = float(plant_step)
         builder = DiagramBuilder()
         mux = builder.AddNamedSystem("torque_and_state", Multiplexer([n, 2 * n]))
-        gain = builder.AddNamedSystem("inverse_pd", MatrixGain(np.hstack(
-            [np.diag(1.0 / self.kp), np.eye(n), np.diag(self.kd / self.kp)])))
-        builder.Connect(mux.get_output_port(0), gain.get_input_port())
+        if self.hold_period is None:
+            gain = builder.AddNamedSystem("inverse_pd", MatrixGain(np.hstack(
+                [np.diag(1.0 / self.kp), np.eye(n), np.diag(self.kd / self.kp)])))
+        else:
+            gain = builder.AddNamedSystem("inverse_pd", self._ramp(n))
+        builder.Connect(mux.get_output_port(0), gain.get_input_port(0))
         builder.ExportInput(mux.get_input_port(0), "torque")
         builder.ExportInput(mux.get_input_port(1), "state")
-        builder.ExportOutput(gain.get_output_port(), "position_command")
+        builder.ExportOutput(gain.get_output_port(0), "position_command")
         builder.BuildInto(self)
 
-    def position_command(self, torque, q, v):
-        """The transformer in numpy, for checks: ``q + (torque + Kd v) / Kp``."""
-        return np.asarray(q) + (np.asarray(torque) + self.kd * np.asarray(v)) / self.kp
+    def _ramp(self, n):
+        """``q_k + v_k (t - w) + Kp^-1 (tau + Kd v_k)`` as one C++ ``SymbolicVectorSystem``
+        whose discrete state ``w`` is set to ``t + plant_step`` at every ``hold_period``: the
+        sampled state is the one the plant has just stepped to (see the class docstring), so
+        ``t - w`` is the time the joint has moved since it. ``w(0) = 0``: sampled as at
+        ``t = 0``."""
+        t, w = Variable("t"), Variable("w")
+        u = [Variable(f"u{i}") for i in range(3 * n)]
+        output = [u[n + i] + u[2 * n + i] * (t - w)
+                  + (u[i] + float(self.kd[i]) * u[2 * n + i]) / float(self.kp[i])
+                  for i in range(n)]
+        return SymbolicVectorSystem(time=t, state=[w], input=u, dynamics=[t + self.plant_step],
+                                    output=output, time_period=self.hold_period)
+
+    def position_command(self, torque, q, v, elapsed=0.0):
+        """The transformer in numpy, for checks: ``q + v elapsed + (torque + Kd v) / Kp``
+        (``elapsed``, the time since the sample, counts only with ``hold_period``)."""
+        ramp = 0.0 if self.hold_period is None else np.asarray(v) * elapsed
+        return (np.asarray(q) + ramp
+                + (np.asarray(torque) + self.kd * np.asarray(v)) / self.kp)

@@ -113,10 +113,11 @@ def test_bad_transformer_gains_raise_naming_them(kwargs, culprit):
         TorqueToPositionTransformer(**kwargs)
 
 
-def held_loop(inertia, v0, torque, duration=0.1):
+def held_loop(inertia, v0, torque, duration=0.1, ramp=False, gravity=True):
     """1-DOF pendulum (1 ms SAP-free discrete plant) driven by ``PdServo`` at the plant step,
     its command ``transformer(tau_M, x_k)`` with ``tau_M`` and the joint state ``x_k`` held
-    by ``ZeroOrderHold(HOLD)``. Logs at the plant step: servo torque, the state the servo
+    by ``ZeroOrderHold(HOLD)`` (``ramp``: the transformer's ``hold_period`` option; without
+    ``gravity``, a free rotor). Logs at the plant step: servo torque, the state the servo
     reads, the held state and the held ``tau_M``."""
     from pydrake.multibody.plant import MultibodyPlant
     from pydrake.multibody.tree import RevoluteJoint, RotationalInertia, SpatialInertia
@@ -133,9 +134,13 @@ def held_loop(inertia, v0, torque, duration=0.1):
     pivot = plant.AddJoint(RevoluteJoint("pivot", plant.world_frame(), link.body_frame(),
                                          [0.0, 1.0, 0.0]))
     plant.AddJointActuator("pivot", pivot)
+    if not gravity:
+        plant.mutable_gravity_field().set_gravity_vector([0.0, 0.0, 0.0])
     plant.Finalize()
     servo = builder.AddSystem(PdServo(KP, KD, [1e6]))  # limits large: never saturates
-    transformer = builder.AddSystem(TorqueToPositionTransformer(KP, KD, num_joints=1))
+    options = {"hold_period": HOLD, "plant_step": STEP} if ramp else {}
+    transformer = builder.AddSystem(TorqueToPositionTransformer(KP, KD, num_joints=1,
+                                                                **options))
     hold_state = builder.AddSystem(ZeroOrderHold(HOLD, 2))
     hold_torque = builder.AddSystem(ZeroOrderHold(HOLD, 1))
     source = builder.AddSystem(torque)
@@ -208,3 +213,46 @@ def test_transformer_is_exact_at_the_samples_and_drifts_over_the_hold(inertia):
         # Light: the drift torque itself brakes the joint within the hold.
         assert drift == pytest.approx(2.4, abs=0.15)
         assert v[starts[1] - 1] < 0.5 * v_k[starts[0]]
+
+
+def test_the_ramped_transformer_leaves_only_the_acceleration_drift_over_the_hold():
+    """With ``hold_period`` the held command moves on at the sampled speed, so over the hold
+    the servo gives ``tau_M - Kp (q - q_k - v_k s) - Kd (v - v_k)``, ``s`` the time since the
+    sampled state: the pull back to ``q_k`` (``Kp v_k s``, 5.3 N m above) is gone."""
+    from pydrake.systems.primitives import Sine
+
+    log = held_loop(0.3, 2.0, Sine([0.8], [9.0], [0.4]), ramp=True)
+    tau, tau_m = log["tau"][0], log["tau_M"][0]
+    q, v = log["x"]
+    q_k, v_k = log["x_k"]
+    starts = hold_starts(log)
+    assert starts.size >= 9
+    np.testing.assert_allclose(tau[starts], tau_m[starts], rtol=1e-12, atol=1e-12)
+    since = np.full(tau.size, np.nan)
+    for start in starts:
+        since[start:start + round(HOLD / STEP)] = STEP * np.arange(round(HOLD / STEP))
+    rows = np.isfinite(since)
+    expected = tau_m - KP * (q - q_k - v_k * since) - KD * (v - v_k)
+    np.testing.assert_allclose(tau[rows], expected[rows], rtol=1e-12, atol=1e-9)
+    assert np.abs(tau - tau_m)[rows].max() < 0.1
+
+
+def test_a_coasting_rotor_sees_no_torque_through_the_ramped_transformer():
+    """A free rotor at 2 rad/s, tau_M = 0: the ramped command moves with it, so the servo
+    gives 0 at every plant step and the speed stays 2 rad/s; the held command brakes it."""
+    from pydrake.systems.primitives import ConstantVectorSource
+
+    ramped = held_loop(0.01, 2.0, ConstantVectorSource([0.0]), ramp=True, gravity=False)
+    np.testing.assert_allclose(ramped["tau"][0], 0.0, atol=1e-9)
+    np.testing.assert_allclose(ramped["x"][1], 2.0, rtol=1e-9)
+    held = held_loop(0.01, 2.0, ConstantVectorSource([0.0]), gravity=False)
+    assert np.abs(held["tau"][0]).max() > 1.0
+
+
+@pytest.mark.parametrize("kwargs,culprit", [
+    ({"hold_period": 0.0}, "hold_period"), ({"hold_period": float("nan")}, "hold_period"),
+    ({"hold_period": 0.01, "plant_step": -1e-3}, "plant_step"),
+])
+def test_bad_hold_options_raise_naming_them(kwargs, culprit):
+    with pytest.raises(ValueError, match=culprit):
+        TorqueToPositionTransformer(300.0, 1.5, num_joints=1, **kwargs)
