@@ -1,15 +1,21 @@
 """The NAO paper's comparison (seed 001, section 5): TDE sliding mode against the stock PD servo.
 
 Per scenario (``straight``, ``right``, ``kicks``) and carpet seed, the stock servo (``pd``:
-``q_cmd = q_d``) and the TDE law through the torque-to-position transformer, three ways: the
+``q_cmd = q_d``) and the TDE law through the torque-to-position transformer, four ways: the
 paper's gains (``Abar = 0.001``), the model-derived ``Abar`` (``abar_model = 0.5``, see
-:class:`~smclab.systems.controllers.tde_sliding_mode.TdeSmcGains`) with eq. 7's pairing, and
-the same with the alternative pairing ``(v(t) - v(t - delta)) / delta``. Measured: per-joint
+:class:`~smclab.systems.controllers.tde_sliding_mode.TdeSmcGains`) with eq. 7's pairing, the
+same with the alternative pairing ``(v(t) - v(t - delta)) / delta``, and that pairing with
+``abar_model = 1``, the largest its estimate loop bears. Measured: per-joint
 RMS tracking error after the first second (up to the fall, if any), falls, distance walked,
 torque saturation and the recovery time after each kick; what eq. 12 and the servo's pull over
-a hold ask of the law; and a period study (straight and kicks at 1 ms as well as 10 ms).
-Figures like the paper's figs. 4-15: tracking and tracking error of five joints, the variants
-side by side.
+a hold ask of the law; a period study (straight and kicks at 1 ms as well as 10 ms); and the
+walk-quality table (:mod:`smclab.experiments.nao_walk`) of two TDE variants over carpet seeds
+0-4, beside the stock PD's. Figures like the paper's figs. 4-15: tracking and tracking error
+of five joints, the variants side by side.
+
+No TDE variant measured here (periods 1, 2, 5 and 10 ms; ``abar_model`` 0.5 to 1.5 and the
+per-joint apparent inertia scaled 0.93 to 1.2; both pairings; the transformer's
+``hold_period`` ramp) walks the 15 runs without falling; the report gives the numbers.
 
 Usage::
 
@@ -25,6 +31,7 @@ from smclab.analysis.metrics import compute_metrics
 from smclab.analysis.plots import save_figure, side_by_side
 from smclab.diagrams import build_closed_loop, get_robot, run
 from smclab.diagrams.robots.nao import KICK
+from smclab.experiments.nao_walk import SEEDS, quality_rows, quality_table
 from smclab.systems.controllers import TdeSmcGains
 
 __all__ = ["FIGURE_JOINTS", "VARIANTS", "abar_ratios", "compare", "comparison_section",
@@ -36,7 +43,13 @@ VARIANTS = {
     "TDE, paper Abar": ("tde", {}),
     "TDE, model Abar": ("tde", {"abar_model": 0.5}),
     "TDE, model Abar, v(t)-v(t-d)": ("tde", {"abar_model": 0.5, "current_acceleration": 1.0}),
+    # The largest model Abar the pairing's estimate loop bears (r < 2 on the lightest joints;
+    # 1.1 at 1 ms rings and falls sooner), the variant that stays up longest at 1 ms.
+    "TDE, model Abar c=1, v(t)-v(t-d)": ("tde", {"abar_model": 1.0,
+                                               "current_acceleration": 1.0}),
 }
+#: The TDE variants of the walk-quality table, over carpet seeds 0-4: (label, period (s)).
+WALK_VARIANTS = (("TDE, model Abar", None), ("TDE, model Abar c=1, v(t)-v(t-d)", 0.001))
 #: The joints of the NAO paper's figs. 4-15.
 FIGURE_JOINTS = ("LHipPitch", "LKneePitch", "RKneePitch", "RAnklePitch", "RHipRoll")
 #: RMS windows start after the first second (standing, the ZMP moving onto a foot).
@@ -231,7 +244,22 @@ def comparison_section(out_dir, *, quick=False, seed=0, progress=False, link=Non
               "run ended or fell first.", ""]
     if not quick:
         lines += [*_period_study(results, seed, progress, out_dir, link), ""]
+    lines += [*_walk_quality((0,) if quick else SEEDS, duration, progress), ""]
     return "\n".join(lines + per_joint)
+
+
+def _walk_quality(seeds, duration, progress):
+    """The walk-quality table (:mod:`smclab.experiments.nao_walk`) of each of
+    :data:`WALK_VARIANTS`, beside the stock PD's in the NAO section above."""
+    lines = []
+    for label, period in WALK_VARIANTS:
+        law, gains = VARIANTS[label]
+        rows = quality_rows(law, seeds, duration=duration, progress=progress, gains=gains,
+                            period=period)
+        lines += [f"Walk quality, {label}, period {1e3 * (period or 0.01):g} ms, carpet seeds "
+                  f"{', '.join(map(str, seeds))} (measured up to the fall):", "",
+                  *quality_table(rows), ""]
+    return lines
 
 
 #: The controller period of the period study (s), beside the NAO's 10 ms.

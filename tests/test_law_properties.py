@@ -70,7 +70,8 @@ def needs(law):
     kwargs = {}
     if law.model == "required":
         kwargs["model"] = get_robot("arm").nominal_model()
-    data = {"effort_limits": np.full(N, 50.0), "joint_inertia": np.full(N, 0.2)}
+    data = {"effort_limits": np.full(N, 50.0), "joint_inertia": np.full(N, 0.2),
+            "initial_torque": np.full(N, 0.5)}
     kwargs.update({name: data[name] for name in getattr(law, "needs", ())})
     return kwargs
 

@@ -247,6 +247,47 @@ def test_arm_has_no_limits_and_its_apparent_inertia_is_below_the_diagonal():
     np.testing.assert_allclose(law.abar, 0.5 * apparent, rtol=1e-14)
 
 
+# -- the initial torque: the robot's holding torque ---------------------------------------------
+def test_arm_holding_torque_is_gravity_by_hand():
+    # q = 0: every link horizontal; CoMs mid-link (DESIGN section 6, Table 1).
+    m, a, g = np.array([1.2, 1.5, 3.0]), np.array([0.5, 0.4, 0.3]), 9.81
+    reach = np.cumsum(a) - a / 2  # each CoM's distance from joint 1
+    by_hand = [g * np.sum(m[i:] * (reach[i:] - (np.cumsum(a) - a)[i])) for i in range(3)]
+    loop = build_closed_loop("arm", "tde", duration=1.0)
+    torque = get_robot("arm").holding_torque(loop.plant, loop.plan, loop.terrain)
+    np.testing.assert_allclose(torque, by_hand, rtol=1e-12)  # 44.145, 19.1295, 4.4145 N m
+    np.testing.assert_allclose(loop.controller.law.internal_state(
+        loop.controller.law.CreateDefaultContext())[:3], torque, rtol=1e-15)
+
+
+@pytest.mark.parametrize("name", ["exo", "nao"])
+def test_walker_holding_torque_balances_gravity_with_the_least_joint_torque(name):
+    """Some foot wrenches balance ``B tau + tau_g`` exactly, and on the exo ``tau`` is smaller
+    than another static solution, the nominal model's (the least contact wrench)."""
+    from pydrake.multibody.tree import JacobianWrtVariable
+    robot = get_robot(name)
+    loop = build_closed_loop(name, "tde", duration=1.0, backend="python")
+    plant, context = loop.plant, loop.plant.CreateDefaultContext()
+    robot.set_initial_state(plant, context, loop.plan, loop.terrain)
+    torque = robot.holding_torque(plant, loop.plan, loop.terrain)
+    np.testing.assert_array_equal(loop.controller.internal_state(
+        loop.controller.CreateDefaultContext())[:torque.size], torque)
+    world = plant.world_frame()
+    J = np.vstack([plant.CalcJacobianSpatialVelocity(
+        context, JacobianWrtVariable.kV, plant.GetBodyByName(foot).body_frame(), np.zeros(3),
+        world, world) for foot in robot.feet])
+    B, gravity = plant.MakeActuationMatrix(), plant.CalcGravityGeneralizedForces(context)
+    wrench = np.linalg.lstsq(J.T, -gravity - B @ torque, rcond=None)[0]
+    residual = B @ torque + J.T @ wrench + gravity
+    if name == "nao":  # the coupled RHipYawPitch has no actuator: its row is the coupler's
+        residual[plant.GetJointByName("RHipYawPitch").velocity_start()] = 0.0
+    assert np.abs(residual).max() < 1e-9 * np.abs(gravity).max()
+    if name == "exo":
+        x = plant.GetPositionsAndVelocities(context)
+        other = robot.nominal_model()(x, np.zeros(torque.size), [1.0, 1.0])
+        assert np.linalg.norm(torque) < np.linalg.norm(other)  # 59 against 111 N m
+
+
 def test_default_period_is_the_nao_cycle_and_any_positive_period_runs():
     assert TdeSlidingModeController(11).period == 0.01
     law = TdeSlidingModeController(1, period=0.0037)

@@ -10,6 +10,7 @@ A new robot is one subclass; nothing else in ``diagrams`` changes.
 import dataclasses
 
 import numpy as np
+from pydrake.multibody.tree import JacobianWrtVariable
 
 from smclab.systems.controllers.registry import get_law
 from smclab.systems.controllers.tde_sliding_mode import servo_hold_inertia
@@ -174,6 +175,31 @@ class Robot:
         kp = self.servo.kp_vector([j.name() for j in joints])
         return servo_hold_inertia(inertia, kp, self.servo.kd, period)
 
+    def holding_torque(self, plant, plan, terrain):
+        """The actuator torques that hold :meth:`set_initial_state`'s pose at rest (N m).
+
+        At rest ``M vdot + C v = 0``, so the actuators ``B tau`` and the feet's contact
+        wrenches ``J_c^T lambda`` (walkers: every foot of ``feet`` on the ground, wrenches at
+        the foot frames) balance gravity: ``B tau + J_c^T lambda = -tau_g``. The least-norm
+        ``tau`` of it: ``(Q B)^+ Q (-tau_g)`` with ``Q = I - J_c^T (J_c^T)^+``, the part of
+        the generalized forces no contact wrench can give. On a fixed base it is
+        ``-tau_g``'s actuated rows. In double support the load's split between the feet is
+        open; the least norm picks the one that asks the joints least.
+        """
+        context = plant.CreateDefaultContext()
+        self.set_initial_state(plant, context, plan, terrain)
+        load = -plant.CalcGravityGeneralizedForces(context)
+        actuation = plant.MakeActuationMatrix()
+        if self.feet:
+            world = plant.world_frame()
+            contact = np.vstack([plant.CalcJacobianSpatialVelocity(
+                context, JacobianWrtVariable.kV, plant.GetBodyByName(foot).body_frame(),
+                np.zeros(3), world, world) for foot in self.feet]).T
+            free = np.eye(plant.num_velocities()) - contact @ np.linalg.pinv(contact)
+            actuation, load = free @ actuation, free @ load
+        # rcond: Q B is rank-deficient in double support; round-off must not count as rank.
+        return np.linalg.lstsq(actuation, load, rcond=1e-10)[0]
+
     def law_data(self, needs, plant, plan, terrain, period):
         """``{name: value}`` of the robot data a law ``needs`` (``ROBOT_DATA`` names), for a
         law running at ``period``."""
@@ -182,6 +208,8 @@ class Robot:
             data["effort_limits"] = self.effort_limits(plant)
         if "joint_inertia" in needs:
             data["joint_inertia"] = self.joint_inertia(plant, plan, terrain, period)
+        if "initial_torque" in needs:
+            data["initial_torque"] = self.holding_torque(plant, plan, terrain)
         return data
 
     # -- shared ----------------------------------------------------------------------------------

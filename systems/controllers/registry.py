@@ -31,9 +31,10 @@ BACKENDS = ("cpp", "python")
 MODEL_NEEDS = ("none", "optional", "required")
 
 #: What else a law may take from the robot, as keyword arguments of the same names: the
-#: joints' torque limits (N m, from the plant's actuators) and their apparent inertia
-#: ``1 / (M^-1)_ii`` at the initial pose (kg m^2). See ``Robot.law_data``.
-ROBOT_DATA = ("effort_limits", "joint_inertia")
+#: joints' torque limits (N m, from the plant's actuators), their apparent inertia
+#: ``1 / (M^-1)_ii`` at the initial pose (kg m^2) and the torques that hold that pose at rest
+#: (N m, ``Robot.holding_torque``). See ``Robot.law_data``.
+ROBOT_DATA = ("effort_limits", "joint_inertia", "initial_torque")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -145,7 +146,7 @@ register_law("smc", SlidingModeController, SlidingModeGains, model="optional",
 register_law("astsmc", SuperTwistingController, SuperTwistingGains, model="optional",
              description="adaptive super-twisting on the nominal model (exo paper eqs. 3-4)")
 register_law("tde", TdeSlidingModeController, TdeSmcGains,
-             needs=("effort_limits", "joint_inertia"),
+             needs=("effort_limits", "joint_inertia", "initial_torque"),
              description="time-delay-estimation sliding mode, exponential reaching law, no model "
                          "(NAO paper eqs. 6-11)")
 

@@ -166,8 +166,12 @@ class TdeSlidingModeController(SymbolicLaw, JointController):
         The joints' inertias ``A_i`` as the law sees them (kg m^2, ``Robot.joint_inertia``),
         needed when ``gains.abar_model > 0``.
     initial_torque : array_like, optional
-        ``tau(-delta)``, the torque ``H_hat`` starts from (the paper's ``tau_M(0)``);
-        default zero.
+        ``tau(-delta)``, the torque ``H_hat`` starts from (the paper's ``tau_M(0)``, which it
+        leaves open); default zero. ``build_closed_loop`` passes the robot's
+        ``Robot.holding_torque``: the torques that hold the initial pose at rest, so that
+        ``H_hat(0)`` is the lumped dynamics ``H(0)`` of a robot starting at rest (eq. 5 with
+        ``qdd = 0``) and the first ticks do not let the joints sag while the estimate builds
+        up (at the paper's ``Abar`` it gains only ``Abar / A_i``, 1-4 %, per tick).
     """
 
     reads_desired_acceleration = True
