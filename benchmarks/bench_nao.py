@@ -8,7 +8,13 @@ reads) runs every 10 ms. Configurations timed, each from the same initial state:
 
 - ``walk``: the ``straight`` scenario as ``smclab run`` builds it (ZMP and CoP logged);
 - ``walk, no ZMP/CoP loggers``: the same without the 100 Hz Python ZMP and CoP systems;
-- ``kicks``: the ``kicks`` scenario, whose ball force is one Python call per plant step.
+- ``kicks``: the ``kicks`` scenario, whose ball force is one Python call per plant step;
+- ``walk, right`` and ``walk, right, TDE``: the ``right`` scenario (carpet seed
+  :data:`TDE_SEED`) with the stock servo and with the TDE law of :data:`TDE_VARIANT` (C++
+  back-end, through the transformer), reported as a ratio of the first's wall time. No TDE
+  variant walks all 15 runs of the walk-quality table (``experiments/nao_tde.py``); this one,
+  at a 1 ms period, stays up on this scenario and seed, so the ratio times the law and its
+  ten-times-faster ticks and logs, not a fallen robot's contacts.
 
 Usage::
 
@@ -25,10 +31,18 @@ from smclab.diagrams import build_closed_loop
 GOAL = 3.0  # issue 5: at least 3 simulated seconds per wall second
 
 
-def time_run(scenario, duration, log_balance=True):
+#: The TDE walk timed: (gains, period (s)), ``experiments/nao_tde.py``'s
+#: "TDE, model Abar c=1, v(t)-v(t-d)" at 1 ms.
+TDE_VARIANT = ({"abar_model": 1.0, "current_acceleration": 1.0}, 1e-3)
+#: The carpet seed of the ``right`` walks.
+TDE_SEED = 2
+
+
+def time_run(scenario, duration, log_balance=True, law="pd", variant=(None, None), seed=0):
     """Wall seconds to simulate ``duration`` of ``scenario`` (building excluded)."""
-    loop = build_closed_loop("nao", "pd", scenario=scenario, duration=duration,
-                             log_balance=log_balance)
+    gains, period = variant
+    loop = build_closed_loop("nao", law, gains, scenario=scenario, duration=duration,
+                             log_balance=log_balance, period=period, seed=seed)
     context = loop.diagram.CreateDefaultContext()
     loop.robot.set_initial_state(loop.plant, loop.plant.GetMyContextFromRoot(context), loop.plan,
                                  loop.terrain)
@@ -42,18 +56,26 @@ def main(argv=None):
     parser.add_argument("--quick", action="store_true", help="2 s, 1 repeat (a CI smoke run)")
     args = parser.parse_args(argv)
     duration, repeats = (2.0, 1) if args.quick else (args.duration, args.repeats)
-    configurations = [("walk", "straight", True), ("walk, no ZMP/CoP loggers", "straight", False),
-                      ("kicks", "kicks", True)]
-    walls = {name: [] for name, _, _ in configurations}
+    configurations = {  # name: time_run's arguments after the duration
+        "walk": ("straight", True), "walk, no ZMP/CoP loggers": ("straight", False),
+        "kicks": ("kicks", True), "walk, right": ("right", True, "pd", (None, None), TDE_SEED),
+        "walk, right, TDE": ("right", True, "tde", TDE_VARIANT, TDE_SEED)}
+    walls = {name: [] for name in configurations}
     for _ in range(repeats):  # alternate the configurations so machine load affects all alike
-        for name, scenario, log_balance in configurations:
-            walls[name].append(time_run(scenario, duration, log_balance))
+        for name, (scenario, *rest) in configurations.items():
+            walls[name].append(time_run(scenario, duration, *rest))
     print(f"NAO walk, {duration:g} simulated s, median of {repeats} (plant step 1 ms)")
-    for name, _, _ in configurations:
-        wall = statistics.median(walls[name])
-        print(f"  {name:22s} wall {wall:6.2f} s   real-time factor {duration / wall:5.2f}")
-    rtf = duration / statistics.median(walls["walk"])
-    print(f"goal: >= {GOAL:g} for the walk: {'met' if rtf >= GOAL else 'NOT met'} ({rtf:.2f})")
+    wall = {name: statistics.median(values) for name, values in walls.items()}
+    for name in configurations:
+        print(f"  {name:24s} wall {wall[name]:6.2f} s   real-time factor "
+              f"{duration / wall[name]:5.2f}")
+    gains, period = TDE_VARIANT
+    print(f"TDE ({gains}, period {1e3 * period:g} ms) / stock PD, right, carpet seed "
+          f"{TDE_SEED}: wall ratio {wall['walk, right, TDE'] / wall['walk, right']:.2f}")
+    for name in ("walk", "walk, right, TDE"):
+        rtf = duration / wall[name]
+        print(f"goal: >= {GOAL:g} for '{name}': {'met' if rtf >= GOAL else 'NOT met'} "
+              f"({rtf:.2f})")
 
 
 if __name__ == "__main__":

@@ -9,11 +9,11 @@ Per tick, for 11 joints (the NAO's legs), each in the same run:
 - beside them, the stance-constrained ``NominalModel`` of the NAO (single and double
   support alternating), which a model-based law would call every tick.
 
-Then the NAO walk (carpet seed 0) with the stock PD servo and with TDE on both back-ends:
-wall times and real-time factors, and TDE's wall time as a ratio of the PD's. The walk is the
-``right`` scenario with the model-derived ``Abar`` and the ``(v(t) - v(t - delta)) / delta``
-pairing, the TDE variant that stays up for 14 s there (a fallen robot's many contacts would
-time the ground, not the law).
+Then the NAO walk with the stock PD servo and with TDE on both back-ends: wall times and
+real-time factors, and TDE's wall time as a ratio of the PD's. The walk is ``bench_nao.py``'s:
+the ``right`` scenario on carpet seed ``TDE_SEED`` with ``TDE_VARIANT`` (``abar_model = 1``,
+the ``(v(t) - v(t - delta)) / delta`` pairing, a 1 ms period), which stays up for 14 s there
+(a fallen robot's many contacts would time the ground, not the law).
 
 Usage::
 
@@ -29,6 +29,7 @@ import time
 
 import numpy as np
 from _timing import time_advance
+from bench_nao import TDE_SEED, TDE_VARIANT
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
@@ -85,12 +86,10 @@ def time_nominal_model(calls, rng):
     return (time.perf_counter() - start) / calls
 
 
-WALK_GAINS = {"abar_model": 0.5, "current_acceleration": 1.0}
-
-
-def time_walk(law, duration, backend=None, gains=None, scenario="right"):
+def time_walk(law, duration, backend=None, variant=(None, None), scenario="right"):
+    gains, period = variant
     loop = build_closed_loop("nao", law, gains, scenario=scenario, duration=duration,
-                             backend=backend)
+                             backend=backend, period=period, seed=TDE_SEED)
     context = loop.diagram.CreateDefaultContext()
     loop.robot.set_initial_state(loop.plant, loop.plant.GetMyContextFromRoot(context),
                                  loop.plan, loop.terrain)
@@ -119,14 +118,16 @@ def main(argv=None):
     best = min(seconds for _, seconds in rows[1:3])
     print(f"goal: < {1e6 * TICK_GOAL:g} us per tick in a diagram: "
           f"{'met' if best < TICK_GOAL else 'NOT met'} ({1e6 * best:.1f} us)")
-    walks = {"pd (stock servo)": ("pd", None, None), "tde, C++ law": ("tde", "cpp", WALK_GAINS),
-             "tde, Python law": ("tde", "python", WALK_GAINS)}
+    walks = {"pd (stock servo)": ("pd", None, (None, None)),
+             "tde, C++ law": ("tde", "cpp", TDE_VARIANT),
+             "tde, Python law": ("tde", "python", TDE_VARIANT)}
     times = {name: [] for name in walks}
     for _ in range(repeats):
-        for name, (law, backend, gains) in walks.items():
-            times[name].append(time_walk(law, duration, backend, gains))
+        for name, (law, backend, variant) in walks.items():
+            times[name].append(time_walk(law, duration, backend, variant))
     walls = {name: statistics.median(values) for name, values in times.items()}
-    print(f"NAO walk, right, {duration:g} simulated s (plant step 1 ms), median of {repeats}:")
+    print(f"NAO walk, right, carpet seed {TDE_SEED}, {duration:g} simulated s (plant step 1 ms; "
+          f"TDE {TDE_VARIANT[0]} at {1e3 * TDE_VARIANT[1]:g} ms), median of {repeats}:")
     for name, wall in walls.items():
         print(f"  {name:22s} wall {wall:6.2f} s  real-time factor {duration / wall:5.2f}  "
               f"x PD {wall / walls['pd (stock servo)']:5.2f}")
