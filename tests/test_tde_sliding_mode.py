@@ -247,6 +247,32 @@ def test_arm_has_no_limits_and_its_apparent_inertia_is_below_the_diagonal():
     np.testing.assert_allclose(law.abar, 0.5 * apparent, rtol=1e-14)
 
 
+def test_alternative_pairing_telescopes_into_a_pd_on_the_summed_law():
+    """With ``current_acceleration = 1`` the estimate telescopes: ``tau_k = tau(-delta) +
+    Abar sum_{j<=k} u_j - (Abar / delta)(v_k - v_0)``, ``u_j`` eq. 11's bracket. So the law
+    is a PD on the sampled error, ``Kd = Abar / delta`` and ``Kp = beta Abar / delta`` (on the
+    summed error rate), plus the summed switching term: the stiffness behind the NAO report."""
+    n, rng = 3, np.random.default_rng(5)
+    gains = TdeSmcGains(abar=[0.004, 0.01, 0.03], current_acceleration=1.0)
+    start = np.array([0.3, -0.2, 0.1])
+    law = TdeSlidingModeController(n, gains, period=PERIOD, initial_torque=start)
+    context = law.CreateDefaultContext()
+    abar, beta = np.asarray(gains.abar), gains.beta
+    total, v0 = np.zeros(n), None
+    for _ in range(30):
+        x, x_d, a_d = rng.normal(size=2 * n), rng.normal(size=2 * n), rng.normal(size=n)
+        fix(law, context, x, x_d, a_d)
+        tau = step(law, context)
+        e, e_rate = x[:n] - x_d[:n], x[n:] - x_d[n:]
+        sigma = e_rate + beta * e
+        total += (a_d - beta * e_rate - gains.k1 * gains.sigma0 * sigma / (gains.sigma0
+                  + np.abs(sigma)) - gains.k2 * np.sign(sigma) / (gains.d + (1 - gains.d)
+                                                                 * np.exp(-np.abs(sigma))))
+        v0 = x[n:] if v0 is None else v0
+        np.testing.assert_allclose(tau, start + abar * total - abar / PERIOD * (x[n:] - v0),
+                                   rtol=1e-12, atol=1e-12)
+
+
 # -- the initial torque: the robot's holding torque ---------------------------------------------
 def test_arm_holding_torque_is_gravity_by_hand():
     # q = 0: every link horizontal; CoMs mid-link (DESIGN section 6, Table 1).
