@@ -14,7 +14,8 @@ reads) runs every 10 ms. Configurations timed, each from the same initial state:
   back-end, through the transformer), reported as a ratio of the first's wall time. No TDE
   variant walks all 15 runs of the walk-quality table (``experiments/nao_tde.py``); this one,
   at a 1 ms period, stays up on this scenario and seed, so the ratio times the law and its
-  ten-times-faster ticks and logs, not a fallen robot's contacts.
+  ten-times-faster ticks and logs, not a fallen robot's contacts; ``walk, right, PD at 1 ms``
+  (the stock servo's command and the log at 1 ms) separates the two.
 
 Usage::
 
@@ -59,6 +60,7 @@ def main(argv=None):
     configurations = {  # name: time_run's arguments after the duration
         "walk": ("straight", True), "walk, no ZMP/CoP loggers": ("straight", False),
         "kicks": ("kicks", True), "walk, right": ("right", True, "pd", (None, None), TDE_SEED),
+        "walk, right, PD at 1 ms": ("right", True, "pd", (None, TDE_VARIANT[1]), TDE_SEED),
         "walk, right, TDE": ("right", True, "tde", TDE_VARIANT, TDE_SEED)}
     walls = {name: [] for name in configurations}
     for _ in range(repeats):  # alternate the configurations so machine load affects all alike
@@ -71,7 +73,9 @@ def main(argv=None):
               f"{duration / wall[name]:5.2f}")
     gains, period = TDE_VARIANT
     print(f"TDE ({gains}, period {1e3 * period:g} ms) / stock PD, right, carpet seed "
-          f"{TDE_SEED}: wall ratio {wall['walk, right, TDE'] / wall['walk, right']:.2f}")
+          f"{TDE_SEED}: wall ratio {wall['walk, right, TDE'] / wall['walk, right']:.2f} "
+          f"(PD at 10 ms), {wall['walk, right, TDE'] / wall['walk, right, PD at 1 ms']:.2f} "
+          "(PD at the same period: the same log rate)")
     for name in ("walk", "walk, right, TDE"):
         rtf = duration / wall[name]
         print(f"goal: >= {GOAL:g} for '{name}': {'met' if rtf >= GOAL else 'NOT met'} "
