@@ -31,11 +31,12 @@ from smclab.analysis.metrics import compute_metrics
 from smclab.analysis.plots import save_figure, side_by_side
 from smclab.diagrams import build_closed_loop, get_robot, run
 from smclab.diagrams.robots.nao import KICK
+from smclab.experiments.nao_tde_limits import TRANSIENT, abar_ratios, why_lines
 from smclab.experiments.nao_walk import SEEDS, quality_rows, quality_table
 from smclab.systems.controllers import TdeSmcGains
 
-__all__ = ["FIGURE_JOINTS", "VARIANTS", "abar_ratios", "compare", "comparison_section",
-           "kick_recovery", "torque_steps"]
+__all__ = ["FIGURE_JOINTS", "VARIANTS", "WALK_VARIANTS", "compare", "comparison_section",
+           "kick_recovery"]
 
 #: label -> (law, gains overrides): what is compared.
 VARIANTS = {
@@ -52,8 +53,6 @@ VARIANTS = {
 WALK_VARIANTS = (("TDE, model Abar", None), ("TDE, model Abar c=1, v(t)-v(t-d)", 0.001))
 #: The joints of the NAO paper's figs. 4-15.
 FIGURE_JOINTS = ("LHipPitch", "LKneePitch", "RKneePitch", "RAnklePitch", "RHipRoll")
-#: RMS windows start after the first second (standing, the ZMP moving onto a foot).
-TRANSIENT = 1.0
 
 
 def kick_recovery(result, kick_times=KICK["times"], before=1.0, hold=0.5):
@@ -106,24 +105,6 @@ def compare(scenarios=None, duration=None, seed=0, progress=False, variants=None
     return out
 
 
-def abar_ratios(period=None):
-    """``(A_i, 0.001 / A_i)``: the NAO's joint inertias as the TDE law sees them behind the
-    servos (kg m^2), and the paper's ``Abar`` over them (the estimate's gain per tick)."""
-    nao = get_robot("nao")
-    loop = build_closed_loop("nao", "tde", duration=1.0)
-    inertia = nao.joint_inertia(loop.plant, loop.plan, loop.terrain, period or nao.period)
-    return inertia, TdeSmcGains().abar / inertia
-
-
-def torque_steps(result, t_start=TRANSIENT):
-    """Per joint, the median and 95th percentile of ``|u(t) - u(t - delta)|`` (N m) after
-    ``t_start``: how fast the walk's joint torques change from one tick to the next. Eq. 12
-    asks ``K2 Abar > |Delta H|``, and ``Delta H``, the lumped dynamics' change over one tick,
-    is of that size."""
-    steps = np.abs(np.diff(result.control[result.time > t_start], axis=0))
-    return np.percentile(steps, 50, axis=0), np.percentile(steps, 95, axis=0)
-
-
 def _limits():
     loop = build_closed_loop("nao", "pd", duration=1.0)
     return get_robot("nao").effort_limits(loop.plant)
@@ -138,39 +119,6 @@ def _saturated(result, limits):
 
 def _rms(result):
     return compute_metrics(result, min(TRANSIENT, float(result.time[-1]) / 2))["rms"]
-
-
-def _why(results, inertia, limits):
-    """Lines comparing what the walk asks of the torque per tick with what eq. 11's switching
-    term can give per tick at small sigma (``K2 Abar``, eq. 12)."""
-    pd = next(iter(results.values()))["PD (stock servo)"]
-    median, p95 = torque_steps(pd)
-    nao = get_robot("nao")
-    kp = nao.servo.kp_vector(pd.joint_names)
-    speed = np.percentile(np.abs(pd.v[pd.time > TRANSIENT]), 95, axis=0)
-    pull = kp * speed * nao.period / 2
-    paper = TdeSmcGains()
-    k2 = paper.k2
-    model = VARIANTS["TDE, model Abar"][1]["abar_model"] * inertia
-    return [
-        "Eq. 12 asks `K2 Abar > |Delta H|`. Under the stock servo the joint torques of this "
-        f"walk change by {median.min():.2f} to {median.max():.2f} N m per 10 ms (median over "
-        f"joints' ticks; 95th percentile {p95.min():.2f} to {p95.max():.2f}), and `Delta H` "
-        "changes alike. The switching term gives `K2 Abar` per tick at small sigma: "
-        f"{k2 * paper.abar:.3f} N m with the paper's Abar, {k2 * model.min():.3f} to "
-        f"{k2 * model.max():.3f} N m with the model's; it only grows (up to `1/d` = 100 times) "
-        "once |sigma| is of order 1 rad/s, i.e. once the error is already large.",
-        "",
-        "Behind the transformer the servo returns the law's torque at each sample, then pulls "
-        "the joint back to the sampled position over the hold: moving at `v` costs about "
-        "`Kp |v| delta / 2` of torque on average over a hold, which the law must add (TDE "
-        "sees it as damping in `H`, one tick late). At the walk's joint speeds (95th "
-        f"percentile {speed.min():.2f} to {speed.max():.2f} rad/s) that is "
-        f"{pull.min():.2f} to {pull.max():.2f} N m against effort limits of "
-        f"{limits.min():.2f}-{limits.max():.2f} N m; "
-        "the stock servo, whose spring pulls towards `q_d` instead, pays nothing of it. "
-        "`saturated` counts the logged samples at which a joint's torque is within 1 % of "
-        "its limit."]
 
 
 def _fmt_time(value):
@@ -206,7 +154,11 @@ def comparison_section(out_dir, *, quick=False, seed=0, progress=False, link=Non
         f"{100 * VARIANTS['TDE, model Abar'][1]['abar_model']:g} % where A_i is smallest, "
         "less in stance.",
         "",
-        *_why(results, inertia, limits),
+        *why_lines(next(iter(results.values()))["PD (stock servo)"], limits, inertia,
+                   abar_ratios(STUDY_PERIOD)[0],
+                   (VARIANTS["TDE, model Abar"][1]["abar_model"],
+                    VARIANTS["TDE, model Abar c=1, v(t)-v(t-d)"][1]["abar_model"]),
+                   STUDY_PERIOD),
         "",
         "| scenario | variant | fell | mean RMS (mrad) | worst RMS (mrad) | forward (m) | "
         "left (m) | saturated (%) | kick recovery (s) |",

@@ -5,7 +5,8 @@ import pytest
 
 from smclab.analysis.plots import side_by_side
 from smclab.analysis.result import RunResult
-from smclab.experiments.nao_tde import FIGURE_JOINTS, kick_recovery, torque_steps
+from smclab.experiments.nao_tde import FIGURE_JOINTS, kick_recovery
+from smclab.experiments.nao_tde_limits import torque_steps
 
 NAMES = ("LHipYawPitch", "LHipRoll", "LHipPitch", "LKneePitch", "LAnklePitch", "LAnkleRoll",
          "RHipRoll", "RHipPitch", "RKneePitch", "RAnklePitch", "RAnkleRoll")
@@ -54,3 +55,4 @@ def test_side_by_side_has_a_panel_per_joint_and_run():
         assert axes[2, 0].get_ylabel().startswith(FIGURE_JOINTS[2])
     with pytest.raises(ValueError, match="kind"):
         side_by_side(runs, FIGURE_JOINTS, "control", "title")
+
