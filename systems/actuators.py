@@ -147,7 +147,10 @@ class TorqueToPositionTransformer(Diagram):
     The identity ``servo(transformer(tau)) == tau`` at the sample is kept. A real NAO could
     send this as a timed command pair, which its DCM interpolates linearly. ``s`` comes from a
     discrete state set to ``t + plant_step`` each ``hold_period`` (the state is sampled just
-    after the plant has stepped to it), in one C++ ``SymbolicVectorSystem``.
+    after the plant has stepped to it), in one C++ ``SymbolicVectorSystem``. Measured on the
+    NAO (TDE, ``abar_model = 0.5``, 10 ms, straight, carpet seeds 0-4): it falls at 1.9-3.0 s
+    with the ramp against 3.0-3.7 s without, so the pull it removes is not what fells TDE
+    there (``experiments/nao_tde_limits.py``). ``build_closed_loop`` does not use it.
 
     Parameters
     ----------
