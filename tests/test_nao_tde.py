@@ -56,3 +56,13 @@ def test_side_by_side_has_a_panel_per_joint_and_run():
     with pytest.raises(ValueError, match="kind"):
         side_by_side(runs, FIGURE_JOINTS, "control", "title")
 
+
+
+@pytest.mark.parametrize("pair", ["abar_model", "abar_model=x", "=0.5"])
+def test_walk_table_refuses_a_malformed_gain(pair, capsys):
+    from smclab.experiments.nao_walk import main
+    with pytest.raises(SystemExit) as stop:
+        main(["--controller", "tde", "--gain", pair])
+    assert stop.value.code == 2
+    assert capsys.readouterr().err.strip().splitlines()[-1].endswith(
+        f"--gain {pair!r} is not NAME=VALUE with a number")
