@@ -5,7 +5,8 @@ import pytest
 
 from smclab.analysis.plots import side_by_side
 from smclab.analysis.result import RunResult
-from smclab.experiments.nao_tde import FIGURE_JOINTS, kick_recovery, torque_steps
+from smclab.experiments.nao_tde import FIGURE_JOINTS, kick_recovery
+from smclab.experiments.nao_tde_limits import torque_steps
 
 NAMES = ("LHipYawPitch", "LHipRoll", "LHipPitch", "LKneePitch", "LAnklePitch", "LAnkleRoll",
          "RHipRoll", "RHipPitch", "RKneePitch", "RAnklePitch", "RAnkleRoll")
@@ -54,3 +55,14 @@ def test_side_by_side_has_a_panel_per_joint_and_run():
         assert axes[2, 0].get_ylabel().startswith(FIGURE_JOINTS[2])
     with pytest.raises(ValueError, match="kind"):
         side_by_side(runs, FIGURE_JOINTS, "control", "title")
+
+
+
+@pytest.mark.parametrize("pair", ["abar_model", "abar_model=x", "=0.5"])
+def test_walk_table_refuses_a_malformed_gain(pair, capsys):
+    from smclab.experiments.nao_walk import main
+    with pytest.raises(SystemExit) as stop:
+        main(["--controller", "tde", "--gain", pair])
+    assert stop.value.code == 2
+    assert capsys.readouterr().err.strip().splitlines()[-1].endswith(
+        f"--gain {pair!r} is not NAME=VALUE with a number")

@@ -247,6 +247,73 @@ def test_arm_has_no_limits_and_its_apparent_inertia_is_below_the_diagonal():
     np.testing.assert_allclose(law.abar, 0.5 * apparent, rtol=1e-14)
 
 
+def test_alternative_pairing_telescopes_into_a_pd_on_the_summed_law():
+    """With ``current_acceleration = 1`` the estimate telescopes: ``tau_k = tau(-delta) +
+    Abar sum_{j<=k} u_j - (Abar / delta)(v_k - v_0)``, ``u_j`` eq. 11's bracket. So the law
+    is a PD on the sampled error, ``Kd = Abar / delta`` and ``Kp = beta Abar / delta`` (on the
+    summed error rate), plus the summed switching term: the stiffness behind the NAO report."""
+    n, rng = 3, np.random.default_rng(5)
+    gains = TdeSmcGains(abar=[0.004, 0.01, 0.03], current_acceleration=1.0)
+    start = np.array([0.3, -0.2, 0.1])
+    law = TdeSlidingModeController(n, gains, period=PERIOD, initial_torque=start)
+    context = law.CreateDefaultContext()
+    abar, beta = np.asarray(gains.abar), gains.beta
+    total, v0 = np.zeros(n), None
+    for _ in range(30):
+        x, x_d, a_d = rng.normal(size=2 * n), rng.normal(size=2 * n), rng.normal(size=n)
+        fix(law, context, x, x_d, a_d)
+        tau = step(law, context)
+        e, e_rate = x[:n] - x_d[:n], x[n:] - x_d[n:]
+        sigma = e_rate + beta * e
+        total += (a_d - beta * e_rate - gains.k1 * gains.sigma0 * sigma / (gains.sigma0
+                  + np.abs(sigma)) - gains.k2 * np.sign(sigma) / (gains.d + (1 - gains.d)
+                                                                 * np.exp(-np.abs(sigma))))
+        v0 = x[n:] if v0 is None else v0
+        np.testing.assert_allclose(tau, start + abar * total - abar / PERIOD * (x[n:] - v0),
+                                   rtol=1e-12, atol=1e-12)
+
+
+# -- the initial torque: the robot's holding torque ---------------------------------------------
+def test_arm_holding_torque_is_gravity_by_hand():
+    # q = 0: every link horizontal; CoMs mid-link (DESIGN section 6, Table 1).
+    m, a, g = np.array([1.2, 1.5, 3.0]), np.array([0.5, 0.4, 0.3]), 9.81
+    reach = np.cumsum(a) - a / 2  # each CoM's distance from joint 1
+    by_hand = [g * np.sum(m[i:] * (reach[i:] - (np.cumsum(a) - a)[i])) for i in range(3)]
+    loop = build_closed_loop("arm", "tde", duration=1.0)
+    torque = get_robot("arm").holding_torque(loop.plant, loop.plan, loop.terrain)
+    np.testing.assert_allclose(torque, by_hand, rtol=1e-12)  # 44.145, 19.1295, 4.4145 N m
+    np.testing.assert_allclose(loop.controller.law.internal_state(
+        loop.controller.law.CreateDefaultContext())[:3], torque, rtol=1e-15)
+
+
+@pytest.mark.parametrize("name", ["exo", "nao"])
+def test_walker_holding_torque_balances_gravity_with_the_least_joint_torque(name):
+    """Some foot wrenches balance ``B tau + tau_g`` exactly, and on the exo ``tau`` is smaller
+    than another static solution, the nominal model's (the least contact wrench)."""
+    from pydrake.multibody.tree import JacobianWrtVariable
+    robot = get_robot(name)
+    loop = build_closed_loop(name, "tde", duration=1.0, backend="python")
+    plant, context = loop.plant, loop.plant.CreateDefaultContext()
+    robot.set_initial_state(plant, context, loop.plan, loop.terrain)
+    torque = robot.holding_torque(plant, loop.plan, loop.terrain)
+    np.testing.assert_array_equal(loop.controller.internal_state(
+        loop.controller.CreateDefaultContext())[:torque.size], torque)
+    world = plant.world_frame()
+    J = np.vstack([plant.CalcJacobianSpatialVelocity(
+        context, JacobianWrtVariable.kV, plant.GetBodyByName(foot).body_frame(), np.zeros(3),
+        world, world) for foot in robot.feet])
+    B, gravity = plant.MakeActuationMatrix(), plant.CalcGravityGeneralizedForces(context)
+    wrench = np.linalg.lstsq(J.T, -gravity - B @ torque, rcond=None)[0]
+    residual = B @ torque + J.T @ wrench + gravity
+    if name == "nao":  # the coupled RHipYawPitch has no actuator: its row is the coupler's
+        residual[plant.GetJointByName("RHipYawPitch").velocity_start()] = 0.0
+    assert np.abs(residual).max() < 1e-9 * np.abs(gravity).max()
+    if name == "exo":
+        x = plant.GetPositionsAndVelocities(context)
+        other = robot.nominal_model()(x, np.zeros(torque.size), [1.0, 1.0])
+        assert np.linalg.norm(torque) < np.linalg.norm(other)  # 59 against 111 N m
+
+
 def test_default_period_is_the_nao_cycle_and_any_positive_period_runs():
     assert TdeSlidingModeController(11).period == 0.01
     law = TdeSlidingModeController(1, period=0.0037)
