@@ -9,8 +9,8 @@ import dataclasses
 
 import numpy as np
 
-__all__ = ["FootstepPlan", "GaitTiming", "Step", "check_reach", "plan_footsteps", "plan_right",
-           "plan_straight"]
+__all__ = ["SIDE_STEP", "STEP_LENGTH", "FootstepPlan", "GaitTiming", "Step", "check_reach",
+           "plan_footsteps", "plan_right", "plan_straight"]
 
 #: Lateral distance between the ankles when standing: the hip offsets (nao_v5.md, HipOffsetY).
 STANCE_WIDTH = 0.100
@@ -18,6 +18,11 @@ STANCE_WIDTH = 0.100
 #: reach limits of the NAO leg at the walk's hip height, checked again by the IK on the plan.
 MAX_STEP_LENGTH = 0.08
 MAX_SIDE_STEP = 0.06
+#: Default forward step (m): the swing foot's offset ahead of the stance foot.
+STEP_LENGTH = 0.035
+#: Default side step (m). With the ZMP at the sole's centre, 30 mm already needs RAnkleRoll
+#: beyond its 0.398 rad limit in the first swing (the IK's check), so 25 mm.
+SIDE_STEP = 0.025
 
 
 @dataclasses.dataclass(frozen=True)
@@ -118,7 +123,7 @@ def _checked(name, value, high, num_steps, timing):
     return value, num_steps, GaitTiming() if timing is None else timing
 
 
-def plan_straight(num_steps=24, step_length=0.035, timing=None):
+def plan_straight(num_steps=24, step_length=STEP_LENGTH, timing=None):
     """Forward walk: ``num_steps`` alternating steps, right foot first.
 
     Each step puts the swing foot ``step_length`` ahead of the stance foot (a stride is twice
@@ -141,7 +146,7 @@ def plan_straight(num_steps=24, step_length=0.035, timing=None):
     return _schedule(moves, timing, "straight")
 
 
-def plan_right(num_steps=24, side_step=0.035, timing=None):
+def plan_right(num_steps=24, side_step=SIDE_STEP, timing=None):
     """Side-stepping to the right: the right foot steps out ``side_step``, the left closes.
 
     Raises

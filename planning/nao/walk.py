@@ -26,7 +26,13 @@ from pydrake.trajectories import PiecewisePolynomial
 
 from smclab.models import configure_parser, model_url
 from smclab.planning.curves import minimum_jerk
-from smclab.planning.nao.footsteps import GaitTiming, check_reach, plan_footsteps
+from smclab.planning.nao.footsteps import (
+    SIDE_STEP,
+    STEP_LENGTH,
+    GaitTiming,
+    check_reach,
+    plan_footsteps,
+)
 from smclab.planning.nao.ik import FOOT_HEIGHT, HIP_OFFSET, LEG_JOINTS, nao_legs_ik
 from smclab.planning.nao.preview import GRAVITY, PreviewController
 from smclab.planning.nao.swing import feet_trajectories
@@ -56,9 +62,9 @@ class WalkParameters:
     step_length : float
         Forward offset of the swing foot ahead of the stance foot (``straight``, ``kicks``).
     side_step : float
-        Lateral step of the right foot (``right``; the left foot then closes). 25 mm: with
-        the ZMP at the sole's centre, 30 mm already needs RAnkleRoll beyond its 0.398 rad
-        limit in the first swing.
+        Lateral step of the right foot (``right``; the left foot then closes); default
+        :data:`~smclab.planning.nao.footsteps.SIDE_STEP`, 25 mm, where RAnkleRoll's limit
+        allows.
     num_steps : int
         Steps in the plan.
     clearance : float
@@ -84,8 +90,8 @@ class WalkParameters:
         Multibody ZMP correction passes (Kajita 2003, section 4).
     """
 
-    step_length: float = 0.035
-    side_step: float = 0.025
+    step_length: float = STEP_LENGTH
+    side_step: float = SIDE_STEP
     num_steps: int = 24
     clearance: float = 0.02
     swing_lift: float = 0.35
