@@ -9,6 +9,7 @@ from smclab.planning.nao.balance import (
     BalanceGains,
     WalkFeedback,
     stance_weights,
+    support_share,
     torso_jacobian,
 )
 from smclab.planning.nao.ik import LEG_JOINTS, nao_legs_ik
@@ -95,6 +96,61 @@ def test_com_velocity_error_shifts_the_torso_through_the_leg_ik_jacobian(setup):
                     np.vstack([walk.right_sole[k]] * 2), check_limits=False)
     exact = np.delete(q[1] - q[0], 6)
     np.testing.assert_allclose(jacobian @ [-5e-4, 0.0], exact, atol=0.02 * np.max(np.abs(exact)))
+
+
+def test_support_share_is_the_stance_foot_and_linear_across_double_support(setup):
+    walk, _ = setup
+    share = support_share(walk.times, walk.swing)
+    np.testing.assert_array_equal(share[walk.swing == 2], 1.0)  # right swings: left stands
+    np.testing.assert_array_equal(share[walk.swing == 1], 0.0)
+    assert share[0] == share[-1] == 0.5
+    # The first double support after a right touch-down hands the support from left to right
+    # at a constant rate.
+    land = walk.footsteps.steps[0].land_time
+    rows = np.flatnonzero((walk.times > land) & (walk.swing == 0))[:5]
+    np.testing.assert_allclose(np.diff(share[rows]), np.diff(share[rows])[0], atol=1e-12)
+    assert np.all(np.diff(share[rows]) < 0)
+
+
+def _shifted(x, offset):
+    """The state ``x`` with the whole robot moved by ``offset`` (x, y) in the world."""
+    out = x.copy()
+    out[4:6] += offset  # the floating base's position follows its quaternion in q
+    return out
+
+
+def test_footholds_move_only_the_swing_foot_against_the_stance_foots_drift(setup):
+    walk, plant = setup
+    feedback = WalkFeedback(walk, BalanceGains(k_foot=0.5), plant)
+    step = walk.footsteps.steps[0]  # the right foot swings, the left one stands
+    t = 0.5 * (step.lift_time + step.land_time)
+    k = int(round(t / (walk.times[1] - walk.times[0])))
+    x = _state(plant, walk, k)
+    assert feedback.correction(t, x) == pytest.approx(np.zeros(11), abs=1e-12)
+    drift = np.array([0.004, -0.002])  # the stance foot (and the body) 4 mm ahead, 2 mm right
+    dq = feedback.correction(t, _shifted(x, drift))
+    names = list(walk.joint_names)
+    left = [names.index(n) for n in names if n.startswith("L")]
+    right = [names.index(n) for n in names if n.startswith("R")]
+    np.testing.assert_array_equal(dq[left], 0.0)
+    np.testing.assert_allclose(dq[right], torso_jacobian(walk)[k][right] @ (0.5 * drift),
+                               rtol=1e-9)
+    # The same as re-solving the IK with the swing foot half the drift back on its plan.
+    q = nao_legs_ik(np.vstack([walk.torso[k]] * 2), np.vstack([walk.left_sole[k]] * 2),
+                    np.vstack([walk.right_sole[k], walk.right_sole[k] - [*0.5 * drift, 0.0]]),
+                    check_limits=False)
+    exact = np.delete(q[1] - q[0], 6)
+    np.testing.assert_allclose(dq, exact, atol=0.05 * np.max(np.abs(exact)))
+
+
+def test_footholds_leave_a_rigidly_shifted_double_support_alone(setup):
+    walk, plant = setup
+    feedback = WalkFeedback(walk, BalanceGains(k_foot=1.0), plant)
+    k = int(np.flatnonzero((walk.times > walk.footsteps.steps[0].land_time + 0.05)
+                           & (walk.swing == 0))[0])
+    x = _shifted(_state(plant, walk, k), [0.003, 0.003])
+    # Both feet (and the torso) off their plan by the same offset: the legs already agree.
+    assert feedback.correction(walk.times[k], x) == pytest.approx(np.zeros(11), abs=1e-12)
 
 
 def test_the_closed_loop_feeds_the_plant_state_to_the_engine():

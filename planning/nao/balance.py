@@ -19,7 +19,16 @@ within a few degrees of level), each leg ``i`` planned on the ground with weight
   the same turn of the torso on the stance leg (the hip strategy);
 - the torso's planned position, shifted by ``-(k_com e + d_com e_dot)`` with ``e`` the CoM's
   horizontal error from the plan relative to the stance feet (at most :data:`MAX_SHIFT`),
-  through the leg IK's Jacobian along the plan (:func:`torso_jacobian`).
+  through the leg IK's Jacobian along the plan (:func:`torso_jacobian`);
+- the feet put down where the plan has them in the world (footholds): with ``o_f = k_foot
+  s_f (p_f - p_f^plan)`` each foot's measured horizontal offset from its plan (0 in the air)
+  and ``o = l o_left + (1 - l) o_right`` the torso's share of them (``l`` = 1 on the left
+  stance foot, 0 on the right, linear in time across each double support,
+  :func:`support_share`), leg ``f`` gets ``T_f (o - o_f)``, ``T_f`` its rows of the IK
+  Jacobian. In single support that is zero on the stance leg and moves the swing foot by
+  ``-o_stance`` against the torso, so it lands on its planned foothold instead of on the
+  plan carried along with the stance foot's drift; in double support each leg's reference
+  agrees with where its foot actually is, so the legs do not fight over the offset.
 
 The signs follow the NAO's joint axes (nao_v5.md joints table: the pitch axes along +y, the
 roll axes along +x). The feedback reads the plant's state at the law's samples (an inertial
@@ -34,11 +43,11 @@ from pydrake.systems.framework import BasicVector, Diagram, DiagramBuilder, Leaf
 from pydrake.systems.primitives import Adder
 from pydrake.trajectories import PiecewisePolynomial
 
-from smclab.planning.nao.ik import nao_legs_ik
+from smclab.planning.nao.ik import FOOT_HEIGHT, nao_legs_ik
 from smclab.systems.references import TrajectoryReference
 
 __all__ = ["MAX_SHIFT", "RAMP", "BalanceGains", "BalancedReference", "WalkFeedback",
-           "stance_weights", "torso_jacobian"]
+           "stance_weights", "support_share", "torso_jacobian"]
 
 #: Time over which a leg's stance weight ramps at lift-off and touch-down (s).
 RAMP = 0.04
@@ -49,7 +58,8 @@ MAX_SHIFT = 0.02
 @dataclasses.dataclass(frozen=True)
 class BalanceGains:
     """Gains of the engine's feedback: torso attitude (``k_*`` rad of joint reference per rad,
-    ``d_*`` per rad/s) and CoM (``k_com`` m of torso shift per m, ``d_com`` per m/s);
+    ``d_*`` per rad/s), CoM (``k_com`` m of torso shift per m, ``d_com`` per m/s) and
+    footholds (``k_foot``, the share of each foot's measured offset from its plan corrected).
 
     All zero turns the feedback off: the references are the plan's.
     """
@@ -60,6 +70,7 @@ class BalanceGains:
     d_hip: float = 0.0
     k_com: float = 0.0
     d_com: float = 0.0
+    k_foot: float = 0.0
 
     def __post_init__(self):
         for field in dataclasses.fields(self):
@@ -93,6 +104,16 @@ def stance_weights(times, swing, ramp=RAMP):
     """
     return PiecewisePolynomial.FirstOrderHold(np.asarray(times, float),
                                               _smoothed_stance(times, swing, ramp).T)
+
+
+def support_share(times, swing):
+    """The left foot's share ``l`` (K,) of the support: 1 in left single support, 0 in right,
+    linear in time across each double support (from 1/2 at the start and to 1/2 at the end)."""
+    times = np.asarray(times, float)
+    single = swing > 0
+    known_t = np.concatenate([[times[0]], times[single], [times[-1]]])
+    known = np.concatenate([[0.5], (swing[single] == 2).astype(float), [0.5]])
+    return np.interp(times, known_t, known)
 
 
 def torso_jacobian(walk, step=1e-4):
@@ -157,10 +178,16 @@ class WalkFeedback(LeafSystem):
         # (leg, joint, [roll, pitch, w_x, w_y]): the attitude part is weight @ (gain @ signals).
         self._gain = np.concatenate([self._angle_gain, self._rate_gain], axis=2)
         self._uses_com = bool(gains.k_com or gains.d_com)
-        # The plan, one row per sample: weights, CoM, CoM velocity, ankles (x, y), Jacobian.
+        self._uses_feet = bool(gains.k_foot)
+        # Per leg, which joints are its own (HipYawPitch: the coupled pair; its IK rows are 0).
+        self._leg = np.array([[name.startswith(side) for name in names] for side in "LR"],
+                             float)
+        # The plan, one row per sample: weights, CoM, CoM velocity, ankles (x, y), the left
+        # foot's support share, Jacobian.
         columns = [_smoothed_stance(walk.times, walk.swing), walk.com[:, :2],
-                   walk.com_velocity[:, :2], walk.left_sole[:, :2], walk.right_sole[:, :2]]
-        if self._uses_com:
+                   walk.com_velocity[:, :2], walk.left_sole[:, :2], walk.right_sole[:, :2],
+                   support_share(walk.times, walk.swing)]
+        if self._uses_com or self._uses_feet:
             columns.append(torso_jacobian(walk).reshape(walk.times.size, -1))
         self._table = np.column_stack(columns)
         self._t0, self._dt = float(walk.times[0]), float(walk.times[1] - walk.times[0])
@@ -176,15 +203,34 @@ class WalkFeedback(LeafSystem):
         f = min(max(s - i, 0.0), 1.0)
         return self._table[i] + f * (self._table[i + 1] - self._table[i])
 
-    def _com_shift(self, row, weight):
+    def _ankles_xy(self):
+        """Measured (x, y) of the sole points under the ankles (2, 2), left then right (the
+        context holds the state). On the sole, not at the ankle 45 mm above it: a foot rocking
+        on a sole edge barely moves that point, so the rocking is not read as a foothold
+        offset."""
+        out = np.empty((2, 2))
+        for k, body in enumerate(self._ankles):
+            pose = self._plant.EvalBodyPoseInWorld(self._context, body)
+            out[k] = (pose.translation() - FOOT_HEIGHT * pose.rotation().matrix()[:, 2])[:2]
+        return out
+
+    def _foothold(self, row, weight, ankles):
+        """Leg corrections (n,) putting the feet on their planned footholds (module doc)."""
+        offsets = self._gains.k_foot * weight[:, np.newaxis] * (ankles - row[6:10].reshape(2, 2))
+        offsets = np.minimum(np.maximum(offsets, -MAX_SHIFT), MAX_SHIFT)
+        torso = row[10] * offsets[0] + (1.0 - row[10]) * offsets[1]
+        jacobian = row[11:].reshape(self._n, 2)
+        return (self._leg[0] * (jacobian @ (torso - offsets[0]))
+                + self._leg[1] * (jacobian @ (torso - offsets[1])))
+
+    def _com_shift(self, row, weight, ankles):
         """Torso shift (2,) against the CoM's error from the plan, relative to the stance feet
         (the plant context already holds the state)."""
         plant, context = self._plant, self._context
         com = plant.CalcCenterOfMassPositionInWorld(context)[:2]
         vcom = plant.CalcCenterOfMassTranslationalVelocityInWorld(context)[:2]
         share = weight / max(weight[0] + weight[1], 1e-9)
-        feet = (share[0] * plant.EvalBodyPoseInWorld(context, self._ankles[0]).translation()[:2]
-                + share[1] * plant.EvalBodyPoseInWorld(context, self._ankles[1]).translation()[:2])
+        feet = share[0] * ankles[0] + share[1] * ankles[1]
         planned_feet = share[0] * row[6:8] + share[1] * row[8:10]
         error = (com - feet) - (row[2:4] - planned_feet)
         rate = vcom - row[4:6]
@@ -197,10 +243,15 @@ class WalkFeedback(LeafSystem):
         row = self._row(t)
         weight = row[:2]
         out = weight @ (self._gain @ signals)
-        if self._uses_com:
+        if self._uses_com or self._uses_feet:
             self._plant.SetPositionsAndVelocities(self._context, x)
-            shift = np.minimum(np.maximum(self._com_shift(row, weight), -MAX_SHIFT), MAX_SHIFT)
-            out = out + row[10:].reshape(self._n, 2) @ shift
+            ankles = self._ankles_xy()
+        if self._uses_com:
+            shift = np.minimum(np.maximum(self._com_shift(row, weight, ankles), -MAX_SHIFT),
+                               MAX_SHIFT)
+            out = out + row[11:].reshape(self._n, 2) @ shift
+        if self._uses_feet:
+            out = out + self._foothold(row, weight, ankles)
         return out
 
     def _calc(self, context, output):
