@@ -145,9 +145,12 @@ def _median(rows, key):
 
 
 def walk_quality_section(controller="pd", seeds=SEEDS, duration=None, results=None,
-                         progress=None):
-    """The report's walk-quality lines (Markdown): the table and what limits each target."""
-    rows = quality_rows(controller, seeds, None, duration, progress, results)
+                         progress=None, rows=None):
+    """The report's walk-quality lines (Markdown): the table and what limits each target.
+
+    ``rows`` (from :func:`quality_rows`) are measured here when not given."""
+    if rows is None:
+        rows = quality_rows(controller, seeds, None, duration, progress, results)
     offsets = {s: reference_offset(plan_walk(s)) for s in NAO.scenarios}
     balance = NAO.balance
     worst = max(rows, key=lambda r: r["torque_rms_ratio"])
@@ -161,7 +164,9 @@ def walk_quality_section(controller="pd", seeds=SEEDS, duration=None, results=No
         "`smclab.analysis.walk_quality`, from 1 s on. The walking engine's feedback "
         f"(`planning/nao/balance.py`): ankles k = {balance.k_ankle:g} rad/rad, d = "
         f"{balance.d_ankle:g} rad/(rad/s) on the torso's attitude; torso shift d = "
-        f"{balance.d_com:g} s on the CoM velocity error; every law runs behind it.",
+        f"{balance.d_com:g} s on the CoM velocity error; footholds k = {balance.k_foot:g} (the "
+        "share of each foot's measured offset from its plan that the next swing puts back); "
+        "every law runs behind it.",
         "",
         *quality_table(rows),
         "",
@@ -188,13 +193,12 @@ def main(argv=None):
     parser.add_argument("--duration", type=float, default=None)
     parser.add_argument("--out", type=Path, default=None)
     args = parser.parse_args(argv)
+    rows = quality_rows(args.controller, args.seeds, args.scenarios, args.duration)
     if args.scenarios:
-        rows = quality_rows(args.controller, args.seeds, args.scenarios, args.duration)
         lines = quality_table(rows)
     else:
-        lines = walk_quality_section(args.controller, args.seeds, args.duration)
-        rows = None
-    if args.out is not None and rows is not None:
+        lines = walk_quality_section(args.controller, args.seeds, rows=rows)
+    if args.out is not None:
         args.out.mkdir(parents=True, exist_ok=True)
         write_json(args.out / "walk_quality.json", rows)
     print("\n".join(lines))

@@ -28,7 +28,13 @@ within a few degrees of level), each leg ``i`` planned on the ground with weight
   Jacobian. In single support that is zero on the stance leg and moves the swing foot by
   ``-o_stance`` against the torso, so it lands on its planned foothold instead of on the
   plan carried along with the stance foot's drift; in double support each leg's reference
-  agrees with where its foot actually is, so the legs do not fight over the offset.
+  agrees with where its foot actually is, so the legs do not fight over the offset;
+- the feet put down at the plan's heading (zero yaw): with ``psi_f = k_yaw s_f yaw_f`` (0 in
+  the air), the legs get ``Y (psi_right - psi_left)``, ``Y`` the joint direction that yaws
+  the right foot against the left (:func:`~smclab.planning.nao.turning.yaw_jacobian`,
+  mostly the coupled hip yaw-pitch pair). In single support the swing foot turns by
+  ``-psi_stance`` and lands square to the plan's heading; in double support the legs agree
+  with the feet's measured relative yaw.
 
 The signs follow the NAO's joint axes (nao_v5.md joints table: the pitch axes along +y, the
 roll axes along +x). The feedback reads the plant's state at the law's samples (an inertial
@@ -44,6 +50,7 @@ from pydrake.systems.primitives import Adder
 from pydrake.trajectories import PiecewisePolynomial
 
 from smclab.planning.nao.ik import FOOT_HEIGHT, nao_legs_ik
+from smclab.planning.nao.turning import yaw_jacobian
 from smclab.systems.references import TrajectoryReference
 
 __all__ = ["MAX_SHIFT", "RAMP", "BalanceGains", "BalancedReference", "WalkFeedback",
@@ -59,7 +66,8 @@ MAX_SHIFT = 0.02
 class BalanceGains:
     """Gains of the engine's feedback: torso attitude (``k_*`` rad of joint reference per rad,
     ``d_*`` per rad/s), CoM (``k_com`` m of torso shift per m, ``d_com`` per m/s) and
-    footholds (``k_foot``, the share of each foot's measured offset from its plan corrected).
+    footholds (``k_foot``, the share of each foot's measured offset from its plan corrected,
+    and ``k_yaw``, of its measured yaw).
 
     All zero turns the feedback off: the references are the plan's.
     """
@@ -71,6 +79,7 @@ class BalanceGains:
     k_com: float = 0.0
     d_com: float = 0.0
     k_foot: float = 0.0
+    k_yaw: float = 0.0
 
     def __post_init__(self):
         for field in dataclasses.fields(self):
@@ -178,17 +187,20 @@ class WalkFeedback(LeafSystem):
         # (leg, joint, [roll, pitch, w_x, w_y]): the attitude part is weight @ (gain @ signals).
         self._gain = np.concatenate([self._angle_gain, self._rate_gain], axis=2)
         self._uses_com = bool(gains.k_com or gains.d_com)
-        self._uses_feet = bool(gains.k_foot)
+        self._uses_feet = bool(gains.k_foot or gains.k_yaw)
         # Per leg, which joints are its own (HipYawPitch: the coupled pair; its IK rows are 0).
         self._leg = np.array([[name.startswith(side) for name in names] for side in "LR"],
                              float)
         # The plan, one row per sample: weights, CoM, CoM velocity, ankles (x, y), the left
-        # foot's support share, Jacobian.
+        # foot's support share, the torso Jacobian (2n) and the yaw direction (n).
+        size = walk.times.size
+        share = support_share(walk.times, walk.swing)
+        jacobian = (torso_jacobian(walk).reshape(size, -1) if self._uses_com or gains.k_foot
+                    else np.zeros((size, 2 * n)))
+        yaw = yaw_jacobian(walk, plant, share) if gains.k_yaw else np.zeros((size, n))
         columns = [_smoothed_stance(walk.times, walk.swing), walk.com[:, :2],
                    walk.com_velocity[:, :2], walk.left_sole[:, :2], walk.right_sole[:, :2],
-                   support_share(walk.times, walk.swing)]
-        if self._uses_com or self._uses_feet:
-            columns.append(torso_jacobian(walk).reshape(walk.times.size, -1))
+                   share, jacobian, yaw]
         self._table = np.column_stack(columns)
         self._t0, self._dt = float(walk.times[0]), float(walk.times[1] - walk.times[0])
         self._n = n
@@ -203,25 +215,30 @@ class WalkFeedback(LeafSystem):
         f = min(max(s - i, 0.0), 1.0)
         return self._table[i] + f * (self._table[i + 1] - self._table[i])
 
-    def _ankles_xy(self):
-        """Measured (x, y) of the sole points under the ankles (2, 2), left then right (the
-        context holds the state). On the sole, not at the ankle 45 mm above it: a foot rocking
-        on a sole edge barely moves that point, so the rocking is not read as a foothold
-        offset."""
-        out = np.empty((2, 2))
+    def _feet(self):
+        """Measured (x, y, yaw) of the feet (2, 3), left then right (the context holds the
+        state). The point is on the sole under the ankle, not at the ankle 45 mm above it: a
+        foot rocking on a sole edge barely moves it, so rocking is not read as an offset."""
+        out = np.empty((2, 3))
         for k, body in enumerate(self._ankles):
             pose = self._plant.EvalBodyPoseInWorld(self._context, body)
-            out[k] = (pose.translation() - FOOT_HEIGHT * pose.rotation().matrix()[:, 2])[:2]
+            rotation = pose.rotation().matrix()
+            out[k, :2] = (pose.translation() - FOOT_HEIGHT * rotation[:, 2])[:2]
+            out[k, 2] = math.atan2(rotation[1, 0], rotation[0, 0])
         return out
 
-    def _foothold(self, row, weight, ankles):
-        """Leg corrections (n,) putting the feet on their planned footholds (module doc)."""
-        offsets = self._gains.k_foot * weight[:, np.newaxis] * (ankles - row[6:10].reshape(2, 2))
+    def _footholds(self, row, weight, feet):
+        """Leg corrections (n,) putting the feet on their planned footholds and heading
+        (module doc)."""
+        n, gains = self._n, self._gains
+        offsets = gains.k_foot * weight[:, np.newaxis] * (feet[:, :2] - row[6:10].reshape(2, 2))
         offsets = np.minimum(np.maximum(offsets, -MAX_SHIFT), MAX_SHIFT)
         torso = row[10] * offsets[0] + (1.0 - row[10]) * offsets[1]
-        jacobian = row[11:].reshape(self._n, 2)
+        jacobian = row[11:11 + 2 * n].reshape(n, 2)
+        yaw = gains.k_yaw * weight * feet[:, 2]
         return (self._leg[0] * (jacobian @ (torso - offsets[0]))
-                + self._leg[1] * (jacobian @ (torso - offsets[1])))
+                + self._leg[1] * (jacobian @ (torso - offsets[1]))
+                + row[11 + 2 * n:] * (yaw[1] - yaw[0]))
 
     def _com_shift(self, row, weight, ankles):
         """Torso shift (2,) against the CoM's error from the plan, relative to the stance feet
@@ -245,13 +262,13 @@ class WalkFeedback(LeafSystem):
         out = weight @ (self._gain @ signals)
         if self._uses_com or self._uses_feet:
             self._plant.SetPositionsAndVelocities(self._context, x)
-            ankles = self._ankles_xy()
+            feet = self._feet()
         if self._uses_com:
-            shift = np.minimum(np.maximum(self._com_shift(row, weight, ankles), -MAX_SHIFT),
-                               MAX_SHIFT)
-            out = out + row[11:].reshape(self._n, 2) @ shift
+            shift = np.minimum(np.maximum(self._com_shift(row, weight, feet[:, :2]),
+                                          -MAX_SHIFT), MAX_SHIFT)
+            out = out + row[11:11 + 2 * self._n].reshape(self._n, 2) @ shift
         if self._uses_feet:
-            out = out + self._foothold(row, weight, ankles)
+            out = out + self._footholds(row, weight, feet)
         return out
 
     def _calc(self, context, output):
