@@ -6,21 +6,28 @@ table that the NAO report section carries. Measures: :mod:`smclab.analysis.walk_
 
 What limits the targets that do not hold (diagnosed on ``straight``, carpet seed 0, stock PD):
 
-- ZMP within 20 mm RMS: about 22 mm RMS in single and 31 mm in double support. The plan is not
-  the limit (its multibody ZMP is 1.4 mm RMS from the reference after the Kajita correction,
-  12.6 mm before). The CoM's tracking error explains most of the lateral part: the cart-table
-  ZMP of the measured CoM's deviation from the plan correlates at r = 0.87 with the lateral ZMP
-  error (17 of 22 mm RMS). In double support both legs are servoed stiffly to one kinematic
-  plan, and the hip rolls sit at their 3.35 N m limit in about 10 % of double-support samples
-  (2 % of single support), pushing against each other while the load moves between the feet.
+- ZMP within 20 mm RMS. The plan is not the limit (its multibody ZMP is 1.4 mm RMS from the
+  reference after the Kajita correction). Before the engine's foothold feedback the feet crept
+  about 0.5 mm per step to the left and forwards (12 mm by the last step), and the measured
+  ZMP, on the world's plan, carried that drift (mean error 7 mm forwards, 9 mm left); with it
+  each foot lands within 2 mm of its planned foothold and the mean error is 4 mm forwards,
+  1 mm left. What remains is dynamic: relative to the stance foot the CoM stays within 1.5 mm
+  (SD) of the plan, yet the ZMP swings 14-17 mm (SD) sideways in single support (CoM
+  acceleration and angular momentum at 2-4 Hz, after each lift-off) and sits 6 mm ahead of
+  the plan; in double support (25 mm RMS sideways) the landing foot's impact rocks the body
+  onto the old stance sole's outer edge for about 50 ms, and the load then moves across in
+  about 30 ms instead of the plan's 140. Tried and rejected by measurement: a CoM position
+  gain (``k_com`` 0.5: worse on ``right`` and ``kicks``), a 25 ms lead of the joint
+  references on the servo's lag (double support better, single support worse).
 - Kicks: the 1.0 N s ball impulse 0.36 m above the soles gives the 5.3 kg body about 1 rad/s
   of pitch rate (``I ~ m h^2 = 0.36 kg m^2``); with the CoP at the toe the largest restoring
   moment is about ``52 N x 0.075 m = 3.9 N m``, so even a rigid ankle strategy turns the body
-  ``omega^2 I / (2 M) ~ 2.7 deg`` before it stops. The torso pitches 5-8 deg, the stance foot
-  tips onto its toe, and the next mid-swing clearance falls to about 9.5 mm; a capture step
-  (not in this engine) would be needed.
-- Heading: the engine has no yaw feedback (the hip yaw-pitch joints stay at zero), and the
-  ``right`` walk covers only 0.3 m, so 1-2 deg of yaw is already 3-7 deg/m.
+  ``omega^2 I / (2 M) ~ 2.7 deg`` before it stops. The torso pitches 5-7 deg and the stance
+  foot tips onto its toe; a capture step (not in this engine) would be needed.
+- Heading: the engine puts the feet back on their planned footholds, which holds the heading
+  in most runs; what is left is a slow yaw creep of the feet while both stand (``right``
+  seed 3: 0.7 deg in the final second of standing, both feet turning together), and the
+  ``right`` walk covers only 0.3 m, so 1 deg of yaw is already 3.3 deg/m.
 """
 
 import argparse

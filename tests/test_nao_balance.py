@@ -13,6 +13,7 @@ from smclab.planning.nao.balance import (
     torso_jacobian,
 )
 from smclab.planning.nao.ik import LEG_JOINTS, nao_legs_ik
+from smclab.planning.nao.turning import yaw_jacobian
 from smclab.planning.nao.walk import plan_walk
 
 
@@ -158,3 +159,46 @@ def test_the_closed_loop_feeds_the_plant_state_to_the_engine():
     reference = loop.diagram.GetSubsystemByName("reference")
     assert reference.HasInputPort("plant_state")
     assert loop.metadata["balance"]["d_com"] > 0
+
+
+def test_yaw_direction_turns_the_right_foot_against_the_left_and_nothing_else(setup):
+    walk, plant = setup
+    k = int(np.flatnonzero(walk.swing == 2)[10])  # left single support
+    share = support_share(walk.times, walk.swing)
+    direction = yaw_jacobian(walk, plant, share)[k]
+    context = plant.CreateDefaultContext()
+
+    def relative(q11):
+        """(right foot in left foot, torso in left foot) for the 11 actuated angles."""
+        x = _state(plant, walk, k)
+        plant.SetPositionsAndVelocities(context, x)
+        for name, angle in zip(LEG_JOINTS, np.insert(q11, 6, q11[0])):
+            plant.GetJointByName(name).set_angle(context, angle)
+        left = plant.EvalBodyPoseInWorld(context, plant.GetBodyByName("l_ankle")).inverse()
+        return tuple(left @ plant.EvalBodyPoseInWorld(context, plant.GetBodyByName(body))
+                     for body in ("r_ankle", "torso"))
+
+    angle = 1e-4
+    (foot0, torso0), (foot1, torso1) = relative(walk.q[k]), relative(walk.q[k] + angle * direction)
+    turn = RollPitchYaw((foot0.inverse() @ foot1).rotation()).vector()
+    np.testing.assert_allclose(turn / angle, [0.0, 0.0, 1.0], atol=1e-3)
+    np.testing.assert_allclose((foot1.translation() - foot0.translation()) / angle, 0.0,
+                               atol=1e-3)
+    tilt = RollPitchYaw((torso0.inverse() @ torso1).rotation()).vector()
+    np.testing.assert_allclose(tilt[:2] / angle, 0.0, atol=1e-3)  # the torso turns, level
+    np.testing.assert_allclose((torso1.translation() - torso0.translation()) / angle, 0.0,
+                               atol=1e-3)
+    # Mostly the hip yaw-pitch pair: 1/sqrt(2) rad per rad on its 45-degree axes.
+    assert direction[0] == pytest.approx(1 / np.sqrt(2), abs=0.03)
+
+
+def test_heading_feedback_turns_the_swing_foot_back_to_the_plans_heading(setup):
+    walk, plant = setup
+    feedback = WalkFeedback(walk, BalanceGains(k_yaw=0.5), plant)
+    step = walk.footsteps.steps[0]  # the right foot swings
+    t = 0.5 * (step.lift_time + step.land_time)
+    k = int(round(t / (walk.times[1] - walk.times[0])))
+    direction = yaw_jacobian(walk, plant, support_share(walk.times, walk.swing))[k]
+    # The robot turned 2 degrees left, stance foot and all: the swing foot turns back by half.
+    dq = feedback.correction(t, _state(plant, walk, k, rpy=(0.0, 0.0, np.radians(2.0))))
+    np.testing.assert_allclose(dq, direction * (0.0 - 0.5 * np.radians(2.0)), rtol=1e-9)

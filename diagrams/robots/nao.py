@@ -92,7 +92,7 @@ class Nao(Robot):
     #: The walking engine's feedback (planning/nao/balance.py), measured over carpet seeds
     #: 0-4 in all three scenarios (experiments/nao_walk.py): without it the stock-PD walk
     #: rocked on its sole edges (torso +-6-8 deg, ZMP 10 cm RMS from the plan).
-    balance = BalanceGains(k_ankle=1.0, d_ankle=0.05, d_com=0.05, k_foot=0.5)
+    balance = BalanceGains(k_ankle=1.0, d_ankle=0.05, d_com=0.05, k_foot=0.5, k_yaw=0.5)
 
     def _reference(self, walk):
         if not self.balance.active:
