@@ -92,8 +92,9 @@ class Nao(Robot):
     #: The walking engine's feedback (planning/nao/balance.py), measured over carpet seeds
     #: 0-4 in all three scenarios (experiments/nao_walk.py): without it the stock-PD walk
     #: rocked on its sole edges (torso +-6-8 deg, ZMP 10 cm RMS from the plan). Footholds at
-    #: half the measured offset and yaw per step: 1.0 set the straight walk on seed 0 rocking
-    #: (ZMP 54 mm RMS), 0.75 was no better than 0.5; k_yaw 1.0 doubled right seed 3's drift.
+    #: half the measured offset and yaw per step, half way to where it breaks: k_foot 1.0 set
+    #: the straight walk on seed 0 rocking (ZMP 54 mm RMS); 0.75 gained 1 mm there over 0.5;
+    #: k_yaw 1.0 doubled right seed 3's heading drift.
     balance = BalanceGains(k_ankle=1.0, d_ankle=0.05, d_com=0.05, k_foot=0.5, k_yaw=0.5)
 
     def _reference(self, walk):
