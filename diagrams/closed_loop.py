@@ -26,7 +26,7 @@ import dataclasses
 import numpy as np
 from pydrake.geometry import SceneGraph
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import MatrixGain, TrajectorySource
+from pydrake.systems.primitives import MatrixGain, TrajectorySource, ZeroOrderHold
 
 from smclab.diagrams import checks
 from smclab.diagrams.logs import LogLayout
@@ -184,7 +184,8 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
                                        control)
     builder.Connect(control, plant.get_actuation_input_port())
     logs = LogLayout(builder, period)
-    logs.add("plant_state", state).add("desired_state", reference.GetOutputPort("desired_state"))
+    logs.add("plant_state", state)
+    _log_reference(builder, logs, reference, period)
     logs.add("control", control)
     disturbance_port, disturbance_meta, fast = robot.add_disturbance(
         builder, plant, plan, scenario=scenario, percent=level, seed=seed, model=exact_model)
@@ -226,6 +227,22 @@ def _joint_state(builder, plant, joints):
     selector = builder.AddNamedSystem("joint_state", MatrixGain(select))
     builder.Connect(plant.get_state_output_port(), selector.get_input_port())
     return selector.get_output_port()
+
+
+def _log_reference(builder, logs, reference, period):
+    """Log ``desired_state`` as the law was given it.
+
+    A walking engine's feedback (a ``plant_state`` input) reads the plant, whose step at
+    ``t_k`` runs before the law samples the reference. Read by the logger, which publishes
+    before either, it would be evaluated a second time per tick and on another state; a C++
+    hold sampling with the law logs the law's own value (one evaluation per tick)."""
+    desired = reference.GetOutputPort("desired_state")
+    if not reference.HasInputPort("plant_state"):
+        logs.add("desired_state", desired)
+        return
+    hold = builder.AddNamedSystem("desired_state_sample", ZeroOrderHold(period, desired.size()))
+    builder.Connect(desired, hold.get_input_port())
+    logs.add("desired_state", hold.get_output_port(), held=True)
 
 
 def _add_balance(builder, plant, robot, logs):

@@ -32,15 +32,24 @@ class LogLayout:
         self._name = f"{self.period:g}" if name is None else str(name)
         self._ports = {}
         self._slices = {}
+        self._held = set()
         self._logger = None
 
-    def add(self, name, port):
-        """Log the vector output ``port`` as ``name``; returns ``self`` for chaining."""
+    def add(self, name, port, held=False):
+        """Log the vector output ``port`` as ``name``; returns ``self`` for chaining.
+
+        ``held``: ``port`` is a hold sampled at this layout's instants. The logger publishes
+        at ``t_k`` before the samples of ``t_k`` are taken, so it reads the hold's sample of
+        ``t_k`` at ``t_k+1``; :meth:`read` moves it back to row ``k`` (the last row keeps the
+        sample still held when the run ends).
+        """
         if self._logger is not None:
             raise RuntimeError("the log layout is finished")
         if name in self._ports:
             raise ValueError(f"signal {name!r} is already logged")
         self._ports[name] = port
+        if held:
+            self._held.add(name)
         return self
 
     def __contains__(self, name):
@@ -64,4 +73,7 @@ class LogLayout:
         """``(times, {name: (N, width) array})`` from the root ``context`` after a run."""
         log = self._logger.FindLog(context)
         data = log.data().T
-        return np.array(log.sample_times()), {n: data[:, s] for n, s in self._slices.items()}
+        out = {n: data[:, s] for n, s in self._slices.items()}
+        for name in self._held:
+            out[name] = np.vstack([out[name][1:], out[name][-1:]])
+        return np.array(log.sample_times()), out

@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 from pydrake.math import RigidTransform, RollPitchYaw
 
-from smclab.diagrams import build_closed_loop, get_robot
+from smclab.diagrams import build_closed_loop, get_robot, run
+from smclab.models.terrain import Carpet
 from smclab.planning.nao.balance import (
     BalanceGains,
     WalkFeedback,
@@ -202,3 +203,22 @@ def test_heading_feedback_turns_the_swing_foot_back_to_the_plans_heading(setup):
     # The robot turned 2 degrees left, stance foot and all: the swing foot turns back by half.
     dq = feedback.correction(t, _state(plant, walk, k, rpy=(0.0, 0.0, np.radians(2.0))))
     np.testing.assert_allclose(dq, direction * (0.0 - 0.5 * np.radians(2.0)), rtol=1e-9)
+
+
+def test_the_engine_runs_once_per_tick_and_the_log_shows_what_the_servo_was_given(monkeypatch):
+    calls = []
+    original = WalkFeedback.correction
+
+    def spy(self, t, plant_state):
+        out = original(self, t, plant_state)
+        calls.append((t, out))
+        return out
+
+    monkeypatch.setattr(WalkFeedback, "correction", spy)
+    result = run("nao", "pd", duration=0.3, progress=False)
+    # One evaluation per 10 ms tick (the final instant is logged, never sampled).
+    np.testing.assert_allclose([t for t, _ in calls], result.time[:-1], atol=1e-12)
+    walk = get_robot("nao").plan("straight", 0.3, Carpet(seed=0)).source
+    planned = np.array([walk.trajectory.value(t).ravel() for t in result.time])
+    np.testing.assert_allclose(result.q_desired[:-1] - planned[:-1],
+                               np.array([out for _, out in calls]), atol=1e-12)
