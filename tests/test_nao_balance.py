@@ -9,11 +9,10 @@ from smclab.models.terrain import Carpet
 from smclab.planning.nao.balance import (
     BalanceGains,
     WalkFeedback,
-    stance_weights,
-    support_share,
     torso_jacobian,
 )
 from smclab.planning.nao.ik import LEG_JOINTS, nao_legs_ik
+from smclab.planning.nao.schedule import stance_weights, support_share
 from smclab.planning.nao.turning import yaw_jacobian
 from smclab.planning.nao.walk import plan_walk
 

@@ -9,7 +9,7 @@ torso's inertial unit; so does this one. Every law runs behind it alike: it chan
 With the torso's roll ``phi`` and pitch ``theta`` (from the floating base's orientation, the
 inertial unit's angles) and its angular velocity ``w`` (the gyro, world frame; the torso stays
 within a few degrees of level), each leg ``i`` planned on the ground with weight ``s_i``
-(0..1, ramped over :data:`RAMP` at lift-off and touch-down) gets
+(0..1, ramped over :data:`~smclab.planning.nao.schedule.RAMP` at lift-off and touch-down) gets
 
 - ankle pitch ``+= s_i (k_ankle theta + d_ankle w_y)``, ankle roll ``+= s_i (k_ankle phi +
   d_ankle w_x)``: with the foot on the ground, a positive ankle pitch (roll) turns the body
@@ -24,11 +24,12 @@ within a few degrees of level), each leg ``i`` planned on the ground with weight
   s_f (p_f - p_f^plan)`` each foot's measured horizontal offset from its plan (0 in the air)
   and ``o = l o_left + (1 - l) o_right`` the torso's share of them (``l`` = 1 on the left
   stance foot, 0 on the right, linear in time across each double support,
-  :func:`support_share`), leg ``f`` gets ``T_f (o - o_f)``, ``T_f`` its rows of the IK
-  Jacobian. In single support that is zero on the stance leg and moves the swing foot by
-  ``-o_stance`` against the torso, so it lands on its planned foothold instead of on the
-  plan carried along with the stance foot's drift; in double support each leg's reference
-  agrees with where its foot actually is, so the legs do not fight over the offset;
+  :func:`~smclab.planning.nao.schedule.support_share`), leg ``f`` gets ``T_f (o - o_f)``,
+  ``T_f`` its rows of the IK Jacobian. In single support that is zero on the stance leg and
+  moves the swing foot by ``-o_stance`` against the torso, so it lands on its planned
+  foothold instead of on the plan carried along with the stance foot's drift; in double
+  support each leg's reference agrees with where its foot actually is, so the legs do not
+  fight over the offset;
 - the feet put down at the plan's heading (zero yaw): with ``psi_f = k_yaw s_f yaw_f`` (0 in
   the air), the legs get ``Y (psi_right - psi_left)``, ``Y`` the joint direction that yaws
   the right foot against the left (:func:`~smclab.planning.nao.turning.yaw_jacobian`,
@@ -47,17 +48,14 @@ import math
 import numpy as np
 from pydrake.systems.framework import BasicVector, Diagram, DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import Adder
-from pydrake.trajectories import PiecewisePolynomial
 
 from smclab.planning.nao.ik import FOOT_HEIGHT, nao_legs_ik
+from smclab.planning.nao.schedule import smoothed_stance, support_share
 from smclab.planning.nao.turning import yaw_jacobian
 from smclab.systems.references import TrajectoryReference
 
-__all__ = ["MAX_SHIFT", "RAMP", "BalanceGains", "BalancedReference", "WalkFeedback",
-           "stance_weights", "support_share", "torso_jacobian"]
+__all__ = ["MAX_SHIFT", "BalanceGains", "BalancedReference", "WalkFeedback", "torso_jacobian"]
 
-#: Time over which a leg's stance weight ramps at lift-off and touch-down (s).
-RAMP = 0.04
 #: Largest torso shift the CoM feedback asks for (m); beyond it the robot is falling anyway.
 MAX_SHIFT = 0.02
 
@@ -91,38 +89,6 @@ class BalanceGains:
     def active(self):
         """Whether any gain is non-zero."""
         return any(getattr(self, f.name) for f in dataclasses.fields(self))
-
-
-def _smoothed_stance(times, swing, ramp=RAMP):
-    """Per-leg stance weights (K, 2) at ``times``: 0/1 steps turned into ``ramp``-long ramps."""
-    times = np.asarray(times, float)
-    stance = np.column_stack([swing != 1, swing != 2]).astype(float)
-    dt = float(times[1] - times[0]) if times.size > 1 else ramp
-    width = max(1, int(round(ramp / dt)))
-    kernel = np.ones(width) / width
-    padded = np.vstack([np.repeat(stance[:1], width, 0), stance, np.repeat(stance[-1:], width, 0)])
-    smooth = np.column_stack([np.convolve(padded[:, j], kernel, "same") for j in range(2)])
-    return np.clip(smooth[width:-width], 0.0, 1.0)
-
-
-def stance_weights(times, swing, ramp=RAMP):
-    """Per-leg stance weights ``(2 x 1)`` (left, right) in [0, 1] as a first-order hold.
-
-    ``swing`` is the plan's 0/1/2 schedule; each 0/1 step of a leg's stance becomes a linear
-    ramp of ``ramp`` seconds, centred on the switch.
-    """
-    return PiecewisePolynomial.FirstOrderHold(np.asarray(times, float),
-                                              _smoothed_stance(times, swing, ramp).T)
-
-
-def support_share(times, swing):
-    """The left foot's share ``l`` (K,) of the support: 1 in left single support, 0 in right,
-    linear in time across each double support (from 1/2 at the start and to 1/2 at the end)."""
-    times = np.asarray(times, float)
-    single = swing > 0
-    known_t = np.concatenate([[times[0]], times[single], [times[-1]]])
-    known = np.concatenate([[0.5], (swing[single] == 2).astype(float), [0.5]])
-    return np.interp(times, known_t, known)
 
 
 def torso_jacobian(walk, step=1e-4):
@@ -198,7 +164,7 @@ class WalkFeedback(LeafSystem):
         jacobian = (torso_jacobian(walk).reshape(size, -1) if self._uses_com or gains.k_foot
                     else np.zeros((size, 2 * n)))
         yaw = yaw_jacobian(walk, plant, share) if gains.k_yaw else np.zeros((size, n))
-        columns = [_smoothed_stance(walk.times, walk.swing), walk.com[:, :2],
+        columns = [smoothed_stance(walk.times, walk.swing), walk.com[:, :2],
                    walk.com_velocity[:, :2], walk.left_sole[:, :2], walk.right_sole[:, :2],
                    share, jacobian, yaw]
         self._table = np.column_stack(columns)
