@@ -4,14 +4,16 @@ import numpy as np
 import pytest
 from pydrake.math import RigidTransform, RollPitchYaw
 
-from smclab.diagrams import build_closed_loop, get_robot
+from smclab.diagrams import build_closed_loop, get_robot, run
+from smclab.models.terrain import Carpet
 from smclab.planning.nao.balance import (
     BalanceGains,
     WalkFeedback,
-    stance_weights,
     torso_jacobian,
 )
 from smclab.planning.nao.ik import LEG_JOINTS, nao_legs_ik
+from smclab.planning.nao.schedule import stance_weights, support_share
+from smclab.planning.nao.turning import yaw_jacobian
 from smclab.planning.nao.walk import plan_walk
 
 
@@ -97,8 +99,125 @@ def test_com_velocity_error_shifts_the_torso_through_the_leg_ik_jacobian(setup):
     np.testing.assert_allclose(jacobian @ [-5e-4, 0.0], exact, atol=0.02 * np.max(np.abs(exact)))
 
 
+def test_support_share_is_the_stance_foot_and_linear_across_double_support(setup):
+    walk, _ = setup
+    share = support_share(walk.times, walk.swing)
+    np.testing.assert_array_equal(share[walk.swing == 2], 1.0)  # right swings: left stands
+    np.testing.assert_array_equal(share[walk.swing == 1], 0.0)
+    assert share[0] == share[-1] == 0.5
+    # The first double support after a right touch-down hands the support from left to right
+    # at a constant rate.
+    land = walk.footsteps.steps[0].land_time
+    rows = np.flatnonzero((walk.times > land) & (walk.swing == 0))[:5]
+    np.testing.assert_allclose(np.diff(share[rows]), np.diff(share[rows])[0], atol=1e-12)
+    assert np.all(np.diff(share[rows]) < 0)
+
+
+def _shifted(x, offset):
+    """The state ``x`` with the whole robot moved by ``offset`` (x, y) in the world."""
+    out = x.copy()
+    out[4:6] += offset  # the floating base's position follows its quaternion in q
+    return out
+
+
+def test_footholds_move_only_the_swing_foot_against_the_stance_foots_drift(setup):
+    walk, plant = setup
+    feedback = WalkFeedback(walk, BalanceGains(k_foot=0.5), plant)
+    step = walk.footsteps.steps[0]  # the right foot swings, the left one stands
+    t = 0.5 * (step.lift_time + step.land_time)
+    k = int(round(t / (walk.times[1] - walk.times[0])))
+    x = _state(plant, walk, k)
+    assert feedback.correction(t, x) == pytest.approx(np.zeros(11), abs=1e-12)
+    drift = np.array([0.004, -0.002])  # the stance foot (and the body) 4 mm ahead, 2 mm right
+    dq = feedback.correction(t, _shifted(x, drift))
+    names = list(walk.joint_names)
+    left = [names.index(n) for n in names if n.startswith("L")]
+    right = [names.index(n) for n in names if n.startswith("R")]
+    np.testing.assert_array_equal(dq[left], 0.0)
+    np.testing.assert_allclose(dq[right], torso_jacobian(walk)[k][right] @ (0.5 * drift),
+                               rtol=1e-9)
+    # The same as re-solving the IK with the swing foot half the drift back on its plan.
+    q = nao_legs_ik(np.vstack([walk.torso[k]] * 2), np.vstack([walk.left_sole[k]] * 2),
+                    np.vstack([walk.right_sole[k], walk.right_sole[k] - [*0.5 * drift, 0.0]]),
+                    check_limits=False)
+    exact = np.delete(q[1] - q[0], 6)
+    np.testing.assert_allclose(dq, exact, atol=0.05 * np.max(np.abs(exact)))
+
+
+def test_footholds_leave_a_rigidly_shifted_double_support_alone(setup):
+    walk, plant = setup
+    feedback = WalkFeedback(walk, BalanceGains(k_foot=1.0), plant)
+    k = int(np.flatnonzero((walk.times > walk.footsteps.steps[0].land_time + 0.05)
+                           & (walk.swing == 0))[0])
+    x = _shifted(_state(plant, walk, k), [0.003, 0.003])
+    # Both feet (and the torso) off their plan by the same offset: the legs already agree.
+    assert feedback.correction(walk.times[k], x) == pytest.approx(np.zeros(11), abs=1e-12)
+
+
 def test_the_closed_loop_feeds_the_plant_state_to_the_engine():
     loop = build_closed_loop("nao", "pd", duration=1.0)
     reference = loop.diagram.GetSubsystemByName("reference")
     assert reference.HasInputPort("plant_state")
     assert loop.metadata["balance"]["d_com"] > 0
+
+
+def test_yaw_direction_turns_the_right_foot_against_the_left_and_nothing_else(setup):
+    walk, plant = setup
+    k = int(np.flatnonzero(walk.swing == 2)[10])  # left single support
+    share = support_share(walk.times, walk.swing)
+    direction = yaw_jacobian(walk, plant, share)[k]
+    context = plant.CreateDefaultContext()
+
+    def relative(q11):
+        """(right foot in left foot, torso in left foot) for the 11 actuated angles."""
+        x = _state(plant, walk, k)
+        plant.SetPositionsAndVelocities(context, x)
+        for name, angle in zip(LEG_JOINTS, np.insert(q11, 6, q11[0])):
+            plant.GetJointByName(name).set_angle(context, angle)
+        left = plant.EvalBodyPoseInWorld(context, plant.GetBodyByName("l_ankle")).inverse()
+        return tuple(left @ plant.EvalBodyPoseInWorld(context, plant.GetBodyByName(body))
+                     for body in ("r_ankle", "torso"))
+
+    angle = 1e-4
+    (foot0, torso0), (foot1, torso1) = relative(walk.q[k]), relative(walk.q[k] + angle * direction)
+    turn = RollPitchYaw((foot0.inverse() @ foot1).rotation()).vector()
+    np.testing.assert_allclose(turn / angle, [0.0, 0.0, 1.0], atol=1e-3)
+    np.testing.assert_allclose((foot1.translation() - foot0.translation()) / angle, 0.0,
+                               atol=1e-3)
+    tilt = RollPitchYaw((torso0.inverse() @ torso1).rotation()).vector()
+    np.testing.assert_allclose(tilt[:2] / angle, 0.0, atol=1e-3)  # the torso turns, level
+    np.testing.assert_allclose((torso1.translation() - torso0.translation()) / angle, 0.0,
+                               atol=1e-3)
+    # Mostly the hip yaw-pitch pair: 1/sqrt(2) rad per rad on its 45-degree axes.
+    assert direction[0] == pytest.approx(1 / np.sqrt(2), abs=0.03)
+
+
+def test_heading_feedback_turns_the_swing_foot_back_to_the_plans_heading(setup):
+    walk, plant = setup
+    feedback = WalkFeedback(walk, BalanceGains(k_yaw=0.5), plant)
+    step = walk.footsteps.steps[0]  # the right foot swings
+    t = 0.5 * (step.lift_time + step.land_time)
+    k = int(round(t / (walk.times[1] - walk.times[0])))
+    direction = yaw_jacobian(walk, plant, support_share(walk.times, walk.swing))[k]
+    # The robot turned 2 degrees left, stance foot and all: the swing foot turns back by half.
+    dq = feedback.correction(t, _state(plant, walk, k, rpy=(0.0, 0.0, np.radians(2.0))))
+    np.testing.assert_allclose(dq, direction * (0.0 - 0.5 * np.radians(2.0)), rtol=1e-9)
+
+
+def test_the_engine_runs_once_per_tick_and_the_log_shows_what_the_servo_was_given(monkeypatch):
+    calls = []
+    original = WalkFeedback.correction
+
+    def spy(self, t, plant_state):
+        out = original(self, t, plant_state)
+        calls.append((t, out))
+        return out
+
+    monkeypatch.setattr(WalkFeedback, "correction", spy)
+    result = run("nao", "pd", duration=0.3, progress=False)
+    # One evaluation per 10 ms tick (the final instant is logged, never sampled).
+    np.testing.assert_allclose([t for t, _ in calls], result.time[:-1], atol=1e-12)
+    walk = get_robot("nao").plan("straight", 0.3, Carpet(seed=0)).source
+    planned = np.array([walk.trajectory.value(t).ravel() for t in result.time])
+    np.testing.assert_allclose(result.q_desired[:-1] - planned[:-1],
+                               np.array([out for _, out in calls]), atol=1e-12)

@@ -9,7 +9,7 @@ torso's inertial unit; so does this one. Every law runs behind it alike: it chan
 With the torso's roll ``phi`` and pitch ``theta`` (from the floating base's orientation, the
 inertial unit's angles) and its angular velocity ``w`` (the gyro, world frame; the torso stays
 within a few degrees of level), each leg ``i`` planned on the ground with weight ``s_i``
-(0..1, ramped over :data:`RAMP` at lift-off and touch-down) gets
+(0..1, ramped over :data:`~smclab.planning.nao.schedule.RAMP` at lift-off and touch-down) gets
 
 - ankle pitch ``+= s_i (k_ankle theta + d_ankle w_y)``, ankle roll ``+= s_i (k_ankle phi +
   d_ankle w_x)``: with the foot on the ground, a positive ankle pitch (roll) turns the body
@@ -19,7 +19,23 @@ within a few degrees of level), each leg ``i`` planned on the ground with weight
   the same turn of the torso on the stance leg (the hip strategy);
 - the torso's planned position, shifted by ``-(k_com e + d_com e_dot)`` with ``e`` the CoM's
   horizontal error from the plan relative to the stance feet (at most :data:`MAX_SHIFT`),
-  through the leg IK's Jacobian along the plan (:func:`torso_jacobian`).
+  through the leg IK's Jacobian along the plan (:func:`torso_jacobian`);
+- the feet put down where the plan has them in the world (footholds): with ``o_f = k_foot
+  s_f (p_f - p_f^plan)`` each foot's measured horizontal offset from its plan (0 in the air)
+  and ``o = l o_left + (1 - l) o_right`` the torso's share of them (``l`` = 1 on the left
+  stance foot, 0 on the right, linear in time across each double support,
+  :func:`~smclab.planning.nao.schedule.support_share`), leg ``f`` gets ``T_f (o - o_f)``,
+  ``T_f`` its rows of the IK Jacobian. In single support that is zero on the stance leg and
+  moves the swing foot by ``-o_stance`` against the torso, so it lands on its planned
+  foothold instead of on the plan carried along with the stance foot's drift; in double
+  support each leg's reference agrees with where its foot actually is, so the legs do not
+  fight over the offset;
+- the feet put down at the plan's heading (zero yaw): with ``psi_f = k_yaw s_f yaw_f`` (0 in
+  the air), the legs get ``Y (psi_right - psi_left)``, ``Y`` the joint direction that yaws
+  the right foot against the left (:func:`~smclab.planning.nao.turning.yaw_jacobian`,
+  mostly the coupled hip yaw-pitch pair). In single support the swing foot turns by
+  ``-psi_stance`` and lands square to the plan's heading; in double support the legs agree
+  with the feet's measured relative yaw.
 
 The signs follow the NAO's joint axes (nao_v5.md joints table: the pitch axes along +y, the
 roll axes along +x). The feedback reads the plant's state at the law's samples (an inertial
@@ -32,16 +48,14 @@ import math
 import numpy as np
 from pydrake.systems.framework import BasicVector, Diagram, DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import Adder
-from pydrake.trajectories import PiecewisePolynomial
 
-from smclab.planning.nao.ik import nao_legs_ik
+from smclab.planning.nao.ik import FOOT_HEIGHT, nao_legs_ik
+from smclab.planning.nao.schedule import smoothed_stance, support_share
+from smclab.planning.nao.turning import yaw_jacobian
 from smclab.systems.references import TrajectoryReference
 
-__all__ = ["MAX_SHIFT", "RAMP", "BalanceGains", "BalancedReference", "WalkFeedback",
-           "stance_weights", "torso_jacobian"]
+__all__ = ["MAX_SHIFT", "BalanceGains", "BalancedReference", "WalkFeedback", "torso_jacobian"]
 
-#: Time over which a leg's stance weight ramps at lift-off and touch-down (s).
-RAMP = 0.04
 #: Largest torso shift the CoM feedback asks for (m); beyond it the robot is falling anyway.
 MAX_SHIFT = 0.02
 
@@ -49,7 +63,9 @@ MAX_SHIFT = 0.02
 @dataclasses.dataclass(frozen=True)
 class BalanceGains:
     """Gains of the engine's feedback: torso attitude (``k_*`` rad of joint reference per rad,
-    ``d_*`` per rad/s) and CoM (``k_com`` m of torso shift per m, ``d_com`` per m/s);
+    ``d_*`` per rad/s), CoM (``k_com`` m of torso shift per m, ``d_com`` per m/s) and
+    footholds (``k_foot``, the share of each foot's measured offset from its plan corrected,
+    and ``k_yaw``, of its measured yaw).
 
     All zero turns the feedback off: the references are the plan's.
     """
@@ -60,6 +76,8 @@ class BalanceGains:
     d_hip: float = 0.0
     k_com: float = 0.0
     d_com: float = 0.0
+    k_foot: float = 0.0
+    k_yaw: float = 0.0
 
     def __post_init__(self):
         for field in dataclasses.fields(self):
@@ -71,28 +89,6 @@ class BalanceGains:
     def active(self):
         """Whether any gain is non-zero."""
         return any(getattr(self, f.name) for f in dataclasses.fields(self))
-
-
-def _smoothed_stance(times, swing, ramp=RAMP):
-    """Per-leg stance weights (K, 2) at ``times``: 0/1 steps turned into ``ramp``-long ramps."""
-    times = np.asarray(times, float)
-    stance = np.column_stack([swing != 1, swing != 2]).astype(float)
-    dt = float(times[1] - times[0]) if times.size > 1 else ramp
-    width = max(1, int(round(ramp / dt)))
-    kernel = np.ones(width) / width
-    padded = np.vstack([np.repeat(stance[:1], width, 0), stance, np.repeat(stance[-1:], width, 0)])
-    smooth = np.column_stack([np.convolve(padded[:, j], kernel, "same") for j in range(2)])
-    return np.clip(smooth[width:-width], 0.0, 1.0)
-
-
-def stance_weights(times, swing, ramp=RAMP):
-    """Per-leg stance weights ``(2 x 1)`` (left, right) in [0, 1] as a first-order hold.
-
-    ``swing`` is the plan's 0/1/2 schedule; each 0/1 step of a leg's stance becomes a linear
-    ramp of ``ramp`` seconds, centred on the switch.
-    """
-    return PiecewisePolynomial.FirstOrderHold(np.asarray(times, float),
-                                              _smoothed_stance(times, swing, ramp).T)
 
 
 def torso_jacobian(walk, step=1e-4):
@@ -157,11 +153,20 @@ class WalkFeedback(LeafSystem):
         # (leg, joint, [roll, pitch, w_x, w_y]): the attitude part is weight @ (gain @ signals).
         self._gain = np.concatenate([self._angle_gain, self._rate_gain], axis=2)
         self._uses_com = bool(gains.k_com or gains.d_com)
-        # The plan, one row per sample: weights, CoM, CoM velocity, ankles (x, y), Jacobian.
-        columns = [_smoothed_stance(walk.times, walk.swing), walk.com[:, :2],
-                   walk.com_velocity[:, :2], walk.left_sole[:, :2], walk.right_sole[:, :2]]
-        if self._uses_com:
-            columns.append(torso_jacobian(walk).reshape(walk.times.size, -1))
+        self._uses_feet = bool(gains.k_foot or gains.k_yaw)
+        # Per leg, which joints are its own (HipYawPitch: the coupled pair; its IK rows are 0).
+        self._leg = np.array([[name.startswith(side) for name in names] for side in "LR"],
+                             float)
+        # The plan, one row per sample: weights, CoM, CoM velocity, ankles (x, y), the left
+        # foot's support share, the torso Jacobian (2n) and the yaw direction (n).
+        size = walk.times.size
+        share = support_share(walk.times, walk.swing)
+        jacobian = (torso_jacobian(walk).reshape(size, -1) if self._uses_com or gains.k_foot
+                    else np.zeros((size, 2 * n)))
+        yaw = yaw_jacobian(walk, plant, share) if gains.k_yaw else np.zeros((size, n))
+        columns = [smoothed_stance(walk.times, walk.swing), walk.com[:, :2],
+                   walk.com_velocity[:, :2], walk.left_sole[:, :2], walk.right_sole[:, :2],
+                   share, jacobian, yaw]
         self._table = np.column_stack(columns)
         self._t0, self._dt = float(walk.times[0]), float(walk.times[1] - walk.times[0])
         self._n = n
@@ -176,15 +181,39 @@ class WalkFeedback(LeafSystem):
         f = min(max(s - i, 0.0), 1.0)
         return self._table[i] + f * (self._table[i + 1] - self._table[i])
 
-    def _com_shift(self, row, weight):
+    def _feet(self):
+        """Measured (x, y, yaw) of the feet (2, 3), left then right (the context holds the
+        state). The point is on the sole under the ankle, not at the ankle 45 mm above it: a
+        foot rocking on a sole edge barely moves it, so rocking is not read as an offset."""
+        out = np.empty((2, 3))
+        for k, body in enumerate(self._ankles):
+            pose = self._plant.EvalBodyPoseInWorld(self._context, body)
+            rotation = pose.rotation().matrix()
+            out[k, :2] = (pose.translation() - FOOT_HEIGHT * rotation[:, 2])[:2]
+            out[k, 2] = math.atan2(rotation[1, 0], rotation[0, 0])
+        return out
+
+    def _footholds(self, row, weight, feet):
+        """Leg corrections (n,) putting the feet on their planned footholds and heading
+        (module doc)."""
+        n, gains = self._n, self._gains
+        offsets = gains.k_foot * weight[:, np.newaxis] * (feet[:, :2] - row[6:10].reshape(2, 2))
+        offsets = np.minimum(np.maximum(offsets, -MAX_SHIFT), MAX_SHIFT)
+        torso = row[10] * offsets[0] + (1.0 - row[10]) * offsets[1]
+        jacobian = row[11:11 + 2 * n].reshape(n, 2)
+        yaw = gains.k_yaw * weight * feet[:, 2]
+        return (self._leg[0] * (jacobian @ (torso - offsets[0]))
+                + self._leg[1] * (jacobian @ (torso - offsets[1]))
+                + row[11 + 2 * n:] * (yaw[1] - yaw[0]))
+
+    def _com_shift(self, row, weight, ankles):
         """Torso shift (2,) against the CoM's error from the plan, relative to the stance feet
         (the plant context already holds the state)."""
         plant, context = self._plant, self._context
         com = plant.CalcCenterOfMassPositionInWorld(context)[:2]
         vcom = plant.CalcCenterOfMassTranslationalVelocityInWorld(context)[:2]
         share = weight / max(weight[0] + weight[1], 1e-9)
-        feet = (share[0] * plant.EvalBodyPoseInWorld(context, self._ankles[0]).translation()[:2]
-                + share[1] * plant.EvalBodyPoseInWorld(context, self._ankles[1]).translation()[:2])
+        feet = share[0] * ankles[0] + share[1] * ankles[1]
         planned_feet = share[0] * row[6:8] + share[1] * row[8:10]
         error = (com - feet) - (row[2:4] - planned_feet)
         rate = vcom - row[4:6]
@@ -197,10 +226,15 @@ class WalkFeedback(LeafSystem):
         row = self._row(t)
         weight = row[:2]
         out = weight @ (self._gain @ signals)
-        if self._uses_com:
+        if self._uses_com or self._uses_feet:
             self._plant.SetPositionsAndVelocities(self._context, x)
-            shift = np.minimum(np.maximum(self._com_shift(row, weight), -MAX_SHIFT), MAX_SHIFT)
-            out = out + row[10:].reshape(self._n, 2) @ shift
+            feet = self._feet()
+        if self._uses_com:
+            shift = np.minimum(np.maximum(self._com_shift(row, weight, feet[:, :2]),
+                                          -MAX_SHIFT), MAX_SHIFT)
+            out = out + row[11:11 + 2 * self._n].reshape(self._n, 2) @ shift
+        if self._uses_feet:
+            out = out + self._footholds(row, weight, feet)
         return out
 
     def _calc(self, context, output):
