@@ -23,7 +23,8 @@ STANCE_SOURCES = ("plan", "contact")
 
 
 def add_contact_gated_stance(builder, plant, feet, planned):
-    """``stance_k = planned_k`` while foot ``k`` is flat (heel and toe on the ground), else 0
+    """``stance_k = planned_k`` while foot ``k`` touches as planned (a flat foot with heel and
+    toe on the ground, a foot planned on its toe or heel edge with at least one), else 0
     (the gate is C++; the contact count comes from :class:`CenterOfPressure` on the plant's
     contact results, which a discrete plant reports for its last step: one step late, and
     none before the first step).
@@ -47,9 +48,10 @@ def add_contact_gated_stance(builder, plant, feet, planned):
     builder.Connect(plant.get_contact_results_output_port(), cop.GetInputPort("contact_results"))
     plan = sym.MakeVectorVariable(n, "plan")
     summary = sym.MakeVectorVariable(3 + n, "summary")  # [cop (2), force, contacts per foot]
-    # A flat foot has two contact points (heel and toe) on the ground.
-    gated = [sym.if_then_else(summary[3 + k] > 1.5, sym.Expression(plan[k]),
-                              sym.Expression(0.0)) for k in range(n)]
+    # A flat foot (code 1) has two contact points (heel and toe) on the ground, a foot on an
+    # edge (codes 2, 3) at least one.
+    gated = [sym.if_then_else(summary[3 + k] > sym.if_then_else(plan[k] > 1.5, 0.5, 1.5),
+                              sym.Expression(plan[k]), sym.Expression(0.0)) for k in range(n)]
     gate = builder.AddNamedSystem("stance_gate", SymbolicVectorSystem(
         input=np.concatenate([plan, summary]), output=np.array(gated, dtype=object)))
     mux = builder.AddNamedSystem("stance_inputs", Multiplexer([n, 3 + n]))

@@ -11,7 +11,11 @@ requested joint accelerations ``a*``:
   ``J_c vdot + Jdot_c v = 0`` on its contact frame. With the joint accelerations fixed to
   ``a*``, the constraint gives the base accelerations (least squares when two feet over-determine
   them), the unactuated rows of ``M vdot + h = B tau + J_c^T lambda`` give the contact wrenches
-  (minimum norm when two feet share the load), and the actuated rows give ``tau``.
+  (minimum norm when two feet share the load), and the actuated rows give ``tau``;
+- a foot rolling on its toe or heel edge (stance codes of :mod:`~smclab.systems.foot_contact`)
+  constrains only the edge sphere's rolling (two planar rows) and leaves its pitch free. Alone on
+  the ground it leaves the base one degree of freedom, which the dynamics settle: the KKT system
+  ``[M_uu, -J_u^T; J_u, 0] [vdot_u; lambda] = [-(M_uj a* + h_u); -(Jdot_c v + J_j a*)]``.
 
 The stance solve is on the controller's hot path (every tick of a walker's law), so it makes few
 Drake calls and solves the small systems directly: ``M vdot + h`` comes from one
@@ -29,6 +33,8 @@ from pydrake.multibody.tree import (
     MultibodyForces,
     SpatialInertia,
 )
+
+from smclab.systems.foot_contact import FLAT, HEEL, TOE, FootContact, stance_code
 
 __all__ = ["NominalModel"]
 
@@ -66,9 +72,10 @@ class NominalModel:
     ----------
     plant : MultibodyPlant
         Finalized; its actuators define the order of ``a*`` and of the returned torques.
-    contacts : list of (str or Body, array_like), optional
-        Walkers: per foot, the body and the contact frame's origin in it (e.g. the middle of
-        the sole). ``stance[k]`` then says whether foot ``k`` is held on the ground. Without
+    contacts : list of FootContact or (str, array_like), optional
+        Walkers: per foot, the body and the flat contact frame's origin in it (e.g. the middle
+        of the sole), and optionally its edge spheres. ``stance[k]`` then says how foot ``k``
+        is held on the ground (:func:`~smclab.systems.foot_contact.stance_code`). Without
         ``contacts`` every velocity must be actuated (a fixed-base robot).
     planar : bool, optional
         Keep only the planar constraint rows. Default: detected once, at construction, by
@@ -78,7 +85,8 @@ class NominalModel:
     Raises
     ------
     ValueError
-        For a fixed-base model whose velocities are not all actuated.
+        For a fixed-base model whose velocities are not all actuated, or edge contacts on a
+        model that is not planar.
     """
 
     def __init__(self, plant, contacts=None, *, planar=None):
@@ -89,10 +97,16 @@ class NominalModel:
         self._actuated = np.array([int(np.flatnonzero(B[:, k])[0]) for k in range(B.shape[1])])
         self._unactuated = np.setdiff1d(np.arange(plant.num_velocities()), self._actuated)
         self._j, self._u = _index(self._actuated), _index(self._unactuated)
-        self._frames = []
-        for body, offset in contacts or ():
-            body = plant.GetBodyByName(body) if isinstance(body, str) else body
-            self._frames.append((body.body_frame(), np.asarray(offset, float).reshape(3, 1)))
+        self.contacts = [c if isinstance(c, FootContact) else FootContact(
+            c[0] if isinstance(c[0], str) else c[0].name(), c[1]) for c in contacts or ()]
+        self._frames = []  # per foot: (frame, flat contact point (3 x 1))
+        self._edges = []  # per foot: {code: (frame, sphere centre (3 x 1), radius)}
+        for contact in self.contacts:
+            frame = plant.GetBodyByName(contact.body).body_frame()
+            self._frames.append((frame, contact.point(FLAT).reshape(3, 1)))
+            self._edges.append({code: (frame, contact.point(code).reshape(3, 1), contact.radius)
+                                for code, point in ((TOE, contact.toe), (HEEL, contact.heel))
+                                if point is not None})
         if not self._frames and self._unactuated.size:
             raise ValueError(f"a fixed-base NominalModel needs every velocity actuated; "
                              f"{self._unactuated.size} are not (give contacts for a walker)")
@@ -109,6 +123,8 @@ class NominalModel:
         self._vdot = np.zeros(plant.num_velocities())
         self.planar = bool(self._frames) and (self._is_planar() if planar is None
                                               else bool(planar))
+        if any(self._edges) and not self.planar:
+            raise ValueError("edge contacts (toe, heel) need a planar model")
         self._rows = _PLANAR_ROWS if self.planar else slice(0, 6)
         self._rows_per_foot = 3 if self.planar else 6
         self._stances = {}  # stance pattern -> feet on the ground (tuple of indices)
@@ -206,6 +222,7 @@ class NominalModel:
         return np.vstack([J for J, _ in feet]), np.concatenate([b for _, b in feet])
 
     def _feet_on(self, stance):
+        """``((foot, code), ...)`` of the feet on the ground (a cached lookup)."""
         if stance is None:
             return ()
         # The stance schedule repeats a few patterns: look them up by the raw bytes (cheaper
@@ -214,10 +231,29 @@ class NominalModel:
         key = stance.tobytes()
         feet = self._stances.get(key)
         if feet is None:
-            feet = tuple(int(k) for k in np.flatnonzero(stance > 0.5))
-            if len(self._stances) < 64:  # a schedule of 0/1 flags; never grow without bound
+            feet = tuple((k, stance_code(v)) for k, v in enumerate(stance) if v > 0.5)
+            for k, code in feet:
+                if code != FLAT and code not in self._edges[k]:
+                    raise ValueError(f"stance code {code} for foot {self.contacts[k].body!r}, "
+                                     "which has no such edge contact")
+            if len(self._stances) < 64:  # a schedule of a few codes; never grow without bound
                 self._stances[key] = feet
         return feet
+
+    def _edge(self, k, code):
+        """Rows ``[v_x - r w_y, v_z]`` of foot ``k``'s rolling edge sphere, and their bias."""
+        frame, centre, radius = self._edges[k][code]
+        plant, ctx, world, kv = self.plant, self.context, self._world, self._kv
+        J6 = plant.CalcJacobianSpatialVelocity(ctx, kv, frame, centre, world, world)
+        b6 = plant.CalcBiasSpatialAcceleration(ctx, kv, frame, centre, world, world).get_coeffs()
+        return (np.array([J6[3] - radius * J6[1], J6[5]]),
+                np.array([b6[3] - radius * b6[1], b6[5]]))
+
+    def _rows_of(self, k, code):
+        if code != FLAT:
+            return self._edge(k, code)
+        J6, bias6 = self._foot(k)
+        return J6[self._rows], bias6[self._rows]
 
     def solve(self, plant_state, a_star, stance=None):
         """Torques, generalized accelerations and contact wrenches for joint accelerations ``a*``.
@@ -247,26 +283,54 @@ class NominalModel:
             h = plant.CalcBiasTerm(ctx) - plant.CalcGravityGeneralizedForces(ctx)
             vdot[u] = -np.linalg.solve(M[u][:, u], M[u][:, j] @ a_star + h[u])
             return (M @ vdot + h)[j], vdot, np.zeros(0)
-        rows = self._rows
         if len(feet) == 1:
-            J6, bias6 = self._foot(feet[0])
-            J, bias = J6[rows], bias6[rows]
+            J, bias = self._rows_of(*feet[0])
         else:
-            parts = [self._foot(k) for k in feet]
-            J = np.concatenate([J6[rows] for J6, _ in parts])
-            bias = np.concatenate([b6[rows] for _, b6 in parts])
+            parts = [self._rows_of(k, code) for k, code in feet]
+            J = np.concatenate([J for J, _ in parts])
+            bias = np.concatenate([b for _, b in parts])
         J_u, J_j = J[:, u], J[:, j]
-        P = self._pseudo_inverse(J_u)
-        # (ndarray.dot: half the call overhead of @ on these few-element arrays)
-        vdot[u] = -P.dot(bias + J_j.dot(a_star))  # least-squares base accelerations
-        generalized = self._dynamics(vdot)  # M vdot + h
-        lam = generalized[u].dot(P)  # minimum-norm J_u^T lam = (M vdot + h)_u
-        tau = generalized[j] - lam.dot(J_j)
+        if J.shape[0] < self._unactuated.size:
+            tau, lam = self._underconstrained(vdot, a_star, J_u, J_j, bias)
+        else:
+            P = self._pseudo_inverse(J_u)
+            # (ndarray.dot: half the call overhead of @ on these few-element arrays)
+            vdot[u] = -P.dot(bias + J_j.dot(a_star))  # least-squares base accelerations
+            generalized = self._dynamics(vdot)  # M vdot + h
+            lam = generalized[u].dot(P)  # minimum-norm J_u^T lam = (M vdot + h)_u
+            tau = generalized[j] - lam.dot(J_j)
         if not with_wrenches or not self.planar:
             return tau, vdot, lam
-        wrenches = np.zeros((len(feet), 6))
-        wrenches[:, _PLANAR_ROWS] = lam.reshape(len(feet), 3)
-        return tau, vdot, wrenches.ravel()
+        return tau, vdot, self._wrenches(feet, lam)
+
+    def _underconstrained(self, vdot, a_star, J_u, J_j, bias):
+        """Fewer constraint rows than base velocities (one foot on an edge): the KKT system of
+        the module docstring gives ``vdot_u`` and ``lambda``; fills ``vdot``, returns
+        ``(tau, lambda)``."""
+        u, j = self._u, self._j
+        vdot[u] = 0.0
+        g0 = self._dynamics(vdot)  # M_:j a* + h
+        M = self.plant.CalcMassMatrix(self.context)
+        nu, m = J_u.shape[1], J_u.shape[0]
+        K = np.zeros((nu + m, nu + m))
+        K[:nu, :nu], K[:nu, nu:], K[nu:, :nu] = M[u][:, u], -J_u.T, J_u
+        solution = np.linalg.solve(K, -np.concatenate([g0[u], bias + J_j.dot(a_star)]))
+        vdot[u], lam = solution[:nu], solution[nu:]
+        return g0[j] + M[j][:, u].dot(vdot[u]) - lam.dot(J_j), lam
+
+    @staticmethod
+    def _wrenches(feet, lam):
+        """Per foot on the ground, the wrench ``[torque; force]`` (world frame) on it: a flat
+        foot's at its sole frame, an edge's at the sphere's ground point (no torque there)."""
+        wrenches, start = np.zeros((len(feet), 6)), 0
+        for row, (_, code) in enumerate(feet):
+            if code == FLAT:
+                wrenches[row, _PLANAR_ROWS] = lam[start:start + 3]
+                start += 3
+            else:
+                wrenches[row, 3], wrenches[row, 5] = lam[start:start + 2]
+                start += 2
+        return wrenches.ravel()
 
     @staticmethod
     def _pseudo_inverse(J_u):

@@ -18,9 +18,18 @@ the torques unchanged). ``tests/test_stance_dynamics.py`` checks the torques aga
 dynamics of the foot on the ground in single support (one Python switch per tick reads the
 stance and evaluates only that foot's C++ chain), ``NominalModel`` itself in double support
 and flight.
+
+A foot rolling alone on its toe or heel edge (toe-off, heel strike) is the same tree rooted at the
+edge sphere's centre, :class:`EdgeSupportInverseDynamics`. There the root's pitch is free and
+rolling ties its x to it, ``vdot_root = s (r, 0, 1)``, and the root's rows of the torques are
+the contact's (``tau_pitch + r tau_x = 0``). Inverse dynamics is affine in ``s``, so two C++
+``InverseDynamics`` passes (``s = 0`` and ``s = 1``) give ``s`` and the torques exactly.
 """
 
+import functools
+
 import numpy as np
+import pydrake.symbolic as sym
 from pydrake.math import RigidTransform
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import (
@@ -32,9 +41,18 @@ from pydrake.multibody.tree import (
 )
 from pydrake.systems.controllers import InverseDynamics
 from pydrake.systems.framework import BasicVector, Diagram, DiagramBuilder, LeafSystem
-from pydrake.systems.primitives import MatrixGain
+from pydrake.systems.primitives import (
+    Adder,
+    ConstantVectorSource,
+    MatrixGain,
+    Multiplexer,
+    SymbolicVectorSystem,
+)
 
-__all__ = ["SingleSupportInverseDynamics", "StanceFeedForward", "rerooted_plant"]
+from smclab.systems.foot_contact import FLAT
+
+__all__ = ["EdgeSupportInverseDynamics", "SingleSupportInverseDynamics", "StanceFeedForward",
+           "rerooted_plant"]
 
 
 def _path_to_root(plant, body):
@@ -162,21 +180,11 @@ class SingleSupportInverseDynamics(Diagram):
 
     def __init__(self, plant, foot, contact_offset):
         super().__init__()
-        tree = rerooted_plant(plant, foot, contact_offset)
-        self.tree = tree  # must outlive the diagram (InverseDynamics keeps a reference)
-        S = _state_map(plant, tree, foot)
-        B_tree = tree.MakeActuationMatrix()
-        # Walker actuator k -> the tree's actuator of the same joint.
-        to_tree = np.zeros((tree.num_actuators(), plant.num_actuators()))
-        for k, a in enumerate(plant.GetJointActuatorIndices()):
-            name = plant.get_joint_actuator(a).joint().name()
-            to_tree[int(tree.GetJointActuatorByName(name).index()), k] = 1.0
         builder = DiagramBuilder()
-        state = builder.AddNamedSystem("to_tree_state", MatrixGain(S))
-        acceleration = builder.AddNamedSystem("to_tree_acceleration", MatrixGain(B_tree @ to_tree))
-        dynamics = builder.AddNamedSystem("inverse_dynamics", InverseDynamics(
-            tree, InverseDynamics.InverseDynamicsMode.kInverseDynamics))
-        torque = builder.AddNamedSystem("to_actuators", MatrixGain(to_tree.T @ B_tree.T))
+        self.tree, state, acceleration, to_actuators = _tree_maps(builder, plant, foot,
+                                                                   contact_offset)
+        dynamics = builder.AddNamedSystem("inverse_dynamics", _inverse_dynamics(self.tree))
+        torque = builder.AddNamedSystem("to_actuators", MatrixGain(to_actuators))
         builder.Connect(state.get_output_port(), dynamics.get_input_port_estimated_state())
         builder.Connect(acceleration.get_output_port(),
                         dynamics.get_input_port_desired_acceleration())
@@ -187,9 +195,85 @@ class SingleSupportInverseDynamics(Diagram):
         builder.BuildInto(self)
 
 
+def _inverse_dynamics(tree):
+    return InverseDynamics(tree, InverseDynamics.InverseDynamicsMode.kInverseDynamics)
+
+
+def _tree_maps(builder, plant, foot, contact_offset):
+    """The re-rooted tree and, added to ``builder``, the gains from the walker's state and
+    ``a*`` to the tree's; also the matrix from the tree's generalized forces to the walker's
+    actuators."""
+    tree = rerooted_plant(plant, foot, contact_offset)
+    B_tree = tree.MakeActuationMatrix()
+    # Walker actuator k -> the tree's actuator of the same joint.
+    to_tree = np.zeros((tree.num_actuators(), plant.num_actuators()))
+    for k, a in enumerate(plant.GetJointActuatorIndices()):
+        name = plant.get_joint_actuator(a).joint().name()
+        to_tree[int(tree.GetJointActuatorByName(name).index()), k] = 1.0
+    state = builder.AddNamedSystem("to_tree_state", MatrixGain(_state_map(plant, tree, foot)))
+    acceleration = builder.AddNamedSystem("to_tree_acceleration", MatrixGain(B_tree @ to_tree))
+    return tree, state, acceleration, to_tree.T @ B_tree.T
+
+
+class EdgeSupportInverseDynamics(Diagram):
+    """``tau_hat`` with ``foot`` alone on the ground, rolling on the edge sphere at ``centre``
+    (radius ``radius``, in the foot frame), its pitch free; in C++ (module docstring).
+
+    Ports as :class:`SingleSupportInverseDynamics`'s.
+    """
+
+    def __init__(self, plant, foot, centre, radius):
+        super().__init__()
+        builder = DiagramBuilder()
+        self.tree, state, acceleration, to_actuators = _tree_maps(builder, plant, foot, centre)
+        tree = self.tree
+        start = {name: tree.GetJointByName(name).velocity_start()
+                 for name in ("root_x", "root_z", "root_pitch")}
+        unit = np.zeros(tree.num_velocities())
+        unit[start["root_x"]], unit[start["root_pitch"]] = radius, 1.0  # s = 1, rolling
+        offset = builder.AddNamedSystem("unit_pitch", ConstantVectorSource(unit))
+        shifted = builder.AddNamedSystem("shifted_acceleration", Adder(2, unit.size))
+        builder.Connect(acceleration.get_output_port(), shifted.get_input_port(0))
+        builder.Connect(offset.get_output_port(), shifted.get_input_port(1))
+        # tau(s) = tau0 + s (tau1 - tau0); the contact leaves no torque about the root:
+        # f(s) = tau_pitch + r tau_x = 0.
+        n = unit.size
+        tau0, tau1 = sym.MakeVectorVariable(n, "tau0"), sym.MakeVectorVariable(n, "tau1")
+        pitch, x = start["root_pitch"], start["root_x"]
+        f0, f1 = tau0[pitch] + radius * tau0[x], tau1[pitch] + radius * tau1[x]
+        s = -f0 / (f1 - f0)
+        torques = to_actuators.dot(np.array([tau0[i] + s * (tau1[i] - tau0[i]) for i in range(n)]))
+        combine = builder.AddNamedSystem("edge_torques", SymbolicVectorSystem(
+            input=np.concatenate([tau0, tau1]), output=torques))
+        stack = builder.AddNamedSystem("both_passes", Multiplexer([n, n]))
+        for k, source in enumerate((acceleration, shifted)):
+            dynamics = builder.AddNamedSystem(f"inverse_dynamics_{k}", _inverse_dynamics(tree))
+            builder.Connect(state.get_output_port(), dynamics.get_input_port_estimated_state())
+            builder.Connect(source.get_output_port(),
+                            dynamics.get_input_port_desired_acceleration())
+            builder.Connect(dynamics.get_output_port_generalized_force(), stack.get_input_port(k))
+        builder.Connect(stack.get_output_port(), combine.get_input_port())
+        builder.ExportInput(state.get_input_port(), "plant_state")
+        builder.ExportInput(acceleration.get_input_port(), "desired_acceleration")
+        builder.ExportOutput(combine.get_output_port(), "tau")
+        builder.BuildInto(self)
+
+
+def _single_supports(model):
+    """``{(foot, code): (port name, system factory)}`` of every single support in C++."""
+    supports = {}
+    for k, contact in enumerate(model.contacts):
+        supports[(k, FLAT)] = (f"tau_{k}", functools.partial(
+            SingleSupportInverseDynamics, model.plant, contact.body, contact.point(FLAT)))
+        for code, (_, centre, radius) in model._edges[k].items():
+            supports[(k, code)] = (f"tau_{k}_{code}", functools.partial(
+                EdgeSupportInverseDynamics, model.plant, contact.body, centre.ravel(), radius))
+    return supports
+
+
 class _SupportSwitch(LeafSystem):
-    """``tau_hat`` by the stance: the single-support chain of the foot on the ground (only that
-    input is evaluated), else ``NominalModel``."""
+    """``tau_hat`` by the stance: the single-support chain of the foot on the ground, flat or on
+    an edge (only that input is evaluated), else ``NominalModel``."""
 
     def __init__(self, model):
         super().__init__()
@@ -198,13 +282,13 @@ class _SupportSwitch(LeafSystem):
         self._state = self.DeclareVectorInputPort("plant_state", nx)
         self._acceleration = self.DeclareVectorInputPort("desired_acceleration", n)
         self._stance = self.DeclareVectorInputPort("stance", model.num_contacts)
-        self._single = [self.DeclareVectorInputPort(f"tau_{k}", n)
-                        for k in range(model.num_contacts)]
+        self._single = {support: self.DeclareVectorInputPort(name, n)
+                        for support, (name, _) in _single_supports(model).items()}
         self.DeclareVectorOutputPort("tau", BasicVector(n), self._calc)
 
     def _calc(self, context, output):
         stance = self._stance.Eval(context)
-        feet = self._model._feet_on(stance)  # the feet on the ground (a cached lookup)
+        feet = self._model._feet_on(stance)  # ((foot, code), ...) on the ground (cached)
         if len(feet) == 1:
             output.SetFromVector(self._single[feet[0]].Eval(context))
             return
@@ -235,13 +319,12 @@ class StanceFeedForward(Diagram):
         builder.ExportInput(switch.GetInputPort("plant_state"), "plant_state")
         builder.ExportInput(switch.GetInputPort("desired_acceleration"), "desired_acceleration")
         builder.ExportInput(switch.GetInputPort("stance"), "stance")
-        for k, (frame, offset) in enumerate(model._frames):
-            single = builder.AddNamedSystem(f"single_support_{frame.body().name()}",
-                                            SingleSupportInverseDynamics(
-                                                model.plant, frame.body().name(), offset.ravel()))
+        for (k, code), (name, make) in _single_supports(model).items():
+            single = builder.AddNamedSystem(f"single_support_{model.contacts[k].body}_{code}",
+                                            make())
             builder.ConnectInput("plant_state", single.GetInputPort("plant_state"))
             builder.ConnectInput("desired_acceleration",
                                  single.GetInputPort("desired_acceleration"))
-            builder.Connect(single.GetOutputPort("tau"), switch.GetInputPort(f"tau_{k}"))
+            builder.Connect(single.GetOutputPort("tau"), switch.GetInputPort(name))
         builder.ExportOutput(switch.GetOutputPort("tau"), "tau")
         builder.BuildInto(self)

@@ -17,6 +17,7 @@ from smclab.systems.controllers import (
     TwistingGains,
 )
 from smclab.systems.disturbances import SineDisturbance
+from smclab.systems.foot_contact import FootContact
 from smclab.systems.inverse_dynamics import NominalModel
 from smclab.systems.references import TrajectoryReference
 
@@ -27,6 +28,10 @@ FEET = ("left_foot", "right_foot")
 # Middle of the sole's contact points, in the foot frame (exo7.urdf: heel -0.040, toe 0.196,
 # sole 0.06825 below the ankle).
 SOLE_OFFSET = np.array([0.078, 0.0, -0.06825])
+#: The toe and heel contact spheres (exo7.urdf): centres in the foot frame and radius.
+TOE_CENTRE = np.array([EXO7_LEG.toe, 0.0, -0.05325])
+HEEL_CENTRE = np.array([-EXO7_LEG.heel, 0.0, -0.05325])
+SPHERE_RADIUS = 0.015
 FALL_HEIGHT = 0.6     # m: hip below this = fallen (standing hip height 0.88 m)
 FALL_PITCH = 0.8      # rad: trunk pitched beyond this = fallen
 #: The ``huang`` scenario: heel strike and a hip that rises over single support (Huang et al.
@@ -153,8 +158,9 @@ class Exo(Robot):
         return make_exo_plant(0.0, ground=False)
 
     def nominal_model(self):
-        return NominalModel(make_exo_plant(0.0, ground=False),
-                            contacts=[(foot, SOLE_OFFSET) for foot in FEET])
+        return NominalModel(make_exo_plant(0.0, ground=False), contacts=[
+            FootContact(foot, SOLE_OFFSET, toe=TOE_CENTRE, heel=HEEL_CENTRE,
+                        radius=SPHERE_RADIUS) for foot in FEET])
 
     def plan(self, scenario, duration, terrain):
         parameters = GaitParameters(**HUANG_GAIT) if scenario == "huang" else None

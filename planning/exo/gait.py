@@ -29,6 +29,7 @@ from pydrake.trajectories import PiecewisePolynomial
 from smclab.planning.curves import minimum_jerk, swing_bump
 from smclab.planning.exo.leg_ik import EXO7_LEG, planar_leg_ik
 from smclab.planning.exo.torso import TorsoTrajectory
+from smclab.systems.foot_contact import FLAT, HEEL, OFF, TOE
 
 __all__ = ["GaitParameters", "GaitPlan", "plan_gait"]
 
@@ -63,6 +64,12 @@ class GaitParameters:
     lift_off_angle, strike_angle : float
         ``q_b``, ``q_f`` (rad, >= 0): foot pitch about the toe at lift-off, about the heel at
         strike.
+    lift_roll, strike_roll : float
+        Fractions of each DS, in ``(0, 1]``, over which the rear foot rolls onto its toe (the
+        DS's last part, ending at lift-off) and the front foot rolls from its heel to flat (the
+        DS's first part, starting at strike). Huang et al. roll both over the whole DS; with
+        both at 0.5 (ours) one foot is always flat in DS, so the support polygon never shrinks
+        to the gap between the rear toe and the front heel.
     steps : int
         Number of steps.
     stand_hip, stop_hip : float
@@ -85,6 +92,8 @@ class GaitParameters:
     clearance: float = 0.06
     lift_off_angle: float = 0.0
     strike_angle: float = 0.0
+    lift_roll: float = 0.5
+    strike_roll: float = 0.5
     steps: int = 8
     # Start and stop shapes: chosen by maximising the planned ZMP's worst sagittal margin
     # (planning.exo.stability.planned_zmp) over a grid, Huang's criterion.
@@ -112,6 +121,10 @@ class GaitParameters:
         for name in ("clearance", "lift_off_angle", "strike_angle", "start_hold", "hip_rise"):
             if getattr(self, name) < 0:
                 raise ValueError(f"gait parameter {name!r} must be >= 0, got "
+                                 f"{getattr(self, name)!r}")
+        for name in ("lift_roll", "strike_roll"):
+            if not 0 < getattr(self, name) <= 1:
+                raise ValueError(f"gait parameter {name!r} must be in (0, 1], got "
                                  f"{getattr(self, name)!r}")
         if int(self.steps) != self.steps or self.steps < 1:
             raise ValueError(f"gait parameter 'steps' must be an integer >= 1, got "
@@ -197,19 +210,17 @@ class _Foot:
                 ankle[mask] = (data[0], g.ankle_height)
                 psi[mask] = 0.0
                 heel_on[mask] = toe_on[mask] = True
-            elif kind == "toe":  # rotate about the toe, toes down: psi from 0 to -q_b
+            elif kind == "toe":  # roll on the toe, toes down: psi from 0 to -q_b
                 x, angle = data
                 p = -angle * s
-                ankle[mask, 0] = x + g.toe - g.toe * np.cos(p) - g.ankle_height * np.sin(p)
-                ankle[mask, 1] = -g.toe * np.sin(p) + g.ankle_height * np.cos(p)
+                ankle[mask] = np.column_stack(_rotated_about(x + g.toe, p, g.toe, g))
                 psi[mask] = p
                 toe_on[mask] = True
                 heel_on[mask] = p == 0.0
-            elif kind == "heel":  # rotate about the heel, toes up: psi from q_f to 0
+            elif kind == "heel":  # roll on the heel, toes up: psi from q_f to 0
                 x, angle = data
                 p = angle * (1 - s)
-                ankle[mask, 0] = x - g.heel + g.heel * np.cos(p) - g.ankle_height * np.sin(p)
-                ankle[mask, 1] = g.heel * np.sin(p) + g.ankle_height * np.cos(p)
+                ankle[mask] = np.column_stack(_rotated_about(x - g.heel, p, -g.heel, g))
                 psi[mask] = p
                 heel_on[mask] = True
                 toe_on[mask] = p == 0.0
@@ -239,12 +250,23 @@ def _footholds(foot):
 
 
 def _rotated_about(x_pivot, pitch, lever, g):
-    """Ankle ``(x, z)`` of a foot pitched ``pitch`` about the ground point ``x_pivot``.
+    """Ankle ``(x, z)`` of a foot pitched ``pitch`` on its edge sphere, rolled from the flat
+    pose in which the sphere touched the ground at ``x_pivot``.
 
-    ``lever`` is the pivot's distance ahead of the ankle along the sole (toe > 0, heel < 0).
+    ``lever`` is the edge's distance ahead of the ankle along the sole (toe > 0, heel < 0). The
+    sphere (radius ``g.edge_radius``) rolls without slipping, so its centre moves ``-r pitch``
+    and keeps height ``r``; with ``r = 0`` the foot pivots about the point.
     """
-    return (x_pivot - lever * np.cos(pitch) - g.ankle_height * np.sin(pitch),
-            -lever * np.sin(pitch) + g.ankle_height * np.cos(pitch))
+    r, above = g.edge_radius, g.ankle_height - g.edge_radius  # ankle above the centre
+    centre = x_pivot - r * pitch
+    return (centre - lever * np.cos(pitch) - above * np.sin(pitch),
+            r - lever * np.sin(pitch) + above * np.cos(pitch))
+
+
+def _edge_contact_x(ankle_x, pitch, lever, g):
+    """Ground point ``x`` of the edge sphere ``lever`` ahead of the ankle (the sphere's
+    bottom, below its centre) for a foot pitched ``pitch``."""
+    return ankle_x + lever * np.cos(pitch) + (g.ankle_height - g.edge_radius) * np.sin(pitch)
 
 
 @dataclasses.dataclass
@@ -334,10 +356,15 @@ class GaitPlan:
         return np.concatenate(legs, axis=-1)
 
     def stance(self, t):
-        """Feet flat on the ground per the plan, ``(N, 2)`` booleans ``[left, right]``."""
+        """How each foot is on the ground per the plan, ``(N, 2)`` stance codes
+        ``[left, right]`` (:mod:`smclab.systems.foot_contact`): 0 in the air, 1 flat, 2 on the
+        toe (toe-off), 3 on the heel (heel strike)."""
         task = self.task(t)
-        return np.stack([task[f"{s}_heel_on"] & task[f"{s}_toe_on"] for s in ("left", "right")],
-                        axis=-1)
+        codes = []
+        for s in ("left", "right"):
+            heel, toe = task[f"{s}_heel_on"], task[f"{s}_toe_on"]
+            codes.append(np.select([heel & toe, toe, heel], [FLAT, TOE, HEEL], OFF))
+        return np.stack(codes, axis=-1)
 
     def support_points(self, t):
         """Planned ground contact points ``(x, y)`` at one time ``t`` (list of pairs)."""
@@ -346,12 +373,9 @@ class GaitPlan:
         for side in ("left", "right"):
             x = task[f"{side}_ankle"][0, 0]
             psi = task[f"{side}_psi"][0]
-            if task[f"{side}_heel_on"][0]:
-                points.append((x - g.heel * np.cos(psi) - g.ankle_height * np.sin(psi)
-                               if psi else x - g.heel, FOOT_Y[side]))
-            if task[f"{side}_toe_on"][0]:
-                points.append((x + g.toe * np.cos(psi) - g.ankle_height * np.sin(psi)
-                               if psi else x + g.toe, FOOT_Y[side]))
+            for lever, on in ((-g.heel, "heel_on"), (g.toe, "toe_on")):
+                if task[f"{side}_{on}"][0]:
+                    points.append((_edge_contact_x(x, psi, lever, g), FOOT_Y[side]))
         return points
 
     def zmp_desired(self, t):
@@ -364,7 +388,7 @@ class GaitPlan:
         return out
 
     def stance_trajectory(self, sample_period=1e-3):
-        """The stance flags as a zero-order-hold ``PiecewisePolynomial`` (2 x 1, 1.0 = flat)."""
+        """The stance codes as a zero-order-hold ``PiecewisePolynomial`` (2 x 1)."""
         t = np.arange(0.0, self.duration + sample_period, sample_period)
         return PiecewisePolynomial.ZeroOrderHold(t, self.stance(t).T.astype(float))
 
@@ -442,7 +466,7 @@ def plan_gait(parameters=None, torso=None, *, duration=None, sample_period=5e-3,
     knots_t.append(p.start_hold + 0.5 * p.initial_shift)
     knots_x.append(p.stand_hip + p.start_lead * (first - p.stand_hip))
     switches = [p.start_hold, t]
-    feet[swing].hold_until(t - min(Td, p.initial_shift))
+    feet[swing].hold_until(t - p.lift_roll * min(Td, p.initial_shift))
     feet[swing].toe_off(t, p.lift_off_angle)
     ss_starts = []
     for k in range(p.steps):
@@ -457,9 +481,9 @@ def plan_gait(parameters=None, torso=None, *, duration=None, sample_period=5e-3,
         switches.append(t)
         last = k == p.steps - 1
         shift = p.final_shift if last else Td
-        feet[swing].heel_down(t + min(Td, shift), p.strike_angle)
-        feet[stance].hold_until(t)
+        feet[swing].heel_down(t + p.strike_roll * min(Td, shift), p.strike_angle)
         if not last:
+            feet[stance].hold_until(t + (1 - p.lift_roll) * Td)
             feet[stance].toe_off(t + Td, p.lift_off_angle)
         t += shift
         switches.append(t)

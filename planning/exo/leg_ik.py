@@ -27,6 +27,9 @@ class LegGeometry:
         Height of the ankle above the sole.
     heel, toe : float
         Horizontal distance of the heel and toe contact points behind / ahead of the ankle.
+    edge_radius : float
+        Radius of the heel and toe contact spheres, whose bottoms are those points on a flat
+        foot: a foot on its heel or toe rolls on the sphere (0: pivots about the point).
     """
 
     thigh: float
@@ -34,6 +37,7 @@ class LegGeometry:
     ankle_height: float
     heel: float
     toe: float
+    edge_radius: float = 0.0
 
     @property
     def reach(self):
@@ -47,8 +51,10 @@ class LegGeometry:
 
 
 # exo7.urdf: thigh 0.245 H, shank 0.246 H, ankle 0.039 H for H = 1.75 m (Winter Fig. 4.1);
-# heel and toe contact points 0.040 m behind and 0.196 m ahead of the ankle.
-EXO7_LEG = LegGeometry(thigh=0.42875, shank=0.4305, ankle_height=0.06825, heel=0.040, toe=0.196)
+# heel and toe contact points 0.040 m behind and 0.196 m ahead of the ankle, the bottoms of
+# spheres of radius 0.015 m.
+EXO7_LEG = LegGeometry(thigh=0.42875, shank=0.4305, ankle_height=0.06825, heel=0.040, toe=0.196,
+                       edge_radius=0.015)
 
 
 def planar_leg_ik(hip, ankle, theta, psi, geometry=EXO7_LEG):
