@@ -62,7 +62,7 @@ class ClosedLoop:
 def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
                       disturbance="default", seed=0, period=None, plant_time_step=None,
                       log_balance=True, backend=None, model_mass_error=0.0,
-                      stance_source="plan", meshcat=None):
+                      stance_source=None, meshcat=None):
     """Wire ``robot``'s plant, plan, transmission and disturbance around the law ``law``.
 
     Parameters
@@ -94,9 +94,9 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
         Model uncertainty: the law's nominal model has every body's mass (and inertia) scaled
         by ``1 + model_mass_error`` (0.2: every segment 20 % heavier than the plant). The
         disturbance is still sized on the exact model.
-    stance_source : {"plan", "contact"}
+    stance_source : {"plan", "contact"}, optional
         Walkers: the law's ``stance`` is the plan's, or the plan's gated by the measured
-        contacts (:mod:`smclab.diagrams.stance`).
+        contacts (:mod:`smclab.diagrams.stance`). Default: the robot's for the scenario.
     meshcat : Meshcat, optional
         Draw the plant live in this Meshcat (:mod:`smclab.diagrams.meshcat`); none by default.
 
@@ -110,13 +110,15 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
         For an unknown robot, law or scenario, bad gains, a law that needs what the robot
         lacks, or a bad disturbance, before anything is simulated.
     """
-    checks.check_choice("stance_source", stance_source, STANCE_SOURCES)
+    if stance_source is not None:
+        checks.check_choice("stance_source", stance_source, STANCE_SOURCES)
     if backend is not None:
         checks.check_choice("backend", backend, BACKENDS)
     robot = checks.check_robot(robot)
     seed = checks.check_seed(seed)
     spec = get_law(law)
     scenario = robot.check_scenario(scenario)
+    stance_source = robot.stance_source(scenario) if stance_source is None else stance_source
     gains = robot.gains(law, gains)
     duration = checks.check_duration(robot, duration)
     period = robot.period if period is None else checks.check_period(period, duration)

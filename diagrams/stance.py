@@ -7,27 +7,42 @@ foot the plan puts down can still be in the air, or rock on its heel or toe; hol
 measured contacts (a foot counts only while flat: heel and toe both touching) removes that
 case: SMC's peak fell to 441 N m and it still walked the 10 s; ASTSMC's peak fell to 390 N m
 but it fell at 4.1 s (it walked the 10 s on the plan's stance). Gated by any contact (heel or
-toe alone counting) the peaks stayed above 12 kN m. The plan's stance stays the default.
+toe alone counting) the peaks stayed above 12 kN m.
+
+With heel strike and toe-off (stance codes of :mod:`smclab.systems.foot_contact`) a foot the
+plan puts on an edge counts with one contact. On the exo's spheres the contacts are read from
+the plant's state (a sphere centre less than its radius above the ground) by one C++
+``SymbolicVectorSystem``. Gating by the code of the spheres touching instead (a planned-flat
+foot on one sphere taken as on that edge) diverged: the model then switches between flat and
+edge support from one tick to the next as a sphere bounces.
 """
 
 import numpy as np
 import pydrake.symbolic as sym
+from pydrake.geometry import SceneGraph
 from pydrake.systems.primitives import Multiplexer, SymbolicVectorSystem
 
+from smclab.systems.contact_cop import _sphere_heights, foot_spheres
 from smclab.systems.zmp import CenterOfPressure
 
 __all__ = ["STANCE_SOURCES", "add_contact_gated_stance"]
+
+#: Penetration (m) from which a sphere counts as loaded: 50 N at the exo's 1e6 N/m stiffness.
+LOADED = 5e-5
 
 #: Where the law's ``stance`` comes from: the plan alone, or the plan gated by the contacts.
 STANCE_SOURCES = ("plan", "contact")
 
 
 def add_contact_gated_stance(builder, plant, feet, planned):
-    """``stance_k = planned_k`` while foot ``k`` touches as planned (a flat foot with heel and
-    toe on the ground, a foot planned on its toe or heel edge with at least one), else 0
-    (the gate is C++; the contact count comes from :class:`CenterOfPressure` on the plant's
-    contact results, which a discrete plant reports for its last step: one step late, and
-    none before the first step).
+    """The stance the law's model assumes: the plan's, for each foot the plan puts down, with
+    the contact the foot has (C++).
+
+    ``stance_k = planned_k`` while foot ``k`` has as many point contacts as planned (two flat,
+    at least one on an edge), else 0. Feet of collision spheres on flat ground: the spheres
+    whose centres are less than a radius above ``z = 0`` in the plant's state count (C++);
+    other feet: counted by :class:`CenterOfPressure` on the plant's contact results (one step
+    late, none before the first step).
 
     Parameters
     ----------
@@ -36,22 +51,50 @@ def add_contact_gated_stance(builder, plant, feet, planned):
     feet : sequence of str
         Foot body names, in the order of ``planned``'s entries.
     planned : OutputPort
-        The plan's stance flags.
+        The plan's stance codes.
 
     Returns
     -------
     OutputPort
-        The gated stance flags.
+        The gated stance codes.
     """
+    scene_graph = next(s for s in builder.GetSystems() if isinstance(s, SceneGraph))
+    try:
+        spheres = foot_spheres(plant, scene_graph, feet)
+    except ValueError:
+        spheres = None
+    if spheres is None or any(len(balls) != 2 for balls in spheres.values()):
+        return _count_gated_stance(builder, plant, feet, planned)
+    n, nx = len(feet), plant.num_positions() + plant.num_velocities()
+    plan, x = sym.MakeVectorVariable(n, "plan"), sym.MakeVectorVariable(nx, "x")
+    gated = []
+    for k, heights in enumerate(_sphere_heights(plant, spheres, x[:plant.num_positions()])):
+        count = sum((sym.if_then_else(z < radius - LOADED, 1.0, 0.0) for z, radius in heights),
+                    sym.Expression(0.0))
+        gated.append(_gate(plan[k], count))
+    gate = builder.AddNamedSystem("stance_gate", SymbolicVectorSystem(
+        input=np.concatenate([plan, x]), output=np.array(gated, dtype=object)))
+    mux = builder.AddNamedSystem("stance_inputs", Multiplexer([n, nx]))
+    builder.Connect(planned, mux.get_input_port(0))
+    builder.Connect(plant.get_state_output_port(), mux.get_input_port(1))
+    builder.Connect(mux.get_output_port(), gate.get_input_port())
+    return gate.get_output_port()
+
+
+def _gate(plan, count):
+    """``plan`` while the foot has the contacts it plans: two flat (code 1), at least one on an
+    edge (codes 2, 3); else 0."""
+    return sym.if_then_else(count > sym.if_then_else(plan > 1.5, 0.5, 1.5),
+                            sym.Expression(plan), sym.Expression(0.0))
+
+
+def _count_gated_stance(builder, plant, feet, planned):
     n = len(feet)
     cop = builder.AddNamedSystem("stance_contacts", CenterOfPressure(plant, feet=feet))
     builder.Connect(plant.get_contact_results_output_port(), cop.GetInputPort("contact_results"))
     plan = sym.MakeVectorVariable(n, "plan")
     summary = sym.MakeVectorVariable(3 + n, "summary")  # [cop (2), force, contacts per foot]
-    # A flat foot (code 1) has two contact points (heel and toe) on the ground, a foot on an
-    # edge (codes 2, 3) at least one.
-    gated = [sym.if_then_else(summary[3 + k] > sym.if_then_else(plan[k] > 1.5, 0.5, 1.5),
-                              sym.Expression(plan[k]), sym.Expression(0.0)) for k in range(n)]
+    gated = [_gate(plan[k], summary[3 + k]) for k in range(n)]
     gate = builder.AddNamedSystem("stance_gate", SymbolicVectorSystem(
         input=np.concatenate([plan, summary]), output=np.array(gated, dtype=object)))
     mux = builder.AddNamedSystem("stance_inputs", Multiplexer([n, 3 + n]))

@@ -203,6 +203,11 @@ class Robot:
             return type(self.servo)
         return law.gains
 
+    def stance_source(self, scenario):
+        """Where a model-based law's stance comes from by default: ``"plan"`` or
+        ``"contact"`` (:mod:`smclab.diagrams.stance`)."""
+        return "plan"
+
     def check_scenario(self, scenario):
         """``scenario`` resolved (``None`` -> the default); ``ValueError`` if unknown."""
         if scenario is None:

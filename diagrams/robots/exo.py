@@ -34,12 +34,14 @@ HEEL_CENTRE = np.array([-EXO7_LEG.heel, 0.0, -0.05325])
 SPHERE_RADIUS = 0.015
 FALL_HEIGHT = 0.6     # m: hip below this = fallen (standing hip height 0.88 m)
 FALL_PITCH = 0.8      # rad: trunk pitched beyond this = fallen
-#: The ``huang`` scenario: heel strike and a hip that rises over single support (Huang et al.
-#: 2001's gait shape; the values are ours, not read from Huang's paper). Measured (10 s walks,
-#: nominal-model PD): the flat gait plus ``hip_rise = 0.02 m`` and ``strike_angle = 0.1 rad``
-#: walks 3.08 m; any toe-off (``lift_off_angle`` 0.03, 0.1 or 0.2 rad) falls backwards at the
-#: first toe-off (~2 s), so it stays 0 here.
-HUANG_GAIT = {"strike_angle": 0.1, "hip_rise": 0.02, "lift_off_angle": 0.0}
+#: The ``huang`` scenario: the gait of the exo paper's Fig. 1 after Huang et al. (2001): heel
+#: strike, toe-off and a hip that rises over single support. The values are ours (Huang's paper
+#: was not available to check its typical values): ``strike_angle`` 0.1 rad, ``hip_rise``
+#: 0.02 m and ``lift_off_angle`` 0.1 rad, the largest toe-off of 0.1, 0.15, 0.2 rad with which
+#: PD, SMC and ASTSMC (model +20 %) all walk the 10 s at 0 % and 30 % disturbance; the rolls
+#: split each DS (``lift_roll = strike_roll = 0.5``, ``GaitParameters``). Its law's model
+#: follows the contacts (:meth:`Exo.stance_source`).
+HUANG_GAIT = {"strike_angle": 0.1, "hip_rise": 0.02, "lift_off_angle": 0.1}
 
 
 def walk_plan(duration=10.0, gait=None, torso=None):
@@ -150,6 +152,13 @@ class Exo(Robot):
     def __init__(self, torso=None):
         #: The trunk pitch reference (``TorsoTrajectory``); ``None``: the gait's default.
         self.torso = torso
+
+    def stance_source(self, scenario):
+        """The Huang gait's model follows the contacts: on the plan's stance a front foot
+        that the plan has struck while it is still in the air is held "on the ground", and the
+        torques peak at 11.9 kN m (PD, toe-off 0.1 rad) against 0.33 kN m gated. The flat gait
+        keeps the plan's stance (its measured numbers)."""
+        return "contact" if scenario == "huang" else "plan"
 
     def add_plant(self, builder, scenario, seed, time_step):
         return make_exo_plant(time_step, builder), None
