@@ -290,7 +290,7 @@ class NominalModel:
             J = np.concatenate([J for J, _ in parts])
             bias = np.concatenate([b for _, b in parts])
         J_u, J_j = J[:, u], J[:, j]
-        if J.shape[0] < self._unactuated.size:
+        if J.shape[0] < self._unactuated.size and feet[0][1] != FLAT:  # alone on an edge
             tau, lam = self._underconstrained(vdot, a_star, J_u, J_j, bias)
         else:
             P = self._pseudo_inverse(J_u)

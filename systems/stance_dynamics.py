@@ -242,9 +242,10 @@ class EdgeSupportInverseDynamics(Diagram):
         pitch, x = start["root_pitch"], start["root_x"]
         f0, f1 = tau0[pitch] + radius * tau0[x], tau1[pitch] + radius * tau1[x]
         s = -f0 / (f1 - f0)
-        torques = to_actuators.dot(np.array([tau0[i] + s * (tau1[i] - tau0[i]) for i in range(n)]))
+        # (to_actuators is a selection: one 1 per row)
+        torques = [tau0[i] + s * (tau1[i] - tau0[i]) for i in np.argmax(to_actuators, axis=1)]
         combine = builder.AddNamedSystem("edge_torques", SymbolicVectorSystem(
-            input=np.concatenate([tau0, tau1]), output=torques))
+            input=np.concatenate([tau0, tau1]), output=np.array(torques, dtype=object)))
         stack = builder.AddNamedSystem("both_passes", Multiplexer([n, n]))
         for k, source in enumerate((acceleration, shifted)):
             dynamics = builder.AddNamedSystem(f"inverse_dynamics_{k}", _inverse_dynamics(tree))

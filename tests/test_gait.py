@@ -6,6 +6,7 @@ import pytest
 from smclab.planning.exo.gait import GaitParameters, plan_gait
 from smclab.planning.exo.leg_ik import EXO7_LEG, planar_leg_fk
 from smclab.planning.exo.torso import TorsoTrajectory
+from smclab.systems.foot_contact import FLAT, HEEL, OFF, TOE
 
 EPS = 1e-7
 
@@ -54,7 +55,7 @@ def test_feet_flat_on_the_ground_in_stance(plan):
     t = np.linspace(0.0, plan.duration, 400)
     task, stance = plan.task(t), plan.stance(t)
     for k, side in enumerate(("left", "right")):
-        flat = stance[:, k]
+        flat = stance[:, k] == FLAT
         np.testing.assert_allclose(task[f"{side}_ankle"][flat, 1], EXO7_LEG.ankle_height)
         np.testing.assert_allclose(task[f"{side}_psi"][flat], 0.0)
     touching = np.column_stack([task[f"{s}_heel_on"] | task[f"{s}_toe_on"]
@@ -138,3 +139,48 @@ def test_hip_rises_over_single_support_and_is_smooth():
     np.testing.assert_allclose(v[:, 1], plan.hip_height(t)[1])
     with pytest.raises(ValueError, match="hip_rise"):
         GaitParameters(hip_rise=-0.01)
+
+
+def test_stance_codes_and_rolling_edges_match_the_plant(plan):
+    """Toe-off and heel strike: the plan's stance codes, and its joint references roll the
+    walker's own edge sphere (exo7.urdf) on the ground without slipping."""
+    from smclab.diagrams.robots.exo import HEEL_CENTRE, SPHERE_RADIUS, TOE_CENTRE
+    from smclab.models.plants import make_exo_plant
+
+    t = np.linspace(0.0, plan.duration, 2000)
+    stance, task = plan.stance(t), plan.task(t)
+    assert set(np.unique(stance)) == {OFF, FLAT, TOE, HEEL}
+    plant = make_exo_plant(0.0, ground=False)
+    context = plant.CreateDefaultContext()
+    q = plan.plant_motion(t)[0]
+    for k, side in enumerate(("left", "right")):
+        foot = plant.GetBodyByName(f"{side}_foot")
+        for code, centre, lever in ((TOE, TOE_CENTRE, EXO7_LEG.toe),
+                                    (HEEL, HEEL_CENTRE, -EXO7_LEG.heel)):
+            rows = np.flatnonzero(stance[:, k] == code)
+            assert rows.size > 10
+            for i in rows[::5]:
+                plant.SetPositions(context, q[i])
+                c = plant.EvalBodyPoseInWorld(context, foot) @ centre
+                psi = task[f"{side}_psi"][i]
+                np.testing.assert_allclose(c[2], SPHERE_RADIUS, atol=3e-5)
+                # Rolled from the flat pose: the centre moved -r psi from above the foothold's
+                # edge; the planned support point is its ground point.
+                foothold = min(plan.footholds[side], key=lambda x: abs(x + lever - c[0]))
+                np.testing.assert_allclose(c[0] + SPHERE_RADIUS * psi, foothold + lever,
+                                           atol=3e-5)
+                points = [p[0] for p in plan.support_points(t[i])]
+                assert min(abs(np.array(points) - c[0])) < 3e-5
+
+
+def test_one_foot_stays_flat_in_double_support():
+    """With the rolls split (the defaults), every DS sample has a flat foot."""
+    p = GaitParameters(steps=3, lift_off_angle=0.1, strike_angle=0.1)
+    plan = plan_gait(p)
+    t = np.linspace(p.start_hold, p.walking_time, 3000)
+    stance = plan.stance(t)
+    both = np.all(stance > 0, axis=1)
+    assert np.any(both & np.any(stance > FLAT, axis=1))
+    assert np.all(np.any(stance[both] == FLAT, axis=1))
+    with pytest.raises(ValueError, match="lift_roll"):
+        GaitParameters(lift_roll=0.0)

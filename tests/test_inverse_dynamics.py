@@ -216,3 +216,66 @@ def test_optimised_solve_equals_the_reference_in_3d():
                               reference_solve(model, x, a_star, stance),
                               model.solve(x, a_star, stance)):
             np.testing.assert_allclose(g, e, rtol=0, atol=1e-9, err_msg=name)
+
+
+def _rolling_constraint(plant, context, foot, centre, radius):
+    """``g(q) = [x_c - r pitch, z_c]`` of a sphere rolling on ``z = 0`` (constant while it
+    rolls), from the foot's pose alone."""
+    X = plant.EvalBodyPoseInWorld(context, plant.GetBodyByName(foot))
+    R = X.rotation().matrix()
+    c = X @ np.asarray(centre, float)
+    return np.array([c[0] - radius * np.arctan2(R[0, 2], R[0, 0]), c[2]])
+
+
+@pytest.mark.parametrize("stance", [[2, 0], [0, 3]])
+def test_edge_contact_against_finite_differences_and_forward_dynamics(stance):
+    """A foot alone on its toe (heel) edge: the constraint rows by finite differences of the
+    foot's pose, the forward dynamics under the model's torques solved as one KKT system, give
+    back ``a*``; the pitch is free, so the contact passes no moment (the rows are the force)."""
+    from smclab.diagrams.robots.exo import HEEL_CENTRE, SPHERE_RADIUS, TOE_CENTRE
+
+    model = get_robot("exo").nominal_model()
+    plant, context = model.plant, model.plant.CreateDefaultContext()
+    k = int(np.flatnonzero(stance)[0])
+    foot = ("left_foot", "right_foot")[k]
+    centre = TOE_CENTRE if stance[k] == 2 else HEEL_CENTRE
+    rng = np.random.default_rng(7 + stance[k])
+    B = plant.MakeActuationMatrix()
+    for _ in range(3):
+        q = np.concatenate([[0.1, 0.9, rng.uniform(-0.2, 0.2)], rng.uniform(-0.3, 0.6, 6)])
+        v, a_star = rng.normal(0, 1, 9), rng.normal(0, 3, 6)
+        tau, vdot, wrenches = model.solve(np.concatenate([q, v]), a_star, np.array(stance, float))
+
+        def g(qq):
+            plant.SetPositions(context, qq)
+            return _rolling_constraint(plant, context, foot, centre, SPHERE_RADIUS)
+
+        eps = 1e-5
+        J = np.column_stack([(g(q + eps * e) - g(q - eps * e)) / (2 * eps) for e in np.eye(9)])
+        bias = (g(q + 1e-4 * v) - 2 * g(q) + g(q - 1e-4 * v)) / 1e-8  # Jdot v (q' = v)
+        plant.SetPositionsAndVelocities(context, np.concatenate([q, v]))
+        M = plant.CalcMassMatrix(context)
+        h = plant.CalcBiasTerm(context) - plant.CalcGravityGeneralizedForces(context)
+        K = np.block([[M, -J.T], [J, np.zeros((2, 2))]])
+        solution = np.linalg.solve(K, np.concatenate([B @ tau - h, -bias]))
+        np.testing.assert_allclose(solution[3:9], a_star, atol=1e-5)
+        np.testing.assert_allclose(vdot, solution[:9], atol=1e-5)
+        # The model's wrench is that force (x, z), with no moment, at the sphere's ground point.
+        np.testing.assert_allclose(wrenches[[3, 5]], solution[9:], rtol=1e-5, atol=1e-3)
+        np.testing.assert_array_equal(wrenches[[0, 1, 2, 4]], 0.0)
+
+
+def test_edge_codes_are_checked():
+    from smclab.systems.foot_contact import FootContact, stance_code
+
+    with pytest.raises(ValueError, match="stance entry"):
+        stance_code(4.0)
+    with pytest.raises(ValueError, match="radius"):
+        FootContact("left_foot", [0, 0, 0], radius=-1.0)
+    with pytest.raises(ValueError, match="'toe'"):
+        FootContact("left_foot", [0, 0, 0], toe=[0, 0])
+    model = NominalModel(make_exo_plant(0.0, ground=False),
+                         contacts=[("left_foot", [0.078, 0, -0.06825])])
+    with pytest.raises(ValueError, match="no such edge"):
+        model(np.concatenate([model.plant.GetPositions(model.context), np.zeros(9)]),
+              np.zeros(6), np.array([2.0]))

@@ -163,3 +163,24 @@ def test_contact_gated_stance_follows_the_feet_on_the_ground():
     np.testing.assert_array_equal(stance_after(0.05), [0.0, 0.0])
     with pytest.raises(ValueError, match="stance_source"):
         build_closed_loop("exo", "smc", stance_source="sensed")
+
+
+def test_stance_gate_counts_what_each_stance_code_needs():
+    """Flat (1) needs heel and toe, an edge (2 toe, 3 heel) one contact; the Huang gait's
+    model follows the contacts by default, the flat gait's the plan."""
+    import pydrake.symbolic as sym
+
+    from smclab.diagrams import build_closed_loop
+    from smclab.diagrams.stance import _gate
+
+    plan, count = sym.Variable("plan"), sym.Variable("count")
+    expression = _gate(plan, count)
+    table = {(p, c): expression.Evaluate({plan: p, count: c})
+             for p in (0.0, 1.0, 2.0, 3.0) for c in (0.0, 1.0, 2.0)}
+    assert table == {(0.0, 0.0): 0, (0.0, 1.0): 0, (0.0, 2.0): 0,
+                     (1.0, 0.0): 0, (1.0, 1.0): 0, (1.0, 2.0): 1,
+                     (2.0, 0.0): 0, (2.0, 1.0): 2, (2.0, 2.0): 2,
+                     (3.0, 0.0): 0, (3.0, 1.0): 3, (3.0, 2.0): 3}
+    assert build_closed_loop("exo", "smc", scenario="huang", duration=1.0
+                             ).metadata["stance_source"] == "contact"
+    assert build_closed_loop("exo", "smc", duration=1.0).metadata["stance_source"] == "plan"

@@ -33,10 +33,12 @@ def _random_state(rng):
     return np.concatenate([q, rng.normal(0, 1, 9)])
 
 
-@pytest.mark.parametrize("stance", [[1, 0], [0, 1], [1, 1], [0, 0]])
+# Flat (1), toe (2) and heel (3) supports, alone (C++) and with the other foot (Python).
+@pytest.mark.parametrize("stance", [[1, 0], [0, 1], [1, 1], [0, 0], [2, 0], [0, 2], [3, 0],
+                                    [0, 3], [1, 2], [3, 1]])
 def test_feed_forward_equals_the_nominal_model(model, stance):
     feed_forward = StanceFeedForward(model)
-    rng = np.random.default_rng(sum(stance) + 2 * stance[0])
+    rng = np.random.default_rng(sum(stance) + 4 * stance[0])
     for _ in range(10):
         x, a = _random_state(rng), rng.normal(0, 3, 6)
         tau = _eval(feed_forward, plant_state=x, desired_acceleration=a,
