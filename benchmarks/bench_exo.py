@@ -10,7 +10,7 @@ what the C++ contact simulation alone costs.
 Usage::
 
     python benchmarks/bench_exo.py [--controller pd|smc|astsmc] [--model-mass-error 0.2]
-                                   [--duration 10] [--repeats 1] [--quick]
+                                   [--scenario huang] [--duration 10] [--repeats 1] [--quick]
 """
 
 import argparse
@@ -27,11 +27,13 @@ from smclab.models.plants import make_exo_plant
 EXO = get_robot("exo")
 
 
-def time_walk(duration, plan_duration, controller="pd", model_mass_error=0.0, backend=None):
+def time_walk(duration, plan_duration, controller="pd", model_mass_error=0.0, backend=None,
+              scenario=None):
     """Wall seconds of the closed-loop walk with its ZMP and CoP (building excluded), whether
     it stayed up, and its plan."""
     loop = build_closed_loop("exo", controller, duration=plan_duration, log_balance=True,
-                             model_mass_error=model_mass_error, backend=backend)
+                             model_mass_error=model_mass_error, backend=backend,
+                             scenario=scenario)
     context = loop.diagram.CreateDefaultContext()
     plant_context = loop.plant.GetMyContextFromRoot(context)
     loop.robot.set_initial_state(loop.plant, plant_context, loop.plan, loop.terrain)
@@ -57,6 +59,8 @@ def main(argv=None):
     parser.add_argument("--controller", default="pd", help="any registered law (default pd)")
     parser.add_argument("--model-mass-error", type=float, default=0.0,
                         help="the law's model this much heavier (0.2: +20 %%)")
+    parser.add_argument("--scenario", default=None, help="the exo's scenario (default: the "
+                        "flat gait; huang: heel strike and toe-off)")
     parser.add_argument("--duration", type=float, default=10.0)
     parser.add_argument("--repeats", type=int, default=1)
     parser.add_argument("--quick", action="store_true", help="2 s, 1 repeat (a CI smoke run)")
@@ -67,11 +71,11 @@ def main(argv=None):
     for _ in range(args.repeats):
         # The plan of a walk of at least 10 s, so a short run times walking, not stopping.
         wall, up, plan = time_walk(args.duration, max(args.duration, 10.0), args.controller,
-                                   args.model_mass_error)
+                                   args.model_mass_error, scenario=args.scenario)
         walks.append(wall)
         upright &= bool(up)
         wall, up, _ = time_walk(args.duration, max(args.duration, 10.0), args.controller,
-                                args.model_mass_error, "python")
+                                args.model_mass_error, "python", args.scenario)
         python.append(wall)
         upright &= bool(up)
         bare.append(time_plant_only(args.duration, plan))

@@ -2,12 +2,13 @@
 
 The stance-constrained model holds every stance foot fixed. When the walker lags its plan, a
 foot the plan puts down can still be in the air, or rock on its heel or toe; holding it
-"fixed" asks for torques of thousands of N m (measured on the exo at 30 % disturbance, model
-20 % heavier: peaks of 17 kN m under SMC, 15 kN m under ASTSMC). Gating the plan by the
-measured contacts (a foot counts only while flat: heel and toe both touching) removes that
-case: SMC's peak fell to 441 N m and it still walked the 10 s; ASTSMC's peak fell to 390 N m
-but it fell at 4.1 s (it walked the 10 s on the plan's stance). Gated by any contact (heel or
-toe alone counting) the peaks stayed above 12 kN m.
+"fixed" asks for torques of thousands of N m (measured on the exo's flat gait at 30 %
+disturbance, model 20 % heavier: peaks of 17 kN m under SMC, 15 kN m under ASTSMC). Gating the
+plan by the measured contacts (a foot counts only while flat: heel and toe both touching;
+counted then from the contact results) removes that case: SMC's peak fell to 441 N m and it
+still walked the 10 s; ASTSMC's peak fell to 390 N m but it fell at 4.1 s (it walked the 10 s
+on the plan's stance). Gated by any contact (heel or toe alone counting) the peaks stayed above
+12 kN m.
 
 With heel strike and toe-off (stance codes of :mod:`smclab.systems.foot_contact`) a foot the
 plan puts on an edge counts with one contact. On the exo's spheres the contacts are read from

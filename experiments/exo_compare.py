@@ -1,6 +1,9 @@
 """The exo paper's comparison (seed 000, section 4): boundary-layer SMC vs adaptive
 super-twisting, under disturbances of 0-30 % with the controllers' model 20 % heavier.
 
+It runs on the gait of the paper's Fig. 1 by default (the exo's ``huang`` scenario: heel strike,
+toe-off, a hip that rises and falls); ``gait="flat"`` is the flat-footed, crouched gait.
+
 Measures per law and disturbance level: the RMS tracking error over the six joints, the
 chattering index, the minimum margin of the measured ZMP to the measured support polygon, and
 whether (when) it fell. Figures like the paper's: control signals (Fig. 2), the ZMP against
@@ -14,13 +17,15 @@ from smclab.analysis.plots import save_figure, subplots
 from smclab.analysis.walk import support_extent, zmp_margin
 from smclab.diagrams import run
 
-__all__ = ["LAWS", "MODEL_MASS_ERROR", "compare", "comparison_markdown", "overall_rms"]
+__all__ = ["GAITS", "LAWS", "MODEL_MASS_ERROR", "compare", "comparison_markdown", "overall_rms"]
 
 #: The laws compared: the paper's two, and the nominal-model PD baseline.
 LAWS = ("smc", "astsmc", "pd")
 #: The controllers' model error in the comparison: every segment 20 % heavier than the plant.
 MODEL_MASS_ERROR = 0.2
 LABELS = {"smc": "SMC (boundary layer)", "astsmc": "ASTSMC", "pd": "PD + model"}
+#: The gaits: name -> the exo's scenario. The first is the default.
+GAITS = {"huang": "huang", "flat": None}
 
 
 def overall_rms(result):
@@ -29,18 +34,23 @@ def overall_rms(result):
 
 
 def compare(out_dir, *, duration=10.0, levels=(0.0, 10.0, 20.0, 30.0), laws=LAWS,
-            model_mass_error=MODEL_MASS_ERROR, seed=0, progress=None):
-    """Walk every law at every level; return ``(rows, runs)``.
+            model_mass_error=MODEL_MASS_ERROR, seed=0, gait="huang", progress=None):
+    """Walk every law at every level on ``gait`` (a key of :data:`GAITS`); return
+    ``(rows, runs)``.
 
     ``rows`` is a list of dicts (law, level, rms, rms per joint, chattering, zmp_margin_min,
-    fell, fall_time); ``runs`` maps ``(law, level)`` to the ``RunResult`` of the lowest and
-    highest levels (for the figures). Each run is saved as ``out_dir/LAW_dLEVEL/run.npz``.
+    peak torque, fell, fall_time); ``runs`` maps ``(law, level)`` to the ``RunResult`` of the
+    lowest and highest levels (for the figures). Each run is saved as
+    ``out_dir/LAW_dLEVEL/run.npz``.
     """
+    if gait not in GAITS:
+        raise ValueError(f"gait must be one of {', '.join(GAITS)}, got {gait!r}")
     rows, runs = [], {}
     for law in laws:
         for level in levels:
             result = run("exo", law, duration=duration, disturbance=level, seed=seed,
-                         model_mass_error=model_mass_error, progress=progress)
+                         scenario=GAITS[gait], model_mass_error=model_mass_error,
+                         progress=progress)
             folder = out_dir / f"{law}_d{level:g}"
             folder.mkdir(parents=True, exist_ok=True)
             result.save(folder / "run.npz")
@@ -52,6 +62,7 @@ def compare(out_dir, *, duration=10.0, levels=(0.0, 10.0, 20.0, 30.0), laws=LAWS
                                        np.sqrt(np.mean(result.error ** 2, axis=0)).tolist())),
                 "chattering": chattering_index(result),
                 "zmp_margin_min": float(finite.min()) if finite.size else float("nan"),
+                "peak_torque": float(np.abs(result.control).max()),
                 "fell": bool(result.fell), "fall_time": float(result.fall_time),
                 "walked": float(result.time[-1])})
             if level in (min(levels), max(levels)):
@@ -117,23 +128,56 @@ def plot_rms(rows, path):
     return save_figure(fig, path)
 
 
-def comparison_markdown(rows, out_dir, *, duration, model_mass_error=MODEL_MASS_ERROR):
+def comparison_markdown(rows, out_dir, *, duration, model_mass_error=MODEL_MASS_ERROR,
+                        gait="huang"):
     """The comparison's table and figures (written into ``out_dir``) as Markdown."""
+    shape = ("Huang gait (heel strike, toe-off)" if gait == "huang"
+             else "flat-footed gait")
     lines = [
-        f"### SMC vs ASTSMC (exo paper section 4), {duration:g} s walks, controller model "
-        f"{100 * model_mass_error:g} % heavier than the plant",
+        f"### SMC vs ASTSMC (exo paper section 4), {shape}, {duration:g} s walks, controller "
+        f"model {100 * model_mass_error:g} % heavier than the plant",
         "",
         "| law | disturbance | RMS error (rad) | chattering (N m/s) | min ZMP margin (mm) | "
-        "fell |",
-        "|---|---|---|---|---|---|",
+        "peak torque (N m) | fell |",
+        "|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         fell = f"at {r['fall_time']:.2f} s" if r["fell"] else "no"
         lines.append(f"| {r['law']} | {r['level']:g} % | {r['rms']:.4f} | "
-                     f"{r['chattering']:.0f} | {1e3 * r['zmp_margin_min']:.1f} | {fell} |")
+                     f"{r['chattering']:.0f} | {1e3 * r['zmp_margin_min']:.1f} | "
+                     f"{r['peak_torque']:.0f} | {fell} |")
     lines += ["", "RMS over every sample and the six joints; chattering is the control's "
               "total variation per second summed over joints; the margin is the signed "
               "distance of the measured ZMP to the hull of the soles in contact (negative: "
               "outside), subsampled every 10 ms. A fallen run's numbers cover the time it "
               "walked.", ""]
     return lines
+
+
+def main(argv=None):
+    """``python -m smclab.experiments.exo_compare [--gait huang|flat] --out DIR``: the table
+    (``DIR/table.md``) and Figs. 2-4 of one gait."""
+    import argparse
+    import pathlib
+
+    parser = argparse.ArgumentParser(prog="python -m smclab.experiments.exo_compare",
+                                     description=main.__doc__)
+    parser.add_argument("--gait", choices=tuple(GAITS), default="huang")
+    parser.add_argument("--duration", type=float, default=10.0)
+    parser.add_argument("--out", type=pathlib.Path, required=True)
+    args = parser.parse_args(argv)
+    if not (np.isfinite(args.duration) and args.duration > 0):
+        parser.error(f"--duration must be > 0, got {args.duration!r}")
+    args.out.mkdir(parents=True, exist_ok=True)
+    rows, runs = compare(args.out, duration=args.duration, gait=args.gait, progress=False)
+    top = max(r["level"] for r in rows)
+    plot_controls(runs, top, args.out / f"controls_d{top:g}.png")
+    plot_zmp(runs, top, args.out / f"zmp_d{top:g}.png")
+    plot_rms(rows, args.out / "rms.png")
+    text = "\n".join(comparison_markdown(rows, args.out, duration=args.duration, gait=args.gait))
+    (args.out / "table.md").write_text(text + "\n")
+    print(text)
+
+
+if __name__ == "__main__":
+    main()

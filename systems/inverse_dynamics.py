@@ -263,7 +263,8 @@ class NominalModel:
         tau : ndarray (num_actuators,)
         vdot : ndarray (nv,)
         wrenches : ndarray (6 per stance foot: torque then force, world frame, at the contact
-            frame's origin; for a planar model the out-of-plane entries are zero)
+            frame's origin, for a foot on an edge at the sphere's ground point, where it has
+            no torque; for a planar model the out-of-plane entries are zero)
         """
         return self._solve(plant_state, a_star, stance, True)
 

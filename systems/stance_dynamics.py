@@ -30,16 +30,6 @@ import functools
 
 import numpy as np
 import pydrake.symbolic as sym
-from pydrake.math import RigidTransform
-from pydrake.multibody.plant import MultibodyPlant
-from pydrake.multibody.tree import (
-    BodyIndex,
-    FixedOffsetFrame,
-    PrismaticJoint,
-    RevoluteJoint,
-    SpatialInertia,
-)
-from pydrake.systems.controllers import InverseDynamics
 from pydrake.systems.framework import BasicVector, Diagram, DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import (
     Adder,
@@ -50,116 +40,10 @@ from pydrake.systems.primitives import (
 )
 
 from smclab.systems.foot_contact import FLAT
+from smclab.systems.rerooted_tree import inverse_dynamics, rerooted_plant, tree_maps
 
 __all__ = ["EdgeSupportInverseDynamics", "SingleSupportInverseDynamics", "StanceFeedForward",
            "rerooted_plant"]
-
-
-def _path_to_root(plant, body):
-    """Joints from the world to ``body``, root first."""
-    path = []
-    while body.index() != plant.world_body().index():
-        joint = next(plant.get_joint(j) for j in plant.GetJointIndices()
-                     if plant.get_joint(j).child_body().index() == body.index())
-        path.append(joint)
-        body = joint.parent_body()
-    return path[::-1]
-
-
-def rerooted_plant(plant, foot, contact_offset):
-    """A continuous copy of the planar walker ``plant`` rooted at ``foot``'s contact frame.
-
-    Same bodies (inertias at the default context), a root chain world -> prismatic x ->
-    prismatic z -> revolute pitch (about y) -> ``foot`` at ``contact_offset`` (in the foot
-    frame), the joints between the foot and the floating base reversed, the others as they are,
-    every leg joint actuated under its own name.
-
-    Raises
-    ------
-    ValueError
-        For a joint between the feet and the trunk that is not revolute.
-    """
-    context = plant.CreateDefaultContext()
-    tree = MultibodyPlant(0.0)
-    massless = SpatialInertia.Zero()
-    bodies = {}
-    for index in range(plant.num_bodies()):
-        body = plant.get_body(BodyIndex(index))
-        if body.index() == plant.world_body().index():
-            continue
-        inertia = body.CalcSpatialInertiaInBodyFrame(context)
-        if inertia.get_mass() > 0:
-            bodies[body.name()] = tree.AddRigidBody(body.name(), inertia)
-    slider_x = tree.AddRigidBody("root_x", massless)
-    slider_z = tree.AddRigidBody("root_z", massless)
-    tree.AddJoint(PrismaticJoint("root_x", tree.world_frame(), slider_x.body_frame(),
-                                 [1.0, 0.0, 0.0]))
-    tree.AddJoint(PrismaticJoint("root_z", slider_x.body_frame(), slider_z.body_frame(),
-                                 [0.0, 0.0, 1.0]))
-    contact = tree.AddFrame(FixedOffsetFrame("stance_contact", bodies[foot].body_frame(),
-                                             RigidTransform(np.asarray(contact_offset, float))))
-    tree.AddJoint(RevoluteJoint("root_pitch", slider_z.body_frame(), contact, [0.0, 1.0, 0.0]))
-    reversed_ = {int(j.index()) for j in _path_to_root(plant, plant.GetBodyByName(foot))}
-    for index in plant.GetJointIndices():
-        joint = plant.get_joint(index)
-        child, parent = joint.child_body().name(), joint.parent_body().name()
-        if child not in bodies or parent not in bodies:
-            continue  # the floating base's chain, replaced by the root chain
-        if not isinstance(joint, RevoluteJoint):
-            raise ValueError(f"joint {joint.name()!r} is {joint.type_name()}, not revolute")
-        X_PF = joint.frame_on_parent().GetFixedPoseInBodyFrame()
-        X_CM = joint.frame_on_child().GetFixedPoseInBodyFrame()
-        axis = joint.revolute_axis()
-        if int(index) in reversed_:  # X_MF(q) = X_FM(q)^-1 = rotation by q about -axis
-            parent, child, X_PF, X_CM, axis = child, parent, X_CM, X_PF, -axis
-        on_parent = tree.AddFrame(FixedOffsetFrame(f"{joint.name()}_on_{parent}",
-                                                   bodies[parent].body_frame(), X_PF))
-        on_child = tree.AddFrame(FixedOffsetFrame(f"{joint.name()}_on_{child}",
-                                                  bodies[child].body_frame(), X_CM))
-        new = tree.AddJoint(RevoluteJoint(joint.name(), on_parent, on_child, axis))
-        tree.AddJointActuator(joint.name(), new)
-    tree.mutable_gravity_field().set_gravity_vector(plant.gravity_field().gravity_vector())
-    tree.Finalize()
-    return tree
-
-
-def _state_map(plant, tree, foot):
-    """``S`` with ``x_tree = S x`` (root position and translational velocity zero), found by
-    unit steps (the map is linear) and checked at random states."""
-    context, tree_context = plant.CreateDefaultContext(), tree.CreateDefaultContext()
-    nq, nv = plant.num_positions(), plant.num_velocities()
-    frame = plant.GetBodyByName(foot).body_frame()
-    pitch = tree.GetJointByName("root_pitch")
-    S = np.zeros((tree.num_positions() + tree.num_velocities(), nq + nv))
-    for name in (tree.get_joint(j).name() for j in tree.GetJointIndices()):
-        if name.startswith("root_"):
-            continue
-        joint, mine = plant.GetJointByName(name), tree.GetJointByName(name)
-        S[mine.position_start(), joint.position_start()] = 1.0
-        S[tree.num_positions() + mine.velocity_start(), nq + joint.velocity_start()] = 1.0
-
-    def foot_pitch(q):
-        plant.SetPositions(context, q)
-        R = plant.CalcRelativeTransform(context, plant.world_frame(), frame).rotation().matrix()
-        return np.arctan2(R[0, 2], R[0, 0])
-
-    q0 = plant.GetPositions(context)
-    base = foot_pitch(q0)
-    # Unit steps: a pitch-axis joint moves the foot's pitch by +-1 rad, any other by 0.
-    gains = np.round([foot_pitch(q0 + step) - base for step in np.eye(nq)], 9)
-    S[pitch.position_start(), :nq] = gains
-    S[tree.num_positions() + pitch.velocity_start(), nq:] = gains
-    rng = np.random.default_rng(1)
-    for _ in range(3):
-        q = q0 + rng.uniform(-0.4, 0.4, nq)
-        tree.SetPositions(tree_context, S[:tree.num_positions(), :nq] @ q)
-        R = tree.CalcRelativeTransform(tree_context, tree.world_frame(),
-                                       tree.GetBodyByName(foot).body_frame()).rotation().matrix()
-        if not np.isclose(np.arctan2(R[0, 2], R[0, 0]), foot_pitch(q), atol=1e-9):
-            raise ValueError("the stance foot's pitch is not a signed sum of the positions "
-                             "(a joint axis off y?)")
-    return S
-
 
 class SingleSupportInverseDynamics(Diagram):
     """``tau_hat`` with ``foot`` held on the ground, in C++ (see the module docstring).
@@ -181,9 +65,9 @@ class SingleSupportInverseDynamics(Diagram):
     def __init__(self, plant, foot, contact_offset):
         super().__init__()
         builder = DiagramBuilder()
-        self.tree, state, acceleration, to_actuators = _tree_maps(builder, plant, foot,
+        self.tree, state, acceleration, to_actuators = tree_maps(builder, plant, foot,
                                                                    contact_offset)
-        dynamics = builder.AddNamedSystem("inverse_dynamics", _inverse_dynamics(self.tree))
+        dynamics = builder.AddNamedSystem("inverse_dynamics", inverse_dynamics(self.tree))
         torque = builder.AddNamedSystem("to_actuators", MatrixGain(to_actuators))
         builder.Connect(state.get_output_port(), dynamics.get_input_port_estimated_state())
         builder.Connect(acceleration.get_output_port(),
@@ -193,26 +77,6 @@ class SingleSupportInverseDynamics(Diagram):
         builder.ExportInput(acceleration.get_input_port(), "desired_acceleration")
         builder.ExportOutput(torque.get_output_port(), "tau")
         builder.BuildInto(self)
-
-
-def _inverse_dynamics(tree):
-    return InverseDynamics(tree, InverseDynamics.InverseDynamicsMode.kInverseDynamics)
-
-
-def _tree_maps(builder, plant, foot, contact_offset):
-    """The re-rooted tree and, added to ``builder``, the gains from the walker's state and
-    ``a*`` to the tree's; also the matrix from the tree's generalized forces to the walker's
-    actuators."""
-    tree = rerooted_plant(plant, foot, contact_offset)
-    B_tree = tree.MakeActuationMatrix()
-    # Walker actuator k -> the tree's actuator of the same joint.
-    to_tree = np.zeros((tree.num_actuators(), plant.num_actuators()))
-    for k, a in enumerate(plant.GetJointActuatorIndices()):
-        name = plant.get_joint_actuator(a).joint().name()
-        to_tree[int(tree.GetJointActuatorByName(name).index()), k] = 1.0
-    state = builder.AddNamedSystem("to_tree_state", MatrixGain(_state_map(plant, tree, foot)))
-    acceleration = builder.AddNamedSystem("to_tree_acceleration", MatrixGain(B_tree @ to_tree))
-    return tree, state, acceleration, to_tree.T @ B_tree.T
 
 
 class EdgeSupportInverseDynamics(Diagram):
@@ -225,7 +89,7 @@ class EdgeSupportInverseDynamics(Diagram):
     def __init__(self, plant, foot, centre, radius):
         super().__init__()
         builder = DiagramBuilder()
-        self.tree, state, acceleration, to_actuators = _tree_maps(builder, plant, foot, centre)
+        self.tree, state, acceleration, to_actuators = tree_maps(builder, plant, foot, centre)
         tree = self.tree
         start = {name: tree.GetJointByName(name).velocity_start()
                  for name in ("root_x", "root_z", "root_pitch")}
@@ -248,7 +112,7 @@ class EdgeSupportInverseDynamics(Diagram):
             input=np.concatenate([tau0, tau1]), output=np.array(torques, dtype=object)))
         stack = builder.AddNamedSystem("both_passes", Multiplexer([n, n]))
         for k, source in enumerate((acceleration, shifted)):
-            dynamics = builder.AddNamedSystem(f"inverse_dynamics_{k}", _inverse_dynamics(tree))
+            dynamics = builder.AddNamedSystem(f"inverse_dynamics_{k}", inverse_dynamics(tree))
             builder.Connect(state.get_output_port(), dynamics.get_input_port_estimated_state())
             builder.Connect(source.get_output_port(),
                             dynamics.get_input_port_desired_acceleration())

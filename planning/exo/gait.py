@@ -15,6 +15,16 @@ hip follows one clamped C2 cubic spline through its knots. The joint references 
 planar leg IK (:mod:`smclab.planning.exo.leg_ik`) sampled on a fine grid, with velocities from
 the IK's derivative, as a cubic Hermite ``PiecewisePolynomial``.
 
+A foot on its toe or heel rolls on that edge's contact sphere (``LegGeometry.edge_radius``)
+without slipping, as the walker's own spheres do, and the plan's stance codes
+(:mod:`smclab.systems.foot_contact`: 0 air, 1 flat, 2 toe, 3 heel) say so. Huang et al. roll the
+rear foot onto its toe and the front foot down from its heel over the whole DS; then the support
+polygon is only the gap between the rear toe and the front heel (64 mm at ``D = 0.3 m``) while
+the planned ZMP sweeps 0.32 m across it (measured: the planned ZMP 189 mm outside it at
+``q_b = q_f = 0.1 rad``). Here the front foot comes down in the DS's first half and the rear foot
+rolls onto its toe in its second (``strike_roll = lift_roll = 0.5``, ours), so one foot is always
+flat: the planned ZMP's worst margin becomes -21 mm, for one sample at the hand-over.
+
 The walk starts and ends at rest in a staggered stance (right foot behind): ``start_hold``
 seconds standing, an ``initial_shift`` DS that moves the hip over the left foot, ``steps`` steps,
 a ``final_shift`` DS that brings the hip between the feet, then standing until ``duration``.
