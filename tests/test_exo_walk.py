@@ -95,8 +95,23 @@ def test_huang_scenario_plans_heel_strike_and_a_rising_hip():
     gait = loop.metadata["gait"]
     assert gait["strike_angle"] == HUANG_GAIT["strike_angle"] > 0
     assert gait["hip_rise"] == HUANG_GAIT["hip_rise"] > 0
+    assert gait["lift_off_angle"] == HUANG_GAIT["lift_off_angle"] > 0
     plan = loop.plan.source
     middle = plan.single_support_starts[0] + 0.5 * plan.parameters.single_support
     assert plan.hip([middle])[0][0, 1] == pytest.approx(gait["hip_height"] + gait["hip_rise"])
     # The default stays the flat-footed, crouched gait.
     assert build_closed_loop("exo", "pd", duration=4.0).metadata["gait"]["hip_rise"] == 0.0
+
+
+def test_huang_gait_walks_through_its_toe_offs_with_bounded_torques():
+    """End to end: the PD (model 20 % heavier) walks 4 s of the Huang gait, two toe-offs and
+    heel strikes, with its model on the edges; on the plan's stance alone it peaked at 11.9 kN m
+    in a 10 s walk."""
+    from smclab.diagrams import run
+
+    result = run("exo", "pd", duration=4.0, scenario="huang", model_mass_error=0.2,
+                 progress=False)
+    assert not result.fell
+    assert {2.0, 3.0} <= set(np.unique(result.stance))  # toe and heel supports in the log
+    assert np.abs(result.control).max() < 1000.0
+    assert result.plant_q[-1, 0] - result.plant_q[0, 0] > 0.5
