@@ -35,20 +35,20 @@ def _path_to_root(plant, body):
     return path[::-1]
 
 
-def rerooted_plant(plant, foot, contact_offset):
+def rerooted_plant(plant, foot, contact_offset, context=None):
     """A continuous copy of the planar walker ``plant`` rooted at ``foot``'s contact frame.
 
-    Same bodies (inertias at the default context), a root chain world -> prismatic x ->
-    prismatic z -> revolute pitch (about y) -> ``foot`` at ``contact_offset`` (in the foot
-    frame), the joints between the foot and the floating base reversed, the others as they are,
-    every leg joint actuated under its own name.
+    Same bodies (inertias in ``context``, default the plant's default context), a root chain
+    world -> prismatic x -> prismatic z -> revolute pitch (about y) -> ``foot`` at
+    ``contact_offset`` (in the foot frame), the joints between the foot and the floating base
+    reversed, the others as they are, every leg joint actuated under its own name.
 
     Raises
     ------
     ValueError
         For a joint between the feet and the trunk that is not revolute.
     """
-    context = plant.CreateDefaultContext()
+    context = plant.CreateDefaultContext() if context is None else context
     tree = MultibodyPlant(0.0)
     massless = SpatialInertia.Zero()
     bodies = {}
@@ -135,11 +135,11 @@ def inverse_dynamics(tree):
     return InverseDynamics(tree, InverseDynamics.InverseDynamicsMode.kInverseDynamics)
 
 
-def tree_maps(builder, plant, foot, contact_offset):
+def tree_maps(builder, plant, foot, contact_offset, context=None):
     """The re-rooted tree and, added to ``builder``, the gains from the walker's state and
     ``a*`` to the tree's; also the matrix from the tree's generalized forces to the walker's
     actuators."""
-    tree = rerooted_plant(plant, foot, contact_offset)
+    tree = rerooted_plant(plant, foot, contact_offset, context)
     B_tree = tree.MakeActuationMatrix()
     # Walker actuator k -> the tree's actuator of the same joint.
     to_tree = np.zeros((tree.num_actuators(), plant.num_actuators()))

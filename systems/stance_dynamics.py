@@ -60,13 +60,16 @@ class SingleSupportInverseDynamics(Diagram):
         The stance foot's body.
     contact_offset : array_like
         Its contact frame's origin in the foot frame (as ``NominalModel``'s contacts).
+    context : Context, optional
+        ``plant``'s context whose body inertias the tree takes (a model's own, e.g. with
+        its masses scaled); default ``plant``'s default context.
     """
 
-    def __init__(self, plant, foot, contact_offset):
+    def __init__(self, plant, foot, contact_offset, context=None):
         super().__init__()
         builder = DiagramBuilder()
         self.tree, state, acceleration, to_actuators = tree_maps(builder, plant, foot,
-                                                                   contact_offset)
+                                                                   contact_offset, context)
         dynamics = builder.AddNamedSystem("inverse_dynamics", inverse_dynamics(self.tree))
         torque = builder.AddNamedSystem("to_actuators", MatrixGain(to_actuators))
         builder.Connect(state.get_output_port(), dynamics.get_input_port_estimated_state())
@@ -83,13 +86,14 @@ class EdgeSupportInverseDynamics(Diagram):
     """``tau_hat`` with ``foot`` alone on the ground, rolling on the edge sphere at ``centre``
     (radius ``radius``, in the foot frame), its pitch free; in C++ (module docstring).
 
-    Ports as :class:`SingleSupportInverseDynamics`'s.
+    Ports and ``context`` as :class:`SingleSupportInverseDynamics`'s.
     """
 
-    def __init__(self, plant, foot, centre, radius):
+    def __init__(self, plant, foot, centre, radius, context=None):
         super().__init__()
         builder = DiagramBuilder()
-        self.tree, state, acceleration, to_actuators = tree_maps(builder, plant, foot, centre)
+        self.tree, state, acceleration, to_actuators = tree_maps(builder, plant, foot, centre,
+                                                                   context)
         tree = self.tree
         start = {name: tree.GetJointByName(name).velocity_start()
                  for name in ("root_x", "root_z", "root_pitch")}
@@ -129,10 +133,12 @@ def _single_supports(model):
     supports = {}
     for k, contact in enumerate(model.contacts):
         supports[(k, FLAT)] = (f"tau_{k}", functools.partial(
-            SingleSupportInverseDynamics, model.plant, contact.body, contact.point(FLAT)))
+            SingleSupportInverseDynamics, model.plant, contact.body, contact.point(FLAT),
+            model.context))
         for code, (_, centre, radius) in model._edges[k].items():
             supports[(k, code)] = (f"tau_{k}_{code}", functools.partial(
-                EdgeSupportInverseDynamics, model.plant, contact.body, centre.ravel(), radius))
+                EdgeSupportInverseDynamics, model.plant, contact.body, centre.ravel(), radius,
+                model.context))
     return supports
 
 

@@ -90,3 +90,17 @@ def test_refuses_a_walker_it_does_not_cover(model):
         "nao_v5")) if "ankle" in nao.get_body(i).name().lower())
     with pytest.raises(ValueError, match="not revolute"):  # the NAO welds its head
         SingleSupportInverseDynamics(nao, foot, [0.0, 0.0, 0.0])
+
+
+def test_feed_forward_takes_the_models_scaled_masses():
+    """A model 20 % heavier (its own context): the C++ single supports, flat and on an edge,
+    use those masses too."""
+    heavy = EXO.nominal_model().scale_masses(1.2)
+    feed_forward = StanceFeedForward(heavy)
+    rng = np.random.default_rng(11)
+    for stance in ([1.0, 0.0], [0.0, 2.0]):
+        x, a = _random_state(rng), rng.normal(0, 3, 6)
+        tau = _eval(feed_forward, plant_state=x, desired_acceleration=a,
+                    stance=np.array(stance))
+        np.testing.assert_allclose(tau, heavy(x, a, np.array(stance)), rtol=1e-12, atol=1e-9)
+        assert np.abs(tau - EXO.nominal_model()(x, a, np.array(stance))).max() > 1.0
