@@ -15,9 +15,10 @@ plan puts on an edge counts with one contact. On the exo's spheres the contacts 
 the plant's state (a sphere centre less than its radius above the ground) by one C++
 ``SymbolicVectorSystem``; a sphere counts once it carries about 50 N (:data:`LOADED`).
 Taking a planned-flat foot on one loaded sphere as on that edge instead of in the air diverged
-(Huang gait, model +20 %: PD past 3e4 N m at 2.55 s, SMC at 4.35 s; ASTSMC fell at 2.0 s with
-a 19.8 kN m peak): its ankle feed-forward then jumps between the flat foot's and the free
-edge's from one tick to the next as the sphere makes and breaks contact.
+(Huang gait, model +20 %, measured while the C++ single support still had the plant's masses:
+PD past 3e4 N m at 2.55 s, SMC at 4.35 s; ASTSMC fell at 2.0 s with a 19.8 kN m peak): its
+ankle feed-forward then jumps between the flat foot's and the free edge's from one tick to the
+next as the sphere makes and breaks contact.
 """
 
 import numpy as np

@@ -1,8 +1,8 @@
 """The exo paper's comparison (seed 000, section 4): boundary-layer SMC vs adaptive
 super-twisting, under disturbances of 0-30 % with the controllers' model 20 % heavier.
 
-It runs on the gait of the paper's Fig. 1 by default (the exo's ``huang`` scenario: heel strike,
-toe-off, a hip that rises and falls); ``gait="flat"`` is the flat-footed, crouched gait.
+It runs on the flat-footed, crouched gait by default; ``gait="huang"`` is the gait of the
+paper's Fig. 1 (the exo's ``huang`` scenario: heel strike, toe-off, a hip that rises and falls).
 
 Measures per law and disturbance level: the RMS tracking error over the six joints, the
 chattering index, the minimum margin of the measured ZMP to the measured support polygon, and
@@ -15,7 +15,7 @@ import numpy as np
 from smclab.analysis.metrics import chattering_index
 from smclab.analysis.plots import save_figure, subplots
 from smclab.analysis.walk import support_extent, zmp_margin
-from smclab.diagrams import run
+from smclab.diagrams import SimulationDiverged, run
 
 __all__ = ["GAITS", "LAWS", "MODEL_MASS_ERROR", "compare", "comparison_markdown", "overall_rms"]
 
@@ -24,8 +24,10 @@ LAWS = ("smc", "astsmc", "pd")
 #: The controllers' model error in the comparison: every segment 20 % heavier than the plant.
 MODEL_MASS_ERROR = 0.2
 LABELS = {"smc": "SMC (boundary layer)", "astsmc": "ASTSMC", "pd": "PD + model"}
-#: The gaits: name -> the exo's scenario. The first is the default.
-GAITS = {"huang": "huang", "flat": None}
+#: The gaits: name -> the exo's scenario. The first is the default: the flat-footed gait, because
+#: on the Huang gait (toe-off 0.1 rad) not every law walks the 10 s at 0 % and 30 % with the model
+#: 20 % heavier (issue 9's condition for making it the default).
+GAITS = {"flat": None, "huang": "huang"}
 
 
 def overall_rms(result):
@@ -34,12 +36,13 @@ def overall_rms(result):
 
 
 def compare(out_dir, *, duration=10.0, levels=(0.0, 10.0, 20.0, 30.0), laws=LAWS,
-            model_mass_error=MODEL_MASS_ERROR, seed=0, gait="huang", progress=None):
+            model_mass_error=MODEL_MASS_ERROR, seed=0, gait="flat", progress=None):
     """Walk every law at every level on ``gait`` (a key of :data:`GAITS`); return
     ``(rows, runs)``.
 
     ``rows`` is a list of dicts (law, level, rms, rms per joint, chattering, zmp_margin_min,
-    peak torque, fell, fall_time); ``runs`` maps ``(law, level)`` to the ``RunResult`` of the
+    peak torque, fell, fall_time, diverged: a diverged run counts as a fall at the time it
+    diverged); ``runs`` maps ``(law, level)`` to the ``RunResult`` of the
     lowest and highest levels (for the figures). Each run is saved as
     ``out_dir/LAW_dLEVEL/run.npz``.
     """
@@ -48,9 +51,13 @@ def compare(out_dir, *, duration=10.0, levels=(0.0, 10.0, 20.0, 30.0), laws=LAWS
     rows, runs = [], {}
     for law in laws:
         for level in levels:
-            result = run("exo", law, duration=duration, disturbance=level, seed=seed,
-                         scenario=GAITS[gait], model_mass_error=model_mass_error,
-                         progress=progress)
+            try:
+                result = run("exo", law, duration=duration, disturbance=level, seed=seed,
+                             scenario=GAITS[gait], model_mass_error=model_mass_error,
+                             progress=progress)
+                diverged = None
+            except SimulationDiverged as error:  # counted as a fall, at the divergence
+                result, diverged = error.result, float(error.time)
             folder = out_dir / f"{law}_d{level:g}"
             folder.mkdir(parents=True, exist_ok=True)
             result.save(folder / "run.npz")
@@ -63,7 +70,9 @@ def compare(out_dir, *, duration=10.0, levels=(0.0, 10.0, 20.0, 30.0), laws=LAWS
                 "chattering": chattering_index(result),
                 "zmp_margin_min": float(finite.min()) if finite.size else float("nan"),
                 "peak_torque": float(np.abs(result.control).max()),
-                "fell": bool(result.fell), "fall_time": float(result.fall_time),
+                "fell": bool(result.fell) or diverged is not None,
+                "fall_time": float(result.fall_time) if diverged is None else diverged,
+                "diverged": diverged is not None,
                 "walked": float(result.time[-1])})
             if level in (min(levels), max(levels)):
                 runs[(law, level)] = result
@@ -129,7 +138,7 @@ def plot_rms(rows, path):
 
 
 def comparison_markdown(rows, out_dir, *, duration, model_mass_error=MODEL_MASS_ERROR,
-                        gait="huang"):
+                        gait="flat"):
     """The comparison's table and figures (written into ``out_dir``) as Markdown."""
     shape = ("Huang gait (heel strike, toe-off)" if gait == "huang"
              else "flat-footed gait")
@@ -143,6 +152,7 @@ def comparison_markdown(rows, out_dir, *, duration, model_mass_error=MODEL_MASS_
     ]
     for r in rows:
         fell = f"at {r['fall_time']:.2f} s" if r["fell"] else "no"
+        fell += " (diverged)" if r.get("diverged") else ""
         lines.append(f"| {r['law']} | {r['level']:g} % | {r['rms']:.4f} | "
                      f"{r['chattering']:.0f} | {1e3 * r['zmp_margin_min']:.1f} | "
                      f"{r['peak_torque']:.0f} | {fell} |")
@@ -155,14 +165,14 @@ def comparison_markdown(rows, out_dir, *, duration, model_mass_error=MODEL_MASS_
 
 
 def main(argv=None):
-    """``python -m smclab.experiments.exo_compare [--gait huang|flat] --out DIR``: the table
+    """``python -m smclab.experiments.exo_compare [--gait flat|huang] --out DIR``: the table
     (``DIR/table.md``) and Figs. 2-4 of one gait."""
     import argparse
     import pathlib
 
     parser = argparse.ArgumentParser(prog="python -m smclab.experiments.exo_compare",
                                      description=main.__doc__)
-    parser.add_argument("--gait", choices=tuple(GAITS), default="huang")
+    parser.add_argument("--gait", choices=tuple(GAITS), default="flat")
     parser.add_argument("--duration", type=float, default=10.0)
     parser.add_argument("--out", type=pathlib.Path, required=True)
     args = parser.parse_args(argv)

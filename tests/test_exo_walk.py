@@ -105,7 +105,7 @@ def test_huang_scenario_plans_heel_strike_and_a_rising_hip():
 
 def test_huang_gait_walks_through_its_toe_offs_with_bounded_torques():
     """End to end: the PD (model 20 % heavier) walks 4 s of the Huang gait, two toe-offs and
-    heel strikes, with its model on the edges; on the plan's stance alone it peaked at 11.9 kN m
+    heel strikes, with its model on the edges; on the plan's stance alone it peaked at 13.0 kN m
     in a 10 s walk."""
     from smclab.diagrams import run
 

@@ -37,10 +37,11 @@ FALL_PITCH = 0.8      # rad: trunk pitched beyond this = fallen
 #: The ``huang`` scenario: the gait of the exo paper's Fig. 1 after Huang et al. (2001): heel
 #: strike, toe-off and a hip that rises over single support. The values are ours (Huang's paper
 #: was not available to check its typical values): ``strike_angle`` 0.1 rad, ``hip_rise``
-#: 0.02 m and ``lift_off_angle`` 0.1 rad, the largest toe-off of 0.1, 0.15, 0.2 rad with which
-#: PD, SMC and ASTSMC (model +20 %) all walk the 10 s at 0 % and 30 % disturbance; the rolls
-#: split each DS (``lift_roll = strike_roll = 0.5``, ``GaitParameters``). Its law's model
-#: follows the contacts (:meth:`Exo.stance_source`).
+#: 0.02 m, ``lift_off_angle`` 0.1 rad, the rolls splitting each DS (``lift_roll = strike_roll
+#: = 0.5``, ``GaitParameters``). Its law's model follows the contacts (:meth:`Exo.stance_source`).
+#: Measured, 10 s walks, nominal-model PD with the model 20 % heavier: toe-off 0 walks, 0.05 rad
+#: falls at 5.2 s, 0.1 rad at 7.7 s (with the exact model 0.1 rad walks); the comparison's table
+#: on this gait is in ``experiments.exo_compare``'s report, where most runs fall.
 HUANG_GAIT = {"strike_angle": 0.1, "hip_rise": 0.02, "lift_off_angle": 0.1}
 
 
@@ -156,8 +157,8 @@ class Exo(Robot):
     def stance_source(self, scenario):
         """The Huang gait's model follows the contacts: on the plan's stance a front foot
         that the plan has struck while it is still in the air is held "on the ground", and the
-        torques peak at 11.9 kN m (PD, toe-off 0.1 rad) against 0.33 kN m gated. The flat gait
-        keeps the plan's stance (its measured numbers)."""
+        torques peak at 13.0 kN m (PD, toe-off 0.1 rad, model 20 % heavier, 10 s) against
+        0.29-0.45 kN m gated (every law and level). The flat gait keeps the plan's stance."""
         return "contact" if scenario == "huang" else "plan"
 
     def add_plant(self, builder, scenario, seed, time_step):
