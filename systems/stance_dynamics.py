@@ -18,130 +18,32 @@ the torques unchanged). ``tests/test_stance_dynamics.py`` checks the torques aga
 dynamics of the foot on the ground in single support (one Python switch per tick reads the
 stance and evaluates only that foot's C++ chain), ``NominalModel`` itself in double support
 and flight.
+
+A foot rolling alone on its toe or heel edge (toe-off, heel strike) is the same tree rooted at the
+edge sphere's centre, :class:`EdgeSupportInverseDynamics`. There the root's pitch is free and
+rolling ties its x to it, ``vdot_root = s (r, 0, 1)``, and the root's rows of the torques are
+the contact's (``tau_pitch + r tau_x = 0``). Inverse dynamics is affine in ``s``, so two C++
+``InverseDynamics`` passes (``s = 0`` and ``s = 1``) give ``s`` and the torques exactly.
 """
 
+import functools
+
 import numpy as np
-from pydrake.math import RigidTransform
-from pydrake.multibody.plant import MultibodyPlant
-from pydrake.multibody.tree import (
-    BodyIndex,
-    FixedOffsetFrame,
-    PrismaticJoint,
-    RevoluteJoint,
-    SpatialInertia,
-)
-from pydrake.systems.controllers import InverseDynamics
+import pydrake.symbolic as sym
 from pydrake.systems.framework import BasicVector, Diagram, DiagramBuilder, LeafSystem
-from pydrake.systems.primitives import MatrixGain
+from pydrake.systems.primitives import (
+    Adder,
+    ConstantVectorSource,
+    MatrixGain,
+    Multiplexer,
+    SymbolicVectorSystem,
+)
 
-__all__ = ["SingleSupportInverseDynamics", "StanceFeedForward", "rerooted_plant"]
+from smclab.systems.foot_contact import FLAT
+from smclab.systems.rerooted_tree import inverse_dynamics, rerooted_plant, tree_maps
 
-
-def _path_to_root(plant, body):
-    """Joints from the world to ``body``, root first."""
-    path = []
-    while body.index() != plant.world_body().index():
-        joint = next(plant.get_joint(j) for j in plant.GetJointIndices()
-                     if plant.get_joint(j).child_body().index() == body.index())
-        path.append(joint)
-        body = joint.parent_body()
-    return path[::-1]
-
-
-def rerooted_plant(plant, foot, contact_offset):
-    """A continuous copy of the planar walker ``plant`` rooted at ``foot``'s contact frame.
-
-    Same bodies (inertias at the default context), a root chain world -> prismatic x ->
-    prismatic z -> revolute pitch (about y) -> ``foot`` at ``contact_offset`` (in the foot
-    frame), the joints between the foot and the floating base reversed, the others as they are,
-    every leg joint actuated under its own name.
-
-    Raises
-    ------
-    ValueError
-        For a joint between the feet and the trunk that is not revolute.
-    """
-    context = plant.CreateDefaultContext()
-    tree = MultibodyPlant(0.0)
-    massless = SpatialInertia.Zero()
-    bodies = {}
-    for index in range(plant.num_bodies()):
-        body = plant.get_body(BodyIndex(index))
-        if body.index() == plant.world_body().index():
-            continue
-        inertia = body.CalcSpatialInertiaInBodyFrame(context)
-        if inertia.get_mass() > 0:
-            bodies[body.name()] = tree.AddRigidBody(body.name(), inertia)
-    slider_x = tree.AddRigidBody("root_x", massless)
-    slider_z = tree.AddRigidBody("root_z", massless)
-    tree.AddJoint(PrismaticJoint("root_x", tree.world_frame(), slider_x.body_frame(),
-                                 [1.0, 0.0, 0.0]))
-    tree.AddJoint(PrismaticJoint("root_z", slider_x.body_frame(), slider_z.body_frame(),
-                                 [0.0, 0.0, 1.0]))
-    contact = tree.AddFrame(FixedOffsetFrame("stance_contact", bodies[foot].body_frame(),
-                                             RigidTransform(np.asarray(contact_offset, float))))
-    tree.AddJoint(RevoluteJoint("root_pitch", slider_z.body_frame(), contact, [0.0, 1.0, 0.0]))
-    reversed_ = {int(j.index()) for j in _path_to_root(plant, plant.GetBodyByName(foot))}
-    for index in plant.GetJointIndices():
-        joint = plant.get_joint(index)
-        child, parent = joint.child_body().name(), joint.parent_body().name()
-        if child not in bodies or parent not in bodies:
-            continue  # the floating base's chain, replaced by the root chain
-        if not isinstance(joint, RevoluteJoint):
-            raise ValueError(f"joint {joint.name()!r} is {joint.type_name()}, not revolute")
-        X_PF = joint.frame_on_parent().GetFixedPoseInBodyFrame()
-        X_CM = joint.frame_on_child().GetFixedPoseInBodyFrame()
-        axis = joint.revolute_axis()
-        if int(index) in reversed_:  # X_MF(q) = X_FM(q)^-1 = rotation by q about -axis
-            parent, child, X_PF, X_CM, axis = child, parent, X_CM, X_PF, -axis
-        on_parent = tree.AddFrame(FixedOffsetFrame(f"{joint.name()}_on_{parent}",
-                                                   bodies[parent].body_frame(), X_PF))
-        on_child = tree.AddFrame(FixedOffsetFrame(f"{joint.name()}_on_{child}",
-                                                  bodies[child].body_frame(), X_CM))
-        new = tree.AddJoint(RevoluteJoint(joint.name(), on_parent, on_child, axis))
-        tree.AddJointActuator(joint.name(), new)
-    tree.mutable_gravity_field().set_gravity_vector(plant.gravity_field().gravity_vector())
-    tree.Finalize()
-    return tree
-
-
-def _state_map(plant, tree, foot):
-    """``S`` with ``x_tree = S x`` (root position and translational velocity zero), found by
-    unit steps (the map is linear) and checked at random states."""
-    context, tree_context = plant.CreateDefaultContext(), tree.CreateDefaultContext()
-    nq, nv = plant.num_positions(), plant.num_velocities()
-    frame = plant.GetBodyByName(foot).body_frame()
-    pitch = tree.GetJointByName("root_pitch")
-    S = np.zeros((tree.num_positions() + tree.num_velocities(), nq + nv))
-    for name in (tree.get_joint(j).name() for j in tree.GetJointIndices()):
-        if name.startswith("root_"):
-            continue
-        joint, mine = plant.GetJointByName(name), tree.GetJointByName(name)
-        S[mine.position_start(), joint.position_start()] = 1.0
-        S[tree.num_positions() + mine.velocity_start(), nq + joint.velocity_start()] = 1.0
-
-    def foot_pitch(q):
-        plant.SetPositions(context, q)
-        R = plant.CalcRelativeTransform(context, plant.world_frame(), frame).rotation().matrix()
-        return np.arctan2(R[0, 2], R[0, 0])
-
-    q0 = plant.GetPositions(context)
-    base = foot_pitch(q0)
-    # Unit steps: a pitch-axis joint moves the foot's pitch by +-1 rad, any other by 0.
-    gains = np.round([foot_pitch(q0 + step) - base for step in np.eye(nq)], 9)
-    S[pitch.position_start(), :nq] = gains
-    S[tree.num_positions() + pitch.velocity_start(), nq:] = gains
-    rng = np.random.default_rng(1)
-    for _ in range(3):
-        q = q0 + rng.uniform(-0.4, 0.4, nq)
-        tree.SetPositions(tree_context, S[:tree.num_positions(), :nq] @ q)
-        R = tree.CalcRelativeTransform(tree_context, tree.world_frame(),
-                                       tree.GetBodyByName(foot).body_frame()).rotation().matrix()
-        if not np.isclose(np.arctan2(R[0, 2], R[0, 0]), foot_pitch(q), atol=1e-9):
-            raise ValueError("the stance foot's pitch is not a signed sum of the positions "
-                             "(a joint axis off y?)")
-    return S
-
+__all__ = ["EdgeSupportInverseDynamics", "SingleSupportInverseDynamics", "StanceFeedForward",
+           "rerooted_plant"]
 
 class SingleSupportInverseDynamics(Diagram):
     """``tau_hat`` with ``foot`` held on the ground, in C++ (see the module docstring).
@@ -158,25 +60,18 @@ class SingleSupportInverseDynamics(Diagram):
         The stance foot's body.
     contact_offset : array_like
         Its contact frame's origin in the foot frame (as ``NominalModel``'s contacts).
+    context : Context, optional
+        ``plant``'s context whose body inertias the tree takes (a model's own, e.g. with
+        its masses scaled); default ``plant``'s default context.
     """
 
-    def __init__(self, plant, foot, contact_offset):
+    def __init__(self, plant, foot, contact_offset, context=None):
         super().__init__()
-        tree = rerooted_plant(plant, foot, contact_offset)
-        self.tree = tree  # must outlive the diagram (InverseDynamics keeps a reference)
-        S = _state_map(plant, tree, foot)
-        B_tree = tree.MakeActuationMatrix()
-        # Walker actuator k -> the tree's actuator of the same joint.
-        to_tree = np.zeros((tree.num_actuators(), plant.num_actuators()))
-        for k, a in enumerate(plant.GetJointActuatorIndices()):
-            name = plant.get_joint_actuator(a).joint().name()
-            to_tree[int(tree.GetJointActuatorByName(name).index()), k] = 1.0
         builder = DiagramBuilder()
-        state = builder.AddNamedSystem("to_tree_state", MatrixGain(S))
-        acceleration = builder.AddNamedSystem("to_tree_acceleration", MatrixGain(B_tree @ to_tree))
-        dynamics = builder.AddNamedSystem("inverse_dynamics", InverseDynamics(
-            tree, InverseDynamics.InverseDynamicsMode.kInverseDynamics))
-        torque = builder.AddNamedSystem("to_actuators", MatrixGain(to_tree.T @ B_tree.T))
+        self.tree, state, acceleration, to_actuators = tree_maps(builder, plant, foot,
+                                                                   contact_offset, context)
+        dynamics = builder.AddNamedSystem("inverse_dynamics", inverse_dynamics(self.tree))
+        torque = builder.AddNamedSystem("to_actuators", MatrixGain(to_actuators))
         builder.Connect(state.get_output_port(), dynamics.get_input_port_estimated_state())
         builder.Connect(acceleration.get_output_port(),
                         dynamics.get_input_port_desired_acceleration())
@@ -187,9 +82,69 @@ class SingleSupportInverseDynamics(Diagram):
         builder.BuildInto(self)
 
 
+class EdgeSupportInverseDynamics(Diagram):
+    """``tau_hat`` with ``foot`` alone on the ground, rolling on the edge sphere at ``centre``
+    (radius ``radius``, in the foot frame), its pitch free; in C++ (module docstring).
+
+    Ports and ``context`` as :class:`SingleSupportInverseDynamics`'s.
+    """
+
+    def __init__(self, plant, foot, centre, radius, context=None):
+        super().__init__()
+        builder = DiagramBuilder()
+        self.tree, state, acceleration, to_actuators = tree_maps(builder, plant, foot, centre,
+                                                                   context)
+        tree = self.tree
+        start = {name: tree.GetJointByName(name).velocity_start()
+                 for name in ("root_x", "root_z", "root_pitch")}
+        unit = np.zeros(tree.num_velocities())
+        unit[start["root_x"]], unit[start["root_pitch"]] = radius, 1.0  # s = 1, rolling
+        offset = builder.AddNamedSystem("unit_pitch", ConstantVectorSource(unit))
+        shifted = builder.AddNamedSystem("shifted_acceleration", Adder(2, unit.size))
+        builder.Connect(acceleration.get_output_port(), shifted.get_input_port(0))
+        builder.Connect(offset.get_output_port(), shifted.get_input_port(1))
+        # tau(s) = tau0 + s (tau1 - tau0); the contact leaves no torque about the root:
+        # f(s) = tau_pitch + r tau_x = 0.
+        n = unit.size
+        tau0, tau1 = sym.MakeVectorVariable(n, "tau0"), sym.MakeVectorVariable(n, "tau1")
+        pitch, x = start["root_pitch"], start["root_x"]
+        f0, f1 = tau0[pitch] + radius * tau0[x], tau1[pitch] + radius * tau1[x]
+        s = -f0 / (f1 - f0)
+        # (to_actuators is a selection: one 1 per row)
+        torques = [tau0[i] + s * (tau1[i] - tau0[i]) for i in np.argmax(to_actuators, axis=1)]
+        combine = builder.AddNamedSystem("edge_torques", SymbolicVectorSystem(
+            input=np.concatenate([tau0, tau1]), output=np.array(torques, dtype=object)))
+        stack = builder.AddNamedSystem("both_passes", Multiplexer([n, n]))
+        for k, source in enumerate((acceleration, shifted)):
+            dynamics = builder.AddNamedSystem(f"inverse_dynamics_{k}", inverse_dynamics(tree))
+            builder.Connect(state.get_output_port(), dynamics.get_input_port_estimated_state())
+            builder.Connect(source.get_output_port(),
+                            dynamics.get_input_port_desired_acceleration())
+            builder.Connect(dynamics.get_output_port_generalized_force(), stack.get_input_port(k))
+        builder.Connect(stack.get_output_port(), combine.get_input_port())
+        builder.ExportInput(state.get_input_port(), "plant_state")
+        builder.ExportInput(acceleration.get_input_port(), "desired_acceleration")
+        builder.ExportOutput(combine.get_output_port(), "tau")
+        builder.BuildInto(self)
+
+
+def _single_supports(model):
+    """``{(foot, code): (port name, system factory)}`` of every single support in C++."""
+    supports = {}
+    for k, contact in enumerate(model.contacts):
+        supports[(k, FLAT)] = (f"tau_{k}", functools.partial(
+            SingleSupportInverseDynamics, model.plant, contact.body, contact.point(FLAT),
+            model.context))
+        for code, (_, centre, radius) in model._edges[k].items():
+            supports[(k, code)] = (f"tau_{k}_{code}", functools.partial(
+                EdgeSupportInverseDynamics, model.plant, contact.body, centre.ravel(), radius,
+                model.context))
+    return supports
+
+
 class _SupportSwitch(LeafSystem):
-    """``tau_hat`` by the stance: the single-support chain of the foot on the ground (only that
-    input is evaluated), else ``NominalModel``."""
+    """``tau_hat`` by the stance: the single-support chain of the foot on the ground, flat or on
+    an edge (only that input is evaluated), else ``NominalModel``."""
 
     def __init__(self, model):
         super().__init__()
@@ -198,13 +153,13 @@ class _SupportSwitch(LeafSystem):
         self._state = self.DeclareVectorInputPort("plant_state", nx)
         self._acceleration = self.DeclareVectorInputPort("desired_acceleration", n)
         self._stance = self.DeclareVectorInputPort("stance", model.num_contacts)
-        self._single = [self.DeclareVectorInputPort(f"tau_{k}", n)
-                        for k in range(model.num_contacts)]
+        self._single = {support: self.DeclareVectorInputPort(name, n)
+                        for support, (name, _) in _single_supports(model).items()}
         self.DeclareVectorOutputPort("tau", BasicVector(n), self._calc)
 
     def _calc(self, context, output):
         stance = self._stance.Eval(context)
-        feet = self._model._feet_on(stance)  # the feet on the ground (a cached lookup)
+        feet = self._model._feet_on(stance)  # ((foot, code), ...) on the ground (cached)
         if len(feet) == 1:
             output.SetFromVector(self._single[feet[0]].Eval(context))
             return
@@ -235,13 +190,12 @@ class StanceFeedForward(Diagram):
         builder.ExportInput(switch.GetInputPort("plant_state"), "plant_state")
         builder.ExportInput(switch.GetInputPort("desired_acceleration"), "desired_acceleration")
         builder.ExportInput(switch.GetInputPort("stance"), "stance")
-        for k, (frame, offset) in enumerate(model._frames):
-            single = builder.AddNamedSystem(f"single_support_{frame.body().name()}",
-                                            SingleSupportInverseDynamics(
-                                                model.plant, frame.body().name(), offset.ravel()))
+        for (k, code), (name, make) in _single_supports(model).items():
+            single = builder.AddNamedSystem(f"single_support_{model.contacts[k].body}_{code}",
+                                            make())
             builder.ConnectInput("plant_state", single.GetInputPort("plant_state"))
             builder.ConnectInput("desired_acceleration",
                                  single.GetInputPort("desired_acceleration"))
-            builder.Connect(single.GetOutputPort("tau"), switch.GetInputPort(f"tau_{k}"))
+            builder.Connect(single.GetOutputPort("tau"), switch.GetInputPort(name))
         builder.ExportOutput(switch.GetOutputPort("tau"), "tau")
         builder.BuildInto(self)

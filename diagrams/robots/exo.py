@@ -17,6 +17,7 @@ from smclab.systems.controllers import (
     TwistingGains,
 )
 from smclab.systems.disturbances import SineDisturbance
+from smclab.systems.foot_contact import FootContact
 from smclab.systems.inverse_dynamics import NominalModel
 from smclab.systems.references import TrajectoryReference
 
@@ -27,14 +28,21 @@ FEET = ("left_foot", "right_foot")
 # Middle of the sole's contact points, in the foot frame (exo7.urdf: heel -0.040, toe 0.196,
 # sole 0.06825 below the ankle).
 SOLE_OFFSET = np.array([0.078, 0.0, -0.06825])
+#: The toe and heel contact spheres (exo7.urdf): centres in the foot frame and radius.
+TOE_CENTRE = np.array([EXO7_LEG.toe, 0.0, -0.05325])
+HEEL_CENTRE = np.array([-EXO7_LEG.heel, 0.0, -0.05325])
+SPHERE_RADIUS = 0.015
 FALL_HEIGHT = 0.6     # m: hip below this = fallen (standing hip height 0.88 m)
 FALL_PITCH = 0.8      # rad: trunk pitched beyond this = fallen
-#: The ``huang`` scenario: heel strike and a hip that rises over single support (Huang et al.
-#: 2001's gait shape; the values are ours, not read from Huang's paper). Measured (10 s walks,
-#: nominal-model PD): the flat gait plus ``hip_rise = 0.02 m`` and ``strike_angle = 0.1 rad``
-#: walks 3.08 m; any toe-off (``lift_off_angle`` 0.03, 0.1 or 0.2 rad) falls backwards at the
-#: first toe-off (~2 s), so it stays 0 here.
-HUANG_GAIT = {"strike_angle": 0.1, "hip_rise": 0.02, "lift_off_angle": 0.0}
+#: The ``huang`` scenario: the gait of the exo paper's Fig. 1 after Huang et al. (2001): heel
+#: strike, toe-off and a hip that rises over single support. The values are ours (Huang's paper
+#: was not available to check its typical values): ``strike_angle`` 0.1 rad, ``hip_rise``
+#: 0.02 m, ``lift_off_angle`` 0.1 rad, the rolls splitting each DS (``lift_roll = strike_roll
+#: = 0.5``, ``GaitParameters``). Its law's model follows the contacts (:meth:`Exo.stance_source`).
+#: Measured, 10 s walks, nominal-model PD with the model 20 % heavier: toe-off 0 walks, 0.05 rad
+#: falls at 5.2 s, 0.1 rad at 7.7 s (with the exact model 0.1 rad walks); the comparison's table
+#: on this gait is in ``experiments.exo_compare``'s report, where most runs fall.
+HUANG_GAIT = {"strike_angle": 0.1, "hip_rise": 0.02, "lift_off_angle": 0.1}
 
 
 def walk_plan(duration=10.0, gait=None, torso=None):
@@ -146,6 +154,13 @@ class Exo(Robot):
         #: The trunk pitch reference (``TorsoTrajectory``); ``None``: the gait's default.
         self.torso = torso
 
+    def stance_source(self, scenario):
+        """The Huang gait's model follows the contacts: on the plan's stance a front foot
+        that the plan has struck while it is still in the air is held "on the ground", and the
+        torques peak at 13.0 kN m (PD, toe-off 0.1 rad, model 20 % heavier, 10 s) against
+        0.29-0.45 kN m gated (every law and level). The flat gait keeps the plan's stance."""
+        return "contact" if scenario == "huang" else "plan"
+
     def add_plant(self, builder, scenario, seed, time_step):
         return make_exo_plant(time_step, builder), None
 
@@ -153,8 +168,9 @@ class Exo(Robot):
         return make_exo_plant(0.0, ground=False)
 
     def nominal_model(self):
-        return NominalModel(make_exo_plant(0.0, ground=False),
-                            contacts=[(foot, SOLE_OFFSET) for foot in FEET])
+        return NominalModel(make_exo_plant(0.0, ground=False), contacts=[
+            FootContact(foot, SOLE_OFFSET, toe=TOE_CENTRE, heel=HEEL_CENTRE,
+                        radius=SPHERE_RADIUS) for foot in FEET])
 
     def plan(self, scenario, duration, terrain):
         parameters = GaitParameters(**HUANG_GAIT) if scenario == "huang" else None
