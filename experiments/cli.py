@@ -100,6 +100,12 @@ def build_parser():
     tune.add_argument("--duration", type=_number("--duration"),
                       help="simulated seconds per evaluation (default 10)")
     tune.add_argument("--gains", metavar="NAME,NAME", help="gains to tune (default: the paper's)")
+    tune.add_argument("--start-at-defaults", action=argparse.BooleanOptionalAction,
+                      help="put the untuned defaults into the first batch, so the result is "
+                           "never worse than them (default: on for exo, off for arm, whose "
+                           "Table-2 PSO starts at random)")
+    tune.add_argument("--backend", choices=("cpp", "python"),
+                      help="exo: how the law runs in every walk (default: cpp where it can)")
     workers = tune.add_mutually_exclusive_group()
     workers.add_argument("--workers", type=_number("--workers", int, 1, strict=False),
                          help="evaluate each batch in N local processes")

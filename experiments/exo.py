@@ -7,7 +7,7 @@ from smclab.analysis.plots import plot_run, save_figure, subplots
 from smclab.diagrams import get_robot, run
 from smclab.experiments import exo_compare
 from smclab.experiments.setups import Setup, run_metrics
-from smclab.experiments.tune import tuned_table_markdown
+from smclab.experiments.tuned_tables import exo_tuned_table_markdown
 
 __all__ = ["SETUP", "plot_walk", "reproduce_exo", "walk_metrics"]
 
@@ -116,11 +116,11 @@ def sliding_mode_section(out_dir, *, quick=False, progress=None):
             f"![Fig. 2 control signals]({link}/{names['fig2']}) "
             f"![Fig. 3 ZMP]({link}/{names['fig3']}) ![Fig. 4 RMS]({link}/{names['fig4']})",
             "", "**Tuning (eq. 6, Harmony Search over the law's gains and the torso's offset, "
-            "amplitude and phase; model 20 % heavier).** From every `smclab tune exo "
-            "--controller smc|astsmc --optimizer hs --out tune-exo-NAME` result beside this "
-            "report; the last cost column is eq. 6 at the exo's untuned defaults:", "",
-            tuned_table_markdown(tuned, metric="eq. 6 cost",
-                                 hint="smclab tune exo --controller smc|astsmc --optimizer hs")]
+            "amplitude and phase; model 20 % heavier).** From every `smclab tune exo` result "
+            f"in `{out_dir.parent.name}/tune-exo-*/` beside this report (the default budget, "
+            "for each law: `smclab tune exo --controller smc|astsmc --optimizer hs --workers "
+            "2`; its first batch holds the defaults, so the tuned cost is never above "
+            "theirs):", "", exo_tuned_table_markdown(tuned)]
 
 
 SETUP = Setup(name="exo", paper_laws=("pd", "smc", "astsmc"), metrics=walk_metrics,

@@ -4,8 +4,8 @@ Writes ``DIR/result.json`` (the best gains and cost, the best cost after each it
 evaluation and failure counts, the seed and the search's settings) and ``DIR/convergence.png``
 (the arm paper's figures 3 and 7). Nothing in ``result.json`` depends on the executor, the
 worker count, the output folder or an interruption, so the same command with the same seed
-writes the same file. :func:`tuned_table_markdown` turns result files into the report's
-Tables 3/4-style table.
+writes the same file. :mod:`smclab.experiments.tuned_tables` turns result files into the
+report's tuning tables (:func:`tuned_table_markdown` is re-exported here).
 """
 
 import contextlib
@@ -21,10 +21,11 @@ from pathlib import Path
 from smclab.analysis.io import atomic_folder, prepare_folder, write_json
 from smclab.diagrams import get_robot
 from smclab.experiments.setups import get_setup
+from smclab.experiments.tuned_tables import OPTIMIZER_NAMES, tuned_table_markdown
 from smclab.systems.controllers.registry import get_law
 from smclab.tuning import OPTIMIZERS, open_executor
 from smclab.tuning.costs import DEFAULT_DURATION, arm_cost, exo_cost
-from smclab.tuning.evaluate import WorkersLost
+from smclab.tuning.evaluate import WorkersLost, check_start
 from smclab.tuning.harmony import HarmonySearch
 from smclab.tuning.pso import PAPER, ParticleSwarm
 from smclab.tuning.result import json_float
@@ -39,8 +40,11 @@ TUNABLE_SETUPS = {"arm": {"twisting": 0.001629, "rise": 0.001139},  # arm paper 
 #: The exo's default budget (a 10 s walk per evaluation, 8-15 s of wall each): a memory of 10
 #: harmonies, then 10 batches of 10, 110 walks, about 10-15 minutes with 2 workers.
 EXO_BUDGET = {"population": 10, "iterations": 11}
-OPTIMIZER_NAMES = {"pso": "PSO", "hs": "harmony search"}
-
+#: Whether a search starts from the defaults unless told otherwise. The exo: yes, so the
+#: default budget can only improve on the untuned walk. The arm: no, its PSO reproduces
+#: Table 2 of a paper whose swarm starts at random (and its defaults are the paper's tuned
+#: gains, so a start there would only hand the search the paper's answer).
+START_AT_DEFAULTS = {"arm": False, "exo": True}
 
 
 def optimizer_settings(optimizer, population=None, iterations=None):
@@ -73,12 +77,17 @@ def optimizer_settings(optimizer, population=None, iterations=None):
 
 def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, population=None,
          iterations=None, seed=0, duration=None, workers=None, dask=None, checkpoint=None,
-         progress=True, out=None):
+         progress=True, out=None, start_at_defaults=None, backend=None):
     """Run one tuning search and return the ``result.json`` dictionary.
 
     Parameters mirror ``smclab tune``; ``gains`` is a sequence of gain names (default: the
     paper's tuned set); ``out`` the result folder, created and checked writable before the
     search. Everything is validated before any worker starts or file is written.
+
+    ``start_at_defaults`` puts the untuned defaults (``result["reference"]["x"]``) into the
+    first batch, as one harmony of the initial memory or the first particle, so the tuned
+    cost is never above the defaults' (see :data:`START_AT_DEFAULTS` for the default per
+    setup). ``backend`` (exo only) runs the law on that back-end in every walk.
 
     Raises
     ------
@@ -94,14 +103,23 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
                           f"{', '.join(TUNABLE_SETUPS[setup])}; got {controller!r}")
     duration = DEFAULT_DURATION if duration is None else duration
     if setup == "exo":
-        cost = exo_cost(controller, gains, duration=duration)
+        cost = exo_cost(controller, gains, duration=duration, backend=backend)
         population = EXO_BUDGET["population"] if population is None else population
         iterations = EXO_BUDGET["iterations"] if iterations is None else iterations
     else:
+        if backend is not None:
+            raise ValueError("--backend is for the exo's tuning; the arm's cost runs each "
+                             "law's default")
         cost = arm_cost(controller, gains, duration=duration)
     names = getattr(cost, "all_names", cost.names)  # the exo's adds the torso's parameters
     bounds = cost.bounds()
+    default = get_robot(setup).gains_class(controller)()
+    reference_x = cost.default_x() if setup == "exo" else default.to_vector(cost.names)
+    if start_at_defaults is None:
+        start_at_defaults = START_AT_DEFAULTS[setup]
     settings = optimizer_settings(optimizer, population, iterations)
+    if start_at_defaults:  # a default outside the box: ValueError naming the gain
+        settings["start"] = check_start(reference_x, *bounds, names)
     strategy_class = ParticleSwarm if optimizer == "pso" else HarmonySearch
     strategy_class(bounds, **settings)  # validate now, before a worker starts
     if checkpoint is not None and Path(checkpoint).is_dir():
@@ -116,15 +134,11 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
         result = OPTIMIZERS[optimizer](cost, bounds, seed=seed, executor=executor,
                                        checkpoint=checkpoint, progress=progress,
                                        problem=cost.describe(), **settings)
-    gains_class = get_robot(setup).gains_class(controller)
     tuned = cost.gains(result.x) if math.isfinite(result.cost) else None
-    paper_names = gains_class.TUNABLE
-    default = gains_class()
+    paper_names = default.TUNABLE
     if setup == "exo":  # the exo's own defaults, per joint as they are, and the gait's torso
-        reference_x = cost.default_x()
         reference_cost = cost.safe_default()
     else:
-        reference_x = default.to_vector(cost.names)
         reference_cost = cost.safe(reference_x)
     return {
         "x": dict(zip(names, (float(v) for v in result.x))),
@@ -143,8 +157,10 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
         **({"cost_setup": cost.describe()} if setup == "exo" else {}),
         "gains": tuned.as_dict() if tuned is not None else None,
         "failure_kinds": result.failure_kinds,
+        "start_at_defaults": bool(start_at_defaults),
         "reference": {
             "x": dict(zip(names, (float(v) for v in reference_x))),
+            "gains": get_robot(setup).gains(controller).as_dict(),
             "cost": json_float(reference_cost),
             "paper_x": ({n: default.as_dict()[n] for n in paper_names} if setup == "arm"
                         else None),
@@ -194,7 +210,8 @@ def run_tune(args):
                           population=args.population, iterations=args.iterations,
                           seed=args.seed, duration=args.duration, workers=args.workers,
                           dask=args.dask, checkpoint=args.checkpoint, progress=not args.quiet,
-                          out=out)
+                          out=out, start_at_defaults=args.start_at_defaults,
+                          backend=args.backend)
     except Terminated:
         print(f"smclab: terminated; every worker stopped; {_checkpoint_note(args.checkpoint)}",
               file=sys.stderr)
@@ -263,53 +280,3 @@ def _keep_checkpoint(checkpoint, out, stage):
         return
     (stage / inside).parent.mkdir(parents=True, exist_ok=True)
     shutil.copy2(checkpoint, stage / inside)
-
-
-def _gain_text(values):
-    return ", ".join(f"{k} = {v:.4g}" for k, v in values.items())
-
-
-def tuned_table_markdown(result_json_paths, metric="MRSE",
-                         hint="smclab tune arm --controller twisting|rise --optimizer pso"):
-    """A Tables 3/4-style Markdown table from ``smclab tune`` result files.
-
-    Parameters
-    ----------
-    result_json_paths : iterable of path-like
-        ``result.json`` files; paths that do not exist are skipped.
-    metric : str
-        The cost's name in the header (``"eq. 6 cost"`` for the exo).
-    hint : str
-        The command to suggest when no result is found.
-
-    Returns
-    -------
-    str
-        The table (one row per result, with the paper's gains and cost beside ours, and our
-        model's cost at the paper's gains), or one sentence saying no result was found.
-    """
-    rows = []
-    for path in result_json_paths:
-        path = Path(path)
-        if not path.exists():
-            continue
-        r = json.loads(path.read_text())
-        ref = r["reference"]
-        cost = "inf" if r["cost"] is None else f"{r['cost']:.6f}"
-        at_paper = "inf" if ref["cost"] is None else f"{ref['cost']:.6f}"
-        paper_cost = ("none printed" if ref["paper_cost"] is None
-                      else f"{ref['paper_cost']:.6f}")
-        paper_x = _gain_text(ref["paper_x"]) if ref["paper_x"] else "none printed"
-        iters = len(r["history"])
-        rows.append(
-            f"| {r['controller']} | {OPTIMIZER_NAMES[r['optimizer']]} ({r['evaluations']} evals, "
-            f"{iters} iterations, {r['failed']} failed, seed {r['seed']}) | {_gain_text(r['x'])}"
-            f" | {cost} | {paper_x} | {paper_cost} | {at_paper} | {r['duration']:g} s |")
-    if not rows:
-        return f"No tuning results found; run `{hint}`."
-    return "\n".join([
-        f"| controller | search | tuned gains (ours) | {metric} (ours) | paper gains | paper "
-        f"{metric} | our {metric} at the default (paper) gains | horizon |",
-        "|---|---|---|---|---|---|---|---|",
-        *rows,
-    ])

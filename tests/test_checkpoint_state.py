@@ -2,6 +2,7 @@
 
 import json
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -99,3 +100,36 @@ def test_the_cli_refuses_it_in_one_line_exit_2(tmp_path, capsys):
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "missing history" in err, err
     assert (tmp_path / "ck.json").read_bytes() == before
+
+
+def shifted(x):
+    return float(np.sum((np.asarray(x) - 0.25) ** 2))
+
+
+# Checkpoints written by the code before starting points existed (a search on ``shifted``
+# stopped inside its third batch): tests/data/*_checkpoint_before_start.json.
+BEFORE_START = {
+    "hs": (harmony, {"memory_size": 3, "improvisations": 9, "batch": 3}),
+    "pso": (pso, {"population": 3, "iterations": 4}),
+}
+
+
+@pytest.mark.parametrize("name", BEFORE_START)
+def test_a_checkpoint_from_before_starting_points_resumes_or_is_refused_clearly(name, tmp_path):
+    module, settings = BEFORE_START[name]
+    path = tmp_path / "ck.json"
+    path.write_bytes((Path(__file__).parent / "data" / f"{name}_checkpoint_before_start.json")
+                     .read_bytes())
+    before = path.read_bytes()
+    common = {"seed": 5, "progress": False, **settings}
+    with pytest.raises(ValueError, match="differs in: parameters.*started at random.*"
+                                         "--no-start-at-defaults"):
+        module.minimize(shifted, ([-1.0] * 2, [1.0] * 2), checkpoint=path, start=[0.25, 0.25],
+                        **common)
+    assert path.read_bytes() == before
+    calls = []
+    resumed = module.minimize(lambda x: calls.append(x) or shifted(x), ([-1.0] * 2, [1.0] * 2),
+                              checkpoint=path, **common)
+    assert len(calls) == resumed.evaluations - 6  # it went on from the saved iteration 2
+    assert resumed.to_dict() == module.minimize(shifted, ([-1.0] * 2, [1.0] * 2),
+                                                **common).to_dict()

@@ -35,6 +35,8 @@ def test_writes_result_and_convergence(tmp_path, capsys):
     assert result["failed"] == sum(result["failure_kinds"].values())
     assert result["optimizer"] == "pso" and result["controller"] == "rise"
     assert result["parameters"]["w"] == 0.7298 and result["parameters"]["vmax"] == 3.0
+    # The arm's Table-2 PSO starts at random, as the paper's: no start point by default.
+    assert not result["start_at_defaults"] and "start" not in result["parameters"]
     assert result["gains"]["alpha1"] == RiseGains().alpha1  # untuned: keeps its default
     assert {k: result["gains"][k] for k in result["x"]} == result["x"]
     assert result["reference"]["paper_cost"] == 0.001139
@@ -58,6 +60,15 @@ def test_same_result_json_serial_workers_and_dask(tmp_path):
     # up to NaN, two spin their last joint at 600-1100 rad/s); each costs inf wherever it ran.
     result = json.loads(outs["serial"])
     assert result["failed"] == 3 and result["failure_kinds"] == {"SimulationDiverged": 3}
+
+
+def test_the_arm_from_its_defaults_on_request(tmp_path):
+    assert main(TINY + ["--out", str(tmp_path / "a"), "--start-at-defaults"]) == 0
+    result = json.loads((tmp_path / "a" / "result.json").read_text())
+    paper = [RiseGains().ks, RiseGains().beta1, RiseGains().alpha2]
+    assert result["start_at_defaults"] and result["parameters"]["start"] == paper
+    # The first particle is the paper's gains: the first best is at most their MRSE.
+    assert result["history"][0] <= result["reference"]["cost"]
 
 
 def test_hs_runs_through_the_cli(tmp_path):
@@ -116,6 +127,7 @@ BASE = ["tune", "arm", "--controller", "rise", "--optimizer", "pso", "--populati
     ({"--optimizer": "hs"}, "hs needs --iterations >= 2"),
     ({"--duration": "-1"}, "--duration must be finite and > 0"),
     ({"setup": "walker"}, "unknown setup 'walker'"),
+    ({"--backend": "python"}, "--backend is for the exo's tuning"),
 ])
 def test_bad_input_exits_2_quickly_writing_nothing(change, message, tmp_path, capsys):
     args = list(BASE)

@@ -6,9 +6,12 @@ import pickle
 import numpy as np
 import pytest
 
-from smclab.diagrams import run
+from smclab.diagrams import get_robot, run
 from smclab.experiments.cli import main
+from smclab.experiments.tune import tune
+from smclab.experiments.tuned_tables import exo_tuned_table_markdown
 from smclab.planning.exo.torso import TorsoTrajectory
+from smclab.systems.controllers import SlidingModeGains
 from smclab.tuning.costs import FALL_COST_PER_SECOND, eq6_cost, exo_cost
 
 
@@ -32,12 +35,34 @@ def test_cost_pickles_and_maps_x_to_gains_and_torso():
     cost = pickle.loads(pickle.dumps(exo_cost("astsmc", ["a0", "mu"], duration=0.5)))
     assert cost.all_names == ("a0", "mu", "torso_offset", "torso_amplitude", "torso_phase")
     gains, torso = cost.split([70.0, 0.4, 0.1, 0.02, 0.5])
-    assert (gains.a0, gains.mu, gains.a_m) == (70.0, 0.4, 50.0)  # a_m: the exo's default
+    assert (gains.a0, gains.a_m) == (70.0, 50.0)  # a_m: the exo's default
+    # mu is per joint by default (0.5, 0.5, 1.0 per leg, mean 2/3): its profile, scaled to 0.4.
+    np.testing.assert_allclose(gains.mu, [0.3, 0.3, 0.6] * 2, rtol=1e-15)
     assert (torso.offset, torso.amplitude, torso.phase) == (0.1, 0.02, 0.5)
     lower, upper = cost.bounds()
     assert lower.size == upper.size == 5 and np.all(lower < upper)
     with pytest.raises(ValueError, match="torso"):
         exo_cost("smc", torso=("tilt",))
+
+
+@pytest.mark.parametrize("law", ["smc", "astsmc"])
+def test_the_default_vector_is_exactly_the_exo_defaults(law):
+    cost = exo_cost(law)
+    gains, torso = cost.split(cost.default_x())
+    default = get_robot("exo").gains(law)
+    for name, value in default.as_dict().items():  # per-joint k (SMC) and mu (ASTSMC) too
+        assert np.array_equal(getattr(gains, name), value), name
+    assert torso == TorsoTrajectory(period=torso.period)
+
+
+def test_a_default_outside_the_search_box_is_refused_naming_it(monkeypatch, tmp_path):
+    monkeypatch.setattr(SlidingModeGains, "BOUNDS", {**SlidingModeGains.BOUNDS,
+                                                     "k": (0.0, 100.0)})
+    with pytest.raises(ValueError, match=r"start value 258.333 of 'k' lies outside its search "
+                                         r"bounds \[0, 100\]"):
+        tune("exo", "smc", "hs", population=2, iterations=2, duration=0.3, progress=False,
+             out=tmp_path / "o")
+    assert not (tmp_path / "o").exists()  # refused before any walk or file
 
 
 def test_tiny_harmony_search_from_the_cli_writes_result_json(tmp_path):
@@ -52,3 +77,22 @@ def test_tiny_harmony_search_from_the_cli_writes_result_json(tmp_path):
     assert result["cost"] > 0 and result["reference"]["cost"] > 0
     assert result["reference"]["paper_cost"] is None
     assert (out / "convergence.png").exists()
+    # On by default for the exo: the defaults are the memory's first harmony, and their walk's
+    # cost is the reference's to the last bit (the same walk).
+    assert result["start_at_defaults"] and result["parameters"]["start"] == list(
+        result["reference"]["x"].values())
+    assert result["history"][0] <= result["reference"]["cost"]
+    assert result["reference"]["gains"]["k"] == [300.0, 300.0, 175.0] * 2
+    row = exo_tuned_table_markdown([out / "result.json"]).splitlines()[2]
+    assert row.startswith("| smc | harmony search (4 evals, 2 iterations, 0 failed, seed 0, "
+                          "from the defaults) |")
+    assert "k = 300/300/175 per leg" in row  # the defaults, per joint as set
+    assert f"{result['cost']:.6f}" in row and f"{result['reference']['cost']:.6f}" in row
+
+
+def test_no_start_at_defaults_keeps_a_random_memory(tmp_path):
+    assert main(["tune", "exo", "--controller", "astsmc", "--optimizer", "hs", "--population",
+                 "2", "--iterations", "2", "--duration", "0.1", "--quiet", "--out",
+                 str(tmp_path / "hs"), "--no-start-at-defaults"]) == 0
+    result = json.loads((tmp_path / "hs" / "result.json").read_text())
+    assert not result["start_at_defaults"] and "start" not in result["parameters"]

@@ -77,3 +77,40 @@ def test_bad_input_raises_before_evaluating(kwargs, message):
     with pytest.raises(ValueError, match=message):
         harmony.minimize(cost, **args)
     assert cost.calls == []
+
+
+def test_a_start_at_the_optimum_is_returned_exactly_and_is_in_the_first_batch():
+    start = np.array([0.7, 0.7])
+    cost = Recorder()
+    result = harmony.minimize(cost, ([-1.0] * 2, [1.0] * 2), seed=1, memory_size=4,
+                              improvisations=8, batch=4, progress=False, start=start)
+    np.testing.assert_array_equal(cost.calls[0], start)  # the memory's first member
+    assert result.cost == 0.0 and np.array_equal(result.x, start)
+    assert result.history == [0.0] * 3 and result.parameters["start"] == [0.7, 0.7]
+    # Only the first member changes: the rest of the memory is the unseeded search's.
+    random = Recorder()
+    harmony.minimize(random, ([-1.0] * 2, [1.0] * 2), seed=1, memory_size=4,
+                     improvisations=8, batch=4, progress=False)
+    np.testing.assert_array_equal(cost.calls[1:4], random.calls[1:4])
+    assert not np.array_equal(random.calls[0], start) and "start" not in harmony.HarmonySearch(
+        ([0.0], [1.0])).settings()
+
+
+def test_a_start_is_never_beaten_by_a_worse_memory():
+    # Far from the optimum the start may be replaced, but the best never rises above it.
+    start = np.array([-0.9])
+    result = harmony.minimize(sphere, ([-1.0], [1.0]), seed=0, memory_size=3,
+                              improvisations=6, batch=3, progress=False, start=start)
+    assert result.history[0] <= sphere(start) and result.cost <= sphere(start)
+
+
+@pytest.mark.parametrize("start, message", [
+    ([0.5, 1.5], r"start value 1.5 of dimension 1 lies outside its search bounds \[0, 1\]"),
+    ([0.5, np.nan], "start value nan of dimension 1"),
+    ([0.5], r"start must hold 2 values"),
+])
+def test_a_start_outside_the_box_is_refused_not_clipped(start, message):
+    cost = Recorder()
+    with pytest.raises(ValueError, match=message):
+        harmony.minimize(cost, ([0.0, 0.0], [1.0, 1.0]), seed=0, progress=False, start=start)
+    assert cost.calls == []

@@ -113,3 +113,22 @@ def test_bad_input_raises_before_evaluating(kwargs, message):
     with pytest.raises(ValueError, match=message):
         pso.minimize(cost, **args)
     assert cost.calls == []
+
+
+def test_a_start_at_the_optimum_is_the_first_particle_and_the_result():
+    start = np.array([0.7, 0.7])
+    cost, random = Recorder(), Recorder()
+    result = pso.minimize(cost, ([-1.0] * 2, [1.0] * 2), seed=3, population=4, iterations=3,
+                          progress=False, start=start)
+    pso.minimize(random, ([-1.0] * 2, [1.0] * 2), seed=3, population=4, iterations=3,
+                 progress=False)
+    np.testing.assert_array_equal(cost.calls[0], start)
+    np.testing.assert_array_equal(cost.calls[1:4], random.calls[1:4])  # others as unseeded
+    assert result.cost == 0.0 and np.array_equal(result.x, start)
+    assert result.parameters["start"] == [0.7, 0.7]
+    assert "start" not in pso.ParticleSwarm(([0.0], [1.0])).settings()
+
+
+def test_a_start_outside_the_box_is_refused():
+    with pytest.raises(ValueError, match=r"start value -2 of dimension 0 lies outside"):
+        pso.minimize(sphere, ([-1.0], [1.0]), seed=0, progress=False, start=[-2.0])

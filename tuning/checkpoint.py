@@ -56,8 +56,28 @@ def load_checkpoint(path, identity):
         saved = data.get("identity") or {}
         differing = sorted(k for k in set(saved) | set(expected) if saved.get(k) != expected.get(k))
         raise ValueError(f"checkpoint {path} belongs to a different search (differs in: "
-                         f"{', '.join(differing)}); remove it or pass another --checkpoint")
+                         f"{', '.join(differing)}){_start_note(saved, expected)}; remove it or "
+                         "pass another --checkpoint")
     return data["state"]
+
+
+def _start_note(saved, expected):
+    """Why two identities differ, when it is only the starting point (the ``start`` the
+    strategies add to their settings when given one, since checkpoint format 1 began
+    without it)."""
+    def without_start(identity):
+        parameters = identity.get("parameters")
+        if not isinstance(parameters, dict):
+            return identity
+        return {**identity, "parameters": {k: v for k, v in parameters.items() if k != "start"}}
+
+    if without_start(saved) != without_start(expected):
+        return ""
+    had = isinstance(saved.get("parameters"), dict) and "start" in saved["parameters"]
+    if not had:
+        return (": it was written by a search started at random (before starting points, "
+                "or with --no-start-at-defaults); pass --no-start-at-defaults to resume it")
+    return ": it was written by a search started at another point (--start-at-defaults)"
 
 
 _KEYS = ("iteration", "history", "evaluations", "failed", "failure_kinds", "rng", "strategy")

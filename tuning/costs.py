@@ -158,9 +158,13 @@ class ExoCost:
     trunk pitch parameters.
 
     ``x`` holds the gains ``names`` then the torso parameters ``torso_names`` (their other
-    values and the gains not named are the exo's defaults). The walk lasts ``duration`` s
-    under ``disturbance`` percent with the controller's model ``model_mass_error`` off.
-    Picklable (plain fields), like :class:`ArmCost`.
+    values and the gains not named are the exo's defaults). A gain the exo's defaults set per
+    joint (SMC's ``k``, ASTSMC's ``mu``) is searched as its mean over the joints: ``x`` scales
+    the default profile, ``gain_j = default_j * x / mean(default)``, so the per-joint ratios
+    the defaults were chosen with (lighter ankles) are kept, and ``x`` at :meth:`default_x`
+    is exactly the defaults. The walk lasts ``duration`` s under ``disturbance`` percent with
+    the controller's model ``model_mass_error`` off, the law on ``backend`` (``None``: its
+    default). Picklable (plain fields), like :class:`ArmCost`.
     """
 
     controller: str
@@ -170,6 +174,7 @@ class ExoCost:
     disturbance: float = 0.0
     model_mass_error: float = 0.2
     seed: int = 0
+    backend: str | None = None
 
     @property
     def gains_class(self):
@@ -197,7 +202,8 @@ class ExoCost:
             raise ValueError(f"expected {k + len(self.torso_names)} values for "
                              f"{', '.join(self.all_names)}, got {x.size}")
         base = get_robot("exo").gains(self.controller)
-        gains = self.gains_class.from_vector(x[:k], self.names, base=base)
+        gains = base.replace(**{n: _scaled(getattr(base, n), v)
+                                for n, v in zip(self.names, x[:k])})
         torso = dataclasses.replace(_default_torso(), **{
             n: float(v) for n, v in zip(self.torso_names, x[k:])})
         return gains, torso
@@ -222,7 +228,8 @@ class ExoCost:
         torso = _default_torso() if torso is None else torso
         result = run(Exo(torso), self.controller, gains, duration=self.duration,
                      disturbance=self.disturbance, seed=self.seed,
-                     model_mass_error=self.model_mass_error, progress=False)
+                     model_mass_error=self.model_mass_error, backend=self.backend,
+                     progress=False)
         return eq6_cost(result, torso, self.duration)
 
     def __call__(self, x):
@@ -243,7 +250,19 @@ class ExoCost:
         return {"setup": "exo", "controller": self.controller, "gains": list(self.names),
                 "torso": list(self.torso_names), "duration": self.duration,
                 "disturbance": self.disturbance, "model_mass_error": self.model_mass_error,
-                "seed": self.seed, "cost": "exo paper eq. 6"}
+                "seed": self.seed, "backend": self.backend, "cost": "exo paper eq. 6",
+                "per_joint": "default profile scaled to the searched mean"}
+
+
+def _scaled(default, value):
+    """A searched gain ``value`` for a field whose default is ``default``: the default's
+    per-joint profile scaled to mean ``value`` (exactly ``default`` when ``value`` is its
+    mean), or ``value`` itself for a scalar default or an all-zero profile."""
+    profile = np.asarray(default, dtype=float)
+    mean = float(np.mean(profile))
+    if profile.ndim == 0 or mean == 0.0:
+        return float(value)
+    return profile * (float(value) / mean)
 
 
 def _default_torso():
@@ -255,15 +274,17 @@ def _default_torso():
 
 
 def exo_cost(controller, names=None, *, duration=DEFAULT_DURATION, torso=TORSO_NAMES,
-             disturbance=0.0, model_mass_error=0.2, seed=0):
+             disturbance=0.0, model_mass_error=0.2, seed=0, backend=None):
     """A validated :class:`ExoCost` (``names`` default: the gains class's ``TUNABLE``).
 
     Raises
     ------
     ValueError
-        For an unknown controller, gain or torso name, a repeated name, or a bad horizon.
+        For an unknown controller, gain or torso name, a repeated name, a bad horizon or an
+        unknown backend.
     """
     from smclab.planning.exo.torso import TorsoTrajectory
+    from smclab.systems.controllers.registry import BACKENDS
 
     gains_class = get_robot("exo").gains_class(get_law(controller).name)
     names = tuple(gains_class.TUNABLE if names is None else names)
@@ -280,5 +301,7 @@ def exo_cost(controller, names=None, *, duration=DEFAULT_DURATION, torso=TORSO_N
     duration = float(duration)
     if not (np.isfinite(duration) and duration > 0):
         raise ValueError(f"duration must be finite and > 0, got {duration!r}")
+    if backend is not None and backend not in BACKENDS:
+        raise ValueError(f"unknown backend {backend!r}; valid: {', '.join(BACKENDS)}")
     return ExoCost(controller, names, torso, duration, float(disturbance),
-                   float(model_mass_error), int(seed))
+                   float(model_mass_error), int(seed), backend)

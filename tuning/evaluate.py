@@ -13,7 +13,8 @@ import math
 
 import numpy as np
 
-__all__ = ["BatchResult", "SafeCost", "WorkersLost", "check_bounds", "evaluate_batch"]
+__all__ = ["BatchResult", "SafeCost", "WorkersLost", "check_bounds", "check_start",
+           "evaluate_batch"]
 
 
 def check_bounds(bounds):
@@ -44,6 +45,34 @@ def check_bounds(bounds):
         raise ValueError(f"lower bound {lower[i]:g} is not below upper bound {upper[i]:g} "
                          f"(dimension {i})")
     return lower, upper
+
+
+def check_start(start, lower, upper, names=None):
+    """``start`` as a float array inside the box ``[lower, upper]``, or ``ValueError``.
+
+    A starting point outside the box is refused rather than clipped: a clipped start is
+    another point, whose cost the caller did not ask for. ``names`` (one per dimension) name
+    the culprit in the message; without them it is named by its index.
+
+    Raises
+    ------
+    ValueError
+        If ``start`` is not one finite number per dimension, or a value lies outside its
+        bounds.
+    """
+    try:
+        x = np.array(start, dtype=float, ndmin=1)
+    except (TypeError, ValueError):
+        raise ValueError(f"start must be a sequence of numbers, got {start!r}") from None
+    if x.shape != lower.shape:
+        raise ValueError(f"start must hold {lower.size} values (one per dimension), got "
+                         f"shape {x.shape}")
+    for i, (value, low, high) in enumerate(zip(x, lower, upper)):
+        if not low <= value <= high:  # also refuses NaN
+            name = f"{names[i]!r}" if names is not None else f"dimension {i}"
+            raise ValueError(f"start value {value:g} of {name} lies outside its search bounds "
+                             f"[{low:g}, {high:g}]")
+    return x
 
 
 @dataclasses.dataclass(frozen=True)

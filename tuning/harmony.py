@@ -1,7 +1,9 @@
 """Harmony search (Geem, Kim & Loganathan 2001), improvising a batch of harmonies at a time.
 
 The harmony memory holds ``memory_size`` points and their costs, filled at random in the box by
-the first iteration. Each later iteration improvises ``batch`` new harmonies from the current
+the first iteration; given a ``start`` point, the first member is that point (the others
+stay random), so the memory's best, which never gets worse, is at least as good as the start.
+Each later iteration improvises ``batch`` new harmonies from the current
 memory, dimension by dimension: with probability ``hmcr`` (harmony memory considering rate) the
 value is taken from a random member of the memory and, with probability ``par`` (pitch adjusting
 rate), moved by ``bandwidth * (upper - lower) * U(-1, 1)``; otherwise it is drawn uniformly in
@@ -20,7 +22,7 @@ import math
 
 import numpy as np
 
-from smclab.tuning.evaluate import check_bounds
+from smclab.tuning.evaluate import check_bounds, check_start
 from smclab.tuning.search import check_count, run_search
 
 __all__ = ["HarmonySearch", "improvise", "minimize"]
@@ -59,8 +61,9 @@ class HarmonySearch:
     name = "hs"
 
     def __init__(self, bounds, *, memory_size=20, improvisations=980, batch=20, hmcr=0.9,
-                 par=0.3, bandwidth=0.05):
+                 par=0.3, bandwidth=0.05, start=None):
         self.lower, self.upper = check_bounds(bounds)
+        self.start = None if start is None else check_start(start, self.lower, self.upper)
         self.memory_size = check_count("memory_size (population)", memory_size, 2)
         self.improvisations = check_count("improvisations", improvisations, 1)
         self.batch = check_count("batch", batch, 1)
@@ -73,10 +76,14 @@ class HarmonySearch:
         self.memory = self.memory_cost = None
 
     def settings(self):
-        """The parameters, JSON-friendly."""
-        return {"memory_size": self.memory_size, "improvisations": self.improvisations,
-                "batch": self.batch, "hmcr": self.hmcr, "par": self.par,
-                "bandwidth": self.bandwidth, "iterations": self.iterations}
+        """The parameters, JSON-friendly (``start`` only when given, so an unseeded search
+        keeps the identity its checkpoints had before starting points existed)."""
+        settings = {"memory_size": self.memory_size, "improvisations": self.improvisations,
+                    "batch": self.batch, "hmcr": self.hmcr, "par": self.par,
+                    "bandwidth": self.bandwidth, "iterations": self.iterations}
+        if self.start is not None:
+            settings["start"] = self.start.tolist()
+        return settings
 
     def batch_size(self, iteration):
         """Candidates of ``iteration``: the memory, then batches (the last may be short)."""
@@ -85,10 +92,15 @@ class HarmonySearch:
         return min(self.batch, self.improvisations - (iteration - 1) * self.batch)
 
     def ask(self, rng, iteration):
-        """The initial memory, or a batch improvised from the current memory."""
+        """The initial memory (its first member the start, if any), or a batch improvised
+        from the current memory."""
         d = self.lower.size
         if iteration == 0:
-            return self.lower + rng.random((self.memory_size, d)) * (self.upper - self.lower)
+            # Draw every member, so a start changes no other member's draw.
+            memory = self.lower + rng.random((self.memory_size, d)) * (self.upper - self.lower)
+            if self.start is not None:
+                memory[0] = self.start
+            return memory
         draws = rng.random((5, self.batch_size(iteration), d))
         return improvise(self.memory, draws, hmcr=self.hmcr, par=self.par,
                          bandwidth=self.bandwidth, lower=self.lower, upper=self.upper)
@@ -126,7 +138,8 @@ class HarmonySearch:
 
 
 def minimize(cost, bounds, *, seed, executor=None, checkpoint=None, progress=True, problem=None,
-             memory_size=20, improvisations=980, batch=20, hmcr=0.9, par=0.3, bandwidth=0.05):
+             memory_size=20, improvisations=980, batch=20, hmcr=0.9, par=0.3, bandwidth=0.05,
+             start=None):
     """Minimise ``cost`` over the box ``bounds`` with harmony search.
 
     Parameters
@@ -143,6 +156,10 @@ def minimize(cost, bounds, *, seed, executor=None, checkpoint=None, progress=Tru
         Harmony memory considering rate and pitch adjusting rate, in [0, 1].
     bandwidth : float
         Pitch-adjustment half-width as a fraction of each dimension's range.
+    start : array_like, optional
+        A point the initial memory holds as its first member (e.g. the untuned gains), so the
+        result costs no more than it; inside ``bounds`` (else ``ValueError``). ``None``: the
+        whole memory is random (Geem's algorithm).
 
     Returns
     -------
@@ -150,6 +167,6 @@ def minimize(cost, bounds, *, seed, executor=None, checkpoint=None, progress=Tru
         ``history`` holds the best cost after each batch (the memory's first).
     """
     strategy = HarmonySearch(bounds, memory_size=memory_size, improvisations=improvisations,
-                             batch=batch, hmcr=hmcr, par=par, bandwidth=bandwidth)
+                             batch=batch, hmcr=hmcr, par=par, bandwidth=bandwidth, start=start)
     return run_search(strategy, cost, bounds, seed=seed, executor=executor,
                       checkpoint=checkpoint, progress=progress, problem=problem)

@@ -10,15 +10,17 @@ with ``r1, r2 ~ U[0, 1)`` drawn afresh each iteration and the constriction coeff
 eqs. 13-14, ``w = chi``, ``k1 = chi phi1``, ``k2 = chi phi2`` (see :func:`constriction`). The
 paper does not say how positions leaving the box are treated; here they are clipped to it (the
 velocity is kept). Positions start uniform in the box and velocities uniform in
-``[-vmax, vmax]`` (the paper: "random vectors"). Iteration 1 evaluates the initial swarm, each
-later one the moved swarm, so ``population * iterations`` evaluations in all (Table 2: 20 x 50).
+``[-vmax, vmax]`` (the paper: "random vectors"); given a ``start`` point, the first particle
+starts there instead (its velocity stays random), so gBest is never worse than the start.
+Iteration 1 evaluates the initial swarm, each later one the moved swarm, so
+``population * iterations`` evaluations in all (Table 2: 20 x 50).
 """
 
 import math
 
 import numpy as np
 
-from smclab.tuning.evaluate import check_bounds
+from smclab.tuning.evaluate import check_bounds, check_start
 from smclab.tuning.search import check_count, run_search
 
 __all__ = ["PAPER", "ParticleSwarm", "constriction", "minimize", "pso_step"]
@@ -70,8 +72,9 @@ class ParticleSwarm:
     name = "pso"
 
     def __init__(self, bounds, *, population=20, iterations=50, vmax=3.0, w=0.7298, k1=1.4962,
-                 k2=1.4962):
+                 k2=1.4962, start=None):
         self.lower, self.upper = check_bounds(bounds)
+        self.start = None if start is None else check_start(start, self.lower, self.upper)
         self.population = check_count("population", population, 2)
         self.iterations = check_count("iterations", iterations, 1)
         vmax = _finite("vmax", vmax, 0.0, strict=True)
@@ -85,11 +88,15 @@ class ParticleSwarm:
         self.x = self.v = self.pbest = self.pbest_cost = None
 
     def settings(self):
-        """The parameters, JSON-friendly."""
+        """The parameters, JSON-friendly (``start`` only when given, as for harmony
+        search)."""
         vmax = self.vmax.tolist()
-        return {"population": self.population, "iterations": self.iterations,
-                "vmax": vmax[0] if len(set(vmax)) == 1 else vmax,
-                "w": self.w, "k1": self.k1, "k2": self.k2}
+        settings = {"population": self.population, "iterations": self.iterations,
+                    "vmax": vmax[0] if len(set(vmax)) == 1 else vmax,
+                    "w": self.w, "k1": self.k1, "k2": self.k2}
+        if self.start is not None:
+            settings["start"] = self.start.tolist()
+        return settings
 
     def batch_size(self, iteration):
         """Candidates evaluated in ``iteration``: the whole swarm."""
@@ -101,6 +108,8 @@ class ParticleSwarm:
         if iteration == 0:
             self.x = self.lower + rng.random(shape) * (self.upper - self.lower)
             self.v = rng.uniform(-self.vmax, self.vmax, shape)
+            if self.start is not None:
+                self.x[0] = self.start
         else:
             r1 = rng.random(shape)
             r2 = rng.random(shape)
@@ -141,7 +150,8 @@ class ParticleSwarm:
 
 
 def minimize(cost, bounds, *, seed, executor=None, checkpoint=None, progress=True, problem=None,
-             population=20, iterations=50, vmax=3.0, w=0.7298, k1=1.4962, k2=1.4962):
+             population=20, iterations=50, vmax=3.0, w=0.7298, k1=1.4962, k2=1.4962,
+             start=None):
     """Minimise ``cost`` over the box ``bounds`` with constriction PSO.
 
     Defaults are the arm paper's Table 2 (population 20, 50 iterations, ``vmax = 3``,
@@ -175,6 +185,10 @@ def minimize(cost, bounds, *, seed, executor=None, checkpoint=None, progress=Tru
         Velocity limit, per dimension or for all.
     w, k1, k2 : float
         Inertia weight and cognitive and social factors (:func:`constriction` derives them).
+    start : array_like, optional
+        Where the first particle starts (e.g. the untuned gains), so the result costs no more
+        than it; inside ``bounds`` (else ``ValueError``). ``None``: every particle starts at
+        random, as the paper's.
 
     Returns
     -------
@@ -183,9 +197,9 @@ def minimize(cost, bounds, *, seed, executor=None, checkpoint=None, progress=Tru
     Raises
     ------
     ValueError
-        For bad bounds, counts, coefficients or seed, or a checkpoint of another search.
+        For bad bounds, counts, coefficients, seed or start, or a checkpoint of another search.
     """
     strategy = ParticleSwarm(bounds, population=population, iterations=iterations, vmax=vmax,
-                             w=w, k1=k1, k2=k2)
+                             w=w, k1=k1, k2=k2, start=start)
     return run_search(strategy, cost, bounds, seed=seed, executor=executor,
                       checkpoint=checkpoint, progress=progress, problem=problem)

@@ -1,0 +1,134 @@
+"""The report's tuning tables, read from ``smclab tune`` result files (``result.json``).
+
+:func:`tuned_table_markdown` is the arm paper's Tables 3/4 (our gains and MRSE beside the
+paper's); :func:`exo_tuned_table_markdown` is the exo's, which has no printed gains to compare
+with: per law, the tuned gains and torso parameters with their eq. 6 cost beside the untuned
+defaults and theirs.
+"""
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["exo_tuned_table_markdown", "tuned_table_markdown"]
+
+OPTIMIZER_NAMES = {"pso": "PSO", "hs": "harmony search"}
+
+
+def _results(paths):
+    """The parsed result files that exist, in order."""
+    return [json.loads(Path(p).read_text()) for p in paths if Path(p).exists()]
+
+
+def _gain_text(values):
+    return ", ".join(f"{k} = {v:.4g}" for k, v in values.items())
+
+
+def _cost_text(value):
+    return "inf" if value is None else f"{value:.6f}"
+
+
+def _search_text(r):
+    start = {True: ", from the defaults", False: ", random start"}.get(
+        r.get("start_at_defaults"), "")
+    return (f"{OPTIMIZER_NAMES[r['optimizer']]} ({r['evaluations']} evals, "
+            f"{len(r['history'])} iterations, {r['failed']} failed, seed {r['seed']}{start})")
+
+
+def tuned_table_markdown(result_json_paths, metric="MRSE",
+                         hint="smclab tune arm --controller twisting|rise --optimizer pso"):
+    """A Tables 3/4-style Markdown table from ``smclab tune`` result files.
+
+    Parameters
+    ----------
+    result_json_paths : iterable of path-like
+        ``result.json`` files; paths that do not exist are skipped.
+    metric : str
+        The cost's name in the header.
+    hint : str
+        The command to suggest when no result is found.
+
+    Returns
+    -------
+    str
+        The table (one row per result, with the paper's gains and cost beside ours, and our
+        model's cost at the paper's gains), or one sentence saying no result was found.
+    """
+    rows = []
+    for r in _results(result_json_paths):
+        ref = r["reference"]
+        paper_cost = ("none printed" if ref["paper_cost"] is None
+                      else f"{ref['paper_cost']:.6f}")
+        paper_x = _gain_text(ref["paper_x"]) if ref["paper_x"] else "none printed"
+        rows.append(f"| {r['controller']} | {_search_text(r)} | {_gain_text(r['x'])} | "
+                    f"{_cost_text(r['cost'])} | {paper_x} | {paper_cost} | "
+                    f"{_cost_text(ref['cost'])} | {r['duration']:g} s |")
+    if not rows:
+        return f"No tuning results found; run `{hint}`."
+    return "\n".join([
+        f"| controller | search | tuned gains (ours) | {metric} (ours) | paper gains | paper "
+        f"{metric} | our {metric} at the default (paper) gains | horizon |",
+        "|---|---|---|---|---|---|---|---|",
+        *rows,
+    ])
+
+
+def _value_text(value):
+    """A gain as it is set: a scalar, one leg's values when both legs agree, or all six."""
+    array = np.atleast_1d(np.asarray(value, dtype=float))
+    if array.size == 1:
+        return f"{array[0]:.4g}"
+    half = array.size // 2
+    if array.size % 2 == 0 and np.array_equal(array[:half], array[half:]):
+        return "/".join(f"{v:.4g}" for v in array[:half]) + " per leg"
+    return "/".join(f"{v:.4g}" for v in array)
+
+
+def _exo_columns(gains, x, names, torso):
+    """``(gain text, torso text)`` of one gain set and its searched vector ``x``."""
+    gain_text = ", ".join(f"{n} = {_value_text(gains[n])}" for n in names)
+    torso_text = ", ".join(f"{n} = {x[f'torso_{n}']:.4g}" for n in torso)
+    return gain_text, torso_text
+
+
+def exo_tuned_table_markdown(result_json_paths,
+                             hint="smclab tune exo --controller smc|astsmc --optimizer hs"):
+    """The exo's tuning table from ``smclab tune exo`` result files.
+
+    One row per result: the search, the tuned gains as set per joint (a per-joint default
+    scaled to the searched mean) and torso parameters with their eq. 6 cost, then the exo's
+    untuned defaults and their eq. 6 cost over the same walk.
+
+    Parameters
+    ----------
+    result_json_paths : iterable of path-like
+        ``result.json`` files of ``smclab tune exo``; paths that do not exist are skipped.
+    hint : str
+        The command to suggest when no result is found.
+
+    Returns
+    -------
+    str
+        The table, or one sentence saying no result was found.
+    """
+    rows = []
+    for r in _results(result_json_paths):
+        ref, setup = r["reference"], r["cost_setup"]
+        names, torso = setup["gains"], setup["torso"]
+        tuned = (_exo_columns(r["gains"], r["x"], names, torso) if r["gains"] is not None
+                 else ("none (every walk failed)", ""))
+        default = _exo_columns(ref.get("gains") or ref["x"], ref["x"], names, torso)
+        rows.append(f"| {r['controller']} | {_search_text(r)} | {tuned[0]} | {tuned[1]} | "
+                    f"{_cost_text(r['cost'])} | {default[0]} | {default[1]} | "
+                    f"{_cost_text(ref['cost'])} | {r['duration']:g} s, "
+                    f"{setup['disturbance']:g} % disturbance, model "
+                    f"{100 * setup['model_mass_error']:+g} % |")
+    if not rows:
+        return f"No tuning results found; run `{hint}`."
+    return "\n".join([
+        "| law | search | tuned gains | tuned torso (rad) | eq. 6 cost, tuned | default gains "
+        "| default torso (rad) | eq. 6 cost, defaults | walk |",
+        "|---|---|---|---|---|---|---|---|---|",
+        *rows,
+    ])
