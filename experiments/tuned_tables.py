@@ -123,7 +123,8 @@ def exo_tuned_table_markdown(result_json_paths,
                     f"{_cost_text(r['cost'])} | {default[0]} | {default[1]} | "
                     f"{_cost_text(ref['cost'])} | {r['duration']:g} s, "
                     f"{setup['disturbance']:g} % disturbance, model "
-                    f"{100 * setup['model_mass_error']:+g} % |")
+                    f"{100 * setup['model_mass_error']:+g} %"
+                    f"{'' if setup.get('backend') is None else ', ' + setup['backend']} |")
     if not rows:
         return f"No tuning results found; run `{hint}`."
     return "\n".join([
