@@ -106,8 +106,10 @@ def shifted(x):
     return float(np.sum((np.asarray(x) - 0.25) ** 2))
 
 
-# Checkpoints written by the code before starting points existed (a search on ``shifted``
-# stopped inside its third batch): tests/data/*_checkpoint_before_start.json.
+# Written by the code before starting points existed: a search on ``shifted`` stopped inside
+# its third batch (*_checkpoint_before_start.json) and its uninterrupted result
+# (*_result_before_start.json).
+DATA = Path(__file__).parent / "data"
 BEFORE_START = {
     "hs": (harmony, {"memory_size": 3, "improvisations": 9, "batch": 3}),
     "pso": (pso, {"population": 3, "iterations": 4}),
@@ -118,8 +120,7 @@ BEFORE_START = {
 def test_a_checkpoint_from_before_starting_points_resumes_or_is_refused_clearly(name, tmp_path):
     module, settings = BEFORE_START[name]
     path = tmp_path / "ck.json"
-    path.write_bytes((Path(__file__).parent / "data" / f"{name}_checkpoint_before_start.json")
-                     .read_bytes())
+    path.write_bytes((DATA / f"{name}_checkpoint_before_start.json").read_bytes())
     before = path.read_bytes()
     common = {"seed": 5, "progress": False, **settings}
     with pytest.raises(ValueError, match="differs in: parameters.*started at random.*"
@@ -131,5 +132,7 @@ def test_a_checkpoint_from_before_starting_points_resumes_or_is_refused_clearly(
     resumed = module.minimize(lambda x: calls.append(x) or shifted(x), ([-1.0] * 2, [1.0] * 2),
                               checkpoint=path, **common)
     assert len(calls) == resumed.evaluations - 6  # it went on from the saved iteration 2
-    assert resumed.to_dict() == module.minimize(shifted, ([-1.0] * 2, [1.0] * 2),
-                                                **common).to_dict()
+    # ... to the result the code before starting points gave uninterrupted (stored beside it).
+    before_start = json.loads((DATA / f"{name}_result_before_start.json").read_text())
+    assert resumed.to_dict() == before_start == module.minimize(
+        shifted, ([-1.0] * 2, [1.0] * 2), **common).to_dict()

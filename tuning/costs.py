@@ -162,9 +162,10 @@ class ExoCost:
     joint (SMC's ``k``, ASTSMC's ``mu``) is searched as its mean over the joints: ``x`` scales
     the default profile, ``gain_j = default_j * x / mean(default)``, so the per-joint ratios
     the defaults were chosen with (lighter ankles) are kept, and ``x`` at :meth:`default_x`
-    is exactly the defaults. The walk lasts ``duration`` s under ``disturbance`` percent with
-    the controller's model ``model_mass_error`` off, the law on ``backend`` (``None``: its
-    default). Picklable (plain fields), like :class:`ArmCost`.
+    is exactly the defaults; the gains class's search box bounds that mean. The walk lasts
+    ``duration`` s under ``disturbance`` percent with the controller's model
+    ``model_mass_error`` off, the law on ``backend`` (``None``: its default). Picklable (plain
+    fields), like :class:`ArmCost`.
     """
 
     controller: str
