@@ -38,8 +38,8 @@ __all__ = ["TUNABLE_SETUPS", "optimizer_settings", "plot_convergence", "run_tune
 TUNABLE_SETUPS = {"arm": {"twisting": 0.001629, "rise": 0.001139},  # arm paper Tables 3-4
                   "exo": {"smc": None, "astsmc": None}}
 #: The exo's default budget (a 10 s walk per evaluation): a memory of 10 harmonies, then 10
-#: batches of 10, 110 walks; with 2 workers 220 s on a quiet 2-core machine, 25 minutes when
-#: four other searches share its cores.
+#: batches of 10, 110 walks; with 2 workers 220 s on a quiet 2-core machine, 15-25 minutes
+#: when other work shares its two cores (measured, ASTSMC and SMC).
 EXO_BUDGET = {"population": 10, "iterations": 11}
 #: Whether a search starts from the defaults unless told otherwise. The exo: yes, so the
 #: default budget can only improve on the untuned walk. The arm: no, its PSO reproduces
