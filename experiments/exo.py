@@ -119,7 +119,7 @@ def sliding_mode_section(out_dir, *, quick=False, progress=None):
             "amplitude and phase; model 20 % heavier).** From every `smclab tune exo` result "
             f"in `{out_dir.parent.name}/tune-exo-*/` beside this report (the default budget, "
             "for each law: `smclab tune exo --controller smc|astsmc --optimizer hs --workers "
-            "2 --backend python`; its first batch holds the defaults, so the tuned cost is "
+            "2`; its first batch holds the defaults, so the tuned cost is "
             "never above theirs):", "", exo_tuned_table_markdown(tuned)]
 
 
