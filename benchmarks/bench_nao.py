@@ -14,8 +14,11 @@ reads) runs every 10 ms. Configurations timed, each from the same initial state:
   back-end, through the transformer), reported as a ratio of the first's wall time. No TDE
   variant walks all 15 runs of the walk-quality table (``experiments/nao_tde.py``); this one,
   at a 1 ms period, stays up on this scenario and seed, so the ratio times the law and its
-  ten-times-faster ticks and logs, not a fallen robot's contacts; ``walk, right, PD at 1 ms``
-  (the stock servo's command and the log at 1 ms) separates the two.
+  ten-times-faster ticks, not a fallen robot's contacts; ``walk, right, PD at 1 ms`` (the
+  stock servo's command at 1 ms) separates the law's cost from the period's. The NAO logs at
+  its 10 ms cycle whatever the law's period (``Robot.log_period``); ``walk, right, TDE, log at
+  1 ms`` times the same walk logged at the law's period (the ZMP/CoP loggers at 1 kHz), as it
+  was before the log period had a setting of its own.
 
 Usage::
 
@@ -27,7 +30,7 @@ import statistics
 
 from _timing import time_advance
 
-from smclab.diagrams import build_closed_loop
+from smclab.diagrams import build_closed_loop, get_robot
 
 GOAL = 3.0  # issue 5: at least 3 simulated seconds per wall second
 
@@ -39,10 +42,16 @@ TDE_VARIANT = ({"abar_model": 1.0, "current_acceleration": 1.0}, 1e-3)
 TDE_SEED = 2
 
 
-def time_run(scenario, duration, log_balance=True, law="pd", variant=(None, None), seed=0):
-    """Wall seconds to simulate ``duration`` of ``scenario`` (building excluded)."""
+def time_run(scenario, duration, log_balance=True, law="pd", variant=(None, None), seed=0,
+             log_at_period=False):
+    """Wall seconds to simulate ``duration`` of ``scenario`` (building excluded);
+    ``log_at_period``: log at the law's period rather than the NAO's 10 ms."""
     gains, period = variant
-    loop = build_closed_loop("nao", law, gains, scenario=scenario, duration=duration,
+    robot = get_robot("nao")
+    if log_at_period:
+        robot = type(robot)()
+        robot.log_period = None
+    loop = build_closed_loop(robot, law, gains, scenario=scenario, duration=duration,
                              log_balance=log_balance, period=period, seed=seed)
     context = loop.diagram.CreateDefaultContext()
     loop.robot.set_initial_state(loop.plant, loop.plant.GetMyContextFromRoot(context), loop.plan,
@@ -61,7 +70,8 @@ def main(argv=None):
         "walk": ("straight", True), "walk, no ZMP/CoP loggers": ("straight", False),
         "kicks": ("kicks", True), "walk, right": ("right", True, "pd", (None, None), TDE_SEED),
         "walk, right, PD at 1 ms": ("right", True, "pd", (None, TDE_VARIANT[1]), TDE_SEED),
-        "walk, right, TDE": ("right", True, "tde", TDE_VARIANT, TDE_SEED)}
+        "walk, right, TDE": ("right", True, "tde", TDE_VARIANT, TDE_SEED),
+        "walk, right, TDE, log at 1 ms": ("right", True, "tde", TDE_VARIANT, TDE_SEED, True)}
     walls = {name: [] for name in configurations}
     for _ in range(repeats):  # alternate the configurations so machine load affects all alike
         for name, (scenario, *rest) in configurations.items():
@@ -69,13 +79,14 @@ def main(argv=None):
     print(f"NAO walk, {duration:g} simulated s, median of {repeats} (plant step 1 ms)")
     wall = {name: statistics.median(values) for name, values in walls.items()}
     for name in configurations:
-        print(f"  {name:24s} wall {wall[name]:6.2f} s   real-time factor "
+        print(f"  {name:30s} wall {wall[name]:6.2f} s   real-time factor "
               f"{duration / wall[name]:5.2f}")
     gains, period = TDE_VARIANT
     print(f"TDE ({gains}, period {1e3 * period:g} ms) / stock PD, right, carpet seed "
           f"{TDE_SEED}: wall ratio {wall['walk, right, TDE'] / wall['walk, right']:.2f} "
           f"(PD at 10 ms), {wall['walk, right, TDE'] / wall['walk, right, PD at 1 ms']:.2f} "
-          "(PD at the same period: the same log rate)")
+          "(PD at the same period); logged at the law's period: "
+          f"{wall['walk, right, TDE, log at 1 ms'] / wall['walk, right']:.2f}")
     for name in ("walk", "walk, right, TDE"):
         rtf = duration / wall[name]
         print(f"goal: >= {GOAL:g} for '{name}': {'met' if rtf >= GOAL else 'NOT met'} "

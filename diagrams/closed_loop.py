@@ -7,7 +7,7 @@ The picture (``DESIGN.md`` of the project has it drawn)::
     stance schedule --stance--> law                              (walkers, if declared)
     disturbance --generalized_force--> plant                     (robot-sized, optional)
     plant --state, generalized_acceleration--> ZMP;  plant --contact_results--> CoP
-    every signal --> one multiplexed C++ logger at the controller period
+    every signal --> one multiplexed C++ logger at the robot's log period (or the law's)
 
 The transmission is the robot's: direct joint torque (arm, exo), or the NAO's position servo
 ``PdServo`` driven through ``TorqueToPositionTransformer`` with the joint state sampled at the
@@ -83,7 +83,8 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
     seed : int
         Seeds the disturbance and the terrain.
     period, plant_time_step : float, optional
-        Controller/log period and plant step (s); default the robot's.
+        Controller period and plant step (s), default the robot's; logs at the robot's
+        ``log_period`` where it has one (the NAO's 10 ms cycle), else at ``period``.
     log_balance : bool
         Walkers: log the multibody ZMP and the contact CoP (evaluated at the log instants).
     backend : {"cpp", "python"}, optional
@@ -183,7 +184,7 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
             control = add_transformer(builder, plant, names, robot.servo, joint_state, period,
                                        control)
     builder.Connect(control, plant.get_actuation_input_port())
-    logs = LogLayout(builder, period)
+    logs = LogLayout(builder, period if robot.log_period is None else robot.log_period)
     logs.add("plant_state", state).add("desired_state", reference.GetOutputPort("desired_state"))
     logs.add("control", control)
     disturbance_port, disturbance_meta, fast = robot.add_disturbance(
@@ -205,9 +206,9 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
     diagram.set_name(f"{robot.name}_{law}" + (f"_{scenario}" if scenario else ""))
     metadata = {
         "setup": robot.name, "controller": law, "scenario": scenario, "gains": gains.as_dict(),
-        "controller_period": period, "plant_time_step": time_step, "seed": int(seed),
-        "transmission": ("torque" if robot.servo is None
-                         else "servo" if servo_law else "servo via torque-to-position"),
+        "controller_period": period, "log_period": logs.period, "plant_time_step": time_step,
+        "seed": int(seed), "transmission": ("torque" if robot.servo is None else "servo"
+                                            if servo_law else "servo via torque-to-position"),
         "disturbance_percent": level, "backend": backend, **disturbance_meta,
         "model_mass_error": model_mass_error if model is not None else None,
         "stance_source": stance_source,
@@ -229,8 +230,7 @@ def _joint_state(builder, plant, joints):
 
 
 def _add_balance(builder, plant, robot, logs):
-    """Multibody ZMP (floating-base inverse dynamics, C++) and contact CoP (and each foot's
-    contact count), logged."""
+    """Log the multibody ZMP (floating-base inverse dynamics, C++), contact CoP, foot counts."""
     zmp = builder.AddNamedSystem("zmp", InverseDynamicsZmp(plant))
     builder.Connect(plant.get_state_output_port(), zmp.GetInputPort("state"))
     builder.Connect(plant.get_generalized_acceleration_output_port(),

@@ -344,11 +344,13 @@ def test_nao_runs_through_the_transformer():
     assert not result.fell and np.all(np.isfinite(result.q))
 
 
-def test_kicks_at_the_plant_step_period():
-    # The law's log and the kick's plant-rate log then share a period (distinct names).
+def test_kicks_at_the_plant_step_period_are_logged_at_the_nao_cycle():
+    # A 1 ms law is logged at the NAO's 10 ms cycle, beside the kick's 1 ms plant-rate log.
     result = run("nao", "tde", {"abar_model": 0.5}, scenario="kicks", period=1e-3,
                  duration=0.05, progress=False)
-    assert result.time[1] - result.time[0] == pytest.approx(1e-3)
+    np.testing.assert_allclose(np.diff(result.time), 0.01)
+    assert result.metadata["controller_period"] == 1e-3
+    assert result.metadata["log_period"] == 0.01
     assert np.all(np.isfinite(result.q))
 
 

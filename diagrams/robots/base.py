@@ -48,7 +48,7 @@ class Robot:
     """Base of the robot descriptions (``arm``, ``exo``, ``nao``).
 
     Class attributes a subclass sets: ``name``, ``description``, ``scenarios`` (empty when it
-    has none) and ``default_scenario``, ``period`` (controller and log period, s),
+    has none) and ``default_scenario``, ``period`` (controller period, s),
     ``plant_time_step`` (s), ``default_duration`` (s), ``feet`` (walkers: foot body names,
     empty for a fixed base), ``planar`` (sagittal-plane walker: the ZMP's planar form),
     ``servo`` (``None`` for direct joint torque, else the servo's ``PdServoGains``),
@@ -70,6 +70,9 @@ class Robot:
     scenarios = ()
     default_scenario = None
     period = 1e-3
+    #: The log period (s): ``None`` logs at the controller period; a robot with a control
+    #: cycle of its own logs at that cycle whatever its law's period (``build_closed_loop``).
+    log_period = None
     plant_time_step = 1e-3
     #: Whether the plant must be discrete (``plant_time_step > 0``), e.g. for a constraint.
     needs_discrete_plant = False

@@ -70,6 +70,9 @@ class Nao(Robot):
     scenarios = ("straight", "right", "kicks")
     default_scenario = "straight"
     period = 0.01  # NAO DCM cycle, nao_v5.md "Motors"
+    # Logged at the DCM cycle whatever the law's period: a 1 ms law's walk is measured on the
+    # same samples as the stock servo's, and its Python ZMP/CoP loggers run 10 times less.
+    log_period = 0.01
     plant_time_step = 1e-3  # DESIGN section 6
     needs_discrete_plant = True  # the hip yaw-pitch coupler constraint
     default_duration = 14.0
