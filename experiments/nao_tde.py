@@ -31,12 +31,13 @@ from smclab.analysis.metrics import compute_metrics
 from smclab.analysis.plots import save_figure, side_by_side
 from smclab.diagrams import build_closed_loop, get_robot, run
 from smclab.diagrams.robots.nao import KICK
+from smclab.experiments import nao_tde_limits as tde_limits
 from smclab.experiments.nao_tde_limits import TRANSIENT, abar_ratios, why_lines
 from smclab.experiments.nao_walk import SEEDS, quality_rows, quality_table
 from smclab.systems.controllers import TdeSmcGains
 
-__all__ = ["FIGURE_JOINTS", "VARIANTS", "WALK_VARIANTS", "compare", "comparison_section",
-           "kick_recovery"]
+__all__ = ["FIGURE_JOINTS", "STIFF", "VARIANTS", "VARIANT_PERIODS", "WALK_VARIANTS", "compare",
+           "comparison_section", "kick_recovery", "variant_gains"]
 
 #: label -> (law, gains overrides): what is compared.
 VARIANTS = {
@@ -49,10 +50,33 @@ VARIANTS = {
     "TDE, model Abar c=1, v(t)-v(t-d)": ("tde", {"abar_model": 1.0,
                                                "current_acceleration": 1.0}),
 }
+#: Not the paper's: the c=1 alternative-pairing variant with, per joint, the sliding slope at
+#: which the law telescopes into a PD of the stock servo's stiffness (``Kp = beta Abar / delta
+#: = Kp_servo``, :func:`~smclab.experiments.nao_tde_limits.servo_matched_beta`, re-derived for
+#: each period), at its own period :data:`STIFF_PERIOD`; the paper's beta = 7 gives 7-33 %
+#: of that stiffness at 1 ms.
+STIFF = "TDE, servo-stiffness beta, c=1, v(t)-v(t-d) (not the paper's)"
+VARIANTS[STIFF] = ("tde", {"abar_model": 1.0, "current_acceleration": 1.0})
+#: The controller period of :data:`STIFF` (s).
+STIFF_PERIOD = 0.002
+#: label -> controller period (s), where a variant does not run at the NAO's 10 ms.
+VARIANT_PERIODS = {STIFF: STIFF_PERIOD}
 #: The TDE variants of the walk-quality table, over carpet seeds 0-4: (label, period (s)).
-WALK_VARIANTS = (("TDE, model Abar", None), ("TDE, model Abar c=1, v(t)-v(t-d)", 0.001))
+WALK_VARIANTS = (("TDE, model Abar", None), ("TDE, model Abar c=1, v(t)-v(t-d)", 0.001),
+                 (STIFF, STIFF_PERIOD))
 #: The joints of the NAO paper's figs. 4-15.
 FIGURE_JOINTS = ("LHipPitch", "LKneePitch", "RKneePitch", "RAnklePitch", "RHipRoll")
+
+
+def variant_gains(label, period=None):
+    """``(law, gains overrides)`` of variant ``label`` at the controller ``period`` (s; default
+    the variant's own, :data:`VARIANT_PERIODS`, else 10 ms): :data:`STIFF`'s ``beta`` is
+    derived for the period."""
+    law, gains = VARIANTS[label]
+    if label == STIFF:
+        period = period or VARIANT_PERIODS[label]
+        gains = dict(gains, beta=tde_limits.servo_matched_beta(period, gains["abar_model"]))
+    return law, gains
 
 
 def kick_recovery(result, kick_times=KICK["times"], before=1.0, hold=0.5):
@@ -99,9 +123,10 @@ def compare(scenarios=None, duration=None, seed=0, progress=False, variants=None
     for s in scenarios:
         out[s] = {}
         for label in variants:
-            law, gains = VARIANTS[label]
+            law, gains = variant_gains(label)
             out[s][label] = given.get(s, {}).get(label) or run(
-                "nao", law, gains, scenario=s, duration=duration, seed=seed, progress=progress)
+                "nao", law, gains, scenario=s, duration=duration, seed=seed, progress=progress,
+                period=VARIANT_PERIODS.get(label))
     return out
 
 
@@ -145,7 +170,8 @@ def comparison_section(out_dir, *, quick=False, seed=0, progress=False, link=Non
         "## nao: TDE sliding mode against the stock PD servo (seed 001, second half)",
         "",
         f"Carpet seed {seed}, horizon {duration or get_robot('nao').default_duration:g} s, "
-        f"controller period 10 ms. RMS after {TRANSIENT:g} s (up to the fall). The TDE law "
+        f"controller period 10 ms ({STIFF}: {1e3 * STIFF_PERIOD:g} ms), logged at 10 ms. "
+        f"RMS after {TRANSIENT:g} s (up to the fall). The TDE law "
         "sees joint inertias A_i (apparent, loaded by the servo over one hold) of "
         f"{inertia.min():.3f} to {inertia.max():.3f} kg m^2, so the paper's Abar = "
         f"{TdeSmcGains().abar:g} corrects {100 * ratio.min():.1f} to {100 * ratio.max():.1f} "
@@ -205,7 +231,7 @@ def _walk_quality(seeds, duration, progress):
     :data:`WALK_VARIANTS`, beside the stock PD's in the NAO section above."""
     lines = []
     for label, period in WALK_VARIANTS:
-        law, gains = VARIANTS[label]
+        law, gains = variant_gains(label, period)
         rows = quality_rows(law, seeds, duration=duration, progress=progress, gains=gains,
                             period=period)
         lines += [f"Walk quality, {label}, period {1e3 * (period or 0.01):g} ms, carpet seeds "
@@ -229,10 +255,13 @@ def _period_study(results, seed, progress, out_dir, link, scenarios=("straight",
     for scenario in scenarios:
         for period in (None, STUDY_PERIOD):
             fast = {}
-            for label, (law, gains) in VARIANTS.items():
-                result = results[scenario][label] if period is None else run(
-                    "nao", law, gains, scenario=scenario, seed=seed, period=period,
-                    progress=progress)
+            for label in VARIANTS:
+                law, gains = variant_gains(label, period or 0.01)
+                # The 10 ms row reuses the comparison's run where it was made at 10 ms.
+                result = (results[scenario][label] if period is None
+                          and label not in VARIANT_PERIODS else run(
+                              "nao", law, gains, scenario=scenario, seed=seed, period=period,
+                              progress=progress))
                 fast[label] = result
                 fell = f"at {result.fall_time:.2f} s" if result.fell else "no"
                 rms = np.array(list(_rms(result).values()))

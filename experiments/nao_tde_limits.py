@@ -14,8 +14,8 @@ import numpy as np
 from smclab.diagrams import build_closed_loop, get_robot
 from smclab.systems.controllers import TdeSmcGains
 
-__all__ = ["TRANSIENT", "abar_ratios", "body_stiffness", "equivalent_pd", "torque_steps",
-           "why_lines"]
+__all__ = ["TRANSIENT", "abar_ratios", "body_stiffness", "equivalent_pd", "servo_matched_beta",
+           "torque_steps", "why_lines"]
 
 #: RMS windows start after the first second (standing, the ZMP moving onto a foot).
 TRANSIENT = 1.0
@@ -44,6 +44,18 @@ def equivalent_pd(abar, period, beta=TdeSmcGains.beta):
     into (N m/rad, N m s/rad), per joint."""
     abar = np.asarray(abar, dtype=float)
     return beta * abar / period, abar / period
+
+
+def servo_matched_beta(period, scale=1.0):
+    """Per-joint ``beta_i = Kp_i delta / (scale A_i)``: the sliding slope with which the TDE
+    law (``abar_model = scale``, alternative pairing) telescopes into a PD of the stock servo's
+    stiffness ``Kp_i`` (:func:`equivalent_pd`), ``A_i`` the joint inertia the law sees at the
+    controller period ``period`` (s). Not the paper's (``beta = 7`` on every joint): a rule
+    that sets the law's bandwidth ``Kp / Kd`` to what the stock walk is known to stand on."""
+    inertia, _ = abar_ratios(period)
+    nao = get_robot("nao")
+    names = build_closed_loop("nao", "pd", duration=1.0).joint_names
+    return nao.servo.kp_vector(names) * period / (scale * inertia)
 
 
 def body_stiffness():

@@ -5,8 +5,9 @@ import pytest
 
 from smclab.analysis.plots import side_by_side
 from smclab.analysis.result import RunResult
-from smclab.experiments.nao_tde import FIGURE_JOINTS, kick_recovery
-from smclab.experiments.nao_tde_limits import torque_steps
+from smclab.diagrams import get_robot
+from smclab.experiments.nao_tde import FIGURE_JOINTS, STIFF, kick_recovery, variant_gains
+from smclab.experiments.nao_tde_limits import abar_ratios, equivalent_pd, torque_steps
 
 NAMES = ("LHipYawPitch", "LHipRoll", "LHipPitch", "LKneePitch", "LAnklePitch", "LAnkleRoll",
          "RHipRoll", "RHipPitch", "RKneePitch", "RAnklePitch", "RAnkleRoll")
@@ -56,6 +57,16 @@ def test_side_by_side_has_a_panel_per_joint_and_run():
     with pytest.raises(ValueError, match="kind"):
         side_by_side(runs, FIGURE_JOINTS, "control", "title")
 
+
+def test_stiffness_variant_telescopes_into_the_stock_servos_stiffness():
+    # The non-paper variant's beta is the rule, at whatever period it runs.
+    for period in (0.002, 0.01):
+        law, gains = variant_gains(STIFF, period)
+        abar = gains["abar_model"] * abar_ratios(period)[0]
+        kp, kd = equivalent_pd(abar, period, gains["beta"])
+        np.testing.assert_allclose(kp, get_robot("nao").servo.kp_vector(NAMES))
+        np.testing.assert_allclose(kd, abar / period)
+    assert law == "tde" and gains["current_acceleration"] == 1.0
 
 
 @pytest.mark.parametrize("pair", ["abar_model", "abar_model=x", "=0.5"])
