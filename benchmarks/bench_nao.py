@@ -11,14 +11,16 @@ reads) runs every 10 ms. Configurations timed, each from the same initial state:
 - ``kicks``: the ``kicks`` scenario, whose ball force is one Python call per plant step;
 - ``walk, right`` and ``walk, right, TDE``: the ``right`` scenario (carpet seed
   :data:`TDE_SEED`) with the stock servo and with the TDE law of :data:`TDE_VARIANT` (C++
-  back-end, through the transformer), reported as a ratio of the first's wall time. No TDE
-  variant walks all 15 runs of the walk-quality table (``experiments/nao_tde.py``); this one,
-  at a 1 ms period, stays up on this scenario and seed, so the ratio times the law and its
-  ten-times-faster ticks, not a fallen robot's contacts; ``walk, right, PD at 1 ms`` (the
+  back-end, through the transformer), reported as a ratio of the first's wall time. That
+  variant falls in most of the 15 runs of the walk-quality table (``experiments/nao_tde.py``)
+  but, at its 1 ms period, stays up on this scenario and seed, so the ratio times the law and
+  its ten-times-faster ticks, not a fallen robot's contacts; ``walk, right, PD at 1 ms`` (the
   stock servo's command at 1 ms) separates the law's cost from the period's. The NAO logs at
   its 10 ms cycle whatever the law's period (``Robot.log_period``); ``walk, right, TDE, log at
   1 ms`` times the same walk logged at the law's period (the ZMP/CoP loggers at 1 kHz), as it
   was before the log period had a setting of its own.
+- ``walk, right, TDE servo beta``: the same walk with ``experiments/nao_tde.py``'s non-paper
+  variant that walks all 15 runs (beta matched to the stock servo's stiffness, 2 ms period).
 
 Usage::
 
@@ -31,6 +33,7 @@ import statistics
 from _timing import time_advance
 
 from smclab.diagrams import build_closed_loop, get_robot
+from smclab.experiments.nao_tde import STIFF, VARIANT_PERIODS, variant_gains
 
 GOAL = 3.0  # issue 5: at least 3 simulated seconds per wall second
 
@@ -40,6 +43,13 @@ GOAL = 3.0  # issue 5: at least 3 simulated seconds per wall second
 TDE_VARIANT = ({"abar_model": 1.0, "current_acceleration": 1.0}, 1e-3)
 #: The carpet seed of the ``right`` walks.
 TDE_SEED = 2
+
+
+def _stiff():
+    """``(gains, period)`` of ``experiments/nao_tde.py``'s servo-stiffness-beta variant, the
+    TDE variant that walks all 15 runs of its walk-quality table."""
+    law, gains = variant_gains(STIFF)
+    return gains, VARIANT_PERIODS[STIFF]
 
 
 def time_run(scenario, duration, log_balance=True, law="pd", variant=(None, None), seed=0,
@@ -71,7 +81,8 @@ def main(argv=None):
         "kicks": ("kicks", True), "walk, right": ("right", True, "pd", (None, None), TDE_SEED),
         "walk, right, PD at 1 ms": ("right", True, "pd", (None, TDE_VARIANT[1]), TDE_SEED),
         "walk, right, TDE": ("right", True, "tde", TDE_VARIANT, TDE_SEED),
-        "walk, right, TDE, log at 1 ms": ("right", True, "tde", TDE_VARIANT, TDE_SEED, True)}
+        "walk, right, TDE, log at 1 ms": ("right", True, "tde", TDE_VARIANT, TDE_SEED, True),
+        "walk, right, TDE servo beta": ("right", True, "tde", _stiff(), TDE_SEED)}
     walls = {name: [] for name in configurations}
     for _ in range(repeats):  # alternate the configurations so machine load affects all alike
         for name, (scenario, *rest) in configurations.items():
@@ -87,7 +98,9 @@ def main(argv=None):
           f"(PD at 10 ms), {wall['walk, right, TDE'] / wall['walk, right, PD at 1 ms']:.2f} "
           "(PD at the same period); logged at the law's period: "
           f"{wall['walk, right, TDE, log at 1 ms'] / wall['walk, right']:.2f}")
-    for name in ("walk", "walk, right, TDE"):
+    print(f"TDE, servo-stiffness beta, period {1e3 * VARIANT_PERIODS[STIFF]:g} ms / stock PD, "
+          f"right: wall ratio {wall['walk, right, TDE servo beta'] / wall['walk, right']:.2f}")
+    for name in ("walk", "walk, right, TDE", "walk, right, TDE servo beta"):
         rtf = duration / wall[name]
         print(f"goal: >= {GOAL:g} for '{name}': {'met' if rtf >= GOAL else 'NOT met'} "
               f"({rtf:.2f})")

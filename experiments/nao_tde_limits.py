@@ -85,6 +85,7 @@ def why_lines(pd, limits, inertia, fast_inertia, scales=(0.5, 1.0), fast_period=
     slow_kp, slow_kd = equivalent_pd(model, nao.period)
     fast_kp, fast_kd = equivalent_pd(scales[1] * fast_inertia, fast_period)
     paper_kp, _ = equivalent_pd(paper.abar, nao.period)
+    matched = kp * fast_period / (scales[1] * fast_inertia)
     return [
         "Eq. 12 asks `K2 Abar > |Delta H|`. Under the stock servo the joint torques of this "
         f"walk change by {median.min():.2f} to {median.max():.2f} N m per 10 ms (median over "
@@ -115,4 +116,7 @@ def why_lines(pd, limits, inertia, fast_inertia, scales=(0.5, 1.0), fast_period=
         f"{1e3 / paper.beta:.0f} ms makes every joint error decay that slowly. Eq. 4 caps "
         "Abar near twice the lightest inertia the joint sees (a larger `abar_model` makes the "
         "estimate ring and the robot fall sooner), so at the paper's beta the law stays softer "
-        "than the stock servo at every period measured."]
+        "than the stock servo at every period measured. The non-paper variant below sets beta "
+        "per joint so that Kp is the stock servo's, `beta_i = Kp_i delta / Abar_i`: "
+        f"{matched.min():.0f}-{matched.max():.0f} with {scales[1]:g} A_i at "
+        f"{1e3 * fast_period:g} ms."]
