@@ -52,10 +52,11 @@ VARIANTS = {
 }
 #: Not the paper's: the c=1 alternative-pairing variant with, per joint, the sliding slope at
 #: which the law telescopes into a PD of the stock servo's stiffness (``Kp = beta Abar / delta
-#: = Kp_servo``, :func:`~smclab.experiments.nao_tde_limits.servo_matched_beta`, re-derived for
-#: each period), at its own period :data:`STIFF_PERIOD`; the paper's beta = 7 gives 7-33 %
-#: of that stiffness at 1 ms.
-STIFF = "TDE, servo-stiffness beta, c=1, v(t)-v(t-d) (not the paper's)"
+#: = Kp_servo``, :func:`~smclab.experiments.nao_tde_limits.servo_matched_beta`; the paper's
+#: beta = 7 gives 7-33 % of it at 1 ms) and the reaching gain that meets eq. 12 at the 95th
+#: percentile of the stock walk's torque change per tick (``eq12_k2``), both re-derived for
+#: each period, at its own period :data:`STIFF_PERIOD`.
+STIFF = "TDE, servo-stiffness beta, eq. 12 K2, c=1, v(t)-v(t-d) (not the paper's)"
 VARIANTS[STIFF] = ("tde", {"abar_model": 1.0, "current_acceleration": 1.0})
 #: The controller period of :data:`STIFF` (s).
 STIFF_PERIOD = 0.002
@@ -75,7 +76,9 @@ def variant_gains(label, period=None):
     law, gains = VARIANTS[label]
     if label == STIFF:
         period = period or VARIANT_PERIODS[label]
-        gains = dict(gains, beta=tde_limits.servo_matched_beta(period, gains["abar_model"]))
+        abar = gains["abar_model"] * abar_ratios(period)[0]
+        gains = dict(gains, beta=tde_limits.servo_matched_beta(period, gains["abar_model"]),
+                     k2=tde_limits.eq12_k2(period, abar))
     return law, gains
 
 

@@ -9,13 +9,15 @@ the velocity one tick older). Eq. 4 bounds ``Abar`` by about twice the lightest 
 joint sees, so that stiffness is bounded too, whatever the period.
 """
 
+import functools
+
 import numpy as np
 
-from smclab.diagrams import build_closed_loop, get_robot
+from smclab.diagrams import build_closed_loop, get_robot, run
 from smclab.systems.controllers import TdeSmcGains
 
-__all__ = ["TRANSIENT", "abar_ratios", "body_stiffness", "equivalent_pd", "servo_matched_beta",
-           "torque_steps", "why_lines"]
+__all__ = ["TRANSIENT", "abar_ratios", "body_stiffness", "eq12_k2", "equivalent_pd",
+           "servo_matched_beta", "stock_torque_steps", "torque_steps", "why_lines"]
 
 #: RMS windows start after the first second (standing, the ZMP moving onto a foot).
 TRANSIENT = 1.0
@@ -56,6 +58,22 @@ def servo_matched_beta(period, scale=1.0):
     nao = get_robot("nao")
     names = build_closed_loop("nao", "pd", duration=1.0).joint_names
     return nao.servo.kp_vector(names) * period / (scale * inertia)
+
+
+@functools.cache
+def stock_torque_steps():
+    """:func:`torque_steps` of the stock-PD ``straight`` walk on carpet seed 0, per 10 ms log
+    sample (simulated once per process)."""
+    return torque_steps(run("nao", "pd", scenario="straight", seed=0, progress=False))
+
+
+def eq12_k2(period, abar):
+    """Per-joint ``K2_i = |Delta H_i| / Abar_i``: eq. 12's ``K2 Abar > |Delta H|`` met at the
+    95th percentile of the stock walk's torque change per tick (:func:`stock_torque_steps`),
+    scaled from its 10 ms samples to the law's ``period`` (s) as for a torque that changes
+    smoothly. Eq. 12 is a bound that must hold at every tick, so the tail sets it, not the
+    median (which gives about the paper's ``K2 = 3``)."""
+    return stock_torque_steps()[1] * (period / get_robot("nao").period) / np.asarray(abar)
 
 
 def body_stiffness():
@@ -119,4 +137,5 @@ def why_lines(pd, limits, inertia, fast_inertia, scales=(0.5, 1.0), fast_period=
         "than the stock servo at every period measured. The non-paper variant below sets beta "
         "per joint so that Kp is the stock servo's, `beta_i = Kp_i delta / Abar_i`: "
         f"{matched.min():.0f}-{matched.max():.0f} with {scales[1]:g} A_i at "
-        f"{1e3 * fast_period:g} ms."]
+        f"{1e3 * fast_period:g} ms; and K2 per joint so that eq. 12 holds at the 95th "
+        "percentile above (`K2_i Abar_i` = that step, scaled to the law's period)."]

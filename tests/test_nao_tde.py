@@ -6,6 +6,7 @@ import pytest
 from smclab.analysis.plots import side_by_side
 from smclab.analysis.result import RunResult
 from smclab.diagrams import get_robot
+from smclab.experiments import nao_tde_limits as tde_limits
 from smclab.experiments.nao_tde import FIGURE_JOINTS, STIFF, kick_recovery, variant_gains
 from smclab.experiments.nao_tde_limits import abar_ratios, equivalent_pd, torque_steps
 
@@ -58,14 +59,18 @@ def test_side_by_side_has_a_panel_per_joint_and_run():
         side_by_side(runs, FIGURE_JOINTS, "control", "title")
 
 
-def test_stiffness_variant_telescopes_into_the_stock_servos_stiffness():
-    # The non-paper variant's beta is the rule, at whatever period it runs.
+def test_stiffness_variant_telescopes_into_the_stock_servos_stiffness(monkeypatch):
+    # The non-paper variant's beta and K2 are its rules, at whatever period it runs: a PD of
+    # the stock servo's Kp, and eq. 12's K2 Abar at the stock walk's torque step per tick.
+    steps = 0.1 * np.arange(1, len(NAMES) + 1)  # N m per 10 ms (95th percentile)
+    monkeypatch.setattr(tde_limits, "stock_torque_steps", lambda: (0.5 * steps, steps))
     for period in (0.002, 0.01):
         law, gains = variant_gains(STIFF, period)
         abar = gains["abar_model"] * abar_ratios(period)[0]
         kp, kd = equivalent_pd(abar, period, gains["beta"])
         np.testing.assert_allclose(kp, get_robot("nao").servo.kp_vector(NAMES))
         np.testing.assert_allclose(kd, abar / period)
+        np.testing.assert_allclose(gains["k2"] * abar, steps * period / 0.01)
     assert law == "tde" and gains["current_acceleration"] == 1.0
 
 
