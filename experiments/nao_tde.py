@@ -13,9 +13,15 @@ walk-quality table (:mod:`smclab.experiments.nao_walk`) of two TDE variants over
 0-4, beside the stock PD's. Figures like the paper's figs. 4-15: tracking and tracking error
 of five joints, the variants side by side.
 
-No TDE variant measured here (periods 1, 2, 5 and 10 ms; ``abar_model`` 0.5 to 1.5 and the
-per-joint apparent inertia scaled 0.93 to 1.2; both pairings; the transformer's
-``hold_period`` ramp) walks the 15 runs without falling; the report gives the numbers.
+At the paper's ``beta = 7`` and ``K2 = 3`` no TDE variant measured here (periods 1, 2, 5 and
+10 ms; ``abar_model`` 0.5 to 1.5 and the per-joint apparent inertia scaled 0.93 to 1.2; both
+pairings; the transformer's ``hold_period`` ramp) walks the 15 runs without falling. A
+variant that is not the paper's, :data:`STIFF` (2 ms), does: its ``beta`` makes the law the
+PD of the stock servo's stiffness it telescopes into, and its ``K2`` meets eq. 12 at the
+tail of the stock walk's torque steps (rules, not a search: :func:`variant_gains`). With the
+rule's beta and the paper's K2 it stood on ``straight`` at 2 and 5 ms but fell in 4 of 5
+``kicks`` runs at 2 ms; with both rules it stood on ``kicks`` (carpet seeds 0 and 3, the ones
+that fell) at 1, 2, 5 and 10 ms. The report gives the numbers.
 
 Usage::
 
