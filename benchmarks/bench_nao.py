@@ -20,7 +20,8 @@ reads) runs every 10 ms. Configurations timed, each from the same initial state:
   1 ms`` times the same walk logged at the law's period (the ZMP/CoP loggers at 1 kHz), as it
   was before the log period had a setting of its own.
 - ``walk, right, TDE servo beta``: the same walk with ``experiments/nao_tde.py``'s non-paper
-  variant that walks all 15 runs (beta matched to the stock servo's stiffness, 2 ms period).
+  variant that walks all 15 runs (beta matched to the stock servo's stiffness, K2 from eq. 12,
+  2 ms period).
 
 Usage::
 
