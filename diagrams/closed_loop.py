@@ -7,7 +7,7 @@ The picture (``DESIGN.md`` of the project has it drawn)::
     stance schedule --stance--> law                              (walkers, if declared)
     disturbance --generalized_force--> plant                     (robot-sized, optional)
     plant --state, generalized_acceleration--> ZMP;  plant --contact_results--> CoP
-    every signal --> one multiplexed C++ logger at the controller period
+    every signal --> one multiplexed C++ logger at the robot's log period (or the law's)
 
 The transmission is the robot's: direct joint torque (arm, exo), or the NAO's position servo
 ``PdServo`` driven through ``TorqueToPositionTransformer`` with the joint state sampled at the
@@ -24,20 +24,17 @@ default wherever the law allows it), its ``next_state`` compiled into Drake's C+
 import dataclasses
 
 import numpy as np
-from pydrake.geometry import SceneGraph
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import MatrixGain, TrajectorySource, ZeroOrderHold
+from pydrake.systems.primitives import MatrixGain, TrajectorySource
 
 from smclab.diagrams import checks
 from smclab.diagrams.logs import LogLayout
+from smclab.diagrams.loop_logs import add_balance_logs, log_reference
 from smclab.diagrams.stance import STANCE_SOURCES, add_contact_gated_stance
 from smclab.diagrams.transmission import add_servo, add_transformer
 from smclab.models.plants import check_time_step
-from smclab.systems.contact_cop import FlatGroundCenterOfPressure, foot_spheres
 from smclab.systems.controllers.registry import BACKENDS, choose_backend, get_law
 from smclab.systems.controllers.symbolic import make_symbolic_controller
-from smclab.systems.zmp import CenterOfPressure
-from smclab.systems.zmp_dynamics import InverseDynamicsZmp
 
 __all__ = ["ClosedLoop", "build_closed_loop"]
 
@@ -83,7 +80,8 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
     seed : int
         Seeds the disturbance and the terrain.
     period, plant_time_step : float, optional
-        Controller/log period and plant step (s); default the robot's.
+        Controller period and plant step (s), default the robot's; logs at the robot's
+        ``log_period`` where it has one (the NAO's 10 ms cycle), else at ``period``.
     log_balance : bool
         Walkers: log the multibody ZMP and the contact CoP (evaluated at the log instants).
     backend : {"cpp", "python"}, optional
@@ -185,9 +183,9 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
             control = add_transformer(builder, plant, names, robot.servo, joint_state, period,
                                        control)
     builder.Connect(control, plant.get_actuation_input_port())
-    logs = LogLayout(builder, period)
+    logs = LogLayout(builder, period if robot.log_period is None else robot.log_period)
     logs.add("plant_state", state)
-    _log_reference(builder, logs, reference, period)
+    log_reference(builder, logs, reference)
     logs.add("control", control)
     disturbance_port, disturbance_meta, fast = robot.add_disturbance(
         builder, plant, plan, scenario=scenario, percent=level, seed=seed, model=exact_model)
@@ -196,7 +194,7 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
     if stance is not None:
         logs.add("stance", stance.get_output_port())
     if robot.is_walker and log_balance:
-        _add_balance(builder, plant, robot, logs)
+        add_balance_logs(builder, plant, robot, logs)
     logs.finish()
     plant_rate_logs = None
     if fast:
@@ -208,9 +206,9 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
     diagram.set_name(f"{robot.name}_{law}" + (f"_{scenario}" if scenario else ""))
     metadata = {
         "setup": robot.name, "controller": law, "scenario": scenario, "gains": gains.as_dict(),
-        "controller_period": period, "plant_time_step": time_step, "seed": int(seed),
-        "transmission": ("torque" if robot.servo is None
-                         else "servo" if servo_law else "servo via torque-to-position"),
+        "controller_period": period, "log_period": logs.period, "plant_time_step": time_step,
+        "seed": int(seed), "transmission": ("torque" if robot.servo is None else "servo"
+                                            if servo_law else "servo via torque-to-position"),
         "disturbance_percent": level, "backend": backend, **disturbance_meta,
         "model_mass_error": model_mass_error if model is not None else None,
         "stance_source": stance_source,
@@ -229,41 +227,3 @@ def _joint_state(builder, plant, joints):
     selector = builder.AddNamedSystem("joint_state", MatrixGain(select))
     builder.Connect(plant.get_state_output_port(), selector.get_input_port())
     return selector.get_output_port()
-
-
-def _log_reference(builder, logs, reference, period):
-    """Log ``desired_state`` as the law was given it.
-
-    A walking engine's feedback (a ``plant_state`` input) reads the plant, whose step at
-    ``t_k`` runs before the law samples the reference. Read by the logger, which publishes
-    before either, it would be evaluated a second time per tick and on another state; a C++
-    hold sampling with the law logs the law's own value (one evaluation per tick)."""
-    desired = reference.GetOutputPort("desired_state")
-    if not reference.HasInputPort("plant_state"):
-        logs.add("desired_state", desired)
-        return
-    hold = builder.AddNamedSystem("desired_state_sample", ZeroOrderHold(period, desired.size()))
-    builder.Connect(desired, hold.get_input_port())
-    logs.add("desired_state", hold.get_output_port(), held=True)
-
-
-def _add_balance(builder, plant, robot, logs):
-    """Multibody ZMP (floating-base inverse dynamics, C++) and contact CoP (and each foot's
-    contact count), logged."""
-    zmp = builder.AddNamedSystem("zmp", InverseDynamicsZmp(plant))
-    builder.Connect(plant.get_state_output_port(), zmp.GetInputPort("state"))
-    builder.Connect(plant.get_generalized_acceleration_output_port(),
-                    zmp.GetInputPort("generalized_acceleration"))
-    if robot.flat_ground:
-        scene_graph = next(s for s in builder.GetSystems() if isinstance(s, SceneGraph))
-        cop = builder.AddNamedSystem("cop", FlatGroundCenterOfPressure(
-            plant, foot_spheres(plant, scene_graph, robot.feet)))
-        builder.Connect(plant.get_state_output_port(), cop.GetInputPort("state"))
-        instance = plant.GetBodyByName(robot.feet[0]).model_instance()
-        builder.Connect(plant.get_generalized_contact_forces_output_port(instance),
-                        cop.GetInputPort("generalized_contact_forces"))
-    else:
-        cop = builder.AddNamedSystem("cop", CenterOfPressure(plant, feet=robot.feet))
-        builder.Connect(plant.get_contact_results_output_port(),
-                        cop.GetInputPort("contact_results"))
-    logs.add("zmp", zmp.GetOutputPort("zmp")).add("ground_contact", cop.GetOutputPort("summary"))

@@ -9,13 +9,15 @@ the velocity one tick older). Eq. 4 bounds ``Abar`` by about twice the lightest 
 joint sees, so that stiffness is bounded too, whatever the period.
 """
 
+import functools
+
 import numpy as np
 
-from smclab.diagrams import build_closed_loop, get_robot
+from smclab.diagrams import build_closed_loop, get_robot, run
 from smclab.systems.controllers import TdeSmcGains
 
-__all__ = ["TRANSIENT", "abar_ratios", "body_stiffness", "equivalent_pd", "torque_steps",
-           "why_lines"]
+__all__ = ["TRANSIENT", "abar_ratios", "body_stiffness", "eq12_k2", "equivalent_pd",
+           "servo_matched_beta", "stock_torque_steps", "torque_steps", "why_lines"]
 
 #: RMS windows start after the first second (standing, the ZMP moving onto a foot).
 TRANSIENT = 1.0
@@ -46,6 +48,34 @@ def equivalent_pd(abar, period, beta=TdeSmcGains.beta):
     return beta * abar / period, abar / period
 
 
+def servo_matched_beta(period, scale=1.0):
+    """Per-joint ``beta_i = Kp_i delta / (scale A_i)``: the sliding slope with which the TDE
+    law (``abar_model = scale``, alternative pairing) telescopes into a PD of the stock servo's
+    stiffness ``Kp_i`` (:func:`equivalent_pd`), ``A_i`` the joint inertia the law sees at the
+    controller period ``period`` (s). Not the paper's (``beta = 7`` on every joint): a rule
+    that sets the law's bandwidth ``Kp / Kd`` to what the stock walk is known to stand on."""
+    inertia, _ = abar_ratios(period)
+    nao = get_robot("nao")
+    names = build_closed_loop("nao", "pd", duration=1.0).joint_names
+    return nao.servo.kp_vector(names) * period / (scale * inertia)
+
+
+@functools.cache
+def stock_torque_steps():
+    """:func:`torque_steps` of the stock-PD ``straight`` walk on carpet seed 0, per 10 ms log
+    sample (simulated once per process)."""
+    return torque_steps(run("nao", "pd", scenario="straight", seed=0, progress=False))
+
+
+def eq12_k2(period, abar):
+    """Per-joint ``K2_i = |Delta H_i| / Abar_i``: eq. 12's ``K2 Abar > |Delta H|`` met at the
+    95th percentile of the stock walk's torque change per tick (:func:`stock_torque_steps`),
+    scaled from its 10 ms samples to the law's ``period`` (s) as for a torque that changes
+    smoothly. Eq. 12 is a bound that must hold at every tick, so the tail sets it, not the
+    median (which gives about the paper's ``K2 = 3``)."""
+    return stock_torque_steps()[1] * (period / get_robot("nao").period) / np.asarray(abar)
+
+
 def body_stiffness():
     """``m g h`` (N m/rad): the gravity torque per radian of the whole NAO leaning over its
     ankles at the initial pose (``h`` the CoM's height above the ankle axes), which the
@@ -73,6 +103,7 @@ def why_lines(pd, limits, inertia, fast_inertia, scales=(0.5, 1.0), fast_period=
     slow_kp, slow_kd = equivalent_pd(model, nao.period)
     fast_kp, fast_kd = equivalent_pd(scales[1] * fast_inertia, fast_period)
     paper_kp, _ = equivalent_pd(paper.abar, nao.period)
+    matched = kp * fast_period / (scales[1] * fast_inertia)
     return [
         "Eq. 12 asks `K2 Abar > |Delta H|`. Under the stock servo the joint torques of this "
         f"walk change by {median.min():.2f} to {median.max():.2f} N m per 10 ms (median over "
@@ -103,4 +134,8 @@ def why_lines(pd, limits, inertia, fast_inertia, scales=(0.5, 1.0), fast_period=
         f"{1e3 / paper.beta:.0f} ms makes every joint error decay that slowly. Eq. 4 caps "
         "Abar near twice the lightest inertia the joint sees (a larger `abar_model` makes the "
         "estimate ring and the robot fall sooner), so at the paper's beta the law stays softer "
-        "than the stock servo at every period measured."]
+        "than the stock servo at every period measured. The non-paper variant below sets beta "
+        "per joint so that Kp is the stock servo's, `beta_i = Kp_i delta / Abar_i`: "
+        f"{matched.min():.0f}-{matched.max():.0f} with {scales[1]:g} A_i at "
+        f"{1e3 * fast_period:g} ms; and K2 per joint so that eq. 12 holds at the 95th "
+        "percentile above (`K2_i Abar_i` = that step, scaled to the law's period)."]

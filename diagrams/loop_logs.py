@@ -1,0 +1,50 @@
+"""What a closed loop logs beyond its ports: the reference as the law was given it, and the
+walkers' balance signals (multibody ZMP, contact CoP, foot contact counts)."""
+
+from pydrake.geometry import SceneGraph
+from pydrake.systems.primitives import ZeroOrderHold
+
+from smclab.systems.contact_cop import FlatGroundCenterOfPressure, foot_spheres
+from smclab.systems.zmp import CenterOfPressure
+from smclab.systems.zmp_dynamics import InverseDynamicsZmp
+
+__all__ = ["add_balance_logs", "log_reference"]
+
+
+def log_reference(builder, logs, reference):
+    """Log ``desired_state`` as the law was given it.
+
+    A walking engine's feedback (a ``plant_state`` input) reads the plant, whose step at
+    ``t_k`` runs before the law samples the reference. Read by the logger, which publishes
+    before either, it would be evaluated a second time per tick and on another state. A C++
+    hold sampling at the log's instants (each one a law tick too) logs the law's own value,
+    from the same cached evaluation."""
+    desired = reference.GetOutputPort("desired_state")
+    if not reference.HasInputPort("plant_state"):
+        logs.add("desired_state", desired)
+        return
+    hold = builder.AddNamedSystem("desired_state_sample",
+                                  ZeroOrderHold(logs.period, desired.size()))
+    builder.Connect(desired, hold.get_input_port())
+    logs.add("desired_state", hold.get_output_port(), held=True)
+
+
+def add_balance_logs(builder, plant, robot, logs):
+    """Log the multibody ZMP (floating-base inverse dynamics, C++), contact CoP, foot counts."""
+    zmp = builder.AddNamedSystem("zmp", InverseDynamicsZmp(plant))
+    builder.Connect(plant.get_state_output_port(), zmp.GetInputPort("state"))
+    builder.Connect(plant.get_generalized_acceleration_output_port(),
+                    zmp.GetInputPort("generalized_acceleration"))
+    if robot.flat_ground:
+        scene_graph = next(s for s in builder.GetSystems() if isinstance(s, SceneGraph))
+        cop = builder.AddNamedSystem("cop", FlatGroundCenterOfPressure(
+            plant, foot_spheres(plant, scene_graph, robot.feet)))
+        builder.Connect(plant.get_state_output_port(), cop.GetInputPort("state"))
+        instance = plant.GetBodyByName(robot.feet[0]).model_instance()
+        builder.Connect(plant.get_generalized_contact_forces_output_port(instance),
+                        cop.GetInputPort("generalized_contact_forces"))
+    else:
+        cop = builder.AddNamedSystem("cop", CenterOfPressure(plant, feet=robot.feet))
+        builder.Connect(plant.get_contact_results_output_port(),
+                        cop.GetInputPort("contact_results"))
+    logs.add("zmp", zmp.GetOutputPort("zmp")).add("ground_contact", cop.GetOutputPort("summary"))
