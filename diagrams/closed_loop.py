@@ -150,6 +150,9 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
                              "does not provide")
         if model is not None and model_mass_error:
             model = robot.nominal_model().scale_masses(1.0 + model_mass_error)
+        if model is not None and stance is not None and stance_source == "plan":
+            model.expect_stances(np.unique(plan.stance.vector_values(
+                plan.stance.get_segment_times())))
     servo_law = robot.servo is not None and spec.servo_form
     controller = None
     if servo_law:

@@ -128,6 +128,8 @@ class NominalModel:
         self._rows = _PLANAR_ROWS if self.planar else slice(0, 6)
         self._rows_per_foot = 3 if self.planar else 6
         self._stances = {}  # stance pattern -> feet on the ground (tuple of indices)
+        #: Stance codes the model will be asked for (None: any); see :meth:`expect_stances`.
+        self.expected_stances = None
 
     @property
     def num_actuators(self):
@@ -138,6 +140,16 @@ class NominalModel:
     def num_contacts(self):
         """Number of feet (entries of ``stance``)."""
         return len(self._frames)
+
+    def expect_stances(self, codes):
+        """Declare the stance codes (``systems.foot_contact``) a run will ask for; return self.
+
+        Only a hint for the C++ form (``StanceFeedForward``), which then builds a single-support
+        chain only for those codes: every chain in a diagram costs per step even when not
+        evaluated (the exo's four edge chains, about 12 % of a flat-gait walk). A code outside
+        them still gets this model's exact solve."""
+        self.expected_stances = frozenset(int(c) for c in codes)
+        return self
 
     def scale_masses(self, factor):
         """Scale every body's mass (and so its rotational inertia) by ``factor`` in the

@@ -136,6 +136,8 @@ def _single_supports(model):
             SingleSupportInverseDynamics, model.plant, contact.body, contact.point(FLAT),
             model.context))
         for code, (_, centre, radius) in model._edges[k].items():
+            if model.expected_stances is not None and code not in model.expected_stances:
+                continue  # never asked for: NominalModel's solve covers it anyway
             supports[(k, code)] = (f"tau_{k}_{code}", functools.partial(
                 EdgeSupportInverseDynamics, model.plant, contact.body, centre.ravel(), radius,
                 model.context))

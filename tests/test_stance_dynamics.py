@@ -104,3 +104,27 @@ def test_feed_forward_takes_the_models_scaled_masses():
                     stance=np.array(stance))
         np.testing.assert_allclose(tau, heavy(x, a, np.array(stance)), rtol=1e-12, atol=1e-9)
         assert np.abs(tau - EXO.nominal_model()(x, a, np.array(stance))).max() > 1.0
+
+
+def _edge_chains(system):
+    from smclab.systems.stance_dynamics import EdgeSupportInverseDynamics
+    found = 0
+    for child in system.GetSystems() if hasattr(system, "GetSystems") else ():
+        found += isinstance(child, EdgeSupportInverseDynamics) or _edge_chains(child)
+    return found
+
+
+def test_a_plan_without_edge_phases_builds_no_edge_chains_and_walks_the_same(monkeypatch):
+    from smclab.diagrams import build_closed_loop, run
+    from smclab.systems.inverse_dynamics import NominalModel
+
+    flat = build_closed_loop("exo", "astsmc", duration=1.0, model_mass_error=0.2)
+    assert flat.metadata["stance_source"] == "plan" and _edge_chains(flat.diagram) == 0
+    huang = build_closed_loop("exo", "astsmc", scenario="huang", duration=1.0)
+    assert _edge_chains(huang.diagram) == 4  # contact-gated: toe and heel of both feet
+    options = dict(duration=1.2, model_mass_error=0.2, progress=False)  # into single support
+    hinted = run("exo", "astsmc", **options)
+    monkeypatch.setattr(NominalModel, "expect_stances", lambda self, codes: self)
+    unhinted = run("exo", "astsmc", **options)
+    assert np.array_equal(hinted.q, unhinted.q) and np.array_equal(hinted.control,
+                                                                    unhinted.control)
