@@ -219,8 +219,11 @@ def main(argv=None):
     parser.add_argument("--out", type=Path, default=None)
     args = parser.parse_args(argv)
     gains = _gains(parser, args.gain)
-    rows = quality_rows(args.controller, args.seeds, args.scenarios, args.duration,
-                        gains=gains, period=args.period)
+    try:
+        rows = quality_rows(args.controller, args.seeds, args.scenarios, args.duration,
+                            gains=gains, period=args.period)
+    except ValueError as error:  # an unknown law, scenario or gain, found at the first build
+        parser.error(str(error).splitlines()[0])
     if args.scenarios:
         lines = quality_table(rows)
     else:

@@ -82,3 +82,13 @@ def test_walk_table_refuses_a_malformed_gain(pair, capsys):
     assert stop.value.code == 2
     assert capsys.readouterr().err.strip().splitlines()[-1].endswith(
         f"--gain {pair!r} is not NAME=VALUE with a number")
+
+
+@pytest.mark.parametrize("argv, culprit", [(["--gain", "unknown=1"], "unknown gain(s) unknown"),
+                                           (["--scenarios", "sideways"], "sideways")])
+def test_walk_table_names_a_bad_gain_or_scenario_with_exit_2(argv, culprit, capsys):
+    from smclab.experiments.nao_walk import main
+    with pytest.raises(SystemExit) as stop:
+        main([*argv, "--seeds", "0", "--duration", "0.1"])
+    assert stop.value.code == 2
+    assert culprit in capsys.readouterr().err.strip().splitlines()[-1]
