@@ -6,8 +6,8 @@ from test_controllers_arm import fixed_context, update
 
 from smclab.diagrams import get_robot, run
 from smclab.experiments.cli import main
-from smclab.systems.controllers import SlidingModeController, SlidingModeGains
 from smclab.systems.controllers.registry import get_law
+from smclab.systems.controllers.sliding_mode import SlidingModeController, SlidingModeGains
 
 
 def smc_output(gains, x, x_desired, n=1):

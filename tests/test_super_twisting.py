@@ -6,8 +6,8 @@ from test_controllers_arm import fixed_context, update
 
 from smclab.diagrams import run
 from smclab.experiments.cli import main
-from smclab.systems.controllers import SuperTwistingController, SuperTwistingGains
 from smclab.systems.controllers.registry import get_law
+from smclab.systems.controllers.super_twisting import SuperTwistingController, SuperTwistingGains
 
 T = 0.01
 GAINS = SuperTwistingGains(lam=2.0, a0=5.0, eps=1.5, w1=8.0, gamma1=8.0, mu=0.1, a_m=1.0,
