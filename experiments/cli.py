@@ -106,6 +106,9 @@ def build_parser():
                            "Table-2 PSO starts at random)")
     tune.add_argument("--backend", choices=("cpp", "python"),
                       help="exo: how the law runs in every walk (default: cpp where it can)")
+    tune.add_argument("--scenario",
+                      help="exo: the gait every walk follows (default: the flat-footed one; "
+                           "huang: the paper's Fig. 1 gait)")
     workers = tune.add_mutually_exclusive_group()
     workers.add_argument("--workers", type=_number("--workers", int, 1, strict=False),
                          help="evaluate each batch in N local processes")

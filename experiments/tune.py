@@ -78,7 +78,7 @@ def optimizer_settings(optimizer, population=None, iterations=None):
 
 def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, population=None,
          iterations=None, seed=0, duration=None, workers=None, dask=None, checkpoint=None,
-         progress=True, out=None, start_at_defaults=None, backend=None):
+         progress=True, out=None, start_at_defaults=None, backend=None, scenario=None):
     """Run one tuning search and return the ``result.json`` dictionary.
 
     Parameters mirror ``smclab tune``; ``gains`` is a sequence of gain names (default: the
@@ -88,7 +88,9 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
     ``start_at_defaults`` puts the untuned defaults (``result["reference"]["x"]``) into the
     first batch, as one harmony of the initial memory or the first particle, so the tuned
     cost is never above the defaults' (see :data:`START_AT_DEFAULTS` for the default per
-    setup). ``backend`` (exo only) runs the law on that back-end in every walk.
+    setup). ``backend`` (exo only) runs the law on that back-end in every walk, and
+    ``scenario`` (exo only) picks the gait every walk follows (``None``: the flat-footed one;
+    ``"huang"``: the paper's Fig. 1 gait); both are part of the checkpoint's identity.
 
     Raises
     ------
@@ -104,13 +106,16 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
                           f"{', '.join(TUNABLE_SETUPS[setup])}; got {controller!r}")
     duration = DEFAULT_DURATION if duration is None else duration
     if setup == "exo":
-        cost = exo_cost(controller, gains, duration=duration, backend=backend)
+        cost = exo_cost(controller, gains, duration=duration, backend=backend,
+                        scenario=scenario)
         population = EXO_BUDGET["population"] if population is None else population
         iterations = EXO_BUDGET["iterations"] if iterations is None else iterations
     else:
         if backend is not None:
             raise ValueError("--backend is for the exo's tuning; the arm's cost runs each "
                              "law's default")
+        if scenario is not None:
+            raise ValueError("--scenario is for the exo's tuning; the arm has one scenario")
         cost = arm_cost(controller, gains, duration=duration)
     names = getattr(cost, "all_names", cost.names)  # the exo's adds the torso's parameters
     bounds = cost.bounds()
@@ -201,7 +206,8 @@ def run_tune(args):
         names = [n.strip() for n in args.gains.split(",")]
         if not all(names):
             raise ValueError(f"--gains expects NAME,NAME, got {args.gains!r}")
-    out = args.out or Path("results") / f"tune-{args.setup}-{args.controller}-{args.optimizer}"
+    out = args.out or Path("results") / "-".join(
+        x for x in ("tune", args.setup, args.controller, args.optimizer, args.scenario) if x)
     if out.exists() and not out.is_dir():
         raise ValueError(f"--out {out} exists and is not a directory")
     start = time.perf_counter()
@@ -212,7 +218,7 @@ def run_tune(args):
                           seed=args.seed, duration=args.duration, workers=args.workers,
                           dask=args.dask, checkpoint=args.checkpoint, progress=not args.quiet,
                           out=out, start_at_defaults=args.start_at_defaults,
-                          backend=args.backend)
+                          backend=args.backend, scenario=args.scenario)
     except Terminated:
         print(f"smclab: terminated; every worker stopped; {_checkpoint_note(args.checkpoint)}",
               file=sys.stderr)

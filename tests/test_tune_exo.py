@@ -96,3 +96,43 @@ def test_no_start_at_defaults_keeps_a_random_memory(tmp_path):
                  str(tmp_path / "hs"), "--no-start-at-defaults"]) == 0
     result = json.loads((tmp_path / "hs" / "result.json").read_text())
     assert not result["start_at_defaults"] and "start" not in result["parameters"]
+
+
+def test_the_huang_scenario_walks_the_huang_gait():
+    cost = exo_cost("smc", duration=0.3, scenario="huang")
+    assert pickle.loads(pickle.dumps(cost)) == cost and cost.describe()["scenario"] == "huang"
+    walk = run("exo", "smc", duration=0.3, scenario="huang", model_mass_error=0.2,
+               progress=False)
+    assert walk.metadata["gait"]["lift_off_angle"] > 0  # the toe-off gait, not the flat one
+    torso = TorsoTrajectory(period=walk.metadata["torso"]["period"])
+    assert cost.evaluate() == pytest.approx(eq6_cost(walk, torso, 0.3), rel=1e-12)
+    assert cost.evaluate() != exo_cost("smc", duration=0.3).evaluate()
+    with pytest.raises(ValueError, match="unknown exo scenario 'hill'; valid: huang"):
+        exo_cost("smc", scenario="hill")
+
+
+def test_a_flat_checkpoint_is_not_resumed_for_huang(tmp_path, capsys):
+    tiny = ["tune", "exo", "--controller", "astsmc", "--optimizer", "hs", "--population", "2",
+            "--iterations", "2", "--duration", "0.1", "--quiet",
+            "--checkpoint", str(tmp_path / "ck.json")]
+    assert main(tiny + ["--out", str(tmp_path / "flat")]) == 0
+    flat = json.loads((tmp_path / "flat" / "result.json").read_text())
+    assert flat["cost_setup"]["scenario"] is None
+    capsys.readouterr()
+    assert main(tiny + ["--scenario", "huang", "--out", str(tmp_path / "huang")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "belongs to a different search" in err, err
+    assert not (tmp_path / "huang" / "result.json").exists()
+
+
+@pytest.mark.parametrize("setup, scenario, message", [
+    ("exo", "hill", "unknown exo scenario 'hill'; valid: huang"),
+    ("arm", "huang", "--scenario is for the exo's tuning"),
+])
+def test_a_bad_scenario_exits_2_with_one_line(setup, scenario, message, tmp_path, capsys):
+    law = "smc" if setup == "exo" else "rise"
+    assert main(["tune", setup, "--controller", law, "--optimizer", "hs", "--iterations", "2",
+                 "--scenario", scenario, "--quiet", "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("smclab: error: ") and err.count("\n") == 1 and message in err, err
+    assert list(tmp_path.iterdir()) == []

@@ -164,8 +164,9 @@ class ExoCost:
     the defaults were chosen with (lighter ankles) are kept, and ``x`` at :meth:`default_x`
     is exactly the defaults; the gains class's search box bounds that mean. The walk lasts
     ``duration`` s under ``disturbance`` percent with the controller's model
-    ``model_mass_error`` off, the law on ``backend`` (``None``: its default). Picklable (plain
-    fields), like :class:`ArmCost`.
+    ``model_mass_error`` off, the law on ``backend`` (``None``: its default), on the exo's
+    ``scenario`` (``None``: the flat-footed gait; ``"huang"``: the paper's Fig. 1 gait, whose
+    law's model follows the contacts). Picklable (plain fields), like :class:`ArmCost`.
     """
 
     controller: str
@@ -176,6 +177,7 @@ class ExoCost:
     model_mass_error: float = 0.2
     seed: int = 0
     backend: str | None = None
+    scenario: str | None = None
 
     @property
     def gains_class(self):
@@ -230,7 +232,7 @@ class ExoCost:
         result = run(Exo(torso), self.controller, gains, duration=self.duration,
                      disturbance=self.disturbance, seed=self.seed,
                      model_mass_error=self.model_mass_error, backend=self.backend,
-                     progress=False)
+                     scenario=self.scenario, progress=False)
         return eq6_cost(result, torso, self.duration)
 
     def __call__(self, x):
@@ -251,7 +253,8 @@ class ExoCost:
         return {"setup": "exo", "controller": self.controller, "gains": list(self.names),
                 "torso": list(self.torso_names), "duration": self.duration,
                 "disturbance": self.disturbance, "model_mass_error": self.model_mass_error,
-                "seed": self.seed, "backend": self.backend, "cost": "exo paper eq. 6",
+                "seed": self.seed, "backend": self.backend, "scenario": self.scenario,
+                "cost": "exo paper eq. 6",
                 "per_joint": "default profile scaled to the searched mean"}
 
 
@@ -275,14 +278,15 @@ def _default_torso():
 
 
 def exo_cost(controller, names=None, *, duration=DEFAULT_DURATION, torso=TORSO_NAMES,
-             disturbance=0.0, model_mass_error=0.2, seed=0, backend=None):
-    """A validated :class:`ExoCost` (``names`` default: the gains class's ``TUNABLE``).
+             disturbance=0.0, model_mass_error=0.2, seed=0, backend=None, scenario=None):
+    """A validated :class:`ExoCost` (``names`` default: the gains class's ``TUNABLE``;
+    ``scenario``: one of the exo's, ``None`` for the flat-footed gait).
 
     Raises
     ------
     ValueError
-        For an unknown controller, gain or torso name, a repeated name, a bad horizon or an
-        unknown backend.
+        For an unknown controller, gain or torso name, a repeated name, a bad horizon, an
+        unknown backend or an unknown scenario.
     """
     from smclab.planning.exo.torso import TorsoTrajectory
     from smclab.systems.controllers.registry import BACKENDS
@@ -304,5 +308,6 @@ def exo_cost(controller, names=None, *, duration=DEFAULT_DURATION, torso=TORSO_N
         raise ValueError(f"duration must be finite and > 0, got {duration!r}")
     if backend is not None and backend not in BACKENDS:
         raise ValueError(f"unknown backend {backend!r}; valid: {', '.join(BACKENDS)}")
+    scenario = get_robot("exo").check_scenario(scenario)  # ValueError naming the valid ones
     return ExoCost(controller, names, torso, duration, float(disturbance),
-                   float(model_mass_error), int(seed), backend)
+                   float(model_mass_error), int(seed), backend, scenario)
