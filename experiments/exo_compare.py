@@ -10,12 +10,17 @@ whether (when) it fell. Figures like the paper's: control signals (Fig. 2), the 
 the support polygon (Fig. 3), the RMS error against the disturbance (Fig. 4).
 """
 
+import json
+import sys
+
 import numpy as np
 
 from smclab.analysis.metrics import chattering_index
 from smclab.analysis.plots import save_figure, subplots
 from smclab.analysis.walk import support_extent, zmp_margin
 from smclab.diagrams import SimulationDiverged, run
+from smclab.diagrams.robots.exo import Exo
+from smclab.tuning.costs import default_torso, eq6_cost
 
 __all__ = ["GAITS", "LAWS", "MODEL_MASS_ERROR", "compare", "comparison_markdown", "overall_rms"]
 
@@ -36,25 +41,35 @@ def overall_rms(result):
 
 
 def compare(out_dir, *, duration=10.0, levels=(0.0, 10.0, 20.0, 30.0), laws=LAWS,
-            model_mass_error=MODEL_MASS_ERROR, seed=0, gait="flat", progress=None):
+            model_mass_error=MODEL_MASS_ERROR, seed=0, gait="flat", tuned=None, progress=None):
     """Walk every law at every level on ``gait`` (a key of :data:`GAITS`); return
     ``(rows, runs)``.
 
-    ``rows`` is a list of dicts (law, level, rms, rms per joint, chattering, zmp_margin_min,
-    peak torque, fell, fall_time, diverged: a diverged run counts as a fall at the time it
-    diverged); ``runs`` maps ``(law, level)`` to the ``RunResult`` of the
-    lowest and highest levels (for the figures). Each run is saved as
-    ``out_dir/LAW_dLEVEL/run.npz``.
+    ``tuned`` maps a law to its :class:`~smclab.experiments.exo_tuned.TunedLaw`: that law
+    walks with the tuned gains and trunk pitch reference (it must have been tuned on
+    ``gait``), the others with the exo's defaults. ``rows`` is a list of dicts (law, tuned,
+    level, rms, rms per joint, chattering, zmp_margin_min, peak torque, eq6, fell, fall_time,
+    diverged: a diverged run counts as a fall at the time it diverged); ``runs`` maps ``(law,
+    level)`` to the ``RunResult`` of the lowest and highest levels (for the figures). Each run
+    is saved as ``out_dir/LAW_dLEVEL/run.npz``.
     """
     if gait not in GAITS:
         raise ValueError(f"gait must be one of {', '.join(GAITS)}, got {gait!r}")
+    tuned = {} if tuned is None else tuned
+    for law, entry in tuned.items():
+        if entry.scenario != GAITS[gait]:
+            raise ValueError(f"--tuned {entry.source}: {law} was tuned on the "
+                             f"{entry.scenario or 'flat'} gait, the comparison walks {gait}")
     rows, runs = [], {}
     for law in laws:
+        torso, gains = ((tuned[law].torso, tuned[law].gains) if law in tuned
+                        else (default_torso(), None))
+        robot = Exo(torso)
         for level in levels:
             try:
-                result = run("exo", law, duration=duration, disturbance=level, seed=seed,
-                             scenario=GAITS[gait], model_mass_error=model_mass_error,
-                             progress=progress)
+                result = run(robot, law, gains, duration=duration, disturbance=level,
+                             seed=seed, scenario=GAITS[gait],
+                             model_mass_error=model_mass_error, progress=progress)
                 diverged = None
             except SimulationDiverged as error:  # counted as a fall, at the divergence
                 result, diverged = error.result, float(error.time)
@@ -64,12 +79,13 @@ def compare(out_dir, *, duration=10.0, levels=(0.0, 10.0, 20.0, 30.0), laws=LAWS
             margin = zmp_margin(result, every=10)
             finite = margin[np.isfinite(margin)]
             rows.append({
-                "law": law, "level": level, "rms": overall_rms(result),
+                "law": law, "tuned": law in tuned, "level": level, "rms": overall_rms(result),
                 "rms_joints": dict(zip(result.joint_names,
                                        np.sqrt(np.mean(result.error ** 2, axis=0)).tolist())),
                 "chattering": chattering_index(result),
                 "zmp_margin_min": float(finite.min()) if finite.size else float("nan"),
                 "peak_torque": float(np.abs(result.control).max()),
+                "eq6": eq6_cost(result, torso, duration),
                 "fell": bool(result.fell) or diverged is not None,
                 "fall_time": float(result.fall_time) if diverged is None else diverged,
                 "diverged": diverged is not None,
@@ -147,47 +163,91 @@ def comparison_markdown(rows, out_dir, *, duration, model_mass_error=MODEL_MASS_
         f"model {100 * model_mass_error:g} % heavier than the plant",
         "",
         "| law | disturbance | RMS error (rad) | chattering (N m/s) | min ZMP margin (mm) | "
-        "peak torque (N m) | fell |",
-        "|---|---|---|---|---|---|---|",
+        "peak torque (N m) | eq. 6 | fell |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         fell = f"at {r['fall_time']:.2f} s" if r["fell"] else "no"
         fell += " (diverged)" if r.get("diverged") else ""
-        lines.append(f"| {r['law']} | {r['level']:g} % | {r['rms']:.4f} | "
+        law = f"{r['law']} (tuned)" if r.get("tuned") else r["law"]
+        lines.append(f"| {law} | {r['level']:g} % | {r['rms']:.4f} | "
                      f"{r['chattering']:.0f} | {1e3 * r['zmp_margin_min']:.1f} | "
-                     f"{r['peak_torque']:.0f} | {fell} |")
+                     f"{r['peak_torque']:.0f} | {r['eq6']:.4f} | {fell} |")
     lines += ["", "RMS over every sample and the six joints; chattering is the control's "
               "total variation per second summed over joints; the margin is the signed "
               "distance of the measured ZMP to the hull of the soles in contact (negative: "
-              "outside), subsampled every 10 ms. A fallen run's numbers cover the time it "
-              "walked.", ""]
+              "outside), subsampled every 10 ms; eq. 6 is the tuning's cost over the walk "
+              "(a fall adds 1 per second not walked). A fallen run's numbers cover the time it "
+              "walked. \"(tuned)\": the law's gains and trunk pitch from its Harmony Search "
+              "on this gait (eq. 6), the others at the exo's defaults.", ""]
     return lines
 
 
+def _levels(text):
+    """``--levels 0,30`` as a tuple of percentages (``ValueError`` naming the option)."""
+    try:
+        levels = tuple(float(x) for x in text.split(","))
+    except ValueError:
+        raise ValueError(f"--levels expects PERCENT,PERCENT, got {text!r}") from None
+    if not all(np.isfinite(x) and x >= 0 for x in levels):
+        raise ValueError(f"--levels must be finite and >= 0, got {text!r}")
+    return levels
+
+
 def main(argv=None):
-    """``python -m smclab.experiments.exo_compare [--gait flat|huang] --out DIR``: the table
-    (``DIR/table.md``) and Figs. 2-4 of one gait."""
+    """``python -m smclab.experiments.exo_compare [--gait flat|huang] [--tuned FILE] --out
+    DIR``: the table (``DIR/table.md``) and Figs. 2-4 of one gait; returns the exit status.
+
+    ``--tuned`` (repeatable) reads tuned laws from a ``smclab tune exo`` ``result.json`` or a
+    tuned set (``experiments/exo_tuned_huang.json`` for the Huang gait); bad input exits 2
+    with one line.
+    """
     import argparse
     import pathlib
 
+    from smclab.experiments.exo_tuned import load_tuned
+
     parser = argparse.ArgumentParser(prog="python -m smclab.experiments.exo_compare",
                                      description=main.__doc__)
+    parser.error = lambda message: sys.exit(_usage_error(parser.prog, message))
     parser.add_argument("--gait", choices=tuple(GAITS), default="flat")
     parser.add_argument("--duration", type=float, default=10.0)
+    parser.add_argument("--levels", default="0,10,20,30", help="disturbance levels (%%)")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--tuned", type=pathlib.Path, action="append", default=[],
+                        metavar="FILE", help="tuned laws (result.json or a tuned set)")
     parser.add_argument("--out", type=pathlib.Path, required=True)
     args = parser.parse_args(argv)
-    if not (np.isfinite(args.duration) and args.duration > 0):
-        parser.error(f"--duration must be > 0, got {args.duration!r}")
-    args.out.mkdir(parents=True, exist_ok=True)
-    rows, runs = compare(args.out, duration=args.duration, gait=args.gait, progress=False)
-    top = max(r["level"] for r in rows)
+    try:
+        if not (np.isfinite(args.duration) and args.duration > 0):
+            raise ValueError(f"--duration must be > 0, got {args.duration!r}")
+        if args.seed < 0:
+            raise ValueError(f"--seed must be >= 0, got {args.seed}")
+        levels = _levels(args.levels)
+        tuned = {}
+        for path in args.tuned:
+            tuned.update(load_tuned(path))
+        args.out.mkdir(parents=True, exist_ok=True)
+        rows, runs = compare(args.out, duration=args.duration, levels=levels, gait=args.gait,
+                             seed=args.seed, tuned=tuned, progress=False)
+    except (ValueError, OSError) as error:
+        return _usage_error(parser.prog, error)
+    top = max(levels)
     plot_controls(runs, top, args.out / f"controls_d{top:g}.png")
     plot_zmp(runs, top, args.out / f"zmp_d{top:g}.png")
     plot_rms(rows, args.out / "rms.png")
     text = "\n".join(comparison_markdown(rows, args.out, duration=args.duration, gait=args.gait))
     (args.out / "table.md").write_text(text + "\n")
+    (args.out / "rows.json").write_text(json.dumps(rows, indent=1) + "\n")
     print(text)
+    return 0
+
+
+def _usage_error(prog, message):
+    """Print ``message`` as one line on stderr; return the exit status, 2."""
+    print(f"{prog}: error: {message}", file=sys.stderr)
+    return 2
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

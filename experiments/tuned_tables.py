@@ -119,12 +119,13 @@ def exo_tuned_table_markdown(result_json_paths,
         tuned = (_exo_columns(r["gains"], r["x"], names, torso) if r["gains"] is not None
                  else ("none (every walk failed)", ""))
         default = _exo_columns(ref.get("gains") or ref["x"], ref["x"], names, torso)
+        extras = "".join(f", {text}" for text in (
+            setup.get("backend"), setup.get("scenario") and f"{setup['scenario']} gait") if text)
         rows.append(f"| {r['controller']} | {_search_text(r)} | {tuned[0]} | {tuned[1]} | "
                     f"{_cost_text(r['cost'])} | {default[0]} | {default[1]} | "
                     f"{_cost_text(ref['cost'])} | {r['duration']:g} s, "
                     f"{setup['disturbance']:g} % disturbance, model "
-                    f"{100 * setup['model_mass_error']:+g} %"
-                    f"{'' if setup.get('backend') is None else ', ' + setup['backend']} |")
+                    f"{100 * setup['model_mass_error']:+g} %{extras} |")
     if not rows:
         return f"No tuning results found; run `{hint}`."
     return "\n".join([

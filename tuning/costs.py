@@ -15,7 +15,7 @@ from smclab.systems.controllers.registry import get_law
 
 DEFAULT_DURATION = 10.0
 
-__all__ = ["ArmCost", "ExoCost", "arm_cost", "exo_cost", "eq6_cost"]
+__all__ = ["ArmCost", "ExoCost", "arm_cost", "default_torso", "exo_cost", "eq6_cost"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -207,7 +207,7 @@ class ExoCost:
         base = get_robot("exo").gains(self.controller)
         gains = base.replace(**{n: _scaled(getattr(base, n), v)
                                 for n, v in zip(self.names, x[:k])})
-        torso = dataclasses.replace(_default_torso(), **{
+        torso = dataclasses.replace(default_torso(), **{
             n: float(v) for n, v in zip(self.torso_names, x[k:])})
         return gains, torso
 
@@ -218,7 +218,7 @@ class ExoCost:
     def default_x(self):
         """``x`` at the exo's default gains (a per-joint gain as its mean) and the gait's
         default torso."""
-        torso = _default_torso()
+        torso = default_torso()
         base = get_robot("exo").gains(self.controller)
         return np.concatenate([base.to_vector(self.names),
                                [getattr(torso, n) for n in self.torso_names]])
@@ -228,7 +228,7 @@ class ExoCost:
         ``torso`` (default: the gait's)."""
         from smclab.diagrams.robots.exo import Exo
 
-        torso = _default_torso() if torso is None else torso
+        torso = default_torso() if torso is None else torso
         result = run(Exo(torso), self.controller, gains, duration=self.duration,
                      disturbance=self.disturbance, seed=self.seed,
                      model_mass_error=self.model_mass_error, backend=self.backend,
@@ -269,7 +269,7 @@ def _scaled(default, value):
     return profile * (float(value) / mean)
 
 
-def _default_torso():
+def default_torso():
     """The gait's default trunk pitch reference (``plan_gait``'s, at the step period)."""
     from smclab.planning.exo.gait import GaitParameters
     from smclab.planning.exo.torso import TorsoTrajectory

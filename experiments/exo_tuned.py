@@ -1,0 +1,126 @@
+"""Tuned exo laws with their provenance: the gains and trunk pitch reference a ``smclab tune
+exo`` search found, read back so a comparison walks exactly what the search scored.
+
+Two file shapes are read. A ``result.json`` of ``smclab tune exo`` holds one law. A tuned-set
+file (:func:`tuned_set`, e.g. ``exo_tuned_huang.json`` beside this module) holds several, each
+the part of its ``result.json`` that rebuilds and describes it (the searched vector, the cost's
+setup, the tuned and default eq. 6 costs, the search's counts), plus the command that ran the
+search and its wall time. A tuned set is a search's output with the means to rerun it, not a
+value picked by hand.
+"""
+
+import dataclasses
+import json
+from pathlib import Path
+
+from smclab.tuning.costs import exo_cost
+
+__all__ = ["HUANG_TUNED", "TunedLaw", "load_tuned", "tuned_set"]
+
+#: The tuned set of the Huang gait (both laws, the default budget, model 20 % heavier).
+HUANG_TUNED = Path(__file__).with_name("exo_tuned_huang.json")
+#: The keys of ``result.json`` a tuned set keeps per law.
+KEPT = ("controller", "x", "cost", "evaluations", "failed", "seed", "optimizer", "parameters",
+        "cost_setup", "reference", "failure_kinds")
+
+
+@dataclasses.dataclass(frozen=True)
+class TunedLaw:
+    """One tuned law: what to walk it with, and where it came from.
+
+    Attributes
+    ----------
+    controller : str
+    gains : gains dataclass
+        The law's gains as the search set them (a per-joint default scaled to its mean).
+    torso : TorsoTrajectory
+        The tuned trunk pitch reference.
+    scenario : str or None
+        The exo scenario it was tuned on (``None``: the flat-footed gait).
+    cost, default_cost : float or None
+        Eq. 6 of the tuned walk and of the defaults' walk (``None``: infinite).
+    record : dict
+        The law's record (:data:`KEPT` keys, plus ``command`` and ``wall_s`` in a tuned set).
+    source : str
+        The file it was read from.
+    """
+
+    controller: str
+    gains: object
+    torso: object
+    scenario: str | None
+    cost: float | None
+    default_cost: float | None
+    record: dict
+    source: str
+
+
+def _law(record, source, label=None):
+    """A :class:`TunedLaw` from one law's record (``ValueError`` naming a missing field,
+    after ``label``, default ``--tuned SOURCE``)."""
+    label = f"--tuned {source}" if label is None else label
+    missing = [k for k in ("controller", "x", "cost", "cost_setup", "reference")
+               if k not in record]
+    if missing:
+        raise ValueError(f"{label}: not a tuned exo law: no {', '.join(missing)}")
+    setup = record["cost_setup"]
+    if setup.get("setup") != "exo":
+        raise ValueError(f"{label}: cost_setup.setup is {setup.get('setup')!r}, not 'exo'")
+    try:
+        cost = exo_cost(record["controller"], setup["gains"], duration=setup["duration"],
+                        torso=setup["torso"], disturbance=setup["disturbance"],
+                        model_mass_error=setup["model_mass_error"], seed=setup["seed"],
+                        backend=setup.get("backend"), scenario=setup.get("scenario"))
+        gains, torso = cost.split([record["x"][n] for n in cost.all_names])
+    except KeyError as error:
+        raise ValueError(f"{label}: missing field {error.args[0]!r}") from None
+    return TunedLaw(record["controller"], gains, torso, cost.scenario, record["cost"],
+                    record["reference"].get("cost"), record, str(source))
+
+
+def load_tuned(path):
+    """The tuned laws in ``path`` (a ``result.json`` or a tuned set), as ``{law: TunedLaw}``.
+
+    Raises
+    ------
+    ValueError
+        For an unreadable file or a record that does not rebuild (naming the field).
+    """
+    path = Path(path)
+    try:
+        data = json.loads(path.read_text())
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as error:
+        raise ValueError(f"--tuned {path}: not a readable JSON file: {error}") from None
+    if not isinstance(data, dict):
+        raise ValueError(f"--tuned {path}: not a tuned exo result")
+    records = data["laws"].values() if isinstance(data.get("laws"), dict) else [data]
+    laws = {}
+    for record in records:
+        if not isinstance(record, dict):
+            raise ValueError(f"--tuned {path}: a law's record is not an object")
+        law = _law(record, path)
+        laws[law.controller] = law
+    return laws
+
+
+def tuned_set(results, commands, walls=None):
+    """A tuned-set dictionary from ``smclab tune exo`` results (write it with ``json``).
+
+    Parameters
+    ----------
+    results : sequence of dict
+        ``result.json`` dictionaries, one per law.
+    commands : sequence of str
+        The command line that produced each.
+    walls : sequence of float, optional
+        Each search's wall time (s), as its command printed it.
+    """
+    walls = [None] * len(results) if walls is None else walls
+    if not len(results) == len(commands) == len(walls):
+        raise ValueError("results, commands and walls must have one entry per law")
+    laws = {}
+    for result, command, wall in zip(results, commands, walls):
+        _law(result, command, label=f"the result of {command!r}")  # refuse a broken one
+        laws[result["controller"]] = {**{k: result[k] for k in KEPT if k in result},
+                                      "command": command, "wall_s": wall}
+    return {"format": "smclab-exo-tuned/1", "laws": laws}
