@@ -115,3 +115,28 @@ def test_huang_gait_walks_through_its_toe_offs_with_bounded_torques():
     assert {2.0, 3.0} <= set(np.unique(result.stance))  # toe and heel supports in the log
     assert np.abs(result.control).max() < 1000.0
     assert result.plant_q[-1, 0] - result.plant_q[0, 0] > 0.5
+
+
+def test_tde_defaults_are_their_rules_on_the_pd_walk(walk):
+    """``Exo``'s TDE gains are ``exo_tde``'s rules (three significant figures) on this walk:
+    a PD of the baseline's ``kp`` at ``Abar = 0.5 A_i``, eq. 12 at its torque step per tick."""
+    from smclab.experiments.exo_tde import derived_gains, joint_inertia
+    from smclab.experiments.nao_tde_limits import equivalent_pd, torque_steps
+
+    stored = get_robot("exo").gains("tde")
+    rule = derived_gains(steps=torque_steps(walk)[1])
+    assert (stored.abar_model, stored.current_acceleration) == (0.5, 1.0)
+    np.testing.assert_allclose(stored.beta, rule.beta, rtol=5e-3)
+    np.testing.assert_allclose(stored.k2, rule.k2, rtol=5e-3)
+    kp, _ = equivalent_pd(0.5 * joint_inertia(), 1e-3, rule.beta)
+    np.testing.assert_allclose(kp, get_robot("exo").gains("pd").kp)
+
+
+def test_tde_walks_where_the_class_defaults_fall():
+    from smclab.systems.controllers import TdeSmcGains
+
+    paper = run("exo", "tde", TdeSmcGains(), duration=3.0, progress=False)
+    assert paper.fell and paper.fall_time < 2.5  # 2.02 s measured
+    result = run("exo", "tde", duration=3.0, model_mass_error=0.2, progress=False)
+    assert not result.fell
+    assert np.sqrt(np.mean(result.error ** 2)) < 0.03  # rad (0.014 over 10 s, measured)

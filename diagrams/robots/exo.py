@@ -14,6 +14,7 @@ from smclab.systems.controllers import (
     RiseGains,
     SlidingModeGains,
     SuperTwistingGains,
+    TdeSmcGains,
     TwistingGains,
 )
 from smclab.systems.disturbances import SineDisturbance
@@ -121,7 +122,12 @@ class Exo(Robot):
     walks: with ``mu = 0.05`` or ``w1 = 200`` the 1 ms sampling chatter of the light ankles
     keeps ``|S| > mu`` and ``A`` climbs (MRSE 0.11 rad at 3 s); with the class's floor
     ``a_m = 2`` the hips' ``A`` sinks to ~30 and the walk falls near 6 s; ``eps = 2`` fell at
-    6.4 s.
+    6.4 s. TDE (no model; the class's NAO-paper defaults fall at 2.0 s): the rules of
+    :mod:`smclab.experiments.exo_tde`, to three significant figures: ``Abar_i = 0.5 A_i``
+    (``A_i`` = 0.602, 0.162, 0.0279 kg m^2 left hip, knee, ankle; 0.604, 0.178, 0.0320 right),
+    the alternative pairing, ``beta_i`` telescoping into the PD's ``kp`` and ``K2_i`` meeting
+    eq. 12 at the PD walk's 95th-percentile torque step per tick (the ankles' capped at the
+    class's bound, 50). 10 s flat walks, seed 0: RMS 0.014 rad at 0 %, 0.016 rad at 30 %.
     """
 
     name = "exo"
@@ -148,6 +154,9 @@ class Exo(Robot):
                                 model_damping=0.0),
         "astsmc": SuperTwistingGains(a0=60.0, eps=1.0, w1=10.0, a_m=50.0,
                                      mu=np.array([0.5, 0.5, 1.0] * 2), model_damping=0.0),
+        "tde": TdeSmcGains(beta=np.array([2.99, 11.1, 50.1, 2.98, 10.1, 43.8]),
+                           k2=np.array([3.82, 12.9, 50.0, 4.23, 13.9, 50.0]),
+                           abar_model=0.5, current_acceleration=1.0),
     }
 
     def __init__(self, torso=None):
