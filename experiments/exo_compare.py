@@ -214,6 +214,7 @@ def main(argv=None):
     parser.add_argument("--duration", type=float, default=10.0)
     parser.add_argument("--levels", default="0,10,20,30", help="disturbance levels (%%)")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--laws", default=",".join(LAWS), help="laws to walk (default: all)")
     parser.add_argument("--tuned", type=pathlib.Path, action="append", default=[],
                         metavar="FILE", help="tuned laws (result.json or a tuned set)")
     parser.add_argument("--out", type=pathlib.Path, required=True)
@@ -224,12 +225,16 @@ def main(argv=None):
         if args.seed < 0:
             raise ValueError(f"--seed must be >= 0, got {args.seed}")
         levels = _levels(args.levels)
+        laws = tuple(args.laws.split(","))
+        unknown = [law for law in laws if law not in LAWS]
+        if unknown:
+            raise ValueError(f"--laws: unknown {', '.join(unknown)}; valid: {', '.join(LAWS)}")
         tuned = {}
         for path in args.tuned:
             tuned.update(load_tuned(path))
         args.out.mkdir(parents=True, exist_ok=True)
-        rows, runs = compare(args.out, duration=args.duration, levels=levels, gait=args.gait,
-                             seed=args.seed, tuned=tuned, progress=False)
+        rows, runs = compare(args.out, duration=args.duration, levels=levels, laws=laws,
+                             gait=args.gait, seed=args.seed, tuned=tuned, progress=False)
     except (ValueError, OSError) as error:
         return _usage_error(parser.prog, error)
     top = max(levels)

@@ -54,7 +54,7 @@ def test_refused_inputs(huang_result, tmp_path, capsys):
     with pytest.raises(ValueError, match="missing field 'duration'"):
         load_tuned(tmp_path / "broken.json")
     for argv in (["--tuned", str(tmp_path / "broken.json")], ["--levels", "0,-5"],
-                 ["--tuned", str(tmp_path / "none.json")]):
+                 ["--tuned", str(tmp_path / "none.json")], ["--laws", "smc,lqr"]):
         assert exo_compare.main(argv + ["--out", str(tmp_path / "o")]) == 2
         err = capsys.readouterr().err
         assert err.count("\n") == 1 and ": error: --" in err, err
