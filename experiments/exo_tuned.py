@@ -20,8 +20,8 @@ __all__ = ["HUANG_TUNED", "TunedLaw", "load_tuned", "tuned_set"]
 #: The tuned set of the Huang gait (both laws, the default budget, model 20 % heavier).
 HUANG_TUNED = Path(__file__).with_name("exo_tuned_huang.json")
 #: The keys of ``result.json`` a tuned set keeps per law.
-KEPT = ("controller", "x", "cost", "evaluations", "failed", "seed", "optimizer", "parameters",
-        "cost_setup", "reference", "failure_kinds")
+KEPT = ("controller", "x", "gains", "cost", "history", "evaluations", "failed", "seed",
+        "optimizer", "parameters", "cost_setup", "reference", "failure_kinds")
 
 
 @dataclasses.dataclass(frozen=True)

@@ -8,7 +8,7 @@ import pytest
 
 from smclab.experiments import exo_compare
 from smclab.experiments.cli import main as smclab
-from smclab.experiments.exo_tuned import load_tuned, tuned_set
+from smclab.experiments.exo_tuned import HUANG_TUNED, load_tuned, tuned_set
 
 
 @pytest.fixture(scope="module")
@@ -41,6 +41,17 @@ def test_a_tuned_set_round_trips(huang_result, tmp_path):
     assert again.torso == direct.torso and again.cost == result["cost"]
     for name, value in direct.gains.as_dict().items():
         assert np.array_equal(getattr(again.gains, name), value), name
+
+
+def test_the_huang_tuned_set_in_the_repo_rebuilds():
+    laws = load_tuned(HUANG_TUNED)
+    assert set(laws) == {"smc", "astsmc"}
+    for law in laws.values():
+        assert law.scenario == "huang" and law.record["command"].startswith("smclab tune exo")
+        assert law.record["cost_setup"]["model_mass_error"] == exo_compare.MODEL_MASS_ERROR
+        assert law.cost <= law.default_cost  # the search started from the defaults
+        for name, value in law.record["gains"].items():  # as the search set them
+            np.testing.assert_allclose(getattr(law.gains, name), value, rtol=1e-15)
 
 
 def test_refused_inputs(huang_result, tmp_path, capsys):
