@@ -3,6 +3,8 @@ super-twisting, under disturbances of 0-30 % with the controllers' model 20 % he
 
 It runs on the flat-footed, crouched gait by default; ``gait="huang"`` is the gait of the
 paper's Fig. 1 (the exo's ``huang`` scenario: heel strike, toe-off, a hip that rises and falls).
+As the paper compares them, the laws can walk with their tuned gains and trunk pitch (``tuned``,
+``--tuned FILE``: a ``smclab tune exo`` result or a tuned set such as ``exo_tuned_huang.json``).
 
 Measures per law and disturbance level: the RMS tracking error over the six joints, the
 chattering index, the minimum margin of the measured ZMP to the measured support polygon, and
@@ -31,7 +33,9 @@ MODEL_MASS_ERROR = 0.2
 LABELS = {"smc": "SMC (boundary layer)", "astsmc": "ASTSMC", "pd": "PD + model"}
 #: The gaits: name -> the exo's scenario. The first is the default: the flat-footed gait, because
 #: on the Huang gait (toe-off 0.1 rad) not every law walks the 10 s at 0 % and 30 % with the model
-#: 20 % heavier (issue 9's condition for making it the default).
+#: 20 % heavier (issue 9's condition for making it the default), tuned or not: with the gains
+#: and trunk pitch of ``exo_tuned_huang.json`` SMC walks 0-30 % at seed 0, ASTSMC falls at 30 %
+#: (6.1 s), and at 30 % with seeds 1-4 SMC falls at three, ASTSMC at two.
 GAITS = {"flat": None, "huang": "huang"}
 
 
