@@ -127,7 +127,9 @@ class Exo(Robot):
     (``A_i`` = 0.602, 0.162, 0.0279 kg m^2 left hip, knee, ankle; 0.604, 0.178, 0.0320 right),
     the alternative pairing, ``beta_i`` telescoping into the PD's ``kp`` and ``K2_i`` meeting
     eq. 12 at the PD walk's 95th-percentile torque step per tick (the ankles' capped at the
-    class's bound, 50). 10 s flat walks, seed 0: RMS 0.014 rad at 0 %, 0.016 rad at 30 %.
+    class's bound, 50). 10 s flat walks: RMS 0.014 rad at 0 %, 0.016 rad at 30 % (seed 0; of
+    seeds 1-4 at 30 %, 1 and 2 fall at 7.6 and 7.1 s); on the Huang gait it falls (8.8 s at 0 %,
+    5.4 s at 30 %): the law has no stance model there to follow the contacts.
     """
 
     name = "exo"
