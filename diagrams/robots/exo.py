@@ -129,7 +129,7 @@ class Exo(Robot):
     eq. 12 at the PD walk's 95th-percentile torque step per tick (the ankles' capped at the
     class's bound, 50). 10 s flat walks: RMS 0.014 rad at 0 %, 0.016 rad at 30 % (seed 0; of
     seeds 1-4 at 30 %, 1 and 2 fall at 7.6 and 7.1 s); on the Huang gait it falls (8.8 s at 0 %,
-    5.4 s at 30 %): the law has no stance model there to follow the contacts.
+    5.4 s at 30 %), as the untuned SMC does.
     """
 
     name = "exo"
