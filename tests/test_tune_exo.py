@@ -117,7 +117,8 @@ def test_a_flat_checkpoint_is_not_resumed_for_huang(tmp_path, capsys):
             "--checkpoint", str(tmp_path / "ck.json")]
     assert main(tiny + ["--out", str(tmp_path / "flat")]) == 0
     flat = json.loads((tmp_path / "flat" / "result.json").read_text())
-    assert flat["cost_setup"]["scenario"] is None
+    # The flat gait's identity is the one written before scenarios existed: those resume.
+    assert "scenario" not in flat["cost_setup"]
     capsys.readouterr()
     assert main(tiny + ["--scenario", "huang", "--out", str(tmp_path / "huang")]) == 2
     err = capsys.readouterr().err

@@ -250,12 +250,17 @@ class ExoCost:
 
     def describe(self):
         """JSON-friendly description (stored in checkpoints and ``result.json``)."""
-        return {"setup": "exo", "controller": self.controller, "gains": list(self.names),
-                "torso": list(self.torso_names), "duration": self.duration,
-                "disturbance": self.disturbance, "model_mass_error": self.model_mass_error,
-                "seed": self.seed, "backend": self.backend, "scenario": self.scenario,
-                "cost": "exo paper eq. 6",
-                "per_joint": "default profile scaled to the searched mean"}
+        described = {"setup": "exo", "controller": self.controller, "gains": list(self.names),
+                     "torso": list(self.torso_names), "duration": self.duration,
+                     "disturbance": self.disturbance,
+                     "model_mass_error": self.model_mass_error, "seed": self.seed,
+                     "backend": self.backend, "cost": "exo paper eq. 6",
+                     "per_joint": "default profile scaled to the searched mean"}
+        # Named only off the flat gait: the flat gait's description (a checkpoint's identity)
+        # stays what it was before scenarios existed, so those checkpoints still resume.
+        if self.scenario is not None:
+            described["scenario"] = self.scenario
+        return described
 
 
 def _scaled(default, value):
