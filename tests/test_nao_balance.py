@@ -78,6 +78,40 @@ def test_attitude_feedback_turns_the_stance_ankles_and_hips_against_the_tilt(set
     assert feedback.correction(t, _state(plant, walk, k)) == pytest.approx(np.zeros(11))
 
 
+def test_levelling_turns_the_swing_foot_level_in_the_world_and_leaves_the_stance_leg(setup):
+    walk, plant = setup
+    feedback = WalkFeedback(walk, BalanceGains(k_level=1.0), plant)
+    step = walk.footsteps.steps[0]  # the right foot swings, the left one stands
+    t = 0.5 * (step.lift_time + step.land_time)
+    k = int(round(t / (walk.times[1] - walk.times[0])))
+    roll, pitch = 0.012, -0.008
+    x = _state(plant, walk, k, rpy=(roll, pitch, 0.0))
+    dq = feedback.correction(t, x)
+    names = list(walk.joint_names)
+    assert dq[names.index("RAnkleRoll")] == pytest.approx(-roll, rel=1e-6)
+    assert dq[names.index("RAnklePitch")] == pytest.approx(-pitch, rel=1e-6)
+    moved = {"RAnkleRoll", "RAnklePitch"}
+    np.testing.assert_array_equal([dq[i] for i, n in enumerate(names) if n not in moved], 0.0)
+
+    def foot_tilt(q11, state=x):
+        context = plant.CreateDefaultContext()
+        plant.SetPositionsAndVelocities(context, state)
+        for name, angle in zip(LEG_JOINTS, np.insert(q11, 6, q11[0])):
+            plant.GetJointByName(name).set_angle(context, angle)
+        pose = plant.EvalBodyPoseInWorld(context, plant.GetBodyByName("r_ankle"))
+        return RollPitchYaw(pose.rotation()).vector()[:2]
+
+    # Carried along with the tilted torso the swing foot is tilted; levelled, it is as flat
+    # as in the plan (up to the second-order coupling of the two tilts).
+    planned = foot_tilt(walk.q[k], _state(plant, walk, k))
+    assert np.max(np.abs(foot_tilt(walk.q[k]) - planned)) > 0.007
+    np.testing.assert_allclose(foot_tilt(walk.q[k] + dq), planned, atol=5e-4)
+    # In double support both legs stand: nothing to level.
+    ds = int(np.flatnonzero((walk.times > step.land_time + 0.05) & (walk.swing == 0))[0])
+    level = feedback.correction(walk.times[ds], _state(plant, walk, ds, rpy=(roll, pitch, 0.0)))
+    np.testing.assert_allclose(level, 0.0, atol=1e-12)
+
+
 def test_com_velocity_error_shifts_the_torso_through_the_leg_ik_jacobian(setup):
     walk, plant = setup
     feedback = WalkFeedback(walk, BalanceGains(d_com=0.05), plant)

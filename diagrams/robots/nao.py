@@ -97,8 +97,10 @@ class Nao(Robot):
     #: rocked on its sole edges (torso +-6-8 deg, ZMP 10 cm RMS from the plan). Footholds at
     #: half the measured offset and yaw per step, half way to where it breaks: k_foot 1.0 set
     #: the straight walk on seed 0 rocking (ZMP 54 mm RMS); 0.75 gained 1 mm there over 0.5;
-    #: k_yaw 1.0 doubled right seed 3's heading drift.
-    balance = BalanceGains(k_ankle=1.0, d_ankle=0.05, d_com=0.05, k_foot=0.5, k_yaw=0.5)
+    #: k_yaw 1.0 doubled right seed 3's heading drift. The swing foot levelled on the torso's
+    #: measured tilt (k_level 1: turned back by all of it, the foot lands flat).
+    balance = BalanceGains(k_ankle=1.0, d_ankle=0.05, d_com=0.05, k_foot=0.5, k_yaw=0.5,
+                           k_level=1.0)
 
     def _reference(self, walk):
         if not self.balance.active:
@@ -123,7 +125,7 @@ class Nao(Robot):
                          "num_steps": params.num_steps, "clearance": params.clearance,
                          "hip_height": params.hip_height, "step_period": params.timing.period,
                          "zmp_forward": params.zmp_forward, "zmp_inward": params.zmp_inward,
-                         "swing_lift": params.swing_lift,
+                         "swing_lift": params.swing_lift, "swing_land": params.swing_land,
                          "zmp_iterations": params.zmp_iterations,
                          "double_support": params.timing.double_support,
                          "com_height": walk.com_height,

@@ -30,6 +30,13 @@ within a few degrees of level), each leg ``i`` planned on the ground with weight
   foothold instead of on the plan carried along with the stance foot's drift; in double
   support each leg's reference agrees with where its foot actually is, so the legs do not
   fight over the offset;
+- the swing foot kept level (``k_level``): each leg's ankle pitch and roll get
+  ``-(1 - s_i) k_level (theta, phi)``. In the air the foot hangs on the leg's joints, so it
+  turns with the torso (measured before: its roll 30 ms before touch-down followed the
+  torso's with a correlation of 0.98, 5.3 mrad SD on the carpet) and lands on one sole edge;
+  turned back by the torso's measured tilt it lands flat (1.5 mrad SD). The sign is the
+  stance term's opposite: with the foot free, a positive ankle roll turns the foot, not the
+  body;
 - the feet put down at the plan's heading (zero yaw): with ``psi_f = k_yaw s_f yaw_f`` (0 in
   the air), the legs get ``Y (psi_right - psi_left)``, ``Y`` the joint direction that yaws
   the right foot against the left (:func:`~smclab.planning.nao.turning.yaw_jacobian`,
@@ -65,7 +72,8 @@ class BalanceGains:
     """Gains of the engine's feedback: torso attitude (``k_*`` rad of joint reference per rad,
     ``d_*`` per rad/s), CoM (``k_com`` m of torso shift per m, ``d_com`` per m/s) and
     footholds (``k_foot``, the share of each foot's measured offset from its plan corrected,
-    and ``k_yaw``, of its measured yaw).
+    and ``k_yaw``, of its measured yaw) and the swing foot's levelling (``k_level`` rad of
+    swing ankle per rad of torso tilt).
 
     All zero turns the feedback off: the references are the plan's.
     """
@@ -78,6 +86,7 @@ class BalanceGains:
     d_com: float = 0.0
     k_foot: float = 0.0
     k_yaw: float = 0.0
+    k_level: float = 0.0
 
     def __post_init__(self):
         for field in dataclasses.fields(self):
@@ -152,6 +161,12 @@ class WalkFeedback(LeafSystem):
                     self._rate_gain[leg, index[side + joint], axis] = d
         # (leg, joint, [roll, pitch, w_x, w_y]): the attitude part is weight @ (gain @ signals).
         self._gain = np.concatenate([self._angle_gain, self._rate_gain], axis=2)
+        # Per leg, the swing ankle's levelling: -k_level rad per rad of (roll, pitch).
+        self._level_gain = np.zeros((2, n, 4))
+        for leg, side in ((0, "L"), (1, "R")):
+            for joint, axis in (("AnkleRoll", 0), ("AnklePitch", 1)):
+                if side + joint in index:
+                    self._level_gain[leg, index[side + joint], axis] = -gains.k_level
         self._uses_com = bool(gains.k_com or gains.d_com)
         self._uses_feet = bool(gains.k_foot or gains.k_yaw)
         # Per leg, which joints are its own (HipYawPitch: the coupled pair; its IK rows are 0).
@@ -225,7 +240,7 @@ class WalkFeedback(LeafSystem):
         signals = np.concatenate([_roll_pitch(x[:4]), x[self._nq:self._nq + 2]])
         row = self._row(t)
         weight = row[:2]
-        out = weight @ (self._gain @ signals)
+        out = weight @ (self._gain @ signals) + (1.0 - weight) @ (self._level_gain @ signals)
         if self._uses_com or self._uses_feet:
             self._plant.SetPositionsAndVelocities(self._context, x)
             feet = self._feet()

@@ -21,20 +21,21 @@ HORIZONTAL_WINDOW = (0.15, 0.85)
 LIFT = 0.35
 
 
-def lift_profile(tau, lift=LIFT):
+def lift_profile(tau, lift=LIFT, land=None):
     """Swing height over the clearance (0..1) at normalised swing times ``tau``.
 
     Minimum-jerk rise over ``[0, lift]``, 1 in between, minimum-jerk descent over
-    ``[1 - lift, 1]``; ``lift`` in ``(0, 0.5]``.
+    ``[1 - land, 1]`` (``land`` defaults to ``lift``); both in ``(0, 0.5]``.
     """
-    if not 0 < lift <= 0.5:
-        raise ValueError(f"lift must lie in (0, 0.5], got {lift!r}")
+    land = lift if land is None else land
+    for name, value in (("lift", lift), ("land", land)):
+        if not 0 < value <= 0.5:
+            raise ValueError(f"{name} must lie in (0, 0.5], got {value!r}")
     tau = np.clip(np.asarray(tau, dtype=float), 0.0, 1.0)
-    rise = minimum_jerk(np.minimum(tau, 1 - tau) / lift)[0]
-    return np.where(np.minimum(tau, 1 - tau) >= lift, 1.0, rise)
+    return minimum_jerk(tau / lift)[0] * minimum_jerk((1 - tau) / land)[0]
 
 
-def feet_trajectories(plan, times, clearance, ground_height=0.0, lift=LIFT):
+def feet_trajectories(plan, times, clearance, ground_height=0.0, lift=LIFT, land=None):
     """Ankle-frame positions of both feet at ``times``.
 
     Parameters
@@ -71,7 +72,7 @@ def feet_trajectories(plan, times, clearance, ground_height=0.0, lift=LIFT):
         a, b = HORIZONTAL_WINDOW
         s = minimum_jerk((tau[during] - a) / (b - a))[0][:, np.newaxis]
         xyz[during, :2] = start + s * (target - start)
-        xyz[during, 2] = ground_height + clearance * lift_profile(tau[during], lift)
+        xyz[during, 2] = ground_height + clearance * lift_profile(tau[during], lift, land)
         xyz[after, :2] = target
         swing[during] = 1 if step.foot == "left" else 2
     feet["swing"] = swing

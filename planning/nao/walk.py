@@ -70,9 +70,12 @@ class WalkParameters:
     clearance : float
         Peak sole height during a swing (NAO-like 15-20 mm; 20 mm clears the servo's sag
         and the carpet's 3 mm bumps).
-    swing_lift : float
-        Fraction of a swing spent rising, and landing (:func:`~smclab.planning.nao.swing.
-        lift_profile`).
+    swing_lift, swing_land : float
+        Fractions of a swing spent rising, and landing (:func:`~smclab.planning.nao.swing.
+        lift_profile`). A longer landing brings the foot down more slowly (measured over
+        carpet seeds 0-4, stock PD: 0.5 lowered the ZMP error by 1-2 mm, mostly in double
+        support, but the foot then meets a tall carpet tile earlier, in planned single
+        support, and the CoP share inside the stance sole fell by 1-2 points; so 0.35).
     zmp_forward, zmp_inward : float
         Where the ZMP reference sits on a stance sole: ahead of the ankle and towards the
         other foot (m). Default: the sole's centre (25 mm ahead, 6 mm outwards), the point
@@ -95,6 +98,7 @@ class WalkParameters:
     num_steps: int = 24
     clearance: float = 0.02
     swing_lift: float = 0.35
+    swing_land: float = 0.35
     hip_height: float = 0.185
     zmp_forward: float = ZMP_FORWARD
     zmp_inward: float = ZMP_INWARD
@@ -110,6 +114,7 @@ class WalkParameters:
         check_reach("clearance", self.clearance, 0.0, 0.04)
         check_reach("dt", self.dt, 1e-3, 0.05)
         check_reach("swing_lift", self.swing_lift, 0.05, 0.5)
+        check_reach("swing_land", self.swing_land, 0.05, 0.5)
 
 
 @dataclasses.dataclass
@@ -258,7 +263,7 @@ def plan_walk(scenario="straight", params=None, ground_height=0.0):
     dt = params.dt
     times = np.arange(0.0, footsteps.duration + dt / 2, dt)
     feet = feet_trajectories(footsteps, times, params.clearance, ground_height,
-                             params.swing_lift)
+                             params.swing_lift, params.swing_land)
     zmp_ref = zmp_reference(footsteps, times, params.zmp_forward, params.zmp_inward)
     torso_z = ground_height + FOOT_HEIGHT + params.hip_height - HIP_OFFSET["left"][2]
     model = _ComModel()
