@@ -7,18 +7,37 @@ table that the NAO report section carries. Measures: :mod:`smclab.analysis.walk_
 What limits the targets that do not hold (diagnosed on ``straight``, carpet seed 0, stock PD):
 
 - ZMP within 20 mm RMS. The plan is not the limit (its multibody ZMP is 1.4 mm RMS from the
-  reference after the Kajita correction). Before the engine's foothold feedback the feet crept
-  about 0.5 mm per step to the left and forwards (12 mm by the last step), and the measured
-  ZMP, on the world's plan, carried that drift (mean error 7 mm forwards, 9 mm left); with it
-  each foot lands within 2 mm of its planned foothold and the mean error is 4 mm forwards,
-  1 mm left. What remains is dynamic: relative to the stance foot the CoM stays within 1.5 mm
-  (SD) of the plan, yet the ZMP swings 14-17 mm (SD) sideways in single support (CoM
-  acceleration and angular momentum at 2-4 Hz, after each lift-off) and sits 6 mm ahead of
-  the plan; in double support (25 mm RMS sideways) the landing foot's impact rocks the body
-  onto the old stance sole's outer edge for about 50 ms, and the load then moves across in
-  about 30 ms instead of the plan's 140. Tried and rejected by measurement: a CoM position
-  gain (``k_com`` 0.5: worse on ``right`` and ``kicks``), a 25 ms lead of the joint
-  references on the servo's lag (double support better, single support worse).
+  reference after the Kajita correction), nor is the CoM's path: it stays within 1-2 mm of
+  the plan. A 25 mm ZMP error is 0.9 m/s^2 of CoM acceleration, about 1 mm of CoM motion
+  within 40 ms: the error is fast, mm-sized motion at the contact events. Folded over the
+  step cycle (straight, carpet seed 0, stock PD, before the swing-foot levelling), 9 mm (x)
+  and 17 mm (y) RMS of it repeats every step and 6 and 11 mm does not. What repeats: at each
+  lift-off the trailing foot leaves the ground 20-40 ms late, still loaded (the ZMP 14-26 mm
+  short of the new stance sole just before), and its release throws the CoP about 33 mm out
+  to the stance sole's outer edge for 40-60 ms (30 % of the samples in the first 80 ms of
+  single support miss the CoP target); at each touch-down the foot lands 10-30 ms early,
+  heel first (15 mrad toe-up: the swing ankle pitch lags its 1.4 rad/s by ``Kd v / Kp`` with
+  ``Kp`` 100, and the knee's planned peak, 6.24 rad/s, is 97 % of its 6.40 rad/s limit) and
+  rolled with the torso (5.3 mrad SD, now levelled: ``k_level``), and the impact rocks the
+  body onto the old stance sole's outer edge (+37 mm) for 30-50 ms; in between, the lateral
+  CoM sways 1.5-2.5 mm less than planned, which at the sway's 1 Hz puts the ZMP 5-8 mm
+  inwards in single support. Measured by
+  taking one cause away at a time (seed 0, straight / right, from 22.2 / 26.5 mm): a flat
+  floor instead of the carpet, 18.2 / 18.5 mm; the engine's feedback and the command at
+  1 ms instead of the NAO's 10 ms cycle, 18.7 / 20.5 mm; a slower landing
+  (``swing_land`` 0.5), 21.0 / 24.9 mm, but the slower foot meets a tall tile earlier and
+  the CoP share inside the sole drops 1-2 points (below 90 % in 6 of the 15 runs, with
+  the levelling and the 80 ms ramp; 2 without the slower landing), so it is not the
+  default. Tried and rejected by measurement: a CoM
+  position gain (``k_com`` 0.5: worse on ``right`` and ``kicks``); a lead of the joint
+  references on the servo's lag (25 ms, or ``Kd / Kp`` per joint on all joints or the swing
+  leg: 0.6-4 mm worse); the servo's sag compensated with the measured torques (1-3 mm
+  worse); a 1 ms plan with the feedback held at 10 ms (1-1.5 mm worse); d_ankle 0 or 0.1,
+  d_hip 0.05, d_com 0.035 or 0.075 (worse), d_ankle 0.025 (1.3 mm better on ``right``, 0.7
+  worse on ``straight``), k_ankle 1.5 (within 0.5 mm); double support
+  0.10 or 0.20 s, a minimum-jerk transfer, the ZMP settled on the stance sole 30-50 ms before
+  lift-off, hip height 0.175 m (all worse or within 0.5 mm); stiffer servos (``kp`` 600-1000,
+  much worse); no ankle-roll feedback in double support (CoP worse).
 - Kicks: the 1.0 N s ball impulse 0.36 m above the soles gives the 5.3 kg body about 1 rad/s
   of pitch rate (``I ~ m h^2 = 0.36 kg m^2``); with the CoP at the toe the largest restoring
   moment is about ``52 N x 0.075 m = 3.9 N m``, so even a rigid ankle strategy turns the body

@@ -77,3 +77,23 @@ def test_default_side_step_is_the_walks_and_the_widest_the_ankle_roll_allows():
     assert WalkParameters().side_step == pytest.approx(0.025)
     with pytest.raises(ValueError, match="RAnkleRoll"):  # 30 mm: past its 0.398 rad limit
         plan_walk("right", WalkParameters(side_step=0.03, num_steps=2))
+
+
+def test_landing_fraction_slows_only_the_descent():
+    from smclab.planning.nao.swing import lift_profile
+    from smclab.planning.nao.walk import WalkParameters
+
+    tau = np.linspace(0.0, 1.0, 1001)
+    same, slow = lift_profile(tau, 0.35), lift_profile(tau, 0.35, land=0.5)
+    np.testing.assert_array_equal(lift_profile(tau, 0.35, land=0.35), same)
+    rising = tau <= 0.5
+    np.testing.assert_array_equal(slow[rising], same[rising])  # the same rise and top
+    assert slow[0] == slow[-1] == 0.0 and slow[500] == 1.0
+    # Coming down over half the swing: lower sooner, and a gentler last approach.
+    assert np.all(slow[tau > 0.5] <= same[tau > 0.5] + 1e-15)
+    speed = np.abs(np.gradient(slow, tau)), np.abs(np.gradient(same, tau))
+    assert speed[0][tau > 0.5].max() < 0.75 * speed[1][tau > 0.5].max()
+    with pytest.raises(ValueError, match="land"):
+        lift_profile(tau, 0.35, land=0.6)
+    with pytest.raises(ValueError, match="swing_land"):
+        WalkParameters(swing_land=0.0)

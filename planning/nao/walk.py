@@ -73,9 +73,10 @@ class WalkParameters:
     swing_lift, swing_land : float
         Fractions of a swing spent rising, and landing (:func:`~smclab.planning.nao.swing.
         lift_profile`). A longer landing brings the foot down more slowly (measured over
-        carpet seeds 0-4, stock PD: 0.5 lowered the ZMP error by 1-2 mm, mostly in double
-        support, but the foot then meets a tall carpet tile earlier, in planned single
-        support, and the CoP share inside the stance sole fell by 1-2 points; so 0.35).
+        carpet seeds 0-4 in all three scenarios, stock PD: ``swing_land`` 0.5 lowered the
+        ZMP error by 1-3 mm, mostly in double support, but the foot then meets a tall carpet
+        tile earlier, in planned single support, and the CoP share inside the stance sole
+        fell by 1-2 points, below 90 % in 6 of the 15 runs (2 without it); so 0.35).
     zmp_forward, zmp_inward : float
         Where the ZMP reference sits on a stance sole: ahead of the ankle and towards the
         other foot (m). Default: the sole's centre (25 mm ahead, 6 mm outwards), the point
