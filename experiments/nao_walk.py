@@ -193,7 +193,8 @@ def walk_quality_section(controller="pd", seeds=SEEDS, duration=None, results=No
         f"{balance.d_ankle:g} rad/(rad/s) on the torso's attitude; torso shift d = "
         f"{balance.d_com:g} s on the CoM velocity error; footholds k = {balance.k_foot:g} (the "
         "share of each foot's measured offset from its plan that the next swing puts back); "
-        "every law runs behind it.",
+        f"swing ankles turned back by {balance.k_level:g} rad/rad of the torso's tilt (the "
+        "swing foot lands level); every law runs behind it.",
         "",
         *quality_table(rows),
         "",
