@@ -73,6 +73,9 @@ class Nao(Robot):
     # Logged at the DCM cycle whatever the law's period: a 1 ms law's walk is measured on the
     # same samples as the stock servo's, and its Python ZMP/CoP loggers run 10 times less.
     log_period = 0.01
+    # The walking engine's feedback, too, runs at the DCM cycle and is held between its
+    # instants, whatever the law's period (None: at every sample of the law).
+    feedback_period = 0.01
     plant_time_step = 1e-3  # DESIGN section 6
     needs_discrete_plant = True  # the hip yaw-pitch coupler constraint
     default_duration = 14.0
@@ -103,7 +106,8 @@ class Nao(Robot):
     def _reference(self, walk):
         if not self.balance.active:
             return TrajectoryReference(walk.trajectory)
-        return BalancedReference(walk, self.balance, self.kinematics_plant())
+        return BalancedReference(walk, self.balance, self.kinematics_plant(),
+                                 period=self.feedback_period)
 
     def plan(self, scenario, duration, terrain):
         params = self.walk

@@ -38,8 +38,9 @@ within a few degrees of level), each leg ``i`` planned on the ground with weight
   with the feet's measured relative yaw.
 
 The signs follow the NAO's joint axes (nao_v5.md joints table: the pitch axes along +y, the
-roll axes along +x). The feedback reads the plant's state at the law's samples (an inertial
-unit read by the DCM each 10 ms cycle); it has no state of its own.
+roll axes along +x). The feedback reads the plant's state (an inertial unit read by the DCM
+each 10 ms cycle): in :class:`BalancedReference` with a ``period``, at the instants of that
+cycle, held between them; without one, at every sample of the law. It has no state of its own.
 """
 
 import dataclasses
@@ -53,6 +54,7 @@ from smclab.planning.nao.ik import FOOT_HEIGHT, nao_legs_ik
 from smclab.planning.nao.schedule import smoothed_stance, support_share
 from smclab.planning.nao.turning import yaw_jacobian
 from smclab.systems.references import TrajectoryReference
+from smclab.systems.sampled import GridSampled
 
 __all__ = ["MAX_SHIFT", "BalanceGains", "BalancedReference", "WalkFeedback", "torso_jacobian"]
 
@@ -248,15 +250,22 @@ class BalancedReference(Diagram):
     """The plan's joint reference plus :class:`WalkFeedback`.
 
     Input port ``plant_state``; output ports ``desired_state`` (2n) and
-    ``desired_acceleration`` (n, the plan's). Parameters as :class:`WalkFeedback`.
+    ``desired_acceleration`` (n, the plan's). Parameters as :class:`WalkFeedback`, and
+    ``period`` (s, optional): the engine's cycle. Given, the feedback runs at the instants
+    ``k period`` and is held between them (:class:`~smclab.systems.sampled.GridSampled`)
+    while the plan moves at the law's rate; at those instants the reference is the one
+    without a period. Default: the feedback at every read.
     """
 
-    def __init__(self, walk, gains, plant):
+    def __init__(self, walk, gains, plant, period=None):
         super().__init__()
         n = walk.trajectory.rows()
         builder = DiagramBuilder()
         plan = builder.AddNamedSystem("plan", TrajectoryReference(walk.trajectory))
-        feedback = builder.AddNamedSystem("walk_feedback", WalkFeedback(walk, gains, plant))
+        feedback = WalkFeedback(walk, gains, plant)
+        if period is not None:
+            feedback = GridSampled(feedback, period)
+        feedback = builder.AddNamedSystem("walk_feedback", feedback)
         adder = builder.AddNamedSystem("add_correction", Adder(2, 2 * n))
         builder.Connect(plan.GetOutputPort("desired_state"), adder.get_input_port(0))
         builder.Connect(feedback.get_output_port(), adder.get_input_port(1))
