@@ -21,7 +21,11 @@ PD of the stock servo's stiffness it telescopes into, and its ``K2`` meets eq. 1
 tail of the stock walk's torque steps (rules, not a search: :func:`variant_gains`). With the
 rule's beta and the paper's K2 it stood on ``straight`` at 2 and 5 ms but fell in 4 of 5
 ``kicks`` runs at 2 ms; with both rules it stood on ``kicks`` (carpet seeds 0 and 3, the ones
-that fell) at 1, 2, 5 and 10 ms. The report gives the numbers.
+that fell) at 1, 2, 5 and 10 ms. Those runs had the walking engine's feedback at every tick
+of the law; with it at the NAO's 10 ms cycle, held between its instants (``Nao.feedback_period``,
+the default since), :data:`STIFF` still walks all 15 runs at 2 ms (and 5 ms) but further from
+the plan (median ZMP RMS 45-52 mm against 30-38 mm), and at 10 ms falls in 10 of them
+(``straight`` and ``kicks``). The report gives the numbers.
 
 Usage::
 
@@ -179,7 +183,8 @@ def comparison_section(out_dir, *, quick=False, seed=0, progress=False, link=Non
         "## nao: TDE sliding mode against the stock PD servo (seed 001, second half)",
         "",
         f"Carpet seed {seed}, horizon {duration or get_robot('nao').default_duration:g} s, "
-        f"controller period 10 ms ({STIFF}: {1e3 * STIFF_PERIOD:g} ms), logged at 10 ms. "
+        f"controller period 10 ms ({STIFF}: {1e3 * STIFF_PERIOD:g} ms), logged at 10 ms, the "
+        "walking engine's feedback at 10 ms (held between its instants for a faster law). "
         f"RMS after {TRANSIENT:g} s (up to the fall). The TDE law "
         "sees joint inertias A_i (apparent, loaded by the servo over one hold) of "
         f"{inertia.min():.3f} to {inertia.max():.3f} kg m^2, so the paper's Abar = "
