@@ -24,8 +24,9 @@ rule's beta and the paper's K2 it stood on ``straight`` at 2 and 5 ms but fell i
 that fell) at 1, 2, 5 and 10 ms. Those runs had the walking engine's feedback at every tick
 of the law; with it at the NAO's 10 ms cycle, held between its instants (``Nao.feedback_period``,
 the default since), :data:`STIFF` still walks all 15 runs at 2 ms (and 5 ms) but further from
-the plan (median ZMP RMS 45-52 mm against 30-38 mm), and at 10 ms falls in 10 of them
-(``straight`` and ``kicks``). The report gives the numbers.
+the plan (median ZMP RMS 45-52 mm against 30-38 mm). At 10 ms, where the engine's instants
+are the law's and the walk is the same either way, it falls in 10 of the 15 (all ``straight``
+and ``kicks`` runs, carpet seeds 0 and 3 of ``kicks`` included). The report gives the numbers.
 
 Usage::
 
