@@ -13,8 +13,9 @@ reads) runs every 10 ms. Configurations timed, each from the same initial state:
   :data:`TDE_SEED`) with the stock servo and with the TDE law of :data:`TDE_VARIANT` (C++
   back-end, through the transformer), reported as a ratio of the first's wall time. That
   variant falls in most of the 15 runs of the walk-quality table (``experiments/nao_tde.py``)
-  but, at its 1 ms period, stays up on this scenario and seed, so the ratio times the law and
-  its ten-times-faster ticks, not a fallen robot's contacts; ``walk, right, PD at 1 ms`` (the
+  and, measured at s17, on this scenario and seed too (at 7.3 s; 7.1 s with the engine at
+  every tick), so its ratio times a fallen robot's contacts for half the walk; the
+  servo-beta variant below stays up. ``walk, right, PD at 1 ms`` (the
   stock servo's command at 1 ms) separates the law's cost from the period's. The NAO logs at
   its 10 ms cycle whatever the law's period (``Robot.log_period``); ``walk, right, TDE, log at
   1 ms`` times the same walk logged at the law's period (the ZMP/CoP loggers at 1 kHz), as it
