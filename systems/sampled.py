@@ -10,9 +10,12 @@ Why not a ``ZeroOrderHold`` after the system: all discrete updates at one instan
 pre-update context, so a law ticking at ``t_k`` would read the hold's sample of ``t_k - period``,
 a one-cycle delay (a 10 ms law would walk on last cycle's feedback). Here the output is live
 when the held sample is a whole period old, and a discrete update at ``t_k`` keeps the value
-every reader of that instant was given. Pydrake has no C++ primitive that picks an input by
-time without evaluating both, so between instants one cheap Python call per read copies the
-held vector; the wrapped system (the costly part) runs only at the grid instants.
+every reader of that instant was given. (A latch in the unrestricted-update phase, which runs
+first, would not do either: the discrete plant steps there too, so it would read the state
+before the step, not the one the law reads.) Drake's lazy ``PortSwitch`` needs an
+``InputPortIndex`` selector that no C++ primitive derives from time, so between instants one
+cheap Python call per read copies the held vector; the wrapped system (the costly part) runs
+only at the grid instants.
 """
 
 import math
