@@ -13,15 +13,20 @@ reads) runs every 10 ms. Configurations timed, each from the same initial state:
   :data:`TDE_SEED`) with the stock servo and with the TDE law of :data:`TDE_VARIANT` (C++
   back-end, through the transformer), reported as a ratio of the first's wall time. That
   variant falls in most of the 15 runs of the walk-quality table (``experiments/nao_tde.py``)
-  but, at its 1 ms period, stays up on this scenario and seed, so the ratio times the law and
-  its ten-times-faster ticks, not a fallen robot's contacts; ``walk, right, PD at 1 ms`` (the
+  and, measured at s17, on this scenario and seed too (at 7.3 s; 7.1 s with the engine at
+  every tick), so its ratio times a fallen robot's contacts for half the walk; the
+  servo-beta variant below stays up. ``walk, right, PD at 1 ms`` (the
   stock servo's command at 1 ms) separates the law's cost from the period's. The NAO logs at
   its 10 ms cycle whatever the law's period (``Robot.log_period``); ``walk, right, TDE, log at
   1 ms`` times the same walk logged at the law's period (the ZMP/CoP loggers at 1 kHz), as it
   was before the log period had a setting of its own.
 - ``walk, right, TDE servo beta``: the same walk with ``experiments/nao_tde.py``'s non-paper
   variant that walks all 15 runs (beta matched to the stock servo's stiffness, K2 from eq. 12,
-  2 ms period).
+  2 ms period); ``..., engine every tick`` the same with the walking engine's feedback
+  (``planning/nao/balance.py``, Python) evaluated at every 2 ms tick of the law, as it was
+  before it ran at the NAO's 10 ms cycle (``Nao.feedback_period``).
+
+The walking engine's feedback runs at the 10 ms cycle in every configuration but the last.
 
 Usage::
 
@@ -54,14 +59,17 @@ def _stiff():
 
 
 def time_run(scenario, duration, log_balance=True, law="pd", variant=(None, None), seed=0,
-             log_at_period=False):
+             overrides=None):
     """Wall seconds to simulate ``duration`` of ``scenario`` (building excluded);
-    ``log_at_period``: log at the law's period rather than the NAO's 10 ms."""
+    ``overrides``: NAO attributes set for this run (``{"log_period": None}``: log at the law's
+    period rather than the NAO's 10 ms; ``{"feedback_period": None}``: the walking engine at
+    every tick of the law)."""
     gains, period = variant
     robot = get_robot("nao")
-    if log_at_period:
+    if overrides:
         robot = type(robot)()
-        robot.log_period = None
+        for name, value in overrides.items():
+            setattr(robot, name, value)
     loop = build_closed_loop(robot, law, gains, scenario=scenario, duration=duration,
                              log_balance=log_balance, period=period, seed=seed)
     context = loop.diagram.CreateDefaultContext()
@@ -82,8 +90,11 @@ def main(argv=None):
         "kicks": ("kicks", True), "walk, right": ("right", True, "pd", (None, None), TDE_SEED),
         "walk, right, PD at 1 ms": ("right", True, "pd", (None, TDE_VARIANT[1]), TDE_SEED),
         "walk, right, TDE": ("right", True, "tde", TDE_VARIANT, TDE_SEED),
-        "walk, right, TDE, log at 1 ms": ("right", True, "tde", TDE_VARIANT, TDE_SEED, True),
-        "walk, right, TDE servo beta": ("right", True, "tde", _stiff(), TDE_SEED)}
+        "walk, right, TDE, log at 1 ms": ("right", True, "tde", TDE_VARIANT, TDE_SEED,
+                                           {"log_period": None}),
+        "walk, right, TDE servo beta": ("right", True, "tde", _stiff(), TDE_SEED),
+        "..., engine every tick": ("right", True, "tde", _stiff(), TDE_SEED,
+                                   {"feedback_period": None})}
     walls = {name: [] for name in configurations}
     for _ in range(repeats):  # alternate the configurations so machine load affects all alike
         for name, (scenario, *rest) in configurations.items():
@@ -99,8 +110,11 @@ def main(argv=None):
           f"(PD at 10 ms), {wall['walk, right, TDE'] / wall['walk, right, PD at 1 ms']:.2f} "
           "(PD at the same period); logged at the law's period: "
           f"{wall['walk, right, TDE, log at 1 ms'] / wall['walk, right']:.2f}")
+    stiff = wall["walk, right, TDE servo beta"]
     print(f"TDE, servo-stiffness beta, period {1e3 * VARIANT_PERIODS[STIFF]:g} ms / stock PD, "
-          f"right: wall ratio {wall['walk, right, TDE servo beta'] / wall['walk, right']:.2f}")
+          f"right: wall ratio {stiff / wall['walk, right']:.2f} (engine at 10 ms), "
+          f"{wall['..., engine every tick'] / wall['walk, right']:.2f} (engine every tick); "
+          f"engine every tick / at 10 ms: {wall['..., engine every tick'] / stiff:.2f}")
     for name in ("walk", "walk, right, TDE", "walk, right, TDE servo beta"):
         rtf = duration / wall[name]
         print(f"goal: >= {GOAL:g} for '{name}': {'met' if rtf >= GOAL else 'NOT met'} "
