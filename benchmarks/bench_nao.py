@@ -22,11 +22,10 @@ reads) runs every 10 ms. Configurations timed, each from the same initial state:
   was before the log period had a setting of its own.
 - ``walk, right, TDE servo beta``: the same walk with ``experiments/nao_tde.py``'s non-paper
   variant that walks all 15 runs (beta matched to the stock servo's stiffness, K2 from eq. 12,
-  2 ms period); ``..., engine every tick`` the same with the walking engine's feedback
-  (``planning/nao/balance.py``, Python) evaluated at every 2 ms tick of the law, as it was
-  before it ran at the NAO's 10 ms cycle (``Nao.feedback_period``).
-
-The walking engine's feedback runs at the 10 ms cycle in every configuration but the last.
+  2 ms period), the walking engine's feedback (``planning/nao/balance.py``, Python) evaluated
+  at every 2 ms tick of the law, the default; ``..., engine at 10 ms`` the same with the
+  feedback at the NAO's 10 ms cycle, held between its instants (``Nao.feedback_period``), the
+  faster option that walks further from the plan.
 
 Usage::
 
@@ -62,8 +61,8 @@ def time_run(scenario, duration, log_balance=True, law="pd", variant=(None, None
              overrides=None):
     """Wall seconds to simulate ``duration`` of ``scenario`` (building excluded);
     ``overrides``: NAO attributes set for this run (``{"log_period": None}``: log at the law's
-    period rather than the NAO's 10 ms; ``{"feedback_period": None}``: the walking engine at
-    every tick of the law)."""
+    period rather than the NAO's 10 ms; ``{"feedback_period": 0.01}``: the walking engine at
+    the NAO's 10 ms cycle)."""
     gains, period = variant
     robot = get_robot("nao")
     if overrides:
@@ -93,8 +92,8 @@ def main(argv=None):
         "walk, right, TDE, log at 1 ms": ("right", True, "tde", TDE_VARIANT, TDE_SEED,
                                            {"log_period": None}),
         "walk, right, TDE servo beta": ("right", True, "tde", _stiff(), TDE_SEED),
-        "..., engine every tick": ("right", True, "tde", _stiff(), TDE_SEED,
-                                   {"feedback_period": None})}
+        "..., engine at 10 ms": ("right", True, "tde", _stiff(), TDE_SEED,
+                                 {"feedback_period": 0.01})}
     walls = {name: [] for name in configurations}
     for _ in range(repeats):  # alternate the configurations so machine load affects all alike
         for name, (scenario, *rest) in configurations.items():
@@ -110,12 +109,13 @@ def main(argv=None):
           f"(PD at 10 ms), {wall['walk, right, TDE'] / wall['walk, right, PD at 1 ms']:.2f} "
           "(PD at the same period); logged at the law's period: "
           f"{wall['walk, right, TDE, log at 1 ms'] / wall['walk, right']:.2f}")
-    stiff = wall["walk, right, TDE servo beta"]
+    stiff, held = wall["walk, right, TDE servo beta"], wall["..., engine at 10 ms"]
     print(f"TDE, servo-stiffness beta, period {1e3 * VARIANT_PERIODS[STIFF]:g} ms / stock PD, "
-          f"right: wall ratio {stiff / wall['walk, right']:.2f} (engine at 10 ms), "
-          f"{wall['..., engine every tick'] / wall['walk, right']:.2f} (engine every tick); "
-          f"engine every tick / at 10 ms: {wall['..., engine every tick'] / stiff:.2f}")
-    for name in ("walk", "walk, right, TDE", "walk, right, TDE servo beta"):
+          f"right: wall ratio {stiff / wall['walk, right']:.2f} (engine every tick), "
+          f"{held / wall['walk, right']:.2f} (engine at 10 ms); "
+          f"engine every tick / at 10 ms: {stiff / held:.2f}")
+    for name in ("walk", "walk, right, TDE", "walk, right, TDE servo beta",
+                 "..., engine at 10 ms"):
         rtf = duration / wall[name]
         print(f"goal: >= {GOAL:g} for '{name}': {'met' if rtf >= GOAL else 'NOT met'} "
               f"({rtf:.2f})")

@@ -22,11 +22,13 @@ tail of the stock walk's torque steps (rules, not a search: :func:`variant_gains
 rule's beta and the paper's K2 it stood on ``straight`` at 2 and 5 ms but fell in 4 of 5
 ``kicks`` runs at 2 ms; with both rules it stood on ``kicks`` (carpet seeds 0 and 3, the ones
 that fell) at 1, 2, 5 and 10 ms. Those runs had the walking engine's feedback at every tick
-of the law; with it at the NAO's 10 ms cycle, held between its instants (``Nao.feedback_period``,
-the default since), :data:`STIFF` still walks all 15 runs at 2 ms (and 5 ms) but further from
-the plan (median ZMP RMS 45-52 mm against 30-38 mm). At 10 ms, where the engine's instants
-are the law's and the walk is the same either way, it falls in 10 of the 15 (all ``straight``
-and ``kicks`` runs, carpet seeds 0 and 3 of ``kicks`` included). The report gives the numbers.
+of the law, as they still do by default; with it at the NAO's 10 ms cycle, held between its
+instants (``Nao.feedback_period = 0.01``), :data:`STIFF` still walks all 15 runs at 2 ms (and
+5 ms) but further from the plan (median ZMP RMS 45-52 mm against 30-38 mm; stance tilt under
+2 deg in 5 runs against 11), which is why it is not the default. At 10 ms, where the engine's
+instants are the law's and the walk is the same either way, it falls in 10 of the 15 (all
+``straight`` and ``kicks`` runs, carpet seeds 0 and 3 of ``kicks`` included). The report gives
+the numbers.
 
 Usage::
 
@@ -185,7 +187,7 @@ def comparison_section(out_dir, *, quick=False, seed=0, progress=False, link=Non
         "",
         f"Carpet seed {seed}, horizon {duration or get_robot('nao').default_duration:g} s, "
         f"controller period 10 ms ({STIFF}: {1e3 * STIFF_PERIOD:g} ms), logged at 10 ms, the "
-        "walking engine's feedback at 10 ms (held between its instants for a faster law). "
+        "walking engine's feedback at every tick of the law. "
         f"RMS after {TRANSIENT:g} s (up to the fall). The TDE law "
         "sees joint inertias A_i (apparent, loaded by the servo over one hold) of "
         f"{inertia.min():.3f} to {inertia.max():.3f} kg m^2, so the paper's Abar = "

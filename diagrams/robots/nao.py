@@ -73,9 +73,12 @@ class Nao(Robot):
     # Logged at the DCM cycle whatever the law's period: a 1 ms law's walk is measured on the
     # same samples as the stock servo's, and its Python ZMP/CoP loggers run 10 times less.
     log_period = 0.01
-    # The walking engine's feedback, too, runs at the DCM cycle and is held between its
-    # instants, whatever the law's period (None: at every sample of the law).
-    feedback_period = 0.01
+    # The walking engine's feedback runs at every sample of the law (None), or at a cycle of
+    # its own, held between its instants (0.01: the DCM's). Measured on the 2 ms TDE variant
+    # (experiments/nao_tde.py STIFF, 15 runs): at 0.01 it walks 1.2 times faster but further
+    # from the plan (median ZMP RMS 45-52 mm against 30-38, stance tilt met in 5 runs of 15
+    # against 11), so the engine keeps the law's rate; a 10 ms law walks bitwise alike either way.
+    feedback_period = None
     plant_time_step = 1e-3  # DESIGN section 6
     needs_discrete_plant = True  # the hip yaw-pitch coupler constraint
     default_duration = 14.0
