@@ -5,7 +5,7 @@ from pydrake.geometry import SceneGraph
 from pydrake.systems.primitives import ZeroOrderHold
 
 from smclab.systems.contact_cop import FlatGroundCenterOfPressure, foot_spheres
-from smclab.systems.zmp import CenterOfPressure
+from smclab.systems.ground_reaction import CenterOfPressure
 from smclab.systems.zmp_dynamics import InverseDynamicsZmp
 
 __all__ = ["add_balance_logs", "log_reference"]

@@ -27,7 +27,7 @@ from pydrake.geometry import SceneGraph
 from pydrake.systems.primitives import Multiplexer, SymbolicVectorSystem
 
 from smclab.systems.contact_cop import _sphere_heights, foot_spheres
-from smclab.systems.zmp import CenterOfPressure
+from smclab.systems.ground_reaction import CenterOfPressure
 
 __all__ = ["STANCE_SOURCES", "add_contact_gated_stance"]
 

@@ -6,9 +6,10 @@ coordinates, and for a floating base's translation), and its ``generalized_conta
 output holds ``J(q0)^T f``: on the floating base's rows, the contact wrench moved to the base
 origin as it stood at ``q0``. Moved to the world origin, the point of the plane ``z = 0`` about
 which that wrench has no horizontal moment is the centre of pressure, exactly the sums of
-:func:`smclab.systems.zmp.center_of_pressure` over the contact points (``x = sum(x_i f_zi -
-z_i f_xi) / sum f_zi``); ``tests/test_contact_cop.py`` checks it against the Python
-:class:`~smclab.systems.zmp.CenterOfPressure` to round-off. Each foot's number of point
+:func:`smclab.systems.ground_reaction.center_of_pressure` over the contact points
+(``x = sum(x_i f_zi - z_i f_xi) / sum f_zi``); ``tests/test_contact_cop.py`` checks it against
+the Python :class:`~smclab.systems.ground_reaction.CenterOfPressure` (any ground, from
+``contact_results``, one Python call per sample) to round-off. Each foot's number of point
 contacts is the number of its collision spheres that penetrate the ground at ``q0``.
 
 A planar (sagittal) walker's base has no lateral rows: its lateral CoP is 0, as its ZMP's.
@@ -66,8 +67,9 @@ class FlatGroundCenterOfPressure(Diagram):
     Input ports ``state`` and ``generalized_contact_forces`` (the plant's outputs of those
     names, the latter of the robot's model instance); output ``summary``: ``[cop x, cop y,
     normal force, contacts per foot]``, the layout of
-    :class:`~smclab.systems.zmp.CenterOfPressure`'s ``summary``. Where nothing presses on the
-    ground the CoP is ``+inf`` (symbolic expressions cannot hold a NaN; readers store NaN).
+    :class:`~smclab.systems.ground_reaction.CenterOfPressure`'s ``summary``. Where nothing
+    presses on the ground the CoP is ``+inf`` (symbolic expressions cannot hold a NaN;
+    readers store NaN).
 
     Parameters
     ----------
