@@ -2,28 +2,26 @@
 
 After Huang et al., "Planning walking patterns for a biped robot" (IEEE T-RA 17(3), 2001), as the
 exo paper does: each step is a single-support phase (SS, one foot swings) followed by a
-double-support phase (DS, weight moves to the front foot). The parameters are the step length
-``D``, the hip's position ahead of the stance ankle at the start and at the end of SS (``D1``,
-``D2``), the foot angles at lift-off (``q_b``, about the toe) and at strike (``q_f``, about the
-heel), the swing clearance and the step period. In a periodic gait the hip's position at the end
-of DS, measured from the rear ankle, is ``D3 = D + D1`` (it is the next step's ``D1`` seen from the
-foot that is about to swing), so two of the paper's three hip numbers are free.
+double-support phase (DS, weight moves to the front foot). The parameters (step length, hip
+positions, foot angles, clearance, durations) are :class:`GaitParameters`
+(:mod:`smclab.planning.exo.gait_parameters`, re-exported here).
 
 Every task-space curve (hip, trunk pitch, both feet) is continuous in position and velocity at
-every phase switch: the feet start and stop each phase at rest (minimum-jerk profiles) and the
-hip follows one clamped C2 cubic spline through its knots. The joint references come from the
-planar leg IK (:mod:`smclab.planning.exo.leg_ik`) sampled on a fine grid, with velocities from
-the IK's derivative, as a cubic Hermite ``PiecewisePolynomial``.
+every phase switch: the feet start and stop each phase at rest (minimum-jerk profiles; each
+foot's piecewise path is in :mod:`smclab.planning.exo.foot_path`) and the hip follows one
+clamped C2 cubic spline through its knots. The joint references come from the planar leg IK
+(:mod:`smclab.planning.exo.leg_ik`) sampled on a fine grid, with velocities from the IK's
+derivative, as a cubic Hermite ``PiecewisePolynomial``.
 
 A foot on its toe or heel rolls on that edge's contact sphere (``LegGeometry.edge_radius``)
-without slipping, as the walker's own spheres do, and the plan's stance codes
-(:mod:`smclab.systems.foot_contact`: 0 air, 1 flat, 2 toe, 3 heel) say so. Huang et al. roll the
-rear foot onto its toe and the front foot down from its heel over the whole DS; then the support
-polygon is only the gap between the rear toe and the front heel (64 mm at ``D = 0.3 m``) while
-the planned ZMP sweeps 0.32 m across it (measured: the planned ZMP 189 mm outside it at
-``q_b = q_f = 0.1 rad``). Here the front foot comes down in the DS's first half and the rear foot
-rolls onto its toe in its second (``strike_roll = lift_roll = 0.5``, ours), so one foot is always
-flat: the planned ZMP's worst margin becomes -21 mm, for one sample at the hand-over.
+without slipping, and the plan's stance codes (:mod:`smclab.systems.foot_contact`: 0 air, 1 flat,
+2 toe, 3 heel) say so. Huang et al. roll the rear foot onto its toe and the front foot down from
+its heel over the whole DS; then the support polygon is only the gap between the rear toe and the
+front heel (64 mm at ``D = 0.3 m``) while the planned ZMP sweeps 0.32 m across it (measured: the
+planned ZMP 189 mm outside it at ``q_b = q_f = 0.1 rad``). Here the front foot comes down in the
+DS's first half and the rear foot rolls onto its toe in its second
+(``strike_roll = lift_roll = 0.5``, ours), so one foot is always flat: the planned ZMP's worst
+margin becomes -21 mm, for one sample at the hand-over.
 
 The walk starts and ends at rest in a staggered stance (right foot behind): ``start_hold``
 seconds standing, an ``initial_shift`` DS that moves the hip over the left foot, ``steps`` steps,
@@ -36,7 +34,8 @@ import math
 import numpy as np
 from pydrake.trajectories import PiecewisePolynomial
 
-from smclab.planning.curves import minimum_jerk, swing_bump
+from smclab.planning.exo.foot_path import _edge_contact_x, _Foot, _footholds, _rotated_about
+from smclab.planning.exo.gait_parameters import GaitParameters
 from smclab.planning.exo.leg_ik import EXO7_LEG, planar_leg_ik
 from smclab.planning.exo.torso import TorsoTrajectory
 from smclab.systems.foot_contact import FLAT, HEEL, OFF, TOE
@@ -45,238 +44,7 @@ __all__ = ["GaitParameters", "GaitPlan", "plan_gait"]
 
 JOINT_NAMES = ("left_hip", "left_knee", "left_ankle", "right_hip", "right_knee", "right_ankle")
 FOOT_Y = {"left": 0.09, "right": -0.09}  # exo7.urdf: hips 0.09 m either side of the trunk
-SWING_FORWARD = 0.8  # fraction of the swing by which the swing foot has moved forward
 REACH_MARGIN = 0.005  # m: the knee never straightens completely (a singular IK)
-
-
-@dataclasses.dataclass(frozen=True)
-class GaitParameters:
-    """Parameters of the Huang-style gait (SI units); validated at construction.
-
-    Attributes
-    ----------
-    step_length : float
-        ``D``, the distance between consecutive footholds of opposite feet.
-    step_period : float
-        ``Tc``, SS plus DS duration of one step.
-    double_support : float
-        ``Td``, DS duration, in ``(0, step_period)``.
-    hip_start, hip_end : float
-        ``D1``, ``D2``: hip ahead of the stance ankle at the start and at the end of SS.
-    hip_height : float
-        Hip height above the ground in double support (and throughout, with ``hip_rise = 0``).
-    hip_rise : float
-        How far (m, >= 0) the hip rises above ``hip_height`` at mid single support (Huang's
-        hip height, highest in SS and lowest in DS); it follows ``hip_rise sin^4(pi s)`` over
-        each SS, ``s`` the phase's fraction, so height, speed and acceleration are continuous.
-    clearance : float
-        Rise of the swing ankle above its standing height at mid-swing (>= 0).
-    lift_off_angle, strike_angle : float
-        ``q_b``, ``q_f`` (rad, >= 0): foot pitch about the toe at lift-off, about the heel at
-        strike.
-    lift_roll, strike_roll : float
-        Fractions of each DS, in ``(0, 1]``, over which the rear foot rolls onto its toe (the
-        DS's last part, ending at lift-off) and the front foot rolls from its heel to flat (the
-        DS's first part, starting at strike). Huang et al. roll both over the whole DS; with
-        both at 0.5 (ours) one foot is always flat in DS, so the support polygon never shrinks
-        to the gap between the rear toe and the front heel.
-    steps : int
-        Number of steps.
-    stand_hip, stop_hip : float
-        Hip ahead of the rear ankle while standing before and after the walk.
-    start_lead, stop_lead : float
-        Where the hip is halfway through the first (last) DS, as a fraction of the way from
-        its standing (last SS) position to its first SS (standing) position; 0.5 is a straight
-        line. They shape how the walk starts and stops (Huang's margin criterion picks them).
-    start_hold, initial_shift, final_shift : float
-        Standing time before walking, and the durations of the first and the last DS.
-    """
-
-    step_length: float = 0.30
-    step_period: float = 0.9
-    double_support: float = 0.25
-    hip_start: float = -0.05
-    hip_end: float = 0.12
-    hip_height: float = 0.88
-    hip_rise: float = 0.0
-    clearance: float = 0.06
-    lift_off_angle: float = 0.0
-    strike_angle: float = 0.0
-    lift_roll: float = 0.5
-    strike_roll: float = 0.5
-    steps: int = 8
-    # Start and stop shapes: chosen by maximising the planned ZMP's worst sagittal margin
-    # (planning.exo.stability.planned_zmp) over a grid, Huang's criterion.
-    stand_hip: float = 0.10
-    stop_hip: float = 0.25
-    start_lead: float = 0.2
-    stop_lead: float = 0.8
-    start_hold: float = 0.3
-    initial_shift: float = 0.6
-    final_shift: float = 0.5
-
-    def __post_init__(self):
-        for field in dataclasses.fields(self):
-            value = getattr(self, field.name)
-            if isinstance(value, bool) or not isinstance(value, (int, float)) \
-                    or not math.isfinite(value):
-                raise ValueError(f"gait parameter {field.name!r} must be a finite number, got "
-                                 f"{value!r}")
-        positive = ("step_length", "step_period", "double_support", "hip_height",
-                    "initial_shift", "final_shift")
-        for name in positive:
-            if getattr(self, name) <= 0:
-                raise ValueError(f"gait parameter {name!r} must be > 0, got "
-                                 f"{getattr(self, name)!r}")
-        for name in ("clearance", "lift_off_angle", "strike_angle", "start_hold", "hip_rise"):
-            if getattr(self, name) < 0:
-                raise ValueError(f"gait parameter {name!r} must be >= 0, got "
-                                 f"{getattr(self, name)!r}")
-        for name in ("lift_roll", "strike_roll"):
-            if not 0 < getattr(self, name) <= 1:
-                raise ValueError(f"gait parameter {name!r} must be in (0, 1], got "
-                                 f"{getattr(self, name)!r}")
-        if int(self.steps) != self.steps or self.steps < 1:
-            raise ValueError(f"gait parameter 'steps' must be an integer >= 1, got "
-                             f"{self.steps!r}")
-        if self.double_support >= self.step_period:
-            raise ValueError(f"gait parameter 'double_support' ({self.double_support!r} s) must "
-                             f"be shorter than 'step_period' ({self.step_period!r} s)")
-        if self.hip_end <= self.hip_start:
-            raise ValueError(f"gait parameter 'hip_end' (D2 = {self.hip_end!r}) must exceed "
-                             f"'hip_start' (D1 = {self.hip_start!r}): the hip moves forward in SS")
-        if self.hip_end - self.hip_start >= self.step_length:
-            raise ValueError(f"gait parameter 'step_length' ({self.step_length!r} m) must exceed "
-                             f"'hip_end' - 'hip_start' ({self.hip_end - self.hip_start:g} m): "
-                             "the hip moves forward in DS too")
-        for name in ("lift_off_angle", "strike_angle"):
-            if getattr(self, name) > 0.6:
-                raise ValueError(f"gait parameter {name!r} must be <= 0.6 rad, got "
-                                 f"{getattr(self, name)!r}")
-
-    @property
-    def hip_end_double_support(self):
-        """``D3 = D + D1``: the hip ahead of the rear ankle at the end of DS."""
-        return self.step_length + self.hip_start
-
-    @property
-    def single_support(self):
-        """SS duration ``Tc - Td``."""
-        return self.step_period - self.double_support
-
-    @property
-    def walking_time(self):
-        """Time at which the walker is standing still again."""
-        return (self.start_hold + self.initial_shift + self.steps * self.step_period
-                - self.double_support + self.final_shift)
-
-    def replace(self, **changes):
-        """A validated copy with ``changes``."""
-        return dataclasses.replace(self, **changes)
-
-
-class _Foot:
-    """Piecewise pose of one foot: a list of ``(t0, t1, kind, data)`` segments."""
-
-    def __init__(self, x0, geometry):
-        self.geometry = geometry
-        self.segments = []
-        self.x = x0  # current foothold (ankle x when flat)
-        self.t = 0.0
-
-    def hold_until(self, t1):
-        if t1 > self.t:
-            self.segments.append((self.t, t1, "flat", (self.x,)))
-            self.t = t1
-
-    def toe_off(self, t1, angle):
-        self.segments.append((self.t, t1, "toe", (self.x, angle)))
-        self.t = t1
-
-    def swing(self, t1, x1, lift_angle, strike_angle, clearance):
-        self.segments.append((self.t, t1, "swing", (self.x, x1, lift_angle, strike_angle,
-                                                    clearance)))
-        self.x, self.t = x1, t1
-
-    def heel_down(self, t1, angle):
-        self.segments.append((self.t, t1, "heel", (self.x, angle)))
-        self.t = t1
-
-    def pose(self, t):
-        """Ankle ``(x, z)``, foot pitch, and heel/toe-on-ground flags at times ``t``."""
-        g = self.geometry
-        t = np.asarray(t, dtype=float)
-        ankle = np.empty(t.shape + (2,))
-        psi = np.empty(t.shape)
-        heel_on = np.zeros(t.shape, dtype=bool)
-        toe_on = np.zeros(t.shape, dtype=bool)
-        for i, (t0, t1, kind, data) in enumerate(self.segments):
-            first, last = i == 0, i == len(self.segments) - 1
-            mask = ((t >= t0) | first) & ((t < t1) | last)
-            if not np.any(mask):
-                continue
-            s = minimum_jerk((t[mask] - t0) / (t1 - t0))[0]
-            if kind == "flat":
-                ankle[mask] = (data[0], g.ankle_height)
-                psi[mask] = 0.0
-                heel_on[mask] = toe_on[mask] = True
-            elif kind == "toe":  # roll on the toe, toes down: psi from 0 to -q_b
-                x, angle = data
-                p = -angle * s
-                ankle[mask] = np.column_stack(_rotated_about(x + g.toe, p, g.toe, g))
-                psi[mask] = p
-                toe_on[mask] = True
-                heel_on[mask] = p == 0.0
-            elif kind == "heel":  # roll on the heel, toes up: psi from q_f to 0
-                x, angle = data
-                p = angle * (1 - s)
-                ankle[mask] = np.column_stack(_rotated_about(x - g.heel, p, -g.heel, g))
-                psi[mask] = p
-                heel_on[mask] = True
-                toe_on[mask] = p == 0.0
-            else:  # swing from the lift-off pose to the strike pose, rest to rest
-                x0, x1, q_b, q_f, clearance = data
-                start = _rotated_about(x0 + g.toe, -q_b, g.toe, g)
-                end = _rotated_about(x1 - g.heel, q_f, -g.heel, g)
-                tau = (t[mask] - t0) / (t1 - t0)
-                mid = g.ankle_height + clearance - 0.5 * (start[1] + end[1])
-                # Forward motion ends before the foot comes down, so a foot that is a little
-                # low lands where planned instead of short.
-                ahead = minimum_jerk(np.minimum(tau / SWING_FORWARD, 1.0))[0]
-                ankle[mask, 0] = start[0] + (end[0] - start[0]) * ahead
-                ankle[mask, 1] = (start[1] + (end[1] - start[1]) * s
-                                  + max(mid, 0.0) * swing_bump(tau))
-                psi[mask] = -q_b + (q_f + q_b) * s
-        return ankle, psi, heel_on, toe_on
-
-
-def _footholds(foot):
-    """Distinct ankle x of a foot's flat phases, in order."""
-    xs = []
-    for _, _, kind, data in foot.segments:
-        if kind == "flat" and (not xs or data[0] != xs[-1]):
-            xs.append(float(data[0]))
-    return xs
-
-
-def _rotated_about(x_pivot, pitch, lever, g):
-    """Ankle ``(x, z)`` of a foot pitched ``pitch`` on its edge sphere, rolled from the flat
-    pose in which the sphere touched the ground at ``x_pivot``.
-
-    ``lever`` is the edge's distance ahead of the ankle along the sole (toe > 0, heel < 0). The
-    sphere (radius ``g.edge_radius``) rolls without slipping, so its centre moves ``-r pitch``
-    and keeps height ``r``; with ``r = 0`` the foot pivots about the point.
-    """
-    r, above = g.edge_radius, g.ankle_height - g.edge_radius  # ankle above the centre
-    centre = x_pivot - r * pitch
-    return (centre - lever * np.cos(pitch) - above * np.sin(pitch),
-            r - lever * np.sin(pitch) + above * np.cos(pitch))
-
-
-def _edge_contact_x(ankle_x, pitch, lever, g):
-    """Ground point ``x`` of the edge sphere ``lever`` ahead of the ankle (the sphere's
-    bottom, below its centre) for a foot pitched ``pitch``."""
-    return ankle_x + lever * np.cos(pitch) + (g.ankle_height - g.edge_radius) * np.sin(pitch)
 
 
 @dataclasses.dataclass
