@@ -17,6 +17,9 @@ requested joint accelerations ``a*``:
   the ground it leaves the base one degree of freedom, which the dynamics settle: the KKT system
   ``[M_uu, -J_u^T; J_u, 0] [vdot_u; lambda] = [-(M_uj a* + h_u); -(Jdot_c v + J_j a*)]``.
 
+The constraint rows of the feet (flat and edge), the planarity check and the wrench layout are
+:class:`~smclab.systems.stance_constraints.StanceConstraints`, which ``NominalModel`` mixes in.
+
 The stance solve is on the controller's hot path (every tick of a walker's law), so it makes few
 Drake calls and solves the small systems directly: ``M vdot + h`` comes from one
 ``CalcInverseDynamics`` (no mass matrix), and the least-squares base accelerations and the
@@ -34,12 +37,10 @@ from pydrake.multibody.tree import (
     SpatialInertia,
 )
 
-from smclab.systems.foot_contact import FLAT, HEEL, TOE, FootContact, stance_code
+from smclab.systems.foot_contact import FLAT, HEEL, TOE, FootContact
+from smclab.systems.stance_constraints import _PLANAR_ROWS, StanceConstraints
 
 __all__ = ["NominalModel"]
-
-# Rows of a spatial velocity [w; v] that planar (x-z) motion can make non-zero: w_y, v_x, v_z.
-_PLANAR_ROWS = slice(1, 6, 2)
 
 
 def _index(indices):
@@ -65,7 +66,7 @@ def _inverse3(A):
     return inverse
 
 
-class NominalModel:
+class NominalModel(StanceConstraints):
     """Inverse dynamics of ``plant`` for the controllers' ``tau_hat``.
 
     Parameters
@@ -179,27 +180,6 @@ class NominalModel:
                              f"{plant_state.shape}")
         self.plant.SetPositionsAndVelocities(self.context, plant_state)
 
-    def _is_planar(self):
-        rng = np.random.default_rng(0)
-        nq, nv = self.plant.num_positions(), self.plant.num_velocities()
-        q0 = self.plant.GetPositions(self.context)
-        try:
-            for _ in range(3):
-                q = q0 + rng.normal(0.0, 0.5, nq)
-                self.plant.SetPositions(self.context, q)
-                self.plant.SetPositions(self.context, self.plant.GetPositions(self.context))
-                self.plant.SetVelocities(self.context, rng.normal(0.0, 1.0, nv))
-                J, bias = self.constraint(np.ones(self.num_contacts, bool))
-                off = np.ones(6, bool)
-                off[_PLANAR_ROWS] = False
-                off = np.tile(off, self.num_contacts)
-                scale = max(1.0, np.abs(J).max(), np.abs(bias).max())
-                if np.abs(J[off]).max() > 1e-12 * scale or np.abs(bias[off]).max() > 1e-12 * scale:
-                    return False
-            return True
-        finally:
-            self.plant.SetDefaultContext(self.context)
-
     def fixed_base(self, plant_state, a_star):
         """``M a* + C v - tau_g`` in actuator order (every velocity actuated)."""
         self.set_state(plant_state)
@@ -215,57 +195,6 @@ class NominalModel:
             return plant.CalcInverseDynamics(ctx, vdot, self._forces)
         return (plant.CalcInverseDynamics(ctx, vdot, self._no_forces)
                 - plant.CalcGravityGeneralizedForces(ctx))
-
-    def _foot(self, k):
-        frame, offset = self._frames[k]
-        plant, ctx, world, kv = self.plant, self.context, self._world, self._kv
-        return (plant.CalcJacobianSpatialVelocity(ctx, kv, frame, offset, world, world),
-                plant.CalcBiasSpatialAcceleration(ctx, kv, frame, offset, world, world)
-                .get_coeffs())
-
-    def constraint(self, stance):
-        """Stacked ``(J_c, Jdot_c v)`` of the feet with ``stance[k]`` true (current state).
-
-        All six rows per foot (angular then translational, world frame).
-        """
-        feet = [self._foot(k) for k, on in enumerate(stance) if on]
-        if not feet:
-            return np.zeros((0, self.plant.num_velocities())), np.zeros(0)
-        return np.vstack([J for J, _ in feet]), np.concatenate([b for _, b in feet])
-
-    def _feet_on(self, stance):
-        """``((foot, code), ...)`` of the feet on the ground (a cached lookup)."""
-        if stance is None:
-            return ()
-        # The stance schedule repeats a few patterns: look them up by the raw bytes (cheaper
-        # than any elementwise test on a two-entry array).
-        stance = np.asarray(stance, dtype=float)
-        key = stance.tobytes()
-        feet = self._stances.get(key)
-        if feet is None:
-            feet = tuple((k, stance_code(v)) for k, v in enumerate(stance) if v > 0.5)
-            for k, code in feet:
-                if code != FLAT and code not in self._edges[k]:
-                    raise ValueError(f"stance code {code} for foot {self.contacts[k].body!r}, "
-                                     "which has no such edge contact")
-            if len(self._stances) < 64:  # a schedule of a few codes; never grow without bound
-                self._stances[key] = feet
-        return feet
-
-    def _edge(self, k, code):
-        """Rows ``[v_x - r w_y, v_z]`` of foot ``k``'s rolling edge sphere, and their bias."""
-        frame, centre, radius = self._edges[k][code]
-        plant, ctx, world, kv = self.plant, self.context, self._world, self._kv
-        J6 = plant.CalcJacobianSpatialVelocity(ctx, kv, frame, centre, world, world)
-        b6 = plant.CalcBiasSpatialAcceleration(ctx, kv, frame, centre, world, world).get_coeffs()
-        return (np.array([J6[3] - radius * J6[1], J6[5]]),
-                np.array([b6[3] - radius * b6[1], b6[5]]))
-
-    def _rows_of(self, k, code):
-        if code != FLAT:
-            return self._edge(k, code)
-        J6, bias6 = self._foot(k)
-        return J6[self._rows], bias6[self._rows]
 
     def solve(self, plant_state, a_star, stance=None):
         """Torques, generalized accelerations and contact wrenches for joint accelerations ``a*``.
@@ -330,20 +259,6 @@ class NominalModel:
         solution = np.linalg.solve(K, -np.concatenate([g0[u], bias + J_j.dot(a_star)]))
         vdot[u], lam = solution[:nu], solution[nu:]
         return g0[j] + M[j][:, u].dot(vdot[u]) - lam.dot(J_j), lam
-
-    @staticmethod
-    def _wrenches(feet, lam):
-        """Per foot on the ground, the wrench ``[torque; force]`` (world frame) on it: a flat
-        foot's at its sole frame, an edge's at the sphere's ground point (no torque there)."""
-        wrenches, start = np.zeros((len(feet), 6)), 0
-        for row, (_, code) in enumerate(feet):
-            if code == FLAT:
-                wrenches[row, _PLANAR_ROWS] = lam[start:start + 3]
-                start += 3
-            else:
-                wrenches[row, 3], wrenches[row, 5] = lam[start:start + 2]
-                start += 2
-        return wrenches.ravel()
 
     @staticmethod
     def _pseudo_inverse(J_u):
