@@ -109,6 +109,10 @@ def build_parser():
     tune.add_argument("--scenario",
                       help="exo: the gait every walk follows (default: the flat-footed one; "
                            "huang: the paper's Fig. 1 gait)")
+    tune.add_argument("--disturbance", type=_number("--disturbance", minimum=0.0, strict=False),
+                      metavar="PERCENT",
+                      help="exo: the disturbance every walk is scored under, in percent of "
+                           "the exo's torque scale (default 0)")
     workers = tune.add_mutually_exclusive_group()
     workers.add_argument("--workers", type=_number("--workers", int, 1, strict=False),
                          help="evaluate each batch in N local processes")

@@ -78,7 +78,8 @@ def optimizer_settings(optimizer, population=None, iterations=None):
 
 def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, population=None,
          iterations=None, seed=0, duration=None, workers=None, dask=None, checkpoint=None,
-         progress=True, out=None, start_at_defaults=None, backend=None, scenario=None):
+         progress=True, out=None, start_at_defaults=None, backend=None, scenario=None,
+         disturbance=None):
     """Run one tuning search and return the ``result.json`` dictionary.
 
     Parameters mirror ``smclab tune``; ``gains`` is a sequence of gain names (default: the
@@ -90,7 +91,9 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
     cost is never above the defaults' (see :data:`START_AT_DEFAULTS` for the default per
     setup). ``backend`` (exo only) runs the law on that back-end in every walk, and
     ``scenario`` (exo only) picks the gait every walk follows (``None``: the flat-footed one;
-    ``"huang"``: the paper's Fig. 1 gait); both are part of the checkpoint's identity.
+    ``"huang"``: the paper's Fig. 1 gait); ``disturbance`` (exo only, percent, default 0)
+    is the disturbance every walk is scored under, always the cost's walk seed 0 (``seed``
+    seeds the search, not the disturbance). All three are part of the checkpoint's identity.
 
     Raises
     ------
@@ -107,7 +110,7 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
     duration = DEFAULT_DURATION if duration is None else duration
     if setup == "exo":
         cost = exo_cost(controller, gains, duration=duration, backend=backend,
-                        scenario=scenario)
+                        scenario=scenario, disturbance=0.0 if disturbance is None else disturbance)
         population = EXO_BUDGET["population"] if population is None else population
         iterations = EXO_BUDGET["iterations"] if iterations is None else iterations
     else:
@@ -116,6 +119,9 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
                              "law's default")
         if scenario is not None:
             raise ValueError("--scenario is for the exo's tuning; the arm has one scenario")
+        if disturbance is not None:
+            raise ValueError("--disturbance is for the exo's tuning; the arm's cost is the "
+                             "paper's undisturbed tracking")
         cost = arm_cost(controller, gains, duration=duration)
     names = getattr(cost, "all_names", cost.names)  # the exo's adds the torso's parameters
     bounds = cost.bounds()
@@ -206,8 +212,10 @@ def run_tune(args):
         names = [n.strip() for n in args.gains.split(",")]
         if not all(names):
             raise ValueError(f"--gains expects NAME,NAME, got {args.gains!r}")
+    disturbed = f"d{args.disturbance:g}" if args.disturbance else None
     out = args.out or Path("results") / "-".join(
-        x for x in ("tune", args.setup, args.controller, args.optimizer, args.scenario) if x)
+        x for x in ("tune", args.setup, args.controller, args.optimizer, args.scenario,
+                    disturbed) if x)
     if out.exists() and not out.is_dir():
         raise ValueError(f"--out {out} exists and is not a directory")
     start = time.perf_counter()
@@ -218,7 +226,8 @@ def run_tune(args):
                           seed=args.seed, duration=args.duration, workers=args.workers,
                           dask=args.dask, checkpoint=args.checkpoint, progress=not args.quiet,
                           out=out, start_at_defaults=args.start_at_defaults,
-                          backend=args.backend, scenario=args.scenario)
+                          backend=args.backend, scenario=args.scenario,
+                          disturbance=args.disturbance)
     except Terminated:
         print(f"smclab: terminated; every worker stopped; {_checkpoint_note(args.checkpoint)}",
               file=sys.stderr)

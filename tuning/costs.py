@@ -290,8 +290,8 @@ def exo_cost(controller, names=None, *, duration=DEFAULT_DURATION, torso=TORSO_N
     Raises
     ------
     ValueError
-        For an unknown controller, gain or torso name, a repeated name, a bad horizon, an
-        unknown backend or an unknown scenario.
+        For an unknown controller, gain or torso name, a repeated name, a bad horizon, a
+        negative or non-finite disturbance, an unknown backend or an unknown scenario.
     """
     from smclab.planning.exo.torso import TorsoTrajectory
     from smclab.systems.controllers.registry import BACKENDS
@@ -313,6 +313,12 @@ def exo_cost(controller, names=None, *, duration=DEFAULT_DURATION, torso=TORSO_N
         raise ValueError(f"duration must be finite and > 0, got {duration!r}")
     if backend is not None and backend not in BACKENDS:
         raise ValueError(f"unknown backend {backend!r}; valid: {', '.join(BACKENDS)}")
+    try:
+        disturbance = float(disturbance)
+    except (TypeError, ValueError):
+        raise ValueError(f"disturbance must be a number, got {disturbance!r}") from None
+    if not (np.isfinite(disturbance) and disturbance >= 0):
+        raise ValueError(f"disturbance must be finite and >= 0 (percent), got {disturbance!r}")
     scenario = get_robot("exo").check_scenario(scenario)  # ValueError naming the valid ones
-    return ExoCost(controller, names, torso, duration, float(disturbance),
+    return ExoCost(controller, names, torso, duration, disturbance,
                    float(model_mass_error), int(seed), backend, scenario)
