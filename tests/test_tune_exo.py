@@ -137,3 +137,47 @@ def test_a_bad_scenario_exits_2_with_one_line(setup, scenario, message, tmp_path
     err = capsys.readouterr().err
     assert err.startswith("smclab: error: ") and err.count("\n") == 1 and message in err, err
     assert list(tmp_path.iterdir()) == []
+
+
+def test_the_disturbance_is_scored_and_is_part_of_the_identity(tmp_path, capsys):
+    tiny = ["tune", "exo", "--controller", "smc", "--optimizer", "hs", "--population", "2",
+            "--iterations", "2", "--duration", "0.3", "--scenario", "huang", "--quiet",
+            "--checkpoint", str(tmp_path / "ck.json")]
+    assert main(tiny + ["--disturbance", "30", "--out", str(tmp_path / "d30")]) == 0
+    result = json.loads((tmp_path / "d30" / "result.json").read_text())
+    assert result["cost_setup"]["disturbance"] == 30.0
+    # The reference is the defaults' walk under the disturbance, not the undisturbed one.
+    disturbed = exo_cost("smc", duration=0.3, scenario="huang", disturbance=30)
+    assert result["reference"]["cost"] == pytest.approx(disturbed.safe_default(), rel=1e-12)
+    assert result["reference"]["cost"] != pytest.approx(
+        exo_cost("smc", duration=0.3, scenario="huang").safe_default(), rel=1e-6)
+    capsys.readouterr()
+    # A 30 % search's checkpoint is not resumed for the undisturbed one.
+    assert main(tiny + ["--out", str(tmp_path / "d0")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "belongs to a different search" in err, err
+    # Without the flag the description is the one written before the flag existed.
+    assert exo_cost("smc").describe()["disturbance"] == 0.0
+
+
+@pytest.mark.parametrize("setup, value, message", [
+    ("exo", "-1", "--disturbance must be finite and >= 0, got '-1'"),
+    ("exo", "nan", "--disturbance must be finite and >= 0, got 'nan'"),
+    ("exo", "ten", "--disturbance must be a number, got 'ten'"),
+    ("arm", "5", "--disturbance is for the exo's tuning"),
+])
+def test_a_bad_disturbance_exits_2_with_one_line(setup, value, message, tmp_path, capsys):
+    law = "smc" if setup == "exo" else "rise"
+    assert main(["tune", setup, "--controller", law, "--optimizer", "hs", "--iterations", "2",
+                 "--disturbance", value, "--quiet", "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("smclab: error: ") and err.count("\n") == 1 and message in err, err
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("value, message", [(-0.5, "finite and >= 0"),
+                                            (float("inf"), "finite and >= 0"),
+                                            ("x", "a number")])
+def test_exo_cost_refuses_a_bad_disturbance_naming_it(value, message):
+    with pytest.raises(ValueError, match=f"disturbance must be {message}"):
+        exo_cost("astsmc", disturbance=value)
