@@ -2,11 +2,11 @@
 exo`` search found, read back so a comparison walks exactly what the search scored.
 
 Two file shapes are read. A ``result.json`` of ``smclab tune exo`` holds one law. A tuned-set
-file (:func:`tuned_set`, e.g. ``exo_tuned_huang.json`` beside this module) holds several, each
-the part of its ``result.json`` that rebuilds and describes it (the searched vector, the cost's
-setup, the tuned and default eq. 6 costs, the search's counts), plus the command that ran the
-search and its wall time. A tuned set is a search's output with the means to rerun it, not a
-value picked by hand.
+file (:func:`tuned_set`, e.g. ``exo_tuned_huang.json`` or ``exo_tuned_huang_d30.json`` beside
+this module) holds several, each the part of its ``result.json`` that rebuilds and describes it
+(the searched vector, the cost's setup with its disturbance, the tuned and default eq. 6 costs,
+the search's counts), plus the command that ran the search and its wall time. A tuned set is a
+search's output with the means to rerun it, not a value picked by hand.
 """
 
 import dataclasses
@@ -15,10 +15,15 @@ from pathlib import Path
 
 from smclab.tuning.costs import exo_cost
 
-__all__ = ["HUANG_TUNED", "TunedLaw", "load_tuned", "tuned_set"]
+__all__ = ["HUANG_ROBUST", "HUANG_TUNED", "TunedLaw", "load_tuned", "tuned_set"]
 
-#: The tuned set of the Huang gait (both laws, the default budget, model 20 % heavier).
+#: The tuned set of the Huang gait (both laws, the default budget, model 20 % heavier), each
+#: search scoring the undisturbed walk.
 HUANG_TUNED = Path(__file__).with_name("exo_tuned_huang.json")
+#: The same searches scoring the walk under the 30 % disturbance of seed 0 (``smclab tune exo
+#: --disturbance 30``), so the search is pushed to keep the exo up under it; seeds 1-4 of that
+#: disturbance stay held out for the comparison.
+HUANG_ROBUST = Path(__file__).with_name("exo_tuned_huang_d30.json")
 #: The keys of ``result.json`` a tuned set keeps per law.
 KEPT = ("controller", "x", "gains", "cost", "history", "evaluations", "failed", "seed",
         "optimizer", "parameters", "cost_setup", "reference", "failure_kinds")

@@ -8,7 +8,7 @@ import pytest
 
 from smclab.experiments import exo_compare
 from smclab.experiments.cli import main as smclab
-from smclab.experiments.exo_tuned import HUANG_TUNED, load_tuned, tuned_set
+from smclab.experiments.exo_tuned import HUANG_ROBUST, HUANG_TUNED, load_tuned, tuned_set
 
 
 @pytest.fixture(scope="module")
@@ -52,6 +52,22 @@ def test_the_huang_tuned_set_in_the_repo_rebuilds():
         assert law.cost <= law.default_cost  # the search started from the defaults
         for name, value in law.record["gains"].items():  # as the search set them
             np.testing.assert_allclose(getattr(law.gains, name), value, rtol=1e-15)
+
+
+def test_the_robust_huang_tuned_set_in_the_repo_rebuilds():
+    laws, undisturbed = load_tuned(HUANG_ROBUST), load_tuned(HUANG_TUNED)
+    assert laws and set(laws) <= {"smc", "astsmc"}
+    for name, law in laws.items():
+        setup = law.record["cost_setup"]
+        assert law.scenario == "huang" and "--disturbance 30" in law.record["command"]
+        # Scored under seed 0's 30 % disturbance (seeds 1-4 are held out), model 20 % heavier.
+        assert setup["disturbance"] == 30.0 and setup["seed"] == 0
+        assert setup["model_mass_error"] == exo_compare.MODEL_MASS_ERROR
+        assert law.cost <= law.default_cost  # the search started from the defaults
+        # Its reference is the defaults' disturbed walk, not the undisturbed one's.
+        assert law.default_cost != undisturbed[name].default_cost
+        for gain, value in law.record["gains"].items():  # as the search set them
+            np.testing.assert_allclose(getattr(law.gains, gain), value, rtol=1e-15)
 
 
 def test_refused_inputs(huang_result, tmp_path, capsys):
