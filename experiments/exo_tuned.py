@@ -21,8 +21,10 @@ __all__ = ["HUANG_ROBUST", "HUANG_TUNED", "TunedLaw", "load_tuned", "tuned_set"]
 #: search scoring the undisturbed walk.
 HUANG_TUNED = Path(__file__).with_name("exo_tuned_huang.json")
 #: The same searches scoring the walk under the 30 % disturbance of seed 0 (``smclab tune exo
-#: --disturbance 30``), so the search is pushed to keep the exo up under it; seeds 1-4 of that
-#: disturbance stay held out for the comparison.
+#: --disturbance 30``); the disturbance's other seeds are held out. Measured: both walk seed 0
+#: at 30 %, but SMC falls at 0 and 10 % and ASTSMC at 20 %, and on held-out seeds 1-8 at 30 %
+#: each walks one of eight (SMC seed 6, ASTSMC seed 2): one disturbed walk does not score
+#: robustness to the disturbance, only to that walk of it.
 HUANG_ROBUST = Path(__file__).with_name("exo_tuned_huang_d30.json")
 #: The keys of ``result.json`` a tuned set keeps per law.
 KEPT = ("controller", "x", "gains", "cost", "history", "evaluations", "failed", "seed",
