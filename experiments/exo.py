@@ -6,6 +6,7 @@ from smclab.analysis.io import atomic_folder
 from smclab.analysis.plots import plot_run, save_figure, subplots
 from smclab.diagrams import get_robot, run
 from smclab.experiments import exo_compare
+from smclab.experiments.exo_tuned import HUANG_ROBUST, HUANG_TUNED, load_tuned
 from smclab.experiments.setups import Setup, run_metrics
 from smclab.experiments.tuned_tables import exo_tuned_table_markdown
 
@@ -110,17 +111,27 @@ def sliding_mode_section(out_dir, *, quick=False, progress=None):
     exo_compare.plot_controls(runs, top, folder / names["fig2"])
     exo_compare.plot_zmp(runs, top, folder / names["fig3"])
     exo_compare.plot_rms(rows, folder / names["fig4"])
-    tuned = sorted(out_dir.parent.glob("tune-exo-*/result.json"))
+    # The paper's gait, each law with the gains and trunk pitch Harmony Search gave it there
+    # (the shipped tuned set): with the defaults SMC falls at every level on it.
+    huang_rows, _ = exo_compare.compare(out_dir / "compare_huang", duration=duration,
+                                        levels=levels, laws=laws, gait="huang",
+                                        tuned=load_tuned(HUANG_TUNED), progress=progress)
+    tuned = [*sorted(out_dir.parent.glob("tune-exo-*/result.json")), HUANG_TUNED, HUANG_ROBUST]
     link = f"{out_dir.name}/compare"
     return [*exo_compare.comparison_markdown(rows, folder, duration=duration),
             f"![Fig. 2 control signals]({link}/{names['fig2']}) "
             f"![Fig. 3 ZMP]({link}/{names['fig3']}) ![Fig. 4 RMS]({link}/{names['fig4']})",
-            "", "**Tuning (eq. 6, Harmony Search over the law's gains and the torso's offset, "
+            "", *exo_compare.comparison_markdown(huang_rows, out_dir / "compare_huang",
+                                                 duration=duration, gait="huang"),
+            "**Tuning (eq. 6, Harmony Search over the law's gains and the torso's offset, "
             "amplitude and phase; model 20 % heavier).** From every `smclab tune exo` result "
             f"in `{out_dir.parent.name}/tune-exo-*/` beside this report (the default budget, "
             "for each law: `smclab tune exo --controller smc|astsmc --optimizer hs --workers "
             "2`; its first batch holds the defaults, so the tuned cost is "
-            "never above theirs):", "", exo_tuned_table_markdown(tuned)]
+            "never above theirs), then the searches shipped with smclab on the Huang gait "
+            f"(`experiments/{HUANG_TUNED.name}` at 0 % disturbance, the set the comparison "
+            f"above walks, and `experiments/{HUANG_ROBUST.name}` scored at 30 %; each file "
+            "names its command):", "", exo_tuned_table_markdown(tuned)]
 
 
 SETUP = Setup(name="exo", paper_laws=("pd", "smc", "astsmc"), metrics=walk_metrics,

@@ -21,6 +21,14 @@ def _results(paths):
     return [json.loads(Path(p).read_text()) for p in paths if Path(p).exists()]
 
 
+def _records(paths):
+    """Each law's result in the files that exist, in order: a ``result.json`` holds one, a
+    tuned set (``experiments/exo_tuned_*.json``) one per law."""
+    for data in _results(paths):
+        laws = data.get("laws")
+        yield from (laws.values() if isinstance(laws, dict) else [data])
+
+
 def _gain_text(values):
     return ", ".join(f"{k} = {v:.4g}" for k, v in values.items())
 
@@ -103,7 +111,8 @@ def exo_tuned_table_markdown(result_json_paths,
     Parameters
     ----------
     result_json_paths : iterable of path-like
-        ``result.json`` files of ``smclab tune exo``; paths that do not exist are skipped.
+        ``result.json`` files of ``smclab tune exo`` or tuned sets of them
+        (:func:`~smclab.experiments.exo_tuned.tuned_set`); paths that do not exist are skipped.
     hint : str
         The command to suggest when no result is found.
 
@@ -113,7 +122,7 @@ def exo_tuned_table_markdown(result_json_paths,
         The table, or one sentence saying no result was found.
     """
     rows = []
-    for r in _results(result_json_paths):
+    for r in _records(result_json_paths):
         ref, setup = r["reference"], r["cost_setup"]
         names, torso = setup["gains"], setup["torso"]
         tuned = (_exo_columns(r["gains"], r["x"], names, torso) if r["gains"] is not None
@@ -123,7 +132,7 @@ def exo_tuned_table_markdown(result_json_paths,
             setup.get("backend"), setup.get("scenario") and f"{setup['scenario']} gait") if text)
         rows.append(f"| {r['controller']} | {_search_text(r)} | {tuned[0]} | {tuned[1]} | "
                     f"{_cost_text(r['cost'])} | {default[0]} | {default[1]} | "
-                    f"{_cost_text(ref['cost'])} | {r['duration']:g} s, "
+                    f"{_cost_text(ref['cost'])} | {setup['duration']:g} s, "
                     f"{setup['disturbance']:g} % disturbance, model "
                     f"{100 * setup['model_mass_error']:+g} %{extras} |")
     if not rows:

@@ -181,3 +181,17 @@ def test_a_bad_disturbance_exits_2_with_one_line(setup, value, message, tmp_path
 def test_exo_cost_refuses_a_bad_disturbance_naming_it(value, message):
     with pytest.raises(ValueError, match=f"disturbance must be {message}"):
         exo_cost("astsmc", disturbance=value)
+
+
+def test_the_tuning_table_reads_the_shipped_tuned_sets_law_by_law():
+    from smclab.experiments.exo_tuned import HUANG_ROBUST, HUANG_TUNED
+
+    rows = exo_tuned_table_markdown([HUANG_TUNED, HUANG_ROBUST]).splitlines()[2:6]
+    for row, path in zip(rows, [HUANG_TUNED] * 2 + [HUANG_ROBUST] * 2):
+        laws = json.loads(path.read_text())["laws"]
+        law = row.split(" | ")[0].lstrip("| ")
+        record = laws[law]
+        assert f"{record['cost']:.6f}" in row and f"{record['reference']['cost']:.6f}" in row
+        level = record["cost_setup"]["disturbance"]
+        assert row.endswith(f"10 s, {level:g} % disturbance, model +20 %, huang gait |")
+    assert [r.split(" | ")[0] for r in rows] == ["| smc", "| astsmc"] * 2
