@@ -101,6 +101,44 @@ def test_bad_period_or_system_is_a_value_error():
     assert GridSampled(_Feedthrough(), 0.01).period == 0.01
 
 
+def _hand(t, hold, period=0.01):
+    """What ``hold`` gives at ``t``, from the live values at the grid instants by hand."""
+    k = int(np.floor(t / period + 1e-6))
+    f = t / period - k
+    latest, before = _live(k * period), _live(max(k - 1, 0) * period)
+    if hold == "ramp":
+        return before + f * (latest - before)
+    return latest + f * (latest - before)  # extrapolate
+
+
+@pytest.mark.parametrize("hold", ["ramp", "extrapolate"])
+def test_between_instants_the_value_moves_on_a_line_through_the_last_two_samples(hold):
+    times, values = _readings(lambda: GridSampled(_Feedthrough(), 0.01, hold), 0.002)
+    direct = _readings(_Feedthrough, 0.002)[1]
+    grid = np.round(times / 0.002).astype(int) % 5 == 0
+    for t, value in zip(times, values):
+        np.testing.assert_allclose(value, _hand(t, hold), rtol=0, atol=1e-12, err_msg=f"{t}")
+    if hold == "extrapolate":  # live at the instants, the very same evaluation
+        np.testing.assert_array_equal(values[grid], direct[grid])
+    else:  # one period late there: the previous instant's sample, exactly
+        np.testing.assert_array_equal(values[grid][1:], direct[grid][:-1])
+    assert np.all(np.any(np.diff(values, axis=0) != 0, axis=1)[5:])  # it moves every read
+
+
+def test_a_ramp_read_on_the_grid_is_last_cycles_sample():
+    direct = _readings(_Feedthrough, 0.01)[1]
+    ramp = _readings(lambda: GridSampled(_Feedthrough(), 0.01, "ramp"), 0.01)[1]
+    np.testing.assert_array_equal(ramp[0], direct[0])  # nothing earlier to ramp from
+    np.testing.assert_array_equal(ramp[1:], direct[:-1])
+
+
+def test_bad_hold_is_a_value_error_naming_it():
+    with pytest.raises(ValueError, match="hold"):
+        GridSampled(_Feedthrough(), 0.01, "linear")
+    assert GridSampled(_Feedthrough(), 0.01).hold == "zero"
+    assert GridSampled(_Feedthrough(), 0.01, "ramp").hold == "ramp"
+
+
 def _nao(feedback_period=0.01, log_period=0.01):
     robot = type(get_robot("nao"))()
     robot.feedback_period, robot.log_period = feedback_period, log_period

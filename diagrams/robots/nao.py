@@ -79,6 +79,8 @@ class Nao(Robot):
     # from the plan (median ZMP RMS 45-52 mm against 30-38, stance tilt met in 5 runs of 15
     # against 11), so the engine keeps the law's rate; a 10 ms law walks bitwise alike either way.
     feedback_period = None
+    # Between the engine's instants (with a feedback_period): systems/sampled.py's HOLDS.
+    feedback_hold = "zero"
     plant_time_step = 1e-3  # DESIGN section 6
     needs_discrete_plant = True  # the hip yaw-pitch coupler constraint
     default_duration = 14.0
@@ -112,7 +114,8 @@ class Nao(Robot):
         if not self.balance.active:
             return TrajectoryReference(walk.trajectory)
         return BalancedReference(walk, self.balance, self.kinematics_plant(),
-                                 period=self.feedback_period)
+                                 period=self.feedback_period,
+                                 hold=self.feedback_hold)
 
     def plan(self, scenario, duration, terrain):
         params = self.walk

@@ -267,19 +267,20 @@ class BalancedReference(Diagram):
     Input port ``plant_state``; output ports ``desired_state`` (2n) and
     ``desired_acceleration`` (n, the plan's). Parameters as :class:`WalkFeedback`, and
     ``period`` (s, optional): the engine's cycle. Given, the feedback runs at the instants
-    ``k period`` and is held between them (:class:`~smclab.systems.sampled.GridSampled`)
-    while the plan moves at the law's rate; at those instants the reference is the one
-    without a period. Default: the feedback at every read.
+    ``k period`` and is held between them (:class:`~smclab.systems.sampled.GridSampled`,
+    ``hold`` its way between the instants: ``"zero"``, ``"ramp"`` or ``"extrapolate"``) while
+    the plan moves at the law's rate; with ``hold="zero"`` at those instants the reference is
+    the one without a period. Default: the feedback at every read.
     """
 
-    def __init__(self, walk, gains, plant, period=None):
+    def __init__(self, walk, gains, plant, period=None, hold="zero"):
         super().__init__()
         n = walk.trajectory.rows()
         builder = DiagramBuilder()
         plan = builder.AddNamedSystem("plan", TrajectoryReference(walk.trajectory))
         feedback = WalkFeedback(walk, gains, plant)
         if period is not None:
-            feedback = GridSampled(feedback, period)
+            feedback = GridSampled(feedback, period, hold)
         feedback = builder.AddNamedSystem("walk_feedback", feedback)
         adder = builder.AddNamedSystem("add_correction", Adder(2, 2 * n))
         builder.Connect(plan.GetOutputPort("desired_state"), adder.get_input_port(0))
