@@ -81,6 +81,8 @@ class Nao(Robot):
     feedback_period = None
     # Between the engine's instants (with a feedback_period): systems/sampled.py's HOLDS.
     feedback_hold = "zero"
+    # With a feedback_period: the torso-attitude terms at every read nonetheless (True).
+    feedback_live_attitude = False
     plant_time_step = 1e-3  # DESIGN section 6
     needs_discrete_plant = True  # the hip yaw-pitch coupler constraint
     default_duration = 14.0
@@ -115,7 +117,8 @@ class Nao(Robot):
             return TrajectoryReference(walk.trajectory)
         return BalancedReference(walk, self.balance, self.kinematics_plant(),
                                  period=self.feedback_period,
-                                 hold=self.feedback_hold)
+                                 hold=self.feedback_hold,
+                                 live_attitude=self.feedback_live_attitude)
 
     def plan(self, scenario, duration, terrain):
         params = self.walk

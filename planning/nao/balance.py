@@ -65,6 +65,11 @@ from smclab.systems.sampled import GridSampled
 
 __all__ = ["MAX_SHIFT", "BalanceGains", "BalancedReference", "WalkFeedback", "torso_jacobian"]
 
+#: The gains of the torso-attitude terms (the inertial unit's angles and rates, a few products
+#: per call) and of the terms that need the plant's kinematics (CoM, feet: the costly part).
+_ATTITUDE_TERMS = ("k_ankle", "d_ankle", "k_hip", "d_hip", "k_level")
+_GRID_TERMS = ("k_com", "d_com", "k_foot", "k_yaw")
+
 #: Largest torso shift the CoM feedback asks for (m); beyond it the robot is falling anyway.
 MAX_SHIFT = 0.02
 
@@ -273,19 +278,29 @@ class BalancedReference(Diagram):
     the one without a period. Default: the feedback at every read.
     """
 
-    def __init__(self, walk, gains, plant, period=None, hold="zero"):
+    def __init__(self, walk, gains, plant, period=None, hold="zero", live_attitude=False):
         super().__init__()
         n = walk.trajectory.rows()
         builder = DiagramBuilder()
         plan = builder.AddNamedSystem("plan", TrajectoryReference(walk.trajectory))
-        feedback = WalkFeedback(walk, gains, plant)
-        if period is not None:
-            feedback = GridSampled(feedback, period, hold)
-        feedback = builder.AddNamedSystem("walk_feedback", feedback)
-        adder = builder.AddNamedSystem("add_correction", Adder(2, 2 * n))
+        parts = [gains]
+        if period is not None and live_attitude:  # the attitude terms at every read
+            parts = [dataclasses.replace(gains, **{f: 0.0 for f in _GRID_TERMS}),
+                     dataclasses.replace(gains, **{f: 0.0 for f in _ATTITUDE_TERMS})]
+        systems = []
+        for k, part in enumerate(parts):
+            feedback = WalkFeedback(walk, part, plant)
+            if period is not None and k == len(parts) - 1:
+                feedback = GridSampled(feedback, period, hold)
+            systems.append(builder.AddNamedSystem(
+                "walk_feedback" if k == len(parts) - 1 else "attitude_feedback", feedback))
+        adder = builder.AddNamedSystem("add_correction", Adder(1 + len(parts), 2 * n))
         builder.Connect(plan.GetOutputPort("desired_state"), adder.get_input_port(0))
-        builder.Connect(feedback.get_output_port(), adder.get_input_port(1))
-        builder.ExportInput(feedback.get_input_port(), "plant_state")
+        state = builder.ExportInput(systems[0].get_input_port(), "plant_state")
+        for k, feedback in enumerate(systems):
+            builder.Connect(feedback.get_output_port(), adder.get_input_port(1 + k))
+            if k:
+                builder.ConnectInput(state, feedback.get_input_port())
         builder.ExportOutput(adder.get_output_port(), "desired_state")
         builder.ExportOutput(plan.GetOutputPort("desired_acceleration"), "desired_acceleration")
         builder.BuildInto(self)
