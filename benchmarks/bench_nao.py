@@ -46,6 +46,11 @@ GOAL = 3.0  # issue 5: at least 3 simulated seconds per wall second
 #: The TDE walk timed: (gains, period (s)), ``experiments/nao_tde.py``'s
 #: "TDE, model Abar c=1, v(t)-v(t-d)" at 1 ms.
 TDE_VARIANT = ({"abar_model": 1.0, "current_acceleration": 1.0}, 1e-3)
+#: The NAO attributes of the engine at 10 ms, extrapolated between its instants, with the
+#: torso-attitude terms in C++ at every read (``planning/nao/balance.py``
+#: ``AttitudeFeedback``).
+SPLIT_ENGINE = {"feedback_period": 0.01, "feedback_hold": "extrapolate",
+                "feedback_live_attitude": True}
 #: The carpet seed of the ``right`` walks.
 TDE_SEED = 2
 
@@ -93,7 +98,9 @@ def main(argv=None):
                                            {"log_period": None}),
         "walk, right, TDE servo beta": ("right", True, "tde", _stiff(), TDE_SEED),
         "..., engine at 10 ms": ("right", True, "tde", _stiff(), TDE_SEED,
-                                 {"feedback_period": 0.01})}
+                                 {"feedback_period": 0.01}),
+        "..., extrapolated, attitude live": ("right", True, "tde", _stiff(), TDE_SEED,
+                                             SPLIT_ENGINE)}
     walls = {name: [] for name in configurations}
     for _ in range(repeats):  # alternate the configurations so machine load affects all alike
         for name, (scenario, *rest) in configurations.items():
@@ -110,12 +117,15 @@ def main(argv=None):
           "(PD at the same period); logged at the law's period: "
           f"{wall['walk, right, TDE, log at 1 ms'] / wall['walk, right']:.2f}")
     stiff, held = wall["walk, right, TDE servo beta"], wall["..., engine at 10 ms"]
+    split = wall["..., extrapolated, attitude live"]
     print(f"TDE, servo-stiffness beta, period {1e3 * VARIANT_PERIODS[STIFF]:g} ms / stock PD, "
           f"right: wall ratio {stiff / wall['walk, right']:.2f} (engine every tick), "
-          f"{held / wall['walk, right']:.2f} (engine at 10 ms); "
-          f"engine every tick / at 10 ms: {stiff / held:.2f}")
+          f"{held / wall['walk, right']:.2f} (engine at 10 ms, held), "
+          f"{split / wall['walk, right']:.2f} (engine at 10 ms, extrapolated, attitude live); "
+          f"engine every tick / at 10 ms: {stiff / held:.2f} (held), {stiff / split:.2f} "
+          "(extrapolated, attitude live)")
     for name in ("walk", "walk, right, TDE", "walk, right, TDE servo beta",
-                 "..., engine at 10 ms"):
+                 "..., engine at 10 ms", "..., extrapolated, attitude live"):
         rtf = duration / wall[name]
         print(f"goal: >= {GOAL:g} for '{name}': {'met' if rtf >= GOAL else 'NOT met'} "
               f"({rtf:.2f})")

@@ -1,5 +1,7 @@
 """The walking engine's online feedback: signs, stance weighting, the CoM shift, the wiring."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 from pydrake.math import RigidTransform, RollPitchYaw
@@ -7,6 +9,8 @@ from pydrake.math import RigidTransform, RollPitchYaw
 from smclab.diagrams import build_closed_loop, get_robot, run
 from smclab.models.terrain import Carpet
 from smclab.planning.nao.balance import (
+    AttitudeFeedback,
+    BalancedReference,
     BalanceGains,
     WalkFeedback,
     torso_jacobian,
@@ -255,3 +259,52 @@ def test_the_engine_runs_once_per_tick_and_the_log_shows_what_the_servo_was_give
     planned = np.array([walk.trajectory.value(t).ravel() for t in result.time])
     np.testing.assert_allclose(result.q_desired[:-1] - planned[:-1],
                                np.array([out for _, out in calls]), atol=1e-12)
+
+
+def _random_states(plant, rng, count):
+    """Plant states with the torso tilted a few degrees, spinning, joints anywhere near zero."""
+    nq, nv = plant.num_positions(), plant.num_velocities()
+    for _ in range(count):
+        x = np.zeros(nq + nv)
+        quaternion = np.concatenate([[1.0], rng.normal(size=3) * [0.05, 0.05, 0.3]])
+        x[:4] = quaternion / np.linalg.norm(quaternion)
+        x[4:nq] = rng.normal(size=nq - 4) * 0.1
+        x[nq:] = rng.normal(size=nv)
+        yield x
+
+
+def test_the_cpp_attitude_terms_are_walk_feedbacks_to_round_off(setup):
+    walk, plant = setup
+    gains = dataclasses.replace(get_robot("nao").balance, k_hip=0.3, d_hip=0.02, k_com=1.0)
+    attitude_only = dataclasses.replace(gains, k_com=0.0, d_com=0.0, k_foot=0.0, k_yaw=0.0)
+    python, cpp = WalkFeedback(walk, attitude_only, plant), AttitudeFeedback(walk, gains, plant)
+    python_context, cpp_context = python.CreateDefaultContext(), cpp.CreateDefaultContext()
+    rng = np.random.default_rng(1)
+    times = np.concatenate([rng.uniform(-0.5, walk.times[-1] + 0.5, 60), walk.times[::97]])
+    largest = 0.0
+    for t, x in zip(times, _random_states(plant, rng, times.size)):
+        for system, context in ((python, python_context), (cpp, cpp_context)):
+            context.SetTime(t)
+            system.get_input_port().FixValue(context, x)
+        expected = python.get_output_port().Eval(python_context)
+        np.testing.assert_allclose(cpp.get_output_port().Eval(cpp_context), expected,
+                                   rtol=0, atol=1e-12, err_msg=f"t = {t}")
+        largest = max(largest, np.abs(expected).max())
+    assert largest > 0.01  # the terms were not all zero
+
+
+def test_the_split_reference_sums_to_the_whole_engine(setup):
+    walk, plant = setup
+    gains = get_robot("nao").balance
+    whole = BalancedReference(walk, gains, plant)
+    split = BalancedReference(walk, gains, plant, period=0.01, hold="extrapolate",
+                              live_attitude=True)
+    contexts = whole.CreateDefaultContext(), split.CreateDefaultContext()
+    rng = np.random.default_rng(2)
+    for t, x in zip(rng.uniform(0.0, walk.times[-1], 20), _random_states(plant, rng, 20)):
+        values = []
+        for system, context in zip((whole, split), contexts):
+            context.SetTime(t)  # before any grid sample both are live
+            system.GetInputPort("plant_state").FixValue(context, x)
+            values.append(system.GetOutputPort("desired_state").Eval(context))
+        np.testing.assert_allclose(values[1], values[0], rtol=0, atol=1e-12)

@@ -1,5 +1,7 @@
 """GridSampled: live at the grid instants, held between them, no one-cycle delay."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
@@ -177,3 +179,42 @@ def test_a_2ms_law_gets_the_engine_of_the_10ms_cycle_held_and_the_plan_at_its_ow
     # What the servo was given: the plan at 2 ms plus the correction of the latest 10 ms instant.
     np.testing.assert_allclose(result.q_desired[:-1] - planned[:-1, :n], held, atol=1e-12)
     assert np.ptp(planned[1:5, :n], axis=0).max() > 0  # the plan itself moved in between
+
+
+def test_with_the_attitude_live_a_2ms_law_gets_it_every_tick_and_the_rest_extrapolated(
+        monkeypatch):
+    calls = []
+    original = WalkFeedback.correction
+
+    def spy(self, t, plant_state):
+        out = original(self, t, plant_state)
+        calls.append((t, out, np.array(plant_state)))
+        return out
+
+    monkeypatch.setattr(WalkFeedback, "correction", spy)
+    robot = _nao(log_period=None)
+    robot.feedback_hold, robot.feedback_live_attitude = "extrapolate", True
+    result = run(robot, "pd", duration=0.2, period=0.002, progress=False)
+    grid = np.array([t for t, _, _ in calls])
+    np.testing.assert_allclose(grid, 0.01 * np.arange(grid.size), atol=1e-12)  # 10 ms only
+    walk = robot.plan("straight", 0.2, Carpet(seed=0)).source
+    n = walk.trajectory.rows()
+    attitude = WalkFeedback(walk, dataclasses.replace(robot.balance, k_com=0.0, d_com=0.0,
+                                                      k_foot=0.0, k_yaw=0.0),
+                            robot.kinematics_plant())
+    ticks = result.time[:-1]
+    correction = result.q_desired[:-1, :n] - np.array(
+        [walk.trajectory.value(t).ravel() for t in ticks])
+    samples = np.array([out for _, out, _ in calls])
+    live = []  # what is left of the correction once the extrapolated CoM/foot part is off
+    for t, value in zip(ticks, correction):
+        k = int(np.floor(t / 0.01 + 1e-6))
+        f = t / 0.01 - k
+        live.append(value - (samples[k] + f * (samples[k] - samples[max(k - 1, 0)])))
+    live = np.array(live)
+    on_grid = np.round(ticks / 0.002).astype(int) % 5 == 0
+    # At the grid instants: the attitude terms of the very state the engine read there.
+    expected = [original(attitude, t, x) for t, _, x in calls[:on_grid.sum()]]
+    np.testing.assert_allclose(live[on_grid], expected, rtol=0, atol=1e-12)
+    # Between them it is not held: it moves at every 2 ms tick.
+    assert np.all(np.abs(np.diff(live, axis=0)).max(axis=1)[1:] > 0)

@@ -54,8 +54,15 @@ import dataclasses
 import math
 
 import numpy as np
+import pydrake.symbolic as sym
 from pydrake.systems.framework import BasicVector, Diagram, DiagramBuilder, LeafSystem
-from pydrake.systems.primitives import Adder
+from pydrake.systems.primitives import (
+    Adder,
+    Multiplexer,
+    SymbolicVectorSystem,
+    TrajectorySource,
+)
+from pydrake.trajectories import PiecewisePolynomial
 
 from smclab.planning.nao.ik import FOOT_HEIGHT, nao_legs_ik
 from smclab.planning.nao.schedule import smoothed_stance, support_share
@@ -63,7 +70,8 @@ from smclab.planning.nao.turning import yaw_jacobian
 from smclab.systems.references import TrajectoryReference
 from smclab.systems.sampled import GridSampled
 
-__all__ = ["MAX_SHIFT", "BalanceGains", "BalancedReference", "WalkFeedback", "torso_jacobian"]
+__all__ = ["MAX_SHIFT", "AttitudeFeedback", "BalanceGains", "BalancedReference", "WalkFeedback",
+           "torso_jacobian"]
 
 #: The gains of the torso-attitude terms (the inertial unit's angles and rates, a few products
 #: per call) and of the terms that need the plant's kinematics (CoM, feet: the costly part).
@@ -131,6 +139,26 @@ def _roll_pitch(quaternion):
     return roll, pitch
 
 
+def _attitude_gains(names, gains):
+    """The attitude terms' gains per leg (2, n, 4), rad of joint per ``[roll, pitch, w_x,
+    w_y]``: the stance legs' (ankle and hip) and the swing foot's levelling (module doc)."""
+    n = len(names)
+    index = {name: k for k, name in enumerate(names)}
+    stance, level = np.zeros((2, n, 4)), np.zeros((2, n, 4))
+    for leg, side in ((0, "L"), (1, "R")):
+        for joint, axis, k, d in (("AnklePitch", 1, gains.k_ankle, gains.d_ankle),
+                                  ("AnkleRoll", 0, gains.k_ankle, gains.d_ankle),
+                                  ("HipPitch", 1, gains.k_hip, gains.d_hip),
+                                  ("HipRoll", 0, gains.k_hip, gains.d_hip)):
+            if side + joint in index:
+                stance[leg, index[side + joint], axis] = k
+                stance[leg, index[side + joint], 2 + axis] = d
+        for joint, axis in (("AnkleRoll", 0), ("AnklePitch", 1)):
+            if side + joint in index:
+                level[leg, index[side + joint], axis] = -gains.k_level
+    return stance, level
+
+
 class WalkFeedback(LeafSystem):
     """Joint-reference corrections (2n: positions, then zero velocities) from the torso's
     attitude and the CoM. Input ``plant_state``; output ``correction`` (direct feedthrough,
@@ -154,26 +182,7 @@ class WalkFeedback(LeafSystem):
         self._context = plant.CreateDefaultContext()
         self._nq = plant.num_positions()
         self._ankles = [plant.GetBodyByName(b) for b in ("l_ankle", "r_ankle")]
-        index = {name: k for k, name in enumerate(names)}
-        # Per leg, joint corrections per rad of (roll, pitch) and per rad/s of (w_x, w_y).
-        self._angle_gain = np.zeros((2, n, 2))
-        self._rate_gain = np.zeros((2, n, 2))
-        for leg, side in ((0, "L"), (1, "R")):
-            for joint, axis, k, d in (("AnklePitch", 1, gains.k_ankle, gains.d_ankle),
-                                      ("AnkleRoll", 0, gains.k_ankle, gains.d_ankle),
-                                      ("HipPitch", 1, gains.k_hip, gains.d_hip),
-                                      ("HipRoll", 0, gains.k_hip, gains.d_hip)):
-                if side + joint in index:
-                    self._angle_gain[leg, index[side + joint], axis] = k
-                    self._rate_gain[leg, index[side + joint], axis] = d
-        # (leg, joint, [roll, pitch, w_x, w_y]): the attitude part is weight @ (gain @ signals).
-        self._gain = np.concatenate([self._angle_gain, self._rate_gain], axis=2)
-        # Per leg, the swing ankle's levelling: -k_level rad per rad of (roll, pitch).
-        self._level_gain = np.zeros((2, n, 4))
-        for leg, side in ((0, "L"), (1, "R")):
-            for joint, axis in (("AnkleRoll", 0), ("AnklePitch", 1)):
-                if side + joint in index:
-                    self._level_gain[leg, index[side + joint], axis] = -gains.k_level
+        self._gain, self._level_gain = _attitude_gains(names, gains)
         self._uses_com = bool(gains.k_com or gains.d_com)
         self._uses_feet = bool(gains.k_foot or gains.k_yaw)
         # Per leg, which joints are its own (HipYawPitch: the coupled pair; its IK rows are 0).
@@ -266,6 +275,57 @@ class WalkFeedback(LeafSystem):
         output.SetFromVector(value)
 
 
+class AttitudeFeedback(Diagram):
+    """:class:`WalkFeedback`'s torso-attitude terms alone, in C++ (no Python per read).
+
+    The stance legs' ankle and hip terms and the swing foot's levelling (``k_ankle``,
+    ``d_ankle``, ``k_hip``, ``d_hip``, ``k_level``; the CoM and foot gains are ignored): the
+    plan's stance weights from a ``TrajectorySource`` (linear between the plan's samples, as
+    :class:`WalkFeedback` reads them) and the inertial unit's angles and rates from the base's
+    quaternion and angular velocity, in one ``SymbolicVectorSystem``. Equal to
+    :class:`WalkFeedback` with the CoM and foot gains zeroed, to round-off. Input
+    ``plant_state``, output ``correction`` (2n: positions, then zero velocities).
+
+    Parameters
+    ----------
+    walk, gains, plant
+        As :class:`WalkFeedback`.
+    """
+
+    def __init__(self, walk, gains, plant):
+        super().__init__()
+        names = walk.joint_names
+        n, nq = len(names), plant.num_positions()
+        stance, level = _attitude_gains(names, gains)
+        x = np.array([sym.Variable(f"x{i}") for i in range(nq + plant.num_velocities())])
+        weight = np.array([sym.Variable("s_left"), sym.Variable("s_right")])
+        w, qx, qy, qz = x[:4]
+        roll = sym.atan2(2 * (w * qx + qy * qz), 1 - 2 * (qx * qx + qy * qy))
+        pitch = sym.asin(sym.min(1.0, sym.max(-1.0, 2 * (w * qy - qz * qx))))
+        signals = np.array([roll, pitch, x[nq], x[nq + 1]])
+        out = [sym.Expression(0.0)] * (2 * n)
+        def dot(coefficients):  # the non-zero terms only: small expression trees
+            return sum((c * z for c, z in zip(coefficients, signals) if c), sym.Expression(0.0))
+
+        for j in range(n):
+            terms = [weight[leg] * dot(stance[leg, j]) + (1 - weight[leg]) * dot(level[leg, j])
+                     for leg in range(2) if stance[leg, j].any() or level[leg, j].any()]
+            if terms:
+                out[j] = sum(terms[1:], terms[0])
+        builder = DiagramBuilder()
+        weights = builder.AddNamedSystem("stance_weights", TrajectorySource(
+            PiecewisePolynomial.FirstOrderHold(
+                walk.times, smoothed_stance(walk.times, walk.swing).T)))
+        mux = builder.AddNamedSystem("mux", Multiplexer([x.size, 2]))
+        law = builder.AddNamedSystem("attitude", SymbolicVectorSystem(
+            input=np.concatenate([x, weight]), output=out))
+        builder.Connect(weights.get_output_port(), mux.get_input_port(1))
+        builder.Connect(mux.get_output_port(), law.get_input_port())
+        builder.ExportInput(mux.get_input_port(0), "plant_state")
+        builder.ExportOutput(law.get_output_port(), "correction")
+        builder.BuildInto(self)
+
+
 class BalancedReference(Diagram):
     """The plan's joint reference plus :class:`WalkFeedback`.
 
@@ -289,7 +349,8 @@ class BalancedReference(Diagram):
                      dataclasses.replace(gains, **{f: 0.0 for f in _ATTITUDE_TERMS})]
         systems = []
         for k, part in enumerate(parts):
-            feedback = WalkFeedback(walk, part, plant)
+            feedback = (WalkFeedback(walk, part, plant) if k == len(parts) - 1
+                        else AttitudeFeedback(walk, part, plant))
             if period is not None and k == len(parts) - 1:
                 feedback = GridSampled(feedback, period, hold)
             systems.append(builder.AddNamedSystem(
