@@ -23,9 +23,12 @@ reads) runs every 10 ms. Configurations timed, each from the same initial state:
 - ``walk, right, TDE servo beta``: the same walk with ``experiments/nao_tde.py``'s non-paper
   variant that walks all 15 runs (beta matched to the stock servo's stiffness, K2 from eq. 12,
   2 ms period), the walking engine's feedback (``planning/nao/balance.py``, Python) evaluated
-  at every 2 ms tick of the law, the default; ``..., engine at 10 ms`` the same with the
-  feedback at the NAO's 10 ms cycle, held between its instants (``Nao.feedback_period``), the
-  faster option that walks further from the plan.
+  at every 2 ms tick of the law (``feedback_period = None``); ``..., engine at 10 ms`` the
+  same with the feedback at the NAO's 10 ms cycle, held between its instants
+  (``feedback_hold = "zero"``), faster but further from the plan; ``..., extrapolated,
+  attitude live`` the engine's CoM and foot terms at 10 ms, extrapolated between its instants
+  along the last two samples' slope, and its torso-attitude terms at every tick in C++
+  (``feedback_hold = "extrapolate"``, ``feedback_live_attitude = True``).
 
 Usage::
 
@@ -46,6 +49,8 @@ GOAL = 3.0  # issue 5: at least 3 simulated seconds per wall second
 #: The TDE walk timed: (gains, period (s)), ``experiments/nao_tde.py``'s
 #: "TDE, model Abar c=1, v(t)-v(t-d)" at 1 ms.
 TDE_VARIANT = ({"abar_model": 1.0, "current_acceleration": 1.0}, 1e-3)
+#: The NAO attributes of the engine at 10 ms, held between its instants.
+HELD_ENGINE = {"feedback_period": 0.01, "feedback_hold": "zero", "feedback_live_attitude": False}
 #: The NAO attributes of the engine at 10 ms, extrapolated between its instants, with the
 #: torso-attitude terms in C++ at every read (``planning/nao/balance.py``
 #: ``AttitudeFeedback``).
@@ -96,9 +101,9 @@ def main(argv=None):
         "walk, right, TDE": ("right", True, "tde", TDE_VARIANT, TDE_SEED),
         "walk, right, TDE, log at 1 ms": ("right", True, "tde", TDE_VARIANT, TDE_SEED,
                                            {"log_period": None}),
-        "walk, right, TDE servo beta": ("right", True, "tde", _stiff(), TDE_SEED),
-        "..., engine at 10 ms": ("right", True, "tde", _stiff(), TDE_SEED,
-                                 {"feedback_period": 0.01}),
+        "walk, right, TDE servo beta": ("right", True, "tde", _stiff(), TDE_SEED,
+                                        {"feedback_period": None}),
+        "..., engine at 10 ms": ("right", True, "tde", _stiff(), TDE_SEED, HELD_ENGINE),
         "..., extrapolated, attitude live": ("right", True, "tde", _stiff(), TDE_SEED,
                                              SPLIT_ENGINE)}
     walls = {name: [] for name in configurations}

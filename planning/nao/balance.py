@@ -47,7 +47,9 @@ within a few degrees of level), each leg ``i`` planned on the ground with weight
 The signs follow the NAO's joint axes (nao_v5.md joints table: the pitch axes along +y, the
 roll axes along +x). The feedback reads the plant's state (an inertial unit read by the DCM
 each 10 ms cycle): in :class:`BalancedReference` with a ``period``, at the instants of that
-cycle, held between them; without one, at every sample of the law. It has no state of its own.
+cycle, held (or extrapolated) between them, optionally with the attitude terms at every sample
+in C++ (:class:`AttitudeFeedback`); without one, at every sample of the law. It has no state
+of its own.
 """
 
 import dataclasses
@@ -335,7 +337,11 @@ class BalancedReference(Diagram):
     ``k period`` and is held between them (:class:`~smclab.systems.sampled.GridSampled`,
     ``hold`` its way between the instants: ``"zero"``, ``"ramp"`` or ``"extrapolate"``) while
     the plan moves at the law's rate; with ``hold="zero"`` at those instants the reference is
-    the one without a period. Default: the feedback at every read.
+    the one without a period. Default: the feedback at every read. With a period and
+    ``live_attitude``, only the CoM and foot terms (the kinematics, the costly Python) go on
+    the grid; the torso-attitude terms run at every read in C++ (:class:`AttitudeFeedback`),
+    and the sum at the grid instants is the whole engine's to round-off (with ``"zero"`` or
+    ``"extrapolate"``).
     """
 
     def __init__(self, walk, gains, plant, period=None, hold="zero", live_attitude=False):
