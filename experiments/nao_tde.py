@@ -24,11 +24,14 @@ rule's beta and the paper's K2 it stood on ``straight`` at 2 and 5 ms but fell i
 that fell) at 1, 2, 5 and 10 ms. Those runs had the walking engine's feedback at every tick
 of the law, as they still do by default; with it at the NAO's 10 ms cycle, held between its
 instants (``Nao.feedback_period = 0.01``), :data:`STIFF` still walks all 15 runs at 2 ms (and
-5 ms) but further from the plan (median ZMP RMS 45-52 mm against 30-38 mm; stance tilt under
-2 deg in 5 runs against 11), which is why it is not the default. At 10 ms, where the engine's
-instants are the law's and the walk is the same either way, it falls in 10 of the 15 (all
-``straight`` and ``kicks`` runs, carpet seeds 0 and 3 of ``kicks`` included). The report gives
-the numbers.
+5 ms) but further from the plan (measured at s17: median ZMP RMS 43-48 mm against 28-34 mm;
+stance tilt under 2 deg in 10 runs against 13), which is why it is not the default. With the
+engine's attitude terms at every tick in C++ and its CoM and foot terms extrapolated between
+the 10 ms instants (``feedback_hold = "extrapolate"``, ``feedback_live_attitude = True``) it is
+back to 29-34 mm and 13 runs, at 1.45 stock-PD walls against 1.64 (``bench_nao.py``). At
+10 ms, where the engine's instants are the law's and the walk is the same either way, it falls
+in 10 of the 15 (all ``straight`` and ``kicks`` runs, carpet seeds 0 and 3 of ``kicks``
+included). The report gives the numbers.
 
 Usage::
 

@@ -248,17 +248,23 @@ def test_the_engine_runs_once_per_tick_and_the_log_shows_what_the_servo_was_give
 
     def spy(self, t, plant_state):
         out = original(self, t, plant_state)
-        calls.append((t, out))
+        calls.append((t, out, np.array(plant_state)))
         return out
 
     monkeypatch.setattr(WalkFeedback, "correction", spy)
+    robot = get_robot("nao")
     result = run("nao", "pd", duration=0.3, progress=False)
     # One evaluation per 10 ms tick (the final instant is logged, never sampled).
-    np.testing.assert_allclose([t for t, _ in calls], result.time[:-1], atol=1e-12)
-    walk = get_robot("nao").plan("straight", 0.3, Carpet(seed=0)).source
+    np.testing.assert_allclose([t for t, _, _ in calls], result.time[:-1], atol=1e-12)
+    walk = robot.plan("straight", 0.3, Carpet(seed=0)).source
     planned = np.array([walk.trajectory.value(t).ravel() for t in result.time])
-    np.testing.assert_allclose(result.q_desired[:-1] - planned[:-1],
-                               np.array([out for _, out in calls]), atol=1e-12)
+    expected = np.array([out for _, out, _ in calls])
+    if robot.feedback_period is not None and robot.feedback_live_attitude:
+        # The attitude terms run in C++ beside it (AttitudeFeedback), on the same state.
+        attitude = WalkFeedback(walk, dataclasses.replace(
+            robot.balance, k_com=0.0, d_com=0.0, k_foot=0.0, k_yaw=0.0), robot.kinematics_plant())
+        expected = expected + [original(attitude, t, x) for t, _, x in calls]
+    np.testing.assert_allclose(result.q_desired[:-1] - planned[:-1], expected, atol=1e-12)
 
 
 def _random_states(plant, rng, count):

@@ -141,9 +141,10 @@ def test_bad_hold_is_a_value_error_naming_it():
     assert GridSampled(_Feedthrough(), 0.01, "ramp").hold == "ramp"
 
 
-def _nao(feedback_period=0.01, log_period=0.01):
+def _nao(feedback_period=0.01, log_period=0.01, hold="zero", live_attitude=False):
     robot = type(get_robot("nao"))()
     robot.feedback_period, robot.log_period = feedback_period, log_period
+    robot.feedback_hold, robot.feedback_live_attitude = hold, live_attitude
     return robot
 
 
@@ -192,8 +193,7 @@ def test_with_the_attitude_live_a_2ms_law_gets_it_every_tick_and_the_rest_extrap
         return out
 
     monkeypatch.setattr(WalkFeedback, "correction", spy)
-    robot = _nao(log_period=None)
-    robot.feedback_hold, robot.feedback_live_attitude = "extrapolate", True
+    robot = _nao(log_period=None, hold="extrapolate", live_attitude=True)
     result = run(robot, "pd", duration=0.2, period=0.002, progress=False)
     grid = np.array([t for t, _, _ in calls])
     np.testing.assert_allclose(grid, 0.01 * np.arange(grid.size), atol=1e-12)  # 10 ms only

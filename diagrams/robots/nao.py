@@ -74,10 +74,17 @@ class Nao(Robot):
     # same samples as the stock servo's, and its Python ZMP/CoP loggers run 10 times less.
     log_period = 0.01
     # The walking engine's feedback runs at every sample of the law (None), or at a cycle of
-    # its own, held between its instants (0.01: the DCM's). Measured on the 2 ms TDE variant
-    # (experiments/nao_tde.py STIFF, 15 runs): at 0.01 it walks 1.2 times faster but further
-    # from the plan (median ZMP RMS 45-52 mm against 30-38, stance tilt met in 5 runs of 15
-    # against 11), so the engine keeps the law's rate; a 10 ms law walks bitwise alike either way.
+    # its own (0.01: the DCM's), how it goes between the instants set by feedback_hold
+    # (systems/sampled.py HOLDS) and feedback_live_attitude (the torso-attitude terms at every
+    # sample nonetheless, in C++). Measured at s17 on the 2 ms TDE variant (experiments/
+    # nao_tde.py STIFF, 15 runs, medians per scenario): every sample ZMP RMS 28-34 mm, CoP
+    # inside 84-89 %, stance tilt met 13/15; 0.01 held ("zero") 43-48 mm, 76-80 %, 10/15 (the
+    # hold's lag puts a 10.7 Hz oscillation in the engine's loop); "extrapolate" 37-41 mm;
+    # "ramp" worse (54-56 mm on seed 0); "extrapolate" with the attitude live 29-34 mm,
+    # 85-89 %, 13/15. Wall time per stock-PD walk (bench_nao.py, same run): 1.64 every
+    # sample, 1.37 held, 1.45 extrapolated with the attitude live (real-time factor 2.72 on a
+    # shared machine, short of 3), so the default stays; a 10 ms law walks bitwise alike with
+    # None and 0.01 held, and to round-off (1e-14 on every walk measure) with the attitude live.
     feedback_period = None
     # Between the engine's instants (with a feedback_period): systems/sampled.py's HOLDS.
     feedback_hold = "zero"
