@@ -82,11 +82,11 @@ class Nao(Robot):
     # hold's lag puts a 10.7 Hz oscillation in the engine's loop); "extrapolate" 37-41 mm;
     # "ramp" worse (54-56 mm on seed 0); "extrapolate" with the attitude live 29-34 mm,
     # 85-89 %, 13/15. Wall time per stock-PD walk (bench_nao.py, same run): 1.64 every
-    # sample, 1.37 held, 1.45 extrapolated with the attitude live (1.38-1.41 over 5 more
-    # runs; real-time factor 2.5-2.7 median, 3.0 best, on a shared machine: about 2.8-2.9 where
-    # the stock walk runs at 4.05, short of 3), so the default stays; a 10 ms law walks
-    # bitwise alike with None and 0.01 held, and to round-off (1e-14 on every walk measure of
-    # the 15 stock-PD runs) with the attitude live.
+    # sample, 1.37 held, 1.45 extrapolated with the attitude live; in process CPU time (the
+    # machine was shared) 1.71, 1.29 and 1.39, real-time factors 2.37, 3.14 and 2.92 beside
+    # the stock walk's 4.05: short of 3, so the default stays. A 10 ms law walks bitwise alike
+    # with None and 0.01 held, and to round-off (1e-14 on every walk measure of the 15
+    # stock-PD runs) with the attitude live.
     feedback_period = None
     # Between the engine's instants (with a feedback_period): systems/sampled.py's HOLDS.
     feedback_hold = "zero"
