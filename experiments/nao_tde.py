@@ -29,10 +29,10 @@ stance tilt under 2 deg in 10 runs against 13), which is why it is not the defau
 engine's attitude terms at every tick in C++ and its CoM and foot terms extrapolated between
 the 10 ms instants (``feedback_hold = "extrapolate"``, ``feedback_live_attitude = True``) it is
 back to 29-34 mm and 13 runs, at 1.39 times the stock PD walk's CPU time against 1.71
-(held: 1.29; real-time factor 2.92, short of 3). At
-10 ms, where the engine's instants are the law's and the walk is the same either way, it falls
-in 10 of the 15 (all ``straight`` and ``kicks`` runs, carpet seeds 0 and 3 of ``kicks``
-included). The report gives the numbers.
+(held: 1.29; real-time factor 2.92, short of 3). At 10 ms, where the engine's instants are
+the law's and the walk is the same either way, it falls in 10 of the 15 (all ``straight``
+and ``kicks`` runs, carpet seeds 0 and 3 of ``kicks`` included). The report gives the
+numbers.
 
 Usage::
 
