@@ -1,5 +1,7 @@
 """GridSampled: live at the grid instants, held between them, no one-cycle delay."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
@@ -101,9 +103,48 @@ def test_bad_period_or_system_is_a_value_error():
     assert GridSampled(_Feedthrough(), 0.01).period == 0.01
 
 
-def _nao(feedback_period=0.01, log_period=0.01):
+def _hand(t, hold, period=0.01):
+    """What ``hold`` gives at ``t``, from the live values at the grid instants by hand."""
+    k = int(np.floor(t / period + 1e-6))
+    f = t / period - k
+    latest, before = _live(k * period), _live(max(k - 1, 0) * period)
+    if hold == "ramp":
+        return before + f * (latest - before)
+    return latest + f * (latest - before)  # extrapolate
+
+
+@pytest.mark.parametrize("hold", ["ramp", "extrapolate"])
+def test_between_instants_the_value_moves_on_a_line_through_the_last_two_samples(hold):
+    times, values = _readings(lambda: GridSampled(_Feedthrough(), 0.01, hold), 0.002)
+    direct = _readings(_Feedthrough, 0.002)[1]
+    grid = np.round(times / 0.002).astype(int) % 5 == 0
+    for t, value in zip(times, values):
+        np.testing.assert_allclose(value, _hand(t, hold), rtol=0, atol=1e-12, err_msg=f"{t}")
+    if hold == "extrapolate":  # live at the instants, the very same evaluation
+        np.testing.assert_array_equal(values[grid], direct[grid])
+    else:  # one period late there: the previous instant's sample, exactly
+        np.testing.assert_array_equal(values[grid][1:], direct[grid][:-1])
+    assert np.all(np.any(np.diff(values, axis=0) != 0, axis=1)[5:])  # it moves every read
+
+
+def test_a_ramp_read_on_the_grid_is_last_cycles_sample():
+    direct = _readings(_Feedthrough, 0.01)[1]
+    ramp = _readings(lambda: GridSampled(_Feedthrough(), 0.01, "ramp"), 0.01)[1]
+    np.testing.assert_array_equal(ramp[0], direct[0])  # nothing earlier to ramp from
+    np.testing.assert_array_equal(ramp[1:], direct[:-1])
+
+
+def test_bad_hold_is_a_value_error_naming_it():
+    with pytest.raises(ValueError, match="hold"):
+        GridSampled(_Feedthrough(), 0.01, "linear")
+    assert GridSampled(_Feedthrough(), 0.01).hold == "zero"
+    assert GridSampled(_Feedthrough(), 0.01, "ramp").hold == "ramp"
+
+
+def _nao(feedback_period=0.01, log_period=0.01, hold="zero", live_attitude=False):
     robot = type(get_robot("nao"))()
     robot.feedback_period, robot.log_period = feedback_period, log_period
+    robot.feedback_hold, robot.feedback_live_attitude = hold, live_attitude
     return robot
 
 
@@ -139,3 +180,41 @@ def test_a_2ms_law_gets_the_engine_of_the_10ms_cycle_held_and_the_plan_at_its_ow
     # What the servo was given: the plan at 2 ms plus the correction of the latest 10 ms instant.
     np.testing.assert_allclose(result.q_desired[:-1] - planned[:-1, :n], held, atol=1e-12)
     assert np.ptp(planned[1:5, :n], axis=0).max() > 0  # the plan itself moved in between
+
+
+def test_with_the_attitude_live_a_2ms_law_gets_it_every_tick_and_the_rest_extrapolated(
+        monkeypatch):
+    calls = []
+    original = WalkFeedback.correction
+
+    def spy(self, t, plant_state):
+        out = original(self, t, plant_state)
+        calls.append((t, out, np.array(plant_state)))
+        return out
+
+    monkeypatch.setattr(WalkFeedback, "correction", spy)
+    robot = _nao(log_period=None, hold="extrapolate", live_attitude=True)
+    result = run(robot, "pd", duration=0.2, period=0.002, progress=False)
+    grid = np.array([t for t, _, _ in calls])
+    np.testing.assert_allclose(grid, 0.01 * np.arange(grid.size), atol=1e-12)  # 10 ms only
+    walk = robot.plan("straight", 0.2, Carpet(seed=0)).source
+    n = walk.trajectory.rows()
+    attitude = WalkFeedback(walk, dataclasses.replace(robot.balance, k_com=0.0, d_com=0.0,
+                                                      k_foot=0.0, k_yaw=0.0),
+                            robot.kinematics_plant())
+    ticks = result.time[:-1]
+    correction = result.q_desired[:-1, :n] - np.array(
+        [walk.trajectory.value(t).ravel() for t in ticks])
+    samples = np.array([out for _, out, _ in calls])
+    live = []  # what is left of the correction once the extrapolated CoM/foot part is off
+    for t, value in zip(ticks, correction):
+        k = int(np.floor(t / 0.01 + 1e-6))
+        f = t / 0.01 - k
+        live.append(value - (samples[k] + f * (samples[k] - samples[max(k - 1, 0)])))
+    live = np.array(live)
+    on_grid = np.round(ticks / 0.002).astype(int) % 5 == 0
+    # At the grid instants: the attitude terms of the very state the engine read there.
+    expected = [original(attitude, t, x) for t, _, x in calls[:on_grid.sum()]]
+    np.testing.assert_allclose(live[on_grid], expected, rtol=0, atol=1e-12)
+    # Between them it is not held: it moves at every 2 ms tick.
+    assert np.all(np.abs(np.diff(live, axis=0)).max(axis=1)[1:] > 0)
