@@ -28,7 +28,7 @@ reads) runs every 10 ms. Configurations timed, each from the same initial state:
   (``feedback_hold = "zero"``), faster but further from the plan; ``..., extrapolated,
   attitude live`` the engine's CoM and foot terms at 10 ms, extrapolated between its instants
   along the last two samples' slope, and its torso-attitude terms at every tick in C++
-  (``feedback_hold = "extrapolate"``, ``feedback_live_attitude = True``).
+  (``feedback_hold = "extrapolate"``, ``feedback_live_attitude = True``), the NAO's default.
 
 Usage::
 

@@ -22,17 +22,17 @@ tail of the stock walk's torque steps (rules, not a search: :func:`variant_gains
 rule's beta and the paper's K2 it stood on ``straight`` at 2 and 5 ms but fell in 4 of 5
 ``kicks`` runs at 2 ms; with both rules it stood on ``kicks`` (carpet seeds 0 and 3, the ones
 that fell) at 1, 2, 5 and 10 ms. Those runs had the walking engine's feedback at every tick
-of the law, as they still do by default; with it at the NAO's 10 ms cycle, held between its
+of the law (``Nao.feedback_period = None``); with it at the NAO's 10 ms cycle, held between its
 instants (``Nao.feedback_period = 0.01``), :data:`STIFF` still walks all 15 runs at 2 ms (and
 5 ms) but further from the plan (measured at s17: median ZMP RMS 43-48 mm against 28-34 mm;
-stance tilt under 2 deg in 10 runs against 13), which is why it is not the default. With the
+stance tilt under 2 deg in 10 runs against 13). With the
 engine's attitude terms at every tick in C++ and its CoM and foot terms extrapolated between
 the 10 ms instants (``feedback_hold = "extrapolate"``, ``feedback_live_attitude = True``) it is
 back to 29-34 mm and 13 runs, at 1.39 times the stock PD walk's CPU time against 1.71
-(held: 1.29; real-time factor 2.92, short of 3). At 10 ms, where the engine's instants are
-the law's and the walk is the same either way, it falls in 10 of the 15 (all ``straight``
-and ``kicks`` runs, carpet seeds 0 and 3 of ``kicks`` included). The report gives the
-numbers.
+(held: 1.29; real-time factor 2.92, short of 3): the NAO's default since. At 10 ms, where
+the engine's instants are the law's and the walk is the same either way, it falls in 10 of
+the 15 (all ``straight`` and ``kicks`` runs, carpet seeds 0 and 3 of ``kicks`` included). The
+report gives the numbers.
 
 Usage::
 
@@ -191,7 +191,8 @@ def comparison_section(out_dir, *, quick=False, seed=0, progress=False, link=Non
         "",
         f"Carpet seed {seed}, horizon {duration or get_robot('nao').default_duration:g} s, "
         f"controller period 10 ms ({STIFF}: {1e3 * STIFF_PERIOD:g} ms), logged at 10 ms, the "
-        "walking engine's feedback at every tick of the law. "
+        "walking engine at its 10 ms cycle (CoM and foot terms extrapolated between its "
+        "instants, torso-attitude terms at every tick of the law). "
         f"RMS after {TRANSIENT:g} s (up to the fall). The TDE law "
         "sees joint inertias A_i (apparent, loaded by the servo over one hold) of "
         f"{inertia.min():.3f} to {inertia.max():.3f} kg m^2, so the paper's Abar = "

@@ -84,14 +84,15 @@ class Nao(Robot):
     # 85-89 %, 13/15. Wall time per stock-PD walk (bench_nao.py, same run): 1.64 every
     # sample, 1.37 held, 1.45 extrapolated with the attitude live; in process CPU time (the
     # machine was shared) 1.71, 1.29 and 1.39, real-time factors 2.37, 3.14 and 2.92 beside
-    # the stock walk's 4.05: short of 3, so the default stays. A 10 ms law walks bitwise alike
-    # with None and 0.01 held, and to round-off (1e-14 on every walk measure of the 15
-    # stock-PD runs) with the attitude live.
-    feedback_period = None
+    # the stock walk's 4.05. The default is the last: a faster law's walk as good as with the
+    # engine at every sample, in 0.81 of its time (still short of a real-time factor of 3);
+    # a 10 ms law walks bitwise alike with None and 0.01 held, and to round-off (1e-14 on
+    # every walk measure of the 15 stock-PD runs) with the attitude live.
+    feedback_period = 0.01
     # Between the engine's instants (with a feedback_period): systems/sampled.py's HOLDS.
-    feedback_hold = "zero"
+    feedback_hold = "extrapolate"
     # With a feedback_period: the torso-attitude terms at every read nonetheless (True).
-    feedback_live_attitude = False
+    feedback_live_attitude = True
     plant_time_step = 1e-3  # DESIGN section 6
     needs_discrete_plant = True  # the hip yaw-pitch coupler constraint
     default_duration = 14.0
