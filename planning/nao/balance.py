@@ -76,9 +76,8 @@ __all__ = ["MAX_SHIFT", "AttitudeFeedback", "BalanceGains", "BalancedReference",
            "torso_jacobian"]
 
 #: The gains of the torso-attitude terms (the inertial unit's angles and rates, a few products
-#: per call) and of the terms that need the plant's kinematics (CoM, feet: the costly part).
+#: per call); the others need the plant's kinematics (CoM, feet: the costly part).
 _ATTITUDE_TERMS = ("k_ankle", "d_ankle", "k_hip", "d_hip", "k_level")
-_GRID_TERMS = ("k_com", "d_com", "k_foot", "k_yaw")
 
 #: Largest torso shift the CoM feedback asks for (m); beyond it the robot is falling anyway.
 MAX_SHIFT = 0.02
@@ -349,19 +348,16 @@ class BalancedReference(Diagram):
         n = walk.trajectory.rows()
         builder = DiagramBuilder()
         plan = builder.AddNamedSystem("plan", TrajectoryReference(walk.trajectory))
-        parts = [gains]
-        if period is not None and live_attitude:  # the attitude terms at every read
-            parts = [dataclasses.replace(gains, **{f: 0.0 for f in _GRID_TERMS}),
-                     dataclasses.replace(gains, **{f: 0.0 for f in _ATTITUDE_TERMS})]
-        systems = []
-        for k, part in enumerate(parts):
-            feedback = (WalkFeedback(walk, part, plant) if k == len(parts) - 1
-                        else AttitudeFeedback(walk, part, plant))
-            if period is not None and k == len(parts) - 1:
-                feedback = GridSampled(feedback, period, hold)
+        systems, grid_gains = [], gains
+        if period is not None and live_attitude:  # the attitude terms at every read, in C++
             systems.append(builder.AddNamedSystem(
-                "walk_feedback" if k == len(parts) - 1 else "attitude_feedback", feedback))
-        adder = builder.AddNamedSystem("add_correction", Adder(1 + len(parts), 2 * n))
+                "attitude_feedback", AttitudeFeedback(walk, gains, plant)))
+            grid_gains = dataclasses.replace(gains, **{f: 0.0 for f in _ATTITUDE_TERMS})
+        feedback = WalkFeedback(walk, grid_gains, plant)
+        if period is not None:
+            feedback = GridSampled(feedback, period, hold)
+        systems.append(builder.AddNamedSystem("walk_feedback", feedback))
+        adder = builder.AddNamedSystem("add_correction", Adder(1 + len(systems), 2 * n))
         builder.Connect(plan.GetOutputPort("desired_state"), adder.get_input_port(0))
         state = builder.ExportInput(systems[0].get_input_port(), "plant_state")
         for k, feedback in enumerate(systems):
