@@ -1,4 +1,4 @@
-"""``build_closed_loop(robot, law, ...)``: any registered law on any robot, as one Diagram.
+"""``build_closed_loop(scenario)``: any registered law on any robot, as one Diagram.
 
 The picture (``DESIGN.md`` of the project has it drawn)::
 
@@ -27,20 +27,24 @@ import numpy as np
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import MatrixGain, TrajectorySource
 
-from smclab.diagrams import checks
+from smclab.diagrams.resolve import resolve
+from smclab.diagrams.scenario import dump_scenario
 from smclab.diagrams.logs import LogLayout
 from smclab.diagrams.loop_logs import add_balance_logs, log_reference
-from smclab.diagrams.stance import STANCE_SOURCES, add_contact_gated_stance
+from smclab.diagrams.stance import add_contact_gated_stance
 from smclab.diagrams.transmission import add_servo, add_transformer
-from smclab.models.plants import check_time_step
-from smclab.systems.controllers.registry import BACKENDS, choose_backend, get_law
+from smclab.systems.controllers.registry import choose_backend
 from smclab.systems.controllers.symbolic import make_symbolic_controller
 
 __all__ = ["ClosedLoop", "build_closed_loop"]
 
 @dataclasses.dataclass
 class ClosedLoop:
-    """A built closed loop and handles to its parts (see :func:`build_closed_loop`)."""
+    """A built closed loop and handles to its parts (see :func:`build_closed_loop`).
+
+    ``scenario`` is the resolved :class:`~smclab.diagrams.scenario.Scenario` (every default
+    filled in, the disturbance physical); ``plan_name`` its robot plan (``""``: none).
+    """
 
     diagram: object
     plant: object
@@ -48,6 +52,7 @@ class ClosedLoop:
     robot: object
     law: object
     scenario: object
+    plan_name: str
     plan: object
     terrain: object
     logs: LogLayout
@@ -56,47 +61,16 @@ class ClosedLoop:
     metadata: dict
 
 
-def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
-                      disturbance="default", seed=0, period=None, plant_time_step=None,
-                      log_balance=True, backend=None, model_mass_error=0.0,
-                      stance_source=None, meshcat=None):
-    """Wire ``robot``'s plant, plan, transmission and disturbance around the law ``law``.
+def build_closed_loop(scenario, *, meshcat=None):
+    """Wire the robot's plant, plan, transmission and disturbance around the scenario's law.
 
     Parameters
     ----------
-    robot : str or Robot
-        ``"arm"``, ``"exo"``, ``"nao"`` or a :class:`~smclab.diagrams.robots.base.Robot`.
-    law : str
-        A registered law (:mod:`smclab.systems.controllers.registry`).
-    gains : Gains or dict, optional
-        Overrides of the robot's default gains for the law.
-    scenario : str, optional
-        One of the robot's scenarios (default its default).
-    duration : float, optional
-        Plan length (s), default the robot's.
-    disturbance : float or None
-        Percent, in the robot's sizing (arm: of the paper's ``tau_d``; exo: of each joint's
-        peak nominal torque; nao: of the ball's speed, kicks only). ``"default"``: the robot's.
-    seed : int
-        Seeds the disturbance and the terrain.
-    period, plant_time_step : float, optional
-        Controller period and plant step (s), default the robot's; logs at the robot's
-        ``log_period`` where it has one (the NAO's 10 ms cycle), else at ``period``.
-    log_balance : bool
-        Walkers: log the multibody ZMP and the contact CoP (evaluated at the log instants).
-    backend : {"cpp", "python"}, optional
-        How the law runs (``metadata["backend"]``). Default ``"cpp"`` wherever the law has a
-        C++ form (:func:`~smclab.systems.controllers.registry.choose_backend`). A servo-form
-        law on a servo robot is the servo itself (``None``).
-    model_mass_error : float
-        Model uncertainty: the law's nominal model has every body's mass (and inertia) scaled
-        by ``1 + model_mass_error`` (0.2: every segment 20 % heavier than the plant). The
-        disturbance is still sized on the exact model.
-    stance_source : {"plan", "contact"}, optional
-        Walkers: the law's ``stance`` is the plan's, or the plan's gated by the measured
-        contacts (:mod:`smclab.diagrams.stance`). Default: the robot's for the scenario.
+    scenario : Scenario
+        The run (:mod:`smclab.diagrams.scenario`; :func:`~smclab.diagrams.scenario.
+        make_scenario` builds one from keywords).
     meshcat : Meshcat, optional
-        Draw the plant live in this Meshcat (:mod:`smclab.diagrams.meshcat`); none by default.
+        Draw the plant live in this Meshcat (:mod:`smclab.diagrams.meshcat`).
 
     Returns
     -------
@@ -105,32 +79,20 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
     Raises
     ------
     ValueError
-        For an unknown robot, law or scenario, bad gains, a law that needs what the robot
-        lacks, or a bad disturbance, before anything is simulated.
+        For an unknown robot, law or plan, bad gains, a law that needs what the robot lacks,
+        or a bad disturbance or period, before anything is simulated.
     """
-    if stance_source is not None:
-        checks.check_choice("stance_source", stance_source, STANCE_SOURCES)
-    if backend is not None:
-        checks.check_choice("backend", backend, BACKENDS)
-    robot = checks.check_robot(robot)
-    seed = checks.check_seed(seed)
-    spec = get_law(law)
-    scenario = robot.check_scenario(scenario)
-    stance_source = robot.stance_source(scenario) if stance_source is None else stance_source
-    gains = robot.gains(law, gains)
-    duration = checks.check_duration(robot, duration)
-    period = robot.period if period is None else checks.check_period(period, duration)
-    time_step = robot.plant_time_step if plant_time_step is None else check_time_step(
-        plant_time_step, "plant_time_step", discrete=robot.needs_discrete_plant)
-    level = checks.check_level(robot.default_disturbance if disturbance == "default"
-                               else disturbance)
-    model_mass_error = checks.check_mass_error(model_mass_error)
+    robot, spec, gains, resolved = resolve(scenario)
+    law, plan_name, seed = spec.name, resolved.plan, resolved.seed
+    duration, period, time_step = resolved.duration, resolved.period, resolved.plant_time_step
+    stance_source = resolved.stance_source
+    backend = resolved.backend or None
     builder = DiagramBuilder()
-    plant, terrain = robot.add_plant(builder, scenario, seed, time_step)
+    plant, terrain = robot.add_plant(builder, plan_name, seed, time_step)
     if meshcat is not None:  # imported only here: a run without a view loads no Meshcat code
         from smclab.diagrams.meshcat import add_live_view
         add_live_view(builder, meshcat)
-    plan = robot.plan(scenario, duration, terrain)
+    plan = robot.plan(plan_name, duration, terrain)
     joints = [plant.get_joint_actuator(a).joint() for a in plant.GetJointActuatorIndices()]
     names = tuple(j.name() for j in joints)
     n = len(joints)
@@ -148,8 +110,8 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
         if model is None and spec.model == "required":
             raise ValueError(f"law {law!r} needs a nominal model, which robot {robot.name!r} "
                              "does not provide")
-        if model is not None and model_mass_error:
-            model = robot.nominal_model().scale_masses(1.0 + model_mass_error)
+        if model is not None and resolved.model_mass_error:
+            model = robot.nominal_model().scale_masses(1.0 + resolved.model_mass_error)
         if model is not None and stance is not None and stance_source == "plan":
             model.expect_stances(np.unique(plan.stance.vector_values(
                 plan.stance.get_segment_times())))
@@ -186,17 +148,20 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
             control = add_transformer(builder, plant, names, robot.servo, joint_state, period,
                                        control)
     builder.Connect(control, plant.get_actuation_input_port())
-    logs = LogLayout(builder, period if robot.log_period is None else robot.log_period)
+    logs = LogLayout(builder, resolved.log_period)
     logs.add("plant_state", state)
     log_reference(builder, logs, reference)
     logs.add("control", control)
+    disturbance, percent = robot.resolve_disturbance(resolved.disturbance, plan_name, plan,
+                                                     exact_model)
+    resolved.disturbance = disturbance
     disturbance_port, disturbance_meta, fast = robot.add_disturbance(
-        builder, plant, plan, scenario=scenario, percent=level, seed=seed, model=exact_model)
+        builder, plant, plan, disturbance, seed)
     if disturbance_port is not None:
         logs.add("disturbance", disturbance_port)
     if stance is not None:
         logs.add("stance", stance.get_output_port())
-    if robot.is_walker and log_balance:
+    if robot.is_walker and resolved.log_balance:
         add_balance_logs(builder, plant, robot, logs)
     logs.finish()
     plant_rate_logs = None
@@ -206,19 +171,22 @@ def build_closed_loop(robot, law, gains=None, *, scenario=None, duration=None,
             plant_rate_logs.add(key, port)
         plant_rate_logs.finish()
     diagram = builder.Build()
-    diagram.set_name(f"{robot.name}_{law}" + (f"_{scenario}" if scenario else ""))
+    diagram.set_name(f"{robot.name}_{law}" + (f"_{plan_name}" if plan_name else ""))
+    resolved.backend = backend or ""
     metadata = {
-        "setup": robot.name, "controller": law, "scenario": scenario, "gains": gains.as_dict(),
+        "setup": robot.name, "controller": law, "scenario": plan_name or None,
+        "gains": gains.as_dict(),
         "controller_period": period, "log_period": logs.period, "plant_time_step": time_step,
         "seed": int(seed), "transmission": ("torque" if robot.servo is None else "servo"
                                             if servo_law else "servo via torque-to-position"),
-        "disturbance_percent": level, "backend": backend, **disturbance_meta,
-        "model_mass_error": model_mass_error if model is not None else None,
+        "disturbance_percent": percent, "backend": backend, **disturbance_meta,
+        "model_mass_error": resolved.model_mass_error if model is not None else None,
         "stance_source": stance_source,
         **plan.metadata,
+        "scenario_file": dump_scenario(resolved),
     }
-    return ClosedLoop(diagram, plant, controller, robot, spec, scenario, plan, terrain, logs,
-                      plant_rate_logs, names, metadata)
+    return ClosedLoop(diagram, plant, controller, robot, spec, resolved, plan_name, plan,
+                      terrain, logs, plant_rate_logs, names, metadata)
 
 
 def _joint_state(builder, plant, joints):

@@ -14,6 +14,7 @@ from tqdm.auto import tqdm
 
 from smclab.diagrams.closed_loop import ClosedLoop, build_closed_loop
 from smclab.diagrams.collect import collect
+from smclab.diagrams.scenario import Scenario, make_scenario
 from smclab.diagrams.divergence import (
     SPEED_FACTOR,
     TORQUE_FACTOR,
@@ -137,7 +138,7 @@ def simulate(loop, duration=None, *, progress=None, check_period=0.05, realtime_
         raise ValueError(f"loop must be a ClosedLoop (from build_closed_loop), got "
                          f"{type(loop).__name__}")
     robot = loop.robot
-    duration = robot.default_duration if duration is None else _seconds("duration", duration)
+    duration = loop.scenario.duration if duration is None else _seconds("duration", duration)
     if duration > robot.max_duration:
         raise ValueError(f"duration must be at most {robot.max_duration:g} s for {robot.name}, "
                          f"got {duration:g} s")
@@ -145,7 +146,7 @@ def simulate(loop, duration=None, *, progress=None, check_period=0.05, realtime_
     context = loop.diagram.CreateDefaultContext()
     plant, plant_context = loop.plant, loop.plant.GetMyContextFromRoot(context)
     robot.set_initial_state(plant, plant_context, loop.plan, loop.terrain)
-    name = "/".join(x for x in (robot.name, loop.law.name, loop.scenario) if x)
+    name = "/".join(x for x in (robot.name, loop.law.name, loop.plan_name) if x)
     stop = (lambda q: bool(robot.fallen(q)[0])) if robot.is_walker else None
     bounds = physical_bounds(loop)
     starts = [plant.GetJointByName(n).velocity_start() for n in loop.joint_names]
@@ -197,11 +198,18 @@ def _logged(loop, context):
         return None
 
 
-def run(robot, law, gains=None, *, duration=None, progress=None, **options):
-    """Build and simulate in one call: ``build_closed_loop(...)`` then :func:`simulate`.
-
-    ``options`` go to :func:`~smclab.diagrams.closed_loop.build_closed_loop` (``scenario``,
-    ``disturbance``, ``seed``, ``period``, ``plant_time_step``, ``log_balance``).
-    """
-    loop = build_closed_loop(robot, law, gains, duration=duration, **options)
-    return simulate(loop, duration, progress=progress)
+def run(robot, law=None, gains=None, *, duration=None, progress=None, meshcat=None,
+        **fields):
+    """Build and simulate in one call, from keywords: ``make_scenario(robot, law, gains,
+    duration=..., **fields)``, :func:`~smclab.diagrams.closed_loop.build_closed_loop`, then
+    :func:`simulate`. ``robot`` may also be a :class:`~smclab.diagrams.scenario.Scenario`
+    (then ``law``, ``gains``, ``duration`` and ``fields`` must be left out)."""
+    if isinstance(robot, Scenario):
+        if law is not None or gains is not None or duration is not None or fields:
+            raise ValueError("run(scenario) takes no other run settings; use "
+                             "scenario.replace(...)")
+        scenario = robot
+    else:
+        scenario = make_scenario(robot, law, gains, duration=duration, **fields)
+    loop = build_closed_loop(scenario, meshcat=meshcat)
+    return simulate(loop, progress=progress)

@@ -21,7 +21,7 @@ from smclab.analysis.metrics import chattering_index
 from smclab.analysis.plots import save_figure, subplots
 from smclab.analysis.walk import support_extent, zmp_margin
 from smclab.diagrams import SimulationDiverged, run
-from smclab.diagrams.robots.exo import Exo
+from smclab.diagrams.robots.exo import ExoOptions
 from smclab.tuning.costs import default_torso, eq6_cost
 
 __all__ = ["GAITS", "LAWS", "MODEL_MASS_ERROR", "compare", "comparison_markdown", "overall_rms"]
@@ -68,10 +68,11 @@ def compare(out_dir, *, duration=10.0, levels=(0.0, 10.0, 20.0, 30.0), laws=LAWS
     for law in laws:
         torso, gains = ((tuned[law].torso, tuned[law].gains) if law in tuned
                         else (default_torso(), None))
-        robot = Exo(torso)
+        options = ExoOptions(torso=torso)
         for level in levels:
             try:
-                result = run(robot, law, gains, duration=duration, disturbance=level,
+                result = run("exo", law, gains, options=options, duration=duration,
+                             disturbance=level,
                              seed=seed, scenario=GAITS[gait],
                              model_mass_error=model_mass_error, progress=progress)
                 diverged = None

@@ -226,10 +226,11 @@ class ExoCost:
     def evaluate(self, gains=None, torso=None):
         """Eq. 6 of one walk with ``gains`` (default: the exo's, per joint as they are) and
         ``torso`` (default: the gait's)."""
-        from smclab.diagrams.robots.exo import Exo
+        from smclab.diagrams.robots.exo import ExoOptions
 
         torso = default_torso() if torso is None else torso
-        result = run(Exo(torso), self.controller, gains, duration=self.duration,
+        result = run("exo", self.controller, gains, options=ExoOptions(torso=torso),
+                     duration=self.duration,
                      disturbance=self.disturbance, seed=self.seed,
                      model_mass_error=self.model_mass_error, backend=self.backend,
                      scenario=self.scenario, progress=False)

@@ -3,6 +3,7 @@
 import numpy as np
 
 from smclab.diagrams.robots.base import Plan, Robot
+from smclab.diagrams.scenario import SineTorque
 from smclab.models.plants import make_arm_plant
 from smclab.systems.controllers import (
     PdGains,
@@ -53,6 +54,7 @@ class Arm(Robot):
 
     name = "arm"
     description = "3-DOF planar arm (arm paper, seed 002)"
+    paper_laws = ("rise", "twisting")
     period = 1e-3
     plant_time_step = 1e-3
     default_duration = 10.0
@@ -78,10 +80,9 @@ class Arm(Robot):
     def set_initial_state(self, plant, plant_context, plan, terrain):
         plant.SetPositionsAndVelocities(plant_context, np.zeros(plant.num_multibody_states()))
 
-    def add_disturbance(self, builder, plant, plan, *, scenario, percent, seed, model):
+    def disturbance_at(self, percent, plan_name, plan, model):
         if not percent:
-            return None, {"disturbance_scale": 0.0}, {}
-        source = builder.AddNamedSystem("disturbance", arm_paper_disturbance(percent / 100.0))
-        builder.Connect(source.GetOutputPort("generalized_force"),
-                        plant.get_applied_generalized_force_input_port())
-        return source.GetOutputPort("disturbance"), {"disturbance_scale": percent / 100.0}, {}
+            return None
+        paper = arm_paper_disturbance(percent / 100.0)
+        return SineTorque(amplitude=paper.amplitudes[0].tolist(),
+                          frequency=paper.frequencies[0].tolist(), phase=paper.phases[0].tolist())

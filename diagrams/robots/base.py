@@ -10,12 +10,60 @@ A new robot is one subclass; nothing else in ``diagrams`` changes.
 import dataclasses
 
 import numpy as np
+from pydrake.common.yaml import yaml_dump
 from pydrake.multibody.tree import JacobianWrtVariable
 
+from pydrake.systems.primitives import MatrixGain
+
+from smclab.diagrams.scenario import BallKicks, MultiSineTorque, Percent, RobotDefault, SineTorque
+from smclab.diagrams.typed_yaml import load_typed
+from smclab.systems.disturbances import SineDisturbance
 from smclab.systems.controllers.registry import get_law
 from smclab.systems.controllers.tde_sliding_mode import servo_hold_inertia
 
-__all__ = ["Plan", "Robot"]
+__all__ = ["NoOptions", "Plan", "Robot"]
+
+
+def multisine_amplitudes(amplitude, seed, terms=3):
+    """``(amplitudes, frequencies, phases)``, each ``(terms, n)``: per joint, ``terms``
+    sines with amplitudes summing to ``amplitude_i``, frequencies in 0.5-3 Hz and random
+    phases, drawn from ``seed``."""
+    rng = np.random.default_rng(seed)
+    amplitude = np.asarray(amplitude, dtype=float)
+    weights = rng.uniform(0.5, 1.0, (terms, amplitude.size))
+    weights /= weights.sum(axis=0)
+    frequencies = 2 * np.pi * rng.uniform(0.5, 3.0, (terms, amplitude.size))
+    phases = rng.uniform(-np.pi, np.pi, (terms, amplitude.size))
+    return weights * amplitude[np.newaxis, :], frequencies, phases
+
+
+def joint_torque_disturbance(disturbance, n, seed):
+    """The ``SineDisturbance`` of a ``SineTorque`` or ``MultiSineTorque`` on ``n`` joints."""
+    if isinstance(disturbance, SineTorque):
+        rows = {"amplitude": disturbance.amplitude, "frequency": disturbance.frequency,
+                "phase": disturbance.phase}
+        for name, values in rows.items():
+            if len(values) != n:
+                raise ValueError(f"disturbance SineTorque.{name} has {len(values)} entries for "
+                                 f"{n} joints")
+        return SineDisturbance(amplitudes=np.array(disturbance.amplitude),
+                               frequencies=disturbance.frequency, phases=disturbance.phase)
+    if isinstance(disturbance, MultiSineTorque):
+        if len(disturbance.amplitude) != n:
+            raise ValueError(f"disturbance MultiSineTorque.amplitude has "
+                             f"{len(disturbance.amplitude)} entries for {n} joints")
+        if disturbance.terms < 1:
+            raise ValueError(f"disturbance MultiSineTorque.terms must be >= 1, got "
+                             f"{disturbance.terms}")
+        return SineDisturbance(*multisine_amplitudes(disturbance.amplitude, seed,
+                                                     disturbance.terms))
+    raise ValueError(f"a joint-torque disturbance must be SineTorque or MultiSineTorque, got "
+                     f"{type(disturbance).__name__}")
+
+
+@dataclasses.dataclass(frozen=True)
+class NoOptions:
+    """The options of a robot whose description has none to change."""
 
 
 @dataclasses.dataclass
@@ -63,10 +111,48 @@ class Robot:
     ``max_joint_speed`` (rad/s) and ``max_joint_torque`` (N m) are the divergence bounds of a
     joint whose URDF gives no velocity or effort limit (the arm's); elsewhere the bounds are
     multiples of the URDF's limits (:func:`smclab.diagrams.simulate.physical_bounds`).
+
+    What a scenario may change in the description is the robot's ``Options``
+    (``options_class``, a frozen dataclass): an instance holds its options in ``options`` and
+    :meth:`with_options` returns another instance, so two scenarios never share a change.
     """
+
+    options_class = NoOptions
+
+    def __init__(self, options=None):
+        options = self.options_class() if options is None else options
+        if not isinstance(options, self.options_class):
+            raise ValueError(f"{self.name} options must be {self.options_class.__name__}, got "
+                             f"{type(options).__name__}")
+        self.check_options(options)
+        self.options = options
+
+    def check_options(self, options):
+        """Raise ``ValueError`` naming a bad field of ``options``."""
+
+    def with_options(self, options):
+        """This robot with ``options`` (``None``: the defaults): a new instance."""
+        if options is None and self.options == self.options_class():
+            return self
+        return type(self)(options)
+
+    def read_options(self, data, base=None, where="options"):
+        """``Options`` from ``data`` (a mapping, as read from YAML) over ``base`` (default:
+        this instance's); ``ValueError`` for an unknown field or a wrong type."""
+        base = self.options if base is None else base
+        if not data:
+            return base
+        try:
+            options = load_typed(self.options_class, yaml_dump(data), defaults=base)
+            self.check_options(options)
+        except ValueError as error:
+            raise ValueError(f"{where}: {error}") from None
+        return options
 
     name = ""
     description = ""
+    #: The laws the robot's paper compares; the first is the default law.
+    paper_laws = ("pd",)
     scenarios = ()
     default_scenario = None
     period = 1e-3
@@ -123,15 +209,57 @@ class Robot:
         """Boolean array: whether each row of plant positions ``plant_q`` (N, nq) has fallen."""
         return np.zeros(np.atleast_2d(plant_q).shape[0], bool)
 
-    def add_disturbance(self, builder, plant, plan, *, scenario, percent, seed, model):
-        """Add the disturbance sized by ``percent`` (may be ``None``).
+    def resolve_disturbance(self, disturbance, plan_name, plan, model):
+        """The physical disturbance a scenario's ``disturbance`` stands for on this plan.
+
+        Returns ``(physical, percent)``: a ``SineTorque``, ``MultiSineTorque``, ``BallKicks``
+        or ``None``, and the percent it was sized from (``None`` when given physically).
+        ``RobotDefault`` is :attr:`default_disturbance` percent; ``Percent`` goes through
+        :meth:`disturbance_at`; ``model`` is the exact nominal model (or ``None``).
+        """
+        if isinstance(disturbance, RobotDefault):
+            if self.default_disturbance is None:
+                return None, None
+            disturbance = Percent(self.default_disturbance)
+        if isinstance(disturbance, Percent):
+            percent = disturbance.percent
+            return self.disturbance_at(percent, plan_name, plan, model), percent
+        self.check_disturbance(disturbance, plan_name)
+        return disturbance, None
+
+    def disturbance_at(self, percent, plan_name, plan, model):
+        """The physical disturbance of ``percent`` in this robot's sizing."""
+        if not percent:
+            return None
+        raise ValueError(f"{self.name} sizes no disturbance in percent; give it in physical "
+                         "units (SineTorque, MultiSineTorque)")
+
+    def check_disturbance(self, disturbance, plan_name):
+        """``ValueError`` for a physical disturbance this robot cannot take."""
+        if isinstance(disturbance, BallKicks):
+            raise ValueError(f"{self.name} takes no ball kicks (a floating-base walker's "
+                             "disturbance)")
+
+    def add_disturbance(self, builder, plant, plan, disturbance, seed):
+        """Add the physical ``disturbance`` (may be ``None``) on the actuated joints.
 
         Returns ``(port, metadata, plant_rate_logs)``: the output port of ``tau_d`` in actuator
         order (logged as ``disturbance``; ``None`` when there is none), a JSON-friendly
         description, and ``{name: port}`` of signals to log at every plant step (e.g. a ball
         kick's force, which lasts a few plant steps).
         """
-        return None, {}, {}
+        if disturbance is None:
+            return None, {}, {}
+        source = builder.AddNamedSystem("disturbance", joint_torque_disturbance(
+            disturbance, plant.num_actuators(), seed))
+        force = source.GetOutputPort("generalized_force")
+        if plant.num_velocities() != plant.num_actuators():  # a floating base: B tau_d
+            to_plant = builder.AddNamedSystem("disturbance_to_plant",
+                                              MatrixGain(plant.MakeActuationMatrix()))
+            builder.Connect(force, to_plant.get_input_port())
+            force = to_plant.get_output_port()
+        builder.Connect(force, plant.get_applied_generalized_force_input_port())
+        return source.GetOutputPort("disturbance"), {}, {}
 
     def base_position(self, plant_q):
         """Floating-base position in world, (N, 3) from plant positions (walkers)."""

@@ -1,14 +1,16 @@
 """The exo paper's 7-link lower-limb exoskeleton walker (seed 000) as a robot description."""
 
 import dataclasses
+import typing
 
 import numpy as np
-from pydrake.systems.primitives import MatrixGain
 
 from smclab.diagrams.robots.base import Plan, Robot
+from smclab.diagrams.scenario import MultiSineTorque
 from smclab.models.plants import make_exo_plant
 from smclab.planning.exo.gait import GaitParameters, plan_gait
 from smclab.planning.exo.leg_ik import EXO7_LEG
+from smclab.planning.exo.torso import TorsoTrajectory
 from smclab.systems.controllers import (
     PdGains,
     RiseGains,
@@ -17,12 +19,11 @@ from smclab.systems.controllers import (
     TdeSmcGains,
     TwistingGains,
 )
-from smclab.systems.disturbances import SineDisturbance
 from smclab.systems.foot_contact import FootContact
 from smclab.systems.inverse_dynamics import NominalModel
 from smclab.systems.references import TrajectoryReference
 
-__all__ = ["FEET", "HUANG_GAIT", "SOLE_OFFSET", "Exo", "exo_disturbance",
+__all__ = ["FEET", "HUANG_GAIT", "SOLE_OFFSET", "Exo", "ExoOptions",
            "peak_nominal_torques", "settle_offset", "walk_plan"]
 
 FEET = ("left_foot", "right_foot")
@@ -67,22 +68,6 @@ def peak_nominal_torques(plan, model, sample_period=0.02):
     return peaks
 
 
-def exo_disturbance(percent, peaks, seed, terms=3):
-    """Seeded multi-sine ``tau_d``: ``percent`` of each joint's peak nominal torque at most.
-
-    ``terms`` sines per joint with amplitudes summing to the level, frequencies in 0.5-3 Hz and
-    random phases.
-    """
-    rng = np.random.default_rng(seed)
-    n = len(peaks)
-    weights = rng.uniform(0.5, 1.0, (terms, n))
-    weights /= weights.sum(axis=0)
-    amplitudes = weights * (percent / 100.0) * np.asarray(peaks)[np.newaxis, :]
-    frequencies = 2 * np.pi * rng.uniform(0.5, 3.0, (terms, n))
-    phases = rng.uniform(-np.pi, np.pi, (terms, n))
-    return SineDisturbance(amplitudes, frequencies, phases)
-
-
 def settle_offset(plant, q):
     """Vertical shift putting the lowest sole point of pose ``q`` on the ground (z = 0)."""
     context = plant.CreateDefaultContext()
@@ -93,6 +78,19 @@ def settle_offset(plant, q):
         for x in (-EXO7_LEG.heel, EXO7_LEG.toe):
             lowest = min(lowest, (X @ np.array([x, 0.0, -EXO7_LEG.ankle_height]))[2])
     return -lowest
+
+
+@dataclasses.dataclass(frozen=True)
+class ExoOptions:
+    """What a scenario may change in the exo's description.
+
+    Attributes
+    ----------
+    torso : TorsoTrajectory or None
+        The trunk pitch reference; ``None``: the gait's default.
+    """
+
+    torso: typing.Optional[TorsoTrajectory] = None
 
 
 class Exo(Robot):
@@ -136,6 +134,7 @@ class Exo(Robot):
     #: Default (None): the flat-footed, crouched gait; "huang": :data:`HUANG_GAIT`.
     scenarios = ("huang",)
     description = "7-link exoskeleton walker, Huang gait, ZMP/CoP (exo paper, seed 000)"
+    paper_laws = ("pd", "smc", "astsmc")
     period = 1e-3
     plant_time_step = 1e-3
     default_duration = 10.0
@@ -161,9 +160,7 @@ class Exo(Robot):
                            abar_model=0.5, current_acceleration=1.0),
     }
 
-    def __init__(self, torso=None):
-        #: The trunk pitch reference (``TorsoTrajectory``); ``None``: the gait's default.
-        self.torso = torso
+    options_class = ExoOptions
 
     def stance_source(self, scenario):
         """The Huang gait's model follows the contacts: on the plan's stance a front foot
@@ -185,7 +182,7 @@ class Exo(Robot):
 
     def plan(self, scenario, duration, terrain):
         parameters = GaitParameters(**HUANG_GAIT) if scenario == "huang" else None
-        gait = walk_plan(duration, gait=parameters, torso=self.torso)
+        gait = walk_plan(duration, gait=parameters, torso=self.options.torso)
         return Plan(
             make_reference=lambda: TrajectoryReference(gait.trajectory),
             stance=gait.stance_trajectory(self.period),
@@ -208,15 +205,9 @@ class Exo(Robot):
         q = np.atleast_2d(plant_q)
         return np.column_stack([q[:, 0], np.zeros(q.shape[0]), q[:, 1]])
 
-    def add_disturbance(self, builder, plant, plan, *, scenario, percent, seed, model):
+    def disturbance_at(self, percent, plan_name, plan, model):
         if not percent:
-            return None, {}, {}
+            return None
         model = self.nominal_model() if model is None else model
-        source = builder.AddNamedSystem("disturbance", exo_disturbance(
-            percent, peak_nominal_torques(plan.source, model), seed))
-        to_plant = builder.AddNamedSystem("disturbance_to_plant",
-                                          MatrixGain(plant.MakeActuationMatrix()))
-        builder.Connect(source.GetOutputPort("generalized_force"), to_plant.get_input_port())
-        builder.Connect(to_plant.get_output_port(),
-                        plant.get_applied_generalized_force_input_port())
-        return source.GetOutputPort("disturbance"), {}, {}
+        peaks = peak_nominal_torques(plan.source, model)
+        return MultiSineTorque(amplitude=((percent / 100.0) * peaks).tolist())

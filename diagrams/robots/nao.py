@@ -1,12 +1,14 @@
 """The NAO paper's humanoid (NAO V5, seed 001) as a robot description."""
 
 import dataclasses
+import typing
 
 import numpy as np
 from pydrake.math import RigidTransform
 from pydrake.trajectories import PiecewisePolynomial
 
 from smclab.diagrams.robots.base import Plan, Robot
+from smclab.diagrams.scenario import BallKicks, RobotDefault
 from smclab.models.plants import make_nao_plant
 from smclab.models.terrain import Carpet
 from smclab.planning.nao.balance import BalancedReference, BalanceGains
@@ -16,8 +18,9 @@ from smclab.systems.actuators import PdServoGains
 from smclab.systems.controllers import RiseGains, TwistingGains
 from smclab.systems.disturbances import BallKick, FloatingBaseKick
 from smclab.systems.references import TrajectoryReference
+from smclab.systems.sampled import HOLDS
 
-__all__ = ["KICK", "Nao"]
+__all__ = ["KICK", "Nao", "NaoOptions"]
 
 #: The robot has fallen when the torso origin (0.315 m high when walking) drops below this (m)
 #: or the torso tilts more than FALL_TILT (rad) from upright.
@@ -47,6 +50,33 @@ def _sole(y_sign):
     return np.array([[x, y, -SOLE_DEPTH] for x in (-0.05, 0.10) for y in ys])
 
 
+@dataclasses.dataclass(frozen=True)
+class NaoOptions:
+    """What a scenario may change in the NAO's description: its walk and walking engine.
+
+    Attributes
+    ----------
+    walk : WalkParameters
+        The walk's plan.
+    balance : BalanceGains
+        The walking engine's feedback (torso attitude, CoM, footholds, swing-foot levelling).
+    feedback_period : float or None
+        The engine runs on its own cycle (s; the DCM's 10 ms), or at every read of the law
+        (``None``).
+    feedback_hold : str
+        Between the engine's instants (:data:`~smclab.systems.sampled.HOLDS`).
+    live_attitude : bool
+        With a ``feedback_period``: the torso-attitude terms at every read nonetheless.
+    """
+
+    walk: WalkParameters = WalkParameters()
+    balance: BalanceGains = BalanceGains(k_ankle=1.0, d_ankle=0.05, d_com=0.05, k_foot=0.5,
+                                         k_yaw=0.5, k_level=1.0)
+    feedback_period: typing.Optional[float] = 0.01
+    feedback_hold: str = "extrapolate"
+    live_attitude: bool = True
+
+
 class Nao(Robot):
     """NAO V5 on a seeded, slightly uneven carpet, joints behind position servos.
 
@@ -67,32 +97,13 @@ class Nao(Robot):
 
     name = "nao"
     description = "NAO V5 walking on a carpet, position servos (NAO paper, seed 001)"
+    paper_laws = ("pd", "tde")
     scenarios = ("straight", "right", "kicks")
     default_scenario = "straight"
     period = 0.01  # NAO DCM cycle, nao_v5.md "Motors"
     # Logged at the DCM cycle whatever the law's period: a 1 ms law's walk is measured on the
     # same samples as the stock servo's, and its Python ZMP/CoP loggers run 10 times less.
     log_period = 0.01
-    # The walking engine's feedback runs at every sample of the law (None), or at a cycle of
-    # its own (0.01: the DCM's), how it goes between the instants set by feedback_hold
-    # (systems/sampled.py HOLDS) and feedback_live_attitude (the torso-attitude terms at every
-    # sample nonetheless, in C++). Measured at s17 on the 2 ms TDE variant (experiments/
-    # nao_tde.py STIFF, 15 runs, medians per scenario): every sample ZMP RMS 28-34 mm, CoP
-    # inside 84-89 %, stance tilt met 13/15; 0.01 held ("zero") 43-48 mm, 76-80 %, 10/15 (the
-    # hold's lag puts a 10.7 Hz oscillation in the engine's loop); "extrapolate" 37-41 mm;
-    # "ramp" worse (54-56 mm on seed 0); "extrapolate" with the attitude live 29-34 mm,
-    # 85-89 %, 13/15. Wall time per stock-PD walk (bench_nao.py, same run): 1.64 every
-    # sample, 1.37 held, 1.45 extrapolated with the attitude live; in process CPU time (the
-    # machine was shared) 1.71, 1.29 and 1.39, real-time factors 2.37, 3.14 and 2.92 beside
-    # the stock walk's 4.05. The default is the last: a faster law's walk as good as with the
-    # engine at every sample, in 0.81 of its time (still short of a real-time factor of 3);
-    # a 10 ms law walks bitwise alike with None and 0.01 held, and to round-off (1e-14 on
-    # every walk measure of the 15 stock-PD runs) with the attitude live.
-    feedback_period = 0.01
-    # Between the engine's instants (with a feedback_period): systems/sampled.py's HOLDS.
-    feedback_hold = "extrapolate"
-    # With a feedback_period: the torso-attitude terms at every read nonetheless (True).
-    feedback_live_attitude = True
     plant_time_step = 1e-3  # DESIGN section 6
     needs_discrete_plant = True  # the hip yaw-pitch coupler constraint
     default_duration = 14.0
@@ -111,27 +122,26 @@ class Nao(Robot):
     def kinematics_plant(self):
         return make_nao_plant(None, self.plant_time_step)
 
-    walk = WalkParameters()
-    #: The walking engine's feedback (planning/nao/balance.py), measured over carpet seeds
-    #: 0-4 in all three scenarios (experiments/nao_walk.py): without it the stock-PD walk
-    #: rocked on its sole edges (torso +-6-8 deg, ZMP 10 cm RMS from the plan). Footholds at
-    #: half the measured offset and yaw per step, half way to where it breaks: k_foot 1.0 set
-    #: the straight walk on seed 0 rocking (ZMP 54 mm RMS); 0.75 gained 1 mm there over 0.5;
-    #: k_yaw 1.0 doubled right seed 3's heading drift. The swing foot levelled on the torso's
-    #: measured tilt (k_level 1: turned back by all of it, the foot lands flat).
-    balance = BalanceGains(k_ankle=1.0, d_ankle=0.05, d_com=0.05, k_foot=0.5, k_yaw=0.5,
-                           k_level=1.0)
+    options_class = NaoOptions
+
+    def check_options(self, options):
+        if options.feedback_hold not in HOLDS:
+            raise ValueError(f"feedback_hold must be one of {', '.join(HOLDS)}, got "
+                             f"{options.feedback_hold!r}")
+        period = options.feedback_period
+        if period is not None and not (np.isfinite(period) and period > 0):
+            raise ValueError(f"feedback_period must be > 0 s or None, got {period!r}")
 
     def _reference(self, walk):
-        if not self.balance.active:
+        options = self.options
+        if not options.balance.active:
             return TrajectoryReference(walk.trajectory)
-        return BalancedReference(walk, self.balance, self.kinematics_plant(),
-                                 period=self.feedback_period,
-                                 hold=self.feedback_hold,
-                                 live_attitude=self.feedback_live_attitude)
+        return BalancedReference(walk, options.balance, self.kinematics_plant(),
+                                 period=options.feedback_period, hold=options.feedback_hold,
+                                 live_attitude=options.live_attitude)
 
     def plan(self, scenario, duration, terrain):
-        params = self.walk
+        params = self.options.walk
         # Plan on the carpet's mean height, so the feet land on average neither high nor low.
         walk = plan_walk(scenario, params, ground_height=terrain.max_height / 2)
         stance = np.column_stack([walk.swing != 1, walk.swing != 2]).astype(float)
@@ -153,7 +163,7 @@ class Nao(Robot):
                          "double_support": params.timing.double_support,
                          "com_height": walk.com_height,
                          "land_times": [s.land_time for s in walk.footsteps.steps]},
-                "balance": dataclasses.asdict(self.balance)})
+                "balance": dataclasses.asdict(self.options.balance)})
 
     def set_initial_state(self, plant, plant_context, plan, terrain):
         """Stand on the plan's first posture, soles just touching the carpet."""
@@ -182,15 +192,32 @@ class Nao(Robot):
         w, x, y, z = np.atleast_2d(plant_q)[:, :4].T
         return np.arctan2(2 * (w * z + x * y), 1 - 2 * (y**2 + z**2))
 
-    def add_disturbance(self, builder, plant, plan, *, scenario, percent, seed, model):
-        if scenario != "kicks":
-            if percent is not None:
-                raise ValueError("--disturbance for nao scales the ball's speed (percent) and "
-                                 "applies to the kicks scenario only")
-            return None, {"kick": None}, {}
-        kick = dict(KICK)
+    def disturbance_at(self, percent, plan_name, plan, model):
+        if plan_name != "kicks":
+            raise ValueError("a nao disturbance in percent scales the ball's speed and applies "
+                             "to the kicks scenario only")
+        kick = dict(KICK, times=list(KICK["times"]), point=list(KICK["point"]),
+                    direction=list(KICK["direction"]))
         if percent is not None:
             kick["speed"] = KICK["speed"] * percent / 100.0
+        return BallKicks(**kick)
+
+    def resolve_disturbance(self, disturbance, plan_name, plan, model):
+        if isinstance(disturbance, RobotDefault):
+            return (self.disturbance_at(None, plan_name, plan, model) if plan_name == "kicks"
+                    else None), None
+        return super().resolve_disturbance(disturbance, plan_name, plan, model)
+
+    def check_disturbance(self, disturbance, plan_name):
+        if disturbance is None:
+            return
+        if not isinstance(disturbance, BallKicks) or plan_name != "kicks":
+            raise ValueError("the nao's disturbance is the kicks scenario's BallKicks")
+
+    def add_disturbance(self, builder, plant, plan, disturbance, seed):
+        if disturbance is None:
+            return None, {"kick": None}, {}
+        kick = dataclasses.asdict(disturbance)
         hits = BallKick(
             plant.GetBodyByName(kick["body"]).index(), kick["point"], kick["direction"],
             kick["times"], ball_mass=kick["ball_mass"], speed=kick["speed"],

@@ -1,0 +1,83 @@
+"""A :class:`~smclab.diagrams.scenario.Scenario` checked and its defaults filled from its robot.
+
+Everything :func:`~smclab.diagrams.closed_loop.build_closed_loop` would hand to Drake is
+checked here first, so a bad value is a ``ValueError`` naming the field, never a Drake abort.
+The disturbance stays as given: it is made physical on the built plan
+(``Robot.resolve_disturbance``).
+"""
+
+import copy
+
+import numpy as np
+
+from smclab.diagrams import checks
+from smclab.diagrams.robots import get_robot
+from smclab.diagrams.scenario import (
+    PHYSICAL,
+    Percent,
+    RobotDefault,
+    Scenario,
+    gains_overrides,
+    gains_values,
+)
+from smclab.diagrams.stance import STANCE_SOURCES
+from smclab.models.plants import check_time_step
+from smclab.systems.controllers.registry import BACKENDS, get_law
+
+__all__ = ["resolve", "robot_of"]
+
+
+def robot_of(scenario):
+    """The robot description of ``scenario``: its registered robot with its options."""
+    return get_robot(scenario.robot).with_options(scenario.options)
+
+
+def resolve(scenario):
+    """``(robot, law, gains, resolved)`` of ``scenario``: the robot with its options, the
+    registry's law, its full gains and a copy of ``scenario`` with every robot default filled
+    in (law, plan, options, gains, duration, periods, stance source).
+
+    Raises
+    ------
+    ValueError
+        Naming the field: an unknown robot, law or plan, a bad gain, seed, duration, period,
+        back-end, stance source, mass error or disturbance.
+    """
+    if not isinstance(scenario, Scenario):
+        raise ValueError(f"build_closed_loop takes a Scenario (smclab.diagrams.scenario; "
+                         f"make_scenario builds one from keywords), got "
+                         f"{type(scenario).__name__}")
+    robot = robot_of(scenario)
+    out = copy.deepcopy(scenario)
+    out.options = robot.options
+    spec = get_law(scenario.law or robot.paper_laws[0])
+    out.law = spec.name
+    out.plan = robot.check_scenario(scenario.plan or None) or ""
+    gains = robot.gains(spec.name, gains_values(scenario.gains))
+    out.gains = gains_overrides(gains)
+    out.seed = checks.check_seed(scenario.seed)
+    out.duration = checks.check_duration(robot, scenario.duration)
+    out.period = (robot.period if scenario.period is None
+                  else checks.check_period(scenario.period, out.duration))
+    if scenario.log_period is None:
+        out.log_period = out.period if robot.log_period is None else robot.log_period
+    else:
+        out.log_period = checks.check_period(scenario.log_period, out.duration)
+    out.plant_time_step = (robot.plant_time_step if scenario.plant_time_step is None
+                           else check_time_step(scenario.plant_time_step, "plant_time_step",
+                                                discrete=robot.needs_discrete_plant))
+    if scenario.backend:
+        checks.check_choice("backend", scenario.backend, BACKENDS)
+    out.stance_source = (checks.check_choice("stance_source", scenario.stance_source,
+                                             STANCE_SOURCES) if scenario.stance_source
+                         else robot.stance_source(out.plan or None))
+    out.model_mass_error = checks.check_mass_error(scenario.model_mass_error)
+    disturbance = scenario.disturbance
+    if isinstance(disturbance, Percent):
+        checks.check_level(disturbance.percent)
+    elif not (disturbance is None or isinstance(disturbance, (RobotDefault, *PHYSICAL))):
+        raise ValueError(f"disturbance must be RobotDefault, Percent, SineTorque, "
+                         f"MultiSineTorque, BallKicks or None, got {type(disturbance).__name__}")
+    if not isinstance(out.log_balance, (bool, np.bool_)):
+        raise ValueError(f"log_balance must be true or false, got {out.log_balance!r}")
+    return robot, spec, gains, out

@@ -1,0 +1,116 @@
+"""Frozen dataclasses read and written with ``pydrake.common.yaml``'s typed loader.
+
+Drake's ``yaml_load_typed`` fills a schema by setting attributes, which a frozen dataclass
+refuses. :func:`load_typed` and :func:`dump_typed` go through a mutable twin of the schema
+(the same fields, nested frozen dataclasses twinned too), so our frozen parameter classes
+(``WalkParameters``, ``BalanceGains``, ...) are read from YAML as themselves, unknown keys and
+wrong types refused by Drake's loader.
+"""
+
+import dataclasses
+import functools
+import typing
+
+from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
+
+__all__ = ["dump_typed", "load_typed", "to_twin"]
+
+
+@functools.cache
+def _twin(schema):
+    """The mutable dataclass with ``schema``'s fields (nested dataclasses twinned)."""
+    if not (dataclasses.is_dataclass(schema) and schema.__dataclass_params__.frozen):
+        return schema
+    hints = typing.get_type_hints(schema)
+    fields = []
+    for field in dataclasses.fields(schema):
+        kind = _twin_type(hints[field.name])
+        if field.default is not dataclasses.MISSING:
+            default = dataclasses.field(default_factory=functools.partial(
+                to_twin, field.default)) if dataclasses.is_dataclass(field.default) else \
+                dataclasses.field(default=field.default)
+        elif field.default_factory is not dataclasses.MISSING:
+            default = dataclasses.field(default_factory=functools.partial(
+                _twin_of_factory, field.default_factory))
+        else:
+            default = dataclasses.field()
+        fields.append((field.name, kind, default))
+    return dataclasses.make_dataclass(schema.__name__, fields)
+
+
+def _twin_of_factory(factory):
+    return to_twin(factory())
+
+
+def _twin_type(kind):
+    origin = typing.get_origin(kind)
+    if origin is None:
+        return _twin(kind) if dataclasses.is_dataclass(kind) else kind
+    args = tuple(_twin_type(a) for a in typing.get_args(kind))
+    if origin is typing.Union:
+        return typing.Union[args]
+    return origin[args] if origin in (list, dict) else kind
+
+
+def to_twin(value):
+    """``value`` (a frozen dataclass, or anything else) as its mutable twin."""
+    if not (dataclasses.is_dataclass(value) and type(value).__dataclass_params__.frozen):
+        return value
+    twin = _twin(type(value))
+    return twin(**{f.name: _convert(getattr(value, f.name), to_twin)
+                   for f in dataclasses.fields(value)})
+
+
+def _from_twin(value, schema):
+    if not dataclasses.is_dataclass(schema):
+        return value
+    hints = typing.get_type_hints(schema)
+    out = {}
+    for field in dataclasses.fields(schema):
+        item = getattr(value, field.name)
+        kind = _dataclass_in(hints[field.name])
+        if kind is not None and item is not None:
+            item = _from_twin(item, kind)
+        out[field.name] = item
+    return schema(**out)
+
+
+def _dataclass_in(kind):
+    """The dataclass ``kind`` is, or is ``Optional`` of; else ``None``."""
+    if dataclasses.is_dataclass(kind):
+        return kind
+    if typing.get_origin(kind) is typing.Union:
+        inner = [a for a in typing.get_args(kind) if a is not type(None)]
+        if len(inner) == 1 and dataclasses.is_dataclass(inner[0]):
+            return inner[0]
+    return None
+
+
+def _convert(item, convert):
+    if isinstance(item, list):
+        return [convert(x) for x in item]
+    if isinstance(item, dict):
+        return {k: convert(x) for k, x in item.items()}
+    return convert(item)
+
+
+def load_typed(schema, data, defaults=None):
+    """``data`` (YAML text) read as ``schema`` on top of ``defaults`` (a ``schema`` instance).
+
+    Raises
+    ------
+    ValueError
+        For an unknown key or a value of the wrong type (Drake's message).
+    """
+    twin = _twin(schema)
+    try:
+        loaded = yaml_load_typed(schema=twin, data=data,
+                                 defaults=None if defaults is None else to_twin(defaults))
+    except (RuntimeError, ValueError, TypeError) as error:
+        raise ValueError(str(error).splitlines()[0]) from None
+    return _from_twin(loaded, schema) if twin is not schema else loaded
+
+
+def dump_typed(value, child_name=None):
+    """YAML text of ``value`` (a dataclass instance, frozen or not)."""
+    return yaml_dump_typed(to_twin(value), child_name=child_name)
