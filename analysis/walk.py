@@ -2,7 +2,8 @@
 
 Everything here re-measures a saved walk from its ``run.npz``: the plant's full state
 (``plant_q``), the measured foot contacts, the ZMP and CoP and the plan's stance. Foot poses
-come from forward kinematics of the robot's own plant (``metadata["setup"]`` names it).
+come from forward kinematics of the robot the run describes: its scenario
+(``metadata["scenario_file"]``) names it and holds its options.
 """
 
 import functools
@@ -10,27 +11,39 @@ import functools
 import numpy as np
 
 from smclab.diagrams.robots import get_robot
+from smclab.diagrams.scenario import scenario_from_text
 from smclab.systems.support import planar_margin, stability_margin, support_polygon
 
-__all__ = ["cop_in_sole_share", "distance", "foot_poses", "heading_drift", "steps",
+__all__ = ["cop_in_sole_share", "result_robot", "distance", "foot_poses", "heading_drift", "steps",
            "touchdowns", "walk_measures", "zmp_cop_gap", "zmp_margin"]
 
 
-@functools.cache
-def _kinematics(robot):
-    """The robot description's kinematics plant, parsed once (every measure reads it)."""
-    return robot.kinematics_plant()
+@functools.lru_cache(maxsize=8)
+def _described(name, scenario_text):
+    """The robot ``name`` as the scenario ``scenario_text`` describes it (``""``: its
+    defaults) and its kinematics plant, parsed once per description."""
+    robot = get_robot(name)
+    if scenario_text:
+        robot = robot.with_options(scenario_from_text(scenario_text).options)
+    return robot, robot.kinematics_plant()
+
+
+def result_robot(result):
+    """``(robot, kinematics plant)`` of the description ``result`` ran on: rebuilt from the
+    result's scenario (``metadata["scenario_file"]``), options included."""
+    return _described(result.metadata["setup"], result.metadata.get("scenario_file") or "")
 
 
 def _robot(result):
     if result.plant_q is None or not result.feet:
         raise ValueError("a walker's measures need plant_q and feet in the result")
-    return get_robot(result.metadata["setup"])
+    return result_robot(result)[0]
 
 
 def foot_poses(result, rows=None):
     """World poses of each foot, ``{foot: (R (N, 3, 3), p (N, 3))}`` at ``rows``."""
-    plant = _kinematics(_robot(result))
+    _robot(result)
+    plant = result_robot(result)[1]
     context = plant.CreateDefaultContext()
     rows = np.arange(result.time.size) if rows is None else np.asarray(rows, int)
     bodies = [plant.GetBodyByName(f) for f in result.feet]

@@ -27,10 +27,10 @@ import numpy as np
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import MatrixGain, TrajectorySource
 
-from smclab.diagrams.resolve import resolve
-from smclab.diagrams.scenario import dump_scenario
 from smclab.diagrams.logs import LogLayout
 from smclab.diagrams.loop_logs import add_balance_logs, log_reference
+from smclab.diagrams.resolve import resolve
+from smclab.diagrams.scenario import dump_scenario
 from smclab.diagrams.stance import add_contact_gated_stance
 from smclab.diagrams.transmission import add_servo, add_transformer
 from smclab.systems.controllers.registry import choose_backend
@@ -152,7 +152,7 @@ def build_closed_loop(scenario, *, meshcat=None):
     logs.add("plant_state", state)
     log_reference(builder, logs, reference)
     logs.add("control", control)
-    disturbance, percent = robot.resolve_disturbance(resolved.disturbance, plan_name, plan,
+    disturbance, _ = robot.resolve_disturbance(resolved.disturbance, plan_name, plan,
                                                      exact_model)
     resolved.disturbance = disturbance
     disturbance_port, disturbance_meta, fast = robot.add_disturbance(
@@ -179,7 +179,7 @@ def build_closed_loop(scenario, *, meshcat=None):
         "controller_period": period, "log_period": logs.period, "plant_time_step": time_step,
         "seed": int(seed), "transmission": ("torque" if robot.servo is None else "servo"
                                             if servo_law else "servo via torque-to-position"),
-        "disturbance_percent": percent, "backend": backend, **disturbance_meta,
+        "backend": backend, **disturbance_meta,
         "model_mass_error": resolved.model_mass_error if model is not None else None,
         "stance_source": stance_source,
         **plan.metadata,

@@ -10,10 +10,18 @@ import sys
 import warnings
 from pathlib import Path
 
-from smclab.analysis.io import atomic_folder, prepare_set, write_json
-from smclab.diagrams import SimulationDiverged, build_closed_loop, get_robot, simulate
+from smclab.analysis.io import atomic_folder, prepare_set, write_json, write_text
+from smclab.diagrams import (
+    SimulationDiverged,
+    build_closed_loop,
+    get_robot,
+    load_scenario,
+    make_scenario,
+    simulate,
+)
+from smclab.diagrams.scenario import Percent, gains_overrides, scenario_from_text
 from smclab.experiments.setups import available_setups, get_setup
-from smclab.systems.controllers.registry import LAWS, get_law
+from smclab.systems.controllers.registry import LAWS
 
 __all__ = ["main"]
 
@@ -69,22 +77,39 @@ def build_parser():
 
     sub.add_parser("list", help="list setups, their controllers and scenarios")
 
-    run = sub.add_parser("run", help="simulate one setup with one controller")
-    run.add_argument("setup")
-    run.add_argument("--controller")
-    run.add_argument("--scenario")
-    run.add_argument("--duration", type=_number("--duration"))
-    run.add_argument("--gain", action="append", metavar="NAME=VALUE", default=[])
+    run = sub.add_parser(
+        "run", help="simulate one scenario: a robot and a law, or a scenario file",
+        description="Simulate one run. SETUP is a robot's name (smclab list) or a scenario "
+                    "YAML file (such as a result's scenario.yaml); the options below override "
+                    "its fields.")
+    run.add_argument("setup", metavar="SETUP|FILE.yaml")
+    run.add_argument("--controller", metavar="LAW",
+                     help="the law (default: the first of the robot's paper)")
+    run.add_argument("--scenario", metavar="PLAN",
+                     help="the robot's plan (nao: straight, right, kicks; exo: huang)")
+    run.add_argument("--duration", type=_number("--duration"), metavar="S",
+                     help="simulated seconds (default: the robot's)")
+    run.add_argument("--gain", action="append", metavar="NAME=VALUE", default=[],
+                     help="override one gain of the law, in its own unit (N m/rad, 1/s, ...); "
+                          "repeat for more")
     run.add_argument("--disturbance", type=_number("--disturbance", minimum=0.0, strict=False),
-                     metavar="PERCENT")
-    run.add_argument("--seed", type=_number("--seed", int, 0, strict=False), default=0)
+                     metavar="PERCENT",
+                     help="the disturbance in percent of the robot's paper scale (arm: of the "
+                          "paper's tau_d, 100 by default; exo: of each joint's peak nominal "
+                          "torque, 0 by default; nao: of the ball's 1.5 m/s, kicks only)")
+    run.add_argument("--seed", type=_number("--seed", int, 0, strict=False),
+                     help="seeds the disturbance and the terrain (default 0)")
     run.add_argument("--backend", choices=("cpp", "python"),
                      help="how the law runs (default: cpp where the law allows it)")
-    run.add_argument("--out", type=Path)
+    run.add_argument("--set", action="append", metavar="FIELD=YAML", default=[],
+                     help="override any scenario field with a YAML value, e.g. period=0.002 "
+                          "(s) or options={feedback_period: null}")
+    run.add_argument("--out", type=Path, metavar="DIR",
+                     help="result folder (default results/SETUP-LAW[-PLAN])")
     run.add_argument("--meshcat", action="store_true",
                      help="draw the run live in Meshcat (at most real time) and write replay.html "
                           "beside run.npz")
-    run.add_argument("--quiet", action="store_true")
+    run.add_argument("--quiet", action="store_true", help="print nothing but errors")
 
     tune = sub.add_parser("tune", help="tune a controller's gains with PSO or Harmony Search")
     tune.add_argument("setup")
@@ -182,14 +207,33 @@ def _format_metrics(metrics):
     return "\n".join(parts)
 
 
+def run_scenario(args):
+    """The :class:`~smclab.diagrams.scenario.Scenario` of ``smclab run``'s arguments."""
+    source = Path(args.setup)
+    if source.suffix in (".yaml", ".yml") or source.is_file():
+        scenario = load_scenario(source)
+    else:
+        scenario = make_scenario(_resolve_choice("setup", args.setup, available_setups(), None))
+    changes = {"law": args.controller, "plan": args.scenario, "duration": args.duration,
+               "seed": args.seed, "backend": args.backend}
+    scenario = scenario.replace(**{k: v for k, v in changes.items() if v is not None})
+    if changes["law"] is not None and not args.gain:
+        scenario = scenario.replace(gains={})  # another law: the robot's gains for it
+    if args.gain:
+        scenario = scenario.replace(gains=scenario.gains | gains_overrides(
+            parse_gain_overrides(args.gain)))
+    if args.disturbance is not None:
+        scenario = scenario.replace(disturbance=Percent(args.disturbance))
+    for item in args.set:
+        name, sep, text = item.partition("=")
+        if not sep or not name:
+            raise UsageError(f"--set expects FIELD=YAML, got {item!r}")
+        scenario = scenario_from_text(f"{name}: {text}", scenario, where="--set")
+    return scenario
+
+
 def cmd_run(args):
-    robot = get_robot(_resolve_choice("setup", args.setup, available_setups(), None))
-    law = get_law(args.controller or get_setup(robot.name).paper_laws[0]).name
-    scenario = robot.check_scenario(args.scenario)  # ValueError names the valid ones
-    gains = robot.gains(law, parse_gain_overrides(args.gain))  # ValueError names a bad gain
-    duration = robot.default_duration if args.duration is None else args.duration
-    out = args.out or Path("results") / "-".join(x for x in (robot.name, law, scenario) if x)
-    disturbance = "default" if args.disturbance is None else args.disturbance
+    scenario = run_scenario(args)
     meshcat = None
     if args.meshcat:  # only asked for: without it nothing of Meshcat is started
         from smclab.diagrams.meshcat import new_meshcat, write_replay
@@ -197,21 +241,23 @@ def cmd_run(args):
         meshcat = new_meshcat()
         print(f"meshcat: {meshcat.web_url()}", flush=True)
     # Build first: every bad argument is refused before anything is written.
-    loop = build_closed_loop(robot, law, gains, scenario=scenario, duration=duration,
-                             disturbance=disturbance, seed=args.seed, backend=args.backend,
-                             meshcat=meshcat)
+    loop = build_closed_loop(scenario, meshcat=meshcat)
+    resolved = loop.scenario
+    out = args.out or Path("results") / "-".join(
+        x for x in (resolved.robot, resolved.law, resolved.plan) if x)
     prepare_set(out, "--out")  # an unwritable --out fails before simulating
     diverged = None
     try:
-        result = simulate(loop, duration, progress=None if not args.quiet else False,
+        result = simulate(loop, progress=None if not args.quiet else False,
                           realtime_rate=1.0 if meshcat is not None else 0.0)  # watchable live
     except SimulationDiverged as error:
         if error.result is None:
             raise
         diverged, result = error, error.result
-    setup = get_setup(robot.name)
+    setup = get_setup(resolved.robot)
     with atomic_folder(out) as stage:  # the whole set, or the old one, never a mix
         result.save(stage / "run.npz")
+        write_text(stage / "scenario.yaml", result.metadata["scenario_file"])
         metrics = _run_metrics(setup, result, diverged)
         write_json(stage / "metrics.json", metrics)
         figures = setup.plots(result, stage) if diverged is None else []
@@ -223,7 +269,7 @@ def cmd_run(args):
         return 1
     if not args.quiet:
         print(_format_metrics({k: v for k, v in metrics.items() if k != "diverged"}))
-        print(f"wrote {out / 'run.npz'}, {out / 'metrics.json'} and "
+        print(f"wrote {out / 'run.npz'}, {out / 'scenario.yaml'}, {out / 'metrics.json'} and "
               f"{', '.join(Path(f).name for f in figures)}")
     return 0
 

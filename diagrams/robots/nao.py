@@ -1,7 +1,6 @@
 """The NAO paper's humanoid (NAO V5, seed 001) as a robot description."""
 
 import dataclasses
-import typing
 
 import numpy as np
 from pydrake.math import RigidTransform
@@ -72,7 +71,7 @@ class NaoOptions:
     walk: WalkParameters = WalkParameters()
     balance: BalanceGains = BalanceGains(k_ankle=1.0, d_ankle=0.05, d_com=0.05, k_foot=0.5,
                                          k_yaw=0.5, k_level=1.0)
-    feedback_period: typing.Optional[float] = 0.01
+    feedback_period: float | None = 0.01
     feedback_hold: str = "extrapolate"
     live_attitude: bool = True
 
@@ -109,7 +108,12 @@ class Nao(Robot):
     default_duration = 14.0
     feet = ("l_ankle", "r_ankle")
     servo = PdServoGains()
-    min_step = 0.0175  # half the default step length
+
+    @property
+    def min_step(self):
+        """Touchdowns count as steps this far (m) from the foot's last foothold: half the
+        walk's step length."""
+        return self.options.walk.step_length / 2
     sole_corners = {"l_ankle": _sole(+1), "r_ankle": _sole(-1)}
     default_gains = {"pd": PdServoGains(),
                      "rise": RiseGains(ks=2.0, beta1=0.2, alpha1=10.0, alpha2=5.0),
