@@ -17,7 +17,7 @@ import time
 
 import numpy as np
 
-from smclab.diagrams import ROBOTS, SimulationDiverged, build_closed_loop, run
+from smclab.diagrams import SimulationDiverged, build_closed_loop, robot_names, run
 from smclab.systems.controllers.registry import LAWS
 
 
@@ -47,7 +47,7 @@ def gap(robot, law, duration):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=10.0)
-    parser.add_argument("--robots", nargs="+", default=list(ROBOTS))
+    parser.add_argument("--robots", nargs="+", default=robot_names())
     parser.add_argument("--laws", nargs="+", default=list(LAWS))
     args = parser.parse_args(argv)
     print(f"{args.duration:g} s per run; max over every logged sample")

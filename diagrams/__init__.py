@@ -6,9 +6,10 @@ does both.
 """
 
 from smclab.diagrams.closed_loop import ClosedLoop, build_closed_loop
-from smclab.diagrams.robots import ROBOTS, get_robot
+from smclab.diagrams.robots import get_robot, robot_names
 from smclab.diagrams.scenario import Scenario, dump_scenario, load_scenario, make_scenario
 from smclab.diagrams.simulate import SimulationDiverged, run, simulate
 
-__all__ = ["ROBOTS", "ClosedLoop", "Scenario", "SimulationDiverged", "build_closed_loop",
-           "dump_scenario", "get_robot", "load_scenario", "make_scenario", "run", "simulate"]
+__all__ = ["ClosedLoop", "Scenario", "SimulationDiverged", "build_closed_loop",
+           "dump_scenario", "get_robot", "load_scenario", "make_scenario", "robot_names", "run",
+           "simulate"]

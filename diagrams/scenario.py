@@ -19,7 +19,7 @@ from pathlib import Path
 
 from pydrake.common.yaml import yaml_dump, yaml_load_data, yaml_load_typed
 
-from smclab.diagrams.typed_yaml import dump_typed
+from smclab.diagrams.typed_yaml import as_lists, dump_typed
 
 __all__ = ["BACKENDS", "BallKicks", "MultiSineTorque", "Percent", "RobotDefault", "Scenario",
            "SineTorque", "dump_scenario", "load_scenario", "make_scenario", "scenario_from_text"]
@@ -213,6 +213,8 @@ def scenario_from_text(text, defaults=None, where="scenario"):
     _check_keys({k: v for k, v in data.items() if k != "options"}, _FileSchema, where)
     _check_finite(data, where)
     options = data.pop("options", None)
+    if "gains" in data:
+        data["gains"] = as_lists(data["gains"], f"{where}.gains")
     base = {f.name: getattr(defaults, f.name) for f in dataclasses.fields(_FileSchema)}
     try:
         loaded = yaml_load_typed(schema=_FileSchema, data=yaml_dump(data) if data else "{}",

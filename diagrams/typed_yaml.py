@@ -15,7 +15,7 @@ import typing
 
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
-__all__ = ["dump_typed", "load_typed", "to_twin"]
+__all__ = ["as_lists", "dump_typed", "load_typed", "to_twin"]
 
 _UNIONS = (typing.Union, types.UnionType)
 
@@ -118,3 +118,15 @@ def load_typed(schema, data, defaults=None):
 def dump_typed(value, child_name=None):
     """YAML text of ``value`` (a dataclass instance, frozen or not)."""
     return yaml_dump_typed(to_twin(value), child_name=child_name)
+
+
+def as_lists(values, where):
+    """A ``{name: number or list}`` mapping (as read from YAML) with every value a list, for
+    a ``dict[str, list[float]]`` field (a scalar gain may be written as a number)."""
+    if values is None:
+        return {}
+    if not isinstance(values, dict):
+        raise ValueError(f"{where} must be a mapping of names to numbers or lists, got "
+                         f"{values!r}")
+    return {name: value if isinstance(value, list) else [value]
+            for name, value in values.items()}

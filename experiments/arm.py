@@ -203,5 +203,5 @@ def reproduce_arm(out_dir, *, quick=False, progress=None):
     return "\n".join(lines)
 
 
-SETUP = Setup(name="arm", paper_laws=("rise", "twisting"), metrics=_metrics, plots=_plots,
+SETUP = Setup(name="arm", metrics=_metrics, plots=_plots,
               reproduce=reproduce_arm)

@@ -187,7 +187,7 @@ def cmd_list(args):
 
 
 def _mark(robot, law):
-    if law.name in get_setup(robot.name).paper_laws:
+    if law.name in robot.paper_laws:
         return "paper"
     if law.model == "required" and robot.nominal_model() is None:
         return "needs model"

@@ -134,6 +134,6 @@ def sliding_mode_section(out_dir, *, quick=False, progress=None):
             "names its command):", "", exo_tuned_table_markdown(tuned)]
 
 
-SETUP = Setup(name="exo", paper_laws=("pd", "smc", "astsmc"), metrics=walk_metrics,
+SETUP = Setup(name="exo", metrics=walk_metrics,
               plots=plot_walk,
               reproduce=reproduce_exo)

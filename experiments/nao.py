@@ -124,5 +124,5 @@ def reproduce_nao(out_dir, *, quick=False, progress=None):
     ])
 
 
-SETUP = Setup(name="nao", paper_laws=("pd", "tde"), metrics=_metrics, plots=_plots,
+SETUP = Setup(name="nao", metrics=_metrics, plots=_plots,
               reproduce=reproduce_nao)

@@ -10,7 +10,7 @@ import subprocess
 
 from smclab.analysis.io import write_text
 from smclab.diagrams import build_closed_loop
-from smclab.experiments.setups import available_setups, get_setup
+from smclab.experiments.setups import available_setups
 
 __all__ = ["diagram_svg", "diagrams_section", "render_svg"]
 
@@ -50,7 +50,7 @@ def diagrams_section(out_dir):
         lines.append("Graphviz's `dot` is not installed here, so no diagram was drawn.")
         return "\n".join(lines)
     for name in available_setups():
-        for law in dict.fromkeys((*get_setup(name).paper_laws, "rise")):
+        for law in dict.fromkeys((*get_robot(name).paper_laws, "rise")):
             loop = build_closed_loop(name, law, duration=1.0)
             file = diagram_svg(loop.diagram, folder / f"{name}-{law}.svg")
             lines += [f"### {name}, {law} ({loop.metadata['transmission']})", "",

@@ -6,23 +6,18 @@ modules are imported lazily, so ``smclab list`` stays fast.
 """
 
 import dataclasses
+import functools
 import importlib
+import importlib.util
 from collections.abc import Callable
 
 import numpy as np
 
 from smclab.analysis.metrics import compute_metrics
 from smclab.analysis.walk import walk_measures, zmp_cop_gap
+from smclab.diagrams.robots import get_robot, robot_names
 
-__all__ = ["SETUP_MODULES", "Setup", "available_setups", "get_setup", "run_metrics"]
-
-#: Setup name -> module defining ``SETUP``.
-SETUP_MODULES = {
-    "arm": "smclab.experiments.arm",
-    "exo": "smclab.experiments.exo",
-    "nao": "smclab.experiments.nao",
-}
-
+__all__ = ["Setup", "available_setups", "generic_setup", "get_setup", "run_metrics"]
 
 @dataclasses.dataclass(frozen=True)
 class Setup:
@@ -32,33 +27,49 @@ class Setup:
     ----------
     name : str
         The robot's name (``arm``, ``exo``, ``nao``).
-    paper_laws : tuple of str
-        The laws the paper compares (any registered law runs on the robot).
     metrics : callable
         ``metrics(result) -> dict`` for ``metrics.json``.
     plots : callable
         ``plots(result, out_dir) -> list of paths``.
-    reproduce : callable
+    reproduce : callable or None
         ``reproduce(out_dir, *, quick, progress) -> str``, the setup's report section.
     """
 
     name: str
-    paper_laws: tuple
     metrics: Callable
     plots: Callable
     reproduce: Callable
 
 
 def available_setups():
-    """Names of the setups, in registry order."""
-    return list(SETUP_MODULES)
+    """Names of the registered robots (:func:`~smclab.diagrams.robots.robot_names`)."""
+    return robot_names()
 
 
 def get_setup(name):
-    """The :class:`Setup` called ``name``; ``ValueError`` listing the valid ones."""
-    if name not in SETUP_MODULES:
-        raise ValueError(f"unknown setup {name!r}; valid: {', '.join(SETUP_MODULES)}")
-    return importlib.import_module(SETUP_MODULES[name]).SETUP
+    """The :class:`Setup` of robot ``name``: the ``SETUP`` of ``smclab.experiments.NAME``
+    when that module exists (a paper's own way of measuring), else :func:`generic_setup`;
+    ``ValueError`` for an unknown robot."""
+    get_robot(name)  # an unknown robot: ValueError listing the valid ones
+    module = f"smclab.experiments.{name}"
+    try:
+        found = importlib.util.find_spec(module) is not None
+    except ModuleNotFoundError:
+        found = False
+    if found:
+        setup = getattr(importlib.import_module(module), "SETUP", None)
+        if isinstance(setup, Setup):
+            return setup
+    return generic_setup(name)
+
+
+def generic_setup(name):
+    """The :class:`Setup` of a robot with no paper module: :func:`run_metrics` after its
+    first second, the run's standard figures, no report section of its own."""
+    from smclab.analysis.plots import plot_run
+
+    return Setup(name=name, metrics=functools.partial(run_metrics, t_start=1.0),
+                 plots=plot_run, reproduce=None)
 
 
 def run_metrics(result, t_start=0.0):

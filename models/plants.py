@@ -22,7 +22,8 @@ from pydrake.systems.framework import DiagramBuilder
 from smclab.models import configure_parser, model_url
 from smclab.models.terrain import add_carpet, add_flat_ground
 
-__all__ = ["check_time_step", "make_arm_plant", "make_exo_plant", "make_nao_plant",
+__all__ = ["check_time_step", "make_arm_plant", "make_exo_plant", "make_fixed_base_plant",
+           "make_nao_plant",
            "plant_config"]
 
 
@@ -66,8 +67,18 @@ def _new_plant(time_step, builder):
 def make_arm_plant(time_step=1e-3, builder=None):
     """``arm3.urdf`` with its base welded to the world (the arm paper's 3R arm)."""
     plant = _new_plant(time_step, builder)
-    configure_parser(Parser(plant)).AddModels(url=model_url("arm3.urdf"))
+    configure_parser(Parser(plant)).AddModels(url=model_url("arm/arm3.urdf"))
     plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("base"))
+    plant.Finalize()
+    return plant
+
+
+def make_fixed_base_plant(urdf, time_step=1e-3, builder=None):
+    """The URDF file ``urdf`` with its root link welded to the world (a fixed-base arm)."""
+    plant = _new_plant(time_step, builder)
+    (model,) = configure_parser(Parser(plant)).AddModels(str(urdf))
+    root = plant.get_body(plant.GetBodyIndices(model)[0])
+    plant.WeldFrames(plant.world_frame(), root.body_frame())
     plant.Finalize()
     return plant
 
@@ -88,7 +99,7 @@ def make_exo_plant(time_step=1e-3, builder=None, ground=True):
         raise ValueError("ground needs a builder (the scene graph holds its geometry); pass "
                          "builder= or ground=False")
     plant = _new_plant(time_step, builder)
-    configure_parser(Parser(plant)).AddModels(url=model_url("exo7.urdf"))
+    configure_parser(Parser(plant)).AddModels(url=model_url("exo/exo7.urdf"))
     if ground:
         add_flat_ground(plant)
     plant.Finalize()
@@ -118,7 +129,7 @@ def make_nao_plant(builder=None, time_step=1e-3, carpet=None):
     if builder is None and carpet is not None:
         raise ValueError("a carpet needs a builder (the scene graph holds its geometry)")
     plant = _new_plant(time_step, builder)
-    configure_parser(Parser(plant)).AddModels(url=model_url("nao_v5.urdf"))
+    configure_parser(Parser(plant)).AddModels(url=model_url("nao/nao_v5.urdf"))
     if carpet is not None:
         add_carpet(plant, carpet)
     # One motor drives both hip yaw-pitch joints (nao_v5.md): q_R = 1.0 q_L.

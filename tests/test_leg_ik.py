@@ -24,7 +24,7 @@ def test_ik_inverts_fk():
 
 def test_fk_matches_drake_exo7():
     plant = MultibodyPlant(0.0)
-    configure_parser(Parser(plant)).AddModels(url=model_url("exo7.urdf"))
+    configure_parser(Parser(plant)).AddModels(url=model_url("exo/exo7.urdf"))
     plant.Finalize()
     context = plant.CreateDefaultContext()
     rng = np.random.default_rng(2)

@@ -80,7 +80,7 @@ def paper_gravity(q):
 def arm():
     plant = MultibodyPlant(time_step=0.0)
     parser = configure_parser(Parser(plant))
-    parser.AddModels(url=model_url("arm3.urdf"))
+    parser.AddModels(url=model_url("arm/arm3.urdf"))
     plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("base"))
     plant.Finalize()
     return plant, plant.CreateDefaultContext()

@@ -14,7 +14,15 @@ from pydrake.common.yaml import yaml_dump
 from pydrake.multibody.tree import JacobianWrtVariable
 from pydrake.systems.primitives import MatrixGain
 
-from smclab.diagrams.scenario import BallKicks, MultiSineTorque, Percent, RobotDefault, SineTorque
+from smclab.diagrams.robots.data import RobotData
+from smclab.diagrams.scenario import (
+    BallKicks,
+    MultiSineTorque,
+    Percent,
+    RobotDefault,
+    SineTorque,
+    gains_values,
+)
 from smclab.diagrams.typed_yaml import load_typed
 from smclab.systems.controllers.registry import get_law
 from smclab.systems.controllers.tde_sliding_mode import servo_hold_inertia
@@ -118,7 +126,12 @@ class Robot:
 
     options_class = NoOptions
 
-    def __init__(self, options=None):
+    def __init__(self, options=None, *, name=None, data=None, folder=None):
+        if name is not None:
+            self.name = name
+        self.data = RobotData() if data is None else data
+        self.folder = folder
+        self._default_gains = None
         options = self.options_class() if options is None else options
         if not isinstance(options, self.options_class):
             raise ValueError(f"{self.name} options must be {self.options_class.__name__}, got "
@@ -133,7 +146,7 @@ class Robot:
         """This robot with ``options`` (``None``: the defaults): a new instance."""
         if options is None and self.options == self.options_class():
             return self
-        return type(self)(options)
+        return type(self)(options, name=self.name, data=self.data, folder=self.folder)
 
     def read_options(self, data, base=None, where="options"):
         """``Options`` from ``data`` (a mapping, as read from YAML) over ``base`` (default:
@@ -149,9 +162,6 @@ class Robot:
         return options
 
     name = ""
-    description = ""
-    #: The laws the robot's paper compares; the first is the default law.
-    paper_laws = ("pd",)
     scenarios = ()
     default_scenario = None
     period = 1e-3
@@ -169,7 +179,6 @@ class Robot:
     flat_ground = False
     servo = None
     default_disturbance = None
-    default_gains = {}
     max_duration = 600.0
     max_joint_speed = 100.0
     max_joint_torque = 1e4
@@ -343,6 +352,25 @@ class Robot:
         return data
 
     # -- shared ----------------------------------------------------------------------------------
+    @property
+    def description(self):
+        """One line for ``smclab list`` (``robot.yaml``'s ``summary``)."""
+        return self.data.summary
+
+    @property
+    def paper_laws(self):
+        """The laws the robot's paper compares; the first is the default law."""
+        return tuple(self.data.paper_laws)
+
+    @property
+    def default_gains(self):
+        """Law name -> this robot's default gains (``robot.yaml``'s ``gains``) for every law
+        it names; a law it does not name gets its gains class's defaults."""
+        if self._default_gains is None:
+            self._default_gains = {law: self.gains_class(law).coerce(gains_values(values))
+                                   for law, values in self.data.gains.items()}
+        return self._default_gains
+
     def gains(self, law_name, gains=None):
         """The gains of law ``law_name`` on this robot: its default here, with overrides.
 

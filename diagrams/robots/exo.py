@@ -10,14 +10,6 @@ from smclab.models.plants import make_exo_plant
 from smclab.planning.exo.gait import GaitParameters, plan_gait
 from smclab.planning.exo.leg_ik import EXO7_LEG
 from smclab.planning.exo.torso import TorsoTrajectory
-from smclab.systems.controllers import (
-    PdGains,
-    RiseGains,
-    SlidingModeGains,
-    SuperTwistingGains,
-    TdeSmcGains,
-    TwistingGains,
-)
 from smclab.systems.foot_contact import FootContact
 from smclab.systems.inverse_dynamics import NominalModel
 from smclab.systems.references import TrajectoryReference
@@ -101,39 +93,12 @@ class Exo(Robot):
     along the plan (0 % by default). It has fallen when the hip drops below 0.6 m or the trunk
     pitches past 0.8 rad.
 
-    Default gains. PD (with the nominal model's feed-forward): ``kp = 900, 900, 700`` and
-    ``kd = 60, 60, 35`` (hip, knee, ankle, both legs); the ankle's are lower because a swinging
-    foot has only ~0.034 kg m^2 about the ankle, and with a 1 ms hold a derivative gain near
-    ``2 I / T`` (68 N m s/rad) makes it ring at every touchdown. RISE and twisting are
-    model-free; their gains are scaled to the walker's torques (peak nominal hip and knee
-    torques near 100 N m) and picked from a short sweep (4 s walks, a handful of candidates,
-    kept the one that stayed up with the least chattering; not tuned further): RISE
-    ``ks = 50, beta1 = 5, alpha1 = 20, alpha2 = 5`` (``ks = 100`` or more tracked as well
-    but chattered at ~1.3e6 N m/s, ``ks = 300`` fell at 3.8 s); twisting ``c1 = 60, c2 = 30``
-    N m. SMC and ASTSMC take the nominal model at ``a_d`` (``model_damping = 0``; the printed
-    ``M lam de/dt`` term falls, see ``SlidingModeGains``). SMC: ``lam = 15``, ``K = 300, 300,
-    175 N m``, ``phi = 5 rad/s``: inside the layer the PD's ``kd`` and ``kp``; with ``K = 120,
-    120, 70`` and ``phi = 2`` (the same slopes, a narrower layer) it fell at 7.2 s of a 10 s
-    walk. ASTSMC: ``a0 = 60``, ``eps = 1``, ``w1 = 10``, ``mu = 0.5, 0.5, 1.0 rad/s`` (hip,
-    knee, ankle), floor ``a_m = 50`` (class defaults otherwise), from a sweep of a dozen 3-10 s
-    walks: with ``mu = 0.05`` or ``w1 = 200`` the 1 ms sampling chatter of the light ankles
-    keeps ``|S| > mu`` and ``A`` climbs (MRSE 0.11 rad at 3 s); with the class's floor
-    ``a_m = 2`` the hips' ``A`` sinks to ~30 and the walk falls near 6 s; ``eps = 2`` fell at
-    6.4 s. TDE (no model; the class's NAO-paper defaults fall at 2.0 s): the rules of
-    :mod:`smclab.experiments.exo_tde`, to three significant figures: ``Abar_i = 0.5 A_i``
-    (``A_i`` = 0.602, 0.162, 0.0279 kg m^2 left hip, knee, ankle; 0.604, 0.178, 0.0320 right),
-    the alternative pairing, ``beta_i`` telescoping into the PD's ``kp`` and ``K2_i`` meeting
-    eq. 12 at the PD walk's 95th-percentile torque step per tick (the ankles' capped at the
-    class's bound, 50). 10 s flat walks: RMS 0.014 rad at 0 %, 0.016 rad at 30 % (seed 0; of
-    seeds 1-4 at 30 %, 1 and 2 fall at 7.6 and 7.1 s); on the Huang gait it falls (8.8 s at 0 %,
-    5.4 s at 30 %), as the untuned SMC does.
+    Default gains per law: ``models/exo/robot.yaml``.
     """
 
     name = "exo"
     #: Default (None): the flat-footed, crouched gait; "huang": :data:`HUANG_GAIT`.
     scenarios = ("huang",)
-    description = "7-link exoskeleton walker, Huang gait, ZMP/CoP (exo paper, seed 000)"
-    paper_laws = ("pd", "smc", "astsmc")
     period = 1e-3
     plant_time_step = 1e-3
     default_duration = 10.0
@@ -145,19 +110,6 @@ class Exo(Robot):
     sole_corners = {foot: np.array([[-EXO7_LEG.heel, 0.0, -EXO7_LEG.ankle_height],
                                     [EXO7_LEG.toe, 0.0, -EXO7_LEG.ankle_height]])
                     for foot in FEET}
-    default_gains = {
-        "pd": PdGains(kp=np.array([900.0, 900.0, 700.0] * 2),
-                      kd=np.array([60.0, 60.0, 35.0] * 2)),
-        "rise": RiseGains(ks=50.0, beta1=5.0, alpha1=20.0, alpha2=5.0),
-        "twisting": TwistingGains(c1=60.0, c2=30.0),
-        "smc": SlidingModeGains(lam=15.0, k=np.array([300.0, 300.0, 175.0] * 2), phi=5.0,
-                                model_damping=0.0),
-        "astsmc": SuperTwistingGains(a0=60.0, eps=1.0, w1=10.0, a_m=50.0,
-                                     mu=np.array([0.5, 0.5, 1.0] * 2), model_damping=0.0),
-        "tde": TdeSmcGains(beta=np.array([2.99, 11.1, 50.1, 2.98, 10.1, 43.8]),
-                           k2=np.array([3.82, 12.9, 50.0, 4.23, 13.9, 50.0]),
-                           abar_model=0.5, current_acceleration=1.0),
-    }
 
     options_class = ExoOptions
 

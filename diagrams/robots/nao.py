@@ -14,7 +14,6 @@ from smclab.planning.nao.balance import BalancedReference, BalanceGains
 from smclab.planning.nao.ik import LEG_JOINTS
 from smclab.planning.nao.walk import WalkParameters, plan_walk
 from smclab.systems.actuators import PdServoGains
-from smclab.systems.controllers import RiseGains, TwistingGains
 from smclab.systems.disturbances import BallKick, FloatingBaseKick
 from smclab.systems.references import TrajectoryReference
 from smclab.systems.sampled import HOLDS
@@ -87,16 +86,11 @@ class Nao(Robot):
     as a percentage of :data:`KICK`'s (kicks only). Scenarios ``straight``, ``right`` (side
     steps), ``kicks`` (straight, hit by a ball at 4 s and 10 s).
 
-    Default gains: the servo's (``PdServoGains``) for the PD. RISE and twisting see joints
-    with 3 N m effort limits; their gains come from a short sweep (4 s straight walks, a
-    handful of candidates, the first that stayed up; not tuned further): RISE
-    ``ks = 2, beta1 = 0.2, alpha1 = 10, alpha2 = 5`` (``ks = 5`` fell at 1.5 s, ``ks = 1`` at
-    3.8 s); twisting ``c1 = 2, c2 = 1`` N m (``c1 = 1`` fell at 2.1 s).
+    Default gains per law: ``models/nao/robot.yaml`` (the PD: the servo's
+    ``PdServoGains``).
     """
 
     name = "nao"
-    description = "NAO V5 walking on a carpet, position servos (NAO paper, seed 001)"
-    paper_laws = ("pd", "tde")
     scenarios = ("straight", "right", "kicks")
     default_scenario = "straight"
     period = 0.01  # NAO DCM cycle, nao_v5.md "Motors"
@@ -115,9 +109,6 @@ class Nao(Robot):
         walk's step length."""
         return self.options.walk.step_length / 2
     sole_corners = {"l_ankle": _sole(+1), "r_ankle": _sole(-1)}
-    default_gains = {"pd": PdServoGains(),
-                     "rise": RiseGains(ks=2.0, beta1=0.2, alpha1=10.0, alpha2=5.0),
-                     "twisting": TwistingGains(c1=2.0, c2=1.0)}
 
     def add_plant(self, builder, scenario, seed, time_step):
         carpet = Carpet(seed=seed)

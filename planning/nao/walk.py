@@ -187,7 +187,7 @@ class _ComModel:
 
     def __init__(self):
         self.plant = MultibodyPlant(0.0)
-        configure_parser(Parser(self.plant)).AddModels(url=model_url("nao_v5.urdf"))
+        configure_parser(Parser(self.plant)).AddModels(url=model_url("nao/nao_v5.urdf"))
         self.plant.Finalize()
         self.context = self.plant.CreateDefaultContext()
         self.joints = [self.plant.GetJointByName(name) for name in LEG_JOINTS]

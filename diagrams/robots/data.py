@@ -1,0 +1,95 @@
+"""A robot's data: its folder's ``robot.yaml``, read as :class:`RobotData`.
+
+Every robot is one folder (``models/NAME/`` for smclab's own): its URDF, and ``robot.yaml``
+with the Python description that drives it (``"module:Class"``; none for a robot described by
+data alone, :class:`~smclab.diagrams.robots.data_robot.DataRobot`), the laws of its paper, its
+default gains per law and, for a data robot, its periods, reference and tuning cost.
+"""
+
+import dataclasses
+from pathlib import Path
+
+from pydrake.common.yaml import yaml_dump, yaml_load_data
+
+from smclab.diagrams.typed_yaml import as_lists, load_typed
+
+__all__ = ["DATA_FILE", "JointSines", "RobotData", "TuningData", "read_robot_data"]
+
+DATA_FILE = "robot.yaml"
+
+
+@dataclasses.dataclass(frozen=True)
+class JointSines:
+    """``q_d,i(t) = offset_i + amplitude_i sin(frequency_i t + phase_i)`` (rad, rad/s)."""
+
+    amplitude: list[float] = dataclasses.field(default_factory=list)
+    frequency: list[float] = dataclasses.field(default_factory=list)
+    phase: list[float] = dataclasses.field(default_factory=list)
+    offset: list[float] = dataclasses.field(default_factory=list)
+
+
+@dataclasses.dataclass(frozen=True)
+class TuningData:
+    """How ``smclab tune`` scores a run of the robot: ``cost`` (``mrse``: the mean tracking
+    error norm over the samples from ``t_start`` s; ``eq6``: the exo paper's eq. 6; ``walk``:
+    a walker's tracking cost, ``inf`` on a fall) over ``duration`` s."""
+
+    cost: str = "mrse"
+    duration: float = 10.0
+    t_start: float = 0.0
+
+
+@dataclasses.dataclass(frozen=True)
+class RobotData:
+    """The content of a robot folder's ``robot.yaml``.
+
+    Attributes
+    ----------
+    description : str
+        ``"module:Class"`` of the robot's Python description; ``""``: a data robot.
+    summary : str
+        One line for ``smclab list``.
+    paper_laws : list of str
+        The laws its paper compares; the first is the default law.
+    gains : dict
+        Law name -> ``{gain: [value, ...]}``, over the law's gains class defaults.
+    urdf : str
+        Data robots: the URDF, relative to the folder (its first link welded to the world).
+    period, plant_time_step, duration : float
+        Data robots: the law's period, the plant's step and a run's default length (s).
+    reference : JointSines
+        Data robots: the joint reference.
+    initial_positions : list of float
+        Data robots: ``q(0)`` (rad; ``v(0) = 0``); empty: the reference's ``q_d(0)``.
+    tuning : TuningData
+        The tuning cost.
+    """
+
+    description: str = ""
+    summary: str = ""
+    paper_laws: list[str] = dataclasses.field(default_factory=lambda: ["pd"])
+    gains: dict[str, dict[str, list[float]]] = dataclasses.field(default_factory=dict)
+    urdf: str = ""
+    period: float = 1e-3
+    plant_time_step: float = 1e-3
+    duration: float = 10.0
+    reference: JointSines = dataclasses.field(default_factory=JointSines)
+    initial_positions: list[float] = dataclasses.field(default_factory=list)
+    tuning: TuningData = dataclasses.field(default_factory=TuningData)
+
+
+def read_robot_data(folder):
+    """The :class:`RobotData` of robot folder ``folder``; ``ValueError`` naming the file."""
+    path = Path(folder) / DATA_FILE
+    try:
+        text = path.read_text()
+    except OSError as error:
+        raise ValueError(f"robot data {path} cannot be read: {error.strerror}") from None
+    try:
+        raw = yaml_load_data(text) or {}
+        if isinstance(raw, dict) and isinstance(raw.get("gains"), dict):
+            raw["gains"] = {law: as_lists(values, f"{path}: gains.{law}")
+                            for law, values in raw["gains"].items()}
+        return load_typed(RobotData, yaml_dump(raw))
+    except ValueError as error:
+        raise ValueError(f"{path}: {error}") from None

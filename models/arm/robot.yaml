@@ -1,0 +1,19 @@
+# The arm paper's 3-DOF planar manipulator (seed 002): arm3.urdf, base welded, direct torque.
+description: smclab.diagrams.robots.arm:Arm
+summary: 3-DOF planar arm (arm paper, seed 002)
+paper_laws: [rise, twisting]
+# Default gains per law, over each gains class's defaults. RISE and twisting: the paper's
+# (Tables 3-4; RISE's alpha1, which the paper does not give, is RiseGains' default).
+gains:
+  # On top of the fixed-base model's feed-forward: damping ratios 0.5-3 over the joints'
+  # inertias (0.1-4.2 kg m^2); kd T / M <= 0.2 keeps the 1 ms sampled derivative stable.
+  pd: {kp: 100.0, kd: 20.0}
+  # Inside the layer the sampled loop is S+ = (I - T M^-1 K / phi) S, lambda_max(M^-1) =
+  # 75.6 at q = 0: phi = 2 keeps its extreme eigenvalue at 1 - 1.13 (stable).
+  smc: {phi: 2.0}
+  # A sampled super-twisting settles into a 2-cycle of |S| ~ (T A lambda_max / 2)^2, 0.036 at
+  # A = 5: inside mu, so the adaptive gain stops growing.
+  astsmc: {a0: 5.0, mu: 0.2}
+  # The model Abar with the acceleration the held torque itself produced: the coupled arm's
+  # estimate loop stays inside its stability bound.
+  tde: {abar_model: 0.5, current_acceleration: 1.0}

@@ -1,0 +1,38 @@
+# The exo paper's 7-link lower-limb exoskeleton walker (seed 000): exo7.urdf on flat ground.
+description: smclab.diagrams.robots.exo:Exo
+summary: 7-link exoskeleton walker, Huang gait, ZMP/CoP (exo paper, seed 000)
+paper_laws: [pd, smc, astsmc]
+# Default gains per law, over each gains class's defaults; joints hip, knee, ankle, both legs.
+gains:
+  # With the nominal model's feed-forward. The ankles' gains are lower: a swinging foot has
+  # about 0.034 kg m^2 about the ankle, and with a 1 ms hold kd near 2 I / T rings.
+  pd:
+    kp: [900.0, 900.0, 700.0, 900.0, 900.0, 700.0]
+    kd: [60.0, 60.0, 35.0, 60.0, 60.0, 35.0]
+  # Model-free laws scaled to the walker's torques (peak nominal hip and knee torques near
+  # 100 N m).
+  rise: {ks: 50.0, beta1: 5.0, alpha1: 20.0, alpha2: 5.0}
+  twisting: {c1: 60.0, c2: 30.0}
+  # Inside the layer the PD's kd and kp (K / phi = kd, lam K / phi = kp); the model at a_d
+  # (model_damping 0): the printed M lam de/dt through the stance-constrained model falls.
+  smc:
+    k: [300.0, 300.0, 175.0, 300.0, 300.0, 175.0]
+    phi: 5.0
+    model_damping: 0.0
+  # mu above the 1 ms sampling chatter of the light ankles, so A does not climb; the floor
+  # a_m keeps the hips' gain up.
+  astsmc:
+    a0: 60.0
+    eps: 1.0
+    w1: 10.0
+    mu: [0.5, 0.5, 1.0, 0.5, 0.5, 1.0]
+    a_m: 50.0
+    model_damping: 0.0
+  # The rules of smclab.experiments.exo_tde to three significant figures: Abar = 0.5 A_i, the
+  # alternative pairing, beta telescoping into the PD's kp, K2 meeting eq. 12 at the PD walk's
+  # 95th-percentile torque step per tick (the ankles' capped at the class's bound, 50).
+  tde:
+    beta: [2.99, 11.1, 50.1, 2.98, 10.1, 43.8]
+    k2: [3.82, 12.9, 50.0, 4.23, 13.9, 50.0]
+    abar_model: 0.5
+    current_acceleration: 1.0

@@ -1,0 +1,10 @@
+# The NAO paper's humanoid (NAO V5, seed 001): nao_v5.urdf on a seeded carpet, joints behind
+# position servos (the PD law is the stock servo itself).
+description: smclab.diagrams.robots.nao:Nao
+summary: NAO V5 walking on a carpet, position servos (NAO paper, seed 001)
+paper_laws: [pd, tde]
+# Default gains per law, over each gains class's defaults (the PD: the servo's PdServoGains).
+gains:
+  # Model-free laws against the servos' 3 N m effort limits.
+  rise: {ks: 2.0, beta1: 0.2, alpha1: 10.0, alpha2: 5.0}
+  twisting: {c1: 2.0, c2: 1.0}
