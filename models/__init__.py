@@ -1,8 +1,9 @@
 """Robot models of smclab, addressed as ``package://smclab/<file>``.
 
-The URDFs are written from public facts (the papers' tables and ``shared/reference``). Use
-:func:`configure_parser` to register the package with a Drake ``Parser`` and :func:`model_url`
-to name a file in it.
+The URDFs are written from public facts (the papers' tables, Aldebaran's NAO V5 documentation
+and the ROS description that follows it, Winter's anthropometric table); each URDF's header
+names its sources. Use :func:`configure_parser` to register the package with a Drake
+``Parser`` and :func:`model_url` to name a file in it.
 """
 
 from pathlib import Path

@@ -1,6 +1,6 @@
 <?xml version="1.0"?>
 <!--
-  Planar 3R manipulator of the arm paper (seed 002, section 2, Table 1).
+  Planar 3R manipulator of the arm paper (section 2, Table 1).
 
   The arm moves in the world x-z plane, gravity along -z. Every joint axis is -y, so a positive
   joint angle turns the next link counter-clockwise as seen with x to the right and z up: q1 is

@@ -1,10 +1,10 @@
 <?xml version="1.0"?>
 <!--
   exo7: a 7-link sagittal walker (HAT/torso, two thighs, two shanks, two feet) for the exo paper
-  (seed 000, section 2): a person of body mass M = 70 kg and height H = 1.75 m wearing a lower-limb
+  (section 2): a person of body mass M = 70 kg and height H = 1.75 m wearing a lower-limb
   exoskeleton. Human segment numbers come from Winter, Biomechanics and Motor Control of Human
-  Movement, 4th ed. (2009), Table 4.1 (mass fraction, CoM fraction, radius of gyration) and
-  Fig. 4.1 (segment lengths as fractions of H), as listed in shared/reference/anthropometrics.md.
+  Movement, 4th ed. (2009), Table 4.1 (mass fraction, CoM fraction, radius of gyration, after
+  Dempster) and Fig. 4.1 (segment lengths as fractions of H, after Drillis and Contini).
   The exoskeleton frame adds its own documented masses per segment (the paper gives none; these
   are our design assumptions for an aluminium frame with hip, knee and ankle motors):
   HAT 8.0 kg, thigh 3.0 kg, shank 2.0 kg, foot 0.8 kg. Total mass 89.6 kg.

@@ -29,7 +29,7 @@ __all__ = ["check_time_step", "make_arm_plant", "make_exo_plant", "make_nao_plan
 def plant_config(time_step):
     """The ``MultibodyPlantConfig`` of every smclab plant: ``time_step`` s, SAP (lagged), point
     contact (every contact of ours is a sphere on a half space or a box; Drake's default
-    hydroelastic-with-fallback gives the same forces here, about 10 % slower)."""
+    hydroelastic-with-fallback gives the same forces here and costs more)."""
     return MultibodyPlantConfig(time_step=float(time_step),
                                 discrete_contact_approximation="lagged", contact_model="point")
 
@@ -121,7 +121,7 @@ def make_nao_plant(builder=None, time_step=1e-3, carpet=None):
     configure_parser(Parser(plant)).AddModels(url=model_url("nao_v5.urdf"))
     if carpet is not None:
         add_carpet(plant, carpet)
-    # One motor drives both hip yaw-pitch joints (nao_v5.md): q_R = 1.0 q_L.
+    # One motor drives both hip yaw-pitch joints (Aldebaran's NAO V5 documentation): q_R = q_L.
     plant.AddCouplerConstraint(plant.GetJointByName("RHipYawPitch"),
                                plant.GetJointByName("LHipYawPitch"), 1.0, 0.0)
     plant.Finalize()

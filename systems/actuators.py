@@ -1,5 +1,4 @@
-"""The NAO joint position servo and its inverse (DESIGN section 3; NAO paper eqs. 16-17, signs
-corrected).
+"""The NAO joint position servo and its inverse (NAO paper eqs. 16-17, signs corrected).
 
 ``tau = sat(Kp (q_cmd - q) - Kd v, tau_max)`` per joint, evaluated at the plant rate, and the
 torque-to-position transformer ``q_cmd = q + Kp^-1 (tau_M + Kd v)`` that lets a torque law drive
@@ -7,10 +6,10 @@ the servo.
 
 It is a diagram of Drake's C++ primitives (``Multiplexer`` -> ``MatrixGain`` -> ``Saturation``),
 so it costs no Python per plant step, and it has direct feedthrough: a discrete plant reads it
-at every step with that step's state, exactly the formula above. Drake's plant-internal PD
-(``JointActuator.set_controller_gains``) was not used: SAP evaluates it implicitly at the next
-step's state, so its torque is not this formula for a given sample, and the torque-to-position
-transformer of the TDE controller must invert the servo exactly.
+at every step with that step's state, exactly the formula above. It does not use Drake's
+plant-internal PD (``JointActuator.set_controller_gains``): SAP evaluates that implicitly at the
+next step's state, so its torque is not this formula for a given sample, and the
+torque-to-position transformer of the TDE controller must invert the servo exactly.
 """
 
 import dataclasses
@@ -29,17 +28,16 @@ __all__ = ["PdServo", "PdServoGains", "TorqueToPositionTransformer"]
 class PdServoGains(Gains):
     """Gains of the stock NAO servo.
 
-    Aldebaran publishes none (the servo loop is a black box, nao_v5.md "Motors"); ours give a
-    stiff, well-damped position loop on the leg joints with their gear-reflected rotor inertia
-    (1.7e-3 to 4.1e-3 kg m^2 plus the links):
+    Aldebaran publishes none (its H25 motor documentation leaves the servo loop a black box);
+    ours give a stiff, well-damped position loop on the leg joints with their gear-reflected
+    rotor inertia (1.7e-3 to 4.1e-3 kg m^2 plus the links):
 
     - ``kp = 300 N m/rad`` on the hips, knees and ankle rolls: the 3 N m effort limits are
-      reached at 10 mrad of error, and the stance hip roll carries about 2.6 N m in single
-      support (with 120 the hip-roll sag of ~25 mrad made the walk fall within four steps);
+      reached at 10 mrad of error, and the stance hip roll, which carries about 2.6 N m in
+      single support, sags by under 9 mrad;
     - ``kp_ankle_pitch = 100 N m/rad``: softer, because in double support both feet are servoed
       to one kinematic plan and any mismatch (carpet bumps, a small body tilt) is fought hardest
-      by the joints next to the ground; at 300 the ankle-pitch motors sat on their 3.0 N m limit
-      about 20 % of the walking time, at 100 about 13 %, and the walk rocks less;
+      by the joints next to the ground, which a stiff ankle pitch drives into its 3 N m limit;
     - ``kd = 1.5 N m s/rad`` everywhere: ``kd / kp`` of 5-15 ms of velocity lag, damping ratio
       0.3-1.8 over the joints' inertias, and ``kd h / J < 1`` keeps the explicit 1 ms plant step
       stable.
@@ -128,15 +126,14 @@ class TorqueToPositionTransformer(Diagram):
     Between samples it is not exact. The servo runs at the plant step on a command held for the
     controller period, so over the hold it outputs
     ``tau(t) = tau_M - Kp (q(t) - q_k) - Kd (v(t) - v_k)``: ``tau_M`` at the sample instant, then
-    a drift that grows with the joint's motion since the sample. Measured in
-    ``tests/test_actuators.py`` (1-DOF pendulum, 1 ms plant step, 10 ms hold, ``Kp = 300``,
-    ``Kd = 1.5``, a 0.8 N m sinusoidal ``tau_M``): from 2 rad/s the torque drifts by about
-    5.3 N m by the hold's last plant step on a 0.3 kg m^2 joint (a stance ankle carrying the
-    body; it barely slows, so the drift is close to ``Kp v_k 9 ms = 5.4 N m``), and by about
-    2.4 N m on a 0.01 kg m^2 one (a swinging shank), whose speed the drift itself brakes from
-    2.0 to 0.8 rad/s within the hold; NAO effort limits are near 3 N m.
+    a drift that grows with the joint's motion since the sample. With a 1 ms plant step, a
+    10 ms hold, ``Kp = 300`` and ``Kd = 1.5``, a joint at 2 rad/s drifts by about
+    ``Kp v_k 9 ms = 5.4 N m`` by the hold's last plant step when it is heavy (0.3 kg m^2, a
+    stance ankle carrying the body, which barely slows), and by less when it is light (0.01 kg
+    m^2, a swinging shank, which the drift itself brakes within the hold), against NAO effort
+    limits near 3 N m; ``tests/test_actuators.py`` checks both on a 1-DOF pendulum.
 
-    Option ``hold_period`` (default off; not in DESIGN section 3 or the paper): the held
+    Option ``hold_period`` (default off; not in the NAO paper): the held
     command moves on at the sampled speed, ``q_cmd(t) = q_k + v_k s + Kp^-1 (tau_M + Kd v_k)``
     with ``s`` the time since the sampled state. Over the hold the servo then gives
     ``Kp (q_cmd - q) - Kd v = tau_M - Kp x - Kd x'`` with ``x = q - q_k - v_k s``, which starts
@@ -147,10 +144,9 @@ class TorqueToPositionTransformer(Diagram):
     The identity ``servo(transformer(tau)) == tau`` at the sample is kept. A real NAO could
     send this as a timed command pair, which its DCM interpolates linearly. ``s`` comes from a
     discrete state set to ``t + plant_step`` each ``hold_period`` (the state is sampled just
-    after the plant has stepped to it), in one C++ ``SymbolicVectorSystem``. Measured on the
-    NAO (TDE, ``abar_model = 0.5``, 10 ms, straight, carpet seeds 0-4): it falls at 1.9-3.0 s
-    with the ramp against 3.0-3.7 s without, so the pull it removes is not what fells TDE
-    there (``experiments/nao_tde_limits.py``). ``build_closed_loop`` does not use it.
+    after the plant has stepped to it), in one C++ ``SymbolicVectorSystem``.
+    ``build_closed_loop`` does not use it; ``experiments/nao_tde_limits.py`` compares the NAO's
+    TDE walk with and without it.
 
     Parameters
     ----------

@@ -75,7 +75,7 @@ class SineDisturbance(Diagram):
 
 
 def arm_paper_disturbance(scale=1.0):
-    """``tau_d = scale * [0.2 sin 2t, 0.1 cos 2t, 0.1 sin t]`` N m (seed 002, section 5)."""
+    """``tau_d = scale * [0.2 sin 2t, 0.1 cos 2t, 0.1 sin t]`` N m (arm paper, section 5)."""
     scale = float(scale)
     if not np.isfinite(scale) or scale < 0:
         raise ValueError(f"disturbance scale must be finite and >= 0, got {scale!r}")

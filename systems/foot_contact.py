@@ -1,9 +1,8 @@
 """How a walker's foot touches the ground: the stance codes and a foot's contact geometry.
 
-A planned stance gives one number per foot. ``0`` is in the air and ``1`` flat on the ground
-(the old 0/1 flags keep their meaning). ``2`` means rolling on the toe edge (toe-off) and ``3``
-rolling on the heel edge (heel strike). Code that asks only "on the ground?" keeps reading
-``stance > 0.5``.
+A planned stance gives one number per foot. ``0`` is in the air and ``1`` flat on the ground;
+``2`` means rolling on the toe edge (toe-off) and ``3`` rolling on the heel edge (heel strike).
+Code that asks only "on the ground?" reads ``stance > 0.5``.
 
 A flat foot holds its sole frame still: x, z and pitch are fixed (three planar rows). A foot on an
 edge touches the ground through one sphere of the sole (``exo7.urdf``: the heel and toe spheres,

@@ -1,4 +1,4 @@
-"""The nominal model term ``tau_hat`` of the model-based laws (DESIGN section 4).
+"""The nominal model term ``tau_hat`` of the model-based laws.
 
 ``NominalModel`` wraps a ``MultibodyPlant`` (the controller's own copy, which may carry deliberate
 parameter errors) and its own context, and returns the actuator torques that produce the
@@ -20,12 +20,10 @@ requested joint accelerations ``a*``:
 The constraint rows of the feet (flat and edge), the planarity check and the wrench layout are
 :class:`~smclab.systems.stance_constraints.StanceConstraints`, which ``NominalModel`` mixes in.
 
-The stance solve is on the controller's hot path (every tick of a walker's law), so it makes few
-Drake calls and solves the small systems directly: ``M vdot + h`` comes from one
-``CalcInverseDynamics`` (no mass matrix), and the least-squares base accelerations and the
-minimum-norm wrenches share one pseudo-inverse ``P = (J_u^T J_u)^-1 J_u^T`` of the constraint's
-base columns (``J_u^-1`` in single support). For a planar plant only the three constraint rows
-that can be non-zero (rotation about y, translation along x and z) are kept.
+The stance solve runs at every tick of a walker's law, so it makes few Drake calls: ``M vdot +
+h`` comes from one ``CalcInverseDynamics`` (no mass matrix), and the base accelerations and the
+wrenches share one pseudo-inverse ``P = (J_u^T J_u)^-1 J_u^T`` of the constraint's base columns
+(``J_u^-1`` in single support). A planar plant keeps only its three in-plane constraint rows.
 """
 
 import numpy as np
@@ -146,9 +144,8 @@ class NominalModel(StanceConstraints):
         """Declare the stance codes (``systems.foot_contact``) a run will ask for; return self.
 
         Only a hint for the C++ form (``StanceFeedForward``), which then builds a single-support
-        chain only for those codes: every chain in a diagram costs per step even when not
-        evaluated (the exo's four edge chains, about 12 % of a flat-gait walk). A code outside
-        them still gets this model's exact solve."""
+        chain only for those codes: every chain in a diagram costs time at every step, even
+        when it is not evaluated. A code outside them still gets this model's exact solve."""
         self.expected_stances = frozenset(int(c) for c in codes)
         return self
 

@@ -95,6 +95,6 @@ class TrajectoryReference(Diagram):
 
 
 def arm_paper_reference():
-    """The arm paper's ``q_d = [sin t, cos t, sin(t + pi/3)]`` (seed 002, section 5)."""
+    """The arm paper's ``q_d = [sin t, cos t, sin(t + pi/3)]`` (section 5)."""
     return SinusoidReference(amplitudes=[1.0, 1.0, 1.0], frequencies=[1.0, 1.0, 1.0],
                              phases=[0.0, np.pi / 2, np.pi / 3])  # arm paper, section 5

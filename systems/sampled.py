@@ -17,13 +17,11 @@ before the step, not the one the law reads.) Drake's lazy ``PortSwitch`` needs a
 cheap Python call per read copies the held vector; the wrapped system (the costly part) runs
 only at the grid instants.
 
-Between instants the value may also move (``hold``): ``"zero"`` holds the latest sample (a
-staircase, one step per period); ``"ramp"`` goes linearly from the previous sample to the
-latest one over the period (a first-order hold one period late, as the NAO's DCM interpolates
-joint commands between its cycles: continuous, but at ``t_k`` it is the sample of
-``t_k - period``, so even a law on the grid gets last cycle's value); ``"extrapolate"`` goes on
-from the latest sample along the slope of the last two (live at the grid instants, no lag, a
-jump at each instant by the slope's change, and it overshoots where the value turns).
+Between instants the value may also move (``hold``): ``"zero"`` holds the latest sample;
+``"ramp"`` goes linearly from the previous sample to the latest one (a first-order hold one
+period late, as the NAO's DCM interpolates joint commands: continuous, but a law on the grid
+gets last cycle's value); ``"extrapolate"`` goes on along the slope of the last two samples (no
+lag, a jump at each instant by the slope's change, an overshoot where the value turns).
 """
 
 import math

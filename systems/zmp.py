@@ -1,7 +1,7 @@
 """The multibody ZMP of a walker, one of two independent measures of its balance.
 
-``ZmpCalculator`` evaluates the multibody ZMP of DESIGN section 5 (the exo paper's eq. 5 in its
-standard form) from the plant's per-body kinematics output ports:
+``ZmpCalculator`` evaluates the multibody ZMP (the exo paper's eq. 5 in its standard form)
+from the plant's per-body kinematics output ports:
 
 ``x_zmp = [sum m_i (zdd_i + g) x_i - sum m_i xdd_i z_i - sum Hdot_iy] / sum m_i (zdd_i + g)``,
 ``y_zmp = [sum m_i (zdd_i + g) y_i - sum m_i ydd_i z_i + sum Hdot_ix] / sum m_i (zdd_i + g)``,

@@ -1,4 +1,4 @@
-"""The port and timing contract every smclab control law shares (DESIGN section 2).
+"""The port and timing contract every smclab control law shares.
 
 A controller for ``n`` joints reads ``state`` (q then v, 2n), ``desired_state`` (2n) and
 ``desired_acceleration`` (n), and writes ``control`` (n). It runs at a fixed ``period`` through a

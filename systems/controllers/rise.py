@@ -1,4 +1,4 @@
-"""Robust integral of the sign of the error, RISE (arm paper, seed 002, eqs. 5-8)."""
+"""Robust integral of the sign of the error, RISE (arm paper eqs. 5-8)."""
 
 import dataclasses
 
@@ -15,7 +15,7 @@ __all__ = ["RiseController", "RiseGains"]
 class RiseGains(Gains):
     """Gains of the RISE law.
 
-    ``ks``, ``beta1`` and ``alpha2`` default to the arm paper's PSO result (seed 002, Table 4).
+    ``ks``, ``beta1`` and ``alpha2`` default to the arm paper's PSO result (Table 4).
     The paper never states ``alpha1`` (eq. 6); we default to ``alpha1 = 4`` rad/s. Linearised
     about a joint of inertia ``m``, RISE closes the loop ``m s^3 + k s^2 + k (alpha1 + alpha2) s
     + k alpha1 alpha2 = 0`` with ``k = ks + 1``, which Routh's test keeps stable only while
@@ -23,10 +23,10 @@ class RiseGains(Gains):
     stretched out, joint 1 alone (``m = M11 = 4.22 kg m^2``) gives ``alpha1 < 7.9``; with all
     three joints free the same gains act on every joint, the loop splits along the
     eigenvectors of ``M``, and its heaviest mode (``m = 5.25``) gives ``alpha1 < 6.05``
-    (``smclab.analysis.stability``: the linearised 1 ms closed loop turns unstable at 7.63 and
-    5.84). The default ``alpha1 = 4`` therefore keeps a gain margin of about 1.5 (not the 2
-    this docstring once claimed from M11); ``alpha1 = 10`` goes unstable. Once ``e2`` is held
-    near zero the position error decays as ``exp(-alpha1 t)``. It is tunable with the others.
+    (:mod:`smclab.analysis.stability` finds slightly lower ones on the linearised, sampled 1 ms
+    closed loop). The default ``alpha1 = 4`` therefore keeps a gain margin of about 1.5. Once
+    ``e2`` is held near zero the position error decays as ``exp(-alpha1 t)``. It is tunable
+    with the others.
     """
 
     ks: float | np.ndarray = 25.32  # arm paper Table 4

@@ -1,7 +1,7 @@
-"""Boundary-layer sliding-mode control on the nominal model (exo paper, seed 000, eq. 2).
+"""Boundary-layer sliding-mode control on the nominal model (exo paper eq. 2).
 
 Shared by :mod:`.sliding_mode` and :mod:`.super_twisting`: the sliding variable
-``S = de/dt + lambda e`` with ``e = q - q_d`` (DESIGN section 3) and the nominal-model term
+``S = de/dt + lambda e`` with ``e = q - q_d`` (exo paper eq. 2) and the nominal-model term
 ``tau_hat = M (a_d - lambda de/dt) + C + G``, evaluated by a
 :class:`~smclab.systems.inverse_dynamics.NominalModel` (stance-constrained on a walker).
 """
@@ -25,7 +25,7 @@ __all__ = ["ModelBasedDiagram", "ModelBasedLaw", "SlidingModeController", "Slidi
 class SlidingModeGains(Gains):
     """Gains of ``u = tau_hat - K sat(S / phi)``, ``S = de/dt + lam e``, ``e = q - q_d``.
 
-    The paper (seed 000) prints no gain values. With the nominal model exact, ``tau_hat``
+    The paper prints no gain values. With the nominal model exact, ``tau_hat``
     makes ``dS/dt = M^-1 (w + tau_d)``: inside the layer the law is a first-order loop on
     ``S`` at rate ``K / (phi M_ii)``, i.e. a PD with ``kd = K / phi`` and ``kp = lam K / phi``.
     The defaults match the exo's PD baseline on the hips and knees (``kd = 60``,
@@ -37,10 +37,10 @@ class SlidingModeGains(Gains):
     the model: ``tau_hat = M (a_d - nu lam de/dt) + C + G``. ``nu = 1`` (the default) is eq. 2
     as printed. On a walker the stance-constrained ``M`` is the inertia of the whole body
     about the stance joints, far more than a foot rocking on its heel or toe presents, so the
-    printed term is a derivative gain the plant cannot take: on the exo it falls within 0.4 s
-    at ``lam = 15``, and at ``lam = 5`` even with ``K = 0`` (measured, 1 s walks). The exo's
-    description therefore uses ``nu = 0`` (``tau_hat`` at ``a_d``, the PD baseline's
-    feed-forward): ``lam de/dt`` is then a bounded term the switching part handles.
+    printed term is a derivative gain the plant cannot take, and the exo walker falls with it
+    even at ``lam = 5`` and ``K = 0``. The exo's description therefore uses ``nu = 0``
+    (``tau_hat`` at ``a_d``, the PD baseline's feed-forward): ``lam de/dt`` is then a bounded
+    term the switching part handles.
     """
 
     lam: float | np.ndarray = 15.0   # 1/s: slope of the sliding surface
@@ -180,11 +180,11 @@ class ModelBasedDiagram(LawLayout, Diagram):
 class SlidingModeController(ModelBasedLaw):
     """Boundary-layer SMC, eq. 2 of the exo paper: ``u = tau_hat - K sat(S / phi)``.
 
-    ``S = de/dt + lam e`` with ``e = q - q_d`` and ``tau_hat = M (a_d - lam de/dt) + C + G``
-    (DESIGN section 3); ``phi = 0`` gives ``-K sgn(S)``. The paper's ``+tau_d`` is a
-    *measured* human-robot interaction torque (its reference [3]); in the disturbance study the
-    disturbance is unknown to the controller, so the term is left out. Memoryless apart from
-    the zero-order hold of ``control``.
+    ``S = de/dt + lam e`` with ``e = q - q_d`` and ``tau_hat = M (a_d - lam de/dt) + C + G``;
+    ``phi = 0`` gives ``-K sgn(S)``. The paper's ``+tau_d`` is a *measured* human-robot
+    interaction torque (its reference [3]); in the disturbance study the disturbance is unknown
+    to the controller, so the term is left out. Memoryless apart from the zero-order hold of
+    ``control``.
 
     Ports per :class:`~smclab.systems.controllers.base.JointController`; with a ``model``
     also ``plant_state`` and, for a walker, ``stance``.

@@ -1,4 +1,4 @@
-"""Adaptive super-twisting sliding mode on the nominal model (exo paper, seed 000, eqs. 3-4).
+"""Adaptive super-twisting sliding mode on the nominal model (exo paper eqs. 3-4).
 
 After Shtessel, Taleb & Plestan (2012), the paper's reference [5].
 """
@@ -22,7 +22,7 @@ class SuperTwistingGains(Gains):
     ``lam`` is the sliding surface's slope; ``a0`` the initial gain ``A(0)``; ``eps`` sets
     ``beta = 2 eps A``; ``w1`` and ``gamma1`` the adaptation rate ``W1 sqrt(gamma1 / 2)``;
     ``mu`` the band ``|S| < mu`` in which ``A`` shrinks; ``a_m`` the floor below which ``A``
-    rises at ``eta``. The paper (seed 000) prints no values. Ours: ``lam = 15`` as the SMC's;
+    rises at ``eta``. The paper prints no values. Ours: ``lam = 15`` as the SMC's;
     ``A`` adapts to the level at which the 1 ms discretisation itself keeps ``|S|`` near
     ``mu`` (a sampled super-twisting settles into a 2-cycle with ``|S| ~ (T A / 2 M_ii)^2``),
     so ``a0 = 20 N m s^1/2`` and a rate ``W1 sqrt(gamma1/2) = 200 N m s^-1/2`` per second only
@@ -72,9 +72,9 @@ class SuperTwistingController(ModelBasedLaw):
 
     ``u = tau_hat + w``, ``w = -A sqrt|S| sgn(S) + v``, ``dv/dt = -(beta/2) sgn(S)``,
     ``beta = 2 eps A``; ``dA/dt = W1 sqrt(gamma1/2) sgn(|S| - mu)`` while ``A > a_m``, else
-    ``eta``. ``S = de/dt + lam e`` with ``e = q - q_d`` (the seed prints ``+A sqrt|S| sgn S``;
+    ``eta``. ``S = de/dt + lam e`` with ``e = q - q_d`` (the paper prints ``+A sqrt|S| sgn S``;
     with ``S`` from ``q - q_d`` the minus sign is the stabilising one), and ``tau_hat`` the
-    nominal model's ``M (a_d - lam de/dt) + C + G`` (DESIGN section 3).
+    nominal model's ``M (a_d - lam de/dt) + C + G`` (exo paper eq. 2).
 
     Internal discrete state, per joint: ``A`` (starts at ``a0``) and ``v`` (starts at 0),
     advanced by forward Euler at each tick from the current values:

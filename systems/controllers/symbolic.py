@@ -18,9 +18,8 @@ C++ system's discrete state is the control (held between ticks, a zero-order hol
 itself (TDE's delayed torque) reads the held control instead of keeping a copy. A law's
 ``_initialize`` (RISE's latch of ``e2(0)``) is evaluated symbolically on its inputs at t = 0,
 held by a C++ ``ZeroOrderHold`` that samples once, so no Python ``LeafSystem`` sits in the C++
-back-end at all (pydrake charges any Python system about 14 000 instructions, some 2-3 us, per
-simulator step even when it has no per-step callback: measured with callgrind on the arm's C++
-PID diagram, +7.6 %).
+back-end at all (pydrake costs any Python system a few microseconds per simulator step, even
+one with no per-step callback).
 """
 
 import numpy as np

@@ -1,10 +1,10 @@
-"""Time-delay-estimation sliding mode with an exponential reaching law (NAO paper, seed 001).
+"""Time-delay-estimation sliding mode with an exponential reaching law (NAO paper).
 
 The law needs no model of the robot (the paper's point): the lumped dynamics ``H`` of eq. 5,
 ``Abar qdd + H = tau``, are estimated from the previous tick's torque and measured velocities
 (eqs. 6-7), and a sliding mode with a variable linear term and an exponential reaching law
-(eqs. 8-11) drives ``sigma = dq~/dt + beta q~`` to zero. Resolved forms: ``DESIGN.md`` section 3
-(shared design brief).
+(eqs. 8-11) drives ``sigma = dq~/dt + beta q~`` to zero. :class:`TdeSlidingModeController`
+states the resolved forms.
 """
 
 import dataclasses

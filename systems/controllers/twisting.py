@@ -1,4 +1,4 @@
-"""Twisting second-order sliding mode (arm paper, seed 002, eq. 10)."""
+"""Twisting second-order sliding mode (arm paper eq. 10)."""
 
 import dataclasses
 
@@ -15,7 +15,7 @@ __all__ = ["TwistingController", "TwistingGains"]
 class TwistingGains(Gains):
     """Gains of ``u = c1 sgn(e) + c2 sgn(de/dt)``, ``e = q_d - q``.
 
-    Defaults are the arm paper's PSO result (seed 002, Table 3).
+    Defaults are the arm paper's PSO result (Table 3).
     """
 
     c1: float | np.ndarray = 32.0  # arm paper Table 3
@@ -29,7 +29,7 @@ class TwistingGains(Gains):
         c1, c2 = np.asarray(self.c1), np.asarray(self.c2)
         if c1.ndim and c2.ndim and c1.shape != c2.shape:
             raise ValueError(f"gain 'c2' has {c2.size} entries but 'c1' has {c1.size}")
-        # The twisting condition c1 > c2 > 0 (seed 002, after eq. 10).
+        # The twisting condition c1 > c2 > 0 (arm paper, after eq. 10).
         if np.any(c1 <= c2):
             raise ValueError(f"gain 'c1' must exceed 'c2' (twisting condition c1 > c2 > 0), "
                              f"got c1={self.c1!r}, c2={self.c2!r}")
