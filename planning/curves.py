@@ -1,8 +1,8 @@
 """Curves shared by the planners, on a normalised time ``tau`` in [0, 1].
 
 :func:`minimum_jerk` is the one rest-to-rest quintic of the package and :func:`swing_bump` the
-one swing-clearance profile: the exo gait's feet (:mod:`smclab.planning.exo.foot_path`) and the NAO
-swing foot (:mod:`smclab.planning.nao.swing`) both use them.
+exo's swing-clearance profile: the exo gait's feet (:mod:`smclab.planning.exo.foot_path`) use
+both, the NAO swing foot (:mod:`smclab.planning.nao.swing`) the quintic alone.
 """
 
 import numpy as np

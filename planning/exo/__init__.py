@@ -1,4 +1,4 @@
-"""Planning for the planar exo walker (exo paper, seed 000).
+"""Planning for the planar exo walker (exo paper).
 
 - :mod:`~smclab.planning.exo.gait`: the Huang-style walking pattern and its joint references.
 - :mod:`~smclab.planning.exo.gait_parameters`: the gait's parameters and their checks.

@@ -1,10 +1,9 @@
-"""Huang-style walking pattern for the planar exo walker (exo paper, seed 000, section 2, Fig. 1).
+"""Huang-style walking pattern for the planar exo walker (exo paper, section 2, Fig. 1).
 
 After Huang et al., "Planning walking patterns for a biped robot" (IEEE T-RA 17(3), 2001), as the
 exo paper does: each step is a single-support phase (SS, one foot swings) followed by a
-double-support phase (DS, weight moves to the front foot). The parameters (step length, hip
-positions, foot angles, clearance, durations) are :class:`GaitParameters`
-(:mod:`smclab.planning.exo.gait_parameters`, re-exported here).
+double-support phase (DS, weight moves to the front foot), with the parameters of
+:class:`~smclab.planning.exo.gait_parameters.GaitParameters` (re-exported here).
 
 Every task-space curve (hip, trunk pitch, both feet) is continuous in position and velocity at
 every phase switch: the feet start and stop each phase at rest (minimum-jerk profiles; each
@@ -16,12 +15,10 @@ derivative, as a cubic Hermite ``PiecewisePolynomial``.
 A foot on its toe or heel rolls on that edge's contact sphere (``LegGeometry.edge_radius``)
 without slipping, and the plan's stance codes (:mod:`smclab.systems.foot_contact`: 0 air, 1 flat,
 2 toe, 3 heel) say so. Huang et al. roll the rear foot onto its toe and the front foot down from
-its heel over the whole DS; then the support polygon is only the gap between the rear toe and the
-front heel (64 mm at ``D = 0.3 m``) while the planned ZMP sweeps 0.32 m across it (measured: the
-planned ZMP 189 mm outside it at ``q_b = q_f = 0.1 rad``). Here the front foot comes down in the
-DS's first half and the rear foot rolls onto its toe in its second
-(``strike_roll = lift_roll = 0.5``, ours), so one foot is always flat: the planned ZMP's worst
-margin becomes -21 mm, for one sample at the hand-over.
+its heel over the whole DS, which leaves as support only the gap between the rear toe and the
+front heel (64 mm at ``D = 0.3 m``) while the planned ZMP crosses the whole step. Here the front
+foot comes down in the DS's first half and the rear foot rolls onto its toe in its second
+(``strike_roll = lift_roll = 0.5``, ours), so one foot is always flat.
 
 The walk starts and ends at rest in a staggered stance (right foot behind): ``start_hold``
 seconds standing, an ``initial_shift`` DS that moves the hip over the left foot, ``steps`` steps,

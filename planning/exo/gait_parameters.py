@@ -1,7 +1,7 @@
 """The parameters of the exo's Huang-style gait, validated at construction.
 
 After Huang et al., "Planning walking patterns for a biped robot" (IEEE T-RA 17(3), 2001), as the
-exo paper does (seed 000, section 2, Fig. 1): the step length ``D``, the hip's position ahead of
+exo paper does (section 2, Fig. 1): the step length ``D``, the hip's position ahead of
 the stance ankle at the start and at the end of single support (``D1``, ``D2``), the foot angles
 at lift-off (``q_b``, about the toe) and at strike (``q_f``, about the heel), the swing clearance
 and the step period. In a periodic gait the hip's position at the end of double support,

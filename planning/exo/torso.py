@@ -1,4 +1,4 @@
-"""The trunk (upper-limb) pitch reference of the exo walker (exo paper, seed 000, section 3).
+"""The trunk (upper-limb) pitch reference of the exo walker (exo paper, section 3).
 
 The paper shapes the upper limb's trajectory so that the ZMP stays inside the support polygon and
 tunes its parameters with Harmony Search. We parameterise it as a lean plus one harmonic at the

@@ -6,50 +6,17 @@ on the plan). Aldebaran's and B-Human's NAO walks close that loop in the engine 
 torso's inertial unit; so does this one. Every law runs behind it alike: it changes the joint
 *references* (``desired_state``) that any law tracks, never a law's torque.
 
-With the torso's roll ``phi`` and pitch ``theta`` (from the floating base's orientation, the
-inertial unit's angles) and its angular velocity ``w`` (the gyro, world frame; the torso stays
-within a few degrees of level), each leg ``i`` planned on the ground with weight ``s_i``
-(0..1, ramped over :data:`~smclab.planning.nao.schedule.RAMP` at lift-off and touch-down) gets
+With the torso's roll and pitch (the inertial unit's angles) and its angular velocity (the
+gyro), :class:`WalkFeedback` gives each leg planned on the ground, weighted by its ramped stance
+share, the ankle and hip strategies against the tilt; shifts the torso against the CoM's error
+from the plan; puts the feet down on their planned footholds and heading; and keeps the swing
+foot level. :class:`BalanceGains` states each term and its sign.
 
-- ankle pitch ``+= s_i (k_ankle theta + d_ankle w_y)``, ankle roll ``+= s_i (k_ankle phi +
-  d_ankle w_x)``: with the foot on the ground, a positive ankle pitch (roll) turns the body
-  backwards (to its left), against the measured tilt, and moves the CoP towards the side the
-  body leans to (the ankle strategy);
-- hip pitch ``+= s_i (k_hip theta + d_hip w_y)``, hip roll ``+= s_i (k_hip phi + d_hip w_x)``:
-  the same turn of the torso on the stance leg (the hip strategy);
-- the torso's planned position, shifted by ``-(k_com e + d_com e_dot)`` with ``e`` the CoM's
-  horizontal error from the plan relative to the stance feet (at most :data:`MAX_SHIFT`),
-  through the leg IK's Jacobian along the plan (:func:`torso_jacobian`);
-- the feet put down where the plan has them in the world (footholds): with ``o_f = k_foot
-  s_f (p_f - p_f^plan)`` each foot's measured horizontal offset from its plan (0 in the air)
-  and ``o = l o_left + (1 - l) o_right`` the torso's share of them (``l`` = 1 on the left
-  stance foot, 0 on the right, linear in time across each double support,
-  :func:`~smclab.planning.nao.schedule.support_share`), leg ``f`` gets ``T_f (o - o_f)``,
-  ``T_f`` its rows of the IK Jacobian. In single support that is zero on the stance leg and
-  moves the swing foot by ``-o_stance`` against the torso, so it lands on its planned
-  foothold instead of on the plan carried along with the stance foot's drift; in double
-  support each leg's reference agrees with where its foot actually is, so the legs do not
-  fight over the offset;
-- the swing foot kept level (``k_level``): each leg's ankle pitch and roll get
-  ``-(1 - s_i) k_level (theta, phi)``. In the air the foot hangs on the leg's joints, so it
-  turns with the torso (measured before: its roll 30 ms before touch-down followed the
-  torso's with a correlation of 0.98, 5.3 mrad SD on the carpet) and lands on one sole edge;
-  turned back by the torso's measured tilt it lands flat (1.5 mrad SD). The sign is the
-  stance term's opposite: with the foot free, a positive ankle roll turns the foot, not the
-  body;
-- the feet put down at the plan's heading (zero yaw): with ``psi_f = k_yaw s_f yaw_f`` (0 in
-  the air), the legs get ``Y (psi_right - psi_left)``, ``Y`` the joint direction that yaws
-  the right foot against the left (:func:`~smclab.planning.nao.turning.yaw_jacobian`,
-  mostly the coupled hip yaw-pitch pair). In single support the swing foot turns by
-  ``-psi_stance`` and lands square to the plan's heading; in double support the legs agree
-  with the feet's measured relative yaw.
-
-The signs follow the NAO's joint axes (nao_v5.md joints table: the pitch axes along +y, the
-roll axes along +x). The feedback reads the plant's state (an inertial unit read by the DCM
-each 10 ms cycle): in :class:`BalancedReference` with a ``period``, at the instants of that
-cycle, held (or extrapolated) between them, optionally with the attitude terms at every sample
-in C++ (:class:`AttitudeFeedback`); without one, at every sample of the law. It has no state
-of its own.
+The feedback reads the plant's state (an inertial unit read by the DCM each 10 ms cycle): in
+:class:`BalancedReference` with a ``period``, at the instants of that cycle, held (or
+extrapolated) between them, optionally with the attitude terms at every sample in C++
+(:class:`AttitudeFeedback`); without one, at every sample of the law. It has no state of its
+own.
 """
 
 import dataclasses
@@ -90,6 +57,45 @@ class BalanceGains:
     footholds (``k_foot``, the share of each foot's measured offset from its plan corrected,
     and ``k_yaw``, of its measured yaw) and the swing foot's levelling (``k_level`` rad of
     swing ankle per rad of torso tilt).
+
+    With the torso's roll ``phi`` and pitch ``theta`` (from the floating base's orientation, the
+    inertial unit's angles) and its angular velocity ``w`` (the gyro, world frame; the torso stays
+    within a few degrees of level), each leg ``i`` planned on the ground with weight ``s_i`` (0..1,
+    ramped over :data:`~smclab.planning.nao.schedule.RAMP` at lift-off and touch-down) gets
+
+    - ankle pitch ``+= s_i (k_ankle theta + d_ankle w_y)``, ankle roll ``+= s_i (k_ankle phi +
+      d_ankle w_x)``: with the foot on the ground, a positive ankle pitch (roll) turns the body
+      backwards (to its left), against the measured tilt, and moves the CoP towards the side the
+      body leans to (the ankle strategy);
+    - hip pitch ``+= s_i (k_hip theta + d_hip w_y)``, hip roll ``+= s_i (k_hip phi + d_hip w_x)``:
+      the same turn of the torso on the stance leg (the hip strategy);
+    - the torso's planned position, shifted by ``-(k_com e + d_com e_dot)`` with ``e`` the CoM's
+      horizontal error from the plan relative to the stance feet (at most :data:`MAX_SHIFT`),
+      through the leg IK's Jacobian along the plan (:func:`torso_jacobian`);
+    - the feet put down where the plan has them in the world (footholds): with ``o_f = k_foot s_f
+      (p_f - p_f^plan)`` each foot's measured horizontal offset from its plan (0 in the air) and ``o
+      = l o_left + (1 - l) o_right`` the torso's share of them (``l`` = 1 on the left stance foot, 0
+      on the right, linear in time across each double support,
+      :func:`~smclab.planning.nao.schedule.support_share`), leg ``f`` gets ``T_f (o - o_f)``,
+      ``T_f`` its rows of the IK Jacobian. In single support that is zero on the stance leg and
+      moves the swing foot by ``-o_stance`` against the torso, so it lands on its planned foothold
+      instead of on the plan carried along with the stance foot's drift; in double support each
+      leg's reference agrees with where its foot actually is, so the legs do not fight over the
+      offset;
+    - the swing foot kept level (``k_level``): each leg's ankle pitch and roll get ``-(1 - s_i)
+      k_level (theta, phi)``. In the air the foot hangs on the leg's joints, so it turns with the
+      torso and would land on one sole edge; turned back by the torso's measured tilt it lands flat.
+      The sign is the stance term's opposite: with the foot free, a positive ankle roll turns the
+      foot, not the body;
+    - the feet put down at the plan's heading (zero yaw): with ``psi_f = k_yaw s_f yaw_f`` (0 in the
+      air), the legs get ``Y (psi_right - psi_left)``, ``Y`` the joint direction that yaws the right
+      foot against the left (:func:`~smclab.planning.nao.turning.yaw_jacobian`, mostly the coupled
+      hip yaw-pitch pair). In single support the swing foot turns by ``-psi_stance`` and lands
+      square to the plan's heading; in double support the legs agree with the feet's measured
+      relative yaw.
+
+    The signs follow the NAO's joint axes (its V5 description: the pitch axes along +y, the roll
+    axes along +x).
 
     All zero turns the feedback off: the references are the plan's.
     """

@@ -12,7 +12,7 @@ import numpy as np
 __all__ = ["SIDE_STEP", "STEP_LENGTH", "FootstepPlan", "GaitTiming", "Step", "check_reach",
            "plan_footsteps", "plan_right", "plan_straight"]
 
-#: Lateral distance between the ankles when standing: the hip offsets (nao_v5.md, HipOffsetY).
+#: Lateral distance between the ankles when standing: twice Aldebaran's HipOffsetY (0.050 m).
 STANCE_WIDTH = 0.100
 #: Longest forward offset between the feet and widest side step accepted (m). These are the
 #: reach limits of the NAO leg at the walk's hip height, checked again by the IK on the plan.

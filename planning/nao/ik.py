@@ -9,7 +9,8 @@ roll. Then, for the vector ``d`` from the hip joint to the ankle joint, in the t
   ``k = acos((L^2 - l1^2 - l2^2) / (2 l1 l2))`` with ``L^2 = d_x^2 + h^2``, the hip pitch
   ``atan2(-d_x, h) - atan2(l2 sin k, l1 + l2 cos k)``, and the ankle pitch ``-(hip + knee)``.
 
-Geometry from nao_v5.md (joints table and "Segment lengths").
+Geometry from the NAO V5 description (ros-naoqi/nao_robot, after Aldebaran's 'links' table), as
+in ``nao_v5.urdf``.
 """
 
 import numpy as np
@@ -17,17 +18,17 @@ import numpy as np
 __all__ = ["FOOT_HEIGHT", "HIP_OFFSET", "LEG_JOINTS", "THIGH", "TIBIA", "nao_leg_ik",
            "nao_legs_ik"]
 
-THIGH = 0.100  # nao_v5.md: ThighLength (LKneePitch origin z = -0.1)
-TIBIA = 0.1029  # nao_v5.md: TibiaLength (LAnklePitch origin z = -0.1029)
-FOOT_HEIGHT = 0.04511  # nao_v5.md: sole frame below the ankle (V5 description)
-HIP_OFFSET = {"left": np.array([0.0, 0.050, -0.085]),  # nao_v5.md: LHipYawPitch origin
-              "right": np.array([0.0, -0.050, -0.085])}  # nao_v5.md: RHipYawPitch origin
+THIGH = 0.100  # Aldebaran: ThighLength (LKneePitch origin z = -0.1)
+TIBIA = 0.1029  # Aldebaran: TibiaLength (LAnklePitch origin z = -0.1029)
+FOOT_HEIGHT = 0.04511  # V5 description: sole frame below the ankle (Aldebaran V3.3: 0.04519)
+HIP_OFFSET = {"left": np.array([0.0, 0.050, -0.085]),  # V5 description: LHipYawPitch origin
+              "right": np.array([0.0, -0.050, -0.085])}  # V5 description: RHipYawPitch origin
 
 #: The 12 leg joints in the order :func:`nao_legs_ik` returns them.
 LEG_JOINTS = ("LHipYawPitch", "LHipRoll", "LHipPitch", "LKneePitch", "LAnklePitch", "LAnkleRoll",
               "RHipYawPitch", "RHipRoll", "RHipPitch", "RKneePitch", "RAnklePitch", "RAnkleRoll")
 
-#: Joint limits (rad), nao_v5.md joints table, in LEG_JOINTS order.
+#: Joint limits (rad) of the NAO V5 description (as in ``nao_v5.urdf``), in LEG_JOINTS order.
 LEG_LIMITS = np.array([
     [-1.14529, 0.740718], [-0.379435, 0.79046], [-1.53589, 0.48398], [-0.0923279, 2.11255],
     [-1.18944, 0.922581], [-0.397761, 0.768992],
@@ -77,7 +78,7 @@ def nao_legs_ik(torso_position, left_sole, right_sole, check_limits=True):
     left_sole, right_sole : array_like, shape (K, 3)
         Sole frame origins in world (soles flat, facing +x).
     check_limits : bool
-        Raise if an angle leaves the joint limits of the facts table.
+        Raise if an angle leaves the joint limits (:data:`LEG_LIMITS`).
 
     Returns
     -------

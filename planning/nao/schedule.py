@@ -11,12 +11,10 @@ from pydrake.trajectories import PiecewisePolynomial
 
 __all__ = ["RAMP", "smoothed_stance", "stance_weights", "support_share"]
 
-#: Time over which a leg's stance weight ramps at lift-off and touch-down (s). As long as
-#: the measured contact timing's spread about the plan's switches: on the carpet (stock PD)
-#: a foot leaves the ground 20-40 ms after its planned lift-off and touches 10-30 ms before
-#: its planned touch-down, so a leg keeps part of its stance feedback while it still
-#: carries load. (It was 40 ms; 80 ms gained about 0.4 mm of ZMP error and 0.5 points of
-#: CoP inside the sole.)
+#: Time over which a leg's stance weight ramps at lift-off and touch-down (s). It spans the
+#: spread of the contact timing about the plan's switches (on the carpet a foot leaves the
+#: ground a few tens of ms after its planned lift-off and touches down before its planned
+#: touch-down), so a leg keeps part of its stance feedback while it still carries load.
 RAMP = 0.08
 
 

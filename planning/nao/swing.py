@@ -6,8 +6,8 @@ the clearance ``h``, and comes down over the last ``lift``, each part the minimu
 the middle part ``u = (t - a) / (b - a)`` of the swing (:data:`HORIZONTAL_WINDOW`). Every part
 starts and ends with zero velocity and acceleration; the foot rises before it moves and lands
 vertically. With ``lift = 0.35`` the sole is at 40 % of ``h`` (8 mm at 20 mm) when it starts to
-move forward; the bump ``64 t^3 (1 - t)^3`` used before gave 13 % (2.7 mm), and the foot scuffed
-the carpet for about a third of each swing."""
+move forward, clear of the carpet's bumps; the bump ``64 t^3 (1 - t)^3``
+(:func:`~smclab.planning.curves.swing_bump`) would be at 13 % (2.7 mm) there."""
 
 import numpy as np
 

@@ -72,16 +72,12 @@ class WalkParameters:
         and the carpet's 3 mm bumps).
     swing_lift, swing_land : float
         Fractions of a swing spent rising, and landing (:func:`~smclab.planning.nao.swing.
-        lift_profile`). A longer landing brings the foot down more slowly (measured over
-        carpet seeds 0-4 in all three scenarios, stock PD: ``swing_land`` 0.5 lowered the
-        ZMP error by 1-3 mm, mostly in double support, but the foot then meets a tall carpet
-        tile earlier, in planned single support, and the CoP share inside the stance sole
-        fell by 1-2 points, below 90 % in 6 of the 15 runs (2 without it); so 0.35).
+        lift_profile`). A longer landing brings the foot down more slowly, but the foot then
+        meets a tall carpet tile earlier, while the plan still has it in single support.
     zmp_forward, zmp_inward : float
         Where the ZMP reference sits on a stance sole: ahead of the ankle and towards the
         other foot (m). Default: the sole's centre (25 mm ahead, 6 mm outwards), the point
-        farthest from every sole edge. (It used to sit 25 mm inwards, 8 mm from the contact
-        hull's inner edge, which left no room for the CoP to stay 1 cm inside the sole.)
+        farthest from every sole edge, which leaves the CoP the most room inside the sole.
     hip_height : float
         Vertical distance from the hip joints to the ankle joints; below the stretched leg's
         0.2029 m so the knees stay bent (NAO walks with bent knees).

@@ -13,8 +13,8 @@ from smclab.systems.support import support_polygon
 __all__ = ["SOLE_BOX", "SOLE_CENTRE", "ZMP_FORWARD", "ZMP_INWARD", "sole_support_polygon",
            "zmp_reference"]
 
-#: Sole rectangle of the left foot in its ankle frame, x0 x1 y0 y1 (nao_v5.md "Feet"); the right
-#: one is mirrored in y.
+#: Sole rectangle of the left foot in its ankle frame, x0 x1 y0 y1 (m), covering the real sole
+#: (about 0.16 m x 0.09 m, Aldebaran's NAO V5 documentation); the right one is mirrored in y.
 SOLE_BOX = (-0.055, 0.105, -0.038, 0.050)
 #: The sole's centre in the left ankle frame (x, y), m: also the centre of the four contact
 #: spheres' hull (nao_v5.urdf). Its y is 6 mm outwards of the ankle.
