@@ -47,7 +47,7 @@ def chattering_index(result, t_start=0.0):
 
 
 def compute_metrics(result, t_start=0.0):
-    """The ``metrics.json`` dictionary of DESIGN section 8."""
+    """The common measures of ``result``, the core of ``smclab run``'s ``metrics.json``."""
     return {
         "mrse": mrse(result, t_start),
         "rms": rms(result, t_start),

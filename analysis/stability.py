@@ -15,20 +15,14 @@ instant (see :class:`~smclab.systems.controllers.rise.RiseController`), so
 The equilibrium is the arm at rest at ``q*`` with the reference held at ``q*`` (so
 ``e1 = e2 = 0``) and the run taken to have started there (``e2(0) = 0``, held, so not a state
 of the map): the control and the integral both equal the torque that holds the arm against
-gravity, ``u* = I* = -tau_g(q*)``. The map is linearised there by central finite differences.
-Its one non-smooth term, ``beta1 sgn(e2)``, has no derivative at ``e2 = 0``; the linearisation
-is of the smooth part, with ``beta1 = 0`` (the sign term only adds a bounded switching torque
-about the equilibrium and does not enter the eigenvalues).
+gravity, ``u* = I* = -tau_g(q*)``. The map is linearised there by central finite differences,
+with ``beta1 = 0``: the one non-smooth term, ``beta1 sgn(e2)``, has no derivative at ``e2 = 0``
+and only adds a bounded switching torque about the equilibrium.
 
-Linearised about a joint of inertia ``m`` with the rest of the arm still, RISE closes the
-continuous loop ``m s^3 + k s^2 + k (alpha1 + alpha2) s + k alpha1 alpha2`` with ``k = ks + 1``
-(the ``RiseGains`` docstring), stable by Routh's test while ``k (alpha1 + alpha2) > m alpha1
-alpha2``: :func:`routh_bound`. Joints can be locked (Drake's ``Joint.Lock``) so that the map is
-that of the free joints alone: with joints 2 and 3 locked stretched out, joint 1 sees exactly
-``M11``. With every joint free, the law's gains are the same on each joint and the gravity
-stiffness vanishes at the stretched-out ``q* = 0``, so the coupled loop splits along the
-eigenvectors of ``M(q*)``, and the mode that fails first is the one of the largest eigenvalue
-of ``M``, not ``M11``.
+:func:`routh_bound` is the continuous bound of the ``RiseGains`` docstring. Joints can be
+locked (Drake's ``Joint.Lock``): with joints 2 and 3 locked stretched out, joint 1 sees exactly
+``M11``; with every joint free the coupled loop splits along the eigenvectors of ``M(q*)``, and
+the mode that fails first is the one of the largest eigenvalue of ``M``, not ``M11``.
 """
 
 import dataclasses

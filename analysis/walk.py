@@ -176,7 +176,8 @@ def zmp_cop_gap(result):
 
     Returns ``zmp_cop_gap_mean``, ``zmp_cop_gap_p95``, ``zmp_cop_gap_max`` and
     ``flat_samples``. On flat ground the multibody ZMP and the contact CoP are one point
-    (DESIGN section 5), so the gap checks the model, the contact and the logging together.
+    (:mod:`smclab.systems.ground_reaction`), so the gap checks the model, the contact and the
+    logging together.
     """
     flat = np.any(result.foot_contacts >= 2, axis=1) & np.all(np.isfinite(result.cop), axis=1)
     flat &= np.all(np.isfinite(result.zmp), axis=1)

@@ -1,4 +1,4 @@
-"""How well a walker walks (issue 10's walk-quality targets), from a :class:`RunResult` alone.
+"""How well a walker walks, against the walk-quality :data:`TARGETS`, from a run alone.
 
 Each measure reads the saved run: the plant's full state (``plant_q``), the plan's stance
 schedule and ZMP reference, the measured ZMP and contact CoP, and the foot poses by forward
@@ -36,7 +36,7 @@ __all__ = ["SCUFF", "SLIDE", "TARGETS", "meets_targets", "torso_roll_pitch", "wa
 SCUFF = 1.5e-3
 #: Horizontal speed (m/s) above which a swing foot near the ground slides over it.
 SLIDE = 0.05
-#: Issue 10's targets: measure -> (bound, "max" or "min").
+#: The walk-quality targets: measure -> (bound, "max" or "min").
 TARGETS = {
     "zmp_rms": (0.02, "max"),
     "cop_inside_share": (0.90, "min"),
