@@ -62,9 +62,8 @@ def load_checkpoint(path, identity):
 
 
 def _start_note(saved, expected):
-    """Why two identities differ, when it is only the starting point (the ``start`` the
-    strategies add to their settings when given one, since checkpoint format 1 began
-    without it)."""
+    """Why two identities differ, when it is only the starting point: the strategies add
+    ``start`` to their settings only when given one, so a search started at random has none."""
     def without_start(identity):
         parameters = identity.get("parameters")
         if not isinstance(parameters, dict):

@@ -256,8 +256,8 @@ class ExoCost:
                      "model_mass_error": self.model_mass_error, "seed": self.seed,
                      "backend": self.backend, "cost": "exo paper eq. 6",
                      "per_joint": "default profile scaled to the searched mean"}
-        # Named only off the flat gait: the flat gait's description (a checkpoint's identity)
-        # stays what it was before scenarios existed, so those checkpoints still resume.
+        # Named only off the flat gait: a flat-gait description (a checkpoint's identity)
+        # carries no scenario, so checkpoints written without one still resume.
         if self.scenario is not None:
             described["scenario"] = self.scenario
         return described

@@ -76,8 +76,8 @@ class HarmonySearch:
         self.memory = self.memory_cost = None
 
     def settings(self):
-        """The parameters, JSON-friendly (``start`` only when given, so an unseeded search
-        keeps the identity its checkpoints had before starting points existed)."""
+        """The parameters, JSON-friendly (``start`` only when given: a search started at
+        random has no ``start`` in its identity)."""
         settings = {"memory_size": self.memory_size, "improvisations": self.improvisations,
                     "batch": self.batch, "hmcr": self.hmcr, "par": self.par,
                     "bandwidth": self.bandwidth, "iterations": self.iterations}

@@ -1,4 +1,4 @@
-"""Constriction particle swarm optimisation, as the arm paper (seed 002, eqs. 11-14, Table 2).
+"""Constriction particle swarm optimisation, as the arm paper (eqs. 11-14, Table 2).
 
 Per particle ``i`` and dimension ``d`` (eq. 11)::
 
@@ -25,7 +25,7 @@ from smclab.tuning.search import check_count, run_search
 
 __all__ = ["PAPER", "ParticleSwarm", "constriction", "minimize", "pso_step"]
 
-#: The arm paper's PSO settings (seed 002, Table 2); bounds [0, 35] come with the gains.
+#: The arm paper's PSO settings (Table 2); bounds [0, 35] come with the gains.
 PAPER = {"population": 20, "iterations": 50, "vmax": 3.0, "w": 0.7298, "k1": 1.4962,
          "k2": 1.4962}
 
