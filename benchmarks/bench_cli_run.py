@@ -1,14 +1,13 @@
-"""``smclab run`` end to end, this tree against an earlier commit's: is a run without
-``--meshcat`` any slower than before the Meshcat view existed?
+"""``smclab run`` end to end, this tree against an earlier commit's (default: where it left main).
 
-Each timing is one fresh ``python -m smclab.experiments.cli run SETUP --quiet`` process
-(imports, build, simulation, ``run.npz``, metrics, figures), so whatever a change adds at import
-or per run is counted. The earlier commit's tree is exported with ``git archive`` into a
-temporary folder and imported from there (a ``smclab`` namespace of links to its layer folders,
-first on ``PYTHONPATH``, so it shadows this editable install). Runs alternate between the two
-trees, so machine noise affects both alike; the ratio of medians is printed, and the same run
-with ``--meshcat`` for comparison (live view, paced to at most real time so it can be watched,
-and ``replay.html``).
+It answers whether a change slows down a run without ``--meshcat``. Each timing is one fresh
+``python -m smclab.experiments.cli run SETUP --quiet`` process (imports, build, simulation,
+``run.npz``, metrics, figures), so whatever a change adds at import or per run is counted. The
+earlier commit's tree is exported with ``git archive`` into a temporary folder and imported from
+there (a ``smclab`` namespace of links to its layer folders, first on ``PYTHONPATH``, so it shadows
+this editable install). Runs alternate between the two trees, so machine noise affects both alike;
+the ratio of medians is printed, and the same run with ``--meshcat`` for comparison (live view,
+paced to at most real time so it can be watched, and ``replay.html``).
 
 Usage::
 

@@ -1,34 +1,23 @@
 """Real-time factor of the NAO walk (simulated seconds per wall second).
 
-The walk diagram, as ``smclab.diagrams.build_closed_loop("nao", "pd", ...)`` wires it, keeps
-Python out of the per-plant-step path: the plant steps at 1 ms (SAP, point contact, four corner
-spheres per foot), the reference is a C++ ``TrajectorySource``, the DCM hold a C++
-``ZeroOrderHold`` and the stock servo C++ primitives; the logger (with the ZMP and CoP it
-reads) runs every 10 ms. Configurations timed, each from the same initial state:
+The plant steps at 1 ms (SAP, point contact) under C++ systems: the servo, the command hold,
+the kick's force. The reference is the plan's ``TrajectorySource`` plus the walking engine's
+feedback (``planning/nao/balance.py``): CoM and foot terms in Python, attitude terms in C++.
+The log samples every 10 ms with the ZMP (C++, ``InverseDynamicsZmp``) and the carpet's contact
+CoP (Python, from ``contact_results``). Configurations timed, each from the same initial state:
 
-- ``walk``: the ``straight`` scenario as ``smclab run`` builds it (ZMP and CoP logged);
-- ``walk, no ZMP/CoP loggers``: the same without the 100 Hz Python ZMP and CoP systems;
-- ``kicks``: the ``kicks`` scenario, whose ball force is one Python call per plant step;
-- ``walk, right`` and ``walk, right, TDE``: the ``right`` scenario (carpet seed
-  :data:`TDE_SEED`) with the stock servo and with the TDE law of :data:`TDE_VARIANT` (C++
-  back-end, through the transformer), reported as a ratio of the first's wall time. That
-  variant falls in most of the 15 runs of the walk-quality table (``experiments/nao_tde.py``)
-  and, measured at s17, on this scenario and seed too (at 7.3 s; 7.1 s with the engine at
-  every tick), so its ratio times a fallen robot's contacts for half the walk; the
-  servo-beta variant below stays up. ``walk, right, PD at 1 ms`` (the
-  stock servo's command at 1 ms) separates the law's cost from the period's. The NAO logs at
-  its 10 ms cycle whatever the law's period (``Robot.log_period``); ``walk, right, TDE, log at
-  1 ms`` times the same walk logged at the law's period (the ZMP/CoP loggers at 1 kHz), as it
-  was before the log period had a setting of its own.
-- ``walk, right, TDE servo beta``: the same walk with ``experiments/nao_tde.py``'s non-paper
-  variant that walks all 15 runs (beta matched to the stock servo's stiffness, K2 from eq. 12,
-  2 ms period), the walking engine's feedback (``planning/nao/balance.py``, Python) evaluated
-  at every 2 ms tick of the law (``feedback_period = None``); ``..., engine at 10 ms`` the
-  same with the feedback at the NAO's 10 ms cycle, held between its instants
-  (``feedback_hold = "zero"``), faster but further from the plan; ``..., extrapolated,
-  attitude live`` the engine's CoM and foot terms at 10 ms, extrapolated between its instants
-  along the last two samples' slope, and its torso-attitude terms at every tick in C++
-  (``feedback_hold = "extrapolate"``, ``feedback_live_attitude = True``), the NAO's default.
+- ``walk``, ``walk, no ZMP/CoP loggers``, ``kicks``: ``straight`` as ``smclab run`` builds it,
+  without the ZMP and CoP systems, and the ``kicks`` scenario;
+- ``walk, right``: the stock servo on ``right`` (carpet seed :data:`TDE_SEED`), the base of the
+  ratios printed; ``..., PD at 1 ms`` its command at 1 ms, which separates a law's cost from
+  its period's; ``..., TDE`` the TDE law of :data:`TDE_VARIANT` (C++ back-end, through the
+  transformer); ``..., TDE, log at 1 ms`` the same logged at the law's period;
+- ``walk, right, TDE servo beta``: ``experiments/nao_tde.py``'s variant with beta matched to the
+  stock servo's stiffness (2 ms), the engine's feedback at every tick; ``..., engine at 10 ms``
+  with the feedback at the NAO's 10 ms cycle, held between its instants; ``..., extrapolated,
+  attitude live`` the NAO's default (:data:`SPLIT_ENGINE`).
+
+A run that falls times a fallen robot's contacts from then on: compare only runs that stay up.
 
 Usage::
 
@@ -43,7 +32,7 @@ from _timing import time_advance
 from smclab.diagrams import build_closed_loop, get_robot
 from smclab.experiments.nao_tde import STIFF, VARIANT_PERIODS, variant_gains
 
-GOAL = 3.0  # issue 5: at least 3 simulated seconds per wall second
+GOAL = 3.0  # the project's speed goal: at least 3 simulated seconds per wall second
 
 
 #: The TDE walk timed: (gains, period (s)), ``experiments/nao_tde.py``'s
@@ -61,8 +50,8 @@ TDE_SEED = 2
 
 
 def _stiff():
-    """``(gains, period)`` of ``experiments/nao_tde.py``'s servo-stiffness-beta variant, the
-    TDE variant that walks all 15 runs of its walk-quality table."""
+    """``(gains, period)`` of ``experiments/nao_tde.py``'s servo-stiffness-beta variant: beta
+    matched to the stock servo's stiffness, K2 from eq. 12."""
     law, gains = variant_gains(STIFF)
     return gains, VARIANT_PERIODS[STIFF]
 

@@ -1,4 +1,4 @@
-"""Cost of the TDE sliding mode (NAO paper, seed 001) per tick, and the NAO walk it drives.
+"""Cost of the TDE sliding mode (NAO paper) per tick, and the NAO walk it drives.
 
 Per tick, for 11 joints (the NAO's legs), each in the same run:
 
@@ -12,8 +12,8 @@ Per tick, for 11 joints (the NAO's legs), each in the same run:
 Then the NAO walk with the stock PD servo and with TDE on both back-ends: wall times and
 real-time factors, and TDE's wall time as a ratio of the PD's. The walk is ``bench_nao.py``'s:
 the ``right`` scenario on carpet seed ``TDE_SEED`` with ``TDE_VARIANT`` (``abar_model = 1``,
-the ``(v(t) - v(t - delta)) / delta`` pairing, a 1 ms period), which stays up for 14 s there
-(a fallen robot's many contacts would time the ground, not the law).
+the ``(v(t) - v(t - delta)) / delta`` pairing, a 1 ms period). Compare only walks that stay up:
+a fallen robot's many contacts time the ground, not the law.
 
 Usage::
 
@@ -41,8 +41,8 @@ from smclab.systems.inverse_dynamics import NominalModel
 
 N = 11
 PERIOD = 0.01
-TICK_GOAL = 50e-6  # issue 10: under 50 microseconds per tick for 11 joints
-RTF_GOAL = 3.0  # issue 10: the NAO walk with TDE at a real-time factor of 3 or more
+TICK_GOAL = 50e-6  # the project's goal: under 50 microseconds per tick for 11 joints
+RTF_GOAL = 3.0  # the project's goal: the NAO walk with TDE at a real-time factor of 3 or more
 LIMITS = np.full(N, 3.0)
 
 
