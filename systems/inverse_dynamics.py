@@ -19,7 +19,6 @@ requested joint accelerations ``a*``:
 
 The constraint rows of the feet (flat and edge), the planarity check and the wrench layout are
 :class:`~smclab.systems.stance_constraints.StanceConstraints`, which ``NominalModel`` mixes in.
-
 The stance solve runs at every tick of a walker's law, so it makes few Drake calls: ``M vdot +
 h`` comes from one ``CalcInverseDynamics`` (no mass matrix), and the base accelerations and the
 wrenches share one pseudo-inverse ``P = (J_u^T J_u)^-1 J_u^T`` of the constraint's base columns

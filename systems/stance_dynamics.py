@@ -1,18 +1,17 @@
 """The stance-constrained nominal model in C++ for single support: the walker re-rooted at its
 stance foot.
 
-In single support :class:`~smclab.systems.inverse_dynamics.NominalModel` holds the stance
-foot's contact frame still (``J_c vdot + Jdot_c v = 0``) and returns the joint torques that give
-the desired joint accelerations ``a*``. The same tree re-rooted at that frame
-(:func:`~smclab.systems.rerooted_tree.rerooted_plant`: each leg joint reversed, so its angle
-and its torque keep their values) has the contact frame's motion as its root coordinates, so
-the constraint is ``vdot_root = 0`` and the torques are that tree's plain inverse dynamics,
-Drake's C++ ``InverseDynamics``.
- Its state is a constant linear map of the walker's: the root's pitch and
-pitch rate are sums of the walker's, the joints are the same joints, and the root's position
-and translational velocity can be zero (uniform gravity and a Galilean change of frame leave
-the torques unchanged). ``tests/test_stance_dynamics.py`` checks the torques against
-``NominalModel`` to round-off.
+In single support :class:`~smclab.systems.inverse_dynamics.NominalModel` holds the stance foot's
+contact frame still (``J_c vdot + Jdot_c v = 0``) and returns the joint torques that give the
+desired joint accelerations ``a*``. The same tree re-rooted at that frame
+(:func:`~smclab.systems.rerooted_tree.rerooted_plant`: each leg joint reversed, so its angle and its
+torque keep their values) has the contact frame's motion as its root coordinates, so the constraint
+is ``vdot_root = 0`` and the torques are that tree's plain inverse dynamics, Drake's C++
+``InverseDynamics``. Its state is a constant linear map of the walker's: the root's pitch and pitch
+rate are sums of the walker's, the joints are the same joints, and the root's position and
+translational velocity can be zero (uniform gravity and a Galilean change of frame leave the torques
+unchanged). ``tests/test_stance_dynamics.py`` checks the torques against ``NominalModel`` to
+round-off.
 
 :class:`StanceFeedForward` is the walker's ``tau_hat(x, a*, stance)``: the re-rooted inverse
 dynamics of the foot on the ground in single support (one Python switch per tick reads the

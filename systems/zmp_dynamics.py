@@ -9,13 +9,13 @@ about which ``F`` has no horizontal moment is
 
 ``x_zmp = -tau_O,y / f_z``,  ``y_zmp = tau_O,x / f_z``.
 
-This is the multibody ZMP of :func:`~smclab.systems.zmp.zmp_from_accelerations` (the exo paper's
-eq. 5) rearranged by Newton and Euler: the rate of the robot's momentum equals gravity plus ``F``.
- ``InverseDynamicsZmp`` is a
-diagram of Drake's C++ ``InverseDynamics`` and a ``SymbolicVectorSystem`` holding the formula
-above, so a sample costs no Python; ``tests/test_zmp_dynamics.py`` checks it against
-``zmp_from_accelerations`` to round-off. A planar (sagittal) walker's base has no lateral rows:
-its ``y_zmp`` is 0.
+This is the multibody ZMP of :func:`~smclab.systems.zmp.zmp_from_accelerations` (the exo
+paper's eq. 5) rearranged by Newton and Euler: the rate of the robot's momentum equals gravity
+plus ``F``.
+``InverseDynamicsZmp`` is a diagram of Drake's C++ ``InverseDynamics`` and a
+``SymbolicVectorSystem`` holding the formula above, so a sample costs no Python;
+``tests/test_zmp_dynamics.py`` checks it against ``zmp_from_accelerations`` to round-off. A planar
+(sagittal) walker's base has no lateral rows: its ``y_zmp`` is 0.
 """
 
 import numpy as np
