@@ -72,21 +72,21 @@ class BalanceGains:
     - the torso's planned position, shifted by ``-(k_com e + d_com e_dot)`` with ``e`` the CoM's
       horizontal error from the plan relative to the stance feet (at most :data:`MAX_SHIFT`),
       through the leg IK's Jacobian along the plan (:func:`torso_jacobian`);
-    - the feet put down where the plan has them in the world (footholds): with ``o_f = k_foot s_f
-      (p_f - p_f^plan)`` each foot's measured horizontal offset from its plan (0 in the air) and ``o
-      = l o_left + (1 - l) o_right`` the torso's share of them (``l`` = 1 on the left stance foot, 0
-      on the right, linear in time across each double support,
+    - the feet put down where the plan has them in the world (footholds): with
+      ``o_f = k_foot s_f (p_f - p_f^plan)`` each foot's measured horizontal offset from its plan
+      (0 in the air) and ``o = l o_left + (1 - l) o_right`` the torso's share of them (``l`` = 1
+      on the left stance foot, 0 on the right, linear in time across each double support,
       :func:`~smclab.planning.nao.schedule.support_share`), leg ``f`` gets ``T_f (o - o_f)``,
       ``T_f`` its rows of the IK Jacobian. In single support that is zero on the stance leg and
-      moves the swing foot by ``-o_stance`` against the torso, so it lands on its planned foothold
-      instead of on the plan carried along with the stance foot's drift; in double support each
-      leg's reference agrees with where its foot actually is, so the legs do not fight over the
-      offset;
-    - the swing foot kept level (``k_level``): each leg's ankle pitch and roll get ``-(1 - s_i)
-      k_level (theta, phi)``. In the air the foot hangs on the leg's joints, so it turns with the
-      torso and would land on one sole edge; turned back by the torso's measured tilt it lands flat.
-      The sign is the stance term's opposite: with the foot free, a positive ankle roll turns the
-      foot, not the body;
+      moves the swing foot by ``-o_stance`` against the torso, so it lands on its planned
+      foothold instead of on the plan carried along with the stance foot's drift; in double
+      support each leg's reference agrees with where its foot actually is, so the legs do not
+      fight over the offset;
+    - the swing foot kept level (``k_level``): each leg's ankle pitch and roll get
+      ``-(1 - s_i) k_level (theta, phi)``. In the air the foot hangs on the leg's joints, so it
+      turns with the torso and would land on one sole edge; turned back by the torso's measured
+      tilt it lands flat. The sign is the stance term's opposite: with the foot free, a positive
+      ankle roll turns the foot, not the body;
     - the feet put down at the plan's heading (zero yaw): with ``psi_f = k_yaw s_f yaw_f`` (0 in the
       air), the legs get ``Y (psi_right - psi_left)``, ``Y`` the joint direction that yaws the right
       foot against the left (:func:`~smclab.planning.nao.turning.yaw_jacobian`, mostly the coupled
