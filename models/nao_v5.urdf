@@ -33,10 +33,10 @@
     the ankle frame, sole plane 0.04511 m below the ankle) that covers the real sole (about
     0.16 m x 0.09 m, Aldebaran's NAO V5 documentation). Collision is four 5 mm spheres at the
     box's corners, each touching the sole plane: robust, cheap point contact with four contact
-    points per foot. No other link collides (falls are detected from
-    the torso height). Contact parameters are our choice (Aldebaran publishes none): point
-    stiffness 3e4 N/m per sphere (the carpet's 1e5 N/m in series: 0.3-0.6 mm of sinkage),
-    Hunt-Crossley dissipation 5 s/m, friction 0.8 (rubber sole on carpet).
+    points per foot. No other link collides (falls are detected from the torso height). Contact
+    parameters are our choice (Aldebaran publishes none): point stiffness 3e4 N/m per sphere
+    (the carpet's 1e5 N/m in series: 0.3-0.6 mm of sinkage), Hunt-Crossley dissipation 5 s/m,
+    friction 0.8 (rubber sole on carpet).
 -->
 <robot name="nao_v5">
   <!-- links table: torso -->
