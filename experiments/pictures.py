@@ -9,7 +9,7 @@ import shutil
 import subprocess
 
 from smclab.analysis.io import write_text
-from smclab.diagrams import build_closed_loop
+from smclab.diagrams import build_closed_loop, get_robot
 from smclab.experiments.setups import available_setups
 
 __all__ = ["diagram_svg", "diagrams_section", "render_svg"]
