@@ -8,15 +8,15 @@ from smclab.analysis.plots import overlay_errors, plot_run
 from smclab.analysis.stability import rise_stability_summary
 from smclab.diagrams import get_robot, run
 from smclab.experiments.setups import Setup
-from smclab.experiments.tune import TUNABLE_SETUPS, tuned_table_markdown
+from smclab.experiments.tune import tuned_table_markdown
 from smclab.models.plants import make_arm_plant
 from smclab.systems.controllers import TwistingGains
 from smclab.systems.disturbances import arm_paper_disturbance
 
 __all__ = ["PAPER_MRSE", "SETUP", "gravity_along_reference", "reproduce_arm"]
 
-PAPER_MRSE = TUNABLE_SETUPS["arm"]  # arm paper Tables 3 and 4
 ARM = get_robot("arm")
+PAPER_MRSE = ARM.data.tuning.paper_costs  # arm paper Tables 3 and 4
 DEFAULT_DURATION, DEFAULT_PERIOD = ARM.default_duration, ARM.period
 
 #: Metrics skip nothing by default; the report adds the MRSE after the first second.

@@ -20,33 +20,17 @@ from pathlib import Path
 
 from smclab.analysis.io import atomic_folder, prepare_folder, write_json
 from smclab.diagrams import get_robot
-from smclab.experiments.setups import get_setup
 from smclab.experiments.tuned_tables import OPTIMIZER_NAMES, tuned_table_markdown
 from smclab.systems.controllers.registry import get_law
 from smclab.tuning import OPTIMIZERS, open_executor
-from smclab.tuning.costs import DEFAULT_DURATION, arm_cost, exo_cost
+from smclab.tuning.costs import exo_cost, tracking_cost
 from smclab.tuning.evaluate import WorkersLost, check_start
 from smclab.tuning.harmony import HarmonySearch
 from smclab.tuning.pso import PAPER, ParticleSwarm
 from smclab.tuning.result import json_float
 
-__all__ = ["TUNABLE_SETUPS", "optimizer_settings", "plot_convergence", "run_tune", "tune",
+__all__ = ["optimizer_settings", "plot_convergence", "run_tune", "tune",
            "tuned_table_markdown"]
-
-#: Setups ``smclab tune`` can tune, with their paper's best costs per controller (the exo
-#: paper prints none).
-TUNABLE_SETUPS = {"arm": {"twisting": 0.001629, "rise": 0.001139},  # arm paper Tables 3-4
-                  "exo": {"smc": None, "astsmc": None}}
-#: The exo's default budget (a 10 s walk per evaluation): a memory of 10 harmonies, then 10
-#: batches of 10, 110 walks; with 2 workers 220 s on a quiet 2-core machine, 15-25 minutes
-#: when other work shares its two cores (measured, ASTSMC and SMC).
-EXO_BUDGET = {"population": 10, "iterations": 11}
-#: Whether a search starts from the defaults unless told otherwise. The exo: yes, so the
-#: default budget can only improve on the untuned walk. The arm: no, its PSO reproduces
-#: Table 2 of a paper whose swarm starts at random (and its defaults are the paper's tuned
-#: gains, so a start there would only hand the search the paper's answer).
-START_AT_DEFAULTS = {"arm": False, "exo": True}
-
 
 def optimizer_settings(optimizer, population=None, iterations=None):
     """Keyword arguments of the optimiser's ``minimize`` for a population and iteration count.
@@ -88,8 +72,8 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
 
     ``start_at_defaults`` puts the untuned defaults (``result["reference"]["x"]``) into the
     first batch, as one harmony of the initial memory or the first particle, so the tuned
-    cost is never above the defaults' (see :data:`START_AT_DEFAULTS` for the default per
-    setup). ``backend`` (exo only) runs the law on that back-end in every walk, and
+    cost is never above the defaults' (default: ``tuning.start_at_defaults`` of the robot's
+    ``robot.yaml``). ``backend`` (exo only) runs the law on that back-end in every walk, and
     ``scenario`` (exo only) picks the gait every walk follows (``None``: the flat-footed one;
     ``"huang"``: the paper's Fig. 1 gait); ``disturbance`` (exo only, percent, default 0)
     is the disturbance every walk is scored under, always the cost's walk seed 0 (``seed``
@@ -100,35 +84,36 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
     ValueError
         For any bad argument or an unreachable Dask scheduler.
     """
-    if setup not in TUNABLE_SETUPS:
-        get_setup(setup)  # an unknown setup: ValueError listing the valid ones
-        raise ValueError(f"tuning is available for: {', '.join(TUNABLE_SETUPS)}")
-    get_law(controller)  # an unknown law: ValueError listing the registered ones
-    if controller not in TUNABLE_SETUPS[setup]:
-        raise ValueError(f"{setup} tuning compares the paper's laws: "
-                          f"{', '.join(TUNABLE_SETUPS[setup])}; got {controller!r}")
-    duration = DEFAULT_DURATION if duration is None else duration
-    if setup == "exo":
+    robot = get_robot(setup)  # an unknown robot: ValueError listing the valid ones
+    controller = get_law(controller).name  # an unknown law: ValueError listing them
+    tuning = robot.data.tuning
+    duration = tuning.duration if duration is None else duration
+    if tuning.cost == "eq6":
         cost = exo_cost(controller, gains, duration=duration, backend=backend,
                         scenario=scenario, disturbance=0.0 if disturbance is None else disturbance)
-        population = EXO_BUDGET["population"] if population is None else population
-        iterations = EXO_BUDGET["iterations"] if iterations is None else iterations
-    else:
+    elif tuning.cost == "mrse":
         if backend is not None:
-            raise ValueError("--backend is for the exo's tuning; the arm's cost runs each "
+            raise ValueError(f"--backend is for the exo's tuning; {setup}'s cost runs each "
                              "law's default")
-        if scenario is not None:
-            raise ValueError("--scenario is for the exo's tuning; the arm has one scenario")
         if disturbance is not None:
-            raise ValueError("--disturbance is for the exo's tuning; the arm's cost is the "
-                             "paper's undisturbed tracking")
-        cost = arm_cost(controller, gains, duration=duration)
+            raise ValueError(f"--disturbance is for the exo's tuning; {setup}'s cost is its "
+                             "undisturbed tracking")
+        if scenario is not None and not robot.scenarios:
+            raise ValueError(f"--scenario: {setup} has one scenario")
+        cost = tracking_cost(setup, controller, gains, duration=duration,
+                             t_start=tuning.t_start, plan=scenario)
+    else:
+        raise ValueError(f"{setup}'s robot.yaml names an unknown tuning cost {tuning.cost!r}; "
+                         "valid: mrse, eq6")
+    population = tuning.population if population is None else population
+    iterations = tuning.iterations if iterations is None else iterations
     names = getattr(cost, "all_names", cost.names)  # the exo's adds the torso's parameters
     bounds = cost.bounds()
-    default = get_robot(setup).gains_class(controller)()
-    reference_x = cost.default_x() if setup == "exo" else default.to_vector(cost.names)
+    exo = tuning.cost == "eq6"
+    default = robot.gains(controller)
+    reference_x = cost.default_x() if exo else default.to_vector(cost.names)
     if start_at_defaults is None:
-        start_at_defaults = START_AT_DEFAULTS[setup]
+        start_at_defaults = tuning.start_at_defaults
     settings = optimizer_settings(optimizer, population, iterations)
     if start_at_defaults:  # a default outside the box: ValueError naming the gain
         settings["start"] = check_start(reference_x, *bounds, names)
@@ -148,7 +133,8 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
                                        problem=cost.describe(), **settings)
     tuned = cost.gains(result.x) if math.isfinite(result.cost) else None
     paper_names = default.TUNABLE
-    if setup == "exo":  # the exo's own defaults, per joint as they are, and the gait's torso
+    paper_cost = tuning.paper_costs.get(controller)
+    if exo:  # the exo's own defaults, per joint as they are, and the gait's torso
         reference_cost = cost.safe_default()
     else:
         reference_cost = cost.safe(reference_x)
@@ -166,17 +152,17 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
         "bounds": {n: [float(lo), float(hi)] for n, lo, hi in zip(names, *bounds)},
         "duration": cost.duration,
         "t_start": getattr(cost, "t_start", 0.0),
-        **({"cost_setup": cost.describe()} if setup == "exo" else {}),
+        **({"cost_setup": cost.describe()} if exo else {}),
         "gains": tuned.as_dict() if tuned is not None else None,
         "failure_kinds": result.failure_kinds,
         "start_at_defaults": bool(start_at_defaults),
         "reference": {
             "x": dict(zip(names, (float(v) for v in reference_x))),
-            "gains": get_robot(setup).gains(controller).as_dict(),
+            "gains": default.as_dict(),
             "cost": json_float(reference_cost),
-            "paper_x": ({n: default.as_dict()[n] for n in paper_names} if setup == "arm"
-                        else None),
-            "paper_cost": TUNABLE_SETUPS[setup][controller],
+            "paper_x": ({n: default.as_dict()[n] for n in paper_names}
+                        if paper_cost is not None else None),
+            "paper_cost": paper_cost,
         },
     }
 

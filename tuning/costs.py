@@ -15,12 +15,15 @@ from smclab.systems.controllers.registry import get_law
 
 DEFAULT_DURATION = 10.0
 
-__all__ = ["ArmCost", "ExoCost", "arm_cost", "default_torso", "exo_cost", "eq6_cost"]
+__all__ = ["ExoCost", "TrackingCost", "default_torso", "eq6_cost", "exo_cost", "tracking_cost"]
 
 
 @dataclasses.dataclass(frozen=True)
-class ArmCost:
-    """MRSE (arm paper eq. 12) of an arm run with the candidate gains.
+class TrackingCost:
+    """MRSE (the arm paper's eq. 12) of a run of ``setup`` with the candidate gains.
+
+    The tuning cost of a robot whose ``robot.yaml`` names ``mrse`` (the arm, the UR5e) or
+    ``walk`` (the NAO: the same tracking error, ``inf`` when the walk falls).
 
     Calling it with a vector ``x`` sets the gains ``names`` to ``x`` (the others keep their
     defaults, the paper's), simulates ``duration`` seconds and returns the MRSE over the
@@ -31,24 +34,31 @@ class ArmCost:
 
     Attributes
     ----------
-    controller : {"rise", "twisting"}
+    controller : str
+        Any registered law.
     names : tuple of str
         The tuned gains, in vector order.
     duration : float
         Simulated seconds per evaluation.
     t_start : float
         MRSE window start (0: every sample, as eq. 12).
+    setup : str
+        The robot.
+    plan : str
+        The robot's plan (``""``: its default).
     """
 
     controller: str
     names: tuple
     duration: float = DEFAULT_DURATION
     t_start: float = 0.0
+    setup: str = "arm"
+    plan: str = ""
 
     @property
     def gains_class(self):
         """The controller's gains dataclass."""
-        return get_robot("arm").gains_class(self.controller)
+        return get_robot(self.setup).gains_class(self.controller)
 
     def bounds(self):
         """``(lower, upper)`` of the tuned gains (the gains class's ``BOUNDS``)."""
@@ -56,11 +66,14 @@ class ArmCost:
 
     def gains(self, x):
         """The gain set for vector ``x`` (raises ``ValueError`` for an invalid one)."""
-        return self.gains_class.from_vector(x, self.names)
+        return self.gains_class.from_vector(x, self.names,
+                                            base=get_robot(self.setup).gains(self.controller))
 
     def __call__(self, x):
-        result = run("arm", self.controller, self.gains(x), duration=self.duration,
-                     progress=False)
+        result = run(self.setup, self.controller, self.gains(x), duration=self.duration,
+                     scenario=self.plan or None, progress=False)
+        if result.fell:
+            return float("inf")
         return mrse(result, self.t_start)
 
     def safe(self, x):
@@ -73,16 +86,24 @@ class ArmCost:
 
     def describe(self):
         """JSON-friendly description (stored in checkpoints and ``result.json``)."""
-        return {"setup": "arm", "controller": self.controller, "gains": list(self.names),
-                "duration": self.duration, "t_start": self.t_start}
+        described = {"setup": self.setup, "controller": self.controller,
+                     "gains": list(self.names), "duration": self.duration,
+                     "t_start": self.t_start}
+        if self.plan:
+            described["plan"] = self.plan
+        return described
 
 
-def arm_cost(controller, names=None, *, duration=DEFAULT_DURATION, t_start=0.0):
-    """A validated :class:`ArmCost`.
+def tracking_cost(setup, controller, names=None, *, duration=DEFAULT_DURATION, t_start=0.0,
+                  plan=None):
+    """A validated :class:`TrackingCost`.
 
     Parameters
     ----------
-    controller : {"rise", "twisting"}
+    setup : str
+        The robot.
+    controller : str
+        Any registered law.
     names : sequence of str, optional
         Gains to tune (default: the gains class's ``TUNABLE``, the paper's).
     duration : float
@@ -95,22 +116,24 @@ def arm_cost(controller, names=None, *, duration=DEFAULT_DURATION, t_start=0.0):
     ValueError
         For an unknown controller or gain name, a repeated name, or a bad horizon.
     """
-    gains_class = get_robot("arm").gains_class(get_law(controller).name)
+    robot = get_robot(setup)
+    gains_class = robot.gains_class(get_law(controller).name)
     names = tuple(gains_class.TUNABLE if names is None else names)
     if not names:
-        raise ValueError("no gains to tune")
+        raise ValueError(f"{controller} on {setup} has no tunable gains; name them (--gains)")
     if len(set(names)) != len(names):
         raise ValueError(f"gain names repeat: {', '.join(names)}")
     gains_class.bounds(names)  # unknown names raise ValueError listing the valid ones
     duration, t_start = float(duration), float(t_start)
     if not (np.isfinite(duration) and duration > 0):
         raise ValueError(f"duration must be finite and > 0, got {duration!r}")
-    ceiling = get_robot("arm").max_duration
+    ceiling = robot.max_duration
     if duration > ceiling:  # else every candidate would be refused, one by one
         raise ValueError(f"--duration must be at most {ceiling:g} s per run, got {duration:g}")
     if not (np.isfinite(t_start) and 0 <= t_start < duration):
         raise ValueError(f"t_start must be in [0, duration), got {t_start!r}")
-    return ArmCost(controller, names, duration, t_start)
+    plan = robot.check_scenario(plan) or ""
+    return TrackingCost(controller, names, duration, t_start, setup, plan)
 
 
 #: Torso (trunk pitch) parameters ``ExoCost`` can tune, with their search box
@@ -166,7 +189,7 @@ class ExoCost:
     ``duration`` s under ``disturbance`` percent with the controller's model
     ``model_mass_error`` off, the law on ``backend`` (``None``: its default), on the exo's
     ``scenario`` (``None``: the flat-footed gait; ``"huang"``: the paper's Fig. 1 gait, whose
-    law's model follows the contacts). Picklable (plain fields), like :class:`ArmCost`.
+    law's model follows the contacts). Picklable (plain fields), like :class:`TrackingCost`.
     """
 
     controller: str
@@ -239,7 +262,7 @@ class ExoCost:
     def __call__(self, x):
         return self.evaluate(*self.split(x))
 
-    safe = ArmCost.safe
+    safe = TrackingCost.safe
 
     def safe_default(self):
         """:meth:`evaluate` at the defaults, ``inf`` where it raises or diverges."""

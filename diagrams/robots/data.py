@@ -31,12 +31,17 @@ class JointSines:
 @dataclasses.dataclass(frozen=True)
 class TuningData:
     """How ``smclab tune`` scores a run of the robot: ``cost`` (``mrse``: the mean tracking
-    error norm over the samples from ``t_start`` s; ``eq6``: the exo paper's eq. 6; ``walk``:
-    a walker's tracking cost, ``inf`` on a fall) over ``duration`` s."""
+    error norm over the samples from ``t_start`` s, ``inf`` on a fall; ``eq6``: the exo
+    paper's eq. 6) over ``duration`` s; the default budget (``population`` x ``iterations``
+    evaluations); whether a search starts at the defaults; the paper's best costs per law."""
 
     cost: str = "mrse"
     duration: float = 10.0
     t_start: float = 0.0
+    population: int = 20
+    iterations: int = 50
+    start_at_defaults: bool = False
+    paper_costs: dict[str, float] = dataclasses.field(default_factory=dict)
 
 
 @dataclasses.dataclass(frozen=True)

@@ -17,3 +17,13 @@ gains:
   # The model Abar with the acceleration the held torque itself produced: the coupled arm's
   # estimate loop stays inside its stability bound.
   tde: {abar_model: 0.5, current_acceleration: 1.0}
+# smclab tune: eq. 12's MRSE over the whole 10 s (Table 2's PSO, 20 particles x 50
+# iterations, from a random swarm as the paper's); Tables 3-4's best costs.
+tuning:
+  cost: mrse
+  duration: 10.0
+  t_start: 0.0
+  population: 20
+  iterations: 50
+  start_at_defaults: false
+  paper_costs: {twisting: 0.001629, rise: 0.001139}

@@ -36,3 +36,11 @@ gains:
     k2: [3.82, 12.9, 50.0, 4.23, 13.9, 50.0]
     abar_model: 0.5
     current_acceleration: 1.0
+# smclab tune: eq. 6 over a 10 s walk (gains and trunk pitch); a memory of 10 harmonies then
+# 10 batches of 10, from the defaults, so a search never ends worse than the untuned walk.
+tuning:
+  cost: eq6
+  duration: 10.0
+  population: 10
+  iterations: 11
+  start_at_defaults: true

@@ -8,3 +8,12 @@ gains:
   # Model-free laws against the servos' 3 N m effort limits.
   rise: {ks: 2.0, beta1: 0.2, alpha1: 10.0, alpha2: 5.0}
   twisting: {c1: 2.0, c2: 1.0}
+# smclab tune: the joints' mean tracking error norm after the first second of a 5 s walk,
+# inf when it falls; from the defaults.
+tuning:
+  cost: mrse
+  duration: 5.0
+  t_start: 1.0
+  population: 10
+  iterations: 5
+  start_at_defaults: true

@@ -12,5 +12,5 @@ reference:
   frequency: [0.8, 1.0, 1.2, 1.0, 0.9, 1.1]
   phase: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
   offset: [0.0, -1.2, 1.2, -1.57, -1.57, 0.0]
-tuning: {cost: mrse, duration: 5.0, t_start: 0.0}
+tuning: {cost: mrse, duration: 5.0, t_start: 0.0, population: 10, iterations: 5, start_at_defaults: true}
 gains: {}
