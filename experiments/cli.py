@@ -21,7 +21,7 @@ from smclab.diagrams import (
 )
 from smclab.diagrams.scenario import Percent, gains_overrides, scenario_from_text
 from smclab.experiments.setups import available_setups, get_setup
-from smclab.systems.controllers.registry import LAWS
+from smclab.systems.controllers.registry import laws
 
 __all__ = ["main"]
 
@@ -176,9 +176,10 @@ def cmd_list(args):
             line += f"\n     scenarios: {', '.join(robot.scenarios)}"
         print(line)
     print("\ncontrollers (any law on any robot):")
-    width = max(len(law) for law in LAWS)
+    registered = laws()
+    width = max(len(law) for law in registered)
     print(f"  {'':{width}s}  " + "  ".join(f"{r.name:11s}" for r in robots) + "  description")
-    for name, law in LAWS.items():
+    for name, law in registered.items():
         marks = "  ".join(f"{_mark(robot, law):11s}" for robot in robots)
         print(f"  {name:{width}s}  {marks}  {law.description}")
     print("\n  paper: the paper's own comparison; yes: runs; needs model: the robot has no "

@@ -4,7 +4,7 @@ import numpy as np
 
 from smclab.diagrams import SimulationDiverged, get_robot, run
 from smclab.experiments.setups import available_setups, run_metrics
-from smclab.systems.controllers.registry import LAWS
+from smclab.systems.controllers.registry import laws as registered_laws
 
 __all__ = ["matrix_rows", "matrix_section"]
 
@@ -18,7 +18,7 @@ def matrix_rows(*, quick=False, progress=None, laws=None, robots=None):
     for name in robots or available_setups():
         robot = get_robot(name)
         duration = QUICK.get(name, 2.0) if quick else robot.default_duration
-        for law in laws or LAWS:
+        for law in laws or registered_laws():
             row = {"robot": name, "law": law, "duration": duration}
             try:
                 result = run(robot, law, duration=duration, progress=progress)

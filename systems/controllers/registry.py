@@ -11,6 +11,7 @@ run it as a C++ system (``backend="cpp"``).
 """
 
 import dataclasses
+from importlib.metadata import entry_points
 
 from smclab.systems.controllers.pd import PdController, PdGains
 from smclab.systems.controllers.rise import RiseController, RiseGains
@@ -21,7 +22,7 @@ from smclab.systems.controllers.tde_sliding_mode import TdeSlidingModeController
 from smclab.systems.controllers.twisting import TwistingController, TwistingGains
 
 __all__ = ["BACKENDS", "LAWS", "MODEL_NEEDS", "ROBOT_DATA", "Law", "choose_backend", "get_law",
-           "register_law", "unregister_law"]
+           "laws", "load_plugins", "register_law", "unregister_law"]
 
 #: The law back-ends: Drake's C++ systems or the Python ``JointController``.
 BACKENDS = ("cpp", "python")
@@ -125,8 +126,36 @@ def unregister_law(name):
     LAWS.pop(name, None)
 
 
+_PLUGINS_LOADED = False
+
+
+def load_plugins():
+    """Register the laws of installed distributions' ``smclab.laws`` entry points, once.
+
+    An entry point names a :class:`Law`, or a callable that returns one (or registers its
+    laws itself and returns ``None``). A name already taken is left as it is.
+    """
+    global _PLUGINS_LOADED
+    if _PLUGINS_LOADED:
+        return
+    _PLUGINS_LOADED = True
+    for entry in entry_points(group="smclab.laws"):
+        law = entry.load()
+        if callable(law) and not isinstance(law, Law):
+            law = law()
+        if isinstance(law, Law) and law.name not in LAWS:
+            LAWS[law.name] = law
+
+
+def laws():
+    """Name -> :class:`Law` of every registered law, plugins' included."""
+    load_plugins()
+    return LAWS
+
+
 def get_law(name):
     """The :class:`Law` called ``name``; ``ValueError`` listing the valid names otherwise."""
+    load_plugins()
     if name not in LAWS:
         raise ValueError(f"unknown controller {name!r}; valid: {', '.join(LAWS)}")
     return LAWS[name]
