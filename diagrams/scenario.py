@@ -259,8 +259,8 @@ def dump_scenario(scenario):
     """YAML text of ``scenario`` (``yaml_dump_typed``; the robot's options as the robot's)."""
     fields = {f.name: getattr(scenario, f.name) for f in dataclasses.fields(_FileSchema)}
     text = dump_typed(_FileSchema(**fields))
-    if scenario.options is not None:
-        text += dump_typed(scenario.options, child_name="options")
+    if scenario.options is not None:  # untyped, so that a None is written, not left out
+        text += yaml_dump({"options": dataclasses.asdict(scenario.options)})
     return text
 
 
