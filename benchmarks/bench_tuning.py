@@ -20,7 +20,7 @@ import os
 import time
 
 from smclab.tuning import open_executor, pso
-from smclab.tuning.costs import arm_cost
+from smclab.tuning.costs import tracking_cost
 
 
 def timed_search(cost, settings, workers):
@@ -52,7 +52,7 @@ def main(argv=None):
     else:
         settings, duration = {"population": pso.PAPER["population"],
                               "iterations": pso.PAPER["iterations"]}, 10.0
-    cost = arm_cost(args.controller, duration=duration)
+    cost = tracking_cost("arm", args.controller, duration=duration)
     evaluations = settings["population"] * settings["iterations"]
     print(f"PSO on arm/{args.controller}: {evaluations} evaluations of a {duration:g} s run; "
           f"{os.cpu_count()} CPUs, load average before {os.getloadavg()[0]:.2f}", flush=True)

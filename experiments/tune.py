@@ -98,8 +98,6 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
         if disturbance is not None:
             raise ValueError(f"--disturbance is for the exo's tuning; {setup}'s cost is its "
                              "undisturbed tracking")
-        if scenario is not None and not robot.scenarios:
-            raise ValueError(f"--scenario: {setup} has one scenario")
         cost = tracking_cost(setup, controller, gains, duration=duration,
                              t_start=tuning.t_start, plan=scenario)
     else:

@@ -10,7 +10,7 @@ from smclab.analysis.result import RunResult
 from smclab.diagrams import SimulationDiverged, build_closed_loop, run
 from smclab.diagrams.simulate import SPEED_FACTOR, TORQUE_FACTOR, physical_bounds
 from smclab.experiments.cli import main
-from smclab.tuning.costs import ArmCost
+from smclab.tuning.costs import TrackingCost
 from smclab.tuning.evaluate import SafeCost
 
 WILD = {"c1": 3e5, "c2": 1e5}  # twisting gains four orders above the paper's
@@ -50,7 +50,7 @@ def test_the_cli_exits_1_in_one_line_and_keeps_the_log(tmp_path, capsys):
     err = capsys.readouterr().err
     assert status == 1 and err.count("\n") == 1, err
     assert err.startswith("smclab: simulation diverged: torque") and str(out) in err
-    assert {p.name for p in out.iterdir()} == {"run.npz", "metrics.json"}
+    assert {p.name for p in out.iterdir()} == {"run.npz", "scenario.yaml", "metrics.json"}
     metrics = json.loads((out / "metrics.json").read_text(),
                          parse_constant=lambda name: pytest.fail(f"bare {name}"))
     assert metrics["diverged"]["reason"] == "torque" and metrics["diverged"]["joints"]
@@ -62,7 +62,7 @@ def test_the_cli_exits_1_in_one_line_and_keeps_the_log(tmp_path, capsys):
 
 
 def test_a_tuner_counts_a_diverging_candidate_as_inf():
-    cost = SafeCost(ArmCost("twisting", ("c1", "c2"), duration=0.2))
+    cost = SafeCost(TrackingCost("twisting", ("c1", "c2"), duration=0.2))
     assert cost(np.array([3e5, 1e5])) == (float("inf"), "SimulationDiverged")
     value, failure = cost(np.array([32.0, 18.2]))
     assert np.isfinite(value) and failure is None

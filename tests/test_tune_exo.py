@@ -128,7 +128,7 @@ def test_a_flat_checkpoint_is_not_resumed_for_huang(tmp_path, capsys):
 
 @pytest.mark.parametrize("setup, scenario, message", [
     ("exo", "hill", "unknown exo scenario 'hill'; valid: huang"),
-    ("arm", "huang", "--scenario is for the exo's tuning"),
+    ("arm", "huang", "unknown arm scenario 'huang'"),
 ])
 def test_a_bad_scenario_exits_2_with_one_line(setup, scenario, message, tmp_path, capsys):
     law = "smc" if setup == "exo" else "rise"

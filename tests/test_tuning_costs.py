@@ -9,11 +9,11 @@ import pytest
 from smclab.analysis.metrics import mrse
 from smclab.diagrams import run
 from smclab.systems.controllers import RiseGains, TwistingGains
-from smclab.tuning.costs import ArmCost, arm_cost
+from smclab.tuning.costs import TrackingCost, tracking_cost
 
 
 def test_cost_is_the_mrse_of_the_run_with_those_gains():
-    cost = arm_cost("rise", ("ks", "alpha2"), duration=0.3)
+    cost = tracking_cost("arm", "rise", ("ks", "alpha2"), duration=0.3)
     expected = mrse(run("arm", "rise", RiseGains().replace(ks=12.0, alpha2=7.5), duration=0.3,
                         progress=False))
     assert cost([12.0, 7.5]) == expected
@@ -24,13 +24,13 @@ def test_cost_is_the_mrse_of_the_run_with_those_gains():
 
 
 def test_default_names_are_the_papers():
-    assert arm_cost("rise").names == RiseGains.TUNABLE == ("ks", "beta1", "alpha2")
-    assert arm_cost("twisting").names == TwistingGains.TUNABLE == ("c1", "c2")
-    assert arm_cost("twisting").duration == 10.0
+    assert tracking_cost("arm", "rise").names == RiseGains.TUNABLE == ("ks", "beta1", "alpha2")
+    assert tracking_cost("arm", "twisting").names == TwistingGains.TUNABLE == ("c1", "c2")
+    assert tracking_cost("arm", "twisting").duration == 10.0
 
 
 def test_invalid_candidate_raises_and_safe_gives_inf():
-    cost = arm_cost("twisting", duration=0.2)
+    cost = tracking_cost("arm", "twisting", duration=0.2)
     with pytest.raises(ValueError, match="c1"):
         cost([10.0, 20.0])  # twisting needs c1 > c2
     assert cost.safe([10.0, 20.0]) == math.inf
@@ -47,9 +47,9 @@ def test_invalid_candidate_raises_and_safe_gives_inf():
 ])
 def test_bad_arguments(args, kwargs, message):
     with pytest.raises(ValueError, match=message):
-        arm_cost(*args, **kwargs)
+        tracking_cost("arm", *args, **kwargs)
 
 
 def test_describe_is_json_friendly():
-    assert ArmCost("rise", ("ks",), 2.0).describe() == {
+    assert TrackingCost("rise", ("ks",), 2.0).describe() == {
         "setup": "arm", "controller": "rise", "gains": ["ks"], "duration": 2.0, "t_start": 0.0}

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from smclab.tuning import harmony, open_executor, pso
-from smclab.tuning.costs import arm_cost
+from smclab.tuning.costs import tracking_cost
 from smclab.tuning.executors import RestartablePool
 
 
@@ -50,7 +50,7 @@ def test_dask_local_cluster_matches_serial(serial):
             distributed.Client(cluster) as client:
         assert search_pair(client.get_executor()) == serial
         # The arm cost, pickled to the cluster and simulated there.
-        cost = arm_cost("twisting", duration=0.2)
+        cost = tracking_cost("arm", "twisting", duration=0.2)
         kw = {"seed": 1, "population": 3, "iterations": 2, "progress": False}
         here = pso.minimize(cost, cost.bounds(), **kw)
         there = pso.minimize(cost, cost.bounds(), executor=client.get_executor(), **kw)

@@ -65,9 +65,15 @@ class TrackingCost:
         return self.gains_class.bounds(self.names)
 
     def gains(self, x):
-        """The gain set for vector ``x`` (raises ``ValueError`` for an invalid one)."""
-        return self.gains_class.from_vector(x, self.names,
-                                            base=get_robot(self.setup).gains(self.controller))
+        """The gain set for vector ``x`` (raises ``ValueError`` for an invalid one): each
+        searched value scales the robot's default per-joint profile to that mean (a scalar
+        default is replaced)."""
+        x = np.asarray(x, dtype=float).ravel()
+        if x.size != len(self.names):
+            raise ValueError(f"expected {len(self.names)} values for {', '.join(self.names)}, "
+                             f"got {x.size}")
+        base = get_robot(self.setup).gains(self.controller)
+        return base.replace(**{n: _scaled(getattr(base, n), v) for n, v in zip(self.names, x)})
 
     def __call__(self, x):
         result = run(self.setup, self.controller, self.gains(x), duration=self.duration,
@@ -120,7 +126,7 @@ def tracking_cost(setup, controller, names=None, *, duration=DEFAULT_DURATION, t
     gains_class = robot.gains_class(get_law(controller).name)
     names = tuple(gains_class.TUNABLE if names is None else names)
     if not names:
-        raise ValueError(f"{controller} on {setup} has no tunable gains; name them (--gains)")
+        raise ValueError(f"no gains to tune for {controller} on {setup}; name them (--gains)")
     if len(set(names)) != len(names):
         raise ValueError(f"gain names repeat: {', '.join(names)}")
     gains_class.bounds(names)  # unknown names raise ValueError listing the valid ones
