@@ -3,7 +3,7 @@
 import numpy as np
 from matplotlib.figure import Figure
 
-from smclab.analysis.io import atomic_path
+from smclab.diagrams.io import atomic_path
 
 __all__ = ["joint_figure", "overlay_errors", "plot_run", "save_figure", "side_by_side",
            "subplots"]

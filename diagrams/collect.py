@@ -4,8 +4,8 @@ import json
 
 import numpy as np
 
-from smclab.analysis.result import RunResult
-from smclab.analysis.versions import versions
+from smclab.diagrams.result import RunResult
+from smclab.diagrams.versions import versions
 
 __all__ = ["collect"]
 

@@ -22,7 +22,7 @@ from pydrake.geometry import (
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import DiagramBuilder
 
-from smclab.analysis.io import write_text
+from smclab.diagrams.io import write_text
 from smclab.diagrams.robots import get_robot
 from smclab.systems.support import support_polygon
 

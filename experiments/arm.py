@@ -2,11 +2,11 @@
 
 import numpy as np
 
-from smclab.analysis.io import atomic_folder
 from smclab.analysis.metrics import compute_metrics, mrse
 from smclab.analysis.plots import overlay_errors, plot_run
 from smclab.analysis.stability import rise_stability_summary
 from smclab.diagrams import get_robot, run
+from smclab.diagrams.io import atomic_folder
 from smclab.experiments.setups import Setup
 from smclab.experiments.tune import TUNABLE_SETUPS, tuned_table_markdown
 from smclab.models.plants import make_arm_plant

@@ -10,8 +10,8 @@ import sys
 import warnings
 from pathlib import Path
 
-from smclab.analysis.io import atomic_folder, prepare_set, write_json
 from smclab.diagrams import SimulationDiverged, build_closed_loop, get_robot, simulate
+from smclab.diagrams.io import atomic_folder, prepare_set, write_json
 from smclab.experiments.setups import available_setups, get_setup
 from smclab.systems.controllers.registry import LAWS, get_law
 

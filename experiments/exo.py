@@ -2,9 +2,9 @@
 
 import numpy as np
 
-from smclab.analysis.io import atomic_folder
 from smclab.analysis.plots import plot_run, save_figure, subplots
 from smclab.diagrams import get_robot, run
+from smclab.diagrams.io import atomic_folder
 from smclab.experiments import exo_compare
 from smclab.experiments.exo_tuned import HUANG_ROBUST, HUANG_TUNED, load_tuned
 from smclab.experiments.setups import Setup, run_metrics

@@ -2,9 +2,9 @@
 
 import numpy as np
 
-from smclab.analysis.io import atomic_folder
 from smclab.analysis.plots import plot_run, save_figure, subplots
 from smclab.diagrams import get_robot, run
+from smclab.diagrams.io import atomic_folder
 from smclab.diagrams.robots.nao import KICK
 from smclab.experiments.nao_tde import comparison_section
 from smclab.experiments.nao_walk import SEEDS, walk_quality_section

@@ -55,9 +55,9 @@ from pathlib import Path
 
 import numpy as np
 
-from smclab.analysis.io import write_json
 from smclab.analysis.walk_quality import TARGETS, meets_targets, walk_quality
 from smclab.diagrams import get_robot, run
+from smclab.diagrams.io import write_json
 from smclab.planning.nao.walk import plan_walk, reference_offset
 
 __all__ = ["COLUMNS", "NOMINAL_TORQUE", "SEEDS", "quality_rows", "quality_table", "torque_use",

@@ -8,8 +8,8 @@ setup and law drawn, so the picture is always the diagram that ran, not a drawin
 import shutil
 import subprocess
 
-from smclab.analysis.io import write_text
 from smclab.diagrams import build_closed_loop
+from smclab.diagrams.io import write_text
 from smclab.experiments.setups import available_setups, get_setup
 
 __all__ = ["diagram_svg", "diagrams_section", "render_svg"]

@@ -6,8 +6,8 @@ import functools
 import multiprocessing
 import time
 
-from smclab.analysis.io import write_text
-from smclab.analysis.versions import versions
+from smclab.diagrams.io import write_text
+from smclab.diagrams.versions import versions
 from smclab.experiments.setups import available_setups, get_setup
 
 __all__ = ["reproduce"]

@@ -18,8 +18,8 @@ import threading
 import time
 from pathlib import Path
 
-from smclab.analysis.io import atomic_folder, prepare_folder, write_json
 from smclab.diagrams import get_robot
+from smclab.diagrams.io import atomic_folder, prepare_folder, write_json
 from smclab.experiments.setups import get_setup
 from smclab.experiments.tuned_tables import OPTIMIZER_NAMES, tuned_table_markdown
 from smclab.systems.controllers.registry import get_law

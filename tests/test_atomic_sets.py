@@ -10,7 +10,7 @@ import time
 
 import pytest
 
-from smclab.analysis.io import atomic_folder, write_text
+from smclab.diagrams.io import atomic_folder, write_text
 from smclab.experiments.cli import main
 
 RUN = ["run", "arm", "--controller", "twisting", "--duration", "0.3", "--quiet"]

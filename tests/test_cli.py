@@ -8,7 +8,7 @@ import sys
 import numpy as np
 import pytest
 
-from smclab.analysis.result import RunResult
+from smclab.diagrams.result import RunResult
 from smclab.experiments.cli import main
 from smclab.experiments.setups import available_setups, get_setup
 from smclab.systems.controllers.registry import LAWS

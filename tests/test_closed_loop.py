@@ -5,9 +5,9 @@ import dataclasses
 import numpy as np
 import pytest
 
-from smclab.analysis.result import RunResult
 from smclab.analysis.walk import walk_measures, zmp_cop_gap
 from smclab.diagrams import build_closed_loop, run
+from smclab.diagrams.result import RunResult
 from smclab.systems.controllers import Gains, JointController
 from smclab.systems.controllers.registry import LAWS, get_law, register_law, unregister_law
 

@@ -6,8 +6,8 @@ import json
 import numpy as np
 import pytest
 
-from smclab.analysis.result import RunResult
 from smclab.diagrams import SimulationDiverged, build_closed_loop, run
+from smclab.diagrams.result import RunResult
 from smclab.diagrams.simulate import SPEED_FACTOR, TORQUE_FACTOR, physical_bounds
 from smclab.experiments.cli import main
 from smclab.tuning.costs import ArmCost

@@ -59,7 +59,7 @@ def test_zmp_and_cop_agree_while_a_foot_is_flat(walk, metrics):
 
 def test_result_round_trip(walk, metrics, tmp_path):
     walk.save(tmp_path / "run.npz")
-    from smclab.analysis.result import RunResult
+    from smclab.diagrams.result import RunResult
 
     loaded = RunResult.load(tmp_path / "run.npz")
     np.testing.assert_array_equal(loaded.zmp, walk.zmp)

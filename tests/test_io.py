@@ -5,7 +5,7 @@ import math
 
 import pytest
 
-from smclab.analysis.io import json_safe, write_json
+from smclab.diagrams.io import json_safe, write_json
 
 
 def _strict(text):

@@ -9,9 +9,9 @@ import sys
 import numpy as np
 import pytest
 
-from smclab.analysis.result import RunResult
 from smclab.diagrams import run
 from smclab.diagrams.meshcat import new_meshcat, record_replay, write_replay
+from smclab.diagrams.result import RunResult
 
 
 @pytest.fixture(scope="module")

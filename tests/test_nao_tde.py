@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from smclab.analysis.plots import side_by_side
-from smclab.analysis.result import RunResult
 from smclab.diagrams import get_robot
+from smclab.diagrams.result import RunResult
 from smclab.experiments import nao_tde_limits as tde_limits
 from smclab.experiments.nao_tde import FIGURE_JOINTS, STIFF, kick_recovery, variant_gains
 from smclab.experiments.nao_tde_limits import abar_ratios, equivalent_pd, torque_steps

@@ -6,8 +6,8 @@ import sys
 import numpy as np
 import pytest
 
-from smclab.analysis.result import RunResult
 from smclab.diagrams import build_closed_loop, run
+from smclab.diagrams.result import RunResult
 from smclab.experiments.setups import get_setup
 
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from smclab.analysis.metrics import chattering_index, compute_metrics, mrse, rms
-from smclab.analysis.result import RunResult
+from smclab.diagrams.result import RunResult
 
 
 def small_result(**extra):

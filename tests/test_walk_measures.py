@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from smclab.analysis.result import RunResult
 from smclab.analysis.walk import cop_in_sole_share, steps, touchdowns, zmp_margin
 from smclab.diagrams import get_robot
+from smclab.diagrams.result import RunResult
 from smclab.diagrams.robots.exo import walk_plan
 from smclab.planning.exo.leg_ik import EXO7_LEG
 

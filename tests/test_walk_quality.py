@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 from pydrake.math import RigidTransform, RollPitchYaw
 
-from smclab.analysis.result import RunResult
 from smclab.analysis.walk_quality import TARGETS, meets_targets, torso_roll_pitch, walk_quality
 from smclab.diagrams import get_robot
+from smclab.diagrams.result import RunResult
 from smclab.planning.nao.ik import LEG_JOINTS
 from smclab.planning.nao.walk import plan_walk, reference_offset
 from smclab.planning.nao.zmp_reference import SOLE_CENTRE

@@ -8,14 +8,14 @@ is replaced atomically (temporary file, ``fsync``, rename): a search killed at a
 either the previous checkpoint or the new one, never half of one.
 """
 
+import contextlib
 import json
 import numbers
 import os
+import secrets
 from pathlib import Path
 
 import numpy as np
-
-from smclab.analysis.io import atomic_path
 
 __all__ = ["CHECKPOINT_FORMAT", "check_state", "load_checkpoint", "save_checkpoint"]
 
@@ -25,11 +25,23 @@ CHECKPOINT_FORMAT = "smclab-tuning-checkpoint/1"
 def save_checkpoint(path, identity, state):
     """Atomically write ``{"format", "identity", "state"}`` to ``path``."""
     text = json.dumps({"format": CHECKPOINT_FORMAT, "identity": identity, "state": state})
-    with atomic_path(path, suffix=".tmp") as tmp:
-        with open(tmp, "w") as handle:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    # The engines import nothing of smclab's upper layers, so this is their own atomic write: a
+    # fresh temporary file beside ``path`` (mode 0666 less the umask, as any file the user
+    # writes), fsync'ed, then renamed onto it.
+    tmp = path.with_name(f".{path.name}.{os.getpid()}-{secrets.token_hex(4)}.tmp")
+    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+    try:
+        with os.fdopen(fd, "w") as handle:
             handle.write(text)
             handle.flush()
             os.fsync(handle.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
+        raise
 
 
 def load_checkpoint(path, identity):

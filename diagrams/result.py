@@ -5,7 +5,7 @@ import json
 
 import numpy as np
 
-from smclab.analysis.io import atomic_path
+from smclab.diagrams.io import atomic_path
 
 __all__ = ["RunResult"]
 
