@@ -1,1 +1,1 @@
-"""Results and their reading: RunResult, metrics, walker measures, figures, the report."""
+"""Reading results (a `RunResult`): metrics, walker measures, figures, the linearised loop."""

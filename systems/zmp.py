@@ -1,7 +1,7 @@
 """The multibody ZMP of a walker, one of two independent measures of its balance.
 
-``ZmpCalculator`` evaluates the multibody ZMP of DESIGN section 5 (the exo paper's eq. 5 in its
-standard form) from the plant's per-body kinematics output ports:
+:func:`zmp_from_accelerations` evaluates the multibody ZMP of DESIGN section 5 (the exo paper's
+eq. 5 in its standard form) from the plant's per-body kinematics:
 
 ``x_zmp = [sum m_i (zdd_i + g) x_i - sum m_i xdd_i z_i - sum Hdot_iy] / sum m_i (zdd_i + g)``,
 ``y_zmp = [sum m_i (zdd_i + g) y_i - sum m_i ydd_i z_i + sum Hdot_ix] / sum m_i (zdd_i + g)``,
@@ -22,11 +22,9 @@ the signed distance from the ZMP to its boundary (> 0 inside). Everything here w
 import operator
 
 import numpy as np
-from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.multibody.math import SpatialAcceleration, SpatialVelocity
 from pydrake.multibody.tree import BodyIndex, JointIndex
-from pydrake.systems.framework import LeafSystem
 
 from smclab.systems.ground_reaction import (
     CenterOfPressure,
@@ -37,7 +35,6 @@ from smclab.systems.ground_reaction import (
 __all__ = [
     "BodyMassData",
     "CenterOfPressure",
-    "ZmpCalculator",
     "center_of_pressure",
     "ground_contact_points",
     "zmp_from_accelerations",
@@ -228,9 +225,9 @@ def _gravity(plant):
 def zmp_from_accelerations(plant, context, vdot, bodies=None, *, planar=False, mass_data=None):
     """The multibody ZMP ``(x, y)`` for the state in ``context`` and accelerations ``vdot``.
 
-    The offline form of :class:`ZmpCalculator` (same kernel): the body poses and velocities
-    come from the plant's ``body_poses`` and ``body_spatial_velocities`` outputs for
-    ``context``, the accelerations from ``CalcSpatialAccelerationsFromVdot``.
+    The body poses and velocities come from the plant's ``body_poses`` and
+    ``body_spatial_velocities`` outputs for ``context``, the accelerations from
+    ``CalcSpatialAccelerationsFromVdot``.
 
     Parameters
     ----------
@@ -257,47 +254,3 @@ def zmp_from_accelerations(plant, context, vdot, bodies=None, *, planar=False, m
     return data.zmp(_gravity(plant), planar, plant.get_body_poses_output_port().Eval(context),
                     plant.get_body_spatial_velocities_output_port().Eval(context),
                     plant.CalcSpatialAccelerationsFromVdot(context, np.asarray(vdot, float)))
-
-
-class ZmpCalculator(LeafSystem):
-    """LeafSystem: the multibody ZMP (DESIGN section 5) of ``plant``.
-
-    Input ports ``body_poses``, ``body_spatial_velocities`` and ``body_spatial_accelerations``
-    (abstract: connect the plant's output ports of those names); output ``zmp`` (2: world x,
-    y). The kinematics are the plant's own C++ outputs, cached in its context, so the system
-    keeps no plant context of its own and costs one vectorised numpy pass per evaluation.
-
-    With a discrete plant, ``body_spatial_accelerations`` is sampled like ``contact_results``:
-    the accelerations of the last step, computed at that step's starting state, while the
-    poses and velocities are those of the current state (one step later). On the exo walk this
-    ZMP sits on average 0.27 mm from the contact CoP (0.25 mm when the accelerations were
-    recomputed from ``generalized_acceleration`` at the current state; 95th percentile 0.53
-    against 0.56 mm, worst case 0.66 against 0.99 mm).
-
-    Parameters
-    ----------
-    plant : MultibodyPlant
-        A finalized plant with gravity along -z.
-    bodies : list of str or Body, optional
-        Bodies to sum over (default every body with mass).
-    planar : bool
-        Use the planar (x-z) form; see :func:`zmp_from_accelerations`.
-    """
-
-    def __init__(self, plant, bodies=None, planar=False):
-        super().__init__()
-        self._data = BodyMassData(plant, bodies)
-        self._planar = bool(planar)
-        self._g = _gravity(plant)
-        self._poses = self.DeclareAbstractInputPort(
-            "body_poses", AbstractValue.Make([RigidTransform()]))
-        self._velocities = self.DeclareAbstractInputPort(
-            "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()]))
-        self._accelerations = self.DeclareAbstractInputPort(
-            "body_spatial_accelerations", AbstractValue.Make([SpatialAcceleration()]))
-        self.DeclareVectorOutputPort("zmp", 2, self._calc)
-
-    def _calc(self, context, output):
-        output.SetFromVector(self._data.zmp(
-            self._g, self._planar, self._poses.Eval(context), self._velocities.Eval(context),
-            self._accelerations.Eval(context)))

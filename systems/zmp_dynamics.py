@@ -9,7 +9,7 @@ about which ``F`` has no horizontal moment is
 
 ``x_zmp = -tau_O,y / f_z``,  ``y_zmp = tau_O,x / f_z``.
 
-This is the multibody formula of DESIGN section 5 (``ZmpCalculator``) rearranged by Newton and
+This is the multibody formula of DESIGN section 5 (``systems/zmp.py``) rearranged by Newton and
 Euler: the rate of the robot's momentum equals gravity plus ``F``. ``InverseDynamicsZmp`` is a
 diagram of Drake's C++ ``InverseDynamics`` and a ``SymbolicVectorSystem`` holding the formula
 above, so a sample costs no Python; ``tests/test_zmp_dynamics.py`` checks it against
@@ -46,7 +46,7 @@ class InverseDynamicsZmp(Diagram):
     ------
     ValueError
         For a fixed base, gravity not along -z, or a base this closed form does not cover (use
-        ``ZmpCalculator`` there).
+        ``smclab.systems.zmp.zmp_from_accelerations`` there).
     """
 
     def __init__(self, plant):
@@ -124,7 +124,7 @@ def _base_maps(plant, base, u, trials=3):
         J, p = sample(q)
         if not (np.allclose(J, J0, atol=1e-12) and np.allclose(p, A.dot(q) + b, atol=1e-9)):
             raise ValueError(f"base {base.name()!r}: its Jacobian is not constant or its origin "
-                             "not linear in q; use ZmpCalculator")
+                             "not linear in q; use smclab.systems.zmp.zmp_from_accelerations")
     return np.linalg.pinv(J0.T), A, b
 
 

@@ -2,9 +2,10 @@
 
 import numpy as np
 import pytest
+from test_leg_ik import planar_leg_fk
 
 from smclab.planning.exo.gait import GaitParameters, plan_gait
-from smclab.planning.exo.leg_ik import EXO7_LEG, planar_leg_fk
+from smclab.planning.exo.leg_ik import EXO7_LEG
 from smclab.planning.exo.torso import TorsoTrajectory
 from smclab.systems.foot_contact import FLAT, HEEL, OFF, TOE
 

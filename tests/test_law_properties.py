@@ -79,7 +79,7 @@ def needs(law):
 def build(law, gains, backend):
     """The law on ``backend``: its Python ``JointController`` or its C++ system."""
     if backend == "cpp":
-        return law.make_cpp(N, gains, PERIOD, **needs(law))
+        return law.controller.cpp(N, gains, PERIOD, **needs(law))
     return law.controller(N, gains, PERIOD, **needs(law))
 
 

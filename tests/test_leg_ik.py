@@ -6,7 +6,36 @@ from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
 
 from smclab.models import configure_parser, model_url
-from smclab.planning.exo.leg_ik import EXO7_LEG, planar_leg_fk, planar_leg_ik
+from smclab.planning.exo.leg_ik import EXO7_LEG, planar_leg_ik
+
+
+def planar_leg_fk(hip, joints, theta, geometry=EXO7_LEG):
+    """Knee and ankle positions and foot pitch from the joint angles: the inverse of
+    ``planar_leg_ik``, checked here against Drake's kinematics of exo7 (also used by
+    ``test_gait``).
+
+    Parameters
+    ----------
+    hip : array_like, shape (2,) or (N, 2)
+        Hip position ``(x, z)`` in world (m).
+    joints : array_like, shape (3,) or (N, 3)
+        ``(hip, knee, ankle)`` joint angles (rad).
+    theta : float or array_like, shape (N,)
+        Trunk pitch (rad).
+    geometry : LegGeometry
+
+    Returns
+    -------
+    knee, ankle : ndarray, shape (2,) or (N, 2)
+    psi : float or ndarray
+    """
+    hip, joints = np.asarray(hip, dtype=float), np.asarray(joints, dtype=float)
+    phi_t = joints[..., 0] - theta
+    phi_s = phi_t - joints[..., 1]
+    knee = hip + geometry.thigh * np.stack([np.sin(phi_t), -np.cos(phi_t)], axis=-1)
+    ankle = knee + geometry.shank * np.stack([np.sin(phi_s), -np.cos(phi_s)], axis=-1)
+    return knee, ankle, joints[..., 2] + phi_s
+
 
 
 def random_legs(rng, count):

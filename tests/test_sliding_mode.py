@@ -6,7 +6,6 @@ from test_controllers_arm import fixed_context, update
 
 from smclab.diagrams import get_robot, run
 from smclab.experiments.cli import main
-from smclab.systems.controllers.registry import get_law
 from smclab.systems.controllers.sliding_mode import SlidingModeController, SlidingModeGains
 
 
@@ -83,7 +82,7 @@ def test_cli_bad_phi_exits_2_with_one_line(capsys):
 def test_backends_agree_on_a_sequence_of_inputs():
     gains = SlidingModeGains(lam=[2.0, 5.0], k=[3.0, 7.0], phi=[0.3, 0.0])
     python = SlidingModeController(2, gains)
-    cpp = get_law("smc").make_cpp(2, gains)
+    cpp = SlidingModeController.cpp(2, gains)
     contexts = [s.CreateDefaultContext() for s in (python, cpp)]
     rng = np.random.default_rng(3)
     for _ in range(20):

@@ -6,7 +6,6 @@ from test_controllers_arm import fixed_context, update
 
 from smclab.diagrams import run
 from smclab.experiments.cli import main
-from smclab.systems.controllers.registry import get_law
 from smclab.systems.controllers.super_twisting import SuperTwistingController, SuperTwistingGains
 
 T = 0.01
@@ -93,7 +92,7 @@ def test_cli_bad_a_m_exits_2_with_one_line(capsys):
 def test_backends_agree_on_a_sequence_of_inputs():
     gains = GAINS.replace(a0=np.array([5.0, 1.0]))  # one joint starts at the floor
     python = SuperTwistingController(2, gains, period=T)
-    cpp = get_law("astsmc").make_cpp(2, gains, T)
+    cpp = SuperTwistingController.cpp(2, gains, T)
     contexts = [s.CreateDefaultContext() for s in (python, cpp)]
     rng = np.random.default_rng(4)
     for _ in range(50):

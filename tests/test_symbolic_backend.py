@@ -151,11 +151,9 @@ def test_default_backend_is_cpp_where_the_law_allows():
 def test_registry_knows_the_symbolic_forms():
     assert get_law("rise").symbolic and get_law("twisting").symbolic
     assert not get_law("pd").symbolic
-    assert isinstance(get_law("rise").make_cpp(3), SymbolicController)
+    assert isinstance(get_law("rise").controller.cpp(3), SymbolicController)
     with pytest.raises(ValueError, match="symbolic=True"):
         Law("bad", LAWS["pd"].controller, LAWS["pd"].gains, symbolic=True)
-    with pytest.raises(ValueError, match="no symbolic form"):
-        get_law("pd").make_cpp(3)
 
 
 @dataclasses.dataclass(frozen=True)

@@ -3,15 +3,17 @@
 import numpy as np
 import pytest
 from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform
+from pydrake.multibody.math import SpatialAcceleration, SpatialVelocity
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import JacobianWrtVariable, RotationalInertia, SpatialInertia
+from pydrake.systems.framework import LeafSystem
 
 from smclab.models.plants import make_arm_plant, make_exo_plant
 from smclab.systems.support import planar_margin, stability_margin, support_polygon
 from smclab.systems.zmp import (
     BodyMassData,
     CenterOfPressure,
-    ZmpCalculator,
     center_of_pressure,
     zmp_from_accelerations,
 )
@@ -96,6 +98,54 @@ def momentum_closed_form(plant, q, v, vdot):
     m, g = plant.CalcTotalMass(context), 9.81
     return np.array([(m * g * com[0] - hdot[1]) / (m * (g + zdd)),
                      (m * g * com[1] + hdot[0]) / (m * (g + zdd))])
+
+
+class ZmpCalculator(LeafSystem):
+    """LeafSystem: the multibody ZMP (DESIGN section 5) of ``plant``, on its per-body ports.
+
+    Only these tests use it (the closed loop logs ``InverseDynamicsZmp``): it checks that
+    :class:`BodyMassData`'s kernel, fed by the plant's own output ports in a diagram, gives
+    :func:`zmp_from_accelerations`.
+
+    Input ports ``body_poses``, ``body_spatial_velocities`` and ``body_spatial_accelerations``
+    (abstract: connect the plant's output ports of those names); output ``zmp`` (2: world x,
+    y). The kinematics are the plant's own C++ outputs, cached in its context, so the system
+    keeps no plant context of its own and costs one vectorised numpy pass per evaluation.
+
+    With a discrete plant, ``body_spatial_accelerations`` is sampled like ``contact_results``:
+    the accelerations of the last step, computed at that step's starting state, while the
+    poses and velocities are those of the current state (one step later). On the exo walk this
+    ZMP sits on average 0.27 mm from the contact CoP (0.25 mm when the accelerations were
+    recomputed from ``generalized_acceleration`` at the current state; 95th percentile 0.53
+    against 0.56 mm, worst case 0.66 against 0.99 mm).
+
+    Parameters
+    ----------
+    plant : MultibodyPlant
+        A finalized plant with gravity along -z.
+    bodies : list of str or Body, optional
+        Bodies to sum over (default every body with mass).
+    planar : bool
+        Use the planar (x-z) form; see :func:`zmp_from_accelerations`.
+    """
+
+    def __init__(self, plant, bodies=None, planar=False):
+        super().__init__()
+        self._data = BodyMassData(plant, bodies)
+        self._planar = bool(planar)
+        self._g = -plant.gravity_field().gravity_vector()[2]
+        self._poses = self.DeclareAbstractInputPort(
+            "body_poses", AbstractValue.Make([RigidTransform()]))
+        self._velocities = self.DeclareAbstractInputPort(
+            "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()]))
+        self._accelerations = self.DeclareAbstractInputPort(
+            "body_spatial_accelerations", AbstractValue.Make([SpatialAcceleration()]))
+        self.DeclareVectorOutputPort("zmp", 2, self._calc)
+
+    def _calc(self, context, output):
+        output.SetFromVector(self._data.zmp(
+            self._g, self._planar, self._poses.Eval(context), self._velocities.Eval(context),
+            self._accelerations.Eval(context)))
 
 
 def fix_zmp_inputs(system, plant, plant_context, vdot):

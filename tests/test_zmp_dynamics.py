@@ -1,4 +1,4 @@
-"""The inverse-dynamics ZMP equals the multibody formula (ZmpCalculator) to round-off."""
+"""The inverse-dynamics ZMP equals the multibody formula (zmp_from_accelerations) to round-off."""
 
 import numpy as np
 import pytest

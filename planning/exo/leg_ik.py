@@ -1,4 +1,4 @@
-"""Planar (sagittal) inverse and forward kinematics of a hip-knee-ankle leg.
+"""Planar (sagittal) inverse kinematics of a hip-knee-ankle leg.
 
 Angles follow ``exo7.urdf``: x forward, z up; the trunk pitch ``theta`` is > 0 leaning forward;
 hip ``> 0`` is flexion, knee ``> 0`` flexion, ankle ``> 0`` dorsiflexion; the foot pitch ``psi`` is
@@ -12,7 +12,7 @@ import dataclasses
 
 import numpy as np
 
-__all__ = ["EXO7_LEG", "LegGeometry", "planar_leg_fk", "planar_leg_ik"]
+__all__ = ["EXO7_LEG", "LegGeometry", "planar_leg_ik"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -92,31 +92,3 @@ def planar_leg_ik(hip, ankle, theta, psi, geometry=EXO7_LEG):
     phi_t = leg_angle + np.arctan2(b * np.sin(knee), a + b * np.cos(knee))
     phi_s = phi_t - knee
     return np.stack([phi_t + theta, knee, psi - phi_s], axis=-1)
-
-
-def planar_leg_fk(hip, joints, theta, geometry=EXO7_LEG):
-    """Knee and ankle positions and foot pitch from the joint angles.
-
-    The inverse of :func:`planar_leg_ik`.
-
-    Parameters
-    ----------
-    hip : array_like, shape (2,) or (N, 2)
-        Hip position ``(x, z)`` in world (m).
-    joints : array_like, shape (3,) or (N, 3)
-        ``(hip, knee, ankle)`` joint angles (rad).
-    theta : float or array_like, shape (N,)
-        Trunk pitch (rad).
-    geometry : LegGeometry
-
-    Returns
-    -------
-    knee, ankle : ndarray, shape (2,) or (N, 2)
-    psi : float or ndarray
-    """
-    hip, joints = np.asarray(hip, dtype=float), np.asarray(joints, dtype=float)
-    phi_t = joints[..., 0] - theta
-    phi_s = phi_t - joints[..., 1]
-    knee = hip + geometry.thigh * np.stack([np.sin(phi_t), -np.cos(phi_t)], axis=-1)
-    ankle = knee + geometry.shank * np.stack([np.sin(phi_s), -np.cos(phi_s)], axis=-1)
-    return knee, ankle, joints[..., 2] + phi_s

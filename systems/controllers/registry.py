@@ -16,7 +16,7 @@ from smclab.systems.controllers.pd import PdController, PdGains
 from smclab.systems.controllers.rise import RiseController, RiseGains
 from smclab.systems.controllers.sliding_mode import SlidingModeController, SlidingModeGains
 from smclab.systems.controllers.super_twisting import SuperTwistingController, SuperTwistingGains
-from smclab.systems.controllers.symbolic import SymbolicLaw, make_symbolic_controller
+from smclab.systems.controllers.symbolic import SymbolicLaw
 from smclab.systems.controllers.tde_sliding_mode import TdeSlidingModeController, TdeSmcGains
 from smclab.systems.controllers.twisting import TwistingController, TwistingGains
 
@@ -61,7 +61,7 @@ class Law:
         Robot data (:data:`ROBOT_DATA`) the law takes as keyword arguments.
     symbolic : bool
         Whether the law has a symbolic form (its update written once as ``next_state``), so it
-        can run as a C++ system (:meth:`make_cpp`). ``None`` at registration: inferred from
+        can run as a C++ system (its controller's ``cpp``). ``None`` at registration: inferred from
         the controller class (a :class:`~smclab.systems.controllers.symbolic.SymbolicLaw`).
     """
 
@@ -90,11 +90,6 @@ class Law:
             raise ValueError(f"law {self.name!r}: symbolic=True needs a SymbolicLaw controller "
                              "(its update written as next_state)")
 
-    def make_cpp(self, num_joints, gains=None, period=1e-3, **kwargs):
-        """The law as a C++ :class:`~smclab.systems.controllers.symbolic.SymbolicController`."""
-        if not self.symbolic:
-            raise ValueError(f"law {self.name!r} has no symbolic form")
-        return make_symbolic_controller(self.controller, num_joints, gains, period, **kwargs)
 
 
 #: Name -> :class:`Law`, in registration order.
