@@ -27,7 +27,8 @@ from PIL import Image
 from smclab.experiments.cli import main
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
-pytestmark = pytest.mark.skipif(CHROMIUM is None, reason="chromium is not installed")
+pytestmark = pytest.mark.needs_tool("chromium", "chromium-browser",
+                                  why="the replay is opened in a headless browser")
 WIDTH, HEIGHT = 800, 600
 
 

@@ -1,13 +1,11 @@
 """The report's diagram pictures: Drake's Graphviz export of the loop that runs, drawn by dot."""
 
-import shutil
-
 import pytest
 
 from smclab.diagrams import build_closed_loop
 from smclab.experiments import pictures
 
-needs_dot = pytest.mark.skipif(shutil.which("dot") is None, reason="graphviz is not installed")
+needs_dot = pytest.mark.needs_tool("dot", why="drawing a diagram needs Graphviz")
 
 
 @needs_dot

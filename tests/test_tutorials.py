@@ -2,7 +2,6 @@
 horizons), and is stored without outputs."""
 
 import re
-import shutil
 from pathlib import Path
 
 import nbformat
@@ -28,8 +27,7 @@ def test_notebook_is_stored_without_outputs(path):
             assert cell.outputs == [] and cell.execution_count is None, path.name
 
 
-@pytest.mark.skipif(shutil.which("dot") is None, reason="the notebooks draw their diagrams "
-                    "with Graphviz's dot, which is not installed")
+@pytest.mark.needs_tool("dot", why="the notebooks draw their diagrams with Graphviz")
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
 def test_notebook_runs_top_to_bottom(path, monkeypatch):
     monkeypatch.setenv("SMCLAB_QUICK", "1")  # the kernel inherits it
