@@ -220,7 +220,7 @@ def scenario_from_text(text, defaults=None, where="scenario"):
         loaded = yaml_load_typed(schema=_FileSchema, data=yaml_dump(data) if data else "{}",
                                  defaults=_FileSchema(**_copy(base)))
     except (RuntimeError, ValueError, TypeError) as error:
-        raise ValueError(f"{where}: {str(error).splitlines()[0]}") from None
+        raise ValueError(f"{where}{_culprit(data, base)}: {str(error).splitlines()[0]}") from None
     scenario = Scenario(**dataclasses.asdict(loaded) | {
         "disturbance": loaded.disturbance, "options": None})
     robot = get_robot(scenario.robot)
@@ -228,6 +228,18 @@ def scenario_from_text(text, defaults=None, where="scenario"):
         base_options = defaults.options if scenario.robot == defaults.robot else None
         scenario.options = robot.read_options(options, base_options, f"{where}.options")
     return scenario
+
+
+def _culprit(data, base):
+    """``".key"`` of the first field of ``data`` that fails to load alone, else ``""``: Drake's
+    loader names the bad value but not its key."""
+    for key, value in data.items():
+        try:
+            yaml_load_typed(schema=_FileSchema, data=yaml_dump({key: value}),
+                            defaults=_FileSchema(**_copy(base)))
+        except (RuntimeError, ValueError, TypeError):
+            return f".{key}"
+    return ""
 
 
 def _copy(fields):

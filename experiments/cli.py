@@ -10,7 +10,6 @@ import sys
 import warnings
 from pathlib import Path
 
-from smclab.analysis.io import atomic_folder, prepare_set, write_json, write_text
 from smclab.diagrams import (
     SimulationDiverged,
     build_closed_loop,
@@ -19,6 +18,7 @@ from smclab.diagrams import (
     make_scenario,
     simulate,
 )
+from smclab.diagrams.io import atomic_folder, prepare_set, write_json, write_text
 from smclab.diagrams.scenario import Percent, gains_overrides, scenario_from_text
 from smclab.experiments.setups import available_setups, get_setup
 from smclab.systems.controllers.registry import laws

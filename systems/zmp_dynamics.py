@@ -47,7 +47,7 @@ class InverseDynamicsZmp(Diagram):
     ------
     ValueError
         For a fixed base, gravity not along -z, or a base this closed form does not cover (use
-        ``ZmpCalculator`` there).
+        ``smclab.systems.zmp.zmp_from_accelerations`` there).
     """
 
     def __init__(self, plant):
@@ -125,7 +125,7 @@ def _base_maps(plant, base, u, trials=3):
         J, p = sample(q)
         if not (np.allclose(J, J0, atol=1e-12) and np.allclose(p, A.dot(q) + b, atol=1e-9)):
             raise ValueError(f"base {base.name()!r}: its Jacobian is not constant or its origin "
-                             "not linear in q; use ZmpCalculator")
+                             "not linear in q; use smclab.systems.zmp.zmp_from_accelerations")
     return np.linalg.pinv(J0.T), A, b
 
 

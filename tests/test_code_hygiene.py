@@ -25,7 +25,7 @@ DANGLING = re.compile(
     r"|\bseed 00\d\b", re.IGNORECASE)  # seed 00N: the paper text files, not in the repository
 #: ``(path, match)`` left in definitions that are moving to ``diagrams/`` (``ZmpCalculator``,
 #: ``RunResult``): the move rewrites their docstrings, and then this set is empty.
-PENDING = {("systems/zmp.py", "DESIGN section 5"), ("analysis/result.py", "DESIGN section 8")}
+PENDING = {("systems/zmp.py", "DESIGN section 5"), ("diagrams/result.py", "DESIGN section 8")}
 
 
 def comments_and_docstrings(source):
