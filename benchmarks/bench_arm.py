@@ -24,7 +24,7 @@ from _timing import time_advance
 from pydrake.systems.controllers import PidController
 from pydrake.systems.framework import DiagramBuilder
 
-from smclab.diagrams import build_closed_loop, get_robot, run
+from smclab.diagrams import build_closed_loop, get_robot, make_scenario, run
 from smclab.diagrams.logs import LogLayout
 from smclab.models.plants import make_arm_plant
 from smclab.systems.controllers.registry import LAWS
@@ -72,7 +72,7 @@ def time_run(diagram, plant, duration):
 def backends(law):
     """The back-ends ``law`` runs on for the arm: ``python``, and ``cpp`` where it has one."""
     try:
-        build_closed_loop("arm", law, backend="cpp")
+        build_closed_loop(make_scenario("arm", law, backend="cpp"))
     except ValueError:
         return ("python",)
     return ("python", "cpp")
@@ -91,8 +91,8 @@ def main(argv=None):
     diagrams = {"pid (C++)": make_pid_diagram(args.plant_step)}
     for law in LAWS:
         for backend in backends(law):
-            loop = build_closed_loop("arm", law, plant_time_step=args.plant_step,
-                                     backend=backend)
+            loop = build_closed_loop(make_scenario(
+                "arm", law, plant_time_step=args.plant_step, backend=backend))
             diagrams[f"{law} ({backend})"] = (loop.diagram, loop.plant)
     times = {name: [] for name in diagrams}
     for _ in range(args.repeats):

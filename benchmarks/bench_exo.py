@@ -21,7 +21,7 @@ from _timing import time_advance
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
-from smclab.diagrams import build_closed_loop, get_robot
+from smclab.diagrams import build_closed_loop, get_robot, make_scenario
 from smclab.models.plants import make_exo_plant
 
 EXO = get_robot("exo")
@@ -31,9 +31,9 @@ def time_walk(duration, plan_duration, controller="pd", model_mass_error=0.0, ba
               scenario=None):
     """Wall seconds of the closed-loop walk with its ZMP and CoP (building excluded), whether
     it stayed up, and its plan."""
-    loop = build_closed_loop("exo", controller, duration=plan_duration, log_balance=True,
-                             model_mass_error=model_mass_error, backend=backend,
-                             scenario=scenario)
+    loop = build_closed_loop(make_scenario(
+        "exo", controller, duration=plan_duration, log_balance=True,
+        model_mass_error=model_mass_error, backend=backend, scenario=scenario))
     context = loop.diagram.CreateDefaultContext()
     plant_context = loop.plant.GetMyContextFromRoot(context)
     loop.robot.set_initial_state(loop.plant, plant_context, loop.plan, loop.terrain)

@@ -40,7 +40,7 @@ import statistics
 
 from _timing import time_advance
 
-from smclab.diagrams import build_closed_loop, get_robot
+from smclab.diagrams import build_closed_loop, get_robot, make_scenario
 from smclab.experiments.nao_tde import STIFF, VARIANT_PERIODS, variant_gains
 
 GOAL = 3.0  # issue 5: at least 3 simulated seconds per wall second
@@ -79,8 +79,8 @@ def time_run(scenario, duration, log_balance=True, law="pd", variant=(None, None
         robot = type(robot)()
         for name, value in overrides.items():
             setattr(robot, name, value)
-    loop = build_closed_loop(robot, law, gains, scenario=scenario, duration=duration,
-                             log_balance=log_balance, period=period, seed=seed)
+    loop = build_closed_loop(make_scenario(robot, law, gains, scenario=scenario, duration=duration,
+                             log_balance=log_balance, period=period, seed=seed))
     context = loop.diagram.CreateDefaultContext()
     loop.robot.set_initial_state(loop.plant, loop.plant.GetMyContextFromRoot(context), loop.plan,
                                  loop.terrain)

@@ -33,7 +33,7 @@ from bench_nao import TDE_SEED, TDE_VARIANT
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
-from smclab.diagrams import build_closed_loop
+from smclab.diagrams import build_closed_loop, make_scenario
 from smclab.diagrams.robots.nao import SOLE_DEPTH
 from smclab.models.plants import make_nao_plant
 from smclab.systems.controllers import TdeSlidingModeController
@@ -88,8 +88,9 @@ def time_nominal_model(calls, rng):
 
 def time_walk(law, duration, backend=None, variant=(None, None), scenario="right"):
     gains, period = variant
-    loop = build_closed_loop("nao", law, gains, scenario=scenario, duration=duration,
-                             backend=backend, period=period, seed=TDE_SEED)
+    loop = build_closed_loop(make_scenario(
+        "nao", law, gains, scenario=scenario, duration=duration, backend=backend,
+        period=period, seed=TDE_SEED))
     context = loop.diagram.CreateDefaultContext()
     loop.robot.set_initial_state(loop.plant, loop.plant.GetMyContextFromRoot(context),
                                  loop.plan, loop.terrain)

@@ -17,7 +17,7 @@ import time
 
 import numpy as np
 
-from smclab.diagrams import ROBOTS, SimulationDiverged, build_closed_loop, run
+from smclab.diagrams import ROBOTS, SimulationDiverged, build_closed_loop, make_scenario, run
 from smclab.systems.controllers.registry import LAWS
 
 
@@ -56,7 +56,8 @@ def main(argv=None):
     for robot in args.robots:
         for law in args.laws:
             try:
-                build_closed_loop(robot, law, duration=min(args.duration, 1.0), backend="cpp")
+                build_closed_loop(make_scenario(robot, law, duration=min(args.duration, 1.0),
+                                                backend="cpp"))
             except ValueError as error:
                 print(f"{robot:6s} {law:10s} python only: {str(error).split(': it ')[-1]}")
                 continue

@@ -5,10 +5,16 @@ import numpy as np
 import pytest
 from pydrake.systems.framework import DiagramBuilder
 
-from smclab.diagrams import build_closed_loop, get_robot, run, simulate
+from smclab.diagrams import build_closed_loop, get_robot, make_scenario, run, simulate
 from smclab.diagrams.robots import ROBOTS, register_robot
 from smclab.models.plants import make_arm_plant, make_exo_plant, make_nao_plant
 from smclab.tuning.costs import arm_cost
+
+
+def _build(robot, law=None, gains=None, **fields):
+    """``build_closed_loop`` of the scenario ``make_scenario`` makes of the keywords."""
+    return build_closed_loop(make_scenario(robot, law, gains, **fields))
+
 
 CASES = {
     "arm negative step": (lambda: make_arm_plant(-1e-3), "time_step must be finite and >= 0"),
@@ -20,34 +26,33 @@ CASES = {
                             "ground must be True or False"),
     "nao continuous": (lambda: make_nao_plant(time_step=0.0), "time_step must be finite and > 0"),
     "nao negative step": (lambda: make_nao_plant(DiagramBuilder(), -1.0), "time_step"),
-    "loop negative plant step": (lambda: build_closed_loop("arm", "pd", plant_time_step=-1e-3),
+    "loop negative plant step": (lambda: _build("arm", "pd", plant_time_step=-1e-3),
                                  "plant_time_step must be finite and >= 0"),
-    "loop NaN plant step": (lambda: build_closed_loop("arm", "pd", plant_time_step=np.nan),
+    "loop NaN plant step": (lambda: _build("arm", "pd", plant_time_step=np.nan),
                             "plant_time_step"),
-    "loop nao continuous": (lambda: build_closed_loop("nao", "pd", plant_time_step=0.0,
-                                                      duration=1.0), "plant_time_step .* > 0"),
-    "loop period zero": (lambda: build_closed_loop("arm", "pd", period=0.0), "period must be"),
-    "loop period beyond duration": (lambda: build_closed_loop("arm", "pd", period=2.0,
-                                                              duration=1.0), "period"),
-    "loop period text": (lambda: build_closed_loop("arm", "pd", period="1ms"), "period must be"),
-    "loop duration text": (lambda: build_closed_loop("arm", "pd", duration="x"), "duration"),
-    "loop duration beyond ceiling": (lambda: build_closed_loop("arm", "pd", duration=1e9),
+    "loop nao continuous": (lambda: _build("nao", "pd", plant_time_step=0.0, duration=1.0),
+                            "plant_time_step .* > 0"),
+    "loop period zero": (lambda: _build("arm", "pd", period=0.0), "period must be"),
+    "loop period beyond duration": (lambda: _build("arm", "pd", period=2.0, duration=1.0),
+                                    "period"),
+    "loop period text": (lambda: _build("arm", "pd", period="1ms"), "period must be"),
+    "loop duration text": (lambda: _build("arm", "pd", duration="x"), "duration"),
+    "loop duration beyond ceiling": (lambda: _build("arm", "pd", duration=1e9),
                                      "at most 600 s"),
-    "loop negative seed": (lambda: build_closed_loop("arm", "pd", seed=-1), "seed must be"),
-    "loop fractional seed": (lambda: build_closed_loop("arm", "pd", seed=1.5), "seed must be"),
-    "loop robot object": (lambda: build_closed_loop(3, "pd"), "robot must be"),
-    "loop disturbance text": (lambda: build_closed_loop("arm", "pd", disturbance="big"),
+    "loop negative seed": (lambda: _build("arm", "pd", seed=-1), "seed must be"),
+    "loop fractional seed": (lambda: _build("arm", "pd", seed=1.5), "seed must be"),
+    "loop robot object": (lambda: _build(3, "pd"), "robot must be"),
+    "loop disturbance text": (lambda: _build("arm", "pd", disturbance="big"),
                               "disturbance must be a percentage"),
-    "loop gain wrongly sized": (lambda: build_closed_loop("arm", "pd", {"kp": [1.0, 2.0]}),
+    "loop gain wrongly sized": (lambda: _build("arm", "pd", {"kp": [1.0, 2.0]}),
                                 "gain 'kp' has 2 entries"),
+    "loop not a scenario": (lambda: build_closed_loop("arm"), "takes a Scenario"),
     "simulate not a loop": (lambda: simulate("loop", 1.0), "loop must be a ClosedLoop"),
-    "simulate negative duration": (lambda: simulate(build_closed_loop("arm", "pd",
-                                                                      duration=0.1), -1.0),
+    "simulate negative duration": (lambda: simulate(_build("arm", "pd", duration=0.1), -1.0),
                                    "duration must be"),
-    "simulate beyond the ceiling": (lambda: simulate(build_closed_loop("arm", "pd",
-                                                                       duration=0.1), 1e9),
+    "simulate beyond the ceiling": (lambda: simulate(_build("arm", "pd", duration=0.1), 1e9),
                                     "duration must be at most 600 s"),
-    "simulate check period": (lambda: simulate(build_closed_loop("exo", "pd", duration=0.1),
+    "simulate check period": (lambda: simulate(_build("exo", "pd", duration=0.1),
                                                0.1, check_period=0.0), "check_period"),
     "run negative plant step": (lambda: run("arm", "pd", duration=0.1, plant_time_step=-1.0),
                                 "plant_time_step"),

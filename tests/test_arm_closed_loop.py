@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from smclab.analysis.metrics import chattering_index, mrse
-from smclab.diagrams import build_closed_loop, run
+from smclab.diagrams import build_closed_loop, make_scenario, run
 from smclab.experiments.arm import gravity_along_reference
 from smclab.systems.controllers import RiseGains, TwistingGains
 
@@ -63,7 +63,8 @@ def test_disturbance_enters_with_the_paper_sign():
     t = np.pi / 4
     accelerations = []
     for scale in (1.0, 0.0):
-        loop = build_closed_loop("arm", "rise", plant_time_step=0.0, disturbance=100.0 * scale)
+        loop = build_closed_loop(make_scenario("arm", "rise", plant_time_step=0.0,
+                                               disturbance=100.0 * scale))
         context = loop.diagram.CreateDefaultContext()
         context.SetTime(t)
         plant_context = loop.plant.GetMyContextFromRoot(context)

@@ -7,7 +7,7 @@ import pytest
 
 from smclab.analysis.result import RunResult
 from smclab.analysis.walk import walk_measures, zmp_cop_gap
-from smclab.diagrams import build_closed_loop, run
+from smclab.diagrams import build_closed_loop, make_scenario, run
 from smclab.systems.controllers import Gains, JointController
 from smclab.systems.controllers.registry import LAWS, get_law, register_law, unregister_law
 
@@ -57,12 +57,12 @@ def test_a_law_registered_in_a_test_runs_on_every_robot(damping_law, robot):
 
 
 def test_ports_are_connected_only_when_the_law_declares_them():
-    exo_pd = build_closed_loop("exo", "pd", duration=1.0)
+    exo_pd = build_closed_loop(make_scenario("exo", "pd", duration=1.0))
     assert exo_pd.controller.HasInputPort("plant_state")
     assert exo_pd.controller.HasInputPort("stance")
-    exo_rise = build_closed_loop("exo", "rise", duration=1.0)
+    exo_rise = build_closed_loop(make_scenario("exo", "rise", duration=1.0))
     assert not exo_rise.controller.HasInputPort("plant_state")
-    nao_pd = build_closed_loop("nao", "pd")
+    nao_pd = build_closed_loop(make_scenario("nao", "pd"))
     assert nao_pd.controller is None  # the stock servo is the PD law on a servo robot
     assert nao_pd.metadata["transmission"] == "servo"
 
@@ -70,24 +70,24 @@ def test_ports_are_connected_only_when_the_law_declares_them():
 def test_every_registered_law_builds_on_every_robot():
     for law in LAWS:
         for robot in ("arm", "exo", "nao"):
-            loop = build_closed_loop(robot, law, duration=1.0)
+            loop = build_closed_loop(make_scenario(robot, law, duration=1.0))
             assert loop.metadata["controller"] == law
 
 
 def test_bad_names_and_needs_are_refused_with_the_culprit():
     with pytest.raises(ValueError, match="unknown controller 'nope'"):
-        build_closed_loop("arm", "nope")
+        build_closed_loop(make_scenario("arm", "nope"))
     with pytest.raises(ValueError, match="unknown setup 'moon'"):
-        build_closed_loop("moon", "pd")
+        build_closed_loop(make_scenario("moon", "pd"))
     with pytest.raises(ValueError, match="unknown nao scenario 'jump'"):
-        build_closed_loop("nao", "pd", scenario="jump")
+        build_closed_loop(make_scenario("nao", "pd", scenario="jump"))
     with pytest.raises(ValueError, match="'kp'"):
-        build_closed_loop("exo", "pd", {"kp": -1.0})
+        build_closed_loop(make_scenario("exo", "pd", {"kp": -1.0}))
     register_law("needs_model", Damping, DampingGains, model="required")
     try:
         assert get_law("needs_model").model == "required"
         with pytest.raises(ValueError, match="needs a nominal model"):
-            build_closed_loop("nao", "needs_model")
+            build_closed_loop(make_scenario("nao", "needs_model"))
     finally:
         unregister_law("needs_model")
     with pytest.raises(ValueError, match="already registered"):

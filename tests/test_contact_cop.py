@@ -5,7 +5,7 @@ import pytest
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
-from smclab.diagrams import build_closed_loop, get_robot
+from smclab.diagrams import build_closed_loop, get_robot, make_scenario
 from smclab.diagrams.collect import collect
 from smclab.models.plants import make_exo_plant, make_nao_plant
 from smclab.systems.contact_cop import FlatGroundCenterOfPressure, foot_spheres
@@ -13,7 +13,7 @@ from smclab.systems.contact_cop import FlatGroundCenterOfPressure, foot_spheres
 
 def _walk(flat_ground, duration=1.5, monkeypatch=None):
     monkeypatch.setattr(type(get_robot("exo")), "flat_ground", flat_ground)
-    loop = build_closed_loop("exo", "pd", duration=duration, log_balance=True)
+    loop = build_closed_loop(make_scenario("exo", "pd", duration=duration, log_balance=True))
     context = loop.diagram.CreateDefaultContext()
     loop.robot.set_initial_state(loop.plant, loop.plant.GetMyContextFromRoot(context), loop.plan,
                                  loop.terrain)

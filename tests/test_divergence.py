@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from smclab.analysis.result import RunResult
-from smclab.diagrams import SimulationDiverged, build_closed_loop, run
+from smclab.diagrams import SimulationDiverged, build_closed_loop, make_scenario, run
 from smclab.diagrams.simulate import SPEED_FACTOR, TORQUE_FACTOR, physical_bounds
 from smclab.experiments.cli import main
 from smclab.tuning.costs import ArmCost
@@ -17,10 +17,10 @@ WILD = {"c1": 3e5, "c2": 1e5}  # twisting gains four orders above the paper's
 
 
 def test_physical_bounds_come_from_the_urdf_limits():
-    speed, torque = physical_bounds(build_closed_loop("exo", "pd", duration=0.1))
+    speed, torque = physical_bounds(build_closed_loop(make_scenario("exo", "pd", duration=0.1)))
     assert np.allclose(speed, SPEED_FACTOR * 8.0)
     assert sorted(set(torque / TORQUE_FACTOR)) == [250.0, 300.0]
-    arm = build_closed_loop("arm", "pd", duration=0.1)  # no limits in its URDF
+    arm = build_closed_loop(make_scenario("arm", "pd", duration=0.1))  # no limits in its URDF
     speed, torque = physical_bounds(arm)
     assert np.all(speed == arm.robot.max_joint_speed)
     assert np.all(torque == arm.robot.max_joint_torque)

@@ -3,14 +3,14 @@
 import numpy as np
 from pydrake.systems.analysis import Simulator
 
-from smclab.diagrams import build_closed_loop
+from smclab.diagrams import build_closed_loop, make_scenario
 from smclab.planning.exo.leg_ik import EXO7_LEG
 from smclab.systems.support import stability_margin, support_polygon
 from smclab.systems.zmp import ground_contact_points
 
 
 def test_standing_contacts_and_margins():
-    setup = build_closed_loop("exo", "pd", duration=10.0)
+    setup = build_closed_loop(make_scenario("exo", "pd", duration=10.0))
     context = setup.diagram.CreateDefaultContext()
     plant_context = setup.plant.GetMyContextFromRoot(context)
     # The plan's first pose, lowered onto the ground (soles at z = 0).

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from smclab.analysis.walk import foot_poses, steps, touchdowns
-from smclab.diagrams import build_closed_loop, get_robot, run, simulate
+from smclab.diagrams import build_closed_loop, get_robot, make_scenario, run, simulate
 from smclab.diagrams.robots.exo import peak_nominal_torques
 from smclab.experiments.exo import walk_metrics
 
@@ -74,7 +74,8 @@ def test_result_round_trip(walk, metrics, tmp_path):
 def test_disturbance_is_a_percentage_of_peak_nominal_torque():
     def loop():
         # The plan of a 10 s walk (its peak torques size the disturbance), simulated briefly.
-        return build_closed_loop("exo", "pd", duration=10.0, disturbance=20.0, seed=4)
+        return build_closed_loop(make_scenario("exo", "pd", duration=10.0, disturbance=20.0,
+                                               seed=4))
 
     setup = loop()
     result = simulate(setup, 0.5, progress=False)
@@ -88,10 +89,10 @@ def test_disturbance_is_a_percentage_of_peak_nominal_torque():
 
 
 def test_huang_scenario_plans_heel_strike_and_a_rising_hip():
-    from smclab.diagrams import build_closed_loop
+    from smclab.diagrams import build_closed_loop, make_scenario
     from smclab.diagrams.robots.exo import HUANG_GAIT
 
-    loop = build_closed_loop("exo", "pd", scenario="huang", duration=4.0)
+    loop = build_closed_loop(make_scenario("exo", "pd", scenario="huang", duration=4.0))
     gait = loop.metadata["gait"]
     assert gait["strike_angle"] == HUANG_GAIT["strike_angle"] > 0
     assert gait["hip_rise"] == HUANG_GAIT["hip_rise"] > 0
@@ -100,7 +101,8 @@ def test_huang_scenario_plans_heel_strike_and_a_rising_hip():
     middle = plan.single_support_starts[0] + 0.5 * plan.parameters.single_support
     assert plan.hip([middle])[0][0, 1] == pytest.approx(gait["hip_height"] + gait["hip_rise"])
     # The default stays the flat-footed, crouched gait.
-    assert build_closed_loop("exo", "pd", duration=4.0).metadata["gait"]["hip_rise"] == 0.0
+    flat = build_closed_loop(make_scenario("exo", "pd", duration=4.0))
+    assert flat.metadata["gait"]["hip_rise"] == 0.0
 
 
 def test_huang_gait_walks_through_its_toe_offs_with_bounded_torques():

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from pydrake.math import RigidTransform, RollPitchYaw
 
-from smclab.diagrams import build_closed_loop, get_robot, run
+from smclab.diagrams import build_closed_loop, get_robot, make_scenario, run
 from smclab.models.terrain import Carpet
 from smclab.planning.nao.balance import (
     AttitudeFeedback,
@@ -193,7 +193,7 @@ def test_footholds_leave_a_rigidly_shifted_double_support_alone(setup):
 
 
 def test_the_closed_loop_feeds_the_plant_state_to_the_engine():
-    loop = build_closed_loop("nao", "pd", duration=1.0)
+    loop = build_closed_loop(make_scenario("nao", "pd", duration=1.0))
     reference = loop.diagram.GetSubsystemByName("reference")
     assert reference.HasInputPort("plant_state")
     assert loop.metadata["balance"]["d_com"] > 0

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from smclab.analysis.result import RunResult
-from smclab.diagrams import build_closed_loop, run
+from smclab.diagrams import build_closed_loop, make_scenario, run
 from smclab.experiments.setups import get_setup
 
 
@@ -73,7 +73,7 @@ def test_disturbance_percent_only_scales_the_kick():
     with pytest.raises(ValueError, match="controller"):  # (tde is registered now)
         run("nao", "no_such_law", scenario="straight", duration=0.1, progress=False)
     # In the kicks scenario the percentage scales the ball's speed, so the impulse.
-    half = build_closed_loop("nao", "pd", scenario="kicks", disturbance=50.0)
+    half = build_closed_loop(make_scenario("nao", "pd", scenario="kicks", disturbance=50.0))
     assert half.metadata["kick"]["impulse"] == pytest.approx(0.45 * 1.5 * 0.75)
 
 
@@ -104,4 +104,4 @@ def test_unreachable_step_raises_before_simulating(monkeypatch):
     # The NAO's plan takes its walk parameters from Nao.walk; make its stride too long.
     monkeypatch.setattr(nao.Nao, "walk", WalkParameters(step_length=0.3))
     with pytest.raises(ValueError, match="step_length"):
-        build_closed_loop("nao", "pd", scenario="straight")
+        build_closed_loop(make_scenario("nao", "pd", scenario="straight"))

@@ -9,6 +9,7 @@ from pydrake.systems.framework import BasicVector, DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import Sine, ZeroOrderHold
 
 from smclab.diagrams import get_robot, run
+from smclab.diagrams.robots.nao import NaoOptions
 from smclab.models.terrain import Carpet
 from smclab.planning.nao.balance import WalkFeedback
 from smclab.systems.sampled import GridSampled
@@ -141,16 +142,16 @@ def test_bad_hold_is_a_value_error_naming_it():
     assert GridSampled(_Feedthrough(), 0.01, "ramp").hold == "ramp"
 
 
-def _nao(feedback_period=0.01, log_period=0.01, hold="zero", live_attitude=False):
-    robot = type(get_robot("nao"))()
-    robot.feedback_period, robot.log_period = feedback_period, log_period
-    robot.feedback_hold, robot.feedback_live_attitude = hold, live_attitude
-    return robot
+def _nao(feedback_period=0.01, hold="zero", live_attitude=False):
+    """The NAO's options with its walking engine on ``feedback_period`` (``None``: at every
+    read of the law), held by ``hold``, the attitude terms live or not."""
+    return NaoOptions(feedback_period=feedback_period, feedback_hold=hold,
+                      live_attitude=live_attitude)
 
 
 def test_the_nao_10ms_pd_walk_is_bitwise_the_one_with_the_engine_at_every_read():
-    sampled = run(_nao(), "pd", duration=0.6, progress=False)
-    live = run(_nao(feedback_period=None), "pd", duration=0.6, progress=False)
+    sampled = run("nao", "pd", duration=0.6, options=_nao(), progress=False)
+    live = run("nao", "pd", duration=0.6, options=_nao(feedback_period=None), progress=False)
     for field in ("time", "q_desired", "control", "plant_q", "plant_v", "zmp", "cop"):
         np.testing.assert_array_equal(getattr(sampled, field), getattr(live, field),
                                       err_msg=field)
@@ -167,7 +168,9 @@ def test_a_2ms_law_gets_the_engine_of_the_10ms_cycle_held_and_the_plan_at_its_ow
         return out
 
     monkeypatch.setattr(WalkFeedback, "correction", spy)
-    result = run(_nao(log_period=None), "pd", duration=0.2, period=0.002, progress=False)
+    # Logged at the law's 2 ms (the NAO's own log period is its 10 ms cycle).
+    result = run("nao", "pd", duration=0.2, period=0.002, log_period=0.002, options=_nao(),
+                 progress=False)
     grid = np.array([t for t, _ in calls])
     np.testing.assert_allclose(grid, 0.01 * np.arange(grid.size), atol=1e-12)  # 10 ms only
     walk = get_robot("nao").plan("straight", 0.2, Carpet(seed=0)).source
@@ -193,14 +196,16 @@ def test_with_the_attitude_live_a_2ms_law_gets_it_every_tick_and_the_rest_extrap
         return out
 
     monkeypatch.setattr(WalkFeedback, "correction", spy)
-    robot = _nao(log_period=None, hold="extrapolate", live_attitude=True)
-    result = run(robot, "pd", duration=0.2, period=0.002, progress=False)
+    options = _nao(hold="extrapolate", live_attitude=True)
+    result = run("nao", "pd", duration=0.2, period=0.002, log_period=0.002, options=options,
+                 progress=False)
+    robot = get_robot("nao").with_options(options)
     grid = np.array([t for t, _, _ in calls])
     np.testing.assert_allclose(grid, 0.01 * np.arange(grid.size), atol=1e-12)  # 10 ms only
     walk = robot.plan("straight", 0.2, Carpet(seed=0)).source
     n = walk.trajectory.rows()
-    attitude = WalkFeedback(walk, dataclasses.replace(robot.balance, k_com=0.0, d_com=0.0,
-                                                      k_foot=0.0, k_yaw=0.0),
+    attitude = WalkFeedback(walk, dataclasses.replace(robot.options.balance, k_com=0.0,
+                                                      d_com=0.0, k_foot=0.0, k_yaw=0.0),
                             robot.kinematics_plant())
     ticks = result.time[:-1]
     correction = result.q_desired[:-1, :n] - np.array(

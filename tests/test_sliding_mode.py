@@ -119,9 +119,9 @@ def test_both_back_ends_walk_the_exo_alike(law):
 
 
 def test_model_error_makes_the_controllers_model_heavier_than_the_plant():
-    from smclab.diagrams import build_closed_loop
+    from smclab.diagrams import build_closed_loop, make_scenario
 
-    loop = build_closed_loop("exo", "smc", duration=1.0, model_mass_error=0.2)
+    loop = build_closed_loop(make_scenario("exo", "smc", duration=1.0, model_mass_error=0.2))
     model = loop.controller.model
     plant_mass = loop.plant.CalcTotalMass(loop.plant.CreateDefaultContext())
     np.testing.assert_allclose(model.plant.CalcTotalMass(model.context), 1.2 * plant_mass,
@@ -133,15 +133,15 @@ def test_model_error_makes_the_controllers_model_heavier_than_the_plant():
     x, a = np.array([0.3, -0.2, 0.5, 0.1, 0.2, 0.3]), np.array([1.0, 2.0, 3.0])
     np.testing.assert_allclose(heavy(x, a), 1.2 * exact(x, a), rtol=1e-12)
     with pytest.raises(ValueError, match="model_mass_error"):
-        build_closed_loop("arm", "smc", model_mass_error=-1.0)
+        build_closed_loop(make_scenario("arm", "smc", model_mass_error=-1.0))
 
 
 def test_contact_gated_stance_follows_the_feet_on_the_ground():
     from pydrake.systems.analysis import Simulator
 
-    from smclab.diagrams import build_closed_loop
+    from smclab.diagrams import build_closed_loop, make_scenario
 
-    loop = build_closed_loop("exo", "smc", duration=1.0, stance_source="contact")
+    loop = build_closed_loop(make_scenario("exo", "smc", duration=1.0, stance_source="contact"))
     assert loop.metadata["stance_source"] == "contact"
     gate = loop.diagram.GetSubsystemByName("stance_gate")
 
@@ -162,7 +162,7 @@ def test_contact_gated_stance_follows_the_feet_on_the_ground():
     # plan says.
     np.testing.assert_array_equal(stance_after(0.05), [0.0, 0.0])
     with pytest.raises(ValueError, match="stance_source"):
-        build_closed_loop("exo", "smc", stance_source="sensed")
+        build_closed_loop(make_scenario("exo", "smc", stance_source="sensed"))
 
 
 def test_stance_gate_counts_what_each_stance_code_needs():
@@ -170,7 +170,7 @@ def test_stance_gate_counts_what_each_stance_code_needs():
     model follows the contacts by default, the flat gait's the plan."""
     import pydrake.symbolic as sym
 
-    from smclab.diagrams import build_closed_loop
+    from smclab.diagrams import build_closed_loop, make_scenario
     from smclab.diagrams.stance import _gate
 
     plan, count = sym.Variable("plan"), sym.Variable("count")
@@ -181,6 +181,7 @@ def test_stance_gate_counts_what_each_stance_code_needs():
                      (1.0, 0.0): 0, (1.0, 1.0): 0, (1.0, 2.0): 1,
                      (2.0, 0.0): 0, (2.0, 1.0): 2, (2.0, 2.0): 2,
                      (3.0, 0.0): 0, (3.0, 1.0): 3, (3.0, 2.0): 3}
-    assert build_closed_loop("exo", "smc", scenario="huang", duration=1.0
-                             ).metadata["stance_source"] == "contact"
-    assert build_closed_loop("exo", "smc", duration=1.0).metadata["stance_source"] == "plan"
+    huang = build_closed_loop(make_scenario("exo", "smc", scenario="huang", duration=1.0))
+    assert huang.metadata["stance_source"] == "contact"
+    flat = build_closed_loop(make_scenario("exo", "smc", duration=1.0))
+    assert flat.metadata["stance_source"] == "plan"

@@ -115,12 +115,12 @@ def _edge_chains(system):
 
 
 def test_a_plan_without_edge_phases_builds_no_edge_chains_and_walks_the_same(monkeypatch):
-    from smclab.diagrams import build_closed_loop, run
+    from smclab.diagrams import build_closed_loop, make_scenario, run
     from smclab.systems.inverse_dynamics import NominalModel
 
-    flat = build_closed_loop("exo", "astsmc", duration=1.0, model_mass_error=0.2)
+    flat = build_closed_loop(make_scenario("exo", "astsmc", duration=1.0, model_mass_error=0.2))
     assert flat.metadata["stance_source"] == "plan" and _edge_chains(flat.diagram) == 0
-    huang = build_closed_loop("exo", "astsmc", scenario="huang", duration=1.0)
+    huang = build_closed_loop(make_scenario("exo", "astsmc", scenario="huang", duration=1.0))
     assert _edge_chains(huang.diagram) == 4  # contact-gated: toe and heel of both feet
     options = dict(duration=1.2, model_mass_error=0.2, progress=False)  # into single support
     hinted = run("exo", "astsmc", **options)

@@ -6,7 +6,7 @@ import numpy as np
 import pydrake.symbolic as sym
 import pytest
 
-from smclab.diagrams import build_closed_loop, run
+from smclab.diagrams import build_closed_loop, make_scenario, run
 from smclab.systems.controllers import (
     Gains,
     JointController,
@@ -137,15 +137,17 @@ def test_nao_through_the_transformer_agrees(law):
 
 
 def test_default_backend_is_cpp_where_the_law_allows():
-    assert build_closed_loop("arm", "rise").metadata["backend"] == "cpp"
-    assert build_closed_loop("exo", "twisting", duration=1.0).metadata["backend"] == "cpp"
+    assert build_closed_loop(make_scenario("arm", "rise")).metadata["backend"] == "cpp"
+    exo = build_closed_loop(make_scenario("exo", "twisting", duration=1.0))
+    assert exo.metadata["backend"] == "cpp"
     # The PD's own C++ form: Drake's InverseDynamics for the arm's fixed-base model.
-    assert build_closed_loop("arm", "pd").metadata["backend"] == "cpp"
+    assert build_closed_loop(make_scenario("arm", "pd")).metadata["backend"] == "cpp"
     # ... and for the planar exo's stance-constrained one in single support.
-    assert build_closed_loop("exo", "pd", duration=1.0).metadata["backend"] == "cpp"
-    assert build_closed_loop("nao", "pd").metadata["backend"] is None  # the servo is the law
+    assert build_closed_loop(make_scenario("exo", "pd", duration=1.0)).metadata["backend"] == "cpp"
+    # The servo is the law.
+    assert build_closed_loop(make_scenario("nao", "pd")).metadata["backend"] is None
     with pytest.raises(ValueError, match="backend must be one of"):
-        build_closed_loop("arm", "rise", backend="fortran")
+        build_closed_loop(make_scenario("arm", "rise", backend="fortran"))
 
 
 def test_registry_knows_the_symbolic_forms():
@@ -204,7 +206,7 @@ def test_every_kind_of_internal_entry_agrees_in_the_loop():
         assert get_law("adaptive_test").symbolic
         python, cpp = both("arm", "adaptive_test", 0.5)
         assert np.max(np.abs(python.q - cpp.q)) < 1e-10
-        loop = build_closed_loop("arm", "adaptive_test")
+        loop = build_closed_loop(make_scenario("arm", "adaptive_test"))
         context = loop.diagram.CreateDefaultContext()
         controller = loop.controller.GetMyMutableContextFromRoot(context)
         assert np.isnan(loop.controller.internal_state(controller, "start")).all()
@@ -218,12 +220,12 @@ def test_every_kind_of_internal_entry_agrees_in_the_loop():
 
 
 def test_a_continuous_plant_falls_back_to_the_python_law():
-    loop = build_closed_loop("arm", "rise", duration=0.05, plant_time_step=0.0)
+    loop = build_closed_loop(make_scenario("arm", "rise", duration=0.05, plant_time_step=0.0))
     assert loop.metadata["backend"] == "python"
     result = run("arm", "rise", duration=0.05, plant_time_step=0.0, progress=False)
     assert np.all(np.isfinite(result.q))
     with pytest.raises(ValueError, match="continuous-time"):
-        build_closed_loop("arm", "rise", plant_time_step=0.0, backend="cpp")
+        build_closed_loop(make_scenario("arm", "rise", plant_time_step=0.0, backend="cpp"))
 
 
 def test_the_pd_with_a_fixed_base_model_runs_in_cpp_and_matches_python():

@@ -8,7 +8,7 @@ import sys
 import numpy as np
 import pytest
 
-from smclab.diagrams import build_closed_loop, get_robot, run
+from smclab.diagrams import build_closed_loop, get_robot, make_scenario, run
 from smclab.systems.controllers import TdeSlidingModeController, TdeSmcGains
 from smclab.systems.controllers.registry import get_law
 from smclab.systems.controllers.tde_sliding_mode import servo_hold_inertia
@@ -203,14 +203,14 @@ def test_nao_trajectories_agree_on_both_backends():
 def test_registered_without_a_model_and_fed_the_robots_limits():
     law = get_law("tde")
     assert law.model == "none" and law.symbolic
-    loop = build_closed_loop("nao", "tde", duration=0.5, backend="python")
+    loop = build_closed_loop(make_scenario("nao", "tde", duration=0.5, backend="python"))
     nao = get_robot("nao")
     np.testing.assert_array_equal(loop.controller.effort_limits, nao.effort_limits(loop.plant))
     assert np.all(np.isfinite(loop.controller.effort_limits))
     assert loop.controller.period == 0.01
     np.testing.assert_array_equal(loop.controller.abar, 0.001)
-    model = build_closed_loop("nao", "tde", {"abar_model": 0.5}, duration=0.5,
-                              backend="python").controller
+    model = build_closed_loop(make_scenario("nao", "tde", {"abar_model": 0.5}, duration=0.5,
+                                            backend="python")).controller
     bare = nao.joint_inertia(loop.plant, loop.plan, loop.terrain)
     loaded = nao.joint_inertia(loop.plant, loop.plan, loop.terrain, 0.01)
     np.testing.assert_allclose(model.abar, 0.5 * loaded, rtol=1e-14)
@@ -234,7 +234,7 @@ def test_servo_hold_inertia_matches_a_simulated_hold():
 
 
 def test_arm_has_no_limits_and_its_apparent_inertia_is_below_the_diagonal():
-    loop = build_closed_loop("arm", "tde", {"abar_model": 0.5})
+    loop = build_closed_loop(make_scenario("arm", "tde", {"abar_model": 0.5}))
     assert loop.metadata["backend"] == "cpp"
     law = loop.controller.law
     assert np.all(np.isinf(law.effort_limits))
@@ -279,7 +279,7 @@ def test_arm_holding_torque_is_gravity_by_hand():
     m, a, g = np.array([1.2, 1.5, 3.0]), np.array([0.5, 0.4, 0.3]), 9.81
     reach = np.cumsum(a) - a / 2  # each CoM's distance from joint 1
     by_hand = [g * np.sum(m[i:] * (reach[i:] - (np.cumsum(a) - a)[i])) for i in range(3)]
-    loop = build_closed_loop("arm", "tde", duration=1.0)
+    loop = build_closed_loop(make_scenario("arm", "tde", duration=1.0))
     torque = get_robot("arm").holding_torque(loop.plant, loop.plan, loop.terrain)
     np.testing.assert_allclose(torque, by_hand, rtol=1e-12)  # 44.145, 19.1295, 4.4145 N m
     np.testing.assert_allclose(loop.controller.law.internal_state(
@@ -292,7 +292,7 @@ def test_walker_holding_torque_balances_gravity_with_the_least_joint_torque(name
     than another static solution, the nominal model's (the least contact wrench)."""
     from pydrake.multibody.tree import JacobianWrtVariable
     robot = get_robot(name)
-    loop = build_closed_loop(name, "tde", duration=1.0, backend="python")
+    loop = build_closed_loop(make_scenario(name, "tde", duration=1.0, backend="python"))
     plant, context = loop.plant, loop.plant.CreateDefaultContext()
     robot.set_initial_state(plant, context, loop.plan, loop.terrain)
     torque = robot.holding_torque(plant, loop.plan, loop.terrain)
@@ -333,7 +333,8 @@ def test_arm_tracks_with_the_model_abar():
 
 def test_exo_torques_stay_inside_the_motor_limits():
     result = run("exo", "tde", duration=0.3, progress=False)
-    limits = get_robot("exo").effort_limits(build_closed_loop("exo", "pd", duration=1.0).plant)
+    plant = build_closed_loop(make_scenario("exo", "pd", duration=1.0)).plant
+    limits = get_robot("exo").effort_limits(plant)
     assert np.all(np.abs(result.control) <= limits + 1e-12)
     assert np.all(np.isfinite(result.q))
 
