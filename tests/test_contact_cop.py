@@ -5,15 +5,30 @@ import pytest
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
-from smclab.diagrams import build_closed_loop, get_robot, make_scenario
+from smclab.diagrams import build_closed_loop, make_scenario
 from smclab.diagrams.collect import collect
+from smclab.diagrams.robots import ROBOTS, register_robot
+from smclab.diagrams.robots.exo import Exo
 from smclab.models.plants import make_exo_plant, make_nao_plant
 from smclab.systems.contact_cop import FlatGroundCenterOfPressure, foot_spheres
 
 
-def _walk(flat_ground, duration=1.5, monkeypatch=None):
-    monkeypatch.setattr(type(get_robot("exo")), "flat_ground", flat_ground)
-    loop = build_closed_loop(make_scenario("exo", "pd", duration=duration, log_balance=True))
+class _PythonCopExo(Exo):
+    """The exo with its contact CoP and counts from the contact results (Python)."""
+
+    flat_ground = False
+
+
+@pytest.fixture
+def python_cop_exo():
+    """The name of the exo whose CoP is the Python one, registered for the test only."""
+    register_robot("exo_python_cop", _PythonCopExo)
+    yield "exo_python_cop"
+    ROBOTS.pop("exo_python_cop")
+
+
+def _walk(robot, duration=1.5):
+    loop = build_closed_loop(make_scenario(robot, "pd", duration=duration, log_balance=True))
     context = loop.diagram.CreateDefaultContext()
     loop.robot.set_initial_state(loop.plant, loop.plant.GetMyContextFromRoot(context), loop.plan,
                                  loop.terrain)
@@ -24,9 +39,9 @@ def _walk(flat_ground, duration=1.5, monkeypatch=None):
     return collect(loop, context), logs
 
 
-def test_flat_ground_cop_equals_the_contact_results_cop(monkeypatch):
-    python, python_logs = _walk(False, monkeypatch=monkeypatch)
-    cpp, cpp_logs = _walk(True, monkeypatch=monkeypatch)
+def test_flat_ground_cop_equals_the_contact_results_cop(python_cop_exo):
+    python, python_logs = _walk(python_cop_exo)
+    cpp, cpp_logs = _walk("exo")
     np.testing.assert_array_equal(cpp.plant_q, python.plant_q)  # the CoP feeds nothing back
     loaded = np.isfinite(python.cop[:, 0])
     assert loaded.sum() > 1000  # the walk stands on the ground

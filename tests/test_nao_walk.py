@@ -97,11 +97,11 @@ def test_unknown_scenario_exits_2():
     assert "backwards" in process.stderr and len(process.stderr.strip().splitlines()) == 1
 
 
-def test_unreachable_step_raises_before_simulating(monkeypatch):
-    import smclab.diagrams.robots.nao as nao
+def test_unreachable_step_raises_before_simulating():
+    from smclab.diagrams.robots.nao import NaoOptions
     from smclab.planning.nao.walk import WalkParameters
 
-    # The NAO's plan takes its walk parameters from Nao.walk; make its stride too long.
-    monkeypatch.setattr(nao.Nao, "walk", WalkParameters(step_length=0.3))
+    # The NAO's plan takes its walk parameters from its options; make its stride too long.
+    options = NaoOptions(walk=WalkParameters(step_length=0.3))
     with pytest.raises(ValueError, match="step_length"):
-        build_closed_loop(make_scenario("nao", "pd", scenario="straight"))
+        build_closed_loop(make_scenario("nao", "pd", scenario="straight", options=options))
