@@ -18,17 +18,17 @@ reads) runs every 10 ms. Configurations timed, each from the same initial state:
   servo-beta variant below stays up. ``walk, right, PD at 1 ms`` (the
   stock servo's command at 1 ms) separates the law's cost from the period's. The NAO logs at
   its 10 ms cycle whatever the law's period (``Robot.log_period``); ``walk, right, TDE, log at
-  1 ms`` times the same walk logged at the law's period (the ZMP/CoP loggers at 1 kHz), as it
-  was before the log period had a setting of its own.
+  1 ms`` times the same walk logged at the law's period (the scenario's ``log_period``; the
+  ZMP/CoP loggers at 1 kHz), as it was before the log period had a setting of its own.
 - ``walk, right, TDE servo beta``: the same walk with ``experiments/nao_tde.py``'s non-paper
   variant that walks all 15 runs (beta matched to the stock servo's stiffness, K2 from eq. 12,
   2 ms period), the walking engine's feedback (``planning/nao/balance.py``, Python) evaluated
-  at every 2 ms tick of the law (``feedback_period = None``); ``..., engine at 10 ms`` the
-  same with the feedback at the NAO's 10 ms cycle, held between its instants
-  (``feedback_hold = "zero"``), faster but further from the plan; ``..., extrapolated,
+  at every 2 ms tick of the law (``NaoOptions(feedback_period=None)``); ``..., engine at
+  10 ms`` the same with the feedback at the NAO's 10 ms cycle, held between its instants
+  (``feedback_hold="zero"``), faster but further from the plan; ``..., extrapolated,
   attitude live`` the engine's CoM and foot terms at 10 ms, extrapolated between its instants
   along the last two samples' slope, and its torso-attitude terms at every tick in C++
-  (``feedback_hold = "extrapolate"``, ``feedback_live_attitude = True``), the NAO's default.
+  (``feedback_hold="extrapolate"``, ``live_attitude=True``), the NAO's default.
 
 Usage::
 
@@ -40,7 +40,8 @@ import statistics
 
 from _timing import time_advance
 
-from smclab.diagrams import build_closed_loop, get_robot, make_scenario
+from smclab.diagrams import build_closed_loop, make_scenario
+from smclab.diagrams.robots.nao import NaoOptions
 from smclab.experiments.nao_tde import STIFF, VARIANT_PERIODS, variant_gains
 
 GOAL = 3.0  # issue 5: at least 3 simulated seconds per wall second
@@ -49,13 +50,12 @@ GOAL = 3.0  # issue 5: at least 3 simulated seconds per wall second
 #: The TDE walk timed: (gains, period (s)), ``experiments/nao_tde.py``'s
 #: "TDE, model Abar c=1, v(t)-v(t-d)" at 1 ms.
 TDE_VARIANT = ({"abar_model": 1.0, "current_acceleration": 1.0}, 1e-3)
-#: The NAO attributes of the engine at 10 ms, held between its instants.
-HELD_ENGINE = {"feedback_period": 0.01, "feedback_hold": "zero", "feedback_live_attitude": False}
-#: The NAO attributes of the engine at 10 ms, extrapolated between its instants, with the
+#: The NAO's options with the engine at 10 ms, held between its instants.
+HELD_ENGINE = NaoOptions(feedback_period=0.01, feedback_hold="zero", live_attitude=False)
+#: The NAO's options with the engine at 10 ms, extrapolated between its instants, with the
 #: torso-attitude terms in C++ at every read (``planning/nao/balance.py``
 #: ``AttitudeFeedback``).
-SPLIT_ENGINE = {"feedback_period": 0.01, "feedback_hold": "extrapolate",
-                "feedback_live_attitude": True}
+SPLIT_ENGINE = NaoOptions(feedback_period=0.01, feedback_hold="extrapolate", live_attitude=True)
 #: The carpet seed of the ``right`` walks.
 TDE_SEED = 2
 
@@ -70,17 +70,13 @@ def _stiff():
 def time_run(scenario, duration, log_balance=True, law="pd", variant=(None, None), seed=0,
              overrides=None):
     """Wall seconds to simulate ``duration`` of ``scenario`` (building excluded);
-    ``overrides``: NAO attributes set for this run (``{"log_period": None}``: log at the law's
-    period rather than the NAO's 10 ms; ``{"feedback_period": 0.01}``: the walking engine at
-    the NAO's 10 ms cycle)."""
+    ``overrides``: other scenario fields for this run (``{"log_period": 1e-3}``: log at a 1 ms
+    law's period rather than the NAO's 10 ms; ``{"options": NaoOptions(feedback_period=None)}``:
+    the walking engine at every read of the law)."""
     gains, period = variant
-    robot = get_robot("nao")
-    if overrides:
-        robot = type(robot)()
-        for name, value in overrides.items():
-            setattr(robot, name, value)
-    loop = build_closed_loop(make_scenario(robot, law, gains, scenario=scenario, duration=duration,
-                             log_balance=log_balance, period=period, seed=seed))
+    loop = build_closed_loop(make_scenario(
+        "nao", law, gains, scenario=scenario, duration=duration, log_balance=log_balance,
+        period=period, seed=seed, **(overrides or {})))
     context = loop.diagram.CreateDefaultContext()
     loop.robot.set_initial_state(loop.plant, loop.plant.GetMyContextFromRoot(context), loop.plan,
                                  loop.terrain)
@@ -100,12 +96,13 @@ def main(argv=None):
         "walk, right, PD at 1 ms": ("right", True, "pd", (None, TDE_VARIANT[1]), TDE_SEED),
         "walk, right, TDE": ("right", True, "tde", TDE_VARIANT, TDE_SEED),
         "walk, right, TDE, log at 1 ms": ("right", True, "tde", TDE_VARIANT, TDE_SEED,
-                                           {"log_period": None}),
+                                           {"log_period": TDE_VARIANT[1]}),
         "walk, right, TDE servo beta": ("right", True, "tde", _stiff(), TDE_SEED,
-                                        {"feedback_period": None}),
-        "..., engine at 10 ms": ("right", True, "tde", _stiff(), TDE_SEED, HELD_ENGINE),
+                                        {"options": NaoOptions(feedback_period=None)}),
+        "..., engine at 10 ms": ("right", True, "tde", _stiff(), TDE_SEED,
+                                 {"options": HELD_ENGINE}),
         "..., extrapolated, attitude live": ("right", True, "tde", _stiff(), TDE_SEED,
-                                             SPLIT_ENGINE)}
+                                             {"options": SPLIT_ENGINE})}
     walls = {name: [] for name in configurations}
     for _ in range(repeats):  # alternate the configurations so machine load affects all alike
         for name, (scenario, *rest) in configurations.items():

@@ -259,10 +259,12 @@ def test_the_engine_runs_once_per_tick_and_the_log_shows_what_the_servo_was_give
     walk = robot.plan("straight", 0.3, Carpet(seed=0)).source
     planned = np.array([walk.trajectory.value(t).ravel() for t in result.time])
     expected = np.array([out for _, out, _ in calls])
-    if robot.feedback_period is not None and robot.feedback_live_attitude:
+    options = robot.options
+    if options.feedback_period is not None and options.live_attitude:
         # The attitude terms run in C++ beside it (AttitudeFeedback), on the same state.
         attitude = WalkFeedback(walk, dataclasses.replace(
-            robot.balance, k_com=0.0, d_com=0.0, k_foot=0.0, k_yaw=0.0), robot.kinematics_plant())
+            options.balance, k_com=0.0, d_com=0.0, k_foot=0.0, k_yaw=0.0),
+            robot.kinematics_plant())
         expected = expected + [original(attitude, t, x) for t, _, x in calls]
     np.testing.assert_allclose(result.q_desired[:-1] - planned[:-1], expected, atol=1e-12)
 
@@ -281,7 +283,7 @@ def _random_states(plant, rng, count):
 
 def test_the_cpp_attitude_terms_are_walk_feedbacks_to_round_off(setup):
     walk, plant = setup
-    gains = dataclasses.replace(get_robot("nao").balance, k_hip=0.3, d_hip=0.02, k_com=1.0)
+    gains = dataclasses.replace(get_robot("nao").options.balance, k_hip=0.3, d_hip=0.02, k_com=1.0)
     attitude_only = dataclasses.replace(gains, k_com=0.0, d_com=0.0, k_foot=0.0, k_yaw=0.0)
     python, cpp = WalkFeedback(walk, attitude_only, plant), AttitudeFeedback(walk, gains, plant)
     python_context, cpp_context = python.CreateDefaultContext(), cpp.CreateDefaultContext()
@@ -301,7 +303,7 @@ def test_the_cpp_attitude_terms_are_walk_feedbacks_to_round_off(setup):
 
 def test_the_split_reference_sums_to_the_whole_engine(setup):
     walk, plant = setup
-    gains = get_robot("nao").balance
+    gains = get_robot("nao").options.balance
     whole = BalancedReference(walk, gains, plant)
     split = BalancedReference(walk, gains, plant, period=0.01, hold="extrapolate",
                               live_attitude=True)
