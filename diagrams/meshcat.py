@@ -1,9 +1,10 @@
 """Meshcat: a live view of a closed loop while it runs, and a self-contained replay of a run.
 
-Nothing here runs unless asked: ``build_closed_loop(..., meshcat=...)`` adds the live
+Nothing here runs unless asked: ``build_closed_loop(scenario, meshcat=...)`` adds the live
 ``MeshcatVisualizer`` (:func:`add_live_view`), and :func:`record_replay` turns a finished
 ``RunResult`` into a Meshcat recording. The replay is the logged plant positions played back
-through the robot's own plant (same scenario and seed, so the NAO stands on the same carpet),
+through the robot's own plant (the run's resolved scenario, ``metadata["scenario_file"]``: same
+robot, options, plan and seed, so the NAO stands on the same carpet),
 with the walkers' ZMP, CoP and support polygon drawn frame by frame from the log.
 :func:`write_replay` saves ``Meshcat.StaticHtml()``: one HTML file with meshcat's JavaScript
 and the whole animation inlined, which opens from disk with no network.
@@ -23,7 +24,9 @@ from pydrake.math import RigidTransform
 from pydrake.systems.framework import DiagramBuilder
 
 from smclab.analysis.io import write_text
+from smclab.diagrams.resolve import robot_of
 from smclab.diagrams.robots import get_robot
+from smclab.diagrams.scenario import scenario_from_text
 from smclab.systems.support import support_polygon
 
 __all__ = ["MARKERS", "add_live_view", "new_meshcat", "record_replay", "write_replay"]
@@ -47,6 +50,19 @@ def add_live_view(builder, meshcat):
     scene_graph = builder.GetSubsystemByName("scene_graph")
     return MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat,
                                           MeshcatVisualizerParams(role=Role.kIllustration))
+
+
+def _replayed(meta):
+    """``(robot, plan name, seed, plant step)`` of a run from its metadata: its resolved
+    scenario (``scenario_file``), or for a run saved without one its ``setup`` and fields."""
+    text = meta.get("scenario_file")
+    if text:
+        scenario = scenario_from_text(text, where="the run's scenario_file")
+        return (robot_of(scenario), scenario.plan or None, scenario.seed,
+                scenario.plant_time_step)
+    robot = get_robot(meta["setup"])
+    return (robot, meta.get("scenario"), meta.get("seed", 0),
+            meta.get("plant_time_step", robot.plant_time_step))
 
 
 def _plant_positions(result, plant):
@@ -137,11 +153,9 @@ def record_replay(result, meshcat, *, frames_per_second=30.0):
     int
         The number of frames recorded.
     """
-    meta = result.metadata
-    robot = get_robot(meta["setup"])
+    robot, plan_name, seed, time_step = _replayed(result.metadata)
     builder = DiagramBuilder()
-    plant, terrain = robot.add_plant(builder, meta.get("scenario"), meta.get("seed", 0),
-                                     meta.get("plant_time_step", robot.plant_time_step))
+    plant, terrain = robot.add_plant(builder, plan_name, seed, time_step)
     meshcat.Delete()  # "/drake", where visualizers draw
     meshcat.Delete("/replay")
     meshcat.DeleteRecording()
