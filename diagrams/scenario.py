@@ -19,7 +19,7 @@ from pathlib import Path
 
 from pydrake.common.yaml import yaml_dump, yaml_load_data, yaml_load_typed
 
-from smclab.diagrams.typed_yaml import dump_typed, load_typed
+from smclab.diagrams.typed_yaml import dump_typed
 
 __all__ = ["BACKENDS", "BallKicks", "MultiSineTorque", "Percent", "RobotDefault", "Scenario",
            "SineTorque", "dump_scenario", "load_scenario", "make_scenario", "scenario_from_text"]
@@ -75,7 +75,7 @@ class BallKicks:
     direction: list[float] = dataclasses.field(default_factory=lambda: [1.0, 0.0, 0.0])
 
 
-Disturbance = typing.Union[RobotDefault, Percent, SineTorque, MultiSineTorque, BallKicks, None]
+Disturbance = RobotDefault | Percent | SineTorque | MultiSineTorque | BallKicks | None
 #: The physical disturbances a resolved scenario holds (or ``None``).
 PHYSICAL = (SineTorque, MultiSineTorque, BallKicks)
 
@@ -121,10 +121,10 @@ class Scenario:
     options: object = None
     disturbance: Disturbance = dataclasses.field(default_factory=RobotDefault)
     seed: int = 0
-    duration: typing.Optional[float] = None
-    period: typing.Optional[float] = None
-    log_period: typing.Optional[float] = None
-    plant_time_step: typing.Optional[float] = None
+    duration: float | None = None
+    period: float | None = None
+    log_period: float | None = None
+    plant_time_step: float | None = None
     backend: str = ""
     model_mass_error: float = 0.0
     stance_source: str = ""

@@ -14,7 +14,6 @@ from tqdm.auto import tqdm
 
 from smclab.diagrams.closed_loop import ClosedLoop, build_closed_loop
 from smclab.diagrams.collect import collect
-from smclab.diagrams.scenario import Scenario, make_scenario
 from smclab.diagrams.divergence import (
     SPEED_FACTOR,
     TORQUE_FACTOR,
@@ -22,6 +21,7 @@ from smclab.diagrams.divergence import (
     physical_bounds,
     violation,
 )
+from smclab.diagrams.scenario import Scenario, make_scenario
 
 __all__ = ["SPEED_FACTOR", "TORQUE_FACTOR", "SimulationDiverged", "advance", "physical_bounds",
            "progress_enabled", "run", "simulate"]

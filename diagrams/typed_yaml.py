@@ -9,11 +9,17 @@ wrong types refused by Drake's loader.
 
 import dataclasses
 import functools
+import operator
+import types
 import typing
 
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
 __all__ = ["dump_typed", "load_typed", "to_twin"]
+
+
+#: ``typing.Union[X, Y]`` and ``X | Y``.
+_UNIONS = (typing.Union, types.UnionType)
 
 
 @functools.cache
@@ -47,8 +53,8 @@ def _twin_type(kind):
     if origin is None:
         return _twin(kind) if dataclasses.is_dataclass(kind) else kind
     args = tuple(_twin_type(a) for a in typing.get_args(kind))
-    if origin is typing.Union:
-        return typing.Union[args]
+    if origin in _UNIONS:
+        return functools.reduce(operator.or_, args)
     return origin[args] if origin in (list, dict) else kind
 
 
@@ -79,7 +85,7 @@ def _dataclass_in(kind):
     """The dataclass ``kind`` is, or is ``Optional`` of; else ``None``."""
     if dataclasses.is_dataclass(kind):
         return kind
-    if typing.get_origin(kind) is typing.Union:
+    if typing.get_origin(kind) in _UNIONS:
         inner = [a for a in typing.get_args(kind) if a is not type(None)]
         if len(inner) == 1 and dataclasses.is_dataclass(inner[0]):
             return inner[0]

@@ -12,14 +12,13 @@ import dataclasses
 import numpy as np
 from pydrake.common.yaml import yaml_dump
 from pydrake.multibody.tree import JacobianWrtVariable
-
 from pydrake.systems.primitives import MatrixGain
 
 from smclab.diagrams.scenario import BallKicks, MultiSineTorque, Percent, RobotDefault, SineTorque
 from smclab.diagrams.typed_yaml import load_typed
-from smclab.systems.disturbances import SineDisturbance
 from smclab.systems.controllers.registry import get_law
 from smclab.systems.controllers.tde_sliding_mode import servo_hold_inertia
+from smclab.systems.disturbances import SineDisturbance
 
 __all__ = ["NoOptions", "Plan", "Robot"]
 

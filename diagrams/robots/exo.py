@@ -1,7 +1,6 @@
 """The exo paper's 7-link lower-limb exoskeleton walker (seed 000) as a robot description."""
 
 import dataclasses
-import typing
 
 import numpy as np
 
@@ -90,7 +89,7 @@ class ExoOptions:
         The trunk pitch reference; ``None``: the gait's default.
     """
 
-    torso: typing.Optional[TorsoTrajectory] = None
+    torso: TorsoTrajectory | None = None
 
 
 class Exo(Robot):

@@ -1,7 +1,6 @@
 """The NAO paper's humanoid (NAO V5, seed 001) as a robot description."""
 
 import dataclasses
-import typing
 
 import numpy as np
 from pydrake.math import RigidTransform
@@ -72,7 +71,7 @@ class NaoOptions:
     walk: WalkParameters = WalkParameters()
     balance: BalanceGains = BalanceGains(k_ankle=1.0, d_ankle=0.05, d_com=0.05, k_foot=0.5,
                                          k_yaw=0.5, k_level=1.0)
-    feedback_period: typing.Optional[float] = 0.01
+    feedback_period: float | None = 0.01
     feedback_hold: str = "extrapolate"
     live_attitude: bool = True
 
