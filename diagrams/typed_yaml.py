@@ -4,7 +4,8 @@ Drake's ``yaml_load_typed`` fills a schema by setting attributes, which a frozen
 refuses. :func:`load_typed` and :func:`dump_typed` go through a mutable twin of the schema
 (the same fields, nested frozen dataclasses twinned too), so our frozen parameter classes
 (``WalkParameters``, ``BalanceGains``, ...) are read from YAML as themselves, unknown keys and
-wrong types refused by Drake's loader.
+wrong types refused by Drake's loader. :func:`dump_typed` writes a ``None`` field as ``null``,
+where Drake's dumper leaves it out (which would read back as the field's default).
 """
 
 import dataclasses
@@ -13,7 +14,8 @@ import operator
 import types
 import typing
 
-from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
+import yaml
+from pydrake.common.yaml import yaml_dump_typed, yaml_load_data, yaml_load_typed
 
 __all__ = ["dump_typed", "load_typed", "to_twin"]
 
@@ -118,5 +120,67 @@ def load_typed(schema, data, defaults=None):
 
 
 def dump_typed(value, child_name=None):
-    """YAML text of ``value`` (a dataclass instance, frozen or not)."""
-    return yaml_dump_typed(to_twin(value), child_name=child_name)
+    """YAML text of ``value`` (a dataclass instance, frozen or not) that reads back as
+    ``value``: an ``Optional`` field holding ``None`` is written ``null``. Drake's
+    ``yaml_dump_typed`` leaves such a field out, and a field left out reads back as its
+    default (``NaoOptions(feedback_period=None)`` would come back with 0.01 s)."""
+    twin = to_twin(value)
+    text = yaml_dump_typed(twin, child_name=child_name)
+    if not _has_none(twin):
+        return text
+    root = yaml_load_data(text, private=True)
+    if child_name is None:
+        root = _with_nulls(twin, root)
+    else:
+        root[child_name] = _with_nulls(twin, root[child_name])
+    return yaml.dump(root, Dumper=_Dumper, default_flow_style=None, sort_keys=False)
+
+
+def _has_none(value):
+    """Whether a dataclass field anywhere in ``value`` is ``None``."""
+    if dataclasses.is_dataclass(value):
+        return any(getattr(value, f.name) is None or _has_none(getattr(value, f.name))
+                   for f in dataclasses.fields(value))
+    if isinstance(value, (list, tuple)):
+        return any(_has_none(x) for x in value)
+    if isinstance(value, dict):
+        return any(_has_none(x) for x in value.values())
+    return False
+
+
+def _with_nulls(value, data):
+    """``data`` (the plain YAML of ``value``) with every field of ``value`` that Drake's
+    dumper left out, ``None``, put back as ``None``, in the fields' order."""
+    if dataclasses.is_dataclass(value) and isinstance(data, dict):
+        out = {"_tag": data["_tag"]} if "_tag" in data else {}
+        for field in dataclasses.fields(value):
+            item = getattr(value, field.name)
+            if field.name in data:
+                out[field.name] = _with_nulls(item, data[field.name])
+            elif item is None:
+                out[field.name] = None
+        return out
+    if isinstance(value, (list, tuple)) and isinstance(data, list):
+        return [_with_nulls(v, d) for v, d in zip(value, data)]
+    if isinstance(value, dict) and isinstance(data, dict):
+        return {k: _with_nulls(value[k], d) if k in value else d for k, d in data.items()}
+    return data
+
+
+class _Dumper(yaml.SafeDumper):
+    """Drake's YAML layout (``yaml_dump_typed``): scalar lists on one line, maps over lines
+    (an empty one as ``{}``), a ``_tag`` entry as the map's tag."""
+
+    def represent_tagged(self, data):
+        if "_tag" in data:
+            return self.represent_mapping(data["_tag"],
+                                          {k: v for k, v in data.items() if k != "_tag"})
+        return self.represent_dict(data)
+
+    def serialize_node(self, node, parent, index):
+        if isinstance(node, yaml.MappingNode):
+            node.flow_style = len(node.value) == 0
+        return super().serialize_node(node, parent, index)
+
+
+_Dumper.add_representer(dict, _Dumper.represent_tagged)
