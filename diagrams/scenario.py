@@ -222,9 +222,12 @@ def scenario_from_text(text, defaults=None, where="scenario"):
     scenario = Scenario(**dataclasses.asdict(loaded) | {
         "disturbance": loaded.disturbance, "options": None})
     robot = get_robot(scenario.robot)
-    if options is not None or scenario.robot == defaults.robot:
-        base_options = defaults.options if scenario.robot == defaults.robot else None
+    same_robot = scenario.robot == defaults.robot
+    if options is not None:
+        base_options = defaults.options if same_robot else None
         scenario.options = robot.read_options(options, base_options, f"{where}.options")
+    elif same_robot:  # no options given: the defaults' (None stays None: the robot's)
+        scenario.options = defaults.options
     return scenario
 
 
