@@ -29,7 +29,8 @@ import statistics
 
 from _timing import time_advance
 
-from smclab.diagrams import build_closed_loop, get_robot
+from smclab.diagrams import build_closed_loop, make_scenario
+from smclab.diagrams.robots.nao import NaoOptions
 from smclab.experiments.nao_tde import STIFF, VARIANT_PERIODS, variant_gains
 
 GOAL = 3.0  # the project's speed goal: at least 3 simulated seconds per wall second
@@ -38,13 +39,12 @@ GOAL = 3.0  # the project's speed goal: at least 3 simulated seconds per wall se
 #: The TDE walk timed: (gains, period (s)), ``experiments/nao_tde.py``'s
 #: "TDE, model Abar c=1, v(t)-v(t-d)" at 1 ms.
 TDE_VARIANT = ({"abar_model": 1.0, "current_acceleration": 1.0}, 1e-3)
-#: The NAO attributes of the engine at 10 ms, held between its instants.
-HELD_ENGINE = {"feedback_period": 0.01, "feedback_hold": "zero", "feedback_live_attitude": False}
-#: The NAO attributes of the engine at 10 ms, extrapolated between its instants, with the
+#: The NAO's options with the engine at 10 ms, held between its instants.
+HELD_ENGINE = NaoOptions(feedback_period=0.01, feedback_hold="zero", live_attitude=False)
+#: The NAO's options with the engine at 10 ms, extrapolated between its instants, with the
 #: torso-attitude terms in C++ at every read (``planning/nao/balance.py``
 #: ``AttitudeFeedback``).
-SPLIT_ENGINE = {"feedback_period": 0.01, "feedback_hold": "extrapolate",
-                "feedback_live_attitude": True}
+SPLIT_ENGINE = NaoOptions(feedback_period=0.01, feedback_hold="extrapolate", live_attitude=True)
 #: The carpet seed of the ``right`` walks.
 TDE_SEED = 2
 
@@ -59,17 +59,13 @@ def _stiff():
 def time_run(scenario, duration, log_balance=True, law="pd", variant=(None, None), seed=0,
              overrides=None):
     """Wall seconds to simulate ``duration`` of ``scenario`` (building excluded);
-    ``overrides``: NAO attributes set for this run (``{"log_period": None}``: log at the law's
-    period rather than the NAO's 10 ms; ``{"feedback_period": 0.01}``: the walking engine at
-    the NAO's 10 ms cycle)."""
+    ``overrides``: other scenario fields for this run (``{"log_period": 1e-3}``: log at a 1 ms
+    law's period rather than the NAO's 10 ms; ``{"options": NaoOptions(feedback_period=None)}``:
+    the walking engine at every read of the law)."""
     gains, period = variant
-    robot = get_robot("nao")
-    if overrides:
-        robot = type(robot)()
-        for name, value in overrides.items():
-            setattr(robot, name, value)
-    loop = build_closed_loop(robot, law, gains, scenario=scenario, duration=duration,
-                             log_balance=log_balance, period=period, seed=seed)
+    loop = build_closed_loop(make_scenario(
+        "nao", law, gains, scenario=scenario, duration=duration, log_balance=log_balance,
+        period=period, seed=seed, **(overrides or {})))
     context = loop.diagram.CreateDefaultContext()
     loop.robot.set_initial_state(loop.plant, loop.plant.GetMyContextFromRoot(context), loop.plan,
                                  loop.terrain)
@@ -89,12 +85,13 @@ def main(argv=None):
         "walk, right, PD at 1 ms": ("right", True, "pd", (None, TDE_VARIANT[1]), TDE_SEED),
         "walk, right, TDE": ("right", True, "tde", TDE_VARIANT, TDE_SEED),
         "walk, right, TDE, log at 1 ms": ("right", True, "tde", TDE_VARIANT, TDE_SEED,
-                                           {"log_period": None}),
+                                           {"log_period": TDE_VARIANT[1]}),
         "walk, right, TDE servo beta": ("right", True, "tde", _stiff(), TDE_SEED,
-                                        {"feedback_period": None}),
-        "..., engine at 10 ms": ("right", True, "tde", _stiff(), TDE_SEED, HELD_ENGINE),
+                                        {"options": NaoOptions(feedback_period=None)}),
+        "..., engine at 10 ms": ("right", True, "tde", _stiff(), TDE_SEED,
+                                 {"options": HELD_ENGINE}),
         "..., extrapolated, attitude live": ("right", True, "tde", _stiff(), TDE_SEED,
-                                             SPLIT_ENGINE)}
+                                             {"options": SPLIT_ENGINE})}
     walls = {name: [] for name in configurations}
     for _ in range(repeats):  # alternate the configurations so machine load affects all alike
         for name, (scenario, *rest) in configurations.items():
