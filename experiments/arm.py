@@ -1,19 +1,21 @@
-"""The arm paper (seed 002): RISE vs twisting, its metrics, figures and report section."""
+"""The arm paper (seed 002): RISE vs twisting, its metrics, figures and study measures.
+
+The study is ``experiments/studies/arm.yaml``; its report section is rendered from the rows
+by :func:`smclab.experiments.report.render_arm`."""
 
 import numpy as np
 
-from smclab.analysis.io import atomic_folder
 from smclab.analysis.metrics import compute_metrics, mrse
 from smclab.analysis.plots import overlay_errors, plot_run
-from smclab.analysis.stability import rise_stability_summary
-from smclab.diagrams import get_robot, run
+from smclab.diagrams import get_robot
 from smclab.experiments.setups import Setup
-from smclab.experiments.tune import TUNABLE_SETUPS, tuned_table_markdown
+from smclab.experiments.tune import TUNABLE_SETUPS
 from smclab.models.plants import make_arm_plant
 from smclab.systems.controllers import TwistingGains
 from smclab.systems.disturbances import arm_paper_disturbance
 
-__all__ = ["PAPER_MRSE", "SETUP", "gravity_along_reference", "reproduce_arm"]
+__all__ = ["PAPER_MRSE", "SETUP", "gravity_along_reference", "required_torque_along_reference",
+           "rise_stability", "study_figures", "study_measures", "twisting_analysis"]
 
 PAPER_MRSE = TUNABLE_SETUPS["arm"]  # arm paper Tables 3 and 4
 ARM = get_robot("arm")
@@ -92,116 +94,64 @@ def twisting_analysis(result, gains=None):
     }
 
 
-def _fmt(values, spec=".3f"):
-    return ", ".join(format(float(v), spec) for v in values)
+def rise_stability(gains, period):
+    """The numbers of the RISE stability paragraph (:mod:`smclab.analysis.stability`):
+    ``alpha1`` bounds with joint 1 alone and the whole arm free, Routh's, and the spectral
+    radius at ``gains``."""
+    from smclab.analysis.stability import (
+        STRETCHED_OUT,
+        routh_bound,
+        spectral_radius,
+        stability_bound,
+    )
+
+    plant = make_arm_plant(period)
+    context = plant.CreateDefaultContext()
+    plant.SetPositions(context, STRETCHED_OUT)
+    mass = plant.CalcMassMatrix(context)
+    m11, m_max = float(mass[0, 0]), float(np.linalg.eigvalsh(mass)[-1])
+    return {
+        "period": period, "m11": m11, "m_max": m_max,
+        "alone": float(stability_bound("alpha1", gains, period=period, free_joints=[0],
+                                       bracket=(1.0, 35.0))),
+        "coupled": float(stability_bound("alpha1", gains, period=period, bracket=(1.0, 35.0))),
+        "routh_alone": float(routh_bound(gains, m11)),
+        "routh_coupled": float(routh_bound(gains, m_max)),
+        "radius": float(spectral_radius(gains, period=period)),
+    }
 
 
-def reproduce_arm(out_dir, *, quick=False, progress=None):
-    """Run both controllers with the paper's gains; return the report's Markdown section."""
-    out_dir.mkdir(parents=True, exist_ok=True)
-    duration = 3.0 if quick else DEFAULT_DURATION
-    windows = (0.0, TRANSIENT) if quick else (0.0, TRANSIENT, 5.0)
-    results, rows = {}, []
-    for controller in ("rise", "twisting"):
-        result = run("arm", controller, duration=duration, progress=progress)
-        results[controller] = result
-        with atomic_folder(out_dir / controller) as folder:  # the run's files as one set
-            result.save(folder / "run.npz")
-            plot_run(result, folder)
-        late = compute_metrics(result, TRANSIENT)
-        rows.append(
-            f"| {controller} | " + " | ".join(f"{mrse(result, t0):.6f}" for t0 in windows)
-            + f" | {PAPER_MRSE[controller]:.6f} | "
-            + " | ".join(f"{v:.2e}" for v in late["rms"].values())
-            + f" | {compute_metrics(result)['chattering']:.1f} |")
-    overlay_errors(results, out_dir / "error_norm.png", "arm: ||q_d - q||, paper gains")
-    ratio = (compute_metrics(results["twisting"])["chattering"]
-             / compute_metrics(results["rise"])["chattering"])
-    tw = twisting_analysis(results["twisting"])
-    rise_gains = results["rise"].metadata["gains"]
-    lines = [
-        "## arm: RISE vs twisting on the 3-DOF manipulator (seed 002)",
-        "",
-        f"Paper gains (Tables 3-4): twisting `c1 = 32, c2 = 18.2`; RISE `ks = "
-        f"{rise_gains['ks']}, beta1 = {rise_gains['beta1']}, alpha2 = {rise_gains['alpha2']}` "
-        f"and our `alpha1 = {rise_gains['alpha1']}` (the paper gives none; about two "
-        f"thirds of the stability bound of the whole arm, see `RiseGains` and below). "
-        f"Horizon {duration:g} s from `q(0) = v(0) = 0`, "
-        f"the paper's `tau_d`; controller and sampling period {DEFAULT_PERIOD * 1e3:g} ms, "
-        "the MRSE (eq. 12) is the mean over every 1 ms sample in the window; discrete plant "
-        "step 1 ms.",
-        "",
-        "| controller | " + " | ".join(f"MRSE t >= {t0:g} s" for t0 in windows)
-        + " | paper MRSE | RMS j1 (t >= 1 s) | RMS j2 | RMS j3 | chattering (N m/s) |",
-        "|---|" + "---|" * (len(windows) + 5),
-        *rows,
-        "",
-        f"Chattering index (total variation of the control per second), twisting / RISE: "
-        f"**{ratio:.0f}x**: RISE's control is continuous, twisting's switches between "
-        f"`+-(c1 + c2)` and `+-(c1 - c2)` at the 1 kHz sampling rate.",
-        "",
-        rise_stability_summary(),
-        "",
-        f"**Twisting vs gravity.** `c1 - c2 = {tw['c1_minus_c2']:.1f}` N m and "
-        f"`c1 + c2 = {tw['c1_plus_c2']:.1f}` N m. Along the reference the gravity torques "
-        f"peak at ({_fmt(tw['gravity_peak'], '.1f')}) N m on joints 1-3 and exceed `c1 - c2` "
-        f"for ({_fmt(100 * tw['gravity_above_low'], '.0f')}) % of the horizon; the whole "
-        "torque that following the reference needs (inverse dynamics `M a_d + C v_d + G + "
-        f"tau_d`) peaks at ({_fmt(tw['required_peak'], '.1f')}) N m and exceeds `c1 - c2` for "
-        f"({_fmt(100 * tw['required_above_low'], '.0f')}) %. The twisting control has only two "
-        "magnitudes per joint: `c1 + c2` while `e` and `de/dt` have the same sign, `c1 - c2` "
-        "while they differ. The error shrinks only in the second case, and there the joint "
-        "gets `c1 - c2`: when it needs more than that, it decelerates relative to the "
-        "reference, `de/dt` turns back, and the error cannot be worked off. Joint 1 needs "
-        "more for most of the reference, so it falls behind while the arm first sags from "
-        "rest and stays behind until the reference itself swings back towards it: its mean "
-        "error over each second of the run is "
-        f"({_fmt(tw['joint1_mean_per_second'], '+.3f')}) rad (RMS after 1 s "
-        f"{tw['rms_after_1s'][0]:.3f} rad). Joints 2 and 3 need more than `c1 - c2` over "
-        "less of the reference (joint 3 never), work their errors off in between, and track "
-        f"(RMS after 1 s {_fmt(tw['rms_after_1s'][1:], '.4f')} rad). The "
-        "paper's gains satisfy its condition `c1 > c2 > 0` but not the twisting algorithm's "
-        "convergence condition (`c1 - c2` above the bound on the drift torque) on joint 1 of "
-        "its own Table 1 arm.",
-    ]
-    if not quick:
-        lines += ["", "**Plant step.** The same runs on a continuous plant (error-controlled "
-                  "RK3 instead of the 1 ms discrete step), MRSE over the whole horizon:"]
-        for controller, result in results.items():
-            continuous = run("arm", controller, duration=duration, plant_time_step=0.0,
-                             progress=progress)
-            lines.append(f"{controller} {mrse(continuous):.6f} (discrete: "
-                         f"{mrse(result):.6f}).")
-    tuned = sorted(out_dir.parent.glob("tune-arm-*/result.json"))
-    lines += ["", "**Tuned gains (Tables 3-4).** From every `smclab tune arm ... --out "
-              "tune-arm-NAME` result beside this report (e.g. `--controller twisting|rise "
-              "--optimizer pso`, Table 2 settings):", "", tuned_table_markdown(tuned)]
-    figures = [f"![convergence {path.parent.name}]({path.parent.name}/convergence.png)"
-               for path in tuned if (path.parent / "convergence.png").exists()]
-    if figures:
-        lines += ["", " ".join(figures)]
-    lines += [
-        "",
-        "**Why our MRSE differs from the paper's.** The paper does not state its horizon, "
-        "sampling, solver or `alpha1`. Starting from `q(0) = 0`, joint 2 starts 1 rad and "
-        "joint 3 0.87 rad off the reference; under RISE the error then decays at the rate "
-        "`alpha1` once `e2` is small, so the first seconds dominate a mean over the whole "
-        "horizon; the steady-state window (t >= 5 s) comes closest to the paper's value. For "
-        "twisting, the paper's gains cannot hold joint 1 against gravity in a model of its "
-        "own Table 1 (above), so its 0.001629 does not reproduce with these gains. We report "
-        "our numbers as measured and do not tune the metric.",
-        "",
-        f"![error norm]({out_dir.name}/error_norm.png)",
-        "",
-        f"RISE: ![tracking]({out_dir.name}/rise/tracking.png) "
-        f"![control]({out_dir.name}/rise/control.png) ![error]({out_dir.name}/rise/error.png)",
-        "",
-        f"Twisting: ![tracking]({out_dir.name}/twisting/tracking.png) "
-        f"![control]({out_dir.name}/twisting/control.png) "
-        f"![error]({out_dir.name}/twisting/error.png)",
-    ]
-    return "\n".join(lines)
+def study_measures(result):
+    """The arm study's measures of one run (``experiments/studies/arm.yaml``): MRSE windows,
+    RMS after the transient, chattering; the twisting analysis for a twisting run and the
+    RISE stability numbers for a RISE run, both from the run's own gains."""
+    law, gains = result.metadata["controller"], result.metadata["gains"]
+    end = float(result.time[-1])
+    out = {
+        "law": law, "gains": gains, "horizon": end, "period": result.metadata["controller_period"],
+        "plant_time_step": result.metadata["plant_time_step"],
+        "mrse": {f"{t0:g}": mrse(result, t0) for t0 in (0.0, TRANSIENT, 5.0) if t0 < end},
+        "rms_after_1s": list(compute_metrics(result, TRANSIENT)["rms"].values()),
+        "chattering": compute_metrics(result)["chattering"],
+    }
+    if law == "twisting":
+        out["twisting"] = {k: np.asarray(v).tolist() for k, v in twisting_analysis(
+            result, TwistingGains(**gains)).items()}
+    if law == "rise" and not result.metadata["plant_time_step"] == 0.0:
+        from smclab.systems.controllers import RiseGains
+
+        out["stability"] = rise_stability(RiseGains(**gains), result.metadata["controller_period"])
+    return out
 
 
-SETUP = Setup(name="arm", paper_laws=("rise", "twisting"), metrics=_metrics, plots=_plots,
-              reproduce=reproduce_arm)
+def study_figures(rows, folder):
+    """The study's cross-run figure: ``error_norm.png``, RISE's and twisting's error norms
+    overlaid (from their saved runs)."""
+    from smclab.analysis.result import RunResult
+
+    runs = {r["id"]: RunResult.load(folder.parent / r["folder"] / "run.npz") for r in rows
+            if r["id"] in ("rise", "twisting") and r["folder"]}
+    if runs:
+        overlay_errors(runs, folder / "error_norm.png", "arm: ||q_d - q||, paper gains")
+
+SETUP = Setup(name="arm", paper_laws=("rise", "twisting"), metrics=_metrics, plots=_plots)

@@ -38,15 +38,17 @@ class Setup:
         ``metrics(result) -> dict`` for ``metrics.json``.
     plots : callable
         ``plots(result, out_dir) -> list of paths``.
-    reproduce : callable
-        ``reproduce(out_dir, *, quick, progress) -> str``, the setup's report section.
+    reproduce : callable or None
+        ``reproduce(out_dir, *, quick, progress) -> str``: a report section that simulates
+        as it writes, for a setup whose comparison is not yet a study
+        (:mod:`smclab.experiments.study`); ``None`` where it is.
     """
 
     name: str
     paper_laws: tuple
     metrics: Callable
     plots: Callable
-    reproduce: Callable
+    reproduce: Callable | None = None
 
 
 def available_setups():

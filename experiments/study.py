@@ -1,0 +1,297 @@
+"""Studies as files: a paper's comparison is a YAML list of scenarios, run into one rows file.
+
+A :class:`Study` (``experiments/studies/NAME.yaml``) names its measure function and lists
+its runs; each run has a stable ``id``, a :class:`~smclab.diagrams.scenario.Scenario` mapping
+(read with :func:`~smclab.diagrams.scenario.scenario_from_text`, so it is checked like any
+scenario file), optional ``seeds`` expanding it, and flags: ``files`` (save ``run.npz`` and
+the robot's figures) and ``quick`` (whether the run is part of a quick study).
+:func:`run_study` evaluates the runs on :func:`~smclab.tuning.executors.open_executor`
+(in-process, local workers or Dask) and writes ``OUT/NAME/rows.json`` atomically, one row per
+run holding the resolved scenario and its measures; the file is rewritten after every run, so
+a study interrupted at any point resumes without re-running a run whose row is there.
+"""
+
+import concurrent.futures
+import dataclasses
+import datetime
+import importlib
+import json
+import time
+import warnings
+from importlib import resources
+from pathlib import Path
+
+from pydrake.common.yaml import yaml_dump, yaml_load_data
+
+from smclab.analysis.io import atomic_folder, json_safe, write_text
+from smclab.diagrams.scenario import Scenario, dump_scenario, scenario_from_text
+
+__all__ = ["FIGURES", "LAYOUT", "MEASURES", "Run", "Study", "available_studies", "evaluate",
+           "load_study", "read_rows", "run_study", "study_from_text"]
+
+#: The rows file's layout; :func:`read_rows` refuses any other.
+LAYOUT = 1
+#: Measure name -> ``"module:function"``; the function takes the run's ``RunResult`` and
+#: returns a JSON-friendly dict.
+MEASURES = {
+    "arm": "smclab.experiments.arm:study_measures",
+    "matrix": "smclab.experiments.matrix:study_measures",
+}
+#: Measure name -> ``"module:function"`` drawing a study's cross-run figures into its folder,
+#: ``function(rows, folder)``, after every run has its row.
+FIGURES = {"arm": "smclab.experiments.arm:study_figures"}
+_STUDY_KEYS = ("name", "title", "measures", "quick_duration", "runs")
+_RUN_KEYS = ("id", "scenario", "seeds", "files", "quick")
+
+
+@dataclasses.dataclass
+class Run:
+    """One run of a study: ``id`` (stable, the row's key), its scenario, its seed (``None``:
+    the scenario's own), and whether it saves its files and belongs to the quick study."""
+
+    id: str
+    scenario: Scenario
+    seed: int | None = None
+    files: bool = False
+    quick: bool = True
+
+    @property
+    def folder(self):
+        """The run's folder inside the study's (``id``, or ``id/seed-N``)."""
+        return self.id if self.seed is None else f"{self.id}/seed-{self.seed}"
+
+
+@dataclasses.dataclass
+class Study:
+    """A named list of runs measured by one measure function (:data:`MEASURES`)."""
+
+    name: str
+    measures: str
+    runs: list
+    title: str = ""
+    quick_duration: float | None = None
+
+    def selected(self, quick):
+        """The runs of a full or a quick study; quick ones shortened to ``quick_duration``
+        (never lengthened)."""
+        if not quick:
+            return list(self.runs)
+        out = []
+        for run in self.runs:
+            if not run.quick:
+                continue
+            scenario = run.scenario
+            if self.quick_duration is not None:
+                scenario = scenario.replace(duration=min(
+                    self.quick_duration, scenario.duration or self.quick_duration))
+            out.append(dataclasses.replace(run, scenario=scenario))
+        return out
+
+
+def _keys(data, valid, where):
+    import difflib
+
+    if not isinstance(data, dict):
+        raise ValueError(f"{where} must be a mapping, got {type(data).__name__}")
+    for key in data:
+        if key not in valid:
+            near = difflib.get_close_matches(key, valid, n=1)
+            hint = f" (did you mean {near[0]!r}?)" if near else ""
+            raise ValueError(f"unknown {where} key {key!r}{hint}; valid: {', '.join(valid)}")
+
+
+def study_from_text(text, where="study"):
+    """A :class:`Study` from YAML ``text``; ``ValueError`` with one line naming the culprit."""
+    try:
+        data = yaml_load_data(text)
+    except Exception as error:  # noqa: BLE001 - PyYAML's scanner and parser errors
+        raise ValueError(f"{where} is not valid YAML: {str(error).splitlines()[0]}") from None
+    _keys(data, _STUDY_KEYS, where)
+    for key in ("name", "measures", "runs"):
+        if key not in data:
+            raise ValueError(f"{where} has no {key!r}")
+    if data["measures"] not in MEASURES:
+        raise ValueError(f"{where}: unknown measures {data['measures']!r}; valid: "
+                         f"{', '.join(MEASURES)}")
+    runs, seen = [], set()
+    for i, item in enumerate(data["runs"] or []):
+        here = f"{where}.runs[{i}]"
+        _keys(item, _RUN_KEYS, here)
+        run_id = str(item.get("id", ""))
+        if not run_id or run_id in seen or "/" in run_id:
+            raise ValueError(f"{here}: id must be unique, non-empty and without '/', got "
+                             f"{run_id!r}")
+        seen.add(run_id)
+        scenario = scenario_from_text(yaml_dump(item.get("scenario") or {}),
+                                      where=f"{here}.scenario")
+        flags = {"files": bool(item.get("files", False)), "quick": bool(item.get("quick", True))}
+        seeds = item.get("seeds")
+        if seeds is None:
+            runs.append(Run(run_id, scenario, None, **flags))
+        else:
+            runs += [Run(run_id, scenario.replace(seed=int(s)), int(s), **flags) for s in seeds]
+    quick = data.get("quick_duration")
+    return Study(name=str(data["name"]), measures=data["measures"], runs=runs,
+                 title=str(data.get("title", "")),
+                 quick_duration=None if quick is None else float(quick))
+
+
+def available_studies():
+    """Names of the studies shipped in ``experiments/studies``, sorted."""
+    folder = resources.files("smclab.experiments") / "studies"
+    return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".yaml"))
+
+
+def load_study(name_or_path):
+    """The shipped study ``name`` or the study file at a path."""
+    path = Path(name_or_path)
+    if path.suffix != ".yaml":
+        if name_or_path not in available_studies():
+            raise ValueError(f"unknown study {name_or_path!r}; valid: "
+                             f"{', '.join(available_studies())}")
+        text = (resources.files("smclab.experiments") / "studies"
+                / f"{name_or_path}.yaml").read_text()
+        return study_from_text(text, where=f"studies/{name_or_path}.yaml")
+    return study_from_text(path.read_text(), where=str(path))
+
+
+def _function(spec):
+    module, _, attr = spec.partition(":")
+    return getattr(importlib.import_module(module), attr)
+
+
+def evaluate(scenario_text, measures, folder=None):
+    """Simulate one run and measure it (a top-level function, so workers can run it).
+
+    ``folder`` (a path, or ``None``): where the run's ``run.npz`` and figures go, as one set.
+    Returns ``{"scenario": resolved YAML text, "measures", "diverged", "failure", "wall_s"}``:
+    ``diverged`` is the divergence's description (the measures then cover what was logged),
+    ``failure`` one line when the scenario could not be built (no measures).
+    """
+    from smclab.diagrams import SimulationDiverged, build_closed_loop, simulate
+    from smclab.experiments.setups import get_setup
+
+    start = time.perf_counter()
+    scenario = scenario_from_text(scenario_text)
+    out = {"scenario": scenario_text, "measures": None, "diverged": None, "failure": None}
+    try:
+        loop = build_closed_loop(scenario)
+    except ValueError as error:
+        out["failure"] = str(error).splitlines()[0]
+        return out | {"wall_s": time.perf_counter() - start}
+    out["scenario"] = loop.metadata["scenario_file"]
+    try:
+        result = simulate(loop, progress=False)
+    except SimulationDiverged as error:
+        out["diverged"] = error.describe()
+        result = error.result
+    if result is not None:
+        with warnings.catch_warnings():
+            if out["diverged"] is not None:
+                warnings.simplefilter("ignore", RuntimeWarning)
+            try:
+                out["measures"] = json_safe(_function(MEASURES[measures])(result))
+            except Exception:  # noqa: BLE001 - a diverged run's samples may defeat a measure
+                if out["diverged"] is None:
+                    raise
+        if folder is not None:
+            with atomic_folder(Path(folder)) as stage:
+                result.save(stage / "run.npz")
+                if out["diverged"] is None:
+                    get_setup(scenario.robot).plots(result, stage)
+    return out | {"wall_s": time.perf_counter() - start}
+
+
+def read_rows(path):
+    """The rows file at ``path`` (a rows.json or the study folder holding one).
+
+    Raises
+    ------
+    ValueError
+        One line: no such file, not JSON, or written by another layout.
+    """
+    path = Path(path)
+    if path.is_dir():
+        path = path / "rows.json"
+    try:
+        data = json.loads(path.read_text())
+    except FileNotFoundError:
+        raise ValueError(f"{path} does not exist") from None
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as error:
+        raise ValueError(f"{path} is not readable JSON: {error}") from None
+    if not isinstance(data, dict) or data.get("layout") != LAYOUT:
+        layout = data.get("layout") if isinstance(data, dict) else None
+        raise ValueError(f"{path} was written by {'another' if layout else 'no'} rows layout "
+                         f"({layout!r}, this smclab reads {LAYOUT}); run the study again")
+    return data
+
+
+def _write_rows(path, study, quick, rows, complete):
+    data = {"study": study.name, "layout": LAYOUT, "title": study.title,
+            "written": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+            "quick": bool(quick), "complete": complete, "rows": rows}
+    write_text(path, json.dumps(json_safe(data), indent=1, allow_nan=False) + "\n")
+
+
+def _previous(paths):
+    """``{(id, seed, request): row}`` of the rows files among ``paths`` that can be read."""
+    found = {}
+    for path in paths:
+        if path is None or not Path(path).exists():
+            continue
+        try:
+            data = read_rows(path)
+        except ValueError:
+            continue
+        for row in data["rows"]:
+            found[(row["id"], row["seed"], row.get("request"))] = row
+    return found
+
+
+def run_study(study, out_dir, *, quick=False, workers=None, dask=None, checkpoint=None,
+              progress=None):
+    """Run ``study`` (a :class:`Study` or a name) into ``out_dir/NAME/rows.json``.
+
+    Runs whose (id, seed, requested scenario) already have a row in that file, or in
+    ``checkpoint`` (a rows file the partial rows are also written to), are not run again.
+    ``progress(line)`` is called as each run ends. Returns the rows file's path.
+    """
+    from smclab.tuning.executors import open_executor
+
+    study = load_study(study) if isinstance(study, str) else study
+    out_dir = Path(out_dir)
+    path = out_dir / study.name / "rows.json"
+    runs = study.selected(quick)
+    requests = [dump_scenario(run.scenario) for run in runs]
+    previous = _previous([path, checkpoint])
+    rows = [previous.get((run.id, run.seed, text)) for run, text in zip(runs, requests)]
+    say = progress or (lambda line: None)
+
+    def folder(run):
+        return out_dir / study.name / run.folder if run.files else None
+
+    def store(i, out):
+        run = runs[i]
+        rows[i] = {"id": run.id, "seed": run.seed, "request": requests[i], **out,
+                   "folder": f"{study.name}/{run.folder}" if run.files and out["measures"]
+                   is not None else None}
+        done = [r for r in rows if r is not None]
+        for target in {path, Path(checkpoint) if checkpoint else path}:
+            _write_rows(target, study, quick, done, len(done) == len(rows))
+        say(f"{study.name}: {run.folder} ({len(done)}/{len(rows)}) {out['wall_s']:.1f} s")
+
+    todo = [i for i, row in enumerate(rows) if row is None]
+    with open_executor(workers=workers, dask=dask) as executor:
+        if executor is None:
+            for i in todo:
+                store(i, evaluate(requests[i], study.measures, folder(runs[i])))
+        else:
+            futures = {executor.submit(evaluate, requests[i], study.measures,
+                                       folder(runs[i])): i for i in todo}
+            for future in concurrent.futures.as_completed(futures):
+                store(futures[future], future.result())
+    if not todo:
+        _write_rows(path, study, quick, rows, True)
+    if study.measures in FIGURES:
+        _function(FIGURES[study.measures])(rows, path.parent)
+    return path
