@@ -131,6 +131,10 @@ def build_parser():
     reproduce.add_argument("--workers", type=int, default=min(2, os.cpu_count() or 1),
                            help="sections run side by side in this many processes (default: "
                                 "2, or 1 on a single core)")
+
+    report = sub.add_parser("report", help="render RESULTS_DIR/report.md from its studies' rows "
+                                           "(no simulation)")
+    report.add_argument("results", type=Path, metavar="RESULTS_DIR")
     return parser
 
 
@@ -256,7 +260,15 @@ def cmd_reproduce(args):
     return 0
 
 
-COMMANDS = {"list": cmd_list, "run": cmd_run, "tune": cmd_tune, "reproduce": cmd_reproduce}
+def cmd_report(args):
+    from smclab.experiments.report import write_report
+
+    print(f"wrote {write_report(args.results)}")
+    return 0
+
+
+COMMANDS = {"list": cmd_list, "run": cmd_run, "tune": cmd_tune, "reproduce": cmd_reproduce,
+            "report": cmd_report}
 
 
 def main(argv=None):

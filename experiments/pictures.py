@@ -8,11 +8,12 @@ setup and law drawn, so the picture is always the diagram that ran, not a drawin
 import shutil
 import subprocess
 
-from smclab.analysis.io import write_text
-from smclab.diagrams import build_closed_loop
+from smclab.analysis.io import write_json, write_text
+from smclab.diagrams import build_closed_loop, make_scenario
 from smclab.experiments.setups import available_setups, get_setup
 
-__all__ = ["diagram_svg", "diagrams_section", "render_svg"]
+__all__ = ["diagram_svg", "diagrams_markdown", "diagrams_section", "draw_diagrams",
+           "render_svg"]
 
 
 def render_svg(diagram, *, max_depth=1):
@@ -37,22 +38,41 @@ def diagram_svg(diagram, path, *, max_depth=1):
     return path
 
 
-def diagrams_section(out_dir):
-    """The report's section of diagram pictures (SVG in ``out_dir/diagrams``), one per setup
-    and paper law, and RISE on each (on the NAO: behind the torque-to-position transformer)."""
+def draw_diagrams(out_dir):
+    """Draw one SVG per setup and paper law, and RISE on each (on the NAO: behind the
+    torque-to-position transformer), into ``out_dir/diagrams``, with ``diagrams.json``
+    listing them; returns that list (empty, and no file, without Graphviz)."""
     folder = out_dir / "diagrams"
     folder.mkdir(parents=True, exist_ok=True)
+    entries = []
+    if shutil.which("dot") is not None:
+        for name in available_setups():
+            for law in dict.fromkeys((*get_setup(name).paper_laws, "rise")):
+                loop = build_closed_loop(make_scenario(name, law, duration=1.0))
+                file = diagram_svg(loop.diagram, folder / f"{name}-{law}.svg")
+                entries.append({"robot": name, "law": law, "file": f"diagrams/{file.name}",
+                                "transmission": loop.metadata["transmission"]})
+    write_json(folder / "diagrams.json", {"dot": shutil.which("dot") is not None,
+                                          "diagrams": entries})
+    return entries
+
+
+def diagrams_markdown(index):
+    """The report's section of diagram pictures from ``diagrams.json``'s content."""
     lines = ["## The diagrams", "",
              "Each setup's closed loop as Drake built it (`Diagram.GetGraphvizString(max_depth=1)`"
              " drawn by Graphviz's `dot`): the reference, the law, the transmission, the plant "
              "and scene graph, the ZMP and CoP systems of the walkers and the one logger.", ""]
-    if shutil.which("dot") is None:
+    if not index["dot"]:
         lines.append("Graphviz's `dot` is not installed here, so no diagram was drawn.")
         return "\n".join(lines)
-    for name in available_setups():
-        for law in dict.fromkeys((*get_setup(name).paper_laws, "rise")):
-            loop = build_closed_loop(name, law, duration=1.0)
-            file = diagram_svg(loop.diagram, folder / f"{name}-{law}.svg")
-            lines += [f"### {name}, {law} ({loop.metadata['transmission']})", "",
-                      f"![{name} {law} diagram](diagrams/{file.name})", ""]
+    for entry in index["diagrams"]:
+        lines += [f"### {entry['robot']}, {entry['law']} ({entry['transmission']})", "",
+                  f"![{entry['robot']} {entry['law']} diagram]({entry['file']})", ""]
     return "\n".join(lines).rstrip()
+
+
+def diagrams_section(out_dir):
+    """Draw the diagrams (:func:`draw_diagrams`) and return their section's Markdown."""
+    entries = draw_diagrams(out_dir)
+    return diagrams_markdown({"dot": shutil.which("dot") is not None, "diagrams": entries})

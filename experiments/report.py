@@ -260,7 +260,7 @@ def render_matrix(rows, links):
             continue
         if row["diverged"]:
             lines.append(f"| {robot} | {law} | {m['duration']:g} | failed: "
-                         f"{row['diverged']['message']} | | | |")
+                         f"{row['diverged']['message'].splitlines()[0]} | | | |")
             continue
         fell = f"yes, at {m['fall_time']:.2f} s" if m["fell"] else "no"
         distance = "-" if m["distance"] is None else f"{m['distance']:.3f}"

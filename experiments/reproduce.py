@@ -1,79 +1,63 @@
-"""``smclab reproduce``: every paper's section, the law x robot matrix and the diagrams, run in
-parallel worker processes, then one ``report.md``."""
+"""``smclab reproduce``: run every study (:mod:`smclab.experiments.study`), draw the diagrams,
+then render ``report.md`` (:mod:`smclab.experiments.report`) from the rows.
+
+The studies' runs are evaluated in ``workers`` spawned processes (or on a Dask scheduler);
+a setup whose comparison is not yet a study runs its section function in the same pool and
+leaves its text as ``NAME/section.md``. Re-running into the same folder resumes: a run whose
+row is already there is not run again.
+"""
 
 import concurrent.futures
-import functools
-import multiprocessing
 import time
+from pathlib import Path
 
 from smclab.analysis.io import write_text
-from smclab.analysis.versions import versions
-from smclab.experiments.setups import available_setups, get_setup
 
-__all__ = ["reproduce"]
+__all__ = ["legacy_section", "reproduce"]
 
 
-def _timed(job):
-    """``(section text, wall seconds)`` of one section (run in a worker process)."""
+def legacy_section(name, out, quick):
+    """Run the section function of setup ``name`` into ``out/name``; write its text to
+    ``section.md`` and its wall time to ``wall_s.txt`` (a top-level function for workers)."""
+    from smclab.experiments.setups import get_setup
+
     start = time.perf_counter()
-    return job(), time.perf_counter() - start
+    text = get_setup(name).reproduce(Path(out) / name, quick=quick, progress=False)
+    write_text(Path(out) / name / "section.md", text + "\n")
+    write_text(Path(out) / name / "wall_s.txt", f"{time.perf_counter() - start:.3f}\n")
+    return name
 
 
-def _jobs(out, quick, progress):
-    from smclab.experiments.matrix import matrix_section
-    from smclab.experiments.pictures import diagrams_section
+def reproduce(out, *, quick=False, workers=2, dask=None, quiet=False):
+    """Run every study and legacy section into ``out``, draw the diagrams and write
+    ``out/report.md``; return its path. ``workers`` 1 (and no ``dask``): in this process."""
+    from smclab.experiments.pictures import draw_diagrams
+    from smclab.experiments.report import write_report
+    from smclab.experiments.setups import available_setups, get_setup
+    from smclab.experiments.study import available_studies, run_study_on
+    from smclab.tuning.executors import open_executor
 
-    jobs = [(name, functools.partial(get_setup(name).reproduce, out / name, quick=quick,
-                                     progress=progress)) for name in available_setups()]
-    jobs.append(("matrix", functools.partial(matrix_section, out, quick=quick,
-                                             progress=progress)))
-    jobs.append(("diagrams", functools.partial(diagrams_section, out)))
-    return jobs
-
-
-def reproduce(out, *, quick=False, workers=2, quiet=False):
-    """Run every section into ``out`` and write ``out/report.md``; return its path.
-
-    The sections are independent (each writes its own folder), so ``workers`` processes run
-    them side by side (1: in this process, one after the other). A progress line is printed
-    as each section starts and ends unless ``quiet``; ``report.md`` lists each section's wall
-    time and the whole run's.
-    """
-    if not (isinstance(workers, int) and workers >= 1):
+    if not (isinstance(workers, int) and not isinstance(workers, bool) and workers >= 1):
         raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
+    out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    jobs = _jobs(out, quick, False if quiet or workers > 1 else None)
     say = (lambda line: None) if quiet else (lambda line: print(line, flush=True))
-    start = time.perf_counter()
-    texts, timings = {}, {}
-    if workers == 1:
-        for i, (name, job) in enumerate(jobs, 1):
-            say(f"[{i}/{len(jobs)}] {name} ...")
-            texts[name], timings[name] = _timed(job)
-            say(f"[{i}/{len(jobs)}] {name} done in {timings[name]:.1f} s")
-    else:
-        context = multiprocessing.get_context("spawn")  # no forked Drake state in the workers
-        with concurrent.futures.ProcessPoolExecutor(workers, mp_context=context) as pool:
-            futures = {}
-            for i, (name, job) in enumerate(jobs, 1):
-                futures[pool.submit(_timed, job)] = name
-                say(f"[{i}/{len(jobs)}] {name} queued")
-            for done, future in enumerate(concurrent.futures.as_completed(futures), 1):
-                name = futures[future]
-                texts[name], timings[name] = future.result()
-                say(f"[{done}/{len(jobs)}] {name} done in {timings[name]:.1f} s")
-    total = time.perf_counter() - start
-    names = [name for name, _ in jobs]
-    table = "\n".join([
-        "## How long each section took", "",
-        f"Sections ran in {workers} worker process{'es' if workers > 1 else ''}.", "",
-        "| section | wall time (s) |", "|---|---|",
-        *(f"| {n} | {timings[n]:.1f} |" for n in names), f"| whole run | {total:.1f} |"])
-    v = versions()
-    header = (f"# smclab reproduction report\n\nsmclab {v['smclab_version']}, drake "
-              f"{v['drake_version']}{' (quick mode: short horizons)' if quick else ''}.\n"
-              f"Figures are relative to this file.\n")
-    path = out / "report.md"
-    write_text(path, header + "\n" + "\n\n".join([*(texts[n] for n in names), table]) + "\n")
+    studies = available_studies()
+    legacy = [n for n in available_setups() if n not in studies and get_setup(n).reproduce]
+    pool = {"workers": workers} if dask is None and workers > 1 else {"dask": dask}
+    with open_executor(**pool) as executor:
+        pending = ([executor.submit(legacy_section, n, out, quick) for n in legacy]
+                   if executor is not None else [])
+        for name in studies:
+            say(f"study {name} ...")
+            run_study_on(executor, name, out, quick=quick, progress=say)
+        if executor is None:
+            for name in legacy:
+                say(f"section {name} ...")
+                legacy_section(name, out, quick)
+        for future in concurrent.futures.as_completed(pending):
+            say(f"section {future.result()} done")
+    draw_diagrams(out)
+    path = write_report(out)
     say(f"wrote {path}")
     return path

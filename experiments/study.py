@@ -27,7 +27,7 @@ from smclab.analysis.io import atomic_folder, json_safe, write_text
 from smclab.diagrams.scenario import Scenario, dump_scenario, scenario_from_text
 
 __all__ = ["FIGURES", "LAYOUT", "MEASURES", "Run", "Study", "available_studies", "evaluate",
-           "load_study", "read_rows", "run_study", "study_from_text"]
+           "load_study", "read_rows", "run_study", "run_study_on", "study_from_text"]
 
 #: The rows file's layout; :func:`read_rows` refuses any other.
 LAYOUT = 1
@@ -252,12 +252,20 @@ def run_study(study, out_dir, *, quick=False, workers=None, dask=None, checkpoin
               progress=None):
     """Run ``study`` (a :class:`Study` or a name) into ``out_dir/NAME/rows.json``.
 
-    Runs whose (id, seed, requested scenario) already have a row in that file, or in
-    ``checkpoint`` (a rows file the partial rows are also written to), are not run again.
-    ``progress(line)`` is called as each run ends. Returns the rows file's path.
+    The runs are evaluated on ``open_executor(workers=workers, dask=dask)``. Runs whose (id,
+    seed, requested scenario) already have a row in that file, or in ``checkpoint`` (a rows
+    file the partial rows are also written to), are not run again. ``progress(line)`` is
+    called as each run ends. Returns the rows file's path.
     """
     from smclab.tuning.executors import open_executor
 
+    with open_executor(workers=workers, dask=dask) as executor:
+        return run_study_on(executor, study, out_dir, quick=quick, checkpoint=checkpoint,
+                            progress=progress)
+
+
+def run_study_on(executor, study, out_dir, *, quick=False, checkpoint=None, progress=None):
+    """:func:`run_study` on an open ``executor`` (``None``: in this process)."""
     study = load_study(study) if isinstance(study, str) else study
     out_dir = Path(out_dir)
     path = out_dir / study.name / "rows.json"
@@ -281,15 +289,14 @@ def run_study(study, out_dir, *, quick=False, workers=None, dask=None, checkpoin
         say(f"{study.name}: {run.folder} ({len(done)}/{len(rows)}) {out['wall_s']:.1f} s")
 
     todo = [i for i, row in enumerate(rows) if row is None]
-    with open_executor(workers=workers, dask=dask) as executor:
-        if executor is None:
-            for i in todo:
-                store(i, evaluate(requests[i], study.measures, folder(runs[i])))
-        else:
-            futures = {executor.submit(evaluate, requests[i], study.measures,
-                                       folder(runs[i])): i for i in todo}
-            for future in concurrent.futures.as_completed(futures):
-                store(futures[future], future.result())
+    if executor is None:
+        for i in todo:
+            store(i, evaluate(requests[i], study.measures, folder(runs[i])))
+    else:
+        futures = {executor.submit(evaluate, requests[i], study.measures,
+                                   folder(runs[i])): i for i in todo}
+        for future in concurrent.futures.as_completed(futures):
+            store(futures[future], future.result())
     if not todo:
         _write_rows(path, study, quick, rows, True)
     if study.measures in FIGURES:

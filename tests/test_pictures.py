@@ -4,7 +4,7 @@ import shutil
 
 import pytest
 
-from smclab.diagrams import build_closed_loop
+from smclab.diagrams import build_closed_loop, make_scenario
 from smclab.experiments import pictures
 
 needs_dot = pytest.mark.skipif(shutil.which("dot") is None, reason="graphviz is not installed")
@@ -12,7 +12,7 @@ needs_dot = pytest.mark.skipif(shutil.which("dot") is None, reason="graphviz is 
 
 @needs_dot
 def test_the_picture_is_the_built_diagram(tmp_path):
-    loop = build_closed_loop("arm", "twisting", duration=1.0)
+    loop = build_closed_loop(make_scenario("arm", "twisting", duration=1.0))
     path = pictures.diagram_svg(loop.diagram, tmp_path / "arm.svg")
     svg = path.read_text()
     assert svg.lstrip().startswith("<?xml") and "<svg" in svg
@@ -25,4 +25,4 @@ def test_without_dot_the_section_says_so_and_links_nothing(tmp_path, monkeypatch
     section = pictures.diagrams_section(tmp_path)
     assert "not installed" in section and "](" not in section
     with pytest.raises(FileNotFoundError, match="graphviz"):
-        pictures.render_svg(build_closed_loop("arm", "rise", duration=1.0).diagram)
+        pictures.render_svg(build_closed_loop(make_scenario("arm", "rise", duration=1.0)).diagram)
