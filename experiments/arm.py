@@ -78,7 +78,7 @@ def twisting_analysis(result, gains=None):
     low = float(np.min(np.asarray(gains.c1) - np.asarray(gains.c2)))
     gravity = np.abs(gravity_along_reference(result.time))
     required = np.abs(required_torque_along_reference(result.time))
-    late = result.time >= TRANSIENT
+    late = result.time >= min(TRANSIENT, float(result.time[-1]) / 2)  # short runs: 2nd half
     error = result.error
     seconds = np.floor(result.time).astype(int)
     return {
@@ -131,7 +131,7 @@ def study_measures(result):
         "law": law, "gains": gains, "horizon": end, "period": result.metadata["controller_period"],
         "plant_time_step": result.metadata["plant_time_step"],
         "mrse": {f"{t0:g}": mrse(result, t0) for t0 in (0.0, TRANSIENT, 5.0) if t0 < end},
-        "rms_after_1s": list(compute_metrics(result, TRANSIENT)["rms"].values()),
+        "rms_after_1s": list(compute_metrics(result, min(TRANSIENT, end / 2))["rms"].values()),
         "chattering": compute_metrics(result)["chattering"],
     }
     if law == "twisting":

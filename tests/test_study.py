@@ -1,0 +1,137 @@
+"""Studies as files: a YAML list of scenarios, run into one rows file, resumed, refused when
+malformed."""
+
+import json
+
+import pytest
+
+from smclab.experiments import study as study_module
+from smclab.experiments.study import LAYOUT, load_study, read_rows, run_study, study_from_text
+
+TINY = """
+name: tiny
+measures: arm
+quick_duration: 0.05
+runs:
+  - id: rise
+    scenario: {robot: arm, law: rise, duration: 0.2}
+    files: true
+  - id: twisting
+    scenario: {robot: arm, law: twisting, duration: 0.2}
+    seeds: [1, 2]
+  - id: long
+    scenario: {robot: arm, law: pd, duration: 0.2}
+    quick: false
+"""
+
+
+def test_a_study_file_expands_seeds_and_quick_mode_shortens():
+    study = study_from_text(TINY)
+    assert [(r.id, r.seed) for r in study.runs] == [("rise", None), ("twisting", 1),
+                                                   ("twisting", 2), ("long", None)]
+    assert study.runs[1].scenario.seed == 1 and study.runs[1].folder == "twisting/seed-1"
+    quick = study.selected(True)
+    assert [r.id for r in quick] == ["rise", "twisting", "twisting"]
+    assert all(r.scenario.duration == 0.05 for r in quick)
+    assert [r.scenario.duration for r in study.selected(False)] == [0.2] * 4
+
+
+@pytest.mark.parametrize("text, culprit", [
+    ("name: x\nmeasures: arm\nruns: []\nrunz: 1", "unknown study key 'runz' (did you mean "
+                                                  "'runs'?)"),
+    ("name: x\nmeasures: nope\nruns: []", "unknown measures 'nope'"),
+    ("name: x\nmeasures: arm\nruns:\n  - {id: a, scenario: {robot: arm, lw: pd}}",
+     "study.runs[0].scenario"),
+    ("name: x\nmeasures: arm\nruns:\n  - {id: a}\n  - {id: a}", "id must be unique"),
+    ("name: x\nmeasures: arm\nruns:\n  - {id: a, file: true}", "did you mean 'files'"),
+    ("name: x\nruns: []", "has no 'measures'"),
+])
+def test_a_malformed_study_is_refused_in_one_line(text, culprit):
+    with pytest.raises(ValueError, match=None) as error:
+        study_from_text(text)
+    assert culprit in str(error.value) and "\n" not in str(error.value)
+
+
+def test_the_shipped_studies_read():
+    for name in study_module.available_studies():
+        study = load_study(name)
+        assert study.name == name and study.runs
+
+
+def test_rows_hold_the_resolved_scenario_and_resume_skips_done_runs(tmp_path, monkeypatch):
+    study = study_from_text(TINY)
+    path = run_study(study, tmp_path, quick=True)
+    data = read_rows(path)
+    assert data["study"] == "tiny" and data["layout"] == LAYOUT and data["quick"]
+    assert data["complete"] and [(r["id"], r["seed"]) for r in data["rows"]] == [
+        ("rise", None), ("twisting", 1), ("twisting", 2)]
+    rise = data["rows"][0]
+    assert "law: rise" in rise["scenario"] and "period: 0.001" in rise["scenario"]
+    assert rise["folder"] == "tiny/rise" and (tmp_path / "tiny/rise/run.npz").is_file()
+    assert (tmp_path / "tiny/rise/tracking.png").is_file()
+    assert data["rows"][1]["folder"] is None and rise["measures"]["law"] == "rise"
+    assert "seed: 2" in data["rows"][2]["scenario"]
+    # Resumed: nothing is run again; a changed scenario is.
+    calls = []
+    real = study_module.evaluate
+    monkeypatch.setattr(study_module, "evaluate",
+                        lambda text, *a: calls.append(text) or real(text, *a))
+    run_study(study, tmp_path, quick=True)
+    assert calls == []
+    changed = study_from_text(TINY.replace("rise, duration: 0.2}", "rise, duration: 0.2, "
+                                           "gains: {ks: [20.0]}}"))
+    run_study(changed, tmp_path, quick=True)
+    assert len(calls) == 1 and "ks" in calls[0]
+    assert read_rows(path)["rows"][0]["measures"]["gains"]["ks"] == 20.0
+
+
+def test_a_partial_rows_file_resumes_from_its_checkpoint(tmp_path, monkeypatch):
+    study = study_from_text(TINY)
+    checkpoint = tmp_path / "checkpoint.json"
+    real = study_module.evaluate
+    calls = []
+
+    def dies_on_the_second(text, *args):
+        calls.append(text)
+        if len(calls) == 2:
+            raise KeyboardInterrupt
+        return real(text, *args)
+
+    monkeypatch.setattr(study_module, "evaluate", dies_on_the_second)
+    with pytest.raises(KeyboardInterrupt):
+        run_study(study, tmp_path / "out", quick=True, checkpoint=checkpoint)
+    partial = read_rows(checkpoint)
+    assert not partial["complete"] and len(partial["rows"]) == 1
+    (tmp_path / "out/tiny/rows.json").unlink()  # only the checkpoint is left
+    calls.clear()
+    monkeypatch.setattr(study_module, "evaluate", lambda text, *a: calls.append(text)
+                        or real(text, *a))
+    data = read_rows(run_study(study, tmp_path / "out", quick=True, checkpoint=checkpoint))
+    assert len(calls) == 2 and data["complete"] and len(data["rows"]) == 3
+
+
+def test_a_study_runs_in_worker_processes(tmp_path):
+    study = study_from_text(TINY)
+    study.runs = study.runs[1:3]
+    data = read_rows(run_study(study, tmp_path, quick=True, workers=2))
+    assert sorted(r["seed"] for r in data["rows"]) == [1, 2]
+    inline = read_rows(run_study(study, tmp_path / "inline", quick=True))
+    assert ({r["seed"]: r["measures"] for r in data["rows"]}
+            == {r["seed"]: r["measures"] for r in inline["rows"]})
+
+
+def test_a_scenario_that_cannot_be_built_is_a_failure_row(tmp_path):
+    study = study_from_text("name: bad\nmeasures: arm\nruns:\n  - id: a\n    scenario: "
+                            "{robot: arm, law: pd, gains: {nope: [1.0]}, duration: 0.05}")
+    row = read_rows(run_study(study, tmp_path))["rows"][0]
+    assert row["measures"] is None and "nope" in row["failure"] and row["folder"] is None
+
+
+@pytest.mark.parametrize("content", ['{"study": "x", "rows": []}',
+                                     '{"study": "x", "layout": 0, "rows": []}', "[1"])
+def test_rows_of_another_layout_are_refused(tmp_path, content):
+    (tmp_path / "rows.json").write_text(content)
+    with pytest.raises(ValueError) as error:
+        read_rows(tmp_path)
+    assert "\n" not in str(error.value)
+    json.dumps(str(error.value))
