@@ -24,7 +24,7 @@ import functools
 
 import numpy as np
 
-from smclab.diagrams import build_closed_loop, get_robot, run
+from smclab.diagrams import build_closed_loop, get_robot, make_scenario, run
 from smclab.experiments.nao_tde_limits import torque_steps
 from smclab.systems.controllers import TdeSmcGains
 
@@ -38,7 +38,7 @@ def joint_inertia():
     """The exo's ``A_i`` (kg m^2): each joint's apparent inertia ``1 / (M^-1)_ii`` at the
     walk's initial pose, as the TDE law's ``abar_model`` reads it."""
     exo = get_robot("exo")
-    loop = build_closed_loop("exo", "tde", duration=1.0)
+    loop = build_closed_loop(make_scenario("exo", "tde", duration=1.0))
     return exo.joint_inertia(loop.plant, loop.plan, loop.terrain)
 
 

@@ -46,7 +46,7 @@ import numpy as np
 
 from smclab.analysis.metrics import compute_metrics
 from smclab.analysis.plots import save_figure, side_by_side
-from smclab.diagrams import build_closed_loop, get_robot, run
+from smclab.diagrams import build_closed_loop, get_robot, make_scenario, run
 from smclab.diagrams.robots.nao import KICK
 from smclab.experiments import nao_tde_limits as tde_limits
 from smclab.experiments.nao_tde_limits import TRANSIENT, abar_ratios, why_lines
@@ -151,7 +151,7 @@ def compare(scenarios=None, duration=None, seed=0, progress=False, variants=None
 
 
 def _limits():
-    loop = build_closed_loop("nao", "pd", duration=1.0)
+    loop = build_closed_loop(make_scenario("nao", "pd", duration=1.0))
     return get_robot("nao").effort_limits(loop.plant)
 
 

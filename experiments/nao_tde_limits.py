@@ -13,7 +13,7 @@ import functools
 
 import numpy as np
 
-from smclab.diagrams import build_closed_loop, get_robot, run
+from smclab.diagrams import build_closed_loop, get_robot, make_scenario, run
 from smclab.systems.controllers import TdeSmcGains
 
 __all__ = ["TRANSIENT", "abar_ratios", "body_stiffness", "eq12_k2", "equivalent_pd",
@@ -27,7 +27,7 @@ def abar_ratios(period=None):
     """``(A_i, 0.001 / A_i)``: the NAO's joint inertias as the TDE law sees them behind the
     servos (kg m^2), and the paper's ``Abar`` over them (the estimate's gain per tick)."""
     nao = get_robot("nao")
-    loop = build_closed_loop("nao", "tde", duration=1.0)
+    loop = build_closed_loop(make_scenario("nao", "tde", duration=1.0))
     inertia = nao.joint_inertia(loop.plant, loop.plan, loop.terrain, period or nao.period)
     return inertia, TdeSmcGains().abar / inertia
 
@@ -56,7 +56,7 @@ def servo_matched_beta(period, scale=1.0):
     that sets the law's bandwidth ``Kp / Kd`` to what the stock walk is known to stand on."""
     inertia, _ = abar_ratios(period)
     nao = get_robot("nao")
-    names = build_closed_loop("nao", "pd", duration=1.0).joint_names
+    names = build_closed_loop(make_scenario("nao", "pd", duration=1.0)).joint_names
     return nao.servo.kp_vector(names) * period / (scale * inertia)
 
 
@@ -81,7 +81,7 @@ def body_stiffness():
     ankles at the initial pose (``h`` the CoM's height above the ankle axes), which the
     stance ankles' stiffness must exceed."""
     nao = get_robot("nao")
-    loop = build_closed_loop("nao", "pd", duration=1.0)
+    loop = build_closed_loop(make_scenario("nao", "pd", duration=1.0))
     plant, context = loop.plant, loop.plant.CreateDefaultContext()
     nao.set_initial_state(plant, context, loop.plan, loop.terrain)
     ankle = plant.EvalBodyPoseInWorld(context, plant.GetBodyByName("l_ankle")).translation()
