@@ -104,6 +104,12 @@ def why_lines(pd, limits, inertia, fast_inertia, scales=(0.5, 1.0), fast_period=
     fast_kp, fast_kd = equivalent_pd(scales[1] * fast_inertia, fast_period)
     paper_kp, _ = equivalent_pd(paper.abar, nao.period)
     matched = kp * fast_period / (scales[1] * fast_inertia)
+    stiffest = max(float(np.max(slow_kp)), float(np.max(fast_kp)), float(paper_kp))
+    softer = (f"at the paper's beta the law is softer than the stock servo on every joint at "
+              f"both periods (stiffest {stiffest:.0f} N m/rad against the servo's "
+              f"{kp.min():g}-{kp.max():g})." if stiffest < kp.min() else
+              f"at the paper's beta the law is as stiff as {stiffest:.0f} N m/rad, against the "
+              f"stock servo's {kp.min():g}-{kp.max():g}.")
     return [
         "Eq. 12 asks `K2 Abar > |Delta H|`. Under the stock servo the joint torques of this "
         f"walk change by {median.min():.2f} to {median.max():.2f} N m per 10 ms (median over "
@@ -118,9 +124,8 @@ def why_lines(pd, limits, inertia, fast_inertia, scales=(0.5, 1.0), fast_period=
         "`Kp |v| delta / 2` of torque on average over a hold. At the walk's joint speeds (95th "
         f"percentile {speed.min():.2f} to {speed.max():.2f} rad/s) that is "
         f"{pull.min():.2f} to {pull.max():.2f} N m against effort limits of "
-        f"{limits.min():.2f}-{limits.max():.2f} N m. It is not what fells TDE: at a 1 ms "
-        "period there is no pull (the hold is one plant step) and TDE falls as well, and the "
-        "transformer's `hold_period` ramp, which removes the pull, makes it fall sooner.",
+        f"{limits.min():.2f}-{limits.max():.2f} N m; at a 1 ms period the hold is one plant "
+        "step and there is no pull (the period study below has both).",
         "",
         "The law's stiffness: with the alternative pairing TDE is a PD, `Kp = beta Abar / "
         "delta`, `Kd = Abar / delta` (plus the summed switching term). The paper's Abar at "
@@ -132,9 +137,9 @@ def why_lines(pd, limits, inertia, fast_inertia, scales=(0.5, 1.0), fast_period=
         f"{nao.servo.kd:g}. Leaning over its ankles, the whole robot's gravity gives "
         f"{body_stiffness():.1f} N m/rad; the law's `Kd / Kp = 1 / beta` = "
         f"{1e3 / paper.beta:.0f} ms makes every joint error decay that slowly. Eq. 4 caps "
-        "Abar near twice the lightest inertia the joint sees (a larger `abar_model` makes the "
-        "estimate ring and the robot fall sooner), so at the paper's beta the law stays softer "
-        "than the stock servo at every period measured. The non-paper variant below sets beta "
+        "Abar near twice the lightest inertia the joint sees; "
+        + softer +
+        " The non-paper variant below sets beta "
         "per joint so that Kp is the stock servo's, `beta_i = Kp_i delta / Abar_i`: "
         f"{matched.min():.0f}-{matched.max():.0f} with {scales[1]:g} A_i at "
         f"{1e3 * fast_period:g} ms; and K2 per joint so that eq. 12 holds at the 95th "

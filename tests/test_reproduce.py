@@ -1,9 +1,11 @@
-"""``smclab reproduce --quick``: the main job end to end, every setup's section in one report."""
+"""``smclab reproduce --quick``: the studies run, then the report renders from their rows."""
 
+import json
 import re
 
 from smclab.experiments.cli import main
 from smclab.experiments.setups import available_setups
+from smclab.experiments.study import available_studies, read_rows
 
 
 def test_quick_reproduce_writes_one_report_with_every_setup(tmp_path):
@@ -13,12 +15,22 @@ def test_quick_reproduce_writes_one_report_with_every_setup(tmp_path):
         assert re.search(rf"^## {name}:", report, re.M), f"no section for {name}"
     # The arm section puts the paper's MRSE beside ours.
     assert "0.001139" in report and "0.001629" in report
+    # Each study left its rows, each row its resolved scenario.
+    for name in available_studies():
+        data = read_rows(tmp_path / name)
+        assert data["quick"] and data["complete"] and data["rows"]
+        assert all("robot: " in row["scenario"] for row in data["rows"])
     # Each setup's diagram is drawn (Graphviz) and every section's wall time is reported.
+    index = json.loads((tmp_path / "diagrams" / "diagrams.json").read_text())
     for name in available_setups():
-        assert re.search(rf"\(diagrams/{name}-\w+\.svg\)", report), f"no diagram of {name}"
-        assert re.search(rf"^\| {name} \| \d+\.\d \|$", report, re.M), f"no time for {name}"
-    assert "<svg" in (tmp_path / "diagrams" / "nao-rise.svg").read_text()
+        if index["dot"]:
+            assert re.search(rf"\(diagrams/{name}-\w+\.svg\)", report), f"no diagram of {name}"
+        assert re.search(rf"^\| {name} \| \d+\.\d \|", report, re.M), f"no time for {name}"
     # Every figure the report links to exists.
     for link in re.findall(r"!\[[^\]]*\]\(([^)]+)\)", report):
         assert (tmp_path / link).is_file(), f"missing figure {link}"
     assert not list(tmp_path.rglob(".*.tmp*")) and not list(tmp_path.rglob(".*.png"))
+    # The report renders again from the files alone, to the same text.
+    before = report
+    assert main(["report", str(tmp_path)]) == 0
+    assert (tmp_path / "report.md").read_text() == before
