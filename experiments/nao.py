@@ -72,7 +72,7 @@ def reproduce_nao(out_dir, *, quick=False, progress=None):
     rows, figures, pd_runs, results = [], [], {}, {}
     for scenario in SCENARIOS:
         result = run("nao", "pd", scenario=scenario, duration=duration, progress=progress)
-        pd_runs[scenario] = {"PD (stock servo)": result}
+        pd_runs[scenario] = {"pd": result}
         results[(scenario, 0)] = result
         with atomic_folder(out_dir / scenario) as folder:  # the run's files as one set
             result.save(folder / "run.npz")

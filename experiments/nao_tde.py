@@ -1,38 +1,22 @@
 """The NAO paper's comparison (seed 001, section 5): TDE sliding mode against the stock PD servo.
 
 Per scenario (``straight``, ``right``, ``kicks``) and carpet seed, the stock servo (``pd``:
-``q_cmd = q_d``) and the TDE law through the torque-to-position transformer, four ways: the
+``q_cmd = q_d``) and the TDE law through the torque-to-position transformer, in the variants
+of :data:`VARIANTS` (keyed by stable ids; :data:`LABELS` are what the report prints): the
 paper's gains (``Abar = 0.001``), the model-derived ``Abar`` (``abar_model = 0.5``, see
 :class:`~smclab.systems.controllers.tde_sliding_mode.TdeSmcGains`) with eq. 7's pairing, the
-same with the alternative pairing ``(v(t) - v(t - delta)) / delta``, and that pairing with
-``abar_model = 1``, the largest its estimate loop bears. Measured: per-joint
-RMS tracking error after the first second (up to the fall, if any), falls, distance walked,
-torque saturation and the recovery time after each kick; what eq. 12 and the servo's pull over
-a hold ask of the law; a period study (straight and kicks at 1 ms as well as 10 ms); and the
-walk-quality table (:mod:`smclab.experiments.nao_walk`) of two TDE variants over carpet seeds
-0-4, beside the stock PD's. Figures like the paper's figs. 4-15: tracking and tracking error
-of five joints, the variants side by side.
+same with the alternative pairing ``(v(t) - v(t - delta)) / delta``, that pairing with
+``abar_model = 1``, and :data:`STIFF`, not the paper's: its ``beta`` makes the law the PD of
+the stock servo's stiffness it telescopes into and its ``K2`` meets eq. 12 at the tail of the
+stock walk's torque steps (rules, not a search: :func:`variant_gains`), at 2 ms.
 
-At the paper's ``beta = 7`` and ``K2 = 3`` no TDE variant measured here (periods 1, 2, 5 and
-10 ms; ``abar_model`` 0.5 to 1.5 and the per-joint apparent inertia scaled 0.93 to 1.2; both
-pairings; the transformer's ``hold_period`` ramp) walks the 15 runs without falling. A
-variant that is not the paper's, :data:`STIFF` (2 ms), does: its ``beta`` makes the law the
-PD of the stock servo's stiffness it telescopes into, and its ``K2`` meets eq. 12 at the
-tail of the stock walk's torque steps (rules, not a search: :func:`variant_gains`). With the
-rule's beta and the paper's K2 it stood on ``straight`` at 2 and 5 ms but fell in 4 of 5
-``kicks`` runs at 2 ms; with both rules it stood on ``kicks`` (carpet seeds 0 and 3, the ones
-that fell) at 1, 2, 5 and 10 ms. Those runs had the walking engine's feedback at every tick
-of the law (``Nao.feedback_period = None``); with it at the NAO's 10 ms cycle, held between its
-instants (``Nao.feedback_period = 0.01``), :data:`STIFF` still walks all 15 runs at 2 ms (and
-5 ms) but further from the plan (measured at s17: median ZMP RMS 43-48 mm against 28-34 mm;
-stance tilt under 2 deg in 10 runs against 13). With the
-engine's attitude terms at every tick in C++ and its CoM and foot terms extrapolated between
-the 10 ms instants (``feedback_hold = "extrapolate"``, ``feedback_live_attitude = True``) it is
-back to 29-34 mm and 13 runs, at 1.39 times the stock PD walk's CPU time against 1.71
-(held: 1.29; real-time factor 2.92, short of 3): the NAO's default since. At 10 ms, where
-the engine's instants are the law's and the walk is the same either way, it falls in 10 of
-the 15 (all ``straight`` and ``kicks`` runs, carpet seeds 0 and 3 of ``kicks`` included). The
-report gives the numbers.
+Measured: per-joint RMS tracking error after the first second (up to the fall, if any),
+falls, distance walked, torque saturation and the recovery time after each kick; what eq. 12
+and the servo's pull over a hold ask of the law (:mod:`smclab.experiments.nao_tde_limits`); a
+period study (``straight`` and ``kicks`` at 1 ms as well as 10 ms); and the walk-quality table
+(:mod:`smclab.experiments.nao_walk`) of the TDE variants of :data:`WALK_VARIANTS` over carpet
+seeds 0-4. Figures like the paper's figs. 4-15: tracking and tracking error of five joints,
+the variants side by side. The report gives the numbers.
 
 Usage::
 
@@ -53,35 +37,43 @@ from smclab.experiments.nao_tde_limits import TRANSIENT, abar_ratios, why_lines
 from smclab.experiments.nao_walk import SEEDS, quality_rows, quality_table
 from smclab.systems.controllers import TdeSmcGains
 
-__all__ = ["FIGURE_JOINTS", "STIFF", "VARIANTS", "VARIANT_PERIODS", "WALK_VARIANTS", "compare",
-           "comparison_section", "kick_recovery", "variant_gains"]
+__all__ = ["FIGURE_JOINTS", "LABELS", "STIFF", "VARIANTS", "VARIANT_PERIODS", "WALK_VARIANTS",
+           "compare", "comparison_section", "kick_recovery", "variant_gains"]
 
-#: label -> (law, gains overrides): what is compared.
+#: Variant id -> (law, gains overrides): what is compared. The ids are stable keys (rows,
+#: ``given`` runs); :data:`LABELS` holds what the report prints.
 VARIANTS = {
-    "PD (stock servo)": ("pd", None),
-    "TDE, paper Abar": ("tde", {}),
-    "TDE, model Abar": ("tde", {"abar_model": 0.5}),
-    "TDE, model Abar, v(t)-v(t-d)": ("tde", {"abar_model": 0.5, "current_acceleration": 1.0}),
-    # The largest model Abar the pairing's estimate loop bears (r < 2 on the lightest joints;
-    # 1.1 at 1 ms rings and falls sooner), the variant that stays up longest at 1 ms.
-    "TDE, model Abar c=1, v(t)-v(t-d)": ("tde", {"abar_model": 1.0,
-                                               "current_acceleration": 1.0}),
+    "pd": ("pd", None),
+    "tde_paper": ("tde", {}),
+    "tde_model": ("tde", {"abar_model": 0.5}),
+    "tde_model_alt": ("tde", {"abar_model": 0.5, "current_acceleration": 1.0}),
+    # The largest model Abar the alternative pairing's estimate loop bears (r < 2 on the
+    # lightest joints).
+    "tde_model_c1_alt": ("tde", {"abar_model": 1.0, "current_acceleration": 1.0}),
+    # Not the paper's: the c=1 alternative-pairing variant with, per joint, the sliding slope
+    # at which the law telescopes into a PD of the stock servo's stiffness
+    # (:func:`~smclab.experiments.nao_tde_limits.servo_matched_beta`) and the reaching gain
+    # that meets eq. 12 at the 95th percentile of the stock walk's torque change per tick
+    # (``eq12_k2``), both re-derived for its period :data:`STIFF_PERIOD`.
+    "tde_stiff": ("tde", {"abar_model": 1.0, "current_acceleration": 1.0}),
 }
-#: Not the paper's: the c=1 alternative-pairing variant with, per joint, the sliding slope at
-#: which the law telescopes into a PD of the stock servo's stiffness (``Kp = beta Abar / delta
-#: = Kp_servo``, :func:`~smclab.experiments.nao_tde_limits.servo_matched_beta`; the paper's
-#: beta = 7 gives 7-33 % of it at 1 ms) and the reaching gain that meets eq. 12 at the 95th
-#: percentile of the stock walk's torque change per tick (``eq12_k2``), both re-derived for
-#: each period, at its own period :data:`STIFF_PERIOD`.
-STIFF = "TDE, servo-stiffness beta, eq. 12 K2, c=1, v(t)-v(t-d) (not the paper's)"
-VARIANTS[STIFF] = ("tde", {"abar_model": 1.0, "current_acceleration": 1.0})
+#: Variant id -> its label in the report.
+LABELS = {
+    "pd": "PD (stock servo)",
+    "tde_paper": "TDE, paper Abar",
+    "tde_model": "TDE, model Abar",
+    "tde_model_alt": "TDE, model Abar, v(t)-v(t-d)",
+    "tde_model_c1_alt": "TDE, model Abar c=1, v(t)-v(t-d)",
+    "tde_stiff": "TDE, servo-stiffness beta, eq. 12 K2, c=1, v(t)-v(t-d) (not the paper's)",
+}
+#: The id of the non-paper stiff variant.
+STIFF = "tde_stiff"
 #: The controller period of :data:`STIFF` (s).
 STIFF_PERIOD = 0.002
-#: label -> controller period (s), where a variant does not run at the NAO's 10 ms.
+#: Variant id -> controller period (s), where a variant does not run at the NAO's 10 ms.
 VARIANT_PERIODS = {STIFF: STIFF_PERIOD}
-#: The TDE variants of the walk-quality table, over carpet seeds 0-4: (label, period (s)).
-WALK_VARIANTS = (("TDE, model Abar", None), ("TDE, model Abar c=1, v(t)-v(t-d)", 0.001),
-                 (STIFF, STIFF_PERIOD))
+#: The TDE variants of the walk-quality table, over carpet seeds 0-4: (id, period (s)).
+WALK_VARIANTS = (("tde_model", None), ("tde_model_c1_alt", 0.001), (STIFF, STIFF_PERIOD))
 #: The joints of the NAO paper's figs. 4-15.
 FIGURE_JOINTS = ("LHipPitch", "LKneePitch", "RKneePitch", "RAnklePitch", "RHipRoll")
 
@@ -133,8 +125,8 @@ def kick_recovery(result, kick_times=KICK["times"], before=1.0, hold=0.5):
 
 
 def compare(scenarios=None, duration=None, seed=0, progress=False, variants=None, given=None):
-    """``{scenario: {label: RunResult}}`` for the ``variants`` (labels of :data:`VARIANTS`,
-    default all); ``given`` (``{scenario: {label: RunResult}}``) holds runs already made."""
+    """``{scenario: {id: RunResult}}`` for the ``variants`` (ids of :data:`VARIANTS`,
+    default all); ``given`` (``{scenario: {id: RunResult}}``) holds runs already made."""
     nao = get_robot("nao")
     scenarios = nao.scenarios if scenarios is None else scenarios
     variants = list(VARIANTS) if variants is None else list(variants)
@@ -190,7 +182,8 @@ def comparison_section(out_dir, *, quick=False, seed=0, progress=False, link=Non
         "## nao: TDE sliding mode against the stock PD servo (seed 001, second half)",
         "",
         f"Carpet seed {seed}, horizon {duration or get_robot('nao').default_duration:g} s, "
-        f"controller period 10 ms ({STIFF}: {1e3 * STIFF_PERIOD:g} ms), logged at 10 ms, the "
+        f"controller period 10 ms ({LABELS[STIFF]}: {1e3 * STIFF_PERIOD:g} ms), logged at 10 "
+        "ms, the "
         "walking engine at its 10 ms cycle (CoM and foot terms extrapolated between its "
         "instants, torso-attitude terms at every tick of the law). "
         f"RMS after {TRANSIENT:g} s (up to the fall). The TDE law "
@@ -198,14 +191,14 @@ def comparison_section(out_dir, *, quick=False, seed=0, progress=False, link=Non
         f"{inertia.min():.3f} to {inertia.max():.3f} kg m^2, so the paper's Abar = "
         f"{TdeSmcGains().abar:g} corrects {100 * ratio.min():.1f} to {100 * ratio.max():.1f} "
         "% of the estimate's acceleration error per tick; model Abar = "
-        f"{VARIANTS['TDE, model Abar'][1]['abar_model']:g} A_i corrects "
-        f"{100 * VARIANTS['TDE, model Abar'][1]['abar_model']:g} % where A_i is smallest, "
+        f"{VARIANTS['tde_model'][1]['abar_model']:g} A_i corrects "
+        f"{100 * VARIANTS['tde_model'][1]['abar_model']:g} % where A_i is smallest, "
         "less in stance.",
         "",
-        *why_lines(next(iter(results.values()))["PD (stock servo)"], limits, inertia,
+        *why_lines(next(iter(results.values()))["pd"], limits, inertia,
                    abar_ratios(STUDY_PERIOD)[0],
-                   (VARIANTS["TDE, model Abar"][1]["abar_model"],
-                    VARIANTS["TDE, model Abar c=1, v(t)-v(t-d)"][1]["abar_model"]),
+                   (VARIANTS["tde_model"][1]["abar_model"],
+                    VARIANTS["tde_model_c1_alt"][1]["abar_model"]),
                    STUDY_PERIOD),
         "",
         "| scenario | variant | fell | mean RMS (mrad) | worst RMS (mrad) | forward (m) | "
@@ -222,12 +215,13 @@ def comparison_section(out_dir, *, quick=False, seed=0, progress=False, link=Non
             base = result.base_position
             recovery = (", ".join(_fmt_time(x) for x in kick_recovery(result))
                         if scenario == "kicks" else "-")
-            lines.append(f"| {scenario} | {label} | {fell} | {1e3 * values.mean():.1f} | "
+            lines.append(f"| {scenario} | {LABELS[label]} | {fell} | "
+                         f"{1e3 * values.mean():.1f} | "
                          f"{1e3 * values.max():.1f} ({worst}) | "
                          f"{base[-1, 0] - base[0, 0]:.3f} | {base[-1, 1] - base[0, 1]:.3f} | "
                          f"{100 * _saturated(result, limits):.1f} | {recovery} |")
         per_joint += [f"**{scenario}**, RMS per joint (mrad):", "",
-                      "| joint | " + " | ".join(labels) + " |",
+                      "| joint | " + " | ".join(LABELS[k] for k in labels) + " |",
                       "|---|" + "---|" * len(labels)]
         for joint in next(iter(runs.values())).joint_names:
             per_joint.append(f"| {joint} | " + " | ".join(
@@ -235,7 +229,7 @@ def comparison_section(out_dir, *, quick=False, seed=0, progress=False, link=Non
         per_joint.append("")
         for kind in ("tracking", "error"):
             path = out_dir / f"{scenario}_{kind}.png"
-            save_figure(side_by_side(runs, FIGURE_JOINTS, kind,
+            save_figure(side_by_side({LABELS[k]: r for k, r in runs.items()}, FIGURE_JOINTS, kind,
                                      f"nao/{scenario}: joint {kind}"), path)
             per_joint.append(f"![{scenario} {kind}]({link}/{path.name})")
         per_joint.append("")
@@ -256,8 +250,8 @@ def _walk_quality(seeds, duration, progress):
         law, gains = variant_gains(label, period)
         rows = quality_rows(law, seeds, duration=duration, progress=progress, gains=gains,
                             period=period)
-        lines += [f"Walk quality, {label}, period {1e3 * (period or 0.01):g} ms, carpet seeds "
-                  f"{', '.join(map(str, seeds))} (measured up to the fall):", "",
+        lines += [f"Walk quality, {LABELS[label]}, period {1e3 * (period or 0.01):g} ms, "
+                  f"carpet seeds {', '.join(map(str, seeds))} (measured up to the fall):", "",
                   *quality_table(rows), ""]
     return lines
 
@@ -289,11 +283,13 @@ def _period_study(results, seed, progress, out_dir, link, scenarios=("straight",
                 rms = np.array(list(_rms(result).values()))
                 recovery = (", ".join(_fmt_time(x) for x in kick_recovery(result))
                             if scenario == "kicks" else "-")
-                lines.append(f"| {scenario} | {1e3 * (period or 0.01):g} | {label} | {fell} | "
+                lines.append(f"| {scenario} | {1e3 * (period or 0.01):g} | {LABELS[label]} | "
+                             f"{fell} | "
                              f"{1e3 * rms.mean():.1f} | {recovery} |")
             if period is not None:
                 name = f"{scenario}_{1e3 * period:g}ms_error.png"
-                save_figure(side_by_side(fast, FIGURE_JOINTS, "error", f"nao/{scenario}: "
+                shown = {LABELS[k]: r for k, r in fast.items()}
+                save_figure(side_by_side(shown, FIGURE_JOINTS, "error", f"nao/{scenario}: "
                                          f"joint error, {1e3 * period:g} ms period"),
                             out_dir / name)
                 figures.append(f"![{scenario} error, {1e3 * period:g} ms]({link}/{name})")
