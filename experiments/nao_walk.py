@@ -179,7 +179,7 @@ def walk_quality_section(controller="pd", seeds=SEEDS, duration=None, results=No
     if rows is None:
         rows = quality_rows(controller, seeds, None, duration, progress, results, gains, period)
     offsets = {s: reference_offset(plan_walk(s)) for s in NAO.scenarios}
-    balance = NAO.balance
+    balance = NAO.options.balance
     worst = max(rows, key=lambda r: r["torque_rms_ratio"])
     return [
         f"### Walk quality ({controller}, carpet seeds {', '.join(map(str, seeds))})",
