@@ -32,13 +32,15 @@ class Setup:
     plots : callable
         ``plots(result, out_dir) -> list of paths``.
     reproduce : callable or None
-        ``reproduce(out_dir, *, quick, progress) -> str``, the setup's report section.
+        ``reproduce(out_dir, *, quick, progress) -> str``: a report section that simulates
+        as it writes, for a setup whose comparison is not yet a study
+        (:mod:`smclab.experiments.study`); ``None`` where it is.
     """
 
     name: str
     metrics: Callable
     plots: Callable
-    reproduce: Callable
+    reproduce: Callable | None = None
 
 
 def available_setups():
