@@ -40,7 +40,8 @@ MEASURES = {
 #: Measure name -> ``"module:function"`` drawing a study's cross-run figures into its folder,
 #: ``function(rows, folder)``, after every run has its row.
 FIGURES = {"arm": "smclab.experiments.arm:study_figures"}
-_STUDY_KEYS = ("name", "title", "measures", "quick_duration", "runs")
+_STUDY_KEYS = ("name", "title", "measures", "quick_duration", "grid", "runs")
+_GRID_KEYS = ("robots", "laws")
 _RUN_KEYS = ("id", "scenario", "seeds", "files", "quick")
 
 
@@ -107,14 +108,17 @@ def study_from_text(text, where="study"):
     except Exception as error:  # noqa: BLE001 - PyYAML's scanner and parser errors
         raise ValueError(f"{where} is not valid YAML: {str(error).splitlines()[0]}") from None
     _keys(data, _STUDY_KEYS, where)
-    for key in ("name", "measures", "runs"):
+    for key in ("name", "measures"):
         if key not in data:
             raise ValueError(f"{where} has no {key!r}")
+    if "runs" not in data and "grid" not in data:
+        raise ValueError(f"{where} has neither 'runs' nor 'grid'")
     if data["measures"] not in MEASURES:
         raise ValueError(f"{where}: unknown measures {data['measures']!r}; valid: "
                          f"{', '.join(MEASURES)}")
     runs, seen = [], set()
-    for i, item in enumerate(data["runs"] or []):
+    items = [*_grid(data.get("grid"), f"{where}.grid"), *(data.get("runs") or [])]
+    for i, item in enumerate(items):
         here = f"{where}.runs[{i}]"
         _keys(item, _RUN_KEYS, here)
         run_id = str(item.get("id", ""))
@@ -134,6 +138,32 @@ def study_from_text(text, where="study"):
     return Study(name=str(data["name"]), measures=data["measures"], runs=runs,
                  title=str(data.get("title", "")),
                  quick_duration=None if quick is None else float(quick))
+
+
+def _grid(grid, where):
+    """Run entries ``ROBOT-LAW`` for every pair of ``grid``'s robots and laws; each is a list
+    of names or ``registered``, every robot (law) registered when the study is read."""
+    if grid is None:
+        return []
+    from smclab.diagrams.robots import robot_names
+    from smclab.systems.controllers.registry import laws
+
+    _keys(grid, _GRID_KEYS, where)
+    axes = {}
+    for key, registered in (("robots", robot_names), ("laws", lambda: list(laws()))):
+        value = grid.get(key, "registered")
+        if value == "registered":
+            value = registered()
+        if not (isinstance(value, list) and all(isinstance(v, str) for v in value)):
+            raise ValueError(f"{where}.{key} must be 'registered' or a list of names, got "
+                             f"{value!r}")
+        unknown = [v for v in value if v not in registered()]
+        if unknown:
+            raise ValueError(f"{where}.{key}: unknown {key[:-1]} {unknown[0]!r}; valid: "
+                             f"{', '.join(registered())}")
+        axes[key] = value
+    return [{"id": f"{robot}-{law}", "scenario": {"robot": robot, "law": law}}
+            for robot in axes["robots"] for law in axes["laws"]]
 
 
 def available_studies():

@@ -49,13 +49,27 @@ def test_a_plugin_law_and_robot_reach_list_run_tune_and_the_matrix(plugin_env, t
     result = json.loads((tmp_path / "tune" / "result.json").read_text())
     assert result["setup"] == "pendulum" and set(result["x"]) == {"kp", "kd"}
     assert result["evaluations"] == 2 and result["cost"] is not None
-    matrix = subprocess.run(
-        [sys.executable, "-c", "from smclab.experiments.matrix import matrix_rows; "
-         "rows = matrix_rows(quick=True, robots=['pendulum'], progress=False); "
-         "print(sorted(r['law'] for r in rows if 'error' not in r and not r.get('failed')))"],
-        env=plugin_env, cwd=tmp_path, capture_output=True, text=True, timeout=600)
+    matrix = subprocess.run([sys.executable, "-c", MATRIX], env=plugin_env, cwd=tmp_path,
+                            capture_output=True, text=True, timeout=600)
     assert matrix.returncode == 0, matrix.stderr
-    assert "toy_p" in matrix.stdout
+    assert "| pendulum | toy_p | 2 | " in matrix.stdout
+    assert "| pendulum | pd | 2 | " in matrix.stdout
+
+
+#: The matrix study holds the plugin's robot and law on every side; its pendulum row runs
+#: and the report renders it.
+MATRIX = """
+import dataclasses
+from smclab.experiments.report import render
+from smclab.experiments.study import load_study, run_study
+study = load_study("matrix")
+ids = {run.id for run in study.runs}
+assert {"arm-toy_p", "pendulum-pd", "pendulum-toy_p", "ur5e-toy_p"} <= ids, sorted(ids)
+pendulum = [run for run in study.runs if run.id.startswith("pendulum-")
+            and run.id.split("-", 1)[1] in ("pd", "toy_p")]
+run_study(dataclasses.replace(study, runs=pendulum), "out", quick=True)
+print(render("out"))
+"""
 
 
 def test_without_the_plugin_its_law_is_unknown(tmp_path):

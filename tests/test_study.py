@@ -5,8 +5,10 @@ import json
 
 import pytest
 
+from smclab.diagrams.robots import robot_names
 from smclab.experiments import study as study_module
 from smclab.experiments.study import LAYOUT, load_study, read_rows, run_study, study_from_text
+from smclab.systems.controllers.registry import laws
 
 TINY = """
 name: tiny
@@ -45,11 +47,26 @@ def test_a_study_file_expands_seeds_and_quick_mode_shortens():
     ("name: x\nmeasures: arm\nruns:\n  - {id: a}\n  - {id: a}", "id must be unique"),
     ("name: x\nmeasures: arm\nruns:\n  - {id: a, file: true}", "did you mean 'files'"),
     ("name: x\nruns: []", "has no 'measures'"),
+    ("name: x\nmeasures: arm", "has neither 'runs' nor 'grid'"),
+    ("name: x\nmeasures: arm\ngrid: {robots: 3}", "study.grid.robots must be 'registered'"),
+    ("name: x\nmeasures: arm\ngrid: {robot: [arm]}", "did you mean 'robots'"),
+    ("name: x\nmeasures: arm\ngrid: {robots: [arm], laws: [pdd]}", "study.grid.laws: unknown law 'pdd'"),
 ])
 def test_a_malformed_study_is_refused_in_one_line(text, culprit):
     with pytest.raises(ValueError, match=None) as error:
         study_from_text(text)
     assert culprit in str(error.value) and "\n" not in str(error.value)
+
+
+def test_a_grid_is_every_pair_of_its_robots_and_laws():
+    study = study_from_text("name: x\nmeasures: matrix\ngrid: {robots: [arm, ur5e], "
+                            "laws: [pd, rise]}\nruns:\n  - {id: extra, scenario: {robot: exo}}")
+    assert [r.id for r in study.runs] == ["arm-pd", "arm-rise", "ur5e-pd", "ur5e-rise", "extra"]
+    assert [(r.scenario.robot, r.scenario.law) for r in study.runs[:4]] == [
+        ("arm", "pd"), ("arm", "rise"), ("ur5e", "pd"), ("ur5e", "rise")]
+    every = load_study("matrix")
+    assert {r.id for r in every.runs} == {f"{robot}-{law}" for robot in robot_names()
+                                          for law in laws()}
 
 
 def test_the_shipped_studies_read():
