@@ -27,6 +27,7 @@ import numpy as np
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import MatrixGain, TrajectorySource
 
+from smclab.diagrams.hardware import add_actuators, add_sensors
 from smclab.diagrams.logs import LogLayout
 from smclab.diagrams.loop_logs import add_balance_logs, log_reference
 from smclab.diagrams.resolve import resolve
@@ -97,7 +98,8 @@ def build_closed_loop(scenario, *, meshcat=None):
     names = tuple(j.name() for j in joints)
     n = len(joints)
     state = plant.get_state_output_port()
-    joint_state = _joint_state(builder, plant, joints)
+    joint_state = add_sensors(builder, _joint_state(builder, plant, joints), resolved.sensors,
+                              seed=seed, period=period, duration=duration)
     reference = builder.AddNamedSystem("reference", plan.make_reference())
     if reference.HasInputPort("plant_state"):  # a walking engine's online feedback
         builder.Connect(state, reference.GetInputPort("plant_state"))
@@ -147,7 +149,8 @@ def build_closed_loop(scenario, *, meshcat=None):
         if robot.servo is not None:
             control = add_transformer(builder, plant, names, robot.servo, joint_state, period,
                                        control)
-    builder.Connect(control, plant.get_actuation_input_port())
+    builder.Connect(add_actuators(builder, control, resolved.actuators, period=period),
+                    plant.get_actuation_input_port())
     logs = LogLayout(builder, resolved.log_period)
     logs.add("plant_state", state)
     log_reference(builder, logs, reference)

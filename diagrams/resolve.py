@@ -11,6 +11,7 @@ import copy
 import numpy as np
 
 from smclab.diagrams import checks
+from smclab.diagrams.hardware import check_actuators, check_sensors
 from smclab.diagrams.robots import get_robot
 from smclab.diagrams.scenario import (
     PHYSICAL,
@@ -41,7 +42,7 @@ def resolve(scenario):
     ------
     ValueError
         Naming the field: an unknown robot, law or plan, a bad gain, seed, duration, period,
-        back-end, stance source, mass error or disturbance.
+        back-end, stance source, mass error, disturbance, sensor or actuator.
     """
     if not isinstance(scenario, Scenario):
         raise ValueError(f"build_closed_loop takes a Scenario (smclab.diagrams.scenario; "
@@ -78,6 +79,8 @@ def resolve(scenario):
     elif not (disturbance is None or isinstance(disturbance, (RobotDefault, *PHYSICAL))):
         raise ValueError(f"disturbance must be RobotDefault, Percent, SineTorque, "
                          f"MultiSineTorque, BallKicks or None, got {type(disturbance).__name__}")
+    out.sensors = check_sensors(scenario.sensors)
+    out.actuators = check_actuators(scenario.actuators)
     if not isinstance(out.log_balance, (bool, np.bool_)):
         raise ValueError(f"log_balance must be true or false, got {out.log_balance!r}")
     return robot, spec, gains, out

@@ -19,10 +19,11 @@ from pathlib import Path
 
 from pydrake.common.yaml import yaml_dump, yaml_load_data, yaml_load_typed
 
+from smclab.diagrams.hardware import TAGGED, ActuationDelay, JointNoise
 from smclab.diagrams.typed_yaml import as_lists, dump_typed
 
-__all__ = ["BACKENDS", "BallKicks", "MultiSineTorque", "Percent", "RobotDefault", "Scenario",
-           "SineTorque", "dump_scenario", "load_scenario", "make_scenario", "scenario_from_text"]
+__all__ = ["BACKENDS", "ActuationDelay", "BallKicks", "JointNoise", "MultiSineTorque", "Percent",
+           "RobotDefault", "Scenario", "SineTorque", "dump_scenario", "load_scenario", "make_scenario", "scenario_from_text"]
 
 BACKENDS = ("cpp", "python")
 
@@ -112,6 +113,10 @@ class Scenario:
         Walkers: ``plan``, ``contact`` or ``""`` (the robot's choice for the plan).
     log_balance : bool
         Walkers: log the ZMP and the contact CoP.
+    sensors : list of JointNoise
+        Sensor models on the joint state the law reads (:mod:`smclab.diagrams.hardware`).
+    actuators : list of ActuationDelay
+        Actuator models on the command between the law and the plant.
     """
 
     robot: str = "arm"
@@ -129,6 +134,8 @@ class Scenario:
     model_mass_error: float = 0.0
     stance_source: str = ""
     log_balance: bool = True
+    sensors: list[JointNoise] = dataclasses.field(default_factory=list)
+    actuators: list[ActuationDelay] = dataclasses.field(default_factory=list)
 
     def replace(self, **changes):
         """A copy with ``changes``; ``ValueError`` for an unknown field."""
@@ -147,6 +154,7 @@ _FileSchema = dataclasses.make_dataclass(
                   else dataclasses.field(default=f.default))
                  for f in dataclasses.fields(Scenario) if f.name != "options"])
 _DISTURBANCES = {cls.__name__: cls for cls in (RobotDefault, Percent, *PHYSICAL)}
+_TAGGED = _DISTURBANCES | TAGGED
 
 
 def _unknown_message(name, valid, where):
@@ -168,12 +176,23 @@ def _check_keys(data, schema, where):
         if key not in names:
             raise ValueError(_unknown_message(key, names, where))
         kind = hints[key]
-        if isinstance(value, dict) and "_tag" in value:
-            kind = _DISTURBANCES.get(value["_tag"].lstrip("!"))
-            if kind is None:
-                raise ValueError(f"{where}.{key}: unknown type {value['_tag']}; valid: "
-                                 + ", ".join(f"!{n}" for n in _DISTURBANCES) + ", null")
-        _check_keys(value, kind, f"{where}.{key}")
+        if isinstance(value, list) and typing.get_origin(kind) is list:
+            for i, item in enumerate(value):
+                _check_keys(item, _tagged(item, typing.get_args(kind)[0], f"{where}.{key}[{i}]"),
+                            f"{where}.{key}[{i}]")
+            continue
+        _check_keys(value, _tagged(value, kind, f"{where}.{key}"), f"{where}.{key}")
+
+
+def _tagged(value, kind, where):
+    """The dataclass a YAML value stands for: its ``!Tag``'s, else ``kind``."""
+    if not (isinstance(value, dict) and "_tag" in value):
+        return kind
+    found = _TAGGED.get(value["_tag"].lstrip("!"))
+    if found is None:
+        raise ValueError(f"{where}: unknown type {value['_tag']}; valid: "
+                         + ", ".join(f"!{n}" for n in _TAGGED) + ", null")
+    return found
 
 
 def _check_finite(data, where):
@@ -213,6 +232,10 @@ def scenario_from_text(text, defaults=None, where="scenario"):
     _check_keys({k: v for k, v in data.items() if k != "options"}, _FileSchema, where)
     _check_finite(data, where)
     options = data.pop("options", None)
+    for key in ("sensors", "actuators"):
+        for item in data.get(key) or []:
+            if isinstance(item, dict):  # a list of one type takes its items untagged
+                item.pop("_tag", None)
     if "gains" in data:
         data["gains"] = as_lists(data["gains"], f"{where}.gains")
     base = {f.name: getattr(defaults, f.name) for f in dataclasses.fields(_FileSchema)}
@@ -221,8 +244,8 @@ def scenario_from_text(text, defaults=None, where="scenario"):
                                  defaults=_FileSchema(**_copy(base)))
     except (RuntimeError, ValueError, TypeError) as error:
         raise ValueError(f"{where}{_culprit(data, base)}: {str(error).splitlines()[0]}") from None
-    scenario = Scenario(**dataclasses.asdict(loaded) | {
-        "disturbance": loaded.disturbance, "options": None})
+    scenario = Scenario(**{f.name: getattr(loaded, f.name)
+                           for f in dataclasses.fields(_FileSchema)}, options=None)
     robot = get_robot(scenario.robot)
     same_robot = scenario.robot == defaults.robot
     if options is not None:
