@@ -6,7 +6,7 @@ import sys
 import numpy as np
 import pytest
 
-from smclab.diagrams import build_closed_loop, make_scenario, run
+from smclab.diagrams import build_closed_loop, get_robot, make_scenario, run
 from smclab.diagrams.result import RunResult
 from smclab.experiments.setups import get_setup
 
@@ -105,3 +105,19 @@ def test_unreachable_step_raises_before_simulating():
     options = NaoOptions(walk=WalkParameters(step_length=0.3))
     with pytest.raises(ValueError, match="step_length"):
         build_closed_loop(make_scenario("nao", "pd", scenario="straight", options=options))
+
+
+def test_a_modified_nao_is_measured_with_its_own_description():
+    from smclab.analysis.walk import result_robot, steps
+    from smclab.diagrams.robots.nao import NaoOptions
+    from smclab.planning.nao.walk import WalkParameters
+
+    # Short strides: a touchdown counts as a step from half the run's own step length.
+    options = NaoOptions(walk=WalkParameters(step_length=0.005))
+    result = walk("straight", duration=5.0, options=options)
+    robot = result_robot(result)[0]
+    assert robot.options.walk.step_length == 0.005 and robot.min_step == 0.0025
+    assert steps(result) == steps(result, min_step=0.0025) >= 4
+    # Measured against the default NAO's longer threshold, its steps would not count.
+    assert get_robot("nao").min_step > robot.min_step
+    assert steps(result, min_step=get_robot("nao").min_step) < steps(result)
