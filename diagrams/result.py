@@ -19,7 +19,7 @@ _NAMES = ("plant_position_names", "plant_velocity_names", "feet")
 
 @dataclasses.dataclass
 class RunResult:
-    """Samples of one run (DESIGN section 8), savable to ``.npz`` without loss.
+    """Samples of one run, savable to ``.npz`` without loss.
 
     Attributes
     ----------

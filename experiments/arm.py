@@ -1,4 +1,4 @@
-"""The arm paper (seed 002): RISE vs twisting, its metrics, figures and study measures.
+"""The arm paper: RISE vs twisting, its metrics, figures and study measures.
 
 The study is ``experiments/studies/arm.yaml``; its report section is rendered from the rows
 by :func:`smclab.experiments.report.render_arm`."""

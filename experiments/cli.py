@@ -1,4 +1,4 @@
-"""The ``smclab`` command line (DESIGN section 8).
+"""The ``smclab`` command line.
 
 Bad arguments exit with status 2 and one line on stderr; results are written atomically.
 """

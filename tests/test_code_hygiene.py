@@ -14,8 +14,8 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-LIBRARY_FOLDERS = ("systems", "planning", "diagrams", "analysis", "tuning", "experiments", "models")
-CHECKED_FOLDERS = ("systems", "planning", "analysis", "tuning", "models")  # the rest to follow
+LIBRARY_FOLDERS = ("systems", "planning", "diagrams", "analysis", "tuning", "experiments", "models",
+                   "benchmarks")
 MAX_MODULE_DOCSTRING_LINES = 25
 
 HISTORY = re.compile(
@@ -23,11 +23,6 @@ HISTORY = re.compile(
 DANGLING = re.compile(
     r"DESIGN section \d|\bnao_v5\.md\b|\banthropometrics\.md\b|\bur5e\.md\b|\bshared/"
     r"|\bseed 00\d\b", re.IGNORECASE)  # seed 00N: the paper text files, not in the repository
-#: ``(path, match)`` left in definitions that are moving to ``diagrams/`` (``ZmpCalculator``,
-#: ``RunResult``): the move rewrites their docstrings, and then this set is empty.
-PENDING = {("systems/zmp.py", "DESIGN section 5"), ("diagrams/result.py", "DESIGN section 8")}
-
-
 def comments_and_docstrings(source):
     """(line, text) of every comment and docstring in ``source``."""
     texts = [(token.start[0], token.string) for token in
@@ -53,7 +48,7 @@ def text_offences(path, pattern):
     for line, text in comments_and_docstrings(path.read_text()):
         for offset, part in enumerate(text.splitlines()):
             offences += [f"{name}:{line + offset}: {m.group(0)!r}" for m in pattern.finditer(part)
-                         if (name, m.group(0)) not in PENDING]
+]
     return offences
 
 
@@ -78,29 +73,30 @@ def folder_offences(folders, root=ROOT):
 
 @pytest.fixture(scope="module")
 def offences():
-    return {folder: folder_offences([folder]) for folder in CHECKED_FOLDERS}
+    return {folder: folder_offences([folder]) for folder in LIBRARY_FOLDERS}
 
 
-@pytest.mark.parametrize("folder", CHECKED_FOLDERS)
+@pytest.mark.parametrize("folder", LIBRARY_FOLDERS)
 def test_no_history_markers(folder, offences):
     found = offences[folder]["history"]
     assert not found, "history markers (move them to results or git):\n" + "\n".join(found)
 
 
-@pytest.mark.parametrize("folder", CHECKED_FOLDERS)
+@pytest.mark.parametrize("folder", LIBRARY_FOLDERS)
 def test_module_docstrings_are_short(folder, offences):
     found = offences[folder]["long"]
     assert not found, "module docstrings over the limit:\n" + "\n".join(found)
 
 
-@pytest.mark.parametrize("folder", CHECKED_FOLDERS)
+@pytest.mark.parametrize("folder", LIBRARY_FOLDERS)
 def test_no_pointers_outside_the_repository(folder, offences):
     found = offences[folder]["dangling"]
     assert not found, "pointers to text not in the repository:\n" + "\n".join(found)
 
 
-def test_checked_folders_are_library_folders():
-    assert set(CHECKED_FOLDERS) <= set(LIBRARY_FOLDERS)
+def test_every_package_is_checked():
+    packages = {init.parent.name for init in ROOT.glob("*/__init__.py")}
+    assert packages <= set(LIBRARY_FOLDERS)
 
 
 def test_the_checkers_flag_planted_markers(tmp_path):

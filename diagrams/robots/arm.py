@@ -1,4 +1,4 @@
-"""The arm paper's 3-DOF planar manipulator (seed 002) as a robot description."""
+"""The arm paper's 3-DOF planar manipulator (RISE vs twisting) as a robot description."""
 
 import numpy as np
 

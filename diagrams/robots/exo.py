@@ -1,4 +1,4 @@
-"""The exo paper's 7-link lower-limb exoskeleton walker (seed 000) as a robot description."""
+"""The exo paper's 7-link lower-limb exoskeleton walker as a robot description."""
 
 import dataclasses
 

@@ -1,4 +1,4 @@
-"""The NAO paper's humanoid (NAO V5, seed 001) as a robot description."""
+"""The NAO paper's humanoid (NAO V5) as a robot description."""
 
 import dataclasses
 
@@ -24,7 +24,7 @@ __all__ = ["KICK", "Nao", "NaoOptions"]
 #: or the torso tilts more than FALL_TILT (rad) from upright.
 FALL_HEIGHT = 0.22
 FALL_TILT = 0.8
-SOLE_DEPTH = 0.04511  # nao_v5.md "Sole frames": the sole plane below the ankle frame
+SOLE_DEPTH = 0.04511  # the sole plane below the ankle frame (NAO V5 documentation)
 
 #: The kicks scenario: a 450 g ball (NAO paper, section 5) hits the torso from behind at
 #: t = 4 s and 10 s (paper); speed, restitution, contact time and point are our choices.
@@ -78,7 +78,7 @@ class NaoOptions:
 class Nao(Robot):
     """NAO V5 on a seeded, slightly uneven carpet, joints behind position servos.
 
-    Timing (DESIGN section 6): plant step 1 ms; the controller (and the log) at 10 ms, the
+    Timing: plant step 1 ms; the controller (and the log) at 10 ms, the
     NAO's DCM cycle; the servo ``tau = sat(Kp (q_cmd - q) - Kd v, tau_max)`` acts at every
     plant step on the held command. The transmission is that servo (``PdServoGains``): the
     PD law is the stock servo itself (``q_cmd = q_d``); any other law drives it through the
@@ -93,11 +93,11 @@ class Nao(Robot):
     name = "nao"
     scenarios = ("straight", "right", "kicks")
     default_scenario = "straight"
-    period = 0.01  # NAO DCM cycle, nao_v5.md "Motors"
+    period = 0.01  # the NAO DCM cycle
     # Logged at the DCM cycle whatever the law's period: a 1 ms law's walk is measured on the
     # same samples as the stock servo's, and its Python ZMP/CoP loggers run 10 times less.
     log_period = 0.01
-    plant_time_step = 1e-3  # DESIGN section 6
+    plant_time_step = 1e-3
     needs_discrete_plant = True  # the hip yaw-pitch coupler constraint
     default_duration = 14.0
     feet = ("l_ankle", "r_ankle")
