@@ -1,6 +1,6 @@
-# The arm paper's 3-DOF planar manipulator (seed 002): arm3.urdf, base welded, direct torque.
+# The arm paper's 3-DOF planar manipulator: arm3.urdf, base welded, direct torque.
 description: smclab.diagrams.robots.arm:Arm
-summary: 3-DOF planar arm (arm paper, seed 002)
+summary: 3-DOF planar arm (arm paper)
 paper_laws: [rise, twisting]
 # Default gains per law, over each gains class's defaults. RISE and twisting: the paper's
 # (Tables 3-4; RISE's alpha1, which the paper does not give, is RiseGains' default).

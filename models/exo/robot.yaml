@@ -1,6 +1,6 @@
-# The exo paper's 7-link lower-limb exoskeleton walker (seed 000): exo7.urdf on flat ground.
+# The exo paper's 7-link lower-limb exoskeleton walker: exo7.urdf on flat ground.
 description: smclab.diagrams.robots.exo:Exo
-summary: 7-link exoskeleton walker, Huang gait, ZMP/CoP (exo paper, seed 000)
+summary: 7-link exoskeleton walker, Huang gait, ZMP/CoP (exo paper)
 paper_laws: [pd, smc, astsmc]
 # Default gains per law, over each gains class's defaults; joints hip, knee, ankle, both legs.
 gains:

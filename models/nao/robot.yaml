@@ -1,7 +1,7 @@
-# The NAO paper's humanoid (NAO V5, seed 001): nao_v5.urdf on a seeded carpet, joints behind
+# The NAO paper's humanoid (NAO V5): nao_v5.urdf on a seeded carpet, joints behind
 # position servos (the PD law is the stock servo itself).
 description: smclab.diagrams.robots.nao:Nao
-summary: NAO V5 walking on a carpet, position servos (NAO paper, seed 001)
+summary: NAO V5 walking on a carpet, position servos (NAO paper)
 paper_laws: [pd, tde]
 # Default gains per law, over each gains class's defaults (the PD: the servo's PdServoGains).
 gains:
