@@ -23,7 +23,8 @@ from smclab.diagrams.hardware import TAGGED, ActuationDelay, JointNoise
 from smclab.diagrams.typed_yaml import as_lists, dump_typed
 
 __all__ = ["BACKENDS", "ActuationDelay", "BallKicks", "JointNoise", "MultiSineTorque", "Percent",
-           "RobotDefault", "Scenario", "SineTorque", "dump_scenario", "load_scenario", "make_scenario", "scenario_from_text"]
+           "RobotDefault", "Scenario", "SineTorque", "dump_scenario", "load_scenario",
+           "make_scenario", "scenario_from_text"]
 
 BACKENDS = ("cpp", "python")
 

@@ -58,7 +58,8 @@ CASES = {
                                 "plant_time_step"),
     "tuning horizon beyond the ceiling": (lambda: tracking_cost("arm", "rise", duration=1e9),
                                           "at most 600 s per run"),
-    "robot class not a Robot": (lambda: register_robot("toy", dict), "robot_class must be"),
+    "robot class not a Robot": (lambda: register_robot("toy", dict),
+                                "robot must be a robot folder, a Robot subclass"),
     "robot without a name": (lambda: register_robot("", dict), "non-empty name"),
     "nominal state wrongly sized": (lambda: get_robot("arm").nominal_model().set_state(
         np.zeros(3)), "plant_state must have 6 entries"),

@@ -14,7 +14,7 @@ from smclab.diagrams.io import atomic_folder, write_text
 from smclab.experiments.cli import main
 
 RUN = ["run", "arm", "--controller", "twisting", "--duration", "0.3", "--quiet"]
-SET = {"run.npz", "metrics.json", "tracking.png", "control.png", "error.png"}
+SET = {"run.npz", "metrics.json", "scenario.yaml", "tracking.png", "control.png", "error.png"}
 
 
 def snapshot(folder):

@@ -8,9 +8,10 @@ import sys
 import numpy as np
 import pytest
 
+from smclab.diagrams import get_robot
 from smclab.diagrams.result import RunResult
 from smclab.experiments.cli import main
-from smclab.experiments.setups import available_setups, get_setup
+from smclab.experiments.setups import available_setups
 from smclab.systems.controllers.registry import LAWS
 
 
@@ -34,7 +35,7 @@ def test_list_names_setups_and_controllers(capsys):
         rows = [row for row in rows if row]
         assert len(rows) == 1, f"no matrix row for {law}"
         for name, value in zip(setups, rows[0].groups()):
-            assert (value == "paper") == (law in get_setup(name).paper_laws), (law, name, value)
+            assert (value == "paper") == (law in get_robot(name).paper_laws), (law, name, value)
 
 
 def test_run_writes_results(tmp_path, capsys):

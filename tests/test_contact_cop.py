@@ -48,7 +48,9 @@ def test_flat_ground_cop_equals_the_contact_results_cop(python_cop_exo):
     np.testing.assert_array_equal(np.isfinite(cpp.cop[:, 0]), loaded)
     np.testing.assert_allclose(cpp.cop[loaded, 0], python.cop[loaded, 0], rtol=0, atol=1e-12)
     np.testing.assert_allclose(cpp_logs[:, 2], python_logs[:, 2], rtol=1e-9, atol=1e-9)
-    np.testing.assert_array_equal(cpp.foot_contacts, python.foot_contacts)
+    # From the first step on: at t = 0 the C++ counts the spheres that touch the ground in the
+    # initial pose, while the contact results report no contact before a step has loaded them.
+    np.testing.assert_array_equal(cpp.foot_contacts[1:], python.foot_contacts[1:])
     assert {0.0, 1.0, 2.0} <= set(np.unique(cpp.foot_contacts))  # heel- or toe-only samples too
     np.testing.assert_array_equal(cpp.cop[loaded, 1], 0.0)  # a planar walker's lateral CoP
 

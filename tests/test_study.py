@@ -50,7 +50,8 @@ def test_a_study_file_expands_seeds_and_quick_mode_shortens():
     ("name: x\nmeasures: arm", "has neither 'runs' nor 'grid'"),
     ("name: x\nmeasures: arm\ngrid: {robots: 3}", "study.grid.robots must be 'registered'"),
     ("name: x\nmeasures: arm\ngrid: {robot: [arm]}", "did you mean 'robots'"),
-    ("name: x\nmeasures: arm\ngrid: {robots: [arm], laws: [pdd]}", "study.grid.laws: unknown law 'pdd'"),
+    ("name: x\nmeasures: arm\ngrid: {robots: [arm], laws: [pdd]}",
+     "study.grid.laws: unknown law 'pdd'"),
 ])
 def test_a_malformed_study_is_refused_in_one_line(text, culprit):
     with pytest.raises(ValueError, match=None) as error:

@@ -97,6 +97,11 @@ def _make(name):
             cls = DataRobot
         return cls(name=name, data=data, folder=folder)
     cls = _class(entry)
+    # A subclass of a robot with a folder (its class attribute ``name``) keeps that folder's
+    # data: registering ``MyExo(Exo)`` changes the behaviour, not the description.
+    folder = _folders().get(getattr(cls, "name", None))
+    if folder is not None:
+        return cls(name=name, data=read_robot_data(folder), folder=folder)
     return cls(name=name, data=getattr(cls, "data", None) or RobotData())
 
 
