@@ -36,6 +36,7 @@ from smclab.diagrams.stance import add_contact_gated_stance
 from smclab.diagrams.transmission import add_servo, add_transformer
 from smclab.systems.controllers.registry import choose_backend
 from smclab.systems.controllers.symbolic import make_symbolic_controller
+from smclab.systems.inverse_dynamics import set_body_masses
 
 __all__ = ["ClosedLoop", "build_closed_loop"]
 
@@ -60,6 +61,15 @@ class ClosedLoop:
     plant_rate_logs: object
     joint_names: tuple
     metadata: dict
+
+    def initial_context(self):
+        """A context of :attr:`diagram` ready to simulate: the scenario's body masses set in
+        the plant's parameters, the robot in its initial state."""
+        context = self.diagram.CreateDefaultContext()
+        plant_context = self.plant.GetMyContextFromRoot(context)
+        set_body_masses(self.plant, plant_context, self.scenario.masses)
+        self.robot.set_initial_state(self.plant, plant_context, self.plan, self.terrain)
+        return context
 
 
 def build_closed_loop(scenario, *, meshcat=None):
@@ -106,14 +116,18 @@ def build_closed_loop(scenario, *, meshcat=None):
     stance = None
     if plan.stance is not None:
         stance = builder.AddNamedSystem("stance", TrajectorySource(plan.stance))
+    set_body_masses(plant, plant.CreateDefaultContext(), resolved.masses)  # names checked
     model = exact_model = None
     if spec.model != "none":
         model = exact_model = robot.nominal_model()
         if model is None and spec.model == "required":
             raise ValueError(f"law {law!r} needs a nominal model, which robot {robot.name!r} "
                              "does not provide")
+        if model is not None:
+            exact_model.set_masses(resolved.masses)
         if model is not None and resolved.model_mass_error:
-            model = robot.nominal_model().scale_masses(1.0 + resolved.model_mass_error)
+            model = robot.nominal_model().set_masses(resolved.masses).scale_masses(
+                1.0 + resolved.model_mass_error)
         if model is not None and stance is not None and stance_source == "plan":
             model.expect_stances(np.unique(plan.stance.vector_values(
                 plan.stance.get_segment_times())))
@@ -125,7 +139,8 @@ def build_closed_loop(scenario, *, meshcat=None):
                              reference.GetOutputPort("desired_state"))
     else:
         kwargs = {"model": model} if model is not None else {}
-        kwargs.update(robot.law_data(spec.needs, plant, plan, terrain, period))
+        kwargs.update(robot.law_data(spec.needs, plant, plan, terrain, period,
+                                     resolved.masses))
         controller = spec.controller(n, gains, period, **kwargs)
         backend = choose_backend(spec, controller, model, backend, time_step)
         if backend == "cpp":

@@ -42,7 +42,7 @@ def resolve(scenario):
     ------
     ValueError
         Naming the field: an unknown robot, law or plan, a bad gain, seed, duration, period,
-        back-end, stance source, mass error, disturbance, sensor or actuator.
+        back-end, stance source, body mass, mass error, disturbance, sensor or actuator.
     """
     if not isinstance(scenario, Scenario):
         raise ValueError(f"build_closed_loop takes a Scenario (smclab.diagrams.scenario; "
@@ -79,8 +79,19 @@ def resolve(scenario):
     elif not (disturbance is None or isinstance(disturbance, (RobotDefault, *PHYSICAL))):
         raise ValueError(f"disturbance must be RobotDefault, Percent, SineTorque, "
                          f"MultiSineTorque, BallKicks or None, got {type(disturbance).__name__}")
+    out.masses = _check_masses(scenario.masses)
     out.sensors = check_sensors(scenario.sensors)
     out.actuators = check_actuators(scenario.actuators)
     if not isinstance(out.log_balance, (bool, np.bool_)):
         raise ValueError(f"log_balance must be true or false, got {out.log_balance!r}")
     return robot, spec, gains, out
+
+
+def _check_masses(masses):
+    if not isinstance(masses, dict):
+        raise ValueError(f"masses must be a mapping of body names to kg, got {masses!r}")
+    for name, mass in masses.items():
+        if isinstance(mass, bool) or not isinstance(mass, (int, float)) \
+                or not np.isfinite(mass) or mass <= 0:
+            raise ValueError(f"masses.{name} must be a finite mass > 0 (kg), got {mass!r}")
+    return {str(name): float(mass) for name, mass in masses.items()}

@@ -99,6 +99,9 @@ class Scenario:
     options : object
         Overrides of the robot's description: an instance of the robot's ``Options``
         dataclass (``None``: its defaults). In YAML, a mapping of the fields to change.
+    masses : dict of str to float
+        Bodies of the robot with another mass (kg), their rotational inertia scaled alike,
+        in the plant and in the law's nominal model: the robot itself is different.
     disturbance : RobotDefault, Percent, SineTorque, MultiSineTorque, BallKicks or None
         ``None``: no disturbance.
     seed : int
@@ -125,6 +128,7 @@ class Scenario:
     gains: dict[str, list[float]] = dataclasses.field(default_factory=dict)
     plan: str = ""
     options: object = None
+    masses: dict[str, float] = dataclasses.field(default_factory=dict)
     disturbance: Disturbance = dataclasses.field(default_factory=RobotDefault)
     seed: int = 0
     duration: float | None = None

@@ -143,9 +143,8 @@ def simulate(loop, duration=None, *, progress=None, check_period=0.05, realtime_
         raise ValueError(f"duration must be at most {robot.max_duration:g} s for {robot.name}, "
                          f"got {duration:g} s")
     check_period = _seconds("check_period", check_period)
-    context = loop.diagram.CreateDefaultContext()
+    context = loop.initial_context()
     plant, plant_context = loop.plant, loop.plant.GetMyContextFromRoot(context)
-    robot.set_initial_state(plant, plant_context, loop.plan, loop.terrain)
     name = "/".join(x for x in (robot.name, loop.law.name, loop.plan_name) if x)
     stop = (lambda q: bool(robot.fallen(q)[0])) if robot.is_walker else None
     bounds = physical_bounds(loop)

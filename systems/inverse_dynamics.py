@@ -25,6 +25,8 @@ wrenches share one pseudo-inverse ``P = (J_u^T J_u)^-1 J_u^T`` of the constraint
 (``J_u^-1`` in single support). A planar plant keeps only its three in-plane constraint rows.
 """
 
+import difflib
+
 import numpy as np
 from pydrake.multibody.tree import (
     BodyIndex,
@@ -37,7 +39,7 @@ from pydrake.multibody.tree import (
 from smclab.systems.foot_contact import FLAT, HEEL, TOE, FootContact
 from smclab.systems.stance_constraints import _PLANAR_ROWS, StanceConstraints
 
-__all__ = ["NominalModel"]
+__all__ = ["NominalModel", "set_body_masses"]
 
 
 def _index(indices):
@@ -166,6 +168,15 @@ class NominalModel(StanceConstraints):
                     M.get_mass() * factor, M.get_com(), M.get_unit_inertia()))
         return self
 
+    def set_masses(self, masses):
+        """Give each body of ``masses`` (``{name: kg}``) that mass in the model's own context,
+        its centre of mass and unit inertia kept (so its rotational inertia scales alike).
+
+        Returns the model, for chaining.
+        """
+        set_body_masses(self.plant, self.context, masses)
+        return self
+
     def set_state(self, plant_state):
         """Load the plant state ``(q, v)`` into the model's context (``ValueError`` for a state
         of the wrong size, which Drake would answer by aborting the process)."""
@@ -276,3 +287,15 @@ class NominalModel(StanceConstraints):
         if not self._frames:
             return self.fixed_base(plant_state, a_star)
         return self._solve(plant_state, a_star, stance, False)[0]
+
+
+def set_body_masses(plant, context, masses):
+    """Set each body of ``masses`` (``{name: kg}``) of ``plant`` to that mass in ``context``
+    (its unit inertia kept); ``ValueError`` for a body ``plant`` does not have."""
+    for name, mass in masses.items():
+        if not plant.HasBodyNamed(name):
+            bodies = [plant.get_body(BodyIndex(i)).name() for i in range(plant.num_bodies())]
+            near = difflib.get_close_matches(name, bodies, n=1)
+            hint = f" (did you mean {near[0]!r}?)" if near else ""
+            raise ValueError(f"masses: the robot has no body {name!r}{hint}")
+        plant.GetBodyByName(name).SetMass(context, float(mass))

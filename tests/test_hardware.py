@@ -87,3 +87,33 @@ def test_models_round_trip_through_a_scenario_file_and_bad_ones_are_named():
                          ({"sensors": [ActuationDelay(1)]}, r"sensors\[0\] must be a JointNoise")):
         with pytest.raises(ValueError, match=message):
             build_closed_loop(make_scenario("arm", "rise", **bad))
+
+
+def test_body_masses_change_the_plant_and_the_laws_model_alike():
+    # The arm stretched out (q = 0): gravity on joint 3 is m3 g lc3, so doubling link3's mass
+    # doubles it, in the simulated plant and in the law's nominal model; link1 keeps its own.
+    base = build_closed_loop(make_scenario("arm", "smc", duration=0.01))
+    heavy = build_closed_loop(make_scenario("arm", "smc", duration=0.01,
+                                            masses={"link3": 6.0}))
+    contexts = [loop.plant.GetMyContextFromRoot(loop.initial_context()) for loop in (base, heavy)]
+    tau = [loop.plant.CalcGravityGeneralizedForces(c) for loop, c in zip((base, heavy), contexts)]
+    assert heavy.plant.GetBodyByName("link3").get_mass(contexts[1]) == 6.0
+    assert heavy.plant.GetBodyByName("link1").get_mass(contexts[1]) == 1.2
+    link3 = base.plant.GetBodyByName("link3")
+    lc3 = link3.CalcCenterOfMassInBodyFrame(contexts[0])[0]
+    assert tau[0][2] == pytest.approx(-3.0 * 9.81 * lc3, rel=1e-12)
+    assert tau[1][2] == pytest.approx(2 * tau[0][2], rel=1e-12)
+    rotational = [loop.plant.GetBodyByName("link3").CalcSpatialInertiaInBodyFrame(c)
+                  .CalcRotationalInertia().get_moments()
+                  for loop, c in zip((base, heavy), contexts)]
+    np.testing.assert_allclose(rotational[1], 2 * rotational[0], rtol=1e-12)
+    model = heavy.controller.model if hasattr(heavy.controller, "model") else None
+    assert model is not None, "the SMC on the arm runs with its nominal model"
+    body = model.plant.GetBodyByName("link3")
+    assert body.get_mass(model.context) == 6.0
+    assert heavy.metadata["scenario_file"].count("link3: 6.0") == 1
+    with pytest.raises(ValueError, match="masses: the robot has no body 'link4' "
+                                         r"\(did you mean 'link\d'\?\)"):
+        build_closed_loop(make_scenario("arm", "rise", masses={"link4": 1.0}))
+    with pytest.raises(ValueError, match=r"masses.link3 must be a finite mass > 0"):
+        build_closed_loop(make_scenario("arm", "rise", masses={"link3": -1.0}))

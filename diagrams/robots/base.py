@@ -27,6 +27,7 @@ from smclab.diagrams.typed_yaml import load_typed
 from smclab.systems.controllers.registry import get_law
 from smclab.systems.controllers.tde_sliding_mode import servo_hold_inertia
 from smclab.systems.disturbances import SineDisturbance
+from smclab.systems.inverse_dynamics import set_body_masses
 
 __all__ = ["NoOptions", "Plan", "Robot"]
 
@@ -291,7 +292,7 @@ class Robot:
                            for a in plant.GetJointActuatorIndices()], dtype=float)
         return np.where(limits > 0, limits, np.inf)
 
-    def joint_inertia(self, plant, plan, terrain, period=None):
+    def joint_inertia(self, plant, plan, terrain, period=None, masses=None):
         """Each actuated joint's apparent inertia ``1 / (M^-1)_ii`` (kg m^2) at the initial
         state, as a torque law sees it through this robot's transmission.
 
@@ -303,8 +304,10 @@ class Robot:
         ``0.5 / (M^-1)_ii`` keeps them inside (-1, 1) over 200 random poses (worst 0.99).
         With a servo and a ``period``, the servo's pull back to the sampled state over one hold
         loads it (:func:`~smclab.systems.controllers.tde_sliding_mode.servo_hold_inertia`).
+        ``masses``: a scenario's body masses (``{name: kg}``).
         """
         context = plant.CreateDefaultContext()
+        set_body_masses(plant, context, masses or {})
         self.set_initial_state(plant, context, plan, terrain)
         mobility = np.linalg.inv(plant.CalcMassMatrix(context))
         joints = [plant.get_joint_actuator(a).joint() for a in plant.GetJointActuatorIndices()]
@@ -314,7 +317,7 @@ class Robot:
         kp = self.servo.kp_vector([j.name() for j in joints])
         return servo_hold_inertia(inertia, kp, self.servo.kd, period)
 
-    def holding_torque(self, plant, plan, terrain):
+    def holding_torque(self, plant, plan, terrain, masses=None):
         """The actuator torques that hold :meth:`set_initial_state`'s pose at rest (N m).
 
         At rest ``M vdot + C v = 0``, so the actuators ``B tau`` and the feet's contact
@@ -323,9 +326,11 @@ class Robot:
         ``tau`` of it: ``(Q B)^+ Q (-tau_g)`` with ``Q = I - J_c^T (J_c^T)^+``, the part of
         the generalized forces no contact wrench can give. On a fixed base it is
         ``-tau_g``'s actuated rows. In double support the load's split between the feet is
-        open; the least norm picks the one that asks the joints least.
+        open; the least norm picks the one that asks the joints least. ``masses``: a
+        scenario's body masses (``{name: kg}``).
         """
         context = plant.CreateDefaultContext()
+        set_body_masses(plant, context, masses or {})
         self.set_initial_state(plant, context, plan, terrain)
         load = -plant.CalcGravityGeneralizedForces(context)
         actuation = plant.MakeActuationMatrix()
@@ -339,16 +344,16 @@ class Robot:
         # rcond: Q B is rank-deficient in double support; round-off must not count as rank.
         return np.linalg.lstsq(actuation, load, rcond=1e-10)[0]
 
-    def law_data(self, needs, plant, plan, terrain, period):
+    def law_data(self, needs, plant, plan, terrain, period, masses=None):
         """``{name: value}`` of the robot data a law ``needs`` (``ROBOT_DATA`` names), for a
-        law running at ``period``."""
+        law running at ``period`` on the robot with the scenario's body ``masses``."""
         data = {}
         if "effort_limits" in needs:
             data["effort_limits"] = self.effort_limits(plant)
         if "joint_inertia" in needs:
-            data["joint_inertia"] = self.joint_inertia(plant, plan, terrain, period)
+            data["joint_inertia"] = self.joint_inertia(plant, plan, terrain, period, masses)
         if "initial_torque" in needs:
-            data["initial_torque"] = self.holding_torque(plant, plan, terrain)
+            data["initial_torque"] = self.holding_torque(plant, plan, terrain, masses)
         return data
 
     # -- shared ----------------------------------------------------------------------------------
