@@ -1,21 +1,24 @@
-"""The NAO paper (seed 001): the humanoid's metrics, figures and report section."""
+"""The NAO paper (seed 001): the humanoid's metrics, figures and study measures.
+
+The study is ``experiments/studies/nao.yaml``; its report section is rendered from the rows
+by :func:`smclab.experiments.report_nao.render_nao`."""
+
+import functools
 
 import numpy as np
 
-from smclab.analysis.plots import plot_run, save_figure, subplots
-from smclab.diagrams import get_robot, run
-from smclab.diagrams.io import atomic_folder
+from smclab.analysis.plots import plot_run, save_figure, side_by_side, subplots
+from smclab.diagrams import build_closed_loop, get_robot, make_scenario
 from smclab.diagrams.robots.nao import KICK
-from smclab.experiments.nao_tde import comparison_section
-from smclab.experiments.nao_walk import SEEDS, walk_quality_section
 from smclab.experiments.setups import Setup, run_metrics
 from smclab.planning.nao.walk import plan_walk, zmp_margins, zmp_planner_com
 from smclab.systems.actuators import PdServoGains
+from smclab.systems.controllers import TdeSmcGains
 
-__all__ = ["SETUP", "plan_checks", "reproduce_nao"]
+__all__ = ["SETUP", "plan_checks", "study_figures", "study_measures"]
 
 NAO = get_robot("nao")
-DEFAULT_DURATION, SCENARIOS = NAO.default_duration, NAO.scenarios
+SCENARIOS = NAO.scenarios
 #: Metrics skip the first second (standing, the ZMP shifting onto the first stance foot).
 TRANSIENT = 1.0
 
@@ -64,65 +67,112 @@ def plan_checks(scenario):
     return deviation, float(np.min(zmp_margins(plan)))
 
 
-def reproduce_nao(out_dir, *, quick=False, progress=None):
-    """Run the three scenarios with the stock PD servo, then the TDE comparison
-    (:mod:`smclab.experiments.nao_tde`); return the report's Markdown sections."""
-    out_dir.mkdir(parents=True, exist_ok=True)
-    duration = 3.0 if quick else DEFAULT_DURATION
-    rows, figures, pd_runs, results = [], [], {}, {}
-    for scenario in SCENARIOS:
-        result = run("nao", "pd", scenario=scenario, duration=duration, progress=progress)
-        pd_runs[scenario] = {"pd": result}
-        results[(scenario, 0)] = result
-        with atomic_folder(out_dir / scenario) as folder:  # the run's files as one set
-            result.save(folder / "run.npz")
-            _plots(result, folder)
-        m = _metrics(result)
-        rms = np.array(list(m["rms"].values()))
-        fell = f"yes, at {result.fall_time:.2f} s" if result.fell else "no"
-        kick = result.metadata["kick"]
-        impulse = f"{kick['impulse']:.3f}" if kick else "-"
-        rows.append(f"| {scenario} | {m['distance_forward']:.3f} | {m['distance_right']:.3f} | "
-                    f"{m['steps']} / {m['planned_steps']} | {fell} | {1e3 * rms.mean():.1f} | "
-                    f"{1e3 * rms.max():.1f} ({max(m['rms'], key=m['rms'].get)}) | "
-                    f"{m['coupler_max_error']:.1e} | {impulse} |")
-        figures.append(f"{scenario}: ![walk]({out_dir.name}/{scenario}/walk.png) "
-                       f"![tracking]({out_dir.name}/{scenario}/tracking.png) "
-                       f"![error]({out_dir.name}/{scenario}/error.png)")
-    checks = {s: plan_checks(s) for s in ("straight", "right")}
-    gains = PdServoGains()
-    return "\n".join([
-        "## nao: NAO V5 walking with its stock PD servos (seed 001, first half)",
-        "",
-        "Our own walking engine replaces Aldebaran's: footsteps -> ZMP reference -> Kajita 2003 "
-        "preview control on the cart-table model -> CoM; swing-foot arcs; analytic leg IK -> 11 "
-        f"joint trajectories. Servo `tau = sat(Kp (q_cmd - q) - Kd v, tau_max)`, Kp = {gains.kp:g}"
-        f" N m/rad ({gains.kp_ankle_pitch:g} on the ankle pitches), Kd = {gains.kd:g} N m s/rad, "
-        "at the 1 ms plant step; `q_cmd = q_d` every "
-        f"10 ms. Carpet: tiles 0-3 mm (seed 0). Horizon {duration:g} s.",
-        "",
-        "| scenario | forward (m) | right (m) | steps done / planned | fell | mean RMS (mrad) | "
-        "worst RMS (mrad) | max coupler error (rad) | kick impulse (N s) |",
-        "|---|---|---|---|---|---|---|---|---|",
-        *rows,
-        "",
-        "Walking-engine checks: the preview controller's CoM agrees with Drake's "
-        f"`ZmpPlanner` on the same ZMP reference to {1e3 * checks['straight'][0]:.2f} mm "
-        f"(straight) and {1e3 * checks['right'][0]:.2f} mm (right); the planned ZMP stays "
-        f"{1e3 * min(c[1] for c in checks.values()):.1f} mm or more inside the support polygon.",
-        "",
-        f"Kicks: a {KICK['ball_mass']} kg ball at {KICK['speed']} m/s, restitution "
-        f"{KICK['restitution']} (J = m (1 + e) v), over {1e3 * KICK['duration']:g} ms on the "
-        f"torso's back at t = {', '.join(f'{t:g}' for t in KICK['times'])} s.",
-        "",
-        *figures,
-        "",
-        *walk_quality_section("pd", (0,) if quick else SEEDS, duration, results, progress),
-        "",
-        comparison_section(out_dir / "tde", quick=quick, progress=progress,
-                           link=f"{out_dir.name}/tde", given=pd_runs),
-    ])
+@functools.cache
+def _model_facts(plan):
+    """What the report states of the robot, the walking engine and the TDE law's view of the
+    joints, with the plan ``plan``'s own checks (built, not simulated; once per process)."""
+    from smclab.experiments.nao_tde_limits import abar_ratios, body_stiffness
+    from smclab.planning.nao.walk import reference_offset
+
+    loop = build_closed_loop(make_scenario("nao", "pd", duration=1.0))
+    names = loop.joint_names
+    gains, balance, paper = PdServoGains(), NAO.options.balance, TdeSmcGains()
+    walk_plan = plan_walk(plan)
+    deviation, margin = plan_checks(plan)
+    return {
+        "servo": {"kp": gains.kp, "kp_ankle_pitch": gains.kp_ankle_pitch, "kd": gains.kd,
+                  "kp_joints": NAO.servo.kp_vector(names).tolist()},
+        "balance": {k: getattr(balance, k) for k in ("k_ankle", "d_ankle", "d_com", "k_foot",
+                                                     "k_level")},
+        "kick": dict(KICK),
+        "robot_period": NAO.period, "effort_limits": NAO.effort_limits(loop.plant).tolist(),
+        "inertia": abar_ratios()[0].tolist(), "inertia_1ms": abar_ratios(1e-3)[0].tolist(),
+        "paper_tde": {"abar": paper.abar, "k2": paper.k2, "beta": paper.beta},
+        "body_stiffness": body_stiffness(),
+        "plan": {"com_deviation": deviation, "zmp_margin_min": margin,
+                 "reference_offset": reference_offset(walk_plan)},
+    }
 
 
-SETUP = Setup(name="nao", metrics=_metrics, plots=_plots,
-              reproduce=reproduce_nao)
+def study_measures(result):
+    """The NAO study's measures of one run (``experiments/studies/nao.yaml``).
+
+    Tracking (RMS per joint after :data:`TRANSIENT`, up to the fall), distances, steps, the
+    kick's impulse and recovery, torque saturation and steps per tick, joint speeds, the walk
+    quality (:func:`~smclab.analysis.walk_quality.walk_quality` and the torques' use); a PD
+    run adds the model's facts of its plan (:func:`_model_facts`).
+    """
+    from smclab.analysis.walk_quality import walk_quality
+    from smclab.experiments.nao_tde import kick_recovery
+    from smclab.experiments.nao_tde_limits import torque_steps
+    from smclab.experiments.nao_walk import T_START, torque_use
+
+    meta = result.metadata
+    metrics = run_metrics(result, TRANSIENT)
+    base = result.base_position
+    median, p95 = torque_steps(result)
+    late = result.time > TRANSIENT
+    limits = np.asarray(_model_facts("straight")["effort_limits"])
+    quality = walk_quality(result, T_START)
+    ratio, joint, saturated = torque_use(result)
+    quality.update(torque_rms_ratio=ratio, torque_rms_joint=joint, saturated_share=saturated)
+    kick = meta.get("kick")
+    out = {
+        "law": meta["controller"], "plan": meta["scenario"], "seed": int(meta["seed"]),
+        "period": meta["controller_period"], "gains": meta["gains"],
+        "horizon": float(result.time[-1]), "joint_names": list(result.joint_names),
+        "fell": bool(result.fell), "fall_time": float(result.fall_time),
+        "rms": metrics["rms"], "distance_forward": metrics["distance_forward"],
+        "distance_right": metrics["distance_right"], "steps": metrics["steps"],
+        "planned_steps": metrics["planned_steps"],
+        "coupler_max_error": metrics["coupler_max_error"],
+        "kick_impulse": kick["impulse"] if kick else None,
+        "base_forward": float(base[-1, 0] - base[0, 0]),
+        "base_left": float(base[-1, 1] - base[0, 1]),
+        "saturated": float(np.mean(np.abs(result.control[late]) >= 0.99 * limits)),
+        "kick_recovery": kick_recovery(result),
+        "torque_steps_median": median.tolist(), "torque_steps_p95": p95.tolist(),
+        "speed_p95": np.percentile(np.abs(result.v[late]), 95, axis=0).tolist(),
+        "carpet": meta.get("carpet"), "quality": quality,
+    }
+    if meta["controller"] == "pd":
+        out["model"] = _model_facts(meta["scenario"])
+    return _plain(out)
+
+
+def _plain(data):
+    """``data`` with NumPy scalars and arrays as Python numbers and lists (for JSON)."""
+    if isinstance(data, dict):
+        return {k: _plain(v) for k, v in data.items()}
+    if isinstance(data, (list, tuple, np.ndarray)):
+        return [_plain(v) for v in data]
+    if isinstance(data, np.generic):
+        return data.item()
+    return data
+
+
+def study_figures(rows, folder):
+    """The study's cross-run figures, from the saved runs of carpet seed 0: per plan, the
+    variants' tracking and tracking error side by side (``tde/PLAN_tracking.png``,
+    ``tde/PLAN_error.png``) and the 1 ms variants' error (``tde/PLAN_1ms_error.png``)."""
+    from smclab.diagrams.result import RunResult
+    from smclab.experiments.nao_tde import FIGURE_JOINTS, LABELS
+
+    saved = {r["id"]: r for r in rows if r and r["folder"] and r["seed"] is None}
+    out = folder / "tde"
+    out.mkdir(parents=True, exist_ok=True)
+    for plan in SCENARIOS:
+        for suffix, kinds, what in (("", ("tracking", "error"), ""),
+                                    ("-1ms", ("error",), ", 1 ms period")):
+            runs = {LABELS[v]: RunResult.load(folder.parent / saved[f"{v}-{plan}{suffix}"]
+                                              ["folder"] / "run.npz")
+                    for v in LABELS if f"{v}-{plan}{suffix}" in saved}
+            if f"pd-{plan}{suffix}" not in saved:
+                continue
+            for kind in kinds:
+                name = f"{plan}{suffix.replace('-', '_')}_{kind}.png"
+                save_figure(side_by_side(runs, FIGURE_JOINTS, kind,
+                                         f"nao/{plan}: joint {kind}{what}"), out / name)
+
+
+SETUP = Setup(name="nao", metrics=_metrics, plots=_plots)

@@ -17,6 +17,7 @@ import numpy as np
 
 from smclab.diagrams.io import write_text
 from smclab.diagrams.versions import versions
+from smclab.experiments.report_nao import render_nao
 from smclab.experiments.study import read_rows
 
 __all__ = ["ORDER", "SECTIONS", "Links", "render", "render_arm", "render_matrix",
@@ -276,7 +277,7 @@ def _duration(row):
 
 
 #: Study name -> its section's renderer.
-SECTIONS = {"arm": render_arm, "matrix": render_matrix}
+SECTIONS = {"arm": render_arm, "matrix": render_matrix, "nao": render_nao}
 
 
 def _diagrams(root):

@@ -36,10 +36,12 @@ LAYOUT = 1
 MEASURES = {
     "arm": "smclab.experiments.arm:study_measures",
     "matrix": "smclab.experiments.matrix:study_measures",
+    "nao": "smclab.experiments.nao:study_measures",
 }
 #: Measure name -> ``"module:function"`` drawing a study's cross-run figures into its folder,
 #: ``function(rows, folder)``, after every run has its row.
-FIGURES = {"arm": "smclab.experiments.arm:study_figures"}
+FIGURES = {"arm": "smclab.experiments.arm:study_figures",
+           "nao": "smclab.experiments.nao:study_figures"}
 _STUDY_KEYS = ("name", "title", "measures", "quick_duration", "runs")
 _RUN_KEYS = ("id", "scenario", "seeds", "files", "quick")
 

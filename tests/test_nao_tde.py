@@ -92,13 +92,3 @@ def test_walk_table_names_a_bad_gain_or_scenario_with_exit_2(argv, culprit, caps
         main([*argv, "--seeds", "0", "--duration", "0.1"])
     assert stop.value.code == 2
     assert culprit in capsys.readouterr().err.strip().splitlines()[-1]
-
-
-def test_the_stiffness_claim_is_computed_from_the_inertias(monkeypatch):
-    # Light joints: the law at the paper's beta is softer than the servo; heavy ones, not.
-    monkeypatch.setattr(tde_limits, "body_stiffness", lambda: 10.0)
-    pd, limits = synthetic(lambda t: 0.01 + 0 * t), np.full(len(NAMES), 3.0)
-    light = " ".join(tde_limits.why_lines(pd, limits, np.full(11, 0.005), np.full(11, 0.005)))
-    assert "softer than the stock servo on every joint" in light
-    heavy = " ".join(tde_limits.why_lines(pd, limits, np.full(11, 5.0), np.full(11, 5.0)))
-    assert "softer" not in heavy and "as stiff as" in heavy
