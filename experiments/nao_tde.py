@@ -21,8 +21,8 @@ from smclab.experiments.nao_tde_limits import abar_ratios
 __all__ = ["FIGURE_JOINTS", "LABELS", "STIFF", "STIFF_PERIOD", "VARIANTS", "VARIANT_PERIODS",
            "kick_recovery", "variant_gains"]
 
-#: Variant id -> (law, gains overrides): what is compared. The ids are stable keys (rows,
-#: ``given`` runs); :data:`LABELS` holds what the report prints.
+#: Variant id -> (law, gains overrides): what is compared. The ids are stable keys (the
+#: study's run ids start with them); :data:`LABELS` holds what the report prints.
 VARIANTS = {
     "pd": ("pd", None),
     "tde_paper": ("tde", {}),
@@ -35,7 +35,7 @@ VARIANTS = {
     # at which the law telescopes into a PD of the stock servo's stiffness
     # (:func:`~smclab.experiments.nao_tde_limits.servo_matched_beta`) and the reaching gain
     # that meets eq. 12 at the 95th percentile of the stock walk's torque change per tick
-    # (``eq12_k2``), both re-derived for its period :data:`STIFF_PERIOD`.
+    # (``eq12_k2``), both derived for the run's period (:func:`variant_gains`).
     "tde_stiff": ("tde", {"abar_model": 1.0, "current_acceleration": 1.0}),
 }
 #: Variant id -> its label in the report.
