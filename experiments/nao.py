@@ -110,8 +110,9 @@ def study_measures(result):
     meta = result.metadata
     metrics = run_metrics(result, TRANSIENT)
     base = result.base_position
-    median, p95 = torque_steps(result)
     late = result.time > TRANSIENT
+    walked = np.count_nonzero(late) > 1  # a run that falls within the transient has none
+    median, p95 = torque_steps(result) if walked else (None, None)
     limits = np.asarray(_model_facts("straight")["effort_limits"])
     quality = walk_quality(result, T_START)
     ratio, joint, saturated = torque_use(result)
@@ -129,10 +130,11 @@ def study_measures(result):
         "kick_impulse": kick["impulse"] if kick else None,
         "base_forward": float(base[-1, 0] - base[0, 0]),
         "base_left": float(base[-1, 1] - base[0, 1]),
-        "saturated": float(np.mean(np.abs(result.control[late]) >= 0.99 * limits)),
+        "saturated": (float(np.mean(np.abs(result.control[late]) >= 0.99 * limits))
+                      if walked else None),
         "kick_recovery": kick_recovery(result),
-        "torque_steps_median": median.tolist(), "torque_steps_p95": p95.tolist(),
-        "speed_p95": np.percentile(np.abs(result.v[late]), 95, axis=0).tolist(),
+        "torque_steps_median": median, "torque_steps_p95": p95,
+        "speed_p95": np.percentile(np.abs(result.v[late]), 95, axis=0) if walked else None,
         "carpet": meta.get("carpet"), "quality": quality,
     }
     if meta["controller"] == "pd":

@@ -92,12 +92,10 @@ class _Rows:
         """Walk-quality rows of ``variant``'s runs ``VARIANT-PLAN{suffix}`` (carpets too)."""
         out = []
         for plan in PLANS:
-            found = sorted((key, row) for key, row in self.rows.items()
-                           if key[0] in (f"{variant}-{plan}{suffix}",
-                                         f"{variant}-{plan}{suffix}-carpets"))
-            for (_, seed), row in sorted(found, key=lambda item: item[0][1]):
-                q = row["measures"]["quality"]
-                out.append(dict(q, scenario=plan, seed=seed))
+            ids = (f"{variant}-{plan}{suffix}", f"{variant}-{plan}{suffix}-carpets")
+            for seed, row in sorted((key[1], row) for key, row in self.rows.items()
+                                    if key[0] in ids):
+                out.append(dict(row["measures"]["quality"], scenario=plan, seed=seed))
         return out
 
 
@@ -374,7 +372,7 @@ def _tde_section(runs, links):
             rms, worst = _rms(m)
             lines.append(f"| {plan} | {LABELS[v]} | {_fell(m)} | {1e3 * rms.mean():.1f} | "
                          f"{1e3 * rms.max():.1f} ({worst}) | {m['base_forward']:.3f} | "
-                         f"{m['base_left']:.3f} | {100 * m['saturated']:.1f} | "
+                         f"{m['base_left']:.3f} | {_cell(m['saturated'], 100.0, '{:.1f}')} | "
                          f"{_recovery(m, plan)} |")
         per_joint += [f"**{plan}**, RMS per joint (mrad):", "",
                       "| joint | " + " | ".join(LABELS[v] for v in found) + " |",
