@@ -159,3 +159,33 @@ def test_the_stiff_gains_in_the_study_file_are_its_rules(period, monkeypatch):
     runs = {r.id: r for r in load_study("nao").runs}
     gains = runs[f"tde_stiff-straight{suffix}"].scenario.gains
     np.testing.assert_allclose(gains["beta"], servo_matched_beta(period, 1.0), rtol=1e-12)
+
+
+TINY_NAO = """
+name: nao
+measures: nao
+runs:
+  - id: pd-straight
+    scenario: {robot: nao, law: pd, plan: straight, duration: 1.2}
+    files: true
+  - id: tde_model-straight
+    scenario: {robot: nao, law: tde, plan: straight, duration: 1.2, gains: {abar_model: [0.5]}}
+    files: true
+  - id: pd-straight-1ms
+    scenario: {robot: nao, law: pd, plan: straight, duration: 1.2, period: 0.001}
+    files: true
+"""
+
+
+def test_a_short_nao_study_measures_draws_and_renders(tmp_path):
+    from smclab.experiments.study import read_rows, run_study, study_from_text
+
+    path = run_study(study_from_text(TINY_NAO), tmp_path)
+    rows = read_rows(path)["rows"]
+    assert [r["measures"]["period"] for r in rows] == [0.01, 0.01, 0.001]
+    for name in ("straight_tracking.png", "straight_error.png", "straight_1ms_error.png"):
+        assert (tmp_path / "nao" / "tde" / name).is_file()
+    text = render_nao(rows, Links(tmp_path))
+    assert "| straight | TDE, model Abar |" in text and "Period study" in text
+    assert "![straight error, 1 ms](nao/tde/straight_1ms_error.png)" in text
+    assert "![walk](nao/pd-straight/walk.png)" in text
