@@ -12,8 +12,11 @@ def test_quick_reproduce_writes_one_report_with_every_setup(tmp_path, tool):
     dot = tool("dot", why="the report's diagrams need Graphviz", optional=True)
     assert main(["reproduce", "--quick", "--out", str(tmp_path), "--quiet"]) == 0
     report = (tmp_path / "report.md").read_text()
-    for name in available_setups():
+    papers = ("arm", "exo", "nao")  # a study each; every robot is a row of the matrix
+    for name in papers:
         assert re.search(rf"^## {name}:", report, re.M), f"no section for {name}"
+    for name in available_setups():
+        assert re.search(rf"^\| {name} \| pd \| ", report, re.M), f"no matrix row for {name}"
     # The arm section puts the paper's MRSE beside ours.
     assert "0.001139" in report and "0.001629" in report
     # Each study left its rows, each row its resolved scenario.
@@ -26,6 +29,7 @@ def test_quick_reproduce_writes_one_report_with_every_setup(tmp_path, tool):
     for name in available_setups():
         if index["dot"]:
             assert re.search(rf"\(diagrams/{name}-\w+\.svg\)", report), f"no diagram of {name}"
+    for name in (*papers, "matrix"):
         assert re.search(rf"^\| {name} \| \d+\.\d \|", report, re.M), f"no time for {name}"
     if dot is None:
         assert "Graphviz's `dot` is not installed here, so no diagram was drawn." in report
