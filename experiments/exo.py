@@ -1,16 +1,17 @@
-"""The exo paper (seed 000): the 7-link walker's metrics, figures and report section."""
+"""The exo paper: the 7-link walker's metrics, figures and study measures.
+
+The study is ``experiments/studies/exo.yaml``; its report section is rendered from the rows
+by :func:`smclab.experiments.report_exo.render_exo`."""
 
 import numpy as np
 
 from smclab.analysis.plots import plot_run, save_figure, subplots
-from smclab.diagrams import get_robot, run
-from smclab.diagrams.io import atomic_folder
+from smclab.diagrams import get_robot
 from smclab.experiments import exo_compare
-from smclab.experiments.exo_tuned import HUANG_ROBUST, HUANG_TUNED, load_tuned
 from smclab.experiments.setups import Setup, run_metrics
-from smclab.experiments.tuned_tables import exo_tuned_table_markdown
 
-__all__ = ["SETUP", "plot_walk", "reproduce_exo", "walk_metrics"]
+__all__ = ["FIGURES", "SETUP", "WALK_KEYS", "comparison_rows", "plot_walk", "row_level",
+           "study_figures", "study_measures", "walk_metrics"]
 
 EXO = get_robot("exo")
 DEFAULT_DURATION, DEFAULT_PERIOD, DEFAULT_PLANT_TIME_STEP = (
@@ -43,97 +44,110 @@ def plot_walk(result, out_dir):
     return paths
 
 
-def reproduce_exo(out_dir, *, quick=False, progress=None):
-    """Walk with the PD baseline (and, in full mode, under 10-30 % disturbances); return the
-    report's Markdown section."""
-    out_dir.mkdir(parents=True, exist_ok=True)
-    duration = 4.0 if quick else DEFAULT_DURATION
-    levels = (0.0,) if quick else (0.0, 10.0, 20.0, 30.0)
-    rows, result = [], None
-    for level in levels:
-        walk = run("exo", "pd", duration=duration, disturbance=level, seed=0,
-                   progress=progress)
-        name = "pd" if level == 0 else f"pd_disturbance{level:g}"
-        with atomic_folder(out_dir / name) as folder:  # the run's files as one set
-            walk.save(folder / "run.npz")
-            if level == 0:
-                result = walk
-                plot_walk(walk, folder)
-        m = walk_metrics(walk)
-        fell = f"fell at t = {walk.fall_time:.2f} s" if walk.fell else "no"
-        rows.append(
-            f"| {level:g} % | {duration:g} | {m['distance']:.3f} | {m['steps']} | {fell} | "
-            f"{1e3 * m['zmp_cop_gap_mean']:.3f} | {1e3 * m['zmp_cop_gap_p95']:.3f} | "
-            f"{m['flat_samples']} | {m['mrse']:.4f} | {m['chattering']:.0f} |")
-    gait = result.metadata["gait"]
-    return "\n".join([
-        "## exo: the 7-link exoskeleton walker, nominal model + PD (seed 000)",
-        "",
-        f"`exo7.urdf` (Winter's segments for M = 70 kg, H = 1.75 m plus exoskeleton frame "
-        f"masses), Huang-style gait: step length {gait['step_length']} m, step period "
-        f"{gait['step_period']} s (DS {gait['double_support']} s), D1 = {gait['hip_start']} m, "
-        f"D2 = {gait['hip_end']} m, clearance {gait['clearance']} m, {gait['steps']} steps "
-        f"planned. Discrete plant (SAP, {DEFAULT_PLANT_TIME_STEP * 1e3:g} ms), controller "
-        f"{DEFAULT_PERIOD * 1e3:g} ms: stance-constrained inverse dynamics feed-forward plus "
-        "joint PD. Disturbances: seeded multi-sines, a percentage of each joint's peak nominal "
-        "torque along the plan.",
-        "",
-        "| disturbance | horizon (s) | distance (m) | steps | fell | ZMP-CoP gap mean (mm) | "
-        "gap 95th pct (mm) | flat-foot samples | MRSE (rad) | chattering (N m/s) |",
-        "|---|---|---|---|---|---|---|---|---|---|",
-        *rows,
-        "",
-        "The ZMP is the multibody formula of DESIGN section 5 on the plant's state and "
-        "generalized accelerations; the CoP comes from the plant's contact forces. The gap is "
-        "the sagittal (x) distance over samples where a foot has heel and toe loaded (the "
-        "planar model's lateral moments are taken by its planar joint, not the ground, so y is "
-        "not comparable). Steps count touchdowns at least half a step ahead of the same foot's "
-        "previous foothold.",
-        "",
-        f"![zmp]({out_dir.name}/pd/zmp.png) ![tracking]({out_dir.name}/pd/tracking.png) "
-        f"![control]({out_dir.name}/pd/control.png)",
-        "",
-        *sliding_mode_section(out_dir, quick=quick, progress=progress),
-    ])
+def study_measures(result):
+    """The exo study's measures of one run (``experiments/studies/exo.yaml``).
+
+    The walk's metrics (:func:`walk_metrics`: distance, steps, ZMP-CoP gap, flat-foot
+    samples, MRSE, chattering) under ``walk``, and the comparison's: the RMS tracking error
+    over the six joints (and per joint), the chattering index, the minimum margin of the
+    measured ZMP to the measured support polygon (every 10 ms), the peak torque, eq. 6 over the
+    requested horizon, the fall and the time walked; with the run's law, gait, periods and
+    model error.
+    """
+    from pydrake.common.yaml import yaml_load_data
+
+    from smclab.analysis.metrics import chattering_index
+    from smclab.analysis.walk import zmp_margin
+    from smclab.planning.exo.torso import TorsoTrajectory
+    from smclab.tuning.costs import eq6_cost
+
+    meta = result.metadata
+    duration = float(yaml_load_data(meta["scenario_file"])["duration"])
+    metrics = walk_metrics(result)
+    margin = zmp_margin(result, every=10)
+    finite = margin[np.isfinite(margin)]
+    return {
+        "law": meta["controller"], "plan": meta["scenario"], "gait": meta["gait"],
+        "torso": meta["torso"], "period": meta["controller_period"],
+        "plant_time_step": meta["plant_time_step"], "model_mass_error": meta["model_mass_error"],
+        "duration": duration,
+        "walk": {k: metrics[k] for k in WALK_KEYS},
+        "rms": exo_compare.overall_rms(result),
+        "rms_joints": dict(zip(result.joint_names,
+                               np.sqrt(np.mean(result.error ** 2, axis=0)).tolist())),
+        "chattering": chattering_index(result),
+        "zmp_margin_min": float(finite.min()) if finite.size else float("nan"),
+        "peak_torque": float(np.abs(result.control).max()),
+        "eq6": eq6_cost(result, TorsoTrajectory(**meta["torso"]), duration),
+        "fell": bool(result.fell),
+        "fall_time": float(result.fall_time) if result.fell else None,
+        "walked": float(result.time[-1]),
+    }
 
 
-def sliding_mode_section(out_dir, *, quick=False, progress=None):
-    """The paper's SMC vs ASTSMC comparison (with the PD baseline), its figures and the
-    tuning table, as Markdown lines."""
-    duration = 2.0 if quick else DEFAULT_DURATION
-    levels = (0.0, 30.0) if quick else (0.0, 10.0, 20.0, 30.0)
-    folder = out_dir / "compare"
-    laws = ("smc", "astsmc") if quick else exo_compare.LAWS
-    rows, runs = exo_compare.compare(folder, duration=duration, levels=levels, laws=laws,
-                                     progress=progress)
-    top = max(levels)
-    names = {"fig2": f"controls_d{top:g}.png", "fig3": f"zmp_d{top:g}.png", "fig4": "rms.png"}
-    exo_compare.plot_controls(runs, top, folder / names["fig2"])
-    exo_compare.plot_zmp(runs, top, folder / names["fig3"])
-    exo_compare.plot_rms(rows, folder / names["fig4"])
-    # The paper's gait, each law with the gains and trunk pitch Harmony Search gave it there
-    # (the shipped tuned set): with the defaults SMC falls at every level on it.
-    huang_rows, _ = exo_compare.compare(out_dir / "compare_huang", duration=duration,
-                                        levels=levels, laws=laws, gait="huang",
-                                        tuned=load_tuned(HUANG_TUNED), progress=progress)
-    tuned = [*sorted(out_dir.parent.glob("tune-exo-*/result.json")), HUANG_TUNED, HUANG_ROBUST]
-    link = f"{out_dir.name}/compare"
-    return [*exo_compare.comparison_markdown(rows, folder, duration=duration),
-            f"![Fig. 2 control signals]({link}/{names['fig2']}) "
-            f"![Fig. 3 ZMP]({link}/{names['fig3']}) ![Fig. 4 RMS]({link}/{names['fig4']})",
-            "", *exo_compare.comparison_markdown(huang_rows, out_dir / "compare_huang",
-                                                 duration=duration, gait="huang"),
-            "**Tuning (eq. 6, Harmony Search over the law's gains and the torso's offset, "
-            "amplitude and phase; model 20 % heavier).** From every `smclab tune exo` result "
-            f"in `{out_dir.parent.name}/tune-exo-*/` beside this report (the default budget, "
-            "for each law: `smclab tune exo --controller smc|astsmc --optimizer hs --workers "
-            "2`; its first batch holds the defaults, so the tuned cost is "
-            "never above theirs), then the searches shipped with smclab on the Huang gait "
-            f"(`experiments/{HUANG_TUNED.name}` at 0 % disturbance, the set the comparison "
-            f"above walks, and `experiments/{HUANG_ROBUST.name}` scored at 30 %; each file "
-            "names its command):", "", exo_tuned_table_markdown(tuned)]
+#: The walk metrics :func:`study_measures` keeps (the PD table's columns).
+WALK_KEYS = ("distance", "steps", "zmp_cop_gap_mean", "zmp_cop_gap_p95", "flat_samples",
+             "mrse", "chattering")
 
 
-SETUP = Setup(name="exo", metrics=walk_metrics,
-              plots=plot_walk,
-              reproduce=reproduce_exo)
+def row_level(row):
+    """The disturbance level (%) a study row requested (0 without a disturbance)."""
+    from pydrake.common.yaml import yaml_load_data
+
+    disturbance = yaml_load_data(row["request"]).get("disturbance")
+    if not isinstance(disturbance, dict) or disturbance.get("_tag") != "!Percent":
+        return 0.0
+    return float(disturbance["percent"])
+
+
+def comparison_rows(rows, gait):
+    """The rows of one gait's comparison (ids ``GAIT-LAW-dLEVEL``) in the shape of
+    :func:`~smclab.experiments.exo_compare.compare`'s, in study order; a diverged run counts
+    as a fall at the time it diverged, a run without measures is left out. ``tuned``: the run
+    sets gains of its own (the tuned set's)."""
+    from pydrake.common.yaml import yaml_load_data
+
+    out = []
+    for row in rows:
+        if row is None or not row["id"].startswith(f"{gait}-") or row["measures"] is None:
+            continue
+        m, diverged = row["measures"], row.get("diverged")
+        out.append({
+            "id": row["id"], "law": m["law"],
+            "tuned": bool(yaml_load_data(row["request"]).get("gains")),
+            "level": row_level(row), "rms": m["rms"], "rms_joints": m["rms_joints"],
+            "chattering": m["chattering"], "zmp_margin_min": m["zmp_margin_min"],
+            "peak_torque": m["peak_torque"], "eq6": m["eq6"],
+            "fell": bool(m["fell"]) or diverged is not None,
+            "fall_time": m["fall_time"] if diverged is None else float(diverged["time"]),
+            "diverged": diverged is not None, "walked": m["walked"],
+            "duration": m["duration"], "model_mass_error": m["model_mass_error"],
+            "folder": row["folder"]})
+    return out
+
+
+#: The study's cross-run figures: the paper's figure -> file name in the study's folder,
+#: drawn from the flat gait's comparison at its highest level (``{level}``).
+FIGURES = {"fig2": "controls_d{level:g}.png", "fig3": "zmp_d{level:g}.png", "fig4": "rms.png"}
+
+
+def study_figures(rows, folder):
+    """The paper's Figs. 2-4 from the flat gait's comparison: control signals and ZMP of
+    SMC and ASTSMC at the highest level (from their saved runs), RMS error against the level
+    (:data:`FIGURES` names the files)."""
+    from smclab.diagrams.result import RunResult
+
+    flat = comparison_rows(rows, "flat")
+    if not flat:
+        return
+    top = max(r["level"] for r in flat)
+    runs = {(r["law"], top): RunResult.load(folder.parent / r["folder"] / "run.npz")
+            for r in flat if r["level"] == top and r["folder"]
+            and r["law"] in ("smc", "astsmc")}
+    if runs:
+        exo_compare.plot_controls(runs, top, folder / FIGURES["fig2"].format(level=top))
+        exo_compare.plot_zmp(runs, top, folder / FIGURES["fig3"].format(level=top))
+    exo_compare.plot_rms(flat, folder / FIGURES["fig4"])
+
+
+SETUP = Setup(name="exo", metrics=walk_metrics, plots=plot_walk)

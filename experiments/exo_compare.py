@@ -1,4 +1,4 @@
-"""The exo paper's comparison (seed 000, section 4): boundary-layer SMC vs adaptive
+"""The exo paper's comparison (its section 4): boundary-layer SMC vs adaptive
 super-twisting, under disturbances of 0-30 % with the controllers' model 20 % heavier.
 
 It runs on the flat-footed, crouched gait by default; ``gait="huang"`` is the gait of the
@@ -31,11 +31,8 @@ LAWS = ("smc", "astsmc", "pd")
 #: The controllers' model error in the comparison: every segment 20 % heavier than the plant.
 MODEL_MASS_ERROR = 0.2
 LABELS = {"smc": "SMC (boundary layer)", "astsmc": "ASTSMC", "pd": "PD + model"}
-#: The gaits: name -> the exo's scenario. The first is the default: the flat-footed gait, because
-#: on the Huang gait (toe-off 0.1 rad) not every law walks the 10 s at 0 % and 30 % with the model
-#: 20 % heavier (issue 9's condition for making it the default), tuned or not: with the gains
-#: and trunk pitch of ``exo_tuned_huang.json`` SMC walks 0-30 % at seed 0, ASTSMC falls at 30 %
-#: (6.1 s), and at 30 % with seeds 1-4 SMC falls at three, ASTSMC at two.
+#: The gaits: name -> the exo's scenario. The first, the default, is the flat-footed gait;
+#: ``huang`` is the gait of the paper's Fig. 1 (toe-off 0.1 rad).
 GAITS = {"flat": None, "huang": "huang"}
 
 
@@ -158,9 +155,9 @@ def plot_rms(rows, path):
     return save_figure(fig, path)
 
 
-def comparison_markdown(rows, out_dir, *, duration, model_mass_error=MODEL_MASS_ERROR,
-                        gait="flat"):
-    """The comparison's table and figures (written into ``out_dir``) as Markdown."""
+def comparison_markdown(rows, *, duration, model_mass_error=MODEL_MASS_ERROR, gait="flat"):
+    """The comparison's heading, table (one line per row of :func:`compare`'s shape) and
+    notes, as Markdown lines."""
     shape = ("Huang gait (heel strike, toe-off)" if gait == "huang"
              else "flat-footed gait")
     lines = [
@@ -246,7 +243,7 @@ def main(argv=None):
     plot_controls(runs, top, args.out / f"controls_d{top:g}.png")
     plot_zmp(runs, top, args.out / f"zmp_d{top:g}.png")
     plot_rms(rows, args.out / "rms.png")
-    text = "\n".join(comparison_markdown(rows, args.out, duration=args.duration, gait=args.gait))
+    text = "\n".join(comparison_markdown(rows, duration=args.duration, gait=args.gait))
     (args.out / "table.md").write_text(text + "\n")
     (args.out / "rows.json").write_text(json.dumps(rows, indent=1) + "\n")
     print(text)

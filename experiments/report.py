@@ -17,6 +17,7 @@ import numpy as np
 
 from smclab.diagrams.io import write_text
 from smclab.diagrams.versions import versions
+from smclab.experiments.report_exo import render_exo
 from smclab.experiments.study import read_rows
 
 __all__ = ["ORDER", "SECTIONS", "Links", "render", "render_arm", "render_matrix",
@@ -276,7 +277,7 @@ def _duration(row):
 
 
 #: Study name -> its section's renderer.
-SECTIONS = {"arm": render_arm, "matrix": render_matrix}
+SECTIONS = {"arm": render_arm, "exo": render_exo, "matrix": render_matrix}
 
 
 def _diagrams(root):

@@ -3,8 +3,9 @@
 A :class:`Study` (``experiments/studies/NAME.yaml``) names its measure function and lists
 its runs; each run has a stable ``id``, a :class:`~smclab.diagrams.scenario.Scenario` mapping
 (read with :func:`~smclab.diagrams.scenario.scenario_from_text`, so it is checked like any
-scenario file), optional ``seeds`` expanding it, and flags: ``files`` (save ``run.npz`` and
-the robot's figures) and ``quick`` (whether the run is part of a quick study).
+scenario file), optional ``seeds`` expanding it, flags ``files`` (save ``run.npz`` and the
+robot's figures) and ``quick`` (whether the run is part of a quick study), and its own
+``quick_duration`` in place of the study's.
 :func:`run_study` evaluates the runs on :func:`~smclab.tuning.executors.open_executor`
 (in-process, local workers or Dask) and writes ``OUT/NAME/rows.json`` atomically, one row per
 run holding the resolved scenario and its measures; the file is rewritten after every run, so
@@ -36,24 +37,28 @@ LAYOUT = 1
 MEASURES = {
     "arm": "smclab.experiments.arm:study_measures",
     "matrix": "smclab.experiments.matrix:study_measures",
+    "exo": "smclab.experiments.exo:study_measures",
 }
 #: Measure name -> ``"module:function"`` drawing a study's cross-run figures into its folder,
 #: ``function(rows, folder)``, after every run has its row.
-FIGURES = {"arm": "smclab.experiments.arm:study_figures"}
+FIGURES = {"arm": "smclab.experiments.arm:study_figures",
+           "exo": "smclab.experiments.exo:study_figures"}
 _STUDY_KEYS = ("name", "title", "measures", "quick_duration", "runs")
-_RUN_KEYS = ("id", "scenario", "seeds", "files", "quick")
+_RUN_KEYS = ("id", "scenario", "seeds", "files", "quick", "quick_duration")
 
 
 @dataclasses.dataclass
 class Run:
     """One run of a study: ``id`` (stable, the row's key), its scenario, its seed (``None``:
-    the scenario's own), and whether it saves its files and belongs to the quick study."""
+    the scenario's own), whether it saves its files and belongs to the quick study, and its
+    horizon in a quick study (``None``: the study's ``quick_duration``)."""
 
     id: str
     scenario: Scenario
     seed: int | None = None
     files: bool = False
     quick: bool = True
+    quick_duration: float | None = None
 
     @property
     def folder(self):
@@ -72,18 +77,18 @@ class Study:
     quick_duration: float | None = None
 
     def selected(self, quick):
-        """The runs of a full or a quick study; quick ones shortened to ``quick_duration``
-        (never lengthened)."""
+        """The runs of a full or a quick study; quick ones shortened to their own
+        ``quick_duration``, else the study's (never lengthened)."""
         if not quick:
             return list(self.runs)
         out = []
         for run in self.runs:
             if not run.quick:
                 continue
-            scenario = run.scenario
-            if self.quick_duration is not None:
-                scenario = scenario.replace(duration=min(
-                    self.quick_duration, scenario.duration or self.quick_duration))
+            scenario, quick = run.scenario, run.quick_duration
+            quick = self.quick_duration if quick is None else quick
+            if quick is not None:
+                scenario = scenario.replace(duration=min(quick, scenario.duration or quick))
             out.append(dataclasses.replace(run, scenario=scenario))
         return out
 
@@ -124,16 +129,32 @@ def study_from_text(text, where="study"):
         seen.add(run_id)
         scenario = scenario_from_text(yaml_dump(item.get("scenario") or {}),
                                       where=f"{here}.scenario")
-        flags = {"files": bool(item.get("files", False)), "quick": bool(item.get("quick", True))}
+        flags = {"files": bool(item.get("files", False)), "quick": bool(item.get("quick", True)),
+                 "quick_duration": _duration(item.get("quick_duration"), f"{here}.quick_duration")}
         seeds = item.get("seeds")
         if seeds is None:
             runs.append(Run(run_id, scenario, None, **flags))
         else:
             runs += [Run(run_id, scenario.replace(seed=int(s)), int(s), **flags) for s in seeds]
-    quick = data.get("quick_duration")
     return Study(name=str(data["name"]), measures=data["measures"], runs=runs,
                  title=str(data.get("title", "")),
-                 quick_duration=None if quick is None else float(quick))
+                 quick_duration=_duration(data.get("quick_duration"), f"{where}.quick_duration"))
+
+
+def _duration(value, where):
+    """``value`` as a horizon in seconds (``None`` stays ``None``); ``ValueError`` naming
+    ``where`` unless it is a finite number > 0."""
+    import math
+
+    if value is None:
+        return None
+    try:
+        seconds = float(value)
+    except (TypeError, ValueError):
+        seconds = float("nan")
+    if isinstance(value, bool) or not math.isfinite(seconds) or seconds <= 0:
+        raise ValueError(f"{where} must be a number of seconds > 0, got {value!r}")
+    return seconds
 
 
 def available_studies():
