@@ -135,3 +135,65 @@ def test_rows_of_another_layout_are_refused(tmp_path, content):
         read_rows(tmp_path)
     assert "\n" not in str(error.value)
     json.dumps(str(error.value))
+
+
+def test_a_run_sets_its_own_quick_duration_and_a_bad_one_is_refused():
+    text = TINY.replace("    files: true\n", "    files: true\n    quick_duration: 0.1\n", 1)
+    quick = study_from_text(text).selected(True)
+    assert [r.scenario.duration for r in quick] == [0.1, 0.05, 0.05]
+    with pytest.raises(ValueError) as error:
+        study_from_text(TINY.replace("quick_duration: 0.05", "quick_duration: -1"))
+    assert "study.quick_duration" in str(error.value) and "\n" not in str(error.value)
+    with pytest.raises(ValueError) as error:
+        study_from_text(text.replace("quick_duration: 0.1", "quick_duration: soon"))
+    assert "study.runs[0].quick_duration" in str(error.value)
+
+
+def test_the_exo_study_walks_what_the_exo_comparison_walks():
+    """Each run is the scenario ``exo_compare.compare`` builds (same gains, torso, gait, seed,
+    model error; the Huang gait's SMC and ASTSMC with the shipped tuned set), the PD walks
+    those of ``run("exo", "pd", ...)``; quick: PD 4 s at 0 %, SMC and ASTSMC 2 s at 0, 30 %."""
+    from smclab.diagrams.robots.exo import ExoOptions
+    from smclab.diagrams.scenario import dump_scenario, make_scenario
+    from smclab.experiments.exo_tuned import HUANG_TUNED, load_tuned
+    from smclab.tuning.costs import default_torso
+
+    study, tuned = load_study("exo"), load_tuned(HUANG_TUNED)
+    for quick, pd_levels, levels, laws in ((True, (0,), (0, 30), ("smc", "astsmc")),
+                                          (False, (0, 10, 20, 30), (0, 10, 20, 30),
+                                           ("smc", "astsmc", "pd"))):
+        duration = 2.0 if quick else 10.0
+        want = {f"pd-d{level}": make_scenario("exo", "pd", duration=4.0 if quick else 10.0,
+                                              disturbance=float(level), seed=0)
+                for level in pd_levels}
+        for gait, plan, laws_tuned in (("flat", None, {}), ("huang", "huang", tuned)):
+            for law in laws:
+                entry = laws_tuned.get(law)
+                torso, gains = (entry.torso, entry.gains) if entry else (default_torso(), None)
+                for level in levels:
+                    want[f"{gait}-{law}-d{level}"] = make_scenario(
+                        "exo", law, gains, options=ExoOptions(torso=torso), duration=duration,
+                        disturbance=float(level), seed=0, scenario=plan, model_mass_error=0.2)
+        got = {r.id: dump_scenario(r.scenario) for r in study.selected(quick)}
+        assert got == {k: dump_scenario(v) for k, v in want.items()}
+
+
+def test_an_exo_study_measures_its_runs_and_draws_the_figures(tmp_path):
+    from smclab.experiments.report import Links
+    from smclab.experiments.report_exo import render_exo
+
+    flat = ("{robot: exo, law: LAW, disturbance: !Percent {percent: 30}, duration: 0.3, "
+            "model_mass_error: 0.2}")
+    text = ("name: exo\nmeasures: exo\nruns:\n"
+            "  - {id: pd-d0, scenario: {robot: exo, law: pd, duration: 0.3}}\n"
+            + "".join(f"  - {{id: flat-{law}-d30, files: true, scenario: "
+                      f"{flat.replace('LAW', law)}}}\n" for law in ("smc", "astsmc")))
+    data = read_rows(run_study(study_from_text(text), tmp_path))
+    smc = data["rows"][1]["measures"]
+    assert smc["law"] == "smc" and smc["duration"] == 0.3 and smc["model_mass_error"] == 0.2
+    assert smc["rms"] > 0 and smc["eq6"] > 0 and not smc["fell"] and smc["walk"]["steps"] == 0
+    for name in ("controls_d30.png", "zmp_d30.png", "rms.png"):
+        assert (tmp_path / "exo" / name).is_file()
+    section = render_exo(data["rows"], Links(tmp_path))
+    assert f"| smc | 30 % | {smc['rms']:.4f} |" in section and "![Fig. 4 RMS](exo/rms.png)" \
+        in section
