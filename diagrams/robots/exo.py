@@ -34,7 +34,7 @@ FALL_PITCH = 0.8      # rad: trunk pitched beyond this = fallen
 #: = 0.5``, ``GaitParameters``). Its law's model follows the contacts (:meth:`Exo.stance_source`).
 #: Measured, 10 s walks, nominal-model PD with the model 20 % heavier: toe-off 0 walks, 0.05 rad
 #: falls at 5.2 s, 0.1 rad at 7.7 s (with the exact model 0.1 rad walks); the comparison's table
-#: on this gait is in ``experiments.exo_compare``'s report, where most runs fall.
+#: on this gait is the exo study's (``experiments/studies/exo.yaml``).
 HUANG_GAIT = {"strike_angle": 0.1, "hip_rise": 0.02, "lift_off_angle": 0.1}
 
 
