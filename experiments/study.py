@@ -85,10 +85,10 @@ class Study:
         for run in self.runs:
             if not run.quick:
                 continue
-            scenario, quick = run.scenario, run.quick_duration
-            quick = self.quick_duration if quick is None else quick
-            if quick is not None:
-                scenario = scenario.replace(duration=min(quick, scenario.duration or quick))
+            scenario = run.scenario
+            horizon = self.quick_duration if run.quick_duration is None else run.quick_duration
+            if horizon is not None:
+                scenario = scenario.replace(duration=min(horizon, scenario.duration or horizon))
             out.append(dataclasses.replace(run, scenario=scenario))
         return out
 
