@@ -17,6 +17,7 @@ import numpy as np
 
 from smclab.diagrams.io import write_text
 from smclab.diagrams.versions import versions
+from smclab.experiments.report_exo import render_exo
 from smclab.experiments.report_nao import render_nao
 from smclab.experiments.study import read_rows
 
@@ -277,7 +278,7 @@ def _duration(row):
 
 
 #: Study name -> its section's renderer.
-SECTIONS = {"arm": render_arm, "matrix": render_matrix, "nao": render_nao}
+SECTIONS = {"arm": render_arm, "exo": render_exo, "matrix": render_matrix, "nao": render_nao}
 
 
 def _diagrams(root):
