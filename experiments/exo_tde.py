@@ -1,4 +1,4 @@
-"""TDE sliding mode on the exo: its gains by a stated rule, not a search (issue 9).
+"""TDE sliding mode on the exo: its gains by a stated rule, not a search.
 
 The NAO paper's law needs no model, but its class defaults (``beta = 7``, ``Abar = 0.001``,
 eq. 7's pairing) make the exo fall at 2.0 s of the flat walk. With the alternative pairing the

@@ -1,4 +1,4 @@
-"""The NAO paper (seed 001): the humanoid's metrics, figures and study measures.
+"""The NAO paper: the humanoid's metrics, figures and study measures.
 
 The study is ``experiments/studies/nao.yaml``; its report section is rendered from the rows
 by :func:`smclab.experiments.report_nao.render_nao`."""

@@ -1,4 +1,4 @@
-"""The NAO paper's TDE variants (seed 001, section 5): what is compared with the stock servo.
+"""The NAO paper's TDE variants (its section 5): what is compared with the stock servo.
 
 :data:`VARIANTS` (keyed by stable ids; :data:`LABELS` are what the report prints): the stock
 servo (``pd``: ``q_cmd = q_d``) and the TDE law through the torque-to-position transformer at

@@ -3,10 +3,9 @@
 Each study (:mod:`smclab.experiments.study`) leaves ``RESULTS_DIR/NAME/rows.json``; each
 section's renderer is a function ``(rows, links) -> markdown`` of those rows alone. A sentence
 that states a conclusion is a condition evaluated on the rows: it says what the numbers say,
-and changes when they do (``tests/test_report.py`` feeds fabricated rows). Setups whose
-comparison is not yet a study leave their section's text as ``NAME/section.md``; the tuned
-gains tables read the ``smclab tune`` results beside the report, the diagrams section the
-pictures :func:`smclab.experiments.pictures.draw_diagrams` left in ``diagrams/``.
+and changes when they do (``tests/test_report*.py`` feed fabricated rows). The tuned gains
+tables read the ``smclab tune`` results beside the report, the diagrams section the pictures
+:func:`smclab.experiments.pictures.draw_diagrams` left in ``diagrams/``.
 """
 
 import dataclasses
@@ -24,7 +23,7 @@ from smclab.experiments.study import read_rows
 __all__ = ["ORDER", "SECTIONS", "Links", "render", "render_arm", "render_matrix",
            "write_report"]
 
-#: The report's sections in order: a study's name, or a legacy section's folder.
+#: The report's sections in order, by study name.
 ORDER = ("arm", "exo", "nao", "matrix")
 
 
@@ -291,7 +290,7 @@ def _diagrams(root):
 
 
 def render(results_dir):
-    """``report.md``'s text from the rows files (and legacy sections) in ``results_dir``.
+    """``report.md``'s text from the rows files in ``results_dir``.
 
     Raises
     ------
@@ -306,21 +305,13 @@ def render(results_dir):
     studies = {path.parent.name: read_rows(path) for path in files}
     quick = any(data["quick"] for data in studies.values())
     links = Links(root, quick)
-    names = [*(n for n in ORDER if n in studies or (root / n / "section.md").exists()),
-             *(n for n in studies if n not in ORDER)]
+    names = [*(n for n in ORDER if n in studies), *(n for n in studies if n not in ORDER)]
     texts, timings = [], []
-    for name in names:
-        if name in studies:
-            data = studies[name]
-            if name not in SECTIONS:
-                continue
-            texts.append(SECTIONS[name](data["rows"], links))
-            timings.append((name, sum(r.get("wall_s") or 0.0 for r in data["rows"]),
-                            "" if data.get("complete", True) else " (incomplete)"))
-        else:
-            texts.append((root / name / "section.md").read_text().rstrip())
-            wall = root / name / "wall_s.txt"
-            timings.append((name, float(wall.read_text()) if wall.exists() else 0.0, ""))
+    for name in (n for n in names if n in SECTIONS):
+        data = studies[name]
+        texts.append(SECTIONS[name](data["rows"], links))
+        timings.append((name, sum(r.get("wall_s") or 0.0 for r in data["rows"]),
+                        "" if data.get("complete", True) else " (incomplete)"))
     diagrams = _diagrams(root)
     if diagrams:
         texts.append(diagrams)

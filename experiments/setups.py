@@ -1,4 +1,4 @@
-"""The papers' setups that ``smclab run/reproduce`` drive: metrics, figures, report sections.
+"""The papers' setups that ``smclab run`` drives: each robot's metrics and figures.
 
 A setup is a robot (``smclab.diagrams.robots``) plus the paper's way of measuring it. Each
 setup module (``smclab.experiments.arm``, ``.exo``, ``.nao``) defines ``SETUP = Setup(...)``;
@@ -31,16 +31,11 @@ class Setup:
         ``metrics(result) -> dict`` for ``metrics.json``.
     plots : callable
         ``plots(result, out_dir) -> list of paths``.
-    reproduce : callable or None
-        ``reproduce(out_dir, *, quick, progress) -> str``: a report section that simulates
-        as it writes, for a setup whose comparison is not yet a study
-        (:mod:`smclab.experiments.study`); ``None`` where it is.
     """
 
     name: str
     metrics: Callable
     plots: Callable
-    reproduce: Callable | None = None
 
 
 def available_setups():
@@ -71,7 +66,7 @@ def generic_setup(name):
     from smclab.analysis.plots import plot_run
 
     return Setup(name=name, metrics=functools.partial(run_metrics, t_start=1.0),
-                 plots=plot_run, reproduce=None)
+                 plots=plot_run)
 
 
 def run_metrics(result, t_start=0.0):

@@ -8,7 +8,7 @@ import pytest
 from smclab.diagrams.robots import robot_names
 from smclab.experiments import study as study_module
 from smclab.experiments.study import LAYOUT, load_study, read_rows, run_study, study_from_text
-from smclab.systems.controllers.registry import laws
+from smclab.systems.controllers.registry import laws as registered_laws
 
 TINY = """
 name: tiny
@@ -67,7 +67,7 @@ def test_a_grid_is_every_pair_of_its_robots_and_laws():
         ("arm", "pd"), ("arm", "rise"), ("ur5e", "pd"), ("ur5e", "rise")]
     every = load_study("matrix")
     assert {r.id for r in every.runs} == {f"{robot}-{law}" for robot in robot_names()
-                                          for law in laws()}
+                                          for law in registered_laws()}
 
 
 def test_the_shipped_studies_read():
