@@ -68,6 +68,10 @@ class RobotData:
         Data robots: ``q(0)`` (rad; ``v(0) = 0``); empty: the reference's ``q_d(0)``.
     tuning : TuningData
         The tuning cost.
+    chattering_bandwidth : float
+        Hz: the frequency above which the control's power counts as chattering
+        (:func:`~smclab.analysis.metrics.chattering_power_share`), about ten times the
+        highest frequency of the robot's reference and disturbance.
     """
 
     description: str = ""
@@ -81,6 +85,7 @@ class RobotData:
     reference: JointSines = dataclasses.field(default_factory=JointSines)
     initial_positions: list[float] = dataclasses.field(default_factory=list)
     tuning: TuningData = dataclasses.field(default_factory=TuningData)
+    chattering_bandwidth: float = 10.0
 
 
 def read_robot_data(folder):

@@ -27,3 +27,6 @@ tuning:
   iterations: 50
   start_at_defaults: false
   paper_costs: {twisting: 0.001629, rise: 0.001139}
+# Chattering is the control's power above 3 Hz: about ten times the reference's 1 rad/s
+# (0.16 Hz) and tau_d's 2 rad/s (0.32 Hz), the highest frequencies a smooth law follows.
+chattering_bandwidth: 3.0

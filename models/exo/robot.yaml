@@ -44,3 +44,6 @@ tuning:
   population: 10
   iterations: 11
   start_at_defaults: true
+# Chattering is the control's power above 10 Hz: about ten times the gait's step rate
+# (one step per 0.9 s, 1.1 Hz), whose harmonics shape the joints' references.
+chattering_bandwidth: 10.0

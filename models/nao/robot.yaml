@@ -17,3 +17,6 @@ tuning:
   population: 10
   iterations: 5
   start_at_defaults: true
+# Chattering is the control's power above 20 Hz: about ten times the walk's step rate
+# (one step per 0.5 s, 2 Hz), whose harmonics shape the joints' references.
+chattering_bandwidth: 20.0

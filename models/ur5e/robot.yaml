@@ -60,3 +60,6 @@ gains:
     alpha1: 10.0
     alpha2: 10.0
     beta1: [1.32, 24.5, 6.23, 1.74, 0.285, 0.00105]
+# Chattering is the control's power above 2 Hz: about ten times the reference's highest
+# frequency, 1.2 rad/s (0.19 Hz).
+chattering_bandwidth: 2.0
