@@ -109,7 +109,8 @@ def build_closed_loop(scenario, *, meshcat=None):
     n = len(joints)
     state = plant.get_state_output_port()
     joint_state = add_sensors(builder, _joint_state(builder, plant, joints), resolved.sensors,
-                              seed=seed, period=period, duration=duration)
+                              seed=seed, period=period, duration=duration,
+                              revolute=[j.type_name() != "prismatic" for j in joints])
     reference = builder.AddNamedSystem("reference", plan.make_reference())
     if reference.HasInputPort("plant_state"):  # a walking engine's online feedback
         builder.Connect(state, reference.GetInputPort("plant_state"))
@@ -164,7 +165,8 @@ def build_closed_loop(scenario, *, meshcat=None):
         if robot.servo is not None:
             control = add_transformer(builder, plant, names, robot.servo, joint_state, period,
                                        control)
-    builder.Connect(add_actuators(builder, control, resolved.actuators, period=period),
+    builder.Connect(add_actuators(builder, control, resolved.actuators, period=period,
+                                  seed=seed, duration=duration),
                     plant.get_actuation_input_port())
     logs = LogLayout(builder, resolved.log_period)
     logs.add("plant_state", state)

@@ -19,11 +19,20 @@ from pathlib import Path
 
 from pydrake.common.yaml import yaml_dump, yaml_load_data, yaml_load_typed
 
-from smclab.diagrams.hardware import TAGGED, ActuationDelay, JointNoise
+from smclab.diagrams.hardware import (
+    TAGGED,
+    ActuationDelay,
+    EncoderQuantisation,
+    JointNoise,
+    SensingDelay,
+    TorqueNoise,
+    TorqueStep,
+)
 from smclab.diagrams.typed_yaml import as_lists, dump_typed
 
-__all__ = ["BACKENDS", "ActuationDelay", "BallKicks", "JointNoise", "MultiSineTorque", "Percent",
-           "RobotDefault", "Scenario", "SineTorque", "dump_scenario", "load_scenario",
+__all__ = ["BACKENDS", "ActuationDelay", "BallKicks", "EncoderQuantisation", "JointNoise",
+           "MultiSineTorque", "Percent", "RobotDefault", "Scenario", "SensingDelay",
+           "SineTorque", "TorqueNoise", "TorqueStep", "dump_scenario", "load_scenario",
            "make_scenario", "scenario_from_text"]
 
 BACKENDS = ("cpp", "python")
@@ -78,6 +87,9 @@ class BallKicks:
 
 
 Disturbance = RobotDefault | Percent | SineTorque | MultiSineTorque | BallKicks | None
+#: A sensor and an actuator model; in YAML, every type but the first is tagged (``!Name``).
+Sensor = JointNoise | EncoderQuantisation | SensingDelay
+Actuator = ActuationDelay | TorqueNoise | TorqueStep
 #: The physical disturbances a resolved scenario holds (or ``None``).
 PHYSICAL = (SineTorque, MultiSineTorque, BallKicks)
 
@@ -117,10 +129,11 @@ class Scenario:
         Walkers: ``plan``, ``contact`` or ``""`` (the robot's choice for the plan).
     log_balance : bool
         Walkers: log the ZMP and the contact CoP.
-    sensors : list of JointNoise
-        Sensor models on the joint state the law reads (:mod:`smclab.diagrams.hardware`).
-    actuators : list of ActuationDelay
-        Actuator models on the command between the law and the plant.
+    sensors : list of JointNoise, EncoderQuantisation or SensingDelay
+        Sensor models on the joint state the law reads (:mod:`smclab.diagrams.sensors`).
+    actuators : list of ActuationDelay, TorqueNoise or TorqueStep
+        Actuator models on the command between the law and the plant
+        (:mod:`smclab.diagrams.actuators`).
     """
 
     robot: str = "arm"
@@ -139,8 +152,8 @@ class Scenario:
     model_mass_error: float = 0.0
     stance_source: str = ""
     log_balance: bool = True
-    sensors: list[JointNoise] = dataclasses.field(default_factory=list)
-    actuators: list[ActuationDelay] = dataclasses.field(default_factory=list)
+    sensors: list[Sensor] = dataclasses.field(default_factory=list)
+    actuators: list[Actuator] = dataclasses.field(default_factory=list)
 
     def replace(self, **changes):
         """A copy with ``changes``; ``ValueError`` for an unknown field."""
@@ -158,6 +171,7 @@ _FileSchema = dataclasses.make_dataclass(
                   if f.default_factory is not dataclasses.MISSING
                   else dataclasses.field(default=f.default))
                  for f in dataclasses.fields(Scenario) if f.name != "options"])
+_HINTS = typing.get_type_hints(Scenario)
 _DISTURBANCES = {cls.__name__: cls for cls in (RobotDefault, Percent, *PHYSICAL)}
 _TAGGED = _DISTURBANCES | TAGGED
 
@@ -190,9 +204,11 @@ def _check_keys(data, schema, where):
 
 
 def _tagged(value, kind, where):
-    """The dataclass a YAML value stands for: its ``!Tag``'s, else ``kind``."""
+    """The dataclass a YAML value stands for: its ``!Tag``'s, else ``kind`` (a union of
+    dataclasses: its first)."""
     if not (isinstance(value, dict) and "_tag" in value):
-        return kind
+        members = [k for k in typing.get_args(kind) if dataclasses.is_dataclass(k)]
+        return members[0] if members and len(members) == len(typing.get_args(kind)) else kind
     found = _TAGGED.get(value["_tag"].lstrip("!"))
     if found is None:
         raise ValueError(f"{where}: unknown type {value['_tag']}; valid: "
@@ -238,9 +254,10 @@ def scenario_from_text(text, defaults=None, where="scenario"):
     _check_finite(data, where)
     options = data.pop("options", None)
     for key in ("sensors", "actuators"):
+        first = typing.get_args(typing.get_args(_HINTS[key])[0])[0].__name__
         for item in data.get(key) or []:
-            if isinstance(item, dict):  # a list of one type takes its items untagged
-                item.pop("_tag", None)
+            if isinstance(item, dict) and item.get("_tag", "").lstrip("!") == first:
+                item.pop("_tag")  # a union's first type is read untagged
     if "gains" in data:
         data["gains"] = as_lists(data["gains"], f"{where}.gains")
     base = {f.name: getattr(defaults, f.name) for f in dataclasses.fields(_FileSchema)}
