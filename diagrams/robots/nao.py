@@ -65,6 +65,10 @@ class NaoOptions:
         Between the engine's instants (:data:`~smclab.systems.sampled.HOLDS`).
     live_attitude : bool
         With a ``feedback_period``: the torso-attitude terms at every read nonetheless.
+    average_rates : bool
+        The engine reads the plant's velocities (the gyro, the CoM's rate) as their mean over
+        the latest two DCM cycles (:func:`~smclab.planning.nao.balance.averaged_rates`, on the
+        ``feedback_period`` or the robot's 10 ms ``period``), its positions as they are.
     """
 
     walk: WalkParameters = WalkParameters()
@@ -73,6 +77,7 @@ class NaoOptions:
     feedback_period: float | None = 0.01
     feedback_hold: str = "extrapolate"
     live_attitude: bool = True
+    average_rates: bool = True
 
 
 class Nao(Robot):
@@ -84,14 +89,15 @@ class Nao(Robot):
     PD law is the stock servo itself (``q_cmd = q_d``); any other law drives it through the
     torque-to-position transformer. Disturbance sizing: the ``kicks`` scenario's ball speed,
     as a percentage of :data:`KICK`'s (kicks only). Scenarios ``straight``, ``right`` (side
-    steps), ``kicks`` (straight, hit by a ball at 4 s and 10 s).
+    steps), ``kicks`` (straight, hit by a ball at 4 s and 10 s), ``stand`` (both feet down,
+    still, for the run's duration).
 
     Default gains per law: ``models/nao/robot.yaml`` (the PD: the servo's
     ``PdServoGains``).
     """
 
     name = "nao"
-    scenarios = ("straight", "right", "kicks")
+    scenarios = ("straight", "right", "kicks", "stand")
     default_scenario = "straight"
     period = 0.01  # the NAO DCM cycle
     # Logged at the DCM cycle whatever the law's period: a 1 ms law's walk is measured on the
@@ -133,12 +139,15 @@ class Nao(Robot):
             return TrajectoryReference(walk.trajectory)
         return BalancedReference(walk, options.balance, self.kinematics_plant(),
                                  period=options.feedback_period, hold=options.feedback_hold,
-                                 live_attitude=options.live_attitude)
+                                 live_attitude=options.live_attitude,
+                                 rate_period=(options.feedback_period or self.period)
+                                 if options.average_rates else None)
 
     def plan(self, scenario, duration, terrain):
         params = self.options.walk
         # Plan on the carpet's mean height, so the feet land on average neither high nor low.
-        walk = plan_walk(scenario, params, ground_height=terrain.max_height / 2)
+        walk = plan_walk(scenario, params, ground_height=terrain.max_height / 2,
+                         duration=duration)
         stance = np.column_stack([walk.swing != 1, walk.swing != 2]).astype(float)
         return Plan(
             make_reference=lambda: self._reference(walk),
@@ -150,7 +159,7 @@ class Nao(Robot):
                 "carpet": {"max_height": terrain.max_height, "tile": terrain.tile,
                            "seed": terrain.seed},
                 "walk": {"step_length": params.step_length, "side_step": params.side_step,
-                         "num_steps": params.num_steps, "clearance": params.clearance,
+                         "num_steps": len(walk.footsteps.steps), "clearance": params.clearance,
                          "hip_height": params.hip_height, "step_period": params.timing.period,
                          "zmp_forward": params.zmp_forward, "zmp_inward": params.zmp_inward,
                          "swing_lift": params.swing_lift, "swing_land": params.swing_land,

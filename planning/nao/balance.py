@@ -27,9 +27,11 @@ import pydrake.symbolic as sym
 from pydrake.systems.framework import BasicVector, Diagram, DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import (
     Adder,
+    MatrixGain,
     Multiplexer,
     SymbolicVectorSystem,
     TrajectorySource,
+    ZeroOrderHold,
 )
 from pydrake.trajectories import PiecewisePolynomial
 
@@ -40,7 +42,7 @@ from smclab.systems.references import TrajectoryReference
 from smclab.systems.sampled import GridSampled
 
 __all__ = ["MAX_SHIFT", "AttitudeFeedback", "BalanceGains", "BalancedReference", "WalkFeedback",
-           "torso_jacobian"]
+           "averaged_rates", "torso_jacobian"]
 
 #: The gains of the torso-attitude terms (the inertial unit's angles and rates, a few products
 #: per call); the others need the plant's kinematics (CoM, feet: the costly part).
@@ -333,12 +335,41 @@ class AttitudeFeedback(Diagram):
         builder.BuildInto(self)
 
 
+def averaged_rates(builder, plant, period):
+    """Add to ``builder`` a filter of the plant's state that the engine reads: the positions as
+    they are, each velocity the mean of its value now and at the latest instant ``k period``
+    before now (a ``ZeroOrderHold`` of the state on that grid). Returns ``(inputs, output)``:
+    the input ports to feed the plant's state and the filtered state's output port.
+
+    On the grid this is the two-tap mean ``(v_k + v_{k-1}) / 2``: a zero at the cycle's Nyquist
+    frequency, a gain of ``cos(pi f period)`` and half a cycle's lag below it. A rate term read
+    once per cycle and acting a cycle later closes the loop ``u_k = -g (u_{k-1} - u_{k-2})``
+    (``g`` the rate gain times the share of a command the body follows within a cycle, over
+    the period), stable for ``g < 1/2`` and unstable at the Nyquist frequency above it; on the
+    mean rates the loop is ``u_k = -(g / 2) (u_{k-1} - u_{k-3})``, stable up to ``g`` = 1.4.
+    """
+    nq, nv = plant.num_positions(), plant.num_velocities()
+    nx = nq + nv
+    previous = builder.AddNamedSystem("previous_state", ZeroOrderHold(period, nx))
+    mux = builder.AddNamedSystem("state_and_previous", Multiplexer([nx, nx]))
+    gain = np.zeros((nx, 2 * nx))
+    gain[:nq, :nq] = np.eye(nq)
+    gain[nq:, nq:nx] = gain[nq:, nx + nq:] = 0.5 * np.eye(nv)
+    mean = builder.AddNamedSystem("averaged_rates", MatrixGain(gain))
+    builder.Connect(previous.get_output_port(), mux.get_input_port(1))
+    builder.Connect(mux.get_output_port(), mean.get_input_port())
+    return (mux.get_input_port(0), previous.get_input_port()), mean.get_output_port()
+
+
 class BalancedReference(Diagram):
     """The plan's joint reference plus :class:`WalkFeedback`.
 
     Input port ``plant_state``; output ports ``desired_state`` (2n) and
     ``desired_acceleration`` (n, the plan's). Parameters as :class:`WalkFeedback`, and
-    ``period`` (s, optional): the engine's cycle. Given, the feedback runs at the instants
+    ``rate_period`` (s, optional): given, the feedback reads the plant's velocities (the gyro,
+    the CoM's rate) as their mean over the latest two instants of that grid
+    (:func:`averaged_rates`), its positions as they are; and ``period`` (s, optional): the
+    engine's cycle. Given, the feedback runs at the instants
     ``k period`` and is held between them (:class:`~smclab.systems.sampled.GridSampled`,
     ``hold`` its way between the instants: ``"zero"``, ``"ramp"`` or ``"extrapolate"``) while
     the plan moves at the law's rate; with ``hold="zero"`` at those instants the reference is
@@ -349,7 +380,8 @@ class BalancedReference(Diagram):
     ``"extrapolate"``).
     """
 
-    def __init__(self, walk, gains, plant, period=None, hold="zero", live_attitude=False):
+    def __init__(self, walk, gains, plant, period=None, hold="zero", live_attitude=False,
+                 rate_period=None):
         super().__init__()
         n = walk.trajectory.rows()
         builder = DiagramBuilder()
@@ -365,11 +397,19 @@ class BalancedReference(Diagram):
         systems.append(builder.AddNamedSystem("walk_feedback", feedback))
         adder = builder.AddNamedSystem("add_correction", Adder(1 + len(systems), 2 * n))
         builder.Connect(plan.GetOutputPort("desired_state"), adder.get_input_port(0))
-        state = builder.ExportInput(systems[0].get_input_port(), "plant_state")
+        if rate_period is None:
+            inputs, read = (), None
+        else:
+            inputs, read = averaged_rates(builder, plant, rate_period)
         for k, feedback in enumerate(systems):
             builder.Connect(feedback.get_output_port(), adder.get_input_port(1 + k))
+            if read is not None:
+                builder.Connect(read, feedback.get_input_port())
+        for k, port in enumerate(inputs or [system.get_input_port() for system in systems]):
             if k:
-                builder.ConnectInput(state, feedback.get_input_port())
+                builder.ConnectInput("plant_state", port)
+            else:
+                builder.ExportInput(port, "plant_state")
         builder.ExportOutput(adder.get_output_port(), "desired_state")
         builder.ExportOutput(plan.GetOutputPort("desired_acceleration"), "desired_acceleration")
         builder.BuildInto(self)

@@ -1,4 +1,4 @@
-"""Footstep plans for the NAO walk: ``straight`` and ``right`` (side-stepping), with timing.
+"""Footstep plans for the NAO: ``straight``, ``right`` (side-stepping) and ``stand``, with timing.
 
 A plan is a list of :class:`Step` (which foot swings, from where to where, lift-off and
 touch-down times) between two double-support phases. The feet keep their orientation (no turning),
@@ -10,7 +10,7 @@ import dataclasses
 import numpy as np
 
 __all__ = ["SIDE_STEP", "STEP_LENGTH", "FootstepPlan", "GaitTiming", "Step", "check_reach",
-           "plan_footsteps", "plan_right", "plan_straight"]
+           "plan_footsteps", "plan_right", "plan_stand", "plan_straight"]
 
 #: Lateral distance between the ankles when standing: twice Aldebaran's HipOffsetY (0.050 m).
 STANCE_WIDTH = 0.100
@@ -166,10 +166,28 @@ def plan_right(num_steps=24, side_step=SIDE_STEP, timing=None):
     return _schedule(moves, timing, "right")
 
 
+def plan_stand(duration=4.0):
+    """Standing still on both feet for ``duration`` seconds: no steps, the ZMP between the feet.
+
+    Raises
+    ------
+    ValueError
+        If ``duration`` is shorter than two double supports of the default timing.
+    """
+    default = GaitTiming()
+    duration = check_reach("duration", duration, 2 * default.double_support, 600.0)
+    timing = dataclasses.replace(default, initial=duration / 2, final=duration / 2)
+    feet = {"left": (0.0, STANCE_WIDTH / 2), "right": (0.0, -STANCE_WIDTH / 2)}
+    return FootstepPlan(feet["left"], feet["right"], (), timing, "stand")
+
+
 def plan_footsteps(scenario, **kwargs):
-    """The plan of a NAO scenario: ``straight`` and ``kicks`` walk forward, ``right`` sideways."""
+    """The plan of a NAO scenario: ``straight`` and ``kicks`` walk forward, ``right`` sideways,
+    ``stand`` stands still."""
     if scenario in ("straight", "kicks"):
         return plan_straight(**kwargs)
     if scenario == "right":
         return plan_right(**kwargs)
-    raise ValueError(f"unknown scenario {scenario!r}; valid: straight, right, kicks")
+    if scenario == "stand":
+        return plan_stand(**kwargs)
+    raise ValueError(f"unknown scenario {scenario!r}; valid: straight, right, kicks, stand")

@@ -230,8 +230,8 @@ class _ComModel:
             com[:, 1] - height * accel[:, 1] * self.mass / weight + rate[:, 0] / weight])
 
 
-def plan_walk(scenario="straight", params=None, ground_height=0.0):
-    """Plan a NAO walk for ``scenario`` (``straight``, ``right`` or ``kicks``).
+def plan_walk(scenario="straight", params=None, ground_height=0.0, duration=None):
+    """Plan a NAO walk for ``scenario`` (``straight``, ``right``, ``kicks`` or ``stand``).
 
     Parameters
     ----------
@@ -239,6 +239,8 @@ def plan_walk(scenario="straight", params=None, ground_height=0.0):
     params : WalkParameters, optional
     ground_height : float
         Height of the nominal ground (sole plane at rest), m.
+    duration : float, optional
+        The ``stand`` plan's length (s; default 4); the walks' follows from their steps.
 
     Returns
     -------
@@ -251,7 +253,9 @@ def plan_walk(scenario="straight", params=None, ground_height=0.0):
         (the message names the parameter), before anything is simulated.
     """
     params = WalkParameters() if params is None else params
-    if scenario == "right":
+    if scenario == "stand":
+        footsteps = plan_footsteps("stand", duration=4.0 if duration is None else duration)
+    elif scenario == "right":
         footsteps = plan_footsteps("right", num_steps=params.num_steps,
                                    side_step=params.side_step, timing=params.timing)
     else:
