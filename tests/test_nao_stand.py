@@ -9,7 +9,7 @@ from pydrake.systems.framework import DiagramBuilder
 from smclab.analysis.standing import STILLNESS_TARGETS, alternating_share, stillness
 from smclab.diagrams import get_robot, run
 from smclab.models.plants import make_nao_plant
-from smclab.planning.nao.balance import averaged_rates
+from smclab.planning.nao.balance import BalanceGains, WalkFeedback, averaged_rates
 from smclab.planning.nao.footsteps import plan_footsteps
 from smclab.planning.nao.walk import plan_walk
 
@@ -97,3 +97,22 @@ def test_the_pd_nao_stands_still():
     assert max(measures.cop_std) <= STILLNESS_TARGETS["cop_std"]
     assert measures.rate_rms <= STILLNESS_TARGETS["rate_rms"]
     assert measures.alternating_share <= STILLNESS_TARGETS["alternating_share"]
+
+
+def test_the_stance_legs_share_the_gyro_terms_and_not_the_tilt_terms():
+    plant = make_nao_plant(None, 1e-3)
+    walk = plan_walk("straight")
+    feedback = WalkFeedback(walk, BalanceGains(k_ankle=1.0, d_ankle=0.05), plant)
+    names = list(walk.joint_names)
+    left, right = names.index("LAnkleRoll"), names.index("RAnkleRoll")
+    x = np.zeros(plant.num_positions() + plant.num_velocities())
+    x[0] = 1.0
+    x[plant.num_positions()] = 0.2  # the torso rolls at 0.2 rad/s, level
+    both = feedback.correction(0.3, x)  # standing start: both legs' weights 1
+    np.testing.assert_allclose(both[[left, right]], 0.05 * 0.2 / 2, rtol=1e-12)
+    single = feedback.correction(1.18, x)  # the right foot swings: left stance only
+    np.testing.assert_allclose(single[[left, right]], [0.05 * 0.2, 0.0], atol=1e-12)
+    tilt = np.radians(1.0)  # a roll of 1 degree, still: each stance leg gets the whole term
+    x[:4] = [np.cos(tilt / 2), np.sin(tilt / 2), 0.0, 0.0]
+    x[plant.num_positions()] = 0.0
+    np.testing.assert_allclose(feedback.correction(0.3, x)[[left, right]], tilt, rtol=1e-9)

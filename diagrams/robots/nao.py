@@ -77,7 +77,7 @@ class NaoOptions:
     feedback_period: float | None = 0.01
     feedback_hold: str = "extrapolate"
     live_attitude: bool = True
-    average_rates: bool = True
+    average_rates: bool = False
 
 
 class Nao(Robot):

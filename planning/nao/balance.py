@@ -8,15 +8,16 @@ torso's inertial unit; so does this one. Every law runs behind it alike: it chan
 
 With the torso's roll and pitch (the inertial unit's angles) and its angular velocity (the
 gyro), :class:`WalkFeedback` gives each leg planned on the ground, weighted by its ramped stance
-share, the ankle and hip strategies against the tilt; shifts the torso against the CoM's error
+share, the ankle and hip strategies against the tilt (the legs sharing the gyro terms when both
+are down); shifts the torso against the CoM's error
 from the plan; puts the feet down on their planned footholds and heading; and keeps the swing
 foot level. :class:`BalanceGains` states each term and its sign.
 
 The feedback reads the plant's state (an inertial unit read by the DCM each 10 ms cycle): in
 :class:`BalancedReference` with a ``period``, at the instants of that cycle, held (or
 extrapolated) between them, optionally with the attitude terms at every sample in C++
-(:class:`AttitudeFeedback`); without one, at every sample of the law. It has no state of its
-own.
+(:class:`AttitudeFeedback`); without one, at every sample of the law. Its only state is the
+optional held sample of the plant's state for the averaged rates (:func:`averaged_rates`).
 """
 
 import dataclasses
@@ -65,12 +66,17 @@ class BalanceGains:
     within a few degrees of level), each leg ``i`` planned on the ground with weight ``s_i`` (0..1,
     ramped over :data:`~smclab.planning.nao.schedule.RAMP` at lift-off and touch-down) gets
 
-    - ankle pitch ``+= s_i (k_ankle theta + d_ankle w_y)``, ankle roll ``+= s_i (k_ankle phi +
-      d_ankle w_x)``: with the foot on the ground, a positive ankle pitch (roll) turns the body
-      backwards (to its left), against the measured tilt, and moves the CoP towards the side the
-      body leans to (the ankle strategy);
-    - hip pitch ``+= s_i (k_hip theta + d_hip w_y)``, hip roll ``+= s_i (k_hip phi + d_hip w_x)``:
-      the same turn of the torso on the stance leg (the hip strategy);
+    - ankle pitch ``+= s_i k_ankle theta + r_i d_ankle w_y``, ankle roll ``+= s_i k_ankle phi +
+      r_i d_ankle w_x``: with the foot on the ground, a positive ankle pitch (roll) turns the
+      body backwards (to its left), against the measured tilt, and moves the CoP towards the
+      side the body leans to (the ankle strategy);
+    - hip pitch ``+= s_i k_hip theta + r_i d_hip w_y``, hip roll ``+= s_i k_hip phi + r_i d_hip
+      w_x``: the same turn of the torso on the stance leg (the hip strategy);
+    - the rate terms' weights ``r_i = s_i / max(1, s_left + s_right)``: the stance legs share
+      them. Both feet down, the legs act on the body in parallel, so the gyro loop's gain
+      would double against single support's; the engine reads the gyro once per cycle and
+      the servo acts on it a cycle later, and that loop goes unstable at the cycle's Nyquist
+      frequency above a gain bound that the walk's single-support ``d_ankle`` sits close to;
     - the torso's planned position, shifted by ``-(k_com e + d_com e_dot)`` with ``e`` the CoM's
       horizontal error from the plan relative to the stance feet (at most :data:`MAX_SHIFT`),
       through the leg IK's Jacobian along the plan (:func:`torso_jacobian`);
@@ -265,7 +271,10 @@ class WalkFeedback(LeafSystem):
         signals = np.concatenate([_roll_pitch(x[:4]), x[self._nq:self._nq + 2]])
         row = self._row(t)
         weight = row[:2]
-        out = weight @ (self._gain @ signals) + (1.0 - weight) @ (self._level_gain @ signals)
+        rates = weight / max(1.0, weight[0] + weight[1])  # the legs share the rate terms
+        out = (weight @ (self._gain[:, :, :2] @ signals[:2])
+               + rates @ (self._gain[:, :, 2:] @ signals[2:])
+               + (1.0 - weight) @ (self._level_gain @ signals))
         if self._uses_com or self._uses_feet:
             self._plant.SetPositionsAndVelocities(self._context, x)
             feet = self._feet()
@@ -312,12 +321,18 @@ class AttitudeFeedback(Diagram):
         roll = sym.atan2(2 * (w * qx + qy * qz), 1 - 2 * (qx * qx + qy * qy))
         pitch = sym.asin(sym.min(1.0, sym.max(-1.0, 2 * (w * qy - qz * qx))))
         signals = np.array([roll, pitch, x[nq], x[nq + 1]])
+        total = sym.max(1.0, weight[0] + weight[1])
+        share = [weight[0] / total, weight[1] / total]
         out = [sym.Expression(0.0)] * (2 * n)
-        def dot(coefficients):  # the non-zero terms only: small expression trees
-            return sum((c * z for c, z in zip(coefficients, signals) if c), sym.Expression(0.0))
+        def dot(coefficients, part=slice(None)):  # the non-zero terms only: small trees
+            return sum((c * z for c, z in zip(coefficients[part], signals[part]) if c),
+                       sym.Expression(0.0))
 
+        angles, rates = slice(0, 2), slice(2, 4)
         for j in range(n):
-            terms = [weight[leg] * dot(stance[leg, j]) + (1 - weight[leg]) * dot(level[leg, j])
+            terms = [weight[leg] * dot(stance[leg, j], angles)
+                     + share[leg] * dot(stance[leg, j], rates)
+                     + (1 - weight[leg]) * dot(level[leg, j])
                      for leg in range(2) if stance[leg, j].any() or level[leg, j].any()]
             if terms:
                 out[j] = sum(terms[1:], terms[0])
