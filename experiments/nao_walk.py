@@ -53,6 +53,10 @@ def torque_use(result, t_start=T_START):
     return float(ratio[worst]), result.joint_names[worst], float(saturated.max())
 
 
+#: The walking plans the table covers (``stand`` has no single support to measure).
+WALKS = tuple(p for p in NAO.scenarios if p != "stand")
+
+
 def quality_rows(controller="pd", seeds=SEEDS, scenarios=None, duration=None, progress=None,
                  results=None, gains=None, period=None):
     """Measures of every (scenario, seed) run: a list of dicts (plus ``scenario``, ``seed``,
@@ -63,7 +67,7 @@ def quality_rows(controller="pd", seeds=SEEDS, scenarios=None, duration=None, pr
     """
     results = {} if results is None else results
     rows = []
-    for scenario in scenarios or NAO.scenarios:
+    for scenario in scenarios or WALKS:
         for seed in seeds:
             result = results.get((scenario, seed))
             if result is None:
