@@ -74,6 +74,36 @@ def test_zmp_desired_is_middle_of_the_stance_foot(plan):
     assert plan.zmp_desired([t])[0, 0] == pytest.approx(left_x + EXO7_LEG.sole_middle)
 
 
+def _zmp_desired_per_sample(plan, t):
+    """The planned ZMP one sample at a time, from ``plan.task``: the middle of the box around
+    the ground points of every edge on the ground."""
+    g, out = plan.geometry, []
+    for s in t:
+        task, points = plan.task([s]), []
+        for side, y in (("left", 0.09), ("right", -0.09)):
+            x, psi = task[f"{side}_ankle"][0, 0], task[f"{side}_psi"][0]
+            for lever, on in ((-g.heel, "heel_on"), (g.toe, "toe_on")):
+                if task[f"{side}_{on}"][0]:
+                    points.append((x + lever * np.cos(psi)
+                                   + (g.ankle_height - g.edge_radius) * np.sin(psi), y))
+        points = np.array(points)
+        out.append(0.5 * (points.min(axis=0) + points.max(axis=0)))
+    return np.array(out)
+
+
+def test_zmp_desired_matches_the_per_sample_support_polygon(plan):
+    """Over the whole plan (every phase and its switches), the vectorised ZMP is the middle of
+    each sample's support points, as ``support_points`` lists them."""
+    t = np.concatenate([np.linspace(-0.1, plan.duration + 0.1, 400), plan.switch_times])
+    zmp = plan.zmp_desired(t)
+    np.testing.assert_allclose(zmp, _zmp_desired_per_sample(plan, t), rtol=0, atol=1e-12)
+    for k in range(0, t.size, 37):
+        points = np.array(plan.support_points(t[k]))
+        middle = 0.5 * (points.min(axis=0) + points.max(axis=0))
+        np.testing.assert_allclose(zmp[k], middle, rtol=0, atol=1e-12)
+    assert plan.zmp_desired(t[5]).shape == (1, 2)
+
+
 def test_clearance_reached_at_mid_swing(plan):
     p = plan.parameters
     t = p.start_hold + p.initial_shift + 0.5 * p.single_support

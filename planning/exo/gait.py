@@ -141,26 +141,49 @@ class GaitPlan:
             codes.append(np.select([heel & toe, toe, heel], [FLAT, TOE, HEEL], OFF))
         return np.stack(codes, axis=-1)
 
+    def support_edges(self, t):
+        """Planned edge contact points at times ``t``: the heel and toe of the left foot, then
+        of the right.
+
+        Returns
+        -------
+        x : ndarray, shape (N, 4)
+            World x of each edge's ground point.
+        y : ndarray, shape (4,)
+            World y of each edge (its foot's).
+        on : ndarray of bool, shape (N, 4)
+            Whether the edge is on the ground per the plan.
+        """
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        g, xs, ys, ons = self.geometry, [], [], []
+        for side in ("left", "right"):
+            ankle, psi, heel_on, toe_on = self.feet[side].pose(t)
+            for lever, on in ((-g.heel, heel_on), (g.toe, toe_on)):
+                xs.append(_edge_contact_x(ankle[:, 0], psi, lever, g))
+                ys.append(FOOT_Y[side])
+                ons.append(on)
+        return np.stack(xs, axis=-1), np.array(ys), np.stack(ons, axis=-1)
+
     def support_points(self, t):
         """Planned ground contact points ``(x, y)`` at one time ``t`` (list of pairs)."""
-        task = self.task([t])
-        g, points = self.geometry, []
-        for side in ("left", "right"):
-            x = task[f"{side}_ankle"][0, 0]
-            psi = task[f"{side}_psi"][0]
-            for lever, on in ((-g.heel, "heel_on"), (g.toe, "toe_on")):
-                if task[f"{side}_{on}"][0]:
-                    points.append((_edge_contact_x(x, psi, lever, g), FOOT_Y[side]))
-        return points
+        x, y, on = self.support_edges([t])
+        return [(x[0, i], float(y[i])) for i in np.flatnonzero(on[0])]
 
     def zmp_desired(self, t):
-        """``zmp_des``: middle of the planned support polygon, ``(N, 2)`` world x-y."""
-        t = np.atleast_1d(np.asarray(t, dtype=float))
-        out = np.empty((t.size, 2))
-        for k, s in enumerate(t):
-            points = np.array(self.support_points(s))
-            out[k] = 0.5 * (points.min(axis=0) + points.max(axis=0))
-        return out
+        """``zmp_des``: middle of the planned support polygon, ``(N, 2)`` world x-y.
+
+        Raises
+        ------
+        ValueError
+            If the plan has no foot on the ground at some time of ``t``.
+        """
+        x, y, on = self.support_edges(t)
+        if not np.all(np.any(on, axis=1)):
+            raise ValueError("the plan has no support point at some of the times asked for")
+        y = np.broadcast_to(y, x.shape)
+        lower = [np.where(on, c, np.inf).min(axis=1) for c in (x, y)]
+        upper = [np.where(on, c, -np.inf).max(axis=1) for c in (x, y)]
+        return 0.5 * (np.column_stack(lower) + np.column_stack(upper))
 
     def stance_trajectory(self, sample_period=1e-3):
         """The stance codes as a zero-order-hold ``PiecewisePolynomial`` (2 x 1)."""
