@@ -5,8 +5,10 @@ from matplotlib.figure import Figure
 
 from smclab.diagrams.io import atomic_path
 
-__all__ = ["joint_figure", "overlay_errors", "plot_run", "save_figure", "side_by_side",
-           "subplots"]
+__all__ = ["envelope", "fixed_layout", "joint_figure", "overlay_errors", "plot_run",
+           "save_figure", "side_by_side", "subplots", "time_line"]
+
+DPI = 110  # of every saved figure
 
 
 def subplots(*args, figsize=None, **kwargs):
@@ -19,8 +21,63 @@ def subplots(*args, figsize=None, **kwargs):
 def save_figure(fig, path):
     """Save ``fig`` to ``path`` atomically and close it."""
     with atomic_path(path, suffix=".png") as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
+        fig.savefig(tmp, dpi=DPI, format="png")
     return path
+
+
+def envelope(x, y, columns):
+    """``(x, y)`` thinned to at most about two points per pixel column, spikes kept.
+
+    The samples are cut into ``columns`` runs of equal length; each run is replaced by its
+    lowest and highest finite samples, in time order, so the drawn line covers the same pixels
+    as the full one (chattering and spikes stay visible). A run with no finite sample keeps a
+    NaN, so the line still breaks there. Inputs of at most ``2 * columns`` samples come back
+    unchanged.
+
+    Parameters
+    ----------
+    x, y : array_like, shape (N,)
+        The line's samples, ``x`` increasing (time).
+    columns : int
+        Pixel columns the line spans.
+
+    Returns
+    -------
+    x, y : ndarray
+        The samples kept.
+    """
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    if x.size <= 2 * columns:
+        return x, y
+    k = -(-x.size // columns)  # samples per run
+    n = x.size // k * k
+    runs = y[:n].reshape(-1, k)
+    finite = np.isfinite(runs)
+    low = np.argmin(np.where(finite, runs, np.inf), axis=1)
+    high = np.argmax(np.where(finite, runs, -np.inf), axis=1)
+    starts = np.arange(runs.shape[0]) * k
+    kept = np.column_stack([starts + np.minimum(low, high), starts + np.maximum(low, high)])
+    kept = np.concatenate([kept.ravel(), np.arange(n, x.size)])
+    return x[kept], y[kept]
+
+
+def time_line(ax, t, y, *args, **kwargs):
+    """``ax.plot(t, y, *args, **kwargs)`` with the line thinned to the figure's pixel columns
+    (:func:`envelope`); returns the plotted lines."""
+    columns = int(ax.figure.get_figwidth() * DPI)
+    return ax.plot(*envelope(t, y, columns), *args, **kwargs)
+
+
+def fixed_layout(fig, left=1.05, right=0.2, top=0.4, bottom=0.55, hgap=0.15, wgap=0.6):
+    """Place ``fig``'s grid of axes by margins and gaps in inches: one ``subplots_adjust``,
+    without the text-measuring pass of ``tight_layout``."""
+    rows, cols = fig.axes[0].get_subplotspec().get_gridspec().get_geometry()
+    width, height = fig.get_size_inches()
+    axes_height = (height - top - bottom - (rows - 1) * hgap) / rows
+    axes_width = (width - left - right - (cols - 1) * wgap) / cols
+    fig.subplots_adjust(left=left / width, right=1 - right / width, bottom=bottom / height,
+                        top=1 - top / height, hspace=hgap / axes_height,
+                        wspace=wgap / axes_width)
 
 
 def joint_figure(result, series, ylabel, title):
@@ -29,14 +86,14 @@ def joint_figure(result, series, ylabel, title):
     fig, axes = subplots(n, 1, figsize=(8, 1.9 * n + 0.8), sharex=True, squeeze=False)
     for j, ax in enumerate(axes[:, 0]):
         for label, data, style in series:
-            ax.plot(result.time, data[:, j], style, label=label, lw=1.0)
+            time_line(ax, result.time, data[:, j], style, label=label, lw=1.0)
         ax.set_ylabel(f"{result.joint_names[j]}\n{ylabel}")
         ax.grid(True, alpha=0.3)
     axes[0, 0].set_title(title)
     if len(series) > 1:
         axes[0, 0].legend(loc="upper right", fontsize="small")
     axes[-1, 0].set_xlabel("time (s)")
-    fig.tight_layout()
+    fixed_layout(fig)
     return fig
 
 

@@ -19,6 +19,7 @@ cumulative time.
 """
 
 import argparse
+import dataclasses
 import importlib
 import json
 import statistics
@@ -26,11 +27,12 @@ import subprocess
 import sys
 import tempfile
 import time
+import types
 from pathlib import Path
 
 START = time.perf_counter()
 ROBOTS = ("arm", "exo", "nao", "ur5e")
-PHASES = ("import", "build", "advance", "collect", "main")
+PHASES = ("import", "build", "advance", "collect", "metrics", "plots", "save", "main")
 
 
 def _timed(module, name, times):
@@ -49,6 +51,7 @@ def _timed(module, name, times):
 
 def child(robot, duration, out, profile):
     """Run ``smclab run robot`` in this process; print its phases' wall seconds as JSON."""
+    from smclab.diagrams.result import RunResult
     from smclab.experiments import cli
 
     times = {"import": time.perf_counter() - START}
@@ -57,7 +60,17 @@ def child(robot, duration, out, profile):
     _timed(cli, "build_closed_loop", times)
     _timed(simulate, "advance", times)
     _timed(simulate, "collect", times)
-    times["build"] = 0.0
+    _timed(cli, "_run_metrics", times)
+    _timed(RunResult, "save", times)
+    get_setup = cli.get_setup
+
+    def timed_setup(name):
+        setup = get_setup(name)
+        holder = types.SimpleNamespace(plots=setup.plots)
+        _timed(holder, "plots", times)
+        return dataclasses.replace(setup, plots=holder.plots)
+
+    cli.get_setup = timed_setup
     argv = ["run", robot, "--duration", f"{duration:g}", "--out", str(out), "--quiet"]
     start = time.perf_counter()
     if profile:
@@ -71,6 +84,7 @@ def child(robot, duration, out, profile):
         status = cli.main(argv)
     times["main"] = time.perf_counter() - start
     times["build"] = times.pop("build_closed_loop", 0.0)
+    times["metrics"] = times.pop("_run_metrics", 0.0)
     if status != 0:
         raise SystemExit(f"smclab run {robot} exited with {status}")
     print(json.dumps(times))
@@ -93,16 +107,22 @@ def run_child(robot, duration, out, profile=0):
 
 
 def report(robot, runs):
-    """One line per robot: median phases and the ratios to the simulation."""
-    median = {k: statistics.median(r[1][k] for r in runs) for k in PHASES}
-    wall = statistics.median(r[0] for r in runs)
-    main_ratio = statistics.median(r[1]["main"] / r[1]["advance"] for r in runs)
-    wall_ratio = statistics.median(r[0] / r[1]["advance"] for r in runs)
-    rest = median["main"] - median["build"] - median["advance"] - median["collect"]
-    print(f"{robot:5s} process {wall:6.2f}  import {median['import']:5.2f}  "
-          f"build {median['build']:5.2f}  advance {median['advance']:6.2f}  "
-          f"collect {median['collect']:5.2f}  rest {rest:5.2f}  main {median['main']:6.2f}  "
-          f"main/advance {main_ratio:4.2f}  process/advance {wall_ratio:4.2f}")
+    """One line per robot: median phases, and the ratios of ``main()`` and of the whole
+    process to the simulation (``build + advance``) and to ``advance`` alone."""
+    median = {k: statistics.median(r[1].get(k, 0.0) for r in runs) for k in PHASES}
+    median["process"] = statistics.median(r[0] for r in runs)
+    median["other"] = median["main"] - sum(median[k] for k in PHASES[1:-1])
+
+    def ratio(total, *parts):
+        return statistics.median((r[0] if total == "process" else r[1][total])
+                                 / sum(r[1][p] for p in parts) for r in runs)
+
+    print(f"{robot:5s} " + "  ".join(f"{k} {median[k]:.2f}" for k in (
+        "process", *PHASES[:-1], "other", "main")))
+    print(f"      main/(build+advance) {ratio('main', 'build', 'advance'):.2f}  "
+          f"process/(build+advance) {ratio('process', 'build', 'advance'):.2f}  "
+          f"main/advance {ratio('main', 'advance'):.2f}  "
+          f"process/advance {ratio('process', 'advance'):.2f}")
 
 
 def main(argv=None):

@@ -5,7 +5,7 @@ by :func:`smclab.experiments.report_exo.render_exo`."""
 
 import numpy as np
 
-from smclab.analysis.plots import plot_run, save_figure, subplots
+from smclab.analysis.plots import fixed_layout, plot_run, save_figure, subplots, time_line
 from smclab.diagrams import get_robot
 from smclab.experiments import exo_compare
 from smclab.experiments.setups import Setup, run_metrics
@@ -27,19 +27,21 @@ def plot_walk(result, out_dir):
     """``zmp.png`` (ZMP, CoP and hip x against time) and the joint figures."""
     paths = plot_run(result, out_dir)
     fig, axes = subplots(2, 1, figsize=(8, 5.5), sharex=True)
-    axes[0].plot(result.time, result.base_position[:, 0], "k-", lw=1.0, label="hip x")
-    axes[0].plot(result.time, result.zmp[:, 0], "C0-", lw=1.0, label="ZMP (multibody)")
-    axes[0].plot(result.time, result.cop[:, 0], "C1--", lw=1.0, label="CoP (contact)")
+    for data, style, label in ((result.base_position[:, 0], "k-", "hip x"),
+                               (result.zmp[:, 0], "C0-", "ZMP (multibody)"),
+                               (result.cop[:, 0], "C1--", "CoP (contact)")):
+        time_line(axes[0], result.time, data, style, lw=1.0, label=label)
     axes[0].set_ylabel("x (m)")
     axes[0].legend(loc="upper left", fontsize="small")
     axes[0].set_title("exo: ZMP and CoP along the walk")
     gap = np.abs(result.zmp[:, 0] - result.cop[:, 0])
-    axes[1].semilogy(result.time, np.maximum(gap, 1e-7), "C3-", lw=0.8)
+    time_line(axes[1], result.time, np.maximum(gap, 1e-7), "C3-", lw=0.8)
+    axes[1].set_yscale("log")
     axes[1].set_ylabel("|ZMP - CoP| x (m)")
     axes[1].set_xlabel("time (s)")
     for ax in axes:
         ax.grid(True, alpha=0.3)
-    fig.tight_layout()
+    fixed_layout(fig, left=0.8)
     paths.append(save_figure(fig, out_dir / "zmp.png"))
     return paths
 

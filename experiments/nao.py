@@ -7,7 +7,14 @@ import functools
 
 import numpy as np
 
-from smclab.analysis.plots import plot_run, save_figure, side_by_side, subplots
+from smclab.analysis.plots import (
+    fixed_layout,
+    plot_run,
+    save_figure,
+    side_by_side,
+    subplots,
+    time_line,
+)
 from smclab.diagrams import build_closed_loop, get_robot, make_scenario
 from smclab.diagrams.robots.nao import KICK
 from smclab.experiments.setups import Setup, run_metrics
@@ -41,10 +48,11 @@ def _walk_figure(result, path):
     top.legend(fontsize="small")
     top.grid(True, alpha=0.3)
     for axis, ax in ((1, middle), (0, bottom)):
-        ax.plot(result.time, reference[:, axis], "k--", lw=0.8, label="ZMP reference")
-        ax.plot(result.time, result.zmp[:, axis], "C3-", lw=0.8, label="ZMP")
-        ax.plot(result.time, result.cop[:, axis], "C2:", lw=0.8, label="CoP")
-        ax.plot(result.time, base[:, axis], "C0-", lw=1.0, label="torso")
+        for data, style, lw, label in ((reference, "k--", 0.8, "ZMP reference"),
+                                       (result.zmp, "C3-", 0.8, "ZMP"),
+                                       (result.cop, "C2:", 0.8, "CoP"),
+                                       (base, "C0-", 1.0, "torso")):
+            time_line(ax, result.time, data[:, axis], style, lw=lw, label=label)
         ax.set_ylabel(f"{'xy'[axis]} (m)")
         ax.grid(True, alpha=0.3)
     bottom.set_xlabel("time (s)")
@@ -52,7 +60,7 @@ def _walk_figure(result, path):
     scenario = result.metadata.get("scenario")
     status = f"fell at {result.fall_time:.2f} s" if result.fell else "no fall"
     top.set_title(f"nao/{result.metadata.get('controller')}/{scenario}: {status}")
-    fig.tight_layout()
+    fixed_layout(fig, left=0.8, hgap=0.6)
     return save_figure(fig, path)
 
 
