@@ -21,7 +21,8 @@ def subplots(*args, figsize=None, **kwargs):
 def save_figure(fig, path):
     """Save ``fig`` to ``path`` atomically and close it."""
     with atomic_path(path, suffix=".png") as tmp:
-        fig.savefig(tmp, dpi=DPI, format="png")
+        # zlib level 3: quicker than the default 6, for files a few percent larger
+        fig.savefig(tmp, dpi=DPI, format="png", pil_kwargs={"compress_level": 3})
     return path
 
 

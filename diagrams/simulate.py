@@ -10,7 +10,6 @@ import sys
 
 import numpy as np
 from pydrake.systems.analysis import Simulator
-from tqdm.auto import tqdm
 
 from smclab.diagrams.closed_loop import ClosedLoop, build_closed_loop
 from smclab.diagrams.collect import collect
@@ -43,6 +42,15 @@ class _NoBar:
 
     def close(self):
         pass
+
+
+def _bar(duration, description):
+    """A tqdm bar over ``duration`` simulated seconds (tqdm is imported only when one is
+    drawn)."""
+    from tqdm.auto import tqdm
+
+    return tqdm(total=duration, desc=description, unit="sim s", leave=False,
+                bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} sim s [{elapsed}<{remaining}]")
 
 
 def advance(diagram, context, duration, *, plant=None, plant_context=None, chunks=100,
@@ -90,9 +98,7 @@ def advance(diagram, context, duration, *, plant=None, plant_context=None, chunk
     simulator.Initialize()
     # No tqdm at all without a bar: even disabled, it creates a multiprocessing lock, which a
     # tuning worker killed mid-run would leak.
-    bar = (tqdm(total=duration, desc=description, unit="sim s", leave=False,
-                bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} sim s [{elapsed}<{remaining}]")
-           if progress_enabled(progress) else _NoBar())
+    bar = _bar(duration, description) if progress_enabled(progress) else _NoBar()
     try:
         for t in np.linspace(0.0, duration, int(chunks) + 1)[1:]:
             try:
