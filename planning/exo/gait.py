@@ -87,9 +87,8 @@ class GaitPlan:
         """Hip ``(x, z)`` at ``t`` (shape ``t.shape + (2,)``) and its velocity."""
         t = np.atleast_1d(np.asarray(t, dtype=float))
         tc = np.clip(t, self.hip_x.start_time(), self.hip_x.end_time())
-        x = np.array([self.hip_x.value(s)[0, 0] for s in tc])
-        dx = self.hip_x.derivative(1)
-        xd = np.array([dx.value(s)[0, 0] for s in tc])
+        x = self.hip_x.vector_values(tc)[0]
+        xd = self.hip_x.derivative(1).vector_values(tc)[0]
         xd[(t < self.hip_x.start_time()) | (t > self.hip_x.end_time())] = 0.0
         z, zd, _ = self.hip_height(t)
         return np.stack([x, z], axis=-1), np.stack([xd, zd], axis=-1)
@@ -134,10 +133,10 @@ class GaitPlan:
         """How each foot is on the ground per the plan, ``(N, 2)`` stance codes
         ``[left, right]`` (:mod:`smclab.systems.foot_contact`): 0 in the air, 1 flat, 2 on the
         toe (toe-off), 3 on the heel (heel strike)."""
-        task = self.task(t)
+        t = np.atleast_1d(np.asarray(t, dtype=float))
         codes = []
-        for s in ("left", "right"):
-            heel, toe = task[f"{s}_heel_on"], task[f"{s}_toe_on"]
+        for side in ("left", "right"):
+            heel, toe = self.feet[side].pose(t)[2:]
             codes.append(np.select([heel & toe, toe, heel], [FLAT, TOE, HEEL], OFF))
         return np.stack(codes, axis=-1)
 
