@@ -2,12 +2,14 @@
 
 Each run is one fresh process, ``python benchmarks/bench_command.py --child ROBOT``, which calls
 ``smclab.experiments.cli.main(["run", ROBOT, "--duration", D, "--out", TMP, "--quiet"])`` with
-timers around the phases of ``cmd_run``: building the closed loop, ``advance`` (the chunked
-``Simulator.AdvanceTo``: the simulation itself), ``collect`` (logs -> ``RunResult``) and the
-rest (``run.npz``, metrics, figures). The parent times the whole process, so the import of
-``smclab.experiments.cli`` is counted too: that is what a user waits for. Printed per robot:
-the medians, and the ratios of ``main()`` and of the whole process to the simulation's own
-wall time (``advance``) in that same process.
+timers around the phases of ``cmd_run``: ``build`` (the closed loop), ``advance`` (the chunked
+``Simulator.AdvanceTo``: the simulation itself), ``collect`` (logs -> ``RunResult``),
+``metrics``, ``plots`` (the setup's figures), ``save`` (``run.npz``) and ``other`` (the rest of
+``main()``: mostly importing the setup's module and matplotlib). The parent times the whole
+process, so importing ``smclab.experiments.cli`` and the interpreter's exit count too: that is
+what a user waits for. Printed per robot: the medians, and the ratios of ``main()`` and of the
+whole process to the simulation (``build + advance``) and to ``advance`` alone, each ratio taken
+inside one process.
 
 Usage::
 
