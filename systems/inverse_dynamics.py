@@ -92,6 +92,8 @@ class NominalModel(StanceConstraints):
     def __init__(self, plant, contacts=None, *, planar=None):
         self.plant = plant
         self.context = plant.CreateDefaultContext()
+        #: Whether the model's context holds its plant's default parameters (no mass changed).
+        self.default_parameters = True
         B = plant.MakeActuationMatrix()
         self._B = B
         self._actuated = np.array([int(np.flatnonzero(B[:, k])[0]) for k in range(B.shape[1])])
@@ -160,6 +162,7 @@ class NominalModel(StanceConstraints):
         factor = float(factor)
         if not (np.isfinite(factor) and factor > 0):
             raise ValueError(f"mass factor must be finite and > 0, got {factor!r}")
+        self.default_parameters = self.default_parameters and factor == 1.0
         for i in range(self.plant.num_bodies()):
             body = self.plant.get_body(BodyIndex(i))
             M = body.CalcSpatialInertiaInBodyFrame(self.context)
@@ -175,6 +178,7 @@ class NominalModel(StanceConstraints):
         Returns the model, for chaining.
         """
         set_body_masses(self.plant, self.context, masses)
+        self.default_parameters = self.default_parameters and not masses
         return self
 
     def set_state(self, plant_state):

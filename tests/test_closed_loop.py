@@ -131,3 +131,14 @@ def test_row_k_control_is_the_torque_the_plant_applies_over_the_next_step(dampin
                                + plant.CalcGravityGeneralizedForces(context))
         # SAP's step is implicit in v but not in q: allow its O(h^2) difference.
         np.testing.assert_allclose(result.v[k + 1], result.v[k] + h * vdot, atol=2e-5)
+
+
+def test_a_fixed_base_model_with_changed_masses_runs_where_its_masses_count():
+    # Drake's C++ InverseDynamics evaluates its plant at the default masses, so a law whose
+    # model is 20 % heavier runs in Python (chosen automatically; C++ refused by name).
+    exact = run("arm", "pd", duration=0.2, progress=False)
+    heavy = run("arm", "pd", duration=0.2, progress=False, model_mass_error=0.2)
+    assert exact.metadata["backend"] == "cpp" and heavy.metadata["backend"] == "python"
+    assert not np.array_equal(exact.control, heavy.control)
+    with pytest.raises(ValueError, match="changed masses"):
+        build_closed_loop(make_scenario("arm", "smc", model_mass_error=0.2, backend="cpp"))

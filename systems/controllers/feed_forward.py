@@ -19,6 +19,10 @@ def feed_forward_reasons(model):
     """Why ``model`` has no C++ feed-forward (an empty list when it has one)."""
     if model is not None and model.num_contacts and not model.planar:
         return ["takes a stance-constrained nominal model of a non-planar walker"]
+    if model is not None and not model.num_contacts and not model.default_parameters:
+        # Drake's InverseDynamics evaluates its plant at the default parameters.
+        return ["takes a nominal model with changed masses (C++ InverseDynamics reads the "
+                "plant's default ones)"]
     return []
 
 
