@@ -150,7 +150,13 @@ def build_parser():
     tune.add_argument("--quiet", action="store_true")
 
     reproduce = sub.add_parser("reproduce", help="every paper's comparison and report.md")
-    reproduce.add_argument("--quick", action="store_true", help="short horizons, for a smoke run")
+    tiers = reproduce.add_mutually_exclusive_group()
+    tiers.add_argument("--quick", action="store_true",
+                       help="the quick tier: a few runs at short horizons, for a smoke run")
+    tiers.add_argument("--full", action="store_true",
+                       help="the full tier: every run, the heavy studies too (the NAO's "
+                       "carpet-seed walk-quality tables and period study, the exo's PD under "
+                       "the heavier model); the default tier is every paper's main comparison")
     reproduce.add_argument("--out", type=Path, default=Path("results"))
     reproduce.add_argument("--quiet", action="store_true")
     reproduce.add_argument("--workers", type=int, default=min(2, os.cpu_count() or 1),
@@ -303,7 +309,8 @@ def cmd_tune(args):
 def cmd_reproduce(args):
     from smclab.experiments.reproduce import reproduce
 
-    reproduce(args.out, quick=args.quick, workers=args.workers, quiet=args.quiet)
+    reproduce(args.out, quick=args.quick, full=args.full, workers=args.workers,
+              quiet=args.quiet)
     return 0
 
 

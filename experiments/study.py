@@ -4,12 +4,14 @@ A :class:`Study` (``experiments/studies/NAME.yaml``) names its measure function 
 its runs; each run has a stable ``id``, a :class:`~smclab.diagrams.scenario.Scenario` mapping
 (read with :func:`~smclab.diagrams.scenario.scenario_from_text`, so it is checked like any
 scenario file), optional ``seeds`` expanding it, flags ``files`` (save ``run.npz`` and the
-robot's figures) and ``quick`` (whether the run is part of a quick study), and its own
-``quick_duration`` in place of the study's.
+robot's figures), ``quick`` (the run is in the quick tier) and ``full`` (the run is in the full
+tier only), and its own ``quick_duration`` in place of the study's. :data:`TIERS`: quick (the
+``quick`` runs, shortened), default (the runs without ``full``), full (every run).
 :func:`run_study` evaluates the runs on :func:`~smclab.tuning.executors.open_executor`
 (in-process, local workers or Dask) and writes ``OUT/NAME/rows.json`` atomically, one row per
 run holding the resolved scenario and its measures; the file is rewritten after every run, so
-a study interrupted at any point resumes without re-running a run whose row is there.
+a study interrupted at any point resumes without re-running a run whose row is there, and a
+run with the same requested scenario and measures as one already evaluated (``memo``) copies it.
 """
 
 import concurrent.futures
@@ -17,6 +19,7 @@ import dataclasses
 import datetime
 import importlib
 import json
+import shutil
 import time
 import warnings
 from importlib import resources
@@ -27,8 +30,8 @@ from pydrake.common.yaml import yaml_dump, yaml_load_data
 from smclab.diagrams.io import atomic_folder, json_safe, write_text
 from smclab.diagrams.scenario import Scenario, dump_scenario, scenario_from_text
 
-__all__ = ["FIGURES", "LAYOUT", "MEASURES", "Run", "Study", "available_studies", "evaluate",
-           "load_study", "read_rows", "run_study", "run_study_on", "study_from_text"]
+__all__ = ["FIGURES", "LAYOUT", "MEASURES", "TIERS", "Run", "Study", "available_studies",
+           "evaluate", "load_study", "read_rows", "run_study", "run_study_on", "study_from_text"]
 
 #: The rows file's layout; :func:`read_rows` refuses any other.
 LAYOUT = 1
@@ -47,14 +50,17 @@ FIGURES = {"arm": "smclab.experiments.arm:study_figures",
            "nao": "smclab.experiments.nao:study_figures"}
 _STUDY_KEYS = ("name", "title", "measures", "quick_duration", "grid", "runs")
 _GRID_KEYS = ("robots", "laws")
-_RUN_KEYS = ("id", "scenario", "seeds", "files", "quick", "quick_duration")
+_RUN_KEYS = ("id", "scenario", "seeds", "files", "quick", "full", "quick_duration")
+#: The study tiers, smallest first: quick (the ``quick`` runs, shortened), default (the runs
+#: without ``full``), full (every run).
+TIERS = ("quick", "default", "full")
 
 
 @dataclasses.dataclass
 class Run:
     """One run of a study: ``id`` (stable, the row's key), its scenario, its seed (``None``:
-    the scenario's own), whether it saves its files and belongs to the quick study, and its
-    horizon in a quick study (``None``: the study's ``quick_duration``)."""
+    the scenario's own), whether it saves its files, belongs to the quick tier or to the full
+    tier only, and its horizon in a quick study (``None``: the study's ``quick_duration``)."""
 
     id: str
     scenario: Scenario
@@ -62,6 +68,7 @@ class Run:
     files: bool = False
     quick: bool = True
     quick_duration: float | None = None
+    full: bool = False
 
     @property
     def folder(self):
@@ -79,11 +86,12 @@ class Study:
     title: str = ""
     quick_duration: float | None = None
 
-    def selected(self, quick):
-        """The runs of a full or a quick study; quick ones shortened to their own
-        ``quick_duration``, else the study's (never lengthened)."""
+    def selected(self, quick=False, full=True):
+        """The runs of a tier: ``quick`` the quick runs, shortened to their own
+        ``quick_duration``, else the study's (never lengthened); else every run (``full``) or
+        the runs without ``full`` (the default tier)."""
         if not quick:
-            return list(self.runs)
+            return [run for run in self.runs if full or not run.full]
         out = []
         for run in self.runs:
             if not run.quick:
@@ -135,8 +143,13 @@ def study_from_text(text, where="study"):
         seen.add(run_id)
         scenario = scenario_from_text(yaml_dump(item.get("scenario") or {}),
                                       where=f"{here}.scenario")
-        flags = {"files": bool(item.get("files", False)), "quick": bool(item.get("quick", True)),
+        flags = {"files": _flag(item, "files", False, here),
+                 "quick": _flag(item, "quick", not item.get("full", False), here),
+                 "full": _flag(item, "full", False, here),
                  "quick_duration": _duration(item.get("quick_duration"), f"{here}.quick_duration")}
+        if flags["quick"] and flags["full"]:
+            raise ValueError(f"{here}: a run cannot be both quick and full (full: true is the "
+                             "full tier only)")
         seeds = item.get("seeds")
         if seeds is None:
             runs.append(Run(run_id, scenario, None, **flags))
@@ -145,6 +158,15 @@ def study_from_text(text, where="study"):
     return Study(name=str(data["name"]), measures=data["measures"], runs=runs,
                  title=str(data.get("title", "")),
                  quick_duration=_duration(data.get("quick_duration"), f"{where}.quick_duration"))
+
+
+def _flag(item, key, default, where):
+    """``item[key]`` as a flag (``default`` when absent); ``ValueError`` naming ``where``
+    unless it is true or false."""
+    value = item.get(key, default)
+    if not isinstance(value, bool):
+        raise ValueError(f"{where}.{key} must be true or false, got {value!r}")
+    return value
 
 
 def _duration(value, where):
@@ -279,10 +301,13 @@ def read_rows(path):
     return data
 
 
-def _write_rows(path, study, quick, rows, complete):
-    data = {"study": study.name, "layout": LAYOUT, "title": study.title,
-            "written": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
-            "quick": bool(quick), "complete": complete, "rows": rows}
+def _now():
+    return datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
+
+
+def _write_rows(path, study, quick, rows, complete, facts=None):
+    data = {"study": study.name, "layout": LAYOUT, "title": study.title, "written": _now(),
+            "quick": bool(quick), "complete": complete, **(facts or {}), "rows": rows}
     write_text(path, json.dumps(json_safe(data), indent=1, allow_nan=False) + "\n")
 
 
@@ -301,57 +326,146 @@ def _previous(paths):
     return found
 
 
-def run_study(study, out_dir, *, quick=False, workers=None, dask=None, checkpoint=None,
-              progress=None):
+def run_study(study, out_dir, *, quick=False, full=True, workers=None, dask=None,
+              checkpoint=None, progress=None):
     """Run ``study`` (a :class:`Study` or a name) into ``out_dir/NAME/rows.json``.
 
-    The runs are evaluated on ``open_executor(workers=workers, dask=dask)``. Runs whose (id,
-    seed, requested scenario) already have a row in that file, or in ``checkpoint`` (a rows
-    file the partial rows are also written to), are not run again. ``progress(line)`` is
-    called as each run ends. Returns the rows file's path.
+    ``quick``: the quick tier; else every run (``full``) or the default tier (see
+    :meth:`Study.selected`). The runs are evaluated on ``open_executor(workers=workers,
+    dask=dask)``. Runs whose (id, seed, requested scenario) already have a row in that file,
+    or in ``checkpoint`` (a rows file the partial rows are also written to), are not run
+    again. ``progress(line)`` is called as each run ends. Returns the rows file's path.
     """
     from smclab.tuning.executors import open_executor
 
     with open_executor(workers=workers, dask=dask) as executor:
-        return run_study_on(executor, study, out_dir, quick=quick, checkpoint=checkpoint,
-                            progress=progress)
+        return run_study_on(executor, study, out_dir, quick=quick, full=full,
+                            checkpoint=checkpoint, progress=progress,
+                            workers=workers or 1 if dask is None else "dask")
 
 
-def run_study_on(executor, study, out_dir, *, quick=False, checkpoint=None, progress=None):
-    """:func:`run_study` on an open ``executor`` (``None``: in this process)."""
+def run_study_on(executor, study, out_dir, *, quick=False, full=True, checkpoint=None,
+                 progress=None, memo=None, workers=None):
+    """:func:`run_study` on an open ``executor`` (``None``: in this process).
+
+    ``memo``: a dict shared between calls (one per reproduce): a run whose (requested
+    scenario, measures) another run already evaluated copies that run's outcome (and its
+    files) instead of simulating it again. ``workers``: what the rows file records as the
+    executor's size. The rows file also keeps the rows of the study's runs outside this tier
+    that it holds (a default run after a full one keeps the full tier's rows), and records
+    ``tier`` (the widest tier all of whose runs have rows), ``workers`` and ``elapsed_s``.
+    """
+    start = time.perf_counter()
     study = load_study(study) if isinstance(study, str) else study
     out_dir = Path(out_dir)
     path = out_dir / study.name / "rows.json"
-    runs = study.selected(quick)
+    runs = study.selected(quick, full)
     requests = [dump_scenario(run.scenario) for run in runs]
     previous = _previous([path, checkpoint])
     rows = [previous.get((run.id, run.seed, text)) for run, text in zip(runs, requests)]
+    kept = [] if quick else _outside(study, runs, previous)
+    memo = {} if memo is None else memo
     say = progress or (lambda line: None)
 
     def folder(run):
         return out_dir / study.name / run.folder if run.files else None
 
-    def store(i, out):
+    def facts():
+        have = {(r["id"], r["seed"], r["request"]) for r in [*rows, *kept] if r is not None}
+        tier = "quick" if quick else next(
+            (t for t, wide in (("full", True), ("default", False))
+             if all((r.id, r.seed, dump_scenario(r.scenario)) in have
+                    for r in study.selected(False, wide))), "partial")
+        return {"tier": tier, "workers": workers,
+                "elapsed_s": round(time.perf_counter() - start, 3)}
+
+    def write(done, complete):
+        for target in {path, Path(checkpoint) if checkpoint else path}:
+            _write_rows(target, study, quick, [*done, *kept], complete, facts())
+
+    def store(i, out, copied=None):
         run = runs[i]
+        key = (requests[i], study.measures)
+        memo.setdefault(key, (out, folder(run), f"{study.name}/{run.folder}"))
+        out = out | {"wall_s": 0.0} if copied else out
         rows[i] = {"id": run.id, "seed": run.seed, "request": requests[i], **out,
                    "folder": f"{study.name}/{run.folder}" if run.files and out["measures"]
-                   is not None else None}
+                   is not None else None, "finished": _now(), "copied_from": copied}
         done = [r for r in rows if r is not None]
-        for target in {path, Path(checkpoint) if checkpoint else path}:
-            _write_rows(target, study, quick, done, len(done) == len(rows))
-        say(f"{study.name}: {run.folder} ({len(done)}/{len(rows)}) {out['wall_s']:.1f} s")
+        write(done, len(done) == len(rows))
+        say(f"{study.name}: {run.folder} ({len(done)}/{len(rows)}) {out['wall_s']:.1f} s"
+            + (f" (copied from {copied})" if copied else ""))
 
-    todo = [i for i, row in enumerate(rows) if row is None]
+    for i, row in enumerate(rows):
+        if row is not None:
+            memo.setdefault((requests[i], study.measures),
+                            (_outcome(row), folder(runs[i]), f"{study.name}/{runs[i].folder}"))
+    todo, waiting = [], {}
+    for i in (i for i, row in enumerate(rows) if row is None):
+        key = (requests[i], study.measures)
+        if key in memo and _copy(memo[key], folder(runs[i])):
+            store(i, memo[key][0], memo[key][2])
+        elif key in waiting:
+            waiting[key].append(i)
+        else:
+            waiting[key] = [i]
+            todo.append(i)
+
+    def finish(i, out):
+        store(i, out)
+        key = (requests[i], study.measures)
+        for j in waiting[key][1:]:
+            if _copy(memo[key], folder(runs[j])):
+                store(j, out, f"{study.name}/{runs[i].folder}")
+            else:
+                store(j, evaluate(requests[j], study.measures, folder(runs[j])))
+
     if executor is None:
         for i in todo:
-            store(i, evaluate(requests[i], study.measures, folder(runs[i])))
+            finish(i, evaluate(requests[i], study.measures, folder(runs[i])))
     else:
         futures = {executor.submit(evaluate, requests[i], study.measures,
                                    folder(runs[i])): i for i in todo}
         for future in concurrent.futures.as_completed(futures):
-            store(futures[future], future.result())
-    if not todo:
-        _write_rows(path, study, quick, rows, True)
+            finish(futures[future], future.result())
+    if all(row is not None for row in rows) and not todo:
+        write(rows, True)
     if study.measures in FIGURES:
         _function(FIGURES[study.measures])(rows, path.parent)
     return path
+
+
+_OUTCOME = ("scenario", "measures", "diverged", "failure", "wall_s")
+
+
+def _outcome(row):
+    """What :func:`evaluate` returned, from a row or an outcome."""
+    return {key: row.get(key) for key in _OUTCOME}
+
+
+def _copy(entry, target):
+    """Whether ``entry`` (an outcome, the folder its files went to and its run's name) can
+    stand for a run saving its files to ``target`` (``None``: none); the files are copied
+    there."""
+    source = entry[1]
+    if target is None:
+        return True
+    if source is None or not (Path(source) / "run.npz").exists():
+        return False
+    if Path(source) != Path(target):
+        with atomic_folder(Path(target)) as stage:
+            shutil.copytree(source, stage, dirs_exist_ok=True)
+    return True
+
+
+def _outside(study, runs, previous):
+    """The rows in ``previous`` of ``study``'s runs (every tier but quick) not in ``runs``."""
+    chosen = {(run.id, run.seed) for run in runs}
+    out = []
+    for run in study.selected(False, True):
+        if (run.id, run.seed) in chosen:
+            continue
+        row = previous.get((run.id, run.seed, dump_scenario(run.scenario)))
+        if row is not None:
+            out.append(row)
+    return out

@@ -3,7 +3,8 @@
 # torque along the plan), then the SMC vs ASTSMC (vs PD) comparison with the controllers' model
 # 20 % heavier than the plant: on the default flat-footed gait with the default trunk pitch,
 # and on the Huang gait, SMC and ASTSMC with the gains and trunk pitch of their Harmony Search
-# there (experiments/exo_tuned_huang.json, written out below), PD with the defaults.
+# there (experiments/exo_tuned_huang.json, written out below), PD with the defaults. Tiers: PD
+# under the heavier model is `full: true` (smclab reproduce --full); quick: 30 % and PD at 0 %.
 name: exo
 title: "exo: the 7-link exoskeleton walker (seed 000)"
 measures: exo
@@ -31,6 +32,7 @@ runs:
       {robot: exo, law: smc, disturbance: !Percent {percent: 0},
        seed: 0, duration: 10.0, model_mass_error: 0.2,
        options: {torso: {offset: 0.05, amplitude: 0.0, phase: 0.0, period: 0.9}}}
+    quick: false
   - id: flat-smc-d10
     scenario:
       {robot: exo, law: smc, disturbance: !Percent {percent: 10},
@@ -54,6 +56,7 @@ runs:
       {robot: exo, law: astsmc, disturbance: !Percent {percent: 0},
        seed: 0, duration: 10.0, model_mass_error: 0.2,
        options: {torso: {offset: 0.05, amplitude: 0.0, phase: 0.0, period: 0.9}}}
+    quick: false
   - id: flat-astsmc-d10
     scenario:
       {robot: exo, law: astsmc, disturbance: !Percent {percent: 10},
@@ -77,31 +80,32 @@ runs:
       {robot: exo, law: pd, disturbance: !Percent {percent: 0},
        seed: 0, duration: 10.0, model_mass_error: 0.2,
        options: {torso: {offset: 0.05, amplitude: 0.0, phase: 0.0, period: 0.9}}}
-    quick: false
+    full: true
   - id: flat-pd-d10
     scenario:
       {robot: exo, law: pd, disturbance: !Percent {percent: 10},
        seed: 0, duration: 10.0, model_mass_error: 0.2,
        options: {torso: {offset: 0.05, amplitude: 0.0, phase: 0.0, period: 0.9}}}
-    quick: false
+    full: true
   - id: flat-pd-d20
     scenario:
       {robot: exo, law: pd, disturbance: !Percent {percent: 20},
        seed: 0, duration: 10.0, model_mass_error: 0.2,
        options: {torso: {offset: 0.05, amplitude: 0.0, phase: 0.0, period: 0.9}}}
-    quick: false
+    full: true
   - id: flat-pd-d30
     scenario:
       {robot: exo, law: pd, disturbance: !Percent {percent: 30},
        seed: 0, duration: 10.0, model_mass_error: 0.2,
        options: {torso: {offset: 0.05, amplitude: 0.0, phase: 0.0, period: 0.9}}}
-    quick: false
+    full: true
   - id: huang-smc-d0
     scenario:
       {robot: exo, law: smc, plan: huang, disturbance: !Percent {percent: 0},
        seed: 0, duration: 10.0, model_mass_error: 0.2,
        options: {torso: &smc_huang_torso {offset: 0.05, amplitude: 0.07880314837135888, phase: -3.0970101904949563, period: 0.9}},
        gains: &smc_huang_gains {lam: [23.03935522709367], k: [135.4952057733652, 135.4952057733652, 79.03887003446303, 135.4952057733652, 135.4952057733652, 79.03887003446303], phi: [2.098598293335778], model_damping: [0.0]}}
+    quick: false
   - id: huang-smc-d10
     scenario:
       {robot: exo, law: smc, plan: huang, disturbance: !Percent {percent: 10},
@@ -125,6 +129,7 @@ runs:
        seed: 0, duration: 10.0, model_mass_error: 0.2,
        options: {torso: &astsmc_huang_torso {offset: 0.05, amplitude: 0.013612956842868285, phase: 0.6496360267926388, period: 0.9}},
        gains: &astsmc_huang_gains {lam: [18.38897477732745], a0: [69.44845531084356], eps: [0.0], w1: [0.8143433116247678], gamma1: [2.0], mu: [0.5058046706225585, 0.5058046706225585, 1.011609341245117, 0.5058046706225585, 0.5058046706225585, 1.011609341245117], a_m: [50.0], eta: [50.0], model_damping: [0.0]}}
+    quick: false
   - id: huang-astsmc-d10
     scenario:
       {robot: exo, law: astsmc, plan: huang, disturbance: !Percent {percent: 10},
@@ -147,22 +152,22 @@ runs:
       {robot: exo, law: pd, plan: huang, disturbance: !Percent {percent: 0},
        seed: 0, duration: 10.0, model_mass_error: 0.2,
        options: {torso: {offset: 0.05, amplitude: 0.0, phase: 0.0, period: 0.9}}}
-    quick: false
+    full: true
   - id: huang-pd-d10
     scenario:
       {robot: exo, law: pd, plan: huang, disturbance: !Percent {percent: 10},
        seed: 0, duration: 10.0, model_mass_error: 0.2,
        options: {torso: {offset: 0.05, amplitude: 0.0, phase: 0.0, period: 0.9}}}
-    quick: false
+    full: true
   - id: huang-pd-d20
     scenario:
       {robot: exo, law: pd, plan: huang, disturbance: !Percent {percent: 20},
        seed: 0, duration: 10.0, model_mass_error: 0.2,
        options: {torso: {offset: 0.05, amplitude: 0.0, phase: 0.0, period: 0.9}}}
-    quick: false
+    full: true
   - id: huang-pd-d30
     scenario:
       {robot: exo, law: pd, plan: huang, disturbance: !Percent {percent: 30},
        seed: 0, duration: 10.0, model_mass_error: 0.2,
        options: {torso: {offset: 0.05, amplitude: 0.0, phase: 0.0, period: 0.9}}}
-    quick: false
+    full: true

@@ -3,6 +3,8 @@
 # one of nao_tde.VARIANTS; no PERIOD: the variant's own (10 ms; tde_stiff 2 ms); -carpets:
 # carpet seeds 1-4 beside the carpet-0 run of the same id (the walk-quality tables).
 # tde_stiff's beta and k2 are nao_tde.variant_gains("tde_stiff", period) at the run's period.
+# Tiers: the carpet seeds, the 1 ms variant and the period study are `full: true` (smclab
+# reproduce --full); the default tier is the comparison at carpet seed 0; quick, three runs.
 name: nao
 title: "nao: NAO V5 walking, the stock PD servo and TDE sliding mode (seed 001)"
 measures: nao
@@ -15,31 +17,35 @@ runs:
   - id: pd-straight-carpets
     scenario: {robot: nao, law: pd, plan: straight}
     seeds: [1, 2, 3, 4]
-    quick: false
+    full: true
   - id: pd-right
     scenario: {robot: nao, law: pd, plan: right}
     files: true
+    quick: false
   - id: pd-right-carpets
     scenario: {robot: nao, law: pd, plan: right}
     seeds: [1, 2, 3, 4]
-    quick: false
+    full: true
   - id: pd-kicks
     scenario: {robot: nao, law: pd, plan: kicks}
     files: true
   - id: pd-kicks-carpets
     scenario: {robot: nao, law: pd, plan: kicks}
     seeds: [1, 2, 3, 4]
-    quick: false
+    full: true
   # TDE at the paper's gains (Abar = 0.001).
   - id: tde_paper-straight
     scenario: {robot: nao, law: tde, plan: straight}
     files: true
+    quick: false
   - id: tde_paper-right
     scenario: {robot: nao, law: tde, plan: right}
     files: true
+    quick: false
   - id: tde_paper-kicks
     scenario: {robot: nao, law: tde, plan: kicks}
     files: true
+    quick: false
   # TDE at the model-derived Abar (abar_model 0.5), eq. 7's pairing; seeds 1-4: walk quality.
   - id: tde_model-straight
     scenario:
@@ -48,6 +54,7 @@ runs:
       plan: straight
       gains: {abar_model: [0.5]}
     files: true
+    quick: false
   - id: tde_model-straight-carpets
     scenario:
       robot: nao
@@ -55,7 +62,7 @@ runs:
       plan: straight
       gains: {abar_model: [0.5]}
     seeds: [1, 2, 3, 4]
-    quick: false
+    full: true
   - id: tde_model-right
     scenario:
       robot: nao
@@ -63,6 +70,7 @@ runs:
       plan: right
       gains: {abar_model: [0.5]}
     files: true
+    quick: false
   - id: tde_model-right-carpets
     scenario:
       robot: nao
@@ -70,7 +78,7 @@ runs:
       plan: right
       gains: {abar_model: [0.5]}
     seeds: [1, 2, 3, 4]
-    quick: false
+    full: true
   - id: tde_model-kicks
     scenario:
       robot: nao
@@ -85,7 +93,7 @@ runs:
       plan: kicks
       gains: {abar_model: [0.5]}
     seeds: [1, 2, 3, 4]
-    quick: false
+    full: true
   # The same with the pairing (v(t) - v(t - delta)) / delta.
   - id: tde_model_alt-straight
     scenario:
@@ -151,6 +159,7 @@ runs:
           42.31259368157584, 31.40412351138045, 57.15570862115386, 23.747015814826412,
           30.147110268599352, 62.035796711941835, 35.120181448080906]}
     files: true
+    quick: false
   - id: tde_stiff-straight-carpets
     scenario:
       robot: nao
@@ -165,7 +174,7 @@ runs:
           42.31259368157584, 31.40412351138045, 57.15570862115386, 23.747015814826412,
           30.147110268599352, 62.035796711941835, 35.120181448080906]}
     seeds: [1, 2, 3, 4]
-    quick: false
+    full: true
   - id: tde_stiff-right
     scenario:
       robot: nao
@@ -180,6 +189,7 @@ runs:
           42.31259368157584, 31.40412351138045, 57.15570862115386, 23.747015814826412,
           30.147110268599352, 62.035796711941835, 35.120181448080906]}
     files: true
+    quick: false
   - id: tde_stiff-right-carpets
     scenario:
       robot: nao
@@ -194,7 +204,7 @@ runs:
           42.31259368157584, 31.40412351138045, 57.15570862115386, 23.747015814826412,
           30.147110268599352, 62.035796711941835, 35.120181448080906]}
     seeds: [1, 2, 3, 4]
-    quick: false
+    full: true
   - id: tde_stiff-kicks
     scenario:
       robot: nao
@@ -209,6 +219,7 @@ runs:
           42.31259368157584, 31.40412351138045, 57.15570862115386, 23.747015814826412,
           30.147110268599352, 62.035796711941835, 35.120181448080906]}
     files: true
+    quick: false
   - id: tde_stiff-kicks-carpets
     scenario:
       robot: nao
@@ -223,7 +234,7 @@ runs:
           42.31259368157584, 31.40412351138045, 57.15570862115386, 23.747015814826412,
           30.147110268599352, 62.035796711941835, 35.120181448080906]}
     seeds: [1, 2, 3, 4]
-    quick: false
+    full: true
   # abar_model 1, alternative pairing, at 1 ms; seeds 1-4: walk quality.
   - id: tde_model_c1_alt-straight-1ms
     scenario:
@@ -233,6 +244,7 @@ runs:
       period: 0.001
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
     files: true
+    full: true
   - id: tde_model_c1_alt-straight-1ms-carpets
     scenario:
       robot: nao
@@ -241,7 +253,7 @@ runs:
       period: 0.001
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
     seeds: [1, 2, 3, 4]
-    quick: false
+    full: true
   - id: tde_model_c1_alt-right-1ms
     scenario:
       robot: nao
@@ -250,6 +262,7 @@ runs:
       period: 0.001
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
     files: true
+    full: true
   - id: tde_model_c1_alt-right-1ms-carpets
     scenario:
       robot: nao
@@ -258,7 +271,7 @@ runs:
       period: 0.001
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
     seeds: [1, 2, 3, 4]
-    quick: false
+    full: true
   - id: tde_model_c1_alt-kicks-1ms
     scenario:
       robot: nao
@@ -267,6 +280,7 @@ runs:
       period: 0.001
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
     files: true
+    full: true
   - id: tde_model_c1_alt-kicks-1ms-carpets
     scenario:
       robot: nao
@@ -275,16 +289,16 @@ runs:
       period: 0.001
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
     seeds: [1, 2, 3, 4]
-    quick: false
+    full: true
   # The period study: every variant at 1 ms (tde_stiff's rules at 1 ms), tde_stiff at 10 ms.
   - id: pd-straight-1ms
     scenario: {robot: nao, law: pd, plan: straight, period: 0.001}
     files: true
-    quick: false
+    full: true
   - id: tde_paper-straight-1ms
     scenario: {robot: nao, law: tde, plan: straight, period: 0.001}
     files: true
-    quick: false
+    full: true
   - id: tde_model-straight-1ms
     scenario:
       robot: nao
@@ -293,7 +307,7 @@ runs:
       period: 0.001
       gains: {abar_model: [0.5]}
     files: true
-    quick: false
+    full: true
   - id: tde_model_alt-straight-1ms
     scenario:
       robot: nao
@@ -302,7 +316,7 @@ runs:
       period: 0.001
       gains: {abar_model: [0.5], current_acceleration: [1.0]}
     files: true
-    quick: false
+    full: true
   - id: tde_stiff-straight-1ms
     scenario:
       robot: nao
@@ -317,7 +331,7 @@ runs:
           28.44386113481138, 19.106976582623176, 30.447678979142083, 15.731872941772336,
           19.651494058008115, 41.708899227636195, 21.368046837114093]}
     files: true
-    quick: false
+    full: true
   - id: tde_stiff-straight-10ms
     scenario:
       robot: nao
@@ -330,15 +344,15 @@ runs:
         k2: [8.04320120330296, 128.39220313897354, 12.813337510332207, 8.234642291846248,
           36.22462232308538, 18.11228617969734, 134.57937686910608, 7.390119863696664,
           10.31668534324964, 53.08826014121861, 20.254366017737937]}
-    quick: false
+    full: true
   - id: pd-kicks-1ms
     scenario: {robot: nao, law: pd, plan: kicks, period: 0.001}
     files: true
-    quick: false
+    full: true
   - id: tde_paper-kicks-1ms
     scenario: {robot: nao, law: tde, plan: kicks, period: 0.001}
     files: true
-    quick: false
+    full: true
   - id: tde_model-kicks-1ms
     scenario:
       robot: nao
@@ -347,7 +361,7 @@ runs:
       period: 0.001
       gains: {abar_model: [0.5]}
     files: true
-    quick: false
+    full: true
   - id: tde_model_alt-kicks-1ms
     scenario:
       robot: nao
@@ -356,7 +370,7 @@ runs:
       period: 0.001
       gains: {abar_model: [0.5], current_acceleration: [1.0]}
     files: true
-    quick: false
+    full: true
   - id: tde_stiff-kicks-1ms
     scenario:
       robot: nao
@@ -371,7 +385,7 @@ runs:
           28.44386113481138, 19.106976582623176, 30.447678979142083, 15.731872941772336,
           19.651494058008115, 41.708899227636195, 21.368046837114093]}
     files: true
-    quick: false
+    full: true
   - id: tde_stiff-kicks-10ms
     scenario:
       robot: nao
@@ -384,4 +398,4 @@ runs:
         k2: [8.04320120330296, 128.39220313897354, 12.813337510332207, 8.234642291846248,
           36.22462232308538, 18.11228617969734, 134.57937686910608, 7.390119863696664,
           10.31668534324964, 53.08826014121861, 20.254366017737937]}
-    quick: false
+    full: true
