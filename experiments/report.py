@@ -310,22 +310,59 @@ def render(results_dir):
     for name in (n for n in names if n in SECTIONS):
         data = studies[name]
         texts.append(SECTIONS[name](data["rows"], links))
-        timings.append((name, sum(r.get("wall_s") or 0.0 for r in data["rows"]),
-                        "" if data.get("complete", True) else " (incomplete)"))
+        timings.append((name, data))
     diagrams = _diagrams(root)
     if diagrams:
         texts.append(diagrams)
-    table = "\n".join([
-        "## How long each section took", "",
-        "Simulated seconds' wall time summed over each study's runs (as they ran, in "
-        "whichever worker).", "",
-        "| section | wall time (s) |", "|---|---|",
-        *(f"| {n} | {t:.1f} |{note}" for n, t, note in timings)])
+    table = _timing_table(timings)
     v = versions()
     header = (f"# smclab reproduction report\n\nsmclab {v['smclab_version']}, drake "
               f"{v['drake_version']}{' (quick mode: short horizons)' if quick else ''}.\n"
               "Figures are relative to this file.\n")
     return header + "\n" + "\n\n".join([*texts, table]) + "\n"
+
+
+def _timing_table(timings):
+    """The "How long each section took" section from ``[(name, rows file data)]``."""
+    lines = ["## How long each section took", "",
+             "Wall time summed over each study's runs (as they ran, in whichever worker; a run "
+             "copied from an identical one counts 0), then the study's last run from start to "
+             "end on its workers, its tier (quick, default or full: `smclab reproduce --help`) "
+             "and when its rows were written.", "",
+             "| section | wall time (s) | elapsed (s) | workers | tier | runs | written |",
+             "|---|---|---|---|---|---|---|"]
+    full = []
+    for name, data in timings:
+        rows = data["rows"]
+        elapsed = data.get("elapsed_s")
+        note = "" if data.get("complete", True) else " (incomplete)"
+        lines.append(f"| {name} | {sum(r.get('wall_s') or 0.0 for r in rows):.1f} | "
+                     f"{'-' if elapsed is None else f'{elapsed:.1f}'} | "
+                     f"{data.get('workers') or '-'} | {data.get('tier', '-')}{note} | "
+                     f"{len(rows)} | {data.get('written', '-')} |")
+        full.append(_full_tier(name, rows))
+    full = [line for line in full if line]
+    if full:
+        lines += ["", "Full tier (`smclab reproduce --full`): " + "; ".join(full) + "."]
+    return "\n".join(lines)
+
+
+def _full_tier(name, rows):
+    """How many of study ``name``'s full-tier-only runs have rows here, and when the last
+    finished (empty for a study without such runs or not shipped)."""
+    from smclab.experiments.study import available_studies, load_study
+
+    if name not in available_studies() or any(r.get("request") is None for r in rows):
+        return ""
+    heavy = {(run.id, run.seed) for run in load_study(name).runs if run.full}
+    if not heavy:
+        return ""
+    here = [r for r in rows if (r["id"], r["seed"]) in heavy]
+    if not here:
+        return f"{name} not run ({len(heavy)} runs)"
+    last = max((r.get("finished") or "" for r in here), default="")
+    return (f"{name} {len(here)} of {len(heavy)} runs"
+            + (f", the last finished {last}" if last else ""))
 
 
 def write_report(results_dir):

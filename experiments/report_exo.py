@@ -4,7 +4,8 @@ The rows are those of ``experiments/studies/exo.yaml``: the nominal-model PD wal
 disturbance level (ids ``pd-dLEVEL``), then the SMC vs ASTSMC (vs PD) comparison on the flat
 gait (``flat-LAW-dLEVEL``) and on the Huang gait with the tuned set (``huang-LAW-dLEVEL``).
 The tables print the rows' numbers; the sentences that compare the laws (lower RMS error,
-falls) are conditions evaluated on them (:func:`comparison_verdict`).
+falls) are conditions evaluated on them (:func:`comparison_verdict`). PD under the heavier
+model is in the full tier: without its rows the comparison says which command runs it.
 """
 
 from smclab.experiments import exo_compare
@@ -117,6 +118,9 @@ def _comparison(rows, gait):
     lines = exo_compare.comparison_markdown(
         mine, duration=mine[0]["duration"], model_mass_error=mine[0]["model_mass_error"],
         gait=gait)
+    if not any(r["id"].startswith(f"{gait}-pd-") for r in rows):
+        lines += ["PD under the heavier model is not in these results: run `smclab reproduce "
+                  "--full` for it (the full tier).", ""]
     failed = [r for r in rows if r["id"].startswith(f"{gait}-") and r["measures"] is None]
     if failed:
         lines += ["Not run: " + ", ".join(

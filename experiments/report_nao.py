@@ -4,15 +4,16 @@ The study is ``experiments/studies/nao.yaml``; each row's measures come from
 :func:`smclab.experiments.nao.study_measures`. A run id is ``VARIANT-PLAN[-PERIOD][-carpets]``
 (``VARIANT`` one of :data:`~smclab.experiments.nao_tde.VARIANTS`). :func:`render_nao` writes
 the stock-PD walk, its walk quality over the carpet seeds, the TDE comparison, what limits TDE
-(:func:`limits_verdict`), the period study where its runs are there, and the TDE variants'
-walk quality; every table and sentence reads the rows it shows.
+(:func:`limits_verdict`), the period study and the TDE variants' walk quality where their runs
+(the full tier, :data:`FULL`) are there, else a line naming the command that runs them; every
+table and sentence reads the rows it shows.
 """
 
 import numpy as np
 
 from smclab.analysis.walk_quality import TARGETS, meets_targets
 
-__all__ = ["COLUMNS", "WALK_GROUPS", "limits_verdict", "quality_table", "render_nao"]
+__all__ = ["COLUMNS", "FULL", "WALK_GROUPS", "limits_verdict", "quality_table", "render_nao"]
 
 #: Walk-quality table columns: (measure, header, scale, format).
 COLUMNS = (
@@ -29,6 +30,8 @@ COLUMNS = (
 #: The TDE walk-quality tables: (variant id, id suffix of its runs).
 WALK_GROUPS = (("tde_model", ""), ("tde_model_c1_alt", "-1ms"), ("tde_stiff", ""))
 PLANS = ("straight", "right", "kicks")
+#: What a section without the full tier's rows says in their place.
+FULL = "run `smclab reproduce --full` for {what} (the full tier)."
 
 
 def _cell(value, scale, fmt):
@@ -181,10 +184,16 @@ def _seeds(rows):
     return ", ".join(map(str, sorted({r["seed"] for r in rows})))
 
 
+def _carpets(rows):
+    """Whether walk-quality ``rows`` hold carpet seeds beside seed 0."""
+    return any(r["seed"] for r in rows)
+
+
 def _pd_walk_quality(runs):
     rows = runs.walk("pd")
-    if not rows:
-        return []
+    if not _carpets(rows):
+        return ["### Walk quality (pd)", "", "Not in these results: " + FULL.format(
+            what="the walk-quality table over carpet seeds 0-4")]
     model = runs.m("pd-straight")["model"]
     balance = model["balance"]
     offsets = {p: runs.m(f"pd-{p}")["model"]["plan"]["reference_offset"] for p in PLANS
@@ -309,7 +318,8 @@ def _abar_model(runs, run_id, default):
 def _period_study(runs, labels, links):
     plans = [p for p in PLANS if runs.m(f"pd-{p}-1ms")]
     if not plans:
-        return []
+        return ["Period study (every variant at 1 ms against 10 ms): not in these results; "
+                + FULL.format(what="it"), ""]
     lines = ["Period study: the law, its hold and the log at 10 ms (above) and at 1 ms (the "
              "model Abar re-derived for the period):", "",
              "| scenario | period (ms) | variant | fell | mean RMS (mrad) | "
@@ -390,13 +400,18 @@ def _tde_section(runs, links):
               "for 0.5 s inside its largest value of the second before the kick; - where the "
               "run ended or fell first.", ""]
     lines += _period_study(runs, LABELS, links)
+    missing = []
     for v, suffix in WALK_GROUPS:
         rows = runs.walk(v, suffix)
-        if not rows:
+        if not _carpets(rows):
+            missing.append(f"{LABELS[v]}{' at 1 ms' if suffix == '-1ms' else ''}")
             continue
         period = runs.m(f"{v}-{rows[0]['scenario']}{suffix}")["period"]
         lines += [f"Walk quality, {LABELS[v]}, period {1e3 * period:g} ms, carpet seeds "
                   f"{_seeds(rows)} (measured up to the fall):", "", *quality_table(rows), ""]
+    if missing:
+        lines += ["Walk quality over carpet seeds 0-4 of " + "; ".join(missing)
+                  + ": not in these results; " + FULL.format(what="them"), ""]
     return lines + per_joint
 
 

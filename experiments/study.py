@@ -386,7 +386,7 @@ def run_study_on(executor, study, out_dir, *, quick=False, full=True, checkpoint
     def store(i, out, copied=None):
         run = runs[i]
         key = (requests[i], study.measures)
-        memo.setdefault(key, (out, folder(run), f"{study.name}/{run.folder}"))
+        _remember(memo, key, (out, folder(run), f"{study.name}/{run.folder}"))
         out = out | {"wall_s": 0.0} if copied else out
         rows[i] = {"id": run.id, "seed": run.seed, "request": requests[i], **out,
                    "folder": f"{study.name}/{run.folder}" if run.files and out["measures"]
@@ -398,8 +398,8 @@ def run_study_on(executor, study, out_dir, *, quick=False, full=True, checkpoint
 
     for i, row in enumerate(rows):
         if row is not None:
-            memo.setdefault((requests[i], study.measures),
-                            (_outcome(row), folder(runs[i]), f"{study.name}/{runs[i].folder}"))
+            _remember(memo, (requests[i], study.measures),
+                      (_outcome(row), folder(runs[i]), f"{study.name}/{runs[i].folder}"))
     todo, waiting = [], {}
     for i in (i for i, row in enumerate(rows) if row is None):
         key = (requests[i], study.measures)
@@ -441,6 +441,12 @@ _OUTCOME = ("scenario", "measures", "diverged", "failure", "wall_s")
 def _outcome(row):
     """What :func:`evaluate` returned, from a row or an outcome."""
     return {key: row.get(key) for key in _OUTCOME}
+
+
+def _remember(memo, key, entry):
+    """Put ``entry`` in ``memo`` unless it holds one for ``key`` with files already."""
+    if key not in memo or (memo[key][1] is None and entry[1] is not None):
+        memo[key] = entry
 
 
 def _copy(entry, target):

@@ -122,3 +122,21 @@ def test_smclab_report_on_a_folder_without_rows_exits_2(tmp_path, capsys):
     assert main(["report", str(tmp_path)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "no study results" in err
+
+
+def test_the_timing_table_says_each_sections_tier_workers_and_full_runs(tmp_path):
+    (tmp_path / "exo").mkdir()
+    rows = [{"id": "pd-d0", "seed": None, "request": "robot: exo\n", "scenario": "",
+             "measures": None, "folder": None, "diverged": None, "failure": "x",
+             "wall_s": 2.5, "finished": "2026-01-02T03:04:05+00:00"}]
+    data = {"study": "exo", "layout": LAYOUT, "quick": False, "complete": True,
+            "written": "2026-01-02T03:04:06+00:00", "tier": "default", "workers": 2,
+            "elapsed_s": 3.25, "rows": rows}
+    (tmp_path / "exo" / "rows.json").write_text(json.dumps(data))
+    report = render(tmp_path)
+    assert "| exo | 2.5 | 3.2 | 2 | default | 1 | 2026-01-02T03:04:06+00:00 |" in report
+    assert "Full tier (`smclab reproduce --full`): exo not run (8 runs)." in report
+    rows.append(dict(rows[0], id="flat-pd-d10"))
+    (tmp_path / "exo" / "rows.json").write_text(json.dumps(data))
+    assert ("exo 1 of 8 runs, the last finished 2026-01-02T03:04:05+00:00."
+            in render(tmp_path))

@@ -111,3 +111,12 @@ def test_smclab_report_renders_the_exo_rows(tmp_path):
     (tmp_path / "exo" / "rows.json").write_text(json.dumps(data))
     report = render(tmp_path)
     assert "## exo: the 7-link exoskeleton walker" in report and "| exo | 9.0 |" in report
+
+
+def test_pd_under_the_heavier_model_is_left_to_the_full_tier(tmp_path):
+    note = "PD under the heavier model is not in these results: run `smclab reproduce --full`"
+    text = render_exo(exo_rows(), Links(tmp_path))
+    assert text.count(note) == 2
+    full = exo_rows() + [_row(f"{gait}-pd-d0", "pd", 0, rms=0.05) for gait in ("flat", "huang")]
+    text = render_exo(full, Links(tmp_path))
+    assert note not in text and "| pd |" in text

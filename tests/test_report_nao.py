@@ -75,14 +75,21 @@ def nao_rows(*, falls=(), zmp_rms=0.021, inertia=0.05, period_study=False):
     return rows
 
 
+def _with_carpets(rows):
+    """``rows`` and a carpet-seed 1 run of each PD walk (its seed-0 measures)."""
+    return rows + [_row(f"{r['id']}-carpets", r["measures"], 1) for r in rows
+                   if r["id"] in {f"pd-{plan}" for plan in PLANS}]
+
+
 def test_the_falls_and_the_targets_are_counted_from_the_rows(tmp_path):
-    text = render_nao(nao_rows(), Links(tmp_path))
-    assert "No run fell in the 3 runs." in text
-    assert "Runs meeting each target (of 3): no_fall 3, zmp_rms 0," in text
-    falls = render_nao(nao_rows(falls=("right",), zmp_rms=0.015), Links(tmp_path))
+    text = render_nao(_with_carpets(nao_rows()), Links(tmp_path))
+    assert "No run fell in the 6 runs." in text
+    assert "Runs meeting each target (of 6): no_fall 6, zmp_rms 0," in text
+    falls = render_nao(_with_carpets(nao_rows(falls=("right",), zmp_rms=0.015)),
+                       Links(tmp_path))
     falls = falls.split("## nao: TDE")[0]
-    assert "1 of the 3 runs fell." in falls and "No run fell in the 3 runs." not in falls
-    assert "Runs meeting each target (of 3): no_fall 2, zmp_rms 3," in falls
+    assert "2 of the 6 runs fell." in falls and "No run fell in the 6 runs." not in falls
+    assert "Runs meeting each target (of 6): no_fall 4, zmp_rms 6," in falls
     assert "| right | 0 | at 2.10 s | 15.0 |" in falls
     assert "| right | 0.132 | -0.017 | 4 / 24 | yes, at 2.10 s |" in falls
 
@@ -103,8 +110,16 @@ def test_the_comparison_shows_the_variants_with_rows(tmp_path):
     text = render_nao(rows, Links(tmp_path))
     assert "| straight | TDE, paper Abar | at 2.10 s | 420.0 |" in text
     assert "| straight | TDE, model Abar | no | 225.0 |" in text
-    assert "TDE, model Abar c=1, v(t)-v(t-d) |" not in text.split("Walk quality, ")[0]
-    assert "Walk quality, TDE, model Abar c=1, v(t)-v(t-d), period 1 ms, carpet seeds 0" in text
+    assert "TDE, model Abar c=1, v(t)-v(t-d) |" not in text
+    assert ("Walk quality over carpet seeds 0-4 of TDE, model Abar, period" not in text
+            and "TDE, model Abar c=1, v(t)-v(t-d) at 1 ms" in text
+            and "run `smclab reproduce --full` for them (the full tier)." in text)
+    carpets = rows + [_row("tde_model_c1_alt-straight-1ms-carpets",
+                           _measures("tde", "straight", period=0.001), seed)
+                      for seed in (1, 2)]
+    text = render_nao(carpets, Links(tmp_path))
+    assert "Walk quality, TDE, model Abar c=1, v(t)-v(t-d), period 1 ms, carpet seeds " \
+           "0, 1, 2" in text
     fewer = render_nao([r for r in rows if not r["id"].startswith("tde_paper")],
                        Links(tmp_path))
     assert "TDE, paper Abar" not in fewer
@@ -112,7 +127,9 @@ def test_the_comparison_shows_the_variants_with_rows(tmp_path):
 
 def test_the_period_study_appears_only_with_its_runs(tmp_path):
     without = render_nao(nao_rows(), Links(tmp_path))
-    assert "Period study" not in without and "the period study below" not in without
+    assert "Period study (every variant at 1 ms against 10 ms): not in these results; run " \
+           "`smclab reproduce --full` for it" in without
+    assert "| straight | 1 |" not in without and "the period study below" not in without
     with_study = render_nao(nao_rows(period_study=True), Links(tmp_path))
     assert "Period study" in with_study and "(the period study below has both)" in with_study
     assert "| straight | 1 | PD (stock servo) | no | 23.4 | - |" in with_study
@@ -124,6 +141,9 @@ def test_carpet_seeds_join_the_walk_quality_table(tmp_path):
         m = copy.deepcopy(rows[0]["measures"])
         m["quality"]["fell"], m["quality"]["fall_time"] = True, 2.5
         rows.append(_row("pd-straight-carpets", m, seed))
+    without = render_nao(rows[:len(nao_rows())], Links(tmp_path))
+    assert ("Not in these results: run `smclab reproduce --full` for the walk-quality table "
+            "over carpet seeds 0-4" in without and "(pd, carpet seeds" not in without)
     text = render_nao(rows, Links(tmp_path))
     assert "### Walk quality (pd, carpet seeds 0, 1, 2)" in text
     assert "| **straight, median** | 3 seeds | 2 fell |" in text
@@ -143,8 +163,13 @@ def test_the_report_renders_the_nao_section_from_its_rows_file(tmp_path):
 def test_the_study_file_has_the_sections_runs():
     study = load_study("nao")
     quick = {(r.id, r.seed) for r in study.selected(True)}
-    assert len(quick) == 15 and all(r.scenario.duration == 3.0 for r in study.selected(True))
+    assert quick == {("pd-straight", None), ("tde_model-straight", None)}
+    assert all(r.scenario.duration == 3.0 for r in study.selected(True))
     assert len(study.runs) == 81
+    # The default tier: every variant on every plan at carpet seed 0, at its own period.
+    default = study.selected(False, False)
+    assert len(default) == 18 and all(r.seed is None for r in default)
+    assert not any(r.id.endswith(("-carpets", "-1ms", "-10ms")) for r in default)
     stiff = next(r for r in study.runs if r.id == "tde_stiff-straight")
     assert stiff.scenario.period == 0.002 and len(stiff.scenario.gains["beta"]) == 11
 

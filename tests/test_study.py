@@ -170,16 +170,19 @@ def test_a_run_sets_its_own_quick_duration_and_a_bad_one_is_refused():
 def test_the_exo_study_walks_what_the_exo_comparison_walks():
     """Each run is the scenario ``exo_compare.compare`` builds (same gains, torso, gait, seed,
     model error; the Huang gait's SMC and ASTSMC with the shipped tuned set), the PD walks
-    those of ``run("exo", "pd", ...)``; quick: PD 4 s at 0 %, SMC and ASTSMC 2 s at 0, 30 %."""
+    those of ``run("exo", "pd", ...)``; quick: PD 4 s at 0 %, SMC and ASTSMC 2 s at 30 %;
+    default: no PD under the heavier model; full: every run."""
     from smclab.diagrams.robots.exo import ExoOptions
     from smclab.diagrams.scenario import dump_scenario, make_scenario
     from smclab.experiments.exo_tuned import HUANG_TUNED, load_tuned
     from smclab.tuning.costs import default_torso
 
     study, tuned = load_study("exo"), load_tuned(HUANG_TUNED)
-    for quick, pd_levels, levels, laws in ((True, (0,), (0, 30), ("smc", "astsmc")),
-                                          (False, (0, 10, 20, 30), (0, 10, 20, 30),
-                                           ("smc", "astsmc", "pd"))):
+    every = (0, 10, 20, 30)
+    for quick, full, pd_levels, levels, laws in (
+            (True, False, (0,), (30,), ("smc", "astsmc")),
+            (False, False, every, every, ("smc", "astsmc")),
+            (False, True, every, every, ("smc", "astsmc", "pd"))):
         duration = 2.0 if quick else 10.0
         want = {f"pd-d{level}": make_scenario("exo", "pd", duration=4.0 if quick else 10.0,
                                               disturbance=float(level), seed=0)
@@ -192,7 +195,7 @@ def test_the_exo_study_walks_what_the_exo_comparison_walks():
                     want[f"{gait}-{law}-d{level}"] = make_scenario(
                         "exo", law, gains, options=ExoOptions(torso=torso), duration=duration,
                         disturbance=float(level), seed=0, scenario=plan, model_mass_error=0.2)
-        got = {r.id: dump_scenario(r.scenario) for r in study.selected(quick)}
+        got = {r.id: dump_scenario(r.scenario) for r in study.selected(quick, full)}
         assert got == {k: dump_scenario(v) for k, v in want.items()}
 
 
@@ -215,3 +218,93 @@ def test_an_exo_study_measures_its_runs_and_draws_the_figures(tmp_path):
     section = render_exo(data["rows"], Links(tmp_path))
     assert f"| smc | 30 % | {smc['rms']:.4f} |" in section and "![Fig. 4 RMS](exo/rms.png)" \
         in section
+
+
+TIERED = """
+name: tiered
+measures: arm
+quick_duration: 0.05
+runs:
+  - id: smoke
+    scenario: {robot: arm, law: rise, duration: 0.1}
+  - id: main
+    scenario: {robot: arm, law: twisting, duration: 0.1}
+    quick: false
+  - id: heavy
+    scenario: {robot: arm, law: pd, duration: 0.1}
+    full: true
+"""
+
+
+def test_the_three_tiers_select_quick_default_and_every_run():
+    study = study_from_text(TIERED)
+    assert [r.id for r in study.selected(True)] == ["smoke"]
+    assert [r.id for r in study.selected(False, False)] == ["smoke", "main"]
+    assert [r.id for r in study.selected(False, True)] == ["smoke", "main", "heavy"]
+    assert study_module.TIERS == ("quick", "default", "full")
+
+
+@pytest.mark.parametrize("flags, culprit", [
+    ("full: 1", "study.runs[0].full must be true or false, got 1"),
+    ("quick: yes please", "study.runs[0].quick must be true or false"),
+    ("full: true, quick: true", "study.runs[0]: a run cannot be both quick and full"),
+])
+def test_bad_tier_flags_are_refused_in_one_line(flags, culprit):
+    text = f"name: x\nmeasures: arm\nruns:\n  - {{id: a, scenario: {{robot: arm}}, {flags}}}"
+    with pytest.raises(ValueError) as error:
+        study_from_text(text)
+    assert culprit in str(error.value) and "\n" not in str(error.value)
+
+
+def test_a_default_run_keeps_the_full_tiers_rows_and_records_its_tier(tmp_path, monkeypatch):
+    study = study_from_text(TIERED)
+    fresh = read_rows(run_study(study, tmp_path / "default", full=False))
+    assert [r["id"] for r in fresh["rows"]] == ["smoke", "main"]
+    assert fresh["tier"] == "default" and fresh["complete"] and fresh["written"]
+    assert fresh["workers"] == 1 and fresh["elapsed_s"] > 0
+    assert all(r["finished"] and r["copied_from"] is None for r in fresh["rows"])
+    full = read_rows(run_study(study, tmp_path / "full"))
+    assert [r["id"] for r in full["rows"]] == ["smoke", "main", "heavy"]
+    assert full["tier"] == "full"
+    calls = []
+    monkeypatch.setattr(study_module, "evaluate", lambda *a: calls.append(a))
+    again = read_rows(run_study(study, tmp_path / "full", full=False))
+    assert calls == [] and again["tier"] == "full"
+    assert [r["id"] for r in again["rows"]] == ["smoke", "main", "heavy"]
+
+
+SAME = """
+name: NAME
+measures: arm
+runs:
+  - id: first
+    scenario: {robot: arm, law: rise, duration: 0.1}
+  - id: again
+    scenario: {robot: arm, law: rise, duration: 0.1}
+    files: FILES
+"""
+
+
+def test_identical_requests_are_simulated_once_per_reproduce(tmp_path, monkeypatch):
+    calls = []
+    real = study_module.evaluate
+    monkeypatch.setattr(study_module, "evaluate",
+                        lambda text, *a: calls.append(text) or real(text, *a))
+    memo = {}
+    one = study_from_text(SAME.replace("NAME", "one").replace("FILES", "false"))
+    rows = read_rows(study_module.run_study_on(None, one, tmp_path, memo=memo))["rows"]
+    assert len(calls) == 1 and rows[1]["copied_from"] == "one/first"
+    assert rows[0]["measures"] == rows[1]["measures"] and rows[1]["wall_s"] == 0.0
+    # Another study, the same request and measures: copied, its files too.
+    two = study_from_text(SAME.replace("NAME", "two").replace("FILES", "true"))
+    two.runs = two.runs[1:]
+    assert study_module.run_study_on(None, two, tmp_path, memo=memo) and len(calls) == 2
+    copied = study_from_text(SAME.replace("NAME", "three").replace("FILES", "true"))
+    rows = read_rows(study_module.run_study_on(None, copied, tmp_path, memo=memo))["rows"]
+    assert len(calls) == 2 and {r["copied_from"] for r in rows} == {"two/again"}
+    assert (tmp_path / "three/again/run.npz").is_file()
+    # Another measure function is another simulation.
+    other = study_from_text(SAME.replace("NAME", "four").replace("FILES", "false")
+                            .replace("measures: arm", "measures: matrix"))
+    study_module.run_study_on(None, other, tmp_path, memo=memo)
+    assert len(calls) == 3

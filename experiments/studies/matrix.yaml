@@ -4,5 +4,5 @@
 name: matrix
 title: "Any law on any robot: the law x robot matrix"
 measures: matrix
-quick_duration: 2.0
+quick_duration: 1.0
 grid: {robots: registered, laws: registered}

@@ -4,7 +4,7 @@
 # carpet seeds 1-4 beside the carpet-0 run of the same id (the walk-quality tables).
 # tde_stiff's beta and k2 are nao_tde.variant_gains("tde_stiff", period) at the run's period.
 # Tiers: the carpet seeds, the 1 ms variant and the period study are `full: true` (smclab
-# reproduce --full); the default tier is the comparison at carpet seed 0; quick, three runs.
+# reproduce --full); the default tier is the comparison at carpet seed 0; quick, two.
 name: nao
 title: "nao: NAO V5 walking, the stock PD servo and TDE sliding mode (seed 001)"
 measures: nao
@@ -29,6 +29,7 @@ runs:
   - id: pd-kicks
     scenario: {robot: nao, law: pd, plan: kicks}
     files: true
+    quick: false
   - id: pd-kicks-carpets
     scenario: {robot: nao, law: pd, plan: kicks}
     seeds: [1, 2, 3, 4]
@@ -54,7 +55,6 @@ runs:
       plan: straight
       gains: {abar_model: [0.5]}
     files: true
-    quick: false
   - id: tde_model-straight-carpets
     scenario:
       robot: nao
@@ -86,6 +86,7 @@ runs:
       plan: kicks
       gains: {abar_model: [0.5]}
     files: true
+    quick: false
   - id: tde_model-kicks-carpets
     scenario:
       robot: nao
