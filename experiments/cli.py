@@ -149,7 +149,13 @@ def build_parser():
                       help="output folder (default results/tune-SETUP-CONTROLLER-OPTIMIZER)")
     tune.add_argument("--quiet", action="store_true")
 
-    reproduce = sub.add_parser("reproduce", help="every paper's comparison and report.md")
+    reproduce = sub.add_parser(
+        "reproduce", help="every paper's comparison and report.md",
+        description="Run every study's tier into --out, then render report.md. Tiers: "
+        "--quick (the runs flagged quick, short horizons), the default (every run without "
+        "`full: true` in its study file: each paper's main comparison), --full (every run). "
+        "A run whose row is in --out is not run again; the report renders every tier's rows "
+        "that are there and says which tier each section ran and when.")
     tiers = reproduce.add_mutually_exclusive_group()
     tiers.add_argument("--quick", action="store_true",
                        help="the quick tier: a few runs at short horizons, for a smoke run")
