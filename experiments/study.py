@@ -353,7 +353,8 @@ def run_study_on(executor, study, out_dir, *, quick=False, full=True, checkpoint
     files) instead of simulating it again. ``workers``: what the rows file records as the
     executor's size. The rows file also keeps the rows of the study's runs outside this tier
     that it holds (a default run after a full one keeps the full tier's rows), and records
-    ``tier`` (the widest tier all of whose runs have rows), ``workers`` and ``elapsed_s``.
+    ``tier`` (the widest tier all of whose runs have rows; default for a study without
+    full-tier runs), ``workers`` and ``elapsed_s``.
     """
     start = time.perf_counter()
     study = load_study(study) if isinstance(study, str) else study
@@ -372,10 +373,11 @@ def run_study_on(executor, study, out_dir, *, quick=False, full=True, checkpoint
 
     def facts():
         have = {(r["id"], r["seed"], r["request"]) for r in [*rows, *kept] if r is not None}
+        tiers = (("full", True), ("default", False)) if any(r.full for r in study.runs) \
+            else (("default", False),)
         tier = "quick" if quick else next(
-            (t for t, wide in (("full", True), ("default", False))
-             if all((r.id, r.seed, dump_scenario(r.scenario)) in have
-                    for r in study.selected(False, wide))), "partial")
+            (t for t, wide in tiers if all((r.id, r.seed, dump_scenario(r.scenario)) in have
+                                           for r in study.selected(False, wide))), "partial")
         return {"tier": tier, "workers": workers,
                 "elapsed_s": round(time.perf_counter() - start, 3)}
 
@@ -431,7 +433,7 @@ def run_study_on(executor, study, out_dir, *, quick=False, full=True, checkpoint
     if all(row is not None for row in rows) and not todo:
         write(rows, True)
     if study.measures in FIGURES:
-        _function(FIGURES[study.measures])(rows, path.parent)
+        _function(FIGURES[study.measures])([*rows, *kept], path.parent)
     return path
 
 
