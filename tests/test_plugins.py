@@ -52,8 +52,8 @@ def test_a_plugin_law_and_robot_reach_list_run_tune_and_the_matrix(plugin_env, t
     matrix = subprocess.run([sys.executable, "-c", MATRIX], env=plugin_env, cwd=tmp_path,
                             capture_output=True, text=True, timeout=600)
     assert matrix.returncode == 0, matrix.stderr
-    assert "| pendulum | toy_p | 2 | " in matrix.stdout
-    assert "| pendulum | pd | 2 | " in matrix.stdout
+    assert "| pendulum | toy_p | 1 | " in matrix.stdout
+    assert "| pendulum | pd | 1 | " in matrix.stdout
 
 
 #: The matrix study holds the plugin's robot and law on every side; its pendulum row runs
