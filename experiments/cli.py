@@ -149,8 +149,20 @@ def build_parser():
                       help="output folder (default results/tune-SETUP-CONTROLLER-OPTIMIZER)")
     tune.add_argument("--quiet", action="store_true")
 
-    reproduce = sub.add_parser("reproduce", help="every paper's comparison and report.md")
-    reproduce.add_argument("--quick", action="store_true", help="short horizons, for a smoke run")
+    reproduce = sub.add_parser(
+        "reproduce", help="every paper's comparison and report.md",
+        description="Run every study's tier into --out, then render report.md. Tiers: "
+        "--quick (the runs flagged quick, short horizons), the default (every run without "
+        "`full: true` in its study file: each paper's main comparison), --full (every run). "
+        "A run whose row is in --out is not run again; the report renders every tier's rows "
+        "that are there and says which tier each section ran and when.")
+    tiers = reproduce.add_mutually_exclusive_group()
+    tiers.add_argument("--quick", action="store_true",
+                       help="the quick tier: a few runs at short horizons, for a smoke run")
+    tiers.add_argument("--full", action="store_true",
+                       help="the full tier: every run, the heavy studies too (the NAO's "
+                       "carpet-seed walk-quality tables and period study, the exo's PD under "
+                       "the heavier model); the default tier is every paper's main comparison")
     reproduce.add_argument("--out", type=Path, default=Path("results"))
     reproduce.add_argument("--quiet", action="store_true")
     reproduce.add_argument("--workers", type=int, default=min(2, os.cpu_count() or 1),
@@ -303,7 +315,8 @@ def cmd_tune(args):
 def cmd_reproduce(args):
     from smclab.experiments.reproduce import reproduce
 
-    reproduce(args.out, quick=args.quick, workers=args.workers, quiet=args.quiet)
+    reproduce(args.out, quick=args.quick, full=args.full, workers=args.workers,
+              quiet=args.quiet)
     return 0
 
 
