@@ -157,6 +157,27 @@ def build_parser():
                            help="sections run side by side in this many processes (default: "
                                 "2, or 1 on a single core)")
 
+    bench = sub.add_parser(
+        "bench", help="the robustness benchmark: every law on a robot's perturbation ladders",
+        description="Run the robot's ladders (experiments/bench/ROBOT.yaml, or a ladder file) "
+                    "on the held-out seeds into OUT/bench-ROBOT/rows.json (resumed where it "
+                    "stopped) and render bench.md beside it.")
+    bench.add_argument("robot", metavar="ROBOT|FILE.yaml")
+    bench.add_argument("--laws", metavar="LAW,LAW", help="default: every registered law")
+    bench.add_argument("--categories", metavar="NAME,NAME",
+                       help="default: every category of the ladder")
+    bench.add_argument("--seeds", type=_number("--seeds", int, 1, strict=False), metavar="N",
+                       help="the first N held-out seeds (default: all)")
+    bench.add_argument("--quick", action="store_true",
+                       help="the ladder's quick_duration as the horizon, for a smoke run")
+    bench_workers = bench.add_mutually_exclusive_group()
+    bench_workers.add_argument("--workers", type=_number("--workers", int, 1, strict=False),
+                               metavar="N", help="run in N local processes")
+    bench_workers.add_argument("--dask", metavar="ADDRESS|local",
+                               help="run on a Dask scheduler, or a LocalCluster")
+    bench.add_argument("--out", type=Path, default=Path("results"), metavar="DIR")
+    bench.add_argument("--quiet", action="store_true", help="no progress lines")
+
     report = sub.add_parser("report", help="render RESULTS_DIR/report.md from its studies' rows "
                                            "(no simulation)")
     report.add_argument("results", type=Path, metavar="RESULTS_DIR")
@@ -307,6 +328,40 @@ def cmd_reproduce(args):
     return 0
 
 
+def _names(text, option):
+    """``"a,b"`` -> ``["a", "b"]`` (``None`` stays ``None``); an empty name is a UsageError."""
+    if text is None:
+        return None
+    names = [name.strip() for name in text.split(",")]
+    if not all(names):
+        raise UsageError(f"{option} expects NAME,NAME,..., got {text!r}")
+    return names
+
+
+def cmd_bench(args):
+    from smclab.experiments.bench import bench_study, ladder_from_text, ladder_text
+    from smclab.experiments.report_bench import bench_markdown
+    from smclab.experiments.study import read_rows, run_study
+
+    text, where = ladder_text(args.robot)
+    ladder = ladder_from_text(text, where=where)
+    study = bench_study(ladder, laws=_names(args.laws, "--laws"),
+                        categories=_names(args.categories, "--categories"), seeds=args.seeds)
+    folder = args.out / study.name
+    prepare_set(folder, "--out")
+    write_text(folder / "ladder.yaml", text)  # the ladder the rows are scored on
+    say = None if args.quiet else (lambda line: print(line, flush=True))
+    path = run_study(study, args.out, quick=args.quick, workers=args.workers, dask=args.dask,
+                     progress=say)
+    figures = [name for name in ("success.png", "chattering.png") if (folder / name).exists()]
+    bench = folder / "bench.md"
+    write_text(bench, bench_markdown(read_rows(path)["rows"], ladder, figures=figures,
+                                     heading="#") + "\n")
+    if not args.quiet:
+        print(f"wrote {path} and {bench}")
+    return 0
+
+
 def cmd_report(args):
     from smclab.experiments.report import write_report
 
@@ -315,7 +370,7 @@ def cmd_report(args):
 
 
 COMMANDS = {"list": cmd_list, "run": cmd_run, "tune": cmd_tune, "reproduce": cmd_reproduce,
-            "report": cmd_report}
+            "report": cmd_report, "bench": cmd_bench}
 
 
 def main(argv=None):

@@ -16,6 +16,7 @@ import numpy as np
 
 from smclab.diagrams.io import write_text
 from smclab.diagrams.versions import versions
+from smclab.experiments.report_bench import render_bench
 from smclab.experiments.report_exo import render_exo
 from smclab.experiments.report_nao import render_nao
 from smclab.experiments.study import read_rows
@@ -277,7 +278,20 @@ def _duration(row):
 
 
 #: Study name -> its section's renderer.
-SECTIONS = {"arm": render_arm, "exo": render_exo, "matrix": render_matrix, "nao": render_nao}
+#: A key with ``*`` matches study names as a glob (``bench-*``: every robot's benchmark).
+SECTIONS = {"arm": render_arm, "exo": render_exo, "matrix": render_matrix, "nao": render_nao,
+            "bench-*": render_bench}
+
+
+def _section(name):
+    """The renderer of study ``name``: its own :data:`SECTIONS` entry, else the first glob
+    key matching it, else ``None``."""
+    from fnmatch import fnmatchcase
+
+    if name in SECTIONS:
+        return SECTIONS[name]
+    return next((f for key, f in SECTIONS.items() if "*" in key and fnmatchcase(name, key)),
+                None)
 
 
 def _diagrams(root):
@@ -307,9 +321,11 @@ def render(results_dir):
     links = Links(root, quick)
     names = [*(n for n in ORDER if n in studies), *(n for n in studies if n not in ORDER)]
     texts, timings = [], []
-    for name in (n for n in names if n in SECTIONS):
+    for name, renderer in ((n, _section(n)) for n in names):
+        if renderer is None:
+            continue
         data = studies[name]
-        texts.append(SECTIONS[name](data["rows"], links))
+        texts.append(renderer(data["rows"], links))
         timings.append((name, sum(r.get("wall_s") or 0.0 for r in data["rows"]),
                         "" if data.get("complete", True) else " (incomplete)"))
     diagrams = _diagrams(root)

@@ -39,12 +39,14 @@ MEASURES = {
     "matrix": "smclab.experiments.matrix:study_measures",
     "exo": "smclab.experiments.exo:study_measures",
     "nao": "smclab.experiments.nao:study_measures",
+    "bench": "smclab.experiments.bench:study_measures",
 }
 #: Measure name -> ``"module:function"`` drawing a study's cross-run figures into its folder,
 #: ``function(rows, folder)``, after every run has its row.
 FIGURES = {"arm": "smclab.experiments.arm:study_figures",
            "exo": "smclab.experiments.exo:study_figures",
-           "nao": "smclab.experiments.nao:study_figures"}
+           "nao": "smclab.experiments.nao:study_figures",
+           "bench": "smclab.experiments.report_bench:bench_figures"}
 _STUDY_KEYS = ("name", "title", "measures", "quick_duration", "grid", "runs")
 _GRID_KEYS = ("robots", "laws")
 _RUN_KEYS = ("id", "scenario", "seeds", "files", "quick", "quick_duration")

@@ -1,0 +1,364 @@
+"""The robustness benchmark: per robot, ladders of perturbations, each law scored on them.
+
+A :class:`Ladder` (``experiments/bench/ROBOT.yaml``) states the robot's success criterion
+(joint RMS after a settling time under a threshold, no divergence), the run's horizon, the
+seeds (``tuning_seeds`` for tuning, ``heldout_seeds`` for scoring) and per category a list of
+levels, each a partial :class:`~smclab.diagrams.scenario.Scenario` put on top of the ladder's
+``base``. :func:`bench_study` turns it into a :class:`~smclab.experiments.study.Study` whose
+runs are ``LAW-CATEGORY-LEVEL`` on every held-out seed, measured by :func:`study_measures`.
+
+:func:`score` is a pure function of the rows: a law passes a level when it succeeds on at
+least ``pass_share`` (90 %) of the seeds; a category's score is the share of its levels
+passed, the overall score the mean over categories. Each comes with a 95 % percentile
+bootstrap interval over seeds: the seeds are resampled with replacement (the same resample
+for every level of a law, as the seeds are paired across levels), ``resamples`` times, from
+``numpy.random.default_rng(rng_seed)``.
+"""
+
+import copy
+import dataclasses
+import math
+import re
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+from pydrake.common.yaml import yaml_dump, yaml_load_data
+
+from smclab.diagrams.scenario import scenario_from_text
+
+__all__ = ["WINDOW_STEP", "Criterion", "Ladder", "available_ladders", "bench_study",
+           "ladder_from_text", "ladder_text", "load_ladder", "row_success", "score", "split_id",
+           "study_measures", "window"]
+
+#: Seconds between the window starts :func:`study_measures` records.
+WINDOW_STEP = 0.5
+_LADDER_KEYS = ("robot", "title", "criterion", "duration", "quick_duration", "pass_share",
+                "tuning_seeds", "heldout_seeds", "base", "categories", "chattering_categories")
+_CRITERION_KEYS = ("description", "settling_time", "rms_threshold")
+_CATEGORY_KEYS = ("description", "axis", "values", "levels")
+_NAME = re.compile(r"^[a-z0-9_]+$")
+
+
+@dataclasses.dataclass
+class Criterion:
+    """Success: no divergence and every joint's RMS error over ``t >= settling_time`` (s) at
+    most ``rms_threshold`` (rad or m); ``description`` says it in words."""
+
+    description: str
+    settling_time: float
+    rms_threshold: float
+
+
+@dataclasses.dataclass
+class Ladder:
+    """A robot's benchmark: its criterion, horizon, seeds and categories.
+
+    ``categories`` maps a category's name to ``{"description", "axis", "values", "levels"}``:
+    ``levels`` are partial scenario mappings (YAML data, tags as ``_tag``), ``values`` their
+    sizes on the axis ``axis`` (for the figures). ``chattering_categories``: those whose
+    chattering against level the report draws (the noise-like ones).
+    """
+
+    robot: str
+    criterion: Criterion
+    duration: float
+    tuning_seeds: list
+    heldout_seeds: list
+    categories: dict
+    base: dict = dataclasses.field(default_factory=dict)
+    title: str = ""
+    quick_duration: float | None = None
+    pass_share: float = 0.9
+    chattering_categories: list = dataclasses.field(default_factory=list)
+
+    def scenario_data(self, law, category, level):
+        """The scenario mapping of ``law`` at ``level`` (an index) of ``category``: the robot,
+        the law and the horizon, the ``base``, then the level; the ``sensors`` and
+        ``actuators`` lists of the base and the level are joined."""
+        data = {"robot": self.robot, "duration": self.duration, **copy.deepcopy(self.base)}
+        if law is not None:
+            data["law"] = law
+        for key, value in copy.deepcopy(self.categories[category]["levels"][level]).items():
+            if key in ("sensors", "actuators"):
+                data[key] = list(data.get(key) or []) + list(value or [])
+            else:
+                data[key] = value
+        return data
+
+
+def _keys(data, valid, where):
+    import difflib
+
+    if not isinstance(data, dict):
+        raise ValueError(f"{where} must be a mapping, got {type(data).__name__}")
+    for key in data:
+        if key not in valid:
+            near = difflib.get_close_matches(str(key), valid, n=1)
+            hint = f" (did you mean {near[0]!r}?)" if near else ""
+            raise ValueError(f"unknown {where} key {key!r}{hint}; valid: {', '.join(valid)}")
+
+
+def _positive(value, where, allow_zero=False):
+    ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+    if not ok or value < 0 or (value == 0 and not allow_zero):
+        raise ValueError(f"{where} must be a finite number {'>=' if allow_zero else '>'} 0, "
+                         f"got {value!r}")
+    return float(value)
+
+
+def _seeds(value, where):
+    if not (isinstance(value, list) and value and all(
+            isinstance(s, int) and not isinstance(s, bool) and s >= 0 for s in value)):
+        raise ValueError(f"{where} must be a non-empty list of integers >= 0, got {value!r}")
+    if len(set(value)) != len(value):
+        raise ValueError(f"{where} repeats a seed: {value!r}")
+    return list(value)
+
+
+def ladder_from_text(text, where="ladder"):
+    """A :class:`Ladder` from YAML ``text``; ``ValueError`` with one line naming the culprit.
+
+    Every level is read as a scenario (:func:`~smclab.diagrams.scenario.scenario_from_text`),
+    so a bad field is refused here, not when the runs start.
+    """
+    try:
+        data = yaml_load_data(text)
+    except Exception as error:  # noqa: BLE001 - PyYAML's scanner and parser errors
+        raise ValueError(f"{where} is not valid YAML: {str(error).splitlines()[0]}") from None
+    _keys(data, _LADDER_KEYS, where)
+    for key in ("robot", "criterion", "duration", "heldout_seeds", "categories"):
+        if key not in data:
+            raise ValueError(f"{where} has no {key!r}")
+    criterion = data["criterion"]
+    _keys(criterion, _CRITERION_KEYS, f"{where}.criterion")
+    for key in _CRITERION_KEYS:
+        if key not in criterion:
+            raise ValueError(f"{where}.criterion has no {key!r}")
+    duration = _positive(data["duration"], f"{where}.duration")
+    settling = _positive(criterion["settling_time"], f"{where}.criterion.settling_time", True)
+    if settling >= duration:
+        raise ValueError(f"{where}.criterion.settling_time ({settling:g} s) must be shorter "
+                         f"than the duration ({duration:g} s)")
+    share = _positive(data.get("pass_share", 0.9), f"{where}.pass_share")
+    if share > 1:
+        raise ValueError(f"{where}.pass_share must be in (0, 1], got {share!r}")
+    quick = data.get("quick_duration")
+    tuning = _seeds(data.get("tuning_seeds", [0]), f"{where}.tuning_seeds")
+    heldout = _seeds(data["heldout_seeds"], f"{where}.heldout_seeds")
+    if set(tuning) & set(heldout):
+        raise ValueError(f"{where}: seeds {sorted(set(tuning) & set(heldout))} are both tuning "
+                         "and held-out seeds")
+    base = data.get("base") or {}
+    if not isinstance(base, dict):
+        raise ValueError(f"{where}.base must be a mapping of scenario fields")
+    categories = data["categories"]
+    if not isinstance(categories, dict) or not categories:
+        raise ValueError(f"{where}.categories must be a non-empty mapping")
+    ladder = Ladder(robot=str(data["robot"]), title=str(data.get("title", "")),
+                    criterion=Criterion(str(criterion["description"]), settling,
+                                        _positive(criterion["rms_threshold"],
+                                                  f"{where}.criterion.rms_threshold")),
+                    duration=duration, tuning_seeds=tuning, heldout_seeds=heldout,
+                    categories={}, base=base, pass_share=share,
+                    quick_duration=None if quick is None else _positive(
+                        quick, f"{where}.quick_duration"))
+    for name, category in categories.items():
+        here = f"{where}.categories.{name}"
+        if not _NAME.match(str(name)):
+            raise ValueError(f"{here}: a category's name is lower case letters, digits and "
+                             "'_'")
+        _keys(category, _CATEGORY_KEYS, here)
+        levels = category.get("levels")
+        if not isinstance(levels, list) or not levels:
+            raise ValueError(f"{here}.levels must be a non-empty list of scenario mappings")
+        values = category.get("values", list(range(len(levels))))
+        if not isinstance(values, list) or len(values) != len(levels):
+            raise ValueError(f"{here}.values must be a list of {len(levels)} numbers, one per "
+                             "level")
+        for i, value in enumerate(values):
+            _positive(value, f"{here}.values[{i}]", allow_zero=True)
+        ladder.categories[str(name)] = {"description": str(category.get("description", "")),
+                                        "axis": str(category.get("axis", "level")),
+                                        "values": [float(v) for v in values],
+                                        "levels": [level or {} for level in levels]}
+        for i, level in enumerate(levels):
+            if not isinstance(level or {}, dict):
+                raise ValueError(f"{here}.levels[{i}] must be a mapping of scenario fields")
+            scenario_from_text(yaml_dump(ladder.scenario_data(None, str(name), i)),
+                               where=f"{here}.levels[{i}]")
+    chattering = data.get("chattering_categories", list(ladder.categories))
+    unknown = [c for c in chattering if c not in ladder.categories] if isinstance(
+        chattering, list) else [chattering]
+    if unknown:
+        raise ValueError(f"{where}.chattering_categories: unknown category {unknown[0]!r}; "
+                         f"valid: {', '.join(ladder.categories)}")
+    ladder.chattering_categories = list(chattering)
+    return ladder
+
+
+def available_ladders():
+    """Names of the ladders shipped in ``experiments/bench`` (the robots), sorted."""
+    folder = resources.files("smclab.experiments") / "bench"
+    return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".yaml"))
+
+
+def ladder_text(name_or_path):
+    """``(text, where)`` of the shipped ladder of robot ``name`` or of the ladder file at a
+    path (``.yaml``); ``ValueError`` for an unknown robot or an unreadable file."""
+    path = Path(str(name_or_path))
+    if path.suffix != ".yaml":
+        if str(name_or_path) not in available_ladders():
+            raise ValueError(f"no benchmark ladder for {name_or_path!r}; valid: "
+                             f"{', '.join(available_ladders())} or a ladder file (.yaml)")
+        text = (resources.files("smclab.experiments") / "bench"
+                / f"{name_or_path}.yaml").read_text()
+        return text, f"bench/{name_or_path}.yaml"
+    try:
+        return path.read_text(), str(path)
+    except OSError as error:
+        raise ValueError(f"ladder file {path} cannot be read: {error.strerror}") from None
+
+
+def load_ladder(name_or_path):
+    """The shipped ladder of robot ``name``, or the ladder file at a path (``.yaml``)."""
+    text, where = ladder_text(name_or_path)
+    return ladder_from_text(text, where=where)
+
+
+def bench_study(ladder, laws=None, categories=None, seeds=None, levels=None):
+    """The :class:`~smclab.experiments.study.Study` ``bench-ROBOT`` of ``ladder``.
+
+    Parameters
+    ----------
+    ladder : Ladder
+    laws : list of str, optional
+        Default: every registered law.
+    categories : list of str, optional
+        Default: every category of the ladder.
+    seeds : int, optional
+        The first ``seeds`` held-out seeds (default: all of them).
+    levels : int, optional
+        The first ``levels`` levels of each category (default: all).
+    """
+    from smclab.experiments.study import Run, Study
+    from smclab.systems.controllers.registry import laws as registered
+
+    laws = list(registered()) if laws is None else list(laws)
+    unknown = [law for law in laws if law not in registered()]
+    if unknown or not laws:
+        raise ValueError(f"unknown law {unknown[0] if unknown else ''!r}; valid: "
+                         f"{', '.join(registered())}")
+    categories = list(ladder.categories) if categories is None else list(categories)
+    unknown = [c for c in categories if c not in ladder.categories]
+    if unknown or not categories:
+        raise ValueError(f"unknown category {unknown[0] if unknown else ''!r}; valid: "
+                         f"{', '.join(ladder.categories)}")
+    chosen = ladder.heldout_seeds
+    if seeds is not None:
+        if not 1 <= seeds <= len(chosen):
+            raise ValueError(f"--seeds must be in 1..{len(chosen)} (the ladder's held-out "
+                             f"seeds), got {seeds}")
+        chosen = chosen[:seeds]
+    runs = []
+    for law in laws:
+        for category in categories:
+            count = len(ladder.categories[category]["levels"])
+            for level in range(count if levels is None else min(levels, count)):
+                scenario = scenario_from_text(yaml_dump(ladder.scenario_data(
+                    law, category, level)), where=f"{category}.levels[{level}]")
+                runs += [Run(f"{law}-{category}-{level}", scenario.replace(seed=int(s)),
+                             int(s)) for s in chosen]
+    return Study(name=f"bench-{ladder.robot}", measures="bench", runs=runs,
+                 title=ladder.title or f"Robustness benchmark: {ladder.robot}",
+                 quick_duration=ladder.quick_duration)
+
+
+def study_measures(result):
+    """Per window ``t >= start`` (``start`` every :data:`WINDOW_STEP` s up to the horizon's
+    last step), every joint's RMS error and the three chattering measures of the control.
+
+    Returns ``{"duration", "windows": {"START": {"rms", "chattering",
+    "chattering_power_share", "sign_changes_per_s"}}}``.
+    """
+    from smclab.analysis.metrics import compute_metrics
+
+    duration = float(result.time[-1])
+    windows = {}
+    for k in range(int(math.floor(duration / WINDOW_STEP + 1e-9))):
+        start = k * WINDOW_STEP
+        m = compute_metrics(result, start)
+        windows[f"{start:g}"] = {"rms": [float(v) for v in m["rms"].values()],
+                                 "chattering": m["chattering"],
+                                 "chattering_power_share": m["chattering_power_share"],
+                                 "sign_changes_per_s": m["sign_changes_per_s"]}
+    return {"duration": duration, "windows": windows}
+
+
+def split_id(run_id):
+    """``(law, category, level)`` of a run id ``LAW-CATEGORY-LEVEL``."""
+    law, category, level = run_id.rsplit("-", 2)
+    return law, category, int(level)
+
+
+def window(row, settling_time):
+    """The window of ``row``'s measures the criterion reads: the latest start at or before
+    ``settling_time``, at most half the run's horizon (a quick run's)."""
+    windows = row["measures"]["windows"]
+    limit = min(settling_time, row["measures"]["duration"] / 2)
+    starts = [float(k) for k in windows if float(k) <= limit + 1e-9]
+    return windows[f"{max(starts):g}"]
+
+
+def row_success(row, criterion):
+    """Whether ``row`` meets ``criterion``: measured, not diverged, every joint's RMS over
+    the window finite and at most the threshold."""
+    if row.get("measures") is None or row.get("diverged") or row.get("failure"):
+        return False
+    rms = np.asarray(window(row, criterion.settling_time)["rms"], dtype=float)
+    return bool(rms.size and np.all(np.isfinite(rms)) and np.all(rms <= criterion.rms_threshold))
+
+
+def _interval(samples):
+    low, high = np.percentile(samples, [2.5, 97.5])
+    return [float(low), float(high)]
+
+
+def score(rows, ladder, resamples=1000, rng_seed=0):
+    """Scores of every law in ``rows`` on ``ladder`` (a pure function of the rows).
+
+    A missing row counts as a failure. Returns ``{law: {"overall": {"score", "interval"},
+    "categories": {category: {"score", "interval", "success": [share per level],
+    "passed": [bool per level]}}}}``; intervals are 95 % percentile bootstrap intervals over
+    the seeds (see the module's description).
+    """
+    table = {}
+    for row in rows:
+        if row is None:
+            continue
+        law, category, level = split_id(row["id"])
+        table.setdefault(law, {}).setdefault(category, {})[(level, row["seed"])] = row_success(
+            row, ladder.criterion)
+    rng = np.random.default_rng(rng_seed)
+    out = {}
+    for law, by_category in table.items():
+        seeds = sorted({seed for cells in by_category.values() for _, seed in cells})
+        picks = rng.integers(0, len(seeds), size=(resamples, len(seeds)))
+        categories, boot = {}, []
+        for category in (c for c in ladder.categories if c in by_category):
+            cells = by_category[category]
+            count = max(level for level, _ in cells) + 1
+            success = np.array([[cells.get((level, seed), False) for seed in seeds]
+                                for level in range(count)], dtype=float)
+            passed = success.mean(axis=1) >= ladder.pass_share - 1e-12
+            resampled = success[:, picks].mean(axis=2) >= ladder.pass_share - 1e-12
+            scores = resampled.mean(axis=0)
+            boot.append(scores)
+            categories[category] = {"score": float(passed.mean()), "interval": _interval(scores),
+                                    "success": success.mean(axis=1).tolist(),
+                                    "passed": passed.tolist()}
+        overall = np.mean([c["score"] for c in categories.values()])
+        out[law] = {"overall": {"score": float(overall),
+                                "interval": _interval(np.mean(boot, axis=0))},
+                    "categories": categories}
+    return out

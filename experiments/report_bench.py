@@ -1,0 +1,202 @@
+"""The robustness benchmark's section, rendered from a ``bench-ROBOT`` study's rows.
+
+:func:`bench_markdown` writes the leaderboard (laws x categories: the score and its 95 %
+bootstrap interval, :func:`smclab.experiments.bench.score`), per category the success share
+against level, and the chattering against level of the noise-like categories, each table
+beside its figure (:func:`bench_figures`: ``success.png`` and ``chattering.png`` in the
+study's folder). The ladder is the study folder's ``ladder.yaml`` (the one the bench ran),
+else the robot's shipped one.
+"""
+
+from pathlib import Path
+
+import numpy as np
+from pydrake.common.yaml import yaml_load_data
+
+from smclab.experiments.bench import (
+    ladder_from_text,
+    load_ladder,
+    row_success,
+    score,
+    split_id,
+    window,
+)
+
+__all__ = ["bench_figures", "bench_markdown", "chattering_table", "render_bench",
+           "study_ladder"]
+
+
+def study_ladder(folder, rows):
+    """The ladder of the bench whose rows are ``rows``: ``folder/ladder.yaml``, else the
+    shipped ladder of the rows' robot."""
+    path = Path(folder) / "ladder.yaml"
+    if path.exists():
+        return ladder_from_text(path.read_text(), where=str(path))
+    return load_ladder(_robot(rows))
+
+
+def _robot(rows):
+    return str(yaml_load_data(rows[0]["request"])["robot"])
+
+
+def _laws(rows):
+    return list(dict.fromkeys(split_id(row["id"])[0] for row in rows))
+
+
+def chattering_table(rows, ladder):
+    """``{category: {law: [mean over seeds per level, or None]}}`` of the chattering index
+    (N m/s) over the criterion's window, for the ladder's chattering categories; runs that
+    failed or diverged are left out."""
+    cells = {}
+    for row in rows:
+        law, category, level = split_id(row["id"])
+        if (category not in ladder.chattering_categories or row.get("measures") is None
+                or row.get("diverged") or row.get("failure")):
+            continue
+        value = window(row, ladder.criterion.settling_time)["chattering"]
+        cells.setdefault(category, {}).setdefault(law, {}).setdefault(level, []).append(value)
+    out = {}
+    for category, by_law in cells.items():
+        count = len(ladder.categories[category]["levels"])
+        out[category] = {law: [float(np.mean(levels[i])) if i in levels else None
+                               for i in range(count)] for law, levels in by_law.items()}
+    return out
+
+
+def bench_figures(rows, folder):
+    """Draw ``success.png`` (success share against level, a panel per category) and
+    ``chattering.png`` (chattering index against level, a panel per chattering category)
+    into ``folder``; returns their paths."""
+    from smclab.analysis.plots import save_figure, subplots
+
+    rows = [row for row in rows if row is not None]
+    if not rows:
+        return []
+    ladder = study_ladder(folder, rows)
+    scores = score(rows, ladder)
+    categories = [c for c in ladder.categories
+                  if any(c in s["categories"] for s in scores.values())]
+    paths = []
+    fig, axes = subplots(1, len(categories), figsize=(3.2 * len(categories) + 1, 3.2),
+                         squeeze=False)
+    for ax, category in zip(axes[0], categories):
+        values = ladder.categories[category]["values"]
+        for law, s in scores.items():
+            if category in s["categories"]:
+                share = s["categories"][category]["success"]
+                ax.plot(range(len(share)), share, "o-", lw=1.0, label=law)
+        ax.axhline(ladder.pass_share, color="k", lw=0.6, ls=":")
+        ax.set_xticks(range(len(values)), [f"{v:g}" for v in values], fontsize="x-small")
+        ax.set_xlabel(ladder.categories[category]["axis"], fontsize="small")
+        ax.set_title(category, fontsize="medium")
+        ax.set_ylim(-0.05, 1.05)
+        ax.grid(True, alpha=0.3)
+    axes[0, 0].set_ylabel("share of seeds that succeed")
+    axes[0, -1].legend(loc="lower left", fontsize="x-small")
+    fig.tight_layout()
+    paths.append(save_figure(fig, Path(folder) / "success.png"))
+    chattering = chattering_table(rows, ladder)
+    if chattering:
+        names = [c for c in ladder.chattering_categories if c in chattering]
+        fig, axes = subplots(1, len(names), figsize=(3.4 * len(names) + 1, 3.2), squeeze=False)
+        for ax, category in zip(axes[0], names):
+            values = ladder.categories[category]["values"]
+            for law, series in chattering[category].items():
+                points = [(i, v) for i, v in enumerate(series) if v is not None and v > 0]
+                if points:
+                    ax.semilogy(*zip(*points), "o-", lw=1.0, label=law)
+            ax.set_xticks(range(len(values)), [f"{v:g}" for v in values], fontsize="x-small")
+            ax.set_xlabel(ladder.categories[category]["axis"], fontsize="small")
+            ax.set_title(category, fontsize="medium")
+            ax.grid(True, which="both", alpha=0.3)
+        axes[0, 0].set_ylabel("chattering (N m/s)")
+        axes[0, -1].legend(loc="upper left", fontsize="x-small")
+        fig.tight_layout()
+        paths.append(save_figure(fig, Path(folder) / "chattering.png"))
+    return paths
+
+
+def _cell(entry):
+    low, high = entry["interval"]
+    return f"{entry['score']:.2f} [{low:.2f}, {high:.2f}]"
+
+
+def bench_markdown(rows, ladder, prefix="", figures=(), heading="##"):
+    """The benchmark's markdown from its rows; ``figures`` the names of the figures drawn
+    (linked as ``prefix + name``)."""
+    rows = [row for row in rows if row is not None]
+    scores = score(rows, ladder)
+    categories = [c for c in ladder.categories
+                  if any(c in s["categories"] for s in scores.values())]
+    seeds = sorted({row["seed"] for row in rows})
+    duration = max((row["measures"] or {}).get("duration", 0.0) for row in rows)
+    ranked = sorted(scores, key=lambda law: -scores[law]["overall"]["score"])
+    lines = [
+        f"{heading} {ladder.title or 'Robustness benchmark: ' + ladder.robot}", "",
+        f"**Success.** {ladder.criterion.description} Horizon {duration:g} s; "
+        f"{len(seeds)} held-out seed{'s' if len(seeds) > 1 else ''} per level "
+        f"({', '.join(map(str, seeds))}). A law passes a level when at least "
+        f"{ladder.pass_share:.0%} of the seeds succeed; a category's score is the share of "
+        "its levels passed, the overall score their mean over categories. In brackets: 95 % "
+        "bootstrap intervals over seeds (1000 resamples of the seeds with replacement, the "
+        "same resample for every level of a law).", "",
+        "| law | overall | " + " | ".join(categories) + " |",
+        "|---|---|" + "---|" * len(categories),
+    ]
+    for law in ranked:
+        s = scores[law]
+        lines.append(f"| {law} | {_cell(s['overall'])} | " + " | ".join(
+            _cell(s["categories"][c]) if c in s["categories"] else "-" for c in categories)
+            + " |")
+    best = [law for law in ranked
+            if scores[law]["overall"]["score"] == scores[ranked[0]]["overall"]["score"]]
+    lines += ["", f"Highest overall score: {', '.join(best)} "
+              f"({scores[ranked[0]]['overall']['score']:.2f})."]
+    if "success.png" in figures:
+        lines += ["", f"![success against level]({prefix}success.png)"]
+    for category in categories:
+        spec = ladder.categories[category]
+        values = spec["values"]
+        count = max(len(scores[law]["categories"][category]["success"]) for law in ranked
+                    if category in scores[law]["categories"])
+        lines += ["", f"**{category}.** {spec['description']} Share of seeds that succeed per "
+                  f"level ({spec['axis']}; a passed level in bold):", "",
+                  "| law | " + " | ".join(f"{v:g}" for v in values[:count]) + " |",
+                  "|---|" + "---|" * count]
+        for law in ranked:
+            entry = scores[law]["categories"].get(category)
+            if entry is None:
+                continue
+            lines.append(f"| {law} | " + " | ".join(
+                f"**{v:.1f}**" if p else f"{v:.1f}"
+                for v, p in zip(entry["success"], entry["passed"])) + " |")
+    chattering = chattering_table(rows, ladder)
+    if chattering:
+        lines += ["", "**Chattering against level.** The control's total variation per second "
+                  "(N m/s) over the scored window, mean over the seeds that did not diverge:"]
+        for category in (c for c in ladder.chattering_categories if c in chattering):
+            values = ladder.categories[category]["values"]
+            lines += ["", f"{category} ({ladder.categories[category]['axis']}):", "",
+                      "| law | " + " | ".join(f"{v:g}" for v in values) + " |",
+                      "|---|" + "---|" * len(values)]
+            for law in (law for law in ranked if law in chattering[category]):
+                lines.append(f"| {law} | " + " | ".join(
+                    "-" if v is None else f"{v:.3g}" for v in chattering[category][law]) + " |")
+        if "chattering.png" in figures:
+            lines += ["", f"![chattering against level]({prefix}chattering.png)"]
+    failed = [row for row in rows if not row_success(row, ladder.criterion)
+              and (row.get("diverged") or row.get("failure"))]
+    if failed:
+        lines += ["", f"{len(failed)} of {len(rows)} runs diverged or could not be built "
+                  "(counted as failures)."]
+    return "\n".join(lines)
+
+
+def render_bench(rows, links):
+    """The benchmark section of ``smclab report`` from a ``bench-ROBOT`` study's rows."""
+    rows = [row for row in rows if row is not None]
+    name = f"bench-{_robot(rows)}"
+    folder = links.root / name
+    ladder = study_ladder(folder, rows)
+    figures = [f for f in ("success.png", "chattering.png") if (folder / f).exists()]
+    return bench_markdown(rows, ladder, prefix=f"{name}/", figures=figures)
