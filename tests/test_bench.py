@@ -1,0 +1,194 @@
+"""The robustness benchmark: ladder files, scoring on fabricated rows, a tiny real bench."""
+
+import json
+
+import pytest
+
+from smclab.experiments.bench import (
+    Criterion,
+    Ladder,
+    available_ladders,
+    bench_study,
+    ladder_from_text,
+    ladder_text,
+    load_ladder,
+    score,
+)
+from smclab.experiments.cli import main
+from smclab.systems.controllers.registry import laws
+
+
+@pytest.mark.parametrize("robot", ["arm", "ur5e"])
+def test_shipped_ladders_read(robot):
+    assert robot in available_ladders()
+    ladder = load_ladder(robot)
+    assert ladder.robot == robot
+    assert len(ladder.tuning_seeds) + len(ladder.heldout_seeds) >= 10
+    assert not set(ladder.tuning_seeds) & set(ladder.heldout_seeds)
+    assert set(ladder.categories) == {"model_error", "noise", "quantisation", "torque_noise",
+                                      "torque_step", "delay"}
+    for category in ladder.categories.values():
+        assert len(category["levels"]) >= 5
+        assert category["levels"][0] == {} and category["values"][0] == 0.0
+        assert category["values"] == sorted(category["values"])
+    study = bench_study(ladder)
+    levels = sum(len(c["levels"]) for c in ladder.categories.values())
+    assert len(study.runs) == len(laws()) * levels * len(ladder.heldout_seeds)
+    assert study.name == f"bench-{robot}"
+    run = study.runs[-1]
+    assert run.id == f"{list(laws())[-1]}-delay-{len(ladder.categories['delay']['levels']) - 1}"
+    assert run.scenario.actuators and run.seed == ladder.heldout_seeds[-1]
+
+
+GOOD = """
+robot: arm
+criterion: {description: "d", settling_time: 0.2, rms_threshold: 2.0}
+duration: 0.5
+tuning_seeds: [1]
+heldout_seeds: [11, 12]
+categories:
+  torque_noise:
+    values: [0, 1]
+    levels: [{}, {actuators: [!TorqueNoise {std: 1.0}]}]
+"""
+
+
+@pytest.mark.parametrize("change, culprit", [
+    (("duration: 0.5", "duraton: 0.5"), "did you mean 'duration'"),
+    (("std: 1.0", "sdt: 1.0"), "levels[1]"),
+    (("!TorqueNoise", "!TorqueNois"), "unknown type"),
+    (("tuning_seeds: [1]", "tuning_seeds: [11]"), "both tuning and held-out"),
+    (("settling_time: 0.2", "settling_time: 0.5"), "settling_time"),
+    (("values: [0, 1]", "values: [0]"), "values must be a list of 2"),
+    (("heldout_seeds: [11, 12]", "heldout_seeds: []"), "heldout_seeds"),
+    (("torque_noise:", "Torque-Noise:"), "category's name"),
+    (("robot: arm", "robot: arm\npass_share: 1.5"), "pass_share"),
+])
+def test_bad_ladders_are_refused_in_one_line(change, culprit):
+    assert ladder_from_text(GOOD).categories["torque_noise"]["values"] == [0.0, 1.0]
+    with pytest.raises(ValueError) as error:
+        ladder_from_text(GOOD.replace(*change), where="bad.yaml")
+    message = str(error.value)
+    assert "\n" not in message and culprit in message and "bad.yaml" in message
+
+
+def test_unknown_robot_law_category_and_seeds_are_refused(tmp_path, capsys):
+    (tmp_path / "tiny.yaml").write_text(GOOD)
+    tiny = str(tmp_path / "tiny.yaml")
+    for argv, culprit in ((["bench", "nosuch"], "no benchmark ladder"),
+                          (["bench", tiny, "--laws", "pd,nosuch"], "unknown law 'nosuch'"),
+                          (["bench", tiny, "--laws", "pd,"], "--laws expects"),
+                          (["bench", tiny, "--categories", "delay"], "unknown category"),
+                          (["bench", tiny, "--seeds", "3"], "--seeds must be in 1..2"),
+                          (["bench", tiny, "--seeds", "0"], "--seeds must be >= 1"),
+                          (["bench", tiny, "--workers", "2", "--dask", "local"], "not allowed")):
+        assert main([*argv, "--out", str(tmp_path / "out")]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and culprit in err, (argv, err)
+    assert not (tmp_path / "out" / "bench-arm" / "rows.json").exists()
+
+
+def _ladder(pass_share=0.9):
+    """Category ``a`` of 3 levels and ``b`` of 2; success: RMS <= 0.1 over t >= 1 s."""
+    return Ladder(robot="arm", criterion=Criterion("d", 1.0, 0.1), duration=2.0,
+                  tuning_seeds=[0], heldout_seeds=list(range(1, 11)), pass_share=pass_share,
+                  categories={"a": {"description": "", "axis": "", "values": [0, 1, 2],
+                                    "levels": [{}, {}, {}]},
+                              "b": {"description": "", "axis": "", "values": [0, 1],
+                                    "levels": [{}, {}]}})
+
+
+def _row(law, category, level, seed, ok, kind="measured"):
+    """A fabricated row: RMS 0.05 (a success) or 0.5 over t >= 1 s; the RMS over t >= 0 s
+    is always a failure, so a row scored on the wrong window fails."""
+    windows = {"0": {"rms": [1.0], "chattering": 1.0}, "0.5": {"rms": [1.0], "chattering": 1.0},
+               "1": {"rms": [0.05 if ok else 0.5], "chattering": 2.0},
+               "1.5": {"rms": [0.05 if ok else 0.5], "chattering": 3.0}}
+    row = {"id": f"{law}-{category}-{level}", "seed": seed, "diverged": None, "failure": None,
+           "measures": {"duration": 2.0, "windows": windows}}
+    if kind == "diverged":
+        row["diverged"] = {"message": "joint speed beyond the bound"}
+    elif kind == "failure":
+        row |= {"measures": None, "failure": "cannot build"}
+    return row
+
+
+def _fabricated():
+    """Law ``x``: a: level 0 10/10, level 1 9/10 (seed 10 diverges), level 2 8/10 (seed 9
+    fails, seed 10 cannot be built); b: level 0 10/10, level 1 0/10 -> a 2/3, b 1/2, overall
+    7/12. Law ``y-z`` (a law name with a dash): every seed succeeds everywhere but its
+    level b-1 rows are missing (failures) -> a 1, b 1/2."""
+    rows = []
+    for seed in range(1, 11):
+        rows += [_row("x", "a", 0, seed, True),
+                 _row("x", "a", 1, seed, seed != 10, "diverged" if seed == 10 else "measured"),
+                 _row("x", "a", 2, seed, seed < 9, "failure" if seed == 10 else "measured"),
+                 _row("x", "b", 0, seed, True), _row("x", "b", 1, seed, False),
+                 _row("y-z", "a", 0, seed, True), _row("y-z", "a", 1, seed, True),
+                 _row("y-z", "a", 2, seed, True), _row("y-z", "b", 0, seed, True)]
+    rows.append(_row("y-z", "b", 1, 1, True))  # the level exists through one seed's row
+    return rows
+
+
+def test_scores_of_fabricated_rows_match_hand_computation():
+    scores = score(_fabricated(), _ladder())
+    x = scores["x"]
+    assert x["categories"]["a"]["success"] == pytest.approx([1.0, 0.9, 0.8])
+    assert x["categories"]["a"]["passed"] == [True, True, False]
+    assert x["categories"]["a"]["score"] == pytest.approx(2 / 3)
+    assert x["categories"]["b"]["score"] == pytest.approx(1 / 2)
+    assert x["overall"]["score"] == pytest.approx(7 / 12)
+    # b's levels are all-or-nothing on every seed, so their interval collapses. On a, a
+    # resample drawing seed 10 twice or more (probability 1 - 0.9^10 - 0.9^9 = 0.26) fails
+    # levels 1 and 2 (1/3); one drawing seeds 9 and 10 at most once in all (0.8^10 + 2 0.8^9
+    # = 0.38) passes every level (1): both beyond 2.5 %, so the interval is [1/3, 1].
+    assert x["categories"]["b"]["interval"] == pytest.approx([0.5, 0.5])
+    assert x["categories"]["a"]["interval"] == pytest.approx([1 / 3, 1.0])
+    assert x["overall"]["interval"] == pytest.approx([5 / 12, 9 / 12])
+    y = scores["y-z"]
+    assert y["categories"]["a"]["score"] == 1.0
+    assert y["categories"]["a"]["interval"] == [1.0, 1.0]
+    assert y["categories"]["b"]["success"] == pytest.approx([1.0, 0.1])
+    assert y["overall"]["score"] == pytest.approx(0.75)
+    # Pure and seeded: the same rows give the same intervals.
+    assert score(_fabricated(), _ladder()) == scores
+    # A lower bar passes a's level 2 (8/10) as well.
+    assert score(_fabricated(), _ladder(pass_share=0.8))["x"]["categories"]["a"]["score"] == 1.0
+
+
+def test_a_quick_run_is_scored_on_its_second_half():
+    row = _row("x", "a", 0, 1, True)
+    row["measures"]["duration"] = 1.0  # the window is t >= 0.5 s, where the RMS is 1.0
+    assert score([row], _ladder())["x"]["categories"]["a"]["success"] == [0.0]
+
+
+def test_tiny_bench_writes_rows_and_bench_md_and_resumes(tmp_path, capsys):
+    ladder = tmp_path / "tiny.yaml"
+    ladder.write_text(GOOD.replace("categories:", """categories:
+  noise:
+    values: [0, 0.01]
+    levels: [{}, {sensors: [{position_std: 0.01, velocity_std: 0.1}]}]"""))
+    out = tmp_path / "out"
+    argv = ["bench", str(ladder), "--laws", "pd,smc", "--out", str(out)]
+    assert main(argv) == 0
+    printed = capsys.readouterr().out
+    assert "(16/16)" in printed
+    folder = out / "bench-arm"
+    data = json.loads((folder / "rows.json").read_text())
+    assert data["complete"] and len(data["rows"]) == 16
+    assert {r["id"] for r in data["rows"]} == {f"{law}-{c}-{i}" for law in ("pd", "smc")
+                                               for c in ("noise", "torque_noise") for i in (0, 1)}
+    assert all(r["measures"]["windows"]["0"]["rms"] for r in data["rows"])
+    text = (folder / "bench.md").read_text()
+    assert "| pd |" in text and "| smc |" in text and "![success against level](success.png)" \
+        in text
+    assert (folder / "success.png").exists() and (folder / "chattering.png").exists()
+    assert (folder / "ladder.yaml").read_text() == ladder_text(str(ladder))[0]
+    # Again: every row is there, nothing runs, the rows are the same.
+    assert main(argv) == 0
+    assert "/16)" not in capsys.readouterr().out
+    assert json.loads((folder / "rows.json").read_text())["rows"] == data["rows"]
+    # smclab report renders the bench-* section with links into the study's folder.
+    assert main(["report", str(out)]) == 0
+    report = (out / "report.md").read_text()
+    assert "Robustness benchmark: arm" in report and "(bench-arm/success.png)" in report
