@@ -275,8 +275,9 @@ def bench_study(ladder, laws=None, categories=None, seeds=None, levels=None):
 
 
 def study_measures(result):
-    """Per window ``t >= start`` (``start`` every :data:`WINDOW_STEP` s up to the horizon's
-    last step), every joint's RMS error and the three chattering measures of the control.
+    """Per window ``t >= start`` (``start`` every :data:`WINDOW_STEP` s before the horizon's
+    end, 0 at least), every joint's RMS error and the three chattering measures of the
+    control.
 
     Returns ``{"duration", "windows": {"START": {"rms", "chattering",
     "chattering_power_share", "sign_changes_per_s"}}}``.
@@ -285,7 +286,7 @@ def study_measures(result):
 
     duration = float(result.time[-1])
     windows = {}
-    for k in range(int(math.floor(duration / WINDOW_STEP + 1e-9))):
+    for k in range(max(1, int(math.floor(duration / WINDOW_STEP + 1e-9)))):
         start = k * WINDOW_STEP
         m = compute_metrics(result, start)
         windows[f"{start:g}"] = {"rms": [float(v) for v in m["rms"].values()],
@@ -327,10 +328,11 @@ def _interval(samples):
 def score(rows, ladder, resamples=1000, rng_seed=0):
     """Scores of every law in ``rows`` on ``ladder`` (a pure function of the rows).
 
-    A missing row counts as a failure. Returns ``{law: {"overall": {"score", "interval"},
-    "categories": {category: {"score", "interval", "success": [share per level],
-    "passed": [bool per level]}}}}``; intervals are 95 % percentile bootstrap intervals over
-    the seeds (see the module's description).
+    A law's seeds are those of its rows, a category's levels those up to its highest level
+    in them; a missing (level, seed) row counts as a failure. Returns ``{law: {"overall":
+    {"score", "interval"}, "categories": {category: {"score", "interval", "success": [share
+    per level], "passed": [bool per level]}}}}``; intervals are 95 % percentile bootstrap
+    intervals over the seeds (see the module's description).
     """
     table = {}
     for row in rows:

@@ -77,22 +77,29 @@ def bench_figures(rows, folder):
     categories = [c for c in ladder.categories
                   if any(c in s["categories"] for s in scores.values())]
     paths = []
-    fig, axes = subplots(1, len(categories), figsize=(3.2 * len(categories) + 1, 3.2),
+    columns = min(3, len(categories))
+    rows_count = -(-len(categories) // columns)
+    fig, axes = subplots(rows_count, columns, figsize=(3.6 * columns + 1, 2.9 * rows_count),
                          squeeze=False)
-    for ax, category in zip(axes[0], categories):
+    for ax in axes.ravel()[len(categories):]:
+        ax.set_visible(False)
+    for ax, category in zip(axes.ravel(), categories):
         values = ladder.categories[category]["values"]
-        for law, s in scores.items():
+        for k, (law, s) in enumerate(scores.items()):
             if category in s["categories"]:
-                share = s["categories"][category]["success"]
-                ax.plot(range(len(share)), share, "o-", lw=1.0, label=law)
+                # Laws that score alike are drawn a hair apart, so that none hides another.
+                share = np.asarray(s["categories"][category]["success"]) + 0.012 * (
+                    k - (len(scores) - 1) / 2)
+                ax.plot(range(len(share)), share, "o-", lw=1.0, ms=4, label=law)
         ax.axhline(ladder.pass_share, color="k", lw=0.6, ls=":")
         ax.set_xticks(range(len(values)), [f"{v:g}" for v in values], fontsize="x-small")
         ax.set_xlabel(ladder.categories[category]["axis"], fontsize="small")
         ax.set_title(category, fontsize="medium")
-        ax.set_ylim(-0.05, 1.05)
+        ax.set_ylim(-0.08, 1.08)
         ax.grid(True, alpha=0.3)
-    axes[0, 0].set_ylabel("share of seeds that succeed")
-    axes[0, -1].legend(loc="lower left", fontsize="x-small")
+    for ax in axes[:, 0]:
+        ax.set_ylabel("share of seeds that succeed", fontsize="small")
+    axes[0, 0].legend(loc="lower left", fontsize="x-small")
     fig.tight_layout()
     paths.append(save_figure(fig, Path(folder) / "success.png"))
     chattering = chattering_table(rows, ladder)

@@ -38,6 +38,10 @@ def test_shipped_ladders_read(robot):
     run = study.runs[-1]
     assert run.id == f"{list(laws())[-1]}-delay-{len(ladder.categories['delay']['levels']) - 1}"
     assert run.scenario.actuators and run.seed == ladder.heldout_seeds[-1]
+    small = bench_study(ladder, laws=["pd"], categories=["delay"], seeds=2, levels=2)
+    assert [(r.id, r.seed) for r in small.runs] == [
+        (f"pd-delay-{i}", s) for i in (0, 1) for s in ladder.heldout_seeds[:2]]
+    assert small.runs[0].scenario.duration == ladder.duration
 
 
 GOOD = """
