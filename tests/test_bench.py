@@ -31,12 +31,13 @@ def test_shipped_ladders_read(robot):
         assert len(category["levels"]) >= 5
         assert category["levels"][0] == {} and category["values"][0] == 0.0
         assert category["values"] == sorted(category["values"])
-    study = bench_study(ladder)
+    two = list(laws())[-2:]  # every law is the default; two keep the test short
+    study = bench_study(ladder, laws=two)
     levels = sum(len(c["levels"]) for c in ladder.categories.values())
-    assert len(study.runs) == len(laws()) * levels * len(ladder.heldout_seeds)
+    assert len(study.runs) == len(two) * levels * len(ladder.heldout_seeds)
     assert study.name == f"bench-{robot}"
     run = study.runs[-1]
-    assert run.id == f"{list(laws())[-1]}-delay-{len(ladder.categories['delay']['levels']) - 1}"
+    assert run.id == f"{two[-1]}-delay-{len(ladder.categories['delay']['levels']) - 1}"
     assert run.scenario.actuators and run.seed == ladder.heldout_seeds[-1]
     small = bench_study(ladder, laws=["pd"], categories=["delay"], seeds=2, levels=2)
     assert [(r.id, r.seed) for r in small.runs] == [
@@ -69,7 +70,9 @@ categories:
     (("robot: arm", "robot: arm\npass_share: 1.5"), "pass_share"),
 ])
 def test_bad_ladders_are_refused_in_one_line(change, culprit):
-    assert ladder_from_text(GOOD).categories["torque_noise"]["values"] == [0.0, 1.0]
+    good = ladder_from_text(GOOD)
+    assert good.categories["torque_noise"]["values"] == [0.0, 1.0]
+    assert len(bench_study(good).runs) == len(laws()) * 2 * 2  # every law by default
     with pytest.raises(ValueError) as error:
         ladder_from_text(GOOD.replace(*change), where="bad.yaml")
     message = str(error.value)
