@@ -29,7 +29,7 @@ def test_shipped_ladders_read(robot):
                                       "torque_step", "delay"}
     for category in ladder.categories.values():
         assert len(category["levels"]) >= 5
-        assert category["levels"][0] == {} and category["values"][0] == 0.0
+        assert set(category["levels"][0]) <= {"backend"} and category["values"][0] == 0.0
         assert category["values"] == sorted(category["values"])
     two = list(laws())[-2:]  # every law is the default; two keep the test short
     study = bench_study(ladder, laws=two)
@@ -199,3 +199,14 @@ def test_tiny_bench_writes_rows_and_bench_md_and_resumes(tmp_path, capsys):
     assert main(["report", str(out)]) == 0
     report = (out / "report.md").read_text()
     assert "Robustness benchmark: arm" in report and "(bench-arm/success.png)" in report
+
+
+def test_the_model_error_ladder_changes_a_model_based_law():
+    from smclab.diagrams import build_closed_loop, simulate
+
+    study = bench_study(load_ladder("arm"), laws=["pd"], categories=["model_error"], seeds=1)
+    none, worst = study.runs[0], study.runs[-1]
+    controls = [simulate(build_closed_loop(run.scenario.replace(duration=0.2)),
+                         progress=False).control for run in (none, worst)]
+    assert worst.scenario.model_mass_error == 1.0
+    assert abs(controls[0] - controls[1]).max() > 1.0  # N m: the model's feed-forward

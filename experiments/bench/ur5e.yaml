@@ -36,13 +36,18 @@ categories:
     # The published mass table is a few percent off a real arm's (cables, a tool); 0.5 and
     # 1.0 (an unmodelled payload as heavy as the arm) are beyond any paper's model error.
     values: [0.0, 0.05, 0.1, 0.2, 0.5, 1.0]
+    # On the Python back-end: the C++ forms' feed-forward (Drake's InverseDynamics on the
+    # model's plant) does not see the scaled masses of the model's context: with the C++
+    # back-end, model_mass_error leaves the control bitwise unchanged (measured). The two
+    # back-ends are the same law otherwise. Laws without a model (RISE, twisting, TDE) are
+    # unaffected by this category.
     levels:
-      - {}
-      - {model_mass_error: 0.05}
-      - {model_mass_error: 0.1}
-      - {model_mass_error: 0.2}
-      - {model_mass_error: 0.5}
-      - {model_mass_error: 1.0}
+      - {backend: python}
+      - {backend: python, model_mass_error: 0.05}
+      - {backend: python, model_mass_error: 0.1}
+      - {backend: python, model_mass_error: 0.2}
+      - {backend: python, model_mass_error: 0.5}
+      - {backend: python, model_mass_error: 1.0}
   noise:
     description: >-
       Gaussian noise on the measured joint positions and velocities (std position, 10 x in
