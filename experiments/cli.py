@@ -175,7 +175,8 @@ def build_parser():
                                metavar="N", help="run in N local processes")
     bench_workers.add_argument("--dask", metavar="ADDRESS|local",
                                help="run on a Dask scheduler, or a LocalCluster")
-    bench.add_argument("--out", type=Path, default=Path("results"), metavar="DIR")
+    bench.add_argument("--out", type=Path, default=Path("results"), metavar="DIR",
+                       help="results folder (default results): DIR/bench-ROBOT/")
     bench.add_argument("--quiet", action="store_true", help="no progress lines")
 
     report = sub.add_parser("report", help="render RESULTS_DIR/report.md from its studies' rows "

@@ -210,3 +210,13 @@ def test_the_model_error_ladder_changes_a_model_based_law():
                          progress=False).control for run in (none, worst)]
     assert worst.scenario.model_mass_error == 1.0
     assert abs(controls[0] - controls[1]).max() > 1.0  # N m: the model's feed-forward
+
+
+@pytest.mark.parametrize("robot", ["arm", "ur5e"])
+def test_a_quick_bench_still_scores_the_torque_step(robot):
+    ladder = load_ladder(robot)
+    quick = bench_study(ladder, laws=["pd"], categories=["torque_step"], seeds=1).selected(True)
+    horizon = quick[-1].scenario.duration
+    settling = min(ladder.criterion.settling_time, horizon / 2)
+    step = quick[-1].scenario.actuators[0].times[0]
+    assert horizon == ladder.quick_duration and settling < step < horizon

@@ -16,7 +16,8 @@ criterion:
   rms_threshold: 0.02
 # 5 s: the transient and three seconds of tracking (a 1 rad/s reference: half a period).
 duration: 5.0
-quick_duration: 2.0
+# --quick: long enough that the torque step (at 2.5 s) falls inside the scored window.
+quick_duration: 3.0
 # A law passes a level when at least this share of the held-out seeds succeed.
 pass_share: 0.9
 # Seeds: tuning_seeds are for tuning gains against the ladder, heldout_seeds score it; each

@@ -15,7 +15,8 @@ criterion:
   rms_threshold: 0.005
 # 4 s: over half a period of the slowest sine (0.8 rad/s).
 duration: 4.0
-quick_duration: 2.0
+# --quick: long enough that the torque step (at 2 s) falls inside the scored window.
+quick_duration: 2.5
 # A law passes a level when at least this share of the held-out seeds succeed.
 pass_share: 0.9
 # Seeds: tuning_seeds are for tuning gains against the ladder, heldout_seeds score it; each
