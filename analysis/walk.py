@@ -11,7 +11,7 @@ import functools
 import numpy as np
 
 from smclab.diagrams.robots import get_robot
-from smclab.diagrams.scenario import scenario_from_text
+from smclab.diagrams.scenario_files import scenario_from_text
 from smclab.systems.support import planar_margin, stability_margin, support_polygon
 
 __all__ = ["cop_in_sole_share", "result_robot", "distance", "foot_poses", "heading_drift", "steps",

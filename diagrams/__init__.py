@@ -7,7 +7,8 @@ does both.
 
 from smclab.diagrams.closed_loop import ClosedLoop, build_closed_loop
 from smclab.diagrams.robots import get_robot, robot_names
-from smclab.diagrams.scenario import Scenario, dump_scenario, load_scenario, make_scenario
+from smclab.diagrams.scenario import Scenario, make_scenario
+from smclab.diagrams.scenario_files import dump_scenario, load_scenario
 from smclab.diagrams.simulate import SimulationDiverged, run, simulate
 
 __all__ = ["ClosedLoop", "Scenario", "SimulationDiverged", "build_closed_loop",

@@ -14,7 +14,7 @@ import numpy as np
 from pydrake.systems.primitives import Adder, DiscreteTimeDelay, TrajectorySource, ZeroOrderHold
 from pydrake.trajectories import PiecewisePolynomial
 
-from smclab.diagrams.sensors import check_periods
+from smclab.diagrams.sensors import check_periods, finite_number
 
 __all__ = ["ActuationDelay", "TorqueNoise", "TorqueStep", "add_actuators", "check_actuators",
            "torque_noise_samples"]
@@ -61,7 +61,7 @@ def check_actuators(actuators):
         if isinstance(model, ActuationDelay):
             check_periods(model.periods, where)
         elif isinstance(model, TorqueNoise):
-            if not (_finite(model.std) and model.std >= 0):
+            if not (finite_number(model.std) and model.std >= 0):
                 raise ValueError(f"{where}.std must be a finite number >= 0 (N m), got "
                                  f"{model.std!r}")
         else:
@@ -69,15 +69,11 @@ def check_actuators(actuators):
     return actuators
 
 
-def _finite(value):
-    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(
-        value)
-
 
 def _check_step(model, where):
     for name in ("times", "durations", "magnitudes"):
         values = getattr(model, name)
-        if not isinstance(values, (list, tuple)) or not all(_finite(v) for v in values):
+        if not isinstance(values, (list, tuple)) or not all(finite_number(v) for v in values):
             raise ValueError(f"{where}.{name} must be a list of finite numbers, got {values!r}")
     if len(model.times) != len(model.durations):
         raise ValueError(f"{where}.durations must have one value per time "

@@ -31,7 +31,7 @@ from smclab.diagrams.hardware import add_actuators, add_sensors
 from smclab.diagrams.logs import LogLayout
 from smclab.diagrams.loop_logs import add_balance_logs, log_reference
 from smclab.diagrams.resolve import resolve
-from smclab.diagrams.scenario import dump_scenario
+from smclab.diagrams.scenario_files import dump_scenario
 from smclab.diagrams.stance import add_contact_gated_stance
 from smclab.diagrams.transmission import add_servo, add_transformer
 from smclab.systems.controllers.registry import choose_backend

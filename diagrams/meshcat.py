@@ -26,7 +26,7 @@ from pydrake.systems.framework import DiagramBuilder
 from smclab.diagrams.io import write_text
 from smclab.diagrams.resolve import robot_of
 from smclab.diagrams.robots import get_robot
-from smclab.diagrams.scenario import scenario_from_text
+from smclab.diagrams.scenario_files import scenario_from_text
 from smclab.systems.support import support_polygon
 
 __all__ = ["MARKERS", "add_live_view", "new_meshcat", "record_replay", "write_replay"]

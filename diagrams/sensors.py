@@ -16,8 +16,8 @@ from pydrake.symbolic import MakeVectorVariable, floor
 from pydrake.systems.primitives import Adder, SymbolicVectorSystem, TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
-__all__ = ["EncoderQuantisation", "JointNoise", "SensingDelay", "add_sensors", "check_sensors",
-           "noise_samples"]
+__all__ = ["EncoderQuantisation", "JointNoise", "SensingDelay", "add_sensors", "check_periods",
+           "check_sensors", "finite_number", "noise_samples"]
 
 
 @dataclasses.dataclass
@@ -61,7 +61,8 @@ SENSORS = (JointNoise, EncoderQuantisation, SensingDelay)
 VELOCITIES = ("difference", "true")
 
 
-def _is_number(value):
+def finite_number(value):
+    """Whether ``value`` is a finite int or float (a bool is not a number here)."""
     return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(
         value)
 
@@ -77,7 +78,7 @@ def check_sensors(sensors):
         if isinstance(model, JointNoise):
             for name in ("position_std", "velocity_std"):
                 value = getattr(model, name)
-                if not (_is_number(value) and value >= 0):
+                if not (finite_number(value) and value >= 0):
                     raise ValueError(f"{where}.{name} must be a finite number >= 0, got "
                                      f"{value!r}")
         elif isinstance(model, EncoderQuantisation):
@@ -89,7 +90,7 @@ def check_sensors(sensors):
                 raise ValueError(f"{where}.velocity must be one of {', '.join(VELOCITIES)}, "
                                  f"got {model.velocity!r}")
             cutoff = model.filter_cutoff
-            if cutoff is not None and not (_is_number(cutoff) and cutoff > 0):
+            if cutoff is not None and not (finite_number(cutoff) and cutoff > 0):
                 raise ValueError(f"{where}.filter_cutoff must be a finite frequency > 0 (Hz) "
                                  f"or None, got {cutoff!r}")
             if cutoff is not None and model.velocity != "difference":

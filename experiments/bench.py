@@ -25,7 +25,8 @@ from pathlib import Path
 import numpy as np
 from pydrake.common.yaml import yaml_dump, yaml_load_data
 
-from smclab.diagrams.scenario import scenario_from_text
+from smclab.diagrams.scenario_files import scenario_from_text
+from smclab.experiments.study import check_keys
 
 __all__ = ["WINDOW_STEP", "Criterion", "Ladder", "available_ladders", "bench_study",
            "ladder_from_text", "ladder_text", "load_ladder", "row_success", "score", "split_id",
@@ -87,18 +88,6 @@ class Ladder:
         return data
 
 
-def _keys(data, valid, where):
-    import difflib
-
-    if not isinstance(data, dict):
-        raise ValueError(f"{where} must be a mapping, got {type(data).__name__}")
-    for key in data:
-        if key not in valid:
-            near = difflib.get_close_matches(str(key), valid, n=1)
-            hint = f" (did you mean {near[0]!r}?)" if near else ""
-            raise ValueError(f"unknown {where} key {key!r}{hint}; valid: {', '.join(valid)}")
-
-
 def _positive(value, where, allow_zero=False):
     ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
     if not ok or value < 0 or (value == 0 and not allow_zero):
@@ -119,19 +108,19 @@ def _seeds(value, where):
 def ladder_from_text(text, where="ladder"):
     """A :class:`Ladder` from YAML ``text``; ``ValueError`` with one line naming the culprit.
 
-    Every level is read as a scenario (:func:`~smclab.diagrams.scenario.scenario_from_text`),
+    Every level is read as a scenario (:func:`~smclab.diagrams.scenario_files.scenario_from_text`),
     so a bad field is refused here, not when the runs start.
     """
     try:
         data = yaml_load_data(text)
     except Exception as error:  # noqa: BLE001 - PyYAML's scanner and parser errors
         raise ValueError(f"{where} is not valid YAML: {str(error).splitlines()[0]}") from None
-    _keys(data, _LADDER_KEYS, where)
+    check_keys(data, _LADDER_KEYS, where)
     for key in ("robot", "criterion", "duration", "heldout_seeds", "categories"):
         if key not in data:
             raise ValueError(f"{where} has no {key!r}")
     criterion = data["criterion"]
-    _keys(criterion, _CRITERION_KEYS, f"{where}.criterion")
+    check_keys(criterion, _CRITERION_KEYS, f"{where}.criterion")
     for key in _CRITERION_KEYS:
         if key not in criterion:
             raise ValueError(f"{where}.criterion has no {key!r}")
@@ -168,7 +157,7 @@ def ladder_from_text(text, where="ladder"):
         if not _NAME.match(str(name)):
             raise ValueError(f"{here}: a category's name is lower case letters, digits and "
                              "'_'")
-        _keys(category, _CATEGORY_KEYS, here)
+        check_keys(category, _CATEGORY_KEYS, here)
         levels = category.get("levels")
         if not isinstance(levels, list) or not levels:
             raise ValueError(f"{here}.levels must be a non-empty list of scenario mappings")

@@ -19,7 +19,8 @@ from smclab.diagrams import (
     simulate,
 )
 from smclab.diagrams.io import atomic_folder, prepare_set, write_json, write_text
-from smclab.diagrams.scenario import Percent, gains_overrides, scenario_from_text
+from smclab.diagrams.scenario import Percent, gains_overrides
+from smclab.diagrams.scenario_files import scenario_from_text
 from smclab.experiments.setups import available_setups, get_setup
 from smclab.systems.controllers.registry import laws
 

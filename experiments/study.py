@@ -2,7 +2,7 @@
 
 A :class:`Study` (``experiments/studies/NAME.yaml``) names its measure function and lists
 its runs; each run has a stable ``id``, a :class:`~smclab.diagrams.scenario.Scenario` mapping
-(read with :func:`~smclab.diagrams.scenario.scenario_from_text`, so it is checked like any
+(read with :func:`~smclab.diagrams.scenario_files.scenario_from_text`, so it is checked like any
 scenario file), optional ``seeds`` expanding it, flags ``files`` (save ``run.npz`` and the
 robot's figures), ``quick`` (the run is in the quick tier) and ``full`` (the run is in the full
 tier only), and its own ``quick_duration`` in place of the study's. :data:`TIERS`: quick (the
@@ -28,10 +28,12 @@ from pathlib import Path
 from pydrake.common.yaml import yaml_dump, yaml_load_data
 
 from smclab.diagrams.io import atomic_folder, json_safe, write_text
-from smclab.diagrams.scenario import Scenario, dump_scenario, scenario_from_text
+from smclab.diagrams.scenario import Scenario, unknown_key_message
+from smclab.diagrams.scenario_files import dump_scenario, scenario_from_text
 
 __all__ = ["FIGURES", "LAYOUT", "MEASURES", "TIERS", "Run", "Study", "available_studies",
-           "evaluate", "load_study", "read_rows", "run_study", "run_study_on", "study_from_text"]
+           "check_keys", "evaluate", "load_study", "read_rows", "run_study", "run_study_on",
+           "study_from_text"]
 
 #: The rows file's layout; :func:`read_rows` refuses any other.
 LAYOUT = 1
@@ -106,16 +108,14 @@ class Study:
         return out
 
 
-def _keys(data, valid, where):
-    import difflib
-
+def check_keys(data, valid, where):
+    """``ValueError`` unless ``data`` is a mapping whose keys are all in ``valid`` (one line
+    naming the first other key and the nearest valid one)."""
     if not isinstance(data, dict):
         raise ValueError(f"{where} must be a mapping, got {type(data).__name__}")
     for key in data:
         if key not in valid:
-            near = difflib.get_close_matches(key, valid, n=1)
-            hint = f" (did you mean {near[0]!r}?)" if near else ""
-            raise ValueError(f"unknown {where} key {key!r}{hint}; valid: {', '.join(valid)}")
+            raise ValueError(unknown_key_message(key, valid, where))
 
 
 def study_from_text(text, where="study"):
@@ -124,7 +124,7 @@ def study_from_text(text, where="study"):
         data = yaml_load_data(text)
     except Exception as error:  # noqa: BLE001 - PyYAML's scanner and parser errors
         raise ValueError(f"{where} is not valid YAML: {str(error).splitlines()[0]}") from None
-    _keys(data, _STUDY_KEYS, where)
+    check_keys(data, _STUDY_KEYS, where)
     for key in ("name", "measures"):
         if key not in data:
             raise ValueError(f"{where} has no {key!r}")
@@ -137,7 +137,7 @@ def study_from_text(text, where="study"):
     items = [*_grid(data.get("grid"), f"{where}.grid"), *(data.get("runs") or [])]
     for i, item in enumerate(items):
         here = f"{where}.runs[{i}]"
-        _keys(item, _RUN_KEYS, here)
+        check_keys(item, _RUN_KEYS, here)
         run_id = str(item.get("id", ""))
         if not run_id or run_id in seen or "/" in run_id:
             raise ValueError(f"{here}: id must be unique, non-empty and without '/', got "
@@ -195,7 +195,7 @@ def _grid(grid, where):
     from smclab.diagrams.robots import robot_names
     from smclab.systems.controllers.registry import laws
 
-    _keys(grid, _GRID_KEYS, where)
+    check_keys(grid, _GRID_KEYS, where)
     axes = {}
     for key, registered in (("robots", robot_names), ("laws", lambda: list(laws()))):
         value = grid.get(key, "registered")

@@ -15,8 +15,8 @@ from smclab.diagrams.scenario import (
     SensingDelay,
     TorqueNoise,
     TorqueStep,
-    scenario_from_text,
 )
+from smclab.diagrams.scenario_files import scenario_from_text
 from smclab.diagrams.sensors import add_sensors
 
 

@@ -172,8 +172,8 @@ def test_the_exo_study_walks_what_the_exo_comparison_walks():
     model error; the Huang gait's SMC and ASTSMC with the shipped tuned set), the PD walks
     those of ``run("exo", "pd", ...)``; quick: PD 4 s at 0 %, SMC and ASTSMC 2 s at 30 %;
     default: no PD under the heavier model; full: every run."""
+    from smclab.diagrams import dump_scenario, make_scenario
     from smclab.diagrams.robots.exo import ExoOptions
-    from smclab.diagrams.scenario import dump_scenario, make_scenario
     from smclab.experiments.exo_tuned import HUANG_TUNED, load_tuned
     from smclab.tuning.costs import default_torso
 

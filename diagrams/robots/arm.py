@@ -2,8 +2,8 @@
 
 import numpy as np
 
+from smclab.diagrams.disturbance import SineTorque
 from smclab.diagrams.robots.base import Plan, Robot
-from smclab.diagrams.scenario import SineTorque
 from smclab.models.plants import make_arm_plant
 from smclab.systems.disturbances import arm_paper_disturbance
 from smclab.systems.inverse_dynamics import NominalModel

@@ -2,8 +2,10 @@
 
 A description is data plus a few small factories: the plant (with its ground), the nominal
 model, the plan of each scenario (joint references, stance schedule, planned ZMP), the initial
-state, the fall test, the disturbance sizing, default gains per law and the transmission
-(direct joint torque, or a position servo driven through the torque-to-position transformer).
+state, the fall test, the disturbance sizing (:mod:`~smclab.diagrams.robots.disturbances`),
+the data a law reads (:mod:`~smclab.diagrams.robots.law_data`), default gains per law and the
+transmission (direct joint torque, or a position servo driven through the torque-to-position
+transformer).
 A new robot is one subclass; nothing else in ``diagrams`` changes.
 """
 
@@ -11,62 +13,15 @@ import dataclasses
 
 import numpy as np
 from pydrake.common.yaml import yaml_dump
-from pydrake.multibody.tree import JacobianWrtVariable
-from pydrake.systems.primitives import MatrixGain
 
 from smclab.diagrams.robots.data import RobotData
-from smclab.diagrams.scenario import (
-    BallKicks,
-    MultiSineTorque,
-    Percent,
-    RobotDefault,
-    SineTorque,
-    gains_values,
-)
+from smclab.diagrams.robots.disturbances import RobotDisturbances
+from smclab.diagrams.robots.law_data import RobotLawData
+from smclab.diagrams.scenario import gains_values
 from smclab.diagrams.typed_yaml import load_typed
 from smclab.systems.controllers.registry import get_law
-from smclab.systems.controllers.tde_sliding_mode import servo_hold_inertia
-from smclab.systems.disturbances import SineDisturbance
-from smclab.systems.inverse_dynamics import set_body_masses
 
 __all__ = ["NoOptions", "Plan", "Robot"]
-
-
-def multisine_amplitudes(amplitude, seed, terms=3):
-    """``(amplitudes, frequencies, phases)``, each ``(terms, n)``: per joint, ``terms``
-    sines with amplitudes summing to ``amplitude_i``, frequencies in 0.5-3 Hz and random
-    phases, drawn from ``seed``."""
-    rng = np.random.default_rng(seed)
-    amplitude = np.asarray(amplitude, dtype=float)
-    weights = rng.uniform(0.5, 1.0, (terms, amplitude.size))
-    weights /= weights.sum(axis=0)
-    frequencies = 2 * np.pi * rng.uniform(0.5, 3.0, (terms, amplitude.size))
-    phases = rng.uniform(-np.pi, np.pi, (terms, amplitude.size))
-    return weights * amplitude[np.newaxis, :], frequencies, phases
-
-
-def joint_torque_disturbance(disturbance, n, seed):
-    """The ``SineDisturbance`` of a ``SineTorque`` or ``MultiSineTorque`` on ``n`` joints."""
-    if isinstance(disturbance, SineTorque):
-        rows = {"amplitude": disturbance.amplitude, "frequency": disturbance.frequency,
-                "phase": disturbance.phase}
-        for name, values in rows.items():
-            if len(values) != n:
-                raise ValueError(f"disturbance SineTorque.{name} has {len(values)} entries for "
-                                 f"{n} joints")
-        return SineDisturbance(amplitudes=np.array(disturbance.amplitude),
-                               frequencies=disturbance.frequency, phases=disturbance.phase)
-    if isinstance(disturbance, MultiSineTorque):
-        if len(disturbance.amplitude) != n:
-            raise ValueError(f"disturbance MultiSineTorque.amplitude has "
-                             f"{len(disturbance.amplitude)} entries for {n} joints")
-        if disturbance.terms < 1:
-            raise ValueError(f"disturbance MultiSineTorque.terms must be >= 1, got "
-                             f"{disturbance.terms}")
-        return SineDisturbance(*multisine_amplitudes(disturbance.amplitude, seed,
-                                                     disturbance.terms))
-    raise ValueError(f"a joint-torque disturbance must be SineTorque or MultiSineTorque, got "
-                     f"{type(disturbance).__name__}")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -100,7 +55,7 @@ class Plan:
     metadata: dict = dataclasses.field(default_factory=dict)
 
 
-class Robot:
+class Robot(RobotDisturbances, RobotLawData):
     """Base of the robot descriptions (``arm``, ``exo``, ``nao``).
 
     Class attributes a subclass sets: ``name``, ``description``, ``scenarios`` (empty when it
@@ -218,58 +173,6 @@ class Robot:
         """Boolean array: whether each row of plant positions ``plant_q`` (N, nq) has fallen."""
         return np.zeros(np.atleast_2d(plant_q).shape[0], bool)
 
-    def resolve_disturbance(self, disturbance, plan_name, plan, model):
-        """The physical disturbance a scenario's ``disturbance`` stands for on this plan.
-
-        Returns ``(physical, percent)``: a ``SineTorque``, ``MultiSineTorque``, ``BallKicks``
-        or ``None``, and the percent it was sized from (``None`` when given physically).
-        ``RobotDefault`` is :attr:`default_disturbance` percent; ``Percent`` goes through
-        :meth:`disturbance_at`; ``model`` is the exact nominal model (or ``None``).
-        """
-        if isinstance(disturbance, RobotDefault):
-            if self.default_disturbance is None:
-                return None, None
-            disturbance = Percent(self.default_disturbance)
-        if isinstance(disturbance, Percent):
-            percent = disturbance.percent
-            return self.disturbance_at(percent, plan_name, plan, model), percent
-        self.check_disturbance(disturbance, plan_name)
-        return disturbance, None
-
-    def disturbance_at(self, percent, plan_name, plan, model):
-        """The physical disturbance of ``percent`` in this robot's sizing."""
-        if not percent:
-            return None
-        raise ValueError(f"{self.name} sizes no disturbance in percent; give it in physical "
-                         "units (SineTorque, MultiSineTorque)")
-
-    def check_disturbance(self, disturbance, plan_name):
-        """``ValueError`` for a physical disturbance this robot cannot take."""
-        if isinstance(disturbance, BallKicks):
-            raise ValueError(f"{self.name} takes no ball kicks (a floating-base walker's "
-                             "disturbance)")
-
-    def add_disturbance(self, builder, plant, plan, disturbance, seed):
-        """Add the physical ``disturbance`` (may be ``None``) on the actuated joints.
-
-        Returns ``(port, metadata, plant_rate_logs)``: the output port of ``tau_d`` in actuator
-        order (logged as ``disturbance``; ``None`` when there is none), a JSON-friendly
-        description, and ``{name: port}`` of signals to log at every plant step (e.g. a ball
-        kick's force, which lasts a few plant steps).
-        """
-        if disturbance is None:
-            return None, {}, {}
-        source = builder.AddNamedSystem("disturbance", joint_torque_disturbance(
-            disturbance, plant.num_actuators(), seed))
-        force = source.GetOutputPort("generalized_force")
-        if plant.num_velocities() != plant.num_actuators():  # a floating base: B tau_d
-            to_plant = builder.AddNamedSystem("disturbance_to_plant",
-                                              MatrixGain(plant.MakeActuationMatrix()))
-            builder.Connect(force, to_plant.get_input_port())
-            force = to_plant.get_output_port()
-        builder.Connect(force, plant.get_applied_generalized_force_input_port())
-        return source.GetOutputPort("disturbance"), {}, {}
-
     def base_position(self, plant_q):
         """Floating-base position in world, (N, 3) from plant positions (walkers)."""
         raise NotImplementedError
@@ -281,80 +184,6 @@ class Robot:
     def diagnostics(self, plant_q, plan, plant_rate_logs, time_step):
         """Robot-specific numbers for ``metadata["result"]`` (e.g. a coupler's error)."""
         return {}
-
-    def effort_limits(self, plant):
-        """Per actuator, the torque it can give (N m; ``inf`` where the URDF sets none).
-
-        The URDF's effort limits: what the NAO's servos saturate at, the exo's motors'
-        ratings; the arm's joints have none.
-        """
-        limits = np.array([plant.get_joint_actuator(a).effort_limit()
-                           for a in plant.GetJointActuatorIndices()], dtype=float)
-        return np.where(limits > 0, limits, np.inf)
-
-    def joint_inertia(self, plant, plan, terrain, period=None, masses=None):
-        """Each actuated joint's apparent inertia ``1 / (M^-1)_ii`` (kg m^2) at the initial
-        state, as a torque law sees it through this robot's transmission.
-
-        From the plant's own ``CalcMassMatrix`` at :meth:`set_initial_state`'s pose, with every
-        other coordinate free (a floating base included): the smallest inertia the joint can
-        see in that pose (reflected rotor inertia included). ``M_ii`` itself (everything else
-        held) is larger where the joints are coupled: on the arm at ``q = 0`` a diagonal
-        ``Abar = 0.5 M_ii`` puts an eigenvalue of ``I - M^-1 Abar`` at -22 (eq. 4 broken),
-        ``0.5 / (M^-1)_ii`` keeps them inside (-1, 1) over 200 random poses (worst 0.99).
-        With a servo and a ``period``, the servo's pull back to the sampled state over one hold
-        loads it (:func:`~smclab.systems.controllers.tde_sliding_mode.servo_hold_inertia`).
-        ``masses``: a scenario's body masses (``{name: kg}``).
-        """
-        context = plant.CreateDefaultContext()
-        set_body_masses(plant, context, masses or {})
-        self.set_initial_state(plant, context, plan, terrain)
-        mobility = np.linalg.inv(plant.CalcMassMatrix(context))
-        joints = [plant.get_joint_actuator(a).joint() for a in plant.GetJointActuatorIndices()]
-        inertia = 1.0 / np.diag(mobility)[[j.velocity_start() for j in joints]]
-        if self.servo is None or period is None:
-            return inertia
-        kp = self.servo.kp_vector([j.name() for j in joints])
-        return servo_hold_inertia(inertia, kp, self.servo.kd, period)
-
-    def holding_torque(self, plant, plan, terrain, masses=None):
-        """The actuator torques that hold :meth:`set_initial_state`'s pose at rest (N m).
-
-        At rest ``M vdot + C v = 0``, so the actuators ``B tau`` and the feet's contact
-        wrenches ``J_c^T lambda`` (walkers: every foot of ``feet`` on the ground, wrenches at
-        the foot frames) balance gravity: ``B tau + J_c^T lambda = -tau_g``. The least-norm
-        ``tau`` of it: ``(Q B)^+ Q (-tau_g)`` with ``Q = I - J_c^T (J_c^T)^+``, the part of
-        the generalized forces no contact wrench can give. On a fixed base it is
-        ``-tau_g``'s actuated rows. In double support the load's split between the feet is
-        open; the least norm picks the one that asks the joints least. ``masses``: a
-        scenario's body masses (``{name: kg}``).
-        """
-        context = plant.CreateDefaultContext()
-        set_body_masses(plant, context, masses or {})
-        self.set_initial_state(plant, context, plan, terrain)
-        load = -plant.CalcGravityGeneralizedForces(context)
-        actuation = plant.MakeActuationMatrix()
-        if self.feet:
-            world = plant.world_frame()
-            contact = np.vstack([plant.CalcJacobianSpatialVelocity(
-                context, JacobianWrtVariable.kV, plant.GetBodyByName(foot).body_frame(),
-                np.zeros(3), world, world) for foot in self.feet]).T
-            free = np.eye(plant.num_velocities()) - contact @ np.linalg.pinv(contact)
-            actuation, load = free @ actuation, free @ load
-        # rcond: Q B is rank-deficient in double support; round-off must not count as rank.
-        return np.linalg.lstsq(actuation, load, rcond=1e-10)[0]
-
-    def law_data(self, needs, plant, plan, terrain, period, masses=None):
-        """``{name: value}`` of the robot data a law ``needs`` (``ROBOT_DATA`` names), for a
-        law running at ``period`` on the robot with the scenario's body ``masses``."""
-        data = {}
-        if "effort_limits" in needs:
-            data["effort_limits"] = self.effort_limits(plant)
-        if "joint_inertia" in needs:
-            data["joint_inertia"] = self.joint_inertia(plant, plan, terrain, period, masses)
-        if "initial_torque" in needs:
-            data["initial_torque"] = self.holding_torque(plant, plan, terrain, masses)
-        return data
 
     # -- shared ----------------------------------------------------------------------------------
     @property

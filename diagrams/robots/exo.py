@@ -4,8 +4,8 @@ import dataclasses
 
 import numpy as np
 
+from smclab.diagrams.disturbance import MultiSineTorque
 from smclab.diagrams.robots.base import Plan, Robot
-from smclab.diagrams.scenario import MultiSineTorque
 from smclab.models.plants import make_exo_plant
 from smclab.planning.exo.gait import GaitParameters, plan_gait
 from smclab.planning.exo.leg_ik import EXO7_LEG

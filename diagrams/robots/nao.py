@@ -6,8 +6,8 @@ import numpy as np
 from pydrake.math import RigidTransform
 from pydrake.trajectories import PiecewisePolynomial
 
+from smclab.diagrams.disturbance import BallKicks, RobotDefault
 from smclab.diagrams.robots.base import Plan, Robot
-from smclab.diagrams.scenario import BallKicks, RobotDefault
 from smclab.models.plants import make_nao_plant
 from smclab.models.terrain import Carpet
 from smclab.planning.nao.balance import BalancedReference, BalanceGains

@@ -1,0 +1,65 @@
+"""A scenario's disturbance as data: the robot's default, the paper's percent, or physical.
+
+:func:`~smclab.diagrams.resolve.resolve` keeps the disturbance as given; the robot makes a
+:class:`RobotDefault` or :class:`Percent` physical on the built plan
+(``Robot.resolve_disturbance``), so a resolved scenario holds one of :data:`PHYSICAL` or
+``None``.
+"""
+
+import dataclasses
+
+__all__ = ["PHYSICAL", "BallKicks", "Disturbance", "MultiSineTorque", "Percent", "RobotDefault",
+           "SineTorque"]
+
+
+@dataclasses.dataclass
+class RobotDefault:
+    """The robot's own default disturbance (the arm paper's ``tau_d``; the exo: none; the
+    NAO: its ball kicks in the ``kicks`` plan)."""
+
+
+@dataclasses.dataclass
+class Percent:
+    """A disturbance as the robot's paper sizes it: ``percent`` of the arm paper's ``tau_d``,
+    of each exo joint's peak nominal torque along the plan, of the NAO's ball speed.
+    :func:`resolve` turns it into the physical disturbance."""
+
+    percent: float = 100.0
+
+
+@dataclasses.dataclass
+class SineTorque:
+    """``tau_d,i(t) = amplitude_i sin(frequency_i t + phase_i)`` on each actuated joint."""
+
+    amplitude: list[float] = dataclasses.field(default_factory=list)  # N m
+    frequency: list[float] = dataclasses.field(default_factory=list)  # rad/s
+    phase: list[float] = dataclasses.field(default_factory=list)  # rad
+
+
+@dataclasses.dataclass
+class MultiSineTorque:
+    """Per joint, ``terms`` sines whose amplitudes sum to ``amplitude_i``; their weights,
+    frequencies (0.5-3 Hz) and phases are drawn from the scenario's seed."""
+
+    amplitude: list[float] = dataclasses.field(default_factory=list)  # N m
+    terms: int = 3
+
+
+@dataclasses.dataclass
+class BallKicks:
+    """A ball hitting ``body`` at ``times``: impulse ``ball_mass (1 + restitution) speed``
+    as a half-sine force over ``duration``, along ``direction`` at ``point`` (body frame)."""
+
+    times: list[float] = dataclasses.field(default_factory=list)  # s
+    ball_mass: float = 0.45  # kg
+    speed: float = 1.5  # m/s
+    restitution: float = 0.5
+    duration: float = 0.01  # s
+    body: str = "torso"
+    point: list[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0, 0.0])  # m
+    direction: list[float] = dataclasses.field(default_factory=lambda: [1.0, 0.0, 0.0])
+
+
+Disturbance = RobotDefault | Percent | SineTorque | MultiSineTorque | BallKicks | None
+#: The physical disturbances a resolved scenario holds (or ``None``).
+PHYSICAL = (SineTorque, MultiSineTorque, BallKicks)

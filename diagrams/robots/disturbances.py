@@ -1,0 +1,115 @@
+"""A robot's disturbance: its sizing, its check and its systems (:class:`RobotDisturbances`).
+
+A scenario gives the disturbance as the robot's default, as the paper's percent or in
+physical units (:mod:`smclab.diagrams.disturbance`); a robot turns the first two into the
+third on its plan and adds the systems that apply it. The joint-torque sines are shared by
+every robot that takes them.
+"""
+
+import numpy as np
+from pydrake.systems.primitives import MatrixGain
+
+from smclab.diagrams.disturbance import (
+    BallKicks,
+    MultiSineTorque,
+    Percent,
+    RobotDefault,
+    SineTorque,
+)
+from smclab.systems.disturbances import SineDisturbance
+
+__all__ = ["RobotDisturbances", "joint_torque_disturbance", "multisine_amplitudes"]
+
+
+def multisine_amplitudes(amplitude, seed, terms=3):
+    """``(amplitudes, frequencies, phases)``, each ``(terms, n)``: per joint, ``terms``
+    sines with amplitudes summing to ``amplitude_i``, frequencies in 0.5-3 Hz and random
+    phases, drawn from ``seed``."""
+    rng = np.random.default_rng(seed)
+    amplitude = np.asarray(amplitude, dtype=float)
+    weights = rng.uniform(0.5, 1.0, (terms, amplitude.size))
+    weights /= weights.sum(axis=0)
+    frequencies = 2 * np.pi * rng.uniform(0.5, 3.0, (terms, amplitude.size))
+    phases = rng.uniform(-np.pi, np.pi, (terms, amplitude.size))
+    return weights * amplitude[np.newaxis, :], frequencies, phases
+
+
+def joint_torque_disturbance(disturbance, n, seed):
+    """The ``SineDisturbance`` of a ``SineTorque`` or ``MultiSineTorque`` on ``n`` joints."""
+    if isinstance(disturbance, SineTorque):
+        rows = {"amplitude": disturbance.amplitude, "frequency": disturbance.frequency,
+                "phase": disturbance.phase}
+        for name, values in rows.items():
+            if len(values) != n:
+                raise ValueError(f"disturbance SineTorque.{name} has {len(values)} entries for "
+                                 f"{n} joints")
+        return SineDisturbance(amplitudes=np.array(disturbance.amplitude),
+                               frequencies=disturbance.frequency, phases=disturbance.phase)
+    if isinstance(disturbance, MultiSineTorque):
+        if len(disturbance.amplitude) != n:
+            raise ValueError(f"disturbance MultiSineTorque.amplitude has "
+                             f"{len(disturbance.amplitude)} entries for {n} joints")
+        if disturbance.terms < 1:
+            raise ValueError(f"disturbance MultiSineTorque.terms must be >= 1, got "
+                             f"{disturbance.terms}")
+        return SineDisturbance(*multisine_amplitudes(disturbance.amplitude, seed,
+                                                     disturbance.terms))
+    raise ValueError(f"a joint-torque disturbance must be SineTorque or MultiSineTorque, got "
+                     f"{type(disturbance).__name__}")
+
+
+class RobotDisturbances:
+    """The disturbance part of :class:`~smclab.diagrams.robots.base.Robot`: the default is
+    joint-torque sines on the actuated joints, sized in physical units only."""
+
+    def resolve_disturbance(self, disturbance, plan_name, plan, model):
+        """The physical disturbance a scenario's ``disturbance`` stands for on this plan.
+
+        Returns ``(physical, percent)``: a ``SineTorque``, ``MultiSineTorque``, ``BallKicks``
+        or ``None``, and the percent it was sized from (``None`` when given physically).
+        ``RobotDefault`` is :attr:`default_disturbance` percent; ``Percent`` goes through
+        :meth:`disturbance_at`; ``model`` is the exact nominal model (or ``None``).
+        """
+        if isinstance(disturbance, RobotDefault):
+            if self.default_disturbance is None:
+                return None, None
+            disturbance = Percent(self.default_disturbance)
+        if isinstance(disturbance, Percent):
+            percent = disturbance.percent
+            return self.disturbance_at(percent, plan_name, plan, model), percent
+        self.check_disturbance(disturbance, plan_name)
+        return disturbance, None
+
+    def disturbance_at(self, percent, plan_name, plan, model):
+        """The physical disturbance of ``percent`` in this robot's sizing."""
+        if not percent:
+            return None
+        raise ValueError(f"{self.name} sizes no disturbance in percent; give it in physical "
+                         "units (SineTorque, MultiSineTorque)")
+
+    def check_disturbance(self, disturbance, plan_name):
+        """``ValueError`` for a physical disturbance this robot cannot take."""
+        if isinstance(disturbance, BallKicks):
+            raise ValueError(f"{self.name} takes no ball kicks (a floating-base walker's "
+                             "disturbance)")
+
+    def add_disturbance(self, builder, plant, plan, disturbance, seed):
+        """Add the physical ``disturbance`` (may be ``None``) on the actuated joints.
+
+        Returns ``(port, metadata, plant_rate_logs)``: the output port of ``tau_d`` in actuator
+        order (logged as ``disturbance``; ``None`` when there is none), a JSON-friendly
+        description, and ``{name: port}`` of signals to log at every plant step (e.g. a ball
+        kick's force, which lasts a few plant steps).
+        """
+        if disturbance is None:
+            return None, {}, {}
+        source = builder.AddNamedSystem("disturbance", joint_torque_disturbance(
+            disturbance, plant.num_actuators(), seed))
+        force = source.GetOutputPort("generalized_force")
+        if plant.num_velocities() != plant.num_actuators():  # a floating base: B tau_d
+            to_plant = builder.AddNamedSystem("disturbance_to_plant",
+                                              MatrixGain(plant.MakeActuationMatrix()))
+            builder.Connect(force, to_plant.get_input_port())
+            force = to_plant.get_output_port()
+        builder.Connect(force, plant.get_applied_generalized_force_input_port())
+        return source.GetOutputPort("disturbance"), {}, {}
