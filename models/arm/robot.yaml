@@ -17,6 +17,11 @@ gains:
   # The model Abar with the acceleration the held torque itself produced: the coupled arm's
   # estimate loop stays inside its stability bound.
   tde: {abar_model: 0.5, current_acceleration: 1.0}
+  # The implicit laws: the explicit smc's and twisting's gains (twisting: the paper's), the
+  # prediction at rho = 0.5 of 1 / (M^-1)_ii at q = 0: M(q)^-1 diag(m) has eigenvalues up to
+  # 2.28 along the reference, so the sampled S+ = (I - rho M^-1 diag(m)) S stays stable (-0.14).
+  smc_implicit: {inertia_share: 0.5}
+  twisting_implicit: {inertia_share: 0.5}
 # smclab tune: eq. 12's MRSE over the whole 10 s (Table 2's PSO, 20 particles x 50
 # iterations, from a random swarm as the paper's); Tables 3-4's best costs.
 tuning:

@@ -8,6 +8,10 @@ gains:
   # Model-free laws against the servos' 3 N m effort limits.
   rise: {ks: 2.0, beta1: 0.2, alpha1: 10.0, alpha2: 5.0}
   twisting: {c1: 2.0, c2: 1.0}
+  # The implicit laws: the explicit twisting's gains above, smc's class defaults (the NAO has
+  # no nominal model: the law is its robust part), rho = 0.5 of the servo-loaded inertias.
+  smc_implicit: {inertia_share: 0.5}
+  twisting_implicit: {c1: 2.0, c2: 1.0, inertia_share: 0.5}
 # smclab tune: the joints' mean tracking error norm after the first second of a 5 s walk,
 # inf when it falls; from the defaults.
 tuning:

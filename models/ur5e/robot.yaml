@@ -52,6 +52,16 @@ gains:
   twisting:
     c1: [1.65, 137.0, 60.9, 5.67, 0.615, 0.00145]
     c2: [0.824, 68.6, 30.5, 2.84, 0.308, 0.000726]
+  # The implicit laws: the explicit smc's and twisting's gains; rho = 0.5 of A_i, since
+  # M(q)^-1 diag(A) has eigenvalues up to 3.03 along the reference (rho < 2 / 3.03 needed).
+  smc_implicit:
+    lam: 30.0
+    k: [45.9, 39.3, 7.26, 0.381, 0.158, 0.0137]
+    inertia_share: 0.5
+  twisting_implicit:
+    c1: [1.65, 137.0, 60.9, 5.67, 0.615, 0.00145]
+    c2: [0.824, 68.6, 30.5, 2.84, 0.308, 0.000726]
+    inertia_share: 0.5
   # Model-free: ks + 1 = 60 A_i (the PD's kd per unit inertia; ks floored at 0 on the wrists),
   # alpha1 = alpha2 = 10 1/s (Routh: 60 (alpha1 + alpha2) > alpha1 alpha2), beta1 = 1.5 times
   # the peak |d tau / dt| along the reference (the robot's 0.5 ms step, above).

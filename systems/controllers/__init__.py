@@ -2,6 +2,11 @@
 
 from smclab.systems.controllers.base import JointController
 from smclab.systems.controllers.gains import Gains
+from smclab.systems.controllers.implicit_smc import ImplicitSmcController, ImplicitSmcGains
+from smclab.systems.controllers.implicit_twisting import (
+    ImplicitTwistingController,
+    ImplicitTwistingGains,
+)
 from smclab.systems.controllers.pd import PdController, PdGains
 from smclab.systems.controllers.rise import RiseController, RiseGains
 from smclab.systems.controllers.sliding_mode import SlidingModeController, SlidingModeGains
@@ -16,6 +21,10 @@ from smclab.systems.controllers.twisting import TwistingController, TwistingGain
 
 __all__ = [
     "Gains",
+    "ImplicitSmcController",
+    "ImplicitSmcGains",
+    "ImplicitTwistingController",
+    "ImplicitTwistingGains",
     "JointController",
     "PdController",
     "PdGains",

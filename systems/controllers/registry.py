@@ -13,6 +13,11 @@ run it as a C++ system (``backend="cpp"``).
 import dataclasses
 from importlib.metadata import entry_points
 
+from smclab.systems.controllers.implicit_smc import ImplicitSmcController, ImplicitSmcGains
+from smclab.systems.controllers.implicit_twisting import (
+    ImplicitTwistingController,
+    ImplicitTwistingGains,
+)
 from smclab.systems.controllers.pd import PdController, PdGains
 from smclab.systems.controllers.rise import RiseController, RiseGains
 from smclab.systems.controllers.sliding_mode import SlidingModeController, SlidingModeGains
@@ -173,6 +178,15 @@ register_law("tde", TdeSlidingModeController, TdeSmcGains,
              needs=("effort_limits", "joint_inertia", "initial_torque"),
              description="time-delay-estimation sliding mode, exponential reaching law, no model "
                          "(NAO paper eqs. 6-11)")
+# The implicit laws solve the set-valued sign at the next tick with the joints' apparent
+# inertias (Acary & Brogliato 2010; Huber et al. 2014).
+register_law("smc_implicit", ImplicitSmcController, ImplicitSmcGains, model="optional",
+             needs=("joint_inertia",),
+             description="implicit-Euler first-order sliding mode on the nominal model: the "
+                         "sign is a projection at the next tick")
+register_law("twisting_implicit", ImplicitTwistingController, ImplicitTwistingGains,
+             needs=("joint_inertia",),
+             description="implicit-Euler twisting: both signs solved at the next tick, no model")
 
 
 def choose_backend(spec, controller, model, backend, time_step):

@@ -85,6 +85,10 @@ class ModelBasedLaw(SymbolicLaw, JointController):
         """The nominal model (``None``: ``tau_hat = 0``)."""
         return self._model
 
+    def robust_law(self):
+        """The law's model-free twin (same gains and period): its robust part ``w`` alone."""
+        return type(self)(self._n, self.gains, self.period)
+
     def sliding_variable(self, x, x_desired):
         """``S = de/dt + lam e`` with ``e = q - q_d`` (floats or expressions)."""
         n = self._n
@@ -139,7 +143,7 @@ class ModelBasedDiagram(LawLayout, Diagram):
         self.gains, self._model = law.gains, model  # the model's plant must outlive the diagram
         builder = DiagramBuilder()
         self._robust = builder.AddNamedSystem("robust", make_symbolic_controller(
-            type(law)(n, law.gains, law.period)))
+            law.robust_law()))
         inputs = builder.AddNamedSystem("inputs", Multiplexer([2 * n, 2 * n, n]))
         damping = np.diag(law._model_lam)
         zero = np.zeros((n, n))
