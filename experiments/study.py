@@ -45,6 +45,7 @@ MEASURES = {
     "exo": "smclab.experiments.exo:study_measures",
     "nao": "smclab.experiments.nao:study_measures",
     "bench": "smclab.experiments.bench:study_measures",
+    "implicit": "smclab.experiments.implicit:study_measures",
 }
 #: Measure name -> ``"module:function"`` drawing a study's cross-run figures into its folder,
 #: ``function(rows, folder)``, after every run has its row.

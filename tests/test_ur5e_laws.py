@@ -24,6 +24,8 @@ BOUNDS = {
     "tde": 5.5e-3,       # measured 1.81e-3
     "twisting": 5.4e-2,  # measured 1.79e-2
     "rise": 8.4e-2,      # measured 2.80e-2
+    "smc_implicit": 2.6e-2,       # measured 8.72e-3
+    "twisting_implicit": 5.4e-2,  # measured 1.80e-2
 }
 #: The 1 ms law and plant step at which RISE rings (s).
 SLOW_STEP = 1e-3
