@@ -16,6 +16,7 @@ import numpy as np
 
 from smclab.diagrams.io import write_text
 from smclab.diagrams.versions import versions
+from smclab.experiments.implicit import render_implicit
 from smclab.experiments.report_bench import render_bench
 from smclab.experiments.report_exo import render_exo
 from smclab.experiments.report_nao import render_nao
@@ -280,7 +281,7 @@ def _duration(row):
 #: Study name -> its section's renderer.
 #: A key with ``*`` matches study names as a glob (``bench-*``: every robot's benchmark).
 SECTIONS = {"arm": render_arm, "exo": render_exo, "matrix": render_matrix, "nao": render_nao,
-            "bench-*": render_bench}
+            "bench-*": render_bench, "implicit": render_implicit}
 
 
 def _section(name):

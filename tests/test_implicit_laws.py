@@ -188,3 +188,36 @@ def test_registered_with_the_joint_inertia_and_built_in_cpp():
 def test_bad_gains_and_data_are_refused_by_name(make, message):
     with pytest.raises(ValueError, match=message):
         make()
+
+
+def _row(run_id, tv, rms, seed=None, diverged=None):
+    measures = {"start": 2.0, "rms": [rms, rms / 2, rms / 4], "chattering": tv,
+                "chattering_power_share": 0.5, "sign_changes_per_s": 10.0}
+    return {"id": run_id, "seed": seed, "measures": measures, "diverged": diverged,
+            "failure": None}
+
+
+def test_the_implicit_section_says_what_the_rows_say():
+    from smclab.experiments.implicit import comparisons, implicit_rows, render_implicit
+
+    rows = [_row("clean-1ms-twisting-load", 1000.0, 0.01),
+            _row("clean-1ms-twisting_implicit-load", 50.0, 0.0105),  # 20x, within 10 %
+            _row("noisy-1ms-twisting-load", 1000.0, 0.01, seed=1),
+            _row("noisy-1ms-twisting-load", 3000.0, 0.03, seed=2),
+            _row("noisy-1ms-twisting_implicit-load", 400.0, 0.01, seed=1),
+            _row("noisy-1ms-twisting_implicit-load", 0.0, 0.0, seed=2, diverged="at 1 s")]
+    summary = implicit_rows(rows)
+    noisy = summary[2]
+    assert (noisy["seeds"], noisy["failed"], noisy["chattering"]) == (2, 0, 2000.0)
+    assert summary[3]["failed"] == 1 and summary[3]["chattering"] == 400.0
+    pairs = comparisons(summary)
+    assert [(p["sensors"], p["ratio"], p["meets"]) for p in pairs] == [
+        ("clean", 20.0, True), ("noisy", 5.0, False)]
+    text = render_implicit(rows)
+    assert "With clean sensors the implicit twisting meets the target at every period" in text
+    assert "With noisy sensors the implicit twisting misses the target at every period" in text
+    assert "not the chattering the sensor makes" in text
+    # Tracking 20 % worse than the explicit law's fails the target whatever the ratio.
+    rows[1] = _row("clean-1ms-twisting_implicit-load", 50.0, 0.012)
+    assert "With clean sensors the implicit twisting misses" in render_implicit(rows)
+    assert "not the chattering the sensor makes" not in render_implicit(rows)
