@@ -36,12 +36,14 @@ gains:
     k2: [3.82, 12.9, 50.0, 4.23, 13.9, 50.0]
     abar_model: 0.5
     current_acceleration: 1.0
-  # The implicit laws: the explicit smc's and twisting's gains above, rho = 0.5 of the joints'
-  # apparent inertias (as tde's Abar = 0.5 A_i).
+  # The implicit laws: the explicit smc's and twisting's gains above. smc_implicit predicts
+  # with rho = 0.05 of the joints' apparent inertias, the largest of 0.5, 0.2 and 0.05 that
+  # walks the 10 s gait at the default disturbance (0.5 falls at 3.58 s, 0.2 at 4.08 s);
+  # twisting_implicit at rho = 0.5 (as tde's Abar = 0.5 A_i) falls at 1.18 s, and at 0.05 too.
   smc_implicit:
     k: [300.0, 300.0, 175.0, 300.0, 300.0, 175.0]
     model_damping: 0.0
-    inertia_share: 0.5
+    inertia_share: 0.05
   twisting_implicit: {c1: 60.0, c2: 30.0, inertia_share: 0.5}
 # smclab tune: eq. 6 over a 10 s walk (gains and trunk pitch); a memory of 10 harmonies then
 # 10 batches of 10, from the defaults, so a search never ends worse than the untuned walk.
