@@ -91,7 +91,8 @@ class ImplicitSmcController(ModelBasedLaw):
         u_k = \\hat\\tau_k - K \\sigma_k = \\hat\\tau_k - \\mathrm{clip}(m \\tilde S_{k+1} / h, K).
 
     Where ``|m S~ / h| <= K`` the law drives the predicted ``S`` to zero in one tick; beyond,
-    it is the explicit ``-K sgn(S)``. Memoryless apart from the zero-order hold of
+    it is ``-K sgn(S~)``. It is thus a boundary layer of width ``h K / m``, set by the period
+    and the inertia instead of chosen. Memoryless apart from the zero-order hold of
     ``control``; ports as the explicit SMC's.
 
     Parameters
