@@ -2,7 +2,8 @@
 
 Times the closed-loop walker as ``smclab.diagrams.build_closed_loop("exo", "pd")`` wires it
 (discrete SAP plant at 1 ms, the PD with the stance-constrained nominal model on its default
-``cpp`` back-end and on ``python``, the C++ ZMP and CoP, one multiplexed logger at 1 ms) and,
+``cpp`` back-end, once more with double support left to ``NominalModel``'s Python solve, and on
+``python``, the C++ ZMP and CoP, one multiplexed logger at 1 ms) and,
 inside the same run, the bare plant with the controller, ZMP and CoP left out (zero torque:
 the walker collapses, and its contacts are still solved every step), as a rough floor for
 what the C++ contact simulation alone costs.
@@ -14,6 +15,9 @@ Usage::
 """
 
 import argparse
+import contextlib
+import functools
+import os
 import statistics
 
 import numpy as np
@@ -23,17 +27,32 @@ from pydrake.systems.primitives import ConstantVectorSource
 
 from smclab.diagrams import build_closed_loop, get_robot, make_scenario
 from smclab.models.plants import make_exo_plant
+from smclab.systems.controllers import feed_forward
+from smclab.systems.stance_dynamics import StanceFeedForward
 
 EXO = get_robot("exo")
 
 
+@contextlib.contextmanager
+def _python_double_support():
+    """Build the C++ feed-forward with double support left to ``NominalModel``."""
+    original = feed_forward.StanceFeedForward
+    feed_forward.StanceFeedForward = functools.partial(StanceFeedForward, double_support=False)
+    try:
+        yield
+    finally:
+        feed_forward.StanceFeedForward = original
+
+
 def time_walk(duration, plan_duration, controller="pd", model_mass_error=0.0, backend=None,
-              scenario=None):
+              scenario=None, double_support=True):
     """Wall seconds of the closed-loop walk with its ZMP and CoP (building excluded), whether
-    it stayed up, and its plan."""
-    loop = build_closed_loop(make_scenario(
-        "exo", controller, duration=plan_duration, log_balance=True,
-        model_mass_error=model_mass_error, backend=backend, scenario=scenario))
+    it stayed up, and its plan. ``double_support=False``: the C++ feed-forward leaves two flat
+    feet to ``NominalModel``'s Python solve."""
+    with contextlib.nullcontext() if double_support else _python_double_support():
+        loop = build_closed_loop(make_scenario(
+            "exo", controller, duration=plan_duration, log_balance=True,
+            model_mass_error=model_mass_error, backend=backend, scenario=scenario))
     context = loop.diagram.CreateDefaultContext()
     plant_context = loop.plant.GetMyContextFromRoot(context)
     loop.robot.set_initial_state(loop.plant, plant_context, loop.plan, loop.terrain)
@@ -67,26 +86,31 @@ def main(argv=None):
     args = parser.parse_args(argv)
     if args.quick:
         args.duration, args.repeats = 2.0, 1
-    walks, python, bare, upright = [], [], [], True
-    for _ in range(args.repeats):
-        # The plan of a walk of at least 10 s, so a short run times walking, not stopping.
-        wall, up, plan = time_walk(args.duration, max(args.duration, 10.0), args.controller,
-                                   args.model_mass_error, scenario=args.scenario)
-        walks.append(wall)
-        upright &= bool(up)
-        wall, up, _ = time_walk(args.duration, max(args.duration, 10.0), args.controller,
-                                args.model_mass_error, "python", args.scenario)
-        python.append(wall)
-        upright &= bool(up)
+    variants = {f"closed-loop walk ({args.controller})": dict(),
+                "  ... double support in Python": dict(double_support=False),
+                "  ... on --backend python": dict(backend="python")}
+    walls, bare, upright = {name: [] for name in variants}, [], True
+    for _ in range(args.repeats):  # interleaved, so a change of load hits every variant
+        for name, options in variants.items():
+            # The plan of a walk of at least 10 s, so a short run times walking, not stopping.
+            wall, up, plan = time_walk(args.duration, max(args.duration, 10.0),
+                                       args.controller, args.model_mass_error,
+                                       scenario=args.scenario, **options)
+            walls[name].append(wall)
+            upright &= bool(up)
         bare.append(time_plant_only(args.duration, plan))
-    wall, base = statistics.median(walks), statistics.median(bare)
+    base = statistics.median(bare)
     print(f"{args.duration:g} s simulated, plant step 1 ms, controller 1 ms, median of "
-          f"{args.repeats}; walker upright at the end: {upright}")
-    print(f"{'diagram':28s} {'wall (s)':>9s} {'real-time factor':>17s} {'ratio':>6s}")
-    print(f"{'plant only (C++)':28s} {base:9.3f} {args.duration / base:17.3f} {1.0:6.2f}")
-    for name, value in ((f"closed-loop walk ({args.controller})", wall),
-                        ("  ... on --backend python", statistics.median(python))):
-        print(f"{name:28s} {value:9.3f} {args.duration / value:17.3f} {value / base:6.2f}")
+          f"{args.repeats}; walker upright at the end: {upright}; load average "
+          f"{os.getloadavg()[0]:.2f}")
+    print(f"{'diagram':32s} {'wall (s)':>9s} {'real-time factor':>17s} {'ratio':>6s} "
+          f"{'ratio range':>12s}")
+    print(f"{'plant only (C++)':32s} {base:9.3f} {args.duration / base:17.3f} {1.0:6.2f}")
+    for name, values in walls.items():
+        value = statistics.median(values)
+        ratios = [v / b for v, b in zip(values, bare)]  # each against its own repeat's floor
+        print(f"{name:32s} {value:9.3f} {args.duration / value:17.3f} {value / base:6.2f} "
+              f"{min(ratios):5.2f}-{max(ratios):4.2f}")
 
 
 if __name__ == "__main__":
