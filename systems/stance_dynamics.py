@@ -1,5 +1,4 @@
-"""The stance-constrained nominal model in C++ for single support: the walker re-rooted at its
-stance foot.
+"""The stance-constrained nominal model in C++: the walker re-rooted at its stance foot.
 
 In single support :class:`~smclab.systems.inverse_dynamics.NominalModel` holds the stance foot's
 contact frame still (``J_c vdot + Jdot_c v = 0``) and returns the joint torques that give the
