@@ -1,14 +1,18 @@
-"""Cost of the closed-loop arm per simulated step, as a ratio to Drake's C++ PidController.
+"""Cost of the closed-loop arm per simulated step, as a ratio to the cheapest C++ closed loop.
 
 Every diagram shares the plant (``arm3.urdf``, discrete), the paper's reference and disturbance,
 and the same logging (one multiplexed sink at the 1 ms control period); only the controller
 differs: each registered law as ``smclab.diagrams.build_closed_loop`` wires it, on each of its
 back-ends (``python``: a ``JointController``, one Python callback per control tick: the PD with
 the nominal model's feed-forward, RISE, twisting; ``cpp``: the same law as Drake's C++
-``SymbolicVectorSystem``, for the laws with a symbolic form), against
-``pydrake.systems.controllers.PidController`` (all C++). The ratio is measured inside one run,
-alternating the diagrams, so machine noise cancels. For each law with both back-ends, the
-largest joint-angle difference between them over the run is printed (round-off expected).
+``SymbolicVectorSystem``, for the laws with a symbolic form), against the cheapest C++ loop: a
+discrete joint PD, a ``MatrixGain`` on the state error behind a 1 ms ``ZeroOrderHold``, with
+Drake ``Sine`` reference and disturbance. ``pydrake.systems.controllers.PidController`` (all
+C++, a continuous integrator stepped by the integrator) is listed too. Every diagram is timed
+in process CPU time, the repeats interleaved, so a loaded machine's noise mostly cancels; the
+ratio column is the median, the range spans the repeats' ratios. For each law with both
+back-ends, the largest joint-angle difference between them over the run is printed
+(round-off expected).
 
 Usage::
 
@@ -16,13 +20,15 @@ Usage::
 """
 
 import argparse
+import os
 import statistics
 import time
 
 import numpy as np
-from _timing import time_advance
+from pydrake.systems.analysis import Simulator
 from pydrake.systems.controllers import PidController
 from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import MatrixGain, Multiplexer, Sine, ZeroOrderHold
 
 from smclab.diagrams import build_closed_loop, get_robot, make_scenario, run
 from smclab.diagrams.logs import LogLayout
@@ -57,6 +63,36 @@ def make_pid_diagram(plant_time_step):
     return builder.Build(), plant
 
 
+def make_floor_diagram(plant_time_step, period=1e-3, kp=100.0, kd=20.0):
+    """The cheapest C++ closed loop of the arm: ``u = kp (q_d - q) + kd (v_d - v)``, one
+    ``MatrixGain`` on ``[x_d; x]`` held by a ``ZeroOrderHold`` at ``period``, Drake ``Sine``
+    reference and disturbance, and the same logging."""
+    builder = DiagramBuilder()
+    plant = make_arm_plant(plant_time_step, builder)
+    n = plant.num_actuators()
+    reference = builder.AddSystem(arm_paper_reference())
+    truth = arm_paper_disturbance()
+    disturbance = builder.AddSystem(Sine(-truth.amplitudes[0], truth.frequencies[0],
+                                         truth.phases[0]))
+    stack = builder.AddSystem(Multiplexer([2 * n, 2 * n]))
+    K = np.hstack([kp * np.eye(n), kd * np.eye(n)])
+    pd = builder.AddSystem(MatrixGain(np.hstack([K, -K])))
+    hold = builder.AddSystem(ZeroOrderHold(period, n))
+    builder.Connect(reference.GetOutputPort("desired_state"), stack.get_input_port(0))
+    builder.Connect(plant.get_state_output_port(), stack.get_input_port(1))
+    builder.Connect(stack.get_output_port(), pd.get_input_port())
+    builder.Connect(pd.get_output_port(), hold.get_input_port())
+    builder.Connect(hold.get_output_port(), plant.get_actuation_input_port())
+    builder.Connect(disturbance.get_output_port(0),
+                    plant.get_applied_generalized_force_input_port())
+    logs = LogLayout(builder, ARM.period)
+    logs.add("plant_state", plant.get_state_output_port())
+    logs.add("desired_state", reference.GetOutputPort("desired_state"))
+    logs.add("control", hold.get_output_port())
+    logs.add("disturbance", disturbance.get_output_port(0)).finish()
+    return builder.Build(), plant
+
+
 def initial_context(diagram, plant):
     """A root context of ``diagram`` with the arm at rest at ``q = 0`` (the runs' start)."""
     context = diagram.CreateDefaultContext()
@@ -65,8 +101,12 @@ def initial_context(diagram, plant):
 
 
 def time_run(diagram, plant, duration):
-    """Wall seconds to simulate ``duration`` (diagram building excluded)."""
-    return time_advance(diagram, initial_context(diagram, plant), duration)
+    """Process CPU seconds to simulate ``duration`` (building and ``Initialize`` excluded)."""
+    simulator = Simulator(diagram, initial_context(diagram, plant))
+    simulator.Initialize()
+    start = time.process_time()
+    simulator.AdvanceTo(duration)
+    return time.process_time() - start
 
 
 def backends(law):
@@ -88,7 +128,8 @@ def main(argv=None):
     if args.quick:
         args.duration, args.repeats = 1.0, 2
     steps = round(args.duration / args.plant_step)
-    diagrams = {"pid (C++)": make_pid_diagram(args.plant_step)}
+    diagrams = {"floor: joint PD (C++)": make_floor_diagram(args.plant_step),
+                "pid (C++)": make_pid_diagram(args.plant_step)}
     for law in LAWS:
         for backend in backends(law):
             loop = build_closed_loop(make_scenario(
@@ -98,13 +139,15 @@ def main(argv=None):
     for _ in range(args.repeats):
         for name, (diagram, plant) in diagrams.items():
             times[name].append(time_run(diagram, plant, args.duration))
-    base = statistics.median(times["pid (C++)"])
+    floor = times["floor: joint PD (C++)"]
     print(f"{args.duration:g} s simulated, plant step {args.plant_step:g} s ({steps} steps), "
-          f"median of {args.repeats}")
-    print(f"{'diagram':18s} {'wall (s)':>9s} {'us/step':>8s} {'ratio':>6s}")
+          f"median of {args.repeats}, load average {os.getloadavg()[0]:.2f}")
+    print(f"{'diagram':22s} {'cpu (s)':>9s} {'us/step':>8s} {'ratio':>6s} {'range':>10s}")
     for name, values in times.items():
-        wall = statistics.median(values)
-        print(f"{name:18s} {wall:9.3f} {1e6 * wall / steps:8.1f} {wall / base:6.2f}")
+        cpu = statistics.median(values)
+        ratios = [v / f for v, f in zip(values, floor)]
+        print(f"{name:22s} {cpu:9.3f} {1e6 * cpu / steps:8.1f} {statistics.median(ratios):6.2f} "
+              f"{min(ratios):4.2f}-{max(ratios):4.2f}")
     for law in LAWS:
         results = {}
         for backend in backends(law):

@@ -166,11 +166,18 @@ class _SupportSwitch(LeafSystem):
         self._stance = self.DeclareVectorInputPort("stance", model.num_contacts)
         self._chains = {feet: self.DeclareVectorInputPort(name, n)
                         for feet, (name, _) in supports.items()}
+        self._by_stance = {}  # stance bytes -> chain port or None (a schedule of few patterns)
         self.DeclareVectorOutputPort("tau", BasicVector(n), self._calc)
 
     def _calc(self, context, output):
         stance = self._stance.Eval(context)
-        chain = self._chains.get(self._model._feet_on(stance))  # (a cached lookup)
+        key = stance.tobytes()
+        try:
+            chain = self._by_stance[key]
+        except KeyError:
+            chain = self._chains.get(self._model._feet_on(stance))
+            if len(self._by_stance) < 64:
+                self._by_stance[key] = chain
         if chain is not None:
             output.SetFromVector(chain.Eval(context))
             return
