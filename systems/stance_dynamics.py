@@ -170,7 +170,8 @@ class _SupportSwitch(LeafSystem):
         self.DeclareVectorOutputPort("tau", BasicVector(n), self._calc)
 
     def _calc(self, context, output):
-        stance = self._stance.Eval(context)
+        # (EvalBasicVector and SetFrom: no numpy copies of the ports' values)
+        stance = self._stance.EvalBasicVector(context).value()
         key = stance.tobytes()
         try:
             chain = self._by_stance[key]
@@ -179,7 +180,7 @@ class _SupportSwitch(LeafSystem):
             if len(self._by_stance) < 64:
                 self._by_stance[key] = chain
         if chain is not None:
-            output.SetFromVector(chain.Eval(context))
+            output.SetFrom(chain.EvalBasicVector(context))
             return
         output.SetFromVector(self._model(self._state.Eval(context),
                                          self._acceleration.Eval(context), stance))
