@@ -114,6 +114,11 @@ def build_closed_loop(scenario, *, meshcat=None):
     reference = builder.AddNamedSystem("reference", plan.make_reference())
     if reference.HasInputPort("plant_state"):  # a walking engine's online feedback
         builder.Connect(state, reference.GetInputPort("plant_state"))
+    for name, port in (("contact_results", plant.get_contact_results_output_port()),
+                       ("generalized_acceleration",
+                        plant.get_generalized_acceleration_output_port())):
+        if reference.HasInputPort(name):  # a walking engine's sensors
+            builder.Connect(port, reference.GetInputPort(name))
     stance = None
     if plan.stance is not None:
         stance = builder.AddNamedSystem("stance", TrajectorySource(plan.stance))

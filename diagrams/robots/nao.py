@@ -8,6 +8,8 @@ from pydrake.trajectories import PiecewisePolynomial
 
 from smclab.diagrams.disturbance import BallKicks, RobotDefault
 from smclab.diagrams.robots.base import Plan, Robot
+from smclab.diagrams.robots.nao_sensing import Fsr, Imu, SensedReference, check_sensing
+from smclab.diagrams.sensors import EncoderQuantisation
 from smclab.models.plants import make_nao_plant
 from smclab.models.terrain import Carpet
 from smclab.planning.nao.balance import BalancedReference, BalanceGains
@@ -69,6 +71,12 @@ class NaoOptions:
         The engine reads the plant's velocities (the gyro, the CoM's rate) as their mean over
         the latest two DCM cycles (:func:`~smclab.planning.nao.balance.averaged_rates`, on the
         ``feedback_period`` or the robot's 10 ms ``period``), its positions as they are.
+    fsr, imu, encoders : Fsr, Imu, EncoderQuantisation or None
+        The engine reads the soles' FSRs, the torso's inertial unit, the joint encoders
+        (:mod:`~smclab.diagrams.robots.nao_sensing`; NAO V5: 4096 counts per turn); ``None``
+        (all three by default): the plant's own state, exactly.
+    sensor_delay : int
+        With a sensor: the cycles between a sample and the engine's reading of it.
     """
 
     walk: WalkParameters = WalkParameters()
@@ -78,6 +86,10 @@ class NaoOptions:
     feedback_hold: str = "extrapolate"
     live_attitude: bool = True
     average_rates: bool = False
+    fsr: Fsr | None = None
+    imu: Imu | None = None
+    encoders: EncoderQuantisation | None = None
+    sensor_delay: int = 1
 
 
 class Nao(Robot):
@@ -132,16 +144,23 @@ class Nao(Robot):
         period = options.feedback_period
         if period is not None and not (np.isfinite(period) and period > 0):
             raise ValueError(f"feedback_period must be > 0 s or None, got {period!r}")
+        check_sensing(options.fsr, options.imu, options.encoders, options.sensor_delay)
 
-    def _reference(self, walk):
+    def _reference(self, walk, duration, seed):
         options = self.options
         if not options.balance.active:
             return TrajectoryReference(walk.trajectory)
-        return BalancedReference(walk, options.balance, self.kinematics_plant(),
-                                 period=options.feedback_period, hold=options.feedback_hold,
-                                 live_attitude=options.live_attitude,
-                                 rate_period=(options.feedback_period or self.period)
-                                 if options.average_rates else None)
+        cycle = options.feedback_period or self.period
+        engine = BalancedReference(walk, options.balance, self.kinematics_plant(),
+                                   period=options.feedback_period, hold=options.feedback_hold,
+                                   live_attitude=options.live_attitude,
+                                   rate_period=cycle if options.average_rates else None)
+        if options.fsr is None and options.imu is None and options.encoders is None:
+            return engine
+        return SensedReference(engine, self.kinematics_plant(), walk.joint_names,
+                               fsr=options.fsr, imu=options.imu, encoders=options.encoders,
+                               delay=options.sensor_delay, period=cycle, seed=seed,
+                               duration=duration)
 
     def plan(self, scenario, duration, terrain):
         params = self.options.walk
@@ -150,7 +169,7 @@ class Nao(Robot):
                          duration=duration)
         stance = np.column_stack([walk.swing != 1, walk.swing != 2]).astype(float)
         return Plan(
-            make_reference=lambda: self._reference(walk),
+            make_reference=lambda: self._reference(walk, duration, terrain.seed),
             stance=PiecewisePolynomial.ZeroOrderHold(walk.times, stance.T),
             zmp_desired=lambda t: np.column_stack(
                 [np.interp(t, walk.times, walk.zmp_reference[:, i]) for i in range(2)]),

@@ -1,0 +1,243 @@
+"""The NAO's sensors between its plant and its walking engine: FSRs, inertial unit, encoders.
+
+:class:`SensedReference` wraps the walking engine (a system with input ``plant_state``) so
+that it reads the sensors instead of the plant. Its ``plant_state`` input is the plant's; the
+engine gets the *engine state*, the plant's state with
+
+- the joints' positions and velocities from the joint encoders (:class:`~smclab.diagrams.
+  sensors.EncoderQuantisation`, velocity by differencing on the engine's cycle; the coupled
+  hip yaw-pitch pair reads its one motor's encoder);
+- the torso's attitude from the inertial unit's roll and pitch with the plant's heading, and
+  its angular velocity from the gyro (turned into the world by that attitude);
+- the base's position and linear velocity from the plant: the NAO does not sense them (an
+  engine's odometry stands in for them).
+
+The FSRs (``fsr``) go to an engine with an ``fsr`` input. Every sensor reads the plant at the
+engine's instants ``k period`` and is delayed by ``delay`` whole cycles (a
+:class:`~smclab.diagrams.sensors.SensingDelay`, C++); the noise of each channel is a C++
+``TrajectorySource`` of draws from ``numpy.random.default_rng([seed, 3, channel])`` held over
+each cycle. Only the FSRs run Python, once per cycle when delayed (their delay's update
+reads them) or once per engine read.
+"""
+
+import dataclasses
+import math
+
+import numpy as np
+import pydrake.symbolic as sym
+from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.primitives import (
+    Adder,
+    MatrixGain,
+    Multiplexer,
+    Saturation,
+    SymbolicVectorSystem,
+    TrajectorySource,
+)
+from pydrake.trajectories import PiecewisePolynomial
+
+from smclab.diagrams.sensors import SensingDelay, add_sensors, check_sensors, finite_number
+from smclab.systems.nao_sensors import (
+    FSR_RANGE,
+    IMU_SIZE,
+    ForceSensitiveResistors,
+    inertial_unit,
+    quaternion_rotation,
+    rotate,
+)
+
+__all__ = ["Fsr", "Imu", "SensedReference", "check_sensing"]
+
+
+@dataclasses.dataclass(frozen=True)
+class Fsr:
+    """The soles' eight FSRs: Gaussian noise ``std`` (N per FSR per cycle), range
+    ``fsr_range`` (N; NAO V5: about 25)."""
+
+    std: float = 0.0
+    fsr_range: float = FSR_RANGE
+
+
+@dataclasses.dataclass(frozen=True)
+class Imu:
+    """The torso's inertial unit: Gaussian noise per channel and cycle, ``gyro_std``
+    (rad/s), ``accelerometer_std`` (m/s^2) and ``angle_std`` (rad)."""
+
+    gyro_std: float = 0.0
+    accelerometer_std: float = 0.0
+    angle_std: float = 0.0
+
+
+def check_sensing(fsr, imu, encoders, delay):
+    """``ValueError`` naming the culprit among the NAO's sensor options."""
+    for name, model in (("fsr", fsr), ("imu", imu)):
+        for field in dataclasses.fields(model) if model is not None else ():
+            value = getattr(model, field.name)
+            if not (finite_number(value) and value >= 0):
+                raise ValueError(f"{name}.{field.name} must be a finite number >= 0, got "
+                                 f"{value!r}")
+    if fsr is not None and not fsr.fsr_range > 0:
+        raise ValueError(f"fsr.fsr_range must be > 0 N, got {fsr.fsr_range!r}")
+    if encoders is not None:
+        try:
+            check_sensors([encoders])
+        except ValueError as error:
+            raise ValueError(str(error).replace("sensors[0]", "encoders")) from None
+    if isinstance(delay, bool) or not isinstance(delay, int) or delay < 0:
+        raise ValueError(f"sensor_delay must be an integer >= 0 (cycles), got {delay!r}")
+
+
+def _held_noise(builder, name, stds, seed, stream, period, duration):
+    """A ``TrajectorySource`` of Gaussian draws scaled by ``stds``, sample ``k`` held over
+    ``[(k - 1/2) period, (k + 1/2) period)`` (a read at ``k period`` gets it whatever the
+    round-off of event times)."""
+    ticks = int(math.ceil(duration / period)) + 2
+    draws = np.random.default_rng([seed, 3, stream]).standard_normal((ticks, len(stds)))
+    draws = draws * np.asarray(stds, float)
+    breaks = (np.arange(ticks + 1) - 0.5) * period
+    held = PiecewisePolynomial.ZeroOrderHold(breaks, np.vstack([draws, draws[-1:]]).T)
+    return builder.AddNamedSystem(name, TrajectorySource(held)).get_output_port()
+
+
+def _noisy(builder, name, port, noise):
+    adder = builder.AddNamedSystem(name, Adder(2, port.size()))
+    builder.Connect(port, adder.get_input_port(0))
+    builder.Connect(noise, adder.get_input_port(1))
+    return adder.get_output_port()
+
+
+def _sensor_chain(size, models, seed, period, duration):
+    """``models`` (:mod:`~smclab.diagrams.sensors`' joint-state models) on a vector of
+    ``size`` as one diagram (input and output ports of that size)."""
+    builder = DiagramBuilder()
+    source = builder.AddNamedSystem("input", MatrixGain(np.eye(size)))
+    builder.ExportInput(source.get_input_port(), "input")
+    builder.ExportOutput(add_sensors(builder, source.get_output_port(), models, seed=seed,
+                                     period=period, duration=duration), "output")
+    return builder.Build()
+
+
+#: A joint without a motor of its own reads the encoder of the one that drives it.
+_COUPLED = {"RHipYawPitch": "LHipYawPitch"}
+
+
+def _engine_state(plant, joints, with_imu):
+    """The engine state (module doc) as a ``SymbolicVectorSystem`` of ``[plant state, joint
+    encoders (2 n), inertial unit (IMU_SIZE, if with_imu)]``."""
+    nq, nv = plant.num_positions(), plant.num_velocities()
+    n = len(joints)
+    u = sym.MakeVectorVariable(nq + nv + 2 * n + (IMU_SIZE if with_imu else 0), "u")
+    x, encoder, imu = u[:nq + nv], u[nq + nv:nq + nv + 2 * n], u[nq + nv + 2 * n:]
+    out = [sym.Expression(value) for value in x]
+    column = {name: k for k, name in enumerate(joints)}
+    coupled = [(other, source) for other, source in _COUPLED.items()
+               if plant.HasJointNamed(other) and other not in column and source in column]
+    for name, source in [*((j, j) for j in joints), *coupled]:
+        joint = plant.GetJointByName(name)
+        out[joint.position_start()] = sym.Expression(encoder[column[source]])
+        out[nq + joint.velocity_start()] = sym.Expression(encoder[n + column[source]])
+    if with_imu:
+        w, qx, qy, qz = x[:4]
+        yaw = sym.atan2(2 * (w * qz + qx * qy), w * w + qx * qx - qy * qy - qz * qz)
+        half = [0.5 * imu[6], 0.5 * imu[7], 0.5 * yaw]
+        (cr, cp, cy), (sr, sp, sy) = [sym.cos(a) for a in half], [sym.sin(a) for a in half]
+        quaternion = [cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy,
+                      cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy]
+        rates = rotate(quaternion_rotation(*quaternion), imu[:3])
+        out[:4], out[nq:nq + 3] = quaternion, list(rates)
+    return SymbolicVectorSystem(input=u, output=out)
+
+
+class SensedReference(Diagram):
+    """The walking engine ``engine`` reading the NAO's sensors (module doc).
+
+    Input ports ``plant_state``, and ``generalized_acceleration`` (with ``imu``) and
+    ``contact_results`` (with ``fsr``), the plant's outputs of those names. Output ports
+    ``desired_state`` and ``desired_acceleration`` (the engine's), ``engine_state`` (what the
+    engine reads as ``plant_state``), ``imu`` (``[gyro, accelerometer, roll, pitch]``, with
+    ``imu``) and ``fsr`` (8, N, with ``fsr``), as the engine reads them.
+
+    Parameters
+    ----------
+    engine : System
+        Input ``plant_state`` (and ``fsr``, read if it has one), outputs ``desired_state``
+        and ``desired_acceleration``.
+    plant : MultibodyPlant
+        A copy of the simulated plant.
+    joints : sequence of str
+        The actuated joints, in the engine's order.
+    fsr : Fsr or None
+    imu : Imu or None
+    encoders : EncoderQuantisation or None
+        ``None``: the plant's joint state.
+    delay : int
+        Cycles between a sample and its reading.
+    period : float
+        The engine's cycle (s).
+    seed : int
+    duration : float
+        The run's (s), for the noise's samples.
+    """
+
+    def __init__(self, engine, plant, joints, *, fsr=None, imu=None, encoders=None, delay=0,
+                 period=0.01, seed=0, duration=10.0):
+        super().__init__()
+        check_sensing(fsr, imu, encoders, delay)
+        builder = DiagramBuilder()
+        nx = plant.num_positions() + plant.num_velocities()
+        engine = builder.AddNamedSystem("engine", engine)
+        state = builder.AddNamedSystem("plant_state", MatrixGain(np.eye(nx)))
+        builder.ExportInput(state.get_input_port(), "plant_state")
+        x = state.get_output_port()
+        delayed = [SensingDelay(delay)] if delay else []
+
+        def chain(port, models, name):
+            if not models:
+                return port
+            system = builder.AddNamedSystem(name, _sensor_chain(port.size(), models, seed,
+                                                                period, duration))
+            builder.Connect(port, system.get_input_port())
+            return system.get_output_port()
+
+        selector = builder.AddNamedSystem("joint_selector", MatrixGain(
+            plant.MakeStateSelectorMatrix([plant.GetJointByName(j).index() for j in joints])))
+        builder.Connect(x, selector.get_input_port())
+        models = ([encoders] if encoders is not None else []) + delayed
+        encoder = chain(selector.get_output_port(), models, "encoders")
+        parts = [x, encoder]
+        if imu is not None:
+            unit = builder.AddNamedSystem("inertial_unit", inertial_unit(plant))
+            reads = builder.AddNamedSystem("imu_inputs", Multiplexer([nx, plant.num_velocities()]))
+            builder.Connect(x, reads.get_input_port(0))
+            builder.ExportInput(reads.get_input_port(1), "generalized_acceleration")
+            builder.Connect(reads.get_output_port(), unit.get_input_port())
+            stds = [imu.gyro_std] * 3 + [imu.accelerometer_std] * 3 + [imu.angle_std] * 2
+            readout = _noisy(builder, "imu_noise", unit.get_output_port(), _held_noise(
+                builder, "imu_draws", stds, seed, 0, period, duration))
+            readout = chain(readout, delayed, "imu_delay")
+            parts.append(readout)
+            builder.ExportOutput(readout, "imu")
+        mux = builder.AddNamedSystem("engine_inputs", Multiplexer([p.size() for p in parts]))
+        for k, port in enumerate(parts):
+            builder.Connect(port, mux.get_input_port(k))
+        estimate = builder.AddNamedSystem("engine_state", _engine_state(plant, joints,
+                                                                        imu is not None))
+        builder.Connect(mux.get_output_port(), estimate.get_input_port())
+        builder.Connect(estimate.get_output_port(), engine.GetInputPort("plant_state"))
+        builder.ExportOutput(estimate.get_output_port(), "engine_state")
+        if fsr is not None:
+            feet = builder.AddNamedSystem("fsr", ForceSensitiveResistors(plant, fsr.fsr_range))
+            builder.ExportInput(feet.GetInputPort("contact_results"), "contact_results")
+            builder.Connect(x, feet.GetInputPort("plant_state"))
+            readout = _noisy(builder, "fsr_noise", feet.get_output_port(), _held_noise(
+                builder, "fsr_draws", [fsr.std] * 8, seed, 1, period, duration))
+            clamp = builder.AddNamedSystem("fsr_range", Saturation(
+                np.zeros(8), np.full(8, fsr.fsr_range)))
+            builder.Connect(readout, clamp.get_input_port())
+            readout = chain(clamp.get_output_port(), delayed, "fsr_delay")
+            if engine.HasInputPort("fsr"):
+                builder.Connect(readout, engine.GetInputPort("fsr"))
+            builder.ExportOutput(readout, "fsr")
+        for name in ("desired_state", "desired_acceleration"):
+            builder.ExportOutput(engine.GetOutputPort(name), name)
+        builder.BuildInto(self)

@@ -1,0 +1,126 @@
+"""The NAO's sensors against the plant's true values, noise off: FSRs, inertial unit, encoders."""
+
+import math
+
+import numpy as np
+import pytest
+from pydrake.math import RollPitchYaw
+from pydrake.systems.analysis import Simulator
+
+from smclab.diagrams import build_closed_loop, make_scenario
+from smclab.diagrams.robots.nao import NaoOptions
+from smclab.diagrams.robots.nao_sensing import Fsr, Imu, check_sensing
+from smclab.diagrams.sensors import EncoderQuantisation
+from smclab.systems.ground_reaction import center_of_pressure
+from smclab.systems.nao_sensors import FSR_POSITIONS, FSR_RANGE, fsr_cop, fsr_split
+
+SOLE = -0.04511
+
+
+def test_fsr_split_keeps_force_and_moments_and_is_the_minimum_norm_split():
+    for positions in FSR_POSITIONS.values():
+        split = fsr_split(positions)
+        A = np.vstack([np.ones(4), positions.T])
+        for x, y, f in ((0.02, 0.004, 30.0), (0.06, -0.02, 12.0), (-0.025, 0.02, 5.0)):
+            forces = split @ np.array([f, x * f, y * f])
+            assert A @ forces == pytest.approx([f, x * f, y * f], abs=1e-12)
+            assert fsr_cop(forces, positions) == pytest.approx([x, y], abs=1e-12)
+            # Minimum norm: orthogonal to the null space of A.
+            null = np.linalg.svd(A)[2][-1]
+            assert abs(null @ forces) < 1e-9
+    assert np.isnan(fsr_cop(np.zeros(4), FSR_POSITIONS["l_ankle"])).all()
+
+
+@pytest.mark.parametrize("options, match", [
+    (dict(fsr=Fsr(std=-1.0)), "fsr.std"), (dict(imu=Imu(gyro_std=math.nan)), "imu.gyro_std"),
+    (dict(fsr=Fsr(fsr_range=0.0)), "fsr.fsr_range"),
+    (dict(encoders=EncoderQuantisation(counts_per_turn=0)), "encoders.counts_per_turn"),
+    (dict(delay=-1), "sensor_delay")])
+def test_bad_sensor_options_are_refused_by_name(options, match):
+    args = dict(fsr=None, imu=None, encoders=None, delay=0) | options
+    with pytest.raises(ValueError, match=match):
+        check_sensing(**args)
+
+
+def _sensed_stand():
+    """A stand with every sensor on, noise off and no delay, simulated to 0.5 s."""
+    options = NaoOptions(fsr=Fsr(), imu=Imu(), encoders=EncoderQuantisation(4096),
+                         sensor_delay=0)
+    loop = build_closed_loop(make_scenario("nao", "pd", scenario="stand", duration=0.6,
+                                           options=options, seed=0))
+    simulator = Simulator(loop.diagram, loop.initial_context())
+    simulator.AdvanceTo(0.5)
+    return loop, simulator.get_context()
+
+
+def test_each_sensor_reads_the_plants_true_value_to_its_quantisation():
+    loop, root = _sensed_stand()
+    plant = loop.plant
+    context = plant.GetMyContextFromRoot(root)
+    reference = loop.diagram.GetSubsystemByName("reference")
+    sensed = reference.GetMyContextFromRoot(root)
+    fsr = reference.GetOutputPort("fsr").Eval(sensed)
+    imu = reference.GetOutputPort("imu").Eval(sensed)
+    estimate = reference.GetOutputPort("engine_state").Eval(sensed)
+    # FSRs: per sole, the readings are the split of its contacts' normal force and moments,
+    # clamped; a sole whose split lies in range sums to its normal force, and its FSRs' CoP is
+    # its contacts' CoP (the friction forces' moment arms of a few mm apart). On the carpet
+    # the feet rest on three or four sole spheres, some outside the FSRs' narrower span, so
+    # the split of one sole of seed 0 has negative parts that read 0.
+    results = plant.get_contact_results_output_port().Eval(context)
+    contacts = {foot: ([], []) for foot in FSR_POSITIONS}
+    for i in range(results.num_point_pair_contacts()):
+        info = results.point_pair_contact_info(i)
+        a, b = (plant.get_body(index).name() for index in (info.bodyA_index(),
+                                                           info.bodyB_index()))
+        foot, force = (b, info.contact_force()) if b in contacts else (a, -info.contact_force())
+        contacts[foot][0].append(info.contact_point())
+        contacts[foot][1].append(force)
+    in_range = 0
+    for k, (foot, positions) in enumerate(FSR_POSITIONS.items()):
+        reading = fsr[4 * k:4 * k + 4]
+        pose = plant.EvalBodyPoseInWorld(context, plant.GetBodyByName(foot))
+        R = pose.rotation().matrix()
+        local = [(R.T @ (p - pose.translation()))[:2] for p in contacts[foot][0]]
+        normal = [R[:, 2] @ f for f in contacts[foot][1]]
+        load = np.array([sum(normal), sum(n * p[0] for n, p in zip(normal, local)),
+                         sum(n * p[1] for n, p in zip(normal, local))])
+        split = fsr_split(positions) @ load
+        assert reading == pytest.approx(np.clip(split, 0.0, FSR_RANGE), abs=1e-9)
+        if 0 <= split.min() and split.max() <= FSR_RANGE:
+            in_range += 1
+            assert reading.sum() == pytest.approx(load[0], rel=1e-12)
+            # Its contacts' CoP on the sole plane, friction moments counted: the points lie
+            # on the plane to the contact's penetration, which bounds the difference.
+            points = np.array([R.T @ (p - pose.translation()) - [0, 0, SOLE]
+                               for p in contacts[foot][0]])
+            forces = np.array([R.T @ f for f in contacts[foot][1]])
+            true = center_of_pressure(points, forces)
+            bound = np.sum(np.abs(points[:, 2]) * np.linalg.norm(forces[:, :2], axis=1))
+            cop = fsr_cop(reading, positions)
+            assert np.linalg.norm(cop - true) <= bound / load[0] + 1e-12
+            assert bound / load[0] < 2e-4  # 0.2 mm
+    assert in_range >= 1
+    # Inertial unit: gyro and accelerometer in the torso frame, roll and pitch.
+    torso = plant.GetBodyByName("torso")
+    R = plant.EvalBodyPoseInWorld(context, torso).rotation()
+    velocity = plant.EvalBodySpatialVelocityInWorld(context, torso)
+    # The discrete plant's acceleration over its next step (the torso is the floating base).
+    acceleration = plant.get_generalized_acceleration_output_port().Eval(context)[3:6]
+    gravity = plant.gravity_field().gravity_vector()
+    assert imu[:3] == pytest.approx(R.inverse() @ velocity.rotational(), abs=1e-12)
+    assert imu[3:6] == pytest.approx(R.inverse() @ (acceleration - gravity),
+                                     abs=1e-9)
+    rpy = RollPitchYaw(R)
+    assert imu[6:] == pytest.approx([rpy.roll_angle(), rpy.pitch_angle()], abs=1e-12)
+    # The engine state: joint positions to half a count, attitude and rates exactly.
+    x = plant.GetPositionsAndVelocities(context)
+    nq = plant.num_positions()
+    half_count = math.pi / 4096
+    assert np.max(np.abs(estimate[7:nq] - x[7:nq])) <= half_count + 1e-12
+    assert np.all(np.abs(np.round(estimate[7:nq] / (2 * half_count)) * 2 * half_count
+                         - estimate[7:nq]) < 1e-12)  # on the counts
+    sign = np.sign(estimate[0] * x[0])
+    assert sign * estimate[:4] == pytest.approx(x[:4] / np.linalg.norm(x[:4]), abs=1e-12)
+    assert estimate[4:7] == pytest.approx(x[4:7], abs=0)
+    assert estimate[nq:nq + 3] == pytest.approx(x[nq:nq + 3], abs=1e-12)
