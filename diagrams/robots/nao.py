@@ -6,8 +6,8 @@ import numpy as np
 from pydrake.math import RigidTransform
 from pydrake.trajectories import PiecewisePolynomial
 
-from smclab.diagrams.disturbance import BallKicks, RobotDefault
 from smclab.diagrams.robots.base import Plan, Robot
+from smclab.diagrams.robots.nao_kicks import KICK, NaoKicks
 from smclab.diagrams.robots.nao_sensing import Fsr, Imu, SensedReference, check_sensing
 from smclab.diagrams.sensors import EncoderQuantisation
 from smclab.models.plants import make_nao_plant
@@ -16,7 +16,6 @@ from smclab.planning.nao.balance import BalancedReference, BalanceGains
 from smclab.planning.nao.ik import LEG_JOINTS
 from smclab.planning.nao.walk import WalkParameters, plan_walk
 from smclab.systems.actuators import PdServoGains
-from smclab.systems.disturbances import BallKick, FloatingBaseKick
 from smclab.systems.references import TrajectoryReference
 from smclab.systems.sampled import HOLDS
 
@@ -27,20 +26,6 @@ __all__ = ["KICK", "Nao", "NaoOptions"]
 FALL_HEIGHT = 0.22
 FALL_TILT = 0.8
 SOLE_DEPTH = 0.04511  # the sole plane below the ankle frame (NAO V5 documentation)
-
-#: The kicks scenario: a 450 g ball (NAO paper, section 5) hits the torso from behind at
-#: t = 4 s and 10 s (paper); speed, restitution, contact time and point are our choices.
-KICK = {
-    "times": (4.0, 10.0),  # NAO paper, section 5
-    "ball_mass": 0.45,  # NAO paper, section 5: "an official soccer ball that weighs 450 g"
-    "speed": 1.5,
-    "restitution": 0.5,
-    "duration": 0.01,
-    "body": "torso",
-    "point": (-0.055, 0.0, 0.05),
-    "direction": (1.0, 0.0, 0.0),
-}
-
 
 def _sole(y_sign):
     """The foot's ground contact points in its ankle frame: its four sole spheres' lowest
@@ -76,7 +61,8 @@ class NaoOptions:
         (:mod:`~smclab.diagrams.robots.nao_sensing`; NAO V5: 4096 counts per turn); ``None``
         (all three by default): the plant's own state, exactly.
     sensor_delay : int
-        With a sensor: the cycles between a sample and the engine's reading of it.
+        With a sensor: the engine's cycles between a sample and its reading (0: the sample
+        of the engine's own cycle, as the engine reads the plant without sensors).
     """
 
     walk: WalkParameters = WalkParameters()
@@ -89,10 +75,10 @@ class NaoOptions:
     fsr: Fsr | None = None
     imu: Imu | None = None
     encoders: EncoderQuantisation | None = None
-    sensor_delay: int = 1
+    sensor_delay: int = 0
 
 
-class Nao(Robot):
+class Nao(NaoKicks, Robot):
     """NAO V5 on a seeded, slightly uneven carpet, joints behind position servos.
 
     Timing: plant step 1 ms; the controller (and the log) at 10 ms, the
@@ -145,6 +131,9 @@ class Nao(Robot):
         if period is not None and not (np.isfinite(period) and period > 0):
             raise ValueError(f"feedback_period must be > 0 s or None, got {period!r}")
         check_sensing(options.fsr, options.imu, options.encoders, options.sensor_delay)
+        if options.balance.reads_fsr and options.fsr is None:
+            raise ValueError("balance.support_load and balance.k_cop_pitch, k_cop_roll read "
+                             "the soles' FSRs: set fsr")
 
     def _reference(self, walk, duration, seed):
         options = self.options
@@ -214,45 +203,6 @@ class Nao(Robot):
     def base_yaw(self, plant_q):
         w, x, y, z = np.atleast_2d(plant_q)[:, :4].T
         return np.arctan2(2 * (w * z + x * y), 1 - 2 * (y**2 + z**2))
-
-    def disturbance_at(self, percent, plan_name, plan, model):
-        if plan_name != "kicks":
-            raise ValueError("a nao disturbance in percent scales the ball's speed and applies "
-                             "to the kicks scenario only")
-        kick = dict(KICK, times=list(KICK["times"]), point=list(KICK["point"]),
-                    direction=list(KICK["direction"]))
-        if percent is not None:
-            kick["speed"] = KICK["speed"] * percent / 100.0
-        return BallKicks(**kick)
-
-    def resolve_disturbance(self, disturbance, plan_name, plan, model):
-        if isinstance(disturbance, RobotDefault):
-            return (self.disturbance_at(None, plan_name, plan, model) if plan_name == "kicks"
-                    else None), None
-        return super().resolve_disturbance(disturbance, plan_name, plan, model)
-
-    def check_disturbance(self, disturbance, plan_name):
-        if disturbance is None:
-            return
-        if not isinstance(disturbance, BallKicks) or plan_name != "kicks":
-            raise ValueError("the nao's disturbance is the kicks scenario's BallKicks")
-
-    def add_disturbance(self, builder, plant, plan, disturbance, seed):
-        if disturbance is None:
-            return None, {"kick": None}, {}
-        kick = dataclasses.asdict(disturbance)
-        hits = BallKick(
-            plant.GetBodyByName(kick["body"]).index(), kick["point"], kick["direction"],
-            kick["times"], ball_mass=kick["ball_mass"], speed=kick["speed"],
-            restitution=kick["restitution"], duration=kick["duration"],
-            sample_period=plant.time_step())
-        # The torso is the floating base: its hits as generalized forces, all C++.
-        system = builder.AddNamedSystem("ball_kick", FloatingBaseKick(plant, hits))
-        builder.Connect(plant.get_state_output_port(), system.GetInputPort("state"))
-        builder.Connect(system.GetOutputPort("generalized_force"),
-                        plant.get_applied_generalized_force_input_port())
-        kick["impulse"] = hits.impulse
-        return None, {"kick": kick}, {"kick_force": system.GetOutputPort("force")}
 
     def diagnostics(self, plant_q, plan, plant_rate_logs, time_step):
         plant = self.kinematics_plant()

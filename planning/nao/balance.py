@@ -36,6 +36,12 @@ from pydrake.systems.primitives import (
 )
 from pydrake.trajectories import PiecewisePolynomial
 
+from smclab.planning.nao.foot_feedback import (
+    cop_ankle_gains,
+    measured_support,
+    measured_zmp,
+    support_system,
+)
 from smclab.planning.nao.ik import FOOT_HEIGHT, nao_legs_ik
 from smclab.planning.nao.schedule import smoothed_stance, support_share
 from smclab.planning.nao.turning import yaw_jacobian
@@ -102,6 +108,13 @@ class BalanceGains:
       square to the plan's heading; in double support the legs agree with the feet's measured
       relative yaw.
 
+    - with the soles' FSRs (:mod:`~smclab.planning.nao.foot_feedback`): ``support_load``
+      (N) > 0 makes each leg's stance weight ``s_i`` in the ankle, hip and levelling terms
+      its foot's measured load over ``support_load`` (at most 1) instead of the plan's
+      schedule; ``k_cop_pitch``, ``k_cop_roll`` (rad per m) turn each leg's ankle by
+      ``r_i (k_cop_pitch e_x, -k_cop_roll e_y)``, ``e`` the plan's ZMP minus the FSRs' CoP
+      in the stance feet's heading (``r_i`` the shared stance weights of the rate terms).
+
     The signs follow the NAO's joint axes (its V5 description: the pitch axes along +y, the roll
     axes along +x).
 
@@ -117,6 +130,9 @@ class BalanceGains:
     k_foot: float = 0.0
     k_yaw: float = 0.0
     k_level: float = 0.0
+    support_load: float = 0.0
+    k_cop_pitch: float = 0.0
+    k_cop_roll: float = 0.0
 
     def __post_init__(self):
         for field in dataclasses.fields(self):
@@ -128,6 +144,11 @@ class BalanceGains:
     def active(self):
         """Whether any gain is non-zero."""
         return any(getattr(self, f.name) for f in dataclasses.fields(self))
+
+    @property
+    def reads_fsr(self):
+        """Whether the feedback reads the soles' FSRs (``support_load`` or a CoP gain)."""
+        return bool(self.support_load or self.k_cop_pitch or self.k_cop_roll)
 
 
 def torso_jacobian(walk, step=1e-4):
@@ -200,6 +221,9 @@ class WalkFeedback(LeafSystem):
         self._gain, self._level_gain = _attitude_gains(names, gains)
         self._uses_com = bool(gains.k_com or gains.d_com)
         self._uses_feet = bool(gains.k_foot or gains.k_yaw)
+        self._uses_cop = bool(gains.k_cop_pitch or gains.k_cop_roll)
+        self._cop_gain = cop_ankle_gains(names, gains.k_cop_pitch, gains.k_cop_roll)
+        self._nx = plant.num_positions() + plant.num_velocities()
         # Per leg, which joints are its own (HipYawPitch: the coupled pair; its IK rows are 0).
         self._leg = np.array([[name.startswith(side) for name in names] for side in "LR"],
                              float)
@@ -212,11 +236,12 @@ class WalkFeedback(LeafSystem):
         yaw = yaw_jacobian(walk, plant, share) if gains.k_yaw else np.zeros((size, n))
         columns = [smoothed_stance(walk.times, walk.swing), walk.com[:, :2],
                    walk.com_velocity[:, :2], walk.left_sole[:, :2], walk.right_sole[:, :2],
-                   share, jacobian, yaw]
+                   share, jacobian, yaw, walk.zmp_reference[:, :2]]
         self._table = np.column_stack(columns)
         self._t0, self._dt = float(walk.times[0]), float(walk.times[1] - walk.times[0])
         self._n = n
-        self.DeclareVectorInputPort("plant_state", plant.num_positions() + plant.num_velocities())
+        # Reading the FSRs, the input is the plant's state followed by the eight FSRs.
+        self.DeclareVectorInputPort("plant_state", self._nx + (8 if gains.reads_fsr else 0))
         self.DeclareVectorOutputPort(
             "correction", BasicVector(2 * n), self._calc,
             prerequisites_of_calc={self.time_ticket(), self.all_input_ports_ticket()})
@@ -250,7 +275,7 @@ class WalkFeedback(LeafSystem):
         yaw = gains.k_yaw * weight * feet[:, 2]
         return (self._leg[0] * (jacobian @ (torso - offsets[0]))
                 + self._leg[1] * (jacobian @ (torso - offsets[1]))
-                + row[11 + 2 * n:] * (yaw[1] - yaw[0]))
+                + row[11 + 2 * n:11 + 3 * n] * (yaw[1] - yaw[0]))
 
     def _com_shift(self, row, weight, ankles):
         """Torso shift (2,) against the CoM's error from the plan, relative to the stance feet
@@ -265,19 +290,30 @@ class WalkFeedback(LeafSystem):
         rate = vcom - row[4:6]
         return -(self._gains.k_com * error + self._gains.d_com * rate)
 
-    def correction(self, t, plant_state):
-        """The position corrections (n,) at time ``t`` for ``plant_state``, in numpy."""
+    def correction(self, t, plant_state, fsr=None):
+        """The position corrections (n,) at time ``t`` for ``plant_state`` (and the eight
+        ``fsr`` readings, N, when the gains read them), in numpy."""
         x = np.asarray(plant_state)
         signals = np.concatenate([_roll_pitch(x[:4]), x[self._nq:self._nq + 2]])
         row = self._row(t)
         weight = row[:2]
-        rates = weight / max(1.0, weight[0] + weight[1])  # the legs share the rate terms
-        out = (weight @ (self._gain[:, :, :2] @ signals[:2])
+        support = (measured_support(fsr, self._gains.support_load)
+                   if self._gains.support_load else weight)
+        rates = support / max(1.0, support[0] + support[1])  # the legs share the rate terms
+        out = (support @ (self._gain[:, :, :2] @ signals[:2])
                + rates @ (self._gain[:, :, 2:] @ signals[2:])
-               + (1.0 - weight) @ (self._level_gain @ signals))
-        if self._uses_com or self._uses_feet:
+               + (1.0 - support) @ (self._level_gain @ signals))
+        if self._uses_com or self._uses_feet or self._uses_cop:
             self._plant.SetPositionsAndVelocities(self._context, x)
             feet = self._feet()
+        if self._uses_cop:
+            zmp = measured_zmp(fsr, feet)
+            if zmp is not None:
+                heading = (support @ feet[:, 2]) / max(support[0] + support[1], 1e-9)
+                c, s = math.cos(heading), math.sin(heading)
+                ex, ey = row[-2:] - zmp
+                error = np.array([c * ex + s * ey, -s * ex + c * ey])
+                out = out + rates @ (self._cop_gain @ error)
         if self._uses_com:
             shift = np.minimum(np.maximum(self._com_shift(row, weight, feet[:, :2]),
                                           -MAX_SHIFT), MAX_SHIFT)
@@ -289,7 +325,8 @@ class WalkFeedback(LeafSystem):
     def _calc(self, context, output):
         x = self.get_input_port(0).Eval(context)
         value = np.zeros(2 * self._n)
-        value[:self._n] = self.correction(context.get_time(), x)
+        fsr = (x[self._nx:],) if self._gains.reads_fsr else ()
+        value[:self._n] = self.correction(context.get_time(), x[:self._nx], *fsr)
         output.SetFromVector(value)
 
 
@@ -300,7 +337,9 @@ class AttitudeFeedback(Diagram):
     ``d_ankle``, ``k_hip``, ``d_hip``, ``k_level``; the CoM and foot gains are ignored): the
     plan's stance weights from a ``TrajectorySource`` (linear between the plan's samples, as
     :class:`WalkFeedback` reads them) and the inertial unit's angles and rates from the base's
-    quaternion and angular velocity, in one ``SymbolicVectorSystem``. Equal to
+    quaternion and angular velocity, in one ``SymbolicVectorSystem``; with a ``support_load``,
+    the weights the soles' FSRs measure (input ``fsr``, :func:`~smclab.planning.nao.
+    foot_feedback.support_system`). Equal to
     :class:`WalkFeedback` with the CoM and foot gains zeroed, to round-off. Input
     ``plant_state``, output ``correction`` (2n: positions, then zero velocities).
 
@@ -337,9 +376,14 @@ class AttitudeFeedback(Diagram):
             if terms:
                 out[j] = sum(terms[1:], terms[0])
         builder = DiagramBuilder()
-        weights = builder.AddNamedSystem("stance_weights", TrajectorySource(
-            PiecewisePolynomial.FirstOrderHold(
-                walk.times, smoothed_stance(walk.times, walk.swing).T)))
+        if gains.support_load:  # the stance weights the FSRs measure
+            weights = builder.AddNamedSystem("stance_weights",
+                                             support_system(gains.support_load))
+            builder.ExportInput(weights.get_input_port(), "fsr")
+        else:
+            weights = builder.AddNamedSystem("stance_weights", TrajectorySource(
+                PiecewisePolynomial.FirstOrderHold(
+                    walk.times, smoothed_stance(walk.times, walk.swing).T)))
         mux = builder.AddNamedSystem("mux", Multiplexer([x.size, 2]))
         law = builder.AddNamedSystem("attitude", SymbolicVectorSystem(
             input=np.concatenate([x, weight]), output=out))
@@ -379,7 +423,8 @@ def averaged_rates(builder, plant, period):
 class BalancedReference(Diagram):
     """The plan's joint reference plus :class:`WalkFeedback`.
 
-    Input port ``plant_state``; output ports ``desired_state`` (2n) and
+    Input port ``plant_state`` (and ``fsr``, the soles' eight FSRs, when ``gains`` read
+    them); output ports ``desired_state`` (2n) and
     ``desired_acceleration`` (n, the plan's). Parameters as :class:`WalkFeedback`, and
     ``rate_period`` (s, optional): given, the feedback reads the plant's velocities (the gyro,
     the CoM's rate) as their mean over the latest two instants of that grid
@@ -412,19 +457,30 @@ class BalancedReference(Diagram):
         systems.append(builder.AddNamedSystem("walk_feedback", feedback))
         adder = builder.AddNamedSystem("add_correction", Adder(1 + len(systems), 2 * n))
         builder.Connect(plan.GetOutputPort("desired_state"), adder.get_input_port(0))
-        if rate_period is None:
-            inputs, read = (), None
-        else:
-            inputs, read = averaged_rates(builder, plant, rate_period)
+        nx = plant.num_positions() + plant.num_velocities()
+        state_ports, fsr_ports = [], []
         for k, feedback in enumerate(systems):
             builder.Connect(feedback.get_output_port(), adder.get_input_port(1 + k))
-            if read is not None:
-                builder.Connect(read, feedback.get_input_port())
-        for k, port in enumerate(inputs or [system.get_input_port() for system in systems]):
-            if k:
-                builder.ConnectInput("plant_state", port)
-            else:
-                builder.ExportInput(port, "plant_state")
+            port = feedback.GetInputPort("plant_state")
+            if port.size() == nx + 8:  # the grid feedback reads the state and the FSRs
+                mux = builder.AddNamedSystem("state_and_fsr", Multiplexer([nx, 8]))
+                builder.Connect(mux.get_output_port(), port)
+                port = mux.get_input_port(0)
+                fsr_ports.append(mux.get_input_port(1))
+            if feedback.HasInputPort("fsr"):
+                fsr_ports.append(feedback.GetInputPort("fsr"))
+            state_ports.append(port)
+        if rate_period is not None:
+            inputs, read = averaged_rates(builder, plant, rate_period)
+            for port in state_ports:
+                builder.Connect(read, port)
+            state_ports = list(inputs)
+        for name, ports in (("plant_state", state_ports), ("fsr", fsr_ports)):
+            for k, port in enumerate(ports):
+                if k:
+                    builder.ConnectInput(name, port)
+                else:
+                    builder.ExportInput(port, name)
         builder.ExportOutput(adder.get_output_port(), "desired_state")
         builder.ExportOutput(plan.GetOutputPort("desired_acceleration"), "desired_acceleration")
         builder.BuildInto(self)
