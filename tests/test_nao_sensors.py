@@ -1,16 +1,22 @@
 """The NAO's sensors against the plant's true values, noise off: FSRs, inertial unit, encoders."""
 
 import math
+import types
 
 import numpy as np
 import pytest
 from pydrake.math import RollPitchYaw
 from pydrake.systems.analysis import Simulator
 
-from smclab.diagrams import build_closed_loop, make_scenario
+from smclab.diagrams import build_closed_loop, get_robot, make_scenario, run
+from smclab.diagrams.resolve import resolve
 from smclab.diagrams.robots.nao import NaoOptions
 from smclab.diagrams.robots.nao_sensing import Fsr, Imu, check_sensing
 from smclab.diagrams.sensors import EncoderQuantisation
+from smclab.models.terrain import Carpet
+from smclab.planning.nao.balance import BalanceGains, WalkFeedback
+from smclab.planning.nao.foot_feedback import measured_support, measured_zmp, support_system
+from smclab.planning.nao.walk import WalkParameters, plan_walk
 from smclab.systems.ground_reaction import center_of_pressure
 from smclab.systems.nao_sensors import FSR_POSITIONS, FSR_RANGE, fsr_cop, fsr_split
 
@@ -124,3 +130,56 @@ def test_each_sensor_reads_the_plants_true_value_to_its_quantisation():
     assert sign * estimate[:4] == pytest.approx(x[:4] / np.linalg.norm(x[:4]), abs=1e-12)
     assert estimate[4:7] == pytest.approx(x[4:7], abs=0)
     assert estimate[nq:nq + 3] == pytest.approx(x[nq:nq + 3], abs=1e-12)
+
+
+def test_measured_support_and_zmp_have_their_closed_forms():
+    fsr = np.array([5.0, 5.0, 5.0, 5.0, 1.0, 1.0, 0.0, 0.0])
+    assert measured_support(fsr, 10.0) == pytest.approx([1.0, 0.2])
+    system = support_system(10.0)
+    context = system.CreateDefaultContext()
+    system.get_input_port().FixValue(context, fsr)
+    assert system.get_output_port().Eval(context) == pytest.approx([1.0, 0.2], abs=1e-15)
+    # Left sole at (0.1, 0.05) turned by 90 deg, right at (0.1, -0.05) square; each FSR
+    # pattern's local CoP from fsr_cop, placed and weighted by hand.
+    feet = np.array([[0.1, 0.05, math.pi / 2], [0.1, -0.05, 0.0]])
+    left, right = (fsr_cop(fsr[4 * k:4 * k + 4], p) for k, p in enumerate(
+        FSR_POSITIONS.values()))
+    expected = (20.0 * (feet[0, :2] + [-left[1], left[0]])
+                + 2.0 * (feet[1, :2] + right)) / 22.0
+    assert measured_zmp(fsr, feet) == pytest.approx(expected, abs=1e-15)
+    assert measured_zmp(np.zeros(8), feet) is None
+
+
+def test_the_cop_term_turns_the_loaded_ankles_towards_the_plans_zmp():
+    walk = plan_walk("stand", WalkParameters(), duration=1.0)
+    plant = get_robot("nao").kinematics_plant()
+    gains = BalanceGains(k_cop_pitch=0.5, k_cop_roll=0.2, support_load=20.0)
+    feedback = WalkFeedback(walk, gains, plant)
+    context = plant.CreateDefaultContext()
+    get_robot("nao").set_initial_state(plant, context, types.SimpleNamespace(source=walk),
+                                       Carpet(max_height=0.0))
+    x = plant.GetPositionsAndVelocities(context)
+    names = list(walk.joint_names)
+    loads = np.array([9.0, 9.0, 3.0, 3.0] * 2)  # both soles loaded towards their toes
+    feet = np.array([[*walk.left_sole[0, :2], 0.0], [*walk.right_sole[0, :2], 0.0]])
+    error = walk.zmp_reference[0, :2] - measured_zmp(loads, feet)
+    assert abs(error[0]) > 0.01
+    out = feedback.correction(0.0, x, loads)
+    for side in "LR":  # each foot carries 24 N > support_load: weight 1, shared 1/2; the
+        # measured soles' yaw and place differ from the plan's by round-off of the IK
+        assert out[names.index(side + "AnklePitch")] == pytest.approx(
+            0.5 * 0.5 * error[0], abs=2e-4)
+        assert out[names.index(side + "AnkleRoll")] == pytest.approx(
+            -0.5 * 0.2 * error[1], abs=2e-4)
+    with pytest.raises(ValueError, match="set fsr"):
+        resolve(make_scenario("nao", "pd", options=NaoOptions(balance=gains)))
+
+
+def test_a_perfect_inertial_unit_without_delay_reads_as_the_plant():
+    """With no noise and no delay the engine on the inertial unit walks as the one on the
+    plant's state (the attitude reassembled from roll, pitch and heading, to round-off)."""
+    runs = [run("nao", "pd", scenario="stand", duration=0.5, seed=2, options=options)
+            for options in (NaoOptions(), NaoOptions(imu=Imu(), sensor_delay=0))]
+    # Contact amplifies the round-off over the 50 cycles; a frame or sign error would not
+    # stay below a microradian.
+    assert np.max(np.abs(runs[0].plant_q - runs[1].plant_q)) < 1e-6
