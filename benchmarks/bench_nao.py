@@ -12,6 +12,9 @@ CoP (Python, from ``contact_results``). Configurations timed, each from the same
   ratios printed; ``..., PD at 1 ms`` its command at 1 ms, which separates a law's cost from
   its period's; ``..., TDE`` the TDE law of :data:`TDE_VARIANT` (C++ back-end, through the
   transformer); ``..., TDE, log at 1 ms`` the same logged at the law's period;
+- ``walk, sensors``: ``straight`` with the engine on the NAO's sensors (:data:`SENSED`: FSRs,
+  inertial unit, 12-bit encoders), ``..., CoP feedback`` with the engine's FSR terms too
+  (:data:`SENSED_COP`), both as ratios to ``walk``;
 - ``walk, right, TDE servo beta``: ``experiments/nao_tde.py``'s variant with beta matched to the
   stock servo's stiffness (2 ms), the engine's feedback at every tick; ``..., engine at 10 ms``
   with the feedback at the NAO's 10 ms cycle, held between its instants; ``..., extrapolated,
@@ -21,16 +24,19 @@ A run that falls times a fallen robot's contacts from then on: compare only runs
 
 Usage::
 
-    python benchmarks/bench_nao.py [--duration 14] [--repeats 3] [--quick]
+    python benchmarks/bench_nao.py [--duration 14] [--repeats 3] [--quick] [--only "NAME;..."]
 """
 
 import argparse
+import dataclasses
 import statistics
 
 from _timing import time_advance
 
 from smclab.diagrams import build_closed_loop, make_scenario
 from smclab.diagrams.robots.nao import NaoOptions
+from smclab.diagrams.robots.nao_sensing import Fsr, Imu
+from smclab.diagrams.sensors import EncoderQuantisation
 from smclab.experiments.nao_tde import STIFF, VARIANT_PERIODS, variant_gains
 
 GOAL = 3.0  # the project's speed goal: at least 3 simulated seconds per wall second
@@ -45,6 +51,10 @@ HELD_ENGINE = NaoOptions(feedback_period=0.01, feedback_hold="zero", live_attitu
 #: torso-attitude terms in C++ at every read (``planning/nao/balance.py``
 #: ``AttitudeFeedback``).
 SPLIT_ENGINE = NaoOptions(feedback_period=0.01, feedback_hold="extrapolate", live_attitude=True)
+#: The engine on the NAO's sensors, and with its FSR terms as well.
+SENSED = NaoOptions(fsr=Fsr(), imu=Imu(), encoders=EncoderQuantisation(4096))
+SENSED_COP = dataclasses.replace(SENSED, balance=dataclasses.replace(
+    SENSED.balance, k_cop_pitch=0.4, k_cop_roll=0.15))
 #: The carpet seed of the ``right`` walks.
 TDE_SEED = 2
 
@@ -77,11 +87,16 @@ def main(argv=None):
     parser.add_argument("--duration", type=float, default=14.0)
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--quick", action="store_true", help="2 s, 1 repeat (a CI smoke run)")
+    parser.add_argument("--only", default=None,
+                        help="semicolon-separated configurations to time (default: all)")
     args = parser.parse_args(argv)
     duration, repeats = (2.0, 1) if args.quick else (args.duration, args.repeats)
     configurations = {  # name: time_run's arguments after the duration
         "walk": ("straight", True), "walk, no ZMP/CoP loggers": ("straight", False),
-        "kicks": ("kicks", True), "walk, right": ("right", True, "pd", (None, None), TDE_SEED),
+        "kicks": ("kicks", True),
+        "walk, sensors": ("straight", True, "pd", (None, None), 0, {"options": SENSED}),
+        "..., CoP feedback": ("straight", True, "pd", (None, None), 0, {"options": SENSED_COP}),
+        "walk, right": ("right", True, "pd", (None, None), TDE_SEED),
         "walk, right, PD at 1 ms": ("right", True, "pd", (None, TDE_VARIANT[1]), TDE_SEED),
         "walk, right, TDE": ("right", True, "tde", TDE_VARIANT, TDE_SEED),
         "walk, right, TDE, log at 1 ms": ("right", True, "tde", TDE_VARIANT, TDE_SEED,
@@ -92,6 +107,12 @@ def main(argv=None):
                                  {"options": HELD_ENGINE}),
         "..., extrapolated, attitude live": ("right", True, "tde", _stiff(), TDE_SEED,
                                              {"options": SPLIT_ENGINE})}
+    if args.only:
+        names = args.only.split(";")
+        unknown = [name for name in names if name not in configurations]
+        if unknown:
+            parser.error(f"unknown configuration {unknown[0]!r}")
+        configurations = {name: configurations[name] for name in names}
     walls = {name: [] for name in configurations}
     for _ in range(repeats):  # alternate the configurations so machine load affects all alike
         for name, (scenario, *rest) in configurations.items():
@@ -101,6 +122,13 @@ def main(argv=None):
     for name in configurations:
         print(f"  {name:30s} wall {wall[name]:6.2f} s   real-time factor "
               f"{duration / wall[name]:5.2f}")
+    if "walk" in wall and "walk, sensors" in wall:
+        print(f"sensors / plant state, straight: wall ratio "
+              f"{wall['walk, sensors'] / wall['walk']:.2f}"
+              + (f", with CoP feedback {wall['..., CoP feedback'] / wall['walk']:.2f}"
+                 if "..., CoP feedback" in wall else ""))
+    if args.only:
+        return
     gains, period = TDE_VARIANT
     print(f"TDE ({gains}, period {1e3 * period:g} ms) / stock PD, right, carpet seed "
           f"{TDE_SEED}: wall ratio {wall['walk, right, TDE'] / wall['walk, right']:.2f} "
