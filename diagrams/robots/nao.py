@@ -132,7 +132,7 @@ class Nao(NaoKicks, Robot):
             raise ValueError(f"feedback_period must be > 0 s or None, got {period!r}")
         check_sensing(options.fsr, options.imu, options.encoders, options.sensor_delay)
         if options.balance.reads_fsr and options.fsr is None:
-            raise ValueError("balance.support_load and balance.k_cop_pitch, k_cop_roll read "
+            raise ValueError("balance.support_load, k_cop_pitch, k_cop_roll and k_force read "
                              "the soles' FSRs: set fsr")
 
     def _reference(self, walk, duration, seed):

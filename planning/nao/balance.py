@@ -113,7 +113,12 @@ class BalanceGains:
       its foot's measured load over ``support_load`` (at most 1) instead of the plan's
       schedule; ``k_cop_pitch``, ``k_cop_roll`` (rad per m) turn each leg's ankle by
       ``r_i (k_cop_pitch e_x, -k_cop_roll e_y)``, ``e`` the plan's ZMP minus the FSRs' CoP
-      in the stance feet's heading (``r_i`` the shared stance weights of the rate terms).
+      in the stance feet's heading (``r_i`` the shared stance weights of the rate terms);
+      ``k_force`` (m) is Kajita's foot-force-difference control: with both feet down
+      (weight ``min(s_left, s_right)``), the left foot's wanted share of the load is where
+      the plan's ZMP lies between the soles (0..1), and the left leg lengthens, the right
+      shortens, by ``k_force / 2`` per unit of the share's error (through the IK's
+      Jacobian of the torso's height, per leg).
 
     The signs follow the NAO's joint axes (its V5 description: the pitch axes along +y, the roll
     axes along +x).
@@ -133,6 +138,7 @@ class BalanceGains:
     support_load: float = 0.0
     k_cop_pitch: float = 0.0
     k_cop_roll: float = 0.0
+    k_force: float = 0.0
 
     def __post_init__(self):
         for field in dataclasses.fields(self):
@@ -148,22 +154,23 @@ class BalanceGains:
     @property
     def reads_fsr(self):
         """Whether the feedback reads the soles' FSRs (``support_load`` or a CoP gain)."""
-        return bool(self.support_load or self.k_cop_pitch or self.k_cop_roll)
+        return bool(self.support_load or self.k_cop_pitch or self.k_cop_roll or self.k_force)
 
 
-def torso_jacobian(walk, step=1e-4):
-    """``d q / d (torso x, y)`` of the leg IK along the plan: (K, n, 2), the feet held.
+def torso_jacobian(walk, step=1e-4, axes=(0, 1)):
+    """``d q / d (torso x, y)`` of the leg IK along the plan: (K, n, 2), the feet held
+    (``axes``: other torso axes, 2 for its height).
 
     Central differences of :func:`~smclab.planning.nao.ik.nao_legs_ik` over the whole plan,
     once, so the engine's torso shift costs one small product per tick instead of an IK.
     """
-    out = np.empty((walk.times.size, len(walk.joint_names), 2))
-    for axis in range(2):
+    out = np.empty((walk.times.size, len(walk.joint_names), len(axes)))
+    for k, axis in enumerate(axes):
         delta = np.zeros(3)
         delta[axis] = step
         plus, minus = (nao_legs_ik(walk.torso + sign * delta, walk.left_sole, walk.right_sole,
                                    check_limits=False) for sign in (1.0, -1.0))
-        out[:, :, axis] = np.delete(plus - minus, 6, axis=1) / (2 * step)
+        out[:, :, k] = np.delete(plus - minus, 6, axis=1) / (2 * step)
     return out
 
 
@@ -237,6 +244,8 @@ class WalkFeedback(LeafSystem):
         columns = [smoothed_stance(walk.times, walk.swing), walk.com[:, :2],
                    walk.com_velocity[:, :2], walk.left_sole[:, :2], walk.right_sole[:, :2],
                    share, jacobian, yaw, walk.zmp_reference[:, :2]]
+        if gains.k_force:  # each leg's joints per m of its length: the torso's height
+            columns.append(torso_jacobian(walk, axes=(2,))[:, :, 0])
         self._table = np.column_stack(columns)
         self._t0, self._dt = float(walk.times[0]), float(walk.times[1] - walk.times[0])
         self._n = n
@@ -277,6 +286,19 @@ class WalkFeedback(LeafSystem):
                 + self._leg[1] * (jacobian @ (torso - offsets[1]))
                 + row[11 + 2 * n:11 + 3 * n] * (yaw[1] - yaw[0]))
 
+    def _force_difference(self, row, support, fsr, feet):
+        """Leg corrections (n,) of the foot-force difference control (module doc)."""
+        loads = np.asarray(fsr, float).reshape(2, 4).sum(axis=1)
+        if not loads.sum() > 0:
+            return np.zeros(self._n)
+        left, right = feet[0, :2], feet[1, :2]
+        span = left - right
+        target = row[11 + 3 * self._n:13 + 3 * self._n]
+        wanted = min(max(float((target - right) @ span / (span @ span)), 0.0), 1.0)
+        error = wanted - loads[0] / loads.sum()
+        lengthen = 0.5 * self._gains.k_force * min(support[0], support[1]) * error
+        return row[13 + 3 * self._n:] * (lengthen * (self._leg[0] - self._leg[1]))
+
     def _com_shift(self, row, weight, ankles):
         """Torso shift (2,) against the CoM's error from the plan, relative to the stance feet
         (the plant context already holds the state)."""
@@ -303,7 +325,7 @@ class WalkFeedback(LeafSystem):
         out = (support @ (self._gain[:, :, :2] @ signals[:2])
                + rates @ (self._gain[:, :, 2:] @ signals[2:])
                + (1.0 - support) @ (self._level_gain @ signals))
-        if self._uses_com or self._uses_feet or self._uses_cop:
+        if self._uses_com or self._uses_feet or self._uses_cop or self._gains.k_force:
             self._plant.SetPositionsAndVelocities(self._context, x)
             feet = self._feet()
         if self._uses_cop:
@@ -311,9 +333,11 @@ class WalkFeedback(LeafSystem):
             if zmp is not None:
                 heading = (support @ feet[:, 2]) / max(support[0] + support[1], 1e-9)
                 c, s = math.cos(heading), math.sin(heading)
-                ex, ey = row[-2:] - zmp
+                ex, ey = row[11 + 3 * self._n:13 + 3 * self._n] - zmp
                 error = np.array([c * ex + s * ey, -s * ex + c * ey])
                 out = out + rates @ (self._cop_gain @ error)
+        if self._gains.k_force:
+            out = out + self._force_difference(row, support, fsr, feet)
         if self._uses_com:
             shift = np.minimum(np.maximum(self._com_shift(row, weight, feet[:, :2]),
                                           -MAX_SHIFT), MAX_SHIFT)
