@@ -14,7 +14,7 @@ from smclab.diagrams.robots.nao import NaoOptions
 from smclab.diagrams.robots.nao_sensing import Fsr, Imu, check_sensing
 from smclab.diagrams.sensors import EncoderQuantisation
 from smclab.models.terrain import Carpet
-from smclab.planning.nao.balance import BalanceGains, WalkFeedback
+from smclab.planning.nao.balance import BalanceGains, WalkFeedback, torso_jacobian
 from smclab.planning.nao.foot_feedback import measured_support, measured_zmp, support_system
 from smclab.planning.nao.walk import WalkParameters, plan_walk
 from smclab.systems.ground_reaction import center_of_pressure
@@ -183,3 +183,24 @@ def test_a_perfect_inertial_unit_without_delay_reads_as_the_plant():
     # Contact amplifies the round-off over the 50 cycles; a frame or sign error would not
     # stay below a microradian.
     assert np.max(np.abs(runs[0].plant_q - runs[1].plant_q)) < 1e-6
+
+
+def test_the_force_difference_control_shortens_the_overloaded_leg():
+    walk = plan_walk("stand", WalkParameters(), duration=1.0)
+    plant = get_robot("nao").kinematics_plant()
+    feedback = WalkFeedback(walk, BalanceGains(k_force=0.002), plant)
+    context = plant.CreateDefaultContext()
+    get_robot("nao").set_initial_state(plant, context, types.SimpleNamespace(source=walk),
+                                       Carpet(max_height=0.0))
+    loads = np.array([4.5] * 4 + [1.5] * 4)  # the left foot carries 3/4 of the weight
+    out = feedback.correction(0.0, plant.GetPositionsAndVelocities(context), loads)
+    left, right = walk.left_sole[0, :2], walk.right_sole[0, :2]
+    wanted = (walk.zmp_reference[0, :2] - right) @ (left - right) / np.sum((left - right) ** 2)
+    lengthen = 0.5 * 0.002 * (wanted - 0.75)  # both feet planned down: weight 1
+    assert lengthen < -2e-4  # the left leg shortens, the right lengthens
+    height = torso_jacobian(walk, axes=(2,))[0, :, 0]
+    sign = np.array([1.0 if n.startswith("L") else -1.0 for n in walk.joint_names])
+    sign[[k for k, n in enumerate(walk.joint_names) if "HipYawPitch" in n]] = 0.0
+    # The measured soles stand where the plan has them, to the IK's round-off.
+    assert out == pytest.approx(height * sign * lengthen, abs=1e-6)
+    assert np.max(np.abs(out)) > 1e-3
