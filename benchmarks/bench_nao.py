@@ -12,16 +12,13 @@ CoP (Python, from ``contact_results``). Configurations timed, each from the same
   ratios printed; ``..., PD at 1 ms`` its command at 1 ms, which separates a law's cost from
   its period's; ``..., TDE`` the TDE law of :data:`TDE_VARIANT` (C++ back-end, through the
   transformer); ``..., TDE, log at 1 ms`` the same logged at the law's period;
-- ``walk, sensors``: ``straight`` with the engine on the NAO's sensors (:data:`SENSED`: FSRs,
-  inertial unit, 12-bit encoders), ``..., CoP feedback`` with the engine's FSR terms too
-  (:data:`SENSED_COP`), both as ratios to ``walk``;
+- ``walk, sensors``, ``..., CoP feedback``: ``straight`` on :data:`SENSED`, :data:`SENSED_COP`;
 - ``walk, right, TDE servo beta``: ``experiments/nao_tde.py``'s variant with beta matched to the
   stock servo's stiffness (2 ms), the engine's feedback at every tick; ``..., engine at 10 ms``
   with the feedback at the NAO's 10 ms cycle, held between its instants; ``..., extrapolated,
   attitude live`` the NAO's default (:data:`SPLIT_ENGINE`).
 
 A run that falls times a fallen robot's contacts from then on: compare only runs that stay up.
-
 Usage::
 
     python benchmarks/bench_nao.py [--duration 14] [--repeats 3] [--quick] [--only "NAME;..."]
