@@ -1,8 +1,8 @@
 """Walk quality of the NAO: every plan over carpet seeds, against the targets.
 
-``python -m smclab.experiments.nao_walk [--controller pd] [--seeds 0 1 2 3 4] [--out DIR]``
-runs each plan on each carpet seed, writes ``walk_quality.json`` and prints the Markdown
-table (:func:`smclab.experiments.report_nao.quality_table`). Measures:
+``python -m smclab.experiments.nao_walk [--controller pd] [--seeds 0 1 2 3 4] [--options YAML]
+[--out DIR]`` runs each plan on each carpet seed, writes ``walk_quality.json`` and prints the
+Markdown table (:func:`smclab.experiments.report_nao.quality_table`). Measures:
 :mod:`smclab.analysis.walk_quality`, plus the joint torques' use (:func:`torque_use`: the worst
 RMS torque over the motors' nominal torque, and the share of samples at an effort limit). The
 NAO study (``experiments/studies/nao.yaml``) measures its runs with the same functions.
@@ -17,6 +17,7 @@ import numpy as np
 from smclab.analysis.walk_quality import walk_quality
 from smclab.diagrams import get_robot, run
 from smclab.diagrams.io import write_json
+from smclab.diagrams.typed_yaml import load_typed
 from smclab.experiments.report_nao import quality_table
 
 __all__ = ["NOMINAL_TORQUE", "SEEDS", "T_START", "quality_rows", "torque_use"]
@@ -58,12 +59,13 @@ WALKS = tuple(p for p in NAO.scenarios if p != "stand")
 
 
 def quality_rows(controller="pd", seeds=SEEDS, scenarios=None, duration=None, progress=None,
-                 results=None, gains=None, period=None):
+                 results=None, gains=None, period=None, options=None):
     """Measures of every (scenario, seed) run: a list of dicts (plus ``scenario``, ``seed``,
     ``torque_rms_ratio``, ``torque_rms_joint``, ``saturated_share``).
 
     ``results`` maps ``(scenario, seed)`` to runs already made (reused, not run again);
-    ``gains`` (overrides of the law's NAO defaults) and ``period`` (s) pick a law's variant.
+    ``gains`` (overrides of the law's NAO defaults) and ``period`` (s) pick a law's variant;
+    ``options`` (a ``NaoOptions``) the robot's.
     """
     results = {} if results is None else results
     rows = []
@@ -72,7 +74,8 @@ def quality_rows(controller="pd", seeds=SEEDS, scenarios=None, duration=None, pr
             result = results.get((scenario, seed))
             if result is None:
                 result = run("nao", controller, gains, scenario=scenario, seed=seed,
-                             duration=duration, progress=progress, period=period)
+                             duration=duration, progress=progress, period=period,
+                             options=options)
             measures = walk_quality(result, T_START)
             ratio, joint, saturated = torque_use(result)
             measures.update(scenario=scenario, seed=int(seed), torque_rms_ratio=ratio,
@@ -104,12 +107,16 @@ def main(argv=None):
     parser.add_argument("--gain", action="append", default=[], metavar="NAME=VALUE",
                         help="override a gain of the law's NAO default (repeatable)")
     parser.add_argument("--period", type=float, default=None, help="controller period (s)")
+    parser.add_argument("--options", default=None, metavar="YAML",
+                        help="NaoOptions fields over the defaults, e.g. '{fsr: {}, imu: {}}'")
     parser.add_argument("--out", type=Path, default=None)
     args = parser.parse_args(argv)
     gains = _gains(parser, args.gain)
     try:
+        options = None if args.options is None else load_typed(
+            NAO.options_class, args.options, defaults=NAO.options_class())
         rows = quality_rows(args.controller, args.seeds, args.scenarios, args.duration,
-                            gains=gains, period=args.period)
+                            gains=gains, period=args.period, options=options)
     except ValueError as error:  # an unknown law, scenario or gain, found at the first build
         parser.error(str(error).splitlines()[0])
     lines = quality_table(rows)

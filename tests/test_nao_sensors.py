@@ -12,6 +12,7 @@ from smclab.diagrams import build_closed_loop, get_robot, make_scenario, run
 from smclab.diagrams.resolve import resolve
 from smclab.diagrams.robots.nao import NaoOptions
 from smclab.diagrams.robots.nao_sensing import Fsr, Imu, check_sensing
+from smclab.diagrams.scenario_files import dump_scenario, scenario_from_text
 from smclab.diagrams.sensors import EncoderQuantisation
 from smclab.models.terrain import Carpet
 from smclab.planning.nao.balance import BalanceGains, WalkFeedback, torso_jacobian
@@ -204,3 +205,13 @@ def test_the_force_difference_control_shortens_the_overloaded_leg():
     # The measured soles stand where the plan has them, to the IK's round-off.
     assert out == pytest.approx(height * sign * lengthen, abs=1e-6)
     assert np.max(np.abs(out)) > 1e-3
+
+
+def test_sensor_options_round_trip_through_a_scenario_file_and_bad_ones_are_named():
+    options = NaoOptions(fsr=Fsr(std=0.5), imu=Imu(gyro_std=0.01),
+                         encoders=EncoderQuantisation(4096), sensor_delay=2)
+    scenario = make_scenario("nao", "pd", options=options)
+    assert scenario_from_text(dump_scenario(scenario)).options == options
+    assert scenario_from_text(dump_scenario(make_scenario("nao", "pd"))).options is None
+    with pytest.raises(ValueError, match="fsr.std must be a finite number >= 0"):
+        scenario_from_text("robot: nao\noptions: {fsr: {std: -1}}")
