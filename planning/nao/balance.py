@@ -13,7 +13,8 @@ are down); shifts the torso against the CoM's error
 from the plan; puts the feet down on their planned footholds and heading; and keeps the swing
 foot level. :class:`BalanceGains` states each term and its sign.
 
-The feedback reads the plant's state (an inertial unit read by the DCM each 10 ms cycle): in
+The feedback reads the plant's state, or the state its sensors give
+(:mod:`smclab.diagrams.robots.nao_sensing`), and, for its FSR terms, the soles' FSRs: in
 :class:`BalancedReference` with a ``period``, at the instants of that cycle, held (or
 extrapolated) between them, optionally with the attitude terms at every sample in C++
 (:class:`AttitudeFeedback`); without one, at every sample of the law. Its only state is the
