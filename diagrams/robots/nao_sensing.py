@@ -16,8 +16,10 @@ The FSRs (``fsr``) go to an engine with an ``fsr`` input. Every sensor reads the
 engine's instants ``k period`` and is delayed by ``delay`` whole cycles (a
 :class:`~smclab.diagrams.sensors.SensingDelay`, C++); the noise of each channel is a C++
 ``TrajectorySource`` of draws from ``numpy.random.default_rng([seed, 3, channel])`` held over
-each cycle. Only the FSRs run Python, once per cycle when delayed (their delay's update
-reads them) or once per engine read.
+each cycle. Only the FSRs run Python: once per cycle when delayed (their delay's update
+reads them), else once per read, which is once per cycle for the grid feedback but every law
+tick for the live attitude terms with a ``support_load`` (a law faster than the cycle then
+wants ``sensor_delay`` >= 1).
 """
 
 import dataclasses
