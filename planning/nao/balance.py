@@ -13,7 +13,8 @@ are down); shifts the torso against the CoM's error
 from the plan; puts the feet down on their planned footholds and heading; and keeps the swing
 foot level. :class:`BalanceGains` states each term and its sign.
 
-The feedback reads the plant's state (an inertial unit read by the DCM each 10 ms cycle): in
+The feedback reads the plant's state, or the state its sensors give
+(:mod:`smclab.diagrams.robots.nao_sensing`), and, for its FSR terms, the soles' FSRs: in
 :class:`BalancedReference` with a ``period``, at the instants of that cycle, held (or
 extrapolated) between them, optionally with the attitude terms at every sample in C++
 (:class:`AttitudeFeedback`); without one, at every sample of the law. Its only state is the
@@ -36,6 +37,12 @@ from pydrake.systems.primitives import (
 )
 from pydrake.trajectories import PiecewisePolynomial
 
+from smclab.planning.nao.foot_feedback import (
+    cop_ankle_gains,
+    measured_support,
+    measured_zmp,
+    support_system,
+)
 from smclab.planning.nao.ik import FOOT_HEIGHT, nao_legs_ik
 from smclab.planning.nao.schedule import smoothed_stance, support_share
 from smclab.planning.nao.turning import yaw_jacobian
@@ -102,6 +109,18 @@ class BalanceGains:
       square to the plan's heading; in double support the legs agree with the feet's measured
       relative yaw.
 
+    - with the soles' FSRs (:mod:`~smclab.planning.nao.foot_feedback`): ``support_load``
+      (N) > 0 makes each leg's stance weight ``s_i`` in the ankle, hip and levelling terms
+      its foot's measured load over ``support_load`` (at most 1) instead of the plan's
+      schedule; ``k_cop_pitch``, ``k_cop_roll`` (rad per m) turn each leg's ankle by
+      ``r_i (k_cop_pitch e_x, -k_cop_roll e_y)``, ``e`` the plan's ZMP minus the FSRs' CoP
+      in the stance feet's heading (``r_i`` the shared stance weights of the rate terms);
+      ``k_force`` (m) is Kajita's foot-force-difference control: with both feet down
+      (weight ``min(s_left, s_right)``), the left foot's wanted share of the load is where
+      the plan's ZMP lies between the soles (0..1), and the left leg lengthens, the right
+      shortens, by ``k_force / 2`` per unit of the share's error (through the IK's
+      Jacobian of the torso's height, per leg).
+
     The signs follow the NAO's joint axes (its V5 description: the pitch axes along +y, the roll
     axes along +x).
 
@@ -117,6 +136,10 @@ class BalanceGains:
     k_foot: float = 0.0
     k_yaw: float = 0.0
     k_level: float = 0.0
+    support_load: float = 0.0
+    k_cop_pitch: float = 0.0
+    k_cop_roll: float = 0.0
+    k_force: float = 0.0
 
     def __post_init__(self):
         for field in dataclasses.fields(self):
@@ -129,20 +152,26 @@ class BalanceGains:
         """Whether any gain is non-zero."""
         return any(getattr(self, f.name) for f in dataclasses.fields(self))
 
+    @property
+    def reads_fsr(self):
+        """Whether the feedback reads the soles' FSRs (``support_load`` or a CoP gain)."""
+        return bool(self.support_load or self.k_cop_pitch or self.k_cop_roll or self.k_force)
 
-def torso_jacobian(walk, step=1e-4):
-    """``d q / d (torso x, y)`` of the leg IK along the plan: (K, n, 2), the feet held.
+
+def torso_jacobian(walk, step=1e-4, axes=(0, 1)):
+    """``d q / d (torso x, y)`` of the leg IK along the plan: (K, n, 2), the feet held
+    (``axes``: other torso axes, 2 for its height).
 
     Central differences of :func:`~smclab.planning.nao.ik.nao_legs_ik` over the whole plan,
     once, so the engine's torso shift costs one small product per tick instead of an IK.
     """
-    out = np.empty((walk.times.size, len(walk.joint_names), 2))
-    for axis in range(2):
+    out = np.empty((walk.times.size, len(walk.joint_names), len(axes)))
+    for k, axis in enumerate(axes):
         delta = np.zeros(3)
         delta[axis] = step
         plus, minus = (nao_legs_ik(walk.torso + sign * delta, walk.left_sole, walk.right_sole,
                                    check_limits=False) for sign in (1.0, -1.0))
-        out[:, :, axis] = np.delete(plus - minus, 6, axis=1) / (2 * step)
+        out[:, :, k] = np.delete(plus - minus, 6, axis=1) / (2 * step)
     return out
 
 
@@ -200,6 +229,9 @@ class WalkFeedback(LeafSystem):
         self._gain, self._level_gain = _attitude_gains(names, gains)
         self._uses_com = bool(gains.k_com or gains.d_com)
         self._uses_feet = bool(gains.k_foot or gains.k_yaw)
+        self._uses_cop = bool(gains.k_cop_pitch or gains.k_cop_roll)
+        self._cop_gain = cop_ankle_gains(names, gains.k_cop_pitch, gains.k_cop_roll)
+        self._nx = plant.num_positions() + plant.num_velocities()
         # Per leg, which joints are its own (HipYawPitch: the coupled pair; its IK rows are 0).
         self._leg = np.array([[name.startswith(side) for name in names] for side in "LR"],
                              float)
@@ -212,11 +244,14 @@ class WalkFeedback(LeafSystem):
         yaw = yaw_jacobian(walk, plant, share) if gains.k_yaw else np.zeros((size, n))
         columns = [smoothed_stance(walk.times, walk.swing), walk.com[:, :2],
                    walk.com_velocity[:, :2], walk.left_sole[:, :2], walk.right_sole[:, :2],
-                   share, jacobian, yaw]
+                   share, jacobian, yaw, walk.zmp_reference[:, :2]]
+        if gains.k_force:  # each leg's joints per m of its length: the torso's height
+            columns.append(torso_jacobian(walk, axes=(2,))[:, :, 0])
         self._table = np.column_stack(columns)
         self._t0, self._dt = float(walk.times[0]), float(walk.times[1] - walk.times[0])
         self._n = n
-        self.DeclareVectorInputPort("plant_state", plant.num_positions() + plant.num_velocities())
+        # Reading the FSRs, the input is the plant's state followed by the eight FSRs.
+        self.DeclareVectorInputPort("plant_state", self._nx + (8 if gains.reads_fsr else 0))
         self.DeclareVectorOutputPort(
             "correction", BasicVector(2 * n), self._calc,
             prerequisites_of_calc={self.time_ticket(), self.all_input_ports_ticket()})
@@ -250,7 +285,20 @@ class WalkFeedback(LeafSystem):
         yaw = gains.k_yaw * weight * feet[:, 2]
         return (self._leg[0] * (jacobian @ (torso - offsets[0]))
                 + self._leg[1] * (jacobian @ (torso - offsets[1]))
-                + row[11 + 2 * n:] * (yaw[1] - yaw[0]))
+                + row[11 + 2 * n:11 + 3 * n] * (yaw[1] - yaw[0]))
+
+    def _force_difference(self, row, support, fsr, feet):
+        """Leg corrections (n,) of the foot-force difference control (module doc)."""
+        loads = np.asarray(fsr, float).reshape(2, 4).sum(axis=1)
+        if not loads.sum() > 0:
+            return np.zeros(self._n)
+        left, right = feet[0, :2], feet[1, :2]
+        span = left - right
+        target = row[11 + 3 * self._n:13 + 3 * self._n]
+        wanted = min(max(float((target - right) @ span / (span @ span)), 0.0), 1.0)
+        error = wanted - loads[0] / loads.sum()
+        lengthen = 0.5 * self._gains.k_force * min(support[0], support[1]) * error
+        return row[13 + 3 * self._n:] * (lengthen * (self._leg[0] - self._leg[1]))
 
     def _com_shift(self, row, weight, ankles):
         """Torso shift (2,) against the CoM's error from the plan, relative to the stance feet
@@ -265,19 +313,32 @@ class WalkFeedback(LeafSystem):
         rate = vcom - row[4:6]
         return -(self._gains.k_com * error + self._gains.d_com * rate)
 
-    def correction(self, t, plant_state):
-        """The position corrections (n,) at time ``t`` for ``plant_state``, in numpy."""
+    def correction(self, t, plant_state, fsr=None):
+        """The position corrections (n,) at time ``t`` for ``plant_state`` (and the eight
+        ``fsr`` readings, N, when the gains read them), in numpy."""
         x = np.asarray(plant_state)
         signals = np.concatenate([_roll_pitch(x[:4]), x[self._nq:self._nq + 2]])
         row = self._row(t)
         weight = row[:2]
-        rates = weight / max(1.0, weight[0] + weight[1])  # the legs share the rate terms
-        out = (weight @ (self._gain[:, :, :2] @ signals[:2])
+        support = (measured_support(fsr, self._gains.support_load)
+                   if self._gains.support_load else weight)
+        rates = support / max(1.0, support[0] + support[1])  # the legs share the rate terms
+        out = (support @ (self._gain[:, :, :2] @ signals[:2])
                + rates @ (self._gain[:, :, 2:] @ signals[2:])
-               + (1.0 - weight) @ (self._level_gain @ signals))
-        if self._uses_com or self._uses_feet:
+               + (1.0 - support) @ (self._level_gain @ signals))
+        if self._uses_com or self._uses_feet or self._uses_cop or self._gains.k_force:
             self._plant.SetPositionsAndVelocities(self._context, x)
             feet = self._feet()
+        if self._uses_cop:
+            zmp = measured_zmp(fsr, feet)
+            if zmp is not None:
+                heading = (support @ feet[:, 2]) / max(support[0] + support[1], 1e-9)
+                c, s = math.cos(heading), math.sin(heading)
+                ex, ey = row[11 + 3 * self._n:13 + 3 * self._n] - zmp
+                error = np.array([c * ex + s * ey, -s * ex + c * ey])
+                out = out + rates @ (self._cop_gain @ error)
+        if self._gains.k_force:
+            out = out + self._force_difference(row, support, fsr, feet)
         if self._uses_com:
             shift = np.minimum(np.maximum(self._com_shift(row, weight, feet[:, :2]),
                                           -MAX_SHIFT), MAX_SHIFT)
@@ -289,7 +350,8 @@ class WalkFeedback(LeafSystem):
     def _calc(self, context, output):
         x = self.get_input_port(0).Eval(context)
         value = np.zeros(2 * self._n)
-        value[:self._n] = self.correction(context.get_time(), x)
+        fsr = (x[self._nx:],) if self._gains.reads_fsr else ()
+        value[:self._n] = self.correction(context.get_time(), x[:self._nx], *fsr)
         output.SetFromVector(value)
 
 
@@ -300,7 +362,9 @@ class AttitudeFeedback(Diagram):
     ``d_ankle``, ``k_hip``, ``d_hip``, ``k_level``; the CoM and foot gains are ignored): the
     plan's stance weights from a ``TrajectorySource`` (linear between the plan's samples, as
     :class:`WalkFeedback` reads them) and the inertial unit's angles and rates from the base's
-    quaternion and angular velocity, in one ``SymbolicVectorSystem``. Equal to
+    quaternion and angular velocity, in one ``SymbolicVectorSystem``; with a ``support_load``,
+    the weights the soles' FSRs measure (input ``fsr``, :func:`~smclab.planning.nao.
+    foot_feedback.support_system`). Equal to
     :class:`WalkFeedback` with the CoM and foot gains zeroed, to round-off. Input
     ``plant_state``, output ``correction`` (2n: positions, then zero velocities).
 
@@ -337,9 +401,14 @@ class AttitudeFeedback(Diagram):
             if terms:
                 out[j] = sum(terms[1:], terms[0])
         builder = DiagramBuilder()
-        weights = builder.AddNamedSystem("stance_weights", TrajectorySource(
-            PiecewisePolynomial.FirstOrderHold(
-                walk.times, smoothed_stance(walk.times, walk.swing).T)))
+        if gains.support_load:  # the stance weights the FSRs measure
+            weights = builder.AddNamedSystem("stance_weights",
+                                             support_system(gains.support_load))
+            builder.ExportInput(weights.get_input_port(), "fsr")
+        else:
+            weights = builder.AddNamedSystem("stance_weights", TrajectorySource(
+                PiecewisePolynomial.FirstOrderHold(
+                    walk.times, smoothed_stance(walk.times, walk.swing).T)))
         mux = builder.AddNamedSystem("mux", Multiplexer([x.size, 2]))
         law = builder.AddNamedSystem("attitude", SymbolicVectorSystem(
             input=np.concatenate([x, weight]), output=out))
@@ -379,7 +448,8 @@ def averaged_rates(builder, plant, period):
 class BalancedReference(Diagram):
     """The plan's joint reference plus :class:`WalkFeedback`.
 
-    Input port ``plant_state``; output ports ``desired_state`` (2n) and
+    Input port ``plant_state`` (and ``fsr``, the soles' eight FSRs, when ``gains`` read
+    them); output ports ``desired_state`` (2n) and
     ``desired_acceleration`` (n, the plan's). Parameters as :class:`WalkFeedback`, and
     ``rate_period`` (s, optional): given, the feedback reads the plant's velocities (the gyro,
     the CoM's rate) as their mean over the latest two instants of that grid
@@ -412,19 +482,30 @@ class BalancedReference(Diagram):
         systems.append(builder.AddNamedSystem("walk_feedback", feedback))
         adder = builder.AddNamedSystem("add_correction", Adder(1 + len(systems), 2 * n))
         builder.Connect(plan.GetOutputPort("desired_state"), adder.get_input_port(0))
-        if rate_period is None:
-            inputs, read = (), None
-        else:
-            inputs, read = averaged_rates(builder, plant, rate_period)
+        nx = plant.num_positions() + plant.num_velocities()
+        state_ports, fsr_ports = [], []
         for k, feedback in enumerate(systems):
             builder.Connect(feedback.get_output_port(), adder.get_input_port(1 + k))
-            if read is not None:
-                builder.Connect(read, feedback.get_input_port())
-        for k, port in enumerate(inputs or [system.get_input_port() for system in systems]):
-            if k:
-                builder.ConnectInput("plant_state", port)
-            else:
-                builder.ExportInput(port, "plant_state")
+            port = feedback.GetInputPort("plant_state")
+            if port.size() == nx + 8:  # the grid feedback reads the state and the FSRs
+                mux = builder.AddNamedSystem("state_and_fsr", Multiplexer([nx, 8]))
+                builder.Connect(mux.get_output_port(), port)
+                port = mux.get_input_port(0)
+                fsr_ports.append(mux.get_input_port(1))
+            if feedback.HasInputPort("fsr"):
+                fsr_ports.append(feedback.GetInputPort("fsr"))
+            state_ports.append(port)
+        if rate_period is not None:
+            inputs, read = averaged_rates(builder, plant, rate_period)
+            for port in state_ports:
+                builder.Connect(read, port)
+            state_ports = list(inputs)
+        for name, ports in (("plant_state", state_ports), ("fsr", fsr_ports)):
+            for k, port in enumerate(ports):
+                if k:
+                    builder.ConnectInput(name, port)
+                else:
+                    builder.ExportInput(port, name)
         builder.ExportOutput(adder.get_output_port(), "desired_state")
         builder.ExportOutput(plan.GetOutputPort("desired_acceleration"), "desired_acceleration")
         builder.BuildInto(self)
