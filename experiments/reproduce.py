@@ -4,10 +4,10 @@ then render ``report.md`` (:mod:`smclab.experiments.report`) from the rows.
 Three tiers (:data:`~smclab.experiments.study.TIERS`): ``quick`` (the runs flagged quick, short
 horizons), the default (every run without ``full: true``: each paper's main comparison) and
 ``full`` (every run: the NAO's carpet-seed walk-quality tables and period study, the exo's PD
-under the heavier model). The runs are evaluated in ``workers`` spawned processes (or on a
-Dask scheduler). Re-running into the same folder resumes: a run whose row is already there is
-not run again, and within one reproduce a run whose requested scenario and measures another
-run already evaluated copies that outcome.
+under the heavier model). The runs of every study are evaluated together, the longest first,
+in ``workers`` spawned processes (or on a Dask scheduler). Re-running into the same folder
+resumes: a run whose row is already there is not run again, and within one reproduce a run
+whose requested scenario and measures another run already evaluated copies that outcome.
 """
 
 from pathlib import Path
@@ -21,7 +21,7 @@ def reproduce(out, *, quick=False, full=False, workers=2, dask=None, quiet=False
     in this process."""
     from smclab.experiments.pictures import draw_diagrams
     from smclab.experiments.report import write_report
-    from smclab.experiments.study import available_studies, run_study_on
+    from smclab.experiments.study import available_studies, run_studies_on
     from smclab.tuning.executors import open_executor
 
     if not (isinstance(workers, int) and not isinstance(workers, bool) and workers >= 1):
@@ -33,12 +33,11 @@ def reproduce(out, *, quick=False, full=False, workers=2, dask=None, quiet=False
     say = (lambda line: None) if quiet else (lambda line: print(line, flush=True))
     pool = {"workers": workers} if dask is None and workers > 1 else {"dask": dask}
     size = workers if dask is None else "dask"
-    memo = {}
+    names = available_studies()
     with open_executor(**pool) as executor:
-        for name in available_studies():
-            say(f"study {name} ...")
-            run_study_on(executor, name, out, quick=quick, full=full, progress=say,
-                         memo=memo, workers=size)
+        say(f"studies {', '.join(names)} ...")
+        run_studies_on(executor, names, out, quick=quick, full=full, progress=say,
+                       workers=size)
     draw_diagrams(out)
     path = write_report(out)
     say(f"wrote {path}")

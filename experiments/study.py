@@ -32,8 +32,8 @@ from smclab.diagrams.scenario import Scenario, unknown_key_message
 from smclab.diagrams.scenario_files import dump_scenario, scenario_from_text
 
 __all__ = ["FIGURES", "LAYOUT", "MEASURES", "TIERS", "Run", "Study", "available_studies",
-           "check_keys", "evaluate", "load_study", "read_rows", "run_study", "run_study_on",
-           "study_from_text"]
+           "check_keys", "evaluate", "horizon", "load_study", "read_rows", "run_studies_on",
+           "run_study", "run_study_on", "study_from_text"]
 
 #: The rows file's layout; :func:`read_rows` refuses any other.
 LAYOUT = 1
@@ -356,87 +356,141 @@ def run_study_on(executor, study, out_dir, *, quick=False, full=True, checkpoint
     executor's size. The rows file also keeps the rows of the study's runs outside this tier
     that it holds (a default run after a full one keeps the full tier's rows), and records
     ``tier`` (the widest tier all of whose runs have rows; default for a study without
-    full-tier runs), ``workers`` and ``elapsed_s``.
+    full-tier runs), ``workers``, ``elapsed_s`` and ``run_s`` (the sum of its runs' wall times).
     """
-    start = time.perf_counter()
-    study = load_study(study) if isinstance(study, str) else study
-    out_dir = Path(out_dir)
-    path = out_dir / study.name / "rows.json"
-    runs = study.selected(quick, full)
-    requests = [dump_scenario(run.scenario) for run in runs]
-    previous = _previous([path, checkpoint])
-    rows = [previous.get((run.id, run.seed, text)) for run, text in zip(runs, requests)]
-    kept = [] if quick else _outside(study, runs, previous)
+    return run_studies_on(executor, [study], out_dir, quick=quick, full=full,
+                          checkpoint=checkpoint, progress=progress, memo=memo,
+                          workers=workers)[0]
+
+
+def run_studies_on(executor, studies, out_dir, *, quick=False, full=True, checkpoint=None,
+                   progress=None, memo=None, workers=None):
+    """:func:`run_study_on` for every study of ``studies`` at once; returns their rows files.
+
+    All their runs go to ``executor`` together, the longest horizon first (:func:`horizon`),
+    so no worker waits for another study's last run; each study's rows file is written as its
+    runs end and completed, with its figures, when its last run ends. A run whose (requested
+    scenario, measures) another run of any of them evaluates, or is evaluating, copies that
+    outcome (``memo``, as in :func:`run_study_on`).
+    """
     memo = {} if memo is None else memo
     say = progress or (lambda line: None)
+    jobs = [_StudyJob(load_study(s) if isinstance(s, str) else s, Path(out_dir), quick, full,
+                      checkpoint, memo, say, workers) for s in studies]
+    waiting, todo = {}, []
+    for job in jobs:
+        for i in job.pending():
+            key = job.key(i)
+            if key in memo and _copy(memo[key], job.folder(i)):
+                job.store(i, memo[key][0], memo[key][2])
+            elif key in waiting:
+                waiting[key].append((job, i))
+            else:
+                waiting[key] = [(job, i)]
+                todo.append((job, i))
+    todo.sort(key=lambda item: -horizon(item[0].runs[item[1]].scenario))
 
-    def folder(run):
-        return out_dir / study.name / run.folder if run.files else None
+    def finish(job, i, out):
+        job.store(i, out)
+        for other, j in waiting[job.key(i)][1:]:
+            if _copy(memo[job.key(i)], other.folder(j)):
+                other.store(j, out, f"{job.study.name}/{job.runs[i].folder}")
+            else:
+                other.store(j, evaluate(other.requests[j], other.study.measures, other.folder(j)))
+        for done in {id(j): j for j, _ in waiting[job.key(i)]}.values():
+            done.close_if_done()
 
-    def facts():
-        have = {(r["id"], r["seed"], r["request"]) for r in [*rows, *kept] if r is not None}
+    for job in jobs:
+        job.close_if_done()
+    if executor is None:
+        for job, i in todo:
+            finish(job, i, evaluate(job.requests[i], job.study.measures, job.folder(i)))
+    else:
+        futures = {executor.submit(evaluate, job.requests[i], job.study.measures,
+                                   job.folder(i)): (job, i) for job, i in todo}
+        for future in concurrent.futures.as_completed(futures):
+            finish(*futures[future], future.result())
+    return [job.path for job in jobs]
+
+
+def horizon(scenario):
+    """The simulated seconds of ``scenario`` (its robot's default duration when it has none):
+    the order in which :func:`run_studies_on` hands runs out, longest first."""
+    if scenario.duration is not None:
+        return float(scenario.duration)
+    from smclab.diagrams.robots import get_robot
+
+    return float(get_robot(scenario.robot).default_duration)
+
+
+class _StudyJob:
+    """One study's runs of a tier and its rows file, filled in as the runs end."""
+
+    def __init__(self, study, out_dir, quick, full, checkpoint, memo, say, workers):
+        self.start = time.perf_counter()
+        self.study, self.quick, self.memo, self.say = study, quick, memo, say
+        self.checkpoint, self.workers, self.out_dir = checkpoint, workers, out_dir
+        self.path = out_dir / study.name / "rows.json"
+        self.runs = study.selected(quick, full)
+        self.requests = [dump_scenario(run.scenario) for run in self.runs]
+        previous = _previous([self.path, checkpoint])
+        self.rows = [previous.get((run.id, run.seed, text))
+                     for run, text in zip(self.runs, self.requests)]
+        self.kept = [] if quick else _outside(study, self.runs, previous)
+        self.closed = False
+        for i, row in enumerate(self.rows):
+            if row is not None:
+                _remember(memo, self.key(i), (_outcome(row), self.folder(i),
+                                              f"{study.name}/{self.runs[i].folder}"))
+
+    def key(self, i):
+        return self.requests[i], self.study.measures
+
+    def folder(self, i):
+        run = self.runs[i]
+        return self.out_dir / self.study.name / run.folder if run.files else None
+
+    def pending(self):
+        return [i for i, row in enumerate(self.rows) if row is None]
+
+    def facts(self):
+        study, rows = self.study, [*self.rows, *self.kept]
+        have = {(r["id"], r["seed"], r["request"]) for r in rows if r is not None}
         tiers = (("full", True), ("default", False)) if any(r.full for r in study.runs) \
             else (("default", False),)
-        tier = "quick" if quick else next(
+        tier = "quick" if self.quick else next(
             (t for t, wide in tiers if all((r.id, r.seed, dump_scenario(r.scenario)) in have
                                            for r in study.selected(False, wide))), "partial")
-        return {"tier": tier, "workers": workers,
-                "elapsed_s": round(time.perf_counter() - start, 3)}
+        return {"tier": tier, "workers": self.workers,
+                "elapsed_s": round(time.perf_counter() - self.start, 3),
+                "run_s": round(sum(r["wall_s"] or 0.0 for r in self.rows if r is not None), 3)}
 
-    def write(done, complete):
-        for target in {path, Path(checkpoint) if checkpoint else path}:
-            _write_rows(target, study, quick, [*done, *kept], complete, facts())
+    def write(self, done, complete):
+        checkpoint = Path(self.checkpoint) if self.checkpoint else self.path
+        for target in {self.path, checkpoint}:
+            _write_rows(target, self.study, self.quick, [*done, *self.kept], complete,
+                        self.facts())
 
-    def store(i, out, copied=None):
-        run = runs[i]
-        key = (requests[i], study.measures)
-        _remember(memo, key, (out, folder(run), f"{study.name}/{run.folder}"))
+    def store(self, i, out, copied=None):
+        run, name = self.runs[i], self.study.name
+        _remember(self.memo, self.key(i), (out, self.folder(i), f"{name}/{run.folder}"))
         out = out | {"wall_s": 0.0} if copied else out
-        rows[i] = {"id": run.id, "seed": run.seed, "request": requests[i], **out,
-                   "folder": f"{study.name}/{run.folder}" if run.files and out["measures"]
-                   is not None else None, "finished": _now(), "copied_from": copied}
-        done = [r for r in rows if r is not None]
-        write(done, len(done) == len(rows))
-        say(f"{study.name}: {run.folder} ({len(done)}/{len(rows)}) {out['wall_s']:.1f} s"
-            + (f" (copied from {copied})" if copied else ""))
+        self.rows[i] = {"id": run.id, "seed": run.seed, "request": self.requests[i], **out,
+                        "folder": f"{name}/{run.folder}" if run.files and out["measures"]
+                        is not None else None, "finished": _now(), "copied_from": copied}
+        done = [r for r in self.rows if r is not None]
+        self.write(done, len(done) == len(self.rows))
+        self.say(f"{name}: {run.folder} ({len(done)}/{len(self.rows)}) {out['wall_s']:.1f} s"
+                 + (f" (copied from {copied})" if copied else ""))
 
-    for i, row in enumerate(rows):
-        if row is not None:
-            _remember(memo, (requests[i], study.measures),
-                      (_outcome(row), folder(runs[i]), f"{study.name}/{runs[i].folder}"))
-    todo, waiting = [], {}
-    for i in (i for i, row in enumerate(rows) if row is None):
-        key = (requests[i], study.measures)
-        if key in memo and _copy(memo[key], folder(runs[i])):
-            store(i, memo[key][0], memo[key][2])
-        elif key in waiting:
-            waiting[key].append(i)
-        else:
-            waiting[key] = [i]
-            todo.append(i)
-
-    def finish(i, out):
-        store(i, out)
-        key = (requests[i], study.measures)
-        for j in waiting[key][1:]:
-            if _copy(memo[key], folder(runs[j])):
-                store(j, out, f"{study.name}/{runs[i].folder}")
-            else:
-                store(j, evaluate(requests[j], study.measures, folder(runs[j])))
-
-    if executor is None:
-        for i in todo:
-            finish(i, evaluate(requests[i], study.measures, folder(runs[i])))
-    else:
-        futures = {executor.submit(evaluate, requests[i], study.measures,
-                                   folder(runs[i])): i for i in todo}
-        for future in concurrent.futures.as_completed(futures):
-            finish(futures[future], future.result())
-    if all(row is not None for row in rows) and not todo:
-        write(rows, True)
-    if study.measures in FIGURES:
-        _function(FIGURES[study.measures])([*rows, *kept], path.parent)
-    return path
+    def close_if_done(self):
+        """Once every run has its row: the rows file complete, then the study's figures."""
+        if self.closed or self.pending():
+            return
+        self.closed = True
+        self.write(self.rows, True)
+        if self.study.measures in FIGURES:
+            _function(FIGURES[self.study.measures])([*self.rows, *self.kept], self.path.parent)
 
 
 _OUTCOME = ("scenario", "measures", "diverged", "failure", "wall_s")
