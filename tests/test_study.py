@@ -308,3 +308,54 @@ def test_identical_requests_are_simulated_once_per_reproduce(tmp_path, monkeypat
                             .replace("measures: arm", "measures: matrix"))
     study_module.run_study_on(None, other, tmp_path, memo=memo)
     assert len(calls) == 3
+
+
+class _RecordingExecutor:
+    """Runs each submission at once and records its scenario's duration, in order."""
+
+    def __init__(self):
+        self.durations = []
+
+    def submit(self, fn, text, *args):
+        import concurrent.futures
+
+        from smclab.diagrams.scenario_files import scenario_from_text
+
+        self.durations.append(scenario_from_text(text).duration)
+        future = concurrent.futures.Future()
+        future.set_result(fn(text, *args))
+        return future
+
+
+TWO = """
+name: NAME
+measures: arm
+runs:
+  - id: short
+    scenario: {robot: arm, law: rise, duration: SHORT}
+  - id: long
+    scenario: {robot: arm, law: twisting, duration: 0.3}
+"""
+
+
+def test_the_studies_of_a_reproduce_share_one_queue_longest_first(tmp_path, monkeypatch):
+    calls = []
+    monkeypatch.setattr(study_module, "evaluate", lambda text, *a: calls.append(text) or {
+        "scenario": text, "measures": {"n": len(calls)}, "diverged": None, "failure": None,
+        "wall_s": 0.5})
+    one = study_from_text(TWO.replace("NAME", "one").replace("SHORT", "0.1"))
+    two = study_from_text(TWO.replace("NAME", "two").replace("SHORT", "0.2"))
+    executor = _RecordingExecutor()
+    paths = study_module.run_studies_on(executor, [one, two], tmp_path)
+    # Both studies' runs in one queue, longest first; the long run both studies request
+    # is simulated once and copied into the second study.
+    assert executor.durations == [0.3, 0.2, 0.1] and len(calls) == 3
+    first, second = (read_rows(p) for p in paths)
+    assert first["complete"] and second["complete"]
+    assert [r["id"] for r in second["rows"]] == ["short", "long"]
+    assert second["rows"][1]["copied_from"] == "one/long"
+    assert second["rows"][1]["measures"] == first["rows"][1]["measures"]
+    assert first["run_s"] == 1.0 and second["run_s"] == 0.5
+    assert study_module.horizon(one.runs[0].scenario) == 0.1
+    # No duration: the robot's own (models/arm/robot.yaml: 10 s).
+    assert study_module.horizon(one.runs[0].scenario.replace(duration=None)) == 10.0
