@@ -27,12 +27,23 @@ __all__ = ["check_time_step", "make_arm_plant", "make_exo_plant", "make_fixed_ba
            "plant_config"]
 
 
-def plant_config(time_step):
+def plant_config(time_step, sampled_outputs=True):
     """The ``MultibodyPlantConfig`` of every smclab plant: ``time_step`` s, SAP (lagged), point
     contact (every contact of ours is a sphere on a half space or a box; Drake's default
-    hydroelastic-with-fallback gives the same forces here and costs more)."""
+    hydroelastic-with-fallback gives the same forces here and costs more).
+
+    ``sampled_outputs`` is Drake's ``use_sampled_output_ports``. True (Drake's default, every
+    smclab robot's): the step is an unrestricted update that also stores the step's reaction
+    forces and contact results for the output ports, and Drake's simulator applies it before
+    the discrete updates of the same instant, so a hold sampling then reads the state the step
+    produced. False: the step is a discrete update applied together with the others from the
+    state before it, and the outputs are computed from the state when read
+    (``benchmarks/bench_contact.py`` times both)."""
+    if not isinstance(sampled_outputs, bool):
+        raise ValueError(f"sampled_outputs must be True or False, got {sampled_outputs!r}")
     return MultibodyPlantConfig(time_step=float(time_step),
-                                discrete_contact_approximation="lagged", contact_model="point")
+                                discrete_contact_approximation="lagged", contact_model="point",
+                                use_sampled_output_ports=sampled_outputs)
 
 
 def check_time_step(time_step, name="time_step", *, discrete=False):
@@ -54,9 +65,9 @@ def _check_builder(builder):
                          f"{type(builder).__name__}")
 
 
-def _new_plant(time_step, builder):
+def _new_plant(time_step, builder, sampled_outputs=True):
     _check_builder(builder)
-    config = plant_config(check_time_step(time_step))
+    config = plant_config(check_time_step(time_step), sampled_outputs)
     if builder is not None:
         return AddMultibodyPlant(config, builder)[0]
     plant = MultibodyPlant(config.time_step)
@@ -106,7 +117,7 @@ def make_exo_plant(time_step=1e-3, builder=None, ground=True):
     return plant
 
 
-def make_nao_plant(builder=None, time_step=1e-3, carpet=None):
+def make_nao_plant(builder=None, time_step=1e-3, carpet=None, sampled_outputs=True):
     """NAO V5 (``nao_v5.urdf``): floating torso, coupled hip yaw-pitch joints, optional carpet.
 
     Parameters
@@ -117,18 +128,20 @@ def make_nao_plant(builder=None, time_step=1e-3, carpet=None):
         Discrete step (s); the coupler constraint needs a discrete SAP plant.
     carpet : Carpet, optional
         Ground tiles to register (requires ``builder``).
+    sampled_outputs : bool
+        :func:`plant_config`'s.
 
     Raises
     ------
     ValueError
-        For a carpet without a builder, a bad ``builder``, or a ``time_step`` that is not
-        finite and > 0.
+        For a carpet without a builder, a bad ``builder``, a ``time_step`` that is not
+        finite and > 0, or a ``sampled_outputs`` that is not a bool.
     """
     _check_builder(builder)
     check_time_step(time_step, discrete=True)  # the coupler constraint needs a discrete plant
     if builder is None and carpet is not None:
         raise ValueError("a carpet needs a builder (the scene graph holds its geometry)")
-    plant = _new_plant(time_step, builder)
+    plant = _new_plant(time_step, builder, sampled_outputs)
     configure_parser(Parser(plant)).AddModels(url=model_url("nao/nao_v5.urdf"))
     if carpet is not None:
         add_carpet(plant, carpet)
