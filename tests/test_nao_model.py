@@ -88,3 +88,38 @@ def test_coupler_makes_right_hip_yaw_pitch_follow_the_left():
     right = plant.GetJointByName("RHipYawPitch").get_angle(plant_context)
     assert abs(left) > 0.05  # the torque moved the joint ...
     assert right == pytest.approx(left, abs=1e-4)  # ... and the coupler carried the other
+
+
+def _drop_on_carpet(sampled_outputs):
+    """The NAO dropped onto the carpet under a constant hip torque for 0.1 s: its state and
+    the contact results as the plant's output port gives them."""
+    from smclab.models.terrain import Carpet
+
+    builder = DiagramBuilder()
+    plant = make_nao_plant(builder, carpet=Carpet(seed=0), sampled_outputs=sampled_outputs)
+    torque = np.zeros(plant.num_actuators())
+    torque[0] = 0.6
+    source = builder.AddSystem(ConstantVectorSource(torque))
+    builder.Connect(source.get_output_port(), plant.get_actuation_input_port())
+    diagram = builder.Build()
+    context = diagram.CreateDefaultContext()
+    plant_context = plant.GetMyContextFromRoot(context)
+    plant.SetFreeBodyPose(plant_context, plant.GetBodyByName("torso"),
+                          RigidTransform([0.3, 0.0, 0.34]))
+    Simulator(diagram, context).AdvanceTo(0.1)
+    contacts = plant.get_contact_results_output_port().Eval(plant_context)
+    return plant, plant.GetPositionsAndVelocities(plant_context), contacts
+
+
+def test_unsampled_outputs_step_the_same_dynamics():
+    # Only when the outputs are computed differs: with nothing else in the diagram the
+    # steps, contact included, are the same to round-off.
+    sampled_plant, sampled, sampled_contacts = _drop_on_carpet(True)
+    plant, unsampled, contacts = _drop_on_carpet(False)
+    assert sampled_plant.has_sampled_output_ports() and not plant.has_sampled_output_ports()
+    assert sampled_contacts.num_point_pair_contacts() > 0  # the soles are on the carpet
+    np.testing.assert_allclose(unsampled, sampled, rtol=0, atol=1e-12)
+    # Sampled: the last step's contact forces; unsampled: the next step's, from this state.
+    assert contacts.num_point_pair_contacts() > 0
+    with pytest.raises(ValueError, match="sampled_outputs"):
+        make_nao_plant(sampled_outputs=1)
