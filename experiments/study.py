@@ -4,7 +4,8 @@ A :class:`Study` (``experiments/studies/NAME.yaml``) names its measure function 
 its runs; each run has a stable ``id``, a :class:`~smclab.diagrams.scenario.Scenario` mapping
 (read with :func:`~smclab.diagrams.scenario_files.scenario_from_text`, so it is checked like any
 scenario file), optional ``seeds`` expanding it, flags ``files`` (save ``run.npz`` and the
-robot's figures), ``quick`` (the run is in the quick tier) and ``full`` (the run is in the full
+robot's figures; ``figures: false``: ``run.npz`` only, for a run whose figures the report does
+not show), ``quick`` (the run is in the quick tier) and ``full`` (the run is in the full
 tier only), and its own ``quick_duration`` in place of the study's. :data:`TIERS`: quick (the
 ``quick`` runs, shortened), default (the runs without ``full``), full (every run).
 :func:`run_study` evaluates the runs on :func:`~smclab.tuning.executors.open_executor`
@@ -54,7 +55,7 @@ FIGURES = {"arm": "smclab.experiments.arm:study_figures",
            "bench": "smclab.experiments.report_bench:bench_figures"}
 _STUDY_KEYS = ("name", "title", "measures", "quick_duration", "grid", "runs")
 _GRID_KEYS = ("robots", "laws")
-_RUN_KEYS = ("id", "scenario", "seeds", "files", "quick", "full", "quick_duration")
+_RUN_KEYS = ("id", "scenario", "seeds", "files", "figures", "quick", "full", "quick_duration")
 #: The study tiers, smallest first: quick (the ``quick`` runs, shortened), default (the runs
 #: without ``full``), full (every run).
 TIERS = ("quick", "default", "full")
@@ -63,8 +64,9 @@ TIERS = ("quick", "default", "full")
 @dataclasses.dataclass
 class Run:
     """One run of a study: ``id`` (stable, the row's key), its scenario, its seed (``None``:
-    the scenario's own), whether it saves its files, belongs to the quick tier or to the full
-    tier only, and its horizon in a quick study (``None``: the study's ``quick_duration``)."""
+    the scenario's own), whether it saves its files (and, of them, its figures), belongs to
+    the quick tier or to the full tier only, and its horizon in a quick study (``None``: the
+    study's ``quick_duration``)."""
 
     id: str
     scenario: Scenario
@@ -73,6 +75,7 @@ class Run:
     quick: bool = True
     quick_duration: float | None = None
     full: bool = False
+    figures: bool = True
 
     @property
     def folder(self):
@@ -146,6 +149,7 @@ def study_from_text(text, where="study"):
         scenario = scenario_from_text(yaml_dump(item.get("scenario") or {}),
                                       where=f"{here}.scenario")
         flags = {"files": _flag(item, "files", False, here),
+                 "figures": _flag(item, "figures", True, here),
                  "quick": _flag(item, "quick", not item.get("full", False), here),
                  "full": _flag(item, "full", False, here),
                  "quick_duration": _duration(item.get("quick_duration"), f"{here}.quick_duration")}
@@ -237,10 +241,11 @@ def _function(spec):
     return getattr(importlib.import_module(module), attr)
 
 
-def evaluate(scenario_text, measures, folder=None):
+def evaluate(scenario_text, measures, folder=None, figures=True):
     """Simulate one run and measure it (a top-level function, so workers can run it).
 
-    ``folder`` (a path, or ``None``): where the run's ``run.npz`` and figures go, as one set.
+    ``folder`` (a path, or ``None``): where the run's ``run.npz`` and, if ``figures``, its
+    robot's figures go, as one set.
     Returns ``{"scenario": resolved YAML text, "measures", "diverged", "failure", "wall_s"}``:
     ``diverged`` is the divergence's description (the measures then cover what was logged),
     ``failure`` one line when the scenario could not be built (no measures).
@@ -274,7 +279,7 @@ def evaluate(scenario_text, measures, folder=None):
         if folder is not None:
             with atomic_folder(Path(folder)) as stage:
                 result.save(stage / "run.npz")
-                if out["diverged"] is None:
+                if figures and out["diverged"] is None:
                     get_setup(scenario.robot).plots(result, stage)
     return out | {"wall_s": time.perf_counter() - start}
 
@@ -381,7 +386,7 @@ def run_studies_on(executor, studies, out_dir, *, quick=False, full=True, checkp
     for job in jobs:
         for i in job.pending():
             key = job.key(i)
-            if key in memo and _copy(memo[key], job.folder(i)):
+            if key in memo and _copy(memo[key], job.folder(i), job.figures(i)):
                 job.store(i, memo[key][0], memo[key][2])
             elif key in waiting:
                 waiting[key].append((job, i))
@@ -393,10 +398,11 @@ def run_studies_on(executor, studies, out_dir, *, quick=False, full=True, checkp
     def finish(job, i, out):
         job.store(i, out)
         for other, j in waiting[job.key(i)][1:]:
-            if _copy(memo[job.key(i)], other.folder(j)):
+            if _copy(memo[job.key(i)], other.folder(j), other.figures(j)):
                 other.store(j, out, f"{job.study.name}/{job.runs[i].folder}")
             else:
-                other.store(j, evaluate(other.requests[j], other.study.measures, other.folder(j)))
+                other.store(j, evaluate(other.requests[j], other.study.measures, other.folder(j),
+                                        other.figures(j)))
         for done in {id(j): j for j, _ in waiting[job.key(i)]}.values():
             done.close_if_done()
 
@@ -404,10 +410,11 @@ def run_studies_on(executor, studies, out_dir, *, quick=False, full=True, checkp
         job.close_if_done()
     if executor is None:
         for job, i in todo:
-            finish(job, i, evaluate(job.requests[i], job.study.measures, job.folder(i)))
+            finish(job, i, evaluate(job.requests[i], job.study.measures, job.folder(i),
+                                    job.figures(i)))
     else:
         futures = {executor.submit(evaluate, job.requests[i], job.study.measures,
-                                   job.folder(i)): (job, i) for job, i in todo}
+                                   job.folder(i), job.figures(i)): (job, i) for job, i in todo}
         for future in concurrent.futures.as_completed(futures):
             finish(*futures[future], future.result())
     return [job.path for job in jobs]
@@ -449,6 +456,9 @@ class _StudyJob:
     def folder(self, i):
         run = self.runs[i]
         return self.out_dir / self.study.name / run.folder if run.files else None
+
+    def figures(self, i):
+        return self.runs[i].files and self.runs[i].figures
 
     def pending(self):
         return [i for i, row in enumerate(self.rows) if row is None]
@@ -507,14 +517,16 @@ def _remember(memo, key, entry):
         memo[key] = entry
 
 
-def _copy(entry, target):
+def _copy(entry, target, figures=False):
     """Whether ``entry`` (an outcome, the folder its files went to and its run's name) can
-    stand for a run saving its files to ``target`` (``None``: none); the files are copied
-    there."""
+    stand for a run saving its files to ``target`` (``None``: none), with its figures if
+    ``figures`` (a run that diverged has none to give); the files are copied there."""
     source = entry[1]
     if target is None:
         return True
     if source is None or not (Path(source) / "run.npz").exists():
+        return False
+    if figures and entry[0]["diverged"] is None and not any(Path(source).glob("*.png")):
         return False
     if Path(source) != Path(target):
         with atomic_folder(Path(target)) as stage:

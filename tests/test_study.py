@@ -359,3 +359,38 @@ def test_the_studies_of_a_reproduce_share_one_queue_longest_first(tmp_path, monk
     assert study_module.horizon(one.runs[0].scenario) == 0.1
     # No duration: the robot's own (models/arm/robot.yaml: 10 s).
     assert study_module.horizon(one.runs[0].scenario.replace(duration=None)) == 10.0
+
+
+FIGURES_OFF = """
+name: NAME
+measures: arm
+runs:
+  - id: data
+    scenario: {robot: arm, law: rise, duration: 0.1}
+    files: true
+    figures: FIGURES
+"""
+
+
+def test_figures_false_saves_the_run_without_its_figures(tmp_path, monkeypatch):
+    memo = {}
+    bare = study_from_text(FIGURES_OFF.replace("NAME", "bare").replace("FIGURES", "false"))
+    assert not bare.runs[0].figures and bare.runs[0].files
+    row = read_rows(study_module.run_study_on(None, bare, tmp_path, memo=memo))["rows"][0]
+    assert row["folder"] == "bare/data" and (tmp_path / "bare/data/run.npz").is_file()
+    assert not list((tmp_path / "bare/data").glob("*.png"))
+    # The same request wanting its figures cannot copy a run without them: it is simulated.
+    calls = []
+    real = study_module.evaluate
+    monkeypatch.setattr(study_module, "evaluate",
+                        lambda text, *a: calls.append(a) or real(text, *a))
+    drawn = study_from_text(FIGURES_OFF.replace("NAME", "drawn").replace("FIGURES", "true"))
+    row = read_rows(study_module.run_study_on(None, drawn, tmp_path, memo=memo))["rows"][0]
+    assert len(calls) == 1 and row["copied_from"] is None
+    assert (tmp_path / "drawn/data/tracking.png").is_file()
+    # ... and one without figures copies the one with them.
+    again = study_from_text(FIGURES_OFF.replace("NAME", "again").replace("FIGURES", "false"))
+    row = read_rows(study_module.run_study_on(None, again, tmp_path, memo=memo))["rows"][0]
+    assert len(calls) == 1 and row["copied_from"] in {"bare/data", "drawn/data"}
+    with pytest.raises(ValueError, match="figures must be true or false"):
+        study_from_text(FIGURES_OFF.replace("NAME", "bad").replace("FIGURES", "0"))

@@ -5,6 +5,8 @@
 # tde_stiff's beta and k2 are nao_tde.variant_gains("tde_stiff", period) at the run's period.
 # Tiers: the carpet seeds, the 1 ms variant and the period study are `full: true` (smclab
 # reproduce --full); the default tier is the comparison at carpet seed 0; quick, two.
+# Figures: the report shows the stock PD's own and, of the others, the cross-run figures drawn
+# from their run.npz (nao/tde/), so those save run.npz only (figures: false).
 name: nao
 title: "nao: NAO V5 walking, the stock PD servo and TDE sliding mode (seed 001)"
 measures: nao
@@ -38,14 +40,17 @@ runs:
   - id: tde_paper-straight
     scenario: {robot: nao, law: tde, plan: straight}
     files: true
+    figures: false
     quick: false
   - id: tde_paper-right
     scenario: {robot: nao, law: tde, plan: right}
     files: true
+    figures: false
     quick: false
   - id: tde_paper-kicks
     scenario: {robot: nao, law: tde, plan: kicks}
     files: true
+    figures: false
     quick: false
   # TDE at the model-derived Abar (abar_model 0.5), eq. 7's pairing; seeds 1-4: walk quality.
   - id: tde_model-straight
@@ -55,6 +60,7 @@ runs:
       plan: straight
       gains: {abar_model: [0.5]}
     files: true
+    figures: false
   - id: tde_model-straight-carpets
     scenario:
       robot: nao
@@ -70,6 +76,7 @@ runs:
       plan: right
       gains: {abar_model: [0.5]}
     files: true
+    figures: false
     quick: false
   - id: tde_model-right-carpets
     scenario:
@@ -86,6 +93,7 @@ runs:
       plan: kicks
       gains: {abar_model: [0.5]}
     files: true
+    figures: false
     quick: false
   - id: tde_model-kicks-carpets
     scenario:
@@ -103,6 +111,7 @@ runs:
       plan: straight
       gains: {abar_model: [0.5], current_acceleration: [1.0]}
     files: true
+    figures: false
     quick: false
   - id: tde_model_alt-right
     scenario:
@@ -111,6 +120,7 @@ runs:
       plan: right
       gains: {abar_model: [0.5], current_acceleration: [1.0]}
     files: true
+    figures: false
     quick: false
   - id: tde_model_alt-kicks
     scenario:
@@ -119,6 +129,7 @@ runs:
       plan: kicks
       gains: {abar_model: [0.5], current_acceleration: [1.0]}
     files: true
+    figures: false
     quick: false
   # That pairing at abar_model 1.
   - id: tde_model_c1_alt-straight
@@ -128,6 +139,7 @@ runs:
       plan: straight
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
     files: true
+    figures: false
     quick: false
   - id: tde_model_c1_alt-right
     scenario:
@@ -136,6 +148,7 @@ runs:
       plan: right
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
     files: true
+    figures: false
     quick: false
   - id: tde_model_c1_alt-kicks
     scenario:
@@ -144,6 +157,7 @@ runs:
       plan: kicks
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
     files: true
+    figures: false
     quick: false
   # Not the paper's: servo-stiffness beta and eq. 12 K2, at 2 ms; seeds 1-4: walk quality.
   - id: tde_stiff-straight
@@ -160,6 +174,7 @@ runs:
           42.31259368157584, 31.40412351138045, 57.15570862115386, 23.747015814826412,
           30.147110268599352, 62.035796711941835, 35.120181448080906]}
     files: true
+    figures: false
     quick: false
   - id: tde_stiff-straight-carpets
     scenario:
@@ -190,6 +205,7 @@ runs:
           42.31259368157584, 31.40412351138045, 57.15570862115386, 23.747015814826412,
           30.147110268599352, 62.035796711941835, 35.120181448080906]}
     files: true
+    figures: false
     quick: false
   - id: tde_stiff-right-carpets
     scenario:
@@ -220,6 +236,7 @@ runs:
           42.31259368157584, 31.40412351138045, 57.15570862115386, 23.747015814826412,
           30.147110268599352, 62.035796711941835, 35.120181448080906]}
     files: true
+    figures: false
     quick: false
   - id: tde_stiff-kicks-carpets
     scenario:
@@ -245,6 +262,7 @@ runs:
       period: 0.001
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
     files: true
+    figures: false
     full: true
   - id: tde_model_c1_alt-straight-1ms-carpets
     scenario:
@@ -263,6 +281,7 @@ runs:
       period: 0.001
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
     files: true
+    figures: false
     full: true
   - id: tde_model_c1_alt-right-1ms-carpets
     scenario:
@@ -281,6 +300,7 @@ runs:
       period: 0.001
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
     files: true
+    figures: false
     full: true
   - id: tde_model_c1_alt-kicks-1ms-carpets
     scenario:
@@ -295,10 +315,12 @@ runs:
   - id: pd-straight-1ms
     scenario: {robot: nao, law: pd, plan: straight, period: 0.001}
     files: true
+    figures: false
     full: true
   - id: tde_paper-straight-1ms
     scenario: {robot: nao, law: tde, plan: straight, period: 0.001}
     files: true
+    figures: false
     full: true
   - id: tde_model-straight-1ms
     scenario:
@@ -308,6 +330,7 @@ runs:
       period: 0.001
       gains: {abar_model: [0.5]}
     files: true
+    figures: false
     full: true
   - id: tde_model_alt-straight-1ms
     scenario:
@@ -317,6 +340,7 @@ runs:
       period: 0.001
       gains: {abar_model: [0.5], current_acceleration: [1.0]}
     files: true
+    figures: false
     full: true
   - id: tde_stiff-straight-1ms
     scenario:
@@ -332,6 +356,7 @@ runs:
           28.44386113481138, 19.106976582623176, 30.447678979142083, 15.731872941772336,
           19.651494058008115, 41.708899227636195, 21.368046837114093]}
     files: true
+    figures: false
     full: true
   - id: tde_stiff-straight-10ms
     scenario:
@@ -349,10 +374,12 @@ runs:
   - id: pd-kicks-1ms
     scenario: {robot: nao, law: pd, plan: kicks, period: 0.001}
     files: true
+    figures: false
     full: true
   - id: tde_paper-kicks-1ms
     scenario: {robot: nao, law: tde, plan: kicks, period: 0.001}
     files: true
+    figures: false
     full: true
   - id: tde_model-kicks-1ms
     scenario:
@@ -362,6 +389,7 @@ runs:
       period: 0.001
       gains: {abar_model: [0.5]}
     files: true
+    figures: false
     full: true
   - id: tde_model_alt-kicks-1ms
     scenario:
@@ -371,6 +399,7 @@ runs:
       period: 0.001
       gains: {abar_model: [0.5], current_acceleration: [1.0]}
     files: true
+    figures: false
     full: true
   - id: tde_stiff-kicks-1ms
     scenario:
@@ -386,6 +415,7 @@ runs:
           28.44386113481138, 19.106976582623176, 30.447678979142083, 15.731872941772336,
           19.651494058008115, 41.708899227636195, 21.368046837114093]}
     files: true
+    figures: false
     full: true
   - id: tde_stiff-kicks-10ms
     scenario:
