@@ -361,7 +361,7 @@ def run_study_on(executor, study, out_dir, *, quick=False, full=True, checkpoint
     executor's size. The rows file also keeps the rows of the study's runs outside this tier
     that it holds (a default run after a full one keeps the full tier's rows), and records
     ``tier`` (the widest tier all of whose runs have rows; default for a study without
-    full-tier runs), ``workers``, ``elapsed_s`` and ``run_s`` (the sum of its runs' wall times).
+    full-tier runs), ``workers`` and ``elapsed_s`` (from the start to its last run's end).
     """
     return run_studies_on(executor, [study], out_dir, quick=quick, full=full,
                           checkpoint=checkpoint, progress=progress, memo=memo,
@@ -472,8 +472,7 @@ class _StudyJob:
             (t for t, wide in tiers if all((r.id, r.seed, dump_scenario(r.scenario)) in have
                                            for r in study.selected(False, wide))), "partial")
         return {"tier": tier, "workers": self.workers,
-                "elapsed_s": round(time.perf_counter() - self.start, 3),
-                "run_s": round(sum(r["wall_s"] or 0.0 for r in self.rows if r is not None), 3)}
+                "elapsed_s": round(time.perf_counter() - self.start, 3)}
 
     def write(self, done, complete):
         checkpoint = Path(self.checkpoint) if self.checkpoint else self.path

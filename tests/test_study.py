@@ -355,7 +355,7 @@ def test_the_studies_of_a_reproduce_share_one_queue_longest_first(tmp_path, monk
     assert [r["id"] for r in second["rows"]] == ["short", "long"]
     assert second["rows"][1]["copied_from"] == "one/long"
     assert second["rows"][1]["measures"] == first["rows"][1]["measures"]
-    assert first["run_s"] == 1.0 and second["run_s"] == 0.5
+    assert [r["wall_s"] for r in second["rows"]] == [0.5, 0.0]  # a copy costs nothing
     assert study_module.horizon(one.runs[0].scenario) == 0.1
     # No duration: the robot's own (models/arm/robot.yaml: 10 s).
     assert study_module.horizon(one.runs[0].scenario.replace(duration=None)) == 10.0
