@@ -76,6 +76,13 @@ def plan_checks(scenario):
 
 
 @functools.cache
+def _effort_limits():
+    """The NAO's servo torque limits (N m) in actuator order, the closed loop's joint order,
+    from its URDF alone (no closed loop built)."""
+    return NAO.effort_limits(NAO.kinematics_plant())
+
+
+@functools.cache
 def _model_facts(plan):
     """What the report states of the robot, the walking engine and the TDE law's view of the
     joints, with the plan ``plan``'s own checks (built, not simulated; once per process)."""
@@ -121,7 +128,7 @@ def study_measures(result):
     late = result.time > TRANSIENT
     walked = np.count_nonzero(late) > 1  # a run that falls within the transient has none
     median, p95 = torque_steps(result) if walked else (None, None)
-    limits = np.asarray(_model_facts("straight")["effort_limits"])
+    limits = _effort_limits()
     quality = walk_quality(result, T_START)
     ratio, joint, saturated = torque_use(result)
     quality.update(torque_rms_ratio=ratio, torque_rms_joint=joint, saturated_share=saturated)
