@@ -30,6 +30,7 @@ from pydrake.systems.primitives import MatrixGain, TrajectorySource
 from smclab.diagrams.hardware import add_actuators, add_sensors
 from smclab.diagrams.logs import LogLayout
 from smclab.diagrams.loop_logs import add_balance_logs, log_reference
+from smclab.diagrams.model_error import add_joint_damping, shift_centres_of_mass
 from smclab.diagrams.resolve import resolve
 from smclab.diagrams.scenario_files import dump_scenario
 from smclab.diagrams.stance import add_contact_gated_stance
@@ -68,6 +69,7 @@ class ClosedLoop:
         context = self.diagram.CreateDefaultContext()
         plant_context = self.plant.GetMyContextFromRoot(context)
         set_body_masses(self.plant, plant_context, self.scenario.masses)
+        add_joint_damping(self.plant, plant_context, self.scenario.joint_damping)
         self.robot.set_initial_state(self.plant, plant_context, self.plan, self.terrain)
         return context
 
@@ -129,6 +131,10 @@ def build_closed_loop(scenario, *, meshcat=None):
         if model is not None and resolved.model_mass_error:
             model = robot.nominal_model().set_masses(resolved.masses).scale_masses(
                 1.0 + resolved.model_mass_error)
+        if model is not None and any(resolved.model_com_shift):
+            model = shift_centres_of_mass(robot.nominal_model().set_masses(resolved.masses)
+                                          .scale_masses(1.0 + resolved.model_mass_error),
+                                          resolved.model_com_shift)
         if model is not None and stance is not None and stance_source == "plan":
             model.expect_stances(np.unique(plan.stance.vector_values(
                 plan.stance.get_segment_times())))
@@ -179,6 +185,9 @@ def build_closed_loop(scenario, *, meshcat=None):
         builder, plant, plan, disturbance, seed)
     if disturbance_port is not None:
         logs.add("disturbance", disturbance_port)
+    push_force = robot.add_pushes(builder, plant, resolved.pushes, seed)
+    if push_force is not None:
+        fast = {**fast, "push_force": push_force}
     if stance is not None:
         logs.add("stance", stance.get_output_port())
     if robot.is_walker and resolved.log_balance:

@@ -8,8 +8,8 @@
 
 import dataclasses
 
-__all__ = ["PHYSICAL", "BallKicks", "Disturbance", "MultiSineTorque", "Percent", "RobotDefault",
-           "SineTorque"]
+__all__ = ["PHYSICAL", "BallKicks", "Disturbance", "MultiSineTorque", "Percent", "Pushes",
+           "RobotDefault", "SineTorque"]
 
 
 @dataclasses.dataclass
@@ -63,3 +63,21 @@ class BallKicks:
 Disturbance = RobotDefault | Percent | SineTorque | MultiSineTorque | BallKicks | None
 #: The physical disturbances a resolved scenario holds (or ``None``).
 PHYSICAL = (SineTorque, MultiSineTorque, BallKicks)
+
+
+@dataclasses.dataclass
+class Pushes:
+    """``count`` pushes on ``body``, each an impulse of ``impulse`` N s as a half-sine force
+    over ``duration`` s at ``point`` (body frame). Their start times are drawn uniformly in
+    ``[start, end]`` (s) and their directions uniformly on the unit circle normal to
+    ``normal`` (world), both from the scenario's seed. ``body`` ``""``: the robot's push body
+    (a walker's base body, an arm's last link)."""
+
+    count: int = 1
+    impulse: float = 1.0  # N s
+    duration: float = 0.05  # s
+    start: float = 1.0  # s
+    end: float = 1.0  # s
+    body: str = ""
+    point: list[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0, 0.0])  # m
+    normal: list[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0, 1.0])

@@ -12,6 +12,7 @@ import numpy as np
 
 from smclab.diagrams import checks
 from smclab.diagrams.hardware import check_actuators, check_sensors
+from smclab.diagrams.model_error import check_com_shift, check_joint_damping, check_pushes
 from smclab.diagrams.robots import get_robot
 from smclab.diagrams.scenario import (
     PHYSICAL,
@@ -82,6 +83,9 @@ def resolve(scenario):
     out.masses = _check_masses(scenario.masses)
     out.sensors = check_sensors(scenario.sensors)
     out.actuators = check_actuators(scenario.actuators)
+    out.pushes = check_pushes(scenario.pushes)
+    out.model_com_shift = check_com_shift(scenario.model_com_shift)
+    out.joint_damping = check_joint_damping(scenario.joint_damping)
     if not isinstance(out.log_balance, (bool, np.bool_)):
         raise ValueError(f"log_balance must be true or false, got {out.log_balance!r}")
     return robot, spec, gains, out

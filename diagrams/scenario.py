@@ -19,6 +19,7 @@ from smclab.diagrams.disturbance import (
     Disturbance,
     MultiSineTorque,
     Percent,
+    Pushes,
     RobotDefault,
     SineTorque,
 )
@@ -32,9 +33,9 @@ from smclab.diagrams.hardware import (
 )
 
 __all__ = ["BACKENDS", "PHYSICAL", "ActuationDelay", "BallKicks", "EncoderQuantisation",
-           "JointNoise", "MultiSineTorque", "Percent", "RobotDefault", "Scenario", "SensingDelay",
-           "SineTorque", "TorqueNoise", "TorqueStep", "gains_overrides", "gains_values",
-           "make_scenario", "unknown_key_message"]
+           "JointNoise", "MultiSineTorque", "Percent", "Pushes", "RobotDefault", "Scenario",
+           "SensingDelay", "SineTorque", "TorqueNoise", "TorqueStep", "gains_overrides",
+           "gains_values", "make_scenario", "unknown_key_message"]
 
 BACKENDS = ("cpp", "python")
 
@@ -84,6 +85,14 @@ class Scenario:
     actuators : list of ActuationDelay, TorqueNoise or TorqueStep
         Actuator models on the command between the law and the plant
         (:mod:`smclab.diagrams.actuators`).
+    pushes : Pushes or None
+        Impulses on a body of the plant at seeded times and directions (``None``: none).
+    model_com_shift : list of float
+        ``[dx, dy, dz]`` (m): every body of the law's nominal model has its centre of mass
+        moved by this in its own frame (empty: none).
+    joint_damping : list of float
+        Viscous damping (N m s/rad, N s/m) added to the plant's actuated joints, one value
+        per joint or one for all (empty: none); the law's model does not know it.
     """
 
     robot: str = "arm"
@@ -104,6 +113,9 @@ class Scenario:
     log_balance: bool = True
     sensors: list[Sensor] = dataclasses.field(default_factory=list)
     actuators: list[Actuator] = dataclasses.field(default_factory=list)
+    pushes: Pushes | None = None
+    model_com_shift: list[float] = dataclasses.field(default_factory=list)
+    joint_damping: list[float] = dataclasses.field(default_factory=list)
 
     def replace(self, **changes):
         """A copy with ``changes``; ``ValueError`` for an unknown field."""

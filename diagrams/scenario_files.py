@@ -57,8 +57,11 @@ def _tagged(value, kind, where):
     """The dataclass a YAML value stands for: its ``!Tag``'s, else ``kind`` (a union of
     dataclasses: its first)."""
     if not (isinstance(value, dict) and "_tag" in value):
-        members = [k for k in typing.get_args(kind) if dataclasses.is_dataclass(k)]
-        return members[0] if members and len(members) == len(typing.get_args(kind)) else kind
+        args = typing.get_args(kind)
+        members = [k for k in args if dataclasses.is_dataclass(k)]
+        if len(members) == 1 and set(args) == {members[0], type(None)}:
+            return members[0]  # an optional mapping (pushes)
+        return members[0] if members and len(members) == len(args) else kind
     found = _TAGGED.get(value["_tag"].lstrip("!"))
     if found is None:
         raise ValueError(f"{where}: unknown type {value['_tag']}; valid: "

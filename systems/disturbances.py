@@ -13,6 +13,7 @@ import pydrake.symbolic as sym
 from pydrake.common.value import AbstractValue
 from pydrake.multibody.math import SpatialForce
 from pydrake.multibody.plant import ExternallyAppliedSpatialForce
+from pydrake.multibody.tree import BodyIndex, JacobianWrtVariable
 from pydrake.systems.framework import Diagram, DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import (
     Adder,
@@ -24,7 +25,8 @@ from pydrake.systems.primitives import (
 )
 from pydrake.trajectories import PiecewisePolynomial
 
-__all__ = ["BallKick", "FloatingBaseKick", "SineDisturbance", "arm_paper_disturbance"]
+__all__ = ["BallKick", "BodyPointKick", "FloatingBaseKick", "SineDisturbance",
+           "arm_paper_disturbance"]
 
 
 class SineDisturbance(Diagram):
@@ -221,8 +223,9 @@ class FloatingBaseKick(Diagram):
     ----------
     plant : MultibodyPlant
         Discrete (the pulse is averaged over its step).
-    kick : BallKick
-        The hits (its body must be the plant's floating base body).
+    kick : BallKick or sequence of BallKick
+        The hits (their body must be the plant's floating base body); several kicks share
+        one body and point and add their forces.
 
     Raises
     ------
@@ -232,20 +235,14 @@ class FloatingBaseKick(Diagram):
 
     def __init__(self, plant, kick):
         super().__init__()
-        h = plant.time_step()
-        body = plant.get_body(kick.body_index)
-        if not h > 0:
-            raise ValueError("FloatingBaseKick needs a discrete plant (the pulse is averaged "
-                             "over each step)")
+        kicks = _check_kicks(plant, kick, "FloatingBaseKick")
+        body = plant.get_body(kicks[0].body_index)
         if not body.is_floating_base_body():
             raise ValueError(f"FloatingBaseKick: body {body.name()!r} is not a floating base "
                              "(use BallKick)")
-        if kick.sample_period != h:
-            raise ValueError(f"the kick's sample_period ({kick.sample_period!r} s) must be the "
-                             f"plant's time step ({h} s)")
         self.kick = kick
+        kick = kicks[0]
         builder = DiagramBuilder()
-        force = builder.AddNamedSystem("kick_force", TrajectorySource(_pulse_profile(kick, h)))
         nq, nv = plant.num_positions(), plant.num_velocities()
         x = sym.MakeVectorVariable(nq + nv, "x")
         f = sym.MakeVectorVariable(3, "f")
@@ -265,25 +262,94 @@ class FloatingBaseKick(Diagram):
         tau = np.full(nv, sym.Expression(0.0), dtype=object)
         v0 = body.floating_velocities_start_in_v()
         tau[v0:v0 + 3], tau[v0 + 3:v0 + 6] = torque, f
-        to_plant = builder.AddNamedSystem("kick_to_generalized_force", SymbolicVectorSystem(
-            state=[], input=np.concatenate([x, f]),
-            output=np.array([e if isinstance(e, sym.Expression) else sym.Expression(e)
-                             for e in tau], dtype=object), time_period=0.0))
-        mux = builder.AddNamedSystem("state_and_force", Multiplexer([nq + nv, 3]))
-        builder.Connect(force.get_output_port(), mux.get_input_port(1))
-        builder.Connect(mux.get_output_port(), to_plant.get_input_port())
-        builder.ExportInput(mux.get_input_port(0), "state")
-        builder.ExportOutput(to_plant.get_output_port(), "generalized_force")
-        builder.ExportOutput(force.get_output_port(), "force")
-        builder.BuildInto(self)
+        _build_kick(builder, self, kicks, x, f, tau, plant.time_step())
 
 
-def _pulse_profile(kick, h):
-    """The world force as a zero-order-hold trajectory: ``kick.magnitude(t_k)`` along its
-    direction on ``[t_k - h/2, t_k + h/2)`` around each plant step ``t_k = k h`` of a hit, zero
-    elsewhere (the half-step margins make the value at a step independent of how the
-    simulator rounds its time)."""
-    steps = sorted({k for begin, end, _ in kick._windows
+class BodyPointKick(Diagram):
+    """:class:`BallKick`'s hits on any body of a discrete plant, all C++: a ``TrajectorySource``
+    of the world force ``f`` (as :class:`FloatingBaseKick` makes it) and a
+    ``SymbolicVectorSystem`` of the generalized force ``J(q)^T f``, where ``J`` is the
+    translational Jacobian (with respect to v) of the kick's point, computed once on the
+    plant's symbolic form. For a fixed-base arm this is the joint torque of a force at the
+    end-effector.
+
+    Input port ``state`` (the plant's); output ports ``generalized_force`` and ``force`` (3).
+
+    Parameters
+    ----------
+    plant : MultibodyPlant
+        Discrete, with no quaternion floating joint (use :class:`FloatingBaseKick` there).
+    kick : BallKick or sequence of BallKick
+        The hits, sharing one body and point.
+    """
+
+    def __init__(self, plant, kick):
+        super().__init__()
+        kicks = _check_kicks(plant, kick, "BodyPointKick")
+        if any(plant.get_body(BodyIndex(i)).is_floating_base_body()
+               for i in range(plant.num_bodies())):
+            raise ValueError("BodyPointKick: the plant has a floating base (use "
+                             "FloatingBaseKick)")
+        self.kick = kick
+        nq, nv = plant.num_positions(), plant.num_velocities()
+        x = sym.MakeVectorVariable(nq + nv, "x")
+        f = sym.MakeVectorVariable(3, "f")
+        symbolic = plant.ToSymbolic()
+        context = symbolic.CreateDefaultContext()
+        symbolic.SetPositions(context, x[:nq])
+        J = symbolic.CalcJacobianTranslationalVelocity(
+            context, JacobianWrtVariable.kV,
+            symbolic.get_body(kicks[0].body_index).body_frame(), kicks[0].point,
+            symbolic.world_frame(), symbolic.world_frame())
+        with np.errstate(all="ignore"):  # object arrays of expressions
+            tau = J.T.dot(f)
+        _build_kick(DiagramBuilder(), self, kicks, x, f, tau, plant.time_step())
+
+
+def _check_kicks(plant, kick, name):
+    """The kicks (a list) of ``kick``, checked: a discrete plant, sampled at its step, one
+    body and point."""
+    kicks = list(kick) if isinstance(kick, (list, tuple)) else [kick]
+    h = plant.time_step()
+    if not h > 0:
+        raise ValueError(f"{name} needs a discrete plant (the pulse is averaged over each "
+                         "step)")
+    if not kicks:
+        raise ValueError(f"{name} needs at least one kick")
+    for one in kicks:
+        if one.sample_period != h:
+            raise ValueError(f"the kick's sample_period ({one.sample_period!r} s) must be the "
+                             f"plant's time step ({h} s)")
+        if one.body_index != kicks[0].body_index or not np.array_equal(one.point,
+                                                                        kicks[0].point):
+            raise ValueError(f"{name}: every kick must strike one body at one point")
+    return kicks
+
+
+def _build_kick(builder, diagram, kicks, x, f, tau, h):
+    """Build into ``diagram``: the kicks' force source, the map ``[x; f] -> tau`` (C++
+    ``SymbolicVectorSystem``), ports ``state``, ``generalized_force`` and ``force``."""
+    force = builder.AddNamedSystem("kick_force", TrajectorySource(_pulse_profile(kicks, h)))
+    to_plant = builder.AddNamedSystem("kick_to_generalized_force", SymbolicVectorSystem(
+        state=[], input=np.concatenate([x, f]),
+        output=np.array([e if isinstance(e, sym.Expression) else sym.Expression(e)
+                         for e in tau], dtype=object), time_period=0.0))
+    mux = builder.AddNamedSystem("state_and_force", Multiplexer([len(x), 3]))
+    builder.Connect(force.get_output_port(), mux.get_input_port(1))
+    builder.Connect(mux.get_output_port(), to_plant.get_input_port())
+    builder.ExportInput(mux.get_input_port(0), "state")
+    builder.ExportOutput(to_plant.get_output_port(), "generalized_force")
+    builder.ExportOutput(force.get_output_port(), "force")
+    builder.BuildInto(diagram)
+
+
+def _pulse_profile(kicks, h):
+    """The world force of ``kicks`` (a BallKick or a list) as a zero-order-hold trajectory:
+    the sum of each ``kick.magnitude(t_k)`` along its direction on ``[t_k - h/2, t_k + h/2)``
+    around each plant step ``t_k = k h`` of a hit, zero elsewhere (the half-step margins make
+    the value at a step independent of how the simulator rounds its time)."""
+    kicks = list(kicks) if isinstance(kicks, (list, tuple)) else [kicks]
+    steps = sorted({k for kick in kicks for begin, end, _ in kick._windows
                     for k in range(max(int(np.floor(begin / h)) - 1, 1),
                                    int(np.ceil(end / h)) + 2)})
     breaks, values = [0.0], [np.zeros(3)]
@@ -291,7 +357,8 @@ def _pulse_profile(kick, h):
         if not np.isclose(breaks[-1], (k - 0.5) * h, rtol=0, atol=h / 4):
             breaks.append((k - 0.5) * h)  # after a gap: the zero segment ends here
             values.append(np.zeros(3))
-        values[-1] = kick.magnitude(k * h) * kick.direction
+        values[-1] = sum((kick.magnitude(k * h) * kick.direction for kick in kicks),
+                         np.zeros(3))
         breaks.append((k + 0.5) * h)
         values.append(np.zeros(3))
     breaks.append(breaks[-1] + 1.0)

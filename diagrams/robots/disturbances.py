@@ -7,7 +7,7 @@ every robot that takes them.
 """
 
 import numpy as np
-from pydrake.systems.primitives import MatrixGain
+from pydrake.systems.primitives import Adder, MatrixGain
 
 from smclab.diagrams.disturbance import (
     BallKicks,
@@ -16,9 +16,19 @@ from smclab.diagrams.disturbance import (
     RobotDefault,
     SineTorque,
 )
-from smclab.systems.disturbances import SineDisturbance
+from smclab.systems.disturbances import (
+    BallKick,
+    BodyPointKick,
+    FloatingBaseKick,
+    SineDisturbance,
+)
 
-__all__ = ["RobotDisturbances", "joint_torque_disturbance", "multisine_amplitudes"]
+__all__ = ["RobotDisturbances", "connect_generalized_force", "joint_torque_disturbance",
+           "multisine_amplitudes", "push_body", "push_draws"]
+
+#: The second entry of the seed sequence the pushes draw from (``[seed, PUSH_STREAM]``), so
+#: that they do not repeat the disturbance's or the noise's draws.
+PUSH_STREAM = 1
 
 
 def multisine_amplitudes(amplitude, seed, terms=3):
@@ -113,3 +123,78 @@ class RobotDisturbances:
             force = to_plant.get_output_port()
         builder.Connect(force, plant.get_applied_generalized_force_input_port())
         return source.GetOutputPort("disturbance"), {}, {}
+
+    def add_pushes(self, builder, plant, pushes, seed):
+        """Add ``pushes`` (:class:`~smclab.diagrams.disturbance.Pushes` or ``None``) as
+        generalized forces on the plant, all C++ (:class:`FloatingBaseKick` on a floating
+        base, :class:`BodyPointKick` elsewhere).
+
+        Returns the output port of the world force (for the plant-rate log), or ``None``.
+        """
+        if pushes is None:
+            return None
+        body = push_body(plant, pushes.body)
+        times, directions = push_draws(pushes, seed)
+        kicks = [BallKick(body.index(), pushes.point, direction, [time],
+                          ball_mass=pushes.impulse, speed=1.0, restitution=0.0,
+                          duration=pushes.duration, sample_period=plant.time_step())
+                 for time, direction in zip(times, directions, strict=True)]
+        kind = FloatingBaseKick if body.is_floating_base_body() else BodyPointKick
+        system = builder.AddNamedSystem("pushes", kind(plant, kicks))
+        builder.Connect(plant.get_state_output_port(), system.GetInputPort("state"))
+        connect_generalized_force(builder, plant, system.GetOutputPort("generalized_force"))
+        return system.GetOutputPort("force")
+
+
+def push_body(plant, name=""):
+    """The body ``name`` of ``plant``, or for ``""`` the robot's push body: a walker's base
+    body (the floating base, or the child of the last unactuated joint), a fixed-base
+    robot's last link (the child of the last actuated joint)."""
+    if name:
+        if not plant.HasBodyNamed(name):
+            raise ValueError(f"pushes.body: the robot has no body {name!r}")
+        return plant.GetBodyByName(name)
+    actuated = {plant.get_joint_actuator(a).joint().index()
+                for a in plant.GetJointActuatorIndices()}
+    joints = [plant.get_joint(j) for j in plant.GetJointIndices()
+              if plant.get_joint(j).num_velocities() > 0]
+    for i in plant.GetFloatingBaseBodies():
+        return plant.get_body(i)
+    unactuated = [j for j in joints if j.index() not in actuated]
+    chosen = unactuated[-1] if unactuated else [j for j in joints if j.index() in actuated][-1]
+    return chosen.child_body()
+
+
+def push_draws(pushes, seed):
+    """``(times, directions)`` of ``pushes``: ``count`` start times uniform in ``[start,
+    end]`` (sorted) and unit directions uniform on the circle normal to ``normal``, drawn from
+    ``numpy.random.default_rng([seed, PUSH_STREAM])``."""
+    rng = np.random.default_rng([int(seed), PUSH_STREAM])
+    times = np.sort(rng.uniform(pushes.start, pushes.end, pushes.count))
+    angles = rng.uniform(0.0, 2 * np.pi, pushes.count)
+    normal = np.asarray(pushes.normal, dtype=float)
+    normal = normal / np.linalg.norm(normal)
+    helper = np.eye(3)[int(np.argmin(np.abs(normal)))]  # the axis least along the normal
+    first = np.cross(normal, helper)
+    first /= np.linalg.norm(first)
+    second = np.cross(normal, first)
+    directions = np.cos(angles)[:, None] * first + np.sin(angles)[:, None] * second
+    return times.tolist(), list(directions)
+
+
+def connect_generalized_force(builder, plant, port):
+    """Connect ``port`` to the plant's ``applied_generalized_force`` input; where a source is
+    connected there already, both go through an ``Adder``."""
+    target = plant.get_applied_generalized_force_input_port()
+    if not builder.IsConnectedOrExported(target):
+        builder.Connect(port, target)
+        return
+    for (system, index), (source, output) in builder.connection_map().items():
+        if system is plant and index == target.get_index():
+            earlier = source.get_output_port(output)
+            break
+    builder.Disconnect(earlier, target)
+    adder = builder.AddNamedSystem("generalized_forces", Adder(2, plant.num_velocities()))
+    builder.Connect(earlier, adder.get_input_port(0))
+    builder.Connect(port, adder.get_input_port(1))
+    builder.Connect(adder.get_output_port(), target)

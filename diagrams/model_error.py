@@ -1,0 +1,99 @@
+"""Parameter differences between the law's nominal model and the plant, beyond masses.
+
+A scenario's ``model_com_shift`` moves every body's centre of mass in the law's nominal model
+(the plant keeps its own); its ``joint_damping`` adds viscous damping to the plant's actuated
+joints (the model keeps none). Both act on Drake parameters in a context, so they add no
+system and nothing per step. ``masses`` and ``model_mass_error`` are the mass differences
+(:mod:`~smclab.diagrams.scenario`).
+"""
+
+import numpy as np
+from pydrake.multibody.tree import BodyIndex, SpatialInertia
+
+__all__ = ["add_joint_damping", "check_com_shift", "check_joint_damping", "check_pushes",
+           "shift_centres_of_mass"]
+
+
+def _numbers(values, where):
+    if not isinstance(values, (list, tuple)) or any(
+            isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v)
+            for v in values):
+        raise ValueError(f"{where} must be a list of finite numbers, got {values!r}")
+    return [float(v) for v in values]
+
+
+def check_com_shift(shift):
+    """``model_com_shift``: empty or three finite numbers (m)."""
+    shift = _numbers(shift, "model_com_shift")
+    if len(shift) not in (0, 3):
+        raise ValueError(f"model_com_shift must be [] or [dx, dy, dz] (m), got {shift!r}")
+    return shift
+
+
+def check_joint_damping(damping):
+    """``joint_damping``: empty, or finite numbers >= 0 (one per actuated joint, or one)."""
+    damping = _numbers(damping, "joint_damping")
+    if any(d < 0 for d in damping):
+        raise ValueError(f"joint_damping must be >= 0 (N m s/rad), got {damping!r}")
+    return damping
+
+
+def check_pushes(pushes):
+    """``pushes`` (``Pushes`` or ``None``): a count >= 1, an impulse and a duration > 0,
+    ``0 <= start <= end``, a finite point and a non-zero normal (3 each)."""
+    if pushes is None:
+        return None
+    if isinstance(pushes.count, bool) or not isinstance(pushes.count, int) or pushes.count < 1:
+        raise ValueError(f"pushes.count must be an integer >= 1, got {pushes.count!r}")
+    for name in ("impulse", "duration"):
+        value = getattr(pushes, name)
+        if not (np.isfinite(value) and value > 0):
+            raise ValueError(f"pushes.{name} must be finite and > 0, got {value!r}")
+    if not (np.isfinite(pushes.start) and np.isfinite(pushes.end)
+            and 0 <= pushes.start <= pushes.end):
+        raise ValueError(f"pushes.start and pushes.end must satisfy 0 <= start <= end (s), "
+                         f"got {pushes.start!r}, {pushes.end!r}")
+    point = _numbers(pushes.point, "pushes.point")
+    normal = _numbers(pushes.normal, "pushes.normal")
+    if len(point) != 3 or len(normal) != 3 or not np.any(normal):
+        raise ValueError("pushes.point must be 3 numbers (m) and pushes.normal a non-zero "
+                         "3-vector")
+    return pushes
+
+
+def shift_centres_of_mass(model, shift):
+    """Move every body's centre of mass in ``model`` (a ``NominalModel``) by ``shift``
+    (m, each body's frame), mass and rotational inertia about the centre of mass kept.
+
+    Returns the model; it no longer holds its plant's default parameters, so the law runs
+    its Python feed-forward, which reads the model's context.
+    """
+    if not shift or not np.any(shift):
+        return model
+    shift = np.asarray(shift, dtype=float)
+    for i in range(model.plant.num_bodies()):
+        body = model.plant.get_body(BodyIndex(i))
+        if body.index() == model.plant.world_body().index():
+            continue
+        M = body.CalcSpatialInertiaInBodyFrame(model.context)
+        if M.get_mass() > 0:
+            about_com = M.Shift(M.get_com())  # the same body, about its centre of mass
+            moved = SpatialInertia(M.get_mass(), np.zeros(3), about_com.get_unit_inertia())
+            body.SetSpatialInertiaInBodyFrame(model.context,
+                                              moved.Shift(-(M.get_com() + shift)))
+    model.default_parameters = False
+    return model
+
+
+def add_joint_damping(plant, context, damping):
+    """Add ``damping`` (one value, or one per actuated joint, in actuator order) to the
+    actuated joints' viscous damping in the plant's ``context``."""
+    if not damping:
+        return
+    joints = [plant.get_joint_actuator(a).joint() for a in plant.GetJointActuatorIndices()]
+    if len(damping) not in (1, len(joints)):
+        raise ValueError(f"joint_damping has {len(damping)} entries for {len(joints)} "
+                         "actuated joints (give one or one per joint)")
+    values = damping * len(joints) if len(damping) == 1 else damping
+    for joint, value in zip(joints, values, strict=True):
+        joint.SetDampingVector(context, joint.GetDampingVector(context) + value)
