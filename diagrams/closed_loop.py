@@ -30,7 +30,11 @@ from pydrake.systems.primitives import MatrixGain, TrajectorySource
 from smclab.diagrams.hardware import add_actuators, add_sensors
 from smclab.diagrams.logs import LogLayout
 from smclab.diagrams.loop_logs import add_balance_logs, log_reference
-from smclab.diagrams.model_error import add_joint_damping, shift_centres_of_mass
+from smclab.diagrams.model_error import (
+    add_joint_damping,
+    scale_plant_masses,
+    shift_centres_of_mass,
+)
 from smclab.diagrams.resolve import resolve
 from smclab.diagrams.scenario_files import dump_scenario
 from smclab.diagrams.stance import add_contact_gated_stance
@@ -69,6 +73,7 @@ class ClosedLoop:
         context = self.diagram.CreateDefaultContext()
         plant_context = self.plant.GetMyContextFromRoot(context)
         set_body_masses(self.plant, plant_context, self.scenario.masses)
+        scale_plant_masses(self.plant, plant_context, self.scenario.plant_mass_error)
         add_joint_damping(self.plant, plant_context, self.scenario.joint_damping)
         self.robot.set_initial_state(self.plant, plant_context, self.plan, self.terrain)
         return context

@@ -1,17 +1,19 @@
 """Parameter differences between the law's nominal model and the plant, beyond masses.
 
-A scenario's ``model_com_shift`` moves every body's centre of mass in the law's nominal model
-(the plant keeps its own); its ``joint_damping`` adds viscous damping to the plant's actuated
-joints (the model keeps none). Both act on Drake parameters in a context, so they add no
-system and nothing per step. ``masses`` and ``model_mass_error`` are the mass differences
-(:mod:`~smclab.diagrams.scenario`).
+A scenario's ``plant_mass_error`` scales every body's mass and inertia in the plant (the law's
+model and the robot data a law reads keep the description's); its ``model_com_shift`` moves
+every body's centre of mass in the law's nominal model (the plant keeps its own); its
+``joint_damping`` adds viscous damping to the plant's actuated joints (the model keeps none).
+Each acts on Drake parameters in a context, so it adds no system and nothing per step.
+``masses`` and ``model_mass_error`` (:mod:`~smclab.diagrams.scenario`) are the other mass
+differences.
 """
 
 import numpy as np
 from pydrake.multibody.tree import BodyIndex, SpatialInertia
 
-__all__ = ["add_joint_damping", "check_com_shift", "check_joint_damping", "check_pushes",
-           "shift_centres_of_mass"]
+__all__ = ["add_joint_damping", "check_com_shift", "check_joint_damping", "check_plant_mass_error",
+           "check_pushes", "scale_plant_masses", "shift_centres_of_mass"]
 
 
 def _numbers(values, where):
@@ -28,6 +30,14 @@ def check_com_shift(shift):
     if len(shift) not in (0, 3):
         raise ValueError(f"model_com_shift must be [] or [dx, dy, dz] (m), got {shift!r}")
     return shift
+
+
+def check_plant_mass_error(error):
+    """``plant_mass_error``: a finite number > -1."""
+    if isinstance(error, bool) or not isinstance(error, (int, float)) or not (
+            np.isfinite(error) and error > -1):
+        raise ValueError(f"plant_mass_error must be a finite number > -1, got {error!r}")
+    return float(error)
 
 
 def check_joint_damping(damping):
@@ -97,3 +107,14 @@ def add_joint_damping(plant, context, damping):
     values = damping * len(joints) if len(damping) == 1 else damping
     for joint, value in zip(joints, values, strict=True):
         joint.SetDampingVector(context, joint.GetDampingVector(context) + value)
+
+
+def scale_plant_masses(plant, context, error):
+    """Scale every body's mass (and so its rotational inertia) by ``1 + error`` in the
+    plant's ``context``, centres of mass kept."""
+    if not error:
+        return
+    for i in range(plant.num_bodies()):
+        body = plant.get_body(BodyIndex(i))
+        if body.index() != plant.world_body().index() and body.get_mass(context) > 0:
+            body.SetMass(context, body.get_mass(context) * (1.0 + error))

@@ -12,7 +12,12 @@ import numpy as np
 
 from smclab.diagrams import checks
 from smclab.diagrams.hardware import check_actuators, check_sensors
-from smclab.diagrams.model_error import check_com_shift, check_joint_damping, check_pushes
+from smclab.diagrams.model_error import (
+    check_com_shift,
+    check_joint_damping,
+    check_plant_mass_error,
+    check_pushes,
+)
 from smclab.diagrams.robots import get_robot
 from smclab.diagrams.scenario import (
     PHYSICAL,
@@ -84,6 +89,7 @@ def resolve(scenario):
     out.sensors = check_sensors(scenario.sensors)
     out.actuators = check_actuators(scenario.actuators)
     out.pushes = check_pushes(scenario.pushes)
+    out.plant_mass_error = check_plant_mass_error(scenario.plant_mass_error)
     out.model_com_shift = check_com_shift(scenario.model_com_shift)
     out.joint_damping = check_joint_damping(scenario.joint_damping)
     if not isinstance(out.log_balance, (bool, np.bool_)):

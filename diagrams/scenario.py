@@ -85,6 +85,9 @@ class Scenario:
     actuators : list of ActuationDelay, TorqueNoise or TorqueStep
         Actuator models on the command between the law and the plant
         (:mod:`smclab.diagrams.actuators`).
+    plant_mass_error : float
+        The plant has every body's mass and inertia scaled by ``1 + this``; the law's model
+        and the robot data a law reads (joint inertias, holding torques) keep the robot's.
     pushes : Pushes or None
         Impulses on a body of the plant at seeded times and directions (``None``: none).
     model_com_shift : list of float
@@ -113,6 +116,7 @@ class Scenario:
     log_balance: bool = True
     sensors: list[Sensor] = dataclasses.field(default_factory=list)
     actuators: list[Actuator] = dataclasses.field(default_factory=list)
+    plant_mass_error: float = 0.0
     pushes: Pushes | None = None
     model_com_shift: list[float] = dataclasses.field(default_factory=list)
     joint_damping: list[float] = dataclasses.field(default_factory=list)

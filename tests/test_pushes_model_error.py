@@ -208,3 +208,21 @@ def test_joint_damping_adds_minus_d_v_to_the_plant_dynamics():
 def test_bad_push_and_model_error_fields_raise_naming_them(text, culprit):
     with pytest.raises(ValueError, match=culprit):
         build_closed_loop(scenario_from_text(text)).initial_context()
+
+
+def test_plant_mass_error_scales_the_plant_and_not_the_law_data():
+    fields = {"disturbance": None, "backend": "python"}
+    heavy = build_closed_loop(make_scenario("arm", "tde", plant_mass_error=0.5, **fields))
+    exact = build_closed_loop(make_scenario("arm", "tde", **fields))
+    q = np.array([0.2, 0.5, -0.4])
+    gravity, mass = [], []
+    for loop in (heavy, exact):
+        context = loop.initial_context()
+        plant_context = loop.plant.GetMyMutableContextFromRoot(context)
+        loop.plant.SetPositions(plant_context, q)
+        gravity.append(loop.plant.CalcGravityGeneralizedForces(plant_context))
+        mass.append(loop.plant.CalcMassMatrix(plant_context))
+    np.testing.assert_allclose(gravity[0], 1.5 * gravity[1], rtol=1e-12)
+    np.testing.assert_allclose(mass[0], 1.5 * mass[1], rtol=1e-12)
+    # TDE's Abar comes from the robot's joint inertias, which keep the description's masses.
+    np.testing.assert_array_equal(heavy.controller._abar, exact.controller._abar)
