@@ -1,7 +1,8 @@
 """The robustness benchmark: per robot, ladders of perturbations, each law scored on them.
 
 A :class:`Ladder` (``experiments/bench/ROBOT.yaml``) states the robot's success criterion
-(joint RMS after a settling time under a threshold, no divergence), the run's horizon, the
+(no divergence; joint RMS after a settling time under a threshold; a walker: no fall and
+walk measures within bounds, :data:`WALK_MEASURES`), the run's horizon, the
 seeds (``tuning_seeds`` for tuning, ``heldout_seeds`` for scoring) and per category a list of
 levels, each a partial :class:`~smclab.diagrams.scenario.Scenario` put on top of the ladder's
 ``base``. :func:`bench_study` turns it into a :class:`~smclab.experiments.study.Study` whose
@@ -25,30 +26,44 @@ from pathlib import Path
 import numpy as np
 from pydrake.common.yaml import yaml_dump, yaml_load_data
 
+from smclab.diagrams.scenario import unknown_key_message
 from smclab.diagrams.scenario_files import scenario_from_text
 from smclab.experiments.study import check_keys
 
-__all__ = ["WINDOW_STEP", "Criterion", "Ladder", "available_ladders", "bench_study",
-           "ladder_from_text", "ladder_text", "load_ladder", "row_success", "score", "split_id",
-           "study_measures", "window"]
+__all__ = ["WALK_MEASURES", "WINDOW_STEP", "Criterion", "Ladder", "available_ladders",
+           "bench_study", "ladder_from_text", "ladder_text", "load_ladder", "row_success",
+           "score", "split_id", "study_measures", "window"]
 
 #: Seconds between the window starts :func:`study_measures` records.
 WINDOW_STEP = 0.5
 _LADDER_KEYS = ("robot", "title", "criterion", "duration", "quick_duration", "pass_share",
                 "tuning_seeds", "heldout_seeds", "base", "categories", "chattering_categories")
-_CRITERION_KEYS = ("description", "settling_time", "rms_threshold")
+_CRITERION_KEYS = ("description", "settling_time", "rms_threshold", "no_fall", "targets")
+#: The walk measures a criterion's ``targets`` may bound: those of
+#: :func:`~smclab.analysis.walk.walk_measures` (every walker; ``zmp_inside_share`` is
+#: ``1 - zmp_outside_share``) and of :func:`~smclab.analysis.walk_quality.walk_quality`
+#: (walkers with a floating base, from t = 1 s).
+WALK_MEASURES = ("distance", "steps", "heading_drift", "zmp_margin_min", "zmp_margin_median",
+                 "zmp_outside_share", "zmp_inside_share", "cop_in_sole_share", "zmp_rms",
+                 "zmp_rms_single", "zmp_rms_double", "cop_inside_share", "stance_tilt_p95",
+                 "torso_roll_max", "torso_pitch_max", "heading_drift_per_metre",
+                 "clearance_min", "clearance_median", "scuff_share")
 _CATEGORY_KEYS = ("description", "axis", "values", "levels")
 _NAME = re.compile(r"^[a-z0-9_]+$")
 
 
 @dataclasses.dataclass
 class Criterion:
-    """Success: no divergence and every joint's RMS error over ``t >= settling_time`` (s) at
-    most ``rms_threshold`` (rad or m); ``description`` says it in words."""
+    """Success: no divergence; every joint's RMS error over ``t >= settling_time`` (s) at
+    most ``rms_threshold`` (rad or m; ``None``: not tested); with ``no_fall``, no fall over
+    the horizon; each walk measure of ``targets`` (``{name: [bound, "max" or "min"]}``,
+    :data:`WALK_MEASURES`) finite and within its bound. ``description`` says it in words."""
 
     description: str
     settling_time: float
-    rms_threshold: float
+    rms_threshold: float | None
+    no_fall: bool = False
+    targets: dict = dataclasses.field(default_factory=dict)
 
 
 @dataclasses.dataclass
@@ -105,6 +120,24 @@ def _seeds(value, where):
     return list(value)
 
 
+def _targets(targets, where):
+    """``{measure: [bound, kind]}`` checked: known measures, finite bounds, max or min."""
+    if not isinstance(targets, dict):
+        raise ValueError(f"{where} must be a mapping of walk measures to [bound, max|min]")
+    out = {}
+    for name, target in targets.items():
+        if name not in WALK_MEASURES:
+            raise ValueError(unknown_key_message(name, WALK_MEASURES, where))
+        ok = (isinstance(target, list) and len(target) == 2 and target[1] in ("max", "min")
+              and isinstance(target[0], (int, float)) and not isinstance(target[0], bool)
+              and math.isfinite(target[0]))
+        if not ok:
+            raise ValueError(f"{where}.{name} must be [bound, max] or [bound, min], got "
+                             f"{target!r}")
+        out[str(name)] = [float(target[0]), target[1]]
+    return out
+
+
 def ladder_from_text(text, where="ladder"):
     """A :class:`Ladder` from YAML ``text``; ``ValueError`` with one line naming the culprit.
 
@@ -121,9 +154,16 @@ def ladder_from_text(text, where="ladder"):
             raise ValueError(f"{where} has no {key!r}")
     criterion = data["criterion"]
     check_keys(criterion, _CRITERION_KEYS, f"{where}.criterion")
-    for key in _CRITERION_KEYS:
+    for key in _CRITERION_KEYS[:3]:
         if key not in criterion:
             raise ValueError(f"{where}.criterion has no {key!r}")
+    no_fall = criterion.get("no_fall", False)
+    if not isinstance(no_fall, bool):
+        raise ValueError(f"{where}.criterion.no_fall must be true or false, got {no_fall!r}")
+    targets = _targets(criterion.get("targets") or {}, f"{where}.criterion.targets")
+    if criterion["rms_threshold"] is None and not (no_fall or targets):
+        raise ValueError(f"{where}.criterion tests nothing: give rms_threshold, no_fall or "
+                         "targets")
     duration = _positive(data["duration"], f"{where}.duration")
     settling = _positive(criterion["settling_time"], f"{where}.criterion.settling_time", True)
     if settling >= duration:
@@ -146,8 +186,10 @@ def ladder_from_text(text, where="ladder"):
         raise ValueError(f"{where}.categories must be a non-empty mapping")
     ladder = Ladder(robot=str(data["robot"]), title=str(data.get("title", "")),
                     criterion=Criterion(str(criterion["description"]), settling,
+                                        None if criterion["rms_threshold"] is None else
                                         _positive(criterion["rms_threshold"],
-                                                  f"{where}.criterion.rms_threshold")),
+                                                  f"{where}.criterion.rms_threshold"),
+                                        no_fall, targets),
                     duration=duration, tuning_seeds=tuning, heldout_seeds=heldout,
                     categories={}, base=base, pass_share=share,
                     quick_duration=None if quick is None else _positive(
@@ -266,12 +308,14 @@ def bench_study(ladder, laws=None, categories=None, seeds=None, levels=None):
 def study_measures(result):
     """Per window ``t >= start`` (``start`` every :data:`WINDOW_STEP` s before the horizon's
     end, 0 at least), every joint's RMS error and the three chattering measures of the
-    control.
+    control; for a walker also ``walk``: whether and when it fell and the
+    :data:`WALK_MEASURES` it has.
 
     Returns ``{"duration", "windows": {"START": {"rms", "chattering",
-    "chattering_power_share", "sign_changes_per_s"}}}``.
+    "chattering_power_share", "sign_changes_per_s"}}}`` (and ``"walk"``).
     """
     from smclab.analysis.metrics import compute_metrics
+    from smclab.analysis.walk import result_robot
 
     duration = float(result.time[-1])
     windows = {}
@@ -282,7 +326,27 @@ def study_measures(result):
                                  "chattering": m["chattering"],
                                  "chattering_power_share": m["chattering_power_share"],
                                  "sign_changes_per_s": m["sign_changes_per_s"]}
-    return {"duration": duration, "windows": windows}
+    out = {"duration": duration, "windows": windows}
+    if result.feet:
+        out["walk"] = _walk(result, result_robot(result)[0])
+    return out
+
+
+def _walk(result, robot):
+    """The walker measures :data:`WALK_MEASURES` names (JSON: NaN as ``None``)."""
+    from smclab.analysis.walk import walk_measures
+    from smclab.analysis.walk_quality import walk_quality
+
+    walk = {"fell": bool(result.fell),
+            "fall_time": float(result.fall_time) if result.fell else None}
+    walk.update(walk_measures(result))
+    outside = walk.get("zmp_outside_share")
+    walk["zmp_inside_share"] = None if outside is None else 1.0 - outside
+    if not robot.planar and result.time[-1] > 1.0:
+        quality = walk_quality(result)
+        walk.update({k: quality[k] for k in WALK_MEASURES if k in quality})
+    return {k: (None if isinstance(v, float) and not math.isfinite(v) else v)
+            for k, v in walk.items()}
 
 
 def split_id(run_id):
@@ -302,11 +366,25 @@ def window(row, settling_time):
 
 def row_success(row, criterion):
     """Whether ``row`` meets ``criterion``: measured, not diverged, every joint's RMS over
-    the window finite and at most the threshold."""
-    if row.get("measures") is None or row.get("diverged") or row.get("failure"):
+    the window finite and at most the threshold (where one is given), no fall (where
+    ``no_fall``), every target's walk measure finite and within its bound."""
+    measures = row.get("measures")
+    if measures is None or row.get("diverged") or row.get("failure"):
         return False
-    rms = np.asarray(window(row, criterion.settling_time)["rms"], dtype=float)
-    return bool(rms.size and np.all(np.isfinite(rms)) and np.all(rms <= criterion.rms_threshold))
+    if criterion.rms_threshold is not None:
+        rms = np.asarray(window(row, criterion.settling_time)["rms"], dtype=float)
+        if not (rms.size and np.all(np.isfinite(rms))
+                and np.all(rms <= criterion.rms_threshold)):
+            return False
+    walk = measures.get("walk") or {}
+    if criterion.no_fall and walk.get("fell", True):
+        return False
+    for name, (bound, kind) in criterion.targets.items():
+        value = walk.get(name)
+        if value is None or not math.isfinite(value) or (
+                value > bound if kind == "max" else value < bound):
+            return False
+    return True
 
 
 def _interval(samples):
