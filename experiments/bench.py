@@ -37,7 +37,8 @@ __all__ = ["WALK_MEASURES", "WINDOW_STEP", "Criterion", "Ladder", "available_lad
 #: Seconds between the window starts :func:`study_measures` records.
 WINDOW_STEP = 0.5
 _LADDER_KEYS = ("robot", "title", "criterion", "duration", "quick_duration", "pass_share",
-                "tuning_seeds", "heldout_seeds", "base", "categories", "chattering_categories")
+                "tuning_seeds", "heldout_seeds", "laws", "base", "categories",
+                "chattering_categories")
 _CRITERION_KEYS = ("description", "settling_time", "rms_threshold", "no_fall", "targets")
 #: The walk measures a criterion's ``targets`` may bound: those of
 #: :func:`~smclab.analysis.walk.walk_measures` (every walker; ``zmp_inside_share`` is
@@ -73,7 +74,8 @@ class Ladder:
     ``categories`` maps a category's name to ``{"description", "axis", "values", "levels"}``:
     ``levels`` are partial scenario mappings (YAML data, tags as ``_tag``), ``values`` their
     sizes on the axis ``axis`` (for the figures). ``chattering_categories``: those whose
-    chattering against level the report draws (the noise-like ones).
+    chattering against level the report draws (the noise-like ones). ``laws``: the laws a
+    bench runs by default (empty: every registered law).
     """
 
     robot: str
@@ -87,6 +89,7 @@ class Ladder:
     quick_duration: float | None = None
     pass_share: float = 0.9
     chattering_categories: list = dataclasses.field(default_factory=list)
+    laws: list = dataclasses.field(default_factory=list)
 
     def scenario_data(self, law, category, level):
         """The scenario mapping of ``law`` at ``level`` (an index) of ``category``: the robot,
@@ -225,6 +228,10 @@ def ladder_from_text(text, where="ladder"):
         raise ValueError(f"{where}.chattering_categories: unknown category {unknown[0]!r}; "
                          f"valid: {', '.join(ladder.categories)}")
     ladder.chattering_categories = list(chattering)
+    laws = data.get("laws") or []
+    if not (isinstance(laws, list) and all(isinstance(law, str) for law in laws)):
+        raise ValueError(f"{where}.laws must be a list of law names, got {laws!r}")
+    ladder.laws = list(laws)
     return ladder
 
 
@@ -264,7 +271,7 @@ def bench_study(ladder, laws=None, categories=None, seeds=None, levels=None):
     ----------
     ladder : Ladder
     laws : list of str, optional
-        Default: every registered law.
+        Default: the ladder's ``laws``, else every registered law.
     categories : list of str, optional
         Default: every category of the ladder.
     seeds : int, optional
@@ -275,7 +282,7 @@ def bench_study(ladder, laws=None, categories=None, seeds=None, levels=None):
     from smclab.experiments.study import Run, Study
     from smclab.systems.controllers.registry import laws as registered
 
-    laws = list(registered()) if laws is None else list(laws)
+    laws = list(ladder.laws or registered()) if laws is None else list(laws)
     unknown = [law for law in laws if law not in registered()]
     if unknown or not laws:
         raise ValueError(f"unknown law {unknown[0] if unknown else ''!r}; valid: "

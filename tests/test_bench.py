@@ -17,32 +17,42 @@ from smclab.experiments.bench import (
 from smclab.experiments.cli import main
 from smclab.systems.controllers.registry import laws
 
+CATEGORIES = {"arm": {"model_error", "noise", "quantisation", "torque_noise", "torque_step",
+                      "delay", "pushes"},
+              "exo": {"model_error", "noise", "quantisation", "delay", "pushes"}}
+CATEGORIES["ur5e"], CATEGORIES["nao"] = CATEGORIES["arm"], CATEGORIES["exo"]
 
-@pytest.mark.parametrize("robot", ["arm", "ur5e"])
+
+@pytest.mark.parametrize("robot", ["arm", "ur5e", "exo", "nao"])
 def test_shipped_ladders_read(robot):
     assert robot in available_ladders()
     ladder = load_ladder(robot)
     assert ladder.robot == robot
     assert len(ladder.tuning_seeds) + len(ladder.heldout_seeds) >= 10
     assert not set(ladder.tuning_seeds) & set(ladder.heldout_seeds)
-    assert set(ladder.categories) == {"model_error", "noise", "quantisation", "torque_noise",
-                                      "torque_step", "delay"}
+    assert set(ladder.categories) == CATEGORIES[robot]
     for category in ladder.categories.values():
         assert len(category["levels"]) >= 5
-        assert set(category["levels"][0]) <= {"backend"} and category["values"][0] == 0.0
+        assert category["levels"][0] == {} and category["values"][0] == 0.0
         assert category["values"] == sorted(category["values"])
-    two = list(laws())[-2:]  # every law is the default; two keep the test short
-    study = bench_study(ladder, laws=two)
+    walker = robot in ("exo", "nao")
+    assert ladder.criterion.no_fall == walker and bool(ladder.criterion.targets) == walker
+    chosen = ladder.laws or list(laws())[-2:]  # two keep the test short
+    study = bench_study(ladder, laws=chosen)
     levels = sum(len(c["levels"]) for c in ladder.categories.values())
-    assert len(study.runs) == len(two) * levels * len(ladder.heldout_seeds)
+    assert len(study.runs) == len(chosen) * levels * len(ladder.heldout_seeds)
     assert study.name == f"bench-{robot}"
     run = study.runs[-1]
-    assert run.id == f"{two[-1]}-delay-{len(ladder.categories['delay']['levels']) - 1}"
-    assert run.scenario.actuators and run.seed == ladder.heldout_seeds[-1]
+    assert run.id == f"{chosen[-1]}-pushes-{len(ladder.categories['pushes']['levels']) - 1}"
+    assert run.scenario.pushes.impulse == ladder.categories["pushes"]["values"][-1]
+    assert run.seed == ladder.heldout_seeds[-1]
     small = bench_study(ladder, laws=["pd"], categories=["delay"], seeds=2, levels=2)
     assert [(r.id, r.seed) for r in small.runs] == [
         (f"pd-delay-{i}", s) for i in (0, 1) for s in ladder.heldout_seeds[:2]]
     assert small.runs[0].scenario.duration == ladder.duration
+    # Level 0 is one scenario in every category, so the study simulates it once per seed.
+    first = {str(r.scenario) for r in study.runs if r.id.endswith("-0")}
+    assert len(first) == len(chosen) * len(ladder.heldout_seeds)
 
 
 GOOD = """
@@ -201,15 +211,15 @@ def test_tiny_bench_writes_rows_and_bench_md_and_resumes(tmp_path, capsys):
     assert "Robustness benchmark: arm" in report and "(bench-arm/success.png)" in report
 
 
-def test_the_model_error_ladder_changes_a_model_based_law():
+def test_the_model_error_ladder_changes_the_plant_for_a_model_free_law():
     from smclab.diagrams import build_closed_loop, simulate
 
-    study = bench_study(load_ladder("arm"), laws=["pd"], categories=["model_error"], seeds=1)
+    study = bench_study(load_ladder("arm"), laws=["rise"], categories=["model_error"], seeds=1)
     none, worst = study.runs[0], study.runs[-1]
     controls = [simulate(build_closed_loop(run.scenario.replace(duration=0.2)),
                          progress=False).control for run in (none, worst)]
-    assert worst.scenario.model_mass_error == 1.0
-    assert abs(controls[0] - controls[1]).max() > 1.0  # N m: the model's feed-forward
+    assert worst.scenario.plant_mass_error == 1.0 and worst.scenario.model_mass_error == 0.0
+    assert abs(controls[0] - controls[1]).max() > 1.0  # N m: RISE meets the heavier arm
 
 
 @pytest.mark.parametrize("robot", ["arm", "ur5e"])
@@ -220,3 +230,50 @@ def test_a_quick_bench_still_scores_the_torque_step(robot):
     settling = min(ladder.criterion.settling_time, horizon / 2)
     step = quick[-1].scenario.actuators[0].times[0]
     assert horizon == ladder.quick_duration and settling < step < horizon
+
+
+WALKER = Criterion("no fall, ZMP inside", 1.0, None, no_fall=True,
+                   targets={"zmp_inside_share": [0.95, "min"], "torso_roll_max": [0.05, "max"]})
+
+
+@pytest.mark.parametrize("walk, ok", [
+    ({"fell": False, "zmp_inside_share": 0.97, "torso_roll_max": 0.01}, True),
+    ({"fell": True, "zmp_inside_share": 0.97, "torso_roll_max": 0.01}, False),
+    ({"fell": False, "zmp_inside_share": 0.94, "torso_roll_max": 0.01}, False),
+    ({"fell": False, "zmp_inside_share": 0.97, "torso_roll_max": 0.06}, False),
+    ({"fell": False, "zmp_inside_share": None, "torso_roll_max": 0.01}, False),
+    ({"fell": False, "torso_roll_max": 0.01}, False),
+    ({"zmp_inside_share": 0.97, "torso_roll_max": 0.01}, False),  # no fall test recorded
+])
+def test_a_walker_row_succeeds_without_a_fall_and_within_its_targets(walk, ok):
+    from smclab.experiments.bench import row_success
+
+    row = _row("x", "a", 0, 1, False)  # its RMS fails, but a walker's criterion has none
+    row["measures"]["walk"] = walk
+    assert row_success(row, WALKER) is ok
+    assert row_success(row | {"diverged": {"message": "x"}}, WALKER) is False
+
+
+@pytest.mark.parametrize("change, culprit", [
+    ("targets: {zmp_insde_share: [0.9, min]}", "did you mean 'zmp_inside_share'"),
+    ("targets: {zmp_inside_share: [0.9, least]}", "zmp_inside_share must be"),
+    ("no_fall: 1", "no_fall"),
+    ("targets: {}", "tests nothing"),
+])
+def test_bad_walker_criteria_are_refused(change, culprit):
+    text = GOOD.replace('rms_threshold: 2.0}', 'rms_threshold: null, ' + change + '}')
+    with pytest.raises(ValueError, match=culprit):
+        ladder_from_text(text)
+
+
+def test_a_walker_bench_row_measures_the_fall_and_the_zmp():
+    from smclab.diagrams.scenario_files import dump_scenario
+    from smclab.experiments.study import evaluate
+
+    ladder = load_ladder("exo")
+    run = bench_study(ladder, laws=["pd"], categories=["pushes"], seeds=1).runs[-1]
+    out = evaluate(dump_scenario(run.scenario.replace(duration=2.0)), "bench", None)
+    walk = out["measures"]["walk"]
+    assert walk["fell"] is False and walk["fall_time"] is None
+    assert walk["zmp_inside_share"] == pytest.approx(1.0 - walk["zmp_outside_share"])
+    assert 0.0 <= walk["zmp_inside_share"] <= 1.0

@@ -32,23 +32,23 @@ base:
   disturbance: !MultiSineTorque {amplitude: [1.53, 1.31, 0.242, 0.0127, 0.00526, 0.000456], terms: 3}
 categories:
   model_error:
-    description: "The law's nominal model has every mass and inertia scaled by 1 + error."
-    axis: "mass and inertia error (share)"
-    # The published mass table is a few percent off a real arm's (cables, a tool); 0.5 and
-    # 1.0 (an unmodelled payload as heavy as the arm) are beyond any paper's model error.
+    description: >-
+      The plant has every mass and inertia scaled by 1 + error; the law's model and the robot
+      data a law reads (TDE's joint inertias, RISE's holding torque) keep the published ones.
+    axis: "plant mass and inertia error (share)"
+    # The rule: a level changes the plant, not the law, so that every law meets the error,
+    # model-free ones (RISE, twisting, TDE) included; a model-based law's model is then
+    # 1 / (1 + error) of the plant. The published mass table is a few percent off a real
+    # arm's (cables, a tool); 0.5 and 1.0 (an unmodelled payload as heavy as the arm) are
+    # beyond any paper's model error.
     values: [0.0, 0.05, 0.1, 0.2, 0.5, 1.0]
-    # On the Python back-end: the C++ forms' feed-forward (Drake's InverseDynamics on the
-    # model's plant) does not see the scaled masses of the model's context: with the C++
-    # back-end, model_mass_error leaves the control bitwise unchanged (measured). The two
-    # back-ends are the same law otherwise. Laws without a model (RISE, twisting, TDE) are
-    # unaffected by this category.
     levels:
-      - {backend: python}
-      - {backend: python, model_mass_error: 0.05}
-      - {backend: python, model_mass_error: 0.1}
-      - {backend: python, model_mass_error: 0.2}
-      - {backend: python, model_mass_error: 0.5}
-      - {backend: python, model_mass_error: 1.0}
+      - {}
+      - {plant_mass_error: 0.05}
+      - {plant_mass_error: 0.1}
+      - {plant_mass_error: 0.2}
+      - {plant_mass_error: 0.5}
+      - {plant_mass_error: 1.0}
   noise:
     description: >-
       Gaussian noise on the measured joint positions and velocities (std position, 10 x in
@@ -115,5 +115,21 @@ categories:
       - {actuators: [!ActuationDelay {periods: 4}]}
       - {actuators: [!ActuationDelay {periods: 10}]}
       - {actuators: [!ActuationDelay {periods: 20}]}
+  pushes:
+    description: >-
+      One push on the wrist (wrist_3_link's origin), an impulse of the given size as a 50 ms
+      half-sine horizontal force, at a time (1.2-2.2 s, inside the scored window) and in a
+      direction drawn from the seed.
+    axis: "impulse (N s)"
+    # 1 N s on the wrist is a firm tap; 10 N s (a shove at 1 m/s by a 10 kg mass) is beyond
+    # any paper's disturbance.
+    values: [0.0, 0.1, 0.3, 1.0, 3.0, 10.0]
+    levels:
+      - {}
+      - {pushes: {impulse: 0.1, duration: 0.05, start: 1.2, end: 2.2}}
+      - {pushes: {impulse: 0.3, duration: 0.05, start: 1.2, end: 2.2}}
+      - {pushes: {impulse: 1.0, duration: 0.05, start: 1.2, end: 2.2}}
+      - {pushes: {impulse: 3.0, duration: 0.05, start: 1.2, end: 2.2}}
+      - {pushes: {impulse: 10.0, duration: 0.05, start: 1.2, end: 2.2}}
 # The categories whose chattering against level the report draws: the noise-like ones.
 chattering_categories: [noise, quantisation, torque_noise]

@@ -1,0 +1,101 @@
+# The exo's robustness ladders: the 7-link exoskeleton walking the paper's gait from its
+# standing start, every law at the robot's default gains. Read by smclab.experiments.bench.
+#
+# Budget (the full default ladders of all four robots within 60 minutes on two cores with two
+# workers: 7200 CPU s in all). Measured CPU per run: arm 0.5-0.8 s (2160 runs, 1860 after
+# the shared level 0, ~1.3e3 s), UR5e ~1.0 s (1860 runs, ~1.9e3 s); a 6 s exo walk ~3.3 s
+# (+0.5 s to build), a 5 s NAO walk ~3.6 s. Here: 3 laws x (1 shared level 0 + 5 categories
+# x 4 levels) x 6 held-out seeds = 378 runs, ~1.4e3 CPU s (a law that falls stops early).
+robot: exo
+title: "Robustness benchmark: the exo"
+criterion:
+  description: >-
+    The exo does not fall over the 6 s horizon (torso above its fall height and pitch within
+    its fall bound), the measured ZMP lies inside the measured support polygon on at least
+    95 % of the samples with a foot on the ground, and the run does not diverge.
+  # The standing start and the first step (t < 1 s) are left out of the chattering measures.
+  settling_time: 1.0
+  rms_threshold: null
+  no_fall: true
+  # Unperturbed, over this horizon at the default gains: the PD's ZMP is outside on 0.3 %
+  # of the samples, the SMC's on 2.5 % (measured); 95 % inside leaves room for the ladders.
+  targets:
+    zmp_inside_share: [0.95, min]
+# 6 s: the standing start and five steps (1.6 m) of the paper's gait.
+duration: 6.0
+quick_duration: 3.0
+pass_share: 0.9
+# The paper laws only: the model-free RISE and twisting fall on this gait at their default
+# gains unperturbed (DESIGN: the report's matrix), and every law costs 126 runs.
+laws: [pd, smc, astsmc]
+# Ten seeds: four for tuning, six held out; a law passes a level with 6 of 6 (90 %).
+tuning_seeds: [1, 2, 3, 4]
+heldout_seeds: [101, 102, 103, 104, 105, 106]
+# On every level: 10 % of each joint's peak nominal torque along the gait (the paper's
+# sizing, a third of its 30 %), as three sines per joint drawn from the seed.
+base:
+  disturbance: !Percent {percent: 10.0}
+categories:
+  model_error:
+    description: >-
+      The plant has every mass and inertia scaled by 1 + error; the law's model and the robot
+      data a law reads keep the URDF's.
+    axis: "plant mass and inertia error (share)"
+    # The rule: a level changes the plant, not the law, so that every law meets it. The
+    # paper's model error is 20 %; 50 % is beyond it.
+    values: [0.0, 0.1, 0.2, 0.3, 0.5]
+    levels:
+      - {}
+      - {plant_mass_error: 0.1}
+      - {plant_mass_error: 0.2}
+      - {plant_mass_error: 0.3}
+      - {plant_mass_error: 0.5}
+  noise:
+    description: >-
+      Gaussian noise on the measured joint positions and velocities (std position, 10 x in
+      rad/s on the velocity), drawn at every 1 ms tick.
+    axis: "position noise std (rad)"
+    values: [0.0, 1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2]
+    levels:
+      - {}
+      - {sensors: [{position_std: 1.0e-3, velocity_std: 1.0e-2}]}
+      - {sensors: [{position_std: 3.0e-3, velocity_std: 3.0e-2}]}
+      - {sensors: [{position_std: 1.0e-2, velocity_std: 1.0e-1}]}
+      - {sensors: [{position_std: 3.0e-2, velocity_std: 3.0e-1}]}
+  quantisation:
+    description: >-
+      Incremental encoders of N counts per turn; the velocity is the quantised positions'
+      backward difference over the 1 ms period.
+    axis: "encoder resolution (rad per count)"
+    values: [0.0, 3.83e-4, 1.53e-3, 6.14e-3, 2.45e-2]
+    levels:
+      - {}
+      - {sensors: [!EncoderQuantisation {counts_per_turn: 16384}]}
+      - {sensors: [!EncoderQuantisation {counts_per_turn: 4096}]}
+      - {sensors: [!EncoderQuantisation {counts_per_turn: 1024}]}
+      - {sensors: [!EncoderQuantisation {counts_per_turn: 256}]}
+  delay:
+    description: "The plant receives the command of N law periods (1 ms each) before."
+    axis: "actuation delay (ms)"
+    values: [0.0, 1.0, 2.0, 5.0, 10.0]
+    levels:
+      - {}
+      - {actuators: [!ActuationDelay {periods: 1}]}
+      - {actuators: [!ActuationDelay {periods: 2}]}
+      - {actuators: [!ActuationDelay {periods: 5}]}
+      - {actuators: [!ActuationDelay {periods: 10}]}
+  pushes:
+    description: >-
+      Two pushes on the torso, each an impulse of the given size as a 100 ms half-sine force
+      in the sagittal plane, at times (1.5-5 s) and in directions drawn from the seed.
+    axis: "impulse per push (N s)"
+    # The exo and its wearer are 90 kg: 9 N s changes the centre of mass's speed by 0.1 m/s,
+    # 36 N s by 0.4 m/s (a stumble), beyond any paper's disturbance.
+    values: [0.0, 4.5, 9.0, 18.0, 36.0]
+    levels:
+      - {}
+      - {pushes: {count: 2, impulse: 4.5, duration: 0.1, start: 1.5, end: 5.0, normal: [0, 1, 0]}}
+      - {pushes: {count: 2, impulse: 9.0, duration: 0.1, start: 1.5, end: 5.0, normal: [0, 1, 0]}}
+      - {pushes: {count: 2, impulse: 18.0, duration: 0.1, start: 1.5, end: 5.0, normal: [0, 1, 0]}}
+      - {pushes: {count: 2, impulse: 36.0, duration: 0.1, start: 1.5, end: 5.0, normal: [0, 1, 0]}}
+chattering_categories: [noise, quantisation]
