@@ -124,8 +124,9 @@ categories:
       in the arm's x-z plane, at a time (2.2-2.8 s, inside the scored window) and in a
       direction drawn from the seed.
     axis: "impulse (N s)"
-    # The tip's apparent mass at the reference is of the order of 1 kg, so 0.1 N s moves it at
-    # about 0.1 m/s; 10 N s (a hard shove) is beyond any paper's disturbance.
+    # The tip's apparent mass is 1-11 kg with the pose and the direction (computed, J M^-1
+    # J^T), so 0.1 N s moves it at 0.01-0.1 m/s; 10 N s (a hard shove) is beyond any paper's
+    # disturbance.
     values: [0.0, 0.1, 0.3, 1.0, 3.0, 10.0]
     levels:
       - {}

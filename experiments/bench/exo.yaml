@@ -1,16 +1,18 @@
 # The exo's robustness ladders: the 7-link exoskeleton walking the paper's gait from its
 # standing start, every law at the robot's default gains. Read by smclab.experiments.bench.
 #
-# Budget (the full default ladders of all four robots within 60 minutes on two cores with two
-# workers: 7200 CPU s in all). Measured CPU per run: arm 0.5-0.8 s (2160 runs, 1860 after
-# the shared level 0, ~1.3e3 s), UR5e ~1.0 s (1860 runs, ~1.9e3 s); a 6 s exo walk ~3.3 s
-# (+0.5 s to build), a 5 s NAO walk ~3.6 s. Here: 3 laws x (1 shared level 0 + 5 categories
-# x 4 levels) x 6 held-out seeds = 378 runs, ~1.4e3 CPU s (a law that falls stops early).
+# Budget: the full default ladders of all four robots finish within 60 minutes on two cores
+# with two workers, 7200 CPU s in all. Measured CPU per run (build + simulate + measure):
+# arm 0.7 s, UR5e 1.15 s (3 s horizon), exo 4.6 s (5 s walk), NAO 3.2-4.4 s (4 s walk; a law
+# that falls stops there). Level 0 is one scenario in every category, simulated once per law
+# and seed. Arm: 6 laws x (1 + 7 x 5 levels) x 10 seeds = 2160 runs, 1.5e3 s; UR5e: 2160
+# runs, 2.5e3 s; exo: 3 laws x (1 + 5 x 4) x 5 seeds = 315 runs, 1.45e3 s; NAO: 2 x 21 x 5 =
+# 210 runs, 0.8e3 s. In all 6.2e3 CPU s, 52 minutes on two workers.
 robot: exo
 title: "Robustness benchmark: the exo"
 criterion:
   description: >-
-    The exo does not fall over the 6 s horizon (torso above its fall height and pitch within
+    The exo does not fall over the 5 s horizon (torso above its fall height and pitch within
     its fall bound), the measured ZMP lies inside the measured support polygon on at least
     95 % of the samples with a foot on the ground, and the run does not diverge.
   # The standing start and the first step (t < 1 s) are left out of the chattering measures.
@@ -21,16 +23,16 @@ criterion:
   # of the samples, the SMC's on 2.5 % (measured); 95 % inside leaves room for the ladders.
   targets:
     zmp_inside_share: [0.95, min]
-# 6 s: the standing start and five steps (1.6 m) of the paper's gait.
-duration: 6.0
+# 5 s: the standing start and the first steps of the paper's gait.
+duration: 5.0
 quick_duration: 3.0
 pass_share: 0.9
 # The paper laws only: the model-free RISE and twisting fall on this gait at their default
-# gains unperturbed (DESIGN: the report's matrix), and every law costs 126 runs.
+# gains unperturbed (the report's matrix), and every law costs 105 runs (1.45e3 / 3 s).
 laws: [pd, smc, astsmc]
-# Ten seeds: four for tuning, six held out; a law passes a level with 6 of 6 (90 %).
-tuning_seeds: [1, 2, 3, 4]
-heldout_seeds: [101, 102, 103, 104, 105, 106]
+# Ten seeds: five for tuning, five held out; a law passes a level with 5 of 5 (90 %).
+tuning_seeds: [1, 2, 3, 4, 5]
+heldout_seeds: [101, 102, 103, 104, 105]
 # On every level: 10 % of each joint's peak nominal torque along the gait (the paper's
 # sizing, a third of its 30 %), as three sines per joint drawn from the seed.
 base:
@@ -87,15 +89,15 @@ categories:
   pushes:
     description: >-
       Two pushes on the torso, each an impulse of the given size as a 100 ms half-sine force
-      in the sagittal plane, at times (1.5-5 s) and in directions drawn from the seed.
+      in the sagittal plane, at times (1.5-4.5 s) and in directions drawn from the seed.
     axis: "impulse per push (N s)"
     # The exo and its wearer are 90 kg: 9 N s changes the centre of mass's speed by 0.1 m/s,
     # 36 N s by 0.4 m/s (a stumble), beyond any paper's disturbance.
     values: [0.0, 4.5, 9.0, 18.0, 36.0]
     levels:
       - {}
-      - {pushes: {count: 2, impulse: 4.5, duration: 0.1, start: 1.5, end: 5.0, normal: [0, 1, 0]}}
-      - {pushes: {count: 2, impulse: 9.0, duration: 0.1, start: 1.5, end: 5.0, normal: [0, 1, 0]}}
-      - {pushes: {count: 2, impulse: 18.0, duration: 0.1, start: 1.5, end: 5.0, normal: [0, 1, 0]}}
-      - {pushes: {count: 2, impulse: 36.0, duration: 0.1, start: 1.5, end: 5.0, normal: [0, 1, 0]}}
+      - {pushes: {count: 2, impulse: 4.5, duration: 0.1, start: 1.5, end: 4.5, normal: [0, 1, 0]}}
+      - {pushes: {count: 2, impulse: 9.0, duration: 0.1, start: 1.5, end: 4.5, normal: [0, 1, 0]}}
+      - {pushes: {count: 2, impulse: 18.0, duration: 0.1, start: 1.5, end: 4.5, normal: [0, 1, 0]}}
+      - {pushes: {count: 2, impulse: 36.0, duration: 0.1, start: 1.5, end: 4.5, normal: [0, 1, 0]}}
 chattering_categories: [noise, quantisation]

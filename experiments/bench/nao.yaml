@@ -1,15 +1,15 @@
 # The NAO's robustness ladders: the humanoid walking straight ahead on its servos, the
 # paper's laws at the robot's default gains. Read by smclab.experiments.bench.
 #
-# Budget (the full default ladders of all four robots within 60 minutes on two cores with two
-# workers: 7200 CPU s in all; see bench/exo.yaml for the other robots): a 5 s walk is
-# ~3.6 s CPU (measured, the stock servo; a law that falls stops early). Here: 2 laws x
-# (1 shared level 0 + 5 categories x 4 levels) x 6 held-out seeds = 252 runs, ~1.0e3 CPU s.
+# Budget: see bench/exo.yaml (all four robots' full default ladders within 7200 CPU s). A 4 s
+# walk is 4.4 s CPU with the stock servo, 3.2 s with TDE, which falls (measured; a fall stops
+# the run): 2 laws x (1 shared level 0 + 5 categories x 4 levels) x 5 held-out seeds = 210
+# runs, ~0.8e3 CPU s.
 robot: nao
 title: "Robustness benchmark: the NAO"
 criterion:
   description: >-
-    The NAO does not fall over the 5 s horizon, and over t >= 1 s its walk meets the
+    The NAO does not fall over the 4 s horizon, and over t >= 1 s its walk meets the
     walk-quality targets: CoP at least 1 cm inside the stance sole on 90 % of single support,
     torso roll and pitch within 3 deg, stance-foot tilt (95th percentile) within 2 deg,
     heading drift within 3 deg per metre, swing clearance at least 1 cm and ZMP tracking RMS
@@ -18,7 +18,7 @@ criterion:
   rms_threshold: null
   no_fall: true
   # analysis/walk_quality.py's TARGETS, but for the ZMP's RMS: the stock walk is at 2.2 cm
-  # unperturbed over this horizon (measured), so 3 cm; the others it meets with margin
+  # unperturbed over 5 s (measured), so 3 cm; the others it meets with margin
   # (CoP inside 93 %, roll 0.9 deg, pitch 1.2 deg, tilt 1.4 deg, clearance 1.7 cm).
   targets:
     cop_inside_share: [0.9, min]
@@ -28,14 +28,14 @@ criterion:
     heading_drift_per_metre: [0.05236, max]
     clearance_min: [0.01, min]
     zmp_rms: [0.03, max]
-# 5 s: the standing start and eight steps.
-duration: 5.0
+# 4 s: the standing start and about six steps.
+duration: 4.0
 quick_duration: 3.0
 pass_share: 0.9
 laws: [pd, tde]
-# Ten seeds: four for tuning, six held out; a law passes a level with 6 of 6 (90 %).
-tuning_seeds: [1, 2, 3, 4]
-heldout_seeds: [101, 102, 103, 104, 105, 106]
+# Ten seeds: five for tuning, five held out; a law passes a level with 5 of 5 (90 %).
+tuning_seeds: [1, 2, 3, 4, 5]
+heldout_seeds: [101, 102, 103, 104, 105]
 # The straight walk has no disturbance of its own: the seed draws the noise and the pushes
 # (the model-error and delay levels are the same on every seed).
 base:
@@ -91,15 +91,15 @@ categories:
   pushes:
     description: >-
       Two pushes on the torso, each an impulse of the given size as a 50 ms half-sine
-      horizontal force, at times (1.5-4.5 s) and in directions drawn from the seed.
+      horizontal force, at times (1.5-3.5 s) and in directions drawn from the seed.
     axis: "impulse per push (N s)"
     # The NAO is 5.3 kg: 0.5 N s changes its centre of mass's speed by 0.1 m/s; the paper's
     # ball kick is 1.0 N s (0.45 kg at 1.5 m/s, restitution 0.5), 2 N s beyond it.
     values: [0.0, 0.25, 0.5, 1.0, 2.0]
     levels:
       - {}
-      - {pushes: {count: 2, impulse: 0.25, duration: 0.05, start: 1.5, end: 4.5}}
-      - {pushes: {count: 2, impulse: 0.5, duration: 0.05, start: 1.5, end: 4.5}}
-      - {pushes: {count: 2, impulse: 1.0, duration: 0.05, start: 1.5, end: 4.5}}
-      - {pushes: {count: 2, impulse: 2.0, duration: 0.05, start: 1.5, end: 4.5}}
+      - {pushes: {count: 2, impulse: 0.25, duration: 0.05, start: 1.5, end: 3.5}}
+      - {pushes: {count: 2, impulse: 0.5, duration: 0.05, start: 1.5, end: 3.5}}
+      - {pushes: {count: 2, impulse: 1.0, duration: 0.05, start: 1.5, end: 3.5}}
+      - {pushes: {count: 2, impulse: 2.0, duration: 0.05, start: 1.5, end: 3.5}}
 chattering_categories: [noise, quantisation]

@@ -13,8 +13,9 @@ criterion:
   # 0.005 rad (0.29 deg) is about 4 mm at the tool at the UR5e's 0.85 m reach; every law
   # tracks at 1-4e-4 rad unperturbed, so the threshold leaves a factor of 10 for the ladders.
   rms_threshold: 0.005
-# 4 s: over half a period of the slowest sine (0.8 rad/s).
-duration: 4.0
+# 3 s: two seconds scored after the settling second, the torque step and the push inside
+# them; the benchmark's time budget (bench/exo.yaml) leaves a UR5e run 1.15 CPU s.
+duration: 3.0
 # --quick: long enough that the torque step (at 2 s) falls inside the scored window.
 quick_duration: 2.5
 # A law passes a level when at least this share of the held-out seeds succeed.
