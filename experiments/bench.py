@@ -31,14 +31,15 @@ from smclab.diagrams.scenario_files import scenario_from_text
 from smclab.experiments.study import check_keys
 
 __all__ = ["WALK_MEASURES", "WINDOW_STEP", "Criterion", "Ladder", "available_ladders",
-           "bench_study", "ladder_from_text", "ladder_text", "load_ladder", "row_success",
-           "score", "split_id", "study_measures", "window"]
+           "bench_study", "ladder_from_text", "ladder_text", "load_ladder", "quick_bench",
+           "row_success", "run_quick_benches", "score", "split_id", "study_measures", "window"]
 
 #: Seconds between the window starts :func:`study_measures` records.
 WINDOW_STEP = 0.5
 _LADDER_KEYS = ("robot", "title", "criterion", "duration", "quick_duration", "pass_share",
-                "tuning_seeds", "heldout_seeds", "laws", "base", "categories",
+                "tuning_seeds", "heldout_seeds", "laws", "quick", "base", "categories",
                 "chattering_categories")
+_QUICK_KEYS = ("laws", "categories", "levels", "seeds")
 _CRITERION_KEYS = ("description", "settling_time", "rms_threshold", "no_fall", "targets")
 #: The walk measures a criterion's ``targets`` may bound: those of
 #: :func:`~smclab.analysis.walk.walk_measures` (every walker; ``zmp_inside_share`` is
@@ -75,7 +76,9 @@ class Ladder:
     ``levels`` are partial scenario mappings (YAML data, tags as ``_tag``), ``values`` their
     sizes on the axis ``axis`` (for the figures). ``chattering_categories``: those whose
     chattering against level the report draws (the noise-like ones). ``laws``: the laws a
-    bench runs by default (empty: every registered law).
+    bench runs by default (empty: every registered law). ``quick``: the quick ladder
+    ``smclab reproduce`` runs, ``{"laws", "categories", "levels" (indices), "seeds" (the
+    first N held-out ones)}`` (empty: none).
     """
 
     robot: str
@@ -90,6 +93,7 @@ class Ladder:
     pass_share: float = 0.9
     chattering_categories: list = dataclasses.field(default_factory=list)
     laws: list = dataclasses.field(default_factory=list)
+    quick: dict = dataclasses.field(default_factory=dict)
 
     def scenario_data(self, law, category, level):
         """The scenario mapping of ``law`` at ``level`` (an index) of ``category``: the robot,
@@ -232,6 +236,12 @@ def ladder_from_text(text, where="ladder"):
     if not (isinstance(laws, list) and all(isinstance(law, str) for law in laws)):
         raise ValueError(f"{where}.laws must be a list of law names, got {laws!r}")
     ladder.laws = list(laws)
+    quick = data.get("quick") or {}
+    check_keys(quick, _QUICK_KEYS, f"{where}.quick")
+    if quick:
+        bench_study(ladder, laws=quick.get("laws"), categories=quick.get("categories"),
+                    seeds=quick.get("seeds"), levels=quick.get("levels"))  # names checked
+    ladder.quick = dict(quick)
     return ladder
 
 
@@ -276,8 +286,9 @@ def bench_study(ladder, laws=None, categories=None, seeds=None, levels=None):
         Default: every category of the ladder.
     seeds : int, optional
         The first ``seeds`` held-out seeds (default: all of them).
-    levels : int, optional
-        The first ``levels`` levels of each category (default: all).
+    levels : int or list of int, optional
+        The first ``levels`` levels of each category, or those of the given indices (default:
+        all).
     """
     from smclab.experiments.study import Run, Study
     from smclab.systems.controllers.registry import laws as registered
@@ -302,7 +313,9 @@ def bench_study(ladder, laws=None, categories=None, seeds=None, levels=None):
     for law in laws:
         for category in categories:
             count = len(ladder.categories[category]["levels"])
-            for level in range(count if levels is None else min(levels, count)):
+            chosen_levels = (range(count) if levels is None else range(min(levels, count))
+                             if isinstance(levels, int) else [i for i in levels if i < count])
+            for level in chosen_levels:
                 scenario = scenario_from_text(yaml_dump(ladder.scenario_data(
                     law, category, level)), where=f"{category}.levels[{level}]")
                 runs += [Run(f"{law}-{category}-{level}", scenario.replace(seed=int(s)),
@@ -310,6 +323,35 @@ def bench_study(ladder, laws=None, categories=None, seeds=None, levels=None):
     return Study(name=f"bench-{ladder.robot}", measures="bench", runs=runs,
                  title=ladder.title or f"Robustness benchmark: {ladder.robot}",
                  quick_duration=ladder.quick_duration)
+
+
+def quick_bench(ladder):
+    """The study of ``ladder``'s quick ladder (``ladder.quick``), or ``None``; its runs are
+    shortened to the ladder's ``quick_duration`` by the quick tier."""
+    if not ladder.quick:
+        return None
+    q = ladder.quick
+    return bench_study(ladder, laws=q.get("laws"), categories=q.get("categories"),
+                       seeds=q.get("seeds"), levels=q.get("levels"))
+
+
+def run_quick_benches(executor, out_dir, *, progress=None, memo=None, workers=None):
+    """Run the quick ladder of every shipped ladder that has one into ``out_dir/bench-ROBOT``
+    (with its ``ladder.yaml``), in the quick tier, on ``executor``; returns the rows paths."""
+    from smclab.diagrams.io import write_text
+    from smclab.experiments.study import run_study_on
+
+    paths = []
+    for name in available_ladders():
+        text, where = ladder_text(name)
+        study = quick_bench(ladder_from_text(text, where=where))
+        if study is None:
+            continue
+        (Path(out_dir) / study.name).mkdir(parents=True, exist_ok=True)
+        write_text(Path(out_dir) / study.name / "ladder.yaml", text)
+        paths.append(run_study_on(executor, study, out_dir, quick=True, progress=progress,
+                                  memo=memo, workers=workers))
+    return paths
 
 
 def study_measures(result):
@@ -402,11 +444,12 @@ def _interval(samples):
 def score(rows, ladder, resamples=1000, rng_seed=0):
     """Scores of every law in ``rows`` on ``ladder`` (a pure function of the rows).
 
-    A law's seeds are those of its rows, a category's levels those up to its highest level
-    in them; a missing (level, seed) row counts as a failure. Returns ``{law: {"overall":
-    {"score", "interval"}, "categories": {category: {"score", "interval", "success": [share
-    per level], "passed": [bool per level]}}}}``; intervals are 95 % percentile bootstrap
-    intervals over the seeds (see the module's description).
+    A law's seeds are those of its rows, a category's levels those with a row (a quick
+    ladder runs a few); a missing (level, seed) row counts as a failure. Returns ``{law:
+    {"overall": {"score", "interval"}, "categories": {category: {"score", "interval",
+    "levels": [level indices], "success": [share per level], "passed": [bool per
+    level]}}}}``; intervals are 95 % percentile bootstrap intervals over the seeds (see the
+    module's description).
     """
     table = {}
     for row in rows:
@@ -423,15 +466,15 @@ def score(rows, ladder, resamples=1000, rng_seed=0):
         categories, boot = {}, []
         for category in (c for c in ladder.categories if c in by_category):
             cells = by_category[category]
-            count = max(level for level, _ in cells) + 1
+            levels = sorted({level for level, _ in cells})
             success = np.array([[cells.get((level, seed), False) for seed in seeds]
-                                for level in range(count)], dtype=float)
+                                for level in levels], dtype=float)
             passed = success.mean(axis=1) >= ladder.pass_share - 1e-12
             resampled = success[:, picks].mean(axis=2) >= ladder.pass_share - 1e-12
             scores = resampled.mean(axis=0)
             boot.append(scores)
             categories[category] = {"score": float(passed.mean()), "interval": _interval(scores),
-                                    "success": success.mean(axis=1).tolist(),
+                                    "levels": levels, "success": success.mean(axis=1).tolist(),
                                     "passed": passed.tolist()}
         overall = np.mean([c["score"] for c in categories.values()])
         out[law] = {"overall": {"score": float(overall),

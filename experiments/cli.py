@@ -355,7 +355,7 @@ def _names(text, option):
 
 def cmd_bench(args):
     from smclab.experiments.bench import bench_study, ladder_from_text, ladder_text
-    from smclab.experiments.report_bench import bench_markdown
+    from smclab.experiments.report_bench import FIGURES, bench_markdown
     from smclab.experiments.study import read_rows, run_study
 
     text, where = ladder_text(args.robot)
@@ -368,7 +368,7 @@ def cmd_bench(args):
     say = None if args.quiet else (lambda line: print(line, flush=True))
     path = run_study(study, args.out, quick=args.quick, workers=args.workers, dask=args.dask,
                      progress=say)
-    figures = [name for name in ("success.png", "chattering.png") if (folder / name).exists()]
+    figures = [name for name in FIGURES if (folder / name).exists()]
     bench = folder / "bench.md"
     write_text(bench, bench_markdown(read_rows(path)["rows"], ladder, figures=figures,
                                      heading="#") + "\n")

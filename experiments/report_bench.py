@@ -3,9 +3,9 @@
 :func:`bench_markdown` writes the leaderboard (laws x categories: the score and its 95 %
 bootstrap interval, :func:`smclab.experiments.bench.score`), per category the success share
 against level, and the chattering against level of the noise-like categories, each table
-beside its figure (:func:`bench_figures`: ``success.png`` and ``chattering.png`` in the
-study's folder). The ladder is the study folder's ``ladder.yaml`` (the one the bench ran),
-else the robot's shipped one.
+beside its figure (:func:`bench_figures`: ``leaderboard.png``, ``success.png`` and
+``chattering.png`` in the study's folder). The ladder is the study folder's ``ladder.yaml``
+(the one the bench ran), else the robot's shipped one.
 """
 
 from pathlib import Path
@@ -22,7 +22,10 @@ from smclab.experiments.bench import (
     window,
 )
 
-__all__ = ["bench_figures", "bench_markdown", "chattering_table", "render_bench",
+#: The figures :func:`bench_figures` draws, in the order the section shows them.
+FIGURES = ("leaderboard.png", "success.png", "chattering.png")
+
+__all__ = ["FIGURES", "bench_figures", "bench_markdown", "chattering_table", "render_bench",
            "study_ladder"]
 
 
@@ -64,7 +67,8 @@ def chattering_table(rows, ladder):
 
 
 def bench_figures(rows, folder):
-    """Draw ``success.png`` (success share against level, a panel per category) and
+    """Draw ``leaderboard.png`` (laws x categories, the scores with their intervals as a heat
+    map), ``success.png`` (success share against level, a panel per category) and
     ``chattering.png`` (chattering index against level, a panel per chattering category)
     into ``folder``; returns their paths."""
     from smclab.analysis.plots import save_figure, subplots
@@ -76,7 +80,7 @@ def bench_figures(rows, folder):
     scores = score(rows, ladder)
     categories = [c for c in ladder.categories
                   if any(c in s["categories"] for s in scores.values())]
-    paths = []
+    paths = [_leaderboard(scores, categories, ladder, folder)]
     columns = min(3, len(categories))
     rows_count = -(-len(categories) // columns)
     fig, axes = subplots(rows_count, columns, figsize=(3.6 * columns + 1, 2.9 * rows_count),
@@ -87,10 +91,10 @@ def bench_figures(rows, folder):
         values = ladder.categories[category]["values"]
         for k, (law, s) in enumerate(scores.items()):
             if category in s["categories"]:
+                entry = s["categories"][category]
                 # Laws that score alike are drawn a hair apart, so that none hides another.
-                share = np.asarray(s["categories"][category]["success"]) + 0.012 * (
-                    k - (len(scores) - 1) / 2)
-                ax.plot(range(len(share)), share, "o-", lw=1.0, ms=4, label=law)
+                share = np.asarray(entry["success"]) + 0.012 * (k - (len(scores) - 1) / 2)
+                ax.plot(entry["levels"], share, "o-", lw=1.0, ms=4, label=law)
         ax.axhline(ladder.pass_share, color="k", lw=0.6, ls=":")
         ax.set_xticks(range(len(values)), [f"{v:g}" for v in values], fontsize="x-small")
         ax.set_xlabel(ladder.categories[category]["axis"], fontsize="small")
@@ -121,6 +125,33 @@ def bench_figures(rows, folder):
         fig.tight_layout()
         paths.append(save_figure(fig, Path(folder) / "chattering.png"))
     return paths
+
+
+def _leaderboard(scores, categories, ladder, folder):
+    """Draw ``leaderboard.png``: laws (rows, best overall first) x categories and the overall
+    score (columns), coloured by score, each cell with its score and 95 % interval."""
+    from smclab.analysis.plots import save_figure, subplots
+
+    ranked = sorted(scores, key=lambda law: -scores[law]["overall"]["score"])
+    columns = [*categories, "overall"]
+    entries = [[scores[law]["overall"] if c == "overall" else scores[law]["categories"].get(c)
+                for c in columns] for law in ranked]
+    grid = np.array([[np.nan if e is None else e["score"] for e in row] for row in entries])
+    fig, ax = subplots(figsize=(1.25 * len(columns) + 1.6, 0.55 * len(ranked) + 1.3))
+    image = ax.imshow(grid, cmap="RdYlGn", vmin=0.0, vmax=1.0, aspect="auto")
+    for i, row in enumerate(entries):
+        for j, entry in enumerate(row):
+            if entry is not None:
+                low, high = entry["interval"]
+                ax.text(j, i, f"{entry['score']:.2f}\n[{low:.2f}, {high:.2f}]", ha="center",
+                        va="center", fontsize="x-small")
+    ax.set_xticks(range(len(columns)), columns, rotation=30, ha="right", fontsize="small")
+    ax.set_yticks(range(len(ranked)), ranked, fontsize="small")
+    ax.axvline(len(categories) - 0.5, color="k", lw=1.0)
+    ax.set_title(f"{ladder.robot}: share of levels passed (95 % interval)", fontsize="medium")
+    fig.colorbar(image, ax=ax, fraction=0.04, pad=0.02)
+    fig.tight_layout()
+    return save_figure(fig, Path(folder) / "leaderboard.png")
 
 
 def _cell(entry):
@@ -155,6 +186,8 @@ def bench_markdown(rows, ladder, prefix="", figures=(), heading="##"):
         lines.append(f"| {law} | {_cell(s['overall'])} | " + " | ".join(
             _cell(s["categories"][c]) if c in s["categories"] else "-" for c in categories)
             + " |")
+    if "leaderboard.png" in figures:
+        lines += ["", f"![leaderboard: score per law and category]({prefix}leaderboard.png)"]
     best = [law for law in ranked
             if scores[law]["overall"]["score"] == scores[ranked[0]]["overall"]["score"]]
     lines += ["", f"Highest overall score: {', '.join(best)} "
@@ -164,19 +197,19 @@ def bench_markdown(rows, ladder, prefix="", figures=(), heading="##"):
     for category in categories:
         spec = ladder.categories[category]
         values = spec["values"]
-        count = max(len(scores[law]["categories"][category]["success"]) for law in ranked
-                    if category in scores[law]["categories"])
+        shown = sorted({i for law in ranked if category in scores[law]["categories"]
+                        for i in scores[law]["categories"][category]["levels"]})
         lines += ["", f"**{category}.** {spec['description']} Share of seeds that succeed per "
                   f"level ({spec['axis']}; a passed level in bold):", "",
-                  "| law | " + " | ".join(f"{v:g}" for v in values[:count]) + " |",
-                  "|---|" + "---|" * count]
+                  "| law | " + " | ".join(f"{values[i]:g}" for i in shown) + " |",
+                  "|---|" + "---|" * len(shown)]
         for law in ranked:
             entry = scores[law]["categories"].get(category)
             if entry is None:
                 continue
-            lines.append(f"| {law} | " + " | ".join(
-                f"**{v:.1f}**" if p else f"{v:.1f}"
-                for v, p in zip(entry["success"], entry["passed"])) + " |")
+            cells = {i: f"**{v:.1f}**" if p else f"{v:.1f}"
+                     for i, v, p in zip(entry["levels"], entry["success"], entry["passed"])}
+            lines.append(f"| {law} | " + " | ".join(cells.get(i, "-") for i in shown) + " |")
     chattering = chattering_table(rows, ladder)
     if chattering:
         lines += ["", "**Chattering against level.** The control's total variation per second "
@@ -205,5 +238,5 @@ def render_bench(rows, links):
     name = f"bench-{_robot(rows)}"
     folder = links.root / name
     ladder = study_ladder(folder, rows)
-    figures = [f for f in ("success.png", "chattering.png") if (folder / f).exists()]
+    figures = [f for f in FIGURES if (folder / f).exists()]
     return bench_markdown(rows, ladder, prefix=f"{name}/", figures=figures)

@@ -7,7 +7,8 @@ horizons), the default (every run without ``full: true``: each paper's main comp
 under the heavier model). The runs are evaluated in ``workers`` spawned processes (or on a
 Dask scheduler). Re-running into the same folder resumes: a run whose row is already there is
 not run again, and within one reproduce a run whose requested scenario and measures another
-run already evaluated copies that outcome.
+run already evaluated copies that outcome. Every tier also runs the robustness benchmark's
+quick ladders (:func:`~smclab.experiments.bench.run_quick_benches`).
 """
 
 from pathlib import Path
@@ -19,6 +20,7 @@ def reproduce(out, *, quick=False, full=False, workers=2, dask=None, quiet=False
     """Run every study's tier (``quick``, ``full``, else the default) into ``out``, draw the
     diagrams and write ``out/report.md``; return its path. ``workers`` 1 (and no ``dask``):
     in this process."""
+    from smclab.experiments.bench import run_quick_benches
     from smclab.experiments.pictures import draw_diagrams
     from smclab.experiments.report import write_report
     from smclab.experiments.study import available_studies, run_study_on
@@ -39,6 +41,8 @@ def reproduce(out, *, quick=False, full=False, workers=2, dask=None, quiet=False
             say(f"study {name} ...")
             run_study_on(executor, name, out, quick=quick, full=full, progress=say,
                          memo=memo, workers=size)
+        say("bench: the quick ladders ...")
+        run_quick_benches(executor, out, progress=say, memo=memo, workers=size)
     draw_diagrams(out)
     path = write_report(out)
     say(f"wrote {path}")

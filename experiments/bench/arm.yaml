@@ -24,6 +24,10 @@ pass_share: 0.9
 # seed draws the disturbance below and every noise sample.
 tuning_seeds: [1, 2, 3, 4, 5]
 heldout_seeds: [101, 102, 103, 104, 105, 106, 107, 108, 109, 110]
+# The quick ladder smclab reproduce runs (at quick_duration, within 60 s on two workers):
+# every law on every category at levels 0 and 3 on the first two held-out seeds, 6 x (1 + 7)
+# x 2 = 96 runs (level 0 is one scenario in every category) of ~0.45 CPU s each.
+quick: {levels: [0, 3], seeds: 2}
 # On every level: the paper's tau_d sizes (0.2, 0.1, 0.1 N m) as three sines per joint whose
 # weights, frequencies (0.5-3 Hz) and phases the seed draws, so that every category's runs
 # differ from seed to seed.
