@@ -199,7 +199,9 @@ def test_tiny_bench_writes_rows_and_bench_md_and_resumes(tmp_path, capsys):
     text = (folder / "bench.md").read_text()
     assert "| pd |" in text and "| smc |" in text and "![success against level](success.png)" \
         in text
-    assert (folder / "success.png").exists() and (folder / "chattering.png").exists()
+    assert all((folder / name).exists()
+               for name in ("leaderboard.png", "success.png", "chattering.png"))
+    assert "(leaderboard.png)" in text
     assert (folder / "ladder.yaml").read_text() == ladder_text(str(ladder))[0]
     # Again: every row is there, nothing runs, the rows are the same.
     assert main(argv) == 0
@@ -209,6 +211,7 @@ def test_tiny_bench_writes_rows_and_bench_md_and_resumes(tmp_path, capsys):
     assert main(["report", str(out)]) == 0
     report = (out / "report.md").read_text()
     assert "Robustness benchmark: arm" in report and "(bench-arm/success.png)" in report
+    assert "(bench-arm/leaderboard.png)" in report
 
 
 def test_the_model_error_ladder_changes_the_plant_for_a_model_free_law():
@@ -277,3 +280,36 @@ def test_a_walker_bench_row_measures_the_fall_and_the_zmp():
     assert walk["fell"] is False and walk["fall_time"] is None
     assert walk["zmp_inside_share"] == pytest.approx(1.0 - walk["zmp_outside_share"])
     assert 0.0 <= walk["zmp_inside_share"] <= 1.0
+
+
+def test_a_ladder_run_on_some_levels_is_scored_on_those():
+    rows = [_row("x", "a", level, seed, level == 0 or seed < 10)
+            for level in (0, 2) for seed in range(1, 11)]
+    entry = score(rows, _ladder())["x"]["categories"]["a"]
+    assert entry["levels"] == [0, 2] and entry["success"] == pytest.approx([1.0, 0.9])
+    assert entry["passed"] == [True, True] and entry["score"] == 1.0  # level 1 was not run
+
+
+def test_the_arm_quick_ladder_is_every_law_and_category_at_two_levels():
+    from smclab.experiments.bench import quick_bench
+
+    ladder = load_ladder("arm")
+    runs = quick_bench(ladder).selected(True)
+    assert {r.id.rsplit("-", 1)[1] for r in runs} == {"0", "3"}
+    assert {r.seed for r in runs} == set(ladder.heldout_seeds[:2])
+    assert {r.id.split("-")[0] for r in runs} == set(laws())
+    assert all(r.scenario.duration == ladder.quick_duration for r in runs)
+    # Level 0 is shared: 1 + 7 categories' level 3 per law and seed are simulated.
+    assert len({str(r.scenario) for r in runs}) == len(laws()) * (1 + 7) * 2
+    assert quick_bench(load_ladder("exo")) is None
+
+
+@pytest.mark.parametrize("quick, culprit", [
+    ("{levls: [0]}", "did you mean 'levels'"),
+    ("{laws: [nope]}", "unknown law 'nope'"),
+    ("{categories: [nope]}", "unknown category 'nope'"),
+    ("{seeds: 5}", "--seeds must be in 1..2"),
+])
+def test_bad_quick_ladders_are_refused(quick, culprit):
+    with pytest.raises(ValueError, match=culprit):
+        ladder_from_text(GOOD + f"quick: {quick}\n")
