@@ -313,3 +313,21 @@ def test_the_arm_quick_ladder_is_every_law_and_category_at_two_levels():
 def test_bad_quick_ladders_are_refused(quick, culprit):
     with pytest.raises(ValueError, match=culprit):
         ladder_from_text(GOOD + f"quick: {quick}\n")
+
+
+def test_a_bench_scores_the_same_on_two_workers_and_a_dask_local_cluster(tmp_path):
+    pytest.importorskip("distributed")
+    from smclab.experiments.study import read_rows
+
+    ladder = tmp_path / "tiny.yaml"
+    ladder.write_text(GOOD)
+    scores, measures = {}, {}
+    for name, extra in {"workers": ["--workers", "2"], "dask": ["--dask", "local"]}.items():
+        out = tmp_path / name
+        assert main(["bench", str(ladder), "--laws", "smc", "--out", str(out), "--quiet"]
+                    + extra) == 0
+        rows = read_rows(out / "bench-arm" / "rows.json")["rows"]
+        scores[name] = score(rows, ladder_from_text(ladder.read_text()))
+        measures[name] = sorted((r["id"], r["seed"], json.dumps(r["measures"])) for r in rows)
+    assert measures["workers"] == measures["dask"]
+    assert scores["workers"] == scores["dask"]
