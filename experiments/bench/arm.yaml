@@ -37,7 +37,7 @@ categories:
   model_error:
     description: >-
       The plant has every mass and inertia scaled by 1 + error; the law's model and the robot
-      data a law reads (TDE's joint inertias, RISE's holding torque) keep the URDF's.
+      data a law reads (TDE's joint inertias and holding torques) keep the URDF's.
     axis: "plant mass and inertia error (share)"
     # The rule: a level changes the plant, not the law, so that every law meets the error,
     # model-free ones (RISE, twisting, TDE) included; a model-based law's model is then
