@@ -331,3 +331,22 @@ def test_a_bench_scores_the_same_on_two_workers_and_a_dask_local_cluster(tmp_pat
         measures[name] = sorted((r["id"], r["seed"], json.dumps(r["measures"])) for r in rows)
     assert measures["workers"] == measures["dask"]
     assert scores["workers"] == scores["dask"]
+
+
+def test_reproduce_runs_the_quick_ladders_and_renders_them(tmp_path, monkeypatch):
+    import smclab.experiments.bench as bench_module
+    import smclab.experiments.pictures as pictures
+    import smclab.experiments.study as study_module
+    from smclab.experiments.reproduce import reproduce
+
+    ladder = tmp_path / "tiny.yaml"
+    ladder.write_text(GOOD + "quick: {laws: [pd], levels: [1], seeds: 1}\n")
+    monkeypatch.setattr(study_module, "available_studies", lambda: [])
+    monkeypatch.setattr(pictures, "draw_diagrams", lambda out: None)
+    monkeypatch.setattr(bench_module, "available_ladders", lambda: [str(ladder)])
+    path = reproduce(tmp_path / "out", quick=True, workers=1, quiet=True)
+    rows = study_module.read_rows(tmp_path / "out" / "bench-arm" / "rows.json")["rows"]
+    assert [(r["id"], r["seed"]) for r in rows] == [("pd-torque_noise-1", 11)]
+    report = path.read_text()
+    assert "## Robustness benchmark: arm" in report
+    assert "(bench-arm/leaderboard.png)" in report
