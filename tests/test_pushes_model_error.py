@@ -226,3 +226,25 @@ def test_plant_mass_error_scales_the_plant_and_not_the_law_data():
     np.testing.assert_allclose(mass[0], 1.5 * mass[1], rtol=1e-12)
     # TDE's Abar comes from the robot's joint inertias, which keep the description's masses.
     np.testing.assert_array_equal(heavy.controller._abar, exact.controller._abar)
+
+
+def test_nao_pushes_are_the_summed_forces_on_its_floating_torso():
+    pushes = Pushes(count=2, impulse=0.5, duration=0.05, start=1.0, end=1.02)
+    loop = build_closed_loop(make_scenario("nao", "pd", scenario="straight", pushes=pushes,
+                                           duration=2.0))
+    times, directions = push_draws(pushes, loop.scenario.seed)
+    system = loop.diagram.GetSubsystemByName("pushes")
+    context = loop.initial_context()
+    h = loop.plant.time_step()
+    k = round((times[1] + 0.01) / h)  # inside both pulses
+    context.SetTime(k * h)
+    sub = system.GetMyContextFromRoot(context)
+    force = sum(_step_mean(0.5, 0.05, k * h - t, h) * d
+                for t, d in zip(times, directions, strict=True))
+    np.testing.assert_allclose(system.GetOutputPort("force").Eval(sub), force, atol=1e-9)
+    torso = loop.plant.GetBodyByName("torso")
+    v0 = torso.floating_velocities_start_in_v()
+    tau = system.GetOutputPort("generalized_force").Eval(sub)
+    np.testing.assert_allclose(tau[v0 + 3:v0 + 6], force, atol=1e-9)  # at the torso's origin
+    np.testing.assert_allclose(tau[v0:v0 + 3], 0.0, atol=1e-9)
+    assert np.count_nonzero(tau) <= 3
