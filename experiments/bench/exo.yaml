@@ -2,12 +2,13 @@
 # standing start, every law at the robot's default gains. Read by smclab.experiments.bench.
 #
 # Budget: the full default ladders of all four robots finish within 60 minutes on two cores
-# with two workers, 7200 CPU s in all. Measured CPU per run (build + simulate + measure):
-# arm 0.7 s, UR5e 1.15 s (3 s horizon), exo 4.6 s (5 s walk), NAO 3.2-4.4 s (4 s walk; a law
-# that falls stops there). Level 0 is one scenario in every category, simulated once per law
-# and seed. Arm: 6 laws x (1 + 7 x 5 levels) x 10 seeds = 2160 runs, 1.5e3 s; UR5e: 2160
-# runs, 2.5e3 s; exo: 3 laws x (1 + 5 x 4) x 5 seeds = 315 runs, 1.45e3 s; NAO: 2 x 21 x 5 =
-# 210 runs, 0.8e3 s. In all 6.2e3 CPU s, 52 minutes on two workers.
+# with two workers, 7200 CPU s in all. Measured CPU per run (build, simulate, measure, the
+# workers' start spread over their runs): arm 0.7 s (0.42 s at the 3 s quick horizon), UR5e
+# 1.3 s (3 s horizon), exo 5.1 s (5 s walk), NAO 3.2 s (4 s walk, the stock servo's 4.4 s
+# and TDE's, which falls, 2 s). Level 0 is one scenario in every category, simulated once per
+# law and seed. Arm: 6 laws x (1 + 7 x 5 levels) x 10 seeds = 2160 runs, 1.5e3 s; UR5e: 2160
+# runs, 2.8e3 s; exo: 3 laws x (1 + 5 x 4) x 5 seeds = 315 runs, 1.6e3 s; NAO: 2 x 21 x 5 =
+# 210 runs, 0.7e3 s. In all 6.6e3 CPU s, 55 minutes on two workers.
 robot: exo
 title: "Robustness benchmark: the exo"
 criterion:
@@ -29,7 +30,7 @@ duration: 5.0
 quick_duration: 3.0
 pass_share: 0.9
 # The paper laws only: the model-free RISE and twisting fall on this gait at their default
-# gains unperturbed (the report's matrix), and every law costs 105 runs (1.45e3 / 3 s).
+# gains unperturbed (the report's matrix), and every law costs 105 runs (0.54e3 CPU s).
 laws: [pd, smc, astsmc]
 # Ten seeds: five for tuning, five held out; a law passes a level with 5 of 5 (90 %).
 tuning_seeds: [1, 2, 3, 4, 5]
