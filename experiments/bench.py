@@ -6,7 +6,8 @@ walk measures within bounds, :data:`WALK_MEASURES`), the run's horizon, the
 seeds (``tuning_seeds`` for tuning, ``heldout_seeds`` for scoring) and per category a list of
 levels, each a partial :class:`~smclab.diagrams.scenario.Scenario` put on top of the ladder's
 ``base``. :func:`bench_study` turns it into a :class:`~smclab.experiments.study.Study` whose
-runs are ``LAW-CATEGORY-LEVEL`` on every held-out seed, measured by :func:`study_measures`.
+runs are ``LAW-CATEGORY-LEVEL`` on every held-out seed, measured by
+:func:`~smclab.experiments.bench_measures.study_measures`.
 
 :func:`score` is a pure function of the rows: a law passes a level when it succeeds on at
 least ``pass_share`` (90 %) of the seeds; a category's score is the share of its levels
@@ -28,28 +29,24 @@ from pydrake.common.yaml import yaml_dump, yaml_load_data
 
 from smclab.diagrams.scenario import unknown_key_message
 from smclab.diagrams.scenario_files import scenario_from_text
+from smclab.experiments.bench_measures import (
+    WALK_MEASURES,
+    WINDOW_STEP,
+    row_success,
+    study_measures,
+    window,
+)
 from smclab.experiments.study import check_keys
 
 __all__ = ["WALK_MEASURES", "WINDOW_STEP", "Criterion", "Ladder", "available_ladders",
            "bench_study", "ladder_from_text", "ladder_text", "load_ladder", "quick_bench",
            "row_success", "run_quick_benches", "score", "split_id", "study_measures", "window"]
 
-#: Seconds between the window starts :func:`study_measures` records.
-WINDOW_STEP = 0.5
 _LADDER_KEYS = ("robot", "title", "criterion", "duration", "quick_duration", "pass_share",
                 "tuning_seeds", "heldout_seeds", "laws", "quick", "base", "categories",
                 "chattering_categories")
 _QUICK_KEYS = ("laws", "categories", "levels", "seeds")
 _CRITERION_KEYS = ("description", "settling_time", "rms_threshold", "no_fall", "targets")
-#: The walk measures a criterion's ``targets`` may bound: those of
-#: :func:`~smclab.analysis.walk.walk_measures` (every walker; ``zmp_inside_share`` is
-#: ``1 - zmp_outside_share``) and of :func:`~smclab.analysis.walk_quality.walk_quality`
-#: (walkers with a floating base, from t = 1 s).
-WALK_MEASURES = ("distance", "steps", "heading_drift", "zmp_margin_min", "zmp_margin_median",
-                 "zmp_outside_share", "zmp_inside_share", "cop_in_sole_share", "zmp_rms",
-                 "zmp_rms_single", "zmp_rms_double", "cop_inside_share", "stance_tilt_p95",
-                 "torso_roll_max", "torso_pitch_max", "heading_drift_per_metre",
-                 "clearance_min", "clearance_median", "scuff_share")
 _CATEGORY_KEYS = ("description", "axis", "values", "levels")
 _NAME = re.compile(r"^[a-z0-9_]+$")
 
@@ -354,86 +351,10 @@ def run_quick_benches(executor, out_dir, *, progress=None, memo=None, workers=No
     return paths
 
 
-def study_measures(result):
-    """Per window ``t >= start`` (``start`` every :data:`WINDOW_STEP` s before the horizon's
-    end, 0 at least), every joint's RMS error and the three chattering measures of the
-    control; for a walker also ``walk``: whether and when it fell and the
-    :data:`WALK_MEASURES` it has.
-
-    Returns ``{"duration", "windows": {"START": {"rms", "chattering",
-    "chattering_power_share", "sign_changes_per_s"}}}`` (and ``"walk"``).
-    """
-    from smclab.analysis.metrics import compute_metrics
-    from smclab.analysis.walk import result_robot
-
-    duration = float(result.time[-1])
-    windows = {}
-    for k in range(max(1, int(math.floor(duration / WINDOW_STEP + 1e-9)))):
-        start = k * WINDOW_STEP
-        m = compute_metrics(result, start)
-        windows[f"{start:g}"] = {"rms": [float(v) for v in m["rms"].values()],
-                                 "chattering": m["chattering"],
-                                 "chattering_power_share": m["chattering_power_share"],
-                                 "sign_changes_per_s": m["sign_changes_per_s"]}
-    out = {"duration": duration, "windows": windows}
-    if result.feet:
-        out["walk"] = _walk(result, result_robot(result)[0])
-    return out
-
-
-def _walk(result, robot):
-    """The walker measures :data:`WALK_MEASURES` names (JSON: NaN as ``None``)."""
-    from smclab.analysis.walk import walk_measures
-    from smclab.analysis.walk_quality import walk_quality
-
-    walk = {"fell": bool(result.fell),
-            "fall_time": float(result.fall_time) if result.fell else None}
-    walk.update(walk_measures(result))
-    outside = walk.get("zmp_outside_share")
-    walk["zmp_inside_share"] = None if outside is None else 1.0 - outside
-    if not robot.planar and result.time[-1] > 1.0:
-        quality = walk_quality(result)
-        walk.update({k: quality[k] for k in WALK_MEASURES if k in quality})
-    return {k: (None if isinstance(v, float) and not math.isfinite(v) else v)
-            for k, v in walk.items()}
-
-
 def split_id(run_id):
     """``(law, category, level)`` of a run id ``LAW-CATEGORY-LEVEL``."""
     law, category, level = run_id.rsplit("-", 2)
     return law, category, int(level)
-
-
-def window(row, settling_time):
-    """The window of ``row``'s measures the criterion reads: the latest start at or before
-    ``settling_time``, at most half the run's horizon (a quick run's)."""
-    windows = row["measures"]["windows"]
-    limit = min(settling_time, row["measures"]["duration"] / 2)
-    starts = [float(k) for k in windows if float(k) <= limit + 1e-9]
-    return windows[f"{max(starts):g}"]
-
-
-def row_success(row, criterion):
-    """Whether ``row`` meets ``criterion``: measured, not diverged, every joint's RMS over
-    the window finite and at most the threshold (where one is given), no fall (where
-    ``no_fall``), every target's walk measure finite and within its bound."""
-    measures = row.get("measures")
-    if measures is None or row.get("diverged") or row.get("failure"):
-        return False
-    if criterion.rms_threshold is not None:
-        rms = np.asarray(window(row, criterion.settling_time)["rms"], dtype=float)
-        if not (rms.size and np.all(np.isfinite(rms))
-                and np.all(rms <= criterion.rms_threshold)):
-            return False
-    walk = measures.get("walk") or {}
-    if criterion.no_fall and walk.get("fell", True):
-        return False
-    for name, (bound, kind) in criterion.targets.items():
-        value = walk.get(name)
-        if value is None or not math.isfinite(value) or (
-                value > bound if kind == "max" else value < bound):
-            return False
-    return True
 
 
 def _interval(samples):
