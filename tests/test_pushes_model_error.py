@@ -248,3 +248,13 @@ def test_nao_pushes_are_the_summed_forces_on_its_floating_torso():
     np.testing.assert_allclose(tau[v0 + 3:v0 + 6], force, atol=1e-9)  # at the torso's origin
     np.testing.assert_allclose(tau[v0:v0 + 3], 0.0, atol=1e-9)
     assert np.count_nonzero(tau) <= 3
+
+
+def test_the_exo_c_plus_plus_feed_forward_reads_the_shifted_model():
+    from smclab.diagrams.simulate import run
+
+    fields = {"duration": 0.05, "disturbance": None}
+    exact = run("exo", "smc", **fields)
+    shifted = run("exo", "smc", model_com_shift=[0.02, 0.0, 0.0], **fields)
+    assert exact.metadata["backend"] == shifted.metadata["backend"] == "cpp"
+    assert np.abs(exact.control - shifted.control).max() > 1.0  # N m
