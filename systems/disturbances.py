@@ -303,6 +303,11 @@ class BodyPointKick(Diagram):
             symbolic.world_frame(), symbolic.world_frame())
         with np.errstate(all="ignore"):  # object arrays of expressions
             tau = J.T.dot(f)
+        # Between the pushes (all but a few steps) f = 0: the if-then-else evaluates only its
+        # condition there, not J(q), whose expression tree is large on a 6-DOF arm.
+        pushing = f[0] * f[0] + f[1] * f[1] + f[2] * f[2] > 0
+        tau = np.array([sym.if_then_else(pushing, e, sym.Expression(0.0)) for e in tau],
+                       dtype=object)
         _build_kick(DiagramBuilder(), self, kicks, x, f, tau, plant.time_step())
 
 
