@@ -8,8 +8,10 @@
 
 import dataclasses
 
+import numpy as np
+
 __all__ = ["PHYSICAL", "BallKicks", "Disturbance", "MultiSineTorque", "Percent", "Pushes",
-           "RobotDefault", "SineTorque"]
+           "RobotDefault", "SineTorque", "check_pushes"]
 
 
 @dataclasses.dataclass
@@ -81,3 +83,28 @@ class Pushes:
     body: str = ""
     point: list[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0, 0.0])  # m
     normal: list[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0, 1.0])
+
+
+def check_pushes(pushes):
+    """``pushes`` (``Pushes`` or ``None``): a count >= 1, an impulse and a duration > 0,
+    ``0 <= start <= end``, a finite point and a non-zero normal (3 each)."""
+    if pushes is None:
+        return None
+    if isinstance(pushes.count, bool) or not isinstance(pushes.count, int) or pushes.count < 1:
+        raise ValueError(f"pushes.count must be an integer >= 1, got {pushes.count!r}")
+    for name in ("impulse", "duration"):
+        value = getattr(pushes, name)
+        if not (np.isfinite(value) and value > 0):
+            raise ValueError(f"pushes.{name} must be finite and > 0, got {value!r}")
+    if not (np.isfinite(pushes.start) and np.isfinite(pushes.end)
+            and 0 <= pushes.start <= pushes.end):
+        raise ValueError(f"pushes.start and pushes.end must satisfy 0 <= start <= end (s), "
+                         f"got {pushes.start!r}, {pushes.end!r}")
+    point, normal = list(pushes.point), list(pushes.normal)
+    if not all(isinstance(v, (int, float)) and not isinstance(v, bool) and np.isfinite(v)
+               for v in point + normal):
+        raise ValueError("pushes.point and pushes.normal must be finite numbers")
+    if len(point) != 3 or len(normal) != 3 or not np.any(normal):
+        raise ValueError("pushes.point must be 3 numbers (m) and pushes.normal a non-zero "
+                         "3-vector")
+    return pushes

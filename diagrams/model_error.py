@@ -1,4 +1,4 @@
-"""Parameter differences between the law's nominal model and the plant, beyond masses.
+"""Parameter differences between the plant and the law's nominal model, as scenario fields.
 
 A scenario's ``plant_mass_error`` scales every body's mass and inertia in the plant (the law's
 model and the robot data a law reads keep the description's); its ``model_com_shift`` moves
@@ -13,7 +13,7 @@ import numpy as np
 from pydrake.multibody.tree import BodyIndex, SpatialInertia
 
 __all__ = ["add_joint_damping", "check_com_shift", "check_joint_damping", "check_plant_mass_error",
-           "check_pushes", "scale_plant_masses", "shift_centres_of_mass"]
+           "scale_plant_masses", "shift_centres_of_mass"]
 
 
 def _numbers(values, where):
@@ -46,29 +46,6 @@ def check_joint_damping(damping):
     if any(d < 0 for d in damping):
         raise ValueError(f"joint_damping must be >= 0 (N m s/rad), got {damping!r}")
     return damping
-
-
-def check_pushes(pushes):
-    """``pushes`` (``Pushes`` or ``None``): a count >= 1, an impulse and a duration > 0,
-    ``0 <= start <= end``, a finite point and a non-zero normal (3 each)."""
-    if pushes is None:
-        return None
-    if isinstance(pushes.count, bool) or not isinstance(pushes.count, int) or pushes.count < 1:
-        raise ValueError(f"pushes.count must be an integer >= 1, got {pushes.count!r}")
-    for name in ("impulse", "duration"):
-        value = getattr(pushes, name)
-        if not (np.isfinite(value) and value > 0):
-            raise ValueError(f"pushes.{name} must be finite and > 0, got {value!r}")
-    if not (np.isfinite(pushes.start) and np.isfinite(pushes.end)
-            and 0 <= pushes.start <= pushes.end):
-        raise ValueError(f"pushes.start and pushes.end must satisfy 0 <= start <= end (s), "
-                         f"got {pushes.start!r}, {pushes.end!r}")
-    point = _numbers(pushes.point, "pushes.point")
-    normal = _numbers(pushes.normal, "pushes.normal")
-    if len(point) != 3 or len(normal) != 3 or not np.any(normal):
-        raise ValueError("pushes.point must be 3 numbers (m) and pushes.normal a non-zero "
-                         "3-vector")
-    return pushes
 
 
 def shift_centres_of_mass(model, shift):

@@ -11,12 +11,12 @@ import copy
 import numpy as np
 
 from smclab.diagrams import checks
+from smclab.diagrams.disturbance import check_pushes
 from smclab.diagrams.hardware import check_actuators, check_sensors
 from smclab.diagrams.model_error import (
     check_com_shift,
     check_joint_damping,
     check_plant_mass_error,
-    check_pushes,
 )
 from smclab.diagrams.robots import get_robot
 from smclab.diagrams.scenario import (
