@@ -1,11 +1,13 @@
 """The robustness benchmark: per robot, ladders of perturbations, each law scored on them.
 
 A :class:`Ladder` (``experiments/bench/ROBOT.yaml``) states the robot's success criterion
-(joint RMS after a settling time under a threshold, no divergence), the run's horizon, the
+(no divergence; joint RMS after a settling time under a threshold; a walker: no fall and
+walk measures within bounds, :data:`WALK_MEASURES`), the run's horizon, the
 seeds (``tuning_seeds`` for tuning, ``heldout_seeds`` for scoring) and per category a list of
 levels, each a partial :class:`~smclab.diagrams.scenario.Scenario` put on top of the ladder's
 ``base``. :func:`bench_study` turns it into a :class:`~smclab.experiments.study.Study` whose
-runs are ``LAW-CATEGORY-LEVEL`` on every held-out seed, measured by :func:`study_measures`.
+runs are ``LAW-CATEGORY-LEVEL`` on every held-out seed, measured by
+:func:`~smclab.experiments.bench_measures.study_measures`.
 
 :func:`score` is a pure function of the rows: a law passes a level when it succeeds on at
 least ``pass_share`` (90 %) of the seeds; a category's score is the share of its levels
@@ -25,30 +27,42 @@ from pathlib import Path
 import numpy as np
 from pydrake.common.yaml import yaml_dump, yaml_load_data
 
+from smclab.diagrams.scenario import unknown_key_message
 from smclab.diagrams.scenario_files import scenario_from_text
+from smclab.experiments.bench_measures import (
+    WALK_MEASURES,
+    WINDOW_STEP,
+    row_success,
+    study_measures,
+    window,
+)
 from smclab.experiments.study import check_keys
 
-__all__ = ["WINDOW_STEP", "Criterion", "Ladder", "available_ladders", "bench_study",
-           "ladder_from_text", "ladder_text", "load_ladder", "row_success", "score", "split_id",
-           "study_measures", "window"]
+__all__ = ["WALK_MEASURES", "WINDOW_STEP", "Criterion", "Ladder", "available_ladders",
+           "bench_study", "ladder_from_text", "ladder_text", "load_ladder", "quick_bench",
+           "row_success", "run_quick_benches", "score", "split_id", "study_measures", "window"]
 
-#: Seconds between the window starts :func:`study_measures` records.
-WINDOW_STEP = 0.5
 _LADDER_KEYS = ("robot", "title", "criterion", "duration", "quick_duration", "pass_share",
-                "tuning_seeds", "heldout_seeds", "base", "categories", "chattering_categories")
-_CRITERION_KEYS = ("description", "settling_time", "rms_threshold")
+                "tuning_seeds", "heldout_seeds", "laws", "quick", "base", "categories",
+                "chattering_categories")
+_QUICK_KEYS = ("laws", "categories", "levels", "seeds")
+_CRITERION_KEYS = ("description", "settling_time", "rms_threshold", "no_fall", "targets")
 _CATEGORY_KEYS = ("description", "axis", "values", "levels")
 _NAME = re.compile(r"^[a-z0-9_]+$")
 
 
 @dataclasses.dataclass
 class Criterion:
-    """Success: no divergence and every joint's RMS error over ``t >= settling_time`` (s) at
-    most ``rms_threshold`` (rad or m); ``description`` says it in words."""
+    """Success: no divergence; every joint's RMS error over ``t >= settling_time`` (s) at
+    most ``rms_threshold`` (rad or m; ``None``: not tested); with ``no_fall``, no fall over
+    the horizon; each walk measure of ``targets`` (``{name: [bound, "max" or "min"]}``,
+    :data:`WALK_MEASURES`) finite and within its bound. ``description`` says it in words."""
 
     description: str
     settling_time: float
-    rms_threshold: float
+    rms_threshold: float | None
+    no_fall: bool = False
+    targets: dict = dataclasses.field(default_factory=dict)
 
 
 @dataclasses.dataclass
@@ -58,7 +72,10 @@ class Ladder:
     ``categories`` maps a category's name to ``{"description", "axis", "values", "levels"}``:
     ``levels`` are partial scenario mappings (YAML data, tags as ``_tag``), ``values`` their
     sizes on the axis ``axis`` (for the figures). ``chattering_categories``: those whose
-    chattering against level the report draws (the noise-like ones).
+    chattering against level the report draws (the noise-like ones). ``laws``: the laws a
+    bench runs by default (empty: every registered law). ``quick``: the quick ladder
+    ``smclab reproduce`` runs, ``{"laws", "categories", "levels" (indices), "seeds" (the
+    first N held-out ones)}`` (empty: none).
     """
 
     robot: str
@@ -72,6 +89,8 @@ class Ladder:
     quick_duration: float | None = None
     pass_share: float = 0.9
     chattering_categories: list = dataclasses.field(default_factory=list)
+    laws: list = dataclasses.field(default_factory=list)
+    quick: dict = dataclasses.field(default_factory=dict)
 
     def scenario_data(self, law, category, level):
         """The scenario mapping of ``law`` at ``level`` (an index) of ``category``: the robot,
@@ -105,6 +124,24 @@ def _seeds(value, where):
     return list(value)
 
 
+def _targets(targets, where):
+    """``{measure: [bound, kind]}`` checked: known measures, finite bounds, max or min."""
+    if not isinstance(targets, dict):
+        raise ValueError(f"{where} must be a mapping of walk measures to [bound, max|min]")
+    out = {}
+    for name, target in targets.items():
+        if name not in WALK_MEASURES:
+            raise ValueError(unknown_key_message(name, WALK_MEASURES, where))
+        ok = (isinstance(target, list) and len(target) == 2 and target[1] in ("max", "min")
+              and isinstance(target[0], (int, float)) and not isinstance(target[0], bool)
+              and math.isfinite(target[0]))
+        if not ok:
+            raise ValueError(f"{where}.{name} must be [bound, max] or [bound, min], got "
+                             f"{target!r}")
+        out[str(name)] = [float(target[0]), target[1]]
+    return out
+
+
 def ladder_from_text(text, where="ladder"):
     """A :class:`Ladder` from YAML ``text``; ``ValueError`` with one line naming the culprit.
 
@@ -121,9 +158,16 @@ def ladder_from_text(text, where="ladder"):
             raise ValueError(f"{where} has no {key!r}")
     criterion = data["criterion"]
     check_keys(criterion, _CRITERION_KEYS, f"{where}.criterion")
-    for key in _CRITERION_KEYS:
+    for key in _CRITERION_KEYS[:3]:
         if key not in criterion:
             raise ValueError(f"{where}.criterion has no {key!r}")
+    no_fall = criterion.get("no_fall", False)
+    if not isinstance(no_fall, bool):
+        raise ValueError(f"{where}.criterion.no_fall must be true or false, got {no_fall!r}")
+    targets = _targets(criterion.get("targets") or {}, f"{where}.criterion.targets")
+    if criterion["rms_threshold"] is None and not (no_fall or targets):
+        raise ValueError(f"{where}.criterion tests nothing: give rms_threshold, no_fall or "
+                         "targets")
     duration = _positive(data["duration"], f"{where}.duration")
     settling = _positive(criterion["settling_time"], f"{where}.criterion.settling_time", True)
     if settling >= duration:
@@ -146,8 +190,10 @@ def ladder_from_text(text, where="ladder"):
         raise ValueError(f"{where}.categories must be a non-empty mapping")
     ladder = Ladder(robot=str(data["robot"]), title=str(data.get("title", "")),
                     criterion=Criterion(str(criterion["description"]), settling,
+                                        None if criterion["rms_threshold"] is None else
                                         _positive(criterion["rms_threshold"],
-                                                  f"{where}.criterion.rms_threshold")),
+                                                  f"{where}.criterion.rms_threshold"),
+                                        no_fall, targets),
                     duration=duration, tuning_seeds=tuning, heldout_seeds=heldout,
                     categories={}, base=base, pass_share=share,
                     quick_duration=None if quick is None else _positive(
@@ -183,6 +229,16 @@ def ladder_from_text(text, where="ladder"):
         raise ValueError(f"{where}.chattering_categories: unknown category {unknown[0]!r}; "
                          f"valid: {', '.join(ladder.categories)}")
     ladder.chattering_categories = list(chattering)
+    laws = data.get("laws") or []
+    if not (isinstance(laws, list) and all(isinstance(law, str) for law in laws)):
+        raise ValueError(f"{where}.laws must be a list of law names, got {laws!r}")
+    ladder.laws = list(laws)
+    quick = data.get("quick") or {}
+    check_keys(quick, _QUICK_KEYS, f"{where}.quick")
+    if quick:
+        bench_study(ladder, laws=quick.get("laws"), categories=quick.get("categories"),
+                    seeds=quick.get("seeds"), levels=quick.get("levels"))  # names checked
+    ladder.quick = dict(quick)
     return ladder
 
 
@@ -222,18 +278,19 @@ def bench_study(ladder, laws=None, categories=None, seeds=None, levels=None):
     ----------
     ladder : Ladder
     laws : list of str, optional
-        Default: every registered law.
+        Default: the ladder's ``laws``, else every registered law.
     categories : list of str, optional
         Default: every category of the ladder.
     seeds : int, optional
         The first ``seeds`` held-out seeds (default: all of them).
-    levels : int, optional
-        The first ``levels`` levels of each category (default: all).
+    levels : int or list of int, optional
+        The first ``levels`` levels of each category, or those of the given indices (default:
+        all).
     """
     from smclab.experiments.study import Run, Study
     from smclab.systems.controllers.registry import laws as registered
 
-    laws = list(registered()) if laws is None else list(laws)
+    laws = list(ladder.laws or registered()) if laws is None else list(laws)
     unknown = [law for law in laws if law not in registered()]
     if unknown or not laws:
         raise ValueError(f"unknown law {unknown[0] if unknown else ''!r}; valid: "
@@ -253,7 +310,9 @@ def bench_study(ladder, laws=None, categories=None, seeds=None, levels=None):
     for law in laws:
         for category in categories:
             count = len(ladder.categories[category]["levels"])
-            for level in range(count if levels is None else min(levels, count)):
+            chosen_levels = (range(count) if levels is None else range(min(levels, count))
+                             if isinstance(levels, int) else [i for i in levels if i < count])
+            for level in chosen_levels:
                 scenario = scenario_from_text(yaml_dump(ladder.scenario_data(
                     law, category, level)), where=f"{category}.levels[{level}]")
                 runs += [Run(f"{law}-{category}-{level}", scenario.replace(seed=int(s)),
@@ -263,50 +322,39 @@ def bench_study(ladder, laws=None, categories=None, seeds=None, levels=None):
                  quick_duration=ladder.quick_duration)
 
 
-def study_measures(result):
-    """Per window ``t >= start`` (``start`` every :data:`WINDOW_STEP` s before the horizon's
-    end, 0 at least), every joint's RMS error and the three chattering measures of the
-    control.
+def quick_bench(ladder):
+    """The study of ``ladder``'s quick ladder (``ladder.quick``), or ``None``; its runs are
+    shortened to the ladder's ``quick_duration`` by the quick tier."""
+    if not ladder.quick:
+        return None
+    q = ladder.quick
+    return bench_study(ladder, laws=q.get("laws"), categories=q.get("categories"),
+                       seeds=q.get("seeds"), levels=q.get("levels"))
 
-    Returns ``{"duration", "windows": {"START": {"rms", "chattering",
-    "chattering_power_share", "sign_changes_per_s"}}}``.
-    """
-    from smclab.analysis.metrics import compute_metrics
 
-    duration = float(result.time[-1])
-    windows = {}
-    for k in range(max(1, int(math.floor(duration / WINDOW_STEP + 1e-9)))):
-        start = k * WINDOW_STEP
-        m = compute_metrics(result, start)
-        windows[f"{start:g}"] = {"rms": [float(v) for v in m["rms"].values()],
-                                 "chattering": m["chattering"],
-                                 "chattering_power_share": m["chattering_power_share"],
-                                 "sign_changes_per_s": m["sign_changes_per_s"]}
-    return {"duration": duration, "windows": windows}
+def run_quick_benches(executor, out_dir, *, progress=None, memo=None, workers=None):
+    """Run the quick ladder of every shipped ladder that has one into ``out_dir/bench-ROBOT``
+    (with its ``ladder.yaml``), in the quick tier, on ``executor``; returns the rows paths."""
+    from smclab.diagrams.io import write_text
+    from smclab.experiments.study import run_study_on
+
+    paths = []
+    for name in available_ladders():
+        text, where = ladder_text(name)
+        study = quick_bench(ladder_from_text(text, where=where))
+        if study is None:
+            continue
+        (Path(out_dir) / study.name).mkdir(parents=True, exist_ok=True)
+        write_text(Path(out_dir) / study.name / "ladder.yaml", text)
+        paths.append(run_study_on(executor, study, out_dir, quick=True, progress=progress,
+                                  memo=memo, workers=workers))
+    return paths
 
 
 def split_id(run_id):
     """``(law, category, level)`` of a run id ``LAW-CATEGORY-LEVEL``."""
     law, category, level = run_id.rsplit("-", 2)
     return law, category, int(level)
-
-
-def window(row, settling_time):
-    """The window of ``row``'s measures the criterion reads: the latest start at or before
-    ``settling_time``, at most half the run's horizon (a quick run's)."""
-    windows = row["measures"]["windows"]
-    limit = min(settling_time, row["measures"]["duration"] / 2)
-    starts = [float(k) for k in windows if float(k) <= limit + 1e-9]
-    return windows[f"{max(starts):g}"]
-
-
-def row_success(row, criterion):
-    """Whether ``row`` meets ``criterion``: measured, not diverged, every joint's RMS over
-    the window finite and at most the threshold."""
-    if row.get("measures") is None or row.get("diverged") or row.get("failure"):
-        return False
-    rms = np.asarray(window(row, criterion.settling_time)["rms"], dtype=float)
-    return bool(rms.size and np.all(np.isfinite(rms)) and np.all(rms <= criterion.rms_threshold))
 
 
 def _interval(samples):
@@ -317,11 +365,12 @@ def _interval(samples):
 def score(rows, ladder, resamples=1000, rng_seed=0):
     """Scores of every law in ``rows`` on ``ladder`` (a pure function of the rows).
 
-    A law's seeds are those of its rows, a category's levels those up to its highest level
-    in them; a missing (level, seed) row counts as a failure. Returns ``{law: {"overall":
-    {"score", "interval"}, "categories": {category: {"score", "interval", "success": [share
-    per level], "passed": [bool per level]}}}}``; intervals are 95 % percentile bootstrap
-    intervals over the seeds (see the module's description).
+    A law's seeds are those of its rows, a category's levels those with a row (a quick
+    ladder runs a few); a missing (level, seed) row counts as a failure. Returns ``{law:
+    {"overall": {"score", "interval"}, "categories": {category: {"score", "interval",
+    "levels": [level indices], "success": [share per level], "passed": [bool per
+    level]}}}}``; intervals are 95 % percentile bootstrap intervals over the seeds (see the
+    module's description).
     """
     table = {}
     for row in rows:
@@ -338,15 +387,15 @@ def score(rows, ladder, resamples=1000, rng_seed=0):
         categories, boot = {}, []
         for category in (c for c in ladder.categories if c in by_category):
             cells = by_category[category]
-            count = max(level for level, _ in cells) + 1
+            levels = sorted({level for level, _ in cells})
             success = np.array([[cells.get((level, seed), False) for seed in seeds]
-                                for level in range(count)], dtype=float)
+                                for level in levels], dtype=float)
             passed = success.mean(axis=1) >= ladder.pass_share - 1e-12
             resampled = success[:, picks].mean(axis=2) >= ladder.pass_share - 1e-12
             scores = resampled.mean(axis=0)
             boot.append(scores)
             categories[category] = {"score": float(passed.mean()), "interval": _interval(scores),
-                                    "success": success.mean(axis=1).tolist(),
+                                    "levels": levels, "success": success.mean(axis=1).tolist(),
                                     "passed": passed.tolist()}
         overall = np.mean([c["score"] for c in categories.values()])
         out[law] = {"overall": {"score": float(overall),

@@ -8,6 +8,8 @@ under the heavier model). The runs of every study are evaluated together, the lo
 in ``workers`` spawned processes (or on a Dask scheduler). Re-running into the same folder
 resumes: a run whose row is already there is not run again, and within one reproduce a run
 whose requested scenario and measures another run already evaluated copies that outcome.
+Every tier also runs the robustness benchmark's quick ladders
+(:func:`~smclab.experiments.bench.run_quick_benches`).
 """
 
 from pathlib import Path
@@ -19,6 +21,7 @@ def reproduce(out, *, quick=False, full=False, workers=2, dask=None, quiet=False
     """Run every study's tier (``quick``, ``full``, else the default) into ``out``, draw the
     diagrams and write ``out/report.md``; return its path. ``workers`` 1 (and no ``dask``):
     in this process."""
+    from smclab.experiments.bench import run_quick_benches
     from smclab.experiments.pictures import draw_diagrams
     from smclab.experiments.report import write_report
     from smclab.experiments.study import available_studies, run_studies_on
@@ -38,6 +41,8 @@ def reproduce(out, *, quick=False, full=False, workers=2, dask=None, quiet=False
         say(f"studies {', '.join(names)} ...")
         run_studies_on(executor, names, out, quick=quick, full=full, progress=say,
                        workers=size)
+        say("bench: the quick ladders ...")
+        run_quick_benches(executor, out, progress=say, workers=size)
     draw_diagrams(out)
     path = write_report(out)
     say(f"wrote {path}")

@@ -17,32 +17,42 @@ from smclab.experiments.bench import (
 from smclab.experiments.cli import main
 from smclab.systems.controllers.registry import laws
 
+CATEGORIES = {"arm": {"model_error", "noise", "quantisation", "torque_noise", "torque_step",
+                      "delay", "pushes"},
+              "exo": {"model_error", "noise", "quantisation", "delay", "pushes"}}
+CATEGORIES["ur5e"], CATEGORIES["nao"] = CATEGORIES["arm"], CATEGORIES["exo"]
 
-@pytest.mark.parametrize("robot", ["arm", "ur5e"])
+
+@pytest.mark.parametrize("robot", ["arm", "ur5e", "exo", "nao"])
 def test_shipped_ladders_read(robot):
     assert robot in available_ladders()
     ladder = load_ladder(robot)
     assert ladder.robot == robot
     assert len(ladder.tuning_seeds) + len(ladder.heldout_seeds) >= 10
     assert not set(ladder.tuning_seeds) & set(ladder.heldout_seeds)
-    assert set(ladder.categories) == {"model_error", "noise", "quantisation", "torque_noise",
-                                      "torque_step", "delay"}
+    assert set(ladder.categories) == CATEGORIES[robot]
     for category in ladder.categories.values():
         assert len(category["levels"]) >= 5
-        assert set(category["levels"][0]) <= {"backend"} and category["values"][0] == 0.0
+        assert category["levels"][0] == {} and category["values"][0] == 0.0
         assert category["values"] == sorted(category["values"])
-    two = list(laws())[-2:]  # every law is the default; two keep the test short
-    study = bench_study(ladder, laws=two)
+    walker = robot in ("exo", "nao")
+    assert ladder.criterion.no_fall == walker and bool(ladder.criterion.targets) == walker
+    chosen = ladder.laws or list(laws())[-2:]  # two keep the test short
+    study = bench_study(ladder, laws=chosen)
     levels = sum(len(c["levels"]) for c in ladder.categories.values())
-    assert len(study.runs) == len(two) * levels * len(ladder.heldout_seeds)
+    assert len(study.runs) == len(chosen) * levels * len(ladder.heldout_seeds)
     assert study.name == f"bench-{robot}"
     run = study.runs[-1]
-    assert run.id == f"{two[-1]}-delay-{len(ladder.categories['delay']['levels']) - 1}"
-    assert run.scenario.actuators and run.seed == ladder.heldout_seeds[-1]
+    assert run.id == f"{chosen[-1]}-pushes-{len(ladder.categories['pushes']['levels']) - 1}"
+    assert run.scenario.pushes.impulse == ladder.categories["pushes"]["values"][-1]
+    assert run.seed == ladder.heldout_seeds[-1]
     small = bench_study(ladder, laws=["pd"], categories=["delay"], seeds=2, levels=2)
     assert [(r.id, r.seed) for r in small.runs] == [
         (f"pd-delay-{i}", s) for i in (0, 1) for s in ladder.heldout_seeds[:2]]
     assert small.runs[0].scenario.duration == ladder.duration
+    # Level 0 is one scenario in every category, so the study simulates it once per seed.
+    first = {str(r.scenario) for r in study.runs if r.id.endswith("-0")}
+    assert len(first) == len(chosen) * len(ladder.heldout_seeds)
 
 
 GOOD = """
@@ -189,7 +199,9 @@ def test_tiny_bench_writes_rows_and_bench_md_and_resumes(tmp_path, capsys):
     text = (folder / "bench.md").read_text()
     assert "| pd |" in text and "| smc |" in text and "![success against level](success.png)" \
         in text
-    assert (folder / "success.png").exists() and (folder / "chattering.png").exists()
+    assert all((folder / name).exists()
+               for name in ("leaderboard.png", "success.png", "chattering.png"))
+    assert "(leaderboard.png)" in text
     assert (folder / "ladder.yaml").read_text() == ladder_text(str(ladder))[0]
     # Again: every row is there, nothing runs, the rows are the same.
     assert main(argv) == 0
@@ -199,17 +211,18 @@ def test_tiny_bench_writes_rows_and_bench_md_and_resumes(tmp_path, capsys):
     assert main(["report", str(out)]) == 0
     report = (out / "report.md").read_text()
     assert "Robustness benchmark: arm" in report and "(bench-arm/success.png)" in report
+    assert "(bench-arm/leaderboard.png)" in report
 
 
-def test_the_model_error_ladder_changes_a_model_based_law():
+def test_the_model_error_ladder_changes_the_plant_for_a_model_free_law():
     from smclab.diagrams import build_closed_loop, simulate
 
-    study = bench_study(load_ladder("arm"), laws=["pd"], categories=["model_error"], seeds=1)
+    study = bench_study(load_ladder("arm"), laws=["rise"], categories=["model_error"], seeds=1)
     none, worst = study.runs[0], study.runs[-1]
     controls = [simulate(build_closed_loop(run.scenario.replace(duration=0.2)),
                          progress=False).control for run in (none, worst)]
-    assert worst.scenario.model_mass_error == 1.0
-    assert abs(controls[0] - controls[1]).max() > 1.0  # N m: the model's feed-forward
+    assert worst.scenario.plant_mass_error == 1.0 and worst.scenario.model_mass_error == 0.0
+    assert abs(controls[0] - controls[1]).max() > 1.0  # N m: RISE meets the heavier arm
 
 
 @pytest.mark.parametrize("robot", ["arm", "ur5e"])
@@ -220,3 +233,120 @@ def test_a_quick_bench_still_scores_the_torque_step(robot):
     settling = min(ladder.criterion.settling_time, horizon / 2)
     step = quick[-1].scenario.actuators[0].times[0]
     assert horizon == ladder.quick_duration and settling < step < horizon
+
+
+WALKER = Criterion("no fall, ZMP inside", 1.0, None, no_fall=True,
+                   targets={"zmp_inside_share": [0.95, "min"], "torso_roll_max": [0.05, "max"]})
+
+
+@pytest.mark.parametrize("walk, ok", [
+    ({"fell": False, "zmp_inside_share": 0.97, "torso_roll_max": 0.01}, True),
+    ({"fell": True, "zmp_inside_share": 0.97, "torso_roll_max": 0.01}, False),
+    ({"fell": False, "zmp_inside_share": 0.94, "torso_roll_max": 0.01}, False),
+    ({"fell": False, "zmp_inside_share": 0.97, "torso_roll_max": 0.06}, False),
+    ({"fell": False, "zmp_inside_share": None, "torso_roll_max": 0.01}, False),
+    ({"fell": False, "torso_roll_max": 0.01}, False),
+    ({"zmp_inside_share": 0.97, "torso_roll_max": 0.01}, False),  # no fall test recorded
+])
+def test_a_walker_row_succeeds_without_a_fall_and_within_its_targets(walk, ok):
+    from smclab.experiments.bench import row_success
+
+    row = _row("x", "a", 0, 1, False)  # its RMS fails, but a walker's criterion has none
+    row["measures"]["walk"] = walk
+    assert row_success(row, WALKER) is ok
+    assert row_success(row | {"diverged": {"message": "x"}}, WALKER) is False
+
+
+@pytest.mark.parametrize("change, culprit", [
+    ("targets: {zmp_insde_share: [0.9, min]}", "did you mean 'zmp_inside_share'"),
+    ("targets: {zmp_inside_share: [0.9, least]}", "zmp_inside_share must be"),
+    ("no_fall: 1", "no_fall"),
+    ("targets: {}", "tests nothing"),
+])
+def test_bad_walker_criteria_are_refused(change, culprit):
+    text = GOOD.replace('rms_threshold: 2.0}', 'rms_threshold: null, ' + change + '}')
+    with pytest.raises(ValueError, match=culprit):
+        ladder_from_text(text)
+
+
+def test_a_walker_bench_row_measures_the_fall_and_the_zmp():
+    from smclab.diagrams.scenario_files import dump_scenario
+    from smclab.experiments.study import evaluate
+
+    ladder = load_ladder("exo")
+    run = bench_study(ladder, laws=["pd"], categories=["pushes"], seeds=1).runs[-1]
+    out = evaluate(dump_scenario(run.scenario.replace(duration=2.0)), "bench", None)
+    walk = out["measures"]["walk"]
+    assert walk["fell"] is False and walk["fall_time"] is None
+    assert walk["zmp_inside_share"] == pytest.approx(1.0 - walk["zmp_outside_share"])
+    assert 0.0 <= walk["zmp_inside_share"] <= 1.0
+
+
+def test_a_ladder_run_on_some_levels_is_scored_on_those():
+    rows = [_row("x", "a", level, seed, level == 0 or seed < 10)
+            for level in (0, 2) for seed in range(1, 11)]
+    entry = score(rows, _ladder())["x"]["categories"]["a"]
+    assert entry["levels"] == [0, 2] and entry["success"] == pytest.approx([1.0, 0.9])
+    assert entry["passed"] == [True, True] and entry["score"] == 1.0  # level 1 was not run
+
+
+def test_the_arm_quick_ladder_is_four_laws_on_every_category_at_two_levels():
+    from smclab.experiments.bench import quick_bench
+
+    ladder = load_ladder("arm")
+    runs = quick_bench(ladder).selected(True)
+    assert {r.id.rsplit("-", 1)[1] for r in runs} == {"0", "3"}
+    assert {r.seed for r in runs} == set(ladder.heldout_seeds[:2])
+    assert {r.id.split("-")[0] for r in runs} == {"pd", "smc", "astsmc", "tde"}
+    assert all(r.scenario.duration == ladder.quick_duration for r in runs)
+    # Level 0 is shared: 1 + 7 categories' level 3 per law and seed are simulated.
+    assert len({str(r.scenario) for r in runs}) == 4 * (1 + 7) * 2
+    assert quick_bench(load_ladder("exo")) is None
+
+
+@pytest.mark.parametrize("quick, culprit", [
+    ("{levls: [0]}", "did you mean 'levels'"),
+    ("{laws: [nope]}", "unknown law 'nope'"),
+    ("{categories: [nope]}", "unknown category 'nope'"),
+    ("{seeds: 5}", "--seeds must be in 1..2"),
+])
+def test_bad_quick_ladders_are_refused(quick, culprit):
+    with pytest.raises(ValueError, match=culprit):
+        ladder_from_text(GOOD + f"quick: {quick}\n")
+
+
+def test_a_bench_scores_the_same_on_two_workers_and_a_dask_local_cluster(tmp_path):
+    pytest.importorskip("distributed")
+    from smclab.experiments.study import read_rows
+
+    ladder = tmp_path / "tiny.yaml"
+    ladder.write_text(GOOD)
+    scores, measures = {}, {}
+    for name, extra in {"workers": ["--workers", "2"], "dask": ["--dask", "local"]}.items():
+        out = tmp_path / name
+        assert main(["bench", str(ladder), "--laws", "smc", "--out", str(out), "--quiet"]
+                    + extra) == 0
+        rows = read_rows(out / "bench-arm" / "rows.json")["rows"]
+        scores[name] = score(rows, ladder_from_text(ladder.read_text()))
+        measures[name] = sorted((r["id"], r["seed"], json.dumps(r["measures"])) for r in rows)
+    assert measures["workers"] == measures["dask"]
+    assert scores["workers"] == scores["dask"]
+
+
+def test_reproduce_runs_the_quick_ladders_and_renders_them(tmp_path, monkeypatch):
+    import smclab.experiments.bench as bench_module
+    import smclab.experiments.pictures as pictures
+    import smclab.experiments.study as study_module
+    from smclab.experiments.reproduce import reproduce
+
+    ladder = tmp_path / "tiny.yaml"
+    ladder.write_text(GOOD + "quick: {laws: [pd], levels: [1], seeds: 1}\n")
+    monkeypatch.setattr(study_module, "available_studies", lambda: [])
+    monkeypatch.setattr(pictures, "draw_diagrams", lambda out: None)
+    monkeypatch.setattr(bench_module, "available_ladders", lambda: [str(ladder)])
+    path = reproduce(tmp_path / "out", quick=True, workers=1, quiet=True)
+    rows = study_module.read_rows(tmp_path / "out" / "bench-arm" / "rows.json")["rows"]
+    assert [(r["id"], r["seed"]) for r in rows] == [("pd-torque_noise-1", 11)]
+    report = path.read_text()
+    assert "## Robustness benchmark: arm" in report
+    assert "(bench-arm/leaderboard.png)" in report
