@@ -14,13 +14,16 @@ from pathlib import Path
 
 import numpy as np
 
+from smclab.analysis.walk import distance
 from smclab.analysis.walk_quality import walk_quality
 from smclab.diagrams import get_robot, run
 from smclab.diagrams.io import write_json
 from smclab.diagrams.typed_yaml import load_typed
-from smclab.experiments.report_nao import quality_table
+from smclab.experiments.report_nao import quality_table, speed_table
+from smclab.planning.nao.speed import SPEED_PLANS
 
-__all__ = ["NOMINAL_TORQUE", "SEEDS", "T_START", "quality_rows", "torque_use"]
+__all__ = ["NOMINAL_TORQUE", "SEEDS", "SPEEDS", "T_START", "quality_rows", "speed_measures",
+           "torque_use"]
 
 NAO = get_robot("nao")
 #: Standing before the first lift-off is not walking (s).
@@ -54,8 +57,34 @@ def torque_use(result, t_start=T_START):
     return float(ratio[worst]), result.joint_names[worst], float(saturated.max())
 
 
-#: The walking plans the table covers (``stand`` has no single support to measure).
-WALKS = tuple(p for p in NAO.scenarios if p != "stand")
+#: The speed plans (:data:`~smclab.planning.nao.speed.SPEED_PLANS`): their own table.
+SPEEDS = tuple(SPEED_PLANS)
+#: The walking plans of the walk-quality table (``stand`` has no single support to measure).
+WALKS = tuple(p for p in NAO.scenarios if p != "stand" and p not in SPEEDS)
+
+
+def speed_measures(result):
+    """Commanded, planned and achieved speed of a run (m/s), over its stepping time.
+
+    The stepping time runs from the first lift-off to the last touchdown; the planned speed is
+    the plan's travel between the feet's start and end midpoints over it, the achieved one the
+    floating base's (forward for a forward plan, to the right for a sideways one).
+    """
+    meta = result.metadata
+    name = meta["scenario"]
+    command = SPEED_PLANS[name]
+    sideways = command.sideways > 0
+    land = np.asarray(meta["walk"]["land_times"])
+    single = meta["walk"]["step_period"] - meta["walk"]["double_support"]
+    stepping = float(land[-1] - (land[0] - single))
+    forward, right = distance(result)
+    travel = right if sideways else forward
+    num_steps = meta["walk"]["num_steps"]
+    planned = (meta["walk"]["side_step"] * num_steps / 2 if sideways
+               else meta["walk"]["step_length"] * (num_steps - 1))
+    return {"commanded_speed": command.sideways if sideways else command.forward,
+            "planned_speed": planned / stepping, "achieved_speed": travel / stepping,
+            "travel": travel, "stepping_time": stepping}
 
 
 def quality_rows(controller="pd", seeds=SEEDS, scenarios=None, duration=None, progress=None,

@@ -13,7 +13,8 @@ import numpy as np
 
 from smclab.analysis.walk_quality import TARGETS, meets_targets
 
-__all__ = ["COLUMNS", "FULL", "WALK_GROUPS", "limits_verdict", "quality_table", "render_nao"]
+__all__ = ["COLUMNS", "FULL", "SPEED_COLUMNS", "WALK_GROUPS", "limits_verdict", "quality_table",
+           "render_nao", "speed_table"]
 
 #: Walk-quality table columns: (measure, header, scale, format).
 COLUMNS = (
@@ -69,6 +70,36 @@ def quality_table(rows):
     falls = count - met["no_fall"]
     lines.append(f"No run fell in the {count} runs." if not falls
                  else f"{falls} of the {count} runs fell.")
+    return lines
+
+
+#: Speed table columns beside the speeds: (measure, header, scale, format).
+SPEED_COLUMNS = (
+    ("zmp_rms", "ZMP RMS (mm)", 1e3, "{:.1f}"),
+    ("cop_inside_share", "CoP >= 1 cm inside (% SS)", 100.0, "{:.1f}"),
+    ("torso_roll_max", "torso roll (deg)", np.degrees(1.0), "{:.2f}"),
+    ("torso_pitch_max", "torso pitch (deg)", np.degrees(1.0), "{:.2f}"),
+    ("clearance_min", "min clearance (mm)", 1e3, "{:.1f}"),
+)
+
+
+def speed_table(rows):
+    """Markdown lines: one row per speed run, with the targets it meets.
+
+    ``rows``: walk-quality measures with ``scenario``, ``seed``, ``commanded_speed``,
+    ``planned_speed``, ``achieved_speed`` (m/s; :func:`smclab.experiments.nao_walk.
+    speed_measures`), ``torque_rms_ratio`` and ``torque_rms_joint``."""
+    header = ["plan", "seed", "fell", "commanded (m/s)", "planned (m/s)", "achieved (m/s)",
+              *(c[1] for c in SPEED_COLUMNS), "targets met", "worst RMS torque / nominal"]
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    for r in rows:
+        met = meets_targets(r)
+        fell = f"at {r['fall_time']:.2f} s" if r["fell"] else "no"
+        cells = [_cell(r.get(c[0]), c[2], c[3]) for c in SPEED_COLUMNS]
+        lines.append(f"| {r['scenario']} | {r['seed']} | {fell} | {r['commanded_speed']:.3f} | "
+                     f"{r['planned_speed']:.3f} | {r['achieved_speed']:.3f} | "
+                     + " | ".join(cells) + f" | {sum(met.values())} of {len(met)} | "
+                     f"{r['torque_rms_ratio']:.2f} ({r['torque_rms_joint']}) |")
     return lines
 
 

@@ -14,6 +14,7 @@ from smclab.models.plants import make_nao_plant
 from smclab.models.terrain import Carpet
 from smclab.planning.nao.balance import BalancedReference, BalanceGains
 from smclab.planning.nao.ik import LEG_JOINTS
+from smclab.planning.nao.speed import SPEED_PLANS, speed_parameters
 from smclab.planning.nao.walk import WalkParameters, plan_walk
 from smclab.systems.actuators import PdServoGains
 from smclab.systems.references import TrajectoryReference
@@ -88,14 +89,16 @@ class Nao(NaoKicks, Robot):
     torque-to-position transformer. Disturbance sizing: the ``kicks`` scenario's ball speed,
     as a percentage of :data:`KICK`'s (kicks only). Scenarios ``straight``, ``right`` (side
     steps), ``kicks`` (straight, hit by a ball at 4 s and 10 s), ``stand`` (both feet down,
-    still, for the run's duration).
+    still, for the run's duration), and the speed plans of
+    :data:`~smclab.planning.nao.speed.SPEED_PLANS` (``forward_10`` ... ``forward_25``,
+    ``side_10``: the speed in cm/s).
 
     Default gains per law: ``models/nao/robot.yaml`` (the PD: the servo's
     ``PdServoGains``).
     """
 
     name = "nao"
-    scenarios = ("straight", "right", "kicks", "stand")
+    scenarios = ("straight", "right", "kicks", "stand", *SPEED_PLANS)
     default_scenario = "straight"
     period = 0.01  # the NAO DCM cycle
     # Logged at the DCM cycle whatever the law's period: a 1 ms law's walk is measured on the
@@ -153,6 +156,8 @@ class Nao(NaoKicks, Robot):
 
     def plan(self, scenario, duration, terrain):
         params = self.options.walk
+        if scenario in SPEED_PLANS:  # the metadata report the speed rule's step and timing
+            _, params = speed_parameters(SPEED_PLANS[scenario], params)
         # Plan on the carpet's mean height, so the feet land on average neither high nor low.
         walk = plan_walk(scenario, params, ground_height=terrain.max_height / 2,
                          duration=duration)

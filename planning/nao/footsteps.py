@@ -20,9 +20,9 @@ MAX_STEP_LENGTH = 0.08
 MAX_SIDE_STEP = 0.06
 #: Default forward step (m): the swing foot's offset ahead of the stance foot.
 STEP_LENGTH = 0.035
-#: Default side step (m). With the ZMP at the sole's centre, 30 mm already needs RAnkleRoll
-#: beyond its 0.398 rad limit in the first swing (the IK's check), so 25 mm.
-SIDE_STEP = 0.025
+#: Default side step (m): 12 of them cover 0.324 m. With the ZMP at the sole's centre, 30 mm
+#: already needs RAnkleRoll beyond its 0.398 rad limit in the first swing (the IK's check).
+SIDE_STEP = 0.027
 
 
 @dataclasses.dataclass(frozen=True)

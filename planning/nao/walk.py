@@ -35,6 +35,7 @@ from smclab.planning.nao.footsteps import (
 )
 from smclab.planning.nao.ik import FOOT_HEIGHT, HIP_OFFSET, LEG_JOINTS, nao_legs_ik
 from smclab.planning.nao.preview import GRAVITY, PreviewController
+from smclab.planning.nao.speed import SPEED_PLANS, speed_parameters
 from smclab.planning.nao.swing import feet_trajectories
 from smclab.planning.nao.zmp_reference import (
     SOLE_CENTRE,
@@ -63,8 +64,7 @@ class WalkParameters:
         Forward offset of the swing foot ahead of the stance foot (``straight``, ``kicks``).
     side_step : float
         Lateral step of the right foot (``right``; the left foot then closes); default
-        :data:`~smclab.planning.nao.footsteps.SIDE_STEP`, 25 mm, where RAnkleRoll's limit
-        allows.
+        :data:`~smclab.planning.nao.footsteps.SIDE_STEP`, 27 mm, within RAnkleRoll's limit.
     num_steps : int
         Steps in the plan.
     clearance : float
@@ -231,7 +231,8 @@ class _ComModel:
 
 
 def plan_walk(scenario="straight", params=None, ground_height=0.0, duration=None):
-    """Plan a NAO walk for ``scenario`` (``straight``, ``right``, ``kicks`` or ``stand``).
+    """Plan a NAO walk for ``scenario`` (``straight``, ``right``, ``kicks``, ``stand`` or a
+    speed plan of :data:`~smclab.planning.nao.speed.SPEED_PLANS`).
 
     Parameters
     ----------
@@ -249,10 +250,12 @@ def plan_walk(scenario="straight", params=None, ground_height=0.0, duration=None
     Raises
     ------
     ValueError
-        If a step length, side step, clearance or hip height is outside what the legs reach
-        (the message names the parameter), before anything is simulated.
+        If a step length, side step, speed, clearance or hip height is outside what the legs
+        reach (the message names the parameter), before anything is simulated.
     """
     params = WalkParameters() if params is None else params
+    if scenario in SPEED_PLANS:
+        scenario, params = speed_parameters(SPEED_PLANS[scenario], params)
     if scenario == "stand":
         footsteps = plan_footsteps("stand", duration=4.0 if duration is None else duration)
     elif scenario == "right":
