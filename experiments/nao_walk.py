@@ -1,8 +1,10 @@
 """Walk quality of the NAO: every plan over carpet seeds, against the targets.
 
 ``python -m smclab.experiments.nao_walk [--controller pd] [--seeds 0 1 2 3 4] [--options YAML]
-[--out DIR]`` runs each plan on each carpet seed, writes ``walk_quality.json`` and prints the
-Markdown table (:func:`smclab.experiments.report_nao.quality_table`). Measures:
+[--speeds] [--out DIR]`` runs each plan on each carpet seed, writes ``walk_quality.json`` and
+prints the Markdown table (:func:`smclab.experiments.report_nao.quality_table`); with
+``--speeds``, the speed plans instead (:data:`SPEEDS`, each for :data:`SPEED_DURATION`), into
+``speeds.json`` and the speed table (:func:`~smclab.experiments.report_nao.speed_table`). Measures:
 :mod:`smclab.analysis.walk_quality`, plus the joint torques' use (:func:`torque_use`: the worst
 RMS torque over the motors' nominal torque, and the share of samples at an effort limit). The
 NAO study (``experiments/studies/nao.yaml``) measures its runs with the same functions.
@@ -22,8 +24,8 @@ from smclab.diagrams.typed_yaml import load_typed
 from smclab.experiments.report_nao import quality_table, speed_table
 from smclab.planning.nao.speed import SPEED_PLANS
 
-__all__ = ["NOMINAL_TORQUE", "SEEDS", "SPEEDS", "T_START", "quality_rows", "speed_measures",
-           "torque_use"]
+__all__ = ["NOMINAL_TORQUE", "SEEDS", "SPEEDS", "SPEED_DURATION", "T_START", "quality_rows",
+           "speed_measures", "speed_rows", "torque_use"]
 
 NAO = get_robot("nao")
 #: Standing before the first lift-off is not walking (s).
@@ -59,6 +61,8 @@ def torque_use(result, t_start=T_START):
 
 #: The speed plans (:data:`~smclab.planning.nao.speed.SPEED_PLANS`): their own table.
 SPEEDS = tuple(SPEED_PLANS)
+#: A speed run's duration (s): the standing start, 6 s of stepping and the standing end.
+SPEED_DURATION = 8.0
 #: The walking plans of the walk-quality table (``stand`` has no single support to measure).
 WALKS = tuple(p for p in NAO.scenarios if p != "stand" and p not in SPEEDS)
 
@@ -113,6 +117,25 @@ def quality_rows(controller="pd", seeds=SEEDS, scenarios=None, duration=None, pr
     return rows
 
 
+def speed_rows(controller="pd", seeds=SEEDS, scenarios=SPEEDS, **kwargs):
+    """:func:`quality_rows` of the speed plans, each with its :func:`speed_measures`
+    (``kwargs``: :func:`quality_rows`'; ``duration`` defaults to :data:`SPEED_DURATION`)."""
+    results = kwargs.pop("results", None)
+    results = {} if results is None else results
+    kwargs["duration"] = kwargs.get("duration") or SPEED_DURATION
+    rows = []
+    for scenario in scenarios:
+        for seed in seeds:
+            if (scenario, seed) not in results:
+                results[(scenario, seed)] = run(
+                    "nao", controller, kwargs.get("gains"), scenario=scenario, seed=seed,
+                    duration=kwargs["duration"], progress=kwargs.get("progress"),
+                    period=kwargs.get("period"), options=kwargs.get("options"))
+            row = quality_rows(controller, [seed], [scenario], results=results)[0]
+            rows.append(dict(row, **speed_measures(results[(scenario, seed)])))
+    return rows
+
+
 def _gains(parser, pairs):
     """``{name: float}`` from ``NAME=VALUE`` strings (exit 2 naming a malformed one)."""
     out = {}
@@ -138,20 +161,27 @@ def main(argv=None):
     parser.add_argument("--period", type=float, default=None, help="controller period (s)")
     parser.add_argument("--options", default=None, metavar="YAML",
                         help="NaoOptions fields over the defaults, e.g. '{fsr: {}, imu: {}}'")
+    parser.add_argument("--speeds", action="store_true",
+                        help="the speed plans and their speed table")
     parser.add_argument("--out", type=Path, default=None)
     args = parser.parse_args(argv)
     gains = _gains(parser, args.gain)
     try:
         options = None if args.options is None else load_typed(
             NAO.options_class, args.options, defaults=NAO.options_class())
-        rows = quality_rows(args.controller, args.seeds, args.scenarios, args.duration,
-                            gains=gains, period=args.period, options=options)
+        if args.speeds:
+            rows = speed_rows(args.controller, args.seeds, args.scenarios or SPEEDS,
+                              duration=args.duration, gains=gains, period=args.period,
+                              options=options)
+        else:
+            rows = quality_rows(args.controller, args.seeds, args.scenarios, args.duration,
+                                gains=gains, period=args.period, options=options)
     except ValueError as error:  # an unknown law, scenario or gain, found at the first build
         parser.error(str(error).splitlines()[0])
-    lines = quality_table(rows)
+    lines = speed_table(rows) if args.speeds else quality_table(rows)
     if args.out is not None:
         args.out.mkdir(parents=True, exist_ok=True)
-        write_json(args.out / "walk_quality.json", rows)
+        write_json(args.out / ("speeds.json" if args.speeds else "walk_quality.json"), rows)
     print("\n".join(lines))
 
 

@@ -69,12 +69,14 @@ def test_zmp_reference_sits_on_the_stance_foot_in_single_support():
     np.testing.assert_allclose(zmp[1], [0.03 + 0.02, -0.05 + 0.01])
 
 
-def test_default_side_step_is_the_walks_and_the_widest_the_ankle_roll_allows():
+def test_default_side_step_is_the_walks_and_within_the_ankle_roll_limit():
     from smclab.planning.nao.walk import WalkParameters, plan_walk
 
     steps = plan_right(num_steps=2).steps
     assert steps[0].target[1] - steps[0].start[1] == pytest.approx(-WalkParameters().side_step)
-    assert WalkParameters().side_step == pytest.approx(0.025)
+    assert WalkParameters().side_step == pytest.approx(0.027)
+    # 24 steps: 12 of the right foot, 0.324 m to the right (at least issue 5's 0.3 m).
+    assert plan_right().feet_at_end()[1][1] == pytest.approx(-0.05 - 12 * 0.027)
     with pytest.raises(ValueError, match="RAnkleRoll"):  # 30 mm: past its 0.398 rad limit
         plan_walk("right", WalkParameters(side_step=0.03, num_steps=2))
 

@@ -33,12 +33,12 @@ def test_straight_walks_20_steps_and_half_a_metre_without_falling(straight):
     assert straight.base_position[:, 2].min() > 0.25  # the torso never sagged towards a fall
 
 
-def test_right_side_steps_25_cm_without_falling(right):
-    # 12 side steps of 25 mm (WalkParameters.side_step) plan 0.30 m to the right.
+def test_right_side_steps_30_cm_without_falling(right):
+    # 12 side steps of 27 mm (WalkParameters.side_step) plan 0.324 m to the right.
     metrics = get_setup("nao").metrics(right)
     assert not right.fell
     assert metrics["steps"] >= 20
-    assert metrics["distance_right"] >= 0.25
+    assert metrics["distance_right"] >= 0.3
 
 
 def test_hip_yaw_pitch_angles_stay_equal_during_the_walk(straight):

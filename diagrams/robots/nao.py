@@ -91,14 +91,14 @@ class Nao(NaoKicks, Robot):
     steps), ``kicks`` (straight, hit by a ball at 4 s and 10 s), ``stand`` (both feet down,
     still, for the run's duration), and the speed plans of
     :data:`~smclab.planning.nao.speed.SPEED_PLANS` (``forward_10`` ... ``forward_25``,
-    ``side_10``: the speed in cm/s).
+    ``side_10``: the speed in cm/s) and ``speed`` (the walk at ``options.walk.command``).
 
     Default gains per law: ``models/nao/robot.yaml`` (the PD: the servo's
     ``PdServoGains``).
     """
 
     name = "nao"
-    scenarios = ("straight", "right", "kicks", "stand", *SPEED_PLANS)
+    scenarios = ("straight", "right", "kicks", "stand", "speed", *SPEED_PLANS)
     default_scenario = "straight"
     period = 0.01  # the NAO DCM cycle
     # Logged at the DCM cycle whatever the law's period: a 1 ms law's walk is measured on the
@@ -156,8 +156,9 @@ class Nao(NaoKicks, Robot):
 
     def plan(self, scenario, duration, terrain):
         params = self.options.walk
-        if scenario in SPEED_PLANS:  # the metadata report the speed rule's step and timing
-            _, params = speed_parameters(SPEED_PLANS[scenario], params)
+        command = params.command if scenario == "speed" else SPEED_PLANS.get(scenario)
+        if command is not None:  # the metadata report the speed rule's step and timing
+            _, params = speed_parameters(command, params)
         # Plan on the carpet's mean height, so the feet land on average neither high nor low.
         walk = plan_walk(scenario, params, ground_height=terrain.max_height / 2,
                          duration=duration)

@@ -14,9 +14,10 @@ __all__ = ["SIDE_STEP", "STEP_LENGTH", "FootstepPlan", "GaitTiming", "Step", "ch
 
 #: Lateral distance between the ankles when standing: twice Aldebaran's HipOffsetY (0.050 m).
 STANCE_WIDTH = 0.100
-#: Longest forward offset between the feet and widest side step accepted (m). These are the
-#: reach limits of the NAO leg at the walk's hip height, checked again by the IK on the plan.
-MAX_STEP_LENGTH = 0.08
+#: Longest forward offset between the feet and widest side step accepted (m). These bound the
+#: NAO leg's reach (the step length's at a crouched 0.17 m hip height); the IK checks each
+#: plan at its own hip height.
+MAX_STEP_LENGTH = 0.11
 MAX_SIDE_STEP = 0.06
 #: Default forward step (m): the swing foot's offset ahead of the stance foot.
 STEP_LENGTH = 0.035

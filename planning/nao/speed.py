@@ -2,38 +2,45 @@
 
 A :class:`WalkCommand` asks for a forward or a sideways speed over a walking time. Its plan is
 the ``straight`` or ``right`` one with the step length (or side step), the step period and the
-number of steps chosen by one rule:
+number of steps chosen by one rule, longer steps before faster ones:
 
-- the step grows with the speed at the default step period (0.5 s) up to a comfortable step
-  (:data:`COMFORT_STEP` forward, :data:`~smclab.planning.nao.footsteps.SIDE_STEP` sideways,
-  where the default period's sway leaves RAnkleRoll inside its limit);
+- the step grows with the speed at the default step period (0.5 s) up to the longest step the
+  legs reach at that period (forward the command's ``max_step``, by default
+  :data:`FORWARD_REACH` at the default hip height; sideways
+  :data:`~smclab.planning.nao.footsteps.SIDE_STEP`, where the default period's sway leaves
+  RAnkleRoll inside its limit);
 - faster, the cadence rises instead: the period shortens, keeping that step, down to
   :data:`MIN_PERIOD` (the 0.25 s steps of B-Human's and rUNSWift's walks);
-- faster still, the step grows again at :data:`MIN_PERIOD` up to the legs' reach
-  (:data:`FORWARD_REACH`, :data:`SIDE_REACH`); beyond it the command is refused, naming the
-  speed.
+- faster still, the step grows at :data:`MIN_PERIOD` up to the reach there (sideways
+  :data:`SIDE_REACH`: the shorter sway of a quicker step leaves RAnkleRoll more room; forward
+  the reach does not change); beyond it the command is refused, naming the speed.
 
-Double support keeps the default timing's share of the period (28 %). Forward, one step of
-length ``L`` per period ``T`` moves the robot ``L / T``; sideways, the right foot steps out ``s``
-and the left closes, so a pair of steps moves it ``s / (2 T)``.
+A command may crouch (a lower ``hip_height`` bends the knees more and lengthens the legs'
+reach, so a longer ``max_step``). The leg IK checks every plan: a step it cannot reach is
+refused naming the speed. A shorter period costs the hip-pitch motors more than a longer
+step: the swing leg's acceleration grows with the inverse square of the period. Double support
+keeps the default timing's share of the period (28 %). Forward, one step of length ``L`` per period ``T`` moves
+the robot ``L / T``; sideways, the right foot steps out ``s`` and the left closes, so a pair of
+steps moves it ``s / (2 T)``.
 """
 
 import dataclasses
 
 import numpy as np
 
-from smclab.planning.nao.footsteps import SIDE_STEP, GaitTiming, check_reach
+from smclab.planning.nao.footsteps import MAX_STEP_LENGTH, SIDE_STEP, GaitTiming, check_reach
 
-__all__ = ["COMFORT_STEP", "FORWARD_REACH", "MIN_PERIOD", "SIDE_REACH", "SPEED_PLANS",
+__all__ = ["CROUCH", "FORWARD_REACH", "MIN_PERIOD", "SIDE_REACH", "SPEED_PLANS",
            "WalkCommand", "speed_parameters"]
 
-#: Forward step (m) up to which the default period is kept.
-COMFORT_STEP = 0.05
 #: Shortest step period (s): B-Human's and rUNSWift's 0.25 s steps.
 MIN_PERIOD = 0.25
 #: Longest forward step (m) the leg IK reaches at the default hip height (0.185 m): 0.078 m
-#: already stretches the stance leg beyond its 0.2029 m.
+#: already stretches the stance leg beyond its 0.2029 m. (At 0.17 m: 0.105 m; 0.11 m is out
+#: of reach.)
 FORWARD_REACH = 0.075
+#: The crouched walk of the fastest presets: hip height (m) and its forward step (m).
+CROUCH = (0.17, 0.10)
 #: Widest side step (m) the leg IK accepts at :data:`MIN_PERIOD`: at 0.06 m RAnkleRoll leaves
 #: its 0.398 rad limit in the first swing.
 SIDE_REACH = 0.05
@@ -41,15 +48,29 @@ SIDE_REACH = 0.05
 
 @dataclasses.dataclass(frozen=True)
 class WalkCommand:
-    """A commanded walk: ``forward`` or ``sideways`` (to the right) speed (m/s), for
-    ``walking_time`` seconds of stepping (the standing start and end are added)."""
+    """A commanded walk.
+
+    Attributes
+    ----------
+    forward, sideways : float
+        The speed (m/s), forward or to the right: one of them > 0.
+    walking_time : float
+        Seconds of stepping (the standing start and end are added).
+    hip_height : float or None
+        The walk's hip height (m; ``None``: the walk parameters').
+    max_step : float
+        Forward: the longest step (m), taken at the default period before the cadence rises.
+    """
 
     forward: float = 0.0
     sideways: float = 0.0
     walking_time: float = 6.0
+    hip_height: float | None = None
+    max_step: float = FORWARD_REACH
 
     def __post_init__(self):
         check_reach("walking_time", self.walking_time, 1.0, 120.0)
+        check_reach("max_step", self.max_step, 0.0, MAX_STEP_LENGTH)
         forward = check_reach("forward", self.forward, 0.0, np.inf)
         sideways = check_reach("sideways", self.sideways, 0.0, np.inf)
         if (forward > 0) == (sideways > 0):
@@ -61,14 +82,15 @@ class WalkCommand:
 SPEED_PLANS = {
     "forward_10": WalkCommand(forward=0.10),
     "forward_15": WalkCommand(forward=0.15),
-    "forward_20": WalkCommand(forward=0.20),
-    "forward_25": WalkCommand(forward=0.25),
+    "forward_20": WalkCommand(forward=0.20, hip_height=CROUCH[0], max_step=CROUCH[1]),
+    "forward_25": WalkCommand(forward=0.25, hip_height=CROUCH[0], max_step=CROUCH[1]),
     "side_10": WalkCommand(sideways=0.10),
 }
 
 
 def _step_and_period(speed, comfort, reach, per_period, name):
-    """``(step, period)`` for ``speed`` by the module's rule; ``per_period`` steps per stride
+    """``(step, period)`` for ``speed`` by the module's rule: ``comfort`` is the reach at the
+    default period, ``reach`` the one at :data:`MIN_PERIOD`; ``per_period`` steps per stride
     (1 forward, 2 sideways)."""
     default = GaitTiming().period
     period = float(np.clip(comfort / (per_period * speed), MIN_PERIOD, default))
@@ -97,11 +119,13 @@ def speed_parameters(command, params):
         If the speed is beyond the legs' reach, naming it.
     """
     if command.forward > 0:
-        step, period = _step_and_period(command.forward, COMFORT_STEP, FORWARD_REACH, 1,
+        step, period = _step_and_period(command.forward, command.max_step, command.max_step, 1,
                                         "forward")
     else:
         step, period = _step_and_period(command.sideways, SIDE_STEP, SIDE_REACH, 2,
                                         "sideways")
+    if command.hip_height is not None:
+        params = dataclasses.replace(params, hip_height=command.hip_height)
     share = GaitTiming().double_support / GaitTiming().period
     timing = dataclasses.replace(params.timing, single_support=(1 - share) * period,
                                  double_support=share * period)

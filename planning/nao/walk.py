@@ -35,7 +35,7 @@ from smclab.planning.nao.footsteps import (
 )
 from smclab.planning.nao.ik import FOOT_HEIGHT, HIP_OFFSET, LEG_JOINTS, nao_legs_ik
 from smclab.planning.nao.preview import GRAVITY, PreviewController
-from smclab.planning.nao.speed import SPEED_PLANS, speed_parameters
+from smclab.planning.nao.speed import SPEED_PLANS, WalkCommand, speed_parameters
 from smclab.planning.nao.swing import feet_trajectories
 from smclab.planning.nao.zmp_reference import (
     SOLE_CENTRE,
@@ -88,6 +88,9 @@ class WalkParameters:
         Passes refining the torso position with the model's true CoM.
     zmp_iterations : int
         Multibody ZMP correction passes (Kajita 2003, section 4).
+    command : WalkCommand or None
+        The ``speed`` plan's commanded speed (:mod:`~smclab.planning.nao.speed`); it sets the
+        step, the timing and the number of steps, overriding those above.
     """
 
     step_length: float = STEP_LENGTH
@@ -103,6 +106,7 @@ class WalkParameters:
     dt: float = 0.01
     com_iterations: int = 2
     zmp_iterations: int = 2
+    command: WalkCommand | None = None
 
     def __post_init__(self):
         # Bounds from the leg geometry: THIGH + TIBIA = 0.2029 m stretched; the knee folds to
@@ -231,8 +235,9 @@ class _ComModel:
 
 
 def plan_walk(scenario="straight", params=None, ground_height=0.0, duration=None):
-    """Plan a NAO walk for ``scenario`` (``straight``, ``right``, ``kicks``, ``stand`` or a
-    speed plan of :data:`~smclab.planning.nao.speed.SPEED_PLANS`).
+    """Plan a NAO walk for ``scenario`` (``straight``, ``right``, ``kicks``, ``stand``, a
+    speed plan of :data:`~smclab.planning.nao.speed.SPEED_PLANS`, or ``speed``: the walk at
+    ``params.command``).
 
     Parameters
     ----------
@@ -254,8 +259,11 @@ def plan_walk(scenario="straight", params=None, ground_height=0.0, duration=None
         reach (the message names the parameter), before anything is simulated.
     """
     params = WalkParameters() if params is None else params
-    if scenario in SPEED_PLANS:
-        scenario, params = speed_parameters(SPEED_PLANS[scenario], params)
+    command = params.command if scenario == "speed" else SPEED_PLANS.get(scenario)
+    if scenario == "speed" and command is None:
+        raise ValueError("the speed plan needs a commanded speed: set walk.command")
+    if command is not None:
+        scenario, params = speed_parameters(command, params)
     if scenario == "stand":
         footsteps = plan_footsteps("stand", duration=4.0 if duration is None else duration)
     elif scenario == "right":
@@ -276,8 +284,11 @@ def plan_walk(scenario="straight", params=None, ground_height=0.0, duration=None
         try:
             return nao_legs_ik(torso, feet["left"][rows], feet["right"][rows])
         except ValueError as error:
+            speed = "" if command is None else (
+                f"forward={command.forward} m/s, sideways={command.sideways} m/s is beyond "
+                "reach: ")
             raise ValueError(
-                f"the plan is out of the legs' reach (step_length={params.step_length}, "
+                f"{speed}the plan is out of the legs' reach (step_length={params.step_length}, "
                 f"side_step={params.side_step}, clearance={params.clearance}, hip_height="
                 f"{params.hip_height}): {error}") from None
 
