@@ -19,9 +19,9 @@ A command may crouch (a lower ``hip_height`` bends the knees more and lengthens 
 reach, so a longer ``max_step``). The leg IK checks every plan: a step it cannot reach is
 refused naming the speed. A shorter period costs the hip-pitch motors more than a longer
 step: the swing leg's acceleration grows with the inverse square of the period. Double support
-keeps the default timing's share of the period (28 %). Forward, one step of length ``L`` per period ``T`` moves
-the robot ``L / T``; sideways, the right foot steps out ``s`` and the left closes, so a pair of
-steps moves it ``s / (2 T)``.
+keeps the default timing's share of the period (28 %). Forward, one step of length ``L`` per
+period ``T`` moves the robot ``L / T``; sideways, the right foot steps out ``s`` and the left
+closes, so a pair of steps moves it ``s / (2 T)``.
 """
 
 import dataclasses
