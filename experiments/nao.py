@@ -169,12 +169,15 @@ def _plain(data):
 
 
 def study_figures(rows, folder):
-    """The study's cross-run figures, from the saved runs of carpet seed 0: per plan, the
-    variants' tracking and tracking error side by side (``tde/PLAN_tracking.png``,
-    ``tde/PLAN_error.png``) and the 1 ms variants' error (``tde/PLAN_1ms_error.png``)."""
+    """The study's cross-run figures: the speed plans' (``speeds.png``) and, from the saved
+    runs of carpet seed 0, per plan, the variants' tracking and tracking error side by side
+    (``tde/PLAN_tracking.png``, ``tde/PLAN_error.png``) and the 1 ms variants' error
+    (``tde/PLAN_1ms_error.png``)."""
     from smclab.diagrams.result import RunResult
+    from smclab.experiments.nao_speeds import speed_figure, study_speed_rows
     from smclab.experiments.nao_tde import FIGURE_JOINTS, LABELS
 
+    speed_figure(study_speed_rows(rows), folder / "speeds.png")
     saved = {r["id"]: r for r in rows if r and r["folder"] and r["seed"] is None}
     out = folder / "tde"
     out.mkdir(parents=True, exist_ok=True)

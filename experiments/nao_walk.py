@@ -22,7 +22,7 @@ from smclab.diagrams import get_robot, run
 from smclab.diagrams.io import write_json
 from smclab.diagrams.typed_yaml import load_typed
 from smclab.experiments.report_nao import quality_table, speed_table
-from smclab.planning.nao.speed import SPEED_PLANS
+from smclab.planning.nao.speed import SPEED_PLANS, planned_speed
 
 __all__ = ["NOMINAL_TORQUE", "SEEDS", "SPEEDS", "SPEED_DURATION", "T_START", "quality_rows",
            "speed_measures", "speed_rows", "torque_use"]
@@ -67,26 +67,16 @@ SPEED_DURATION = 8.0
 WALKS = tuple(p for p in NAO.scenarios if p != "stand" and p not in SPEEDS)
 
 
-def speed_measures(result):
-    """Commanded, planned and achieved speed of a run (m/s), over its stepping time.
-
-    The stepping time runs from the first lift-off to the last touchdown; the planned speed is
-    the plan's travel between the feet's start and end midpoints over it, the achieved one the
-    floating base's (forward for a forward plan, to the right for a sideways one).
-    """
-    meta = result.metadata
-    name = meta["scenario"]
-    command = SPEED_PLANS[name]
-    sideways = command.sideways > 0
-    land = np.asarray(meta["walk"]["land_times"])
-    single = meta["walk"]["step_period"] - meta["walk"]["double_support"]
-    stepping = float(land[-1] - (land[0] - single))
+def speed_measures(result, params=None):
+    """Commanded, planned and achieved speed of a speed plan's run (m/s), over its stepping
+    time (:func:`~smclab.planning.nao.speed.planned_speed`): the achieved one from the floating
+    base's travel, forward for a forward plan, to the right for a sideways one. ``params``:
+    the run's ``WalkParameters`` (default: the robot's)."""
+    command = SPEED_PLANS[result.metadata["scenario"]]
+    stepping, planned = planned_speed(command, NAO.options.walk if params is None else params)
     forward, right = distance(result)
-    travel = right if sideways else forward
-    num_steps = meta["walk"]["num_steps"]
-    planned = (meta["walk"]["side_step"] * num_steps / 2 if sideways
-               else meta["walk"]["step_length"] * (num_steps - 1))
-    return {"commanded_speed": command.sideways if sideways else command.forward,
+    travel = right if command.sideways > 0 else forward
+    return {"commanded_speed": command.sideways or command.forward,
             "planned_speed": planned / stepping, "achieved_speed": travel / stepping,
             "travel": travel, "stepping_time": stepping}
 
@@ -132,7 +122,8 @@ def speed_rows(controller="pd", seeds=SEEDS, scenarios=SPEEDS, **kwargs):
                     duration=kwargs["duration"], progress=kwargs.get("progress"),
                     period=kwargs.get("period"), options=kwargs.get("options"))
             row = quality_rows(controller, [seed], [scenario], results=results)[0]
-            rows.append(dict(row, **speed_measures(results[(scenario, seed)])))
+            walk = None if kwargs.get("options") is None else kwargs["options"].walk
+            rows.append(dict(row, **speed_measures(results[(scenario, seed)], walk)))
     return rows
 
 

@@ -3,7 +3,8 @@
 The study is ``experiments/studies/nao.yaml``; each row's measures come from
 :func:`smclab.experiments.nao.study_measures`. A run id is ``VARIANT-PLAN[-PERIOD][-carpets]``
 (``VARIANT`` one of :data:`~smclab.experiments.nao_tde.VARIANTS`). :func:`render_nao` writes
-the stock-PD walk, its walk quality over the carpet seeds, the TDE comparison, what limits TDE
+the stock-PD walk, its walk quality over the carpet seeds, its speed plans' table (figure:
+:func:`smclab.experiments.nao_speeds.speed_figure`), the TDE comparison, what limits TDE
 (:func:`limits_verdict`), the period study and the TDE variants' walk quality where their runs
 (the full tier, :data:`FULL`) are there, else a line naming the command that runs them; every
 table and sentence reads the rows it shows.
@@ -446,6 +447,30 @@ def _tde_section(runs, links):
     return lines + per_joint
 
 
+def _speed_section(rows, links):
+    from smclab.experiments.nao_speeds import study_speed_rows
+
+    speeds = study_speed_rows(rows)
+    title = "### Walking speed (pd)"
+    if not speeds:
+        return [title, "", "Not in these results: " + FULL.format(what="the speed plans")]
+    falls = [r for r in speeds if r["fell"]]
+    met = [r for r in speeds if all(meets_targets(r).values())]
+    lines = [
+        f"{title}", "",
+        "Speed plans (`planning/nao/speed.py`): the step grows at the default 0.5 s period up "
+        "to the leg's reach (0.075 m; 0.10 m crouched at a 0.17 m hip height for 0.20 m/s and "
+        "more), then the period shortens down to 0.25 s; sideways, 0.05 m side steps at "
+        "0.25 s. Speeds over the stepping time (first lift-off to last touchdown): planned "
+        "from the feet, achieved from the torso's travel. Targets as in the walk-quality "
+        "table.", "", *speed_table(speeds), "",
+        f"{len(speeds) - len(falls)} of {len(speeds)} speed runs walk without falling; "
+        f"{len(met)} meet every target."]
+    if (links.root / "nao" / "speeds.png").exists():
+        lines += ["", "![achieved vs commanded speed, ZMP RMS per plan](nao/speeds.png)"]
+    return lines
+
+
 def render_nao(rows, links):
     """The NAO section from the NAO study's rows (``links``: files beside the report)."""
     runs = _Rows(rows)
@@ -453,5 +478,5 @@ def render_nao(rows, links):
         return ("## nao: NAO V5 walking (seed 001)\n\nThe stock-PD `straight` run has no "
                 "measures: nothing to report.")
     lines = [*_pd_section(runs, links), "", *_pd_walk_quality(runs), "",
-             *_tde_section(runs, links)]
+             *_speed_section(rows, links), "", *_tde_section(runs, links)]
     return "\n".join(lines).rstrip()

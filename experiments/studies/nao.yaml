@@ -36,6 +36,43 @@ runs:
     scenario: {robot: nao, law: pd, plan: kicks}
     seeds: [1, 2, 3, 4]
     full: true
+  # The speed plans (planning/nao/speed.py), 8 s each: the speed table. pd-forward_15 is the
+  # default tier's; the others and the carpet seeds 1-4 the full tier's.
+  - id: pd-forward_10
+    scenario: {robot: nao, law: pd, plan: forward_10, duration: 8.0}
+    full: true
+  - id: pd-forward_10-carpets
+    scenario: {robot: nao, law: pd, plan: forward_10, duration: 8.0}
+    seeds: [1, 2, 3, 4]
+    full: true
+  - id: pd-forward_15
+    scenario: {robot: nao, law: pd, plan: forward_15, duration: 8.0}
+    quick: false
+  - id: pd-forward_15-carpets
+    scenario: {robot: nao, law: pd, plan: forward_15, duration: 8.0}
+    seeds: [1, 2, 3, 4]
+    full: true
+  - id: pd-forward_20
+    scenario: {robot: nao, law: pd, plan: forward_20, duration: 8.0}
+    full: true
+  - id: pd-forward_20-carpets
+    scenario: {robot: nao, law: pd, plan: forward_20, duration: 8.0}
+    seeds: [1, 2, 3, 4]
+    full: true
+  - id: pd-forward_25
+    scenario: {robot: nao, law: pd, plan: forward_25, duration: 8.0}
+    full: true
+  - id: pd-forward_25-carpets
+    scenario: {robot: nao, law: pd, plan: forward_25, duration: 8.0}
+    seeds: [1, 2, 3, 4]
+    full: true
+  - id: pd-side_10
+    scenario: {robot: nao, law: pd, plan: side_10, duration: 8.0}
+    full: true
+  - id: pd-side_10-carpets
+    scenario: {robot: nao, law: pd, plan: side_10, duration: 8.0}
+    seeds: [1, 2, 3, 4]
+    full: true
   # TDE at the paper's gains (Abar = 0.001).
   - id: tde_paper-straight
     scenario: {robot: nao, law: tde, plan: straight}

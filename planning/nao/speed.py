@@ -31,7 +31,7 @@ import numpy as np
 from smclab.planning.nao.footsteps import MAX_STEP_LENGTH, SIDE_STEP, GaitTiming, check_reach
 
 __all__ = ["CROUCH", "FORWARD_REACH", "MIN_PERIOD", "SIDE_REACH", "SPEED_PLANS",
-           "WalkCommand", "speed_parameters"]
+           "WalkCommand", "planned_speed", "speed_parameters"]
 
 #: Shortest step period (s): B-Human's and rUNSWift's 0.25 s steps.
 MIN_PERIOD = 0.25
@@ -136,3 +136,16 @@ def speed_parameters(command, params):
                                                timing=timing)
     return "right", dataclasses.replace(params, side_step=step, num_steps=num_steps,
                                         timing=timing)
+
+
+def planned_speed(command, params):
+    """``(stepping time (s), planned travel (m))`` of ``command``'s plan.
+
+    The stepping time runs from the first lift-off to the last touchdown, ``N T - T_ds``; the
+    travel is that of the feet's midpoint: ``(N - 1) L`` forward (the last step closes the
+    feet), ``N s / 2`` sideways.
+    """
+    scenario, params = speed_parameters(command, params)
+    n, timing = params.num_steps, params.timing
+    travel = (n - 1) * params.step_length if scenario == "straight" else n * params.side_step / 2
+    return n * timing.period - timing.double_support, travel
