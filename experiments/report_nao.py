@@ -88,10 +88,12 @@ def speed_table(rows):
     """Markdown lines: one row per speed run, with the targets it meets.
 
     ``rows``: walk-quality measures with ``scenario``, ``seed``, ``commanded_speed``,
-    ``planned_speed``, ``achieved_speed`` (m/s; :func:`smclab.experiments.nao_walk.
-    speed_measures`), ``torque_rms_ratio`` and ``torque_rms_joint``."""
+    ``planned_speed``, ``achieved_speed`` (m/s;
+    :func:`smclab.experiments.nao_walk.speed_measures`), ``torque_rms_ratio``,
+    ``torque_rms_joint`` and ``saturated_share``."""
     header = ["plan", "seed", "fell", "commanded (m/s)", "planned (m/s)", "achieved (m/s)",
-              *(c[1] for c in SPEED_COLUMNS), "targets met", "worst RMS torque / nominal"]
+              *(c[1] for c in SPEED_COLUMNS), "targets met", "worst RMS torque / nominal",
+              "at an effort limit (% of samples)"]
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     for r in rows:
         met = meets_targets(r)
@@ -100,7 +102,8 @@ def speed_table(rows):
         lines.append(f"| {r['scenario']} | {r['seed']} | {fell} | {r['commanded_speed']:.3f} | "
                      f"{r['planned_speed']:.3f} | {r['achieved_speed']:.3f} | "
                      + " | ".join(cells) + f" | {sum(met.values())} of {len(met)} | "
-                     f"{r['torque_rms_ratio']:.2f} ({r['torque_rms_joint']}) |")
+                     f"{r['torque_rms_ratio']:.2f} ({r['torque_rms_joint']}) | "
+                     f"{100 * r['saturated_share']:.1f} |")
     return lines
 
 

@@ -9,7 +9,7 @@ from smclab.experiments.report_nao import speed_table
 QUALITY = {"fell": False, "fall_time": None, "zmp_rms": 0.0185, "cop_inside_share": 0.969,
            "stance_tilt_p95": 0.017, "torso_roll_max": 0.018, "torso_pitch_max": 0.025,
            "heading_drift_per_metre": 0.002, "clearance_min": 0.0166,
-           "torque_rms_ratio": 0.88, "torque_rms_joint": "LHipPitch"}
+           "torque_rms_ratio": 0.88, "torque_rms_joint": "LHipPitch", "saturated_share": 0.09}
 
 
 def _row(run_id, seed, forward, right, **quality):
@@ -33,7 +33,7 @@ def test_study_rows_give_speeds_over_the_stepping_time():
     assert [r["commanded_speed"] for r in speeds] == [0.10, 0.10, 0.10]
     lines = speed_table(speeds)
     assert lines[2].startswith("| forward_10 | 0 | no | 0.100 | 0.094 | 0.085 | 18.5 | 96.9 |")
-    assert "| 8 of 8 |" in lines[2]  # the seven targets and no fall
+    assert lines[2].endswith("| 8 of 8 | 0.88 (LHipPitch) | 9.0 |")  # seven targets, no fall
     assert lines[4].startswith("| side_10 | 0 | at 5.00 s |") and "| 7 of 8 |" in lines[4]
 
 
