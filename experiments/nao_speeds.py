@@ -49,9 +49,13 @@ def speed_figure(rows, path):
         achieved = np.array([r["achieved_speed"] for r in group])
         zmp = 1e3 * np.array([r["zmp_rms"] for r in group])
         colour = f"C{k}"
+        labelled = False
         for keep, marker in ((~fell, "o"), (fell, "x")):
+            if not np.any(keep):
+                continue
             left.scatter(commanded[keep], achieved[keep], color=colour, marker=marker,
-                         label=plan if marker == "o" or not np.any(~fell) else None)
+                         label=None if labelled else plan)
+            labelled = True
             right.scatter(np.full(np.count_nonzero(keep), k), zmp[keep], color=colour,
                           marker=marker)
     top = max(max(r["commanded_speed"] for r in rows), max(r["achieved_speed"] for r in rows))

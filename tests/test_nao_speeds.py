@@ -56,3 +56,19 @@ def test_forward_15_walks_at_its_planned_speed():
     assert row["achieved_speed"] == pytest.approx(row["planned_speed"], rel=0.05)
     assert row["zmp_rms"] < 0.03 and row["cop_inside_share"] > 0.9
     assert max(row["torso_roll_max"], row["torso_pitch_max"]) < np.radians(3.0)
+
+
+def test_the_report_section_reads_the_speed_rows(tmp_path):
+    from smclab.experiments.report import Links
+    from smclab.experiments.report_nao import _speed_section
+
+    links = Links(tmp_path)
+    assert "Not in these results" in _speed_section([_row("pd-straight", None, 0.8, 0.0)],
+                                                   links)[2]
+    rows = [_row("pd-forward_10", None, 0.5, 0.0),
+            _row("pd-forward_25", None, 0.1, 0.0, fell=True, fall_time=3.0)]
+    (tmp_path / "nao").mkdir()
+    speed_figure(study_speed_rows(rows), tmp_path / "nao" / "speeds.png")
+    text = "\n".join(_speed_section(rows, links))
+    assert "1 of 2 speed runs walk without falling; 1 meet every target." in text
+    assert "![achieved vs commanded speed, ZMP RMS per plan](nao/speeds.png)" in text
