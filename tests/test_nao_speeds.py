@@ -25,11 +25,12 @@ def test_study_rows_give_speeds_over_the_stepping_time():
     assert [(r["scenario"], r["seed"]) for r in speeds] == [
         ("forward_10", 0), ("forward_10", 2), ("side_10", 0)]
     # forward_10: 12 steps of 0.05 m at 0.5 s; stepping 12 * 0.5 - 0.14 = 5.86 s; the feet
-    # travel 11 * 0.05 m. side_10: 24 steps at 0.25 s, 5.93 s; 12 side steps of 0.05 m.
+    # travel 11 * 0.05 m. side_10: 24 steps at 0.25 s, 10 % double support: 5.975 s; 12 side
+    # steps of 0.05 m.
     np.testing.assert_allclose([r["achieved_speed"] for r in speeds],
-                               [0.5 / 5.86, 0.6 / 5.86, 0.6 / 5.93])
+                               [0.5 / 5.86, 0.6 / 5.86, 0.6 / 5.975])
     np.testing.assert_allclose([r["planned_speed"] for r in speeds],
-                               [0.55 / 5.86, 0.55 / 5.86, 0.6 / 5.93])
+                               [0.55 / 5.86, 0.55 / 5.86, 0.6 / 5.975])
     assert [r["commanded_speed"] for r in speeds] == [0.10, 0.10, 0.10]
     lines = speed_table(speeds)
     assert lines[2].startswith("| forward_10 | 0 | no | 0.100 | 0.094 | 0.085 | 18.5 | 96.9 |")

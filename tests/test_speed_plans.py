@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from smclab.planning.nao.footsteps import plan_right, plan_straight
+from smclab.planning.nao.footsteps import GaitTiming, plan_right, plan_straight
 from smclab.planning.nao.speed import SPEED_PLANS, WalkCommand, speed_parameters
 from smclab.planning.nao.walk import WalkParameters, plan_walk
 
@@ -21,19 +21,21 @@ def _footsteps(name):
 # Sideways a pair of steps (out, close) moves s in 2 T: the 27 mm side step would need
 # 0.135 s, below 0.25 s, so 0.10 m/s is 2 * 0.25 * 0.10 = 0.05 m at 0.25 s. Steps: 6 s of
 # stepping, rounded to an even number.
-@pytest.mark.parametrize("name,step,period,num_steps,hip", [
-    ("forward_10", 0.05, 0.5, 12, 0.185), ("forward_15", 0.075, 0.5, 12, 0.185),
-    ("forward_20", 0.10, 0.5, 12, 0.17), ("forward_25", 0.10, 0.4, 16, 0.17),
-    ("side_10", 0.05, 0.25, 24, 0.185)])
-def test_speed_plans_step_and_time_by_the_rule(name, step, period, num_steps, hip):
+# Double support: 28 % of the period, the sideways preset's 10 %.
+@pytest.mark.parametrize("name,step,period,num_steps,hip,ds", [
+    ("forward_10", 0.05, 0.5, 12, 0.185, 0.28), ("forward_15", 0.075, 0.5, 12, 0.185, 0.28),
+    ("forward_20", 0.10, 0.5, 12, 0.17, 0.28), ("forward_25", 0.10, 0.4, 16, 0.17, 0.28),
+    ("side_10", 0.05, 0.25, 24, 0.185, 0.10)])
+def test_speed_plans_step_and_time_by_the_rule(name, step, period, num_steps, hip, ds):
     params, plan = _footsteps(name)
     assert params.hip_height == pytest.approx(hip)
     assert params.timing.period == pytest.approx(period)
-    assert params.timing.double_support == pytest.approx(0.28 * period)
+    assert params.timing.double_support == pytest.approx(ds * period)
     assert len(plan.steps) == num_steps
     lifts = np.array([s.lift_time for s in plan.steps])
     np.testing.assert_allclose(np.diff(lifts), period)
-    np.testing.assert_allclose([s.land_time - s.lift_time for s in plan.steps], 0.72 * period)
+    np.testing.assert_allclose([s.land_time - s.lift_time for s in plan.steps],
+                               (1 - ds) * period)
     assert lifts[0] == pytest.approx(1.0)  # the default standing start
     left, right = plan.feet_at_end()
     if name.startswith("forward"):
@@ -52,6 +54,7 @@ def test_speed_plans_step_and_time_by_the_rule(name, step, period, num_steps, hi
 @pytest.mark.parametrize("command,culprit", [
     (lambda: WalkCommand(forward=0.31), "forward"),  # a 0.0775 m step: over the 0.075 m reach
     (lambda: WalkCommand(forward=0.1, max_step=0.2), "max_step"),
+    (lambda: WalkCommand(forward=0.1, double_support=0.9), "double_support"),
     (lambda: WalkCommand(sideways=0.11), "sideways"),  # a 0.055 m side step: over 0.05 m
     (lambda: WalkCommand(forward=-0.1), "forward"),
     (lambda: WalkCommand(forward=0.1, sideways=0.1), "one speed"),
@@ -67,9 +70,10 @@ def test_the_widest_speed_plan_passes_the_leg_ik_and_its_reach_is_the_iks():
     walk = plan_walk("side_10")  # the rule sets the side step and the steps
     assert walk.footsteps.steps[0].target[1] == pytest.approx(-0.1)
     assert len(walk.footsteps.steps) == 24
-    with pytest.raises(ValueError, match="RAnkleRoll"):  # 0.06 m at 0.25 s: past its limit
-        plan_walk("right", WalkParameters(side_step=0.06, num_steps=2,
-                                          timing=walk.footsteps.timing))
+    # 0.06 m at 0.25 s with the default 28 % double support: RAnkleRoll past its limit.
+    timing = GaitTiming(single_support=0.18, double_support=0.07)
+    with pytest.raises(ValueError, match="RAnkleRoll"):
+        plan_walk("right", WalkParameters(side_step=0.06, num_steps=2, timing=timing))
 
 
 def test_a_commanded_speed_is_data_and_its_ik_refusal_names_it():

@@ -19,7 +19,9 @@ A command may crouch (a lower ``hip_height`` bends the knees more and lengthens 
 reach, so a longer ``max_step``). The leg IK checks every plan: a step it cannot reach is
 refused naming the speed. A shorter period costs the hip-pitch motors more than a longer
 step: the swing leg's acceleration grows with the inverse square of the period. Double support
-keeps the default timing's share of the period (28 %). Forward, one step of length ``L`` per
+takes the command's share of the period: by default the default timing's (28 %); the
+sideways preset's is 10 %, which leaves the quick side swing more time and its hip-roll motor
+less often at its effort limit. Forward, one step of length ``L`` per
 period ``T`` moves the robot ``L / T``; sideways, the right foot steps out ``s`` and the left
 closes, so a pair of steps moves it ``s / (2 T)``.
 """
@@ -41,8 +43,8 @@ MIN_PERIOD = 0.25
 FORWARD_REACH = 0.075
 #: The crouched walk of the fastest presets: hip height (m) and its forward step (m).
 CROUCH = (0.17, 0.10)
-#: Widest side step (m) the leg IK accepts at :data:`MIN_PERIOD`: at 0.06 m RAnkleRoll leaves
-#: its 0.398 rad limit in the first swing.
+#: Widest side step (m) the leg IK accepts at :data:`MIN_PERIOD` with the default 28 % double
+#: support: at 0.06 m RAnkleRoll leaves its 0.398 rad limit in the first swing.
 SIDE_REACH = 0.05
 
 
@@ -60,6 +62,8 @@ class WalkCommand:
         The walk's hip height (m; ``None``: the walk parameters').
     max_step : float
         Forward: the longest step (m), taken at the default period before the cadence rises.
+    double_support : float
+        Double support's share of the step period.
     """
 
     forward: float = 0.0
@@ -67,8 +71,10 @@ class WalkCommand:
     walking_time: float = 6.0
     hip_height: float | None = None
     max_step: float = FORWARD_REACH
+    double_support: float = GaitTiming().double_support / GaitTiming().period
 
     def __post_init__(self):
+        check_reach("double_support", self.double_support, 0.05, 0.5)
         check_reach("walking_time", self.walking_time, 1.0, 120.0)
         check_reach("max_step", self.max_step, 0.0, MAX_STEP_LENGTH)
         forward = check_reach("forward", self.forward, 0.0, np.inf)
@@ -84,7 +90,7 @@ SPEED_PLANS = {
     "forward_15": WalkCommand(forward=0.15),
     "forward_20": WalkCommand(forward=0.20, hip_height=CROUCH[0], max_step=CROUCH[1]),
     "forward_25": WalkCommand(forward=0.25, hip_height=CROUCH[0], max_step=CROUCH[1]),
-    "side_10": WalkCommand(sideways=0.10),
+    "side_10": WalkCommand(sideways=0.10, double_support=0.10),
 }
 
 
@@ -126,7 +132,7 @@ def speed_parameters(command, params):
                                         "sideways")
     if command.hip_height is not None:
         params = dataclasses.replace(params, hip_height=command.hip_height)
-    share = GaitTiming().double_support / GaitTiming().period
+    share = command.double_support
     timing = dataclasses.replace(params.timing, single_support=(1 - share) * period,
                                  double_support=share * period)
     # An even number of steps: the feet end side by side (sideways: after a closing step).
