@@ -452,7 +452,9 @@ def _tde_section(runs, links):
 
 def _speed_section(rows, links):
     from smclab.experiments.nao_speeds import study_speed_rows
+    from smclab.planning.nao.speed import CROUCH, FORWARD_REACH, MIN_PERIOD, SPEED_PLANS
 
+    side = SPEED_PLANS["side_10"]
     speeds = study_speed_rows(rows)
     title = "### Walking speed (pd)"
     if not speeds:
@@ -462,10 +464,14 @@ def _speed_section(rows, links):
     lines = [
         f"{title}", "",
         "Speed plans (`planning/nao/speed.py`): the step grows at the default 0.5 s period up "
-        "to the leg's reach (0.075 m; 0.10 m crouched at a 0.17 m hip height for 0.20 m/s and "
-        "more), then the period shortens down to 0.25 s; sideways, 0.05 m side steps at "
-        "0.25 s. Speeds over the stepping time (first lift-off to last touchdown): planned "
-        "from the feet, achieved from the torso's travel. Targets as in the walk-quality "
+        f"to the leg's reach ({FORWARD_REACH} m; {CROUCH[1]} m crouched at a {CROUCH[0]} m "
+        "hip height, the 0.20 and 0.25 m/s plans), then the period shortens down to "
+        f"{MIN_PERIOD} s; sideways, {side.sideways * 2 * MIN_PERIOD:.2f} m side steps at "
+        f"{MIN_PERIOD} s with {100 * side.double_support:.0f} % double support. Speeds over "
+        "the stepping time (first lift-off to last touchdown): planned from the feet (the "
+        "first and last steps move their midpoint half a step, so below the commanded), "
+        "achieved from the "
+        "torso's travel. Targets as in the walk-quality "
         "table.", "", *speed_table(speeds), "",
         f"{len(speeds) - len(falls)} of {len(speeds)} speed runs walk without falling; "
         f"{len(met)} meet every target."]
