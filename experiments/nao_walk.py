@@ -63,8 +63,9 @@ def torque_use(result, t_start=T_START):
 SPEEDS = tuple(SPEED_PLANS)
 #: A speed run's duration (s): the standing start, 6 s of stepping and the standing end.
 SPEED_DURATION = 8.0
-#: The walking plans of the walk-quality table (``stand`` has no single support to measure).
-WALKS = tuple(p for p in NAO.scenarios if p != "stand" and p not in SPEEDS)
+#: The walking plans of the walk-quality table (``stand`` has no single support to measure;
+#: ``speed`` walks at a command an option gives).
+WALKS = tuple(p for p in NAO.scenarios if p not in ("stand", "speed", *SPEEDS))
 
 
 def speed_measures(result, params=None):
