@@ -111,6 +111,9 @@ def quality_rows(controller="pd", seeds=SEEDS, scenarios=None, duration=None, pr
 def speed_rows(controller="pd", seeds=SEEDS, scenarios=SPEEDS, **kwargs):
     """:func:`quality_rows` of the speed plans, each with its :func:`speed_measures`
     (``kwargs``: :func:`quality_rows`'; ``duration`` defaults to :data:`SPEED_DURATION`)."""
+    unknown = [s for s in scenarios if s not in SPEEDS]
+    if unknown:
+        raise ValueError(f"{unknown[0]!r} is not a speed plan; valid: {', '.join(SPEEDS)}")
     results = kwargs.pop("results", None)
     results = {} if results is None else results
     kwargs["duration"] = kwargs.get("duration") or SPEED_DURATION

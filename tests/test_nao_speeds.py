@@ -73,3 +73,13 @@ def test_the_report_section_reads_the_speed_rows(tmp_path):
     text = "\n".join(_speed_section(rows, links))
     assert "1 of 2 speed runs walk without falling; 1 meet every target." in text
     assert "![achieved vs commanded speed, ZMP RMS per plan](nao/speeds.png)" in text
+
+
+def test_the_speed_table_cli_refuses_a_plan_that_is_not_a_speed_plan(capsys):
+    from smclab.experiments.nao_walk import WALKS, main
+
+    assert WALKS == ("straight", "right", "kicks")
+    with pytest.raises(SystemExit) as exit_:
+        main(["--speeds", "--scenarios", "straight", "--seeds", "0"])
+    assert exit_.value.code == 2
+    assert "'straight' is not a speed plan" in capsys.readouterr().err
