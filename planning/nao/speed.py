@@ -15,15 +15,12 @@ number of steps chosen by one rule, longer steps before faster ones:
   :data:`SIDE_REACH`: the shorter sway of a quicker step leaves RAnkleRoll more room; forward
   the reach does not change); beyond it the command is refused, naming the speed.
 
-A command may crouch (a lower ``hip_height`` bends the knees more and lengthens the legs'
-reach, so a longer ``max_step``). The leg IK checks every plan: a step it cannot reach is
-refused naming the speed. A shorter period costs the hip-pitch motors more than a longer
-step: the swing leg's acceleration grows with the inverse square of the period. Double support
-takes the command's share of the period: by default the default timing's (28 %); the
-sideways preset's is 10 %, which leaves the quick side swing more time and its hip-roll motor
-less often at its effort limit. Forward, one step of length ``L`` per
-period ``T`` moves the robot ``L / T``; sideways, the right foot steps out ``s`` and the left
-closes, so a pair of steps moves it ``s / (2 T)``.
+A command may crouch (a lower ``hip_height`` lengthens the legs' reach: a longer
+``max_step``); the leg IK checks every plan and a step out of reach is refused naming the
+speed. A shorter period costs the hip-pitch motors more than a longer step (the swing's
+acceleration grows as ``1 / T^2``). Double support takes the command's share of the period
+(default 28 %; the sideways preset's 10 % leaves the quick side swing more time). Forward a
+step ``L`` per period ``T`` moves the robot ``L / T``; sideways a pair (out, close) ``s / 2T``.
 """
 
 import dataclasses
