@@ -1,8 +1,10 @@
 """Walk quality of the NAO: every plan over carpet seeds, against the targets.
 
 ``python -m smclab.experiments.nao_walk [--controller pd] [--seeds 0 1 2 3 4] [--options YAML]
-[--out DIR]`` runs each plan on each carpet seed, writes ``walk_quality.json`` and prints the
-Markdown table (:func:`smclab.experiments.report_nao.quality_table`). Measures:
+[--speeds] [--out DIR]`` runs each plan on each carpet seed, writes ``walk_quality.json`` and
+prints the Markdown table (:func:`smclab.experiments.report_nao.quality_table`); with
+``--speeds``, the speed plans instead (:data:`SPEEDS`, each for :data:`SPEED_DURATION`), into
+``speeds.json`` and the speed table (:func:`~smclab.experiments.report_nao.speed_table`). Measures:
 :mod:`smclab.analysis.walk_quality`, plus the joint torques' use (:func:`torque_use`: the worst
 RMS torque over the motors' nominal torque, and the share of samples at an effort limit). The
 NAO study (``experiments/studies/nao.yaml``) measures its runs with the same functions.
@@ -14,13 +16,16 @@ from pathlib import Path
 
 import numpy as np
 
+from smclab.analysis.walk import distance
 from smclab.analysis.walk_quality import walk_quality
 from smclab.diagrams import get_robot, run
 from smclab.diagrams.io import write_json
 from smclab.diagrams.typed_yaml import load_typed
-from smclab.experiments.report_nao import quality_table
+from smclab.experiments.report_nao import quality_table, speed_table
+from smclab.planning.nao.speed import SPEED_PLANS, planned_speed
 
-__all__ = ["NOMINAL_TORQUE", "SEEDS", "T_START", "quality_rows", "torque_use"]
+__all__ = ["NOMINAL_TORQUE", "SEEDS", "SPEEDS", "SPEED_DURATION", "T_START", "quality_rows",
+           "speed_measures", "speed_rows", "torque_use"]
 
 NAO = get_robot("nao")
 #: Standing before the first lift-off is not walking (s).
@@ -54,8 +59,27 @@ def torque_use(result, t_start=T_START):
     return float(ratio[worst]), result.joint_names[worst], float(saturated.max())
 
 
-#: The walking plans the table covers (``stand`` has no single support to measure).
-WALKS = tuple(p for p in NAO.scenarios if p != "stand")
+#: The speed plans (:data:`~smclab.planning.nao.speed.SPEED_PLANS`): their own table.
+SPEEDS = tuple(SPEED_PLANS)
+#: A speed run's duration (s): the standing start, 6 s of stepping and the standing end.
+SPEED_DURATION = 8.0
+#: The walking plans of the walk-quality table (``stand`` has no single support to measure;
+#: ``speed`` walks at a command an option gives).
+WALKS = tuple(p for p in NAO.scenarios if p not in ("stand", "speed", *SPEEDS))
+
+
+def speed_measures(result, params=None):
+    """Commanded, planned and achieved speed of a speed plan's run (m/s), over its stepping
+    time (:func:`~smclab.planning.nao.speed.planned_speed`): the achieved one from the floating
+    base's travel, forward for a forward plan, to the right for a sideways one. ``params``:
+    the run's ``WalkParameters`` (default: the robot's)."""
+    command = SPEED_PLANS[result.metadata["scenario"]]
+    stepping, planned = planned_speed(command, NAO.options.walk if params is None else params)
+    forward, right = distance(result)
+    travel = right if command.sideways > 0 else forward
+    return {"commanded_speed": command.sideways or command.forward,
+            "planned_speed": planned / stepping, "achieved_speed": travel / stepping,
+            "travel": travel, "stepping_time": stepping}
 
 
 def quality_rows(controller="pd", seeds=SEEDS, scenarios=None, duration=None, progress=None,
@@ -84,6 +108,29 @@ def quality_rows(controller="pd", seeds=SEEDS, scenarios=None, duration=None, pr
     return rows
 
 
+def speed_rows(controller="pd", seeds=SEEDS, scenarios=SPEEDS, **kwargs):
+    """:func:`quality_rows` of the speed plans, each with its :func:`speed_measures`
+    (``kwargs``: :func:`quality_rows`'; ``duration`` defaults to :data:`SPEED_DURATION`)."""
+    unknown = [s for s in scenarios if s not in SPEEDS]
+    if unknown:
+        raise ValueError(f"{unknown[0]!r} is not a speed plan; valid: {', '.join(SPEEDS)}")
+    results = kwargs.pop("results", None)
+    results = {} if results is None else results
+    kwargs["duration"] = kwargs.get("duration") or SPEED_DURATION
+    rows = []
+    for scenario in scenarios:
+        for seed in seeds:
+            if (scenario, seed) not in results:
+                results[(scenario, seed)] = run(
+                    "nao", controller, kwargs.get("gains"), scenario=scenario, seed=seed,
+                    duration=kwargs["duration"], progress=kwargs.get("progress"),
+                    period=kwargs.get("period"), options=kwargs.get("options"))
+            row = quality_rows(controller, [seed], [scenario], results=results)[0]
+            walk = None if kwargs.get("options") is None else kwargs["options"].walk
+            rows.append(dict(row, **speed_measures(results[(scenario, seed)], walk)))
+    return rows
+
+
 def _gains(parser, pairs):
     """``{name: float}`` from ``NAME=VALUE`` strings (exit 2 naming a malformed one)."""
     out = {}
@@ -109,20 +156,27 @@ def main(argv=None):
     parser.add_argument("--period", type=float, default=None, help="controller period (s)")
     parser.add_argument("--options", default=None, metavar="YAML",
                         help="NaoOptions fields over the defaults, e.g. '{fsr: {}, imu: {}}'")
+    parser.add_argument("--speeds", action="store_true",
+                        help="the speed plans and their speed table")
     parser.add_argument("--out", type=Path, default=None)
     args = parser.parse_args(argv)
     gains = _gains(parser, args.gain)
     try:
         options = None if args.options is None else load_typed(
             NAO.options_class, args.options, defaults=NAO.options_class())
-        rows = quality_rows(args.controller, args.seeds, args.scenarios, args.duration,
-                            gains=gains, period=args.period, options=options)
+        if args.speeds:
+            rows = speed_rows(args.controller, args.seeds, args.scenarios or SPEEDS,
+                              duration=args.duration, gains=gains, period=args.period,
+                              options=options)
+        else:
+            rows = quality_rows(args.controller, args.seeds, args.scenarios, args.duration,
+                                gains=gains, period=args.period, options=options)
     except ValueError as error:  # an unknown law, scenario or gain, found at the first build
         parser.error(str(error).splitlines()[0])
-    lines = quality_table(rows)
+    lines = speed_table(rows) if args.speeds else quality_table(rows)
     if args.out is not None:
         args.out.mkdir(parents=True, exist_ok=True)
-        write_json(args.out / "walk_quality.json", rows)
+        write_json(args.out / ("speeds.json" if args.speeds else "walk_quality.json"), rows)
     print("\n".join(lines))
 
 
