@@ -55,6 +55,7 @@ def collect(loop, context):
             "plant_velocity_names": plant.GetVelocityNames(add_model_instance_prefix=False),
             "zmp_desired": loop.plan.zmp_desired(times), "stance": logs.get("stance"),
             "foot_contacts": contact[:, 3:] if contact is not None else None,
+            "normal_force": contact[:, 2:3] if contact is not None else None,
             "feet": robot.feet,
         }
     json.dumps(metadata)  # fail here, not at save time, if something is not serialisable

@@ -12,8 +12,9 @@ __all__ = ["RunResult"]
 _ARRAYS = ("time", "q", "v", "q_desired", "v_desired", "control", "disturbance")
 _OPTIONAL = ("zmp", "cop", "base_position")
 #: Walkers' extra samples (any width), saved when present: the plant's full state, the planned
-#: ZMP, the planned stance per foot and the measured number of ground contacts per foot.
-_EXTRA = ("plant_q", "plant_v", "zmp_desired", "stance", "foot_contacts")
+#: ZMP, the planned stance per foot, the measured number of ground contacts per foot and the
+#: total normal ground force.
+_EXTRA = ("plant_q", "plant_v", "zmp_desired", "stance", "foot_contacts", "normal_force")
 _NAMES = ("plant_position_names", "plant_velocity_names", "feet")
 
 
@@ -47,6 +48,8 @@ class RunResult:
         Walkers: 1 where the plan puts a foot on the ground, one column per foot of ``feet``.
     foot_contacts : ndarray, shape (N, len(feet)) or None
         Walkers: measured point contacts of each foot with the ground.
+    normal_force : ndarray, shape (N, 1) or None
+        Walkers: the total normal force of the ground on the robot (N).
     metadata : dict
         JSON-serialisable description: setup, controller, scenario, gains, periods, seed,
         versions.
@@ -70,6 +73,7 @@ class RunResult:
     zmp_desired: np.ndarray | None = None
     stance: np.ndarray | None = None
     foot_contacts: np.ndarray | None = None
+    normal_force: np.ndarray | None = None
     plant_position_names: tuple = ()
     plant_velocity_names: tuple = ()
     feet: tuple = ()
@@ -95,7 +99,8 @@ class RunResult:
                 setattr(self, name, array)
         widths = {"plant_q": len(self.plant_position_names) or None,
                   "plant_v": len(self.plant_velocity_names) or None, "zmp_desired": 2,
-                  "stance": len(self.feet) or None, "foot_contacts": len(self.feet) or None}
+                  "stance": len(self.feet) or None, "foot_contacts": len(self.feet) or None,
+                  "normal_force": 1}
         for name in _EXTRA:
             value = getattr(self, name)
             if value is not None:

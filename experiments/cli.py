@@ -139,6 +139,18 @@ def build_parser():
                       metavar="PERCENT",
                       help="exo: the disturbance every walk is scored under, in percent of "
                            "the exo's torque scale (default 0)")
+    tune.add_argument("--seeds", type=_number("--seeds", int, 1, strict=False), metavar="K",
+                      help="score each candidate over scenario seeds 0..K-1 (disturbance, "
+                           "terrain, noise), then walk the result on held-out seeds 100..")
+    tune.add_argument("--robust", metavar="mean|worst|cvar",
+                      help="how --seeds aggregates a candidate's costs (default mean; cvar: "
+                           "the mean of the worst ceil(alpha K))")
+    tune.add_argument("--cvar-alpha", type=_number("--cvar-alpha"),
+                      metavar="A", help="the CVaR's share of the worst seeds, in (0, 1] "
+                                        "(default 0.5)")
+    tune.add_argument("--held-out", type=_number("--held-out", int, 0, strict=False),
+                      metavar="N", help="with --seeds: held-out seeds 100..100+N-1 the result "
+                                        "is walked on (default 8)")
     workers = tune.add_mutually_exclusive_group()
     workers.add_argument("--workers", type=_number("--workers", int, 1, strict=False),
                          help="evaluate each batch in N local processes")

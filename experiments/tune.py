@@ -28,6 +28,16 @@ from smclab.tuning.evaluate import WorkersLost, check_start
 from smclab.tuning.harmony import HarmonySearch
 from smclab.tuning.pso import PAPER, ParticleSwarm
 from smclab.tuning.result import json_float
+from smclab.tuning.robust import (
+    AGGREGATES,
+    HELD_OUT_START,
+    check_alpha,
+    evaluate_seeds,
+    held_out_seeds,
+    robust_cost,
+    seed_summary,
+)
+from smclab.tuning.search import check_count
 
 __all__ = ["optimizer_settings", "plot_convergence", "run_tune", "tune",
            "tuned_table_markdown"]
@@ -63,7 +73,7 @@ def optimizer_settings(optimizer, population=None, iterations=None):
 def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, population=None,
          iterations=None, seed=0, duration=None, workers=None, dask=None, checkpoint=None,
          progress=True, out=None, start_at_defaults=None, backend=None, scenario=None,
-         disturbance=None):
+         disturbance=None, seeds=None, robust=None, cvar_alpha=None, held_out=None):
     """Run one tuning search and return the ``result.json`` dictionary.
 
     Parameters mirror ``smclab tune``; ``gains`` is a sequence of gain names (default: the
@@ -78,6 +88,13 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
     ``"huang"``: the paper's Fig. 1 gait); ``disturbance`` (exo only, percent, default 0)
     is the disturbance every walk is scored under, always the cost's walk seed 0 (``seed``
     seeds the search, not the disturbance). All three are part of the checkpoint's identity.
+
+    ``seeds`` (``K``) scores every candidate over the scenario seeds ``0 .. K-1`` (the
+    disturbance, terrain and noise draws), aggregated by ``robust`` (``mean``, the default,
+    ``worst`` or ``cvar``, the mean of the worst ``ceil(cvar_alpha K)``, ``cvar_alpha``
+    default 0.5); the tuned point and the defaults are then walked on those seeds and the
+    tuned point on ``held_out`` (default 8) held-out seeds ``100 ..``, and ``result.json``
+    holds both scores with every seed's (``result["robust"]``).
 
     Raises
     ------
@@ -103,6 +120,10 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
     else:
         raise ValueError(f"{setup}'s robot.yaml names an unknown tuning cost {tuning.cost!r}; "
                          "valid: mrse, eq6")
+    robust_setup = _robust_setup(seeds, robust, cvar_alpha, held_out)
+    if robust_setup is not None:
+        cost = robust_cost(cost, robust_setup["training"], robust_setup["robust"],
+                           robust_setup.get("cvar_alpha", 0.5))
     population = tuning.population if population is None else population
     iterations = tuning.iterations if iterations is None else iterations
     names = getattr(cost, "all_names", cost.names)  # the exo's adds the torso's parameters
@@ -129,10 +150,15 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
         result = OPTIMIZERS[optimizer](cost, bounds, seed=seed, executor=executor,
                                        checkpoint=checkpoint, progress=progress,
                                        problem=cost.describe(), **settings)
+        scores = None
+        if robust_setup is not None:  # the tuned point and the defaults, seed by seed
+            scores = _seed_scores(cost, result.x, reference_x, robust_setup, executor)
     tuned = cost.gains(result.x) if math.isfinite(result.cost) else None
     paper_names = default.TUNABLE
     paper_cost = tuning.paper_costs.get(controller)
-    if exo:  # the exo's own defaults, per joint as they are, and the gait's torso
+    if scores is not None:
+        reference_cost = scores.pop("reference")["score"]
+    elif exo:  # the exo's own defaults, per joint as they are, and the gait's torso
         reference_cost = cost.safe_default()
     else:
         reference_cost = cost.safe(reference_x)
@@ -154,6 +180,7 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
         "gains": tuned.as_dict() if tuned is not None else None,
         "failure_kinds": result.failure_kinds,
         "start_at_defaults": bool(start_at_defaults),
+        **({"robust": scores} if scores is not None else {}),
         "reference": {
             "x": dict(zip(names, (float(v) for v in reference_x))),
             "gains": default.as_dict(),
@@ -163,6 +190,45 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
             "paper_cost": paper_cost,
         },
     }
+
+
+def _robust_setup(seeds, robust, cvar_alpha, held_out):
+    """The training and held-out seeds and the aggregate, validated (``None``: one seed)."""
+    if seeds is None:
+        for name, value in (("--robust", robust), ("--cvar-alpha", cvar_alpha),
+                            ("--held-out", held_out)):
+            if value is not None:
+                raise ValueError(f"{name} needs --seeds K")
+        return None
+    count = check_count("--seeds", seeds, 1)
+    robust = "mean" if robust is None else robust
+    if robust not in AGGREGATES:
+        raise ValueError(f"unknown --robust aggregate {robust!r}; valid: {', '.join(AGGREGATES)}")
+    if cvar_alpha is not None and robust != "cvar":
+        raise ValueError(f"--cvar-alpha is for --robust cvar, not {robust}")
+    held_out = check_count("--held-out", 8 if held_out is None else held_out, 0)
+    if count > HELD_OUT_START:
+        raise ValueError(f"--seeds must be at most {HELD_OUT_START} (the held-out seeds start "
+                         f"there), got {count}")
+    described = {"training": list(range(count)), "held_out": list(held_out_seeds(held_out)),
+                 "robust": robust}
+    if robust == "cvar":
+        described["cvar_alpha"] = check_alpha(0.5 if cvar_alpha is None else cvar_alpha)
+    return described
+
+
+def _seed_scores(cost, x, reference_x, setup, executor):
+    """The tuned ``x`` on the training and held-out seeds and ``reference_x`` on the training
+    seeds, every walk at once on ``executor``: ``{"seeds", "training", "held_out",
+    "reference"}``, each score the cost's aggregate with its per-seed rows."""
+    training, held = tuple(setup["training"]), tuple(setup["held_out"])
+    tuned_train, tuned_held, reference = evaluate_seeds(
+        cost, [(x, training), (x, held), (reference_x, training)], executor)
+    summary = {"seeds": setup, "training": seed_summary(tuned_train, cost.robust, cost.alpha),
+               "reference": seed_summary(reference, cost.robust, cost.alpha)}
+    if held:
+        summary["held_out"] = seed_summary(tuned_held, cost.robust, cost.alpha)
+    return summary
 
 
 def plot_convergence(result, path):
@@ -211,7 +277,9 @@ def run_tune(args):
                           dask=args.dask, checkpoint=args.checkpoint, progress=not args.quiet,
                           out=out, start_at_defaults=args.start_at_defaults,
                           backend=args.backend, scenario=args.scenario,
-                          disturbance=args.disturbance)
+                          disturbance=args.disturbance, seeds=args.seeds,
+                          robust=args.robust, cvar_alpha=args.cvar_alpha,
+                          held_out=args.held_out)
     except Terminated:
         print(f"smclab: terminated; every worker stopped; {_checkpoint_note(args.checkpoint)}",
               file=sys.stderr)
@@ -235,7 +303,38 @@ def run_tune(args):
               f"paper: {'none printed' if paper is None else f'{paper:g}'}; our model at the "
               f"default gains: {'inf' if at_default is None else f'{at_default:.6g}'}\n"
               f"wrote {out / 'result.json'} and {out / 'convergence.png'}")
+    if "robust" in result:
+        print(robust_lines(result["robust"]))
     return 0
+
+
+def robust_lines(robust):
+    """The training and held-out scores of ``result["robust"]``, side by side, in words."""
+    seeds = robust["seeds"]
+    how = seeds["robust"] + (f" alpha {seeds['cvar_alpha']:g}" if "cvar_alpha" in seeds else "")
+
+    def score(part):
+        value = part["score"]
+        return (f"{'inf' if value is None else f'{value:.6g}'} ({how}), walked "
+                f"{part['walked']} of {part['of']}")
+
+    lines = [f"training seeds {_span(seeds['training'])}: {score(robust['training'])}"]
+    if "held_out" in robust:
+        lines.append(f"held-out seeds {_span(seeds['held_out'])}: {score(robust['held_out'])}")
+    for name in ("training", "held_out"):
+        for row in robust.get(name, {}).get("per_seed", []):
+            cost = "inf" if row["cost"] is None else f"{row['cost']:.6g}"
+            fall = (f"fell at {row['fall_time']:.2f} s" if row.get("fell")
+                    else row.get("failure", "walked"))
+            lines.append(f"  {name.replace('_', '-')} seed {row['seed']}: {cost}, {fall}")
+    return "\n".join(lines)
+
+
+def _span(seeds):
+    """``0-3`` for consecutive seeds, else ``0, 2, 5``."""
+    if len(seeds) > 1 and list(seeds) == list(range(seeds[0], seeds[-1] + 1)):
+        return f"{seeds[0]}-{seeds[-1]}"
+    return ", ".join(map(str, seeds))
 
 
 class Terminated(BaseException):

@@ -12,10 +12,12 @@ import numpy as np
 from smclab.analysis.metrics import mrse
 from smclab.diagrams import get_robot, run
 from smclab.systems.controllers.registry import get_law
+from smclab.tuning.eq6 import FALL_COST_PER_SECOND, ZMP_MIN_NORMAL_FORCE, eq6_cost, eq6_terms
 
 DEFAULT_DURATION = 10.0
 
-__all__ = ["ExoCost", "TrackingCost", "default_torso", "eq6_cost", "exo_cost", "tracking_cost"]
+__all__ = ["FALL_COST_PER_SECOND", "TORSO_NAMES", "ExoCost", "TrackingCost", "default_torso",
+           "eq6_cost", "eq6_terms", "exo_cost", "tracking_cost"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -46,6 +48,8 @@ class TrackingCost:
         The robot.
     plan : str
         The robot's plan (``""``: its default).
+    seed : int
+        The scenario's seed (its noise, disturbance and terrain draws).
     """
 
     controller: str
@@ -54,6 +58,7 @@ class TrackingCost:
     t_start: float = 0.0
     setup: str = "arm"
     plan: str = ""
+    seed: int = 0
 
     @property
     def gains_class(self):
@@ -77,10 +82,18 @@ class TrackingCost:
 
     def __call__(self, x):
         result = run(self.setup, self.controller, self.gains(x), duration=self.duration,
-                     scenario=self.plan or None, progress=False)
+                     scenario=self.plan or None, seed=self.seed, progress=False)
         if result.fell:
             return float("inf")
         return mrse(result, self.t_start)
+
+    def details(self, x):
+        """``{"cost", "fell", "fall_time"}`` of the run at vector ``x``."""
+        result = run(self.setup, self.controller, self.gains(x), duration=self.duration,
+                     scenario=self.plan or None, seed=self.seed, progress=False)
+        return {"cost": float("inf") if result.fell else float(mrse(result, self.t_start)),
+                "fell": bool(result.fell),
+                "fall_time": float(result.fall_time) if result.fell else None}
 
     def safe(self, x):
         """Like calling it, but ``inf`` for a candidate that raises or diverges."""
@@ -97,6 +110,8 @@ class TrackingCost:
                      "t_start": self.t_start}
         if self.plan:
             described["plan"] = self.plan
+        if self.seed:  # named only off seed 0, so checkpoints written without one resume
+            described["seed"] = self.seed
         return described
 
 
@@ -145,41 +160,6 @@ def tracking_cost(setup, controller, names=None, *, duration=DEFAULT_DURATION, t
 #: Torso (trunk pitch) parameters ``ExoCost`` can tune, with their search box
 #: (``planning.exo.torso.TorsoTrajectory.BOUNDS``).
 TORSO_NAMES = ("offset", "amplitude", "phase")
-
-#: What a fall costs per second of the horizon not walked (see :func:`eq6_cost`).
-FALL_COST_PER_SECOND = 1.0
-
-
-def eq6_cost(result, theta_desired, duration):
-    """The exo paper's eq. 6 on a walk: ``int |zmp - zmp_des|^2 dt + sum_i int e_i^2 dt``.
-
-    The sum runs over the seven tracked angles (six joints plus the trunk pitch, the floating
-    base's, against ``theta_desired(t)``); ``zmp_des`` is the plan's, the middle of the
-    planned support polygon. Only the sagittal (x) ZMP counts: the planar walker's lateral
-    moments are taken by its planar joint, not the ground. Samples with an undefined ZMP
-    (flight) add nothing to the first integral. A walk that fell at ``t_f`` is charged
-    :data:`FALL_COST_PER_SECOND` per second of ``duration - t_f`` on top (a steady error of
-    1 rad on one angle), so a fall always costs more than walking on.
-
-    Parameters
-    ----------
-    result : RunResult
-        An exo run (``zmp``, ``zmp_desired``, ``plant_q``).
-    theta_desired : callable
-        ``theta_desired(t) -> (theta, ...)`` the trunk pitch reference (``TorsoTrajectory``).
-    duration : float
-        The horizon the walk was meant to last (s).
-    """
-    dt = result.metadata.get("controller_period", 1e-3)
-    zmp_gap = result.zmp[:, 0] - result.zmp_desired[:, 0]
-    zmp_term = float(np.sum(np.where(np.isfinite(zmp_gap), zmp_gap, 0.0) ** 2) * dt)
-    pitch = result.plant_q[:, 2]  # base (x, z, pitch) come first
-    errors = np.column_stack([result.error, np.asarray(theta_desired(result.time)[0]) - pitch])
-    cost = zmp_term + float(np.sum(errors ** 2) * dt)
-    if result.fell:
-        cost += FALL_COST_PER_SECOND * max(0.0, duration - float(result.fall_time))
-    return cost
-
 
 @dataclasses.dataclass(frozen=True)
 class ExoCost:
@@ -252,9 +232,9 @@ class ExoCost:
         return np.concatenate([base.to_vector(self.names),
                                [getattr(torso, n) for n in self.torso_names]])
 
-    def evaluate(self, gains=None, torso=None):
-        """Eq. 6 of one walk with ``gains`` (default: the exo's, per joint as they are) and
-        ``torso`` (default: the gait's)."""
+    def evaluate_terms(self, gains=None, torso=None):
+        """:func:`eq6_terms` of one walk with ``gains`` (default: the exo's, per joint as they
+        are) and ``torso`` (default: the gait's)."""
         from smclab.diagrams.robots.exo import ExoOptions
 
         torso = default_torso() if torso is None else torso
@@ -263,7 +243,16 @@ class ExoCost:
                      disturbance=self.disturbance, seed=self.seed,
                      model_mass_error=self.model_mass_error, backend=self.backend,
                      scenario=self.scenario, progress=False)
-        return eq6_cost(result, torso, self.duration)
+        return eq6_terms(result, torso, self.duration)
+
+    def evaluate(self, gains=None, torso=None):
+        """Eq. 6 of one walk (the ``cost`` of :meth:`evaluate_terms`)."""
+        return self.evaluate_terms(gains, torso)["cost"]
+
+    def details(self, x):
+        """:func:`eq6_terms` of the walk at vector ``x`` (the cost, its parts, the skipped ZMP
+        samples, whether and when it fell)."""
+        return self.evaluate_terms(*self.split(x))
 
     def __call__(self, x):
         return self.evaluate(*self.split(x))
@@ -285,6 +274,7 @@ class ExoCost:
                      "disturbance": self.disturbance,
                      "model_mass_error": self.model_mass_error, "seed": self.seed,
                      "backend": self.backend, "cost": "exo paper eq. 6",
+                     "zmp_min_normal_force": ZMP_MIN_NORMAL_FORCE,
                      "per_joint": "default profile scaled to the searched mean"}
         # Named only off the flat gait: a flat-gait description (a checkpoint's identity)
         # carries no scenario, so checkpoints written without one still resume.

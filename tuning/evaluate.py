@@ -13,6 +13,8 @@ import math
 
 import numpy as np
 
+from smclab.tuning.robust import RobustCost
+
 __all__ = ["BatchResult", "SafeCost", "WorkersLost", "check_bounds", "check_start",
            "evaluate_batch"]
 
@@ -98,10 +100,12 @@ class SafeCost:
 
 @dataclasses.dataclass
 class BatchResult:
-    """Costs of one batch, in candidate order, and the failures among them."""
+    """Costs of one batch, in candidate order, and the failures among them (``per_seed``: a
+    robust cost's walks, one row per candidate, one column per seed)."""
 
     costs: np.ndarray
     failures: list
+    per_seed: np.ndarray | None = None
 
     @property
     def failed(self):
@@ -127,6 +131,10 @@ def _lost_errors():
 def evaluate_batch(cost, candidates, executor=None, on_result=None, *, retries=3):
     """Evaluate ``cost`` at each row of ``candidates``.
 
+    A :class:`~smclab.tuning.robust.RobustCost` is evaluated one walk per candidate and seed,
+    every walk of the batch submitted at once, and each candidate's walks are aggregated; a
+    candidate fails (its first failing walk's kind) when any of its walks does.
+
     Parameters
     ----------
     cost : callable
@@ -135,11 +143,12 @@ def evaluate_batch(cost, candidates, executor=None, on_result=None, *, retries=3
     executor : concurrent.futures.Executor, optional
         Where to run the evaluations; ``None`` evaluates them here, one after the other.
     on_result : callable, optional
-        ``on_result(value)`` after each evaluation finishes, in completion order (for a progress
-        bar); the returned costs are in submission order regardless.
+        ``on_result(value)`` after each evaluation (each walk of a robust cost) finishes, in
+        completion order (for a progress bar); the returned costs are in submission order
+        regardless.
     retries : int
         When the executor loses workers (a broken process pool, a Dask ``KilledWorker``), the
-        candidates not yet evaluated are submitted again, after ``executor.restart()`` where
+        evaluations not yet finished are submitted again, after ``executor.restart()`` where
         the executor has one, up to ``retries`` times in a row.
 
     Returns
@@ -151,11 +160,16 @@ def evaluate_batch(cost, candidates, executor=None, on_result=None, *, retries=3
     WorkersLost
         When the workers are lost more than ``retries`` times in a row.
     """
-    safe = SafeCost(cost)
     rows = [np.array(x, dtype=float) for x in np.asarray(candidates, dtype=float)]
-    outcomes = [None] * len(rows)
+    if isinstance(cost, RobustCost):
+        seeds = cost.seeds
+        tasks = [(SafeCost(cost.at(s)), x) for x in rows for s in seeds]
+    else:
+        seeds = ()
+        tasks = [(SafeCost(cost), x) for x in rows]
+    outcomes = [None] * len(tasks)
     if executor is None:
-        for i, x in enumerate(rows):
+        for i, (safe, x) in enumerate(tasks):
             outcomes[i] = safe(x)
             if on_result is not None:
                 on_result(outcomes[i][0])
@@ -163,7 +177,7 @@ def evaluate_batch(cost, candidates, executor=None, on_result=None, *, retries=3
         lost, attempt = _lost_errors(), 0
         while True:
             try:
-                _gather(executor, safe, rows, outcomes, on_result)
+                _gather(executor, tasks, outcomes, on_result)
                 break
             except lost as error:
                 attempt += 1
@@ -172,13 +186,21 @@ def evaluate_batch(cost, candidates, executor=None, on_result=None, *, retries=3
                                       f"batch ({type(error).__name__}); giving up") from error
                 if hasattr(executor, "restart"):
                     executor.restart()
-    costs = np.array([value for value, _ in outcomes], dtype=float)
-    return BatchResult(costs=costs, failures=[failure for _, failure in outcomes])
+    if not seeds:
+        costs = np.array([value for value, _ in outcomes], dtype=float)
+        return BatchResult(costs=costs, failures=[failure for _, failure in outcomes])
+    k = len(seeds)
+    per_seed = np.array([value for value, _ in outcomes], dtype=float).reshape(len(rows), k)
+    failures = [next((f for _, f in outcomes[i * k:(i + 1) * k] if f is not None), None)
+                for i in range(len(rows))]
+    costs = np.array([cost.aggregate(values) for values in per_seed], dtype=float)
+    return BatchResult(costs=costs, failures=failures, per_seed=per_seed)
 
 
-def _gather(executor, safe, rows, outcomes, on_result):
-    """Submit the rows whose outcome is missing; fill ``outcomes`` as they complete."""
-    futures = {executor.submit(safe, rows[i]): i for i, o in enumerate(outcomes) if o is None}
+def _gather(executor, tasks, outcomes, on_result):
+    """Submit the ``(function, x)`` tasks whose outcome is missing; fill ``outcomes`` as they
+    complete."""
+    futures = {executor.submit(*tasks[i]): i for i, o in enumerate(outcomes) if o is None}
     try:
         for future in concurrent.futures.as_completed(futures):
             outcomes[futures[future]] = future.result()

@@ -1,0 +1,180 @@
+"""Robust costs: one candidate scored over a set of scenario seeds, then aggregated.
+
+A :class:`RobustCost` wraps a seeded cost (a frozen dataclass with a ``seed`` field:
+:class:`~smclab.tuning.costs.ExoCost`, :class:`~smclab.tuning.costs.TrackingCost`) and a tuple
+of training seeds. :func:`~smclab.tuning.evaluate.evaluate_batch` sends its walks, one per
+candidate and seed, to the executor like any other evaluations and aggregates each candidate's
+costs with :meth:`RobustCost.aggregate`: their mean, their worst, or their CVaR at ``alpha``
+(the mean of the worst ``ceil(alpha K)`` of the ``K``). A failed walk costs ``inf``, so a
+candidate is only as good as its worst failure under every aggregate.
+"""
+
+import dataclasses
+import math
+import numbers
+
+import numpy as np
+
+__all__ = ["AGGREGATES", "RobustCost", "SafeDetails", "aggregate", "check_alpha",
+           "check_seeds", "evaluate_seeds", "held_out_seeds", "robust_cost", "seed_summary"]
+
+#: The aggregates ``--robust`` accepts.
+AGGREGATES = ("mean", "worst", "cvar")
+
+#: The first held-out seed: held-out seeds are ``HELD_OUT_START ..``, disjoint from the
+#: training seeds ``0 .. K-1`` for any ``K`` up to it.
+HELD_OUT_START = 100
+
+
+def check_alpha(alpha):
+    """``alpha`` as a float in ``(0, 1]``, or ``ValueError``."""
+    try:
+        value = float(alpha)
+    except (TypeError, ValueError):
+        raise ValueError(f"--cvar-alpha must be a number in (0, 1], got {alpha!r}") from None
+    if not 0.0 < value <= 1.0:  # also refuses NaN
+        raise ValueError(f"--cvar-alpha must be in (0, 1], got {alpha!r}")
+    return value
+
+
+def check_seeds(seeds, option="--seeds"):
+    """``seeds`` as a tuple of distinct non-negative ints (at least one), or ``ValueError``."""
+    values = tuple(seeds)
+    if not values or any(isinstance(s, bool) or not isinstance(s, numbers.Integral) or s < 0
+                         for s in values):
+        raise ValueError(f"{option} must be one or more non-negative integers, got {seeds!r}")
+    if len(set(values)) != len(values):
+        raise ValueError(f"{option} repeat: {', '.join(map(str, values))}")
+    return tuple(int(s) for s in values)
+
+
+def held_out_seeds(count=8, start=HELD_OUT_START):
+    """The held-out seeds ``start .. start + count - 1``."""
+    return tuple(range(start, start + count))
+
+
+def aggregate(values, robust="mean", alpha=0.5):
+    """The mean, the worst or the CVaR at ``alpha`` of ``values`` (``inf`` if any is).
+
+    ``cvar`` is the mean of the worst ``ceil(alpha K)`` of the ``K`` values: ``alpha = 1`` is
+    the mean, ``alpha <= 1 / K`` the worst.
+    """
+    values = np.asarray(values, dtype=float).ravel()
+    if values.size == 0:
+        raise ValueError("nothing to aggregate")
+    if not np.all(np.isfinite(values)):
+        return math.inf
+    if robust == "mean":
+        return float(np.mean(values))
+    if robust == "worst":
+        return float(np.max(values))
+    if robust == "cvar":
+        worst = math.ceil(check_alpha(alpha) * values.size - 1e-12)
+        return float(np.mean(np.sort(values)[::-1][:worst]))
+    raise ValueError(f"unknown --robust aggregate {robust!r}; valid: {', '.join(AGGREGATES)}")
+
+
+@dataclasses.dataclass(frozen=True)
+class RobustCost:
+    """``cost`` over ``seeds``, aggregated by ``robust`` (``alpha``: the CVaR's share).
+
+    Calling it evaluates the seeds one after the other here; an executor gets them one walk at
+    a time through :meth:`at` (see :func:`~smclab.tuning.evaluate.evaluate_batch`). The box,
+    the names and the gains are the wrapped cost's.
+    """
+
+    cost: object
+    seeds: tuple
+    robust: str = "mean"
+    alpha: float = 0.5
+
+    def at(self, seed):
+        """The wrapped cost at scenario seed ``seed``."""
+        return dataclasses.replace(self.cost, seed=int(seed))
+
+    def aggregate(self, values):
+        """This cost's aggregate of per-seed ``values`` (in :attr:`seeds` order)."""
+        return aggregate(values, self.robust, self.alpha)
+
+    def __call__(self, x):
+        return self.aggregate([self.at(s)(x) for s in self.seeds])
+
+    def safe(self, x):
+        """Like calling it, but ``inf`` for a candidate that raises or diverges."""
+        return self.aggregate([self.at(s).safe(x) for s in self.seeds])
+
+    def __getattr__(self, name):  # bounds, names, gains, split, default_x, ... of the cost
+        if name.startswith("__") or name == "cost":
+            raise AttributeError(name)
+        return getattr(self.cost, name)
+
+    def describe(self):
+        """The wrapped cost's description with the seeds and the aggregate in place of its
+        seed (stored in checkpoints and ``result.json``)."""
+        described = {k: v for k, v in self.cost.describe().items() if k != "seed"}
+        described.update({"seeds": list(self.seeds), "robust": self.robust})
+        if self.robust == "cvar":
+            described["cvar_alpha"] = self.alpha
+        return described
+
+
+def robust_cost(cost, seeds, robust="mean", alpha=0.5):
+    """A validated :class:`RobustCost` of ``cost`` over ``seeds``.
+
+    Raises
+    ------
+    ValueError
+        For a cost without a ``seed`` field, bad seeds, an unknown aggregate or ``alpha``
+        outside ``(0, 1]``.
+    """
+    if not (dataclasses.is_dataclass(cost)
+            and "seed" in {f.name for f in dataclasses.fields(cost)}):
+        raise ValueError(f"{type(cost).__name__} has no scenario seed to vary")
+    if robust not in AGGREGATES:
+        raise ValueError(f"unknown --robust aggregate {robust!r}; valid: {', '.join(AGGREGATES)}")
+    return RobustCost(cost, check_seeds(seeds), robust, check_alpha(alpha))
+
+
+@dataclasses.dataclass(frozen=True)
+class SafeDetails:
+    """Picklable: ``SafeDetails(cost)(x)`` is ``cost.details(x)`` with a JSON-safe ``cost``
+    (``None`` where not finite), or ``{"cost": None, "failure": type name}`` where it raises."""
+
+    cost: object
+
+    def __call__(self, x):
+        try:
+            details = dict(self.cost.details(x))
+        except Exception as error:  # noqa: BLE001 - a failing walk is reported, not raised
+            return {"cost": None, "failure": type(error).__name__}
+        value = float(details["cost"])
+        details["cost"] = value if math.isfinite(value) else None
+        return details
+
+
+def evaluate_seeds(cost, points, executor=None):
+    """``details`` of ``cost`` at each ``(x, seeds)`` of ``points``, every walk submitted at
+    once: a list (one per point) of lists (one dict per seed, its ``seed`` added)."""
+    tasks = [(SafeDetails(cost.at(s)), np.asarray(x, dtype=float), s)
+             for x, seeds in points for s in seeds]
+    if executor is None:
+        outcomes = [safe(x) for safe, x, _ in tasks]
+    else:
+        futures = [executor.submit(safe, x) for safe, x, _ in tasks]
+        outcomes = [future.result() for future in futures]
+    rows = [{"seed": s, **outcome} for (_, _, s), outcome in zip(tasks, outcomes)]
+    grouped, start = [], 0
+    for _, seeds in points:
+        grouped.append(rows[start:start + len(seeds)])
+        start += len(seeds)
+    return grouped
+
+
+def seed_summary(rows, robust="mean", alpha=0.5):
+    """``{"score", "walked", "of", "per_seed"}`` of per-seed ``details`` rows: the aggregate of
+    their costs (``None`` if any failed), how many did not fall, out of how many."""
+    values = [math.inf if r["cost"] is None else r["cost"] for r in rows]
+    score = aggregate(values, robust, alpha)
+    walked = sum(1 for r in rows if r.get("cost") is not None and not r.get("fell", False))
+    return {"score": score if math.isfinite(score) else None, "walked": walked,
+            "of": len(rows), "per_seed": rows}
