@@ -76,7 +76,8 @@ def _law(record, source, label=None):
     try:
         cost = exo_cost(record["controller"], setup["gains"], duration=setup["duration"],
                         torso=setup["torso"], disturbance=setup["disturbance"],
-                        model_mass_error=setup["model_mass_error"], seed=setup["seed"],
+                        model_mass_error=setup["model_mass_error"],
+                        seed=setup["seed"] if "seed" in setup else setup["seeds"][0],
                         backend=setup.get("backend"), scenario=setup.get("scenario"))
         gains, torso = cost.split([record["x"][n] for n in cost.all_names])
     except KeyError as error:

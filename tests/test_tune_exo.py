@@ -21,7 +21,11 @@ def test_eq6_by_hand_on_a_short_walk():
     dt = result.metadata["controller_period"]
     gap = result.zmp[:, 0] - result.zmp_desired[:, 0]
     assert np.mean(np.isfinite(gap)) > 0.9  # undefined (NaN) samples add nothing
-    zmp = np.nansum(gap ** 2) * dt
+    # ... nor do samples whose total normal ground force is under 5 % of the body weight.
+    plant = get_robot("exo").kinematics_plant()
+    weight = 9.81 * plant.CalcTotalMass(plant.CreateDefaultContext())
+    counted = np.isfinite(gap) & (result.normal_force[:, 0] >= 0.05 * weight)
+    zmp = np.sum(gap[counted] ** 2) * dt
     joints = np.sum((result.q_desired - result.q) ** 2) * dt
     pitch = np.sum((torso(result.time)[0] - result.plant_q[:, 2]) ** 2) * dt
     assert eq6_cost(result, torso, 0.3) == pytest.approx(zmp + joints + pitch, rel=1e-12)

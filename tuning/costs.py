@@ -6,18 +6,21 @@ search box come from the gains dataclass (``BOUNDS``, ``TUNABLE``).
 """
 
 import dataclasses
+import functools
 
 import numpy as np
 
 from smclab.analysis.metrics import mrse
 from smclab.diagrams import get_robot, run
 from smclab.systems.controllers.registry import get_law
-from smclab.tuning.eq6 import FALL_COST_PER_SECOND, ZMP_MIN_NORMAL_FORCE, eq6_cost, eq6_terms
+from smclab.tuning import eq6
+from smclab.tuning.eq6 import FALL_COST_PER_SECOND, ZMP_MIN_NORMAL_FORCE
 
 DEFAULT_DURATION = 10.0
 
-__all__ = ["FALL_COST_PER_SECOND", "TORSO_NAMES", "ExoCost", "TrackingCost", "default_torso",
-           "eq6_cost", "eq6_terms", "exo_cost", "tracking_cost"]
+__all__ = ["FALL_COST_PER_SECOND", "TORSO_NAMES", "ZMP_MIN_NORMAL_FORCE", "ExoCost",
+           "TrackingCost", "body_weight", "default_torso", "eq6_cost", "eq6_terms", "exo_cost",
+           "tracking_cost"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -160,6 +163,26 @@ def tracking_cost(setup, controller, names=None, *, duration=DEFAULT_DURATION, t
 #: Torso (trunk pitch) parameters ``ExoCost`` can tune, with their search box
 #: (``planning.exo.torso.TorsoTrajectory.BOUNDS``).
 TORSO_NAMES = ("offset", "amplitude", "phase")
+
+@functools.cache
+def body_weight(setup="exo"):
+    """The robot's weight ``m g`` (N), from its kinematics plant (computed once per process)."""
+    plant = get_robot(setup).kinematics_plant()
+    gravity = -float(plant.gravity_field().gravity_vector()[2])
+    return gravity * float(plant.CalcTotalMass(plant.CreateDefaultContext()))
+
+
+def eq6_terms(result, theta_desired, duration, min_normal=ZMP_MIN_NORMAL_FORCE):
+    """:func:`smclab.tuning.eq6.eq6_terms` of an exo walk at the exo's :func:`body_weight`:
+    eq. 6, its parts, and the ZMP samples it skipped (normal force under ``min_normal`` of the
+    weight, or no ZMP)."""
+    return eq6.eq6_terms(result, theta_desired, duration, body_weight("exo"), min_normal)
+
+
+def eq6_cost(result, theta_desired, duration, min_normal=ZMP_MIN_NORMAL_FORCE):
+    """The exo paper's eq. 6 on a walk (the ``cost`` of :func:`eq6_terms`)."""
+    return eq6_terms(result, theta_desired, duration, min_normal)["cost"]
+
 
 @dataclasses.dataclass(frozen=True)
 class ExoCost:

@@ -9,12 +9,9 @@ metres from the feet, and a handful of such samples can outweigh a whole walk's 
 samples it skipped.
 """
 
-import functools
-
 import numpy as np
 
-__all__ = ["FALL_COST_PER_SECOND", "ZMP_MIN_NORMAL_FORCE", "body_weight", "eq6_cost",
-           "eq6_terms"]
+__all__ = ["FALL_COST_PER_SECOND", "ZMP_MIN_NORMAL_FORCE", "eq6_terms"]
 
 #: What a fall costs per second of the horizon not walked (see :func:`eq6_terms`).
 FALL_COST_PER_SECOND = 1.0
@@ -25,17 +22,7 @@ FALL_COST_PER_SECOND = 1.0
 ZMP_MIN_NORMAL_FORCE = 0.05
 
 
-@functools.cache
-def body_weight(setup="exo"):
-    """The robot's weight ``m g`` (N), from its kinematics plant (computed once per process)."""
-    from smclab.diagrams import get_robot
-
-    plant = get_robot(setup).kinematics_plant()
-    gravity = -float(plant.gravity_field().gravity_vector()[2])
-    return gravity * float(plant.CalcTotalMass(plant.CreateDefaultContext()))
-
-
-def eq6_terms(result, theta_desired, duration, weight=None, min_normal=ZMP_MIN_NORMAL_FORCE):
+def eq6_terms(result, theta_desired, duration, weight, min_normal=ZMP_MIN_NORMAL_FORCE):
     """Eq. 6 of the exo paper, ``int |zmp - zmp_des|^2 dt + sum_i int e_i^2 dt``, and its parts.
 
     The sum runs over the seven tracked angles (six joints plus the trunk pitch, the floating
@@ -55,8 +42,8 @@ def eq6_terms(result, theta_desired, duration, weight=None, min_normal=ZMP_MIN_N
         ``theta_desired(t) -> (theta, ...)`` the trunk pitch reference (``TorsoTrajectory``).
     duration : float
         The horizon the walk was meant to last (s).
-    weight : float, optional
-        The body weight (N); default :func:`body_weight` of the exo.
+    weight : float
+        The body weight (N).
     min_normal : float
         The share of ``weight`` under which a sample's ZMP is undefined.
 
@@ -72,13 +59,16 @@ def eq6_terms(result, theta_desired, duration, weight=None, min_normal=ZMP_MIN_N
     Raises
     ------
     ValueError
-        For a result without ``normal_force`` or a negative ``min_normal``.
+        For a result without ``normal_force``, a weight that is not positive or a negative
+        ``min_normal``.
     """
     if result.normal_force is None:
         raise ValueError("eq. 6 needs the run's normal_force (a walker's result)")
     if not min_normal >= 0:
         raise ValueError(f"min_normal must be >= 0, got {min_normal!r}")
-    weight = body_weight() if weight is None else float(weight)
+    weight = float(weight)
+    if not weight > 0:
+        raise ValueError(f"weight must be > 0 N, got {weight!r}")
     dt = result.metadata.get("controller_period", 1e-3)
     zmp_gap = result.zmp[:, 0] - result.zmp_desired[:, 0]
     finite = np.isfinite(zmp_gap)
@@ -94,7 +84,3 @@ def eq6_terms(result, theta_desired, duration, weight=None, min_normal=ZMP_MIN_N
             "zmp_skipped_low_force": int(np.sum(finite & ~counted)), "fell": bool(result.fell),
             "fall_time": float(result.fall_time) if result.fell else None}
 
-
-def eq6_cost(result, theta_desired, duration, weight=None, min_normal=ZMP_MIN_NORMAL_FORCE):
-    """The ``cost`` of :func:`eq6_terms` (same arguments)."""
-    return eq6_terms(result, theta_desired, duration, weight, min_normal)["cost"]
