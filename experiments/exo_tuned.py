@@ -28,7 +28,7 @@ HUANG_TUNED = Path(__file__).with_name("exo_tuned_huang.json")
 HUANG_ROBUST = Path(__file__).with_name("exo_tuned_huang_d30.json")
 #: The keys of ``result.json`` a tuned set keeps per law.
 KEPT = ("controller", "x", "gains", "cost", "history", "evaluations", "failed", "seed",
-        "optimizer", "parameters", "cost_setup", "reference", "failure_kinds")
+        "optimizer", "parameters", "cost_setup", "reference", "failure_kinds", "robust")
 
 
 @dataclasses.dataclass(frozen=True)

@@ -144,9 +144,14 @@ def _tuning(links):
     """The tuning table: the ``smclab tune exo`` results beside the report and the tuned
     sets shipped with smclab."""
     from smclab.experiments.exo_tuned import HUANG_ROBUST, HUANG_TUNED
-    from smclab.experiments.tuned_tables import exo_tuned_table_markdown
+    from smclab.experiments.tuned_tables import exo_seed_table_markdown, exo_tuned_table_markdown
 
     tuned = [*links.glob("tune-exo-*/result.json"), HUANG_TUNED, HUANG_ROBUST]
+    seeds = exo_seed_table_markdown(tuned)
+    held_out = ["", "**Training and held-out seeds** of the searches scored over seeds "
+                "(`--seeds K`: every candidate walked on the scenario seeds 0..K-1, its score "
+                "their aggregate; the result then walked on the held-out seeds 100..; a walk "
+                "that falls costs 1 per second not walked):", "", seeds] if seeds else []
     return [
         "**Tuning (eq. 6, Harmony Search over the law's gains and the torso's offset, "
         "amplitude and phase; model 20 % heavier).** From every `smclab tune exo` result "
@@ -155,7 +160,7 @@ def _tuning(links):
         "defaults, so the tuned cost is never above theirs), then the searches shipped with "
         f"smclab on the Huang gait (`experiments/{HUANG_TUNED.name}` at 0 % disturbance, the "
         f"set the comparison above walks, and `experiments/{HUANG_ROBUST.name}` scored at "
-        "30 %; each file names its command):", "", exo_tuned_table_markdown(tuned)]
+        "30 %; each file names its command):", "", exo_tuned_table_markdown(tuned), *held_out]
 
 
 def render_exo(rows, links):

@@ -3,7 +3,8 @@
 :func:`tuned_table_markdown` is the arm paper's Tables 3/4 (our gains and MRSE beside the
 paper's); :func:`exo_tuned_table_markdown` is the exo's, which has no printed gains to compare
 with: per law, the tuned gains and torso parameters with their eq. 6 cost beside the untuned
-defaults and theirs.
+defaults and theirs; :func:`exo_seed_table_markdown` puts a seed-robust search's training and
+held-out scores side by side.
 """
 
 import json
@@ -11,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["exo_tuned_table_markdown", "tuned_table_markdown"]
+__all__ = ["exo_seed_table_markdown", "exo_tuned_table_markdown", "tuned_table_markdown"]
 
 OPTIMIZER_NAMES = {"pso": "PSO", "hs": "harmony search"}
 
@@ -40,8 +41,23 @@ def _cost_text(value):
 def _search_text(r):
     start = {True: ", from the defaults", False: ", random start"}.get(
         r.get("start_at_defaults"), "")
-    return (f"{OPTIMIZER_NAMES[r['optimizer']]} ({r['evaluations']} evals, "
+    seeds = r.get("robust", {}).get("seeds")
+    scored = (f", each over seeds {_seed_span(seeds['training'])} ({_aggregate_text(seeds)})"
+              if seeds else "")
+    return (f"{OPTIMIZER_NAMES[r['optimizer']]} ({r['evaluations']} evals{scored}, "
             f"{len(r['history'])} iterations, {r['failed']} failed, seed {r['seed']}{start})")
+
+
+def _seed_span(seeds):
+    if len(seeds) > 1 and list(seeds) == list(range(seeds[0], seeds[-1] + 1)):
+        return f"{seeds[0]}-{seeds[-1]}"
+    return ", ".join(map(str, seeds))
+
+
+def _aggregate_text(seeds):
+    if seeds["robust"] == "cvar":
+        return f"CVaR at {seeds['cvar_alpha']:g}"
+    return {"mean": "mean", "worst": "worst case"}[seeds["robust"]]
 
 
 def tuned_table_markdown(result_json_paths, metric="MRSE",
@@ -141,5 +157,50 @@ def exo_tuned_table_markdown(result_json_paths,
         "| law | search | tuned gains | tuned torso (rad) | eq. 6 cost, tuned | default gains "
         "| default torso (rad) | eq. 6 cost, defaults | walk |",
         "|---|---|---|---|---|---|---|---|---|",
+        *rows,
+    ])
+
+
+def _per_seed_text(part):
+    """``seed: cost`` per seed, a fall marked with its time."""
+    cells = []
+    for row in part["per_seed"]:
+        cost = _cost_text(row["cost"])
+        fall = f" (fell {row['fall_time']:.2f} s)" if row.get("fell") else ""
+        cells.append(f"{row['seed']}: {cost}{fall}")
+    return "; ".join(cells)
+
+
+def exo_seed_table_markdown(result_json_paths):
+    """Training and held-out scores, side by side, of the seed-robust searches among
+    ``result_json_paths`` (those tuned with ``--seeds``): per law the aggregate, the eq. 6 score
+    and the walks that did not fall on each seed set, then every seed's cost.
+
+    Returns
+    -------
+    str
+        The table, or ``""`` when no result was tuned over seeds.
+    """
+    rows = []
+    for r in _records(result_json_paths):
+        robust = r.get("robust")
+        if robust is None:
+            continue
+        seeds, train = robust["seeds"], robust["training"]
+        held = robust.get("held_out", {"score": None, "walked": 0, "of": 0, "per_seed": []})
+        setup = r["cost_setup"]
+        rows.append(f"| {r['controller']} | {setup['disturbance']:g} % | "
+                    f"{_aggregate_text(seeds)} | {_seed_span(seeds['training'])} | "
+                    f"{_cost_text(train['score'])} | {train['walked']} of {train['of']} | "
+                    f"{_seed_span(seeds['held_out'])} | {_cost_text(held['score'])} | "
+                    f"{held['walked']} of {held['of']} | {_per_seed_text(train)} | "
+                    f"{_per_seed_text(held)} |")
+    if not rows:
+        return ""
+    return "\n".join([
+        "| law | disturbance | aggregate | training seeds | eq. 6, training | walked, training "
+        "| held-out seeds | eq. 6, held-out | walked, held-out | training, per seed "
+        "| held-out, per seed |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
         *rows,
     ])
