@@ -15,7 +15,7 @@ from pathlib import Path
 
 from smclab.tuning.costs import exo_cost
 
-__all__ = ["HUANG_ROBUST", "HUANG_TUNED", "TunedLaw", "load_tuned", "tuned_set"]
+__all__ = ["HUANG_ROBUST", "HUANG_SEEDS", "HUANG_TUNED", "TunedLaw", "load_tuned", "tuned_set"]
 
 #: The tuned set of the Huang gait (both laws, the default budget, model 20 % heavier), each
 #: search scoring the undisturbed walk.
@@ -26,6 +26,10 @@ HUANG_TUNED = Path(__file__).with_name("exo_tuned_huang.json")
 #: each walks one of eight (SMC seed 6, ASTSMC seed 2): one disturbed walk does not score
 #: robustness to the disturbance, only to that walk of it.
 HUANG_ROBUST = Path(__file__).with_name("exo_tuned_huang_d30.json")
+#: The same laws tuned over seeds (``smclab tune exo --disturbance 30 --seeds 3 --robust
+#: worst``): each candidate scored by its worst walk of disturbance seeds 0-2, the result walked
+#: on the held-out seeds 100-107 (each law's ``robust`` record; the commands are in the file).
+HUANG_SEEDS = Path(__file__).with_name("exo_tuned_huang_d30_seeds.json")
 #: The keys of ``result.json`` a tuned set keeps per law.
 KEPT = ("controller", "x", "gains", "cost", "history", "evaluations", "failed", "seed",
         "optimizer", "parameters", "cost_setup", "reference", "failure_kinds", "robust")

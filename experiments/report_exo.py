@@ -143,10 +143,10 @@ def _figures(rows, links):
 def _tuning(links):
     """The tuning table: the ``smclab tune exo`` results beside the report and the tuned
     sets shipped with smclab."""
-    from smclab.experiments.exo_tuned import HUANG_ROBUST, HUANG_TUNED
+    from smclab.experiments.exo_tuned import HUANG_ROBUST, HUANG_SEEDS, HUANG_TUNED
     from smclab.experiments.tuned_tables import exo_seed_table_markdown, exo_tuned_table_markdown
 
-    tuned = [*links.glob("tune-exo-*/result.json"), HUANG_TUNED, HUANG_ROBUST]
+    tuned = [*links.glob("tune-exo-*/result.json"), HUANG_TUNED, HUANG_ROBUST, HUANG_SEEDS]
     seeds = exo_seed_table_markdown(tuned)
     held_out = ["", "**Training and held-out seeds** of the searches scored over seeds "
                 "(`--seeds K`: every candidate walked on the scenario seeds 0..K-1, its score "
@@ -159,8 +159,9 @@ def _tuning(links):
         "exo --controller smc|astsmc --optimizer hs --workers 2`; its first batch holds the "
         "defaults, so the tuned cost is never above theirs), then the searches shipped with "
         f"smclab on the Huang gait (`experiments/{HUANG_TUNED.name}` at 0 % disturbance, the "
-        f"set the comparison above walks, and `experiments/{HUANG_ROBUST.name}` scored at "
-        "30 %; each file names its command):", "", exo_tuned_table_markdown(tuned), *held_out]
+        f"set the comparison above walks, `experiments/{HUANG_ROBUST.name}` scored at "
+        f"30 % on seed 0, and `experiments/{HUANG_SEEDS.name}` scored at 30 % by the worst of "
+        "seeds 0-2; each file names its command):", "", exo_tuned_table_markdown(tuned), *held_out]
 
 
 def render_exo(rows, links):
