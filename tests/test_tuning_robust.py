@@ -206,3 +206,21 @@ def test_bad_robust_options_exit_2_with_one_line(extra, message, tmp_path, capsy
     err = capsys.readouterr().err
     assert err.startswith("smclab: error: ") and err.count("\n") == 1 and message in err, err
     assert list(tmp_path.iterdir()) == []
+
+
+def test_the_seed_table_puts_training_and_held_out_side_by_side():
+    from smclab.experiments.exo_tuned import HUANG_ROBUST, HUANG_SEEDS
+    from smclab.experiments.tuned_tables import exo_seed_table_markdown
+
+    laws = json.loads(HUANG_SEEDS.read_text())["laws"]
+    rows = exo_seed_table_markdown([HUANG_ROBUST, HUANG_SEEDS]).splitlines()[2:]
+    assert [r.split(" | ")[0] for r in rows] == ["| smc", "| astsmc"]  # single-seed sets: none
+    for row, record in zip(rows, laws.values()):
+        robust = record["robust"]
+        held = robust["held_out"]
+        walked = sum(1 for r in held["per_seed"] if not r["fell"])
+        assert held["walked"] == walked and held["of"] == 8
+        assert (f"| worst case | 0-2 | {record['cost']:.6f} | {robust['training']['walked']} "
+                f"of 3 | 100-107 | {held['score']:.6f} | {walked} of 8 |") in row
+        assert held["score"] == max(r["cost"] for r in held["per_seed"])
+    assert exo_seed_table_markdown([HUANG_ROBUST]) == ""
