@@ -103,8 +103,8 @@ runs:
     scenario:
       {robot: exo, law: smc, plan: huang, disturbance: !Percent {percent: 0},
        seed: 0, duration: 10.0, model_mass_error: 0.2,
-       options: {torso: &smc_huang_torso {offset: 0.05, amplitude: 0.07880314837135888, phase: -3.0970101904949563, period: 0.9}},
-       gains: &smc_huang_gains {lam: [23.03935522709367], k: [135.4952057733652, 135.4952057733652, 79.03887003446303, 135.4952057733652, 135.4952057733652, 79.03887003446303], phi: [2.098598293335778], model_damping: [0.0]}}
+       options: {torso: &smc_huang_torso {offset: 0.05, amplitude: 0.01876819419693181, phase: -2.265305445275289, period: 0.9}},
+       gains: &smc_huang_gains {lam: [28.560325775504918], k: [312.7394643976345, 312.7394643976345, 182.43135423195343, 312.7394643976345, 312.7394643976345, 182.43135423195343], phi: [2.480575054569954], model_damping: [0.0]}}
     quick: false
   - id: huang-smc-d10
     scenario:
@@ -127,8 +127,8 @@ runs:
     scenario:
       {robot: exo, law: astsmc, plan: huang, disturbance: !Percent {percent: 0},
        seed: 0, duration: 10.0, model_mass_error: 0.2,
-       options: {torso: &astsmc_huang_torso {offset: 0.05, amplitude: 0.013612956842868285, phase: 0.6496360267926388, period: 0.9}},
-       gains: &astsmc_huang_gains {lam: [18.38897477732745], a0: [69.44845531084356], eps: [0.0], w1: [0.8143433116247678], gamma1: [2.0], mu: [0.5058046706225585, 0.5058046706225585, 1.011609341245117, 0.5058046706225585, 0.5058046706225585, 1.011609341245117], a_m: [50.0], eta: [50.0], model_damping: [0.0]}}
+       options: {torso: &astsmc_huang_torso {offset: 0.05, amplitude: 0.0, phase: 0.0, period: 0.9}},
+       gains: &astsmc_huang_gains {lam: [15.0], a0: [60.0], eps: [1.0], w1: [10.0], gamma1: [2.0], mu: [0.5, 0.5, 1.0, 0.5, 0.5, 1.0], a_m: [50.0], eta: [50.0], model_damping: [0.0]}}
     quick: false
   - id: huang-astsmc-d10
     scenario:
