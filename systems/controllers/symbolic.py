@@ -9,7 +9,8 @@ ports, state layout and gains:
   for reading, stepping and debugging;
 - **cpp**: :func:`make_symbolic_controller`, the same ``next_state`` evaluated once on symbolic
   variables and handed to Drake's C++ ``SymbolicVectorSystem`` (discrete state, ``time_period``
-  = the law's period), no Python on the per-tick path.
+  = the law's period), no Python on the per-tick path; the signals linear in the inputs
+  (errors, sliding variables) are computed once per tick by a ``MatrixGain`` before it.
 
 The helpers :func:`sgn`, :func:`sat`, :func:`clip`, :func:`sqrt_abs`, :func:`exp` and
 :func:`abs_` take either kind of value, so the law never asks which back-end it runs on. The
@@ -29,12 +30,14 @@ from pydrake.systems.framework import BasicVector, BusValue, Diagram, DiagramBui
 from pydrake.systems.primitives import (
     BusCreator,
     BusSelector,
+    MatrixGain,
     Multiplexer,
     SymbolicVectorSystem,
     ZeroOrderHold,
 )
 
 from smclab.systems.controllers.base import LawLayout
+from smclab.systems.controllers.linear_signals import split_linear
 
 __all__ = ["SymbolicController", "SymbolicLaw", "abs_", "clip", "exp", "is_symbolic",
            "make_symbolic_controller", "sat", "sgn", "sqrt_abs"]
@@ -194,13 +197,22 @@ class SymbolicController(LawLayout, Diagram):
     starts at t > 0, or a forced update by hand, needs :meth:`latch` first.
     :meth:`internal_state` reads the law's internal state with the Python law's names.
 
+    With ``shared_signals`` (the default), the parts of the expressions that are linear in
+    the inputs (errors, sliding variables, the latched ``e2(0)``) are one C++ ``MatrixGain``
+    between the ``Multiplexer`` and the ``SymbolicVectorSystem``, which reads each such signal
+    once (:func:`~smclab.systems.controllers.linear_signals.split_linear`); the result equals
+    the unsplit expressions' up to the order of floating-point operations.
+
     Parameters
     ----------
     law : SymbolicLaw
         A constructed Python law (its gains, period and layout are used; it is not added).
+    shared_signals : bool
+        Split off the linear signals (``False``: one ``SymbolicVectorSystem`` on the raw
+        inputs, for comparison).
     """
 
-    def __init__(self, law):
+    def __init__(self, law, shared_signals=True):
         super().__init__()
         if not isinstance(law, SymbolicLaw):
             raise ValueError(f"{type(law).__name__} has no symbolic form (next_state)")
@@ -265,16 +277,26 @@ class SymbolicController(LawLayout, Diagram):
                 dynamics += list(part)
         if self._flagged:
             dynamics.append(1.0)
-        inputs = [x, x_desired, a_desired] + ([x0, x_desired0] if self._latches else [])
+        inputs = np.concatenate(
+            [x, x_desired, a_desired] + ([x0, x_desired0] if self._latches else []))
+        dynamics = [_expression(e) for e in dynamics]
+        gain = None
+        if shared_signals:
+            dynamics, inputs, gain = split_linear(dynamics, inputs)
         svs = SymbolicVectorSystem(
-            state=np.concatenate(states), input=np.concatenate(inputs),
-            dynamics=np.array([_expression(e) for e in dynamics], dtype=object),
-            output=control, time_period=self._period)
+            state=np.concatenate(states), input=np.array(inputs, dtype=object),
+            dynamics=np.array(dynamics, dtype=object), output=control,
+            time_period=self._period)
         builder = DiagramBuilder()
         sizes = [2 * n, 2 * n, n] + ([2 * n, 2 * n] if self._latches else [])
         mux = builder.AddNamedSystem("inputs", Multiplexer(sizes))
         self._svs = builder.AddNamedSystem("law", svs)
-        builder.Connect(mux.get_output_port(0), svs.get_input_port(0))
+        if gain is None:
+            builder.Connect(mux.get_output_port(0), svs.get_input_port(0))
+        else:
+            signals = builder.AddNamedSystem("linear_signals", MatrixGain(gain))
+            builder.Connect(mux.get_output_port(0), signals.get_input_port())
+            builder.Connect(signals.get_output_port(), svs.get_input_port(0))
         for i, name in enumerate(_COMMON_PORTS):
             builder.ExportInput(mux.get_input_port(i), name)
         self._hold = None
@@ -385,7 +407,8 @@ class SymbolicController(LawLayout, Diagram):
         return bus.Find(_COMMON_PORTS[0]) is not None
 
 
-def make_symbolic_controller(law, num_joints=None, gains=None, period=1e-3, **kwargs):
+def make_symbolic_controller(law, num_joints=None, gains=None, period=1e-3, *,
+                             shared_signals=True, **kwargs):
     """The C++ back-end of a law: a :class:`SymbolicController`.
 
     Parameters
@@ -395,9 +418,11 @@ def make_symbolic_controller(law, num_joints=None, gains=None, period=1e-3, **kw
         ``law(num_joints, gains, period, **kwargs)``.
     num_joints, gains, period, kwargs
         Only with a law class.
+    shared_signals : bool
+        See :class:`SymbolicController`.
     """
     if isinstance(law, type):
         if num_joints is None:
             raise ValueError("a law class needs num_joints")
         law = law(num_joints, gains, period, **kwargs)
-    return SymbolicController(law)
+    return SymbolicController(law, shared_signals)
