@@ -3,8 +3,8 @@
 Drake's ``Expression::Evaluate`` interprets a tree, and a sliding variable ``sigma = de/dt +
 beta e`` that a law uses five times is five copies of its subtree per tick. :func:`split_linear`
 finds, in every expression, each maximal subexpression that is linear in the inputs alone (no
-constant, no state), and replaces it by one variable per distinct linear function (a function
-and its negation share one). The linear signals are then one matrix product of the inputs (a
+constant, no state), and replaces it by one variable per distinct linear function (functions
+that are multiples of one another share one). The linear signals are then one matrix product of the inputs (a
 C++ ``MatrixGain``), and the nonlinear rest reads them as inputs, each evaluated once per tick.
 The terms of a sum that are linear in the inputs are gathered into one signal before the rest
 of the sum is rewritten, so ``v - v_d`` inside a longer sum is one signal, not two.
@@ -37,17 +37,21 @@ class _Signals:
         return np.asarray(row, dtype=float).ravel(), float(constant)
 
     def signal(self, row):
-        """The expression of the linear signal ``row @ inputs``: one variable (or its
-        negation), a bare input where ``row`` picks one input with gain 1."""
+        """The expression of the linear signal ``row @ inputs``: a bare input where ``row``
+        picks one input with gain 1, else a multiple of one signal variable (a new one unless
+        ``row`` is, to within four ulps per entry, a multiple of an earlier row)."""
         nonzero = np.flatnonzero(row)
         if nonzero.size == 1 and row[nonzero[0]] == 1.0:
             return sym.Expression(self.inputs[nonzero[0]])
-        for sign in (1.0, -1.0):
-            found = self._keys.get((sign * row).tobytes())
-            if found is not None:
-                return sign * found if sign < 0 else sym.Expression(found)
+        pivot = row[nonzero[0]]
+        key = (np.round(row / pivot, 9) + 0.0).tobytes()
+        for k in self._keys.get(key, ()):
+            scale = pivot / self.rows[k][nonzero[0]]
+            if np.all(np.abs(scale * self.rows[k] - row) <= 4 * np.spacing(np.abs(row))):
+                variable = self.variables[k]
+                return sym.Expression(variable) if scale == 1.0 else scale * variable
         variable = sym.Variable(f"linear_{len(self.rows)}")
-        self._keys[row.tobytes()] = variable
+        self._keys.setdefault(key, []).append(len(self.rows))
         self.rows.append(row)
         self.variables.append(variable)
         return sym.Expression(variable)
