@@ -4,10 +4,11 @@ Drake's ``Expression::Evaluate`` interprets a tree, and a sliding variable ``sig
 beta e`` that a law uses five times is five copies of its subtree per tick. :func:`split_linear`
 finds, in every expression, each maximal subexpression that is linear in the inputs alone (no
 constant, no state), and replaces it by one variable per distinct linear function (functions
-that are multiples of one another share one). The linear signals are then one matrix product of the inputs (a
-C++ ``MatrixGain``), and the nonlinear rest reads them as inputs, each evaluated once per tick.
-The terms of a sum that are linear in the inputs are gathered into one signal before the rest
-of the sum is rewritten, so ``v - v_d`` inside a longer sum is one signal, not two.
+that are multiples of one another share one). The linear signals are then one matrix product
+of the inputs (a C++ ``MatrixGain``), and the nonlinear rest reads them as inputs, each
+evaluated once per tick. The terms of a sum that are linear in the inputs are gathered into one
+signal before the rest of the sum is rewritten, so ``v - v_d`` inside a longer sum is one
+signal, not two.
 """
 
 import numpy as np
