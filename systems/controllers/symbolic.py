@@ -210,9 +210,13 @@ class SymbolicController(LawLayout, Diagram):
     shared_signals : bool
         Split off the linear signals (``False``: one ``SymbolicVectorSystem`` on the raw
         inputs, for comparison).
+    feed_forward : bool
+        Add an input ``feed_forward`` (n) to the control at each tick, inside the same
+        expressions: a model-based law's ``tau_hat``, sampled at the law's ticks without a
+        hold and an adder of its own (no entry then reads the held control as its own).
     """
 
-    def __init__(self, law, shared_signals=True):
+    def __init__(self, law, shared_signals=True, feed_forward=False):
         super().__init__()
         if not isinstance(law, SymbolicLaw):
             raise ValueError(f"{type(law).__name__} has no symbolic form (next_state)")
@@ -239,7 +243,8 @@ class SymbolicController(LawLayout, Diagram):
         self._flagged = {name for name, where in self._internal_slices.items()
                          if not all(_expression(e).EqualTo(sym.Expression(0.0))
                                     for e in initial[where])}
-        aliased = self._aliased_entries(law, x, x_desired, a_desired, default)
+        aliased = (set() if feed_forward
+                   else self._aliased_entries(law, x, x_desired, a_desired, default))
         self._aliased = aliased
         flag = sym.Variable("initialized")
         self._where, states, current, start = {}, [control], [], n
@@ -267,7 +272,9 @@ class SymbolicController(LawLayout, Diagram):
         if len(internal_next) != len(self._internal_slices):
             raise ValueError(f"{type(law).__name__}.next_state returned {len(internal_next)} "
                              f"internal entries, its layout has {len(self._internal_slices)}")
-        dynamics = list(np.ravel(u))
+        tau_hat = sym.MakeVectorVariable(n, "tau_hat") if feed_forward else None
+        with np.errstate(all="ignore"):
+            dynamics = list(np.ravel(u) if tau_hat is None else np.ravel(u) + tau_hat)
         for (name, where), part in zip(self._internal_slices.items(), internal_next):
             part = np.ravel(part)
             if part.size != where.stop - where.start:
@@ -277,8 +284,9 @@ class SymbolicController(LawLayout, Diagram):
                 dynamics += list(part)
         if self._flagged:
             dynamics.append(1.0)
-        inputs = np.concatenate(
-            [x, x_desired, a_desired] + ([x0, x_desired0] if self._latches else []))
+        extra = [x0, x_desired0] if self._latches else []
+        inputs = np.concatenate([x, x_desired, a_desired] + extra
+                                + ([tau_hat] if feed_forward else []))
         dynamics = [_expression(e) for e in dynamics]
         gain = None
         if shared_signals:
@@ -288,7 +296,7 @@ class SymbolicController(LawLayout, Diagram):
             dynamics=np.array(dynamics, dtype=object), output=control,
             time_period=self._period)
         builder = DiagramBuilder()
-        sizes = [2 * n, 2 * n, n] + ([2 * n, 2 * n] if self._latches else [])
+        sizes = [e.size for e in [x, x_desired, a_desired] + extra] + [n] * feed_forward
         mux = builder.AddNamedSystem("inputs", Multiplexer(sizes))
         self._svs = builder.AddNamedSystem("law", svs)
         if gain is None:
@@ -299,6 +307,8 @@ class SymbolicController(LawLayout, Diagram):
             builder.Connect(signals.get_output_port(), svs.get_input_port(0))
         for i, name in enumerate(_COMMON_PORTS):
             builder.ExportInput(mux.get_input_port(i), name)
+        if feed_forward:
+            builder.ExportInput(mux.get_input_port(len(sizes) - 1), "feed_forward")
         self._hold = None
         if self._latches:
             bus = builder.AddNamedSystem("initial_inputs", BusCreator())
@@ -408,7 +418,7 @@ class SymbolicController(LawLayout, Diagram):
 
 
 def make_symbolic_controller(law, num_joints=None, gains=None, period=1e-3, *,
-                             shared_signals=True, **kwargs):
+                             shared_signals=True, feed_forward=False, **kwargs):
     """The C++ back-end of a law: a :class:`SymbolicController`.
 
     Parameters
@@ -418,11 +428,11 @@ def make_symbolic_controller(law, num_joints=None, gains=None, period=1e-3, *,
         ``law(num_joints, gains, period, **kwargs)``.
     num_joints, gains, period, kwargs
         Only with a law class.
-    shared_signals : bool
+    shared_signals, feed_forward : bool
         See :class:`SymbolicController`.
     """
     if isinstance(law, type):
         if num_joints is None:
             raise ValueError("a law class needs num_joints")
         law = law(num_joints, gains, period, **kwargs)
-    return SymbolicController(law, shared_signals)
+    return SymbolicController(law, shared_signals, feed_forward)
