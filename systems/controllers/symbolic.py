@@ -288,16 +288,24 @@ class SymbolicController(LawLayout, Diagram):
         inputs = np.concatenate([x, x_desired, a_desired] + extra
                                 + ([tau_hat] if feed_forward else []))
         dynamics = [_expression(e) for e in dynamics]
+        sizes = [e.size for e in [x, x_desired, a_desired] + extra] + [n] * feed_forward
+        used = [True] * len(sizes)
         gain = None
         if shared_signals:
             dynamics, inputs, gain = split_linear(dynamics, inputs)
+            # An input port no signal reads is not multiplexed, so it is never evaluated.
+            blocks = np.split(gain, np.cumsum(sizes)[:-1], axis=1)
+            used = [bool(np.any(block)) for block in blocks]
+            if not any(used):
+                used = [True] * len(sizes)
+            gain = np.hstack([block for block, u in zip(blocks, used) if u])
         svs = SymbolicVectorSystem(
             state=np.concatenate(states), input=np.array(inputs, dtype=object),
             dynamics=np.array(dynamics, dtype=object), output=control,
             time_period=self._period)
         builder = DiagramBuilder()
-        sizes = [e.size for e in [x, x_desired, a_desired] + extra] + [n] * feed_forward
-        mux = builder.AddNamedSystem("inputs", Multiplexer(sizes))
+        mux = builder.AddNamedSystem("inputs", Multiplexer(
+            [size for size, u in zip(sizes, used) if u]))
         self._svs = builder.AddNamedSystem("law", svs)
         if gain is None:
             builder.Connect(mux.get_output_port(0), svs.get_input_port(0))
@@ -305,10 +313,18 @@ class SymbolicController(LawLayout, Diagram):
             signals = builder.AddNamedSystem("linear_signals", MatrixGain(gain))
             builder.Connect(mux.get_output_port(0), signals.get_input_port())
             builder.Connect(signals.get_output_port(), svs.get_input_port(0))
+        ports = []  # each input's port: the multiplexer's, or a sink that never reads it
+        for size, u in zip(sizes, used):
+            if u:
+                ports.append(mux.get_input_port(sum(used[:len(ports)])))
+            else:
+                sink = builder.AddNamedSystem(f"unused_{len(ports)}",
+                                              MatrixGain(np.zeros((1, size))))
+                ports.append(sink.get_input_port())
         for i, name in enumerate(_COMMON_PORTS):
-            builder.ExportInput(mux.get_input_port(i), name)
+            builder.ExportInput(ports[i], name)
         if feed_forward:
-            builder.ExportInput(mux.get_input_port(len(sizes) - 1), "feed_forward")
+            builder.ExportInput(ports[-1], "feed_forward")
         self._hold = None
         if self._latches:
             bus = builder.AddNamedSystem("initial_inputs", BusCreator())
@@ -319,7 +335,7 @@ class SymbolicController(LawLayout, Diagram):
                 bus.DeclareVectorInputPort(name, 2 * n)
                 split.DeclareVectorOutputPort(name, 2 * n)
                 builder.ConnectInput(name, bus.get_input_port(k))
-                builder.Connect(split.get_output_port(k), mux.get_input_port(3 + k))
+                builder.Connect(split.get_output_port(k), ports[3 + k])
             builder.Connect(bus.get_output_port(0), self._hold.get_input_port())
             builder.Connect(self._hold.get_output_port(), split.get_input_port(0))
         builder.ExportOutput(svs.get_output_port(0), "control")
