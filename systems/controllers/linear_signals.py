@@ -25,12 +25,13 @@ class _Signals:
     def __init__(self, inputs):
         self.inputs = list(inputs)
         self.index = {v.get_id(): k for k, v in enumerate(self.inputs)}
+        self.input_set = sym.Variables(self.inputs)
         self.rows, self.variables, self._keys = [], [], {}
 
     def linear_part(self, e):
         """``(row, constant)`` when ``e`` is affine in the inputs alone, else ``None``."""
         variables = e.GetVariables()
-        if variables.empty() or any(v.get_id() not in self.index for v in variables):
+        if variables.empty() or not variables.IsSubsetOf(self.input_set):
             return None
         if not e.is_polynomial() or sym.Polynomial(e).TotalDegree() > 1:
             return None
