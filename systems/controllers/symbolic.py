@@ -289,15 +289,14 @@ class SymbolicController(LawLayout, Diagram):
                                 + ([tau_hat] if feed_forward else []))
         dynamics = [_expression(e) for e in dynamics]
         sizes = [e.size for e in [x, x_desired, a_desired] + extra] + [n] * feed_forward
-        used = [True] * len(sizes)
-        gain = None
-        if shared_signals:
-            dynamics, inputs, gain = split_linear(dynamics, inputs)
+        used, gain = [True] * len(sizes), None
+        rest, variables, signals_gain = (split_linear(dynamics, inputs) if shared_signals
+                                         else (None, [], None))
+        if variables:  # (a law that reads no input at all keeps the raw ports)
+            dynamics, inputs = rest, variables
             # An input port no signal reads is not multiplexed, so it is never evaluated.
-            blocks = np.split(gain, np.cumsum(sizes)[:-1], axis=1)
+            blocks = np.split(signals_gain, np.cumsum(sizes)[:-1], axis=1)
             used = [bool(np.any(block)) for block in blocks]
-            if not any(used):
-                used = [True] * len(sizes)
             gain = np.hstack([block for block, u in zip(blocks, used) if u])
         svs = SymbolicVectorSystem(
             state=np.concatenate(states), input=np.array(inputs, dtype=object),
