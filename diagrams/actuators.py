@@ -11,10 +11,10 @@ import dataclasses
 import math
 
 import numpy as np
-from pydrake.systems.primitives import Adder, DiscreteTimeDelay, TrajectorySource, ZeroOrderHold
+from pydrake.systems.primitives import DiscreteTimeDelay, TrajectorySource, ZeroOrderHold
 from pydrake.trajectories import PiecewisePolynomial
 
-from smclab.diagrams.sensors import check_periods, finite_number
+from smclab.diagrams.sensors import add_ports, check_periods, finite_number, held_samples
 
 __all__ = ["ActuationDelay", "TorqueNoise", "TorqueStep", "add_actuators", "check_actuators",
            "torque_noise_samples"]
@@ -103,21 +103,17 @@ def add_actuators(builder, control, actuators, *, period, seed=0, duration=0.0):
         elif isinstance(model, TorqueNoise) and model.std > 0:
             ticks = int(math.ceil(duration / period)) + 2
             samples = torque_noise_samples(model, n, ticks, seed, index)
-            # Sample k holds over [(k - 1/2) P, (k + 1/2) P) and the hold takes it at k P,
-            # when the law's command changes too.
-            breaks = (np.arange(ticks + 1) - 0.5) * period
-            source = TrajectorySource(PiecewisePolynomial.ZeroOrderHold(
-                breaks, np.vstack([samples, samples[-1:]]).T))
-            held = _delay(builder, builder.AddNamedSystem(f"{name}_noise", source)
-                          .get_output_port(), 1, period, f"{name}_hold")
-            port = _add(builder, port, held, name)
+            # The hold takes sample k at k P, when the law's command changes too.
+            held = _delay(builder, held_samples(builder, f"{name}_noise", samples, period), 1,
+                          period, f"{name}_hold")
+            port = add_ports(builder, port, held, name)
         elif isinstance(model, TorqueStep) and model.times:
             if len(model.magnitudes) != n:
                 raise ValueError(f"actuators[{index}].magnitudes must have one torque per "
                                  f"actuated joint ({n}), got {len(model.magnitudes)}")
             source = builder.AddNamedSystem(f"{name}_pulses",
                                             TrajectorySource(pulse_train(model)))
-            port = _add(builder, port, source.get_output_port(), name)
+            port = add_ports(builder, port, source.get_output_port(), name)
     return port
 
 
@@ -131,13 +127,6 @@ def pulse_train(model):
     for t, d in edges:
         values[:, (breaks >= t) & (breaks < t + d)] += magnitudes[:, None]
     return PiecewisePolynomial.ZeroOrderHold(breaks, values)
-
-
-def _add(builder, port, other, name):
-    adder = builder.AddNamedSystem(name, Adder(2, port.size()))
-    builder.Connect(port, adder.get_input_port(0))
-    builder.Connect(other, adder.get_input_port(1))
-    return adder.get_output_port()
 
 
 def _delay(builder, port, periods, period, name):

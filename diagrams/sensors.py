@@ -142,14 +142,25 @@ def _connect(builder, port, system, name):
 def _noise(builder, port, model, seed, index, period, duration, name):
     ticks = int(math.ceil(duration / period)) + 2
     samples = noise_samples(model, port.size() // 2, ticks, seed, index)
-    # Sample k holds over [(k - 1/2) P, (k + 1/2) P): the tick at k P reads it whatever the
-    # round-off of the simulator's event times.
-    breaks = (np.arange(ticks + 1) - 0.5) * period
+    return add_ports(builder, port, held_samples(builder, f"{name}_noise", samples, period),
+                     name)
+
+
+def held_samples(builder, name, samples, period):
+    """Add a ``TrajectorySource`` ``name`` that holds row ``k`` of ``samples`` over
+    ``[(k - 1/2) period, (k + 1/2) period)``, so that a tick at ``k period`` reads it whatever
+    the round-off of the simulator's event times; return its output port."""
+    breaks = (np.arange(samples.shape[0] + 1) - 0.5) * period
     held = PiecewisePolynomial.ZeroOrderHold(breaks, np.vstack([samples, samples[-1:]]).T)
-    noise = builder.AddNamedSystem(f"{name}_noise", TrajectorySource(held))
+    return builder.AddNamedSystem(name, TrajectorySource(held)).get_output_port()
+
+
+def add_ports(builder, port, other, name):
+    """Add an ``Adder`` ``name`` of the output ports ``port`` and ``other``; return its
+    output port."""
     adder = builder.AddNamedSystem(name, Adder(2, port.size()))
     builder.Connect(port, adder.get_input_port(0))
-    builder.Connect(noise.get_output_port(), adder.get_input_port(1))
+    builder.Connect(other, adder.get_input_port(1))
     return adder.get_output_port()
 
 

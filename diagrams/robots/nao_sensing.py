@@ -29,16 +29,20 @@ import numpy as np
 import pydrake.symbolic as sym
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import (
-    Adder,
     MatrixGain,
     Multiplexer,
     Saturation,
     SymbolicVectorSystem,
-    TrajectorySource,
 )
-from pydrake.trajectories import PiecewisePolynomial
 
-from smclab.diagrams.sensors import SensingDelay, add_sensors, check_sensors, finite_number
+from smclab.diagrams.sensors import (
+    SensingDelay,
+    add_ports,
+    add_sensors,
+    check_sensors,
+    finite_number,
+    held_samples,
+)
 from smclab.systems.nao_sensors import (
     FSR_RANGE,
     IMU_SIZE,
@@ -90,22 +94,10 @@ def check_sensing(fsr, imu, encoders, delay):
 
 
 def _held_noise(builder, name, stds, seed, stream, period, duration):
-    """A ``TrajectorySource`` of Gaussian draws scaled by ``stds``, sample ``k`` held over
-    ``[(k - 1/2) period, (k + 1/2) period)`` (a read at ``k period`` gets it whatever the
-    round-off of event times)."""
+    """Gaussian draws scaled by ``stds``, one per tick of ``period`` (:func:`held_samples`)."""
     ticks = int(math.ceil(duration / period)) + 2
     draws = np.random.default_rng([seed, 3, stream]).standard_normal((ticks, len(stds)))
-    draws = draws * np.asarray(stds, float)
-    breaks = (np.arange(ticks + 1) - 0.5) * period
-    held = PiecewisePolynomial.ZeroOrderHold(breaks, np.vstack([draws, draws[-1:]]).T)
-    return builder.AddNamedSystem(name, TrajectorySource(held)).get_output_port()
-
-
-def _noisy(builder, name, port, noise):
-    adder = builder.AddNamedSystem(name, Adder(2, port.size()))
-    builder.Connect(port, adder.get_input_port(0))
-    builder.Connect(noise, adder.get_input_port(1))
-    return adder.get_output_port()
+    return held_samples(builder, name, draws * np.asarray(stds, float), period)
 
 
 def _sensor_chain(size, models, seed, period, duration):
@@ -214,8 +206,8 @@ class SensedReference(Diagram):
             builder.ExportInput(reads.get_input_port(1), "generalized_acceleration")
             builder.Connect(reads.get_output_port(), unit.get_input_port())
             stds = [imu.gyro_std] * 3 + [imu.accelerometer_std] * 3 + [imu.angle_std] * 2
-            readout = _noisy(builder, "imu_noise", unit.get_output_port(), _held_noise(
-                builder, "imu_draws", stds, seed, 0, period, duration))
+            readout = add_ports(builder, unit.get_output_port(), _held_noise(
+                builder, "imu_draws", stds, seed, 0, period, duration), "imu_noise")
             readout = chain(readout, delayed, "imu_delay")
             parts.append(readout)
             builder.ExportOutput(readout, "imu")
@@ -231,8 +223,8 @@ class SensedReference(Diagram):
             feet = builder.AddNamedSystem("fsr", ForceSensitiveResistors(plant, fsr.fsr_range))
             builder.ExportInput(feet.GetInputPort("contact_results"), "contact_results")
             builder.Connect(x, feet.GetInputPort("plant_state"))
-            readout = _noisy(builder, "fsr_noise", feet.get_output_port(), _held_noise(
-                builder, "fsr_draws", [fsr.std] * 8, seed, 1, period, duration))
+            readout = add_ports(builder, feet.get_output_port(), _held_noise(
+                builder, "fsr_draws", [fsr.std] * 8, seed, 1, period, duration), "fsr_noise")
             clamp = builder.AddNamedSystem("fsr_range", Saturation(
                 np.zeros(8), np.full(8, fsr.fsr_range)))
             builder.Connect(readout, clamp.get_input_port())
