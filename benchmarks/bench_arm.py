@@ -115,8 +115,7 @@ def make_floor_diagram(plant_time_step, period=1e-3, kp=100.0, kd=20.0, *, contr
 
 def ablations(plant_step):
     """The floor with one part of the runs' loops swapped in: the ``SineDisturbance``, and each
-    model-free law's C++ form (its robot gains) in place of the PD, with its linear signals
-    split off (the runs' form) and unsplit (one ``SymbolicVectorSystem`` on the raw inputs)."""
+    model-free law's C++ form (its robot gains) in place of the PD."""
     diagrams = {"  floor, SineDisturbance": make_floor_diagram(plant_step,
                                                               smclab_disturbance=True)}
     for law, spec in LAWS.items():
@@ -124,10 +123,8 @@ def ablations(plant_step):
             continue
         python = build_closed_loop(make_scenario("arm", law, plant_time_step=plant_step,
                                                  backend="python")).controller
-        for shared in (False, True):
-            label = f"  floor, {law} law{'' if shared else ' (unsplit)'}"
-            diagrams[label] = make_floor_diagram(plant_step, controller=make_symbolic_controller(
-                python, shared_signals=shared))
+        diagrams[f"  floor, {law} law"] = make_floor_diagram(
+            plant_step, controller=make_symbolic_controller(python))
     return diagrams
 
 
@@ -184,11 +181,11 @@ def main(argv=None):
     floor = times["floor: joint PD (C++)"]
     print(f"{args.duration:g} s simulated, plant step {args.plant_step:g} s ({steps} steps), "
           f"median of {args.repeats}, load average {os.getloadavg()[0]:.2f}")
-    print(f"{'diagram':36s} {'cpu (s)':>9s} {'us/step':>8s} {'ratio':>6s} {'range':>10s}")
+    print(f"{'diagram':26s} {'cpu (s)':>9s} {'us/step':>8s} {'ratio':>6s} {'range':>10s}")
     for name, values in times.items():
         cpu = statistics.median(values)
         ratios = [v / f for v, f in zip(values, floor)]
-        print(f"{name:36s} {cpu:9.3f} {1e6 * cpu / steps:8.1f} {statistics.median(ratios):6.2f} "
+        print(f"{name:26s} {cpu:9.3f} {1e6 * cpu / steps:8.1f} {statistics.median(ratios):6.2f} "
               f"{min(ratios):4.2f}-{max(ratios):4.2f}")
     for law in LAWS:
         results = {}

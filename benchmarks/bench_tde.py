@@ -5,8 +5,7 @@ Per tick, for 11 joints (the NAO's legs), each in the same run:
 - ``next_state`` alone: the law's arithmetic on numpy arrays;
 - the Python ``TdeSlidingModeController`` stepped by a ``Simulator`` (inputs from constant
   C++ sources): what a tick costs in a diagram, pydrake's per-event overhead included;
-- its C++ form (``SymbolicVectorSystem``) in the same diagram, with its linear signals split
-  off into a ``MatrixGain`` (the runs' form) and without;
+- its C++ form (``SymbolicVectorSystem``) in the same diagram;
 - beside them, the stance-constrained ``NominalModel`` of the NAO (single and double
   support alternating), which a model-based law would call every tick.
 
@@ -38,7 +37,6 @@ from smclab.diagrams import build_closed_loop, make_scenario
 from smclab.diagrams.robots.nao import SOLE_DEPTH
 from smclab.models.plants import make_nao_plant
 from smclab.systems.controllers import TdeSlidingModeController
-from smclab.systems.controllers.symbolic import make_symbolic_controller
 from smclab.systems.inverse_dynamics import NominalModel
 
 N = 11
@@ -114,8 +112,6 @@ def main(argv=None):
     rows = [("next_state on numpy (the law's arithmetic)", time_next_state(ticks, rng)),
             ("Python LeafSystem in a Simulator", time_in_diagram(python, ticks, rng)),
             ("C++ SymbolicVectorSystem in a Simulator", time_in_diagram(cpp, ticks, rng)),
-            ("  the same, linear signals not split off", time_in_diagram(
-                make_symbolic_controller(python, shared_signals=False), ticks, rng)),
             ("NominalModel, stance-constrained (NAO)", time_nominal_model(ticks, rng))]
     print(f"TDE sliding mode, {N} joints, per tick (mean over {ticks} ticks):")
     for name, seconds in rows:

@@ -10,7 +10,7 @@ import dataclasses
 
 import numpy as np
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import MatrixGain, Multiplexer
+from pydrake.systems.primitives import Adder, MatrixGain, Multiplexer, ZeroOrderHold
 
 from smclab.systems.controllers.base import JointController, LawLayout
 from smclab.systems.controllers.feed_forward import add_feed_forward, feed_forward_reasons
@@ -131,9 +131,8 @@ class ModelBasedDiagram(LawLayout, Diagram):
 
     The robust part is the law's model-free twin as a
     :class:`~smclab.systems.controllers.symbolic.SymbolicController` (its internal state is
-    this system's: :meth:`internal_state`) that reads ``tau_hat`` as its ``feed_forward``
-    input and adds it to ``w`` at the same ticks, so the sum is the Python law's control to
-    round-off.
+    this system's: :meth:`internal_state`); ``tau_hat`` is sampled by a ``ZeroOrderHold`` at
+    the same ticks, so the sum is the Python law's control to round-off.
     """
 
     def __init__(self, law):
@@ -144,13 +143,15 @@ class ModelBasedDiagram(LawLayout, Diagram):
         self.gains, self._model = law.gains, model  # the model's plant must outlive the diagram
         builder = DiagramBuilder()
         self._robust = builder.AddNamedSystem("robust", make_symbolic_controller(
-            law.robust_law(), feed_forward=True))
+            law.robust_law()))
         inputs = builder.AddNamedSystem("inputs", Multiplexer([2 * n, 2 * n, n]))
         damping = np.diag(law._model_lam)
         zero = np.zeros((n, n))
         a_star = builder.AddNamedSystem("a_star", MatrixGain(  # a_d - nu lam (v - v_d)
             np.hstack([zero, -damping, zero, damping, np.eye(n)])))
         tau_hat, ports = add_feed_forward(builder, model)
+        hold = builder.AddNamedSystem("model_hold", ZeroOrderHold(law.period, n))
+        total = builder.AddNamedSystem("model_plus_robust", Adder(2, n))
         for k, name in enumerate(("state", "desired_state", "desired_acceleration")):
             builder.ExportInput(inputs.get_input_port(k), name)
             builder.ConnectInput(name, self._robust.GetInputPort(name))
@@ -158,8 +159,10 @@ class ModelBasedDiagram(LawLayout, Diagram):
         builder.Connect(a_star.get_output_port(), ports.pop("desired_acceleration"))
         for name, port in ports.items():
             builder.ExportInput(port, name)
-        builder.Connect(tau_hat, self._robust.GetInputPort("feed_forward"))
-        builder.ExportOutput(self._robust.GetOutputPort("control"), "control")
+        builder.Connect(tau_hat, hold.get_input_port())
+        builder.Connect(hold.get_output_port(), total.get_input_port(0))
+        builder.Connect(self._robust.GetOutputPort("control"), total.get_input_port(1))
+        builder.ExportOutput(total.get_output_port(), "control")
         builder.BuildInto(self)
 
     @property
