@@ -146,10 +146,9 @@ class NominalModel(StanceConstraints):
     def expect_stances(self, codes):
         """Declare the stance codes (``systems.foot_contact``) a run will ask for; return self.
 
-        Only a hint for the C++ form (``StanceFeedForward``), which then builds the support
-        chains of those codes only (two feet flat when ``FLAT`` is one): every chain in a
-        diagram costs time at every step, even when it is not evaluated. A code outside them
-        still gets this model's exact solve."""
+        Only a hint for the C++ form (``StanceFeedForward``), which then builds a single-support
+        chain only for those codes: every chain in a diagram costs time at every step, even
+        when it is not evaluated. A code outside them still gets this model's exact solve."""
         self.expected_stances = frozenset(int(c) for c in codes)
         return self
 

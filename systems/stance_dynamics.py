@@ -1,4 +1,5 @@
-"""The stance-constrained nominal model in C++: the walker re-rooted at its stance foot.
+"""The stance-constrained nominal model in C++ for single support: the walker re-rooted at its
+stance foot.
 
 In single support :class:`~smclab.systems.inverse_dynamics.NominalModel` holds the stance foot's
 contact frame still (``J_c vdot + Jdot_c v = 0``) and returns the joint torques that give the
@@ -14,9 +15,8 @@ round-off.
 
 :class:`StanceFeedForward` is the walker's ``tau_hat(x, a*, stance)``: the re-rooted inverse
 dynamics of the foot on the ground in single support (one Python switch per tick reads the
-stance and evaluates only that foot's C++ chain), two flat feet
-:class:`~smclab.systems.double_support.DoubleSupportInverseDynamics`, and ``NominalModel``
-itself otherwise (a foot on an edge beside another on the ground, flight).
+stance and evaluates only that foot's C++ chain), ``NominalModel`` itself in double support
+and flight.
 
 A foot rolling alone on its toe or heel edge (toe-off, heel strike) is the same tree rooted at the
 edge sphere's centre, :class:`EdgeSupportInverseDynamics`. There the root's pitch is free and
@@ -26,7 +26,6 @@ the contact's (``tau_pitch + r tau_x = 0``). Inverse dynamics is affine in ``s``
 """
 
 import functools
-import itertools
 
 import numpy as np
 import pydrake.symbolic as sym
@@ -39,12 +38,11 @@ from pydrake.systems.primitives import (
     SymbolicVectorSystem,
 )
 
-from smclab.systems.double_support import DoubleSupportInverseDynamics
 from smclab.systems.foot_contact import FLAT
 from smclab.systems.rerooted_tree import inverse_dynamics, rerooted_plant, tree_maps
 
-__all__ = ["DoubleSupportInverseDynamics", "EdgeSupportInverseDynamics",
-           "SingleSupportInverseDynamics", "StanceFeedForward", "rerooted_plant"]
+__all__ = ["EdgeSupportInverseDynamics", "SingleSupportInverseDynamics", "StanceFeedForward",
+           "rerooted_plant"]
 
 class SingleSupportInverseDynamics(Diagram):
     """``tau_hat`` with ``foot`` held on the ground, in C++ (see the module docstring).
@@ -129,65 +127,49 @@ class EdgeSupportInverseDynamics(Diagram):
         builder.BuildInto(self)
 
 
-def _supports(model, double_support=True):
-    """``{feet: (port name, system factory)}`` of every support in C++, ``feet`` as
-    ``NominalModel._feet_on`` gives it: one foot flat or on an edge, and two feet flat."""
+def _single_supports(model):
+    """``{(foot, code): (port name, system factory)}`` of every single support in C++."""
     supports = {}
-    expected = model.expected_stances
     for k, contact in enumerate(model.contacts):
-        supports[((k, FLAT),)] = (f"tau_{k}", functools.partial(
+        supports[(k, FLAT)] = (f"tau_{k}", functools.partial(
             SingleSupportInverseDynamics, model.plant, contact.body, contact.point(FLAT),
             model.context))
         for code, (_, centre, radius) in model._edges[k].items():
-            if expected is not None and code not in expected:
+            if model.expected_stances is not None and code not in model.expected_stances:
                 continue  # never asked for: NominalModel's solve covers it anyway
-            supports[((k, code),)] = (f"tau_{k}_{code}", functools.partial(
+            supports[(k, code)] = (f"tau_{k}_{code}", functools.partial(
                 EdgeSupportInverseDynamics, model.plant, contact.body, centre.ravel(), radius,
                 model.context))
-    if double_support and (expected is None or FLAT in expected):
-        for k, m in itertools.combinations(range(model.num_contacts), 2):
-            a, b = model.contacts[k], model.contacts[m]
-            supports[((k, FLAT), (m, FLAT))] = (f"tau_{k}_{m}", functools.partial(
-                DoubleSupportInverseDynamics, model.plant, (a.body, b.body),
-                (a.point(FLAT), b.point(FLAT)), model.context))
     return supports
 
 
 class _SupportSwitch(LeafSystem):
-    """``tau_hat`` by the stance: the C++ chain of the feet on the ground (only that input is
-    evaluated), else ``NominalModel``."""
+    """``tau_hat`` by the stance: the single-support chain of the foot on the ground, flat or on
+    an edge (only that input is evaluated), else ``NominalModel``."""
 
-    def __init__(self, model, supports):
+    def __init__(self, model):
         super().__init__()
         n, nx = model.num_actuators, model.plant.num_positions() + model.plant.num_velocities()
         self._model = model
         self._state = self.DeclareVectorInputPort("plant_state", nx)
         self._acceleration = self.DeclareVectorInputPort("desired_acceleration", n)
         self._stance = self.DeclareVectorInputPort("stance", model.num_contacts)
-        self._chains = {feet: self.DeclareVectorInputPort(name, n)
-                        for feet, (name, _) in supports.items()}
-        self._by_stance = {}  # stance bytes -> chain port or None (a schedule of few patterns)
+        self._single = {support: self.DeclareVectorInputPort(name, n)
+                        for support, (name, _) in _single_supports(model).items()}
         self.DeclareVectorOutputPort("tau", BasicVector(n), self._calc)
 
     def _calc(self, context, output):
-        # (EvalBasicVector and SetFrom: no numpy copies of the ports' values)
-        stance = self._stance.EvalBasicVector(context).value()
-        key = stance.tobytes()
-        try:
-            chain = self._by_stance[key]
-        except KeyError:
-            chain = self._chains.get(self._model._feet_on(stance))
-            if len(self._by_stance) < 64:
-                self._by_stance[key] = chain
-        if chain is not None:
-            output.SetFrom(chain.EvalBasicVector(context))
+        stance = self._stance.Eval(context)
+        feet = self._model._feet_on(stance)  # ((foot, code), ...) on the ground (cached)
+        if len(feet) == 1:
+            output.SetFromVector(self._single[feet[0]].Eval(context))
             return
         output.SetFromVector(self._model(self._state.Eval(context),
                                          self._acceleration.Eval(context), stance))
 
 
 class StanceFeedForward(Diagram):
-    """A walker's ``tau_hat(plant_state, a*, stance)`` with single and double support in C++.
+    """A walker's ``tau_hat(plant_state, a*, stance)`` with single support in C++.
 
     Input ports ``plant_state``, ``desired_acceleration`` and ``stance`` (one entry per foot,
     > 0.5 on the ground); output ``tau``. Equal to ``model(plant_state, a*, stance)`` to
@@ -197,29 +179,24 @@ class StanceFeedForward(Diagram):
     ----------
     model : NominalModel
         A walker's model (with contacts), planar, every contact's foot a body of its plant.
-    double_support : bool, optional
-        Solve two flat feet in C++ (default); ``False`` leaves them to ``NominalModel``'s Python
-        solve (the benchmark's reference).
     """
 
-    def __init__(self, model, double_support=True):
+    def __init__(self, model):
         super().__init__()
         if not model.num_contacts or not model.planar:
             raise ValueError("StanceFeedForward needs a planar walker's NominalModel")
         self.model = model
         builder = DiagramBuilder()
-        supports = _supports(model, double_support)
-        switch = builder.AddNamedSystem("support_switch", _SupportSwitch(model, supports))
+        switch = builder.AddNamedSystem("support_switch", _SupportSwitch(model))
         builder.ExportInput(switch.GetInputPort("plant_state"), "plant_state")
         builder.ExportInput(switch.GetInputPort("desired_acceleration"), "desired_acceleration")
         builder.ExportInput(switch.GetInputPort("stance"), "stance")
-        for feet, (name, make) in supports.items():
-            label = "_".join(f"{model.contacts[k].body}_{code}" for k, code in feet)
-            kind = "single" if len(feet) == 1 else "double"
-            chain = builder.AddNamedSystem(f"{kind}_support_{label}", make())
-            builder.ConnectInput("plant_state", chain.GetInputPort("plant_state"))
+        for (k, code), (name, make) in _single_supports(model).items():
+            single = builder.AddNamedSystem(f"single_support_{model.contacts[k].body}_{code}",
+                                            make())
+            builder.ConnectInput("plant_state", single.GetInputPort("plant_state"))
             builder.ConnectInput("desired_acceleration",
-                                 chain.GetInputPort("desired_acceleration"))
-            builder.Connect(chain.GetOutputPort("tau"), switch.GetInputPort(name))
+                                 single.GetInputPort("desired_acceleration"))
+            builder.Connect(single.GetOutputPort("tau"), switch.GetInputPort(name))
         builder.ExportOutput(switch.GetOutputPort("tau"), "tau")
         builder.BuildInto(self)
