@@ -316,7 +316,6 @@ def test_bad_quick_ladders_are_refused(quick, culprit):
 
 
 def test_a_bench_scores_the_same_on_two_workers_and_a_dask_local_cluster(tmp_path):
-    pytest.importorskip("distributed")
     from smclab.experiments.study import read_rows
 
     ladder = tmp_path / "tiny.yaml"

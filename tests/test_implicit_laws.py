@@ -7,14 +7,15 @@ import pytest
 from smclab.diagrams import build_closed_loop, make_scenario, run
 from smclab.diagrams.scenario import EncoderQuantisation, JointNoise
 from smclab.systems.controllers import (
-    ImplicitSmcController,
-    ImplicitSmcGains,
-    ImplicitTwistingController,
-    ImplicitTwistingGains,
     SlidingModeController,
     SlidingModeGains,
     TwistingController,
     TwistingGains,
+)
+from smclab.systems.controllers.implicit_smc import ImplicitSmcController, ImplicitSmcGains
+from smclab.systems.controllers.implicit_twisting import (
+    ImplicitTwistingController,
+    ImplicitTwistingGains,
 )
 from smclab.systems.controllers.registry import get_law
 

@@ -70,20 +70,26 @@ def test_arms_hang_at_the_documented_posture(plant):
     assert abs(wrist[0] - shoulder[0]) < 0.06
 
 
-def test_coupler_makes_right_hip_yaw_pitch_follow_the_left():
+def _hip_torque_run(duration, torso_at, **plant_options):
+    """The NAO with its torso at ``torso_at`` under 0.6 N m on LHipYawPitch alone (RHipYawPitch
+    has no actuator), simulated ``duration`` s: ``(plant, plant_context, diagram, context)``
+    (the last two keep the first two alive)."""
     builder = DiagramBuilder()
-    plant = make_nao_plant(builder)
+    plant = make_nao_plant(builder, **plant_options)
     torque = np.zeros(plant.num_actuators())
-    torque[0] = 0.6  # LHipYawPitch only; RHipYawPitch has no actuator
+    torque[0] = 0.6
     source = builder.AddSystem(ConstantVectorSource(torque))
     builder.Connect(source.get_output_port(), plant.get_actuation_input_port())
     diagram = builder.Build()
     context = diagram.CreateDefaultContext()
     plant_context = plant.GetMyContextFromRoot(context)
-    plant.SetFreeBodyPose(plant_context, plant.GetBodyByName("torso"),
-                          RigidTransform([0, 0, 1.0]))
-    simulator = Simulator(diagram, context)
-    simulator.AdvanceTo(0.15)
+    plant.SetFreeBodyPose(plant_context, plant.GetBodyByName("torso"), RigidTransform(torso_at))
+    Simulator(diagram, context).AdvanceTo(duration)
+    return plant, plant_context, diagram, context
+
+
+def test_coupler_makes_right_hip_yaw_pitch_follow_the_left():
+    plant, plant_context, *_ = _hip_torque_run(0.15, [0, 0, 1.0])
     left = plant.GetJointByName("LHipYawPitch").get_angle(plant_context)
     right = plant.GetJointByName("RHipYawPitch").get_angle(plant_context)
     assert abs(left) > 0.05  # the torque moved the joint ...
@@ -95,18 +101,8 @@ def _drop_on_carpet(sampled_outputs):
     the contact results as the plant's output port gives them."""
     from smclab.models.terrain import Carpet
 
-    builder = DiagramBuilder()
-    plant = make_nao_plant(builder, carpet=Carpet(seed=0), sampled_outputs=sampled_outputs)
-    torque = np.zeros(plant.num_actuators())
-    torque[0] = 0.6
-    source = builder.AddSystem(ConstantVectorSource(torque))
-    builder.Connect(source.get_output_port(), plant.get_actuation_input_port())
-    diagram = builder.Build()
-    context = diagram.CreateDefaultContext()
-    plant_context = plant.GetMyContextFromRoot(context)
-    plant.SetFreeBodyPose(plant_context, plant.GetBodyByName("torso"),
-                          RigidTransform([0.3, 0.0, 0.34]))
-    Simulator(diagram, context).AdvanceTo(0.1)
+    plant, plant_context, *_ = _hip_torque_run(0.1, [0.3, 0.0, 0.34], carpet=Carpet(seed=0),
+                                               sampled_outputs=sampled_outputs)
     contacts = plant.get_contact_results_output_port().Eval(plant_context)
     return plant, plant.GetPositionsAndVelocities(plant_context), contacts
 

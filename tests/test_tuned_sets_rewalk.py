@@ -19,14 +19,12 @@ def test_a_shipped_cost_re_walks_to_its_number(path, law):
     record = json.loads(path.read_text())["laws"][law]
     setup = record["cost_setup"]
     robust = record.get("robust")
+    # Scored by today's eq. 6 (else regenerate the file with its record's command).
+    assert setup.get("zmp_min_normal_force") == 0.05, record["command"]
     seed = setup["seeds"][0] if robust else setup["seed"]
     cost = exo_cost(law, setup["gains"], duration=setup["duration"], torso=setup["torso"],
                     disturbance=setup["disturbance"], model_mass_error=setup["model_mass_error"],
                     seed=seed, backend=setup["backend"], scenario=setup.get("scenario"))
-    if "zmp_min_normal_force" not in setup:
-        pytest.skip(f"{path.name} {law} was scored by eq. 6 before the ZMP's force threshold; "
-                    f"regenerate it with its command: {record['command']}")
-    assert setup["zmp_min_normal_force"] == 0.05  # scored by today's eq. 6
     walked = cost([record["x"][n] for n in cost.all_names])
     if robust is None:
         assert walked == pytest.approx(record["cost"], rel=1e-9)
