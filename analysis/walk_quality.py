@@ -22,6 +22,8 @@ from ``t_start`` (the standing start is not walking) to the end, or to the fall.
   stance sole's centre line during planned single support (m; the plan's own offset is
   :func:`smclab.planning.nao.walk.reference_offset`);
 - ``steps``: steps from detected touchdowns (:func:`smclab.analysis.walk.steps`).
+
+:func:`stance_cop` gives the samples behind ``cop_inside_share`` (for its figure).
 """
 
 import numpy as np
@@ -30,7 +32,8 @@ from smclab.analysis.walk import _robot, foot_poses, steps
 from smclab.models.terrain import Carpet
 from smclab.systems.support import stability_margin, support_polygon
 
-__all__ = ["SCUFF", "SLIDE", "TARGETS", "meets_targets", "torso_roll_pitch", "walk_quality"]
+__all__ = ["SCUFF", "SLIDE", "TARGETS", "meets_targets", "stance_cop", "torso_roll_pitch",
+           "walk_quality"]
 
 #: A swing sole this close to the ground (m) scuffs the carpet.
 SCUFF = 1.5e-3
@@ -84,6 +87,47 @@ def _window(result, t_start):
     return np.flatnonzero((result.time >= t_start) & (result.time <= end))
 
 
+def _stance_cop_margins(result, rows, stance, corners):
+    """``(single, feet, margins)``: the indices into ``rows`` of planned single support, the
+    stance foot of each, and the CoP's signed margin (m, > 0 inside; NaN where the CoP is
+    undefined) in that foot's measured sole hull (``corners``: world sole corners per foot,
+    one per row)."""
+    single = np.flatnonzero(stance.sum(axis=1) == 1)
+    feet = [result.feet[int(np.flatnonzero(stance[i])[0])] for i in single]
+    margins = np.full(single.size, np.nan)
+    for n, (i, foot) in enumerate(zip(single, feet)):
+        cop = result.cop[rows[i]]
+        if np.all(np.isfinite(cop)):
+            margins[n] = stability_margin(cop, support_polygon(corners[foot][i][:, :2]))
+    return single, feet, margins
+
+
+def stance_cop(result, t_start=1.0):
+    """The contact CoP in planned single support, as :func:`walk_quality` measures it.
+
+    Returns
+    -------
+    dict
+        ``rows`` (sample indices from ``t_start`` to the end or the fall), ``feet`` (the
+        stance foot's name per row), ``cop`` (N, 2) world (m), ``margin`` (N,) the signed
+        distance (m, > 0 inside; NaN where undefined) to that foot's measured sole hull,
+        ``rotation`` (N, 3, 3) and ``position`` (N, 3), the stance foot's world pose.
+    """
+    robot = _robot(result)
+    if result.stance is None:
+        raise ValueError("the stance CoP needs the plan's stance schedule in the result")
+    rows = _window(result, t_start)
+    stance = result.stance[rows] > 0.5
+    poses = foot_poses(result, rows)
+    corners = {f: np.einsum("nij,kj->nki", R, robot.sole_corners[f]) + p[:, None, :]
+               for f, (R, p) in poses.items()}
+    single, feet, margins = _stance_cop_margins(result, rows, stance, corners)
+    rotation = np.array([poses[f][0][i] for i, f in zip(single, feet)]).reshape(-1, 3, 3)
+    position = np.array([poses[f][1][i] for i, f in zip(single, feet)]).reshape(-1, 3)
+    return {"rows": rows[single], "feet": feet, "cop": result.cop[rows[single]],
+            "margin": margins, "rotation": rotation, "position": position}
+
+
 def walk_quality(result, t_start=1.0, inside=0.01):
     """Every walk-quality measure of ``result`` (see the module docstring) as a dict.
 
@@ -118,18 +162,14 @@ def walk_quality(result, t_start=1.0, inside=0.01):
         part = error[keep & np.isfinite(error)]
         out[key] = float(np.sqrt(np.mean(part**2))) if part.size else float("nan")
     # Planned single support: the CoP against the stance sole, the reference against its line.
-    single = np.flatnonzero(stance.sum(axis=1) == 1)
-    inside_count, offsets = 0, []
-    for i in single:
-        foot = result.feet[int(np.flatnonzero(stance[i])[0])]
+    single, feet, margins = _stance_cop_margins(result, rows, stance, corners)
+    offsets = []
+    for i, foot in zip(single, feet):
         sole = corners[foot][i]
-        cop = result.cop[rows[i]]
-        if np.all(np.isfinite(cop)) and stability_margin(
-                cop, support_polygon(sole[:, :2])) >= inside:
-            inside_count += 1
         lateral = poses[foot][0][i][:2, 1]
         lateral = lateral / np.linalg.norm(lateral)
         offsets.append(abs((result.zmp_desired[rows[i]] - sole[:, :2].mean(axis=0)) @ lateral))
+    inside_count = int(np.count_nonzero(margins >= inside))
     out["cop_inside_share"] = inside_count / single.size if single.size else float("nan")
     out["zmp_reference_offset"] = float(np.median(offsets)) if offsets else float("nan")
     tilts = [np.arccos(np.clip(poses[f][0][stance[:, j], 2, 2], -1.0, 1.0))
