@@ -114,9 +114,12 @@ def study_measures(result):
 
     Tracking (RMS per joint after :data:`TRANSIENT`, up to the fall), distances, steps, the
     kick's impulse and recovery, torque saturation and steps per tick, joint speeds, the walk
-    quality (:func:`~smclab.analysis.walk_quality.walk_quality` and the torques' use); a PD
+    quality (:func:`~smclab.analysis.walk_quality.walk_quality` and the torques' use), the
+    stillness of its double-support windows
+    (:func:`~smclab.analysis.standing.standing_measures`); a PD
     run adds the model's facts of its plan (:func:`_model_facts`).
     """
+    from smclab.analysis.standing import standing_measures
     from smclab.analysis.walk_quality import walk_quality
     from smclab.experiments.nao_tde import kick_recovery
     from smclab.experiments.nao_tde_limits import torque_steps
@@ -151,6 +154,7 @@ def study_measures(result):
         "torque_steps_median": median, "torque_steps_p95": p95,
         "speed_p95": np.percentile(np.abs(result.v[late]), 95, axis=0) if walked else None,
         "carpet": meta.get("carpet"), "quality": quality,
+        "standing": standing_measures(result),
     }
     if meta["controller"] == "pd":
         out["model"] = _model_facts(meta["scenario"])
@@ -171,13 +175,16 @@ def _plain(data):
 def study_figures(rows, folder):
     """The study's cross-run figures: the speed plans' (``speeds.png``) and, from the saved
     runs of carpet seed 0, per plan, the variants' tracking and tracking error side by side
-    (``tde/PLAN_tracking.png``, ``tde/PLAN_error.png``) and the 1 ms variants' error
-    (``tde/PLAN_1ms_error.png``)."""
+    (``tde/PLAN_tracking.png``, ``tde/PLAN_error.png``), the 1 ms variants' error
+    (``tde/PLAN_1ms_error.png``), and the walk-quality and standing figures
+    (:func:`~smclab.experiments.report_nao_figures.quality_figures`)."""
     from smclab.diagrams.result import RunResult
     from smclab.experiments.nao_speeds import speed_figure, study_speed_rows
     from smclab.experiments.nao_tde import FIGURE_JOINTS, LABELS
+    from smclab.experiments.report_nao_figures import quality_figures
 
     speed_figure(study_speed_rows(rows), folder / "speeds.png")
+    quality_figures(rows, folder)
     saved = {r["id"]: r for r in rows if r and r["folder"] and r["seed"] is None}
     out = folder / "tde"
     out.mkdir(parents=True, exist_ok=True)

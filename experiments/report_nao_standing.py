@@ -1,0 +1,124 @@
+"""The NAO standing still in the report: the stillness windows of every law that walks.
+
+:func:`standing_section` tabulates
+:func:`~smclab.analysis.standing.standing_measures` (each row's ``standing``) of the ``stand``
+runs (``VARIANT-stand``) and of the walks' start and end double support (``VARIANT-PLAN``)
+against :data:`~smclab.analysis.standing.STILLNESS_TARGETS`, for the laws of :data:`LAWS`
+whose walks do not fall, names the cause of the earlier limit cycle as the walking engine
+states it, and compares the engine with the stance legs sharing the gyro terms against each
+leg taking them whole (``pd-stand`` and :data:`WHOLE_GYRO`; figure:
+:func:`smclab.experiments.nao_stand.stand_figure`).
+"""
+
+from smclab.analysis.standing import STILLNESS_TARGETS
+from smclab.experiments.report_nao_rows import PLANS, cell, fell
+
+__all__ = ["LAWS", "WHOLE_GYRO", "standing_section"]
+
+#: The ``stand`` run of the stock PD with each stance leg taking the whole gyro terms.
+WHOLE_GYRO = "pd-stand-whole_gyro"
+#: Window name -> what the table calls it.
+WINDOWS = {"stand": "stand", "start": "start (weight shift)", "end": "end (after landing)"}
+
+
+def _laws():
+    from smclab.experiments.nao_tde import LABELS
+
+    return {**LABELS, "smc_implicit": "implicit SMC"}
+
+
+#: Variant id -> label: the laws whose stillness the section measures, in its order.
+LAWS = _laws()
+
+
+def _walks(runs, variant):
+    """``(walk runs found, the falls among them)`` of ``variant`` at carpet seed 0."""
+    found = {p: runs.m(f"{variant}-{p}") for p in PLANS if runs.m(f"{variant}-{p}")}
+    return found, {p: m for p, m in found.items() if m["fell"]}
+
+
+def _failures(w):
+    t = STILLNESS_TARGETS
+    out = [f"CoP std {'xy'[k]}" for k in range(2) if not w["cop_std"][k] <= t["cop_std"]]
+    if not w["rate_rms"] <= t["rate_rms"]:
+        out.append("torso rate")
+    if not w["alternating_share"] <= t["alternating_share"]:
+        out.append("alternating torque")
+    return out
+
+
+def _cause(runs):
+    shared, whole = runs.m("pd-stand"), runs.m(WHOLE_GYRO)
+    lines = [
+        "Cause of the limit cycle at the cycle's Nyquist frequency (`planning/nao/balance.py`, "
+        "`BalanceGains`): with both feet down the two stance legs act on the body in "
+        "parallel, so an engine in which each leg takes the whole gyro term doubles the gyro "
+        "loop's gain against single support's; the engine reads the gyro once per 10 ms cycle "
+        "and the servo acts on it a cycle later, and that loop is unstable above a gain bound "
+        "that the walk's single-support `d_ankle` sits close to. The engine shares the rate "
+        "terms between the stance legs (`r_i = s_i / max(1, s_left + s_right)`)."]
+    if shared and whole and "stand" in shared.get("standing", {}) \
+            and "stand" in whole.get("standing", {}):
+        a, b = whole["standing"]["stand"], shared["standing"]["stand"]
+        verdict = ("the shared engine meets every target there and the other does not"
+                   if b["meets"] and not a["meets"] else
+                   "both meet every target" if a["meets"] and b["meets"] else
+                   "the shared engine misses " + ", ".join(_failures(b)))
+        lines += ["", f"On the stand (PD, {a['t0']:g}-{a['t1']:g} s), each leg taking the whole "
+                  f"gyro term: torso rate RMS {a['rate_rms']:.3f} rad/s, CoP deviation std "
+                  f"{1e3 * a['cop_std'][0]:.1f} mm (x), {1e3 * a['cop_std'][1]:.1f} mm (y), "
+                  f"alternating torques in {100 * a['alternating_share']:.0f} % of cycles; "
+                  f"shared: {b['rate_rms']:.4f} rad/s, {1e3 * b['cop_std'][0]:.2f} mm, "
+                  f"{1e3 * b['cop_std'][1]:.2f} mm, {100 * b['alternating_share']:.0f} %: "
+                  f"{verdict}."]
+    return lines
+
+
+def standing_section(runs, links):
+    """The "standing still" subsection from the NAO study's rows (``runs``: ``NaoRows``)."""
+    t = STILLNESS_TARGETS
+    lines = ["### Standing still", "",
+             f"Targets in each window: the CoP's deviation from the planned ZMP with a std of "
+             f"at most {1e3 * t['cop_std']:g} mm per axis, the torso's angular-rate RMS at most "
+             f"{t['rate_rms']:g} rad/s, and no joint torque rising and falling by more than "
+             f"0.1 N m from one cycle to the next in more than {100 * t['alternating_share']:g} "
+             "% of cycles (`smclab.analysis.standing`). Windows: the 4 s `stand` from 0.2 s; "
+             "each walk's start from 0.2 s to its first lift-off (the planned weight shift "
+             "onto the first stance foot included) and its end from 0.5 s after its last "
+             "touchdown (the runs at carpet seed 0).", "",
+             "| law | run | window | t (s) | CoP std x (mm) | CoP std y (mm) | torso rate RMS "
+             "(rad/s) | alternating torque (% of cycles) | meets |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    windows, falling = [], []
+    for v, label in LAWS.items():
+        found, falls = _walks(runs, v)
+        if falls:
+            falling.append(f"{label} ({', '.join(f'{p} {fell(m)}' for p, m in falls.items())})")
+            continue
+        for plan in ("stand", *found):
+            m = runs.m(f"{v}-{plan}")
+            for name, w in (m or {}).get("standing", {}).items():
+                windows.append((label, plan, name, w))
+                lines.append(
+                    f"| {label} | {plan} | {WINDOWS[name]} | {w['t0']:.2f}-{w['t1']:.2f} | "
+                    f"{cell(w['cop_std'][0], 1e3, '{:.2f}')} | "
+                    f"{cell(w['cop_std'][1], 1e3, '{:.2f}')} | "
+                    f"{cell(w['rate_rms'], 1.0, '{:.4f}')} | "
+                    f"{cell(w['alternating_share'], 100.0, '{:.1f}')} | "
+                    f"{'yes' if w['meets'] else 'no'} |")
+    if not windows:
+        return ["### Standing still", "", "No run of these results has its stillness "
+                "measured: rerun the NAO study (`smclab reproduce`)."]
+    missed = [(label, plan, name, _failures(w)) for label, plan, name, w in windows
+              if not w["meets"]]
+    lines += ["", f"{len(windows) - len(missed)} of {len(windows)} windows meet every target"
+              + ("." if not missed else "; missed: " + "; ".join(
+                  f"{label} {plan} {name} ({', '.join(f)})" for label, plan, name, f in missed)
+                 + ".")]
+    if falling:
+        lines += ["", "Not standing-measured, a walk falls: " + "; ".join(falling) + "."]
+    lines += ["", *_cause(runs)]
+    if (links.root / "nao" / "stand_stillness.png").exists():
+        lines += ["", "![the stand's CoP and torso roll rate, the gyro terms shared and taken "
+                  "whole](nao/stand_stillness.png)"]
+    return lines
