@@ -99,6 +99,7 @@ def zmp_support_figure(result, path, columns=7, footsteps=None):
     corners = {s: result_robot(result)[0].sole_corners[f] for s, f in zip(SIDES, result.feet)}
     end = np.searchsorted(result.time, result.fall_time, "right") if result.fell else None
     groups = step_groups(support_phases(result.stance[:end]))
+    columns = max(1, min(columns, len(groups)))
     rows = -(-len(groups) // columns)
     fig, axes = subplots(rows, columns, figsize=(2.1 * columns, 2.3 * rows + 0.6),
                          squeeze=False)

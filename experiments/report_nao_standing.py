@@ -82,7 +82,7 @@ def standing_section(runs, links):
              f"at most {1e3 * t['cop_std']:g} mm per axis, the torso's angular-rate RMS at most "
              f"{t['rate_rms']:g} rad/s, and no joint torque rising and falling by more than "
              f"0.1 N m from one cycle to the next in more than {100 * t['alternating_share']:g} "
-             "% of cycles (`smclab.analysis.standing`). Windows: the 4 s `stand` from 0.2 s; "
+             "% of cycles (`smclab.analysis.standing`). Windows: the `stand` plan from 0.2 s; "
              "each walk's start from 0.2 s to its first lift-off (the planned weight shift "
              "onto the first stance foot included) and its end from 0.5 s after its last "
              "touchdown (the runs at carpet seed 0).", "",

@@ -6,7 +6,13 @@ import numpy as np
 import pytest
 from pydrake.systems.framework import DiagramBuilder
 
-from smclab.analysis.standing import STILLNESS_TARGETS, alternating_share, stillness
+from smclab.analysis.standing import (
+    STILLNESS_TARGETS,
+    alternating_share,
+    standing_measures,
+    still_windows,
+    stillness,
+)
 from smclab.diagrams import get_robot, run
 from smclab.models.plants import make_nao_plant
 from smclab.planning.nao.balance import BalanceGains, WalkFeedback, averaged_rates
@@ -53,6 +59,42 @@ def test_alternating_share_counts_flips_above_the_threshold_only():
     assert alternating_share(np.zeros((2, 3))) == 0.0
     with pytest.raises(ValueError, match="fewer than 3"):
         stillness(_fabricated(), 1.0, 1.01)
+
+
+def _walk(fell=False):
+    """A fabricated 3 s walk at 10 ms: both feet down to 1.0 s, the right foot up 1.01-1.36 s,
+    the left 1.51-1.86 s, both down from 1.87 s; still, the CoP on the plan."""
+    result = _fabricated(301)
+    up = ((result.time > 1.005) & (result.time < 1.365), (result.time > 1.505)
+          & (result.time < 1.865))
+    result.stance = np.column_stack([~up[1], ~up[0]]).astype(float)
+    result.fell, result.fall_time = fell, 2.5 if fell else np.inf
+    return result
+
+
+def test_the_still_windows_are_the_plans_double_support_at_both_ends():
+    windows = still_windows(_walk())
+    assert windows["start"] == (0.2, pytest.approx(1.0))  # the last sample before lift-off
+    assert windows["end"] == (pytest.approx(1.87 + 0.5), pytest.approx(3.0))
+    # A fall ends the run: the end window is 2.37-2.5 s; one before 2.39 s leaves none.
+    assert still_windows(_walk(fell=True))["end"][1] == 2.5
+    early = _walk(fell=True)
+    early.fall_time = 2.385
+    assert "end" not in still_windows(early)
+    stand = _walk()
+    stand.stance = np.ones_like(stand.stance)
+    assert still_windows(stand) == {"stand": (0.2, pytest.approx(3.0))}
+    measures = standing_measures(_walk())
+    # The fabricated CoP's y flips 3 mm every sample and joint 1's torque 0.5 N m.
+    assert measures["start"]["cop_std"][1] == pytest.approx(0.003, rel=1e-2)
+    assert measures["end"]["rate_rms"] == pytest.approx(0.03)
+    assert measures["end"]["alternating_share"] == 1.0 and not measures["end"]["meets"]
+    assert set(measures["start"]) == {"t0", "t1", "cop_std", "rate_rms", "alternating_share",
+                                      "meets"}
+    bare = _fabricated()
+    bare.stance = None
+    with pytest.raises(ValueError, match="stance schedule"):
+        still_windows(bare)
 
 
 def test_the_stand_plan_keeps_both_feet_down_and_the_zmp_between_them():

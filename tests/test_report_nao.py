@@ -7,6 +7,7 @@ import json
 import numpy as np
 import pytest
 
+from smclab.diagrams import get_robot
 from smclab.experiments.report import Links, render
 from smclab.experiments.report_nao import limits_verdict, render_nao
 from smclab.experiments.study import LAYOUT, load_study
@@ -50,7 +51,21 @@ def _measures(law, plan, *, period=0.01, fell=False, zmp_rms=0.021, rms=0.0156, 
            "carpet": {"max_height": 0.003, "tile": 0.06, "seed": 0}, "quality": quality}
     if law == "pd":
         out["model"] = _model(inertia)
+    out["standing"] = _standing(plan, fell)
     return out
+
+
+def _window(t0, t1, cop=0.001, rate=0.005, alternating=0.0):
+    return {"t0": t0, "t1": t1, "cop_std": [cop, cop], "rate_rms": rate,
+            "alternating_share": alternating,
+            "meets": cop <= 3e-3 and rate <= 0.02 and alternating <= 0.05}
+
+
+def _standing(plan, fell=False):
+    if plan == "stand":
+        return {"stand": _window(0.2, 4.0, cop=2e-5, rate=2e-4)}
+    return {"start": _window(0.2, 1.0)} if fell else {"start": _window(0.2, 1.0),
+                                                      "end": _window(13.36, 14.0)}
 
 
 def _row(run_id, measures, seed=None):
@@ -165,11 +180,21 @@ def test_the_study_file_has_the_sections_runs():
     quick = {(r.id, r.seed) for r in study.selected(True)}
     assert quick == {("pd-straight", None), ("tde_model-straight", None)}
     assert all(r.scenario.duration == 3.0 for r in study.selected(True))
-    assert len(study.runs) == 106  # 81, and the 5 speed plans on carpet seeds 0-4
-    # The default tier: every variant on every plan at carpet seed 0, at its own period, and
-    # one speed plan.
+    assert len(study.runs) == 115  # 81, the 5 speed plans on carpet seeds 0-4, 9 standing
+    # The default tier: every variant on every plan at carpet seed 0, at its own period, one
+    # speed plan, and the standing runs.
     default = study.selected(False, False)
-    assert len(default) == 19 and all(r.seed is None for r in default)
+    assert len(default) == 28 and all(r.seed is None for r in default)
+    standing = [r for r in default if "stand" in r.id or r.id.startswith("smc_implicit")]
+    assert [r.id for r in standing] == [
+        "pd-stand", "pd-stand-whole_gyro", *(f"{v}-stand" for v in (
+            "tde_paper", "tde_model", "tde_model_alt", "tde_model_c1_alt", "tde_stiff")),
+        "smc_implicit-stand", "smc_implicit-straight"]
+    assert all(r.scenario.duration == 4.0 for r in standing[:-1])
+    whole = standing[1].scenario.options.balance
+    assert whole.d_ankle == 2 * get_robot("nao").options.balance.d_ankle
+    runs = {r.id: r for r in study.runs}
+    assert runs["tde_stiff-stand"].scenario.gains == runs["tde_stiff-straight"].scenario.gains
     assert [r.id for r in default if r.id.startswith("pd-f")] == ["pd-forward_15"]
     assert not any(r.id.endswith(("-carpets", "-1ms", "-10ms")) for r in default)
     stiff = next(r for r in study.runs if r.id == "tde_stiff-straight")
@@ -216,3 +241,102 @@ def test_a_short_nao_study_measures_draws_and_renders(tmp_path):
     assert "| straight | TDE, model Abar |" in text and "Period study" in text
     assert "![straight error, 1 ms](nao/tde/straight_1ms_error.png)" in text
     assert "![walk](nao/pd-straight/walk.png)" in text
+
+
+def _standing_rows(**windows):
+    """:func:`nao_rows` with the PD's and the implicit SMC's stands, the whole-gyro stand,
+    and the implicit SMC's walk; ``windows``: ``{run id: standing measures}`` overrides."""
+    rows = nao_rows()
+    rows += [_row("pd-stand", _measures("pd", "stand")),
+             _row("pd-stand-whole_gyro", dict(_measures("pd", "stand"), standing={
+                 "stand": _window(0.2, 4.0, cop=0.046, rate=0.42, alternating=1.0)})),
+             _row("smc_implicit-stand", _measures("smc_implicit", "stand")),
+             _row("smc_implicit-straight", _measures("smc_implicit", "straight"))]
+    for r in rows:
+        if r["id"] in windows:
+            r["measures"] = dict(r["measures"], standing=windows[r["id"]])
+    return rows
+
+
+def test_the_standing_table_counts_the_windows_of_the_laws_that_walk(tmp_path):
+    text = render_nao(_standing_rows(), Links(tmp_path)).split("### Walking speed")[0]
+    # PD: stand + 3 walks x 2 windows; TDE model Abar: 3 x 2; stiff: 3 x 2; implicit SMC: 1 + 2
+    # (the 1 ms variant has no 10 ms walk, the paper-Abar one falls).
+    assert "### Standing still" in text
+    assert "22 of 22 windows meet every target." in text
+    assert "| PD (stock servo) | stand | stand | 0.20-4.00 | 0.02 | 0.02 | 0.0002 | 0.0 | yes |" \
+        in text
+    assert "| implicit SMC | straight | end (after landing) | 13.36-14.00 |" in text
+    assert "Not standing-measured, a walk falls: TDE, paper Abar (straight at 2.10 s" in text
+    assert ("torso rate RMS 0.420 rad/s" in text and "the shared engine meets every target "
+            "there and the other does not" in text)
+    bad = _window(0.2, 1.0, cop=0.004, rate=0.03)
+    text = render_nao(_standing_rows(**{"pd-right": {"start": bad}}), Links(tmp_path))
+    assert ("20 of 21 windows meet every target; missed: PD (stock servo) right start "
+            "(CoP std x, CoP std y, torso rate).") in text
+    none = [dict(r, measures={k: v for k, v in r["measures"].items() if k != "standing"})
+            for r in nao_rows()]
+    assert "No run of these results has its stillness measured" in render_nao(
+        none, Links(tmp_path))
+
+
+def test_the_best_tde_variant_falls_least_then_has_the_smallest_zmp_error(tmp_path):
+    from smclab.experiments.report_nao_quality import best_tde
+    from smclab.experiments.report_nao_rows import NaoRows
+
+    rows = nao_rows()
+    variants = ("tde_paper", "tde_model", "tde_stiff")
+    assert best_tde(NaoRows(rows), variants) == "tde_model"  # tie on ZMP: the first
+    for r in rows:
+        if r["id"].startswith("tde_stiff"):
+            r["measures"]["quality"] = dict(r["measures"]["quality"], zmp_rms=0.015)
+    assert best_tde(NaoRows(rows), variants) == "tde_stiff"
+    rows[-2]["measures"] = dict(rows[-2]["measures"], fell=True, fall_time=5.0)  # stiff-kicks
+    assert best_tde(NaoRows(rows), variants) == "tde_model"
+    text = render_nao(rows, Links(tmp_path))
+    assert "Walk quality of the best TDE variant at carpet seed 0, TDE, model Abar" in text
+    assert best_tde(NaoRows(rows), ("tde_model_alt",)) is None
+
+
+SHORT_WALK = """
+name: nao
+measures: nao
+runs:
+  - id: pd-straight
+    scenario: {robot: nao, law: pd, plan: straight, duration: 2.0}
+    files: true
+    figures: false
+"""
+
+
+def test_a_short_real_walk_renders_its_walk_quality_figures_and_tables(tmp_path):
+    from smclab.analysis.nao_figures import cop_sole_figure
+    from smclab.diagrams.result import RunResult
+    from smclab.experiments.study import read_rows, run_study, study_from_text
+
+    rows = read_rows(run_study(study_from_text(SHORT_WALK), tmp_path))["rows"]
+    folder = tmp_path / "nao" / "quality"
+    for kind in ("zmp_support", "cop_soles"):
+        assert (folder / f"pd-straight_{kind}.png").stat().st_size > 10_000
+    text = render_nao(rows, Links(tmp_path))
+    assert ("pd-straight: ![pd-straight: ZMP per step in its support polygon]"
+            "(nao/quality/pd-straight_zmp_support.png)") in text
+    assert "### Walk quality (pd, carpet seed 0)" in text and "| straight | 0 | no |" in text
+    assert "| PD (stock servo) | straight | start (weight shift) | 0.20-1.00 |" in text
+    # The figure colours the CoP as the walk-quality measure counts it.
+    result = RunResult.load(tmp_path / rows[0]["folder"] / "run.npz")
+    _, drawn = cop_sole_figure(result, tmp_path / "cop.png")
+    quality = rows[0]["measures"]["quality"]
+    assert sum(len(p) for p in drawn.values()) > 20
+    share = sum(np.count_nonzero(ok) for ok in _inside(result).values()) / sum(
+        len(p) for p in drawn.values())
+    assert share == pytest.approx(quality["cop_inside_share"], abs=1e-12)
+
+
+def _inside(result, inside=0.01):
+    """Per foot, whether each single-support CoP sample is ``inside`` within its sole."""
+    from smclab.analysis.walk_quality import stance_cop
+
+    cop = stance_cop(result)
+    feet = np.array(cop["feet"])
+    return {f: cop["margin"][feet == f] >= inside for f in result.feet}

@@ -467,3 +467,70 @@ runs:
           36.22462232308538, 18.11228617969734, 134.57937686910608, 7.390119863696664,
           10.31668534324964, 53.08826014121861, 20.254366017737937]}
     full: true
+  # Standing still: the 4 s stand of every law (the report's table keeps the laws whose walks
+  # do not fall), the stock PD's stand with each stance leg taking the whole gyro term (d_ankle
+  # twice the default 0.05: the engine before the legs shared it), and the implicit SMC's walk
+  # (its start and end double support). About 2-3 CPU s per stand, 10 s for the walk.
+  - id: pd-stand
+    scenario: {robot: nao, law: pd, plan: stand, duration: 4.0}
+    files: true
+    figures: false
+    quick: false
+  - id: pd-stand-whole_gyro
+    scenario:
+      robot: nao
+      law: pd
+      plan: stand
+      duration: 4.0
+      options: {balance: {d_ankle: 0.1}}
+    files: true
+    figures: false
+    quick: false
+  - id: tde_paper-stand
+    scenario: {robot: nao, law: tde, plan: stand, duration: 4.0}
+    quick: false
+  - id: tde_model-stand
+    scenario:
+      robot: nao
+      law: tde
+      plan: stand
+      duration: 4.0
+      gains: {abar_model: [0.5]}
+    quick: false
+  - id: tde_model_alt-stand
+    scenario:
+      robot: nao
+      law: tde
+      plan: stand
+      duration: 4.0
+      gains: {abar_model: [0.5], current_acceleration: [1.0]}
+    quick: false
+  - id: tde_model_c1_alt-stand
+    scenario:
+      robot: nao
+      law: tde
+      plan: stand
+      duration: 4.0
+      gains: {abar_model: [1.0], current_acceleration: [1.0]}
+    quick: false
+  - id: tde_stiff-stand
+    scenario:
+      robot: nao
+      law: tde
+      plan: stand
+      duration: 4.0
+      period: 0.002
+      gains: {abar_model: [1.0], current_acceleration: [1.0],
+        beta: [81.59945077674452, 38.240630647023096, 89.55151963590508, 115.06709492226027,
+          47.30865161723679, 96.58344756482968, 38.29980974616382, 121.4357860748979,
+          117.3469171335217, 47.32242373160315, 96.58564459629541],
+        k2: [9.480144272270929, 54.458850530382726, 18.5208871027612, 22.785147005370792,
+          42.31259368157584, 31.40412351138045, 57.15570862115386, 23.747015814826412,
+          30.147110268599352, 62.035796711941835, 35.120181448080906]}
+    quick: false
+  - id: smc_implicit-stand
+    scenario: {robot: nao, law: smc_implicit, plan: stand, duration: 4.0}
+    quick: false
+  - id: smc_implicit-straight
+    scenario: {robot: nao, law: smc_implicit, plan: straight}
+    quick: false
