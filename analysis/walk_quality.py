@@ -8,8 +8,7 @@ from ``t_start`` (the standing start is not walking) to the end, or to the fall.
 - ``zmp_rms``: RMS distance of the measured ZMP from the plan's ZMP reference (m), and the
   same over planned single (``zmp_rms_single``) and double support (``zmp_rms_double``);
 - ``cop_inside_share``: share of planned single support with the CoP at least ``inside`` (m)
-  within the stance sole's contact hull; a loaded swing foot or a stance foot rocking on an
-  edge puts it outside;
+  within the stance sole's contact hull (a loaded swing foot or a rocking stance foot: outside);
 - ``stance_tilt_p95``: 95th percentile of the planned stance feet's tilt from level (rad);
 - ``torso_roll_max``, ``torso_pitch_max``: largest ``|roll|``, ``|pitch|`` of the floating
   base (rad);
@@ -23,7 +22,7 @@ from ``t_start`` (the standing start is not walking) to the end, or to the fall.
   :func:`smclab.planning.nao.walk.reference_offset`);
 - ``steps``: steps from detected touchdowns (:func:`smclab.analysis.walk.steps`).
 
-:func:`stance_cop` gives the samples behind ``cop_inside_share`` (for its figure).
+:func:`stance_cop` gives the samples behind ``cop_inside_share``.
 """
 
 import numpy as np
