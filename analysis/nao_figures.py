@@ -12,7 +12,7 @@ single support in that foot's sole frame, against the sole's outline and the mar
 import numpy as np
 from matplotlib.ticker import MaxNLocator
 
-from smclab.analysis.plots import save_figure, subplots
+from smclab.analysis.plots import fixed_layout, save_figure, subplots
 from smclab.analysis.walk import result_robot
 from smclab.analysis.walk_quality import stance_cop
 from smclab.systems.support import stability_margin, support_polygon
@@ -134,6 +134,8 @@ def zmp_support_figure(result, path, columns=7, footsteps=None):
         ax.set_ylim(centre[1] - half, centre[1] + half)
         ax.set_aspect("equal")
         ax.tick_params(labelsize=6)
+        ax.xaxis.set_major_locator(MaxNLocator(3))
+        ax.yaxis.set_major_locator(MaxNLocator(4))
         inside = np.concatenate(margins)
         inside = inside[np.isfinite(inside)]
         share = f", {100 * np.mean(inside >= 0):.0f} % in" if inside.size else ""
@@ -144,7 +146,7 @@ def zmp_support_figure(result, path, columns=7, footsteps=None):
     fig.suptitle(f"{_title(result)}. Orange: single support (stance sole), blue: double "
                  "support (hull); red, green: measured ZMP in them (x: outside); dashed: "
                  "planned ZMP", fontsize=8)
-    fig.tight_layout()
+    fixed_layout(fig, left=0.45, right=0.1, top=0.6, bottom=0.3, hgap=0.4, wgap=0.45)
     return save_figure(fig, path), drawn
 
 
@@ -178,5 +180,5 @@ def cop_sole_figure(result, path, inside=0.01, t_start=1.0):
     axes[0].set_ylabel("y, sole frame (m)")
     fig.suptitle(f"{_title(result)}: CoP in single support from {t_start:g} s (solid: contact "
                  "hull, dotted: the margin; red: short of it)", fontsize=8)
-    fig.tight_layout()
+    fixed_layout(fig, left=0.75, right=0.15, top=0.6, bottom=0.55, wgap=0.3)
     return save_figure(fig, path), drawn

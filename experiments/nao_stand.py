@@ -44,7 +44,9 @@ def stand_figure(runs, path):
     top.plot(first.time, first.zmp_desired[:, 1], "k--", lw=1.0, label="ZMP reference (plan)")
     top.set_ylabel("y (m)")
     top.legend(fontsize=8)
-    top.set_title("nao/stand: contact CoP and torso roll rate")
+    top.set_title("nao/stand: on two feet, each leg taking the whole gyro term doubles the "
+                  "gyro loop's gain:\na limit cycle at the 10 ms cycle's Nyquist frequency; "
+                  "against the stance legs sharing it", fontsize=9)
     bottom.set_ylabel("torso roll rate (rad/s)")
     bottom.set_xlabel("time (s)")
     bottom.legend(fontsize=8)
