@@ -29,7 +29,7 @@ def quality_figures(rows, folder):
     saved = {run_id: path for run_id, path in saved.items() if path.is_file()}
     best = best_tde(NaoRows(rows), [v for v in LABELS if v != "pd"])
     out = []
-    for variant in ("pd", best):
+    for variant in ("pd", best) if best else ("pd",):
         for plan in PLANS:
             run_id = f"{variant}-{plan}"
             if run_id not in saved:

@@ -51,12 +51,12 @@ def _cause(runs):
     shared, whole = runs.m("pd-stand"), runs.m(WHOLE_GYRO)
     lines = [
         "Cause of the limit cycle at the cycle's Nyquist frequency (`planning/nao/balance.py`, "
-        "`BalanceGains`): with both feet down the two stance legs act on the body in "
-        "parallel, so an engine in which each leg takes the whole gyro term doubles the gyro "
-        "loop's gain against single support's; the engine reads the gyro once per 10 ms cycle "
-        "and the servo acts on it a cycle later, and that loop is unstable above a gain bound "
-        "that the walk's single-support `d_ankle` sits close to. The engine shares the rate "
-        "terms between the stance legs (`r_i = s_i / max(1, s_left + s_right)`)."]
+        "`BalanceGains`): with both feet down the stance legs act on the body in parallel, so "
+        "each leg taking the whole gyro term doubles the gyro loop's gain against single "
+        "support's, and that loop, read once per 10 ms cycle and acted on a cycle later, is "
+        "unstable above a gain bound the walk's single-support `d_ankle` sits close to; the "
+        "engine shares the rate terms between the stance legs (`r_i = s_i / max(1, s_left + "
+        "s_right)`)."]
     if shared and whole and "stand" in shared.get("standing", {}) \
             and "stand" in whole.get("standing", {}):
         a, b = whole["standing"]["stand"], shared["standing"]["stand"]
