@@ -18,7 +18,7 @@ from smclab.experiments.report_nao_tde import WALK_GROUPS, limits_verdict, tde_s
 __all__ = ["COLUMNS", "FULL", "SPEED_COLUMNS", "WALK_GROUPS", "limits_verdict", "quality_table",
            "render_nao", "sections", "speed_table"]
 
-#: The name :mod:`smclab.experiments.nao_speeds`'s tests read the speed subsection by.
+#: The speed subsection under the name `tests/test_nao_speeds.py` imports.
 _speed_section = speed_section
 
 
