@@ -43,7 +43,7 @@ from smclab.planning.nao.foot_feedback import (
     measured_zmp,
     support_system,
 )
-from smclab.planning.nao.ik import FOOT_HEIGHT, nao_legs_ik
+from smclab.planning.nao.ik import FOOT_HEIGHT, plan_legs_ik
 from smclab.planning.nao.schedule import smoothed_stance, support_share
 from smclab.planning.nao.turning import yaw_jacobian
 from smclab.systems.references import TrajectoryReference
@@ -169,8 +169,7 @@ def torso_jacobian(walk, step=1e-4, axes=(0, 1)):
     for k, axis in enumerate(axes):
         delta = np.zeros(3)
         delta[axis] = step
-        plus, minus = (nao_legs_ik(walk.torso + sign * delta, walk.left_sole, walk.right_sole,
-                                   check_limits=False) for sign in (1.0, -1.0))
+        plus, minus = (plan_legs_ik(walk, walk.torso + sign * delta) for sign in (1.0, -1.0))
         out[:, :, k] = np.delete(plus - minus, 6, axis=1) / (2 * step)
     return out
 
@@ -181,6 +180,16 @@ def _roll_pitch(quaternion):
     roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
     pitch = math.asin(min(1.0, max(-1.0, 2 * (w * y - z * x))))
     return roll, pitch
+
+
+def _heading_rates(quaternion, rates, cos=math.cos, sin=math.sin, atan2=math.atan2):
+    """World roll and pitch rates ``(w_x, w_y)`` turned into the heading of the unit
+    quaternion ``(w, x, y, z)``, as the torso's gyro reads them (with ``cos``, ``sin`` and
+    ``atan2`` of :mod:`pydrake.symbolic`, symbolically)."""
+    w, x, y, z = quaternion
+    yaw = atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+    c, s = cos(yaw), sin(yaw)
+    return np.array([c * rates[0] + s * rates[1], -s * rates[0] + c * rates[1]])
 
 
 def _attitude_gains(names, gains):
@@ -247,6 +256,9 @@ class WalkFeedback(LeafSystem):
                    share, jacobian, yaw, walk.zmp_reference[:, :2]]
         if gains.k_force:  # each leg's joints per m of its length: the torso's height
             columns.append(torso_jacobian(walk, axes=(2,))[:, :, 0])
+        self._turning = walk.yaws is not None
+        if self._turning:  # the feet's planned yaws, last
+            columns.append(walk.yaws[:, 1:])
         self._table = np.column_stack(columns)
         self._t0, self._dt = float(walk.times[0]), float(walk.times[1] - walk.times[0])
         self._n = n
@@ -282,7 +294,10 @@ class WalkFeedback(LeafSystem):
         offsets = np.minimum(np.maximum(offsets, -MAX_SHIFT), MAX_SHIFT)
         torso = row[10] * offsets[0] + (1.0 - row[10]) * offsets[1]
         jacobian = row[11:11 + 2 * n].reshape(n, 2)
-        yaw = gains.k_yaw * weight * feet[:, 2]
+        measured = feet[:, 2]
+        if self._turning:  # against the plan's yaws, wrapped to (-pi, pi]
+            measured = (measured - row[-2:] + math.pi) % (2 * math.pi) - math.pi
+        yaw = gains.k_yaw * weight * measured
         return (self._leg[0] * (jacobian @ (torso - offsets[0]))
                 + self._leg[1] * (jacobian @ (torso - offsets[1]))
                 + row[11 + 2 * n:11 + 3 * n] * (yaw[1] - yaw[0]))
@@ -298,7 +313,7 @@ class WalkFeedback(LeafSystem):
         wanted = min(max(float((target - right) @ span / (span @ span)), 0.0), 1.0)
         error = wanted - loads[0] / loads.sum()
         lengthen = 0.5 * self._gains.k_force * min(support[0], support[1]) * error
-        return row[13 + 3 * self._n:] * (lengthen * (self._leg[0] - self._leg[1]))
+        return row[13 + 3 * self._n:13 + 4 * self._n] * (lengthen * (self._leg[0] - self._leg[1]))
 
     def _com_shift(self, row, weight, ankles):
         """Torso shift (2,) against the CoM's error from the plan, relative to the stance feet
@@ -318,6 +333,8 @@ class WalkFeedback(LeafSystem):
         ``fsr`` readings, N, when the gains read them), in numpy."""
         x = np.asarray(plant_state)
         signals = np.concatenate([_roll_pitch(x[:4]), x[self._nq:self._nq + 2]])
+        if self._turning:  # the gyro's rates in the torso's heading
+            signals[2:] = _heading_rates(x[:4], signals[2:])
         row = self._row(t)
         weight = row[:2]
         support = (measured_support(fsr, self._gains.support_load)
@@ -385,6 +402,8 @@ class AttitudeFeedback(Diagram):
         roll = sym.atan2(2 * (w * qx + qy * qz), 1 - 2 * (qx * qx + qy * qy))
         pitch = sym.asin(sym.min(1.0, sym.max(-1.0, 2 * (w * qy - qz * qx))))
         signals = np.array([roll, pitch, x[nq], x[nq + 1]])
+        if walk.yaws is not None:  # turning: the gyro's rates in the torso's heading
+            signals[2:] = _heading_rates(x[:4], signals[2:], sym.cos, sym.sin, sym.atan2)
         total = sym.max(1.0, weight[0] + weight[1])
         share = [weight[0] / total, weight[1] / total]
         out = [sym.Expression(0.0)] * (2 * n)

@@ -1,16 +1,18 @@
-"""Footstep plans for the NAO: ``straight``, ``right`` (side-stepping) and ``stand``, with timing.
+"""Footstep plans for the NAO: ``straight``, ``right`` (side-stepping), ``turn`` (turning in
+place) and ``stand``, with timing.
 
-A plan is a list of :class:`Step` (which foot swings, from where to where, lift-off and
-touch-down times) between two double-support phases. The feet keep their orientation (no turning),
-so the hip yaw-pitch joints stay at zero. Positions are the ankle frames' x-y in world.
+A plan is a list of :class:`Step` (which foot swings, from where to where, at which yaw, lift-off
+and touch-down times) between two double-support phases. Positions are the ankle frames' x-y in
+world, yaws the soles' (rad, counter-clockwise). Only ``turn`` yaws the feet.
 """
 
 import dataclasses
 
 import numpy as np
 
-__all__ = ["SIDE_STEP", "STEP_LENGTH", "FootstepPlan", "GaitTiming", "Step", "check_reach",
-           "plan_footsteps", "plan_right", "plan_stand", "plan_straight"]
+__all__ = ["MAX_TURN", "SIDE_STEP", "STEP_LENGTH", "TURN_WIDTH", "FootstepPlan", "GaitTiming",
+           "Step", "check_reach", "plan_footsteps", "plan_right", "plan_stand", "plan_straight",
+           "plan_turn"]
 
 #: Lateral distance between the ankles when standing: twice Aldebaran's HipOffsetY (0.050 m).
 STANCE_WIDTH = 0.100
@@ -24,6 +26,15 @@ STEP_LENGTH = 0.035
 #: Default side step (m): 12 of them cover 0.324 m. With the ZMP at the sole's centre, 30 mm
 #: already needs RAnkleRoll beyond its 0.398 rad limit in the first swing (the IK's check).
 SIDE_STEP = 0.027
+#: Lateral distance between the ankles of the turning walk (m): 1 cm wider than standing, so
+#: that the open V of a turning step keeps its heels apart (:data:`MAX_TURN`).
+TURN_WIDTH = 0.110
+#: Largest yaw (rad) between the feet in a turning step, 29 deg: the swing foot turns about the
+#: midpoint of the ankles, and its inner heel corner, at ``(-0.055, 0.017)`` m from that point
+#: before the turn (:data:`~smclab.planning.nao.zmp_reference.SOLE_BOX` at :data:`TURN_WIDTH`),
+#: swings towards the other foot; at 29 deg it lies ``0.0576 sin(162.8 + 29 deg) = -0.0119`` m
+#: from the midpoint, 5 mm short of the other sole's inner edge at -0.017 m.
+MAX_TURN = float(np.radians(29.0))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -35,6 +46,8 @@ class Step:
     target: tuple
     lift_time: float
     land_time: float
+    start_yaw: float = 0.0
+    target_yaw: float = 0.0
 
 
 @dataclasses.dataclass(frozen=True)
@@ -94,6 +107,13 @@ class FootstepPlan:
             feet[step.foot] = step.target
         return feet["left"], feet["right"]
 
+    def yaws_at_end(self):
+        """``(left, right)`` yaws (rad) after the last step."""
+        yaws = {"left": 0.0, "right": 0.0}
+        for step in self.steps:
+            yaws[step.foot] = step.target_yaw
+        return yaws["left"], yaws["right"]
+
 
 def check_reach(name, value, low, high):
     """``value`` as a float, or ``ValueError`` naming ``name`` if outside ``[low, high]``."""
@@ -104,16 +124,19 @@ def check_reach(name, value, low, high):
     return value
 
 
-def _schedule(moves, timing, name):
-    """Steps from ``[(foot, target)]`` starting at the standing feet, one per step period."""
-    feet = {"left": (0.0, STANCE_WIDTH / 2), "right": (0.0, -STANCE_WIDTH / 2)}
+def _schedule(moves, timing, name, width=STANCE_WIDTH):
+    """Steps from ``[(foot, target)]`` or ``[(foot, target, yaw)]`` starting at the standing
+    feet (``width`` apart), one per step period."""
+    feet = {"left": (0.0, width / 2), "right": (0.0, -width / 2)}
+    yaws = {"left": 0.0, "right": 0.0}
     start = dict(feet)
     steps = []
-    for k, (foot, target) in enumerate(moves):
+    for k, (foot, target, *yaw) in enumerate(moves):
         lift = timing.initial + k * timing.period
+        yaw = float(yaw[0]) if yaw else 0.0
         steps.append(Step(foot, tuple(feet[foot]), tuple(target), lift,
-                          lift + timing.single_support))
-        feet[foot] = tuple(target)
+                          lift + timing.single_support, yaws[foot], yaw))
+        feet[foot], yaws[foot] = tuple(target), yaw
     return FootstepPlan(start["left"], start["right"], tuple(steps), timing, name)
 
 
@@ -167,6 +190,37 @@ def plan_right(num_steps=24, side_step=SIDE_STEP, timing=None):
     return _schedule(moves, timing, "right")
 
 
+def plan_turn(num_steps=12, turn_step=np.radians(22.5), timing=None, width=TURN_WIDTH):
+    """Turning in place, counter-clockwise for ``turn_step`` > 0: pairs of an opening and a
+    closing step about the midpoint of the ankles.
+
+    Each pair turns the feet by ``turn_step`` (rad): the foot on the side of the turn (the
+    left one for a left turn) swings out to ``turn_step`` beyond the other, a V open at the toes,
+    then the other foot closes beside it, square again. Each foot lands at ``width / 2`` from
+    the midpoint, across its own heading. Over a pair the torso turns half of the step while
+    each foot is down: the stance foot turns back under it, the swing foot out.
+
+    Raises
+    ------
+    ValueError
+        If ``|turn_step|`` exceeds :data:`MAX_TURN` (the heels would touch) or ``num_steps``
+        is outside [2, 1000], naming it.
+    """
+    turn_step = check_reach("turn_step", turn_step, -MAX_TURN, MAX_TURN)
+    num_steps = int(check_reach("num_steps", num_steps, 2, 1000))
+    timing = GaitTiming() if timing is None else timing
+    first, second = ("left", "right") if turn_step >= 0 else ("right", "left")
+    moves, heading = [], 0.0
+    for k in range(num_steps):
+        if k % 2 == 0:
+            heading += turn_step
+        foot = first if k % 2 == 0 else second
+        side = width / 2 if foot == "left" else -width / 2
+        moves.append((foot, (float(-side * np.sin(heading)), float(side * np.cos(heading))),
+                      heading))
+    return _schedule(moves, timing, "turn", width)
+
+
 def plan_stand(duration=4.0):
     """Standing still on both feet for ``duration`` seconds: no steps, the ZMP between the feet.
 
@@ -184,11 +238,14 @@ def plan_stand(duration=4.0):
 
 def plan_footsteps(scenario, **kwargs):
     """The plan of a NAO scenario: ``straight`` and ``kicks`` walk forward, ``right`` sideways,
-    ``stand`` stands still."""
+    ``turn`` turns in place, ``stand`` stands still."""
     if scenario in ("straight", "kicks"):
         return plan_straight(**kwargs)
     if scenario == "right":
         return plan_right(**kwargs)
+    if scenario == "turn":
+        return plan_turn(**kwargs)
     if scenario == "stand":
         return plan_stand(**kwargs)
-    raise ValueError(f"unknown scenario {scenario!r}; valid: straight, right, kicks, stand")
+    raise ValueError(f"unknown scenario {scenario!r}; valid: straight, right, kicks, turn, "
+                     "stand")

@@ -1,6 +1,7 @@
-"""Walks at a commanded speed: the step and its timing from a forward or sideways speed.
+"""Walks at a commanded speed: the step and its timing from a forward, sideways or turning speed.
 
-A :class:`WalkCommand` asks for a forward or a sideways speed over a walking time. Its plan is
+A :class:`WalkCommand` asks for a forward or a sideways speed, or a turning rate in place, over a
+walking time. Its plan is
 the ``straight`` or ``right`` one with the step length (or side step), the step period and the
 number of steps chosen by one rule, longer steps before faster ones:
 
@@ -21,16 +22,27 @@ speed. A shorter period costs the hip-pitch motors more than a longer step (the 
 acceleration grows as ``1 / T^2``). Double support takes the command's share of the period
 (default 28 %; the sideways preset's 10 % leaves the quick side swing more time). Forward a
 step ``L`` per period ``T`` moves the robot ``L / T``; sideways a pair (out, close) ``s / 2T``.
+
+Turning, a pair (the V opening, then closing) turns the feet by ``a`` in ``2T``
+(:func:`~smclab.planning.nao.footsteps.plan_turn`): the same rule, with ``a`` up to
+:data:`~smclab.planning.nao.footsteps.MAX_TURN` (the heels' clearance) at every period.
 """
 
 import dataclasses
 
 import numpy as np
 
-from smclab.planning.nao.footsteps import MAX_STEP_LENGTH, SIDE_STEP, GaitTiming, check_reach
+from smclab.planning.nao.footsteps import (
+    MAX_STEP_LENGTH,
+    MAX_TURN,
+    SIDE_STEP,
+    GaitTiming,
+    check_reach,
+    plan_turn,
+)
 
 __all__ = ["CROUCH", "FORWARD_REACH", "MIN_PERIOD", "SIDE_REACH", "SPEED_PLANS",
-           "WalkCommand", "planned_speed", "speed_parameters"]
+           "WalkCommand", "planned_speed", "speed_parameters", "turn_footsteps"]
 
 #: Shortest step period (s): B-Human's and rUNSWift's 0.25 s steps.
 MIN_PERIOD = 0.25
@@ -52,7 +64,10 @@ class WalkCommand:
     Attributes
     ----------
     forward, sideways : float
-        The speed (m/s), forward or to the right: one of them > 0.
+        The speed (m/s), forward or to the right.
+    turn : float
+        The turning rate in place (deg/s, counter-clockwise > 0). Exactly one of ``forward``,
+        ``sideways`` and ``turn`` is non-zero.
     walking_time : float
         Seconds of stepping (the standing start and end are added).
     hip_height : float or None
@@ -65,6 +80,7 @@ class WalkCommand:
 
     forward: float = 0.0
     sideways: float = 0.0
+    turn: float = 0.0
     walking_time: float = 6.0
     hip_height: float | None = None
     max_step: float = FORWARD_REACH
@@ -76,9 +92,11 @@ class WalkCommand:
         check_reach("max_step", self.max_step, 0.0, MAX_STEP_LENGTH)
         forward = check_reach("forward", self.forward, 0.0, np.inf)
         sideways = check_reach("sideways", self.sideways, 0.0, np.inf)
-        if (forward > 0) == (sideways > 0):
-            raise ValueError(f"a WalkCommand moves forward or sideways, one speed > 0: got "
-                             f"forward={forward!r}, sideways={sideways!r}")
+        turn = check_reach("turn", self.turn, -np.inf, np.inf)
+        if (forward > 0) + (sideways > 0) + (turn != 0) != 1:
+            raise ValueError(f"a WalkCommand moves forward, sideways or turns, one speed "
+                             f"non-zero: got forward={forward!r}, sideways={sideways!r}, "
+                             f"turn={turn!r}")
 
 
 #: The named speed plans.
@@ -88,6 +106,7 @@ SPEED_PLANS = {
     "forward_20": WalkCommand(forward=0.20, hip_height=CROUCH[0], max_step=CROUCH[1]),
     "forward_25": WalkCommand(forward=0.25, hip_height=CROUCH[0], max_step=CROUCH[1]),
     "side_10": WalkCommand(sideways=0.10, double_support=0.10),
+    "turn_45": WalkCommand(turn=45.0),
 }
 
 
@@ -106,8 +125,9 @@ def _step_and_period(speed, comfort, reach, per_period, name):
 
 
 def speed_parameters(command, params):
-    """``(scenario, params)`` of a commanded walk: ``straight`` or ``right`` and ``params``
-    with the step, the timing and the number of steps of the rule.
+    """``(scenario, params)`` of a commanded walk: ``straight``, ``right`` or ``turn`` and
+    ``params`` with the step, the timing and the number of steps of the rule (the turn's
+    angle: :func:`turn_footsteps`).
 
     Parameters
     ----------
@@ -124,6 +144,9 @@ def speed_parameters(command, params):
     if command.forward > 0:
         step, period = _step_and_period(command.forward, command.max_step, command.max_step, 1,
                                         "forward")
+    elif command.turn:
+        rate = np.radians(abs(command.turn))
+        step, period = _step_and_period(rate, MAX_TURN, MAX_TURN, 2, "turn")
     else:
         step, period = _step_and_period(command.sideways, SIDE_STEP, SIDE_REACH, 2,
                                         "sideways")
@@ -137,18 +160,36 @@ def speed_parameters(command, params):
     if command.forward > 0:
         return "straight", dataclasses.replace(params, step_length=step, num_steps=num_steps,
                                                timing=timing)
+    if command.turn:
+        return "turn", dataclasses.replace(params, num_steps=num_steps, timing=timing)
     return "right", dataclasses.replace(params, side_step=step, num_steps=num_steps,
                                         timing=timing)
 
 
+def turn_footsteps(command, params):
+    """The turning plan (:func:`~smclab.planning.nao.footsteps.plan_turn`) of a turning
+    ``command``: the rule's angle per pair of steps, its timing and number of steps."""
+    rate = np.radians(abs(command.turn))
+    angle, period = _step_and_period(rate, MAX_TURN, MAX_TURN, 2, "turn")
+    _, params = speed_parameters(command, params)
+    return plan_turn(params.num_steps, float(np.copysign(angle, command.turn)), params.timing)
+
+
 def planned_speed(command, params):
-    """``(stepping time (s), planned travel (m))`` of ``command``'s plan.
+    """``(stepping time (s), planned travel)`` of ``command``'s plan.
 
     The stepping time runs from the first lift-off to the last touchdown, ``N T - T_ds``; the
     travel is that of the feet's midpoint: ``(N - 1) L`` forward (the last step closes the
-    feet), ``N s / 2`` sideways.
+    feet), ``N s / 2`` sideways (m); turning, the feet's turn ``N a / 2`` (deg).
     """
     scenario, params = speed_parameters(command, params)
     n, timing = params.num_steps, params.timing
-    travel = (n - 1) * params.step_length if scenario == "straight" else n * params.side_step / 2
+    if scenario == "turn":
+        angle = np.degrees(_step_and_period(np.radians(abs(command.turn)), MAX_TURN, MAX_TURN,
+                                            2, "turn")[0])
+        travel = n * angle / 2
+    elif scenario == "straight":
+        travel = (n - 1) * params.step_length
+    else:
+        travel = n * params.side_step / 2
     return n * timing.period - timing.double_support, travel

@@ -7,7 +7,8 @@ the middle part ``u = (t - a) / (b - a)`` of the swing (:data:`HORIZONTAL_WINDOW
 starts and ends with zero velocity and acceleration; the foot rises before it moves and lands
 vertically. With ``lift = 0.35`` the sole is at 40 % of ``h`` (8 mm at 20 mm) when it starts to
 move forward, clear of the carpet's bumps; the bump ``64 t^3 (1 - t)^3``
-(:func:`~smclab.planning.curves.swing_bump`) would be at 13 % (2.7 mm) there."""
+(:func:`~smclab.planning.curves.swing_bump`) would be at 13 % (2.7 mm) there. A turning step's
+yaw follows the horizontal quintic."""
 
 import numpy as np
 
@@ -52,8 +53,9 @@ def feet_trajectories(plan, times, clearance, ground_height=0.0, lift=LIFT, land
     Returns
     -------
     dict
-        ``{"left": (K, 3), "right": (K, 3)}`` sole positions (x, y, z) in world, and
-        ``"swing"``: (K,) array of 0 (double support), 1 (left swings) or 2 (right swings).
+        ``{"left": (K, 3), "right": (K, 3)}`` sole positions (x, y, z) in world,
+        ``"left_yaw"``, ``"right_yaw"``: (K,) the soles' yaws (rad), and ``"swing"``: (K,)
+        array of 0 (double support), 1 (left swings) or 2 (right swings).
     """
     times = np.asarray(times, dtype=float)
     feet = {}
@@ -62,6 +64,7 @@ def feet_trajectories(plan, times, clearance, ground_height=0.0, lift=LIFT, land
         xyz[:, :2] = start
         xyz[:, 2] = ground_height
         feet[foot] = xyz
+        feet[f"{foot}_yaw"] = np.zeros(times.size)
     swing = np.zeros(times.size, dtype=int)
     for step in plan.steps:
         xyz = feet[step.foot]
@@ -74,6 +77,9 @@ def feet_trajectories(plan, times, clearance, ground_height=0.0, lift=LIFT, land
         xyz[during, :2] = start + s * (target - start)
         xyz[during, 2] = ground_height + clearance * lift_profile(tau[during], lift, land)
         xyz[after, :2] = target
+        yaw = feet[f"{step.foot}_yaw"]
+        yaw[during] = step.start_yaw + s[:, 0] * (step.target_yaw - step.start_yaw)
+        yaw[after] = step.target_yaw
         swing[during] = 1 if step.foot == "left" else 2
     feet["swing"] = swing
     return feet

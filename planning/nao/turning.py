@@ -1,7 +1,7 @@
 """How the NAO's legs turn one foot against the other: the joint direction of a relative yaw.
 
-The plan never turns (the hip yaw-pitch joints stay at zero), but the walk's feet slip a little
-in yaw, and the heading drifts with them. To put a foot down at a corrected yaw, the engine
+The walk's feet slip a little in yaw, away from the plan's (zero, or a turning plan's), and the
+heading drifts with them. To put a foot down at a corrected yaw, the engine
 needs the joint change that yaws the right foot against the left one while keeping everything
 else the plan's: the right foot's position, roll and pitch relative to the left foot, and the
 torso's position, roll and pitch relative to the supporting foot (its yaw is free). That is 11
@@ -11,7 +11,7 @@ yaw-pitch pair (``RHipYawPitch = LHipYawPitch``) is the one joint that turns the
 """
 
 import numpy as np
-from pydrake.math import RigidTransform
+from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.tree import JacobianWrtVariable
 
 from smclab.planning.nao.ik import LEG_JOINTS
@@ -67,7 +67,9 @@ def yaw_jacobian(walk, plant, share):
     columns = _columns(plant)
     out = np.empty((walk.times.size, 11))
     for k in range(walk.times.size):
-        plant.SetFreeBodyPose(context, torso, RigidTransform(walk.torso[k]))
+        pose = (RigidTransform(walk.torso[k]) if walk.yaws is None else
+                RigidTransform(RotationMatrix.MakeZRotation(walk.yaws[k, 0]), walk.torso[k]))
+        plant.SetFreeBodyPose(context, torso, pose)
         for joint, angle in zip(joints, np.insert(walk.q[k], 6, walk.q[k, 0])):
             joint.set_angle(context, angle)
         out[k] = share[k] * _direction(plant, context, anchors[0], columns) + (

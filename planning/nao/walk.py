@@ -18,7 +18,7 @@ tracks the reference.
 import dataclasses
 
 import numpy as np
-from pydrake.math import RigidTransform
+from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.planning import ZmpPlanner
@@ -33,9 +33,20 @@ from smclab.planning.nao.footsteps import (
     check_reach,
     plan_footsteps,
 )
-from smclab.planning.nao.ik import FOOT_HEIGHT, HIP_OFFSET, LEG_JOINTS, nao_legs_ik
+from smclab.planning.nao.ik import (
+    FOOT_HEIGHT,
+    HIP_OFFSET,
+    LEG_JOINTS,
+    coupled_torso_yaw,
+    nao_legs_ik,
+)
 from smclab.planning.nao.preview import GRAVITY, PreviewController
-from smclab.planning.nao.speed import SPEED_PLANS, WalkCommand, speed_parameters
+from smclab.planning.nao.speed import (
+    SPEED_PLANS,
+    WalkCommand,
+    speed_parameters,
+    turn_footsteps,
+)
 from smclab.planning.nao.swing import feet_trajectories
 from smclab.planning.nao.zmp_reference import (
     SOLE_CENTRE,
@@ -148,6 +159,9 @@ class WalkPlan:
     footsteps : FootstepPlan
     com_height : float
         LIPM height above the ground.
+    yaws : (K, 3) ndarray or None
+        Yaws (rad) of the torso, the left and the right sole of a turning plan; ``None``: all
+        zero (the torso faces +x).
     """
 
     times: np.ndarray
@@ -166,6 +180,7 @@ class WalkPlan:
     footsteps: object
     com_height: float
     joint_names: tuple = ACTUATED_LEG_JOINTS
+    yaws: np.ndarray | None = None
 
     @property
     def duration(self):
@@ -204,7 +219,7 @@ class _ComModel:
         # The default floating-base pose is the identity, so the world CoM is the offset.
         return out
 
-    def zmp(self, torso, q12, dt, ground_height):
+    def zmp(self, torso, q12, dt, ground_height, yaw=None):
         """Multibody ZMP (K, 2) of the level-torso motion ``torso`` (K, 3), ``q12`` (K, 12).
 
         ``p = c - (c_z - z_g) c_dd / (g + c_zdd) + (-Ldot_y, Ldot_x) / (m (g + c_zdd))`` with
@@ -214,7 +229,9 @@ class _ComModel:
         context = plant.CreateDefaultContext()  # offsets() relies on the identity base pose
         q = np.empty((torso.shape[0], plant.num_positions()))
         for k in range(torso.shape[0]):
-            plant.SetFreeBodyPose(context, self.torso, RigidTransform(torso[k]))
+            pose = (RigidTransform(torso[k]) if yaw is None else
+                    RigidTransform(RotationMatrix.MakeZRotation(yaw[k]), torso[k]))
+            plant.SetFreeBodyPose(context, self.torso, pose)
             for joint, angle in zip(self.joints, q12[k]):
                 joint.set_angle(context, angle)
             q[k] = plant.GetPositions(context)
@@ -266,6 +283,8 @@ def plan_walk(scenario="straight", params=None, ground_height=0.0, duration=None
         scenario, params = speed_parameters(command, params)
     if scenario == "stand":
         footsteps = plan_footsteps("stand", duration=4.0 if duration is None else duration)
+    elif scenario == "turn":
+        footsteps = turn_footsteps(command, params)
     elif scenario == "right":
         footsteps = plan_footsteps("right", num_steps=params.num_steps,
                                    side_step=params.side_step, timing=params.timing)
@@ -279,9 +298,17 @@ def plan_walk(scenario="straight", params=None, ground_height=0.0, duration=None
     zmp_ref = zmp_reference(footsteps, times, params.zmp_forward, params.zmp_inward)
     torso_z = ground_height + FOOT_HEIGHT + params.hip_height - HIP_OFFSET["left"][2]
     model = _ComModel()
+    turning = bool(np.any(feet["left_yaw"]) or np.any(feet["right_yaw"]))
+    heading = np.zeros(times.size)
 
     def solve(torso, rows=slice(None)):
         try:
+            if turning:  # the torso's yaw where the coupled hip yaw-pitch pair agrees
+                heading[rows], q = coupled_torso_yaw(torso, feet["left"][rows],
+                                                     feet["right"][rows],
+                                                     feet["left_yaw"][rows],
+                                                     feet["right_yaw"][rows])
+                return q
             return nao_legs_ik(torso, feet["left"][rows], feet["right"][rows])
         except ValueError as error:
             speed = "" if command is None else (
@@ -307,9 +334,13 @@ def plan_walk(scenario="straight", params=None, ground_height=0.0, duration=None
         q12 = solve(torso)
         for _ in range(int(params.com_iterations)):
             offsets = model.offsets(q12)
+            if turning:  # offsets() is in the torso's frame
+                c, s = np.cos(heading), np.sin(heading)
+                offsets[:, :2] = np.column_stack([c * offsets[:, 0] - s * offsets[:, 1],
+                                                  s * offsets[:, 0] + c * offsets[:, 1]])
             torso[:, :2] = com_xy - offsets[:, :2]
             q12 = solve(torso)
-        zmp_multibody = model.zmp(torso, q12, dt, ground_height)
+        zmp_multibody = model.zmp(torso, q12, dt, ground_height, heading if turning else None)
         if npass < params.zmp_iterations:
             # Kajita 2003, section 4: shift the reference by the multibody ZMP's error; blended
             # in over the first half of the standing start, which begins at rest.
@@ -324,7 +355,9 @@ def plan_walk(scenario="straight", params=None, ground_height=0.0, duration=None
                     com_velocity=com_velocity, zmp_reference=zmp_ref, zmp_planned=zmp_planned,
                     zmp_correction=correction, zmp_multibody=zmp_multibody,
                     torso=torso, left_sole=feet["left"], right_sole=feet["right"],
-                    swing=feet["swing"], footsteps=footsteps, com_height=float(com_height))
+                    swing=feet["swing"], footsteps=footsteps, com_height=float(com_height),
+                    yaws=np.column_stack([heading, feet["left_yaw"], feet["right_yaw"]])
+                    if turning else None)
 
 
 def zmp_margins(plan, zmp=None):
@@ -336,7 +369,8 @@ def zmp_margins(plan, zmp=None):
     margins = np.empty(plan.times.size)
     for k in range(plan.times.size):
         feet = {"left": plan.left_sole[k, :2], "right": plan.right_sole[k, :2]}
-        margins[k] = stability_margin(zmp[k], sole_support_polygon(feet, plan.swing[k]))
+        yaws = None if plan.yaws is None else {"left": plan.yaws[k, 1], "right": plan.yaws[k, 2]}
+        margins[k] = stability_margin(zmp[k], sole_support_polygon(feet, plan.swing[k], yaws))
     return margins
 
 

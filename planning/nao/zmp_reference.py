@@ -2,8 +2,8 @@
 
 In single support the reference sits at a fixed point of the stance sole; in double support it
 moves linearly from the old stance foot to the new one (Kajita 2003, fig. 6). It starts and ends
-midway between the feet. The hull of the soles and the ZMP's margin in it are those of
-:mod:`smclab.systems.support`.
+midway between the feet. A yawed sole carries its point and its corners with it. The hull of the
+soles and the ZMP's margin in it are those of :mod:`smclab.systems.support`.
 """
 
 import numpy as np
@@ -26,18 +26,31 @@ ZMP_FORWARD = SOLE_CENTRE[0]
 ZMP_INWARD = -SOLE_CENTRE[1]
 
 
-def _sole_corners(foot, xy):
+def _rotate(vector, yaw):
+    """``vector`` (2,) turned by ``yaw`` (rad); unchanged at zero yaw."""
+    if yaw == 0.0:
+        return vector
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.array([c * vector[0] - s * vector[1], s * vector[0] + c * vector[1]])
+
+
+def _sole_corners(foot, xy, yaw=0.0):
     x0, x1, y0, y1 = SOLE_BOX
     if foot == "right":
         y0, y1 = -y1, -y0
-    return np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1]]) + np.asarray(xy)
+    corners = np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1]])
+    if yaw != 0.0:
+        c, s = np.cos(yaw), np.sin(yaw)
+        corners = corners @ np.array([[c, s], [-s, c]])
+    return corners + np.asarray(xy)
 
 
 def zmp_reference(plan, times, forward=ZMP_FORWARD, inward=ZMP_INWARD):
     """ZMP reference (K, 2) of ``plan`` at ``times``: piecewise linear between the key points.
 
     On a stance foot the reference sits ``forward`` ahead of the ankle and ``inward`` towards
-    the other foot (m).
+    the other foot (m), in the sole's own heading; midway between the feet, ``forward`` ahead in
+    their mean heading.
     """
     offset = np.array([forward, 0.0])
     shift = {"left": np.array([forward, -inward]), "right": np.array([forward, inward])}
@@ -46,23 +59,26 @@ def zmp_reference(plan, times, forward=ZMP_FORWARD, inward=ZMP_INWARD):
     knots_t = [0.0]
     knots_p = [(left + right) / 2 + offset]
     feet = {"left": left, "right": right}
+    yaws = {"left": 0.0, "right": 0.0}
     for k, step in enumerate(plan.steps):
         other = "left" if step.foot == "right" else "right"
-        stance = feet[other] + shift[other]
+        stance = feet[other] + _rotate(shift[other], yaws[other])
         # Move onto the stance foot during the double support before the lift-off.
         start = step.lift_time - (timing.double_support if k > 0 else timing.initial / 2)
         knots_t += [start, step.lift_time]
         knots_p += [knots_p[-1], stance]
         feet[step.foot] = np.asarray(step.target)
+        yaws[step.foot] = step.target_yaw
     end = plan.steps[-1].land_time if plan.steps else timing.initial
     knots_t += [end, end + timing.double_support, max(times[-1], end + timing.double_support)]
-    middle = (feet["left"] + feet["right"]) / 2 + offset
+    middle = (feet["left"] + feet["right"]) / 2 + _rotate(offset,
+                                                          (yaws["left"] + yaws["right"]) / 2)
     knots_p += [knots_p[-1], middle, middle]
     knots_t, knots_p = np.asarray(knots_t), np.asarray(knots_p)
     return np.column_stack([np.interp(times, knots_t, knots_p[:, i]) for i in range(2)])
 
 
-def sole_support_polygon(foot_positions, swing):
+def sole_support_polygon(foot_positions, swing, yaws=None):
     """Convex support polygon of the soles on the ground, for one sample.
 
     Parameters
@@ -71,15 +87,18 @@ def sole_support_polygon(foot_positions, swing):
         ``{"left": (x, y), "right": (x, y)}``, the ankles' positions in world (m).
     swing : int
         0 (double support), 1 (left foot in the air) or 2 (right foot in the air).
+    yaws : dict, optional
+        ``{"left": yaw, "right": yaw}``, the soles' yaws (rad); default zero.
 
     Returns
     -------
     ndarray, shape (k, 2)
         Counter-clockwise corners (:func:`smclab.systems.support.support_polygon`).
     """
+    yaws = {"left": 0.0, "right": 0.0} if yaws is None else yaws
     corners = []
     if swing != 1:
-        corners.append(_sole_corners("left", foot_positions["left"]))
+        corners.append(_sole_corners("left", foot_positions["left"], float(yaws["left"])))
     if swing != 2:
-        corners.append(_sole_corners("right", foot_positions["right"]))
+        corners.append(_sole_corners("right", foot_positions["right"], float(yaws["right"])))
     return support_polygon(np.vstack(corners))
