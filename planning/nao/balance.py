@@ -43,7 +43,8 @@ from smclab.planning.nao.foot_feedback import (
     measured_zmp,
     support_system,
 )
-from smclab.planning.nao.ik import FOOT_HEIGHT, plan_legs_ik
+from smclab.planning.nao.ik import FOOT_HEIGHT
+from smclab.planning.nao.ik_turning import plan_legs_ik
 from smclab.planning.nao.schedule import smoothed_stance, support_share
 from smclab.planning.nao.turning import yaw_jacobian
 from smclab.systems.references import TrajectoryReference

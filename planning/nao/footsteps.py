@@ -32,8 +32,8 @@ TURN_WIDTH = 0.110
 #: Largest yaw (rad) between the feet in a turning step, 29 deg: the swing foot turns about the
 #: midpoint of the ankles, and its inner heel corner, at ``(-0.055, 0.017)`` m from that point
 #: before the turn (:data:`~smclab.planning.nao.zmp_reference.SOLE_BOX` at :data:`TURN_WIDTH`),
-#: swings towards the other foot; at 29 deg it lies ``0.0576 sin(162.8 + 29 deg) = -0.0119`` m
-#: from the midpoint, 5 mm short of the other sole's inner edge at -0.017 m.
+#: swings towards the other foot; at 29 deg it lies ``-0.055 sin 29 + 0.017 cos 29 = -0.0118`` m
+#: across the midpoint, 5 mm short of the other sole's inner edge at -0.017 m.
 MAX_TURN = float(np.radians(29.0))
 
 
@@ -190,7 +190,7 @@ def plan_right(num_steps=24, side_step=SIDE_STEP, timing=None):
     return _schedule(moves, timing, "right")
 
 
-def plan_turn(num_steps=12, turn_step=np.radians(22.5), timing=None, width=TURN_WIDTH):
+def plan_turn(num_steps=12, turn_step=MAX_TURN, timing=None, width=TURN_WIDTH):
     """Turning in place, counter-clockwise for ``turn_step`` > 0: pairs of an opening and a
     closing step about the midpoint of the ankles.
 

@@ -1,6 +1,6 @@
 """Analytic, vectorised NAO leg inverse kinematics for a level torso and flat feet.
 
-With both soles flat and parallel to the level torso (a walk that does not turn), the hip
+With the torso level and both soles flat and parallel to it (a walk that does not turn), the hip
 yaw-pitch joints stay at zero and each leg is a hip roll, three parallel pitch joints and an ankle
 roll. Then, for the vector ``d`` from the hip joint to the ankle joint, in the torso frame:
 
@@ -9,14 +9,8 @@ roll. Then, for the vector ``d`` from the hip joint to the ankle joint, in the t
   ``k = acos((L^2 - l1^2 - l2^2) / (2 l1 l2))`` with ``L^2 = d_x^2 + h^2``, the hip pitch
   ``atan2(-d_x, h) - atan2(l2 sin k, l1 + l2 cos k)``, and the ankle pitch ``-(hip + knee)``.
 
-A sole yawed against the torso (a turning walk) needs the hip yaw-pitch joint, whose axis lies
-at 45 deg in the torso's y-z plane; the hip's three axes meet in one point and the ankle's two in
-another, so the leg decouples (:func:`nao_leg_ik_yawed`): the hip-to-ankle vector in the sole's
-frame gives the knee and the ankle's pitch and roll as above, and the rest of the hip's rotation,
-``R = R_yp(theta) R_x(roll) R_y(pitch)``, is a Z-X-Y Euler decomposition after a 45 deg turn
-about x. One motor drives both hip yaw-pitch joints, so the torso's yaw is not free: it is the
-one at which both legs' solutions agree (:func:`coupled_torso_yaw`; the mean of the feet's yaws
-when the legs' targets mirror each other).
+A sole yawed against the torso needs the hip yaw-pitch joints: :mod:`~smclab.planning.nao.
+ik_turning`.
 
 Geometry from the NAO V5 description (ros-naoqi/nao_robot, after Aldebaran's 'links' table), as
 in ``nao_v5.urdf``.
@@ -24,8 +18,8 @@ in ``nao_v5.urdf``.
 
 import numpy as np
 
-__all__ = ["FOOT_HEIGHT", "HIP_OFFSET", "LEG_JOINTS", "THIGH", "TIBIA", "coupled_torso_yaw",
-           "nao_leg_ik", "nao_leg_ik_yawed", "nao_legs_ik", "plan_legs_ik"]
+__all__ = ["FOOT_HEIGHT", "HIP_OFFSET", "LEG_JOINTS", "THIGH", "TIBIA", "check_leg_limits",
+           "nao_leg_ik", "nao_legs_ik"]
 
 THIGH = 0.100  # Aldebaran: ThighLength (LKneePitch origin z = -0.1)
 TIBIA = 0.1029  # Aldebaran: TibiaLength (LAnklePitch origin z = -0.1029)
@@ -77,103 +71,22 @@ def nao_leg_ik(hip_to_ankle):
     return np.column_stack([roll, pitch, knee, -(pitch + knee), -roll])
 
 
-def _rot_z(angle):
-    """Rotations about z (K, 3, 3) by ``angle`` (K,)."""
-    c, s = np.cos(angle), np.sin(angle)
-    out = np.zeros((np.size(angle), 3, 3))
-    out[:, 0, 0], out[:, 0, 1], out[:, 1, 0], out[:, 1, 1], out[:, 2, 2] = c, -s, s, c, 1.0
-    return out
-
-
-def _rot_x(angle):
-    c, s = np.cos(angle), np.sin(angle)
-    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
-
-
-def nao_leg_ik_yawed(side, hip_to_ankle, yaw):
-    """The six angles of one leg putting its sole flat at ``yaw`` against the level torso.
-
-    Parameters
-    ----------
-    side : str
-        ``"left"`` or ``"right"`` (the hip yaw-pitch axis is ``(0, 1, -1) / sqrt 2`` on the left,
-        ``(0, 1, 1) / sqrt 2`` on the right).
-    hip_to_ankle : array_like, shape (K, 3)
-        Vector from the hip joint to the ankle joint, in the torso frame (m).
-    yaw : array_like, shape (K,)
-        The sole's yaw against the torso (rad).
-
-    Returns
-    -------
-    ndarray, shape (K, 6)
-        ``(hip yaw-pitch, hip roll, hip pitch, knee pitch, ankle pitch, ankle roll)`` (rad).
-
-    Raises
-    ------
-    ValueError
-        If a target is farther than the stretched leg or nearer than the folded one.
-    """
-    d = np.atleast_2d(np.asarray(hip_to_ankle, dtype=float))
-    foot = _rot_z(np.broadcast_to(np.asarray(yaw, dtype=float), d.shape[:1]))
-    v = np.einsum("kji,kj->ki", foot, d)  # the hip-to-ankle vector in the sole's frame
-    ankle_roll = np.arctan2(-v[:, 1], -v[:, 2])
-    h = np.hypot(v[:, 1], v[:, 2])
-    length_sq = v[:, 0] ** 2 + h**2
-    cos_knee = (length_sq - THIGH**2 - TIBIA**2) / (2 * THIGH * TIBIA)
-    if np.any(np.abs(cos_knee) > 1.0):
-        worst = float(np.sqrt(length_sq[np.argmax(np.abs(cos_knee))]))
-        raise ValueError(f"leg target at {worst:.4f} m from the hip is out of reach "
-                         f"(leg length {THIGH + TIBIA:.4f} m)")
-    knee = np.arccos(cos_knee)
-    ankle_pitch = np.arctan2(v[:, 0], h) - np.arctan2(THIGH * np.sin(knee),
-                                                      THIGH * np.cos(knee) + TIBIA)
-    # The thigh's orientation: the sole's, less the ankle roll, then the ankle and knee pitch.
-    c, s = np.cos(knee + ankle_pitch), np.sin(knee + ankle_pitch)
-    cr, sr = np.cos(ankle_roll), np.sin(ankle_roll)
-    lower = np.zeros((d.shape[0], 3, 3))  # R_y(knee + ankle pitch) R_x(ankle roll)
-    lower[:, 0, 0], lower[:, 0, 1], lower[:, 0, 2] = c, s * sr, s * cr
-    lower[:, 1, 1], lower[:, 1, 2] = cr, -sr
-    lower[:, 2, 0], lower[:, 2, 1], lower[:, 2, 2] = -s, c * sr, c * cr
-    turn = 1.0 if side == "left" else -1.0  # R_yp = R_x(+-pi/4) R_z(-+theta) R_x(-+pi/4)
-    hip = _rot_x(-turn * np.pi / 4) @ np.einsum("kij,klj->kil", foot, lower)
-    # hip = R_z(gamma) R_x(alpha) R_y(beta): read from its third row and second column.
-    alpha = np.arcsin(np.clip(hip[:, 2, 1], -1.0, 1.0))
-    beta = np.arctan2(-hip[:, 2, 0], hip[:, 2, 2])
-    gamma = np.arctan2(-hip[:, 0, 1], hip[:, 1, 1])
-    return np.column_stack([-turn * gamma, alpha + turn * np.pi / 4, beta, knee, ankle_pitch,
-                            ankle_roll])
-
-
-def _check_limits(q):
-    low, high = LEG_LIMITS[:, 0], LEG_LIMITS[:, 1]
-    bad = (q < low - 1e-9) | (q > high + 1e-9)
-    if np.any(bad):
-        k, j = np.argwhere(bad)[0]
-        raise ValueError(f"{LEG_JOINTS[j]} = {q[k, j]:.4f} rad at sample {k} is outside its "
-                         f"limits [{low[j]}, {high[j]}]")
-
-
-def nao_legs_ik(torso_position, left_sole, right_sole, check_limits=True, torso_yaw=None,
-                left_yaw=None, right_yaw=None):
+def nao_legs_ik(torso_position, left_sole, right_sole, check_limits=True):
     """The 12 leg joint angles placing both soles at the targets under a level torso.
 
     Parameters
     ----------
     torso_position : array_like, shape (K, 3)
-        Torso frame origin in world (the torso is level; it faces +x without ``torso_yaw``).
+        Torso frame origin in world (the torso is level and faces +x).
     left_sole, right_sole : array_like, shape (K, 3)
-        Sole frame origins in world (soles flat; facing +x without their yaws).
+        Sole frame origins in world (soles flat, facing +x).
     check_limits : bool
         Raise if an angle leaves the joint limits (:data:`LEG_LIMITS`).
-    torso_yaw, left_yaw, right_yaw : array_like, shape (K,), optional
-        Yaws in world (rad). With none of them the hip yaw-pitch angles are zero (the analytic
-        five-joint legs); with any, each leg is :func:`nao_leg_ik_yawed`'s, the two hip
-        yaw-pitch angles each leg's own (:func:`coupled_torso_yaw` makes them agree).
 
     Returns
     -------
     ndarray, shape (K, 12)
-        Angles in :data:`LEG_JOINTS` order.
+        Angles in :data:`LEG_JOINTS` order (both hip yaw-pitch angles zero).
 
     Raises
     ------
@@ -182,70 +95,20 @@ def nao_legs_ik(torso_position, left_sole, right_sole, check_limits=True, torso_
         the message names the joint and the time index.
     """
     torso = np.atleast_2d(np.asarray(torso_position, dtype=float))
-    count = torso.shape[0]
-    q = np.zeros((count, 12))
-    yawed = not (torso_yaw is None and left_yaw is None and right_yaw is None)
-    if yawed:
-        torso_yaw, left_yaw, right_yaw = (
-            np.zeros(count) if a is None else np.broadcast_to(np.asarray(a, float), (count,))
-            for a in (torso_yaw, left_yaw, right_yaw))
-        frame = _rot_z(torso_yaw)
+    q = np.zeros((torso.shape[0], 12))
     for side, sole, col in (("left", left_sole, 0), ("right", right_sole, 6)):
         ankle = np.atleast_2d(np.asarray(sole, dtype=float)) + np.array([0.0, 0.0, FOOT_HEIGHT])
-        if yawed:
-            yaw = left_yaw if side == "left" else right_yaw
-            local = np.einsum("kji,kj->ki", frame, ankle - torso) - HIP_OFFSET[side]
-            q[:, col:col + 6] = nao_leg_ik_yawed(side, local, yaw - torso_yaw)
-        else:
-            q[:, col + 1:col + 6] = nao_leg_ik(ankle - torso - HIP_OFFSET[side])
+        q[:, col + 1:col + 6] = nao_leg_ik(ankle - torso - HIP_OFFSET[side])
     if check_limits:
-        _check_limits(q)
+        check_leg_limits(q)
     return q
 
 
-def coupled_torso_yaw(torso_position, left_sole, right_sole, left_yaw, right_yaw,
-                      iterations=8, check_limits=True):
-    """The torso yaw (K,) at which both legs' hip yaw-pitch angles agree, and the legs there.
-
-    Secant iterations on ``LHipYawPitch - RHipYawPitch`` from the feet's mean yaw, where the
-    difference vanishes for mirrored targets; the difference is monotonic in the torso's yaw
-    (each leg's yaw-pitch turns its foot the opposite way).
-
-    Returns
-    -------
-    yaw : ndarray, shape (K,)
-    q : ndarray, shape (K, 12)
-        :func:`nao_legs_ik` at that yaw (limits checked with ``check_limits``), the hip
-        yaw-pitch pair equal to round-off.
-    """
-    left_yaw = np.asarray(left_yaw, float)
-    right_yaw = np.asarray(right_yaw, float)
-
-    def gap(yaw):
-        q = nao_legs_ik(torso_position, left_sole, right_sole, False, yaw, left_yaw, right_yaw)
-        return q[:, 0] - q[:, 6], q
-
-    a = 0.5 * (left_yaw + right_yaw)
-    b = a + 1e-3
-    fa, q = gap(a)
-    fb, _ = gap(b)
-    for _ in range(iterations):
-        slope = fb - fa
-        step = np.divide(fb * (b - a), slope, out=np.zeros_like(fb), where=slope != 0)
-        a, fa = b, fb
-        b = b - step
-        fb, q = gap(b)
-    if check_limits:
-        _check_limits(q)
-    return b, q
-
-
-def plan_legs_ik(walk, torso_position):
-    """The 12 leg angles (K, 12) with ``walk``'s feet under the torso at ``torso_position``
-    (K, 3), limits unchecked: :func:`nao_legs_ik` for a plan that does not turn, else at the
-    :func:`coupled_torso_yaw` (``walk.yaws``: torso, left and right yaw, K x 3)."""
-    if walk.yaws is None:
-        return nao_legs_ik(torso_position, walk.left_sole, walk.right_sole, check_limits=False)
-    q = coupled_torso_yaw(torso_position, walk.left_sole, walk.right_sole, walk.yaws[:, 1],
-                          walk.yaws[:, 2], check_limits=False)[1]
-    return q
+def check_leg_limits(q):
+    """``ValueError`` naming the first joint and sample of ``q`` (K, 12) beyond its limits."""
+    low, high = LEG_LIMITS[:, 0], LEG_LIMITS[:, 1]
+    bad = (q < low - 1e-9) | (q > high + 1e-9)
+    if np.any(bad):
+        k, j = np.argwhere(bad)[0]
+        raise ValueError(f"{LEG_JOINTS[j]} = {q[k, j]:.4f} rad at sample {k} is outside its "
+                         f"limits [{low[j]}, {high[j]}]")

@@ -33,13 +33,8 @@ from smclab.planning.nao.footsteps import (
     check_reach,
     plan_footsteps,
 )
-from smclab.planning.nao.ik import (
-    FOOT_HEIGHT,
-    HIP_OFFSET,
-    LEG_JOINTS,
-    coupled_torso_yaw,
-    nao_legs_ik,
-)
+from smclab.planning.nao.ik import FOOT_HEIGHT, HIP_OFFSET, LEG_JOINTS, nao_legs_ik
+from smclab.planning.nao.ik_turning import coupled_torso_yaw
 from smclab.planning.nao.preview import GRAVITY, PreviewController
 from smclab.planning.nao.speed import (
     SPEED_PLANS,
