@@ -118,6 +118,7 @@ def study_measures(result):
     run adds the model's facts of its plan (:func:`_model_facts`).
     """
     from smclab.analysis.walk_quality import walk_quality
+    from smclab.experiments.nao_speeds import turned_angle
     from smclab.experiments.nao_tde import kick_recovery
     from smclab.experiments.nao_tde_limits import torque_steps
     from smclab.experiments.nao_walk import T_START, torque_use
@@ -150,7 +151,7 @@ def study_measures(result):
         "kick_recovery": kick_recovery(result),
         "torque_steps_median": median, "torque_steps_p95": p95,
         "speed_p95": np.percentile(np.abs(result.v[late]), 95, axis=0) if walked else None,
-        "carpet": meta.get("carpet"), "quality": quality,
+        "carpet": meta.get("carpet"), "quality": quality, "turned": turned_angle(result),
     }
     if meta["controller"] == "pd":
         out["model"] = _model_facts(meta["scenario"])

@@ -21,6 +21,7 @@ from smclab.analysis.walk_quality import walk_quality
 from smclab.diagrams import get_robot, run
 from smclab.diagrams.io import write_json
 from smclab.diagrams.typed_yaml import load_typed
+from smclab.experiments.nao_speeds import turned_angle
 from smclab.experiments.report_nao import quality_table, speed_table
 from smclab.planning.nao.speed import SPEED_PLANS, planned_speed
 
@@ -77,7 +78,9 @@ def speed_measures(result, params=None):
     stepping, planned = planned_speed(command, NAO.options.walk if params is None else params)
     forward, right = distance(result)
     travel = right if command.sideways > 0 else forward
-    return {"commanded_speed": command.sideways or command.forward,
+    if command.turn:  # deg and deg/s
+        travel = turned_angle(result)
+    return {"commanded_speed": command.turn or command.sideways or command.forward,
             "planned_speed": planned / stepping, "achieved_speed": travel / stepping,
             "travel": travel, "stepping_time": stepping}
 

@@ -91,7 +91,7 @@ def speed_table(rows):
     ``planned_speed``, ``achieved_speed`` (m/s;
     :func:`smclab.experiments.nao_walk.speed_measures`), ``torque_rms_ratio``,
     ``torque_rms_joint`` and ``saturated_share``."""
-    header = ["plan", "seed", "fell", "commanded (m/s)", "planned (m/s)", "achieved (m/s)",
+    header = ["plan", "seed", "fell", "commanded (m/s; turn deg/s)", "planned", "achieved",
               *(c[1] for c in SPEED_COLUMNS), "targets met", "worst RMS torque / nominal",
               "at an effort limit (% of samples)"]
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
@@ -452,6 +452,7 @@ def _tde_section(runs, links):
 
 def _speed_section(rows, links):
     from smclab.experiments.nao_speeds import study_speed_rows
+    from smclab.planning.nao.footsteps import MAX_TURN
     from smclab.planning.nao.speed import CROUCH, FORWARD_REACH, MIN_PERIOD, SPEED_PLANS
 
     side = SPEED_PLANS["side_10"]
@@ -471,8 +472,11 @@ def _speed_section(rows, links):
         "the stepping time (first lift-off to last touchdown): planned from the feet (the "
         "first and last steps move their midpoint half a step, so below the commanded), "
         "achieved from the "
-        "torso's travel. Targets as in the walk-quality "
-        "table.", "", *speed_table(speeds), "",
+        "torso's travel. Turning in place (`turn_45`): pairs of steps, the feet's V opening "
+        f"by up to {np.degrees(MAX_TURN):.0f} deg and closing, at the period that gives the "
+        "rate; its speeds in deg/s, from the torso's yaw (its heading drift per metre, a "
+        "target of the walks, cannot be met turning on the spot). Targets as in the "
+        "walk-quality table.", "", *speed_table(speeds), "",
         f"{len(speeds) - len(falls)} of {len(speeds)} speed runs walk without falling; "
         f"{len(met)} meet every target."]
     if (links.root / "nao" / "speeds.png").exists():

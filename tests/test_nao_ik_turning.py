@@ -22,7 +22,7 @@ def _targets(rng, count):
     torso_yaw = rng.uniform(-np.pi, np.pi, count)
     yaws = torso_yaw[:, None] + rng.uniform(-0.3, 0.3, (count, 2))
     soles = []
-    for side, sign in (("left", 1.0), ("right", -1.0)):
+    for sign in (1.0, -1.0):
         local = np.column_stack([rng.uniform(-0.03, 0.03, count),
                                  sign * rng.uniform(0.04, 0.07, count),
                                  rng.uniform(-0.295, -0.28, count)])

@@ -73,6 +73,13 @@ runs:
     scenario: {robot: nao, law: pd, plan: side_10, duration: 8.0}
     seeds: [1, 2, 3, 4]
     full: true
+  - id: pd-turn_45
+    scenario: {robot: nao, law: pd, plan: turn_45, duration: 8.0}
+    full: true
+  - id: pd-turn_45-carpets
+    scenario: {robot: nao, law: pd, plan: turn_45, duration: 8.0}
+    seeds: [1, 2, 3, 4]
+    full: true
   # TDE at the paper's gains (Abar = 0.001).
   - id: tde_paper-straight
     scenario: {robot: nao, law: tde, plan: straight}
