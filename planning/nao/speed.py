@@ -21,11 +21,9 @@ A command may crouch (a lower ``hip_height`` lengthens the legs' reach: a longer
 speed. A shorter period costs the hip-pitch motors more than a longer step (the swing's
 acceleration grows as ``1 / T^2``). Double support takes the command's share of the period
 (default 28 %; the sideways preset's 10 % leaves the quick side swing more time). Forward a
-step ``L`` per period ``T`` moves the robot ``L / T``; sideways a pair (out, close) ``s / 2T``.
-
-Turning, a pair (the V opening, then closing) turns the feet by ``a`` in ``2T``
-(:func:`~smclab.planning.nao.footsteps.plan_turn`): the same rule, with ``a`` up to
-:data:`~smclab.planning.nao.footsteps.MAX_TURN` (the heels' clearance) at every period.
+step ``L`` per period ``T`` moves the robot ``L / T``; sideways a pair (out, close) ``s / 2T``;
+turning a pair (the V opening, then closing: :func:`~smclab.planning.nao.footsteps.plan_turn`)
+turns by ``a / 2T``, ``a`` up to :data:`~smclab.planning.nao.footsteps.MAX_TURN` at any period.
 """
 
 import dataclasses

@@ -307,8 +307,8 @@ def plan_walk(scenario="straight", params=None, ground_height=0.0, duration=None
             return nao_legs_ik(torso, feet["left"][rows], feet["right"][rows])
         except ValueError as error:
             speed = "" if command is None else (
-                f"forward={command.forward} m/s, sideways={command.sideways} m/s is beyond "
-                "reach: ")
+                f"forward={command.forward} m/s, sideways={command.sideways} m/s, turn="
+                f"{command.turn} deg/s is beyond reach: ")
             raise ValueError(
                 f"{speed}the plan is out of the legs' reach (step_length={params.step_length}, "
                 f"side_step={params.side_step}, clearance={params.clearance}, hip_height="
