@@ -112,3 +112,28 @@ def test_closed_loop_turn_follows_the_plans_heading():
     assert np.degrees(planned[-1]) > 130.0
     # The torso's yaw stays within 8 deg of the plan's (the feet slip a little at each turn).
     assert np.max(np.abs(np.degrees(yaw - yaw[0] - planned))) < 8.0
+
+
+def test_turn_rows_of_the_speed_table_are_in_degrees_per_second(tmp_path):
+    from smclab.experiments.nao_speeds import speed_figure, study_speed_rows
+    from smclab.experiments.report_nao import speed_table
+
+    quality = {"fell": False, "fall_time": None, "zmp_rms": 0.03, "cop_inside_share": 0.9,
+               "stance_tilt_p95": 0.02, "torso_roll_max": 0.02, "torso_pitch_max": 0.02,
+               "heading_drift_per_metre": 10.0, "clearance_min": 0.016,
+               "torque_rms_ratio": 0.9, "torque_rms_joint": "LHipPitch", "saturated_share": 0.09}
+    rows = [{"id": "pd-turn_45", "seed": None, "measures": {
+        "distance_forward": 0.01, "distance_right": 0.0, "turned": 250.0, "quality": quality}},
+        {"id": "pd-forward_10", "seed": None, "measures": {
+            "distance_forward": 0.5, "distance_right": 0.0, "turned": 1.0, "quality": quality}}]
+    speeds = study_speed_rows(rows)
+    turn = next(r for r in speeds if r["scenario"] == "turn_45")
+    # 18 steps of T = 29 / 90 s, 28 % double support: stepping 18 T - 0.28 T; 9 pairs of 29 deg.
+    period = 29.0 / 90.0
+    stepping = 18 * period - 0.28 * period
+    assert turn["commanded_speed"] == 45.0
+    assert turn["planned_speed"] == pytest.approx(261.0 / stepping)
+    assert turn["achieved_speed"] == pytest.approx(250.0 / stepping)
+    assert any(line.startswith("| turn_45 | 0 | no | 45.000 | 45.711 | 43.785 |")
+               for line in speed_table(speeds))
+    assert speed_figure(speeds, tmp_path / "speeds.png").stat().st_size > 10_000
