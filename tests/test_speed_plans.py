@@ -60,6 +60,7 @@ def test_speed_plans_step_and_time_by_the_rule(name, step, period, num_steps, hi
     (lambda: WalkCommand(forward=0.1, sideways=0.1), "one speed"),
     (lambda: WalkCommand(), "one speed"),
     (lambda: WalkCommand(forward=0.1, walking_time=0.0), "walking_time"),
+    (lambda: WalkCommand(forward=0.1, swing_land=0.6), "swing_land"),
 ])
 def test_speeds_beyond_reach_are_refused_naming_them(command, culprit):
     with pytest.raises(ValueError, match=culprit):
@@ -86,3 +87,12 @@ def test_a_commanded_speed_is_data_and_its_ik_refusal_names_it():
         plan_walk("speed", far)
     with pytest.raises(ValueError, match="walk.command"):
         plan_walk("speed")
+
+
+def test_the_forward_presets_land_slower_and_the_others_keep_the_walks_landing():
+    default = WalkParameters()
+    for name in SPEED_PLANS:
+        _, params = speed_parameters(SPEED_PLANS[name], default)
+        expected = 0.5 if name in ("forward_10", "forward_15") else default.swing_land
+        assert params.swing_land == expected
+        assert params.swing_lift == default.swing_lift

@@ -74,6 +74,10 @@ class WalkCommand:
         Forward: the longest step (m), taken at the default period before the cadence rises.
     double_support : float
         Double support's share of the step period.
+    swing_land : float or None
+        The swing's landing fraction (``WalkParameters.swing_land``; ``None``: the walk
+        parameters'). The slower landing of the forward presets (0.5) brings the foot down
+        with less of an impact at touch-down, where the measured ZMP swings across the plan's.
     """
 
     forward: float = 0.0
@@ -83,9 +87,12 @@ class WalkCommand:
     hip_height: float | None = None
     max_step: float = FORWARD_REACH
     double_support: float = GaitTiming().double_support / GaitTiming().period
+    swing_land: float | None = None
 
     def __post_init__(self):
         check_reach("double_support", self.double_support, 0.05, 0.5)
+        if self.swing_land is not None:
+            check_reach("swing_land", self.swing_land, 0.05, 0.5)
         check_reach("walking_time", self.walking_time, 1.0, 120.0)
         check_reach("max_step", self.max_step, 0.0, MAX_STEP_LENGTH)
         forward = check_reach("forward", self.forward, 0.0, np.inf)
@@ -99,8 +106,8 @@ class WalkCommand:
 
 #: The named speed plans.
 SPEED_PLANS = {
-    "forward_10": WalkCommand(forward=0.10),
-    "forward_15": WalkCommand(forward=0.15),
+    "forward_10": WalkCommand(forward=0.10, swing_land=0.5),
+    "forward_15": WalkCommand(forward=0.15, swing_land=0.5),
     "forward_20": WalkCommand(forward=0.20, hip_height=CROUCH[0], max_step=CROUCH[1]),
     "forward_25": WalkCommand(forward=0.25, hip_height=CROUCH[0], max_step=CROUCH[1]),
     "side_10": WalkCommand(sideways=0.10, double_support=0.10),
@@ -150,6 +157,8 @@ def speed_parameters(command, params):
                                         "sideways")
     if command.hip_height is not None:
         params = dataclasses.replace(params, hip_height=command.hip_height)
+    if command.swing_land is not None:
+        params = dataclasses.replace(params, swing_land=command.swing_land)
     share = command.double_support
     timing = dataclasses.replace(params.timing, single_support=(1 - share) * period,
                                  double_support=share * period)
