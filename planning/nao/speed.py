@@ -1,9 +1,8 @@
 """Walks at a commanded speed: the step and its timing from a forward, sideways or turning speed.
 
-A :class:`WalkCommand` asks for a forward or a sideways speed, or a turning rate in place, over a
-walking time. Its plan is
-the ``straight`` or ``right`` one with the step length (or side step), the step period and the
-number of steps chosen by one rule, longer steps before faster ones:
+A :class:`WalkCommand` asks for a forward or sideways speed, or a turning rate in place, over a
+walking time. Its plan is the ``straight``, ``right`` or ``turn`` one with the step, the step
+period and the number of steps chosen by one rule, longer steps before faster ones:
 
 - the step grows with the speed at the default step period (0.5 s) up to the longest step the
   legs reach at that period (forward the command's ``max_step``, by default
