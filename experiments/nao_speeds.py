@@ -22,7 +22,7 @@ __all__ = ["speed_figure", "study_speed_rows", "turned_angle"]
 def turned_angle(result):
     """The floating base's yaw change over the run (deg, counter-clockwise > 0), unwrapped from
     sample to sample (a turn beyond 180 deg counts in full)."""
-    yaw = np.unwrap(result_robot(result).base_yaw(result.plant_q))
+    yaw = np.unwrap(result_robot(result)[0].base_yaw(result.plant_q))
     return float(np.degrees(yaw[-1] - yaw[0]))
 
 

@@ -112,6 +112,9 @@ def test_closed_loop_turn_follows_the_plans_heading():
     assert np.degrees(planned[-1]) > 130.0
     # The torso's yaw stays within 8 deg of the plan's (the feet slip a little at each turn).
     assert np.max(np.abs(np.degrees(yaw - yaw[0] - planned))) < 8.0
+    from smclab.experiments.nao_speeds import turned_angle
+
+    assert turned_angle(result) == pytest.approx(np.degrees(planned[-1]), abs=8.0)
 
 
 def test_turn_rows_of_the_speed_table_are_in_degrees_per_second(tmp_path):
