@@ -1,6 +1,6 @@
 """Analytic, vectorised NAO leg inverse kinematics for a level torso and flat feet.
 
-With the torso level and both soles flat and parallel to it (the walk never turns), the hip
+With the torso level and both soles flat and parallel to it (a walk that does not turn), the hip
 yaw-pitch joints stay at zero and each leg is a hip roll, three parallel pitch joints and an ankle
 roll. Then, for the vector ``d`` from the hip joint to the ankle joint, in the torso frame:
 
@@ -9,14 +9,17 @@ roll. Then, for the vector ``d`` from the hip joint to the ankle joint, in the t
   ``k = acos((L^2 - l1^2 - l2^2) / (2 l1 l2))`` with ``L^2 = d_x^2 + h^2``, the hip pitch
   ``atan2(-d_x, h) - atan2(l2 sin k, l1 + l2 cos k)``, and the ankle pitch ``-(hip + knee)``.
 
+A sole yawed against the torso needs the hip yaw-pitch joints: :mod:`~smclab.planning.nao.
+ik_turning`.
+
 Geometry from the NAO V5 description (ros-naoqi/nao_robot, after Aldebaran's 'links' table), as
 in ``nao_v5.urdf``.
 """
 
 import numpy as np
 
-__all__ = ["FOOT_HEIGHT", "HIP_OFFSET", "LEG_JOINTS", "THIGH", "TIBIA", "nao_leg_ik",
-           "nao_legs_ik"]
+__all__ = ["FOOT_HEIGHT", "HIP_OFFSET", "LEG_JOINTS", "THIGH", "TIBIA", "check_leg_limits",
+           "nao_leg_ik", "nao_legs_ik"]
 
 THIGH = 0.100  # Aldebaran: ThighLength (LKneePitch origin z = -0.1)
 TIBIA = 0.1029  # Aldebaran: TibiaLength (LAnklePitch origin z = -0.1029)
@@ -97,10 +100,15 @@ def nao_legs_ik(torso_position, left_sole, right_sole, check_limits=True):
         ankle = np.atleast_2d(np.asarray(sole, dtype=float)) + np.array([0.0, 0.0, FOOT_HEIGHT])
         q[:, col + 1:col + 6] = nao_leg_ik(ankle - torso - HIP_OFFSET[side])
     if check_limits:
-        low, high = LEG_LIMITS[:, 0], LEG_LIMITS[:, 1]
-        bad = (q < low - 1e-9) | (q > high + 1e-9)
-        if np.any(bad):
-            k, j = np.argwhere(bad)[0]
-            raise ValueError(f"{LEG_JOINTS[j]} = {q[k, j]:.4f} rad at sample {k} is outside its "
-                             f"limits [{low[j]}, {high[j]}]")
+        check_leg_limits(q)
     return q
+
+
+def check_leg_limits(q):
+    """``ValueError`` naming the first joint and sample of ``q`` (K, 12) beyond its limits."""
+    low, high = LEG_LIMITS[:, 0], LEG_LIMITS[:, 1]
+    bad = (q < low - 1e-9) | (q > high + 1e-9)
+    if np.any(bad):
+        k, j = np.argwhere(bad)[0]
+        raise ValueError(f"{LEG_JOINTS[j]} = {q[k, j]:.4f} rad at sample {k} is outside its "
+                         f"limits [{low[j]}, {high[j]}]")
