@@ -180,7 +180,7 @@ def test_the_study_file_has_the_sections_runs():
     quick = {(r.id, r.seed) for r in study.selected(True)}
     assert quick == {("pd-straight", None), ("tde_model-straight", None)}
     assert all(r.scenario.duration == 3.0 for r in study.selected(True))
-    assert len(study.runs) == 115  # 81, the 5 speed plans on carpet seeds 0-4, 9 standing
+    assert len(study.runs) == 120  # 81, the 6 speed plans on carpet seeds 0-4, 9 standing
     # The default tier: every variant on every plan at carpet seed 0, at its own period, one
     # speed plan, and the standing runs.
     default = study.selected(False, False)
