@@ -3,8 +3,9 @@
 :func:`bench_markdown` writes the leaderboard (laws x categories: the score and its 95 %
 bootstrap interval, :func:`smclab.experiments.bench.score`), per category the success share
 against level, and the chattering against level of the noise-like categories, each table
-beside its figure (:func:`bench_figures`: ``leaderboard.png``, ``success.png`` and
-``chattering.png`` in the study's folder). The ladder is the study folder's ``ladder.yaml``
+beside its figure (:func:`bench_figures`: ``leaderboard.png``, ``success.png``,
+``chattering.png`` and ``claims.png`` in the study's folder), and the robot's papers' claims
+(:mod:`smclab.experiments.report_claims`). The ladder is the study folder's ``ladder.yaml``
 (the one the bench ran), else the robot's shipped one.
 """
 
@@ -21,9 +22,15 @@ from smclab.experiments.bench import (
     split_id,
     window,
 )
+from smclab.experiments.bench_claims import load_claims
+from smclab.experiments.report_claims import (
+    absent_claims_markdown,
+    claims_figure,
+    claims_markdown,
+)
 
 #: The figures :func:`bench_figures` draws, in the order the section shows them.
-FIGURES = ("leaderboard.png", "success.png", "chattering.png")
+FIGURES = ("leaderboard.png", "success.png", "chattering.png", "claims.png")
 
 __all__ = ["FIGURES", "bench_figures", "bench_markdown", "chattering_table", "render_bench",
            "study_ladder"]
@@ -70,7 +77,8 @@ def bench_figures(rows, folder):
     """Draw ``leaderboard.png`` (laws x categories, the scores with their intervals as a heat
     map), ``success.png`` (success share against level, a panel per category) and
     ``chattering.png`` (chattering index against level, a panel per chattering category)
-    into ``folder``; returns their paths."""
+    and ``claims.png`` (:func:`~smclab.experiments.report_claims.claims_figure`) into
+    ``folder``; returns their paths."""
     from smclab.analysis.plots import save_figure, subplots
 
     rows = [row for row in rows if row is not None]
@@ -124,7 +132,8 @@ def bench_figures(rows, folder):
         axes[0, -1].legend(loc="upper left", fontsize="x-small")
         fig.tight_layout()
         paths.append(save_figure(fig, Path(folder) / "chattering.png"))
-    return paths
+    claims = claims_figure(rows, ladder, load_claims(), folder)
+    return paths if claims is None else [*paths, claims]
 
 
 def _leaderboard(scores, categories, ladder, folder):
@@ -224,6 +233,9 @@ def bench_markdown(rows, ladder, prefix="", figures=(), heading="##"):
                     "-" if v is None else f"{v:.3g}" for v in chattering[category][law]) + " |")
         if "chattering.png" in figures:
             lines += ["", f"![chattering against level]({prefix}chattering.png)"]
+    claims = claims_markdown(rows, ladder, load_claims(), prefix, figures)
+    if claims:
+        lines.append(claims)
     failed = [row for row in rows if not row_success(row, ladder.criterion)
               and (row.get("diverged") or row.get("failure"))]
     if failed:
@@ -239,4 +251,8 @@ def render_bench(rows, links):
     folder = links.root / name
     ladder = study_ladder(folder, rows)
     figures = [f for f in FIGURES if (folder / f).exists()]
-    return bench_markdown(rows, ladder, prefix=f"{name}/", figures=figures)
+    text = bench_markdown(rows, ladder, prefix=f"{name}/", figures=figures)
+    # The first benchmark section names the commands of the claims without rows.
+    if links.glob("bench-*/rows.json")[0].parent.name == name:
+        text += absent_claims_markdown(links.root, load_claims())
+    return text

@@ -25,11 +25,12 @@ pass_share: 0.9
 tuning_seeds: [1, 2, 3, 4, 5]
 heldout_seeds: [101, 102, 103, 104, 105, 106, 107, 108, 109, 110]
 # The quick ladder smclab reproduce runs (at quick_duration, within 60 s on two workers):
-# four laws on every category at levels 0 and 3 on the first two held-out seeds, 4 x (1 + 7)
-# x 2 = 64 runs (level 0 is one scenario in every category) of ~0.4 CPU s each. RISE and
-# twisting are left out: at the 3 s horizon both fail level 0 on every seed (RISE has not
-# settled, twisting does not track at the paper's gains), so they would score 0 throughout.
-quick: {laws: [pd, smc, astsmc, tde], levels: [0, 3], seeds: 2}
+# six laws on every category at levels 0 and 3 on the first two held-out seeds, 6 x (1 + 8)
+# x 2 = 108 runs (level 0 is one scenario in every category) of ~0.4 CPU s each. RISE and
+# twisting fail level 0 on every seed at the 3 s horizon (RISE has not settled, twisting does
+# not track at the paper's gains) and so score 0 throughout; they run for the arm paper's
+# chattering claim (experiments/bench_claims.yaml), which compares their control.
+quick: {laws: [pd, smc, astsmc, tde, rise, twisting], levels: [0, 3], seeds: 2}
 # On every level: the paper's tau_d sizes (0.2, 0.1, 0.1 N m) as three sines per joint whose
 # weights, frequencies (0.5-3 Hz) and phases the seed draws, so that every category's runs
 # differ from seed to seed.
