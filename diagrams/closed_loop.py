@@ -32,6 +32,7 @@ from smclab.diagrams.logs import LogLayout
 from smclab.diagrams.loop_logs import add_balance_logs, log_reference
 from smclab.diagrams.model_error import (
     add_joint_damping,
+    add_joint_friction,
     scale_plant_masses,
     shift_centres_of_mass,
 )
@@ -106,7 +107,8 @@ def build_closed_loop(scenario, *, meshcat=None):
     stance_source = resolved.stance_source
     backend = resolved.backend or None
     builder = DiagramBuilder()
-    plant, terrain = robot.add_plant(builder, plan_name, seed, time_step)
+    ground = {} if resolved.ground is None else {"ground": resolved.ground}
+    plant, terrain = robot.add_plant(builder, plan_name, seed, time_step, **ground)
     if meshcat is not None:  # imported only here: a run without a view loads no Meshcat code
         from smclab.diagrams.meshcat import add_live_view
         add_live_view(builder, meshcat)
@@ -196,6 +198,7 @@ def build_closed_loop(scenario, *, meshcat=None):
     if disturbance_port is not None:
         logs.add("disturbance", disturbance_port)
     push_force = robot.add_pushes(builder, plant, resolved.pushes, seed)
+    add_joint_friction(builder, plant, resolved.joint_friction)
     if push_force is not None:
         fast = {**fast, "push_force": push_force}
     if stance is not None:

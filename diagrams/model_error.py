@@ -4,16 +4,44 @@ A scenario's ``plant_mass_error`` scales every body's mass and inertia in the pl
 model and the robot data a law reads keep the description's); its ``model_com_shift`` moves
 every body's centre of mass in the law's nominal model (the plant keeps its own); its
 ``joint_damping`` adds viscous damping to the plant's actuated joints (the model keeps none).
-Each acts on Drake parameters in a context, so it adds no system and nothing per step.
+Each acts on Drake parameters in a context, so it adds no system and nothing per step. Its
+``joint_friction`` (:class:`JointFriction`) adds Coulomb friction to the plant's actuated
+joints, a C++ ``SymbolicVectorSystem`` on the plant's state feeding its applied generalized
+force: ``MultibodyPlant`` has no joint dry friction of its own.
 ``masses`` and ``model_mass_error`` (:mod:`~smclab.diagrams.scenario`) are the other mass
 differences.
 """
 
+import dataclasses
+
 import numpy as np
 from pydrake.multibody.tree import BodyIndex, SpatialInertia
+from pydrake.symbolic import Expression, MakeVectorVariable, tanh
+from pydrake.systems.primitives import Adder, SymbolicVectorSystem
 
-__all__ = ["add_joint_damping", "check_com_shift", "check_joint_damping", "check_plant_mass_error",
-           "scale_plant_masses", "shift_centres_of_mass"]
+__all__ = ["JointFriction", "add_joint_damping", "add_joint_friction", "check_com_shift",
+           "check_joint_damping", "check_joint_friction", "check_plant_mass_error",
+           "friction_torque", "scale_plant_masses", "shift_centres_of_mass"]
+
+
+@dataclasses.dataclass
+class JointFriction:
+    """Coulomb friction on the plant's actuated joints, smoothed over ``speed``:
+    ``tau_j = -torque_j tanh(v_j / speed)``.
+
+    Attributes
+    ----------
+    torque : list of float
+        The friction torque (N m; N on a prismatic joint) at speeds well above ``speed``,
+        one value for every actuated joint or one per joint (actuator order).
+    speed : float
+        The smoothing speed (rad/s, m/s). The plant applies the torque from the state at the
+        start of its step, so its slope at rest, ``torque / speed``, times the step and the
+        joint's inverse inertia, must stay below 2 for the step to be stable.
+    """
+
+    torque: list[float] = dataclasses.field(default_factory=list)
+    speed: float = 0.1
 
 
 def _numbers(values, where):
@@ -46,6 +74,69 @@ def check_joint_damping(damping):
     if any(d < 0 for d in damping):
         raise ValueError(f"joint_damping must be >= 0 (N m s/rad), got {damping!r}")
     return damping
+
+
+def check_joint_friction(friction):
+    """``joint_friction``: ``None``, or a :class:`JointFriction` of finite torques >= 0 (at
+    least one) and a finite speed > 0."""
+    if friction is None:
+        return None
+    if not isinstance(friction, JointFriction):
+        raise ValueError(f"joint_friction must be a JointFriction or null, got "
+                         f"{type(friction).__name__}")
+    torque = _numbers(friction.torque, "joint_friction.torque")
+    if not torque or any(t < 0 for t in torque):
+        raise ValueError(f"joint_friction.torque must be one or more numbers >= 0 (N m), got "
+                         f"{friction.torque!r}")
+    speed = friction.speed
+    if isinstance(speed, bool) or not isinstance(speed, (int, float)) or not (
+            np.isfinite(speed) and speed > 0):
+        raise ValueError(f"joint_friction.speed must be a finite number > 0 (rad/s), got "
+                         f"{speed!r}")
+    return JointFriction(torque=torque, speed=float(speed))
+
+
+def friction_torque(friction, velocities):
+    """``-torque_j tanh(v_j / speed)`` of ``friction`` at the joint ``velocities``."""
+    v = np.asarray(velocities, dtype=float)
+    torque = np.broadcast_to(np.asarray(friction.torque, dtype=float), v.shape)
+    return -torque * np.tanh(v / friction.speed)
+
+
+def add_joint_friction(builder, plant, friction):
+    """Add ``friction`` (a :class:`JointFriction` or ``None``) to ``plant``'s actuated joints:
+    a ``SymbolicVectorSystem`` from the plant's state to its ``applied_generalized_force``
+    input, summed (an ``Adder``) with whatever drives that input already. Returns the
+    system, or ``None`` for no friction."""
+    if friction is None:
+        return None
+    joints = [plant.get_joint_actuator(a).joint() for a in plant.GetJointActuatorIndices()]
+    if len(friction.torque) not in (1, len(joints)):
+        raise ValueError(f"joint_friction.torque has {len(friction.torque)} entries for "
+                         f"{len(joints)} actuated joints (give one or one per joint)")
+    torque = friction.torque * len(joints) if len(friction.torque) == 1 else friction.torque
+    x = MakeVectorVariable(plant.num_multibody_states(), "x")
+    forces = [Expression(0.0)] * plant.num_velocities()
+    for joint, value in zip(joints, torque, strict=True):
+        k = joint.velocity_start()
+        forces[k] = -value * tanh(x[plant.num_positions() + k] / friction.speed)
+    system = builder.AddNamedSystem("joint_friction", SymbolicVectorSystem(
+        state=[], input=x, output=forces, time_period=0.0))
+    builder.Connect(plant.get_state_output_port(), system.get_input_port())
+    target = plant.get_applied_generalized_force_input_port()
+    if not builder.IsConnectedOrExported(target):
+        builder.Connect(system.get_output_port(), target)
+        return system
+    earlier = next(source.get_output_port(output) for (sink, index), (source, output)
+                   in builder.connection_map().items()
+                   if sink is plant and index == target.get_index())
+    builder.Disconnect(earlier, target)
+    adder = builder.AddNamedSystem("joint_friction_and_forces",
+                                   Adder(2, plant.num_velocities()))
+    builder.Connect(earlier, adder.get_input_port(0))
+    builder.Connect(system.get_output_port(), adder.get_input_port(1))
+    builder.Connect(adder.get_output_port(), target)
+    return system
 
 
 def shift_centres_of_mass(model, shift):

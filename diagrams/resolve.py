@@ -12,10 +12,12 @@ import numpy as np
 
 from smclab.diagrams import checks
 from smclab.diagrams.disturbance import check_pushes
+from smclab.diagrams.ground import check_ground
 from smclab.diagrams.hardware import check_actuators, check_sensors
 from smclab.diagrams.model_error import (
     check_com_shift,
     check_joint_damping,
+    check_joint_friction,
     check_plant_mass_error,
 )
 from smclab.diagrams.robots import get_robot
@@ -92,6 +94,8 @@ def resolve(scenario):
     out.plant_mass_error = check_plant_mass_error(scenario.plant_mass_error)
     out.model_com_shift = check_com_shift(scenario.model_com_shift)
     out.joint_damping = check_joint_damping(scenario.joint_damping)
+    out.joint_friction = check_joint_friction(scenario.joint_friction)
+    out.ground = check_ground(scenario.ground, robot)
     if not isinstance(out.log_balance, (bool, np.bool_)):
         raise ValueError(f"log_balance must be true or false, got {out.log_balance!r}")
     return robot, spec, gains, out

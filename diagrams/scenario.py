@@ -23,6 +23,7 @@ from smclab.diagrams.disturbance import (
     RobotDefault,
     SineTorque,
 )
+from smclab.diagrams.ground import Ground
 from smclab.diagrams.hardware import (
     ActuationDelay,
     EncoderQuantisation,
@@ -31,9 +32,11 @@ from smclab.diagrams.hardware import (
     TorqueNoise,
     TorqueStep,
 )
+from smclab.diagrams.model_error import JointFriction
 
 __all__ = ["BACKENDS", "PHYSICAL", "ActuationDelay", "BallKicks", "EncoderQuantisation",
-           "JointNoise", "MultiSineTorque", "Percent", "Pushes", "RobotDefault", "Scenario",
+           "Ground", "JointFriction", "JointNoise", "MultiSineTorque", "Percent", "Pushes",
+           "RobotDefault", "Scenario",
            "SensingDelay", "SineTorque", "TorqueNoise", "TorqueStep", "gains_overrides",
            "gains_values", "make_scenario", "unknown_key_message"]
 
@@ -96,6 +99,11 @@ class Scenario:
     joint_damping : list of float
         Viscous damping (N m s/rad, N s/m) added to the plant's actuated joints, one value
         per joint or one for all (empty: none); the law's model does not know it.
+    joint_friction : JointFriction or None
+        Coulomb friction on the plant's actuated joints (``None``: none); the law's model does
+        not know it.
+    ground : Ground or None
+        Walkers: the ground's slope or roughness (``None``: the robot's ground).
     """
 
     robot: str = "arm"
@@ -120,6 +128,8 @@ class Scenario:
     pushes: Pushes | None = None
     model_com_shift: list[float] = dataclasses.field(default_factory=list)
     joint_damping: list[float] = dataclasses.field(default_factory=list)
+    joint_friction: JointFriction | None = None
+    ground: Ground | None = None
 
     def replace(self, **changes):
         """A copy with ``changes``; ``ValueError`` for an unknown field."""

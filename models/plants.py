@@ -94,8 +94,9 @@ def make_fixed_base_plant(urdf, time_step=1e-3, builder=None):
     return plant
 
 
-def make_exo_plant(time_step=1e-3, builder=None, ground=True):
-    """``exo7.urdf`` (planar floating base: x, z, pitch), on flat ground at z = 0 if ``ground``.
+def make_exo_plant(time_step=1e-3, builder=None, ground=True, slope=None):
+    """``exo7.urdf`` (planar floating base: x, z, pitch), on flat ground at z = 0 if ``ground``
+    (along ``slope``, a :class:`~smclab.models.terrain.Slope`, if given).
 
     Raises
     ------
@@ -112,7 +113,7 @@ def make_exo_plant(time_step=1e-3, builder=None, ground=True):
     plant = _new_plant(time_step, builder)
     configure_parser(Parser(plant)).AddModels(url=model_url("exo/exo7.urdf"))
     if ground:
-        add_flat_ground(plant)
+        add_flat_ground(plant, slope=slope)
     plant.Finalize()
     return plant
 

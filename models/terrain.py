@@ -1,7 +1,7 @@
-"""Grounds: the exo's flat floor and the NAO scenarios' slightly uneven carpet.
+"""Grounds: the exo's floor, flat or on a :class:`Slope`, and the NAO's slightly uneven carpet.
 
-``add_flat_ground`` registers a half space at z = 0 (the exo walker's floor). The carpet is a
-seeded grid of tiles a few mm high.
+``add_flat_ground`` registers a half space at z = 0 (the exo walker's floor), or through the
+origin along a slope. The carpet is a seeded grid of tiles a few mm high.
 
 The NAO paper walks on "a non perfectly flat carpet ... to create small obstacles" (section 5).
 Ours is a grid of square box tiles registered on the world body, each tile's top at a seeded
@@ -18,7 +18,7 @@ from pydrake.geometry import AddContactMaterial, Box, HalfSpace, ProximityProper
 from pydrake.math import RigidTransform
 from pydrake.multibody.plant import CoulombFriction
 
-__all__ = ["Carpet", "add_carpet", "add_flat_ground"]
+__all__ = ["Carpet", "Slope", "add_carpet", "add_flat_ground"]
 
 #: Tile thickness below z = 0 (m): deep enough that no foot reaches the bottom.
 TILE_DEPTH = 0.02
@@ -35,8 +35,33 @@ class _NoDeformableHalfSpaceWarning(logging.Filter):
         return "half spaces are not currently supported for deformable" not in record.getMessage()
 
 
-def add_flat_ground(plant, ground=FLAT_GROUND):
-    """Register a half space at z = 0 on ``plant``'s world body (call before ``Finalize``).
+@dataclasses.dataclass(frozen=True)
+class Slope:
+    """A plane through the origin that rises by ``tan(angle)`` per metre along +x.
+
+    Attributes
+    ----------
+    angle : float
+        The rise (deg); negative: downhill along +x.
+    """
+
+    angle: float = 0.0
+
+    @property
+    def normal(self):
+        """The plane's upward unit normal, ``(-sin a, 0, cos a)``."""
+        a = np.radians(self.angle)
+        return np.array([-np.sin(a), 0.0, np.cos(a)])
+
+    def height_at(self, x, y):
+        """The plane's height ``x tan(angle)`` under the points ``(x, y)`` (m)."""
+        x = np.asarray(x, dtype=float)
+        return x * np.tan(np.radians(self.angle)) + 0.0 * np.asarray(y, dtype=float)
+
+
+def add_flat_ground(plant, ground=FLAT_GROUND, slope=None):
+    """Register a half space at z = 0 on ``plant``'s world body (call before ``Finalize``),
+    or, with a :class:`Slope` ``slope``, its plane.
 
     Drake warns that half spaces take no deformable contact; there is none here, so that one
     warning is filtered from Drake's logger (installed on first use, not at import).
@@ -49,8 +74,8 @@ def add_flat_ground(plant, ground=FLAT_GROUND):
                            CoulombFriction(ground["friction"], ground["friction"]))
     properties.AddProperty("material", "point_contact_stiffness", ground["stiffness"])
     properties.AddProperty("material", "hunt_crossley_dissipation", ground["dissipation"])
-    plant.RegisterCollisionGeometry(plant.world_body(), RigidTransform(), HalfSpace(), "ground",
-                                    properties)
+    pose = RigidTransform() if slope is None else HalfSpace.MakePose(slope.normal, np.zeros(3))
+    plant.RegisterCollisionGeometry(plant.world_body(), pose, HalfSpace(), "ground", properties)
 
 
 @dataclasses.dataclass(frozen=True)

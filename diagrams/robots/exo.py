@@ -7,6 +7,7 @@ import numpy as np
 from smclab.diagrams.disturbance import MultiSineTorque
 from smclab.diagrams.robots.base import Plan, Robot
 from smclab.models.plants import make_exo_plant
+from smclab.models.terrain import Slope
 from smclab.planning.exo.gait import GaitParameters, plan_gait
 from smclab.planning.exo.leg_ik import EXO7_LEG
 from smclab.planning.exo.torso import TorsoTrajectory
@@ -59,15 +60,18 @@ def peak_nominal_torques(plan, model, sample_period=0.02):
     return peaks
 
 
-def settle_offset(plant, q):
-    """Vertical shift putting the lowest sole point of pose ``q`` on the ground (z = 0)."""
+def settle_offset(plant, q, terrain=None):
+    """Vertical shift putting the lowest sole point of pose ``q`` on the ground: z = 0, or
+    ``terrain.height_at(x, y)`` (a :class:`~smclab.models.terrain.Slope`)."""
     context = plant.CreateDefaultContext()
     plant.SetPositions(context, q)
     lowest = np.inf
     for foot in FEET:
         X = plant.EvalBodyPoseInWorld(context, plant.GetBodyByName(foot))
         for x in (-EXO7_LEG.heel, EXO7_LEG.toe):
-            lowest = min(lowest, (X @ np.array([x, 0.0, -EXO7_LEG.ankle_height]))[2])
+            point = X @ np.array([x, 0.0, -EXO7_LEG.ankle_height])
+            ground = 0.0 if terrain is None else float(terrain.height_at(point[0], point[1]))
+            lowest = min(lowest, point[2] - ground)
     return -lowest
 
 
@@ -120,8 +124,12 @@ class Exo(Robot):
         0.29-0.45 kN m gated (every law and level). The flat gait keeps the plan's stance."""
         return "contact" if scenario == "huang" else "plan"
 
-    def add_plant(self, builder, scenario, seed, time_step):
-        return make_exo_plant(time_step, builder), None
+    def add_plant(self, builder, scenario, seed, time_step, ground=None):
+        """The plant on the flat floor, or on ``ground``'s slope (the terrain returned)."""
+        if ground is None or not ground.slope:
+            return make_exo_plant(time_step, builder), None
+        slope = Slope(ground.slope)
+        return make_exo_plant(time_step, builder, slope=slope), slope
 
     def kinematics_plant(self):
         return make_exo_plant(0.0, ground=False)
@@ -145,7 +153,7 @@ class Exo(Robot):
 
     def set_initial_state(self, plant, plant_context, plan, terrain):
         q0 = plan.source.initial_positions()
-        q0[1] += settle_offset(plant, q0)
+        q0[1] += settle_offset(plant, q0, terrain)
         plant.SetPositions(plant_context, q0)
 
     def fallen(self, plant_q):

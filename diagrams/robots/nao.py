@@ -117,8 +117,10 @@ class Nao(NaoKicks, Robot):
         return self.options.walk.step_length / 2
     sole_corners = {"l_ankle": _sole(+1), "r_ankle": _sole(-1)}
 
-    def add_plant(self, builder, scenario, seed, time_step):
-        carpet = Carpet(seed=seed)
+    def add_plant(self, builder, scenario, seed, time_step, ground=None):
+        """The plant on the seeded carpet; ``ground.roughness``: its tallest tile (m)."""
+        rough = ground is not None and ground.roughness is not None
+        carpet = Carpet(seed=seed, max_height=ground.roughness) if rough else Carpet(seed=seed)
         return make_nao_plant(builder, time_step, carpet), carpet
 
     def kinematics_plant(self):
