@@ -23,11 +23,7 @@ from smclab.experiments.bench import (
     window,
 )
 from smclab.experiments.bench_claims import load_claims
-from smclab.experiments.report_claims import (
-    absent_claims_markdown,
-    claims_figure,
-    claims_markdown,
-)
+from smclab.experiments.report_claims import absent_claims_markdown, claims_figure, claims_markdown
 
 #: The figures :func:`bench_figures` draws, in the order the section shows them.
 FIGURES = ("leaderboard.png", "success.png", "chattering.png", "claims.png")

@@ -290,17 +290,17 @@ def test_a_ladder_run_on_some_levels_is_scored_on_those():
     assert entry["passed"] == [True, True] and entry["score"] == 1.0  # level 1 was not run
 
 
-def test_the_arm_quick_ladder_is_four_laws_on_every_category_at_two_levels():
+def test_the_arm_quick_ladder_is_six_laws_on_every_category_at_two_levels():
     from smclab.experiments.bench import quick_bench
 
     ladder = load_ladder("arm")
     runs = quick_bench(ladder).selected(True)
     assert {r.id.rsplit("-", 1)[1] for r in runs} == {"0", "3"}
     assert {r.seed for r in runs} == set(ladder.heldout_seeds[:2])
-    assert {r.id.split("-")[0] for r in runs} == {"pd", "smc", "astsmc", "tde"}
+    assert {r.id.split("-")[0] for r in runs} == {"pd", "smc", "astsmc", "tde", "rise", "twisting"}
     assert all(r.scenario.duration == ladder.quick_duration for r in runs)
-    # Level 0 is shared: 1 + 7 categories' level 3 per law and seed are simulated.
-    assert len({str(r.scenario) for r in runs}) == 4 * (1 + 7) * 2
+    # Level 0 is shared: 1 + 8 categories' level 3 per law and seed are simulated.
+    assert len({str(r.scenario) for r in runs}) == 6 * (1 + 8) * 2
     assert quick_bench(load_ladder("exo")) is None
 
 

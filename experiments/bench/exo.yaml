@@ -102,4 +102,34 @@ categories:
       - {pushes: {count: 2, impulse: 9.0, duration: 0.1, start: 1.5, end: 4.5, normal: [0, 1, 0]}}
       - {pushes: {count: 2, impulse: 18.0, duration: 0.1, start: 1.5, end: 4.5, normal: [0, 1, 0]}}
       - {pushes: {count: 2, impulse: 36.0, duration: 0.1, start: 1.5, end: 4.5, normal: [0, 1, 0]}}
+  ground:
+    description: >-
+      The floor rises along the walking direction by the given slope (the gait is planned on
+      the flat); the exo starts with its lowest sole point on it.
+    axis: "slope (deg)"
+    # The paper walks on the flat; 4 deg is near the steepest ramp accessibility codes allow
+    # (4.8 deg). At the base disturbance the SMC falls at 4.6 s on 2 deg and at 1.1 s on 8 deg
+    # (seed 101), so the ladder's steps are fine ones.
+    values: [0.0, 0.5, 1.0, 2.0, 4.0]
+    levels:
+      - {}
+      - {ground: {slope: 0.5}}
+      - {ground: {slope: 1.0}}
+      - {ground: {slope: 2.0}}
+      - {ground: {slope: 4.0}}
+  friction:
+    description: >-
+      Coulomb friction in every joint of the plant, -F tanh(v / 0.5 rad/s); the laws' models
+      know none of it.
+    axis: "Coulomb friction per joint (N m)"
+    # The exo's peak nominal joint torques are tens to a hundred N m; 10 N m per joint is
+    # beyond any paper's model error. The friction's slope at rest, F / 0.5 rad/s, times the
+    # 1 ms step and lambda_max(M^-1) = 40 (the joints, standing) stays below 2 up to 25 N m.
+    values: [0.0, 1.0, 2.0, 5.0, 10.0]
+    levels:
+      - {}
+      - {joint_friction: {torque: [1.0], speed: 0.5}}
+      - {joint_friction: {torque: [2.0], speed: 0.5}}
+      - {joint_friction: {torque: [5.0], speed: 0.5}}
+      - {joint_friction: {torque: [10.0], speed: 0.5}}
 chattering_categories: [noise, quantisation]

@@ -102,4 +102,33 @@ categories:
       - {pushes: {count: 2, impulse: 0.5, duration: 0.05, start: 1.5, end: 3.5}}
       - {pushes: {count: 2, impulse: 1.0, duration: 0.05, start: 1.5, end: 3.5}}
       - {pushes: {count: 2, impulse: 2.0, duration: 0.05, start: 1.5, end: 3.5}}
+  ground:
+    description: >-
+      The carpet's tallest tile (m): every tile's top is drawn from the seed in [0, that]; the
+      walk is planned on the carpet's mean height.
+    axis: "tallest carpet tile (m)"
+    # Level 0 is the NAO paper's carpet (3 mm tiles); 2 cm, seven times it and a third of the
+    # swing's clearance, is beyond it.
+    values: [0.003, 0.006, 0.01, 0.015, 0.02]
+    levels:
+      - {}
+      - {ground: {roughness: 0.006}}
+      - {ground: {roughness: 0.01}}
+      - {ground: {roughness: 0.015}}
+      - {ground: {roughness: 0.02}}
+  friction:
+    description: >-
+      Coulomb friction in every joint of the plant, -F tanh(v / 0.1 rad/s), behind the
+      servos; the laws' models know none of it.
+    axis: "Coulomb friction per joint (N m)"
+    # The NAO's joints exert a few N m at most; 0.2 N m per joint is beyond any paper's model
+    # error. The friction's slope at rest, F / 0.1 rad/s, times the 1 ms plant step and
+    # lambda_max(M^-1) = 510 (the joints, standing) stays below 2 up to 0.39 N m.
+    values: [0.0, 0.02, 0.05, 0.1, 0.2]
+    levels:
+      - {}
+      - {joint_friction: {torque: [0.02], speed: 0.1}}
+      - {joint_friction: {torque: [0.05], speed: 0.1}}
+      - {joint_friction: {torque: [0.1], speed: 0.1}}
+      - {joint_friction: {torque: [0.2], speed: 0.1}}
 chattering_categories: [noise, quantisation]

@@ -132,5 +132,21 @@ categories:
       - {pushes: {impulse: 1.0, duration: 0.05, start: 1.2, end: 2.2}}
       - {pushes: {impulse: 3.0, duration: 0.05, start: 1.2, end: 2.2}}
       - {pushes: {impulse: 10.0, duration: 0.05, start: 1.2, end: 2.2}}
+  friction:
+    description: >-
+      Coulomb friction in every joint of the plant, -F_i tanh(v / 0.1 rad/s), F_i = a A_i:
+      the friction that alone decelerates each joint's apparent inertia by a; the laws'
+      models know none of it.
+    axis: "friction as a deceleration a (rad/s^2)"
+    # 30 rad/s^2 is 46 N m on the shoulder (a third of its effort limit) and 0.014 N m on
+    # wrist_3, beyond any paper's model error. Scaled by A_i ~ 1 / (M^-1)_ii, the friction's
+    # slope at rest times the 0.5 ms step and (M^-1)_ii is a h / 0.1 rad/s, 0.15 at 30.
+    values: [0.0, 1.0, 3.0, 10.0, 30.0]
+    levels:
+      - {}
+      - {joint_friction: {torque: [1.53, 1.31, 0.242, 0.0127, 0.00526, 0.000456], speed: 0.1}}
+      - {joint_friction: {torque: [4.59, 3.93, 0.726, 0.0381, 0.01578, 0.001368], speed: 0.1}}
+      - {joint_friction: {torque: [15.3, 13.1, 2.42, 0.127, 0.0526, 0.00456], speed: 0.1}}
+      - {joint_friction: {torque: [45.9, 39.3, 7.26, 0.381, 0.1578, 0.01368], speed: 0.1}}
 # The categories whose chattering against level the report draws: the noise-like ones.
 chattering_categories: [noise, quantisation, torque_noise]
