@@ -141,10 +141,11 @@ def measure_value(row, measure, settling_time):
 
 def evaluate_claim(claim, rows, ladder, resamples=1000, rng_seed=0):
     """``claim`` on ``rows`` of ``ladder``'s bench: ``{category: [per level {"level",
-    "value", "k", "n", "share", "interval", "mean_difference", "both_ran"}]}``, over the
-    (category, level)s where both laws have rows, on the seeds where both do. ``value``: the
-    level's size on the category's axis; ``mean_difference``: mean of A - B where both ran
-    (``None`` where none did)."""
+    "value", "k", "n", "share", "interval", "mean_difference", "both_ran", "only_law_ran",
+    "only_other_ran", "neither_ran"}]}``, over the (category, level)s where both laws have
+    rows, on the seeds where both do. ``value``: the level's size on the category's axis;
+    ``mean_difference``: mean of A - B where both ran (``None`` where none did); the last four
+    count the seeds by which of the two ran the horizon."""
     cells = {}
     for row in rows:
         if row is None:
@@ -161,7 +162,7 @@ def evaluate_claim(claim, rows, ladder, resamples=1000, rng_seed=0):
             pairs = {s: p for s, p in cells[(category, level)].items() if len(p) == 2}
             if not pairs:
                 continue
-            holds, differences = [], []
+            holds, differences, ran = [], [], {"law": 0, "other": 0, "neither": 0}
             for seed in sorted(pairs):
                 a, b = pairs[seed][claim.law], pairs[seed][claim.other]
                 va = measure_value(a, claim.measure, settling) if _ran(a) else None
@@ -171,6 +172,8 @@ def evaluate_claim(claim, rows, ladder, resamples=1000, rng_seed=0):
                     holds.append(sign * (va - vb) < 0)
                 else:
                     holds.append(va is not None)
+                    ran["law" if va is not None else "other" if vb is not None
+                        else "neither"] += 1
             holds = np.asarray(holds, dtype=float)
             picks = np.random.default_rng(rng_seed).integers(
                 0, holds.size, size=(resamples, holds.size))
@@ -179,5 +182,6 @@ def evaluate_claim(claim, rows, ladder, resamples=1000, rng_seed=0):
                 "k": int(holds.sum()), "n": int(holds.size), "share": float(holds.mean()),
                 "interval": _interval(holds[picks].mean(axis=1)),
                 "mean_difference": float(np.mean(differences)) if differences else None,
-                "both_ran": len(differences)})
+                "both_ran": len(differences), "only_law_ran": ran["law"],
+                "only_other_ran": ran["other"], "neither_ran": ran["neither"]})
     return out

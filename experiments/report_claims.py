@@ -30,9 +30,12 @@ def _verdict(claim, table):
     none = sum(e["k"] == 0 for e in entries)
     majority = sum(2 * e["k"] > e["n"] for e in entries)
     k, n = sum(e["k"] for e in entries), sum(e["n"] for e in entries)
+    neither = sum(e["neither_ran"] for e in entries)
     return (f"Over the {len(entries)} (category, level) cells run, the claim holds on every "
             f"seed in {every}, on a majority of the seeds in {majority} and on none in {none}; "
-            f"on {k} of {n} paired runs in all.")
+            f"on {k} of {n} paired runs in all"
+            + (f" ({neither} where neither law ran the horizon count as not holding)."
+               if neither else "."))
 
 
 def claims_markdown(rows, ladder, claims, prefix="", figures=()):
@@ -50,14 +53,17 @@ def claims_markdown(rows, ladder, claims, prefix="", figures=()):
                       "them."]
             continue
         lines += ["", f"| category | level | holds on | share | 95 % interval | mean "
-                  f"{claim.law} - {claim.other} (both ran) |", "|---|---|---|---|---|---|"]
+                  f"{claim.law} - {claim.other} | ran: both / only {claim.law} / only "
+                  f"{claim.other} / neither |", "|---|---|---|---|---|---|---|"]
         for category, levels in table.items():
             axis = ladder.categories[category]["axis"]
             for e in levels:
                 low, high = e["interval"]
                 lines.append(f"| {category} | {e['value']:g} ({axis}) | {e['k']}/{e['n']} | "
                              f"{e['share']:.2f} | [{low:.2f}, {high:.2f}] | "
-                             f"{_fmt(e['mean_difference'])} ({e['both_ran']}) |")
+                             f"{_fmt(e['mean_difference'])} | {e['both_ran']} / "
+                             f"{e['only_law_ran']} / {e['only_other_ran']} / "
+                             f"{e['neither_ran']} |")
         lines += ["", _verdict(claim, table)]
         missing = [c for c in (claim.categories or ladder.categories) if c not in table]
         if missing:

@@ -67,6 +67,7 @@ def test_a_claim_holds_on_the_hand_counted_seeds_with_an_interval_around_the_sha
     assert first["mean_difference"] == pytest.approx(-0.005, abs=1e-15)
     assert first["both_ran"] == 10
     assert (second["k"], second["n"], second["share"], second["both_ran"]) == (1, 10, 0.1, 7)
+    assert (second["only_law_ran"], second["only_other_ran"], second["neither_ran"]) == (1, 2, 0)
     assert second["mean_difference"] == pytest.approx(0.0, abs=1e-15)
     assert second["value"] == 2.5 and second["interval"][0] <= 0.1 <= second["interval"][1]
 
@@ -89,8 +90,8 @@ def test_a_measure_is_read_over_the_criterions_window():
 
 def test_the_table_shows_k_of_n_share_and_interval():
     text = claims_markdown(_rows(), _ladder(), [_claim(), _claim(robot="exo")])
-    assert "| a | 0 (size) | 7/10 | 0.70 |" in text
-    assert "| a | 2.5 (size) | 1/10 | 0.10 |" in text
+    assert "| a | 0 (size) | 7/10 | 0.70 |" in text and "| -0.005 | 10 / 0 / 0 / 0 |" in text
+    assert "| a | 2.5 (size) | 1/10 | 0.10 |" in text and "| 0 | 7 / 1 / 2 / 0 |" in text
     assert text.count("**Claim:") == 1  # the exo's claim is not the arm's
     assert "holds on every seed in 0, on a majority of the seeds in 1 and on none in 0" in text
     assert "on 8 of 20 paired runs" in text and "Not run here: b" in text
