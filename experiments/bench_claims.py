@@ -112,9 +112,11 @@ def load_claims():
     return claims_from_text(text, where="bench_claims.yaml")
 
 
-def claim_command(claim, ladder):
-    """The ``smclab bench`` command line that runs the rows ``claim`` reads."""
-    categories = [c for c in claim.categories if c in ladder.categories]
+def claim_command(claim, ladder, categories=None):
+    """The ``smclab bench`` command line that runs the rows ``claim`` reads (of
+    ``categories`` only, if given)."""
+    chosen = claim.categories if categories is None else categories
+    categories = [c for c in chosen if c in ladder.categories]
     extra = f" --categories {','.join(categories)}" if categories else ""
     return f"smclab bench {claim.robot} --laws {claim.law},{claim.other}{extra} --out RESULTS"
 

@@ -67,7 +67,8 @@ def claims_markdown(rows, ladder, claims, prefix="", figures=()):
         lines += ["", _verdict(claim, table)]
         missing = [c for c in (claim.categories or ladder.categories) if c not in table]
         if missing:
-            lines += ["", f"Not run here: {', '.join(missing)} (`{claim_command(claim, ladder)}`)."]
+            lines += ["", f"Not run here: {', '.join(missing)} "
+                      f"(`{claim_command(claim, ladder, missing)}`)."]
     if lines and "claims.png" in figures:
         lines += ["", f"![share of seeds on which each claim holds]({prefix}claims.png)"]
     return "\n".join(lines)
@@ -106,6 +107,7 @@ def claims_figure(rows, ladder, claims, folder):
             interval = np.array([e["interval"] for e in levels])
             ax.errorbar(x, share, yerr=[share - interval[:, 0], interval[:, 1] - share],
                         fmt="o-", lw=1.0, ms=4, capsize=2, label=category)
+        ax.set_xticks(sorted({e["level"] for levels in table.values() for e in levels}))
         ax.set_title(f"{claim.law} vs {claim.other}: {claim.measure}", fontsize="medium")
         ax.set_xlabel("level (index on the category's ladder)", fontsize="small")
         ax.set_ylim(-0.08, 1.08)

@@ -94,7 +94,8 @@ def test_the_table_shows_k_of_n_share_and_interval():
     assert "| a | 2.5 (size) | 1/10 | 0.10 |" in text and "| 0 | 7 / 1 / 2 / 0 |" in text
     assert text.count("**Claim:") == 1  # the exo's claim is not the arm's
     assert "holds on every seed in 0, on a majority of the seeds in 1 and on none in 0" in text
-    assert "on 8 of 20 paired runs" in text and "Not run here: b" in text
+    assert "on 8 of 20 paired runs" in text
+    assert "Not run here: b (`smclab bench arm --laws x,y --categories b --out RESULTS`)" in text
     empty = claims_markdown(_rows()[:0], _ladder(), [_claim()])
     assert "`smclab bench arm --laws x,y --out RESULTS` runs them" in empty
 
