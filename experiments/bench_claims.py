@@ -54,10 +54,10 @@ class Claim:
     categories: tuple = ()
 
 
-def claims_from_text(text, where="claims"):
+def claims_from_text(text, where="claims", ladders=None):
     """The :class:`Claim` s of YAML ``text`` (``claims: [...]``); ``ValueError`` with one
-    line naming the culprit: an unknown key, robot, law, measure or category."""
-    from smclab.experiments.bench import available_ladders, load_ladder
+    line naming the culprit: an unknown key, law or measure, and, given ``ladders`` (robot
+    name -> :class:`~smclab.experiments.bench.Ladder`), an unknown robot or category."""
     from smclab.systems.controllers.registry import laws as registered
 
     try:
@@ -81,9 +81,6 @@ def claims_from_text(text, where="claims"):
         if claim.name in names:
             raise ValueError(f"{here}: the name {claim.name!r} is used twice")
         names.add(claim.name)
-        if claim.robot not in available_ladders():
-            raise ValueError(f"{here}.robot: no benchmark ladder for {claim.robot!r}; valid: "
-                             f"{', '.join(available_ladders())}")
         for key in ("law", "other"):
             if getattr(claim, key) not in registered():
                 raise ValueError(f"{here}.{key}: unknown law {getattr(claim, key)!r}; valid: "
@@ -97,13 +94,21 @@ def claims_from_text(text, where="claims"):
                              f"{', '.join(MEASURES)}")
         if claim.better not in ("lower", "higher"):
             raise ValueError(f"{here}.better must be lower or higher, got {claim.better!r}")
-        categories = load_ladder(claim.robot).categories
-        unknown = [c for c in claim.categories if c not in categories]
-        if unknown:
-            raise ValueError(f"{here}.categories: unknown category {unknown[0]!r}; valid: "
-                             f"{', '.join(categories)}")
+        if ladders is not None:
+            _check_ladder(claim, ladders, here)
         out.append(claim)
     return out
+
+
+def _check_ladder(claim, ladders, here):
+    if claim.robot not in ladders:
+        raise ValueError(f"{here}.robot: no benchmark ladder for {claim.robot!r}; valid: "
+                         f"{', '.join(ladders)}")
+    categories = ladders[claim.robot].categories
+    unknown = [c for c in claim.categories if c not in categories]
+    if unknown:
+        raise ValueError(f"{here}.categories: unknown category {unknown[0]!r}; valid: "
+                         f"{', '.join(categories)}")
 
 
 def load_claims():
@@ -112,11 +117,10 @@ def load_claims():
     return claims_from_text(text, where="bench_claims.yaml")
 
 
-def claim_command(claim, ladder, categories=None):
+def claim_command(claim, categories=None):
     """The ``smclab bench`` command line that runs the rows ``claim`` reads (of
     ``categories`` only, if given)."""
-    chosen = claim.categories if categories is None else categories
-    categories = [c for c in chosen if c in ladder.categories]
+    categories = claim.categories if categories is None else categories
     extra = f" --categories {','.join(categories)}" if categories else ""
     return f"smclab bench {claim.robot} --laws {claim.law},{claim.other}{extra} --out RESULTS"
 

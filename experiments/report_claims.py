@@ -49,8 +49,7 @@ def claims_markdown(rows, ladder, claims, prefix="", figures=()):
                   f"where only {claim.law} ran the horizon (no divergence, no fall) counts as "
                   "holding, one where it did not as not holding."]
         if not table:
-            lines += ["", f"No rows of both laws here: `{claim_command(claim, ladder)}` runs "
-                      "them."]
+            lines += ["", f"No rows of both laws here: `{claim_command(claim)}` runs them."]
             continue
         lines += ["", f"| category | level | holds on | share | 95 % interval | mean "
                   f"{claim.law} - {claim.other} | ran: both / only {claim.law} / only "
@@ -68,7 +67,7 @@ def claims_markdown(rows, ladder, claims, prefix="", figures=()):
         missing = [c for c in (claim.categories or ladder.categories) if c not in table]
         if missing:
             lines += ["", f"Not run here: {', '.join(missing)} "
-                      f"(`{claim_command(claim, ladder, missing)}`)."]
+                      f"(`{claim_command(claim, missing)}`)."]
     if lines and "claims.png" in figures:
         lines += ["", f"![share of seeds on which each claim holds]({prefix}claims.png)"]
     return "\n".join(lines)
@@ -77,14 +76,11 @@ def claims_markdown(rows, ladder, claims, prefix="", figures=()):
 def absent_claims_markdown(root, claims):
     """Claims whose robot has no ``bench-ROBOT/rows.json`` under ``root``, each with the
     command that runs its rows (empty when every robot has rows)."""
-    from smclab.experiments.bench import load_ladder
-
     absent = [c for c in claims if not (Path(root) / f"bench-{c.robot}" / "rows.json").exists()]
     if not absent:
         return ""
     lines = ["", "**Claims without rows here.** Each needs its robot's benchmark rows:", ""]
-    lines += [f"- \"{c.statement}\" ({c.source}): `{claim_command(c, load_ladder(c.robot))}`"
-              for c in absent]
+    lines += [f"- \"{c.statement}\" ({c.source}): `{claim_command(c)}`" for c in absent]
     return "\n".join(lines)
 
 

@@ -18,8 +18,9 @@ from smclab.experiments.cli import main
 from smclab.systems.controllers.registry import laws
 
 CATEGORIES = {"arm": {"model_error", "noise", "quantisation", "torque_noise", "torque_step",
-                      "delay", "pushes"},
-              "exo": {"model_error", "noise", "quantisation", "delay", "pushes"}}
+                      "delay", "friction", "pushes"},
+              "exo": {"model_error", "noise", "quantisation", "delay", "ground", "friction",
+                      "pushes"}}
 CATEGORIES["ur5e"], CATEGORIES["nao"] = CATEGORIES["arm"], CATEGORIES["exo"]
 
 

@@ -1,10 +1,11 @@
 """The papers' claims as benchmark results: pairing, counts, intervals, parsing, rendering."""
 
 import re
+from importlib import resources
 
 import pytest
 
-from smclab.experiments.bench import Criterion, Ladder
+from smclab.experiments.bench import Criterion, Ladder, available_ladders, load_ladder
 from smclab.experiments.bench_claims import (
     Claim,
     claims_from_text,
@@ -115,12 +116,15 @@ GOOD = """claims:
     (("name: c,", "nme: c,"), "did you mean 'name'"),
 ])
 def test_bad_claims_are_refused_naming_the_culprit(change, culprit):
-    claims_from_text(GOOD)
+    ladders = {"arm": load_ladder("arm")}
+    claims_from_text(GOOD, ladders=ladders)
     with pytest.raises(ValueError, match=re.escape(culprit)):
-        claims_from_text(GOOD.replace(*change))
+        claims_from_text(GOOD.replace(*change), ladders=ladders)
 
 
 def test_the_shipped_claims_and_the_commands_of_absent_rows(tmp_path):
+    text = (resources.files("smclab.experiments") / "bench_claims.yaml").read_text()
+    claims_from_text(text, ladders={r: load_ladder(r) for r in available_ladders()})
     claims = {c.robot: c for c in load_claims()}
     assert (claims["exo"].law, claims["exo"].other) == ("astsmc", "smc")
     assert (claims["nao"].law, claims["nao"].other) == ("tde", "pd")

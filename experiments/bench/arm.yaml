@@ -125,6 +125,21 @@ categories:
       - {actuators: [!ActuationDelay {periods: 5}]}
       - {actuators: [!ActuationDelay {periods: 10}]}
       - {actuators: [!ActuationDelay {periods: 20}]}
+  friction:
+    description: >-
+      Coulomb friction in every joint of the plant, -F tanh(v / 0.1 rad/s); the laws' models
+      know none of it.
+    axis: "Coulomb friction per joint (N m)"
+    # The paper's disturbance is 0.2 N m on joint 1; 2 N m is ten times it. The friction's
+    # slope at rest, F / 0.1 rad/s, times the 1 ms step and lambda_max(M^-1) = 75.6 stays
+    # below 2 up to 2.6 N m, so the plant's explicit step is stable on every level.
+    values: [0.0, 0.1, 0.3, 1.0, 2.0]
+    levels:
+      - {}
+      - {joint_friction: {torque: [0.1], speed: 0.1}}
+      - {joint_friction: {torque: [0.3], speed: 0.1}}
+      - {joint_friction: {torque: [1.0], speed: 0.1}}
+      - {joint_friction: {torque: [2.0], speed: 0.1}}
   pushes:
     description: >-
       One push on the tip of link 3, an impulse of the given size as a 50 ms half-sine force
@@ -142,20 +157,5 @@ categories:
       - {pushes: {impulse: 1.0, duration: 0.05, start: 2.2, end: 2.8, point: [0.3, 0, 0], normal: [0, 1, 0]}}
       - {pushes: {impulse: 3.0, duration: 0.05, start: 2.2, end: 2.8, point: [0.3, 0, 0], normal: [0, 1, 0]}}
       - {pushes: {impulse: 10.0, duration: 0.05, start: 2.2, end: 2.8, point: [0.3, 0, 0], normal: [0, 1, 0]}}
-  friction:
-    description: >-
-      Coulomb friction in every joint of the plant, -F tanh(v / 0.1 rad/s); the laws' models
-      know none of it.
-    axis: "Coulomb friction per joint (N m)"
-    # The paper's disturbance is 0.2 N m on joint 1; 2 N m is ten times it. The friction's
-    # slope at rest, F / 0.1 rad/s, times the 1 ms step and lambda_max(M^-1) = 75.6 stays
-    # below 2 up to 2.6 N m, so the plant's explicit step is stable on every level.
-    values: [0.0, 0.1, 0.3, 1.0, 2.0]
-    levels:
-      - {}
-      - {joint_friction: {torque: [0.1], speed: 0.1}}
-      - {joint_friction: {torque: [0.3], speed: 0.1}}
-      - {joint_friction: {torque: [1.0], speed: 0.1}}
-      - {joint_friction: {torque: [2.0], speed: 0.1}}
 # The categories whose chattering against level the report draws: the noise-like ones.
 chattering_categories: [noise, quantisation, torque_noise]

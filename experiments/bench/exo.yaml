@@ -88,20 +88,6 @@ categories:
       - {actuators: [!ActuationDelay {periods: 2}]}
       - {actuators: [!ActuationDelay {periods: 5}]}
       - {actuators: [!ActuationDelay {periods: 10}]}
-  pushes:
-    description: >-
-      Two pushes on the torso, each an impulse of the given size as a 100 ms half-sine force
-      in the sagittal plane, at times (1.5-4.5 s) and in directions drawn from the seed.
-    axis: "impulse per push (N s)"
-    # The exo and its wearer are 90 kg: 9 N s changes the centre of mass's speed by 0.1 m/s,
-    # 36 N s by 0.4 m/s (a stumble), beyond any paper's disturbance.
-    values: [0.0, 4.5, 9.0, 18.0, 36.0]
-    levels:
-      - {}
-      - {pushes: {count: 2, impulse: 4.5, duration: 0.1, start: 1.5, end: 4.5, normal: [0, 1, 0]}}
-      - {pushes: {count: 2, impulse: 9.0, duration: 0.1, start: 1.5, end: 4.5, normal: [0, 1, 0]}}
-      - {pushes: {count: 2, impulse: 18.0, duration: 0.1, start: 1.5, end: 4.5, normal: [0, 1, 0]}}
-      - {pushes: {count: 2, impulse: 36.0, duration: 0.1, start: 1.5, end: 4.5, normal: [0, 1, 0]}}
   ground:
     description: >-
       The floor rises along the walking direction by the given slope (the gait is planned on
@@ -132,4 +118,18 @@ categories:
       - {joint_friction: {torque: [2.0], speed: 0.5}}
       - {joint_friction: {torque: [5.0], speed: 0.5}}
       - {joint_friction: {torque: [10.0], speed: 0.5}}
+  pushes:
+    description: >-
+      Two pushes on the torso, each an impulse of the given size as a 100 ms half-sine force
+      in the sagittal plane, at times (1.5-4.5 s) and in directions drawn from the seed.
+    axis: "impulse per push (N s)"
+    # The exo and its wearer are 90 kg: 9 N s changes the centre of mass's speed by 0.1 m/s,
+    # 36 N s by 0.4 m/s (a stumble), beyond any paper's disturbance.
+    values: [0.0, 4.5, 9.0, 18.0, 36.0]
+    levels:
+      - {}
+      - {pushes: {count: 2, impulse: 4.5, duration: 0.1, start: 1.5, end: 4.5, normal: [0, 1, 0]}}
+      - {pushes: {count: 2, impulse: 9.0, duration: 0.1, start: 1.5, end: 4.5, normal: [0, 1, 0]}}
+      - {pushes: {count: 2, impulse: 18.0, duration: 0.1, start: 1.5, end: 4.5, normal: [0, 1, 0]}}
+      - {pushes: {count: 2, impulse: 36.0, duration: 0.1, start: 1.5, end: 4.5, normal: [0, 1, 0]}}
 chattering_categories: [noise, quantisation]

@@ -88,28 +88,14 @@ categories:
       - {actuators: [!ActuationDelay {periods: 2}]}
       - {actuators: [!ActuationDelay {periods: 3}]}
       - {actuators: [!ActuationDelay {periods: 5}]}
-  pushes:
-    description: >-
-      Two pushes on the torso, each an impulse of the given size as a 50 ms half-sine
-      horizontal force, at times (1.5-3.5 s) and in directions drawn from the seed.
-    axis: "impulse per push (N s)"
-    # The NAO is 5.3 kg: 0.5 N s changes its centre of mass's speed by 0.1 m/s; the paper's
-    # ball kick is 1.0 N s (0.45 kg at 1.5 m/s, restitution 0.5), 2 N s beyond it.
-    values: [0.0, 0.25, 0.5, 1.0, 2.0]
-    levels:
-      - {}
-      - {pushes: {count: 2, impulse: 0.25, duration: 0.05, start: 1.5, end: 3.5}}
-      - {pushes: {count: 2, impulse: 0.5, duration: 0.05, start: 1.5, end: 3.5}}
-      - {pushes: {count: 2, impulse: 1.0, duration: 0.05, start: 1.5, end: 3.5}}
-      - {pushes: {count: 2, impulse: 2.0, duration: 0.05, start: 1.5, end: 3.5}}
   ground:
     description: >-
       The carpet's tallest tile (m): every tile's top is drawn from the seed in [0, that]; the
       walk is planned on the carpet's mean height.
-    axis: "tallest carpet tile (m)"
-    # Level 0 is the NAO paper's carpet (3 mm tiles); 2 cm, seven times it and a third of the
-    # swing's clearance, is beyond it.
-    values: [0.003, 0.006, 0.01, 0.015, 0.02]
+    axis: "tallest tile beyond the paper's 3 mm (m)"
+    # Level 0 is the NAO paper's carpet (3 mm tiles); the others' tallest tiles are 6, 10, 15
+    # and 20 mm: 2 cm, seven times the paper's, is beyond it.
+    values: [0.0, 0.003, 0.007, 0.012, 0.017]
     levels:
       - {}
       - {ground: {roughness: 0.006}}
@@ -131,4 +117,18 @@ categories:
       - {joint_friction: {torque: [0.05], speed: 0.1}}
       - {joint_friction: {torque: [0.1], speed: 0.1}}
       - {joint_friction: {torque: [0.2], speed: 0.1}}
+  pushes:
+    description: >-
+      Two pushes on the torso, each an impulse of the given size as a 50 ms half-sine
+      horizontal force, at times (1.5-3.5 s) and in directions drawn from the seed.
+    axis: "impulse per push (N s)"
+    # The NAO is 5.3 kg: 0.5 N s changes its centre of mass's speed by 0.1 m/s; the paper's
+    # ball kick is 1.0 N s (0.45 kg at 1.5 m/s, restitution 0.5), 2 N s beyond it.
+    values: [0.0, 0.25, 0.5, 1.0, 2.0]
+    levels:
+      - {}
+      - {pushes: {count: 2, impulse: 0.25, duration: 0.05, start: 1.5, end: 3.5}}
+      - {pushes: {count: 2, impulse: 0.5, duration: 0.05, start: 1.5, end: 3.5}}
+      - {pushes: {count: 2, impulse: 1.0, duration: 0.05, start: 1.5, end: 3.5}}
+      - {pushes: {count: 2, impulse: 2.0, duration: 0.05, start: 1.5, end: 3.5}}
 chattering_categories: [noise, quantisation]

@@ -116,22 +116,6 @@ categories:
       - {actuators: [!ActuationDelay {periods: 4}]}
       - {actuators: [!ActuationDelay {periods: 10}]}
       - {actuators: [!ActuationDelay {periods: 20}]}
-  pushes:
-    description: >-
-      One push on the wrist (wrist_3_link's origin), an impulse of the given size as a 50 ms
-      half-sine horizontal force, at a time (1.2-2.2 s, inside the scored window) and in a
-      direction drawn from the seed.
-    axis: "impulse (N s)"
-    # 1 N s on the wrist is a firm tap; 10 N s (a shove at 1 m/s by a 10 kg mass) is beyond
-    # any paper's disturbance.
-    values: [0.0, 0.1, 0.3, 1.0, 3.0, 10.0]
-    levels:
-      - {}
-      - {pushes: {impulse: 0.1, duration: 0.05, start: 1.2, end: 2.2}}
-      - {pushes: {impulse: 0.3, duration: 0.05, start: 1.2, end: 2.2}}
-      - {pushes: {impulse: 1.0, duration: 0.05, start: 1.2, end: 2.2}}
-      - {pushes: {impulse: 3.0, duration: 0.05, start: 1.2, end: 2.2}}
-      - {pushes: {impulse: 10.0, duration: 0.05, start: 1.2, end: 2.2}}
   friction:
     description: >-
       Coulomb friction in every joint of the plant, -F_i tanh(v / 0.1 rad/s), F_i = a A_i:
@@ -148,5 +132,21 @@ categories:
       - {joint_friction: {torque: [4.59, 3.93, 0.726, 0.0381, 0.01578, 0.001368], speed: 0.1}}
       - {joint_friction: {torque: [15.3, 13.1, 2.42, 0.127, 0.0526, 0.00456], speed: 0.1}}
       - {joint_friction: {torque: [45.9, 39.3, 7.26, 0.381, 0.1578, 0.01368], speed: 0.1}}
+  pushes:
+    description: >-
+      One push on the wrist (wrist_3_link's origin), an impulse of the given size as a 50 ms
+      half-sine horizontal force, at a time (1.2-2.2 s, inside the scored window) and in a
+      direction drawn from the seed.
+    axis: "impulse (N s)"
+    # 1 N s on the wrist is a firm tap; 10 N s (a shove at 1 m/s by a 10 kg mass) is beyond
+    # any paper's disturbance.
+    values: [0.0, 0.1, 0.3, 1.0, 3.0, 10.0]
+    levels:
+      - {}
+      - {pushes: {impulse: 0.1, duration: 0.05, start: 1.2, end: 2.2}}
+      - {pushes: {impulse: 0.3, duration: 0.05, start: 1.2, end: 2.2}}
+      - {pushes: {impulse: 1.0, duration: 0.05, start: 1.2, end: 2.2}}
+      - {pushes: {impulse: 3.0, duration: 0.05, start: 1.2, end: 2.2}}
+      - {pushes: {impulse: 10.0, duration: 0.05, start: 1.2, end: 2.2}}
 # The categories whose chattering against level the report draws: the noise-like ones.
 chattering_categories: [noise, quantisation, torque_noise]
