@@ -3,12 +3,15 @@
 #
 # Budget: the full default ladders of all four robots finish within 60 minutes on two cores
 # with two workers, 7200 CPU s in all. Measured CPU per run (build, simulate, measure, the
-# workers' start spread over their runs): arm 0.7 s (0.42 s at the 3 s quick horizon), UR5e
-# 1.3 s (3 s horizon), exo 5.1 s (5 s walk), NAO 3.2 s (4 s walk, the stock servo's 4.4 s
-# and TDE's, which falls, 2 s). Level 0 is one scenario in every category, simulated once per
-# law and seed. Arm: 6 laws x (1 + 7 x 5 levels) x 10 seeds = 2160 runs, 1.5e3 s; UR5e: 2160
-# runs, 2.8e3 s; exo: 3 laws x (1 + 5 x 4) x 5 seeds = 315 runs, 1.6e3 s; NAO: 2 x 21 x 5 =
-# 210 runs, 0.7e3 s. In all 6.6e3 CPU s, 55 minutes on two workers.
+# bench process's start spread over its runs; one worker): arm 0.69 s (8 laws on the
+# friction levels, 5 s; 0.37 s on the 3 s quick ladder), UR5e 1.01 s (8 laws, friction, 3 s),
+# exo 4.0 s (5 s walk: SMC and ASTSMC on ground and friction, 3.9 s on noise; a fall stops
+# the run early), NAO 3.5 s (4 s walk: PD and TDE on ground and friction, 3.0 s on noise).
+# Level 0 is one scenario in every category, simulated once per law and seed; a law is one
+# of the 8 registered where a ladder names none. Arm: 8 laws x (1 + 7 x 5 + 4 levels) x 10
+# seeds = 3200 runs, 2.2e3 s; UR5e: 8 x 40 x 6 seeds = 1920 runs, 1.9e3 s; exo: 3 laws x
+# (1 + 7 x 4) x 5 seeds = 435 runs, 1.7e3 s; NAO: 2 x 29 x 5 = 290 runs, 1.0e3 s. In all
+# 6.9e3 CPU s, 58 minutes on two workers.
 robot: exo
 title: "Robustness benchmark: the exo"
 criterion:

@@ -2,9 +2,9 @@
 # paper's laws at the robot's default gains. Read by smclab.experiments.bench.
 #
 # Budget: see bench/exo.yaml (all four robots' full default ladders within 7200 CPU s). A 4 s
-# walk is 4.4 s CPU with the stock servo, 2 s with TDE, which falls at its default gains
-# (measured; a fall stops the run): 2 laws x (1 shared level 0 + 5 categories x 4 levels) x 5
-# held-out seeds = 210 runs, ~0.7e3 CPU s.
+# walk is 3.0-3.5 s CPU (measured, PD and TDE; TDE falls at its default gains and a fall
+# stops the run): 2 laws x (1 shared level 0 + 7 categories x 4 levels) x 5 held-out seeds =
+# 290 runs, ~1.0e3 CPU s.
 robot: nao
 title: "Robustness benchmark: the NAO"
 criterion:

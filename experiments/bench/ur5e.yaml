@@ -14,16 +14,18 @@ criterion:
   # tracks at 1-4e-4 rad unperturbed, so the threshold leaves a factor of 10 for the ladders.
   rms_threshold: 0.005
 # 3 s: two seconds scored after the settling second, the torque step and the push inside
-# them; the benchmark's time budget (bench/exo.yaml) leaves a UR5e run 1.15 CPU s.
+# them; a run is 1.01 CPU s (bench/exo.yaml's time budget).
 duration: 3.0
 # --quick: long enough that the torque step (at 2 s) falls inside the scored window.
 quick_duration: 2.5
 # A law passes a level when at least this share of the held-out seeds succeed.
 pass_share: 0.9
 # Seeds: tuning_seeds are for tuning gains against the ladder, heldout_seeds score it; each
-# seed draws the disturbance below and every noise sample.
+# seed draws the disturbance below and every noise sample. Six held-out seeds (a level
+# passed with 6 of 6) keep all four robots' full ladders within the time budget
+# (bench/exo.yaml): 8 laws x 40 levels x 6 seeds = 1920 runs, 1.9e3 CPU s.
 tuning_seeds: [1, 2, 3, 4, 5]
-heldout_seeds: [101, 102, 103, 104, 105, 106, 107, 108, 109, 110]
+heldout_seeds: [101, 102, 103, 104, 105, 106]
 # On every level: per joint, the torque that accelerates its apparent inertia at q_d(0) by
 # 1 rad/s^2 (A_i = 1 / (M^-1)_ii = 1.53, 1.31, 0.242, 0.0127, 0.00526, 0.000456 kg m^2, see
 # robot.yaml), as three sines whose weights, frequencies (0.5-3 Hz) and phases the seed draws.
