@@ -3,12 +3,15 @@
 #
 # Budget: the full default ladders of all four robots finish within 60 minutes on two cores
 # with two workers, 7200 CPU s in all. Measured CPU per run (build, simulate, measure, the
-# workers' start spread over their runs): arm 0.7 s (0.42 s at the 3 s quick horizon), UR5e
-# 1.3 s (3 s horizon), exo 5.1 s (5 s walk), NAO 3.2 s (4 s walk, the stock servo's 4.4 s
-# and TDE's, which falls, 2 s). Level 0 is one scenario in every category, simulated once per
-# law and seed. Arm: 6 laws x (1 + 7 x 5 levels) x 10 seeds = 2160 runs, 1.5e3 s; UR5e: 2160
-# runs, 2.8e3 s; exo: 3 laws x (1 + 5 x 4) x 5 seeds = 315 runs, 1.6e3 s; NAO: 2 x 21 x 5 =
-# 210 runs, 0.7e3 s. In all 6.6e3 CPU s, 55 minutes on two workers.
+# bench process's start spread over its runs; one worker): arm 0.69 s (8 laws on the
+# friction levels, 5 s; 0.37 s on the 3 s quick ladder), UR5e 1.01 s (8 laws, friction, 3 s),
+# exo 4.0 s (5 s walk: SMC and ASTSMC on ground and friction, 3.9 s on noise; a fall stops
+# the run early), NAO 3.5 s (4 s walk: PD and TDE on ground and friction, 3.0 s on noise).
+# Level 0 is one scenario in every category, simulated once per law and seed; a law is one
+# of the 8 registered where a ladder names none. Arm: 8 laws x (1 + 7 x 5 + 4 levels) x 10
+# seeds = 3200 runs, 2.2e3 s; UR5e: 8 x 40 x 6 seeds = 1920 runs, 1.9e3 s; exo: 3 laws x
+# (1 + 7 x 4) x 5 seeds = 435 runs, 1.7e3 s; NAO: 2 x 29 x 5 = 290 runs, 1.0e3 s. In all
+# 6.9e3 CPU s, 58 minutes on two workers.
 robot: exo
 title: "Robustness benchmark: the exo"
 criterion:
@@ -88,6 +91,36 @@ categories:
       - {actuators: [!ActuationDelay {periods: 2}]}
       - {actuators: [!ActuationDelay {periods: 5}]}
       - {actuators: [!ActuationDelay {periods: 10}]}
+  ground:
+    description: >-
+      The floor rises along the walking direction by the given slope (the gait is planned on
+      the flat); the exo starts with its lowest sole point on it.
+    axis: "slope (deg)"
+    # The paper walks on the flat; 4 deg is near the steepest ramp accessibility codes allow
+    # (4.8 deg). At the base disturbance the SMC falls at 4.6 s on 2 deg and at 1.1 s on 8 deg
+    # (seed 101), so the ladder's steps are fine ones.
+    values: [0.0, 0.5, 1.0, 2.0, 4.0]
+    levels:
+      - {}
+      - {ground: {slope: 0.5}}
+      - {ground: {slope: 1.0}}
+      - {ground: {slope: 2.0}}
+      - {ground: {slope: 4.0}}
+  friction:
+    description: >-
+      Coulomb friction in every joint of the plant, -F tanh(v / 0.5 rad/s); the laws' models
+      know none of it.
+    axis: "Coulomb friction per joint (N m)"
+    # The exo's peak nominal joint torques are tens to a hundred N m; 10 N m per joint is
+    # beyond any paper's model error. The friction's slope at rest, F / 0.5 rad/s, times the
+    # 1 ms step and lambda_max(M^-1) = 40 (the joints, standing) stays below 2 up to 25 N m.
+    values: [0.0, 1.0, 2.0, 5.0, 10.0]
+    levels:
+      - {}
+      - {joint_friction: {torque: [1.0], speed: 0.5}}
+      - {joint_friction: {torque: [2.0], speed: 0.5}}
+      - {joint_friction: {torque: [5.0], speed: 0.5}}
+      - {joint_friction: {torque: [10.0], speed: 0.5}}
   pushes:
     description: >-
       Two pushes on the torso, each an impulse of the given size as a 100 ms half-sine force

@@ -2,9 +2,9 @@
 # paper's laws at the robot's default gains. Read by smclab.experiments.bench.
 #
 # Budget: see bench/exo.yaml (all four robots' full default ladders within 7200 CPU s). A 4 s
-# walk is 4.4 s CPU with the stock servo, 2 s with TDE, which falls at its default gains
-# (measured; a fall stops the run): 2 laws x (1 shared level 0 + 5 categories x 4 levels) x 5
-# held-out seeds = 210 runs, ~0.7e3 CPU s.
+# walk is 3.0-3.5 s CPU (measured, PD and TDE; TDE falls at its default gains and a fall
+# stops the run): 2 laws x (1 shared level 0 + 7 categories x 4 levels) x 5 held-out seeds =
+# 290 runs, ~1.0e3 CPU s.
 robot: nao
 title: "Robustness benchmark: the NAO"
 criterion:
@@ -88,6 +88,35 @@ categories:
       - {actuators: [!ActuationDelay {periods: 2}]}
       - {actuators: [!ActuationDelay {periods: 3}]}
       - {actuators: [!ActuationDelay {periods: 5}]}
+  ground:
+    description: >-
+      The carpet's tallest tile (m): every tile's top is drawn from the seed in [0, that]; the
+      walk is planned on the carpet's mean height.
+    axis: "tallest tile beyond the paper's 3 mm (m)"
+    # Level 0 is the NAO paper's carpet (3 mm tiles); the others' tallest tiles are 6, 10, 15
+    # and 20 mm: 2 cm, seven times the paper's, is beyond it.
+    values: [0.0, 0.003, 0.007, 0.012, 0.017]
+    levels:
+      - {}
+      - {ground: {roughness: 0.006}}
+      - {ground: {roughness: 0.01}}
+      - {ground: {roughness: 0.015}}
+      - {ground: {roughness: 0.02}}
+  friction:
+    description: >-
+      Coulomb friction in every joint of the plant, -F tanh(v / 0.1 rad/s), behind the
+      servos; the laws' models know none of it.
+    axis: "Coulomb friction per joint (N m)"
+    # The NAO's joints exert a few N m at most; 0.2 N m per joint is beyond any paper's model
+    # error. The friction's slope at rest, F / 0.1 rad/s, times the 1 ms plant step and
+    # lambda_max(M^-1) = 510 (the joints, standing) stays below 2 up to 0.39 N m.
+    values: [0.0, 0.02, 0.05, 0.1, 0.2]
+    levels:
+      - {}
+      - {joint_friction: {torque: [0.02], speed: 0.1}}
+      - {joint_friction: {torque: [0.05], speed: 0.1}}
+      - {joint_friction: {torque: [0.1], speed: 0.1}}
+      - {joint_friction: {torque: [0.2], speed: 0.1}}
   pushes:
     description: >-
       Two pushes on the torso, each an impulse of the given size as a 50 ms half-sine

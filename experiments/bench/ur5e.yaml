@@ -14,16 +14,18 @@ criterion:
   # tracks at 1-4e-4 rad unperturbed, so the threshold leaves a factor of 10 for the ladders.
   rms_threshold: 0.005
 # 3 s: two seconds scored after the settling second, the torque step and the push inside
-# them; the benchmark's time budget (bench/exo.yaml) leaves a UR5e run 1.15 CPU s.
+# them; a run is 1.01 CPU s (bench/exo.yaml's time budget).
 duration: 3.0
 # --quick: long enough that the torque step (at 2 s) falls inside the scored window.
 quick_duration: 2.5
 # A law passes a level when at least this share of the held-out seeds succeed.
 pass_share: 0.9
 # Seeds: tuning_seeds are for tuning gains against the ladder, heldout_seeds score it; each
-# seed draws the disturbance below and every noise sample.
+# seed draws the disturbance below and every noise sample. Six held-out seeds (a level
+# passed with 6 of 6) keep all four robots' full ladders within the time budget
+# (bench/exo.yaml): 8 laws x 40 levels x 6 seeds = 1920 runs, 1.9e3 CPU s.
 tuning_seeds: [1, 2, 3, 4, 5]
-heldout_seeds: [101, 102, 103, 104, 105, 106, 107, 108, 109, 110]
+heldout_seeds: [101, 102, 103, 104, 105, 106]
 # On every level: per joint, the torque that accelerates its apparent inertia at q_d(0) by
 # 1 rad/s^2 (A_i = 1 / (M^-1)_ii = 1.53, 1.31, 0.242, 0.0127, 0.00526, 0.000456 kg m^2, see
 # robot.yaml), as three sines whose weights, frequencies (0.5-3 Hz) and phases the seed draws.
@@ -116,6 +118,22 @@ categories:
       - {actuators: [!ActuationDelay {periods: 4}]}
       - {actuators: [!ActuationDelay {periods: 10}]}
       - {actuators: [!ActuationDelay {periods: 20}]}
+  friction:
+    description: >-
+      Coulomb friction in every joint of the plant, -F_i tanh(v / 0.1 rad/s), F_i = a A_i:
+      the friction that alone decelerates each joint's apparent inertia by a; the laws'
+      models know none of it.
+    axis: "friction as a deceleration a (rad/s^2)"
+    # 30 rad/s^2 is 46 N m on the shoulder (a third of its effort limit) and 0.014 N m on
+    # wrist_3, beyond any paper's model error. Scaled by A_i ~ 1 / (M^-1)_ii, the friction's
+    # slope at rest times the 0.5 ms step and (M^-1)_ii is a h / 0.1 rad/s, 0.15 at 30.
+    values: [0.0, 1.0, 3.0, 10.0, 30.0]
+    levels:
+      - {}
+      - {joint_friction: {torque: [1.53, 1.31, 0.242, 0.0127, 0.00526, 0.000456], speed: 0.1}}
+      - {joint_friction: {torque: [4.59, 3.93, 0.726, 0.0381, 0.01578, 0.001368], speed: 0.1}}
+      - {joint_friction: {torque: [15.3, 13.1, 2.42, 0.127, 0.0526, 0.00456], speed: 0.1}}
+      - {joint_friction: {torque: [45.9, 39.3, 7.26, 0.381, 0.1578, 0.01368], speed: 0.1}}
   pushes:
     description: >-
       One push on the wrist (wrist_3_link's origin), an impulse of the given size as a 50 ms
