@@ -5,68 +5,101 @@ from matplotlib.figure import Figure
 
 from smclab.diagrams.io import atomic_path
 
-__all__ = ["envelope", "fixed_layout", "joint_figure", "overlay_errors", "plot_run",
-           "save_figure", "side_by_side", "subplots", "time_line"]
+__all__ = ["fixed_layout", "joint_figure", "overlay_errors", "pixel_envelope", "plot_run",
+           "save_figure", "side_by_side", "subplots", "thin_lines"]
 
-DPI = 110  # of every saved figure
+DPI = 110  # of every figure, drawn and saved
 
 
 def subplots(*args, figsize=None, **kwargs):
-    """``(figure, axes)`` on a bare ``matplotlib.figure.Figure``: no pyplot, so no global
-    backend or figure registry is touched (importing smclab has no side effects)."""
-    fig = Figure(figsize=figsize)
+    """``(figure, axes)`` on a bare ``matplotlib.figure.Figure`` at :data:`DPI`: no pyplot, so
+    no global backend or figure registry is touched (importing smclab has no side effects)."""
+    fig = Figure(figsize=figsize, dpi=DPI)
     return fig, fig.subplots(*args, **kwargs)
 
 
 def save_figure(fig, path):
-    """Save ``fig`` to ``path`` atomically and close it."""
+    """Save ``fig`` to ``path`` atomically, its long lines thinned first (:func:`thin_lines`);
+    returns ``path``. ``fig`` stays usable, so one figure can be redrawn and saved again."""
+    thin_lines(fig)
     with atomic_path(path, suffix=".png") as tmp:
         # zlib level 3: quicker than the default 6, for files a few percent larger
         fig.savefig(tmp, dpi=DPI, format="png", pil_kwargs={"compress_level": 3})
     return path
 
 
-def envelope(x, y, columns):
-    """``(x, y)`` thinned to at most about two points per pixel column, spikes kept.
+def pixel_envelope(columns, y):
+    """Indices of the samples of a line that draw it as the full line does, column by column.
 
-    The samples are cut into ``columns`` runs of equal length; each run is replaced by its
-    lowest and highest finite samples, in time order, so the drawn line covers the same pixels
-    as the full one (chattering and spikes stay visible). A run with no finite sample keeps a
-    NaN, so the line still breaks there. Inputs of at most ``2 * columns`` samples come back
-    unchanged.
+    The samples are cut into stretches of consecutive samples in one pixel column that are all
+    finite or all not. A finite stretch keeps its first, lowest, highest and last sample, in
+    time order (M4 aggregation), so the drawn line covers the same pixels in every column and
+    joins the next column from the same point: chattering and one-sample spikes stay visible.
+    A stretch of NaN or infinite samples keeps its first, so the line still breaks there.
 
     Parameters
     ----------
-    x, y : array_like, shape (N,)
-        The line's samples, ``x`` increasing (time).
-    columns : int
-        Pixel columns the line spans.
+    columns : array_like of int, shape (N,)
+        The pixel column of each sample, non-decreasing.
+    y : array_like, shape (N,)
+        The line's values.
 
     Returns
     -------
-    x, y : ndarray
-        The samples kept.
+    ndarray of int
+        The kept indices, increasing.
     """
-    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
-    if x.size <= 2 * columns:
-        return x, y
-    k = -(-x.size // columns)  # samples per run
-    n = x.size // k * k
-    runs = y[:n].reshape(-1, k)
-    finite = np.isfinite(runs)
-    low = np.argmin(np.where(finite, runs, np.inf), axis=1)
-    high = np.argmax(np.where(finite, runs, -np.inf), axis=1)
-    starts = np.arange(runs.shape[0]) * k
-    kept = np.column_stack([starts + np.minimum(low, high), starts + np.maximum(low, high)])
-    kept = np.concatenate([kept.ravel(), np.arange(n, x.size)])
-    return x[kept], y[kept]
+    columns, y = np.asarray(columns), np.asarray(y, dtype=float)
+    if y.size == 0:
+        return np.arange(0)
+    finite = np.isfinite(y)
+    key_change = (np.diff(columns) != 0) | (finite[1:] != finite[:-1])
+    starts = np.concatenate([[0], np.flatnonzero(key_change) + 1])
+    ends = np.concatenate([starts[1:], [y.size]]) - 1
+    stretch = np.repeat(np.arange(starts.size), np.diff(np.append(starts, y.size)))
+    low = np.minimum.reduceat(np.where(finite, y, np.inf), starts)
+    high = np.maximum.reduceat(np.where(finite, y, -np.inf), starts)
+    first_low = _first_per_stretch(stretch, finite & (y == low[stretch]), starts)
+    first_high = _first_per_stretch(stretch, finite & (y == high[stretch]), starts)
+    good = finite[starts]
+    kept = np.concatenate([starts, ends[good], first_low[good], first_high[good]])
+    return np.unique(kept)
 
 
-def time_line(ax, t, y, *args, **kwargs):
-    """``ax.plot(t, y, *args, **kwargs)`` with the line thinned to the figure's pixel columns
-    (:func:`envelope`); returns the plotted lines."""
-    columns = int(ax.figure.get_figwidth() * DPI)
-    return ax.plot(*envelope(t, y, columns), *args, **kwargs)
+def _first_per_stretch(stretch, hit, starts):
+    """For each stretch, the first index where ``hit`` holds (its start where none does)."""
+    first = starts.copy()
+    where = np.flatnonzero(hit)
+    found, at = np.unique(stretch[where], return_index=True)
+    first[found] = where[at]
+    return first
+
+
+def thin_lines(fig):
+    """Thin every long plain line of ``fig`` to :func:`pixel_envelope` of its pixel columns.
+
+    A line is thinned when it is drawn in its axes' data coordinates, without markers or
+    steps, its x increases along the samples on screen, and it has more than four samples
+    per pixel column of its axes; its data limits, taken from all its samples when it was
+    added, stay as they were. Call it once the figure's layout and view limits are final
+    (:func:`save_figure` does).
+    """
+    for ax in fig.axes:
+        ax.get_xlim()  # settles the view limits the pixel columns depend on
+        width = max(1, int(np.ceil(ax.bbox.width)))
+        for line in ax.get_lines():
+            x, y = line.get_xdata(orig=False), line.get_ydata(orig=False)
+            if (np.size(x) <= 4 * width or line.get_transform() != ax.transData
+                    or line.get_marker() not in ("None", "", " ", None)
+                    or line.get_drawstyle() != "default" or np.size(y) != np.size(x)):
+                continue
+            x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+            pixels = ax.get_xaxis_transform().transform(
+                np.column_stack([x, np.zeros_like(x)]))[:, 0]
+            if not (np.all(np.isfinite(pixels)) and np.all(np.diff(pixels) >= 0)):
+                continue
+            kept = pixel_envelope(np.floor(pixels).astype(np.int64), y)
+            line.set_data(x[kept], y[kept])
 
 
 def fixed_layout(fig, left=1.05, right=0.2, top=0.4, bottom=0.55, hgap=0.15, wgap=0.6):
@@ -81,39 +114,63 @@ def fixed_layout(fig, left=1.05, right=0.2, top=0.4, bottom=0.55, hgap=0.15, wga
                         wspace=wgap / axes_width)
 
 
-def joint_figure(result, series, ylabel, title):
-    """One panel per joint; ``series`` is a list of ``(label, N x n array, style)``."""
+def _joint_axes(result):
+    """An empty figure of one panel per joint of ``result``, the time axis shared and laid
+    out: ``(figure, axes)``."""
     n = len(result.joint_names)
     fig, axes = subplots(n, 1, figsize=(8, 1.9 * n + 0.8), sharex=True, squeeze=False)
-    for j, ax in enumerate(axes[:, 0]):
-        for label, data, style in series:
-            time_line(ax, result.time, data[:, j], style, label=label, lw=1.0)
-        ax.set_ylabel(f"{result.joint_names[j]}\n{ylabel}")
+    for ax in axes[:, 0]:
         ax.grid(True, alpha=0.3)
-    axes[0, 0].set_title(title)
-    if len(series) > 1:
-        axes[0, 0].legend(loc="upper right", fontsize="small")
     axes[-1, 0].set_xlabel("time (s)")
     fixed_layout(fig)
+    return fig, axes[:, 0]
+
+
+def _draw_joints(axes, result, series, ylabel, title):
+    """Draw ``series`` (a list of ``(label, N x n array, style)``) on the joint panels
+    ``axes``, replacing what they showed: the lines, the legend, the labels and the title;
+    each panel's limits come from the new lines alone."""
+    for j, ax in enumerate(axes):
+        for line in list(ax.get_lines()):
+            line.remove()
+        if ax.get_legend() is not None:
+            ax.get_legend().remove()
+        ax.relim()
+        for label, data, style in series:
+            ax.plot(result.time, data[:, j], style, label=label, lw=1.0)
+        ax.set_ylabel(f"{result.joint_names[j]}\n{ylabel}")
+    axes[0].set_title(title)
+    if len(series) > 1:
+        axes[0].legend(loc="upper right", fontsize="small")
+
+
+def joint_figure(result, series, ylabel, title):
+    """One panel per joint; ``series`` is a list of ``(label, N x n array, style)``."""
+    fig, axes = _joint_axes(result)
+    _draw_joints(axes, result, series, ylabel, title)
     return fig
 
 
 def plot_run(result, out_dir, prefix=""):
     """Write ``tracking.png``, ``control.png`` and ``error.png`` for ``result`` into ``out_dir``.
 
+    The three are drawn in turn on one figure (their panels, ticks and layout are alike).
     Returns the list of written paths.
     """
     name = f"{result.metadata.get('setup', '')}/{result.metadata.get('controller', '')}"
     figures = {
-        "tracking": joint_figure(result, [("desired", result.q_desired, "k--"),
-                                          ("actual", result.q, "C0-")],
-                                 "q (rad)", f"{name}: joint tracking"),
-        "control": joint_figure(result, [("control", result.control, "C1-")],
-                                "u (N m)", f"{name}: control input"),
-        "error": joint_figure(result, [("error", result.error, "C3-")],
-                              "q_d - q (rad)", f"{name}: tracking error"),
+        "tracking": ([("desired", result.q_desired, "k--"), ("actual", result.q, "C0-")],
+                     "q (rad)", f"{name}: joint tracking"),
+        "control": ([("control", result.control, "C1-")], "u (N m)", f"{name}: control input"),
+        "error": ([("error", result.error, "C3-")], "q_d - q (rad)",
+                  f"{name}: tracking error"),
     }
-    return [save_figure(fig, out_dir / f"{prefix}{key}.png") for key, fig in figures.items()]
+    fig, axes = _joint_axes(result)
+    paths = []
+    for key, (series, ylabel, title) in figures.items():
+        _draw_joints(axes, result, series, ylabel, title)
+        paths.append(save_figure(fig, out_dir / f"{prefix}{key}.png"))
+    return paths
 
 
 def overlay_errors(results, path, title="tracking error"):

@@ -8,13 +8,18 @@ timers around the phases of ``cmd_run``: ``build`` (the closed loop), ``advance`
 ``main()``: mostly importing the setup's module and matplotlib). The parent times the whole
 process, so importing ``smclab.experiments.cli`` and the interpreter's exit count too: that is
 what a user waits for. Printed per robot: the medians, and the ratios of ``main()`` and of the
-whole process to the simulation (``build + advance``) and to ``advance`` alone, each ratio taken
-inside one process.
+whole process to the simulation (``build + advance``), each ratio taken inside one process, in
+wall seconds and in CPU seconds (``time.process_time`` per phase, the child's ``getrusage`` for
+the whole process), since a shared machine's wall times are noisy.
+
+``--baseline REV`` times an earlier commit's tree too (exported as ``bench_cli_run.py`` does),
+alternating with this one robot by robot, so both see the same machine. ``floor`` is a process
+that imports ``pydrake.systems.framework`` and ``pydrake.multibody.plant`` and nothing else.
 
 Usage::
 
     python benchmarks/bench_command.py [--robots arm exo nao ur5e] [--duration 10]
-                                       [--repeats 1] [--profile 25]
+                                       [--repeats 1] [--profile 25] [--baseline REV]
 
 ``--profile N`` runs each robot once more under cProfile and prints its top ``N`` functions by
 cumulative time.
@@ -24,6 +29,8 @@ import argparse
 import dataclasses
 import importlib
 import json
+import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -32,31 +39,33 @@ import time
 import types
 from pathlib import Path
 
-START = time.perf_counter()
+START, START_CPU = time.perf_counter(), time.process_time()
 ROBOTS = ("arm", "exo", "nao", "ur5e")
 PHASES = ("import", "build", "advance", "collect", "metrics", "plots", "save", "main")
 
 
 def _timed(module, name, times):
-    """Replace ``module.name`` by a wrapper that adds its wall seconds to ``times[name]``."""
+    """Replace ``module.name`` by a wrapper that adds its wall seconds to ``times[name]`` and
+    its CPU seconds to ``times[name + "_cpu"]``."""
     function = getattr(module, name)
 
     def wrapper(*args, **kwargs):
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         try:
             return function(*args, **kwargs)
         finally:
             times[name] = times.get(name, 0.0) + time.perf_counter() - start
+            times[f"{name}_cpu"] = times.get(f"{name}_cpu", 0.0) + time.process_time() - cpu
 
     setattr(module, name, wrapper)
 
 
 def child(robot, duration, out, profile):
-    """Run ``smclab run robot`` in this process; print its phases' wall seconds as JSON."""
+    """Run ``smclab run robot`` in this process; print its phases' seconds as JSON."""
     from smclab.diagrams.result import RunResult
     from smclab.experiments import cli
 
-    times = {"import": time.perf_counter() - START}
+    times = {"import": time.perf_counter() - START, "import_cpu": time.process_time() - START_CPU}
     simulate = importlib.import_module("smclab.diagrams.simulate")  # the module, not the function
 
     _timed(cli, "build_closed_loop", times)
@@ -74,7 +83,7 @@ def child(robot, duration, out, profile):
 
     cli.get_setup = timed_setup
     argv = ["run", robot, "--duration", f"{duration:g}", "--out", str(out), "--quiet"]
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     if profile:
         import cProfile
         import pstats
@@ -84,47 +93,76 @@ def child(robot, duration, out, profile):
         pstats.Stats(profiler, stream=sys.stderr).sort_stats("cumulative").print_stats(profile)
     else:
         status = cli.main(argv)
-    times["main"] = time.perf_counter() - start
-    times["build"] = times.pop("build_closed_loop", 0.0)
-    times["metrics"] = times.pop("_run_metrics", 0.0)
+    times["main"], times["main_cpu"] = time.perf_counter() - start, time.process_time() - cpu
+    for old, new in (("build_closed_loop", "build"), ("_run_metrics", "metrics")):
+        for suffix in ("", "_cpu"):
+            times[new + suffix] = times.pop(old + suffix, 0.0)
     if status != 0:
         raise SystemExit(f"smclab run {robot} exited with {status}")
     print(json.dumps(times))
 
 
-def run_child(robot, duration, out, profile=0):
-    """One fresh process: its wall seconds and the phases it reported."""
+def _children_cpu():
+    """User and system CPU seconds of this process's finished children."""
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
+def _environment(pythonpath):
+    env = dict(os.environ)
+    if pythonpath is not None:
+        env["PYTHONPATH"] = f"{pythonpath}{os.pathsep}{env.get('PYTHONPATH', '')}"
+    return env
+
+
+def run_child(robot, duration, out, profile=0, pythonpath=None):
+    """One fresh process (``pythonpath`` first on its path): its wall and CPU seconds, and
+    the phases it reported."""
     command = [sys.executable, __file__, "--child", robot, "--duration", f"{duration:g}",
                "--out", str(out)]
     if profile:
         command += ["--profile", str(profile)]
-    start = time.perf_counter()
-    done = subprocess.run(command, capture_output=True, text=True)
+    start, cpu = time.perf_counter(), _children_cpu()
+    done = subprocess.run(command, capture_output=True, text=True,
+                          env=_environment(pythonpath))
+    wall, cpu = time.perf_counter() - start, _children_cpu() - cpu
     if done.returncode != 0:
         raise SystemExit(f"{' '.join(command)} failed:\n{done.stderr}")
-    wall = time.perf_counter() - start
     if profile:
         print(done.stderr)
-    return wall, json.loads(done.stdout.strip().splitlines()[-1])
+    return wall, cpu, json.loads(done.stdout.strip().splitlines()[-1])
 
 
-def report(robot, runs):
-    """One line per robot: median phases, and the ratios of ``main()`` and of the whole
-    process to the simulation (``build + advance``) and to ``advance`` alone."""
-    median = {k: statistics.median(r[1].get(k, 0.0) for r in runs) for k in PHASES}
+def floor():
+    """Wall and CPU seconds of a process that imports what any run of a plant needs."""
+    start, cpu = time.perf_counter(), _children_cpu()
+    subprocess.run([sys.executable, "-c",
+                    "import pydrake.systems.framework, pydrake.multibody.plant"], check=True)
+    return time.perf_counter() - start, _children_cpu() - cpu
+
+
+def report(label, runs):
+    """Two lines per robot and tree: the median phases (wall seconds) and the process's CPU
+    seconds, then the ratios of ``main()`` and of the whole process to the simulation
+    (``build + advance``), in wall and in CPU seconds, each taken inside one process."""
+    median = {k: statistics.median(r[2].get(k, 0.0) for r in runs) for k in PHASES}
     median["process"] = statistics.median(r[0] for r in runs)
     median["other"] = median["main"] - sum(median[k] for k in PHASES[1:-1])
 
-    def ratio(total, *parts):
-        return statistics.median((r[0] if total == "process" else r[1][total])
-                                 / sum(r[1][p] for p in parts) for r in runs)
+    def ratio(total, cpu):
+        suffix = "_cpu" if cpu else ""
+        return statistics.median(
+            (r[1 if cpu else 0] if total == "process" else r[2][total + suffix])
+            / (r[2]["build" + suffix] + r[2]["advance" + suffix]) for r in runs)
 
-    print(f"{robot:5s} " + "  ".join(f"{k} {median[k]:.2f}" for k in (
-        "process", *PHASES[:-1], "other", "main")))
-    print(f"      main/(build+advance) {ratio('main', 'build', 'advance'):.2f}  "
-          f"process/(build+advance) {ratio('process', 'build', 'advance'):.2f}  "
-          f"main/advance {ratio('main', 'advance'):.2f}  "
-          f"process/advance {ratio('process', 'advance'):.2f}")
+    print(f"{label:14s} " + "  ".join(f"{k} {median[k]:.2f}" for k in (
+        "process", *PHASES[:-1], "other", "main"))
+        + f"  cpu: process {statistics.median(r[1] for r in runs):.2f}  build+advance "
+        f"{statistics.median(r[2]['build_cpu'] + r[2]['advance_cpu'] for r in runs):.2f}")
+    print(f"{'':14s} wall: main/(build+advance) {ratio('main', False):.2f}  "
+          f"process/(build+advance) {ratio('process', False):.2f}   "
+          f"cpu: main/(build+advance) {ratio('main', True):.2f}  "
+          f"process/(build+advance) {ratio('process', True):.2f}")
 
 
 def main(argv=None):
@@ -134,20 +172,36 @@ def main(argv=None):
     parser.add_argument("--repeats", type=int, default=1)
     parser.add_argument("--profile", type=int, default=0, metavar="N",
                         help="also profile one run per robot; print the top N functions")
+    parser.add_argument("--baseline", metavar="REV",
+                        help="also time REV's tree, alternating with this one")
     parser.add_argument("--child", help=argparse.SUPPRESS)
     parser.add_argument("--out", type=Path, help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     if args.child:
         return child(args.child, args.duration, args.out, args.profile)
     print(f"smclab run ROBOT --duration {args.duration:g} --quiet, seconds, median of "
-          f"{args.repeats} fresh processes")
+          f"{args.repeats} fresh processes; load average {os.getloadavg()[0]:.2f}")
     with tempfile.TemporaryDirectory() as tmp:
+        trees = {"now": None}
+        if args.baseline:
+            from bench_cli_run import export_tree  # beside this file
+
+            trees = {args.baseline: export_tree(args.baseline, Path(tmp) / "baseline"), **trees}
+        wall, cpu = floor()
+        print(f"floor (a process importing pydrake's framework and plant): wall {wall:.2f}  "
+              f"cpu {cpu:.2f}")
         for robot in args.robots:
-            runs = [run_child(robot, args.duration, Path(tmp) / f"{robot}{i}")
-                    for i in range(args.repeats)]
-            report(robot, runs)
+            runs = {label: [] for label in trees}
+            for i in range(args.repeats):
+                for label, path in trees.items():
+                    runs[label].append(run_child(robot, args.duration,
+                                                 Path(tmp) / f"{robot}-{label}-{i}",
+                                                 pythonpath=path))
+            for label in trees:
+                report(f"{robot} {label}", runs[label])
             if args.profile:
                 run_child(robot, args.duration, Path(tmp) / f"{robot}-profile", args.profile)
+    print(f"load average at the end {os.getloadavg()[0]:.2f}")
 
 
 if __name__ == "__main__":

@@ -4,6 +4,10 @@ Bad arguments exit with status 2 and one line on stderr; results are written ato
 """
 
 import argparse
+import atexit
+import contextlib
+import functools
+import gc
 import math
 import os
 import sys
@@ -284,6 +288,25 @@ def run_scenario(args):
     return scenario
 
 
+@functools.cache
+def _skip_final_collection():
+    """Freeze the heap at interpreter exit (once registered): the exit then skips its last
+    cyclic collection over every object of Drake, NumPy and matplotlib, which frees nothing
+    the operating system does not reclaim anyway; files are closed and flushed before."""
+    atexit.register(gc.freeze)
+
+
+@contextlib.contextmanager
+def _long_lived_heap():
+    """Within the block, the objects alive at its start (modules, the built diagram) are left
+    out of the cyclic collector's passes (``gc.freeze``); they rejoin them after it."""
+    gc.freeze()
+    try:
+        yield
+    finally:
+        gc.unfreeze()
+
+
 def cmd_run(args):
     scenario = run_scenario(args)
     meshcat = None
@@ -295,26 +318,27 @@ def cmd_run(args):
     # Build first: every bad argument is refused before anything is written.
     loop = build_closed_loop(scenario, meshcat=meshcat)
     resolved = loop.scenario
+    setup = get_setup(resolved.robot)  # its modules load before the heap is frozen
     out = args.out or Path("results") / "-".join(
         x for x in (resolved.robot, resolved.law, resolved.plan) if x)
     prepare_set(out, "--out")  # an unwritable --out fails before simulating
     diverged = None
-    try:
-        result = simulate(loop, progress=None if not args.quiet else False,
-                          realtime_rate=1.0 if meshcat is not None else 0.0)  # watchable live
-    except SimulationDiverged as error:
-        if error.result is None:
-            raise
-        diverged, result = error, error.result
-    setup = get_setup(resolved.robot)
-    with atomic_folder(out) as stage:  # the whole set, or the old one, never a mix
-        result.save(stage / "run.npz")
-        write_text(stage / "scenario.yaml", result.metadata["scenario_file"])
-        metrics = _run_metrics(setup, result, diverged)
-        write_json(stage / "metrics.json", metrics)
-        figures = setup.plots(result, stage) if diverged is None else []
-        if meshcat is not None:  # a diverged run's replay shows what was logged
-            figures.append(write_replay(result, stage / "replay.html", meshcat))
+    with _long_lived_heap():
+        try:
+            result = simulate(loop, progress=None if not args.quiet else False,
+                              realtime_rate=1.0 if meshcat is not None else 0.0)  # watchable
+        except SimulationDiverged as error:
+            if error.result is None:
+                raise
+            diverged, result = error, error.result
+        with atomic_folder(out) as stage:  # the whole set, or the old one, never a mix
+            result.save(stage / "run.npz")
+            write_text(stage / "scenario.yaml", result.metadata["scenario_file"])
+            metrics = _run_metrics(setup, result, diverged)
+            write_json(stage / "metrics.json", metrics)
+            figures = setup.plots(result, stage) if diverged is None else []
+            if meshcat is not None:  # a diverged run's replay shows what was logged
+                figures.append(write_replay(result, stage / "replay.html", meshcat))
     if diverged is not None:
         print(f"smclab: simulation diverged: {diverged}; kept what was logged in {out} "
               "(metrics.json: diverged)", file=sys.stderr)
@@ -402,6 +426,7 @@ COMMANDS = {"list": cmd_list, "run": cmd_run, "tune": cmd_tune, "reproduce": cmd
 
 def main(argv=None):
     """Entry point of the ``smclab`` console script; returns the exit status."""
+    _skip_final_collection()
     try:
         args = build_parser().parse_args(argv)
         return COMMANDS[args.command](args)

@@ -5,9 +5,8 @@ by :func:`smclab.experiments.report_exo.render_exo`."""
 
 import numpy as np
 
-from smclab.analysis.plots import fixed_layout, plot_run, save_figure, subplots, time_line
+from smclab.analysis.plots import fixed_layout, plot_run, save_figure, subplots
 from smclab.diagrams import get_robot
-from smclab.experiments import exo_compare
 from smclab.experiments.setups import Setup, run_metrics
 
 __all__ = ["FIGURES", "SETUP", "WALK_KEYS", "comparison_rows", "plot_walk", "row_level",
@@ -30,12 +29,12 @@ def plot_walk(result, out_dir):
     for data, style, label in ((result.base_position[:, 0], "k-", "hip x"),
                                (result.zmp[:, 0], "C0-", "ZMP (multibody)"),
                                (result.cop[:, 0], "C1--", "CoP (contact)")):
-        time_line(axes[0], result.time, data, style, lw=1.0, label=label)
+        axes[0].plot(result.time, data, style, lw=1.0, label=label)
     axes[0].set_ylabel("x (m)")
     axes[0].legend(loc="upper left", fontsize="small")
     axes[0].set_title("exo: ZMP and CoP along the walk")
     gap = np.abs(result.zmp[:, 0] - result.cop[:, 0])
-    time_line(axes[1], result.time, np.maximum(gap, 1e-7), "C3-", lw=0.8)
+    axes[1].plot(result.time, np.maximum(gap, 1e-7), "C3-", lw=0.8)
     axes[1].set_yscale("log")
     axes[1].set_ylabel("|ZMP - CoP| x (m)")
     axes[1].set_xlabel("time (s)")
@@ -60,6 +59,7 @@ def study_measures(result):
 
     from smclab.analysis.metrics import chattering_index
     from smclab.analysis.walk import zmp_margin
+    from smclab.experiments import exo_compare
     from smclab.planning.exo.torso import TorsoTrajectory
     from smclab.tuning.costs import eq6_cost
 
@@ -138,6 +138,7 @@ def study_figures(rows, folder):
     SMC and ASTSMC at the highest level (from their saved runs), RMS error against the level
     (:data:`FIGURES` names the files)."""
     from smclab.diagrams.result import RunResult
+    from smclab.experiments import exo_compare
 
     flat = comparison_rows(rows, "flat")
     if not flat:

@@ -13,7 +13,6 @@ from smclab.analysis.plots import (
     save_figure,
     side_by_side,
     subplots,
-    time_line,
 )
 from smclab.diagrams import build_closed_loop, get_robot, make_scenario
 from smclab.diagrams.robots.nao import KICK
@@ -52,7 +51,7 @@ def _walk_figure(result, path):
                                        (result.zmp, "C3-", 0.8, "ZMP"),
                                        (result.cop, "C2:", 0.8, "CoP"),
                                        (base, "C0-", 1.0, "torso")):
-            time_line(ax, result.time, data[:, axis], style, lw=lw, label=label)
+            ax.plot(result.time, data[:, axis], style, lw=lw, label=label)
         ax.set_ylabel(f"{'xy'[axis]} (m)")
         ax.grid(True, alpha=0.3)
     bottom.set_xlabel("time (s)")
