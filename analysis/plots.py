@@ -184,7 +184,7 @@ def overlay_errors(results, path, title="tracking error"):
     ax.set_title(title)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend()
-    fig.tight_layout()
+    fixed_layout(fig, left=0.9)
     return save_figure(fig, path)
 
 
@@ -218,5 +218,5 @@ def side_by_side(results, joints, kind, title):
         axes[-1, c].set_xlabel("time (s)")
     axes[0, 0].legend(loc="upper right", fontsize="x-small")
     fig.suptitle(title)
-    fig.tight_layout()
+    fixed_layout(fig, top=0.8, wgap=0.25)
     return fig
