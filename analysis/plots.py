@@ -78,22 +78,25 @@ def _first_per_stretch(stretch, hit, starts):
 def thin_lines(fig):
     """Thin every long plain line of ``fig`` to :func:`pixel_envelope` of its pixel columns.
 
-    A line is thinned when it is drawn in its axes' data coordinates, without markers or
-    steps, its x increases along the samples on screen, and it has more than four samples
-    per pixel column of its axes; its data limits, taken from all its samples when it was
-    added, stay as they were. Call it once the figure's layout and view limits are final
-    (:func:`save_figure` does).
+    A line is thinned when it lies on rectilinear axes in their data coordinates, without
+    markers or steps, its x increases along the samples on screen, and it has more than four
+    samples per pixel column of its axes (at the figure's own DPI, the one
+    :func:`save_figure` saves at); masked samples count as gaps. Its data limits, taken from
+    all its samples when it was added, stay as they were. Call it once the figure's layout and
+    view limits are final (:func:`save_figure` does).
     """
     for ax in fig.axes:
+        if ax.name != "rectilinear":
+            continue
         ax.get_xlim()  # settles the view limits the pixel columns depend on
         width = max(1, int(np.ceil(ax.bbox.width)))
         for line in ax.get_lines():
-            x, y = line.get_xdata(orig=False), line.get_ydata(orig=False)
-            if (np.size(x) <= 4 * width or line.get_transform() != ax.transData
+            if (len(line.get_xdata(orig=False)) <= 4 * width
+                    or line.get_transform() != ax.transData
                     or line.get_marker() not in ("None", "", " ", None)
-                    or line.get_drawstyle() != "default" or np.size(y) != np.size(x)):
+                    or line.get_drawstyle() != "default"):
                 continue
-            x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+            x, y = line.get_xydata().T  # converted to floats, masked samples as NaN
             pixels = ax.get_xaxis_transform().transform(
                 np.column_stack([x, np.zeros_like(x)]))[:, 0]
             if not (np.all(np.isfinite(pixels)) and np.all(np.diff(pixels) >= 0)):

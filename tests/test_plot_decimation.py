@@ -66,9 +66,16 @@ def test_short_lines_and_saved_figures(tmp_path):
     (short,) = ax.plot(t, t ** 2)
     t_long, y_long = _chattering_line()
     (long,) = ax.plot(t_long, y_long)
+    masked = np.ma.masked_where((t_long > 2.0) & (t_long < 3.0), np.cos(t_long))
+    (gapped,) = ax.plot(t_long, masked)
+    steps = ax.step(t_long, np.cos(t_long))[0]  # steps are drawn as they are
     path = save_figure(fig, tmp_path / "f.png")
     assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert np.array_equal(short.get_ydata(), t ** 2)
     assert long.get_xdata().size < t_long.size
+    kept_t, kept_y = gapped.get_xydata().T
+    assert kept_t.size < t_long.size and np.isnan(kept_y[(kept_t > 2.0) & (kept_t < 3.0)]).all()
+    assert np.isfinite(kept_y[kept_t < 2.0]).all()
+    assert steps.get_xdata().size == t_long.size
     drawn = long.get_ydata()[np.isfinite(long.get_ydata())]
     assert drawn.max() == 5.0 and drawn.min() == -4.0
