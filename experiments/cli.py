@@ -299,7 +299,11 @@ def _skip_final_collection():
 @contextlib.contextmanager
 def _long_lived_heap():
     """Within the block, the objects alive at its start (modules, the built diagram) are left
-    out of the cyclic collector's passes (``gc.freeze``); they rejoin them after it."""
+    out of the cyclic collector's passes (``gc.freeze``); they rejoin them after it. A heap
+    the caller froze stays as the caller left it."""
+    if gc.get_freeze_count():
+        yield
+        return
     gc.freeze()
     try:
         yield
