@@ -29,12 +29,12 @@ def save_figure(fig, path):
 
 
 def pixel_envelope(columns, y):
-    """Indices of the samples of a line that draw it as the full line does, column by column.
+    """Indices of the samples that draw a line, column by column, as its full samples do.
 
     The samples are cut into stretches of consecutive samples in one pixel column that are all
     finite or all not. A finite stretch keeps its first, lowest, highest and last sample, in
-    time order (M4 aggregation), so the drawn line covers the same pixels in every column and
-    joins the next column from the same point: chattering and one-sample spikes stay visible.
+    time order (M4 aggregation), so the drawn line spans the same heights in every column and
+    enters and leaves it at the same samples: chattering and one-sample spikes stay visible.
     A stretch of NaN or infinite samples keeps its first, so the line still breaks there.
 
     Parameters

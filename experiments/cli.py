@@ -290,9 +290,10 @@ def run_scenario(args):
 
 @functools.cache
 def _skip_final_collection():
-    """Freeze the heap at interpreter exit (once registered): the exit then skips its last
-    cyclic collection over every object of Drake, NumPy and matplotlib, which frees nothing
-    the operating system does not reclaim anyway; files are closed and flushed before."""
+    """Freeze the heap at interpreter exit (registered once): the exit then skips its last
+    cyclic collection over every object of Drake, NumPy and matplotlib, memory the operating
+    system reclaims anyway. smclab closes every file it writes, and the interpreter still
+    flushes stdout and stderr."""
     atexit.register(gc.freeze)
 
 
