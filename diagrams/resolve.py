@@ -47,8 +47,9 @@ def resolve(scenario):
     Raises
     ------
     ValueError
-        Naming the field: an unknown robot, law or plan, a bad gain, seed, duration, period,
-        back-end, stance source, body mass, mass error, disturbance, sensor or actuator.
+        Naming the field: an unknown robot, law, plan or gains preset, a bad gain, seed,
+        duration, period, back-end, stance source, body mass, mass error, disturbance, sensor
+        or actuator.
     """
     if not isinstance(scenario, Scenario):
         raise ValueError(f"build_closed_loop takes a Scenario (smclab.diagrams.scenario; "
@@ -60,7 +61,7 @@ def resolve(scenario):
     spec = get_law(scenario.law or robot.paper_laws[0])
     out.law = spec.name
     out.plan = robot.check_scenario(scenario.plan or None) or ""
-    gains = robot.gains(spec.name, gains_values(scenario.gains))
+    gains = robot.gains(spec.name, gains_values(scenario.gains), scenario.gains_preset)
     out.gains = gains_overrides(gains)
     out.seed = checks.check_seed(scenario.seed)
     out.duration = checks.check_duration(robot, scenario.duration)

@@ -57,6 +57,9 @@ class Scenario:
         A registered law; ``""``: the first law of the robot's paper.
     gains : dict of str to list of float
         Overrides of the robot's default gains for the law (one value: a scalar gain).
+    gains_preset : str
+        One of the robot's named gain sets (``robot.yaml``'s ``presets``, e.g. the NAO's
+        ``paper``) in place of its default gains for the law; ``""``: the defaults.
     plan : str
         One of the robot's plans (NAO: ``straight``, ``right``, ``kicks``; exo: ``huang``).
     options : object
@@ -101,6 +104,7 @@ class Scenario:
     robot: str = "arm"
     law: str = ""
     gains: dict[str, list[float]] = dataclasses.field(default_factory=dict)
+    gains_preset: str = ""
     plan: str = ""
     options: object = None
     masses: dict[str, float] = dataclasses.field(default_factory=dict)

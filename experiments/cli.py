@@ -93,6 +93,9 @@ def build_parser():
     run.add_argument("--gain", action="append", metavar="NAME=VALUE", default=[],
                      help="override one gain of the law, in its own unit (N m/rad, 1/s, ...); "
                           "repeat for more")
+    run.add_argument("--gains-preset", metavar="NAME",
+                     help="start from the robot's named gain set (robot.yaml presets, e.g. "
+                          "nao's paper: the paper's own gains) instead of its defaults")
     run.add_argument("--disturbance", type=_number("--disturbance", minimum=0.0, strict=False),
                      metavar="PERCENT",
                      help="the disturbance in percent of the robot's paper scale (arm: of the "
@@ -267,7 +270,7 @@ def run_scenario(args):
     else:
         scenario = make_scenario(_resolve_choice("setup", args.setup, available_setups(), None))
     changes = {"law": args.controller, "plan": args.scenario, "duration": args.duration,
-               "seed": args.seed, "backend": args.backend}
+               "seed": args.seed, "backend": args.backend, "gains_preset": args.gains_preset}
     scenario = scenario.replace(**{k: v for k, v in changes.items() if v is not None})
     if changes["law"] is not None and not args.gain:
         scenario = scenario.replace(gains={})  # another law: the robot's gains for it

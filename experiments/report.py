@@ -248,7 +248,11 @@ def render_matrix(rows, links):
         "",
         "Every registered law on every robot, at the robot's documented default gains "
         "(`smclab.diagrams.robots`), no tuning, the robot's default disturbance and scenario. "
-        "A law that cannot hold a robot is a result: the table says when it fell.",
+        "A law that cannot hold a robot is a result: the table says when it fell and what was "
+        "measured up to the fall (`experiments/matrix.py`: the joint longest at its effort "
+        "limit, the first to leave its reference). A row `LAW_PRESET` runs the law at the "
+        "robot's named gain preset (`robot.yaml` `presets`; `tde_paper`: the NAO paper's own "
+        "gains).",
         "",
         "| robot | law | horizon (s) | mean joint RMS (rad) | chattering (N m/s) | fell | "
         "distance (m) |",
@@ -266,6 +270,8 @@ def render_matrix(rows, links):
                          f"{row['diverged']['message'].splitlines()[0]} | | | |")
             continue
         fell = f"yes, at {m['fall_time']:.2f} s" if m["fell"] else "no"
+        if m["fell"] and m.get("limit"):
+            fell += f": {m['limit']}"
         distance = "-" if m["distance"] is None else f"{m['distance']:.3f}"
         lines.append(f"| {robot} | {law} | {m['duration']:g} | {m['rms']:.4f} | "
                      f"{m['chattering']:.0f} | {fell} | {distance} |")

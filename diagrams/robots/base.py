@@ -3,9 +3,9 @@
 A description is data plus a few small factories: the plant (with its ground), the nominal
 model, the plan of each scenario (joint references, stance schedule, planned ZMP), the initial
 state, the fall test, the disturbance sizing (:mod:`~smclab.diagrams.robots.disturbances`),
-the data a law reads (:mod:`~smclab.diagrams.robots.law_data`), default gains per law and the
-transmission (direct joint torque, or a position servo driven through the torque-to-position
-transformer).
+the data a law reads (:mod:`~smclab.diagrams.robots.law_data`), default gains per law, named
+gain presets and the transmission (direct joint torque, or a position servo driven through the
+torque-to-position transformer).
 A new robot is one subclass; nothing else in ``diagrams`` changes.
 """
 
@@ -14,7 +14,7 @@ import dataclasses
 import numpy as np
 from pydrake.common.yaml import yaml_dump
 
-from smclab.diagrams.robots.data import RobotData
+from smclab.diagrams.robots.data import RobotData, preset_gains
 from smclab.diagrams.robots.disturbances import RobotDisturbances
 from smclab.diagrams.robots.law_data import RobotLawData
 from smclab.diagrams.scenario import gains_values
@@ -205,14 +205,27 @@ class Robot(RobotDisturbances, RobotLawData):
                                    for law, values in self.data.gains.items()}
         return self._default_gains
 
-    def gains(self, law_name, gains=None):
-        """The gains of law ``law_name`` on this robot: its default here, with overrides.
+    @property
+    def gain_presets(self):
+        """The names of this robot's gain presets (``robot.yaml``'s ``presets``), sorted."""
+        return tuple(sorted(self.data.presets))
+
+    def gains(self, law_name, gains=None, preset=""):
+        """The gains of law ``law_name`` on this robot: its default here (or its ``preset``),
+        with overrides.
 
         ``gains`` is ``None``, a gains instance or a ``{name: value}`` dict applied to this
-        robot's default (``ValueError`` names a bad field).
+        robot's default (``ValueError`` names a bad field). ``preset`` (``""``: none) names
+        one of :attr:`gain_presets`; its gains for the law, over the gains class's defaults,
+        replace the robot's default. ``ValueError`` names an unknown preset, or a preset
+        without the law.
         """
         gains_class = self.gains_class(law_name)
-        base = self.default_gains.get(law_name)
+        if preset:
+            base = gains_class.coerce(gains_values(preset_gains(self.data, preset, law_name,
+                                                                self.name)))
+        else:
+            base = self.default_gains.get(law_name)
         return gains_class.coerce(gains, base=base)
 
     def gains_class(self, law_name):

@@ -3,7 +3,8 @@
 Every robot is one folder (``models/NAME/`` for smclab's own): its URDF, and ``robot.yaml``
 with the Python description that drives it (``"module:Class"``; none for a robot described by
 data alone, :class:`~smclab.diagrams.robots.data_robot.DataRobot`), the laws of its paper, its
-default gains per law and, for a data robot, its periods, reference and tuning cost.
+default gains per law, named gain presets (a scenario's ``gains_preset``) and, for a data robot,
+its periods, reference and tuning cost.
 """
 
 import dataclasses
@@ -13,7 +14,8 @@ from pydrake.common.yaml import yaml_dump, yaml_load_data
 
 from smclab.diagrams.typed_yaml import as_lists, load_typed
 
-__all__ = ["DATA_FILE", "JointSines", "RobotData", "TuningData", "read_robot_data"]
+__all__ = ["DATA_FILE", "JointSines", "RobotData", "TuningData", "preset_gains",
+           "read_robot_data"]
 
 DATA_FILE = "robot.yaml"
 
@@ -58,6 +60,10 @@ class RobotData:
         The laws its paper compares; the first is the default law.
     gains : dict
         Law name -> ``{gain: [value, ...]}``, over the law's gains class defaults.
+    presets : dict
+        Preset name -> law name -> ``{gain: [value, ...]}``: named gain sets (e.g. ``paper``,
+        the paper's own), over the law's gains class defaults, chosen by a scenario's
+        ``gains_preset`` in place of ``gains``.
     urdf : str
         Data robots: the URDF, relative to the folder (its first link welded to the world).
     period, plant_time_step, duration : float
@@ -78,6 +84,8 @@ class RobotData:
     summary: str = ""
     paper_laws: list[str] = dataclasses.field(default_factory=lambda: ["pd"])
     gains: dict[str, dict[str, list[float]]] = dataclasses.field(default_factory=dict)
+    presets: dict[str, dict[str, dict[str, list[float]]]] = dataclasses.field(
+        default_factory=dict)
     urdf: str = ""
     period: float = 1e-3
     plant_time_step: float = 1e-3
@@ -100,6 +108,25 @@ def read_robot_data(folder):
         if isinstance(raw, dict) and isinstance(raw.get("gains"), dict):
             raw["gains"] = {law: as_lists(values, f"{path}: gains.{law}")
                             for law, values in raw["gains"].items()}
+        if isinstance(raw, dict) and isinstance(raw.get("presets"), dict):
+            raw["presets"] = {
+                name: {law: as_lists(values, f"{path}: presets.{name}.{law}")
+                       for law, values in laws.items()} if isinstance(laws, dict) else laws
+                for name, laws in raw["presets"].items()}
         return load_typed(RobotData, yaml_dump(raw))
     except ValueError as error:
         raise ValueError(f"{path}: {error}") from None
+
+
+def preset_gains(data, preset, law, robot=""):
+    """``{gain: [values]}`` of ``law`` in gain preset ``preset`` of :class:`RobotData`
+    ``data`` (of the robot named ``robot``); ``ValueError`` naming an unknown preset, or a
+    preset without the law."""
+    if not isinstance(preset, str) or preset not in data.presets:
+        valid = ", ".join(sorted(data.presets)) or "none"
+        raise ValueError(f"unknown {robot} gains_preset {preset!r}; valid: {valid}")
+    laws = data.presets[preset]
+    if law not in laws:
+        raise ValueError(f"{robot} gains_preset {preset!r} has no gains for law {law!r}; it "
+                         f"has: {', '.join(sorted(laws)) or 'none'}")
+    return laws[law]

@@ -6,3 +6,8 @@ title: "Any law on any robot: the law x robot matrix"
 measures: matrix
 quick_duration: 1.0
 grid: {robots: registered, laws: registered}
+runs:
+  # The NAO paper's own TDE gains (models/nao/robot.yaml presets.paper), beside the NAO's
+  # default TDE row of the grid.
+  - id: nao-tde_paper
+    scenario: {robot: nao, law: tde, gains_preset: paper}

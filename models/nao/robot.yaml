@@ -4,14 +4,63 @@ description: smclab.diagrams.robots.nao:Nao
 summary: NAO V5 walking on a carpet, position servos (NAO paper)
 paper_laws: [pd, tde]
 # Default gains per law, over each gains class's defaults (the PD: the servo's PdServoGains).
+# Behind the transformer (q_cmd = q + (tau + Kd v) / Kp) a law whose linear part is the stock
+# servo's PD (Kp = 300, ankle pitch 100 N m/rad; Kd = 1.5 N m s/rad) commands q_d + (Kd / Kp)
+# v_d: the stock servo's walk. So each law's linear part is that PD, per joint in actuator order
+# (LHipYawPitch LHipRoll LHipPitch LKneePitch LAnklePitch LAnkleRoll, then R without the yaw),
+# and its bound on |tau| is Kp times 0.1 rad, the stock straight walk's largest tracking error
+# (0.082 rad), so the servo, not the law, limits the command.
 gains:
-  # Model-free laws against the servos' 3 N m effort limits.
-  rise: {ks: 2.0, beta1: 0.2, alpha1: 10.0, alpha2: 5.0}
-  twisting: {c1: 2.0, c2: 1.0}
-  # The implicit laws: the explicit twisting's gains above, smc's class defaults (the NAO has
-  # no nominal model: the law is its robust part), rho = 0.5 of the servo-loaded inertias.
-  smc_implicit: {inertia_share: 0.5}
-  twisting_implicit: {c1: 2.0, c2: 1.0, inertia_share: 0.5}
+  # PD part (ks + 1) e2 = Kd de + Kd alpha1 e: ks + 1 = Kd, alpha1 = Kp / Kd; the integral
+  # at alpha2 = 2 rad/s, a decade under the servo's 20-66 rad/s; beta1 as before.
+  rise:
+    ks: 0.5
+    alpha1: [200.0, 200.0, 200.0, 200.0, 66.667, 200.0, 200.0, 200.0, 200.0, 66.667, 200.0]
+    alpha2: 2.0
+    beta1: 0.2
+  # No linear part: a sign law's torque moves the servoed joint by at most (c1 + c2) / Kp per
+  # 10 ms tick, so c1 + c2 = Kp h v99 (v99: the joint's 99th-percentile speed in the stock
+  # walk) lets it keep up; c1 = 5 c2 (the twisting condition c1 > c2 with margin).
+  twisting:
+    c1: [0.275, 3.93, 8.85, 14.2, 2.58, 4.45, 3.93, 8.85, 14.2, 2.58, 4.45]
+    c2: [0.055, 0.785, 1.77, 2.84, 0.515, 0.89, 0.785, 1.77, 2.84, 0.515, 0.89]
+  # Inside the layer K / phi (de + lam e): phi = K / Kd, lam = Kp / Kd, K = Kp 0.1 rad.
+  smc:
+    lam: [200.0, 200.0, 200.0, 200.0, 66.667, 200.0, 200.0, 200.0, 200.0, 66.667, 200.0]
+    k: [30.0, 30.0, 30.0, 30.0, 10.0, 30.0, 30.0, 30.0, 30.0, 10.0, 30.0]
+    phi: [20.0, 20.0, 20.0, 20.0, 6.667, 20.0, 20.0, 20.0, 20.0, 6.667, 20.0]
+  # lam = Kp / Kd; A fixed (w1 = 0, floor a_m under it) where the describing function of
+  # A sqrt|S| sgn S, 1.113 A / sqrt(a), is Kd at a = 2 rad/s, the |S| at which the servo's PD
+  # reaches 3 N m.
+  astsmc:
+    lam: [200.0, 200.0, 200.0, 200.0, 66.667, 200.0, 200.0, 200.0, 200.0, 66.667, 200.0]
+    a0: 1.906
+    w1: 0.0
+    a_m: 1.0
+  # The alternative pairing telescopes into the PD Kd = Abar / delta, Kp = beta Abar / delta
+  # (experiments/nao_tde_limits.py): Abar = Kd delta = 0.015, beta = Kp / Kd; paper K1, K2.
+  tde:
+    abar: 0.015
+    beta: [200.0, 200.0, 200.0, 200.0, 66.667, 200.0, 200.0, 200.0, 200.0, 66.667, 200.0]
+    current_acceleration: 1.0
+  # The projection's linear gain rho m_i / h is Kd with rho_i = Kd h / m_i (m_i the
+  # servo-loaded inertias at 10 ms, 0.025-0.079 kg m^2); lam and K as the smc's.
+  smc_implicit:
+    lam: [200.0, 200.0, 200.0, 200.0, 66.667, 200.0, 200.0, 200.0, 200.0, 66.667, 200.0]
+    k: [30.0, 30.0, 30.0, 30.0, 10.0, 30.0, 30.0, 30.0, 30.0, 10.0, 30.0]
+    inertia_share: [0.346, 0.45, 0.31, 0.208, 0.607, 0.278, 0.45, 0.189, 0.201, 0.607, 0.278]
+  # The explicit twisting's c1, c2 and the smc_implicit's rho.
+  twisting_implicit:
+    c1: [0.275, 3.93, 8.85, 14.2, 2.58, 4.45, 3.93, 8.85, 14.2, 2.58, 4.45]
+    c2: [0.055, 0.785, 1.77, 2.84, 0.515, 0.89, 0.785, 1.77, 2.84, 0.515, 0.89]
+    inertia_share: [0.346, 0.45, 0.31, 0.208, 0.607, 0.278, 0.45, 0.189, 0.201, 0.607, 0.278]
+# Named gain sets (a scenario's gains_preset, smclab run --gains-preset NAME), each over the
+# gains classes' defaults. paper: the NAO paper's own TDE gains (section 5, eq. 7's pairing);
+# the PD is the stock servo it compares against (whose gains Aldebaran does not publish).
+presets:
+  paper:
+    tde: {beta: 7.0, abar: 0.001, k1: 20.0, sigma0: 0.0001, k2: 3.0, d: 0.01, l: 1.0}
+    pd: {}
 # smclab tune: the joints' mean tracking error norm after the first second of a 5 s walk,
 # inf when it falls; from the defaults.
 tuning:
