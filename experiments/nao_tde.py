@@ -9,7 +9,8 @@ same with the alternative pairing ``(v(t) - v(t - delta)) / delta``, that pairin
 the stock servo's stiffness it telescopes into and its ``K2`` meets eq. 12 at the tail of the
 stock walk's torque steps (rules, not a search: :func:`variant_gains`). The runs are
 ``experiments/studies/nao.yaml``, whose ``tde_stiff`` gains are :func:`variant_gains` at each
-run's period; :func:`kick_recovery` is one of the study's measures.
+run's period, every variant's gains over the paper's (``gains_preset: paper``: the NAO's
+default TDE is not the paper's); :func:`kick_recovery` is one of the study's measures.
 """
 
 import numpy as np
@@ -21,8 +22,9 @@ from smclab.experiments.nao_tde_limits import abar_ratios
 __all__ = ["FIGURE_JOINTS", "LABELS", "STIFF", "STIFF_PERIOD", "VARIANTS", "VARIANT_PERIODS",
            "kick_recovery", "variant_gains"]
 
-#: Variant id -> (law, gains overrides): what is compared. The ids are stable keys (the
-#: study's run ids start with them); :data:`LABELS` holds what the report prints.
+#: Variant id -> (law, gains overrides over the paper's gains, the NAO's ``gains_preset:
+#: paper``): what is compared. The ids are stable keys (the study's run ids start with them);
+#: :data:`LABELS` holds what the report prints.
 VARIANTS = {
     "pd": ("pd", None),
     "tde_paper": ("tde", {}),

@@ -203,7 +203,8 @@ def test_nao_trajectories_agree_on_both_backends():
 def test_registered_without_a_model_and_fed_the_robots_limits():
     law = get_law("tde")
     assert law.model == "none" and law.symbolic
-    loop = build_closed_loop(make_scenario("nao", "tde", duration=0.5, backend="python"))
+    loop = build_closed_loop(make_scenario("nao", "tde", duration=0.5, backend="python",
+                                           gains_preset="paper"))
     nao = get_robot("nao")
     np.testing.assert_array_equal(loop.controller.effort_limits, nao.effort_limits(loop.plant))
     assert np.all(np.isfinite(loop.controller.effort_limits))

@@ -3,6 +3,8 @@
 # one of nao_tde.VARIANTS; no PERIOD: the variant's own (10 ms; tde_stiff 2 ms); -carpets:
 # carpet seeds 1-4 beside the carpet-0 run of the same id (the walk-quality tables).
 # tde_stiff's beta and k2 are nao_tde.variant_gains("tde_stiff", period) at the run's period.
+# Every TDE variant is its overrides over the paper's gains (gains_preset: paper), not over the
+# NAO's default TDE.
 # Tiers: the carpet seeds, the 1 ms variant and the period study are `full: true` (smclab
 # reproduce --full); the default tier is the comparison at carpet seed 0; quick, two.
 # Figures: the report shows the stock PD's own and, of the others, the cross-run figures drawn
@@ -75,17 +77,17 @@ runs:
     full: true
   # TDE at the paper's gains (Abar = 0.001).
   - id: tde_paper-straight
-    scenario: {robot: nao, law: tde, plan: straight}
+    scenario: {robot: nao, law: tde, gains_preset: paper, plan: straight}
     files: true
     figures: false
     quick: false
   - id: tde_paper-right
-    scenario: {robot: nao, law: tde, plan: right}
+    scenario: {robot: nao, law: tde, gains_preset: paper, plan: right}
     files: true
     figures: false
     quick: false
   - id: tde_paper-kicks
-    scenario: {robot: nao, law: tde, plan: kicks}
+    scenario: {robot: nao, law: tde, gains_preset: paper, plan: kicks}
     files: true
     figures: false
     quick: false
@@ -94,6 +96,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: straight
       gains: {abar_model: [0.5]}
     files: true
@@ -102,6 +105,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: straight
       gains: {abar_model: [0.5]}
     seeds: [1, 2, 3, 4]
@@ -110,6 +114,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: right
       gains: {abar_model: [0.5]}
     files: true
@@ -119,6 +124,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: right
       gains: {abar_model: [0.5]}
     seeds: [1, 2, 3, 4]
@@ -127,6 +133,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: kicks
       gains: {abar_model: [0.5]}
     files: true
@@ -136,6 +143,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: kicks
       gains: {abar_model: [0.5]}
     seeds: [1, 2, 3, 4]
@@ -145,6 +153,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: straight
       gains: {abar_model: [0.5], current_acceleration: [1.0]}
     files: true
@@ -154,6 +163,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: right
       gains: {abar_model: [0.5], current_acceleration: [1.0]}
     files: true
@@ -163,6 +173,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: kicks
       gains: {abar_model: [0.5], current_acceleration: [1.0]}
     files: true
@@ -173,6 +184,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: straight
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
     files: true
@@ -182,6 +194,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: right
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
     files: true
@@ -191,6 +204,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: kicks
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
     files: true
@@ -201,6 +215,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: straight
       period: 0.002
       gains: {abar_model: [1.0], current_acceleration: [1.0],
@@ -217,6 +232,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: straight
       period: 0.002
       gains: {abar_model: [1.0], current_acceleration: [1.0],
@@ -232,6 +248,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: right
       period: 0.002
       gains: {abar_model: [1.0], current_acceleration: [1.0],
@@ -248,6 +265,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: right
       period: 0.002
       gains: {abar_model: [1.0], current_acceleration: [1.0],
@@ -263,6 +281,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: kicks
       period: 0.002
       gains: {abar_model: [1.0], current_acceleration: [1.0],
@@ -279,6 +298,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: kicks
       period: 0.002
       gains: {abar_model: [1.0], current_acceleration: [1.0],
@@ -295,6 +315,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: straight
       period: 0.001
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
@@ -305,6 +326,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: straight
       period: 0.001
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
@@ -314,6 +336,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: right
       period: 0.001
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
@@ -324,6 +347,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: right
       period: 0.001
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
@@ -333,6 +357,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: kicks
       period: 0.001
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
@@ -343,6 +368,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: kicks
       period: 0.001
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
@@ -355,7 +381,7 @@ runs:
     figures: false
     full: true
   - id: tde_paper-straight-1ms
-    scenario: {robot: nao, law: tde, plan: straight, period: 0.001}
+    scenario: {robot: nao, law: tde, gains_preset: paper, plan: straight, period: 0.001}
     files: true
     figures: false
     full: true
@@ -363,6 +389,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: straight
       period: 0.001
       gains: {abar_model: [0.5]}
@@ -373,6 +400,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: straight
       period: 0.001
       gains: {abar_model: [0.5], current_acceleration: [1.0]}
@@ -383,6 +411,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: straight
       period: 0.001
       gains: {abar_model: [1.0], current_acceleration: [1.0],
@@ -399,6 +428,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: straight
       gains: {abar_model: [1.0], current_acceleration: [1.0],
         beta: [69.23109837010458, 90.15612284096703, 61.95458345442454, 41.585703441956426,
@@ -414,7 +444,7 @@ runs:
     figures: false
     full: true
   - id: tde_paper-kicks-1ms
-    scenario: {robot: nao, law: tde, plan: kicks, period: 0.001}
+    scenario: {robot: nao, law: tde, gains_preset: paper, plan: kicks, period: 0.001}
     files: true
     figures: false
     full: true
@@ -422,6 +452,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: kicks
       period: 0.001
       gains: {abar_model: [0.5]}
@@ -432,6 +463,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: kicks
       period: 0.001
       gains: {abar_model: [0.5], current_acceleration: [1.0]}
@@ -442,6 +474,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: kicks
       period: 0.001
       gains: {abar_model: [1.0], current_acceleration: [1.0],
@@ -458,6 +491,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: kicks
       gains: {abar_model: [1.0], current_acceleration: [1.0],
         beta: [69.23109837010458, 90.15612284096703, 61.95458345442454, 41.585703441956426,
