@@ -258,7 +258,10 @@ def render_matrix(rows, links):
         "distance (m) |",
         "|---|---|---|---|---|---|---|",
     ]
+    robots = {}  # a robot's rows together (a preset's row beside its grid's), in study order
     for row in rows:
+        robots.setdefault(row["id"].split("-", 1)[0], len(robots))
+    for row in sorted(rows, key=lambda row: robots[row["id"].split("-", 1)[0]]):
         robot, law = row["id"].split("-", 1)
         m = row["measures"]
         if m is None:

@@ -46,10 +46,14 @@ def test_the_fall_limit_names_the_joint_longest_at_its_limit_and_the_first_off(o
 def test_the_matrix_prints_the_limit_beside_a_fall(tmp_path):
     measures = {"duration": 14.0, "rms": 0.1, "chattering": 900.0, "fell": True,
                 "fall_time": 2.47, "distance": 0.1, "limit": "LKneePitch at its 3.0 N m limit"}
-    rows = [{"id": "nao-tde_paper", "measures": measures, "diverged": None, "failure": None},
-            {"id": "nao-tde", "measures": dict(measures, fell=False, fall_time=None),
-             "diverged": None, "failure": None}]
+    walks = dict(measures, fell=False, fall_time=None)
+    rows = [{"id": "nao-tde", "measures": walks, "diverged": None, "failure": None},
+            {"id": "arm-pd", "measures": walks, "diverged": None, "failure": None},
+            {"id": "nao-tde_paper", "measures": measures, "diverged": None, "failure": None}]
     text = render_matrix(rows, Links(tmp_path))
+    # The preset's row sits with its robot's rows.
+    assert [line.split("|")[2].strip() for line in text.splitlines()
+            if line.startswith("| nao") or line.startswith("| arm")] == ["tde", "tde_paper", "pd"]
     assert "| nao | tde_paper | 14 | 0.1000 | 900 | yes, at 2.47 s: LKneePitch at its 3.0 N m " \
            "limit | 0.100 |" in text
     assert "| nao | tde | 14 | 0.1000 | 900 | no | 0.100 |" in text
