@@ -49,10 +49,11 @@ gains:
     lam: [200.0, 200.0, 200.0, 200.0, 66.667, 200.0, 200.0, 200.0, 200.0, 66.667, 200.0]
     k: [30.0, 30.0, 30.0, 30.0, 10.0, 30.0, 30.0, 30.0, 30.0, 10.0, 30.0]
     inertia_share: [0.346, 0.45, 0.31, 0.208, 0.607, 0.278, 0.45, 0.189, 0.201, 0.607, 0.278]
-  # The explicit twisting's c1, c2 and the smc_implicit's rho.
+  # Solved at the next tick, the signs do not chatter, so c1 + c2 is the smc's bound K (Kp
+  # 0.1 rad), c1 = 5 c2; rho as the smc_implicit's.
   twisting_implicit:
-    c1: [0.275, 3.93, 8.85, 14.2, 2.58, 4.45, 3.93, 8.85, 14.2, 2.58, 4.45]
-    c2: [0.055, 0.785, 1.77, 2.84, 0.515, 0.89, 0.785, 1.77, 2.84, 0.515, 0.89]
+    c1: [25.0, 25.0, 25.0, 25.0, 8.333, 25.0, 25.0, 25.0, 25.0, 8.333, 25.0]
+    c2: [5.0, 5.0, 5.0, 5.0, 1.667, 5.0, 5.0, 5.0, 5.0, 1.667, 5.0]
     inertia_share: [0.346, 0.45, 0.31, 0.208, 0.607, 0.278, 0.45, 0.189, 0.201, 0.607, 0.278]
 # Named gain sets (a scenario's gains_preset, smclab run --gains-preset NAME), each over the
 # gains classes' defaults. paper: the NAO paper's own TDE gains (section 5, eq. 7's pairing);
