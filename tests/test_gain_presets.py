@@ -9,6 +9,7 @@ from smclab.diagrams.resolve import resolve
 from smclab.diagrams.robots.data import read_robot_data
 from smclab.diagrams.scenario_files import dump_scenario, scenario_from_text
 from smclab.experiments.cli import main
+from smclab.experiments.nao_tde_limits import servo_matched_beta
 from smclab.systems.controllers import TdeSmcGains
 from smclab.systems.controllers.registry import laws
 
@@ -32,7 +33,10 @@ def test_the_paper_preset_is_the_papers_tde_and_differs_from_the_default():
     paper = nao.gains("tde", preset="paper")
     assert paper == TdeSmcGains()  # the class's defaults are the NAO paper's section 5
     default = nao.gains("tde")
-    assert default.abar != paper.abar and default.current_acceleration == 1.0
+    assert default.as_dict() != paper.as_dict()
+    assert default.abar_model == 1.0 and default.current_acceleration == 1.0
+    # The default's beta is the servo-matched rule at the NAO's 10 ms (robot.yaml, 3 decimals).
+    np.testing.assert_allclose(default.beta, servo_matched_beta(nao.period, 1.0), rtol=2e-5)
     # Overrides apply over the preset, not over the default.
     assert nao.gains("tde", {"k2": 5.0}, preset="paper") == TdeSmcGains(k2=5.0)
     _, _, gains, resolved = resolve(make_scenario("nao", "tde", gains_preset="paper"))

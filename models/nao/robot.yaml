@@ -37,12 +37,16 @@ gains:
     a0: 1.906
     w1: 0.0
     a_m: 1.0
-  # The alternative pairing telescopes into the PD Kd = Abar / delta, Kp = beta Abar / delta
-  # (experiments/nao_tde_limits.py): Abar = Kd delta = 0.015, beta = Kp / Kd; paper K1, K2.
+  # nao_tde.variant_gains("tde_stiff", 0.01): the alternative pairing's telescoped PD (Kd =
+  # Abar / delta, Kp = beta Abar / delta) at Abar = A_i, the servo-loaded inertia (abar_model
+  # 1), beta_i = Kp_i delta / A_i (the servo's Kp), K2 meeting eq. 12 at the 95th percentile of
+  # the stock walk's torque change per tick. At 10 ms the summed velocity error it stiffens
+  # drifts from the position error; the NAO study's 2 ms tde_stiff is the TDE that walks kicks.
   tde:
-    abar: 0.015
-    beta: [200.0, 200.0, 200.0, 200.0, 66.667, 200.0, 200.0, 200.0, 200.0, 66.667, 200.0]
+    abar_model: 1.0
     current_acceleration: 1.0
+    beta: [69.231, 90.156, 61.955, 41.586, 40.502, 55.704, 90.181, 37.791, 40.157, 40.497, 55.702]
+    k2: [6.663, 11.815, 11.114, 7.851, 11.275, 6.194, 11.657, 6.758, 7.535, 11.566, 6.114]
   # The projection's linear gain rho m_i / h is Kd with rho_i = Kd h / m_i (m_i the
   # servo-loaded inertias at 10 ms, 0.025-0.079 kg m^2); lam and K as the smc's.
   smc_implicit:
