@@ -3,6 +3,8 @@
 # one of nao_tde.VARIANTS; no PERIOD: the variant's own (10 ms; tde_stiff 2 ms); -carpets:
 # carpet seeds 1-4 beside the carpet-0 run of the same id (the walk-quality tables).
 # tde_stiff's beta and k2 are nao_tde.variant_gains("tde_stiff", period) at the run's period.
+# Every TDE variant is its overrides over the paper's gains (gains_preset: paper), not over the
+# NAO's default TDE.
 # Tiers: the carpet seeds, the 1 ms variant and the period study are `full: true` (smclab
 # reproduce --full); the default tier is the comparison at carpet seed 0; quick, two.
 # Figures: the report shows the stock PD's own and, of the others, the cross-run figures drawn
@@ -82,17 +84,17 @@ runs:
     full: true
   # TDE at the paper's gains (Abar = 0.001).
   - id: tde_paper-straight
-    scenario: {robot: nao, law: tde, plan: straight}
+    scenario: {robot: nao, law: tde, gains_preset: paper, plan: straight}
     files: true
     figures: false
     quick: false
   - id: tde_paper-right
-    scenario: {robot: nao, law: tde, plan: right}
+    scenario: {robot: nao, law: tde, gains_preset: paper, plan: right}
     files: true
     figures: false
     quick: false
   - id: tde_paper-kicks
-    scenario: {robot: nao, law: tde, plan: kicks}
+    scenario: {robot: nao, law: tde, gains_preset: paper, plan: kicks}
     files: true
     figures: false
     quick: false
@@ -101,6 +103,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: straight
       gains: {abar_model: [0.5]}
     files: true
@@ -109,6 +112,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: straight
       gains: {abar_model: [0.5]}
     seeds: [1, 2, 3, 4]
@@ -117,6 +121,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: right
       gains: {abar_model: [0.5]}
     files: true
@@ -126,6 +131,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: right
       gains: {abar_model: [0.5]}
     seeds: [1, 2, 3, 4]
@@ -134,6 +140,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: kicks
       gains: {abar_model: [0.5]}
     files: true
@@ -143,6 +150,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: kicks
       gains: {abar_model: [0.5]}
     seeds: [1, 2, 3, 4]
@@ -152,6 +160,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: straight
       gains: {abar_model: [0.5], current_acceleration: [1.0]}
     files: true
@@ -161,6 +170,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: right
       gains: {abar_model: [0.5], current_acceleration: [1.0]}
     files: true
@@ -170,6 +180,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: kicks
       gains: {abar_model: [0.5], current_acceleration: [1.0]}
     files: true
@@ -180,6 +191,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: straight
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
     files: true
@@ -189,6 +201,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: right
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
     files: true
@@ -198,6 +211,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: kicks
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
     files: true
@@ -208,6 +222,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: straight
       period: 0.002
       gains: {abar_model: [1.0], current_acceleration: [1.0],
@@ -224,6 +239,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: straight
       period: 0.002
       gains: {abar_model: [1.0], current_acceleration: [1.0],
@@ -239,6 +255,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: right
       period: 0.002
       gains: {abar_model: [1.0], current_acceleration: [1.0],
@@ -255,6 +272,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: right
       period: 0.002
       gains: {abar_model: [1.0], current_acceleration: [1.0],
@@ -270,6 +288,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: kicks
       period: 0.002
       gains: {abar_model: [1.0], current_acceleration: [1.0],
@@ -286,6 +305,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: kicks
       period: 0.002
       gains: {abar_model: [1.0], current_acceleration: [1.0],
@@ -302,6 +322,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: straight
       period: 0.001
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
@@ -312,6 +333,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: straight
       period: 0.001
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
@@ -321,6 +343,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: right
       period: 0.001
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
@@ -331,6 +354,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: right
       period: 0.001
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
@@ -340,6 +364,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: kicks
       period: 0.001
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
@@ -350,6 +375,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: kicks
       period: 0.001
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
@@ -362,7 +388,7 @@ runs:
     figures: false
     full: true
   - id: tde_paper-straight-1ms
-    scenario: {robot: nao, law: tde, plan: straight, period: 0.001}
+    scenario: {robot: nao, law: tde, gains_preset: paper, plan: straight, period: 0.001}
     files: true
     figures: false
     full: true
@@ -370,6 +396,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: straight
       period: 0.001
       gains: {abar_model: [0.5]}
@@ -380,6 +407,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: straight
       period: 0.001
       gains: {abar_model: [0.5], current_acceleration: [1.0]}
@@ -390,6 +418,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: straight
       period: 0.001
       gains: {abar_model: [1.0], current_acceleration: [1.0],
@@ -406,6 +435,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: straight
       gains: {abar_model: [1.0], current_acceleration: [1.0],
         beta: [69.23109837010458, 90.15612284096703, 61.95458345442454, 41.585703441956426,
@@ -421,7 +451,7 @@ runs:
     figures: false
     full: true
   - id: tde_paper-kicks-1ms
-    scenario: {robot: nao, law: tde, plan: kicks, period: 0.001}
+    scenario: {robot: nao, law: tde, gains_preset: paper, plan: kicks, period: 0.001}
     files: true
     figures: false
     full: true
@@ -429,6 +459,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: kicks
       period: 0.001
       gains: {abar_model: [0.5]}
@@ -439,6 +470,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: kicks
       period: 0.001
       gains: {abar_model: [0.5], current_acceleration: [1.0]}
@@ -449,6 +481,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: kicks
       period: 0.001
       gains: {abar_model: [1.0], current_acceleration: [1.0],
@@ -465,6 +498,7 @@ runs:
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: kicks
       gains: {abar_model: [1.0], current_acceleration: [1.0],
         beta: [69.23109837010458, 90.15612284096703, 61.95458345442454, 41.585703441956426,
