@@ -36,7 +36,7 @@ from smclab.experiments.bench_measures import (
     study_measures,
     window,
 )
-from smclab.experiments.study import check_keys
+from smclab.experiments.study_spec import check_keys
 
 __all__ = ["WALK_MEASURES", "WINDOW_STEP", "Criterion", "Ladder", "available_ladders",
            "bench_study", "ladder_from_text", "ladder_text", "load_ladder", "quick_bench",

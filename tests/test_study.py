@@ -6,6 +6,7 @@ import json
 import pytest
 
 from smclab.diagrams.robots import robot_names
+from smclab.experiments import run_queue as queue_module
 from smclab.experiments import study as study_module
 from smclab.experiments.study import LAYOUT, load_study, read_rows, run_study, study_from_text
 from smclab.systems.controllers.registry import laws as registered_laws
@@ -92,7 +93,7 @@ def test_rows_hold_the_resolved_scenario_and_resume_skips_done_runs(tmp_path, mo
     # Resumed: nothing is run again; a changed scenario is.
     calls = []
     real = study_module.evaluate
-    monkeypatch.setattr(study_module, "evaluate",
+    monkeypatch.setattr(queue_module, "evaluate",
                         lambda text, *a: calls.append(text) or real(text, *a))
     run_study(study, tmp_path, quick=True)
     assert calls == []
@@ -115,14 +116,14 @@ def test_a_partial_rows_file_resumes_from_its_checkpoint(tmp_path, monkeypatch):
             raise KeyboardInterrupt
         return real(text, *args)
 
-    monkeypatch.setattr(study_module, "evaluate", dies_on_the_second)
+    monkeypatch.setattr(queue_module, "evaluate", dies_on_the_second)
     with pytest.raises(KeyboardInterrupt):
         run_study(study, tmp_path / "out", quick=True, checkpoint=checkpoint)
     partial = read_rows(checkpoint)
     assert not partial["complete"] and len(partial["rows"]) == 1
     (tmp_path / "out/tiny/rows.json").unlink()  # only the checkpoint is left
     calls.clear()
-    monkeypatch.setattr(study_module, "evaluate", lambda text, *a: calls.append(text)
+    monkeypatch.setattr(queue_module, "evaluate", lambda text, *a: calls.append(text)
                         or real(text, *a))
     data = read_rows(run_study(study, tmp_path / "out", quick=True, checkpoint=checkpoint))
     assert len(calls) == 2 and data["complete"] and len(data["rows"]) == 3
@@ -261,13 +262,14 @@ def test_a_default_run_keeps_the_full_tiers_rows_and_records_its_tier(tmp_path, 
     fresh = read_rows(run_study(study, tmp_path / "default", full=False))
     assert [r["id"] for r in fresh["rows"]] == ["smoke", "main"]
     assert fresh["tier"] == "default" and fresh["complete"] and fresh["written"]
-    assert fresh["workers"] == 1 and fresh["elapsed_s"] > 0
-    assert all(r["finished"] and r["copied_from"] is None for r in fresh["rows"])
+    assert fresh["workers"] == 1
+    assert all(r["started"] <= r["finished"] and r["copied_from"] is None for r in fresh["rows"])
+    assert all(r["wall_s"] > 0 and r["cpu_s"] > 0 for r in fresh["rows"])
     full = read_rows(run_study(study, tmp_path / "full"))
     assert [r["id"] for r in full["rows"]] == ["smoke", "main", "heavy"]
     assert full["tier"] == "full"
     calls = []
-    monkeypatch.setattr(study_module, "evaluate", lambda *a: calls.append(a))
+    monkeypatch.setattr(queue_module, "evaluate", lambda *a: calls.append(a))
     again = read_rows(run_study(study, tmp_path / "full", full=False))
     assert calls == [] and again["tier"] == "full"
     assert [r["id"] for r in again["rows"]] == ["smoke", "main", "heavy"]
@@ -288,7 +290,7 @@ runs:
 def test_identical_requests_are_simulated_once_per_reproduce(tmp_path, monkeypatch):
     calls = []
     real = study_module.evaluate
-    monkeypatch.setattr(study_module, "evaluate",
+    monkeypatch.setattr(queue_module, "evaluate",
                         lambda text, *a: calls.append(text) or real(text, *a))
     memo = {}
     one = study_from_text(SAME.replace("NAME", "one").replace("FILES", "false"))
@@ -340,7 +342,7 @@ runs:
 
 def test_the_studies_of_a_reproduce_share_one_queue_longest_first(tmp_path, monkeypatch):
     calls = []
-    monkeypatch.setattr(study_module, "evaluate", lambda text, *a: calls.append(text) or {
+    monkeypatch.setattr(queue_module, "evaluate", lambda text, *a: calls.append(text) or {
         "scenario": text, "measures": {"n": len(calls)}, "diverged": None, "failure": None,
         "wall_s": 0.5})
     one = study_from_text(TWO.replace("NAME", "one").replace("SHORT", "0.1"))
@@ -382,7 +384,7 @@ def test_figures_false_saves_the_run_without_its_figures(tmp_path, monkeypatch):
     # The same request wanting its figures cannot copy a run without them: it is simulated.
     calls = []
     real = study_module.evaluate
-    monkeypatch.setattr(study_module, "evaluate",
+    monkeypatch.setattr(queue_module, "evaluate",
                         lambda text, *a: calls.append(a) or real(text, *a))
     drawn = study_from_text(FIGURES_OFF.replace("NAME", "drawn").replace("FIGURES", "true"))
     row = read_rows(study_module.run_study_on(None, drawn, tmp_path, memo=memo))["rows"][0]
@@ -394,3 +396,39 @@ def test_figures_false_saves_the_run_without_its_figures(tmp_path, monkeypatch):
     assert len(calls) == 1 and row["copied_from"] in {"bare/data", "drawn/data"}
     with pytest.raises(ValueError, match="figures must be true or false"):
         study_from_text(FIGURES_OFF.replace("NAME", "bad").replace("FIGURES", "0"))
+
+
+def test_a_row_of_other_code_is_run_again_and_one_of_this_code_is_not(tmp_path, monkeypatch):
+    from smclab.experiments.rows import code_version
+
+    study = study_from_text(TIERED)
+    first = read_rows(run_study(study, tmp_path, full=False))
+    assert {r["code"] for r in first["rows"]} == {code_version()}
+    assert len(code_version()) == 16 and code_version() == code_version()
+    calls = []
+    real = study_module.evaluate
+    monkeypatch.setattr(queue_module, "evaluate",
+                        lambda text, *a: calls.append(text) or real(text, *a))
+    run_study(study, tmp_path, full=False)
+    assert calls == []  # the same scenario, seed and code: nothing runs
+    monkeypatch.setattr(queue_module, "code_version", lambda: "another-code")
+    again = read_rows(run_study(study, tmp_path, full=False))
+    assert len(calls) == 2 and {r["code"] for r in again["rows"]} == {"another-code"}
+
+
+def test_a_queue_runs_each_study_at_its_own_tier_and_its_side_jobs(tmp_path):
+    from smclab.experiments.run_queue import RunQueue
+
+    queue = RunQueue(None, tmp_path, workers=1)
+    quick = queue.add(study_from_text(TIERED), quick=True)
+    other = study_from_text(TIERED.replace("name: tiered", "name: other"))
+    default = queue.add(other, full=False)
+    marks = []
+    queue.side(marks.append, "drawn")
+    assert queue.run() == [quick, default] and marks == ["drawn"]
+    assert read_rows(quick)["tier"] == "quick"
+    assert [r["id"] for r in read_rows(quick)["rows"]] == ["smoke"]
+    assert read_rows(default)["tier"] == "default"
+    assert [r["id"] for r in read_rows(default)["rows"]] == ["smoke", "main"]
+    # The quick smoke run (0.05 s) is not the default one (0.1 s): both were simulated.
+    assert read_rows(default)["rows"][0]["copied_from"] is None
