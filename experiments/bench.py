@@ -40,7 +40,8 @@ from smclab.experiments.study_spec import check_keys
 
 __all__ = ["WALK_MEASURES", "WINDOW_STEP", "Criterion", "Ladder", "available_ladders",
            "bench_study", "ladder_from_text", "ladder_text", "load_ladder", "quick_bench",
-           "row_success", "run_quick_benches", "score", "split_id", "study_measures", "window"]
+           "quick_bench_studies", "row_success", "run_quick_benches", "score", "split_id",
+           "study_measures", "window"]
 
 _LADDER_KEYS = ("robot", "title", "criterion", "duration", "quick_duration", "pass_share",
                 "tuning_seeds", "heldout_seeds", "laws", "quick", "base", "categories",
@@ -332,23 +333,47 @@ def quick_bench(ladder):
                        seeds=q.get("seeds"), levels=q.get("levels"))
 
 
-def run_quick_benches(executor, out_dir, *, progress=None, memo=None, workers=None):
-    """Run the quick ladder of every shipped ladder that has one into ``out_dir/bench-ROBOT``
-    (with its ``ladder.yaml``), in the quick tier, on ``executor``; returns the rows paths."""
-    from smclab.diagrams.io import write_text
-    from smclab.experiments.study import run_study_on
+def quick_bench_studies(out_dir, *, progress=None):
+    """The quick-ladder studies (:func:`quick_bench`) of every shipped ladder that has one,
+    for ``out_dir/bench-ROBOT`` (its ``ladder.yaml`` written there), to run at the quick tier.
 
-    paths = []
+    A robot whose folder already holds benchmark rows of another tier (``smclab bench``'s)
+    is left out, so those rows stay and the report renders them; ``progress(line)`` says so.
+    """
+    from smclab.diagrams.io import write_text
+    from smclab.experiments.rows import read_rows
+
+    say = progress or (lambda line: None)
+    studies = []
     for name in available_ladders():
         text, where = ladder_text(name)
         study = quick_bench(ladder_from_text(text, where=where))
         if study is None:
             continue
-        (Path(out_dir) / study.name).mkdir(parents=True, exist_ok=True)
-        write_text(Path(out_dir) / study.name / "ladder.yaml", text)
-        paths.append(run_study_on(executor, study, out_dir, quick=True, progress=progress,
-                                  memo=memo, workers=workers))
-    return paths
+        folder = Path(out_dir) / study.name
+        try:
+            held = read_rows(folder)
+        except ValueError:
+            held = None
+        if held is not None and not held["quick"]:
+            say(f"{study.name}: {len(held['rows'])} rows of `smclab bench` (written "
+                f"{held['written']}) are there; its quick ladder is not run")
+            continue
+        folder.mkdir(parents=True, exist_ok=True)
+        write_text(folder / "ladder.yaml", text)
+        studies.append(study)
+    return studies
+
+
+def run_quick_benches(executor, out_dir, *, progress=None, memo=None, workers=None):
+    """Run :func:`quick_bench_studies` into ``out_dir``, in the quick tier, on ``executor``
+    (one :class:`~smclab.experiments.run_queue.RunQueue`); returns the rows paths."""
+    from smclab.experiments.run_queue import RunQueue
+
+    queue = RunQueue(executor, out_dir, progress=progress, memo=memo, workers=workers)
+    for study in quick_bench_studies(out_dir, progress=progress):
+        queue.add(study, quick=True)
+    return queue.run()
 
 
 def split_id(run_id):

@@ -17,6 +17,7 @@ import shutil
 from pathlib import Path
 
 from smclab.diagrams.io import atomic_folder
+from smclab.diagrams.resolve import resolve
 from smclab.diagrams.scenario_files import dump_scenario
 from smclab.experiments.rows import code_version, previous_rows, write_rows
 from smclab.experiments.study_run import evaluate, measure_function, now
@@ -67,47 +68,78 @@ class RunQueue:
         self.sides.append((function, args))
 
     def run(self):
-        """Evaluate every pending run; returns the rows files' paths in the order added."""
-        waiting, todo = {}, []
+        """Evaluate every pending run; returns the rows files' paths in the order added.
+
+        Runs whose scenarios resolve to the same one (:func:`~smclab.diagrams.resolve.resolve`:
+        the same simulation) are simulated once, measured by each one's measure function;
+        the run that saves figures (else files) leads, and the others copy its files.
+        """
+        groups, todo = {}, []
         for job in self.jobs:
             for i in job.pending():
                 key = job.key(i)
                 if key in self.memo and _copy(self.memo[key], job.folder(i), job.figures(i)):
                     job.store(i, self.memo[key][0], self.memo[key][2])
-                elif key in waiting:
-                    waiting[key].append((job, i))
-                else:
-                    waiting[key] = [(job, i)]
-                    todo.append((job, i))
-        todo.sort(key=lambda item: -horizon(item[0].runs[item[1]].scenario))
+                    continue
+                simulation = job.simulation(i)
+                if simulation not in groups:
+                    groups[simulation] = []
+                    todo.append(simulation)
+                groups[simulation].append((job, i))
+        for members in groups.values():
+            members.sort(key=lambda m: (not m[0].figures(m[1]), m[0].folder(m[1]) is None))
+        todo = [groups[s] for s in todo]
+        todo.sort(key=lambda members: -horizon(members[0][0].runs[members[0][1]].scenario))
         for job in self.jobs:
             job.close_if_done()
         if self.executor is None:
-            for job, i in todo:
-                self._finish(waiting, job, i, job.evaluate(i))
+            for members in todo:
+                self._finish(members, evaluate(*_call(members)))
             for function, args in self.sides:
                 function(*args)
         else:
             sides = [self.executor.submit(function, *args) for function, args in self.sides]
-            futures = {self.executor.submit(evaluate, job.requests[i], job.study.measures,
-                                            job.folder(i), job.figures(i)): (job, i)
-                       for job, i in todo}
+            futures = {self.executor.submit(evaluate, *_call(members)): members
+                       for members in todo}
             for future in concurrent.futures.as_completed(futures):
-                self._finish(waiting, *futures[future], future.result())
+                self._finish(futures[future], future.result())
             for future in sides:
                 future.result()
         return [job.path for job in self.jobs]
 
-    def _finish(self, waiting, job, i, out):
-        """Store ``out`` as run ``i`` of ``job`` and in every run waiting on the same key."""
-        job.store(i, out)
-        for other, j in waiting[job.key(i)][1:]:
-            if _copy(self.memo[job.key(i)], other.folder(j), other.figures(j)):
-                other.store(j, out, f"{job.study.name}/{job.runs[i].folder}")
+    def _finish(self, members, out):
+        """Store ``out``, the outcome of ``members``' one simulation, in each of them."""
+        (job, i), names = members[0], _measure_names(members)
+        job.store(i, _outcome_of(out, names, job.study.measures))
+        lead = f"{job.study.name}/{job.runs[i].folder}"
+        for other, j in members[1:]:
+            mine = _outcome_of(out, names, other.study.measures)
+            if _copy((mine, job.folder(i), lead), other.folder(j), other.figures(j)):
+                other.store(j, mine, lead)
             else:
                 other.store(j, other.evaluate(j))
-        for done in {id(j): j for j, _ in waiting[job.key(i)]}.values():
+        for done in {id(j): j for j, _ in members}.values():
             done.close_if_done()
+
+
+def _measure_names(members):
+    """The measure functions of ``members``, each once, in order."""
+    return list(dict.fromkeys(job.study.measures for job, _ in members))
+
+
+def _call(members):
+    """The arguments of :func:`~smclab.experiments.study_run.evaluate` for ``members``' one
+    simulation: the lead's request, folder and figures, and one measure name or several."""
+    (job, i), names = members[0], _measure_names(members)
+    return (job.requests[i], names[0] if len(names) == 1 else tuple(names), job.folder(i),
+            job.figures(i))
+
+
+def _outcome_of(out, names, name):
+    """The outcome for measure function ``name`` of an evaluation of ``names``."""
+    if len(names) == 1:
+        return out
+    return out | {"measures": (out["measures"] or {}).get(name)}
 
 
 class _StudyJob:
@@ -141,6 +173,14 @@ class _StudyJob:
 
     def evaluate(self, i):
         return evaluate(self.requests[i], self.study.measures, self.folder(i), self.figures(i))
+
+    def simulation(self, i):
+        """What identifies run ``i``'s simulation: its resolved scenario's text (the request
+        and measures of one that does not resolve)."""
+        try:
+            return dump_scenario(resolve(self.runs[i].scenario)[3])
+        except ValueError:
+            return self.key(i)
 
     def pending(self):
         return [i for i, row in enumerate(self.rows) if row is None]

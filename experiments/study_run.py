@@ -31,7 +31,9 @@ def measure_function(spec):
 
 
 def evaluate(scenario_text, measures, folder=None, figures=True):
-    """Simulate one run and measure it.
+    """Simulate one run and measure it with ``measures``, a name of
+    :data:`~smclab.experiments.study_spec.MEASURES` (or a tuple of names: then the outcome's
+    ``measures`` maps each name to its measures).
 
     ``folder`` (a path, or ``None``): where the run's ``run.npz`` and, if ``figures``, its
     robot's figures go, as one set.
@@ -45,6 +47,7 @@ def evaluate(scenario_text, measures, folder=None, figures=True):
     from smclab.experiments.setups import get_setup
 
     start, cpu, started = time.perf_counter(), time.process_time(), now()
+    names = (measures,) if isinstance(measures, str) else tuple(measures)
 
     def done(out):
         return out | {"wall_s": time.perf_counter() - start,
@@ -67,11 +70,14 @@ def evaluate(scenario_text, measures, folder=None, figures=True):
         with warnings.catch_warnings():
             if out["diverged"] is not None:
                 warnings.simplefilter("ignore", RuntimeWarning)
-            try:
-                out["measures"] = json_safe(measure_function(MEASURES[measures])(result))
-            except Exception:  # noqa: BLE001 - a diverged run's samples may defeat a measure
-                if out["diverged"] is None:
-                    raise
+            values = {}
+            for name in names:
+                try:
+                    values[name] = json_safe(measure_function(MEASURES[name])(result))
+                except Exception:  # noqa: BLE001 - a diverged run's samples may defeat it
+                    if out["diverged"] is None:
+                        raise
+            out["measures"] = values.get(measures) if isinstance(measures, str) else values
         if folder is not None:
             with atomic_folder(Path(folder)) as stage:
                 result.save(stage / "run.npz")

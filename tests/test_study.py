@@ -432,3 +432,30 @@ def test_a_queue_runs_each_study_at_its_own_tier_and_its_side_jobs(tmp_path):
     assert [r["id"] for r in read_rows(default)["rows"]] == ["smoke", "main"]
     # The quick smoke run (0.05 s) is not the default one (0.1 s): both were simulated.
     assert read_rows(default)["rows"][0]["copied_from"] is None
+
+
+def test_one_simulation_serves_every_measure_of_its_resolved_scenario(tmp_path, monkeypatch):
+    calls = []
+    real = study_module.evaluate
+    monkeypatch.setattr(queue_module, "evaluate",
+                        lambda text, measures, *a: calls.append(measures)
+                        or real(text, measures, *a))
+    # The same run, once requested with the arm's default period spelled out and saving its
+    # files, once bare and measured by the matrix's measure function.
+    arm = study_from_text(SAME.replace("NAME", "arm").replace("FILES", "true")
+                          .replace("duration: 0.1}\n    files", "duration: 0.1, period: 0.001}"
+                                   "\n    files"))
+    matrix = study_from_text(SAME.replace("NAME", "matrix").replace("FILES", "false")
+                             .replace("measures: arm", "measures: matrix"))
+    paths = study_module.run_studies_on(None, [arm, matrix], tmp_path)
+    assert calls == [("arm", "matrix")]
+    rows = {(p.parent.name, r["id"]): r for p in paths for r in read_rows(p)["rows"]}
+    assert rows[("arm", "again")]["copied_from"] is None
+    assert rows[("arm", "again")]["folder"] == "arm/again"
+    assert rows[("arm", "first")]["copied_from"] == "arm/again"
+    assert {r["copied_from"] for k, r in rows.items() if k[0] == "matrix"} == {"arm/again"}
+    # Each row holds its own measure function's measures, as a separate evaluation gives.
+    alone = real(rows[("matrix", "first")]["request"], "matrix")
+    assert rows[("matrix", "first")]["measures"] == alone["measures"]
+    assert rows[("arm", "first")]["measures"]["law"] == "rise"
+    assert "rms" in rows[("matrix", "again")]["measures"]

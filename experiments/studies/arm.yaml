@@ -13,7 +13,7 @@ runs:
     files: true
   - id: rise_continuous
     scenario: {robot: arm, law: rise, plant_time_step: 0.0}
-    quick: false
+    full: true
   - id: twisting_continuous
     scenario: {robot: arm, law: twisting, plant_time_step: 0.0}
-    quick: false
+    full: true

@@ -3,8 +3,10 @@
 # one of nao_tde.VARIANTS; no PERIOD: the variant's own (10 ms; tde_stiff 2 ms); -carpets:
 # carpet seeds 1-4 beside the carpet-0 run of the same id (the walk-quality tables).
 # tde_stiff's beta and k2 are nao_tde.variant_gains("tde_stiff", period) at the run's period.
-# Tiers: the carpet seeds, the 1 ms variant and the period study are `full: true` (smclab
-# reproduce --full); the default tier is the comparison at carpet seed 0; quick, two.
+# Tiers: the default tier is the paper's comparison, the stock PD and TDE at the paper's gains
+# on the three plans at carpet seed 0; quick, those two on straight; the other TDE variants, the
+# speed plans, the carpet seeds, the 1 ms variant and the period study are `full: true`
+# (smclab reproduce --full).
 # Figures: the report shows the stock PD's own and, of the others, the cross-run figures drawn
 # from their run.npz (nao/tde/), so those save run.npz only (figures: false).
 name: nao
@@ -36,8 +38,7 @@ runs:
     scenario: {robot: nao, law: pd, plan: kicks}
     seeds: [1, 2, 3, 4]
     full: true
-  # The speed plans (planning/nao/speed.py), 8 s each: the speed table. pd-forward_15 is the
-  # default tier's; the others and the carpet seeds 1-4 the full tier's.
+  # The speed plans (planning/nao/speed.py), 8 s each, and carpet seeds 1-4: the speed table.
   - id: pd-forward_10
     scenario: {robot: nao, law: pd, plan: forward_10, duration: 8.0}
     full: true
@@ -47,7 +48,7 @@ runs:
     full: true
   - id: pd-forward_15
     scenario: {robot: nao, law: pd, plan: forward_15, duration: 8.0}
-    quick: false
+    full: true
   - id: pd-forward_15-carpets
     scenario: {robot: nao, law: pd, plan: forward_15, duration: 8.0}
     seeds: [1, 2, 3, 4]
@@ -78,7 +79,6 @@ runs:
     scenario: {robot: nao, law: tde, plan: straight}
     files: true
     figures: false
-    quick: false
   - id: tde_paper-right
     scenario: {robot: nao, law: tde, plan: right}
     files: true
@@ -98,6 +98,7 @@ runs:
       gains: {abar_model: [0.5]}
     files: true
     figures: false
+    full: true
   - id: tde_model-straight-carpets
     scenario:
       robot: nao
@@ -114,7 +115,7 @@ runs:
       gains: {abar_model: [0.5]}
     files: true
     figures: false
-    quick: false
+    full: true
   - id: tde_model-right-carpets
     scenario:
       robot: nao
@@ -131,7 +132,7 @@ runs:
       gains: {abar_model: [0.5]}
     files: true
     figures: false
-    quick: false
+    full: true
   - id: tde_model-kicks-carpets
     scenario:
       robot: nao
@@ -149,7 +150,7 @@ runs:
       gains: {abar_model: [0.5], current_acceleration: [1.0]}
     files: true
     figures: false
-    quick: false
+    full: true
   - id: tde_model_alt-right
     scenario:
       robot: nao
@@ -158,7 +159,7 @@ runs:
       gains: {abar_model: [0.5], current_acceleration: [1.0]}
     files: true
     figures: false
-    quick: false
+    full: true
   - id: tde_model_alt-kicks
     scenario:
       robot: nao
@@ -167,7 +168,7 @@ runs:
       gains: {abar_model: [0.5], current_acceleration: [1.0]}
     files: true
     figures: false
-    quick: false
+    full: true
   # That pairing at abar_model 1.
   - id: tde_model_c1_alt-straight
     scenario:
@@ -177,7 +178,7 @@ runs:
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
     files: true
     figures: false
-    quick: false
+    full: true
   - id: tde_model_c1_alt-right
     scenario:
       robot: nao
@@ -186,7 +187,7 @@ runs:
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
     files: true
     figures: false
-    quick: false
+    full: true
   - id: tde_model_c1_alt-kicks
     scenario:
       robot: nao
@@ -195,7 +196,7 @@ runs:
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
     files: true
     figures: false
-    quick: false
+    full: true
   # Not the paper's: servo-stiffness beta and eq. 12 K2, at 2 ms; seeds 1-4: walk quality.
   - id: tde_stiff-straight
     scenario:
@@ -212,7 +213,7 @@ runs:
           30.147110268599352, 62.035796711941835, 35.120181448080906]}
     files: true
     figures: false
-    quick: false
+    full: true
   - id: tde_stiff-straight-carpets
     scenario:
       robot: nao
@@ -243,7 +244,7 @@ runs:
           30.147110268599352, 62.035796711941835, 35.120181448080906]}
     files: true
     figures: false
-    quick: false
+    full: true
   - id: tde_stiff-right-carpets
     scenario:
       robot: nao
@@ -274,7 +275,7 @@ runs:
           30.147110268599352, 62.035796711941835, 35.120181448080906]}
     files: true
     figures: false
-    quick: false
+    full: true
   - id: tde_stiff-kicks-carpets
     scenario:
       robot: nao
