@@ -128,15 +128,33 @@ def test_the_timing_table_says_each_sections_tier_workers_and_full_runs(tmp_path
     (tmp_path / "exo").mkdir()
     rows = [{"id": "pd-d0", "seed": None, "request": "robot: exo\n", "scenario": "",
              "measures": None, "folder": None, "diverged": None, "failure": "x",
-             "wall_s": 2.5, "finished": "2026-01-02T03:04:05+00:00"}]
+             "wall_s": 2.5, "cpu_s": 2.0, "started": "2026-01-02T03:04:00+00:00",
+             "finished": "2026-01-02T03:04:05+00:00"},
+            {"id": "pd-d10", "seed": None, "request": "robot: exo\n", "scenario": "",
+             "measures": None, "folder": None, "diverged": None, "failure": "x",
+             "wall_s": 4.0, "cpu_s": 3.5, "started": "2026-01-02T03:04:03+00:00",
+             "finished": "2026-01-02T03:04:09+00:00"}]
     data = {"study": "exo", "layout": LAYOUT, "quick": False, "complete": True,
-            "written": "2026-01-02T03:04:06+00:00", "tier": "default", "workers": 2,
-            "elapsed_s": 3.25, "rows": rows}
+            "written": "2026-01-02T03:04:10+00:00", "tier": "default", "workers": 2,
+            "rows": rows}
     (tmp_path / "exo" / "rows.json").write_text(json.dumps(data))
     report = render(tmp_path)
-    assert "| exo | 2.5 | 3.2 | 2 | default | 1 | 2026-01-02T03:04:06+00:00 |" in report
-    assert "Full tier (`smclab reproduce --full`): exo not run (8 runs)." in report
+    # Summed wall and CPU time, the first start, the last end and the 9 s between them.
+    assert ("| exo | 6.5 | 5.5 | 03:04:00 | 03:04:09 | 9 | 2 | default | 2 | "
+            "2026-01-02T03:04:10+00:00 |") in report
+    assert "exo not run (8 runs)." in report and "The whole `smclab reproduce`" not in report
     rows.append(dict(rows[0], id="flat-pd-d10"))
     (tmp_path / "exo" / "rows.json").write_text(json.dumps(data))
     assert ("exo 1 of 8 runs, the last finished 2026-01-02T03:04:05+00:00."
             in render(tmp_path))
+    # A rows file without CPU times shows none; reproduce.json gives the whole run's times.
+    for row in rows:
+        del row["cpu_s"]
+    (tmp_path / "exo" / "rows.json").write_text(json.dumps(data))
+    (tmp_path / "reproduce.json").write_text(json.dumps({
+        "tier": "default", "workers": 2, "started": "2026-01-02T03:03:58+00:00",
+        "finished": "2026-01-02T03:04:10+00:00", "wall_s": 12.0, "cpu_s": 20.5}))
+    report = render(tmp_path)
+    assert "| exo | 9.0 | - | 03:04:00 |" in report
+    assert ("The whole `smclab reproduce` (default tier, 2 workers), started "
+            "2026-01-02T03:03:58+00:00: 12.0 s wall up to this report, 20.5 s CPU") in report
