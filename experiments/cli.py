@@ -174,8 +174,9 @@ def build_parser():
                        help="the quick tier: a few runs at short horizons, for a smoke run")
     tiers.add_argument("--full", action="store_true",
                        help="the full tier: every run, the heavy studies too (the NAO's "
-                       "carpet-seed walk-quality tables and period study, the exo's PD under "
-                       "the heavier model); the default tier is every paper's main comparison")
+                       "other TDE variants, carpet-seed walk-quality tables, speed plans and "
+                       "period study, the arm on a continuous plant, the exo's PD under the "
+                       "heavier model); the default tier is every paper's main comparison")
     reproduce.add_argument("--out", type=Path, default=Path("results"))
     reproduce.add_argument("--quiet", action="store_true")
     reproduce.add_argument("--workers", type=int, default=min(2, os.cpu_count() or 1),

@@ -8,6 +8,7 @@ import pytest
 from smclab.diagrams.robots import robot_names
 from smclab.experiments import run_queue as queue_module
 from smclab.experiments import study as study_module
+from smclab.experiments import study_job as job_module
 from smclab.experiments.study import LAYOUT, load_study, read_rows, run_study, study_from_text
 from smclab.systems.controllers.registry import laws as registered_laws
 
@@ -411,7 +412,7 @@ def test_a_row_of_other_code_is_run_again_and_one_of_this_code_is_not(tmp_path, 
                         lambda text, *a: calls.append(text) or real(text, *a))
     run_study(study, tmp_path, full=False)
     assert calls == []  # the same scenario, seed and code: nothing runs
-    monkeypatch.setattr(queue_module, "code_version", lambda: "another-code")
+    monkeypatch.setattr(job_module, "code_version", lambda: "another-code")
     again = read_rows(run_study(study, tmp_path, full=False))
     assert len(calls) == 2 and {r["code"] for r in again["rows"]} == {"another-code"}
 
