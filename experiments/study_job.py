@@ -31,6 +31,8 @@ class StudyJob:
         self.path = queue.out_dir / study.name / "rows.json"
         self.runs = study.selected(quick, full)
         self.requests = [dump_scenario(run.scenario) for run in self.runs]
+        self.dumps = {} if quick else {(r.id, r.seed): t for r, t in zip(self.runs,
+                                                                           self.requests)}
         previous = previous_rows([self.path, queue.checkpoint])
         code = code_version()
         self.rows = [_same_code(previous.get((run.id, run.seed, text)), code)
@@ -75,9 +77,16 @@ class StudyJob:
         tiers = (("full", True), ("default", False)) if any(r.full for r in study.runs) \
             else (("default", False),)
         tier = "quick" if self.quick else next(
-            (t for t, wide in tiers if all((r.id, r.seed, dump_scenario(r.scenario)) in have
+            (t for t, wide in tiers if all((r.id, r.seed, self._request_of(r)) in have
                                            for r in study.selected(False, wide))), "partial")
         return {"tier": tier, "workers": self.queue.workers}
+
+    def _request_of(self, run):
+        """``run``'s request text, dumped once per run of the study."""
+        key = (run.id, run.seed)
+        if key not in self.dumps:
+            self.dumps[key] = dump_scenario(run.scenario)
+        return self.dumps[key]
 
     def write(self, done, complete):
         checkpoint = Path(self.queue.checkpoint) if self.queue.checkpoint else self.path

@@ -1,11 +1,12 @@
 """``smclab reproduce --quick``: the studies run, then the report renders from their rows."""
 
 import json
+import os
 import re
 
 from smclab.experiments.cli import main
 from smclab.experiments.setups import available_setups
-from smclab.experiments.study import available_studies, read_rows
+from smclab.experiments.study import available_studies, code_version, read_rows
 
 
 def test_quick_reproduce_writes_one_report_with_every_setup(tmp_path, tool):
@@ -30,7 +31,17 @@ def test_quick_reproduce_writes_one_report_with_every_setup(tmp_path, tool):
         if index["dot"]:
             assert re.search(rf"\(diagrams/{name}-\w+\.svg\)", report), f"no diagram of {name}"
     for name in (*papers, "matrix"):
-        assert re.search(rf"^\| {name} \| \d+\.\d \|", report, re.M), f"no time for {name}"
+        assert re.search(rf"^\| {name} \| \d+\.\d \| \d+\.\d \| \d\d:\d\d:\d\d \|", report,
+                         re.M), f"no time for {name}"
+    whole = json.loads((tmp_path / "reproduce.json").read_text())
+    workers = min(2, os.cpu_count() or 1)  # smclab reproduce's default
+    assert whole["tier"] == "quick" and whole["workers"] == workers
+    assert whole["started"] < whole["finished"] and whole["cpu_s"] > 0 and whole["wall_s"] > 0
+    assert (f"The whole `smclab reproduce` (quick tier, {workers} workers), started "
+            f"{whole['started']}") in report
+    # Each row records the code that computed it, so a re-run of this code does not redo it.
+    assert {row["code"] for name in available_studies()
+            for row in read_rows(tmp_path / name)["rows"]} == {code_version()}
     if dot is None:
         assert "Graphviz's `dot` is not installed here, so no diagram was drawn." in report
         assert not re.search(r"\(diagrams/", report)
