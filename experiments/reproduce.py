@@ -3,7 +3,7 @@ then render ``report.md`` (:mod:`smclab.experiments.report`) from the rows.
 
 Three tiers (:data:`~smclab.experiments.study.TIERS`): ``quick`` (the runs flagged quick, short
 horizons), the default (every run without ``full: true``: each paper's main comparison) and
-``full`` (every run: the NAO's TDE variants, carpet-seed walk-quality tables, speed plans and
+``full`` (every run: the NAO's other TDE variants, carpet-seed walk-quality tables, speed plans and
 period study, the arm on a continuous plant, the exo's PD under the heavier model). Every
 tier also runs the robustness benchmark's quick ladders
 (:func:`~smclab.experiments.bench.quick_bench_studies`; the full benchmark is ``smclab

@@ -163,15 +163,15 @@ def test_the_report_renders_the_nao_section_from_its_rows_file(tmp_path):
 def test_the_study_file_has_the_sections_runs():
     study = load_study("nao")
     quick = {(r.id, r.seed) for r in study.selected(True)}
-    assert quick == {("pd-straight", None), ("tde_paper-straight", None)}
+    assert quick == {("pd-straight", None), ("tde_model-straight", None)}
     assert all(r.scenario.duration == 3.0 for r in study.selected(True))
     assert len(study.runs) == 106  # 81, and the 5 speed plans on carpet seeds 0-4
-    # The default tier: the paper's comparison, the stock PD and TDE at the paper's gains on
-    # every plan at carpet seed 0.
+    # The default tier: the paper's comparison, the stock PD, TDE at the paper's gains and at
+    # the model-derived Abar on every plan at carpet seed 0.
     default = study.selected(False, False)
-    assert {r.id for r in default} == {f"{v}-{p}" for v in ("pd", "tde_paper")
+    assert {r.id for r in default} == {f"{v}-{p}" for v in ("pd", "tde_paper", "tde_model")
                                        for p in ("straight", "right", "kicks")}
-    assert len(default) == 6 and all(r.seed is None for r in default)
+    assert len(default) == 9 and all(r.seed is None for r in default)
     stiff = next(r for r in study.runs if r.id == "tde_stiff-straight")
     assert stiff.scenario.period == 0.002 and len(stiff.scenario.gains["beta"]) == 11
 

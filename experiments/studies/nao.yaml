@@ -3,10 +3,10 @@
 # one of nao_tde.VARIANTS; no PERIOD: the variant's own (10 ms; tde_stiff 2 ms); -carpets:
 # carpet seeds 1-4 beside the carpet-0 run of the same id (the walk-quality tables).
 # tde_stiff's beta and k2 are nao_tde.variant_gains("tde_stiff", period) at the run's period.
-# Tiers: the default tier is the paper's comparison, the stock PD and TDE at the paper's gains
-# on the three plans at carpet seed 0; quick, those two on straight; the other TDE variants, the
-# speed plans, the carpet seeds, the 1 ms variant and the period study are `full: true`
-# (smclab reproduce --full).
+# Tiers: the default tier is the paper's comparison, the stock PD, TDE at the paper's gains and
+# TDE at the model-derived Abar (eq. 7's pairing) on the three plans at carpet seed 0; quick, PD
+# and the model-derived TDE on straight; the other TDE variants, the speed plans, the carpet
+# seeds, the 1 ms variant and the period study are `full: true` (smclab reproduce --full).
 # Figures: the report shows the stock PD's own and, of the others, the cross-run figures drawn
 # from their run.npz (nao/tde/), so those save run.npz only (figures: false).
 name: nao
@@ -79,6 +79,7 @@ runs:
     scenario: {robot: nao, law: tde, plan: straight}
     files: true
     figures: false
+    quick: false
   - id: tde_paper-right
     scenario: {robot: nao, law: tde, plan: right}
     files: true
@@ -98,7 +99,6 @@ runs:
       gains: {abar_model: [0.5]}
     files: true
     figures: false
-    full: true
   - id: tde_model-straight-carpets
     scenario:
       robot: nao
@@ -115,7 +115,7 @@ runs:
       gains: {abar_model: [0.5]}
     files: true
     figures: false
-    full: true
+    quick: false
   - id: tde_model-right-carpets
     scenario:
       robot: nao
@@ -132,7 +132,7 @@ runs:
       gains: {abar_model: [0.5]}
     files: true
     figures: false
-    full: true
+    quick: false
   - id: tde_model-kicks-carpets
     scenario:
       robot: nao
