@@ -181,11 +181,14 @@ def test_the_study_file_has_the_sections_runs():
     assert quick == {("pd-straight", None), ("tde_model-straight", None)}
     assert all(r.scenario.duration == 3.0 for r in study.selected(True))
     assert len(study.runs) == 120  # 81, the 6 speed plans on carpet seeds 0-4, 9 standing
-    # The default tier: every variant on every plan at carpet seed 0, at its own period, one
-    # speed plan, and the standing runs.
+    # The default tier: the paper's comparison, the stock PD, TDE at the paper's gains and at
+    # the model-derived Abar on every plan at carpet seed 0, and the PD's two stands.
     default = study.selected(False, False)
-    assert len(default) == 28 and all(r.seed is None for r in default)
-    standing = [r for r in default if "stand" in r.id or r.id.startswith("smc_implicit")]
+    assert {r.id for r in default} == {f"{v}-{p}" for v in ("pd", "tde_paper", "tde_model")
+                                       for p in ("straight", "right", "kicks")} | {
+        "pd-stand", "pd-stand-whole_gyro"}
+    assert len(default) == 11 and all(r.seed is None for r in default)
+    standing = [r for r in study.runs if "stand" in r.id or r.id.startswith("smc_implicit")]
     assert [r.id for r in standing] == [
         "pd-stand", "pd-stand-whole_gyro", *(f"{v}-stand" for v in (
             "tde_paper", "tde_model", "tde_model_alt", "tde_model_c1_alt", "tde_stiff")),
@@ -195,8 +198,7 @@ def test_the_study_file_has_the_sections_runs():
     assert whole.d_ankle == 2 * get_robot("nao").options.balance.d_ankle
     runs = {r.id: r for r in study.runs}
     assert runs["tde_stiff-stand"].scenario.gains == runs["tde_stiff-straight"].scenario.gains
-    assert [r.id for r in default if r.id.startswith("pd-f")] == ["pd-forward_15"]
-    assert not any(r.id.endswith(("-carpets", "-1ms", "-10ms")) for r in default)
+    assert all(r.scenario.gains_preset == "paper" for r in standing if r.scenario.law == "tde")
     stiff = next(r for r in study.runs if r.id == "tde_stiff-straight")
     assert stiff.scenario.period == 0.002 and len(stiff.scenario.gains["beta"]) == 11
 

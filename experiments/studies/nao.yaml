@@ -5,8 +5,11 @@
 # tde_stiff's beta and k2 are nao_tde.variant_gains("tde_stiff", period) at the run's period.
 # Every TDE variant is its overrides over the paper's gains (gains_preset: paper), not over the
 # NAO's default TDE.
-# Tiers: the carpet seeds, the 1 ms variant and the period study are `full: true` (smclab
-# reproduce --full); the default tier is the comparison at carpet seed 0; quick, two.
+# Tiers: the default tier is the paper's comparison, the stock PD, TDE at the paper's gains and
+# TDE at the model-derived Abar (eq. 7's pairing) on the three plans at carpet seed 0, and the
+# PD standing with the engine's shared and whole gyro terms; quick, PD and the model-derived
+# TDE on straight; the other TDE variants, the other laws' standing, the speed plans, the
+# carpet seeds, the 1 ms variant and the period study are `full: true` (smclab reproduce --full).
 # Figures: the report shows the stock PD's own and, of the others, the cross-run figures drawn
 # from their run.npz (nao/tde/), so those save run.npz only (figures: false).
 name: nao
@@ -38,8 +41,7 @@ runs:
     scenario: {robot: nao, law: pd, plan: kicks}
     seeds: [1, 2, 3, 4]
     full: true
-  # The speed plans (planning/nao/speed.py), 8 s each: the speed table. pd-forward_15 is the
-  # default tier's; the others and the carpet seeds 1-4 the full tier's.
+  # The speed plans (planning/nao/speed.py), 8 s each, and carpet seeds 1-4: the speed table.
   - id: pd-forward_10
     scenario: {robot: nao, law: pd, plan: forward_10, duration: 8.0}
     full: true
@@ -49,7 +51,7 @@ runs:
     full: true
   - id: pd-forward_15
     scenario: {robot: nao, law: pd, plan: forward_15, duration: 8.0}
-    quick: false
+    full: true
   - id: pd-forward_15-carpets
     scenario: {robot: nao, law: pd, plan: forward_15, duration: 8.0}
     seeds: [1, 2, 3, 4]
@@ -165,7 +167,7 @@ runs:
       gains: {abar_model: [0.5], current_acceleration: [1.0]}
     files: true
     figures: false
-    quick: false
+    full: true
   - id: tde_model_alt-right
     scenario:
       robot: nao
@@ -175,7 +177,7 @@ runs:
       gains: {abar_model: [0.5], current_acceleration: [1.0]}
     files: true
     figures: false
-    quick: false
+    full: true
   - id: tde_model_alt-kicks
     scenario:
       robot: nao
@@ -185,7 +187,7 @@ runs:
       gains: {abar_model: [0.5], current_acceleration: [1.0]}
     files: true
     figures: false
-    quick: false
+    full: true
   # That pairing at abar_model 1.
   - id: tde_model_c1_alt-straight
     scenario:
@@ -196,7 +198,7 @@ runs:
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
     files: true
     figures: false
-    quick: false
+    full: true
   - id: tde_model_c1_alt-right
     scenario:
       robot: nao
@@ -206,7 +208,7 @@ runs:
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
     files: true
     figures: false
-    quick: false
+    full: true
   - id: tde_model_c1_alt-kicks
     scenario:
       robot: nao
@@ -216,7 +218,7 @@ runs:
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
     files: true
     figures: false
-    quick: false
+    full: true
   # Not the paper's: servo-stiffness beta and eq. 12 K2, at 2 ms; seeds 1-4: walk quality.
   - id: tde_stiff-straight
     scenario:
@@ -234,7 +236,7 @@ runs:
           30.147110268599352, 62.035796711941835, 35.120181448080906]}
     files: true
     figures: false
-    quick: false
+    full: true
   - id: tde_stiff-straight-carpets
     scenario:
       robot: nao
@@ -267,7 +269,7 @@ runs:
           30.147110268599352, 62.035796711941835, 35.120181448080906]}
     files: true
     figures: false
-    quick: false
+    full: true
   - id: tde_stiff-right-carpets
     scenario:
       robot: nao
@@ -300,7 +302,7 @@ runs:
           30.147110268599352, 62.035796711941835, 35.120181448080906]}
     files: true
     figures: false
-    quick: false
+    full: true
   - id: tde_stiff-kicks-carpets
     scenario:
       robot: nao
@@ -508,10 +510,10 @@ runs:
           36.22462232308538, 18.11228617969734, 134.57937686910608, 7.390119863696664,
           10.31668534324964, 53.08826014121861, 20.254366017737937]}
     full: true
-  # Standing still: the 4 s stand of every law (the report's table keeps the laws whose walks
-  # do not fall), the stock PD's stand with each stance leg taking the whole gyro term (d_ankle
-  # twice the default 0.05: the engine before the legs shared it), and the implicit SMC's walk
-  # (its start and end double support). About 2-3 CPU s per stand, 10 s for the walk.
+  # Standing still: the 4 s stand of the stock PD, and with each stance leg taking the whole
+  # gyro term (d_ankle twice the default 0.05: the engine before the legs shared it), in the
+  # default tier; the TDE variants' stands and the implicit SMC's stand and walk (its start and
+  # end double support) in the full tier. About 2-3 CPU s per stand, 10 s for the walk.
   - id: pd-stand
     scenario: {robot: nao, law: pd, plan: stand, duration: 4.0}
     files: true
@@ -528,36 +530,40 @@ runs:
     figures: false
     quick: false
   - id: tde_paper-stand
-    scenario: {robot: nao, law: tde, plan: stand, duration: 4.0}
-    quick: false
+    scenario: {robot: nao, law: tde, gains_preset: paper, plan: stand, duration: 4.0}
+    full: true
   - id: tde_model-stand
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: stand
       duration: 4.0
       gains: {abar_model: [0.5]}
-    quick: false
+    full: true
   - id: tde_model_alt-stand
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: stand
       duration: 4.0
       gains: {abar_model: [0.5], current_acceleration: [1.0]}
-    quick: false
+    full: true
   - id: tde_model_c1_alt-stand
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: stand
       duration: 4.0
       gains: {abar_model: [1.0], current_acceleration: [1.0]}
-    quick: false
+    full: true
   - id: tde_stiff-stand
     scenario:
       robot: nao
       law: tde
+      gains_preset: paper
       plan: stand
       duration: 4.0
       period: 0.002
@@ -568,10 +574,10 @@ runs:
         k2: [9.480144272270929, 54.458850530382726, 18.5208871027612, 22.785147005370792,
           42.31259368157584, 31.40412351138045, 57.15570862115386, 23.747015814826412,
           30.147110268599352, 62.035796711941835, 35.120181448080906]}
-    quick: false
+    full: true
   - id: smc_implicit-stand
     scenario: {robot: nao, law: smc_implicit, plan: stand, duration: 4.0}
-    quick: false
+    full: true
   - id: smc_implicit-straight
     scenario: {robot: nao, law: smc_implicit, plan: straight}
-    quick: false
+    full: true
