@@ -21,8 +21,8 @@ from importlib import resources
 import numpy as np
 from pydrake.common.yaml import yaml_load_data
 
-from smclab.experiments.bench import _interval, split_id
 from smclab.experiments.bench_measures import WALK_MEASURES, window
+from smclab.experiments.bench_score import percentile_interval, split_id
 from smclab.experiments.study import check_keys
 
 __all__ = ["MEASURES", "Claim", "claim_command", "claims_from_text", "evaluate_claim",
@@ -186,7 +186,7 @@ def evaluate_claim(claim, rows, ladder, resamples=1000, rng_seed=0):
             out.setdefault(category, []).append({
                 "level": level, "value": ladder.categories[category]["values"][level],
                 "k": int(holds.sum()), "n": int(holds.size), "share": float(holds.mean()),
-                "interval": _interval(holds[picks].mean(axis=1)),
+                "interval": percentile_interval(holds[picks].mean(axis=1)),
                 "mean_difference": float(np.mean(differences)) if differences else None,
                 "both_ran": len(differences), "only_law_ran": ran["law"],
                 "only_other_ran": ran["other"], "neither_ran": ran["neither"]})

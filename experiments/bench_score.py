@@ -11,7 +11,7 @@ import numpy as np
 
 from smclab.experiments.bench_measures import row_success
 
-__all__ = ["score", "split_id"]
+__all__ = ["percentile_interval", "score", "split_id"]
 
 
 def split_id(run_id):
@@ -20,7 +20,8 @@ def split_id(run_id):
     return law, category, int(level)
 
 
-def _interval(samples):
+def percentile_interval(samples):
+    """The 95 % percentile interval ``[low, high]`` of bootstrap ``samples``."""
     low, high = np.percentile(samples, [2.5, 97.5])
     return [float(low), float(high)]
 
@@ -57,11 +58,12 @@ def score(rows, ladder, resamples=1000, rng_seed=0):
             resampled = success[:, picks].mean(axis=2) >= ladder.pass_share - 1e-12
             scores = resampled.mean(axis=0)
             boot.append(scores)
-            categories[category] = {"score": float(passed.mean()), "interval": _interval(scores),
+            categories[category] = {"score": float(passed.mean()),
+                                    "interval": percentile_interval(scores),
                                     "levels": levels, "success": success.mean(axis=1).tolist(),
                                     "passed": passed.tolist()}
         overall = np.mean([c["score"] for c in categories.values()])
         out[law] = {"overall": {"score": float(overall),
-                                "interval": _interval(np.mean(boot, axis=0))},
+                                "interval": percentile_interval(np.mean(boot, axis=0))},
                     "categories": categories}
     return out
