@@ -15,6 +15,7 @@ from smclab.models.terrain import Carpet
 from smclab.planning.nao.balance import BalancedReference, BalanceGains
 from smclab.planning.nao.ik import LEG_JOINTS
 from smclab.planning.nao.speed import SPEED_PLANS, speed_parameters
+from smclab.planning.nao.step_adjustment import StepAdjustment
 from smclab.planning.nao.walk import WalkParameters, plan_walk
 from smclab.systems.actuators import PdServoGains
 from smclab.systems.references import TrajectoryReference
@@ -64,6 +65,10 @@ class NaoOptions:
     sensor_delay : int
         With a sensor: the engine's cycles between a sample and its reading (0: the sample
         of the engine's own cycle, as the engine reads the plant without sensors).
+    step_adjustment : StepAdjustment or None
+        The engine moves the swing foot's landing by the measured capture point's error
+        (:mod:`~smclab.planning.nao.step_adjustment`; needs a ``feedback_period``, and
+        ``fsr`` for a ``blend`` > 0); ``None`` (the default): the plan's footholds.
     """
 
     walk: WalkParameters = WalkParameters()
@@ -77,6 +82,7 @@ class NaoOptions:
     imu: Imu | None = None
     encoders: EncoderQuantisation | None = None
     sensor_delay: int = 0
+    step_adjustment: StepAdjustment | None = None
 
 
 class Nao(NaoKicks, Robot):
@@ -137,16 +143,22 @@ class Nao(NaoKicks, Robot):
         if options.balance.reads_fsr and options.fsr is None:
             raise ValueError("balance.support_load, k_cop_pitch, k_cop_roll and k_force read "
                              "the soles' FSRs: set fsr")
+        adjustment = options.step_adjustment
+        if adjustment is not None and period is None:
+            raise ValueError("step_adjustment runs on the engine's cycle: set feedback_period")
+        if adjustment is not None and adjustment.blend > 0 and options.fsr is None:
+            raise ValueError("step_adjustment.blend > 0 reads the soles' FSRs: set fsr")
 
     def _reference(self, walk, duration, seed):
         options = self.options
-        if not options.balance.active:
+        if not options.balance.active and options.step_adjustment is None:
             return TrajectoryReference(walk.trajectory)
         cycle = options.feedback_period or self.period
         engine = BalancedReference(walk, options.balance, self.kinematics_plant(),
                                    period=options.feedback_period, hold=options.feedback_hold,
                                    live_attitude=options.live_attitude,
-                                   rate_period=cycle if options.average_rates else None)
+                                   rate_period=cycle if options.average_rates else None,
+                                   step_adjustment=options.step_adjustment)
         if options.fsr is None and options.imu is None and options.encoders is None:
             return engine
         return SensedReference(engine, self.kinematics_plant(), walk.joint_names,

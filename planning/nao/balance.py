@@ -45,6 +45,7 @@ from smclab.planning.nao.foot_feedback import (
 )
 from smclab.planning.nao.ik import FOOT_HEIGHT, nao_legs_ik
 from smclab.planning.nao.schedule import smoothed_stance, support_share
+from smclab.planning.nao.step_adjustment import add_step_adjustment
 from smclab.planning.nao.turning import yaw_jacobian
 from smclab.systems.references import TrajectoryReference
 from smclab.systems.sampled import GridSampled
@@ -216,9 +217,13 @@ class WalkFeedback(LeafSystem):
     plant : MultibodyPlant
         A bare copy of the robot's plant, for the measured CoM (its state is ``q`` then ``v``;
         the base quaternion is ``q[0:4]``, its angular velocity ``v[0:3]``).
+    offsets : bool
+        The input ends with the step adjustment's world offsets of the plan (6: left foot,
+        right foot, torso; :mod:`~smclab.planning.nao.step_adjustment`): the CoM, foothold
+        and CoP terms then refer to the plan moved by them.
     """
 
-    def __init__(self, walk, gains, plant):
+    def __init__(self, walk, gains, plant, offsets=False):
         super().__init__()
         names = walk.joint_names
         n = len(names)
@@ -250,8 +255,10 @@ class WalkFeedback(LeafSystem):
         self._table = np.column_stack(columns)
         self._t0, self._dt = float(walk.times[0]), float(walk.times[1] - walk.times[0])
         self._n = n
-        # Reading the FSRs, the input is the plant's state followed by the eight FSRs.
-        self.DeclareVectorInputPort("plant_state", self._nx + (8 if gains.reads_fsr else 0))
+        # The input: the plant's state, the eight FSRs (reading them), the plan's offsets.
+        self._offsets = bool(offsets)
+        self.DeclareVectorInputPort("plant_state", self._nx + (8 if gains.reads_fsr else 0)
+                                    + (6 if offsets else 0))
         self.DeclareVectorOutputPort(
             "correction", BasicVector(2 * n), self._calc,
             prerequisites_of_calc={self.time_ticket(), self.all_input_ports_ticket()})
@@ -313,12 +320,18 @@ class WalkFeedback(LeafSystem):
         rate = vcom - row[4:6]
         return -(self._gains.k_com * error + self._gains.d_com * rate)
 
-    def correction(self, t, plant_state, fsr=None):
+    def correction(self, t, plant_state, fsr=None, offsets=None):
         """The position corrections (n,) at time ``t`` for ``plant_state`` (and the eight
-        ``fsr`` readings, N, when the gains read them), in numpy."""
+        ``fsr`` readings, N, when the gains read them; the plan's ``offsets`` (6,), m), in
+        numpy."""
         x = np.asarray(plant_state)
         signals = np.concatenate([_roll_pitch(x[:4]), x[self._nq:self._nq + 2]])
         row = self._row(t)
+        if offsets is not None:  # the plan moved by the step adjustment
+            zmp = slice(11 + 3 * self._n, 13 + 3 * self._n)
+            row[2:4] += offsets[4:6]
+            row[6:10] += offsets[:4]
+            row[zmp] += offsets[4:6]
         weight = row[:2]
         support = (measured_support(fsr, self._gains.support_load)
                    if self._gains.support_load else weight)
@@ -350,8 +363,9 @@ class WalkFeedback(LeafSystem):
     def _calc(self, context, output):
         x = self.get_input_port(0).Eval(context)
         value = np.zeros(2 * self._n)
-        fsr = (x[self._nx:],) if self._gains.reads_fsr else ()
-        value[:self._n] = self.correction(context.get_time(), x[:self._nx], *fsr)
+        fsr = x[self._nx:self._nx + 8] if self._gains.reads_fsr else None
+        offsets = x[x.size - 6:] if self._offsets else None
+        value[:self._n] = self.correction(context.get_time(), x[:self._nx], fsr, offsets)
         output.SetFromVector(value)
 
 
@@ -462,12 +476,16 @@ class BalancedReference(Diagram):
     ``live_attitude``, only the CoM and foot terms (the kinematics, the costly Python) go on
     the grid; the torso-attitude terms run at every read in C++ (:class:`AttitudeFeedback`),
     and the sum at the grid instants is the whole engine's to round-off (with ``"zero"`` or
-    ``"extrapolate"``).
+    ``"extrapolate"``). With ``step_adjustment`` (a :class:`~smclab.planning.nao.
+    step_adjustment.StepAdjustment`; needs a ``period``), the step adjustment's joint
+    corrections are added and the grid feedback refers to the plan it moves.
     """
 
     def __init__(self, walk, gains, plant, period=None, hold="zero", live_attitude=False,
-                 rate_period=None):
+                 rate_period=None, step_adjustment=None):
         super().__init__()
+        if step_adjustment is not None and period is None:
+            raise ValueError("step_adjustment runs on the engine's cycle: set feedback_period")
         n = walk.trajectory.rows()
         builder = DiagramBuilder()
         plan = builder.AddNamedSystem("plan", TrajectoryReference(walk.trajectory))
@@ -476,22 +494,34 @@ class BalancedReference(Diagram):
             systems.append(builder.AddNamedSystem(
                 "attitude_feedback", AttitudeFeedback(walk, gains, plant)))
             grid_gains = dataclasses.replace(gains, **{f: 0.0 for f in _ATTITUDE_TERMS})
-        feedback = WalkFeedback(walk, grid_gains, plant)
+        feedback = WalkFeedback(walk, grid_gains, plant, offsets=step_adjustment is not None)
         if period is not None:
             feedback = GridSampled(feedback, period, hold)
         systems.append(builder.AddNamedSystem("walk_feedback", feedback))
-        adder = builder.AddNamedSystem("add_correction", Adder(1 + len(systems), 2 * n))
-        builder.Connect(plan.GetOutputPort("desired_state"), adder.get_input_port(0))
+        corrections = [system.get_output_port() for system in systems]
         nx = plant.num_positions() + plant.num_velocities()
-        state_ports, fsr_ports = [], []
-        for k, feedback in enumerate(systems):
-            builder.Connect(feedback.get_output_port(), adder.get_input_port(1 + k))
+        state_ports, fsr_ports, offsets = [], [], None
+        if step_adjustment is not None:
+            state, fsr, correction, offsets = add_step_adjustment(
+                builder, walk, step_adjustment, plant, period, torso_jacobian(walk))
+            corrections.append(correction)
+            state_ports.append(state)
+            fsr_ports.extend([fsr] if fsr is not None else [])
+        adder = builder.AddNamedSystem("add_correction", Adder(1 + len(corrections), 2 * n))
+        builder.Connect(plan.GetOutputPort("desired_state"), adder.get_input_port(0))
+        for k, correction in enumerate(corrections):
+            builder.Connect(correction, adder.get_input_port(1 + k))
+        for feedback in systems:
             port = feedback.GetInputPort("plant_state")
-            if port.size() == nx + 8:  # the grid feedback reads the state and the FSRs
-                mux = builder.AddNamedSystem("state_and_fsr", Multiplexer([nx, 8]))
+            if port.size() > nx:  # the grid feedback reads the state, the FSRs, the offsets
+                sizes = [nx] + ([8] if grid_gains.reads_fsr else []) + ([6] if offsets else [])
+                mux = builder.AddNamedSystem("state_and_fsr", Multiplexer(sizes))
                 builder.Connect(mux.get_output_port(), port)
                 port = mux.get_input_port(0)
-                fsr_ports.append(mux.get_input_port(1))
+                if grid_gains.reads_fsr:
+                    fsr_ports.append(mux.get_input_port(1))
+                if offsets is not None:
+                    builder.Connect(offsets, mux.get_input_port(len(sizes) - 1))
             if feedback.HasInputPort("fsr"):
                 fsr_ports.append(feedback.GetInputPort("fsr"))
             state_ports.append(port)
