@@ -184,7 +184,8 @@ class StepAdjuster(LeafSystem):
             growth = math.exp(self._omega * min(tau, s.horizon))
             step = self._clip(s.gain * growth * band, row[5:7], 1.0 if swing == 1 else -1.0)
             wanted = a[stance] + step
-            a[foot] += (wanted - a[foot]) * min(1.0, h / (tau - s.freeze))
+            remaining = tau - s.freeze  # the last cycle before the freeze goes all the way
+            a[foot] += (wanted - a[foot]) * (1.0 if remaining < h * (1 + 1e-6) else h / remaining)
         a[2] += (support - a[2]) * min(1.0, h / s.follow)
         return a.ravel()
 
