@@ -6,7 +6,7 @@ import dataclasses
 from smclab.diagrams.disturbance import BallKicks, RobotDefault
 from smclab.systems.disturbances import BallKick, FloatingBaseKick
 
-__all__ = ["KICK", "NaoKicks"]
+__all__ = ["KICK", "KICK_FROM", "PAPER_SPEED", "NaoKicks", "kick_from"]
 
 #: The kicks scenario: a 450 g ball (NAO paper, section 5) hits the torso from behind at
 #: t = 4 s and 10 s (paper); speed, restitution, contact time and point are our choices.
@@ -20,6 +20,28 @@ KICK = {
     "point": (-0.055, 0.0, 0.05),
     "direction": (1.0, 0.0, 0.0),
 }
+
+#: The NAO paper's ball speed (m/s): twice :data:`KICK`'s default, an impulse of
+#: ``0.45 kg x 1.5 x 3 m/s = 2.025 N s``.
+PAPER_SPEED = 3.0
+#: Where a ball from each side strikes the torso (point in the torso frame, m, at
+#: :data:`KICK`'s height and depth) and the direction it pushes (world).
+KICK_FROM = {
+    "behind": ((-0.055, 0.0, 0.05), (1.0, 0.0, 0.0)),
+    "front": ((0.055, 0.0, 0.05), (-1.0, 0.0, 0.0)),
+    "left": ((0.0, 0.055, 0.05), (0.0, -1.0, 0.0)),
+    "right": ((0.0, -0.055, 0.05), (0.0, 1.0, 0.0)),
+}
+
+
+def kick_from(side, speed, times=(4.0,)):
+    """:data:`KICK`'s ball from ``side`` (a key of :data:`KICK_FROM`) at ``speed`` (m/s) and
+    ``times`` (s), as a :class:`~smclab.diagrams.disturbance.BallKicks`."""
+    if side not in KICK_FROM:
+        raise ValueError(f"side must be one of {', '.join(KICK_FROM)}, got {side!r}")
+    point, direction = KICK_FROM[side]
+    return BallKicks(**dict(KICK, times=list(times), speed=float(speed), point=list(point),
+                            direction=list(direction)))
 
 
 class NaoKicks:
