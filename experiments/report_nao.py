@@ -486,6 +486,10 @@ def render_nao(rows, links):
     if runs.m("pd-straight") is None:
         return ("## nao: NAO V5 walking (seed 001)\n\nThe stock-PD `straight` run has no "
                 "measures: nothing to report.")
+    from smclab.experiments.nao_push import push_section
+
+    push = push_section(links)  # the push-recovery study's lines, when it has been run
     lines = [*_pd_section(runs, links), "", *_pd_walk_quality(runs), "",
-             *_speed_section(rows, links), "", *_tde_section(runs, links)]
+             *_speed_section(rows, links), "", *push, *([""] if push else []),
+             *_tde_section(runs, links)]
     return "\n".join(lines).rstrip()
