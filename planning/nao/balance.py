@@ -363,9 +363,12 @@ class WalkFeedback(LeafSystem):
     def _calc(self, context, output):
         x = self.get_input_port(0).Eval(context)
         value = np.zeros(2 * self._n)
-        fsr = x[self._nx:self._nx + 8] if self._gains.reads_fsr else None
-        offsets = x[x.size - 6:] if self._offsets else None
-        value[:self._n] = self.correction(context.get_time(), x[:self._nx], fsr, offsets)
+        extra = {}
+        if self._gains.reads_fsr:
+            extra["fsr"] = x[self._nx:self._nx + 8]
+        if self._offsets:
+            extra["offsets"] = x[x.size - 6:]
+        value[:self._n] = self.correction(context.get_time(), x[:self._nx], **extra)
         output.SetFromVector(value)
 
 

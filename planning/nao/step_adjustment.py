@@ -1,11 +1,9 @@
 """Step adjustment from the measured capture point: the NAO steps to catch itself.
 
-After B-Human's ``WalkStepAdjustment`` and the capture-point (DCM) walks of Englsberger et
-al.: the capture point ``xi = c + cdot / omega`` (``omega^2 = g / z_c``), measured relative to
-the support feet (:class:`~smclab.systems.com_estimator.ComEstimator`), is compared on the
-engine's cycle with the plan's. When it leaves the plan's by more than a dead band, the swing
-foot lands that far (times ``gain``) from where the plan puts it relative to the stance foot,
-within the legs' reach and clear of the stance foot.
+After B-Human's ``WalkStepAdjustment`` and Englsberger et al.'s capture-point (DCM) walks:
+the capture point ``xi = c + cdot / omega`` (``omega^2 = g / z_c``) relative to the support
+feet (:class:`~smclab.systems.com_estimator.ComEstimator`) is compared on the engine's cycle
+with the plan's; beyond a dead band the swing foot lands off its planned foothold by the error.
 
 The adjustment is a set of world offsets from the plan, ``a = (a_left, a_right, a_torso)``,
 the engine's discrete state. Leg ``f`` gets ``T_f (a_torso - a_f)`` (``T_f`` its rows of the
