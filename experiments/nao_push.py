@@ -1,7 +1,8 @@
 """The NAO's push-recovery curve: the largest ball kick survived, per side, law and step
 adjustment.
 
-``python -m smclab.experiments.nao_push [--quick] [--out RESULTS] [--workers N]`` walks the
+``python -m smclab.experiments.nao_push [--quick] [--laws L,..] [--sides S,..] [--out RESULTS]
+[--workers N]`` walks the
 ``kicks`` plan (carpet :data:`SEED`) with one ball hit at :data:`HIT` s from each side of
 :data:`~smclab.diagrams.robots.nao_kicks.KICK_FROM`, and finds by bisection the largest ball
 speed, in steps of :data:`LEVEL` of the paper's 3 m/s ball (its impulse ``0.45 x 1.5 x 3 =
@@ -175,15 +176,20 @@ def main(argv=None):
     parser.add_argument("--out", type=Path, default=Path("results"))
     parser.add_argument("--workers", type=int, default=None)
     parser.add_argument("--laws", default=",".join(LAWS))
+    parser.add_argument("--sides", default=",".join(KICK_FROM))
     args = parser.parse_args(argv)
     laws = ("pd",) if args.quick else tuple(args.laws.split(","))
     unknown = [law for law in laws if law not in VARIANTS]
     if unknown:
         parser.exit(2, f"nao_push: unknown law {unknown[0]!r}; one of {', '.join(VARIANTS)}\n")
+    sides = tuple(args.sides.split(","))
+    if any(side not in KICK_FROM for side in sides):
+        side = next(side for side in sides if side not in KICK_FROM)
+        parser.exit(2, f"nao_push: unknown side {side!r}; one of {', '.join(KICK_FROM)}\n")
     if args.workers is not None and args.workers < 1:
         parser.exit(2, f"nao_push: --workers must be >= 1, got {args.workers}\n")
     settings = (dict(laws=laws, sides=("behind",), max_level=10, duration=5.5) if args.quick
-                else dict(laws=laws, max_level=MAX_LEVEL, duration=DURATION))
+                else dict(laws=laws, sides=sides, max_level=MAX_LEVEL, duration=DURATION))
     folder = args.out / "nao"
     folder.mkdir(parents=True, exist_ok=True)
     start = time.time()
