@@ -127,7 +127,7 @@ def push_figure(curves, path):
                color=f"C{k}")
     paper = impulse(PAPER_SPEED)
     ax.axhline(paper, color="k", ls=":", lw=1, label=f"paper's kick ({paper:.3g} N s)")
-    ax.axhline(2 * paper, color="C3", ls="--", lw=1, label="target: 2x the paper's kick")
+    ax.axhline(2 * paper, color="k", ls="--", lw=1.2, label="target: 2x the paper's kick")
     ax.set_xticks(np.arange(len(sides)), [f"from {s}" for s in sides])
     ax.set_ylabel("largest impulse survived (N s)")
     ax.set_title(f"nao/kicks: push recovery, one ball hit at {HIT:g} s (carpet seed {SEED})")
