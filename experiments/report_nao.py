@@ -81,10 +81,14 @@ def _pd_section(runs, links):
 
 def sections(rows, links):
     """The NAO section's parts in order, each a list of Markdown lines: the PD walk, its walk
-    quality, standing still, the walking speed, the TDE comparison."""
+    quality, standing still, the walking speed, the push-recovery curve (empty until
+    :mod:`~smclab.experiments.nao_push` has run), the TDE comparison."""
+    from smclab.experiments.nao_push import push_section
+
     runs = NaoRows(rows)
     return [_pd_section(runs, links), pd_walk_quality(runs, links),
-            standing_section(runs, links), speed_section(rows, links), tde_section(runs, links)]
+            standing_section(runs, links), speed_section(rows, links), push_section(links),
+            tde_section(runs, links)]
 
 
 def render_nao(rows, links):
@@ -94,5 +98,6 @@ def render_nao(rows, links):
                 "measures: nothing to report.")
     lines = []
     for part in sections(rows, links):
-        lines += [*part, ""]
+        if part:
+            lines += [*part, ""]
     return "\n".join(lines).rstrip()
