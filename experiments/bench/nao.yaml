@@ -2,9 +2,9 @@
 # paper's laws at the robot's default gains. Read by smclab.experiments.bench.
 #
 # Budget: see bench/exo.yaml (all four robots' full default ladders within 7200 CPU s). A 4 s
-# walk is 3.0-3.5 s CPU (measured, PD and TDE; TDE falls at its default gains and a fall
-# stops the run): 2 laws x (1 shared level 0 + 7 categories x 4 levels) x 5 held-out seeds =
-# 290 runs, ~1.0e3 CPU s.
+# walk is 3.0-3.5 s CPU (measured, PD and TDE at the paper's gains, which fell and stopped the
+# run early; TDE at its NAO defaults walks the whole 4 s, so it costs about the PD's): 2 laws x
+# (1 shared level 0 + 7 categories x 4 levels) x 5 held-out seeds = 290 runs, ~1.0e3 CPU s.
 robot: nao
 title: "Robustness benchmark: the NAO"
 criterion:
