@@ -98,7 +98,8 @@ def test_rise_stepped_by_hand_latch_and_state_agree():
         np.testing.assert_allclose(cpp.internal_state(contexts[1]),
                                    python.internal_state(contexts[0]), rtol=1e-14, atol=1e-15)
     e2_initial = cpp.internal_state(contexts[1], "e2_initial")
-    np.testing.assert_allclose(e2_initial, [0.1, 1.0], rtol=1e-15)  # latched, then kept
+    # Latched, then kept; the C++ form's e2 is one matrix product (another rounding order).
+    np.testing.assert_allclose(e2_initial, [0.1, 1.0], rtol=1e-14)
     cpp.set_internal_state(contexts[1], [7.0, 8.0], name="integral")
     np.testing.assert_array_equal(cpp.internal_state(contexts[1]), [7.0, 8.0, *e2_initial])
 

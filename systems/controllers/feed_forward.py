@@ -45,11 +45,16 @@ def add_feed_forward(builder, model, prefix="model"):
         return feed_forward.GetOutputPort("tau"), {
             name: feed_forward.GetInputPort(name)
             for name in ("desired_acceleration", "plant_state", "stance")}
-    B = model.plant.MakeActuationMatrix()  # actuator order <-> velocity order
-    to_velocities = builder.AddNamedSystem(f"{prefix}_a_to_vdot", MatrixGain(B))
+    B = np.asarray(model.plant.MakeActuationMatrix())  # actuator order <-> velocity order
     dynamics = builder.AddNamedSystem(f"{prefix}_inverse_dynamics", InverseDynamics(
         model.plant, InverseDynamics.InverseDynamicsMode.kInverseDynamics))
-    to_actuators = builder.AddNamedSystem(f"{prefix}_to_actuators", MatrixGain(np.asarray(B).T))
+    if B.shape[0] == B.shape[1] and np.array_equal(B, np.eye(B.shape[0])):
+        # Actuators in velocity order (the arm): no reordering, two systems fewer per step.
+        return dynamics.get_output_port_generalized_force(), {
+            "desired_acceleration": dynamics.get_input_port_desired_acceleration(),
+            "plant_state": dynamics.get_input_port_estimated_state()}
+    to_velocities = builder.AddNamedSystem(f"{prefix}_a_to_vdot", MatrixGain(B))
+    to_actuators = builder.AddNamedSystem(f"{prefix}_to_actuators", MatrixGain(B.T))
     builder.Connect(to_velocities.get_output_port(),
                     dynamics.get_input_port_desired_acceleration())
     builder.Connect(dynamics.get_output_port_generalized_force(), to_actuators.get_input_port())

@@ -117,9 +117,13 @@ class ModelBasedLaw(SymbolicLaw, JointController):
     def cpp_system(self):
         """The same law, all C++: ``w`` by the ``SymbolicVectorSystem`` of ``next_state``,
         plus the model's C++ feed-forward at ``a* = a_d - nu lam (v - v_d)``, held at the
-        law's ticks (:class:`ModelBasedDiagram`); without a model, the symbolic law alone."""
+        law's ticks (:class:`ModelBasedDiagram`); without a model, the symbolic law alone.
+
+        Its expressions stay whole (``shared_signals=False``): the exo's shipped tuned sets
+        (``experiments/exo_tuned_*.json``) are scored with their rounding, which splitting
+        off the linear signals moves."""
         if self._model is None:
-            return make_symbolic_controller(self)
+            return make_symbolic_controller(self, shared_signals=False)
         if self.cpp_reasons():
             raise ValueError(f"{type(self).__name__} has no C++ form: it "
                              f"{self.cpp_reasons()[0]}")
@@ -143,7 +147,7 @@ class ModelBasedDiagram(LawLayout, Diagram):
         self.gains, self._model = law.gains, model  # the model's plant must outlive the diagram
         builder = DiagramBuilder()
         self._robust = builder.AddNamedSystem("robust", make_symbolic_controller(
-            law.robust_law()))
+            law.robust_law(), shared_signals=False))
         inputs = builder.AddNamedSystem("inputs", Multiplexer([2 * n, 2 * n, n]))
         damping = np.diag(law._model_lam)
         zero = np.zeros((n, n))

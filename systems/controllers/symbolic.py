@@ -9,7 +9,8 @@ ports, state layout and gains:
   for reading, stepping and debugging;
 - **cpp**: :func:`make_symbolic_controller`, the same ``next_state`` evaluated once on symbolic
   variables and handed to Drake's C++ ``SymbolicVectorSystem`` (discrete state, ``time_period``
-  = the law's period), no Python on the per-tick path.
+  = the law's period), no Python on the per-tick path; the signals linear in the inputs
+  (errors, sliding variables) are computed once per tick by a ``MatrixGain`` before it.
 
 The helpers :func:`sgn`, :func:`sat`, :func:`clip`, :func:`sqrt_abs`, :func:`exp` and
 :func:`abs_` take either kind of value, so the law never asks which back-end it runs on. The
@@ -29,12 +30,14 @@ from pydrake.systems.framework import BasicVector, BusValue, Diagram, DiagramBui
 from pydrake.systems.primitives import (
     BusCreator,
     BusSelector,
+    MatrixGain,
     Multiplexer,
     SymbolicVectorSystem,
     ZeroOrderHold,
 )
 
 from smclab.systems.controllers.base import LawLayout
+from smclab.systems.controllers.linear_signals import split_linear
 
 __all__ = ["SymbolicController", "SymbolicLaw", "abs_", "clip", "exp", "is_symbolic",
            "make_symbolic_controller", "sat", "sgn", "sqrt_abs"]
@@ -194,13 +197,26 @@ class SymbolicController(LawLayout, Diagram):
     starts at t > 0, or a forced update by hand, needs :meth:`latch` first.
     :meth:`internal_state` reads the law's internal state with the Python law's names.
 
+    With ``shared_signals`` (the default), the parts of the expressions that are linear in
+    the inputs (errors, sliding variables, the latched ``e2(0)``) are one C++ ``MatrixGain``
+    between the ``Multiplexer`` and the ``SymbolicVectorSystem``, which reads each such signal
+    once (:func:`~smclab.systems.controllers.linear_signals.split_linear`); the result equals
+    the unsplit expressions' up to the order of floating-point operations.
+
     Parameters
     ----------
     law : SymbolicLaw
         A constructed Python law (its gains, period and layout are used; it is not added).
+    shared_signals : bool
+        Split off the linear signals (``False``: one ``SymbolicVectorSystem`` on the raw
+        inputs, for comparison).
+    feed_forward : bool
+        Add an input ``feed_forward`` (n) to the control at each tick, inside the same
+        expressions: a model-based law's ``tau_hat``, sampled at the law's ticks without a
+        hold and an adder of its own (no entry then reads the held control as its own).
     """
 
-    def __init__(self, law):
+    def __init__(self, law, shared_signals=True, feed_forward=False):
         super().__init__()
         if not isinstance(law, SymbolicLaw):
             raise ValueError(f"{type(law).__name__} has no symbolic form (next_state)")
@@ -227,7 +243,8 @@ class SymbolicController(LawLayout, Diagram):
         self._flagged = {name for name, where in self._internal_slices.items()
                          if not all(_expression(e).EqualTo(sym.Expression(0.0))
                                     for e in initial[where])}
-        aliased = self._aliased_entries(law, x, x_desired, a_desired, default)
+        aliased = (set() if feed_forward
+                   else self._aliased_entries(law, x, x_desired, a_desired, default))
         self._aliased = aliased
         flag = sym.Variable("initialized")
         self._where, states, current, start = {}, [control], [], n
@@ -255,7 +272,9 @@ class SymbolicController(LawLayout, Diagram):
         if len(internal_next) != len(self._internal_slices):
             raise ValueError(f"{type(law).__name__}.next_state returned {len(internal_next)} "
                              f"internal entries, its layout has {len(self._internal_slices)}")
-        dynamics = list(np.ravel(u))
+        tau_hat = sym.MakeVectorVariable(n, "tau_hat") if feed_forward else None
+        with np.errstate(all="ignore"):
+            dynamics = list(np.ravel(u) if tau_hat is None else np.ravel(u) + tau_hat)
         for (name, where), part in zip(self._internal_slices.items(), internal_next):
             part = np.ravel(part)
             if part.size != where.stop - where.start:
@@ -265,18 +284,46 @@ class SymbolicController(LawLayout, Diagram):
                 dynamics += list(part)
         if self._flagged:
             dynamics.append(1.0)
-        inputs = [x, x_desired, a_desired] + ([x0, x_desired0] if self._latches else [])
+        extra = [x0, x_desired0] if self._latches else []
+        inputs = np.concatenate([x, x_desired, a_desired] + extra
+                                + ([tau_hat] if feed_forward else []))
+        dynamics = [_expression(e) for e in dynamics]
+        sizes = [e.size for e in [x, x_desired, a_desired] + extra] + [n] * feed_forward
+        used, gain = [True] * len(sizes), None
+        rest, variables, signals_gain = (split_linear(dynamics, inputs) if shared_signals
+                                         else (None, [], None))
+        if variables:  # (a law that reads no input at all keeps the raw ports)
+            dynamics, inputs = rest, variables
+            # An input port no signal reads is not multiplexed, so it is never evaluated.
+            blocks = np.split(signals_gain, np.cumsum(sizes)[:-1], axis=1)
+            used = [bool(np.any(block)) for block in blocks]
+            gain = np.hstack([block for block, u in zip(blocks, used) if u])
         svs = SymbolicVectorSystem(
-            state=np.concatenate(states), input=np.concatenate(inputs),
-            dynamics=np.array([_expression(e) for e in dynamics], dtype=object),
-            output=control, time_period=self._period)
+            state=np.concatenate(states), input=np.array(inputs, dtype=object),
+            dynamics=np.array(dynamics, dtype=object), output=control,
+            time_period=self._period)
         builder = DiagramBuilder()
-        sizes = [2 * n, 2 * n, n] + ([2 * n, 2 * n] if self._latches else [])
-        mux = builder.AddNamedSystem("inputs", Multiplexer(sizes))
+        mux = builder.AddNamedSystem("inputs", Multiplexer(
+            [size for size, u in zip(sizes, used) if u]))
         self._svs = builder.AddNamedSystem("law", svs)
-        builder.Connect(mux.get_output_port(0), svs.get_input_port(0))
+        if gain is None:
+            builder.Connect(mux.get_output_port(0), svs.get_input_port(0))
+        else:
+            signals = builder.AddNamedSystem("linear_signals", MatrixGain(gain))
+            builder.Connect(mux.get_output_port(0), signals.get_input_port())
+            builder.Connect(signals.get_output_port(), svs.get_input_port(0))
+        ports = []  # each input's port: the multiplexer's, or a sink that never reads it
+        for size, u in zip(sizes, used):
+            if u:
+                ports.append(mux.get_input_port(sum(used[:len(ports)])))
+            else:
+                sink = builder.AddNamedSystem(f"unused_{len(ports)}",
+                                              MatrixGain(np.zeros((1, size))))
+                ports.append(sink.get_input_port())
         for i, name in enumerate(_COMMON_PORTS):
-            builder.ExportInput(mux.get_input_port(i), name)
+            builder.ExportInput(ports[i], name)
+        if feed_forward:
+            builder.ExportInput(ports[-1], "feed_forward")
         self._hold = None
         if self._latches:
             bus = builder.AddNamedSystem("initial_inputs", BusCreator())
@@ -287,7 +334,7 @@ class SymbolicController(LawLayout, Diagram):
                 bus.DeclareVectorInputPort(name, 2 * n)
                 split.DeclareVectorOutputPort(name, 2 * n)
                 builder.ConnectInput(name, bus.get_input_port(k))
-                builder.Connect(split.get_output_port(k), mux.get_input_port(3 + k))
+                builder.Connect(split.get_output_port(k), ports[3 + k])
             builder.Connect(bus.get_output_port(0), self._hold.get_input_port())
             builder.Connect(self._hold.get_output_port(), split.get_input_port(0))
         builder.ExportOutput(svs.get_output_port(0), "control")
@@ -385,7 +432,8 @@ class SymbolicController(LawLayout, Diagram):
         return bus.Find(_COMMON_PORTS[0]) is not None
 
 
-def make_symbolic_controller(law, num_joints=None, gains=None, period=1e-3, **kwargs):
+def make_symbolic_controller(law, num_joints=None, gains=None, period=1e-3, *,
+                             shared_signals=True, feed_forward=False, **kwargs):
     """The C++ back-end of a law: a :class:`SymbolicController`.
 
     Parameters
@@ -395,9 +443,11 @@ def make_symbolic_controller(law, num_joints=None, gains=None, period=1e-3, **kw
         ``law(num_joints, gains, period, **kwargs)``.
     num_joints, gains, period, kwargs
         Only with a law class.
+    shared_signals, feed_forward : bool
+        See :class:`SymbolicController`.
     """
     if isinstance(law, type):
         if num_joints is None:
             raise ValueError("a law class needs num_joints")
         law = law(num_joints, gains, period, **kwargs)
-    return SymbolicController(law)
+    return SymbolicController(law, shared_signals, feed_forward)
