@@ -10,17 +10,36 @@ the two searches found the same result (they must), and the load average before 
 Usage::
 
     python benchmarks/bench_tuning.py [--controller rise|twisting] [--quick] [--serial]
+                                      [--workers 1,2]
 
 ``--quick`` runs 4 x 2 evaluations of a 1 s run, a smoke test of the script; ``--serial`` also
-times the search in this process, without a pool.
+times the search in this process, without a pool; ``--workers`` picks the pool sizes (default
+1,2).
+
+The floor is the search's simulations alone: its evaluation count times the wall time of one
+run of Drake's C++ ``PidController`` closing the same arm (``bench_arm.make_pid_diagram``, the
+same horizon, ``AdvanceTo`` alone, the median of three runs timed before the searches and three
+after), divided by the workers; each search's wall time is printed as a ratio to it.
 """
 
 import argparse
 import os
+import statistics
 import time
 
+from _timing import time_advance
+from bench_arm import initial_context, make_pid_diagram
+
+from smclab.diagrams import get_robot
 from smclab.tuning import open_executor, pso
 from smclab.tuning.costs import tracking_cost
+
+
+def pid_run_seconds(duration, repeats=3):
+    """Wall seconds of each of ``repeats`` ``AdvanceTo(duration)`` of the C++ PID arm loop."""
+    diagram, plant = make_pid_diagram(get_robot("arm").plant_time_step)
+    return [time_advance(diagram, initial_context(diagram, plant), duration)
+            for _ in range(repeats)]
 
 
 def timed_search(cost, settings, workers):
@@ -46,7 +65,14 @@ def main(argv=None):
     parser.add_argument("--controller", default="rise", choices=("rise", "twisting"))
     parser.add_argument("--quick", action="store_true", help="a few short evaluations")
     parser.add_argument("--serial", action="store_true", help="also time it in-process")
+    parser.add_argument("--workers", default="1,2", help="pool sizes, comma-separated")
     args = parser.parse_args(argv)
+    try:
+        pools = [int(w) for w in args.workers.split(",")]
+    except ValueError:
+        parser.error(f"--workers must be integers, comma-separated, got {args.workers!r}")
+    if not pools or min(pools) < 1:
+        parser.error(f"--workers must be integers >= 1, got {args.workers!r}")
     if args.quick:
         settings, duration = {"population": 4, "iterations": 2}, 1.0
     else:
@@ -56,8 +82,9 @@ def main(argv=None):
     evaluations = settings["population"] * settings["iterations"]
     print(f"PSO on arm/{args.controller}: {evaluations} evaluations of a {duration:g} s run; "
           f"{os.cpu_count()} CPUs, load average before {os.getloadavg()[0]:.2f}", flush=True)
+    pid = pid_run_seconds(duration)
     times, results = {}, {}
-    runs = (["serial"] if args.serial else []) + [1, 2]
+    runs = (["serial"] if args.serial else []) + pools
     for workers in runs:
         wall, cpu, result = timed_search(cost, settings,
                                          None if workers == "serial" else workers)
@@ -66,10 +93,21 @@ def main(argv=None):
         print(f"  {label:12s} {wall:8.1f} s wall, {wall / evaluations * 1e3:6.1f} ms per "
               f"evaluation, {cpu:8.1f} CPU s, best cost {result.cost:.6g}, load average now "
               f"{os.getloadavg()[0]:.2f}", flush=True)
-    same = all(r.to_dict() == results[1].to_dict() for r in results.values())
-    efficiency = times[1] / (2.0 * times[2])
-    print(f"speed-up at 2 workers {times[1] / times[2]:.2f}, parallel efficiency "
-          f"t1 / (2 t2) = {efficiency:.2f}; identical results: {same}")
+    pid += pid_run_seconds(duration)
+    run_wall = statistics.median(pid)
+    print(f"floor: {evaluations} x {run_wall * 1e3:.1f} ms (the C++ PID loop's {duration:g} s "
+          f"run, median of {len(pid)}, {min(pid) * 1e3:.1f}-{max(pid) * 1e3:.1f}) / workers")
+    for workers in runs:
+        floor = evaluations * run_wall / (1 if workers == "serial" else workers)
+        label = "in-process" if workers == "serial" else f"{workers} worker(s)"
+        print(f"  {label:12s} {times[workers]:8.1f} s wall / floor {floor:8.1f} s = "
+              f"{times[workers] / floor:.2f}")
+    first = results[runs[0]].to_dict()
+    same = all(r.to_dict() == first for r in results.values())
+    if 1 in times and 2 in times:
+        print(f"speed-up at 2 workers {times[1] / times[2]:.2f}, parallel efficiency "
+              f"t1 / (2 t2) = {times[1] / (2.0 * times[2]):.2f}")
+    print(f"identical results: {same}; load average now {os.getloadavg()[0]:.2f}")
     return 0 if same else 1
 
 

@@ -11,7 +11,7 @@ import functools
 import numpy as np
 
 from smclab.analysis.metrics import mrse
-from smclab.diagrams import get_robot, run
+from smclab.diagrams import get_robot, make_scenario, run
 from smclab.systems.controllers.registry import get_law
 from smclab.tuning import eq6
 from smclab.tuning.eq6 import FALL_COST_PER_SECOND, ZMP_MIN_NORMAL_FORCE
@@ -83,17 +83,20 @@ class TrackingCost:
         base = get_robot(self.setup).gains(self.controller)
         return base.replace(**{n: _scaled(getattr(base, n), v) for n, v in zip(self.names, x)})
 
+    def run_scenario(self, x):
+        """The :class:`~smclab.diagrams.scenario.Scenario` the cost runs at vector ``x``."""
+        return make_scenario(self.setup, self.controller, self.gains(x),
+                             duration=self.duration, scenario=self.plan or None, seed=self.seed)
+
     def __call__(self, x):
-        result = run(self.setup, self.controller, self.gains(x), duration=self.duration,
-                     scenario=self.plan or None, seed=self.seed, progress=False)
+        result = run(self.run_scenario(x), progress=False)
         if result.fell:
             return float("inf")
         return mrse(result, self.t_start)
 
     def details(self, x):
         """``{"cost", "fell", "fall_time"}`` of the run at vector ``x``."""
-        result = run(self.setup, self.controller, self.gains(x), duration=self.duration,
-                     scenario=self.plan or None, seed=self.seed, progress=False)
+        result = run(self.run_scenario(x), progress=False)
         return {"cost": float("inf") if result.fell else float(mrse(result, self.t_start)),
                 "fell": bool(result.fell),
                 "fall_time": float(result.fall_time) if result.fell else None}
@@ -258,15 +261,23 @@ class ExoCost:
     def evaluate_terms(self, gains=None, torso=None):
         """:func:`eq6_terms` of one walk with ``gains`` (default: the exo's, per joint as they
         are) and ``torso`` (default: the gait's)."""
+        torso = default_torso() if torso is None else torso
+        result = run(self.walk(gains, torso), progress=False)
+        return eq6_terms(result, torso, self.duration)
+
+    def run_scenario(self, x):
+        """The :class:`~smclab.diagrams.scenario.Scenario` the cost walks at vector ``x``."""
+        return self.walk(*self.split(x))
+
+    def walk(self, gains=None, torso=None):
+        """The :class:`~smclab.diagrams.scenario.Scenario` of :meth:`evaluate_terms`' walk."""
         from smclab.diagrams.robots.exo import ExoOptions
 
         torso = default_torso() if torso is None else torso
-        result = run("exo", self.controller, gains, options=ExoOptions(torso=torso),
-                     duration=self.duration,
-                     disturbance=self.disturbance, seed=self.seed,
-                     model_mass_error=self.model_mass_error, backend=self.backend,
-                     scenario=self.scenario, progress=False)
-        return eq6_terms(result, torso, self.duration)
+        return make_scenario("exo", self.controller, gains, options=ExoOptions(torso=torso),
+                             duration=self.duration, disturbance=self.disturbance,
+                             seed=self.seed, model_mass_error=self.model_mass_error,
+                             backend=self.backend, scenario=self.scenario)
 
     def evaluate(self, gains=None, torso=None):
         """Eq. 6 of one walk (the ``cost`` of :meth:`evaluate_terms`)."""
