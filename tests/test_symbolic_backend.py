@@ -199,7 +199,10 @@ class Adaptive(SymbolicLaw, JointController):
 
 def test_every_kind_of_internal_entry_agrees_in_the_loop():
     cpp = Adaptive.cpp(2)
-    assert cpp._flagged == {"gain", "offset", "start"}  # none starts at the state's zero
+    # None starts at the state's zero; the held one is read from the latch, not stored.
+    assert cpp._flagged == {"gain", "offset"} and cpp._constant == {"start"}
+    unsplit = backend.make_symbolic_controller(Adaptive(2), shared_signals=False)
+    assert unsplit._flagged == {"gain", "offset", "start"} and not unsplit._constant
     register_law("adaptive_test", Adaptive, AdaptiveGains, description="test law")
     try:
         assert get_law("adaptive_test").symbolic

@@ -201,7 +201,9 @@ class SymbolicController(LawLayout, Diagram):
     the inputs (errors, sliding variables, the latched ``e2(0)``) are one C++ ``MatrixGain``
     between the ``Multiplexer`` and the ``SymbolicVectorSystem``, which reads each such signal
     once (:func:`~smclab.systems.controllers.linear_signals.split_linear`); the result equals
-    the unsplit expressions' up to the order of floating-point operations.
+    the unsplit expressions' up to the order of floating-point operations. An entry that
+    ``_initialize`` sets and the law then keeps as it is (RISE's ``e2(0)``) is then no state
+    and needs no flag: the expressions read it from the latched inputs, a linear signal.
 
     Parameters
     ----------
@@ -246,12 +248,18 @@ class SymbolicController(LawLayout, Diagram):
         aliased = (set() if feed_forward
                    else self._aliased_entries(law, x, x_desired, a_desired, default))
         self._aliased = aliased
+        self._constant = (self._latched_constants(law, x, x_desired, a_desired, default)
+                          if shared_signals and self._latches else set())
+        self._flagged -= self._constant
         flag = sym.Variable("initialized")
         self._where, states, current, start = {}, [control], [], n
         for name, where in self._internal_slices.items():
             if name in aliased:  # the held control itself: no state, no second expression
                 self._where[name] = slice(0, n)
                 current.append(control)
+                continue
+            if name in self._constant:  # its latched value itself, read from the latch
+                current.append(initial[where])
                 continue
             size = where.stop - where.start
             z = sym.MakeVectorVariable(size, name)
@@ -280,7 +288,7 @@ class SymbolicController(LawLayout, Diagram):
             if part.size != where.stop - where.start:
                 raise ValueError(f"{type(law).__name__}.next_state: entry {name!r} has "
                                  f"{part.size} values, its layout {where.stop - where.start}")
-            if name not in aliased:
+            if name not in aliased and name not in self._constant:
                 dynamics += list(part)
         if self._flagged:
             dynamics.append(1.0)
@@ -359,6 +367,22 @@ class SymbolicController(LawLayout, Diagram):
                 aliased.add(name)
         return aliased
 
+    def _latched_constants(self, law, x, x_desired, a_desired, default):
+        """The entries ``_initialize`` sets that the law then keeps as they are (RISE's
+        ``e2(0)``): the expressions read their latched value from the latch's inputs, so they
+        need no state, no ``initialized`` flag and no update."""
+        internal = sym.MakeVectorVariable(default.size, "z")
+        with np.errstate(all="ignore"):
+            _, parts = law.next_state(x, x_desired, a_desired, internal)
+        constant = set()
+        for (name, where), part in zip(self._internal_slices.items(), parts):
+            part = np.ravel(part)
+            if name in self._flagged and all(
+                    _expression(a).EqualTo(sym.Expression(z))
+                    for a, z in zip(part, internal[where])):
+                constant.add(name)
+        return constant
+
     @property
     def law(self):
         """The Python law this system was built from (not part of the diagram)."""
@@ -413,6 +437,14 @@ class SymbolicController(LawLayout, Diagram):
             full = self.internal_state(context)
             full[self._internal_slices[name]] = value
             value = full
+        if self._constant:
+            latched = self.internal_state(context)
+            for entry in self._constant:
+                where = self._internal_slices[entry]
+                if not np.array_equal(value[where], latched[where], equal_nan=True):
+                    raise ValueError(f"internal state {entry!r} is the law's latched initial "
+                                     "value: it follows the inputs latch() reads, and cannot "
+                                     "be set")
         state = self._state(context).CopyToVector()
         for entry, where in self._where.items():
             state[where] = value[self._internal_slices[entry]]
