@@ -165,9 +165,6 @@ _COMMON_PORTS = ("state", "desired_state", "desired_acceleration")
 # The latch samples once, at t = 0 (its next sample would come after 30000 years).
 _LATCH_PERIOD = 1e12
 
-# The latch's entry holding the latched inputs' part of the linear signals.
-_LATCHED_SIGNALS = "latched_signals"
-
 
 def _latched_initialize(law, default, x0, x_desired0):
     """The law's initial internal state: its default, then its ``_initialize`` (if it has one)
@@ -300,7 +297,7 @@ class SymbolicController(LawLayout, Diagram):
                                 + ([tau_hat] if feed_forward else []))
         dynamics = [_expression(e) for e in dynamics]
         sizes = [e.size for e in [x, x_desired, a_desired] + extra] + [n] * feed_forward
-        used, gain, latched_gain = [True] * len(sizes), None, None
+        used, gain = [True] * len(sizes), None
         rest, variables, signals_gain = (split_linear(dynamics, inputs) if shared_signals
                                          else (None, [], None))
         if variables:  # (a law that reads no input at all keeps the raw ports)
@@ -308,16 +305,6 @@ class SymbolicController(LawLayout, Diagram):
             # An input port no signal reads is not multiplexed, so it is never evaluated.
             blocks = np.split(signals_gain, np.cumsum(sizes)[:-1], axis=1)
             used = [bool(np.any(block)) for block in blocks]
-            if self._latches and (used[3] or used[4]):
-                # The latched inputs' part of each signal is latched itself, once: the ticks
-                # then read those few sums instead of every latched input.
-                latched = np.hstack(blocks[3:5])
-                rows = np.flatnonzero(np.any(latched, axis=1))
-                latched_gain, used[3], used[4] = latched[rows], False, False
-                blocks[3:5] = [np.eye(len(latched))[:, rows]]
-                sizes = sizes[:3] + [rows.size] + sizes[5:]
-                used = used[:4] + used[5:]
-                used[3] = True
             gain = np.hstack([block for block, u in zip(blocks, used) if u])
         svs = SymbolicVectorSystem(
             state=np.concatenate(states), input=np.array(inputs, dtype=object),
@@ -345,41 +332,22 @@ class SymbolicController(LawLayout, Diagram):
             builder.ExportInput(ports[i], name)
         if feed_forward:
             builder.ExportInput(ports[-1], "feed_forward")
-        self._hold, self._latched_size = None, 0
+        self._hold = None
         if self._latches:
-            self._add_latch(builder, ports, latched_gain)
+            bus = builder.AddNamedSystem("initial_inputs", BusCreator())
+            self._hold = builder.AddNamedSystem("latch", ZeroOrderHold(
+                _LATCH_PERIOD, AbstractValue.Make(BusValue()), 0.0))
+            split = builder.AddNamedSystem("latched_inputs", BusSelector())
+            for k, name in enumerate(_COMMON_PORTS[:2]):
+                bus.DeclareVectorInputPort(name, 2 * n)
+                split.DeclareVectorOutputPort(name, 2 * n)
+                builder.ConnectInput(name, bus.get_input_port(k))
+                builder.Connect(split.get_output_port(k), ports[3 + k])
+            builder.Connect(bus.get_output_port(0), self._hold.get_input_port())
+            builder.Connect(self._hold.get_output_port(), split.get_input_port(0))
         builder.ExportOutput(svs.get_output_port(0), "control")
         builder.BuildInto(self)
         self.set_name(f"{type(law).__name__}_cpp")
-
-    def _add_latch(self, builder, ports, latched_gain):
-        """The hold of the initial inputs (``BusCreator`` -> abstract hold -> ``BusSelector``),
-        feeding the latched inputs to ``ports[3:5]``, or, with ``latched_gain``, the latched
-        signals ``latched_gain @ [x0, x_d0]`` (latched beside the inputs) to ``ports[3]``."""
-        n = self._n
-        bus = builder.AddNamedSystem("initial_inputs", BusCreator())
-        self._hold = builder.AddNamedSystem("latch", ZeroOrderHold(
-            _LATCH_PERIOD, AbstractValue.Make(BusValue()), 0.0))
-        split = builder.AddNamedSystem("latched_inputs", BusSelector())
-        for k, name in enumerate(_COMMON_PORTS[:2]):
-            bus.DeclareVectorInputPort(name, 2 * n)
-            builder.ConnectInput(name, bus.get_input_port(k))
-            if latched_gain is None:
-                split.DeclareVectorOutputPort(name, 2 * n)
-                builder.Connect(split.get_output_port(k), ports[3 + k])
-        if latched_gain is not None:
-            self._latched_size = len(latched_gain)
-            stack = builder.AddNamedSystem("initial_stack", Multiplexer([2 * n, 2 * n]))
-            products = builder.AddNamedSystem("initial_signals", MatrixGain(latched_gain))
-            bus.DeclareVectorInputPort(_LATCHED_SIGNALS, len(latched_gain))
-            split.DeclareVectorOutputPort(_LATCHED_SIGNALS, len(latched_gain))
-            for k, name in enumerate(_COMMON_PORTS[:2]):
-                builder.ConnectInput(name, stack.get_input_port(k))
-            builder.Connect(stack.get_output_port(), products.get_input_port())
-            builder.Connect(products.get_output_port(), bus.get_input_port(2))
-            builder.Connect(split.get_output_port(0), ports[3])
-        builder.Connect(bus.get_output_port(0), self._hold.get_input_port())
-        builder.Connect(self._hold.get_output_port(), split.get_input_port(0))
 
     def _aliased_entries(self, law, x, x_desired, a_desired, default):
         """The entries, starting at zero, whose next value is the control itself (TDE's
@@ -489,9 +457,6 @@ class SymbolicController(LawLayout, Diagram):
             bus = BusValue()
             for name in _COMMON_PORTS[:2]:
                 bus.Set(name, AbstractValue.Make(BasicVector(np.zeros(2 * self._n))))
-            if self._latched_size:
-                bus.Set(_LATCHED_SIGNALS,
-                        AbstractValue.Make(BasicVector(np.zeros(self._latched_size))))
             self.GetMutableSubsystemContext(self._hold, context).SetAbstractState(0, bus)
 
     def _is_latched(self, context):
