@@ -126,11 +126,12 @@ def advance(diagram, context, duration, *, plant=None, plant_context=None, chunk
     return float(context.get_time())
 
 
-def simulate(loop, duration=None, *, progress=None, check_period=0.05, realtime_rate=0.0):
+def simulate(loop, duration=None, *, progress=None, check_period=None, realtime_rate=0.0):
     """Simulate a :class:`~smclab.diagrams.closed_loop.ClosedLoop` and return its RunResult.
 
-    The robot starts in its initial state; every ``check_period`` simulated seconds the run
-    is checked for divergence and stops early once the robot's fall test holds.
+    The robot starts in its initial state; every ``check_period`` simulated seconds (``None``:
+    0.05 s for a walker, a hundredth of the run otherwise) the run is checked for divergence
+    and stops early once the robot's fall test holds.
     ``realtime_rate`` caps simulated seconds per wall second (see :func:`advance`).
 
     Raises
@@ -148,7 +149,11 @@ def simulate(loop, duration=None, *, progress=None, check_period=0.05, realtime_
     if duration > robot.max_duration:
         raise ValueError(f"duration must be at most {robot.max_duration:g} s for {robot.name}, "
                          f"got {duration:g} s")
-    check_period = _seconds("check_period", check_period)
+    if check_period is None and not robot.is_walker:
+        chunks = 100
+    else:
+        check_period = _seconds("check_period", 0.05 if check_period is None else check_period)
+        chunks = max(1, int(round(duration / check_period)))
     context = loop.initial_context()
     plant, plant_context = loop.plant, loop.plant.GetMyContextFromRoot(context)
     name = "/".join(x for x in (robot.name, loop.law.name, loop.plan_name) if x)
@@ -165,7 +170,7 @@ def simulate(loop, duration=None, *, progress=None, check_period=0.05, realtime_
 
     try:
         advance(loop.diagram, context, duration, plant=plant, plant_context=plant_context,
-                chunks=max(1, int(round(duration / check_period))) if stop else 100,
+                chunks=chunks,
                 progress=progress, description=name, stop=stop, check=check,
                 realtime_rate=realtime_rate)
         result = collect(loop, context)

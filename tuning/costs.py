@@ -11,12 +11,17 @@ import functools
 import numpy as np
 
 from smclab.analysis.metrics import mrse
-from smclab.diagrams import get_robot, make_scenario, run
+from smclab.diagrams import build_closed_loop, get_robot, make_scenario, run, simulate
 from smclab.systems.controllers.registry import get_law
 from smclab.tuning import eq6
 from smclab.tuning.eq6 import FALL_COST_PER_SECOND, ZMP_MIN_NORMAL_FORCE
 
 DEFAULT_DURATION = 10.0
+
+#: How many times a run of a robot that cannot fall is checked for divergence while it runs.
+#: Every logged sample is checked at its end, so a check only stops a diverging candidate early;
+#: each costs a few Python calls, which a hundred checks make a few percent of a 10 s arm run.
+RUN_CHECKS = 10
 
 __all__ = ["FALL_COST_PER_SECOND", "TORSO_NAMES", "ZMP_MIN_NORMAL_FORCE", "ExoCost",
            "TrackingCost", "body_weight", "default_torso", "eq6_cost", "eq6_terms", "exo_cost",
@@ -88,15 +93,22 @@ class TrackingCost:
         return make_scenario(self.setup, self.controller, self.gains(x),
                              duration=self.duration, scenario=self.plan or None, seed=self.seed)
 
+    def run(self, x):
+        """The :class:`~smclab.diagrams.result.RunResult` of the run at vector ``x`` (checked
+        :data:`RUN_CHECKS` times while it runs, a walker at its fall test's period)."""
+        loop = build_closed_loop(self.run_scenario(x))
+        checks = None if loop.robot.is_walker else self.duration / RUN_CHECKS
+        return simulate(loop, progress=False, check_period=checks)
+
     def __call__(self, x):
-        result = run(self.run_scenario(x), progress=False)
+        result = self.run(x)
         if result.fell:
             return float("inf")
         return mrse(result, self.t_start)
 
     def details(self, x):
         """``{"cost", "fell", "fall_time"}`` of the run at vector ``x``."""
-        result = run(self.run_scenario(x), progress=False)
+        result = self.run(x)
         return {"cost": float("inf") if result.fell else float(mrse(result, self.t_start)),
                 "fell": bool(result.fell),
                 "fall_time": float(result.fall_time) if result.fell else None}
