@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from smclab.analysis.metrics import mrse
-from smclab.diagrams import run
+from smclab.diagrams import SimulationDiverged, run
 from smclab.systems.controllers import RiseGains, TwistingGains
 from smclab.tuning.costs import TrackingCost, tracking_cost
 
@@ -21,6 +21,25 @@ def test_cost_is_the_mrse_of_the_run_with_those_gains():
     lower, upper = cost.bounds()
     np.testing.assert_array_equal(lower, [RiseGains.BOUNDS["ks"][0], RiseGains.BOUNDS["alpha2"][0]])
     np.testing.assert_array_equal(upper, [35.0, 35.0])
+
+
+def test_a_run_checked_ten_times_is_the_run_checked_a_hundred_times():
+    cost = tracking_cost("arm", "rise", duration=2.0)
+    x = [20.0, 10.0, 25.0]
+    checked = cost.run(x)
+    default = run(cost.run_scenario(x), progress=False)  # simulate's 100 checks
+    np.testing.assert_array_equal(checked.q, default.q)
+    np.testing.assert_array_equal(checked.control, default.control)
+    assert cost(x) == mrse(default)
+
+
+def test_a_diverging_candidate_still_diverges_with_fewer_checks():
+    cost = tracking_cost("arm", "rise", duration=1.0)
+    unstable = [25.32 * 1.3, 16.7 * 1.3, 29.3 * 1.3]  # its torque passes 1e4 N m at t = 0.03 s
+    with pytest.raises(SimulationDiverged) as diverged:
+        cost(unstable)
+    assert diverged.value.time <= 0.1  # stopped by the first check (or Drake's NaN) at the latest
+    assert cost.safe(unstable) == math.inf
 
 
 def test_default_names_are_the_papers():
