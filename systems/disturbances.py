@@ -59,14 +59,18 @@ class SineDisturbance(Diagram):
         num_terms, n = self.amplitudes.shape
         self.num_joints = n
         builder = DiagramBuilder()
-        adder = builder.AddNamedSystem("sum", Adder(num_terms, n))
-        for k in range(num_terms):
-            sine = builder.AddNamedSystem(
-                f"sine{k}", Sine(self.amplitudes[k], self.frequencies[k], self.phases[k]))
-            builder.Connect(sine.get_output_port(0), adder.get_input_port(k))
+        sines = [builder.AddNamedSystem(
+            f"sine{k}", Sine(self.amplitudes[k], self.frequencies[k], self.phases[k]))
+            for k in range(num_terms)]
+        total = sines[0].get_output_port(0)
+        if num_terms > 1:  # (one sine is its own sum: no adder to evaluate every step)
+            adder = builder.AddNamedSystem("sum", Adder(num_terms, n))
+            for k, sine in enumerate(sines):
+                builder.Connect(sine.get_output_port(0), adder.get_input_port(k))
+            total = adder.get_output_port()
         negate = builder.AddNamedSystem("negate", Gain(-1.0, n))
-        builder.Connect(adder.get_output_port(), negate.get_input_port())
-        builder.ExportOutput(adder.get_output_port(), "disturbance")
+        builder.Connect(total, negate.get_input_port())
+        builder.ExportOutput(total, "disturbance")
         builder.ExportOutput(negate.get_output_port(), "generalized_force")
         builder.BuildInto(self)
 
