@@ -10,16 +10,18 @@ the two searches found the same result (they must), and the load average before 
 Usage::
 
     python benchmarks/bench_tuning.py [--controller rise|twisting] [--quick] [--serial]
-                                      [--workers 1,2]
+                                      [--workers 1,2] [--iterations 50]
 
 ``--quick`` runs 4 x 2 evaluations of a 1 s run, a smoke test of the script; ``--serial`` also
 times the search in this process, without a pool; ``--workers`` picks the pool sizes (default
-1,2).
+1,2); ``--iterations`` runs fewer of the paper's iterations (the same swarm, the same 10 s runs).
 
 The floor is the search's simulations alone: its evaluation count times the wall time of one
 run of Drake's C++ ``PidController`` closing the same arm (``bench_arm.make_pid_diagram``, the
 same horizon, ``AdvanceTo`` alone, the median of three runs timed before the searches and three
-after), divided by the workers; each search's wall time is printed as a ratio to it.
+after), divided by the workers; each search's wall time is printed as a ratio to it, and its CPU
+seconds (this process and its workers) as a ratio to the floor's runs' CPU seconds, which holds
+on a busy machine, where the workers do not get a core each.
 """
 
 import argparse
@@ -36,10 +38,15 @@ from smclab.tuning.costs import tracking_cost
 
 
 def pid_run_seconds(duration, repeats=3):
-    """Wall seconds of each of ``repeats`` ``AdvanceTo(duration)`` of the C++ PID arm loop."""
+    """``(wall, cpu)``: seconds of each of ``repeats`` ``AdvanceTo(duration)`` of the C++ PID
+    arm loop, wall and this process's CPU."""
     diagram, plant = make_pid_diagram(get_robot("arm").plant_time_step)
-    return [time_advance(diagram, initial_context(diagram, plant), duration)
-            for _ in range(repeats)]
+    wall, cpu = [], []
+    for _ in range(repeats):
+        start = time.process_time()
+        wall.append(time_advance(diagram, initial_context(diagram, plant), duration))
+        cpu.append(time.process_time() - start)
+    return wall, cpu
 
 
 def timed_search(cost, settings, workers):
@@ -66,6 +73,8 @@ def main(argv=None):
     parser.add_argument("--quick", action="store_true", help="a few short evaluations")
     parser.add_argument("--serial", action="store_true", help="also time it in-process")
     parser.add_argument("--workers", default="1,2", help="pool sizes, comma-separated")
+    parser.add_argument("--iterations", type=int, default=None,
+                        help="PSO iterations of the full-size swarm (default: the paper's 50)")
     args = parser.parse_args(argv)
     try:
         pools = [int(w) for w in args.workers.split(",")]
@@ -77,31 +86,34 @@ def main(argv=None):
         settings, duration = {"population": 4, "iterations": 2}, 1.0
     else:
         settings, duration = {"population": pso.PAPER["population"],
-                              "iterations": pso.PAPER["iterations"]}, 10.0
+                              "iterations": args.iterations or pso.PAPER["iterations"]}, 10.0
     cost = tracking_cost("arm", args.controller, duration=duration)
     evaluations = settings["population"] * settings["iterations"]
     print(f"PSO on arm/{args.controller}: {evaluations} evaluations of a {duration:g} s run; "
           f"{os.cpu_count()} CPUs, load average before {os.getloadavg()[0]:.2f}", flush=True)
     pid = pid_run_seconds(duration)
-    times, results = {}, {}
+    times, cpus, results = {}, {}, {}
     runs = (["serial"] if args.serial else []) + pools
     for workers in runs:
         wall, cpu, result = timed_search(cost, settings,
                                          None if workers == "serial" else workers)
-        times[workers], results[workers] = wall, result
+        times[workers], cpus[workers], results[workers] = wall, cpu, result
         label = "in-process" if workers == "serial" else f"{workers} worker(s)"
         print(f"  {label:12s} {wall:8.1f} s wall, {wall / evaluations * 1e3:6.1f} ms per "
               f"evaluation, {cpu:8.1f} CPU s, best cost {result.cost:.6g}, load average now "
               f"{os.getloadavg()[0]:.2f}", flush=True)
-    pid += pid_run_seconds(duration)
-    run_wall = statistics.median(pid)
+    after = pid_run_seconds(duration)
+    pid, pid_cpu = pid[0] + after[0], pid[1] + after[1]
+    run_wall, run_cpu = statistics.median(pid), statistics.median(pid_cpu)
     print(f"floor: {evaluations} x {run_wall * 1e3:.1f} ms (the C++ PID loop's {duration:g} s "
-          f"run, median of {len(pid)}, {min(pid) * 1e3:.1f}-{max(pid) * 1e3:.1f}) / workers")
+          f"run, median of {len(pid)}, {min(pid) * 1e3:.1f}-{max(pid) * 1e3:.1f}; "
+          f"{run_cpu * 1e3:.1f} ms CPU) / workers")
     for workers in runs:
         floor = evaluations * run_wall / (1 if workers == "serial" else workers)
         label = "in-process" if workers == "serial" else f"{workers} worker(s)"
         print(f"  {label:12s} {times[workers]:8.1f} s wall / floor {floor:8.1f} s = "
-              f"{times[workers] / floor:.2f}")
+              f"{times[workers] / floor:.2f}; CPU {cpus[workers]:.1f} s / "
+              f"{evaluations * run_cpu:.1f} s = {cpus[workers] / (evaluations * run_cpu):.2f}")
     first = results[runs[0]].to_dict()
     same = all(r.to_dict() == first for r in results.values())
     if 1 in times and 2 in times:

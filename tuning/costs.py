@@ -19,8 +19,8 @@ from smclab.tuning.eq6 import FALL_COST_PER_SECOND, ZMP_MIN_NORMAL_FORCE
 DEFAULT_DURATION = 10.0
 
 #: How many times a run of a robot that cannot fall is checked for divergence while it runs.
-#: Every logged sample is checked at its end, so a check only stops a diverging candidate early;
-#: each costs a few Python calls, which a hundred checks make a few percent of a 10 s arm run.
+#: ``simulate`` checks every logged sample once the run ends, so a check only stops a diverging
+#: candidate early, and each one is Python between two ``AdvanceTo`` calls.
 RUN_CHECKS = 10
 
 __all__ = ["FALL_COST_PER_SECOND", "TORSO_NAMES", "ZMP_MIN_NORMAL_FORCE", "ExoCost",

@@ -212,13 +212,9 @@ class SymbolicController(LawLayout, Diagram):
     shared_signals : bool
         Split off the linear signals (``False``: one ``SymbolicVectorSystem`` on the raw
         inputs, for comparison).
-    feed_forward : bool
-        Add an input ``feed_forward`` (n) to the control at each tick, inside the same
-        expressions: a model-based law's ``tau_hat``, sampled at the law's ticks without a
-        hold and an adder of its own (no entry then reads the held control as its own).
     """
 
-    def __init__(self, law, shared_signals=True, feed_forward=False):
+    def __init__(self, law, shared_signals=True):
         super().__init__()
         if not isinstance(law, SymbolicLaw):
             raise ValueError(f"{type(law).__name__} has no symbolic form (next_state)")
@@ -245,8 +241,7 @@ class SymbolicController(LawLayout, Diagram):
         self._flagged = {name for name, where in self._internal_slices.items()
                          if not all(_expression(e).EqualTo(sym.Expression(0.0))
                                     for e in initial[where])}
-        aliased = (set() if feed_forward
-                   else self._aliased_entries(law, x, x_desired, a_desired, default))
+        aliased = self._aliased_entries(law, x, x_desired, a_desired, default)
         self._aliased = aliased
         self._constant = (self._latched_constants(law, x, x_desired, a_desired, default)
                           if shared_signals and self._latches else set())
@@ -280,9 +275,7 @@ class SymbolicController(LawLayout, Diagram):
         if len(internal_next) != len(self._internal_slices):
             raise ValueError(f"{type(law).__name__}.next_state returned {len(internal_next)} "
                              f"internal entries, its layout has {len(self._internal_slices)}")
-        tau_hat = sym.MakeVectorVariable(n, "tau_hat") if feed_forward else None
-        with np.errstate(all="ignore"):
-            dynamics = list(np.ravel(u) if tau_hat is None else np.ravel(u) + tau_hat)
+        dynamics = list(np.ravel(u))
         for (name, where), part in zip(self._internal_slices.items(), internal_next):
             part = np.ravel(part)
             if part.size != where.stop - where.start:
@@ -293,10 +286,9 @@ class SymbolicController(LawLayout, Diagram):
         if self._flagged:
             dynamics.append(1.0)
         extra = [x0, x_desired0] if self._latches else []
-        inputs = np.concatenate([x, x_desired, a_desired] + extra
-                                + ([tau_hat] if feed_forward else []))
+        inputs = np.concatenate([x, x_desired, a_desired] + extra)
         dynamics = [_expression(e) for e in dynamics]
-        sizes = [e.size for e in [x, x_desired, a_desired] + extra] + [n] * feed_forward
+        sizes = [e.size for e in [x, x_desired, a_desired] + extra]
         used, gain = [True] * len(sizes), None
         rest, variables, signals_gain = (split_linear(dynamics, inputs) if shared_signals
                                          else (None, [], None))
@@ -330,8 +322,6 @@ class SymbolicController(LawLayout, Diagram):
                 ports.append(sink.get_input_port())
         for i, name in enumerate(_COMMON_PORTS):
             builder.ExportInput(ports[i], name)
-        if feed_forward:
-            builder.ExportInput(ports[-1], "feed_forward")
         self._hold = None
         if self._latches:
             bus = builder.AddNamedSystem("initial_inputs", BusCreator())
@@ -465,7 +455,7 @@ class SymbolicController(LawLayout, Diagram):
 
 
 def make_symbolic_controller(law, num_joints=None, gains=None, period=1e-3, *,
-                             shared_signals=True, feed_forward=False, **kwargs):
+                             shared_signals=True, **kwargs):
     """The C++ back-end of a law: a :class:`SymbolicController`.
 
     Parameters
@@ -475,11 +465,11 @@ def make_symbolic_controller(law, num_joints=None, gains=None, period=1e-3, *,
         ``law(num_joints, gains, period, **kwargs)``.
     num_joints, gains, period, kwargs
         Only with a law class.
-    shared_signals, feed_forward : bool
+    shared_signals : bool
         See :class:`SymbolicController`.
     """
     if isinstance(law, type):
         if num_joints is None:
             raise ValueError("a law class needs num_joints")
         law = law(num_joints, gains, period, **kwargs)
-    return SymbolicController(law, shared_signals, feed_forward)
+    return SymbolicController(law, shared_signals)
