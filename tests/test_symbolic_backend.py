@@ -98,7 +98,8 @@ def test_rise_stepped_by_hand_latch_and_state_agree():
         np.testing.assert_allclose(cpp.internal_state(contexts[1]),
                                    python.internal_state(contexts[0]), rtol=1e-14, atol=1e-15)
     e2_initial = cpp.internal_state(contexts[1], "e2_initial")
-    np.testing.assert_allclose(e2_initial, [0.1, 1.0], rtol=1e-15)  # latched, then kept
+    # Latched, then kept; the C++ form's e2 is one matrix product (another rounding order).
+    np.testing.assert_allclose(e2_initial, [0.1, 1.0], rtol=1e-14)
     cpp.set_internal_state(contexts[1], [7.0, 8.0], name="integral")
     np.testing.assert_array_equal(cpp.internal_state(contexts[1]), [7.0, 8.0, *e2_initial])
 
@@ -198,7 +199,10 @@ class Adaptive(SymbolicLaw, JointController):
 
 def test_every_kind_of_internal_entry_agrees_in_the_loop():
     cpp = Adaptive.cpp(2)
-    assert cpp._flagged == {"gain", "offset", "start"}  # none starts at the state's zero
+    # None starts at the state's zero; the held one is read from the latch, not stored.
+    assert cpp._flagged == {"gain", "offset"} and cpp._constant == {"start"}
+    unsplit = backend.make_symbolic_controller(Adaptive(2), shared_signals=False)
+    assert unsplit._flagged == {"gain", "offset", "start"} and not unsplit._constant
     register_law("adaptive_test", Adaptive, AdaptiveGains, description="test law")
     try:
         assert get_law("adaptive_test").symbolic

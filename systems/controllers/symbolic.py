@@ -9,7 +9,8 @@ ports, state layout and gains:
   for reading, stepping and debugging;
 - **cpp**: :func:`make_symbolic_controller`, the same ``next_state`` evaluated once on symbolic
   variables and handed to Drake's C++ ``SymbolicVectorSystem`` (discrete state, ``time_period``
-  = the law's period), no Python on the per-tick path.
+  = the law's period), no Python on the per-tick path; the signals linear in the inputs
+  (errors, sliding variables) are computed once per tick by a ``MatrixGain`` before it.
 
 The helpers :func:`sgn`, :func:`sat`, :func:`clip`, :func:`sqrt_abs`, :func:`exp` and
 :func:`abs_` take either kind of value, so the law never asks which back-end it runs on. The
@@ -29,12 +30,14 @@ from pydrake.systems.framework import BasicVector, BusValue, Diagram, DiagramBui
 from pydrake.systems.primitives import (
     BusCreator,
     BusSelector,
+    MatrixGain,
     Multiplexer,
     SymbolicVectorSystem,
     ZeroOrderHold,
 )
 
 from smclab.systems.controllers.base import LawLayout
+from smclab.systems.controllers.linear_signals import split_linear
 
 __all__ = ["SymbolicController", "SymbolicLaw", "abs_", "clip", "exp", "is_symbolic",
            "make_symbolic_controller", "sat", "sgn", "sqrt_abs"]
@@ -194,13 +197,24 @@ class SymbolicController(LawLayout, Diagram):
     starts at t > 0, or a forced update by hand, needs :meth:`latch` first.
     :meth:`internal_state` reads the law's internal state with the Python law's names.
 
+    With ``shared_signals`` (the default), the parts of the expressions that are linear in
+    the inputs (errors, sliding variables, the latched ``e2(0)``) are one C++ ``MatrixGain``
+    between the ``Multiplexer`` and the ``SymbolicVectorSystem``, which reads each such signal
+    once (:func:`~smclab.systems.controllers.linear_signals.split_linear`); the result equals
+    the unsplit expressions' up to the order of floating-point operations. An entry that
+    ``_initialize`` sets and the law then keeps as it is (RISE's ``e2(0)``) is then no state
+    and needs no flag: the expressions read it from the latched inputs, a linear signal.
+
     Parameters
     ----------
     law : SymbolicLaw
         A constructed Python law (its gains, period and layout are used; it is not added).
+    shared_signals : bool
+        Split off the linear signals (``False``: one ``SymbolicVectorSystem`` on the raw
+        inputs, for comparison).
     """
 
-    def __init__(self, law):
+    def __init__(self, law, shared_signals=True):
         super().__init__()
         if not isinstance(law, SymbolicLaw):
             raise ValueError(f"{type(law).__name__} has no symbolic form (next_state)")
@@ -229,12 +243,18 @@ class SymbolicController(LawLayout, Diagram):
                                     for e in initial[where])}
         aliased = self._aliased_entries(law, x, x_desired, a_desired, default)
         self._aliased = aliased
+        self._constant = (self._latched_constants(law, x, x_desired, a_desired, default)
+                          if shared_signals and self._latches else set())
+        self._flagged -= self._constant
         flag = sym.Variable("initialized")
         self._where, states, current, start = {}, [control], [], n
         for name, where in self._internal_slices.items():
             if name in aliased:  # the held control itself: no state, no second expression
                 self._where[name] = slice(0, n)
                 current.append(control)
+                continue
+            if name in self._constant:  # its latched value itself, read from the latch
+                current.append(initial[where])
                 continue
             size = where.stop - where.start
             z = sym.MakeVectorVariable(size, name)
@@ -261,22 +281,47 @@ class SymbolicController(LawLayout, Diagram):
             if part.size != where.stop - where.start:
                 raise ValueError(f"{type(law).__name__}.next_state: entry {name!r} has "
                                  f"{part.size} values, its layout {where.stop - where.start}")
-            if name not in aliased:
+            if name not in aliased and name not in self._constant:
                 dynamics += list(part)
         if self._flagged:
             dynamics.append(1.0)
-        inputs = [x, x_desired, a_desired] + ([x0, x_desired0] if self._latches else [])
+        extra = [x0, x_desired0] if self._latches else []
+        inputs = np.concatenate([x, x_desired, a_desired] + extra)
+        dynamics = [_expression(e) for e in dynamics]
+        sizes = [e.size for e in [x, x_desired, a_desired] + extra]
+        used, gain = [True] * len(sizes), None
+        rest, variables, signals_gain = (split_linear(dynamics, inputs) if shared_signals
+                                         else (None, [], None))
+        if variables:  # (a law that reads no input at all keeps the raw ports)
+            dynamics, inputs = rest, variables
+            # An input port no signal reads is not multiplexed, so it is never evaluated.
+            blocks = np.split(signals_gain, np.cumsum(sizes)[:-1], axis=1)
+            used = [bool(np.any(block)) for block in blocks]
+            gain = np.hstack([block for block, u in zip(blocks, used) if u])
         svs = SymbolicVectorSystem(
-            state=np.concatenate(states), input=np.concatenate(inputs),
-            dynamics=np.array([_expression(e) for e in dynamics], dtype=object),
-            output=control, time_period=self._period)
+            state=np.concatenate(states), input=np.array(inputs, dtype=object),
+            dynamics=np.array(dynamics, dtype=object), output=control,
+            time_period=self._period)
         builder = DiagramBuilder()
-        sizes = [2 * n, 2 * n, n] + ([2 * n, 2 * n] if self._latches else [])
-        mux = builder.AddNamedSystem("inputs", Multiplexer(sizes))
+        mux = builder.AddNamedSystem("inputs", Multiplexer(
+            [size for size, u in zip(sizes, used) if u]))
         self._svs = builder.AddNamedSystem("law", svs)
-        builder.Connect(mux.get_output_port(0), svs.get_input_port(0))
+        if gain is None:
+            builder.Connect(mux.get_output_port(0), svs.get_input_port(0))
+        else:
+            signals = builder.AddNamedSystem("linear_signals", MatrixGain(gain))
+            builder.Connect(mux.get_output_port(0), signals.get_input_port())
+            builder.Connect(signals.get_output_port(), svs.get_input_port(0))
+        ports = []  # each input's port: the multiplexer's, or a sink that never reads it
+        for size, u in zip(sizes, used):
+            if u:
+                ports.append(mux.get_input_port(sum(used[:len(ports)])))
+            else:
+                sink = builder.AddNamedSystem(f"unused_{len(ports)}",
+                                              MatrixGain(np.zeros((1, size))))
+                ports.append(sink.get_input_port())
         for i, name in enumerate(_COMMON_PORTS):
-            builder.ExportInput(mux.get_input_port(i), name)
+            builder.ExportInput(ports[i], name)
         self._hold = None
         if self._latches:
             bus = builder.AddNamedSystem("initial_inputs", BusCreator())
@@ -287,7 +332,7 @@ class SymbolicController(LawLayout, Diagram):
                 bus.DeclareVectorInputPort(name, 2 * n)
                 split.DeclareVectorOutputPort(name, 2 * n)
                 builder.ConnectInput(name, bus.get_input_port(k))
-                builder.Connect(split.get_output_port(k), mux.get_input_port(3 + k))
+                builder.Connect(split.get_output_port(k), ports[3 + k])
             builder.Connect(bus.get_output_port(0), self._hold.get_input_port())
             builder.Connect(self._hold.get_output_port(), split.get_input_port(0))
         builder.ExportOutput(svs.get_output_port(0), "control")
@@ -311,6 +356,22 @@ class SymbolicController(LawLayout, Diagram):
                     and all(_expression(a).EqualTo(_expression(b)) for a, b in zip(part, u))):
                 aliased.add(name)
         return aliased
+
+    def _latched_constants(self, law, x, x_desired, a_desired, default):
+        """The entries ``_initialize`` sets that the law then keeps as they are (RISE's
+        ``e2(0)``): the expressions read their latched value from the latch's inputs, so they
+        need no state, no ``initialized`` flag and no update."""
+        internal = sym.MakeVectorVariable(default.size, "z")
+        with np.errstate(all="ignore"):
+            _, parts = law.next_state(x, x_desired, a_desired, internal)
+        constant = set()
+        for (name, where), part in zip(self._internal_slices.items(), parts):
+            part = np.ravel(part)
+            if name in self._flagged and all(
+                    _expression(a).EqualTo(sym.Expression(z))
+                    for a, z in zip(part, internal[where])):
+                constant.add(name)
+        return constant
 
     @property
     def law(self):
@@ -366,6 +427,14 @@ class SymbolicController(LawLayout, Diagram):
             full = self.internal_state(context)
             full[self._internal_slices[name]] = value
             value = full
+        if self._constant:
+            latched = self.internal_state(context)
+            for entry in self._constant:
+                where = self._internal_slices[entry]
+                if not np.array_equal(value[where], latched[where], equal_nan=True):
+                    raise ValueError(f"internal state {entry!r} is the law's latched initial "
+                                     "value: it follows the inputs latch() reads, and cannot "
+                                     "be set")
         state = self._state(context).CopyToVector()
         for entry, where in self._where.items():
             state[where] = value[self._internal_slices[entry]]
@@ -385,7 +454,8 @@ class SymbolicController(LawLayout, Diagram):
         return bus.Find(_COMMON_PORTS[0]) is not None
 
 
-def make_symbolic_controller(law, num_joints=None, gains=None, period=1e-3, **kwargs):
+def make_symbolic_controller(law, num_joints=None, gains=None, period=1e-3, *,
+                             shared_signals=True, **kwargs):
     """The C++ back-end of a law: a :class:`SymbolicController`.
 
     Parameters
@@ -395,9 +465,11 @@ def make_symbolic_controller(law, num_joints=None, gains=None, period=1e-3, **kw
         ``law(num_joints, gains, period, **kwargs)``.
     num_joints, gains, period, kwargs
         Only with a law class.
+    shared_signals : bool
+        See :class:`SymbolicController`.
     """
     if isinstance(law, type):
         if num_joints is None:
             raise ValueError("a law class needs num_joints")
         law = law(num_joints, gains, period, **kwargs)
-    return SymbolicController(law)
+    return SymbolicController(law, shared_signals)
