@@ -59,6 +59,9 @@ def limits_verdict(pd, scales=(0.5, 1.0), fast_period=1e-3):
 
 
 def why_lines(pd, scales, fast_period, period_study):
+    """Markdown lines: what limits TDE, from the PD run's model facts ``pd`` and
+    :func:`limits_verdict` at ``scales`` and ``fast_period``; ``period_study`` says whether
+    the period study's rows are there to point to."""
     v = limits_verdict(pd, scales, fast_period)
     model = pd["model"]
     paper, kp, period = model["paper_tde"], v["kp"], model["robot_period"]
@@ -113,6 +116,9 @@ def _abar_model(runs, run_id, default):
 
 
 def period_study(runs, labels, links):
+    """Markdown lines: every variant (``labels``: id -> name) at 1 ms against 10 ms on the
+    plans whose 1 ms runs are in ``runs``, with their error figures, or a line naming the full
+    tier that runs them."""
     plans = [p for p in PLANS if runs.m(f"pd-{p}-1ms")]
     if not plans:
         return ["Period study (every variant at 1 ms against 10 ms): not in these results; "
