@@ -1,0 +1,231 @@
+"""The C++ back-end of a symbolic law: its ``next_state`` in one ``SymbolicVectorSystem``.
+
+:class:`SymbolicController` evaluates a :class:`~smclab.systems.controllers.symbolic_law.
+SymbolicLaw`'s ``next_state`` once on symbolic variables and hands it to Drake's C++
+``SymbolicVectorSystem`` (discrete state, ``time_period`` = the law's period), behind a
+``MatrixGain`` of the signals linear in the inputs
+(:mod:`~smclab.systems.controllers.linear_signals`) and, for a law with ``_initialize``, the
+latch of its initial inputs (:mod:`~smclab.systems.controllers.symbolic_latch`); the state
+layout is :mod:`~smclab.systems.controllers.symbolic_layout`'s.
+"""
+
+import numpy as np
+import pydrake.symbolic as sym
+from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.primitives import SymbolicVectorSystem
+
+from smclab.systems.controllers.base import LawLayout
+from smclab.systems.controllers.symbolic_inputs import add_law_inputs, split_signals
+from smclab.systems.controllers.symbolic_latch import (
+    COMMON_PORTS,
+    InputLatch,
+    add_input_latch,
+    latched_initialize,
+)
+from smclab.systems.controllers.symbolic_law import SymbolicLaw
+from smclab.systems.controllers.symbolic_layout import (
+    aliased_entries,
+    flagged_entries,
+    latched_constants,
+)
+from smclab.systems.controllers.symbolic_math import as_expression
+
+__all__ = ["SymbolicController", "make_symbolic_controller"]
+
+
+class SymbolicController(InputLatch, LawLayout, Diagram):
+    """A law's :meth:`SymbolicLaw.next_state` run by Drake's C++ ``SymbolicVectorSystem``.
+
+    Same ports as the Python law: inputs ``state`` (2n), ``desired_state`` (2n),
+    ``desired_acceleration`` (n), output ``control`` (n), held between ticks. Inside, all of
+    it C++: a ``Multiplexer`` of the inputs feeding the ``SymbolicVectorSystem`` (update every
+    ``period`` from t = 0), whose discrete state is the control and the law's internal
+    entries. An entry that does not start at zero (a nonzero default, or one the law's
+    ``_initialize`` sets, as RISE's ``e2(0)``) takes its initial value on the first tick
+    through an ``initialized`` flag, the last state entry.
+
+    For a law with ``_initialize``, its inputs at the initial instant are latched, as the
+    Python law's initialization event reads them, by an abstract-valued ``ZeroOrderHold``
+    (``BusCreator`` -> hold -> ``BusSelector``) that samples once, at t = 0: its unrestricted
+    update is computed from the same context as the plant's first step, so it sees the initial
+    state, and the law's first tick, a discrete update, comes after both. ``_initialize`` is
+    then evaluated symbolically on the latched inputs, inside the same expressions. A run that
+    starts at t > 0, or a forced update by hand, needs :meth:`latch` first.
+    :meth:`internal_state` reads the law's internal state with the Python law's names.
+
+    With ``shared_signals`` (the default), the parts of the expressions that are linear in
+    the inputs (errors, sliding variables, the latched ``e2(0)``) are one C++ ``MatrixGain``
+    between the ``Multiplexer`` and the ``SymbolicVectorSystem``, which reads each such signal
+    once (:func:`~smclab.systems.controllers.linear_signals.split_linear`); the result equals
+    the unsplit expressions' up to the order of floating-point operations. An entry that
+    ``_initialize`` sets and the law then keeps as it is (RISE's ``e2(0)``) is then no state
+    and needs no flag: the expressions read it from the latched inputs, a linear signal.
+
+    Parameters
+    ----------
+    law : SymbolicLaw
+        A constructed Python law (its gains, period and layout are used; it is not added).
+    shared_signals : bool
+        Split off the linear signals (``False``: one ``SymbolicVectorSystem`` on the raw
+        inputs, for comparison).
+    """
+
+    def __init__(self, law, shared_signals=True):
+        super().__init__()
+        if not isinstance(law, SymbolicLaw):
+            raise ValueError(f"{type(law).__name__} has no symbolic form (next_state)")
+        extra = [law.get_input_port(i).get_name() for i in range(law.num_input_ports())
+                 if law.get_input_port(i).get_name() not in COMMON_PORTS]
+        if extra:
+            raise ValueError(f"{type(law).__name__} reads {', '.join(extra)}: the symbolic "
+                             "back-end takes only state, desired_state, desired_acceleration")
+        n = law.num_joints
+        self._law, self._n, self._period = law, n, law.period
+        self._internal_slices = law.internal_slices
+        default = law.internal_state(law.CreateDefaultContext())
+        self._default = default
+        x = sym.MakeVectorVariable(2 * n, "x")
+        x_desired = sym.MakeVectorVariable(2 * n, "x_d")
+        a_desired = sym.MakeVectorVariable(n, "a_d")
+        control = sym.MakeVectorVariable(n, "u")
+        self._latches = bool(getattr(law, "_initializes", False))
+        x0 = sym.MakeVectorVariable(2 * n, "x_0")
+        x_desired0 = sym.MakeVectorVariable(2 * n, "x_d_0")
+        with np.errstate(all="ignore"):
+            initial = latched_initialize(law, default, x0, x_desired0)
+        # An entry starts from a value other than the state's zero: flag it.
+        self._flagged = flagged_entries(self._internal_slices, initial)
+        aliased = aliased_entries(law, self._internal_slices, self._flagged, x, x_desired,
+                                  a_desired, default)
+        self._aliased = aliased
+        self._constant = (latched_constants(law, self._internal_slices, self._flagged, x,
+                                            x_desired, a_desired, default)
+                          if shared_signals and self._latches else set())
+        self._flagged -= self._constant
+        flag = sym.Variable("initialized")
+        self._where, states, current, start = {}, [control], [], n
+        for name, where in self._internal_slices.items():
+            if name in aliased:  # the held control itself: no state, no second expression
+                self._where[name] = slice(0, n)
+                current.append(control)
+                continue
+            if name in self._constant:  # its latched value itself, read from the latch
+                current.append(initial[where])
+                continue
+            size = where.stop - where.start
+            z = sym.MakeVectorVariable(size, name)
+            self._where[name] = slice(start, start + size)
+            start += size
+            states.append(z)
+            if name in self._flagged:
+                z = np.array([sym.if_then_else(flag > 0.5, as_expression(a), as_expression(b))
+                              for a, b in zip(z, initial[where])], dtype=object)
+            current.append(z)
+        if self._flagged:
+            states.append(np.array([flag], dtype=object))
+        current = np.concatenate(current) if current else np.zeros(0, dtype=object)
+        with np.errstate(all="ignore"):
+            # Object-array arithmetic: Drake's symbolic internals may leave a floating-point
+            # flag that numpy would report as a (meaningless) warning on the expressions.
+            u, internal_next = law.next_state(x, x_desired, a_desired, current)
+        if len(internal_next) != len(self._internal_slices):
+            raise ValueError(f"{type(law).__name__}.next_state returned {len(internal_next)} "
+                             f"internal entries, its layout has {len(self._internal_slices)}")
+        dynamics = list(np.ravel(u))
+        for (name, where), part in zip(self._internal_slices.items(), internal_next):
+            part = np.ravel(part)
+            if part.size != where.stop - where.start:
+                raise ValueError(f"{type(law).__name__}.next_state: entry {name!r} has "
+                                 f"{part.size} values, its layout {where.stop - where.start}")
+            if name not in aliased and name not in self._constant:
+                dynamics += list(part)
+        if self._flagged:
+            dynamics.append(1.0)
+        extra = [x0, x_desired0] if self._latches else []
+        inputs = np.concatenate([x, x_desired, a_desired] + extra)
+        dynamics = [as_expression(e) for e in dynamics]
+        sizes = [e.size for e in [x, x_desired, a_desired] + extra]
+        dynamics, inputs, used, gain = split_signals(dynamics, inputs, sizes, shared_signals)
+        svs = SymbolicVectorSystem(
+            state=np.concatenate(states), input=np.array(inputs, dtype=object),
+            dynamics=np.array(dynamics, dtype=object), output=control,
+            time_period=self._period)
+        builder = DiagramBuilder()
+        self._svs, ports = add_law_inputs(builder, svs, sizes, used, gain)
+        for i, name in enumerate(COMMON_PORTS):
+            builder.ExportInput(ports[i], name)
+        self._hold = add_input_latch(builder, n, ports) if self._latches else None
+        builder.ExportOutput(svs.get_output_port(0), "control")
+        builder.BuildInto(self)
+        self.set_name(f"{type(law).__name__}_cpp")
+
+    @property
+    def law(self):
+        """The Python law this system was built from (not part of the diagram)."""
+        return self._law
+
+    def _state(self, context):
+        return self.GetSubsystemContext(self._svs, context).get_discrete_state_vector()
+
+    def control_state(self, context):
+        """The held control (a copy), from this system's context."""
+        return self._state(context).CopyToVector()[:self._n]
+
+    def internal_state(self, context, name=None):
+        """The law's internal state (a copy), from this system's context: all of it or the
+        entry ``name``. Before the first tick it is the initial one (latched, for a law with
+        ``_initialize``, once latched), as the Python law reports."""
+        if name is not None and name not in self._internal_slices:
+            raise ValueError(f"no internal state {name!r}; valid: "
+                             f"{', '.join(self._internal_slices) or 'none'}")
+        state = self._state(context).CopyToVector()
+        internal = self._initial(context)
+        ticked = not self._flagged or state[-1] > 0.5
+        for entry, where in self._where.items():
+            if entry not in self._flagged or ticked:
+                internal[self._internal_slices[entry]] = state[where]
+        return internal if name is None else internal[self._internal_slices[name]]
+
+    def set_internal_state(self, context, value, name=None):
+        """Overwrite the internal state (or its entry ``name``); it is then used as is."""
+        value = np.asarray(value, dtype=float)
+        if name is not None:
+            full = self.internal_state(context)
+            full[self._internal_slices[name]] = value
+            value = full
+        if self._constant:
+            latched = self.internal_state(context)
+            for entry in self._constant:
+                where = self._internal_slices[entry]
+                if not np.array_equal(value[where], latched[where], equal_nan=True):
+                    raise ValueError(f"internal state {entry!r} is the law's latched initial "
+                                     "value: it follows the inputs latch() reads, and cannot "
+                                     "be set")
+        state = self._state(context).CopyToVector()
+        for entry, where in self._where.items():
+            state[where] = value[self._internal_slices[entry]]
+        if self._flagged:
+            state[-1] = 1.0
+        self.GetMutableSubsystemContext(self._svs, context).SetDiscreteState(state)
+        self._fill_unlatched(context)
+
+
+def make_symbolic_controller(law, num_joints=None, gains=None, period=1e-3, *,
+                             shared_signals=True, **kwargs):
+    """The C++ back-end of a law: a :class:`SymbolicController`.
+
+    Parameters
+    ----------
+    law : SymbolicLaw or type
+        A constructed law, or a law class constructed as
+        ``law(num_joints, gains, period, **kwargs)``.
+    num_joints, gains, period, kwargs
+        Only with a law class.
+    shared_signals : bool
+        See :class:`SymbolicController`.
+    """
+    if isinstance(law, type):
+        if num_joints is None:
+            raise ValueError("a law class needs num_joints")
+        law = law(num_joints, gains, period, **kwargs)
+    return SymbolicController(law, shared_signals)
