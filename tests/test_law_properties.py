@@ -84,7 +84,9 @@ def build(law, gains, backend):
 
 
 def step(system, x, xd, ad, internal):
-    """``(control, internal)`` after one forced update from ``internal`` with fixed inputs."""
+    """``(control, internal, start)`` after one forced update from ``start``: ``internal``
+    with the entries that follow the latched inputs (C++ RISE's ``e2_initial``) at their
+    latched value, with fixed inputs."""
     context = system.CreateDefaultContext()
     for port, value in (("state", x), ("desired_state", xd), ("desired_acceleration", ad),
                         ("plant_state", x)):  # the arm: plant state = joint state
@@ -93,12 +95,18 @@ def step(system, x, xd, ad, internal):
     if system.HasInputPort("stance"):
         port = system.GetInputPort("stance")
         port.FixValue(context, np.ones(port.size()))
+    internal = np.array(internal, dtype=float)
+    latched = getattr(system, "latched_entries", ())
+    if latched:  # latch the fixed inputs, as the hold does at t = 0
+        system.latch(context)
+    for name in latched:
+        internal[system.law.internal_slices[name]] = system.internal_state(context, name)
     if internal.size:
         system.set_internal_state(context, internal)
     state = system.AllocateDiscreteVariables()
     system.CalcForcedDiscreteVariableUpdate(context, state)
     context.SetDiscreteState(state)
-    return system.control_state(context), system.internal_state(context)
+    return system.control_state(context), system.internal_state(context), internal
 
 
 @st.composite
@@ -145,7 +153,7 @@ def test_an_update_is_finite_and_follows_the_formula(name, backend, data):
     gains = data.draw(gain_sets(law))
     x, xd, ad, internal = inputs(data.draw, internal_size(law, gains))
     system = build(law, gains, backend)
-    u, nxt = step(system, x, xd, ad, internal)
+    u, nxt, internal = step(system, x, xd, ad, internal)
     assert np.all(np.isfinite(u)) and np.all(np.isfinite(nxt))
     own = formula(name, law)
     if own is None:
@@ -172,8 +180,9 @@ def test_odd_laws_are_odd(name, backend, data):
     gains = data.draw(gain_sets(law))
     x, xd, ad, internal = inputs(data.draw, internal_size(law, gains))
     system = build(law, gains, backend)
-    u, nxt = step(system, x, xd, ad, internal)
-    u_neg, nxt_neg = step(system, -x, -xd, -ad, -internal)
+    u, nxt, start = step(system, x, xd, ad, internal)
+    u_neg, nxt_neg, start_neg = step(system, -x, -xd, -ad, -internal)
+    np.testing.assert_array_equal(start_neg, -start)
     np.testing.assert_allclose(u_neg, -u, rtol=1e-12, atol=1e-9)
     np.testing.assert_allclose(nxt_neg, -nxt, rtol=1e-12, atol=1e-9)
 

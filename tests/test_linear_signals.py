@@ -36,6 +36,23 @@ def test_a_sliding_variable_used_three_times_is_one_signal():
         np.testing.assert_allclose(split, original, rtol=1e-13, atol=1e-14)
 
 
+def test_a_signal_is_shared_only_by_exact_multiples_so_its_sign_switches_where_it_did():
+    q, v, q_d, v_d = sym.MakeVectorVariable(4, "in")
+    sigma = (v - v_d) + (q - q_d)
+    # 0.2 sigma first: sigma is not an exact multiple of its row, so it is a signal of its own
+    # (5 x (0.2 sigma) is 8.7e-19, not 0, at the inputs below); -0.5 sigma shares sigma's.
+    expressions = [0.2 * sigma, sgn(sigma), -0.5 * sigma]
+    rest, variables, gain = split_linear(expressions, [q, v, q_d, v_d])
+    assert len(variables) == 2
+    np.testing.assert_array_equal(gain[1], [1.0, 1.0, -1.0, -1.0])
+    inputs = np.array([0.0, 0.046875, 0.015625, 0.03125])  # sigma = 0 exactly
+    signal = gain @ inputs
+    split = evaluate(rest, dict(zip(variables, signal)))
+    original = evaluate(expressions, dict(zip([q, v, q_d, v_d], inputs)))
+    assert split[1] == original[1] == 0.0  # the sign, exactly
+    np.testing.assert_allclose(split, original, rtol=0, atol=1e-17)  # the rest, to round-off
+
+
 def test_linear_terms_of_a_sum_are_gathered_and_a_bare_input_stays_direct():
     a, b, c = sym.MakeVectorVariable(3, "in")
     z = sym.Variable("z")

@@ -11,6 +11,8 @@ signal before the rest of the sum is rewritten, so ``v - v_d`` inside a longer s
 signal, not two.
 """
 
+import math
+
 import numpy as np
 import pydrake.symbolic as sym
 
@@ -41,7 +43,9 @@ class _Signals:
     def signal(self, row):
         """The expression of the linear signal ``row @ inputs``: a bare input where ``row``
         picks one input with gain 1, else a multiple of one signal variable (a new one unless
-        ``row`` is, to within four ulps per entry, a multiple of an earlier row)."""
+        ``row`` is an earlier row times a power of two). Only a power of two scales every
+        product exactly, so a shared signal is zero exactly where its own row's product is,
+        and a sign of it switches where the unsplit expression's does."""
         nonzero = np.flatnonzero(row)
         if nonzero.size == 1 and row[nonzero[0]] == 1.0:
             return sym.Expression(self.inputs[nonzero[0]])
@@ -49,7 +53,7 @@ class _Signals:
         key = (np.round(row / pivot, 9) + 0.0).tobytes()
         for k in self._keys.get(key, ()):
             scale = pivot / self.rows[k][nonzero[0]]
-            if np.all(np.abs(scale * self.rows[k] - row) <= 4 * np.spacing(np.abs(row))):
+            if math.frexp(scale)[0] in (0.5, -0.5) and np.array_equal(scale * self.rows[k], row):
                 variable = self.variables[k]
                 return sym.Expression(variable) if scale == 1.0 else scale * variable
         variable = sym.Variable(f"linear_{len(self.rows)}")

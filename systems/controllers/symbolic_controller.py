@@ -164,6 +164,13 @@ class SymbolicController(InputLatch, LawLayout, Diagram):
         """The Python law this system was built from (not part of the diagram)."""
         return self._law
 
+    @property
+    def latched_entries(self):
+        """The internal-state entries that follow the latched inputs (the law's initial values
+        it then keeps, such as RISE's ``e2_initial``): :meth:`set_internal_state` takes them
+        only at their latched value."""
+        return tuple(sorted(self._constant))
+
     def _state(self, context):
         return self.GetSubsystemContext(self._svs, context).get_discrete_state_vector()
 
