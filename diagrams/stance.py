@@ -26,7 +26,7 @@ import pydrake.symbolic as sym
 from pydrake.geometry import SceneGraph
 from pydrake.systems.primitives import Multiplexer, SymbolicVectorSystem
 
-from smclab.systems.contact_cop import _sphere_heights, foot_spheres
+from smclab.systems.contact_cop import _sphere_heights, contact_count, foot_spheres
 from smclab.systems.ground_reaction import CenterOfPressure
 
 __all__ = ["STANCE_SOURCES", "add_contact_gated_stance"]
@@ -73,9 +73,7 @@ def add_contact_gated_stance(builder, plant, feet, planned):
     plan, x = sym.MakeVectorVariable(n, "plan"), sym.MakeVectorVariable(nx, "x")
     gated = []
     for k, heights in enumerate(_sphere_heights(plant, spheres, x[:plant.num_positions()])):
-        count = sum((sym.if_then_else(z < radius - LOADED, 1.0, 0.0) for z, radius in heights),
-                    sym.Expression(0.0))
-        gated.append(_gate(plan[k], count))
+        gated.append(_gate(plan[k], contact_count(heights, LOADED)))
     gate = builder.AddNamedSystem("stance_gate", SymbolicVectorSystem(
         input=np.concatenate([plan, x]), output=np.array(gated, dtype=object)))
     mux = builder.AddNamedSystem("stance_inputs", Multiplexer([n, nx]))

@@ -23,7 +23,7 @@ from pydrake.systems.primitives import Multiplexer, SymbolicVectorSystem
 
 from smclab.systems.zmp_dynamics import _base_maps, _floating_base, _linear, ground_point
 
-__all__ = ["FlatGroundCenterOfPressure", "foot_spheres"]
+__all__ = ["FlatGroundCenterOfPressure", "contact_count", "foot_spheres"]
 
 
 def foot_spheres(plant, scene_graph, feet):
@@ -101,9 +101,7 @@ class FlatGroundCenterOfPressure(Diagram):
         q0 = [w[nv + k] - h * w[nv + nq + k] for k in range(nq)]
         wrench = _linear(pinv, w[u])  # the contact wrench at the base origin (tau, f)
         cop = ground_point(wrench, _linear(A, q0, b), weight)
-        counts = [sum((if_then_else(z < radius, 1.0, 0.0) for z, radius in heights),
-                      Expression(0.0))
-                  for heights in _sphere_heights(plant, spheres, q0)]
+        counts = [contact_count(heights) for heights in _sphere_heights(plant, spheres, q0)]
         builder = DiagramBuilder()
         mux = builder.AddNamedSystem("forces_and_state", Multiplexer([nv, nq + nv]))
         formula = builder.AddNamedSystem("cop_formula", SymbolicVectorSystem(
@@ -113,6 +111,32 @@ class FlatGroundCenterOfPressure(Diagram):
         builder.ExportInput(mux.get_input_port(1), "state")
         builder.ExportOutput(formula.get_output_port(), "summary")
         builder.BuildInto(self)
+
+
+def contact_count(heights, margin=0.0):
+    """The number of spheres whose centre is less than ``radius - margin`` above ``z = 0``.
+
+    The count is a chain of ``if_then_else`` (``z_k < r_k - margin ? 1 + rest : rest``), not a
+    sum of them: Drake orders a sum's terms by comparing them structurally, and each time it
+    derives a diagram's feedthrough it substitutes into the outputs and rebuilds that sum,
+    comparing the sphere-height trees of the same foot node by node. The chain has the same
+    value (a small integer, exact in either form) and substitutes without comparisons.
+
+    Parameters
+    ----------
+    heights : sequence of (Expression, float)
+        ``(z of a sphere centre, radius)``, as :func:`_sphere_heights` gives one foot's.
+    margin : float
+        The penetration (m) from which a sphere counts.
+
+    Returns
+    -------
+    Expression
+    """
+    count = Expression(0.0)
+    for z, radius in reversed(heights):
+        count = if_then_else(z < radius - margin, 1.0 + count, count)
+    return count
 
 
 def _sphere_heights(plant, spheres, q):
