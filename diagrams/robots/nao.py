@@ -1,6 +1,7 @@
 """The NAO paper's humanoid (NAO V5) as a robot description."""
 
 import dataclasses
+import functools
 
 import numpy as np
 from pydrake.math import RigidTransform
@@ -35,6 +36,12 @@ def _sole(y_sign):
     the right, on the sole plane)."""
     ys = (-0.033, 0.045) if y_sign > 0 else (-0.045, 0.033)
     return np.array([[x, y, -SOLE_DEPTH] for x in (-0.05, 0.10) for y in ys])
+
+
+@functools.cache
+def _shared_kinematics_plant(time_step):
+    """A bare NAO plant shared within the process (read by contexts of its own, never changed)."""
+    return make_nao_plant(None, time_step)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -132,6 +139,14 @@ class Nao(NaoKicks, Robot):
     def kinematics_plant(self):
         return make_nao_plant(None, self.plant_time_step)
 
+    def _engine_plant(self):
+        """The walking engine's bare plant: one per process and time step for this class's
+        :meth:`kinematics_plant`, so that what the engine derives from the plan alone (its yaw
+        Jacobian) is computed once per plan (a subclass's own ``kinematics_plant``: a new one)."""
+        if type(self).kinematics_plant is not Nao.kinematics_plant:
+            return self.kinematics_plant()
+        return _shared_kinematics_plant(self.plant_time_step)
+
     options_class = NaoOptions
 
     def check_options(self, options):
@@ -156,7 +171,7 @@ class Nao(NaoKicks, Robot):
         if not options.balance.active and options.step_adjustment is None:
             return TrajectoryReference(walk.trajectory)
         cycle = options.feedback_period or self.period
-        engine = BalancedReference(walk, options.balance, self.kinematics_plant(),
+        engine = BalancedReference(walk, options.balance, self._engine_plant(),
                                    period=options.feedback_period, hold=options.feedback_hold,
                                    live_attitude=options.live_attitude,
                                    rate_period=cycle if options.average_rates else None,

@@ -10,6 +10,9 @@ linear conditions on the 11 actuated leg joints, solved on the model's relative 
 yaw-pitch pair (``RHipYawPitch = LHipYawPitch``) is the one joint that turns the legs apart.
 """
 
+import collections
+import hashlib
+
 import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.tree import JacobianWrtVariable
@@ -48,7 +51,7 @@ def _direction(plant, context, anchor, columns):
 
 
 def yaw_jacobian(walk, plant, share):
-    """``d q / d (right-foot yaw - left-foot yaw)`` along the plan: (K, 11).
+    """``d q / d (right-foot yaw - left-foot yaw)`` along the plan: (K, 11), read-only.
 
     Parameters
     ----------
@@ -59,7 +62,49 @@ def yaw_jacobian(walk, plant, share):
         The left foot's share of the support in [0, 1]; the torso is held on the left foot
         with that weight and on the right one with the rest (both directions satisfy the
         feet's conditions exactly, so their blend does too).
+
+    Notes
+    -----
+    The result is a pure function of the plant's kinematics and of the plan's ``times``,
+    ``torso``, ``yaws``, ``q`` and ``share``: a process keeps the latest
+    :data:`CACHE_SIZE`, keyed on this plant object (the cache holds it, so its identity stays
+    unique) and on those arrays' bytes, and returns them read-only.
+    ``yaw_jacobian.cache_clear()`` empties the cache.
     """
+    share = np.asarray(share, dtype=float)
+    key = (id(plant), _digest(walk.times, walk.torso, walk.yaws, walk.q, share))
+    if key in _CACHE:
+        _CACHE.move_to_end(key)
+        return _CACHE[key][1]
+    out = _yaw_jacobian(walk, plant, share)
+    out.setflags(write=False)
+    _CACHE[key] = (plant, out)
+    while len(_CACHE) > CACHE_SIZE:
+        _CACHE.popitem(last=False)
+    return out
+
+
+#: How many plans' yaw Jacobians a process keeps.
+CACHE_SIZE = 8
+_CACHE = collections.OrderedDict()
+yaw_jacobian.cache_clear = _CACHE.clear
+
+
+def _digest(*arrays):
+    """A digest of the arrays' shapes, types and bytes (``None`` hashes as a marker)."""
+    h = hashlib.blake2b(digest_size=20)
+    for array in arrays:
+        if array is None:
+            h.update(b"none")
+            continue
+        array = np.ascontiguousarray(array)
+        h.update(f"{array.dtype.str}{array.shape}".encode())
+        h.update(array.tobytes())
+    return h.digest()
+
+
+def _yaw_jacobian(walk, plant, share):
+    """:func:`yaw_jacobian`'s computation."""
     context = plant.CreateDefaultContext()
     joints = [plant.GetJointByName(name) for name in LEG_JOINTS]
     torso = plant.GetBodyByName("torso")

@@ -15,7 +15,9 @@ multibody ZMP's error from the cart-table one, so that the whole robot's ZMP (no
 tracks the reference.
 """
 
+import copy
 import dataclasses
+import functools
 
 import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
@@ -263,6 +265,10 @@ def plan_walk(scenario="straight", params=None, ground_height=0.0, duration=None
     Returns
     -------
     WalkPlan
+        Its arrays are read-only: the plan is a pure function of the arguments, computed once
+        per process for each (the latest :data:`PLAN_CACHE_SIZE`) and shared by every call
+        with equal arguments; each call gets its own ``WalkPlan`` and its own copy of the
+        ``trajectory``. ``plan_walk.cache_clear()`` empties the cache.
 
     Raises
     ------
@@ -271,6 +277,33 @@ def plan_walk(scenario="straight", params=None, ground_height=0.0, duration=None
         reach (the message names the parameter), before anything is simulated.
     """
     params = WalkParameters() if params is None else params
+    if not isinstance(params, WalkParameters):
+        raise ValueError(f"params must be a WalkParameters, got {type(params).__name__}")
+    plan = _cached_plan(str(scenario), params, float(ground_height),
+                        None if duration is None else float(duration))
+    return dataclasses.replace(plan, trajectory=copy.copy(plan.trajectory))
+
+
+#: How many walk plans (a few hundred kB each) a process keeps.
+PLAN_CACHE_SIZE = 8
+
+
+@functools.lru_cache(maxsize=PLAN_CACHE_SIZE)
+def _cached_plan(scenario, params, ground_height, duration):
+    """:func:`_plan`'s walk with every array made read-only."""
+    plan = _plan(scenario, params, ground_height, duration)
+    for field in dataclasses.fields(plan):
+        value = getattr(plan, field.name)
+        if isinstance(value, np.ndarray):
+            value.setflags(write=False)
+    return plan
+
+
+plan_walk.cache_clear = _cached_plan.cache_clear
+
+
+def _plan(scenario, params, ground_height, duration):
+    """:func:`plan_walk`'s computation, on validated arguments."""
     command = params.command if scenario == "speed" else SPEED_PLANS.get(scenario)
     if scenario == "speed" and command is None:
         raise ValueError("the speed plan needs a commanded speed: set walk.command")
