@@ -12,6 +12,7 @@ yaw-pitch pair (``RHipYawPitch = LHipYawPitch``) is the one joint that turns the
 
 import collections
 import hashlib
+import threading
 
 import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
@@ -73,21 +74,32 @@ def yaw_jacobian(walk, plant, share):
     """
     share = np.asarray(share, dtype=float)
     key = (id(plant), _digest(walk.times, walk.torso, walk.yaws, walk.q, share))
-    if key in _CACHE:
-        _CACHE.move_to_end(key)
-        return _CACHE[key][1]
+    with _LOCK:
+        hit = _CACHE.get(key)
+        if hit is not None:
+            _CACHE.move_to_end(key)
+            return hit[1]
     out = _yaw_jacobian(walk, plant, share)
     out.setflags(write=False)
-    _CACHE[key] = (plant, out)
-    while len(_CACHE) > CACHE_SIZE:
-        _CACHE.popitem(last=False)
+    with _LOCK:
+        _CACHE[key] = (plant, out)
+        while len(_CACHE) > CACHE_SIZE:
+            _CACHE.popitem(last=False)
     return out
 
 
 #: How many plans' yaw Jacobians a process keeps.
 CACHE_SIZE = 8
 _CACHE = collections.OrderedDict()
-yaw_jacobian.cache_clear = _CACHE.clear
+_LOCK = threading.Lock()  # the threads of one process (a threaded executor) share the cache
+
+
+def _cache_clear():
+    with _LOCK:
+        _CACHE.clear()
+
+
+yaw_jacobian.cache_clear = _cache_clear
 
 
 def _digest(*arrays):
