@@ -65,15 +65,19 @@ def child(robot, duration, out, profile):
     from smclab.diagrams.result import RunResult
     from smclab.experiments import cli
 
+    try:  # the run command's module (its own since cli.py's split; cli.py itself before)
+        run_module = importlib.import_module("smclab.experiments.cli_run")
+    except ModuleNotFoundError:
+        run_module = cli
     times = {"import": time.perf_counter() - START, "import_cpu": time.process_time() - START_CPU}
     simulate = importlib.import_module("smclab.diagrams.simulate")  # the module, not the function
 
-    _timed(cli, "build_closed_loop", times)
+    _timed(run_module, "build_closed_loop", times)
     _timed(simulate, "advance", times)
     _timed(simulate, "collect", times)
-    _timed(cli, "_run_metrics", times)
+    _timed(run_module, "_run_metrics", times)
     _timed(RunResult, "save", times)
-    get_setup = cli.get_setup
+    get_setup = run_module.get_setup
 
     def timed_setup(name):
         setup = get_setup(name)
@@ -81,7 +85,7 @@ def child(robot, duration, out, profile):
         _timed(holder, "plots", times)
         return dataclasses.replace(setup, plots=holder.plots)
 
-    cli.get_setup = timed_setup
+    run_module.get_setup = timed_setup
     argv = ["run", robot, "--duration", f"{duration:g}", "--out", str(out), "--quiet"]
     start, cpu = time.perf_counter(), time.process_time()
     if profile:
