@@ -54,15 +54,18 @@ def quality_table(rows):
                 met[name] += int(ok)
         medians = [cell(median(group, c[0]), c[2], c[3]) for c in COLUMNS]
         falls = sum(bool(r["fell"]) for r in group)
-        lines.append(f"| **{scenario}, median** | {len(group)} seeds | {falls} fell | "
+        seeds = f"{len(group)} seed" + "s" * (len(group) != 1)
+        lines.append(f"| **{scenario}, median** | {seeds} | {falls} fell | "
                      + " | ".join(medians) + f" | {max(r['torque_rms_ratio'] for r in group):.2f}"
                      " (worst) |")
     count = len(rows)
     lines += ["", f"Runs meeting each target (of {count}): " + ", ".join(
         f"{name} {n}" for name, n in met.items()) + "."]
     falls = count - met["no_fall"]
-    lines.append(f"No run fell in the {count} runs." if not falls
-                 else f"{falls} of the {count} runs fell.")
+    if falls:
+        lines.append(f"{falls} of the {count} runs fell.")
+    else:
+        lines.append(f"No run fell in the {count} runs." if count != 1 else "The run did not fall.")
     return lines
 
 
