@@ -101,6 +101,20 @@ def _stance_cop_margins(result, rows, stance, corners):
     return single, feet, margins
 
 
+def _stance_geometry(result, t_start, what):
+    """``(rows, stance, poses, corners)`` from ``t_start``: the sample indices, the stance
+    flags, each foot's world pose and its measured sole corners in the world; ``what`` names
+    the measure in the error of a result without a stance schedule."""
+    robot = _robot(result)
+    if result.stance is None:
+        raise ValueError(f"{what} needs the plan's stance schedule in the result")
+    rows = _window(result, t_start)
+    poses = foot_poses(result, rows)
+    corners = {f: np.einsum("nij,kj->nki", R, robot.sole_corners[f]) + p[:, None, :]
+               for f, (R, p) in poses.items()}
+    return rows, result.stance[rows] > 0.5, poses, corners
+
+
 def stance_cop(result, t_start=1.0):
     """The contact CoP in planned single support, as :func:`walk_quality` measures it.
 
@@ -112,14 +126,7 @@ def stance_cop(result, t_start=1.0):
         distance (m, > 0 inside; NaN where undefined) to that foot's measured sole hull,
         ``rotation`` (N, 3, 3) and ``position`` (N, 3), the stance foot's world pose.
     """
-    robot = _robot(result)
-    if result.stance is None:
-        raise ValueError("the stance CoP needs the plan's stance schedule in the result")
-    rows = _window(result, t_start)
-    stance = result.stance[rows] > 0.5
-    poses = foot_poses(result, rows)
-    corners = {f: np.einsum("nij,kj->nki", R, robot.sole_corners[f]) + p[:, None, :]
-               for f, (R, p) in poses.items()}
+    rows, stance, poses, corners = _stance_geometry(result, t_start, "the stance CoP")
     single, feet, margins = _stance_cop_margins(result, rows, stance, corners)
     rotation = np.array([poses[f][0][i] for i, f in zip(single, feet)]).reshape(-1, 3, 3)
     position = np.array([poses[f][1][i] for i, f in zip(single, feet)]).reshape(-1, 3)
@@ -144,14 +151,8 @@ def walk_quality(result, t_start=1.0, inside=0.01):
     dict
         Angles in rad, lengths in m, shares in [0, 1]; NaN where a measure has no samples.
     """
+    rows, stance, poses, corners = _stance_geometry(result, t_start, "walk quality")
     robot = _robot(result)
-    if result.stance is None:
-        raise ValueError("walk quality needs the plan's stance schedule in the result")
-    rows = _window(result, t_start)
-    stance = result.stance[rows] > 0.5
-    poses = foot_poses(result, rows)
-    corners = {f: np.einsum("nij,kj->nki", R, robot.sole_corners[f]) + p[:, None, :]
-               for f, (R, p) in poses.items()}
     out = {"fell": bool(result.fell),
            "fall_time": float(result.fall_time) if result.fell else None}
     error = np.linalg.norm(result.zmp[rows] - result.zmp_desired[rows], axis=1)

@@ -7,7 +7,7 @@ from pydrake.multibody.tree import SpatialInertia, UnitInertia
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
-from smclab.systems.disturbances import BallKick
+from smclab.systems.ball_kick import BallKick
 
 MASS, SPEED, RESTITUTION, DURATION = 0.45, 1.5, 0.5, 0.01
 IMPULSE = MASS * (1 + RESTITUTION) * SPEED  # 1.0125 N s
@@ -126,7 +126,7 @@ def test_floating_base_kick_is_the_plants_own_jacobian_transpose():
 
     from smclab.diagrams.robots.nao import KICK
     from smclab.models.plants import make_nao_plant
-    from smclab.systems.disturbances import FloatingBaseKick
+    from smclab.systems.kick_forces import FloatingBaseKick
 
     plant = make_nao_plant(DiagramBuilder(), time_step=1e-3)
     torso = plant.GetBodyByName("torso")

@@ -14,12 +14,11 @@ import dataclasses
 import numpy as np
 from pydrake.common.yaml import yaml_dump
 
-from smclab.diagrams.robots.data import RobotData, preset_gains
+from smclab.diagrams.robots.data import RobotData
 from smclab.diagrams.robots.disturbances import RobotDisturbances
+from smclab.diagrams.robots.gains import RobotGains
 from smclab.diagrams.robots.law_data import RobotLawData
-from smclab.diagrams.scenario import gains_values
 from smclab.diagrams.typed_yaml import load_typed
-from smclab.systems.controllers.registry import get_law
 
 __all__ = ["NoOptions", "Plan", "Robot"]
 
@@ -55,7 +54,7 @@ class Plan:
     metadata: dict = dataclasses.field(default_factory=dict)
 
 
-class Robot(RobotDisturbances, RobotLawData):
+class Robot(RobotDisturbances, RobotLawData, RobotGains):
     """Base of the robot descriptions (``arm``, ``exo``, ``nao``).
 
     Class attributes a subclass sets: ``name``, ``description``, ``scenarios`` (empty when it
@@ -195,46 +194,6 @@ class Robot(RobotDisturbances, RobotLawData):
     def paper_laws(self):
         """The laws the robot's paper compares; the first is the default law."""
         return tuple(self.data.paper_laws)
-
-    @property
-    def default_gains(self):
-        """Law name -> this robot's default gains (``robot.yaml``'s ``gains``) for every law
-        it names; a law it does not name gets its gains class's defaults."""
-        if self._default_gains is None:
-            self._default_gains = {law: self.gains_class(law).coerce(gains_values(values))
-                                   for law, values in self.data.gains.items()}
-        return self._default_gains
-
-    @property
-    def gain_presets(self):
-        """The names of this robot's gain presets (``robot.yaml``'s ``presets``), sorted."""
-        return tuple(sorted(self.data.presets))
-
-    def gains(self, law_name, gains=None, preset=""):
-        """The gains of law ``law_name`` on this robot: its default here (or its ``preset``),
-        with overrides.
-
-        ``gains`` is ``None``, a gains instance or a ``{name: value}`` dict applied to this
-        robot's default (``ValueError`` names a bad field). ``preset`` (``""``: none) names
-        one of :attr:`gain_presets`; its gains for the law, over the gains class's defaults,
-        replace the robot's default. ``ValueError`` names an unknown preset, or a preset
-        without the law.
-        """
-        gains_class = self.gains_class(law_name)
-        if preset:
-            base = gains_class.coerce(gains_values(preset_gains(self.data, preset, law_name,
-                                                                self.name)))
-        else:
-            base = self.default_gains.get(law_name)
-        return gains_class.coerce(gains, base=base)
-
-    def gains_class(self, law_name):
-        """The gains dataclass of ``law_name`` on this robot (a servo-form law on a servo robot
-        takes the servo's gains)."""
-        law = get_law(law_name)
-        if self.servo is not None and law.servo_form:
-            return type(self.servo)
-        return law.gains
 
     def stance_source(self, scenario):
         """Where a model-based law's stance comes from by default: ``"plan"`` or

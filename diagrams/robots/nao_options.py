@@ -1,0 +1,61 @@
+"""The NAO's scenario options: what a scenario may change in its description (its walk and
+walking engine, the sensors the engine reads)."""
+
+import dataclasses
+
+from smclab.diagrams.robots.nao_sensing import Fsr, Imu
+from smclab.diagrams.sensors import EncoderQuantisation
+from smclab.planning.nao.balance import BalanceGains
+from smclab.planning.nao.step_adjustment import StepAdjustment
+from smclab.planning.nao.walk import WalkParameters
+
+__all__ = ["NaoOptions"]
+
+
+@dataclasses.dataclass(frozen=True)
+class NaoOptions:
+    """What a scenario may change in the NAO's description: its walk and walking engine.
+
+    Attributes
+    ----------
+    walk : WalkParameters
+        The walk's plan.
+    balance : BalanceGains
+        The walking engine's feedback (torso attitude, CoM, footholds, swing-foot levelling).
+    feedback_period : float or None
+        The engine runs on its own cycle (s; the DCM's 10 ms), or at every read of the law
+        (``None``).
+    feedback_hold : str
+        Between the engine's instants (:data:`~smclab.systems.sampled.HOLDS`).
+    live_attitude : bool
+        With a ``feedback_period``: the torso-attitude terms at every read nonetheless.
+    average_rates : bool
+        The engine reads the plant's velocities (the gyro, the CoM's rate) as their mean over
+        the latest two DCM cycles (:func:`~smclab.planning.nao.balance.averaged_rates`, on the
+        ``feedback_period`` or the robot's 10 ms ``period``), its positions as they are.
+    fsr, imu, encoders : Fsr, Imu, EncoderQuantisation or None
+        The engine reads the soles' FSRs, the torso's inertial unit, the joint encoders
+        (:mod:`~smclab.diagrams.robots.nao_sensing`; NAO V5: 4096 counts per turn); ``None``
+        (all three by default): the plant's own state, exactly.
+    sensor_delay : int
+        With a sensor: the engine's cycles between a sample and its reading (0: the sample
+        of the engine's own cycle, as the engine reads the plant without sensors).
+    step_adjustment : StepAdjustment or None
+        The engine moves the swing foot's landing by the measured capture point's error
+        (:mod:`~smclab.planning.nao.step_adjustment`; needs a ``feedback_period``, and
+        ``fsr`` for a ``blend`` > 0); ``None`` (the default): the plan's footholds.
+    """
+
+    walk: WalkParameters = WalkParameters()
+    balance: BalanceGains = BalanceGains(k_ankle=1.0, d_ankle=0.05, d_com=0.05, k_foot=0.5,
+                                         k_yaw=0.5, k_level=1.0)
+    feedback_period: float | None = 0.01
+    feedback_hold: str = "extrapolate"
+    live_attitude: bool = True
+    average_rates: bool = False
+    fsr: Fsr | None = None
+    imu: Imu | None = None
+    encoders: EncoderQuantisation | None = None
+    sensor_delay: int = 0
+    step_adjustment: StepAdjustment | None = None
+
