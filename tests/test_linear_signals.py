@@ -14,37 +14,37 @@ def evaluate(expressions, values):
     return np.array([e.Evaluate(env) for e in expressions])
 
 
-def test_a_sliding_variable_used_three_times_is_one_signal():
+def test_a_sliding_variable_used_three_times_is_two_signals_its_differences():
     q, v, q_d, v_d = sym.MakeVectorVariable(4, "in")
     z = sym.Variable("z")  # a state entry: never part of a signal
     sigma = (v - v_d) + 7.0 * (q - q_d)
     expressions = [z + 2.0 * sigma + 3.0 * sgn(sigma), abs(sigma) * z, 0.5 * sigma - 1.0]
     rest, variables, gain = split_linear(expressions, [q, v, q_d, v_d])
-    # One signal, sigma itself (the multiples 2 sigma and 0.5 sigma read it); the rest reads
-    # no raw input.
-    assert len(variables) == 1
-    np.testing.assert_array_equal(gain, [[7.0, 1.0, -7.0, -1.0]])
+    # Two signals, v - v_d and q - q_d, read by every use of sigma (7 is not a power of two,
+    # so 7 (q - q_d) stays in the rest); the rest reads no raw input.
+    assert len(variables) == 2
+    assert sorted(map(tuple, gain)) == [(0.0, 1.0, 0.0, -1.0), (1.0, 0.0, -1.0, 0.0)]
     for e in rest:
-        assert e.GetVariables().IsSubsetOf(sym.Variables([variables[0], z]))
+        assert e.GetVariables().IsSubsetOf(sym.Variables([*variables, z]))
     rng = np.random.default_rng(0)
     for _ in range(20):
         inputs = rng.normal(size=4)
         state = rng.normal()
         signal = gain @ inputs
         original = evaluate(expressions, dict(zip([q, v, q_d, v_d, z], [*inputs, state])))
-        split = evaluate(rest, {variables[0]: signal[0], z: state})
+        split = evaluate(rest, {**dict(zip(variables, signal)), z: state})
         np.testing.assert_allclose(split, original, rtol=1e-13, atol=1e-14)
 
 
 def test_a_signal_is_shared_only_by_exact_multiples_so_its_sign_switches_where_it_did():
     q, v, q_d, v_d = sym.MakeVectorVariable(4, "in")
     sigma = (v - v_d) + (q - q_d)
-    # 0.2 sigma first: sigma is not an exact multiple of its row, so it is a signal of its own
-    # (5 x (0.2 sigma) is 8.7e-19, not 0, at the inputs below); -0.5 sigma shares sigma's.
+    # 0.2 sigma is no signal (0.2 x each input, summed, is 8.7e-19, not 0, at the inputs
+    # below): sigma is, and 0.2 sigma, sgn(sigma) and -0.5 sigma all read it.
     expressions = [0.2 * sigma, sgn(sigma), -0.5 * sigma]
     rest, variables, gain = split_linear(expressions, [q, v, q_d, v_d])
-    assert len(variables) == 2
-    np.testing.assert_array_equal(gain[1], [1.0, 1.0, -1.0, -1.0])
+    assert len(variables) == 1
+    np.testing.assert_array_equal(gain[0], [1.0, 1.0, -1.0, -1.0])
     inputs = np.array([0.0, 0.046875, 0.015625, 0.03125])  # sigma = 0 exactly
     signal = gain @ inputs
     split = evaluate(rest, dict(zip(variables, signal)))

@@ -3,12 +3,15 @@
 Drake's ``Expression::Evaluate`` interprets a tree, and a sliding variable ``sigma = de/dt +
 beta e`` that a law uses five times is five copies of its subtree per tick. :func:`split_linear`
 finds, in every expression, each maximal subexpression that is linear in the inputs alone (no
-constant, no state), and replaces it by one variable per distinct linear function (functions
-that are multiples of one another share one). The linear signals are then one matrix product
-of the inputs (a C++ ``MatrixGain``), and the nonlinear rest reads them as inputs, each
-evaluated once per tick. The terms of a sum that are linear in the inputs are gathered into one
-signal before the rest of the sum is rewritten, so ``v - v_d`` inside a longer sum is one
-signal, not two.
+constant, no state) with power-of-two coefficients, and replaces it by one variable per
+distinct linear function (functions that are power-of-two multiples of one another share one).
+A product by a power of two rounds nothing, so each signal is zero exactly where its
+subexpression is, and a sign of it switches where the unsplit law's does; in
+``de/dt + beta e`` the differences are signals and ``beta e`` stays in the rest. The linear
+signals are then one matrix product of the inputs (a C++ ``MatrixGain``), and the nonlinear
+rest reads them as inputs, each evaluated once per tick. The terms of a sum that are linear in
+the inputs are gathered into one signal before the rest of the sum is rewritten, so
+``v - v_d`` inside a longer sum is one signal, not two.
 """
 
 import math
@@ -19,6 +22,11 @@ import pydrake.symbolic as sym
 __all__ = ["split_linear"]
 
 _LEAVES = (sym.ExpressionKind.Constant, sym.ExpressionKind.Var)
+
+
+def _power_of_two(c):
+    """Whether ``c`` is +-2^k: a product by it rounds nothing."""
+    return math.frexp(c)[0] in (0.5, -0.5)
 
 
 class _Signals:
@@ -38,7 +46,10 @@ class _Signals:
         if not e.is_polynomial() or sym.Polynomial(e).TotalDegree() > 1:
             return None
         row, constant = sym.DecomposeAffineExpression(e, self.index)
-        return np.asarray(row, dtype=float).ravel(), float(constant)
+        row = np.asarray(row, dtype=float).ravel()
+        if not all(_power_of_two(c) for c in row[row != 0.0]):
+            return None  # alpha (q_d - q): the difference is a signal, its product stays
+        return row, float(constant)
 
     def signal(self, row):
         """The expression of the linear signal ``row @ inputs``: a bare input where ``row``
@@ -53,7 +64,7 @@ class _Signals:
         key = (np.round(row / pivot, 9) + 0.0).tobytes()
         for k in self._keys.get(key, ()):
             scale = pivot / self.rows[k][nonzero[0]]
-            if math.frexp(scale)[0] in (0.5, -0.5) and np.array_equal(scale * self.rows[k], row):
+            if _power_of_two(scale) and np.array_equal(scale * self.rows[k], row):
                 variable = self.variables[k]
                 return sym.Expression(variable) if scale == 1.0 else scale * variable
         variable = sym.Variable(f"linear_{len(self.rows)}")
