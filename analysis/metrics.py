@@ -95,17 +95,14 @@ def sign_change_rate(result, t_start=0.0):
 
 def result_bandwidth(result):
     """The ``chattering_bandwidth`` (Hz) of the robot that made ``result``
-    (``metadata["setup"]``); ``None`` for a robot that is not registered."""
-    from smclab.diagrams.robots import get_robot
+    (``metadata["setup"]``); ``None`` for a robot that is not registered. A registered
+    robot whose description does not load raises its ``ValueError``."""
+    from smclab.diagrams.robots import get_robot, is_registered
 
     setup = result.metadata.get("setup")
-    if not isinstance(setup, str):
+    if not isinstance(setup, str) or not is_registered(setup):
         return None
-    try:
-        robot = get_robot(setup)  # the instance a run built is cached: no registry scan
-    except ValueError:  # not registered in this process
-        return None
-    return float(robot.data.chattering_bandwidth)
+    return float(get_robot(setup).data.chattering_bandwidth)
 
 
 def compute_metrics(result, t_start=0.0, bandwidth_hz=None):

@@ -141,3 +141,17 @@ def test_metrics_use_the_robots_bandwidth_and_keep_the_other_keys():
     assert unknown["chattering"] == chattering_index(_signal(time, control))
     assert unknown["sign_changes_per_s"] == sign_change_rate(_signal(time, control))
     json.dumps(arm)
+
+
+def test_a_registered_robot_whose_description_does_not_load_is_an_error_not_no_bandwidth(
+        tmp_path):
+    from smclab.diagrams.robots import register_robot, unregister_robot
+
+    (tmp_path / "robot.yaml").write_text("summary: a robot\nnot_a_key: 1\n")
+    register_robot("broken_description", tmp_path)
+    try:
+        signal = _signal(np.arange(0.0, 1.0, 1e-3), np.zeros(1000), setup="broken_description")
+        with pytest.raises(ValueError, match="not_a_key"):
+            compute_metrics(signal)
+    finally:
+        unregister_robot("broken_description")

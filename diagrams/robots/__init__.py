@@ -19,8 +19,8 @@ from smclab.diagrams.robots.base import Plan, Robot
 from smclab.diagrams.robots.data import DATA_FILE, RobotData, read_robot_data
 from smclab.models import MODELS_DIR
 
-__all__ = ["ROBOT_PATH_VARIABLE", "Plan", "Robot", "get_robot", "register_robot",
-           "robot_names"]
+__all__ = ["ROBOT_PATH_VARIABLE", "Plan", "Robot", "get_robot", "is_registered",
+           "register_robot", "robot_names"]
 
 #: The environment variable listing more folders of robot folders.
 ROBOT_PATH_VARIABLE = "SMCLAB_ROBOT_PATH"
@@ -48,6 +48,12 @@ def robot_names():
     :func:`register_robot`'s."""
     names = dict.fromkeys([*_folders(), *_entry_points(), *_REGISTERED])
     return list(names)
+
+
+def is_registered(name):
+    """Whether ``name`` is a registered robot (a robot already built answers without a scan
+    of the search path)."""
+    return name in _INSTANCES or name in robot_names()
 
 
 def register_robot(name, robot):
