@@ -30,10 +30,25 @@ def _cpu_seconds():
     return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
 
 
+def _check_tier(out, quick):
+    """``ValueError`` for a ``quick`` reproduce into a folder of a longer tier: the quick runs
+    share their ids with the longer ones at shorter horizons, so they would replace them."""
+    import json
+
+    record = out / "reproduce.json"
+    if not quick or not record.is_file():
+        return
+    tier = json.loads(record.read_text()).get("tier")
+    if tier in ("default", "full"):
+        raise ValueError(f"{out} holds a {tier} reproduce ({record.name}); a quick one would "
+                         f"replace its rows with short-horizon runs: choose another --out")
+
+
 def reproduce(out, *, quick=False, full=False, workers=2, dask=None, quiet=False):
     """Run every study's tier (``quick``, ``full``, else the default) into ``out``, draw the
     diagrams and write ``out/report.md``; return its path. ``workers`` 1 (and no ``dask``):
-    in this process."""
+    in this process. A quick reproduce into the folder of a default or full one is refused
+    (``ValueError``): its rows would replace the longer runs'."""
     from smclab.diagrams.io import write_json
     from smclab.experiments.bench import quick_bench_studies
     from smclab.experiments.pictures import draw_diagrams
@@ -47,8 +62,9 @@ def reproduce(out, *, quick=False, full=False, workers=2, dask=None, quiet=False
         raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
     if quick and full:
         raise ValueError("quick and full are two tiers: choose one")
-    start, cpu, started = time.perf_counter(), _cpu_seconds(), now()
     out = Path(out)
+    _check_tier(out, quick)
+    start, cpu, started = time.perf_counter(), _cpu_seconds(), now()
     out.mkdir(parents=True, exist_ok=True)
     say = (lambda line: None) if quiet else (lambda line: print(line, flush=True))
     pool = {"workers": workers} if dask is None and workers > 1 else {"dask": dask}

@@ -55,3 +55,15 @@ def test_quick_reproduce_writes_one_report_with_every_setup(tmp_path, tool):
     before = report
     assert main(["report", str(tmp_path)]) == 0
     assert (tmp_path / "report.md").read_text() == before
+
+
+def test_a_quick_reproduce_into_a_default_ones_folder_is_refused_in_one_line(tmp_path, capsys):
+    record = tmp_path / "reproduce.json"
+    record.write_text(json.dumps({"tier": "default"}))
+    before = sorted(p.name for p in tmp_path.iterdir())
+    assert main(["reproduce", "--quick", "--out", str(tmp_path), "--quiet"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "default reproduce" in err and "--out" in err
+    # Nothing ran and nothing was written.
+    assert sorted(p.name for p in tmp_path.iterdir()) == before
+    assert json.loads(record.read_text()) == {"tier": "default"}
