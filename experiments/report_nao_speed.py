@@ -26,10 +26,12 @@ def speed_table(rows):
     """Markdown lines: one row per speed run, with the targets it meets.
 
     ``rows``: walk-quality measures with ``scenario``, ``seed``, ``commanded_speed``,
-    ``planned_speed``, ``achieved_speed`` (m/s;
-    :func:`smclab.experiments.nao_walk.speed_measures`), ``torque_rms_ratio``,
+    ``planned_speed``, ``achieved_speed`` (m/s, or deg/s for a turning plan, as the row's unit
+    column says; :func:`smclab.experiments.nao_walk.speed_measures`), ``torque_rms_ratio``,
     ``torque_rms_joint`` and ``saturated_share``."""
-    header = ["plan", "seed", "fell", "commanded (m/s; turn deg/s)", "planned", "achieved",
+    from smclab.planning.nao.speed import SPEED_PLANS
+
+    header = ["plan", "seed", "fell", "commanded", "planned", "achieved", "unit",
               *(c[1] for c in SPEED_COLUMNS), "targets met", "worst RMS torque / nominal",
               "at an effort limit (% of samples)"]
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
@@ -37,8 +39,9 @@ def speed_table(rows):
         met = meets_targets(r)
         fell = f"at {r['fall_time']:.2f} s" if r["fell"] else "no"
         cells = [cell(r.get(c[0]), c[2], c[3]) for c in SPEED_COLUMNS]
+        unit = "deg/s" if SPEED_PLANS[r["scenario"]].turn else "m/s"
         lines.append(f"| {r['scenario']} | {r['seed']} | {fell} | {r['commanded_speed']:.3f} | "
-                     f"{r['planned_speed']:.3f} | {r['achieved_speed']:.3f} | "
+                     f"{r['planned_speed']:.3f} | {r['achieved_speed']:.3f} | {unit} | "
                      + " | ".join(cells) + f" | {sum(met.values())} of {len(met)} | "
                      f"{r['torque_rms_ratio']:.2f} ({r['torque_rms_joint']}) | "
                      f"{100 * r['saturated_share']:.1f} |")

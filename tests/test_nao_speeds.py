@@ -33,7 +33,8 @@ def test_study_rows_give_speeds_over_the_stepping_time():
                                [0.55 / 5.86, 0.55 / 5.86, 0.6 / 5.975])
     assert [r["commanded_speed"] for r in speeds] == [0.10, 0.10, 0.10]
     lines = speed_table(speeds)
-    assert lines[2].startswith("| forward_10 | 0 | no | 0.100 | 0.094 | 0.085 | 18.5 | 96.9 |")
+    assert lines[2].startswith(
+        "| forward_10 | 0 | no | 0.100 | 0.094 | 0.085 | m/s | 18.5 | 96.9 |")
     assert lines[2].endswith("| 8 of 8 | 0.88 (LHipPitch) | 9.0 |")  # seven targets, no fall
     assert lines[4].startswith("| side_10 | 0 | at 5.00 s |") and "| 7 of 8 |" in lines[4]
 

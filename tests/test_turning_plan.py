@@ -137,6 +137,6 @@ def test_turn_rows_of_the_speed_table_are_in_degrees_per_second(tmp_path):
     assert turn["commanded_speed"] == 45.0
     assert turn["planned_speed"] == pytest.approx(261.0 / stepping)
     assert turn["achieved_speed"] == pytest.approx(250.0 / stepping)
-    assert any(line.startswith("| turn_45 | 0 | no | 45.000 | 45.711 | 43.785 |")
+    assert any(line.startswith("| turn_45 | 0 | no | 45.000 | 45.711 | 43.785 | deg/s |")
                for line in speed_table(speeds))
     assert speed_figure(speeds, tmp_path / "speeds.png").stat().st_size > 10_000
