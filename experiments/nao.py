@@ -24,7 +24,6 @@ from smclab.systems.controllers import TdeSmcGains
 __all__ = ["SETUP", "plan_checks", "study_figures", "study_measures"]
 
 NAO = get_robot("nao")
-SCENARIOS = NAO.scenarios
 #: Metrics skip the first second (standing, the ZMP shifting onto the first stance foot).
 TRANSIENT = 1.0
 
@@ -182,13 +181,14 @@ def study_figures(rows, folder):
     from smclab.experiments.nao_speeds import speed_figure, study_speed_rows
     from smclab.experiments.nao_tde import FIGURE_JOINTS, LABELS
     from smclab.experiments.report_nao_figures import quality_figures
+    from smclab.experiments.report_nao_rows import PLANS
 
     speed_figure(study_speed_rows(rows), folder / "speeds.png")
     quality_figures(rows, folder)
     saved = {r["id"]: r for r in rows if r and r["folder"] and r["seed"] is None}
     out = folder / "tde"
     out.mkdir(parents=True, exist_ok=True)
-    for plan in SCENARIOS:
+    for plan in PLANS:  # the plans whose figures the report links (not the stands)
         for suffix, kinds, what in (("", ("tracking", "error"), ""),
                                     ("-1ms", ("error",), ", 1 ms period")):
             runs = {LABELS[v]: RunResult.load(folder.parent / saved[f"{v}-{plan}{suffix}"]
