@@ -184,7 +184,8 @@ def push_draws(pushes, seed):
 
 def connect_generalized_force(builder, plant, port):
     """Connect ``port`` to the plant's ``applied_generalized_force`` input; where a source is
-    connected there already, both go through an ``Adder``."""
+    connected there already, both go through an ``Adder`` (``generalized_forces``, then
+    ``generalized_forces_2``, ... for each further source)."""
     target = plant.get_applied_generalized_force_input_port()
     if not builder.IsConnectedOrExported(target):
         builder.Connect(port, target)
@@ -194,7 +195,11 @@ def connect_generalized_force(builder, plant, port):
             earlier = source.get_output_port(output)
             break
     builder.Disconnect(earlier, target)
-    adder = builder.AddNamedSystem("generalized_forces", Adder(2, plant.num_velocities()))
+    taken = {system.get_name() for system in builder.GetSystems()}
+    name, k = "generalized_forces", 2
+    while name in taken:
+        name, k = f"generalized_forces_{k}", k + 1
+    adder = builder.AddNamedSystem(name, Adder(2, plant.num_velocities()))
     builder.Connect(earlier, adder.get_input_port(0))
     builder.Connect(port, adder.get_input_port(1))
     builder.Connect(adder.get_output_port(), target)
