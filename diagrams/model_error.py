@@ -103,11 +103,30 @@ def friction_torque(friction, velocities):
     return -torque * np.tanh(v / friction.speed)
 
 
+def _check_friction_step(plant, joints, torque, speed):
+    """``ValueError`` where a joint's friction slope at rest, ``torque / speed``, times the
+    plant's step and the joint's entry of the inverse mass matrix (at the default
+    configuration) reaches 2: the explicitly applied torque would make the step unstable."""
+    step = plant.time_step()
+    if step == 0.0:
+        return
+    inverse = np.diag(np.linalg.inv(plant.CalcMassMatrix(plant.CreateDefaultContext())))
+    for joint, value in zip(joints, torque, strict=True):
+        gain = value / speed * step * inverse[joint.velocity_start()]
+        if gain >= 2.0:
+            raise ValueError(
+                f"joint_friction on {joint.name()}: torque / speed x step x (M^-1)_jj = "
+                f"{gain:.3g} >= 2 makes the {step:g} s step unstable; use a speed above "
+                f"{value * step * inverse[joint.velocity_start()] / 2:.3g} rad/s or a "
+                f"smaller torque")
+
+
 def add_joint_friction(builder, plant, friction):
     """Add ``friction`` (a :class:`JointFriction` or ``None``) to ``plant``'s actuated joints:
     a ``SymbolicVectorSystem`` from the plant's state to its ``applied_generalized_force``
     input, summed (an ``Adder``) with whatever drives that input already. Returns the
-    system, or ``None`` for no friction."""
+    system, or ``None`` for no friction; ``ValueError`` where the friction's slope at rest
+    would make a discrete plant's step unstable (see :class:`JointFriction`)."""
     if friction is None:
         return None
     joints = [plant.get_joint_actuator(a).joint() for a in plant.GetJointActuatorIndices()]
@@ -115,6 +134,7 @@ def add_joint_friction(builder, plant, friction):
         raise ValueError(f"joint_friction.torque has {len(friction.torque)} entries for "
                          f"{len(joints)} actuated joints (give one or one per joint)")
     torque = friction.torque * len(joints) if len(friction.torque) == 1 else friction.torque
+    _check_friction_step(plant, joints, torque, friction.speed)
     x = MakeVectorVariable(plant.num_multibody_states(), "x")
     forces = [Expression(0.0)] * plant.num_velocities()
     for joint, value in zip(joints, torque, strict=True):

@@ -82,3 +82,17 @@ def test_a_floating_base_gets_friction_on_its_joints_only():
 def test_bad_friction_is_refused_naming_it(text, culprit):
     with pytest.raises(ValueError, match=culprit):
         build_closed_loop(scenario_from_text(text))
+
+
+def test_friction_too_steep_for_the_plants_step_is_refused_naming_the_joint():
+    # The arm's step is 1 ms: 2 = torque / speed x 1e-3 x (M^-1)_jj bounds the speed below.
+    plant = make_arm_plant(1e-3, DiagramBuilder())
+    inverse = np.diag(np.linalg.inv(plant.CalcMassMatrix(plant.CreateDefaultContext())))
+    speed = 1e-3 * inverse.max() / 2 * 0.9  # 10 % steeper than stable on the lightest joint
+    with pytest.raises(ValueError, match="joint_friction on .* >= 2 makes the 0.001 s step"):
+        builder = DiagramBuilder()
+        add_joint_friction(builder, make_arm_plant(1e-3, builder),
+                           JointFriction(torque=[1.0], speed=speed))
+    builder = DiagramBuilder()
+    add_joint_friction(builder, make_arm_plant(1e-3, builder),
+                       JointFriction(torque=[1.0], speed=speed / 0.8))  # inside the bound
