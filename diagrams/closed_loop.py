@@ -204,7 +204,7 @@ def build_closed_loop(scenario, *, meshcat=None):
     if stance is not None:
         logs.add("stance", stance.get_output_port())
     if robot.is_walker and resolved.log_balance:
-        add_balance_logs(builder, plant, robot, logs)
+        add_balance_logs(builder, plant, robot, logs, terrain)
     logs.finish()
     plant_rate_logs = None
     if fast:

@@ -1,9 +1,12 @@
 """What a closed loop logs beyond its ports: the reference as the law was given it, and the
 walkers' balance signals (multibody ZMP, contact CoP, foot contact counts)."""
 
+import math
+
 from pydrake.geometry import SceneGraph
 from pydrake.systems.primitives import ZeroOrderHold
 
+from smclab.models.terrain import Slope
 from smclab.systems.contact_cop import FlatGroundCenterOfPressure, foot_spheres
 from smclab.systems.ground_reaction import CenterOfPressure
 from smclab.systems.zmp_dynamics import InverseDynamicsZmp
@@ -29,22 +32,25 @@ def log_reference(builder, logs, reference):
     logs.add("desired_state", hold.get_output_port(), held=True)
 
 
-def add_balance_logs(builder, plant, robot, logs):
-    """Log the multibody ZMP (floating-base inverse dynamics, C++), contact CoP, foot counts."""
-    zmp = builder.AddNamedSystem("zmp", InverseDynamicsZmp(plant))
+def add_balance_logs(builder, plant, robot, logs, terrain=None):
+    """Log the multibody ZMP (floating-base inverse dynamics, C++), contact CoP, foot counts,
+    on the ground plane: ``z = 0``, or a :class:`~smclab.models.terrain.Slope` ``terrain``'s."""
+    rise = math.tan(math.radians(terrain.angle)) if isinstance(terrain, Slope) else 0.0
+    zmp = builder.AddNamedSystem("zmp", InverseDynamicsZmp(plant, rise))
     builder.Connect(plant.get_state_output_port(), zmp.GetInputPort("state"))
     builder.Connect(plant.get_generalized_acceleration_output_port(),
                     zmp.GetInputPort("generalized_acceleration"))
     if robot.flat_ground:
         scene_graph = next(s for s in builder.GetSystems() if isinstance(s, SceneGraph))
         cop = builder.AddNamedSystem("cop", FlatGroundCenterOfPressure(
-            plant, foot_spheres(plant, scene_graph, robot.feet)))
+            plant, foot_spheres(plant, scene_graph, robot.feet), rise))
         builder.Connect(plant.get_state_output_port(), cop.GetInputPort("state"))
         instance = plant.GetBodyByName(robot.feet[0]).model_instance()
         builder.Connect(plant.get_generalized_contact_forces_output_port(instance),
                         cop.GetInputPort("generalized_contact_forces"))
     else:
-        cop = builder.AddNamedSystem("cop", CenterOfPressure(plant, feet=robot.feet))
+        cop = builder.AddNamedSystem("cop", CenterOfPressure(plant, feet=robot.feet,
+                                                             rise=rise))
         builder.Connect(plant.get_contact_results_output_port(),
                         cop.GetInputPort("contact_results"))
     logs.add("zmp", zmp.GetOutputPort("zmp")).add("ground_contact", cop.GetOutputPort("summary"))

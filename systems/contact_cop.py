@@ -1,4 +1,5 @@
-"""The contact centre of pressure on flat ground, with no Python per sample.
+"""The contact centre of pressure on a ground plane (flat, or a slope), with no Python per
+sample.
 
 A discrete plant's contact forces act over the step that starts at ``q0 = q - h v`` (its
 positions and velocities advance as ``q = q0 + h v`` for prismatic, revolute and planar
@@ -62,7 +63,8 @@ def _check_qdot_is_v(plant):
 
 
 class FlatGroundCenterOfPressure(Diagram):
-    """Contact CoP, normal force and contacts per foot on the plane ``z = 0`` (C++ only).
+    """Contact CoP, normal force and contacts per foot on a ground plane, ``z = 0`` or the
+    slope ``z = rise x`` (C++ only).
 
     Input ports ``state`` and ``generalized_contact_forces`` (the plant's outputs of those
     names, the latter of the robot's model instance); output ``summary``: ``[cop x, cop y,
@@ -76,9 +78,13 @@ class FlatGroundCenterOfPressure(Diagram):
     plant : MultibodyPlant
         Discrete, finalized, gravity along -z, a floating base as
         :class:`~smclab.systems.zmp_dynamics.InverseDynamicsZmp` covers it, ``q' = v``, all
-        velocities in one model instance, and ground contacts only with the plane ``z = 0``.
+        velocities in one model instance, and ground contacts only with the ground plane.
     spheres : dict
         :func:`foot_spheres`: each foot's collision spheres.
+    rise : float
+        The ground plane's slope along +x, ``tan`` of its angle (0: the plane ``z = 0``). The
+        CoP is that plane's point (:func:`~smclab.systems.zmp_dynamics.ground_point`), and a
+        sphere counts where its centre is less than its radius from the plane.
 
     Raises
     ------
@@ -86,7 +92,7 @@ class FlatGroundCenterOfPressure(Diagram):
         For a continuous plant, a base or joints this closed form does not cover.
     """
 
-    def __init__(self, plant, spheres):
+    def __init__(self, plant, spheres, rise=0.0):
         super().__init__()
         h = plant.time_step()
         if not h > 0:
@@ -100,8 +106,10 @@ class FlatGroundCenterOfPressure(Diagram):
         w = MakeVectorVariable(nv + nq + nv, "w")  # [contact forces, q, v]
         q0 = [w[nv + k] - h * w[nv + nq + k] for k in range(nq)]
         wrench = _linear(pinv, w[u])  # the contact wrench at the base origin (tau, f)
-        cop = ground_point(wrench, _linear(A, q0, b), weight)
-        counts = [contact_count(heights) for heights in _sphere_heights(plant, spheres, q0)]
+        rise = float(rise)
+        cop = ground_point(wrench, _linear(A, q0, b), weight, rise)
+        counts = [contact_count(heights)
+                  for heights in _sphere_heights(plant, spheres, q0, rise)]
         builder = DiagramBuilder()
         mux = builder.AddNamedSystem("forces_and_state", Multiplexer([nv, nq + nv]))
         formula = builder.AddNamedSystem("cop_formula", SymbolicVectorSystem(
@@ -114,7 +122,7 @@ class FlatGroundCenterOfPressure(Diagram):
 
 
 def contact_count(heights, margin=0.0):
-    """The number of spheres whose centre is less than ``radius - margin`` above ``z = 0``.
+    """The number of spheres whose centre is less than ``radius - margin`` above the ground.
 
     The count is a chain of ``if_then_else`` (``z_k < r_k - margin ? 1 + rest : rest``), not a
     sum of them: Drake orders a sum's terms by comparing them structurally, and each time it
@@ -125,7 +133,7 @@ def contact_count(heights, margin=0.0):
     Parameters
     ----------
     heights : sequence of (Expression, float)
-        ``(z of a sphere centre, radius)``, as :func:`_sphere_heights` gives one foot's.
+        ``(height of a sphere centre, radius)``, as :func:`_sphere_heights` gives one foot's.
     margin : float
         The penetration (m) from which a sphere counts.
 
@@ -139,8 +147,9 @@ def contact_count(heights, margin=0.0):
     return count
 
 
-def _sphere_heights(plant, spheres, q):
-    """Per foot, ``[(z of the sphere centre as an expression of q, radius), ...]``."""
+def _sphere_heights(plant, spheres, q, rise=0.0):
+    """Per foot, ``[(height of the sphere centre above the ground plane z = rise x, along its
+    normal, as an expression of q, radius), ...]``."""
     symbolic = plant.ToSymbolic()
     context = symbolic.CreateDefaultContext()
     symbolic.SetPositions(context, np.array(q, dtype=object))
@@ -148,6 +157,9 @@ def _sphere_heights(plant, spheres, q):
     for foot, balls in spheres.items():
         frame = symbolic.GetBodyByName(foot).body_frame()
         centers = np.column_stack([c for c, _ in balls])
-        z = symbolic.CalcPointsPositions(context, frame, centers, symbolic.world_frame())[2]
+        p = symbolic.CalcPointsPositions(context, frame, centers, symbolic.world_frame())
+        norm = float(np.hypot(1.0, rise))
+        z = p[2] if rise == 0.0 else [(p[2, k] - rise * p[0, k]) / norm
+                                      for k in range(len(balls))]
         heights.append([(z[k], r) for k, (_, r) in enumerate(balls)])
     return heights

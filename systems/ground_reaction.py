@@ -1,6 +1,7 @@
 """The ground reaction read from a plant's ``contact_results``: its point contacts and their CoP.
 
-``CenterOfPressure`` computes the point of the ground plane ``z = 0`` about which the ground's
+``CenterOfPressure`` computes the point of the ground plane (``z = 0``, or a slope ``z = rise x``)
+about which the ground's
 contact forces have no horizontal moment (:func:`center_of_pressure`), from the plant's
 ``contact_results`` output, for any set of ground bodies (point contacts only, one Python call
 per sample). :func:`ground_contact_points` gives the loaded contact points, the corners of the
@@ -43,19 +44,26 @@ def _ground_forces(contact_results, ground):
             np.reshape(np.array(forces, float), (-1, 3)), np.array(bodies, int))
 
 
-def center_of_pressure(points, forces):
-    """Point of ``z = 0`` where the contact forces have no horizontal moment; NaN if unloaded.
+def center_of_pressure(points, forces, rise=0.0):
+    """``[x, y]`` of the point of the ground plane ``z = rise x`` about which the contact
+    forces have no moment along the plane; NaN if unloaded (no force across the plane).
 
-    ``x = sum(x_i f_zi - z_i f_xi) / sum f_zi``, ``y = sum(y_i f_zi - z_i f_yi) / sum f_zi``.
+    Flat ground: ``x = sum(x_i f_zi - z_i f_xi) / sum f_zi``, ``y = sum(y_i f_zi - z_i
+    f_yi) / sum f_zi``. On the slope the denominator is the force across the plane, ``n =
+    sum(f_zi - rise f_xi)``, and ``y`` gains ``rise`` times the moment about z (see
+    :func:`smclab.systems.zmp_dynamics.ground_point`).
     """
     points = np.reshape(np.asarray(points, float), (-1, 3))
     forces = np.reshape(np.asarray(forces, float), (-1, 3))
     fz = forces[:, 2].sum()
-    if points.shape[0] == 0 or fz <= 0:
+    across = fz if rise == 0.0 else fz - rise * forces[:, 0].sum()
+    if points.shape[0] == 0 or across <= 0:
         return np.full(2, np.nan)
-    x = np.sum(points[:, 0] * forces[:, 2] - points[:, 2] * forces[:, 0]) / fz
-    y = np.sum(points[:, 1] * forces[:, 2] - points[:, 2] * forces[:, 1]) / fz
-    return np.array([x, y])
+    x = np.sum(points[:, 0] * forces[:, 2] - points[:, 2] * forces[:, 0]) / across
+    moment_x = np.sum(points[:, 1] * forces[:, 2] - points[:, 2] * forces[:, 1])
+    if rise != 0.0:
+        moment_x += rise * np.sum(points[:, 0] * forces[:, 1] - points[:, 1] * forces[:, 0])
+    return np.array([x, moment_x / across])
 
 
 def _ground_index_set(plant, ground):
@@ -82,11 +90,14 @@ class CenterOfPressure(LeafSystem):
         The bodies that make up the ground (default the world body).
     feet : list of str or Body, optional
         Bodies whose contacts are counted in ``contact_count``.
+    rise : float
+        The ground plane ``z = rise x`` of the CoP (:func:`center_of_pressure`; 0: flat).
     """
 
-    def __init__(self, plant, ground=None, feet=None):
+    def __init__(self, plant, ground=None, feet=None, rise=0.0):
         super().__init__()
         self._plant = plant
+        self._rise = float(rise)
         self._ground = _ground_index_set(plant, ground)
         self._feet = [int((plant.GetBodyByName(b) if isinstance(b, str) else b).index())
                       for b in (feet or ())]
@@ -122,7 +133,7 @@ class CenterOfPressure(LeafSystem):
         ground, slots = self._ground, self._slots
         counts = [0.0] * len(self._feet)
         loaded = False
-        total = moment_x = moment_y = 0.0
+        total = moment_x = moment_y = force_x = moment_z = 0.0
         for i in range(results.num_point_pair_contacts()):
             info = results.point_pair_contact_info(i)
             a, b = int(info.bodyA_index()), int(info.bodyB_index())
@@ -139,10 +150,16 @@ class CenterOfPressure(LeafSystem):
             total += fz
             moment_x += x * fz - z * fx  # the sums of center_of_pressure
             moment_y += y * fz - z * fy
+            force_x += fx
+            moment_z += x * fy - y * fx
             for slot in slots.get(body, ()):
                 counts[slot] += 1.0
-        if loaded and total > 0:
-            summary[:3] = moment_x / total, moment_y / total, total
+        rise = self._rise
+        across = total if rise == 0.0 else total - rise * force_x
+        if rise != 0.0:
+            moment_y += rise * moment_z
+        if loaded and across > 0:
+            summary[:3] = moment_x / across, moment_y / across, total
         else:
             summary[:3] = np.nan, np.nan, total
         summary[3:] = counts

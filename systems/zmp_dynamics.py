@@ -32,7 +32,8 @@ class InverseDynamicsZmp(Diagram):
     """The multibody ZMP of ``plant`` from its floating base's inverse dynamics (C++ only).
 
     Input ports ``state`` and ``generalized_acceleration`` (the plant's outputs of those names);
-    output ``zmp`` (2: world x, y). In flight (no upward external force) the output is ``+inf``:
+    output ``zmp`` (2: world x, y), the point of the ground plane ``z = rise x``
+    (:func:`ground_point`). In flight (no upward external force) the output is ``+inf``:
     Drake's symbolic expressions cannot hold a NaN, so readers treat a non-finite ZMP as
     undefined (``smclab.diagrams.collect`` stores NaN).
 
@@ -42,6 +43,8 @@ class InverseDynamicsZmp(Diagram):
         Finalized, gravity along -z, with unactuated base velocities (a walker) whose base
         Jacobian is constant and whose base origin is linear in the positions (the NAO's
         quaternion joint, the exo's prismatic-prismatic-revolute chain).
+    rise : float
+        The ground plane's slope along +x, ``tan`` of its angle (0: flat ground).
 
     Raises
     ------
@@ -50,7 +53,7 @@ class InverseDynamicsZmp(Diagram):
         ``smclab.systems.zmp.zmp_from_accelerations`` there).
     """
 
-    def __init__(self, plant):
+    def __init__(self, plant, rise=0.0):
         super().__init__()
         g = np.asarray(plant.gravity_field().gravity_vector())
         if not (g[0] == 0 and g[1] == 0 and g[2] < 0):
@@ -61,7 +64,8 @@ class InverseDynamicsZmp(Diagram):
         weight = -g[2] * plant.CalcTotalMass(plant.CreateDefaultContext())
         # The formula, as expressions of [generalized force (nv), state (nq + nv)].
         w = MakeVectorVariable(nv + nq + nv, "w")
-        zmp = ground_point(_linear(pinv, w[u]), _linear(A, w[nv:nv + nq], b), weight)
+        zmp = ground_point(_linear(pinv, w[u]), _linear(A, w[nv:nv + nq], b), weight,
+                           float(rise))
         builder = DiagramBuilder()
         dynamics = builder.AddNamedSystem("inverse_dynamics", InverseDynamics(
             plant, InverseDynamics.InverseDynamicsMode.kInverseDynamics))
@@ -78,16 +82,29 @@ class InverseDynamicsZmp(Diagram):
         builder.BuildInto(self)
 
 
-def ground_point(F, p, weight):
-    """``[x, y]`` (expressions) of the plane ``z = 0`` about which the wrench ``F = (tau, f)``
-    at the point ``p`` has no horizontal moment; ``+inf`` unless ``f_z`` exceeds ``1e-9``
-    ``weight``."""
+def ground_point(F, p, weight, rise=0.0):
+    """``[x, y]`` (expressions) of the point of the ground plane ``z = rise x`` about which
+    the wrench ``F = (tau, f)`` at the point ``p`` has no moment along the plane; ``+inf``
+    unless the force across the plane, ``f_z - rise f_x``, exceeds ``1e-9 weight``.
+
+    With the point ``(x, y, rise x)`` and the wrench moved to the world origin (``tau_O``),
+    the moment about the point along the plane's tangents ``(0, 1, 0)`` and ``(1, 0, rise)``
+    vanishes at ``x = -tau_Oy / n`` and ``y = (tau_Ox + rise tau_Oz) / n``, ``n = f_z - rise
+    f_x``; on flat ground (``rise = 0``) the point of ``z = 0`` with no horizontal moment.
+    """
     f = F[3:]
     tau_x = F[0] + p[1] * f[2] - p[2] * f[1]  # moved to the world origin: tau + p x f
     tau_y = F[1] + p[2] * f[0] - p[0] * f[2]
-    loaded = f[2] > 1e-9 * weight
     inf = Expression(np.inf)
-    return [if_then_else(loaded, -tau_y / f[2], inf), if_then_else(loaded, tau_x / f[2], inf)]
+    if rise == 0.0:
+        loaded = f[2] > 1e-9 * weight
+        return [if_then_else(loaded, -tau_y / f[2], inf),
+                if_then_else(loaded, tau_x / f[2], inf)]
+    tau_z = F[2] + p[0] * f[1] - p[1] * f[0]
+    across = f[2] - rise * f[0]
+    loaded = across > 1e-9 * weight
+    return [if_then_else(loaded, -tau_y / across, inf),
+            if_then_else(loaded, (tau_x + rise * tau_z) / across, inf)]
 
 
 def _linear(M, x, c=None):

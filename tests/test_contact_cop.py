@@ -7,10 +7,12 @@ from pydrake.systems.framework import DiagramBuilder
 
 from smclab.diagrams import build_closed_loop, make_scenario
 from smclab.diagrams.collect import collect
+from smclab.diagrams.ground import Ground
 from smclab.diagrams.robots import register_robot, unregister_robot
 from smclab.diagrams.robots.exo import Exo
 from smclab.models.plants import make_exo_plant, make_nao_plant
 from smclab.systems.contact_cop import FlatGroundCenterOfPressure, foot_spheres
+from smclab.systems.ground_reaction import center_of_pressure
 
 
 class _PythonCopExo(Exo):
@@ -27,8 +29,9 @@ def python_cop_exo():
     unregister_robot("exo_python_cop")
 
 
-def _walk(robot, duration=1.5):
-    loop = build_closed_loop(make_scenario(robot, "pd", duration=duration, log_balance=True))
+def _walk(robot, duration=1.5, **fields):
+    loop = build_closed_loop(make_scenario(robot, "pd", duration=duration, log_balance=True,
+                                           **fields))
     context = loop.diagram.CreateDefaultContext()
     loop.robot.set_initial_state(loop.plant, loop.plant.GetMyContextFromRoot(context), loop.plan,
                                  loop.terrain)
@@ -79,3 +82,34 @@ def test_refuses_what_the_closed_form_does_not_cover():
         FlatGroundCenterOfPressure(nao, spheres)
     with pytest.raises(ValueError, match="no collision geometry"):
         foot_spheres(nao, builder.GetSubsystemByName("scene_graph"), ["torso"])
+
+
+def test_the_cop_of_contacts_on_a_slope_is_their_point_of_the_slope():
+    rise = np.tan(np.radians(4.0))
+    # One contact on the plane z = rise x, pushed along any direction: its own point.
+    point, force = [0.3, 0.02, 0.3 * rise], [5.0, -1.0, 40.0]
+    np.testing.assert_allclose(center_of_pressure([point], [force], rise), point[:2],
+                               rtol=0, atol=1e-15)
+    # The flat-ground formula puts it off by z f_x / f_z, the slip the slope's CoP removes.
+    flat = center_of_pressure([point], [force])
+    assert flat[0] == pytest.approx(0.3 - 0.3 * rise * 5.0 / 40.0, abs=1e-15)
+    # Two contacts with equal forces across the plane: the midpoint of the two.
+    points = [[0.1, 0.0, 0.1 * rise], [0.3, 0.0, 0.3 * rise]]
+    np.testing.assert_allclose(center_of_pressure(points, [force, force], rise), [0.2, 0.0],
+                               atol=1e-15)
+    # Nothing across the plane: no CoP.
+    assert np.isnan(center_of_pressure([point], [[40.0 / rise, 0.0, 40.0]], rise)).all()
+
+
+def test_on_a_slope_the_cpp_cop_and_counts_equal_the_contact_results(python_cop_exo):
+    ground = Ground(slope=3.0)
+    python, python_logs = _walk(python_cop_exo, ground=ground)
+    cpp, cpp_logs = _walk("exo", ground=ground)
+    np.testing.assert_array_equal(cpp.plant_q, python.plant_q)
+    loaded = np.isfinite(python.cop[:, 0])
+    assert loaded.sum() > 1000
+    np.testing.assert_array_equal(np.isfinite(cpp.cop[:, 0]), loaded)
+    np.testing.assert_allclose(cpp.cop[loaded, 0], python.cop[loaded, 0], rtol=0, atol=1e-12)
+    np.testing.assert_array_equal(cpp.foot_contacts[1:], python.foot_contacts[1:])
+    # A loaded walk on the slope has a foot on it: the counts see it.
+    assert np.all(cpp.foot_contacts[1:][loaded[1:]].sum(axis=1) >= 1)

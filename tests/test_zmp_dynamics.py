@@ -53,3 +53,26 @@ def test_flight_has_no_zmp_and_a_fixed_base_is_refused():
 
     with pytest.raises(ValueError, match="floating"):
         InverseDynamicsZmp(make_arm_plant(0.0))
+
+
+def test_the_ground_point_on_a_slope_solves_the_moment_balance_along_the_plane():
+    from pydrake.symbolic import Expression
+
+    from smclab.systems.zmp_dynamics import ground_point
+
+    rng = np.random.default_rng(3)
+    rise = np.tan(np.radians(5.0))
+    tangents = np.array([[1.0, 0.0, rise], [0.0, 1.0, 0.0]])
+    for _ in range(20):
+        wrench = np.concatenate([rng.uniform(-5, 5, 3), rng.uniform(-20, 20, 2), [300.0]])
+        at = rng.uniform(-0.5, 0.5, 3)
+        x, y = (e.Evaluate() for e in ground_point(
+            [Expression(w) for w in wrench], [Expression(c) for c in at], 300.0, rise))
+        # Independently: the point (x, y, rise x) whose moment tau_O - p x f has no component
+        # along the plane, as a linear solve.
+        tau_o, f = wrench[:3] + np.cross(at, wrench[3:]), wrench[3:]
+        basis = np.array([[1.0, 0.0, rise], [0.0, 1.0, 0.0]])  # p = basis.T @ (x, y)
+        A = np.array([[-(tangents[i] @ np.cross(basis[j], f)) for j in range(2)]
+                      for i in range(2)])
+        b = -tangents @ tau_o
+        np.testing.assert_allclose([x, y], np.linalg.solve(A, b), rtol=0, atol=1e-12)
