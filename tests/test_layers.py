@@ -27,6 +27,8 @@ ALLOWED = {
     "tuning": set(),
     # The picklable costs of runs sit above the diagrams and the analysis.
     "tuning/costs.py": _BELOW_ANALYSIS | {"analysis"},
+    "tuning/tracking_cost.py": _BELOW_ANALYSIS | {"analysis"},
+    "tuning/exo_cost.py": _BELOW_ANALYSIS | {"analysis"},
     "experiments": _BELOW_ANALYSIS | {"analysis", "tuning"},
 }
 
