@@ -61,13 +61,14 @@ def study_measures(result):
     from smclab.analysis.walk import zmp_margin
     from smclab.experiments import exo_compare
     from smclab.planning.exo.torso import TorsoTrajectory
-    from smclab.tuning.costs import eq6_cost
+    from smclab.tuning.costs import eq6_terms
 
     meta = result.metadata
     duration = float(yaml_load_data(meta["scenario_file"])["duration"])
     metrics = walk_metrics(result)
     margin = zmp_margin(result, every=10)
     finite = margin[np.isfinite(margin)]
+    eq6 = eq6_terms(result, TorsoTrajectory(**meta["torso"]), duration)
     return {
         "law": meta["controller"], "plan": meta["scenario"], "gait": meta["gait"],
         "torso": meta["torso"], "period": meta["controller_period"],
@@ -80,7 +81,7 @@ def study_measures(result):
         "chattering": chattering_index(result),
         "zmp_margin_min": float(finite.min()) if finite.size else float("nan"),
         "peak_torque": float(np.abs(result.control).max()),
-        "eq6": eq6_cost(result, TorsoTrajectory(**meta["torso"]), duration),
+        "eq6": eq6["cost"], "eq6_skipped": eq6["zmp_skipped"],
         "fell": bool(result.fell),
         "fall_time": float(result.fall_time) if result.fell else None,
         "walked": float(result.time[-1]),
@@ -120,6 +121,7 @@ def comparison_rows(rows, gait):
             "level": row_level(row), "rms": m["rms"], "rms_joints": m["rms_joints"],
             "chattering": m["chattering"], "zmp_margin_min": m["zmp_margin_min"],
             "peak_torque": m["peak_torque"], "eq6": m["eq6"],
+            "eq6_skipped": m.get("eq6_skipped"),
             "fell": bool(m["fell"]) or diverged is not None,
             "fall_time": m["fall_time"] if diverged is None else float(diverged["time"]),
             "diverged": diverged is not None, "walked": m["walked"],

@@ -22,7 +22,7 @@ from smclab.analysis.plots import save_figure, subplots
 from smclab.analysis.walk import support_extent, zmp_margin
 from smclab.diagrams import SimulationDiverged, run
 from smclab.diagrams.robots.exo import ExoOptions
-from smclab.tuning.costs import default_torso, eq6_cost
+from smclab.tuning.costs import default_torso, eq6_terms
 
 __all__ = ["GAITS", "LAWS", "MODEL_MASS_ERROR", "compare", "comparison_markdown", "overall_rms"]
 
@@ -80,6 +80,7 @@ def compare(out_dir, *, duration=10.0, levels=(0.0, 10.0, 20.0, 30.0), laws=LAWS
             result.save(folder / "run.npz")
             margin = zmp_margin(result, every=10)
             finite = margin[np.isfinite(margin)]
+            eq6 = eq6_terms(result, torso, duration)
             rows.append({
                 "law": law, "tuned": law in tuned, "level": level, "rms": overall_rms(result),
                 "rms_joints": dict(zip(result.joint_names,
@@ -87,7 +88,7 @@ def compare(out_dir, *, duration=10.0, levels=(0.0, 10.0, 20.0, 30.0), laws=LAWS
                 "chattering": chattering_index(result),
                 "zmp_margin_min": float(finite.min()) if finite.size else float("nan"),
                 "peak_torque": float(np.abs(result.control).max()),
-                "eq6": eq6_cost(result, torso, duration),
+                "eq6": eq6["cost"], "eq6_skipped": eq6["zmp_skipped"],
                 "fell": bool(result.fell) or diverged is not None,
                 "fall_time": float(result.fall_time) if diverged is None else diverged,
                 "diverged": diverged is not None,
@@ -165,23 +166,26 @@ def comparison_markdown(rows, *, duration, model_mass_error=MODEL_MASS_ERROR, ga
         f"model {100 * model_mass_error:g} % heavier than the plant",
         "",
         "| law | disturbance | RMS error (rad) | chattering (N m/s) | min ZMP margin (mm) | "
-        "peak torque (N m) | eq. 6 | fell |",
+        "peak torque (N m) | eq. 6 (ZMP samples skipped) | fell |",
         "|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         fell = f"at {r['fall_time']:.2f} s" if r["fell"] else "no"
         fell += " (diverged)" if r.get("diverged") else ""
         law = f"{r['law']} (tuned)" if r.get("tuned") else r["law"]
+        skipped = f" ({r['eq6_skipped']})" if r.get("eq6_skipped") is not None else ""
         lines.append(f"| {law} | {r['level']:g} % | {r['rms']:.4f} | "
                      f"{r['chattering']:.0f} | {1e3 * r['zmp_margin_min']:.1f} | "
-                     f"{r['peak_torque']:.0f} | {r['eq6']:.4f} | {fell} |")
+                     f"{r['peak_torque']:.0f} | {r['eq6']:.4f}{skipped} | {fell} |")
     lines += ["", "RMS over every sample and the six joints; chattering is the control's "
               "total variation per second summed over joints; the margin is the signed "
               "distance of the measured ZMP to the hull of the soles in contact (negative: "
               "outside), subsampled every 10 ms; eq. 6 is the tuning's cost over the walk "
-              "(a fall adds 1 per second not walked). A fallen run's numbers cover the time it "
-              "walked. \"(tuned)\": the law's gains and trunk pitch from its Harmony Search "
-              "on this gait (eq. 6), the others at the exo's defaults.", ""]
+              "(a fall adds 1 per second not walked), with the samples whose ZMP it skipped "
+              "(undefined, or under 5 % of body weight of normal force). A fallen run's "
+              "numbers cover the time it walked. \"(tuned)\": the law's gains and trunk "
+              "pitch from its Harmony Search on this gait (eq. 6), the others at the exo's "
+              "defaults.", ""]
     return lines
 
 

@@ -30,6 +30,10 @@ def test_the_tuned_walk_is_the_walk_the_search_scored(huang_result, tmp_path):
     smc, pd = rows
     assert smc["tuned"] and not pd["tuned"]
     assert smc["eq6"] == pytest.approx(result["cost"], rel=1e-12)
+    # The table puts the ZMP samples eq. 6 skipped beside it.
+    assert isinstance(smc["eq6_skipped"], int) and smc["eq6_skipped"] >= 0
+    table = "\n".join(exo_compare.comparison_markdown(rows, duration=0.3, gait="huang"))
+    assert f"| {smc['eq6']:.4f} ({smc['eq6_skipped']}) |" in table
 
 
 def test_a_tuned_set_round_trips(huang_result, tmp_path):
