@@ -16,7 +16,7 @@ import numpy as np
 from smclab.tuning.robust import RobustCost
 
 __all__ = ["BatchResult", "SafeCost", "WorkersLost", "check_bounds", "check_start",
-           "evaluate_batch"]
+           "evaluate_batch", "gather_retrying"]
 
 
 def check_bounds(bounds):
@@ -167,25 +167,8 @@ def evaluate_batch(cost, candidates, executor=None, on_result=None, *, retries=3
     else:
         seeds = ()
         tasks = [(SafeCost(cost), x) for x in rows]
-    outcomes = [None] * len(tasks)
-    if executor is None:
-        for i, (safe, x) in enumerate(tasks):
-            outcomes[i] = safe(x)
-            if on_result is not None:
-                on_result(outcomes[i][0])
-    else:
-        lost, attempt = _lost_errors(), 0
-        while True:
-            try:
-                _gather(executor, tasks, outcomes, on_result)
-                break
-            except lost as error:
-                attempt += 1
-                if attempt > retries:
-                    raise WorkersLost(f"the workers were lost {attempt} times in a row in one "
-                                      f"batch ({type(error).__name__}); giving up") from error
-                if hasattr(executor, "restart"):
-                    executor.restart()
+    outcomes = gather_retrying(executor, tasks, retries=retries, on_outcome=(
+        None if on_result is None else lambda outcome: on_result(outcome[0])))
     if not seeds:
         costs = np.array([value for value, _ in outcomes], dtype=float)
         return BatchResult(costs=costs, failures=[failure for _, failure in outcomes])
@@ -197,15 +180,51 @@ def evaluate_batch(cost, candidates, executor=None, on_result=None, *, retries=3
     return BatchResult(costs=costs, failures=failures, per_seed=per_seed)
 
 
-def _gather(executor, tasks, outcomes, on_result):
+def gather_retrying(executor, tasks, *, retries=3, on_outcome=None):
+    """``[function(x) for function, x in tasks]``, on ``executor`` (``None``: here, in order).
+
+    The outcomes are in task order whatever the order they finish in. When the executor loses
+    workers (a broken process pool, a Dask ``KilledWorker``), the tasks not yet finished are
+    submitted again, after ``executor.restart()`` where the executor has one, up to
+    ``retries`` times in a row; a finished task is never run again, so a deterministic task
+    list gives the same outcomes with or without the losses. ``on_outcome(outcome)`` runs
+    after each task, in completion order.
+
+    Raises
+    ------
+    WorkersLost
+        When the workers are lost more than ``retries`` times in a row.
+    """
+    outcomes = [None] * len(tasks)
+    if executor is None:
+        for i, (function, x) in enumerate(tasks):
+            outcomes[i] = function(x)
+            if on_outcome is not None:
+                on_outcome(outcomes[i])
+        return outcomes
+    lost, attempt = _lost_errors(), 0
+    while True:
+        try:
+            _gather(executor, tasks, outcomes, on_outcome)
+            return outcomes
+        except lost as error:
+            attempt += 1
+            if attempt > retries:
+                raise WorkersLost(f"the workers were lost {attempt} times in a row in one "
+                                  f"batch ({type(error).__name__}); giving up") from error
+            if hasattr(executor, "restart"):
+                executor.restart()
+
+
+def _gather(executor, tasks, outcomes, on_outcome):
     """Submit the ``(function, x)`` tasks whose outcome is missing; fill ``outcomes`` as they
     complete."""
     futures = {executor.submit(*tasks[i]): i for i, o in enumerate(outcomes) if o is None}
     try:
         for future in concurrent.futures.as_completed(futures):
             outcomes[futures[future]] = future.result()
-            if on_result is not None:
-                on_result(outcomes[futures[future]][0])
+            if on_outcome is not None:
+                on_outcome(outcomes[futures[future]])
     except BaseException:
         for future in futures:
             future.cancel()

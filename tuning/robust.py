@@ -152,21 +152,31 @@ class SafeDetails:
         return details
 
 
-def evaluate_seeds(cost, points, executor=None):
+def evaluate_seeds(cost, points, executor=None, *, retries=3):
     """``details`` of ``cost`` at each ``(x, seeds)`` of ``points``, every walk submitted at
-    once: a list (one per point) of lists (one dict per seed, its ``seed`` added)."""
-    tasks = [(SafeDetails(cost.at(s)), np.asarray(x, dtype=float), s)
-             for x, seeds in points for s in seeds]
-    if executor is None:
-        outcomes = [safe(x) for safe, x, _ in tasks]
-    else:
-        futures = [executor.submit(safe, x) for safe, x, _ in tasks]
-        outcomes = [future.result() for future in futures]
-    rows = [{"seed": s, **outcome} for (_, _, s), outcome in zip(tasks, outcomes)]
+    once: a list (one per point) of lists (one dict per seed, its ``seed`` added).
+
+    Lost workers are handled as :func:`~smclab.tuning.evaluate.evaluate_batch` handles them
+    (:func:`~smclab.tuning.evaluate.gather_retrying`): the walks not yet finished run again,
+    up to ``retries`` times in a row, and the rows are the same as without the losses.
+
+    Raises
+    ------
+    WorkersLost
+        When the workers are lost more than ``retries`` times in a row.
+    """
+    # Imported here: evaluate imports this module for RobustCost.
+    from smclab.tuning.evaluate import gather_retrying
+
+    seeds = [s for _, point_seeds in points for s in point_seeds]
+    tasks = [(SafeDetails(cost.at(s)), np.asarray(x, dtype=float))
+             for x, point_seeds in points for s in point_seeds]
+    outcomes = gather_retrying(executor, tasks, retries=retries)
+    rows = [{"seed": s, **outcome} for s, outcome in zip(seeds, outcomes)]
     grouped, start = [], 0
-    for _, seeds in points:
-        grouped.append(rows[start:start + len(seeds)])
-        start += len(seeds)
+    for _, point_seeds in points:
+        grouped.append(rows[start:start + len(point_seeds)])
+        start += len(point_seeds)
     return grouped
 
 
