@@ -158,7 +158,7 @@ def test_implicit_twisting_holds_a_constant_disturbance_with_a_constant_torque()
     assert np.sum(np.abs(np.diff(controls[-1000:]))) > 100 * (c1 + c2)
 
 
-@pytest.mark.parametrize("law", ["smc_implicit", "twisting_implicit"])
+@pytest.mark.parametrize("law", ["smc_implicit", "twisting_implicit", "super_twisting_implicit"])
 def test_both_back_ends_give_one_trajectory_under_quantisation_and_noise(law):
     sensors = [EncoderQuantisation(4096), JointNoise(0.0, 0.05)]
     results = [run("arm", law, duration=0.3, backend=backend, sensors=sensors, seed=3,
@@ -168,7 +168,7 @@ def test_both_back_ends_give_one_trajectory_under_quantisation_and_noise(law):
 
 
 def test_registered_with_the_joint_inertia_and_built_in_cpp():
-    for name in ("smc_implicit", "twisting_implicit"):
+    for name in ("smc_implicit", "twisting_implicit", "super_twisting_implicit"):
         assert get_law(name).needs == ("joint_inertia",) and get_law(name).symbolic
         loop = build_closed_loop(make_scenario("arm", name, duration=0.1))
         assert loop.metadata["backend"] == "cpp"

@@ -26,6 +26,7 @@ BOUNDS = {
     "rise": 8.4e-2,      # measured 2.80e-2
     "smc_implicit": 2.6e-2,       # measured 8.72e-3
     "twisting_implicit": 5.4e-2,  # measured 1.80e-2
+    "super_twisting_implicit": 1.5e-2,  # measured 4.91e-3
 }
 #: The 1 ms law and plant step at which RISE rings (s).
 SLOW_STEP = 1e-3

@@ -22,6 +22,11 @@ gains:
   # 2.28 along the reference, so the sampled S+ = (I - rho M^-1 diag(m)) S stays stable (-0.14).
   smc_implicit: {inertia_share: 0.5}
   twisting_implicit: {inertia_share: 0.5}
+  # super_twisting_implicit: SuperTwistingGains' A and beta / 2 = eps A at its start, held
+  # fixed (k1 = a0 = 20, k2 = eps a0 = 40), not the astsmc's a0 = 5 above, which keeps the
+  # explicit law's 1 ms 2-cycle inside mu (the implicit law has none; at k1 = 5 its tracking
+  # error takes 4 s to settle); its lam and model_damping; rho as the smc_implicit's.
+  super_twisting_implicit: {k1: 20.0, k2: 40.0, inertia_share: 0.5}
 # smclab tune: eq. 12's MRSE over the whole 10 s (Table 2's PSO, 20 particles x 50
 # iterations, from a random swarm as the paper's); Tables 3-4's best costs.
 tuning:

@@ -45,6 +45,11 @@ gains:
     model_damping: 0.0
     inertia_share: 0.05
   twisting_implicit: {c1: 60.0, c2: 30.0, inertia_share: 0.5}
+  # super_twisting_implicit: the astsmc's A and beta / 2 = eps A at its start, held fixed
+  # (k1 = a0 = 60, k2 = eps a0 = 60), and its model_damping; rho by smc_implicit's rule, the
+  # largest of 0.5, 0.2 and 0.05 that walks the 10 s gait at the default disturbance (0.5
+  # diverges at 6.07 s, 0.05 falls at 3.22 s; 0.2 walks it at 0 % too).
+  super_twisting_implicit: {k1: 60.0, k2: 60.0, model_damping: 0.0, inertia_share: 0.2}
 # smclab tune: eq. 6 over a 10 s walk (gains and trunk pitch); a memory of 10 harmonies then
 # 10 batches of 10, from the defaults, so a search never ends worse than the untuned walk.
 tuning:

@@ -59,6 +59,13 @@ gains:
     c1: [25.0, 25.0, 25.0, 25.0, 8.333, 25.0, 25.0, 25.0, 25.0, 8.333, 25.0]
     c2: [5.0, 5.0, 5.0, 5.0, 1.667, 5.0, 5.0, 5.0, 5.0, 1.667, 5.0]
     inertia_share: [0.346, 0.45, 0.31, 0.208, 0.607, 0.278, 0.45, 0.189, 0.201, 0.607, 0.278]
+  # super_twisting_implicit: the astsmc's lam and A, held fixed (k1 = a0), k2 = eps a0 (its
+  # beta / 2 at eps = 2); rho as the smc_implicit's.
+  super_twisting_implicit:
+    lam: [200.0, 200.0, 200.0, 200.0, 66.667, 200.0, 200.0, 200.0, 200.0, 66.667, 200.0]
+    k1: 1.906
+    k2: 3.812
+    inertia_share: [0.346, 0.45, 0.31, 0.208, 0.607, 0.278, 0.45, 0.189, 0.201, 0.607, 0.278]
 # Named gain sets (a scenario's gains_preset, smclab run --gains-preset NAME), each over the
 # gains classes' defaults. paper: the NAO paper's own TDE gains (section 5, eq. 7's pairing);
 # the PD is the stock servo it compares against (whose gains Aldebaran does not publish).

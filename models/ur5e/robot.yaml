@@ -62,6 +62,13 @@ gains:
     c1: [1.65, 137.0, 60.9, 5.67, 0.615, 0.00145]
     c2: [0.824, 68.6, 30.5, 2.84, 0.308, 0.000726]
     inertia_share: 0.5
+  # super_twisting_implicit: the astsmc's lam and A at its start, held fixed (k1 = a0),
+  # k2 = eps a0 (its beta / 2 at eps = 2); rho = 0.5 as the other implicit laws'.
+  super_twisting_implicit:
+    lam: 30.0
+    k1: [61.2, 52.4, 9.68, 0.508, 0.210, 0.0182]
+    k2: [122.4, 104.8, 19.36, 1.016, 0.420, 0.0364]
+    inertia_share: 0.5
   # Model-free: ks + 1 = 60 A_i (the PD's kd per unit inertia; ks floored at 0 on the wrists),
   # alpha1 = alpha2 = 10 1/s (Routh: 60 (alpha1 + alpha2) > alpha1 alpha2), beta1 = 1.5 times
   # the peak |d tau / dt| along the reference (the robot's 0.5 ms step, above).

@@ -14,6 +14,10 @@ import dataclasses
 from importlib.metadata import entry_points
 
 from smclab.systems.controllers.implicit_smc import ImplicitSmcController, ImplicitSmcGains
+from smclab.systems.controllers.implicit_super_twisting import (
+    ImplicitSuperTwistingController,
+    ImplicitSuperTwistingGains,
+)
 from smclab.systems.controllers.implicit_twisting import (
     ImplicitTwistingController,
     ImplicitTwistingGains,
@@ -187,6 +191,10 @@ register_law("smc_implicit", ImplicitSmcController, ImplicitSmcGains, model="opt
 register_law("twisting_implicit", ImplicitTwistingController, ImplicitTwistingGains,
              needs=("joint_inertia",),
              description="implicit-Euler twisting: both signs solved at the next tick, no model")
+register_law("super_twisting_implicit", ImplicitSuperTwistingController,
+             ImplicitSuperTwistingGains, model="optional", needs=("joint_inertia",),
+             description="implicit-Euler super-twisting on the nominal model: |S|^(1/2) and "
+                         "the sign at the next tick, a quadratic in closed form")
 
 
 def choose_backend(spec, controller, model, backend, time_step):
