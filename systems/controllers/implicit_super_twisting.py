@@ -19,18 +19,8 @@ Eliminating ``w_k`` and ``v_{k+1}`` leaves one scalar inclusion in ``S_{k+1}``,
     \\frac{m}{h} S_{k+1} + \\big(k_1 |S_{k+1}|^{1/2} + h k_2\\big) \\sigma = p, \\quad
     p = \\frac{m}{h} \\tilde S + v_k,
 
-whose left side is strictly increasing in ``S_{k+1}``, so it has one solution:
-
-- ``|p| <= h k2`` (inside the threshold): ``S_{k+1} = 0`` and ``sigma = p / (h k2)`` in
-  ``[-1, 1]``; then ``w_k = v_{k+1} = -(m / h) S~``, the torque that lands the prediction on
-  zero;
-- ``|p| > h k2``: ``sigma = sgn p`` and ``r = |S_{k+1}|^(1/2) > 0`` is the positive root of
-  ``(m / h) r^2 + k1 r + h k2 - |p| = 0``, written
-  ``r = 2 (|p| - h k2) / (k1 + sqrt(k1^2 + 4 (m / h)(|p| - h k2)))`` (no cancellation).
-
-With ``sigma = clip(p / (h k2), 1)`` and ``|p| - h k2`` replaced by its positive part, the two
-regions are one continuous map, which :meth:`ImplicitSuperTwistingController.next_state`
-writes with the symbolic helpers, so it runs in Python and as Drake's C++ system.
+whose left side is strictly increasing in ``S_{k+1}``, so its solution is unique
+(:class:`ImplicitSuperTwistingController` gives it).
 """
 
 import dataclasses
@@ -89,7 +79,18 @@ class ImplicitSuperTwistingGains(Gains):
 
 class ImplicitSuperTwistingController(ModelBasedLaw):
     """Implicit super-twisting on the nominal model: ``u = tau_hat + w``, ``w`` the unique
-    solution of the backward-Euler inclusion of the module docstring.
+    solution of the backward-Euler inclusion of the module docstring:
+
+    - ``|p| <= h k2`` (inside the threshold): ``S_{k+1} = 0`` and ``sigma = p / (h k2)`` in
+      ``[-1, 1]``; then ``w_k = v_{k+1} = -(m / h) S~``, the torque that lands the prediction
+      on zero;
+    - ``|p| > h k2``: ``sigma = sgn p`` and ``r = |S_{k+1}|^(1/2) > 0`` is the positive root of
+      ``(m / h) r^2 + k1 r + h k2 - |p| = 0``, written
+      ``r = 2 (|p| - h k2) / (k1 + sqrt(k1^2 + 4 (m / h)(|p| - h k2)))`` (no cancellation).
+
+    With ``sigma = clip(p / (h k2), 1)`` and ``|p| - h k2`` replaced by its positive part, the
+    two regions are one continuous map, written once in :meth:`next_state` with the symbolic
+    helpers, so it runs in Python and as Drake's C++ system.
 
     ``tau_hat = M (a_d - nu lam de/dt) + C + G`` as in
     :class:`~smclab.systems.controllers.super_twisting.SuperTwistingController`. Internal
