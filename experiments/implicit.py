@@ -16,8 +16,8 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["SETTLING_TIME", "TARGET_RATIO", "TRACKING_SLACK", "comparisons", "implicit_rows",
-           "main", "render_implicit", "study_measures"]
+__all__ = ["SETTLING_TIME", "TARGET_RATIO", "TRACKING_SLACK", "TWINS", "comparisons",
+           "implicit_rows", "main", "render_implicit", "study_measures"]
 
 #: Seconds before the window the measures are read over (the bench arm's settling time; a
 #: run shorter than twice this is read over its second half).
@@ -27,6 +27,12 @@ TARGET_RATIO = 10.0
 #: "Equal or better tracking": the implicit law's worst-joint RMS at most this share above
 #: the explicit law's.
 TRACKING_SLACK = 0.1
+
+#: Each explicit law's implicit twin, in the order the verdicts are written.
+TWINS = {"twisting": "twisting_implicit", "smc": "smc_implicit",
+         "astsmc": "super_twisting_implicit"}
+#: How the verdicts name a law.
+_NAMES = {"twisting": "twisting", "smc": "smc", "astsmc": "super-twisting"}
 
 _MEASURES = ("chattering", "chattering_power_share", "sign_changes_per_s")
 
@@ -77,7 +83,8 @@ def implicit_rows(rows):
 
 
 def comparisons(summary):
-    """Each explicit law beside its implicit twin on the same sensors, period and gains:
+    """Each explicit law beside its implicit twin (:data:`TWINS`) on the same sensors, period
+    and gains label:
     ``{"sensors", "period", "law", "gains", "ratio"`` (explicit total variation over the
     implicit's), ``"rms_explicit", "rms_implicit"`` (worst joint), ``"tracks"`` (the implicit
     RMS within :data:`TRACKING_SLACK` of the explicit's or below) and ``"meets"`` (both that
@@ -85,7 +92,7 @@ def comparisons(summary):
     lines = {(s["sensors"], s["period"], s["law"], s["gains"]): s for s in summary}
     out = []
     for (sensors, period, law, gains), explicit in lines.items():
-        implicit = lines.get((sensors, period, f"{law}_implicit", gains))
+        implicit = lines.get((sensors, period, TWINS.get(law), gains))
         if implicit is None or explicit["rms_max"] is None or implicit["rms_max"] is None:
             continue
         ratio = (np.inf if implicit["chattering"] == 0 else
@@ -98,6 +105,18 @@ def comparisons(summary):
     return out
 
 
+def _explicit_failures(summary):
+    """``"SENSORS PERIOD LAW (GAINS)"`` of each explicit run that failed on every seed while
+    its implicit twin ran."""
+    lines = {(s["sensors"], s["period"], s["law"], s["gains"]): s for s in summary}
+    out = []
+    for (sensors, period, law, gains), explicit in lines.items():
+        implicit = lines.get((sensors, period, TWINS.get(law), gains))
+        if implicit is not None and explicit["rms_max"] is None and implicit["rms_max"] is not None:
+            out.append(f"{sensors} {period} {law} ({gains})")
+    return out
+
+
 def _number(value, spec):
     return "-" if value is None else format(value, spec)
 
@@ -106,18 +125,22 @@ def _verdict(pairs, sensors, law):
     """The sentence on the issue's target for ``law`` with ``sensors``."""
     chosen = [p for p in pairs if p["sensors"] == sensors and p["law"] == law
               and p["gains"] != "paper"]
+    name = _NAMES.get(law, law)
     if not chosen:
-        return f"No {law} pair ran with {sensors} sensors."
+        return f"No {name} pair ran with {sensors} sensors."
     held = [p for p in chosen if p["meets"]]
-    parts = [f"{p['period']}: explicit / implicit total variation {p['ratio']:.1f}, worst-joint "
+    # A pair at other than the defaults names its gains label beside the period.
+    where = {id(p): p["period"] if p["gains"] == "defaults" else f"{p['period']} ({p['gains']})"
+             for p in chosen}
+    parts = [f"{where[id(p)]}: explicit / implicit total variation {p['ratio']:.1f}, worst-joint "
              f"RMS {p['rms_implicit']:.4f} against {p['rms_explicit']:.4f} rad" for p in chosen]
     if len(held) == len(chosen):
-        head = f"With {sensors} sensors the implicit {law} meets the target at every period"
+        head = f"With {sensors} sensors the implicit {name} meets the target at every period"
     elif held:
-        head = (f"With {sensors} sensors the implicit {law} meets the target only at "
-                f"{', '.join(p['period'] for p in held)}")
+        head = (f"With {sensors} sensors the implicit {name} meets the target only at "
+                f"{', '.join(where[id(p)] for p in held)}")
     else:
-        head = f"With {sensors} sensors the implicit {law} misses the target at every period"
+        head = f"With {sensors} sensors the implicit {name} misses the target at every period"
     return f"{head} ({'; '.join(parts)})."
 
 
@@ -133,7 +156,10 @@ def render_implicit(rows, links=None):
              "`clean` (exact state), `quantised` (4096 counts per turn, velocity by difference "
              "of the counts), `noisy` (those plus 0.1 rad/s Gaussian velocity noise). Twisting "
              "at `load` gains (c1 = 3 G, c2 = 1.5 G, G a joint's largest gravity torque) or "
-             "the `paper`'s; SMC at the arm's defaults. Target: total variation at least "
+             "the `paper`'s; SMC at the arm's defaults; super-twisting as the adaptive `astsmc` "
+             "at the arm's defaults (`defaults`) and with its gain fixed at A = 20, "
+             "beta / 2 = 40 (`a20`), beside `super_twisting_implicit` at its defaults, "
+             "k1 = 20, k2 = 40. Target: total variation at least "
              f"{TARGET_RATIO:g}x lower at a worst-joint RMS no more than "
              f"{TRACKING_SLACK:.0%} above the explicit law's.", "",
              "| sensors | period | law | gains | seeds (failed) | RMS per joint (rad) | "
@@ -155,14 +181,19 @@ def render_implicit(rows, links=None):
                      f"{'met' if p['meets'] else 'missed'} |")
     sensors = list(dict.fromkeys(s["sensors"] for s in summary))
     lines.append("")
-    lines += [_verdict(pairs, name, law) for name in sensors for law in ("twisting", "smc")]
+    lines += [_verdict(pairs, name, law) for name in sensors for law in TWINS]
+    lost = _explicit_failures(summary)
+    if lost:
+        lines += ["", "Left out of the pairs, the explicit law failed (diverged or could not be "
+                  f"built) on every seed where its implicit twin ran: {', '.join(lost)}."]
     noisy = [p for p in pairs if p["sensors"] != "clean" and not p["meets"]]
     clean = [p for p in pairs if p["sensors"] == "clean" and p["meets"]]
     if noisy and clean:
         lines += ["", "The implicit laws remove the chattering the sampling makes (the clean "
                   "rows), not the chattering the sensor makes: solved exactly, each is a "
-                  "linear law of gain m / h (SMC) or m / h^2 and m / h (twisting) inside its "
-                  "set-valued region, so a velocity read to a quantum of 2 pi / 4096 per tick "
+                  "linear law of gain m / h (SMC, super-twisting) or m / h^2 and m / h "
+                  "(twisting) inside its set-valued region, so a velocity read to a quantum of "
+                  "2 pi / 4096 per tick "
                   "(1.5 rad/s at 1 ms) moves the torque across the region from tick to tick."]
     return "\n".join(lines)
 

@@ -222,3 +222,26 @@ def test_the_implicit_section_says_what_the_rows_say():
     rows[1] = _row("clean-1ms-twisting_implicit-load", 50.0, 0.012)
     assert "With clean sensors the implicit twisting misses" in render_implicit(rows)
     assert "not the chattering the sensor makes" not in render_implicit(rows)
+
+
+def test_the_section_pairs_astsmc_with_the_implicit_super_twisting_at_each_gains_label():
+    from smclab.experiments.implicit import comparisons, implicit_rows, render_implicit
+
+    rows = [_row("clean-1ms-astsmc", 300.0, 0.002),
+            _row("clean-1ms-super_twisting_implicit", 30.0, 0.001),  # 10x, better tracking
+            _row("clean-1ms-astsmc-a20", 45000.0, 0.012),
+            _row("clean-1ms-super_twisting_implicit-a20", 30.0, 0.001),
+            _row("clean-10ms-astsmc", 0.0, 0.0, diverged="at 0.4 s"),
+            _row("clean-10ms-super_twisting_implicit", 29.0, 0.04)]
+    pairs = comparisons(implicit_rows(rows))
+    assert [(p["law"], p["period"], p["gains"], p["ratio"], p["meets"]) for p in pairs] == [
+        ("astsmc", "1ms", "defaults", 10.0, True), ("astsmc", "1ms", "a20", 1500.0, True)]
+    text = render_implicit(rows)
+    assert ("With clean sensors the implicit super-twisting meets the target at every period "
+            "(1ms: explicit / implicit total variation 10.0") in text
+    assert "1ms (a20): explicit / implicit total variation 1500.0" in text
+    assert ("the explicit law failed (diverged or could not be built) on every seed where its "
+            "implicit twin ran: clean 10ms astsmc (defaults).") in text
+    rows[1] = _row("clean-1ms-super_twisting_implicit", 31.0, 0.001)  # 9.7x: missed
+    assert ("the implicit super-twisting meets the target only at 1ms (a20)"
+            in render_implicit(rows))
