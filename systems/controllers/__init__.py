@@ -3,6 +3,10 @@
 from smclab.systems.controllers.base import JointController
 from smclab.systems.controllers.gains import Gains
 from smclab.systems.controllers.implicit_smc import ImplicitSmcController, ImplicitSmcGains
+from smclab.systems.controllers.implicit_super_twisting import (
+    ImplicitSuperTwistingController,
+    ImplicitSuperTwistingGains,
+)
 from smclab.systems.controllers.implicit_twisting import (
     ImplicitTwistingController,
     ImplicitTwistingGains,
@@ -23,6 +27,8 @@ __all__ = [
     "Gains",
     "ImplicitSmcController",
     "ImplicitSmcGains",
+    "ImplicitSuperTwistingController",
+    "ImplicitSuperTwistingGains",
     "ImplicitTwistingController",
     "ImplicitTwistingGains",
     "JointController",
