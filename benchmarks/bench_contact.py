@@ -7,11 +7,13 @@ Two measurements, each side by side in one run:
   117 and 35 tiles of the same area: the broad phase makes it independent of the tile count;
 - the stock-PD walk (``bench_nao.py``'s ``right`` on carpet seed ``TDE_SEED``, and
   ``straight``) on the NAO's plant (``sampled_outputs=True``, :func:`smclab.models.plants.
-  plant_config`) and on the same plant with Drake's output ports unsampled: CPU seconds of
-  ``AdvanceTo`` (building excluded; the minimum over the repeats, the configurations
-  alternating, so a loaded machine weighs on both alike), and the walk measures of each
-  (ZMP RMS from the plan, falls, steps). The unsampled plant is a ``Nao`` subclass registered
-  here for the run only (:func:`smclab.diagrams.robots.register_robot`).
+  plant_config`, on the tiles near the plan's soles, ``robot.yaml``'s ``carpet_margin``), on
+  the same plant on every tile of the carpet, and on the NAO's plant with Drake's output ports
+  unsampled: CPU seconds of the build (``build_closed_loop`` and ``initial_context``) and of
+  ``AdvanceTo`` (the minimum over the repeats, the configurations alternating, so a loaded
+  machine weighs on all alike), and the walk measures of each (ZMP RMS from the plan, falls,
+  steps, and whether the logs equal the NAO's bitwise). The other plants are ``Nao``
+  subclasses registered here for the run only (:func:`smclab.diagrams.robots.register_robot`).
 
 Usage::
 
@@ -21,6 +23,7 @@ Usage::
 import argparse
 import time
 
+import numpy as np
 from pydrake.math import RigidTransform
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
@@ -35,8 +38,9 @@ from smclab.models.terrain import Carpet
 
 #: The carpet seed of the ``right`` walk (``bench_nao.py``'s).
 TDE_SEED = 2
-#: The name the unsampled-output NAO is registered under for this run.
+#: The names the unsampled-output NAO and the NAO on the whole carpet are registered under.
 UNSAMPLED = "nao_unsampled_outputs"
+WHOLE = "nao_whole_carpet"
 
 
 class UnsampledNao(Nao):
@@ -44,7 +48,15 @@ class UnsampledNao(Nao):
 
     def add_plant(self, builder, scenario, seed, time_step):
         carpet = Carpet(seed=seed)
-        return make_nao_plant(builder, time_step, carpet, sampled_outputs=False), carpet
+        return make_nao_plant(builder, time_step, carpet, sampled_outputs=False,
+                              carpet_tiles=self.carpet_tiles(scenario, carpet)), carpet
+
+
+class WholeCarpetNao(Nao):
+    """The NAO on every tile of its carpet."""
+
+    def carpet_margin(self):
+        return None
 
 
 def query_seconds(tile, calls):
@@ -66,26 +78,33 @@ def query_seconds(tile, calls):
 
 
 def walk_cpu(robot, plan, seed, duration):
-    """CPU seconds of ``AdvanceTo`` for the stock-PD ``plan`` walk of ``robot``."""
+    """CPU seconds ``(build, AdvanceTo)`` of the stock-PD ``plan`` walk of ``robot``: the build
+    is ``build_closed_loop`` and ``initial_context``, what every evaluation pays."""
+    start = time.process_time()
     loop = build_closed_loop(make_scenario(robot, "pd", plan=plan, duration=duration,
                                            seed=seed))
-    context = loop.diagram.CreateDefaultContext()
-    loop.robot.set_initial_state(loop.plant, loop.plant.GetMyContextFromRoot(context), loop.plan,
-                                 loop.terrain)
+    context = loop.initial_context()
+    built = time.process_time()
     simulator = Simulator(loop.diagram, context)
     simulator.Initialize()
-    start = time.process_time()
+    start_advance = time.process_time()
     simulator.AdvanceTo(duration)
-    return time.process_time() - start
+    return built - start, time.process_time() - start_advance
 
 
 def walk_measures(robot, plan, seed, duration):
-    """``(ZMP RMS from the plan (m), fell, steps)`` of the stock-PD walk."""
+    """``(ZMP RMS from the plan (m), fell, steps, result)`` of the stock-PD walk."""
     result = simulate(build_closed_loop(make_scenario(robot, "pd", plan=plan,
                                                       duration=duration, seed=seed)),
                       progress=False)
     quality = walk_quality(result, T_START)
-    return quality["zmp_rms"], bool(result.fell), quality["steps"]
+    return quality["zmp_rms"], bool(result.fell), quality["steps"], result
+
+
+def same_logs(a, b):
+    """Whether two runs' logs are bitwise equal."""
+    return all(np.array_equal(getattr(a, name), getattr(b, name), equal_nan=True)
+               for name in ("plant_q", "plant_v", "control", "zmp", "cop", "foot_contacts"))
 
 
 def main(argv=None):
@@ -101,25 +120,32 @@ def main(argv=None):
         print(f"  {tiles:4d} tiles of {100 * tile:g} cm: {1e6 * seconds:6.1f} us per query "
               f"({pairs} point pairs)")
     register_robot(UNSAMPLED, UnsampledNao)
+    register_robot(WHOLE, WholeCarpetNao)
     try:
         walks = [("right", TDE_SEED), ("straight", 0)]
-        robots = {"sampled (the NAO's)": "nao", "unsampled": UNSAMPLED}
+        robots = {"the NAO's": "nao", "whole carpet": WHOLE, "unsampled": UNSAMPLED}
         cpu = {(name, walk): [] for name in robots for walk in walks}
         for _ in range(repeats):
             for walk in walks:
                 for name, robot in robots.items():
                     cpu[name, walk].append(walk_cpu(robot, *walk, duration))
-        print(f"stock-PD walk, {duration:g} simulated s, CPU s of AdvanceTo, min of {repeats}:")
+        print(f"stock-PD walk, {duration:g} simulated s, CPU s of the build and of AdvanceTo, "
+              f"min of {repeats}; speed-up: of AdvanceTo over the whole carpet's:")
         for walk in walks:
-            base = min(cpu["sampled (the NAO's)", walk])
+            base = min(c[1] for c in cpu["whole carpet", walk])
+            reference = None
             for name, robot in robots.items():
-                zmp, fell, steps = walk_measures(robot, *walk, duration)
-                best = min(cpu[name, walk])
-                print(f"  {walk[0]:8s} seed {walk[1]}  {name:20s} cpu {best:6.2f} s  "
-                      f"real-time factor {duration / best:5.2f}  speed-up {base / best:4.2f}  "
-                      f"ZMP RMS {1e3 * zmp:5.1f} mm  fell {fell}  steps {steps}")
+                zmp, fell, steps, result = walk_measures(robot, *walk, duration)
+                reference = result if reference is None else reference
+                build = min(c[0] for c in cpu[name, walk])
+                best = min(c[1] for c in cpu[name, walk])
+                print(f"  {walk[0]:8s} seed {walk[1]}  {name:13s} build {build:5.2f} s  "
+                      f"cpu {best:6.2f} s  real-time factor {duration / best:5.2f}  speed-up "
+                      f"{base / best:4.2f}  ZMP RMS {1e3 * zmp:5.1f} mm  fell {fell}  steps "
+                      f"{steps}  logs equal the NAO's {same_logs(result, reference)}")
     finally:
         unregister_robot(UNSAMPLED)
+        unregister_robot(WHOLE)
 
 
 if __name__ == "__main__":

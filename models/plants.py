@@ -118,7 +118,8 @@ def make_exo_plant(time_step=1e-3, builder=None, ground=True, slope=None):
     return plant
 
 
-def make_nao_plant(builder=None, time_step=1e-3, carpet=None, sampled_outputs=True):
+def make_nao_plant(builder=None, time_step=1e-3, carpet=None, sampled_outputs=True,
+                   carpet_tiles=None):
     """NAO V5 (``nao_v5.urdf``): floating torso, coupled hip yaw-pitch joints, optional carpet.
 
     Parameters
@@ -131,12 +132,15 @@ def make_nao_plant(builder=None, time_step=1e-3, carpet=None, sampled_outputs=Tr
         Ground tiles to register (requires ``builder``).
     sampled_outputs : bool
         :func:`plant_config`'s.
+    carpet_tiles : ndarray of bool, optional
+        The carpet's tiles to register (:func:`~smclab.models.terrain.add_carpet`'s ``tiles``;
+        ``None``: all).
 
     Raises
     ------
     ValueError
-        For a carpet without a builder, a bad ``builder``, a ``time_step`` that is not
-        finite and > 0, or a ``sampled_outputs`` that is not a bool.
+        For a carpet without a builder, a bad ``carpet_tiles``, a bad ``builder``, a
+        ``time_step`` that is not finite and > 0, or a ``sampled_outputs`` that is not a bool.
     """
     _check_builder(builder)
     check_time_step(time_step, discrete=True)  # the coupler constraint needs a discrete plant
@@ -145,7 +149,7 @@ def make_nao_plant(builder=None, time_step=1e-3, carpet=None, sampled_outputs=Tr
     plant = _new_plant(time_step, builder, sampled_outputs)
     configure_parser(Parser(plant)).AddModels(url=model_url("nao/nao_v5.urdf"))
     if carpet is not None:
-        add_carpet(plant, carpet)
+        add_carpet(plant, carpet, carpet_tiles)
     # One motor drives both hip yaw-pitch joints (Aldebaran's NAO V5 documentation): q_R = q_L.
     plant.AddCouplerConstraint(plant.GetJointByName("RHipYawPitch"),
                                plant.GetJointByName("LHipYawPitch"), 1.0, 0.0)

@@ -7,7 +7,10 @@ The NAO paper walks on "a non perfectly flat carpet ... to create small obstacle
 Ours is a grid of square box tiles registered on the world body, each tile's top at a seeded
 random height in ``[0, max_height]``; the feet touch it through point contact. Around the tiles
 a flat floor (a 10 m box with its top at z = 0; a half space would make Drake warn about
-deformable contact) catches whatever leaves the carpet.
+deformable contact) catches whatever leaves the carpet. ``add_carpet`` may register only the
+tiles a walk's feet can reach (:meth:`Carpet.tiles_near`): the heights stay those of the whole
+seeded grid, and a tile no sole touches changes no contact, while each registered tile costs
+Drake's scene graph time to register and every diagram context a copy.
 """
 
 import dataclasses
@@ -122,6 +125,30 @@ class Carpet:
         rng = np.random.default_rng(self.seed)
         return rng.uniform(0.0, self.max_height, size=self.shape)
 
+    def tiles_near(self, points, reach):
+        """The tiles (a boolean ``(nx, ny)`` mask) whose square comes within ``reach`` (m) of
+        any of ``points`` (``(k, 2)``, world x-y, m).
+
+        Raises
+        ------
+        ValueError
+            For ``points`` not of shape ``(k, 2)`` or not finite, or a ``reach`` not finite
+            and >= 0.
+        """
+        points = np.asarray(points, dtype=float)
+        if points.ndim != 2 or points.shape[1] != 2 or not np.all(np.isfinite(points)):
+            raise ValueError(f"points must be a finite (k, 2) array, got shape {points.shape}")
+        if not np.isfinite(reach) or reach < 0:
+            raise ValueError(f"reach must be finite and >= 0 m, got {reach!r}")
+        points = np.unique(points, axis=0)  # a stance foot repeats its sample many times
+        nx, ny = self.shape
+        x_low = self.x_range[0] + self.tile * np.arange(nx)
+        y_low = self.y_range[0] + self.tile * np.arange(ny)
+        # Per axis, each point's distance to each tile's interval (0 inside it).
+        dx = np.maximum(0.0, np.maximum(x_low - points[:, :1], points[:, :1] - x_low - self.tile))
+        dy = np.maximum(0.0, np.maximum(y_low - points[:, 1:], points[:, 1:] - y_low - self.tile))
+        return np.any(dx[:, :, None] ** 2 + dy[:, None, :] ** 2 <= reach**2, axis=0)
+
     def height_at(self, x, y):
         """Carpet height under the points ``(x, y)`` (m); 0 outside the tiles."""
         x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
@@ -133,12 +160,24 @@ class Carpet:
         return np.where(inside, heights[np.clip(i, 0, nx - 1), np.clip(j, 0, ny - 1)], 0.0)
 
 
-def add_carpet(plant, carpet):
+def add_carpet(plant, carpet, tiles=None):
     """Register ``carpet``'s tiles (collision and visual) on ``plant``'s world body.
 
+    ``tiles``: a boolean ``(nx, ny)`` mask of the tiles to register (``None``: all of them), in
+    the grid's order either way, so the tiles kept are registered as the whole carpet's are.
     Call before ``plant.Finalize()``; returns the tile heights (nx, ny).
+
+    Raises
+    ------
+    ValueError
+        For a ``tiles`` mask that is not boolean of the carpet's shape.
     """
     heights = carpet.heights()
+    if tiles is not None:
+        tiles = np.asarray(tiles)
+        if tiles.dtype != bool or tiles.shape != heights.shape:
+            raise ValueError(f"tiles must be a boolean mask of shape {heights.shape}, got "
+                             f"{tiles.dtype} of shape {tiles.shape}")
     properties = ProximityProperties()
     AddContactMaterial(dissipation=carpet.dissipation, point_stiffness=carpet.stiffness,
                        friction=CoulombFriction(carpet.friction, carpet.friction),
@@ -146,6 +185,8 @@ def add_carpet(plant, carpet):
     world = plant.world_body()
     x0, y0, size = carpet.x_range[0], carpet.y_range[0], carpet.tile
     for (i, j), top in np.ndenumerate(heights):
+        if tiles is not None and not tiles[i, j]:
+            continue
         thickness = TILE_DEPTH + top
         pose = RigidTransform([x0 + (i + 0.5) * size, y0 + (j + 0.5) * size,
                                top - thickness / 2])

@@ -57,11 +57,16 @@ def test_the_nao_carpet_has_the_seeded_tiles_of_the_roughness():
     assert loop.terrain == carpet
     heights = carpet.heights()
     assert 0.009 < heights.max() <= 0.012 and heights.min() >= 0.0
-    tiles = [(3, 4), (10, 2), (20, 15)]
+    kept = loop.robot.carpet_tiles("straight", carpet)  # the tiles near the plan's soles
+    tiles = [(6, 8), (12, 9), (20, 7), (10, 2)]
+    assert kept[6, 8] and kept[12, 9] and kept[20, 7] and not kept[10, 2]
     points = [[carpet.x_range[0] + (i + 0.5) * carpet.tile,
                carpet.y_range[0] + (j + 0.5) * carpet.tile, 0.05] for i, j in tiles]
     for (i, j), d in zip(tiles, _distances(loop, points)):
-        assert d[f"tile_{i}_{j}"] == pytest.approx(0.05 - heights[i, j], abs=1e-12)
+        if kept[i, j]:
+            assert d[f"tile_{i}_{j}"] == pytest.approx(0.05 - heights[i, j], abs=1e-12)
+        else:
+            assert f"tile_{i}_{j}" not in d
 
 
 @pytest.mark.parametrize("robot, ground", [("exo", Ground(slope=0.0)),

@@ -78,6 +78,10 @@ class RobotData:
         Hz: the frequency above which the control's power counts as chattering
         (:func:`~smclab.analysis.metrics.chattering_power_share`), about ten times the
         highest frequency of the robot's reference and disturbance.
+    carpet_margin : float or None
+        Walkers on a tiled carpet (the NAO): the carpet holds the tiles within this distance
+        (m) of the area the plan's soles cover, each sole's contact points included, the
+        floor under the others; ``None``: every tile.
     """
 
     description: str = ""
@@ -94,6 +98,7 @@ class RobotData:
     initial_positions: list[float] = dataclasses.field(default_factory=list)
     tuning: TuningData = dataclasses.field(default_factory=TuningData)
     chattering_bandwidth: float = 10.0
+    carpet_margin: float | None = None
 
 
 def read_robot_data(folder):

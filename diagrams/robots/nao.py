@@ -28,6 +28,7 @@ __all__ = ["KICK", "Nao", "NaoOptions"]
 FALL_HEIGHT = 0.22
 FALL_TILT = 0.8
 SOLE_DEPTH = 0.04511  # the sole plane below the ankle frame (NAO V5 documentation)
+SOLE_SPHERE = 0.005  # the radius of the sole's contact spheres (nao_v5.urdf)
 
 def _sole(y_sign):
     """The foot's ground contact points in its ankle frame: its four sole spheres' lowest
@@ -82,10 +83,46 @@ class Nao(NaoKicks, Robot):
     sole_corners = {"l_ankle": _sole(+1), "r_ankle": _sole(-1)}
 
     def add_plant(self, builder, scenario, seed, time_step, ground=None):
-        """The plant on the seeded carpet; ``ground.roughness``: its tallest tile (m)."""
+        """The plant on the seeded carpet; ``ground.roughness``: its tallest tile (m). The
+        carpet holds the tiles of :meth:`carpet_tiles`."""
         rough = ground is not None and ground.roughness is not None
         carpet = Carpet(seed=seed, max_height=ground.roughness) if rough else Carpet(seed=seed)
-        return make_nao_plant(builder, time_step, carpet), carpet
+        return make_nao_plant(builder, time_step, carpet,
+                              carpet_tiles=self.carpet_tiles(scenario, carpet)), carpet
+
+    def carpet_margin(self):
+        """``robot.yaml``'s ``carpet_margin`` (m), or ``None`` (every tile) for a walk with
+        step adjustment, whose feet land off the plan."""
+        margin = self.data.carpet_margin
+        if margin is not None and not (np.isfinite(margin) and margin >= 0):
+            raise ValueError(f"carpet_margin must be finite and >= 0 m, got {margin!r}")
+        return None if self.options.step_adjustment is not None else margin
+
+    def carpet_tiles(self, scenario, carpet):
+        """The tiles of ``carpet`` (a boolean mask; ``None``: all) within
+        :meth:`carpet_margin` of the area the plan of ``scenario`` puts its soles on: of a
+        disc around each planned sole origin holding its contact spheres at any yaw."""
+        margin = self.carpet_margin()
+        if margin is None:
+            return None
+        walk, _ = self._walk(scenario, carpet.max_height)
+        radius = SOLE_SPHERE + max(float(np.max(np.hypot(c[:, 0], c[:, 1])))
+                                   for c in self.sole_corners.values())
+        soles = np.vstack([walk.left_sole[:, :2], walk.right_sole[:, :2]])
+        return carpet.tiles_near(soles, radius + margin)
+
+    def _walk(self, scenario, max_height, duration=None):
+        """The walk of ``scenario`` and its parameters (a speed plan's from its rule), planned
+        on the carpet's mean height, so the feet land on average neither high nor low."""
+        params = self.options.walk
+        command = params.command if scenario == "speed" else SPEED_PLANS.get(scenario)
+        if command is not None:  # the metadata report the speed rule's step and timing
+            _, params = speed_parameters(command, params)
+        # Only the stand plan's length is the run's; a walk's follows from its steps, so the
+        # carpet's footprint and the run share one cached plan.
+        walk = plan_walk(scenario, params, ground_height=max_height / 2,
+                         duration=duration if scenario == "stand" else None)
+        return walk, params
 
     def kinematics_plant(self):
         return make_nao_plant(None, self.plant_time_step)
@@ -135,13 +172,7 @@ class Nao(NaoKicks, Robot):
                                duration=duration)
 
     def plan(self, scenario, duration, terrain):
-        params = self.options.walk
-        command = params.command if scenario == "speed" else SPEED_PLANS.get(scenario)
-        if command is not None:  # the metadata report the speed rule's step and timing
-            _, params = speed_parameters(command, params)
-        # Plan on the carpet's mean height, so the feet land on average neither high nor low.
-        walk = plan_walk(scenario, params, ground_height=terrain.max_height / 2,
-                         duration=duration)
+        walk, params = self._walk(scenario, terrain.max_height, duration)
         stance = np.column_stack([walk.swing != 1, walk.swing != 2]).astype(float)
         return Plan(
             make_reference=lambda: self._reference(walk, duration, terrain.seed),
@@ -151,7 +182,7 @@ class Nao(NaoKicks, Robot):
             source=walk,
             metadata={
                 "carpet": {"max_height": terrain.max_height, "tile": terrain.tile,
-                           "seed": terrain.seed},
+                           "seed": terrain.seed, "margin": self.carpet_margin()},
                 "walk": {"step_length": params.step_length, "side_step": params.side_step,
                          "num_steps": len(walk.footsteps.steps), "clearance": params.clearance,
                          "hip_height": params.hip_height, "step_period": params.timing.period,

@@ -78,3 +78,8 @@ tuning:
 # Chattering is the control's power above 20 Hz: about ten times the walk's step rate
 # (one step per 0.5 s, 2 Hz), whose harmonics shape the joints' references.
 chattering_bandwidth: 20.0
+# The carpet holds the tiles within 0.1 m of where the plan puts the soles (their contact
+# spheres included): the stock walks' feet stay within 5 mm of the plan's while touching the
+# carpet, and a tile no sole touches changes no contact (benchmarks/bench_contact.py runs both
+# carpets). A run with step adjustment, whose feet land off the plan, has every tile.
+carpet_margin: 0.1
