@@ -8,12 +8,14 @@ Two measurements, each side by side in one run:
 - the stock-PD walk (``bench_nao.py``'s ``right`` on carpet seed ``TDE_SEED``, and
   ``straight``) on the NAO's plant (``sampled_outputs=True``, :func:`smclab.models.plants.
   plant_config`, on the tiles near the plan's soles, ``robot.yaml``'s ``carpet_margin``), on
-  the same plant on every tile of the carpet, and on the NAO's plant with Drake's output ports
-  unsampled: CPU seconds of the build (``build_closed_loop`` and ``initial_context``) and of
-  ``AdvanceTo`` (the minimum over the repeats, the configurations alternating, so a loaded
-  machine weighs on all alike), and the walk measures of each (ZMP RMS from the plan, falls,
-  steps, and whether the logs equal the NAO's bitwise). The other plants are ``Nao``
-  subclasses registered here for the run only (:func:`smclab.diagrams.robots.register_robot`).
+  the same plant on every tile of the carpet, on the NAO's plant with Drake's output ports
+  unsampled, and on the NAO's plant stepped at :data:`COARSE_STEP` (the scenario's
+  ``plant_time_step``; the servo acts at every plant step): CPU seconds of the build
+  (``build_closed_loop`` and ``initial_context``) and of ``AdvanceTo`` (the minimum over the
+  repeats, the configurations alternating, so a loaded machine weighs on all alike), and the
+  walk measures of each (ZMP RMS from the plan, falls, steps, and whether the logs equal the
+  NAO's bitwise). The other plants are ``Nao`` subclasses registered here for the run only
+  (:func:`smclab.diagrams.robots.register_robot`).
 
 Usage::
 
@@ -41,6 +43,8 @@ TDE_SEED = 2
 #: The names the unsampled-output NAO and the NAO on the whole carpet are registered under.
 UNSAMPLED = "nao_unsampled_outputs"
 WHOLE = "nao_whole_carpet"
+#: The coarser plant step (s) timed beside the NAO's 1 ms.
+COARSE_STEP = 2e-3
 
 
 class UnsampledNao(Nao):
@@ -77,12 +81,13 @@ def query_seconds(tile, calls):
     return (time.process_time() - start) / calls, nx * ny, len(pairs)
 
 
-def walk_cpu(robot, plan, seed, duration):
-    """CPU seconds ``(build, AdvanceTo)`` of the stock-PD ``plan`` walk of ``robot``: the build
-    is ``build_closed_loop`` and ``initial_context``, what every evaluation pays."""
+def walk_cpu(robot, plan, seed, duration, fields=None):
+    """CPU seconds ``(build, AdvanceTo)`` of the stock-PD ``plan`` walk of ``robot`` (other
+    scenario ``fields``: a mapping): the build is ``build_closed_loop`` and
+    ``initial_context``, what every evaluation pays."""
     start = time.process_time()
     loop = build_closed_loop(make_scenario(robot, "pd", plan=plan, duration=duration,
-                                           seed=seed))
+                                           seed=seed, **(fields or {})))
     context = loop.initial_context()
     built = time.process_time()
     simulator = Simulator(loop.diagram, context)
@@ -92,10 +97,11 @@ def walk_cpu(robot, plan, seed, duration):
     return built - start, time.process_time() - start_advance
 
 
-def walk_measures(robot, plan, seed, duration):
+def walk_measures(robot, plan, seed, duration, fields=None):
     """``(ZMP RMS from the plan (m), fell, steps, result)`` of the stock-PD walk."""
     result = simulate(build_closed_loop(make_scenario(robot, "pd", plan=plan,
-                                                      duration=duration, seed=seed)),
+                                                      duration=duration, seed=seed,
+                                                      **(fields or {}))),
                       progress=False)
     quality = walk_quality(result, T_START)
     return quality["zmp_rms"], bool(result.fell), quality["steps"], result
@@ -123,19 +129,20 @@ def main(argv=None):
     register_robot(WHOLE, WholeCarpetNao)
     try:
         walks = [("right", TDE_SEED), ("straight", 0)]
-        robots = {"the NAO's": "nao", "whole carpet": WHOLE, "unsampled": UNSAMPLED}
+        robots = {"the NAO's": ("nao",), "whole carpet": (WHOLE,), "unsampled": (UNSAMPLED,),
+                  f"step {1e3 * COARSE_STEP:g} ms": ("nao", {"plant_time_step": COARSE_STEP})}
         cpu = {(name, walk): [] for name in robots for walk in walks}
         for _ in range(repeats):
             for walk in walks:
                 for name, robot in robots.items():
-                    cpu[name, walk].append(walk_cpu(robot, *walk, duration))
+                    cpu[name, walk].append(walk_cpu(robot[0], *walk, duration, *robot[1:]))
         print(f"stock-PD walk, {duration:g} simulated s, CPU s of the build and of AdvanceTo, "
               f"min of {repeats}; speed-up: of AdvanceTo over the whole carpet's:")
         for walk in walks:
             base = min(c[1] for c in cpu["whole carpet", walk])
             reference = None
             for name, robot in robots.items():
-                zmp, fell, steps, result = walk_measures(robot, *walk, duration)
+                zmp, fell, steps, result = walk_measures(robot[0], *walk, duration, *robot[1:])
                 reference = result if reference is None else reference
                 build = min(c[0] for c in cpu[name, walk])
                 best = min(c[1] for c in cpu[name, walk])
