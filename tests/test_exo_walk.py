@@ -119,17 +119,20 @@ def test_huang_gait_walks_through_its_toe_offs_with_bounded_torques():
     assert result.plant_q[-1, 0] - result.plant_q[0, 0] > 0.5
 
 
-def test_tde_defaults_are_their_rules_on_the_pd_walk(walk):
-    """``Exo``'s TDE gains are ``exo_tde``'s rules (three significant figures) on this walk:
-    a PD of the baseline's ``kp`` at ``Abar = 0.5 A_i``, eq. 12 at its torque step per tick."""
+def test_tde_defaults_keep_their_rules_profiles_on_the_pd_walk(walk):
+    """``Exo``'s TDE gains have the per-joint profiles of ``exo_tde``'s rules on this walk (a
+    PD of the baseline's ``kp`` at ``Abar = 0.5 A_i``, eq. 12 at its torque step per tick):
+    the tuner scales a profile to its searched mean, so each gain is its rule times one
+    factor (three significant figures)."""
     from smclab.experiments.exo_tde import derived_gains, joint_inertia
     from smclab.experiments.nao_tde_limits import equivalent_pd, torque_steps
 
     stored = get_robot("exo").gains("tde")
     rule = derived_gains(steps=torque_steps(walk)[1])
     assert (stored.abar_model, stored.current_acceleration) == (0.5, 1.0)
-    np.testing.assert_allclose(stored.beta, rule.beta, rtol=5e-3)
-    np.testing.assert_allclose(stored.k2, rule.k2, rtol=5e-3)
+    for name in ("beta", "k2"):
+        ratio = np.asarray(getattr(stored, name)) / np.asarray(getattr(rule, name))
+        np.testing.assert_allclose(ratio, ratio.mean(), rtol=5e-3, err_msg=name)
     kp, _ = equivalent_pd(0.5 * joint_inertia(), 1e-3, rule.beta)
     np.testing.assert_allclose(kp, get_robot("exo").gains("pd").kp)
 

@@ -9,10 +9,19 @@ gains:
   pd:
     kp: [900.0, 900.0, 700.0, 900.0, 900.0, 700.0]
     kd: [60.0, 60.0, 35.0, 60.0, 60.0, 35.0]
-  # Model-free laws scaled to the walker's torques (peak nominal hip and knee torques near
-  # 100 N m).
-  rise: {ks: 50.0, beta1: 5.0, alpha1: 20.0, alpha2: 5.0}
-  twisting: {c1: 60.0, c2: 30.0}
+  # Model-free laws, without the PD's feed-forward. RISE's loop is a PID with kd = ks + 1
+  # and kp = (ks + 1)(alpha1 + alpha2): ks + 1 is the PD's kd and alpha1 + alpha2 its kp / kd.
+  rise:
+    ks: [59.0, 59.0, 34.0, 59.0, 59.0, 34.0]
+    beta1: 5.0
+    alpha1: [10.0, 10.0, 15.0, 10.0, 10.0, 15.0]
+    alpha2: 5.0
+  # c1 - c2 (the torque left when the two signs oppose) is the joint's peak nominal torque
+  # along the gait, c1 + c2 its URDF effort limit (rounded under it), so the command stays
+  # within the limit.
+  twisting:
+    c1: [208.0, 203.0, 183.0, 208.0, 204.0, 183.0]
+    c2: [91.7, 97.0, 66.8, 91.7, 95.6, 66.7]
   # Inside the layer the PD's kd and kp (K / phi = kd, lam K / phi = kp); the model at a_d
   # (model_damping 0): the printed M lam de/dt through the stance-constrained model falls.
   smc:
@@ -28,23 +37,30 @@ gains:
     mu: [0.5, 0.5, 1.0, 0.5, 0.5, 1.0]
     a_m: 50.0
     model_damping: 0.0
-  # The rules of smclab.experiments.exo_tde to three significant figures: Abar = 0.5 A_i, the
+  # Per-joint profiles from the rules of smclab.experiments.exo_tde (Abar = 0.5 A_i, the
   # alternative pairing, beta telescoping into the PD's kp, K2 meeting eq. 12 at the PD walk's
-  # 95th-percentile torque step per tick (the ankles' capped at the class's bound, 50).
+  # 95th-percentile torque step per tick, the ankles' capped at 50); the means of beta and K2,
+  # and K1, from `smclab tune exo --controller tde --optimizer hs --population 6 --iterations
+  # 6 --duration 10` started there (eq. 6, 0.416 against the rules' 4.53), to 3 figures.
   tde:
-    beta: [2.99, 11.1, 50.1, 2.98, 10.1, 43.8]
-    k2: [3.82, 12.9, 50.0, 4.23, 13.9, 50.0]
+    beta: [3.61, 13.4, 60.4, 3.59, 12.2, 52.8]
+    k1: 71.2
+    k2: [5.29, 17.9, 69.2, 5.86, 19.2, 69.2]
     abar_model: 0.5
     current_acceleration: 1.0
-  # The implicit laws: the explicit smc's and twisting's gains above. smc_implicit predicts
-  # with rho = 0.05 of the joints' apparent inertias, the largest of 0.5, 0.2 and 0.05 that
-  # walks the 10 s gait at the default disturbance (0.5 falls at 3.58 s, 0.2 at 4.08 s);
-  # twisting_implicit at rho = 0.5 (as tde's Abar = 0.5 A_i) falls at 1.18 s, and at 0.05 too.
+  # The implicit laws. smc_implicit: the explicit smc's gains, predicting with rho = 0.05 of
+  # the joints' apparent inertias, the largest of 0.5, 0.2 and 0.05 that walks the 10 s gait
+  # at the default disturbance (0.5 falls at 3.58 s, 0.2 at 4.08 s).
+  # twisting_implicit: near the origin it holds at most c1 - c2, so c2 is a tenth of the
+  # effort limit and c1 + c2 the limit; rho = 0.5, as tde's Abar = 0.5 A_i.
   smc_implicit:
     k: [300.0, 300.0, 175.0, 300.0, 300.0, 175.0]
     model_damping: 0.0
     inertia_share: 0.05
-  twisting_implicit: {c1: 60.0, c2: 30.0, inertia_share: 0.5}
+  twisting_implicit:
+    c1: [270.0, 270.0, 225.0, 270.0, 270.0, 225.0]
+    c2: [30.0, 30.0, 25.0, 30.0, 30.0, 25.0]
+    inertia_share: 0.5
 # smclab tune: eq. 6 over a 10 s walk (gains and trunk pitch); a memory of 10 harmonies then
 # 10 batches of 10, from the defaults, so a search never ends worse than the untuned walk.
 tuning:
