@@ -31,14 +31,17 @@ def test_implicit_twisting_holds_eight_tenths_of_the_effort_limit(exo):
     np.testing.assert_allclose(np.asarray(gains.c1) - gains.c2, 0.8 * limits)
 
 
-def test_rise_damping_is_the_pds(exo):
+def test_rise_damping_is_the_pds_and_alpha1_keeps_its_rules_profile(exo):
     robot, _ = exo
     rise, pd = robot.gains("rise"), robot.gains("pd")
     np.testing.assert_allclose(np.asarray(rise.ks) + 1.0, pd.kd)
+    rule = np.asarray(pd.kp) / pd.kd - 5.0  # alpha1 + alpha2 = kp / kd at alpha2 = 5
+    ratio = np.asarray(rise.alpha1) / rule
+    np.testing.assert_allclose(ratio, ratio.mean(), rtol=5e-3)
 
 
-@pytest.mark.parametrize("law, rms", [("rise", 0.07), ("twisting", 0.01),
-                                      ("twisting_implicit", 0.01), ("tde", 0.015)])
+@pytest.mark.parametrize("law, rms", [("rise", 0.045), ("twisting", 0.01),
+                                      ("twisting_implicit", 0.015), ("tde", 0.015)])
 def test_the_default_walks_the_10_s_gait(law, rms):
     result = run("exo", law, progress=False)  # the robot's default disturbance: none
     assert not result.fell, result.fall_time

@@ -10,12 +10,16 @@ gains:
     kp: [900.0, 900.0, 700.0, 900.0, 900.0, 700.0]
     kd: [60.0, 60.0, 35.0, 60.0, 60.0, 35.0]
   # Model-free laws, without the PD's feed-forward. RISE's loop is a PID with kd = ks + 1
-  # and kp = (ks + 1)(alpha1 + alpha2): ks + 1 is the PD's kd and alpha1 + alpha2 its kp / kd.
+  # and kp = (ks + 1)(alpha1 + alpha2): ks + 1 is the PD's kd. From alpha1 + alpha2 = kp / kd
+  # (alpha2 5, beta1 5), the means of alpha1 and alpha2 and beta1 are smclab.tuning.harmony's
+  # on eq. 6 of the matrix's walk (the gait's trunk pitch, the exact model): minimize(exo_cost(
+  # "rise", ("alpha1", "alpha2", "beta1"), torso=(), model_mass_error=0), seed=0, start at
+  # the rule, optimizer_settings("hs", 6, 6)), 1.58 against the rule's 7.04, to 3 figures.
   rise:
     ks: [59.0, 59.0, 34.0, 59.0, 59.0, 34.0]
-    beta1: 5.0
-    alpha1: [10.0, 10.0, 15.0, 10.0, 10.0, 15.0]
-    alpha2: 5.0
+    beta1: 26.2
+    alpha1: [0.496, 0.496, 0.744, 0.496, 0.496, 0.744]
+    alpha2: 30.2
   # c1 - c2 (the torque left when the two signs oppose) is the joint's peak nominal torque
   # along the gait, c1 + c2 its URDF effort limit (rounded under it), so the command stays
   # within the limit.
@@ -52,7 +56,8 @@ gains:
   # the joints' apparent inertias, the largest of 0.5, 0.2 and 0.05 that walks the 10 s gait
   # at the default disturbance (0.5 falls at 3.58 s, 0.2 at 4.08 s).
   # twisting_implicit: near the origin it holds at most c1 - c2, so c2 is a tenth of the
-  # effort limit and c1 + c2 the limit; rho = 0.5, as tde's Abar = 0.5 A_i.
+  # effort limit and c1 + c2 the limit; rho = 0.5, as tde's Abar = 0.5 A_i (eq. 6, which
+  # scores no chattering, prefers rho near 1, where the law chatters as the explicit one).
   smc_implicit:
     k: [300.0, 300.0, 175.0, 300.0, 300.0, 175.0]
     model_damping: 0.0
