@@ -10,11 +10,12 @@ gains:
     kp: [900.0, 900.0, 700.0, 900.0, 900.0, 700.0]
     kd: [60.0, 60.0, 35.0, 60.0, 60.0, 35.0]
   # Model-free laws, without the PD's feed-forward. RISE's loop is a PID with kd = ks + 1
-  # and kp = (ks + 1)(alpha1 + alpha2): ks + 1 is the PD's kd. From alpha1 + alpha2 = kp / kd
-  # (alpha2 5, beta1 5), the means of alpha1 and alpha2 and beta1 are smclab.tuning.harmony's
-  # on eq. 6 of the matrix's walk (the gait's trunk pitch, the exact model): minimize(exo_cost(
-  # "rise", ("alpha1", "alpha2", "beta1"), torso=(), model_mass_error=0), seed=0, start at
-  # the rule, optimizer_settings("hs", 6, 6)), 1.58 against the rule's 7.04, to 3 figures.
+  # and kp = (ks + 1)(alpha1 + alpha2): ks + 1 is the PD's kd. Started at alpha1 + alpha2 =
+  # kp / kd (alpha2 5, beta1 5), the means of alpha1 (its profile kept), alpha2 and beta1 are
+  # smclab.tuning.harmony's on eq. 6 of the matrix's walk (the gait's trunk pitch, the exact
+  # model): minimize(exo_cost("rise", ("alpha1", "alpha2", "beta1"), torso=(),
+  # model_mass_error=0), seed=0, start at the rule, **optimizer_settings("hs", 6, 6)), 1.58
+  # against the rule's 7.04, to 3 figures.
   rise:
     ks: [59.0, 59.0, 34.0, 59.0, 59.0, 34.0]
     beta1: 26.2
@@ -45,7 +46,8 @@ gains:
   # alternative pairing, beta telescoping into the PD's kp, K2 meeting eq. 12 at the PD walk's
   # 95th-percentile torque step per tick, the ankles' capped at 50); the means of beta and K2,
   # and K1, from `smclab tune exo --controller tde --optimizer hs --population 6 --iterations
-  # 6 --duration 10` started there (eq. 6, 0.416 against the rules' 4.53), to 3 figures.
+  # 6 --duration 10` started there (eq. 6 at its model 20 % heavier and its own trunk pitch,
+  # 0.416 against the rules' 4.53), to 3 figures; abar is left out (abar_model replaces it).
   tde:
     beta: [3.61, 13.4, 60.4, 3.59, 12.2, 52.8]
     k1: 71.2
