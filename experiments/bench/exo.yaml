@@ -32,8 +32,8 @@ criterion:
 duration: 5.0
 quick_duration: 3.0
 pass_share: 0.9
-# The paper laws only: the model-free RISE and twisting fall on this gait at their default
-# gains unperturbed (the report's matrix), and every law costs 105 runs (0.54e3 CPU s).
+# The paper laws only, to keep the ladder within its budget: every law costs 105 runs
+# (0.54e3 CPU s); `--laws` adds the others, whose exo defaults walk the gait unperturbed.
 laws: [pd, smc, astsmc]
 # Ten seeds: five for tuning, five held out; a law passes a level with 5 of 5 (90 %).
 tuning_seeds: [1, 2, 3, 4, 5]
