@@ -221,14 +221,17 @@ class NominalModel(StanceConstraints):
         return self._solve(plant_state, a_star, stance, True)
 
     def _solve(self, plant_state, a_star, stance, with_wrenches):
-        # The hot path (every controller tick): few Drake calls, views, no per-call setup.
+        return self._solve_feet(plant_state, np.asarray(a_star, dtype=float),
+                                self._feet_on(stance), with_wrenches)
+
+    def _solve_feet(self, plant_state, a_star, feet, with_wrenches=False):
+        """:meth:`solve` for ``a_star`` a float array and ``feet`` as :meth:`_feet_on` gives
+        them: the hot path (every controller tick), few Drake calls, views, no per-call setup."""
         plant, ctx = self.plant, self.context
         plant.SetPositionsAndVelocities(ctx, plant_state)
         u, j = self._u, self._j
-        a_star = np.asarray(a_star, dtype=float)
         vdot = np.empty(self._vdot.size)
         vdot[j] = a_star
-        feet = self._feet_on(stance)
         if self._unactuated.size == 0:
             return self._dynamics(vdot)[j], vdot, np.zeros(0)
         if not feet:  # flight: the base moves as the free dynamics dictate
@@ -239,14 +242,21 @@ class NominalModel(StanceConstraints):
         if len(feet) == 1:
             J, bias = self._rows_of(*feet[0])
         else:
-            parts = [self._rows_of(k, code) for k, code in feet]
-            J = np.concatenate([J for J, _ in parts])
-            bias = np.concatenate([b for _, b in parts])
+            (J0, b0), (J1, b1), *rest = [self._rows_of(k, code) for k, code in feet]
+            J = np.concatenate([J0, J1, *(J for J, _ in rest)])
+            bias = np.concatenate([b0, b1, *(b for _, b in rest)])
         J_u, J_j = J[:, u], J[:, j]
-        if J.shape[0] < self._unactuated.size and feet[0][1] != FLAT:  # alone on an edge
+        rows, columns = J_u.shape
+        if rows < self._unactuated.size and feet[0][1] != FLAT:  # alone on an edge
             tau, lam = self._underconstrained(vdot, a_star, J_u, J_j, bias)
         else:
-            P = self._pseudo_inverse(J_u)
+            try:  # J_u^+: a planar base's closed-form 3x3 inverse, else the SVD
+                if columns != 3 or rows < 3:
+                    raise np.linalg.LinAlgError
+                P = (_inverse3(J_u) if rows == 3
+                     else _inverse3(J_u.T.dot(J_u)).dot(J_u.T))
+            except np.linalg.LinAlgError:
+                P = np.linalg.pinv(J_u)
             # (ndarray.dot: half the call overhead of @ on these few-element arrays)
             vdot[u] = -P.dot(bias + J_j.dot(a_star))  # least-squares base accelerations
             generalized = self._dynamics(vdot)  # M vdot + h
@@ -270,21 +280,6 @@ class NominalModel(StanceConstraints):
         solution = np.linalg.solve(K, -np.concatenate([g0[u], bias + J_j.dot(a_star)]))
         vdot[u], lam = solution[:nu], solution[nu:]
         return g0[j] + M[j][:, u].dot(vdot[u]) - lam.dot(J_j), lam
-
-    @staticmethod
-    def _pseudo_inverse(J_u):
-        """``J_u^+``. A planar base (three columns): ``J_u^-1`` in single support,
-        ``(J_u^T J_u)^-1 J_u^T`` with two feet, by a closed-form 3x3 inverse; anything else,
-        or a rank-deficient ``J_u``, by ``np.linalg.pinv`` (the SVD, as ``lstsq`` uses)."""
-        rows, columns = J_u.shape
-        if columns == 3 and rows >= 3:
-            try:
-                if rows == 3:
-                    return _inverse3(J_u)
-                return _inverse3(J_u.T.dot(J_u)).dot(J_u.T)
-            except np.linalg.LinAlgError:
-                pass
-        return np.linalg.pinv(J_u)
 
     def __call__(self, plant_state, a_star, stance=None):
         """``tau_hat``: fixed base when the model has no contacts, else stance-constrained."""

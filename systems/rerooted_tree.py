@@ -21,7 +21,7 @@ from pydrake.multibody.tree import (
 from pydrake.systems.controllers import InverseDynamics
 from pydrake.systems.primitives import MatrixGain
 
-__all__ = ["inverse_dynamics", "rerooted_plant", "tree_maps"]
+__all__ = ["inverse_dynamics", "rerooted_plant", "tree_maps", "tree_matrices"]
 
 
 def _path_to_root(plant, body):
@@ -135,17 +135,26 @@ def inverse_dynamics(tree):
     return InverseDynamics(tree, InverseDynamics.InverseDynamicsMode.kInverseDynamics)
 
 
-def tree_maps(builder, plant, foot, contact_offset, context=None):
-    """The re-rooted tree and, added to ``builder``, the gains from the walker's state and
-    ``a*`` to the tree's; also the matrix from the tree's generalized forces to the walker's
-    actuators."""
-    tree = rerooted_plant(plant, foot, contact_offset, context)
+def tree_matrices(plant, tree, foot):
+    """``(S, A, T)``: the walker's state to ``tree``'s (``x_tree = S x``), ``a*`` (actuator
+    order) to the tree's accelerations, and the tree's generalized forces to the walker's
+    actuators. Every tree rooted on one foot has the same joint layout, so the same
+    matrices, whatever the root point."""
     B_tree = tree.MakeActuationMatrix()
     # Walker actuator k -> the tree's actuator of the same joint.
     to_tree = np.zeros((tree.num_actuators(), plant.num_actuators()))
     for k, a in enumerate(plant.GetJointActuatorIndices()):
         name = plant.get_joint_actuator(a).joint().name()
         to_tree[int(tree.GetJointActuatorByName(name).index()), k] = 1.0
-    state = builder.AddNamedSystem("to_tree_state", MatrixGain(_state_map(plant, tree, foot)))
-    acceleration = builder.AddNamedSystem("to_tree_acceleration", MatrixGain(B_tree @ to_tree))
-    return tree, state, acceleration, to_tree.T @ B_tree.T
+    return _state_map(plant, tree, foot), B_tree @ to_tree, to_tree.T @ B_tree.T
+
+
+def tree_maps(builder, plant, foot, contact_offset, context=None):
+    """The re-rooted tree and, added to ``builder``, the gains from the walker's state and
+    ``a*`` to the tree's; also the matrix from the tree's generalized forces to the walker's
+    actuators."""
+    tree = rerooted_plant(plant, foot, contact_offset, context)
+    S, A, T = tree_matrices(plant, tree, foot)
+    state = builder.AddNamedSystem("to_tree_state", MatrixGain(S))
+    acceleration = builder.AddNamedSystem("to_tree_acceleration", MatrixGain(A))
+    return tree, state, acceleration, T

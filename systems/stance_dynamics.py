@@ -25,24 +25,26 @@ the contact's (``tau_pitch + r tau_x = 0``). Inverse dynamics is affine in ``s``
 ``InverseDynamics`` passes (``s = 0`` and ``s = 1``) give ``s`` and the torques exactly.
 """
 
-import functools
-
 import numpy as np
 import pydrake.symbolic as sym
 from pydrake.systems.framework import BasicVector, Diagram, DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import (
-    Adder,
-    ConstantVectorSource,
+    AffineSystem,
     MatrixGain,
     Multiplexer,
     SymbolicVectorSystem,
 )
 
 from smclab.systems.foot_contact import FLAT
-from smclab.systems.rerooted_tree import inverse_dynamics, rerooted_plant, tree_maps
+from smclab.systems.rerooted_tree import (
+    inverse_dynamics,
+    rerooted_plant,
+    tree_maps,
+    tree_matrices,
+)
 
 __all__ = ["EdgeSupportInverseDynamics", "SingleSupportInverseDynamics", "StanceFeedForward",
-           "rerooted_plant"]
+           "add_edge_torques", "rerooted_plant"]
 
 class SingleSupportInverseDynamics(Diagram):
     """``tau_hat`` with ``foot`` held on the ground, in C++ (see the module docstring).
@@ -93,79 +95,93 @@ class EdgeSupportInverseDynamics(Diagram):
         builder = DiagramBuilder()
         self.tree, state, acceleration, to_actuators = tree_maps(builder, plant, foot, centre,
                                                                    context)
-        tree = self.tree
-        start = {name: tree.GetJointByName(name).velocity_start()
-                 for name in ("root_x", "root_z", "root_pitch")}
-        unit = np.zeros(tree.num_velocities())
-        unit[start["root_x"]], unit[start["root_pitch"]] = radius, 1.0  # s = 1, rolling
-        offset = builder.AddNamedSystem("unit_pitch", ConstantVectorSource(unit))
-        shifted = builder.AddNamedSystem("shifted_acceleration", Adder(2, unit.size))
-        builder.Connect(acceleration.get_output_port(), shifted.get_input_port(0))
-        builder.Connect(offset.get_output_port(), shifted.get_input_port(1))
-        # tau(s) = tau0 + s (tau1 - tau0); the contact leaves no torque about the root:
-        # f(s) = tau_pitch + r tau_x = 0.
-        n = unit.size
-        tau0, tau1 = sym.MakeVectorVariable(n, "tau0"), sym.MakeVectorVariable(n, "tau1")
-        pitch, x = start["root_pitch"], start["root_x"]
-        f0, f1 = tau0[pitch] + radius * tau0[x], tau1[pitch] + radius * tau1[x]
-        s = -f0 / (f1 - f0)
-        # (to_actuators is a selection: one 1 per row)
-        torques = [tau0[i] + s * (tau1[i] - tau0[i]) for i in np.argmax(to_actuators, axis=1)]
-        combine = builder.AddNamedSystem("edge_torques", SymbolicVectorSystem(
-            input=np.concatenate([tau0, tau1]), output=np.array(torques, dtype=object)))
-        stack = builder.AddNamedSystem("both_passes", Multiplexer([n, n]))
-        for k, source in enumerate((acceleration, shifted)):
-            dynamics = builder.AddNamedSystem(f"inverse_dynamics_{k}", inverse_dynamics(tree))
-            builder.Connect(state.get_output_port(), dynamics.get_input_port_estimated_state())
-            builder.Connect(source.get_output_port(),
-                            dynamics.get_input_port_desired_acceleration())
-            builder.Connect(dynamics.get_output_port_generalized_force(), stack.get_input_port(k))
-        builder.Connect(stack.get_output_port(), combine.get_input_port())
+        torques = add_edge_torques(builder, self.tree, radius, to_actuators,
+                                   state.get_output_port(), acceleration.get_output_port())
         builder.ExportInput(state.get_input_port(), "plant_state")
         builder.ExportInput(acceleration.get_input_port(), "desired_acceleration")
-        builder.ExportOutput(combine.get_output_port(), "tau")
+        builder.ExportOutput(torques, "tau")
         builder.BuildInto(self)
 
 
-def _single_supports(model):
-    """``{(foot, code): (port name, system factory)}`` of every single support in C++."""
-    supports = {}
-    for k, contact in enumerate(model.contacts):
-        supports[(k, FLAT)] = (f"tau_{k}", functools.partial(
-            SingleSupportInverseDynamics, model.plant, contact.body, contact.point(FLAT),
-            model.context))
-        for code, (_, centre, radius) in model._edges[k].items():
-            if model.expected_stances is not None and code not in model.expected_stances:
-                continue  # never asked for: NominalModel's solve covers it anyway
-            supports[(k, code)] = (f"tau_{k}_{code}", functools.partial(
-                EdgeSupportInverseDynamics, model.plant, contact.body, centre.ravel(), radius,
-                model.context))
-    return supports
+def add_edge_torques(builder, tree, radius, to_actuators, tree_state, tree_acceleration,
+                     prefix=""):
+    """Add the edge support's passes to ``builder``: two C++ ``InverseDynamics`` of ``tree``
+    (rooted at the edge sphere's centre) at ``s = 0`` and ``s = 1`` from the output ports
+    ``tree_state`` and ``tree_acceleration``, and the ``SymbolicVectorSystem`` that solves for
+    ``s``; returns its output port, the torques in actuator order (``to_actuators`` maps the
+    tree's generalized forces to them)."""
+    start = {name: tree.GetJointByName(name).velocity_start()
+             for name in ("root_x", "root_z", "root_pitch")}
+    n = tree.num_velocities()
+    unit = np.zeros(n)
+    unit[start["root_x"]], unit[start["root_pitch"]] = radius, 1.0  # s = 1, rolling
+    # y = unit + I a: the tree's accelerations at s = 1, as an adder of a constant would sum.
+    shifted = builder.AddNamedSystem(f"{prefix}shifted_acceleration", AffineSystem(
+        np.zeros((0, 0)), np.zeros((0, n)), np.zeros(0), np.zeros((n, 0)), np.eye(n), unit))
+    builder.Connect(tree_acceleration, shifted.get_input_port())
+    # tau(s) = tau0 + s (tau1 - tau0); the contact leaves no torque about the root:
+    # f(s) = tau_pitch + r tau_x = 0.
+    tau0, tau1 = sym.MakeVectorVariable(n, "tau0"), sym.MakeVectorVariable(n, "tau1")
+    pitch, x = start["root_pitch"], start["root_x"]
+    f0, f1 = tau0[pitch] + radius * tau0[x], tau1[pitch] + radius * tau1[x]
+    s = -f0 / (f1 - f0)
+    # (to_actuators is a selection: one 1 per row)
+    torques = [tau0[i] + s * (tau1[i] - tau0[i]) for i in np.argmax(to_actuators, axis=1)]
+    combine = builder.AddNamedSystem(f"{prefix}edge_torques", SymbolicVectorSystem(
+        input=np.concatenate([tau0, tau1]), output=np.array(torques, dtype=object)))
+    stack = builder.AddNamedSystem(f"{prefix}both_passes", Multiplexer([n, n]))
+    for k, source in enumerate((tree_acceleration, shifted.get_output_port())):
+        dynamics = builder.AddNamedSystem(f"{prefix}inverse_dynamics_{k}",
+                                          inverse_dynamics(tree))
+        builder.Connect(tree_state, dynamics.get_input_port_estimated_state())
+        builder.Connect(source, dynamics.get_input_port_desired_acceleration())
+        builder.Connect(dynamics.get_output_port_generalized_force(), stack.get_input_port(k))
+    builder.Connect(stack.get_output_port(), combine.get_input_port())
+    return combine.get_output_port()
 
 
 class _SupportSwitch(LeafSystem):
-    """``tau_hat`` by the stance: the single-support chain of the foot on the ground, flat or on
-    an edge (only that input is evaluated), else ``NominalModel``."""
+    """``tau_hat`` by the stance: the C++ chain of the feet on the ground (only that input is
+    evaluated), else ``NominalModel``.
 
-    def __init__(self, model):
+    ``chains`` maps the feet on the ground (as ``NominalModel._feet_on`` gives them) to the
+    chain's input size and the entries of its output that are the torques (``None``: all)."""
+
+    def __init__(self, model, chains):
         super().__init__()
         n, nx = model.num_actuators, model.plant.num_positions() + model.plant.num_velocities()
         self._model = model
         self._state = self.DeclareVectorInputPort("plant_state", nx)
         self._acceleration = self.DeclareVectorInputPort("desired_acceleration", n)
         self._stance = self.DeclareVectorInputPort("stance", model.num_contacts)
-        self._single = {support: self.DeclareVectorInputPort(name, n)
-                        for support, (name, _) in _single_supports(model).items()}
-        self.DeclareVectorOutputPort("tau", BasicVector(n), self._calc)
+        self._chains = {feet: (self.DeclareVectorInputPort(_port_name(feet), size), select)
+                        for feet, (size, select) in chains.items()}
+        self._by_stance = {}  # the stance's raw bytes -> (chain port, selection, feet)
+        # No state: the torques depend on the inputs alone (not on time).
+        self.DeclareVectorOutputPort("tau", BasicVector(n), self._calc,
+                                     prerequisites_of_calc={self.all_input_ports_ticket()})
+
+    def _lookup(self, stance):
+        feet = self._model._feet_on(stance)
+        port, select = self._chains.get(feet, (None, None))
+        if len(self._by_stance) < 64:  # a schedule of a few codes; never grow without bound
+            self._by_stance[stance.tobytes()] = port, select, feet
+        return port, select, feet
 
     def _calc(self, context, output):
         stance = self._stance.Eval(context)
-        feet = self._model._feet_on(stance)  # ((foot, code), ...) on the ground (cached)
-        if len(feet) == 1:
-            output.SetFromVector(self._single[feet[0]].Eval(context))
+        entry = self._by_stance.get(stance.tobytes())
+        port, select, feet = self._lookup(stance) if entry is None else entry
+        if port is not None:
+            value = port.Eval(context)
+            output.SetFromVector(value if select is None else value[select])
             return
-        output.SetFromVector(self._model(self._state.Eval(context),
-                                         self._acceleration.Eval(context), stance))
+        output.SetFromVector(self._model._solve_feet(self._state.Eval(context),
+                                                     self._acceleration.Eval(context), feet)[0])
+
+
+def _port_name(feet):
+    return "tau_" + "_".join(f"{k}_{code}" for k, code in feet)
 
 
 class StanceFeedForward(Diagram):
@@ -174,6 +190,12 @@ class StanceFeedForward(Diagram):
     Input ports ``plant_state``, ``desired_acceleration`` and ``stance`` (one entry per foot,
     > 0.5 on the ground); output ``tau``. Equal to ``model(plant_state, a*, stance)`` to
     round-off.
+
+    Per foot, one pair of ``MatrixGain`` maps into its re-rooted trees (the same for the flat
+    sole and the edges) feeds the flat support's ``InverseDynamics`` and the edges' passes
+    (:func:`add_edge_torques`); an edge is built only when the model expects its code
+    (``NominalModel.expect_stances``). Every system in a diagram costs time at every step,
+    evaluated or not, so the chains share what they can.
 
     Parameters
     ----------
@@ -186,17 +208,51 @@ class StanceFeedForward(Diagram):
         if not model.num_contacts or not model.planar:
             raise ValueError("StanceFeedForward needs a planar walker's NominalModel")
         self.model = model
+        self._trees = []  # the plants of the InverseDynamics systems must outlive them
         builder = DiagramBuilder()
-        switch = builder.AddNamedSystem("support_switch", _SupportSwitch(model))
-        builder.ExportInput(switch.GetInputPort("plant_state"), "plant_state")
-        builder.ExportInput(switch.GetInputPort("desired_acceleration"), "desired_acceleration")
-        builder.ExportInput(switch.GetInputPort("stance"), "stance")
-        for (k, code), (name, make) in _single_supports(model).items():
-            single = builder.AddNamedSystem(f"single_support_{model.contacts[k].body}_{code}",
-                                            make())
-            builder.ConnectInput("plant_state", single.GetInputPort("plant_state"))
-            builder.ConnectInput("desired_acceleration",
-                                 single.GetInputPort("desired_acceleration"))
-            builder.Connect(single.GetOutputPort("tau"), switch.GetInputPort(name))
+        outputs, maps = {}, []
+        for k, contact in enumerate(model.contacts):
+            state, acceleration, chains = self._add_foot(builder, k, contact)
+            maps += [("plant_state", state), ("desired_acceleration", acceleration)]
+            outputs.update(chains)
+        switch = builder.AddNamedSystem("support_switch", _SupportSwitch(model, {
+            feet: (port.size(), select) for feet, (port, select) in outputs.items()}))
+        for feet, (port, _) in outputs.items():
+            builder.Connect(port, switch.GetInputPort(_port_name(feet)))
+        for name in ("plant_state", "desired_acceleration", "stance"):
+            builder.ExportInput(switch.GetInputPort(name), name)
+        for name, gain in maps:
+            builder.ConnectInput(name, gain.get_input_port())
         builder.ExportOutput(switch.GetOutputPort("tau"), "tau")
         builder.BuildInto(self)
+
+    def _add_foot(self, builder, k, contact):
+        """Foot ``k``'s maps (state, acceleration) and its chains, ``{feet: (output port,
+        selection)}``."""
+        model, body = self.model, contact.body
+        tree = rerooted_plant(model.plant, body, contact.point(FLAT), model.context)
+        S, A, T = tree_matrices(model.plant, tree, body)
+        state = builder.AddNamedSystem(f"{body}_tree_state", MatrixGain(S))
+        acceleration = builder.AddNamedSystem(f"{body}_tree_acceleration", MatrixGain(A))
+        self._trees.append(tree)
+        flat = builder.AddNamedSystem(f"{body}_flat_inverse_dynamics", inverse_dynamics(tree))
+        builder.Connect(state.get_output_port(), flat.get_input_port_estimated_state())
+        builder.Connect(acceleration.get_output_port(),
+                        flat.get_input_port_desired_acceleration())
+        select = np.argmax(T, axis=1)  # T is a selection: one 1 per row
+        if not np.array_equal(T, np.eye(T.shape[1])[select]):
+            raise ValueError(f"foot {body!r}: the tree's actuators are not a selection")
+        chains = {((k, FLAT),): (flat.get_output_port_generalized_force(), select)}
+        for code, (_, centre, radius) in model._edges[k].items():
+            if model.expected_stances is not None and code not in model.expected_stances:
+                continue  # never asked for: NominalModel's solve covers it anyway
+            edge_tree = rerooted_plant(model.plant, body, centre.ravel(), model.context)
+            if not all(np.array_equal(a, b) for a, b in zip(
+                    tree_matrices(model.plant, edge_tree, body), (S, A, T))):
+                raise ValueError(f"foot {body!r}: its edge tree's layout differs from its "
+                                 "flat tree's")
+            self._trees.append(edge_tree)
+            chains[((k, code),)] = (add_edge_torques(
+                builder, edge_tree, radius, T, state.get_output_port(),
+                acceleration.get_output_port(), prefix=f"{body}_{code}_"), None)
+        return state, acceleration, chains

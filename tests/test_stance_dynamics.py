@@ -107,10 +107,10 @@ def test_feed_forward_takes_the_models_scaled_masses():
 
 
 def _edge_chains(system):
-    from smclab.systems.stance_dynamics import EdgeSupportInverseDynamics
+    """The edge supports' torque solves (``add_edge_torques``) anywhere in ``system``."""
     found = 0
     for child in system.GetSystems() if hasattr(system, "GetSystems") else ():
-        found += isinstance(child, EdgeSupportInverseDynamics) or _edge_chains(child)
+        found += child.get_name().endswith("edge_torques") or _edge_chains(child)
     return found
 
 
