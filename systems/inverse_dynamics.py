@@ -81,6 +81,9 @@ class NominalModel(StanceConstraints):
         Keep only the planar constraint rows. Default: detected once, at construction, by
         checking that the other three rows of every foot's Jacobian and bias acceleration
         vanish at a few random states (they do identically for a sagittal-plane walker).
+    cpp_double_support : bool, optional
+        For the C++ form (``StanceFeedForward``): solve two flat feet in C++ too, equal to
+        this model's solve to round-off only (default ``False``: this model's solve).
 
     Raises
     ------
@@ -89,8 +92,10 @@ class NominalModel(StanceConstraints):
         model that is not planar.
     """
 
-    def __init__(self, plant, contacts=None, *, planar=None):
+    def __init__(self, plant, contacts=None, *, planar=None, cpp_double_support=False):
         self.plant = plant
+        #: Whether the C++ form solves two flat feet in C++ (see the class parameters).
+        self.cpp_double_support = bool(cpp_double_support)
         self.context = plant.CreateDefaultContext()
         #: Whether the model's context holds its plant's default parameters (no mass changed).
         self.default_parameters = True

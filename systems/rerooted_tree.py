@@ -35,10 +35,11 @@ def _path_to_root(plant, body):
     return path[::-1]
 
 
-def rerooted_plant(plant, foot, contact_offset, context=None):
+def rerooted_plant(plant, foot, contact_offset, context=None, inertias=None, gravity=None):
     """A continuous copy of the planar walker ``plant`` rooted at ``foot``'s contact frame.
 
-    Same bodies (inertias in ``context``, default the plant's default context), a root chain
+    Same bodies (inertias in ``context``, default the plant's default context; ``inertias``,
+    ``{body: SpatialInertia}``, replaces every body's, zero for one it does not name), a root chain
     world -> prismatic x -> prismatic z -> revolute pitch (about y) -> ``foot`` at
     ``contact_offset`` (in the foot frame), the joints between the foot and the floating base
     reversed, the others as they are, every leg joint actuated under its own name.
@@ -58,6 +59,8 @@ def rerooted_plant(plant, foot, contact_offset, context=None):
             continue
         inertia = body.CalcSpatialInertiaInBodyFrame(context)
         if inertia.get_mass() > 0:
+            if inertias is not None:
+                inertia = inertias.get(body.name(), massless)
             bodies[body.name()] = tree.AddRigidBody(body.name(), inertia)
     slider_x = tree.AddRigidBody("root_x", massless)
     slider_z = tree.AddRigidBody("root_z", massless)
@@ -87,7 +90,8 @@ def rerooted_plant(plant, foot, contact_offset, context=None):
                                                   bodies[child].body_frame(), X_CM))
         new = tree.AddJoint(RevoluteJoint(joint.name(), on_parent, on_child, axis))
         tree.AddJointActuator(joint.name(), new)
-    tree.mutable_gravity_field().set_gravity_vector(plant.gravity_field().gravity_vector())
+    tree.mutable_gravity_field().set_gravity_vector(
+        plant.gravity_field().gravity_vector() if gravity is None else np.asarray(gravity, float))
     tree.Finalize()
     return tree
 

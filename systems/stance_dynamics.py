@@ -16,7 +16,8 @@ round-off.
 :class:`StanceFeedForward` is the walker's ``tau_hat(x, a*, stance)``: the re-rooted inverse
 dynamics of the foot on the ground in single support (one Python switch per tick reads the
 stance and evaluates only that foot's C++ chain), ``NominalModel`` itself in double support
-and flight.
+and flight; with the model's ``cpp_double_support``, two flat feet in C++ too
+(:class:`~smclab.systems.double_support.DoubleSupportInverseDynamics`, equal to round-off).
 
 A foot rolling alone on its toe or heel edge (toe-off, heel strike) is the same tree rooted at the
 edge sphere's centre, :class:`EdgeSupportInverseDynamics`. There the root's pitch is free and
@@ -35,6 +36,7 @@ from pydrake.systems.primitives import (
     SymbolicVectorSystem,
 )
 
+from smclab.systems.double_support import add_double_support
 from smclab.systems.foot_contact import FLAT
 from smclab.systems.rerooted_tree import (
     inverse_dynamics,
@@ -210,21 +212,41 @@ class StanceFeedForward(Diagram):
         self.model = model
         self._trees = []  # the plants of the InverseDynamics systems must outlive them
         builder = DiagramBuilder()
-        outputs, maps = {}, []
+        outputs, maps, per_foot = {}, [], []
         for k, contact in enumerate(model.contacts):
             state, acceleration, chains = self._add_foot(builder, k, contact)
-            maps += [("plant_state", state), ("desired_acceleration", acceleration)]
+            maps += [("plant_state", state.get_input_port()),
+                     ("desired_acceleration", acceleration.get_input_port())]
+            per_foot.append((state, acceleration))
             outputs.update(chains)
+        if (model.cpp_double_support and model.num_contacts == 2
+                and (model.expected_stances is None or FLAT in model.expected_stances)):
+            chains, rest = self._add_double_support(builder, *per_foot[0])
+            outputs.update(chains)
+            maps.append(("plant_state", rest))
         switch = builder.AddNamedSystem("support_switch", _SupportSwitch(model, {
             feet: (port.size(), select) for feet, (port, select) in outputs.items()}))
         for feet, (port, _) in outputs.items():
             builder.Connect(port, switch.GetInputPort(_port_name(feet)))
         for name in ("plant_state", "desired_acceleration", "stance"):
             builder.ExportInput(switch.GetInputPort(name), name)
-        for name, gain in maps:
-            builder.ConnectInput(name, gain.get_input_port())
+        for name, port in maps:
+            builder.ConnectInput(name, port)
         builder.ExportOutput(switch.GetOutputPort("tau"), "tau")
         builder.BuildInto(self)
+
+    def _add_double_support(self, builder, state, acceleration):
+        """Both feet flat, in C++ on the first foot's flat tree and maps; returns ``{feet:
+        (output port, None)}`` and the input that takes the walker's state."""
+        model = self.model
+        a, b = model.contacts[:2]
+        tau, rest, probe = add_double_support(
+            builder, model.plant, self._trees[0], (a.body, b.body),
+            (a.point(FLAT), b.point(FLAT)), model.context, self._state_map,
+            state.get_output_port(), acceleration.get_output_port(), self._to_actuators,
+            prefix="double_")
+        self._trees.append(probe)
+        return {((0, FLAT), (1, FLAT)): (tau, None)}, rest
 
     def _add_foot(self, builder, k, contact):
         """Foot ``k``'s maps (state, acceleration) and its chains, ``{feet: (output port,
@@ -232,6 +254,8 @@ class StanceFeedForward(Diagram):
         model, body = self.model, contact.body
         tree = rerooted_plant(model.plant, body, contact.point(FLAT), model.context)
         S, A, T = tree_matrices(model.plant, tree, body)
+        if k == 0:  # the double support's tree is this one
+            self._state_map, self._to_actuators = S, T
         state = builder.AddNamedSystem(f"{body}_tree_state", MatrixGain(S))
         acceleration = builder.AddNamedSystem(f"{body}_tree_acceleration", MatrixGain(A))
         self._trees.append(tree)

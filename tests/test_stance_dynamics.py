@@ -128,3 +128,65 @@ def test_a_plan_without_edge_phases_builds_no_edge_chains_and_walks_the_same(mon
     unhinted = run("exo", "astsmc", **options)
     assert np.array_equal(hinted.q, unhinted.q) and np.array_equal(hinted.control,
                                                                     unhinted.control)
+
+
+def test_double_support_is_the_least_squares_minimum_norm_solve(model):
+    """Both feet flat, rooted at either foot: NominalModel's torques to round-off, and the
+    probe copy's inverse dynamics at rest is ``J_B^T J_B`` of the other foot's planar rows."""
+    from pydrake.multibody.tree import JacobianWrtVariable
+
+    from smclab.systems.double_support import DoubleSupportInverseDynamics
+    from smclab.systems.foot_contact import FLAT
+    feet = [c.body for c in model.contacts]
+    offsets = [c.point(FLAT) for c in model.contacts]
+    rng = np.random.default_rng(5)
+    for order in ((0, 1), (1, 0)):
+        double = DoubleSupportInverseDynamics(model.plant, [feet[k] for k in order],
+                                              [offsets[k] for k in order], model.context)
+        for _ in range(5):
+            x, a = _random_state(rng), rng.normal(0, 3, 6)
+            np.testing.assert_allclose(_eval(double, plant_state=x, desired_acceleration=a),
+                                       model(x, a, np.array([1.0, 1.0])), rtol=1e-12,
+                                       atol=1e-10)
+    probe, tree, other = double.probe, double.tree, feet[0]  # rooted at feet[1]
+    context = probe.CreateDefaultContext()
+    probe.SetPositions(context, rng.uniform(-0.5, 0.5, probe.num_positions()))
+    J = probe.CalcJacobianSpatialVelocity(
+        context, JacobianWrtVariable.kV, probe.GetBodyByName(other).body_frame(),
+        np.asarray(offsets[0]), probe.world_frame(), probe.world_frame())[1::2]
+    np.testing.assert_allclose(probe.CalcMassMatrix(context), J.T @ J, atol=1e-12)
+    assert probe.num_velocities() == tree.num_velocities()
+
+
+@pytest.mark.parametrize("stance", [[1, 1], [1, 0], [0, 3], [2, 1], [0, 0]])
+def test_feed_forward_with_double_support_in_cpp_equals_the_nominal_model(stance):
+    model = EXO.nominal_model()
+    model.cpp_double_support = True
+    feed_forward = StanceFeedForward(model)
+    assert any(s.get_name().startswith("double_") for s in feed_forward.GetSystems())
+    rng = np.random.default_rng(21 + sum(stance))
+    for _ in range(5):
+        x, a = _random_state(rng), rng.normal(0, 3, 6)
+        tau = _eval(feed_forward, plant_state=x, desired_acceleration=a,
+                    stance=np.asarray(stance, float))
+        np.testing.assert_allclose(tau, model(x, a, np.asarray(stance, float)), rtol=1e-12,
+                                   atol=1e-10)
+
+
+def test_the_walk_with_double_support_in_cpp_is_the_python_solves():
+    """A 2 s ASTSMC walk (single and double support): ``ExoOptions(double_support="cpp")``
+    against NominalModel's Python solve in the same C++ law, to round-off; another value is
+    refused by name."""
+    from smclab.diagrams import run
+    from smclab.diagrams.robots.exo import ExoOptions
+
+    python = run("exo", "astsmc", duration=2.0, progress=False)
+    cpp = run("exo", "astsmc", duration=2.0, progress=False,
+              options=ExoOptions(double_support="cpp"))
+    stance = np.asarray(cpp.stance)
+    assert np.mean(np.all(stance > 0.5, axis=1)) > 0.2  # double support is exercised
+    assert not np.array_equal(cpp.control, python.control)  # another rounding: in C++
+    np.testing.assert_allclose(cpp.q, python.q, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(cpp.control, python.control, rtol=1e-9, atol=1e-7)
+    with pytest.raises(ValueError, match="double_support"):
+        ExoOptions(double_support="c++")

@@ -15,7 +15,7 @@ from smclab.systems.foot_contact import FootContact
 from smclab.systems.inverse_dynamics import NominalModel
 from smclab.systems.references import TrajectoryReference
 
-__all__ = ["FEET", "HUANG_GAIT", "SOLE_OFFSET", "Exo", "ExoOptions",
+__all__ = ["DOUBLE_SUPPORT", "FEET", "HUANG_GAIT", "SOLE_OFFSET", "Exo", "ExoOptions",
            "peak_nominal_torques", "settle_offset", "walk_plan"]
 
 FEET = ("left_foot", "right_foot")
@@ -37,6 +37,8 @@ FALL_PITCH = 0.8      # rad: trunk pitched beyond this = fallen
 #: falls at 5.2 s, 0.1 rad at 7.7 s (with the exact model 0.1 rad walks); the comparison's table
 #: on this gait is the exo study's (``experiments/studies/exo.yaml``).
 HUANG_GAIT = {"strike_angle": 0.1, "hip_rise": 0.02, "lift_off_angle": 0.1}
+#: Where :class:`ExoOptions` may put the C++ laws' double-support solve.
+DOUBLE_SUPPORT = ("python", "cpp")
 
 
 def walk_plan(duration=10.0, gait=None, torso=None):
@@ -83,9 +85,20 @@ class ExoOptions:
     ----------
     torso : TorsoTrajectory or None
         The trunk pitch reference; ``None``: the gait's default.
+    double_support : str
+        Where the C++ laws' nominal model solves two flat feet: ``"python"`` (the default,
+        ``NominalModel``'s solve, the rounding the shipped tuned sets are scored with) or
+        ``"cpp"`` (:class:`~smclab.systems.double_support.DoubleSupportInverseDynamics`, no
+        Python in double support, equal to round-off).
     """
 
     torso: TorsoTrajectory | None = None
+    double_support: str = "python"
+
+    def __post_init__(self):
+        if self.double_support not in DOUBLE_SUPPORT:
+            raise ValueError(f"options.double_support must be one of "
+                             f"{', '.join(DOUBLE_SUPPORT)}, got {self.double_support!r}")
 
 
 class Exo(Robot):
@@ -137,7 +150,8 @@ class Exo(Robot):
     def nominal_model(self):
         return NominalModel(make_exo_plant(0.0, ground=False), contacts=[
             FootContact(foot, SOLE_OFFSET, toe=TOE_CENTRE, heel=HEEL_CENTRE,
-                        radius=SPHERE_RADIUS) for foot in FEET])
+                        radius=SPHERE_RADIUS) for foot in FEET],
+            cpp_double_support=self.options.double_support == "cpp")
 
     def plan(self, scenario, duration, terrain):
         parameters = GaitParameters(**HUANG_GAIT) if scenario == "huang" else None
