@@ -16,8 +16,7 @@ round-off.
 :class:`StanceFeedForward` is the walker's ``tau_hat(x, a*, stance)``: the re-rooted inverse
 dynamics of the foot on the ground in single support (one Python switch per tick reads the
 stance and evaluates only that foot's C++ chain), ``NominalModel`` itself in double support
-and flight; with the model's ``cpp_double_support``, two flat feet in C++ too
-(:class:`~smclab.systems.double_support.DoubleSupportInverseDynamics`, equal to round-off).
+(or, with the model's ``cpp_double_support``, :mod:`~smclab.systems.double_support`) and flight.
 
 A foot rolling alone on its toe or heel edge (toe-off, heel strike) is the same tree rooted at the
 edge sphere's centre, :class:`EdgeSupportInverseDynamics`. There the root's pitch is free and
