@@ -21,7 +21,7 @@ from pydrake.multibody.tree import (
 from pydrake.systems.controllers import InverseDynamics
 from pydrake.systems.primitives import MatrixGain
 
-__all__ = ["inverse_dynamics", "rerooted_plant", "tree_maps"]
+__all__ = ["inverse_dynamics", "rerooted_plant", "tree_maps", "tree_matrices"]
 
 
 def _path_to_root(plant, body):
@@ -35,10 +35,11 @@ def _path_to_root(plant, body):
     return path[::-1]
 
 
-def rerooted_plant(plant, foot, contact_offset, context=None):
+def rerooted_plant(plant, foot, contact_offset, context=None, inertias=None, gravity=None):
     """A continuous copy of the planar walker ``plant`` rooted at ``foot``'s contact frame.
 
-    Same bodies (inertias in ``context``, default the plant's default context), a root chain
+    Same bodies (inertias in ``context``, default the plant's default context; ``inertias``,
+    ``{body: SpatialInertia}``, replaces every body's, zero for one it does not name), a root chain
     world -> prismatic x -> prismatic z -> revolute pitch (about y) -> ``foot`` at
     ``contact_offset`` (in the foot frame), the joints between the foot and the floating base
     reversed, the others as they are, every leg joint actuated under its own name.
@@ -58,6 +59,8 @@ def rerooted_plant(plant, foot, contact_offset, context=None):
             continue
         inertia = body.CalcSpatialInertiaInBodyFrame(context)
         if inertia.get_mass() > 0:
+            if inertias is not None:
+                inertia = inertias.get(body.name(), massless)
             bodies[body.name()] = tree.AddRigidBody(body.name(), inertia)
     slider_x = tree.AddRigidBody("root_x", massless)
     slider_z = tree.AddRigidBody("root_z", massless)
@@ -87,7 +90,8 @@ def rerooted_plant(plant, foot, contact_offset, context=None):
                                                   bodies[child].body_frame(), X_CM))
         new = tree.AddJoint(RevoluteJoint(joint.name(), on_parent, on_child, axis))
         tree.AddJointActuator(joint.name(), new)
-    tree.mutable_gravity_field().set_gravity_vector(plant.gravity_field().gravity_vector())
+    tree.mutable_gravity_field().set_gravity_vector(
+        plant.gravity_field().gravity_vector() if gravity is None else np.asarray(gravity, float))
     tree.Finalize()
     return tree
 
@@ -135,17 +139,26 @@ def inverse_dynamics(tree):
     return InverseDynamics(tree, InverseDynamics.InverseDynamicsMode.kInverseDynamics)
 
 
-def tree_maps(builder, plant, foot, contact_offset, context=None):
-    """The re-rooted tree and, added to ``builder``, the gains from the walker's state and
-    ``a*`` to the tree's; also the matrix from the tree's generalized forces to the walker's
-    actuators."""
-    tree = rerooted_plant(plant, foot, contact_offset, context)
+def tree_matrices(plant, tree, foot):
+    """``(S, A, T)``: the walker's state to ``tree``'s (``x_tree = S x``), ``a*`` (actuator
+    order) to the tree's accelerations, and the tree's generalized forces to the walker's
+    actuators. Every tree rooted on one foot has the same joint layout, so the same
+    matrices, whatever the root point."""
     B_tree = tree.MakeActuationMatrix()
     # Walker actuator k -> the tree's actuator of the same joint.
     to_tree = np.zeros((tree.num_actuators(), plant.num_actuators()))
     for k, a in enumerate(plant.GetJointActuatorIndices()):
         name = plant.get_joint_actuator(a).joint().name()
         to_tree[int(tree.GetJointActuatorByName(name).index()), k] = 1.0
-    state = builder.AddNamedSystem("to_tree_state", MatrixGain(_state_map(plant, tree, foot)))
-    acceleration = builder.AddNamedSystem("to_tree_acceleration", MatrixGain(B_tree @ to_tree))
-    return tree, state, acceleration, to_tree.T @ B_tree.T
+    return _state_map(plant, tree, foot), B_tree @ to_tree, to_tree.T @ B_tree.T
+
+
+def tree_maps(builder, plant, foot, contact_offset, context=None):
+    """The re-rooted tree and, added to ``builder``, the gains from the walker's state and
+    ``a*`` to the tree's; also the matrix from the tree's generalized forces to the walker's
+    actuators."""
+    tree = rerooted_plant(plant, foot, contact_offset, context)
+    S, A, T = tree_matrices(plant, tree, foot)
+    state = builder.AddNamedSystem("to_tree_state", MatrixGain(S))
+    acceleration = builder.AddNamedSystem("to_tree_acceleration", MatrixGain(A))
+    return tree, state, acceleration, T
