@@ -6,17 +6,26 @@ the gyro terms, and with ``d_ankle`` doubled, which on two feet (both stance wei
 engine whose legs each take the whole gyro term. It saves ``stand_stillness.png`` (the CoP's y
 and the planned ZMP's, the torso's roll rate, against time) and prints the stillness measures
 (:func:`smclab.analysis.standing.stillness`) after ``T_START``.
+
+With ``--start [--plan straight]`` it runs a walk's standing start instead, with the legs
+keeping their length as they tilt (the default) and lengthening at the walk's constant torso
+height (``WalkParameters.keep_leg_length``), and saves ``start_stillness.png``
+(:func:`start_figure`) with the start window's measures
+(:func:`smclab.analysis.standing.standing_measures`).
 """
 
 import argparse
 import dataclasses
 from pathlib import Path
 
+import numpy as np
+
 from smclab.analysis.plots import save_figure, subplots
-from smclab.analysis.standing import stillness
+from smclab.analysis.standing import STILLNESS_TARGETS, standing_measures, stillness
 from smclab.diagrams import get_robot, run
 
-__all__ = ["T_START", "stand_figure", "stand_runs"]
+__all__ = ["START_VARIANTS", "T_START", "stand_figure", "stand_runs", "start_figure",
+           "start_runs"]
 
 #: The stillness window starts here (s): the servo settling on the carpet comes first.
 T_START = 0.2
@@ -54,12 +63,79 @@ def stand_figure(runs, path):
     return save_figure(fig, path)
 
 
+#: The standing start's two plans: label -> ``WalkParameters.keep_leg_length``.
+START_VARIANTS = {"legs lengthen (torso at the walk's height)": False,
+                  "legs keep their length (torso lowers)": True}
+
+
+def start_runs(plan="straight", seed=0):
+    """``{label: (RunResult, RunResult logged every 1 ms)}`` of the PD's standing start of
+    ``plan`` up to just after the first lift-off, for each of :data:`START_VARIANTS`."""
+    walk = get_robot("nao").options.walk
+    out = {}
+    for label, keep in START_VARIANTS.items():
+        options = {"walk": dataclasses.replace(walk, keep_leg_length=keep)}
+        duration = walk.timing.initial + 0.05
+        out[label] = tuple(run("nao", "pd", scenario=plan, duration=duration, seed=seed,
+                               options=options, progress=False, log_period=period)
+                           for period in (None, 1e-3))
+    return out
+
+
+def start_figure(runs, path, zoom=(0.70, 0.76)):
+    """The standing start (:func:`start_runs`): the torso's angular rate on the 10 ms cycle
+    against the target (top); the roll rate logged every 1 ms over ``zoom`` (s), with the
+    cycle's samples marked (middle); the knee's and the hip roll's speeds (bottom)."""
+    fig, (top, middle, bottom) = subplots(3, 1, figsize=(8, 8))
+    for k, (label, (cycle, fine)) in enumerate(runs.items()):
+        rate = np.linalg.norm(cycle.plant_v[:, :3], axis=1)
+        top.plot(cycle.time, rate, f"C{k}-", lw=0.9, label=label)
+        near = (fine.time >= zoom[0]) & (fine.time <= zoom[1])
+        middle.plot(fine.time[near], fine.plant_v[near, 0], f"C{k}-", lw=0.8)
+        sampled = (cycle.time >= zoom[0]) & (cycle.time <= zoom[1])
+        middle.plot(cycle.time[sampled], cycle.plant_v[sampled, 0], f"C{k}o", ms=4)
+        speed = np.gradient(cycle.q, cycle.time, axis=0)
+        for j, style in (("LKneePitch", "-"), ("LHipRoll", ":")):
+            bottom.plot(cycle.time, speed[:, cycle.joint_names.index(j)], f"C{k}{style}", lw=0.9,
+                        label=f"{j}, {label}")
+    top.axhline(STILLNESS_TARGETS["rate_rms"], color="k", ls="--", lw=0.8,
+                label="target (RMS over the window)")
+    top.set(ylabel="torso rate (rad/s)", xlim=(0, cycle.time[-1]),
+            title="standing start (PD): the torso's rate on the 10 ms cycle")
+    top.legend(fontsize=7)
+    middle.set(ylabel="torso roll rate (rad/s)", xlabel="time (s)",
+               title="logged every 1 ms (lines) and on the 10 ms cycle (dots): each joint "
+                     "command held 10 ms rocks the torso at 100 Hz", )
+    middle.title.set_fontsize(8)
+    bottom.set(ylabel="joint speed (rad/s)", xlabel="time (s)", xlim=(0, cycle.time[-1]))
+    bottom.legend(fontsize=7)
+    fig.tight_layout()
+    return save_figure(fig, path)
+
+
+def _start(args):
+    runs = start_runs(args.plan, args.seed)
+    args.out.mkdir(parents=True, exist_ok=True)
+    print(start_figure(runs, args.out / "start_stillness.png"))
+    for label, (result, _) in runs.items():
+        w = standing_measures(result)["start"]
+        print(f"{label}: {w['t0']:.2f}-{w['t1']:.2f} s, CoP deviation std x "
+              f"{w['cop_std'][0] * 1e3:.2f} mm, y {w['cop_std'][1] * 1e3:.2f} mm; torso rate RMS "
+              f"{w['rate_rms']:.4f} rad/s; alternating torques in "
+              f"{100 * w['alternating_share']:.0f} % of cycles")
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=4.0)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--out", type=Path, default=Path("results/nao-stand"))
+    parser.add_argument("--start", action="store_true",
+                        help="a walk's standing start, the legs keeping their length or not")
+    parser.add_argument("--plan", default="straight", help="the walk of --start")
     args = parser.parse_args(argv)
+    if args.start:
+        return _start(args)
     runs = stand_runs(args.duration, args.seed)
     args.out.mkdir(parents=True, exist_ok=True)
     print(stand_figure(runs, args.out / "stand_stillness.png"))

@@ -58,6 +58,9 @@ class GaitTiming:
     ----------
     initial : float
         Standing, then shifting the ZMP onto the first stance foot, before the first lift-off.
+    shift : float
+        The first weight shift, the last ``shift`` of ``initial``: the ZMP reference moves
+        onto the first stance foot over it (at most ``initial``).
     single_support, double_support : float
         Per step; a step period is their sum. NAO-like: 0.5 s with about 25 % double support.
     final : float
@@ -65,18 +68,21 @@ class GaitTiming:
     """
 
     initial: float = 1.0
+    shift: float = 0.5
     single_support: float = 0.36
     double_support: float = 0.14
     final: float = 1.0
 
     def __post_init__(self):
-        for name in ("initial", "single_support", "double_support", "final"):
+        for name in ("initial", "shift", "single_support", "double_support", "final"):
             value = getattr(self, name)
             if not np.isfinite(value) or value <= 0:
                 raise ValueError(f"{name} must be a finite duration > 0 s, got {value!r}")
         if self.initial < self.double_support:
             raise ValueError(f"initial ({self.initial} s) must be at least double_support "
                              f"({self.double_support} s)")
+        if self.shift > self.initial:
+            raise ValueError(f"shift ({self.shift} s) must be at most initial ({self.initial} s)")
 
     @property
     def period(self):
@@ -231,7 +237,8 @@ def plan_stand(duration=4.0):
     """
     default = GaitTiming()
     duration = check_reach("duration", duration, 2 * default.double_support, 600.0)
-    timing = dataclasses.replace(default, initial=duration / 2, final=duration / 2)
+    timing = dataclasses.replace(default, initial=duration / 2, final=duration / 2,
+                                 shift=min(default.shift, duration / 2))
     feet = {"left": (0.0, STANCE_WIDTH / 2), "right": (0.0, -STANCE_WIDTH / 2)}
     return FootstepPlan(feet["left"], feet["right"], (), timing, "stand")
 

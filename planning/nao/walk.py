@@ -44,6 +44,7 @@ from smclab.planning.nao.speed import (
     speed_parameters,
     turn_footsteps,
 )
+from smclab.planning.nao.standing_start import start_heights
 from smclab.planning.nao.swing import feet_trajectories
 from smclab.planning.nao.zmp_reference import (
     SOLE_CENTRE,
@@ -99,6 +100,10 @@ class WalkParameters:
     command : WalkCommand or None
         The ``speed`` plan's commanded speed (:mod:`~smclab.planning.nao.speed`); it sets the
         step, the timing and the number of steps, overriding those above.
+    keep_leg_length : bool
+        In the standing start the torso lowers as the legs tilt, so that they keep their
+        length and the pitch joints stay still (:mod:`~smclab.planning.nao.standing_start`);
+        ``False``: the torso stays at the walk's height and the legs lengthen.
     """
 
     step_length: float = STEP_LENGTH
@@ -115,6 +120,7 @@ class WalkParameters:
     com_iterations: int = 2
     zmp_iterations: int = 2
     command: WalkCommand | None = None
+    keep_leg_length: bool = True
 
     def __post_init__(self):
         # Bounds from the leg geometry: THIGH + TIBIA = 0.2029 m stretched; the knee folds to
@@ -354,11 +360,15 @@ def _plan(scenario, params, ground_height, duration):
     com_height = torso_z + offset0[2] - ground_height
     preview = PreviewController(dt=dt, com_height=com_height)
     start = np.array([zmp_ref[0], [0.0, 0.0], [0.0, 0.0]])
+    swinging = np.flatnonzero(feet["swing"] > 0)
+    # The first lift-off's sample, up to which the legs keep their length (-1: they do not).
+    lift = int(swinging[0]) - 1 if swinging.size and params.keep_leg_length else -1
     correction = np.zeros_like(zmp_ref)
     fade_in = minimum_jerk(times / (params.timing.initial / 2))[0]
     for npass in range(int(params.zmp_iterations) + 1):
         com_xy, com_v, _, zmp_planned = preview.plan(zmp_ref + correction, start)
         torso = np.column_stack([com_xy - offset0[:2], np.full(times.size, torso_z)])
+        torso[:, 2] = start_heights(torso, feet["left"], feet["right"], lift)
         q12 = solve(torso)
         for _ in range(int(params.com_iterations)):
             offsets = model.offsets(q12)
@@ -367,6 +377,8 @@ def _plan(scenario, params, ground_height, duration):
                 offsets[:, :2] = np.column_stack([c * offsets[:, 0] - s * offsets[:, 1],
                                                   s * offsets[:, 0] + c * offsets[:, 1]])
             torso[:, :2] = com_xy - offsets[:, :2]
+            torso[:, 2] = torso_z
+            torso[:, 2] = start_heights(torso, feet["left"], feet["right"], lift)
             q12 = solve(torso)
         zmp_multibody = model.zmp(torso, q12, dt, ground_height, heading if turning else None)
         if npass < params.zmp_iterations:

@@ -1,0 +1,69 @@
+"""The walk's standing start: the torso lowers as the legs tilt, so the legs keep their length."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from smclab.planning.nao.footsteps import GaitTiming, plan_footsteps
+from smclab.planning.nao.ik import FOOT_HEIGHT, HIP_OFFSET
+from smclab.planning.nao.standing_start import start_heights
+from smclab.planning.nao.walk import WalkParameters, plan_walk
+from smclab.planning.nao.zmp_reference import zmp_reference
+
+
+def _leg_lengths(walk):
+    """Hip-to-ankle distance (K, 2) of the left and the right leg along the plan."""
+    ankle = np.array([0.0, 0.0, FOOT_HEIGHT])
+    return np.column_stack([
+        np.linalg.norm(walk.torso + HIP_OFFSET[side] - (sole + ankle), axis=1)
+        for side, sole in (("left", walk.left_sole), ("right", walk.right_sole))])
+
+
+def test_start_heights_keep_two_tilted_legs_at_their_length():
+    # Feet 0.1 m apart, the torso sliding 40 mm sideways at 0.3 m: both legs tilt alike.
+    k = 5
+    torso = np.column_stack([np.zeros(k), np.linspace(0.0, 0.04, k), np.full(k, 0.3)])
+    left = np.tile([0.0, 0.05, 0.0], (k, 1))
+    right = np.tile([0.0, -0.05, 0.0], (k, 1))
+    heights = start_heights(torso, left, right, k - 1)
+    hip = 0.3 + HIP_OFFSET["left"][2] - FOOT_HEIGHT  # the hips' height above the ankles
+    length = np.hypot(0.04, hip)
+    np.testing.assert_allclose(heights - 0.3, np.sqrt(length**2 - torso[:, 1] ** 2) - hip,
+                               rtol=1e-12, atol=1e-15)
+    assert heights[-1] == 0.3 and heights[0] > 0.3
+    # No lift-off: the heights as given.
+    np.testing.assert_array_equal(start_heights(torso, left, right, -1), torso[:, 2])
+
+
+def test_the_plans_legs_keep_their_length_and_pitch_joints_until_the_first_lift_off():
+    walk = plan_walk("straight")
+    lift = int(np.flatnonzero(walk.swing > 0)[0]) - 1
+    lengths = _leg_lengths(walk)[:lift + 1]
+    # The two legs' mean length holds; each leg alone within 0.1 mm (the x offsets differ).
+    np.testing.assert_allclose(lengths.mean(axis=1), lengths[-1].mean(), atol=1e-9)
+    np.testing.assert_allclose(lengths - lengths[-1], 0.0, atol=1e-4)
+    speed = np.gradient(walk.q, walk.times, axis=0)[:lift]
+    names = list(walk.joint_names)
+    knees = [names.index("LKneePitch"), names.index("RKneePitch")]
+    rolls = [names.index("LHipRoll"), names.index("RHipRoll")]
+    assert np.abs(speed[:, knees]).max() < 0.05 < np.abs(speed[:, rolls]).max()
+    # From the first lift-off on, the torso is at the walk's height, as without it.
+    flat = plan_walk("straight", WalkParameters(keep_leg_length=False))
+    np.testing.assert_allclose(walk.torso[lift:, 2], flat.torso[lift:, 2], atol=1e-12)
+    assert np.ptp(flat.torso[:, 2]) == 0.0
+    knee_flat = np.gradient(flat.q, flat.times, axis=0)[:lift, knees]
+    assert np.abs(knee_flat).max() > 0.3  # the legs lengthen at the constant height
+
+
+def test_the_first_weight_shift_spans_shift_seconds_before_the_lift_off():
+    timing = GaitTiming(initial=1.2, shift=0.8)
+    plan = plan_footsteps("straight", num_steps=2, timing=timing)
+    times = np.arange(0.0, plan.duration, 0.01)
+    ref = zmp_reference(plan, times)
+    moving = times[np.abs(np.gradient(ref[:, 1], times)) > 1e-9]
+    assert moving[0] == pytest.approx(1.2 - 0.8, abs=0.011)
+    assert ref[0, 1] == ref[39, 1]  # standing still before the shift
+    with pytest.raises(ValueError, match="shift"):
+        GaitTiming(initial=0.5, shift=0.6)
+    assert dataclasses.replace(GaitTiming(), shift=GaitTiming().initial / 2) == GaitTiming()
