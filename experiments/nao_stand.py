@@ -8,8 +8,8 @@ and the planned ZMP's, the torso's roll rate, against time) and prints the still
 (:func:`smclab.analysis.standing.stillness`) after ``T_START``.
 
 With ``--start [--plan straight]`` it runs a walk's standing start instead, with the legs
-keeping their length as they tilt (the default) and lengthening at the walk's constant torso
-height (``WalkParameters.keep_leg_length``), and saves ``start_stillness.png``
+lengthening at the walk's constant torso height (the default) and keeping their length as they
+tilt (``WalkParameters.keep_leg_length``), and saves ``start_stillness.png``
 (:func:`start_figure`) with the start window's measures
 (:func:`smclab.analysis.standing.standing_measures`).
 """

@@ -1,7 +1,5 @@
 """The walk's standing start: the torso lowers as the legs tilt, so the legs keep their length."""
 
-import dataclasses
-
 import numpy as np
 import pytest
 
@@ -37,7 +35,7 @@ def test_start_heights_keep_two_tilted_legs_at_their_length():
 
 
 def test_the_plans_legs_keep_their_length_and_pitch_joints_until_the_first_lift_off():
-    walk = plan_walk("straight")
+    walk = plan_walk("straight", WalkParameters(keep_leg_length=True))
     lift = int(np.flatnonzero(walk.swing > 0)[0]) - 1
     lengths = _leg_lengths(walk)[:lift + 1]
     # The two legs' mean length holds; each leg alone within 0.1 mm (the x offsets differ).
@@ -49,7 +47,7 @@ def test_the_plans_legs_keep_their_length_and_pitch_joints_until_the_first_lift_
     rolls = [names.index("LHipRoll"), names.index("RHipRoll")]
     assert np.abs(speed[:, knees]).max() < 0.05 < np.abs(speed[:, rolls]).max()
     # From the first lift-off on, the torso is at the walk's height, as without it.
-    flat = plan_walk("straight", WalkParameters(keep_leg_length=False))
+    flat = plan_walk("straight")
     np.testing.assert_allclose(walk.torso[lift:, 2], flat.torso[lift:, 2], atol=1e-12)
     assert np.ptp(flat.torso[:, 2]) == 0.0
     knee_flat = np.gradient(flat.q, flat.times, axis=0)[:lift, knees]
@@ -66,4 +64,30 @@ def test_the_first_weight_shift_spans_shift_seconds_before_the_lift_off():
     assert ref[0, 1] == ref[39, 1]  # standing still before the shift
     with pytest.raises(ValueError, match="shift"):
         GaitTiming(initial=0.5, shift=0.6)
-    assert dataclasses.replace(GaitTiming(), shift=GaitTiming().initial / 2) == GaitTiming()
+    assert GaitTiming().first_shift == GaitTiming().initial / 2  # no shift given: half
+    same = zmp_reference(plan_footsteps("straight", num_steps=2,
+                                        timing=GaitTiming(initial=1.2, shift=0.6)), times)
+    half = zmp_reference(plan_footsteps("straight", num_steps=2,
+                                        timing=GaitTiming(initial=1.2)), times)
+    np.testing.assert_array_equal(same, half)
+
+
+def test_the_start_figure_draws_both_variants_from_their_runs(tmp_path):
+    import types
+
+    from smclab.experiments.nao_stand import START_VARIANTS, start_figure
+
+    def fabricated(dt, amplitude):
+        time = np.arange(0.0, 1.05, dt)
+        q = np.zeros((time.size, 2))
+        q[:, 0], q[:, 1] = 0.1 * time, -0.2 * time**2
+        plant_v = np.zeros((time.size, 6))
+        plant_v[:, 0] = amplitude * np.sin(2 * np.pi * 100 * time + 0.3)
+        return types.SimpleNamespace(time=time, q=q, plant_v=plant_v,
+                                     joint_names=("LKneePitch", "LHipRoll"))
+
+    runs = {label: (fabricated(0.01, a), fabricated(0.001, a))
+            for label, a in zip(START_VARIANTS, (0.04, 0.03))}
+    path = start_figure(runs, tmp_path / "start.png")
+    assert path.stat().st_size > 10_000
+    assert list(START_VARIANTS.values()) == [False, True]

@@ -58,9 +58,9 @@ class GaitTiming:
     ----------
     initial : float
         Standing, then shifting the ZMP onto the first stance foot, before the first lift-off.
-    shift : float
+    shift : float or None
         The first weight shift, the last ``shift`` of ``initial``: the ZMP reference moves
-        onto the first stance foot over it (at most ``initial``).
+        onto the first stance foot over it (at most ``initial``; ``None``: half of it).
     single_support, double_support : float
         Per step; a step period is their sum. NAO-like: 0.5 s with about 25 % double support.
     final : float
@@ -68,7 +68,7 @@ class GaitTiming:
     """
 
     initial: float = 1.0
-    shift: float = 0.5
+    shift: float | None = None
     single_support: float = 0.36
     double_support: float = 0.14
     final: float = 1.0
@@ -76,13 +76,20 @@ class GaitTiming:
     def __post_init__(self):
         for name in ("initial", "shift", "single_support", "double_support", "final"):
             value = getattr(self, name)
+            if value is None and name == "shift":
+                continue
             if not np.isfinite(value) or value <= 0:
                 raise ValueError(f"{name} must be a finite duration > 0 s, got {value!r}")
         if self.initial < self.double_support:
             raise ValueError(f"initial ({self.initial} s) must be at least double_support "
                              f"({self.double_support} s)")
-        if self.shift > self.initial:
+        if self.shift is not None and self.shift > self.initial:
             raise ValueError(f"shift ({self.shift} s) must be at most initial ({self.initial} s)")
+
+    @property
+    def first_shift(self):
+        """The first weight shift's duration (s): ``shift``, or half of ``initial``."""
+        return self.initial / 2 if self.shift is None else self.shift
 
     @property
     def period(self):
@@ -237,8 +244,7 @@ def plan_stand(duration=4.0):
     """
     default = GaitTiming()
     duration = check_reach("duration", duration, 2 * default.double_support, 600.0)
-    timing = dataclasses.replace(default, initial=duration / 2, final=duration / 2,
-                                 shift=min(default.shift, duration / 2))
+    timing = dataclasses.replace(default, initial=duration / 2, final=duration / 2)
     feet = {"left": (0.0, STANCE_WIDTH / 2), "right": (0.0, -STANCE_WIDTH / 2)}
     return FootstepPlan(feet["left"], feet["right"], (), timing, "stand")
 

@@ -2,8 +2,9 @@
 
 In the standing start the torso moves sideways over the first stance foot with both soles
 down, so both legs tilt by the same roll angle. At a constant torso height a tilting leg must
-lengthen (by ``L (1 / cos(theta) - 1)``, 5 mm at the 0.23 rad of the first lift-off), and with
-the knee bent close to straight that takes a large motion of the knee and both pitch joints.
+lengthen (by ``L (1 / cos(theta) - 1)``: 8 mm for the default walk's legs, 0.3 rad from
+upright at the first lift-off), and with the knee bent close to straight that takes a large
+motion of the knee and both pitch joints.
 Every joint that moves under the NAO's 10 ms command hold carries a torque sawtooth of
 ``Kp v h`` at the cycle's frequency, which rocks the torso and which the gyro, sampled on that
 cycle, reads at the same phase every time. :func:`start_heights` lowers the torso instead, from

@@ -102,8 +102,10 @@ class WalkParameters:
         step, the timing and the number of steps, overriding those above.
     keep_leg_length : bool
         In the standing start the torso lowers as the legs tilt, so that they keep their
-        length and the pitch joints stay still (:mod:`~smclab.planning.nao.standing_start`);
-        ``False``: the torso stays at the walk's height and the legs lengthen.
+        length and the pitch joints stay still (:mod:`~smclab.planning.nao.standing_start`;
+        the start then stands taller, a posture the joint inertias of the laws that read them
+        are taken at); ``False`` (the default): the torso stays at the walk's height and the
+        legs lengthen.
     """
 
     step_length: float = STEP_LENGTH
@@ -120,7 +122,7 @@ class WalkParameters:
     com_iterations: int = 2
     zmp_iterations: int = 2
     command: WalkCommand | None = None
-    keep_leg_length: bool = True
+    keep_leg_length: bool = False
 
     def __post_init__(self):
         # Bounds from the leg geometry: THIGH + TIBIA = 0.2029 m stretched; the knee folds to

@@ -64,7 +64,7 @@ def zmp_reference(plan, times, forward=ZMP_FORWARD, inward=ZMP_INWARD):
         other = "left" if step.foot == "right" else "right"
         stance = feet[other] + _rotate(shift[other], yaws[other])
         # Move onto the stance foot during the double support before the lift-off.
-        start = step.lift_time - (timing.double_support if k > 0 else timing.shift)
+        start = step.lift_time - (timing.double_support if k > 0 else timing.first_shift)
         knots_t += [start, step.lift_time]
         knots_p += [knots_p[-1], stance]
         feet[step.foot] = np.asarray(step.target)
