@@ -1,26 +1,70 @@
-"""Figures of a run, one PNG per quantity with one panel per joint (arm paper figs. 4-6, 8-10)."""
+"""Figures of a run, one PNG per quantity with one panel per joint (arm paper figs. 4-6, 8-10).
+
+matplotlib is imported by the first figure, not with this module, so a process that only
+imports the setups (``smclab run``, whose figures are drawn in other processes) never loads it.
+"""
+
+import contextlib
+import contextvars
 
 import numpy as np
-from matplotlib.figure import Figure
 
 from smclab.diagrams.io import atomic_path
 
-__all__ = ["fixed_layout", "joint_figure", "overlay_errors", "pixel_envelope", "plot_run",
-           "save_figure", "side_by_side", "subplots", "thin_lines"]
+__all__ = ["figure_share", "fixed_layout", "joint_figure", "overlay_errors", "pixel_envelope",
+           "plot_run", "save_figure", "side_by_side", "subplots", "thin_lines"]
 
 DPI = 110  # of every figure, drawn and saved
+
+#: ``[index, count, figures seen]`` inside :func:`figure_share`, else ``None``.
+_SHARE = contextvars.ContextVar("smclab_figure_share", default=None)
 
 
 def subplots(*args, figsize=None, **kwargs):
     """``(figure, axes)`` on a bare ``matplotlib.figure.Figure`` at :data:`DPI`: no pyplot, so
     no global backend or figure registry is touched (importing smclab has no side effects)."""
+    from matplotlib.figure import Figure
+
     fig = Figure(figsize=figsize, dpi=DPI)
     return fig, fig.subplots(*args, **kwargs)
 
 
+@contextlib.contextmanager
+def figure_share(index, count):
+    """Within the block, :func:`save_figure` draws and writes only the figures ``index``,
+    ``index + count``, ``index + 2 count``, ... of those it is given, counted in call order,
+    and returns the others' paths unwritten.
+
+    ``count`` processes that run the same plotting code, each in its own share, so write every
+    figure exactly once between them, each drawing about ``1 / count`` of the figures.
+
+    Parameters
+    ----------
+    index : int
+        This process's share, ``0 <= index < count``.
+    count : int
+        The number of shares, at least 1.
+    """
+    if not (isinstance(count, int) and isinstance(index, int) and 0 <= index < count):
+        raise ValueError(f"figure_share needs 0 <= index < count, got index={index!r}, "
+                         f"count={count!r}")
+    token = _SHARE.set([index, count, 0])
+    try:
+        yield
+    finally:
+        _SHARE.reset(token)
+
+
 def save_figure(fig, path):
     """Save ``fig`` to ``path`` atomically, its long lines thinned first (:func:`thin_lines`);
-    returns ``path``. ``fig`` stays usable, so one figure can be redrawn and saved again."""
+    returns ``path``. ``fig`` stays usable, so one figure can be redrawn and saved again.
+    Inside :func:`figure_share`, a figure of another share is neither drawn nor written."""
+    share = _SHARE.get()
+    if share is not None:
+        index, count, seen = share
+        share[2] = seen + 1
+        if seen % count != index:
+            return path
     thin_lines(fig)
     with atomic_path(path, suffix=".png") as tmp:
         # zlib level 3: quicker than the default 6, for files a few percent larger

@@ -4,13 +4,17 @@ Each run is one fresh process, ``python benchmarks/bench_command.py --child ROBO
 ``smclab.experiments.cli.main(["run", ROBOT, "--duration", D, "--out", TMP, "--quiet"])`` with
 timers around the phases of ``cmd_run``: ``build`` (the closed loop), ``advance`` (the chunked
 ``Simulator.AdvanceTo``: the simulation itself), ``collect`` (logs -> ``RunResult``),
-``metrics``, ``plots`` (the setup's figures), ``save`` (``run.npz``) and ``other`` (the rest of
-``main()``: mostly importing the setup's module and matplotlib). The parent times the whole
-process, so importing ``smclab.experiments.cli`` and the interpreter's exit count too: that is
-what a user waits for. Printed per robot: the medians, and the ratios of ``main()`` and of the
-whole process to the simulation (``build + advance``), each ratio taken inside one process, in
-wall seconds and in CPU seconds (``time.process_time`` per phase, the child's ``getrusage`` for
-the whole process), since a shared machine's wall times are noisy.
+``metrics``, ``plots`` (the setup's figures; where they are drawn in forked processes,
+``experiments/cli_figures.py``, the wait for them after the metrics: what the overlap leaves),
+``save`` (``run.npz``) and ``other`` (the rest of ``main()``: importing the setup's module, on
+older trees matplotlib, forking the figures' processes). The parent times the whole process,
+so importing ``smclab.experiments.cli`` and the interpreter's exit count too: that is what a
+user waits for. The process's CPU seconds include its figure processes' (reaped children
+count); ``main``'s are its own process's alone. Printed per robot: the medians, and the
+ratios of ``main()`` and of the whole process to the simulation (``build + advance``), each
+ratio taken inside one process, in wall seconds and in CPU seconds (``time.process_time`` per
+phase, the child's ``getrusage`` for the whole process), since a shared machine's wall times
+are noisy.
 
 ``--baseline REV`` times an earlier commit's tree too (exported as ``bench_cli_run.py`` does),
 alternating with this one robot by robot, so both see the same machine. ``floor`` is a process
@@ -44,18 +48,19 @@ ROBOTS = ("arm", "exo", "nao", "ur5e")
 PHASES = ("import", "build", "advance", "collect", "metrics", "plots", "save", "main")
 
 
-def _timed(module, name, times):
-    """Replace ``module.name`` by a wrapper that adds its wall seconds to ``times[name]`` and
-    its CPU seconds to ``times[name + "_cpu"]``."""
+def _timed(module, name, times, key=None):
+    """Replace ``module.name`` by a wrapper that adds its wall seconds to ``times[key]`` and
+    its CPU seconds to ``times[key + "_cpu"]`` (``key``: ``name`` by default)."""
     function = getattr(module, name)
+    key = name if key is None else key
 
     def wrapper(*args, **kwargs):
         start, cpu = time.perf_counter(), time.process_time()
         try:
             return function(*args, **kwargs)
         finally:
-            times[name] = times.get(name, 0.0) + time.perf_counter() - start
-            times[f"{name}_cpu"] = times.get(f"{name}_cpu", 0.0) + time.process_time() - cpu
+            times[key] = times.get(key, 0.0) + time.perf_counter() - start
+            times[f"{key}_cpu"] = times.get(f"{key}_cpu", 0.0) + time.process_time() - cpu
 
     setattr(module, name, wrapper)
 
@@ -77,15 +82,23 @@ def child(robot, duration, out, profile):
     _timed(simulate, "collect", times)
     _timed(run_module, "_run_metrics", times)
     _timed(RunResult, "save", times)
-    get_setup = run_module.get_setup
+    try:  # the figures' drawers (since they may draw in forked processes)
+        figures = importlib.import_module("smclab.experiments.cli_figures")
+    except ModuleNotFoundError:
+        figures = None
+    if figures is not None:
+        for drawer in (figures.ForkedFigures, figures.InProcessFigures):
+            _timed(drawer, "collect", times, key="plots")
+    else:
+        get_setup = run_module.get_setup
 
-    def timed_setup(name):
-        setup = get_setup(name)
-        holder = types.SimpleNamespace(plots=setup.plots)
-        _timed(holder, "plots", times)
-        return dataclasses.replace(setup, plots=holder.plots)
+        def timed_setup(name):
+            setup = get_setup(name)
+            holder = types.SimpleNamespace(plots=setup.plots)
+            _timed(holder, "plots", times)
+            return dataclasses.replace(setup, plots=holder.plots)
 
-    run_module.get_setup = timed_setup
+        run_module.get_setup = timed_setup
     argv = ["run", robot, "--duration", f"{duration:g}", "--out", str(out), "--quiet"]
     start, cpu = time.perf_counter(), time.process_time()
     if profile:

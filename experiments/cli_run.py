@@ -15,6 +15,7 @@ from smclab.diagrams.io import atomic_folder, prepare_set, write_json, write_tex
 from smclab.diagrams.scenario import Percent, gains_overrides
 from smclab.diagrams.scenario_files import scenario_from_text
 from smclab.experiments.cli_args import UsageError, number, parse_gain_overrides, resolve_choice
+from smclab.experiments.cli_figures import FiguresFailed, start_figures
 from smclab.experiments.cli_heap import long_lived_heap
 from smclab.experiments.setups import available_setups, get_setup
 
@@ -99,13 +100,12 @@ def run_scenario(args):
     return scenario
 
 
-
 def cmd_run(args):
     """Simulate the run of ``args`` and write its result set; returns the exit status."""
     scenario = run_scenario(args)
     meshcat = None
     if args.meshcat:  # only asked for: without it nothing of Meshcat is started
-        from smclab.diagrams.meshcat import new_meshcat, write_replay
+        from smclab.diagrams.meshcat import new_meshcat
 
         meshcat = new_meshcat()
         print(f"meshcat: {meshcat.web_url()}", flush=True)
@@ -116,23 +116,19 @@ def cmd_run(args):
     out = args.out or Path("results") / "-".join(
         x for x in (resolved.robot, resolved.law, resolved.plan) if x)
     prepare_set(out, "--out")  # an unwritable --out fails before simulating
-    diverged = None
-    with long_lived_heap():
-        try:
-            result = simulate(loop, progress=None if not args.quiet else False,
-                              realtime_rate=1.0 if meshcat is not None else 0.0)  # watchable
-        except SimulationDiverged as error:
-            if error.result is None:
-                raise
-            diverged, result = error, error.result
-        with atomic_folder(out) as stage:  # the whole set, or the old one, never a mix
-            result.save(stage / "run.npz")
-            write_text(stage / "scenario.yaml", result.metadata["scenario_file"])
-            metrics = _run_metrics(setup, result, diverged)
-            write_json(stage / "metrics.json", metrics)
-            figures = setup.plots(result, stage) if diverged is None else []
-            if meshcat is not None:  # a diverged run's replay shows what was logged
-                figures.append(write_replay(result, stage / "replay.html", meshcat))
+    # The figures' processes load matplotlib while this one simulates (Meshcat's server
+    # threads are not forked: with it, the figures are drawn here).
+    figures_drawer = start_figures(setup, 0 if meshcat is not None else None)
+    try:
+        diverged, metrics, figures = _simulate_and_write(
+            loop, setup, out, figures_drawer, args.quiet, meshcat)
+    except FiguresFailed as error:
+        if error.details:
+            print(error.details.rstrip(), file=sys.stderr)
+        print(f"smclab: error: {error}; {out} was left as it was", file=sys.stderr)
+        return 1
+    finally:
+        figures_drawer.close()
     if diverged is not None:
         print(f"smclab: simulation diverged: {diverged}; kept what was logged in {out} "
               "(metrics.json: diverged)", file=sys.stderr)
@@ -142,6 +138,37 @@ def cmd_run(args):
         print(f"wrote {out / 'run.npz'}, {out / 'scenario.yaml'}, {out / 'metrics.json'} and "
               f"{', '.join(Path(f).name for f in figures)}")
     return 0
+
+
+def _simulate_and_write(loop, setup, out, figures_drawer, quiet, meshcat):
+    """Simulate ``loop`` and write its whole result set into ``out``: ``(diverged or None,
+    metrics, figure paths)``. The figures are drawn (by ``figures_drawer``) while the metrics
+    are computed; a diverged run gets none."""
+    diverged = None
+    with long_lived_heap():
+        try:
+            result = simulate(loop, progress=None if not quiet else False,
+                              realtime_rate=1.0 if meshcat is not None else 0.0)  # watchable
+        except SimulationDiverged as error:
+            if error.result is None:
+                raise
+            diverged, result = error, error.result
+        with atomic_folder(out) as stage:  # the whole set, or the old one, never a mix
+            try:
+                result.save(stage / "run.npz")
+                write_text(stage / "scenario.yaml", result.metadata["scenario_file"])
+                if diverged is None:
+                    figures_drawer.submit(result, stage / "run.npz", stage)
+                metrics = _run_metrics(setup, result, diverged)
+                write_json(stage / "metrics.json", metrics)
+                figures = figures_drawer.collect() if diverged is None else []
+            finally:
+                figures_drawer.close()  # no child writes into the stage once it is removed
+            if meshcat is not None:  # a diverged run's replay shows what was logged
+                from smclab.diagrams.meshcat import write_replay
+
+                figures.append(write_replay(result, stage / "replay.html", meshcat))
+    return diverged, metrics, figures
 
 
 def _run_metrics(setup, result, diverged):
