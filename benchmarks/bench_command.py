@@ -82,11 +82,8 @@ def child(robot, duration, out, profile):
     _timed(simulate, "collect", times)
     _timed(run_module, "_run_metrics", times)
     _timed(RunResult, "save", times)
-    try:  # the figures' drawers (since they may draw in forked processes)
+    if hasattr(run_module, "start_figures"):  # the drawers (that may fork) since they exist
         figures = importlib.import_module("smclab.experiments.cli_figures")
-    except ModuleNotFoundError:
-        figures = None
-    if figures is not None:
         for drawer in (figures.ForkedFigures, figures.InProcessFigures):
             _timed(drawer, "collect", times, key="plots")
     else:
