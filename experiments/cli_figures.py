@@ -1,19 +1,19 @@
 """``smclab run``'s figures, drawn beside the simulation.
 
-On Linux with more than one usable CPU, :func:`start_figures` forks two children before the
-simulation (:class:`ForkedFigures`). Each imports matplotlib and draws one small figure while
+On Linux with more than one usable CPU, :func:`start_figures` forks a child before the
+simulation (:class:`ForkedFigures`). It imports matplotlib and draws one small figure while
 the parent simulates, so fonts, renderer and PNG writer are loaded by the time the run ends.
-The parent then writes ``run.npz`` and hands its path to them (:meth:`ForkedFigures.submit`);
-each loads it and draws its share of the setup's figures
+The parent then writes ``run.npz`` and hands its path to it (:meth:`ForkedFigures.submit`);
+the child loads it, forks a second process, and each draws its share of the setup's figures
 (:func:`~smclab.analysis.plots.figure_share`), each written atomically, while the parent
-computes the metrics, and :meth:`ForkedFigures.collect` waits for both. A child that fails
-raises :class:`FiguresFailed` with its traceback and exit status. Elsewhere, and with one CPU,
-:class:`InProcessFigures` draws them in the process, after the metrics, as before.
+computes the metrics; :meth:`ForkedFigures.collect` waits for them. A failure raises
+:class:`FiguresFailed` with the failed process's traceback and exit status. Elsewhere, and with
+one CPU, :class:`InProcessFigures` draws them in the process, after the metrics, as before.
 
-A child never returns into the caller's stack: it leaves by ``os._exit``, so no ``finally`` of
-the parent's (an atomic folder's clean-up) and no ``atexit`` hook runs twice. It dies with
-Ctrl-C (``SIGINT`` at its default), and it exits on its own when the parent goes away (its
-request pipe reads end-of-file).
+A forked process never returns into the caller's stack: it leaves by ``os._exit``, so no
+``finally`` of the parent's (an atomic folder's clean-up) and no ``atexit`` hook runs twice.
+The child leads its own process group, which the parent kills whole on Ctrl-C or an error;
+it exits on its own when the parent goes away (its request pipe reads end-of-file).
 """
 
 import contextlib
@@ -30,10 +30,6 @@ from pathlib import Path
 __all__ = ["FiguresFailed", "ForkedFigures", "InProcessFigures", "figure_processes",
            "start_figures"]
 
-#: Seconds :meth:`ForkedFigures.close` waits for an idle child to exit before killing it.
-_GRACE = 5.0
-
-
 class FiguresFailed(RuntimeError):
     """A plotting process failed; ``details`` holds its traceback (or how it died)."""
 
@@ -44,8 +40,8 @@ class FiguresFailed(RuntimeError):
 
 def figure_processes():
     """How many processes draw ``smclab run``'s figures: 2 on Linux with more than one usable
-    CPU (a run has 3 or 4 figures: two shares halve their wall time, and a third process would
-    pay matplotlib's import once more), else 0 (in the process itself)."""
+    CPU (a run has 3 or 4 figures, and each share's process runs the whole plotting code for
+    its share of the drawing), else 0 (in the process itself)."""
     if not (sys.platform.startswith("linux") and hasattr(os, "fork")):
         return 0
     cpus = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
@@ -83,147 +79,197 @@ class InProcessFigures:
         result, out = self._job
         return [Path(p) for p in self._setup.plots(result, out)]
 
-    def close(self):
-        """Nothing to release."""
+    def close(self, wait=0.0):
+        """Nothing to release (``wait`` is :meth:`ForkedFigures.close`'s)."""
 
 
 class ForkedFigures:
-    """``processes`` forked children that draw the setup's figures between them (module doc).
+    """A forked child that draws the setup's figures in ``processes`` shares (module doc).
+
+    The child imports matplotlib once; when the run comes it forks the other shares' processes
+    from itself, so they start with matplotlib loaded. It leads a process group of its own, so
+    :meth:`close` ends every one of them at once.
 
     Parameters
     ----------
     setup : Setup
-        Whose ``plots(result, out_dir)`` each child runs in its share.
+        Whose ``plots(result, out_dir)`` each share's process runs.
     processes : int
-        How many children, at least 1.
+        How many shares (processes), at least 1.
     """
 
     def __init__(self, setup, processes):
         if not (isinstance(processes, int) and processes >= 1):
             raise ValueError(f"processes must be an int >= 1, got {processes!r}")
-        self._children = []  # [pid, request fd, reply fd]; an fd is None once closed
         self._submitted = False
-        try:
-            for index in range(processes):
-                self._children.append(self._fork(setup, index, processes))
-        except BaseException:
-            self.close()
-            raise
-
-    def _fork(self, setup, index, count):
-        request_read, request_write = os.pipe()
-        reply_read, reply_write = os.pipe()
+        request_read, self._request = os.pipe()
+        self._reply, reply_write = os.pipe()
         try:
             pid = os.fork()
         except BaseException:
-            for fd in (request_read, request_write, reply_read, reply_write):
+            for fd in (request_read, self._request, self._reply, reply_write):
                 os.close(fd)
             raise
-        if pid == 0:  # the child keeps its own two ends, so its request reads EOF with us gone
-            inherited = [fd for child in self._children for fd in child[1:] if fd is not None]
-            _child(setup, index, count, request_read, reply_write,
-                   close=(request_write, reply_read, *inherited))
+        if pid == 0:  # it keeps its own two ends, so its request reads EOF with us gone
+            _child(setup, processes, request_read, reply_write,
+                   close=(self._request, self._reply))
+        self._pid = pid
+        with contextlib.suppress(OSError):  # the child sets it too: whichever runs first
+            os.setpgid(pid, pid)
         os.close(request_read)
         os.close(reply_write)
-        return [pid, request_write, reply_read]
 
     def submit(self, result, run_path, out):
-        """Have the children draw the run saved at ``run_path`` into the folder ``out``
-        (``result`` itself stays here: each child loads the file)."""
-        message = json.dumps({"run": str(run_path), "out": str(out)}).encode()
+        """Have the child draw the run saved at ``run_path`` into the folder ``out``
+        (``result`` itself stays here: the child loads the file)."""
         self._submitted = True
-        for child in self._children:
-            _write_all(child[1], message)
-            os.close(child[1])
-            child[1] = None
+        _write_all(self._request, json.dumps({"run": str(run_path), "out": str(out)}).encode())
+        os.close(self._request)
+        self._request = None
 
     def collect(self):
-        """Wait for every child; returns the figures' paths.
+        """Wait for the child; returns the figures' paths.
 
         Raises
         ------
         FiguresFailed
-            When a child raised (its traceback in ``details``), died or exited non-zero, or a
-            figure it returned is missing. Every child has been reaped by then.
+            When a share's process raised (its traceback in ``details``), died or exited
+            non-zero, or a figure is missing. The child has been reaped by then.
         """
-        replies, failure = [], None
         try:
-            for child in self._children:
-                data = _read_all(child[2])
-                os.close(child[2])
-                child[2] = None
-                _, status = os.waitpid(child[0], 0)
-                child[0] = None
-                code = os.waitstatus_to_exitcode(status)
-                reply = json.loads(data) if data else {}
-                if failure is None and (code != 0 or "paths" not in reply):
-                    how = (f"killed by signal {-code}" if code < 0 else f"exit status {code}")
-                    details = reply.get("error", "")
-                    last = details.strip().splitlines()[-1] if details.strip() else how
-                    failure = FiguresFailed(
-                        f"drawing the figures failed in a plotting process ({how}): {last}",
-                        details)
-                replies.append(reply)
+            data = _read_all(self._reply)
+            _, status = os.waitpid(self._pid, 0)
+            self._pid = None
         finally:
             self.close()
-        if failure is not None:
-            raise failure
-        paths = [Path(p) for p in replies[0]["paths"]]
+        code = os.waitstatus_to_exitcode(status)
+        reply = json.loads(data) if data else {}
+        if code != 0 or "paths" not in reply:
+            how = f"killed by signal {-code}" if code < 0 else f"exit status {code}"
+            details = reply.get("error", "")
+            last = details.strip().splitlines()[-1] if details.strip() else how
+            raise FiguresFailed(
+                f"drawing the figures failed in a plotting process ({how}): {last}", details)
+        paths = [Path(p) for p in reply["paths"]]
         missing = [p.name for p in paths if not p.is_file()]
-        if missing or any(r["paths"] != replies[0]["paths"] for r in replies):
+        if missing:
             raise FiguresFailed("drawing the figures failed: the plotting processes did not "
-                                f"write {', '.join(missing) or 'the same figures'}")
+                                f"write {', '.join(missing)}")
         return paths
 
-    def close(self):
-        """Reap every child still running, before the caller removes what they write into:
-        a child still waiting for a run gets end-of-file and exits (killed after a few
-        seconds); one drawing a run is killed. Safe to call more than once."""
-        for child in self._children:
-            for k in (1, 2):
-                if child[k] is not None:
-                    os.close(child[k])
-                    child[k] = None
-        deadline = time.monotonic() + (0.0 if self._submitted else _GRACE)
-        for child in self._children:
-            if child[0] is None:
-                continue
-            while os.waitpid(child[0], os.WNOHANG)[0] == 0:
-                if time.monotonic() >= deadline:
-                    with contextlib.suppress(ProcessLookupError):
-                        os.kill(child[0], signal.SIGKILL)
-                    os.waitpid(child[0], 0)
-                    break
-                time.sleep(0.005)
-            child[0] = None
+    def close(self, wait=0.0):
+        """End the child and its shares' processes, before the caller removes what they
+        write into: its group is killed, after up to ``wait`` seconds for a child not given a
+        run to exit on end-of-file by itself (not killed in the middle of writing matplotlib's
+        font cache). Safe to call again."""
+        for name in ("_request", "_reply"):
+            if getattr(self, name) is not None:
+                os.close(getattr(self, name))
+                setattr(self, name, None)
+        if self._pid is None:
+            return
+        deadline = time.monotonic() + (0.0 if self._submitted else wait)
+        while os.waitpid(self._pid, os.WNOHANG)[0] == 0:
+            if time.monotonic() >= deadline:
+                with contextlib.suppress(ProcessLookupError):
+                    os.killpg(self._pid, signal.SIGKILL)
+                os.waitpid(self._pid, 0)
+                break
+            time.sleep(0.005)
+        self._pid = None
 
 
-def _child(setup, index, count, requests, replies, close):
-    """A plotting child's whole life; leaves by ``os._exit`` (status 0 when done or not asked
-    to draw, 1 when it failed, its traceback written to ``replies``)."""
+def _child(setup, count, requests, replies, close):
+    """The plotting child's whole life; leaves by ``os._exit`` (status 0 when done or not
+    asked to draw, 1 when a share failed, the traceback written to ``replies``)."""
     status = 1
     try:
-        signal.signal(signal.SIGINT, signal.SIG_DFL)  # Ctrl-C ends it with the parent
+        os.setpgid(0, 0)
+        signal.signal(signal.SIGINT, signal.SIG_DFL)
         for fd in close:
             os.close(fd)
         gc.freeze()  # the parent's heap stays out of this process's collections
         _warm_up()
         data = _read_all(requests)
         if data:
-            from smclab.analysis.plots import figure_share
-            from smclab.diagrams.result import RunResult
-
             request = json.loads(data)
-            result = RunResult.load(request["run"])
-            with figure_share(index, count):
-                paths = setup.plots(result, Path(request["out"]))
-            _write_all(replies, json.dumps({"paths": [str(p) for p in paths]}).encode())
+            paths = _draw_shares(setup, count, request["run"], Path(request["out"]),
+                                 close=(requests, replies))
+            _write_all(replies, json.dumps({"paths": paths}).encode())
         status = 0
-    except BaseException:  # noqa: BLE001 - reported to the parent, which raises it
+    except BaseException as error:  # noqa: BLE001 - reported to the parent, which raises it
+        details = getattr(error, "details", "") or traceback.format_exc()
         with contextlib.suppress(BaseException):
-            _write_all(replies, json.dumps({"error": traceback.format_exc()}).encode())
+            _write_all(replies, json.dumps({"error": details}).encode())
     finally:
         os._exit(status)
+
+
+def _draw_shares(setup, count, run_path, out, close):
+    """Draw share 0 here and shares ``1 .. count - 1`` in processes forked from this one
+    (each closes the fds ``close``); returns the figures' paths as strings.
+
+    Raises
+    ------
+    FiguresFailed
+        When a share's process failed (its traceback in ``details``).
+    """
+    from smclab.diagrams.result import RunResult
+
+    result = RunResult.load(run_path)
+    shares = []  # [pid, reply fd]
+    try:
+        for index in range(1, count):
+            reply_read, reply_write = os.pipe()
+            pid = os.fork()
+            if pid == 0:
+                _share(setup, result, out, index, count, reply_write,
+                       close=(*close, reply_read, *(fd for _, fd in shares)))
+            os.close(reply_write)
+            shares.append([pid, reply_read])
+        paths = _draw_share(setup, result, out, 0, count)
+        for index, share in enumerate(shares, start=1):
+            data = _read_all(share[1])
+            _, status = os.waitpid(share[0], 0)
+            share[0] = None
+            code = os.waitstatus_to_exitcode(status)
+            reply = json.loads(data) if data else {}
+            if code != 0 or reply.get("paths") != paths:
+                how = f"killed by signal {-code}" if code < 0 else f"exit status {code}"
+                raise FiguresFailed(f"figure share {index} ({how})",
+                                    reply.get("error") or f"figure share {index}: {how}")
+        return paths
+    finally:
+        for pid, fd in shares:
+            os.close(fd)
+            if pid is not None:
+                with contextlib.suppress(ProcessLookupError):
+                    os.kill(pid, signal.SIGKILL)
+                os.waitpid(pid, 0)
+
+
+def _share(setup, result, out, index, count, reply, close):
+    """A share's process: draw its share, write its paths (or traceback) to ``reply`` and
+    leave by ``os._exit``."""
+    status = 1
+    try:
+        for fd in close:
+            os.close(fd)
+        paths = _draw_share(setup, result, out, index, count)
+        _write_all(reply, json.dumps({"paths": paths}).encode())
+        status = 0
+    except BaseException:  # noqa: BLE001 - reported to the child, which raises it
+        with contextlib.suppress(BaseException):
+            _write_all(reply, json.dumps({"error": traceback.format_exc()}).encode())
+    finally:
+        os._exit(status)
+
+
+def _draw_share(setup, result, out, index, count):
+    from smclab.analysis.plots import figure_share
+
+    with figure_share(index, count):
+        return [str(p) for p in setup.plots(result, out)]
 
 
 def _warm_up():

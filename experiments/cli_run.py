@@ -159,6 +159,8 @@ def _simulate_and_write(loop, setup, out, figures_drawer, quiet, meshcat):
                 write_text(stage / "scenario.yaml", result.metadata["scenario_file"])
                 if diverged is None:
                     figures_drawer.submit(result, stage / "run.npz", stage)
+                else:  # nothing to draw: the figures' process may exit by itself
+                    figures_drawer.close(wait=5.0)
                 metrics = _run_metrics(setup, result, diverged)
                 write_json(stage / "metrics.json", metrics)
                 figures = figures_drawer.collect() if diverged is None else []

@@ -8,11 +8,13 @@ import os
 import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from smclab.analysis import plots as plots_module
 from smclab.analysis.plots import figure_share, plot_run
 from smclab.diagrams.result import RunResult
 from smclab.experiments import cli_figures, cli_run
@@ -23,22 +25,46 @@ linux = pytest.mark.skipif(not sys.platform.startswith("linux"),
 RUN = ["run", "arm", "--duration", "0.3", "--quiet"]
 
 
-def _children():
-    """Processes (zombies too) whose parent is this one."""
-    pids = []
+def _processes():
+    """``(pid, state, parent, group)`` of every process."""
+    found = []
     for stat in Path("/proc").glob("[0-9]*/stat"):
         try:
             fields = stat.read_text().rsplit(")", 1)[1].split()
         except OSError:
             continue
-        if int(fields[1]) == os.getpid():
-            pids.append(int(stat.parent.name))
-    return pids
+        found.append((int(stat.parent.name), fields[0], int(fields[1]), int(fields[2])))
+    return found
 
 
-def _forked(monkeypatch, processes=2):
-    monkeypatch.setattr(cli_run, "start_figures",
-                        lambda setup, _: cli_figures.start_figures(setup, processes))
+def _left_behind(groups):
+    """Children of this process (zombies too), and live processes of the process groups
+    ``groups`` (the figures' children lead theirs), after at most 2 s for killed ones to go."""
+    deadline = time.monotonic() + 2.0
+    while True:
+        left = [pid for pid, state, parent, group in _processes()
+                if parent == os.getpid() or (group in groups and state != "Z")]
+        if not left or time.monotonic() > deadline:
+            return left
+        time.sleep(0.02)
+
+
+@pytest.fixture
+def forked(monkeypatch):
+    """Force ``smclab run``'s figures into 2 shares (``forked(0)``: in the process); yields
+    that function, and checks afterwards that no process it started is left."""
+    groups = []
+
+    def force(processes=2):
+        def start(setup, _):
+            drawer = cli_figures.start_figures(setup, processes)
+            groups.extend([drawer._pid] if processes else [])
+            return drawer
+
+        monkeypatch.setattr(cli_run, "start_figures", start)
+
+    yield force
+    assert _left_behind(groups) == []
 
 
 def _tiny_result():
@@ -69,17 +95,16 @@ def test_figure_shares_write_each_figure_once(tmp_path):
 
 
 @linux
-def test_forked_figures_are_the_in_process_ones(tmp_path, monkeypatch):
-    _forked(monkeypatch, processes=0)
+def test_forked_figures_are_the_in_process_ones(tmp_path, forked):
+    forked(0)
     assert main([*RUN, "--out", str(tmp_path / "here")]) == 0
-    _forked(monkeypatch)
+    forked()
     assert main([*RUN, "--out", str(tmp_path / "forked")]) == 0
     names = sorted(p.name for p in (tmp_path / "here").iterdir())
     assert names == sorted(p.name for p in (tmp_path / "forked").iterdir())
     assert {"tracking.png", "control.png", "error.png", "run.npz"} <= set(names)
     for name in names:
         assert filecmp.cmp(tmp_path / "here" / name, tmp_path / "forked" / name, shallow=False)
-    assert _children() == []
 
 
 @pytest.mark.skipif(cli_figures.figure_processes() == 0,
@@ -102,19 +127,33 @@ def _killed(result, out_dir):
     os.kill(os.getpid(), signal.SIGKILL)
 
 
+def _second_share_fails(result, out_dir):
+    if plots_module._SHARE.get()[0] == 1:
+        raise RuntimeError("second share")
+    return plot_run(result, out_dir)
+
+
+def _second_share_killed(result, out_dir):
+    if plots_module._SHARE.get()[0] == 1:
+        os.kill(os.getpid(), signal.SIGKILL)
+    return plot_run(result, out_dir)
+
+
 @linux
 @pytest.mark.parametrize("plots, says", [
     (_no_ink, "(exit status 1): RuntimeError: no ink"),
-    (_killed, "(killed by signal 9): killed by signal 9")])
+    (_killed, "(killed by signal 9): killed by signal 9"),
+    (_second_share_fails, "(exit status 1): RuntimeError: second share"),
+    (_second_share_killed, "(exit status 1): figure share 1: killed by signal 9")])
 def test_a_failing_child_is_a_clear_error_and_keeps_the_old_set(plots, says, tmp_path,
-                                                                monkeypatch, capsys):
+                                                                monkeypatch, forked, capsys):
     out = tmp_path / "out"
     assert main([*RUN, "--out", str(out)]) == 0
     before = {p.name: p.read_bytes() for p in out.iterdir()}
     get_setup = cli_run.get_setup
     monkeypatch.setattr(cli_run, "get_setup",
                         lambda name: dataclasses.replace(get_setup(name), plots=plots))
-    _forked(monkeypatch)
+    forked()
     capsys.readouterr()
     assert main([*RUN, "--seed", "3", "--out", str(out)]) == 1
     err = capsys.readouterr().err.strip().splitlines()
@@ -122,16 +161,14 @@ def test_a_failing_child_is_a_clear_error_and_keeps_the_old_set(plots, says, tmp
                        f"{says}; {out} was left as it was")
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]  # no staging folder left
-    assert _children() == []
 
 
 @linux
-def test_an_interrupted_run_leaves_no_process(tmp_path, monkeypatch):
+def test_an_interrupted_run_leaves_no_process(tmp_path, monkeypatch, forked):
     def interrupted(*args, **kwargs):
         raise KeyboardInterrupt
 
     monkeypatch.setattr(cli_run, "simulate", interrupted)
-    _forked(monkeypatch)
+    forked()
     assert main([*RUN, "--out", str(tmp_path / "out")]) == 130
-    assert _children() == []
     assert list(tmp_path.iterdir()) == []
