@@ -172,3 +172,13 @@ def test_an_interrupted_run_leaves_no_process(tmp_path, monkeypatch, forked):
     forked()
     assert main([*RUN, "--out", str(tmp_path / "out")]) == 130
     assert list(tmp_path.iterdir()) == []
+
+
+def test_one_cpu_draws_in_the_process(monkeypatch):
+    monkeypatch.setattr(os, "sched_getaffinity", lambda pid: {0}, raising=False)
+    assert cli_figures.figure_processes() == 0
+    assert isinstance(cli_figures.start_figures(object()), cli_figures.InProcessFigures)
+    monkeypatch.setattr(os, "sched_getaffinity", lambda pid: {0, 1, 2}, raising=False)
+    assert cli_figures.figure_processes() == (2 if sys.platform.startswith("linux") else 0)
+    with pytest.raises(ValueError, match="processes must be an int >= 1, got 0.5"):
+        cli_figures.ForkedFigures(object(), 0.5)
