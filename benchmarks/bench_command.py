@@ -2,19 +2,15 @@
 
 Each run is one fresh process, ``python benchmarks/bench_command.py --child ROBOT``, which calls
 ``smclab.experiments.cli.main(["run", ROBOT, "--duration", D, "--out", TMP, "--quiet"])`` with
-timers around the phases of ``cmd_run``: ``build`` (the closed loop), ``advance`` (the chunked
-``Simulator.AdvanceTo``: the simulation itself), ``collect`` (logs -> ``RunResult``),
-``metrics``, ``plots`` (the setup's figures; where they are drawn in forked processes,
-``experiments/cli_figures.py``, the wait for them after the metrics: what the overlap leaves),
-``save`` (``run.npz``) and ``other`` (the rest of ``main()``: importing the setup's module, on
-older trees matplotlib, forking the figures' processes). The parent times the whole process,
-so importing ``smclab.experiments.cli`` and the interpreter's exit count too: that is what a
-user waits for. The process's CPU seconds include its figure processes' (reaped children
-count); ``main``'s are its own process's alone. Printed per robot: the medians, and the
-ratios of ``main()`` and of the whole process to the simulation (``build + advance``), each
-ratio taken inside one process, in wall seconds and in CPU seconds (``time.process_time`` per
-phase, the child's ``getrusage`` for the whole process), since a shared machine's wall times
-are noisy.
+timers around the phases of ``cmd_run``: ``build``, ``advance`` (the chunked
+``Simulator.AdvanceTo``: the simulation itself), ``collect``, ``metrics``, ``plots`` (the
+figures; where forked processes draw them, ``experiments/cli_figures.py``, the wait for them
+after the metrics), ``save`` (``run.npz``) and ``other`` (the rest of ``main()``: the setup's
+import, forking). The parent times the whole process, imports and exit included: what a user
+waits for. Printed per robot: the medians, and the ratios of ``main()`` and of the whole
+process to the simulation (``build + advance``), each inside one process, in wall and in CPU
+seconds (``time.process_time`` per phase; ``getrusage`` of the whole process, which counts its
+reaped children, the figures' processes), since a shared machine's wall times are noisy.
 
 ``--baseline REV`` times an earlier commit's tree too (exported as ``bench_cli_run.py`` does),
 alternating with this one robot by robot, so both see the same machine. ``floor`` is a process
