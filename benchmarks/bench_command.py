@@ -82,6 +82,9 @@ def child(robot, duration, out, profile):
         figures = importlib.import_module("smclab.experiments.cli_figures")
         for drawer in (figures.ForkedFigures, figures.InProcessFigures):
             _timed(drawer, "collect", times, key="plots")
+        log = Path(f"{out}.figures.jsonl")  # the figures' processes append their CPU seconds
+        for name in ("_warm_up", "_draw_share"):
+            _logged(figures, name, log)
     else:
         get_setup = run_module.get_setup
 
@@ -109,7 +112,28 @@ def child(robot, duration, out, profile):
             times[new + suffix] = times.pop(old + suffix, 0.0)
     if status != 0:
         raise SystemExit(f"smclab run {robot} exited with {status}")
+    log = Path(f"{out}.figures.jsonl")
+    if log.is_file():
+        for line in log.read_text().splitlines():
+            name, seconds = json.loads(line)
+            times.setdefault(name, []).append(seconds)
     print(json.dumps(times))
+
+
+def _logged(module, name, log):
+    """Replace ``module.name`` by a wrapper that appends ``[name, CPU seconds]`` to ``log``: it
+    runs in the figures' forked processes, whose own timers die with them."""
+    function = getattr(module, name)
+
+    def wrapper(*args, **kwargs):
+        cpu = time.process_time()
+        try:
+            return function(*args, **kwargs)
+        finally:
+            with open(log, "a") as file:
+                file.write(json.dumps([name, time.process_time() - cpu]) + "\n")
+
+    setattr(module, name, wrapper)
 
 
 def _children_cpu():
@@ -173,6 +197,25 @@ def report(label, runs):
           f"process/(build+advance) {ratio('process', False):.2f}   "
           f"cpu: main/(build+advance) {ratio('main', True):.2f}  "
           f"process/(build+advance) {ratio('process', True):.2f}")
+    print(f"{'':14s} critical path in cpu seconds / (build+advance) "
+          f"{statistics.median(_critical(r[2]) for r in runs):.2f}" + (
+              f"   figures' processes, cpu: warm-up "
+              f"{statistics.median(sum(r[2]['_warm_up']) for r in runs):.2f}  shares "
+              f"{' '.join(f'{x:.2f}' for x in runs[0][2]['_draw_share'])}"
+              if all("_draw_share" in r[2] for r in runs) else ""))
+
+
+def _critical(phases):
+    """The run's critical path in CPU seconds over its ``build + advance``: what a quiet
+    machine with a core for the figures waits for. This process's own CPU seconds (imports,
+    ``main()``) plus, where forked processes draw the figures, what the slowest share's
+    drawing takes beyond the metrics computed meanwhile, plus what their import and warm-up
+    (from the fork on, on the other core) take beyond the simulation."""
+    late = max(0.0, sum(phases.get("_warm_up", [])) - phases["advance_cpu"]
+               - phases["collect_cpu"] - phases["save_cpu"])
+    wait = late + max(phases.get("_draw_share", [0.0])) - phases["metrics_cpu"]
+    return ((phases["import_cpu"] + phases["main_cpu"] + max(0.0, wait))
+            / (phases["build_cpu"] + phases["advance_cpu"]))
 
 
 def main(argv=None):
