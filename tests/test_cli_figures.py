@@ -182,3 +182,15 @@ def test_one_cpu_draws_in_the_process(monkeypatch):
     assert cli_figures.figure_processes() == (2 if sys.platform.startswith("linux") else 0)
     with pytest.raises(ValueError, match="processes must be an int >= 1, got 0.5"):
         cli_figures.ForkedFigures(object(), 0.5)
+
+
+@linux
+def test_an_interrupt_while_the_figures_are_drawn_leaves_nothing(tmp_path, monkeypatch,
+                                                                 forked):
+    def interrupted(*args, **kwargs):  # the children have the run and are drawing it
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(cli_run, "_run_metrics", interrupted)
+    forked()
+    assert main([*RUN, "--out", str(tmp_path / "out")]) == 130
+    assert list(tmp_path.iterdir()) == []
