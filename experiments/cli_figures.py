@@ -273,12 +273,13 @@ def _draw_share(setup, result, out, index, count):
 
 
 def _warm_up():
-    """Import matplotlib and draw one small figure to PNG in memory: its font, renderer and
-    PNG writer are then loaded when the run's figures are drawn."""
+    """Import matplotlib and draw one small figure to PNG in memory: its font, renderer, PNG
+    writer and the mathtext parser (a log axis's labels) are then loaded when the run's
+    figures are drawn."""
     from smclab.analysis.plots import subplots
 
     fig, ax = subplots(figsize=(2.0, 1.5))
-    ax.plot([0.0, 1.0], [0.0, 1.0], label="warm-up")
+    ax.semilogy([0.0, 1.0], [1e-3, 1.0], label="warm-up")
     ax.set_title("warm-up")
     ax.set_xlabel("time (s)")
     ax.legend()
