@@ -168,6 +168,8 @@ def _joint_axes(result):
     fig, axes = subplots(n, 1, figsize=(8, 1.9 * n + 0.8), sharex=True, squeeze=False)
     for ax in axes[:, 0]:
         ax.grid(True, alpha=0.3)
+    for ax in axes[:-1, 0]:  # an empty x label placed by hand: no placement pass over ticks
+        ax.xaxis.set_label_coords(0.5, 0.0)
     axes[-1, 0].set_xlabel("time (s)")
     fixed_layout(fig)
     return fig, axes[:, 0]
