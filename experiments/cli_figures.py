@@ -137,7 +137,8 @@ class ForkedFigures:
             non-zero, or a figure is missing. The child has been reaped by then.
         """
         try:
-            data = _read_all(self._reply)
+            data = _read_all(self._reply)  # end-of-file: the child has exited
+            _kill_group(self._pid)  # a share it left running, had it died (not yet reaped)
             _, status = os.waitpid(self._pid, 0)
             self._pid = None
         finally:
@@ -168,15 +169,22 @@ class ForkedFigures:
                 setattr(self, name, None)
         if self._pid is None:
             return
-        deadline = time.monotonic() + (0.0 if self._submitted else wait)
-        while os.waitpid(self._pid, os.WNOHANG)[0] == 0:
-            if time.monotonic() >= deadline:
-                with contextlib.suppress(ProcessLookupError):
-                    os.killpg(self._pid, signal.SIGKILL)
-                os.waitpid(self._pid, 0)
-                break
-            time.sleep(0.005)
+        if not self._submitted:  # no share's process yet: the child alone may exit
+            deadline = time.monotonic() + wait
+            while time.monotonic() < deadline:
+                if os.waitpid(self._pid, os.WNOHANG)[0] != 0:
+                    self._pid = None
+                    return
+                time.sleep(0.005)
+        _kill_group(self._pid)  # before the reaping, so the group's id is still the child's
+        os.waitpid(self._pid, 0)
         self._pid = None
+
+
+def _kill_group(pid):
+    """Kill the process group led by the unreaped child ``pid``."""
+    with contextlib.suppress(ProcessLookupError):
+        os.killpg(pid, signal.SIGKILL)
 
 
 def _child(setup, count, requests, replies, close):
