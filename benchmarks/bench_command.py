@@ -2,15 +2,15 @@
 
 Each run is one fresh process, ``python benchmarks/bench_command.py --child ROBOT``, which calls
 ``smclab.experiments.cli.main(["run", ROBOT, "--duration", D, "--out", TMP, "--quiet"])`` with
-timers around the phases of ``cmd_run``: ``build`` (the closed loop), ``advance`` (the chunked
-``Simulator.AdvanceTo``: the simulation itself), ``collect`` (logs -> ``RunResult``),
-``metrics``, ``plots`` (the setup's figures), ``save`` (``run.npz``) and ``other`` (the rest of
-``main()``: mostly importing the setup's module and matplotlib). The parent times the whole
-process, so importing ``smclab.experiments.cli`` and the interpreter's exit count too: that is
-what a user waits for. Printed per robot: the medians, and the ratios of ``main()`` and of the
-whole process to the simulation (``build + advance``), each ratio taken inside one process, in
-wall seconds and in CPU seconds (``time.process_time`` per phase, the child's ``getrusage`` for
-the whole process), since a shared machine's wall times are noisy.
+timers around the phases of ``cmd_run``: ``build``, ``advance`` (the chunked
+``Simulator.AdvanceTo``: the simulation itself), ``collect``, ``metrics``, ``plots`` (the
+figures; where forked processes draw them, ``experiments/cli_figures.py``, the wait for them
+after the metrics), ``save`` (``run.npz``) and ``other`` (the rest of ``main()``: the setup's
+import, forking). The parent times the whole process, imports and exit included: what a user
+waits for. Printed per robot: the medians, and the ratios of ``main()`` and of the whole
+process to the simulation (``build + advance``), each inside one process, in wall and in CPU
+seconds (``time.process_time`` per phase; ``getrusage`` of the whole process, which counts its
+reaped children, the figures' processes), since a shared machine's wall times are noisy.
 
 ``--baseline REV`` times an earlier commit's tree too (exported as ``bench_cli_run.py`` does),
 alternating with this one robot by robot, so both see the same machine. ``floor`` is a process
@@ -44,18 +44,19 @@ ROBOTS = ("arm", "exo", "nao", "ur5e")
 PHASES = ("import", "build", "advance", "collect", "metrics", "plots", "save", "main")
 
 
-def _timed(module, name, times):
-    """Replace ``module.name`` by a wrapper that adds its wall seconds to ``times[name]`` and
-    its CPU seconds to ``times[name + "_cpu"]``."""
+def _timed(module, name, times, key=None):
+    """Replace ``module.name`` by a wrapper that adds its wall seconds to ``times[key]`` and
+    its CPU seconds to ``times[key + "_cpu"]`` (``key``: ``name`` by default)."""
     function = getattr(module, name)
+    key = name if key is None else key
 
     def wrapper(*args, **kwargs):
         start, cpu = time.perf_counter(), time.process_time()
         try:
             return function(*args, **kwargs)
         finally:
-            times[name] = times.get(name, 0.0) + time.perf_counter() - start
-            times[f"{name}_cpu"] = times.get(f"{name}_cpu", 0.0) + time.process_time() - cpu
+            times[key] = times.get(key, 0.0) + time.perf_counter() - start
+            times[f"{key}_cpu"] = times.get(f"{key}_cpu", 0.0) + time.process_time() - cpu
 
     setattr(module, name, wrapper)
 
@@ -77,15 +78,23 @@ def child(robot, duration, out, profile):
     _timed(simulate, "collect", times)
     _timed(run_module, "_run_metrics", times)
     _timed(RunResult, "save", times)
-    get_setup = run_module.get_setup
+    if hasattr(run_module, "start_figures"):  # the drawers (that may fork) since they exist
+        figures = importlib.import_module("smclab.experiments.cli_figures")
+        for drawer in (figures.ForkedFigures, figures.InProcessFigures):
+            _timed(drawer, "collect", times, key="plots")
+        log = Path(f"{out}.figures.jsonl")  # the figures' processes append their CPU seconds
+        for name in ("_warm_up", "_draw_share"):
+            _logged(figures, name, log)
+    else:
+        get_setup = run_module.get_setup
 
-    def timed_setup(name):
-        setup = get_setup(name)
-        holder = types.SimpleNamespace(plots=setup.plots)
-        _timed(holder, "plots", times)
-        return dataclasses.replace(setup, plots=holder.plots)
+        def timed_setup(name):
+            setup = get_setup(name)
+            holder = types.SimpleNamespace(plots=setup.plots)
+            _timed(holder, "plots", times)
+            return dataclasses.replace(setup, plots=holder.plots)
 
-    run_module.get_setup = timed_setup
+        run_module.get_setup = timed_setup
     argv = ["run", robot, "--duration", f"{duration:g}", "--out", str(out), "--quiet"]
     start, cpu = time.perf_counter(), time.process_time()
     if profile:
@@ -103,7 +112,28 @@ def child(robot, duration, out, profile):
             times[new + suffix] = times.pop(old + suffix, 0.0)
     if status != 0:
         raise SystemExit(f"smclab run {robot} exited with {status}")
+    log = Path(f"{out}.figures.jsonl")
+    if log.is_file():
+        for line in log.read_text().splitlines():
+            name, seconds = json.loads(line)
+            times.setdefault(name, []).append(seconds)
     print(json.dumps(times))
+
+
+def _logged(module, name, log):
+    """Replace ``module.name`` by a wrapper that appends ``[name, CPU seconds]`` to ``log``: it
+    runs in the figures' forked processes, whose own timers die with them."""
+    function = getattr(module, name)
+
+    def wrapper(*args, **kwargs):
+        cpu = time.process_time()
+        try:
+            return function(*args, **kwargs)
+        finally:
+            with open(log, "a") as file:
+                file.write(json.dumps([name, time.process_time() - cpu]) + "\n")
+
+    setattr(module, name, wrapper)
 
 
 def _children_cpu():
@@ -167,6 +197,25 @@ def report(label, runs):
           f"process/(build+advance) {ratio('process', False):.2f}   "
           f"cpu: main/(build+advance) {ratio('main', True):.2f}  "
           f"process/(build+advance) {ratio('process', True):.2f}")
+    print(f"{'':14s} critical path in cpu seconds / (build+advance) "
+          f"{statistics.median(_critical(r[2]) for r in runs):.2f}" + (
+              f"   figures' processes, cpu: warm-up "
+              f"{statistics.median(sum(r[2]['_warm_up']) for r in runs):.2f}  shares "
+              f"{' '.join(f'{x:.2f}' for x in runs[0][2]['_draw_share'])}"
+              if all("_draw_share" in r[2] for r in runs) else ""))
+
+
+def _critical(phases):
+    """The run's critical path in CPU seconds over its ``build + advance``: what a quiet
+    machine with a core for the figures waits for. This process's own CPU seconds (imports,
+    ``main()``) plus, where forked processes draw the figures, what the slowest share's
+    drawing takes beyond the metrics computed meanwhile, plus what their import and warm-up
+    (from the fork on, on the other core) take beyond the simulation."""
+    late = max(0.0, sum(phases.get("_warm_up", [])) - phases["advance_cpu"]
+               - phases["collect_cpu"] - phases["save_cpu"])
+    wait = late + max(phases.get("_draw_share", [0.0])) - phases["metrics_cpu"]
+    return ((phases["import_cpu"] + phases["main_cpu"] + max(0.0, wait))
+            / (phases["build_cpu"] + phases["advance_cpu"]))
 
 
 def main(argv=None):

@@ -1,0 +1,307 @@
+"""``smclab run``'s figures, drawn beside the simulation.
+
+On Linux with more than one usable CPU, :func:`start_figures` forks a child before the
+simulation (:class:`ForkedFigures`). It imports matplotlib and draws one small figure while
+the parent simulates, so fonts, renderer and PNG writer are loaded by the time the run ends.
+The parent then writes ``run.npz`` and hands its path to it (:meth:`ForkedFigures.submit`);
+the child loads it, forks a second process, and each draws its share of the setup's figures
+(:func:`~smclab.analysis.plots.figure_share`), each written atomically, while the parent
+computes the metrics; :meth:`ForkedFigures.collect` waits for them. A failure raises
+:class:`FiguresFailed` with the failed process's traceback and exit status. Elsewhere, and with
+one CPU, :class:`InProcessFigures` draws them in the process, after the metrics, as before.
+
+A forked process never returns into the caller's stack: it leaves by ``os._exit``, so no
+``finally`` of the parent's (an atomic folder's clean-up) and no ``atexit`` hook runs twice.
+The child leads its own process group, which the parent kills whole on Ctrl-C or an error;
+it exits on its own when the parent goes away (its request pipe reads end-of-file).
+"""
+
+import contextlib
+import gc
+import io
+import json
+import os
+import signal
+import sys
+import time
+import traceback
+from pathlib import Path
+
+__all__ = ["FiguresFailed", "ForkedFigures", "InProcessFigures", "figure_processes",
+           "start_figures"]
+
+class FiguresFailed(RuntimeError):
+    """A plotting process failed; ``details`` holds its traceback (or how it died)."""
+
+    def __init__(self, message, details=""):
+        super().__init__(message)
+        self.details = details
+
+
+def figure_processes():
+    """How many processes draw ``smclab run``'s figures: 2 on Linux with more than one usable
+    CPU (a run has 3 or 4 figures, and each share's process runs the whole plotting code for
+    its share of the drawing), else 0 (in the process itself)."""
+    if not (sys.platform.startswith("linux") and hasattr(os, "fork")):
+        return 0
+    cpus = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    return 2 if (cpus or 1) > 1 else 0
+
+
+def start_figures(setup, processes=None):
+    """The figure drawer of ``setup`` (an :class:`~smclab.experiments.setups.Setup`):
+    :class:`ForkedFigures` of ``processes`` children (default :func:`figure_processes`), or
+    :class:`InProcessFigures` when that is 0."""
+    processes = figure_processes() if processes is None else processes
+    if processes == 0:
+        return InProcessFigures(setup)
+    return ForkedFigures(setup, processes)
+
+
+class InProcessFigures:
+    """Draws the setup's figures in this process, when :meth:`collect` is called.
+
+    Parameters
+    ----------
+    setup : Setup
+        Whose ``plots(result, out_dir)`` draws them.
+    """
+
+    def __init__(self, setup):
+        self._setup, self._job = setup, None
+
+    def submit(self, result, run_path, out):
+        """Remember the run ``result`` (saved at ``run_path``) and the folder ``out``."""
+        self._job = (result, Path(out))
+
+    def collect(self):
+        """Draw the submitted run's figures; returns their paths."""
+        result, out = self._job
+        return [Path(p) for p in self._setup.plots(result, out)]
+
+    def close(self, wait=0.0):
+        """Nothing to release (``wait`` is :meth:`ForkedFigures.close`'s)."""
+
+
+class ForkedFigures:
+    """A forked child that draws the setup's figures in ``processes`` shares (module doc).
+
+    The child imports matplotlib once; when the run comes it forks the other shares' processes
+    from itself, so they start with matplotlib loaded. It leads a process group of its own, so
+    :meth:`close` ends every one of them at once.
+
+    Parameters
+    ----------
+    setup : Setup
+        Whose ``plots(result, out_dir)`` each share's process runs.
+    processes : int
+        How many shares (processes), at least 1.
+    """
+
+    def __init__(self, setup, processes):
+        if not (isinstance(processes, int) and processes >= 1):
+            raise ValueError(f"processes must be an int >= 1, got {processes!r}")
+        self._submitted = False
+        request_read, self._request = os.pipe()
+        self._reply, reply_write = os.pipe()
+        try:
+            pid = os.fork()
+        except BaseException:
+            for fd in (request_read, self._request, self._reply, reply_write):
+                os.close(fd)
+            raise
+        if pid == 0:  # it keeps its own two ends, so its request reads EOF with us gone
+            _child(setup, processes, request_read, reply_write,
+                   close=(self._request, self._reply))
+        self._pid = pid
+        with contextlib.suppress(OSError):  # the child sets it too: whichever runs first
+            os.setpgid(pid, pid)
+        os.close(request_read)
+        os.close(reply_write)
+
+    def submit(self, result, run_path, out):
+        """Have the child draw the run saved at ``run_path`` into the folder ``out``
+        (``result`` itself stays here: the child loads the file)."""
+        self._submitted = True
+        _write_all(self._request, json.dumps({"run": str(run_path), "out": str(out)}).encode())
+        os.close(self._request)
+        self._request = None
+
+    def collect(self):
+        """Wait for the child; returns the figures' paths.
+
+        Raises
+        ------
+        FiguresFailed
+            When a share's process raised (its traceback in ``details``), died or exited
+            non-zero, or a figure is missing. The child has been reaped by then.
+        """
+        try:
+            data = _read_all(self._reply)  # end-of-file: the child has exited
+            _kill_group(self._pid)  # a share it left running, had it died (not yet reaped)
+            _, status = os.waitpid(self._pid, 0)
+            self._pid = None
+        finally:
+            self.close()
+        code = os.waitstatus_to_exitcode(status)
+        reply = json.loads(data) if data else {}
+        if code != 0 or "paths" not in reply:
+            how = f"killed by signal {-code}" if code < 0 else f"exit status {code}"
+            details = reply.get("error", "")
+            last = details.strip().splitlines()[-1] if details.strip() else how
+            raise FiguresFailed(
+                f"drawing the figures failed in a plotting process ({how}): {last}", details)
+        paths = [Path(p) for p in reply["paths"]]
+        missing = [p.name for p in paths if not p.is_file()]
+        if missing:
+            raise FiguresFailed("drawing the figures failed: the plotting processes did not "
+                                f"write {', '.join(missing)}")
+        return paths
+
+    def close(self, wait=0.0):
+        """End the child and its shares' processes, before the caller removes what they
+        write into: its group is killed, after up to ``wait`` seconds for a child not given a
+        run to exit on end-of-file by itself (not killed in the middle of writing matplotlib's
+        font cache). Safe to call again."""
+        for name in ("_request", "_reply"):
+            if getattr(self, name) is not None:
+                os.close(getattr(self, name))
+                setattr(self, name, None)
+        if self._pid is None:
+            return
+        if not self._submitted:  # no share's process yet: the child alone may exit
+            deadline = time.monotonic() + wait
+            while time.monotonic() < deadline:
+                if os.waitpid(self._pid, os.WNOHANG)[0] != 0:
+                    self._pid = None
+                    return
+                time.sleep(0.005)
+        _kill_group(self._pid)  # before the reaping, so the group's id is still the child's
+        os.waitpid(self._pid, 0)
+        self._pid = None
+
+
+def _kill_group(pid):
+    """Kill the process group led by the unreaped child ``pid``."""
+    with contextlib.suppress(ProcessLookupError):
+        os.killpg(pid, signal.SIGKILL)
+
+
+def _child(setup, count, requests, replies, close):
+    """The plotting child's whole life; leaves by ``os._exit`` (status 0 when done or not
+    asked to draw, 1 when a share failed, the traceback written to ``replies``)."""
+    status = 1
+    try:
+        os.setpgid(0, 0)
+        signal.signal(signal.SIGINT, signal.SIG_DFL)
+        for fd in close:
+            os.close(fd)
+        gc.freeze()  # the parent's heap stays out of this process's collections
+        _warm_up()
+        data = _read_all(requests)
+        if data:
+            request = json.loads(data)
+            paths = _draw_shares(setup, count, request["run"], Path(request["out"]),
+                                 close=(requests, replies))
+            _write_all(replies, json.dumps({"paths": paths}).encode())
+        status = 0
+    except BaseException as error:  # noqa: BLE001 - reported to the parent, which raises it
+        details = getattr(error, "details", "") or traceback.format_exc()
+        with contextlib.suppress(BaseException):
+            _write_all(replies, json.dumps({"error": details}).encode())
+    finally:
+        os._exit(status)
+
+
+def _draw_shares(setup, count, run_path, out, close):
+    """Draw share 0 here and shares ``1 .. count - 1`` in processes forked from this one
+    (each closes the fds ``close``); returns the figures' paths as strings.
+
+    Raises
+    ------
+    FiguresFailed
+        When a share's process failed (its traceback in ``details``).
+    """
+    from smclab.diagrams.result import RunResult
+
+    result = RunResult.load(run_path)
+    shares = []  # [pid, reply fd]
+    try:
+        for index in range(1, count):
+            reply_read, reply_write = os.pipe()
+            pid = os.fork()
+            if pid == 0:
+                _share(setup, result, out, index, count, reply_write,
+                       close=(*close, reply_read, *(fd for _, fd in shares)))
+            os.close(reply_write)
+            shares.append([pid, reply_read])
+        paths = _draw_share(setup, result, out, 0, count)
+        for index, share in enumerate(shares, start=1):
+            data = _read_all(share[1])
+            _, status = os.waitpid(share[0], 0)
+            share[0] = None
+            code = os.waitstatus_to_exitcode(status)
+            reply = json.loads(data) if data else {}
+            if code != 0 or reply.get("paths") != paths:
+                how = f"killed by signal {-code}" if code < 0 else f"exit status {code}"
+                raise FiguresFailed(f"figure share {index} ({how})",
+                                    reply.get("error") or f"figure share {index}: {how}")
+        return paths
+    finally:
+        for pid, fd in shares:
+            os.close(fd)
+            if pid is not None:
+                with contextlib.suppress(ProcessLookupError):
+                    os.kill(pid, signal.SIGKILL)
+                os.waitpid(pid, 0)
+
+
+def _share(setup, result, out, index, count, reply, close):
+    """A share's process: draw its share, write its paths (or traceback) to ``reply`` and
+    leave by ``os._exit``."""
+    status = 1
+    try:
+        for fd in close:
+            os.close(fd)
+        paths = _draw_share(setup, result, out, index, count)
+        _write_all(reply, json.dumps({"paths": paths}).encode())
+        status = 0
+    except BaseException:  # noqa: BLE001 - reported to the child, which raises it
+        with contextlib.suppress(BaseException):
+            _write_all(reply, json.dumps({"error": traceback.format_exc()}).encode())
+    finally:
+        os._exit(status)
+
+
+def _draw_share(setup, result, out, index, count):
+    from smclab.analysis.plots import figure_share
+
+    with figure_share(index, count):
+        return [str(p) for p in setup.plots(result, out)]
+
+
+def _warm_up():
+    """Import matplotlib and draw one small figure to PNG in memory: its font, renderer, PNG
+    writer and the mathtext parser (a log axis's labels) are then loaded when the run's
+    figures are drawn."""
+    from smclab.analysis.plots import subplots
+
+    fig, ax = subplots(figsize=(2.0, 1.5))
+    ax.semilogy([0.0, 1.0], [1e-3, 1.0], label="warm-up")
+    ax.set_title("warm-up")
+    ax.set_xlabel("time (s)")
+    ax.legend()
+    fig.savefig(io.BytesIO(), format="png")
+
+
+def _write_all(fd, data):
+    view = memoryview(data)
+    while view:
+        view = view[os.write(fd, view):]
+
+
+def _read_all(fd):
+    chunks = []
+    while chunk := os.read(fd, 65536):
+        chunks.append(chunk)
+    return b"".join(chunks)
