@@ -12,7 +12,7 @@ layout is :mod:`~smclab.systems.controllers.symbolic_layout`'s.
 import numpy as np
 import pydrake.symbolic as sym
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import SymbolicVectorSystem
+from pydrake.systems.primitives import SymbolicVectorSystem, ZeroOrderHold
 
 from smclab.systems.controllers.base import LawLayout
 from smclab.systems.controllers.symbolic_inputs import add_law_inputs, split_signals
@@ -95,24 +95,31 @@ class SymbolicController(InputLatch, LawLayout, Diagram):
             initial = latched_initialize(law, default, x0, x_desired0)
         # An entry starts from a value other than the state's zero: flag it.
         self._flagged = flagged_entries(self._internal_slices, initial)
-        aliased = aliased_entries(law, self._internal_slices, self._flagged, x, x_desired,
-                                  a_desired, default)
+        aliased = aliased_entries(law, self._internal_slices, x, x_desired, a_desired, default)
         self._aliased = aliased
         self._constant = (latched_constants(law, self._internal_slices, self._flagged, x,
                                             x_desired, a_desired, default)
                           if shared_signals and self._latches else set())
         self._flagged -= self._constant
         flag = sym.Variable("initialized")
-        self._where, states, current, start = {}, [control], [], n
+        # The SVS's state: the internal entries that are neither the held control nor latched
+        # constants (and the flag); the control itself is its output, held by a ZeroOrderHold.
+        self._where, states, current, start = {}, [], [], 0
+        held = []  # the variables through which the expressions read the held control
         for name, where in self._internal_slices.items():
+            size = where.stop - where.start
             if name in aliased:  # the held control itself: no state, no second expression
-                self._where[name] = slice(0, n)
-                current.append(control)
+                z = control if name not in self._flagged else sym.MakeVectorVariable(size, name)
+                held.append(z)
+                if name in self._flagged:
+                    z = np.array([sym.if_then_else(flag > 0.5, as_expression(a),
+                                                   as_expression(b))
+                                  for a, b in zip(z, initial[where])], dtype=object)
+                current.append(z)
                 continue
             if name in self._constant:  # its latched value itself, read from the latch
                 current.append(initial[where])
                 continue
-            size = where.stop - where.start
             z = sym.MakeVectorVariable(size, name)
             self._where[name] = slice(start, start + size)
             start += size
@@ -131,32 +138,52 @@ class SymbolicController(InputLatch, LawLayout, Diagram):
         if len(internal_next) != len(self._internal_slices):
             raise ValueError(f"{type(law).__name__}.next_state returned {len(internal_next)} "
                              f"internal entries, its layout has {len(self._internal_slices)}")
-        dynamics = list(np.ravel(u))
+        expressions = list(np.ravel(u))
         for (name, where), part in zip(self._internal_slices.items(), internal_next):
             part = np.ravel(part)
             if part.size != where.stop - where.start:
                 raise ValueError(f"{type(law).__name__}.next_state: entry {name!r} has "
                                  f"{part.size} values, its layout {where.stop - where.start}")
             if name not in aliased and name not in self._constant:
-                dynamics += list(part)
+                expressions += list(part)
         if self._flagged:
-            dynamics.append(1.0)
+            expressions.append(1.0)
         extra = [x0, x_desired0] if self._latches else []
         inputs = np.concatenate([x, x_desired, a_desired] + extra)
-        dynamics = [as_expression(e) for e in dynamics]
+        expressions = [as_expression(e) for e in expressions]
         sizes = [e.size for e in [x, x_desired, a_desired] + extra]
-        dynamics, inputs, used, gain = split_signals(dynamics, inputs, sizes, shared_signals)
+        expressions, inputs, used, gain = split_signals(expressions, inputs, sizes,
+                                                        shared_signals)
+        states = np.concatenate(states) if states else np.zeros(0, dtype=object)
         svs = SymbolicVectorSystem(
-            state=np.concatenate(states), input=np.array(inputs, dtype=object),
-            dynamics=np.array(dynamics, dtype=object), output=control,
-            time_period=self._period)
+            state=states, input=np.concatenate([np.array(inputs, dtype=object)] + held),
+            dynamics=np.array(expressions[n:], dtype=object),
+            output=np.array(expressions[:n], dtype=object),
+            time_period=self._period if states.size else 0.0)
         builder = DiagramBuilder()
-        self._svs, ports = add_law_inputs(builder, svs, sizes, used, gain)
+        self._svs, ports, held_ports = add_law_inputs(builder, svs, sizes, used, gain,
+                                                      [n] * len(held), sinks=not self._latches)
+        self._hold, fan_out = None, {}
+        if self._latches:  # (an input no signal reads goes into the latch, unread)
+            self._hold, ports[:3], fan_out = add_input_latch(builder, n, ports)
         for i, name in enumerate(COMMON_PORTS):
             builder.ExportInput(ports[i], name)
-        self._hold = add_input_latch(builder, n, ports) if self._latches else None
-        builder.ExportOutput(svs.get_output_port(0), "control")
+        for name, port in fan_out.items():
+            builder.ConnectInput(name, port)
+        # The control, sampled at the law's ticks: its output is the hold's state, so nothing
+        # of the law is evaluated between ticks (the SVS's own output would be, every step).
+        self._control = builder.AddNamedSystem("control_hold", ZeroOrderHold(self._period, n))
+        builder.Connect(svs.get_output_port(0), self._control.get_input_port())
+        for port in held_ports:
+            builder.Connect(self._control.get_output_port(), port)
+        builder.ExportOutput(self._control.get_output_port(), "control")
         builder.BuildInto(self)
+        # Where the hold's group lies in this diagram's discrete state (subsystems in order).
+        self._control_group = 0
+        for system in self.GetSystems():
+            if system is self._control:
+                break
+            self._control_group += system.num_discrete_state_groups()
         self.set_name(f"{type(law).__name__}_cpp")
 
     @property
@@ -171,12 +198,26 @@ class SymbolicController(InputLatch, LawLayout, Diagram):
         only at their latched value."""
         return tuple(sorted(self._constant))
 
+    def CalcForcedDiscreteVariableUpdate(self, context, discrete_state):
+        """One tick by hand: the law's forced update, with the control hold latching the
+        law's control as its periodic update does (Drake's ``ZeroOrderHold`` declares no
+        forced update of its own). Overrides the C++ method for Python callers only."""
+        super().CalcForcedDiscreteVariableUpdate(context, discrete_state)
+        control = self._svs.get_output_port(0).Eval(self.GetSubsystemContext(self._svs,
+                                                                              context))
+        discrete_state.get_mutable_vector(self._control_group).SetFromVector(control)
+
     def _state(self, context):
-        return self.GetSubsystemContext(self._svs, context).get_discrete_state_vector()
+        """The SVS's state (the entries it keeps, then the flag), a copy."""
+        if not self._svs.num_discrete_state_groups():
+            return np.zeros(0)
+        return (self.GetSubsystemContext(self._svs, context).get_discrete_state_vector()
+                .CopyToVector())
 
     def control_state(self, context):
         """The held control (a copy), from this system's context."""
-        return self._state(context).CopyToVector()[:self._n]
+        return (self.GetSubsystemContext(self._control, context).get_discrete_state_vector()
+                .CopyToVector())
 
     def internal_state(self, context, name=None):
         """The law's internal state (a copy), from this system's context: all of it or the
@@ -185,12 +226,15 @@ class SymbolicController(InputLatch, LawLayout, Diagram):
         if name is not None and name not in self._internal_slices:
             raise ValueError(f"no internal state {name!r}; valid: "
                              f"{', '.join(self._internal_slices) or 'none'}")
-        state = self._state(context).CopyToVector()
+        state = self._state(context)
         internal = self._initial(context)
         ticked = not self._flagged or state[-1] > 0.5
         for entry, where in self._where.items():
             if entry not in self._flagged or ticked:
                 internal[self._internal_slices[entry]] = state[where]
+        for entry in self._aliased:
+            if entry not in self._flagged or ticked:
+                internal[self._internal_slices[entry]] = self.control_state(context)
         return internal if name is None else internal[self._internal_slices[name]]
 
     def set_internal_state(self, context, value, name=None):
@@ -208,12 +252,16 @@ class SymbolicController(InputLatch, LawLayout, Diagram):
                     raise ValueError(f"internal state {entry!r} is the law's latched initial "
                                      "value: it follows the inputs latch() reads, and cannot "
                                      "be set")
-        state = self._state(context).CopyToVector()
+        state = self._state(context)
         for entry, where in self._where.items():
             state[where] = value[self._internal_slices[entry]]
         if self._flagged:
             state[-1] = 1.0
-        self.GetMutableSubsystemContext(self._svs, context).SetDiscreteState(state)
+        if state.size:
+            self.GetMutableSubsystemContext(self._svs, context).SetDiscreteState(state)
+        for entry in self._aliased:  # the held control itself
+            self.GetMutableSubsystemContext(self._control, context).SetDiscreteState(
+                value[self._internal_slices[entry]])
         self._fill_unlatched(context)
 
 

@@ -32,26 +32,43 @@ def split_signals(dynamics, inputs, sizes, shared_signals):
     return dynamics, inputs, used, gain
 
 
-def add_law_inputs(builder, svs, sizes, used, gain):
+def add_law_inputs(builder, svs, sizes, used, gain, raw_sizes=(), sinks=True):
     """Add the ``SymbolicVectorSystem`` ``svs`` to ``builder`` (named ``law``) behind the
     multiplexer of the used blocks (and the ``MatrixGain`` ``gain``, when not None), as
-    :func:`split_signals` gives them. Returns ``(law, ports)``: the added system and each
-    block's input port (the multiplexer's, or a sink's)."""
+    :func:`split_signals` gives them, followed by blocks of ``raw_sizes`` that ``svs`` reads
+    as they are (the held control). Returns ``(law, ports, raw_ports)``: the added system,
+    each block's input port (the multiplexer's; for an unused block a sink's, or None
+    without ``sinks``: the caller gives it a port) and each raw block's port."""
+    read = [size for size, u in zip(sizes, used) if u]
+    raw_sizes = list(raw_sizes)
+    # Without a gain the raw blocks join the inputs' multiplexer; behind one, a second
+    # multiplexer puts them after the signals.
     mux = builder.AddNamedSystem("inputs", Multiplexer(
-        [size for size, u in zip(sizes, used) if u]))
+        read + (raw_sizes if gain is None else [])))
     law = builder.AddNamedSystem("law", svs)
     if gain is None:
         builder.Connect(mux.get_output_port(0), law.get_input_port(0))
+        raw_ports = [mux.get_input_port(len(read) + k) for k in range(len(raw_sizes))]
     else:
         signals = builder.AddNamedSystem("linear_signals", MatrixGain(gain))
         builder.Connect(mux.get_output_port(0), signals.get_input_port())
-        builder.Connect(signals.get_output_port(), law.get_input_port(0))
+        if raw_sizes:
+            joined = builder.AddNamedSystem("signals_and_held", Multiplexer(
+                [gain.shape[0]] + raw_sizes))
+            builder.Connect(signals.get_output_port(), joined.get_input_port(0))
+            builder.Connect(joined.get_output_port(0), law.get_input_port(0))
+            raw_ports = [joined.get_input_port(1 + k) for k in range(len(raw_sizes))]
+        else:
+            builder.Connect(signals.get_output_port(), law.get_input_port(0))
+            raw_ports = []
     ports = []  # each input's port: the multiplexer's, or a sink that never reads it
     for size, u in zip(sizes, used):
         if u:
             ports.append(mux.get_input_port(sum(used[:len(ports)])))
+        elif not sinks:
+            ports.append(None)
         else:
             sink = builder.AddNamedSystem(f"unused_{len(ports)}",
                                           MatrixGain(np.zeros((1, size))))
             ports.append(sink.get_input_port())
-    return law, ports
+    return law, ports, raw_ports

@@ -37,21 +37,35 @@ def latched_initialize(law, default, x0, x_desired0):
 
 
 def add_input_latch(builder, n, ports):
-    """Add to ``builder`` the latch of the exported inputs ``state`` and ``desired_state``
-    (2n each) feeding ``ports[3]`` and ``ports[4]`` (the latched inputs' ports); returns the
-    ``ZeroOrderHold``."""
+    """Add to ``builder`` the latch of the inputs ``state`` and ``desired_state`` (2n each)
+    feeding ``ports[3]`` and ``ports[4]`` (the latched inputs' ports; None: not read).
+
+    ``ports[:3]`` are the law's input ports in :data:`COMMON_PORTS` order, None for one that
+    no signal reads: it becomes an input of the latch's ``BusCreator`` (which carries it
+    unread: no sink system per tick). Returns ``(hold, exported, fan_out)``: the
+    ``ZeroOrderHold``, the port to export under each common name, and the latch's ports that
+    the exported ``state`` and ``desired_state`` also feed (``{name: port}``, for
+    ``builder.ConnectInput`` once exported).
+    """
     bus = builder.AddNamedSystem("initial_inputs", BusCreator())
     hold = builder.AddNamedSystem("latch", ZeroOrderHold(
         LATCH_PERIOD, AbstractValue.Make(BusValue()), 0.0))
     split = builder.AddNamedSystem("latched_inputs", BusSelector())
+    exported, fan_out = list(ports[:3]), {}
+    for k, (name, size) in enumerate(zip(COMMON_PORTS, (2 * n, 2 * n, n))):
+        if k < 2 or ports[k] is None:
+            port = bus.DeclareVectorInputPort(name, size)
+            if ports[k] is None:
+                exported[k] = port
+            else:
+                fan_out[name] = port
     for k, name in enumerate(COMMON_PORTS[:2]):
-        bus.DeclareVectorInputPort(name, 2 * n)
         split.DeclareVectorOutputPort(name, 2 * n)
-        builder.ConnectInput(name, bus.get_input_port(k))
-        builder.Connect(split.get_output_port(k), ports[3 + k])
+        if ports[3 + k] is not None:
+            builder.Connect(split.get_output_port(k), ports[3 + k])
     builder.Connect(bus.get_output_port(0), hold.get_input_port())
     builder.Connect(hold.get_output_port(), split.get_input_port(0))
-    return hold
+    return hold, exported, fan_out
 
 
 class InputLatch:

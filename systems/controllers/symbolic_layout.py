@@ -22,11 +22,12 @@ def flagged_entries(slices, initial):
             if not all(as_expression(e).EqualTo(sym.Expression(0.0)) for e in initial[where])}
 
 
-def aliased_entries(law, slices, flagged, x, x_desired, a_desired, default):
-    """The entries, starting at zero, whose next value is the control itself (TDE's delayed
-    torque): they read the held control instead of keeping a copy of it, so the control's
-    expressions are evaluated once per tick (writing such an entry with ``set_internal_state``
-    also sets the held control)."""
+def aliased_entries(law, slices, x, x_desired, a_desired, default):
+    """The entries whose next value is the control itself (TDE's delayed torque): they read
+    the held control instead of keeping a copy of it, so the control's expressions are
+    evaluated once per tick (writing such an entry with ``set_internal_state`` also sets the
+    held control). One that does not start at zero (a flagged entry: TDE's ``tau(-delta)``)
+    takes its initial value until the first tick, through the ``initialized`` flag."""
     internal = (sym.MakeVectorVariable(default.size, "z") if default.size
                 else np.zeros(0, dtype=object))
     with np.errstate(all="ignore"):
@@ -35,7 +36,7 @@ def aliased_entries(law, slices, flagged, x, x_desired, a_desired, default):
     aliased = set()
     for name, part in zip(slices, parts):
         part = np.ravel(part)
-        if (name not in flagged and part.size == u.size
+        if (part.size == u.size
                 and all(as_expression(a).EqualTo(as_expression(b)) for a, b in zip(part, u))):
             aliased.add(name)
     return aliased
