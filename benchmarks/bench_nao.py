@@ -19,16 +19,22 @@ CoP (Python, from ``contact_results``). Configurations timed, each from the same
   attitude live`` the NAO's default (:data:`SPLIT_ENGINE`).
 
 A run that falls times a fallen robot's contacts from then on: compare only runs that stay up.
+``--laws`` times only the law's share instead (:func:`law_ratios`): the TDE walk against the
+stock PD walk at the same period, in process CPU time, interleaved.
+
 Usage::
 
     python benchmarks/bench_nao.py [--duration 14] [--repeats 3] [--quick] [--only "NAME;..."]
+    python benchmarks/bench_nao.py --laws [--duration 5] [--repeats 3]
 """
 
 import argparse
 import dataclasses
 import statistics
+import time
 
 from _timing import time_advance
+from pydrake.systems.analysis import Simulator
 
 from smclab.diagrams import build_closed_loop, make_scenario
 from smclab.diagrams.robots.nao import NaoOptions
@@ -79,14 +85,69 @@ def time_run(scenario, duration, log_balance=True, law="pd", variant=(None, None
     return time_advance(loop.diagram, context, duration)
 
 
+#: The TDE walks :func:`law_ratios` times, each beside the stock PD at its period: the NAO's
+#: TDE (``robot.yaml``'s gains, the NAO's 10 ms), :data:`TDE_VARIANT` (1 ms; it falls at
+#: 7.3 s of ``right``, so time it over less) and the servo-stiffness-beta variant (2 ms).
+LAW_WALKS = {"TDE, robot gains": (None, None), "TDE variant": TDE_VARIANT,
+             "TDE servo beta": None}
+
+
+def law_ratios(duration, repeats):
+    """``(ratios, cpu)``: process CPU seconds of ``AdvanceTo`` (building and ``Initialize``
+    excluded) of each TDE walk of :data:`LAW_WALKS` on ``right`` (carpet seed
+    :data:`TDE_SEED`), of the stock PD walk at the TDE's period and at the NAO's 10 ms
+    (``cpu[name, law]``, ``cpu["stock", "pd"]``), the walks interleaved so the load of a busy
+    machine falls on all alike; ``ratios[name] = (TDE / PD at its period, TDE / stock PD)``
+    per repeat."""
+    walks = {("stock", "pd"): build_closed_loop(make_scenario(
+        "nao", "pd", scenario="right", duration=duration, seed=TDE_SEED))}
+    for name, variant in LAW_WALKS.items():
+        gains, period = variant if variant is not None else _stiff()
+        for law, law_gains in (("pd", None), ("tde", gains)):
+            walks[name, law] = build_closed_loop(make_scenario(
+                "nao", law, law_gains, scenario="right", duration=duration, period=period,
+                seed=TDE_SEED))
+    cpu = {key: [] for key in walks}
+    for _ in range(repeats):
+        for key, loop in walks.items():
+            simulator = Simulator(loop.diagram, loop.initial_context())
+            simulator.Initialize()
+            start = time.process_time()
+            simulator.AdvanceTo(duration)
+            cpu[key].append(time.process_time() - start)
+    stock = cpu["stock", "pd"]
+    return {name: [(t / p, t / s) for t, p, s in zip(cpu[name, "tde"], cpu[name, "pd"], stock)]
+            for name in LAW_WALKS}, cpu
+
+
+def print_law_ratios(duration, repeats):
+    """Print :func:`law_ratios`: the median ratios and their ranges per TDE walk."""
+    ratios, cpu = law_ratios(duration, repeats)
+    print(f"NAO right walk, {duration:g} simulated s, CPU time, median of {repeats}; stock PD "
+          f"(10 ms) {statistics.median(cpu['stock', 'pd']):.2f} s")
+    for name, values in ratios.items():
+        pd, tde = (statistics.median(cpu[name, law]) for law in ("pd", "tde"))
+        same, stock = ([v[k] for v in values] for k in (0, 1))
+        print(f"  {name:18s} PD {pd:6.2f} s  TDE {tde:6.2f} s  TDE / PD at its period "
+              f"{statistics.median(same):.2f} ({min(same):.2f}-{max(same):.2f}), "
+              f"/ stock PD {statistics.median(stock):.2f} ({min(stock):.2f}-{max(stock):.2f})")
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--duration", type=float, default=14.0)
+    parser.add_argument("--duration", type=float, default=None, help="14 s; 5 with --laws")
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--quick", action="store_true", help="2 s, 1 repeat (a CI smoke run)")
     parser.add_argument("--only", default=None,
                         help="semicolon-separated configurations to time (default: all)")
+    parser.add_argument("--laws", action="store_true", help="time only the TDE walks against "
+                        "the stock PD at the same period, in CPU time (law_ratios)")
     args = parser.parse_args(argv)
+    if args.duration is None:
+        args.duration = 5.0 if args.laws else 14.0
+    if args.laws:
+        print_law_ratios(2.0 if args.quick else args.duration, 1 if args.quick else args.repeats)
+        return
     duration, repeats = (2.0, 1) if args.quick else (args.duration, args.repeats)
     configurations = {  # name: time_run's arguments after the duration
         "walk": ("straight", True), "walk, no ZMP/CoP loggers": ("straight", False),

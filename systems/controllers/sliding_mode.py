@@ -135,8 +135,9 @@ class ModelBasedDiagram(LawLayout, Diagram):
 
     The robust part is the law's model-free twin as a
     :class:`~smclab.systems.controllers.symbolic.SymbolicController` (its internal state is
-    this system's: :meth:`internal_state`); ``tau_hat`` is sampled by a ``ZeroOrderHold`` at
-    the same ticks, so the sum is the Python law's control to round-off.
+    this system's: :meth:`internal_state`), not held; ``tau_hat + w`` is sampled by one
+    ``ZeroOrderHold`` at the law's ticks, so the sum is the Python law's control to
+    round-off.
     """
 
     def __init__(self, law):
@@ -147,15 +148,15 @@ class ModelBasedDiagram(LawLayout, Diagram):
         self.gains, self._model = law.gains, model  # the model's plant must outlive the diagram
         builder = DiagramBuilder()
         self._robust = builder.AddNamedSystem("robust", make_symbolic_controller(
-            law.robust_law(), shared_signals=False))
+            law.robust_law(), shared_signals=False, held=False))
         inputs = builder.AddNamedSystem("inputs", Multiplexer([2 * n, 2 * n, n]))
         damping = np.diag(law._model_lam)
         zero = np.zeros((n, n))
         a_star = builder.AddNamedSystem("a_star", MatrixGain(  # a_d - nu lam (v - v_d)
             np.hstack([zero, -damping, zero, damping, np.eye(n)])))
         tau_hat, ports = add_feed_forward(builder, model)
-        hold = builder.AddNamedSystem("model_hold", ZeroOrderHold(law.period, n))
         total = builder.AddNamedSystem("model_plus_robust", Adder(2, n))
+        hold = builder.AddNamedSystem("control_hold", ZeroOrderHold(law.period, n))
         for k, name in enumerate(("state", "desired_state", "desired_acceleration")):
             builder.ExportInput(inputs.get_input_port(k), name)
             builder.ConnectInput(name, self._robust.GetInputPort(name))
@@ -163,10 +164,10 @@ class ModelBasedDiagram(LawLayout, Diagram):
         builder.Connect(a_star.get_output_port(), ports.pop("desired_acceleration"))
         for name, port in ports.items():
             builder.ExportInput(port, name)
-        builder.Connect(tau_hat, hold.get_input_port())
-        builder.Connect(hold.get_output_port(), total.get_input_port(0))
+        builder.Connect(tau_hat, total.get_input_port(0))
         builder.Connect(self._robust.GetOutputPort("control"), total.get_input_port(1))
-        builder.ExportOutput(total.get_output_port(), "control")
+        builder.Connect(total.get_output_port(), hold.get_input_port())
+        builder.ExportOutput(hold.get_output_port(), "control")
         builder.BuildInto(self)
 
     @property

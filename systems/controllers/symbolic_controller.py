@@ -2,7 +2,8 @@
 
 :class:`SymbolicController` evaluates a :class:`~smclab.systems.controllers.symbolic_law.
 SymbolicLaw`'s ``next_state`` once on symbolic variables and hands it to Drake's C++
-``SymbolicVectorSystem`` (discrete state, ``time_period`` = the law's period), behind a
+``SymbolicVectorSystem`` (its output the control, held at the law's period; its discrete
+state the law's internal entries), behind a
 ``MatrixGain`` of the signals linear in the inputs
 (:mod:`~smclab.systems.controllers.linear_signals`) and, for a law with ``_initialize``, the
 latch of its initial inputs (:mod:`~smclab.systems.controllers.symbolic_latch`); the state
@@ -29,18 +30,25 @@ from smclab.systems.controllers.symbolic_layout import (
     latched_constants,
 )
 from smclab.systems.controllers.symbolic_math import as_expression
+from smclab.systems.controllers.symbolic_state import SymbolicState
 
 __all__ = ["SymbolicController", "make_symbolic_controller"]
 
 
-class SymbolicController(InputLatch, LawLayout, Diagram):
+class SymbolicController(SymbolicState, InputLatch, LawLayout, Diagram):
     """A law's :meth:`SymbolicLaw.next_state` run by Drake's C++ ``SymbolicVectorSystem``.
 
     Same ports as the Python law: inputs ``state`` (2n), ``desired_state`` (2n),
     ``desired_acceleration`` (n), output ``control`` (n), held between ticks. Inside, all of
-    it C++: a ``Multiplexer`` of the inputs feeding the ``SymbolicVectorSystem`` (update every
-    ``period`` from t = 0), whose discrete state is the control and the law's internal
-    entries. An entry that does not start at zero (a nonzero default, or one the law's
+    it C++: a ``Multiplexer`` of the inputs feeding the ``SymbolicVectorSystem``, whose output
+    is the law's control at the current inputs and whose discrete state (update every
+    ``period`` from t = 0) is the law's internal entries (none for a memoryless law); a
+    ``ZeroOrderHold`` at the period samples the control at the same ticks and holds it. The
+    hold's output is its state, so between ticks (the NAO's law at 10 ms over a 1 ms plant)
+    nothing of the law is evaluated: Drake recomputes a ``SymbolicVectorSystem``'s output
+    whenever time moves, copying its whole variable table each time. An entry whose next value
+    is the control itself (TDE's delayed torque) reads the hold's output instead of keeping a
+    copy. An entry that does not start at zero (a nonzero default, or one the law's
     ``_initialize`` sets, as RISE's ``e2(0)``) takes its initial value on the first tick
     through an ``initialized`` flag, the last state entry.
 
@@ -50,8 +58,10 @@ class SymbolicController(InputLatch, LawLayout, Diagram):
     update is computed from the same context as the plant's first step, so it sees the initial
     state, and the law's first tick, a discrete update, comes after both. ``_initialize`` is
     then evaluated symbolically on the latched inputs, inside the same expressions. A run that
-    starts at t > 0, or a forced update by hand, needs :meth:`latch` first.
-    :meth:`internal_state` reads the law's internal state with the Python law's names.
+    starts at t > 0, or a forced update by hand, needs :meth:`latch` first; a forced update
+    by hand is one tick (:meth:`CalcForcedDiscreteVariableUpdate`).
+    :meth:`internal_state` reads the law's internal state with the Python law's names
+    (:class:`~smclab.systems.controllers.symbolic_state.SymbolicState`).
 
     With ``shared_signals`` (the default), the parts of the expressions that are linear in
     the inputs (errors, sliding variables, the latched ``e2(0)``) are one C++ ``MatrixGain``
@@ -68,9 +78,14 @@ class SymbolicController(InputLatch, LawLayout, Diagram):
     shared_signals : bool
         Split off the linear signals (``False``: one ``SymbolicVectorSystem`` on the raw
         inputs, for comparison).
+    held : bool
+        Hold the control between ticks (``False``: ``control`` is the law's control at the
+        current inputs, for a diagram that adds to it and holds the sum itself, as
+        :class:`~smclab.systems.controllers.sliding_mode.ModelBasedDiagram`; refused for a
+        law that reads its held control back).
     """
 
-    def __init__(self, law, shared_signals=True):
+    def __init__(self, law, shared_signals=True, held=True):
         super().__init__()
         if not isinstance(law, SymbolicLaw):
             raise ValueError(f"{type(law).__name__} has no symbolic form (next_state)")
@@ -97,6 +112,9 @@ class SymbolicController(InputLatch, LawLayout, Diagram):
         self._flagged = flagged_entries(self._internal_slices, initial)
         aliased = aliased_entries(law, self._internal_slices, x, x_desired, a_desired, default)
         self._aliased = aliased
+        if aliased and not held:
+            raise ValueError(f"{type(law).__name__} reads its held control back "
+                             f"({', '.join(sorted(aliased))}): it needs held=True")
         self._constant = (latched_constants(law, self._internal_slices, self._flagged, x,
                                             x_desired, a_desired, default)
                           if shared_signals and self._latches else set())
@@ -105,12 +123,12 @@ class SymbolicController(InputLatch, LawLayout, Diagram):
         # The SVS's state: the internal entries that are neither the held control nor latched
         # constants (and the flag); the control itself is its output, held by a ZeroOrderHold.
         self._where, states, current, start = {}, [], [], 0
-        held = []  # the variables through which the expressions read the held control
+        held_inputs = []  # the variables through which the expressions read the held control
         for name, where in self._internal_slices.items():
             size = where.stop - where.start
             if name in aliased:  # the held control itself: no state, no second expression
                 z = control if name not in self._flagged else sym.MakeVectorVariable(size, name)
-                held.append(z)
+                held_inputs.append(z)
                 if name in self._flagged:
                     z = np.array([sym.if_then_else(flag > 0.5, as_expression(a),
                                                    as_expression(b))
@@ -156,13 +174,14 @@ class SymbolicController(InputLatch, LawLayout, Diagram):
                                                         shared_signals)
         states = np.concatenate(states) if states else np.zeros(0, dtype=object)
         svs = SymbolicVectorSystem(
-            state=states, input=np.concatenate([np.array(inputs, dtype=object)] + held),
+            state=states, input=np.concatenate([np.array(inputs, dtype=object)] + held_inputs),
             dynamics=np.array(expressions[n:], dtype=object),
             output=np.array(expressions[:n], dtype=object),
             time_period=self._period if states.size else 0.0)
         builder = DiagramBuilder()
         self._svs, ports, held_ports = add_law_inputs(builder, svs, sizes, used, gain,
-                                                      [n] * len(held), sinks=not self._latches)
+                                                      [n] * len(held_inputs),
+                                                      sinks=not self._latches)
         self._hold, fan_out = None, {}
         if self._latches:  # (an input no signal reads goes into the latch, unread)
             self._hold, ports[:3], fan_out = add_input_latch(builder, n, ports)
@@ -172,11 +191,16 @@ class SymbolicController(InputLatch, LawLayout, Diagram):
             builder.ConnectInput(name, port)
         # The control, sampled at the law's ticks: its output is the hold's state, so nothing
         # of the law is evaluated between ticks (the SVS's own output would be, every step).
-        self._control = builder.AddNamedSystem("control_hold", ZeroOrderHold(self._period, n))
-        builder.Connect(svs.get_output_port(0), self._control.get_input_port())
-        for port in held_ports:
-            builder.Connect(self._control.get_output_port(), port)
-        builder.ExportOutput(self._control.get_output_port(), "control")
+        self._control = None
+        control = svs.get_output_port(0)
+        if held:
+            self._control = builder.AddNamedSystem("control_hold",
+                                                   ZeroOrderHold(self._period, n))
+            builder.Connect(control, self._control.get_input_port())
+            for port in held_ports:
+                builder.Connect(self._control.get_output_port(), port)
+            control = self._control.get_output_port()
+        builder.ExportOutput(control, "control")
         builder.BuildInto(self)
         # Where the hold's group lies in this diagram's discrete state (subsystems in order).
         self._control_group = 0
@@ -198,75 +222,9 @@ class SymbolicController(InputLatch, LawLayout, Diagram):
         only at their latched value."""
         return tuple(sorted(self._constant))
 
-    def CalcForcedDiscreteVariableUpdate(self, context, discrete_state):
-        """One tick by hand: the law's forced update, with the control hold latching the
-        law's control as its periodic update does (Drake's ``ZeroOrderHold`` declares no
-        forced update of its own). Overrides the C++ method for Python callers only."""
-        super().CalcForcedDiscreteVariableUpdate(context, discrete_state)
-        control = self._svs.get_output_port(0).Eval(self.GetSubsystemContext(self._svs,
-                                                                              context))
-        discrete_state.get_mutable_vector(self._control_group).SetFromVector(control)
-
-    def _state(self, context):
-        """The SVS's state (the entries it keeps, then the flag), a copy."""
-        if not self._svs.num_discrete_state_groups():
-            return np.zeros(0)
-        return (self.GetSubsystemContext(self._svs, context).get_discrete_state_vector()
-                .CopyToVector())
-
-    def control_state(self, context):
-        """The held control (a copy), from this system's context."""
-        return (self.GetSubsystemContext(self._control, context).get_discrete_state_vector()
-                .CopyToVector())
-
-    def internal_state(self, context, name=None):
-        """The law's internal state (a copy), from this system's context: all of it or the
-        entry ``name``. Before the first tick it is the initial one (latched, for a law with
-        ``_initialize``, once latched), as the Python law reports."""
-        if name is not None and name not in self._internal_slices:
-            raise ValueError(f"no internal state {name!r}; valid: "
-                             f"{', '.join(self._internal_slices) or 'none'}")
-        state = self._state(context)
-        internal = self._initial(context)
-        ticked = not self._flagged or state[-1] > 0.5
-        for entry, where in self._where.items():
-            if entry not in self._flagged or ticked:
-                internal[self._internal_slices[entry]] = state[where]
-        for entry in self._aliased:
-            if entry not in self._flagged or ticked:
-                internal[self._internal_slices[entry]] = self.control_state(context)
-        return internal if name is None else internal[self._internal_slices[name]]
-
-    def set_internal_state(self, context, value, name=None):
-        """Overwrite the internal state (or its entry ``name``); it is then used as is."""
-        value = np.asarray(value, dtype=float)
-        if name is not None:
-            full = self.internal_state(context)
-            full[self._internal_slices[name]] = value
-            value = full
-        if self._constant:
-            latched = self.internal_state(context)
-            for entry in self._constant:
-                where = self._internal_slices[entry]
-                if not np.array_equal(value[where], latched[where], equal_nan=True):
-                    raise ValueError(f"internal state {entry!r} is the law's latched initial "
-                                     "value: it follows the inputs latch() reads, and cannot "
-                                     "be set")
-        state = self._state(context)
-        for entry, where in self._where.items():
-            state[where] = value[self._internal_slices[entry]]
-        if self._flagged:
-            state[-1] = 1.0
-        if state.size:
-            self.GetMutableSubsystemContext(self._svs, context).SetDiscreteState(state)
-        for entry in self._aliased:  # the held control itself
-            self.GetMutableSubsystemContext(self._control, context).SetDiscreteState(
-                value[self._internal_slices[entry]])
-        self._fill_unlatched(context)
-
 
 def make_symbolic_controller(law, num_joints=None, gains=None, period=1e-3, *,
-                             shared_signals=True, **kwargs):
+                             shared_signals=True, held=True, **kwargs):
     """The C++ back-end of a law: a :class:`SymbolicController`.
 
     Parameters
@@ -276,11 +234,11 @@ def make_symbolic_controller(law, num_joints=None, gains=None, period=1e-3, *,
         ``law(num_joints, gains, period, **kwargs)``.
     num_joints, gains, period, kwargs
         Only with a law class.
-    shared_signals : bool
+    shared_signals, held : bool
         See :class:`SymbolicController`.
     """
     if isinstance(law, type):
         if num_joints is None:
             raise ValueError("a law class needs num_joints")
         law = law(num_joints, gains, period, **kwargs)
-    return SymbolicController(law, shared_signals)
+    return SymbolicController(law, shared_signals, held)
