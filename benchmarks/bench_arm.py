@@ -34,6 +34,7 @@ from pydrake.systems.primitives import MatrixGain, Multiplexer, Sine, ZeroOrderH
 from smclab.diagrams import build_closed_loop, get_robot, make_scenario, run
 from smclab.diagrams.logs import LogLayout
 from smclab.models.plants import make_arm_plant
+from smclab.systems.controllers.pd import PdController, PdGains
 from smclab.systems.controllers.registry import LAWS
 from smclab.systems.controllers.symbolic import make_symbolic_controller
 from smclab.systems.disturbances import arm_paper_disturbance
@@ -114,11 +115,18 @@ def make_floor_diagram(plant_time_step, period=1e-3, kp=100.0, kd=20.0, *, contr
 
 
 def ablations(plant_step):
-    """The floor with one part of the runs' loops swapped in: the ``SineDisturbance``, and each
-    model-free law's C++ form (its robot gains) in place of the PD, with its linear signals
-    split off (the runs' form) and unsplit (one ``SymbolicVectorSystem`` on the raw inputs)."""
+    """The floor with one part of the runs' loops swapped in: the ``SineDisturbance``; the
+    floor's own PD as a law system (``PdController.cpp_system`` without a model: the same
+    primitives inside a Diagram with the law's ports, ``desired_acceleration`` into a sink),
+    the cost of a law's packaging alone; and each model-free law's C++ form (its robot gains)
+    in place of the PD, with its linear signals split off (the runs' form) and unsplit (one
+    ``SymbolicVectorSystem`` on the raw inputs)."""
     diagrams = {"  floor, SineDisturbance": make_floor_diagram(plant_step,
-                                                              smclab_disturbance=True)}
+                                                              smclab_disturbance=True),
+                "  floor, PD as a law Diagram": make_floor_diagram(
+                    plant_step, controller=PdController(
+                        arm_paper_reference().num_joints, PdGains(kp=100.0, kd=20.0),
+                        ARM.period).cpp_system())}
     for law, spec in LAWS.items():
         if spec.model != "none" or "cpp" not in backends(law):
             continue
