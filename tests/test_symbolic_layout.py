@@ -3,6 +3,7 @@ each module checked on the laws that need it."""
 
 import numpy as np
 import pydrake.symbolic as sym
+import pytest
 
 from smclab.systems.controllers.registry import LAWS
 from smclab.systems.controllers.symbolic_controller import make_symbolic_controller
@@ -55,3 +56,27 @@ def test_an_input_block_no_signal_reads_is_not_multiplexed():
     raw, raw_inputs, raw_used, raw_gain = split_signals(dynamics, inputs, [2, 1], False)
     assert raw is dynamics and raw_used == [True, True] and raw_gain is None
     assert list(raw_inputs) == list(inputs)
+
+
+def test_the_control_is_the_svs_output_held_outside_it():
+    """The SVS keeps only the internal entries that are not the control: none for a
+    memoryless law; for TDE starting at a holding torque (a flagged entry), the delayed
+    velocities, the two flags and ``initialized``, its delayed torque read from the hold."""
+    twisting = make_symbolic_controller(law("twisting"))
+    assert twisting._svs.num_discrete_state_groups() == 0
+    n = 2
+    tde = make_symbolic_controller(LAWS["tde"].controller(
+        n, None, 1e-3, effort_limits=np.full(n, 4.0), initial_torque=np.full(n, 0.5)))
+    assert tde._aliased == {"tau_delayed"} and "tau_delayed" in tde._flagged
+    assert tde._state(tde.CreateDefaultContext()).size == 2 * n + 2 + 1
+    context = tde.CreateDefaultContext()
+    np.testing.assert_array_equal(tde.internal_state(context, "tau_delayed"), [0.5, 0.5])
+    tde.set_internal_state(context, [1.0, -2.0], "tau_delayed")  # the held control itself
+    np.testing.assert_array_equal(tde.control_state(context), [1.0, -2.0])
+
+
+def test_an_unheld_law_that_reads_its_held_control_back_is_refused():
+    with pytest.raises(ValueError, match="tau_delayed"):
+        make_symbolic_controller(law("tde"), held=False)
+    smc = make_symbolic_controller(law("smc"), shared_signals=False, held=False)
+    assert smc.HasAnyDirectFeedthrough()  # the control at the current inputs, not held
