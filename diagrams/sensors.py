@@ -17,7 +17,7 @@ from pydrake.systems.primitives import Adder, SymbolicVectorSystem, TrajectorySo
 from pydrake.trajectories import PiecewisePolynomial
 
 __all__ = ["EncoderQuantisation", "JointNoise", "SensingDelay", "add_sensors", "check_periods",
-           "check_sensors", "finite_number", "noise_samples"]
+           "check_sensors", "finite_number", "noise_samples", "sample_delay"]
 
 
 @dataclasses.dataclass
@@ -129,7 +129,7 @@ def add_sensors(builder, joint_state, sensors, *, seed, period, duration, revolu
         elif isinstance(model, EncoderQuantisation):
             port = _connect(builder, port, _encoder(model, revolute, period), name)
         elif model.periods > 0:
-            port = _connect(builder, port, _delay(model.periods, 2 * n, period), name)
+            port = _connect(builder, port, sample_delay(model.periods, 2 * n, period), name)
     return port
 
 
@@ -186,9 +186,10 @@ def _encoder(model, revolute, period):
                                 output=quantised + velocity, time_period=period)
 
 
-def _delay(periods, size, period):
-    """A ``periods``-tick delay as a ``SymbolicVectorSystem``: a buffer of ``periods`` samples,
-    newest first, and a flag that the first tick (which fills the buffer) has passed."""
+def sample_delay(periods, size, period):
+    """A :class:`SensingDelay` of ``periods`` (>= 1) ticks of ``period`` (s) on a vector of
+    ``size``, as a ``SymbolicVectorSystem``: a buffer of ``periods`` samples, newest first,
+    and a flag that the first tick (which fills the buffer) has passed."""
     u = MakeVectorVariable(size, "x")
     seen = MakeVectorVariable(1, "seen")[0]
     buffer = [MakeVectorVariable(size, f"b{i}") for i in range(periods)]

@@ -316,3 +316,26 @@ def test_the_split_reference_sums_to_the_whole_engine(setup):
             system.GetInputPort("plant_state").FixValue(context, x)
             values.append(system.GetOutputPort("desired_state").Eval(context))
         np.testing.assert_allclose(values[1], values[0], rtol=0, atol=1e-12)
+
+
+def test_a_lagged_feedback_compares_its_input_with_the_plan_of_the_sampling_instant(setup):
+    """With ``lag`` L the CoM terms at t read the plan of t - L: a state sampled then gives at
+    t the torso shift the unlagged feedback gives it at t - L, mapped by the Jacobian of t."""
+    walk, plant = setup
+    gains = BalanceGains(k_com=0.5, d_com=0.05)
+    lagged, live = WalkFeedback(walk, gains, plant, lag=0.03), WalkFeedback(walk, gains, plant)
+    land = walk.footsteps.steps[1].land_time
+    k = int(np.flatnonzero((walk.times < land - 0.1) & (walk.swing > 0))[-1])  # single support
+    x = _state(plant, walk, k - 3)  # sampled 30 ms before t_k, with the plan's CoM velocity
+    nq = plant.num_positions()
+    x[nq + 3:nq + 5] = walk.com_velocity[k - 3, :2] + [0.05, -0.02]
+    jacobian = torso_jacobian(walk)
+    shift = np.linalg.lstsq(jacobian[k - 3], live.correction(walk.times[k - 3], x), rcond=None)[0]
+    assert np.max(np.abs(shift)) > 1e-3
+    np.testing.assert_allclose(lagged.correction(walk.times[k], x), jacobian[k] @ shift,
+                               atol=1e-9)
+    # Read against the plan of t_k instead, the plan's own 30 ms of motion counts as error.
+    assert np.max(np.abs(live.correction(walk.times[k], x)
+                         - lagged.correction(walk.times[k], x))) > 1e-3
+    with pytest.raises(ValueError, match="lag"):
+        WalkFeedback(walk, gains, plant, lag=-0.01)

@@ -215,3 +215,37 @@ def test_sensor_options_round_trip_through_a_scenario_file_and_bad_ones_are_name
     assert scenario_from_text(dump_scenario(make_scenario("nao", "pd"))).options is None
     with pytest.raises(ValueError, match="fsr.std must be a finite number >= 0"):
         scenario_from_text("robot: nao\noptions: {fsr: {std: -1}}")
+
+
+def test_a_delayed_engine_reads_every_part_of_one_earlier_sample():
+    """With ``sensor_delay`` d, the engine's state at tick k is the plant's state after its
+    step of tick k - d throughout: the unsensed base position and velocity, the joints and the
+    inertial unit's attitude and rates (reassembled, to round-off), never parts of two ticks."""
+    delay = 2
+    options = NaoOptions(fsr=Fsr(), imu=Imu(), sensor_delay=delay)
+    loop = build_closed_loop(make_scenario("nao", "pd", scenario="straight", duration=0.6,
+                                           options=options, seed=0))
+    simulator = Simulator(loop.diagram, loop.initial_context())
+    reference = loop.diagram.GetSubsystemByName("reference")
+    root = simulator.get_context()
+    plant_context = loop.plant.GetMyContextFromRoot(root)
+    read, after_step = [], []
+    for k in range(40, 48):
+        simulator.AdvanceTo(0.01 * k)  # the tick's read, before the updates of that instant
+        read.append(reference.GetOutputPort("engine_state").Eval(
+            reference.GetMyContextFromRoot(root)).copy())
+        simulator.AdvanceTo(0.01 * k + 1e-3)  # the plant's state after its step of tick k
+        after_step.append(loop.plant.GetPositionsAndVelocities(plant_context).copy())
+    read, after_step = np.array(read), np.array(after_step)
+    nq = loop.plant.num_positions()
+    base = [4, 5, 6, nq + 3, nq + 4, nq + 5]  # the position and linear velocity: the plant's
+    attitude = [0, 1, 2, 3, nq, nq + 1, nq + 2]  # from the inertial unit
+    joints = [loop.plant.GetJointByName(name).position_start() for name in ("LKneePitch",
+                                                                            "RAnkleRoll")]
+    for lag in range(4):
+        error = np.abs(read[lag:] - after_step[:len(after_step) - lag])
+        if lag == delay:
+            assert np.max(error[:, base + joints]) < 1e-12
+            assert np.max(error[:, attitude]) < 1e-4
+        else:
+            assert np.max(error[:, base + joints]) > 1e-4

@@ -122,12 +122,14 @@ class Nao(NaoKicks, Robot):
         if not options.balance.active and options.step_adjustment is None:
             return TrajectoryReference(walk.trajectory)
         cycle = options.feedback_period or self.period
+        sensed = not (options.fsr is None and options.imu is None and options.encoders is None)
         engine = BalancedReference(walk, options.balance, self._engine_plant(),
                                    period=options.feedback_period, hold=options.feedback_hold,
                                    live_attitude=options.live_attitude,
                                    rate_period=cycle if options.average_rates else None,
-                                   step_adjustment=options.step_adjustment)
-        if options.fsr is None and options.imu is None and options.encoders is None:
+                                   step_adjustment=options.step_adjustment,
+                                   lag=options.sensor_delay * cycle if sensed else 0.0)
+        if not sensed:
             return engine
         return SensedReference(engine, self.kinematics_plant(), walk.joint_names,
                                fsr=options.fsr, imu=options.imu, encoders=options.encoders,

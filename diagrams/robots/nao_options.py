@@ -39,7 +39,9 @@ class NaoOptions:
         (all three by default): the plant's own state, exactly.
     sensor_delay : int
         With a sensor: the engine's cycles between a sample and its reading (0: the sample
-        of the engine's own cycle, as the engine reads the plant without sensors).
+        of the engine's own cycle, as the engine reads the plant without sensors). The whole
+        engine state is of that one sample (the unsensed base's too), and the engine's CoM,
+        foothold and CoP terms compare it with the plan of the sample's instant.
     step_adjustment : StepAdjustment or None
         The engine moves the swing foot's landing by the measured capture point's error
         (:mod:`~smclab.planning.nao.step_adjustment`; needs a ``feedback_period``, and

@@ -10,7 +10,8 @@ engine gets the *engine state*, the plant's state with
 - the torso's attitude from the inertial unit's roll and pitch with the plant's heading, and
   its angular velocity from the gyro (turned into the world by that attitude);
 - the base's position and linear velocity from the plant: the NAO does not sense them (an
-  engine's odometry stands in for them).
+  engine's odometry stands in for them); with a delay, from the plant's sample of the same
+  cycle as the sensors', as is the rest of the plant's state a sensor does not replace.
 
 The FSRs (``fsr``) go to an engine with an ``fsr`` input. Every sensor reads the plant at the
 engine's instants ``k period`` and is delayed by ``delay`` whole cycles (a
@@ -42,6 +43,7 @@ from smclab.diagrams.sensors import (
     check_sensors,
     finite_number,
     held_samples,
+    sample_delay,
 )
 from smclab.systems.nao_sensors import (
     FSR_RANGE,
@@ -198,7 +200,13 @@ class SensedReference(Diagram):
         builder.Connect(x, selector.get_input_port())
         models = ([encoders] if encoders is not None else []) + delayed
         encoder = chain(selector.get_output_port(), models, "encoders")
+        # The rest of the state (the base's pose and velocities) of the same sample, so that
+        # the engine never combines a delayed joint angle with a newer base attitude.
         parts = [x, encoder]
+        if delay:
+            lagged = builder.AddNamedSystem("state_delay", sample_delay(delay, nx, period))
+            builder.Connect(x, lagged.get_input_port())
+            parts[0] = lagged.get_output_port()
         if imu is not None:
             unit = builder.AddNamedSystem("inertial_unit", inertial_unit(plant))
             reads = builder.AddNamedSystem("imu_inputs", Multiplexer([nx, plant.num_velocities()]))
@@ -214,8 +222,8 @@ class SensedReference(Diagram):
         mux = builder.AddNamedSystem("engine_inputs", Multiplexer([p.size() for p in parts]))
         for k, port in enumerate(parts):
             builder.Connect(port, mux.get_input_port(k))
-        estimate = builder.AddNamedSystem("engine_state", _engine_state(plant, joints,
-                                                                        imu is not None))
+        estimate = builder.AddNamedSystem("engine_state", _engine_state(
+            plant, joints, imu is not None))
         builder.Connect(mux.get_output_port(), estimate.get_input_port())
         builder.Connect(estimate.get_output_port(), engine.GetInputPort("plant_state"))
         builder.ExportOutput(estimate.get_output_port(), "engine_state")

@@ -58,11 +58,12 @@ class BalancedReference(Diagram):
     and the sum at the grid instants is the whole engine's to round-off (with ``"zero"`` or
     ``"extrapolate"``). With ``step_adjustment`` (a :class:`~smclab.planning.nao.
     step_adjustment.StepAdjustment`; needs a ``period``), the step adjustment's joint
-    corrections are added and the grid feedback refers to the plan it moves.
+    corrections are added and the grid feedback refers to the plan it moves. ``lag`` (s): the
+    age of the state and FSRs the engine reads (a sensor delay; :class:`WalkFeedback`'s).
     """
 
     def __init__(self, walk, gains, plant, period=None, hold="zero", live_attitude=False,
-                 rate_period=None, step_adjustment=None):
+                 rate_period=None, step_adjustment=None, lag=0.0):
         super().__init__()
         if step_adjustment is not None and period is None:
             raise ValueError("step_adjustment runs on the engine's cycle: set feedback_period")
@@ -74,7 +75,8 @@ class BalancedReference(Diagram):
             systems.append(builder.AddNamedSystem(
                 "attitude_feedback", AttitudeFeedback(walk, gains, plant)))
             grid_gains = dataclasses.replace(gains, **{f: 0.0 for f in ATTITUDE_TERMS})
-        feedback = WalkFeedback(walk, grid_gains, plant, offsets=step_adjustment is not None)
+        feedback = WalkFeedback(walk, grid_gains, plant, offsets=step_adjustment is not None,
+                                lag=lag)
         if period is not None:
             feedback = GridSampled(feedback, period, hold)
         systems.append(builder.AddNamedSystem("walk_feedback", feedback))

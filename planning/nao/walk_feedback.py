@@ -38,10 +38,19 @@ class WalkFeedback(LeafSystem):
         The input ends with the step adjustment's world offsets of the plan (6: left foot,
         right foot, torso; :mod:`~smclab.planning.nao.step_adjustment`): the CoM, foothold
         and CoP terms then refer to the plan moved by them.
+    lag : float
+        The age of the measurements the input holds (s, >= 0; a sensor delay): the CoM,
+        foothold and CoP terms compare them with the plan of ``t - lag``, the instant they
+        were sampled, so that the plan's own motion over the delay is not read as an error;
+        the stance weights and the Jacobians that turn the terms into joint corrections stay
+        those of ``t``.
     """
 
-    def __init__(self, walk, gains, plant, offsets=False):
+    def __init__(self, walk, gains, plant, offsets=False, lag=0.0):
         super().__init__()
+        if not (np.isfinite(lag) and lag >= 0):
+            raise ValueError(f"lag must be finite and >= 0 s, got {lag!r}")
+        self._lag = float(lag)
         names = walk.joint_names
         n = len(names)
         self._gains, self._plant = gains, plant
@@ -153,6 +162,12 @@ class WalkFeedback(LeafSystem):
         if self._turning:  # the gyro's rates in the torso's heading
             signals[2:] = heading_rates(x[:4], signals[2:])
         row = self._row(t)
+        if self._lag:  # the measured quantities' plan: the one of their sampling instant
+            past = self._row(t - self._lag)
+            row[2:10] = past[2:10]
+            row[11 + 3 * self._n:13 + 3 * self._n] = past[11 + 3 * self._n:13 + 3 * self._n]
+            if self._turning:
+                row[-2:] = past[-2:]
         if offsets is not None:  # the plan moved by the step adjustment
             zmp = slice(11 + 3 * self._n, 13 + 3 * self._n)
             row[2:4] += offsets[4:6]
