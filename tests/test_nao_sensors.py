@@ -249,3 +249,34 @@ def test_a_delayed_engine_reads_every_part_of_one_earlier_sample():
             assert np.max(error[:, attitude]) < 1e-4
         else:
             assert np.max(error[:, base + joints]) > 1e-4
+
+
+def test_with_differenced_encoders_the_base_velocity_is_differenced_too():
+    """The engine state's base linear velocity is the backward difference of the base's
+    position over the cycle, between the same samples as the encoders' differenced rates."""
+    options = NaoOptions(encoders=EncoderQuantisation(4096))
+    loop = build_closed_loop(make_scenario("nao", "pd", scenario="straight", duration=0.6,
+                                           options=options, seed=0))
+    simulator = Simulator(loop.diagram, loop.initial_context())
+    reference = loop.diagram.GetSubsystemByName("reference")
+    root = simulator.get_context()
+    plant_context = loop.plant.GetMyContextFromRoot(root)
+    nq = loop.plant.num_positions()
+    knee = loop.plant.GetJointByName("LKneePitch")
+    step = 2 * math.pi / 4096
+    moved = 0.0
+    for k in range(40, 44):
+        simulator.AdvanceTo(0.01 * k + 1e-3)  # after the plant's step of tick k: the sample
+        sample = loop.plant.GetPositionsAndVelocities(plant_context).copy()
+        simulator.AdvanceTo(0.01 * (k + 1))
+        read = reference.GetOutputPort("engine_state").Eval(reference.GetMyContextFromRoot(root))
+        x = loop.plant.GetPositionsAndVelocities(plant_context)
+        difference = (x[4:7] - sample[4:7]) / 0.01
+        assert read[nq + 3:nq + 6] == pytest.approx(difference, abs=1e-12)
+        assert read[4:7] == pytest.approx(x[4:7], abs=1e-15)
+        counts = [np.floor(q / step + 0.5) for q in (x[knee.position_start()],
+                                                      sample[knee.position_start()])]
+        assert read[nq + knee.velocity_start()] == pytest.approx(
+            (counts[0] - counts[1]) * step / 0.01, abs=1e-9)
+        moved = max(moved, float(np.max(np.abs(difference))))
+    assert moved > 1e-3  # the base moves: the check is not 0 = 0

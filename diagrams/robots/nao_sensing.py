@@ -10,8 +10,10 @@ engine gets the *engine state*, the plant's state with
 - the torso's attitude from the inertial unit's roll and pitch with the plant's heading, and
   its angular velocity from the gyro (turned into the world by that attitude);
 - the base's position and linear velocity from the plant: the NAO does not sense them (an
-  engine's odometry stands in for them); with a delay, from the plant's sample of the same
-  cycle as the sensors', as is the rest of the plant's state a sensor does not replace.
+  engine's odometry stands in for them). With encoders that difference their angles, the
+  base's velocity is its position's backward difference over the same cycle: a true base
+  velocity set against joint rates half a cycle old would read the body's rocking on its
+  stance foot as CoM motion. With a delay, every part is of the sensors' sample.
 
 The FSRs (``fsr``) go to an engine with an ``fsr`` input. Every sensor reads the plant at the
 engine's instants ``k period`` and is delayed by ``delay`` whole cycles (a
@@ -144,6 +146,19 @@ def _engine_state(plant, joints, with_imu):
     return SymbolicVectorSystem(input=u, output=out)
 
 
+def _differenced_base(plant, period):
+    """The plant's state with the base's linear velocity replaced by the backward difference
+    of its position over ``period`` (zero at the first tick), a discrete
+    ``SymbolicVectorSystem``: the odometry that goes with encoders' differenced rates."""
+    nq, nv = plant.num_positions(), plant.num_velocities()
+    x = sym.MakeVectorVariable(nq + nv, "x")
+    last, seen = sym.MakeVectorVariable(3, "last"), sym.MakeVectorVariable(1, "seen")[0]
+    out = [sym.Expression(value) for value in x]
+    out[nq + 3:nq + 6] = [seen * (x[4 + i] - last[i]) / period for i in range(3)]
+    return SymbolicVectorSystem(state=[*last, seen], input=x, dynamics=[*x[4:7], 1.0],
+                                output=out, time_period=period)
+
+
 class SensedReference(Diagram):
     """The walking engine ``engine`` reading the NAO's sensors (module doc).
 
@@ -203,9 +218,13 @@ class SensedReference(Diagram):
         # The rest of the state (the base's pose and velocities) of the same sample, so that
         # the engine never combines a delayed joint angle with a newer base attitude.
         parts = [x, encoder]
+        if encoders is not None and encoders.velocity == "difference":
+            odometry = builder.AddNamedSystem("odometry", _differenced_base(plant, period))
+            builder.Connect(x, odometry.get_input_port())
+            parts[0] = odometry.get_output_port()
         if delay:
             lagged = builder.AddNamedSystem("state_delay", sample_delay(delay, nx, period))
-            builder.Connect(x, lagged.get_input_port())
+            builder.Connect(parts[0], lagged.get_input_port())
             parts[0] = lagged.get_output_port()
         if imu is not None:
             unit = builder.AddNamedSystem("inertial_unit", inertial_unit(plant))
