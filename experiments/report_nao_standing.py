@@ -17,6 +17,9 @@ __all__ = ["LAWS", "WHOLE_GYRO", "standing_section"]
 
 #: The ``stand`` run of the stock PD with each stance leg taking the whole gyro terms.
 WHOLE_GYRO = "pd-stand-whole_gyro"
+#: The standing-start runs: ``WalkParameters.keep_leg_length`` -> (the 10 ms log's run id,
+#: the 1 ms log's).
+START_RUNS = {False: ("pd-start", "pd-start-1ms"), True: ("pd-start-keep", "pd-start-keep-1ms")}
 #: Window name -> what the table calls it.
 WINDOWS = {"stand": "stand", "start": "start (weight shift)", "end": "end (after landing)"}
 
@@ -121,4 +124,24 @@ def standing_section(runs, links):
     if (links.root / "nao" / "stand_stillness.png").exists():
         lines += ["", "![the stand's CoP and torso roll rate, the gyro terms shared and taken "
                   "whole](nao/stand_stillness.png)"]
-    return lines
+    return lines + _start_cause(runs, links)
+
+
+def _start_cause(runs, links):
+    """What keeps the walk's start over the rate target, with ``start_stillness.png``."""
+    lengthen, keep = (runs.m(START_RUNS[k][0]) for k in (False, True))
+    if not (lengthen and keep and (links.root / "nao" / "start_stillness.png").exists()):
+        return []
+    a, b = lengthen["standing"]["start"], keep["standing"]["start"]
+    return ["", "Why the walk's start misses the rate target: the servo holds each position "
+            "command over the 10 ms cycle, so a joint moving at speed v meets a torque sawtooth "
+            "of Kp v h at 100 Hz, which rocks the torso, and the cycle's samples catch that "
+            "ripple at one phase, so it reads as a steady rate (the 1 ms log below). The "
+            "joints move because the tilting legs lengthen as the CoM shifts at the walk's "
+            f"torso height: rate RMS {a['rate_rms']:.4f} rad/s over {a['t0']:.2f}-"
+            f"{a['t1']:.2f} s. With `WalkParameters.keep_leg_length` the torso lowers instead "
+            f"(off by default): {b['rate_rms']:.4f} rad/s, CoP deviation std "
+            f"{1e3 * b['cop_std'][0]:.2f} / {1e3 * b['cop_std'][1]:.2f} mm against "
+            f"{1e3 * a['cop_std'][0]:.2f} / {1e3 * a['cop_std'][1]:.2f} mm.", "",
+            "![the standing start's torso rate on the cycle and every 1 ms, and the joint "
+            "speeds behind it](nao/start_stillness.png)"]

@@ -342,3 +342,29 @@ def _inside(result, inside=0.01):
     cop = stance_cop(result)
     feet = np.array(cop["feet"])
     return {f: cop["margin"][feet == f] >= inside for f in result.feet}
+
+
+def test_the_standing_start_runs_draw_the_start_figure_and_name_the_cause(tmp_path):
+    from importlib import resources
+
+    import yaml
+
+    from smclab.experiments.report_nao_standing import START_RUNS
+    from smclab.experiments.study import read_rows, run_study, study_from_text
+
+    study = yaml.safe_load(
+        (resources.files("smclab.experiments") / "studies" / "nao.yaml").read_text())
+    ids = {run_id for pair in START_RUNS.values() for run_id in pair}
+    runs = [r for r in study["runs"] if r["id"] in ids]
+    assert len(runs) == 4
+    short_walk = yaml.safe_load(SHORT_WALK)["runs"]  # the report's NAO section needs a walk
+    text = yaml.safe_dump({"name": "nao", "measures": "nao", "runs": short_walk + runs})
+    rows = read_rows(run_study(study_from_text(text), tmp_path))["rows"]
+    assert (tmp_path / "nao" / "start_stillness.png").stat().st_size > 10_000
+    report = render_nao(rows, Links(tmp_path))
+    assert "![the standing start's torso rate" in report
+    by_id = {r["id"]: r["measures"]["standing"]["start"] for r in rows}
+    lengthen, keep = by_id["pd-start"], by_id["pd-start-keep"]
+    assert f"rate RMS {lengthen['rate_rms']:.4f} rad/s" in report
+    # Keeping the legs' length cuts the start's rate (the 100 Hz ripple of faster joints).
+    assert keep["rate_rms"] < 0.85 * lengthen["rate_rms"]

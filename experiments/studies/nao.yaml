@@ -529,6 +529,41 @@ runs:
     files: true
     figures: false
     quick: false
+  # The standing start up to just after the first lift-off (the plan's 1 s start + 0.05 s),
+  # logged on the 10 ms cycle and every 1 ms, with the legs lengthening as they tilt (the
+  # default) and keeping their length (the torso lowering): the start's torso rate and its
+  # cause in one figure (nao/start_stillness.png). About 1.5 CPU s each.
+  - id: pd-start
+    scenario: {robot: nao, law: pd, plan: straight, duration: 1.05}
+    files: true
+    figures: false
+    quick: false
+  - id: pd-start-1ms
+    scenario: {robot: nao, law: pd, plan: straight, duration: 1.05, log_period: 0.001}
+    files: true
+    figures: false
+    quick: false
+  - id: pd-start-keep
+    scenario:
+      robot: nao
+      law: pd
+      plan: straight
+      duration: 1.05
+      options: {walk: {keep_leg_length: true}}
+    files: true
+    figures: false
+    quick: false
+  - id: pd-start-keep-1ms
+    scenario:
+      robot: nao
+      law: pd
+      plan: straight
+      duration: 1.05
+      log_period: 0.001
+      options: {walk: {keep_leg_length: true}}
+    files: true
+    figures: false
+    quick: false
   - id: tde_paper-stand
     scenario: {robot: nao, law: tde, gains_preset: paper, plan: stand, duration: 4.0}
     full: true
