@@ -19,13 +19,9 @@ CoP (Python, from ``contact_results``). Configurations timed, each from the same
   attitude live`` the NAO's default (:data:`SPLIT_ENGINE`).
 
 A run that falls times a fallen robot's contacts from then on: compare only runs that stay up.
-``--laws`` times only the law's share instead (:func:`law_ratios`): the TDE walk against the
-stock PD walk at the same period, in process CPU time, interleaved.
-
-Usage::
-
-    python benchmarks/bench_nao.py [--duration 14] [--repeats 3] [--quick] [--only "NAME;..."]
-    python benchmarks/bench_nao.py --laws [--duration 5] [--repeats 3]
+``--laws`` times the TDE walk against the stock PD walk at the same period instead
+(:func:`law_ratios`; CPU time, interleaved). Usage: ``python benchmarks/bench_nao.py
+[--duration 14] [--repeats 3] [--quick] [--only "NAME;..."]``, or ``... --laws``.
 """
 
 import argparse

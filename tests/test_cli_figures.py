@@ -37,13 +37,21 @@ def _processes():
     return found
 
 
-def _left_behind(groups):
-    """Children of this process (zombies too), and live processes of the process groups
-    ``groups`` (the figures' children lead theirs), after at most 2 s for killed ones to go."""
+def _children():
+    """This process's children (zombies too)."""
+    return {pid for pid, _, parent, _ in _processes() if parent == os.getpid()}
+
+
+def _left_behind(groups, before=frozenset()):
+    """Children of this process (zombies too) other than those in ``before`` (started by
+    earlier tests of the session: a worker pool, a kernel), and live processes of the process
+    groups ``groups`` (the figures' children lead theirs), after at most 2 s for killed ones
+    to go."""
     deadline = time.monotonic() + 2.0
     while True:
         left = [pid for pid, state, parent, group in _processes()
-                if parent == os.getpid() or (group in groups and state != "Z")]
+                if (parent == os.getpid() and pid not in before)
+                or (group in groups and state != "Z")]
         if not left or time.monotonic() > deadline:
             return left
         time.sleep(0.02)
@@ -53,7 +61,7 @@ def _left_behind(groups):
 def forked(monkeypatch):
     """Force ``smclab run``'s figures into 2 shares (``forked(0)``: in the process); yields
     that function, and checks afterwards that no process it started is left."""
-    groups = []
+    groups, before = [], _children()
 
     def force(processes=2):
         def start(setup, _):
@@ -64,7 +72,7 @@ def forked(monkeypatch):
         monkeypatch.setattr(cli_run, "start_figures", start)
 
     yield force
-    assert _left_behind(groups) == []
+    assert _left_behind(groups, before) == []
 
 
 def _tiny_result():
