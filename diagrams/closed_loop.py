@@ -195,8 +195,8 @@ def build_closed_loop(scenario, *, meshcat=None):
     resolved.disturbance = disturbance
     disturbance_port, disturbance_meta, fast = robot.add_disturbance(
         builder, plant, plan, disturbance, seed)
-    if disturbance_port is not None:
-        logs.add("disturbance", disturbance_port)
+    if disturbance_port is not None:  # (the port gives -tau_d, the force the plant takes)
+        logs.add("disturbance", disturbance_port, negated=True)
     push_force = robot.add_pushes(builder, plant, resolved.pushes, seed)
     add_joint_friction(builder, plant, resolved.joint_friction)
     if push_force is not None:

@@ -33,15 +33,20 @@ class LogLayout:
         self._ports = {}
         self._slices = {}
         self._held = set()
+        self._negated = set()
         self._logger = None
 
-    def add(self, name, port, held=False):
+    def add(self, name, port, held=False, negated=False):
         """Log the vector output ``port`` as ``name``; returns ``self`` for chaining.
 
         ``held``: ``port`` is a hold sampled at this layout's instants. The logger publishes
         at ``t_k`` before the samples of ``t_k`` are taken, so it reads the hold's sample of
         ``t_k`` at ``t_k+1``; :meth:`read` moves it back to row ``k`` (the last row keeps the
         sample still held when the run ends).
+
+        ``negated``: :meth:`read` returns ``-port`` (exact), so a signal the diagram computes
+        only with the opposite sign (the disturbance, applied as ``-tau_d``) is logged without
+        a system that negates it every sample.
         """
         if self._logger is not None:
             raise RuntimeError("the log layout is finished")
@@ -50,6 +55,8 @@ class LogLayout:
         self._ports[name] = port
         if held:
             self._held.add(name)
+        if negated:
+            self._negated.add(name)
         return self
 
     def __contains__(self, name):
@@ -73,7 +80,8 @@ class LogLayout:
         """``(times, {name: (N, width) array})`` from the root ``context`` after a run."""
         log = self._logger.FindLog(context)
         data = log.data().T
-        out = {n: data[:, s] for n, s in self._slices.items()}
+        out = {n: -data[:, s] if n in self._negated else data[:, s]
+               for n, s in self._slices.items()}
         for name in self._held:
             out[name] = np.vstack([out[name][1:], out[name][-1:]])
         return np.array(log.sample_times()), out

@@ -9,7 +9,7 @@ and, in C++ on the generalized forces, :mod:`~smclab.systems.kick_forces`' (re-e
 
 import numpy as np
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import Adder, Gain, Sine
+from pydrake.systems.primitives import Adder, Sine
 
 from smclab.systems.ball_kick import BallKick
 from smclab.systems.kick_forces import BodyPointKick, FloatingBaseKick
@@ -45,23 +45,47 @@ class SineDisturbance(Diagram):
             raise ValueError(f"amplitudes, frequencies and phases must have one shape, got "
                              f"{terms[0].shape}, {terms[1].shape}, {terms[2].shape}")
         self.amplitudes, self.frequencies, self.phases = terms
-        num_terms, n = self.amplitudes.shape
-        self.num_joints = n
+        self.num_joints = self.amplitudes.shape[1]
         builder = DiagramBuilder()
-        sines = [builder.AddNamedSystem(
-            f"sine{k}", Sine(self.amplitudes[k], self.frequencies[k], self.phases[k]))
-            for k in range(num_terms)]
-        total = sines[0].get_output_port(0)
-        if num_terms > 1:  # (one sine is its own sum: no adder to evaluate every step)
-            adder = builder.AddNamedSystem("sum", Adder(num_terms, n))
-            for k, sine in enumerate(sines):
-                builder.Connect(sine.get_output_port(0), adder.get_input_port(k))
-            total = adder.get_output_port()
-        negate = builder.AddNamedSystem("negate", Gain(-1.0, n))
-        builder.Connect(total, negate.get_input_port())
-        builder.ExportOutput(total, "disturbance")
-        builder.ExportOutput(negate.get_output_port(), "generalized_force")
+        builder.ExportOutput(self._add_sum(builder, "disturbance", 1.0), "disturbance")
+        builder.ExportOutput(self.add_force_to(builder, "generalized_force"),
+                             "generalized_force")
         builder.BuildInto(self)
+
+    def add_force_to(self, builder, name):
+        """Add the sources of ``-tau_d`` alone to ``builder`` as its own systems, with no
+        Diagram around them; returns their output port.
+
+        ``-tau_d`` is the sines of negated amplitudes, not a gain on ``tau_d``: IEEE negation
+        is exact and commutes with rounded products and sums, so both give the same numbers
+        bitwise.
+
+        Parameters
+        ----------
+        builder : DiagramBuilder
+        name : str
+            The name of the added ``Sine`` or, for a sum of sines, of their ``Adder`` (its
+            terms are ``NAME_sineK``).
+
+        Returns
+        -------
+        OutputPort
+            ``-tau_d`` (the plant's generalized force).
+        """
+        return self._add_sum(builder, name, -1.0)
+
+    def _add_sum(self, builder, name, sign):
+        """``sign * tau_d``: one ``Sine`` per term, and an ``Adder`` over several."""
+        num_terms, n = self.amplitudes.shape
+        if num_terms == 1:
+            return builder.AddNamedSystem(name, Sine(
+                sign * self.amplitudes[0], self.frequencies[0], self.phases[0])).get_output_port(0)
+        adder = builder.AddNamedSystem(name, Adder(num_terms, n))
+        for k in range(num_terms):
+            sine = builder.AddNamedSystem(f"{name}_sine{k}", Sine(
+                sign * self.amplitudes[k], self.frequencies[k], self.phases[k]))
+            builder.Connect(sine.get_output_port(0), adder.get_input_port(k))
+        return adder.get_output_port()
 
     def value(self, t):
         """``tau_d(t)`` in closed form (for tests and plots)."""

@@ -91,9 +91,9 @@ def test_push_adds_to_the_joint_torque_disturbance():
     context.SetTime(1.02)
     plant_context = loop.plant.GetMyContextFromRoot(context)
     push = loop.diagram.GetSubsystemByName("pushes")
-    disturbance = loop.diagram.GetSubsystemByName("disturbance")
+    disturbance = loop.diagram.GetSubsystemByName("disturbance_force")  # -tau_d
     expected = (push.GetOutputPort("generalized_force").Eval(push.GetMyContextFromRoot(context))
-                - disturbance.GetOutputPort("disturbance").Eval(
+                + disturbance.get_output_port(0).Eval(
                     disturbance.GetMyContextFromRoot(context)))
     assert np.linalg.norm(push.GetOutputPort("force").Eval(
         push.GetMyContextFromRoot(context))) > 1.0

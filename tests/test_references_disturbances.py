@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from pydrake.systems.framework import DiagramBuilder
 from pydrake.trajectories import PiecewisePolynomial
 
 from smclab.systems.disturbances import SineDisturbance, arm_paper_disturbance
@@ -85,3 +86,24 @@ def test_bad_disturbance_input():
         SineDisturbance([1.0, 2.0], [1.0], [0.0, 0.0])
     with pytest.raises(ValueError, match="scale"):
         arm_paper_disturbance(-1.0)
+
+
+@pytest.mark.parametrize("terms", [1, 3])
+def test_force_added_flat_is_the_negated_disturbance_bitwise(terms):
+    # The plant's -tau_d, added to a builder as its own sines, against the closed form and
+    # against the negation of the Diagram's tau_d, bit for bit.
+    rng = np.random.default_rng(terms)
+    source = SineDisturbance(rng.uniform(-1, 1, (terms, 3)), rng.uniform(0, 20, (terms, 3)),
+                             rng.uniform(-np.pi, np.pi, (terms, 3)))
+    builder = DiagramBuilder()
+    port = source.add_force_to(builder, "disturbance_force")
+    builder.ExportOutput(port, "force")
+    flat = builder.Build()
+    assert flat.GetSubsystemByName("disturbance_force") is not None
+    for t in (0.0, 0.123, 2.5, 7.77):
+        context = flat.CreateDefaultContext()
+        context.SetTime(t)
+        force = flat.get_output_port(0).Eval(context)
+        np.testing.assert_array_equal(force, -outputs(source, t)["disturbance"])
+        np.testing.assert_array_equal(force, outputs(source, t)["generalized_force"])
+        np.testing.assert_allclose(force, -source.value(t), atol=1e-14)

@@ -106,23 +106,29 @@ class RobotDisturbances:
     def add_disturbance(self, builder, plant, plan, disturbance, seed):
         """Add the physical ``disturbance`` (may be ``None``) on the actuated joints.
 
-        Returns ``(port, metadata, plant_rate_logs)``: the output port of ``tau_d`` in actuator
-        order (logged as ``disturbance``; ``None`` when there is none), a JSON-friendly
+        The sines are added as the builder's own systems, with negated amplitudes
+        (``disturbance_force``: :meth:`SineDisturbance.add_force_to`).
+
+        Returns ``(port, metadata, plant_rate_logs)``: the output port of ``-tau_d`` in
+        actuator order, the force the plant takes (logged negated, as ``disturbance``;
+        ``None`` when there is none), a JSON-friendly
         description, and ``{name: port}`` of signals to log at every plant step (e.g. a ball
         kick's force, which lasts a few plant steps).
         """
         if disturbance is None:
             return None, {}, {}
-        source = builder.AddNamedSystem("disturbance", joint_torque_disturbance(
-            disturbance, plant.num_actuators(), seed))
-        force = source.GetOutputPort("generalized_force")
+        # One port, evaluated once a step, with no Diagram around it: a nested Diagram and a
+        # negating gain cost every step.
+        actuated = joint_torque_disturbance(disturbance, plant.num_actuators(),
+                                            seed).add_force_to(builder, "disturbance_force")
+        force = actuated
         if plant.num_velocities() != plant.num_actuators():  # a floating base: B tau_d
             to_plant = builder.AddNamedSystem("disturbance_to_plant",
                                               MatrixGain(plant.MakeActuationMatrix()))
-            builder.Connect(force, to_plant.get_input_port())
+            builder.Connect(actuated, to_plant.get_input_port())
             force = to_plant.get_output_port()
         builder.Connect(force, plant.get_applied_generalized_force_input_port())
-        return source.GetOutputPort("disturbance"), {}, {}
+        return actuated, {}, {}
 
     def add_pushes(self, builder, plant, pushes, seed):
         """Add ``pushes`` (:class:`~smclab.diagrams.disturbance.Pushes` or ``None``) as
