@@ -74,7 +74,8 @@ def make_floor_diagram(plant_time_step, period=1e-3, kp=100.0, kd=20.0, *, contr
 
     For ablation, one part swapped: ``controller`` (a law system with ports ``state``,
     ``desired_state``, ``desired_acceleration``, ``control``) in place of the PD, or
-    ``smclab_disturbance`` the runs' ``SineDisturbance`` in place of the ``Sine``."""
+    ``smclab_disturbance`` the ``SineDisturbance`` as a nested Diagram in place of the
+    ``Sine`` (the runs add its sines flat, as the floor does)."""
     builder = DiagramBuilder()
     plant = make_arm_plant(plant_time_step, builder)
     n = plant.num_actuators()
@@ -115,14 +116,15 @@ def make_floor_diagram(plant_time_step, period=1e-3, kp=100.0, kd=20.0, *, contr
 
 
 def ablations(plant_step):
-    """The floor with one part of the runs' loops swapped in: the ``SineDisturbance``; the
-    floor's own PD as a law system (``PdController.cpp_system`` without a model: the same
-    primitives inside a Diagram with the law's ports, ``desired_acceleration`` into a sink),
-    the cost of a law's packaging alone; and each model-free law's C++ form (its robot gains)
-    in place of the PD, with its linear signals split off (the runs' form) and unsplit (one
-    ``SymbolicVectorSystem`` on the raw inputs)."""
-    diagrams = {"  floor, SineDisturbance": make_floor_diagram(plant_step,
-                                                              smclab_disturbance=True),
+    """The floor with one part swapped in: the ``SineDisturbance`` Diagram (the cost of
+    nesting its sines, which the runs add flat); the floor's own PD as a law system
+    (``PdController.cpp_system`` without a model: the same primitives inside a Diagram with
+    the law's ports, ``desired_acceleration`` into a sink), the cost of a law's packaging
+    alone; and each model-free law's C++ form (its robot gains) in place of the PD, with its
+    linear signals split off (the runs' form) and unsplit (one ``SymbolicVectorSystem`` on
+    the raw inputs)."""
+    diagrams = {"  floor, SineDisturbance Diagram": make_floor_diagram(
+                    plant_step, smclab_disturbance=True),
                 "  floor, PD as a law Diagram": make_floor_diagram(
                     plant_step, controller=PdController(
                         arm_paper_reference().num_joints, PdGains(kp=100.0, kd=20.0),
