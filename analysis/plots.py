@@ -12,9 +12,16 @@ import numpy as np
 from smclab.diagrams.io import atomic_path
 
 __all__ = ["figure_share", "fixed_layout", "joint_figure", "overlay_errors", "pixel_envelope",
-           "plot_run", "save_figure", "side_by_side", "subplots", "thin_lines"]
+           "plot_run", "prepare_joint_figure", "save_figure", "side_by_side", "subplots",
+           "thin_lines"]
 
 DPI = 110  # of every figure, drawn and saved
+#: Ticks made per axis of a prepared joint figure: a joint panel draws up to 8 on each.
+PREPARED_TICKS = 9
+
+#: ``{panels: (figure, axes)}``: joint figures laid out before their run
+#: (:func:`prepare_joint_figure`), each taken by the next :func:`plot_run` of that many joints.
+_PREPARED = {}
 
 #: ``[index, count, figures seen]`` inside :func:`figure_share`, else ``None``.
 _SHARE = contextvars.ContextVar("smclab_figure_share", default=None)
@@ -55,16 +62,22 @@ def figure_share(index, count):
         _SHARE.reset(token)
 
 
+def _saved_here(ahead=0):
+    """Whether the figure ``ahead`` :func:`save_figure` calls from now is drawn and written
+    by this process (always, outside :func:`figure_share`)."""
+    share = _SHARE.get()
+    return share is None or (share[2] + ahead) % share[1] == share[0]
+
+
 def save_figure(fig, path):
     """Save ``fig`` to ``path`` atomically, its long lines thinned first (:func:`thin_lines`);
     returns ``path``. ``fig`` stays usable, so one figure can be redrawn and saved again.
     Inside :func:`figure_share`, a figure of another share is neither drawn nor written."""
-    share = _SHARE.get()
+    here, share = _saved_here(), _SHARE.get()
     if share is not None:
-        index, count, seen = share
-        share[2] = seen + 1
-        if seen % count != index:
-            return path
+        share[2] += 1
+    if not here:
+        return path
     thin_lines(fig)
     with atomic_path(path, suffix=".png") as tmp:
         # zlib level 3: quicker than the default 6, for files a few percent larger
@@ -161,10 +174,9 @@ def fixed_layout(fig, left=1.05, right=0.2, top=0.4, bottom=0.55, hgap=0.15, wga
                         wspace=wgap / axes_width)
 
 
-def _joint_axes(result):
-    """An empty figure of one panel per joint of ``result``, the time axis shared and laid
-    out: ``(figure, axes)``."""
-    n = len(result.joint_names)
+def _joint_axes(n):
+    """An empty figure of ``n`` joint panels, the time axis shared and laid out:
+    ``(figure, axes)``."""
     fig, axes = subplots(n, 1, figsize=(8, 1.9 * n + 0.8), sharex=True, squeeze=False)
     for ax in axes[:, 0]:
         ax.grid(True, alpha=0.3)
@@ -195,16 +207,41 @@ def _draw_joints(axes, result, series, ylabel, title):
 
 def joint_figure(result, series, ylabel, title):
     """One panel per joint; ``series`` is a list of ``(label, N x n array, style)``."""
-    fig, axes = _joint_axes(result)
+    fig, axes = _joint_axes(len(result.joint_names))
     _draw_joints(axes, result, series, ylabel, title)
     return fig
+
+
+def prepare_joint_figure(panels):
+    """Lay out the figure of :func:`plot_run` for a run of ``panels`` joints before the run
+    exists, its ticks made (:data:`PREPARED_TICKS` per axis), so the next :func:`plot_run` of
+    such a run only draws its lines and saves.
+
+    A process that draws a run's figures calls it while the run is simulated: making a tick's
+    lines and labels costs more than drawing them. The figures come out byte for byte as on
+    a fresh figure, since a drawn panel makes the same ticks, from its first, when it needs
+    them.
+
+    Parameters
+    ----------
+    panels : int
+        The run's joint count, at least 1.
+    """
+    if not (isinstance(panels, int) and panels >= 1):
+        raise ValueError(f"panels must be an int >= 1, got {panels!r}")
+    fig, axes = _joint_axes(panels)
+    for ax in axes:
+        ax.xaxis.get_major_ticks(PREPARED_TICKS)
+        ax.yaxis.get_major_ticks(PREPARED_TICKS)
+    _PREPARED[panels] = (fig, axes)
 
 
 def plot_run(result, out_dir, prefix=""):
     """Write ``tracking.png``, ``control.png`` and ``error.png`` for ``result`` into ``out_dir``.
 
-    The three are drawn in turn on one figure (their panels, ticks and layout are alike).
-    Returns the list of written paths.
+    The three are drawn in turn on one figure (their panels, ticks and layout are alike):
+    the figure :func:`prepare_joint_figure` laid out, if any. Inside :func:`figure_share`,
+    only this share's are drawn. Returns the list of written paths.
     """
     name = f"{result.metadata.get('setup', '')}/{result.metadata.get('controller', '')}"
     figures = {
@@ -214,10 +251,13 @@ def plot_run(result, out_dir, prefix=""):
         "error": ([("error", result.error, "C3-")], "q_d - q (rad)",
                   f"{name}: tracking error"),
     }
-    fig, axes = _joint_axes(result)
+    prepared = _PREPARED.pop(len(result.joint_names), None)
+    here = [_saved_here(k) for k in range(len(figures))]
+    fig, axes = (prepared or _joint_axes(len(result.joint_names))) if any(here) else (None, ())
     paths = []
-    for key, (series, ylabel, title) in figures.items():
-        _draw_joints(axes, result, series, ylabel, title)
+    for drawn, (key, (series, ylabel, title)) in zip(here, figures.items()):
+        if drawn:  # a figure of another share is skipped: redrawn lines replace all others
+            _draw_joints(axes, result, series, ylabel, title)
         paths.append(save_figure(fig, out_dir / f"{prefix}{key}.png"))
     return paths
 

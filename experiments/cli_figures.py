@@ -1,8 +1,10 @@
 """``smclab run``'s figures, drawn beside the simulation.
 
 On Linux with more than one usable CPU, :func:`start_figures` forks a child before the
-simulation (:class:`ForkedFigures`). It imports matplotlib and draws one small figure while
-the parent simulates, so fonts, renderer and PNG writer are loaded by the time the run ends.
+simulation (:class:`ForkedFigures`). It imports matplotlib, draws one small figure and lays
+out the run's joint figure (:func:`~smclab.analysis.plots.prepare_joint_figure`) while the
+parent simulates, so fonts, renderer, PNG writer and the joint panels' ticks are ready by the
+time the run ends.
 The parent then writes ``run.npz`` and hands its path to it (:meth:`ForkedFigures.submit`);
 the child loads it, forks a second process, and each draws its share of the setup's figures
 (:func:`~smclab.analysis.plots.figure_share`), each written atomically, while the parent
@@ -48,14 +50,15 @@ def figure_processes():
     return 2 if (cpus or 1) > 1 else 0
 
 
-def start_figures(setup, processes=None):
+def start_figures(setup, processes=None, panels=0):
     """The figure drawer of ``setup`` (an :class:`~smclab.experiments.setups.Setup`):
     :class:`ForkedFigures` of ``processes`` children (default :func:`figure_processes`), or
-    :class:`InProcessFigures` when that is 0."""
+    :class:`InProcessFigures` when that is 0. ``panels``: the run's joint count, whose joint
+    figure a forked child lays out before the run comes (0: none)."""
     processes = figure_processes() if processes is None else processes
     if processes == 0:
         return InProcessFigures(setup)
-    return ForkedFigures(setup, processes)
+    return ForkedFigures(setup, processes, panels)
 
 
 class InProcessFigures:
@@ -96,11 +99,16 @@ class ForkedFigures:
         Whose ``plots(result, out_dir)`` each share's process runs.
     processes : int
         How many shares (processes), at least 1.
+    panels : int, optional
+        The run's joint count: the child lays out the joint figure of that many panels while
+        it waits for the run (0, the default: none).
     """
 
-    def __init__(self, setup, processes):
+    def __init__(self, setup, processes, panels=0):
         if not (isinstance(processes, int) and processes >= 1):
             raise ValueError(f"processes must be an int >= 1, got {processes!r}")
+        if not (isinstance(panels, int) and panels >= 0):
+            raise ValueError(f"panels must be an int >= 0, got {panels!r}")
         self._submitted = False
         request_read, self._request = os.pipe()
         self._reply, reply_write = os.pipe()
@@ -111,7 +119,7 @@ class ForkedFigures:
                 os.close(fd)
             raise
         if pid == 0:  # it keeps its own two ends, so its request reads EOF with us gone
-            _child(setup, processes, request_read, reply_write,
+            _child(setup, processes, panels, request_read, reply_write,
                    close=(self._request, self._reply))
         self._pid = pid
         with contextlib.suppress(OSError):  # the child sets it too: whichever runs first
@@ -187,7 +195,7 @@ def _kill_group(pid):
         os.killpg(pid, signal.SIGKILL)
 
 
-def _child(setup, count, requests, replies, close):
+def _child(setup, count, panels, requests, replies, close):
     """The plotting child's whole life; leaves by ``os._exit`` (status 0 when done or not
     asked to draw, 1 when a share failed, the traceback written to ``replies``)."""
     status = 1
@@ -197,7 +205,7 @@ def _child(setup, count, requests, replies, close):
         for fd in close:
             os.close(fd)
         gc.freeze()  # the parent's heap stays out of this process's collections
-        _warm_up()
+        _warm_up(panels)
         data = _read_all(requests)
         if data:
             request = json.loads(data)
@@ -280,11 +288,12 @@ def _draw_share(setup, result, out, index, count):
         return [str(p) for p in setup.plots(result, out)]
 
 
-def _warm_up():
+def _warm_up(panels=0):
     """Import matplotlib and draw one small figure to PNG in memory: its font, renderer, PNG
     writer and the mathtext parser (a log axis's labels) are then loaded when the run's
-    figures are drawn."""
-    from smclab.analysis.plots import subplots
+    figures are drawn. Then lay out the joint figure of ``panels`` joints (0: none), which the
+    shares' processes, forked from this one, inherit."""
+    from smclab.analysis.plots import prepare_joint_figure, subplots
 
     fig, ax = subplots(figsize=(2.0, 1.5))
     ax.semilogy([0.0, 1.0], [1e-3, 1.0], label="warm-up")
@@ -292,6 +301,8 @@ def _warm_up():
     ax.set_xlabel("time (s)")
     ax.legend()
     fig.savefig(io.BytesIO(), format="png")
+    if panels:
+        prepare_joint_figure(panels)
 
 
 def _write_all(fd, data):

@@ -118,7 +118,8 @@ def cmd_run(args):
     prepare_set(out, "--out")  # an unwritable --out fails before simulating
     # The figures' processes load matplotlib while this one simulates (Meshcat's server
     # threads are not forked: with it, the figures are drawn here).
-    figures_drawer = start_figures(setup, 0 if meshcat is not None else None)
+    figures_drawer = start_figures(setup, 0 if meshcat is not None else None,
+                                   panels=len(loop.joint_names))
     try:
         diverged, metrics, figures = _simulate_and_write(
             loop, setup, out, figures_drawer, args.quiet, meshcat)

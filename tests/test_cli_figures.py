@@ -56,8 +56,8 @@ def forked(monkeypatch):
     groups = []
 
     def force(processes=2):
-        def start(setup, _):
-            drawer = cli_figures.start_figures(setup, processes)
+        def start(setup, _, panels=0):
+            drawer = cli_figures.start_figures(setup, processes, panels)
             groups.extend([drawer._pid] if processes else [])
             return drawer
 

@@ -1,8 +1,10 @@
-"""The figures' fixed layout (the thinning of long lines: ``test_plot_decimation.py``)."""
+"""The figures' fixed layout and prepared joint figure (the thinning of long lines:
+``test_plot_decimation.py``)."""
 
 import numpy as np
+import pytest
 
-from smclab.analysis.plots import fixed_layout, subplots
+from smclab.analysis.plots import fixed_layout, plot_run, prepare_joint_figure, subplots
 
 
 def test_fixed_layout_places_the_grid_by_inches():
@@ -13,3 +15,30 @@ def test_fixed_layout_places_the_grid_by_inches():
     assert np.isclose(params.bottom * 6, 1.0) and np.isclose((1 - params.top) * 6, 0.5)
     axes_height = (6 - 1.5 - 2 * 0.25) / 3
     assert np.isclose(params.hspace * axes_height, 0.25)
+
+
+def _joint_result(n=2, samples=2001):
+    from smclab.diagrams.result import RunResult
+
+    t = np.linspace(0.0, 2.0, samples)
+    q = np.column_stack([np.sin((3 + j) * t) * 10.0**j for j in range(n)])
+    return RunResult(time=t, q=q, v=q, q_desired=q + 0.01, v_desired=q, control=2 * q,
+                     disturbance=0 * q, joint_names=tuple(f"j{j}" for j in range(n)),
+                     metadata={"setup": "toy", "controller": "pd"})
+
+
+def test_a_prepared_joint_figure_draws_the_fresh_figures_bytes(tmp_path):
+    from smclab.analysis import plots
+
+    result = _joint_result()
+    fresh = plot_run(result, tmp_path / "fresh")
+    prepare_joint_figure(3)  # another joint count: left for a run of 3 joints
+    prepare_joint_figure(2)
+    prepared = plot_run(result, tmp_path / "prepared")
+    assert set(plots._PREPARED) == {3}  # taken by the run of 2 joints, once
+    plots._PREPARED.clear()
+    assert [p.name for p in prepared] == [p.name for p in fresh]
+    for a, b in zip(fresh, prepared):
+        assert a.read_bytes() == b.read_bytes()
+    with pytest.raises(ValueError, match="panels must be an int >= 1, got 0"):
+        prepare_joint_figure(0)
