@@ -16,7 +16,8 @@ __all__ = ["figure_share", "fixed_layout", "joint_figure", "overlay_errors", "pi
            "thin_lines"]
 
 DPI = 110  # of every figure, drawn and saved
-#: Ticks made per axis of a prepared joint figure: a joint panel draws up to 8 on each.
+#: Ticks made per axis of a prepared joint figure (a joint panel of ``smclab run`` draws
+#: up to 8 on each axis; a panel that needs more makes them when drawn).
 PREPARED_TICKS = 9
 
 #: ``{panels: (figure, axes)}``: joint figures laid out before their run

@@ -182,6 +182,8 @@ def test_one_cpu_draws_in_the_process(monkeypatch):
     assert cli_figures.figure_processes() == (2 if sys.platform.startswith("linux") else 0)
     with pytest.raises(ValueError, match="processes must be an int >= 1, got 0.5"):
         cli_figures.ForkedFigures(object(), 0.5)
+    with pytest.raises(ValueError, match="panels must be an int >= 0, got -1"):
+        cli_figures.ForkedFigures(object(), 2, -1)
 
 
 @linux
