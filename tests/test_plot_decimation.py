@@ -2,7 +2,8 @@
 
 import numpy as np
 
-from smclab.analysis.plots import pixel_envelope, save_figure, subplots, thin_lines
+from smclab.analysis.plot_thin import pixel_envelope, thin_lines
+from smclab.analysis.plots import save_figure, subplots
 
 
 def _brute_force(columns, y):
