@@ -64,8 +64,8 @@ def forked(monkeypatch):
     groups, before = [], _children()
 
     def force(processes=2):
-        def start(setup, _):
-            drawer = cli_figures.start_figures(setup, processes)
+        def start(setup, _, panels=0):
+            drawer = cli_figures.start_figures(setup, processes, panels)
             groups.extend([drawer._pid] if processes else [])
             return drawer
 
@@ -190,6 +190,8 @@ def test_one_cpu_draws_in_the_process(monkeypatch):
     assert cli_figures.figure_processes() == (2 if sys.platform.startswith("linux") else 0)
     with pytest.raises(ValueError, match="processes must be an int >= 1, got 0.5"):
         cli_figures.ForkedFigures(object(), 0.5)
+    with pytest.raises(ValueError, match="panels must be an int >= 0, got -1"):
+        cli_figures.ForkedFigures(object(), 2, -1)
 
 
 @linux
