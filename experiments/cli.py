@@ -62,6 +62,10 @@ def build_parser():
                       metavar="PERCENT",
                       help="exo: the disturbance every walk is scored under, in percent of "
                            "the exo's torque scale (default 0)")
+    tune.add_argument("--torso", metavar="none|NAME,NAME",
+                      help="exo: the trunk pitch parameters searched with the gains (default "
+                           "offset,amplitude,phase; none: every walk at the gait's own pitch, "
+                           "as the law x robot matrix walks)")
     tune.add_argument("--seeds", type=number("--seeds", int, 1, strict=False), metavar="K",
                       help="score each candidate over scenario seeds 0..K-1 (disturbance, "
                            "terrain, noise), then walk the result on held-out seeds 100..")

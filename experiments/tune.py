@@ -23,7 +23,7 @@ from smclab.diagrams.io import atomic_folder, prepare_folder, write_json
 from smclab.experiments.tuned_tables import OPTIMIZER_NAMES, tuned_table_markdown
 from smclab.systems.controllers.registry import get_law
 from smclab.tuning import OPTIMIZERS, open_executor
-from smclab.tuning.costs import exo_cost, tracking_cost
+from smclab.tuning.costs import TORSO_NAMES, exo_cost, tracking_cost
 from smclab.tuning.evaluate import WorkersLost, check_start
 from smclab.tuning.harmony import HarmonySearch
 from smclab.tuning.pso import PAPER, ParticleSwarm
@@ -39,8 +39,26 @@ from smclab.tuning.robust import (
 )
 from smclab.tuning.search import check_count
 
-__all__ = ["optimizer_settings", "plot_convergence", "run_tune", "tune",
+__all__ = ["optimizer_settings", "parse_torso", "plot_convergence", "run_tune", "tune",
            "tuned_table_markdown"]
+
+
+def parse_torso(text):
+    """``--torso``: ``"none"`` -> ``()`` (the gait's own trunk pitch), ``"offset,amplitude"``
+    -> those parameters searched; ``ValueError`` naming an unknown or repeated one."""
+    if text is None:
+        return None
+    if text.strip() == "none":
+        return ()
+    names = tuple(n.strip() for n in text.split(","))
+    unknown = [n for n in names if n not in TORSO_NAMES]
+    if unknown or not names:
+        raise ValueError(f"--torso names unknown trunk pitch parameter(s) "
+                         f"{', '.join(map(repr, unknown))}; valid: none or a comma list of "
+                         f"{', '.join(TORSO_NAMES)}")
+    if len(set(names)) != len(names):
+        raise ValueError(f"--torso repeats a parameter: {text!r}")
+    return names
 
 def optimizer_settings(optimizer, population=None, iterations=None):
     """Keyword arguments of the optimiser's ``minimize`` for a population and iteration count.
@@ -73,7 +91,8 @@ def optimizer_settings(optimizer, population=None, iterations=None):
 def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, population=None,
          iterations=None, seed=0, duration=None, workers=None, dask=None, checkpoint=None,
          progress=True, out=None, start_at_defaults=None, backend=None, scenario=None,
-         disturbance=None, seeds=None, robust=None, cvar_alpha=None, held_out=None):
+         disturbance=None, seeds=None, robust=None, cvar_alpha=None, held_out=None,
+         torso=None):
     """Run one tuning search and return the ``result.json`` dictionary.
 
     Parameters mirror ``smclab tune``; ``gains`` is a sequence of gain names (default: the
@@ -87,7 +106,10 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
     ``scenario`` (exo only) picks the gait every walk follows (``None``: the flat-footed one;
     ``"huang"``: the paper's Fig. 1 gait); ``disturbance`` (exo only, percent, default 0)
     is the disturbance every walk is scored under, always the cost's walk seed 0 (``seed``
-    seeds the search, not the disturbance). All three are part of the checkpoint's identity.
+    seeds the search, not the disturbance). ``torso`` (exo only) names the trunk pitch
+    parameters searched with the gains (default all of ``offset``, ``amplitude``,
+    ``phase``; ``()``: none, every walk at the gait's own pitch, the law x robot matrix's).
+    All four are part of the checkpoint's identity.
 
     ``seeds`` (``K``) scores every candidate over the scenario seeds ``0 .. K-1`` (the
     disturbance, terrain and noise draws), aggregated by ``robust`` (``mean``, the default,
@@ -107,7 +129,8 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
     duration = tuning.duration if duration is None else duration
     if tuning.cost == "eq6":
         cost = exo_cost(controller, gains, duration=duration, backend=backend,
-                        scenario=scenario, disturbance=0.0 if disturbance is None else disturbance)
+                        scenario=scenario, disturbance=0.0 if disturbance is None else disturbance,
+                        torso=TORSO_NAMES if torso is None else torso)
     elif tuning.cost == "mrse":
         if backend is not None:
             raise ValueError(f"--backend is for the exo's tuning; {setup}'s cost runs each "
@@ -115,6 +138,8 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
         if disturbance is not None:
             raise ValueError(f"--disturbance is for the exo's tuning; {setup}'s cost is its "
                              "undisturbed tracking")
+        if torso is not None:
+            raise ValueError(f"--torso is for the exo's tuning; {setup} has no trunk pitch")
         cost = tracking_cost(setup, controller, gains, duration=duration,
                              t_start=tuning.t_start, plan=scenario)
     else:
@@ -262,10 +287,12 @@ def run_tune(args):
         names = [n.strip() for n in args.gains.split(",")]
         if not all(names):
             raise ValueError(f"--gains expects NAME,NAME, got {args.gains!r}")
+    torso = parse_torso(args.torso)
     disturbed = f"d{args.disturbance:g}" if args.disturbance else None
+    held = None if torso is None else "torso_" + ("_".join(torso) or "none")
     out = args.out or Path("results") / "-".join(
         x for x in ("tune", args.setup, args.controller, args.optimizer, args.scenario,
-                    disturbed) if x)
+                    disturbed, held) if x)
     if out.exists() and not out.is_dir():
         raise ValueError(f"--out {out} exists and is not a directory")
     start = time.perf_counter()
@@ -279,7 +306,7 @@ def run_tune(args):
                           backend=args.backend, scenario=args.scenario,
                           disturbance=args.disturbance, seeds=args.seeds,
                           robust=args.robust, cvar_alpha=args.cvar_alpha,
-                          held_out=args.held_out)
+                          held_out=args.held_out, torso=torso)
     except Terminated:
         print(f"smclab: terminated; every worker stopped; {_checkpoint_note(args.checkpoint)}",
               file=sys.stderr)

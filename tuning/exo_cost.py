@@ -14,6 +14,7 @@ from smclab.systems.controllers.registry import get_law
 from smclab.tuning import eq6
 from smclab.tuning.eq6 import FALL_COST_PER_SECOND, ZMP_MIN_NORMAL_FORCE
 from smclab.tuning.gain_profiles import scaled_gain
+from smclab.tuning.search_box import search_bounds
 from smclab.tuning.tracking_cost import DEFAULT_DURATION, TrackingCost
 
 __all__ = ["FALL_COST_PER_SECOND", "TORSO_NAMES", "ZMP_MIN_NORMAL_FORCE", "ExoCost",
@@ -80,10 +81,11 @@ class ExoCost:
         return tuple(self.names) + tuple(f"torso_{n}" for n in self.torso_names)
 
     def bounds(self):
-        """``(lower, upper)``: the gains class's ``BOUNDS`` then the torso's."""
+        """``(lower, upper)``: the gains' box (the exo's own where its ``robot.yaml`` states
+        one, else the gains class's ``BOUNDS``) then the torso's."""
         from smclab.planning.exo.torso import TorsoTrajectory
 
-        lower, upper = self.gains_class.bounds(self.names)
+        lower, upper = search_bounds(get_robot("exo"), self.controller, self.names)
         box = np.array([TorsoTrajectory.BOUNDS[n] for n in self.torso_names]).reshape(-1, 2)
         return np.concatenate([lower, box[:, 0]]), np.concatenate([upper, box[:, 1]])
 
@@ -201,7 +203,7 @@ def exo_cost(controller, names=None, *, duration=DEFAULT_DURATION, torso=TORSO_N
         raise ValueError("nothing to tune")
     if len(set(names)) != len(names) or len(set(torso)) != len(torso):
         raise ValueError(f"names repeat: {', '.join(names + torso)}")
-    gains_class.bounds(names)
+    search_bounds(get_robot("exo"), get_law(controller).name, names)
     unknown = [n for n in torso if n not in TorsoTrajectory.BOUNDS]
     if unknown:
         raise ValueError(f"unknown torso parameter(s) {', '.join(unknown)}; valid: "

@@ -3,7 +3,8 @@ robots whose ``robot.yaml`` names ``mrse`` (the arm, the UR5e) or ``walk`` (the 
 
 A cost is a small frozen dataclass (controller name, gain names, horizon), so it pickles by
 value to a process pool or a Dask worker, which rebuilds the diagram there. Gain names and their
-search box come from the gains dataclass (``BOUNDS``, ``TUNABLE``).
+search box come from the gains dataclass (``BOUNDS``, ``TUNABLE``), the box from the robot's
+``robot.yaml`` where it states one.
 """
 
 import dataclasses
@@ -14,6 +15,7 @@ from smclab.analysis.metrics import mrse
 from smclab.diagrams import build_closed_loop, get_robot, make_scenario, simulate
 from smclab.systems.controllers.registry import get_law
 from smclab.tuning.gain_profiles import scaled_gain
+from smclab.tuning.search_box import search_bounds
 
 DEFAULT_DURATION = 10.0
 
@@ -71,8 +73,9 @@ class TrackingCost:
         return get_robot(self.setup).gains_class(self.controller)
 
     def bounds(self):
-        """``(lower, upper)`` of the tuned gains (the gains class's ``BOUNDS``)."""
-        return self.gains_class.bounds(self.names)
+        """``(lower, upper)`` of the tuned gains (the robot's box, else the gains class's
+        ``BOUNDS``: :func:`~smclab.tuning.search_box.search_bounds`)."""
+        return search_bounds(get_robot(self.setup), self.controller, self.names)
 
     def gains(self, x):
         """The gain set for vector ``x`` (raises ``ValueError`` for an invalid one): each
@@ -159,7 +162,7 @@ def tracking_cost(setup, controller, names=None, *, duration=DEFAULT_DURATION, t
         raise ValueError(f"no gains to tune for {controller} on {setup}; name them (--gains)")
     if len(set(names)) != len(names):
         raise ValueError(f"gain names repeat: {', '.join(names)}")
-    gains_class.bounds(names)  # unknown names raise ValueError listing the valid ones
+    search_bounds(robot, get_law(controller).name, names)  # unknown names: ValueError
     duration, t_start = float(duration), float(t_start)
     if not (np.isfinite(duration) and duration > 0):
         raise ValueError(f"duration must be finite and > 0, got {duration!r}")

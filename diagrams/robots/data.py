@@ -8,6 +8,7 @@ its periods, reference and tuning cost.
 """
 
 import dataclasses
+import math
 from pathlib import Path
 
 from pydrake.common.yaml import yaml_dump, yaml_load_data
@@ -35,7 +36,11 @@ class TuningData:
     """How ``smclab tune`` scores a run of the robot: ``cost`` (``mrse``: the mean tracking
     error norm over the samples from ``t_start`` s, ``inf`` on a fall; ``eq6``: the exo
     paper's eq. 6) over ``duration`` s; the default budget (``population`` x ``iterations``
-    evaluations); whether a search starts at the defaults; the paper's best costs per law."""
+    evaluations); whether a search starts at the defaults; the paper's best costs per law;
+    ``bounds``, the robot's own search box, ``{law: {gain: [low, high]}}``, in place of the
+    gains class's ``BOUNDS`` for those gains (validated here as finite ``0 <= low < high``; the
+    law and gain names where a search reads it,
+    :func:`smclab.tuning.search_box.search_bounds`)."""
 
     cost: str = "mrse"
     duration: float = 10.0
@@ -44,6 +49,7 @@ class TuningData:
     iterations: int = 50
     start_at_defaults: bool = False
     paper_costs: dict[str, float] = dataclasses.field(default_factory=dict)
+    bounds: dict[str, dict[str, list[float]]] = dataclasses.field(default_factory=dict)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -73,7 +79,7 @@ class RobotData:
     initial_positions : list of float
         Data robots: ``q(0)`` (rad; ``v(0) = 0``); empty: the reference's ``q_d(0)``.
     tuning : TuningData
-        The tuning cost.
+        The tuning cost and the robot's search box.
     chattering_bandwidth : float
         Hz: the frequency above which the control's power counts as chattering
         (:func:`~smclab.analysis.metrics.chattering_power_share`), about ten times the
@@ -118,9 +124,29 @@ def read_robot_data(folder):
                 name: {law: as_lists(values, f"{path}: presets.{name}.{law}")
                        for law, values in laws.items()} if isinstance(laws, dict) else laws
                 for name, laws in raw["presets"].items()}
-        return load_typed(RobotData, yaml_dump(raw))
+        data = load_typed(RobotData, yaml_dump(raw))
+        _check_bounds(data.tuning.bounds)
+        return data
     except ValueError as error:
         raise ValueError(f"{path}: {error}") from None
+
+
+def _check_bounds(bounds):
+    """``ValueError`` naming ``tuning.bounds.LAW.GAIN`` unless it is ``[low, high]``, finite,
+    ``0 <= low < high`` (every gain is non-negative)."""
+    for law, gains in bounds.items():
+        for gain, box in gains.items():
+            where = f"tuning.bounds.{law}.{gain}"
+            if len(box) != 2:
+                raise ValueError(f"{where} must be [low, high], got {box!r}")
+            low, high = box
+            if not (math.isfinite(low) and math.isfinite(high)):
+                raise ValueError(f"{where} must be finite, got {box!r}")
+            if low < 0:
+                raise ValueError(f"{where}'s low must be >= 0 (gains are non-negative), "
+                                 f"got {box!r}")
+            if low >= high:
+                raise ValueError(f"{where} needs low < high, got {box!r}")
 
 
 def preset_gains(data, preset, law, robot=""):

@@ -81,6 +81,14 @@ tuning:
   population: 10
   iterations: 11
   start_at_defaults: true
+  # The exo's own search box where its defaults lie outside the arm paper's Table 2 (35 N m,
+  # sized for the arm). Twisting and its implicit twin: c1 + c2 is at most the effort limit
+  # (300 N m at the hips and knees, 250 at the ankles) and c2 < c1, so c1 up to 300 and c2
+  # up to 150. RISE: ks + 1 is the loop's kd, up to twice the PD's 60 at the hips and knees.
+  bounds:
+    twisting: {c1: [0.0, 300.0], c2: [0.0, 150.0]}
+    twisting_implicit: {c1: [0.0, 300.0], c2: [0.0, 150.0]}
+    rise: {ks: [0.0, 120.0]}
 # Chattering is the control's power above 10 Hz: about ten times the gait's step rate
 # (one step per 0.9 s, 1.1 Hz), whose harmonics shape the joints' references.
 chattering_bandwidth: 10.0
