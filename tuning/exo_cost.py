@@ -14,8 +14,7 @@ from smclab.systems.controllers.registry import get_law
 from smclab.tuning import eq6
 from smclab.tuning.eq6 import FALL_COST_PER_SECOND, ZMP_MIN_NORMAL_FORCE
 from smclab.tuning.gain_profiles import scaled_gain
-from smclab.tuning.search_box import search_bounds
-from smclab.tuning.tracking_cost import DEFAULT_DURATION, TrackingCost
+from smclab.tuning.tracking_cost import DEFAULT_DURATION, TrackingCost, search_bounds
 
 __all__ = ["FALL_COST_PER_SECOND", "TORSO_NAMES", "ZMP_MIN_NORMAL_FORCE", "ExoCost",
            "body_weight", "default_torso", "eq6_cost", "eq6_terms", "exo_cost"]

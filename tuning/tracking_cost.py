@@ -4,7 +4,10 @@ robots whose ``robot.yaml`` names ``mrse`` (the arm, the UR5e) or ``walk`` (the 
 A cost is a small frozen dataclass (controller name, gain names, horizon), so it pickles by
 value to a process pool or a Dask worker, which rebuilds the diagram there. Gain names and their
 search box come from the gains dataclass (``BOUNDS``, ``TUNABLE``), the box from the robot's
-``robot.yaml`` where it states one.
+``robot.yaml`` where it states one (:func:`search_bounds`: the gains classes' boxes are their
+papers', the arm paper's Table 2; a robot whose defaults lie outside them, the exo's twisting
+near its 250-300 N m effort limits, states its own, so a search from its defaults starts
+inside it).
 """
 
 import dataclasses
@@ -13,9 +16,8 @@ import numpy as np
 
 from smclab.analysis.metrics import mrse
 from smclab.diagrams import build_closed_loop, get_robot, make_scenario, simulate
-from smclab.systems.controllers.registry import get_law
+from smclab.systems.controllers.registry import get_law, laws
 from smclab.tuning.gain_profiles import scaled_gain
-from smclab.tuning.search_box import search_bounds
 
 DEFAULT_DURATION = 10.0
 
@@ -24,7 +26,42 @@ DEFAULT_DURATION = 10.0
 #: candidate early, and each one is Python between two ``AdvanceTo`` calls.
 RUN_CHECKS = 10
 
-__all__ = ["DEFAULT_DURATION", "RUN_CHECKS", "TrackingCost", "tracking_cost"]
+__all__ = ["DEFAULT_DURATION", "RUN_CHECKS", "TrackingCost", "check_robot_bounds",
+           "search_bounds", "tracking_cost"]
+
+
+def check_robot_bounds(robot):
+    """``ValueError`` naming the robot, law and gain of a box in ``robot.yaml``'s
+    ``tuning.bounds`` that names an unregistered law or a gain its gains class has no box
+    for (its shape is checked when the file is read)."""
+    for law, gains in robot.data.tuning.bounds.items():
+        if law not in laws():
+            raise ValueError(f"{robot.name} robot.yaml: tuning.bounds names unknown law "
+                             f"{law!r}; valid: {', '.join(laws())}")
+        valid = robot.gains_class(get_law(law).name).BOUNDS
+        unknown = [g for g in gains if g not in valid]
+        if unknown:
+            raise ValueError(f"{robot.name} robot.yaml: tuning.bounds.{law} names unknown "
+                             f"gain(s) {', '.join(unknown)}; valid: {', '.join(valid)}")
+
+
+def search_bounds(robot, controller, names):
+    """``(lower, upper)`` arrays of the search box of gains ``names`` of law ``controller``
+    on ``robot`` (a :class:`~smclab.diagrams.robots.base.Robot`): the robot's box where its
+    ``robot.yaml`` states one, else the gains class's ``BOUNDS``.
+
+    Raises
+    ------
+    ValueError
+        For a gain without a box, or a robot box that :func:`check_robot_bounds` refuses.
+    """
+    check_robot_bounds(robot)
+    lower, upper = robot.gains_class(controller).bounds(names)
+    own = robot.data.tuning.bounds.get(controller, {})
+    for i, name in enumerate(names):
+        if name in own:
+            lower[i], upper[i] = own[name]
+    return np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -74,7 +111,7 @@ class TrackingCost:
 
     def bounds(self):
         """``(lower, upper)`` of the tuned gains (the robot's box, else the gains class's
-        ``BOUNDS``: :func:`~smclab.tuning.search_box.search_bounds`)."""
+        ``BOUNDS``: :func:`search_bounds`)."""
         return search_bounds(get_robot(self.setup), self.controller, self.names)
 
     def gains(self, x):

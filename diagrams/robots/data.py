@@ -40,7 +40,7 @@ class TuningData:
     ``bounds``, the robot's own search box, ``{law: {gain: [low, high]}}``, in place of the
     gains class's ``BOUNDS`` for those gains (validated here as finite ``0 <= low < high``; the
     law and gain names where a search reads it,
-    :func:`smclab.tuning.search_box.search_bounds`)."""
+    :func:`smclab.tuning.tracking_cost.search_bounds`)."""
 
     cost: str = "mrse"
     duration: float = 10.0
