@@ -14,8 +14,9 @@ gains:
   # kp / kd (alpha2 5, beta1 5), the means of alpha1 (its profile kept), alpha2 and beta1 are
   # smclab.tuning.harmony's on eq. 6 of the matrix's walk (the gait's trunk pitch, the exact
   # model): minimize(exo_cost("rise", ("alpha1", "alpha2", "beta1"), torso=(),
-  # model_mass_error=0), seed=0, start at the rule, **optimizer_settings("hs", 6, 6)), 1.58
-  # against the rule's 7.04, to 3 figures.
+  # model_mass_error=0), seed=0, start at the rule, **optimizer_settings("hs", 6, 6)): 1.58
+  # against the rule's 7.04 at full precision; these values, to 3 figures, score 2.26 (eq. 6
+  # moves by tens of percent under such changes: a walk's cost is a single draw).
   rise:
     ks: [59.0, 59.0, 34.0, 59.0, 59.0, 34.0]
     beta1: 26.2
@@ -81,6 +82,14 @@ tuning:
   population: 10
   iterations: 11
   start_at_defaults: true
+  # The exo's own search box where its defaults lie outside the arm paper's Table 2 (35 N m,
+  # sized for the arm). Twisting and its implicit twin: c1 + c2 is at most the effort limit
+  # (300 N m at the hips and knees, 250 at the ankles) and c2 < c1, so c1 up to 300 and c2
+  # up to 150. RISE: ks + 1 is the loop's kd, up to twice the PD's 60 at the hips and knees.
+  bounds:
+    twisting: {c1: [0.0, 300.0], c2: [0.0, 150.0]}
+    twisting_implicit: {c1: [0.0, 300.0], c2: [0.0, 150.0]}
+    rise: {ks: [0.0, 120.0]}
 # Chattering is the control's power above 10 Hz: about ten times the gait's step rate
 # (one step per 0.9 s, 1.1 Hz), whose harmonics shape the joints' references.
 chattering_bandwidth: 10.0
