@@ -180,14 +180,17 @@ def test_the_study_file_has_the_sections_runs():
     quick = {(r.id, r.seed) for r in study.selected(True)}
     assert quick == {("pd-straight", None), ("tde_model-straight", None)}
     assert all(r.scenario.duration == 3.0 for r in study.selected(True))
-    assert len(study.runs) == 120  # 81, the 6 speed plans on carpet seeds 0-4, 9 standing
+    # 81, the 6 speed plans on carpet seeds 0-4, 9 standing, 4 standing starts
+    assert len(study.runs) == 124
     # The default tier: the paper's comparison, the stock PD, TDE at the paper's gains and at
-    # the model-derived Abar on every plan at carpet seed 0, and the PD's two stands.
+    # the model-derived Abar on every plan at carpet seed 0, the PD's two stands and its
+    # standing start (both legs' variants, logged every 10 ms and every 1 ms).
     default = study.selected(False, False)
     assert {r.id for r in default} == {f"{v}-{p}" for v in ("pd", "tde_paper", "tde_model")
                                        for p in ("straight", "right", "kicks")} | {
-        "pd-stand", "pd-stand-whole_gyro"}
-    assert len(default) == 11 and all(r.seed is None for r in default)
+        "pd-stand", "pd-stand-whole_gyro", "pd-start", "pd-start-1ms", "pd-start-keep",
+        "pd-start-keep-1ms"}
+    assert len(default) == 15 and all(r.seed is None for r in default)
     standing = [r for r in study.runs if "stand" in r.id or r.id.startswith("smc_implicit")]
     assert [r.id for r in standing] == [
         "pd-stand", "pd-stand-whole_gyro", *(f"{v}-stand" for v in (
