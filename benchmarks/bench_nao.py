@@ -34,7 +34,7 @@ from pydrake.systems.analysis import Simulator
 
 from smclab.diagrams import build_closed_loop, make_scenario
 from smclab.diagrams.robots.nao import NaoOptions
-from smclab.diagrams.robots.nao_sensing import Fsr, Imu
+from smclab.diagrams.robots.nao_sensor_options import Fsr, Imu
 from smclab.diagrams.sensors import EncoderQuantisation
 from smclab.experiments.nao_tde import STIFF, VARIANT_PERIODS, variant_gains
 

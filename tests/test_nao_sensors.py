@@ -11,7 +11,7 @@ from pydrake.systems.analysis import Simulator
 from smclab.diagrams import build_closed_loop, get_robot, make_scenario, run
 from smclab.diagrams.resolve import resolve
 from smclab.diagrams.robots.nao import NaoOptions
-from smclab.diagrams.robots.nao_sensing import Fsr, Imu, check_sensing
+from smclab.diagrams.robots.nao_sensor_options import Fsr, Imu, check_sensing
 from smclab.diagrams.scenario_files import dump_scenario, scenario_from_text
 from smclab.diagrams.sensors import EncoderQuantisation
 from smclab.models.terrain import Carpet

@@ -10,7 +10,8 @@ from pydrake.trajectories import PiecewisePolynomial
 from smclab.diagrams.robots.base import Plan, Robot
 from smclab.diagrams.robots.nao_kicks import KICK, NaoKicks
 from smclab.diagrams.robots.nao_options import NaoOptions
-from smclab.diagrams.robots.nao_sensing import SensedReference, check_sensing
+from smclab.diagrams.robots.nao_sensing import SensedReference
+from smclab.diagrams.robots.nao_sensor_options import check_sensing
 from smclab.models.plants import make_nao_plant
 from smclab.models.terrain import Carpet
 from smclab.planning.nao.balance import BalancedReference

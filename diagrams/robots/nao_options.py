@@ -3,7 +3,7 @@ walking engine, the sensors the engine reads)."""
 
 import dataclasses
 
-from smclab.diagrams.robots.nao_sensing import Fsr, Imu
+from smclab.diagrams.robots.nao_sensor_options import Fsr, Imu
 from smclab.diagrams.sensors import EncoderQuantisation
 from smclab.planning.nao.balance import BalanceGains
 from smclab.planning.nao.step_adjustment import StepAdjustment
