@@ -217,18 +217,24 @@ def test_sensor_options_round_trip_through_a_scenario_file_and_bad_ones_are_name
         scenario_from_text("robot: nao\noptions: {fsr: {std: -1}}")
 
 
+def _sensed_walk(options):
+    """``(loop, simulator, reference, root context, plant context)`` of a 0.6 s straight PD
+    walk on ``options``' sensors, ready to step."""
+    loop = build_closed_loop(make_scenario("nao", "pd", scenario="straight", duration=0.6,
+                                           options=options, seed=0))
+    simulator = Simulator(loop.diagram, loop.initial_context())
+    root = simulator.get_context()
+    return (loop, simulator, loop.diagram.GetSubsystemByName("reference"), root,
+            loop.plant.GetMyContextFromRoot(root))
+
+
 def test_a_delayed_engine_reads_every_part_of_one_earlier_sample():
     """With ``sensor_delay`` d, the engine's state at tick k is the plant's state after its
     step of tick k - d throughout: the unsensed base position and velocity, the joints and the
     inertial unit's attitude and rates (reassembled, to round-off), never parts of two ticks."""
     delay = 2
     options = NaoOptions(fsr=Fsr(), imu=Imu(), sensor_delay=delay)
-    loop = build_closed_loop(make_scenario("nao", "pd", scenario="straight", duration=0.6,
-                                           options=options, seed=0))
-    simulator = Simulator(loop.diagram, loop.initial_context())
-    reference = loop.diagram.GetSubsystemByName("reference")
-    root = simulator.get_context()
-    plant_context = loop.plant.GetMyContextFromRoot(root)
+    loop, simulator, reference, root, plant_context = _sensed_walk(options)
     read, after_step = [], []
     for k in range(40, 48):
         simulator.AdvanceTo(0.01 * k)  # the tick's read, before the updates of that instant
@@ -255,12 +261,7 @@ def test_with_differenced_encoders_the_base_velocity_is_differenced_too():
     """The engine state's base linear velocity is the backward difference of the base's
     position over the cycle, between the same samples as the encoders' differenced rates."""
     options = NaoOptions(encoders=EncoderQuantisation(4096))
-    loop = build_closed_loop(make_scenario("nao", "pd", scenario="straight", duration=0.6,
-                                           options=options, seed=0))
-    simulator = Simulator(loop.diagram, loop.initial_context())
-    reference = loop.diagram.GetSubsystemByName("reference")
-    root = simulator.get_context()
-    plant_context = loop.plant.GetMyContextFromRoot(root)
+    loop, simulator, reference, root, plant_context = _sensed_walk(options)
     nq = loop.plant.num_positions()
     knee = loop.plant.GetJointByName("LKneePitch")
     step = 2 * math.pi / 4096
