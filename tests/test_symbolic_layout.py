@@ -12,6 +12,7 @@ from smclab.systems.controllers.symbolic_latch import COMMON_PORTS, latched_init
 from smclab.systems.controllers.symbolic_law import SymbolicLaw
 from smclab.systems.controllers.symbolic_layout import flagged_entries
 from smclab.systems.controllers.symbolic_math import sgn
+from smclab.systems.controllers.symbolic_state import SymbolicState
 
 
 def law(name, n=2):
@@ -80,3 +81,7 @@ def test_an_unheld_law_that_reads_its_held_control_back_is_refused():
         make_symbolic_controller(law("tde"), held=False)
     smc = make_symbolic_controller(law("smc"), shared_signals=False, held=False)
     assert smc.HasAnyDirectFeedthrough()  # the control at the current inputs, not held
+    # Its state reader has no held control to read.
+    assert isinstance(smc, SymbolicState)
+    with pytest.raises(ValueError, match="not held"):
+        smc.control_state(smc.CreateDefaultContext())
