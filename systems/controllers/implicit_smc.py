@@ -15,8 +15,8 @@ from smclab.systems.controllers.gains import Gains
 from smclab.systems.controllers.sliding_mode import ModelBasedLaw, check_model_damping
 from smclab.systems.controllers.symbolic import clip
 
-__all__ = ["ImplicitSmcController", "ImplicitSmcGains", "check_inertia_share",
-           "predicted_inertia"]
+__all__ = ["ImplicitSmcController", "ImplicitSmcGains", "OneTickPredictionLaw",
+           "check_inertia_share", "predicted_inertia"]
 
 
 def check_inertia_share(gains):
@@ -39,6 +39,22 @@ def predicted_inertia(gains, joint_inertia, n, law):
         raise ValueError(f"{law}: joint_inertia must be {n} finite values > 0 (kg m^2), got "
                          f"{joint_inertia!r}")
     return gains.per_joint("inertia_share", n) * np.broadcast_to(inertia, (n,))
+
+
+class OneTickPredictionLaw(ModelBasedLaw):
+    """A model-based law whose robust part solves for the sliding variable a tick ahead,
+    predicted from the joints' inertia (``self._joint_inertia``) and ``self._drift``, ``h (1 -
+    nu) lam``, both set by the subclass."""
+
+    def robust_law(self):
+        """The model-free twin, with this law's joint inertia."""
+        return type(self)(self._n, self.gains, self.period, joint_inertia=self._joint_inertia)
+
+    def predicted_sliding(self, x, x_desired):
+        """``S~ = S + h (1 - nu) lam de/dt``: the sliding variable a tick ahead under the
+        feed-forward alone."""
+        n = self._n
+        return self.sliding_variable(x, x_desired) + self._drift * (x[n:] - x_desired[n:])
 
 
 @dataclasses.dataclass(frozen=True)
@@ -70,7 +86,7 @@ class ImplicitSmcGains(Gains):
         check_inertia_share(self)
 
 
-class ImplicitSmcController(ModelBasedLaw):
+class ImplicitSmcController(OneTickPredictionLaw):
     """Implicit first-order SMC on the nominal model, solved exactly each tick.
 
     With ``e = q - q_d``, ``S = de/dt + lam e`` and ``tau_hat = M (a_d - nu lam de/dt) + C + G``
@@ -120,12 +136,6 @@ class ImplicitSmcController(ModelBasedLaw):
         self._attach_model(model, gains)
         self._drift = self.period * (self._lam - self._model_lam)  # h (1 - nu) lam
 
-    def robust_law(self):
-        """The model-free twin, with this law's joint inertia."""
-        return type(self)(self._n, self.gains, self.period, joint_inertia=self._joint_inertia)
-
     def next_state(self, x, x_desired, a_desired, internal):
         """One tick's robust part ``w = -clip(m (S + h (1 - nu) lam de/dt) / h, K)``."""
-        predicted = self.sliding_variable(x, x_desired) + self._drift * (x[self._n:]
-                                                                         - x_desired[self._n:])
-        return -clip(self._gain * predicted, self._k), ()
+        return -clip(self._gain * self.predicted_sliding(x, x_desired), self._k), ()

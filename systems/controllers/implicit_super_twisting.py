@@ -29,8 +29,12 @@ import numpy as np
 import pydrake.symbolic as sym
 
 from smclab.systems.controllers.gains import Gains
-from smclab.systems.controllers.implicit_smc import check_inertia_share, predicted_inertia
-from smclab.systems.controllers.sliding_mode import ModelBasedLaw, check_model_damping
+from smclab.systems.controllers.implicit_smc import (
+    OneTickPredictionLaw,
+    check_inertia_share,
+    predicted_inertia,
+)
+from smclab.systems.controllers.sliding_mode import check_model_damping
 from smclab.systems.controllers.symbolic import abs_, clip, is_symbolic, sqrt_abs
 from smclab.systems.controllers.symbolic_math import as_expression
 
@@ -77,7 +81,7 @@ class ImplicitSuperTwistingGains(Gains):
         check_inertia_share(self)
 
 
-class ImplicitSuperTwistingController(ModelBasedLaw):
+class ImplicitSuperTwistingController(OneTickPredictionLaw):
     """Implicit super-twisting on the nominal model: ``u = tau_hat + w``, ``w`` the unique
     solution of the backward-Euler inclusion of the module docstring:
 
@@ -128,18 +132,12 @@ class ImplicitSuperTwistingController(ModelBasedLaw):
         self._attach_model(model, gains)
         self._drift = self.period * (self._lam - self._model_lam)  # h (1 - nu) lam
 
-    def robust_law(self):
-        """The model-free twin, with this law's joint inertia."""
-        return type(self)(self._n, self.gains, self.period, joint_inertia=self._joint_inertia)
-
     def next_state(self, x, x_desired, a_desired, internal):
         """One tick: ``sigma = clip(p / (h k2), 1)``, ``r`` the root of the module docstring,
         ``v_{k+1} = v_k - h k2 sigma`` and ``w_k = v_{k+1} - k1 r sigma``."""
         n = self._n
         v = internal[:n]
-        predicted = self.sliding_variable(x, x_desired) + self._drift * (x[n:]
-                                                                         - x_desired[n:])
-        p = self._gain * predicted + v
+        p = self._gain * self.predicted_sliding(x, x_desired) + v
         excess = positive_part(abs_(p) - self._step)  # |p| - h k2 outside, 0 inside
         root = 2.0 * excess / (self._k1 + sqrt_abs(self._k1_squared + self._four_gain * excess))
         sigma = clip(p * self._inverse_step, 1.0)
