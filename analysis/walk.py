@@ -112,21 +112,45 @@ def _margin(robot, point, corners):
     return stability_margin(point, support_polygon(corners))
 
 
-def zmp_margin(result, every=1):
+def zmp_margin(result, every=1, min_normal=None):
     """Signed distance (m) of the measured ZMP to the measured support polygon, per sample.
 
     The polygon is the hull of the sole corners of the feet in contact; NaN where no foot
     touches or the ZMP is undefined. ``every`` subsamples (forward kinematics per sample).
+    With ``min_normal`` (a share of the robot's weight) the margin is also NaN where the total
+    normal ground force is under ``min_normal`` times the weight: the rule by which eq. 6
+    (:mod:`smclab.tuning.eq6`) treats the ZMP as undefined, since there a rounding-sized
+    moment puts it metres from the feet (a touchdown's first tick, a lift-off, the first
+    sample of a start whose contact force has not yet built up).
+
+    Raises
+    ------
+    ValueError
+        For a negative ``min_normal``, or ``min_normal`` on a result without ``normal_force``.
     """
     robot = _robot(result)
     rows = np.arange(0, result.time.size, max(1, int(every)))
+    defined = np.all(np.isfinite(result.zmp[rows]), axis=1)
+    if min_normal is not None:
+        if not min_normal >= 0:
+            raise ValueError(f"min_normal must be >= 0, got {min_normal!r}")
+        if result.normal_force is None:
+            raise ValueError("min_normal needs the run's normal_force (a walker's result)")
+        defined &= result.normal_force[rows, 0] >= min_normal * _weight(result)
     soles = _soles(result, robot, rows)
     margin = np.full(rows.size, np.nan)
     for i, k in enumerate(rows):
         feet = [f for j, f in enumerate(result.feet) if result.foot_contacts[k, j] > 0]
-        if feet and np.all(np.isfinite(result.zmp[k])):
+        if feet and defined[i]:
             margin[i] = _margin(robot, result.zmp[k], np.vstack([soles[f][i] for f in feet]))
     return margin
+
+
+def _weight(result):
+    """The weight ``m g`` (N) of the robot ``result`` describes, from its kinematics plant."""
+    plant = result_robot(result)[1]
+    gravity = -float(plant.gravity_field().gravity_vector()[2])
+    return gravity * float(plant.CalcTotalMass(plant.CreateDefaultContext()))
 
 
 def support_extent(result, every=1):
@@ -169,10 +193,11 @@ def cop_in_sole_share(result, every=1, inside=1e-3):
     return flat / single.size
 
 
-def walk_measures(result, every=10):
-    """Every walker measure as a dict (margins subsampled by ``every`` samples)."""
+def walk_measures(result, every=10, min_normal=None):
+    """Every walker measure as a dict (margins subsampled by ``every`` samples; ``min_normal``
+    as in :func:`zmp_margin`)."""
     forward, right = distance(result)
-    margin = zmp_margin(result, every)
+    margin = zmp_margin(result, every, min_normal)
     finite = margin[np.isfinite(margin)]
     return {
         "distance": forward, "distance_forward": forward, "distance_right": right,

@@ -17,7 +17,9 @@ WINDOW_STEP = 0.5
 #: The walk measures a criterion's ``targets`` may bound: those of
 #: :func:`~smclab.analysis.walk.walk_measures` (every walker; ``zmp_inside_share`` is
 #: ``1 - zmp_outside_share``) and of :func:`~smclab.analysis.walk_quality.walk_quality`
-#: (walkers with a floating base, from t = 1 s).
+#: (walkers with a floating base, from t = 1 s). The ZMP margins count only samples whose
+#: total normal ground force reaches eq. 6's :data:`~smclab.tuning.eq6.ZMP_MIN_NORMAL_FORCE`
+#: of the body weight, where the ZMP is defined.
 WALK_MEASURES = ("distance", "steps", "heading_drift", "zmp_margin_min", "zmp_margin_median",
                  "zmp_outside_share", "zmp_inside_share", "cop_in_sole_share", "zmp_rms",
                  "zmp_rms_single", "zmp_rms_double", "cop_inside_share", "stance_tilt_p95",
@@ -55,10 +57,11 @@ def _walk(result, robot):
     """The walker measures :data:`WALK_MEASURES` names (JSON: NaN as ``None``)."""
     from smclab.analysis.walk import walk_measures
     from smclab.analysis.walk_quality import walk_quality
+    from smclab.tuning.eq6 import ZMP_MIN_NORMAL_FORCE
 
     walk = {"fell": bool(result.fell),
             "fall_time": float(result.fall_time) if result.fell else None}
-    walk.update(walk_measures(result))
+    walk.update(walk_measures(result, min_normal=ZMP_MIN_NORMAL_FORCE))
     outside = walk.get("zmp_outside_share")
     walk["zmp_inside_share"] = None if outside is None else 1.0 - outside
     if not robot.planar and result.time[-1] > 1.0:

@@ -3,7 +3,13 @@
 import numpy as np
 import pytest
 
-from smclab.analysis.walk import cop_in_sole_share, steps, touchdowns, zmp_margin
+from smclab.analysis.walk import (
+    cop_in_sole_share,
+    steps,
+    touchdowns,
+    walk_measures,
+    zmp_margin,
+)
 from smclab.diagrams import get_robot
 from smclab.diagrams.result import RunResult
 from smclab.diagrams.robots.exo import walk_plan
@@ -62,3 +68,27 @@ def test_steps_count_touchdowns_away_from_the_last_foothold(standing):
     # The left foot re-lands 0.2 m ahead (a step at min_step 0.15), the right one too.
     assert steps(result) == 2
     assert steps(result, min_step=0.25) == 0
+
+
+def test_margin_skips_samples_under_the_normal_force_threshold(standing):
+    plant, q0, heel, toe = standing
+    weight = 9.81 * plant.CalcTotalMass(plant.CreateDefaultContext())
+    middle = 0.5 * (heel + toe)
+    # Row 0: a start's first sample (no force yet, ZMP far behind the heel); row 1 exactly at
+    # 5 % of the weight; row 2 just under it; row 3 the full weight.
+    result = _result(plant, q0, [[1, 0], [2, 0], [2, 0], [2, 0]],
+                     [[heel - 0.12, 0.09], [middle, 0.09], [toe + 0.5, 0.09], [toe, 0.09]])
+    result.normal_force = np.array([[0.0], [0.05 * weight], [0.05 * weight - 1e-6], [weight]])
+    every = zmp_margin(result)
+    np.testing.assert_allclose(every, [-0.12, 0.5 * (toe - heel), -0.5, 0.0], atol=1e-12)
+    defined = zmp_margin(result, min_normal=0.05)
+    assert np.isnan(defined[0]) and np.isnan(defined[2])
+    np.testing.assert_allclose(defined[[1, 3]], every[[1, 3]], atol=0)
+    measures = walk_measures(result, every=1, min_normal=0.05)
+    assert measures["zmp_margin_min"] == pytest.approx(0.0, abs=1e-12)
+    assert measures["zmp_outside_share"] == 0.0
+    with pytest.raises(ValueError, match="min_normal must be >= 0"):
+        zmp_margin(result, min_normal=-0.1)
+    result.normal_force = None
+    with pytest.raises(ValueError, match="normal_force"):
+        zmp_margin(result, min_normal=0.05)
