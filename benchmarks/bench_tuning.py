@@ -1,4 +1,5 @@
-"""Wall time of the arm paper's full PSO (Table 2) with 1 and 2 local worker processes.
+"""Wall time of the arm paper's full PSO (Table 2) with 1 and 2 local worker processes, or of
+the exo's default Harmony Search against the sum of its simulations.
 
 The search is the one ``smclab tune arm --optimizer pso`` runs: population 20, 50 iterations,
 so 1000 evaluations of a 10 s arm run, each iteration's swarm one batch through a
@@ -22,24 +23,33 @@ same horizon, ``AdvanceTo`` alone, the median of three runs timed before the sea
 after), divided by the workers; each search's wall time is printed as a ratio to it, and its CPU
 seconds (this process and its workers) as a ratio to the floor's runs' CPU seconds, which holds
 on a busy machine, where the workers do not get a core each.
+
+``--exo-hs LAW`` times ``smclab tune exo --controller LAW --optimizer hs`` instead, in this
+process: the search, its defaults' walk and everything around them, against the sum of its
+simulations (every ``advance`` the tuner's walks run: building, collecting and scoring
+excluded), in CPU seconds (this process's, a ratio that holds on a busy machine) and wall
+seconds. Its budget is ``robot.yaml``'s (10 harmonies, then 10 batches of 10: 110 walks of
+10 s, and the defaults' walk); ``--population`` and ``--iterations`` shrink it, with the same
+walks, so the ratio holds up to the one-off costs (the first walk's imports and caches), spread
+over fewer walks. It imports only ``smclab.experiments.tune`` and ``smclab.diagrams.simulate``,
+so it also times another checkout of the package on ``PYTHONPATH``.
 """
 
 import argparse
+import importlib
 import os
 import statistics
 import time
-
-from _timing import time_advance
-from bench_arm import initial_context, make_pid_diagram
-
-from smclab.diagrams import get_robot
-from smclab.tuning import open_executor, pso
-from smclab.tuning.costs import tracking_cost
 
 
 def pid_run_seconds(duration, repeats=3):
     """``(wall, cpu)``: seconds of each of ``repeats`` ``AdvanceTo(duration)`` of the C++ PID
     arm loop, wall and this process's CPU."""
+    from _timing import time_advance
+    from bench_arm import initial_context, make_pid_diagram
+
+    from smclab.diagrams import get_robot
+
     diagram, plant = make_pid_diagram(get_robot("arm").plant_time_step)
     wall, cpu = [], []
     for _ in range(repeats):
@@ -54,6 +64,8 @@ def timed_search(cost, settings, workers):
 
     CPU seconds are this process's plus its reaped workers' (user + system).
     """
+    from smclab.tuning import open_executor, pso
+
     before = os.times()
     start = time.perf_counter()
     with open_executor(workers=workers) as executor:
@@ -66,6 +78,55 @@ def timed_search(cost, settings, workers):
     return wall, cpu, result
 
 
+def timed_exo_hs(law, population=None, iterations=None):
+    """``smclab tune exo --controller LAW --optimizer hs`` in this process, timed:
+    ``{"cpu", "wall"}`` of the whole call, ``{"simulation_cpu", "simulation_wall"}`` summed
+    over its walks' ``advance``, ``"walks"`` (how many) and ``"result"`` (``tune``'s)."""
+    from smclab.experiments.tune import tune
+
+    # The module, not the function smclab.diagrams re-exports under its name.
+    simulate_module = importlib.import_module("smclab.diagrams.simulate")
+    advance = simulate_module.advance
+    spent = {"simulation_cpu": 0.0, "simulation_wall": 0.0, "walks": 0}
+
+    def timed_advance(*args, **kwargs):
+        cpu, wall = time.process_time(), time.perf_counter()
+        try:
+            return advance(*args, **kwargs)
+        finally:
+            spent["simulation_cpu"] += time.process_time() - cpu
+            spent["simulation_wall"] += time.perf_counter() - wall
+            spent["walks"] += 1
+
+    simulate_module.advance = timed_advance
+    try:
+        cpu, wall = time.process_time(), time.perf_counter()
+        result = tune("exo", law, "hs", population=population, iterations=iterations,
+                      progress=False)
+        cpu, wall = time.process_time() - cpu, time.perf_counter() - wall
+    finally:
+        simulate_module.advance = advance
+    return {"cpu": cpu, "wall": wall, **spent, "result": result}
+
+
+def exo_hs_main(args):
+    """Print :func:`timed_exo_hs`'s numbers for ``--exo-hs``."""
+    print(f"smclab tune exo --controller {args.exo_hs} --optimizer hs (population "
+          f"{args.population or 'robot.yaml'}, iterations {args.iterations or 'robot.yaml'}), "
+          f"in-process; {os.cpu_count()} CPUs, load average before {os.getloadavg()[0]:.2f}",
+          flush=True)
+    m = timed_exo_hs(args.exo_hs, args.population, args.iterations)
+    result = m["result"]
+    print(f"  walks {m['walks']} ({result['evaluations']} evaluations of "
+          f"{result['duration']:g} s and the defaults' walk), best cost {result['cost']:.6g}")
+    print(f"  CPU  {m['cpu']:8.1f} s, simulations {m['simulation_cpu']:8.1f} s: ratio "
+          f"{m['cpu'] / m['simulation_cpu']:.3f}; per walk {m['cpu'] / m['walks']:.2f} s "
+          f"against {m['simulation_cpu'] / m['walks']:.2f} s")
+    print(f"  wall {m['wall']:8.1f} s, simulations {m['simulation_wall']:8.1f} s: ratio "
+          f"{m['wall'] / m['simulation_wall']:.3f}; load average now {os.getloadavg()[0]:.2f}")
+    return 0
+
+
 def main(argv=None):
     """Run the benchmark and print its numbers."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -74,8 +135,20 @@ def main(argv=None):
     parser.add_argument("--serial", action="store_true", help="also time it in-process")
     parser.add_argument("--workers", default="1,2", help="pool sizes, comma-separated")
     parser.add_argument("--iterations", type=int, default=None,
-                        help="PSO iterations of the full-size swarm (default: the paper's 50)")
+                        help="PSO iterations of the full-size swarm (default: the paper's 50); "
+                        "--exo-hs: the search's iterations (default robot.yaml's)")
+    parser.add_argument("--exo-hs", metavar="LAW", default=None,
+                        help="time the exo's default Harmony Search for LAW instead")
+    parser.add_argument("--population", type=int, default=None,
+                        help="--exo-hs: harmony memory and batch size (default robot.yaml's)")
     args = parser.parse_args(argv)
+    if args.exo_hs is not None:
+        return exo_hs_main(args)
+    if args.population is not None:
+        parser.error("--population is for --exo-hs")
+    from smclab.tuning import pso
+    from smclab.tuning.costs import tracking_cost
+
     try:
         pools = [int(w) for w in args.workers.split(",")]
     except ValueError:
