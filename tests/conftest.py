@@ -6,11 +6,22 @@ A test that needs a program on the ``PATH`` (Graphviz's ``dot``, Chromium) is ma
 ``tool`` fixture for it where only part of the test needs it. Without the program the test is
 skipped and says why; with ``SMCLAB_REQUIRE_TOOLS=1`` (set by ``.ci/run``, which installs them)
 it fails instead, so CI never skips silently.
+
+A process a test starts must be gone when the session ends: after each test file the live
+children of this process that it left are noted with its name, and the session fails, naming the
+file, when one of them is still alive at the end (after a grace period for one shutting down).
+The check fails at the session's end, not after each test, because some children go on their own
+shortly after their test (a figure process joined when its drawer is dropped, a Dask worker
+closing). Multiprocessing's resource tracker is exempt: the standard library starts it with
+the first spawned process (a worker pool's, a Dask nanny's) and keeps it for the interpreter's
+lifetime; it exits when this process does.
 """
 
+import multiprocessing.resource_tracker
 import os
 import shutil
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -18,6 +29,12 @@ import pytest
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 REQUIRE_TOOLS = "SMCLAB_REQUIRE_TOOLS"
+#: Seconds a child a test left may take to go after the session's last test.
+CHILD_GRACE = 5.0
+#: ``{pid: (test file, command line)}`` of the live children a test file left behind.
+_LEFT = {}
+#: The test file running, and the live children before its first test.
+_FILE = {}
 
 
 def pytest_configure(config):
@@ -79,3 +96,61 @@ def tool():
         return path
 
     return find
+
+
+def _live_children():
+    """``{pid: command line}`` of this process's live children (not zombies), less
+    multiprocessing's resource tracker."""
+    tracker = getattr(multiprocessing.resource_tracker._resource_tracker, "_pid", None)
+    me, found = os.getpid(), {}
+    for name in os.listdir("/proc"):
+        if not name.isdigit():
+            continue
+        try:
+            with open(f"/proc/{name}/stat", "rb") as stat:
+                fields = stat.read().rsplit(b")", 1)[1].split()
+            if int(fields[1]) != me or fields[0] == b"Z" or int(name) == tracker:
+                continue
+            with open(f"/proc/{name}/cmdline", "rb") as cmdline:
+                command = cmdline.read().replace(b"\0", b" ").strip()
+        except (OSError, ValueError, IndexError):
+            continue  # gone while being read
+        found[int(name)] = command.decode(errors="replace")[:160]
+    return found
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_protocol(item, nextitem):
+    # Once per test file (a scan of /proc costs milliseconds): the children alive after its
+    # last test that were not before its first.
+    linux, file = sys.platform.startswith("linux"), _file(item)
+    if linux and file != _FILE.get("file"):
+        _FILE.update(file=file, before=set(_live_children()))
+    yield
+    if linux and (nextitem is None or _file(nextitem) != file):
+        for pid, command in _live_children().items():
+            if pid not in _FILE["before"] and pid not in _LEFT:
+                _LEFT[pid] = (file, command)
+
+
+def _file(item):
+    return item.nodeid.split("::")[0]
+
+
+def pytest_sessionfinish(session, exitstatus):
+    deadline = time.monotonic() + CHILD_GRACE
+    while _LEFT:
+        alive = _live_children()
+        for pid in [pid for pid in _LEFT if pid not in alive]:
+            del _LEFT[pid]
+        if not _LEFT or time.monotonic() > deadline:
+            break
+        time.sleep(0.05)
+    if _LEFT and session.exitstatus == pytest.ExitCode.OK:
+        session.exitstatus = pytest.ExitCode.TESTS_FAILED
+
+
+def pytest_terminal_summary(terminalreporter):
+    for pid, (test, command) in sorted(_LEFT.items()):
+        terminalreporter.write_line(f"process {pid} ({command}) started by a test of {test} is "
+                                    "still alive at the session's end", red=True)

@@ -106,6 +106,7 @@ class DevTools:
             self.process.wait(timeout=10)
         except subprocess.TimeoutExpired:
             self.process.kill()
+            self.process.wait()  # reaped, not left a zombie
         os.close(self._write)
         os.close(self._read)
 
