@@ -1,38 +1,27 @@
 """Wall time of the arm paper's full PSO (Table 2) with 1 and 2 local worker processes, or of
 the exo's default Harmony Search against the sum of its simulations.
 
-The search is the one ``smclab tune arm --optimizer pso`` runs: population 20, 50 iterations,
-so 1000 evaluations of a 10 s arm run, each iteration's swarm one batch through a
+The search is ``smclab tune arm --optimizer pso``'s: population 20, 50 iterations, so 1000
+evaluations of a 10 s arm run, each iteration's swarm one batch through a
 ``ProcessPoolExecutor``. Prints both wall times (pool start-up included), the parallel
-efficiency at two workers, ``t1 / (2 t2)``, the CPU seconds spent (this process and its
-workers; a wall time well above the CPU time per worker means the machine was busy), whether
-the two searches found the same result (they must), and the load average before and after.
+efficiency ``t1 / (2 t2)``, the CPU seconds spent (this process and its workers), whether the
+two searches found the same result (they must), and the load average before and after.
 
 Usage::
 
     python benchmarks/bench_tuning.py [--controller rise|twisting] [--quick] [--serial]
                                       [--workers 1,2] [--iterations 50]
+    python benchmarks/bench_tuning.py --exo-hs LAW [--population P] [--iterations I]
 
-``--quick`` runs 4 x 2 evaluations of a 1 s run, a smoke test of the script; ``--serial`` also
-times the search in this process, without a pool; ``--workers`` picks the pool sizes (default
-1,2); ``--iterations`` runs fewer of the paper's iterations (the same swarm, the same 10 s runs).
+``--quick``: 4 x 2 evaluations of a 1 s run (a smoke test); ``--serial`` also times the search
+in this process; ``--workers`` the pool sizes; ``--iterations`` fewer of the paper's iterations.
+The floor is the evaluation count times the wall time of one run of Drake's C++
+``PidController`` closing the same arm (``bench_arm.make_pid_diagram``, ``AdvanceTo`` alone,
+the median of three runs before the searches and three after), divided by the workers; each
+search's wall and CPU seconds are printed as ratios to it (CPU holds on a busy machine).
 
-The floor is the search's simulations alone: its evaluation count times the wall time of one
-run of Drake's C++ ``PidController`` closing the same arm (``bench_arm.make_pid_diagram``, the
-same horizon, ``AdvanceTo`` alone, the median of three runs timed before the searches and three
-after), divided by the workers; each search's wall time is printed as a ratio to it, and its CPU
-seconds (this process and its workers) as a ratio to the floor's runs' CPU seconds, which holds
-on a busy machine, where the workers do not get a core each.
-
-``--exo-hs LAW`` times ``smclab tune exo --controller LAW --optimizer hs`` instead, in this
-process: the search, its defaults' walk and everything around them, against the sum of its
-simulations (every ``advance`` the tuner's walks run: building, collecting and scoring
-excluded), in CPU seconds (this process's, a ratio that holds on a busy machine) and wall
-seconds. Its budget is ``robot.yaml``'s (10 harmonies, then 10 batches of 10: 110 walks of
-10 s, and the defaults' walk); ``--population`` and ``--iterations`` shrink it, with the same
-walks, so the ratio holds up to the one-off costs (the first walk's imports and caches), spread
-over fewer walks. It imports only ``smclab.experiments.tune`` and ``smclab.diagrams.simulate``,
-so it also times another checkout of the package on ``PYTHONPATH``.
+``--exo-hs LAW`` times ``smclab tune exo --controller LAW --optimizer hs`` in this process
+against the sum of its walks' simulations (:func:`timed_exo_hs`).
 """
 
 import argparse
@@ -81,7 +70,16 @@ def timed_search(cost, settings, workers):
 def timed_exo_hs(law, population=None, iterations=None):
     """``smclab tune exo --controller LAW --optimizer hs`` in this process, timed:
     ``{"cpu", "wall"}`` of the whole call, ``{"simulation_cpu", "simulation_wall"}`` summed
-    over its walks' ``advance``, ``"walks"`` (how many) and ``"result"`` (``tune``'s)."""
+    over its walks' ``advance``, ``"walks"`` (how many) and ``"result"`` (``tune``'s).
+
+    The call holds the search, its defaults' walk and everything around them; the simulations
+    are every ``advance`` its walks run (building, collecting and scoring excluded). The budget
+    is ``robot.yaml``'s (10 harmonies, then 10 batches of 10: 110 walks of 10 s, and the
+    defaults' walk); ``population`` and ``iterations`` shrink it with the same walks, so the
+    ratio holds up to the one-off costs (the first walk's caches), spread over fewer walks.
+    Only ``smclab.experiments.tune`` and ``smclab.diagrams.simulate`` are imported, so another
+    checkout of the package on ``PYTHONPATH`` is timed the same way.
+    """
     from smclab.experiments.tune import tune
 
     # The module, not the function smclab.diagrams re-exports under its name.
