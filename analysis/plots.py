@@ -12,8 +12,8 @@ import numpy as np
 from smclab.analysis.plot_thin import thin_lines
 from smclab.diagrams.io import atomic_path
 
-__all__ = ["figure_share", "fixed_layout", "joint_figure", "overlay_errors", "plot_run",
-           "prepare_joint_figure", "save_figure", "side_by_side", "subplots"]
+__all__ = ["drawn_here", "figure_share", "fixed_layout", "joint_figure", "overlay_errors",
+           "plot_run", "prepare_joint_figure", "save_figure", "side_by_side", "subplots"]
 
 DPI = 110  # of every figure, drawn and saved
 #: Ticks made per axis of a prepared joint figure (a joint panel of ``smclab run`` draws
@@ -30,10 +30,16 @@ _SHARE = contextvars.ContextVar("smclab_figure_share", default=None)
 
 def subplots(*args, figsize=None, **kwargs):
     """``(figure, axes)`` on a bare ``matplotlib.figure.Figure`` at :data:`DPI`: no pyplot, so
-    no global backend or figure registry is touched (importing smclab has no side effects)."""
+    no global backend or figure registry is touched (importing smclab has no side effects).
+
+    The figure keeps an Agg canvas of its own, so each save draws on the same renderer, whose
+    pixel buffer and measured texts are kept from one save to the next (a bare figure's save
+    makes a new canvas each time)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
     fig = Figure(figsize=figsize, dpi=DPI)
+    FigureCanvasAgg(fig)
     return fig, fig.subplots(*args, **kwargs)
 
 
@@ -63,9 +69,18 @@ def figure_share(index, count):
         _SHARE.reset(token)
 
 
-def _saved_here(ahead=0):
-    """Whether the figure ``ahead`` :func:`save_figure` calls from now is drawn and written
-    by this process (always, outside :func:`figure_share`)."""
+def drawn_here(ahead=0):
+    """Whether the figure ``ahead`` :func:`save_figure` calls from now (0: the next) is drawn
+    and written by this process: always, outside :func:`figure_share`.
+
+    A figure function that finds its figure drawn elsewhere skips building it, and passes
+    ``None`` to :func:`save_figure`, which counts it and returns its path.
+
+    Parameters
+    ----------
+    ahead : int, optional
+        How many :func:`save_figure` calls come before the one asked about.
+    """
     share = _SHARE.get()
     return share is None or (share[2] + ahead) % share[1] == share[0]
 
@@ -74,8 +89,9 @@ def save_figure(fig, path):
     """Save ``fig`` to ``path`` atomically, its long lines thinned first
     (:func:`~smclab.analysis.plot_thin.thin_lines`); returns ``path``. ``fig`` stays usable,
     so one figure can be redrawn and saved again. Inside :func:`figure_share`, a figure of
-    another share is neither drawn nor written."""
-    here, share = _saved_here(), _SHARE.get()
+    another share is neither drawn nor written (``fig`` may then be ``None``:
+    :func:`drawn_here`)."""
+    here, share = drawn_here(), _SHARE.get()
     if share is not None:
         share[2] += 1
     if not here:
@@ -139,8 +155,8 @@ def joint_figure(result, series, ylabel, title):
 
 def prepare_joint_figure(panels):
     """Lay out the figure of :func:`plot_run` for a run of ``panels`` joints before the run
-    exists, its ticks made (:data:`PREPARED_TICKS` per axis), so the next :func:`plot_run` of
-    such a run only draws its lines and saves.
+    exists, its ticks made (:data:`PREPARED_TICKS` per axis) and its renderer's pixel buffer
+    allocated, so the next :func:`plot_run` of such a run only draws its lines and saves.
 
     A process that draws a run's figures calls it while the run is simulated: making a tick's
     lines and labels costs more than drawing them. The figures come out byte for byte as on
@@ -158,6 +174,7 @@ def prepare_joint_figure(panels):
     for ax in axes:
         ax.xaxis.get_major_ticks(PREPARED_TICKS)
         ax.yaxis.get_major_ticks(PREPARED_TICKS)
+    fig.canvas.get_renderer()  # its pixel buffer, allocated ahead
     _PREPARED[panels] = (fig, axes)
 
 
@@ -177,7 +194,7 @@ def plot_run(result, out_dir, prefix=""):
                   f"{name}: tracking error"),
     }
     prepared = _PREPARED.pop(len(result.joint_names), None)
-    here = [_saved_here(k) for k in range(len(figures))]
+    here = [drawn_here(k) for k in range(len(figures))]
     fig, axes = (prepared or _joint_axes(len(result.joint_names))) if any(here) else (None, ())
     paths = []
     for drawn, (key, (series, ylabel, title)) in zip(here, figures.items()):

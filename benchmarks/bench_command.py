@@ -5,8 +5,9 @@ Each run is one fresh process, ``python benchmarks/bench_command.py --child ROBO
 timers around the phases of ``cmd_run``: ``build``, ``advance`` (the chunked
 ``Simulator.AdvanceTo``: the simulation itself), ``collect``, ``metrics``, ``plots`` (the
 figures; where forked processes draw them, ``experiments/cli_figures.py``, the wait for them
-after the metrics), ``save`` (``run.npz``) and ``other`` (the rest of ``main()``: the setup's
-import, forking). The parent times the whole process, imports and exit included: what a user
+after the metrics; ``shares``: each share's process's CPU seconds, the run's loading included
+since ``cli_figure_child.py``), ``save`` (``run.npz``) and ``other`` (the rest of ``main()``:
+the setup's import, forking). The parent times the whole process, imports and exit included: what a user
 waits for. Printed per robot: the medians, and the ratios of ``main()`` and of the whole
 process to the simulation (``build + advance``), each inside one process, in wall and in CPU
 seconds (``time.process_time`` per phase; ``getrusage`` of the whole process, which counts its
@@ -82,9 +83,13 @@ def child(robot, duration, out, profile):
         figures = importlib.import_module("smclab.experiments.cli_figures")
         for drawer in (figures.ForkedFigures, figures.InProcessFigures):
             _timed(drawer, "collect", times, key="plots")
+        try:  # the figures' processes' own module (cli_figures.py itself before its split)
+            processes = importlib.import_module("smclab.experiments.cli_figure_child")
+        except ModuleNotFoundError:
+            processes = figures
         log = Path(f"{out}.figures.jsonl")  # the figures' processes append their CPU seconds
         for name in ("_warm_up", "_draw_share"):
-            _logged(figures, name, log)
+            _logged(processes, name, log)
     else:
         get_setup = run_module.get_setup
 

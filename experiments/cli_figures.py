@@ -1,43 +1,30 @@
 """``smclab run``'s figures, drawn beside the simulation.
 
 On Linux with more than one usable CPU, :func:`start_figures` forks a child before the
-simulation (:class:`ForkedFigures`). It imports matplotlib, draws one small figure and lays
-out the run's joint figure (:func:`~smclab.analysis.plots.prepare_joint_figure`) while the
-parent simulates, so fonts, renderer, PNG writer and the joint panels' ticks are ready by the
-time the run ends.
-The parent then writes ``run.npz`` and hands its path to it (:meth:`ForkedFigures.submit`);
-the child loads it, forks a second process, and each draws its share of the setup's figures
-(:func:`~smclab.analysis.plots.figure_share`), each written atomically, while the parent
+simulation (:class:`ForkedFigures`), which readies matplotlib and the shares' processes while
+the parent simulates (:mod:`~smclab.experiments.cli_figure_child`). The parent then writes
+``run.npz`` and hands its path to it (:meth:`ForkedFigures.submit`); each share's process
+loads it and draws its share of the setup's figures, each written atomically, while the parent
 computes the metrics; :meth:`ForkedFigures.collect` waits for them. A failure raises
 :class:`FiguresFailed` with the failed process's traceback and exit status. Elsewhere, and with
-one CPU, :class:`InProcessFigures` draws them in the process, after the metrics, as before.
+one CPU, :class:`InProcessFigures` draws them in the process, after the metrics.
 
-A forked process never returns into the caller's stack: it leaves by ``os._exit``, so no
-``finally`` of the parent's (an atomic folder's clean-up) and no ``atexit`` hook runs twice.
 The child leads its own process group, which the parent kills whole on Ctrl-C or an error;
 it exits on its own when the parent goes away (its request pipe reads end-of-file).
 """
 
 import contextlib
-import gc
-import io
 import json
 import os
 import signal
 import sys
 import time
-import traceback
 from pathlib import Path
+
+from smclab.experiments.cli_figure_child import FiguresFailed, child_main, read_all, write_all
 
 __all__ = ["FiguresFailed", "ForkedFigures", "InProcessFigures", "figure_processes",
            "start_figures"]
-
-class FiguresFailed(RuntimeError):
-    """A plotting process failed; ``details`` holds its traceback (or how it died)."""
-
-    def __init__(self, message, details=""):
-        super().__init__(message)
-        self.details = details
 
 
 def figure_processes():
@@ -89,9 +76,9 @@ class InProcessFigures:
 class ForkedFigures:
     """A forked child that draws the setup's figures in ``processes`` shares (module doc).
 
-    The child imports matplotlib once; when the run comes it forks the other shares' processes
-    from itself, so they start with matplotlib loaded. It leads a process group of its own, so
-    :meth:`close` ends every one of them at once.
+    The child imports matplotlib once and forks the other shares' processes from itself while
+    the parent simulates (:func:`~smclab.experiments.cli_figure_child.child_main`). It leads a
+    process group of its own, so :meth:`close` ends every one of them at once.
 
     Parameters
     ----------
@@ -119,8 +106,8 @@ class ForkedFigures:
                 os.close(fd)
             raise
         if pid == 0:  # it keeps its own two ends, so its request reads EOF with us gone
-            _child(setup, processes, panels, request_read, reply_write,
-                   close=(self._request, self._reply))
+            child_main(setup, processes, panels, request_read, reply_write,
+                       close=(self._request, self._reply))
         self._pid = pid
         with contextlib.suppress(OSError):  # the child sets it too: whichever runs first
             os.setpgid(pid, pid)
@@ -131,7 +118,7 @@ class ForkedFigures:
         """Have the child draw the run saved at ``run_path`` into the folder ``out``
         (``result`` itself stays here: the child loads the file)."""
         self._submitted = True
-        _write_all(self._request, json.dumps({"run": str(run_path), "out": str(out)}).encode())
+        write_all(self._request, json.dumps({"run": str(run_path), "out": str(out)}).encode())
         os.close(self._request)
         self._request = None
 
@@ -145,7 +132,7 @@ class ForkedFigures:
             non-zero, or a figure is missing. The child has been reaped by then.
         """
         try:
-            data = _read_all(self._reply)  # end-of-file: the child has exited
+            data = read_all(self._reply)  # end-of-file: the child has exited
             _kill_group(self._pid)  # a share it left running, had it died (not yet reaped)
             _, status = os.waitpid(self._pid, 0)
             self._pid = None
@@ -177,7 +164,7 @@ class ForkedFigures:
                 setattr(self, name, None)
         if self._pid is None:
             return
-        if not self._submitted:  # no share's process yet: the child alone may exit
+        if not self._submitted:  # no run to draw: the child reaps its shares and exits
             deadline = time.monotonic() + wait
             while time.monotonic() < deadline:
                 if os.waitpid(self._pid, os.WNOHANG)[0] != 0:
@@ -193,126 +180,3 @@ def _kill_group(pid):
     """Kill the process group led by the unreaped child ``pid``."""
     with contextlib.suppress(ProcessLookupError):
         os.killpg(pid, signal.SIGKILL)
-
-
-def _child(setup, count, panels, requests, replies, close):
-    """The plotting child's whole life; leaves by ``os._exit`` (status 0 when done or not
-    asked to draw, 1 when a share failed, the traceback written to ``replies``)."""
-    status = 1
-    try:
-        os.setpgid(0, 0)
-        signal.signal(signal.SIGINT, signal.SIG_DFL)
-        for fd in close:
-            os.close(fd)
-        gc.freeze()  # the parent's heap stays out of this process's collections
-        _warm_up(panels)
-        data = _read_all(requests)
-        if data:
-            request = json.loads(data)
-            paths = _draw_shares(setup, count, request["run"], Path(request["out"]),
-                                 close=(requests, replies))
-            _write_all(replies, json.dumps({"paths": paths}).encode())
-        status = 0
-    except BaseException as error:  # noqa: BLE001 - reported to the parent, which raises it
-        details = getattr(error, "details", "") or traceback.format_exc()
-        with contextlib.suppress(BaseException):
-            _write_all(replies, json.dumps({"error": details}).encode())
-    finally:
-        os._exit(status)
-
-
-def _draw_shares(setup, count, run_path, out, close):
-    """Draw share 0 here and shares ``1 .. count - 1`` in processes forked from this one
-    (each closes the fds ``close``); returns the figures' paths as strings.
-
-    Raises
-    ------
-    FiguresFailed
-        When a share's process failed (its traceback in ``details``).
-    """
-    from smclab.diagrams.result import RunResult
-
-    result = RunResult.load(run_path)
-    shares = []  # [pid, reply fd]
-    try:
-        for index in range(1, count):
-            reply_read, reply_write = os.pipe()
-            pid = os.fork()
-            if pid == 0:
-                _share(setup, result, out, index, count, reply_write,
-                       close=(*close, reply_read, *(fd for _, fd in shares)))
-            os.close(reply_write)
-            shares.append([pid, reply_read])
-        paths = _draw_share(setup, result, out, 0, count)
-        for index, share in enumerate(shares, start=1):
-            data = _read_all(share[1])
-            _, status = os.waitpid(share[0], 0)
-            share[0] = None
-            code = os.waitstatus_to_exitcode(status)
-            reply = json.loads(data) if data else {}
-            if code != 0 or reply.get("paths") != paths:
-                how = f"killed by signal {-code}" if code < 0 else f"exit status {code}"
-                raise FiguresFailed(f"figure share {index} ({how})",
-                                    reply.get("error") or f"figure share {index}: {how}")
-        return paths
-    finally:
-        for pid, fd in shares:
-            os.close(fd)
-            if pid is not None:
-                with contextlib.suppress(ProcessLookupError):
-                    os.kill(pid, signal.SIGKILL)
-                os.waitpid(pid, 0)
-
-
-def _share(setup, result, out, index, count, reply, close):
-    """A share's process: draw its share, write its paths (or traceback) to ``reply`` and
-    leave by ``os._exit``."""
-    status = 1
-    try:
-        for fd in close:
-            os.close(fd)
-        paths = _draw_share(setup, result, out, index, count)
-        _write_all(reply, json.dumps({"paths": paths}).encode())
-        status = 0
-    except BaseException:  # noqa: BLE001 - reported to the child, which raises it
-        with contextlib.suppress(BaseException):
-            _write_all(reply, json.dumps({"error": traceback.format_exc()}).encode())
-    finally:
-        os._exit(status)
-
-
-def _draw_share(setup, result, out, index, count):
-    from smclab.analysis.plots import figure_share
-
-    with figure_share(index, count):
-        return [str(p) for p in setup.plots(result, out)]
-
-
-def _warm_up(panels=0):
-    """Import matplotlib and draw one small figure to PNG in memory: its font, renderer, PNG
-    writer and the mathtext parser (a log axis's labels) are then loaded when the run's
-    figures are drawn. Then lay out the joint figure of ``panels`` joints (0: none), which the
-    shares' processes, forked from this one, inherit."""
-    from smclab.analysis.plots import prepare_joint_figure, subplots
-
-    fig, ax = subplots(figsize=(2.0, 1.5))
-    ax.semilogy([0.0, 1.0], [1e-3, 1.0], label="warm-up")
-    ax.set_title("warm-up")
-    ax.set_xlabel("time (s)")
-    ax.legend()
-    fig.savefig(io.BytesIO(), format="png")
-    if panels:
-        prepare_joint_figure(panels)
-
-
-def _write_all(fd, data):
-    view = memoryview(data)
-    while view:
-        view = view[os.write(fd, view):]
-
-
-def _read_all(fd):
-    chunks = []
-    while chunk := os.read(fd, 65536):
-        chunks.append(chunk)
-    return b"".join(chunks)

@@ -5,7 +5,7 @@ by :func:`smclab.experiments.report_exo.render_exo`."""
 
 import numpy as np
 
-from smclab.analysis.plots import fixed_layout, plot_run, save_figure, subplots
+from smclab.analysis.plots import drawn_here, fixed_layout, plot_run, save_figure, subplots
 from smclab.diagrams import get_robot
 from smclab.experiments.setups import Setup, run_metrics
 
@@ -23,8 +23,16 @@ def walk_metrics(result):
 
 
 def plot_walk(result, out_dir):
-    """``zmp.png`` (ZMP, CoP and hip x against time) and the joint figures."""
+    """``zmp.png`` (ZMP, CoP and hip x against time) and the joint figures. Inside
+    :func:`~smclab.analysis.plots.figure_share`, a figure of another share is not built."""
     paths = plot_run(result, out_dir)
+    paths.append(save_figure(_zmp_figure(result) if drawn_here() else None,
+                             out_dir / "zmp.png"))
+    return paths
+
+
+def _zmp_figure(result):
+    """The figure of ``zmp.png``: ZMP, CoP and hip x against time, and the ZMP-CoP gap."""
     fig, axes = subplots(2, 1, figsize=(8, 5.5), sharex=True)
     for data, style, label in ((result.base_position[:, 0], "k-", "hip x"),
                                (result.zmp[:, 0], "C0-", "ZMP (multibody)"),
@@ -41,8 +49,7 @@ def plot_walk(result, out_dir):
     for ax in axes:
         ax.grid(True, alpha=0.3)
     fixed_layout(fig, left=0.8)
-    paths.append(save_figure(fig, out_dir / "zmp.png"))
-    return paths
+    return fig
 
 
 def study_measures(result):

@@ -8,6 +8,7 @@ import functools
 import numpy as np
 
 from smclab.analysis.plots import (
+    drawn_here,
     fixed_layout,
     plot_run,
     save_figure,
@@ -32,7 +33,7 @@ def _metrics(result):
     return run_metrics(result, TRANSIENT)
 
 
-def _walk_figure(result, path):
+def _walk_figure(result):
     """Torso path, ZMP reference, multibody ZMP and contact CoP: top view and against time."""
     fig, (top, middle, bottom) = subplots(3, 1, figsize=(8, 8.5))
     base = result.base_position
@@ -59,11 +60,13 @@ def _walk_figure(result, path):
     status = f"fell at {result.fall_time:.2f} s" if result.fell else "no fall"
     top.set_title(f"nao/{result.metadata.get('controller')}/{scenario}: {status}")
     fixed_layout(fig, left=0.8, hgap=0.6)
-    return save_figure(fig, path)
+    return fig
 
 
 def _plots(result, out_dir):
-    return plot_run(result, out_dir) + [_walk_figure(result, out_dir / "walk.png")]
+    paths = plot_run(result, out_dir)  # inside a figure share, another share's is not built
+    return paths + [save_figure(_walk_figure(result) if drawn_here() else None,
+                                out_dir / "walk.png")]
 
 
 def plan_checks(scenario):
