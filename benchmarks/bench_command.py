@@ -7,9 +7,9 @@ timers around the phases of ``cmd_run``: ``build``, ``advance`` (the chunked
 figures; where forked processes draw them, ``experiments/cli_figures.py``, the wait for them
 after the metrics; ``shares``: each share's process's CPU seconds, the run's loading included
 since ``cli_figure_child.py``), ``save`` (``run.npz``) and ``other`` (the rest of ``main()``:
-the setup's import, forking). The parent times the whole process, imports and exit included: what a user
-waits for. Printed per robot: the medians, and the ratios of ``main()`` and of the whole
-process to the simulation (``build + advance``), each inside one process, in wall and in CPU
+the setup's import, forking). The parent times the whole process, imports and exit included:
+what a user waits for. Printed per robot: the medians, and the ratios of ``main()`` and of the
+whole process to the simulation (``build + advance``), each inside one process, in wall and in CPU
 seconds (``time.process_time`` per phase; ``getrusage`` of the whole process, which counts its
 reaped children, the figures' processes), since a shared machine's wall times are noisy.
 
@@ -83,10 +83,10 @@ def child(robot, duration, out, profile):
         figures = importlib.import_module("smclab.experiments.cli_figures")
         for drawer in (figures.ForkedFigures, figures.InProcessFigures):
             _timed(drawer, "collect", times, key="plots")
-        try:  # the figures' processes' own module (cli_figures.py itself before its split)
-            processes = importlib.import_module("smclab.experiments.cli_figure_child")
-        except ModuleNotFoundError:
-            processes = figures
+        # the figures' processes' own module (cli_figures.py itself before its split; not
+        # found by import, since smclab's namespace may reach into the tree timed beside it)
+        processes = (figures if hasattr(figures, "_draw_share")
+                     else importlib.import_module("smclab.experiments.cli_figure_child"))
         log = Path(f"{out}.figures.jsonl")  # the figures' processes append their CPU seconds
         for name in ("_warm_up", "_draw_share"):
             _logged(processes, name, log)

@@ -15,9 +15,9 @@ import numpy as np
 import pytest
 
 from smclab.analysis import plots as plots_module
-from smclab.analysis.plots import figure_share, plot_run
+from smclab.analysis.plots import drawn_here, figure_share, plot_run
 from smclab.diagrams.result import RunResult
-from smclab.experiments import cli_figures, cli_run
+from smclab.experiments import cli_figures, cli_run, exo
 from smclab.experiments.cli import main
 
 linux = pytest.mark.skipif(not sys.platform.startswith("linux"),
@@ -100,6 +100,39 @@ def test_figure_shares_write_each_figure_once(tmp_path):
     with pytest.raises(ValueError, match="index=2, count=2"):
         with figure_share(2, 2):
             pass
+
+
+def test_a_figure_of_another_share_is_not_built(tmp_path, monkeypatch):
+    result = _tiny_result()
+    n = result.time.size
+    result = dataclasses.replace(result, zmp=np.zeros((n, 2)), cop=np.full((n, 2), 1e-3),
+                                 base_position=np.zeros((n, 3)))
+    built = []
+    zmp_figure = exo._zmp_figure
+    monkeypatch.setattr(exo, "_zmp_figure", lambda r: built.append(r) or zmp_figure(r))
+    assert [drawn_here(k) for k in range(3)] == [True] * 3  # outside a share: every one
+    written = {}
+    for index in (0, 1):  # zmp.png, the fourth figure, is share 1's of 2
+        with figure_share(index, 2):
+            assert [drawn_here(k) for k in range(4)] == [k % 2 == index for k in range(4)]
+            names = [p.name for p in exo.plot_walk(result, tmp_path / str(index))]
+        written[index] = sorted(p.name for p in (tmp_path / str(index)).iterdir())
+        assert names == ["tracking.png", "control.png", "error.png", "zmp.png"]
+        assert len(built) == index  # share 0 never built it, share 1 once
+    assert written == {0: ["error.png", "tracking.png"], 1: ["control.png", "zmp.png"]}
+
+
+@linux
+def test_an_unsubmitted_child_reaps_its_shares_and_exits_by_itself(forked):
+    drawer = cli_figures.ForkedFigures(object(), 3)
+    os.close(drawer._request)  # end-of-file, as when the parent has no run to draw
+    drawer._request = None
+    _, status = os.waitpid(drawer._pid, 0)
+    group, drawer._pid = drawer._pid, None
+    assert os.waitstatus_to_exitcode(status) == 0
+    live = [pid for pid, state, _, in_group in _processes() if in_group == group and state != "Z"]
+    assert live == []  # its two shares' processes were reaped before it exited
+    drawer.close()
 
 
 @linux
