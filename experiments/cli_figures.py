@@ -116,9 +116,11 @@ class ForkedFigures:
 
     def submit(self, result, run_path, out):
         """Have the child draw the run saved at ``run_path`` into the folder ``out``
-        (``result`` itself stays here: the child loads the file)."""
+        (``result`` itself stays here: the child loads the file). A child that has already
+        failed is reported by :meth:`collect`."""
         self._submitted = True
-        write_all(self._request, json.dumps({"run": str(run_path), "out": str(out)}).encode())
+        with contextlib.suppress(BrokenPipeError):  # it exited: its answer says why
+            write_all(self._request, json.dumps({"run": str(run_path), "out": str(out)}).encode())
         os.close(self._request)
         self._request = None
 

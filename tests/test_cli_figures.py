@@ -17,7 +17,7 @@ import pytest
 from smclab.analysis import plots as plots_module
 from smclab.analysis.plots import drawn_here, figure_share, plot_run
 from smclab.diagrams.result import RunResult
-from smclab.experiments import cli_figures, cli_run, exo
+from smclab.experiments import cli_figure_child, cli_figures, cli_run, exo
 from smclab.experiments.cli import main
 
 linux = pytest.mark.skipif(not sys.platform.startswith("linux"),
@@ -202,6 +202,21 @@ def test_a_failing_child_is_a_clear_error_and_keeps_the_old_set(plots, says, tmp
                        f"{says}; {out} was left as it was")
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]  # no staging folder left
+
+
+@linux
+def test_a_child_failing_before_the_run_comes_is_a_clear_error(tmp_path, monkeypatch, forked,
+                                                                capsys):
+    def no_fonts(panels=0):
+        raise RuntimeError("no fonts")
+
+    monkeypatch.setattr(cli_figure_child, "_warm_up", no_fonts)
+    forked()
+    assert main([*RUN, "--out", str(tmp_path / "out")]) == 1
+    assert capsys.readouterr().err.strip().splitlines()[-1] == (
+        "smclab: error: drawing the figures failed in a plotting process (exit status 1): "
+        f"RuntimeError: no fonts; {tmp_path / 'out'} was left as it was")
+    assert list(tmp_path.iterdir()) == []
 
 
 @linux
