@@ -42,3 +42,26 @@ def test_a_prepared_joint_figure_draws_the_fresh_figures_bytes(tmp_path):
         assert a.read_bytes() == b.read_bytes()
     with pytest.raises(ValueError, match="panels must be an int >= 1, got 0"):
         prepare_joint_figure(0)
+
+
+def test_a_figure_on_its_own_canvas_saves_a_bare_figures_bytes(tmp_path):
+    from matplotlib.figure import Figure
+
+    from smclab.analysis.plots import DPI, save_figure
+
+    def draw(fig, ax):
+        ax.semilogy(np.linspace(0, 1, 50), np.exp(np.linspace(0, 5, 50)), "C0-", label="e^5t")
+        ax.set_title("title")
+        ax.legend()
+        fixed_layout(fig)
+
+    bare = Figure(figsize=(4, 3), dpi=DPI)  # saved on a canvas made for each save
+    draw(bare, bare.subplots())
+    own, ax = subplots(figsize=(4, 3))
+    draw(own, ax)
+    assert type(own.canvas).__name__ == "FigureCanvasAgg" != type(bare.canvas).__name__
+    renderer = own.canvas.get_renderer()
+    saved = [save_figure(fig, tmp_path / name) for fig, name in
+             ((bare, "bare.png"), (own, "own.png"), (own, "again.png"))]
+    assert saved[0].read_bytes() == saved[1].read_bytes() == saved[2].read_bytes()
+    assert own.canvas.get_renderer() is renderer  # both saves drew on it
