@@ -13,17 +13,15 @@ whole process to the simulation (``build + advance``), each inside one process, 
 seconds (``time.process_time`` per phase; ``getrusage`` of the whole process, which counts its
 reaped children, the figures' processes), since a shared machine's wall times are noisy.
 
-``--baseline REV`` times an earlier commit's tree too (exported as ``bench_cli_run.py`` does),
-alternating with this one robot by robot, so both see the same machine. ``floor`` is a process
-that imports ``pydrake.systems.framework`` and ``pydrake.multibody.plant`` and nothing else.
+``--baseline REV`` times an earlier commit's tree too, alternating robot by robot, so both see
+the same machine. ``floor`` is a process that imports only pydrake's framework and plant.
 
 Usage::
 
     python benchmarks/bench_command.py [--robots arm exo nao ur5e] [--duration 10]
                                        [--repeats 1] [--profile 25] [--baseline REV]
 
-``--profile N`` runs each robot once more under cProfile and prints its top ``N`` functions by
-cumulative time.
+``--profile N`` also prints each robot's top ``N`` functions by cumulative time (cProfile).
 """
 
 import argparse
