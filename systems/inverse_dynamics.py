@@ -17,26 +17,19 @@ requested joint accelerations ``a*``:
   the ground it leaves the base one degree of freedom, which the dynamics settle: the KKT system
   ``[M_uu, -J_u^T; J_u, 0] [vdot_u; lambda] = [-(M_uj a* + h_u); -(Jdot_c v + J_j a*)]``.
 
-The constraint rows of the feet (flat and edge), the planarity check and the wrench layout are
-:class:`~smclab.systems.stance_constraints.StanceConstraints`, which ``NominalModel`` mixes in.
+It mixes in the feet's constraints (:class:`~smclab.systems.stance_constraints.StanceConstraints`)
+and its mass edits (:class:`~smclab.systems.model_masses.ModelMasses`).
 The stance solve runs at every tick of a walker's law, so it makes few Drake calls: ``M vdot +
 h`` comes from one ``CalcInverseDynamics`` (no mass matrix), and the base accelerations and the
 wrenches share one pseudo-inverse ``P = (J_u^T J_u)^-1 J_u^T`` of the constraint's base columns
 (``J_u^-1`` in single support). A planar plant keeps only its three in-plane constraint rows.
 """
 
-import difflib
-
 import numpy as np
-from pydrake.multibody.tree import (
-    BodyIndex,
-    JacobianWrtVariable,
-    JointIndex,
-    MultibodyForces,
-    SpatialInertia,
-)
+from pydrake.multibody.tree import JacobianWrtVariable, JointIndex, MultibodyForces
 
 from smclab.systems.foot_contact import FLAT, HEEL, TOE, FootContact
+from smclab.systems.model_masses import ModelMasses, set_body_masses
 from smclab.systems.stance_constraints import _PLANAR_ROWS, StanceConstraints
 
 __all__ = ["NominalModel", "set_body_masses"]
@@ -65,7 +58,7 @@ def _inverse3(A):
     return inverse
 
 
-class NominalModel(StanceConstraints):
+class NominalModel(ModelMasses, StanceConstraints):
     """Inverse dynamics of ``plant`` for the controllers' ``tau_hat``.
 
     Parameters
@@ -155,35 +148,6 @@ class NominalModel(StanceConstraints):
         chain only for those codes: every chain in a diagram costs time at every step, even
         when it is not evaluated. A code outside them still gets this model's exact solve."""
         self.expected_stances = frozenset(int(c) for c in codes)
-        return self
-
-    def scale_masses(self, factor):
-        """Scale every body's mass (and so its rotational inertia) by ``factor`` in the
-        model's own context: a deliberate model error, e.g. ``1.2`` for every segment 20 %
-        heavier than the plant the controller drives (same centres of mass and geometry).
-
-        Returns the model, for chaining.
-        """
-        factor = float(factor)
-        if not (np.isfinite(factor) and factor > 0):
-            raise ValueError(f"mass factor must be finite and > 0, got {factor!r}")
-        self.default_parameters = self.default_parameters and factor == 1.0
-        for i in range(self.plant.num_bodies()):
-            body = self.plant.get_body(BodyIndex(i))
-            M = body.CalcSpatialInertiaInBodyFrame(self.context)
-            if M.get_mass() > 0:
-                body.SetSpatialInertiaInBodyFrame(self.context, SpatialInertia(
-                    M.get_mass() * factor, M.get_com(), M.get_unit_inertia()))
-        return self
-
-    def set_masses(self, masses):
-        """Give each body of ``masses`` (``{name: kg}``) that mass in the model's own context,
-        its centre of mass and unit inertia kept (so its rotational inertia scales alike).
-
-        Returns the model, for chaining.
-        """
-        set_body_masses(self.plant, self.context, masses)
-        self.default_parameters = self.default_parameters and not masses
         return self
 
     def set_state(self, plant_state):
@@ -292,14 +256,3 @@ class NominalModel(StanceConstraints):
             return self.fixed_base(plant_state, a_star)
         return self._solve(plant_state, a_star, stance, False)[0]
 
-
-def set_body_masses(plant, context, masses):
-    """Set each body of ``masses`` (``{name: kg}``) of ``plant`` to that mass in ``context``
-    (its unit inertia kept); ``ValueError`` for a body ``plant`` does not have."""
-    for name, mass in masses.items():
-        if not plant.HasBodyNamed(name):
-            bodies = [plant.get_body(BodyIndex(i)).name() for i in range(plant.num_bodies())]
-            near = difflib.get_close_matches(name, bodies, n=1)
-            hint = f" (did you mean {near[0]!r}?)" if near else ""
-            raise ValueError(f"masses: the robot has no body {name!r}{hint}")
-        plant.GetBodyByName(name).SetMass(context, float(mass))
