@@ -11,7 +11,7 @@ import dataclasses
 
 import numpy as np
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import Adder, MatrixGain, Multiplexer, ZeroOrderHold
+from pydrake.systems.primitives import MatrixGain, Multiplexer, ZeroOrderHold
 
 from smclab.systems.controllers.base import JointController
 from smclab.systems.controllers.feed_forward import add_feed_forward, feed_forward_reasons
@@ -79,8 +79,9 @@ class PdController(JointController):
 
         ``Kp (q_d - q) + Kd (v_d - v)`` is a ``MatrixGain`` on ``[state; desired_state]``; the
         fixed-base feed-forward ``M a_d + C v - tau_g`` is Drake's ``InverseDynamics`` on the
-        model's plant; a ``ZeroOrderHold`` at the period samples their sum at the law's ticks
-        and holds it, as the Python law's discrete state does.
+        model's plant, added by the same gain (a third input block, the identity); a
+        ``ZeroOrderHold`` at the period samples the sum at the law's ticks and holds it, as
+        the Python law's discrete state does.
 
         Raises
         ------
@@ -100,24 +101,27 @@ class _PdDiagram(Diagram):
         n, model = law.num_joints, law._model
         self.gains, self._model = law.gains, model  # the model's plant must outlive the diagram
         builder = DiagramBuilder()
-        states = builder.AddNamedSystem("state_and_desired", Multiplexer([2 * n, 2 * n]))
         kp, kd = np.diag(law._kp), np.diag(law._kd)
-        pd = builder.AddNamedSystem("pd", MatrixGain(np.hstack([-kp, -kd, kp, kd])))
+        pd = np.hstack([-kp, -kd, kp, kd])
         hold = builder.AddNamedSystem("control_hold", ZeroOrderHold(law.period, n))
-        builder.Connect(states.get_output_port(), pd.get_input_port())
-        builder.ExportInput(states.get_input_port(0), "state")
-        builder.ExportInput(states.get_input_port(1), "desired_state")
         if model is None:
-            builder.Connect(pd.get_output_port(), hold.get_input_port())
+            states = builder.AddNamedSystem("state_and_desired", Multiplexer([2 * n, 2 * n]))
             unused = builder.AddNamedSystem("unused", MatrixGain(np.zeros((1, n))))
             builder.ExportInput(unused.get_input_port(), "desired_acceleration")
-        else:  # the feed-forward at a* = a_d
+        else:
+            # The feed-forward at a* = a_d enters the PD's gain as a third block (identity): the
+            # same sum as adding it to the PD's output, one system fewer per step.
+            states = builder.AddNamedSystem("state_desired_and_model",
+                                            Multiplexer([2 * n, 2 * n, n]))
+            pd = np.hstack([pd, np.eye(n)])
             tau_hat, inputs = add_feed_forward(builder, model)
-            total = builder.AddNamedSystem("pd_plus_model", Adder(2, n))
-            builder.Connect(pd.get_output_port(), total.get_input_port(0))
-            builder.Connect(tau_hat, total.get_input_port(1))
-            builder.Connect(total.get_output_port(), hold.get_input_port())
+            builder.Connect(tau_hat, states.get_input_port(2))
             for name, port in inputs.items():
                 builder.ExportInput(port, name)
+        gain = builder.AddNamedSystem("pd", MatrixGain(pd))
+        builder.Connect(states.get_output_port(), gain.get_input_port())
+        builder.Connect(gain.get_output_port(), hold.get_input_port())
+        builder.ExportInput(states.get_input_port(0), "state")
+        builder.ExportInput(states.get_input_port(1), "desired_state")
         builder.ExportOutput(hold.get_output_port(), "control")
         builder.BuildInto(self)
