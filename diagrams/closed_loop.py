@@ -163,8 +163,10 @@ def build_closed_loop(scenario, *, meshcat=None):
         controller = spec.controller(n, gains, period, **kwargs)
         backend = choose_backend(spec, controller, model, backend, time_step)
         if backend == "cpp":
-            controller = (controller.cpp_system() if hasattr(controller, "cpp_system")
-                          else make_symbolic_controller(controller))
+            # A law that ticks at every plant step may hold its control in its own state.
+            options = {"control_in_state": period == time_step}
+            controller = (controller.cpp_system(**options) if hasattr(controller, "cpp_system")
+                          else make_symbolic_controller(controller, **options))
         controller = builder.AddNamedSystem("controller", controller)
         builder.Connect(joint_state, controller.GetInputPort("state"))
         for port in ("desired_state", "desired_acceleration"):

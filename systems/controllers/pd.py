@@ -74,7 +74,7 @@ class PdController(JointController):
         """Why :meth:`cpp_system` cannot build this law (empty when it can)."""
         return feed_forward_reasons(self._model)
 
-    def cpp_system(self):
+    def cpp_system(self, control_in_state=False):
         """The same law as a Diagram of Drake's C++ systems, with the same ports.
 
         ``Kp (q_d - q) + Kd (v_d - v)`` is a ``MatrixGain`` on ``[state; desired_state]``; the
@@ -82,6 +82,12 @@ class PdController(JointController):
         model's plant, added by the same gain (a third input block, the identity); a
         ``ZeroOrderHold`` at the period samples the sum at the law's ticks and holds it, as
         the Python law's discrete state does.
+
+        Parameters
+        ----------
+        control_in_state : bool
+            Accepted for the closed loop's one call to every law's C++ form; the PD holds its
+            control in that ``ZeroOrderHold`` either way (its gain has no state to share).
 
         Raises
         ------

@@ -114,16 +114,18 @@ class ModelBasedLaw(SymbolicLaw, JointController):
         """Why :meth:`cpp_system` cannot build this law (empty when it can)."""
         return feed_forward_reasons(self._model)
 
-    def cpp_system(self):
+    def cpp_system(self, control_in_state=False):
         """The same law, all C++: ``w`` by the ``SymbolicVectorSystem`` of ``next_state``,
         plus the model's C++ feed-forward at ``a* = a_d - nu lam (v - v_d)``, held at the
-        law's ticks (:class:`ModelBasedDiagram`); without a model, the symbolic law alone.
+        law's ticks (:class:`ModelBasedDiagram`: a ``ZeroOrderHold`` after the sum); without a
+        model, the symbolic law alone (``control_in_state``: see ``SymbolicController``).
 
         Its expressions stay whole (``shared_signals=False``): the exo's shipped tuned sets
         (``experiments/exo_tuned_*.json``) are scored with their rounding, which splitting
         off the linear signals moves."""
         if self._model is None:
-            return make_symbolic_controller(self, shared_signals=False)
+            return make_symbolic_controller(self, shared_signals=False,
+                                            control_in_state=control_in_state)
         if self.cpp_reasons():
             raise ValueError(f"{type(self).__name__} has no C++ form: it "
                              f"{self.cpp_reasons()[0]}")

@@ -46,11 +46,14 @@ class SymbolicController(SymbolicState, InputLatch, LawLayout, Diagram):
     ``ZeroOrderHold`` at the period samples the control at the same ticks and holds it. The
     hold's output is its state, so between ticks (the NAO's law at 10 ms over a 1 ms plant)
     nothing of the law is evaluated: Drake recomputes a ``SymbolicVectorSystem``'s output
-    whenever time moves, copying its whole variable table each time. An entry whose next value
-    is the control itself (TDE's delayed torque) reads the hold's output instead of keeping a
-    copy. An entry that does not start at zero (a nonzero default, or one the law's
-    ``_initialize`` sets, as RISE's ``e2(0)``) takes its initial value on the first tick
-    through an ``initialized`` flag, the last state entry.
+    whenever time moves, copying its whole variable table each time. Where the law ticks at
+    every plant step (``control_in_state``) and keeps internal entries, the control is instead
+    the first entries of the ``SymbolicVectorSystem``'s own state (its next value the
+    control's expressions, its output that state), one system fewer per step for the same
+    numbers. An entry whose next value is the control itself (TDE's delayed torque) reads the
+    held control instead of keeping a copy. An entry that does not start at zero (a nonzero
+    default, or one the law's ``_initialize`` sets, as RISE's ``e2(0)``) takes its initial
+    value on the first tick through an ``initialized`` flag, the last state entry.
 
     For a law with ``_initialize``, its inputs at the initial instant are latched, as the
     Python law's initialization event reads them, by an abstract-valued ``ZeroOrderHold``
@@ -83,9 +86,14 @@ class SymbolicController(SymbolicState, InputLatch, LawLayout, Diagram):
         current inputs, for a diagram that adds to it and holds the sum itself, as
         :class:`~smclab.systems.controllers.sliding_mode.ModelBasedDiagram`; refused for a
         law that reads its held control back).
+    control_in_state : bool
+        Hold the control in the ``SymbolicVectorSystem``'s state instead of a
+        ``ZeroOrderHold`` (needs ``held``; a memoryless law keeps the hold, so that its SVS
+        needs no periodic update): cheaper where the law ticks at every plant step, dearer
+        where the plant steps between ticks (the SVS's output is re-read at every step).
     """
 
-    def __init__(self, law, shared_signals=True, held=True):
+    def __init__(self, law, shared_signals=True, held=True, control_in_state=False):
         super().__init__()
         if not isinstance(law, SymbolicLaw):
             raise ValueError(f"{type(law).__name__} has no symbolic form (next_state)")
@@ -94,6 +102,8 @@ class SymbolicController(SymbolicState, InputLatch, LawLayout, Diagram):
         if extra:
             raise ValueError(f"{type(law).__name__} reads {', '.join(extra)}: the symbolic "
                              "back-end takes only state, desired_state, desired_acceleration")
+        if control_in_state and not held:
+            raise ValueError("control_in_state holds the control: it needs held=True")
         n = law.num_joints
         self._law, self._n, self._period = law, n, law.period
         self._internal_slices = law.internal_slices
@@ -120,15 +130,23 @@ class SymbolicController(SymbolicState, InputLatch, LawLayout, Diagram):
                           if shared_signals and self._latches else set())
         self._flagged -= self._constant
         flag = sym.Variable("initialized")
+        # A memoryless SVS needs no periodic update: its control stays in the hold.
+        control_in_state = bool(control_in_state) and any(
+            name not in aliased and name not in self._constant for name in self._internal_slices)
+        self._control_in_state = control_in_state
         # The SVS's state: the internal entries that are neither the held control nor latched
-        # constants (and the flag); the control itself is its output, held by a ZeroOrderHold.
-        self._where, states, current, start = {}, [], [], 0
+        # constants (and the flag); the control itself is its output, held by a ZeroOrderHold,
+        # or the state's first entries (control_in_state).
+        start = n if control_in_state else 0
+        self._where, states, current = {}, [control] if control_in_state else [], []
         held_inputs = []  # the variables through which the expressions read the held control
         for name, where in self._internal_slices.items():
             size = where.stop - where.start
             if name in aliased:  # the held control itself: no state, no second expression
-                z = control if name not in self._flagged else sym.MakeVectorVariable(size, name)
-                held_inputs.append(z)
+                z = (control if name not in self._flagged or control_in_state
+                     else sym.MakeVectorVariable(size, name))
+                if not control_in_state:
+                    held_inputs.append(z)
                 if name in self._flagged:
                     z = np.array([sym.if_then_else(flag > 0.5, as_expression(a),
                                                    as_expression(b))
@@ -173,10 +191,14 @@ class SymbolicController(SymbolicState, InputLatch, LawLayout, Diagram):
         expressions, inputs, used, gain = split_signals(expressions, inputs, sizes,
                                                         shared_signals)
         states = np.concatenate(states) if states else np.zeros(0, dtype=object)
+        output = expressions[:n]
+        if control_in_state:  # the control's next value is a state row; the output reads it
+            expressions, output = expressions[:n] + expressions, [as_expression(c)
+                                                                  for c in control]
         svs = SymbolicVectorSystem(
             state=states, input=np.concatenate([np.array(inputs, dtype=object)] + held_inputs),
             dynamics=np.array(expressions[n:], dtype=object),
-            output=np.array(expressions[:n], dtype=object),
+            output=np.array(output, dtype=object),
             time_period=self._period if states.size else 0.0)
         builder = DiagramBuilder()
         self._svs, ports, held_ports = add_law_inputs(builder, svs, sizes, used, gain,
@@ -193,7 +215,7 @@ class SymbolicController(SymbolicState, InputLatch, LawLayout, Diagram):
         # of the law is evaluated between ticks (the SVS's own output would be, every step).
         self._control = None
         control = svs.get_output_port(0)
-        if held:
+        if held and not control_in_state:
             self._control = builder.AddNamedSystem("control_hold",
                                                    ZeroOrderHold(self._period, n))
             builder.Connect(control, self._control.get_input_port())
@@ -224,7 +246,7 @@ class SymbolicController(SymbolicState, InputLatch, LawLayout, Diagram):
 
 
 def make_symbolic_controller(law, num_joints=None, gains=None, period=1e-3, *,
-                             shared_signals=True, held=True, **kwargs):
+                             shared_signals=True, held=True, control_in_state=False, **kwargs):
     """The C++ back-end of a law: a :class:`SymbolicController`.
 
     Parameters
@@ -234,11 +256,11 @@ def make_symbolic_controller(law, num_joints=None, gains=None, period=1e-3, *,
         ``law(num_joints, gains, period, **kwargs)``.
     num_joints, gains, period, kwargs
         Only with a law class.
-    shared_signals, held : bool
+    shared_signals, held, control_in_state : bool
         See :class:`SymbolicController`.
     """
     if isinstance(law, type):
         if num_joints is None:
             raise ValueError("a law class needs num_joints")
         law = law(num_joints, gains, period, **kwargs)
-    return SymbolicController(law, shared_signals, held)
+    return SymbolicController(law, shared_signals, held, control_in_state)

@@ -2,9 +2,10 @@
 
 :class:`SymbolicState` gives :class:`~smclab.systems.controllers.symbolic_controller.
 SymbolicController` the Python law's view of its state, spread over the
-``SymbolicVectorSystem``'s discrete state (the entries it keeps, then the ``initialized``
-flag), the control hold (the control, and the entries that are the control itself) and the
-latch (the entries that follow the latched inputs), and one tick by hand.
+``SymbolicVectorSystem``'s discrete state (the control, where it holds it, the entries it
+keeps, then the ``initialized`` flag), the control hold (the control, and the entries that
+are the control itself) and the latch (the entries that follow the latched inputs), and one
+tick by hand.
 """
 
 import numpy as np
@@ -16,7 +17,8 @@ class SymbolicState:
     """Mixin of :class:`~smclab.systems.controllers.symbolic_controller.SymbolicController`.
 
     Reads ``self._svs`` (the ``SymbolicVectorSystem``), ``self._control`` (the control hold,
-    or None when not held), ``self._control_group`` (the hold's group in the diagram's
+    or None when not held or held in the SVS's state: ``self._control_in_state``, its first
+    ``self._n`` entries), ``self._control_group`` (the hold's group in the diagram's
     discrete state), ``self._where`` (entry -> slice of the SVS's state), ``self._aliased``,
     ``self._flagged``, ``self._constant`` and ``self._internal_slices``.
     """
@@ -41,6 +43,8 @@ class SymbolicState:
 
     def control_state(self, context):
         """The held control (a copy), from this system's context."""
+        if self._control_in_state:
+            return self._state(context)[:self._n]
         if self._control is None:
             raise ValueError("this law's control is not held (held=False)")
         return (self.GetSubsystemContext(self._control, context).get_discrete_state_vector()
@@ -84,9 +88,12 @@ class SymbolicState:
             state[where] = value[self._internal_slices[entry]]
         if self._flagged:
             state[-1] = 1.0
+        for entry in self._aliased:  # the held control itself
+            if self._control_in_state:
+                state[:self._n] = value[self._internal_slices[entry]]
+            else:
+                self.GetMutableSubsystemContext(self._control, context).SetDiscreteState(
+                    value[self._internal_slices[entry]])
         if state.size:
             self.GetMutableSubsystemContext(self._svs, context).SetDiscreteState(state)
-        for entry in self._aliased:  # the held control itself
-            self.GetMutableSubsystemContext(self._control, context).SetDiscreteState(
-                value[self._internal_slices[entry]])
         self._fill_unlatched(context)

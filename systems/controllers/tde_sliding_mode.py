@@ -225,15 +225,16 @@ class TdeSlidingModeController(SymbolicLaw, JointController):
         """The per-joint torque limits the law clamps to (N m)."""
         return self._limits.copy()
 
-    def cpp_system(self):
+    def cpp_system(self, control_in_state=False):
         """The same law as a C++
         :class:`~smclab.systems.controllers.symbolic_controller.SymbolicController`, its
         expressions whole (``shared_signals=False``): the NAO study's TDE rows are scored with
         their rounding, and a sign-switching law at the robot's 10 ms turns a rounding change
-        into another walk."""
+        into another walk. ``control_in_state``: see ``SymbolicController``."""
         from smclab.systems.controllers.symbolic_controller import make_symbolic_controller
 
-        return make_symbolic_controller(self, shared_signals=False)
+        return make_symbolic_controller(self, shared_signals=False,
+                                        control_in_state=control_in_state)
 
     def sliding_variable(self, x, x_desired):
         """``sigma = dq~/dt + beta q~`` (eq. 8), with ``q~ = q - q_d``."""
