@@ -49,7 +49,7 @@ def test_the_control_in_state_ticks_as_the_hold(name):
     for system, context in zip((held, in_state), contexts):
         fix(system, context, first)
         system.latch(context)
-    for k in range(6):
+    for _ in range(6):
         values = inputs(rng)
         for system, context in zip((held, in_state), contexts):
             fix(system, context, values)

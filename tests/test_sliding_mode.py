@@ -184,3 +184,39 @@ def test_stance_gate_counts_what_each_stance_code_needs():
     assert huang.metadata["stance_source"] == "contact"
     flat = build_closed_loop(make_scenario("exo", "smc", duration=1.0))
     assert flat.metadata["stance_source"] == "plan"
+
+
+def test_the_cpp_form_with_a_model_steps_by_hand_as_the_python_law():
+    """``tau_hat + w`` held by one forced update, both back-ends, the arm's nominal model."""
+    gains = SlidingModeGains(lam=[2.0, 3.0, 1.0], k=[10.0, 4.0, 6.0], phi=[0.5, 0.0, 2.0])
+    python = SlidingModeController(3, gains, model=get_robot("arm").nominal_model())
+    cpp = python.cpp_system()
+    x = np.array([0.1, -0.2, 0.5, 0.05, 0.4, 0.0])
+    x_desired = np.array([0.0, 0.0, 0.2, 0.0, 0.0, 0.1])
+    a_desired = np.array([1.0, -2.0, 0.5])
+    controls = []
+    for system in (python, cpp):
+        context = system.CreateDefaultContext()
+        for name, value in (("state", x), ("desired_state", x_desired),
+                            ("desired_acceleration", a_desired), ("plant_state", x)):
+            system.GetInputPort(name).FixValue(context, value)
+        controls.append(update(system, context))
+    w = np.array([-10.0 * 0.25 / 0.5, -4.0 * -1.0, -6.0 * 0.2 / 2.0])  # as without a model
+    a_star = a_desired - np.array([2.0, 3.0, 1.0]) * (x[3:] - x_desired[3:])  # nu = 1
+    tau_hat = get_robot("arm").nominal_model()(x, a_star)
+    assert np.all(np.abs(tau_hat) > 1e-3)
+    np.testing.assert_allclose(controls[0], tau_hat + w, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(controls[1], controls[0], rtol=1e-12, atol=1e-12)
+
+
+def test_a_feed_forward_needs_whole_expressions_and_a_law_that_reads_no_held_control():
+    from smclab.systems.controllers import RiseController
+    from smclab.systems.controllers.symbolic import make_symbolic_controller
+
+    def unused(builder, inputs):
+        raise AssertionError("not reached")
+
+    with pytest.raises(ValueError, match="feed_forward needs shared_signals=False"):
+        make_symbolic_controller(SlidingModeController(2), feed_forward=unused)
+    with pytest.raises(ValueError, match="latches its inputs"):
+        make_symbolic_controller(RiseController(2), shared_signals=False, feed_forward=unused)

@@ -9,13 +9,18 @@ Shared by :mod:`.sliding_mode` and :mod:`.super_twisting`: the sliding variable
 import dataclasses
 
 import numpy as np
-from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import Adder, MatrixGain, Multiplexer, ZeroOrderHold
+from pydrake.systems.primitives import MatrixGain
 
-from smclab.systems.controllers.base import JointController, LawLayout
+from smclab.systems.controllers.base import JointController
 from smclab.systems.controllers.feed_forward import add_feed_forward, feed_forward_reasons
 from smclab.systems.controllers.gains import Gains
-from smclab.systems.controllers.symbolic import SymbolicLaw, make_symbolic_controller, sat, sgn
+from smclab.systems.controllers.symbolic import (
+    SymbolicController,
+    SymbolicLaw,
+    make_symbolic_controller,
+    sat,
+    sgn,
+)
 
 __all__ = ["ModelBasedDiagram", "ModelBasedLaw", "SlidingModeController", "SlidingModeGains",
            "check_model_damping"]
@@ -132,60 +137,38 @@ class ModelBasedLaw(SymbolicLaw, JointController):
         return ModelBasedDiagram(self)
 
 
-class ModelBasedDiagram(LawLayout, Diagram):
+class ModelBasedDiagram(SymbolicController):
     """:meth:`ModelBasedLaw.cpp_system`: ``u = tau_hat + w``, with the ports of the Python law.
 
-    The robust part is the law's model-free twin as a
-    :class:`~smclab.systems.controllers.symbolic.SymbolicController` (its internal state is
-    this system's: :meth:`internal_state`), not held; ``tau_hat + w`` is sampled by one
-    ``ZeroOrderHold`` at the law's ticks, so the sum is the Python law's control to
-    round-off.
+    The robust part ``w`` is the law's model-free twin's ``SymbolicVectorSystem`` (its internal
+    state is this system's: :meth:`internal_state`); the model's C++ feed-forward at
+    ``a* = a_d - nu lam (v - v_d)`` (a ``MatrixGain`` on the twin's own multiplexed inputs)
+    is added to it, and one ``ZeroOrderHold`` samples ``tau_hat + w`` at the law's ticks, so
+    the sum is the Python law's control to round-off
+    (:class:`~smclab.systems.controllers.symbolic_controller.SymbolicController`'s
+    ``feed_forward``).
     """
 
     def __init__(self, law):
-        super().__init__()
         n, model = law.num_joints, law.model
-        self._n, self._period = n, law.period
-        self._internal_slices = law.internal_slices
-        self.gains, self._model = law.gains, model  # the model's plant must outlive the diagram
-        builder = DiagramBuilder()
-        self._robust = builder.AddNamedSystem("robust", make_symbolic_controller(
-            law.robust_law(), shared_signals=False, held=False))
-        inputs = builder.AddNamedSystem("inputs", Multiplexer([2 * n, 2 * n, n]))
         damping = np.diag(law._model_lam)
         zero = np.zeros((n, n))
-        a_star = builder.AddNamedSystem("a_star", MatrixGain(  # a_d - nu lam (v - v_d)
-            np.hstack([zero, -damping, zero, damping, np.eye(n)])))
-        tau_hat, ports = add_feed_forward(builder, model)
-        total = builder.AddNamedSystem("model_plus_robust", Adder(2, n))
-        hold = builder.AddNamedSystem("control_hold", ZeroOrderHold(law.period, n))
-        for k, name in enumerate(("state", "desired_state", "desired_acceleration")):
-            builder.ExportInput(inputs.get_input_port(k), name)
-            builder.ConnectInput(name, self._robust.GetInputPort(name))
-        builder.Connect(inputs.get_output_port(), a_star.get_input_port())
-        builder.Connect(a_star.get_output_port(), ports.pop("desired_acceleration"))
-        for name, port in ports.items():
-            builder.ExportInput(port, name)
-        builder.Connect(tau_hat, total.get_input_port(0))
-        builder.Connect(self._robust.GetOutputPort("control"), total.get_input_port(1))
-        builder.Connect(total.get_output_port(), hold.get_input_port())
-        builder.ExportOutput(hold.get_output_port(), "control")
-        builder.BuildInto(self)
+
+        def model_term(builder, inputs):
+            a_star = builder.AddNamedSystem("a_star", MatrixGain(  # a_d - nu lam (v - v_d)
+                np.hstack([zero, -damping, zero, damping, np.eye(n)])))
+            builder.Connect(inputs, a_star.get_input_port())
+            tau_hat, ports = add_feed_forward(builder, model)
+            builder.Connect(a_star.get_output_port(), ports.pop("desired_acceleration"))
+            return tau_hat, ports
+
+        super().__init__(law.robust_law(), shared_signals=False, feed_forward=model_term)
+        self.gains, self._model = law.gains, model  # the model's plant must outlive the diagram
 
     @property
     def model(self):
         """The nominal model of the feed-forward."""
         return self._model
-
-    def internal_state(self, context, name=None):
-        """The robust part's internal state (see ``SymbolicController.internal_state``)."""
-        return self._robust.internal_state(self.GetSubsystemContext(self._robust, context),
-                                           name)
-
-    def set_internal_state(self, context, value, name=None):
-        """Overwrite the robust part's internal state (or its entry ``name``)."""
-        self._robust.set_internal_state(
-            self.GetMutableSubsystemContext(self._robust, context), value, name)
 
 
 class SlidingModeController(ModelBasedLaw):

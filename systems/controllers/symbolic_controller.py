@@ -13,7 +13,7 @@ layout is :mod:`~smclab.systems.controllers.symbolic_layout`'s.
 import numpy as np
 import pydrake.symbolic as sym
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import SymbolicVectorSystem, ZeroOrderHold
+from pydrake.systems.primitives import Adder, SymbolicVectorSystem, ZeroOrderHold
 
 from smclab.systems.controllers.base import LawLayout
 from smclab.systems.controllers.symbolic_inputs import add_law_inputs, split_signals
@@ -91,9 +91,18 @@ class SymbolicController(SymbolicState, InputLatch, LawLayout, Diagram):
         ``ZeroOrderHold`` (needs ``held``; a memoryless law keeps the hold, so that its SVS
         needs no periodic update): cheaper where the law ticks at every plant step, dearer
         where the plant steps between ticks (the SVS's output is re-read at every step).
+    feed_forward : callable, optional
+        ``feed_forward(builder, inputs) -> (tau, ports)``: adds to this diagram's builder a
+        term read from ``inputs`` (the multiplexed ``[state; desired_state;
+        desired_acceleration]``) and returns its output ``tau``, added to the law's control
+        before the hold, and the input ports it exports by name (after the common ones): the
+        model-based laws' ``tau_hat``
+        (:class:`~smclab.systems.controllers.sliding_mode.ModelBasedDiagram`). Needs
+        ``held``, the expressions whole and no entry that reads the control back.
     """
 
-    def __init__(self, law, shared_signals=True, held=True, control_in_state=False):
+    def __init__(self, law, shared_signals=True, held=True, control_in_state=False,
+                 feed_forward=None):
         super().__init__()
         if not isinstance(law, SymbolicLaw):
             raise ValueError(f"{type(law).__name__} has no symbolic form (next_state)")
@@ -104,6 +113,9 @@ class SymbolicController(SymbolicState, InputLatch, LawLayout, Diagram):
                              "back-end takes only state, desired_state, desired_acceleration")
         if control_in_state and not held:
             raise ValueError("control_in_state holds the control: it needs held=True")
+        if feed_forward is not None and (shared_signals or not held or control_in_state):
+            raise ValueError("a feed_forward needs shared_signals=False, held=True and "
+                             "control_in_state=False")
         n = law.num_joints
         self._law, self._n, self._period = law, n, law.period
         self._internal_slices = law.internal_slices
@@ -204,6 +216,9 @@ class SymbolicController(SymbolicState, InputLatch, LawLayout, Diagram):
         self._svs, ports, held_ports = add_law_inputs(builder, svs, sizes, used, gain,
                                                       [n] * len(held_inputs),
                                                       sinks=not self._latches)
+        if feed_forward is not None and (aliased or self._latches):
+            raise ValueError(f"{type(law).__name__} reads its control back or latches its "
+                             "inputs: a feed_forward would change what it reads")
         self._hold, fan_out = None, {}
         if self._latches:  # (an input no signal reads goes into the latch, unread)
             self._hold, ports[:3], fan_out = add_input_latch(builder, n, ports)
@@ -215,6 +230,14 @@ class SymbolicController(SymbolicState, InputLatch, LawLayout, Diagram):
         # of the law is evaluated between ticks (the SVS's own output would be, every step).
         self._control = None
         control = svs.get_output_port(0)
+        if feed_forward is not None:  # the same multiplexer feeds the law and the term
+            tau, exported = feed_forward(builder, ports[0].get_system().get_output_port(0))
+            for name, port in exported.items():
+                builder.ExportInput(port, name)
+            total = builder.AddNamedSystem("model_plus_robust", Adder(2, n))
+            builder.Connect(tau, total.get_input_port(0))
+            builder.Connect(control, total.get_input_port(1))
+            control = total.get_output_port()
         if held and not control_in_state:
             self._control = builder.AddNamedSystem("control_hold",
                                                    ZeroOrderHold(self._period, n))
@@ -246,7 +269,8 @@ class SymbolicController(SymbolicState, InputLatch, LawLayout, Diagram):
 
 
 def make_symbolic_controller(law, num_joints=None, gains=None, period=1e-3, *,
-                             shared_signals=True, held=True, control_in_state=False, **kwargs):
+                             shared_signals=True, held=True, control_in_state=False,
+                             feed_forward=None, **kwargs):
     """The C++ back-end of a law: a :class:`SymbolicController`.
 
     Parameters
@@ -256,11 +280,11 @@ def make_symbolic_controller(law, num_joints=None, gains=None, period=1e-3, *,
         ``law(num_joints, gains, period, **kwargs)``.
     num_joints, gains, period, kwargs
         Only with a law class.
-    shared_signals, held, control_in_state : bool
+    shared_signals, held, control_in_state, feed_forward
         See :class:`SymbolicController`.
     """
     if isinstance(law, type):
         if num_joints is None:
             raise ValueError("a law class needs num_joints")
         law = law(num_joints, gains, period, **kwargs)
-    return SymbolicController(law, shared_signals, held, control_in_state)
+    return SymbolicController(law, shared_signals, held, control_in_state, feed_forward)

@@ -30,8 +30,8 @@ class SymbolicState:
         super().CalcForcedDiscreteVariableUpdate(context, discrete_state)
         if self._control is None:
             return
-        control = self._svs.get_output_port(0).Eval(self.GetSubsystemContext(self._svs,
-                                                                              context))
+        control = self._control.get_input_port().Eval(self.GetSubsystemContext(self._control,
+                                                                                context))
         discrete_state.get_mutable_vector(self._control_group).SetFromVector(control)
 
     def _state(self, context):
