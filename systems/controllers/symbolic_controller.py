@@ -83,8 +83,7 @@ class SymbolicController(SymbolicState, InputLatch, LawLayout, Diagram):
         inputs, for comparison).
     held : bool
         Hold the control between ticks (``False``: ``control`` is the law's control at the
-        current inputs, for a diagram that adds to it and holds the sum itself, as
-        :class:`~smclab.systems.controllers.sliding_mode.ModelBasedDiagram`; refused for a
+        current inputs, for a diagram that adds to it and holds the sum itself; refused for a
         law that reads its held control back).
     control_in_state : bool
         Hold the control in the ``SymbolicVectorSystem``'s state instead of a
