@@ -13,7 +13,7 @@ layout is :mod:`~smclab.systems.controllers.symbolic_layout`'s.
 import numpy as np
 import pydrake.symbolic as sym
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import SymbolicVectorSystem, ZeroOrderHold
+from pydrake.systems.primitives import Adder, SymbolicVectorSystem, ZeroOrderHold
 
 from smclab.systems.controllers.base import LawLayout
 from smclab.systems.controllers.symbolic_inputs import add_law_inputs, split_signals
@@ -46,11 +46,14 @@ class SymbolicController(SymbolicState, InputLatch, LawLayout, Diagram):
     ``ZeroOrderHold`` at the period samples the control at the same ticks and holds it. The
     hold's output is its state, so between ticks (the NAO's law at 10 ms over a 1 ms plant)
     nothing of the law is evaluated: Drake recomputes a ``SymbolicVectorSystem``'s output
-    whenever time moves, copying its whole variable table each time. An entry whose next value
-    is the control itself (TDE's delayed torque) reads the hold's output instead of keeping a
-    copy. An entry that does not start at zero (a nonzero default, or one the law's
-    ``_initialize`` sets, as RISE's ``e2(0)``) takes its initial value on the first tick
-    through an ``initialized`` flag, the last state entry.
+    whenever time moves, copying its whole variable table each time. Where the law ticks at
+    every plant step (``control_in_state``) and keeps internal entries, the control is instead
+    the first entries of the ``SymbolicVectorSystem``'s own state (its next value the
+    control's expressions, its output that state), one system fewer per step for the same
+    numbers. An entry whose next value is the control itself (TDE's delayed torque) reads the
+    held control instead of keeping a copy. An entry that does not start at zero (a nonzero
+    default, or one the law's ``_initialize`` sets, as RISE's ``e2(0)``) takes its initial
+    value on the first tick through an ``initialized`` flag, the last state entry.
 
     For a law with ``_initialize``, its inputs at the initial instant are latched, as the
     Python law's initialization event reads them, by an abstract-valued ``ZeroOrderHold``
@@ -80,12 +83,25 @@ class SymbolicController(SymbolicState, InputLatch, LawLayout, Diagram):
         inputs, for comparison).
     held : bool
         Hold the control between ticks (``False``: ``control`` is the law's control at the
-        current inputs, for a diagram that adds to it and holds the sum itself, as
-        :class:`~smclab.systems.controllers.sliding_mode.ModelBasedDiagram`; refused for a
+        current inputs, for a diagram that adds to it and holds the sum itself; refused for a
         law that reads its held control back).
+    control_in_state : bool
+        Hold the control in the ``SymbolicVectorSystem``'s state instead of a
+        ``ZeroOrderHold`` (needs ``held``; a memoryless law keeps the hold, so that its SVS
+        needs no periodic update): cheaper where the law ticks at every plant step, dearer
+        where the plant steps between ticks (the SVS's output is re-read at every step).
+    feed_forward : callable, optional
+        ``feed_forward(builder, inputs) -> (tau, ports)``: adds to this diagram's builder a
+        term read from ``inputs`` (the multiplexed ``[state; desired_state;
+        desired_acceleration]``) and returns its output ``tau``, added to the law's control
+        before the hold, and the input ports it exports by name (after the common ones): the
+        model-based laws' ``tau_hat``
+        (:class:`~smclab.systems.controllers.sliding_mode.ModelBasedDiagram`). Needs
+        ``held``, the expressions whole and no entry that reads the control back.
     """
 
-    def __init__(self, law, shared_signals=True, held=True):
+    def __init__(self, law, shared_signals=True, held=True, control_in_state=False,
+                 feed_forward=None):
         super().__init__()
         if not isinstance(law, SymbolicLaw):
             raise ValueError(f"{type(law).__name__} has no symbolic form (next_state)")
@@ -94,6 +110,11 @@ class SymbolicController(SymbolicState, InputLatch, LawLayout, Diagram):
         if extra:
             raise ValueError(f"{type(law).__name__} reads {', '.join(extra)}: the symbolic "
                              "back-end takes only state, desired_state, desired_acceleration")
+        if control_in_state and not held:
+            raise ValueError("control_in_state holds the control: it needs held=True")
+        if feed_forward is not None and (shared_signals or not held or control_in_state):
+            raise ValueError("a feed_forward needs shared_signals=False, held=True and "
+                             "control_in_state=False")
         n = law.num_joints
         self._law, self._n, self._period = law, n, law.period
         self._internal_slices = law.internal_slices
@@ -120,15 +141,23 @@ class SymbolicController(SymbolicState, InputLatch, LawLayout, Diagram):
                           if shared_signals and self._latches else set())
         self._flagged -= self._constant
         flag = sym.Variable("initialized")
+        # A memoryless SVS needs no periodic update: its control stays in the hold.
+        control_in_state = bool(control_in_state) and any(
+            name not in aliased and name not in self._constant for name in self._internal_slices)
+        self._control_in_state = control_in_state
         # The SVS's state: the internal entries that are neither the held control nor latched
-        # constants (and the flag); the control itself is its output, held by a ZeroOrderHold.
-        self._where, states, current, start = {}, [], [], 0
+        # constants (and the flag); the control itself is its output, held by a ZeroOrderHold,
+        # or the state's first entries (control_in_state).
+        start = n if control_in_state else 0
+        self._where, states, current = {}, [control] if control_in_state else [], []
         held_inputs = []  # the variables through which the expressions read the held control
         for name, where in self._internal_slices.items():
             size = where.stop - where.start
             if name in aliased:  # the held control itself: no state, no second expression
-                z = control if name not in self._flagged else sym.MakeVectorVariable(size, name)
-                held_inputs.append(z)
+                z = (control if name not in self._flagged or control_in_state
+                     else sym.MakeVectorVariable(size, name))
+                if not control_in_state:
+                    held_inputs.append(z)
                 if name in self._flagged:
                     z = np.array([sym.if_then_else(flag > 0.5, as_expression(a),
                                                    as_expression(b))
@@ -173,15 +202,22 @@ class SymbolicController(SymbolicState, InputLatch, LawLayout, Diagram):
         expressions, inputs, used, gain = split_signals(expressions, inputs, sizes,
                                                         shared_signals)
         states = np.concatenate(states) if states else np.zeros(0, dtype=object)
+        output = expressions[:n]
+        if control_in_state:  # the control's next value is a state row; the output reads it
+            expressions, output = expressions[:n] + expressions, [as_expression(c)
+                                                                  for c in control]
         svs = SymbolicVectorSystem(
             state=states, input=np.concatenate([np.array(inputs, dtype=object)] + held_inputs),
             dynamics=np.array(expressions[n:], dtype=object),
-            output=np.array(expressions[:n], dtype=object),
+            output=np.array(output, dtype=object),
             time_period=self._period if states.size else 0.0)
         builder = DiagramBuilder()
         self._svs, ports, held_ports = add_law_inputs(builder, svs, sizes, used, gain,
                                                       [n] * len(held_inputs),
                                                       sinks=not self._latches)
+        if feed_forward is not None and (aliased or self._latches):
+            raise ValueError(f"{type(law).__name__} reads its control back or latches its "
+                             "inputs: a feed_forward would change what it reads")
         self._hold, fan_out = None, {}
         if self._latches:  # (an input no signal reads goes into the latch, unread)
             self._hold, ports[:3], fan_out = add_input_latch(builder, n, ports)
@@ -193,7 +229,15 @@ class SymbolicController(SymbolicState, InputLatch, LawLayout, Diagram):
         # of the law is evaluated between ticks (the SVS's own output would be, every step).
         self._control = None
         control = svs.get_output_port(0)
-        if held:
+        if feed_forward is not None:  # the same multiplexer feeds the law and the term
+            tau, exported = feed_forward(builder, ports[0].get_system().get_output_port(0))
+            for name, port in exported.items():
+                builder.ExportInput(port, name)
+            total = builder.AddNamedSystem("model_plus_robust", Adder(2, n))
+            builder.Connect(tau, total.get_input_port(0))
+            builder.Connect(control, total.get_input_port(1))
+            control = total.get_output_port()
+        if held and not control_in_state:
             self._control = builder.AddNamedSystem("control_hold",
                                                    ZeroOrderHold(self._period, n))
             builder.Connect(control, self._control.get_input_port())
@@ -224,7 +268,8 @@ class SymbolicController(SymbolicState, InputLatch, LawLayout, Diagram):
 
 
 def make_symbolic_controller(law, num_joints=None, gains=None, period=1e-3, *,
-                             shared_signals=True, held=True, **kwargs):
+                             shared_signals=True, held=True, control_in_state=False,
+                             feed_forward=None, **kwargs):
     """The C++ back-end of a law: a :class:`SymbolicController`.
 
     Parameters
@@ -234,11 +279,11 @@ def make_symbolic_controller(law, num_joints=None, gains=None, period=1e-3, *,
         ``law(num_joints, gains, period, **kwargs)``.
     num_joints, gains, period, kwargs
         Only with a law class.
-    shared_signals, held : bool
+    shared_signals, held, control_in_state, feed_forward
         See :class:`SymbolicController`.
     """
     if isinstance(law, type):
         if num_joints is None:
             raise ValueError("a law class needs num_joints")
         law = law(num_joints, gains, period, **kwargs)
-    return SymbolicController(law, shared_signals, held)
+    return SymbolicController(law, shared_signals, held, control_in_state, feed_forward)
