@@ -50,10 +50,11 @@ COARSE_STEP = 2e-3
 class UnsampledNao(Nao):
     """The NAO with its plant's output ports unsampled (``sampled_outputs=False``)."""
 
-    def add_plant(self, builder, scenario, seed, time_step):
+    def add_plant(self, builder, scenario, seed, time_step, duration=None, visual=True):
         carpet = Carpet(seed=seed)
         return make_nao_plant(builder, time_step, carpet, sampled_outputs=False,
-                              carpet_tiles=self.carpet_tiles(scenario, carpet)), carpet
+                              carpet_tiles=self.carpet_tiles(scenario, carpet, duration),
+                              carpet_visual=visual), carpet
 
 
 class WholeCarpetNao(Nao):

@@ -22,6 +22,7 @@ default wherever the law allows it), its ``next_state`` compiled into Drake's C+
 """
 
 import dataclasses
+import inspect
 
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
@@ -80,6 +81,17 @@ class ClosedLoop:
         return context
 
 
+def _plant_extras(robot, resolved, meshcat):
+    """The keywords of ``robot.add_plant`` it takes, of ``ground`` (a walker's varied ground),
+    ``duration`` (a carpet registers only what the run's feet reach) and ``visual`` (visual
+    geometry only for a live view)."""
+    extras = {"ground": resolved.ground, "duration": resolved.duration,
+              "visual": meshcat is not None}
+    accepted = inspect.signature(robot.add_plant).parameters
+    return {name: value for name, value in extras.items()
+            if name in accepted and not (name == "ground" and value is None)}
+
+
 def build_closed_loop(scenario, *, meshcat=None):
     """Wire the robot's plant, plan, transmission and disturbance around the scenario's law.
 
@@ -107,8 +119,8 @@ def build_closed_loop(scenario, *, meshcat=None):
     stance_source = resolved.stance_source
     backend = resolved.backend or None
     builder = DiagramBuilder()
-    ground = {} if resolved.ground is None else {"ground": resolved.ground}
-    plant, terrain = robot.add_plant(builder, plan_name, seed, time_step, **ground)
+    plant, terrain = robot.add_plant(builder, plan_name, seed, time_step,
+                                     **_plant_extras(robot, resolved, meshcat))
     if meshcat is not None:  # imported only here: a run without a view loads no Meshcat code
         from smclab.diagrams.meshcat import add_live_view
         add_live_view(builder, meshcat)

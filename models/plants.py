@@ -119,7 +119,7 @@ def make_exo_plant(time_step=1e-3, builder=None, ground=True, slope=None):
 
 
 def make_nao_plant(builder=None, time_step=1e-3, carpet=None, sampled_outputs=True,
-                   carpet_tiles=None):
+                   carpet_tiles=None, carpet_visual=True):
     """NAO V5 (``nao_v5.urdf``): floating torso, coupled hip yaw-pitch joints, optional carpet.
 
     Parameters
@@ -135,21 +135,27 @@ def make_nao_plant(builder=None, time_step=1e-3, carpet=None, sampled_outputs=Tr
     carpet_tiles : ndarray of bool, optional
         The carpet's tiles to register (:func:`~smclab.models.terrain.add_carpet`'s ``tiles``;
         ``None``: all).
+    carpet_visual : bool
+        Register the tiles' visual geometry too (:func:`~smclab.models.terrain.add_carpet`'s
+        ``visual``): what a visualizer draws; contact does not read it.
 
     Raises
     ------
     ValueError
         For a carpet without a builder, a bad ``carpet_tiles``, a bad ``builder``, a
-        ``time_step`` that is not finite and > 0, or a ``sampled_outputs`` that is not a bool.
+        ``time_step`` that is not finite and > 0, or a ``sampled_outputs`` or ``carpet_visual``
+        that is not a bool.
     """
     _check_builder(builder)
     check_time_step(time_step, discrete=True)  # the coupler constraint needs a discrete plant
+    if not isinstance(carpet_visual, bool):
+        raise ValueError(f"carpet_visual must be True or False, got {carpet_visual!r}")
     if builder is None and carpet is not None:
         raise ValueError("a carpet needs a builder (the scene graph holds its geometry)")
     plant = _new_plant(time_step, builder, sampled_outputs)
     configure_parser(Parser(plant)).AddModels(url=model_url("nao/nao_v5.urdf"))
     if carpet is not None:
-        add_carpet(plant, carpet, carpet_tiles)
+        add_carpet(plant, carpet, carpet_tiles, visual=carpet_visual)
     # One motor drives both hip yaw-pitch joints (Aldebaran's NAO V5 documentation): q_R = q_L.
     plant.AddCouplerConstraint(plant.GetJointByName("RHipYawPitch"),
                                plant.GetJointByName("LHipYawPitch"), 1.0, 0.0)

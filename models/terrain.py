@@ -160,8 +160,9 @@ class Carpet:
         return np.where(inside, heights[np.clip(i, 0, nx - 1), np.clip(j, 0, ny - 1)], 0.0)
 
 
-def add_carpet(plant, carpet, tiles=None):
-    """Register ``carpet``'s tiles (collision and visual) on ``plant``'s world body.
+def add_carpet(plant, carpet, tiles=None, visual=True):
+    """Register ``carpet``'s tiles on ``plant``'s world body: their collision geometry, and
+    their visual geometry if ``visual`` (only a visualizer reads it).
 
     ``tiles``: a boolean ``(nx, ny)`` mask of the tiles to register (``None``: all of them), in
     the grid's order either way, so the tiles kept are registered as the whole carpet's are.
@@ -192,6 +193,8 @@ def add_carpet(plant, carpet, tiles=None):
                                top - thickness / 2])
         shape = Box(size, size, thickness)
         plant.RegisterCollisionGeometry(world, pose, shape, f"tile_{i}_{j}", properties)
+        if not visual:
+            continue
         shade = 0.55 + 0.35 * (top / carpet.max_height if carpet.max_height else 0.0)
         plant.RegisterVisualGeometry(world, pose, shape, f"tile_{i}_{j}_visual",
                                      np.array([0.25, 0.3, shade, 1.0]))

@@ -1,5 +1,6 @@
-"""The NAO carpet's footprint: the tiles within ``carpet_margin`` of the plan's soles, by hand,
-and a walk on them bitwise the walk on the whole carpet."""
+"""The NAO carpet's footprint: the tiles within ``carpet_margin`` of the plan's soles (up to
+the run's duration), by hand, and a walk on them, without visual geometry, bitwise the walk on
+the whole carpet."""
 
 import numpy as np
 import pytest
@@ -18,10 +19,13 @@ WHOLE = "nao_whole_carpet"
 
 
 class WholeCarpetNao(Nao):
-    """The NAO on every tile of its carpet."""
+    """The NAO on every tile of its carpet, drawn."""
 
     def carpet_margin(self):
         return None
+
+    def add_plant(self, builder, scenario, seed, time_step):
+        return super().add_plant(builder, scenario, seed, time_step, visual=True)
 
 
 def _centre(i, j, carpet=CARPET):
@@ -81,6 +85,34 @@ def test_the_nao_carpet_holds_the_tiles_near_the_plan_s_soles():
     adjusted = nao.with_options(NaoOptions(feedback_period=0.01,
                                            step_adjustment=StepAdjustment()))
     assert adjusted.carpet_margin() is None and adjusted.carpet_tiles("right", CARPET) is None
+
+
+def test_a_run_s_carpet_holds_the_tiles_its_duration_reaches_without_visuals():
+    nao = get_robot("nao")
+    walk = nao._walk("right", CARPET.max_height)[0]
+    reach = np.hypot(0.10, 0.045) + 0.005 + 0.1
+    rows = np.flatnonzero(walk.times > 1.5)[0] + 1  # through the first sample after 1.5 s
+    soles = np.vstack([walk.left_sole[:rows, :2], walk.right_sole[:rows, :2]])
+    short = nao.carpet_tiles("right", CARPET, 1.5)
+    np.testing.assert_array_equal(short, CARPET.tiles_near(soles, reach))
+    whole_plan = nao.carpet_tiles("right", CARPET)
+    assert short.sum() < whole_plan.sum() and not np.any(short & ~whole_plan)
+    np.testing.assert_array_equal(nao.carpet_tiles("right", CARPET, 1e3), whole_plan)
+    with pytest.raises(ValueError, match="duration must be finite and > 0 s"):
+        nao.carpet_tiles("right", CARPET, 0.0)
+    # A run without a live view registers the tiles it reaches, with no visual geometry;
+    # add_plant's default (a replay's) draws them.
+    loop = build_closed_loop(make_scenario("nao", "pd", plan="right", duration=1.5))
+    world = loop.plant.GetBodyFrameIdOrThrow(loop.plant.world_body().index())
+    inspector = loop.diagram.GetSubsystemByName("scene_graph").model_inspector()
+    assert len(inspector.GetGeometries(world, Role.kProximity)) == short.sum() + 1  # + floor
+    assert inspector.GetGeometries(world, Role.kIllustration) == []
+    builder = DiagramBuilder()
+    nao.add_plant(builder, "right", 0, 1e-3, duration=1.5)
+    inspector = builder.GetSubsystemByName("scene_graph").model_inspector()
+    assert len(inspector.GetGeometries(world, Role.kIllustration)) == short.sum()
+    with pytest.raises(ValueError, match="carpet_visual must be True or False"):
+        make_nao_plant(DiagramBuilder(), 1e-3, CARPET, carpet_visual=1)
 
 
 @pytest.mark.parametrize("plan, seed", [("right", 2)])

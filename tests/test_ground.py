@@ -51,7 +51,7 @@ def test_the_exo_floor_is_the_sloped_plane_and_the_exo_starts_on_it(angle):
 
 
 def test_the_nao_carpet_has_the_seeded_tiles_of_the_roughness():
-    loop = build_closed_loop(make_scenario("nao", "pd", duration=0.1, seed=7,
+    loop = build_closed_loop(make_scenario("nao", "pd", duration=14.0, seed=7,
                                            ground=Ground(roughness=0.012)))
     carpet = Carpet(seed=7, max_height=0.012)
     assert loop.terrain == carpet

@@ -83,13 +83,17 @@ class Nao(NaoKicks, Robot):
         return self.options.walk.step_length / 2
     sole_corners = {"l_ankle": _sole(+1), "r_ankle": _sole(-1)}
 
-    def add_plant(self, builder, scenario, seed, time_step, ground=None):
+    def add_plant(self, builder, scenario, seed, time_step, ground=None, duration=None,
+                  visual=True):
         """The plant on the seeded carpet; ``ground.roughness``: its tallest tile (m). The
-        carpet holds the tiles of :meth:`carpet_tiles`."""
+        carpet holds the tiles of :meth:`carpet_tiles` for a run of ``duration`` s (``None``:
+        the whole plan), with their visual geometry if ``visual`` (only a visualizer draws it;
+        contact reads the collision geometry alone)."""
         rough = ground is not None and ground.roughness is not None
         carpet = Carpet(seed=seed, max_height=ground.roughness) if rough else Carpet(seed=seed)
         return make_nao_plant(builder, time_step, carpet,
-                              carpet_tiles=self.carpet_tiles(scenario, carpet)), carpet
+                              carpet_tiles=self.carpet_tiles(scenario, carpet, duration),
+                              carpet_visual=visual), carpet
 
     def carpet_margin(self):
         """``robot.yaml``'s ``carpet_margin`` (m), or ``None`` (every tile) for a walk with
@@ -99,17 +103,22 @@ class Nao(NaoKicks, Robot):
             raise ValueError(f"carpet_margin must be finite and >= 0 m, got {margin!r}")
         return None if self.options.step_adjustment is not None else margin
 
-    def carpet_tiles(self, scenario, carpet):
+    def carpet_tiles(self, scenario, carpet, duration=None):
         """The tiles of ``carpet`` (a boolean mask; ``None``: all) within
-        :meth:`carpet_margin` of the area the plan of ``scenario`` puts its soles on: of a
-        disc around each planned sole origin holding its contact spheres at any yaw."""
+        :meth:`carpet_margin` of the area the plan of ``scenario`` puts its soles on up to
+        ``duration`` s (``None``: the whole plan; the first plan sample after it included):
+        of a disc around each planned sole origin holding its contact spheres at any yaw."""
         margin = self.carpet_margin()
         if margin is None:
             return None
-        walk, _ = self._walk(scenario, carpet.max_height)
+        if duration is not None and not (np.isfinite(duration) and duration > 0):
+            raise ValueError(f"duration must be finite and > 0 s, got {duration!r}")
+        walk, _ = self._walk(scenario, carpet.max_height, duration)
         radius = SOLE_SPHERE + max(float(np.max(np.hypot(c[:, 0], c[:, 1])))
                                    for c in self.sole_corners.values())
-        soles = np.vstack([walk.left_sole[:, :2], walk.right_sole[:, :2]])
+        rows = walk.times.size if duration is None else min(
+            walk.times.size, int(np.searchsorted(walk.times, duration, side="right")) + 1)
+        soles = np.vstack([walk.left_sole[:rows, :2], walk.right_sole[:rows, :2]])
         return carpet.tiles_near(soles, radius + margin)
 
     def _walk(self, scenario, max_height, duration=None):
