@@ -17,9 +17,13 @@ Two measurements, each side by side in one run:
   NAO's bitwise). The other plants are ``Nao`` subclasses registered here for the run only
   (:func:`smclab.diagrams.robots.register_robot`).
 
+``--solvers`` times the NAO's plant beside the SAP settings of :data:`SOLVERS` instead (the
+other contact approximations; near-rigid thresholds), with the same walk measures; Drake's
+TAMSI takes no coupler constraint, and its SAP solver's tolerances are not bound in Python.
+
 Usage::
 
-    python benchmarks/bench_contact.py [--duration 14] [--repeats 3] [--quick]
+    python benchmarks/bench_contact.py [--duration 14] [--repeats 3] [--quick] [--solvers]
 """
 
 import argparse
@@ -45,16 +49,28 @@ UNSAMPLED = "nao_unsampled_outputs"
 WHOLE = "nao_whole_carpet"
 #: The coarser plant step (s) timed beside the NAO's 1 ms.
 COARSE_STEP = 2e-3
+#: ``--solvers``: the SAP settings timed beside the NAO's (lagged, near-rigid threshold 1),
+#: each ``make_nao_plant`` keywords under the name registered for it.
+SOLVERS = {"similar": {"approximation": "similar"}, "sap": {"approximation": "sap"},
+           "near-rigid 0": {"near_rigid_threshold": 0.0},
+           "near-rigid 0.5": {"near_rigid_threshold": 0.5}}
 
 
-class UnsampledNao(Nao):
-    """The NAO with its plant's output ports unsampled (``sampled_outputs=False``)."""
+def plant_variant(**plant_keywords):
+    """A ``Nao`` subclass whose plant is ``make_nao_plant(..., **plant_keywords)``."""
 
-    def add_plant(self, builder, scenario, seed, time_step, duration=None, visual=True):
-        carpet = Carpet(seed=seed)
-        return make_nao_plant(builder, time_step, carpet, sampled_outputs=False,
-                              carpet_tiles=self.carpet_tiles(scenario, carpet, duration),
-                              carpet_visual=visual), carpet
+    class PlantVariant(Nao):
+        def add_plant(self, builder, scenario, seed, time_step, duration=None, visual=True):
+            carpet = Carpet(seed=seed)
+            return make_nao_plant(builder, time_step, carpet,
+                                  carpet_tiles=self.carpet_tiles(scenario, carpet, duration),
+                                  carpet_visual=visual, **plant_keywords), carpet
+
+    return PlantVariant
+
+
+#: The NAO with its plant's output ports unsampled (``sampled_outputs=False``).
+UnsampledNao = plant_variant(sampled_outputs=False)
 
 
 class WholeCarpetNao(Nao):
@@ -119,41 +135,51 @@ def main(argv=None):
     parser.add_argument("--duration", type=float, default=14.0)
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--quick", action="store_true", help="2 s, 1 repeat (a CI smoke run)")
+    parser.add_argument("--solvers", action="store_true", help="time the SAP settings of "
+                        "SOLVERS beside the NAO's instead (speed-up over the NAO's)")
     args = parser.parse_args(argv)
     duration, repeats = (2.0, 1) if args.quick else (args.duration, args.repeats)
-    print("carpet point-contact query, NAO standing:")
-    for tile in (0.06, 0.12, 0.24):
-        seconds, tiles, pairs = query_seconds(tile, 200 if args.quick else 2000)
-        print(f"  {tiles:4d} tiles of {100 * tile:g} cm: {1e6 * seconds:6.1f} us per query "
-              f"({pairs} point pairs)")
-    register_robot(UNSAMPLED, UnsampledNao)
-    register_robot(WHOLE, WholeCarpetNao)
-    try:
-        walks = [("right", TDE_SEED), ("straight", 0)]
+    if not args.solvers:
+        print("carpet point-contact query, NAO standing:")
+        for tile in (0.06, 0.12, 0.24):
+            seconds, tiles, pairs = query_seconds(tile, 200 if args.quick else 2000)
+            print(f"  {tiles:4d} tiles of {100 * tile:g} cm: {1e6 * seconds:6.1f} us per query "
+                  f"({pairs} point pairs)")
+    variants = {UNSAMPLED: UnsampledNao, WHOLE: WholeCarpetNao}
+    if args.solvers:
+        variants = {f"nao_{name}": plant_variant(**keywords) for name, keywords in SOLVERS.items()}
+        robots = {"the NAO's": ("nao",), **{name: (f"nao_{name}",) for name in SOLVERS}}
+        base_label, base_name = "the NAO's", "the NAO's"
+    else:
         robots = {"the NAO's": ("nao",), "whole carpet": (WHOLE,), "unsampled": (UNSAMPLED,),
                   f"step {1e3 * COARSE_STEP:g} ms": ("nao", {"plant_time_step": COARSE_STEP})}
+        base_label, base_name = "whole carpet", "the whole carpet's"
+    for name, robot in variants.items():
+        register_robot(name, robot)
+    try:
+        walks = [("right", TDE_SEED), ("straight", 0)]
         cpu = {(name, walk): [] for name in robots for walk in walks}
         for _ in range(repeats):
             for walk in walks:
                 for name, robot in robots.items():
                     cpu[name, walk].append(walk_cpu(robot[0], *walk, duration, *robot[1:]))
         print(f"stock-PD walk, {duration:g} simulated s, CPU s of the build and of AdvanceTo, "
-              f"min of {repeats}; speed-up: of AdvanceTo over the whole carpet's:")
+              f"min of {repeats}; speed-up: of AdvanceTo over {base_name}:")
         for walk in walks:
-            base = min(c[1] for c in cpu["whole carpet", walk])
+            base = min(c[1] for c in cpu[base_label, walk])
             reference = None
             for name, robot in robots.items():
                 zmp, fell, steps, result = walk_measures(robot[0], *walk, duration, *robot[1:])
                 reference = result if reference is None else reference
                 build = min(c[0] for c in cpu[name, walk])
                 best = min(c[1] for c in cpu[name, walk])
-                print(f"  {walk[0]:8s} seed {walk[1]}  {name:13s} build {build:5.2f} s  "
+                print(f"  {walk[0]:8s} seed {walk[1]}  {name:14s} build {build:5.2f} s  "
                       f"cpu {best:6.2f} s  real-time factor {duration / best:5.2f}  speed-up "
-                      f"{base / best:4.2f}  ZMP RMS {1e3 * zmp:5.1f} mm  fell {fell}  steps "
+                      f"{base / best:4.2f}  ZMP RMS {1e3 * zmp:6.2f} mm  fell {fell}  steps "
                       f"{steps}  logs equal the NAO's {same_logs(result, reference)}")
     finally:
-        unregister_robot(UNSAMPLED)
-        unregister_robot(WHOLE)
+        for name in variants:
+            unregister_robot(name)
 
 
 if __name__ == "__main__":

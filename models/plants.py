@@ -22,15 +22,22 @@ from pydrake.systems.framework import DiagramBuilder
 from smclab.models import configure_parser, model_url
 from smclab.models.terrain import add_carpet, add_flat_ground
 
-__all__ = ["check_time_step", "make_arm_plant", "make_exo_plant", "make_fixed_base_plant",
-           "make_nao_plant",
-           "plant_config"]
+__all__ = ["SAP_APPROXIMATIONS", "check_time_step", "make_arm_plant", "make_exo_plant",
+           "make_fixed_base_plant", "make_nao_plant", "plant_config"]
 
 
-def plant_config(time_step, sampled_outputs=True):
-    """The ``MultibodyPlantConfig`` of every smclab plant: ``time_step`` s, SAP (lagged), point
-    contact (every contact of ours is a sphere on a half space or a box; Drake's default
-    hydroelastic-with-fallback gives the same forces here and costs more).
+#: The discrete contact approximations of Drake's SAP solver (``MultibodyPlantConfig``'s
+#: ``discrete_contact_approximation``); TAMSI, Drake's other one, takes no constraints.
+SAP_APPROXIMATIONS = ("lagged", "similar", "sap")
+
+
+def plant_config(time_step, sampled_outputs=True, approximation="lagged",
+                 near_rigid_threshold=1.0):
+    """The ``MultibodyPlantConfig`` of every smclab plant: ``time_step`` s, SAP (``approximation``,
+    one of :data:`SAP_APPROXIMATIONS`; every robot's: lagged), point contact (every contact of
+    ours is a sphere on a half space or a box; Drake's default hydroelastic-with-fallback gives
+    the same forces here and costs more), SAP's near-rigid threshold ``near_rigid_threshold``
+    (Drake's default, 1, every robot's).
 
     ``sampled_outputs`` is Drake's ``use_sampled_output_ports``. True (Drake's default, every
     smclab robot's): the step is an unrestricted update that also stores the step's reaction
@@ -38,12 +45,29 @@ def plant_config(time_step, sampled_outputs=True):
     the discrete updates of the same instant, so a hold sampling then reads the state the step
     produced. False: the step is a discrete update applied together with the others from the
     state before it, and the outputs are computed from the state when read
-    (``benchmarks/bench_contact.py`` times both)."""
+    (``benchmarks/bench_contact.py`` times both, and the approximations and thresholds).
+
+    Raises
+    ------
+    ValueError
+        For a ``sampled_outputs`` that is not a bool, an approximation not of
+        :data:`SAP_APPROXIMATIONS` (TAMSI among them: the NAO's coupler constraint needs SAP)
+        or a threshold that is not finite and >= 0.
+    """
     if not isinstance(sampled_outputs, bool):
         raise ValueError(f"sampled_outputs must be True or False, got {sampled_outputs!r}")
+    if approximation not in SAP_APPROXIMATIONS:
+        raise ValueError(f"approximation must be one of {', '.join(SAP_APPROXIMATIONS)} (SAP's; "
+                         f"constraints need SAP), got {approximation!r}")
+    if isinstance(near_rigid_threshold, bool) or not isinstance(near_rigid_threshold,
+                                                                (int, float)) \
+            or not (math.isfinite(near_rigid_threshold) and near_rigid_threshold >= 0):
+        raise ValueError(f"near_rigid_threshold must be finite and >= 0, got "
+                         f"{near_rigid_threshold!r}")
     return MultibodyPlantConfig(time_step=float(time_step),
-                                discrete_contact_approximation="lagged", contact_model="point",
-                                use_sampled_output_ports=sampled_outputs)
+                                discrete_contact_approximation=approximation,
+                                contact_model="point", use_sampled_output_ports=sampled_outputs,
+                                sap_near_rigid_threshold=float(near_rigid_threshold))
 
 
 def check_time_step(time_step, name="time_step", *, discrete=False):
@@ -65,9 +89,9 @@ def _check_builder(builder):
                          f"{type(builder).__name__}")
 
 
-def _new_plant(time_step, builder, sampled_outputs=True):
+def _new_plant(time_step, builder, sampled_outputs=True, **solver):
     _check_builder(builder)
-    config = plant_config(check_time_step(time_step), sampled_outputs)
+    config = plant_config(check_time_step(time_step), sampled_outputs, **solver)
     if builder is not None:
         return AddMultibodyPlant(config, builder)[0]
     plant = MultibodyPlant(config.time_step)
@@ -119,7 +143,8 @@ def make_exo_plant(time_step=1e-3, builder=None, ground=True, slope=None):
 
 
 def make_nao_plant(builder=None, time_step=1e-3, carpet=None, sampled_outputs=True,
-                   carpet_tiles=None, carpet_visual=True):
+                   carpet_tiles=None, carpet_visual=True, approximation="lagged",
+                   near_rigid_threshold=1.0):
     """NAO V5 (``nao_v5.urdf``): floating torso, coupled hip yaw-pitch joints, optional carpet.
 
     Parameters
@@ -138,13 +163,15 @@ def make_nao_plant(builder=None, time_step=1e-3, carpet=None, sampled_outputs=Tr
     carpet_visual : bool
         Register the tiles' visual geometry too (:func:`~smclab.models.terrain.add_carpet`'s
         ``visual``): what a visualizer draws; contact does not read it.
+    approximation, near_rigid_threshold : str, float
+        :func:`plant_config`'s.
 
     Raises
     ------
     ValueError
         For a carpet without a builder, a bad ``carpet_tiles``, a bad ``builder``, a
-        ``time_step`` that is not finite and > 0, or a ``sampled_outputs`` or ``carpet_visual``
-        that is not a bool.
+        ``time_step`` that is not finite and > 0, a ``sampled_outputs`` or ``carpet_visual``
+        that is not a bool, or a bad ``approximation`` or ``near_rigid_threshold``.
     """
     _check_builder(builder)
     check_time_step(time_step, discrete=True)  # the coupler constraint needs a discrete plant
@@ -152,7 +179,8 @@ def make_nao_plant(builder=None, time_step=1e-3, carpet=None, sampled_outputs=Tr
         raise ValueError(f"carpet_visual must be True or False, got {carpet_visual!r}")
     if builder is None and carpet is not None:
         raise ValueError("a carpet needs a builder (the scene graph holds its geometry)")
-    plant = _new_plant(time_step, builder, sampled_outputs)
+    plant = _new_plant(time_step, builder, sampled_outputs, approximation=approximation,
+                       near_rigid_threshold=near_rigid_threshold)
     configure_parser(Parser(plant)).AddModels(url=model_url("nao/nao_v5.urdf"))
     if carpet is not None:
         add_carpet(plant, carpet, carpet_tiles, visual=carpet_visual)

@@ -119,3 +119,23 @@ def test_unsampled_outputs_step_the_same_dynamics():
     assert contacts.num_point_pair_contacts() > 0
     with pytest.raises(ValueError, match="sampled_outputs"):
         make_nao_plant(sampled_outputs=1)
+
+
+@pytest.mark.parametrize("approximation", ["lagged", "similar", "sap"])
+def test_the_plant_takes_sap_s_approximations_and_near_rigid_threshold(approximation):
+    plant = make_nao_plant(approximation=approximation, near_rigid_threshold=0.5)
+    assert plant.get_discrete_contact_approximation().name == f"k{approximation.title()}"
+    assert plant.get_sap_near_rigid_threshold() == 0.5
+    default = make_nao_plant()
+    assert default.get_discrete_contact_approximation().name == "kLagged"
+    assert default.get_sap_near_rigid_threshold() == 1.0
+
+
+@pytest.mark.parametrize("keywords, match", [
+    ({"approximation": "tamsi"}, "approximation must be one of lagged, similar, sap"),
+    ({"near_rigid_threshold": -0.1}, "near_rigid_threshold must be finite and >= 0"),
+    ({"near_rigid_threshold": np.nan}, "near_rigid_threshold"),
+    ({"near_rigid_threshold": True}, "near_rigid_threshold")])
+def test_the_plant_refuses_a_solver_setting_by_name(keywords, match):
+    with pytest.raises(ValueError, match=match):  # TAMSI takes no coupler constraint
+        make_nao_plant(**keywords)
