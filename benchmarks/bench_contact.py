@@ -17,13 +17,10 @@ Two measurements, each side by side in one run:
   NAO's bitwise). The other plants are ``Nao`` subclasses registered here for the run only
   (:func:`smclab.diagrams.robots.register_robot`).
 
-``--solvers`` times the NAO's plant beside the SAP settings of :data:`SOLVERS` instead (the
-other contact approximations; near-rigid thresholds), with the same walk measures; Drake's
-TAMSI takes no coupler constraint, and its SAP solver's tolerances are not bound in Python.
-
-Usage::
-
-    python benchmarks/bench_contact.py [--duration 14] [--repeats 3] [--quick] [--solvers]
+``--solvers``: the NAO's plant beside the SAP settings of :data:`SOLVERS` instead, with the
+same measures (Drake's TAMSI takes no coupler constraint; SAP's tolerances are not bound in
+Python). Usage: ``python benchmarks/bench_contact.py [--duration 14] [--repeats 3] [--quick]
+[--solvers]``.
 """
 
 import argparse

@@ -10,7 +10,8 @@ a flat floor (a 10 m box with its top at z = 0; a half space would make Drake wa
 deformable contact) catches whatever leaves the carpet. ``add_carpet`` may register only the
 tiles a walk's feet can reach (:meth:`Carpet.tiles_near`): the heights stay those of the whole
 seeded grid, and a tile no sole touches changes no contact, while each registered tile costs
-Drake's scene graph time to register and every diagram context a copy.
+Drake's scene graph time to register and every diagram context a copy; so does a tile's visual
+geometry, which only a visualizer reads (``add_carpet``'s ``visual``).
 """
 
 import dataclasses

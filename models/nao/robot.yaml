@@ -85,9 +85,10 @@ tuning:
 # Chattering is the control's power above 20 Hz: about ten times the walk's step rate
 # (one step per 0.5 s, 2 Hz), whose harmonics shape the joints' references.
 chattering_bandwidth: 20.0
-# The carpet holds the tiles within 0.1 m of where the plan puts the soles (their contact
-# spheres included), over four times the farthest a stock PD walk's foot touches the carpet
-# from the plan's soles (2.2 cm, kicks on carpet seed 4, of the 15-run walk-quality table);
+# The carpet holds the tiles within 0.1 m of where the plan puts the soles up to the run's
+# duration (their contact spheres included), over four times the farthest a stock PD walk's
+# foot touches the carpet from the plan's soles (2.2 cm, kicks on carpet seed 4, of the 15-run
+# walk-quality table);
 # a tile no sole touches changes no contact (benchmarks/bench_contact.py runs both carpets).
 # A run with step adjustment, whose feet land off the plan, has every tile.
 carpet_margin: 0.1
