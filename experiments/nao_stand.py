@@ -8,14 +8,16 @@ and the planned ZMP's, the torso's roll rate, against time) and prints the still
 (:func:`smclab.analysis.standing.stillness`) after ``T_START``.
 
 With ``--start [--plan straight]`` it runs a walk's standing start instead, with the legs
-lengthening at the walk's constant torso height (the default) and keeping their length as they
-tilt (``WalkParameters.keep_leg_length``), and saves ``start_stillness.png``
+lengthening at the walk's constant torso height (the default), keeping their length as they
+tilt (``WalkParameters.keep_leg_length``), and keeping it with the weight shift slowed
+(:func:`~smclab.planning.nao.standing_start.still_start`), and saves ``start_stillness.png``
 (:func:`start_figure`) with the start window's measures
 (:func:`smclab.analysis.standing.standing_measures`).
 """
 
 import argparse
 import dataclasses
+import functools
 from pathlib import Path
 
 import numpy as np
@@ -23,6 +25,7 @@ import numpy as np
 from smclab.analysis.plots import save_figure, subplots
 from smclab.analysis.standing import STILLNESS_TARGETS, standing_measures, stillness
 from smclab.diagrams import get_robot, run
+from smclab.planning.nao.standing_start import still_start
 
 __all__ = ["START_VARIANTS", "T_START", "stand_figure", "stand_runs", "start_figure",
            "start_runs"]
@@ -63,9 +66,12 @@ def stand_figure(runs, path):
     return save_figure(fig, path)
 
 
-#: The standing start's two plans: label -> ``WalkParameters.keep_leg_length``.
-START_VARIANTS = {"legs lengthen (torso at the walk's height)": False,
-                  "legs keep their length (torso lowers)": True}
+#: The standing start's plans: label -> the walk's parameters from the defaults.
+START_VARIANTS = {
+    "legs lengthen (torso at the walk's height)": functools.partial(dataclasses.replace),
+    "legs keep their length (torso lowers)": functools.partial(dataclasses.replace,
+                                                               keep_leg_length=True),
+    "legs keep their length, shift slowed (still_start)": still_start}
 
 
 def start_runs(plan="straight", seed=0):
@@ -73,9 +79,9 @@ def start_runs(plan="straight", seed=0):
     ``plan`` up to just after the first lift-off, for each of :data:`START_VARIANTS`."""
     walk = get_robot("nao").options.walk
     out = {}
-    for label, keep in START_VARIANTS.items():
-        options = {"walk": dataclasses.replace(walk, keep_leg_length=keep)}
-        duration = walk.timing.initial + 0.05
+    for label, variant in START_VARIANTS.items():
+        options = {"walk": variant(walk)}
+        duration = options["walk"].timing.initial + 0.05
         out[label] = tuple(run("nao", "pd", scenario=plan, duration=duration, seed=seed,
                                options=options, progress=False, log_period=period)
                            for period in (None, 1e-3))
@@ -100,14 +106,15 @@ def start_figure(runs, path, zoom=(0.70, 0.76)):
                         label=f"{j}, {label}")
     top.axhline(STILLNESS_TARGETS["rate_rms"], color="k", ls="--", lw=0.8,
                 label="target (RMS over the window)")
-    top.set(ylabel="torso rate (rad/s)", xlim=(0, cycle.time[-1]),
+    end = max(cycle.time[-1] for cycle, _ in runs.values())
+    top.set(ylabel="torso rate (rad/s)", xlim=(0, end),
             title="standing start (PD): the torso's rate on the 10 ms cycle")
     top.legend(fontsize=7)
     middle.set(ylabel="torso roll rate (rad/s)", xlabel="time (s)",
                title="logged every 1 ms (lines) and on the 10 ms cycle (dots): each joint "
                      "command held 10 ms rocks the torso at 100 Hz", )
     middle.title.set_fontsize(8)
-    bottom.set(ylabel="joint speed (rad/s)", xlabel="time (s)", xlim=(0, cycle.time[-1]))
+    bottom.set(ylabel="joint speed (rad/s)", xlabel="time (s)", xlim=(0, end))
     bottom.legend(fontsize=7)
     fig.tight_layout()
     return save_figure(fig, path)
@@ -131,7 +138,8 @@ def main(argv=None):
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--out", type=Path, default=Path("results/nao-stand"))
     parser.add_argument("--start", action="store_true",
-                        help="a walk's standing start, the legs keeping their length or not")
+                        help="a walk's standing start, the legs keeping their length or not, "
+                             "and the still start")
     parser.add_argument("--plan", default="straight", help="the walk of --start")
     args = parser.parse_args(argv)
     if args.start:

@@ -77,8 +77,8 @@ def test_default_side_step_is_the_walks_and_within_the_ankle_roll_limit():
     assert WalkParameters().side_step == pytest.approx(0.027)
     # 24 steps: 12 of the right foot, 0.324 m to the right (at least issue 5's 0.3 m).
     assert plan_right().feet_at_end()[1][1] == pytest.approx(-0.05 - 12 * 0.027)
-    with pytest.raises(ValueError, match="RAnkleRoll"):  # 30 mm: past its 0.398 rad limit
-        plan_walk("right", WalkParameters(side_step=0.03, num_steps=2))
+    with pytest.raises(ValueError, match="RAnkleRoll"):  # 36 mm: past its 0.398 rad limit
+        plan_walk("right", WalkParameters(side_step=0.036, num_steps=2))
 
 
 def test_landing_fraction_slows_only_the_descent():

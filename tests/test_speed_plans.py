@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from smclab.planning.nao.footsteps import GaitTiming, plan_right, plan_straight
+from smclab.planning.nao.ik import LEG_JOINTS, LEG_LIMITS
 from smclab.planning.nao.speed import SPEED_PLANS, WalkCommand, speed_parameters
 from smclab.planning.nao.walk import WalkParameters, plan_walk
 
@@ -71,10 +72,14 @@ def test_the_widest_speed_plan_passes_the_leg_ik_and_its_reach_is_the_iks():
     walk = plan_walk("side_10")  # the rule sets the side step and the steps
     assert walk.footsteps.steps[0].target[1] == pytest.approx(-0.1)
     assert len(walk.footsteps.steps) == 24
-    # 0.06 m at 0.25 s with the default 28 % double support: RAnkleRoll past its limit.
+    # 0.06 m at 0.25 s with the default 28 % double support: the footsteps' widest side step
+    # passes the IK, RAnkleRoll inside its limit in the planned posture; 0.07 m is refused.
     timing = GaitTiming(single_support=0.18, double_support=0.07)
-    with pytest.raises(ValueError, match="RAnkleRoll"):
-        plan_walk("right", WalkParameters(side_step=0.06, num_steps=2, timing=timing))
+    quick = plan_walk("right", WalkParameters(side_step=0.06, num_steps=2, timing=timing))
+    roll = quick.q[:, quick.joint_names.index("RAnkleRoll")]
+    assert 0.3 < roll.max() <= LEG_LIMITS[LEG_JOINTS.index("RAnkleRoll"), 1]
+    with pytest.raises(ValueError, match="side_step=0.07"):
+        plan_walk("right", WalkParameters(side_step=0.07, num_steps=2, timing=timing))
 
 
 def test_a_commanded_speed_is_data_and_its_ik_refusal_names_it():

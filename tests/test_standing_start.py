@@ -1,11 +1,13 @@
 """The walk's standing start: the torso lowers as the legs tilt, so the legs keep their length."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
 from smclab.planning.nao.footsteps import GaitTiming, plan_footsteps
-from smclab.planning.nao.ik import FOOT_HEIGHT, HIP_OFFSET
-from smclab.planning.nao.standing_start import start_heights
+from smclab.planning.nao.ik import FOOT_HEIGHT, HIP_OFFSET, LEG_JOINTS, LEG_LIMITS
+from smclab.planning.nao.standing_start import STILL_REST, STILL_SHIFT, start_heights, still_start
 from smclab.planning.nao.walk import WalkParameters, plan_walk
 from smclab.planning.nao.zmp_reference import zmp_reference
 
@@ -72,7 +74,32 @@ def test_the_first_weight_shift_spans_shift_seconds_before_the_lift_off():
     np.testing.assert_array_equal(same, half)
 
 
-def test_the_start_figure_draws_both_variants_from_their_runs(tmp_path):
+def test_the_still_start_slows_the_rolls_and_its_side_step_stays_inside_the_ankle_limit():
+    still = still_start(WalkParameters())
+    assert still.keep_leg_length and still.timing.shift == STILL_SHIFT
+    assert still.timing.initial == pytest.approx(STILL_REST + STILL_SHIFT)
+    assert dataclasses.replace(still, keep_leg_length=False,
+                               timing=WalkParameters().timing) == WalkParameters()
+
+    def start_speeds(walk):
+        lift = int(np.flatnonzero(walk.swing > 0)[0]) - 1
+        return np.abs(np.gradient(walk.q, walk.times, axis=0)[:lift]), lift
+
+    walk, fast = plan_walk("right", still), plan_walk("right")
+    joints = list(walk.joint_names)
+    rolls = [joints.index(j) for j in ("LHipRoll", "RHipRoll", "LAnkleRoll", "RAnkleRoll")]
+    slow_speed, lift = start_speeds(walk)
+    fast_speed, _ = start_speeds(fast)
+    assert walk.times[lift] == pytest.approx(STILL_REST + STILL_SHIFT)
+    # The rolls carry the same sideways shift over 1.7 s instead of 0.5 s (the CoM's preview
+    # starts it earlier in both): their peak speed falls by more than half.
+    assert slow_speed[:, rolls].max() < 0.5 * fast_speed[:, rolls].max()
+    # The first side step's RAnkleRoll, the tightest joint, inside its limit in the plan.
+    ankle = LEG_LIMITS[LEG_JOINTS.index("RAnkleRoll"), 1]
+    assert 0.35 < walk.q[:, joints.index("RAnkleRoll")].max() <= ankle
+
+
+def test_the_start_figure_draws_every_variant_from_its_runs(tmp_path):
     import types
 
     from smclab.experiments.nao_stand import START_VARIANTS, start_figure
@@ -87,7 +114,9 @@ def test_the_start_figure_draws_both_variants_from_their_runs(tmp_path):
                                      joint_names=("LKneePitch", "LHipRoll"))
 
     runs = {label: (fabricated(0.01, a), fabricated(0.001, a))
-            for label, a in zip(START_VARIANTS, (0.04, 0.03))}
+            for label, a in zip(START_VARIANTS, (0.04, 0.03, 0.01))}
     path = start_figure(runs, tmp_path / "start.png")
     assert path.stat().st_size > 10_000
-    assert list(START_VARIANTS.values()) == [False, True]
+    default = WalkParameters()
+    assert [v(default) for v in START_VARIANTS.values()] == [
+        default, dataclasses.replace(default, keep_leg_length=True), still_start(default)]

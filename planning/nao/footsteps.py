@@ -23,8 +23,9 @@ MAX_STEP_LENGTH = 0.11
 MAX_SIDE_STEP = 0.06
 #: Default forward step (m): the swing foot's offset ahead of the stance foot.
 STEP_LENGTH = 0.035
-#: Default side step (m): 12 of them cover 0.324 m. With the ZMP at the sole's centre, 30 mm
-#: already needs RAnkleRoll beyond its 0.398 rad limit in the first swing (the IK's check).
+#: Default side step (m): 12 of them cover 0.324 m. With the ZMP at the sole's centre the first
+#: swing's RAnkleRoll peaks at 0.377 rad, 0.021 rad inside its 0.398 rad limit; 33 mm needs
+#: more than the limit (the IK's check of the planned posture).
 SIDE_STEP = 0.027
 #: Lateral distance between the ankles of the turning walk (m): 1 cm wider than standing, so
 #: that the open V of a turning step keeps its heels apart (:data:`MAX_TURN`).

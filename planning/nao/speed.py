@@ -49,8 +49,9 @@ MIN_PERIOD = 0.25
 FORWARD_REACH = 0.075
 #: The crouched walk of the fastest presets: hip height (m) and its forward step (m).
 CROUCH = (0.17, 0.10)
-#: Widest side step (m) the leg IK accepts at :data:`MIN_PERIOD` with the default 28 % double
-#: support: at 0.06 m RAnkleRoll leaves its 0.398 rad limit in the first swing.
+#: Widest side step (m) the speed rule takes at :data:`MIN_PERIOD` with the default 28 % double
+#: support: RAnkleRoll peaks at 0.342 rad in the first swing, 0.056 rad inside its 0.398 rad
+#: limit (the footsteps' bound, 0.06 m, peaks at 0.377 rad).
 SIDE_REACH = 0.05
 
 

@@ -10,13 +10,49 @@ Every joint that moves under the NAO's 10 ms command hold carries a torque sawto
 cycle, reads at the same phase every time. :func:`start_heights` lowers the torso instead, from
 a start standing that much taller, so that the legs keep the length they have at the first
 lift-off and the pitch joints stay still; the height it then stays at is the walk's.
+
+The hip and ankle rolls still carry the sideways shift, at a speed set by the first weight
+shift's length. :func:`still_start` slows that shift (:data:`STILL_SHIFT`, after
+:data:`STILL_REST` at rest) with the legs keeping their length, for a start that stands still
+by :mod:`smclab.analysis.standing`'s targets; the leg IK checks the slower plan's posture against
+the joint limits (the first side step's ankle roll included), as any plan's.
 """
+
+import dataclasses
 
 import numpy as np
 
 from smclab.planning.nao.ik import FOOT_HEIGHT, HIP_OFFSET
 
-__all__ = ["start_heights"]
+__all__ = ["STILL_REST", "STILL_SHIFT", "start_heights", "still_start"]
+
+#: The still start's first weight shift (s): the CoM moves onto the first stance foot slowly
+#: enough that the rolls' held-command ripple and the carpet's yield under the moving load keep
+#: the torso's rate under its standing target on every study carpet.
+STILL_SHIFT = 1.7
+#: Rest (s) before the still start's shift: the servos settle on the carpet before the CoM
+#: moves (the stillness window opens at 0.2 s, :data:`~smclab.analysis.standing.SETTLE`).
+STILL_REST = 0.3
+
+
+def still_start(params, shift=STILL_SHIFT, rest=STILL_REST):
+    """``params`` with the still standing start: the legs keep their length and the first
+    weight shift lasts ``shift`` seconds after ``rest`` seconds at rest.
+
+    Parameters
+    ----------
+    params : WalkParameters
+    shift, rest : float
+        The first weight shift's length and the rest before it (s).
+
+    Returns
+    -------
+    WalkParameters
+        ``keep_leg_length`` on, ``timing.initial = rest + shift`` and ``timing.shift = shift``;
+        everything else as in ``params``.
+    """
+    timing = dataclasses.replace(params.timing, initial=rest + shift, shift=shift)
+    return dataclasses.replace(params, keep_leg_length=True, timing=timing)
 
 
 def start_heights(torso, left, right, lift):

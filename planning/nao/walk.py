@@ -25,7 +25,7 @@ from pydrake.trajectories import PiecewisePolynomial
 from smclab.planning.curves import minimum_jerk
 from smclab.planning.nao.com_model import ComModel
 from smclab.planning.nao.footsteps import plan_footsteps
-from smclab.planning.nao.ik import FOOT_HEIGHT, HIP_OFFSET, nao_legs_ik
+from smclab.planning.nao.ik import FOOT_HEIGHT, HIP_OFFSET, check_leg_limits, nao_legs_ik
 from smclab.planning.nao.ik_turning import coupled_torso_yaw
 from smclab.planning.nao.preview import PreviewController
 from smclab.planning.nao.speed import SPEED_PLANS, speed_parameters, turn_footsteps
@@ -120,23 +120,29 @@ def _plan(scenario, params, ground_height, duration):
     turning = bool(np.any(feet["left_yaw"]) or np.any(feet["right_yaw"]))
     heading = np.zeros(times.size)
 
+    def refused(error):
+        speed = "" if command is None else (
+            f"forward={command.forward} m/s, sideways={command.sideways} m/s, turn="
+            f"{command.turn} deg/s is beyond reach: ")
+        return ValueError(
+            f"{speed}the plan is out of the legs' reach (step_length={params.step_length}, "
+            f"side_step={params.side_step}, clearance={params.clearance}, hip_height="
+            f"{params.hip_height}): {error}")
+
+    # The joint limits bind the posture the plan ends with; the passes before it (the torso on
+    # the nominal CoM offset, the reference before its multibody correction) are iterates that
+    # no walk commands, so only their reach is checked.
     def solve(torso, rows=slice(None)):
         try:
             if turning:  # the torso's yaw where the coupled hip yaw-pitch pair agrees
                 heading[rows], q = coupled_torso_yaw(torso, feet["left"][rows],
                                                      feet["right"][rows],
                                                      feet["left_yaw"][rows],
-                                                     feet["right_yaw"][rows])
+                                                     feet["right_yaw"][rows], check_limits=False)
                 return q
-            return nao_legs_ik(torso, feet["left"][rows], feet["right"][rows])
+            return nao_legs_ik(torso, feet["left"][rows], feet["right"][rows], check_limits=False)
         except ValueError as error:
-            speed = "" if command is None else (
-                f"forward={command.forward} m/s, sideways={command.sideways} m/s, turn="
-                f"{command.turn} deg/s is beyond reach: ")
-            raise ValueError(
-                f"{speed}the plan is out of the legs' reach (step_length={params.step_length}, "
-                f"side_step={params.side_step}, clearance={params.clearance}, hip_height="
-                f"{params.hip_height}): {error}") from None
+            raise refused(error) from None
 
     # Nominal posture: standing on the initial feet, torso above their midpoint.
     mid = (feet["left"][0] + feet["right"][0]) / 2
@@ -170,6 +176,10 @@ def _plan(scenario, params, ground_height, duration):
             # Kajita 2003, section 4: shift the reference by the multibody ZMP's error; blended
             # in over the first half of the standing start, which begins at rest.
             correction -= (zmp_multibody - zmp_ref) * fade_in[:, np.newaxis]
+    try:
+        check_leg_limits(q12)
+    except ValueError as error:
+        raise refused(error) from None
     q11 = np.delete(q12, 6, axis=1)
     zero = np.zeros((11, 1))
     trajectory = PiecewisePolynomial.CubicWithContinuousSecondDerivatives(times, q11.T, zero,
