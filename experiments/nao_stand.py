@@ -17,7 +17,6 @@ tilt (``WalkParameters.keep_leg_length``), and keeping it with the weight shift 
 
 import argparse
 import dataclasses
-import functools
 from pathlib import Path
 
 import numpy as np
@@ -27,7 +26,7 @@ from smclab.analysis.standing import STILLNESS_TARGETS, standing_measures, still
 from smclab.diagrams import get_robot, run
 from smclab.planning.nao.standing_start import still_start
 
-__all__ = ["START_VARIANTS", "T_START", "stand_figure", "stand_runs", "start_figure",
+__all__ = ["START_VARIANTS", "STILL_START", "T_START", "stand_figure", "stand_runs", "start_figure",
            "start_runs"]
 
 #: The stillness window starts here (s): the servo settling on the carpet comes first.
@@ -66,24 +65,27 @@ def stand_figure(runs, path):
     return save_figure(fig, path)
 
 
-#: The standing start's plans: label -> the walk's parameters from the defaults.
-START_VARIANTS = {
-    "legs lengthen (torso at the walk's height)": functools.partial(dataclasses.replace),
-    "legs keep their length (torso lowers)": functools.partial(dataclasses.replace,
-                                                               keep_leg_length=True),
-    "legs keep their length, shift slowed (still_start)": still_start}
+#: The standing start's two plans of the study's runs: label -> ``WalkParameters.keep_leg_length``.
+START_VARIANTS = {"legs lengthen (torso at the walk's height)": False,
+                  "legs keep their length (torso lowers)": True}
+#: The label of the still start (:func:`~smclab.planning.nao.standing_start.still_start`).
+STILL_START = "legs keep their length, the shift slowed (still_start)"
 
 
-def start_runs(plan="straight", seed=0):
+def start_runs(plan="straight", seed=0, still=True):
     """``{label: (RunResult, RunResult logged every 1 ms)}`` of the PD's standing start of
-    ``plan`` up to just after the first lift-off, for each of :data:`START_VARIANTS`."""
+    ``plan`` up to just after the first lift-off, for each of :data:`START_VARIANTS` and, with
+    ``still``, :data:`STILL_START`."""
     walk = get_robot("nao").options.walk
+    variants = {label: dataclasses.replace(walk, keep_leg_length=keep)
+                for label, keep in START_VARIANTS.items()}
+    if still:
+        variants[STILL_START] = still_start(walk)
     out = {}
-    for label, variant in START_VARIANTS.items():
-        options = {"walk": variant(walk)}
-        duration = options["walk"].timing.initial + 0.05
+    for label, params in variants.items():
+        duration = params.timing.initial + 0.05
         out[label] = tuple(run("nao", "pd", scenario=plan, duration=duration, seed=seed,
-                               options=options, progress=False, log_period=period)
+                               options={"walk": params}, progress=False, log_period=period)
                            for period in (None, 1e-3))
     return out
 

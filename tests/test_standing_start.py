@@ -102,7 +102,7 @@ def test_the_still_start_slows_the_rolls_and_its_side_step_stays_inside_the_ankl
 def test_the_start_figure_draws_every_variant_from_its_runs(tmp_path):
     import types
 
-    from smclab.experiments.nao_stand import START_VARIANTS, start_figure
+    from smclab.experiments.nao_stand import START_VARIANTS, STILL_START, start_figure
 
     def fabricated(dt, amplitude):
         time = np.arange(0.0, 1.05, dt)
@@ -114,9 +114,7 @@ def test_the_start_figure_draws_every_variant_from_its_runs(tmp_path):
                                      joint_names=("LKneePitch", "LHipRoll"))
 
     runs = {label: (fabricated(0.01, a), fabricated(0.001, a))
-            for label, a in zip(START_VARIANTS, (0.04, 0.03, 0.01))}
+            for label, a in zip([*START_VARIANTS, STILL_START], (0.04, 0.03, 0.01))}
     path = start_figure(runs, tmp_path / "start.png")
     assert path.stat().st_size > 10_000
-    default = WalkParameters()
-    assert [v(default) for v in START_VARIANTS.values()] == [
-        default, dataclasses.replace(default, keep_leg_length=True), still_start(default)]
+    assert list(START_VARIANTS.values()) == [False, True]
