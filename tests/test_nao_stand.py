@@ -141,6 +141,19 @@ def test_the_pd_nao_stands_still():
     assert measures.alternating_share <= STILLNESS_TARGETS["alternating_share"]
 
 
+def test_the_pd_nao_stands_still_through_the_still_starts_weight_shift():
+    from smclab.planning.nao.standing_start import still_start
+
+    walk = still_start(get_robot("nao").options.walk)
+    result = run("nao", "pd", scenario="straight", duration=walk.timing.initial + 0.05,
+                 options={"walk": walk}, progress=False)
+    start = standing_measures(result)["start"]
+    assert start["t1"] == pytest.approx(walk.timing.initial)
+    assert max(start["cop_std"]) <= STILLNESS_TARGETS["cop_std"]
+    assert start["rate_rms"] <= STILLNESS_TARGETS["rate_rms"]
+    assert start["alternating_share"] <= STILLNESS_TARGETS["alternating_share"]
+
+
 def test_the_stance_legs_share_the_gyro_terms_and_not_the_tilt_terms():
     plant = make_nao_plant(None, 1e-3)
     walk = plan_walk("straight")
