@@ -61,7 +61,8 @@ class WalkParameters:
         length and the pitch joints stay still (:mod:`~smclab.planning.nao.standing_start`;
         the start then stands taller, a posture the joint inertias of the laws that read them
         are taken at); ``False`` (the default): the torso stays at the walk's height and the
-        legs lengthen.
+        legs lengthen. :func:`~smclab.planning.nao.standing_start.still_start` sets it with a
+        slower first weight shift.
     """
 
     step_length: float = STEP_LENGTH
