@@ -82,6 +82,19 @@ tuning:
   population: 10
   iterations: 5
   start_at_defaults: true
+  # The NAO's own search box where its defaults lie outside the gains classes' (the arm
+  # paper's Table 2, sized for the arm's torque-driven joints); each searched value is its
+  # profile's mean. A sliding slope (lam, RISE's alpha1, TDE's beta) up to pi / h = 314 1/s,
+  # the 10 ms cycle's Nyquist frequency: a surface faster than the samples is not resolved.
+  # The smc's layer phi up to twice its rule's K / Kd (20 rad/s): the linear gain inside the
+  # layer, K / phi, down to half the servo's Kd.
+  bounds:
+    rise: {alpha1: [0.0, 314.0]}
+    smc: {lam: [1.0, 314.0], phi: [0.0, 40.0]}
+    astsmc: {lam: [1.0, 314.0]}
+    smc_implicit: {lam: [1.0, 314.0]}
+    super_twisting_implicit: {lam: [1.0, 314.0]}
+    tde: {beta: [0.0, 314.0]}
 # Chattering is the control's power above 20 Hz: about ten times the walk's step rate
 # (one step per 0.5 s, 2 Hz), whose harmonics shape the joints' references.
 chattering_bandwidth: 20.0
