@@ -6,8 +6,11 @@ estimate telescopes (``tests/test_tde_sliding_mode.py``): ``tau_k = tau(-delta) 
 sum_j u_j - (Abar / delta)(v_k - v_0)``, a PD with ``Kd = Abar / delta`` and ``Kp = beta Abar /
 delta`` on the summed error rate, plus the summed switching term (eq. 7's pairing, the same with
 the velocity one tick older). Eq. 4 bounds ``Abar`` by about twice the lightest inertia the
-joint sees, so that stiffness is bounded too, whatever the period. The report's sentences on
-these limits are :func:`smclab.experiments.report_nao.limits_verdict`, evaluated on the rows.
+joint sees, so that stiffness is bounded too, whatever the period. And the speed the law can
+give a joint at all: its torque clamped at the effort limit, the transformer's command leads the
+sampled joint by at most ``(tau_max + Kd v_k) / Kp``, which caps the joint's speed
+(:func:`clamped_speed`) whatever the gains. The report's sentences on these limits are
+:func:`smclab.experiments.report_nao.limits_verdict`, evaluated on the rows.
 """
 
 import functools
@@ -17,8 +20,9 @@ import numpy as np
 from smclab.diagrams import build_closed_loop, get_robot, make_scenario, run
 from smclab.systems.controllers import TdeSmcGains
 
-__all__ = ["TRANSIENT", "abar_ratios", "body_stiffness", "eq12_k2", "equivalent_pd",
-           "servo_matched_beta", "stock_torque_steps", "torque_steps"]
+__all__ = ["TRANSIENT", "abar_ratios", "body_stiffness", "clamped_speed", "eq12_k2",
+           "equivalent_pd", "nao_clamped_speeds", "servo_matched_beta", "stock_torque_steps",
+           "torque_steps"]
 
 #: RMS windows start after the first second (standing, the ZMP moving onto a foot).
 TRANSIENT = 1.0
@@ -88,3 +92,61 @@ def body_stiffness():
     ankle = plant.EvalBodyPoseInWorld(context, plant.GetBodyByName("l_ankle")).translation()
     com = plant.CalcCenterOfMassPositionInWorld(context)
     return float(plant.CalcTotalMass(context) * 9.81 * (com[2] - ankle[2]))
+
+
+def _expm(matrix):
+    """``exp(matrix)`` of a small square matrix: Taylor series after scaling, then squaring."""
+    squarings = max(0, int(np.ceil(np.log2(max(np.abs(matrix).sum(axis=1).max(), 1e-300))) + 1))
+    scaled = matrix / 2.0 ** squarings
+    term, out = np.eye(len(matrix)), np.eye(len(matrix))
+    for k in range(1, 20):
+        term = term @ scaled / k
+        out = out + term
+    for _ in range(squarings):
+        out = out @ out
+    return out
+
+
+def clamped_speed(inertia, kp, kd, torque, period):
+    """The steady mean speed (rad/s) of a free joint driven through the torque-to-position
+    transformer by a law whose torque stays at ``torque`` (its clamp), per joint.
+
+    Over each hold the servo gives ``torque + Kd v_k - Kp x - Kd x'`` for ``x = q - q_k``
+    (unsaturated), so ``J x'' + Kd x' + Kp x = torque + Kd v_k`` from ``x = 0, x' = v_k``.
+    The hold's exact map ``(x, x')(T) = Phi (0, v_k) + Gamma (torque + Kd v_k)`` has the
+    fixed point ``v_k = Gamma_v torque / (1 - Phi_vv - Gamma_v Kd)``, and the joint moves
+    ``x(T)`` per hold: the speed is ``x(T) / T``. Whatever the law's gains, a joint asked to
+    move faster lags its reference.
+
+    Parameters
+    ----------
+    inertia : array_like
+        The joints' inertias ``J`` (kg m^2, > 0).
+    kp, kd, torque : float or array_like
+        The servo's gains (N m/rad > 0, N m s/rad >= 0) and the held torque (N m).
+    period : float
+        The hold ``T`` (s, > 0).
+    """
+    inertia = np.asarray(inertia, dtype=float)
+    kp, kd, torque = (np.broadcast_to(np.asarray(g, dtype=float), inertia.shape)
+                      for g in (kp, kd, torque))
+    out = np.empty(inertia.shape)
+    for i, (J, p, d, u) in enumerate(zip(inertia, kp, kd, torque)):
+        a = np.array([[0.0, 1.0], [-p / J, -d / J]])
+        phi = _expm(a * period)
+        gamma = np.linalg.solve(a, (phi - np.eye(2)) @ np.array([0.0, 1.0 / J]))
+        v = gamma[1] * u / (1.0 - phi[1, 1] - gamma[1] * d)
+        out[i] = (phi[0, 1] * v + gamma[0] * (u + d * v)) / period
+    return out
+
+
+def nao_clamped_speeds(period=None):
+    """:func:`clamped_speed` of the NAO's joints (their inertias as a law sees them, without
+    the servo's load, and the stock servo's gains) at their effort limits, the TDE law's clamp,
+    at the controller ``period`` (default the NAO's 10 ms)."""
+    nao = get_robot("nao")
+    loop = build_closed_loop(make_scenario("nao", "tde", duration=1.0))
+    inertia = nao.joint_inertia(loop.plant, loop.plan, loop.terrain)
+    servo = nao.servo
+    return clamped_speed(inertia, servo.kp_vector(loop.joint_names), servo.kd,
+                         nao.effort_limits(loop.plant), period or nao.period)

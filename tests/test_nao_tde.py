@@ -92,3 +92,44 @@ def test_walk_table_names_a_bad_gain_or_scenario_with_exit_2(argv, culprit, caps
         main([*argv, "--seeds", "0", "--duration", "0.1"])
     assert stop.value.code == 2
     assert culprit in capsys.readouterr().err.strip().splitlines()[-1]
+
+
+def _held_speed(inertia, kp, kd, torque, period, holds=3000, steps=40):
+    """The mean speed over the last 10 holds of a free joint behind the transformer with the
+    law's torque at ``torque``, integrated step by step (RK4) from rest."""
+    q = v = 0.0
+    dt = period / steps
+
+    def accel(x, xdot, q_k, v_k):
+        return (torque + kd * v_k - kp * (x - q_k) - kd * xdot) / inertia
+
+    for k in range(holds):
+        if k == holds - 10:
+            start = q
+        q_k, v_k = q, v
+        for _ in range(steps):
+            k1 = (v, accel(q, v, q_k, v_k))
+            k2 = (v + dt / 2 * k1[1], accel(q + dt / 2 * k1[0], v + dt / 2 * k1[1], q_k, v_k))
+            k3 = (v + dt / 2 * k2[1], accel(q + dt / 2 * k2[0], v + dt / 2 * k2[1], q_k, v_k))
+            k4 = (v + dt * k3[1], accel(q + dt * k3[0], v + dt * k3[1], q_k, v_k))
+            q += dt / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
+            v += dt / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
+    return (q - start) / (10 * period)
+
+
+@pytest.mark.parametrize("inertia, kp, period", [(0.01, 300.0, 0.01), (0.05, 300.0, 0.01),
+                                                 (0.03, 100.0, 0.01), (0.03, 300.0, 0.002)])
+def test_the_clamped_speed_is_the_transformed_joints_steady_speed(inertia, kp, period):
+    expected = _held_speed(inertia, kp, 1.5, 3.02, period)
+    speed = tde_limits.clamped_speed([inertia], kp, 1.5, 3.02, period)
+    np.testing.assert_allclose(speed, expected, rtol=1e-6)
+
+
+def test_a_massless_joint_moves_by_the_servos_first_order_lag():
+    # J -> 0: Kd x' = torque + Kd v_k - Kp x, each hold closing the gap by 1 - exp(-T Kp / Kd).
+    kp, kd, torque, period = 300.0, 1.5, 3.02, 0.01
+    decay = np.exp(-period * kp / kd)
+    v_k = torque / kd * decay / (1.0 - decay)
+    expected = (torque + kd * v_k) / kp * (1.0 - decay) / period
+    speed = tde_limits.clamped_speed([1e-7], kp, kd, torque, period)
+    np.testing.assert_allclose(speed, expected, rtol=1e-4)
