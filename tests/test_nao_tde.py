@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from smclab.analysis.plots import side_by_side
-from smclab.diagrams import get_robot
+from smclab.diagrams import build_closed_loop, get_robot, make_scenario
 from smclab.diagrams.result import RunResult
 from smclab.experiments import nao_tde_limits as tde_limits
 from smclab.experiments.nao_tde import FIGURE_JOINTS, STIFF, kick_recovery, variant_gains
@@ -133,3 +133,13 @@ def test_a_massless_joint_moves_by_the_servos_first_order_lag():
     expected = (torque + kd * v_k) / kp * (1.0 - decay) / period
     speed = tde_limits.clamped_speed([1e-7], kp, kd, torque, period)
     np.testing.assert_allclose(speed, expected, rtol=1e-4)
+
+
+def test_the_clamped_nao_knees_cannot_keep_up_with_the_plan_at_10_ms_and_can_at_2_ms():
+    loop = build_closed_loop(make_scenario("nao", "tde", duration=14.0, scenario="straight"))
+    walk = loop.plan.source
+    planned = np.abs(np.gradient(walk.q, walk.times, axis=0)).max(axis=0)
+    swing = [loop.joint_names.index(name) for name in
+             ("LHipPitch", "LKneePitch", "RHipPitch", "RKneePitch")]
+    assert np.all(planned[swing] > 2.5 * tde_limits.nao_clamped_speeds(0.01)[swing])
+    assert np.all(planned[swing] < tde_limits.nao_clamped_speeds(0.002)[swing])
