@@ -14,8 +14,8 @@ from smclab.diagrams.robots import get_robot
 from smclab.diagrams.scenario_files import scenario_from_text
 from smclab.systems.support import planar_margin, stability_margin, support_polygon
 
-__all__ = ["cop_in_sole_share", "result_robot", "distance", "foot_poses", "heading_drift", "steps",
-           "touchdowns", "walk_measures", "zmp_cop_gap", "zmp_margin"]
+__all__ = ["cop_in_sole_share", "result_robot", "distance", "foot_poses", "heading_drift",
+           "plant_weight", "steps", "touchdowns", "walk_measures", "zmp_cop_gap", "zmp_margin"]
 
 
 @functools.lru_cache(maxsize=8)
@@ -136,7 +136,8 @@ def zmp_margin(result, every=1, min_normal=None):
             raise ValueError(f"min_normal must be >= 0, got {min_normal!r}")
         if result.normal_force is None:
             raise ValueError("min_normal needs the run's normal_force (a walker's result)")
-        defined &= result.normal_force[rows, 0] >= min_normal * _weight(result)
+        weight = plant_weight(result_robot(result)[1])
+        defined &= result.normal_force[rows, 0] >= min_normal * weight
     soles = _soles(result, robot, rows)
     margin = np.full(rows.size, np.nan)
     for i, k in enumerate(rows):
@@ -146,9 +147,9 @@ def zmp_margin(result, every=1, min_normal=None):
     return margin
 
 
-def _weight(result):
-    """The weight ``m g`` (N) of the robot ``result`` describes, from its kinematics plant."""
-    plant = result_robot(result)[1]
+def plant_weight(plant):
+    """The weight ``m g`` (N) of the bodies of ``plant``, a finalized ``MultibodyPlant``, in its
+    gravity field."""
     gravity = -float(plant.gravity_field().gravity_vector()[2])
     return gravity * float(plant.CalcTotalMass(plant.CreateDefaultContext()))
 

@@ -9,6 +9,7 @@ import functools
 
 import numpy as np
 
+from smclab.analysis.walk import plant_weight
 from smclab.diagrams import get_robot, make_scenario, run
 from smclab.systems.controllers.registry import get_law
 from smclab.tuning import eq6
@@ -25,9 +26,7 @@ TORSO_NAMES = ("offset", "amplitude", "phase")
 @functools.cache
 def body_weight(setup="exo"):
     """The robot's weight ``m g`` (N), from its kinematics plant (computed once per process)."""
-    plant = get_robot(setup).kinematics_plant()
-    gravity = -float(plant.gravity_field().gravity_vector()[2])
-    return gravity * float(plant.CalcTotalMass(plant.CreateDefaultContext()))
+    return plant_weight(get_robot(setup).kinematics_plant())
 
 
 def eq6_terms(result, theta_desired, duration, min_normal=ZMP_MIN_NORMAL_FORCE):
