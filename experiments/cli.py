@@ -70,14 +70,26 @@ def build_parser():
                       help="score each candidate over scenario seeds 0..K-1 (disturbance, "
                            "terrain, noise), then walk the result on held-out seeds 100..")
     tune.add_argument("--robust", metavar="mean|worst|cvar",
-                      help="how --seeds aggregates a candidate's costs (default mean; cvar: "
-                           "the mean of the worst ceil(alpha K))")
+                      help="how --seeds and --jitter-points aggregate a candidate's walks "
+                           "(default mean; cvar: the mean of the worst ceil(alpha K))")
     tune.add_argument("--cvar-alpha", type=number("--cvar-alpha"),
                       metavar="A", help="the CVaR's share of the worst seeds, in (0, 1] "
                                         "(default 0.5)")
     tune.add_argument("--held-out", type=number("--held-out", int, 0, strict=False),
                       metavar="N", help="with --seeds: held-out seeds 100..100+N-1 the result "
                                         "is walked on (default 8)")
+    tune.add_argument("--figures", type=number("--figures", int, 1, strict=False), metavar="N",
+                      help="round every candidate's gains to N significant figures before it "
+                           "runs, so the best point is scored as it ships (default: full "
+                           "precision)")
+    tune.add_argument("--jitter", type=number("--jitter"), metavar="REL",
+                      help="with --jitter-points: score each candidate also at relative "
+                           "perturbations of its gains of up to REL, in (0, 1)")
+    tune.add_argument("--jitter-points", type=number("--jitter-points", int, 1, strict=False),
+                      metavar="K", help="the K seeded neighbours of --jitter, aggregated with "
+                                        "every seed's walk by --robust")
+    tune.add_argument("--jitter-seed", type=number("--jitter-seed", int, 0, strict=False),
+                      metavar="S", help="seeds the neighbours' perturbations (default 0)")
     workers = tune.add_mutually_exclusive_group()
     workers.add_argument("--workers", type=number("--workers", int, 1, strict=False),
                          help="evaluate each batch in N local processes")

@@ -20,27 +20,20 @@ from pathlib import Path
 
 from smclab.diagrams import get_robot
 from smclab.diagrams.io import atomic_folder, prepare_folder, write_json
+from smclab.experiments.tune_scores import robust_lines, robust_setup, seed_scores
 from smclab.experiments.tuned_tables import OPTIMIZER_NAMES, tuned_table_markdown
 from smclab.systems.controllers.registry import get_law
 from smclab.tuning import OPTIMIZERS, open_executor
 from smclab.tuning.costs import TORSO_NAMES, exo_cost, tracking_cost
 from smclab.tuning.evaluate import WorkersLost, check_start
 from smclab.tuning.harmony import HarmonySearch
+from smclab.tuning.neighbourhood import check_figures, neighbourhood
 from smclab.tuning.pso import PAPER, ParticleSwarm
 from smclab.tuning.result import json_float
-from smclab.tuning.robust import (
-    AGGREGATES,
-    HELD_OUT_START,
-    check_alpha,
-    evaluate_seeds,
-    held_out_seeds,
-    robust_cost,
-    seed_summary,
-)
-from smclab.tuning.search import check_count
+from smclab.tuning.robust import robust_cost
 
-__all__ = ["optimizer_settings", "parse_torso", "plot_convergence", "run_tune", "tune",
-           "tuned_table_markdown"]
+__all__ = ["optimizer_settings", "parse_torso", "plot_convergence", "robust_lines", "run_tune",
+           "tune", "tuned_table_markdown"]
 
 
 def parse_torso(text):
@@ -92,7 +85,7 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
          iterations=None, seed=0, duration=None, workers=None, dask=None, checkpoint=None,
          progress=True, out=None, start_at_defaults=None, backend=None, scenario=None,
          disturbance=None, seeds=None, robust=None, cvar_alpha=None, held_out=None,
-         torso=None):
+         torso=None, figures=None, jitter=None, jitter_points=None, jitter_seed=None):
     """Run one tuning search and return the ``result.json`` dictionary.
 
     Parameters mirror ``smclab tune``; ``gains`` is a sequence of gain names (default: the
@@ -118,6 +111,15 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
     tuned point on ``held_out`` (default 8) held-out seeds ``100 ..``, and ``result.json``
     holds both scores with every seed's (``result["robust"]``).
 
+    ``figures`` rounds every candidate's searched gains to that many significant figures
+    before it runs, so the best point is scored as it ships (``result["gains"]`` holds the
+    rounded set). ``jitter`` and ``jitter_points`` (with ``jitter_seed``, default 0) score each
+    candidate also at ``jitter_points`` seeded relative perturbations of up to ``jitter``
+    (:mod:`smclab.tuning.neighbourhood`), every walk aggregated by ``robust`` with the seeds'
+    (on the cost's own seed when ``seeds`` is not given). Each defaults to the robot's
+    ``robot.yaml`` ``tuning`` entry of that name; all off there, the score is one walk at full
+    precision.
+
     Raises
     ------
     ValueError
@@ -127,10 +129,14 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
     controller = get_law(controller).name  # an unknown law: ValueError listing them
     tuning = robot.data.tuning
     duration = tuning.duration if duration is None else duration
+    figures = check_figures(tuning.figures if figures is None else figures)
+    around = neighbourhood(*(tuning_value if value is None else value for value, tuning_value in
+                             ((jitter, tuning.jitter), (jitter_points, tuning.jitter_points),
+                              (jitter_seed, tuning.jitter_seed))))
     if tuning.cost == "eq6":
         cost = exo_cost(controller, gains, duration=duration, backend=backend,
                         scenario=scenario, disturbance=0.0 if disturbance is None else disturbance,
-                        torso=TORSO_NAMES if torso is None else torso)
+                        torso=TORSO_NAMES if torso is None else torso, figures=figures)
     elif tuning.cost == "mrse":
         if backend is not None:
             raise ValueError(f"--backend is for the exo's tuning; {setup}'s cost runs each "
@@ -141,14 +147,14 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
         if torso is not None:
             raise ValueError(f"--torso is for the exo's tuning; {setup} has no trunk pitch")
         cost = tracking_cost(setup, controller, gains, duration=duration,
-                             t_start=tuning.t_start, plan=scenario)
+                             t_start=tuning.t_start, plan=scenario, figures=figures)
     else:
         raise ValueError(f"{setup}'s robot.yaml names an unknown tuning cost {tuning.cost!r}; "
                          "valid: mrse, eq6")
-    robust_setup = _robust_setup(seeds, robust, cvar_alpha, held_out)
-    if robust_setup is not None:
-        cost = robust_cost(cost, robust_setup["training"], robust_setup["robust"],
-                           robust_setup.get("cvar_alpha", 0.5))
+    robust = robust_setup(seeds, robust, cvar_alpha, held_out, around)
+    if robust is not None:
+        cost = robust_cost(cost, robust["training"], robust["robust"],
+                           robust.get("cvar_alpha", 0.5), around)
     population = tuning.population if population is None else population
     iterations = tuning.iterations if iterations is None else iterations
     names = getattr(cost, "all_names", cost.names)  # the exo's adds the torso's parameters
@@ -176,8 +182,8 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
                                        checkpoint=checkpoint, progress=progress,
                                        problem=cost.describe(), **settings)
         scores = None
-        if robust_setup is not None:  # the tuned point and the defaults, seed by seed
-            scores = _seed_scores(cost, result.x, reference_x, robust_setup, executor)
+        if robust is not None:  # the tuned point and the defaults, seed by seed
+            scores = seed_scores(cost, result.x, reference_x, robust, executor)
     tuned = cost.gains(result.x) if math.isfinite(result.cost) else None
     paper_names = default.TUNABLE
     paper_cost = tuning.paper_costs.get(controller)
@@ -215,45 +221,6 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
             "paper_cost": paper_cost,
         },
     }
-
-
-def _robust_setup(seeds, robust, cvar_alpha, held_out):
-    """The training and held-out seeds and the aggregate, validated (``None``: one seed)."""
-    if seeds is None:
-        for name, value in (("--robust", robust), ("--cvar-alpha", cvar_alpha),
-                            ("--held-out", held_out)):
-            if value is not None:
-                raise ValueError(f"{name} needs --seeds K")
-        return None
-    count = check_count("--seeds", seeds, 1)
-    robust = "mean" if robust is None else robust
-    if robust not in AGGREGATES:
-        raise ValueError(f"unknown --robust aggregate {robust!r}; valid: {', '.join(AGGREGATES)}")
-    if cvar_alpha is not None and robust != "cvar":
-        raise ValueError(f"--cvar-alpha is for --robust cvar, not {robust}")
-    held_out = check_count("--held-out", 8 if held_out is None else held_out, 0)
-    if count > HELD_OUT_START:
-        raise ValueError(f"--seeds must be at most {HELD_OUT_START} (the held-out seeds start "
-                         f"there), got {count}")
-    described = {"training": list(range(count)), "held_out": list(held_out_seeds(held_out)),
-                 "robust": robust}
-    if robust == "cvar":
-        described["cvar_alpha"] = check_alpha(0.5 if cvar_alpha is None else cvar_alpha)
-    return described
-
-
-def _seed_scores(cost, x, reference_x, setup, executor):
-    """The tuned ``x`` on the training and held-out seeds and ``reference_x`` on the training
-    seeds, every walk at once on ``executor``: ``{"seeds", "training", "held_out",
-    "reference"}``, each score the cost's aggregate with its per-seed rows."""
-    training, held = tuple(setup["training"]), tuple(setup["held_out"])
-    tuned_train, tuned_held, reference = evaluate_seeds(
-        cost, [(x, training), (x, held), (reference_x, training)], executor)
-    summary = {"seeds": setup, "training": seed_summary(tuned_train, cost.robust, cost.alpha),
-               "reference": seed_summary(reference, cost.robust, cost.alpha)}
-    if held:
-        summary["held_out"] = seed_summary(tuned_held, cost.robust, cost.alpha)
-    return summary
 
 
 def plot_convergence(result, path):
@@ -306,7 +273,9 @@ def run_tune(args):
                           backend=args.backend, scenario=args.scenario,
                           disturbance=args.disturbance, seeds=args.seeds,
                           robust=args.robust, cvar_alpha=args.cvar_alpha,
-                          held_out=args.held_out, torso=torso)
+                          held_out=args.held_out, torso=torso, figures=args.figures,
+                          jitter=args.jitter, jitter_points=args.jitter_points,
+                          jitter_seed=args.jitter_seed)
     except Terminated:
         print(f"smclab: terminated; every worker stopped; {_checkpoint_note(args.checkpoint)}",
               file=sys.stderr)
@@ -333,35 +302,6 @@ def run_tune(args):
     if "robust" in result:
         print(robust_lines(result["robust"]))
     return 0
-
-
-def robust_lines(robust):
-    """The training and held-out scores of ``result["robust"]``, side by side, in words."""
-    seeds = robust["seeds"]
-    how = seeds["robust"] + (f" alpha {seeds['cvar_alpha']:g}" if "cvar_alpha" in seeds else "")
-
-    def score(part):
-        value = part["score"]
-        return (f"{'inf' if value is None else f'{value:.6g}'} ({how}), walked "
-                f"{part['walked']} of {part['of']}")
-
-    lines = [f"training seeds {_span(seeds['training'])}: {score(robust['training'])}"]
-    if "held_out" in robust:
-        lines.append(f"held-out seeds {_span(seeds['held_out'])}: {score(robust['held_out'])}")
-    for name in ("training", "held_out"):
-        for row in robust.get(name, {}).get("per_seed", []):
-            cost = "inf" if row["cost"] is None else f"{row['cost']:.6g}"
-            fall = (f"fell at {row['fall_time']:.2f} s" if row.get("fell")
-                    else row.get("failure", "walked"))
-            lines.append(f"  {name.replace('_', '-')} seed {row['seed']}: {cost}, {fall}")
-    return "\n".join(lines)
-
-
-def _span(seeds):
-    """``0-3`` for consecutive seeds, else ``0, 2, 5``."""
-    if len(seeds) > 1 and list(seeds) == list(range(seeds[0], seeds[-1] + 1)):
-        return f"{seeds[0]}-{seeds[-1]}"
-    return ", ".join(map(str, seeds))
 
 
 class Terminated(BaseException):

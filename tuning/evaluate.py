@@ -101,7 +101,7 @@ class SafeCost:
 @dataclasses.dataclass
 class BatchResult:
     """Costs of one batch, in candidate order, and the failures among them (``per_seed``: a
-    robust cost's walks, one row per candidate, one column per seed)."""
+    robust cost's walks, one row per candidate, one column per seed and neighbour)."""
 
     costs: np.ndarray
     failures: list
@@ -131,8 +131,9 @@ def _lost_errors():
 def evaluate_batch(cost, candidates, executor=None, on_result=None, *, retries=3):
     """Evaluate ``cost`` at each row of ``candidates``.
 
-    A :class:`~smclab.tuning.robust.RobustCost` is evaluated one walk per candidate and seed,
-    every walk of the batch submitted at once, and each candidate's walks are aggregated; a
+    A :class:`~smclab.tuning.robust.RobustCost` is evaluated one walk per candidate, seed and
+    neighbour, every walk of the batch submitted at once, and each candidate's walks are
+    aggregated; a
     candidate fails (its first failing walk's kind) when any of its walks does.
 
     Parameters
@@ -161,18 +162,17 @@ def evaluate_batch(cost, candidates, executor=None, on_result=None, *, retries=3
         When the workers are lost more than ``retries`` times in a row.
     """
     rows = [np.array(x, dtype=float) for x in np.asarray(candidates, dtype=float)]
-    if isinstance(cost, RobustCost):
-        seeds = cost.seeds
-        tasks = [(SafeCost(cost.at(s)), x) for x in rows for s in seeds]
+    robust = isinstance(cost, RobustCost)
+    if robust:  # seed by seed, the candidate then its neighbours
+        tasks = [(SafeCost(c), p) for x in rows for c, p in cost.tasks(x)]
     else:
-        seeds = ()
         tasks = [(SafeCost(cost), x) for x in rows]
     outcomes = gather_retrying(executor, tasks, retries=retries, on_outcome=(
         None if on_result is None else lambda outcome: on_result(outcome[0])))
-    if not seeds:
+    if not robust:
         costs = np.array([value for value, _ in outcomes], dtype=float)
         return BatchResult(costs=costs, failures=[failure for _, failure in outcomes])
-    k = len(seeds)
+    k = len(tasks) // max(len(rows), 1)
     per_seed = np.array([value for value, _ in outcomes], dtype=float).reshape(len(rows), k)
     failures = [next((f for _, f in outcomes[i * k:(i + 1) * k] if f is not None), None)
                 for i in range(len(rows))]

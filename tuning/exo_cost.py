@@ -14,6 +14,7 @@ from smclab.systems.controllers.registry import get_law
 from smclab.tuning import eq6
 from smclab.tuning.eq6 import FALL_COST_PER_SECOND, ZMP_MIN_NORMAL_FORCE
 from smclab.tuning.gain_profiles import scaled_gain
+from smclab.tuning.neighbourhood import check_figures, round_figures
 from smclab.tuning.tracking_cost import DEFAULT_DURATION, TrackingCost, search_bounds
 
 __all__ = ["FALL_COST_PER_SECOND", "TORSO_NAMES", "ZMP_MIN_NORMAL_FORCE", "ExoCost",
@@ -56,7 +57,10 @@ class ExoCost:
     ``duration`` s under ``disturbance`` percent with the controller's model
     ``model_mass_error`` off, the law on ``backend`` (``None``: its default), on the exo's
     ``scenario`` (``None``: the flat-footed gait; ``"huang"``: the paper's Fig. 1 gait, whose
-    law's model follows the contacts). Picklable (plain fields), like :class:`TrackingCost`.
+    law's model follows the contacts). ``figures`` (``None``: full precision) rounds every
+    searched gain and torso parameter to that many significant figures before the walk
+    (:func:`~smclab.tuning.neighbourhood.round_figures`). Picklable (plain fields), like
+    :class:`TrackingCost`.
     """
 
     controller: str
@@ -68,6 +72,7 @@ class ExoCost:
     seed: int = 0
     backend: str | None = None
     scenario: str | None = None
+    figures: int | None = None
 
     @property
     def gains_class(self):
@@ -96,10 +101,10 @@ class ExoCost:
             raise ValueError(f"expected {k + len(self.torso_names)} values for "
                              f"{', '.join(self.all_names)}, got {x.size}")
         base = get_robot("exo").gains(self.controller)
-        gains = base.replace(**{n: scaled_gain(getattr(base, n), v)
+        gains = base.replace(**{n: scaled_gain(getattr(base, n), v, self.figures)
                                 for n, v in zip(self.names, x[:k])})
         torso = dataclasses.replace(default_torso(), **{
-            n: float(v) for n, v in zip(self.torso_names, x[k:])})
+            n: round_figures(float(v), self.figures) for n, v in zip(self.torso_names, x[k:])})
         return gains, torso
 
     def gains(self, x):
@@ -170,6 +175,8 @@ class ExoCost:
         # carries no scenario, so checkpoints written without one still resume.
         if self.scenario is not None:
             described["scenario"] = self.scenario
+        if self.figures is not None:  # likewise: named only when the gains are rounded
+            described["figures"] = self.figures
         return described
 
 
@@ -182,15 +189,18 @@ def default_torso():
 
 
 def exo_cost(controller, names=None, *, duration=DEFAULT_DURATION, torso=TORSO_NAMES,
-             disturbance=0.0, model_mass_error=0.2, seed=0, backend=None, scenario=None):
+             disturbance=0.0, model_mass_error=0.2, seed=0, backend=None, scenario=None,
+             figures=None):
     """A validated :class:`ExoCost` (``names`` default: the gains class's ``TUNABLE``;
-    ``scenario``: one of the exo's, ``None`` for the flat-footed gait).
+    ``scenario``: one of the exo's, ``None`` for the flat-footed gait; ``figures``: the
+    significant figures every searched value is rounded to, ``None`` for none).
 
     Raises
     ------
     ValueError
         For an unknown controller, gain or torso name, a repeated name, a bad horizon, a
-        negative or non-finite disturbance, an unknown backend or an unknown scenario.
+        negative or non-finite disturbance, an unknown backend, an unknown scenario or a
+        ``figures`` under 1.
     """
     from smclab.planning.exo.torso import TorsoTrajectory
     from smclab.systems.controllers.registry import BACKENDS
@@ -220,4 +230,5 @@ def exo_cost(controller, names=None, *, duration=DEFAULT_DURATION, torso=TORSO_N
         raise ValueError(f"disturbance must be finite and >= 0 (percent), got {disturbance!r}")
     scenario = get_robot("exo").check_scenario(scenario)  # ValueError naming the valid ones
     return ExoCost(controller, names, torso, duration, disturbance,
-                   float(model_mass_error), int(seed), backend, scenario)
+                   float(model_mass_error), int(seed), backend, scenario,
+                   check_figures(figures))

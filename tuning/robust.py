@@ -6,7 +6,9 @@ of training seeds. :func:`~smclab.tuning.evaluate.evaluate_batch` sends its walk
 candidate and seed, to the executor like any other evaluations and aggregates each candidate's
 costs with :meth:`RobustCost.aggregate`: their mean, their worst, or their CVaR at ``alpha``
 (the mean of the worst ``ceil(alpha K)`` of the ``K``). A failed walk costs ``inf``, so a
-candidate is only as good as its worst failure under every aggregate.
+candidate is only as good as its worst failure under every aggregate. With a
+:class:`~smclab.tuning.neighbourhood.Neighbourhood`, every seed walks the candidate and each of
+its neighbours, and the aggregate is over all of those walks.
 """
 
 import dataclasses
@@ -76,32 +78,45 @@ def aggregate(values, robust="mean", alpha=0.5):
 
 @dataclasses.dataclass(frozen=True)
 class RobustCost:
-    """``cost`` over ``seeds``, aggregated by ``robust`` (``alpha``: the CVaR's share).
+    """``cost`` over ``seeds``, aggregated by ``robust`` (``alpha``: the CVaR's share), at the
+    candidate and, with a ``neighbourhood``, at each of its neighbours.
 
-    Calling it evaluates the seeds one after the other here; an executor gets them one walk at
-    a time through :meth:`at` (see :func:`~smclab.tuning.evaluate.evaluate_batch`). The box,
-    the names and the gains are the wrapped cost's.
+    Calling it evaluates the walks one after the other here; an executor gets them one walk at
+    a time through :meth:`tasks` (see :func:`~smclab.tuning.evaluate.evaluate_batch`). The
+    box, the names and the gains are the wrapped cost's.
     """
 
     cost: object
     seeds: tuple
     robust: str = "mean"
     alpha: float = 0.5
+    neighbourhood: object = None
 
     def at(self, seed):
         """The wrapped cost at scenario seed ``seed``."""
         return dataclasses.replace(self.cost, seed=int(seed))
+
+    def points(self, x):
+        """The points every seed walks for candidate ``x``: ``x``, then its neighbours."""
+        x = np.asarray(x, dtype=float).ravel()
+        return [x] if self.neighbourhood is None else list(self.neighbourhood.around(x))
+
+    def tasks(self, x):
+        """``[(cost at a seed, point)]`` for candidate ``x``: seed by seed, each of
+        :meth:`points` (the order :meth:`aggregate` receives their values in)."""
+        points = self.points(x)
+        return [(self.at(s), p) for s in self.seeds for p in points]
 
     def aggregate(self, values):
         """This cost's aggregate of per-seed ``values`` (in :attr:`seeds` order)."""
         return aggregate(values, self.robust, self.alpha)
 
     def __call__(self, x):
-        return self.aggregate([self.at(s)(x) for s in self.seeds])
+        return self.aggregate([cost(p) for cost, p in self.tasks(x)])
 
     def safe(self, x):
         """Like calling it, but ``inf`` for a candidate that raises or diverges."""
-        return self.aggregate([self.at(s).safe(x) for s in self.seeds])
+        return self.aggregate([cost.safe(p) for cost, p in self.tasks(x)])
 
     def __getattr__(self, name):  # bounds, names, gains, split, default_x, ... of the cost
         if name.startswith("__") or name == "cost":
@@ -115,11 +130,14 @@ class RobustCost:
         described.update({"seeds": list(self.seeds), "robust": self.robust})
         if self.robust == "cvar":
             described["cvar_alpha"] = self.alpha
+        if self.neighbourhood is not None:
+            described.update(self.neighbourhood.describe())
         return described
 
 
-def robust_cost(cost, seeds, robust="mean", alpha=0.5):
-    """A validated :class:`RobustCost` of ``cost`` over ``seeds``.
+def robust_cost(cost, seeds, robust="mean", alpha=0.5, neighbourhood=None):
+    """A validated :class:`RobustCost` of ``cost`` over ``seeds`` (and ``neighbourhood``, a
+    :class:`~smclab.tuning.neighbourhood.Neighbourhood` or ``None``).
 
     Raises
     ------
@@ -132,7 +150,7 @@ def robust_cost(cost, seeds, robust="mean", alpha=0.5):
         raise ValueError(f"{type(cost).__name__} has no scenario seed to vary")
     if robust not in AGGREGATES:
         raise ValueError(f"unknown --robust aggregate {robust!r}; valid: {', '.join(AGGREGATES)}")
-    return RobustCost(cost, check_seeds(seeds), robust, check_alpha(alpha))
+    return RobustCost(cost, check_seeds(seeds), robust, check_alpha(alpha), neighbourhood)
 
 
 @dataclasses.dataclass(frozen=True)

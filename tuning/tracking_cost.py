@@ -18,6 +18,7 @@ from smclab.analysis.metrics import mrse
 from smclab.diagrams import build_closed_loop, get_robot, make_scenario, simulate
 from smclab.systems.controllers.registry import get_law, laws
 from smclab.tuning.gain_profiles import scaled_gain
+from smclab.tuning.neighbourhood import check_figures
 
 DEFAULT_DURATION = 10.0
 
@@ -94,6 +95,9 @@ class TrackingCost:
         The robot's plan (``""``: its default).
     seed : int
         The scenario's seed (its noise, disturbance and terrain draws).
+    figures : int or None
+        The significant figures each searched gain is rounded to before the run (``None``:
+        full precision).
     """
 
     controller: str
@@ -103,6 +107,7 @@ class TrackingCost:
     setup: str = "arm"
     plan: str = ""
     seed: int = 0
+    figures: int | None = None
 
     @property
     def gains_class(self):
@@ -123,7 +128,8 @@ class TrackingCost:
             raise ValueError(f"expected {len(self.names)} values for {', '.join(self.names)}, "
                              f"got {x.size}")
         base = get_robot(self.setup).gains(self.controller)
-        return base.replace(**{n: scaled_gain(getattr(base, n), v) for n, v in zip(self.names, x)})
+        return base.replace(**{n: scaled_gain(getattr(base, n), v, self.figures)
+                                for n, v in zip(self.names, x)})
 
     def run_scenario(self, x):
         """The :class:`~smclab.diagrams.scenario.Scenario` the cost runs at vector ``x``."""
@@ -167,11 +173,13 @@ class TrackingCost:
             described["plan"] = self.plan
         if self.seed:  # named only off seed 0, so checkpoints written without one resume
             described["seed"] = self.seed
+        if self.figures is not None:
+            described["figures"] = self.figures
         return described
 
 
 def tracking_cost(setup, controller, names=None, *, duration=DEFAULT_DURATION, t_start=0.0,
-                  plan=None):
+                  plan=None, figures=None):
     """A validated :class:`TrackingCost`.
 
     Parameters
@@ -186,11 +194,16 @@ def tracking_cost(setup, controller, names=None, *, duration=DEFAULT_DURATION, t
         Seconds simulated per evaluation, finite and > 0.
     t_start : float
         MRSE window start, in ``[0, duration)``.
+    plan : str, optional
+        The robot's plan (default: its own).
+    figures : int, optional
+        Significant figures each searched gain is rounded to (default: full precision).
 
     Raises
     ------
     ValueError
-        For an unknown controller or gain name, a repeated name, or a bad horizon.
+        For an unknown controller or gain name, a repeated name, a bad horizon or a
+        ``figures`` under 1.
     """
     robot = get_robot(setup)
     gains_class = robot.gains_class(get_law(controller).name)
@@ -209,7 +222,8 @@ def tracking_cost(setup, controller, names=None, *, duration=DEFAULT_DURATION, t
     if not (np.isfinite(t_start) and 0 <= t_start < duration):
         raise ValueError(f"t_start must be in [0, duration), got {t_start!r}")
     plan = robot.check_scenario(plan) or ""
-    return TrackingCost(controller, names, duration, t_start, setup, plan)
+    return TrackingCost(controller, names, duration, t_start, setup, plan,
+                        figures=check_figures(figures))
 
 
 #: Torso (trunk pitch) parameters ``ExoCost`` can tune, with their search box

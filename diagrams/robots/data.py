@@ -40,7 +40,11 @@ class TuningData:
     ``bounds``, the robot's own search box, ``{law: {gain: [low, high]}}``, in place of the
     gains class's ``BOUNDS`` for those gains (validated here as finite ``0 <= low < high``; the
     law and gain names where a search reads it,
-    :func:`smclab.tuning.tracking_cost.search_bounds`)."""
+    :func:`smclab.tuning.tracking_cost.search_bounds`); ``figures``, the significant figures
+    every candidate's gains are rounded to before it runs, and ``jitter``, ``jitter_points``,
+    ``jitter_seed``, the neighbourhood each candidate is also scored at
+    (:mod:`smclab.tuning.neighbourhood`; validated where a search reads them; ``None``: off,
+    or the neighbourhood's seed 0)."""
 
     cost: str = "mrse"
     duration: float = 10.0
@@ -50,6 +54,10 @@ class TuningData:
     start_at_defaults: bool = False
     paper_costs: dict[str, float] = dataclasses.field(default_factory=dict)
     bounds: dict[str, dict[str, list[float]]] = dataclasses.field(default_factory=dict)
+    figures: int | None = None
+    jitter: float | None = None
+    jitter_points: int | None = None
+    jitter_seed: int | None = None
 
 
 @dataclasses.dataclass(frozen=True)
