@@ -96,7 +96,7 @@ def test_the_neighbourhood_score_by_hand_from_a_pure_cost(robust, alpha):
                                "jitter": 0.1, "jitter_points": 2, "jitter_seed": 0}
 
 
-def test_a_fall_anywhere_in_the_neighbourhood_dominates_every_aggregate():
+def test_an_inf_anywhere_in_the_neighbourhood_dominates_every_aggregate():
     around = Neighbourhood(jitter=0.1, points=4, seed=0)
     x = np.array([1.0, 0.0])
     edge = float(np.sort(around.around(x)[:, 0])[-2])  # only the largest x0 "falls"
@@ -169,3 +169,22 @@ def test_an_exo_tune_scores_the_rounded_point_and_its_neighbours(tmp_path, capsy
     assert result["cost"] == result["robust"]["training"]["score"] == max(
         r["cost"] for r in rows)
     assert "training seeds 0: " in capsys.readouterr().out
+
+
+def test_robot_yaml_tuning_sets_the_defaults_the_command_line_overrides(tmp_path, monkeypatch):
+    from smclab.diagrams import get_robot
+    from smclab.diagrams.robots.data import read_robot_data
+    from smclab.experiments.tune import tune
+
+    (tmp_path / "robot.yaml").write_text(
+        "tuning: {cost: eq6, figures: 3, jitter: 0.02, jitter_points: 2, jitter_seed: 5}\n")
+    tuning = read_robot_data(tmp_path).tuning
+    assert (tuning.figures, tuning.jitter, tuning.jitter_points, tuning.jitter_seed) == (
+        3, 0.02, 2, 5)
+    robot = get_robot("exo")
+    monkeypatch.setattr(robot, "data", dataclasses.replace(
+        robot.data, tuning=dataclasses.replace(robot.data.tuning, figures=0, jitter=0.02)))
+    with pytest.raises(ValueError, match=r"--figures must be an integer >= 1 \(significant"):
+        tune("exo", "twisting", "hs", torso=(), progress=False)
+    with pytest.raises(ValueError, match="--jitter-points K is missing"):
+        tune("exo", "twisting", "hs", torso=(), figures=3, progress=False)

@@ -11,8 +11,10 @@ options make the score robust to that:
   walked at ``points`` relative perturbations ``x (1 + jitter u_k)``, ``u_k`` uniform in
   ``[-1, 1]^d`` from the generator seeded by ``seed``, the same for every candidate, so the
   score stays a function of ``x`` alone. :class:`~smclab.tuning.robust.RobustCost` aggregates
-  the centre's and the neighbours' costs with its rule (mean, worst, CVaR): a fall anywhere in
-  the neighbourhood costs ``inf``, which every rule keeps.
+  the centre's and the neighbours' costs with its rule (mean, worst, CVaR). A walk that costs
+  ``inf`` anywhere in the neighbourhood (a diverging run, a tracking cost's fall) makes the
+  candidate's score ``inf`` under every rule; eq. 6 charges a fall per second of the horizon
+  not walked, which ``worst`` carries whole.
 """
 
 import dataclasses
