@@ -109,7 +109,8 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
     ``worst`` or ``cvar``, the mean of the worst ``ceil(cvar_alpha K)``, ``cvar_alpha``
     default 0.5); the tuned point and the defaults are then walked on those seeds and the
     tuned point on ``held_out`` (default 8) held-out seeds ``100 ..``, and ``result.json``
-    holds both scores with every seed's (``result["robust"]``).
+    holds both scores with every seed's (``result["robust"]``; the defaults' walks:
+    ``result["reference"]["robust"]``).
 
     ``figures`` rounds every candidate's searched gains to that many significant figures
     before it runs, so the best point is scored as it ships (``result["gains"]`` holds the
@@ -187,8 +188,10 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
     tuned = cost.gains(result.x) if math.isfinite(result.cost) else None
     paper_names = default.TUNABLE
     paper_cost = tuning.paper_costs.get(controller)
+    reference_walks = None
     if scores is not None:
-        reference_cost = scores.pop("reference")["score"]
+        reference_walks = scores.pop("reference")
+        reference_cost = reference_walks["score"]
     elif exo:  # the exo's own defaults, per joint as they are, and the gait's torso
         reference_cost = cost.safe_default()
     else:
@@ -219,6 +222,7 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
             "paper_x": ({n: default.as_dict()[n] for n in paper_names}
                         if paper_cost is not None else None),
             "paper_cost": paper_cost,
+            **({"robust": reference_walks} if reference_walks is not None else {}),
         },
     }
 

@@ -168,6 +168,10 @@ def test_an_exo_tune_scores_the_rounded_point_and_its_neighbours(tmp_path, capsy
         assert row["cost"] == walk(row["x"])
     assert result["cost"] == result["robust"]["training"]["score"] == max(
         r["cost"] for r in rows)
+    reference = result["reference"]["robust"]
+    assert [r["point"] for r in reference["per_seed"]] == [0, 1]
+    assert reference["score"] == result["reference"]["cost"]
+    assert reference["per_seed"][0]["cost"] == walk(list(result["reference"]["x"].values()))
     assert "training seeds 0: " in capsys.readouterr().out
 
 
