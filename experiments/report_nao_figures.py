@@ -5,7 +5,8 @@
 best TDE variant's (:func:`~smclab.experiments.report_nao_quality.best_tde`) runs of each plan
 at carpet seed 0, ``start_stillness.png``
 (:func:`smclab.experiments.nao_stand.start_figure`) from the standing-start runs
-(:data:`~smclab.experiments.report_nao_standing.START_RUNS`) and ``stand_stillness.png``
+(:data:`~smclab.experiments.report_nao_standing.START_RUNS`, and ``STILL_RUNS`` where saved)
+and ``stand_stillness.png``
 (:func:`smclab.experiments.nao_stand.stand_figure`) from ``pd-stand`` and
 :data:`~smclab.experiments.report_nao_standing.WHOLE_GYRO`, each where its ``run.npz`` was
 saved.
@@ -13,7 +14,7 @@ saved.
 
 from smclab.experiments.report_nao_quality import best_tde
 from smclab.experiments.report_nao_rows import PLANS, NaoRows
-from smclab.experiments.report_nao_standing import START_RUNS, WHOLE_GYRO
+from smclab.experiments.report_nao_standing import START_RUNS, STILL_RUNS, WHOLE_GYRO
 
 __all__ = ["quality_figures"]
 
@@ -23,7 +24,7 @@ def quality_figures(rows, folder):
     paths drawn."""
     from smclab.analysis.nao_figures import cop_sole_figure, zmp_support_figure
     from smclab.diagrams.result import RunResult
-    from smclab.experiments.nao_stand import START_VARIANTS, stand_figure, start_figure
+    from smclab.experiments.nao_stand import START_VARIANTS, STILL_START, stand_figure, start_figure
     from smclab.experiments.nao_tde import LABELS
 
     saved = {r["id"]: folder.parent / r["folder"] / "run.npz" for r in rows
@@ -48,5 +49,7 @@ def quality_figures(rows, folder):
     if all(run_id in saved for ids in START_RUNS.values() for run_id in ids):
         runs = {label: tuple(RunResult.load(saved[run_id]) for run_id in START_RUNS[keep])
                 for label, keep in START_VARIANTS.items()}
+        if all(run_id in saved for run_id in STILL_RUNS):
+            runs[STILL_START] = tuple(RunResult.load(saved[run_id]) for run_id in STILL_RUNS)
         out.append(start_figure(runs, folder / "start_stillness.png"))
     return out

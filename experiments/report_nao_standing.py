@@ -20,6 +20,8 @@ WHOLE_GYRO = "pd-stand-whole_gyro"
 #: The standing-start runs: ``WalkParameters.keep_leg_length`` -> (the 10 ms log's run id,
 #: the 1 ms log's).
 START_RUNS = {False: ("pd-start", "pd-start-1ms"), True: ("pd-start-keep", "pd-start-keep-1ms")}
+#: The still start's runs (``still_start``): the 10 ms log's run id, the 1 ms log's.
+STILL_RUNS = ("pd-start-still", "pd-start-still-1ms")
 #: Window name -> what the table calls it.
 WINDOWS = {"stand": "stand", "start": "start (weight shift)", "end": "end (after landing)"}
 
@@ -143,5 +145,24 @@ def _start_cause(runs, links):
             f"(off by default): {b['rate_rms']:.4f} rad/s, CoP deviation std "
             f"{1e3 * b['cop_std'][0]:.2f} / {1e3 * b['cop_std'][1]:.2f} mm against "
             f"{1e3 * a['cop_std'][0]:.2f} / {1e3 * a['cop_std'][1]:.2f} mm.", "",
+            *_still_start(runs),
             "![the standing start's torso rate on the cycle and every 1 ms, and the joint "
             "speeds behind it](nao/start_stillness.png)"]
+
+
+def _still_start(runs):
+    """The still start's start window against the targets, where its run is in ``runs``."""
+    m = runs.m(STILL_RUNS[0])
+    if not m:
+        return []
+    w = m["standing"]["start"]
+    verdict = ("meets every target" if w["meets"]
+               else "misses " + ", ".join(_failures(w)))
+    return ["The still start (`planning.nao.standing_start.still_start`, off by default) "
+            "also slows the first weight shift (1.7 s after 0.3 s at rest), so the joints move "
+            f"more slowly: rate RMS {w['rate_rms']:.4f} rad/s over {w['t0']:.2f}-"
+            f"{w['t1']:.2f} s, CoP deviation std {1e3 * w['cop_std'][0]:.2f} / "
+            f"{1e3 * w['cop_std'][1]:.2f} mm, alternating torques in "
+            f"{100 * w['alternating_share']:.1f} % of cycles: it {verdict}. It is not the "
+            "default because it starts every walk a second later and moves the posture at "
+            "which TDE's and the implicit laws' joint inertias are taken.", ""]

@@ -180,8 +180,8 @@ def test_the_study_file_has_the_sections_runs():
     quick = {(r.id, r.seed) for r in study.selected(True)}
     assert quick == {("pd-straight", None), ("tde_model-straight", None)}
     assert all(r.scenario.duration == 3.0 for r in study.selected(True))
-    # 81, the 6 speed plans on carpet seeds 0-4, 9 standing, 4 standing starts
-    assert len(study.runs) == 124
+    # 81, the 6 speed plans on carpet seeds 0-4, 9 standing, 6 standing starts
+    assert len(study.runs) == 126
     # The default tier: the paper's comparison, the stock PD, TDE at the paper's gains and at
     # the model-derived Abar on every plan at carpet seed 0, the PD's two stands and its
     # standing start (both legs' variants, logged every 10 ms and every 1 ms).
@@ -189,8 +189,8 @@ def test_the_study_file_has_the_sections_runs():
     assert {r.id for r in default} == {f"{v}-{p}" for v in ("pd", "tde_paper", "tde_model")
                                        for p in ("straight", "right", "kicks")} | {
         "pd-stand", "pd-stand-whole_gyro", "pd-start", "pd-start-1ms", "pd-start-keep",
-        "pd-start-keep-1ms"}
-    assert len(default) == 15 and all(r.seed is None for r in default)
+        "pd-start-keep-1ms", "pd-start-still", "pd-start-still-1ms"}
+    assert len(default) == 17 and all(r.seed is None for r in default)
     standing = [r for r in study.runs if "stand" in r.id or r.id.startswith("smc_implicit")]
     assert [r.id for r in standing] == [
         "pd-stand", "pd-stand-whole_gyro", *(f"{v}-stand" for v in (
@@ -352,14 +352,14 @@ def test_the_standing_start_runs_draw_the_start_figure_and_name_the_cause(tmp_pa
 
     import yaml
 
-    from smclab.experiments.report_nao_standing import START_RUNS
+    from smclab.experiments.report_nao_standing import START_RUNS, STILL_RUNS
     from smclab.experiments.study import read_rows, run_study, study_from_text
 
     study = yaml.safe_load(
         (resources.files("smclab.experiments") / "studies" / "nao.yaml").read_text())
-    ids = {run_id for pair in START_RUNS.values() for run_id in pair}
+    ids = {run_id for pair in (*START_RUNS.values(), STILL_RUNS) for run_id in pair}
     runs = [r for r in study["runs"] if r["id"] in ids]
-    assert len(runs) == 4
+    assert len(runs) == 6
     short_walk = yaml.safe_load(SHORT_WALK)["runs"]  # the report's NAO section needs a walk
     text = yaml.safe_dump({"name": "nao", "measures": "nao", "runs": short_walk + runs})
     rows = read_rows(run_study(study_from_text(text), tmp_path))["rows"]
@@ -371,3 +371,7 @@ def test_the_standing_start_runs_draw_the_start_figure_and_name_the_cause(tmp_pa
     assert f"rate RMS {lengthen['rate_rms']:.4f} rad/s" in report
     # Keeping the legs' length cuts the start's rate (the 100 Hz ripple of faster joints).
     assert keep["rate_rms"] < 0.85 * lengthen["rate_rms"]
+    # Slowing the shift as well brings the start within every stillness target.
+    still = by_id["pd-start-still"]
+    assert still["meets"] and still["rate_rms"] < 0.8 * keep["rate_rms"]
+    assert f"rate RMS {still['rate_rms']:.4f} rad/s" in report and "it meets every target" in report

@@ -564,6 +564,30 @@ runs:
     files: true
     figures: false
     quick: false
+  # The still start (planning.nao.standing_start.still_start, off by default): the legs keep
+  # their length and the first weight shift lasts 1.7 s after 0.3 s at rest, so the joints
+  # move at under half the speed; up to just after its first lift-off (2.0 s + 0.05 s).
+  - id: pd-start-still
+    scenario:
+      robot: nao
+      law: pd
+      plan: straight
+      duration: 2.05
+      options: {walk: {keep_leg_length: true, timing: {initial: 2.0, shift: 1.7}}}
+    files: true
+    figures: false
+    quick: false
+  - id: pd-start-still-1ms
+    scenario:
+      robot: nao
+      law: pd
+      plan: straight
+      duration: 2.05
+      log_period: 0.001
+      options: {walk: {keep_leg_length: true, timing: {initial: 2.0, shift: 1.7}}}
+    files: true
+    figures: false
+    quick: false
   - id: tde_paper-stand
     scenario: {robot: nao, law: tde, gains_preset: paper, plan: stand, duration: 4.0}
     full: true
