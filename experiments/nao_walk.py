@@ -1,7 +1,9 @@
 """Walk quality of the NAO: every plan over carpet seeds, against the targets.
 
-``python -m smclab.experiments.nao_walk [--controller pd] [--seeds 0 1 2 3 4] [--options YAML]
-[--speeds] [--out DIR]`` runs each plan on each carpet seed, writes ``walk_quality.json`` and
+``python -m smclab.experiments.nao_walk [--controller pd] [--seeds 0 1 2 3 4] [--sensed DELAY]
+[--options YAML] [--speeds] [--out DIR]`` runs each plan on each carpet seed (``--sensed``: the
+engine on the NAO's sensors at that delay with its gains for it,
+:func:`~smclab.diagrams.robots.nao_options.sensed_options`), writes ``walk_quality.json`` and
 prints the Markdown table (:func:`smclab.experiments.report_nao.quality_table`); with
 ``--speeds``, the speed plans instead (:data:`SPEEDS`, each for :data:`SPEED_DURATION`), into
 ``speeds.json`` and the speed table (:func:`~smclab.experiments.report_nao.speed_table`). Measures:
@@ -20,6 +22,7 @@ from smclab.analysis.walk import distance
 from smclab.analysis.walk_quality import walk_quality
 from smclab.diagrams import get_robot, run
 from smclab.diagrams.io import write_json
+from smclab.diagrams.robots.nao_options import sensed_options
 from smclab.diagrams.typed_yaml import load_typed
 from smclab.experiments.nao_speeds import turned_angle
 from smclab.experiments.report_nao import quality_table, speed_table
@@ -157,6 +160,9 @@ def main(argv=None):
     parser.add_argument("--gain", action="append", default=[], metavar="NAME=VALUE",
                         help="override a gain of the law's NAO default (repeatable)")
     parser.add_argument("--period", type=float, default=None, help="controller period (s)")
+    parser.add_argument("--sensed", type=int, default=None, metavar="DELAY",
+                        help="the engine on the NAO's sensors, DELAY cycles late, with its "
+                             "gains for that delay (under --options)")
     parser.add_argument("--options", default=None, metavar="YAML",
                         help="NaoOptions fields over the defaults, e.g. '{fsr: {}, imu: {}}'")
     parser.add_argument("--speeds", action="store_true",
@@ -165,8 +171,9 @@ def main(argv=None):
     args = parser.parse_args(argv)
     gains = _gains(parser, args.gain)
     try:
-        options = None if args.options is None else load_typed(
-            NAO.options_class, args.options, defaults=NAO.options_class())
+        base = None if args.sensed is None else sensed_options(args.sensed)
+        options = base if args.options is None else load_typed(
+            NAO.options_class, args.options, defaults=base or NAO.options_class())
         if args.speeds:
             rows = speed_rows(args.controller, args.seeds, args.scenarios or SPEEDS,
                               duration=args.duration, gains=gains, period=args.period,

@@ -1,5 +1,6 @@
 """The NAO's sensors against the plant's true values, noise off: FSRs, inertial unit, encoders."""
 
+import dataclasses
 import math
 import types
 
@@ -8,9 +9,11 @@ import pytest
 from pydrake.math import RollPitchYaw
 from pydrake.systems.analysis import Simulator
 
+from smclab.analysis.walk_quality import walk_quality
 from smclab.diagrams import build_closed_loop, get_robot, make_scenario, run
 from smclab.diagrams.resolve import resolve
 from smclab.diagrams.robots.nao import NaoOptions
+from smclab.diagrams.robots.nao_options import SENSED_BALANCE, sensed_options
 from smclab.diagrams.robots.nao_sensor_options import Fsr, Imu, check_sensing
 from smclab.diagrams.scenario_files import dump_scenario, scenario_from_text
 from smclab.diagrams.sensors import EncoderQuantisation
@@ -281,3 +284,40 @@ def test_with_differenced_encoders_the_base_velocity_is_differenced_too():
             (counts[0] - counts[1]) * step / 0.01, abs=1e-9)
         moved = max(moved, float(np.max(np.abs(difference))))
     assert moved > 1e-3  # the base moves: the check is not 0 = 0
+
+
+def test_sensed_options_put_the_sensors_in_the_loop_with_the_gains_of_their_delay():
+    options = sensed_options(1, NaoOptions(feedback_hold="zero"))
+    assert (options.fsr, options.imu, options.encoders) == (
+        Fsr(), Imu(), EncoderQuantisation(4096, velocity="difference"))
+    assert options.sensor_delay == 1 and options.balance == SENSED_BALANCE[1]
+    assert options.feedback_hold == "zero"  # the rest of the options kept
+    for delay in (3, True):
+        with pytest.raises(ValueError, match=f"no engine gains for sensor_delay {delay!r}"):
+            sensed_options(delay)
+
+
+def test_the_sensed_gains_walk_the_delayed_loop_closer_to_the_plan_than_the_plant_state_gains():
+    """At one cycle of delay, the engine's gains for it keep the ZMP nearer the plan than the
+    gains of the undelayed loop, in single and in double support (2 s straight, carpet 0)."""
+    sensed = sensed_options(1)
+    runs = [walk_quality(run("nao", "pd", scenario="straight", duration=2.0, seed=0,
+                             options=options), 1.0)
+            for options in (sensed, dataclasses.replace(sensed, balance=NaoOptions().balance))]
+    assert not (runs[0]["fell"] or runs[1]["fell"])
+    for measure in ("zmp_rms_single", "zmp_rms_double"):
+        assert runs[0][measure] < runs[1][measure]
+
+
+def test_the_walk_table_runs_on_the_sensed_options_under_its_yaml(monkeypatch, capsys):
+    from smclab.experiments import nao_walk
+    seen = []
+    monkeypatch.setattr(nao_walk, "quality_rows", lambda *args, **kwargs: seen.append(
+        kwargs["options"]) or [])
+    monkeypatch.setattr(nao_walk, "quality_table", lambda rows: [])
+    nao_walk.main(["--sensed", "1", "--options", "{feedback_hold: zero}"])
+    assert seen == [dataclasses.replace(sensed_options(1), feedback_hold="zero")]
+    with pytest.raises(SystemExit) as stop:
+        nao_walk.main(["--sensed", "3"])
+    assert stop.value.code == 2
+    assert "no engine gains for sensor_delay 3" in capsys.readouterr().err.splitlines()[-1]

@@ -1,5 +1,6 @@
 """The NAO's scenario options: what a scenario may change in its description (its walk and
-walking engine, the sensors the engine reads)."""
+walking engine, the sensors the engine reads), and :func:`sensed_options`, the engine on the
+NAO's sensors with its gains for their delay."""
 
 import dataclasses
 
@@ -9,7 +10,7 @@ from smclab.planning.nao.balance import BalanceGains
 from smclab.planning.nao.step_adjustment import StepAdjustment
 from smclab.planning.nao.walk import WalkParameters
 
-__all__ = ["NaoOptions"]
+__all__ = ["SENSED_BALANCE", "NaoOptions", "sensed_options"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -61,3 +62,36 @@ class NaoOptions:
     sensor_delay: int = 0
     step_adjustment: StepAdjustment | None = None
 
+
+
+#: The engine's feedback on the NAO's sensors, per ``sensor_delay`` (cycles). A cycle of delay
+#: takes phase from the engine's loops, most from its rate terms: the gyro term ``d_ankle``
+#: goes down from 0.05 to 0.035, the FSRs' CoP and foot-force terms close a loop on the
+#: measured ZMP itself, and the foothold term ``k_foot`` goes up to 1.2, so that in double
+#: support the legs follow where the feet are measured. Chosen on the ZMP's RMS error over
+#: the straight and right walks on carpet seed 0 (``k_foot`` 1.4 already oscillates).
+SENSED_BALANCE = {
+    1: BalanceGains(k_ankle=1.0, d_ankle=0.035, d_com=0.05, k_foot=1.2, k_yaw=0.5,
+                    k_level=1.0, k_cop_pitch=0.4, k_cop_roll=0.15, k_force=0.0005),
+}
+
+
+def sensed_options(delay=1, options=None):
+    """``options`` (default: :class:`NaoOptions`'s) with the engine on the NAO's sensors.
+
+    The soles' FSRs and the inertial unit (noise-free), the joint encoders of 12 bits (4096
+    counts per turn, velocity by differencing), ``sensor_delay`` ``delay`` cycles, and
+    ``balance`` :data:`SENSED_BALANCE`'s gains for that delay.
+
+    Raises
+    ------
+    ValueError
+        For a ``delay`` without gains in :data:`SENSED_BALANCE` (named, with those that have).
+    """
+    if isinstance(delay, bool) or delay not in SENSED_BALANCE:
+        raise ValueError(f"sensed_options has no engine gains for sensor_delay {delay!r}; "
+                         f"it has them for {', '.join(map(str, SENSED_BALANCE))}")
+    return dataclasses.replace(
+        NaoOptions() if options is None else options, fsr=Fsr(), imu=Imu(),
+        encoders=EncoderQuantisation(4096, velocity="difference"), sensor_delay=delay,
+        balance=SENSED_BALANCE[delay])
