@@ -63,13 +63,12 @@ class NaoOptions:
     step_adjustment: StepAdjustment | None = None
 
 
-
 #: The engine's feedback on the NAO's sensors, per ``sensor_delay`` (cycles). A cycle of delay
 #: takes phase from the engine's loops, most from its rate terms: the gyro term ``d_ankle``
 #: goes down from 0.05 to 0.035, the FSRs' CoP and foot-force terms close a loop on the
 #: measured ZMP itself, and the foothold term ``k_foot`` goes up to 1.2, so that in double
 #: support the legs follow where the feet are measured. Chosen on the ZMP's RMS error over
-#: the straight and right walks on carpet seed 0 (``k_foot`` 1.4 already oscillates).
+#: the straight and right walks on carpet seed 0.
 SENSED_BALANCE = {
     1: BalanceGains(k_ankle=1.0, d_ankle=0.035, d_com=0.05, k_foot=1.2, k_yaw=0.5,
                     k_level=1.0, k_cop_pitch=0.4, k_cop_roll=0.15, k_force=0.0005),
