@@ -196,7 +196,7 @@ def build_closed_loop(scenario, *, meshcat=None):
         control = controller.GetOutputPort("control")
         if robot.servo is not None:
             control = add_transformer(builder, plant, names, robot.servo, joint_state, period,
-                                       control)
+                                       control, ramp=robot.transformer_options().ramp)
     builder.Connect(add_actuators(builder, control, resolved.actuators, period=period,
                                   seed=seed, duration=duration),
                     plant.get_actuation_input_port())

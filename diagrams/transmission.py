@@ -3,14 +3,87 @@
 ``add_servo`` wires the stock servo on ``q_cmd = q_d`` (held every period); ``add_transformer``
 drives the same servo from a torque law through ``TorqueToPositionTransformer``, with the joint
 state sampled at the law's instants so the servo returns the law's torque at each sample.
+:class:`TransformerOptions` says how: whether the held command ramps at the sampled speed, and
+where a law behind the servo clamps its torque (:func:`hold_clamp`).
 """
+
+import dataclasses
 
 import numpy as np
 from pydrake.systems.primitives import MatrixGain, ZeroOrderHold
 
 from smclab.systems.actuators import PdServo, TorqueToPositionTransformer
 
-__all__ = ["add_servo", "add_transformer"]
+__all__ = ["LAW_CLAMPS", "TransformerOptions", "add_servo", "add_transformer", "hold_clamp"]
+
+#: Where a law behind the transformer clamps its torque (:class:`TransformerOptions`).
+LAW_CLAMPS = ("effort", "hold", "none")
+
+
+@dataclasses.dataclass(frozen=True)
+class TransformerOptions:
+    """How a torque law drives the position servo.
+
+    Attributes
+    ----------
+    law_clamp : str
+        The torque a law clamps its own output at (the laws with an ``effort_limits`` need):
+
+        - ``"effort"``: the joints' effort limits, the servo's own saturation;
+        - ``"hold"``: :func:`hold_clamp`, the torque whose ramped command keeps the servo at
+          its effort limit to the end of the cycle (needs ``ramp``);
+        - ``"none"``: no clamp in the law; the servo's saturation is the only limit.
+    ramp : bool
+        The held command moves on at the sampled speed
+        (:class:`~smclab.systems.actuators.TorqueToPositionTransformer`'s ``hold_period``).
+
+    Raises
+    ------
+    ValueError
+        Naming ``law_clamp`` or ``ramp`` when it is not one of its values.
+    """
+
+    law_clamp: str = "effort"
+    ramp: bool = False
+
+    def __post_init__(self):
+        if self.law_clamp not in LAW_CLAMPS:
+            raise ValueError(f"transformer.law_clamp must be one of {', '.join(LAW_CLAMPS)}, "
+                             f"got {self.law_clamp!r}")
+        if not isinstance(self.ramp, bool):
+            raise ValueError(f"transformer.ramp must be true or false, got {self.ramp!r}")
+        if self.law_clamp == "hold" and not self.ramp:
+            raise ValueError("transformer.law_clamp 'hold' needs transformer.ramp: true (without "
+                             "the ramp the servo's pull back to the sample depends on the "
+                             "joint's speed)")
+
+
+def hold_clamp(effort_limits, inertia, kp, kd, period, plant_step):
+    """Per joint, the law's torque ``tau_c`` at which the servo behind a ramped transformer
+    stays at its effort limit ``tau_max`` to the cycle's last plant step, for the joint free.
+
+    Saturated, the servo gives ``tau_max`` and the free joint (inertia ``J``) leaves the ramp
+    at ``a = tau_max / J``: ``x = a s^2 / 2``, ``x' = a s`` after ``s``. The servo's unclamped
+    torque ``tau_c - Kp x - Kd x'`` falls to ``tau_max`` at ``s = period - plant_step`` when
+    ``tau_c = tau_max (1 + (Kp s^2 / 2 + Kd s) / J)``. A clamp at ``tau_max`` leaves the servo
+    saturated only at the sample; a larger one asks more than the limit at the cycle's end. A
+    loaded joint accelerates less, so its servo stays at the limit as long or longer.
+
+    Parameters
+    ----------
+    effort_limits, inertia, kp, kd : array_like
+        Per joint: ``tau_max`` (N m, > 0, ``inf`` stays ``inf``), ``J`` (kg m^2, > 0), the
+        servo's gains (N m/rad, N m s/rad).
+    period, plant_step : float
+        The command hold and the plant's step (s; ``period > plant_step >= 0``).
+    """
+    s = float(period) - float(plant_step)
+    if not s > 0:
+        raise ValueError(f"hold_clamp needs period > plant_step, got {period!r} and "
+                         f"{plant_step!r}")
+    inertia = np.asarray(inertia, dtype=float)
+    return np.asarray(effort_limits, dtype=float) * (
+        1.0 + (np.asarray(kp) * s * s / 2 + np.asarray(kd) * s) / inertia)
 
 
 def _effort_limits(plant):
@@ -33,13 +106,16 @@ def add_servo(builder, plant, names, gains, joint_state, period, desired_state):
     return servo.GetOutputPort("control")
 
 
-def add_transformer(builder, plant, names, servo_gains, joint_state, period, torque):
-    """Servo driven by a torque law: ``q_cmd = q_k + Kp^-1 (tau + Kd v_k)`` at the law's ticks."""
+def add_transformer(builder, plant, names, servo_gains, joint_state, period, torque,
+                    ramp=False):
+    """Servo driven by a torque law: ``q_cmd = q_k + Kp^-1 (tau + Kd v_k)`` at the law's ticks
+    (``ramp``: plus ``v_k`` times the time since the sample, :class:`TransformerOptions`)."""
     n = len(names)
     kp = servo_gains.kp_vector(names)
     servo = builder.AddNamedSystem("servo", PdServo(kp, servo_gains.kd, _effort_limits(plant)))
+    hold = {"hold_period": period, "plant_step": plant.time_step()} if ramp else {}
     transformer = builder.AddNamedSystem(
-        "torque_to_position", TorqueToPositionTransformer(kp, servo_gains.kd))
+        "torque_to_position", TorqueToPositionTransformer(kp, servo_gains.kd, **hold))
     sample = builder.AddNamedSystem("state_sample", ZeroOrderHold(period, 2 * n))
     builder.Connect(joint_state, sample.get_input_port())
     builder.Connect(sample.get_output_port(), transformer.GetInputPort("state"))

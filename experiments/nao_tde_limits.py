@@ -9,20 +9,25 @@ the velocity one tick older). Eq. 4 bounds ``Abar`` by about twice the lightest 
 joint sees, so that stiffness is bounded too, whatever the period. And the speed the law can
 give a joint at all: its torque clamped at the effort limit, the transformer's command leads the
 sampled joint by at most ``(tau_max + Kd v_k) / Kp``, which caps the joint's speed
-(:func:`clamped_speed`) whatever the gains. The report's sentences on these limits are
-:func:`smclab.experiments.report_nao.limits_verdict`, evaluated on the rows.
+(:func:`clamped_speed`) whatever the gains; :func:`transformer_walks` walks every law with
+another clamp and the ramped command (:class:`~smclab.diagrams.transmission.TransformerOptions`).
+The report's sentences on these limits are :func:`smclab.experiments.report_nao.limits_verdict`,
+evaluated on the rows.
 """
 
 import functools
 
 import numpy as np
 
+from smclab.analysis.metrics import chattering_index, mrse
 from smclab.diagrams import build_closed_loop, get_robot, make_scenario, run
+from smclab.diagrams.robots.nao import NaoOptions
 from smclab.systems.controllers import TdeSmcGains
+from smclab.systems.controllers.registry import laws
 
 __all__ = ["TRANSIENT", "abar_ratios", "body_stiffness", "clamped_speed", "eq12_k2",
            "equivalent_pd", "nao_clamped_speeds", "servo_matched_beta", "stock_torque_steps",
-           "torque_steps"]
+           "torque_steps", "transformer_walks"]
 
 #: RMS windows start after the first second (standing, the ZMP moving onto a foot).
 TRANSIENT = 1.0
@@ -150,3 +155,22 @@ def nao_clamped_speeds(period=None):
     servo = nao.servo
     return clamped_speed(inertia, servo.kp_vector(loop.joint_names), servo.kd,
                          nao.effort_limits(loop.plant), period or nao.period)
+
+
+def transformer_walks(transformer, names=None, plans=("straight", "right", "kicks"), seed=0,
+                      duration=14.0):
+    """Per law (``names``, default every registered one) and plan: each at its NAO defaults
+    with the :class:`~smclab.diagrams.transmission.TransformerOptions` ``transformer``, on
+    carpet ``seed``. Rows ``{law, plan, fall_time (s, None: walked), mrse (rad), chattering
+    (N m/s)}``, both measures after :data:`TRANSIENT` (to the fall where it falls)."""
+    options = NaoOptions(transformer=transformer)
+    rows = []
+    for law in names or list(laws()):
+        for plan in plans:
+            result = run("nao", law, scenario=plan, seed=seed, duration=duration,
+                         options=options, progress=False)
+            rows.append({"law": law, "plan": plan,
+                         "fall_time": result.fall_time if result.fell else None,
+                         "mrse": mrse(result, TRANSIENT),
+                         "chattering": chattering_index(result, TRANSIENT)})
+    return rows

@@ -4,6 +4,7 @@ inertias and the torques that hold the initial pose, each from the robot's own p
 import numpy as np
 from pydrake.multibody.tree import JacobianWrtVariable
 
+from smclab.diagrams.transmission import TransformerOptions, hold_clamp
 from smclab.systems.controllers.tde_sliding_mode import servo_hold_inertia
 from smclab.systems.inverse_dynamics import set_body_masses
 
@@ -23,6 +24,27 @@ class RobotLawData:
         limits = np.array([plant.get_joint_actuator(a).effort_limit()
                            for a in plant.GetJointActuatorIndices()], dtype=float)
         return np.where(limits > 0, limits, np.inf)
+
+    def transformer_options(self):
+        """How a torque law drives this robot's servo: its options' ``transformer``, or
+        :class:`~smclab.diagrams.transmission.TransformerOptions`' defaults."""
+        return getattr(getattr(self, "options", None), "transformer", TransformerOptions())
+
+    def law_clamp(self, plant, plan, terrain, period, masses=None):
+        """Per actuator, the torque a law clamps its output at (N m): :meth:`effort_limits`,
+        or behind a servo what :meth:`transformer_options` ``law_clamp`` says (``"hold"``:
+        :func:`~smclab.diagrams.transmission.hold_clamp` with each joint's free inertia,
+        ``"none"``: ``inf``)."""
+        limits = self.effort_limits(plant)
+        rule = self.transformer_options().law_clamp if self.servo is not None else "effort"
+        if rule == "none":
+            return np.full(limits.shape, np.inf)
+        if rule == "hold":
+            joints = [plant.get_joint_actuator(a).joint() for a in plant.GetJointActuatorIndices()]
+            inertia = self.joint_inertia(plant, plan, terrain, masses=masses)
+            return hold_clamp(limits, inertia, self.servo.kp_vector([j.name() for j in joints]),
+                              self.servo.kd, period, plant.time_step())
+        return limits
 
     def joint_inertia(self, plant, plan, terrain, period=None, masses=None):
         """Each actuated joint's apparent inertia ``1 / (M^-1)_ii`` (kg m^2) at the initial
@@ -81,7 +103,7 @@ class RobotLawData:
         law running at ``period`` on the robot with the scenario's body ``masses``."""
         data = {}
         if "effort_limits" in needs:
-            data["effort_limits"] = self.effort_limits(plant)
+            data["effort_limits"] = self.law_clamp(plant, plan, terrain, period, masses)
         if "joint_inertia" in needs:
             data["joint_inertia"] = self.joint_inertia(plant, plan, terrain, period, masses)
         if "initial_torque" in needs:

@@ -6,6 +6,7 @@ import dataclasses
 
 from smclab.diagrams.robots.nao_sensor_options import Fsr, Imu
 from smclab.diagrams.sensors import EncoderQuantisation
+from smclab.diagrams.transmission import TransformerOptions
 from smclab.planning.nao.balance import BalanceGains
 from smclab.planning.nao.step_adjustment import StepAdjustment
 from smclab.planning.nao.walk import WalkParameters
@@ -47,6 +48,10 @@ class NaoOptions:
         The engine moves the swing foot's landing by the measured capture point's error
         (:mod:`~smclab.planning.nao.step_adjustment`; needs a ``feedback_period``, and
         ``fsr`` for a ``blend`` > 0); ``None`` (the default): the plan's footholds.
+    transformer : TransformerOptions
+        How a torque law drives the servos: the held command's ramp and the law's torque
+        clamp (:class:`~smclab.diagrams.transmission.TransformerOptions`; default: no ramp,
+        the clamp at the effort limits).
     """
 
     walk: WalkParameters = WalkParameters()
@@ -61,6 +66,7 @@ class NaoOptions:
     encoders: EncoderQuantisation | None = None
     sensor_delay: int = 0
     step_adjustment: StepAdjustment | None = None
+    transformer: TransformerOptions = TransformerOptions()
 
 
 #: The engine's feedback on the NAO's sensors, per ``sensor_delay`` (cycles). A cycle of delay
