@@ -145,8 +145,8 @@ class TorqueToPositionTransformer(Diagram):
     send this as a timed command pair, which its DCM interpolates linearly. ``s`` comes from a
     discrete state set to ``t + plant_step`` each ``hold_period`` (the state is sampled just
     after the plant has stepped to it), in one C++ ``SymbolicVectorSystem``.
-    ``build_closed_loop`` does not use it; ``experiments/nao_tde_limits.py`` compares the NAO's
-    TDE walk with and without it.
+    ``build_closed_loop`` turns it on with the NAO's ``transformer`` option ``ramp``
+    (:class:`~smclab.diagrams.transmission.TransformerOptions`).
 
     Parameters
     ----------
