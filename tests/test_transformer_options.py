@@ -85,3 +85,13 @@ def test_the_ramp_changes_the_tde_walk_and_the_default_keeps_it():
     np.testing.assert_array_equal(plain.plant_q, default.plant_q)
     assert not np.array_equal(plain.plant_q, ramped.plant_q)
     assert not ramped.fell
+
+
+def test_transformer_walks_measures_each_law_as_a_plain_run():
+    from smclab.analysis.metrics import chattering_index, mrse
+    from smclab.experiments.nao_tde_limits import TRANSIENT, transformer_walks
+
+    [row] = transformer_walks(TransformerOptions(), ["pd"], plans=("straight",), duration=1.5)
+    plain = run("nao", "pd", scenario="straight", seed=0, duration=1.5, progress=False)
+    assert row == {"law": "pd", "plan": "straight", "fall_time": None,
+                   "mrse": mrse(plain, TRANSIENT), "chattering": chattering_index(plain, TRANSIENT)}
