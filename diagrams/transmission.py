@@ -60,14 +60,16 @@ class TransformerOptions:
 
 def hold_clamp(effort_limits, inertia, kp, kd, period, plant_step):
     """Per joint, the law's torque ``tau_c`` at which the servo behind a ramped transformer
-    stays at its effort limit ``tau_max`` to the cycle's last plant step, for the joint free.
+    stays at its effort limit ``tau_max`` to the cycle's last plant step.
 
-    Saturated, the servo gives ``tau_max`` and the free joint (inertia ``J``) leaves the ramp
-    at ``a = tau_max / J``: ``x = a s^2 / 2``, ``x' = a s`` after ``s``. The servo's unclamped
-    torque ``tau_c - Kp x - Kd x'`` falls to ``tau_max`` at ``s = period - plant_step`` when
-    ``tau_c = tau_max (1 + (Kp s^2 / 2 + Kd s) / J)``. A clamp at ``tau_max`` leaves the servo
-    saturated only at the sample; a larger one asks more than the limit at the cycle's end. A
-    loaded joint accelerates less, so its servo stays at the limit as long or longer.
+    Saturated, the servo gives ``tau_max`` and the joint (inertia ``J``, the others held by
+    their servos: :meth:`~smclab.diagrams.robots.law_data.RobotLawData.held_inertia`) leaves
+    the ramp at ``a = tau_max / J``: ``x = a s^2 / 2``, ``x' = a s`` after ``s``. The servo's
+    unclamped torque ``tau_c - Kp x - Kd x'`` falls to ``tau_max`` at ``s = period -
+    plant_step`` when ``tau_c = tau_max (1 + (Kp s^2 / 2 + Kd s) / J)``. A clamp at
+    ``tau_max`` leaves the servo saturated only at the sample; a larger one asks more than the
+    limit at the cycle's end, which a law that takes its own last torque for the applied one
+    (TDE) reads as torque the joint did not get.
 
     Parameters
     ----------

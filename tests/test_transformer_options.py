@@ -28,7 +28,10 @@ def test_the_hold_clamp_reaches_the_law_with_the_ramp_on():
     transformer = loop.diagram.GetSubsystemByName("torque_to_position")
     assert transformer.hold_period == nao.period
     assert transformer.plant_step == plant.time_step()
-    inertia = nao.joint_inertia(plant, loop.plan, loop.terrain)
+    context = plant.CreateDefaultContext()
+    nao.set_initial_state(plant, context, loop.plan, loop.terrain)
+    joints = [plant.get_joint_actuator(a).joint() for a in plant.GetJointActuatorIndices()]
+    inertia = np.diag(plant.CalcMassMatrix(context))[[j.velocity_start() for j in joints]]
     s = nao.period - plant.time_step()
     by_hand = nao.effort_limits(plant) * (1 + (transformer.kp * s ** 2 / 2
                                                + transformer.kd * s) / inertia)

@@ -33,7 +33,7 @@ class RobotLawData:
     def law_clamp(self, plant, plan, terrain, period, masses=None):
         """Per actuator, the torque a law clamps its output at (N m): :meth:`effort_limits`,
         or behind a servo what :meth:`transformer_options` ``law_clamp`` says (``"hold"``:
-        :func:`~smclab.diagrams.transmission.hold_clamp` with each joint's free inertia,
+        :func:`~smclab.diagrams.transmission.hold_clamp` with :meth:`held_inertia`,
         ``"none"``: ``inf``)."""
         limits = self.effort_limits(plant)
         rule = self.transformer_options().law_clamp if self.servo is not None else "effort"
@@ -41,10 +41,21 @@ class RobotLawData:
             return np.full(limits.shape, np.inf)
         if rule == "hold":
             joints = [plant.get_joint_actuator(a).joint() for a in plant.GetJointActuatorIndices()]
-            inertia = self.joint_inertia(plant, plan, terrain, masses=masses)
+            inertia = self.held_inertia(plant, plan, terrain, masses)
             return hold_clamp(limits, inertia, self.servo.kp_vector([j.name() for j in joints]),
                               self.servo.kd, period, plant.time_step())
         return limits
+
+    def held_inertia(self, plant, plan, terrain, masses=None):
+        """Each actuated joint's inertia ``M_ii`` (kg m^2) at :meth:`set_initial_state`'s pose
+        with every other coordinate held: what a joint accelerates against over one servo
+        cycle while the other joints' servos hold them and the stance foot holds the base.
+        ``masses``: a scenario's body masses (``{name: kg}``)."""
+        context = plant.CreateDefaultContext()
+        set_body_masses(plant, context, masses or {})
+        self.set_initial_state(plant, context, plan, terrain)
+        joints = [plant.get_joint_actuator(a).joint() for a in plant.GetJointActuatorIndices()]
+        return np.diag(plant.CalcMassMatrix(context))[[j.velocity_start() for j in joints]]
 
     def joint_inertia(self, plant, plan, terrain, period=None, masses=None):
         """Each actuated joint's apparent inertia ``1 / (M^-1)_ii`` (kg m^2) at the initial
