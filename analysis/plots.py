@@ -16,9 +16,8 @@ __all__ = ["drawn_here", "figure_share", "fixed_layout", "joint_figure", "overla
            "plot_run", "prepare_joint_figure", "save_figure", "side_by_side", "subplots"]
 
 DPI = 110  # of every figure, drawn and saved
-#: Ticks made per axis of a prepared joint figure (a joint panel of ``smclab run`` draws
-#: up to 8 on each axis; a panel that needs more makes them when drawn).
-PREPARED_TICKS = 9
+#: At most this many intervals between ticks on a joint panel's time and value axes.
+JOINT_BINS = (6, 5)
 
 #: ``{panels: (figure, axes)}``: joint figures laid out before their run
 #: (:func:`prepare_joint_figure`), each taken by the next :func:`plot_run` of that many joints.
@@ -116,13 +115,14 @@ def fixed_layout(fig, left=1.05, right=0.2, top=0.4, bottom=0.55, hgap=0.15, wga
 
 
 def _joint_axes(n):
-    """An empty figure of ``n`` joint panels, the time axis shared and laid out:
-    ``(figure, axes)``."""
+    """An empty figure of ``n`` joint panels, the time axis shared and laid out, their ticks
+    and grid drawn by :func:`~smclab.analysis.plot_ticks.light_ticks` (time labels on the
+    bottom panel only): ``(figure, axes)``."""
+    from smclab.analysis.plot_ticks import light_ticks
+
     fig, axes = subplots(n, 1, figsize=(8, 1.9 * n + 0.8), sharex=True, squeeze=False)
-    for ax in axes[:, 0]:
-        ax.grid(True, alpha=0.3)
-    for ax in axes[:-1, 0]:  # an empty x label placed by hand: no placement pass over ticks
-        ax.xaxis.set_label_coords(0.5, 0.0)
+    for k, ax in enumerate(axes[:, 0]):
+        light_ticks(ax, JOINT_BINS, labels=(k == n - 1, True))
     axes[-1, 0].set_xlabel("time (s)")
     fixed_layout(fig)
     return fig, axes[:, 0]
@@ -155,13 +155,11 @@ def joint_figure(result, series, ylabel, title):
 
 def prepare_joint_figure(panels):
     """Lay out the figure of :func:`plot_run` for a run of ``panels`` joints before the run
-    exists, its ticks made (:data:`PREPARED_TICKS` per axis) and its renderer's pixel buffer
-    allocated, so the next :func:`plot_run` of such a run only draws its lines and saves.
+    exists, its renderer's pixel buffer allocated, so the next :func:`plot_run` of such a run
+    only draws its lines and saves.
 
-    A process that draws a run's figures calls it while the run is simulated: making a tick's
-    lines and labels costs more than drawing them. The figures come out byte for byte as on
-    a fresh figure, since a drawn panel makes the same ticks, from its first, when it needs
-    them.
+    A process that draws a run's figures calls it while the run is simulated. The figures
+    come out byte for byte as on a fresh figure.
 
     Parameters
     ----------
@@ -171,9 +169,6 @@ def prepare_joint_figure(panels):
     if not (isinstance(panels, int) and panels >= 1):
         raise ValueError(f"panels must be an int >= 1, got {panels!r}")
     fig, axes = _joint_axes(panels)
-    for ax in axes:
-        ax.xaxis.get_major_ticks(PREPARED_TICKS)
-        ax.yaxis.get_major_ticks(PREPARED_TICKS)
     fig.canvas.get_renderer()  # its pixel buffer, allocated ahead
     _PREPARED[panels] = (fig, axes)
 

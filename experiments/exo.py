@@ -33,6 +33,8 @@ def plot_walk(result, out_dir):
 
 def _zmp_figure(result):
     """The figure of ``zmp.png``: ZMP, CoP and hip x against time, and the ZMP-CoP gap."""
+    from smclab.analysis.plot_ticks import light_ticks
+
     fig, axes = subplots(2, 1, figsize=(8, 5.5), sharex=True)
     for data, style, label in ((result.base_position[:, 0], "k-", "hip x"),
                                (result.zmp[:, 0], "C0-", "ZMP (multibody)"),
@@ -46,8 +48,8 @@ def _zmp_figure(result):
     axes[1].set_yscale("log")
     axes[1].set_ylabel("|ZMP - CoP| x (m)")
     axes[1].set_xlabel("time (s)")
-    for ax in axes:
-        ax.grid(True, alpha=0.3)
+    for k, ax in enumerate(axes):
+        light_ticks(ax, labels=(k == 1, True))
     fixed_layout(fig, left=0.8)
     return fig
 

@@ -35,6 +35,8 @@ def _metrics(result):
 
 def _walk_figure(result):
     """Torso path, ZMP reference, multibody ZMP and contact CoP: top view and against time."""
+    from smclab.analysis.plot_ticks import light_ticks
+
     fig, (top, middle, bottom) = subplots(3, 1, figsize=(8, 8.5))
     base = result.base_position
     reference = result.zmp_desired
@@ -45,7 +47,6 @@ def _walk_figure(result):
     top.set_ylabel("y (m)")
     top.set_aspect("equal", adjustable="datalim")
     top.legend(fontsize="small")
-    top.grid(True, alpha=0.3)
     for axis, ax in ((1, middle), (0, bottom)):
         for data, style, lw, label in ((reference, "k--", 0.8, "ZMP reference"),
                                        (result.zmp, "C3-", 0.8, "ZMP"),
@@ -53,9 +54,10 @@ def _walk_figure(result):
                                        (base, "C0-", 1.0, "torso")):
             ax.plot(result.time, data[:, axis], style, lw=lw, label=label)
         ax.set_ylabel(f"{'xy'[axis]} (m)")
-        ax.grid(True, alpha=0.3)
     bottom.set_xlabel("time (s)")
     middle.legend(fontsize="small", loc="upper right", ncol=4)
+    for ax in (top, middle, bottom):
+        light_ticks(ax)
     scenario = result.metadata.get("scenario")
     status = f"fell at {result.fall_time:.2f} s" if result.fell else "no fall"
     top.set_title(f"nao/{result.metadata.get('controller')}/{scenario}: {status}")
