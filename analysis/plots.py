@@ -33,12 +33,14 @@ def subplots(*args, figsize=None, **kwargs):
 
     The figure keeps an Agg canvas of its own, so each save draws on the same renderer, whose
     pixel buffer and measured texts are kept from one save to the next (a bare figure's save
-    makes a new canvas each time)."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    makes a new canvas each time); its texts are drawn from the process's cache of rendered
+    strings (:class:`~smclab.analysis.plot_text.CachedTextCanvas`)."""
     from matplotlib.figure import Figure
 
+    from smclab.analysis.plot_text import CachedTextCanvas
+
     fig = Figure(figsize=figsize, dpi=DPI)
-    FigureCanvasAgg(fig)
+    CachedTextCanvas(fig)
     return fig, fig.subplots(*args, **kwargs)
 
 
@@ -85,20 +87,31 @@ def drawn_here(ahead=0):
 
 
 def save_figure(fig, path):
-    """Save ``fig`` to ``path`` atomically, its long lines thinned first
-    (:func:`~smclab.analysis.plot_thin.thin_lines`); returns ``path``. ``fig`` stays usable,
-    so one figure can be redrawn and saved again. Inside :func:`figure_share`, a figure of
-    another share is neither drawn nor written (``fig`` may then be ``None``:
-    :func:`drawn_here`)."""
+    """Save ``fig`` to ``path`` atomically as PNG at :data:`DPI`, its long lines thinned
+    first (:func:`~smclab.analysis.plot_thin.thin_lines`); returns ``path``. ``fig`` stays
+    usable, so one figure can be redrawn and saved again. Inside :func:`figure_share`, a
+    figure of another share is neither drawn nor written (``fig`` may then be ``None``:
+    :func:`drawn_here`).
+
+    A figure of :func:`subplots` is drawn on its own canvas and its pixels written by
+    :func:`~smclab.analysis.plot_png.write_png`; any other goes through ``savefig``."""
     here, share = drawn_here(), _SHARE.get()
     if share is not None:
         share[2] += 1
     if not here:
         return path
+    from smclab.analysis.plot_text import CachedTextCanvas
+
     thin_lines(fig)
     with atomic_path(path, suffix=".png") as tmp:
-        # zlib level 3: quicker than the default 6, for files a few percent larger
-        fig.savefig(tmp, dpi=DPI, format="png", pil_kwargs={"compress_level": 3})
+        if isinstance(fig.canvas, CachedTextCanvas) and fig.dpi == DPI:
+            from smclab.analysis.plot_png import write_png
+
+            fig.canvas.draw()
+            with open(tmp, "wb") as file:
+                write_png(file, fig.canvas.buffer_rgba(), DPI)
+        else:
+            fig.savefig(tmp, dpi=DPI, format="png", pil_kwargs={"compress_level": 3})
     return path
 
 

@@ -44,24 +44,28 @@ def test_a_prepared_joint_figure_draws_the_fresh_figures_bytes(tmp_path):
         prepare_joint_figure(0)
 
 
-def test_a_figure_on_its_own_canvas_saves_a_bare_figures_bytes(tmp_path):
-    from matplotlib.figure import Figure
+def test_a_figure_on_its_own_canvas_saves_the_same_pixels_as_savefig_each_time(tmp_path):
+    from PIL import Image
 
+    from smclab.analysis.plot_text import CachedTextCanvas
     from smclab.analysis.plots import DPI, save_figure
 
-    def draw(fig, ax):
+    def draw():
+        fig, ax = subplots(figsize=(4, 3))
         ax.semilogy(np.linspace(0, 1, 50), np.exp(np.linspace(0, 5, 50)), "C0-", label="e^5t")
         ax.set_title("title")
         ax.legend()
         fixed_layout(fig)
+        return fig
 
-    bare = Figure(figsize=(4, 3), dpi=DPI)  # saved on a canvas made for each save
-    draw(bare, bare.subplots())
-    own, ax = subplots(figsize=(4, 3))
-    draw(own, ax)
-    assert type(own.canvas).__name__ == "FigureCanvasAgg" != type(bare.canvas).__name__
+    own, fresh = draw(), draw()
+    assert isinstance(own.canvas, CachedTextCanvas)
     renderer = own.canvas.get_renderer()
     saved = [save_figure(fig, tmp_path / name) for fig, name in
-             ((bare, "bare.png"), (own, "own.png"), (own, "again.png"))]
+             ((fresh, "fresh.png"), (own, "own.png"), (own, "again.png"))]
     assert saved[0].read_bytes() == saved[1].read_bytes() == saved[2].read_bytes()
     assert own.canvas.get_renderer() is renderer  # both saves drew on it
+    own.savefig(tmp_path / "savefig.png", dpi=DPI, format="png")  # PIL's writer, same canvas
+    with Image.open(saved[1]) as ours, Image.open(tmp_path / "savefig.png") as theirs:
+        assert ours.mode == "RGB" and np.isclose(ours.info["dpi"][0], DPI, atol=0.01)
+        assert np.array_equal(np.asarray(ours.convert("RGBA")), np.asarray(theirs.convert("RGBA")))
