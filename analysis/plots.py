@@ -17,7 +17,7 @@ __all__ = ["drawn_here", "figure_share", "fixed_layout", "joint_figure", "overla
 
 DPI = 110  # of every figure, drawn and saved
 #: At most this many intervals between ticks on a joint panel's time and value axes.
-JOINT_BINS = (6, 5)
+JOINT_BINS = (6, 6)
 
 #: ``{panels: (figure, axes)}``: joint figures laid out before their run
 #: (:func:`prepare_joint_figure`), each taken by the next :func:`plot_run` of that many joints.
