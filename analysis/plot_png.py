@@ -2,8 +2,9 @@
 
 PIL's PNG writer chooses a filter for every row, which costs as much as the deflating
 itself, whatever the compression level. A figure's large flat areas compress well without
-a filter, and level 1 is zlib's quickest. An opaque image (every figure with an opaque face)
-is written as RGB, else as RGBA; the file records the figure's DPI as its pixel density.
+a filter, and level 1 is zlib's quickest. The image is written as RGBA, as the canvas holds
+it (each row copied whole; dropping a constant alpha would cost more than it deflates), and
+the file records the figure's DPI as its pixel density.
 """
 
 import struct
@@ -38,15 +39,13 @@ def write_png(file, rgba, dpi):
     if not (np.isfinite(dpi) and dpi > 0):
         raise ValueError(f"dpi must be a positive number, got {dpi!r}")
     height, width, _ = rgba.shape
-    opaque = bool(rgba[..., 3].min() == 255)
-    channels = 3 if opaque else 4
-    rows = np.empty((height, 1 + channels * width), np.uint8)
+    rows = np.empty((height, 1 + 4 * width), np.uint8)
     rows[:, 0] = 0  # each row's filter: none
-    rows[:, 1:].reshape(height, width, channels)[...] = rgba[..., :channels]
+    rows[:, 1:] = rgba.reshape(height, 4 * width)
     per_metre = round(dpi / 0.0254)
     file.write(SIGNATURE)
     for kind, body in (
-            (b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 2 if opaque else 6, 0, 0, 0)),
+            (b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 6, 0, 0, 0)),
             (b"pHYs", struct.pack(">IIB", per_metre, per_metre, 1)),
             (b"IDAT", zlib.compress(rows, LEVEL)),
             (b"IEND", b"")):

@@ -146,7 +146,7 @@ def test_write_png_decodes_to_its_pixels(alpha):
     file.seek(0)
     with Image.open(file) as image:
         image.load()  # checks every chunk's CRC and the data's checksum
-        assert image.mode == ("RGB" if alpha == 255 else "RGBA")
+        assert image.mode == "RGBA"
         assert np.isclose(image.info["dpi"][0], 110, atol=0.01)
         decoded = np.asarray(image.convert("RGBA"))
     assert np.array_equal(decoded, rgba)

@@ -67,5 +67,5 @@ def test_a_figure_on_its_own_canvas_saves_the_same_pixels_as_savefig_each_time(t
     assert own.canvas.get_renderer() is renderer  # both saves drew on it
     own.savefig(tmp_path / "savefig.png", dpi=DPI, format="png")  # PIL's writer, same canvas
     with Image.open(saved[1]) as ours, Image.open(tmp_path / "savefig.png") as theirs:
-        assert ours.mode == "RGB" and np.isclose(ours.info["dpi"][0], DPI, atol=0.01)
+        assert ours.mode == "RGBA" and np.isclose(ours.info["dpi"][0], DPI, atol=0.01)
         assert np.array_equal(np.asarray(ours.convert("RGBA")), np.asarray(theirs.convert("RGBA")))
