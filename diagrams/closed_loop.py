@@ -34,8 +34,8 @@ from smclab.diagrams.loop_logs import add_balance_logs, log_reference
 from smclab.diagrams.model_error import (
     add_joint_damping,
     add_joint_friction,
+    law_models,
     scale_plant_masses,
-    shift_centres_of_mass,
 )
 from smclab.diagrams.resolve import resolve
 from smclab.diagrams.scenario_files import dump_scenario
@@ -144,24 +144,10 @@ def build_closed_loop(scenario, *, meshcat=None):
     if plan.stance is not None:
         stance = builder.AddNamedSystem("stance", TrajectorySource(plan.stance))
     set_body_masses(plant, plant.CreateDefaultContext(), resolved.masses)  # names checked
-    model = exact_model = None
-    if spec.model != "none":
-        model = exact_model = robot.nominal_model()
-        if model is None and spec.model == "required":
-            raise ValueError(f"law {law!r} needs a nominal model, which robot {robot.name!r} "
-                             "does not provide")
-        if model is not None:
-            exact_model.set_masses(resolved.masses)
-        if model is not None and resolved.model_mass_error:
-            model = robot.nominal_model().set_masses(resolved.masses).scale_masses(
-                1.0 + resolved.model_mass_error)
-        if model is not None and any(resolved.model_com_shift):
-            model = shift_centres_of_mass(robot.nominal_model().set_masses(resolved.masses)
-                                          .scale_masses(1.0 + resolved.model_mass_error),
-                                          resolved.model_com_shift)
-        if model is not None and stance is not None and stance_source == "plan":
-            model.expect_stances(np.unique(plan.stance.vector_values(
-                plan.stance.get_segment_times())))
+    model, exact_model = law_models(robot, spec, resolved)
+    if model is not None and stance is not None and stance_source == "plan":
+        model.expect_stances(np.unique(plan.stance.vector_values(
+            plan.stance.get_segment_times())))
     servo_law = robot.servo is not None and spec.servo_form
     controller = None
     if servo_law:

@@ -21,7 +21,7 @@ from pydrake.systems.primitives import Adder, SymbolicVectorSystem
 
 __all__ = ["JointFriction", "add_joint_damping", "add_joint_friction", "check_com_shift",
            "check_joint_damping", "check_joint_friction", "check_plant_mass_error",
-           "friction_torque", "scale_plant_masses", "shift_centres_of_mass"]
+           "friction_torque", "law_models", "scale_plant_masses", "shift_centres_of_mass"]
 
 
 @dataclasses.dataclass
@@ -181,6 +181,37 @@ def shift_centres_of_mass(model, shift):
                                               moved.Shift(-(M.get_com() + shift)))
     model.default_parameters = False
     return model
+
+
+def law_models(robot, spec, resolved):
+    """``(model, exact)``: the robot's nominal model as the law ``spec`` sees it, and the same
+    model with only the scenario's ``masses`` (what a disturbance is sized on).
+
+    ``model`` has the resolved scenario's ``masses``, every mass scaled by
+    ``1 + model_mass_error`` and, with a ``model_com_shift``, its centres of mass moved; it is
+    ``exact`` itself when neither error is set. ``(None, None)`` for a law that reads no model
+    or a robot that has none.
+
+    Raises
+    ------
+    ValueError
+        For a law that requires a model the robot does not provide.
+    """
+    if spec.model == "none":
+        return None, None
+    exact = robot.nominal_model()
+    if exact is None:
+        if spec.model == "required":
+            raise ValueError(f"law {spec.name!r} needs a nominal model, which robot "
+                             f"{robot.name!r} does not provide")
+        return None, None
+    exact.set_masses(resolved.masses)
+    model, error = exact, resolved.model_mass_error
+    if error or any(resolved.model_com_shift):
+        model = robot.nominal_model().set_masses(resolved.masses).scale_masses(1.0 + error)
+    if any(resolved.model_com_shift):
+        model = shift_centres_of_mass(model, resolved.model_com_shift)
+    return model, exact
 
 
 def add_joint_damping(plant, context, damping):
