@@ -13,12 +13,17 @@ def test_the_heap_is_frozen_within_the_run_and_released_after():
     with cli._long_lived_heap():
         assert gc.get_freeze_count() > 0
     assert gc.get_freeze_count() == 0
-    gc.freeze()  # a caller's own frozen heap stays frozen
+    gc.freeze()  # a caller's own frozen heap stays frozen, and nothing joins it
     try:
         frozen = gc.get_freeze_count()
+        young = [[i] for i in range(10_000)]  # what a second freeze would take in
         with cli._long_lived_heap():
             pass
-        assert gc.get_freeze_count() == frozen
+        # A frozen object a background thread (an earlier test's Dask or pool thread) frees
+        # leaves the count, so it is compared within a few objects: unfreezing would drop it
+        # to 0, freezing again would add the 10,000 lists.
+        assert abs(gc.get_freeze_count() - frozen) < 100
+        del young
     finally:
         gc.unfreeze()
 
