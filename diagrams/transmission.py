@@ -4,17 +4,20 @@
 drives the same servo from a torque law through ``TorqueToPositionTransformer``, with the joint
 state sampled at the law's instants so the servo returns the law's torque at each sample.
 :class:`TransformerOptions` says how: whether the held command ramps at the sampled speed, and
-where a law behind the servo clamps its torque (:func:`hold_clamp`).
+where a law behind the servo clamps its torque (:func:`hold_clamp`). A law with an input
+``applied_torque`` (TDE with that gain) reads :func:`add_applied_torque`: the torque the joints
+were given over the last hold.
 """
 
 import dataclasses
 
 import numpy as np
-from pydrake.systems.primitives import MatrixGain, ZeroOrderHold
+from pydrake.systems.primitives import LinearSystem, MatrixGain, Multiplexer, ZeroOrderHold
 
 from smclab.systems.actuators import PdServo, TorqueToPositionTransformer
 
-__all__ = ["LAW_CLAMPS", "TransformerOptions", "add_servo", "add_transformer", "hold_clamp"]
+__all__ = ["LAW_CLAMPS", "TransformerOptions", "add_applied_torque", "add_servo", "add_transformer",
+           "hold_clamp"]
 
 #: Where a law behind the transformer clamps its torque (:class:`TransformerOptions`).
 LAW_CLAMPS = ("effort", "hold", "none")
@@ -124,4 +127,51 @@ def add_transformer(builder, plant, names, servo_gains, joint_state, period, tor
     builder.Connect(torque, transformer.GetInputPort("torque"))
     builder.Connect(transformer.GetOutputPort("position_command"), servo.GetInputPort("command"))
     builder.Connect(joint_state, servo.GetInputPort("state"))
+    law = torque.get_system()
+    if law.HasInputPort("applied_torque"):
+        builder.Connect(add_applied_torque(builder, plant, period),
+                        law.GetInputPort("applied_torque"))
     return servo.GetOutputPort("control")
+
+
+def add_applied_torque(builder, plant, period):
+    """The actuation the plant applied over the last hold of ``period``, its mean per actuator,
+    as a law ticking at that period reads it: the torque that ``tau(t - period)`` produced.
+
+    The discrete plant's sampled ``net_actuation`` reports the actuation of the step that
+    produced its state (the servo's torque at that step, after any actuator model). A
+    ``LinearSystem`` at the plant's step ``h`` sums ``h`` times it, its output including the
+    current step (``y = z + h u``, ``z+ = y``); a ``ZeroOrderHold`` at ``period`` keeps the sum at
+    the last tick, and a ``MatrixGain`` returns ``(y - y_held) / period``. A tick at ``t_k``
+    reads the state after the plant's step of ``t_k``, which the steps of ``(t_{k-1}, t_k]``
+    produced: those are the steps the mean is over, the same that give the velocity change
+    ``v(t_k) - v(t_{k-1})``. At the first tick it is not yet a hold's mean (the law reads its
+    ``initial_torque`` there). C++ primitives; ``period`` must be a multiple of ``h``.
+
+    Raises
+    ------
+    ValueError
+        Naming ``period`` when it is not a multiple of the plant's step, or the plant when it
+        is continuous.
+    """
+    h = plant.time_step()
+    if not h > 0:
+        raise ValueError("the applied torque needs a discrete plant (plant_time_step > 0)")
+    steps = round(period / h)
+    if steps < 1 or abs(steps * h - period) > 1e-9 * period:
+        raise ValueError(f"the applied torque needs a period that is a multiple of the plant "
+                         f"step {h:g} s, got {period!r}")
+    n = plant.num_actuated_dofs()
+    eye = np.eye(n)
+    total = builder.AddNamedSystem("applied_torque_sum", LinearSystem(
+        eye, h * eye, eye, h * eye, time_period=h))
+    held = builder.AddNamedSystem("applied_torque_held", ZeroOrderHold(period, n))
+    both = builder.AddNamedSystem("applied_torque_sums", Multiplexer([n, n]))
+    mean = builder.AddNamedSystem("applied_torque", MatrixGain(
+        np.hstack([eye, -eye]) / period))
+    builder.Connect(plant.get_net_actuation_output_port(), total.get_input_port())
+    builder.Connect(total.get_output_port(), held.get_input_port())
+    builder.Connect(total.get_output_port(), both.get_input_port(0))
+    builder.Connect(held.get_output_port(), both.get_input_port(1))
+    builder.Connect(both.get_output_port(), mean.get_input_port())
+    return mean.get_output_port()

@@ -11,10 +11,13 @@ from pydrake.common.yaml import yaml_load_data
 from smclab.analysis.walk import result_robot
 from smclab.experiments.setups import run_metrics
 
-__all__ = ["DIVERGED", "fall_limit", "study_measures"]
+__all__ = ["DIVERGED", "FINAL", "fall_limit", "study_measures"]
 
 #: A joint has left its reference once its tracking error exceeds this (rad).
 DIVERGED = 0.1
+#: The window before a fall whose saturation :func:`fall_limit` sets against the run's before
+#: it (s): a disturbance that brings the fall about (a kick) shows there as a rise.
+FINAL = 1.0
 
 
 def study_measures(result):
@@ -32,8 +35,10 @@ def study_measures(result):
 
 def fall_limit(result):
     """What the run measured up to its fall, in one line: the joint whose commanded torque
-    sat at or beyond its effort limit for the largest share of the samples before the fall,
-    and the joint whose tracking error first exceeded :data:`DIVERGED`.
+    sat at or beyond its effort limit for the largest share of the samples before the fall;
+    where a joint's share in the :data:`FINAL` seconds before the fall exceeds its share
+    before them, the joint whose share rose most, with both shares; and the joint whose
+    tracking error first exceeded :data:`DIVERGED`.
 
     The effort limits are the robot's URDF's (``Robot.effort_limits``); a joint without one
     never counts as at its limit.
@@ -47,6 +52,16 @@ def fall_limit(result):
     worst = int(np.argmax(at_limit))
     parts = [f"{names[worst]} at its {limits[worst]:.1f} N m limit "
              f"{100 * at_limit[worst]:.0f} % of 0-{end:.2f} s"]
+    final = before & (result.time > end - FINAL)
+    if final.any() and (~final & before).any():
+        saturated = np.abs(result.control) >= limits
+        rise = (np.mean(saturated[final], axis=0)
+                - np.mean(saturated[before & ~final], axis=0))
+        joint = int(np.argmax(rise))
+        if rise[joint] > 0:
+            late = np.mean(saturated[final, joint])
+            parts.append(f"{names[joint]} at its limit {100 * late:.0f} % of its last "
+                         f"{FINAL:g} s, {100 * (late - rise[joint]):.0f} % before")
     off = np.abs(result.error[before]) > DIVERGED
     if off.any():
         first = np.where(off.any(axis=0), np.argmax(off, axis=0), off.shape[0])

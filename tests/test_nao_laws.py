@@ -8,7 +8,7 @@ import pytest
 
 from smclab.analysis.walk_quality import torso_roll_pitch
 from smclab.diagrams import run
-from smclab.experiments.matrix import DIVERGED, fall_limit
+from smclab.experiments.matrix import DIVERGED, FINAL, fall_limit
 from smclab.experiments.report import Links, render_matrix
 from smclab.systems.controllers import SuperTwistingGains
 
@@ -41,6 +41,22 @@ def test_the_fall_limit_names_the_joint_longest_at_its_limit_and_the_first_off(o
     expected = (f"LKneePitch at its 3.0 N m limit 40 % of 0-{made.fall_time:.2f} s; LAnkleRoll "
                 f"first off its reference by 0.1 rad at {made.time[count // 2]:.2f} s")
     assert fall_limit(made) == expected
+
+
+def test_the_fall_limit_names_the_joint_whose_saturation_rose_before_the_fall(old_astsmc):
+    before = old_astsmc.time <= old_astsmc.fall_time
+    count = int(before.sum())
+    final = np.flatnonzero(before & (old_astsmc.time > old_astsmc.fall_time - FINAL))
+    control = np.zeros_like(old_astsmc.control)
+    control[:count // 2, 3] = 3.1  # LKneePitch at its limit over the first half only
+    control[final[: final.size * 3 // 4], 4] = -3.05  # LAnklePitch over 3/4 of the last second
+    control[: (count - final.size) // 10, 4] = 3.05  # ... and over 1/10 of the time before it
+    made = dataclasses.replace(old_astsmc, control=control, q=old_astsmc.q_desired.copy())
+    late = 100 * (final.size * 3 // 4) / final.size
+    early = 100 * ((count - final.size) // 10) / (count - final.size)
+    assert fall_limit(made) == (f"LKneePitch at its 3.0 N m limit 50 % of 0-{made.fall_time:.2f}"
+                                f" s; LAnklePitch at its limit {late:.0f} % of its last 1 s, "
+                                f"{early:.0f} % before")
 
 
 def test_the_matrix_prints_the_limit_beside_a_fall(tmp_path):

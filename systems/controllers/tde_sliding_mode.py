@@ -14,6 +14,7 @@ import numpy as np
 from smclab.systems.controllers.base import JointController
 from smclab.systems.controllers.gains import Gains, as_joint_vector
 from smclab.systems.controllers.symbolic import SymbolicLaw, abs_, clip, exp, sgn
+from smclab.systems.controllers.tde_inertia import model_abar, servo_hold_inertia
 
 __all__ = ["TdeSlidingModeController", "TdeSmcGains", "model_abar", "servo_hold_inertia"]
 
@@ -44,6 +45,12 @@ class TdeSmcGains(Gains):
       over ``[t - 2 delta, t - delta]`` as eq. 7 prints; 1 uses ``(v(t) - v(t - delta)) /
       delta``, the acceleration that ``tau(t - delta)`` itself produced under the zero-order
       hold.
+    - ``applied_torque``: 0 (default) takes ``tau(t - delta)`` to be the law's own torque of
+      the last tick, as the paper does; 1 reads it on the input port ``applied_torque``: the
+      torque the joints were given over the last hold. Behind a servo it is the hold's mean
+      actuation (:func:`~smclab.diagrams.transmission.add_applied_torque`), which differs
+      from the law's own torque wherever the servo saturates or pulls the joint back over the
+      hold; the estimate then pairs the velocity change with the torque that caused it.
     """
 
     beta: float | np.ndarray = 7.0  # NAO paper section 5
@@ -55,75 +62,27 @@ class TdeSmcGains(Gains):
     l: float | np.ndarray = 1.0  # noqa: E741  (the paper's name) NAO paper section 5
     abar_model: float = 0.0  # not in the paper; see the class docstring
     current_acceleration: float = 0.0  # not in the paper; see the class docstring
+    applied_torque: float = 0.0  # not in the paper; see the class docstring
 
     BOUNDS = {"beta": (0.0, 50.0), "abar": (1e-4, 1.0), "k1": (0.0, 100.0),
               "sigma0": (1e-6, 1.0), "k2": (0.0, 50.0), "d": (1e-3, 0.999), "l": (0.1, 3.0),
-              "abar_model": (0.0, 1.0), "current_acceleration": (0.0, 1.0)}
+              "abar_model": (0.0, 1.0), "current_acceleration": (0.0, 1.0),
+              "applied_torque": (0.0, 1.0)}
     POSITIVE = ("beta", "abar", "sigma0", "d", "l")
     TUNABLE = ("beta", "abar", "k1", "k2")
 
     def check(self):
         if np.any(np.asarray(self.d) >= 1):
             raise ValueError(f"gain 'd' must lie in (0, 1), got {self.d!r}")
-        for name in ("abar_model", "current_acceleration"):
+        for name in ("abar_model", "current_acceleration", "applied_torque"):
             if np.ndim(getattr(self, name)):
                 raise ValueError(f"gain {name!r} must be a scalar, got {getattr(self, name)!r}")
         if self.current_acceleration not in (0.0, 1.0):
             raise ValueError("gain 'current_acceleration' must be 0 (eq. 7's pairing) or 1, "
                              f"got {self.current_acceleration!r}")
-
-
-def model_abar(scale, joint_inertia):
-    """Per-joint ``Abar_i = scale * joint_inertia_i`` (:class:`TdeSmcGains`' ``abar_model``).
-
-    Parameters
-    ----------
-    scale : float
-        ``abar_model`` (> 0).
-    joint_inertia : array_like
-        The joints' inertias ``A_i`` as the law sees them (kg m^2, > 0).
-    """
-    inertia = np.asarray(joint_inertia, dtype=float)
-    if inertia.ndim != 1 or not np.all(np.isfinite(inertia)) or np.any(inertia <= 0):
-        raise ValueError(f"joint_inertia must be a 1-D array of finite values > 0, got "
-                         f"{joint_inertia!r}")
-    return float(scale) * inertia
-
-
-def servo_hold_inertia(inertia, kp, kd, period):
-    """The inertia a torque law sees through a position servo over one hold, per joint.
-
-    Behind :class:`~smclab.systems.actuators.TorqueToPositionTransformer` the servo returns
-    the law's torque ``tau`` at the sample, then pulls the joint back to the sampled state
-    over the hold: ``J x'' + Kd x' + Kp x = tau`` for ``x = q - q_k``. The law's estimate
-    divides the velocity change over the period by the period, so the inertia it sees is
-    ``T / dv(T)``, ``dv(T)`` the velocity change per unit torque:
-    ``(exp(s1 T) - exp(s2 T)) / (J (s1 - s2))`` with ``s1, s2`` the roots of
-    ``J s^2 + Kd s + Kp`` (``T exp(s T) / J`` at a double root). Without a servo
-    (``kp = kd = 0``) it is ``J``.
-
-    Parameters
-    ----------
-    inertia : array_like
-        The joints' inertias ``J`` (kg m^2, > 0).
-    kp, kd : float or array_like
-        The servo's gains (N m/rad, N m s/rad, >= 0).
-    period : float
-        The hold ``T`` (s, > 0).
-    """
-    inertia = np.asarray(inertia, dtype=float)
-    n = inertia.size
-    kp, kd = (as_joint_vector(g, n, name) for g, name in ((kp, "kp"), (kd, "kd")))
-    T = float(period)
-    out = np.empty(n)
-    for i, (J, p, d) in enumerate(zip(inertia, kp, kd)):
-        s1, s2 = np.roots([J, d, p]).astype(complex) if p > 0 else (0.0, -d / J)
-        if abs(s1 - s2) < 1e-9 * max(1.0, abs(s1)):
-            dv = T * np.exp(s1 * T) / J
-        else:
-            dv = (np.exp(s1 * T) - np.exp(s2 * T)) / (J * (s1 - s2))
-        out[i] = T / float(np.real(dv))
-    return out
+        if self.applied_torque not in (0.0, 1.0):
+            raise ValueError("gain 'applied_torque' must be 0 (the law's own torque) or 1 (the "
+                             f"applied torque), got {self.applied_torque!r}")
 
 
 class TdeSlidingModeController(SymbolicLaw, JointController):
@@ -151,6 +110,12 @@ class TdeSlidingModeController(SymbolicLaw, JointController):
     first tick, then 1) and ``ready`` (``armed`` one tick later). Flags multiply rather than
     compare, so the per-tick expressions stay short on both back-ends. The law is
     :meth:`next_state`, so it also runs in C++ (``TdeSlidingModeController.cpp(...)``).
+
+    With the gain ``applied_torque = 1``, ``tau(t - delta)`` is the input port
+    ``applied_torque`` (n) from the second tick on, ``initial_torque`` on the first, and the
+    internal state has no ``tau_delayed``; the C++ form is then
+    :class:`~smclab.systems.controllers.tde_applied.AppliedTorqueTde`. The clamp still bounds
+    the output; the servo's own saturation reaches the estimate through the applied torque.
 
     Parameters
     ----------
@@ -183,9 +148,15 @@ class TdeSlidingModeController(SymbolicLaw, JointController):
         n = int(num_joints)
         initial = np.zeros(n) if initial_torque is None else as_joint_vector(
             initial_torque, n, "initial_torque")
+        applied = gains is not None and getattr(gains, "applied_torque", 0.0) == 1.0
+        layout = {} if applied else {"tau_delayed": initial}
         super().__init__(num_joints, period, internal_layout={
-            "tau_delayed": initial, "v_delayed": n, "v_delayed2": n, "armed": 1, "ready": 1})
+            **layout, "v_delayed": n, "v_delayed2": n, "armed": 1, "ready": 1})
         gains = self._set_gains(gains, TdeSmcGains)
+        # Where v_delayed starts in the internal state: after tau_delayed, if the law keeps it.
+        self._applied, self._initial, self._at = applied, initial, 0 if applied else n
+        self._applied_port = (self.DeclareVectorInputPort("applied_torque", n) if applied
+                              else None)
         self._beta = gains.per_joint("beta", n)
         if gains.abar_model > 0:
             if joint_inertia is None:
@@ -230,11 +201,26 @@ class TdeSlidingModeController(SymbolicLaw, JointController):
         :class:`~smclab.systems.controllers.symbolic_controller.SymbolicController`, its
         expressions whole (``shared_signals=False``): the NAO study's TDE rows are scored with
         their rounding, and a sign-switching law at the robot's 10 ms turns a rounding change
-        into another walk. ``control_in_state``: see ``SymbolicController``."""
+        into another walk. ``control_in_state``: see ``SymbolicController`` (with
+        ``applied_torque``, :class:`~smclab.systems.controllers.tde_applied.AppliedTorqueTde`,
+        which holds the control in a ``ZeroOrderHold`` either way)."""
+        if self._applied:
+            from smclab.systems.controllers.tde_applied import AppliedTorqueTde
+
+            return AppliedTorqueTde(self)
         from smclab.systems.controllers.symbolic_controller import make_symbolic_controller
 
         return make_symbolic_controller(self, shared_signals=False,
                                         control_in_state=control_in_state)
+
+    @classmethod
+    def cpp(cls, num_joints, gains=None, period=1e-3, **kwargs):
+        """The law as a C++ system (same ports, gains and period): ``SymbolicLaw.cpp``'s
+        ``SymbolicController``, or with ``applied_torque`` :meth:`cpp_system`'s form."""
+        from smclab.systems.controllers.symbolic_controller import make_symbolic_controller
+
+        law = cls(num_joints, gains, period, **kwargs)
+        return law.cpp_system() if law._applied else make_symbolic_controller(law)
 
     def sliding_variable(self, x, x_desired):
         """``sigma = dq~/dt + beta q~`` (eq. 8), with ``q~ = q - q_d``."""
@@ -248,19 +234,36 @@ class TdeSlidingModeController(SymbolicLaw, JointController):
         power = size if self._unit_l else size ** self._l
         return k1, 1.0 / (self._d + (1.0 - self._d) * exp(-power))
 
-    def estimate(self, v, internal):
+    def estimate(self, v, internal, applied=None):
         """``H_hat = tau(t - delta) - Abar qdd(t - delta)`` (eqs. 6-7) from the current
-        velocity ``v`` and the internal state, before this tick updates it."""
-        n = self._n
+        velocity ``v`` and the internal state, before this tick updates it; ``applied``: the
+        ``applied_torque`` input, with that gain."""
+        n, at = self._n, self._at
+        armed, ready = internal[at + 2 * n], internal[at + 2 * n + 1]
         if self._current:  # (v(t) - v(t - delta)) / delta, from the second tick
-            change = (v - internal[n:2 * n]) * internal[3 * n]
+            change = (v - internal[at:at + n]) * armed
         else:  # (v(t - delta) - v(t - 2 delta)) / delta, from the third tick
-            change = (internal[n:2 * n] - internal[2 * n:3 * n]) * internal[3 * n + 1]
-        return internal[:n] - self._abar_rate * change
+            change = (internal[at:at + n] - internal[at + n:at + 2 * n]) * ready
+        if self._applied:  # the applied torque once a hold has passed, tau(-delta) before
+            torque = applied * armed + self._initial * (1.0 - armed)
+        else:
+            torque = internal[:n]
+        return torque - self._abar_rate * change
 
-    def next_state(self, x, x_desired, a_desired, internal):
-        """One tick: the clamped torque of eq. 11 and the delayed entries shifted by one."""
-        n = self._n
+    def _update(self, context, x, x_desired, control_out, internal):
+        # SymbolicLaw's update, with the applied torque read where the law takes it.
+        if not self._applied:
+            return super()._update(context, x, x_desired, control_out, internal)
+        control_out[:], parts = self.next_state(
+            x, x_desired, self._desired_acceleration_port.Eval(context), internal,
+            self._applied_port.Eval(context))
+        for where, part in zip(self._internal_slices.values(), parts):
+            internal[where] = part
+
+    def next_state(self, x, x_desired, a_desired, internal, applied=None):
+        """One tick: the clamped torque of eq. 11 and the delayed entries shifted by one
+        (``applied``: the ``applied_torque`` input, with that gain)."""
+        n, at = self._n, self._at
         v = x[n:]
         error_rate = v - x_desired[n:]
         sigma = error_rate + self._beta * (x[:n] - x_desired[:n])
@@ -270,12 +273,13 @@ class TdeSlidingModeController(SymbolicLaw, JointController):
         tau = (self._abar * a_desired - self._c_beta * error_rate
                - self._c_k1 * sigma / (self._sigma0 + size)
                - self._c_k2 * sgn(sigma) / (self._d + self._one_minus_d * exp(-power))
-               + self.estimate(v, internal))
+               + self.estimate(v, internal, applied))
         if self._clamps:
             tau = clip(tau, self._limits)
         # Shifted entries are copies: the Python back-end writes the entries in order, so
         # v_delayed's and armed's slots are overwritten before v_delayed2 and ready read them.
-        return tau, (tau, v, np.copy(internal[n:2 * n]), self._ONE,
-                     np.copy(internal[3 * n:3 * n + 1]))
+        shifted = (v, np.copy(internal[at:at + n]), self._ONE,
+                   np.copy(internal[at + 2 * n:at + 2 * n + 1]))
+        return tau, shifted if self._applied else (tau, *shifted)
 
     _ONE = np.ones(1)
