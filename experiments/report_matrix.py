@@ -14,7 +14,9 @@ def render_matrix(rows, links):
         "measured up to the fall (`experiments/matrix.py`: the joint longest at its effort "
         "limit, the first to leave its reference). A row `LAW_PRESET` runs the law at the "
         "robot's named gain preset (`robot.yaml` `presets`; `tde_paper`: the NAO paper's own "
-        "gains).",
+        "gains), a row `LAW-PLAN` the law on another of the robot's plans (the NAO's kicks "
+        "where a law walks its default plan and falls under them). Beside a fall, the joint "
+        "whose time at its limit rose most in the last second before it says what gave out.",
         "",
         "| robot | law | horizon (s) | mean joint RMS (rad) | chattering (N m/s) | fell | "
         "distance (m) |",

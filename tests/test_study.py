@@ -67,9 +67,10 @@ def test_a_grid_is_every_pair_of_its_robots_and_laws():
     assert [r.id for r in study.runs] == ["arm-pd", "arm-rise", "ur5e-pd", "ur5e-rise", "extra"]
     assert [(r.scenario.robot, r.scenario.law) for r in study.runs[:4]] == [
         ("arm", "pd"), ("arm", "rise"), ("ur5e", "pd"), ("ur5e", "rise")]
-    every = load_study("matrix")  # the grid, and the NAO's TDE at the paper's gains
+    every = load_study("matrix")  # the grid, the NAO's TDE at the paper's gains, twisting kicked
     assert {r.id for r in every.runs} == {f"{robot}-{law}" for robot in robot_names()
-                                          for law in registered_laws()} | {"nao-tde_paper"}
+                                          for law in registered_laws()} | {
+                                              "nao-tde_paper", "nao-twisting-kicks"}
 
 
 def test_the_shipped_studies_read():

@@ -11,3 +11,7 @@ runs:
   # default TDE row of the grid.
   - id: nao-tde_paper
     scenario: {robot: nao, law: tde, gains_preset: paper}
+  # Twisting walks straight and right at its NAO defaults and falls under the kicks: its row
+  # on that plan says what was measured up to the fall.
+  - id: nao-twisting-kicks
+    scenario: {robot: nao, law: twisting, plan: kicks}

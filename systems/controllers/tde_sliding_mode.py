@@ -51,6 +51,8 @@ class TdeSmcGains(Gains):
       actuation (:func:`~smclab.diagrams.transmission.add_applied_torque`), which differs
       from the law's own torque wherever the servo saturates or pulls the joint back over the
       hold; the estimate then pairs the velocity change with the torque that caused it.
+      Only a servo robot's transmission feeds that port (``add_transformer``); on a robot
+      driven in torque the law's own clamped torque is what the joints get.
     """
 
     beta: float | np.ndarray = 7.0  # NAO paper section 5
