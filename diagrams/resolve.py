@@ -65,6 +65,10 @@ def resolve(scenario):
     out.plan = robot.check_scenario(scenario.plan or None) or ""
     gains = robot.gains(spec.name, gains_values(scenario.gains), scenario.gains_preset)
     out.gains = gains_overrides(gains)
+    if getattr(gains, "applied_torque", 0.0) and robot.servo is None:
+        # The applied torque is the servo's: a torque-controlled robot applies the law's own.
+        raise ValueError(f"gain 'applied_torque' = 1 reads a servo's applied torque; robot "
+                         f"{robot.name!r} is torque-controlled (has no servo)")
     out.seed = checks.check_seed(scenario.seed)
     out.duration = checks.check_duration(robot, scenario.duration)
     out.period = (robot.period if scenario.period is None

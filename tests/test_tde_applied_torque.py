@@ -133,3 +133,8 @@ def test_the_transformer_wires_the_plants_actuation_into_the_law():
 def test_bad_applied_torque_gain_is_refused_by_name():
     with pytest.raises(ValueError, match="applied_torque"):
         TdeSmcGains(applied_torque=0.5)
+
+
+def test_applied_torque_on_a_torque_robot_is_refused_naming_the_robot():
+    with pytest.raises(ValueError, match="'arm' is torque-controlled"):
+        build_closed_loop(make_scenario(robot="arm", law="tde", gains=APPLIED, duration=0.1))
