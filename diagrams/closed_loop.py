@@ -22,6 +22,7 @@ default wherever the law allows it), its ``next_state`` compiled into Drake's C+
 """
 
 import dataclasses
+import functools
 import inspect
 
 import numpy as np
@@ -41,6 +42,7 @@ from smclab.diagrams.resolve import resolve
 from smclab.diagrams.scenario_files import dump_scenario
 from smclab.diagrams.stance import add_contact_gated_stance
 from smclab.diagrams.transmission import add_servo, add_transformer
+from smclab.systems.controllers.law_ports import connect_law_input, law_output_port
 from smclab.systems.controllers.registry import choose_backend
 from smclab.systems.controllers.symbolic import make_symbolic_controller
 from smclab.systems.inverse_dynamics import set_body_masses
@@ -53,6 +55,7 @@ class ClosedLoop:
 
     ``scenario`` is the resolved :class:`~smclab.diagrams.scenario.Scenario` (every default
     filled in, the disturbance physical); ``plan_name`` its robot plan (``""``: none).
+    ``controller``: the law's subsystem, or a flat C++ form's ``LawPorts`` (root context).
     """
 
     diagram: object
@@ -160,17 +163,14 @@ def build_closed_loop(scenario, *, meshcat=None):
                                      resolved.masses))
         controller = spec.controller(n, gains, period, **kwargs)
         backend = choose_backend(spec, controller, model, backend, time_step)
-        if backend == "cpp":
-            # A law that ticks at every plant step may hold its control in its own state.
-            options = {"control_in_state": period == time_step}
-            controller = (controller.cpp_system(**options) if hasattr(controller, "cpp_system")
-                          else make_symbolic_controller(controller, **options))
-        controller = builder.AddNamedSystem("controller", controller)
-        builder.Connect(joint_state, controller.GetInputPort("state"))
+        # A law that ticks at every plant step may hold its control in its own state.
+        controller = (_add_cpp_law(builder, controller, period == time_step)
+                      if backend == "cpp" else builder.AddNamedSystem("controller", controller))
+        connect_law_input(builder, joint_state, controller, "state")
         for port in ("desired_state", "desired_acceleration"):
-            builder.Connect(reference.GetOutputPort(port), controller.GetInputPort(port))
+            connect_law_input(builder, reference.GetOutputPort(port), controller, port)
         if controller.HasInputPort("plant_state"):
-            builder.Connect(state, controller.GetInputPort("plant_state"))
+            connect_law_input(builder, state, controller, "plant_state")
         if controller.HasInputPort("stance"):
             if stance is None:
                 raise ValueError(f"law {law!r} reads a stance schedule; robot {robot.name!r} "
@@ -178,8 +178,8 @@ def build_closed_loop(scenario, *, meshcat=None):
             law_stance = stance.get_output_port()
             if stance_source == "contact":
                 law_stance = add_contact_gated_stance(builder, plant, robot.feet, law_stance)
-            builder.Connect(law_stance, controller.GetInputPort("stance"))
-        control = controller.GetOutputPort("control")
+            connect_law_input(builder, law_stance, controller, "stance")
+        control = law_output_port(controller, "control")
         if robot.servo is not None:
             control = add_transformer(builder, plant, names, robot.servo, joint_state, period,
                                        control, ramp=robot.transformer_options().ramp)
@@ -229,6 +229,14 @@ def build_closed_loop(scenario, *, meshcat=None):
     }
     return ClosedLoop(diagram, plant, controller, robot, spec, resolved, plan_name, plan,
                       terrain, logs, plant_rate_logs, names, metadata)
+
+
+def _add_cpp_law(builder, law, control_in_state):
+    """The law's C++ form as ``controller``: flat if its maker takes ``builder``, else nested."""
+    make = getattr(law, "cpp_system", None) or functools.partial(make_symbolic_controller, law)
+    if "builder" in inspect.signature(make).parameters:
+        return make(control_in_state=control_in_state, builder=builder, name="controller")
+    return builder.AddNamedSystem("controller", make(control_in_state=control_in_state))
 
 
 def _joint_state(builder, plant, joints):

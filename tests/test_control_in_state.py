@@ -36,7 +36,8 @@ def tick(system, context):
 
 
 def names(system):
-    return [s.get_name() for s in system.GetSystems()]
+    # (a law added flat into the closed loop names its systems after itself: controller_*)
+    return [s.get_name().removeprefix(f"{system.get_name()}_") for s in system.GetSystems()]
 
 
 @pytest.mark.parametrize("name", ["rise", "tde", "astsmc"])

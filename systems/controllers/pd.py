@@ -16,6 +16,7 @@ from pydrake.systems.primitives import MatrixGain, Multiplexer, ZeroOrderHold
 from smclab.systems.controllers.base import JointController
 from smclab.systems.controllers.feed_forward import add_feed_forward, feed_forward_reasons
 from smclab.systems.controllers.gains import Gains
+from smclab.systems.controllers.law_ports import FlatBuilder, LawPorts
 
 __all__ = ["PdController", "PdGains"]
 
@@ -74,7 +75,7 @@ class PdController(JointController):
         """Why :meth:`cpp_system` cannot build this law (empty when it can)."""
         return feed_forward_reasons(self._model)
 
-    def cpp_system(self, control_in_state=False):
+    def cpp_system(self, control_in_state=False, builder=None, name="controller"):
         """The same law as a Diagram of Drake's C++ systems, with the same ports.
 
         ``Kp (q_d - q) + Kd (v_d - v)`` is a ``MatrixGain`` on ``[state; desired_state]``; the
@@ -88,6 +89,12 @@ class PdController(JointController):
         control_in_state : bool
             Accepted for the closed loop's one call to every law's C++ form; the PD holds its
             control in that ``ZeroOrderHold`` either way (its gain has no state to share).
+        builder : DiagramBuilder, optional
+            Add the same systems flat into this builder instead, behind the same named ports
+            (:class:`~smclab.systems.controllers.law_ports.LawPorts`; ``desired_acceleration``
+            without a model reads nothing).
+        name : str
+            With ``builder``: the law's name there (its systems' prefix).
 
         Raises
         ------
@@ -96,7 +103,39 @@ class PdController(JointController):
         """
         if self.cpp_reasons():
             raise ValueError(f"PdController has no C++ form: it {self.cpp_reasons()[0]}")
+        if builder is not None:
+            return _PdFlat(self, builder, name)
         return _PdDiagram(self)
+
+
+def _add_pd(builder, law, sinks):
+    """Add :meth:`PdController.cpp_system`'s systems to ``builder`` and export its ports there
+    (``sinks``: an unread ``desired_acceleration`` feeds a sink, as a Diagram's input must)."""
+    n, model = law.num_joints, law._model
+    kp, kd = np.diag(law._kp), np.diag(law._kd)
+    pd = np.hstack([-kp, -kd, kp, kd])
+    hold = builder.AddNamedSystem("control_hold", ZeroOrderHold(law.period, n))
+    if model is None:
+        states = builder.AddNamedSystem("state_and_desired", Multiplexer([2 * n, 2 * n]))
+        unused = (builder.AddNamedSystem("unused", MatrixGain(np.zeros((1, n))))
+                  .get_input_port() if sinks else None)
+        builder.ExportInput(unused, "desired_acceleration")
+    else:
+        # The feed-forward at a* = a_d enters the PD's gain as a third block (identity): the
+        # same sum as adding it to the PD's output, one system fewer per step.
+        states = builder.AddNamedSystem("state_desired_and_model",
+                                        Multiplexer([2 * n, 2 * n, n]))
+        pd = np.hstack([pd, np.eye(n)])
+        tau_hat, inputs = add_feed_forward(builder, model)
+        builder.Connect(tau_hat, states.get_input_port(2))
+        for name, port in inputs.items():
+            builder.ExportInput(port, name)
+    gain = builder.AddNamedSystem("pd", MatrixGain(pd))
+    builder.Connect(states.get_output_port(), gain.get_input_port())
+    builder.Connect(gain.get_output_port(), hold.get_input_port())
+    builder.ExportInput(states.get_input_port(0), "state")
+    builder.ExportInput(states.get_input_port(1), "desired_state")
+    builder.ExportOutput(hold.get_output_port(), "control")
 
 
 class _PdDiagram(Diagram):
@@ -104,30 +143,17 @@ class _PdDiagram(Diagram):
 
     def __init__(self, law):
         super().__init__()
-        n, model = law.num_joints, law._model
-        self.gains, self._model = law.gains, model  # the model's plant must outlive the diagram
+        self.gains, self._model = law.gains, law._model  # the model's plant must outlive it
         builder = DiagramBuilder()
-        kp, kd = np.diag(law._kp), np.diag(law._kd)
-        pd = np.hstack([-kp, -kd, kp, kd])
-        hold = builder.AddNamedSystem("control_hold", ZeroOrderHold(law.period, n))
-        if model is None:
-            states = builder.AddNamedSystem("state_and_desired", Multiplexer([2 * n, 2 * n]))
-            unused = builder.AddNamedSystem("unused", MatrixGain(np.zeros((1, n))))
-            builder.ExportInput(unused.get_input_port(), "desired_acceleration")
-        else:
-            # The feed-forward at a* = a_d enters the PD's gain as a third block (identity): the
-            # same sum as adding it to the PD's output, one system fewer per step.
-            states = builder.AddNamedSystem("state_desired_and_model",
-                                            Multiplexer([2 * n, 2 * n, n]))
-            pd = np.hstack([pd, np.eye(n)])
-            tau_hat, inputs = add_feed_forward(builder, model)
-            builder.Connect(tau_hat, states.get_input_port(2))
-            for name, port in inputs.items():
-                builder.ExportInput(port, name)
-        gain = builder.AddNamedSystem("pd", MatrixGain(pd))
-        builder.Connect(states.get_output_port(), gain.get_input_port())
-        builder.Connect(gain.get_output_port(), hold.get_input_port())
-        builder.ExportInput(states.get_input_port(0), "state")
-        builder.ExportInput(states.get_input_port(1), "desired_state")
-        builder.ExportOutput(hold.get_output_port(), "control")
+        _add_pd(builder, law, sinks=True)
         builder.BuildInto(self)
+
+
+class _PdFlat(LawPorts):
+    """:meth:`PdController.cpp_system` with a ``builder``: its systems flat in the parent."""
+
+    def __init__(self, law, builder, name):
+        self.gains, self._model = law.gains, law._model  # the model's plant must outlive it
+        flat = FlatBuilder(builder, f"{name}_")
+        _add_pd(flat, law, sinks=False)
+        self._take_ports(flat, name)

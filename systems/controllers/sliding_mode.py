@@ -15,6 +15,7 @@ from smclab.systems.controllers.base import JointController
 from smclab.systems.controllers.feed_forward import add_feed_forward, feed_forward_reasons
 from smclab.systems.controllers.gains import Gains
 from smclab.systems.controllers.symbolic import (
+    FlatSymbolicController,
     SymbolicController,
     SymbolicLaw,
     make_symbolic_controller,
@@ -22,8 +23,8 @@ from smclab.systems.controllers.symbolic import (
     sgn,
 )
 
-__all__ = ["ModelBasedDiagram", "ModelBasedLaw", "SlidingModeController", "SlidingModeGains",
-           "check_model_damping"]
+__all__ = ["ModelBasedDiagram", "ModelBasedFlat", "ModelBasedLaw", "SlidingModeController",
+           "SlidingModeGains", "check_model_damping"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -119,26 +120,31 @@ class ModelBasedLaw(SymbolicLaw, JointController):
         """Why :meth:`cpp_system` cannot build this law (empty when it can)."""
         return feed_forward_reasons(self._model)
 
-    def cpp_system(self, control_in_state=False):
+    def cpp_system(self, control_in_state=False, builder=None, name="controller"):
         """The same law, all C++: ``w`` by the ``SymbolicVectorSystem`` of ``next_state``,
         plus the model's C++ feed-forward at ``a* = a_d - nu lam (v - v_d)``, held at the
         law's ticks (:class:`ModelBasedDiagram`: a ``ZeroOrderHold`` after the sum); without a
         model, the symbolic law alone (``control_in_state``: see ``SymbolicController``).
+        With ``builder``, the same systems added flat into it as ``name``
+        (:class:`ModelBasedFlat`, or a ``FlatSymbolicController`` without a model).
 
         Its expressions stay whole (``shared_signals=False``): the exo's shipped tuned sets
         (``experiments/exo_tuned_*.json``) are scored with their rounding, which splitting
         off the linear signals moves."""
         if self._model is None:
             return make_symbolic_controller(self, shared_signals=False,
-                                            control_in_state=control_in_state)
+                                            control_in_state=control_in_state,
+                                            builder=builder, name=name)
         if self.cpp_reasons():
             raise ValueError(f"{type(self).__name__} has no C++ form: it "
                              f"{self.cpp_reasons()[0]}")
+        if builder is not None:
+            return ModelBasedFlat(self, builder=builder, name=name)
         return ModelBasedDiagram(self)
 
 
-class ModelBasedDiagram(SymbolicController):
-    """:meth:`ModelBasedLaw.cpp_system`: ``u = tau_hat + w``, with the ports of the Python law.
+class _ModelBased:
+    """Mixin: ``u = tau_hat + w`` on a symbolic controller's form (a Diagram, or flat).
 
     The robust part ``w`` is the law's model-free twin's ``SymbolicVectorSystem`` (its internal
     state is this system's: :meth:`internal_state`); the model's C++ feed-forward at
@@ -149,7 +155,7 @@ class ModelBasedDiagram(SymbolicController):
     ``feed_forward``).
     """
 
-    def __init__(self, law):
+    def __init__(self, law, **where):
         n, model = law.num_joints, law.model
         damping = np.diag(law._model_lam)
         zero = np.zeros((n, n))
@@ -162,13 +168,24 @@ class ModelBasedDiagram(SymbolicController):
             builder.Connect(a_star.get_output_port(), ports.pop("desired_acceleration"))
             return tau_hat, ports
 
-        super().__init__(law.robust_law(), shared_signals=False, feed_forward=model_term)
+        super().__init__(law.robust_law(), shared_signals=False, feed_forward=model_term,
+                         **where)
         self.gains, self._model = law.gains, model  # the model's plant must outlive the diagram
 
     @property
     def model(self):
         """The nominal model of the feed-forward."""
         return self._model
+
+
+class ModelBasedDiagram(_ModelBased, SymbolicController):
+    """:meth:`ModelBasedLaw.cpp_system`: ``u = tau_hat + w`` as one Diagram, with the ports of
+    the Python law (see :class:`_ModelBased`)."""
+
+
+class ModelBasedFlat(_ModelBased, FlatSymbolicController):
+    """:meth:`ModelBasedLaw.cpp_system` with a ``builder``: :class:`ModelBasedDiagram`'s
+    systems added flat into it, behind the same named ports."""
 
 
 class SlidingModeController(ModelBasedLaw):

@@ -24,6 +24,7 @@ any Python system a few microseconds per simulator step, even one with no per-st
 """
 
 from smclab.systems.controllers.symbolic_controller import (
+    FlatSymbolicController,
     SymbolicController,
     make_symbolic_controller,
 )
@@ -38,5 +39,5 @@ from smclab.systems.controllers.symbolic_math import (
     sqrt_abs,
 )
 
-__all__ = ["SymbolicController", "SymbolicLaw", "abs_", "clip", "exp", "is_symbolic",
-           "make_symbolic_controller", "sat", "sgn", "sqrt_abs"]
+__all__ = ["FlatSymbolicController", "SymbolicController", "SymbolicLaw", "abs_", "clip", "exp",
+           "is_symbolic", "make_symbolic_controller", "sat", "sgn", "sqrt_abs"]
