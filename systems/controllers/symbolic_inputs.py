@@ -38,7 +38,8 @@ def add_law_inputs(builder, svs, sizes, used, gain, raw_sizes=(), sinks=True):
     :func:`split_signals` gives them, followed by blocks of ``raw_sizes`` that ``svs`` reads
     as they are (the held control). Returns ``(law, ports, raw_ports)``: the added system,
     each block's input port (the multiplexer's; for an unused block a sink's, or None
-    without ``sinks``: the caller gives it a port) and each raw block's port."""
+    without ``sinks``: the latch's bus carries it, or, added flat, nothing reads it) and each
+    raw block's port."""
     read = [size for size, u in zip(sizes, used) if u]
     raw_sizes = list(raw_sizes)
     # Without a gain the raw blocks join the inputs' multiplexer; behind one, a second
