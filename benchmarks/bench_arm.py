@@ -34,6 +34,7 @@ from pydrake.systems.primitives import MatrixGain, Multiplexer, Sine, ZeroOrderH
 from smclab.diagrams import build_closed_loop, get_robot, make_scenario, run
 from smclab.diagrams.logs import LogLayout
 from smclab.models.plants import make_arm_plant
+from smclab.systems.controllers.law_ports import connect_law_input, law_output_port
 from smclab.systems.controllers.pd import PdController, PdGains
 from smclab.systems.controllers.registry import LAWS
 from smclab.systems.controllers.symbolic import make_symbolic_controller
@@ -73,7 +74,8 @@ def make_floor_diagram(plant_time_step, period=1e-3, kp=100.0, kd=20.0, *, contr
     reference and disturbance, and the same logging.
 
     For ablation, one part swapped: ``controller`` (a law system with ports ``state``,
-    ``desired_state``, ``desired_acceleration``, ``control``) in place of the PD, or
+    ``desired_state``, ``desired_acceleration``, ``control``, or ``make(builder)`` adding a
+    law flat and returning its ``LawPorts``, as the runs do) in place of the PD, or
     ``smclab_disturbance`` the ``SineDisturbance`` as a nested Diagram in place of the
     ``Sine`` (the runs add its sines flat, as the floor does)."""
     builder = DiagramBuilder()
@@ -100,11 +102,11 @@ def make_floor_diagram(plant_time_step, period=1e-3, kp=100.0, kd=20.0, *, contr
         builder.Connect(pd.get_output_port(), hold.get_input_port())
         control = hold.get_output_port()
     else:
-        law = builder.AddSystem(controller)
-        builder.Connect(plant.get_state_output_port(), law.GetInputPort("state"))
+        law = controller(builder) if callable(controller) else builder.AddSystem(controller)
+        connect_law_input(builder, plant.get_state_output_port(), law, "state")
         for name in ("desired_state", "desired_acceleration"):
-            builder.Connect(reference.GetOutputPort(name), law.GetInputPort(name))
-        control = law.GetOutputPort("control")
+            connect_law_input(builder, reference.GetOutputPort(name), law, name)
+        control = law_output_port(law, "control")
     builder.Connect(control, plant.get_actuation_input_port())
     builder.Connect(applied, plant.get_applied_generalized_force_input_port())
     logs = LogLayout(builder, ARM.period)
@@ -119,16 +121,17 @@ def ablations(plant_step):
     """The floor with one part swapped in: the ``SineDisturbance`` Diagram (the cost of
     nesting its sines, which the runs add flat); the floor's own PD as a law system
     (``PdController.cpp_system`` without a model: the same primitives inside a Diagram with
-    the law's ports, ``desired_acceleration`` into a sink), the cost of a law's packaging
-    alone; and each model-free law's C++ form (its robot gains) in place of the PD, with its
-    linear signals split off (the runs' form) and unsplit (one ``SymbolicVectorSystem`` on
-    the raw inputs)."""
+    the law's ports, ``desired_acceleration`` into a sink; and added flat, as the runs add a
+    law), the cost of a law's packaging alone; and each model-free law's C++ form (its robot
+    gains, added flat) in place of the PD, with its linear signals split off (the runs' form)
+    and unsplit (one ``SymbolicVectorSystem`` on the raw inputs)."""
+    pd = PdController(arm_paper_reference().num_joints, PdGains(kp=100.0, kd=20.0), ARM.period)
     diagrams = {"  floor, SineDisturbance Diagram": make_floor_diagram(
                     plant_step, smclab_disturbance=True),
                 "  floor, PD as a law Diagram": make_floor_diagram(
-                    plant_step, controller=PdController(
-                        arm_paper_reference().num_joints, PdGains(kp=100.0, kd=20.0),
-                        ARM.period).cpp_system())}
+                    plant_step, controller=pd.cpp_system()),
+                "  floor, PD as a flat law": make_floor_diagram(
+                    plant_step, controller=lambda builder: pd.cpp_system(builder=builder))}
     for law, spec in LAWS.items():
         if spec.model != "none" or "cpp" not in backends(law):
             continue
@@ -136,8 +139,9 @@ def ablations(plant_step):
                                                  backend="python")).controller
         for shared in (False, True):
             label = f"  floor, {law} law{'' if shared else ' (unsplit)'}"
-            diagrams[label] = make_floor_diagram(plant_step, controller=make_symbolic_controller(
-                python, shared_signals=shared))
+            diagrams[label] = make_floor_diagram(
+                plant_step, controller=lambda builder, law=python, shared=shared:
+                make_symbolic_controller(law, shared_signals=shared, builder=builder))
     return diagrams
 
 
