@@ -58,3 +58,11 @@ def test_the_flat_laws_ports_read_the_loop_and_an_unread_input_has_no_system():
         law.GetInputPort("stance")
     with pytest.raises(ValueError, match="no output port 'torque'"):
         law.GetOutputPort("torque")
+
+
+def test_a_flat_law_refuses_a_forced_update_by_hand():
+    loop = build_closed_loop(make_scenario("arm", "rise", duration=0.05))
+    context = loop.initial_context()
+    with pytest.raises(ValueError, match="added flat.*Diagram form"):
+        loop.controller.CalcForcedDiscreteVariableUpdate(
+            context, loop.diagram.AllocateDiscreteVariables())

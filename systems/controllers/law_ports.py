@@ -128,6 +128,12 @@ class LawPorts:
         """The mutable context of one of the law's ``system`` in ``root_context``."""
         return system.GetMyMutableContextFromRoot(root_context)
 
+    def CalcForcedDiscreteVariableUpdate(self, context, discrete_state):
+        """Refused: the law's discrete state is spread over the parent's; a tick by hand
+        needs the law's Diagram form (its maker without ``builder``)."""
+        raise ValueError(f"{self._name} is added flat into its parent diagram: step it by "
+                         "hand in its Diagram form (its maker without builder=)")
+
 
 def connect_law_input(builder, source, law, name):
     """Connect ``source`` to the input ``name`` of ``law`` (a system, or :class:`LawPorts`)."""
