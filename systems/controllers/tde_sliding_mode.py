@@ -198,22 +198,26 @@ class TdeSlidingModeController(SymbolicLaw, JointController):
         """The per-joint torque limits the law clamps to (N m)."""
         return self._limits.copy()
 
-    def cpp_system(self, control_in_state=False):
+    def cpp_system(self, control_in_state=False, builder=None, name="controller"):
         """The same law as a C++
         :class:`~smclab.systems.controllers.symbolic_controller.SymbolicController`, its
         expressions whole (``shared_signals=False``): the NAO study's TDE rows are scored with
         their rounding, and a sign-switching law at the robot's 10 ms turns a rounding change
         into another walk. ``control_in_state``: see ``SymbolicController`` (with
         ``applied_torque``, :class:`~smclab.systems.controllers.tde_applied.AppliedTorqueTde`,
-        which holds the control in a ``ZeroOrderHold`` either way)."""
+        which holds the control in a ``ZeroOrderHold`` either way). With ``builder``, the
+        systems are added into it as ``name``: flat behind a ``LawPorts`` view, or the applied
+        form as one subsystem (the transformer finds its ``applied_torque`` input on it)."""
         if self._applied:
             from smclab.systems.controllers.tde_applied import AppliedTorqueTde
 
-            return AppliedTorqueTde(self)
+            law = AppliedTorqueTde(self)
+            return law if builder is None else builder.AddNamedSystem(name, law)
         from smclab.systems.controllers.symbolic_controller import make_symbolic_controller
 
         return make_symbolic_controller(self, shared_signals=False,
-                                        control_in_state=control_in_state)
+                                        control_in_state=control_in_state, builder=builder,
+                                        name=name)
 
     @classmethod
     def cpp(cls, num_joints, gains=None, period=1e-3, **kwargs):
