@@ -33,6 +33,7 @@ from pydrake.systems.analysis import Simulator
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from _callgrind import read_profile  # noqa: E402
 from bench_nao_replay import (  # noqa: E402
+    SLIP,
     TDE_SEED,
     WALKS,
     deviation,
@@ -193,16 +194,17 @@ def instruction_ratios(names, duration, contacts=False):
 
 
 def print_contacts(records, duration):
-    """Print per walk the mean contact points per plant step, the mean slipping ones
-    (> 1 mm/s) and the histogram of contact points per step."""
-    print(f"contact points per plant step over {duration:g} s (slipping: > 1 mm/s)")
+    """Print per walk the means per plant step of the contact points, the slipping ones, the
+    stick-slip switches and the contacts made or broken, and the histogram of contact points
+    per step."""
+    print(f"contacts per plant step over {duration:g} s (slipping: > {SLIP * 1e3:g} mm/s)")
     for name, (_, _, counts) in records.items():
-        points, slipping = counts[:, 0], counts[:, 1]
-        histogram = np.bincount(points)
+        points, slipping, switches, changes = counts.T
         shares = ", ".join(f"{k}: {100 * c / points.size:.1f} %"
-                           for k, c in enumerate(histogram) if c)
-        print(f"  {name:8s} mean {points.mean():.3f}, slipping {slipping.mean():.3f}; "
-              f"{shares}")
+                           for k, c in enumerate(np.bincount(points)) if c)
+        print(f"  {name:6s} points {points.mean():.3f}, slipping {slipping.mean():.3f}, "
+              f"stick-slip switches {switches.mean():.3f}, made or broken {changes.mean():.3f};"
+              f" points per step {shares}")
 
 
 def main(argv=None):

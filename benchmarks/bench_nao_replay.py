@@ -42,6 +42,8 @@ from smclab.systems.actuators import PdServo  # noqa: E402
 #: The TDE walks replayed: (gains, period (s)): the NAO's TDE (``robot.yaml``'s gains at the
 #: NAO's 10 ms) and ``bench_nao.py``'s :data:`TDE_VARIANT` (1 ms).
 WALKS = {"tde10": (None, None), "tde1": TDE_VARIANT}
+#: A contact point slips when its tangential speed exceeds this (m/s).
+SLIP = 1e-3
 
 
 def walk_scenario(law, gains=None, period=None, duration=5.0):
@@ -53,8 +55,9 @@ def walk_scenario(law, gains=None, period=None, duration=5.0):
 def record_commands(loop, duration, contacts=False):
     """Run ``loop`` for ``duration`` s and return ``(times, commands, contact)``: the servo's
     command at every instant the simulator stops at (each plant step's), as that step reads
-    it, and with ``contacts`` per instant the number of point contacts and of those slipping
-    faster than 1 mm/s (``None`` without)."""
+    it, and with ``contacts`` per instant the point contacts (from the contact results of the
+    step before), those slipping faster than :data:`SLIP`, those of the previous instant's
+    that changed between stick and slip, and those made or broken (``None`` without)."""
     diagram = loop.diagram
     servo = diagram.GetSubsystemByName("servo")
     plant = loop.plant
@@ -65,6 +68,7 @@ def record_commands(loop, duration, contacts=False):
     plant_context = plant.GetMyContextFromRoot(root)
     results = plant.get_contact_results_output_port()
     times, commands, counts = [], [], []
+    last = [{}]  # the previous instant's {geometry pair: slipping}
 
     def monitor(context):
         t = context.get_time()
@@ -74,9 +78,16 @@ def record_commands(loop, duration, contacts=False):
         commands.append(port.Eval(servo_context).copy())
         if contacts:
             info = results.Eval(plant_context)
-            slip = [info.point_pair_contact_info(i).slip_speed()
-                    for i in range(info.num_point_pair_contacts())]
-            counts.append((len(slip), int(np.sum(np.asarray(slip) > 1e-3))))
+            pairs = {}
+            for i in range(info.num_point_pair_contacts()):
+                contact = info.point_pair_contact_info(i)
+                pair = contact.point_pair()
+                pairs[pair.id_A, pair.id_B] = contact.slip_speed() > SLIP
+            kept = pairs.keys() & last[0].keys()
+            counts.append((len(pairs), sum(pairs.values()),
+                           sum(pairs[k] != last[0][k] for k in kept),
+                           len(pairs.keys() ^ last[0].keys())))
+            last[0] = pairs
         return EventStatus.Succeeded()
 
     simulator.set_monitor(monitor)
