@@ -39,6 +39,14 @@ class Profile:
         return sum(cost for (caller, callee), (_, cost) in self.calls.items()
                    if callee.startswith(prefixes) and not caller.startswith(prefixes))
 
+    def edge_cost(self, callers, callees):
+        """Inclusive cost of the calls from the functions whose names start with one of
+        ``callers`` into those whose names start with one of ``callees`` (another function
+        of ``callers`` excluded)."""
+        return sum(cost for (caller, callee), (_, cost) in self.calls.items()
+                   if caller.startswith(callers) and callee.startswith(callees)
+                   and not callee.startswith(callers))
+
     def call_count(self, prefixes):
         """How many times the functions whose names start with one of ``prefixes`` were
         called from a function that is not one of them."""

@@ -46,8 +46,9 @@ from bench_nao_replay import (  # noqa: E402
 
 from smclab.diagrams import build_closed_loop  # noqa: E402
 
-#: The functions whose inclusive instructions per step this prints (name
-#: prefixes, Drake's demangled names).
+#: The functions whose inclusive instructions per step this prints (name prefixes, Drake's
+#: demangled names; a row holds what its functions call, so rows nest and may overlap: the
+#: plant step evaluates its actuation, which evaluates the law's output).
 _DRAKE = "drake::multibody::"
 _SYMBOLIC = "drake::systems::SymbolicVectorSystem<double>::"
 FUNCTIONS = {
@@ -59,8 +60,15 @@ FUNCTIONS = {
     "SymbolicVectorSystem": (f"{_SYMBOLIC}CalcOutput(", f"{_SYMBOLIC}CalcDiscreteUpdate("),
     "  its outputs": (f"{_SYMBOLIC}CalcOutput(",),
     "  its updates": (f"{_SYMBOLIC}CalcDiscreteUpdate(",),
-    "  Expression::Evaluate": ("drake::symbolic::Expression::Evaluate(",),
 }
+#: Rows of the calls from one group of functions into another (callers, callees): of a
+#: ``SymbolicVectorSystem``'s evaluation, its inputs' (upstream systems: for a law, the
+#: reference), its variable table's (filled, copied, freed) and its expressions'.
+_EVALUATE = (f"{_SYMBOLIC}EvaluateWithContext(", f"void {_SYMBOLIC}PopulateFromContext<")
+EDGES = {"  its inputs": (_EVALUATE, ("std::_Function_handler<drake::AbstractValue const* "
+                                      "(drake::systems::ContextBase const&)",)),
+         "  its variable table": (_EVALUATE, ("drake::symbolic::Environment::", "0x")),
+         "  its expressions": (_EVALUATE, ("drake::symbolic::Expression::Evaluate(",))}
 _SAP = f"{_DRAKE}contact_solvers::internal::SapSolver<double>::"
 #: The calls counted per step: SAP solves, Newton iterations (one search
 #: direction each), cost evaluations along the line searches.
@@ -173,6 +181,8 @@ def instruction_ratios(names, duration, contacts=False):
     rows = {"total": {key: p.total for key, p in profiles.items()}}
     rows.update({label: {key: p.inclusive(prefixes) for key, p in profiles.items()}
                  for label, prefixes in FUNCTIONS.items()})
+    rows.update({label: {key: p.edge_cost(*groups) for key, p in profiles.items()}
+                 for label, groups in EDGES.items()})
     for label, values in rows.items():
         print(f"{label:22s}" + "".join(f"{values[key] / steps:15.0f}" for key in order))
     for label, prefixes in COUNTS.items():

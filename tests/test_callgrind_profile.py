@@ -57,3 +57,6 @@ def test_profile_costs_and_calls(tmp_path):
     assert (profile.inclusive(("helper",)), profile.call_count(("helper",))) == (90, 2)
     assert profile.inclusive(("leaf(", "helper")) == 600  # helper is called from the group
     assert profile.inclusive(("main",)) == 0 and profile.call_count(("none",)) == 0
+    assert profile.edge_cost(("leaf(",), ("helper",)) == 90
+    assert profile.edge_cost(("main",), ("leaf(", "helper")) == 600
+    assert profile.edge_cost(("leaf(",), ("leaf(",)) == 0  # a group's own calls are inside it
