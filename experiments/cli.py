@@ -53,6 +53,9 @@ def build_parser():
                       help="put the untuned defaults into the first batch, so the result is "
                            "never worse than them (default: on for exo, off for arm, whose "
                            "Table-2 PSO starts at random)")
+    tune.add_argument("--start", type=Path, metavar="FILE",
+                      help="start at the law's point in FILE (a result.json or a tuned set) "
+                           "in place of the defaults")
     tune.add_argument("--backend", choices=("cpp", "python"),
                       help="exo: how the law runs in every walk (default: cpp where it can)")
     tune.add_argument("--scenario",

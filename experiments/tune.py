@@ -21,6 +21,7 @@ from pathlib import Path
 from smclab.diagrams import get_robot
 from smclab.diagrams.io import atomic_folder, prepare_folder, write_json
 from smclab.experiments.tune_scores import robust_lines, robust_setup, seed_scores
+from smclab.experiments.tune_start import read_start
 from smclab.experiments.tuned_tables import OPTIMIZER_NAMES, tuned_table_markdown
 from smclab.systems.controllers.registry import get_law
 from smclab.tuning import OPTIMIZERS, open_executor
@@ -85,7 +86,8 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
          iterations=None, seed=0, duration=None, workers=None, dask=None, checkpoint=None,
          progress=True, out=None, start_at_defaults=None, backend=None, scenario=None,
          disturbance=None, seeds=None, robust=None, cvar_alpha=None, held_out=None,
-         torso=None, figures=None, jitter=None, jitter_points=None, jitter_seed=None):
+         torso=None, figures=None, jitter=None, jitter_points=None, jitter_seed=None,
+         start=None):
     """Run one tuning search and return the ``result.json`` dictionary.
 
     Parameters mirror ``smclab tune``; ``gains`` is a sequence of gain names (default: the
@@ -102,7 +104,9 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
     seeds the search, not the disturbance). ``torso`` (exo only) names the trunk pitch
     parameters searched with the gains (default all of ``offset``, ``amplitude``,
     ``phase``; ``()``: none, every walk at the gait's own pitch, the law x robot matrix's).
-    All four are part of the checkpoint's identity.
+    All four are part of the checkpoint's identity. ``start`` (a ``result.json`` or tuned-set
+    path) puts that file's point for the law in the first batch in place of the defaults
+    (:func:`~smclab.experiments.tune_start.read_start`; ``result["start"]`` names the file).
 
     ``seeds`` (``K``) scores every candidate over the scenario seeds ``0 .. K-1`` (the
     disturbance, terrain and noise draws), aggregated by ``robust`` (``mean``, the default,
@@ -166,7 +170,9 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
     if start_at_defaults is None:
         start_at_defaults = tuning.start_at_defaults
     settings = optimizer_settings(optimizer, population, iterations)
-    if start_at_defaults:  # a default outside the box: ValueError naming the gain
+    if start is not None:  # a point outside the box: ValueError naming the gain
+        settings["start"] = check_start(read_start(start, controller, names), *bounds, names)
+    elif start_at_defaults:  # a default outside the box: ValueError naming the gain
         settings["start"] = check_start(reference_x, *bounds, names)
     strategy_class = ParticleSwarm if optimizer == "pso" else HarmonySearch
     strategy_class(bounds, **settings)  # validate now, before a worker starts
@@ -213,7 +219,8 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
         **({"cost_setup": cost.describe()} if exo else {}),
         "gains": tuned.as_dict() if tuned is not None else None,
         "failure_kinds": result.failure_kinds,
-        "start_at_defaults": bool(start_at_defaults),
+        "start_at_defaults": bool(start_at_defaults) and start is None,
+        **({"start": str(start)} if start is not None else {}),
         **({"robust": scores} if scores is not None else {}),
         "reference": {
             "x": dict(zip(names, (float(v) for v in reference_x))),
@@ -279,7 +286,7 @@ def run_tune(args):
                           robust=args.robust, cvar_alpha=args.cvar_alpha,
                           held_out=args.held_out, torso=torso, figures=args.figures,
                           jitter=args.jitter, jitter_points=args.jitter_points,
-                          jitter_seed=args.jitter_seed)
+                          jitter_seed=args.jitter_seed, start=args.start)
     except Terminated:
         print(f"smclab: terminated; every worker stopped; {_checkpoint_note(args.checkpoint)}",
               file=sys.stderr)

@@ -76,11 +76,12 @@ def seed_scores(cost, x, reference_x, setup, executor):
     around = cost.neighbourhood is not None
     summary = {"seeds": setup,
                "training": seed_summary(_by_seed(tuned_train, tuned_points, around),
-                                        cost.robust, cost.alpha),
+                                        cost.robust, cost.alpha, cost.falls_first),
                "reference": seed_summary(_by_seed(reference, reference_points, around),
-                                         cost.robust, cost.alpha)}
+                                         cost.robust, cost.alpha, cost.falls_first)}
     if held:
-        summary["held_out"] = seed_summary(tuned_held, cost.robust, cost.alpha)
+        summary["held_out"] = seed_summary(tuned_held, cost.robust, cost.alpha,
+                                           cost.falls_first)
     return summary
 
 

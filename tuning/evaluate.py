@@ -13,9 +13,9 @@ import math
 
 import numpy as np
 
-from smclab.tuning.robust import RobustCost
+from smclab.tuning.robust import RobustCost, walk_outcome
 
-__all__ = ["BatchResult", "SafeCost", "WorkersLost", "check_bounds", "check_start",
+__all__ = ["BatchResult", "SafeCost", "SafeOutcome", "WorkersLost", "check_bounds", "check_start",
            "evaluate_batch", "gather_retrying"]
 
 
@@ -98,14 +98,35 @@ class SafeCost:
         return value, None
 
 
+@dataclasses.dataclass(frozen=True)
+class SafeOutcome:
+    """Picklable wrapper: ``SafeOutcome(cost)(x) -> (value, failure, fell)``, one walk of a
+    robust cost: :class:`SafeCost`'s ``(value, failure)`` of
+    :func:`~smclab.tuning.robust.walk_outcome`, and whether the walk fell (``False`` for a
+    failure, already ``inf``, and for a cost that reports no falls)."""
+
+    cost: object
+
+    def __call__(self, x):
+        try:
+            value, fell = walk_outcome(self.cost, x)
+        except Exception as error:  # noqa: BLE001 - any failure of a candidate is its cost
+            return math.inf, type(error).__name__, False
+        if not math.isfinite(value):
+            return math.inf, "non-finite", False
+        return value, None, fell
+
+
 @dataclasses.dataclass
 class BatchResult:
     """Costs of one batch, in candidate order, and the failures among them (``per_seed``: a
-    robust cost's walks, one row per candidate, one column per seed and neighbour)."""
+    robust cost's walks, one row per candidate, one column per seed and neighbour; ``falls``:
+    whether each of them fell)."""
 
     costs: np.ndarray
     failures: list
     per_seed: np.ndarray | None = None
+    falls: np.ndarray | None = None
 
     @property
     def failed(self):
@@ -133,7 +154,7 @@ def evaluate_batch(cost, candidates, executor=None, on_result=None, *, retries=3
 
     A :class:`~smclab.tuning.robust.RobustCost` is evaluated one walk per candidate, seed and
     neighbour, every walk of the batch submitted at once, and each candidate's walks are
-    aggregated; a
+    aggregated with their fall flags (:meth:`~smclab.tuning.robust.RobustCost.aggregate`); a
     candidate fails (its first failing walk's kind) when any of its walks does.
 
     Parameters
@@ -164,7 +185,7 @@ def evaluate_batch(cost, candidates, executor=None, on_result=None, *, retries=3
     rows = [np.array(x, dtype=float) for x in np.asarray(candidates, dtype=float)]
     robust = isinstance(cost, RobustCost)
     if robust:  # seed by seed, the candidate then its neighbours
-        tasks = [(SafeCost(c), p) for x in rows for c, p in cost.tasks(x)]
+        tasks = [(SafeOutcome(c), p) for x in rows for c, p in cost.tasks(x)]
     else:
         tasks = [(SafeCost(cost), x) for x in rows]
     outcomes = gather_retrying(executor, tasks, retries=retries, on_outcome=(
@@ -173,11 +194,12 @@ def evaluate_batch(cost, candidates, executor=None, on_result=None, *, retries=3
         costs = np.array([value for value, _ in outcomes], dtype=float)
         return BatchResult(costs=costs, failures=[failure for _, failure in outcomes])
     k = len(tasks) // max(len(rows), 1)
-    per_seed = np.array([value for value, _ in outcomes], dtype=float).reshape(len(rows), k)
-    failures = [next((f for _, f in outcomes[i * k:(i + 1) * k] if f is not None), None)
+    per_seed = np.array([o[0] for o in outcomes], dtype=float).reshape(len(rows), k)
+    falls = np.array([o[2] for o in outcomes], dtype=bool).reshape(len(rows), k)
+    failures = [next((o[1] for o in outcomes[i * k:(i + 1) * k] if o[1] is not None), None)
                 for i in range(len(rows))]
-    costs = np.array([cost.aggregate(values) for values in per_seed], dtype=float)
-    return BatchResult(costs=costs, failures=failures, per_seed=per_seed)
+    costs = np.array([cost.aggregate(v, f) for v, f in zip(per_seed, falls)], dtype=float)
+    return BatchResult(costs=costs, failures=failures, per_seed=per_seed, falls=falls)
 
 
 def gather_retrying(executor, tasks, *, retries=3, on_outcome=None):

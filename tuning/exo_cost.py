@@ -148,6 +148,12 @@ class ExoCost:
         samples, whether and when it fell)."""
         return self.evaluate_terms(*self.split(x))
 
+    def outcome(self, x):
+        """``(eq. 6, fell)`` of the walk at vector ``x``: its cost and whether it fell (what
+        a falls-first robust aggregate ranks by, :mod:`smclab.tuning.robust`)."""
+        terms = self.details(x)
+        return terms["cost"], terms["fell"]
+
     def __call__(self, x):
         return self.evaluate(*self.split(x))
 

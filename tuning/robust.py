@@ -6,7 +6,12 @@ of training seeds. :func:`~smclab.tuning.evaluate.evaluate_batch` sends its walk
 candidate and seed, to the executor like any other evaluations and aggregates each candidate's
 costs with :meth:`RobustCost.aggregate`: their mean, their worst, or their CVaR at ``alpha``
 (the mean of the worst ``ceil(alpha K)`` of the ``K``). A failed walk costs ``inf``, so a
-candidate is only as good as its worst failure under every aggregate. With a
+candidate is only as good as its worst failure under every aggregate. A cost that reports its
+falls (an :class:`~smclab.tuning.costs.ExoCost`: :meth:`~smclab.tuning.costs.ExoCost.outcome`)
+is ranked falls first: each walk that fell adds :data:`FALL_RANK` to the aggregate, so the
+score orders candidates by their number of falls, then by the aggregate (whose eq. 6 charges a
+fall by the time it leaves unwalked). Eq. 6 alone cannot do that: a fall at 9.7 s of 10 costs
+0.3 on top of its walk, less than a poor walk's ZMP error. With a
 :class:`~smclab.tuning.neighbourhood.Neighbourhood`, every seed walks the candidate and each of
 its neighbours, and the aggregate is over all of those walks.
 """
@@ -17,8 +22,9 @@ import numbers
 
 import numpy as np
 
-__all__ = ["AGGREGATES", "RobustCost", "SafeDetails", "aggregate", "check_alpha",
-           "check_seeds", "evaluate_seeds", "held_out_seeds", "robust_cost", "seed_summary"]
+__all__ = ["AGGREGATES", "FALL_RANK", "RobustCost", "SafeDetails", "aggregate", "check_alpha",
+           "check_seeds", "evaluate_seeds", "held_out_seeds", "robust_cost", "seed_summary",
+           "walk_outcome"]
 
 #: The aggregates ``--robust`` accepts.
 AGGREGATES = ("mean", "worst", "cvar")
@@ -26,6 +32,12 @@ AGGREGATES = ("mean", "worst", "cvar")
 #: The first held-out seed: held-out seeds are ``HELD_OUT_START ..``, disjoint from the
 #: training seeds ``0 .. K-1`` for any ``K`` up to it.
 HELD_OUT_START = 100
+
+#: What each fall adds to a fall-aware aggregate. It is above eq. 6 of any walk that stays up:
+#: such a walk keeps its ZMP within its feet (under a metre from the plan) and its seven angles
+#: within a radian or so, about 10 per second of walk, so over any horizon under 10^4 s every
+#: walk with ``n`` falls ranks below every walk with ``n - 1``.
+FALL_RANK = 1.0e6
 
 
 def check_alpha(alpha):
@@ -55,31 +67,45 @@ def held_out_seeds(count=8, start=HELD_OUT_START):
     return tuple(range(start, start + count))
 
 
-def aggregate(values, robust="mean", alpha=0.5):
-    """The mean, the worst or the CVaR at ``alpha`` of ``values`` (``inf`` if any is).
+def aggregate(values, robust="mean", alpha=0.5, falls=None):
+    """The mean, the worst or the CVaR at ``alpha`` of ``values`` (``inf`` if any is), plus
+    :data:`FALL_RANK` for each true entry of ``falls`` (one per value; ``None``: none fell).
 
     ``cvar`` is the mean of the worst ``ceil(alpha K)`` of the ``K`` values: ``alpha = 1`` is
-    the mean, ``alpha <= 1 / K`` the worst.
+    the mean, ``alpha <= 1 / K`` the worst. With ``falls`` the score is lexicographic in
+    (number of falls, aggregate) for every aggregate: a candidate that fell anywhere ranks
+    below every candidate that walked everywhere.
     """
     values = np.asarray(values, dtype=float).ravel()
     if values.size == 0:
         raise ValueError("nothing to aggregate")
+    fell = 0
+    if falls is not None:
+        falls = np.asarray(falls, dtype=bool).ravel()
+        if falls.shape != values.shape:
+            raise ValueError(f"falls must hold one flag per value ({values.size}), got "
+                             f"{falls.size}")
+        fell = int(np.count_nonzero(falls))
     if not np.all(np.isfinite(values)):
         return math.inf
     if robust == "mean":
-        return float(np.mean(values))
-    if robust == "worst":
-        return float(np.max(values))
-    if robust == "cvar":
+        score = float(np.mean(values))
+    elif robust == "worst":
+        score = float(np.max(values))
+    elif robust == "cvar":
         worst = math.ceil(check_alpha(alpha) * values.size - 1e-12)
-        return float(np.mean(np.sort(values)[::-1][:worst]))
-    raise ValueError(f"unknown --robust aggregate {robust!r}; valid: {', '.join(AGGREGATES)}")
+        score = float(np.mean(np.sort(values)[::-1][:worst]))
+    else:
+        raise ValueError(f"unknown --robust aggregate {robust!r}; valid: {', '.join(AGGREGATES)}")
+    return score + FALL_RANK * fell if fell else score
 
 
 @dataclasses.dataclass(frozen=True)
 class RobustCost:
     """``cost`` over ``seeds``, aggregated by ``robust`` (``alpha``: the CVaR's share), at the
-    candidate and, with a ``neighbourhood``, at each of its neighbours.
+    candidate and, with a ``neighbourhood``, at each of its neighbours; with ``falls_first``
+    (the default), falls first (:func:`aggregate` with the walks' fall flags, for a cost that
+    reports them).
 
     Calling it evaluates the walks one after the other here; an executor gets them one walk at
     a time through :meth:`tasks` (see :func:`~smclab.tuning.evaluate.evaluate_batch`). The
@@ -91,6 +117,7 @@ class RobustCost:
     robust: str = "mean"
     alpha: float = 0.5
     neighbourhood: object = None
+    falls_first: bool = True
 
     def at(self, seed):
         """The wrapped cost at scenario seed ``seed``."""
@@ -107,16 +134,24 @@ class RobustCost:
         points = self.points(x)
         return [(self.at(s), p) for s in self.seeds for p in points]
 
-    def aggregate(self, values):
-        """This cost's aggregate of per-seed ``values`` (in :attr:`seeds` order)."""
-        return aggregate(values, self.robust, self.alpha)
+    def aggregate(self, values, falls=None):
+        """This cost's aggregate of per-seed ``values`` (in :attr:`seeds` order) and their
+        fall flags ``falls`` (ignored unless :attr:`falls_first`)."""
+        return aggregate(values, self.robust, self.alpha,
+                         falls if self.falls_first else None)
 
     def __call__(self, x):
-        return self.aggregate([cost(p) for cost, p in self.tasks(x)])
+        return self.aggregate(*zip(*(walk_outcome(cost, p) for cost, p in self.tasks(x))))
 
     def safe(self, x):
         """Like calling it, but ``inf`` for a candidate that raises or diverges."""
-        return self.aggregate([cost.safe(p) for cost, p in self.tasks(x)])
+        outcomes = []
+        for cost, p in self.tasks(x):
+            try:
+                outcomes.append(walk_outcome(cost, p))
+            except Exception:  # noqa: BLE001 - a diverging walk just costs inf
+                outcomes.append((math.inf, False))
+        return self.aggregate(*zip(*outcomes))
 
     def __getattr__(self, name):  # bounds, names, gains, split, default_x, ... of the cost
         if name.startswith("__") or name == "cost":
@@ -132,12 +167,24 @@ class RobustCost:
             described["cvar_alpha"] = self.alpha
         if self.neighbourhood is not None:
             described.update(self.neighbourhood.describe())
+        if self.falls_first:
+            described["falls_first"] = True
         return described
 
 
-def robust_cost(cost, seeds, robust="mean", alpha=0.5, neighbourhood=None):
+def walk_outcome(cost, x):
+    """``(value, fell)`` of one walk: ``cost.outcome(x)`` for a cost that reports its falls,
+    else ``(cost(x), False)``."""
+    if hasattr(cost, "outcome"):
+        value, fell = cost.outcome(x)
+        return float(value), bool(fell)
+    return float(cost(x)), False
+
+
+def robust_cost(cost, seeds, robust="mean", alpha=0.5, neighbourhood=None, falls_first=True):
     """A validated :class:`RobustCost` of ``cost`` over ``seeds`` (and ``neighbourhood``, a
-    :class:`~smclab.tuning.neighbourhood.Neighbourhood` or ``None``).
+    :class:`~smclab.tuning.neighbourhood.Neighbourhood` or ``None``), falls first unless
+    ``falls_first`` is false.
 
     Raises
     ------
@@ -150,7 +197,8 @@ def robust_cost(cost, seeds, robust="mean", alpha=0.5, neighbourhood=None):
         raise ValueError(f"{type(cost).__name__} has no scenario seed to vary")
     if robust not in AGGREGATES:
         raise ValueError(f"unknown --robust aggregate {robust!r}; valid: {', '.join(AGGREGATES)}")
-    return RobustCost(cost, check_seeds(seeds), robust, check_alpha(alpha), neighbourhood)
+    return RobustCost(cost, check_seeds(seeds), robust, check_alpha(alpha), neighbourhood,
+                      bool(falls_first))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -198,11 +246,13 @@ def evaluate_seeds(cost, points, executor=None, *, retries=3):
     return grouped
 
 
-def seed_summary(rows, robust="mean", alpha=0.5):
+def seed_summary(rows, robust="mean", alpha=0.5, falls_first=False):
     """``{"score", "walked", "of", "per_seed"}`` of per-seed ``details`` rows: the aggregate of
-    their costs (``None`` if any failed), how many did not fall, out of how many."""
+    their costs (``None`` if any failed; with ``falls_first``, :data:`FALL_RANK` added per
+    fall), how many did not fall, out of how many."""
     values = [math.inf if r["cost"] is None else r["cost"] for r in rows]
-    score = aggregate(values, robust, alpha)
+    falls = [bool(r.get("fell", False)) for r in rows] if falls_first else None
+    score = aggregate(values, robust, alpha, falls)
     walked = sum(1 for r in rows if r.get("cost") is not None and not r.get("fell", False))
     return {"score": score if math.isfinite(score) else None, "walked": walked,
             "of": len(rows), "per_seed": rows}
