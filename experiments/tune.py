@@ -174,6 +174,8 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
         settings["start"] = check_start(read_start(start, controller, names), *bounds, names)
     elif start_at_defaults:  # a default outside the box: ValueError naming the gain
         settings["start"] = check_start(reference_x, *bounds, names)
+    if exo and "start" in settings:  # a start that breaks a sum_limits rule: ValueError
+        cost.split(settings["start"])
     strategy_class = ParticleSwarm if optimizer == "pso" else HarmonySearch
     strategy_class(bounds, **settings)  # validate now, before a worker starts
     if checkpoint is not None and Path(checkpoint).is_dir():

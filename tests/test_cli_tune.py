@@ -71,6 +71,19 @@ def test_the_arm_from_its_defaults_on_request(tmp_path):
     assert result["history"][0] <= result["reference"]["cost"]
 
 
+def test_a_search_starts_at_a_point_read_from_an_earlier_result(tmp_path):
+    assert main(TINY + ["--out", str(tmp_path / "a")]) == 0
+    first = json.loads((tmp_path / "a" / "result.json").read_text())
+    assert main(TINY + ["--out", str(tmp_path / "b"), "--start",
+                        str(tmp_path / "a" / "result.json")]) == 0
+    result = json.loads((tmp_path / "b" / "result.json").read_text())
+    assert result["parameters"]["start"] == [first["x"][n] for n in ("ks", "beta1", "alpha2")]
+    assert result["start"] == str(tmp_path / "a" / "result.json")
+    assert not result["start_at_defaults"]
+    # The first particle walks the earlier best: the first best is at most its cost.
+    assert result["history"][0] <= first["cost"]
+
+
 def test_hs_runs_through_the_cli(tmp_path):
     args = [a if a != "pso" else "hs" for a in TINY] + ["--out", str(tmp_path / "hs"),
                                                        "--gains", "ks,alpha1"]
@@ -128,6 +141,7 @@ BASE = ["tune", "arm", "--controller", "rise", "--optimizer", "pso", "--populati
     ({"--duration": "-1"}, "--duration must be finite and > 0"),
     ({"setup": "walker"}, "unknown setup 'walker'"),
     ({"--backend": "python"}, "--backend is for the exo's tuning"),
+    ({"--start": "nope.json"}, "--start nope.json: not a readable JSON file"),
 ])
 def test_bad_input_exits_2_quickly_writing_nothing(change, message, tmp_path, capsys):
     args = list(BASE)

@@ -1,6 +1,6 @@
 """Each shipped exo tuned set states an eq. 6 cost per law: walking its gains and torso again
 gives that number (a seed-robust record: its first training seed's walk, and the stated
-aggregate is the aggregate of its stated seeds)."""
+aggregate is the aggregate of its stated seeds, falls first where its search ranked so)."""
 
 import json
 
@@ -32,5 +32,8 @@ def test_a_shipped_cost_re_walks_to_its_number(path, law):
     rows = robust["training"]["per_seed"]
     assert [r["seed"] for r in rows] == setup["seeds"]
     assert walked == pytest.approx(rows[0]["cost"], rel=1e-9)
-    assert record["cost"] == aggregate([r["cost"] for r in rows], robust["seeds"]["robust"],
-                                       robust["seeds"].get("cvar_alpha", 0.5))
+    costs, how = [r["cost"] for r in rows], robust["seeds"]
+    falls = [r["fell"] for r in rows] if setup.get("falls_first") else None
+    assert record["cost"] == aggregate(costs, how["robust"], how.get("cvar_alpha", 0.5), falls)
+    assert robust["training"]["score"] == aggregate(costs, how["robust"],
+                                                    how.get("cvar_alpha", 0.5))

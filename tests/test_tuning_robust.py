@@ -14,7 +14,14 @@ from smclab.experiments.cli import main
 from smclab.tuning import evaluate_batch, harmony
 from smclab.tuning.costs import exo_cost
 from smclab.tuning.eq6 import eq6_terms
-from smclab.tuning.robust import aggregate, check_alpha, held_out_seeds, robust_cost
+from smclab.tuning.robust import (
+    FALL_RANK,
+    aggregate,
+    check_alpha,
+    held_out_seeds,
+    robust_cost,
+    seed_summary,
+)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -57,6 +64,60 @@ class StopAfter:
 def test_aggregates_by_hand(robust, alpha, expected):
     assert aggregate([1.0, 4.0, 2.0, 3.0], robust, alpha) == expected
     assert aggregate([1.0, math.inf, 2.0], robust, alpha) == math.inf
+
+
+@dataclasses.dataclass(frozen=True)
+class Falling:
+    """A seeded toy walk that reports its falls: ``x[0]`` is its cost, and it falls on the
+    seeds listed in ``x[1:]`` (eq. 6's charge for a late fall is small: 0.3 here)."""
+
+    seed: int = 0
+
+    def outcome(self, x):
+        fell = self.seed in x[1:]
+        return float(x[0]) + (0.3 if fell else 0.0), fell
+
+    def __call__(self, x):
+        return self.outcome(x)[0]
+
+    def describe(self):
+        return {"toy": "falling", "seed": self.seed}
+
+
+@pytest.mark.parametrize("robust, alpha, walked", [
+    ("mean", 0.5, 2.5), ("worst", 0.5, 4.0), ("cvar", 0.5, 3.5)])
+def test_falls_rank_first_under_every_aggregate(robust, alpha, walked):
+    values = [1.0, 4.0, 2.0, 3.0]
+    assert aggregate(values, robust, alpha, [False] * 4) == walked
+    # One fall (on the cheapest seed) adds FALL_RANK to the same aggregate; two add twice it.
+    assert aggregate(values, robust, alpha, [True, False, False, False]) == walked + FALL_RANK
+    assert aggregate(values, robust, alpha, [True, True, False, False]) == walked + 2 * FALL_RANK
+    # A late fall scoring 2.03 against a walk whose worst is 4.13 (the exo's case): the walk
+    # ranks first.
+    assert (aggregate([0.5, 2.03], robust, alpha, [False, True])
+            > aggregate([4.13, 4.13], robust, alpha, [False, False]))
+    assert aggregate([1.0, math.inf], robust, alpha, [True, False]) == math.inf
+    with pytest.raises(ValueError, match=r"one flag per value \(2\), got 3"):
+        aggregate([1.0, 2.0], robust, alpha, [False] * 3)
+
+
+def test_a_batch_ranks_a_candidate_that_fell_below_one_that_walked():
+    cost = robust_cost(Falling(), (0, 1, 2), "worst")
+    # Candidate 0 walks seeds 0 and 2 at 0.5 and falls late on seed 1 (0.5 + 0.3); candidate
+    # 1 walks every seed at 4.13.
+    candidates = np.array([[0.5, 1.0], [4.13, -1.0]])
+    batch = evaluate_batch(cost, candidates)
+    np.testing.assert_array_equal(batch.falls, [[False, True, False], [False] * 3])
+    assert batch.costs.tolist() == [0.8 + FALL_RANK, 4.13]
+    assert cost(candidates[0]) == cost.safe(candidates[0]) == 0.8 + FALL_RANK
+    # Off, the late fall wins, as eq. 6 alone ranks it.
+    plain = robust_cost(Falling(), (0, 1, 2), "worst", falls_first=False)
+    assert evaluate_batch(plain, candidates).costs.tolist() == [0.8, 4.13]
+    assert cost.describe()["falls_first"] and "falls_first" not in plain.describe()
+    rows = [{"seed": 0, "cost": 0.5, "fell": False}, {"seed": 1, "cost": 0.8, "fell": True}]
+    summary = seed_summary(rows, "worst", falls_first=True)
+    assert summary["ranked"] == 0.8 + FALL_RANK and summary["score"] == 0.8  # eq. 6's worst
+    assert summary["walked"] == 1 and "ranked" not in seed_summary(rows, "worst")
 
 
 @pytest.mark.parametrize("alpha", [0.0, -0.1, 1.01, math.nan, "x"])
@@ -176,9 +237,10 @@ def test_a_robust_exo_tune_scores_training_and_held_out_seeds(tmp_path, capsys):
                                "cvar_alpha": 0.5}
     assert result["cost_setup"]["seeds"] == [0, 1] and "seed" not in result["cost_setup"]
     assert result["evaluations"] == 4  # candidates; each walked on both seeds
-    # The tuned point re-walked seed by seed: its training aggregate is the search's cost
-    # (the same walks), and each seed's cost is that seed's walk, walked here again.
-    assert robust["training"]["score"] == result["cost"]
+    # The tuned point re-walked seed by seed: its training aggregate, falls first, is the
+    # search's cost (the same walks; none of these 0.2 s walks falls, so it is eq. 6's too),
+    # and each seed's cost is that seed's walk, walked here again.
+    assert robust["training"]["ranked"] == robust["training"]["score"] == result["cost"]
     per_seed = {r["seed"]: r["cost"] for part in ("training", "held_out")
                 for r in robust[part]["per_seed"]}
     x = list(result["x"].values())

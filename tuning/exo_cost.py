@@ -16,6 +16,7 @@ from smclab.tuning import eq6
 from smclab.tuning.eq6 import FALL_COST_PER_SECOND, ZMP_MIN_NORMAL_FORCE
 from smclab.tuning.gain_profiles import scaled_gain
 from smclab.tuning.neighbourhood import check_figures, round_figures
+from smclab.tuning.rules import check_sum_limits, sum_limits
 from smclab.tuning.tracking_cost import DEFAULT_DURATION, TrackingCost, search_bounds
 
 __all__ = ["FALL_COST_PER_SECOND", "TORSO_NAMES", "ZMP_MIN_NORMAL_FORCE", "ExoCost",
@@ -93,7 +94,8 @@ class ExoCost:
         return np.concatenate([lower, box[:, 0]]), np.concatenate([upper, box[:, 1]])
 
     def split(self, x):
-        """``(gains, torso)`` for vector ``x`` (``ValueError`` for an invalid candidate)."""
+        """``(gains, torso)`` for vector ``x`` (``ValueError`` for an invalid candidate, one
+        that breaks a rule of the exo's ``tuning.sum_limits`` included)."""
         x = np.asarray(x, dtype=float).ravel()
         k = len(self.names)
         if x.size != k + len(self.torso_names):
@@ -102,6 +104,7 @@ class ExoCost:
         base = get_robot("exo").gains(self.controller)
         gains = base.replace(**{n: scaled_gain(getattr(base, n), v, self.figures)
                                 for n, v in zip(self.names, x[:k])})
+        check_sum_limits(sum_limits(get_robot("exo"), self.controller), gains)
         torso = dataclasses.replace(default_torso(), **{
             n: round_figures(float(v), self.figures) for n, v in zip(self.torso_names, x[k:])})
         return gains, torso
@@ -203,9 +206,9 @@ def exo_cost(controller, names=None, *, duration=DEFAULT_DURATION, torso=TORSO_N
     Raises
     ------
     ValueError
-        For an unknown controller, gain or torso name, a repeated name, a bad horizon, a
-        negative or non-finite disturbance, an unknown backend, an unknown scenario or a
-        ``figures`` under 1.
+        For an unknown controller, gain or torso name, a repeated name, a bad
+        ``tuning.sum_limits`` rule, a bad horizon, a negative or non-finite disturbance, an
+        unknown backend, an unknown scenario or a ``figures`` under 1.
     """
     from smclab.planning.exo.torso import TorsoTrajectory
     from smclab.systems.controllers.registry import BACKENDS
@@ -218,6 +221,7 @@ def exo_cost(controller, names=None, *, duration=DEFAULT_DURATION, torso=TORSO_N
     if len(set(names)) != len(names) or len(set(torso)) != len(torso):
         raise ValueError(f"names repeat: {', '.join(names + torso)}")
     search_bounds(get_robot("exo"), get_law(controller).name, names)
+    sum_limits(get_robot("exo"), get_law(controller).name)  # a bad rule: ValueError naming it
     unknown = [n for n in torso if n not in TorsoTrajectory.BOUNDS]
     if unknown:
         raise ValueError(f"unknown torso parameter(s) {', '.join(unknown)}; valid: "

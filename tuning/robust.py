@@ -248,11 +248,15 @@ def evaluate_seeds(cost, points, executor=None, *, retries=3):
 
 def seed_summary(rows, robust="mean", alpha=0.5, falls_first=False):
     """``{"score", "walked", "of", "per_seed"}`` of per-seed ``details`` rows: the aggregate of
-    their costs (``None`` if any failed; with ``falls_first``, :data:`FALL_RANK` added per
-    fall), how many did not fall, out of how many."""
+    their costs (``None`` if any failed), how many did not fall, out of how many; with
+    ``falls_first``, also ``ranked``, the falls-first aggregate a search compares
+    (:data:`FALL_RANK` added per fall: a search's ``cost`` for these walks)."""
     values = [math.inf if r["cost"] is None else r["cost"] for r in rows]
-    falls = [bool(r.get("fell", False)) for r in rows] if falls_first else None
-    score = aggregate(values, robust, alpha, falls)
+    score = aggregate(values, robust, alpha)
     walked = sum(1 for r in rows if r.get("cost") is not None and not r.get("fell", False))
-    return {"score": score if math.isfinite(score) else None, "walked": walked,
-            "of": len(rows), "per_seed": rows}
+    summary = {"score": score if math.isfinite(score) else None, "walked": walked,
+               "of": len(rows), "per_seed": rows}
+    if falls_first:
+        ranked = aggregate(values, robust, alpha, [bool(r.get("fell", False)) for r in rows])
+        summary["ranked"] = ranked if math.isfinite(ranked) else None
+    return summary

@@ -44,7 +44,9 @@ class TuningData:
     every candidate's gains are rounded to before it runs, and ``jitter``, ``jitter_points``,
     ``jitter_seed``, the neighbourhood each candidate is also scored at
     (:mod:`smclab.tuning.neighbourhood`; validated where a search reads them; ``None``: off,
-    or the neighbourhood's seed 0)."""
+    or the neighbourhood's seed 0); ``sum_limits``, ``{law: {"A+B": [limit per joint]}}``,
+    sums of gains a candidate keeps under a limit (:mod:`smclab.tuning.rules`, validated
+    there)."""
 
     cost: str = "mrse"
     duration: float = 10.0
@@ -58,6 +60,7 @@ class TuningData:
     jitter: float | None = None
     jitter_points: int | None = None
     jitter_seed: int | None = None
+    sum_limits: dict[str, dict[str, list[float]]] = dataclasses.field(default_factory=dict)
 
 
 @dataclasses.dataclass(frozen=True)

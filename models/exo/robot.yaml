@@ -90,6 +90,11 @@ tuning:
     twisting: {c1: [0.0, 300.0], c2: [0.0, 150.0]}
     twisting_implicit: {c1: [0.0, 300.0], c2: [0.0, 150.0]}
     rise: {ks: [0.0, 120.0]}
+  # Twisting's peak command c1 + c2 (both signs agree) within each joint's URDF effort limit
+  # (hip, knee, ankle of each leg), which the box on c1 and c2 apart cannot hold.
+  sum_limits:
+    twisting: {c1+c2: [300.0, 300.0, 250.0, 300.0, 300.0, 250.0]}
+    twisting_implicit: {c1+c2: [300.0, 300.0, 250.0, 300.0, 300.0, 250.0]}
 # Chattering is the control's power above 10 Hz: about ten times the gait's step rate
 # (one step per 0.9 s, 1.1 Hz), whose harmonics shape the joints' references.
 chattering_bandwidth: 10.0
