@@ -56,6 +56,9 @@ def build_parser():
     tune.add_argument("--start", type=Path, metavar="FILE",
                       help="start at the law's point in FILE (a result.json or a tuned set) "
                            "in place of the defaults")
+    tune.add_argument("--spread", type=number("--spread"), metavar="S",
+                      help="hs with a start: draw the rest of the initial memory around it, "
+                           "each value scaled by 1 + S U(-1, 1), S in (0, 1]")
     tune.add_argument("--backend", choices=("cpp", "python"),
                       help="exo: how the law runs in every walk (default: cpp where it can)")
     tune.add_argument("--scenario",

@@ -87,7 +87,7 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
          progress=True, out=None, start_at_defaults=None, backend=None, scenario=None,
          disturbance=None, seeds=None, robust=None, cvar_alpha=None, held_out=None,
          torso=None, figures=None, jitter=None, jitter_points=None, jitter_seed=None,
-         start=None):
+         start=None, spread=None):
     """Run one tuning search and return the ``result.json`` dictionary.
 
     Parameters mirror ``smclab tune``; ``gains`` is a sequence of gain names (default: the
@@ -106,7 +106,9 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
     ``phase``; ``()``: none, every walk at the gait's own pitch, the law x robot matrix's).
     All four are part of the checkpoint's identity. ``start`` (a ``result.json`` or tuned-set
     path) puts that file's point for the law in the first batch in place of the defaults
-    (:func:`~smclab.experiments.tune_start.read_start`; ``result["start"]`` names the file).
+    (:func:`~smclab.experiments.tune_start.read_start`; ``result["start"]`` names the file);
+    ``spread`` (hs, with a start) draws the rest of the initial memory around it
+    (:class:`~smclab.tuning.harmony.HarmonySearch`).
 
     ``seeds`` (``K``) scores every candidate over the scenario seeds ``0 .. K-1`` (the
     disturbance, terrain and noise draws), aggregated by ``robust`` (``mean``, the default,
@@ -174,6 +176,10 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
         settings["start"] = check_start(read_start(start, controller, names), *bounds, names)
     elif start_at_defaults:  # a default outside the box: ValueError naming the gain
         settings["start"] = check_start(reference_x, *bounds, names)
+    if spread is not None:
+        if optimizer != "hs":
+            raise ValueError(f"--spread is for hs, not {optimizer}")
+        settings["spread"] = spread
     if exo and "start" in settings:  # a start that breaks a sum_limits rule: ValueError
         cost.split(settings["start"])
     strategy_class = ParticleSwarm if optimizer == "pso" else HarmonySearch
@@ -288,7 +294,8 @@ def run_tune(args):
                           robust=args.robust, cvar_alpha=args.cvar_alpha,
                           held_out=args.held_out, torso=torso, figures=args.figures,
                           jitter=args.jitter, jitter_points=args.jitter_points,
-                          jitter_seed=args.jitter_seed, start=args.start)
+                          jitter_seed=args.jitter_seed, start=args.start,
+                          spread=args.spread)
     except Terminated:
         print(f"smclab: terminated; every worker stopped; {_checkpoint_note(args.checkpoint)}",
               file=sys.stderr)

@@ -142,6 +142,7 @@ BASE = ["tune", "arm", "--controller", "rise", "--optimizer", "pso", "--populati
     ({"setup": "walker"}, "unknown setup 'walker'"),
     ({"--backend": "python"}, "--backend is for the exo's tuning"),
     ({"--start": "nope.json"}, "--start nope.json: not a readable JSON file"),
+    ({"--spread": "0.2"}, "--spread is for hs, not pso"),
 ])
 def test_bad_input_exits_2_quickly_writing_nothing(change, message, tmp_path, capsys):
     args = list(BASE)

@@ -114,3 +114,28 @@ def test_a_start_outside_the_box_is_refused_not_clipped(start, message):
     with pytest.raises(ValueError, match=message):
         harmony.minimize(cost, ([0.0, 0.0], [1.0, 1.0]), seed=0, progress=False, start=start)
     assert cost.calls == []
+
+
+def test_a_spread_draws_the_initial_memory_around_the_start():
+    lower, upper = np.array([0.0, -1.0]), np.array([10.0, 1.0])
+    start = np.array([4.0, -0.5])
+    search = harmony.HarmonySearch((lower, upper), memory_size=5, improvisations=1, batch=1,
+                                   start=start, spread=0.25)
+    memory = search.ask(np.random.Generator(np.random.PCG64(7)), 0)
+    draws = np.random.Generator(np.random.PCG64(7)).random((5, 2))  # the same draws, by hand
+    np.testing.assert_array_equal(memory[0], start)
+    np.testing.assert_allclose(memory[1:], start * (1.0 + 0.25 * (2.0 * draws[1:] - 1.0)),
+                               rtol=0, atol=1e-15)
+    assert np.all(np.abs(memory / start - 1.0) <= 0.25)
+    assert search.settings()["spread"] == 0.25
+    assert "spread" not in harmony.HarmonySearch((lower, upper), start=start).settings()
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"spread": 0.2}, "spread needs a start point"),
+    ({"spread": 0.0, "start": [1.0]}, r"spread must be in \(0, 1\], got 0.0"),
+    ({"spread": 1.5, "start": [1.0]}, r"spread must be in \(0, 1\], got 1.5"),
+])
+def test_a_bad_spread_is_refused(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        harmony.HarmonySearch(([0.0], [2.0]), **kwargs)

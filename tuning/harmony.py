@@ -3,6 +3,9 @@
 The harmony memory holds ``memory_size`` points and their costs, filled at random in the box by
 the first iteration; given a ``start`` point, the first member is that point (the others
 stay random), so the memory's best, which never gets worse, is at least as good as the start.
+With a ``spread`` too, the other members are drawn around the start instead, each dimension
+scaled by ``1 + spread * U(-1, 1)`` (clipped to the box): a search from a known good point
+then improvises from its neighbours, not from random points that a small budget cannot repair.
 Each later iteration improvises ``batch`` new harmonies from the current
 memory, dimension by dimension: with probability ``hmcr`` (harmony memory considering rate) the
 value is taken from a random member of the memory and, with probability ``par`` (pitch adjusting
@@ -61,9 +64,15 @@ class HarmonySearch:
     name = "hs"
 
     def __init__(self, bounds, *, memory_size=20, improvisations=980, batch=20, hmcr=0.9,
-                 par=0.3, bandwidth=0.05, start=None):
+                 par=0.3, bandwidth=0.05, start=None, spread=None):
         self.lower, self.upper = check_bounds(bounds)
         self.start = None if start is None else check_start(start, self.lower, self.upper)
+        self.spread = None if spread is None else float(spread)
+        if self.spread is not None:
+            if self.start is None:
+                raise ValueError("spread needs a start point (--start or --start-at-defaults)")
+            if not (math.isfinite(self.spread) and 0 < self.spread <= 1):
+                raise ValueError(f"spread must be in (0, 1], got {spread!r}")
         self.memory_size = check_count("memory_size (population)", memory_size, 2)
         self.improvisations = check_count("improvisations", improvisations, 1)
         self.batch = check_count("batch", batch, 1)
@@ -76,13 +85,15 @@ class HarmonySearch:
         self.memory = self.memory_cost = None
 
     def settings(self):
-        """The parameters, JSON-friendly (``start`` only when given: a search started at
-        random has no ``start`` in its identity)."""
+        """The parameters, JSON-friendly (``start`` and ``spread`` only when given: a search
+        started at random has no ``start`` in its identity)."""
         settings = {"memory_size": self.memory_size, "improvisations": self.improvisations,
                     "batch": self.batch, "hmcr": self.hmcr, "par": self.par,
                     "bandwidth": self.bandwidth, "iterations": self.iterations}
         if self.start is not None:
             settings["start"] = self.start.tolist()
+        if self.spread is not None:
+            settings["spread"] = self.spread
         return settings
 
     def batch_size(self, iteration):
@@ -92,12 +103,16 @@ class HarmonySearch:
         return min(self.batch, self.improvisations - (iteration - 1) * self.batch)
 
     def ask(self, rng, iteration):
-        """The initial memory (its first member the start, if any), or a batch improvised
-        from the current memory."""
+        """The initial memory (its first member the start, if any, the others around it with
+        a spread), or a batch improvised from the current memory."""
         d = self.lower.size
         if iteration == 0:
             # Draw every member, so a start changes no other member's draw.
-            memory = self.lower + rng.random((self.memory_size, d)) * (self.upper - self.lower)
+            draws = rng.random((self.memory_size, d))
+            memory = self.lower + draws * (self.upper - self.lower)
+            if self.spread is not None:
+                scale = 1.0 + self.spread * (2.0 * draws - 1.0)
+                memory = np.clip(self.start * scale, self.lower, self.upper)
             if self.start is not None:
                 memory[0] = self.start
             return memory
@@ -139,7 +154,7 @@ class HarmonySearch:
 
 def minimize(cost, bounds, *, seed, executor=None, checkpoint=None, progress=True, problem=None,
              memory_size=20, improvisations=980, batch=20, hmcr=0.9, par=0.3, bandwidth=0.05,
-             start=None):
+             start=None, spread=None):
     """Minimise ``cost`` over the box ``bounds`` with harmony search.
 
     Parameters
@@ -160,6 +175,10 @@ def minimize(cost, bounds, *, seed, executor=None, checkpoint=None, progress=Tru
         A point the initial memory holds as its first member (e.g. the untuned gains), so the
         result costs no more than it; inside ``bounds`` (else ``ValueError``). ``None``: the
         whole memory is random (Geem's algorithm).
+    spread : float, optional
+        With ``start``: the other initial members are the start with each dimension scaled by
+        ``1 + spread * U(-1, 1)``, clipped to ``bounds``; in ``(0, 1]``. ``None``: uniform in
+        the box.
 
     Returns
     -------
@@ -167,6 +186,7 @@ def minimize(cost, bounds, *, seed, executor=None, checkpoint=None, progress=Tru
         ``history`` holds the best cost after each batch (the memory's first).
     """
     strategy = HarmonySearch(bounds, memory_size=memory_size, improvisations=improvisations,
-                             batch=batch, hmcr=hmcr, par=par, bandwidth=bandwidth, start=start)
+                             batch=batch, hmcr=hmcr, par=par, bandwidth=bandwidth, start=start,
+                             spread=spread)
     return run_search(strategy, cost, bounds, seed=seed, executor=executor,
                       checkpoint=checkpoint, progress=progress, problem=problem)
