@@ -1,6 +1,7 @@
 """Search-space rules: twisting's c1 + c2 kept within each exo joint's effort limit."""
 
 import dataclasses
+import types
 
 import numpy as np
 import pytest
@@ -59,3 +60,17 @@ def test_tune_refuses_a_start_that_breaks_a_rule(tmp_path):
     with pytest.raises(ValueError, match=r"c1 \+ c2 = .* exceeds its limit"):
         tune("exo", "twisting", "hs", gains=["c1", "c2"], torso=(), start=start,
              population=2, iterations=2, progress=False)
+
+
+@pytest.mark.parametrize("rule, message", [
+    ({"c1+c3": [300.0]}, r"tuning.sum_limits.twisting.c1\+c3 names unknown gain\(s\) c3"),
+    ({"c1+c2": [300.0, -1.0]}, "must be positive finite limits"),
+    ({"c1+c2": []}, "must be positive finite limits"),
+])
+def test_a_bad_rule_in_robot_yaml_is_refused_naming_it(rule, message):
+    exo = get_robot("exo")
+    tuning = dataclasses.replace(exo.data.tuning, sum_limits={"twisting": rule})
+    robot = types.SimpleNamespace(name="exo", gains_class=exo.gains_class,
+                                  data=dataclasses.replace(exo.data, tuning=tuning))
+    with pytest.raises(ValueError, match=message):
+        sum_limits(robot, "twisting")
