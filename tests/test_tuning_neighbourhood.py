@@ -93,7 +93,8 @@ def test_the_neighbourhood_score_by_hand_from_a_pure_cost(robust, alpha):
     assert cost(x) == batch.costs[0]
     assert cost.describe() == {"toy": "ramp", "seeds": [0, 1], "robust": robust,
                                **({"cvar_alpha": 0.5} if robust == "cvar" else {}),
-                               "jitter": 0.1, "jitter_points": 2, "jitter_seed": 0}
+                               "jitter": 0.1, "jitter_points": 2, "jitter_seed": 0,
+                               "falls_first": True}
 
 
 def test_an_inf_anywhere_in_the_neighbourhood_dominates_every_aggregate():
