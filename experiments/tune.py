@@ -180,8 +180,6 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
         if optimizer != "hs":
             raise ValueError(f"--spread is for hs, not {optimizer}")
         settings["spread"] = spread
-    if exo and "start" in settings:  # a start that breaks a sum_limits rule: ValueError
-        cost.split(settings["start"])
     strategy_class = ParticleSwarm if optimizer == "pso" else HarmonySearch
     strategy_class(bounds, **settings)  # validate now, before a worker starts
     if checkpoint is not None and Path(checkpoint).is_dir():
@@ -233,7 +231,7 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
         "reference": {
             "x": dict(zip(names, (float(v) for v in reference_x))),
             "gains": default.as_dict(),
-            "cost": json_float(reference_cost),
+            "cost": None if reference_cost is None else json_float(reference_cost),
             "paper_x": ({n: default.as_dict()[n] for n in paper_names}
                         if paper_cost is not None else None),
             "paper_cost": paper_cost,

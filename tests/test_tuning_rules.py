@@ -7,9 +7,8 @@ import numpy as np
 import pytest
 
 from smclab.diagrams import get_robot
-from smclab.experiments.tune import tune
 from smclab.tuning.costs import exo_cost
-from smclab.tuning.rules import check_sum_limits, parse_sum, sum_limits
+from smclab.tuning.rules import parse_sum, project_sum_limits, sum_limits
 
 EFFORT = [300.0, 300.0, 250.0, 300.0, 300.0, 250.0]  # the exo URDF's hip, knee, ankle limits
 
@@ -18,6 +17,9 @@ EFFORT = [300.0, 300.0, 250.0, 300.0, 300.0, 250.0]  # the exo URDF's hip, knee,
 class Gains:
     c1: object
     c2: object
+
+    def replace(self, **changes):
+        return dataclasses.replace(self, **changes)
 
 
 def test_the_exo_states_the_effort_limits_for_both_twistings():
@@ -28,12 +30,15 @@ def test_the_exo_states_the_effort_limits_for_both_twistings():
     assert sum_limits(get_robot("exo"), "smc") == []
 
 
-def test_a_sum_over_a_joints_limit_is_refused_naming_the_joint_and_sum():
+def test_a_sum_over_a_joints_limit_is_projected_onto_it_keeping_the_ratio():
     rules = [(("c1", "c2"), np.array([300.0, 250.0]))]
     at_limit = Gains([200.0, 150.0], [100.0, 100.0])
-    assert check_sum_limits(rules, at_limit) is at_limit  # exactly at the limit passes
-    with pytest.raises(ValueError, match=r"c1 \+ c2 = 251 at joint 1 exceeds its limit 250"):
-        check_sum_limits(rules, Gains([200.0, 151.0], 100.0))  # a scalar counts at every joint
+    assert project_sum_limits(rules, at_limit) is at_limit  # exactly at the limit: untouched
+    # Joint 1 sums 160 + 100 = 260 > 250: both scaled by 250 / 260; joint 0 (300) stays. The
+    # scalar c2 becomes per joint.
+    projected = project_sum_limits(rules, Gains([200.0, 160.0], 100.0))
+    np.testing.assert_allclose(projected.c1, [200.0, 160.0 * 250 / 260], rtol=1e-15)
+    np.testing.assert_allclose(projected.c2, [100.0, 100.0 * 250 / 260], rtol=1e-15)
 
 
 @pytest.mark.parametrize("key", ["c1", "c1+", "c1+c1", "+c2"])
@@ -42,24 +47,20 @@ def test_a_rule_key_must_name_distinct_gains(key):
         parse_sum(key)
 
 
-def test_the_exo_cost_refuses_a_twisting_candidate_over_the_limit_but_walks_its_defaults():
+def test_the_exo_cost_projects_a_twisting_candidate_over_the_limits_and_keeps_its_defaults():
     cost = exo_cost("twisting", ("c1", "c2"), torso=(), duration=0.1)
     default = cost.default_x()  # means of the per-joint defaults, their sums at the limits
     gains, _ = cost.split(default)
+    base = get_robot("exo").gains("twisting")
+    np.testing.assert_allclose(gains.c1, base.c1, rtol=1e-15)
     np.testing.assert_allclose(np.add(gains.c1, gains.c2), [299.7, 300.0, 249.8, 299.7, 299.6,
                                                             249.7])
-    # Scaling both means by 1.01 puts the first hip (208 + 91.7 = 299.7) at 302.697 N m.
-    with pytest.raises(ValueError, match=r"c1 \+ c2 = 302.697 at joint 0 exceeds its limit 300"):
-        cost.split(default * 1.01)
-    assert cost.safe(default * 1.01) == np.inf  # a search's failed candidate, no walk run
-
-
-def test_tune_refuses_a_start_that_breaks_a_rule(tmp_path):
-    start = tmp_path / "start.json"
-    start.write_text('{"controller": "twisting", "x": {"c1": 250.0, "c2": 100.0}}')
-    with pytest.raises(ValueError, match=r"c1 \+ c2 = .* exceeds its limit"):
-        tune("exo", "twisting", "hs", gains=["c1", "c2"], torso=(), start=start,
-             population=2, iterations=2, progress=False)
+    # Both means 1 % up put every joint over its limit (e.g. the first hip, 208 + 91.7 =
+    # 299.7, at 302.697): each lands on it, c1 / c2 as in the defaults.
+    gains, _ = cost.split(default * 1.01)
+    np.testing.assert_allclose(np.add(gains.c1, gains.c2), EFFORT, rtol=1e-14)
+    np.testing.assert_allclose(np.divide(gains.c1, gains.c2), np.divide(base.c1, base.c2),
+                               rtol=1e-14)
 
 
 @pytest.mark.parametrize("rule, message", [

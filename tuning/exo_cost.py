@@ -16,7 +16,7 @@ from smclab.tuning import eq6
 from smclab.tuning.eq6 import FALL_COST_PER_SECOND, ZMP_MIN_NORMAL_FORCE
 from smclab.tuning.gain_profiles import scaled_gain
 from smclab.tuning.neighbourhood import check_figures, round_figures
-from smclab.tuning.rules import check_sum_limits, sum_limits
+from smclab.tuning.rules import project_sum_limits, sum_limits
 from smclab.tuning.tracking_cost import DEFAULT_DURATION, TrackingCost, search_bounds
 
 __all__ = ["FALL_COST_PER_SECOND", "TORSO_NAMES", "ZMP_MIN_NORMAL_FORCE", "ExoCost",
@@ -94,8 +94,9 @@ class ExoCost:
         return np.concatenate([lower, box[:, 0]]), np.concatenate([upper, box[:, 1]])
 
     def split(self, x):
-        """``(gains, torso)`` for vector ``x`` (``ValueError`` for an invalid candidate, one
-        that breaks a rule of the exo's ``tuning.sum_limits`` included)."""
+        """``(gains, torso)`` for vector ``x`` (``ValueError`` for an invalid candidate), the
+        gains projected onto the exo's ``tuning.sum_limits`` rules
+        (:func:`~smclab.tuning.rules.project_sum_limits`)."""
         x = np.asarray(x, dtype=float).ravel()
         k = len(self.names)
         if x.size != k + len(self.torso_names):
@@ -104,7 +105,7 @@ class ExoCost:
         base = get_robot("exo").gains(self.controller)
         gains = base.replace(**{n: scaled_gain(getattr(base, n), v, self.figures)
                                 for n, v in zip(self.names, x[:k])})
-        check_sum_limits(sum_limits(get_robot("exo"), self.controller), gains)
+        gains = project_sum_limits(sum_limits(get_robot("exo"), self.controller), gains)
         torso = dataclasses.replace(default_torso(), **{
             n: round_figures(float(v), self.figures) for n, v in zip(self.torso_names, x[k:])})
         return gains, torso

@@ -4,14 +4,15 @@ limit, joint by joint.
 ``tuning.sum_limits`` maps a law to ``{"A+B": [limit per joint]}`` (one value: every joint):
 the gains ``A`` and ``B`` of a candidate, joint by joint, sum to at most the limit. Twisting's
 peak command is ``c1 + c2`` (both signs agree), so its rule is the joints' effort limits; a box
-on ``c1`` and ``c2`` separately cannot say it. A candidate that breaks a rule is refused with a
-``ValueError`` naming the rule, the joint and the sum (a search counts it as a failed
-candidate, at no walk's cost).
+on ``c1`` and ``c2`` separately cannot say it. A candidate over a rule's limit at a joint is
+projected onto it: the rule's gains at that joint are scaled by ``limit / sum``, keeping their
+ratio, which is the command the servo can give (a refusal would fail every neighbour above
+twisting's defaults, which lie at the limits).
 """
 
 import numpy as np
 
-__all__ = ["check_sum_limits", "parse_sum", "sum_limits"]
+__all__ = ["parse_sum", "project_sum_limits", "sum_limits"]
 
 
 def parse_sum(key):
@@ -48,19 +49,18 @@ def sum_limits(robot, law):
     return rules
 
 
-def check_sum_limits(rules, gains):
-    """``gains`` when it keeps every rule of ``rules`` (:func:`sum_limits`), else
-    ``ValueError`` naming the rule, the first joint over it and the sum.
-
-    The sum is the gains' per-joint vectors added (a scalar gain counts at every joint), with
-    a relative tolerance of ``1e-12`` so a candidate exactly at the limit passes.
+def project_sum_limits(rules, gains):
+    """``gains`` with every rule of ``rules`` (:func:`sum_limits`) kept: at each joint whose
+    sum exceeds its limit, the rule's gains there scaled by ``limit / sum`` (a scalar gain
+    becomes per joint where it is scaled); ``gains`` itself where none does.
     """
     for names, limits in rules:
-        total = sum(np.asarray(getattr(gains, n), dtype=float) for n in names)
-        total, limits = np.broadcast_arrays(np.atleast_1d(total), limits)
-        over = np.flatnonzero(total > limits * (1.0 + 1e-12))
-        if over.size:
-            j = int(over[0])
-            raise ValueError(f"{' + '.join(names)} = {total[j]:.6g} at joint {j} exceeds its "
-                             f"limit {limits[j]:g} (tuning.sum_limits)")
+        values = [np.asarray(getattr(gains, n), dtype=float) for n in names]
+        total, limits = np.broadcast_arrays(np.atleast_1d(sum(values)), limits)
+        over = total > limits
+        if not np.any(over):
+            continue
+        scale = np.where(over, limits / np.where(over, total, 1.0), 1.0)
+        gains = gains.replace(**{n: (np.broadcast_to(v, scale.shape) * scale).tolist()
+                                 for n, v in zip(names, values)})
     return gains

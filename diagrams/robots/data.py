@@ -45,7 +45,7 @@ class TuningData:
     ``jitter_seed``, the neighbourhood each candidate is also scored at
     (:mod:`smclab.tuning.neighbourhood`; validated where a search reads them; ``None``: off,
     or the neighbourhood's seed 0); ``sum_limits``, ``{law: {"A+B": [limit per joint]}}``,
-    sums of gains a candidate keeps under a limit (:mod:`smclab.tuning.rules`, validated
+    sums of gains a candidate is projected under (:mod:`smclab.tuning.rules`, validated
     there)."""
 
     cost: str = "mrse"
