@@ -29,6 +29,7 @@ from pydrake.systems.primitives import Adder, Multiplexer
 from smclab.planning.nao.attitude import ATTITUDE_TERMS, AttitudeFeedback
 from smclab.planning.nao.averaged_rates import averaged_rates
 from smclab.planning.nao.balance_gains import MAX_SHIFT, BalanceGains
+from smclab.planning.nao.force_difference import ForceDifference
 from smclab.planning.nao.step_adjustment import add_step_adjustment
 from smclab.planning.nao.torso_jacobian import torso_jacobian
 from smclab.planning.nao.walk_feedback import WalkFeedback
@@ -60,6 +61,8 @@ class BalancedReference(Diagram):
     step_adjustment.StepAdjustment`; needs a ``period``), the step adjustment's joint
     corrections are added and the grid feedback refers to the plan it moves. ``lag`` (s): the
     age of the state and FSRs the engine reads (a sensor delay; :class:`WalkFeedback`'s).
+    With ``gains.k_force_rate`` (needs a ``period``), the foot-force-difference control's
+    corrections (:class:`~smclab.planning.nao.force_difference.ForceDifference`) are added.
     """
 
     def __init__(self, walk, gains, plant, period=None, hold="zero", live_attitude=False,
@@ -67,6 +70,9 @@ class BalancedReference(Diagram):
         super().__init__()
         if step_adjustment is not None and period is None:
             raise ValueError("step_adjustment runs on the engine's cycle: set feedback_period")
+        if gains.k_force_rate and period is None:
+            raise ValueError("balance.k_force_rate runs on the engine's cycle: set "
+                             "feedback_period")
         n = walk.trajectory.rows()
         builder = DiagramBuilder()
         plan = builder.AddNamedSystem("plan", TrajectoryReference(walk.trajectory))
@@ -89,6 +95,11 @@ class BalancedReference(Diagram):
             corrections.append(correction)
             state_ports.append(state)
             fsr_ports.extend([fsr] if fsr is not None else [])
+        if gains.k_force_rate:
+            force = builder.AddNamedSystem("force_difference", ForceDifference(
+                walk, gains.k_force_rate, gains.force_decay, period, lag))
+            corrections.append(force.GetOutputPort("correction"))
+            fsr_ports.append(force.GetInputPort("fsr"))
         adder = builder.AddNamedSystem("add_correction", Adder(1 + len(corrections), 2 * n))
         builder.Connect(plan.GetOutputPort("desired_state"), adder.get_input_port(0))
         for k, correction in enumerate(corrections):

@@ -73,7 +73,12 @@ class BalanceGains:
       (weight ``min(s_left, s_right)``), the left foot's wanted share of the load is where
       the plan's ZMP lies between the soles (0..1), and the left leg lengthens, the right
       shortens, by ``k_force / 2`` per unit of the share's error (through the IK's
-      Jacobian of the torso's height, per leg).
+      Jacobian of the torso's height, per leg);
+    - ``k_force_rate`` (m/s per unit of the share's error) and ``force_decay`` (1/s): the same
+      control in Kajita's damping form, the length difference integrating the share's error
+      and leaking back at ``force_decay``, on the engine's cycle in C++
+      (:class:`~smclab.planning.nao.force_difference.ForceDifference`; needs the engine's
+      ``period``).
 
     The signs follow the NAO's joint axes (its V5 description: the pitch axes along +y, the roll
     axes along +x).
@@ -94,6 +99,8 @@ class BalanceGains:
     k_cop_pitch: float = 0.0
     k_cop_roll: float = 0.0
     k_force: float = 0.0
+    k_force_rate: float = 0.0
+    force_decay: float = 0.0
 
     def __post_init__(self):
         for field in dataclasses.fields(self):
@@ -108,5 +115,7 @@ class BalanceGains:
 
     @property
     def reads_fsr(self):
-        """Whether the feedback reads the soles' FSRs (``support_load`` or a CoP gain)."""
-        return bool(self.support_load or self.k_cop_pitch or self.k_cop_roll or self.k_force)
+        """Whether the feedback reads the soles' FSRs (``support_load``, a CoP or a force
+        gain)."""
+        return bool(self.support_load or self.k_cop_pitch or self.k_cop_roll or self.k_force
+                    or self.k_force_rate)
