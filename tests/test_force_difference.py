@@ -7,8 +7,9 @@ import numpy as np
 import pytest
 
 from smclab.analysis.walk_quality import walk_quality
-from smclab.diagrams import get_robot, run
+from smclab.diagrams import build_closed_loop, get_robot, run
 from smclab.diagrams.robots.nao_sensor_options import Fsr
+from smclab.diagrams.scenario_files import scenario_from_text
 from smclab.planning.nao.balance import BalancedReference, BalanceGains
 from smclab.planning.nao.force_difference import (
     MAX_LENGTH_DIFFERENCE,
@@ -95,8 +96,18 @@ def test_the_control_moves_the_double_support_zmp_onto_the_plan():
     nao = get_robot("nao")
     base = nao.options_class(fsr=Fsr())
     force = base.__class__(**{**base.__dict__, "balance": BalanceGains(
-        **{**base.balance.__dict__, "k_force_rate": 0.05, "force_decay": 5.0})})
+        **{**base.balance.__dict__, "k_force_rate": 0.2, "force_decay": 1.0})})
     measures = [walk_quality(run("nao", "pd", scenario="straight", seed=0, duration=3.0,
                                  options=options), 1.0) for options in (base, force)]
     assert not any(m["fell"] for m in measures)
     assert measures[1]["zmp_rms_double"] < 0.95 * measures[0]["zmp_rms_double"]
+
+
+@pytest.mark.parametrize("text, match", [
+    ("{balance: {k_force_rate: -0.2}}", "k_force_rate must be finite and >= 0"),
+    ("{balance: {k_force_rate: 0.2}}", "read the soles' FSRs: set fsr"),
+    ("{fsr: {}, balance: {k_force_rate: 0.2}, feedback_period: null}",
+     "k_force_rate runs on the engine's cycle: set feedback_period")])
+def test_a_scenario_with_bad_force_settings_is_refused_by_name(text, match):
+    with pytest.raises(ValueError, match=match):
+        build_closed_loop(scenario_from_text(f"robot: nao\nlaw: pd\noptions: {text}"))
