@@ -154,7 +154,8 @@ class Nao(NaoKicks, Robot):
         period = options.feedback_period
         if period is not None and not (np.isfinite(period) and period > 0):
             raise ValueError(f"feedback_period must be > 0 s or None, got {period!r}")
-        check_sensing(options.fsr, options.imu, options.encoders, options.sensor_delay)
+        check_sensing(options.fsr, options.imu, options.encoders, options.sensor_delay,
+                      options.observer)
         if options.balance.reads_fsr and options.fsr is None:
             raise ValueError("balance.support_load, k_cop_pitch, k_cop_roll and k_force read "
                              "the soles' FSRs: set fsr")
@@ -181,7 +182,8 @@ class Nao(NaoKicks, Robot):
         return SensedReference(engine, self.kinematics_plant(), walk.joint_names,
                                fsr=options.fsr, imu=options.imu, encoders=options.encoders,
                                delay=options.sensor_delay, period=cycle, seed=seed,
-                               duration=duration)
+                               duration=duration, observer=options.observer,
+                               servo=self.servo, posture=walk.initial_positions())
 
     def plan(self, scenario, duration, terrain):
         walk, params = self._walk(scenario, terrain.max_height, duration)

@@ -4,7 +4,7 @@ NAO's sensors with its gains for their delay."""
 
 import dataclasses
 
-from smclab.diagrams.robots.nao_sensor_options import Fsr, Imu
+from smclab.diagrams.robots.nao_sensor_options import Fsr, Imu, Observer
 from smclab.diagrams.sensors import EncoderQuantisation
 from smclab.diagrams.transmission import TransformerOptions
 from smclab.planning.nao.balance import BalanceGains
@@ -44,6 +44,10 @@ class NaoOptions:
         of the engine's own cycle, as the engine reads the plant without sensors). The whole
         engine state is of that one sample (the unsensed base's too), and the engine's CoM,
         foothold and CoP terms compare it with the plan of the sample's instant.
+    observer : Observer or None
+        With sensors: the engine reads estimates of its state now from them (Kalman
+        predictors over ``sensor_delay``, :mod:`~smclab.diagrams.robots.nao_observer`);
+        ``None`` (the default): the readings as they arrive.
     step_adjustment : StepAdjustment or None
         The engine moves the swing foot's landing by the measured capture point's error
         (:mod:`~smclab.planning.nao.step_adjustment`; needs a ``feedback_period``, and
@@ -65,6 +69,7 @@ class NaoOptions:
     imu: Imu | None = None
     encoders: EncoderQuantisation | None = None
     sensor_delay: int = 0
+    observer: Observer | None = None
     step_adjustment: StepAdjustment | None = None
     transformer: TransformerOptions = TransformerOptions()
 

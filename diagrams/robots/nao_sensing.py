@@ -37,7 +37,13 @@ from pydrake.systems.primitives import (
     SymbolicVectorSystem,
 )
 
-from smclab.diagrams.robots.nao_sensor_options import Fsr, Imu, check_sensing
+from smclab.diagrams.robots.nao_observer import (
+    attitude_predictor,
+    estimated,
+    fsr_filter,
+    joint_predictor,
+)
+from smclab.diagrams.robots.nao_sensor_options import Fsr, Imu, Observer, check_sensing
 from smclab.diagrams.sensors import (
     SensingDelay,
     add_ports,
@@ -53,7 +59,7 @@ from smclab.systems.nao_sensors import (
     rotate,
 )
 
-__all__ = ["Fsr", "Imu", "SensedReference", "check_sensing"]
+__all__ = ["Fsr", "Imu", "Observer", "SensedReference", "check_sensing"]
 
 
 def _held_noise(builder, name, stds, seed, stream, period, duration):
@@ -147,12 +153,20 @@ class SensedReference(Diagram):
     seed : int
     duration : float
         The run's (s), for the noise's samples.
+    observer : Observer or None
+        The engine reads the estimates of :mod:`~smclab.diagrams.robots.nao_observer`
+        instead of the readings (``None``: the readings).
+    servo : PdServoGains or None
+        The joints' servo, for the observer's ``joints``.
+    posture : array_like or None
+        The walk's first leg angles, for the observer's ``joints``.
     """
 
     def __init__(self, engine, plant, joints, *, fsr=None, imu=None, encoders=None, delay=0,
-                 period=0.01, seed=0, duration=10.0):
+                 period=0.01, seed=0, duration=10.0, observer=None, servo=None,
+                 posture=None):
         super().__init__()
-        check_sensing(fsr, imu, encoders, delay)
+        check_sensing(fsr, imu, encoders, delay, observer)
         builder = DiagramBuilder()
         nx = plant.num_positions() + plant.num_velocities()
         engine = builder.AddNamedSystem("engine", engine)
@@ -174,6 +188,18 @@ class SensedReference(Diagram):
         builder.Connect(x, selector.get_input_port())
         models = ([encoders] if encoders is not None else []) + delayed
         encoder = chain(selector.get_output_port(), models, "encoders")
+        if observer is not None and observer.joints:
+            n = len(joints)
+            positions = builder.AddNamedSystem("encoder_positions", MatrixGain(
+                np.hstack([np.eye(n), np.zeros((n, n))])))
+            builder.Connect(encoder, positions.get_input_port())
+            command = builder.AddNamedSystem("servo_command", MatrixGain(
+                np.hstack([np.eye(n), np.zeros((n, n))])))
+            builder.Connect(engine.GetOutputPort("desired_state"), command.get_input_port())
+            encoder = estimated(builder, joint_predictor(
+                plant, joints, servo, posture, encoders.counts_per_turn, observer.load_change,
+                delay, period, observer.horizon(delay)), positions.get_output_port(), "joint_observer",
+                command.get_output_port())
         # The rest of the state (the base's pose and velocities) of the same sample, so that
         # the engine never combines a delayed joint angle with a newer base attitude.
         parts = [x, encoder]
@@ -195,6 +221,10 @@ class SensedReference(Diagram):
             readout = add_ports(builder, unit.get_output_port(), _held_noise(
                 builder, "imu_draws", stds, seed, 0, period, duration), "imu_noise")
             readout = chain(readout, delayed, "imu_delay")
+            if observer is not None and observer.attitude:
+                readout = estimated(builder, attitude_predictor(
+                    observer.angular_jerk, observer.angle_std, observer.gyro_std, delay,
+                    period, observer.horizon(delay)), readout, "attitude_observer")
             parts.append(readout)
             builder.ExportOutput(readout, "imu")
         mux = builder.AddNamedSystem("engine_inputs", Multiplexer([p.size() for p in parts]))
@@ -215,6 +245,9 @@ class SensedReference(Diagram):
                 np.zeros(8), np.full(8, fsr.fsr_range)))
             builder.Connect(readout, clamp.get_input_port())
             readout = chain(clamp.get_output_port(), delayed, "fsr_delay")
+            if observer is not None and observer.fsr_cutoff is not None:
+                readout = estimated(builder, fsr_filter(observer.fsr_cutoff, period), readout,
+                                    "fsr_observer")
             if engine.HasInputPort("fsr"):
                 builder.Connect(readout, engine.GetInputPort("fsr"))
             builder.ExportOutput(readout, "fsr")

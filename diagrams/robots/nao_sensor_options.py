@@ -9,7 +9,7 @@ import dataclasses
 from smclab.diagrams.sensors import check_sensors, finite_number
 from smclab.systems.nao_sensors import FSR_RANGE
 
-__all__ = ["Fsr", "Imu", "check_sensing"]
+__all__ = ["Fsr", "Imu", "Observer", "check_sensing"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -31,7 +31,71 @@ class Imu:
     angle_std: float = 0.0
 
 
-def check_sensing(fsr, imu, encoders, delay):
+@dataclasses.dataclass(frozen=True)
+class Observer:
+    """The engine's estimate of its state now from its delayed sensors
+    (:mod:`~smclab.diagrams.robots.nao_observer`: Kalman predictors over ``sensor_delay``).
+
+    Attributes
+    ----------
+    joints : bool
+        The joints' positions and rates from the encoders through the servo's model, driven
+        by the engine's position reference (needs ``encoders``).
+    load_change : float
+        The joints' model: the standard deviation of the change of a joint's load
+        acceleration over one cycle (rad/s^2, > 0).
+    attitude : bool
+        The torso's roll, pitch and the gyro's rates predicted over the delay (needs
+        ``imu``).
+    angular_jerk : float
+        The attitude's model: the standard deviation of the change of the torso's angular
+        acceleration over one cycle (rad/s^2, > 0).
+    angle_std, gyro_std : float
+        The attitude's model: the on-board angle's (rad) and the gyro's (rad/s) noise, > 0.
+    fsr_cutoff : float or None
+        The FSRs low-passed at this frequency (Hz, > 0; needs ``fsr``); ``None``: as read.
+    predict : int or None
+        The cycles the joints' and the attitude's estimates are carried over, at most
+        ``sensor_delay`` (0: filtered at the sample's instant); ``None``: the whole delay,
+        the estimate of now.
+    """
+
+    joints: bool = True
+    load_change: float = 10.0
+    attitude: bool = True
+    angular_jerk: float = 20.0
+    angle_std: float = 0.002
+    gyro_std: float = 0.01
+    fsr_cutoff: float | None = None
+    predict: int | None = None
+
+    def horizon(self, delay):
+        """The cycles the estimates are carried over at a sensor delay of ``delay``."""
+        return delay if self.predict is None else self.predict
+
+
+def _check_observer(observer, fsr, imu, encoders):
+    for name in ("load_change", "angular_jerk", "angle_std", "gyro_std"):
+        value = getattr(observer, name)
+        if not (finite_number(value) and value > 0):
+            raise ValueError(f"observer.{name} must be a finite number > 0, got {value!r}")
+    for name in ("joints", "attitude"):
+        if not isinstance(getattr(observer, name), bool):
+            raise ValueError(f"observer.{name} must be true or false, got "
+                             f"{getattr(observer, name)!r}")
+    cutoff = observer.fsr_cutoff
+    if cutoff is not None and not (finite_number(cutoff) and cutoff > 0):
+        raise ValueError(f"observer.fsr_cutoff must be a finite frequency > 0 (Hz) or None, "
+                         f"got {cutoff!r}")
+    for flag, sensor, needs in ((observer.joints, encoders, "encoders"),
+                                (observer.attitude, imu, "imu"),
+                                (cutoff is not None, fsr, "fsr")):
+        if flag and sensor is None:
+            field = {"encoders": "joints", "imu": "attitude", "fsr": "fsr_cutoff"}[needs]
+            raise ValueError(f"observer.{field} estimates from the {needs}: set {needs}")
+
+
+def check_sensing(fsr, imu, encoders, delay, observer=None):
     """``ValueError`` naming the culprit among the NAO's sensor options."""
     for name, model in (("fsr", fsr), ("imu", imu)):
         for field in dataclasses.fields(model) if model is not None else ():
@@ -48,3 +112,10 @@ def check_sensing(fsr, imu, encoders, delay):
             raise ValueError(str(error).replace("sensors[0]", "encoders")) from None
     if isinstance(delay, bool) or not isinstance(delay, int) or delay < 0:
         raise ValueError(f"sensor_delay must be an integer >= 0 (cycles), got {delay!r}")
+    if observer is not None:
+        _check_observer(observer, fsr, imu, encoders)
+        predict = observer.predict
+        if predict is not None and (isinstance(predict, bool) or not isinstance(predict, int)
+                                    or not 0 <= predict <= delay):
+            raise ValueError(f"observer.predict must be an integer in 0 .. sensor_delay "
+                             f"({delay}) or None, got {predict!r}")
