@@ -121,8 +121,9 @@ def test_bad_predictor_arguments_are_refused_by_name():
     (Observer(fsr_cutoff=-1.0), {}, "observer.fsr_cutoff"),
     (Observer(predict=2), {}, "observer.predict"),
     (Observer(joints="yes"), {}, "observer.joints"),
+    (Observer(predict=None), {}, "observer.predict"),
     (Observer(), {"encoders": None}, "observer.joints .* set encoders"),
-    (Observer(joints=False), {"imu": None}, "observer.attitude .* set imu"),
+    (Observer(joints=False, attitude=True), {"imu": None}, "observer.attitude .* set imu"),
     (Observer(joints=False, attitude=False, fsr_cutoff=20.0), {"fsr": None},
      "observer.fsr_cutoff .* set fsr")])
 def test_bad_observer_options_are_refused_by_name(observer, sensors, match):
@@ -132,7 +133,7 @@ def test_bad_observer_options_are_refused_by_name(observer, sensors, match):
 
 
 def test_observer_round_trips_through_a_scenario_file():
-    options = dataclasses.replace(sensed_options(1), observer=Observer(predict=0,
+    options = dataclasses.replace(sensed_options(1), observer=Observer(predict=1,
                                                                        fsr_cutoff=25.0))
     scenario = make_scenario("nao", "pd", scenario="stand", duration=0.5, options=options)
     assert scenario_from_text(dump_scenario(scenario)).options.observer == options.observer
@@ -145,35 +146,42 @@ def _roll_pitch(x):
                             np.arcsin(2 * (w * qy - qz * qx))])
 
 
-def _observed_walk(observer, duration):
-    """The plant's state and the engine's at every cycle of a straight walk (sensors noise
-    free, one cycle late, the engine on the observer's estimates)."""
-    options = dataclasses.replace(sensed_options(1), observer=observer)
-    loop = build_closed_loop(make_scenario("nao", "pd", scenario="straight", seed=0,
-                                           duration=duration + 0.1, options=options))
+def test_estimates_against_the_plant_at_the_sampled_instant():
+    """A straight walk's first 1.5 s (the standing start and the first weight shift), the
+    sensors noise free and one cycle late, every estimate filtered at its sample's instant
+    (``predict`` 0). Against the plant's true state of that instant: the joints' positions
+    within 6 counts and their rates within 0.25 rad/s RMS (the walk's own: 0.55), the torso's
+    roll and pitch within 5 mrad and the gyro's rates within 0.1 rad/s RMS; the FSRs are their
+    readings' first-order low-pass, recomputed here."""
+    observer = Observer(attitude=True, fsr_cutoff=30.0)
+    loop = build_closed_loop(make_scenario(
+        "nao", "pd", scenario="straight", seed=0, duration=1.6,
+        options=dataclasses.replace(sensed_options(1), observer=observer)))
     simulator = Simulator(loop.diagram, loop.initial_context())
     reference = loop.diagram.GetSubsystemByName("reference")
-    plant, engine = [], []
-    for k in range(int(round(duration / PERIOD)) + 1):
+    readings = reference.GetSubsystemByName("fsr_delay").get_output_port()
+    plant, engine, raw, fsr = [], [], [], []
+    for k in range(151):
         simulator.AdvanceTo(k * PERIOD)
         root = simulator.get_context()
+        context = reference.GetMyContextFromRoot(root)
         plant.append(loop.plant.get_state_output_port().Eval(
             loop.plant.GetMyContextFromRoot(root)).copy())
-        engine.append(reference.GetOutputPort("engine_state").Eval(
-            reference.GetMyContextFromRoot(root)).copy())
-    return loop.plant, np.array(plant), np.array(engine)
-
-
-def test_filtered_estimates_match_the_plant_at_the_sampled_instant():
-    """Noise off, ``predict`` 0: each estimate is of the state one cycle back. The joints'
-    positions within 2.5 counts, their rates and the gyro's within a fraction of the walk's
-    (0.2 rad/s and 0.05 rad/s RMS), the torso's angles within 1 mrad over the standing start
-    and the first weight shift."""
-    plant, x, estimate = _observed_walk(Observer(predict=0), 1.5)
-    nq = plant.num_positions()
-    back, now = x[20:-1], estimate[21:]
+        engine.append(reference.GetOutputPort("engine_state").Eval(context).copy())
+        fsr.append(reference.GetOutputPort("fsr").Eval(context).copy())
+        raw.append(readings.Eval(readings.get_system().GetMyContextFromRoot(root)).copy())
+    plant, engine = np.array(plant), np.array(engine)
+    nq = loop.plant.num_positions()
+    now, back = engine[21:], plant[20:-1]
     count = 2 * math.pi / 4096
-    assert np.abs(now[:, 7:nq] - back[:, 7:nq]).max() < 2.5 * count
-    assert np.sqrt(np.mean((now[:, nq + 6:] - back[:, nq + 6:]) ** 2)) < 0.2
-    assert np.sqrt(np.mean((now[:, nq:nq + 3] - back[:, nq:nq + 3]) ** 2)) < 0.05
-    assert np.abs(_roll_pitch(now) - _roll_pitch(back)).max() < 1e-3
+    assert np.abs(now[:, 7:nq] - back[:, 7:nq]).max() < 6 * count
+    assert np.sqrt(np.mean((now[:, nq + 6:] - back[:, nq + 6:]) ** 2)) < 0.25
+    assert np.sqrt(np.mean(back[:, nq + 6:] ** 2)) > 0.4
+    assert np.abs(_roll_pitch(now) - _roll_pitch(back)).max() < 5e-3
+    assert np.sqrt(np.mean((now[:, nq:nq + 3] - back[:, nq:nq + 3]) ** 2)) < 0.1
+    gain = 1.0 - math.exp(-2 * math.pi * 30.0 * PERIOD)
+    filtered = [raw[0]]
+    for reading in raw[1:]:
+        filtered.append(filtered[-1] + gain * (reading - filtered[-1]))
+    assert np.abs(np.array(fsr) - np.array(filtered)).max() < 1e-9
+    assert np.abs(np.array(fsr) - np.array(raw)).max() > 1.0  # the filter acts

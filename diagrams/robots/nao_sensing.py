@@ -1,8 +1,8 @@
 """The NAO's sensors between its plant and its walking engine: FSRs, inertial unit, encoders.
 
-:class:`SensedReference` wraps the walking engine (a system with input ``plant_state``) so
-that it reads the sensors instead of the plant. Its ``plant_state`` input is the plant's; the
-engine gets the *engine state*, the plant's state with
+:class:`SensedReference` wraps the walking engine (input ``plant_state``) so that it reads
+the sensors (or :mod:`~smclab.diagrams.robots.nao_observer`'s estimates) instead of the
+plant. Its ``plant_state`` input is the plant's; the engine gets the *engine state*, with
 
 - the joints' positions and velocities from the joint encoders (:class:`~smclab.diagrams.
   sensors.EncoderQuantisation`, velocity by differencing on the engine's cycle; the coupled
@@ -196,10 +196,11 @@ class SensedReference(Diagram):
             command = builder.AddNamedSystem("servo_command", MatrixGain(
                 np.hstack([np.eye(n), np.zeros((n, n))])))
             builder.Connect(engine.GetOutputPort("desired_state"), command.get_input_port())
-            encoder = estimated(builder, joint_predictor(
-                plant, joints, servo, posture, encoders.counts_per_turn, observer.load_change,
-                delay, period, observer.horizon(delay)), positions.get_output_port(), "joint_observer",
-                command.get_output_port())
+            predictor = joint_predictor(plant, joints, servo, posture, encoders.counts_per_turn,
+                                        observer.load_change, delay, period,
+                                        observer.predict)
+            encoder = estimated(builder, predictor, positions.get_output_port(),
+                                "joint_observer", command.get_output_port())
         # The rest of the state (the base's pose and velocities) of the same sample, so that
         # the engine never combines a delayed joint angle with a newer base attitude.
         parts = [x, encoder]
@@ -224,7 +225,7 @@ class SensedReference(Diagram):
             if observer is not None and observer.attitude:
                 readout = estimated(builder, attitude_predictor(
                     observer.angular_jerk, observer.angle_std, observer.gyro_std, delay,
-                    period, observer.horizon(delay)), readout, "attitude_observer")
+                    period, observer.predict), readout, "attitude_observer")
             parts.append(readout)
             builder.ExportOutput(readout, "imu")
         mux = builder.AddNamedSystem("engine_inputs", Multiplexer([p.size() for p in parts]))

@@ -33,8 +33,15 @@ class Imu:
 
 @dataclasses.dataclass(frozen=True)
 class Observer:
-    """The engine's estimate of its state now from its delayed sensors
-    (:mod:`~smclab.diagrams.robots.nao_observer`: Kalman predictors over ``sensor_delay``).
+    """The engine's estimates from its delayed sensors (:mod:`~smclab.diagrams.robots.
+    nao_observer`: steady-state Kalman filters on the engine's cycle, carried ``predict``
+    cycles on towards now).
+
+    By default the joints are estimated at their sample's instant, the attitude and the FSRs
+    read as they arrive. Carried over the delay, the joints move with their commands while
+    the base's pose, which no sensor here predicts, stays the sample's: the feet the engine
+    computes from both then move with its own corrections. The gyro, read once per cycle,
+    aliases the torso's faster rocking, and a model of smooth angular motion lags a push.
 
     Attributes
     ----------
@@ -45,33 +52,28 @@ class Observer:
         The joints' model: the standard deviation of the change of a joint's load
         acceleration over one cycle (rad/s^2, > 0).
     attitude : bool
-        The torso's roll, pitch and the gyro's rates predicted over the delay (needs
-        ``imu``).
+        The torso's roll, pitch and the gyro's rates filtered (needs ``imu``).
     angular_jerk : float
         The attitude's model: the standard deviation of the change of the torso's angular
         acceleration over one cycle (rad/s^2, > 0).
     angle_std, gyro_std : float
-        The attitude's model: the on-board angle's (rad) and the gyro's (rad/s) noise, > 0.
+        The attitude's model: the on-board angle's (rad) and the gyro's (rad/s) error, > 0;
+        the gyro's as a measure of the angle's rate between two cycles' samples.
     fsr_cutoff : float or None
         The FSRs low-passed at this frequency (Hz, > 0; needs ``fsr``); ``None``: as read.
-    predict : int or None
-        The cycles the joints' and the attitude's estimates are carried over, at most
-        ``sensor_delay`` (0: filtered at the sample's instant); ``None``: the whole delay,
-        the estimate of now.
+    predict : int
+        The cycles the joints' and the attitude's estimates are carried on from their
+        sample's instant, ``0 .. sensor_delay`` (``sensor_delay``: the estimate of now).
     """
 
     joints: bool = True
     load_change: float = 10.0
-    attitude: bool = True
-    angular_jerk: float = 20.0
+    attitude: bool = False
+    angular_jerk: float = 2.0
     angle_std: float = 0.002
-    gyro_std: float = 0.01
+    gyro_std: float = 0.1
     fsr_cutoff: float | None = None
-    predict: int | None = None
-
-    def horizon(self, delay):
-        """The cycles the estimates are carried over at a sensor delay of ``delay``."""
-        return delay if self.predict is None else self.predict
+    predict: int = 0
 
 
 def _check_observer(observer, fsr, imu, encoders):
@@ -115,7 +117,7 @@ def check_sensing(fsr, imu, encoders, delay, observer=None):
     if observer is not None:
         _check_observer(observer, fsr, imu, encoders)
         predict = observer.predict
-        if predict is not None and (isinstance(predict, bool) or not isinstance(predict, int)
-                                    or not 0 <= predict <= delay):
+        if isinstance(predict, bool) or not isinstance(predict, int) or not (
+                0 <= predict <= delay):
             raise ValueError(f"observer.predict must be an integer in 0 .. sensor_delay "
-                             f"({delay}) or None, got {predict!r}")
+                             f"({delay}), got {predict!r}")
