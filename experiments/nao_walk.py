@@ -1,9 +1,10 @@
 """Walk quality of the NAO: every plan over carpet seeds, against the targets.
 
 ``python -m smclab.experiments.nao_walk [--controller pd] [--seeds 0 1 2 3 4] [--sensed DELAY]
-[--options YAML] [--speeds] [--out DIR]`` runs each plan on each carpet seed (``--sensed``: the
-engine on the NAO's sensors at that delay with its gains for it,
-:func:`~smclab.diagrams.robots.nao_options.sensed_options`), writes ``walk_quality.json`` and
+[--observer YAML] [--options YAML] [--speeds] [--out DIR]`` runs each plan on each carpet seed
+(``--sensed``: the engine on the NAO's sensors at that delay with its gains for it,
+:func:`~smclab.diagrams.robots.nao_options.sensed_options`; ``--observer``: reading their
+estimates, an ``Observer``'s fields over its defaults), writes ``walk_quality.json`` and
 prints the Markdown table (:func:`smclab.experiments.report_nao.quality_table`); with
 ``--speeds``, the speed plans instead (:data:`SPEEDS`, each for :data:`SPEED_DURATION`), into
 ``speeds.json`` and the speed table (:func:`~smclab.experiments.report_nao.speed_table`). Measures:
@@ -13,6 +14,7 @@ NAO study (``experiments/studies/nao.yaml``) measures its runs with the same fun
 """
 
 import argparse
+import dataclasses
 import functools
 from pathlib import Path
 
@@ -23,6 +25,7 @@ from smclab.analysis.walk_quality import walk_quality
 from smclab.diagrams import get_robot, run
 from smclab.diagrams.io import write_json
 from smclab.diagrams.robots.nao_options import sensed_options
+from smclab.diagrams.robots.nao_sensor_options import Observer
 from smclab.diagrams.typed_yaml import load_typed
 from smclab.experiments.nao_speeds import turned_angle
 from smclab.experiments.report_nao import quality_table, speed_table
@@ -163,6 +166,9 @@ def main(argv=None):
     parser.add_argument("--sensed", type=int, default=None, metavar="DELAY",
                         help="the engine on the NAO's sensors, DELAY cycles late, with its "
                              "gains for that delay (under --options)")
+    parser.add_argument("--observer", default=None, metavar="YAML",
+                        help="with --sensed: the engine reads the observer's estimates, "
+                             "Observer fields over its defaults, e.g. '{}' (under --options)")
     parser.add_argument("--options", default=None, metavar="YAML",
                         help="NaoOptions fields over the defaults, e.g. '{fsr: {}, imu: {}}'")
     parser.add_argument("--speeds", action="store_true",
@@ -172,6 +178,10 @@ def main(argv=None):
     gains = _gains(parser, args.gain)
     try:
         base = None if args.sensed is None else sensed_options(args.sensed)
+        if args.observer is not None:
+            if base is None:
+                parser.error("--observer estimates from the sensors: set --sensed")
+            base = dataclasses.replace(base, observer=load_typed(Observer, args.observer))
         options = base if args.options is None else load_typed(
             NAO.options_class, args.options, defaults=base or NAO.options_class())
         if args.speeds:

@@ -185,3 +185,19 @@ def test_estimates_against_the_plant_at_the_sampled_instant():
         filtered.append(filtered[-1] + gain * (reading - filtered[-1]))
     assert np.abs(np.array(fsr) - np.array(filtered)).max() < 1e-9
     assert np.abs(np.array(fsr) - np.array(raw)).max() > 1.0  # the filter acts
+
+
+def test_the_walk_table_reads_an_observer_flag(monkeypatch, capsys):
+    from smclab.experiments import nao_walk
+    seen = []
+    monkeypatch.setattr(nao_walk, "quality_rows", lambda *args, **kwargs: seen.append(
+        kwargs["options"]) or [])
+    monkeypatch.setattr(nao_walk, "quality_table", lambda rows: [])
+    nao_walk.main(["--sensed", "1", "--observer", "{fsr_cutoff: 30.0}"])
+    assert seen == [dataclasses.replace(sensed_options(1), observer=Observer(fsr_cutoff=30.0))]
+    for argv, message in ((["--observer", "{}"], "set --sensed"),
+                          (["--sensed", "1", "--observer", "{gain: 1}"], "gain")):
+        with pytest.raises(SystemExit) as stop:
+            nao_walk.main(argv)
+        assert stop.value.code == 2
+        assert message in capsys.readouterr().err.splitlines()[-1]
