@@ -157,8 +157,8 @@ class Nao(NaoKicks, Robot):
         check_sensing(options.fsr, options.imu, options.encoders, options.sensor_delay,
                       options.observer)
         if options.balance.reads_fsr and options.fsr is None:
-            raise ValueError("balance.support_load, k_cop_pitch, k_cop_roll and k_force read "
-                             "the soles' FSRs: set fsr")
+            raise ValueError("balance.support_load, k_cop_pitch, k_cop_roll, k_force and "
+                             "k_force_rate read the soles' FSRs: set fsr")
         adjustment = options.step_adjustment
         if adjustment is not None and period is None:
             raise ValueError("step_adjustment runs on the engine's cycle: set feedback_period")
