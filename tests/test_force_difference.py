@@ -105,7 +105,7 @@ def test_the_control_moves_the_double_support_zmp_onto_the_plan():
 
 @pytest.mark.parametrize("text, match", [
     ("{balance: {k_force_rate: -0.2}}", "k_force_rate must be finite and >= 0"),
-    ("{balance: {k_force_rate: 0.2}}", "read the soles' FSRs: set fsr"),
+    ("{balance: {k_force_rate: 0.2}}", "k_force_rate read the soles' FSRs: set fsr"),
     ("{fsr: {}, balance: {k_force_rate: 0.2}, feedback_period: null}",
      "k_force_rate runs on the engine's cycle: set feedback_period")])
 def test_a_scenario_with_bad_force_settings_is_refused_by_name(text, match):
