@@ -72,9 +72,11 @@ def cmd_reproduce(args):
 
 def cmd_bench(args):
     """Run the robustness benchmark of ``args`` and render its ``bench.md``; returns 0."""
+    from smclab.diagrams.io import write_json
     from smclab.experiments.bench import bench_study, ladder_from_text, ladder_text
+    from smclab.experiments.bench_usage import run_bench, usage_line
     from smclab.experiments.report_bench import FIGURES, bench_markdown
-    from smclab.experiments.study import read_rows, run_study
+    from smclab.experiments.study import read_rows
 
     text, where = ladder_text(args.robot)
     ladder = ladder_from_text(text, where=where)
@@ -84,13 +86,15 @@ def cmd_bench(args):
     prepare_set(folder, "--out")
     write_text(folder / "ladder.yaml", text)  # the ladder the rows are scored on
     say = None if args.quiet else (lambda line: print(line, flush=True))
-    path = run_study(study, args.out, quick=args.quick, workers=args.workers, dask=args.dask,
-                     progress=say)
+    path, usage = run_bench(study, args.out, quick=args.quick, workers=args.workers,
+                            dask=args.dask, progress=say)
+    write_json(folder / "usage.json", usage)
     figures = [name for name in FIGURES if (folder / name).exists()]
     bench = folder / "bench.md"
     write_text(bench, bench_markdown(read_rows(path)["rows"], ladder, figures=figures,
                                      heading="#") + "\n")
     if not args.quiet:
+        print(f"{study.name}: {usage_line(usage)}")
         print(f"wrote {path} and {bench}")
     return 0
 

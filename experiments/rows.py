@@ -10,6 +10,7 @@ change is not run again, and one whose code changed is.
 import functools
 import hashlib
 import json
+import os
 from importlib import resources
 from pathlib import Path
 
@@ -17,8 +18,8 @@ from smclab.diagrams.io import json_safe, write_text
 from smclab.diagrams.versions import versions
 from smclab.experiments.study_run import now
 
-__all__ = ["CODE_PACKAGES", "LAYOUT", "code_version", "previous_rows", "read_rows",
-           "write_rows"]
+__all__ = ["CODE_PACKAGES", "LAYOUT", "append_row", "code_version", "journal_path",
+           "previous_rows", "read_journal", "read_rows", "write_rows"]
 
 #: The rows file's layout; :func:`read_rows` refuses any other.
 LAYOUT = 1
@@ -75,17 +76,61 @@ def write_rows(path, study, quick, rows, complete, facts=None):
     write_text(path, json.dumps(json_safe(data), indent=1, allow_nan=False) + "\n")
 
 
+def journal_path(path):
+    """The rows journal of the rows file ``path``: ``rows.jsonl`` beside ``rows.json``."""
+    return Path(path).with_suffix(".jsonl")
+
+
+def append_row(path, row):
+    """Append ``row`` as one line of strict JSON to the journal of the rows file ``path``
+    and ``fsync`` it: one write of one line, so a kill leaves the line whole or torn, never
+    another row changed. A torn last line is ended first, so the new row stands on its own."""
+    line = (json.dumps(json_safe(row), allow_nan=False) + "\n").encode()
+    journal = journal_path(path)
+    journal.parent.mkdir(parents=True, exist_ok=True)
+    fd = os.open(journal, os.O_RDWR | os.O_APPEND | os.O_CREAT, 0o666)
+    try:
+        end = os.lseek(fd, 0, os.SEEK_END)
+        if end and os.pread(fd, 1, end - 1) != b"\n":
+            line = b"\n" + line
+        os.write(fd, line)
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+def read_journal(path):
+    """The rows in the journal of the rows file ``path``, in the order appended (``[]`` when
+    there is none); a line that is not a whole row (torn by a kill mid-write) is dropped."""
+    try:
+        text = journal_path(path).read_bytes().decode(errors="replace")
+    except FileNotFoundError:
+        return []
+    rows = []
+    for line in text.splitlines():
+        try:
+            row = json.loads(line)
+        except json.JSONDecodeError:
+            continue
+        if isinstance(row, dict) and "id" in row and "seed" in row:
+            rows.append(row)
+    return rows
+
+
 def previous_rows(paths):
-    """``{(id, seed, request): row}`` of the rows files among ``paths`` that can be read
-    (``None`` and missing paths are skipped)."""
+    """``{(id, seed, request): row}`` of the rows files among ``paths`` that can be read and
+    of their journals (a journal's row, the later, stands over the file's; ``None`` and
+    missing paths are skipped)."""
     found = {}
     for path in paths:
-        if path is None or not Path(path).exists():
+        if path is None:
             continue
-        try:
-            data = read_rows(path)
-        except ValueError:
-            continue
-        for row in data["rows"]:
+        rows = []
+        if Path(path).exists():
+            try:
+                rows = read_rows(path)["rows"]
+            except ValueError:
+                pass
+        for row in [*rows, *read_journal(path)]:
             found[(row["id"], row["seed"], row.get("request"))] = row
     return found

@@ -7,7 +7,7 @@ measured: :func:`evaluate`), :mod:`~smclab.experiments.rows` (the rows file: :fu
 :data:`LAYOUT`, the code key :func:`code_version`) and :mod:`~smclab.experiments.run_queue`
 (the runs of several studies on one executor: :class:`RunQueue`). :func:`run_study` evaluates
 one study on :func:`~smclab.tuning.executors.open_executor` (in-process, local workers or
-Dask) into ``OUT/NAME/rows.json``; the file is rewritten after every run, so a study
+Dask) into ``OUT/NAME/rows.json``; each run's row is journaled as it ends, so a study
 interrupted at any point resumes without re-running a run whose row is there under the same
 code, and a run with the same requested scenario and measures as one already evaluated
 (``memo``) copies it.

@@ -3,8 +3,12 @@
 :class:`StudyJob` reads the study's rows file (and the queue's checkpoint) and keeps a row for
 a run of the same (id, seed, request) computed by this
 :func:`~smclab.experiments.rows.code_version`; the rows of the study's other tiers that the
-file holds are kept beside them (:func:`keep_outside`). Each run's row is stored as it ends,
-the file rewritten, and the study's cross-run figures drawn when the last one ends.
+file holds are kept beside them (:func:`keep_outside`). Each run's row is stored as it ends and
+appended to the rows journal (:func:`~smclab.experiments.rows.append_row`); the rows file is
+rewritten whenever the rows stored have doubled since its last write, when the queue is
+interrupted (:meth:`StudyJob.flush`) and, complete, when the last run ends, so its writes
+cost a few times its final size in all rather than one whole file per run. The study's
+cross-run figures are drawn when the last run ends.
 """
 
 import shutil
@@ -13,7 +17,13 @@ from pathlib import Path
 from smclab.diagrams.io import atomic_folder
 from smclab.diagrams.resolve import resolve
 from smclab.diagrams.scenario_files import dump_scenario
-from smclab.experiments.rows import code_version, previous_rows, write_rows
+from smclab.experiments.rows import (
+    append_row,
+    code_version,
+    journal_path,
+    previous_rows,
+    write_rows,
+)
 from smclab.experiments.study_run import measure_function, now
 from smclab.experiments.study_spec import FIGURES
 
@@ -39,6 +49,8 @@ class StudyJob:
                      for run, text in zip(self.runs, self.requests)]
         self.kept = [] if quick else keep_outside(study, self.runs, previous)
         self.closed = False
+        self.done = sum(row is not None for row in self.rows)
+        self.written = self.done  # rows stored at the rows file's last write
         for i, row in enumerate(self.rows):
             if row is not None:
                 _remember(queue.memo, self.key(i), (_outcome(row), self.folder(i),
@@ -88,23 +100,39 @@ class StudyJob:
             self.dumps[key] = dump_scenario(run.scenario)
         return self.dumps[key]
 
-    def write(self, done, complete):
+    def targets(self):
+        """The rows files this job writes: its own and the queue's checkpoint."""
         checkpoint = Path(self.queue.checkpoint) if self.queue.checkpoint else self.path
-        for target in {self.path, checkpoint}:
+        return sorted({self.path, checkpoint})
+
+    def write(self, complete):
+        """Rewrite the rows files with every row stored (and the kept ones)."""
+        done = [r for r in self.rows if r is not None]
+        for target in self.targets():
             write_rows(target, self.study, self.quick, [*done, *self.kept], complete,
                        self.facts())
+        self.written = self.done
+
+    def flush(self):
+        """Rewrite the rows files if a row was stored since their last write (an interrupted
+        queue leaves them holding every row that ended)."""
+        if not self.closed and self.done > self.written:
+            self.write(False)
 
     def store(self, i, out, copied=None):
         run, name = self.runs[i], self.study.name
         _remember(self.queue.memo, self.key(i), (out, self.folder(i), f"{name}/{run.folder}"))
         out = out | {"wall_s": 0.0, "cpu_s": 0.0, "started": now()} if copied else out
+        self.done += self.rows[i] is None
         self.rows[i] = {"id": run.id, "seed": run.seed, "request": self.requests[i], **out,
                         "folder": f"{name}/{run.folder}" if run.files and out["measures"]
                         is not None else None, "finished": now(), "copied_from": copied,
                         "code": code_version()}
-        done = [r for r in self.rows if r is not None]
-        self.write(done, len(done) == len(self.rows))
-        self.queue.say(f"{name}: {run.folder} ({len(done)}/{len(self.rows)}) "
+        for target in self.targets():
+            append_row(target, self.rows[i])
+        if self.done >= 2 * self.written and self.done < len(self.rows):
+            self.write(False)
+        self.queue.say(f"{name}: {run.folder} ({self.done}/{len(self.rows)}) "
                        f"{out['wall_s']:.1f} s" + (f" (copied from {copied})" if copied else ""))
 
     def close_if_done(self):
@@ -112,7 +140,9 @@ class StudyJob:
         if self.closed or self.pending():
             return
         self.closed = True
-        self.write(self.rows, True)
+        self.write(True)
+        for target in self.targets():  # the rows file holds every row now
+            journal_path(target).unlink(missing_ok=True)
         if self.study.measures in FIGURES:
             measure_function(FIGURES[self.study.measures])([*self.rows, *self.kept],
                                                            self.path.parent)

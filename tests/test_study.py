@@ -319,14 +319,15 @@ class _RecordingExecutor:
     def __init__(self):
         self.durations = []
 
-    def submit(self, fn, text, *args):
+    def submit(self, fn, item):
         import concurrent.futures
 
         from smclab.diagrams.scenario_files import scenario_from_text
 
-        self.durations.append(scenario_from_text(text).duration)
+        if item[0] == "run":  # ("run", k, (request text, measures, folder, figures))
+            self.durations.append(scenario_from_text(item[2][0]).duration)
         future = concurrent.futures.Future()
-        future.set_result(fn(text, *args))
+        future.set_result(fn(item))
         return future
 
 

@@ -46,7 +46,8 @@ def test_dask_local_cluster_matches_serial(serial):
     distributed = pytest.importorskip("distributed")
     with distributed.LocalCluster(n_workers=1, threads_per_worker=3, processes=False,
                                   protocol="tcp", host="127.0.0.1",
-                                  dashboard_address=None) as cluster, \
+                                  dashboard_address="127.0.0.1:0",
+                                  scheduler_kwargs={"dashboard": False}) as cluster, \
             distributed.Client(cluster) as client:
         assert search_pair(client.get_executor()) == serial
         # The arm cost, pickled to the cluster and simulated there.
@@ -72,3 +73,24 @@ def test_open_executor_errors_quickly():
     assert time.perf_counter() - start < 10.0
     with open_executor() as executor:
         assert executor is None
+
+
+def test_a_local_cluster_beside_one_on_port_8787_does_not_warn():
+    import socket
+    import warnings
+
+    pytest.importorskip("distributed")
+    taken = socket.socket()
+    try:
+        taken.bind(("127.0.0.1", 8787))
+        taken.listen()
+    except OSError:
+        pass  # another cluster holds it already
+    try:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            with open_executor(dask="local", local_workers=1) as executor:
+                assert executor.submit(sum, [1, 2]).result() == 3
+    finally:
+        taken.close()
+    assert not [w for w in caught if "already in use" in str(w.message)]

@@ -79,7 +79,8 @@ def test_workers_lost_beyond_the_retries_is_a_clear_error(tmp_path):
 def test_a_dask_worker_killed_mid_search(undisturbed, tmp_path):
     distributed = pytest.importorskip("distributed")
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  host="127.0.0.1", dashboard_address=None) as cluster, \
+                                  host="127.0.0.1", dashboard_address="127.0.0.1:0",
+                                  scheduler_kwargs={"dashboard": False}) as cluster, \
             distributed.Client(cluster) as client:
         before = set(client.run(os.getpid).values())
         result = pso.minimize(KillAt(str(tmp_path / "count"), at=9), BOX,

@@ -192,14 +192,24 @@ def _dask_client(address, connect_timeout, local_workers):
     except ImportError:
         raise ValueError("--dask needs the optional extra: pip install 'smclab[dask]'") from None
     if address == "local":
-        cluster = LocalCluster(n_workers=local_workers or os.cpu_count() or 1,
-                               threads_per_worker=1, processes=True, host="127.0.0.1",
-                               dashboard_address=None)
-        try:
-            with Client(cluster) as client:
-                yield client
-        finally:
-            cluster.close()
+        import dask
+
+        # The scheduler serves HTTP (health, metrics) even without a dashboard, at 8787 when
+        # given no address: port 0 takes a free one, so a second cluster does not warn. The
+        # workers' statistical profiler (a stack sample every 10 ms) and GIL monitor feed only
+        # the dashboard, and cost CPU inside every task: off (the nannies pass the config on).
+        quiet = {"distributed.worker.profile.enabled": False,
+                 "distributed.admin.system-monitor.gil.enabled": False}
+        with dask.config.set(quiet):
+            cluster = LocalCluster(n_workers=local_workers or os.cpu_count() or 1,
+                                   threads_per_worker=1, processes=True, host="127.0.0.1",
+                                   dashboard_address="127.0.0.1:0",
+                                   scheduler_kwargs={"dashboard": False})
+            try:
+                with Client(cluster) as client:
+                    yield client
+            finally:
+                cluster.close()
         return
     probe_dask(address, connect_timeout)
     try:
