@@ -37,7 +37,8 @@ def add_study_parsers(sub):
         "bench", help="the robustness benchmark: every law on a robot's perturbation ladders",
         description="Run the robot's ladders (experiments/bench/ROBOT.yaml, or a ladder file) "
                     "on the held-out seeds into OUT/bench-ROBOT/rows.json (resumed where it "
-                    "stopped) and render bench.md beside it.")
+                    "stopped) and render bench.md beside it; usage.json there says where the "
+                    "CPU went (this process by thread, each worker, the rows, the tree).")
     bench.add_argument("robot", metavar="ROBOT|FILE.yaml")
     bench.add_argument("--laws", metavar="LAW,LAW", help="default: every registered law")
     bench.add_argument("--categories", metavar="NAME,NAME",
