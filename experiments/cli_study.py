@@ -37,7 +37,8 @@ def add_study_parsers(sub):
         "bench", help="the robustness benchmark: every law on a robot's perturbation ladders",
         description="Run the robot's ladders (experiments/bench/ROBOT.yaml, or a ladder file) "
                     "on the held-out seeds into OUT/bench-ROBOT/rows.json (resumed where it "
-                    "stopped) and render bench.md beside it.")
+                    "stopped) and render bench.md beside it; usage.json there says where the "
+                    "CPU went (this process by thread, each worker, the rows, the tree).")
     bench.add_argument("robot", metavar="ROBOT|FILE.yaml")
     bench.add_argument("--laws", metavar="LAW,LAW", help="default: every registered law")
     bench.add_argument("--categories", metavar="NAME,NAME",
@@ -72,9 +73,11 @@ def cmd_reproduce(args):
 
 def cmd_bench(args):
     """Run the robustness benchmark of ``args`` and render its ``bench.md``; returns 0."""
+    from smclab.diagrams.io import write_json
     from smclab.experiments.bench import bench_study, ladder_from_text, ladder_text
+    from smclab.experiments.bench_usage import run_bench, usage_line
     from smclab.experiments.report_bench import FIGURES, bench_markdown
-    from smclab.experiments.study import read_rows, run_study
+    from smclab.experiments.study import read_rows
 
     text, where = ladder_text(args.robot)
     ladder = ladder_from_text(text, where=where)
@@ -84,13 +87,15 @@ def cmd_bench(args):
     prepare_set(folder, "--out")
     write_text(folder / "ladder.yaml", text)  # the ladder the rows are scored on
     say = None if args.quiet else (lambda line: print(line, flush=True))
-    path = run_study(study, args.out, quick=args.quick, workers=args.workers, dask=args.dask,
-                     progress=say)
+    path, usage = run_bench(study, args.out, quick=args.quick, workers=args.workers,
+                            dask=args.dask, progress=say)
+    write_json(folder / "usage.json", usage)
     figures = [name for name in FIGURES if (folder / name).exists()]
     bench = folder / "bench.md"
     write_text(bench, bench_markdown(read_rows(path)["rows"], ladder, figures=figures,
                                      heading="#") + "\n")
     if not args.quiet:
+        print(f"{study.name}: {usage_line(usage)}")
         print(f"wrote {path} and {bench}")
     return 0
 
