@@ -60,13 +60,18 @@ def time_walk(duration, controller, double_support="python", model_mass_error=0.
     return seconds, not fallen, loop.plan
 
 
-def time_plant_only(duration, plan):
-    """CPU seconds of the bare plant (contact, SAP) under zero torque, from the walk's start."""
+def bare_plant_diagram():
+    """``(diagram, plant)``: the exo's plant on its floor under a constant zero torque."""
     builder = DiagramBuilder()
     plant = make_exo_plant(EXO.plant_time_step, builder)
     source = builder.AddSystem(ConstantVectorSource(np.zeros(plant.num_actuators())))
     builder.Connect(source.get_output_port(), plant.get_actuation_input_port())
-    diagram = builder.Build()
+    return builder.Build(), plant
+
+
+def time_plant_only(duration, plan):
+    """CPU seconds of the bare plant (contact, SAP) under zero torque, from the walk's start."""
+    diagram, plant = bare_plant_diagram()
     context = diagram.CreateDefaultContext()
     EXO.set_initial_state(plant, plant.GetMyContextFromRoot(context), plan, None)
     return cpu_advance(diagram, context, duration)
