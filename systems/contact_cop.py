@@ -11,14 +11,17 @@ which that wrench has no horizontal moment is the centre of pressure, exactly th
 (``x = sum(x_i f_zi - z_i f_xi) / sum f_zi``); ``tests/test_contact_cop.py`` checks it against
 the Python :class:`~smclab.systems.ground_reaction.CenterOfPressure` (any ground, from
 ``contact_results``, one Python call per sample) to round-off. Each foot's number of point
-contacts is the number of its collision spheres that penetrate the ground at ``q0``.
+contacts is the number of its collision spheres that penetrate the ground at ``q0``: for a
+planar chain decided by short height expressions (the offsets turned by the summed joint
+angles), and by the symbolic kinematics' own only within 1 nm of the threshold, so the count
+is the kinematics' at a fraction of its cost.
 
 A planar (sagittal) walker's base has no lateral rows: its lateral CoP is 0, as its ZMP's.
 """
 
 import numpy as np
 from pydrake.geometry import Sphere
-from pydrake.symbolic import Expression, MakeVectorVariable, if_then_else
+from pydrake.symbolic import Expression, MakeVectorVariable, cos, if_then_else, sin
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import Multiplexer, SymbolicVectorSystem
 
@@ -108,8 +111,9 @@ class FlatGroundCenterOfPressure(Diagram):
         wrench = _linear(pinv, w[u])  # the contact wrench at the base origin (tau, f)
         rise = float(rise)
         cop = ground_point(wrench, _linear(A, q0, b), weight, rise)
-        counts = [contact_count(heights)
-                  for heights in _sphere_heights(plant, spheres, q0, rise)]
+        quick = _planar_heights(plant, spheres, q0, rise)
+        counts = [contact_count(heights, quick=None if quick is None else quick[k])
+                  for k, heights in enumerate(_sphere_heights(plant, spheres, q0, rise))]
         builder = DiagramBuilder()
         mux = builder.AddNamedSystem("forces_and_state", Multiplexer([nv, nq + nv]))
         formula = builder.AddNamedSystem("cop_formula", SymbolicVectorSystem(
@@ -121,8 +125,14 @@ class FlatGroundCenterOfPressure(Diagram):
         builder.BuildInto(self)
 
 
-def contact_count(heights, margin=0.0):
+def contact_count(heights, margin=0.0, quick=None, tolerance=1e-9):
     """The number of spheres whose centre is less than ``radius - margin`` above the ground.
+
+    With ``quick`` (one expression per sphere, within ``tolerance`` of its height wherever it
+    is evaluated, and cheaper to evaluate), a sphere whose quick height is more than
+    ``tolerance`` from ``radius - margin`` is decided by it, and only one within that band
+    by its height itself: the count is the one of ``heights`` alone, at the cost of the quick
+    heights nearly everywhere.
 
     The count is a chain of ``if_then_else`` (``z_k < r_k - margin ? 1 + rest : rest``), not a
     sum of them: Drake orders a sum's terms by comparing them structurally, and each time it
@@ -137,13 +147,26 @@ def contact_count(heights, margin=0.0):
     margin : float
         The penetration (m) from which a sphere counts.
 
+    quick : sequence of Expression, optional
+        The quick heights, in the order of ``heights``.
+    tolerance : float
+        Bound on ``|quick - height|`` (m).
+
     Returns
     -------
     Expression
     """
     count = Expression(0.0)
-    for z, radius in reversed(heights):
-        count = if_then_else(z < radius - margin, 1.0 + count, count)
+    quick = [None] * len(heights) if quick is None else list(quick)
+    if len(quick) != len(heights):
+        raise ValueError(f"quick has {len(quick)} heights for {len(heights)} spheres")
+    for (z, radius), fast in zip(reversed(heights), reversed(quick)):
+        below = radius - margin
+        touches = z < below
+        if fast is not None:  # 1 or 0 from the quick height, unless it is within the band
+            touches = if_then_else(fast < below - tolerance, 1.0, if_then_else(
+                fast >= below + tolerance, 0.0, if_then_else(z < below, 1.0, 0.0))) > 0.5
+        count = if_then_else(touches, 1.0 + count, count)
     return count
 
 
@@ -163,3 +186,81 @@ def _sphere_heights(plant, spheres, q, rise=0.0):
                                       for k in range(len(balls))]
         heights.append([(z[k], r) for k, (_, r) in enumerate(balls)])
     return heights
+
+
+def _planar_heights(plant, spheres, q, rise=0.0):
+    """Per foot, the heights of :func:`_sphere_heights` through :func:`_planar_points` (a few
+    sines and cosines per sphere, equal to round-off), or ``None`` for a plant whose chain
+    to some foot is not planar."""
+    norm = float(np.hypot(1.0, rise))
+    heights = []
+    for foot, balls in spheres.items():
+        points = _planar_points(plant, foot, [c for c, _ in balls], q)
+        if points is None:
+            return None
+        heights.append([pz if rise == 0.0 else (pz - rise * px) / norm for px, pz in points])
+    return heights
+
+
+def _pitch(rotation):
+    """The angle of a rotation about +y, or ``None`` for any other rotation."""
+    R = rotation.matrix()
+    angle = float(np.arctan2(R[0, 2], R[0, 0]))
+    c, s = np.cos(angle), np.sin(angle)
+    exact = np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+    return angle if np.allclose(R, exact, atol=1e-12) else None
+
+
+def _planar_points(plant, body, points, q):
+    """World ``(x, z)`` expressions of ``points`` (in ``body``'s frame) for positions ``q``,
+    when every joint from the world to ``body`` is a revolute joint about ``y`` or a prismatic
+    one in the x-z plane and every fixed frame turns about ``y`` only; else ``None``.
+
+    A frame turned by ``theta`` about ``y`` takes ``(x, z)`` to ``(x cos theta + z sin theta,
+    -x sin theta + z cos theta)``; the angles add along the chain."""
+    inboard = {plant.get_joint(j).child_body().index(): plant.get_joint(j)
+               for j in plant.GetJointIndices()}
+    chain, current = [], plant.GetBodyByName(body)
+    while current.index() != plant.world_body().index():
+        joint = inboard.get(current.index())
+        if joint is None:
+            return None
+        chain.append(joint)
+        current = joint.parent_body()
+    x, z, theta = Expression(0.0), Expression(0.0), Expression(0.0)
+
+    def moved(offset, scale=1.0):
+        """``(x, z)`` plus ``scale`` times ``offset`` (its x and z, in the current frame)."""
+        dx, dz = float(offset[0]) * scale, float(offset[2]) * scale
+        c, s = cos(theta), sin(theta)
+        new_x, new_z = x, z
+        if offset[0]:
+            new_x, new_z = new_x + dx * c, new_z - dx * s
+        if offset[2]:
+            new_x, new_z = new_x + dz * s, new_z + dz * c
+        return new_x, new_z
+
+    for joint in reversed(chain):
+        parent = joint.frame_on_parent().GetFixedPoseInBodyFrame()
+        child = joint.frame_on_child().GetFixedPoseInBodyFrame().inverse()
+        turns = [_pitch(parent.rotation()), _pitch(child.rotation())]
+        if None in turns:
+            return None
+        x, z = moved(parent.translation())
+        theta = theta + turns[0] if turns[0] else theta
+        coordinate = q[joint.position_start()] if joint.num_positions() == 1 else None
+        if joint.type_name() == "revolute":
+            axis = joint.revolute_axis()
+            if coordinate is None or not (axis[0] == 0 and axis[2] == 0):
+                return None
+            theta = theta + float(axis[1]) * coordinate
+        elif joint.type_name() == "prismatic":
+            axis = joint.translation_axis()
+            if coordinate is None or axis[1] != 0:
+                return None
+            x, z = moved(axis, coordinate)
+        elif joint.type_name() != "weld":
+            return None
+        x, z = moved(child.translation())
+        theta = theta + turns[1] if turns[1] else theta
+    return [moved(point) for point in points]

@@ -113,3 +113,43 @@ def test_on_a_slope_the_cpp_cop_and_counts_equal_the_contact_results(python_cop_
     np.testing.assert_array_equal(cpp.foot_contacts[1:], python.foot_contacts[1:])
     # A loaded walk on the slope has a foot on it: the counts see it.
     assert np.all(cpp.foot_contacts[1:][loaded[1:]].sum(axis=1) >= 1)
+
+
+def test_the_quick_heights_count_as_the_kinematics_at_and_off_the_threshold():
+    # The planar chain's heights equal the symbolic kinematics' to round-off; the count they
+    # give is the kinematics' own, also where a sphere sits exactly at its radius (the settled
+    # initial pose), where the two heights round apart.
+    from pydrake.symbolic import Variable
+
+    from smclab.diagrams.robots import get_robot
+    from smclab.systems.contact_cop import _planar_heights, _sphere_heights, contact_count
+
+    plant, spheres = _exo(1e-3)
+    q = [Variable(f"q{k}") for k in range(plant.num_positions())]
+    exact, quick = _sphere_heights(plant, spheres, q), _planar_heights(plant, spheres, q)
+    exo = get_robot("exo")
+    settled = plant.CreateDefaultContext()
+    exo.set_initial_state(plant, settled, exo.plan("", 10.0, None), None)
+    rng = np.random.default_rng(2)
+    poses = [plant.GetPositions(settled)]
+    for _ in range(150):
+        pose = rng.normal(scale=0.4, size=len(q))
+        pose[1] = 0.0
+        env = dict(zip(q, pose))
+        low = np.mean([z.Evaluate(env) for foot in exact for z, _ in foot])
+        pose[1] = 0.015 - low + rng.normal(scale=0.03)  # spheres above and below
+        poses.append(pose)
+    for pose in poses:
+        env = dict(zip(q, pose))
+        for heights, fast in zip(exact, quick):
+            z, z_fast = (np.array([e.Evaluate(env) for e in h])
+                         for h in ([z for z, _ in heights], fast))
+            np.testing.assert_allclose(z_fast, z, rtol=0, atol=1e-14)
+            for margin in (0.0, 5e-5):
+                assert (contact_count(heights, margin, quick=fast).Evaluate(env)
+                        == np.sum(z < np.array([r for _, r in heights]) - margin))
+    at_radius = [e.Evaluate(dict(zip(q, poses[0]))) - r
+                 for heights in exact for e, r in heights]
+    assert min(abs(d) for d in at_radius) < 1e-15  # the settled pose: a sphere on the ground
+    with pytest.raises(ValueError, match="quick has 1 heights for 2 spheres"):
+        contact_count(exact[0], quick=quick[0][:1])

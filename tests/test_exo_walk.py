@@ -145,3 +145,22 @@ def test_tde_walks_where_the_class_defaults_fall():
     result = run("exo", "tde", duration=3.0, model_mass_error=0.2, progress=False)
     assert not result.fell
     assert np.sqrt(np.mean(result.error ** 2)) < 0.03  # rad (0.014 over 10 s, measured)
+
+
+def test_the_stance_hold_breaks_only_where_the_stance_changes():
+    # The same value as the per-sample hold at every sample, between samples and past its
+    # end, with a break at each change only.
+    from smclab.diagrams.robots.exo import changes_only
+
+    for scenario in ("", "huang"):
+        sampled = get_robot("exo").plan(scenario, 10.0, None).source.stance_trajectory(1e-3)
+        hold = get_robot("exo").plan(scenario, 10.0, None).stance
+        times = np.asarray(sampled.get_segment_times())
+        probe = np.concatenate([times, times[:-1] + 4e-4, [-1.0, times[-1] + 3.0]])
+        values = [sampled.value(t).ravel() for t in probe]
+        np.testing.assert_array_equal([hold.value(t).ravel() for t in probe], values)
+        changes = 1 + np.count_nonzero(np.any(np.diff(values[:times.size - 1], axis=0) != 0,
+                                              axis=1))
+        assert hold.get_number_of_segments() == changes < 40
+        assert hold.end_time() == sampled.end_time()
+    assert changes_only(sampled.slice(0, 1)).get_number_of_segments() == 1

@@ -3,6 +3,7 @@
 import dataclasses
 
 import numpy as np
+from pydrake.trajectories import PiecewisePolynomial
 
 from smclab.diagrams.disturbance import MultiSineTorque
 from smclab.diagrams.robots.base import Plan, Robot
@@ -16,7 +17,7 @@ from smclab.systems.inverse_dynamics import NominalModel
 from smclab.systems.references import TrajectoryReference
 
 __all__ = ["DOUBLE_SUPPORT", "FEET", "HUANG_GAIT", "SOLE_OFFSET", "Exo", "ExoOptions",
-           "peak_nominal_torques", "settle_offset", "walk_plan"]
+           "changes_only", "peak_nominal_torques", "settle_offset", "walk_plan"]
 
 FEET = ("left_foot", "right_foot")
 # Middle of the sole's contact points, in the foot frame (exo7.urdf: heel -0.040, toe 0.196,
@@ -48,6 +49,25 @@ def walk_plan(duration=10.0, gait=None, torso=None):
     steps = max(1, int((duration - fixed - 0.2) // gait.step_period))
     gait = gait.replace(steps=steps)
     return plan_gait(gait, torso, duration=max(duration, gait.walking_time + 0.1))
+
+
+def changes_only(hold):
+    """The zero-order hold ``hold`` with a break only where its value changes: the same value
+    at every time (its breaks are a subset of ``hold``'s, its segments the same constants),
+    and a lookup that searches a few breaks instead of one per sample.
+
+    Beyond its last break a hold keeps its last segment's value, so the sample at that break
+    is never read; the result ends at the same time with that same segment.
+    """
+    times = np.asarray(hold.get_segment_times())
+    if times.size < 3:
+        return hold
+    values = hold.vector_values(times[:-1])  # each segment's constant
+    keep = np.concatenate([[0], 1 + np.flatnonzero(np.any(np.diff(values, axis=1) != 0,
+                                                          axis=0))])
+    samples = values[:, keep]
+    return PiecewisePolynomial.ZeroOrderHold(np.append(times[keep], times[-1]),
+                                             np.column_stack([samples, samples[:, -1]]))
 
 
 def peak_nominal_torques(plan, model, sample_period=0.02):
@@ -158,7 +178,7 @@ class Exo(Robot):
         gait = walk_plan(duration, gait=parameters, torso=self.options.torso)
         return Plan(
             make_reference=lambda: TrajectoryReference(gait.trajectory),
-            stance=gait.stance_trajectory(self.period),
+            stance=changes_only(gait.stance_trajectory(self.period)),
             zmp_desired=gait.zmp_desired,
             source=gait,
             metadata={"gait": dataclasses.asdict(gait.parameters),
