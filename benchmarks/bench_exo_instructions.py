@@ -1,31 +1,19 @@
 """Instructions per plant step of the exo's loops inside ``AdvanceTo``, against its bare plant
 and against the cheapest C++ closed loop of its URDF (the floor).
 
-Rows (each a loop spec on the command line):
-
-- ``bare``: ``bench_exo.py``'s bare plant (zero torque; the walker collapses and its contacts
-  are still solved every step).
-- ``floor``: the cheapest C++ closed loop: a discrete joint PD (the exo PD's ``kp``, ``kd``),
-  one ``MatrixGain`` on ``[x_d; plant state]`` (the joint selection folded in) behind a
-  ``ZeroOrderHold`` at the law's period, the gait's joint trajectory as one Drake
-  ``TrajectorySource``, and one multiplexed logger (plant state, reference, control).
-  ``floor@zmp,cop,reference,stance,selector`` adds parts of the walks to it: the ZMP and CoP
-  logs (``add_balance_logs``, separately), the walks' ``TrajectoryReference`` Diagram, the stance
-  ``TrajectorySource`` (logged), the ``joint_state`` selector before the PD.
-- ``LAW`` (``pd``, ``smc``, ...): the walk as ``build_closed_loop`` wires it (ZMP and CoP logged,
-  as ``bench_exo.py``); ``LAW@nobalance`` without the ZMP and CoP, ``LAW@dscpp`` with
-  ``ExoOptions.double_support: cpp``, ``LAW@python`` on the Python back-end, ``LAW@dist=P``
-  with the disturbance at ``P`` % (seed 0).
-
-The script runs each loop in its own process under Valgrind's callgrind, counting only inside
-``Simulator::AdvanceTo``: it advances to ``--start`` (standing, weight shift and the first
-steps) with callgrind's instrumentation off, then ``--duration`` more (by default one step
-period of the steady walk: one double and one single support) with it on, and that call's
-count over its steps is the loop's cost per step. The inclusive counts of a few functions in
-that call split it: the plant's discrete step (SAP), Python's evaluator (with the Drake calls
-made from Python), Drake's ``InverseDynamics``, the ``SymbolicVectorSystem``s and the logger.
-Instruction counts do not depend on the machine's load; they do not weigh cache misses or
-branch mispredictions, which process CPU time (``bench_exo.py``) does.
+Rows (loop specs, :func:`parse_spec`): ``bare``, ``bench_exo.py``'s bare plant; ``floor``, a
+discrete joint PD (one ``MatrixGain`` on ``[x_d; plant state]`` behind a ``ZeroOrderHold`` at
+the law's period), the gait's joint trajectory as one Drake ``TrajectorySource`` and one
+multiplexed logger, to which ``floor@PART,...`` adds parts of the walks; ``LAW``, the walk as
+``build_closed_loop`` wires it (ZMP and CoP logged, as ``bench_exo.py``), ``LAW@OPTION,...``
+with parts removed or changed. Each loop runs in its own process under Valgrind's callgrind,
+which counts only inside ``Simulator::AdvanceTo``: instrumentation off up to ``--start``
+(standing, weight shift, the first steps), on over ``--duration`` more (by default one step
+period of the steady walk: one double and one single support); that count over its steps is
+the loop's cost per step. Inclusive counts of a few functions split it (:data:`PARTS`), and
+``py_self`` is what the Python interpreter and numpy execute themselves. Instruction counts
+do not depend on the machine's load; they do not weigh cache misses or branch
+mispredictions, which process CPU time (``bench_exo.py``) does.
 
 Usage::
 
@@ -61,7 +49,15 @@ WALK_OPTIONS = ("nobalance", "dscpp", "python")
 
 def parse_spec(spec):
     """``(kind, options)`` of a loop spec: ``kind`` ``bare``, ``floor`` or a law; ``options``
-    the set after ``@`` (``dist=P`` as itself)."""
+    the set after ``@`` (``dist=P`` as itself).
+
+    ``floor`` parts: ``zmp`` and ``cop`` (the walks' logs, ``add_balance_logs``, either
+    alone), ``reference`` (the walks' ``TrajectoryReference`` Diagram), ``stance`` (the stance
+    ``TrajectorySource``, logged), ``selector`` (the ``joint_state`` ``MatrixGain`` before the
+    PD). A law's options: ``nobalance`` (no ZMP and CoP), ``dscpp``
+    (``ExoOptions.double_support: cpp``), ``python`` (the Python back-end), ``dist=P`` (the
+    disturbance at ``P`` %, seed 0).
+    """
     kind, _, rest = spec.partition("@")
     options = {o for o in rest.split(",") if o}
     valid = (() if kind == "bare" else FLOOR_PARTS if kind == "floor" else WALK_OPTIONS)
@@ -218,12 +214,14 @@ def dump_files(folder, prefix, pid):
 
 
 def dump_counts(path):
-    """``(total, {part: inclusive count})`` of one callgrind dump (:data:`PARTS`)."""
+    """``(total, {part: inclusive count, "py_self": ...})`` of one callgrind dump
+    (:data:`PARTS`)."""
     with open(path) as handle:
         total = next(int(line.split()[1]) for line in handle if line.startswith("summary:"))
     text = subprocess.run(["callgrind_annotate", "--inclusive=yes", "--threshold=100",
                            path], capture_output=True, text=True, check=True).stdout
     parts = dict.fromkeys((name for name, _ in PARTS), 0)
+    parts["py_self"] = sum(_self_counts(path, ("libpython", "/numpy/")))
     for line in text.splitlines():
         match = re.match(r"\s*([\d,]+)\s+\(", line)
         if match is None or re.search(r"'\d+ \[", line):  # a cycle's inner level (NAME'2)
@@ -232,6 +230,17 @@ def dump_counts(path):
             if re.search(pattern, line):
                 parts[name] += int(match.group(1).replace(",", ""))
     return total, parts
+
+
+def _self_counts(path, objects):
+    """The exclusive count of each function in dump ``path`` whose object file's path holds
+    one of ``objects``."""
+    text = subprocess.run(["callgrind_annotate", "--threshold=100", path],
+                          capture_output=True, text=True, check=True).stdout
+    for line in text.splitlines():
+        match = re.match(r"\s*([\d,]+)\s+\(.*\[([^\]]+)\]\s*$", line)
+        if match and any(name in match.group(2) for name in objects):
+            yield int(match.group(1).replace(",", ""))
 
 
 def count_loops(specs, args, folder):
@@ -290,13 +299,14 @@ def main(argv=None):
     print(f"instructions per plant step inside AdvanceTo over {steps} steps (after "
           f"{args.start:g} s), callgrind; parts: inclusive, per step")
     header = f"{'loop':22s} {'instructions':>12s} {'/bare':>6s} {'/floor':>6s}"
-    print(header + "".join(f" {name:>9s}" for name, _ in PARTS))
+    names = [name for name, _ in PARTS] + ["py_self"]
+    print(header + "".join(f" {name:>9s}" for name in names))
     for spec, (total, parts) in counts.items():
         value = total / steps
         ratios = "".join(f" {value / base[b]:6.3f}" if b in base else f" {'':>6s}"
                          for b in ("bare", "floor"))
         print(f"{spec:22s} {value:12.0f}{ratios}"
-              + "".join(f" {parts[name] / steps:9.0f}" for name, _ in PARTS))
+              + "".join(f" {parts[name] / steps:9.0f}" for name in names))
 
 
 if __name__ == "__main__":
