@@ -87,7 +87,7 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
          progress=True, out=None, start_at_defaults=None, backend=None, scenario=None,
          disturbance=None, seeds=None, robust=None, cvar_alpha=None, held_out=None,
          torso=None, figures=None, jitter=None, jitter_points=None, jitter_seed=None,
-         start=None, spread=None):
+         start=None, spread=None, pitch=None):
     """Run one tuning search and return the ``result.json`` dictionary.
 
     Parameters mirror ``smclab tune``; ``gains`` is a sequence of gain names (default: the
@@ -107,8 +107,9 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
     All four are part of the checkpoint's identity. ``start`` (a ``result.json`` or tuned-set
     path) puts that file's point for the law in the first batch in place of the defaults
     (:func:`~smclab.experiments.tune_start.read_start`; ``result["start"]`` names the file);
-    ``spread`` (hs, with a start) draws the rest of the initial memory around it
-    (:class:`~smclab.tuning.harmony.HarmonySearch`).
+    ``spread`` (hs, with a start) draws the rest of the initial memory around it, and
+    ``pitch`` (hs; ``"range"``, Geem's, or ``"value"``) is what a pitch adjustment's step
+    scales with (:class:`~smclab.tuning.harmony.HarmonySearch`; ``None``: the range).
 
     ``seeds`` (``K``) scores every candidate over the scenario seeds ``0 .. K-1`` (the
     disturbance, terrain and noise draws), aggregated by ``robust`` (``mean``, the default,
@@ -180,6 +181,10 @@ def tune(setup="arm", controller="rise", optimizer="pso", *, gains=None, populat
         if optimizer != "hs":
             raise ValueError(f"--spread is for hs, not {optimizer}")
         settings["spread"] = spread
+    if pitch is not None:
+        if optimizer != "hs":
+            raise ValueError(f"pitch is for hs, not {optimizer}")
+        settings["pitch"] = pitch
     strategy_class = ParticleSwarm if optimizer == "pso" else HarmonySearch
     strategy_class(bounds, **settings)  # validate now, before a worker starts
     if checkpoint is not None and Path(checkpoint).is_dir():

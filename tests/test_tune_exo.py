@@ -102,6 +102,18 @@ def test_no_start_at_defaults_keeps_a_random_memory(tmp_path):
     assert not result["start_at_defaults"] and "start" not in result["parameters"]
 
 
+def test_a_value_pitch_reaches_the_search_and_its_identity(tmp_path):
+    result = tune("exo", "smc", "hs", population=2, iterations=2, duration=0.1, progress=False,
+                  pitch="value")
+    assert result["parameters"]["pitch"] == "value"
+    assert "pitch" not in tune("exo", "smc", "hs", population=2, iterations=2, duration=0.1,
+                               progress=False)["parameters"]
+    with pytest.raises(ValueError, match="pitch is for hs, not pso"):
+        tune("exo", "smc", "pso", population=2, iterations=2, duration=0.1, progress=False,
+             pitch="value", out=tmp_path / "o")
+    assert not (tmp_path / "o").exists()
+
+
 def test_the_huang_scenario_walks_the_huang_gait():
     cost = exo_cost("smc", duration=0.3, scenario="huang")
     assert pickle.loads(pickle.dumps(cost)) == cost and cost.describe()["scenario"] == "huang"

@@ -26,6 +26,34 @@ def test_improvise_against_hand_computation():
     np.testing.assert_allclose(out, [[3.0 + 0.2, 2.0], [1.0, 20.0 - 4.0], [1.0, 0.0]])
 
 
+def test_a_value_pitch_steps_by_the_value_not_the_range():
+    memory = np.array([[5.0, -0.5], [0.0, 2.0]])
+    lower, upper = np.array([0.0, -1.0]), np.array([2000.0, 3.0])
+    # Every value from memory and pitch-adjusted; step 0.75 -> +0.5, step 0.0 -> -1. Row 0:
+    # 5 + 0.5 * 0.1 * 5 and -0.5 - 1 * 0.1 * 0.5; row 1: member 1's 0 stays 0, 2 + 0.5 * 0.2.
+    consider, adjust = np.zeros((2, 2)), np.zeros((2, 2))
+    member = np.array([[0.0, 0.0], [0.9, 0.9]])
+    step = np.array([[0.75, 0.0], [0.0, 0.75]])
+    draws = (consider, member, adjust, step, np.zeros((2, 2)))
+    out = harmony.improvise(memory, draws, hmcr=0.9, par=0.3, bandwidth=0.1, lower=lower,
+                            upper=upper, pitch="value")
+    np.testing.assert_allclose(out, [[5.25, -0.55], [0.0, 2.1]], rtol=0, atol=1e-15)
+    # The range's step moves the gain of 5 by +0.5 * 0.1 * 2000, and member 1's 0 by -200,
+    # clipped to the box's floor.
+    ranged = harmony.improvise(memory, draws, hmcr=0.9, par=0.3, bandwidth=0.1, lower=lower,
+                               upper=upper)
+    np.testing.assert_allclose(ranged, [[105.0, -0.9], [0.0, 2.2]], rtol=0, atol=1e-15)
+
+
+def test_the_pitch_is_range_by_default_and_named_only_when_not():
+    bounds = ([0.0], [2.0])
+    assert harmony.HarmonySearch(bounds).pitch == "range"
+    assert "pitch" not in harmony.HarmonySearch(bounds).settings()
+    assert harmony.HarmonySearch(bounds, pitch="value").settings()["pitch"] == "value"
+    with pytest.raises(ValueError, match="pitch must be one of range, value, got 'box'"):
+        harmony.HarmonySearch(bounds, pitch="box")
+
+
 class Recorder:
     def __init__(self, fn=sphere):
         self.calls, self.fn = [], fn

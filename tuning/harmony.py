@@ -10,7 +10,11 @@ Each later iteration improvises ``batch`` new harmonies from the current
 memory, dimension by dimension: with probability ``hmcr`` (harmony memory considering rate) the
 value is taken from a random member of the memory and, with probability ``par`` (pitch adjusting
 rate), moved by ``bandwidth * (upper - lower) * U(-1, 1)``; otherwise it is drawn uniformly in
-the box; the result is clipped to the box. The whole batch is evaluated at once, then each new
+the box; the result is clipped to the box. With ``pitch = "value"`` the move is
+``bandwidth * |value| * U(-1, 1)`` instead, the value scaled by ``1 + bandwidth * U(-1, 1)`` as
+the spread scales the start: in a box far wider than the point (a gain of 5 in ``[0, 2000]``)
+the range's step jumps across the neighbourhood a local search means to explore; a value of 0
+then moves only by a random draw. The whole batch is evaluated at once, then each new
 harmony, in order, replaces the worst member if it is strictly better. With ``batch = 1`` this is
 Geem's sequential algorithm; a larger batch trades a little memory freshness for a batch that
 parallel workers evaluate together.
@@ -28,14 +32,19 @@ import numpy as np
 from smclab.tuning.evaluate import check_bounds, check_start
 from smclab.tuning.search import check_count, run_search
 
-__all__ = ["HarmonySearch", "improvise", "minimize"]
+__all__ = ["PITCHES", "HarmonySearch", "improvise", "minimize"]
+
+#: What a pitch adjustment's step scales with: the dimension's range, or the value itself.
+PITCHES = ("range", "value")
 
 
-def improvise(memory, draws, *, hmcr, par, bandwidth, lower, upper):
+def improvise(memory, draws, *, hmcr, par, bandwidth, lower, upper, pitch="range"):
     """New harmonies from ``memory`` ((hms, d)) and uniform ``draws``; returns ``(m, d)``.
 
     ``draws`` holds five ``(m, d)`` arrays of ``U[0, 1)`` numbers: memory-or-random choice,
-    member choice, pitch-adjust choice, pitch step and random value.
+    member choice, pitch-adjust choice, pitch step and random value. ``pitch`` scales the
+    pitch step by each dimension's range (``"range"``) or by the value's magnitude
+    (``"value"``).
     """
     consider, member, adjust, step, fresh = draws
     hms, d = memory.shape
@@ -43,7 +52,8 @@ def improvise(memory, draws, *, hmcr, par, bandwidth, lower, upper):
     picks = np.minimum((member * hms).astype(int), hms - 1)
     from_memory = memory[picks, np.arange(d)]
     value = np.where(consider < hmcr, from_memory, lower + fresh * span)
-    shift = bandwidth * span * (2.0 * step - 1.0)
+    scale = span if pitch == "range" else np.abs(value)
+    shift = bandwidth * scale * (2.0 * step - 1.0)
     value = np.where((consider < hmcr) & (adjust < par), value + shift, value)
     return np.clip(value, lower, upper)
 
@@ -64,7 +74,7 @@ class HarmonySearch:
     name = "hs"
 
     def __init__(self, bounds, *, memory_size=20, improvisations=980, batch=20, hmcr=0.9,
-                 par=0.3, bandwidth=0.05, start=None, spread=None):
+                 par=0.3, bandwidth=0.05, start=None, spread=None, pitch="range"):
         self.lower, self.upper = check_bounds(bounds)
         self.start = None if start is None else check_start(start, self.lower, self.upper)
         self.spread = None if spread is None else float(spread)
@@ -81,12 +91,16 @@ class HarmonySearch:
         self.bandwidth = float(bandwidth)
         if not (math.isfinite(self.bandwidth) and self.bandwidth > 0):
             raise ValueError(f"bandwidth must be finite and > 0, got {bandwidth!r}")
+        if pitch not in PITCHES:
+            raise ValueError(f"pitch must be one of {', '.join(PITCHES)}, got {pitch!r}")
+        self.pitch = pitch
         self.iterations = 1 + math.ceil(self.improvisations / self.batch)
         self.memory = self.memory_cost = None
 
     def settings(self):
-        """The parameters, JSON-friendly (``start`` and ``spread`` only when given: a search
-        started at random has no ``start`` in its identity)."""
+        """The parameters, JSON-friendly (``start``, ``spread`` and a ``pitch`` other than
+        ``"range"`` only when given: a search started at random has no ``start`` in its
+        identity, and Geem's range-scaled pitch keeps the identity it always had)."""
         settings = {"memory_size": self.memory_size, "improvisations": self.improvisations,
                     "batch": self.batch, "hmcr": self.hmcr, "par": self.par,
                     "bandwidth": self.bandwidth, "iterations": self.iterations}
@@ -94,6 +108,8 @@ class HarmonySearch:
             settings["start"] = self.start.tolist()
         if self.spread is not None:
             settings["spread"] = self.spread
+        if self.pitch != "range":
+            settings["pitch"] = self.pitch
         return settings
 
     def batch_size(self, iteration):
@@ -118,7 +134,8 @@ class HarmonySearch:
             return memory
         draws = rng.random((5, self.batch_size(iteration), d))
         return improvise(self.memory, draws, hmcr=self.hmcr, par=self.par,
-                         bandwidth=self.bandwidth, lower=self.lower, upper=self.upper)
+                         bandwidth=self.bandwidth, lower=self.lower, upper=self.upper,
+                         pitch=self.pitch)
 
     def tell(self, candidates, costs):
         """Fill the memory, or let each new harmony replace the worst member if better."""
@@ -154,7 +171,7 @@ class HarmonySearch:
 
 def minimize(cost, bounds, *, seed, executor=None, checkpoint=None, progress=True, problem=None,
              memory_size=20, improvisations=980, batch=20, hmcr=0.9, par=0.3, bandwidth=0.05,
-             start=None, spread=None):
+             start=None, spread=None, pitch="range"):
     """Minimise ``cost`` over the box ``bounds`` with harmony search.
 
     Parameters
@@ -170,7 +187,8 @@ def minimize(cost, bounds, *, seed, executor=None, checkpoint=None, progress=Tru
     hmcr, par : float
         Harmony memory considering rate and pitch adjusting rate, in [0, 1].
     bandwidth : float
-        Pitch-adjustment half-width as a fraction of each dimension's range.
+        Pitch-adjustment half-width as a fraction of each dimension's range, or of the value
+        with ``pitch = "value"``.
     start : array_like, optional
         A point the initial memory holds as its first member (e.g. the untuned gains), so the
         result costs no more than it; inside ``bounds`` (else ``ValueError``). ``None``: the
@@ -179,6 +197,9 @@ def minimize(cost, bounds, *, seed, executor=None, checkpoint=None, progress=Tru
         With ``start``: the other initial members are the start with each dimension scaled by
         ``1 + spread * U(-1, 1)``, clipped to ``bounds``; in ``(0, 1]``. ``None``: uniform in
         the box.
+    pitch : {"range", "value"}
+        What the pitch step scales with: each dimension's range (Geem's) or the value's
+        magnitude.
 
     Returns
     -------
@@ -187,6 +208,6 @@ def minimize(cost, bounds, *, seed, executor=None, checkpoint=None, progress=Tru
     """
     strategy = HarmonySearch(bounds, memory_size=memory_size, improvisations=improvisations,
                              batch=batch, hmcr=hmcr, par=par, bandwidth=bandwidth, start=start,
-                             spread=spread)
+                             spread=spread, pitch=pitch)
     return run_search(strategy, cost, bounds, seed=seed, executor=executor,
                       checkpoint=checkpoint, progress=progress, problem=problem)
