@@ -46,6 +46,7 @@ from smclab.systems.controllers.law_ports import connect_law_input, law_output_p
 from smclab.systems.controllers.registry import choose_backend
 from smclab.systems.controllers.symbolic import make_symbolic_controller
 from smclab.systems.inverse_dynamics import set_body_masses
+from smclab.systems.references import add_reference
 
 __all__ = ["ClosedLoop", "build_closed_loop"]
 
@@ -119,8 +120,7 @@ def build_closed_loop(scenario, *, meshcat=None):
     robot, spec, gains, resolved = resolve(scenario)
     law, plan_name, seed = spec.name, resolved.plan, resolved.seed
     duration, period, time_step = resolved.duration, resolved.period, resolved.plant_time_step
-    stance_source = resolved.stance_source
-    backend = resolved.backend or None
+    stance_source, backend = resolved.stance_source, resolved.backend or None
     builder = DiagramBuilder()
     plant, terrain = robot.add_plant(builder, plan_name, seed, time_step,
                                      **_plant_extras(robot, resolved, meshcat))
@@ -135,7 +135,7 @@ def build_closed_loop(scenario, *, meshcat=None):
     joint_state = add_sensors(builder, _joint_state(builder, plant, joints), resolved.sensors,
                               seed=seed, period=period, duration=duration,
                               revolute=[j.type_name() != "prismatic" for j in joints])
-    reference = builder.AddNamedSystem("reference", plan.make_reference())
+    reference = add_reference(builder, plan.make_reference())  # flat where it can be
     if reference.HasInputPort("plant_state"):  # a walking engine's online feedback
         builder.Connect(state, reference.GetInputPort("plant_state"))
     for name, port in (("contact_results", plant.get_contact_results_output_port()),

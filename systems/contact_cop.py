@@ -27,7 +27,7 @@ from pydrake.systems.primitives import Multiplexer, SymbolicVectorSystem
 
 from smclab.systems.zmp_dynamics import _base_maps, _floating_base, _linear, ground_point
 
-__all__ = ["FlatGroundCenterOfPressure", "contact_count", "foot_spheres"]
+__all__ = ["FlatGroundCenterOfPressure", "contact_count", "cop_expressions", "foot_spheres"]
 
 
 def foot_spheres(plant, scene_graph, feet):
@@ -97,32 +97,46 @@ class FlatGroundCenterOfPressure(Diagram):
 
     def __init__(self, plant, spheres, rise=0.0):
         super().__init__()
-        h = plant.time_step()
-        if not h > 0:
-            raise ValueError("FlatGroundCenterOfPressure needs a discrete plant (time_step > 0)")
-        _check_qdot_is_v(plant)
-        base, u = _floating_base(plant)
-        pinv, A, b = _base_maps(plant, base, u)
         nq, nv = plant.num_positions(), plant.num_velocities()
-        weight = -plant.gravity_field().gravity_vector()[2] * plant.CalcTotalMass(
-            plant.CreateDefaultContext())
         w = MakeVectorVariable(nv + nq + nv, "w")  # [contact forces, q, v]
-        q0 = [w[nv + k] - h * w[nv + nq + k] for k in range(nq)]
-        wrench = _linear(pinv, w[u])  # the contact wrench at the base origin (tau, f)
-        rise = float(rise)
-        cop = ground_point(wrench, _linear(A, q0, b), weight, rise)
-        quick = _planar_heights(plant, spheres, q0, rise)
-        counts = [contact_count(heights, quick=None if quick is None else quick[k])
-                  for k, heights in enumerate(_sphere_heights(plant, spheres, q0, rise))]
+        summary = cop_expressions(plant, spheres, w[:nv], w[nv:nv + nq], w[nv + nq:], rise)
         builder = DiagramBuilder()
         mux = builder.AddNamedSystem("forces_and_state", Multiplexer([nv, nq + nv]))
         formula = builder.AddNamedSystem("cop_formula", SymbolicVectorSystem(
-            state=[], input=w, output=[*cop, wrench[5], *counts], time_period=0.0))
+            state=[], input=w, output=summary, time_period=0.0))
         builder.Connect(mux.get_output_port(), formula.get_input_port())
         builder.ExportInput(mux.get_input_port(0), "generalized_contact_forces")
         builder.ExportInput(mux.get_input_port(1), "state")
         builder.ExportOutput(formula.get_output_port(), "summary")
         builder.BuildInto(self)
+
+
+def cop_expressions(plant, spheres, forces, q, v, rise=0.0):
+    """:class:`FlatGroundCenterOfPressure`'s ``summary`` as expressions of the robot's
+    ``generalized_contact_forces`` (nv variables) and the plant's state ``q`` (nq), ``v``
+    (nv).
+
+    Raises
+    ------
+    ValueError
+        As :class:`FlatGroundCenterOfPressure`.
+    """
+    h = plant.time_step()
+    if not h > 0:
+        raise ValueError("FlatGroundCenterOfPressure needs a discrete plant (time_step > 0)")
+    _check_qdot_is_v(plant)
+    base, u = _floating_base(plant)
+    pinv, A, b = _base_maps(plant, base, u)
+    weight = -plant.gravity_field().gravity_vector()[2] * plant.CalcTotalMass(
+        plant.CreateDefaultContext())
+    q0 = [q[k] - h * v[k] for k in range(plant.num_positions())]
+    wrench = _linear(pinv, np.asarray(forces)[u])  # the contact wrench at the base origin
+    rise = float(rise)
+    cop = ground_point(wrench, _linear(A, q0, b), weight, rise)
+    quick = _planar_heights(plant, spheres, q0, rise)
+    counts = [contact_count(heights, quick=None if quick is None else quick[k])
+              for k, heights in enumerate(_sphere_heights(plant, spheres, q0, rise))]
+    return [*cop, wrench[5], *counts]
 
 
 def contact_count(heights, margin=0.0, quick=None, tolerance=1e-9):

@@ -1,7 +1,9 @@
 """Joint reference sources giving ``desired_state`` (q_d then v_d) and ``desired_acceleration``.
 
 Both sources are small diagrams of Drake's C++ primitives, so the reference costs no Python in
-the simulation loop.
+the simulation loop. :func:`add_reference` adds either one's primitives flat into a parent
+builder instead (the same systems, so the same values): a nested Diagram costs the simulator
+one more level of contexts, ports and events to walk on every step.
 """
 
 import numpy as np
@@ -15,7 +17,8 @@ from pydrake.systems.primitives import (
 )
 from pydrake.trajectories import PiecewisePolynomial
 
-__all__ = ["SinusoidReference", "TrajectoryReference", "arm_paper_reference"]
+__all__ = ["FlatReference", "SinusoidReference", "TrajectoryReference", "add_reference",
+           "arm_paper_reference"]
 
 
 def _vector(name, value, n=None):
@@ -46,21 +49,29 @@ class SinusoidReference(Diagram):
         phases = _vector("phases", phases, n)
         offsets = np.zeros(n) if offsets is None else _vector("offsets", offsets, n)
         self.num_joints = n
+        self._parameters = amplitudes, frequencies, phases, offsets
         builder = DiagramBuilder()
-        sine = builder.AddNamedSystem("sine", Sine(amplitudes, frequencies, phases))
-        mux = builder.AddNamedSystem("mux", Multiplexer([n, n]))
+        for name, port in self._add_systems(builder, "").items():
+            builder.ExportOutput(port, name)
+        builder.BuildInto(self)
+
+    def _add_systems(self, builder, prefix):
+        """Add the reference's systems to ``builder`` (names prefixed); returns its outputs."""
+        amplitudes, frequencies, phases, offsets = self._parameters
+        n = self.num_joints
+        sine = builder.AddNamedSystem(f"{prefix}sine", Sine(amplitudes, frequencies, phases))
+        mux = builder.AddNamedSystem(f"{prefix}mux", Multiplexer([n, n]))
         if np.any(offsets != 0):
-            offset = builder.AddNamedSystem("offset", ConstantVectorSource(offsets))
-            adder = builder.AddNamedSystem("add_offset", Adder(2, n))
+            offset = builder.AddNamedSystem(f"{prefix}offset", ConstantVectorSource(offsets))
+            adder = builder.AddNamedSystem(f"{prefix}add_offset", Adder(2, n))
             builder.Connect(sine.get_output_port(0), adder.get_input_port(0))
             builder.Connect(offset.get_output_port(), adder.get_input_port(1))
             builder.Connect(adder.get_output_port(), mux.get_input_port(0))
         else:
             builder.Connect(sine.get_output_port(0), mux.get_input_port(0))
         builder.Connect(sine.get_output_port(1), mux.get_input_port(1))
-        builder.ExportOutput(mux.get_output_port(), "desired_state")
-        builder.ExportOutput(sine.get_output_port(2), "desired_acceleration")
-        builder.BuildInto(self)
+        return {"desired_state": mux.get_output_port(),
+                "desired_acceleration": sine.get_output_port(2)}
 
 
 class TrajectoryReference(Diagram):
@@ -84,14 +95,63 @@ class TrajectoryReference(Diagram):
             raise ValueError(f"trajectory must be a column (n x 1), got {trajectory.rows()} x "
                              f"{trajectory.cols()}")
         self.num_joints = trajectory.rows()
+        self._trajectory = trajectory
         builder = DiagramBuilder()
-        state = builder.AddNamedSystem(
-            "position_velocity", TrajectorySource(trajectory, output_derivative_order=1))
-        accel = builder.AddNamedSystem(
-            "acceleration", TrajectorySource(trajectory.derivative(2)))
-        builder.ExportOutput(state.get_output_port(), "desired_state")
-        builder.ExportOutput(accel.get_output_port(), "desired_acceleration")
+        for name, port in self._add_systems(builder, "").items():
+            builder.ExportOutput(port, name)
         builder.BuildInto(self)
+
+    def _add_systems(self, builder, prefix):
+        """Add the reference's systems to ``builder`` (names prefixed); returns its outputs."""
+        trajectory = self._trajectory
+        state = builder.AddNamedSystem(
+            f"{prefix}position_velocity",
+            TrajectorySource(trajectory, output_derivative_order=1))
+        accel = builder.AddNamedSystem(
+            f"{prefix}acceleration", TrajectorySource(trajectory.derivative(2)))
+        return {"desired_state": state.get_output_port(),
+                "desired_acceleration": accel.get_output_port()}
+
+
+class FlatReference:
+    """A reference whose systems sit flat in a parent diagram, seen by its output ports.
+
+    ``outputs``: ``{name: output port of the parent's system}``; it has no inputs.
+    """
+
+    def __init__(self, name, outputs):
+        self._name, self._outputs = name, dict(outputs)
+
+    def get_name(self):
+        """The reference's name (the prefix of its systems' names)."""
+        return self._name
+
+    def HasInputPort(self, name):
+        """Always ``False``: a flat reference reads nothing."""
+        return False
+
+    def HasOutputPort(self, name):
+        """Whether the reference has an output ``name``."""
+        return name in self._outputs
+
+    def GetOutputPort(self, name):
+        """The output ``name``: a port of one of the reference's systems in the parent."""
+        if name not in self._outputs:
+            raise ValueError(f"{self._name} has no output port {name!r}; valid: "
+                             f"{', '.join(self._outputs)}")
+        return self._outputs[name]
+
+
+def add_reference(builder, reference, name="reference"):
+    """Add ``reference`` to ``builder`` as ``name``.
+
+    A :class:`SinusoidReference` or :class:`TrajectoryReference` is added as its primitives,
+    flat (named ``name + "_" + part``), and returned as a :class:`FlatReference`; any other
+    system (a walking engine) is added whole and returned itself.
+    """
+    if isinstance(reference, (SinusoidReference, TrajectoryReference)):
+        return FlatReference(name, reference._add_systems(builder, f"{name}_"))
+    return builder.AddNamedSystem(name, reference)
 
 
 def arm_paper_reference():

@@ -25,7 +25,7 @@ from pydrake.systems.controllers import InverseDynamics
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import Multiplexer, SymbolicVectorSystem
 
-__all__ = ["InverseDynamicsZmp", "ground_point"]
+__all__ = ["InverseDynamicsZmp", "ground_point", "zmp_expressions"]
 
 
 class InverseDynamicsZmp(Diagram):
@@ -55,17 +55,10 @@ class InverseDynamicsZmp(Diagram):
 
     def __init__(self, plant, rise=0.0):
         super().__init__()
-        g = np.asarray(plant.gravity_field().gravity_vector())
-        if not (g[0] == 0 and g[1] == 0 and g[2] < 0):
-            raise ValueError(f"the ZMP needs gravity along -z, got {g.tolist()}")
-        base, u = _floating_base(plant)
-        pinv, A, b = _base_maps(plant, base, u)
         nq, nv = plant.num_positions(), plant.num_velocities()
-        weight = -g[2] * plant.CalcTotalMass(plant.CreateDefaultContext())
         # The formula, as expressions of [generalized force (nv), state (nq + nv)].
         w = MakeVectorVariable(nv + nq + nv, "w")
-        zmp = ground_point(_linear(pinv, w[u]), _linear(A, w[nv:nv + nq], b), weight,
-                           float(rise))
+        zmp = zmp_expressions(plant, w[:nv], w[nv:nv + nq], rise)
         builder = DiagramBuilder()
         dynamics = builder.AddNamedSystem("inverse_dynamics", InverseDynamics(
             plant, InverseDynamics.InverseDynamicsMode.kInverseDynamics))
@@ -80,6 +73,25 @@ class InverseDynamicsZmp(Diagram):
                             "generalized_acceleration")
         builder.ExportOutput(formula.get_output_port(), "zmp")
         builder.BuildInto(self)
+
+
+def zmp_expressions(plant, force, q, rise=0.0):
+    """The ZMP ``[x, y]`` (:class:`InverseDynamicsZmp`'s output) as expressions of the
+    inverse dynamics' generalized ``force`` (nv variables) and the positions ``q`` (nq).
+
+    Raises
+    ------
+    ValueError
+        As :class:`InverseDynamicsZmp`.
+    """
+    g = np.asarray(plant.gravity_field().gravity_vector())
+    if not (g[0] == 0 and g[1] == 0 and g[2] < 0):
+        raise ValueError(f"the ZMP needs gravity along -z, got {g.tolist()}")
+    base, u = _floating_base(plant)
+    pinv, A, b = _base_maps(plant, base, u)
+    weight = -g[2] * plant.CalcTotalMass(plant.CreateDefaultContext())
+    return ground_point(_linear(pinv, np.asarray(force)[u]), _linear(A, q, b), weight,
+                        float(rise))
 
 
 def ground_point(F, p, weight, rise=0.0):
