@@ -51,8 +51,9 @@ def parse_spec(spec):
     """``(kind, options)`` of a loop spec: ``kind`` ``bare``, ``floor`` or a law; ``options``
     the set after ``@`` (``dist=P`` as itself).
 
-    ``floor`` parts: ``zmp`` and ``cop`` (the walks' logs, ``add_balance_logs``, either
-    alone), ``reference`` (the walks' ``TrajectoryReference`` Diagram), ``stance`` (the stance
+    ``floor`` parts: ``zmp`` and ``cop`` (the walks' logs: both, ``add_balance_logs``'s one
+    formula; either alone, its own Diagram), ``reference`` (the walks' reference, its two
+    ``TrajectorySource`` added flat by ``add_reference``), ``stance`` (the stance
     ``TrajectorySource``, logged), ``selector`` (the ``joint_state`` ``MatrixGain`` before the
     PD). A law's options: ``nobalance`` (no ZMP and CoP), ``dscpp``
     (``ExoOptions.double_support: cpp``), ``python`` (the Python back-end), ``dist=P`` (the
@@ -96,6 +97,7 @@ def floor_loop(parts, duration):
     from smclab.diagrams.logs import LogLayout
     from smclab.diagrams.loop_logs import add_balance_logs
     from smclab.diagrams.resolve import resolve
+    from smclab.systems.references import add_reference
 
     robot, _, gains, _ = resolve(make_scenario("exo", "pd", duration=max(duration, 10.0)))
     exo = get_robot("exo")
@@ -106,7 +108,7 @@ def floor_loop(parts, duration):
     n = len(joints)
     select = plant.MakeStateSelectorMatrix([j.index() for j in joints])
     if "reference" in parts:
-        reference = builder.AddSystem(plan.make_reference())
+        reference = add_reference(builder, plan.make_reference())
         desired = reference.GetOutputPort("desired_state")
     else:
         desired = builder.AddSystem(TrajectorySource(
