@@ -22,12 +22,12 @@ def test_standing_contacts_and_margins():
     expected_x = sorted([-EXO7_LEG.heel, EXO7_LEG.toe, 0.3 - EXO7_LEG.heel, 0.3 + EXO7_LEG.toe])
     np.testing.assert_allclose(np.sort(points[:, 0]), expected_x, atol=2e-3)
     polygon = support_polygon(points)
-    cop_system = setup.diagram.GetSubsystemByName("cop")  # summary: [cop (2), force, counts]
-    summary = cop_system.GetOutputPort("summary").Eval(cop_system.GetMyContextFromRoot(context))
+    # The ZMP and CoP formula (add_zmp_and_cop): [zmp (2), cop (2), force, counts].
+    balance = setup.diagram.GetSubsystemByName("balance_formula")
+    values = balance.get_output_port().Eval(balance.GetMyContextFromRoot(context))
+    zmp, summary = values[:2], values[2:]
     cop = summary[:2]
     np.testing.assert_array_equal(summary[3:], [2, 2])  # heel and toe of both feet
-    zmp_system = setup.diagram.GetSubsystemByName("zmp")
-    zmp = zmp_system.GetOutputPort("zmp").Eval(zmp_system.GetMyContextFromRoot(context))
     assert stability_margin(cop, polygon) > 0.01  # inside the staggered feet's hull
     assert abs(zmp[0] - cop[0]) < 1e-3
     # Standing still: the ZMP is the CoM's ground projection.
