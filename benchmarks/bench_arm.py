@@ -39,7 +39,7 @@ from smclab.systems.controllers.pd import PdController, PdGains
 from smclab.systems.controllers.registry import LAWS
 from smclab.systems.controllers.symbolic import make_symbolic_controller
 from smclab.systems.disturbances import arm_paper_disturbance
-from smclab.systems.references import arm_paper_reference
+from smclab.systems.references import add_reference, arm_paper_reference
 
 ARM = get_robot("arm")
 
@@ -71,7 +71,7 @@ def make_floor_diagram(plant_time_step, period=1e-3, kp=100.0, kd=20.0, *, contr
                        smclab_disturbance=False):
     """The cheapest C++ closed loop of the arm: ``u = kp (q_d - q) + kd (v_d - v)``, one
     ``MatrixGain`` on ``[x_d; x]`` held by a ``ZeroOrderHold`` at ``period``, Drake ``Sine``
-    reference and disturbance, and the same logging.
+    reference (added flat, as the runs add it) and disturbance, and the same logging.
 
     For ablation, one part swapped: ``controller`` (a law system with ports ``state``,
     ``desired_state``, ``desired_acceleration``, ``control``, or ``make(builder)`` adding a
@@ -81,7 +81,7 @@ def make_floor_diagram(plant_time_step, period=1e-3, kp=100.0, kd=20.0, *, contr
     builder = DiagramBuilder()
     plant = make_arm_plant(plant_time_step, builder)
     n = plant.num_actuators()
-    reference = builder.AddSystem(arm_paper_reference())
+    reference = add_reference(builder, arm_paper_reference())
     truth = arm_paper_disturbance()
     if smclab_disturbance:
         disturbance = builder.AddSystem(truth)
