@@ -18,10 +18,14 @@ CoP (Python, from ``contact_results``). Configurations timed, each from the same
   with the feedback at the NAO's 10 ms cycle, held between its instants; ``..., extrapolated,
   attitude live`` the NAO's default (:data:`SPLIT_ENGINE`).
 
+``--options YAML`` adds ``walk, options``: ``straight`` on those ``NaoOptions`` fields over the
+defaults, timed beside ``walk`` (``--only "walk;walk, options"``); ``--cpu`` times process
+CPU seconds instead of wall seconds, for a machine other processes load.
 A run that falls times a fallen robot's contacts from then on: compare only runs that stay up.
 ``--laws`` times the TDE walk against the stock PD walk at the same period instead
 (:func:`law_ratios`; CPU time, interleaved). Usage: ``python benchmarks/bench_nao.py
-[--duration 14] [--repeats 3] [--quick] [--only "NAME;..."]``, or ``... --laws``.
+[--duration 14] [--repeats 3] [--quick] [--only "NAME;..."] [--options YAML] [--cpu]``, or
+``... --laws``.
 """
 
 import argparse
@@ -36,6 +40,7 @@ from smclab.diagrams import build_closed_loop, make_scenario
 from smclab.diagrams.robots.nao import NaoOptions
 from smclab.diagrams.robots.nao_sensor_options import Fsr, Imu
 from smclab.diagrams.sensors import EncoderQuantisation
+from smclab.diagrams.typed_yaml import load_typed
 from smclab.experiments.nao_tde import STIFF, VARIANT_PERIODS, variant_gains
 
 GOAL = 3.0  # the project's speed goal: at least 3 simulated seconds per wall second
@@ -66,11 +71,11 @@ def _stiff():
 
 
 def time_run(scenario, duration, log_balance=True, law="pd", variant=(None, None), seed=0,
-             overrides=None):
-    """Wall seconds to simulate ``duration`` of ``scenario`` (building excluded);
-    ``overrides``: other scenario fields for this run (``{"log_period": 1e-3}``: log at a 1 ms
-    law's period rather than the NAO's 10 ms; ``{"options": NaoOptions(feedback_period=None)}``:
-    the walking engine at every read of the law)."""
+             overrides=None, cpu=False):
+    """Wall seconds (``cpu``: process CPU seconds) to simulate ``duration`` of ``scenario``
+    (building excluded); ``overrides``: other scenario fields for this run (``{"log_period":
+    1e-3}``: log at a 1 ms law's period rather than the NAO's 10 ms; ``{"options":
+    NaoOptions(feedback_period=None)}``: the walking engine at every read of the law)."""
     gains, period = variant
     loop = build_closed_loop(make_scenario(
         "nao", law, gains, scenario=scenario, duration=duration, log_balance=log_balance,
@@ -78,7 +83,13 @@ def time_run(scenario, duration, log_balance=True, law="pd", variant=(None, None
     context = loop.diagram.CreateDefaultContext()
     loop.robot.set_initial_state(loop.plant, loop.plant.GetMyContextFromRoot(context), loop.plan,
                                  loop.terrain)
-    return time_advance(loop.diagram, context, duration)
+    if not cpu:
+        return time_advance(loop.diagram, context, duration)
+    simulator = Simulator(loop.diagram, context)
+    simulator.Initialize()
+    start = time.process_time()
+    simulator.AdvanceTo(duration)
+    return time.process_time() - start
 
 
 #: The TDE walks :func:`law_ratios` times, each beside the stock PD at its period: the NAO's
@@ -138,6 +149,11 @@ def main(argv=None):
                         help="semicolon-separated configurations to time (default: all)")
     parser.add_argument("--laws", action="store_true", help="time only the TDE walks against "
                         "the stock PD at the same period, in CPU time (law_ratios)")
+    parser.add_argument("--options", default=None, metavar="YAML",
+                        help="add 'walk, options': straight on these NaoOptions fields over "
+                             "the defaults, e.g. '{fsr: {}}'")
+    parser.add_argument("--cpu", action="store_true",
+                        help="time process CPU seconds instead of wall seconds")
     args = parser.parse_args(argv)
     if args.duration is None:
         args.duration = 5.0 if args.laws else 14.0
@@ -161,6 +177,13 @@ def main(argv=None):
                                  {"options": HELD_ENGINE}),
         "..., extrapolated, attitude live": ("right", True, "tde", _stiff(), TDE_SEED,
                                              {"options": SPLIT_ENGINE})}
+    if args.options is not None:
+        try:
+            options = load_typed(NaoOptions, args.options, defaults=NaoOptions())
+        except ValueError as error:
+            parser.error(f"--options: {error}")
+        configurations["walk, options"] = ("straight", True, "pd", (None, None), 0,
+                                           {"options": options})
     if args.only:
         names = args.only.split(";")
         unknown = [name for name in names if name not in configurations]
@@ -170,12 +193,17 @@ def main(argv=None):
     walls = {name: [] for name in configurations}
     for _ in range(repeats):  # alternate the configurations so machine load affects all alike
         for name, (scenario, *rest) in configurations.items():
-            walls[name].append(time_run(scenario, duration, *rest))
-    print(f"NAO walk, {duration:g} simulated s, median of {repeats} (plant step 1 ms)")
+            walls[name].append(time_run(scenario, duration, *rest, cpu=args.cpu))
+    clock = "CPU" if args.cpu else "wall"
+    print(f"NAO walk, {duration:g} simulated s, median of {repeats} (plant step 1 ms), "
+          f"{clock} seconds")
     wall = {name: statistics.median(values) for name, values in walls.items()}
     for name in configurations:
-        print(f"  {name:30s} wall {wall[name]:6.2f} s   real-time factor "
+        print(f"  {name:30s} {clock} {wall[name]:6.2f} s   real-time factor "
               f"{duration / wall[name]:5.2f}")
+    if "walk" in wall and "walk, options" in wall:
+        print(f"options / defaults, straight: {clock} ratio "
+              f"{wall['walk, options'] / wall['walk']:.2f}")
     if "walk" in wall and "walk, sensors" in wall:
         print(f"sensors / plant state, straight: wall ratio "
               f"{wall['walk, sensors'] / wall['walk']:.2f}"
