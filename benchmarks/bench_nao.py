@@ -1,10 +1,8 @@
 """Real-time factor of the NAO walk (simulated seconds per wall second).
 
-The plant steps at 1 ms (SAP, point contact) under C++ systems: the servo, the command hold,
-the kick's force. The reference is the plan's ``TrajectorySource`` plus the walking engine's
-feedback (``planning/nao/balance.py``): CoM and foot terms in Python, attitude terms in C++.
-The log samples every 10 ms with the ZMP (C++, ``InverseDynamicsZmp``) and the carpet's contact
-CoP (Python, from ``contact_results``). Configurations timed, each from the same initial state:
+The plant steps at 1 ms (SAP, point contact) under C++ servo, hold and kick; the reference is
+the plan plus the engine's feedback (``planning/nao/balance.py``), the log every 10 ms with the
+ZMP and the carpet's contact CoP. Configurations timed, each from the same initial state:
 
 - ``walk``, ``walk, no ZMP/CoP loggers``, ``kicks``: ``straight`` as ``smclab run`` builds it,
   without the ZMP and CoP systems, and the ``kicks`` scenario;
@@ -18,14 +16,12 @@ CoP (Python, from ``contact_results``). Configurations timed, each from the same
   with the feedback at the NAO's 10 ms cycle, held between its instants; ``..., extrapolated,
   attitude live`` the NAO's default (:data:`SPLIT_ENGINE`).
 
-``--options YAML`` adds ``walk, options``: ``straight`` on those ``NaoOptions`` fields over the
-defaults, timed beside ``walk`` (``--only "walk;walk, options"``); ``--cpu`` times process
-CPU seconds instead of wall seconds, for a machine other processes load.
-A run that falls times a fallen robot's contacts from then on: compare only runs that stay up.
-``--laws`` times the TDE walk against the stock PD walk at the same period instead
-(:func:`law_ratios`; CPU time, interleaved). Usage: ``python benchmarks/bench_nao.py
-[--duration 14] [--repeats 3] [--quick] [--only "NAME;..."] [--options YAML] [--cpu]``, or
-``... --laws``.
+``--options YAML`` adds ``walk, options`` (``straight`` on those ``NaoOptions`` fields over the
+defaults); ``--cpu`` times process CPU seconds, not wall. A run that falls times a fallen
+robot's contacts: compare only runs that stay up. ``--laws`` times the TDE walk against the
+stock PD walk at the same period (:func:`law_ratios`; CPU, interleaved). Usage: ``python
+benchmarks/bench_nao.py [--duration 14] [--repeats 3] [--quick] [--only "NAME;..."]
+[--options YAML] [--cpu]``, or ``... --laws``.
 """
 
 import argparse

@@ -112,8 +112,8 @@ def build_parser():
 
 
 def cmd_tune(args):
-    """Tune the gains of ``args`` (:func:`~smclab.experiments.tune.run_tune`)."""
-    from smclab.experiments.tune import run_tune
+    """Tune the gains of ``args`` (:func:`~smclab.experiments.cli_tune.run_tune`)."""
+    from smclab.experiments.cli_tune import run_tune
 
     return run_tune(args)
 
