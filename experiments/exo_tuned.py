@@ -15,7 +15,8 @@ from pathlib import Path
 
 from smclab.tuning.costs import exo_cost
 
-__all__ = ["HUANG_ROBUST", "HUANG_SEEDS", "HUANG_TUNED", "TunedLaw", "load_tuned", "tuned_set"]
+__all__ = ["HUANG_ROBUST", "HUANG_SEEDS", "HUANG_TUNED", "TunedLaw", "load_tuned",
+           "read_json_object", "tuned_set"]
 
 #: The tuned set of the Huang gait (both laws, the default budget, model 20 % heavier), each
 #: search scoring the undisturbed walk.
@@ -66,6 +67,19 @@ class TunedLaw:
     source: str
 
 
+
+def read_json_object(path, option, what):
+    """The JSON object in ``path``, given on the command line as ``option``; ``ValueError``
+    naming the option and file for an unreadable file or one that holds no object (``what``
+    says what it should be)."""
+    try:
+        data = json.loads(Path(path).read_text())
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as error:
+        raise ValueError(f"{option} {path}: not a readable JSON file: {error}") from None
+    if not isinstance(data, dict):
+        raise ValueError(f"{option} {path}: not {what}")
+    return data
+
 def _law(record, source, label=None):
     """A :class:`TunedLaw` from one law's record (``ValueError`` naming a missing field,
     after ``label``, default ``--tuned SOURCE``)."""
@@ -99,12 +113,7 @@ def load_tuned(path):
         For an unreadable file or a record that does not rebuild (naming the field).
     """
     path = Path(path)
-    try:
-        data = json.loads(path.read_text())
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as error:
-        raise ValueError(f"--tuned {path}: not a readable JSON file: {error}") from None
-    if not isinstance(data, dict):
-        raise ValueError(f"--tuned {path}: not a tuned exo result")
+    data = read_json_object(path, "--tuned", "a tuned exo result")
     records = data["laws"].values() if isinstance(data.get("laws"), dict) else [data]
     laws = {}
     for record in records:

@@ -5,8 +5,9 @@
 search can go on from where an earlier one (its budget, its seeds) stopped.
 """
 
-import json
 from pathlib import Path
+
+from smclab.experiments.exo_tuned import read_json_object
 
 __all__ = ["read_start"]
 
@@ -22,12 +23,7 @@ def read_start(path, controller, names):
         ``names`` or is not a number there (each naming the file and the culprit).
     """
     path = Path(path)
-    try:
-        data = json.loads(path.read_text())
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as error:
-        raise ValueError(f"--start {path}: not a readable JSON file: {error}") from None
-    if not isinstance(data, dict):
-        raise ValueError(f"--start {path}: not a tuning result")
+    data = read_json_object(path, "--start", "a tuning result")
     if isinstance(data.get("laws"), dict):
         if controller not in data["laws"]:
             raise ValueError(f"--start {path} holds no {controller} (it holds "
