@@ -66,3 +66,17 @@ def test_a_flat_law_refuses_a_forced_update_by_hand():
     with pytest.raises(ValueError, match="added flat.*Diagram form"):
         loop.controller.CalcForcedDiscreteVariableUpdate(
             context, loop.diagram.AllocateDiscreteVariables())
+
+
+def test_the_flat_and_diagram_forms_are_assembled_by_one_mixin():
+    from smclab.systems.controllers.symbolic_assembly import SymbolicAssembly
+    from smclab.systems.controllers.symbolic_controller import (
+        FlatSymbolicController,
+        SymbolicController,
+    )
+
+    assert issubclass(SymbolicController, SymbolicAssembly)
+    assert issubclass(FlatSymbolicController, SymbolicAssembly)
+    law = build_closed_loop(make_scenario("arm", "rise", duration=0.05)).controller
+    assert isinstance(law, SymbolicAssembly)
+    assert law.internal_state_names  # RISE's integral and latch, read through the mixin

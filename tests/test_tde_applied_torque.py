@@ -138,3 +138,16 @@ def test_bad_applied_torque_gain_is_refused_by_name():
 def test_applied_torque_on_a_torque_robot_is_refused_naming_the_robot():
     with pytest.raises(ValueError, match="'arm' is torque-controlled"):
         build_closed_loop(make_scenario(robot="arm", law="tde", gains=APPLIED, duration=0.1))
+
+
+def test_the_applied_form_is_one_subsystem_that_keeps_its_input_in_a_builder():
+    from pydrake.systems.framework import DiagramBuilder
+
+    from smclab.systems.controllers.tde_applied import AppliedTorqueTde
+
+    law = TdeSlidingModeController(2, TdeSmcGains(**APPLIED), PERIOD)
+    builder = DiagramBuilder()
+    added = law.cpp_system(builder=builder, name="law")
+    assert isinstance(added, AppliedTorqueTde) and added.get_name() == "law"
+    assert added.HasInputPort("applied_torque")
+    assert isinstance(law.cpp_system(), AppliedTorqueTde)

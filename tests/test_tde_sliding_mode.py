@@ -11,7 +11,7 @@ import pytest
 from smclab.diagrams import build_closed_loop, get_robot, make_scenario, run
 from smclab.systems.controllers import TdeSlidingModeController, TdeSmcGains
 from smclab.systems.controllers.registry import get_law
-from smclab.systems.controllers.tde_sliding_mode import servo_hold_inertia
+from smclab.systems.controllers.tde_inertia import servo_hold_inertia
 
 PERIOD = 0.01
 

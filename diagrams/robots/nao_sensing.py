@@ -25,18 +25,21 @@ tick for the live attitude terms with a ``support_load`` (a law faster than the 
 wants ``sensor_delay`` >= 1).
 """
 
-import math
 
 import numpy as np
-import pydrake.symbolic as sym
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import (
     MatrixGain,
     Multiplexer,
     Saturation,
-    SymbolicVectorSystem,
 )
 
+from smclab.diagrams.robots.nao_engine_state import (
+    differenced_base,
+    engine_state,
+    held_noise,
+    sensor_chain,
+)
 from smclab.diagrams.robots.nao_observer import (
     attitude_predictor,
     estimated,
@@ -47,81 +50,14 @@ from smclab.diagrams.robots.nao_sensor_options import Fsr, Imu, Observer, check_
 from smclab.diagrams.sensors import (
     SensingDelay,
     add_ports,
-    add_sensors,
-    held_samples,
     sample_delay,
 )
 from smclab.systems.nao_sensors import (
-    IMU_SIZE,
     ForceSensitiveResistors,
     inertial_unit,
-    quaternion_rotation,
-    rotate,
 )
 
 __all__ = ["Fsr", "Imu", "Observer", "SensedReference", "check_sensing"]
-
-
-def _held_noise(builder, name, stds, seed, stream, period, duration):
-    """Gaussian draws scaled by ``stds``, one per tick of ``period`` (:func:`held_samples`)."""
-    ticks = int(math.ceil(duration / period)) + 2
-    draws = np.random.default_rng([seed, 3, stream]).standard_normal((ticks, len(stds)))
-    return held_samples(builder, name, draws * np.asarray(stds, float), period)
-
-
-def _sensor_chain(size, models, seed, period, duration):
-    """``models`` (:mod:`~smclab.diagrams.sensors`' joint-state models) on a vector of
-    ``size`` as one diagram (input and output ports of that size)."""
-    builder = DiagramBuilder()
-    source = builder.AddNamedSystem("input", MatrixGain(np.eye(size)))
-    builder.ExportInput(source.get_input_port(), "input")
-    builder.ExportOutput(add_sensors(builder, source.get_output_port(), models, seed=seed,
-                                     period=period, duration=duration), "output")
-    return builder.Build()
-
-
-#: A joint without a motor of its own reads the encoder of the one that drives it.
-_COUPLED = {"RHipYawPitch": "LHipYawPitch"}
-
-
-def _engine_state(plant, joints, with_imu):
-    """The engine state (module doc) as a ``SymbolicVectorSystem`` of ``[plant state, joint
-    encoders (2 n), inertial unit (IMU_SIZE, if with_imu)]``."""
-    nq, nv = plant.num_positions(), plant.num_velocities()
-    n = len(joints)
-    u = sym.MakeVectorVariable(nq + nv + 2 * n + (IMU_SIZE if with_imu else 0), "u")
-    x, encoder, imu = u[:nq + nv], u[nq + nv:nq + nv + 2 * n], u[nq + nv + 2 * n:]
-    out = [sym.Expression(value) for value in x]
-    column = {name: k for k, name in enumerate(joints)}
-    coupled = [(other, source) for other, source in _COUPLED.items()
-               if plant.HasJointNamed(other) and other not in column and source in column]
-    for name, source in [*((j, j) for j in joints), *coupled]:
-        joint = plant.GetJointByName(name)
-        out[joint.position_start()] = sym.Expression(encoder[column[source]])
-        out[nq + joint.velocity_start()] = sym.Expression(encoder[n + column[source]])
-    if with_imu:
-        w, qx, qy, qz = x[:4]
-        yaw = sym.atan2(2 * (w * qz + qx * qy), w * w + qx * qx - qy * qy - qz * qz)
-        half = [0.5 * imu[6], 0.5 * imu[7], 0.5 * yaw]
-        (cr, cp, cy), (sr, sp, sy) = [sym.cos(a) for a in half], [sym.sin(a) for a in half]
-        quaternion = [cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy,
-                      cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy]
-        rates = rotate(quaternion_rotation(*quaternion), imu[:3])
-        out[:4], out[nq:nq + 3] = quaternion, list(rates)
-    return SymbolicVectorSystem(input=u, output=out)
-
-
-def _differenced_base(plant, period):
-    """The plant's state with the base's linear velocity replaced by the backward difference
-    of its position over ``period`` (zero at the first tick), a discrete
-    ``SymbolicVectorSystem``: the odometry that goes with encoders' differenced rates."""
-    nq, nv = plant.num_positions(), plant.num_velocities()
-    x = sym.MakeVectorVariable(nq + nv, "x")
-    last, seen = sym.MakeVectorVariable(3, "last"), sym.MakeVectorVariable(1, "seen")[0]
-    out = [sym.Expression(value) for value in x]
-    out[nq + 3:nq + 6] = [seen * (x[4 + i] - last[i]) / period for i in range(3)]
-    return SymbolicVectorSystem(state=[*last, seen], input=x, dynamics=[*x[4:7], 1.0],
-                                output=out, time_period=period)
 
 
 class SensedReference(Diagram):
@@ -178,7 +114,7 @@ class SensedReference(Diagram):
         def chain(port, models, name):
             if not models:
                 return port
-            system = builder.AddNamedSystem(name, _sensor_chain(port.size(), models, seed,
+            system = builder.AddNamedSystem(name, sensor_chain(port.size(), models, seed,
                                                                 period, duration))
             builder.Connect(port, system.get_input_port())
             return system.get_output_port()
@@ -205,7 +141,7 @@ class SensedReference(Diagram):
         # the engine never combines a delayed joint angle with a newer base attitude.
         parts = [x, encoder]
         if encoders is not None and encoders.velocity == "difference":
-            odometry = builder.AddNamedSystem("odometry", _differenced_base(plant, period))
+            odometry = builder.AddNamedSystem("odometry", differenced_base(plant, period))
             builder.Connect(x, odometry.get_input_port())
             parts[0] = odometry.get_output_port()
         if delay:
@@ -219,7 +155,7 @@ class SensedReference(Diagram):
             builder.ExportInput(reads.get_input_port(1), "generalized_acceleration")
             builder.Connect(reads.get_output_port(), unit.get_input_port())
             stds = [imu.gyro_std] * 3 + [imu.accelerometer_std] * 3 + [imu.angle_std] * 2
-            readout = add_ports(builder, unit.get_output_port(), _held_noise(
+            readout = add_ports(builder, unit.get_output_port(), held_noise(
                 builder, "imu_draws", stds, seed, 0, period, duration), "imu_noise")
             readout = chain(readout, delayed, "imu_delay")
             if observer is not None and observer.attitude:
@@ -231,7 +167,7 @@ class SensedReference(Diagram):
         mux = builder.AddNamedSystem("engine_inputs", Multiplexer([p.size() for p in parts]))
         for k, port in enumerate(parts):
             builder.Connect(port, mux.get_input_port(k))
-        estimate = builder.AddNamedSystem("engine_state", _engine_state(
+        estimate = builder.AddNamedSystem("engine_state", engine_state(
             plant, joints, imu is not None))
         builder.Connect(mux.get_output_port(), estimate.get_input_port())
         builder.Connect(estimate.get_output_port(), engine.GetInputPort("plant_state"))
@@ -240,7 +176,7 @@ class SensedReference(Diagram):
             feet = builder.AddNamedSystem("fsr", ForceSensitiveResistors(plant, fsr.fsr_range))
             builder.ExportInput(feet.GetInputPort("contact_results"), "contact_results")
             builder.Connect(x, feet.GetInputPort("plant_state"))
-            readout = add_ports(builder, feet.get_output_port(), _held_noise(
+            readout = add_ports(builder, feet.get_output_port(), held_noise(
                 builder, "fsr_draws", [fsr.std] * 8, seed, 1, period, duration), "fsr_noise")
             clamp = builder.AddNamedSystem("fsr_range", Saturation(
                 np.zeros(8), np.full(8, fsr.fsr_range)))
